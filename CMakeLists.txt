@@ -1,0 +1,138 @@
+# One project builds the core library, the Python extension tetraj._core, the C++ tests and the
+# benchmark. pip (scikit-build-core) flips the options through pyproject.toml.
+cmake_minimum_required(VERSION 3.18)
+
+# The version is declared once, in pyproject.toml.
+if(DEFINED SKBUILD_PROJECT_VERSION)
+  set(TETRAJ_VERSION "${SKBUILD_PROJECT_VERSION}")
+else()
+  file(STRINGS "${CMAKE_CURRENT_SOURCE_DIR}/pyproject.toml" _version_line REGEX "^version *= *\"[^\"]+\"")
+  string(REGEX REPLACE "^version *= *\"([^\"]+)\".*" "\\1" TETRAJ_VERSION "${_version_line}")
+endif()
+
+project(tetraj VERSION ${TETRAJ_VERSION} LANGUAGES CXX)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+if(SKBUILD)
+  set(_tetraj_default_python ON)
+  set(_tetraj_default_dev OFF)
+else()
+  set(_tetraj_default_python OFF)
+  set(_tetraj_default_dev ON)
+endif()
+option(TETRAJ_BUILD_PYTHON "Build the Python extension tetraj._core" ${_tetraj_default_python})
+option(TETRAJ_BUILD_TESTS "Build the C++ tests (needs libgtest-dev)" ${_tetraj_default_dev})
+option(TETRAJ_BUILD_BENCH "Build the benchmark executable" ${_tetraj_default_dev})
+option(TETRAJ_PYTHON_INPLACE "Write the extension into python/tetraj (for development)" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+# ---- dependencies (Debian packages; nothing is fetched) ----
+find_package(Eigen3 3.3 CONFIG QUIET)
+if(NOT TARGET Eigen3::Eigen)
+  message(FATAL_ERROR "Eigen3 >= 3.3 not found. On Debian/Ubuntu: sudo apt-get install libeigen3-dev")
+endif()
+
+find_package(orocos_kdl CONFIG QUIET)
+if(NOT orocos_kdl_FOUND)
+  message(FATAL_ERROR "Orocos KDL not found. On Debian/Ubuntu: sudo apt-get install liborocos-kdl-dev")
+endif()
+# Debian's KDL config sets only variables; orocos_kdl_LIBRARIES is the bare name "orocos-kdl".
+if(NOT TARGET tetraj::kdl)
+  find_library(TETRAJ_KDL_LIBRARY NAMES ${orocos_kdl_LIBRARIES} orocos-kdl
+               HINTS ${orocos_kdl_DIR}/../.. ${orocos_kdl_DIR}/../../..)
+  find_path(TETRAJ_KDL_INCLUDE_DIR kdl/chain.hpp HINTS ${orocos_kdl_INCLUDE_DIRS} ${orocos_kdl_DIR}/../../../../include)
+  if(NOT TETRAJ_KDL_LIBRARY OR NOT TETRAJ_KDL_INCLUDE_DIR)
+    message(FATAL_ERROR "Orocos KDL library or headers not found. On Debian/Ubuntu: sudo apt-get install liborocos-kdl-dev")
+  endif()
+  add_library(tetraj::kdl UNKNOWN IMPORTED)
+  set_target_properties(tetraj::kdl PROPERTIES IMPORTED_LOCATION "${TETRAJ_KDL_LIBRARY}"
+                        INTERFACE_INCLUDE_DIRECTORIES "${TETRAJ_KDL_INCLUDE_DIR}"
+                        INTERFACE_LINK_LIBRARIES Eigen3::Eigen)
+endif()
+
+find_package(Threads REQUIRED)
+
+# ---- core library ----
+add_library(tetraj_core STATIC
+  cpp/src/types.cpp
+  cpp/src/robot.cpp
+  cpp/src/path.cpp
+  cpp/src/profile.cpp
+  cpp/src/joint_path.cpp
+  cpp/src/problem.cpp
+  cpp/src/pso.cpp
+  cpp/src/plan.cpp
+)
+add_library(tetraj::core ALIAS tetraj_core)
+target_include_directories(tetraj_core PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>)
+target_link_libraries(tetraj_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tetraj::kdl)
+target_compile_definitions(tetraj_core PUBLIC TETRAJ_VERSION="${TETRAJ_VERSION}")
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(tetraj_core PRIVATE -Wall -Wextra -Wpedantic)
+endif()
+
+# ---- Python extension ----
+if(TETRAJ_BUILD_PYTHON)
+  find_package(Python 3.8 COMPONENTS Interpreter Development.Module REQUIRED)
+  if(NOT pybind11_DIR)
+    execute_process(COMMAND "${Python_EXECUTABLE}" -m pybind11 --cmakedir
+                    OUTPUT_VARIABLE _pybind11_dir OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+    if(_pybind11_dir)
+      set(pybind11_DIR "${_pybind11_dir}")
+    endif()
+  endif()
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "pybind11 not found: pip install pybind11 (or build with 'pip install .')")
+  endif()
+  pybind11_add_module(_core
+    cpp/bindings/module.cpp
+    cpp/bindings/bind_robot.cpp
+    cpp/bindings/bind_path.cpp
+    cpp/bindings/bind_problem.cpp
+    cpp/bindings/bind_pso.cpp
+  )
+  target_link_libraries(_core PRIVATE tetraj::core)
+  if(TETRAJ_PYTHON_INPLACE)
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_SOURCE_DIR}/python/tetraj")
+  endif()
+  install(TARGETS _core LIBRARY DESTINATION tetraj)
+endif()
+
+# ---- C++ tests ----
+if(TETRAJ_BUILD_TESTS)
+  find_package(GTest CONFIG QUIET)
+  if(NOT TARGET GTest::gtest_main)
+    find_package(GTest QUIET)
+  endif()
+  if(NOT TARGET GTest::gtest_main)
+    message(FATAL_ERROR "GoogleTest not found. On Debian/Ubuntu: sudo apt-get install libgtest-dev "
+                        "(or configure with -DTETRAJ_BUILD_TESTS=OFF)")
+  endif()
+  enable_testing()
+  add_executable(tetraj_tests
+    tests/cpp/test_robot.cpp
+    tests/cpp/test_path.cpp
+    tests/cpp/test_profile.cpp
+    tests/cpp/test_problem.cpp
+    tests/cpp/test_pso.cpp
+  )
+  target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
+  target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  include(GoogleTest)
+  gtest_discover_tests(tetraj_tests DISCOVERY_TIMEOUT 60)
+endif()
+
+# ---- benchmark ----
+if(TETRAJ_BUILD_BENCH)
+  add_executable(tetraj_bench bench/bench_evaluate.cpp)
+  target_link_libraries(tetraj_bench PRIVATE tetraj::core)
+endif()

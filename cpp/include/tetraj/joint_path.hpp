@@ -1,0 +1,102 @@
+/// @file joint_path.hpp
+/// Inverse kinematics along a path: q = g(s), g'(s), g''(s) on an s-grid, and the structured
+/// dynamics coefficients a(s), b(s), c(s) of tau = a sdd + b sd^2 + c + mu g' sd.
+#pragma once
+
+#include <vector>
+
+#include "tetraj/path.hpp"
+#include "tetraj/robot.hpp"
+
+namespace tetraj {
+
+/// Options of the IK along the path.
+struct IkOptions {
+  double ds = 1e-3;                 ///< target node spacing on the s-grid [m]
+  int min_nodes_per_segment = 8;    ///< at least this many intervals on every segment (>= 3)
+  double tolerance = 1e-10;         ///< convergence on |position error| [m] + |rotation error| [rad]
+  int max_iterations = 100;         ///< Newton iterations per node (a cold start may need more)
+  double singular_tol = 1e-6;       ///< smallest singular value of J below which the path is refused
+  double ill_conditioned_tol = 0.05;///< smallest singular value below which a node is flagged
+  double max_step = 0.5;            ///< largest joint step of one Newton iteration [rad]
+};
+
+/// Result of one IK solve.
+struct IkResult {
+  VectorX q;
+  double residual = 0.0;  ///< |position error| + |rotation error| at q
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// Solve the full-pose IK (n = 6) by damped Newton iterations on KDL FK + Jacobian, from `seed`.
+/// Never throws for an unreachable target: converged = false and the residual tell.
+IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& options = {});
+
+/// Joint derivatives along the path at one configuration:
+/// g' = J^-1 [P'; w'], g'' = J^-1 ([P''; w''] - Jdot(q, g') g').
+struct JointDerivatives {
+  VectorX dq;          ///< g'(s) [rad/m]
+  VectorX ddq;         ///< g''(s) [rad/m^2]
+  double sigma_min;    ///< smallest singular value of J(q)
+};
+JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample);
+
+/// One node of the s-grid.
+struct JointPathNode {
+  double s = 0.0;
+  int segment = 0;
+  VectorX q, dq, ddq;    ///< g, g', g''
+  VectorX a, b, c;       ///< M g', M g'' + C(q, g') g', G(q)
+  double sigma_min = 0.0;
+  double residual = 0.0;
+};
+
+/// Where the path comes closest to a singularity, and other diagnostics of the IK.
+struct JointPathDiagnostics {
+  double min_sigma = 0.0;        ///< smallest singular value of J on the grid
+  double min_sigma_s = 0.0;      ///< where [m]
+  int min_sigma_segment = 0;
+  int ill_conditioned_nodes = 0; ///< nodes with sigma_min < ill_conditioned_tol
+  double max_residual = 0.0;     ///< largest IK residual on the grid
+  int max_iterations = 0;        ///< most Newton iterations any node needed
+  VectorX q_min, q_max;          ///< range of each joint along the path
+};
+
+/// q = g(s) on the grid of a path, with the structured coefficients. Built once per problem.
+/// Node layout: segment k has nodes_per_segment[k] + 1 uniformly spaced nodes, including both of
+/// its ends (the boundary nodes of adjacent segments share q and g' but not g'').
+class JointPath {
+ public:
+  /// @throws PathError (unreachable pose, singular Jacobian, joint position limit crossed),
+  ///         naming s, segment, joint and the numbers; std::invalid_argument for bad options.
+  JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& options = {});
+
+  const Path& path() const { return path_; }
+  const RobotModel& robot() const { return robot_; }
+  const IkOptions& options() const { return options_; }
+  const std::vector<JointPathNode>& nodes() const { return nodes_; }
+  /// Index of the first node of each segment (size num_segments()+1; last = nodes().size()).
+  const std::vector<int>& segment_offsets() const { return offsets_; }
+  const JointPathDiagnostics& diagnostics() const { return diag_; }
+  /// q at the start of the path (the branch selected by the seed).
+  const VectorX& q_start() const { return nodes_.front().q; }
+
+  /// Structured coefficients interpolated at global s on `segment` (cubic Lagrange on the
+  /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c.
+  void interpolate(int segment, double s, double* out) const;
+  /// Node nearest to s on segment (for warm starts).
+  const JointPathNode& nearest_node(int segment, double s) const;
+
+ private:
+  RobotModel robot_;
+  Path path_;
+  IkOptions options_;
+  std::vector<JointPathNode> nodes_;
+  std::vector<int> offsets_;
+  std::vector<double> h_;        // node spacing per segment
+  std::vector<double> table_;    // nodes x (6 n), row-major, for interpolate()
+  JointPathDiagnostics diag_;
+};
+
+}  // namespace tetraj

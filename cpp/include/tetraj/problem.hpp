@@ -1,0 +1,130 @@
+/// @file problem.hpp
+/// A planning problem (robot + path + weights) and the evaluation of a timing x = [t_f, t_u, t_a]:
+/// sampled trajectory, cost J = w1 J_t + w2 J_e, the 3n constraint values h_k and the penalty.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tetraj/joint_path.hpp"
+#include "tetraj/profile.hpp"
+
+namespace tetraj {
+
+/// How the trajectory is computed from x.
+enum class Mode {
+  direct,      ///< IK (warm-started Newton) and RNEA at every sample: the reference
+  structured,  ///< interpolated path coefficients, tau = a sdd + b sd^2 + c + mu g' sd: the fast path
+};
+
+/// Cost and sampling options.
+struct ProblemOptions {
+  int samples = 1000;     ///< minimum number of quadrature intervals on [0, t_f] (>= 16)
+  double w1 = 1.0;        ///< weight of J_t [1/s]
+  double w2 = 2e-4;       ///< weight of J_e [1/(N^2 m^2 s)]
+  double sigma = 1.0;     ///< penalty factor of eq. (11)
+  IkOptions ik;
+};
+
+/// Quantity index in the 3 x n statistics matrices.
+enum Quantity : int { tau = 0, qd = 1, qdd = 2 };
+/// "tau", "qd", "qdd".
+const char* quantity_name(int quantity);
+
+/// The constraint closest to (or furthest beyond) its limit.
+struct Binding {
+  int quantity = 0;   ///< Quantity
+  int joint = 0;      ///< 0-based
+  double ratio = 0.0; ///< max |value| / limit
+  double t = 0.0;     ///< where [s]
+  double s = 0.0;     ///< [m]
+  int segment = 0;
+};
+
+/// Result of evaluating one x. Statistics are 3 x n: rows tau, qd, qdd; columns joints.
+struct Evaluation {
+  double t_f = 0.0, t_u = 0.0, t_a = 0.0, t_b = 0.0;
+  double sdd_max = 0.0;   ///< eq. (8) [m/s^2]
+  double sd_max = 0.0;    ///< cruise speed [m/s]
+  double J_t = 0.0;       ///< t_f [s]
+  double J_e = 0.0;       ///< integral of tau^T tau dt [N^2 m^2 s]
+  double J = 0.0;         ///< w1 J_t + w2 J_e
+  double penalty = 0.0;   ///< eq. (11) with W_k normalised over this evaluation alone
+  double fitness = 0.0;   ///< J + penalty (eq. 12)
+  double violation = 0.0; ///< sum_k max(0, h_k) / limit_k (dimensionless)
+  bool feasible = false;  ///< every h_k <= 0
+  Eigen::Matrix<double, 3, Eigen::Dynamic> max_abs;  ///< max |tau|, |qd|, |qdd| per joint
+  Eigen::Matrix<double, 3, Eigen::Dynamic> ratio;    ///< max_abs / limit
+  Eigen::Matrix<double, 3, Eigen::Dynamic> at_t;     ///< time of each maximum [s]
+  Eigen::Matrix<double, 3, Eigen::Dynamic> at_s;     ///< arc length of each maximum [m]
+  Eigen::Matrix<int, 3, Eigen::Dynamic> at_segment;  ///< segment of each maximum
+  VectorX h;              ///< the 3n values h_k = max|x| - limit (tau, then qd, then qdd)
+  Binding binding;
+  int samples = 0;        ///< number of samples used (including one-sided duplicates)
+  Mode mode = Mode::structured;
+};
+
+/// A sampled trajectory; arrays are samples x joints (row-major).
+struct Trajectory {
+  VectorX t, s, sd, sdd, sddd;
+  Eigen::VectorXi segment;
+  RowMatrixX q, qd, qdd, tau;
+  RowMatrixX tool_position;  ///< FK of q, samples x 3 [m] (the executed path)
+  RowMatrixX path_position;  ///< P(s), samples x 3 [m] (the planned path)
+  VectorX tool_speed;        ///< |J_v(q) qd| [m/s]
+};
+
+/// Per-thread scratch memory of Problem::evaluate(). Reusing one makes an evaluation allocation-free
+/// in structured mode. Not thread-safe: one per thread.
+class EvalWorkspace {
+ public:
+  explicit EvalWorkspace(const class Problem& problem);
+  ~EvalWorkspace();
+  EvalWorkspace(EvalWorkspace&&) noexcept;
+  EvalWorkspace& operator=(EvalWorkspace&&) noexcept;
+
+ private:
+  friend class Problem;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Robot + path + options, with the joint path solved once at construction.
+/// Immutable and thread-safe (each thread brings its own EvalWorkspace).
+class Problem {
+ public:
+  /// @throws std::invalid_argument for bad options; PathError when the path cannot be followed.
+  Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options = {});
+
+  const RobotModel& robot() const { return joint_path_->robot(); }
+  const Path& path() const { return joint_path_->path(); }
+  const JointPath& joint_path() const { return *joint_path_; }
+  const ProblemOptions& options() const { return options_; }
+  double path_length() const { return path().length(); }
+
+  /// Evaluate x. `samples` overrides options().samples when > 0.
+  /// @throws std::invalid_argument for an invalid x (with the reason).
+  void evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& ws, Evaluation& out,
+                int samples = 0) const;
+  Evaluation evaluate(double t_f, double t_u, double t_a, Mode mode = Mode::structured, int samples = 0) const;
+
+  /// The trajectory on a uniform time grid t_k = k dt (plus t_f). Direct mode solves the IK at
+  /// every sample; structured mode interpolates.
+  Trajectory sample(double t_f, double t_u, double t_a, double dt, Mode mode = Mode::direct) const;
+  /// The trajectory on the quadrature grid used by evaluate() (one-sided duplicates included).
+  Trajectory sample_quadrature(double t_f, double t_u, double t_a, Mode mode = Mode::structured,
+                               int samples = 0) const;
+
+  /// Penalty of eq. (11) for given weights W_k (size 3n) and violations p_k = max(0, h_k).
+  static double penalty(const VectorX& h, const VectorX& W, double sigma);
+  /// The 3n limits in h order.
+  const VectorX& limits() const { return limits_; }
+
+ private:
+  std::shared_ptr<const JointPath> joint_path_;
+  ProblemOptions options_;
+  VectorX limits_;
+};
+
+}  // namespace tetraj

@@ -1,0 +1,57 @@
+/// @file profile.hpp
+/// The jerk-continuous 7-phase path-acceleration profile of the paper, eq. (6)-(8).
+#pragma once
+
+#include <array>
+#include <string>
+
+namespace tetraj {
+
+/// Path state at one time.
+struct ProfileState {
+  double s = 0.0;     ///< path position [m]
+  double sd = 0.0;    ///< path speed [m/s]
+  double sdd = 0.0;   ///< path acceleration [m/s^2]
+  double sddd = 0.0;  ///< path jerk [m/s^3]
+  int phase = 0;      ///< 0..6
+};
+
+/// s(t) on [0, t_f] fixed by x = [t_f, t_u, t_a] and the path length s_e:
+/// t_b = (t_f - t_u - 2 t_a)/4 (eq. 7), sdd_max = s_e / ((t_a + t_b)(t_a + 2 t_b + t_u)) (eq. 8).
+/// Phases: raise 0 -> sdd_max (t_b), hold (t_a), lower to 0 (t_b), cruise (t_u), lower to -sdd_max
+/// (t_b), hold (t_a), raise to 0 (t_b); each transition is a raised cosine.
+class Profile {
+ public:
+  /// @throws std::invalid_argument with the reason when x is invalid (see check()).
+  Profile(double t_f, double t_u, double t_a, double s_e);
+  /// Empty when valid, else the reason (non-finite, t_f <= 0, t_u < 0, t_a < 0, t_b <= 0, s_e <= 0).
+  static std::string check(double t_f, double t_u, double t_a, double s_e);
+
+  double t_f() const { return t_f_; }
+  double t_u() const { return t_u_; }
+  double t_a() const { return t_a_; }
+  double t_b() const { return t_b_; }
+  double s_e() const { return s_e_; }
+  double sdd_max() const { return a_; }
+  /// Cruise speed sdd_max (t_a + t_b) [m/s].
+  double sd_max() const { return a_ * (t_a_ + t_b_); }
+  /// Switching times t_0 = 0, t_1 ... t_7 = t_f.
+  const std::array<double, 8>& switching_times() const { return T_; }
+  /// State at t (clamped to [0, t_f]).
+  ProfileState at(double t) const;
+  /// State at t, evaluated with the formulas of `phase` (one-sided limits at switching times).
+  ProfileState at_phase(int phase, double t) const;
+  /// Phase containing t: the last k with T[k] <= t (t_f -> 6).
+  int phase_index(double t) const;
+  /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]); bisection on
+  /// the monotone s(t), to ~1e-15 relative.
+  double time_at(double s) const;
+
+ private:
+  double t_f_, t_u_, t_a_, t_b_, s_e_, a_;
+  std::array<double, 8> T_;
+  std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase
+  std::array<double, 7> acc0_, acc1_;
+};
+
+}  // namespace tetraj

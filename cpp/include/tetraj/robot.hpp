@@ -1,0 +1,107 @@
+/// @file robot.hpp
+/// Serial robot model from modified D-H parameters, and a per-thread kinematics/dynamics solver.
+#pragma once
+
+#include <limits>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "tetraj/types.hpp"
+
+namespace tetraj {
+
+/// One modified (Craig) D-H row. Link frame i is reached from frame i-1 by
+/// RotX(alpha) * TransX(a) * RotZ(q_i + theta_offset) * TransZ(d).
+struct DhRow {
+  double alpha = 0.0;         ///< alpha_{i-1} [rad]
+  double a = 0.0;             ///< a_{i-1} [m]
+  double d = 0.0;             ///< d_i [m]
+  double theta_offset = 0.0;  ///< constant added to q_i [rad]
+};
+
+/// Mass properties of link i, expressed in link frame i.
+struct LinkInertia {
+  double mass = 0.0;                        ///< [kg], >= 0
+  Vector3 com = Vector3::Zero();            ///< centre of mass in frame i [m]
+  Matrix3 inertia = Matrix3::Zero();        ///< inertia about the centre of mass, frame i axes [kg m^2]
+};
+
+/// Limits and friction of joint i.
+struct JointLimits {
+  double qd_max = std::numeric_limits<double>::infinity();   ///< |qd| bound [rad/s], > 0
+  double qdd_max = std::numeric_limits<double>::infinity();  ///< |qdd| bound [rad/s^2], > 0
+  double tau_max = std::numeric_limits<double>::infinity();  ///< |tau| bound [N m], > 0
+  double viscous = 0.0;                                       ///< viscous friction mu_i [N m s/rad], >= 0
+  double q_min = -std::numeric_limits<double>::infinity();   ///< position limit [rad]
+  double q_max = std::numeric_limits<double>::infinity();    ///< position limit [rad]
+};
+
+/// Everything that defines a robot. Plain values; validated by RobotModel.
+struct RobotSpec {
+  std::string name = "robot";
+  std::vector<DhRow> dh;              ///< n rows
+  std::vector<LinkInertia> links;     ///< n links (link i moves with joint i)
+  std::vector<JointLimits> joints;    ///< n joints
+  Vector3 gravity{0.0, 0.0, -9.81};   ///< gravity acceleration in the base frame [m/s^2]
+  Pose tool;                          ///< tool frame in the last link frame (identity: frame n origin)
+};
+
+/// Immutable, validated robot model. Cheap to copy (shares the spec).
+class RobotModel {
+ public:
+  /// @throws std::invalid_argument naming the field, value and expectation.
+  explicit RobotModel(RobotSpec spec);
+  int dof() const { return static_cast<int>(spec_->dh.size()); }
+  const RobotSpec& spec() const { return *spec_; }
+  /// Column vectors of the limits, length n.
+  VectorX qd_max() const;
+  VectorX qdd_max() const;
+  VectorX tau_max() const;
+  VectorX viscous() const;
+
+ private:
+  std::shared_ptr<const RobotSpec> spec_;
+};
+
+/// Kinematics and dynamics of one RobotModel. Owns its KDL chain and solvers: NOT thread-safe;
+/// use one RobotSolver per thread. All vectors have length n; Jacobians are 6 x n.
+class RobotSolver {
+ public:
+  explicit RobotSolver(const RobotModel& model);
+  ~RobotSolver();
+  RobotSolver(RobotSolver&&) noexcept;
+  RobotSolver& operator=(RobotSolver&&) noexcept;
+  RobotSolver(const RobotSolver&) = delete;
+  RobotSolver& operator=(const RobotSolver&) = delete;
+
+  const RobotModel& model() const { return model_; }
+  int dof() const { return model_.dof(); }
+
+  /// Pose of the tool frame in the base frame.
+  Pose fk(const VectorX& q);
+  /// Pose of link frame i (1..n) in the base frame; i = 0 is the base.
+  Pose link_pose(const VectorX& q, int i);
+  /// Geometric Jacobian [v; w] of the tool point, base frame.
+  Matrix6X jacobian(const VectorX& q);
+  /// Tool pose and Jacobian in one pass (no allocation when J is already 6 x n).
+  void fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J);
+  /// Jdot(q, qd) * qd, same representation as jacobian().
+  Vector6 jdot_qdot(const VectorX& q, const VectorX& qd);
+  /// Rigid-body inverse dynamics M(q) qdd + C(q, qd) qd + G(q) (no friction), by RNEA.
+  void rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau);
+  VectorX rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd);
+  /// Full joint torque of eq. (1): rnea + mu qd.
+  VectorX inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd);
+  /// Gravity torque G(q) (the holding torque).
+  VectorX gravity_torque(const VectorX& q);
+  /// Joint-space mass matrix M(q), n x n (n RNEA calls).
+  MatrixX mass_matrix(const VectorX& q);
+
+ private:
+  struct Impl;
+  RobotModel model_;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace tetraj

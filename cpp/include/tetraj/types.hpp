@@ -1,0 +1,59 @@
+/// @file types.hpp
+/// Common types and the exceptions of tetraj.
+///
+/// Conventions (everywhere in tetraj):
+///  - SI units: metres, seconds, kilograms, newton-metres; angles in radians.
+///  - Modified (Craig 1989) Denavit-Hartenberg parameters.
+///  - Trajectories are samples x joints, row-major (C-contiguous in numpy).
+///  - Twists and Jacobians stack linear over angular: [v; w], expressed in the base frame,
+///    reference point at the tool point.
+#pragma once
+
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+
+namespace tetraj {
+
+using Vector3 = Eigen::Vector3d;
+using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix3 = Eigen::Matrix3d;
+using VectorX = Eigen::VectorXd;
+using MatrixX = Eigen::MatrixXd;
+/// Samples x columns, row-major so that it maps onto a C-contiguous numpy array.
+using RowMatrixX = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using Matrix6X = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+
+/// A rigid transform: rotation R and translation p (x_parent = R x_child + p).
+struct Pose {
+  Matrix3 R = Matrix3::Identity();  ///< rotation matrix (orthonormal, det +1)
+  Vector3 p = Vector3::Zero();      ///< translation [m]
+};
+
+/// Base class of the errors tetraj reports for a well-formed request that cannot be carried out
+/// (an unreachable pose, a singular Jacobian on the path, a position limit crossed by the path).
+/// Bad arguments are reported as std::invalid_argument instead.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The path cannot be followed: a pose is unreachable, the Jacobian is singular, or a joint
+/// position limit is crossed. Carries where it happened.
+class PathError : public Error {
+ public:
+  PathError(const std::string& what, double s, int segment, int joint = -1)
+      : Error(what), s(s), segment(segment), joint(joint) {}
+  double s;     ///< arc length where the failure happened [m]
+  int segment;  ///< path segment index (0-based)
+  int joint;    ///< joint index (0-based), -1 when not joint-specific
+};
+
+/// Rotation about x, y, z [rad].
+Matrix3 rot_x(double angle);
+Matrix3 rot_y(double angle);
+Matrix3 rot_z(double angle);
+/// Roll-pitch-yaw as in KDL/ROS: R = Rz(yaw) * Ry(pitch) * Rx(roll).
+Matrix3 rpy(double roll, double pitch, double yaw);
+
+}  // namespace tetraj
