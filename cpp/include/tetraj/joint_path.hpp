@@ -63,6 +63,14 @@ struct JointPathDiagnostics {
   VectorX q_min, q_max;          ///< range of each joint along the path
 };
 
+/// The grid as arrays (nodes x joints, row-major).
+struct JointPathTable {
+  VectorX s;
+  Eigen::VectorXi segment;
+  RowMatrixX q, dq, ddq, a, b, c;
+  VectorX sigma_min, residual;
+};
+
 /// q = g(s) on the grid of a path, with the structured coefficients. Built once per problem.
 /// Node layout: segment k has nodes_per_segment[k] + 1 uniformly spaced nodes, including both of
 /// its ends (the boundary nodes of adjacent segments share q and g' but not g'').
@@ -79,6 +87,8 @@ class JointPath {
   /// Index of the first node of each segment (size num_segments()+1; last = nodes().size()).
   const std::vector<int>& segment_offsets() const { return offsets_; }
   const JointPathDiagnostics& diagnostics() const { return diag_; }
+  /// The nodes as arrays.
+  JointPathTable table() const;
   /// q at the start of the path (the branch selected by the seed).
   const VectorX& q_start() const { return nodes_.front().q; }
 

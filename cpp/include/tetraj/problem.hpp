@@ -18,6 +18,11 @@ enum class Mode {
   structured,  ///< interpolated path coefficients, tau = a sdd + b sd^2 + c + mu g' sd: the fast path
 };
 
+/// "direct" / "structured".
+const char* to_string(Mode mode);
+/// @throws std::invalid_argument naming the accepted values.
+Mode mode_from_string(const std::string& name);
+
 /// Cost and sampling options.
 struct ProblemOptions {
   int samples = 1000;     ///< minimum number of quadrature intervals on [0, t_f] (>= 16)
@@ -84,9 +89,10 @@ class EvalWorkspace {
   EvalWorkspace(EvalWorkspace&&) noexcept;
   EvalWorkspace& operator=(EvalWorkspace&&) noexcept;
 
+  struct Impl;  ///< opaque: defined in problem.cpp
+
  private:
   friend class Problem;
-  struct Impl;
   std::unique_ptr<Impl> impl_;
 };
 

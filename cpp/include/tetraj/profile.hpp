@@ -2,6 +2,7 @@
 /// The jerk-continuous 7-phase path-acceleration profile of the paper, eq. (6)-(8).
 #pragma once
 
+#include <Eigen/Core>
 #include <array>
 #include <string>
 
@@ -46,6 +47,8 @@ class Profile {
   /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]); bisection on
   /// the monotone s(t), to ~1e-15 relative.
   double time_at(double s) const;
+  /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 
  private:
   double t_f_, t_u_, t_a_, t_b_, s_e_, a_;

@@ -9,7 +9,7 @@
 ///    reference point at the tool point.
 #pragma once
 
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <stdexcept>
 #include <string>
 

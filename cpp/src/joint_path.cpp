@@ -1,0 +1,304 @@
+#include "tetraj/joint_path.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <Eigen/SVD>
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "ik_detail.hpp"
+
+namespace tetraj {
+namespace detail {
+
+Vector6 pose_error(const Pose& target, const Pose& current) {
+  Vector6 e;
+  e.head<3>() = target.p - current.p;
+  // Rotation error as the rotation vector of R_target R^T (base frame); via the quaternion, which is
+  // accurate down to round-off (KDL's GetRot is capped by KDL::epsilon).
+  Eigen::Quaterniond qe(target.R * current.R.transpose());
+  if (qe.w() < 0) qe.coeffs() = -qe.coeffs();
+  const double n = qe.vec().norm();
+  const double angle = 2.0 * std::atan2(n, qe.w());
+  e.tail<3>() = n > 1e-300 ? Vector3(qe.vec() * (angle / n)) : Vector3(2.0 * qe.vec());
+  return e;
+}
+
+std::string fmt_vec(const VectorX& v) {
+  std::ostringstream o;
+  o.precision(8);
+  o << "[";
+  for (int i = 0; i < v.size(); ++i) o << (i ? ", " : "") << v(i);
+  o << "]";
+  return o.str();
+}
+
+}  // namespace detail
+
+namespace {
+double error_norm(const Vector6& e) { return e.head<3>().norm() + e.tail<3>().norm(); }
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(6);
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt) {
+  const int n = solver.dof();
+  if (seed.size() != n)
+    throw std::invalid_argument("solve_ik: seed expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
+  if (n != 6)
+    throw std::invalid_argument("solve_ik: full-pose IK needs a robot with 6 joints, got " + std::to_string(n));
+  IkResult r;
+  r.q = seed;
+  Pose P;
+  Matrix6X J(6, n);
+  solver.fk_jacobian(r.q, P, J);
+  Vector6 e = detail::pose_error(target, P);
+  r.residual = error_norm(e);
+  double lambda = 0.0;  // Levenberg-Marquardt damping: 0 gives the plain Newton step
+  Eigen::Matrix<double, 6, 6> A;
+  VectorX dq(n), q_try(n);
+  Matrix6X J_try(6, n);
+  for (r.iterations = 0; r.iterations < opt.max_iterations && r.residual > opt.tolerance; ++r.iterations) {
+    bool accepted = false;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      if (lambda == 0.0) {
+        Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(J.leftCols<6>());
+        dq = lu.solve(e);
+        if (!dq.allFinite()) {
+          lambda = 1e-6;
+          continue;
+        }
+      } else {
+        A = J * J.transpose();
+        A.diagonal().array() += lambda * lambda;
+        dq = J.transpose() * A.ldlt().solve(e);
+      }
+      const double big = dq.cwiseAbs().maxCoeff();
+      if (big > opt.max_step) dq *= opt.max_step / big;
+      q_try = r.q + dq;
+      Pose P_try;
+      solver.fk_jacobian(q_try, P_try, J_try);
+      const Vector6 e_try = detail::pose_error(target, P_try);
+      const double res_try = error_norm(e_try);
+      if (res_try < r.residual) {
+        r.q = q_try;
+        J = J_try;
+        e = e_try;
+        r.residual = res_try;
+        lambda = lambda < 1e-5 ? 0.0 : lambda * 0.1;
+        accepted = true;
+      } else {
+        lambda = lambda == 0.0 ? 1e-4 : lambda * 10.0;
+      }
+    }
+    if (!accepted) break;  // stuck in a local minimum of the residual: report, do not loop
+  }
+  r.converged = r.residual <= opt.tolerance;
+  return r;
+}
+
+JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample) {
+  const int n = solver.dof();
+  if (n != 6) throw std::invalid_argument("joint_derivatives: needs a robot with 6 joints, got " + std::to_string(n));
+  Pose P;
+  Matrix6X J(6, n);
+  solver.fk_jacobian(q, P, J);
+  Eigen::Matrix<double, 6, 6> Js = J.leftCols<6>();
+  Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(Js);
+  Vector6 x1, x2;
+  x1 << sample.point.dp, sample.orientation.w1;
+  x2 << sample.point.ddp, sample.orientation.w2;
+  JointDerivatives d;
+  d.dq = lu.solve(x1);
+  d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
+  d.sigma_min = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(Js).singularValues()(5);
+  return d;
+}
+
+JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
+    : robot_(robot), path_(path), options_(opt) {
+  const int n = robot.dof();
+  if (n != 6)
+    throw std::invalid_argument("JointPath: full-pose IK along the path needs a robot with 6 joints, got " +
+                                std::to_string(n));
+  if (q_seed.size() != n || !q_seed.allFinite())
+    throw std::invalid_argument("JointPath: q_seed expected " + std::to_string(n) + " finite values [rad], got " +
+                                detail::fmt_vec(q_seed));
+  if (!(opt.ds > 0) || !std::isfinite(opt.ds))
+    throw std::invalid_argument("IkOptions.ds: expected a node spacing > 0 m, got " + num(opt.ds));
+  if (opt.min_nodes_per_segment < 3)
+    throw std::invalid_argument("IkOptions.min_nodes_per_segment: expected >= 3, got " +
+                                std::to_string(opt.min_nodes_per_segment));
+  if (!(opt.tolerance > 0)) throw std::invalid_argument("IkOptions.tolerance: expected > 0, got " + num(opt.tolerance));
+  if (opt.max_iterations < 1)
+    throw std::invalid_argument("IkOptions.max_iterations: expected >= 1, got " + std::to_string(opt.max_iterations));
+  if (!(opt.singular_tol >= 0))
+    throw std::invalid_argument("IkOptions.singular_tol: expected >= 0, got " + num(opt.singular_tol));
+  if (!(opt.max_step > 0)) throw std::invalid_argument("IkOptions.max_step: expected > 0 rad, got " + num(opt.max_step));
+
+  RobotSolver solver(robot);
+  const int nseg = path.num_segments();
+  offsets_.assign(1, 0);
+  for (int k = 0; k < nseg; ++k) {
+    const double L = path.segment(k).length();
+    const int m = std::max(opt.min_nodes_per_segment, static_cast<int>(std::ceil(L / opt.ds - 1e-9)));
+    h_.push_back(L / m);
+    offsets_.push_back(offsets_.back() + m + 1);
+  }
+  nodes_.resize(static_cast<size_t>(offsets_.back()));
+  const RobotSpec& spec = robot.spec();
+  diag_.min_sigma = std::numeric_limits<double>::infinity();
+  diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
+  diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
+
+  VectorX q_prev = q_seed, dq_prev = VectorX::Zero(n);
+  double h_prev = 0.0;
+  bool first = true;
+  const VectorX zero = VectorX::Zero(n);
+  for (int k = 0; k < nseg; ++k) {
+    const int m = offsets_[static_cast<size_t>(k + 1)] - offsets_[static_cast<size_t>(k)] - 1;
+    for (int j = 0; j <= m; ++j) {
+      JointPathNode& node = nodes_[static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j)];
+      const double s = path.boundaries()[static_cast<size_t>(k)] + j * h_[static_cast<size_t>(k)];
+      const PathSample ps = path.eval_on(k, j == m ? path.boundaries()[static_cast<size_t>(k + 1)] : s);
+      node.s = ps.s;
+      node.segment = k;
+      // The first node of a segment repeats the last one of the previous segment (same pose): warm
+      // start from it exactly; elsewhere predict with g' (continuation along the path).
+      const VectorX guess = first ? q_seed : VectorX(q_prev + dq_prev * h_prev);
+      const Pose target{ps.orientation.R, ps.point.p};
+      IkResult ik = solve_ik(solver, target, guess, opt);
+      if (!ik.converged && !first) ik = solve_ik(solver, target, q_prev, opt);
+      if (!ik.converged) {
+        std::ostringstream o;
+        o.precision(8);
+        o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "): pose p=["
+          << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
+          << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << opt.tolerance
+          << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(first ? q_seed : q_prev)
+          << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
+        throw PathError(o.str(), ps.s, k);
+      }
+      if (!first && (ik.q - q_prev).cwiseAbs().maxCoeff() > 0.5) {
+        std::ostringstream o;
+        o.precision(8);
+        o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
+          << " m (segment " << k << "): the path passes through or near a singularity or a branch change; q before "
+          << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
+        throw PathError(o.str(), ps.s, k);
+      }
+      node.q = ik.q;
+      node.residual = ik.residual;
+      diag_.max_residual = std::max(diag_.max_residual, ik.residual);
+      diag_.max_iterations = std::max(diag_.max_iterations, ik.iterations);
+      const JointDerivatives d = joint_derivatives(solver, node.q, ps);
+      node.dq = d.dq;
+      node.ddq = d.ddq;
+      node.sigma_min = d.sigma_min;
+      if (d.sigma_min < opt.singular_tol || !d.dq.allFinite() || !d.ddq.allFinite()) {
+        std::ostringstream o;
+        o.precision(8);
+        o << "Jacobian numerically singular at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
+          << "), pose p=[" << ps.point.p.transpose() << "]: smallest singular value " << d.sigma_min << " (singular_tol "
+          << opt.singular_tol << "), q=" << detail::fmt_vec(node.q);
+        throw PathError(o.str(), ps.s, k);
+      }
+      if (d.sigma_min < diag_.min_sigma) {
+        diag_.min_sigma = d.sigma_min;
+        diag_.min_sigma_s = ps.s;
+        diag_.min_sigma_segment = k;
+      }
+      if (d.sigma_min < opt.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
+      for (int i = 0; i < n; ++i) {
+        const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
+        const double qi = node.q(i);
+        if (qi < lim.q_min || qi > lim.q_max) {
+          std::ostringstream o;
+          o.precision(8);
+          o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
+            << "] at s=" << ps.s << " m (segment " << k << ")";
+          throw PathError(o.str(), ps.s, k, i);
+        }
+        diag_.q_min(i) = std::min(diag_.q_min(i), qi);
+        diag_.q_max(i) = std::max(diag_.q_max(i), qi);
+      }
+      // Structured coefficients: three RNEA calls per node.
+      node.c = solver.rnea(node.q, zero, zero);
+      node.a = solver.rnea(node.q, zero, node.dq) - node.c;
+      node.b = solver.rnea(node.q, node.dq, node.ddq) - node.c;
+      q_prev = node.q;
+      dq_prev = node.dq;
+      h_prev = h_[static_cast<size_t>(k)];
+      if (j == m) h_prev = 0.0;  // the next node is the same pose
+      first = false;
+    }
+  }
+  const int w = 6 * n;
+  table_.resize(nodes_.size() * static_cast<size_t>(w));
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    double* row = &table_[i * static_cast<size_t>(w)];
+    const JointPathNode& nd = nodes_[i];
+    const VectorX* parts[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
+    for (int p = 0; p < 6; ++p)
+      for (int j = 0; j < n; ++j) row[p * n + j] = (*parts[p])(j);
+  }
+}
+
+void JointPath::interpolate(int segment, double s, double* out) const {
+  const int n = robot_.dof();
+  const int w = 6 * n;
+  const size_t k = static_cast<size_t>(segment);
+  const int first = offsets_[k];
+  const int m = offsets_[k + 1] - first - 1;  // intervals on the segment (>= 3)
+  const double x = std::clamp((s - path_.boundaries()[k]) / h_[k], 0.0, static_cast<double>(m));
+  // Cubic Lagrange on the 4 nodes j0..j0+3 that centre x, never crossing the segment's ends
+  // (g'' jumps there).
+  const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
+  const double t = x - j0;
+  const double w0 = -(t - 1) * (t - 2) * (t - 3) / 6.0;
+  const double w1 = t * (t - 2) * (t - 3) / 2.0;
+  const double w2 = -t * (t - 1) * (t - 3) / 2.0;
+  const double w3 = t * (t - 1) * (t - 2) / 6.0;
+  const double* r0 = &table_[static_cast<size_t>(first + j0) * static_cast<size_t>(w)];
+  const double* r1 = r0 + w;
+  const double* r2 = r1 + w;
+  const double* r3 = r2 + w;
+  for (int i = 0; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
+}
+
+const JointPathNode& JointPath::nearest_node(int segment, double s) const {
+  const size_t k = static_cast<size_t>(segment);
+  const int first = offsets_[k];
+  const int m = offsets_[k + 1] - first - 1;
+  const int j = std::clamp(static_cast<int>(std::lround((s - path_.boundaries()[k]) / h_[k])), 0, m);
+  return nodes_[static_cast<size_t>(first + j)];
+}
+
+JointPathTable JointPath::table() const {
+  const Eigen::Index K = static_cast<Eigen::Index>(nodes_.size());
+  const int n = robot_.dof();
+  JointPathTable t;
+  t.s.resize(K);
+  t.segment.resize(K);
+  t.sigma_min.resize(K);
+  t.residual.resize(K);
+  RowMatrixX* parts[6] = {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c};
+  for (RowMatrixX* p : parts) p->resize(K, n);
+  for (Eigen::Index i = 0; i < K; ++i) {
+    const JointPathNode& nd = nodes_[static_cast<size_t>(i)];
+    t.s(i) = nd.s;
+    t.segment(i) = nd.segment;
+    t.sigma_min(i) = nd.sigma_min;
+    t.residual(i) = nd.residual;
+    const VectorX* src[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
+    for (int p = 0; p < 6; ++p) parts[p]->row(i) = src[p]->transpose();
+  }
+  return t;
+}
+
+}  // namespace tetraj

@@ -1,0 +1,119 @@
+#include "tetraj/profile.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace tetraj {
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+std::string num(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+}  // namespace
+
+std::string Profile::check(double t_f, double t_u, double t_a, double s_e) {
+  if (!std::isfinite(t_f) || !std::isfinite(t_u) || !std::isfinite(t_a))
+    return "x = [t_f, t_u, t_a] = [" + num(t_f) + ", " + num(t_u) + ", " + num(t_a) + "] must be finite";
+  if (!(t_f > 0)) return "t_f = " + num(t_f) + " s: expected > 0";
+  if (!(t_u >= 0)) return "t_u = " + num(t_u) + " s: expected >= 0";
+  if (!(t_a >= 0)) return "t_a = " + num(t_a) + " s: expected >= 0";
+  const double t_b = (t_f - t_u - 2 * t_a) / 4;
+  if (!(t_b > 1e-12 * t_f))
+    return "t_b = (t_f - t_u - 2 t_a)/4 = " + num(t_b) + " s: expected > 0 (need t_u + 2 t_a < t_f; got t_f = " +
+           num(t_f) + ", t_u = " + num(t_u) + ", t_a = " + num(t_a) + ")";
+  if (!(s_e > 0) || !std::isfinite(s_e)) return "s_e = " + num(s_e) + " m: expected a path length > 0";
+  return {};
+}
+
+Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
+  const std::string why = check(t_f, t_u, t_a, s_e);
+  if (!why.empty()) throw std::invalid_argument("invalid profile: " + why);
+  t_f_ = t_f;
+  t_u_ = t_u;
+  t_a_ = t_a;
+  s_e_ = s_e;
+  t_b_ = (t_f - t_u - 2 * t_a) / 4;
+  a_ = s_e / ((t_a + t_b_) * (t_a + 2 * t_b_ + t_u));  // eq. (8)
+  const double dur[7] = {t_b_, t_a, t_b_, t_u, t_b_, t_a, t_b_};
+  // Acceleration at the start and end of each phase; transitions are raised cosines between them.
+  const double a0[7] = {0, a_, a_, 0, 0, -a_, -a_};
+  const double a1[7] = {a_, a_, 0, 0, -a_, -a_, 0};
+  T_[0] = 0;
+  s0_[0] = 0;
+  v0_[0] = 0;
+  for (int k = 0; k < 7; ++k) {
+    acc0_[static_cast<size_t>(k)] = a0[k];
+    acc1_[static_cast<size_t>(k)] = a1[k];
+    T_[static_cast<size_t>(k + 1)] = T_[static_cast<size_t>(k)] + dur[k];
+    const ProfileState end = at_phase(k, T_[static_cast<size_t>(k + 1)]);
+    s0_[static_cast<size_t>(k + 1)] = end.s;
+    v0_[static_cast<size_t>(k + 1)] = end.sd;
+  }
+  T_[7] = t_f;  // exact end despite round-off in the sum
+}
+
+int Profile::phase_index(double t) const {
+  const auto it = std::upper_bound(T_.begin() + 1, T_.end() - 1, t);
+  return static_cast<int>(it - T_.begin()) - 1;
+}
+
+ProfileState Profile::at_phase(int k, double t) const {
+  const size_t i = static_cast<size_t>(k);
+  const double tau = t - T_[i];
+  const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
+  ProfileState st;
+  st.phase = k;
+  if (d == 0.0) {  // constant acceleration (holds and cruise)
+    st.sdd = a0;
+    st.sddd = 0.0;
+    st.sd = v0_[i] + a0 * tau;
+    st.s = s0_[i] + v0_[i] * tau + 0.5 * a0 * tau * tau;
+  } else {  // sdd = a0 + d/2 (1 - cos(w tau)), w = pi / t_b
+    const double w = kPi / t_b_;
+    const double c = std::cos(w * tau), sn = std::sin(w * tau);
+    const double m = a0 + 0.5 * d;
+    st.sdd = m - 0.5 * d * c;
+    st.sddd = 0.5 * d * w * sn;
+    st.sd = v0_[i] + m * tau - 0.5 * d * sn / w;
+    st.s = s0_[i] + v0_[i] * tau + 0.5 * m * tau * tau + 0.5 * d * (c - 1.0) / (w * w);
+  }
+  return st;
+}
+
+ProfileState Profile::at(double t) const {
+  t = std::clamp(t, 0.0, t_f_);
+  return at_phase(phase_index(t), t);
+}
+
+double Profile::time_at(double s) const {
+  if (s <= 0) return 0.0;
+  if (s >= s_e_) return t_f_;
+  // Phase whose s-range holds s, then bisection (s(t) is strictly increasing inside (0, t_f)).
+  int k = 0;
+  while (k < 6 && s0_[static_cast<size_t>(k + 1)] <= s) ++k;
+  double lo = T_[static_cast<size_t>(k)], hi = T_[static_cast<size_t>(k + 1)];
+  for (int it = 0; it < 200 && hi - lo > 1e-15 * t_f_; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    if (at_phase(k, mid).s < s)
+      lo = mid;
+    else
+      hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> Profile::evaluate(const Eigen::VectorXd& t) const {
+  Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> out(t.size(), 4);
+  for (Eigen::Index k = 0; k < t.size(); ++k) {
+    const ProfileState st = at(t(k));
+    out.row(k) << st.s, st.sd, st.sdd, st.sddd;
+  }
+  return out;
+}
+
+}  // namespace tetraj

@@ -1,0 +1,234 @@
+#include "tetraj/robot.hpp"
+
+#include <cmath>
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
+#include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
+#include <kdl/jntarrayvel.hpp>
+#include <sstream>
+
+#include "kdl_convert.hpp"
+
+namespace tetraj {
+namespace {
+
+[[noreturn]] void bad(const std::string& field, const std::string& got, const std::string& expected) {
+  throw std::invalid_argument("RobotSpec." + field + ": expected " + expected + ", got " + got);
+}
+
+std::string str(double v) {
+  std::ostringstream o;
+  o.precision(17);
+  o << v;
+  return o.str();
+}
+
+void check_finite(double v, const std::string& field) {
+  if (!std::isfinite(v)) bad(field, str(v), "a finite number");
+}
+
+void check_rotation(const Matrix3& R, const std::string& field) {
+  if (!R.allFinite() || (R.transpose() * R - Matrix3::Identity()).norm() > 1e-9 || R.determinant() < 0) {
+    std::ostringstream o;
+    o << "[" << R.row(0) << "; " << R.row(1) << "; " << R.row(2) << "]";
+    bad(field, o.str(), "a rotation matrix (orthonormal to 1e-9, det +1)");
+  }
+}
+
+void validate(const RobotSpec& s) {
+  const size_t n = s.dh.size();
+  if (n == 0) bad("dh", "0 rows", "at least one D-H row");
+  if (s.links.size() != n) bad("links", std::to_string(s.links.size()) + " entries", std::to_string(n) + " (one per D-H row)");
+  if (s.joints.size() != n) bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + " (one per D-H row)");
+  for (size_t i = 0; i < n; ++i) {
+    const std::string k = "[" + std::to_string(i) + "]";
+    check_finite(s.dh[i].alpha, "dh" + k + ".alpha");
+    check_finite(s.dh[i].a, "dh" + k + ".a");
+    check_finite(s.dh[i].d, "dh" + k + ".d");
+    check_finite(s.dh[i].theta_offset, "dh" + k + ".theta_offset");
+    const LinkInertia& L = s.links[i];
+    if (!std::isfinite(L.mass) || L.mass < 0) bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
+    if (!L.com.allFinite()) bad("links" + k + ".com", "a non-finite vector", "finite coordinates [m]");
+    const Matrix3& I = L.inertia;
+    if (!I.allFinite() || (I - I.transpose()).norm() > 1e-12 * (1 + I.norm()))
+      bad("links" + k + ".inertia", "a non-symmetric or non-finite matrix", "a symmetric 3x3 inertia [kg m^2]");
+    Eigen::SelfAdjointEigenSolver<Matrix3> eig(I);
+    const Eigen::Vector3d e = eig.eigenvalues();
+    const double tol = 1e-12 * (1 + e.cwiseAbs().maxCoeff());
+    if (e.minCoeff() < -tol) bad("links" + k + ".inertia", "eigenvalue " + str(e.minCoeff()), "a positive semi-definite inertia");
+    if (e(0) + e(1) < e(2) - tol || e(0) + e(2) < e(1) - tol || e(1) + e(2) < e(0) - tol)
+      bad("links" + k + ".inertia", "principal moments violating the triangle inequality", "a physical inertia");
+    const JointLimits& J = s.joints[i];
+    if (!(J.qd_max > 0)) bad("joints" + k + ".qd_max", str(J.qd_max), "> 0 [rad/s]");
+    if (!(J.qdd_max > 0)) bad("joints" + k + ".qdd_max", str(J.qdd_max), "> 0 [rad/s^2]");
+    if (!(J.tau_max > 0)) bad("joints" + k + ".tau_max", str(J.tau_max), "> 0 [N m]");
+    if (!std::isfinite(J.viscous) || J.viscous < 0) bad("joints" + k + ".viscous", str(J.viscous), "a finite number >= 0 [N m s/rad]");
+    if (std::isnan(J.q_min) || std::isnan(J.q_max) || !(J.q_min < J.q_max))
+      bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]", "q_min < q_max [rad]");
+  }
+  if (!s.gravity.allFinite()) bad("gravity", "a non-finite vector", "finite [m/s^2]");
+  check_rotation(s.tool.R, "tool.R");
+  if (!s.tool.p.allFinite()) bad("tool.p", "a non-finite vector", "finite [m]");
+}
+
+}  // namespace
+
+RobotModel::RobotModel(RobotSpec spec) {
+  validate(spec);
+  spec_ = std::make_shared<const RobotSpec>(std::move(spec));
+}
+
+#define TETRAJ_LIMIT_VECTOR(NAME)                                              \
+  VectorX RobotModel::NAME() const {                                          \
+    VectorX v(dof());                                                          \
+    for (int i = 0; i < dof(); ++i) v(i) = spec_->joints[static_cast<size_t>(i)].NAME; \
+    return v;                                                                  \
+  }
+TETRAJ_LIMIT_VECTOR(qd_max)
+TETRAJ_LIMIT_VECTOR(qdd_max)
+TETRAJ_LIMIT_VECTOR(tau_max)
+TETRAJ_LIMIT_VECTOR(viscous)
+#undef TETRAJ_LIMIT_VECTOR
+
+// The chain lives in stable storage and the solvers, which keep a reference to it, are built after.
+struct RobotSolver::Impl {
+  KDL::Chain chain;
+  std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jac;
+  std::unique_ptr<KDL::ChainJntToJacDotSolver> jacdot;
+  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
+  KDL::JntArray q, qd, qdd, tau;
+  KDL::JntArrayVel qv;
+  KDL::Jacobian J;
+  KDL::Wrenches f_ext;
+  VectorX mu;
+  int n;
+
+  explicit Impl(const RobotSpec& s) : n(static_cast<int>(s.dh.size())) {
+    for (size_t i = 0; i < s.dh.size(); ++i) {
+      const DhRow& r = s.dh[i];
+      const LinkInertia& L = s.links[i];
+      // Modified D-H: the joint rotates about z of F0 = RotX(alpha) TransX(a) RotZ(offset) TransZ(d),
+      // after the twist. Joint(RotZ) would rotate before alpha and be wrong.
+      const KDL::Frame F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
+      const Matrix3& I = L.inertia;
+      const KDL::RigidBodyInertia inertia(L.mass, detail::to_kdl(L.com),
+                                          KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+      chain.addSegment(KDL::Segment(KDL::Joint(F0.p, F0.M.UnitZ(), KDL::Joint::RotAxis), F0, inertia));
+    }
+    chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
+    fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
+    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
+    jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
+    jacdot->setHybridRepresentation();
+    rne = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(s.gravity));
+    q.resize(n);
+    qd.resize(n);
+    qdd.resize(n);
+    tau.resize(n);
+    qv.resize(n);
+    J.resize(n);
+    f_ext.assign(chain.getNrOfSegments(), KDL::Wrench::Zero());
+    mu.resize(n);
+    for (int i = 0; i < n; ++i) mu(i) = s.joints[static_cast<size_t>(i)].viscous;
+  }
+
+  void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
+    if (src.size() != n)
+      throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(n) + " values (one per joint), got " +
+                                  std::to_string(src.size()));
+    dst.data = src;
+  }
+};
+
+RobotSolver::RobotSolver(const RobotModel& model) : model_(model), impl_(std::make_unique<Impl>(model.spec())) {}
+RobotSolver::~RobotSolver() = default;
+RobotSolver::RobotSolver(RobotSolver&&) noexcept = default;
+RobotSolver& RobotSolver::operator=(RobotSolver&&) noexcept = default;
+
+Pose RobotSolver::fk(const VectorX& q) {
+  impl_->set(impl_->q, q, "q");
+  KDL::Frame F;
+  impl_->fk->JntToCart(impl_->q, F);
+  return detail::from_kdl(F);
+}
+
+Pose RobotSolver::link_pose(const VectorX& q, int i) {
+  if (i < 0 || i > dof())
+    throw std::invalid_argument("link_pose: i expected in [0, " + std::to_string(dof()) + "], got " + std::to_string(i));
+  impl_->set(impl_->q, q, "q");
+  KDL::Frame F = KDL::Frame::Identity();
+  if (i > 0) impl_->fk->JntToCart(impl_->q, F, i);
+  return detail::from_kdl(F);
+}
+
+Matrix6X RobotSolver::jacobian(const VectorX& q) {
+  Pose P;
+  Matrix6X J(6, dof());
+  fk_jacobian(q, P, J);
+  return J;
+}
+
+void RobotSolver::fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J) {
+  impl_->set(impl_->q, q, "q");
+  KDL::Frame F;
+  impl_->fk->JntToCart(impl_->q, F);
+  pose = detail::from_kdl(F);
+  impl_->jac->JntToJac(impl_->q, impl_->J);
+  J = impl_->J.data;
+}
+
+Vector6 RobotSolver::jdot_qdot(const VectorX& q, const VectorX& qd) {
+  impl_->set(impl_->qv.q, q, "q");
+  impl_->set(impl_->qv.qdot, qd, "qd");
+  KDL::Twist t;
+  impl_->jacdot->JntToJacDot(impl_->qv, t);
+  Vector6 out;
+  out << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
+  return out;
+}
+
+void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
+  impl_->set(impl_->q, q, "q");
+  impl_->set(impl_->qd, qd, "qd");
+  impl_->set(impl_->qdd, qdd, "qdd");
+  impl_->rne->CartToJnt(impl_->q, impl_->qd, impl_->qdd, impl_->f_ext, impl_->tau);
+  tau = impl_->tau.data;
+}
+
+VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
+  VectorX tau(dof());
+  rnea(q, qd, qdd, tau);
+  return tau;
+}
+
+VectorX RobotSolver::inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
+  // KDL's RNE ignores joint damping: the viscous term of eq. (1) is added here.
+  VectorX tau = rnea(q, qd, qdd);
+  tau += impl_->mu.cwiseProduct(qd);
+  return tau;
+}
+
+VectorX RobotSolver::gravity_torque(const VectorX& q) {
+  const VectorX z = VectorX::Zero(dof());
+  return rnea(q, z, z);
+}
+
+MatrixX RobotSolver::mass_matrix(const VectorX& q) {
+  const int n = dof();
+  const VectorX z = VectorX::Zero(n);
+  const VectorX g = rnea(q, z, z);
+  MatrixX M(n, n);
+  VectorX e = VectorX::Zero(n), col(n);
+  for (int i = 0; i < n; ++i) {
+    e.setZero();
+    e(i) = 1.0;
+    rnea(q, z, e, col);
+    M.col(i) = col - g;
+  }
+  return 0.5 * (M + M.transpose());
+}
+
+}  // namespace tetraj
