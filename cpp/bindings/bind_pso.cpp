@@ -1,0 +1,95 @@
+#include "bind.hpp"
+#include "tetraj/pso.hpp"
+
+namespace tetraj::python {
+
+void bind_pso(py::module_& m) {
+  py::class_<PsoOptions>(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.")
+      .def(py::init([](int m_, int N, double w, double c1, double c2, double pt, double t_max, double t_min, double a1,
+                       double a2, double margin, const std::string& bounds, const std::string& constraints,
+                       double sigma, std::uint64_t seed, int threads) {
+             PsoOptions o;
+             o.swarm_size = m_;
+             o.iterations = N;
+             o.inertia = w;
+             o.c1 = c1;
+             o.c2 = c2;
+             o.pseudo_time = pt;
+             o.t_max = t_max;
+             o.t_min = t_min;
+             o.alpha1 = a1;
+             o.alpha2 = a2;
+             o.t_a_margin = margin;
+             o.bounds = bound_handling_from_string(bounds);
+             o.constraints = constraint_handling_from_string(constraints);
+             o.sigma = sigma;
+             o.seed = seed;
+             o.threads = threads;
+             return o;
+           }),
+           py::arg("swarm_size") = 50, py::arg("iterations") = 100, py::arg("inertia") = 0.7298, py::arg("c1") = 1.4962,
+           py::arg("c2") = 1.4962, py::arg("pseudo_time") = 0.55, py::arg("t_max") = 20.0, py::arg("t_min") = 1e-3,
+           py::arg("alpha1") = 0.1, py::arg("alpha2") = 0.8, py::arg("t_a_margin") = 1e-3, py::arg("bounds") = "clamp",
+           py::arg("constraints") = "feasibility_first", py::arg("sigma") = 1.0, py::arg("seed") = 1,
+           py::arg("threads") = 0)
+      .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
+      .def_readwrite("iterations", &PsoOptions::iterations, "N")
+      .def_readwrite("inertia", &PsoOptions::inertia, "w")
+      .def_readwrite("c1", &PsoOptions::c1)
+      .def_readwrite("c2", &PsoOptions::c2)
+      .def_readwrite("pseudo_time", &PsoOptions::pseudo_time, "p_t")
+      .def_readwrite("t_max", &PsoOptions::t_max, "[s]")
+      .def_readwrite("t_min", &PsoOptions::t_min, "[s]")
+      .def_readwrite("alpha1", &PsoOptions::alpha1)
+      .def_readwrite("alpha2", &PsoOptions::alpha2)
+      .def_readwrite("t_a_margin", &PsoOptions::t_a_margin)
+      .def_property("bounds", [](const PsoOptions& o) { return std::string(to_string(o.bounds)); },
+                    [](PsoOptions& o, const std::string& v) { o.bounds = bound_handling_from_string(v); },
+                    "\"clamp\" | \"reflect\" | \"fraction\"")
+      .def_property("constraints", [](const PsoOptions& o) { return std::string(to_string(o.constraints)); },
+                    [](PsoOptions& o, const std::string& v) { o.constraints = constraint_handling_from_string(v); },
+                    "\"feasibility_first\" | \"paper\"")
+      .def_readwrite("sigma", &PsoOptions::sigma)
+      .def_readwrite("seed", &PsoOptions::seed)
+      .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency");
+
+  py::class_<PsoResult>(m, "PsoResult", "One PSO run; iteration 0 is the initial swarm.")
+      .def_readonly("x", &PsoResult::x, "[t_f, t_u, t_a] [s]")
+      .def_readonly("J", &PsoResult::J)
+      .def_readonly("penalty", &PsoResult::penalty)
+      .def_readonly("fitness", &PsoResult::fitness)
+      .def_readonly("violation", &PsoResult::violation)
+      .def_readonly("feasible", &PsoResult::feasible)
+      .def_readonly("history", &PsoResult::history, "global-best fitness per iteration (N+1,)")
+      .def_readonly("history_violation", &PsoResult::history_violation)
+      .def_readonly("history_x", &PsoResult::history_x, "(N+1, 3)")
+      .def_readonly("evaluations", &PsoResult::evaluations)
+      .def_readonly("threads", &PsoResult::threads)
+      .def_readonly("seed", &PsoResult::seed);
+
+  py::class_<PlanResult>(m, "PlanResult", "PSO result, structured evaluation of the best x, dense direct verification.")
+      .def_readonly("pso", &PlanResult::pso)
+      .def_readonly("best", &PlanResult::best)
+      .def_readonly("verification", &PlanResult::verification);
+
+  m.def(
+      "optimize",
+      [](const Problem& problem, const PsoOptions& options, const py::object& progress) {
+        // The PSO runs without the GIL; the callback runs on this (the calling) thread, re-acquires the
+        // GIL, lets Ctrl-C through, and forwards to the Python callable if there is one.
+        PsoProgress cb = [&progress](int it, int N, double best) {
+          py::gil_scoped_acquire gil;
+          if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+          if (progress.is_none()) return true;
+          py::object r = progress(it, N, best);
+          return r.is_none() || r.cast<bool>();
+        };
+        py::gil_scoped_release release;
+        return optimize(problem, options, cb);
+      },
+      py::arg("problem"), py::arg("options") = PsoOptions{}, py::arg("progress") = py::none(),
+      "Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a "
+      "10x denser grid. progress(iteration, iterations, best_fitness) may return False to stop.");
+}
+
+}  // namespace tetraj::python

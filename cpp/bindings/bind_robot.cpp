@@ -1,0 +1,77 @@
+#include "bind.hpp"
+#include "tetraj/robot.hpp"
+
+namespace tetraj::python {
+
+void bind_robot(py::module_& m) {
+  py::class_<DhRow>(m, "DhRow", "Modified (Craig) D-H row: RotX(alpha) TransX(a) RotZ(q + theta_offset) TransZ(d).")
+      .def(py::init([](double alpha, double a, double d, double off) { return DhRow{alpha, a, d, off}; }),
+           py::arg("alpha") = 0.0, py::arg("a") = 0.0, py::arg("d") = 0.0, py::arg("theta_offset") = 0.0)
+      .def_readwrite("alpha", &DhRow::alpha, "alpha_{i-1} [rad]")
+      .def_readwrite("a", &DhRow::a, "a_{i-1} [m]")
+      .def_readwrite("d", &DhRow::d, "d_i [m]")
+      .def_readwrite("theta_offset", &DhRow::theta_offset, "added to q_i [rad]");
+
+  py::class_<LinkInertia>(m, "LinkInertia", "Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].")
+      .def(py::init([](double mass, const Vector3& com, const Matrix3& I) { return LinkInertia{mass, com, I}; }),
+           py::arg("mass") = 0.0, py::arg("com") = Vector3::Zero(), py::arg("inertia") = Matrix3::Zero())
+      .def_readwrite("mass", &LinkInertia::mass)
+      .def_readwrite("com", &LinkInertia::com)
+      .def_readwrite("inertia", &LinkInertia::inertia);
+
+  const double inf = std::numeric_limits<double>::infinity();
+  py::class_<JointLimits>(m, "JointLimits", "Per-joint bounds |qd| [rad/s], |qdd| [rad/s^2], |tau| [N m], viscous mu "
+                                            "[N m s/rad], position limits [rad].")
+      .def(py::init([](double qd, double qdd, double tau, double mu, double qmin, double qmax) {
+             return JointLimits{qd, qdd, tau, mu, qmin, qmax};
+           }),
+           py::arg("qd_max") = inf, py::arg("qdd_max") = inf, py::arg("tau_max") = inf, py::arg("viscous") = 0.0,
+           py::arg("q_min") = -inf, py::arg("q_max") = inf)
+      .def_readwrite("qd_max", &JointLimits::qd_max)
+      .def_readwrite("qdd_max", &JointLimits::qdd_max)
+      .def_readwrite("tau_max", &JointLimits::tau_max)
+      .def_readwrite("viscous", &JointLimits::viscous)
+      .def_readwrite("q_min", &JointLimits::q_min)
+      .def_readwrite("q_max", &JointLimits::q_max);
+
+  py::class_<RobotSpec>(m, "RobotSpec", "Everything that defines a robot (plain values; validated by RobotModel).")
+      .def(py::init<>())
+      .def(py::init([](std::string name, std::vector<DhRow> dh, std::vector<LinkInertia> links,
+                       std::vector<JointLimits> joints, const Vector3& g, const Pose& tool) {
+             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints), g, tool};
+           }),
+           py::arg("name") = "robot", py::arg("dh") = std::vector<DhRow>{}, py::arg("links") = std::vector<LinkInertia>{},
+           py::arg("joints") = std::vector<JointLimits>{}, py::arg("gravity") = Vector3(0, 0, -9.81),
+           py::arg("tool") = Pose{})
+      .def_readwrite("name", &RobotSpec::name)
+      .def_readwrite("dh", &RobotSpec::dh)
+      .def_readwrite("links", &RobotSpec::links)
+      .def_readwrite("joints", &RobotSpec::joints)
+      .def_readwrite("gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame")
+      .def_readwrite("tool", &RobotSpec::tool, "Tool frame in the last link frame.");
+
+  py::class_<RobotModel>(m, "RobotModel", "Immutable, validated robot model.")
+      .def(py::init<RobotSpec>(), py::arg("spec"), "Raises ValueError naming the bad field.")
+      .def_property_readonly("dof", &RobotModel::dof)
+      .def_property_readonly("spec", &RobotModel::spec)
+      .def("qd_max", &RobotModel::qd_max, "(n,) [rad/s]")
+      .def("qdd_max", &RobotModel::qdd_max, "(n,) [rad/s^2]")
+      .def("tau_max", &RobotModel::tau_max, "(n,) [N m]")
+      .def("viscous", &RobotModel::viscous, "(n,) [N m s/rad]");
+
+  py::class_<RobotSolver>(m, "RobotSolver", "Kinematics and dynamics (KDL); one per thread.")
+      .def(py::init<const RobotModel&>(), py::arg("model"))
+      .def_property_readonly("dof", &RobotSolver::dof)
+      .def("fk", &RobotSolver::fk, py::arg("q"), "Tool pose in the base frame; q (n,) [rad].")
+      .def("link_pose", &RobotSolver::link_pose, py::arg("q"), py::arg("i"), "Pose of link frame i (0 = base).")
+      .def("jacobian", &RobotSolver::jacobian, py::arg("q"), "Geometric Jacobian (6,n) [v; w], base frame, tool point.")
+      .def("jdot_qdot", &RobotSolver::jdot_qdot, py::arg("q"), py::arg("qd"), "Jdot(q, qd) qd, (6,).")
+      .def("rnea", py::overload_cast<const VectorX&, const VectorX&, const VectorX&>(&RobotSolver::rnea), py::arg("q"),
+           py::arg("qd"), py::arg("qdd"), "M qdd + C qd + G (no friction), (n,) [N m].")
+      .def("inverse_dynamics", &RobotSolver::inverse_dynamics, py::arg("q"), py::arg("qd"), py::arg("qdd"),
+           "Eq. (1): rnea + mu qd, (n,) [N m].")
+      .def("gravity_torque", &RobotSolver::gravity_torque, py::arg("q"), "G(q), the holding torque, (n,) [N m].")
+      .def("mass_matrix", &RobotSolver::mass_matrix, py::arg("q"), "M(q), (n,n) [kg m^2].");
+}
+
+}  // namespace tetraj::python
