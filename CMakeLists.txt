@@ -124,6 +124,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_profile.cpp
     tests/cpp/test_problem.cpp
     tests/cpp/test_pso.cpp
+    tests/cpp/test_alloc.cpp
   )
   target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
