@@ -1,0 +1,85 @@
+#!/usr/bin/env bash
+# tetraj set-up and jobs, for a fresh Debian 12 / Ubuntu 22.04+ machine with python3, pip and git.
+#
+#   bash scripts/run.sh paper   install what is needed, then plan the paper's example (writes out/paper/)
+#   bash scripts/run.sh test    install what is needed, then run every test: C++ (ctest) and Python (pytest)
+#   bash scripts/run.sh setup   only install
+#
+# What it installs: the Debian packages below when missing (apt-get, as root or through sudo), a virtual
+# environment in .venv, and the package with `pip install .` (its Python dependencies come from PyPI).
+# Nothing else is downloaded.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev libeigen3-dev libgtest-dev python3-dev python3-venv)
+VENV=${TETRAJ_VENV:-.venv}
+PY=${PYTHON:-python3}
+
+log() { printf '\n== %s\n' "$*" >&2; }
+
+install_apt_packages() {
+  local missing=()
+  for p in "${APT_PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  log "installing Debian packages: ${missing[*]}"
+  local sudo=()
+  if [ "$(id -u)" -ne 0 ]; then
+    command -v sudo >/dev/null || { echo "need root or sudo to install: ${missing[*]}" >&2; exit 1; }
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+make_venv() {
+  if [ ! -x "$VENV/bin/python" ]; then
+    log "creating the virtual environment $VENV"
+    "$PY" -m venv "$VENV"
+  fi
+  export PATH="$PWD/$VENV/bin:$PATH"
+}
+
+# pip install . builds the C++ core and the extension (scikit-build-core + CMake). With "test" it also
+# builds the C++ tests and the benchmark in build/pip, which ctest then runs.
+install_package() {
+  local extra=$1
+  log "building and installing tetraj ($extra)"
+  local args=(--config-settings=build-dir=build/pip)
+  if [ "$extra" = test ]; then
+    args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
+    python -m pip install -q ".[test]" "${args[@]}"
+  else
+    python -m pip install -q . "${args[@]}"
+  fi
+}
+
+job=${1:-}
+case "$job" in
+  setup)
+    install_apt_packages
+    make_venv
+    install_package main
+    ;;
+  paper)
+    install_apt_packages
+    make_venv
+    install_package main
+    log "planning the paper's example: tetraj plan examples/paper.toml --runs 3 --out out/paper"
+    tetraj plan examples/paper.toml --runs 3 --out out/paper
+    ;;
+  test)
+    install_apt_packages
+    make_venv
+    install_package test
+    log "C++ tests (ctest)"
+    ctest --test-dir build/pip --output-on-failure
+    log "Python tests (pytest)"
+    python -m pytest tests/python -q
+    ;;
+  *)
+    echo "usage: bash scripts/run.sh paper|test|setup" >&2
+    exit 2
+    ;;
+esac
