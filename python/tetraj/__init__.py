@@ -1,0 +1,43 @@
+"""tetraj: time-energy optimal timing of robot tool paths with a uniform-speed section.
+
+The numerical core (kinematics, dynamics, the jerk-continuous path profile and the parallel PSO)
+is the C++ extension :mod:`tetraj._core`; this package builds it from configuration files and
+formats its results.
+
+Examples
+--------
+>>> import tetraj
+>>> problem = tetraj.load("examples/paper.toml")            # doctest: +SKIP
+>>> ev = problem.evaluate(10.498, 8.394, 0.568)              # doctest: +SKIP
+>>> ev.J, ev.feasible, ev.binding.label                      # doctest: +SKIP
+"""
+
+try:
+    from . import _core
+except ImportError as e:  # no fallback: the package is unusable without its extension
+    raise ImportError(
+        "tetraj._core (the compiled extension) cannot be imported: build it with "
+        "`pip install .` or, for development, cmake -DTETRAJ_PYTHON_INPLACE=ON "
+        f"(original error: {e})"
+    ) from e
+
+from .config import ConfigError
+from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
+
+__version__: str = _core.__version__
+
+TetrajError = _core.Error
+PathError = _core.PathError
+
+__all__ = [
+    "__version__",
+    "TetrajError",
+    "PathError",
+    "ConfigError",
+    "load",
+    "Problem",
+    "Evaluation",
+    "Binding",
+    "Result",
+    "Trajectory",
+]

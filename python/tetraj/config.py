@@ -1,0 +1,1052 @@
+"""Configuration files: load, validate, override and turn into core objects.
+
+A configuration is a TOML file with the sections ``[robot]``, ``[path]``, ``[ik]``, ``[cost]``,
+``[pso]`` and ``[output]`` (see ``examples/paper.toml`` for every key, its unit and its default).
+:func:`resolve` checks it against a schema and fills in the defaults; the result is a plain,
+JSON-ready dict ("the resolved configuration") that :func:`resolve` accepts again unchanged.
+Every problem is reported as a :class:`ConfigError` naming the dotted key, the value and what was
+expected.
+
+This module only converts plain values: kinematics, dynamics, the path geometry and the
+optimiser live in :mod:`tetraj._core`, and the ``build_*`` functions below just hand the values
+over to it.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+import sys
+from collections.abc import Mapping, Sequence
+from pathlib import Path as _FsPath
+from typing import Any, Callable
+
+import numpy as np
+
+from . import _core
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:  # pragma: no cover - exercised on Python < 3.11 only
+    import tomli as tomllib
+
+__all__ = [
+    "ConfigError",
+    "SCHEMA",
+    "load_toml",
+    "resolve",
+    "apply_overrides",
+    "parse_override",
+    "known_keys",
+    "build_robot",
+    "build_orientation",
+    "build_path",
+    "build_ik_options",
+    "build_problem_options",
+    "build_pso_options",
+    "resolve_pso",
+]
+
+
+class ConfigError(ValueError):
+    """An invalid configuration: the message names the dotted key, the value and the expectation."""
+
+
+# ----------------------------------------------------------------------------------------------
+# Formatting helpers
+# ----------------------------------------------------------------------------------------------
+
+
+def _show(value: Any, limit: int = 70) -> str:
+    """Short repr of a user value for error messages (long lists are cut with '...')."""
+    if isinstance(value, (list, tuple)):
+        parts: list[str] = []
+        length = 1
+        for item in value:
+            text = _show(item, limit)
+            if length + len(text) + 2 > limit and parts:
+                parts.append("...")
+                break
+            parts.append(text)
+            length += len(text) + 2
+        return "[" + ", ".join(parts) + "]"
+    if isinstance(value, dict):
+        text = "{" + ", ".join(f"{k} = {_show(v, limit)}" for k, v in value.items()) + "}"
+    elif isinstance(value, str):
+        text = repr(value)
+    elif isinstance(value, float) and value.is_integer() and math.isfinite(value):
+        text = repr(value)
+    else:
+        text = str(value)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _fail(key: str, expected: str, value: Any) -> ConfigError:
+    return ConfigError(f"{key}: expected {expected}, got {_show(value)}")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(
+        value, (bool, np.bool_)
+    )
+
+
+# ----------------------------------------------------------------------------------------------
+# Field types of the schema
+# ----------------------------------------------------------------------------------------------
+
+_REQUIRED = object()
+
+
+class _CoreDefault:
+    """A default read from a default-constructed core options struct (one source of truth)."""
+
+    def __init__(self, cls_name: str, attr: str, path: tuple[str, ...] = ()):
+        self.cls_name = cls_name
+        self.attr = attr
+        self.path = path
+
+    def get(self) -> Any:
+        obj = getattr(_core, self.cls_name)()
+        for part in self.path:
+            obj = getattr(obj, part)
+        return getattr(obj, self.attr)
+
+
+class _Field:
+    """A leaf of the schema: converts a user value (or the default) into its resolved form."""
+
+    expected = "a value"
+    #: Whether a None default is filled in by convert() (per-link defaults need the joint count).
+    fills_none = False
+
+    def __init__(self, default: Any = _REQUIRED, doc: str = ""):
+        self.default = default
+        self.doc = doc
+
+    def default_value(self, ctx: dict) -> Any:
+        if isinstance(self.default, _CoreDefault):
+            return self.default.get()
+        if callable(self.default):
+            return self.default(ctx)
+        return copy.deepcopy(self.default)
+
+    def convert(self, value: Any, key: str, ctx: dict) -> Any:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return self.expected
+
+
+_SIGN_TEXT = {"any": "finite", "positive": "positive", "nonneg": "non-negative"}
+
+
+def _check_sign(x: float, sign: str, allow_inf: bool = False) -> bool:
+    if math.isnan(x):
+        return False
+    if math.isinf(x):
+        return allow_inf and (sign == "any" or x > 0)
+    if sign == "positive":
+        return x > 0
+    if sign == "nonneg":
+        return x >= 0
+    return True
+
+
+class _Float(_Field):
+    def __init__(
+        self,
+        default: Any = _REQUIRED,
+        doc: str = "",
+        sign: str = "any",
+        lo: float | None = None,
+        hi: float | None = None,
+        allow_inf: bool = False,
+    ):
+        super().__init__(default, doc)
+        self.sign, self.lo, self.hi, self.allow_inf = sign, lo, hi, allow_inf
+
+    def describe(self, ctx: dict | None = None) -> str:
+        if self.lo is not None and self.hi is not None:
+            return f"a number in [{self.lo}, {self.hi}]"
+        word = _SIGN_TEXT[self.sign]
+        return f"a {word} number" + (" (inf allowed)" if self.allow_inf else "")
+
+    def convert(self, value: Any, key: str, ctx: dict) -> float:
+        if not _is_number(value):
+            raise _fail(key, self.describe(), value)
+        x = float(value)
+        ok = _check_sign(x, self.sign, self.allow_inf)
+        if ok and self.lo is not None and x < self.lo:
+            ok = False
+        if ok and self.hi is not None and x > self.hi:
+            ok = False
+        if not ok:
+            raise _fail(key, self.describe(), value)
+        return x
+
+
+class _Int(_Field):
+    def __init__(self, default: Any = _REQUIRED, doc: str = "", lo: int | None = None):
+        super().__init__(default, doc)
+        self.lo = lo
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "an integer" + (f" >= {self.lo}" if self.lo is not None else "")
+
+    def convert(self, value: Any, key: str, ctx: dict) -> int:
+        if isinstance(value, (float, np.floating)) and float(value).is_integer():
+            value = int(value)
+        if not isinstance(value, (int, np.integer)) or isinstance(value, bool):
+            raise _fail(key, self.describe(), value)
+        if self.lo is not None and value < self.lo:
+            raise _fail(key, self.describe(), value)
+        return int(value)
+
+
+class _Bool(_Field):
+    expected = "true or false"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> bool:
+        if not isinstance(value, (bool, np.bool_)):
+            raise _fail(key, self.expected, value)
+        return bool(value)
+
+
+class _Str(_Field):
+    def __init__(self, default: Any = _REQUIRED, doc: str = "", choices: Sequence[str] | None = None):
+        super().__init__(default, doc)
+        self.choices = tuple(choices) if choices else None
+
+    def describe(self, ctx: dict | None = None) -> str:
+        if self.choices:
+            return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        return "a string"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> str:
+        if not isinstance(value, str) or (self.choices and value not in self.choices):
+            raise _fail(key, self.describe(), value)
+        return value
+
+
+def _numbers(
+    value: Any, length: int | None, sign: str = "any", allow_inf: bool = False
+) -> list[float] | None:
+    """``value`` as a list of floats of ``length`` satisfying ``sign``, or None if it is not one."""
+    if isinstance(value, np.ndarray):
+        value = value.tolist()
+    if not isinstance(value, (list, tuple)) or (length is not None and len(value) != length):
+        return None
+    if not all(_is_number(v) for v in value):
+        return None
+    out = [float(v) for v in value]
+    if not all(_check_sign(x, sign, allow_inf) for x in out):
+        return None
+    return out
+
+
+class _Vec(_Field):
+    """A fixed-length vector of finite numbers (a point, a direction, an rpy triple)."""
+
+    def __init__(self, default: Any = _REQUIRED, doc: str = "", length: int = 3):
+        super().__init__(default, doc)
+        self.length = length
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return f"{self.length} finite numbers"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[float]:
+        out = _numbers(value, self.length)
+        if out is None:
+            raise _fail(key, self.describe(), value)
+        return out
+
+
+class _JointVec(_Field):
+    """One number per joint; a scalar is broadcast to every joint. ``None`` allowed if nullable."""
+
+    def __init__(
+        self,
+        default: Any = _REQUIRED,
+        doc: str = "",
+        sign: str = "any",
+        allow_inf: bool = False,
+        nullable: bool = False,
+    ):
+        super().__init__(default, doc)
+        self.sign, self.allow_inf, self.nullable = sign, allow_inf, nullable
+
+    def describe(self, ctx: dict | None = None) -> str:
+        n = ctx["n"] if ctx and "n" in ctx else "n"
+        word = _SIGN_TEXT[self.sign]
+        return f"{n} {word} numbers (one per joint), or one number for all joints"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
+        if value is None and self.nullable:
+            return None
+        n = ctx["n"]
+        if _is_number(value):
+            value_list = [value] * n
+        else:
+            value_list = value
+        out = _numbers(value_list, n, self.sign, self.allow_inf)
+        if out is None:
+            raise _fail(key, self.describe(ctx), value)
+        return out
+
+
+class _Rows(_Field):
+    """A list of rows of ``width`` finite numbers (D-H rows, polygon corners)."""
+
+    def __init__(
+        self, default: Any = _REQUIRED, doc: str = "", width: int = 3, min_rows: int = 1, what: str = "rows"
+    ):
+        super().__init__(default, doc)
+        self.width, self.min_rows, self.what = width, min_rows, what
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return f"a list of at least {self.min_rows} {self.what} of {self.width} finite numbers"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[list[float]]:
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if not isinstance(value, (list, tuple)) or len(value) < self.min_rows:
+            raise _fail(key, self.describe(), value)
+        rows = []
+        for i, row in enumerate(value):
+            out = _numbers(row, self.width)
+            if out is None:
+                raise _fail(f"{key}[{i}]", f"{self.width} finite numbers", row)
+            rows.append(out)
+        return rows
+
+
+class _PerLinkVec3(_Field):
+    """Centre of mass of each link in its frame [m]: n points, or one point for every link."""
+
+    fills_none = True
+
+    def describe(self, ctx: dict | None = None) -> str:
+        n = ctx["n"] if ctx and "n" in ctx else "n"
+        return f"a list of {n} points [x, y, z] (one per link), or one point for all links"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[list[float]]:
+        n = ctx["n"]
+        if value is None:
+            return [[0.0, 0.0, 0.0] for _ in range(n)]
+        single = _numbers(value, 3)
+        if single is not None:
+            return [list(single) for _ in range(n)]
+        if not isinstance(value, (list, tuple)) or len(value) != n:
+            raise _fail(key, self.describe(ctx), value)
+        rows = []
+        for i, row in enumerate(value):
+            out = _numbers(row, 3)
+            if out is None:
+                raise _fail(f"{key}[{i}]", "a point [x, y, z] of 3 finite numbers", row)
+            rows.append(out)
+        return rows
+
+
+class _PerLinkInertia(_Field):
+    """Inertia of each link about its centre of mass, frame-i axes [kg m^2].
+
+    Per link: a symmetric 3x3 matrix, or 3 principal moments [Ixx, Iyy, Izz] (a diagonal matrix).
+    A single 3x3 matrix or a number (``I * eye(3)``) applies to every link.
+    """
+
+    fills_none = True
+
+    def describe(self, ctx: dict | None = None) -> str:
+        n = ctx["n"] if ctx and "n" in ctx else "n"
+        return (
+            f"a list of {n} symmetric 3x3 matrices or [Ixx, Iyy, Izz] triples (one per link), "
+            "or one matrix / number for all links"
+        )
+
+    @staticmethod
+    def _one(value: Any) -> list[list[float]] | None:
+        if _is_number(value):
+            x = float(value)
+            return [[x, 0.0, 0.0], [0.0, x, 0.0], [0.0, 0.0, x]] if math.isfinite(x) and x >= 0 else None
+        diag = _numbers(value, 3, "nonneg")
+        if diag is not None:
+            return [[diag[0], 0.0, 0.0], [0.0, diag[1], 0.0], [0.0, 0.0, diag[2]]]
+        if isinstance(value, (list, tuple)) and len(value) == 3:
+            rows = [_numbers(r, 3) for r in value]
+            if all(r is not None for r in rows):
+                m = np.array(rows)
+                if np.allclose(m, m.T, rtol=0, atol=1e-12):
+                    return [list(r) for r in rows]  # type: ignore[arg-type]
+        return None
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[list[list[float]]]:
+        n = ctx["n"]
+        if value is None:
+            return [[[0.0] * 3 for _ in range(3)] for _ in range(n)]
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if _is_number(value):
+            one = self._one(value)
+            if one is None:
+                raise _fail(key, self.describe(ctx), value)
+            return [copy.deepcopy(one) for _ in range(n)]
+        # one 3x3 matrix for all links (distinguishable from n triples unless n == 3)
+        if (
+            isinstance(value, (list, tuple))
+            and len(value) == 3
+            and n != 3
+            and all(
+                isinstance(r, (list, tuple)) and len(r) == 3 and all(_is_number(x) for x in r) for r in value
+            )
+        ):
+            one = self._one(value)
+            if one is None:
+                raise _fail(key, "a symmetric 3x3 matrix", value)
+            return [copy.deepcopy(one) for _ in range(n)]
+        if not isinstance(value, (list, tuple)) or len(value) != n:
+            raise _fail(key, self.describe(ctx), value)
+        out = []
+        for i, item in enumerate(value):
+            one = self._one(item)
+            if one is None:
+                raise _fail(f"{key}[{i}]", "a symmetric 3x3 matrix or 3 non-negative principal moments", item)
+            out.append(one)
+        return out
+
+
+class _Matrix3(_Field):
+    expected = "a 3x3 rotation matrix [[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[list[float]] | None:
+        if value is None:
+            return None
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        if not isinstance(value, (list, tuple)) or len(value) != 3:
+            raise _fail(key, self.expected, value)
+        rows = [_numbers(r, 3) for r in value]
+        if any(r is None for r in rows):
+            raise _fail(key, self.expected, value)
+        m = np.array(rows)
+        if not np.allclose(m @ m.T, np.eye(3), atol=1e-9) or np.linalg.det(m) < 0:
+            raise _fail(key, "an orthonormal 3x3 matrix with determinant +1", value)
+        return [list(r) for r in rows]  # type: ignore[arg-type]
+
+
+class _OptionalVec3(_Vec):
+    def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
+        return None if value is None else super().convert(value, key, ctx)
+
+
+class _Segments(_Field):
+    """``[[path.segments]]``: tables ``kind = "line"`` (start, end) or ``kind = "arc"``
+    (centre, start, normal, angle [rad])."""
+
+    KINDS = {
+        "line": {"start": _Vec(), "end": _Vec()},
+        "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float(sign="positive")},
+    }
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return (
+            'a list of tables with kind = "line" (start, end) or kind = "arc" (centre, start, normal, angle)'
+        )
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise _fail(key, self.describe(), value)
+        out = []
+        for i, item in enumerate(value):
+            k = f"{key}[{i}]"
+            if not isinstance(item, Mapping):
+                raise _fail(k, "a table", item)
+            kind = item.get("kind")
+            if kind not in self.KINDS:
+                raise _fail(f"{k}.kind", '"line" or "arc"', kind)
+            fields = self.KINDS[kind]
+            for name in item:
+                if name != "kind" and name not in fields:
+                    raise ConfigError(
+                        f"{k}.{name}: unknown key for a {kind} segment (known: kind, {', '.join(fields)})"
+                    )
+            seg: dict[str, Any] = {"kind": kind}
+            for name, field in fields.items():
+                if name not in item:
+                    raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
+                seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
+            out.append(seg)
+        return out
+
+
+# ----------------------------------------------------------------------------------------------
+# The schema
+# ----------------------------------------------------------------------------------------------
+
+_INF = math.inf
+
+SCHEMA: dict[str, Any] = {
+    "robot": {
+        "name": _Str("robot", "name of the robot"),
+        "gravity": _Vec([0.0, 0.0, -9.81], "gravity acceleration in the base frame [m/s^2]"),
+        "dh": _Rows(
+            _REQUIRED,
+            "modified D-H rows [alpha_{i-1} (rad), a_{i-1} (m), d_i (m), theta_offset (rad)]",
+            width=4,
+            min_rows=1,
+            what="D-H rows [alpha, a, d, theta_offset]",
+        ),
+        "mass": _JointVec(_REQUIRED, "link masses [kg]", sign="nonneg"),
+        "com": _PerLinkVec3(None, "centre of mass of each link in its frame [m] (default: frame origin)"),
+        "inertia": _PerLinkInertia(None, "inertia about the centre of mass [kg m^2] (default: zero)"),
+        "qd_max": _JointVec(_REQUIRED, "joint speed limits [rad/s]", sign="positive", allow_inf=True),
+        "qdd_max": _JointVec(
+            _REQUIRED, "joint acceleration limits [rad/s^2]", sign="positive", allow_inf=True
+        ),
+        "tau_max": _JointVec(_REQUIRED, "joint torque limits [N m]", sign="positive", allow_inf=True),
+        "viscous": _JointVec(0.0, "viscous friction coefficients mu_i [N m s/rad]", sign="nonneg"),
+        "q_min": _JointVec(
+            None, "joint position lower limits [rad] (default: none)", allow_inf=True, nullable=True
+        ),
+        "q_max": _JointVec(
+            None, "joint position upper limits [rad] (default: none)", allow_inf=True, nullable=True
+        ),
+        "tool": {
+            "xyz": _Vec([0.0, 0.0, 0.0], "tool point in the last link frame [m]"),
+            "rpy": _Vec(
+                [0.0, 0.0, 0.0], "tool frame orientation in the last link frame, roll-pitch-yaw [rad]"
+            ),
+        },
+    },
+    "path": {
+        "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments")),
+        "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
+        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
+        "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
+        "segments": _Segments(None, "explicit line / arc segments"),
+        "orientation": {
+            "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
+            "matrix": _Matrix3(None, "constant tool orientation as a rotation matrix"),
+        },
+    },
+    "ik": {
+        "seed": _JointVec(None, "IK seed at the start of the path [rad]", nullable=True),
+        "seed_deg": _JointVec(None, "IK seed at the start of the path [deg]", nullable=True),
+        "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]", sign="positive"),
+        "min_nodes_per_segment": _Int(
+            _CoreDefault("IkOptions", "min_nodes_per_segment"), "minimum IK intervals per segment", lo=3
+        ),
+        "tolerance": _Float(
+            _CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]", sign="positive"
+        ),
+        "max_iterations": _Int(
+            _CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node", lo=1
+        ),
+        "singular_tol": _Float(
+            _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min", sign="positive"
+        ),
+        "ill_conditioned_tol": _Float(
+            _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min", sign="nonneg"
+        ),
+        "max_step": _Float(
+            _CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]", sign="positive"
+        ),
+    },
+    "cost": {
+        "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]", sign="nonneg"),
+        "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]", sign="nonneg"),
+        "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)", sign="nonneg"),
+        "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]", lo=16),
+    },
+    "pso": {
+        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1),
+        "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N", lo=0),
+        "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
+        "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor", sign="nonneg"),
+        "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor", sign="nonneg"),
+        "pseudo_time": _Float(
+            _CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t", sign="positive"
+        ),
+        "t_max": _Float(_CoreDefault("PsoOptions", "t_max"), "largest motion time [s]", sign="positive"),
+        "t_min": _Float(_CoreDefault("PsoOptions", "t_min"), "smallest motion time [s]", sign="positive"),
+        "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f", lo=0.0, hi=1.0),
+        "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f", lo=0.0, hi=1.0),
+        "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0", lo=0.0, hi=1.0),
+        "bounds": _Str("clamp", "bound handling", choices=("clamp", "reflect", "fraction")),
+        "constraints": _Str(
+            "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
+        ),
+        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0),
+        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0),
+    },
+    "output": {
+        "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
+    },
+}
+
+#: Pairs of keys of which at most one may be given; an override of one removes the other.
+_ALTERNATIVES = {
+    ("ik", "seed"): ("ik", "seed_deg"),
+    ("ik", "seed_deg"): ("ik", "seed"),
+    ("path", "orientation", "rpy"): ("path", "orientation", "matrix"),
+    ("path", "orientation", "matrix"): ("path", "orientation", "rpy"),
+}
+
+#: Keys that only apply to one path type.
+_PATH_TYPE_KEYS = {
+    "rounded_polygon": ("corners", "corner_radius", "closed"),
+    "segments": ("segments",),
+}
+
+
+def known_keys(schema: Mapping | None = None, prefix: str = "") -> list[str]:
+    """All dotted leaf keys of the schema, e.g. ``"pso.swarm_size"``."""
+    schema = SCHEMA if schema is None else schema
+    keys: list[str] = []
+    for name, item in schema.items():
+        dotted = f"{prefix}{name}"
+        if isinstance(item, Mapping):
+            keys.extend(known_keys(item, dotted + "."))
+        else:
+            keys.append(dotted)
+    return keys
+
+
+# ----------------------------------------------------------------------------------------------
+# Loading and resolving
+# ----------------------------------------------------------------------------------------------
+
+
+def load_toml(path: str | _FsPath) -> dict:
+    """Read a TOML configuration file into a plain (unresolved) dict.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file.
+
+    Returns
+    -------
+    dict
+        The parsed TOML document.
+
+    Raises
+    ------
+    FileNotFoundError
+        If the file does not exist.
+    ConfigError
+        If it is not valid TOML (the message names the file and the parser's position).
+    """
+    path = _FsPath(path)
+    with path.open("rb") as f:
+        try:
+            return tomllib.load(f)
+        except tomllib.TOMLDecodeError as e:
+            raise ConfigError(f"{path}: invalid TOML: {e}") from e
+
+
+def _check_unknown(data: Mapping, schema: Mapping, prefix: str) -> None:
+    for name, value in data.items():
+        dotted = f"{prefix}{name}"
+        if name not in schema:
+            where = f"[{prefix[:-1]}]" if prefix else "the top level"
+            known = ", ".join(schema)
+            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+        sub = schema[name]
+        if isinstance(sub, Mapping):
+            if not isinstance(value, Mapping):
+                raise _fail(dotted, f"a table with keys {', '.join(sub)}", value)
+            _check_unknown(value, sub, dotted + ".")
+
+
+def _resolve_section(
+    data: Mapping, schema: Mapping, prefix: str, ctx: dict, skip: Sequence[str] = ()
+) -> dict:
+    out: dict[str, Any] = {}
+    for name, field in schema.items():
+        dotted = f"{prefix}{name}"
+        if name in skip:
+            continue
+        if isinstance(field, Mapping):
+            out[name] = _resolve_section(data.get(name, {}), field, dotted + ".", ctx)
+            continue
+        if name in data:
+            out[name] = field.convert(data[name], dotted, ctx)
+        elif field.default is _REQUIRED:
+            raise ConfigError(f"{dotted}: missing (expected {field.describe(ctx)}; {field.doc})")
+        else:
+            default = field.default_value(ctx)
+            out[name] = (
+                None if default is None and not field.fills_none else field.convert(default, dotted, ctx)
+            )
+    return out
+
+
+def resolve(cfg: Mapping) -> dict:
+    """Validate a configuration and fill in every default.
+
+    Parameters
+    ----------
+    cfg : Mapping
+        A parsed TOML document (or an already resolved configuration).
+
+    Returns
+    -------
+    dict
+        The resolved configuration: every section and key of :data:`SCHEMA` that applies, with
+        plain Python values (floats, ints, bools, strings, nested lists). Per-joint scalars are
+        broadcast to one value per joint, ``ik.seed_deg`` is converted to ``ik.seed`` [rad], and
+        keys that do not apply to ``path.type`` are left out. ``resolve(resolve(c)) == resolve(c)``.
+
+    Raises
+    ------
+    ConfigError
+        Naming the dotted key, the value and the expectation.
+    """
+    if not isinstance(cfg, Mapping):
+        raise _fail("configuration", "a table of sections", cfg)
+    _check_unknown(cfg, SCHEMA, "")
+    ctx: dict[str, Any] = {}
+
+    robot_in = cfg.get("robot", {})
+    if "dh" not in robot_in:
+        raise ConfigError(
+            "robot.dh: missing (expected a list of D-H rows [alpha, a, d, theta_offset], one per joint)"
+        )
+    dh = SCHEMA["robot"]["dh"].convert(robot_in["dh"], "robot.dh", ctx)
+    ctx["n"] = len(dh)
+
+    out: dict[str, Any] = {}
+    robot = _resolve_section(robot_in, SCHEMA["robot"], "robot.", ctx)
+    for lo, hi in zip(robot["q_min"] or [], robot["q_max"] or []):
+        if lo >= hi:
+            raise _fail("robot.q_min", "values below robot.q_max", robot["q_min"])
+    out["robot"] = robot
+
+    path_in = cfg.get("path", {})
+    ptype = SCHEMA["path"]["type"].convert(path_in.get("type", "rounded_polygon"), "path.type", ctx)
+    other = [k for t, keys in _PATH_TYPE_KEYS.items() if t != ptype for k in keys]
+    for t, keys in _PATH_TYPE_KEYS.items():
+        for name in keys:
+            if t != ptype and name in path_in:
+                raise ConfigError(
+                    f'path.{name}: only used with path.type = "{t}" (this path is "{ptype}"; remove the key '
+                    "or change path.type)"
+                )
+    path = _resolve_section(path_in, SCHEMA["path"], "path.", ctx, skip=other)
+    if ptype == "rounded_polygon":
+        for name in ("corners", "corner_radius"):
+            if path[name] is None:
+                raise ConfigError(
+                    f'path.{name}: missing (required with path.type = "rounded_polygon"; '
+                    f"expected {SCHEMA['path'][name].describe(ctx)})"
+                )
+    elif path["segments"] is None:
+        raise ConfigError(
+            'path.segments: missing (required with path.type = "segments"; expected '
+            f"{SCHEMA['path']['segments'].describe(ctx)})"
+        )
+    orient = path["orientation"]
+    if orient["rpy"] is not None and orient["matrix"] is not None:
+        raise ConfigError("path.orientation: give either rpy or matrix, not both")
+    if orient["matrix"] is None:
+        if orient["rpy"] is None:
+            orient["rpy"] = [0.0, 0.0, 0.0]
+        del orient["matrix"]
+    else:
+        del orient["rpy"]
+    out["path"] = path
+
+    ik = _resolve_section(cfg.get("ik", {}), SCHEMA["ik"], "ik.", ctx)
+    if ik["seed"] is not None and ik["seed_deg"] is not None:
+        raise ConfigError("ik: give either seed [rad] or seed_deg [deg], not both")
+    if ik["seed_deg"] is not None:
+        ik["seed"] = [math.radians(x) for x in ik["seed_deg"]]
+    if ik["seed"] is None:
+        raise ConfigError(
+            "ik.seed: missing (expected the joint configuration [rad] at the start of the path "
+            "that selects the IK branch; or ik.seed_deg in degrees)"
+        )
+    del ik["seed_deg"]
+    out["ik"] = ik
+
+    for section in ("cost", "pso", "output"):
+        out[section] = _resolve_section(cfg.get(section, {}), SCHEMA[section], section + ".", ctx)
+    pso = out["pso"]
+    if not pso["alpha1"] < pso["alpha2"]:
+        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {pso['alpha1']}", pso["alpha2"])
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# Overrides ("--set KEY=VALUE")
+# ----------------------------------------------------------------------------------------------
+
+
+def _schema_at(parts: Sequence[str]) -> Any:
+    node: Any = SCHEMA
+    for i, part in enumerate(parts):
+        if not isinstance(node, Mapping) or part not in node:
+            dotted = ".".join(parts)
+            scope = ".".join(parts[:i])
+            known = ", ".join(node) if isinstance(node, Mapping) else ""
+            where = f"[{scope}]" if scope else "the top level"
+            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+        node = node[part]
+    return node
+
+
+def parse_override(text: str) -> tuple[str, Any]:
+    """Split ``"KEY=VALUE"``; VALUE is read as a TOML literal, or kept as a string if it is not one.
+
+    Parameters
+    ----------
+    text : str
+        E.g. ``"pso.seed=3"``, ``"robot.tau_max=[10,65,45,25,10,5]"``, ``"pso.bounds=reflect"``.
+
+    Returns
+    -------
+    (str, object)
+        The dotted key and the parsed value.
+    """
+    if "=" not in text:
+        raise ConfigError(f"{text}: expected KEY=VALUE (e.g. pso.seed=3)")
+    key, raw = text.split("=", 1)
+    key, raw = key.strip(), raw.strip()
+    if not key or not raw:
+        raise ConfigError(f"{text}: expected KEY=VALUE (e.g. pso.seed=3)")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> dict:
+    """Return a copy of ``cfg`` with dotted-key overrides applied.
+
+    Parameters
+    ----------
+    cfg : Mapping
+        A configuration (parsed or resolved); not modified.
+    overrides : sequence of str or Mapping
+        ``"KEY=VALUE"`` strings (see :func:`parse_override`) or a mapping of dotted key to value.
+        Setting one of two alternatives (``ik.seed`` / ``ik.seed_deg``, ``path.orientation.rpy`` /
+        ``path.orientation.matrix``) removes the other.
+
+    Returns
+    -------
+    dict
+        The new configuration (not yet resolved: pass it to :func:`resolve`).
+
+    Raises
+    ------
+    ConfigError
+        For a malformed override or a key that is not in the schema.
+    """
+    out = copy.deepcopy(dict(cfg))
+    items = overrides.items() if isinstance(overrides, Mapping) else (parse_override(o) for o in overrides)
+    for key, value in items:
+        parts = tuple(key.split("."))
+        node = _schema_at(parts)
+        if isinstance(node, Mapping):
+            raise ConfigError(
+                f"{key}: is a table; set one of its keys ({', '.join(f'{key}.{k}' for k in node)})"
+            )
+        target = out
+        for i, part in enumerate(parts[:-1]):
+            sub = target.get(part)
+            if sub is None:
+                sub = target[part] = {}
+            if not isinstance(sub, dict):
+                raise _fail(".".join(parts[: i + 1]), "a table", sub)
+            target = sub
+        target[parts[-1]] = value
+        other = _ALTERNATIVES.get(parts)
+        if other is not None:
+            holder = out
+            for part in other[:-1]:
+                holder = holder.get(part, {})
+            holder.pop(other[-1], None)
+    return out
+
+
+# ----------------------------------------------------------------------------------------------
+# Core objects
+# ----------------------------------------------------------------------------------------------
+
+
+def _rethrow(section: str) -> Callable:
+    """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError."""
+
+    def wrap(fn: Callable) -> Callable:
+        def inner(*args: Any, **kwargs: Any) -> Any:
+            try:
+                return fn(*args, **kwargs)
+            except ConfigError:
+                raise
+            except ValueError as e:
+                raise ConfigError(f"{section}: {e}") from e
+
+        inner.__doc__ = fn.__doc__
+        inner.__name__ = fn.__name__
+        return inner
+
+    return wrap
+
+
+@_rethrow("robot")
+def build_robot(robot: Mapping) -> _core.RobotModel:
+    """The core robot model of a resolved ``[robot]`` section.
+
+    Parameters
+    ----------
+    robot : Mapping
+        ``resolve(cfg)["robot"]``.
+
+    Returns
+    -------
+    tetraj._core.RobotModel
+    """
+    n = len(robot["dh"])
+    q_min = robot["q_min"] or [-_INF] * n
+    q_max = robot["q_max"] or [_INF] * n
+    dh = [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
+    links = [
+        _core.LinkInertia(
+            mass=robot["mass"][i],
+            com=np.asarray(robot["com"][i], dtype=float),
+            inertia=np.asarray(robot["inertia"][i], dtype=float),
+        )
+        for i in range(n)
+    ]
+    joints = [
+        _core.JointLimits(
+            qd_max=robot["qd_max"][i],
+            qdd_max=robot["qdd_max"][i],
+            tau_max=robot["tau_max"][i],
+            viscous=robot["viscous"][i],
+            q_min=q_min[i],
+            q_max=q_max[i],
+        )
+        for i in range(n)
+    ]
+    tool = _core.Pose(R=_core.rpy(*robot["tool"]["rpy"]), p=np.asarray(robot["tool"]["xyz"], dtype=float))
+    spec = _core.RobotSpec(
+        name=robot["name"],
+        dh=dh,
+        links=links,
+        joints=joints,
+        gravity=np.asarray(robot["gravity"], dtype=float),
+        tool=tool,
+    )
+    return _core.RobotModel(spec)
+
+
+@_rethrow("path.orientation")
+def build_orientation(orientation: Mapping) -> _core.ConstantOrientation:
+    """The constant tool orientation of a resolved ``[path.orientation]`` table."""
+    if "matrix" in orientation:
+        R = np.asarray(orientation["matrix"], dtype=float)
+    else:
+        R = np.asarray(_core.rpy(*orientation["rpy"]), dtype=float)
+    return _core.ConstantOrientation(R)
+
+
+@_rethrow("path")
+def build_path(path: Mapping) -> _core.Path:
+    """The core path of a resolved ``[path]`` section.
+
+    Parameters
+    ----------
+    path : Mapping
+        ``resolve(cfg)["path"]``.
+
+    Returns
+    -------
+    tetraj._core.Path
+    """
+    orientation = build_orientation(path["orientation"])
+    if path["type"] == "rounded_polygon":
+        corners = np.asarray(path["corners"], dtype=float)
+        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], orientation)
+    segments = []
+    for seg in path["segments"]:
+        if seg["kind"] == "line":
+            segments.append(_core.LineSegment(np.asarray(seg["start"]), np.asarray(seg["end"])))
+        else:
+            segments.append(
+                _core.ArcSegment(
+                    np.asarray(seg["centre"]),
+                    np.asarray(seg["start"]),
+                    np.asarray(seg["normal"]),
+                    seg["angle"],
+                )
+            )
+    return _core.Path(segments, orientation)
+
+
+@_rethrow("ik")
+def build_ik_options(ik: Mapping) -> _core.IkOptions:
+    """The core IK options of a resolved ``[ik]`` section (the seed is not part of them)."""
+    names = [k for k in SCHEMA["ik"] if k not in ("seed", "seed_deg")]
+    return _core.IkOptions(**{k: ik[k] for k in names})
+
+
+@_rethrow("cost")
+def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
+    """The core problem options of a resolved configuration (``[cost]`` and ``[ik]``)."""
+    cost = cfg["cost"]
+    return _core.ProblemOptions(
+        samples=cost["samples"],
+        w1=cost["w1"],
+        w2=cost["w2"],
+        sigma=cost["sigma"],
+        ik=build_ik_options(cfg["ik"]),
+    )
+
+
+def resolve_pso(pso: Mapping, overrides: Mapping[str, Any] | None = None) -> dict:
+    """A resolved ``[pso]`` section with keyword overrides applied and validated.
+
+    Parameters
+    ----------
+    pso : Mapping
+        ``resolve(cfg)["pso"]``.
+    overrides : Mapping, optional
+        PSO field name -> value (``None`` values are ignored).
+
+    Returns
+    -------
+    dict
+    """
+    merged = dict(pso)
+    for name, value in (overrides or {}).items():
+        if name not in SCHEMA["pso"]:
+            raise ConfigError(f"pso.{name}: unknown key (known keys in [pso]: {', '.join(SCHEMA['pso'])})")
+        if value is not None:
+            merged[name] = value
+    out = _resolve_section(merged, SCHEMA["pso"], "pso.", {})
+    if not out["alpha1"] < out["alpha2"]:
+        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {out['alpha1']}", out["alpha2"])
+    return out
+
+
+@_rethrow("pso")
+def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOptions:
+    """The core PSO options of a resolved ``[pso]`` section.
+
+    Parameters
+    ----------
+    pso : Mapping
+        ``resolve(cfg)["pso"]`` (or :func:`resolve_pso` of it).
+    sigma : float, optional
+        Penalty factor of eq. (11) used by the swarm; pass ``cost.sigma`` so that the swarm and the
+        evaluations use the same value (the core's default is 1).
+    """
+    kwargs = {k: pso[k] for k in SCHEMA["pso"]}
+    if sigma is not None:
+        kwargs["sigma"] = sigma
+    return _core.PsoOptions(**kwargs)
