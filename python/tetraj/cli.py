@@ -1,0 +1,386 @@
+"""The ``tetraj`` command line (also ``python -m tetraj``).
+
+Commands
+--------
+``tetraj plan CONFIG``
+    Run the PSO N times (seeds S, S+1, ...), print the runs like the paper's Table IV, average
+    their solutions, re-evaluate the mean (structured, then dense direct verification) and
+    optionally write JSON, a 1 kHz trajectory CSV and the figures.
+``tetraj evaluate CONFIG T_F T_U T_A``
+    Evaluate one timing.
+
+Exit codes: 0 success; 2 user error (bad configuration, bad argument, path the robot cannot
+follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+from typing import Any, TextIO
+
+import numpy as np
+
+from . import __version__
+from .config import ConfigError
+from .export import write_json, write_trajectory_csv
+from .problem import QUANTITIES, UNITS, Evaluation, Problem, Result, load
+
+__all__ = ["main", "build_parser"]
+
+EXIT_OK = 0
+EXIT_USER_ERROR = 2
+EXIT_INFEASIBLE = 3
+
+
+# ----------------------------------------------------------------------------------------------
+# Formatting
+# ----------------------------------------------------------------------------------------------
+
+
+def _fmt(x: float, width: int = 10, digits: int = 4) -> str:
+    if x is None or not np.isfinite(x):
+        return f"{'-':>{width}}"
+    if x != 0 and (abs(x) >= 1e6 or abs(x) < 1e-3):
+        return f"{x:>{width}.{digits - 1}e}"
+    return f"{x:>{width}.{digits}f}"
+
+
+def _where(b: Any) -> str:
+    return f"t = {b.t:.4f} s, s = {b.s:.4f} m, segment {b.segment + 1}"
+
+
+def _binding_line(ev: Evaluation) -> str:
+    b = ev.binding
+    return f"{b.label}: {b.ratio:.4f} of its limit ({_where(b)})"
+
+
+def _infeasible_line(what: str, ev: Evaluation) -> str:
+    bad = ev.violations()
+    worst = bad[0] if bad else ev.binding
+    more = f"; {len(bad) - 1} more constraint(s) violated" if len(bad) > 1 else ""
+    return (
+        f"INFEASIBLE: {what}: worst constraint {worst.label} reaches {worst.ratio:.4f} x its limit "
+        f"({_where(worst)}){more}"
+    )
+
+
+def _ratio_table(ev: Evaluation, title: str) -> list[str]:
+    n = len(ev.ratio["tau"])
+    head = f"  {'quantity':<16}" + "".join(f"{'joint ' + str(j + 1):>10}" for j in range(n))
+    lines = [title, head]
+    for q in QUANTITIES:
+        cells = ""
+        for j in range(n):
+            r = float(ev.ratio[q][j])
+            mark = "!" if r > 1.0 else " "
+            cells += f"{r:>9.4f}{mark}"
+        lines.append(f"  {q + ' [' + UNITS[q] + ']':<16}{cells}")
+    lines.append(f"  {'max |value|':<16}")
+    for q in QUANTITIES:
+        lines.append(f"    {q:<14}" + "".join(_fmt(float(v), 10, 3) for v in ev.max_abs[q]))
+    return lines
+
+
+def _summary(ev: Evaluation) -> list[str]:
+    return [
+        f"  t_f = {ev.t_f:.4f} s   t_u = {ev.t_u:.4f} s   t_a = {ev.t_a:.4f} s   t_b = {ev.t_b:.4f} s",
+        f"  J_t = {ev.J_t:.4f} s   J_e = {ev.J_e:.4f} N^2 m^2 s   J = {ev.J:.4f}   penalty = {ev.penalty:.6g}"
+        f"   fitness = {ev.fitness:.4f}",
+        f"  t_u/t_f = {ev.t_u / ev.t_f:.4f}   cruise speed = {ev.sd_max:.5f} m/s   "
+        f"peak path acceleration = {ev.sdd_max:.5f} m/s^2",
+        f"  feasible = {'yes' if ev.feasible else 'NO'}   ({ev.mode} mode, {ev.samples} samples)",
+    ]
+
+
+def _runs_table(runs: list[Result]) -> list[str]:
+    head = (
+        f"{'run':>4} {'seed':>6} {'t_f [s]':>10} {'t_u [s]':>10} {'t_a [s]':>10} {'fitness':>10} "
+        f"{'penalty':>10} {'feasible':>9} {'time [s]':>9}"
+    )
+    lines = [head, "-" * len(head)]
+    for i, r in enumerate(runs):
+        lines.append(
+            f"{i + 1:>4} {r.seed:>6} {r.t_f:>10.4f} {r.t_u:>10.4f} {r.t_a:>10.4f} {r.fitness:>10.4f} "
+            f"{r.penalty:>10.4g} {'yes' if r.feasible else 'NO':>9} {r.wall_time:>9.2f}"
+        )
+    return lines
+
+
+class _ProgressBar:
+    """A one-line progress bar on a TTY stream; the core calls it after every PSO iteration."""
+
+    def __init__(self, label: str, stream: TextIO, width: int = 30):
+        self.label, self.stream, self.width = label, stream, width
+
+    def __call__(self, iteration: int, iterations: int, best: float) -> bool:
+        frac = iteration / iterations if iterations else 1.0
+        filled = int(round(frac * self.width))
+        bar = "#" * filled + "." * (self.width - filled)
+        self.stream.write(f"\r{self.label} [{bar}] {iteration}/{iterations}  best fitness {best:.5g}   ")
+        self.stream.flush()
+        return True
+
+    def close(self) -> None:
+        self.stream.write("\r" + " " * (len(self.label) + self.width + 48) + "\r")
+        self.stream.flush()
+
+
+# ----------------------------------------------------------------------------------------------
+# Commands
+# ----------------------------------------------------------------------------------------------
+
+
+def _write_outputs(
+    problem: Problem, doc: dict, runs: list[Result], x: np.ndarray, out_dir: Path, plots: bool
+) -> list[Path]:
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = [write_json(doc, out_dir / "result.json")]
+    traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
+    written.append(write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof))
+    if plots:
+        from . import plots as figs
+
+        switching = list(problem.profile(*x).switching_times)
+        limits: dict[str, Any] = problem.limits
+        robot_cfg = problem.config["robot"]
+        limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
+        written.append(
+            figs.fig_convergence(
+                [r.history for r in runs],
+                out_dir / "convergence.png",
+                labels=[f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)],
+            )
+        )
+        written += figs.fig_joint_states(traj, limits, out_dir)
+        written.append(figs.fig_path_3d(traj.path_position, traj.tool_position, out_dir / "path_3d.png"))
+        written.append(figs.fig_profile(traj, switching, out_dir / "profile.png"))
+        written.append(figs.fig_tool_speed(traj, switching, out_dir / "tool_speed.png"))
+    return written
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    """``tetraj plan``: see the module docstring."""
+    start = time.perf_counter()
+    json_stdout = args.json == "-"
+    out: TextIO = sys.stderr if json_stdout else sys.stdout
+
+    def say(line: str = "") -> None:
+        print(line, file=out)
+
+    if args.runs < 1:
+        raise ConfigError(f"--runs: expected a positive integer, got {args.runs}")
+    problem = load(args.config, args.set or ())
+    settings = problem.pso_settings(seed=args.seed, threads=args.threads)
+    base_seed = settings["seed"]
+    cfg = problem.config
+    say(f"tetraj {__version__}: {problem.source}")
+    say(
+        f"robot {cfg['robot']['name']!r} ({problem.dof} joints), path {cfg['path']['type']} of "
+        f"{problem.path.num_segments} segments, length {problem.path_length:.4f} m"
+    )
+    say(
+        f"PSO: {settings['swarm_size']} particles x {settings['iterations']} iterations, "
+        f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
+        f"{args.runs} run(s) from seed {base_seed}"
+    )
+    say()
+
+    runs: list[Result] = []
+    tty = sys.stderr.isatty()
+    for i in range(args.runs):
+        seed = base_seed + i
+        bar = _ProgressBar(f"run {i + 1}/{args.runs} (seed {seed})", sys.stderr) if tty else None
+        try:
+            runs.append(problem.optimize(seed=seed, threads=args.threads, progress=bar))
+        finally:
+            if bar is not None:
+                bar.close()
+
+    say("Runs (cf. the paper's Table IV; structured evaluation on the optimiser's grid)")
+    for line in _runs_table(runs):
+        say(line)
+    loud: list[str] = []
+    for i, r in enumerate(runs):
+        if not r.feasible:
+            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best))
+        elif not r.verification.feasible:
+            loud.append(
+                _infeasible_line(f"run {i + 1} (seed {r.seed}), dense direct verification", r.verification)
+            )
+
+    x = np.mean([r.x for r in runs], axis=0)
+    mean = problem.evaluate(*x)
+    verification = problem.verify(*x)
+    say()
+    say(f"Mean solution of {len(runs)} run(s), re-evaluated")
+    for line in _summary(mean):
+        say(line)
+    say()
+    for line in _ratio_table(mean, f"Max |value| / limit per joint ({mean.mode}, {mean.samples} samples)"):
+        say(line)
+    say()
+    for line in _ratio_table(
+        verification,
+        f"Verification: max |value| / limit ({verification.mode}, {verification.samples} samples)",
+    ):
+        say(line)
+    say(f"  feasible = {'yes' if verification.feasible else 'NO'}")
+    say()
+    say(f"Binding constraint: {_binding_line(verification)}")
+    if not mean.feasible:
+        loud.append(_infeasible_line("mean plan", mean))
+    if not verification.feasible:
+        loud.append(_infeasible_line("mean plan, dense direct verification", verification))
+    plan_feasible = mean.feasible and verification.feasible
+
+    wall = time.perf_counter() - start
+    doc = {
+        "version": __version__,
+        "config_file": problem.source,
+        "feasible": plan_feasible,
+        "runs": [r.to_dict() for r in runs],
+        "mean": dict(mean.to_dict(), x=x.tolist()),
+        "verification": verification.to_dict(),
+        "binding": verification.binding.to_dict(),
+        "wall_time": wall,
+        "config": cfg,
+    }
+    if args.json and not json_stdout:
+        write_json(doc, args.json)
+    if args.out:
+        written = _write_outputs(problem, doc, runs, x, Path(args.out), plots=not args.no_plots)
+        say()
+        say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
+    if json_stdout:
+        import json
+
+        from .export import to_jsonable
+
+        print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+
+    say()
+    say(f"Wall time: {time.perf_counter() - start:.2f} s")
+    for line in loud:
+        say(line)
+        if out is not sys.stderr:
+            print(line, file=sys.stderr)
+    if not plan_feasible:
+        return EXIT_INFEASIBLE
+    return EXIT_OK
+
+
+def cmd_evaluate(args: argparse.Namespace) -> int:
+    """``tetraj evaluate``: see the module docstring."""
+    json_stdout = args.json == "-"
+    out: TextIO = sys.stderr if json_stdout else sys.stdout
+    problem = load(args.config, args.set or ())
+    ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode)
+    doc = dict(ev.to_dict(), version=__version__, config_file=problem.source, config=problem.config)
+    if json_stdout:
+        import json
+
+        from .export import to_jsonable
+
+        print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+    else:
+        print(f"Evaluation of x = [{args.t_f}, {args.t_u}, {args.t_a}] s ({problem.source})", file=out)
+        for line in _summary(ev):
+            print(line, file=out)
+        print(file=out)
+        for line in _ratio_table(ev, "Max |value| / limit per joint"):
+            print(line, file=out)
+        print(file=out)
+        print(f"Binding constraint: {_binding_line(ev)}", file=out)
+        if args.json:
+            write_json(doc, args.json)
+    if not ev.feasible:
+        line = _infeasible_line(f"x = [{args.t_f}, {args.t_u}, {args.t_a}]", ev)
+        print(line, file=out)
+        if out is not sys.stderr:
+            print(line, file=sys.stderr)
+        return EXIT_INFEASIBLE
+    return EXIT_OK
+
+
+# ----------------------------------------------------------------------------------------------
+# Parser and entry point
+# ----------------------------------------------------------------------------------------------
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argparse parser of the ``tetraj`` command."""
+    parser = argparse.ArgumentParser(
+        prog="tetraj",
+        description="Time-energy optimal timing of a robot tool path with a uniform-speed section.",
+        epilog="Exit codes: 0 ok, 2 user error, 3 infeasible plan.",
+    )
+    parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+    def add_set(p: argparse.ArgumentParser) -> None:
+        p.add_argument(
+            "--set",
+            action="extend",
+            nargs="+",
+            default=[],
+            metavar="KEY=VALUE",
+            help="override a configuration value, e.g. pso.seed=3 'robot.tau_max=[10,65,45,25,10,5]' "
+            "(VALUE is a TOML literal; put --set after the positional arguments)",
+        )
+
+    plan = sub.add_parser("plan", help="optimise the timing (N PSO runs, averaged)")
+    plan.add_argument("config", metavar="CONFIG", help="TOML configuration file")
+    plan.add_argument("--runs", type=int, default=1, metavar="N", help="number of PSO runs (default 1)")
+    plan.add_argument(
+        "--seed", type=int, default=None, metavar="S", help="seed of the first run (default pso.seed)"
+    )
+    plan.add_argument(
+        "--threads", type=int, default=None, metavar="T", help="worker threads (default pso.threads)"
+    )
+    plan.add_argument(
+        "--out", default=None, metavar="DIR", help="write result.json, trajectory.csv and figures"
+    )
+    plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
+    plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
+    add_set(plan)
+    plan.set_defaults(func=cmd_plan)
+
+    ev = sub.add_parser("evaluate", help="evaluate one timing x = [t_f, t_u, t_a]")
+    ev.add_argument("config", metavar="CONFIG", help="TOML configuration file")
+    ev.add_argument("t_f", type=float, metavar="T_F", help="total time [s]")
+    ev.add_argument("t_u", type=float, metavar="T_U", help="uniform-speed duration [s]")
+    ev.add_argument("t_a", type=float, metavar="T_A", help="constant-acceleration duration [s]")
+    ev.add_argument("--mode", choices=("structured", "direct"), default="structured", help="evaluation mode")
+    ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
+    add_set(ev)
+    ev.set_defaults(func=cmd_evaluate)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the ``tetraj`` command line; returns the exit code."""
+    from . import TetrajError
+
+    parser = build_parser()
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as e:  # argparse reports usage errors itself (exit 2) and --help (exit 0)
+        return int(e.code) if isinstance(e.code, int) else EXIT_USER_ERROR
+    if not getattr(args, "command", None):
+        parser.print_help(sys.stderr)
+        return EXIT_USER_ERROR
+    try:
+        return args.func(args)
+    except (ConfigError, ValueError, TetrajError) as e:
+        print(f"tetraj: error: {e}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except OSError as e:
+        what = f"{e.filename}: {e.strerror}" if e.filename else str(e)
+        print(f"tetraj: error: {what}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    except KeyboardInterrupt:
+        print("tetraj: interrupted", file=sys.stderr)
+        return 130
