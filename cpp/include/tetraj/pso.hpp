@@ -1,5 +1,27 @@
 /// @file pso.hpp
 /// Parallel particle swarm optimisation of x = [t_f, t_u, t_a] (the paper's Section II-B).
+///
+/// The algorithm (pso_minimize):
+///  - Search box (closed, coupled):
+///      t_min <= t_f <= t_max,
+///      alpha1 * t_f <= t_u <= alpha2 * t_f,
+///      0 <= t_a <= (1 - t_a_margin) * (t_f - t_u) / 2,
+///    so t_b = (t_f - t_u - 2 t_a)/4 >= t_a_margin (t_f - t_u)/4 > 0 when t_a_margin > 0. The paper's
+///    open bounds (0 < t_f, alpha1 t_f < t_u < alpha2 t_f, 0 < t_a < (t_f - t_u)/2) are closed by t_min
+///    and t_a_margin so that a projection onto the box always exists.
+///  - Box-fraction coordinates u in [0,1]^3 map onto the box by
+///      t_f = t_min + u0 (t_max - t_min), t_u = (alpha1 + u1 (alpha2 - alpha1)) t_f,
+///      t_a = u2 (1 - t_a_margin)(t_f - t_u)/2.
+///  - Initial swarm (iteration 0): u uniform in (0,1)^3 per particle, x = x(u); velocity zero.
+///  - Iteration j = 1..N (synchronous: every particle moves with the global best of iteration j-1):
+///      v = w v + c1 r1 (pbest - x) + c2 r2 (gbest - x),   x = x + v p_t,
+///    r1, r2 drawn per particle and per dimension, uniform in the open interval (0,1); then the bound
+///    handling below; then the whole swarm is evaluated in parallel; then personal and global bests
+///    are updated serially in particle order.
+///  - Random numbers: particle i owns a std::mt19937_64 seeded from splitmix64 of (seed, i) and draws
+///    u (3 numbers) once, then r1 (3) and r2 (3) per iteration. Evaluations run on a static schedule
+///    into per-particle slots and every reduction is serial and index-ordered, so a seed gives
+///    bit-identical results for any thread count (provided the objective is a pure function of x).
 #pragma once
 
 #include <cstdint>
@@ -11,91 +33,133 @@
 
 namespace tetraj {
 
-/// What happens to a particle that leaves the coupled box
-/// 0 < t_f <= t_max, alpha1 t_f <= t_u <= alpha2 t_f, 0 <= t_a <= (1 - margin)(t_f - t_u)/2.
+/// What happens to a particle that leaves the coupled box (see the file comment). Coordinates are
+/// handled in the order t_f, t_u, t_a, because the bounds of t_u depend on t_f and those of t_a on both.
 enum class BoundHandling {
-  clamp,     ///< project onto the box (t_f first, then t_u, then t_a); zero the clipped velocity
-  reflect,   ///< mirror the position back into the box, reverse the velocity component
-  fraction,  ///< search in box-fraction coordinates u in [0,1]^3 (t_f = u0 t_max, ...), clamp u
+  clamp,     ///< project onto the box (t_f first, then t_u, then t_a); zero each clipped velocity component
+  reflect,   ///< mirror the coordinate back about the violated bound and reverse its velocity component;
+             ///< when the mirror image is still outside (overshoot larger than the box), clamp and zero it
+  fraction,  ///< positions, velocities and bests live in u in [0,1]^3 (x = x(u)); clamp u to [0,1] and
+             ///< zero each clipped velocity component. Velocities are then in box fractions.
 };
 
 /// How limits enter the comparison of particles.
 enum class ConstraintHandling {
-  paper,              ///< F = J + sigma sum_k W_k p_k, W_k normalised over the swarm every iteration
-  feasibility_first,  ///< feasible beats infeasible; feasible by J; infeasible by normalised violation
+  /// The paper's eq. (11)-(12): F_i = J_i + sigma sum_k W_k p_k(x_i) with
+  /// W_k = sum_i p_k(x_i) / sum_k sum_i p_k(x_i) over the CURRENT swarm, recomputed every iteration
+  /// (W = 0 when no particle violates anything). Personal and global bests keep their J and p vector
+  /// and are re-scored with the current iteration's W before being compared with the new positions,
+  /// so every comparison of one iteration uses one W. The best-so-far fitness is therefore not
+  /// necessarily monotone in this mode.
+  paper,
+  /// Deb's rules: a feasible particle (violation == 0) beats an infeasible one; two feasible ones
+  /// compare by J; two infeasible ones by ObjectiveValue::violation (normalised).
+  feasibility_first,
 };
 
-const char* to_string(BoundHandling);
-const char* to_string(ConstraintHandling);
-/// @throws std::invalid_argument naming the accepted values.
-BoundHandling bound_handling_from_string(const std::string&);
-ConstraintHandling constraint_handling_from_string(const std::string&);
+/// "clamp", "reflect", "fraction".
+const char* to_string(BoundHandling bounds);
+/// "paper", "feasibility_first".
+const char* to_string(ConstraintHandling constraints);
+/// Inverse of to_string(BoundHandling). @throws std::invalid_argument naming the accepted values.
+BoundHandling bound_handling_from_string(const std::string& name);
+/// Inverse of to_string(ConstraintHandling). @throws std::invalid_argument naming the accepted values.
+ConstraintHandling constraint_handling_from_string(const std::string& name);
 
-/// PSO settings; defaults from the paper's Table III.
+/// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
+/// constraints, seed and threads are ours: the paper gives no values).
 struct PsoOptions {
-  int swarm_size = 50;            ///< m
-  int iterations = 100;           ///< N
-  double inertia = 0.7298;        ///< w
-  double c1 = 1.4962;             ///< individual factor
-  double c2 = 1.4962;             ///< social factor
-  double pseudo_time = 0.55;      ///< p_t
-  double t_max = 20.0;            ///< [s]
-  double t_min = 1e-3;            ///< smallest t_f kept in the box [s] (the paper's 0 < t_f)
-  double alpha1 = 0.1;            ///< t_u > alpha1 t_f
-  double alpha2 = 0.8;            ///< t_u < alpha2 t_f
-  double t_a_margin = 1e-3;       ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2
+  int swarm_size = 50;            ///< m, >= 1
+  int iterations = 100;           ///< N, >= 0 (0: only the initial swarm is evaluated)
+  double inertia = 0.7298;        ///< w (finite)
+  double c1 = 1.4962;             ///< individual factor (finite)
+  double c2 = 1.4962;             ///< social factor (finite)
+  double pseudo_time = 0.55;      ///< p_t, > 0 (multiplies the velocity in the position update)
+  double t_max = 20.0;            ///< largest t_f [s], > t_min
+  double t_min = 1e-3;            ///< smallest t_f kept in the box [s], > 0 (the paper's 0 < t_f)
+  double alpha1 = 0.1;            ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
+  double alpha2 = 0.8;            ///< t_u <= alpha2 t_f; alpha2 < 1
+  double t_a_margin = 1e-3;       ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
   BoundHandling bounds = BoundHandling::clamp;
   ConstraintHandling constraints = ConstraintHandling::feasibility_first;
-  std::uint64_t seed = 1;
-  int threads = 0;                ///< 0: hardware concurrency
+  double sigma = 1.0;             ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
+  std::uint64_t seed = 1;         ///< the only source of randomness
+  int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
 };
+
+/// @throws std::invalid_argument naming the field, its value and what was expected.
+void validate(const PsoOptions& options);
+
+/// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
+/// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
+/// @throws std::invalid_argument for bad options (see validate()).
+int pso_worker_count(const PsoOptions& options);
 
 /// What an objective returns for one x.
 struct ObjectiveValue {
-  double J = 0.0;     ///< cost
-  VectorX p;          ///< violations p_k = max(0, h_k), size = num_constraints (raw units)
-  double violation = 0.0;  ///< sum_k p_k / limit_k (dimensionless); 0 iff feasible
+  double J = 0.0;          ///< cost (not NaN; +inf ranks last)
+  VectorX p;               ///< violations p_k = max(0, h_k) >= 0, finite, size num_constraints (raw units)
+  double violation = 0.0;  ///< sum_k p_k / limit_k (dimensionless), >= 0; 0 iff feasible (the PSO's test)
 };
 
-/// A generic objective over the box: evaluate(x, worker, out) is called concurrently from
-/// `threads` workers, each with its own worker index in [0, threads).
+/// A generic objective over the box. evaluate(x, worker, out) is called concurrently from the
+/// workers, each with its own worker index in [0, pso_worker_count(options)), so the objective can
+/// keep one workspace per worker. `out` is the particle's slot and still holds that particle's
+/// previous value (so p can be refilled without allocating): every field must be written.
+/// An exception thrown by evaluate is rethrown by pso_minimize() on the calling thread; when several
+/// particles throw, the one of the lowest particle index wins (whatever the thread count).
 struct Objective {
-  int num_constraints = 0;
+  int num_constraints = 0;  ///< size of ObjectiveValue::p, >= 0
   std::function<void(const Eigen::Vector3d& x, int worker, ObjectiveValue& out)> evaluate;
 };
 
-/// Result of one PSO run.
+/// Result of one PSO run. "Iteration 0" is the evaluation of the initial swarm.
 struct PsoResult {
-  Eigen::Vector3d x = Eigen::Vector3d::Zero();  ///< the global best [t_f, t_u, t_a]
-  double J = 0.0;
-  double penalty = 0.0;     ///< eq. (11) at the final swarm weights (paper mode) or single-particle
-  double fitness = 0.0;     ///< J + penalty
-  double violation = 0.0;
-  bool feasible = false;
-  std::vector<double> history;          ///< global-best fitness after iteration 0..N (size N+1)
-  std::vector<double> history_violation;///< global-best violation per iteration
-  RowMatrixX history_x;                 ///< global best per iteration, (N+1) x 3
-  int evaluations = 0;
-  int threads = 1;
-  std::uint64_t seed = 0;
+  Eigen::Vector3d x = Eigen::Vector3d::Zero();  ///< the global best [t_f, t_u, t_a] [s]
+  double J = 0.0;           ///< cost at x
+  /// paper: sigma sum_k W_k p_k(x) with the W of the last evaluated swarm (eq. 11);
+  /// feasibility_first: the single-particle eq. (11), sigma sum_k p_k^2 / sum_k p_k (0 when feasible).
+  double penalty = 0.0;
+  double fitness = 0.0;     ///< J + penalty (eq. 12)
+  double violation = 0.0;   ///< ObjectiveValue::violation at x
+  bool feasible = false;    ///< violation == 0
+  std::vector<double> history;           ///< global-best fitness after iteration 0..N (size N+1)
+  std::vector<double> history_violation; ///< global-best violation after iteration 0..N
+  RowMatrixX history_x;                  ///< global best after iteration 0..N, (N+1) x 3 [s]
+  int evaluations = 0;      ///< objective calls: swarm_size x (iterations run + 1)
+  int threads = 1;          ///< workers used (pso_worker_count)
+  std::uint64_t seed = 0;   ///< PsoOptions::seed
 };
 
-/// Called on the calling thread after every iteration with (iteration, N, current best fitness).
-/// Return false to stop early.
-using PsoProgress = std::function<bool(int, int, double)>;
+/// Called on the calling thread after iteration 0 (the initial swarm) and after every iteration
+/// j = 1..N with (j, N, global-best fitness). Return false to stop: the result is then the best
+/// after iteration j and the histories have j + 1 entries.
+using PsoProgress = std::function<bool(int iteration, int iterations, double best_fitness)>;
 
-/// Run the PSO on a generic objective. Deterministic for a seed whatever the thread count.
-/// @throws std::invalid_argument for bad options (naming the field).
-PsoResult pso_minimize(const Objective& objective, const PsoOptions& options, const PsoProgress& progress = {});
+/// Run the PSO on a generic objective (see the file comment for the exact algorithm).
+/// Options and the objective are checked before any thread is started.
+/// @throws std::invalid_argument for bad options (naming the field), an empty objective, or an
+///         objective value whose p has the wrong size or a negative entry;
+///         tetraj::Error when the objective returns NaN (J, p or violation) or an infinite p;
+///         any exception thrown by the objective or the progress callback, unchanged.
+PsoResult pso_minimize(const Objective& objective, const PsoOptions& options,
+                       const PsoProgress& progress = {});
 
 /// Result of optimising a Problem, with the dense direct-mode verification of the best x.
 struct PlanResult {
   PsoResult pso;
   Evaluation best;          ///< structured evaluation at pso.x (the optimiser's grid)
-  Evaluation verification;  ///< direct mode, 10x denser grid
+  Evaluation verification;  ///< direct mode, 10 x problem.options().samples intervals
 };
 
-/// Optimise the timing of a Problem (structured mode, one EvalWorkspace per thread), then verify.
+/// Optimise the timing of a Problem, then verify the best x.
+/// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
+/// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,
+/// p_k = max(0, h_k) (3n constraints, limits problem.limits()), violation = Evaluation::violation.
+/// The swarm's penalty uses options.sigma; Evaluation::penalty in `best` and `verification` uses
+/// problem.options().sigma (both 1 by default).
+/// @throws std::invalid_argument for bad options, including t_a_margin == 0 (the profile needs t_b > 0);
+///         whatever Problem::evaluate or the progress callback throws.
 PlanResult optimize(const Problem& problem, const PsoOptions& options, const PsoProgress& progress = {});
 
 }  // namespace tetraj

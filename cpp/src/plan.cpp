@@ -1,0 +1,53 @@
+/// @file plan.cpp
+/// optimize(): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
+#include <climits>
+#include <string>
+#include <vector>
+
+#include "tetraj/pso.hpp"
+
+namespace tetraj {
+
+PlanResult optimize(const Problem& problem, const PsoOptions& options, const PsoProgress& progress) {
+  const int workers = pso_worker_count(options);  // validates options before anything is built
+  if (!(options.t_a_margin > 0.0)) {
+    // With margin 0 the box contains t_a = (t_f - t_u)/2, i.e. t_b = 0, which Profile rejects.
+    throw std::invalid_argument(
+        "PsoOptions.t_a_margin = 0: expected > 0 for optimize() (the profile needs t_b > 0)");
+  }
+  const int samples = problem.options().samples;
+  if (samples > INT_MAX / 10) {
+    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) +
+                                ": too large for the 10x verification grid");
+  }
+
+  // One workspace and one Evaluation per worker: after each worker's first call the structured
+  // evaluation reuses their buffers, so the swarm loop does not allocate.
+  std::vector<EvalWorkspace> workspaces;
+  workspaces.reserve(static_cast<std::size_t>(workers));
+  for (int w = 0; w < workers; ++w) workspaces.emplace_back(problem);
+  std::vector<Evaluation> evaluations(static_cast<std::size_t>(workers));
+
+  Objective objective;
+  objective.num_constraints = static_cast<int>(problem.limits().size());
+  objective.evaluate = [&](const Eigen::Vector3d& x, int worker, ObjectiveValue& out) {
+    Evaluation& e = evaluations[static_cast<std::size_t>(worker)];
+    problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[static_cast<std::size_t>(worker)], e);
+    out.J = e.J;
+    out.p.resize(e.h.size());  // no-op after the first call
+    for (Eigen::Index k = 0; k < e.h.size(); ++k) {
+      // Written so that a NaN h stays NaN (std::max(0, NaN) would hide it): the PSO reports it.
+      out.p[k] = e.h[k] < 0.0 ? 0.0 : e.h[k];
+    }
+    out.violation = e.violation;
+  };
+
+  PlanResult result;
+  result.pso = pso_minimize(objective, options, progress);
+  const Eigen::Vector3d& x = result.pso.x;
+  problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);
+  result.verification = problem.evaluate(x[0], x[1], x[2], Mode::direct, 10 * samples);
+  return result;
+}
+
+}  // namespace tetraj

@@ -1,0 +1,397 @@
+/// @file pso.cpp
+/// The generic parallel PSO (pso_minimize) and the enum <-> string conversions.
+#include "tetraj/pso.hpp"
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "thread_pool.hpp"
+
+namespace tetraj {
+
+const char* to_string(BoundHandling bounds) {
+  switch (bounds) {
+    case BoundHandling::clamp: return "clamp";
+    case BoundHandling::reflect: return "reflect";
+    case BoundHandling::fraction: return "fraction";
+  }
+  return "unknown";
+}
+
+const char* to_string(ConstraintHandling constraints) {
+  switch (constraints) {
+    case ConstraintHandling::paper: return "paper";
+    case ConstraintHandling::feasibility_first: return "feasibility_first";
+  }
+  return "unknown";
+}
+
+BoundHandling bound_handling_from_string(const std::string& name) {
+  for (BoundHandling b : {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction}) {
+    if (name == to_string(b)) return b;
+  }
+  throw std::invalid_argument("unknown bound handling '" + name +
+                              "': expected one of clamp, reflect, fraction");
+}
+
+ConstraintHandling constraint_handling_from_string(const std::string& name) {
+  for (ConstraintHandling c : {ConstraintHandling::paper, ConstraintHandling::feasibility_first}) {
+    if (name == to_string(c)) return c;
+  }
+  throw std::invalid_argument("unknown constraint handling '" + name +
+                              "': expected one of paper, feasibility_first");
+}
+
+namespace {
+
+template <class T>
+[[noreturn]] void bad_option(const char* field, const T& value, const char* expected) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "PsoOptions." << field << " = " << value << ": expected " << expected;
+  throw std::invalid_argument(os.str());
+}
+
+bool finite(double v) { return std::isfinite(v); }
+
+std::uint64_t splitmix64(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// The stream of particle i depends on (seed, i) only; mixing twice keeps nearby seeds and nearby
+// particle indices from giving correlated mt19937_64 states.
+std::uint64_t particle_seed(std::uint64_t seed, int particle) {
+  return splitmix64(splitmix64(seed) + 0x9E3779B97F4A7C15ull * (static_cast<std::uint64_t>(particle) + 1));
+}
+
+// Uniform in the open interval (0, 1): 52 random bits k give (k + 0.5) 2^-52, which is exact in a
+// double, so neither 0 nor 1 can come out (with 53 bits the top value would round to 1).
+double open_unit(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 12) + 0.5) * 0x1.0p-52; }
+
+// The closed coupled box. Every bound is computed by exactly these expressions, so a point clamped
+// here passes a check written with the same formulas bit for bit.
+struct Box {
+  double t_min, t_max, alpha1, alpha2, margin;
+  explicit Box(const PsoOptions& o)
+      : t_min(o.t_min), t_max(o.t_max), alpha1(o.alpha1), alpha2(o.alpha2), margin(o.t_a_margin) {}
+  double t_u_lo(double t_f) const { return alpha1 * t_f; }
+  double t_u_hi(double t_f) const { return alpha2 * t_f; }
+  double t_a_hi(double t_f, double t_u) const { return (1.0 - margin) * (t_f - t_u) / 2.0; }
+
+  // Projects x onto the box in the order t_f, t_u, t_a; clipped[d] tells which coordinates moved.
+  void clamp(Eigen::Vector3d& x, std::array<bool, 3>& clipped) const {
+    auto clip = [](double& value, double lo, double hi) {
+      const double c = std::clamp(value, lo, hi);
+      const bool moved = c != value;
+      value = c;
+      return moved;
+    };
+    clipped[0] = clip(x[0], t_min, t_max);
+    clipped[1] = clip(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    clipped[2] = clip(x[2], 0.0, t_a_hi(x[0], x[1]));
+  }
+
+  // x(u) of the file comment, followed by a projection that only absorbs rounding at u = 0 or 1.
+  Eigen::Vector3d from_fraction(const Eigen::Vector3d& u) const {
+    Eigen::Vector3d x;
+    x[0] = t_min + u[0] * (t_max - t_min);
+    x[0] = std::clamp(x[0], t_min, t_max);
+    x[1] = (alpha1 + u[1] * (alpha2 - alpha1)) * x[0];
+    x[1] = std::clamp(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    x[2] = u[2] * t_a_hi(x[0], x[1]);
+    x[2] = std::clamp(x[2], 0.0, t_a_hi(x[0], x[1]));
+    return x;
+  }
+
+  // Mirror about the violated bound, reverse the velocity; clamp and stop when still outside.
+  void reflect(Eigen::Vector3d& x, Eigen::Vector3d& v) const {
+    auto mirror = [](double& value, double& velocity, double lo, double hi) {
+      if (value > hi) {
+        value = 2.0 * hi - value;
+      } else if (value < lo) {
+        value = 2.0 * lo - value;
+      } else {
+        return;
+      }
+      velocity = -velocity;
+      if (!(value >= lo && value <= hi)) {
+        value = std::clamp(value, lo, hi);
+        velocity = 0.0;
+      }
+    };
+    mirror(x[0], v[0], t_min, t_max);
+    mirror(x[1], v[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    mirror(x[2], v[2], 0.0, t_a_hi(x[0], x[1]));
+  }
+};
+
+std::string format_x(const Eigen::Vector3d& x) {
+  std::ostringstream os;
+  os.precision(17);
+  os << "[" << x[0] << ", " << x[1] << ", " << x[2] << "]";
+  return os.str();
+}
+
+// Checked serially on the calling thread, in particle order, so the reported particle is the same
+// for any thread count.
+void check_value(const ObjectiveValue& val, int num_constraints, int particle, const Eigen::Vector3d& x) {
+  auto where = [&] { return " (particle " + std::to_string(particle) + ", x = " + format_x(x) + ")"; };
+  if (val.p.size() != num_constraints) {
+    throw std::invalid_argument("objective returned p of size " + std::to_string(val.p.size()) +
+                                ": expected num_constraints = " + std::to_string(num_constraints) + where());
+  }
+  if (std::isnan(val.J)) throw Error("objective returned J = NaN" + where());
+  if (std::isnan(val.violation)) throw Error("objective returned violation = NaN" + where());
+  if (val.violation < 0.0) {
+    throw std::invalid_argument("objective returned violation = " + std::to_string(val.violation) +
+                                ": expected >= 0" + where());
+  }
+  for (int k = 0; k < num_constraints; ++k) {
+    const double p = val.p[k];
+    if (!finite(p)) {
+      throw Error("objective returned p[" + std::to_string(k) + "] = " + std::to_string(p) + where());
+    }
+    if (p < 0.0) {
+      throw std::invalid_argument("objective returned p[" + std::to_string(k) + "] = " + std::to_string(p) +
+                                  ": expected max(0, h_k) >= 0" + where());
+    }
+  }
+}
+
+bool is_feasible(const ObjectiveValue& val) { return val.violation == 0.0; }
+
+// Deb's rules; false on ties so the incumbent (or the lower index) is kept.
+bool deb_better(const ObjectiveValue& a, const ObjectiveValue& b) {
+  const bool fa = is_feasible(a), fb = is_feasible(b);
+  if (fa != fb) return fa;
+  if (fa) return a.J < b.J;
+  return a.violation < b.violation;
+}
+
+// sigma sum_k W_k p_k, summed in k order.
+double weighted_penalty(const VectorX& W, const VectorX& p, double sigma) {
+  double s = 0.0;
+  for (Eigen::Index k = 0; k < p.size(); ++k) s += W[k] * p[k];
+  return sigma * s;
+}
+
+// eq. (11) with W_k = p_k / sum_k p_k, i.e. the weights of a swarm made of this particle alone.
+double single_penalty(const VectorX& p, double sigma) {
+  double sum = 0.0, sum_sq = 0.0;
+  for (Eigen::Index k = 0; k < p.size(); ++k) {
+    sum += p[k];
+    sum_sq += p[k] * p[k];
+  }
+  return sum > 0.0 ? sigma * (sum_sq / sum) : 0.0;
+}
+
+}  // namespace
+
+void validate(const PsoOptions& o) {
+  if (o.swarm_size < 1) bad_option("swarm_size", o.swarm_size, ">= 1");
+  if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");
+  if (static_cast<long long>(o.swarm_size) * (static_cast<long long>(o.iterations) + 1) > INT_MAX) {
+    bad_option("iterations", o.iterations, "swarm_size * (iterations + 1) <= INT_MAX evaluations");
+  }
+  if (!finite(o.inertia)) bad_option("inertia", o.inertia, "a finite number");
+  if (!finite(o.c1)) bad_option("c1", o.c1, "a finite number");
+  if (!finite(o.c2)) bad_option("c2", o.c2, "a finite number");
+  if (!(finite(o.pseudo_time) && o.pseudo_time > 0.0)) {
+    bad_option("pseudo_time", o.pseudo_time, "finite and > 0");
+  }
+  if (!(finite(o.t_min) && o.t_min > 0.0)) bad_option("t_min", o.t_min, "finite and > 0 [s]");
+  if (!(finite(o.t_max) && o.t_max > o.t_min)) bad_option("t_max", o.t_max, "finite and > t_min [s]");
+  if (!(o.alpha1 > 0.0 && o.alpha1 < 1.0)) bad_option("alpha1", o.alpha1, "0 < alpha1 < alpha2 < 1");
+  if (!(o.alpha2 > o.alpha1 && o.alpha2 < 1.0)) bad_option("alpha2", o.alpha2, "0 < alpha1 < alpha2 < 1");
+  if (!(o.t_a_margin >= 0.0 && o.t_a_margin < 1.0)) {
+    bad_option("t_a_margin", o.t_a_margin, "0 <= t_a_margin < 1");
+  }
+  if (!(finite(o.sigma) && o.sigma >= 0.0)) bad_option("sigma", o.sigma, "finite and >= 0");
+  if (o.threads < 0) bad_option("threads", o.threads, ">= 0 (0: hardware concurrency)");
+  switch (o.bounds) {
+    case BoundHandling::clamp:
+    case BoundHandling::reflect:
+    case BoundHandling::fraction: break;
+    default: bad_option("bounds", static_cast<int>(o.bounds), "clamp, reflect or fraction");
+  }
+  switch (o.constraints) {
+    case ConstraintHandling::paper:
+    case ConstraintHandling::feasibility_first: break;
+    default: bad_option("constraints", static_cast<int>(o.constraints), "paper or feasibility_first");
+  }
+}
+
+int pso_worker_count(const PsoOptions& o) {
+  validate(o);
+  int t = o.threads;
+  if (t == 0) t = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return std::min(t, o.swarm_size);
+}
+
+PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const PsoProgress& progress) {
+  const int workers = pso_worker_count(o);  // validates o
+  if (!objective.evaluate) throw std::invalid_argument("Objective.evaluate is empty: expected a callable");
+  if (objective.num_constraints < 0) {
+    throw std::invalid_argument("Objective.num_constraints = " + std::to_string(objective.num_constraints) +
+                                ": expected >= 0");
+  }
+
+  const int m = o.swarm_size;
+  const int N = o.iterations;
+  const int K = objective.num_constraints;
+  const Box box(o);
+  const bool in_fraction = o.bounds == BoundHandling::fraction;
+  const bool paper = o.constraints == ConstraintHandling::paper;
+
+  // Search state y (= x, or u in fraction mode) and velocity v; x is what gets evaluated.
+  std::vector<std::mt19937_64> rng(static_cast<std::size_t>(m));
+  std::vector<Eigen::Vector3d> y(m), v(m), x(m), best_y(m), best_x(m);
+  std::vector<ObjectiveValue> value(m), best(m);  // current and personal-best values
+  std::vector<double> value_F(m), best_F(m);
+  VectorX W = VectorX::Zero(K);
+
+  for (int i = 0; i < m; ++i) {
+    rng[i].seed(particle_seed(o.seed, i));
+    Eigen::Vector3d u;
+    for (int d = 0; d < 3; ++d) u[d] = open_unit(rng[i]);
+    x[i] = box.from_fraction(u);
+    y[i] = in_fraction ? u : x[i];
+    v[i].setZero();
+  }
+
+  PsoResult result;
+  result.threads = workers;
+  result.seed = o.seed;
+  result.history.reserve(static_cast<std::size_t>(N) + 1);
+  result.history_violation.reserve(static_cast<std::size_t>(N) + 1);
+  result.history_x.resize(N + 1, 3);
+
+  detail::ThreadPool pool(workers);
+  auto body = [&](int i, int worker) { objective.evaluate(x[i], worker, value[i]); };
+  auto evaluate_swarm = [&] {
+    pool.run(m, body);
+    for (int i = 0; i < m; ++i) check_value(value[i], K, i, x[i]);
+    result.evaluations += m;
+  };
+
+  // Paper weights over the current swarm, summed serially in (particle, constraint) order.
+  auto update_weights = [&] {
+    if (!paper) return;
+    W.setZero();
+    for (int i = 0; i < m; ++i) {
+      for (int k = 0; k < K; ++k) W[k] += value[i].p[k];
+    }
+    double total = 0.0;
+    for (int k = 0; k < K; ++k) total += W[k];
+    if (total > 0.0) {
+      for (int k = 0; k < K; ++k) W[k] /= total;
+    }
+  };
+  auto penalty_of = [&](const ObjectiveValue& val) {
+    return paper ? weighted_penalty(W, val.p, o.sigma) : single_penalty(val.p, o.sigma);
+  };
+  auto better = [&](const ObjectiveValue& a, double Fa, const ObjectiveValue& b, double Fb) {
+    return paper ? Fa < Fb : deb_better(a, b);
+  };
+
+  int g = 0;
+  auto record = [&](int j) {
+    result.history.push_back(best_F[g]);
+    result.history_violation.push_back(best[g].violation);
+    result.history_x.row(j) = best_x[g].transpose();
+  };
+
+  // Iteration 0: the initial swarm is everybody's personal best.
+  evaluate_swarm();
+  update_weights();
+  for (int i = 0; i < m; ++i) {
+    best[i] = value[i];
+    best_y[i] = y[i];
+    best_x[i] = x[i];
+    best_F[i] = value[i].J + penalty_of(value[i]);
+  }
+  for (int i = 1; i < m; ++i) {
+    if (better(best[i], best_F[i], best[g], best_F[g])) g = i;
+  }
+  record(0);
+  int done = 0;
+  bool keep_going = !progress || progress(0, N, best_F[g]);
+
+  std::array<bool, 3> clipped{};
+  for (int j = 1; j <= N && keep_going; ++j) {
+    const Eigen::Vector3d gbest = best_y[g];  // X_g^{j-1}: the same for the whole swarm
+    for (int i = 0; i < m; ++i) {
+      double r1[3], r2[3];
+      for (double& r : r1) r = open_unit(rng[i]);
+      for (double& r : r2) r = open_unit(rng[i]);
+      for (int d = 0; d < 3; ++d) {
+        v[i][d] = o.inertia * v[i][d] + o.c1 * r1[d] * (best_y[i][d] - y[i][d]) +
+                  o.c2 * r2[d] * (gbest[d] - y[i][d]);
+        y[i][d] += v[i][d] * o.pseudo_time;
+      }
+      switch (o.bounds) {
+        case BoundHandling::clamp:
+          box.clamp(y[i], clipped);
+          for (int d = 0; d < 3; ++d) {
+            if (clipped[d]) v[i][d] = 0.0;
+          }
+          x[i] = y[i];
+          break;
+        case BoundHandling::reflect:
+          box.reflect(y[i], v[i]);
+          x[i] = y[i];
+          break;
+        case BoundHandling::fraction:
+          for (int d = 0; d < 3; ++d) {
+            const double c = std::clamp(y[i][d], 0.0, 1.0);
+            if (c != y[i][d]) v[i][d] = 0.0;
+            y[i][d] = c;
+          }
+          x[i] = box.from_fraction(y[i]);
+          break;
+      }
+    }
+
+    evaluate_swarm();
+    update_weights();
+    // Re-score the personal bests with this iteration's W so that every comparison uses one W.
+    for (int i = 0; i < m; ++i) {
+      value_F[i] = value[i].J + penalty_of(value[i]);
+      if (paper) best_F[i] = best[i].J + penalty_of(best[i]);
+    }
+    for (int i = 0; i < m; ++i) {
+      if (better(value[i], value_F[i], best[i], best_F[i])) {
+        best[i] = value[i];  // same-size copy: no allocation
+        best_F[i] = value_F[i];
+        best_y[i] = y[i];
+        best_x[i] = x[i];
+      }
+    }
+    g = 0;
+    for (int i = 1; i < m; ++i) {
+      if (better(best[i], best_F[i], best[g], best_F[g])) g = i;
+    }
+    record(j);
+    done = j;
+    keep_going = !progress || progress(j, N, best_F[g]);
+  }
+
+  if (done < N) result.history_x.conservativeResize(done + 1, 3);
+  result.x = best_x[g];
+  result.J = best[g].J;
+  result.penalty = penalty_of(best[g]);
+  result.fitness = result.J + result.penalty;
+  result.violation = best[g].violation;
+  result.feasible = is_feasible(best[g]);
+  return result;
+}
+
+}  // namespace tetraj

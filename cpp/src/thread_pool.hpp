@@ -1,0 +1,134 @@
+/// @file thread_pool.hpp
+/// A small persistent pool for the PSO: one parallel-for at a time, static schedule, exceptions
+/// carried back to the caller. Private to the core (not installed).
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <exception>
+#include <mutex>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace tetraj {
+namespace detail {
+
+/// `workers` workers: the calling thread is worker 0, workers 1.. are std::threads created once and
+/// parked on a condition variable between calls to run(). Not reentrant: run() is called by one
+/// thread at a time (the owner).
+class ThreadPool {
+ public:
+  /// @param workers >= 1 (validated by the caller). Spawns workers - 1 threads.
+  explicit ThreadPool(int workers) : errors_(static_cast<std::size_t>(workers)) {
+    threads_.reserve(static_cast<std::size_t>(workers - 1));
+    try {
+      for (int w = 1; w < workers; ++w) threads_.emplace_back([this, w] { worker_main(w); });
+    } catch (...) {
+      // Thread creation failed (resource limit): stop the ones already started before rethrowing.
+      shutdown();
+      throw;
+    }
+  }
+
+  ~ThreadPool() { shutdown(); }
+
+  ThreadPool(const ThreadPool&) = delete;
+  ThreadPool& operator=(const ThreadPool&) = delete;
+
+  /// Number of workers, including the calling thread.
+  int size() const { return static_cast<int>(errors_.size()); }
+
+  /// body(i, worker) for i in [0, n). Static schedule: worker w takes the contiguous block
+  /// [w n / W, (w+1) n / W), in increasing i, and stops its block at its first exception. After all
+  /// workers are done, the exception of the lowest worker that failed is rethrown; since blocks are
+  /// ordered, that is the exception of the lowest failing index, whatever the number of workers.
+  template <class Body>
+  void run(int n, Body& body) {
+    Task task;
+    task.n = n;
+    task.context = &body;
+    task.call = [](void* context, int begin, int end, int worker) {
+      Body& f = *static_cast<Body*>(context);
+      for (int i = begin; i < end; ++i) f(i, worker);
+    };
+    for (auto& e : errors_) e = nullptr;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      task_ = task;
+      pending_ = static_cast<int>(threads_.size());
+      ++generation_;
+    }
+    start_.notify_all();
+    execute(0);
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      done_.wait(lock, [this] { return pending_ == 0; });
+    }
+    for (auto& e : errors_) {
+      if (e) std::rethrow_exception(e);
+    }
+  }
+
+ private:
+  // Type-erased reference to the caller's body: no allocation per run().
+  struct Task {
+    int n = 0;
+    void* context = nullptr;
+    void (*call)(void* context, int begin, int end, int worker) = nullptr;
+  };
+
+  void execute(int worker) {
+    const std::int64_t W = size();
+    const int begin = static_cast<int>(worker * static_cast<std::int64_t>(task_.n) / W);
+    const int end = static_cast<int>((worker + 1) * static_cast<std::int64_t>(task_.n) / W);
+    try {
+      if (begin < end) task_.call(task_.context, begin, end, worker);
+    } catch (...) {
+      errors_[static_cast<std::size_t>(worker)] = std::current_exception();
+    }
+  }
+
+  void worker_main(int worker) {
+    std::uint64_t seen = 0;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
+        if (stop_) return;
+        seen = generation_;
+      }
+      // task_ and errors_[worker] are published/consumed under mutex_ (generation_ and pending_),
+      // so reading them here without the lock is race-free.
+      execute(worker);
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (--pending_ == 0) done_.notify_one();
+      }
+    }
+  }
+
+  void shutdown() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      stop_ = true;
+    }
+    start_.notify_all();
+    for (auto& t : threads_) {
+      if (t.joinable()) t.join();
+    }
+    threads_.clear();
+  }
+
+  std::vector<std::exception_ptr> errors_;  // one per worker, written only by that worker
+  std::vector<std::thread> threads_;
+  std::mutex mutex_;
+  std::condition_variable start_, done_;
+  Task task_;
+  std::uint64_t generation_ = 0;
+  int pending_ = 0;
+  bool stop_ = false;
+};
+
+}  // namespace detail
+}  // namespace tetraj

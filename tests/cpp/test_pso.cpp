@@ -1,0 +1,675 @@
+// Tests of the generic PSO (pso_minimize) on objectives with known optima; no robot code needed.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "tetraj/pso.hpp"
+#include "../../bench/paper_problem.hpp"
+
+namespace {
+
+using tetraj::BoundHandling;
+using tetraj::ConstraintHandling;
+using tetraj::Objective;
+using tetraj::ObjectiveValue;
+using tetraj::PsoOptions;
+using tetraj::PsoResult;
+using Eigen::Vector3d;
+
+const BoundHandling kBounds[] = {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction};
+const ConstraintHandling kConstraints[] = {ConstraintHandling::paper, ConstraintHandling::feasibility_first};
+
+std::string label(BoundHandling b, ConstraintHandling c) {
+  return std::string(tetraj::to_string(b)) + "/" + tetraj::to_string(c);
+}
+
+// Upper bound of t_a, written like the header's box definition.
+double t_a_hi(const PsoOptions& o, double t_f, double t_u) {
+  return (1.0 - o.t_a_margin) * (t_f - t_u) / 2.0;
+}
+
+// The closed box of pso.hpp, checked exactly (no tolerance), plus t_b > 0.
+bool in_box(const PsoOptions& o, const Vector3d& x) {
+  const double t_f = x[0], t_u = x[1], t_a = x[2];
+  return t_f >= o.t_min && t_f <= o.t_max && t_u >= o.alpha1 * t_f && t_u <= o.alpha2 * t_f && t_a >= 0.0 &&
+         t_a <= t_a_hi(o, t_f, t_u) && (t_f - t_u - 2.0 * t_a) > 0.0;
+}
+
+// Box-fraction coordinates of x (the inverse of the header's x(u)).
+Vector3d fraction_of(const PsoOptions& o, const Vector3d& x) {
+  return {(x[0] - o.t_min) / (o.t_max - o.t_min), (x[1] / x[0] - o.alpha1) / (o.alpha2 - o.alpha1),
+          x[2] / t_a_hi(o, x[0], x[1])};
+}
+
+Objective unconstrained(std::function<double(const Vector3d&)> J) {
+  Objective obj;
+  obj.num_constraints = 0;
+  obj.evaluate = [J](const Vector3d& x, int, ObjectiveValue& out) {
+    out.J = J(x);
+    out.p.resize(0);
+    out.violation = 0.0;
+  };
+  return obj;
+}
+
+PsoOptions base_options(BoundHandling b, ConstraintHandling c, int threads = 2) {
+  PsoOptions o;
+  o.bounds = b;
+  o.constraints = c;
+  o.threads = threads;
+  return o;
+}
+
+// ---- (1) a smooth convex objective with a known interior optimum ----
+TEST(Pso, FindsInteriorOptimumOfConvexObjective) {
+  for (BoundHandling b : kBounds) {
+    for (ConstraintHandling c : kConstraints) {
+      PsoOptions o = base_options(b, c);
+      o.iterations = 200;
+      // Convex in (t_f, t_u/t_f, t_a/t_a_hi); minimum at t_f = 7, t_u = 3.5, t_a = 0.3 t_a_hi.
+      Objective obj = unconstrained([o](const Vector3d& x) {
+        const double a = x[0] - 7.0, r = x[1] / x[0] - 0.5, q = x[2] / t_a_hi(o, x[0], x[1]) - 0.3;
+        return a * a + r * r + q * q;
+      });
+      const PsoResult r = tetraj::pso_minimize(obj, o);
+      SCOPED_TRACE(label(b, c));
+      EXPECT_NEAR(r.x[0], 7.0, 1e-6);
+      EXPECT_NEAR(r.x[1], 3.5, 1e-5);
+      EXPECT_NEAR(r.x[2], 0.3 * t_a_hi(o, 7.0, 3.5), 1e-5);
+      EXPECT_LT(r.fitness, 1e-11);
+      EXPECT_TRUE(r.feasible);
+      EXPECT_EQ(r.penalty, 0.0);
+      EXPECT_EQ(r.history.size(), 201u);
+      EXPECT_EQ(r.history_x.rows(), 201);
+      EXPECT_EQ(r.evaluations, 50 * 201);
+      EXPECT_EQ(r.history.back(), r.fitness);
+      // Without constraints both modes keep the best ever seen: the history cannot go up.
+      for (std::size_t j = 1; j < r.history.size(); ++j) EXPECT_LE(r.history[j], r.history[j - 1]);
+    }
+  }
+}
+
+// ---- (2) a constrained optimum on a known boundary ----
+// minimise t_f + (alpha2 - t_u/t_f) + (t_a/t_a_hi - 0.5)^2 subject to h = c/t_f - 1 <= 0:
+// optimum t_f = c (the constraint is active), t_u = alpha2 t_f (a box bound), t_a = 0.5 t_a_hi.
+Objective boundary_objective(const PsoOptions& o, double c) {
+  Objective obj;
+  obj.num_constraints = 1;
+  obj.evaluate = [o, c](const Vector3d& x, int, ObjectiveValue& out) {
+    const double q = x[2] / t_a_hi(o, x[0], x[1]) - 0.5;
+    out.J = x[0] + (o.alpha2 - x[1] / x[0]) + q * q;
+    out.p.resize(1);
+    out.p[0] = std::max(0.0, c / x[0] - 1.0);
+    out.violation = out.p[0] / 1.0;  // the limit of h is 1
+  };
+  return obj;
+}
+
+TEST(Pso, FeasibilityFirstFindsActiveConstraintBoundary) {
+  const double c = 5.0;
+  for (BoundHandling b : kBounds) {
+    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first);
+    o.iterations = 200;
+    const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+    SCOPED_TRACE(tetraj::to_string(b));
+    EXPECT_TRUE(r.feasible);
+    EXPECT_EQ(r.violation, 0.0);
+    EXPECT_GE(r.x[0], c);  // Deb's rules never prefer an infeasible point once a feasible one exists
+    EXPECT_NEAR(r.x[0], c, 1e-6);
+    EXPECT_NEAR(r.x[1] / r.x[0], o.alpha2, 1e-6);
+    EXPECT_NEAR(r.x[2] / t_a_hi(o, r.x[0], r.x[1]), 0.5, 1e-3);
+  }
+}
+
+TEST(Pso, PaperPenaltyFindsActiveConstraintWhenSigmaIsExact) {
+  // With one constraint W = 1 whenever a particle violates it, so F = t_f + sigma (c/t_f - 1) + ...
+  // for t_f < c: F decreases up to t_f = c when sigma > c (an exact penalty).
+  const double c = 5.0;
+  for (BoundHandling b : kBounds) {
+    PsoOptions o = base_options(b, ConstraintHandling::paper);
+    o.iterations = 200;
+    o.sigma = 20.0;
+    const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+    SCOPED_TRACE(tetraj::to_string(b));
+    EXPECT_NEAR(r.x[0], c, 1e-4);
+    EXPECT_NEAR(r.x[1] / r.x[0], o.alpha2, 1e-6);
+    EXPECT_LT(r.violation, 1e-4);
+    EXPECT_NEAR(r.fitness, c + r.penalty + std::pow(r.x[2] / t_a_hi(o, r.x[0], r.x[1]) - 0.5, 2) +
+                               (o.alpha2 - r.x[1] / r.x[0]) + (r.x[0] - c),
+                1e-12);
+  }
+}
+
+TEST(Pso, PaperPenaltyWithSmallSigmaSettlesInsideTheViolatedRegion) {
+  // The same problem with the Table III sigma = 1 < c: the minimum of t_f + (c/t_f - 1) is at
+  // t_f = sqrt(sigma c), infeasible. This pins down the eq. (11) weighting (W = 1, P = sigma p).
+  const double c = 5.0;
+  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
+  o.iterations = 200;
+  ASSERT_EQ(o.sigma, 1.0);
+  const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+  EXPECT_NEAR(r.x[0], std::sqrt(c), 1e-4);
+  EXPECT_FALSE(r.feasible);
+  EXPECT_NEAR(r.penalty, c / r.x[0] - 1.0, 1e-12);
+}
+
+// ---- (3) determinism across thread counts ----
+struct Recorder {
+  std::atomic<bool> worker_seen[8];
+  Recorder() {
+    for (auto& w : worker_seen) w = false;
+  }
+};
+
+Objective rugged_objective(Recorder* rec) {
+  Objective obj;
+  obj.num_constraints = 2;
+  obj.evaluate = [rec](const Vector3d& x, int worker, ObjectiveValue& out) {
+    if (rec) rec->worker_seen[worker] = true;
+    out.J = std::sin(3.0 * x[0]) + x[1] * x[1] / x[0] + std::cos(17.0 * x[2]) + 0.05 * x[0];
+    out.p.resize(2);
+    out.p[0] = std::max(0.0, 2.0 - x[0]);
+    out.p[1] = std::max(0.0, x[2] - 0.3);
+    out.violation = out.p[0] / 2.0 + out.p[1] / 0.3;
+  };
+  return obj;
+}
+
+TEST(Pso, SameSeedIsBitIdenticalForAnyThreadCount) {
+  for (BoundHandling b : kBounds) {
+    for (ConstraintHandling c : kConstraints) {
+      SCOPED_TRACE(label(b, c));
+      PsoOptions o = base_options(b, c, 1);
+      o.swarm_size = 37;  // not a multiple of the thread counts
+      o.iterations = 40;
+      o.seed = 12345;
+      Recorder rec1;
+      const PsoResult r1 = tetraj::pso_minimize(rugged_objective(&rec1), o);
+      EXPECT_EQ(r1.threads, 1);
+      for (int threads : {2, 4}) {
+        o.threads = threads;
+        Recorder rec;
+        const PsoResult r = tetraj::pso_minimize(rugged_objective(&rec), o);
+        EXPECT_EQ(r.threads, threads);
+        for (int w = 0; w < threads; ++w) EXPECT_TRUE(rec.worker_seen[w]) << "worker " << w << " idle";
+        for (int w = threads; w < 8; ++w) EXPECT_FALSE(rec.worker_seen[w]) << "worker index " << w;
+        // Exact comparisons on purpose: the result must not depend on the schedule at all.
+        EXPECT_EQ(r.x, r1.x);
+        EXPECT_EQ(r.J, r1.J);
+        EXPECT_EQ(r.fitness, r1.fitness);
+        EXPECT_EQ(r.penalty, r1.penalty);
+        EXPECT_EQ(r.violation, r1.violation);
+        EXPECT_EQ(r.history, r1.history);
+        EXPECT_EQ(r.history_violation, r1.history_violation);
+        EXPECT_TRUE(r.history_x == r1.history_x);
+        EXPECT_EQ(r.evaluations, r1.evaluations);
+      }
+      o.seed = 12346;
+      const PsoResult other = tetraj::pso_minimize(rugged_objective(nullptr), o);
+      EXPECT_NE(other.history[0], r1.history[0]);
+      EXPECT_FALSE(other.history_x == r1.history_x);
+    }
+  }
+}
+
+TEST(Pso, ThreadsZeroAndMoreThreadsThanParticles) {
+  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 0);
+  o.iterations = 5;
+  const PsoResult r0 = tetraj::pso_minimize(rugged_objective(nullptr), o);
+  EXPECT_GE(r0.threads, 1);
+  EXPECT_EQ(r0.threads, tetraj::pso_worker_count(o));
+  o.swarm_size = 3;
+  o.threads = 8;
+  EXPECT_EQ(tetraj::pso_worker_count(o), 3);
+  Recorder rec;
+  const PsoResult r = tetraj::pso_minimize(rugged_objective(&rec), o);
+  EXPECT_EQ(r.threads, 3);
+  EXPECT_FALSE(rec.worker_seen[3]);
+  o.threads = 1;
+  EXPECT_EQ(tetraj::pso_minimize(rugged_objective(nullptr), o).history, r.history);
+}
+
+// ---- (4) every bound mode keeps every evaluated x inside the closed box ----
+TEST(Pso, EveryBoundModeKeepsEvaluatedPointsInTheClosedBox) {
+  for (BoundHandling b : kBounds) {
+    for (bool aggressive : {true, false}) {
+      for (double direction : {+1.0, -1.0}) {
+        SCOPED_TRACE(std::string(tetraj::to_string(b)) + (direction > 0 ? " min" : " max") +
+                     (aggressive ? " aggressive" : " Table III"));
+        PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
+        if (aggressive) {
+          // Divergent coefficients: particles keep overshooting the bounds by large amounts.
+          o.iterations = 60;
+          o.inertia = 0.95;
+          o.c1 = 2.0;
+          o.c2 = 2.5;
+          o.pseudo_time = 1.0;
+        }
+        const int workers = tetraj::pso_worker_count(o);
+        std::vector<std::vector<Vector3d>> seen(workers);  // one list per worker: no locking needed
+        Objective obj;
+        obj.evaluate = [&](const Vector3d& x, int worker, ObjectiveValue& out) {
+          seen.at(worker).push_back(x);
+          // Linear in box fractions: the optimum is a corner (all-lower or all-upper bounds).
+          out.J = direction * (x[0] + 10.0 * x[1] / x[0] + 10.0 * x[2] / t_a_hi(o, x[0], x[1]));
+          out.p.resize(0);
+          out.violation = 0.0;
+        };
+        const PsoResult r = tetraj::pso_minimize(obj, o);
+        std::size_t count = 0;
+        int outside = 0;
+        for (const auto& list : seen) {
+          count += list.size();
+          for (const Vector3d& x : list) outside += in_box(o, x) ? 0 : 1;
+        }
+        EXPECT_EQ(count, static_cast<std::size_t>(r.evaluations));
+        EXPECT_EQ(outside, 0);
+        if (!aggressive) {
+          // With the paper's coefficients the search also reaches the corner.
+          const Vector3d u = fraction_of(o, r.x);
+          const double target = direction > 0 ? 0.0 : 1.0;
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(u[d], target, 1e-4) << "coordinate " << d;
+        }
+      }
+    }
+  }
+}
+
+TEST(Pso, InitialSwarmIsUniformInBoxFractionsAndSharedByAllBoundModes) {
+  std::vector<double> first_fitness;
+  for (BoundHandling b : kBounds) {
+    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
+    o.swarm_size = 4000;
+    o.iterations = 0;
+    std::mutex mutex;
+    std::vector<Vector3d> seen;
+    Objective obj;
+    obj.evaluate = [&](const Vector3d& x, int, ObjectiveValue& out) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        seen.push_back(x);
+      }
+      out.J = x[0] + x[1] + x[2];
+      out.p.resize(0);
+      out.violation = 0.0;
+    };
+    const PsoResult r = tetraj::pso_minimize(obj, o);
+    SCOPED_TRACE(tetraj::to_string(b));
+    ASSERT_EQ(seen.size(), 4000u);
+    EXPECT_EQ(r.history.size(), 1u);
+    first_fitness.push_back(r.history[0]);
+    Vector3d mean = Vector3d::Zero(), lo = Vector3d::Constant(2.0), hi = Vector3d::Constant(-1.0);
+    for (const Vector3d& x : seen) {
+      EXPECT_TRUE(in_box(o, x));
+      const Vector3d u = fraction_of(o, x);
+      mean += u / 4000.0;
+      lo = lo.cwiseMin(u);
+      hi = hi.cwiseMax(u);
+    }
+    for (int d = 0; d < 3; ++d) {
+      // The standard error of the mean of U(0,1) with 4000 samples is 0.0046.
+      EXPECT_NEAR(mean[d], 0.5, 0.02) << d;
+      EXPECT_LT(lo[d], 0.01) << d;
+      EXPECT_GT(hi[d], 0.99) << d;
+    }
+  }
+  EXPECT_EQ(first_fitness[0], first_fitness[1]);
+  EXPECT_EQ(first_fitness[0], first_fitness[2]);
+}
+
+// ---- (5) an infeasible problem ----
+TEST(Pso, InfeasibleProblemIsReportedWithItsViolation) {
+  for (ConstraintHandling c : kConstraints) {
+    SCOPED_TRACE(tetraj::to_string(c));
+    PsoOptions o = base_options(BoundHandling::clamp, c);
+    o.iterations = 50;
+    o.sigma = 2.0;
+    Objective obj;
+    obj.num_constraints = 2;
+    obj.evaluate = [](const Vector3d& x, int, ObjectiveValue& out) {
+      out.J = -x[0];  // pulls towards t_max, while the violation pulls towards t_min
+      out.p.resize(2);
+      out.p[0] = 1.0 + x[0];  // can never be met
+      out.p[1] = 3.0;         // a constant violation in other units
+      out.violation = out.p[0] / 1.0 + out.p[1] / 3.0;
+    };
+    const PsoResult r = tetraj::pso_minimize(obj, o);
+    EXPECT_FALSE(r.feasible);
+    EXPECT_GT(r.violation, 0.0);
+    EXPECT_GT(r.penalty, 0.0);
+    EXPECT_EQ(r.fitness, r.J + r.penalty);
+    EXPECT_EQ(r.history_violation.back(), r.violation);
+    if (c == ConstraintHandling::feasibility_first) {
+      // Infeasible particles compare by violation only, whose minimum is at t_min.
+      EXPECT_NEAR(r.x[0], o.t_min, 1e-6);
+      // Single-particle eq. (11): sigma sum p^2 / sum p.
+      const double p0 = 1.0 + r.x[0];
+      EXPECT_NEAR(r.penalty, 2.0 * (p0 * p0 + 9.0) / (p0 + 3.0), 1e-12);
+    }
+  }
+}
+
+TEST(Pso, PaperWeightsAreNormalisedOverTheSwarm) {
+  // Constant violations p = (1, 3) everywhere: W = (1/4, 3/4), P = sigma (1/4 + 9/4) = 2.5 sigma.
+  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
+  o.iterations = 3;
+  o.sigma = 2.0;
+  Objective obj;
+  obj.num_constraints = 2;
+  obj.evaluate = [](const Vector3d& x, int, ObjectiveValue& out) {
+    out.J = x[0];
+    out.p.resize(2);
+    out.p << 1.0, 3.0;
+    out.violation = 2.0;
+  };
+  const PsoResult r = tetraj::pso_minimize(obj, o);
+  EXPECT_NEAR(r.penalty, 5.0, 1e-12);
+  EXPECT_NEAR(r.fitness, r.x[0] + 5.0, 1e-12);
+}
+
+TEST(Pso, PaperModeScoresTheGlobalBestWithTheCurrentSwarmWeights) {
+  // threads = 1 evaluates particles in index order, so the recorded calls split into iterations.
+  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper, 1);
+  o.swarm_size = 20;
+  o.iterations = 15;
+  o.sigma = 3.0;
+  struct Call {
+    Vector3d x;
+    double J;
+    tetraj::VectorX p;
+  };
+  std::vector<Call> calls;
+  auto f = [](const Vector3d& x, ObjectiveValue& out) {
+    out.J = x[0] + 0.3 * x[1];
+    out.p.resize(2);
+    out.p[0] = std::max(0.0, 4.0 - x[0]);          // pulls t_f up
+    out.p[1] = 10.0 * std::max(0.0, x[1] - 2.0);   // pulls t_u down
+    out.violation = out.p[0] / 4.0 + out.p[1] / 20.0;
+  };
+  Objective obj;
+  obj.num_constraints = 2;
+  obj.evaluate = [&](const Vector3d& x, int, ObjectiveValue& out) {
+    f(x, out);
+    calls.push_back({x, out.J, out.p});
+  };
+  const PsoResult r = tetraj::pso_minimize(obj, o);
+  ASSERT_EQ(calls.size(), static_cast<std::size_t>(o.swarm_size * (o.iterations + 1)));
+  int weight_changes = 0;
+  Eigen::Vector2d previous_W(-1.0, -1.0);
+  for (int j = 0; j <= o.iterations; ++j) {
+    // eq. (11) weights of iteration j, computed here from the recorded swarm.
+    Eigen::Vector2d W = Eigen::Vector2d::Zero();
+    for (int i = 0; i < o.swarm_size; ++i) W += calls[j * o.swarm_size + i].p;
+    if (W.sum() > 0.0) W /= W.sum();
+    if ((W - previous_W).norm() > 1e-9) ++weight_changes;
+    previous_W = W;
+    auto F = [&](const Vector3d& x) {
+      ObjectiveValue v;
+      f(x, v);
+      return v.J + o.sigma * (W[0] * v.p[0] + W[1] * v.p[1]);
+    };
+    SCOPED_TRACE(j);
+    // The reported best fitness is the best's F under THIS iteration's W...
+    EXPECT_NEAR(r.history[j], F(r.history_x.row(j).transpose()), 1e-12);
+    // ...and no particle of this iteration is better under that W.
+    for (int i = 0; i < o.swarm_size; ++i) EXPECT_LE(r.history[j], F(calls[j * o.swarm_size + i].x) + 1e-12);
+  }
+  EXPECT_GT(weight_changes, 3);  // otherwise the test would not exercise the re-scoring
+  EXPECT_NEAR(r.penalty, r.history.back() - r.J, 1e-12);
+}
+
+TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
+  // Iteration 1 from zero velocity with pbest = x: u1 - u0 = p_t c2 r2 (g - u0), r2 per dimension.
+  // In fraction mode u is linear in the stored state, so r2 can be read back from the positions.
+  PsoOptions o = base_options(BoundHandling::fraction, ConstraintHandling::feasibility_first, 1);
+  o.swarm_size = 30;
+  o.iterations = 1;
+  o.inertia = 5.0;  // would show up if the initial velocity were not zero
+  std::vector<Vector3d> xs;
+  Objective obj = unconstrained([](const Vector3d& x) { return std::abs(x[0] - 9.0) + x[1] + x[2]; });
+  auto evaluate = obj.evaluate;
+  obj.evaluate = [&](const Vector3d& x, int w, ObjectiveValue& out) {
+    xs.push_back(x);
+    evaluate(x, w, out);
+  };
+  tetraj::pso_minimize(obj, o);
+  ASSERT_EQ(xs.size(), 60u);
+  auto J = [](const Vector3d& x) { return std::abs(x[0] - 9.0) + x[1] + x[2]; };
+  int g = 0;
+  for (int i = 1; i < 30; ++i) {
+    if (J(xs[i]) < J(xs[g])) g = i;
+  }
+  const Vector3d ug = fraction_of(o, xs[g]);
+  int distinct = 0;
+  for (int i = 0; i < 30; ++i) {
+    if (i == g) continue;
+    const Vector3d u0 = fraction_of(o, xs[i]), u1 = fraction_of(o, xs[30 + i]);
+    Vector3d r2;
+    for (int d = 0; d < 3; ++d) {
+      r2[d] = (u1[d] - u0[d]) / (o.pseudo_time * o.c2 * (ug[d] - u0[d]));
+      EXPECT_GT(r2[d], 0.0) << i << " " << d;
+      EXPECT_LT(r2[d], 1.0) << i << " " << d;
+    }
+    if (std::abs(r2[0] - r2[1]) > 1e-6 && std::abs(r2[1] - r2[2]) > 1e-6) ++distinct;
+  }
+  EXPECT_GT(distinct, 25);  // one r2 per dimension, not one per particle
+}
+
+// ---- (6) bad options and a bad objective ----
+template <class F>
+void expect_invalid(F&& f, const std::string& needle) {
+  try {
+    f();
+    ADD_FAILURE() << "no exception; expected one naming " << needle;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+  }
+}
+
+TEST(Pso, BadOptionsThrowNamingTheField) {
+  int calls = 0;
+  Objective obj;
+  obj.evaluate = [&calls](const Vector3d&, int, ObjectiveValue& out) {
+    ++calls;
+    out.J = 0.0;
+  };
+  struct Case {
+    const char* field;
+    std::function<void(PsoOptions&)> set;
+  };
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  const std::vector<Case> cases = {
+      {"swarm_size", [](PsoOptions& o) { o.swarm_size = 0; }},
+      {"iterations", [](PsoOptions& o) { o.iterations = -1; }},
+      {"inertia", [nan](PsoOptions& o) { o.inertia = nan; }},
+      {"c1", [inf](PsoOptions& o) { o.c1 = inf; }},
+      {"c2", [nan](PsoOptions& o) { o.c2 = nan; }},
+      {"pseudo_time", [](PsoOptions& o) { o.pseudo_time = 0.0; }},
+      {"t_min", [](PsoOptions& o) { o.t_min = 0.0; }},
+      {"t_max", [](PsoOptions& o) { o.t_max = o.t_min; }},
+      {"t_max", [inf](PsoOptions& o) { o.t_max = inf; }},
+      {"alpha1", [](PsoOptions& o) { o.alpha1 = 0.0; }},
+      {"alpha2", [](PsoOptions& o) { o.alpha2 = o.alpha1; }},
+      {"alpha2", [](PsoOptions& o) { o.alpha2 = 1.0; }},
+      {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = 1.0; }},
+      {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = -0.1; }},
+      {"sigma", [](PsoOptions& o) { o.sigma = -1.0; }},
+      {"threads", [](PsoOptions& o) { o.threads = -1; }},
+      {"bounds", [](PsoOptions& o) { o.bounds = static_cast<BoundHandling>(7); }},
+      {"constraints", [](PsoOptions& o) { o.constraints = static_cast<ConstraintHandling>(7); }},
+  };
+  for (const Case& c : cases) {
+    PsoOptions o;
+    c.set(o);
+    SCOPED_TRACE(c.field);
+    expect_invalid([&] { tetraj::pso_minimize(obj, o); }, std::string("PsoOptions.") + c.field);
+    expect_invalid([&] { tetraj::validate(o); }, std::string("PsoOptions.") + c.field);
+  }
+  EXPECT_EQ(calls, 0);  // validation happens before any evaluation
+
+  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate");
+  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction");
+  expect_invalid([] { tetraj::constraint_handling_from_string("deb"); }, "paper, feasibility_first");
+  EXPECT_EQ(tetraj::bound_handling_from_string("reflect"), BoundHandling::reflect);
+  EXPECT_EQ(tetraj::constraint_handling_from_string("paper"), ConstraintHandling::paper);
+  for (BoundHandling b : kBounds) EXPECT_EQ(tetraj::bound_handling_from_string(tetraj::to_string(b)), b);
+  for (ConstraintHandling c : kConstraints) {
+    EXPECT_EQ(tetraj::constraint_handling_from_string(tetraj::to_string(c)), c);
+  }
+}
+
+TEST(Pso, MalformedObjectiveValuesAreRejected) {
+  PsoOptions o;
+  o.iterations = 2;
+  Objective wrong_size;
+  wrong_size.num_constraints = 2;
+  wrong_size.evaluate = [](const Vector3d&, int, ObjectiveValue& out) {
+    out.J = 0.0;
+    out.p = tetraj::VectorX::Zero(1);
+  };
+  expect_invalid([&] { tetraj::pso_minimize(wrong_size, o); }, "num_constraints = 2");
+
+  Objective nan_cost = unconstrained([](const Vector3d& x) { return x[0] > 10.0 ? std::nan("") : x[0]; });
+  EXPECT_THROW(tetraj::pso_minimize(nan_cost, o), tetraj::Error);
+}
+
+// ---- (7) exceptions from the objective and the callback; early stop ----
+struct ObjectiveFailure : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+TEST(Pso, ObjectiveExceptionPropagatesUnchangedFromAnyThread) {
+  for (int threads : {1, 2, 4}) {
+    SCOPED_TRACE(threads);
+    PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, threads);
+    o.iterations = 10;
+    std::atomic<bool> armed{false};
+    Objective obj;
+    obj.evaluate = [&armed](const Vector3d& x, int, ObjectiveValue& out) {
+      // Several particles fail; the report must be the lowest-index one for every thread count.
+      if (armed && x[0] > 5.0) throw ObjectiveFailure("failed at t_f = " + std::to_string(x[0]));
+      out.J = std::abs(x[0] - 8.0);
+      out.p.resize(0);
+      out.violation = 0.0;
+    };
+    // Fails in the initial swarm (evaluated on every worker).
+    armed = true;
+    std::string first_message;
+    try {
+      tetraj::pso_minimize(obj, o);
+      ADD_FAILURE() << "no exception";
+    } catch (const ObjectiveFailure& e) {
+      first_message = e.what();
+    }
+    static std::string reference;
+    if (threads == 1) reference = first_message;
+    EXPECT_EQ(first_message, reference);
+
+    // Fails in a later iteration, armed from the progress callback.
+    armed = false;
+    int last_iteration = -1;
+    auto progress = [&](int j, int, double) {
+      last_iteration = j;
+      if (j == 3) armed = true;
+      return true;
+    };
+    EXPECT_THROW(tetraj::pso_minimize(obj, o, progress), ObjectiveFailure);
+    EXPECT_EQ(last_iteration, 3);
+
+    // An exception from the callback itself.
+    armed = false;
+    auto throwing_progress = [](int j, int, double) -> bool {
+      if (j == 2) throw std::out_of_range("stop");
+      return true;
+    };
+    EXPECT_THROW(tetraj::pso_minimize(obj, o, throwing_progress), std::out_of_range);
+  }
+}
+
+TEST(Pso, ProgressRunsOnCallingThreadAndCanStopEarly) {
+  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 4);
+  o.iterations = 20;
+  const std::thread::id caller = std::this_thread::get_id();
+  std::vector<int> iterations;
+  std::vector<double> reported;
+  auto progress = [&](int j, int n, double best) {
+    EXPECT_EQ(std::this_thread::get_id(), caller);
+    EXPECT_EQ(n, 20);
+    iterations.push_back(j);
+    reported.push_back(best);
+    return j < 3;
+  };
+  const PsoResult r = tetraj::pso_minimize(rugged_objective(nullptr), o, progress);
+  EXPECT_EQ(iterations, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(r.history.size(), 4u);
+  EXPECT_EQ(r.history_violation.size(), 4u);
+  EXPECT_EQ(r.history_x.rows(), 4);
+  EXPECT_EQ(r.evaluations, 4 * o.swarm_size);
+  EXPECT_EQ(reported, r.history);
+  EXPECT_EQ(r.fitness, r.history.back());
+  EXPECT_TRUE(r.x == r.history_x.row(3).transpose());
+
+  // Stopping after the initial swarm.
+  const PsoResult r0 =
+      tetraj::pso_minimize(rugged_objective(nullptr), o, [](int, int, double) { return false; });
+  EXPECT_EQ(r0.history.size(), 1u);
+  EXPECT_EQ(r0.history_x.rows(), 1);
+  EXPECT_EQ(r0.evaluations, o.swarm_size);
+
+  // The stopped run is a prefix of the full run with the same seed.
+  const PsoResult full = tetraj::pso_minimize(rugged_objective(nullptr), o);
+  ASSERT_EQ(full.history.size(), 21u);
+  for (int j = 0; j < 4; ++j) EXPECT_EQ(full.history[j], r.history[j]);
+}
+
+// ---- optimize(): the PSO on the paper's Problem ----
+TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
+  tetraj::ProblemOptions po;
+  po.samples = 200;
+  const tetraj::Problem problem = tetraj::example::paper_problem(po);
+  PsoOptions o;
+  o.swarm_size = 12;
+  o.iterations = 8;
+  o.seed = 7;
+  o.threads = 1;
+  int calls = 0;
+  const tetraj::PlanResult r1 = tetraj::optimize(problem, o, [&](int, int, double) { return ++calls > 0; });
+  EXPECT_EQ(calls, 9);
+  EXPECT_TRUE(in_box(o, r1.pso.x));
+  EXPECT_EQ(r1.pso.evaluations, 12 * 9);
+  // `best` is the structured evaluation the swarm saw at its best x.
+  EXPECT_EQ(r1.best.mode, tetraj::Mode::structured);
+  EXPECT_EQ(r1.best.t_f, r1.pso.x[0]);
+  EXPECT_EQ(r1.best.t_u, r1.pso.x[1]);
+  EXPECT_EQ(r1.best.t_a, r1.pso.x[2]);
+  EXPECT_EQ(r1.best.J, r1.pso.J);
+  EXPECT_EQ(r1.best.violation, r1.pso.violation);
+  EXPECT_EQ(r1.best.feasible, r1.pso.feasible);
+  // The verification is a direct evaluation at the same x on a 10x denser grid.
+  EXPECT_EQ(r1.verification.mode, tetraj::Mode::direct);
+  EXPECT_EQ(r1.verification.t_f, r1.pso.x[0]);
+  EXPECT_GE(r1.verification.samples, 10 * po.samples);
+  EXPECT_NEAR(r1.verification.J, r1.best.J, 1e-3 * std::abs(r1.best.J));
+
+  o.threads = 2;
+  const tetraj::PlanResult r2 = tetraj::optimize(problem, o);
+  EXPECT_EQ(r2.pso.threads, 2);
+  EXPECT_EQ(r2.pso.x, r1.pso.x);
+  EXPECT_EQ(r2.pso.history, r1.pso.history);
+
+  o.t_a_margin = 0.0;  // fine for a generic objective, but t_b = 0 is not a valid profile
+  expect_invalid([&] { tetraj::optimize(problem, o); }, "t_a_margin");
+  o.t_a_margin = 1e-3;
+  o.alpha2 = 1.5;
+  expect_invalid([&] { tetraj::optimize(problem, o); }, "PsoOptions.alpha2");
+}
+
+}  // namespace
