@@ -30,7 +30,7 @@ def main() -> int:
 
     # The reference evaluation (IK + RNEA at every sample) on a 10x denser grid.
     ver = problem.verify(10.498, 8.394, 0.568)
-    print(f"direct-mode check ({ver.samples} samples): J = {ver.J:.4f}, max ratio {ver.max_ratio:.4f}")
+    print(f"direct-mode check ({ver.samples} samples): J = {ver.J:.4f}, max ratio {ver.max_ratio():.4f}")
 
     # The trajectory at 1 kHz: samples x joints arrays.
     traj = problem.sample(10.498, 8.394, 0.568, dt=1e-3)

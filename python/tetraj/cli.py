@@ -48,13 +48,20 @@ def _fmt(x: float, width: int = 10, digits: int = 4) -> str:
     return f"{x:>{width}.{digits}f}"
 
 
+def _ratio(r: float) -> str:
+    """A ratio to its limit, with enough digits to show a violation that rounds to 1.0000."""
+    if r > 1.0 and round(r, 4) <= 1.0:
+        return f"{r:.8f}"
+    return f"{r:.4f}"
+
+
 def _where(b: Any) -> str:
     return f"t = {b.t:.4f} s, s = {b.s:.4f} m, segment {b.segment + 1}"
 
 
 def _binding_line(ev: Evaluation) -> str:
     b = ev.binding
-    return f"{b.label}: {b.ratio:.4f} of its limit ({_where(b)})"
+    return f"{b.label}: {_ratio(b.ratio)} of its limit ({_where(b)})"
 
 
 def _infeasible_line(what: str, ev: Evaluation) -> str:
@@ -62,7 +69,7 @@ def _infeasible_line(what: str, ev: Evaluation) -> str:
     worst = bad[0] if bad else ev.binding
     more = f"; {len(bad) - 1} more constraint(s) violated" if len(bad) > 1 else ""
     return (
-        f"INFEASIBLE: {what}: worst constraint {worst.label} reaches {worst.ratio:.4f} x its limit "
+        f"INFEASIBLE: {what}: worst constraint {worst.label} reaches {_ratio(worst.ratio)} x its limit "
         f"({_where(worst)}){more}"
     )
 

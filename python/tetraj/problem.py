@@ -21,6 +21,7 @@ import numpy as np
 
 from . import _core
 from .config import (
+    SCHEMA,
     apply_overrides,
     build_path,
     build_problem_options,
@@ -113,7 +114,7 @@ class Binding:
         return cls(name, int(b.joint), float(b.ratio), float(b.t), float(b.s), int(b.segment))
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Evaluation:
     """Cost and constraint statistics of one timing x = [t_f, t_u, t_a].
 
@@ -211,7 +212,14 @@ class Evaluation:
         """The timing [t_f, t_u, t_a] [s]."""
         return np.array([self.t_f, self.t_u, self.t_a])
 
-    @property
+    def __repr__(self) -> str:
+        b = self.binding
+        return (
+            f"Evaluation(x=[{self.t_f:.6g}, {self.t_u:.6g}, {self.t_a:.6g}], J={self.J:.6g}, "
+            f"penalty={self.penalty:.6g}, feasible={self.feasible}, binding={b.label!r} at {b.ratio:.7g}, "
+            f"mode={self.mode!r}, samples={self.samples})"
+        )
+
     def max_ratio(self) -> float:
         """Largest max |value| / limit over all quantities and joints (<= 1 when feasible)."""
         return self.binding.ratio
@@ -245,7 +253,7 @@ class Evaluation:
             fitness=self.fitness,
             violation=self.violation,
             feasible=self.feasible,
-            max_ratio=self.max_ratio,
+            max_ratio=self.max_ratio(),
             mode=self.mode,
             samples=self.samples,
         )
@@ -324,7 +332,7 @@ class Trajectory:
         return int(self.q.shape[1])
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Result:
     """Outcome of one PSO run (:meth:`Problem.optimize`).
 
@@ -378,6 +386,12 @@ class Result:
     threads: int
     evaluations: int
     wall_time: float = field(default=math.nan)
+
+    def __repr__(self) -> str:
+        return (
+            f"Result(x=[{self.t_f:.6g}, {self.t_u:.6g}, {self.t_a:.6g}], fitness={self.fitness:.6g}, "
+            f"feasible={self.feasible}, seed={self.seed}, verification={self.verification!r})"
+        )
 
     def to_dict(self, history: bool = True) -> dict:
         """JSON-ready dict; ``history=False`` leaves out the per-iteration arrays."""
@@ -593,14 +607,21 @@ class Problem:
             ``progress(iteration, iterations, best_fitness)`` after every iteration, on the calling
             thread; returning ``False`` stops the run early.
         **pso_overrides
-            Any other ``[pso]`` key, e.g. ``swarm_size=20``.
+            Any other ``[pso]`` key, e.g. ``swarm_size=20``; also ``sigma``, the penalty factor of
+            eq. (11) used by the swarm (default ``cost.sigma``, which the evaluations always use).
 
         Returns
         -------
         Result
         """
+        sigma = pso_overrides.pop("sigma", None)
+        sigma = (
+            self._config["cost"]["sigma"]
+            if sigma is None
+            else SCHEMA["cost"]["sigma"].convert(sigma, "sigma", {})
+        )
         settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
-        options = build_pso_options(settings, sigma=self._config["cost"]["sigma"])
+        options = build_pso_options(settings, sigma=sigma)
         start = time.perf_counter()
         plan = _core.optimize(self._core, options, progress)
         wall = time.perf_counter() - start

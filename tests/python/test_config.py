@@ -536,6 +536,8 @@ def test_pso_keyword_overrides_are_validated(paper):
         paper.pso_settings(swarmsize=7)
     with pytest.raises(ConfigError, match=r"^pso\.iterations: expected an integer"):
         paper.optimize(iterations="ten")
+    with pytest.raises(ConfigError, match=r"^sigma: expected a non-negative number"):
+        paper.optimize(sigma=-1.0)
 
 
 # ---- package surface ---------------------------------------------------------------------------
