@@ -1,0 +1,196 @@
+// The paper example as a Problem: structured vs direct evaluation, the cost identities, the power
+// identity qd^T (tau - G - mu qd) = dT/dt along a sampled trajectory, and PathError when unreachable.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "tetraj/problem.hpp"
+
+namespace {
+
+using tetraj::Evaluation;
+using tetraj::Mode;
+using tetraj::Path;
+using tetraj::PathError;
+using tetraj::Problem;
+using tetraj::RobotModel;
+using tetraj::RobotSolver;
+using tetraj::RobotSpec;
+using tetraj::Vector3;
+using tetraj::VectorX;
+
+const double kPi = 3.14159265358979323846;
+const double kX[3] = {10.498, 8.394, 0.568};
+
+RobotSpec paper_spec() {
+  RobotSpec s;
+  const double alpha[6] = {0, -kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2};
+  const double a[6] = {0, 0.051, 0.295, 0.0973, 0, 0};
+  const double d[6] = {0, 0, 0, 0.3435, 0, 0};
+  const double m[6] = {1.5, 3.5, 1.5, 3.0, 2.5, 0.5};
+  const double tau[6] = {10, 65, 45, 25, 10, 5};
+  const double mu[6] = {10, 8, 6, 5, 2, 1};
+  for (int i = 0; i < 6; ++i) {
+    s.dh.push_back({alpha[i], a[i], d[i], 0.0});
+    tetraj::LinkInertia L;
+    L.mass = m[i];
+    s.links.push_back(L);
+    tetraj::JointLimits J;
+    J.qd_max = 1.0;
+    J.qdd_max = 1.5;
+    J.tau_max = tau[i];
+    J.viscous = mu[i];
+    s.joints.push_back(J);
+  }
+  return s;
+}
+
+std::shared_ptr<const tetraj::ConstantOrientation> down() {
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
+  return std::make_shared<tetraj::ConstantOrientation>(R);
+}
+
+Path paper_path(const Vector3& shift = Vector3::Zero()) {
+  std::vector<Vector3> c = {Vector3(0.2, -0.1, -0.05), Vector3(0.5, -0.1, -0.05), Vector3(0.5, 0.1, -0.05),
+                            Vector3(0.2, 0.1, -0.05)};
+  for (auto& v : c) v += shift;
+  return Path::rounded_polygon(c, 0.03, true, down());
+}
+
+VectorX paper_seed() {
+  VectorX q(6);
+  q << -23.5, -75.0, 70.6, 0.0, 4.4, -23.5;
+  return q * kPi / 180.0;
+}
+
+const Problem& paper_problem() {
+  static const Problem problem(RobotModel(paper_spec()), paper_path(), paper_seed());
+  return problem;
+}
+
+TEST(PaperProblem, StructuredAndDirectAgree) {
+  const Problem& pb = paper_problem();
+  const Evaluation s = pb.evaluate(kX[0], kX[1], kX[2], Mode::structured);
+  const Evaluation d = pb.evaluate(kX[0], kX[1], kX[2], Mode::direct);
+  EXPECT_NEAR(d.J_e, s.J_e, 1e-6 * s.J_e);
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const double floor = 1e-9 * pb.limits()[6 * i + j];  // joint 4 does not move on this path
+      EXPECT_NEAR(d.max_abs(i, j), s.max_abs(i, j), 1e-6 * s.max_abs(i, j) + floor) << i << "," << j;
+    }
+  }
+  EXPECT_EQ(d.feasible, s.feasible);
+}
+
+TEST(PaperProblem, CostAndConstraintIdentities) {
+  const Problem& pb = paper_problem();
+  const Evaluation e = pb.evaluate(kX[0], kX[1], kX[2], Mode::structured);
+  const double t_b = (kX[0] - kX[1] - 2 * kX[2]) / 4;
+  EXPECT_NEAR(e.t_b, t_b, 1e-15);
+  EXPECT_NEAR(e.sdd_max, pb.path_length() / ((kX[2] + t_b) * (kX[2] + 2 * t_b + kX[1])), 1e-14);
+  EXPECT_EQ(e.J_t, kX[0]);
+  EXPECT_NEAR(e.J, 1.0 * e.J_t + 2e-4 * e.J_e, 1e-12 * e.J);
+  EXPECT_NEAR(e.fitness, e.J + e.penalty, 1e-12 * e.fitness);
+  bool all_le = true;
+  double best = -1;
+  int bi = -1, bj = -1;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 6; ++j) {
+      const double lim = pb.limits()[6 * i + j];
+      EXPECT_NEAR(e.h[6 * i + j], e.max_abs(i, j) - lim, 1e-12 * lim);
+      EXPECT_NEAR(e.ratio(i, j), e.max_abs(i, j) / lim, 1e-14 * std::max(1.0, e.ratio(i, j)));
+      all_le = all_le && e.h[6 * i + j] <= 0;
+      if (e.ratio(i, j) > best) {
+        best = e.ratio(i, j);
+        bi = i;
+        bj = j;
+      }
+    }
+  }
+  EXPECT_EQ(e.feasible, all_le);
+  EXPECT_EQ(e.binding.quantity, bi);
+  EXPECT_EQ(e.binding.joint, bj);
+  if (e.feasible) EXPECT_EQ(e.penalty, 0.0);
+}
+
+TEST(PaperProblem, ObviouslyInfeasibleTiming) {
+  const Evaluation e = paper_problem().evaluate(2.0, 1.2, 0.2, Mode::structured);
+  EXPECT_FALSE(e.feasible);
+  EXPECT_GT(e.penalty, 0.0);
+  EXPECT_GT(e.binding.ratio, 1.0);
+}
+
+TEST(PaperProblem, QuadratureConverges) {
+  const Problem& pb = paper_problem();
+  const double a = pb.evaluate(kX[0], kX[1], kX[2], Mode::structured, 1000).J_e;
+  const double b = pb.evaluate(kX[0], kX[1], kX[2], Mode::structured, 8000).J_e;
+  EXPECT_NEAR(a, b, 1e-7 * b);
+}
+
+TEST(PaperProblem, PowerIdentityAlongSampledTrajectory) {
+  const Problem& pb = paper_problem();
+  const double dt = 1e-3;
+  const tetraj::Trajectory tr = pb.sample(kX[0], kX[1], kX[2], dt, Mode::direct);
+  RobotSolver solver(pb.robot());
+  const VectorX mu = pb.robot().viscous();
+  auto T = [&](int k) {
+    const VectorX q = tr.q.row(k).transpose(), qd = tr.qd.row(k).transpose();
+    return 0.5 * qd.dot(solver.mass_matrix(q) * qd);
+  };
+  int checked = 0;
+  double max_kinetic_power = 0.0;
+  const int K = static_cast<int>(tr.t.size());
+  for (int k = 2; k + 2 < K - 1; k += 301) {
+    if (tr.segment[k - 2] != tr.segment[k + 2]) continue;  // qdd jumps at segment boundaries
+    bool near_switch = false;
+    const tetraj::Profile prof(kX[0], kX[1], kX[2], pb.path_length());
+    for (double Ts : prof.switching_times()) near_switch = near_switch || std::abs(tr.t[k] - Ts) < 3 * dt;
+    if (near_switch) continue;
+    const VectorX q = tr.q.row(k).transpose(), qd = tr.qd.row(k).transpose(), tau = tr.tau.row(k).transpose();
+    const double lhs = qd.dot(tau - solver.gravity_torque(q) - mu.cwiseProduct(qd));
+    const double dT = (-T(k + 2) + 8 * T(k + 1) - 8 * T(k - 1) + T(k - 2)) / (12 * dt);
+    EXPECT_NEAR(lhs, dT, 1e-6) << "t=" << tr.t[k];
+    max_kinetic_power = std::max(max_kinetic_power, std::abs(dT));
+    ++checked;
+  }
+  EXPECT_GT(checked, 20);
+  EXPECT_GT(max_kinetic_power, 1e-3);
+}
+
+TEST(PaperProblem, DirectTrajectoryStaysOnThePath) {
+  const Problem& pb = paper_problem();
+  const tetraj::Trajectory tr = pb.sample(kX[0], kX[1], kX[2], 0.01, Mode::direct);
+  for (int k = 0; k < tr.t.size(); ++k) {
+    EXPECT_LT((tr.tool_position.row(k) - tr.path_position.row(k)).norm(), 1e-9) << k;
+    EXPECT_NEAR(tr.tool_speed[k], tr.sd[k], 1e-9) << k;
+  }
+}
+
+TEST(PaperProblem, UnreachablePathThrowsPathError) {
+  try {
+    Problem pb(RobotModel(paper_spec()), paper_path(Vector3(2.0, 0.0, 0.0)), paper_seed());
+    FAIL() << "no PathError";
+  } catch (const PathError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("s="), std::string::npos) << msg;
+    EXPECT_NE(msg.find("segment"), std::string::npos) << msg;
+    EXPECT_GE(e.s, 0.0);
+    EXPECT_GE(e.segment, 0);
+    EXPECT_LT(e.segment, 8);
+  }
+}
+
+TEST(PaperProblem, BadArgumentsThrow) {
+  EXPECT_THROW(Problem(RobotModel(paper_spec()), paper_path(), paper_seed().head(5)), std::invalid_argument);
+  tetraj::ProblemOptions o;
+  o.samples = 3;
+  EXPECT_THROW(Problem(RobotModel(paper_spec()), paper_path(), paper_seed(), o), std::invalid_argument);
+  EXPECT_THROW(paper_problem().evaluate(10.0, 8.0, 1.0, Mode::structured), std::invalid_argument);
+}
+
+}  // namespace
