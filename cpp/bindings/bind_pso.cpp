@@ -7,7 +7,7 @@ void bind_pso(py::module_& m) {
   py::class_<PsoOptions>(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.")
       .def(py::init([](int m_, int N, double w, double c1, double c2, double pt, double t_max, double t_min, double a1,
                        double a2, double margin, const std::string& bounds, const std::string& constraints,
-                       double sigma, std::uint64_t seed, int threads) {
+                       double sigma, std::uint64_t seed, int threads, double limit_margin) {
              PsoOptions o;
              o.swarm_size = m_;
              o.iterations = N;
@@ -25,13 +25,14 @@ void bind_pso(py::module_& m) {
              o.sigma = sigma;
              o.seed = seed;
              o.threads = threads;
+             o.limit_margin = limit_margin;
              return o;
            }),
            py::arg("swarm_size") = 50, py::arg("iterations") = 100, py::arg("inertia") = 0.7298, py::arg("c1") = 1.4962,
            py::arg("c2") = 1.4962, py::arg("pseudo_time") = 0.55, py::arg("t_max") = 20.0, py::arg("t_min") = 1e-3,
            py::arg("alpha1") = 0.1, py::arg("alpha2") = 0.8, py::arg("t_a_margin") = 1e-3, py::arg("bounds") = "clamp",
            py::arg("constraints") = "feasibility_first", py::arg("sigma") = 1.0, py::arg("seed") = 1,
-           py::arg("threads") = 0)
+           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5)
       .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
       .def_readwrite("iterations", &PsoOptions::iterations, "N")
       .def_readwrite("inertia", &PsoOptions::inertia, "w")
@@ -51,7 +52,9 @@ void bind_pso(py::module_& m) {
                     "\"feasibility_first\" | \"paper\"")
       .def_readwrite("sigma", &PsoOptions::sigma)
       .def_readwrite("seed", &PsoOptions::seed)
-      .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency");
+      .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency")
+      .def_readwrite("limit_margin", &PsoOptions::limit_margin,
+                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones");
 
   py::class_<PsoResult>(m, "PsoResult", "One PSO run; iteration 0 is the initial swarm.")
       .def_readonly("x", &PsoResult::x, "[t_f, t_u, t_a] [s]")
@@ -69,6 +72,7 @@ void bind_pso(py::module_& m) {
 
   py::class_<PlanResult>(m, "PlanResult", "PSO result, structured evaluation of the best x, dense direct verification.")
       .def_readonly("pso", &PlanResult::pso)
+      .def_readonly("feasible", &PlanResult::feasible, "pso.feasible and verification.feasible")
       .def_readonly("best", &PlanResult::best)
       .def_readonly("verification", &PlanResult::verification);
 

@@ -1,6 +1,7 @@
 /// @file plan.cpp
 /// optimize(): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
 #include <climits>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -28,6 +29,7 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   for (int w = 0; w < workers; ++w) workspaces.emplace_back(problem);
   std::vector<Evaluation> evaluations(static_cast<std::size_t>(workers));
 
+  const VectorX& limits = problem.limits();
   Objective objective;
   objective.num_constraints = static_cast<int>(problem.limits().size());
   objective.evaluate = [&](const Eigen::Vector3d& x, int worker, ObjectiveValue& out) {
@@ -35,11 +37,15 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
     problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[static_cast<std::size_t>(worker)], e);
     out.J = e.J;
     out.p.resize(e.h.size());  // no-op after the first call
+    double violation = 0.0;
     for (Eigen::Index k = 0; k < e.h.size(); ++k) {
-      // Written so that a NaN h stays NaN (std::max(0, NaN) would hide it): the PSO reports it.
-      out.p[k] = e.h[k] < 0.0 ? 0.0 : e.h[k];
+      // Against the tightened limit (1 - limit_margin) limit_k; written so that a NaN h stays NaN
+      // (std::max(0, NaN) would hide it): the PSO reports it.
+      const double h = e.h[k] + options.limit_margin * limits[k];
+      out.p[k] = h < 0.0 ? 0.0 : h;
+      if (h > 0.0) violation += h / limits[k];
     }
-    out.violation = e.violation;
+    out.violation = std::isnan(e.violation) ? e.violation : violation;
   };
 
   PlanResult result;
@@ -47,6 +53,7 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   const Eigen::Vector3d& x = result.pso.x;
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);
   result.verification = problem.evaluate(x[0], x[1], x[2], Mode::direct, 10 * samples);
+  result.feasible = result.pso.feasible && result.verification.feasible;
   return result;
 }
 

@@ -211,6 +211,9 @@ void validate(const PsoOptions& o) {
   if (!(finite(o.t_max) && o.t_max > o.t_min)) bad_option("t_max", o.t_max, "finite and > t_min [s]");
   if (!(o.alpha1 > 0.0 && o.alpha1 < 1.0)) bad_option("alpha1", o.alpha1, "0 < alpha1 < alpha2 < 1");
   if (!(o.alpha2 > o.alpha1 && o.alpha2 < 1.0)) bad_option("alpha2", o.alpha2, "0 < alpha1 < alpha2 < 1");
+  if (!(o.limit_margin >= 0.0 && o.limit_margin < 1.0)) {
+    bad_option("limit_margin", o.limit_margin, "0 <= limit_margin < 1");
+  }
   if (!(o.t_a_margin >= 0.0 && o.t_a_margin < 1.0)) {
     bad_option("t_a_margin", o.t_a_margin, "0 <= t_a_margin < 1");
   }

@@ -640,7 +640,7 @@ class Problem:
             J_t=best.J_t,
             J_e=best.J_e,
             violation=float(pso.violation),
-            feasible=bool(pso.feasible),
+            feasible=bool(plan.feasible),
             history=np.asarray(pso.history, dtype=float).copy(),
             history_violation=np.asarray(pso.history_violation, dtype=float).copy(),
             history_x=np.asarray(pso.history_x, dtype=float).copy(),

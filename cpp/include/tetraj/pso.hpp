@@ -83,6 +83,12 @@ struct PsoOptions {
   BoundHandling bounds = BoundHandling::clamp;
   ConstraintHandling constraints = ConstraintHandling::feasibility_first;
   double sigma = 1.0;             ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
+  /// optimize() only: the swarm plans against the limits scaled by (1 - limit_margin), 0 <= margin < 1.
+  /// Why: the optimum sits on an active limit, and the optimiser's grid resolves a peak between
+  /// samples only to ~1e-6 relative (1000 samples, parabolic refinement), while the 10x denser
+  /// verification resolves it to ~1e-9. The margin makes the verified plan respect the true limits;
+  /// it costs ~limit_margin/2 relative in t_f.
+  double limit_margin = 1e-5;
   std::uint64_t seed = 1;         ///< the only source of randomness
   int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
 };
@@ -148,6 +154,7 @@ PsoResult pso_minimize(const Objective& objective, const PsoOptions& options,
 /// Result of optimising a Problem, with the dense direct-mode verification of the best x.
 struct PlanResult {
   PsoResult pso;
+  bool feasible = false;    ///< pso.feasible (margin-tightened limits) and verification.feasible
   Evaluation best;          ///< structured evaluation at pso.x (the optimiser's grid)
   Evaluation verification;  ///< direct mode, 10 x problem.options().samples intervals
 };
