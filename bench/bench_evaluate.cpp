@@ -59,20 +59,28 @@ int main(int argc, char** argv) {
   std::printf("  ratio direct / structured     %9.1f x\n", t_direct / t_struct);
 
   if (pso) {
-    std::printf("\nPSO (Table III: m = 50, N = 100), seed 1\n");
-    double t1 = 0.0;
+    // optimize() = swarm (parallel) + one serial direct-mode verification on a 10x denser grid.
+    const double t_verify = median_seconds(3, [&] {
+      P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e, 10 * P.options().samples);
+    });
+    std::printf("\nPSO (Table III: m = 50, N = 100), seed 1; of each run, %.1f ms is the serial verification\n",
+                1e3 * t_verify);
+    double t1 = 0.0, s1 = 0.0;
     Eigen::Vector3d x1;
     for (int threads : {1, 2}) {
       PsoOptions o;
       o.threads = threads;
       PlanResult r;
-      const double t = median_seconds(3, [&] { r = optimize(P, o); });
+      const double t = median_seconds(5, [&] { r = optimize(P, o); });
+      const double swarm = t - t_verify;
       if (threads == 1) {
         t1 = t;
+        s1 = swarm;
         x1 = r.pso.x;
       }
-      std::printf("  threads %d: %8.1f ms (%d evaluations, %.1f us each)  speed-up %.2f  x = [%.6f, %.6f, %.6f]%s\n",
-                  threads, 1e3 * t, r.pso.evaluations, 1e6 * t / r.pso.evaluations, t1 / t, r.pso.x(0), r.pso.x(1),
+      std::printf("  threads %d: %7.1f ms total, swarm %7.1f ms (%d evaluations)  speed-up total %.2f, swarm %.2f"
+                  "  x = [%.6f, %.6f, %.6f]%s\n",
+                  threads, 1e3 * t, 1e3 * swarm, r.pso.evaluations, t1 / t, s1 / swarm, r.pso.x(0), r.pso.x(1),
                   r.pso.x(2), threads > 1 ? (r.pso.x == x1 ? "  (identical to 1 thread)" : "  (DIFFERS from 1 thread)") : "");
     }
   }

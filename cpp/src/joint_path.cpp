@@ -5,6 +5,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "ik_detail.hpp"
@@ -102,7 +103,7 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, 
   return r;
 }
 
-JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample) {
+JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample, bool with_sigma) {
   const int n = solver.dof();
   if (n != 6) throw std::invalid_argument("joint_derivatives: needs a robot with 6 joints, got " + std::to_string(n));
   Pose P;
@@ -116,7 +117,8 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
   JointDerivatives d;
   d.dq = lu.solve(x1);
   d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
-  d.sigma_min = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(Js).singularValues()(5);
+  d.sigma_min = with_sigma ? Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(Js).singularValues()(5)
+                           : std::numeric_limits<double>::quiet_NaN();
   return d;
 }
 

@@ -136,7 +136,8 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
                     ps.s, segment);
   ws.q = ik.q;
   ws.have_q = true;
-  const JointDerivatives d = joint_derivatives(ws.solver, ws.q, ps);
+  // The grid already vetted the Jacobian's conditioning; no SVD per sample.
+  const JointDerivatives d = joint_derivatives(ws.solver, ws.q, ps, /*with_sigma=*/false);
   ws.qd = d.dq * sd;
   ws.qdd = d.ddq * (sd * sd) + d.dq * sdd;
   ws.solver.rnea(ws.q, ws.qd, ws.qdd, ws.tau);

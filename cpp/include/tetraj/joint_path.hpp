@@ -38,9 +38,11 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, 
 struct JointDerivatives {
   VectorX dq;          ///< g'(s) [rad/m]
   VectorX ddq;         ///< g''(s) [rad/m^2]
-  double sigma_min;    ///< smallest singular value of J(q)
+  double sigma_min;    ///< smallest singular value of J(q); NaN when not asked for
 };
-JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample);
+/// @param with_sigma also compute sigma_min (an SVD of J: about a third of the cost).
+JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample,
+                                   bool with_sigma = true);
 
 /// One node of the s-grid.
 struct JointPathNode {
