@@ -112,7 +112,12 @@ void bind_problem(py::module_& m) {
       .def_readonly("h", &Evaluation::h)
       .def_readonly("binding", &Evaluation::binding)
       .def_readonly("samples", &Evaluation::samples)
-      .def_property_readonly("mode", [](const Evaluation& e) { return std::string(to_string(e.mode)); });
+      .def_property_readonly("mode", [](const Evaluation& e) { return std::string(to_string(e.mode)); })
+      .def_readonly("min_sigma", &Evaluation::min_sigma, "smallest singular value of J on the path")
+      .def_readonly("min_sigma_s", &Evaluation::min_sigma_s, "where [m]")
+      .def_readonly("min_sigma_segment", &Evaluation::min_sigma_segment)
+      .def_readonly("ill_conditioned_nodes", &Evaluation::ill_conditioned_nodes,
+                    "IK nodes with sigma_min < ik.ill_conditioned_tol");
 
   py::class_<Trajectory>(m, "Trajectory", "Sampled trajectory; arrays are samples x joints.")
       .def_readonly("t", &Trajectory::t)

@@ -272,6 +272,11 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.violation = viol;
   out.feasible = !(sum_p > 0);
   out.fitness = out.J + out.penalty;
+  const JointPathDiagnostics& diag = joint_path_->diagnostics();
+  out.min_sigma = diag.min_sigma;
+  out.min_sigma_s = diag.min_sigma_s;
+  out.min_sigma_segment = diag.min_sigma_segment;
+  out.ill_conditioned_nodes = diag.ill_conditioned_nodes;
 }
 
 Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int samples) const {

@@ -59,6 +59,18 @@ def _where(b: Any) -> str:
     return f"t = {b.t:.4f} s, s = {b.s:.4f} m, segment {b.segment + 1}"
 
 
+def _conditioning_line(ev: Evaluation) -> str:
+    """A note when the path comes close to a singularity (reported, not refused), else ''."""
+    c = ev.conditioning
+    if not c or c.get("ill_conditioned_nodes", 0) == 0:
+        return ""
+    return (
+        f"Note: the path passes near a singularity: smallest singular value of J {c['min_sigma']:.4g} "
+        f"at s = {c['s']:.4f} m (segment {c['segment'] + 1}); {c['ill_conditioned_nodes']} IK node(s) "
+        "below ik.ill_conditioned_tol"
+    )
+
+
 def _binding_line(ev: Evaluation) -> str:
     b = ev.binding
     return f"{b.label}: {_ratio(b.ratio)} of its limit ({_where(b)})"
@@ -237,6 +249,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     say(f"  feasible = {'yes' if verification.feasible else 'NO'}")
     say()
     say(f"Binding constraint: {_binding_line(verification)}")
+    note = _conditioning_line(verification)
+    if note:
+        say(note)
     if not mean.feasible:
         loud.append(_infeasible_line("mean plan", mean))
     if not verification.feasible:
@@ -301,6 +316,9 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             print(line, file=out)
         print(file=out)
         print(f"Binding constraint: {_binding_line(ev)}", file=out)
+        note = _conditioning_line(ev)
+        if note:
+            print(note, file=out)
         if args.json:
             write_json(doc, args.json)
     if not ev.feasible:

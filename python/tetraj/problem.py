@@ -151,6 +151,10 @@ class Evaluation:
         Number of samples used.
     mode : str
         ``"structured"`` (interpolated path coefficients) or ``"direct"`` (IK + RNEA per sample).
+    conditioning : dict
+        How close the path comes to a singularity (the same for every x): ``min_sigma`` (smallest
+        singular value of the Jacobian on the IK grid), ``s`` [m] and ``segment`` where it occurs, and
+        ``ill_conditioned_nodes`` (nodes below ``ik.ill_conditioned_tol``). Reported, not refused.
     """
 
     t_f: float
@@ -176,6 +180,7 @@ class Evaluation:
     binding: Binding
     samples: int
     mode: str
+    conditioning: dict = field(default_factory=dict)
 
     @classmethod
     def from_core(cls, ev: Any, limits: Mapping[str, np.ndarray]) -> Evaluation:
@@ -205,6 +210,12 @@ class Evaluation:
             binding=Binding.from_core(ev.binding),
             samples=int(ev.samples),
             mode=mode,
+            conditioning={
+                "min_sigma": float(ev.min_sigma),
+                "s": float(ev.min_sigma_s),
+                "segment": int(ev.min_sigma_segment),
+                "ill_conditioned_nodes": int(ev.ill_conditioned_nodes),
+            },
         )
 
     @property
@@ -256,6 +267,7 @@ class Evaluation:
             max_ratio=self.max_ratio(),
             mode=self.mode,
             samples=self.samples,
+            conditioning=dict(self.conditioning),
         )
         for name in ("max_abs", "ratio", "at_t", "at_s", "at_segment", "limits"):
             out[name] = _plain(getattr(self, name))

@@ -68,6 +68,13 @@ struct Evaluation {
   Binding binding;
   int samples = 0;        ///< number of samples used (including one-sided duplicates)
   Mode mode = Mode::structured;
+  /// Conditioning of the path (from the IK grid, the same for every x): the smallest singular value
+  /// of J, where it occurs, and how many nodes are below IkOptions::ill_conditioned_tol. Reported, not
+  /// refused: near a singularity g' and g'' grow and so do the joint speeds and accelerations.
+  double min_sigma = 0.0;
+  double min_sigma_s = 0.0;
+  int min_sigma_segment = 0;
+  int ill_conditioned_nodes = 0;
 };
 
 /// A sampled trajectory; arrays are samples x joints (row-major).
