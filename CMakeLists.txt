@@ -130,6 +130,11 @@ if(TETRAJ_BUILD_TESTS)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)
   gtest_discover_tests(tetraj_tests DISCOVERY_TIMEOUT 60)
+
+  # The examples run as smoke tests.
+  add_executable(tetraj_example_paper examples/paper_evaluate.cpp)
+  target_link_libraries(tetraj_example_paper PRIVATE tetraj::core)
+  add_test(NAME example_paper_evaluate COMMAND tetraj_example_paper --optimize)
 endif()
 
 # ---- benchmark ----

@@ -1,0 +1,21 @@
+"""The scripting example runs (a smoke test) and prints the numbers the README quotes."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_paper_evaluate_example_runs():
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "paper_evaluate.py"), "--optimize"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "binding: qdd of joint 1" in run.stdout
+    assert "feasible = True" in run.stdout
