@@ -13,7 +13,7 @@ cd "$(dirname "$0")/.."
 
 APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev libeigen3-dev libgtest-dev python3-dev python3-venv)
 VENV=${TETRAJ_VENV:-.venv}
-PY=${PYTHON:-python3}
+PY=${TETRAJ_PYTHON:-python3}
 
 log() { printf '\n== %s\n' "$*" >&2; }
 
