@@ -164,8 +164,9 @@ void sweep(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& 
 
 Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options)
     : options_(options) {
-  if (options.samples < 16)
-    throw std::invalid_argument("ProblemOptions.samples: expected >= 16, got " + std::to_string(options.samples));
+  if (options.samples < 16 || options.samples > 1000000)
+    throw std::invalid_argument("ProblemOptions.samples: expected 16 ... 1e6 quadrature intervals, got " +
+                                std::to_string(options.samples));
   if (!(options.w1 >= 0) || !std::isfinite(options.w1))
     throw std::invalid_argument("ProblemOptions.w1: expected a finite weight >= 0, got " + num(options.w1));
   if (!(options.w2 >= 0) || !std::isfinite(options.w2))
@@ -189,7 +190,8 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
                        int samples) const {
   EvalWorkspace::Impl& ws = *wsp.impl_;
   if (ws.problem != this) throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
-  if (samples < 0) throw std::invalid_argument("evaluate: samples expected >= 0, got " + std::to_string(samples));
+  if (samples < 0 || samples > 20000000)
+    throw std::invalid_argument("evaluate: samples expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
   const int K = samples > 0 ? std::max(samples, 16) : options_.samples;
   const Profile prof(t_f, t_u, t_a, path_length());
   build_pieces(prof, path(), K, ws);
@@ -330,7 +332,9 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
   const Profile prof(t_f, t_u, t_a, path_length());
   if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("sample: dt expected > 0 s, got " + num(dt));
   const double steps = std::floor(t_f / dt * (1 + 1e-12));
-  if (steps > 5e7) throw std::invalid_argument("sample: dt = " + num(dt) + " s gives more than 5e7 samples");
+  if (steps > 2e6)
+    throw std::invalid_argument("sample: dt = " + num(dt) + " s gives " + num(steps + 1) + " samples over t_f = " + num(t_f) +
+                                " s; expected at most 2e6 (use a larger dt)");
   const Eigen::Index last = static_cast<Eigen::Index>(steps);
   const bool add_end = t_f - last * dt > 1e-9 * t_f;
   const Eigen::Index K = last + 1 + (add_end ? 1 : 0);
@@ -350,6 +354,9 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
 
 Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode mode, int samples) const {
   const Profile prof(t_f, t_u, t_a, path_length());
+  if (samples < 0 || samples > 2000000)
+    throw std::invalid_argument("sample_quadrature: samples expected 0 (use options.samples) ... 2e6, got " +
+                                std::to_string(samples));
   EvalWorkspace wsp(*this);
   EvalWorkspace::Impl& ws = *wsp.impl_;
   build_pieces(prof, path(), samples > 0 ? std::max(samples, 16) : options_.samples, ws);

@@ -187,11 +187,14 @@ class _Float(_Field):
 
 
 class _Int(_Field):
-    def __init__(self, default: Any = _REQUIRED, doc: str = "", lo: int | None = None):
+    def __init__(self, default: Any = _REQUIRED, doc: str = "", lo: int | None = None, hi: int | None = None):
         super().__init__(default, doc)
         self.lo = lo
+        self.hi = hi
 
     def describe(self, ctx: dict | None = None) -> str:
+        if self.lo is not None and self.hi is not None:
+            return f"an integer in [{self.lo}, {self.hi}]"
         return "an integer" + (f" >= {self.lo}" if self.lo is not None else "")
 
     def convert(self, value: Any, key: str, ctx: dict) -> int:
@@ -199,7 +202,7 @@ class _Int(_Field):
             value = int(value)
         if not isinstance(value, (int, np.integer)) or isinstance(value, bool):
             raise _fail(key, self.describe(), value)
-        if self.lo is not None and value < self.lo:
+        if (self.lo is not None and value < self.lo) or (self.hi is not None and value > self.hi):
             raise _fail(key, self.describe(), value)
         return int(value)
 
@@ -558,7 +561,9 @@ SCHEMA: dict[str, Any] = {
         "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]", sign="nonneg"),
         "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]", sign="nonneg"),
         "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)", sign="nonneg"),
-        "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]", lo=16),
+        "samples": _Int(
+            _CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]", lo=16, hi=1_000_000
+        ),
     },
     "pso": {
         "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1),

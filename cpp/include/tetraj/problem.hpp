@@ -25,7 +25,7 @@ Mode mode_from_string(const std::string& name);
 
 /// Cost and sampling options.
 struct ProblemOptions {
-  int samples = 1000;     ///< minimum number of quadrature intervals on [0, t_f] (>= 16)
+  int samples = 1000;     ///< minimum number of quadrature intervals on [0, t_f] (16 ... 1e6)
   double w1 = 1.0;        ///< weight of J_t [1/s]
   double w2 = 2e-4;       ///< weight of J_e [1/(N^2 m^2 s)]
   double sigma = 1.0;     ///< penalty factor of eq. (11)
