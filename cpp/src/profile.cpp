@@ -10,7 +10,7 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 std::string num(double v) {
   std::ostringstream o;
-  o.precision(17);
+  o.precision(12);
   o << v;
   return o.str();
 }
