@@ -12,7 +12,7 @@
 #include <utility>
 #include <vector>
 
-#include "paper_problem.hpp"
+#include "../examples/paper_problem.hpp"
 #include "tetraj/pso.hpp"
 
 using namespace tetraj;

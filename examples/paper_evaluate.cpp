@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "../bench/paper_problem.hpp"
+#include "paper_problem.hpp"
 #include "tetraj/pso.hpp"
 
 using namespace tetraj;

@@ -6,7 +6,7 @@
 #include <atomic>
 #include <cstddef>
 
-#include "../../bench/paper_problem.hpp"
+#include "../../examples/paper_problem.hpp"
 
 extern "C" void* __libc_malloc(std::size_t);
 extern "C" void* __libc_calloc(std::size_t, std::size_t);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "tetraj/pso.hpp"
-#include "../../bench/paper_problem.hpp"
+#include "../../examples/paper_problem.hpp"
 
 namespace {
 
