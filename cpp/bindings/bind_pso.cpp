@@ -7,7 +7,7 @@ void bind_pso(py::module_& m) {
   py::class_<PsoOptions>(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.")
       .def(py::init([](int m_, int N, double w, double c1, double c2, double pt, double t_max, double t_min, double a1,
                        double a2, double margin, const std::string& bounds, const std::string& constraints,
-                       double sigma, std::uint64_t seed, int threads, double limit_margin) {
+                       double sigma, std::uint64_t seed, int threads, double limit_margin, double t_b_min) {
              PsoOptions o;
              o.swarm_size = m_;
              o.iterations = N;
@@ -26,13 +26,14 @@ void bind_pso(py::module_& m) {
              o.seed = seed;
              o.threads = threads;
              o.limit_margin = limit_margin;
+             o.t_b_min = t_b_min;
              return o;
            }),
            py::arg("swarm_size") = 50, py::arg("iterations") = 100, py::arg("inertia") = 0.7298, py::arg("c1") = 1.4962,
            py::arg("c2") = 1.4962, py::arg("pseudo_time") = 0.55, py::arg("t_max") = 20.0, py::arg("t_min") = 1e-3,
            py::arg("alpha1") = 0.1, py::arg("alpha2") = 0.8, py::arg("t_a_margin") = 1e-3, py::arg("bounds") = "clamp",
            py::arg("constraints") = "feasibility_first", py::arg("sigma") = 1.0, py::arg("seed") = 1,
-           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5)
+           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5, py::arg("t_b_min") = 0.0)
       .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
       .def_readwrite("iterations", &PsoOptions::iterations, "N")
       .def_readwrite("inertia", &PsoOptions::inertia, "w")
@@ -44,6 +45,7 @@ void bind_pso(py::module_& m) {
       .def_readwrite("alpha1", &PsoOptions::alpha1)
       .def_readwrite("alpha2", &PsoOptions::alpha2)
       .def_readwrite("t_a_margin", &PsoOptions::t_a_margin)
+      .def_readwrite("t_b_min", &PsoOptions::t_b_min, "shortest transition t_b [s] (0: the paper's box)")
       .def_property("bounds", [](const PsoOptions& o) { return std::string(to_string(o.bounds)); },
                     [](PsoOptions& o, const std::string& v) { o.bounds = bound_handling_from_string(v); },
                     "\"clamp\" | \"reflect\" | \"fraction\"")

@@ -251,7 +251,7 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
   }
 }
 
-void JointPath::interpolate(int segment, double s, double* out) const {
+void JointPath::interpolate(int segment, double s, double* out, int first_block) const {
   const int n = robot_.dof();
   const int w = 6 * n;
   const size_t k = static_cast<size_t>(segment);
@@ -270,7 +270,7 @@ void JointPath::interpolate(int segment, double s, double* out) const {
   const double* r1 = r0 + w;
   const double* r2 = r1 + w;
   const double* r3 = r2 + w;
-  for (int i = 0; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
+  for (int i = std::clamp(first_block, 0, 6) * n; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
 }
 
 const JointPathNode& JointPath::nearest_node(int segment, double s) const {

@@ -45,6 +45,17 @@ struct Piece {
   int phase, segment, intervals;
 };
 
+// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
+// of one quantity often sit at the same limit (the swarm balances them).
+constexpr int kBrackets = 4;
+
+// Three consecutive samples of one piece around a peak of |value| that lies between samples.
+struct Bracket {
+  double estimate = -1.0;  // vertex value of the parabola through the three samples
+  double t[3] = {0, 0, 0}, y[3] = {0, 0, 0};
+  int piece = -1;
+};
+
 }  // namespace
 
 struct EvalWorkspace::Impl {
@@ -69,6 +80,7 @@ struct EvalWorkspace::Impl {
   std::vector<double> breaks;
   std::vector<Piece> pieces;
   Eigen::Matrix<double, 3, Eigen::Dynamic> y0, y1;  // |value| at the two previous samples of the piece
+  std::vector<Bracket> brackets;  // per (quantity, joint): the kBrackets highest peaks between samples
   bool have_q = false;  // direct mode: q holds a warm start for the next sample
 };
 
@@ -109,16 +121,17 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
 
 // q, qd, qdd, tau at time t on the given phase and segment. Returns the path state.
 ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, double t,
-                            int phase, int segment) {
+                            int phase, int segment, bool need_q = true) {
   const ProfileState st = prof.at_phase(phase, t);
   const int n = ws.n;
   const double sd = st.sd, sdd = st.sdd;
   if (mode == Mode::structured) {
     double* b = ws.buf.data();
-    P.joint_path().interpolate(segment, st.s, b);
+    P.joint_path().interpolate(segment, st.s, b, need_q ? 0 : 1);
+    if (need_q)
+      for (int i = 0; i < n; ++i) ws.q(i) = b[i];
     for (int i = 0; i < n; ++i) {
       const double g1 = b[n + i], g2 = b[2 * n + i];
-      ws.q(i) = b[i];
       ws.qd(i) = g1 * sd;
       ws.qdd(i) = g2 * sd * sd + g1 * sdd;
       ws.tau(i) = b[3 * n + i] * sdd + b[4 * n + i] * sd * sd + b[5 * n + i] + ws.mu(i) * ws.qd(i);
@@ -147,13 +160,13 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
 
 // visit(piece, j, h, t, state, weight) for every sample j of every piece, in time order.
 template <class Visit>
-void sweep(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, Visit&& visit) {
+void sweep(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, bool need_q, Visit&& visit) {
   ws.have_q = false;
   for (const Piece& pc : ws.pieces) {
     const double h = (pc.t1 - pc.t0) / pc.intervals;
     for (int j = 0; j <= pc.intervals; ++j) {
       const double t = j == pc.intervals ? pc.t1 : pc.t0 + j * h;
-      const ProfileState st = compute_sample(P, mode, ws, prof, t, pc.phase, pc.segment);
+      const ProfileState st = compute_sample(P, mode, ws, prof, t, pc.phase, pc.segment, need_q);
       const double wgt = (j == 0 || j == pc.intervals) ? h / 3.0 : (j % 2 ? 4.0 * h / 3.0 : 2.0 * h / 3.0);
       visit(pc, j, h, t, st, wgt);
     }
@@ -211,33 +224,64 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   int count = 0;
   ws.y0.resize(3, n);
   ws.y1.resize(3, n);
-  sweep(*this, mode, ws, prof, [&](const Piece& pc, int j, double h, double t, const ProfileState& st, double w) {
+  ws.brackets.assign(static_cast<size_t>(3 * n * kBrackets), Bracket{});  // no allocation once sized
+  // Every maximum is a value the trajectory actually takes at an evaluated time.
+  auto record = [&](double t, const ProfileState& st, int segment) {
+    const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
+    for (int r = 0; r < 3; ++r)
+      for (int i = 0; i < n; ++i) {
+        const double y = std::abs((*v[r])(i));
+        if (y > out.max_abs(r, i)) {
+          out.max_abs(r, i) = y;
+          out.at_t(r, i) = t;
+          out.at_s(r, i) = st.s;
+          out.at_segment(r, i) = segment;
+        }
+      }
+  };
+  sweep(*this, mode, ws, prof, /*need_q=*/false, [&](const Piece& pc, int j, double h, double t,
+                                                     const ProfileState& st, double w) {
     Je += w * ws.tau.squaredNorm();
     ++count;
+    // A peak between samples: the parabola through the last three samples of this (smooth) piece
+    // brackets it; it is located precisely after the sweep. A peak inside the first or last interval
+    // of a piece (e.g. just after a switching time) has no sampled local maximum: there the
+    // off-centre vertex counts.
     const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
     for (int r = 0; r < 3; ++r)
       for (int i = 0; i < n; ++i) {
         const double y2 = std::abs((*v[r])(i));
-        if (y2 > out.max_abs(r, i)) {
+        if (y2 > out.max_abs(r, i)) {  // as record(), in the same pass
           out.max_abs(r, i) = y2;
           out.at_t(r, i) = t;
           out.at_s(r, i) = st.s;
           out.at_segment(r, i) = pc.segment;
         }
-        // A peak between samples: the vertex of the parabola through the last three samples of this
-        // (smooth) piece estimates the continuous maximum to O(h^3) instead of O(h^2), so the limits
-        // are checked on the trajectory, not only on its samples.
         if (j >= 2) {
           const double y0 = ws.y0(r, i), y1 = ws.y1(r, i);
           const double c = y0 - 2.0 * y1 + y2;
-          if (y1 >= y0 && y1 >= y2 && c < 0.0) {
+          const bool centred = y1 >= y0 && y1 >= y2;
+          // Vertex at (y0 - y2) / (2c) intervals from the middle sample; with c < 0 it lies at or right
+          // of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
+          const bool first = j == 2 && y0 >= y1 && y0 - y2 <= -2.0 * c;
+          const bool last = j == pc.intervals && y2 >= y1 && y2 - y0 <= -2.0 * c;
+          if (c < 0.0 && (centred || first || last)) {
             const double peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * c);
-            if (peak > out.max_abs(r, i)) {
-              const double tp = t - h + h * (y0 - y2) / (2.0 * c);
-              out.max_abs(r, i) = peak;
-              out.at_t(r, i) = tp;
-              out.at_s(r, i) = prof.at_phase(pc.phase, tp).s;
-              out.at_segment(r, i) = pc.segment;
+            Bracket* slots = &ws.brackets[static_cast<size_t>((r * n + i) * kBrackets)];
+            Bracket* b = slots;  // the lowest of the kept peaks makes room
+            // (A peak 1e-3 below the maximum so far cannot be the maximum.)
+            if (peak > (1.0 - 1e-3) * out.max_abs(r, i))
+              for (int q = 1; q < kBrackets; ++q)
+                if (slots[q].estimate < b->estimate) b = slots + q;
+            if (peak > b->estimate && peak > (1.0 - 1e-3) * out.max_abs(r, i)) {
+              b->estimate = peak;
+              b->t[0] = t - 2.0 * h;
+              b->t[1] = t - h;
+              b->t[2] = t;
+              b->y[0] = y0;
+              b->y[1] = y1;
+              b->y[2] = y2;
+              b->piece = static_cast<int>(&pc - ws.pieces.data());
             }
           }
         }
@@ -245,6 +289,45 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
         ws.y1(r, i) = y2;
       }
   });
+  // Locate each bracketed peak that could raise its maximum by successive parabolic interpolation
+  // (three evaluations at most; the error falls from O(h^3) to round-off for a smooth peak).
+  ws.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
+  for (int k = 0; k < 3 * n * kBrackets; ++k) {
+    Bracket& b = ws.brackets[static_cast<size_t>(k)];
+    const int r = k / (n * kBrackets), i = (k / kBrackets) % n;
+    // Peaks whose rough estimate is within 1e-3 of the maximum so far may be the true maximum; a
+    // quantity at round-off level (a joint that does not move) is not worth locating.
+    const double lim = limits_(r * n + i);
+    const double floor = 1e-9 * (std::isfinite(lim) ? lim : 1.0);
+    if (b.piece < 0 || !(b.estimate > (1.0 - 1e-3) * out.max_abs(r, i)) || out.max_abs(r, i) < floor) continue;
+    const Piece& pc = ws.pieces[static_cast<size_t>(b.piece)];
+    const double eps = 1e-12 * t_f;
+    for (int it = 0; it < 3; ++it) {
+      const double d10 = b.t[1] - b.t[0], d12 = b.t[1] - b.t[2];
+      const double num = d10 * d10 * (b.y[1] - b.y[2]) - d12 * d12 * (b.y[1] - b.y[0]);
+      const double den = d10 * (b.y[1] - b.y[2]) - d12 * (b.y[1] - b.y[0]);
+      if (!(std::abs(den) > 0.0)) break;
+      const double tv = std::clamp(b.t[1] - 0.5 * num / den, pc.t0, pc.t1);
+      if (!std::isfinite(tv) || std::abs(tv - b.t[0]) < eps || std::abs(tv - b.t[1]) < eps ||
+          std::abs(tv - b.t[2]) < eps)
+        break;
+      const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
+      record(tv, st, pc.segment);
+      const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
+      const double yv = std::abs((*v[r])(i));
+      // Keep the three highest points, in time order.
+      const int worst = static_cast<int>(std::min_element(b.y, b.y + 3) - b.y);
+      if (yv <= b.y[worst]) break;
+      b.t[worst] = tv;
+      b.y[worst] = yv;
+      for (int a = 0; a < 2; ++a)
+        for (int c = 0; c < 2 - a; ++c)
+          if (b.t[c] > b.t[c + 1]) {
+            std::swap(b.t[c], b.t[c + 1]);
+            std::swap(b.y[c], b.y[c + 1]);
+          }
+    }
+  }
   out.samples = count;
   out.J_t = t_f;
   out.J_e = Je;
@@ -365,7 +448,8 @@ Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode m
   Trajectory tr;
   resize(tr, K, ws.n);
   Eigen::Index k = 0;
-  sweep(*this, mode, ws, prof, [&](const Piece& pc, int, double, double t, const ProfileState& st, double) {
+  sweep(*this, mode, ws, prof, /*need_q=*/true, [&](const Piece& pc, int, double, double t, const ProfileState& st,
+                                                    double) {
     fill_row(tr, k++, t, st, pc.segment, ws, path());
   });
   return tr;

@@ -79,12 +79,27 @@ double open_unit(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 12
 // The closed coupled box. Every bound is computed by exactly these expressions, so a point clamped
 // here passes a check written with the same formulas bit for bit.
 struct Box {
-  double t_min, t_max, alpha1, alpha2, margin;
+  double t_min, t_max, alpha1, alpha2, margin, tb4, t_f_lo;
   explicit Box(const PsoOptions& o)
-      : t_min(o.t_min), t_max(o.t_max), alpha1(o.alpha1), alpha2(o.alpha2), margin(o.t_a_margin) {}
+      : t_min(o.t_min),
+        t_max(o.t_max),
+        alpha1(o.alpha1),
+        alpha2(o.alpha2),
+        margin(o.t_a_margin),
+        tb4(4.0 * o.t_b_min),
+        t_f_lo(o.t_b_min > 0.0 ? std::max(o.t_min, 4.0 * o.t_b_min / (1.0 - o.alpha1)) : o.t_min) {}
+  // With t_b_min > 0 the box also keeps t_b = (t_f - t_u - 2 t_a)/4 >= t_b_min; with t_b_min = 0 the
+  // expressions are exactly the paper's box.
   double t_u_lo(double t_f) const { return alpha1 * t_f; }
-  double t_u_hi(double t_f) const { return alpha2 * t_f; }
-  double t_a_hi(double t_f, double t_u) const { return (1.0 - margin) * (t_f - t_u) / 2.0; }
+  // (The max() absorb round-off at the corners t_f = t_f_lo and t_u = t_f - 4 t_b_min, so that
+  // lo <= hi always holds for std::clamp.)
+  double t_u_hi(double t_f) const {
+    return tb4 > 0.0 ? std::max(t_u_lo(t_f), std::min(alpha2 * t_f, t_f - tb4)) : alpha2 * t_f;
+  }
+  double t_a_hi(double t_f, double t_u) const {
+    const double hi = (1.0 - margin) * (t_f - t_u) / 2.0;
+    return tb4 > 0.0 ? std::max(0.0, std::min(hi, (t_f - t_u - tb4) / 2.0)) : hi;
+  }
 
   // Projects x onto the box in the order t_f, t_u, t_a; clipped[d] tells which coordinates moved.
   void clamp(Eigen::Vector3d& x, std::array<bool, 3>& clipped) const {
@@ -94,7 +109,7 @@ struct Box {
       value = c;
       return moved;
     };
-    clipped[0] = clip(x[0], t_min, t_max);
+    clipped[0] = clip(x[0], t_f_lo, t_max);
     clipped[1] = clip(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
     clipped[2] = clip(x[2], 0.0, t_a_hi(x[0], x[1]));
   }
@@ -102,9 +117,9 @@ struct Box {
   // x(u) of the file comment, followed by a projection that only absorbs rounding at u = 0 or 1.
   Eigen::Vector3d from_fraction(const Eigen::Vector3d& u) const {
     Eigen::Vector3d x;
-    x[0] = t_min + u[0] * (t_max - t_min);
-    x[0] = std::clamp(x[0], t_min, t_max);
-    x[1] = (alpha1 + u[1] * (alpha2 - alpha1)) * x[0];
+    x[0] = t_f_lo + u[0] * (t_max - t_f_lo);
+    x[0] = std::clamp(x[0], t_f_lo, t_max);
+    x[1] = tb4 > 0.0 ? t_u_lo(x[0]) + u[1] * (t_u_hi(x[0]) - t_u_lo(x[0])) : (alpha1 + u[1] * (alpha2 - alpha1)) * x[0];
     x[1] = std::clamp(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
     x[2] = u[2] * t_a_hi(x[0], x[1]);
     x[2] = std::clamp(x[2], 0.0, t_a_hi(x[0], x[1]));
@@ -127,7 +142,7 @@ struct Box {
         velocity = 0.0;
       }
     };
-    mirror(x[0], v[0], t_min, t_max);
+    mirror(x[0], v[0], t_f_lo, t_max);
     mirror(x[1], v[1], t_u_lo(x[0]), t_u_hi(x[0]));
     mirror(x[2], v[2], 0.0, t_a_hi(x[0], x[1]));
   }
@@ -211,6 +226,10 @@ void validate(const PsoOptions& o) {
   if (!(finite(o.t_max) && o.t_max > o.t_min)) bad_option("t_max", o.t_max, "finite and > t_min [s]");
   if (!(o.alpha1 > 0.0 && o.alpha1 < 1.0)) bad_option("alpha1", o.alpha1, "0 < alpha1 < alpha2 < 1");
   if (!(o.alpha2 > o.alpha1 && o.alpha2 < 1.0)) bad_option("alpha2", o.alpha2, "0 < alpha1 < alpha2 < 1");
+  if (!(finite(o.t_b_min) && o.t_b_min >= 0.0)) bad_option("t_b_min", o.t_b_min, "finite and >= 0 [s]");
+  if (o.t_b_min > 0.0 && !(4.0 * o.t_b_min / (1.0 - o.alpha1) < o.t_max)) {
+    bad_option("t_b_min", o.t_b_min, "4 t_b_min / (1 - alpha1) < t_max (room for the transitions) [s]");
+  }
   if (!(o.limit_margin >= 0.0 && o.limit_margin < 1.0)) {
     bad_option("limit_margin", o.limit_margin, "0 <= limit_margin < 1");
   }

@@ -579,6 +579,9 @@ SCHEMA: dict[str, Any] = {
         "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f", lo=0.0, hi=1.0),
         "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f", lo=0.0, hi=1.0),
         "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0", lo=0.0, hi=1.0),
+        "t_b_min": _Float(
+            _CoreDefault("PsoOptions", "t_b_min"), "shortest transition t_b [s] (0: the paper's box)", sign="nonneg"
+        ),
         "limit_margin": _Float(
             _CoreDefault("PsoOptions", "limit_margin"),
             "the swarm plans against limits x (1 - limit_margin)",

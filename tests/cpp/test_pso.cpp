@@ -283,6 +283,37 @@ TEST(Pso, EveryBoundModeKeepsEvaluatedPointsInTheClosedBox) {
   }
 }
 
+// With t_b_min > 0 every evaluated x keeps t_b = (t_f - t_u - 2 t_a)/4 >= t_b_min (to round-off),
+// and a cost that rewards short transitions drives t_b onto that bound.
+TEST(Pso, MinimumTransitionTimeIsKeptByEveryBoundMode) {
+  for (BoundHandling b : kBounds) {
+    SCOPED_TRACE(tetraj::to_string(b));
+    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
+    o.t_b_min = 0.4;
+    o.inertia = 0.95;  // overshooting particles exercise the bound handling
+    o.c2 = 2.5;
+    const int workers = tetraj::pso_worker_count(o);
+    std::vector<double> lowest(static_cast<std::size_t>(workers), 1e300);
+    std::vector<double> lowest_t_f(static_cast<std::size_t>(workers), 1e300);
+    Objective obj;
+    obj.evaluate = [&](const Vector3d& x, int worker, ObjectiveValue& out) {
+      const double t_b = (x[0] - x[1] - 2.0 * x[2]) / 4.0;
+      lowest[static_cast<std::size_t>(worker)] = std::min(lowest[static_cast<std::size_t>(worker)], t_b);
+      lowest_t_f[static_cast<std::size_t>(worker)] = std::min(lowest_t_f[static_cast<std::size_t>(worker)], x[0]);
+      out.J = t_b + 0.01 * std::abs(x[0] - 8.0);  // prefers the shortest transitions, t_f near 8 s
+      out.p.resize(0);
+      out.violation = 0.0;
+    };
+    const PsoResult r = tetraj::pso_minimize(obj, o);
+    for (double t_b : lowest) EXPECT_GE(t_b, o.t_b_min - 1e-12);
+    for (double t_f : lowest_t_f) EXPECT_GE(t_f, 4.0 * o.t_b_min / (1.0 - o.alpha1) - 1e-12);
+    EXPECT_NEAR((r.x[0] - r.x[1] - 2.0 * r.x[2]) / 4.0, o.t_b_min, 1e-6);
+  }
+  PsoOptions bad = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 1);
+  bad.t_b_min = bad.t_max;  // no room for four transitions
+  EXPECT_THROW(tetraj::pso_worker_count(bad), std::invalid_argument);
+}
+
 TEST(Pso, InitialSwarmIsUniformInBoxFractionsAndSharedByAllBoundModes) {
   std::vector<double> first_fitness;
   for (BoundHandling b : kBounds) {

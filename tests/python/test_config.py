@@ -158,6 +158,7 @@ def test_defaults_resolved():
         "alpha1": 0.1,
         "alpha2": 0.8,
         "t_a_margin": 1e-3,
+        "t_b_min": 0.0,
         "limit_margin": 1e-5,
         "bounds": "clamp",
         "constraints": "feasibility_first",

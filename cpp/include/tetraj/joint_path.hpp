@@ -95,8 +95,9 @@ class JointPath {
   const VectorX& q_start() const { return nodes_.front().q; }
 
   /// Structured coefficients interpolated at global s on `segment` (cubic Lagrange on the
-  /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c.
-  void interpolate(int segment, double s, double* out) const;
+  /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c; blocks before
+  /// `first_block` are left untouched (the cost needs no q).
+  void interpolate(int segment, double s, double* out, int first_block = 0) const;
   /// Node nearest to s on segment (for warm starts).
   const JointPathNode& nearest_node(int segment, double s) const;
 

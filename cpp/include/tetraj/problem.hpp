@@ -59,7 +59,10 @@ struct Evaluation {
   double fitness = 0.0;   ///< J + penalty (eq. 12)
   double violation = 0.0; ///< sum_k max(0, h_k) / limit_k (dimensionless)
   bool feasible = false;  ///< every h_k <= 0
-  Eigen::Matrix<double, 3, Eigen::Dynamic> max_abs;  ///< max |tau|, |qd|, |qdd| per joint
+  /// max |tau|, |qd|, |qdd| per joint over the trajectory: the samples, both one-sided limits at
+  /// segment boundaries, and the peaks between samples, located by successive parabolic
+  /// interpolation (up to 3 extra evaluations per peak). Always a value the trajectory takes.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> max_abs;
   Eigen::Matrix<double, 3, Eigen::Dynamic> ratio;    ///< max_abs / limit
   Eigen::Matrix<double, 3, Eigen::Dynamic> at_t;     ///< time of each maximum [s]
   Eigen::Matrix<double, 3, Eigen::Dynamic> at_s;     ///< arc length of each maximum [m]

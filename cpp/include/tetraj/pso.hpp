@@ -80,14 +80,19 @@ struct PsoOptions {
   double alpha1 = 0.1;            ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
   double alpha2 = 0.8;            ///< t_u <= alpha2 t_f; alpha2 < 1
   double t_a_margin = 1e-3;       ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
+  /// Shortest transition t_b [s], >= 0 (0: the paper's box). The paper's box lets t_b shrink to ~0,
+  /// i.e. near-instant jerk transitions, whenever that lowers J; t_b_min > 0 adds t_b >= t_b_min to
+  /// the box: t_f >= 4 t_b_min / (1 - alpha1), t_u <= t_f - 4 t_b_min, t_a <= (t_f - t_u - 4 t_b_min)/2,
+  /// and t_u = t_u_lo + u1 (t_u_hi - t_u_lo) in box-fraction coordinates.
+  double t_b_min = 0.0;
   BoundHandling bounds = BoundHandling::clamp;
   ConstraintHandling constraints = ConstraintHandling::feasibility_first;
   double sigma = 1.0;             ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
   /// optimize() only: the swarm plans against the limits scaled by (1 - limit_margin), 0 <= margin < 1.
-  /// Why: the optimum sits on an active limit, and the optimiser's grid resolves a peak between
-  /// samples only to ~1e-6 relative (1000 samples, parabolic refinement), while the 10x denser
-  /// verification resolves it to ~1e-9. The margin makes the verified plan respect the true limits;
-  /// it costs ~limit_margin/2 relative in t_f.
+  /// Why: the optimum sits on an active limit. The evaluation locates peaks between samples, but a
+  /// peak its grid fails to bracket (e.g. on a coarse grid, within one interval of a switching time)
+  /// can still be underestimated; the margin absorbs that, and the dense direct-mode verification
+  /// checks the true limits. It costs ~limit_margin/2 relative in t_f.
   double limit_margin = 1e-5;
   std::uint64_t seed = 1;         ///< the only source of randomness
   int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()

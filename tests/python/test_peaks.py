@@ -1,0 +1,63 @@
+"""Limits are checked on the trajectory, not only on its samples.
+
+At an optimum the binding peak sits between samples (and on the weld seam right after a switching
+time, inside the first interval of a phase). Oracle: a dense uniform direct-mode sampling of the same
+trajectory (IK at every sample), whose maximum can only be below the continuous maximum.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tetraj
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "examples"
+CASES = [
+    ("paper.toml", (10.498, 8.394, 0.568)),
+    ("weld_seam.toml", (3.1171, 2.3888, 0.2642)),  # t_b = 0.05 s: the peak is 0.2 ms after t_2
+]
+
+
+@pytest.mark.parametrize("mode", ["structured", "direct"])
+@pytest.mark.parametrize("config, x", CASES)
+def test_maxima_match_a_dense_direct_sampling(config, x, mode):
+    p = tetraj.load(EXAMPLES / config)
+    ev = p.evaluate(*x, mode=mode)  # 1000 samples
+    dense = p.sample(*x, dt=x[0] / 40000, mode="direct")
+    for name, arr in (("tau", dense.tau), ("qd", dense.qd), ("qdd", dense.qdd)):
+        y = np.abs(arr)
+        sampled = y.max(axis=0)
+        limit = p.limits[name]
+        # Never below what the trajectory reaches on a 40x denser grid (structured mode: up to its
+        # interpolation error, measured <= 4e-8 relative) ...
+        assert np.all(ev.max_abs[name] >= sampled - 1e-7 * limit), name
+        # ... and above it only by what that grid can miss: the change over one of its steps (at a
+        # segment boundary q'' jumps and the one-sided limit is reached only at the boundary itself).
+        step = np.abs(np.diff(y, axis=0)).max(axis=0)
+        assert np.all(ev.max_abs[name] <= sampled + step + 1e-7 * limit), name
+
+
+@pytest.mark.parametrize("config, x", CASES)
+def test_maxima_do_not_depend_on_the_grid(config, x):
+    p = tetraj.load(EXAMPLES / config)
+    for mode, rtol in (("direct", 1e-9), ("structured", 1e-7)):  # structured: + interpolation error
+        coarse = p.evaluate(*x, samples=1000, mode=mode)
+        fine = p.evaluate(*x, samples=16000, mode="direct")
+        for name in ("tau", "qd", "qdd"):
+            gap = np.abs(coarse.max_abs[name] - fine.max_abs[name])
+            assert np.all(gap <= rtol * np.abs(fine.max_abs[name]) + 1e-9 * p.limits[name]), (mode, name)
+    assert coarse.binding.quantity == fine.binding.quantity
+    assert coarse.binding.t == pytest.approx(fine.binding.t, abs=1e-5)
+
+
+def test_weld_seam_plan_keeps_the_minimum_transition():
+    p = tetraj.load(EXAMPLES / "weld_seam.toml")
+    t_b_min = p.config["pso"]["t_b_min"]
+    r = p.optimize(seed=1)
+    assert r.feasible and r.verification.feasible
+    assert r.best.t_b >= t_b_min - 1e-12
+    # Shorter transitions would lower J here, so the bound is active.
+    assert r.best.t_b == pytest.approx(t_b_min, rel=1e-2)
