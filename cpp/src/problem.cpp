@@ -226,18 +226,13 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   ws.y1.resize(3, n);
   ws.brackets.assign(static_cast<size_t>(3 * n * kBrackets), Bracket{});  // no allocation once sized
   // Every maximum is a value the trajectory actually takes at an evaluated time.
-  auto record = [&](double t, const ProfileState& st, int segment) {
-    const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
-    for (int r = 0; r < 3; ++r)
-      for (int i = 0; i < n; ++i) {
-        const double y = std::abs((*v[r])(i));
-        if (y > out.max_abs(r, i)) {
-          out.max_abs(r, i) = y;
-          out.at_t(r, i) = t;
-          out.at_s(r, i) = st.s;
-          out.at_segment(r, i) = segment;
-        }
-      }
+  auto update_max = [&](int r, int i, double y, double t, double s, int segment) {
+    if (y > out.max_abs(r, i)) {
+      out.max_abs(r, i) = y;
+      out.at_t(r, i) = t;
+      out.at_s(r, i) = s;
+      out.at_segment(r, i) = segment;
+    }
   };
   sweep(*this, mode, ws, prof, /*need_q=*/false, [&](const Piece& pc, int j, double h, double t,
                                                      const ProfileState& st, double w) {
@@ -251,12 +246,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
     for (int r = 0; r < 3; ++r)
       for (int i = 0; i < n; ++i) {
         const double y2 = std::abs((*v[r])(i));
-        if (y2 > out.max_abs(r, i)) {  // as record(), in the same pass
-          out.max_abs(r, i) = y2;
-          out.at_t(r, i) = t;
-          out.at_s(r, i) = st.s;
-          out.at_segment(r, i) = pc.segment;
-        }
+        update_max(r, i, y2, t, st.s, pc.segment);
         if (j >= 2) {
           const double y0 = ws.y0(r, i), y1 = ws.y1(r, i);
           const double c = y0 - 2.0 * y1 + y2;
@@ -312,8 +302,9 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
           std::abs(tv - b.t[2]) < eps)
         break;
       const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
-      record(tv, st, pc.segment);
       const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
+      for (int rr = 0; rr < 3; ++rr)
+        for (int ii = 0; ii < n; ++ii) update_max(rr, ii, std::abs((*v[rr])(ii)), tv, st.s, pc.segment);
       const double yv = std::abs((*v[r])(i));
       // Keep the three highest points, in time order.
       const int worst = static_cast<int>(std::min_element(b.y, b.y + 3) - b.y);
