@@ -9,7 +9,8 @@
 
 namespace tetraj::example {
 
-inline RobotModel paper_robot() {
+/// Tables I-II: modified D-H rows, masses as point masses at the link frame origins, limits, friction.
+inline RobotSpec paper_spec() {
   const double pi = 3.14159265358979323846;
   const double alpha[6] = {0, -pi / 2, 0, -pi / 2, pi / 2, -pi / 2};
   const double a[6] = {0, 0.051, 0.295, 0.0973, 0, 0};
@@ -31,8 +32,10 @@ inline RobotModel paper_robot() {
     J.viscous = mu[i];
     s.joints.push_back(J);
   }
-  return RobotModel(s);
+  return s;
 }
+
+inline RobotModel paper_robot() { return RobotModel(paper_spec()); }
 
 inline Path paper_path(double radius = 0.03) {
   const double pi = 3.14159265358979323846;

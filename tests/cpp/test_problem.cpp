@@ -2,6 +2,8 @@
 // identity qd^T (tau - G - mu qd) = dT/dt along a sampled trajectory, and PathError when unreachable.
 #include <gtest/gtest.h>
 
+#include "../../examples/paper_problem.hpp"
+
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -26,28 +28,7 @@ using tetraj::VectorX;
 const double kPi = 3.14159265358979323846;
 const double kX[3] = {10.498, 8.394, 0.568};
 
-RobotSpec paper_spec() {
-  RobotSpec s;
-  const double alpha[6] = {0, -kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2};
-  const double a[6] = {0, 0.051, 0.295, 0.0973, 0, 0};
-  const double d[6] = {0, 0, 0, 0.3435, 0, 0};
-  const double m[6] = {1.5, 3.5, 1.5, 3.0, 2.5, 0.5};
-  const double tau[6] = {10, 65, 45, 25, 10, 5};
-  const double mu[6] = {10, 8, 6, 5, 2, 1};
-  for (int i = 0; i < 6; ++i) {
-    s.dh.push_back({alpha[i], a[i], d[i], 0.0});
-    tetraj::LinkInertia L;
-    L.mass = m[i];
-    s.links.push_back(L);
-    tetraj::JointLimits J;
-    J.qd_max = 1.0;
-    J.qdd_max = 1.5;
-    J.tau_max = tau[i];
-    J.viscous = mu[i];
-    s.joints.push_back(J);
-  }
-  return s;
-}
+using tetraj::example::paper_spec;  // Tables I-II (examples/paper_problem.hpp)
 
 std::shared_ptr<const tetraj::ConstantOrientation> down() {
   Eigen::Matrix3d R;

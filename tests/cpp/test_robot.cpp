@@ -2,6 +2,8 @@
 // energy: FK, link poses, Jacobian, Jdot qd, gravity = dV/dq, kinetic energy = 1/2 qd^T M qd.
 #include <gtest/gtest.h>
 
+#include "../../examples/paper_problem.hpp"
+
 #include <Eigen/Dense>
 #include <cmath>
 #include <random>
@@ -105,33 +107,7 @@ double kinetic(const RobotSpec& spec, const VectorX& q, const VectorX& qd) {
 
 // ---- robots ------------------------------------------------------------------------------------
 
-RobotSpec paper_spec() {
-  RobotSpec s;
-  s.name = "paper";
-  const double alpha[6] = {0, -kPi / 2, 0, -kPi / 2, kPi / 2, -kPi / 2};
-  const double a[6] = {0, 0.051, 0.295, 0.0973, 0, 0};
-  const double d[6] = {0, 0, 0, 0.3435, 0, 0};
-  const double m[6] = {1.5, 3.5, 1.5, 3.0, 2.5, 0.5};
-  const double tau[6] = {10, 65, 45, 25, 10, 5};
-  const double mu[6] = {10, 8, 6, 5, 2, 1};
-  for (int i = 0; i < 6; ++i) {
-    DhRow r;
-    r.alpha = alpha[i];
-    r.a = a[i];
-    r.d = d[i];
-    s.dh.push_back(r);
-    LinkInertia L;
-    L.mass = m[i];
-    s.links.push_back(L);
-    JointLimits J;
-    J.qd_max = 1.0;
-    J.qdd_max = 1.5;
-    J.tau_max = tau[i];
-    J.viscous = mu[i];
-    s.joints.push_back(J);
-  }
-  return s;
-}
+using tetraj::example::paper_spec;  // Tables I-II (examples/paper_problem.hpp)
 
 Matrix3 random_rotation(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
