@@ -67,6 +67,7 @@ add_library(tetraj_core STATIC
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
   cpp/src/problem.cpp
+  cpp/src/sweep_kernel.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
 )

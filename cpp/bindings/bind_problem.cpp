@@ -145,14 +145,16 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("limits", &Problem::limits, "(3n,) tau_max, qd_max, qdd_max")
       .def_property_readonly("joint_path", &Problem::joint_path, py::return_value_policy::reference_internal)
       .def("evaluate",
-           [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples) {
+           [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples, int threads) {
              const Mode md = mode_from_string(mode);
              std::unique_ptr<py::gil_scoped_release> release;
              if (md == Mode::direct) release = std::make_unique<py::gil_scoped_release>();
-             return p.evaluate(t_f, t_u, t_a, md, samples);
+             return p.evaluate(t_f, t_u, t_a, md, samples, threads);
            },
            py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured", py::arg("samples") = 0,
-           "Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples.")
+           py::arg("threads") = 1,
+           "Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode only "
+           "(the result does not depend on it).")
       .def("sample",
            [](const Problem& p, double t_f, double t_u, double t_a, double dt, const std::string& mode) {
              const Mode md = mode_from_string(mode);

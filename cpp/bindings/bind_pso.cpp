@@ -7,7 +7,8 @@ void bind_pso(py::module_& m) {
   py::class_<PsoOptions>(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.")
       .def(py::init([](int m_, int N, double w, double c1, double c2, double pt, double t_max, double t_min, double a1,
                        double a2, double margin, const std::string& bounds, const std::string& constraints,
-                       double sigma, std::uint64_t seed, int threads, double limit_margin, double t_b_min) {
+                       double sigma, std::uint64_t seed, int threads, double limit_margin, double t_b_min,
+                       int verify_factor) {
              PsoOptions o;
              o.swarm_size = m_;
              o.iterations = N;
@@ -27,13 +28,15 @@ void bind_pso(py::module_& m) {
              o.threads = threads;
              o.limit_margin = limit_margin;
              o.t_b_min = t_b_min;
+             o.verify_factor = verify_factor;
              return o;
            }),
            py::arg("swarm_size") = 50, py::arg("iterations") = 100, py::arg("inertia") = 0.7298, py::arg("c1") = 1.4962,
            py::arg("c2") = 1.4962, py::arg("pseudo_time") = 0.55, py::arg("t_max") = 20.0, py::arg("t_min") = 1e-3,
            py::arg("alpha1") = 0.1, py::arg("alpha2") = 0.8, py::arg("t_a_margin") = 1e-3, py::arg("bounds") = "clamp",
            py::arg("constraints") = "feasibility_first", py::arg("sigma") = 1.0, py::arg("seed") = 1,
-           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5, py::arg("t_b_min") = 0.0)
+           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5, py::arg("t_b_min") = 0.0,
+           py::arg("verify_factor") = 2)
       .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
       .def_readwrite("iterations", &PsoOptions::iterations, "N")
       .def_readwrite("inertia", &PsoOptions::inertia, "w")
@@ -56,7 +59,9 @@ void bind_pso(py::module_& m) {
       .def_readwrite("seed", &PsoOptions::seed)
       .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency")
       .def_readwrite("limit_margin", &PsoOptions::limit_margin,
-                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones");
+                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones")
+      .def_readwrite("verify_factor", &PsoOptions::verify_factor,
+                     "optimize() verifies the best x in direct mode on verify_factor x samples intervals");
 
   py::class_<PsoResult>(m, "PsoResult", "One PSO run; iteration 0 is the initial swarm.")
       .def_readonly("x", &PsoResult::x, "[t_f, t_u, t_a] [s]")

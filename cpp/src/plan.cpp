@@ -1,6 +1,5 @@
 /// @file plan.cpp
 /// optimize(): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
-#include <climits>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -17,16 +16,21 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
         "PsoOptions.t_a_margin = 0: expected > 0 for optimize() (the profile needs t_b > 0)");
   }
   const int samples = problem.options().samples;
-  if (samples > INT_MAX / 10) {
-    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) +
-                                ": too large for the 10x verification grid");
+  if (static_cast<long long>(samples) * options.verify_factor > 20000000) {
+    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) + " x PsoOptions.verify_factor = " +
+                                std::to_string(options.verify_factor) +
+                                ": expected at most 2e7 intervals on the verification grid");
   }
 
   // One workspace and one Evaluation per worker: after each worker's first call the structured
   // evaluation reuses their buffers, so the swarm loop does not allocate.
   std::vector<EvalWorkspace> workspaces;
   workspaces.reserve(static_cast<std::size_t>(workers));
-  for (int w = 0; w < workers; ++w) workspaces.emplace_back(problem);
+  for (int w = 0; w < workers; ++w) {
+    workspaces.emplace_back(problem);
+    // Quantities below 0.6 of their limit cannot reach it (see EvalWorkspace::set_peak_refinement).
+    workspaces.back().set_peak_refinement(0.6);
+  }
   std::vector<Evaluation> evaluations(static_cast<std::size_t>(workers));
 
   const VectorX& limits = problem.limits();
@@ -51,8 +55,10 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   PlanResult result;
   result.pso = pso_minimize(objective, options, progress);
   const Eigen::Vector3d& x = result.pso.x;
+  workspaces[0].set_peak_refinement(0.0);  // every reported maximum is located exactly
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);
-  result.verification = problem.evaluate(x[0], x[1], x[2], Mode::direct, 10 * samples);
+  problem.evaluate(x[0], x[1], x[2], Mode::direct, workspaces[0], result.verification,
+                   options.verify_factor * samples, workers);
   result.feasible = result.pso.feasible && result.verification.feasible;
   return result;
 }

@@ -4,8 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "ik_detail.hpp"
+#include "sweep_kernel.hpp"
 
 namespace tetraj {
 
@@ -43,6 +45,8 @@ std::string num(double v) {
 struct Piece {
   double t0, t1;
   int phase, segment, intervals;
+  int first = 0;        // index of the piece's first sample in the workspace's sample arrays
+  int first_block = 0;  // index of its first block (of detail::kBlock samples)
 };
 
 // How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
@@ -63,6 +67,7 @@ struct EvalWorkspace::Impl {
       : problem(&p),
         solver(p.robot()),
         n(p.robot().dof()),
+        np((n + 3) / 4 * 4),
         buf(static_cast<size_t>(6 * n)),
         q(n),
         qd(n),
@@ -75,12 +80,17 @@ struct EvalWorkspace::Impl {
   const Problem* problem;
   RobotSolver solver;
   int n;
+  int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
   std::vector<double> buf;
   VectorX q, qd, qdd, tau, mu;
   std::vector<double> breaks;
   std::vector<Piece> pieces;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> y0, y1;  // |value| at the two previous samples of the piece
-  std::vector<Bracket> brackets;  // per (quantity, joint): the kBrackets highest peaks between samples
+  // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| per
+  // sample (3 np columns), and per block of kBlock samples the column maxima and minima.
+  std::vector<double> s, sd, sdd, values, block_max, block_min;
+  std::vector<int> block_piece;
+  std::vector<Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
+  double refine_ratio = 0.0;      // see EvalWorkspace::set_peak_refinement()
   bool have_q = false;  // direct mode: q holds a warm start for the next sample
 };
 
@@ -88,6 +98,14 @@ EvalWorkspace::EvalWorkspace(const Problem& problem) : impl_(std::make_unique<Im
 EvalWorkspace::~EvalWorkspace() = default;
 EvalWorkspace::EvalWorkspace(EvalWorkspace&&) noexcept = default;
 EvalWorkspace& EvalWorkspace::operator=(EvalWorkspace&&) noexcept = default;
+
+void EvalWorkspace::set_peak_refinement(double min_ratio) {
+  if (!(min_ratio >= 0.0 && min_ratio <= 1.0))
+    throw std::invalid_argument("EvalWorkspace.set_peak_refinement: expected a ratio in [0, 1], got " +
+                                std::to_string(min_ratio));
+  impl_->refine_ratio = min_ratio;
+}
+double EvalWorkspace::peak_refinement() const { return impl_->refine_ratio; }
 
 namespace {
 
@@ -190,6 +208,16 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   const int n = robot.dof();
   limits_.resize(3 * n);
   limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
+  const int np = (n + 3) / 4 * 4;
+  const std::vector<JointPathNode>& nodes = joint_path_->nodes();
+  kernel_table_.assign(nodes.size() * 5 * static_cast<size_t>(np), 0.0);
+  for (size_t k = 0; k < nodes.size(); ++k) {
+    const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
+    for (int g = 0; g < 5; ++g)
+      for (int i = 0; i < n; ++i) kernel_table_[(k * 5 + static_cast<size_t>(g)) * np + static_cast<size_t>(i)] = (*parts[g])(i);
+  }
+  kernel_mu_.assign(static_cast<size_t>(np), 0.0);
+  for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
 }
 
 double Problem::penalty(const VectorX& h, const VectorX& W, double sigma) {
@@ -199,16 +227,67 @@ double Problem::penalty(const VectorX& h, const VectorX& W, double sigma) {
   return sigma * W.dot(h.cwiseMax(0.0));
 }
 
+namespace {
+
+// Column-wise maxima and minima of `count` rows of C values, per block of kBlock rows.
+void block_stats(const double* rows, int count, int C, double* bmax, double* bmin) {
+  for (int b0 = 0, blk = 0; b0 < count; b0 += detail::kBlock, ++blk) {
+    double* mx = bmax + static_cast<size_t>(blk) * C;
+    double* mn = bmin + static_cast<size_t>(blk) * C;
+    for (int c = 0; c < C; ++c) {
+      mx[c] = 0.0;
+      mn[c] = std::numeric_limits<double>::infinity();
+    }
+    for (int j = b0; j < std::min(count, b0 + detail::kBlock); ++j)
+      for (int c = 0; c < C; ++c) {
+        mx[c] = std::max(mx[c], rows[static_cast<size_t>(j) * C + c]);
+        mn[c] = std::min(mn[c], rows[static_cast<size_t>(j) * C + c]);
+      }
+  }
+}
+
+int blocks_of(int count) { return (count + detail::kBlock - 1) / detail::kBlock; }
+
+double sample_time(const Piece& pc, int j) {
+  return j == pc.intervals ? pc.t1 : pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
+}
+
+}  // namespace
+
 void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& wsp, Evaluation& out,
-                       int samples) const {
+                       int samples, int threads) const {
   EvalWorkspace::Impl& ws = *wsp.impl_;
   if (ws.problem != this) throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
   if (samples < 0 || samples > 20000000)
     throw std::invalid_argument("evaluate: samples expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+  if (threads < 1 || threads > 1024)
+    throw std::invalid_argument("evaluate: threads expected 1 ... 1024, got " + std::to_string(threads));
   const int K = samples > 0 ? std::max(samples, 16) : options_.samples;
   const Profile prof(t_f, t_u, t_a, path_length());
   build_pieces(prof, path(), K, ws);
-  const int n = ws.n;
+  const int n = ws.n, np = ws.np, C = 3 * np;
+  // Sample and block offsets of each piece; the buffers only grow (no allocation once sized).
+  int total = 0, blocks = 0;
+  for (Piece& pc : ws.pieces) {
+    pc.first = total;
+    pc.first_block = blocks;
+    total += pc.intervals + 1;
+    blocks += blocks_of(pc.intervals + 1);
+  }
+  auto fit = [](auto& v, size_t size) {
+    if (v.size() < size) v.resize(size + size / 4);
+  };
+  fit(ws.s, static_cast<size_t>(total));
+  fit(ws.sd, static_cast<size_t>(total));
+  fit(ws.sdd, static_cast<size_t>(total));
+  fit(ws.values, static_cast<size_t>(total) * C);
+  fit(ws.block_max, static_cast<size_t>(blocks) * C);
+  fit(ws.block_min, static_cast<size_t>(blocks) * C);
+  fit(ws.block_piece, static_cast<size_t>(blocks));
+  for (const Piece& pc : ws.pieces)
+    for (int b = 0; b < blocks_of(pc.intervals + 1); ++b)
+      ws.block_piece[static_cast<size_t>(pc.first_block + b)] = static_cast<int>(&pc - ws.pieces.data());
+
   out.t_f = t_f;
   out.t_u = t_u;
   out.t_a = t_a;
@@ -220,105 +299,215 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.at_t.setZero(3, n);
   out.at_s.setZero(3, n);
   out.at_segment.setZero(3, n);
+
+  // 1. The sweep: |tau|, |qd|, |qdd| at every sample, block statistics and the Simpson sum of tau^T tau.
   double Je = 0.0;
-  int count = 0;
-  ws.y0.resize(3, n);
-  ws.y1.resize(3, n);
-  ws.brackets.assign(static_cast<size_t>(3 * n * kBrackets), Bracket{});  // no allocation once sized
-  // Every maximum is a value the trajectory actually takes at an evaluated time.
-  auto update_max = [&](int r, int i, double y, double t, double s, int segment) {
-    if (y > out.max_abs(r, i)) {
-      out.max_abs(r, i) = y;
-      out.at_t(r, i) = t;
-      out.at_s(r, i) = s;
-      out.at_segment(r, i) = segment;
+  if (mode == Mode::structured) {
+    for (const Piece& pc : ws.pieces) {
+      const size_t f = static_cast<size_t>(pc.first);
+      prof.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws.s[f], &ws.sd[f], &ws.sdd[f]);
+      detail::KernelPiece kp;
+      kp.s = &ws.s[f];
+      kp.sd = &ws.sd[f];
+      kp.sdd = &ws.sdd[f];
+      kp.count = pc.intervals + 1;
+      kp.h = (pc.t1 - pc.t0) / pc.intervals;
+      const size_t seg = static_cast<size_t>(pc.segment);
+      detail::KernelSegment ks;
+      ks.rows = &kernel_table_[static_cast<size_t>(joint_path_->segment_offsets()[seg]) * 5 * np];
+      ks.s0 = path().boundaries()[seg];
+      ks.inv_h = 1.0 / joint_path_->spacing(pc.segment);
+      ks.intervals = joint_path_->segment_offsets()[seg + 1] - joint_path_->segment_offsets()[seg] - 1;
+      Je += detail::sweep_piece(np, ks, kernel_mu_.data(), kp, &ws.values[f * C],
+                                &ws.block_max[static_cast<size_t>(pc.first_block) * C],
+                                &ws.block_min[static_cast<size_t>(pc.first_block) * C]);
     }
-  };
-  sweep(*this, mode, ws, prof, /*need_q=*/false, [&](const Piece& pc, int j, double h, double t,
-                                                     const ProfileState& st, double w) {
-    Je += w * ws.tau.squaredNorm();
-    ++count;
-    // A peak between samples: the parabola through the last three samples of this (smooth) piece
-    // brackets it; it is located precisely after the sweep. A peak inside the first or last interval
-    // of a piece (e.g. just after a switching time) has no sampled local maximum: there the
-    // off-centre vertex counts.
+  } else {
+    // Direct mode: chunks of kChunk samples, each started from the nearest grid node and then
+    // warm-started sample to sample; chunk c goes to worker c mod threads. Per-chunk sums are added
+    // in chunk order, so the result does not depend on the thread count.
+    constexpr int kChunk = 256;
+    struct Chunk {
+      int piece, j0, j1;
+      double Je;
+    };
+    std::vector<Chunk> chunks;
+    for (const Piece& pc : ws.pieces)
+      for (int j0 = 0; j0 <= pc.intervals; j0 += kChunk)
+        chunks.push_back(Chunk{static_cast<int>(&pc - ws.pieces.data()), j0, std::min(pc.intervals + 1, j0 + kChunk), 0.0});
+    const int workers = std::max(1, std::min(threads, static_cast<int>(chunks.size())));
+    // Each worker stops at its first failing chunk; the error reported is that of the earliest
+    // failing chunk, whatever the thread count.
+    std::vector<std::exception_ptr> errors(static_cast<size_t>(workers));
+    std::vector<size_t> failed(static_cast<size_t>(workers), chunks.size());
+    auto run = [&](EvalWorkspace::Impl& w, int worker) {
+      for (size_t c = static_cast<size_t>(worker); c < chunks.size(); c += static_cast<size_t>(workers)) {
+        try {
+          Chunk& ch = chunks[c];
+          const Piece& pc = ws.pieces[static_cast<size_t>(ch.piece)];
+          const double h = (pc.t1 - pc.t0) / pc.intervals;
+          w.have_q = false;
+          for (int j = ch.j0; j < ch.j1; ++j) {
+            const ProfileState st = compute_sample(*this, mode, w, prof, sample_time(pc, j), pc.phase, pc.segment, false);
+            const size_t k = static_cast<size_t>(pc.first + j);
+            ws.s[k] = st.s;
+            double* row = &ws.values[k * C];
+            std::fill(row, row + C, 0.0);
+            for (int i = 0; i < n; ++i) {
+              row[i] = std::abs(w.tau(i));
+              row[np + i] = std::abs(w.qd(i));
+              row[2 * np + i] = std::abs(w.qdd(i));
+            }
+            const double wgt = (j == 0 || j == pc.intervals) ? h / 3.0 : (j % 2 ? 4.0 * h / 3.0 : 2.0 * h / 3.0);
+            ch.Je += wgt * w.tau.squaredNorm();
+          }
+        } catch (...) {
+          errors[static_cast<size_t>(worker)] = std::current_exception();
+          failed[static_cast<size_t>(worker)] = c;
+          return;
+        }
+      }
+    };
+    if (workers == 1) {
+      run(ws, 0);
+    } else {
+      std::vector<std::unique_ptr<EvalWorkspace>> extra;
+      for (int k = 1; k < workers; ++k) extra.push_back(std::make_unique<EvalWorkspace>(*this));
+      std::vector<std::thread> pool;
+      for (int k = 1; k < workers; ++k)
+        pool.emplace_back([&, k] { run(*extra[static_cast<size_t>(k - 1)]->impl_, k); });
+      run(ws, 0);
+      for (std::thread& t : pool) t.join();
+    }
+    const size_t first_failed = static_cast<size_t>(std::min_element(failed.begin(), failed.end()) - failed.begin());
+    if (errors[first_failed]) std::rethrow_exception(errors[first_failed]);
+    for (const Chunk& ch : chunks) Je += ch.Je;
+    for (const Piece& pc : ws.pieces)
+      block_stats(&ws.values[static_cast<size_t>(pc.first) * C], pc.intervals + 1, C,
+                  &ws.block_max[static_cast<size_t>(pc.first_block) * C],
+                  &ws.block_min[static_cast<size_t>(pc.first_block) * C]);
+  }
+
+  // 2. The sampled maxima: the first block holding each column's maximum, then its first sample.
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < n; ++i) {
+      const int c = r * np + i;
+      int best = 0;
+      for (int b = 1; b < blocks; ++b)
+        if (ws.block_max[static_cast<size_t>(b) * C + c] > ws.block_max[static_cast<size_t>(best) * C + c]) best = b;
+      const Piece& pc = ws.pieces[static_cast<size_t>(ws.block_piece[static_cast<size_t>(best)])];
+      const double M = ws.block_max[static_cast<size_t>(best) * C + c];
+      int j = (best - pc.first_block) * detail::kBlock;
+      while (j < pc.intervals && ws.values[static_cast<size_t>(pc.first + j) * C + c] < M) ++j;
+      out.max_abs(r, i) = M;
+      out.at_t(r, i) = sample_time(pc, j);
+      out.at_s(r, i) = ws.s[static_cast<size_t>(pc.first + j)];
+      out.at_segment(r, i) = pc.segment;
+    }
+
+  // 3. Peaks between samples. A local maximum of the samples (y0 <= y1 >= y2), or a peak inside the
+  // first or last interval of a piece (just after a switching time, where no sample is a local
+  // maximum: the off-centre vertex counts), is bracketed by three samples; the parabola through them
+  // estimates it. The estimate exceeds the highest of the three samples by at most half their spread,
+  // so only blocks with max + (max - min)/2 above the threshold are searched. The kBrackets highest
+  // estimates within 1e-3 of the maximum are located by successive parabolic interpolation (three
+  // evaluations at most; the error falls from O(h^3) to round-off for a smooth peak). Every maximum
+  // remains a value the trajectory takes at an evaluated time.
+  auto update_max = [&](double t, double s, int segment) {
     const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
     for (int r = 0; r < 3; ++r)
       for (int i = 0; i < n; ++i) {
-        const double y2 = std::abs((*v[r])(i));
-        update_max(r, i, y2, t, st.s, pc.segment);
-        if (j >= 2) {
-          const double y0 = ws.y0(r, i), y1 = ws.y1(r, i);
-          const double c = y0 - 2.0 * y1 + y2;
-          const bool centred = y1 >= y0 && y1 >= y2;
+        const double y = std::abs((*v[r])(i));
+        if (y > out.max_abs(r, i)) {
+          out.max_abs(r, i) = y;
+          out.at_t(r, i) = t;
+          out.at_s(r, i) = s;
+          out.at_segment(r, i) = segment;
+        }
+      }
+  };
+  ws.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
+  const double eps_t = 1e-12 * t_f;
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < n; ++i) {
+      const int c = r * np + i;
+      const double lim = limits_(r * n + i);
+      const double floor = 1e-9 * (std::isfinite(lim) ? lim : 1.0);
+      const double M0 = out.max_abs(r, i);
+      // A quantity at round-off level (a joint that does not move) is not worth locating; with a
+      // refinement ratio set, neither is one that cannot come near its limit.
+      if (M0 < floor || (ws.refine_ratio > 0.0 && !(M0 >= ws.refine_ratio * lim))) continue;
+      const double thr = (1.0 - 1e-3) * M0;
+      ws.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
+      for (int b = 0; b < blocks; ++b) {
+        const int p = ws.block_piece[static_cast<size_t>(b)];
+        double hi = ws.block_max[static_cast<size_t>(b) * C + c], lo = ws.block_min[static_cast<size_t>(b) * C + c];
+        for (int nb : {b - 1, b + 1})
+          if (nb >= 0 && nb < blocks && ws.block_piece[static_cast<size_t>(nb)] == p) {
+            hi = std::max(hi, ws.block_max[static_cast<size_t>(nb) * C + c]);
+            lo = std::min(lo, ws.block_min[static_cast<size_t>(nb) * C + c]);
+          }
+        if (!(hi + 0.5 * (hi - lo) > thr)) continue;
+        const Piece& pc = ws.pieces[static_cast<size_t>(p)];
+        const int j_begin = std::max(1, (b - pc.first_block) * detail::kBlock);
+        const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * detail::kBlock);  // middle samples
+        const double* col = &ws.values[static_cast<size_t>(pc.first) * C + c];
+        for (int jm = j_begin; jm < j_end; ++jm) {
+          const double y0 = col[static_cast<size_t>(jm - 1) * C], y1 = col[static_cast<size_t>(jm) * C],
+                       y2 = col[static_cast<size_t>(jm + 1) * C];
+          const double cc = y0 - 2.0 * y1 + y2;
+          if (!(cc < 0.0)) continue;
           // Vertex at (y0 - y2) / (2c) intervals from the middle sample; with c < 0 it lies at or right
           // of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
-          const bool first = j == 2 && y0 >= y1 && y0 - y2 <= -2.0 * c;
-          const bool last = j == pc.intervals && y2 >= y1 && y2 - y0 <= -2.0 * c;
-          if (c < 0.0 && (centred || first || last)) {
-            const double peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * c);
-            Bracket* slots = &ws.brackets[static_cast<size_t>((r * n + i) * kBrackets)];
-            Bracket* b = slots;  // the lowest of the kept peaks makes room
-            // (A peak 1e-3 below the maximum so far cannot be the maximum.)
-            if (peak > (1.0 - 1e-3) * out.max_abs(r, i))
-              for (int q = 1; q < kBrackets; ++q)
-                if (slots[q].estimate < b->estimate) b = slots + q;
-            if (peak > b->estimate && peak > (1.0 - 1e-3) * out.max_abs(r, i)) {
-              b->estimate = peak;
-              b->t[0] = t - 2.0 * h;
-              b->t[1] = t - h;
-              b->t[2] = t;
-              b->y[0] = y0;
-              b->y[1] = y1;
-              b->y[2] = y2;
-              b->piece = static_cast<int>(&pc - ws.pieces.data());
-            }
+          const bool centred = y1 >= y0 && y1 >= y2;
+          const bool first = jm == 1 && y0 >= y1 && y0 - y2 <= -2.0 * cc;
+          const bool last = jm == pc.intervals - 1 && y2 >= y1 && y2 - y0 <= -2.0 * cc;
+          if (!(centred || first || last)) continue;
+          const double peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * cc);
+          if (!(peak > thr)) continue;
+          Bracket* slot = &ws.brackets[0];  // the lowest of the kept peaks makes room
+          for (int q = 1; q < kBrackets; ++q)
+            if (ws.brackets[static_cast<size_t>(q)].estimate < slot->estimate) slot = &ws.brackets[static_cast<size_t>(q)];
+          if (!(peak > slot->estimate)) continue;
+          slot->estimate = peak;
+          for (int a = 0; a < 3; ++a) {
+            slot->t[a] = sample_time(pc, jm - 1 + a);
+            slot->y[a] = col[static_cast<size_t>(jm - 1 + a) * C];
           }
+          slot->piece = p;
         }
-        ws.y0(r, i) = j >= 1 ? ws.y1(r, i) : y2;
-        ws.y1(r, i) = y2;
       }
-  });
-  // Locate each bracketed peak that could raise its maximum by successive parabolic interpolation
-  // (three evaluations at most; the error falls from O(h^3) to round-off for a smooth peak).
-  ws.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
-  for (int k = 0; k < 3 * n * kBrackets; ++k) {
-    Bracket& b = ws.brackets[static_cast<size_t>(k)];
-    const int r = k / (n * kBrackets), i = (k / kBrackets) % n;
-    // Peaks whose rough estimate is within 1e-3 of the maximum so far may be the true maximum; a
-    // quantity at round-off level (a joint that does not move) is not worth locating.
-    const double lim = limits_(r * n + i);
-    const double floor = 1e-9 * (std::isfinite(lim) ? lim : 1.0);
-    if (b.piece < 0 || !(b.estimate > (1.0 - 1e-3) * out.max_abs(r, i)) || out.max_abs(r, i) < floor) continue;
-    const Piece& pc = ws.pieces[static_cast<size_t>(b.piece)];
-    const double eps = 1e-12 * t_f;
-    for (int it = 0; it < 3; ++it) {
-      const double d10 = b.t[1] - b.t[0], d12 = b.t[1] - b.t[2];
-      const double num = d10 * d10 * (b.y[1] - b.y[2]) - d12 * d12 * (b.y[1] - b.y[0]);
-      const double den = d10 * (b.y[1] - b.y[2]) - d12 * (b.y[1] - b.y[0]);
-      if (!(std::abs(den) > 0.0)) break;
-      const double tv = std::clamp(b.t[1] - 0.5 * num / den, pc.t0, pc.t1);
-      if (!std::isfinite(tv) || std::abs(tv - b.t[0]) < eps || std::abs(tv - b.t[1]) < eps ||
-          std::abs(tv - b.t[2]) < eps)
-        break;
-      const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
-      const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
-      for (int rr = 0; rr < 3; ++rr)
-        for (int ii = 0; ii < n; ++ii) update_max(rr, ii, std::abs((*v[rr])(ii)), tv, st.s, pc.segment);
-      const double yv = std::abs((*v[r])(i));
-      // Keep the three highest points, in time order.
-      const int worst = static_cast<int>(std::min_element(b.y, b.y + 3) - b.y);
-      if (yv <= b.y[worst]) break;
-      b.t[worst] = tv;
-      b.y[worst] = yv;
-      for (int a = 0; a < 2; ++a)
-        for (int c = 0; c < 2 - a; ++c)
-          if (b.t[c] > b.t[c + 1]) {
-            std::swap(b.t[c], b.t[c + 1]);
-            std::swap(b.y[c], b.y[c + 1]);
-          }
+      for (Bracket& bk : ws.brackets) {
+        if (bk.piece < 0 || !(bk.estimate > (1.0 - 1e-3) * out.max_abs(r, i))) continue;
+        const Piece& pc = ws.pieces[static_cast<size_t>(bk.piece)];
+        for (int it = 0; it < 3; ++it) {
+          const double d10 = bk.t[1] - bk.t[0], d12 = bk.t[1] - bk.t[2];
+          const double num = d10 * d10 * (bk.y[1] - bk.y[2]) - d12 * d12 * (bk.y[1] - bk.y[0]);
+          const double den = d10 * (bk.y[1] - bk.y[2]) - d12 * (bk.y[1] - bk.y[0]);
+          if (!(std::abs(den) > 0.0)) break;
+          const double tv = std::clamp(bk.t[1] - 0.5 * num / den, pc.t0, pc.t1);
+          if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
+              std::abs(tv - bk.t[2]) < eps_t)
+            break;
+          const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
+          update_max(tv, st.s, pc.segment);
+          const double* v[3] = {ws.tau.data(), ws.qd.data(), ws.qdd.data()};
+          const double yv = std::abs(v[r][i]);
+          // Keep the three highest points, in time order.
+          const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
+          if (yv <= bk.y[worst]) break;
+          bk.t[worst] = tv;
+          bk.y[worst] = yv;
+          for (int a = 0; a < 2; ++a)
+            for (int q = 0; q < 2 - a; ++q)
+              if (bk.t[q] > bk.t[q + 1]) {
+                std::swap(bk.t[q], bk.t[q + 1]);
+                std::swap(bk.y[q], bk.y[q + 1]);
+              }
+        }
+      }
     }
-  }
+  const int count = total;
   out.samples = count;
   out.J_t = t_f;
   out.J_e = Je;
@@ -355,10 +544,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.ill_conditioned_nodes = diag.ill_conditioned_nodes;
 }
 
-Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int samples) const {
+Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int samples, int threads) const {
   EvalWorkspace ws(*this);
   Evaluation out;
-  evaluate(t_f, t_u, t_a, mode, ws, out, samples);
+  evaluate(t_f, t_u, t_a, mode, ws, out, samples, threads);
   return out;
 }
 

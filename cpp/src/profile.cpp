@@ -93,18 +93,68 @@ ProfileState Profile::at(double t) const {
 double Profile::time_at(double s) const {
   if (s <= 0) return 0.0;
   if (s >= s_e_) return t_f_;
-  // Phase whose s-range holds s, then bisection (s(t) is strictly increasing inside (0, t_f)).
+  // Phase whose s-range holds s, then Newton on s(t) - s (s' = sd > 0 inside (0, t_f)) kept inside a
+  // shrinking bracket; a step that would leave the bracket is replaced by a bisection.
   int k = 0;
   while (k < 6 && s0_[static_cast<size_t>(k + 1)] <= s) ++k;
   double lo = T_[static_cast<size_t>(k)], hi = T_[static_cast<size_t>(k + 1)];
-  for (int it = 0; it < 200 && hi - lo > 1e-15 * t_f_; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    if (at_phase(k, mid).s < s)
-      lo = mid;
+  double t = 0.5 * (lo + hi);
+  for (int it = 0; it < 200; ++it) {
+    const ProfileState st = at_phase(k, t);
+    const double f = st.s - s;
+    if (f == 0.0) return t;
+    if (f < 0)
+      lo = t;
     else
-      hi = mid;
+      hi = t;
+    const double tn = st.sd > 0 ? t - f / st.sd : lo - 1.0;
+    if (tn > lo && tn < hi) {
+      if (std::abs(tn - t) <= 1e-15 * t_f_) return tn;
+      t = tn;
+    } else {
+      t = 0.5 * (lo + hi);
+    }
+    if (hi - lo <= 1e-15 * t_f_) break;
   }
-  return 0.5 * (lo + hi);
+  return t;
+}
+
+void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd,
+                           double* sdd) const {
+  const size_t i = static_cast<size_t>(phase);
+  const double h = (t1 - t0) / intervals;
+  const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
+  const double v0 = v0_[i], p0 = s0_[i], T = T_[i];
+  if (d == 0.0) {
+    for (int j = 0; j < intervals; ++j) {
+      const double tau = (t0 + j * h) - T;
+      sdd[j] = a0;
+      sd[j] = v0 + a0 * tau;
+      s[j] = p0 + v0 * tau + 0.5 * a0 * tau * tau;
+    }
+  } else {
+    const double w = kPi / t_b_, m = a0 + 0.5 * d;
+    const double ch = std::cos(w * h), sh = std::sin(w * h);
+    double c = 0.0, sn = 0.0;
+    for (int j = 0; j < intervals; ++j) {
+      const double tau = (t0 + j * h) - T;
+      if (j % 32 == 0) {
+        c = std::cos(w * tau);
+        sn = std::sin(w * tau);
+      } else {
+        const double cn = c * ch - sn * sh;
+        sn = sn * ch + c * sh;
+        c = cn;
+      }
+      sdd[j] = m - 0.5 * d * c;
+      sd[j] = v0 + m * tau - 0.5 * d * sn / w;
+      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + 0.5 * d * (c - 1.0) / (w * w);
+    }
+  }
+  const ProfileState end = at_phase(phase, t1);
+  s[intervals] = end.s;
+  sd[intervals] = end.sd;
+  sdd[intervals] = end.sdd;
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> Profile::evaluate(const Eigen::VectorXd& t) const {

@@ -230,6 +230,9 @@ void validate(const PsoOptions& o) {
   if (o.t_b_min > 0.0 && !(4.0 * o.t_b_min / (1.0 - o.alpha1) < o.t_max)) {
     bad_option("t_b_min", o.t_b_min, "4 t_b_min / (1 - alpha1) < t_max (room for the transitions) [s]");
   }
+  if (o.verify_factor < 1 || o.verify_factor > 100) {
+    bad_option("verify_factor", o.verify_factor, "an integer 1 ... 100");
+  }
   if (!(o.limit_margin >= 0.0 && o.limit_margin < 1.0)) {
     bad_option("limit_margin", o.limit_margin, "0 <= limit_margin < 1");
   }

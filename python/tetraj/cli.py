@@ -232,7 +232,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     x = np.mean([r.x for r in runs], axis=0)
     mean = problem.evaluate(*x)
-    verification = problem.verify(*x)
+    verification = problem.verify(*x, threads=runs[0].threads)
     say()
     say(f"Mean solution of {len(runs)} run(s), re-evaluated")
     for line in _summary(mean):

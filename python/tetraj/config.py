@@ -588,6 +588,12 @@ SCHEMA: dict[str, Any] = {
             lo=0.0,
             hi=1.0,
         ),
+        "verify_factor": _Int(
+            _CoreDefault("PsoOptions", "verify_factor"),
+            "the best x is verified in direct mode on verify_factor x cost.samples intervals",
+            lo=1,
+            hi=100,
+        ),
         "bounds": _Str("clamp", "bound handling", choices=("clamp", "reflect", "fraction")),
         "constraints": _Str(
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")

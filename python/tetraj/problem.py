@@ -371,7 +371,7 @@ class Result:
     best : Evaluation
         Structured evaluation of x on the optimiser's grid.
     verification : Evaluation
-        Direct-mode evaluation of x on a 10x denser grid.
+        Direct-mode evaluation of x on a ``pso.verify_factor`` times denser grid.
     seed, threads, evaluations : int
         Random seed, worker threads used, number of objective evaluations.
     wall_time : float
@@ -536,7 +536,13 @@ class Problem:
     # ---- evaluation ------------------------------------------------------------------------
 
     def evaluate(
-        self, t_f: float, t_u: float, t_a: float, mode: str = "structured", samples: int = 0
+        self,
+        t_f: float,
+        t_u: float,
+        t_a: float,
+        mode: str = "structured",
+        samples: int = 0,
+        threads: int = 1,
     ) -> Evaluation:
         """Cost and constraints of the timing x = [t_f, t_u, t_a].
 
@@ -549,6 +555,8 @@ class Problem:
             sample (the reference).
         samples : int
             Quadrature intervals; 0 uses ``cost.samples``.
+        threads : int
+            Direct mode only: threads sharing the samples (the result does not depend on it).
 
         Returns
         -------
@@ -559,13 +567,24 @@ class Problem:
         ValueError
             For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason.
         """
-        ev = self._core.evaluate(float(t_f), float(t_u), float(t_a), mode=mode, samples=int(samples))
+        ev = self._core.evaluate(
+            float(t_f), float(t_u), float(t_a), mode=mode, samples=int(samples), threads=int(threads)
+        )
         return Evaluation.from_core(ev, self._limits)
 
-    def verify(self, t_f: float, t_u: float, t_a: float, factor: int = 10) -> Evaluation:
-        """Direct-mode evaluation on a grid ``factor`` times denser than ``cost.samples``."""
+    def verify(
+        self, t_f: float, t_u: float, t_a: float, factor: int | None = None, threads: int = 1
+    ) -> Evaluation:
+        """Direct-mode evaluation on a grid ``factor`` (default ``pso.verify_factor``) times denser
+        than ``cost.samples``, as optimize() verifies its result."""
+        factor = self._config["pso"]["verify_factor"] if factor is None else int(factor)
         return self.evaluate(
-            t_f, t_u, t_a, mode="direct", samples=int(factor) * self._config["cost"]["samples"]
+            t_f,
+            t_u,
+            t_a,
+            mode="direct",
+            samples=factor * self._config["cost"]["samples"],
+            threads=threads,
         )
 
     def sample(

@@ -684,10 +684,11 @@ TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
   EXPECT_EQ(r1.best.J, r1.pso.J);
   EXPECT_EQ(r1.best.violation, r1.pso.violation);
   EXPECT_EQ(r1.best.feasible, r1.pso.feasible);
-  // The verification is a direct evaluation at the same x on a 10x denser grid.
+  // The verification is a direct evaluation at the same x on a verify_factor x denser grid.
+  EXPECT_EQ(o.verify_factor, 2);
   EXPECT_EQ(r1.verification.mode, tetraj::Mode::direct);
   EXPECT_EQ(r1.verification.t_f, r1.pso.x[0]);
-  EXPECT_GE(r1.verification.samples, 10 * po.samples);
+  EXPECT_GE(r1.verification.samples, o.verify_factor * po.samples);
   EXPECT_NEAR(r1.verification.J, r1.best.J, 1e-3 * std::abs(r1.best.J));
 
   o.threads = 2;

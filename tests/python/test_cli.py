@@ -131,7 +131,7 @@ def test_plan_small_swarm_writes_all_outputs(run_cli, paper, paper_toml, tmp_pat
     small = tetraj.load(paper_toml, overrides=SMALL)
     assert mean["J"] == pytest.approx(small.evaluate(*x).J, rel=1e-10)
     ver = doc["verification"]
-    assert ver["mode"] == "direct" and ver["samples"] >= 10 * 200
+    assert ver["mode"] == "direct" and ver["samples"] >= small.config["pso"]["verify_factor"] * 200
     assert set(ver["ratio"]) == {"tau", "qd", "qdd"} and all(len(v) == 6 for v in ver["ratio"].values())
     assert doc["feasible"] == (mean["feasible"] and ver["feasible"])
 

@@ -160,6 +160,7 @@ def test_defaults_resolved():
         "t_a_margin": 1e-3,
         "t_b_min": 0.0,
         "limit_margin": 1e-5,
+        "verify_factor": 2,
         "bounds": "clamp",
         "constraints": "feasibility_first",
         "seed": 1,

@@ -98,6 +98,8 @@ class JointPath {
   /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c; blocks before
   /// `first_block` are left untouched (the cost needs no q).
   void interpolate(int segment, double s, double* out, int first_block = 0) const;
+  /// Node spacing on segment k [m] (nodes are uniform on each segment).
+  double spacing(int segment) const { return h_.at(static_cast<size_t>(segment)); }
   /// Node nearest to s on segment (for warm starts).
   const JointPathNode& nearest_node(int segment, double s) const;
 

@@ -99,6 +99,16 @@ class EvalWorkspace {
   EvalWorkspace(EvalWorkspace&&) noexcept;
   EvalWorkspace& operator=(EvalWorkspace&&) noexcept;
 
+  /// Locate the peaks between samples only for the quantities whose sampled maximum reaches
+  /// `min_ratio` x its limit (0, the default: for every quantity, so that every reported maximum is
+  /// exact). The others keep their sampled maximum, a lower bound. A peak between samples exceeds the
+  /// highest of the three samples around it by at most half their spread, so with min_ratio = 0.6 a
+  /// quantity left unrefined stays below 0.9 of its limit: its constraint term is unchanged. The
+  /// optimiser uses 0.6 in its swarm loop and 0 for every result it reports.
+  /// @throws std::invalid_argument unless 0 <= min_ratio <= 1.
+  void set_peak_refinement(double min_ratio);
+  double peak_refinement() const;
+
   struct Impl;  ///< opaque: defined in problem.cpp
 
  private:
@@ -119,11 +129,15 @@ class Problem {
   const ProblemOptions& options() const { return options_; }
   double path_length() const { return path().length(); }
 
-  /// Evaluate x. `samples` overrides options().samples when > 0.
+  /// Evaluate x. `samples` overrides options().samples when > 0. `threads` (>= 1) applies to direct
+  /// mode: its samples are cut into chunks of 256, each IK warm-started from the nearest grid node,
+  /// which the threads share out; the result is the same for any thread count. Structured mode
+  /// always runs on the calling thread (the optimiser parallelises over particles instead).
   /// @throws std::invalid_argument for an invalid x (with the reason).
   void evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& ws, Evaluation& out,
-                int samples = 0) const;
-  Evaluation evaluate(double t_f, double t_u, double t_a, Mode mode = Mode::structured, int samples = 0) const;
+                int samples = 0, int threads = 1) const;
+  Evaluation evaluate(double t_f, double t_u, double t_a, Mode mode = Mode::structured, int samples = 0,
+                      int threads = 1) const;
 
   /// The trajectory on a uniform time grid t_k = k dt (plus t_f). Direct mode solves the IK at
   /// every sample; structured mode interpolates.
@@ -141,6 +155,10 @@ class Problem {
   std::shared_ptr<const JointPath> joint_path_;
   ProblemOptions options_;
   VectorX limits_;
+  // The structured coefficients g', g'', a, b, c of every node, each padded to a multiple of 4 values
+  // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
+  std::vector<double> kernel_table_;
+  std::vector<double> kernel_mu_;
 };
 
 }  // namespace tetraj

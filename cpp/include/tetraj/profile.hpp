@@ -44,9 +44,14 @@ class Profile {
   ProfileState at_phase(int phase, double t) const;
   /// Phase containing t: the last k with T[k] <= t (t_f -> 6).
   int phase_index(double t) const;
-  /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]); bisection on
-  /// the monotone s(t), to ~1e-15 relative.
+  /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]): Newton steps on the
+  /// monotone s(t), safeguarded by bisection, to ~1e-15 relative.
   double time_at(double s) const;
+  /// s, sd, sdd at t_j = t0 + j (t1 - t0) / intervals, j = 0 ... intervals (the last one exactly t1),
+  /// with the formulas of `phase`: the sampling of one smooth piece (3 arrays of intervals + 1).
+  /// The raised cosine is advanced by a rotation recurrence, re-anchored every 32 steps (error
+  /// ~1e-15 relative), instead of a sin and cos per sample.
+  void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd) const;
   /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 

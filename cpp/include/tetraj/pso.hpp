@@ -94,6 +94,11 @@ struct PsoOptions {
   /// can still be underestimated; the margin absorbs that, and the dense direct-mode verification
   /// checks the true limits. It costs ~limit_margin/2 relative in t_f.
   double limit_margin = 1e-5;
+  /// optimize() only: the best x is verified in direct mode (IK and RNEA at every sample) on
+  /// verify_factor x ProblemOptions::samples intervals, 1 ... 100. Peaks between samples are located
+  /// exactly in both evaluations, so a denser grid mostly guards against a narrow peak that the
+  /// optimiser's grid does not bracket; 2 gives a grid that shares only every other sample with it.
+  int verify_factor = 2;
   std::uint64_t seed = 1;         ///< the only source of randomness
   int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
 };
@@ -161,13 +166,18 @@ struct PlanResult {
   PsoResult pso;
   bool feasible = false;    ///< pso.feasible (margin-tightened limits) and verification.feasible
   Evaluation best;          ///< structured evaluation at pso.x (the optimiser's grid)
-  Evaluation verification;  ///< direct mode, 10 x problem.options().samples intervals
+  Evaluation verification;  ///< direct mode, verify_factor x problem.options().samples intervals
 };
 
 /// Optimise the timing of a Problem, then verify the best x.
 /// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
 /// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,
 /// p_k = max(0, h_k) (3n constraints, limits problem.limits()), violation = Evaluation::violation.
+/// In the swarm loop the workspaces locate peaks between samples only for quantities whose sampled
+/// maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot reach
+/// their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
+/// verification runs on the same workers (direct mode splits its samples into fixed chunks, so the
+/// result does not depend on the thread count).
 /// The swarm's penalty uses options.sigma; Evaluation::penalty in `best` and `verification` uses
 /// problem.options().sigma (both 1 by default).
 /// @throws std::invalid_argument for bad options, including t_a_margin == 0 (the profile needs t_b > 0);

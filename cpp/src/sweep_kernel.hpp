@@ -1,0 +1,45 @@
+/// @file sweep_kernel.hpp (private)
+/// The inner loop of the structured evaluation, on plain doubles: no Eigen or KDL type here, so that
+/// this one translation unit may be compiled for several instruction sets (function multi-versioning)
+/// without mixing differently compiled copies of Eigen's or KDL's inline functions.
+#pragma once
+
+namespace tetraj::detail {
+
+/// Samples per block of the per-block maxima and minima (the peak search reads only the blocks that
+/// can hold a maximum).
+constexpr int kBlock = 16;
+
+/// One path segment's part of the padded coefficient table. Each node row holds, with `np` (the dof
+/// rounded up to a multiple of 4, the padding zero) values per group: g', g'', a, b, c.
+struct KernelSegment {
+  const double* rows = nullptr;  ///< first node row of the segment; row stride 5 np
+  double s0 = 0.0;               ///< arc length at the segment's first node [m]
+  double inv_h = 0.0;            ///< 1 / node spacing [1/m]
+  int intervals = 0;             ///< node intervals on the segment (>= 3)
+};
+
+/// One smooth piece of the trajectory, sampled at `count` points (count - 1 even intervals of
+/// duration h), with the path state s, sd, sdd at each sample.
+struct KernelPiece {
+  const double* s = nullptr;
+  const double* sd = nullptr;
+  const double* sdd = nullptr;
+  int count = 0;
+  double h = 0.0;  ///< time step [s] (Simpson weights h/3 (1, 4, 2, ..., 4, 1))
+};
+
+/// For every sample of the piece: g', g'', a, b, c by cubic Lagrange interpolation on the segment's
+/// nodes (the same formula as JointPath::interpolate), then qd = g' sd, qdd = g'' sd^2 + g' sdd,
+/// tau = a sdd + b sd^2 + c + mu qd. Writes |tau|, |qd|, |qdd| (3 np values per sample, in that order)
+/// to `abs_out`; for each block of kBlock samples (the last one may be shorter) the column-wise maximum
+/// and minimum of those values to `block_max`, `block_min` (3 np per block). Returns the Simpson sum
+/// of tau^T tau over the piece.
+/// @param np 4, 8 (fast paths) or any multiple of 4.
+double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
+                   double* block_max, double* block_min);
+
+/// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
+const char* sweep_kernel_isa();
+
+}  // namespace tetraj::detail
