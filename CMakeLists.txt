@@ -139,7 +139,12 @@ if(TETRAJ_BUILD_TESTS)
 endif()
 
 # ---- benchmark ----
+# Builds without Python: cmake -S . -B build -DCMAKE_BUILD_TYPE=Release && cmake --build build --target tetraj_bench
 if(TETRAJ_BUILD_BENCH)
-  add_executable(tetraj_bench bench/bench_evaluate.cpp)
+  add_executable(tetraj_bench bench/tetraj_bench.cpp)
   target_link_libraries(tetraj_bench PRIVATE tetraj::core)
+  if(TETRAJ_BUILD_TESTS)
+    # A tiny setting, so that the benchmark cannot rot; its figures are not checked.
+    add_test(NAME bench_quick COMMAND tetraj_bench --quick --json ${CMAKE_CURRENT_BINARY_DIR}/bench_quick.json)
+  endif()
 endif()

@@ -6,7 +6,7 @@ namespace tetraj::python {
 void bind_problem(py::module_& m) {
   py::class_<IkOptions>(m, "IkOptions", "Options of the IK along the path (s-grid density, Newton tolerances).")
       .def(py::init<>())
-      .def(py::init([](double ds, int min_nodes, double tol, int max_it, double sing, double ill, double step) {
+      .def(py::init([](double ds, int min_nodes, double tol, int max_it, double sing, double ill, double step, int threads) {
              IkOptions o;
              o.ds = ds;
              o.min_nodes_per_segment = min_nodes;
@@ -15,18 +15,20 @@ void bind_problem(py::module_& m) {
              o.singular_tol = sing;
              o.ill_conditioned_tol = ill;
              o.max_step = step;
+             o.threads = threads;
              return o;
            }),
            py::arg("ds") = 1e-3, py::arg("min_nodes_per_segment") = 8, py::arg("tolerance") = 1e-10,
            py::arg("max_iterations") = 100, py::arg("singular_tol") = 1e-6, py::arg("ill_conditioned_tol") = 0.05,
-           py::arg("max_step") = 0.5)
+           py::arg("max_step") = 0.5, py::arg("threads") = 0)
       .def_readwrite("ds", &IkOptions::ds, "node spacing [m]")
       .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment)
       .def_readwrite("tolerance", &IkOptions::tolerance, "|dp| [m] + |dR| [rad]")
       .def_readwrite("max_iterations", &IkOptions::max_iterations)
       .def_readwrite("singular_tol", &IkOptions::singular_tol)
       .def_readwrite("ill_conditioned_tol", &IkOptions::ill_conditioned_tol)
-      .def_readwrite("max_step", &IkOptions::max_step, "[rad]");
+      .def_readwrite("max_step", &IkOptions::max_step, "[rad]")
+      .def_readwrite("threads", &IkOptions::threads, "threads for the grid's derivatives and RNEA (0: all cores)");
 
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("q", &IkResult::q)

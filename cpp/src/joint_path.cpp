@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <thread>
 
 #include "ik_detail.hpp"
 
@@ -143,6 +144,9 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     throw std::invalid_argument("IkOptions.singular_tol: expected >= 0, got " + num(opt.singular_tol));
   if (!(opt.max_step > 0)) throw std::invalid_argument("IkOptions.max_step: expected > 0 rad, got " + num(opt.max_step));
 
+  if (opt.threads < 0 || opt.threads > 1024)
+    throw std::invalid_argument("IkOptions.threads: expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+
   RobotSolver solver(robot);
   const int nseg = path.num_segments();
   offsets_.assign(1, 0);
@@ -153,28 +157,33 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     offsets_.push_back(offsets_.back() + m + 1);
   }
   nodes_.resize(static_cast<size_t>(offsets_.back()));
+  std::vector<PathSample> samples(nodes_.size());
   const RobotSpec& spec = robot.spec();
   diag_.min_sigma = std::numeric_limits<double>::infinity();
   diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
   diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
 
-  VectorX q_prev = q_seed, dq_prev = VectorX::Zero(n);
-  double h_prev = 0.0;
+  // Phase 1, in path order: IK at every node by continuation. The guess extrapolates the last two
+  // solutions (the secant, second-order accurate like the tangent; it does not need g'). The first
+  // node of a segment repeats the last one of the previous segment (same pose) and starts from it.
+  VectorX q_prev = q_seed, q_prev2 = q_seed;
+  double h_prev2 = 0.0;
   bool first = true;
-  const VectorX zero = VectorX::Zero(n);
   for (int k = 0; k < nseg; ++k) {
     const int m = offsets_[static_cast<size_t>(k + 1)] - offsets_[static_cast<size_t>(k)] - 1;
     for (int j = 0; j <= m; ++j) {
-      JointPathNode& node = nodes_[static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j)];
+      const size_t idx = static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j);
+      JointPathNode& node = nodes_[idx];
       const double s = path.boundaries()[static_cast<size_t>(k)] + j * h_[static_cast<size_t>(k)];
       const PathSample ps = path.eval_on(k, j == m ? path.boundaries()[static_cast<size_t>(k + 1)] : s);
+      samples[idx] = ps;
       node.s = ps.s;
       node.segment = k;
-      // The first node of a segment repeats the last one of the previous segment (same pose): warm
-      // start from it exactly; elsewhere predict with g' (continuation along the path).
-      const VectorX guess = first ? q_seed : VectorX(q_prev + dq_prev * h_prev);
+      const double step = j == 0 ? 0.0 : h_[static_cast<size_t>(k)];
+      VectorX guess = q_prev;
+      if (!first && step > 0.0 && h_prev2 > 0.0) guess += (q_prev - q_prev2) * (step / h_prev2);
       const Pose target{ps.orientation.R, ps.point.p};
-      IkResult ik = solve_ik(solver, target, guess, opt);
+      IkResult ik = solve_ik(solver, target, first ? q_seed : guess, opt);
       if (!ik.converged && !first) ik = solve_ik(solver, target, q_prev, opt);
       if (!ik.converged) {
         std::ostringstream o;
@@ -198,24 +207,6 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
       node.residual = ik.residual;
       diag_.max_residual = std::max(diag_.max_residual, ik.residual);
       diag_.max_iterations = std::max(diag_.max_iterations, ik.iterations);
-      const JointDerivatives d = joint_derivatives(solver, node.q, ps);
-      node.dq = d.dq;
-      node.ddq = d.ddq;
-      node.sigma_min = d.sigma_min;
-      if (d.sigma_min < opt.singular_tol || !d.dq.allFinite() || !d.ddq.allFinite()) {
-        std::ostringstream o;
-        o.precision(8);
-        o << "Jacobian numerically singular at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
-          << "), pose p=[" << ps.point.p.transpose() << "]: smallest singular value " << d.sigma_min << " (singular_tol "
-          << opt.singular_tol << "), q=" << detail::fmt_vec(node.q);
-        throw PathError(o.str(), ps.s, k);
-      }
-      if (d.sigma_min < diag_.min_sigma) {
-        diag_.min_sigma = d.sigma_min;
-        diag_.min_sigma_s = ps.s;
-        diag_.min_sigma_segment = k;
-      }
-      if (d.sigma_min < opt.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
       for (int i = 0; i < n; ++i) {
         const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
         const double qi = node.q(i);
@@ -229,16 +220,72 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
         diag_.q_min(i) = std::min(diag_.q_min(i), qi);
         diag_.q_max(i) = std::max(diag_.q_max(i), qi);
       }
-      // Structured coefficients: three RNEA calls per node.
-      node.c = solver.rnea(node.q, zero, zero);
-      node.a = solver.rnea(node.q, zero, node.dq) - node.c;
-      node.b = solver.rnea(node.q, node.dq, node.ddq) - node.c;
+      if (step > 0.0) {
+        q_prev2 = q_prev;
+        h_prev2 = step;
+      }
       q_prev = node.q;
-      dq_prev = node.dq;
-      h_prev = h_[static_cast<size_t>(k)];
-      if (j == m) h_prev = 0.0;  // the next node is the same pose
       first = false;
     }
+  }
+
+  // Phase 2, independent per node, shared out over threads in fixed blocks (the result does not
+  // depend on the thread count): g', g'' and sigma_min, then the structured coefficients by three
+  // RNEA calls.
+  const size_t N = nodes_.size();
+  const int threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()),
+                                                static_cast<int>(N / 64 + 1)));
+  auto derive = [&](RobotSolver& sv, size_t begin, size_t end) {
+    const VectorX zero = VectorX::Zero(n);
+    for (size_t idx = begin; idx < end; ++idx) {
+      JointPathNode& node = nodes_[idx];
+      const JointDerivatives d = joint_derivatives(sv, node.q, samples[idx]);
+      node.dq = d.dq;
+      node.ddq = d.ddq;
+      node.sigma_min = d.sigma_min;
+      if (d.sigma_min < opt.singular_tol || !d.dq.allFinite() || !d.ddq.allFinite()) continue;  // reported below
+      node.c = sv.rnea(node.q, zero, zero);
+      node.a = sv.rnea(node.q, zero, node.dq) - node.c;
+      node.b = sv.rnea(node.q, node.dq, node.ddq) - node.c;
+    }
+  };
+  if (threads == 1) {
+    derive(solver, 0, N);
+  } else {
+    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+    std::vector<std::thread> pool;
+    auto block = [&](int t) {
+      try {
+        RobotSolver sv(robot);
+        derive(sv, N * static_cast<size_t>(t) / threads, N * static_cast<size_t>(t + 1) / threads);
+      } catch (...) {
+        errors[static_cast<size_t>(t)] = std::current_exception();
+      }
+    };
+    for (int t = 1; t < threads; ++t) pool.emplace_back(block, t);
+    block(0);
+    for (std::thread& th : pool) th.join();
+    for (std::exception_ptr& e : errors)
+      if (e) std::rethrow_exception(e);
+  }
+  // Diagnostics and the first singular node, in path order.
+  for (size_t idx = 0; idx < N; ++idx) {
+    const JointPathNode& node = nodes_[idx];
+    const int k = node.segment;
+    if (node.sigma_min < opt.singular_tol || !node.dq.allFinite() || !node.ddq.allFinite()) {
+      std::ostringstream o;
+      o.precision(8);
+      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k << ", " << path.segment(k).kind()
+        << "), pose p=[" << samples[idx].point.p.transpose() << "]: smallest singular value " << node.sigma_min
+        << " (singular_tol " << opt.singular_tol << "), q=" << detail::fmt_vec(node.q);
+      throw PathError(o.str(), node.s, k);
+    }
+    if (node.sigma_min < diag_.min_sigma) {
+      diag_.min_sigma = node.sigma_min;
+      diag_.min_sigma_s = node.s;
+      diag_.min_sigma_segment = k;
+    }
+    if (node.sigma_min < opt.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
   }
   const int w = 6 * n;
   table_.resize(nodes_.size() * static_cast<size_t>(w));
@@ -262,10 +309,10 @@ void JointPath::interpolate(int segment, double s, double* out, int first_block)
   // (g'' jumps there).
   const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
   const double t = x - j0;
-  const double w0 = -(t - 1) * (t - 2) * (t - 3) / 6.0;
-  const double w1 = t * (t - 2) * (t - 3) / 2.0;
-  const double w2 = -t * (t - 1) * (t - 3) / 2.0;
-  const double w3 = t * (t - 1) * (t - 2) / 6.0;
+  const double w0 = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
+  const double w1 = t * (t - 2) * (t - 3) * 0.5;
+  const double w2 = -t * (t - 1) * (t - 3) * 0.5;
+  const double w3 = t * (t - 1) * (t - 2) * (1.0 / 6.0);
   const double* r0 = &table_[static_cast<size_t>(first + j0) * static_cast<size_t>(w)];
   const double* r1 = r0 + w;
   const double* r2 = r1 + w;

@@ -29,77 +29,103 @@ namespace {
 
 constexpr int kMaxNp = 32;
 
-// Four doubles: GCC/Clang vector extensions, lowered to whatever the clone's instruction set has
-// (two SSE2 registers, one AVX register, ...).
+// Vectors of 4 or 8 doubles: GCC/Clang vector extensions, lowered to whatever the clone's
+// instruction set has (an 8-vector is one AVX-512 register, two AVX registers or four SSE2 ones).
 typedef double v4 __attribute__((vector_size(32)));
-typedef long long v4i __attribute__((vector_size(32)));
+typedef double v8 __attribute__((vector_size(64)));
 
-inline v4 load(const double* p) {
-  v4 x;
+template <class V>
+inline V load(const double* p) {
+  V x;
   std::memcpy(&x, p, sizeof x);
   return x;
 }
-inline void store(double* p, v4 x) { std::memcpy(p, &x, sizeof x); }
-inline v4 vabs(v4 x) {
-  const v4i mask = {0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL, 0x7fffffffffffffffLL};
-  v4i bits;
-  std::memcpy(&bits, &x, sizeof x);
-  bits &= mask;
-  std::memcpy(&x, &bits, sizeof x);
-  return x;
+template <class V>
+inline void store(double* p, V x) {
+  std::memcpy(p, &x, sizeof x);
 }
-inline v4 vmax(v4 a, v4 b) { return a > b ? a : b; }
-inline v4 vmin(v4 a, v4 b) { return a < b ? a : b; }
+template <class V>
+inline V vabs(V x) {
+  return x < 0 ? -x : x;  // -0.0 stays -0.0: compares equal to 0, harmless for maxima
+}
+template <class V>
+inline V vmax(V a, V b) {
+  return a > b ? a : b;  // maxpd semantics: a NaN in `a` is ignored, as `if (a > max)` would
+}
+template <class V>
+inline V vmin(V a, V b) {
+  return a < b ? a : b;
+}
+template <class V>
+inline V splat(double x) {
+  V v;
+  for (unsigned k = 0; k < sizeof(V) / sizeof(double); ++k) v[k] = x;
+  return v;
+}
 
-// G: vectors of 4 per quantity (np = 4 G); G == 0: g_rt vectors.
-template <int G>
+// V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them.
+template <class V, int G>
 __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
                                                         const KernelPiece& pc, double* out, double* bmax,
                                                         double* bmin) {
-  constexpr int kG = G > 0 ? G : kMaxNp / 4;
+  constexpr int L = sizeof(V) / sizeof(double);
+  constexpr int kG = G > 0 ? G : kMaxNp / L;
   const int g = G > 0 ? G : g_rt;
-  const int np = 4 * g, W = 5 * np, C = 3 * np;
+  const int np = L * g, W = 5 * np, C = 3 * np;
   const int m = seg.intervals;
   const double xmax = static_cast<double>(m);
-  v4 mu[kG], acc[kG], v[5 * kG], mx[3 * kG], mn[3 * kG];
+  V mu[kG], acc[kG], mx[3 * kG], mn[3 * kG];
   for (int k = 0; k < kG; ++k) {
-    mu[k] = k < g ? load(mu_in + 4 * k) : v4{0, 0, 0, 0};
-    acc[k] = v4{0, 0, 0, 0};
+    mu[k] = k < g ? load<V>(mu_in + L * k) : splat<V>(0.0);
+    acc[k] = splat<V>(0.0);
   }
-  const double inf = std::numeric_limits<double>::infinity();
+  const V zero = splat<V>(0.0), inf = splat<V>(std::numeric_limits<double>::infinity());
   const double h3 = pc.h / 3.0;
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
     for (int k = 0; k < 3 * g; ++k) {
-      mx[k] = v4{0, 0, 0, 0};
-      mn[k] = v4{inf, inf, inf, inf};
+      mx[k] = zero;
+      mn[k] = inf;
     }
-    const int b1 = std::min(pc.count, b0 + kBlock);
-    for (int j = b0; j < b1; ++j) {
-      const double sd = pc.sd[j], sdd = pc.sdd[j], sd2 = sd * sd;
-      // Cubic Lagrange on the 4 nodes that centre x, never crossing the segment's ends.
+    const int nb = std::min(pc.count, b0 + kBlock) - b0;
+    // First the interpolation nodes and weights of the whole block (vectorised across samples), so
+    // that the loads of the second loop do not wait for them: cubic Lagrange on the 4 nodes that
+    // centre x, never crossing the segment's ends (the formula of JointPath::interpolate).
+    int node[kBlock];
+    double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
+    for (int u = 0; u < nb; ++u) {
+      const int j = b0 + u;
       const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
       const int j0 = std::clamp(static_cast<int>(x) - 1, 0, m - 3);
       const double t = x - j0;
-      const double w0 = -(t - 1) * (t - 2) * (t - 3) / 6.0;
-      const double w1 = t * (t - 2) * (t - 3) / 2.0;
-      const double w2 = -t * (t - 1) * (t - 3) / 2.0;
-      const double w3 = t * (t - 1) * (t - 2) / 6.0;
-      const double* r0 = seg.rows + static_cast<std::size_t>(j0) * W;
-      for (int k = 0; k < 5 * g; ++k)
-        v[k] = w0 * load(r0 + 4 * k) + w1 * load(r0 + W + 4 * k) + w2 * load(r0 + 2 * W + 4 * k) +
-               w3 * load(r0 + 3 * W + 4 * k);
-      const double wgt = (j == 0 || j == last) ? h3 : ((j & 1) ? 4.0 * h3 : 2.0 * h3);
-      double* row = out + static_cast<std::size_t>(j) * C;
+      node[u] = j0;
+      w[0][u] = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
+      w[1][u] = t * (t - 2) * (t - 3) * 0.5;
+      w[2][u] = -t * (t - 1) * (t - 3) * 0.5;
+      w[3][u] = t * (t - 1) * (t - 2) * (1.0 / 6.0);
+      wq[u] = (j == 0 || j == last) ? h3 : ((j & 1) ? 4.0 * h3 : 2.0 * h3);
+      sd1[u] = pc.sd[j];
+      sd2[u] = pc.sd[j] * pc.sd[j];
+      sdd1[u] = pc.sdd[j];
+    }
+    for (int u = 0; u < nb; ++u) {
+      const double* r0 = seg.rows + static_cast<std::size_t>(node[u]) * W;
+      const double w0 = w[0][u], w1 = w[1][u], w2 = w[2][u], w3 = w[3][u];
+      const double sd = sd1[u], sdd = sdd1[u], sdsq = sd2[u], wgt = wq[u];
+      double* row = out + static_cast<std::size_t>(b0 + u) * C;
       for (int k = 0; k < g; ++k) {
-        const v4 g1 = v[k], g2 = v[g + k], a = v[2 * g + k], b = v[3 * g + k], c = v[4 * g + k];
-        const v4 qd = g1 * sd;
-        const v4 qdd = g2 * sd2 + g1 * sdd;
-        const v4 tau = a * sdd + b * sd2 + c + mu[k] * qd;
+        V v[5];
+        for (int q = 0; q < 5; ++q) {
+          const double* p = r0 + q * np + L * k;
+          v[q] = (w0 * load<V>(p) + w1 * load<V>(p + W)) + (w2 * load<V>(p + 2 * W) + w3 * load<V>(p + 3 * W));
+        }
+        const V qd = v[0] * sd;
+        const V qdd = v[1] * sdsq + v[0] * sdd;
+        const V tau = v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
         acc[k] += wgt * (tau * tau);
-        const v4 o[3] = {vabs(tau), vabs(qd), vabs(qdd)};
+        const V o[3] = {vabs(tau), vabs(qd), vabs(qdd)};
         for (int r = 0; r < 3; ++r) {
-          store(row + r * np + 4 * k, o[r]);
+          store(row + r * np + L * k, o[r]);
           mx[r * g + k] = vmax(mx[r * g + k], o[r]);
           mn[r * g + k] = vmin(mn[r * g + k], o[r]);
         }
@@ -107,13 +133,15 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     }
     for (int r = 0; r < 3; ++r)
       for (int k = 0; k < g; ++k) {
-        store(bmax + static_cast<std::size_t>(blk) * C + r * np + 4 * k, mx[r * g + k]);
-        store(bmin + static_cast<std::size_t>(blk) * C + r * np + 4 * k, mn[r * g + k]);
+        store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, mx[r * g + k]);
+        store(bmin + static_cast<std::size_t>(blk) * C + r * np + L * k, mn[r * g + k]);
       }
   }
-  v4 total = acc[0];
+  V total = acc[0];
   for (int k = 1; k < g; ++k) total += acc[k];
-  return (total[0] + total[1]) + (total[2] + total[3]);
+  double sum = 0.0;
+  for (int l = 0; l < L; ++l) sum += total[l];
+  return sum;
 }
 
 }  // namespace
@@ -123,11 +151,11 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
                    double* block_max, double* block_min) {
   switch (np) {
     case 8:
-      return sweep_impl<2>(2, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v8, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
     case 4:
-      return sweep_impl<1>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
     default:
-      return sweep_impl<0>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 0>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
   }
 }
 

@@ -556,6 +556,9 @@ SCHEMA: dict[str, Any] = {
         "max_step": _Float(
             _CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]", sign="positive"
         ),
+        "threads": _Int(
+            _CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)", lo=0
+        ),
     },
     "cost": {
         "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]", sign="nonneg"),

@@ -143,6 +143,7 @@ def test_defaults_resolved():
         "singular_tol": ik.singular_tol,
         "ill_conditioned_tol": ik.ill_conditioned_tol,
         "max_step": ik.max_step,
+        "threads": ik.threads,
     }
     assert cfg["ik"]["ds"] == 1e-3 and cfg["ik"]["max_iterations"] == 100
     assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000}

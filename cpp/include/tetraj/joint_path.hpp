@@ -19,6 +19,9 @@ struct IkOptions {
   double singular_tol = 1e-6;       ///< smallest singular value of J below which the path is refused
   double ill_conditioned_tol = 0.05;///< smallest singular value below which a node is flagged
   double max_step = 0.5;            ///< largest joint step of one Newton iteration [rad]
+  /// Threads for the per-node derivatives and RNEA of the grid (the IK itself runs in path order);
+  /// 0: std::thread::hardware_concurrency(). The grid does not depend on it.
+  int threads = 0;
 };
 
 /// Result of one IK solve.

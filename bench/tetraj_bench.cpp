@@ -1,0 +1,342 @@
+// tetraj benchmark: the paper example, measured side by side in one run.
+//
+//   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
+//
+// Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
+// threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
+// ratios are taken between medians of the same run. Timings are printed (and written as JSON), never
+// asserted by tests. --quick is a tiny setting (1 round, small swarm) that the test suite runs so the
+// executable cannot rot; its figures mean nothing.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "../cpp/src/sweep_kernel.hpp"  // sweep_kernel_isa(): which clone of the kernel this CPU runs
+#include "../examples/paper_problem.hpp"
+#include "tetraj/pso.hpp"
+
+using namespace tetraj;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double seconds_since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Median seconds per call of f, over `rounds` rounds of `reps` calls.
+double per_call(int rounds, int reps, const std::function<void()>& f) {
+  std::vector<double> t;
+  for (int r = 0; r < rounds; ++r) {
+    const auto t0 = Clock::now();
+    for (int i = 0; i < reps; ++i) f();
+    t.push_back(seconds_since(t0) / reps);
+  }
+  return median(t);
+}
+
+// Median seconds per call of each of fs, interleaved round by round.
+std::vector<double> interleaved(int rounds, const std::vector<std::pair<int, std::function<void()>>>& fs) {
+  std::vector<std::vector<double>> t(fs.size());
+  for (int r = 0; r < rounds; ++r)
+    for (size_t k = 0; k < fs.size(); ++k) {
+      const auto t0 = Clock::now();
+      for (int i = 0; i < fs[k].first; ++i) fs[k].second();
+      t[k].push_back(seconds_since(t0) / fs[k].first);
+    }
+  std::vector<double> out;
+  for (auto& v : t) out.push_back(median(v));
+  return out;
+}
+
+std::string cpu_model() {
+  std::ifstream f("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(f, line))
+    if (line.rfind("model name", 0) == 0) {
+      const size_t c = line.find(':');
+      return c == std::string::npos ? line : line.substr(c + 2);
+    }
+  return "unknown";
+}
+
+long peak_rss_kb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;
+}
+
+// The JSON report: flat keys, numbers or strings.
+struct Report {
+  std::vector<std::pair<std::string, std::string>> items;
+  void num(const std::string& k, double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    items.emplace_back(k, o.str());
+  }
+  void str(const std::string& k, const std::string& v) {
+    std::string e = "\"";
+    for (char c : v) {
+      if (c == '"' || c == '\\') e += '\\';
+      if (static_cast<unsigned char>(c) >= 0x20) e += c;
+    }
+    items.emplace_back(k, e + "\"");
+  }
+  bool write(const std::string& path) const {
+    std::ofstream f(path);
+    f << "{\n";
+    for (size_t i = 0; i < items.size(); ++i)
+      f << "  \"" << items[i].first << "\": " << items[i].second << (i + 1 < items.size() ? ",\n" : "\n");
+    f << "}\n";
+    return static_cast<bool>(f);
+  }
+};
+
+// One whole optimisation as a user runs it: build the problem (IK grid), then optimize(); the phases
+// are timed from the progress callback (called after the initial swarm and after every iteration).
+struct PlanTiming {
+  double total = 0, grid = 0, swarm = 0, finish = 0;  // finish: best re-evaluation + verification
+  PlanResult result;
+};
+
+PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
+  PlanTiming t;
+  const auto t0 = Clock::now();
+  const Problem P = example::paper_problem(po);
+  t.grid = seconds_since(t0);
+  Clock::time_point last = Clock::now();
+  t.result = optimize(P, o, [&](int, int, double) {
+    last = Clock::now();
+    return true;
+  });
+  t.total = seconds_since(t0);
+  t.swarm = std::chrono::duration<double>(last - t0).count() - t.grid;
+  t.finish = t.total - t.grid - t.swarm;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int rounds = 11;
+  bool quick = false, sweep = true;
+  std::string json;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
+      rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
+      json = argv[++i];
+    } else if (!std::strcmp(argv[i], "--quick")) {
+      quick = true;
+    } else if (!std::strcmp(argv[i], "--no-sweep")) {
+      sweep = false;
+    } else {
+      std::fprintf(stderr, "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep]\n", argv[0]);
+      return 2;
+    }
+  }
+  if (quick) rounds = 1;
+  Report rep;
+  const double x[3] = {10.498, 8.394, 0.568};  // the paper's Table IV solution
+  std::printf("tetraj %s benchmark: the paper example (Tables I-III), medians of %d round(s)%s\n", TETRAJ_VERSION,
+              rounds, quick ? " [--quick: a smoke run, the figures mean nothing]" : "");
+  std::printf("machine: %s, %u hardware threads; sweep kernel: %s\n", cpu_model().c_str(),
+              std::thread::hardware_concurrency(), detail::sweep_kernel_isa());
+  rep.str("version", TETRAJ_VERSION);
+  rep.str("cpu", cpu_model());
+  rep.num("hardware_threads", std::thread::hardware_concurrency());
+  rep.str("kernel_isa", detail::sweep_kernel_isa());
+  rep.num("rounds", rounds);
+  rep.num("quick", quick ? 1 : 0);
+
+  // ---- primitives (KDL from Debian, through RobotSolver) ----
+  const Problem P = example::paper_problem();
+  const JointPath& jp = P.joint_path();
+  const std::vector<JointPathNode>& nodes = jp.nodes();
+  RobotSolver solver(P.robot());
+  const VectorX q = nodes[nodes.size() / 3].q, qd = nodes[nodes.size() / 3].dq, qdd = nodes[nodes.size() / 3].ddq;
+  Pose pose;
+  Matrix6X J(6, 6);
+  VectorX tau(6);
+  volatile double sink = 0;
+  const int reps = quick ? 10 : 2000;
+  const double t_fk = per_call(rounds, reps, [&] { sink = sink + solver.fk(q).p(0); });
+  const double t_jac = per_call(rounds, reps, [&] {
+    solver.fk_jacobian(q, pose, J);
+    sink = sink + J(0, 0);
+  });
+  const double t_rnea = per_call(rounds, reps, [&] {
+    solver.rnea(q, qd, qdd, tau);
+    sink = sink + tau(0);
+  });
+  const double t_jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(q, qd)(0); });
+  // IK per node as the grid does it: from the previous node's solution to this node's pose.
+  size_t k_ik = 1;
+  const double t_ik = per_call(rounds, reps, [&] {
+    const JointPathNode& a = nodes[k_ik - 1];
+    const JointPathNode& b = nodes[k_ik];
+    const PathSample ps = P.path().eval_on(b.segment, b.s);
+    sink = sink + solve_ik(solver, Pose{ps.orientation.R, ps.point.p}, a.q, jp.options()).q(0);
+    k_ik = k_ik + 1 < nodes.size() ? k_ik + 1 : 1;
+  });
+  std::printf("\nprimitives                        time/call\n");
+  std::printf("  FK (tool pose)                  %8.2f us\n", 1e6 * t_fk);
+  std::printf("  FK + Jacobian                   %8.2f us\n", 1e6 * t_jac);
+  std::printf("  RNEA (ChainIdSolver_RNE)        %8.2f us\n", 1e6 * t_rnea);
+  std::printf("  Jdot qdot (ChainJntToJacDot)    %8.2f us\n", 1e6 * t_jdot);
+  std::printf("  IK per node (warm-started Newton)%7.2f us\n", 1e6 * t_ik);
+  rep.num("fk_us", 1e6 * t_fk);
+  rep.num("jacobian_us", 1e6 * t_jac);
+  rep.num("rnea_us", 1e6 * t_rnea);
+  rep.num("jdot_us", 1e6 * t_jdot);
+  rep.num("ik_node_us", 1e6 * t_ik);
+
+  // ---- grid build ----
+  const double t_grid = per_call(rounds, 1, [&] { sink = sink + example::paper_problem().path_length(); });
+  std::printf("\njoint path grid (IK + g', g'' + sigma_min + 3 RNEA per node), %zu nodes: %.2f ms (%.2f us/node)\n",
+              nodes.size(), 1e3 * t_grid, 1e6 * t_grid / nodes.size());
+  rep.num("grid_nodes", static_cast<double>(nodes.size()));
+  rep.num("grid_ms", 1e3 * t_grid);
+
+  // ---- one evaluation, structured vs direct ----
+  EvalWorkspace ws(P);
+  Evaluation e;
+  P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
+  const int samples = e.samples;
+  EvalWorkspace ws_swarm(P);
+  ws_swarm.set_peak_refinement(0.6);
+  Evaluation e_swarm;
+  const auto te = interleaved(rounds, {{quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
+                                       {quick ? 2 : 200,
+                                        [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
+                                       {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e); }}});
+  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples   time/eval  per sample\n", x[0], x[1], x[2], samples);
+  std::printf("  structured, every peak located       %9.1f us  %6.1f ns\n", 1e6 * te[0], 1e9 * te[0] / samples);
+  std::printf("  structured, as in the swarm (0.6)    %9.1f us  %6.1f ns\n", 1e6 * te[1], 1e9 * te[1] / samples);
+  std::printf("  direct (IK + RNEA at every sample)   %9.1f us  %6.1f ns\n", 1e6 * te[2], 1e9 * te[2] / samples);
+  std::printf("  ratio direct / structured            %9.0f x\n", te[2] / te[0]);
+  rep.num("samples", samples);
+  rep.num("eval_structured_us", 1e6 * te[0]);
+  rep.num("eval_structured_swarm_us", 1e6 * te[1]);
+  rep.num("eval_direct_us", 1e6 * te[2]);
+  rep.num("ratio_direct_structured", te[2] / te[0]);
+
+  // ---- the whole optimisation, 1 vs 2 threads ----
+  PsoOptions o1, o2;
+  o1.threads = 1;
+  o2.threads = 2;
+  if (quick) {
+    o1.swarm_size = o2.swarm_size = 8;
+    o1.iterations = o2.iterations = 4;
+  }
+  std::vector<PlanTiming> p1, p2;
+  for (int r = 0; r < rounds; ++r) {
+    p1.push_back(plan_once(o1, {}));
+    p2.push_back(plan_once(o2, {}));
+  }
+  auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::*f) {
+    std::vector<double> a;
+    for (const PlanTiming& t : v) a.push_back(t.*f);
+    return median(a);
+  };
+  const PsoResult& r1 = p1.back().result.pso;
+  const PsoResult& r2 = p2.back().result.pso;
+  const bool same = r1.x == r2.x && r1.fitness == r2.fitness;
+  std::printf("\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
+              o1.swarm_size, o1.iterations, r1.evaluations, samples);
+  std::printf("                      total      grid     swarm   best + verification (%dx, direct)\n",
+              o1.verify_factor);
+  for (int k = 0; k < 2; ++k) {
+    const auto& v = k ? p2 : p1;
+    std::printf("  %d thread%s   %8.1f ms %7.1f ms %7.1f ms %7.1f ms\n", k + 1, k ? "s" : " ",
+                1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid), 1e3 * med(v, &PlanTiming::swarm),
+                1e3 * med(v, &PlanTiming::finish));
+  }
+  const double speed_total = med(p1, &PlanTiming::total) / med(p2, &PlanTiming::total);
+  const double speed_swarm = med(p1, &PlanTiming::swarm) / med(p2, &PlanTiming::swarm);
+  std::printf("  speed-up 1 -> 2 threads: total %.2f x, swarm %.2f x\n", speed_total, speed_swarm);
+  std::printf("  swarm per evaluation (1 thread): %.1f us\n", 1e6 * med(p1, &PlanTiming::swarm) / r1.evaluations);
+  std::printf("  same result for 1 and 2 threads: %s; x = [%.6f, %.6f, %.6f], feasible %s\n",
+              same ? "yes (bit-identical)" : "NO", r1.x(0), r1.x(1), r1.x(2),
+              p1.back().result.feasible ? "yes" : "NO");
+  rep.num("swarm_size", o1.swarm_size);
+  rep.num("iterations", o1.iterations);
+  rep.num("evaluations", r1.evaluations);
+  rep.num("optimize_ms_1_thread", 1e3 * med(p1, &PlanTiming::total));
+  rep.num("optimize_ms_2_threads", 1e3 * med(p2, &PlanTiming::total));
+  rep.num("swarm_ms_1_thread", 1e3 * med(p1, &PlanTiming::swarm));
+  rep.num("swarm_ms_2_threads", 1e3 * med(p2, &PlanTiming::swarm));
+  rep.num("verification_ms_1_thread", 1e3 * med(p1, &PlanTiming::finish));
+  rep.num("verification_ms_2_threads", 1e3 * med(p2, &PlanTiming::finish));
+  rep.num("speedup_total", speed_total);
+  rep.num("speedup_swarm", speed_swarm);
+  rep.num("deterministic", same ? 1 : 0);
+
+  // ---- sweeps: cost against samples and against m N ----
+  if (sweep) {
+    std::printf("\nsweep: one structured evaluation against the number of samples (swarm setting)\n");
+    std::printf("  samples   time/eval   per sample\n");
+    for (int K : quick ? std::vector<int>{250, 500} : std::vector<int>{250, 500, 1000, 2000, 4000, 8000}) {
+      ProblemOptions po;
+      po.samples = K;
+      EvalWorkspace w(P);
+      w.set_peak_refinement(0.6);
+      Evaluation ev;
+      P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K);
+      const double t = per_call(rounds, quick ? 2 : std::max(20, 200000 / K),
+                                [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K); });
+      std::printf("  %7d  %8.1f us  %7.1f ns\n", ev.samples, 1e6 * t, 1e9 * t / ev.samples);
+      rep.num("sweep_samples_" + std::to_string(K) + "_us", 1e6 * t);
+    }
+    std::printf("\nsweep: the swarm (1 thread) against m x N, 1000 samples\n");
+    std::printf("    m     N   evaluations   swarm time   per evaluation\n");
+    const std::vector<std::pair<int, int>> sizes =
+        quick ? std::vector<std::pair<int, int>>{{4, 2}, {8, 2}}
+              : std::vector<std::pair<int, int>>{{25, 50}, {50, 50}, {50, 100}, {100, 100}, {100, 200}};
+    for (auto [m, N] : sizes) {
+      PsoOptions o;
+      o.threads = 1;
+      o.swarm_size = m;
+      o.iterations = N;
+      std::vector<double> t;
+      int evals = 0;
+      for (int r = 0; r < std::max(1, rounds / 2); ++r) {
+        const PlanTiming pt = plan_once(o, {});
+        t.push_back(pt.swarm);
+        evals = pt.result.pso.evaluations;
+      }
+      const double ts = median(t);
+      std::printf("  %4d  %4d   %11d   %8.1f ms   %8.1f us\n", m, N, evals, 1e3 * ts, 1e6 * ts / evals);
+      rep.num("sweep_swarm_" + std::to_string(m) + "x" + std::to_string(N) + "_ms", 1e3 * ts);
+    }
+  }
+
+  const long rss = peak_rss_kb();
+  std::printf("\npeak memory (max RSS of this process): %.1f MB\n", rss / 1024.0);
+  rep.num("peak_rss_mb", rss / 1024.0);
+  if (!json.empty()) {
+    if (!rep.write(json)) {
+      std::fprintf(stderr, "tetraj_bench: cannot write %s\n", json.c_str());
+      return 1;
+    }
+    std::printf("wrote %s\n", json.c_str());
+  }
+  return sink == 12345.678 ? 3 : 0;  // keeps the measured calls alive
+}
