@@ -57,12 +57,19 @@ if(NOT TARGET tetraj::kdl)
                         INTERFACE_LINK_LIBRARIES Eigen3::Eigen)
 endif()
 
+# URDF parsing: Debian's urdfdom (no ROS dependency; pulls console-bridge and tinyxml).
+find_package(urdfdom CONFIG QUIET)
+if(NOT TARGET urdfdom::urdfdom_model)
+  message(FATAL_ERROR "urdfdom (URDF parser) not found. On Debian/Ubuntu: sudo apt-get install liburdfdom-dev")
+endif()
+
 find_package(Threads REQUIRED)
 
 # ---- core library ----
 add_library(tetraj_core STATIC
   cpp/src/types.cpp
   cpp/src/robot.cpp
+  cpp/src/urdf.cpp
   cpp/src/path.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
@@ -73,7 +80,7 @@ add_library(tetraj_core STATIC
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/cpp/include>)
-target_link_libraries(tetraj_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tetraj::kdl)
+target_link_libraries(tetraj_core PUBLIC Eigen3::Eigen Threads::Threads PRIVATE tetraj::kdl urdfdom::urdfdom_model)
 target_compile_definitions(tetraj_core PUBLIC TETRAJ_VERSION="${TETRAJ_VERSION}")
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   target_compile_options(tetraj_core PRIVATE -Wall -Wextra -Wpedantic)
@@ -96,6 +103,7 @@ if(TETRAJ_BUILD_PYTHON)
   pybind11_add_module(_core
     cpp/bindings/module.cpp
     cpp/bindings/bind_robot.cpp
+    cpp/bindings/bind_urdf.cpp
     cpp/bindings/bind_path.cpp
     cpp/bindings/bind_problem.cpp
     cpp/bindings/bind_pso.cpp
@@ -120,6 +128,7 @@ if(TETRAJ_BUILD_TESTS)
   enable_testing()
   add_executable(tetraj_tests
     tests/cpp/test_robot.cpp
+    tests/cpp/test_urdf.cpp
     tests/cpp/test_path.cpp
     tests/cpp/test_profile.cpp
     tests/cpp/test_problem.cpp

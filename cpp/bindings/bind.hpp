@@ -10,6 +10,7 @@
 namespace tetraj::python {
 namespace py = pybind11;
 void bind_robot(py::module_& m);
+void bind_urdf(py::module_& m);
 void bind_path(py::module_& m);
 void bind_problem(py::module_& m);
 void bind_pso(py::module_& m);

@@ -12,6 +12,13 @@ void bind_robot(py::module_& m) {
       .def_readwrite("d", &DhRow::d, "d_i [m]")
       .def_readwrite("theta_offset", &DhRow::theta_offset, "added to q_i [rad]");
 
+  py::class_<JointFrame>(m, "JointFrame", "General revolute joint (as in URDF): link frame i = link frame i-1 * origin * "
+                                           "Rot(axis, q_i).")
+      .def(py::init([](const Pose& origin, const Vector3& axis) { return JointFrame{origin, axis}; }),
+           py::arg("origin") = Pose{}, py::arg("axis") = Vector3::UnitZ())
+      .def_readwrite("origin", &JointFrame::origin, "Joint frame i in link frame i-1 (Pose).")
+      .def_readwrite("axis", &JointFrame::axis, "Unit rotation axis in joint frame i, (3,).");
+
   py::class_<LinkInertia>(m, "LinkInertia", "Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].")
       .def(py::init([](double mass, const Vector3& com, const Matrix3& I) { return LinkInertia{mass, com, I}; }),
            py::arg("mass") = 0.0, py::arg("com") = Vector3::Zero(), py::arg("inertia") = Matrix3::Zero())
@@ -37,18 +44,21 @@ void bind_robot(py::module_& m) {
   py::class_<RobotSpec>(m, "RobotSpec", "Everything that defines a robot (plain values; validated by RobotModel).")
       .def(py::init<>())
       .def(py::init([](std::string name, std::vector<DhRow> dh, std::vector<LinkInertia> links,
-                       std::vector<JointLimits> joints, const Vector3& g, const Pose& tool) {
-             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints), g, tool};
+                       std::vector<JointLimits> joints, const Vector3& g, const Pose& tool, std::vector<JointFrame> frames) {
+             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints), g, tool, std::move(frames)};
            }),
            py::arg("name") = "robot", py::arg("dh") = std::vector<DhRow>{}, py::arg("links") = std::vector<LinkInertia>{},
            py::arg("joints") = std::vector<JointLimits>{}, py::arg("gravity") = Vector3(0, 0, -9.81),
-           py::arg("tool") = Pose{})
+           py::arg("tool") = Pose{}, py::arg("frames") = std::vector<JointFrame>{},
+           "Exactly one of dh (modified D-H rows) and frames (general joints) is non-empty.")
       .def_readwrite("name", &RobotSpec::name)
       .def_readwrite("dh", &RobotSpec::dh)
       .def_readwrite("links", &RobotSpec::links)
       .def_readwrite("joints", &RobotSpec::joints)
       .def_readwrite("gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame")
-      .def_readwrite("tool", &RobotSpec::tool, "Tool frame in the last link frame.");
+      .def_readwrite("tool", &RobotSpec::tool, "Tool frame in the last link frame.")
+      .def_readwrite("frames", &RobotSpec::frames, "General joints (JointFrame), or empty when dh is used.")
+      .def_property_readonly("dof", &RobotSpec::dof, "Number of joints n.");
 
   py::class_<RobotModel>(m, "RobotModel", "Immutable, validated robot model.")
       .def(py::init<RobotSpec>(), py::arg("spec"), "Raises ValueError naming the bad field.")

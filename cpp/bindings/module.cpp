@@ -46,6 +46,7 @@ PYBIND11_MODULE(_core, m) {
       }, "Homogeneous transform (4,4).");
 
   tetraj::python::bind_robot(m);
+  tetraj::python::bind_urdf(m);
   tetraj::python::bind_path(m);
   tetraj::python::bind_problem(m);
   tetraj::python::bind_pso(m);

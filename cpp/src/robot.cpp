@@ -38,16 +38,32 @@ void check_rotation(const Matrix3& R, const std::string& field) {
 }
 
 void validate(const RobotSpec& s) {
-  const size_t n = s.dh.size();
-  if (n == 0) bad("dh", "0 rows", "at least one D-H row");
-  if (s.links.size() != n) bad("links", std::to_string(s.links.size()) + " entries", std::to_string(n) + " (one per D-H row)");
-  if (s.joints.size() != n) bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + " (one per D-H row)");
+  if (!s.dh.empty() && !s.frames.empty())
+    bad("dh/frames", std::to_string(s.dh.size()) + " D-H rows and " + std::to_string(s.frames.size()) + " frames",
+        "exactly one of dh (D-H rows) and frames (general joints); the other empty");
+  const bool general = s.dh.empty();
+  const size_t n = general ? s.frames.size() : s.dh.size();
+  if (n == 0) bad("dh", "0 rows", "at least one D-H row (or general joints in frames)");
+  const std::string per = general ? " (one per frame)" : " (one per D-H row)";
+  if (s.links.size() != n) bad("links", std::to_string(s.links.size()) + " entries", std::to_string(n) + per);
+  if (s.joints.size() != n) bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + per);
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "[" + std::to_string(i) + "]";
-    check_finite(s.dh[i].alpha, "dh" + k + ".alpha");
-    check_finite(s.dh[i].a, "dh" + k + ".a");
-    check_finite(s.dh[i].d, "dh" + k + ".d");
-    check_finite(s.dh[i].theta_offset, "dh" + k + ".theta_offset");
+    if (general) {
+      const JointFrame& f = s.frames[i];
+      check_rotation(f.origin.R, "frames" + k + ".origin.R");
+      if (!f.origin.p.allFinite()) bad("frames" + k + ".origin.p", "a non-finite vector", "finite [m]");
+      if (!f.axis.allFinite() || std::abs(f.axis.norm() - 1.0) > 1e-9) {
+        std::ostringstream o;
+        o << "[" << f.axis.transpose() << "]";
+        bad("frames" + k + ".axis", o.str(), "a unit vector (norm 1 to 1e-9)");
+      }
+    } else {
+      check_finite(s.dh[i].alpha, "dh" + k + ".alpha");
+      check_finite(s.dh[i].a, "dh" + k + ".a");
+      check_finite(s.dh[i].d, "dh" + k + ".d");
+      check_finite(s.dh[i].theta_offset, "dh" + k + ".theta_offset");
+    }
     const LinkInertia& L = s.links[i];
     if (!std::isfinite(L.mass) || L.mass < 0) bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
     if (!L.com.allFinite()) bad("links" + k + ".com", "a non-finite vector", "finite coordinates [m]");
@@ -106,17 +122,27 @@ struct RobotSolver::Impl {
   VectorX mu;
   int n;
 
-  explicit Impl(const RobotSpec& s) : n(static_cast<int>(s.dh.size())) {
-    for (size_t i = 0; i < s.dh.size(); ++i) {
-      const DhRow& r = s.dh[i];
+  explicit Impl(const RobotSpec& s) : n(s.dof()) {
+    for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
       const LinkInertia& L = s.links[i];
-      // Modified D-H: the joint rotates about z of F0 = RotX(alpha) TransX(a) RotZ(offset) TransZ(d),
-      // after the twist. Joint(RotZ) would rotate before alpha and be wrong.
-      const KDL::Frame F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
+      // The joint rotates about the axis of F0 (the joint frame in the previous link frame), after F0's
+      // rotation. Modified D-H: F0 = RotX(alpha) TransX(a) RotZ(offset) TransZ(d), axis z (Joint(RotZ)
+      // would rotate before alpha and be wrong). General form (URDF): F0 = origin, axis given.
+      KDL::Frame F0;
+      KDL::Vector axis;
+      if (s.dh.empty()) {
+        F0 = detail::to_kdl(s.frames[i].origin);
+        axis = F0.M * detail::to_kdl(s.frames[i].axis);
+      } else {
+        const DhRow& r = s.dh[i];
+        F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
+        axis = F0.M.UnitZ();
+      }
       const Matrix3& I = L.inertia;
       const KDL::RigidBodyInertia inertia(L.mass, detail::to_kdl(L.com),
                                           KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
-      chain.addSegment(KDL::Segment(KDL::Joint(F0.p, F0.M.UnitZ(), KDL::Joint::RotAxis), F0, inertia));
+      // KDL::Segment stores f_tip relative to joint.pose(0), so passing F0 gives pose(q) = F0 Rot(axis, q).
+      chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
     }
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);

@@ -20,6 +20,14 @@ struct DhRow {
   double theta_offset = 0.0;  ///< constant added to q_i [rad]
 };
 
+/// One revolute joint of a serial chain in general form (as in URDF): link frame i is reached from
+/// link frame i-1 (the base for i = 0) by the fixed transform `origin`, then a rotation by q_i about
+/// `axis`: T_i = T_{i-1} * origin * Rot(axis, q_i). At q_i = 0 link frame i is the joint frame.
+struct JointFrame {
+  Pose origin;                          ///< joint frame i in link frame i-1 (URDF <origin>, fixed joints folded in)
+  Vector3 axis = Vector3::UnitZ();      ///< unit rotation axis in joint frame i (URDF <axis>)
+};
+
 /// Mass properties of link i, expressed in link frame i.
 struct LinkInertia {
   double mass = 0.0;                        ///< [kg], >= 0
@@ -38,13 +46,19 @@ struct JointLimits {
 };
 
 /// Everything that defines a robot. Plain values; validated by RobotModel.
+/// The kinematics come from exactly one of `dh` (modified D-H rows) and `frames` (general joints,
+/// e.g. from robot_from_urdf in urdf.hpp); the other stays empty.
 struct RobotSpec {
   std::string name = "robot";
-  std::vector<DhRow> dh;              ///< n rows
+  std::vector<DhRow> dh;              ///< n rows, or empty when `frames` is used
   std::vector<LinkInertia> links;     ///< n links (link i moves with joint i)
   std::vector<JointLimits> joints;    ///< n joints
   Vector3 gravity{0.0, 0.0, -9.81};   ///< gravity acceleration in the base frame [m/s^2]
   Pose tool;                          ///< tool frame in the last link frame (identity: frame n origin)
+  std::vector<JointFrame> frames;     ///< n general joints, or empty when `dh` is used
+
+  /// Number of joints: the size of whichever of dh / frames is used.
+  int dof() const { return static_cast<int>(dh.empty() ? frames.size() : dh.size()); }
 };
 
 /// Immutable, validated robot model. Cheap to copy (shares the spec).
@@ -52,7 +66,7 @@ class RobotModel {
  public:
   /// @throws std::invalid_argument naming the field, value and expectation.
   explicit RobotModel(RobotSpec spec);
-  int dof() const { return static_cast<int>(spec_->dh.size()); }
+  int dof() const { return spec_->dof(); }
   const RobotSpec& spec() const { return *spec_; }
   /// Column vectors of the limits, length n.
   VectorX qd_max() const;
