@@ -22,6 +22,7 @@ import numpy as np
 from . import _core
 from .config import (
     SCHEMA,
+    anchor_paths,
     apply_overrides,
     build_path,
     build_problem_options,
@@ -689,7 +690,7 @@ def load(path: str | _FsPath, overrides: Sequence[str] | Mapping[str, Any] = ())
     PathError
         When the robot cannot follow the path.
     """
-    cfg = load_toml(path)
+    cfg = anchor_paths(load_toml(path), _FsPath(path).parent)
     if overrides:
         cfg = apply_overrides(cfg, overrides)
     return Problem(cfg, source=path)

@@ -171,6 +171,9 @@ def test_defaults_resolved():
 def test_every_schema_key_is_resolved():
     cfg = resolve(minimal_config())
     skipped = {"path.segments", "path.orientation.matrix", "ik.seed_deg"}  # alternatives not taken
+    # the URDF alternative of a D-H robot (tests/python/test_urdf.py resolves those)
+    urdf_keys = ("urdf", "urdf_package", "base_link", "tip_link", "ignore_coulomb_friction")
+    skipped |= {f"robot.{k}" for k in urdf_keys}
     for key in known_keys():
         node = cfg
         for part in key.split("."):
