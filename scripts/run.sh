@@ -11,7 +11,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev libeigen3-dev libgtest-dev python3-dev python3-venv)
+APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev liburdfdom-dev libeigen3-dev libgtest-dev python3-dev python3-venv)
 VENV=${TETRAJ_VENV:-.venv}
 PY=${TETRAJ_PYTHON:-python3}
 
@@ -49,7 +49,8 @@ install_package() {
   local args=(--config-settings=build-dir=build/pip)
   if [ "$extra" = test ]; then
     args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
-    python -m pip install -q ".[test]" "${args[@]}"
+    # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests
+    python -m pip install -q ".[test,robots]" "${args[@]}"
   else
     python -m pip install -q . "${args[@]}"
   fi

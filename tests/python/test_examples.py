@@ -19,3 +19,18 @@ def test_paper_evaluate_example_runs():
     assert run.returncode == 0, run.stderr
     assert "binding: qdd of joint 1" in run.stdout
     assert "feasible = True" in run.stdout
+
+
+def test_ur5_surface_example_plans_feasibly(tmp_path):
+    # The README's real-robot example (needs example-robot-data: pip install "tetraj[robots]").
+    config = ROOT / "examples" / "ur5_surface.toml"
+    run = subprocess.run(
+        [sys.executable, "-m", "tetraj", "plan", str(config), "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "robot 'ur5' (6 joints)" in run.stdout
+    assert "feasible = yes" in run.stdout
+    assert (tmp_path / "trajectory.csv").is_file()
