@@ -13,7 +13,12 @@ ROOT = Path(__file__).resolve().parents[2]
 
 @pytest.mark.parametrize(
     "package, apt",
-    [("orocos_kdl", "liborocos-kdl-dev"), ("Eigen3", "libeigen3-dev"), ("GTest", "libgtest-dev")],
+    [
+        ("orocos_kdl", "liborocos-kdl-dev"),
+        ("Eigen3", "libeigen3-dev"),
+        ("GTest", "libgtest-dev"),
+        ("urdfdom", "liburdfdom-dev"),
+    ],
 )
 def test_missing_dependency_names_the_apt_package(tmp_path, package, apt):
     cmake = shutil.which("cmake")
