@@ -273,3 +273,25 @@ def test_ur5_example_config_builds_the_problem(repo_root):
     solver = core.RobotSolver(tetraj.config.build_robot(robot))
     for q in tr.q:
         assert np.allclose(solver.fk(q).R[:, 2], [0.0, 0.0, -1.0], atol=1e-9)
+
+
+def test_parse_errors_are_quiet_and_in_the_exception(capfd):
+    # urdfdom logs through console_bridge (to stderr by default): the library collects it instead.
+    with pytest.raises(ValueError, match="urdfdom:"):
+        core.robot_from_urdf_string(
+            "<robot name='x'><joint name='j' type='revolute'/></robot>", core.UrdfOptions("a", "b")
+        )
+    out, err = capfd.readouterr()
+    assert out == "" and err == ""
+
+
+def test_config_coulomb_friction_is_refused_unless_ignored(tmp_path):
+    text = ARM3.read_text().replace('damping="0.5" friction="0.0"', 'damping="0.5" friction="2.0"')
+    (tmp_path / "arm.urdf").write_text(text)
+    cfg = arm3_config(str(tmp_path / "arm.urdf"))
+    with pytest.raises(ConfigError, match=r"robot.urdf: URDF: joint 'j1': <dynamics friction> = 2"):
+        resolve(cfg)
+    cfg["robot"]["ignore_coulomb_friction"] = True
+    robot = resolve(cfg)["robot"]
+    assert robot["viscous"] == [0.5, 0.3, 0.1] and robot["ignore_coulomb_friction"] is True
+    assert list(tetraj.config.build_robot(robot).viscous()) == [0.5, 0.3, 0.1]
