@@ -69,6 +69,7 @@ add_library(tetraj_core STATIC
   cpp/src/problem.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
+  cpp/src/timing.cpp
 )
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
@@ -99,6 +100,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_path.cpp
     cpp/bindings/bind_problem.cpp
     cpp/bindings/bind_pso.cpp
+    cpp/bindings/bind_timing.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)
   if(TETRAJ_PYTHON_INPLACE)
@@ -125,6 +127,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_problem.cpp
     tests/cpp/test_pso.cpp
     tests/cpp/test_alloc.cpp
+    tests/cpp/test_timing.cpp
   )
   target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

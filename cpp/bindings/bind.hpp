@@ -13,4 +13,5 @@ void bind_robot(py::module_& m);
 void bind_path(py::module_& m);
 void bind_problem(py::module_& m);
 void bind_pso(py::module_& m);
+void bind_timing(py::module_& m);
 }  // namespace tetraj::python

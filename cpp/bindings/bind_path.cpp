@@ -87,6 +87,8 @@ void bind_path(py::module_& m) {
       .def_property_readonly("s_e", &Profile::s_e)
       .def_property_readonly("sdd_max", &Profile::sdd_max)
       .def_property_readonly("sd_max", &Profile::sd_max)
+      .def_property_readonly("uniform_length", &Profile::uniform_length, "sd_max t_u [m]")
+      .def_property_readonly("uniform_share", &Profile::uniform_share, "uniform_length / s_e")
       .def_property_readonly("switching_times", &Profile::switching_times)
       .def("at", &Profile::at, py::arg("t"))
       .def("at_phase", &Profile::at_phase, py::arg("phase"), py::arg("t"))

@@ -56,7 +56,13 @@ void bind_pso(py::module_& m) {
       .def_readwrite("seed", &PsoOptions::seed)
       .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency")
       .def_readwrite("limit_margin", &PsoOptions::limit_margin,
-                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones");
+                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones")
+      .def_readwrite("cruise_speed", &PsoOptions::cruise_speed,
+                     "mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free")
+      .def_readwrite("total_time", &PsoOptions::total_time,
+                     "mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free");
+  m.def("cruise_speed_range", &cruise_speed_range, py::arg("options"), py::arg("path_length"),
+        "(v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].");
 
   py::class_<PsoResult>(m, "PsoResult", "One PSO run; iteration 0 is the initial swarm.")
       .def_readonly("x", &PsoResult::x, "[t_f, t_u, t_a] [s]")

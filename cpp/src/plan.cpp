@@ -32,6 +32,7 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   const VectorX& limits = problem.limits();
   Objective objective;
   objective.num_constraints = static_cast<int>(problem.limits().size());
+  objective.path_length = problem.path_length();  // for PsoOptions::cruise_speed
   objective.evaluate = [&](const Eigen::Vector3d& x, int worker, ObjectiveValue& out) {
     Evaluation& e = evaluations[static_cast<std::size_t>(worker)];
     problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[static_cast<std::size_t>(worker)], e);

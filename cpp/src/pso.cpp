@@ -78,16 +78,45 @@ double open_unit(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 12
 
 // The closed coupled box. Every bound is computed by exactly these expressions, so a point clamped
 // here passes a check written with the same formulas bit for bit.
+// Smallest t_f of the box (t_min, or more when t_b_min > 0).
+double box_t_f_lo(const PsoOptions& o) {
+  return o.t_b_min > 0.0 ? std::max(o.t_min, 4.0 * o.t_b_min / (1.0 - o.alpha1)) : o.t_min;
+}
+
+// Range of t_f for which t_u = S - t_f stays in the box (mode cruise_speed, S = 2 s_e / v);
+// empty (lo > hi) when no t_f does.
+std::array<double, 2> cruise_t_f_range(const PsoOptions& o, double S) {
+  double lo = std::max(box_t_f_lo(o), S / (1.0 + o.alpha2));
+  if (o.t_b_min > 0.0) lo = std::max(lo, 0.5 * (S + 4.0 * o.t_b_min));  // t_u <= t_f - 4 t_b_min
+  const double hi = std::min(o.t_max, S / (1.0 + o.alpha1));
+  return {lo, hi};
+}
+
 struct Box {
   double t_min, t_max, alpha1, alpha2, margin, tb4, t_f_lo;
-  explicit Box(const PsoOptions& o)
+  double t_f_hi;       // largest t_f: t_max, or less in the modes
+  double cruise = 0.0;  // mode cruise_speed: t_f + t_u = cruise (> 0), t_u is derived from t_f
+  explicit Box(const PsoOptions& o, double path_length = 0.0)
       : t_min(o.t_min),
         t_max(o.t_max),
         alpha1(o.alpha1),
         alpha2(o.alpha2),
         margin(o.t_a_margin),
         tb4(4.0 * o.t_b_min),
-        t_f_lo(o.t_b_min > 0.0 ? std::max(o.t_min, 4.0 * o.t_b_min / (1.0 - o.alpha1)) : o.t_min) {}
+        t_f_lo(box_t_f_lo(o)),
+        t_f_hi(o.t_max) {
+    if (!mode_free(o.total_time)) {
+      t_f_lo = t_f_hi = o.total_time;
+    } else if (!mode_free(o.cruise_speed)) {
+      cruise = 2.0 * path_length / o.cruise_speed;
+      const std::array<double, 2> r = cruise_t_f_range(o, cruise);
+      t_f_lo = r[0];
+      t_f_hi = r[1];
+    }
+  }
+  bool derived_t_u() const { return cruise > 0.0; }
+  // Mode cruise_speed: t_u = cruise - t_f, kept in the box against round-off at the ends of the range.
+  double t_u_of(double t_f) const { return std::clamp(cruise - t_f, t_u_lo(t_f), t_u_hi(t_f)); }
   // With t_b_min > 0 the box also keeps t_b = (t_f - t_u - 2 t_a)/4 >= t_b_min; with t_b_min = 0 the
   // expressions are exactly the paper's box.
   double t_u_lo(double t_f) const { return alpha1 * t_f; }
@@ -109,18 +138,28 @@ struct Box {
       value = c;
       return moved;
     };
-    clipped[0] = clip(x[0], t_f_lo, t_max);
-    clipped[1] = clip(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    clipped[0] = clip(x[0], t_f_lo, t_f_hi);
+    if (derived_t_u()) {
+      x[1] = t_u_of(x[0]);
+      clipped[1] = true;  // not a search coordinate: its velocity stays zero
+    } else {
+      clipped[1] = clip(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    }
     clipped[2] = clip(x[2], 0.0, t_a_hi(x[0], x[1]));
   }
 
   // x(u) of the file comment, followed by a projection that only absorbs rounding at u = 0 or 1.
   Eigen::Vector3d from_fraction(const Eigen::Vector3d& u) const {
     Eigen::Vector3d x;
-    x[0] = t_f_lo + u[0] * (t_max - t_f_lo);
-    x[0] = std::clamp(x[0], t_f_lo, t_max);
-    x[1] = tb4 > 0.0 ? t_u_lo(x[0]) + u[1] * (t_u_hi(x[0]) - t_u_lo(x[0])) : (alpha1 + u[1] * (alpha2 - alpha1)) * x[0];
-    x[1] = std::clamp(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    x[0] = t_f_lo + u[0] * (t_f_hi - t_f_lo);
+    x[0] = std::clamp(x[0], t_f_lo, t_f_hi);
+    if (derived_t_u()) {
+      x[1] = t_u_of(x[0]);
+    } else {
+      x[1] = tb4 > 0.0 ? t_u_lo(x[0]) + u[1] * (t_u_hi(x[0]) - t_u_lo(x[0]))
+                       : (alpha1 + u[1] * (alpha2 - alpha1)) * x[0];
+      x[1] = std::clamp(x[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    }
     x[2] = u[2] * t_a_hi(x[0], x[1]);
     x[2] = std::clamp(x[2], 0.0, t_a_hi(x[0], x[1]));
     return x;
@@ -142,8 +181,13 @@ struct Box {
         velocity = 0.0;
       }
     };
-    mirror(x[0], v[0], t_f_lo, t_max);
-    mirror(x[1], v[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    mirror(x[0], v[0], t_f_lo, t_f_hi);
+    if (derived_t_u()) {
+      x[1] = t_u_of(x[0]);
+      v[1] = 0.0;
+    } else {
+      mirror(x[1], v[1], t_u_lo(x[0]), t_u_hi(x[0]));
+    }
     mirror(x[2], v[2], 0.0, t_a_hi(x[0], x[1]));
   }
 };
@@ -238,6 +282,25 @@ void validate(const PsoOptions& o) {
   }
   if (!(finite(o.sigma) && o.sigma >= 0.0)) bad_option("sigma", o.sigma, "finite and >= 0");
   if (o.threads < 0) bad_option("threads", o.threads, ">= 0 (0: hardware concurrency)");
+  if (!mode_free(o.cruise_speed) && !(finite(o.cruise_speed) && o.cruise_speed > 0.0)) {
+    bad_option("cruise_speed", o.cruise_speed, "0 or NaN (free) or a finite speed > 0 [m/s]");
+  }
+  if (!mode_free(o.total_time)) {
+    if (!mode_free(o.cruise_speed)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "PsoOptions.total_time = " << o.total_time << " and PsoOptions.cruise_speed = " << o.cruise_speed
+         << ": expected at most one of the two modes (set the other to 0)";
+      throw std::invalid_argument(os.str());
+    }
+    const double lo = box_t_f_lo(o);
+    if (!(finite(o.total_time) && o.total_time >= lo && o.total_time <= o.t_max)) {
+      std::ostringstream os;
+      os.precision(17);
+      os << "0 or NaN (free) or a time in the box, " << lo << " <= total_time <= t_max = " << o.t_max << " [s]";
+      bad_option("total_time", o.total_time, os.str().c_str());
+    }
+  }
   switch (o.bounds) {
     case BoundHandling::clamp:
     case BoundHandling::reflect:
@@ -249,6 +312,27 @@ void validate(const PsoOptions& o) {
     case ConstraintHandling::feasibility_first: break;
     default: bad_option("constraints", static_cast<int>(o.constraints), "paper or feasibility_first");
   }
+}
+
+std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_length) {
+  PsoOptions o = options;
+  o.cruise_speed = 0.0;
+  o.total_time = 0.0;
+  validate(o);
+  if (!(finite(path_length) && path_length > 0.0)) {
+    throw std::invalid_argument("cruise_speed_range: path_length = " + std::to_string(path_length) +
+                                ": expected a length > 0 [m]");
+  }
+  // t_f + t_u = S is feasible iff cruise_t_f_range(S) is not empty; the conditions are linear in S:
+  // S >= t_f_lo (1 + alpha1), S <= t_max (1 + alpha2), and with t_b_min > 0
+  // S >= 4 t_b_min (1 + alpha1) / (1 - alpha1), S <= 2 t_max - 4 t_b_min.
+  double S_lo = box_t_f_lo(o) * (1.0 + o.alpha1);
+  double S_hi = o.t_max * (1.0 + o.alpha2);
+  if (o.t_b_min > 0.0) {
+    S_lo = std::max(S_lo, 4.0 * o.t_b_min * (1.0 + o.alpha1) / (1.0 - o.alpha1));
+    S_hi = std::min(S_hi, 2.0 * o.t_max - 4.0 * o.t_b_min);
+  }
+  return {2.0 * path_length / S_hi, 2.0 * path_length / S_lo};
 }
 
 int pso_worker_count(const PsoOptions& o) {
@@ -269,7 +353,23 @@ PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const Ps
   const int m = o.swarm_size;
   const int N = o.iterations;
   const int K = objective.num_constraints;
-  const Box box(o);
+  if (!mode_free(o.cruise_speed)) {
+    if (!(finite(objective.path_length) && objective.path_length > 0.0)) {
+      throw std::invalid_argument("Objective.path_length = " + std::to_string(objective.path_length) +
+                                  ": expected the path length s_e > 0 [m] (needed by PsoOptions.cruise_speed)");
+    }
+    const std::array<double, 2> r = cruise_t_f_range(o, 2.0 * objective.path_length / o.cruise_speed);
+    if (!(r[0] <= r[1])) {
+      const std::array<double, 2> v = cruise_speed_range(o, objective.path_length);
+      std::ostringstream os;
+      os.precision(10);
+      os << "a speed the box allows on this path (s_e = " << objective.path_length << " m): " << v[0]
+         << " <= cruise_speed <= " << v[1] << " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = "
+         << o.t_max << " s, alpha1 t_f <= t_u <= alpha2 t_f)";
+      bad_option("cruise_speed", o.cruise_speed, os.str().c_str());
+    }
+  }
+  const Box box(o, objective.path_length);
   const bool in_fraction = o.bounds == BoundHandling::fraction;
   const bool paper = o.constraints == ConstraintHandling::paper;
 
@@ -378,6 +478,7 @@ PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const Ps
             y[i][d] = c;
           }
           x[i] = box.from_fraction(y[i]);
+          if (box.derived_t_u()) y[i][1] = v[i][1] = 0.0;  // u1 is not a search coordinate
           break;
       }
     }

@@ -36,6 +36,10 @@ class Profile {
   double sdd_max() const { return a_; }
   /// Cruise speed sdd_max (t_a + t_b) [m/s].
   double sd_max() const { return a_ * (t_a_ + t_b_); }
+  /// Path length covered at the uniform speed: sd_max t_u [m].
+  double uniform_length() const { return sd_max() * t_u_; }
+  /// Share of the path covered at the uniform speed: uniform_length() / s_e (in [0, 1)).
+  double uniform_share() const { return uniform_length() / s_e_; }
   /// Switching times t_0 = 0, t_1 ... t_7 = t_f.
   const std::array<double, 8>& switching_times() const { return T_; }
   /// State at t (clamped to [0, t_f]).

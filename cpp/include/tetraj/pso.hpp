@@ -24,6 +24,8 @@
 ///    bit-identical results for any thread count (provided the objective is a pure function of x).
 #pragma once
 
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -96,10 +98,29 @@ struct PsoOptions {
   double limit_margin = 1e-5;
   std::uint64_t seed = 1;         ///< the only source of randomness
   int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
+  /// Mode "required cruise speed" [m/s]: 0 or NaN = free (the default), else finite > 0.
+  /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (eq. 7-8, whatever t_a), so a
+  /// required speed v fixes t_u = 2 s_e / v - t_f: the search runs over (t_f, t_a) with t_f limited
+  /// to the values that keep t_u inside the box, and every particle has sd_max = v exactly (not a
+  /// penalty). Needs Objective::path_length; optimize() sets it. Exclusive with total_time.
+  double cruise_speed = 0.0;
+  /// Mode "fixed total time" [s]: 0 or NaN = free (the default), else t_min <= total_time <= t_max
+  /// (and >= 4 t_b_min / (1 - alpha1)). The search runs over (t_u, t_a) with t_f = total_time exactly.
+  /// Exclusive with cruise_speed.
+  double total_time = 0.0;
 };
+
+/// Whether a mode value means "free" (0 or NaN).
+inline bool mode_free(double value) { return value == 0.0 || std::isnan(value); }
 
 /// @throws std::invalid_argument naming the field, its value and what was expected.
 void validate(const PsoOptions& options);
+
+/// Cruise speeds [m/s] the box of `options` allows on a path of length s_e [m] (mode cruise_speed):
+/// {v_min, v_max}, from t_f + t_u = 2 s_e / v with t_f in [t_min, t_max] and
+/// alpha1 t_f <= t_u <= alpha2 t_f (and t_b >= t_b_min). Ignores options.cruise_speed.
+/// @throws std::invalid_argument for bad options or s_e <= 0.
+std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_length);
 
 /// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
 /// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
@@ -121,6 +142,7 @@ struct ObjectiveValue {
 /// particles throw, the one of the lowest particle index wins (whatever the thread count).
 struct Objective {
   int num_constraints = 0;  ///< size of ObjectiveValue::p, >= 0
+  double path_length = 0.0; ///< s_e [m]; needed (> 0) only with PsoOptions::cruise_speed
   std::function<void(const Eigen::Vector3d& x, int worker, ObjectiveValue& out)> evaluate;
 };
 
