@@ -23,6 +23,8 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
 
 from .config import ConfigError
 from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
+from .batch import plan_config, plan_many
+from .timing import TimingEvaluation
 
 __version__: str = _core.__version__
 
@@ -40,4 +42,7 @@ __all__ = [
     "Binding",
     "Result",
     "Trajectory",
+    "TimingEvaluation",
+    "plan_many",
+    "plan_config",
 ]

@@ -8,6 +8,10 @@ Commands
     optionally write JSON, a 1 kHz trajectory CSV and the figures.
 ``tetraj evaluate CONFIG T_F T_U T_A``
     Evaluate one timing.
+``tetraj compare CONFIG``
+    Plan with the PSO and compute TOPP-RA's time-optimal timing of the same joint path under the
+    same limits (needs ``pip install tetraj[compare]``); print both with our cost, optionally write
+    ``compare.json`` and the figure of both ṡ(s).
 
 Exit codes: 0 success; 2 user error (bad configuration, bad argument, path the robot cannot
 follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
@@ -16,6 +20,7 @@ follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -104,12 +109,14 @@ def _ratio_table(ev: Evaluation, title: str) -> list[str]:
 
 
 def _summary(ev: Evaluation) -> list[str]:
+    share = getattr(ev, "uniform_share", float("nan"))
+    share_text = f"   uniform speed over {100 * share:.2f} % of the path" if np.isfinite(share) else ""
     return [
         f"  t_f = {ev.t_f:.4f} s   t_u = {ev.t_u:.4f} s   t_a = {ev.t_a:.4f} s   t_b = {ev.t_b:.4f} s",
         f"  J_t = {ev.J_t:.4f} s   J_e = {ev.J_e:.4f} N^2 m^2 s   J = {ev.J:.4f}   penalty = {ev.penalty:.6g}"
         f"   fitness = {ev.fitness:.4f}",
         f"  t_u/t_f = {ev.t_u / ev.t_f:.4f}   cruise speed = {ev.sd_max:.5f} m/s   "
-        f"peak path acceleration = {ev.sdd_max:.5f} m/s^2",
+        f"peak path acceleration = {ev.sdd_max:.5f} m/s^2" + share_text,
         f"  feasible = {'yes' if ev.feasible else 'NO'}   ({ev.mode} mode, {ev.samples} samples)",
     ]
 
@@ -205,6 +212,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
         f"{args.runs} run(s) from seed {base_seed}"
     )
+    say(_mode_line(problem.mode_settings()))
     say()
 
     runs: list[Result] = []
@@ -330,6 +338,124 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _mode_line(mode: dict) -> str:
+    if mode["cruise_speed"] > 0:
+        return (
+            f"Mode: required cruise speed {mode['cruise_speed']:.6g} m/s "
+            "(t_u = 2 s_e / v - t_f; the search runs over t_f, t_a)"
+        )
+    if mode["total_time"] > 0:
+        return f"Mode: fixed total time t_f = {mode['total_time']:.6g} s (the search runs over t_u, t_a)"
+    return "Mode: free (t_f, t_u, t_a all searched)"
+
+
+def _compare_table(cmp: Any) -> list[str]:
+    head = (
+        f"{'':<34}{'t_f [s]':>9}{'J_e':>11}{'J':>9}{'tau/lim':>9}{'qd/lim':>9}{'qdd/lim':>9}"
+        f"{'uniform':>9}{'feasible':>9}"
+    )
+    lines = [head, "-" * len(head)]
+
+    def row(label: str, t_f: float, J_e: float, J: float, ratio: dict, share: float, ok: bool) -> str:
+        cells = "".join(f"{float(np.max(ratio[q])):>9.4f}" for q in QUANTITIES)
+        share_text = f"{100 * share:>8.2f}%" if np.isfinite(share) else f"{'-':>9}"
+        return (
+            f"{label:<34}{t_f:>9.4f}{J_e:>11.2f}{J:>9.4f}{cells}{share_text}{'yes' if ok else 'NO':>9}"
+        )
+
+    v = cmp.ours.verification
+    lines.append(row("ours: PSO, 7-phase profile", v.t_f, v.J_e, v.J, v.ratio, cmp.ours.uniform_share, v.feasible))
+    t = cmp.toppra.evaluation
+    lines.append(row("TOPP-RA time-optimal", t.t_f, t.J_e, t.J, t.ratio, math.nan, t.max_ratio() <= 1.0))
+    if cmp.toppra_no_friction is not None:
+        f = cmp.toppra_no_friction.evaluation
+        lines.append(
+            row("TOPP-RA, friction left out", f.t_f, f.J_e, f.J, f.ratio, math.nan, f.max_ratio() <= 1.0)
+        )
+    return lines
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    """``tetraj compare``: see the module docstring."""
+    from .compare import MissingDependencyError, compare, require_toppra
+
+    try:
+        require_toppra()
+    except MissingDependencyError as e:
+        print(f"tetraj: error: {e}", file=sys.stderr)
+        return EXIT_USER_ERROR
+    start = time.perf_counter()
+    problem = load(args.config, args.set or ())
+    cfg = problem.config
+    print(f"tetraj {__version__}: {problem.source}")
+    print(
+        f"robot {cfg['robot']['name']!r} ({problem.dof} joints), path of {problem.path.num_segments} "
+        f"segments, length {problem.path_length:.4f} m; limits x (1 - {cfg['pso']['limit_margin']:g}) on both sides"
+    )
+    print(_mode_line(problem.mode_settings()))
+    cmp = compare(problem, seed=args.seed, threads=args.threads, gridpoints=args.gridpoints)
+    topp = cmp.toppra
+    print()
+    print("Our plan beside TOPP-RA's time-optimal timing of the same joint path, under the same limits,")
+    print("both scored by tetraj's core (J_e [N^2 m^2 s] = integral of tau^T tau dt, friction included;")
+    print("ratios are max |value| / limit; ours: dense direct verification)")
+    for line in _compare_table(cmp):
+        print(line)
+    print()
+    ours = cmp.ours.verification
+    print(
+        f"t_f(ours) / t_f(TOPP-RA) = {cmp.time_ratio:.4f}   J_e(ours) / J_e(TOPP-RA) = "
+        f"{ours.J_e / topp.evaluation.J_e:.4f}   J(ours) / J(TOPP-RA) = {ours.J / topp.evaluation.J:.4f}"
+    )
+    print(
+        f"  what the uniform-speed section ({100 * cmp.ours.uniform_share:.1f} % of the path at "
+        f"{ours.sd_max:.5f} m/s) and the jerk-continuous 7-phase profile cost in time"
+    )
+    b = topp.evaluation.binding
+    print(
+        f"TOPP-RA: {topp.gridpoints} gridpoints, constraints at both ends of every interval; between them "
+        f"our evaluation finds at most {b.ratio:.5f} x a limit ({b.label}, s = {b.s:.4f} m)"
+    )
+    if cmp.toppra_no_friction is not None:
+        f = cmp.toppra_no_friction.evaluation
+        print(
+            f"Friction mu g' sd (not of TOPP-RA's form) is bounded conservatively ({topp.passes} passes, t_f "
+            + " -> ".join(f"{x:.6f}" for x in topp.t_f_passes)
+            + " s)."
+        )
+        print(
+            f"  Left out of TOPP-RA's constraints: t_f = {f.t_f:.6f} s (the bound costs "
+            f"{100 * (topp.t_f / f.t_f - 1):.4f} % in time), but then tau reaches {f.max_ratio('tau'):.4f} x "
+            "its limit"
+        )
+    doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": cfg}
+    if args.json:
+        write_json(doc, args.json)
+    if args.out:
+        out_dir = Path(args.out)
+        out_dir.mkdir(parents=True, exist_ok=True)
+        written = [write_json(doc, out_dir / "compare.json")]
+        if not args.no_plots:
+            from . import plots as figs
+
+            x = cmp.ours.x
+            prof = problem.profile(*x)
+            states = np.asarray(prof.evaluate(np.linspace(0.0, x[0], 4001)))
+            curves = [
+                (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
+                (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
+            ]
+            written.append(
+                figs.fig_speed_comparison(
+                    curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
+                )
+            )
+        print()
+        print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
+    print(f"Wall time: {time.perf_counter() - start:.2f} s")
+    return EXIT_OK
+
+
 # ----------------------------------------------------------------------------------------------
 # Parser and entry point
 # ----------------------------------------------------------------------------------------------
@@ -382,6 +508,22 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
     add_set(ev)
     ev.set_defaults(func=cmd_evaluate)
+
+    cp = sub.add_parser(
+        "compare", help="our plan beside TOPP-RA's time-optimal timing (pip install tetraj[compare])"
+    )
+    cp.add_argument("config", metavar="CONFIG", help="TOML configuration file")
+    cp.add_argument("--seed", type=int, default=None, metavar="S", help="PSO seed (default pso.seed)")
+    cp.add_argument("--threads", type=int, default=None, metavar="T", help="PSO threads (default pso.threads)")
+    cp.add_argument(
+        "--gridpoints", type=int, default=None, metavar="N",
+        help="TOPP-RA gridpoints (default: four per ik.ds, plus the segment boundaries)",
+    )
+    cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")
+    cp.add_argument("--json", default=None, metavar="FILE", help="write the comparison as JSON")
+    cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")
+    add_set(cp)
+    cp.set_defaults(func=cmd_compare)
     return parser
 
 

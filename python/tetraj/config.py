@@ -45,6 +45,7 @@ __all__ = [
     "build_problem_options",
     "build_pso_options",
     "resolve_pso",
+    "resolve_mode",
 ]
 
 
@@ -598,6 +599,18 @@ SCHEMA: dict[str, Any] = {
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
     },
+    "mode": {
+        "cruise_speed": _Float(
+            _CoreDefault("PsoOptions", "cruise_speed"),
+            "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)",
+            sign="nonneg",
+        ),
+        "total_time": _Float(
+            _CoreDefault("PsoOptions", "total_time"),
+            "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
+            sign="nonneg",
+        ),
+    },
 }
 
 #: Pairs of keys of which at most one may be given; an override of one removes the other.
@@ -606,6 +619,8 @@ _ALTERNATIVES = {
     ("ik", "seed_deg"): ("ik", "seed"),
     ("path", "orientation", "rpy"): ("path", "orientation", "matrix"),
     ("path", "orientation", "matrix"): ("path", "orientation", "rpy"),
+    ("mode", "cruise_speed"): ("mode", "total_time"),
+    ("mode", "total_time"): ("mode", "cruise_speed"),
 }
 
 #: Keys that only apply to one path type.
@@ -791,6 +806,36 @@ def resolve(cfg: Mapping) -> dict:
     pso = out["pso"]
     if not pso["alpha1"] < pso["alpha2"]:
         raise _fail("pso.alpha2", f"a number above pso.alpha1 = {pso['alpha1']}", pso["alpha2"])
+    out["mode"] = resolve_mode(cfg.get("mode", {}))
+    return out
+
+
+def resolve_mode(mode: Mapping, overrides: Mapping[str, Any] | None = None) -> dict:
+    """A resolved ``[mode]`` section: ``cruise_speed`` [m/s] and ``total_time`` [s], 0 meaning free.
+
+    Parameters
+    ----------
+    mode : Mapping
+        The ``[mode]`` table (possibly empty).
+    overrides : Mapping, optional
+        ``cruise_speed`` and/or ``total_time``; a value that is not ``None`` replaces the section
+        (the other mode becomes free), as ``--set`` does.
+
+    Raises
+    ------
+    ConfigError
+        For a negative or non-numeric value, or both modes set.
+    """
+    given = {k: v for k, v in (overrides or {}).items() if v is not None}
+    for name in given:
+        if name not in SCHEMA["mode"]:
+            raise ConfigError(f"mode.{name}: unknown key (known keys in [mode]: {', '.join(SCHEMA['mode'])})")
+    out = _resolve_section(given if given else mode, SCHEMA["mode"], "mode.", {})
+    if out["cruise_speed"] > 0 and out["total_time"] > 0:
+        raise ConfigError(
+            f"mode: give either cruise_speed [m/s] or total_time [s], not both (got cruise_speed = "
+            f"{out['cruise_speed']}, total_time = {out['total_time']}; 0 means free)"
+        )
     return out
 
 

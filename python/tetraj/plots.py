@@ -276,3 +276,44 @@ def fig_tool_speed(trajectory: Any, switching_times: Sequence[float], path: str 
     ax.legend(fontsize="small")
     fig.tight_layout()
     return _save(fig, path)
+
+
+def fig_speed_comparison(
+    curves: Sequence[tuple[str, np.ndarray, np.ndarray]],
+    path: str | Path,
+    bound: tuple[np.ndarray, np.ndarray] | None = None,
+) -> Path:
+    """Path speed ṡ against arc length s for several timings of one path, overlaid.
+
+    Parameters
+    ----------
+    curves : sequence of (label, s (K,), sd (K,))
+        Each timing: arc length [m] and path speed [m/s].
+    path : str or pathlib.Path
+        Output PNG.
+    bound : (s (M,), sd (M,)), optional
+        The joint-speed bound on ṡ, drawn dashed.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    fig = _new_figure(7.2, 4.0)
+    ax = fig.add_subplot(1, 1, 1)
+    if bound is not None:
+        ax.plot(np.asarray(bound[0]), np.asarray(bound[1]), label="joint speed limit on ṡ", **_LIMIT_STYLE)
+    for label, s, sd in curves:
+        ax.plot(np.asarray(s, dtype=float), np.asarray(sd, dtype=float), linewidth=1.3, label=label)
+    tops = [float(np.max(sd)) for _, _, sd in curves]
+    if tops:
+        ax.set_ylim(0.0, 1.25 * max(tops))
+    ax.set_xlabel("s [m]")
+    ax.set_ylabel("ṡ [m/s]")
+    ax.set_title("Path speed along the path")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+__all__ += ["fig_speed_comparison"]

@@ -29,6 +29,7 @@ from .config import (
     build_robot,
     load_toml,
     resolve,
+    resolve_mode,
     resolve_pso,
 )
 
@@ -155,6 +156,9 @@ class Evaluation:
         How close the path comes to a singularity (the same for every x): ``min_sigma`` (smallest
         singular value of the Jacobian on the IK grid), ``s`` [m] and ``segment`` where it occurs, and
         ``ill_conditioned_nodes`` (nodes below ``ik.ill_conditioned_tol``). Reported, not refused.
+    uniform_share : float
+        Share of the path covered at the uniform speed, sd_max t_u / s_e (``Profile.uniform_share``;
+        NaN when the path length was not given to :meth:`from_core`).
     """
 
     t_f: float
@@ -181,11 +185,20 @@ class Evaluation:
     samples: int
     mode: str
     conditioning: dict = field(default_factory=dict)
+    uniform_share: float = math.nan
 
     @classmethod
-    def from_core(cls, ev: Any, limits: Mapping[str, np.ndarray]) -> Evaluation:
-        """Wrap a ``tetraj._core.Evaluation``; ``limits`` maps quantity -> (n,) limits."""
+    def from_core(
+        cls, ev: Any, limits: Mapping[str, np.ndarray], path_length: float | None = None
+    ) -> Evaluation:
+        """Wrap a ``tetraj._core.Evaluation``; ``limits`` maps quantity -> (n,) limits; with the
+        path length s_e [m] the uniform-speed share is filled in (from the core's Profile)."""
         mode = ev.mode if isinstance(ev.mode, str) else str(ev.mode).rsplit(".", 1)[-1]
+        share = (
+            math.nan
+            if path_length is None
+            else float(_core.Profile(ev.t_f, ev.t_u, ev.t_a, float(path_length)).uniform_share)
+        )
         return cls(
             t_f=float(ev.t_f),
             t_u=float(ev.t_u),
@@ -216,6 +229,7 @@ class Evaluation:
                 "segment": int(ev.min_sigma_segment),
                 "ill_conditioned_nodes": int(ev.ill_conditioned_nodes),
             },
+            uniform_share=share,
         )
 
     @property
@@ -268,6 +282,7 @@ class Evaluation:
             mode=self.mode,
             samples=self.samples,
             conditioning=dict(self.conditioning),
+            uniform_share=self.uniform_share,
         )
         for name in ("max_abs", "ratio", "at_t", "at_s", "at_segment", "limits"):
             out[name] = _plain(getattr(self, name))
@@ -376,6 +391,11 @@ class Result:
         Random seed, worker threads used, number of objective evaluations.
     wall_time : float
         Duration of the run [s].
+    uniform_share : float
+        Share of the path covered at the uniform speed at x (sd_max t_u / s_e).
+    cruise_speed, total_time : float
+        The mode of the run (``[mode]``): required cruise speed [m/s] or fixed total time [s];
+        0 when free.
     """
 
     x: np.ndarray
@@ -398,6 +418,9 @@ class Result:
     threads: int
     evaluations: int
     wall_time: float = field(default=math.nan)
+    uniform_share: float = math.nan
+    cruise_speed: float = 0.0
+    total_time: float = 0.0
 
     def __repr__(self) -> str:
         return (
@@ -423,6 +446,8 @@ class Result:
             "threads": self.threads,
             "evaluations": self.evaluations,
             "wall_time": self.wall_time,
+            "uniform_share": self.uniform_share,
+            "mode": {"cruise_speed": self.cruise_speed, "total_time": self.total_time},
             "best": self.best.to_dict(),
             "verification": self.verification.to_dict(),
         }
@@ -560,7 +585,7 @@ class Problem:
             For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason.
         """
         ev = self._core.evaluate(float(t_f), float(t_u), float(t_a), mode=mode, samples=int(samples))
-        return Evaluation.from_core(ev, self._limits)
+        return Evaluation.from_core(ev, self._limits, self.path_length)
 
     def verify(self, t_f: float, t_u: float, t_a: float, factor: int = 10) -> Evaluation:
         """Direct-mode evaluation on a grid ``factor`` times denser than ``cost.samples``."""
@@ -590,6 +615,29 @@ class Problem:
             self._core.sample(float(t_f), float(t_u), float(t_a), float(dt), mode=mode)
         )
 
+    def evaluate_timing(self, s: Any, sd: Any, substeps: int = 8) -> Any:
+        """Cost and limits of any timing given on an s-grid (e.g. TOPP-RA's).
+
+        Parameters
+        ----------
+        s : array (N+1,)
+            Gridpoints [m], strictly increasing from 0 to s_e.
+        sd : array (N+1,)
+            Path speed at the gridpoints [m/s], >= 0; constant path acceleration in between.
+        substeps : int
+            Simpson steps per interval (even).
+
+        Returns
+        -------
+        tetraj.timing.TimingEvaluation
+        """
+        from .timing import TimingEvaluation
+
+        te = _core.evaluate_timing(
+            self._core, np.asarray(s, dtype=float), np.asarray(sd, dtype=float), int(substeps)
+        )
+        return TimingEvaluation.from_core(te, self._limits)
+
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:
         """The path profile s(t) of the timing (``switching_times``, ``sdd_max``, ...)."""
         return _core.Profile(float(t_f), float(t_u), float(t_a), self.path_length)
@@ -600,11 +648,28 @@ class Problem:
         """The resolved ``[pso]`` settings with keyword overrides (unknown names raise ConfigError)."""
         return resolve_pso(self._config["pso"], dict(overrides, seed=seed, threads=threads))
 
+    def mode_settings(self, cruise_speed: float | None = None, total_time: float | None = None) -> dict:
+        """The resolved ``[mode]`` (``cruise_speed`` [m/s], ``total_time`` [s]; 0 = free).
+
+        Either keyword, when not ``None``, replaces the configured mode (the other one becomes free).
+        """
+        return resolve_mode(
+            self._config["mode"], {"cruise_speed": cruise_speed, "total_time": total_time}
+        )
+
+    def cruise_speed_range(self, **pso_overrides: Any) -> tuple[float, float]:
+        """Cruise speeds [m/s] the PSO box (``[pso]``: t_max, alpha1, alpha2, ...) allows on this path."""
+        options = build_pso_options(self.pso_settings(**pso_overrides))
+        lo, hi = _core.cruise_speed_range(options, self.path_length)
+        return float(lo), float(hi)
+
     def optimize(
         self,
         seed: int | None = None,
         threads: int | None = None,
         progress: Callable[[int, int, float], Any] | None = None,
+        cruise_speed: float | None = None,
+        total_time: float | None = None,
         **pso_overrides: Any,
     ) -> Result:
         """Run the PSO of Section II-B on x = [t_f, t_u, t_a], then verify the best x.
@@ -618,6 +683,10 @@ class Problem:
         progress : callable, optional
             ``progress(iteration, iterations, best_fitness)`` after every iteration, on the calling
             thread; returning ``False`` stops the run early.
+        cruise_speed, total_time : float, optional
+            The mode (default ``[mode]``): a required cruise speed [m/s] (t_u = 2 s_e / v - t_f, the
+            search runs over t_f and t_a) or a fixed total time [s] (the search runs over t_u and
+            t_a); 0 = free. Giving one replaces the configured mode.
         **pso_overrides
             Any other ``[pso]`` key, e.g. ``swarm_size=20``; also ``sigma``, the penalty factor of
             eq. (11) used by the swarm (default ``cost.sigma``, which the evaluations always use).
@@ -634,12 +703,16 @@ class Problem:
         )
         settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
         options = build_pso_options(settings, sigma=sigma)
+        mode = self.mode_settings(cruise_speed, total_time)
+        self._check_mode(mode, settings, options)
+        options.cruise_speed = mode["cruise_speed"]
+        options.total_time = mode["total_time"]
         start = time.perf_counter()
         plan = _core.optimize(self._core, options, progress)
         wall = time.perf_counter() - start
         pso = plan.pso
-        best = Evaluation.from_core(plan.best, self._limits)
-        verification = Evaluation.from_core(plan.verification, self._limits)
+        best = Evaluation.from_core(plan.best, self._limits, self.path_length)
+        verification = Evaluation.from_core(plan.verification, self._limits, self.path_length)
         x = np.asarray(pso.x, dtype=float).copy()
         return Result(
             x=x,
@@ -662,7 +735,34 @@ class Problem:
             threads=int(pso.threads),
             evaluations=int(pso.evaluations),
             wall_time=wall,
+            uniform_share=best.uniform_share,
+            cruise_speed=mode["cruise_speed"],
+            total_time=mode["total_time"],
         )
+
+    def _check_mode(self, mode: Mapping, settings: Mapping, options: Any) -> None:
+        """Mode values the PSO box cannot hold, as ConfigErrors naming the ``[mode]`` key."""
+        from .config import ConfigError
+
+        v, T = mode["cruise_speed"], mode["total_time"]
+        if v > 0:
+            lo, hi = _core.cruise_speed_range(options, self.path_length)
+            if not lo <= v <= hi:
+                raise ConfigError(
+                    f"mode.cruise_speed = {v} m/s: expected a speed the PSO box allows on this path "
+                    f"(s_e = {self.path_length:.6g} m), {lo:.6g} <= v <= {hi:.6g} m/s (sd_max = "
+                    f"2 s_e / (t_f + t_u) with t_f <= pso.t_max = {settings['t_max']} s and "
+                    f"pso.alpha1 t_f <= t_u <= pso.alpha2 t_f)"
+                )
+        if T > 0:
+            lo = settings["t_min"]
+            if settings["t_b_min"] > 0:
+                lo = max(lo, 4 * settings["t_b_min"] / (1 - settings["alpha1"]))
+            if not lo <= T <= settings["t_max"]:
+                raise ConfigError(
+                    f"mode.total_time = {T} s: expected a time in the PSO box, {lo:.6g} <= t_f <= "
+                    f"pso.t_max = {settings['t_max']} s"
+                )
 
 
 def load(path: str | _FsPath, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:

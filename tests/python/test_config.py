@@ -547,7 +547,8 @@ def test_pso_keyword_overrides_are_validated(paper):
 
 
 def test_schema_sections():
-    assert list(SCHEMA) == ["robot", "path", "ik", "cost", "pso", "output"]
+    assert list(SCHEMA)[:6] == ["robot", "path", "ik", "cost", "pso", "output"]
+    assert "mode" in SCHEMA and "mode.cruise_speed" in known_keys()
     assert "robot.tool.xyz" in known_keys() and "pso.constraints" in known_keys()
 
 
