@@ -42,14 +42,15 @@ make_venv() {
 }
 
 # pip install . builds the C++ core and the extension (scikit-build-core + CMake). With "test" it also
-# builds the C++ tests and the benchmark in build/pip, which ctest then runs.
+# builds the C++ tests and the benchmark in build/pip, which ctest then runs, and installs the
+# optional extra "compare" (TOPP-RA, from PyPI) so that the comparison tests run too.
 install_package() {
   local extra=$1
   log "building and installing tetraj ($extra)"
   local args=(--config-settings=build-dir=build/pip)
   if [ "$extra" = test ]; then
     args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
-    python -m pip install -q ".[test]" "${args[@]}"
+    python -m pip install -q ".[test,compare]" "${args[@]}"
   else
     python -m pip install -q . "${args[@]}"
   fi

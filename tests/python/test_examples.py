@@ -19,3 +19,15 @@ def test_paper_evaluate_example_runs():
     assert run.returncode == 0, run.stderr
     assert "binding: qdd of joint 1" in run.stdout
     assert "feasible = True" in run.stdout
+
+
+def test_batch_example_runs():
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "batch.py"), "--iterations", "10"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "6 plans on 2 worker thread(s)" in run.stdout
+    assert "identical results: yes" in run.stdout

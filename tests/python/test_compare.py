@@ -1,0 +1,126 @@
+"""The comparison with TOPP-RA's time-optimal timing (the optional extra tetraj[compare]).
+
+TOPP-RA is imported at module level on purpose: without it these tests fail at collection (the
+test environment installs ".[test,compare]"); they never skip.
+"""
+
+from __future__ import annotations
+
+import json
+import sys
+
+import numpy as np
+import pytest
+import tetraj
+import toppra  # noqa: F401  (a missing extra fails here, loudly)
+from tetraj import _core
+from tetraj.compare import MissingDependencyError, compare, require_toppra, time_optimal
+
+SMALL = dict(swarm_size=16, iterations=20)
+
+
+@pytest.fixture(scope="module")
+def topp(paper):
+    return time_optimal(paper)
+
+
+def _node_ratios(paper, te):
+    """Per gridpoint, the largest ratio to its limit of |qd|, |qdd|, |tau| (right-side values, the
+    interval's own s̈), computed here from the path coefficients: the oracle of time-optimality."""
+    s, sd, sdd = te.s[:-1], te.sd[:-1], te.sdd
+    pc = _core.path_coefficients(paper.core, s, "right")
+    lim = paper.limits
+    mu = np.asarray(paper.robot.viscous())
+    dq, ddq = np.asarray(pc.dq), np.asarray(pc.ddq)
+    qd = dq * sd[:, None]
+    qdd = dq * sdd[:, None] + ddq * (sd**2)[:, None]
+    tau = np.asarray(pc.a) * sdd[:, None] + np.asarray(pc.b) * (sd**2)[:, None] + np.asarray(pc.c) + mu * qd
+    r = np.stack([np.abs(qd) / lim["qd"], np.abs(qdd) / lim["qdd"], np.abs(tau) / lim["tau"]])
+    return r.max(axis=(0, 2))
+
+
+def test_toppra_is_faster_than_ours_and_respects_the_limits(paper, topp):
+    ours = paper.optimize(seed=1, threads=2, **SMALL)
+    assert ours.feasible
+    te = topp.evaluation
+    assert te.t_f < ours.t_f  # the time-optimal bound
+    # Checked by the core's evaluation between gridpoints too (TOPP-RA enforces them at gridpoints).
+    for q in ("tau", "qd", "qdd"):
+        assert te.max_ratio(q) <= 1.0 + 1e-4, (q, te.max_ratio(q))
+    assert te.s[0] == 0.0 and te.s[-1] == paper.path_length
+    assert te.sd[0] == 0.0 and te.sd[-1] < 1e-6
+
+
+def test_toppra_is_time_optimal_some_limit_is_active_almost_everywhere(paper, topp):
+    r = _node_ratios(paper, topp.evaluation)
+    # Bang-bang: at every gridpoint ṡ or s̈ is pushed to a limit, except the few where the
+    # maximum-acceleration and maximum-deceleration curves switch.
+    assert np.mean(r > 0.99) > 0.97
+    assert r.max() <= 1.0 + 1e-6
+
+
+def test_friction_bound_is_conservative_and_costs_little(paper, topp):
+    free = time_optimal(paper, friction="ignore")
+    assert free.t_f <= topp.t_f * (1 + 1e-9)
+    assert topp.t_f < free.t_f * 1.001  # the conservative bound costs < 0.1 % in time here
+    assert topp.t_f_passes[-1] <= topp.t_f_passes[0] * (1 + 1e-12)  # refinement never slows it
+    # Friction left out of TOPP-RA's constraints: the torque limit is broken (joint 1, whose friction
+    # at full speed equals its torque limit); bounded, it holds.
+    assert free.evaluation.max_ratio("tau") > 1.01
+    assert topp.evaluation.max_ratio("tau") <= 1.0 + 1e-4
+
+
+def test_limit_margin_is_applied(paper):
+    wide = time_optimal(paper, gridpoints=1001, limit_margin=0.1)
+    assert wide.evaluation.max_ratio() <= 0.9 * (1 + 2e-3)
+    with pytest.raises(ValueError, match="limit_margin"):
+        time_optimal(paper, limit_margin=1.5)
+    with pytest.raises(ValueError, match='friction = "x"|friction = \'x\''):
+        time_optimal(paper, friction="x")
+    with pytest.raises(ValueError, match="gridpoints = 2"):
+        time_optimal(paper, gridpoints=2)
+
+
+def test_compare_plans_ours_inside_the_box(paper):
+    cmp = compare(paper, seed=1, threads=2, gridpoints=1001)
+    pso = paper.pso_settings()
+    t_f, t_u, t_a = cmp.ours.x
+    assert pso["t_min"] <= t_f <= pso["t_max"]
+    assert pso["alpha1"] * t_f <= t_u <= pso["alpha2"] * t_f
+    assert 0 <= t_a <= (1 - pso["t_a_margin"]) * (t_f - t_u) / 2
+    assert cmp.time_ratio == pytest.approx(cmp.ours.t_f / cmp.toppra.t_f)
+    assert cmp.time_ratio > 1
+    doc = json.loads(json.dumps(cmp.to_dict()))
+    assert doc["toppra"]["t_f"] == cmp.toppra.t_f and len(doc["toppra"]["sd"]) == cmp.toppra.gridpoints
+
+
+def test_cli_compare_prints_both_and_writes_the_figure(run_cli, tmp_path):
+    run = run_cli(
+        "compare", "examples/paper.toml", "--out", tmp_path, "--gridpoints", "1001",
+        "--set", "pso.swarm_size=16", "pso.iterations=20", timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    out = run.stdout
+    assert "ours: PSO, 7-phase profile" in out and "TOPP-RA time-optimal" in out
+    assert "t_f(ours) / t_f(TOPP-RA) = " in out
+    assert (tmp_path / "speed_comparison.png").stat().st_size > 10_000
+    doc = json.loads((tmp_path / "compare.json").read_text())
+    assert doc["time_ratio"] > 1
+
+
+def test_without_toppra_a_one_line_error_names_the_extra(monkeypatch, paper_toml, capsys):
+    from tetraj import cli
+
+    for name in [m for m in sys.modules if m == "toppra" or m.startswith("toppra.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "toppra", None)  # import toppra -> ImportError
+    with pytest.raises(MissingDependencyError, match=r"pip install tetraj\[compare\]"):
+        require_toppra()
+    assert cli.main(["compare", str(paper_toml)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith("tetraj: error:") and "pip install tetraj[compare]" in err
+
+
+def test_public_names():
+    assert tetraj.TimingEvaluation is tetraj.timing.TimingEvaluation
