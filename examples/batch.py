@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import tetraj
 
 HERE = Path(__file__).resolve().parent
@@ -34,16 +33,18 @@ def main() -> int:
     jobs = [(r, v) for r in radii for v in speeds]
     # Each item is a configuration dict: the pool loads it (IK along the path) and plans it.
     configs = [
-        tetraj.config.apply_overrides(base, {"path.corner_radius": r, "mode.cruise_speed": v}) for r, v in jobs
+        tetraj.config.apply_overrides(base, {"path.corner_radius": r, "mode.cruise_speed": v})
+        for r, v in jobs
     ]
     start = time.perf_counter()
-    results = tetraj.plan_many(
-        configs, workers=args.workers, threads_per_plan=1, iterations=args.iterations
-    )
+    results = tetraj.plan_many(configs, workers=args.workers, threads_per_plan=1, iterations=args.iterations)
     wall = time.perf_counter() - start
 
     print(f"{len(jobs)} plans on {args.workers} worker thread(s), 1 PSO thread each: {wall:.2f} s")
-    head = f"{'r [m]':>6} {'v [m/s]':>8} {'t_f [s]':>9} {'t_u [s]':>9} {'sd_max':>8} {'uniform':>8} {'J':>9} {'feasible':>9}"
+    head = (
+        f"{'r [m]':>6} {'v [m/s]':>8} {'t_f [s]':>9} {'t_u [s]':>9} {'sd_max':>8} {'uniform':>8} "
+        f"{'J':>9} {'feasible':>9}"
+    )
     print(head)
     print("-" * len(head))
     for (r, v), res in zip(jobs, results):

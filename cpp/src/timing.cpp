@@ -14,7 +14,7 @@ namespace {
 
 std::string num(double v) {
   std::ostringstream o;
-  o.precision(17);
+  o.precision(12);
   o << v;
   return o.str();
 }

@@ -21,9 +21,9 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
         f"(original error: {e})"
     ) from e
 
+from .batch import plan_config, plan_many
 from .config import ConfigError
 from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
-from .batch import plan_config, plan_many
 from .timing import TimingEvaluation
 
 __version__: str = _core.__version__

@@ -359,12 +359,12 @@ def _compare_table(cmp: Any) -> list[str]:
     def row(label: str, t_f: float, J_e: float, J: float, ratio: dict, share: float, ok: bool) -> str:
         cells = "".join(f"{float(np.max(ratio[q])):>9.4f}" for q in QUANTITIES)
         share_text = f"{100 * share:>8.2f}%" if np.isfinite(share) else f"{'-':>9}"
-        return (
-            f"{label:<34}{t_f:>9.4f}{J_e:>11.2f}{J:>9.4f}{cells}{share_text}{'yes' if ok else 'NO':>9}"
-        )
+        return f"{label:<34}{t_f:>9.4f}{J_e:>11.2f}{J:>9.4f}{cells}{share_text}{'yes' if ok else 'NO':>9}"
 
     v = cmp.ours.verification
-    lines.append(row("ours: PSO, 7-phase profile", v.t_f, v.J_e, v.J, v.ratio, cmp.ours.uniform_share, v.feasible))
+    lines.append(
+        row("ours: PSO, 7-phase profile", v.t_f, v.J_e, v.J, v.ratio, cmp.ours.uniform_share, v.feasible)
+    )
     t = cmp.toppra.evaluation
     lines.append(row("TOPP-RA time-optimal", t.t_f, t.J_e, t.J, t.ratio, math.nan, t.max_ratio() <= 1.0))
     if cmp.toppra_no_friction is not None:
@@ -390,7 +390,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     print(f"tetraj {__version__}: {problem.source}")
     print(
         f"robot {cfg['robot']['name']!r} ({problem.dof} joints), path of {problem.path.num_segments} "
-        f"segments, length {problem.path_length:.4f} m; limits x (1 - {cfg['pso']['limit_margin']:g}) on both sides"
+        f"segments, length {problem.path_length:.4f} m; "
+        f"limits x (1 - {cfg['pso']['limit_margin']:g}) on both sides"
     )
     print(_mode_line(problem.mode_settings()))
     cmp = compare(problem, seed=args.seed, threads=args.threads, gridpoints=args.gridpoints)
@@ -413,8 +414,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     )
     b = topp.evaluation.binding
     print(
-        f"TOPP-RA: {topp.gridpoints} gridpoints, constraints at both ends of every interval; between them "
-        f"our evaluation finds at most {b.ratio:.5f} x a limit ({b.label}, s = {b.s:.4f} m)"
+        f"TOPP-RA: {topp.gridpoints} gridpoints, limits at both ends and the middle of every interval; "
+        f"elsewhere our evaluation finds at most {b.ratio:.5f} x a limit ({b.label}, s = {b.s:.4f} m)"
     )
     if cmp.toppra_no_friction is not None:
         f = cmp.toppra_no_friction.evaluation
@@ -514,9 +515,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     cp.add_argument("config", metavar="CONFIG", help="TOML configuration file")
     cp.add_argument("--seed", type=int, default=None, metavar="S", help="PSO seed (default pso.seed)")
-    cp.add_argument("--threads", type=int, default=None, metavar="T", help="PSO threads (default pso.threads)")
     cp.add_argument(
-        "--gridpoints", type=int, default=None, metavar="N",
+        "--threads", type=int, default=None, metavar="T", help="PSO threads (default pso.threads)"
+    )
+    cp.add_argument(
+        "--gridpoints",
+        type=int,
+        default=None,
+        metavar="N",
         help="TOPP-RA gridpoints (default: four per ik.ds, plus the segment boundaries)",
     )
     cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")

@@ -13,9 +13,11 @@ IK grid exactly as our planner's evaluation), not from a spline fit of q(s):
 - joint acceleration: ``|g' u + g'' x| <= qdd_max``;
 - torque: ``|a u + b x + c + mu g' ṡ| <= tau_max``.
 
-Each interval [s_i, s_{i+1}] is checked at both ends with its own u (TOPP-RA's "interpolation"
-discretisation: x_{i+1} = x_i + 2 Δ_i u), with the one-sided coefficients at segment boundaries,
-where g'' jumps.
+Each interval [s_i, s_{i+1}] is checked with its own u at both ends (TOPP-RA's "interpolation"
+discretisation: x_{i+1} = x_i + 2 Δ_i u, with the one-sided coefficients at segment boundaries, where
+g'' jumps) and in the middle (x_i + Δ_i u; joint speed too). Between these points the limits can
+still be exceeded slightly: our evaluation of the result reports by how much (paper example, default
+grid of 4 gridpoints per ``ik.ds``: not at all beyond the margin; 1 mm grid: 6e-5).
 
 Viscous friction mu g' ṡ = mu g' sqrt(x) is not of TOPP-RA's second-order form. It is bounded
 conservatively by linear functions of x, valid for every x >= 0: where it pushes towards the limit,
@@ -283,9 +285,13 @@ def time_optimal(
     x_speed = np.minimum(x_speed, 1e12)  # a point where no joint moves: no finite bound
     xbound = np.column_stack([np.zeros(N1), x_speed])
 
-    # Near end of interval i: right-side coefficients at s_i with (u_i, x_i); far end: left-side
-    # coefficients at s_{i+1} with x_{i+1} = x_i + 2 delta_i u_i. The last gridpoint's rows repeat
-    # its near end (its u is not used by the timing).
+    # Interval i is checked with its own u_i at three points: the near end (right-side coefficients
+    # at s_i, x_i), the middle (s_i + delta_i / 2, x_i + delta_i u_i: x is linear in s) and the far
+    # end (left-side coefficients at s_{i+1}, x_i + 2 delta_i u_i). The last gridpoint's rows use its
+    # own coefficients (its u is not used by the timing).
+    mid_s = 0.5 * (grid[:-1] + grid[1:])
+    M = _core.path_coefficients(core, mid_s, "right")  # no boundary inside an interval
+
     def near(arr: Any) -> np.ndarray:
         return np.asarray(arr, dtype=float)
 
@@ -293,19 +299,40 @@ def time_optimal(
         x = np.asarray(arr, dtype=float)
         return np.vstack([x[1:], x[-1:]])
 
+    def mid(arr: Any, last: Any) -> np.ndarray:
+        return np.vstack([np.asarray(arr, dtype=float), np.asarray(last, dtype=float)[-1:]])
+
     d2 = np.append(2.0 * delta, 0.0)[:, None]
+    d1 = np.append(delta, 0.0)[:, None]
     sides = {
         "near": dict(g1=near(R.dq), g2=near(R.ddq), A=near(R.a), B=near(R.b), C=near(R.c), shift=0.0),
+        "mid": dict(
+            g1=mid(M.dq, L.dq),
+            g2=mid(M.ddq, L.ddq),
+            A=mid(M.a, L.a),
+            B=mid(M.b, L.b),
+            C=mid(M.c, L.c),
+            shift=d1,
+        ),
         "far": dict(g1=far(L.dq), g2=far(L.ddq), A=far(L.a), B=far(L.b), C=far(L.c), shift=d2),
     }
-    x_speed_at = {"near": x_speed, "far": np.append(x_speed[1:], x_speed[-1])}
+    with np.errstate(divide="ignore"):
+        x_speed_mid = np.min((lim["qd"][None, :] / np.abs(sides["mid"]["g1"])) ** 2, axis=1)
+    x_speed_mid = np.minimum(x_speed_mid, 1e12)
+    x_speed_at = {"near": x_speed, "mid": x_speed_mid, "far": np.append(x_speed[1:], x_speed[-1])}
+
+    def refs(x: np.ndarray) -> dict:
+        return {"near": x, "mid": np.append(0.5 * (x[:-1] + x[1:]), x[-1]), "far": np.append(x[1:], x[-1])}
 
     x_ref = {side: x_speed_at[side].copy() for side in sides}
+    ev = None
     passes = friction_passes if friction == "bound" else 1
     t_f_passes: list[float] = []
     sd = None
     for _ in range(passes):
         rows = _Rows(N1)
+        # joint speed in the middle of the interval: x_i + delta_i u_i <= the bound there
+        rows.add(d1 / x_speed_mid[:, None], np.ones((N1, 1)) / x_speed_mid[:, None], np.zeros((N1, 1)), 1.0)
         for side, co in sides.items():
             shift = co["shift"]
             zero = np.zeros((N1, n))
@@ -326,12 +353,10 @@ def time_optimal(
         sd = _run_toppra(toppra, problem, grid, np.asarray(L.q, dtype=float), a, b, c, xbound)
         ev = problem.evaluate_timing(grid, sd, substeps)
         t_f_passes.append(ev.t_f)
-        x = sd**2
-        x_ref = {"near": x, "far": np.append(x[1:], x[-1])}
-    assert sd is not None
-    evaluation = problem.evaluate_timing(grid, sd, substeps)
+        x_ref = refs(sd**2)
+    assert ev is not None
     return TimeOptimal(
-        evaluation=evaluation,
+        evaluation=ev,
         friction=friction,
         passes=passes,
         t_f_passes=t_f_passes,

@@ -653,9 +653,7 @@ class Problem:
 
         Either keyword, when not ``None``, replaces the configured mode (the other one becomes free).
         """
-        return resolve_mode(
-            self._config["mode"], {"cruise_speed": cruise_speed, "total_time": total_time}
-        )
+        return resolve_mode(self._config["mode"], {"cruise_speed": cruise_speed, "total_time": total_time})
 
     def cruise_speed_range(self, **pso_overrides: Any) -> tuple[float, float]:
         """Cruise speeds [m/s] the PSO box (``[pso]``: t_max, alpha1, alpha2, ...) allows on this path."""

@@ -75,7 +75,7 @@ def test_limit_margin_is_applied(paper):
     assert wide.evaluation.max_ratio() <= 0.9 * (1 + 2e-3)
     with pytest.raises(ValueError, match="limit_margin"):
         time_optimal(paper, limit_margin=1.5)
-    with pytest.raises(ValueError, match='friction = "x"|friction = \'x\''):
+    with pytest.raises(ValueError, match="friction = \"x\"|friction = 'x'"):
         time_optimal(paper, friction="x")
     with pytest.raises(ValueError, match="gridpoints = 2"):
         time_optimal(paper, gridpoints=2)
@@ -96,8 +96,16 @@ def test_compare_plans_ours_inside_the_box(paper):
 
 def test_cli_compare_prints_both_and_writes_the_figure(run_cli, tmp_path):
     run = run_cli(
-        "compare", "examples/paper.toml", "--out", tmp_path, "--gridpoints", "1001",
-        "--set", "pso.swarm_size=16", "pso.iterations=20", timeout=300,
+        "compare",
+        "examples/paper.toml",
+        "--out",
+        tmp_path,
+        "--gridpoints",
+        "1001",
+        "--set",
+        "pso.swarm_size=16",
+        "pso.iterations=20",
+        timeout=300,
     )
     assert run.returncode == 0, run.stderr
     out = run.stdout

@@ -111,8 +111,14 @@ def test_uniform_share_is_reported(paper, paper_x):
 def test_cli_plan_prints_the_mode_and_the_share(run_cli, tmp_path):
     out = tmp_path / "r.json"
     run = run_cli(
-        "plan", "examples/paper.toml", "--json", out, "--set", "mode.cruise_speed=0.08",
-        "pso.swarm_size=10", "pso.iterations=8",
+        "plan",
+        "examples/paper.toml",
+        "--json",
+        out,
+        "--set",
+        "mode.cruise_speed=0.08",
+        "pso.swarm_size=10",
+        "pso.iterations=8",
     )
     assert run.returncode == 0, run.stderr
     assert "Mode: required cruise speed 0.08 m/s" in run.stdout

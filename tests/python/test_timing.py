@@ -29,8 +29,10 @@ def _oracle(paper, s, sd, sub=8):
     def coeff(x):
         k = min(np.searchsorted(bounds, x, side="right") - 1, len(bounds) - 2)
         rows = seg == k
-        return {name: np.array([np.interp(x, S[rows], t[rows, j]) for j in range(t.shape[1])])
-                for name, t in tables.items()}
+        return {
+            name: np.array([np.interp(x, S[rows], t[rows, j]) for j in range(t.shape[1])])
+            for name, t in tables.items()
+        }
 
     Je, qd_max, qdd_max, t_total = 0.0, np.zeros(6), np.zeros(6), 0.0
     for i in range(len(s) - 1):
@@ -98,7 +100,10 @@ def test_path_coefficients_at_nodes(paper):
         (lambda s, sd: (s, np.array([0.0, -0.1, 0.0])), r"sd\[1\] = -0\.1: expected a finite path speed"),
         (lambda s, sd: (s, np.array([0.0, np.nan, 0.0])), r"sd\[1\] = nan"),
         (lambda s, sd: (s, np.zeros(3)), r"sd\[0\] = sd\[1\] = 0: the interval would take infinite time"),
-        (lambda s, sd: (np.array([0.0, 0.0, s[2]]), sd), r"s\[1\] = 0: expected finite and strictly increasing"),
+        (
+            lambda s, sd: (np.array([0.0, 0.0, s[2]]), sd),
+            r"s\[1\] = 0: expected finite and strictly increasing",
+        ),
         (lambda s, sd: (s * 0.5, sd), r"s\[2\] = .*: expected the path length"),
     ],
 )
