@@ -51,6 +51,20 @@ def test_toppra_is_faster_than_ours_and_respects_the_limits(paper, topp):
     assert te.sd[0] == 0.0 and te.sd[-1] < 1e-6
 
 
+def test_our_speed_never_exceeds_the_time_optimal_one(paper, topp):
+    # The time-optimal ṡ(s) is the pointwise largest feasible one, so any feasible plan stays
+    # below it: ours, and in particular its cruise speed at the tightest corner.
+    ours = paper.optimize(seed=1, threads=2, **SMALL)
+    prof = paper.profile(*ours.x)
+    states = np.asarray(prof.evaluate(np.linspace(0.0, ours.t_f, 20001)))
+    te = topp.evaluation
+    bound = np.sqrt(np.interp(states[:, 0], te.s, te.sd**2))  # x = ṡ² is linear in s on each interval
+    assert np.all(states[:, 1] <= bound * (1 + 1e-3) + 1e-9)
+    # ... and the corner arcs leave little room: TOPP-RA slows to within 2 % of our cruise speed.
+    cruise = (states[:, 0] > 0.1) & (states[:, 0] < 0.85)
+    assert np.min(bound[cruise]) < 1.02 * ours.best.sd_max
+
+
 def test_toppra_is_time_optimal_some_limit_is_active_almost_everywhere(paper, topp):
     r = _node_ratios(paper, topp.evaluation)
     # Bang-bang: at every gridpoint ṡ or s̈ is pushed to a limit, except the few where the
