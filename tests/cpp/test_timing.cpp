@@ -201,6 +201,19 @@ TEST(Modes, OptimizeThePaperProblemWithEachMode) {
   EXPECT_TRUE(rt.feasible);  // slower than the optimum (10.52 s): feasible
 }
 
+TEST(Modes, UniformShareIsTheCruiseDistanceOverThePathLength) {
+  const double L = 0.9485;
+  for (const Vector3d x : {Vector3d(10.5178, 8.4142, 0.75), Vector3d(12.0, 6.932, 0.0), Vector3d(3.0, 0.0, 1.0)}) {
+    const tetraj::Profile prof(x[0], x[1], x[2], L);
+    // Closed form: sd_max = 2 L / (t_f + t_u), so the share is 2 t_u / (t_f + t_u).
+    EXPECT_NEAR(prof.uniform_length(), 2.0 * L * x[1] / (x[0] + x[1]), 1e-14);
+    EXPECT_NEAR(prof.uniform_share(), 2.0 * x[1] / (x[0] + x[1]), 1e-14);
+    // And it is the distance travelled between the switching times t_3 and t_4.
+    const auto& T = prof.switching_times();
+    EXPECT_NEAR(prof.at(T[4]).s - prof.at(T[3]).s, prof.uniform_length(), 1e-12);
+  }
+}
+
 // ---- evaluate_timing ----
 
 TEST(Timing, OurProfileOnAFineGridGivesTheSameCostAsEvaluate) {
