@@ -35,7 +35,7 @@ The limits are tightened by ``pso.limit_margin`` like the planner's. The resulti
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -325,6 +325,8 @@ def time_optimal(
         return {"near": x, "mid": np.append(0.5 * (x[:-1] + x[1:]), x[-1]), "far": np.append(x[1:], x[-1])}
 
     x_ref = {side: x_speed_at[side].copy() for side in sides}
+    finite = x_speed[x_speed < 1e12]
+    x_floor = 1e-9 * (float(np.max(finite)) if finite.size else 1.0)  # keeps the tangent's slope finite
     ev = None
     passes = friction_passes if friction == "bound" else 1
     t_f_passes: list[float] = []
@@ -342,7 +344,7 @@ def time_optimal(
             # tau = A u + B x + C + mu g' sqrt(x)
             if friction == "bound":
                 xs = x_speed_at[side]
-                x0 = np.clip(x_ref[side], 1e-9 * np.max(xs), xs)
+                x0 = np.clip(x_ref[side], x_floor, xs)
                 b_up, c_up, b_lo, c_lo = _friction_bounds(mu[None, :] * co["g1"], x0, np.maximum(xs, x0))
             else:
                 b_up = c_up = b_lo = c_lo = np.zeros((N1, n))
@@ -383,7 +385,6 @@ class Comparison:
     ours: Result
     toppra: TimeOptimal
     toppra_no_friction: TimeOptimal | None = None
-    notes: list = field(default_factory=list)
 
     @property
     def time_ratio(self) -> float:
