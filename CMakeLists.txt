@@ -77,6 +77,7 @@ add_library(tetraj_core STATIC
   cpp/src/sweep_kernel.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
+  cpp/src/timing.cpp
 )
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
@@ -108,6 +109,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_path.cpp
     cpp/bindings/bind_problem.cpp
     cpp/bindings/bind_pso.cpp
+    cpp/bindings/bind_timing.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)
   if(TETRAJ_PYTHON_INPLACE)
@@ -135,6 +137,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_problem.cpp
     tests/cpp/test_pso.cpp
     tests/cpp/test_alloc.cpp
+    tests/cpp/test_timing.cpp
   )
   target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

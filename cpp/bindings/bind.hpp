@@ -14,4 +14,5 @@ void bind_urdf(py::module_& m);
 void bind_path(py::module_& m);
 void bind_problem(py::module_& m);
 void bind_pso(py::module_& m);
+void bind_timing(py::module_& m);
 }  // namespace tetraj::python

@@ -21,8 +21,10 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
         f"(original error: {e})"
     ) from e
 
+from .batch import plan_config, plan_many
 from .config import ConfigError
 from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
+from .timing import TimingEvaluation
 
 __version__: str = _core.__version__
 
@@ -40,4 +42,7 @@ __all__ = [
     "Binding",
     "Result",
     "Trajectory",
+    "TimingEvaluation",
+    "plan_many",
+    "plan_config",
 ]

@@ -34,3 +34,15 @@ def test_ur5_surface_example_plans_feasibly(tmp_path):
     assert "robot 'ur5' (6 joints)" in run.stdout
     assert "feasible = yes" in run.stdout
     assert (tmp_path / "trajectory.csv").is_file()
+
+
+def test_batch_example_runs():
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "batch.py"), "--iterations", "10"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert "6 plans on 2 worker thread(s)" in run.stdout
+    assert "identical results: yes" in run.stdout
