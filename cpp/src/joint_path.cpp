@@ -190,7 +190,8 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
         std::ostringstream o;
         o.precision(8);
         o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
-          << " m (segment " << k << "): the path passes through or near a singularity or a branch change; q before "
+          << " m (segment " << k << ", " << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
+          << "]: the path passes through or near a singularity or a branch change; q before "
           << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
         throw PathError(o.str(), ps.s, k);
       }
@@ -223,7 +224,8 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
           std::ostringstream o;
           o.precision(8);
           o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
-            << "] at s=" << ps.s << " m (segment " << k << ")";
+            << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "), pose p=["
+            << ps.point.p.transpose() << "]";
           throw PathError(o.str(), ps.s, k, i);
         }
         diag_.q_min(i) = std::min(diag_.q_min(i), qi);

@@ -53,6 +53,12 @@ class ArcSegment final : public Segment {
   /// @throws std::invalid_argument if the radius is zero, W is not perpendicular to start - C,
   ///         or angle is not in (0, 2 pi].
   ArcSegment(const Vector3& centre, const Vector3& start, const Vector3& normal, double angle);
+  /// The arc of the circle through three points that starts at p0, passes through p1 and ends at p2
+  /// (centre = circumcentre, normal W = (p1 - p0) x (p2 - p1) normalised, angle in (0, 2 pi) from p0 to
+  /// p2 about W; the arc is longer than a half circle when p1 lies beyond the chord's midpoint arc).
+  /// @throws std::invalid_argument if two of the points coincide (closer than 1e-9 m) or the three are
+  ///         collinear (|sin| of the angle at p1 below 1e-9): the message gives the distances / angle.
+  static ArcSegment through(const Vector3& p0, const Vector3& p1, const Vector3& p2);
   double length() const override { return radius_ * angle_; }
   PathPoint eval(double u) const override;
   std::string kind() const override { return "arc"; }
@@ -95,6 +101,70 @@ class ConstantOrientation final : public Orientation {
   OrientationPoint point_;
 };
 
+/// Tool orientation interpolated between key orientations R_i at arc lengths s_0 < s_1 < ... < s_m.
+///
+/// On [s_i, s_i+1]: R(s) = R_i Exp(lambda(sigma) phi_i), with phi_i = Log(R_i^T R_i+1) (the body-frame
+/// rotation vector of the shortest rotation from key i to key i+1, |phi_i| < pi), sigma = (s - s_i) /
+/// (s_i+1 - s_i) and the quintic smoothstep lambda = 10 sigma^3 - 15 sigma^4 + 6 sigma^5. The tool turns
+/// about the fixed base-frame axis a_i = R_i phi_i, so omega'(s) = a_i lambda'(sigma) / ds_i and
+/// omega''(s) = a_i lambda''(sigma) / ds_i^2 exactly. lambda' and lambda'' vanish at both ends, so R, omega'
+/// and omega'' are continuous in s everywhere (C2; the tool comes to rest in rotation at every key). Before
+/// s_0 and after s_m the orientation is constant (R_0, R_m).
+class InterpolatedOrientation final : public Orientation {
+ public:
+  /// @param s  key arc lengths [m], strictly increasing, at least 1 (one key = constant orientation).
+  /// @param R  key orientations (rotation matrices, orthonormal to 1e-9, det +1), one per key.
+  /// @throws std::invalid_argument naming the key index: sizes differ, s not finite or not increasing
+  ///         (by > 1e-9 m), R not a rotation, or consecutive keys more than pi - 1e-6 rad apart (the
+  ///         shortest rotation is ambiguous: insert an intermediate key).
+  InterpolatedOrientation(std::vector<double> s, std::vector<Matrix3> R);
+  OrientationPoint eval(double s, int segment) const override;
+  std::string kind() const override { return "interpolated"; }
+  const std::vector<double>& key_s() const { return s_; }
+  const std::vector<Matrix3>& key_rotations() const { return R_; }
+  /// Rotation angle between key i and key i+1 [rad] (size keys - 1).
+  std::vector<double> key_angles() const;
+
+ private:
+  std::vector<double> s_;
+  std::vector<Matrix3> R_;
+  std::vector<Vector3> axis_;  // a_i = R_i phi_i (base frame) [rad]
+};
+
+/// How two consecutive segments k and k+1 meet (see tangent_continuity()).
+struct SegmentJoint {
+  int index = 0;       ///< k: the joint between segments k and k+1 (0-based)
+  double s = 0.0;      ///< arc length of the joint [m] (end of segment k)
+  double gap = 0.0;    ///< |end of k - start of k+1| [m]
+  double angle = 0.0;  ///< angle between the tangents P' at the end of k and at the start of k+1 [rad]
+  /// curvature jump |P''(end of k) - P''(start of k+1)| [1/m] (e.g. 1/r between a line and an arc: allowed;
+  /// it makes the joint accelerations jump, not the speeds).
+  double curvature_jump = 0.0;
+};
+
+/// Tolerances that Path applies to every SegmentJoint.
+constexpr double kPathMaxGap = 1e-9;       ///< [m]
+constexpr double kPathMaxTurn = 1e-6;      ///< [rad]
+
+/// How consecutive segments meet, as data (for reports): one SegmentJoint per pair (size segments - 1).
+/// Path refuses a list with any gap > kPathMaxGap or angle > kPathMaxTurn.
+/// @throws std::invalid_argument if an element is empty.
+std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<const Segment>>& segments);
+
+/// A polyline through `points` with a tangent arc at every corner: the segments of Path::from_waypoints.
+/// Corner i (an inner point of an open polyline: i = 1..k-2; every point of a closed one: i = 0..k-1) is
+/// rounded by the arc of radius radii[c] (c = i - 1 open, c = i closed) tangent to both adjoining edges, in
+/// their plane; its tangent points lie r tan(theta/2) from the corner on each edge (theta: the turn angle).
+/// A straight corner (theta < 1e-9) takes no arc (its radius is ignored, 0 allowed). A closed polyline
+/// starts at the tangent point after points[0] on the edge points[0] -> points[1] and ends there after the
+/// arc at points[0]; an open one runs from points[0] to points.back().
+/// @throws std::invalid_argument naming the waypoint indices and the numbers: fewer than 2 (open) / 3
+///         (closed) points, non-finite points, repeated points (edge < 1e-9 m), a reversing corner (turn >
+///         pi - 1e-6), radii of the wrong count, a radius < 0 or non-finite, radius 0 at a real corner, or
+///         two tangent lengths that do not fit on their edge (with the largest radius that would fit).
+std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
+                                                            const std::vector<double>& radii, bool closed);
+
 /// Full path sample: position, orientation and derivatives at s.
 struct PathSample {
   double s = 0.0;
@@ -121,9 +191,26 @@ class Path {
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                               std::shared_ptr<const Orientation> orientation);
 
+  /// A 3-D polyline through `points` with a blend radius per corner (see blend_waypoints(): radii has
+  /// k - 2 entries for an open path, k for a closed one). rounded_polygon() is the case of equal radii.
+  /// waypoint_s() gives the arc length of each waypoint.
+  static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
+                             std::shared_ptr<const Orientation> orientation);
+
+  /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
+  Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
+
+  /// For paths made by from_waypoints() / rounded_polygon(): the arc length [m] of each waypoint, i.e.
+  /// of the point of the path closest to it (the middle of its corner arc; the point itself when its
+  /// corner is straight or at the ends of an open path; for a closed path points[0] is at the middle of
+  /// the last arc, or at s = 0 if that corner is straight). Empty for a path built from segments.
+  const std::vector<double>& waypoint_s() const { return waypoint_s_; }
+
   double length() const { return boundaries_.back(); }
   int num_segments() const { return static_cast<int>(segments_.size()); }
   const Segment& segment(int k) const { return *segments_.at(k); }
+  /// The segments (shared, immutable).
+  const std::vector<std::shared_ptr<const Segment>>& segments() const { return segments_; }
   const Orientation& orientation() const { return *orientation_; }
   /// Arc length at the start of each segment, plus the total length (size num_segments()+1).
   const std::vector<double>& boundaries() const { return boundaries_; }
@@ -139,6 +226,7 @@ class Path {
   std::vector<std::shared_ptr<const Segment>> segments_;
   std::shared_ptr<const Orientation> orientation_;
   std::vector<double> boundaries_;
+  std::vector<double> waypoint_s_;
 };
 
 }  // namespace tetraj
