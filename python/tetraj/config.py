@@ -40,6 +40,7 @@ __all__ = [
     "known_keys",
     "build_robot",
     "build_orientation",
+    "build_segments",
     "build_path",
     "build_ik_options",
     "build_problem_options",
@@ -442,18 +443,75 @@ class _OptionalVec3(_Vec):
         return None if value is None else super().convert(value, key, ctx)
 
 
+class _Radii(_Field):
+    """A list of blend radii [m] (finite, >= 0), one per corner."""
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "a list of non-negative numbers [m] (one blend radius per corner)"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
+        if value is None:
+            return None
+        out = _numbers(value, None, "nonneg")
+        if out is None:
+            raise _fail(key, self.describe(), value)
+        return out
+
+
+def _corner_count(npoints: int, closed: bool) -> tuple[int, str]:
+    """Number of corners of a polyline of ``npoints`` points, and which points they are."""
+    if closed:
+        return npoints, f"one per point of the closed path, points[0]..points[{npoints - 1}]"
+    if npoints <= 2:
+        return 0, "an open path of 2 points has no corner"
+    return npoints - 2, f"one per inner point of the open path, points[1]..points[{npoints - 2}]"
+
+
+def _resolve_radii(table: Mapping, key: str, npoints: int, closed: bool, ctx: dict) -> list[float]:
+    """``blend_radius`` (one for every corner) or ``blend_radii`` (one per corner) as a list."""
+    one, many = table.get("blend_radius"), table.get("blend_radii")
+    count, which = _corner_count(npoints, closed)
+    if one is not None and many is not None:
+        raise ConfigError(f"{key}: give either blend_radius or blend_radii, not both")
+    if one is None and many is None:
+        if count == 0:
+            return []
+        raise ConfigError(
+            f"{key}.blend_radius: missing (expected blend_radius = r [m] for every corner, or "
+            f"blend_radii = [...] with {count} radii, {which})"
+        )
+    if one is not None:
+        r = _Float(sign="nonneg").convert(one, f"{key}.blend_radius", ctx)
+        return [r] * count
+    radii = _Radii().convert(many, f"{key}.blend_radii", ctx)
+    if len(radii) != count:
+        raise _fail(f"{key}.blend_radii", f"{count} radii ({which})", many)
+    return radii
+
+
 class _Segments(_Field):
-    """``[[path.segments]]``: tables ``kind = "line"`` (start, end) or ``kind = "arc"``
-    (centre, start, normal, angle [rad])."""
+    """``[[path.segments]]``: tables ``kind = "line"`` (start, end), ``kind = "arc"`` (centre, start,
+    normal, angle [rad]), ``kind = "arc3"`` (start, via, end: the arc through three points; start
+    defaults to the end of the previous segment) or ``kind = "waypoints"`` (points, blend_radius or
+    blend_radii: an open polyline with its corners rounded)."""
 
     KINDS = {
         "line": {"start": _Vec(), "end": _Vec()},
         "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float(sign="positive")},
+        "arc3": {"start": _Vec(), "via": _Vec(), "end": _Vec()},
+        "waypoints": {
+            "points": _Rows(width=3, min_rows=2, what="points [x, y, z]"),
+            "blend_radius": _Float(sign="nonneg"),
+            "blend_radii": _Radii(),
+        },
     }
+    #: Fields that may be left out: arc3.start (the previous segment's end), the radii of a polyline.
+    OPTIONAL = {("arc3", "start"), ("waypoints", "blend_radius"), ("waypoints", "blend_radii")}
 
     def describe(self, ctx: dict | None = None) -> str:
         return (
-            'a list of tables with kind = "line" (start, end) or kind = "arc" (centre, start, normal, angle)'
+            'a list of tables with kind = "line" (start, end), "arc" (centre, start, normal, angle), '
+            '"arc3" (start, via, end) or "waypoints" (points, blend_radius or blend_radii)'
         )
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
@@ -468,7 +526,7 @@ class _Segments(_Field):
                 raise _fail(k, "a table", item)
             kind = item.get("kind")
             if kind not in self.KINDS:
-                raise _fail(f"{k}.kind", '"line" or "arc"', kind)
+                raise _fail(f"{k}.kind", '"line", "arc", "arc3" or "waypoints"', kind)
             fields = self.KINDS[kind]
             for name in item:
                 if name != "kind" and name not in fields:
@@ -478,9 +536,76 @@ class _Segments(_Field):
             seg: dict[str, Any] = {"kind": kind}
             for name, field in fields.items():
                 if name not in item:
+                    if (kind, name) in self.OPTIONAL:
+                        if kind == "arc3" and i == 0:
+                            raise ConfigError(
+                                f"{k}.start: missing (the first segment has no previous segment to start from)"
+                            )
+                        continue
                     raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
                 seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
+            if kind == "waypoints":
+                seg["blend_radii"] = _resolve_radii(item, k, len(seg["points"]), False, ctx)
+                seg.pop("blend_radius", None)
             out.append(seg)
+        return out
+
+
+class _OrientationKeys(_Field):
+    """``path.orientation.keys``: key orientations along the path for ``kind = "interpolated"``.
+
+    Each key gives where (``s`` [m], ``fraction`` of the path length in [0, 1], or ``waypoint``: a point
+    index of a waypoints / rounded_polygon path) and the orientation (``rpy`` [rad] or ``matrix``).
+    """
+
+    WHERE = ("s", "fraction", "waypoint")
+    WHAT = ("rpy", "matrix")
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return (
+            "a list of at least 1 table, each with one of s [m], fraction or waypoint (where) and one of "
+            "rpy [rad] or matrix (the orientation)"
+        )
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise _fail(key, self.describe(), value)
+        out = []
+        for i, item in enumerate(value):
+            k = f"{key}[{i}]"
+            if not isinstance(item, Mapping):
+                raise _fail(k, "a table with one of s, fraction, waypoint and one of rpy, matrix", item)
+            for name in item:
+                if name not in self.WHERE + self.WHAT:
+                    raise ConfigError(
+                        f"{k}.{name}: unknown key for an orientation key (known: {', '.join(self.WHERE + self.WHAT)})"
+                    )
+            where = [n for n in self.WHERE if n in item]
+            what = [n for n in self.WHAT if n in item]
+            if len(where) != 1:
+                raise ConfigError(
+                    f"{k}: expected exactly one of s [m], fraction, waypoint (where the key is), got "
+                    f"{', '.join(where) if where else 'none'}"
+                )
+            if len(what) != 1:
+                raise ConfigError(
+                    f"{k}: expected exactly one of rpy [rad], matrix (the key orientation), got "
+                    f"{', '.join(what) if what else 'none'}"
+                )
+            w = where[0]
+            if w == "s":
+                at: Any = _Float(sign="nonneg").convert(item["s"], f"{k}.s", ctx)
+            elif w == "fraction":
+                at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
+            else:
+                at = _Int(lo=0).convert(item["waypoint"], f"{k}.waypoint", ctx)
+            if what[0] == "rpy":
+                rot: Any = _Vec().convert(item["rpy"], f"{k}.rpy", ctx)
+            else:
+                rot = _Matrix3().convert(item["matrix"], f"{k}.matrix", ctx)
+            out.append({w: at, what[0]: rot})
         return out
 
 
@@ -524,14 +649,21 @@ SCHEMA: dict[str, Any] = {
         },
     },
     "path": {
-        "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments")),
+        "type": _Str(
+            "rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")
+        ),
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
         "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
-        "segments": _Segments(None, "explicit line / arc segments"),
+        "segments": _Segments(None, "explicit line / arc / arc3 / waypoints segments"),
+        "points": _Rows(None, "waypoints of a 3-D polyline [m]", width=3, min_rows=2, what="points [x, y, z]"),
+        "blend_radius": _Float(None, "radius of the arc at every corner [m]", sign="nonneg"),
+        "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
         "orientation": {
+            "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
             "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
             "matrix": _Matrix3(None, "constant tool orientation as a rotation matrix"),
+            "keys": _OrientationKeys(None, "key orientations of an interpolated orientation"),
         },
     },
     "ik": {
@@ -612,6 +744,7 @@ _ALTERNATIVES = {
 _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed"),
     "segments": ("segments",),
+    "waypoints": ("points", "blend_radius", "blend_radii", "closed"),
 }
 
 
@@ -741,10 +874,11 @@ def resolve(cfg: Mapping) -> dict:
 
     path_in = cfg.get("path", {})
     ptype = SCHEMA["path"]["type"].convert(path_in.get("type", "rounded_polygon"), "path.type", ctx)
-    other = [k for t, keys in _PATH_TYPE_KEYS.items() if t != ptype for k in keys]
+    mine = _PATH_TYPE_KEYS[ptype]
+    other = [k for t, keys in _PATH_TYPE_KEYS.items() if t != ptype for k in keys if k not in mine]
     for t, keys in _PATH_TYPE_KEYS.items():
         for name in keys:
-            if t != ptype and name in path_in:
+            if t != ptype and name in path_in and name not in mine:
                 raise ConfigError(
                     f'path.{name}: only used with path.type = "{t}" (this path is "{ptype}"; remove the key '
                     "or change path.type)"
@@ -757,20 +891,22 @@ def resolve(cfg: Mapping) -> dict:
                     f'path.{name}: missing (required with path.type = "rounded_polygon"; '
                     f"expected {SCHEMA['path'][name].describe(ctx)})"
                 )
+    elif ptype == "waypoints":
+        if path["points"] is None:
+            raise ConfigError(
+                'path.points: missing (required with path.type = "waypoints"; expected '
+                f"{SCHEMA['path']['points'].describe(ctx)})"
+            )
+        if path["closed"] and len(path["points"]) < 3:
+            raise _fail("path.points", "at least 3 points for a closed path (path.closed = true)", path["points"])
+        path["blend_radii"] = _resolve_radii(path, "path", len(path["points"]), path["closed"], ctx)
+        del path["blend_radius"]
     elif path["segments"] is None:
         raise ConfigError(
             'path.segments: missing (required with path.type = "segments"; expected '
             f"{SCHEMA['path']['segments'].describe(ctx)})"
         )
-    orient = path["orientation"]
-    if orient["rpy"] is not None and orient["matrix"] is not None:
-        raise ConfigError("path.orientation: give either rpy or matrix, not both")
-    if orient["matrix"] is None:
-        if orient["rpy"] is None:
-            orient["rpy"] = [0.0, 0.0, 0.0]
-        del orient["matrix"]
-    else:
-        del orient["rpy"]
+    _resolve_orientation(path)
     out["path"] = path
 
     ik = _resolve_section(cfg.get("ik", {}), SCHEMA["ik"], "ik.", ctx)
@@ -792,6 +928,54 @@ def resolve(cfg: Mapping) -> dict:
     if not pso["alpha1"] < pso["alpha2"]:
         raise _fail("pso.alpha2", f"a number above pso.alpha1 = {pso['alpha1']}", pso["alpha2"])
     return out
+
+
+def _resolve_orientation(path: dict) -> None:
+    """Check ``path.orientation`` in place: a constant one keeps rpy or matrix (only), an interpolated
+    one keeps ``kind`` and ``keys``."""
+    orient = path["orientation"]
+    if orient["kind"] == "interpolated":
+        for name in ("rpy", "matrix"):
+            if orient[name] is not None:
+                raise ConfigError(
+                    f'path.orientation.{name}: only used with path.orientation.kind = "constant" (an '
+                    "interpolated orientation takes its rotations from path.orientation.keys)"
+                )
+            del orient[name]
+        if orient["keys"] is None:
+            raise ConfigError(
+                'path.orientation.keys: missing (required with path.orientation.kind = "interpolated"; '
+                f"expected {SCHEMA['path']['orientation']['keys'].describe()})"
+            )
+        npoints = {"waypoints": "points", "rounded_polygon": "corners"}.get(path["type"])
+        for i, key in enumerate(orient["keys"]):
+            if "waypoint" not in key:
+                continue
+            if npoints is None:
+                raise ConfigError(
+                    f"path.orientation.keys[{i}].waypoint: only used with path.type = \"waypoints\" or "
+                    f'"rounded_polygon" (this path is "{path["type"]}"; give s [m] or fraction instead)'
+                )
+            count = len(path[npoints])
+            if key["waypoint"] >= count:
+                raise _fail(
+                    f"path.orientation.keys[{i}].waypoint", f"a point index in [0, {count - 1}]", key["waypoint"]
+                )
+        return
+    if orient["keys"] is not None:
+        raise ConfigError(
+            'path.orientation.keys: only used with path.orientation.kind = "interpolated" (this orientation is '
+            '"constant"; set path.orientation.kind = "interpolated" or remove the keys)'
+        )
+    del orient["keys"], orient["kind"]
+    if orient["rpy"] is not None and orient["matrix"] is not None:
+        raise ConfigError("path.orientation: give either rpy or matrix, not both")
+    if orient["matrix"] is None:
+        if orient["rpy"] is None:
+            orient["rpy"] = [0.0, 0.0, 0.0]
+        del orient["matrix"]
+    else:
+        del orient["rpy"]
 
 
 # ----------------------------------------------------------------------------------------------
@@ -959,14 +1143,100 @@ def build_robot(robot: Mapping) -> _core.RobotModel:
     return _core.RobotModel(spec)
 
 
+def _rotation(table: Mapping) -> np.ndarray:
+    if "matrix" in table:
+        return np.asarray(table["matrix"], dtype=float)
+    return np.asarray(_core.rpy(*table["rpy"]), dtype=float)
+
+
 @_rethrow("path.orientation")
-def build_orientation(orientation: Mapping) -> _core.ConstantOrientation:
-    """The constant tool orientation of a resolved ``[path.orientation]`` table."""
-    if "matrix" in orientation:
-        R = np.asarray(orientation["matrix"], dtype=float)
-    else:
-        R = np.asarray(_core.rpy(*orientation["rpy"]), dtype=float)
-    return _core.ConstantOrientation(R)
+def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _core.Orientation:
+    """The tool orientation law of a resolved ``[path.orientation]`` table.
+
+    Parameters
+    ----------
+    orientation : Mapping
+        ``resolve(cfg)["path"]["orientation"]``.
+    path : tetraj._core.Path, optional
+        The path geometry; needed by an interpolated orientation to place keys given by ``fraction``
+        (of ``path.length``) or ``waypoint`` (``path.waypoint_s``).
+
+    Returns
+    -------
+    tetraj._core.ConstantOrientation or tetraj._core.InterpolatedOrientation
+    """
+    if orientation.get("kind", "constant") == "constant":
+        return _core.ConstantOrientation(_rotation(orientation))
+    if path is None:
+        raise ValueError("an interpolated orientation needs the path (to place its keys)")
+    s_keys = []
+    for key in orientation["keys"]:
+        if "s" in key:
+            s_keys.append(float(key["s"]))
+        elif "fraction" in key:
+            s_keys.append(float(key["fraction"]) * path.length)
+        else:
+            s_keys.append(float(path.waypoint_s[key["waypoint"]]))
+    try:
+        return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
+    except ValueError as e:
+        where = ", ".join(f"{x:.6g}" for x in s_keys)
+        raise ConfigError(f"path.orientation.keys: {e} (key arc lengths s = [{where}] m)") from e
+
+
+def _segment_end(segment: Any) -> np.ndarray:
+    return np.asarray(segment.eval(segment.length()).p, dtype=float)
+
+
+@_rethrow("path")
+def build_segments(path: Mapping) -> list:
+    """The core segments of a resolved ``[path]`` section, without building (or checking) the path.
+
+    For ``type = "segments"`` these are the segments as given (arc3 and waypoints entries expanded),
+    so that :func:`tetraj._core.tangent_continuity` can report how they meet even when
+    :class:`tetraj._core.Path` would refuse them; for the other types, the segments of the path.
+    """
+    if path["type"] != "segments":
+        return list(_build_geometry(path).segments())
+    segments: list = []
+    for i, seg in enumerate(path["segments"]):
+        kind = seg["kind"]
+        try:
+            if kind == "line":
+                segments.append(_core.LineSegment(np.asarray(seg["start"]), np.asarray(seg["end"])))
+            elif kind == "arc":
+                segments.append(
+                    _core.ArcSegment(
+                        np.asarray(seg["centre"]),
+                        np.asarray(seg["start"]),
+                        np.asarray(seg["normal"]),
+                        seg["angle"],
+                    )
+                )
+            elif kind == "arc3":
+                start = np.asarray(seg["start"]) if "start" in seg else _segment_end(segments[-1])
+                segments.append(
+                    _core.ArcSegment.through(start, np.asarray(seg["via"]), np.asarray(seg["end"]))
+                )
+            else:
+                segments.extend(
+                    _core.blend_waypoints(np.asarray(seg["points"], dtype=float), seg["blend_radii"], False)
+                )
+        except ValueError as e:
+            raise ConfigError(f"path.segments[{i}] ({kind}): {e}") from e
+    return segments
+
+
+def _build_geometry(path: Mapping) -> _core.Path:
+    """The path with a placeholder (identity) orientation."""
+    placeholder = _core.ConstantOrientation(np.eye(3))
+    if path["type"] == "rounded_polygon":
+        corners = np.asarray(path["corners"], dtype=float)
+        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], placeholder)
+    if path["type"] == "waypoints":
+        points = np.asarray(path["points"], dtype=float)
+        return _core.Path.from_waypoints(points, path["blend_radii"], path["closed"], placeholder)
+    return _core.Path(build_segments(path), placeholder)
 
 
 @_rethrow("path")
@@ -982,24 +1252,8 @@ def build_path(path: Mapping) -> _core.Path:
     -------
     tetraj._core.Path
     """
-    orientation = build_orientation(path["orientation"])
-    if path["type"] == "rounded_polygon":
-        corners = np.asarray(path["corners"], dtype=float)
-        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], orientation)
-    segments = []
-    for seg in path["segments"]:
-        if seg["kind"] == "line":
-            segments.append(_core.LineSegment(np.asarray(seg["start"]), np.asarray(seg["end"])))
-        else:
-            segments.append(
-                _core.ArcSegment(
-                    np.asarray(seg["centre"]),
-                    np.asarray(seg["start"]),
-                    np.asarray(seg["normal"]),
-                    seg["angle"],
-                )
-            )
-    return _core.Path(segments, orientation)
+    geometry = _build_geometry(path)
+    return geometry.with_orientation(build_orientation(path["orientation"], geometry))
 
 
 @_rethrow("ik")

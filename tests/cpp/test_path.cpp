@@ -2,7 +2,10 @@
 // curvature 1/r towards the centre, finite differences of P; bad inputs throw invalid_argument.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <string>
 #include <memory>
 #include <stdexcept>
 #include <vector>
@@ -17,6 +20,8 @@ using tetraj::LineSegment;
 using tetraj::Path;
 using tetraj::Segment;
 using tetraj::Vector3;
+using tetraj::InterpolatedOrientation;
+using tetraj::Matrix3;
 
 const double kPi = 3.14159265358979323846;
 const double kR = 0.03;
@@ -157,6 +162,310 @@ TEST(ArcSegment, FollowsTheHeaderFormula) {
   EXPECT_LT((pt.p - (C + 0.2 * (std::cos(a) * U + std::sin(a) * V))).norm(), 1e-15);
   EXPECT_LT((pt.dp - (-std::sin(a) * U + std::cos(a) * V)).norm(), 1e-14);
   EXPECT_LT((pt.ddp - (C - pt.p) / 0.04).norm(), 1e-12);
+}
+
+// ---- waypoint paths with per-corner blend radii ------------------------------------------------
+
+// Independent closed forms for one corner: turn angle, tangent length, centre distance from the corner.
+struct CornerForm {
+  double turn, tangent, centre_dist;
+};
+CornerForm corner_form(const Vector3& prev, const Vector3& P, const Vector3& next, double r) {
+  const Vector3 din = (P - prev).normalized(), dout = (next - P).normalized();
+  const double turn = std::acos(std::clamp(din.dot(dout), -1.0, 1.0));
+  return {turn, r * std::tan(turn / 2), r / std::cos(turn / 2)};
+}
+
+// A non-planar open polyline: a seam on the top of a box, over its edge and down a side.
+std::vector<Vector3> seam_points() {
+  return {Vector3(0.20, -0.10, 0.00), Vector3(0.40, -0.08, 0.00), Vector3(0.45, 0.05, 0.00),
+          Vector3(0.45, 0.10, -0.10), Vector3(0.30, 0.15, -0.14)};
+}
+const std::vector<double> kSeamRadii = {0.03, 0.02, 0.04};
+
+void expect_tangent_continuous(const Path& path) {
+  for (int k = 1; k < path.num_segments(); ++k) {
+    const double s = path.boundaries()[k];
+    const auto l = path.eval_on(k - 1, s), r = path.eval_on(k, s);
+    EXPECT_LT((l.point.p - r.point.p).norm(), 1e-13) << "joint " << k;
+    EXPECT_LT((l.point.dp - r.point.dp).norm(), 1e-12) << "joint " << k;
+  }
+}
+
+TEST(Waypoints, OpenNonPlanarLengthsTangencyAndArcs) {
+  const auto pts = seam_points();
+  const Path path = Path::from_waypoints(pts, kSeamRadii, false, down());
+  ASSERT_EQ(path.num_segments(), 7);  // 4 lines + 3 arcs
+  double expected = 0.0;
+  for (size_t e = 0; e + 1 < pts.size(); ++e) expected += (pts[e + 1] - pts[e]).norm();
+  for (size_t i = 1; i + 1 < pts.size(); ++i) {
+    const CornerForm f = corner_form(pts[i - 1], pts[i], pts[i + 1], kSeamRadii[i - 1]);
+    expected += -2 * f.tangent + kSeamRadii[i - 1] * f.turn;
+    // segment 2i-1 is the arc of corner i
+    const auto& arc = dynamic_cast<const ArcSegment&>(path.segment(static_cast<int>(2 * i - 1)));
+    EXPECT_NEAR(arc.radius(), kSeamRadii[i - 1], 1e-14) << i;
+    EXPECT_NEAR(arc.angle(), f.turn, 1e-13) << i;
+    EXPECT_NEAR((arc.centre() - pts[i]).norm(), f.centre_dist, 1e-13) << i;
+    // the arc lies in the plane of its two edges
+    const Vector3 n = (pts[i] - pts[i - 1]).cross(pts[i + 1] - pts[i]).normalized();
+    EXPECT_NEAR((arc.centre() - pts[i]).dot(n), 0.0, 1e-14) << i;
+    EXPECT_LT(std::abs(std::abs(arc.normal().dot(n)) - 1.0), 1e-13) << i;
+    // tangent points r tan(theta/2) from the corner on each edge
+    const double s0 = path.boundaries()[2 * i - 1], s1 = path.boundaries()[2 * i];
+    EXPECT_LT((path.eval(s0).point.p - (pts[i] - f.tangent * (pts[i] - pts[i - 1]).normalized())).norm(), 1e-13);
+    EXPECT_LT((path.eval(s1).point.p - (pts[i] + f.tangent * (pts[i + 1] - pts[i]).normalized())).norm(), 1e-13);
+    // waypoint_s: the middle of the arc, the point of the path closest to the corner
+    EXPECT_NEAR(path.waypoint_s()[i], 0.5 * (s0 + s1), 1e-14);
+    EXPECT_NEAR((path.eval(path.waypoint_s()[i]).point.p - pts[i]).norm(), f.centre_dist - kSeamRadii[i - 1], 1e-13);
+  }
+  EXPECT_NEAR(path.length(), expected, 1e-13);
+  EXPECT_LT((path.eval(0).point.p - pts.front()).norm(), 1e-15);
+  EXPECT_LT((path.eval(path.length()).point.p - pts.back()).norm(), 1e-14);
+  ASSERT_EQ(path.waypoint_s().size(), pts.size());
+  EXPECT_EQ(path.waypoint_s().front(), 0.0);
+  EXPECT_NEAR(path.waypoint_s().back(), path.length(), 1e-15);
+  expect_tangent_continuous(path);
+  // P', P'' against finite differences inside every segment
+  const double h = 1e-4;
+  for (int k = 0; k < path.num_segments(); ++k) {
+    const double a = path.boundaries()[k], b = path.boundaries()[k + 1];
+    for (int j = 1; j < 6; ++j) {
+      const double s = a + (b - a) * j / 6.0;
+      auto P = [&](double x) { return path.eval_on(k, x).point.p; };
+      const Vector3 d1 = (-P(s + 2 * h) + 8 * P(s + h) - 8 * P(s - h) + P(s - 2 * h)) / (12 * h);
+      const Vector3 d2 = (-P(s + 2 * h) + 16 * P(s + h) - 30 * P(s) + 16 * P(s - h) - P(s - 2 * h)) / (12 * h * h);
+      const auto smp = path.eval_on(k, s);
+      EXPECT_NEAR(smp.point.dp.norm(), 1.0, 1e-12);
+      EXPECT_LT((smp.point.dp - d1).norm(), 1e-9) << k;
+      EXPECT_LT((smp.point.ddp - d2).norm(), 1e-5) << k;
+    }
+  }
+}
+
+TEST(Waypoints, ClosedPerCornerRadii) {
+  const std::vector<Vector3> pts = {Vector3(0.2, -0.1, 0.0), Vector3(0.45, -0.12, 0.02), Vector3(0.5, 0.05, 0.05),
+                                    Vector3(0.35, 0.18, 0.03), Vector3(0.15, 0.08, -0.02)};
+  const std::vector<double> radii = {0.01, 0.02, 0.03, 0.015, 0.025};
+  const Path path = Path::from_waypoints(pts, radii, true, down());
+  ASSERT_EQ(path.num_segments(), 10);
+  double expected = 0.0;
+  const size_t k = pts.size();
+  for (size_t i = 0; i < k; ++i) {
+    expected += (pts[(i + 1) % k] - pts[i]).norm();
+    const CornerForm f = corner_form(pts[(i + k - 1) % k], pts[i], pts[(i + 1) % k], radii[i]);
+    expected += -2 * f.tangent + radii[i] * f.turn;
+  }
+  EXPECT_NEAR(path.length(), expected, 1e-13);
+  expect_tangent_continuous(path);
+  // closed: the end meets the start with the same tangent; it starts after the tangent point of corner 0
+  const CornerForm f0 = corner_form(pts[k - 1], pts[0], pts[1], radii[0]);
+  EXPECT_LT((path.eval(0).point.p - (pts[0] + f0.tangent * (pts[1] - pts[0]).normalized())).norm(), 1e-14);
+  EXPECT_LT((path.eval(path.length()).point.p - path.eval(0).point.p).norm(), 1e-13);
+  EXPECT_LT((path.eval(path.length()).point.dp - path.eval(0).point.dp).norm(), 1e-12);
+  const auto& last = dynamic_cast<const ArcSegment&>(path.segment(9));
+  EXPECT_NEAR(last.radius(), radii[0], 1e-14);
+  EXPECT_NEAR(path.waypoint_s()[0], path.length() - 0.5 * last.length(), 1e-14);
+}
+
+TEST(Waypoints, EqualRadiiReproduceRoundedPolygon) {
+  const Path a = paper_path();
+  const Path b = Path::from_waypoints(paper_corners(), std::vector<double>(4, kR), true, down());
+  ASSERT_EQ(a.num_segments(), b.num_segments());
+  for (int k = 0; k <= a.num_segments(); ++k) EXPECT_EQ(a.boundaries()[k], b.boundaries()[k]);
+  for (double s = 0.0; s < a.length(); s += 0.013) {
+    EXPECT_EQ(a.eval(s).point.p, b.eval(s).point.p);
+    EXPECT_EQ(a.eval(s).point.ddp, b.eval(s).point.ddp);
+  }
+  EXPECT_EQ(a.waypoint_s(), b.waypoint_s());
+}
+
+TEST(Waypoints, StraightCornerTakesRadiusZero) {
+  const std::vector<Vector3> pts = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.25, 0, 0), Vector3(0.25, 0.2, 0)};
+  const Path path = Path::from_waypoints(pts, {0.0, 0.05}, false, down());
+  ASSERT_EQ(path.num_segments(), 4);  // line, line (the straight corner splits them), arc, line
+  EXPECT_NEAR(path.length(), 0.25 + 0.2 - 0.1 + kPi / 2 * 0.05, 1e-14);
+  EXPECT_NEAR(path.waypoint_s()[1], 0.1, 1e-15);
+  expect_tangent_continuous(path);
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  }
+  return "(no exception)";
+}
+
+TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
+  const auto pts = seam_points();
+  const auto o = down();
+  std::string m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.0, 0.04}, false, o); });
+  EXPECT_NE(m.find("radii[1] = 0 m at points[2]"), std::string::npos) << m;
+  m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.02}, false, o); });
+  EXPECT_NE(m.find("one blend radius per corner, 3"), std::string::npos) << m;
+  m = message_of([&] { Path::from_waypoints(pts, {0.03, -0.02, 0.04}, false, o); });
+  EXPECT_NE(m.find("radii[1] (corner at points[2]) expected a finite radius >= 0 m, got -0.02"), std::string::npos) << m;
+  // points[1] -> points[2] is 0.1393 m long: radii 0.2 and 0.1 need far more
+  m = message_of([&] { Path::from_waypoints(pts, {0.2, 0.1, 0.04}, false, o); });
+  EXPECT_NE(m.find("do not fit on the edge points[1] -> points[2]"), std::string::npos) << m;
+  EXPECT_NE(m.find("radii[0] = 0.2 m at points[1] needs r tan(theta/2)"), std::string::npos) << m;
+  auto rep = pts;
+  rep.insert(rep.begin() + 2, rep[2]);
+  m = message_of([&] { Path::from_waypoints(rep, {0.01, 0.01, 0.01, 0.01}, false, o); });
+  EXPECT_NE(m.find("points[2] and points[3] coincide"), std::string::npos) << m;
+  const std::vector<Vector3> back = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.05, 0, 0)};
+  m = message_of([&] { Path::from_waypoints(back, {0.01}, false, o); });
+  EXPECT_NE(m.find("reverses at points[1]"), std::string::npos) << m;
+  m = message_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); });
+  EXPECT_NE(m.find("corner_radius 0.11 m does not fit"), std::string::npos) << m;
+  EXPECT_NE(m.find("largest radius that fits is 0.1 m"), std::string::npos) << m;
+}
+
+// ---- arcs through three points ------------------------------------------------------------------
+
+TEST(ArcThrough, CentreRadiusAngleAgainstTheCircle) {
+  // A circle of radius 0.07 about C in a tilted plane spanned by the orthonormal e1, e2.
+  const Vector3 C(0.3, -0.05, 0.1);
+  const Vector3 e1 = Vector3(1, 1, 0).normalized(), e2 = Vector3(-1, 1, 1).normalized();
+  const double rho = 0.07;
+  auto on = [&](double a) { return Vector3(C + rho * (std::cos(a) * e1 + std::sin(a) * e2)); };
+  for (const double span : {0.4, 2.0, 4.5}) {  // below and above a half circle
+    const ArcSegment arc = ArcSegment::through(on(0.0), on(0.3 * span), on(span));
+    EXPECT_LT((arc.centre() - C).norm(), 1e-13) << span;
+    EXPECT_NEAR(arc.radius(), rho, 1e-14) << span;
+    EXPECT_NEAR(arc.angle(), span, 1e-12) << span;
+    EXPECT_NEAR(arc.length(), rho * span, 1e-13) << span;
+    EXPECT_LT((arc.normal() - e1.cross(e2)).norm(), 1e-13) << span;
+    EXPECT_LT((arc.eval(0).p - on(0.0)).norm(), 1e-14);
+    EXPECT_LT((arc.eval(arc.length()).p - on(span)).norm(), 1e-13);
+    EXPECT_LT((arc.eval(0.3 * arc.length()).p - on(0.3 * span)).norm(), 1e-13);  // passes through via
+    EXPECT_LT((arc.eval(0).dp - e2).norm(), 1e-13);                                 // counter-clockwise
+  }
+  // the other way round: the normal flips, the angle stays
+  const ArcSegment back = ArcSegment::through(on(2.0), on(1.0), on(0.0));
+  EXPECT_LT((back.normal() + e1.cross(e2)).norm(), 1e-13);
+  EXPECT_NEAR(back.angle(), 2.0, 1e-12);
+}
+
+TEST(ArcThrough, CollinearOrCoincidentThrow) {
+  const Vector3 a(0, 0, 0), b(0.1, 0, 0), c(0.2, 0, 0);
+  std::string m = message_of([&] { ArcSegment::through(a, b, c); });
+  EXPECT_NE(m.find("collinear"), std::string::npos) << m;
+  m = message_of([&] { ArcSegment::through(a, a, c); });
+  EXPECT_NE(m.find("3 distinct points"), std::string::npos) << m;
+  m = message_of([&] { ArcSegment::through(a, b, a); });
+  EXPECT_NE(m.find("|end - start| = 0 m"), std::string::npos) << m;
+}
+
+// ---- orientation interpolation ------------------------------------------------------------------
+
+Vector3 vee(const Matrix3& W) { return Vector3(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1)) / 2; }
+
+TEST(InterpolatedOrientation, KeysAndDerivativesAgainstFiniteDifferences) {
+  const std::vector<double> s = {0.05, 0.2, 0.32, 0.6};
+  const std::vector<Matrix3> R = {tetraj::rpy(kPi, 0, 0), tetraj::rpy(kPi, 0.4, 0.1), tetraj::rpy(2.8, 0.5, -0.6),
+                                  tetraj::rpy(kPi, -0.2, 0.3)};
+  const InterpolatedOrientation o(s, R);
+  for (size_t i = 0; i < s.size(); ++i) {
+    const auto k = o.eval(s[i], 0);
+    EXPECT_LT((k.R - R[i]).norm(), 1e-14) << i;
+    EXPECT_LT(k.w1.norm(), 1e-14) << i;
+    EXPECT_LT(k.w2.norm(), 1e-10) << i;
+  }
+  // constant outside the keys
+  EXPECT_LT((o.eval(0.0, 0).R - R.front()).norm(), 1e-15);
+  EXPECT_LT((o.eval(0.8, 0).R - R.back()).norm(), 1e-15);
+  EXPECT_EQ(o.eval(0.8, 0).w1.norm(), 0.0);
+  // omega' = vee(dR/ds R^T), omega'' = d omega'/ds by 5-point central differences (away from the keys,
+  // where the pieces change)
+  const double h = 1e-4;
+  auto d5 = [&](auto f, double x) {
+    using T = decltype(f(x));
+    return T((-f(x + 2 * h) + 8 * f(x + h) - 8 * f(x - h) + f(x - 2 * h)) / (12 * h));
+  };
+  int checked = 0;
+  for (double x = 0.051; x < 0.6; x += 0.0137) {
+    bool near_key = false;
+    for (const double k : s) near_key = near_key || std::abs(x - k) < 3 * h;
+    if (near_key) continue;
+    ++checked;
+    const auto p = o.eval(x, 0);
+    EXPECT_LT((p.R.transpose() * p.R - Matrix3::Identity()).norm(), 1e-14);
+    const Matrix3 dR = d5([&](double y) { return Matrix3(o.eval(y, 0).R); }, x);
+    EXPECT_LT((vee(dR * p.R.transpose()) - p.w1).norm(), 1e-8 * (1 + p.w1.norm())) << x;
+    const Vector3 dw = d5([&](double y) { return Vector3(o.eval(y, 0).w1); }, x);
+    EXPECT_LT((dw - p.w2).norm(), 1e-8 * (1 + p.w2.norm())) << x;
+  }
+  EXPECT_GT(checked, 30);
+  // C2 at the keys: both one-sided limits are the key's values (R_i, 0, 0)
+  for (size_t i = 1; i + 1 < s.size(); ++i) {
+    const auto l = o.eval(s[i] - 1e-12, 0), r = o.eval(s[i] + 1e-12, 0);
+    EXPECT_LT((l.R - r.R).norm(), 1e-10);
+    EXPECT_LT((l.w1 - r.w1).norm(), 1e-10);
+    EXPECT_LT((l.w2 - r.w2).norm(), 1e-6);
+  }
+  // the rotation between keys i, i+1 is the shortest one: its angle is that of R_i^T R_i+1
+  const auto ang = o.key_angles();
+  for (size_t i = 0; i + 1 < s.size(); ++i) {
+    const double c = std::clamp(((R[i].transpose() * R[i + 1]).trace() - 1) / 2, -1.0, 1.0);
+    EXPECT_NEAR(ang[i], std::acos(c), 1e-12);
+  }
+}
+
+TEST(InterpolatedOrientation, BadKeysThrow) {
+  const Matrix3 I = Matrix3::Identity();
+  std::string m = message_of([&] { InterpolatedOrientation({0.0, 0.1, 0.1}, {I, I, I}); });
+  EXPECT_NE(m.find("key 2: s = 0.1 m expected > s of key 1"), std::string::npos) << m;
+  m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I}); });
+  EXPECT_NE(m.find("one rotation per key"), std::string::npos) << m;
+  m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I, tetraj::rot_z(kPi)}); });
+  EXPECT_NE(m.find("keys 0 and 1 are"), std::string::npos) << m;
+  m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I, Matrix3(Eigen::Vector3d(1, 1, -1).asDiagonal())}); });
+  EXPECT_NE(m.find("key 1: R expected a rotation"), std::string::npos) << m;
+  EXPECT_THROW(InterpolatedOrientation({}, {}), std::invalid_argument);
+}
+
+// ---- continuity reports ---------------------------------------------------------------------------
+
+TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
+  using Segs = std::vector<std::shared_ptr<const Segment>>;
+  const Vector3 a(0, 0, 0), b(0.1, 0, 0), c(0.1, 0.1, 0), d(0.1 + 3e-6, 0.2, 0);
+  const Segs segs{std::make_shared<LineSegment>(a, b), std::make_shared<LineSegment>(b, c),
+                  std::make_shared<LineSegment>(Vector3(0.1, 0.1 + 0, 0), d)};
+  const auto j = tetraj::tangent_continuity(segs);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0].index, 0);
+  EXPECT_NEAR(j[0].s, 0.1, 1e-15);
+  EXPECT_NEAR(j[0].angle, kPi / 2, 1e-14);
+  EXPECT_EQ(j[0].gap, 0.0);
+  EXPECT_NEAR(j[1].angle, std::atan2(3e-6, 0.1), 1e-14);
+  // a line into a tangent arc: angle 0, curvature jump 1/r
+  const Path paper = paper_path();
+  const auto jp = tetraj::tangent_continuity(paper.segments());
+  ASSERT_EQ(jp.size(), 7u);
+  for (const auto& x : jp) {
+    EXPECT_LT(x.angle, 1e-12);
+    EXPECT_LT(x.gap, 1e-15);
+    EXPECT_NEAR(x.curvature_jump, 1 / kR, 1e-9);
+  }
+  const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
+  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segments[0] (line) and segments[1] (line) at s = 0.1 m (gap 0 m"),
+            std::string::npos)
+      << m;
+}
+
+TEST(Path, WithOrientationKeepsTheGeometry) {
+  const Path a = paper_path();
+  const auto o = std::make_shared<InterpolatedOrientation>(std::vector<double>{0.0, a.length()},
+                                                           std::vector<Matrix3>{down()->rotation(),
+                                                                                tetraj::rot_x(kPi) * tetraj::rot_y(0.3)});
+  const Path b = a.with_orientation(o);
+  EXPECT_EQ(b.orientation().kind(), "interpolated");
+  EXPECT_EQ(a.orientation().kind(), "constant");
+  EXPECT_EQ(a.boundaries(), b.boundaries());
+  EXPECT_EQ(a.waypoint_s(), b.waypoint_s());
+  EXPECT_GT(b.eval(0.5).orientation.w1.norm(), 0.0);
 }
 
 }  // namespace

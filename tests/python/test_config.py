@@ -171,6 +171,9 @@ def test_defaults_resolved():
 def test_every_schema_key_is_resolved():
     cfg = resolve(minimal_config())
     skipped = {"path.segments", "path.orientation.matrix", "ik.seed_deg"}  # alternatives not taken
+    # keys of the other path types and of an interpolated orientation
+    skipped |= {"path.points", "path.blend_radius", "path.blend_radii"}
+    skipped |= {"path.orientation.kind", "path.orientation.keys"}
     for key in known_keys():
         node = cfg
         for part in key.split("."):
