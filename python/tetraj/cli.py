@@ -8,6 +8,11 @@ Commands
     optionally write JSON, a 1 kHz trajectory CSV and the figures.
 ``tetraj evaluate CONFIG T_F T_U T_A``
     Evaluate one timing.
+``tetraj check CONFIG``
+    Check the path before planning: its segments (kind, s, length), the tangent angle and gap at
+    every joint, the orientation keys, and whether the robot can follow it (the first unreachable
+    segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
+    planned, 2 if not.
 
 Exit codes: 0 success; 2 user error (bad configuration, bad argument, path the robot cannot
 follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
@@ -330,6 +335,36 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_check(args: argparse.Namespace) -> int:
+    """``tetraj check``: see the module docstring."""
+    from .check import check_path, format_report
+
+    json_stdout = args.json == "-"
+    out: TextIO = sys.stderr if json_stdout else sys.stdout
+    report = check_path(args.config, args.set or ())
+    print(f"tetraj {__version__}: {args.config}", file=out)
+    lines = format_report(report)
+    for line in lines:
+        print(line, file=out)
+    doc = dict(report, version=__version__, config_file=str(args.config))
+    if args.json:
+        if json_stdout:
+            import json
+
+            from .export import to_jsonable
+
+            print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+        else:
+            write_json(doc, args.json)
+    ok = bool(report["tangent_continuous"] and report["reachable"])
+    if not ok:
+        verdict = next(x for x in lines if x.startswith(("NOT TANGENT-CONTINUOUS", "UNREACHABLE")))
+        if out is not sys.stderr:
+            print(verdict, file=sys.stderr)
+        return EXIT_USER_ERROR
+    return EXIT_OK
+
+
 # ----------------------------------------------------------------------------------------------
 # Parser and entry point
 # ----------------------------------------------------------------------------------------------
@@ -382,6 +417,12 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
     add_set(ev)
     ev.set_defaults(func=cmd_evaluate)
+
+    chk = sub.add_parser("check", help="check the path: segments, tangent continuity, reachability")
+    chk.add_argument("config", metavar="CONFIG", help="TOML configuration file")
+    chk.add_argument("--json", default=None, metavar="FILE", help="write the report as JSON ('-': stdout)")
+    add_set(chk)
+    chk.set_defaults(func=cmd_check)
     return parser
 
 

@@ -539,7 +539,8 @@ class _Segments(_Field):
                     if (kind, name) in self.OPTIONAL:
                         if kind == "arc3" and i == 0:
                             raise ConfigError(
-                                f"{k}.start: missing (the first segment has no previous segment to start from)"
+                                f"{k}.start: missing (the first segment has no previous segment to "
+                                "start from)"
                             )
                         continue
                     raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
@@ -580,7 +581,8 @@ class _OrientationKeys(_Field):
             for name in item:
                 if name not in self.WHERE + self.WHAT:
                     raise ConfigError(
-                        f"{k}.{name}: unknown key for an orientation key (known: {', '.join(self.WHERE + self.WHAT)})"
+                        f"{k}.{name}: unknown key for an orientation key "
+                        f"(known: {', '.join(self.WHERE + self.WHAT)})"
                     )
             where = [n for n in self.WHERE if n in item]
             what = [n for n in self.WHAT if n in item]
@@ -649,14 +651,14 @@ SCHEMA: dict[str, Any] = {
         },
     },
     "path": {
-        "type": _Str(
-            "rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")
-        ),
+        "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")),
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
         "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
         "segments": _Segments(None, "explicit line / arc / arc3 / waypoints segments"),
-        "points": _Rows(None, "waypoints of a 3-D polyline [m]", width=3, min_rows=2, what="points [x, y, z]"),
+        "points": _Rows(
+            None, "waypoints of a 3-D polyline [m]", width=3, min_rows=2, what="points [x, y, z]"
+        ),
         "blend_radius": _Float(None, "radius of the arc at every corner [m]", sign="nonneg"),
         "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
         "orientation": {
@@ -712,7 +714,9 @@ SCHEMA: dict[str, Any] = {
         "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f", lo=0.0, hi=1.0),
         "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0", lo=0.0, hi=1.0),
         "t_b_min": _Float(
-            _CoreDefault("PsoOptions", "t_b_min"), "shortest transition t_b [s] (0: the paper's box)", sign="nonneg"
+            _CoreDefault("PsoOptions", "t_b_min"),
+            "shortest transition t_b [s] (0: the paper's box)",
+            sign="nonneg",
         ),
         "limit_margin": _Float(
             _CoreDefault("PsoOptions", "limit_margin"),
@@ -898,7 +902,9 @@ def resolve(cfg: Mapping) -> dict:
                 f"{SCHEMA['path']['points'].describe(ctx)})"
             )
         if path["closed"] and len(path["points"]) < 3:
-            raise _fail("path.points", "at least 3 points for a closed path (path.closed = true)", path["points"])
+            raise _fail(
+                "path.points", "at least 3 points for a closed path (path.closed = true)", path["points"]
+            )
         path["blend_radii"] = _resolve_radii(path, "path", len(path["points"]), path["closed"], ctx)
         del path["blend_radius"]
     elif path["segments"] is None:
@@ -953,19 +959,21 @@ def _resolve_orientation(path: dict) -> None:
                 continue
             if npoints is None:
                 raise ConfigError(
-                    f"path.orientation.keys[{i}].waypoint: only used with path.type = \"waypoints\" or "
+                    f'path.orientation.keys[{i}].waypoint: only used with path.type = "waypoints" or '
                     f'"rounded_polygon" (this path is "{path["type"]}"; give s [m] or fraction instead)'
                 )
             count = len(path[npoints])
             if key["waypoint"] >= count:
                 raise _fail(
-                    f"path.orientation.keys[{i}].waypoint", f"a point index in [0, {count - 1}]", key["waypoint"]
+                    f"path.orientation.keys[{i}].waypoint",
+                    f"a point index in [0, {count - 1}]",
+                    key["waypoint"],
                 )
         return
     if orient["keys"] is not None:
         raise ConfigError(
-            'path.orientation.keys: only used with path.orientation.kind = "interpolated" (this orientation is '
-            '"constant"; set path.orientation.kind = "interpolated" or remove the keys)'
+            'path.orientation.keys: only used with path.orientation.kind = "interpolated" (this '
+            'orientation is "constant"; set path.orientation.kind = "interpolated" or remove the keys)'
         )
     del orient["keys"], orient["kind"]
     if orient["rpy"] is not None and orient["matrix"] is not None:

@@ -422,6 +422,99 @@ class RoundedPolygon:
         return self.eval_on(self.segment_index(s), s)
 
 
+class BlendedPolyline:
+    """Polyline through ``points`` whose corners are rounded by tangent arcs, one radius per corner
+    (inner points of an open polyline, every point of a closed one); a corner whose edges are
+    collinear keeps no arc. Segments as tuples ("line", A, B) / ("arc", C, A, w, theta, r)."""
+
+    def __init__(self, points, radii, closed):
+        c = np.asarray(points, dtype=float)
+        k = len(c)
+        corners = range(k) if closed else range(1, k - 1)
+        radius = dict(zip(corners, radii))
+        start = {i: c[i] for i in range(k)}  # where the path leaves point i (after its arc)
+        end = {i: c[i] for i in range(k)}  # where the path reaches point i (before its arc)
+        arcs = {}
+        self.turn = {}
+        for i in corners:
+            d_in = c[i] - c[i - 1]
+            d_in = d_in / np.linalg.norm(d_in)
+            d_out = c[(i + 1) % k] - c[i]
+            d_out = d_out / np.linalg.norm(d_out)
+            theta = math.acos(np.clip(d_in @ d_out, -1.0, 1.0))
+            self.turn[i] = theta
+            if theta < 1e-9:
+                continue
+            r = radius[i]
+            L = r * math.tan(theta / 2)
+            w = np.cross(d_in, d_out)
+            w /= np.linalg.norm(w)
+            end[i] = c[i] - L * d_in
+            start[i] = c[i] + L * d_out
+            arcs[i] = ("arc", end[i] + r * np.cross(w, d_in), end[i], w, theta, r)
+        self.segments = []
+        self.waypoint_s = [0.0] * k
+        s = 0.0
+        for e in range(k if closed else k - 1):
+            j = (e + 1) % k
+            self.segments.append(("line", start[e], end[j]))
+            s += float(np.linalg.norm(end[j] - start[e]))
+            if j in arcs:
+                self.segments.append(arcs[j])
+                self.waypoint_s[j] = s + 0.5 * arcs[j][5] * arcs[j][4]
+                s += arcs[j][5] * arcs[j][4]
+            elif j != 0:
+                self.waypoint_s[j] = s
+        self.lengths = [
+            float(np.linalg.norm(g[2] - g[1])) if g[0] == "line" else g[5] * g[4] for g in self.segments
+        ]
+        self.boundaries = np.concatenate([[0.0], np.cumsum(self.lengths)])
+        self.length = float(self.boundaries[-1])
+
+    def eval_on(self, k, s):
+        """P, P', P'' at global s, with the formulas of segment k."""
+        seg = self.segments[k]
+        u = s - self.boundaries[k]
+        if seg[0] == "line":
+            d = (seg[2] - seg[1]) / np.linalg.norm(seg[2] - seg[1])
+            return seg[1] + u * d, d, np.zeros(3)
+        _, C, A, w, _, r = seg
+        U = (A - C) / r
+        V = np.cross(w, U)
+        ca, sa = math.cos(u / r), math.sin(u / r)
+        return C + r * (ca * U + sa * V), -sa * U + ca * V, -(ca * U + sa * V) / r
+
+
+def rodrigues(v):
+    """exp([v]x): the rotation by |v| about v/|v|."""
+    a = float(np.linalg.norm(v))
+    if a == 0.0:
+        return np.eye(3)
+    K = skew(np.asarray(v, dtype=float) / a)
+    return np.eye(3) + math.sin(a) * K + (1 - math.cos(a)) * K @ K
+
+
+def rotation_log(R):
+    """The rotation vector phi with exp([phi]x) = R (angle < pi)."""
+    angle = math.acos(np.clip(0.5 * (np.trace(R) - 1.0), -1.0, 1.0))
+    if angle < 1e-12:
+        return unskew(R)
+    return angle / math.sin(angle) * unskew(R)
+
+
+def slerp_smoothstep(key_s, key_R, s):
+    """The documented interpolation law: R_i exp(lambda(sigma) Log(R_i^T R_i+1)), lambda the quintic
+    smoothstep; constant outside the keys."""
+    if s <= key_s[0]:
+        return np.asarray(key_R[0])
+    if s >= key_s[-1]:
+        return np.asarray(key_R[-1])
+    i = int(np.searchsorted(key_s, s, side="right") - 1)
+    x = (s - key_s[i]) / (key_s[i + 1] - key_s[i])
+    lam = 10 * x**3 - 15 * x**4 + 6 * x**5
+    return key_R[i] @ rodrigues(lam * rotation_log(key_R[i].T @ key_R[i + 1]))
+
+
 def paper_path_oracle():
     return RoundedPolygon(PAPER_CORNERS, PAPER_RADIUS)
 

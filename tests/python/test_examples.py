@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 from pathlib import Path
@@ -19,3 +20,17 @@ def test_paper_evaluate_example_runs():
     assert run.returncode == 0, run.stderr
     assert "binding: qdd of joint 1" in run.stdout
     assert "feasible = True" in run.stdout
+
+
+def test_general_path_example_plans_feasibly(run_cli, tmp_path):
+    """examples/general_path.toml (waypoints with blend radii, arc3 segments, a tilting tool) plans
+    feasibly, as the README says."""
+    out = tmp_path / "plan.json"
+    run = run_cli(
+        "plan", ROOT / "examples" / "general_path.toml", "--threads", "2", "--json", out, timeout=300
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    doc = json.loads(out.read_text())
+    assert doc["feasible"] is True and doc["verification"]["feasible"] is True
+    assert doc["config"]["path"]["orientation"]["kind"] == "interpolated"
+    assert "path segments of 9 segments" in run.stdout

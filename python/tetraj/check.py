@@ -1,0 +1,237 @@
+"""Path checks before planning: geometry, tangent continuity and reachability (``tetraj check``).
+
+:func:`check_path` gathers, for a configuration, what the core reports about its path: each
+segment (kind, arc length, size), how consecutive segments meet (:func:`tetraj._core.tangent_continuity`:
+gap, tangent angle, curvature jump), the orientation keys, and whether the robot can follow the path
+(the IK along the path, :class:`tetraj._core.JointPath`: the first unreachable, singular or
+out-of-limits point with its s, segment and pose, or the conditioning of the whole path).
+:func:`format_report` turns the report into the lines that ``tetraj check`` prints. Nothing here
+computes geometry or kinematics: the numbers come from :mod:`tetraj._core`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from pathlib import Path as _FsPath
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .config import apply_overrides, build_path, build_segments, load_toml, resolve
+
+__all__ = ["check_path", "format_report"]
+
+
+def _segment_info(k: int, seg: Any, s0: float) -> dict:
+    info: dict[str, Any] = {"index": k, "kind": seg.kind(), "s": s0, "length": float(seg.length())}
+    start, end = seg.eval(0.0), seg.eval(seg.length())
+    info["start"] = np.asarray(start.p, dtype=float).tolist()
+    info["end"] = np.asarray(end.p, dtype=float).tolist()
+    if isinstance(seg, _core.ArcSegment):
+        info["radius"] = float(seg.radius)
+        info["angle"] = float(seg.angle)
+        info["centre"] = np.asarray(seg.centre, dtype=float).tolist()
+    return info
+
+
+def _rpy(R: np.ndarray) -> list[float]:
+    """Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll) (for display only)."""
+    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
+    roll = math.atan2(R[2, 1], R[2, 2])
+    yaw = math.atan2(R[1, 0], R[0, 0])
+    return [roll, pitch, yaw]
+
+
+def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> dict:
+    """Check the path of a configuration before planning.
+
+    Parameters
+    ----------
+    config : str, pathlib.Path or Mapping
+        A TOML file or a configuration dict.
+    overrides : sequence of str or Mapping, optional
+        ``"KEY=VALUE"`` overrides, as for :func:`tetraj.load`.
+
+    Returns
+    -------
+    dict
+        JSON-ready: ``type``, ``length`` [m] (None when the segments do not form a path),
+        ``segments`` (per segment: ``index`` (0-based), ``kind``, ``s`` at its start and ``length``
+        [m], ``start``/``end`` points, and ``radius``, ``angle``, ``centre`` for arcs), ``joints``
+        (per pair k, k+1: ``index`` k, ``s``, ``gap`` [m], ``angle`` [rad], ``curvature_jump`` [1/m],
+        ``ok``), ``tangent_continuous``, ``orientation`` (``kind``, and for an interpolated one
+        ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
+        is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
+        ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,
+        ``min_sigma``, ``min_sigma_s``, ``min_sigma_segment``, ``ill_conditioned_nodes``,
+        ``max_residual``, per-segment ``segment_min_sigma``, ``q_min``, ``q_max`` [rad]).
+
+    Raises
+    ------
+    ConfigError
+        For an invalid configuration (also a path the core refuses for another reason than its
+        continuity, e.g. a blend radius that does not fit).
+    """
+    if isinstance(config, Mapping):
+        cfg_in = dict(config)
+    else:
+        cfg_in = load_toml(config)
+    if overrides:
+        cfg_in = apply_overrides(cfg_in, overrides)
+    cfg = resolve(cfg_in)
+    segments = build_segments(cfg["path"])
+    report: dict[str, Any] = {"type": cfg["path"]["type"], "length": None}
+    s0 = 0.0
+    infos = []
+    for k, seg in enumerate(segments):
+        infos.append(_segment_info(k, seg, s0))
+        s0 += float(seg.length())
+    report["segments"] = infos
+    joints = []
+    for j in _core.tangent_continuity(segments):
+        ok = j.gap <= _core.PATH_MAX_GAP and j.angle <= _core.PATH_MAX_TURN
+        joints.append(
+            {
+                "index": int(j.index),
+                "s": float(j.s),
+                "gap": float(j.gap),
+                "angle": float(j.angle),
+                "curvature_jump": float(j.curvature_jump),
+                "ok": bool(ok),
+            }
+        )
+    report["joints"] = joints
+    report["tangent_continuous"] = all(j["ok"] for j in joints)
+    report["reachable"] = None
+    report["failure"] = None
+    report["ik"] = None
+    report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
+    if not report["tangent_continuous"]:
+        return report
+
+    path = build_path(cfg["path"])
+    report["length"] = float(path.length)
+    if report["orientation"]["kind"] == "interpolated":
+        report["orientation"]["key_s"] = [float(x) for x in path.orientation.key_s]
+        report["orientation"]["key_angles"] = [float(x) for x in path.orientation.key_angles]
+
+    from .problem import Problem
+
+    try:
+        problem = Problem(cfg)
+    except _core.PathError as e:
+        sample = path.eval_on(int(e.segment), float(e.s))
+        report["reachable"] = False
+        report["failure"] = {
+            "s": float(e.s),
+            "segment": int(e.segment),
+            "kind": path.segment(int(e.segment)).kind(),
+            "joint": int(e.joint),
+            "p": np.asarray(sample.p, dtype=float).tolist(),
+            "rpy": _rpy(np.asarray(sample.R, dtype=float)),
+            "message": str(e),
+        }
+        return report
+    report["reachable"] = True
+    jp = problem.joint_path
+    d = jp.diagnostics
+    seg_of_node = np.asarray(jp.segment)
+    sigma = np.asarray(jp.sigma_min, dtype=float)
+    report["ik"] = {
+        "nodes": int(len(seg_of_node)),
+        "min_sigma": float(d["min_sigma"]),
+        "min_sigma_s": float(d["min_sigma_s"]),
+        "min_sigma_segment": int(d["min_sigma_segment"]),
+        "ill_conditioned_nodes": int(d["ill_conditioned_nodes"]),
+        "max_residual": float(d["max_residual"]),
+        "segment_min_sigma": [float(sigma[seg_of_node == k].min()) for k in range(path.num_segments)],
+        "q_min": np.asarray(d["q_min"], dtype=float).tolist(),
+        "q_max": np.asarray(d["q_max"], dtype=float).tolist(),
+    }
+    return report
+
+
+def _point(p: Sequence[float]) -> str:
+    return "(" + ", ".join(f"{x:.4f}" for x in p) + ")"
+
+
+def format_report(report: Mapping) -> list[str]:
+    """The lines ``tetraj check`` prints for a :func:`check_path` report (segments 1-based)."""
+    lines = []
+    segs = report["segments"]
+    total = sum(s["length"] for s in segs)
+    lines.append(f"Path ({report['type']}): {len(segs)} segments, length {total:.6f} m")
+    head = f"  {'seg':>4} {'kind':<5} {'s [m]':>9} {'length [m]':>11}  details"
+    lines += [head, "  " + "-" * (len(head) + 30)]
+    for s in segs:
+        if "radius" in s:
+            detail = (
+                f"radius {s['radius']:.4f} m, angle {math.degrees(s['angle']):.2f} deg, "
+                f"centre {_point(s['centre'])}"
+            )
+        else:
+            detail = f"{_point(s['start'])} -> {_point(s['end'])}"
+        lines.append(f"  {s['index'] + 1:>4} {s['kind']:<5} {s['s']:>9.5f} {s['length']:>11.6f}  {detail}")
+    lines.append("")
+    lines.append(
+        f"Tangent continuity (limits: gap <= {_core.PATH_MAX_GAP:g} m, angle <= {_core.PATH_MAX_TURN:g} rad)"
+    )
+    jump = "dP'' [1/m]"
+    lines.append(f"  {'joint':>7} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
+    for j in report["joints"]:
+        mark = "" if j["ok"] else "   <-- NOT TANGENT-CONTINUOUS"
+        lines.append(
+            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>7} {j['s']:>9.5f} {j['gap']:>10.2e} "
+            f"{j['angle']:>12.3e} {j['curvature_jump']:>11.3f}{mark}"
+        )
+    if not report["joints"]:
+        lines.append("  (a single segment)")
+    if not report["tangent_continuous"]:
+        bad = [j for j in report["joints"] if not j["ok"]]
+        j = bad[0]
+        lines.append("")
+        lines.append(
+            f"NOT TANGENT-CONTINUOUS: segments {j['index'] + 1} -> {j['index'] + 2} at s = {j['s']:.6f} m: "
+            f"tangent angle {j['angle']:.6g} rad ({math.degrees(j['angle']):.4g} deg), gap {j['gap']:.3g} m"
+            + (f"; {len(bad) - 1} more joint(s)" if len(bad) > 1 else "")
+            + " (reachability not checked)"
+        )
+        return lines
+    o = report["orientation"]
+    lines.append("")
+    if o["kind"] == "interpolated":
+        keys = ", ".join(f"{x:.4f}" for x in o["key_s"])
+        angles = ", ".join(f"{math.degrees(a):.2f}" for a in o["key_angles"])
+        lines.append(
+            f"Orientation: interpolated, keys at s = [{keys}] m, turning [{angles}] deg between them"
+        )
+    else:
+        lines.append("Orientation: constant")
+    lines.append("")
+    if report["reachable"]:
+        ik = report["ik"]
+        lines.append(
+            f"Reachable: IK converged at all {ik['nodes']} nodes (largest residual {ik['max_residual']:.2e})"
+        )
+        lines.append(
+            f"  smallest singular value of J {ik['min_sigma']:.4g} at s = {ik['min_sigma_s']:.4f} m "
+            f"(segment {ik['min_sigma_segment'] + 1}); {ik['ill_conditioned_nodes']} ill-conditioned node(s)"
+        )
+        lines.append(
+            "  per segment: " + ", ".join(f"{k + 1}: {v:.3g}" for k, v in enumerate(ik["segment_min_sigma"]))
+        )
+        lo = ", ".join(f"{math.degrees(x):.1f}" for x in ik["q_min"])
+        hi = ", ".join(f"{math.degrees(x):.1f}" for x in ik["q_max"])
+        lines.append(f"  joint ranges [deg]: min [{lo}], max [{hi}]")
+    else:
+        f = report["failure"]
+        rpy = ", ".join(f"{x:.4f}" for x in f["rpy"])
+        lines.append(
+            f"UNREACHABLE: segment {f['segment'] + 1} ({f['kind']}) at s = {f['s']:.6f} m, pose p = "
+            f"{_point(f['p'])} m, rpy = ({rpy}) rad"
+            + ("; the path before it was followed" if f["s"] > 0 else " (the start: check ik.seed)")
+        )
+        lines.append(f"  {f['message']}")
+    return lines
