@@ -1185,6 +1185,9 @@ def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _
             s_keys.append(float(key["fraction"]) * path.length)
         else:
             s_keys.append(float(path.waypoint_s[key["waypoint"]]))
+    for i, (key, x) in enumerate(zip(orientation["keys"], s_keys)):
+        if x > path.length + 1e-9:
+            raise _fail(f"path.orientation.keys[{i}].s", f"an arc length in [0, {path.length:.6g}] m", key["s"])
     try:
         return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
     except ValueError as e:

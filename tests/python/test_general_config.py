@@ -167,6 +167,10 @@ def test_waypoint_keys_place_the_orientation_at_the_corners(paper_config):
             "path.orientation.keys[0].waypoint: expected a point index in [0, 3], got 4",
         ),
         (
+            {"kind": "interpolated", "keys": [{"s": 0, "rpy": DOWN}, {"s": 2.5, "rpy": DOWN}]},
+            "path.orientation.keys[1].s: expected an arc length in [0, 0.",
+        ),
+        (
             {"kind": "interpolated", "keys": [{"s": 0, "quat": [1, 0, 0, 0]}]},
             "path.orientation.keys[0].quat: unknown key",
         ),
