@@ -18,13 +18,14 @@ void bind_path(py::module_& m) {
       .def(py::init<const Vector3&, const Vector3&>(), py::arg("start"), py::arg("end"))
       .def_property_readonly("start", &LineSegment::start)
       .def_property_readonly("end", &LineSegment::end);
-  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(m, "ArcSegment",
-                                                               "Circular arc (eq. 14) about the unit normal, angle > 0.")
-      .def(py::init<const Vector3&, const Vector3&, const Vector3&, double>(), py::arg("centre"), py::arg("start"),
-           py::arg("normal"), py::arg("angle"))
-      .def_static("through", &ArcSegment::through, py::arg("start"), py::arg("via"), py::arg("end"),
-                  "The arc from `start` through `via` to `end` (points (3,) [m]) on their circumscribed circle; "
-                  "ValueError for coincident or collinear points.")
+  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(
+      m, "ArcSegment", "Circular arc (eq. 14) about the unit normal, angle > 0.")
+      .def(py::init<const Vector3&, const Vector3&, const Vector3&, double>(), py::arg("centre"),
+           py::arg("start"), py::arg("normal"), py::arg("angle"))
+      .def_static(
+          "through", &ArcSegment::through, py::arg("start"), py::arg("via"), py::arg("end"),
+          "The arc from `start` through `via` to `end` (points (3,) [m]) on their circumscribed circle; "
+          "ValueError for coincident or collinear points.")
       .def_property_readonly("centre", &ArcSegment::centre)
       .def_property_readonly("radius", &ArcSegment::radius)
       .def_property_readonly("angle", &ArcSegment::angle)
@@ -38,20 +39,22 @@ void bind_path(py::module_& m) {
 
   py::class_<InterpolatedOrientation, Orientation, std::shared_ptr<InterpolatedOrientation>>(
       m, "InterpolatedOrientation",
-      "Orientation interpolated between keys: on [s_i, s_i+1], R = Exp(lambda(sigma) a_i) R_i about the fixed "
-      "base-frame axis a_i = R_i Log(R_i^T R_i+1), lambda the quintic smoothstep (C2; w1 = w2 = 0 at the keys); "
-      "constant before the first and after the last key.")
+      "Orientation interpolated between keys: on [s_i, s_i+1], R = Exp(lambda(sigma) a_i) R_i about the "
+      "fixed base-frame axis a_i = R_i Log(R_i^T R_i+1), lambda the quintic smoothstep (C2; w1 = w2 = 0 "
+      "at the keys); constant before the first and after the last key.")
       .def(py::init([](const std::vector<double>& s, const std::vector<Matrix3>& R) {
              return InterpolatedOrientation(s, R);
            }),
-           py::arg("s"), py::arg("R"), "s: (m,) increasing key arc lengths [m]; R: m rotation matrices (3,3).")
+           py::arg("s"), py::arg("R"),
+           "s: (m,) increasing key arc lengths [m]; R: m rotation matrices (3,3).")
       .def_property_readonly("key_s", &InterpolatedOrientation::key_s)
       .def_property_readonly("key_rotations", &InterpolatedOrientation::key_rotations)
       .def_property_readonly("key_angles", &InterpolatedOrientation::key_angles,
                              "Rotation angle between consecutive keys [rad], (m-1,).")
       .def("eval", &InterpolatedOrientation::eval, py::arg("s"), py::arg("segment") = 0,
            "R, w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2] at arc length s [m].");
-  py::class_<OrientationPoint>(m, "OrientationPoint", "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
+  py::class_<OrientationPoint>(m, "OrientationPoint",
+                               "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
       .def_readonly("R", &OrientationPoint::R)
       .def_readonly("w1", &OrientationPoint::w1)
       .def_readonly("w2", &OrientationPoint::w2);
@@ -61,7 +64,8 @@ void bind_path(py::module_& m) {
       .def_readonly("s", &SegmentJoint::s, "arc length of the joint [m]")
       .def_readonly("gap", &SegmentJoint::gap, "distance between the end of k and the start of k+1 [m]")
       .def_readonly("angle", &SegmentJoint::angle, "angle between the tangents [rad]")
-      .def_readonly("curvature_jump", &SegmentJoint::curvature_jump, "|P''(end of k) - P''(start of k+1)| [1/m]");
+      .def_readonly("curvature_jump", &SegmentJoint::curvature_jump,
+                    "|P''(end of k) - P''(start of k+1)| [1/m]");
   m.attr("PATH_MAX_GAP") = kPathMaxGap;
   m.attr("PATH_MAX_TURN") = kPathMaxTurn;
   m.def(
@@ -70,23 +74,25 @@ void bind_path(py::module_& m) {
         return tangent_continuity(std::vector<std::shared_ptr<const Segment>>(segs.begin(), segs.end()));
       },
       py::arg("segments"),
-      "One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > "
-      "PATH_MAX_TURN [rad].");
+      "One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or "
+      "angle > PATH_MAX_TURN [rad].");
   m.def(
       "blend_waypoints",
       [](const RowMatrixX& points, const std::vector<double>& radii, bool closed) {
         if (points.cols() != 3)
           throw std::invalid_argument("blend_waypoints: points expected shape (k, 3), got (" +
-                                      std::to_string(points.rows()) + ", " + std::to_string(points.cols()) + ")");
+                                      std::to_string(points.rows()) + ", " + std::to_string(points.cols()) +
+                                      ")");
         std::vector<Vector3> p;
         for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
         std::vector<std::shared_ptr<Segment>> out;
-        for (const auto& seg : blend_waypoints(p, radii, closed)) out.push_back(std::const_pointer_cast<Segment>(seg));
+        for (const auto& seg : blend_waypoints(p, radii, closed))
+          out.push_back(std::const_pointer_cast<Segment>(seg));
         return out;
       },
       py::arg("points"), py::arg("radii"), py::arg("closed") = false,
-      "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 "
-      "allowed at straight corners.");
+      "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
+      "closed), 0 allowed at straight corners.");
 
   py::class_<PathSample>(m, "PathSample", "Position, orientation and their s-derivatives at s on a segment.")
       .def_readonly("s", &PathSample::s)
@@ -98,57 +104,65 @@ void bind_path(py::module_& m) {
       .def_property_readonly("w1", [](const PathSample& x) { return x.orientation.w1; })
       .def_property_readonly("w2", [](const PathSample& x) { return x.orientation.w2; });
 
-  py::class_<Path>(m, "Path", "Tangent-continuous chain of segments with an orientation law; s is arc length [m].")
+  py::class_<Path>(m, "Path",
+                   "Tangent-continuous chain of segments with an orientation law; s is arc length [m].")
       .def(py::init([](const std::vector<std::shared_ptr<Segment>>& segs, std::shared_ptr<Orientation> ori) {
              return Path(std::vector<std::shared_ptr<const Segment>>(segs.begin(), segs.end()), std::move(ori));
            }),
            py::arg("segments"), py::arg("orientation"))
-      .def_static("rounded_polygon",
-                  [](const RowMatrixX& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
-                    if (corners.cols() != 3)
-                      throw std::invalid_argument("rounded_polygon: corners expected shape (k, 3), got (" +
-                                                  std::to_string(corners.rows()) + ", " +
-                                                  std::to_string(corners.cols()) + ")");
-                    std::vector<Vector3> c;
-                    for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
-                    return Path::rounded_polygon(c, radius, closed, std::move(ori));
-                  },
-                  py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
-                  "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
-                  "the tangent point after corners[0] (the paper's P11).")
-      .def_static("from_waypoints",
-                  [](const RowMatrixX& points, const std::vector<double>& radii, bool closed,
-                     std::shared_ptr<Orientation> ori) {
-                    if (points.cols() != 3)
-                      throw std::invalid_argument("from_waypoints: points expected shape (k, 3), got (" +
-                                                  std::to_string(points.rows()) + ", " +
-                                                  std::to_string(points.cols()) + ")");
-                    std::vector<Vector3> p;
-                    for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
-                    return Path::from_waypoints(p, radii, closed, std::move(ori));
-                  },
-                  py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("orientation"),
-                  "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
-                  "closed), 0 allowed at straight corners.")
-      .def("with_orientation",
-           [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },
-           py::arg("orientation"), "The same geometry with another orientation law.")
-      .def_property_readonly("waypoint_s", &Path::waypoint_s,
-                             "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")
-      .def("segments",
-           [](const Path& p) {
-             std::vector<std::shared_ptr<Segment>> out;
-             for (const auto& seg : p.segments()) out.push_back(std::const_pointer_cast<Segment>(seg));
-             return out;
-           },
-           "The segments (shared with the path).")
-      .def_property_readonly("orientation", [](const Path& p) { return &p.orientation(); },
-                             py::return_value_policy::reference_internal, "The orientation law.")
+      .def_static(
+          "rounded_polygon",
+          [](const RowMatrixX& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+            if (corners.cols() != 3)
+              throw std::invalid_argument("rounded_polygon: corners expected shape (k, 3), got (" +
+                                          std::to_string(corners.rows()) + ", " +
+                                          std::to_string(corners.cols()) + ")");
+            std::vector<Vector3> c;
+            for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
+            return Path::rounded_polygon(c, radius, closed, std::move(ori));
+          },
+          py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
+          "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
+          "the tangent point after corners[0] (the paper's P11).")
+      .def_static(
+          "from_waypoints",
+          [](const RowMatrixX& points, const std::vector<double>& radii, bool closed,
+             std::shared_ptr<Orientation> ori) {
+            if (points.cols() != 3)
+              throw std::invalid_argument("from_waypoints: points expected shape (k, 3), got (" +
+                                          std::to_string(points.rows()) + ", " +
+                                          std::to_string(points.cols()) + ")");
+            std::vector<Vector3> p;
+            for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
+            return Path::from_waypoints(p, radii, closed, std::move(ori));
+          },
+          py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("orientation"),
+          "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
+          "closed), 0 allowed at straight corners.")
+      .def(
+          "with_orientation",
+          [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },
+          py::arg("orientation"), "The same geometry with another orientation law.")
+      .def_property_readonly(
+          "waypoint_s", &Path::waypoint_s,
+          "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")
+      .def(
+          "segments",
+          [](const Path& p) {
+            std::vector<std::shared_ptr<Segment>> out;
+            for (const auto& seg : p.segments()) out.push_back(std::const_pointer_cast<Segment>(seg));
+            return out;
+          },
+          "The segments (shared with the path).")
+      .def_property_readonly(
+          "orientation", [](const Path& p) { return &p.orientation(); },
+          py::return_value_policy::reference_internal, "The orientation law.")
       .def_property_readonly("length", &Path::length)
       .def_property_readonly("num_segments", &Path::num_segments)
       .def_property_readonly("boundaries", &Path::boundaries)
-      .def("segment", [](const Path& p, int k) { return &p.segment(k); }, py::arg("k"),
-           py::return_value_policy::reference_internal)
+      .def(
+          "segment", [](const Path& p, int k) { return &p.segment(k); }, py::arg("k"),
+          py::return_value_policy::reference_internal)
       .def("segment_index", &Path::segment_index, py::arg("s"))
       .def("eval", &Path::eval, py::arg("s"))
       .def("eval_on", &Path::eval_on, py::arg("segment"), py::arg("s"), "One-sided at the segment's ends.");

@@ -189,8 +189,9 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
       if (!first && (ik.q - q_prev).cwiseAbs().maxCoeff() > 0.5) {
         std::ostringstream o;
         o.precision(8);
-        o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
-          << " m (segment " << k << ", " << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
+        o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff()
+          << " rad between adjacent nodes at s=" << ps.s << " m (segment " << k << ", "
+          << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
           << "]: the path passes through or near a singularity or a branch change; q before "
           << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
         throw PathError(o.str(), ps.s, k);
@@ -223,9 +224,9 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
         if (qi < lim.q_min || qi > lim.q_max) {
           std::ostringstream o;
           o.precision(8);
-          o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
-            << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "), pose p=["
-            << ps.point.p.transpose() << "]";
+          o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
+            << lim.q_max << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
+            << "), pose p=[" << ps.point.p.transpose() << "]";
           throw PathError(o.str(), ps.s, k, i);
         }
         diag_.q_min(i) = std::min(diag_.q_min(i), qi);

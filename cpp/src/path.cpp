@@ -69,22 +69,24 @@ PathPoint ArcSegment::eval(double u) const {
 
 ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vector3& p2) {
   if (!p0.allFinite() || !p1.allFinite() || !p2.allFinite())
-    throw std::invalid_argument("ArcSegment.through: expected finite points, got " + fmt(p0) + ", " + fmt(p1) + ", " +
-                                fmt(p2));
+    throw std::invalid_argument("ArcSegment.through: expected finite points, got " + fmt(p0) + ", " +
+                                fmt(p1) + ", " + fmt(p2));
   const double d01 = (p1 - p0).norm(), d12 = (p2 - p1).norm(), d02 = (p2 - p0).norm();
   if (!(d01 > 1e-9) || !(d12 > 1e-9) || !(d02 > 1e-9))
-    throw std::invalid_argument("ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
-                                " expected 3 distinct points (> 1e-9 m apart), got |via - start| = " + num(d01) +
-                                " m, |end - via| = " + num(d12) + " m, |end - start| = " + num(d02) + " m");
+    throw std::invalid_argument(
+        "ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
+        " expected 3 distinct points (> 1e-9 m apart), got |via - start| = " + num(d01) +
+        " m, |end - via| = " + num(d12) + " m, |end - start| = " + num(d02) + " m");
   const Vector3 n = (p1 - p0).cross(p2 - p1);
   const double sin_at_via = n.norm() / (d01 * d12);
   if (!(sin_at_via > 1e-9))
-    throw std::invalid_argument("ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
-                                " are collinear (sin of the turn at via = " + num(sin_at_via) +
+    throw std::invalid_argument("ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " +
+                                fmt(p2) + " are collinear (sin of the turn at via = " + num(sin_at_via) +
                                 ", expected > 1e-9): no circle passes through them; use a line");
   // Circumcentre of the triangle.
   const Vector3 a = p0 - p2, b = p1 - p2, axb = a.cross(b);
-  const Vector3 centre = p2 + (a.squaredNorm() * b - b.squaredNorm() * a).cross(axb) / (2.0 * axb.squaredNorm());
+  const Vector3 centre =
+      p2 + (a.squaredNorm() * b - b.squaredNorm() * a).cross(axb) / (2.0 * axb.squaredNorm());
   const Vector3 w = n.normalized();
   const Vector3 u = p0 - centre, e = p2 - centre;
   double angle = std::atan2(w.dot(u.cross(e)), u.dot(e));
@@ -111,8 +113,9 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
     const std::string key = "InterpolatedOrientation: key " + std::to_string(i);
     if (!std::isfinite(s_[i])) throw std::invalid_argument(key + ": s expected finite, got " + num(s_[i]));
     if (i > 0 && !(s_[i] > s_[i - 1] + 1e-9))
-      throw std::invalid_argument(key + ": s = " + num(s_[i]) + " m expected > s of key " + std::to_string(i - 1) +
-                                  " = " + num(s_[i - 1]) + " m (key arc lengths must increase)");
+      throw std::invalid_argument(key + ": s = " + num(s_[i]) + " m expected > s of key " +
+                                  std::to_string(i - 1) + " = " + num(s_[i - 1]) +
+                                  " m (key arc lengths must increase)");
     const Matrix3& Ri = R_[i];
     if (!Ri.allFinite() || (Ri.transpose() * Ri - Matrix3::Identity()).norm() > 1e-9 || Ri.determinant() < 0)
       throw std::invalid_argument(key + ": R expected a rotation matrix (orthonormal to 1e-9, det +1)");
@@ -166,7 +169,8 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
   std::vector<SegmentJoint> out;
   double s = 0.0;
   for (size_t k = 0; k < segments.size(); ++k) {
-    if (!segments[k]) throw std::invalid_argument("tangent_continuity: segments[" + std::to_string(k) + "] is empty");
+    if (!segments[k])
+      throw std::invalid_argument("tangent_continuity: segments[" + std::to_string(k) + "] is empty");
     s += segments[k]->length();
     if (k + 1 == segments.size()) break;
     if (!segments[k + 1])
@@ -195,21 +199,22 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr
   }
   for (const SegmentJoint& j : tangent_continuity(segments_)) {
     const size_t k = static_cast<size_t>(j.index);
-    const std::string names = "segments[" + std::to_string(k) + "] (" + segments_[k]->kind() + ") and segments[" +
-                              std::to_string(k + 1) + "] (" + segments_[k + 1]->kind() + ")";
+    const std::string names = "segments[" + std::to_string(k) + "] (" + segments_[k]->kind() +
+                              ") and segments[" + std::to_string(k + 1) + "] (" + segments_[k + 1]->kind() +
+                              ")";
     if (j.gap > kPathMaxGap) {
       const Vector3 a = segments_[k]->eval(segments_[k]->length()).p, b = segments_[k + 1]->eval(0.0).p;
-      throw std::invalid_argument("Path: segments[" + std::to_string(k) + "] ends at " + fmt(a) + " but segments[" +
-                                  std::to_string(k + 1) + "] starts at " + fmt(b) + " (gap " + num(j.gap) +
-                                  " m, expected <= 1e-9 m; joint " + names + ", tangent angle " + num(j.angle) +
-                                  " rad)");
+      throw std::invalid_argument("Path: segments[" + std::to_string(k) + "] ends at " + fmt(a) +
+                                  " but segments[" + std::to_string(k + 1) + "] starts at " + fmt(b) +
+                                  " (gap " + num(j.gap) + " m, expected <= 1e-9 m; joint " + names +
+                                  ", tangent angle " + num(j.angle) + " rad)");
     }
     if (j.angle > kPathMaxTurn)
-      throw std::invalid_argument("Path: the tangent turns by " + num(j.angle) + " rad (" +
-                                  num(j.angle * 180.0 / kPi) + " deg) between " + names + " at s = " + num(j.s) +
-                                  " m (gap " + num(j.gap) +
-                                  " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
-                                  "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
+      throw std::invalid_argument(
+          "Path: the tangent turns by " + num(j.angle) + " rad (" + num(j.angle * 180.0 / kPi) +
+          " deg) between " + names + " at s = " + num(j.s) + " m (gap " + num(j.gap) +
+          " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
+          "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
   }
 }
 
@@ -217,8 +222,9 @@ namespace {
 
 // The rounded polyline of blend_waypoints(), and the arc length of each waypoint. `who`, `pts` and
 // `rad` name the function and its arguments in the messages (rounded_polygon keeps its own names).
-std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners, const std::vector<double>& radii,
-                                                  bool closed, const std::string& who, const std::string& pts,
+std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners,
+                                                  const std::vector<double>& radii, bool closed,
+                                                  const std::string& who, const std::string& pts,
                                                   bool one_radius, std::vector<double>* waypoint_s) {
   const int k = static_cast<int>(corners.size());
   const int min_corners = closed ? 3 : 2;
@@ -227,21 +233,25 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
                                 (closed ? " (closed)" : " (open)") + ", got " + std::to_string(k));
   const int num_corners = closed ? k : k - 2;
   if (static_cast<int>(radii.size()) != num_corners)
-    throw std::invalid_argument(who + ": expected one blend radius per corner, " + std::to_string(num_corners) +
-                                (closed ? " (closed: one per point)" : " (open: one per inner point)") + ", got " +
-                                std::to_string(radii.size()));
+    throw std::invalid_argument(who + ": expected one blend radius per corner, " +
+                                std::to_string(num_corners) +
+                                (closed ? " (closed: one per point)" : " (open: one per inner point)") +
+                                ", got " + std::to_string(radii.size()));
   auto pt = [&](int i) { return pts + "[" + std::to_string(i) + "]"; };
   // Radius of corner i (index into radii).
   auto rix = [&](int i) { return closed ? i : i - 1; };
-  auto rname = [&](int i) { return one_radius ? std::string("corner_radius") : "radii[" + std::to_string(rix(i)) + "]"; };
+  auto rname = [&](int i) {
+    return one_radius ? std::string("corner_radius") : "radii[" + std::to_string(rix(i)) + "]";
+  };
   for (int i = 0; i < k; ++i)
     if (!corners[static_cast<size_t>(i)].allFinite())
-      throw std::invalid_argument(who + ": " + pt(i) + " is not finite: " + fmt(corners[static_cast<size_t>(i)]));
+      throw std::invalid_argument(who + ": " + pt(i) +
+                                  " is not finite: " + fmt(corners[static_cast<size_t>(i)]));
   for (size_t c = 0; c < radii.size(); ++c) {
     const int i = closed ? static_cast<int>(c) : static_cast<int>(c) + 1;
     if (!(radii[c] >= 0.0) || !std::isfinite(radii[c]))
-      throw std::invalid_argument(who + ": " + rname(i) + " (corner at " + pt(i) + ") expected a finite radius >= 0 m, got " +
-                                  num(radii[c]));
+      throw std::invalid_argument(who + ": " + rname(i) + " (corner at " + pt(i) +
+                                  ") expected a finite radius >= 0 m, got " + num(radii[c]));
   }
 
   const int edges = closed ? k : k - 1;
@@ -252,7 +262,8 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
     len[static_cast<size_t>(e)] = d.norm();
     if (!(len[static_cast<size_t>(e)] > 1e-9))
       throw std::invalid_argument(who + ": " + pt(e) + " and " + pt((e + 1) % k) + " coincide at " +
-                                  fmt(corners[static_cast<size_t>(e)]) + " (distance " + num(len[static_cast<size_t>(e)]) +
+                                  fmt(corners[static_cast<size_t>(e)]) + " (distance " +
+                                  num(len[static_cast<size_t>(e)]) +
                                   " m, expected > 1e-9 m: remove the repeated point)");
     dir[static_cast<size_t>(e)] = d / len[static_cast<size_t>(e)];
   }
@@ -278,11 +289,13 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
     ci.radius = radius;
     if (turn < 1e-9) continue;  // collinear: no corner to round
     if (turn > kPi - 1e-6)
-      throw std::invalid_argument(who + ": the path reverses at " + pt(i) + " " + fmt(corners[static_cast<size_t>(i)]) +
-                                  " (turn " + num(turn) + " rad, expected < pi - 1e-6: no arc can round it)");
+      throw std::invalid_argument(who + ": the path reverses at " + pt(i) + " " +
+                                  fmt(corners[static_cast<size_t>(i)]) + " (turn " + num(turn) +
+                                  " rad, expected < pi - 1e-6: no arc can round it)");
     if (!(radius > 0.0))
       throw std::invalid_argument(who + ": " + rname(i) + " = 0 m at " + pt(i) + " " +
-                                  fmt(corners[static_cast<size_t>(i)]) + ", where the path turns by " + num(turn) +
+                                  fmt(corners[static_cast<size_t>(i)]) + ", where the path turns by " +
+                                  num(turn) +
                                   " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
                                   "acceleration; 0 is allowed only where the points are collinear)");
     ci.rounded = true;
@@ -303,18 +316,21 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
       const double f = L / used;  // scaling both radii by f makes them fit exactly
       std::string what;
       if (one_radius) {
-        what = "corner_radius " + num(c0.rounded ? c0.radius : c1.radius) + " m does not fit on the edge " + pt(e) +
-               " -> " + pt((e + 1) % k) + " (length " + num(L) + " m, the two arcs need " + num(used) +
-               " m; the largest radius that fits is " + num(f * (c0.rounded ? c0.radius : c1.radius)) + " m)";
+        what = "corner_radius " + num(c0.rounded ? c0.radius : c1.radius) + " m does not fit on the edge " +
+               pt(e) + " -> " + pt((e + 1) % k) + " (length " + num(L) + " m, the two arcs need " +
+               num(used) + " m; the largest radius that fits is " +
+               num(f * (c0.rounded ? c0.radius : c1.radius)) + " m)";
       } else {
         auto part = [&](const Corner& ci, int i) {
-          return ci.rounded ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) + " needs r tan(theta/2) = " +
-                                  num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
-                            : pt(i) + " needs 0 m";
+          return ci.rounded
+                     ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) +
+                           " needs r tan(theta/2) = " + num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
+                     : pt(i) + " needs 0 m";
         };
-        what = "the blend radii do not fit on the edge " + pt(e) + " -> " + pt((e + 1) % k) + " (length " + num(L) +
-               " m): " + part(c0, e) + ", " + part(c1, (e + 1) % k) + ", together " + num(used) +
-               " m (expected <= the edge length; scaling these radii by " + num(f) + " or less makes them fit)";
+        what = "the blend radii do not fit on the edge " + pt(e) + " -> " + pt((e + 1) % k) + " (length " +
+               num(L) + " m): " + part(c0, e) + ", " + part(c1, (e + 1) % k) + ", together " + num(used) +
+               " m (expected <= the edge length; scaling these radii by " + num(f) +
+               " or less makes them fit)";
       }
       throw std::invalid_argument(who + ": " + what);
     }

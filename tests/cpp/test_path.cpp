@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <string>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tetraj/path.hpp"
@@ -16,12 +16,12 @@ namespace {
 
 using tetraj::ArcSegment;
 using tetraj::ConstantOrientation;
+using tetraj::InterpolatedOrientation;
 using tetraj::LineSegment;
+using tetraj::Matrix3;
 using tetraj::Path;
 using tetraj::Segment;
 using tetraj::Vector3;
-using tetraj::InterpolatedOrientation;
-using tetraj::Matrix3;
 
 const double kPi = 3.14159265358979323846;
 const double kR = 0.03;
@@ -212,11 +212,14 @@ TEST(Waypoints, OpenNonPlanarLengthsTangencyAndArcs) {
     EXPECT_LT(std::abs(std::abs(arc.normal().dot(n)) - 1.0), 1e-13) << i;
     // tangent points r tan(theta/2) from the corner on each edge
     const double s0 = path.boundaries()[2 * i - 1], s1 = path.boundaries()[2 * i];
-    EXPECT_LT((path.eval(s0).point.p - (pts[i] - f.tangent * (pts[i] - pts[i - 1]).normalized())).norm(), 1e-13);
-    EXPECT_LT((path.eval(s1).point.p - (pts[i] + f.tangent * (pts[i + 1] - pts[i]).normalized())).norm(), 1e-13);
+    EXPECT_LT((path.eval(s0).point.p - (pts[i] - f.tangent * (pts[i] - pts[i - 1]).normalized())).norm(),
+              1e-13);
+    EXPECT_LT((path.eval(s1).point.p - (pts[i] + f.tangent * (pts[i + 1] - pts[i]).normalized())).norm(),
+              1e-13);
     // waypoint_s: the middle of the arc, the point of the path closest to the corner
     EXPECT_NEAR(path.waypoint_s()[i], 0.5 * (s0 + s1), 1e-14);
-    EXPECT_NEAR((path.eval(path.waypoint_s()[i]).point.p - pts[i]).norm(), f.centre_dist - kSeamRadii[i - 1], 1e-13);
+    EXPECT_NEAR((path.eval(path.waypoint_s()[i]).point.p - pts[i]).norm(), f.centre_dist - kSeamRadii[i - 1],
+                1e-13);
   }
   EXPECT_NEAR(path.length(), expected, 1e-13);
   EXPECT_LT((path.eval(0).point.p - pts.front()).norm(), 1e-15);
@@ -233,7 +236,8 @@ TEST(Waypoints, OpenNonPlanarLengthsTangencyAndArcs) {
       const double s = a + (b - a) * j / 6.0;
       auto P = [&](double x) { return path.eval_on(k, x).point.p; };
       const Vector3 d1 = (-P(s + 2 * h) + 8 * P(s + h) - 8 * P(s - h) + P(s - 2 * h)) / (12 * h);
-      const Vector3 d2 = (-P(s + 2 * h) + 16 * P(s + h) - 30 * P(s) + 16 * P(s - h) - P(s - 2 * h)) / (12 * h * h);
+      const Vector3 d2 =
+          (-P(s + 2 * h) + 16 * P(s + h) - 30 * P(s) + 16 * P(s - h) - P(s - 2 * h)) / (12 * h * h);
       const auto smp = path.eval_on(k, s);
       EXPECT_NEAR(smp.point.dp.norm(), 1.0, 1e-12);
       EXPECT_LT((smp.point.dp - d1).norm(), 1e-9) << k;
@@ -243,8 +247,9 @@ TEST(Waypoints, OpenNonPlanarLengthsTangencyAndArcs) {
 }
 
 TEST(Waypoints, ClosedPerCornerRadii) {
-  const std::vector<Vector3> pts = {Vector3(0.2, -0.1, 0.0), Vector3(0.45, -0.12, 0.02), Vector3(0.5, 0.05, 0.05),
-                                    Vector3(0.35, 0.18, 0.03), Vector3(0.15, 0.08, -0.02)};
+  const std::vector<Vector3> pts = {Vector3(0.2, -0.1, 0.0), Vector3(0.45, -0.12, 0.02),
+                                    Vector3(0.5, 0.05, 0.05), Vector3(0.35, 0.18, 0.03),
+                                    Vector3(0.15, 0.08, -0.02)};
   const std::vector<double> radii = {0.01, 0.02, 0.03, 0.015, 0.025};
   const Path path = Path::from_waypoints(pts, radii, true, down());
   ASSERT_EQ(path.num_segments(), 10);
@@ -280,7 +285,8 @@ TEST(Waypoints, EqualRadiiReproduceRoundedPolygon) {
 }
 
 TEST(Waypoints, StraightCornerTakesRadiusZero) {
-  const std::vector<Vector3> pts = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.25, 0, 0), Vector3(0.25, 0.2, 0)};
+  const std::vector<Vector3> pts = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.25, 0, 0),
+                                    Vector3(0.25, 0.2, 0)};
   const Path path = Path::from_waypoints(pts, {0.0, 0.05}, false, down());
   ASSERT_EQ(path.num_segments(), 4);  // line, line (the straight corner splits them), arc, line
   EXPECT_NEAR(path.length(), 0.25 + 0.2 - 0.1 + kPi / 2 * 0.05, 1e-14);
@@ -305,7 +311,9 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.02}, false, o); });
   EXPECT_NE(m.find("one blend radius per corner, 3"), std::string::npos) << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, -0.02, 0.04}, false, o); });
-  EXPECT_NE(m.find("radii[1] (corner at points[2]) expected a finite radius >= 0 m, got -0.02"), std::string::npos) << m;
+  EXPECT_NE(m.find("radii[1] (corner at points[2]) expected a finite radius >= 0 m, got -0.02"),
+            std::string::npos)
+      << m;
   // points[1] -> points[2] is 0.1393 m long: radii 0.2 and 0.1 need far more
   m = message_of([&] { Path::from_waypoints(pts, {0.2, 0.1, 0.04}, false, o); });
   EXPECT_NE(m.find("do not fit on the edge points[1] -> points[2]"), std::string::npos) << m;
@@ -340,7 +348,7 @@ TEST(ArcThrough, CentreRadiusAngleAgainstTheCircle) {
     EXPECT_LT((arc.eval(0).p - on(0.0)).norm(), 1e-14);
     EXPECT_LT((arc.eval(arc.length()).p - on(span)).norm(), 1e-13);
     EXPECT_LT((arc.eval(0.3 * arc.length()).p - on(0.3 * span)).norm(), 1e-13);  // passes through via
-    EXPECT_LT((arc.eval(0).dp - e2).norm(), 1e-13);                                 // counter-clockwise
+    EXPECT_LT((arc.eval(0).dp - e2).norm(), 1e-13);                              // counter-clockwise
   }
   // the other way round: the normal flips, the angle stays
   const ArcSegment back = ArcSegment::through(on(2.0), on(1.0), on(0.0));
@@ -364,8 +372,8 @@ Vector3 vee(const Matrix3& W) { return Vector3(W(2, 1) - W(1, 2), W(0, 2) - W(2,
 
 TEST(InterpolatedOrientation, KeysAndDerivativesAgainstFiniteDifferences) {
   const std::vector<double> s = {0.05, 0.2, 0.32, 0.6};
-  const std::vector<Matrix3> R = {tetraj::rpy(kPi, 0, 0), tetraj::rpy(kPi, 0.4, 0.1), tetraj::rpy(2.8, 0.5, -0.6),
-                                  tetraj::rpy(kPi, -0.2, 0.3)};
+  const std::vector<Matrix3> R = {tetraj::rpy(kPi, 0, 0), tetraj::rpy(kPi, 0.4, 0.1),
+                                  tetraj::rpy(2.8, 0.5, -0.6), tetraj::rpy(kPi, -0.2, 0.3)};
   const InterpolatedOrientation o(s, R);
   for (size_t i = 0; i < s.size(); ++i) {
     const auto k = o.eval(s[i], 0);
@@ -421,7 +429,8 @@ TEST(InterpolatedOrientation, BadKeysThrow) {
   EXPECT_NE(m.find("one rotation per key"), std::string::npos) << m;
   m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I, tetraj::rot_z(kPi)}); });
   EXPECT_NE(m.find("keys 0 and 1 are"), std::string::npos) << m;
-  m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I, Matrix3(Eigen::Vector3d(1, 1, -1).asDiagonal())}); });
+  m = message_of(
+      [&] { InterpolatedOrientation({0.0, 0.1}, {I, Matrix3(Eigen::Vector3d(1, 1, -1).asDiagonal())}); });
   EXPECT_NE(m.find("key 1: R expected a rotation"), std::string::npos) << m;
   EXPECT_THROW(InterpolatedOrientation({}, {}), std::invalid_argument);
 }
@@ -450,16 +459,17 @@ TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
     EXPECT_NEAR(x.curvature_jump, 1 / kR, 1e-9);
   }
   const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
-  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segments[0] (line) and segments[1] (line) at s = 0.1 m (gap 0 m"),
+  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segments[0] (line) and segments[1] (line) at s "
+                   "= 0.1 m (gap 0 m"),
             std::string::npos)
       << m;
 }
 
 TEST(Path, WithOrientationKeepsTheGeometry) {
   const Path a = paper_path();
-  const auto o = std::make_shared<InterpolatedOrientation>(std::vector<double>{0.0, a.length()},
-                                                           std::vector<Matrix3>{down()->rotation(),
-                                                                                tetraj::rot_x(kPi) * tetraj::rot_y(0.3)});
+  const auto o = std::make_shared<InterpolatedOrientation>(
+      std::vector<double>{0.0, a.length()},
+      std::vector<Matrix3>{down()->rotation(), tetraj::rot_x(kPi) * tetraj::rot_y(0.3)});
   const Path b = a.with_orientation(o);
   EXPECT_EQ(b.orientation().kind(), "interpolated");
   EXPECT_EQ(a.orientation().kind(), "constant");

@@ -143,8 +143,8 @@ struct SegmentJoint {
 };
 
 /// Tolerances that Path applies to every SegmentJoint.
-constexpr double kPathMaxGap = 1e-9;       ///< [m]
-constexpr double kPathMaxTurn = 1e-6;      ///< [rad]
+constexpr double kPathMaxGap = 1e-9;   ///< [m]
+constexpr double kPathMaxTurn = 1e-6;  ///< [rad]
 
 /// How consecutive segments meet, as data (for reports): one SegmentJoint per pair (size segments - 1).
 /// Path refuses a list with any gap > kPathMaxGap or angle > kPathMaxTurn.
@@ -194,8 +194,8 @@ class Path {
   /// A 3-D polyline through `points` with a blend radius per corner (see blend_waypoints(): radii has
   /// k - 2 entries for an open path, k for a closed one). rounded_polygon() is the case of equal radii.
   /// waypoint_s() gives the arc length of each waypoint.
-  static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
-                             std::shared_ptr<const Orientation> orientation);
+  static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii,
+                             bool closed, std::shared_ptr<const Orientation> orientation);
 
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
