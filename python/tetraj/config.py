@@ -883,9 +883,10 @@ def resolve(cfg: Mapping) -> dict:
     for t, keys in _PATH_TYPE_KEYS.items():
         for name in keys:
             if t != ptype and name in path_in and name not in mine:
+                users = " or ".join(f'"{u}"' for u, k in _PATH_TYPE_KEYS.items() if name in k)
                 raise ConfigError(
-                    f'path.{name}: only used with path.type = "{t}" (this path is "{ptype}"; remove the key '
-                    "or change path.type)"
+                    f'path.{name}: only used with path.type = {users} (this path is "{ptype}"; remove the '
+                    "key or change path.type)"
                 )
     path = _resolve_section(path_in, SCHEMA["path"], "path.", ctx, skip=other)
     if ptype == "rounded_polygon":
@@ -1187,7 +1188,9 @@ def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _
             s_keys.append(float(path.waypoint_s[key["waypoint"]]))
     for i, (key, x) in enumerate(zip(orientation["keys"], s_keys)):
         if x > path.length + 1e-9:
-            raise _fail(f"path.orientation.keys[{i}].s", f"an arc length in [0, {path.length:.6g}] m", key["s"])
+            raise _fail(
+                f"path.orientation.keys[{i}].s", f"an arc length in [0, {path.length:.6g}] m", key["s"]
+            )
     try:
         return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
     except ValueError as e:

@@ -191,6 +191,21 @@ def test_orientation_errors_name_the_key(paper_config, orientation, expected):
     assert str(info.value).startswith(expected), str(info.value)
 
 
+def test_closed_is_refused_for_explicit_segments(paper_config):
+    cfg = copy.deepcopy(paper_config)
+    cfg["path"] = {
+        "type": "segments",
+        "closed": False,
+        "segments": [{"kind": "line", "start": [0.25, -0.1, -0.05], "end": [0.45, -0.1, -0.05]}],
+    }
+    with pytest.raises(
+        ConfigError,
+        match=r'^path.closed: only used with path.type = "rounded_polygon" or '
+        r'"waypoints" \(this path is "segments"',
+    ):
+        resolve(cfg)
+
+
 def test_waypoint_keys_need_a_waypoint_path(paper_config):
     cfg = copy.deepcopy(paper_config)
     cfg["path"] = {
