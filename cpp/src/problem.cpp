@@ -87,7 +87,7 @@ struct EvalWorkspace::Impl {
   std::vector<Piece> pieces;
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| per
   // sample (3 np columns), and per block of kBlock samples the column maxima and minima.
-  std::vector<double> s, sd, sdd, values, block_max, block_min;
+  std::vector<double> s, sd, sdd, values, block_max, block_min, col_max, col_block;
   std::vector<int> block_piece;
   std::vector<Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
   double refine_ratio = 0.0;      // see EvalWorkspace::set_peak_refinement()
@@ -389,12 +389,13 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   }
 
   // 2. The sampled maxima: the first block holding each column's maximum, then its first sample.
+  fit(ws.col_max, static_cast<size_t>(C));
+  fit(ws.col_block, static_cast<size_t>(C));
+  detail::column_maxima(blocks, C, ws.block_max.data(), ws.col_max.data(), ws.col_block.data());
   for (int r = 0; r < 3; ++r)
     for (int i = 0; i < n; ++i) {
       const int c = r * np + i;
-      int best = 0;
-      for (int b = 1; b < blocks; ++b)
-        if (ws.block_max[static_cast<size_t>(b) * C + c] > ws.block_max[static_cast<size_t>(best) * C + c]) best = b;
+      const int best = static_cast<int>(ws.col_block[static_cast<size_t>(c)]);
       const Piece& pc = ws.pieces[static_cast<size_t>(ws.block_piece[static_cast<size_t>(best)])];
       const double M = ws.block_max[static_cast<size_t>(best) * C + c];
       int j = (best - pc.first_block) * detail::kBlock;

@@ -159,6 +159,23 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
   }
 }
 
+TETRAJ_CLONES
+void column_maxima(int blocks, int C, const double* block_max, double* col_max, double* first_block) {
+  for (int c = 0; c < C; ++c) {
+    col_max[c] = block_max[c];
+    first_block[c] = 0.0;
+  }
+  for (int b = 1; b < blocks; ++b) {
+    const double* row = block_max + static_cast<std::size_t>(b) * C;
+    const double bd = static_cast<double>(b);
+    for (int c = 0; c < C; ++c) {
+      const bool higher = row[c] > col_max[c];
+      first_block[c] = higher ? bd : first_block[c];
+      col_max[c] = higher ? row[c] : col_max[c];
+    }
+  }
+}
+
 const char* sweep_kernel_isa() {
 #if TETRAJ_HAVE_CLONES
   __builtin_cpu_init();

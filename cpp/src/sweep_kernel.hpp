@@ -39,6 +39,10 @@ struct KernelPiece {
 double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
                    double* block_max, double* block_min);
 
+/// Column-wise maximum over `blocks` rows of C values (the per-block maxima) and the first row that
+/// holds it: col_max[c], first_block[c] (as a double, exact for any realistic count).
+void column_maxima(int blocks, int C, const double* block_max, double* col_max, double* first_block);
+
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();
 
