@@ -1,6 +1,6 @@
 # One project builds the core library, the Python extension tetraj._core, the C++ tests and the
 # benchmark. pip (scikit-build-core) flips the options through pyproject.toml.
-cmake_minimum_required(VERSION 3.18)
+cmake_minimum_required(VERSION 3.19)
 
 # The version is declared once, in pyproject.toml.
 if(DEFINED SKBUILD_PROJECT_VERSION)
@@ -157,6 +157,8 @@ if(TETRAJ_BUILD_BENCH)
   target_link_libraries(tetraj_bench PRIVATE tetraj::core)
   if(TETRAJ_BUILD_TESTS)
     # A tiny setting, so that the benchmark cannot rot; its figures are not checked.
-    add_test(NAME bench_quick COMMAND tetraj_bench --quick --json ${CMAKE_CURRENT_BINARY_DIR}/bench_quick.json)
+    add_test(NAME bench_quick
+             COMMAND ${CMAKE_COMMAND} -DBENCH=$<TARGET_FILE:tetraj_bench>
+                     -DOUT=${CMAKE_CURRENT_BINARY_DIR}/bench_quick.json -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/cmake/bench_quick.cmake)
   endif()
 endif()

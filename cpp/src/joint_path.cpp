@@ -49,6 +49,13 @@ std::string num(double v) {
 }  // namespace
 
 IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt) {
+  Matrix6X J(6, solver.dof());
+  return detail::solve_ik_with_jacobian(solver, target, seed, opt, J);
+}
+
+namespace detail {
+IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt,
+                                Matrix6X& J) {
   const int n = solver.dof();
   if (seed.size() != n)
     throw std::invalid_argument("solve_ik: seed expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
@@ -57,7 +64,7 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, 
   IkResult r;
   r.q = seed;
   Pose P;
-  Matrix6X J(6, n);
+  J.resize(6, n);
   solver.fk_jacobian(r.q, P, J);
   Vector6 e = detail::pose_error(target, P);
   r.residual = error_norm(e);
@@ -103,6 +110,20 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, 
   r.converged = r.residual <= opt.tolerance;
   return r;
 }
+
+JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
+                                      const PathSample& sample) {
+  Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(J.leftCols<6>());
+  Vector6 x1, x2;
+  x1 << sample.point.dp, sample.orientation.w1;
+  x2 << sample.point.ddp, sample.orientation.w2;
+  JointDerivatives d;
+  d.dq = lu.solve(x1);
+  d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
+  d.sigma_min = std::numeric_limits<double>::quiet_NaN();
+  return d;
+}
+}  // namespace detail
 
 JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample, bool with_sigma) {
   const int n = solver.dof();

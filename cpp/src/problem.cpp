@@ -83,6 +83,9 @@ struct EvalWorkspace::Impl {
   int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
   std::vector<double> buf;
   VectorX q, qd, qdd, tau, mu;
+  VectorX g1, seed;  // direct mode: g' at the previous sample, and the predicted IK seed
+  double s_prev = 0.0;
+  Matrix6X J;        // direct mode: the Jacobian at q
   std::vector<double> breaks;
   std::vector<Piece> pieces;
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| per
@@ -158,17 +161,24 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   }
   const PathSample ps = P.path().eval_on(segment, st.s);
   const Pose target{ps.orientation.R, ps.point.p};
-  const VectorX& seed = ws.have_q ? ws.q : P.joint_path().nearest_node(segment, st.s).q;
-  IkResult ik = solve_ik(ws.solver, target, seed, P.options().ik);
-  if (!ik.converged) ik = solve_ik(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, P.options().ik);
+  // Warm start: the previous sample's solution moved along its tangent g' (one Newton step then
+  // usually suffices), else the nearest grid node.
+  if (ws.have_q) ws.seed = ws.q + ws.g1 * (st.s - ws.s_prev);
+  const VectorX& seed = ws.have_q ? ws.seed : P.joint_path().nearest_node(segment, st.s).q;
+  IkResult ik = detail::solve_ik_with_jacobian(ws.solver, target, seed, P.options().ik, ws.J);
+  if (!ik.converged)
+    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, P.options().ik,
+                                        ws.J);
   if (!ik.converged)
     throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment) + ", t=" + num(t) +
                         " s): residual " + num(ik.residual),
                     ps.s, segment);
   ws.q = ik.q;
   ws.have_q = true;
-  // The grid already vetted the Jacobian's conditioning; no SVD per sample.
-  const JointDerivatives d = joint_derivatives(ws.solver, ws.q, ps, /*with_sigma=*/false);
+  // The grid already vetted the Jacobian's conditioning; no SVD per sample. J is the IK's last one.
+  const JointDerivatives d = detail::joint_derivatives_at(ws.solver, ws.q, ws.J, ps);
+  ws.g1 = d.dq;
+  ws.s_prev = st.s;
   ws.qd = d.dq * sd;
   ws.qdd = d.ddq * (sd * sd) + d.dq * sdd;
   ws.solver.rnea(ws.q, ws.qd, ws.qdd, ws.tau);

@@ -3,6 +3,8 @@
 /// carried back to the caller. Private to the core (not installed).
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <exception>
@@ -14,9 +16,11 @@
 namespace tetraj {
 namespace detail {
 
-/// `workers` workers: the calling thread is worker 0, workers 1.. are std::threads created once and
-/// parked on a condition variable between calls to run(). Not reentrant: run() is called by one
-/// thread at a time (the owner).
+/// `workers` workers: the calling thread is worker 0, workers 1.. are std::threads created once.
+/// Between calls to run() a worker first spins for a short while (the PSO calls run() once per
+/// iteration, a few hundred microseconds apart, and a futex wake-up costs tens of microseconds on a
+/// virtual machine), then parks on a condition variable; the caller waits for the workers the same
+/// way. Not reentrant: run() is called by one thread at a time (the owner).
 class ThreadPool {
  public:
   /// @param workers >= 1 (validated by the caller). Spawns workers - 1 threads.
@@ -53,17 +57,19 @@ class ThreadPool {
       for (int i = begin; i < end; ++i) f(i, worker);
     };
     for (auto& e : errors_) e = nullptr;
+    task_ = task;
+    pending_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
     {
+      // Under the mutex, so that a worker that found no new generation and is about to sleep
+      // cannot miss this one; the release store publishes task_ and errors_.
       std::lock_guard<std::mutex> lock(mutex_);
-      task_ = task;
-      pending_ = static_cast<int>(threads_.size());
-      ++generation_;
+      generation_.fetch_add(1, std::memory_order_release);
     }
     start_.notify_all();
     execute(0);
-    {
+    if (!spin_until([this] { return pending_.load(std::memory_order_acquire) == 0; })) {
       std::unique_lock<std::mutex> lock(mutex_);
-      done_.wait(lock, [this] { return pending_ == 0; });
+      done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
     }
     for (auto& e : errors_) {
       if (e) std::rethrow_exception(e);
@@ -89,21 +95,37 @@ class ThreadPool {
     }
   }
 
+  // Spin (with the CPU's pause hint) until done() or for about 100 microseconds.
+  template <class Done>
+  static bool spin_until(Done&& done) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::microseconds(100);
+    for (int i = 1;; ++i) {
+      if (done()) return true;
+#if defined(__x86_64__) || defined(__i386__)
+      __builtin_ia32_pause();
+#else
+      std::this_thread::yield();
+#endif
+      if (i % 64 == 0 && std::chrono::steady_clock::now() > deadline) return done();
+    }
+  }
+
   void worker_main(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
-      {
+      auto ready = [&] { return stop_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen; };
+      if (!spin_until(ready)) {
         std::unique_lock<std::mutex> lock(mutex_);
-        start_.wait(lock, [&] { return stop_ || generation_ != seen; });
-        if (stop_) return;
-        seen = generation_;
+        start_.wait(lock, ready);
       }
-      // task_ and errors_[worker] are published/consumed under mutex_ (generation_ and pending_),
-      // so reading them here without the lock is race-free.
+      if (stop_.load(std::memory_order_acquire)) return;
+      seen = generation_.load(std::memory_order_acquire);
+      // task_ and errors_[worker] were published by the release increment of generation_, and the
+      // caller reads them back only after pending_ reaches 0 (acquire): race-free without the lock.
       execute(worker);
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (--pending_ == 0) done_.notify_one();
+      if (pending_.fetch_sub(1, std::memory_order_acq_rel) == 1) {
+        std::lock_guard<std::mutex> lock(mutex_);  // the caller cannot miss the wake-up below
+        done_.notify_one();
       }
     }
   }
@@ -111,7 +133,7 @@ class ThreadPool {
   void shutdown() {
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
+      stop_.store(true, std::memory_order_release);
     }
     start_.notify_all();
     for (auto& t : threads_) {
@@ -125,9 +147,9 @@ class ThreadPool {
   std::mutex mutex_;
   std::condition_variable start_, done_;
   Task task_;
-  std::uint64_t generation_ = 0;
-  int pending_ = 0;
-  bool stop_ = false;
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> pending_{0};
+  std::atomic<bool> stop_{false};
 };
 
 }  // namespace detail

@@ -12,6 +12,10 @@ Examples
 >>> ev.J, ev.feasible, ev.binding.label                      # doctest: +SKIP
 """
 
+import time as _time
+
+_import_started = _time.perf_counter()
+
 try:
     from . import _core
 except ImportError as e:  # no fallback: the package is unusable without its extension
@@ -21,10 +25,10 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
         f"(original error: {e})"
     ) from e
 
-from .batch import plan_config, plan_many
-from .config import ConfigError
-from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
-from .timing import TimingEvaluation
+from .batch import plan_config, plan_many  # noqa: E402 (after timing the import of _core)
+from .config import ConfigError  # noqa: E402 (after timing the import of _core)
+from .problem import Binding, Evaluation, Problem, Result, Trajectory, load  # noqa: E402 (after timing the import of _core)
+from .timing import TimingEvaluation  # noqa: E402 (after timing the import of _core)
 
 __version__: str = _core.__version__
 
@@ -46,3 +50,7 @@ __all__ = [
     "plan_many",
     "plan_config",
 ]
+
+#: Seconds spent importing tetraj (the extension, numpy and the package), for ``tetraj plan``'s
+#: time-by-phase line.
+_import_seconds: float = _time.perf_counter() - _import_started

@@ -164,13 +164,42 @@ class _ProgressBar:
 # ----------------------------------------------------------------------------------------------
 
 
+class _Phases:
+    """Wall time by phase of a CLI command: ``lap(name)`` charges the time since the previous lap."""
+
+    def __init__(self) -> None:
+        from . import _import_seconds
+
+        self.seconds: dict[str, float] = {"import": _import_seconds}
+        self._start = self._last = time.perf_counter()
+
+    def lap(self, name: str) -> None:
+        now = time.perf_counter()
+        self.seconds[name] = self.seconds.get(name, 0.0) + now - self._last
+        self._last = now
+
+    def total(self) -> float:
+        return self.seconds["import"] + time.perf_counter() - self._start
+
+    def line(self) -> str:
+        parts = ", ".join(f"{k} {v:.3f} s" for k, v in self.seconds.items())
+        return f"Time by phase: {parts}; total {self.total():.2f} s"
+
+
 def _write_outputs(
-    problem: Problem, doc: dict, runs: list[Result], x: np.ndarray, out_dir: Path, plots: bool
+    problem: Problem,
+    doc: dict,
+    runs: list[Result],
+    x: np.ndarray,
+    out_dir: Path,
+    plots: bool,
+    phases: _Phases | None = None,
 ) -> list[Path]:
+    phases = phases or _Phases()
     out_dir.mkdir(parents=True, exist_ok=True)
-    written = [write_json(doc, out_dir / "result.json")]
     traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
-    written.append(write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof))
+    written = [write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof)]
+    phases.lap("export")
     if plots:
         from . import plots as figs
 
@@ -189,12 +218,18 @@ def _write_outputs(
         written.append(figs.fig_path_3d(traj.path_position, traj.tool_position, out_dir / "path_3d.png"))
         written.append(figs.fig_profile(traj, switching, out_dir / "profile.png"))
         written.append(figs.fig_tool_speed(traj, switching, out_dir / "tool_speed.png"))
+        phases.lap("plots")
+    # result.json last, with the time of every phase before it
+    doc["timings"] = dict(phases.seconds, total=phases.total())
+    written.insert(0, write_json(doc, out_dir / "result.json"))
+    phases.lap("export")
     return written
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     """``tetraj plan``: see the module docstring."""
     start = time.perf_counter()
+    phases = _Phases()
     json_stdout = args.json == "-"
     out: TextIO = sys.stderr if json_stdout else sys.stdout
 
@@ -204,6 +239,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.runs < 1:
         raise ConfigError(f"--runs: expected a positive integer, got {args.runs}")
     problem = load(args.config, args.set or ())
+    phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
     base_seed = settings["seed"]
     cfg = problem.config
@@ -230,6 +266,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         finally:
             if bar is not None:
                 bar.close()
+    phases.lap("optimisation")
 
     say("Runs (cf. the paper's Table IV; structured evaluation on the optimiser's grid)")
     for line in _runs_table(runs):
@@ -246,6 +283,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     x = np.mean([r.x for r in runs], axis=0)
     mean = problem.evaluate(*x)
     verification = problem.verify(*x, threads=runs[0].threads)
+    phases.lap("verification")
     say()
     say(f"Mean solution of {len(runs)} run(s), re-evaluated")
     for line in _summary(mean):
@@ -283,12 +321,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "wall_time": wall,
         "config": cfg,
     }
-    if args.json and not json_stdout:
-        write_json(doc, args.json)
+    phases.lap("report")
     if args.out:
-        written = _write_outputs(problem, doc, runs, x, Path(args.out), plots=not args.no_plots)
+        written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
         say()
         say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
+    doc["timings"] = dict(phases.seconds, total=phases.total())
+    if args.json and not json_stdout:
+        write_json(doc, args.json)
+        phases.lap("export")
     if json_stdout:
         import json
 
@@ -298,6 +339,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     say()
     say(f"Wall time: {time.perf_counter() - start:.2f} s")
+    say(phases.line())
     for line in loud:
         say(line)
         if out is not sys.stderr:
@@ -459,6 +501,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print()
         print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
     print(f"Wall time: {time.perf_counter() - start:.2f} s")
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     """``tetraj check``: see the module docstring."""
     from .check import check_path, format_report

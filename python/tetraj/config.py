@@ -974,7 +974,7 @@ def _load_urdf_chain(robot: Mapping) -> Any:
     except ValueError as e:
         text = str(e)
         if text.startswith("URDF: base_link") or text.startswith("URDF: tip_link"):
-            raise ConfigError(f"robot.{text[len('URDF: '):]}") from e
+            raise ConfigError(f"robot.{text[len('URDF: ') :]}") from e
         raise ConfigError(f"robot.urdf: {text}") from e
 
 

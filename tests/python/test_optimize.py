@@ -34,7 +34,8 @@ def test_paper_experiment_reproduces_table_iv(paper, paper_runs):
         assert r.feasible and r.penalty == 0.0
         # The dense direct-mode re-check of the optimiser's answer respects every limit.
         assert r.verification.mode == "direct"
-        assert r.verification.samples >= paper.config["pso"]["verify_factor"] * paper.config["cost"]["samples"]
+        factor = paper.config["pso"]["verify_factor"]
+        assert r.verification.samples >= factor * paper.config["cost"]["samples"]
         assert r.verification.feasible
         assert max(r.verification.ratio[q].max() for q in ("tau", "qd", "qdd")) <= 1.0
         # The binding limit is active at the optimum: nothing is left on the table.

@@ -1,0 +1,46 @@
+"""The Python side of the benchmark runs (a smoke run: its timings are printed, never asserted),
+and the CLI reports its time by phase."""
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_bench_python_quick_runs_and_checks_the_wrapper(tmp_path):
+    out = tmp_path / "py.json"
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "bench_python.py"), "--quick", "--json", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    doc = json.loads(out.read_text())
+    for k in (1, 2):
+        assert doc[f"core_optimize_ms_{k}"] > 0 and doc[f"python_optimize_ms_{k}"] > 0
+
+
+def test_plan_reports_time_by_phase(run_cli, tmp_path):
+    out = tmp_path / "plan.json"
+    run = run_cli(
+        "plan",
+        ROOT / "examples" / "paper.toml",
+        "--json",
+        out,
+        "--set",
+        "pso.swarm_size=6",
+        "pso.iterations=3",
+        "cost.samples=200",
+    )
+    assert run.returncode in (0, 3), run.stdout + run.stderr
+    line = [x for x in run.stdout.splitlines() if x.startswith("Time by phase:")]
+    assert len(line) == 1
+    for phase in ("import", "set-up", "optimisation", "verification"):
+        assert f"{phase} " in line[0]
+    timings = json.loads(out.read_text())["timings"]
+    assert set(timings) >= {"import", "set-up", "optimisation", "verification", "total"}
+    parts = sum(v for k, v in timings.items() if k != "total")
+    assert all(v >= 0 for v in timings.values()) and parts <= timings["total"] + 1e-6
