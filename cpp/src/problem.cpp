@@ -162,13 +162,20 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   const PathSample ps = P.path().eval_on(segment, st.s);
   const Pose target{ps.orientation.R, ps.point.p};
   // Warm start: the previous sample's solution moved along its tangent g' (one Newton step then
-  // usually suffices), else the nearest grid node.
+  // usually suffices) when it is near (within a few grid nodes), else the nearest grid node, which
+  // holds the branch of the path.
+  if (ws.have_q && !(std::abs(st.s - ws.s_prev) <= 4.0 * P.options().ik.ds)) ws.have_q = false;
   if (ws.have_q) ws.seed = ws.q + ws.g1 * (st.s - ws.s_prev);
+  // The prediction is often already within the IK tolerance; aim 100x below it (one more Newton
+  // step, quadratic convergence) so that q(t) is smooth to well below the tolerance, and accept
+  // what meets the tolerance itself.
+  IkOptions ik_opt = P.options().ik;
+  ik_opt.tolerance *= 1e-2;
   const VectorX& seed = ws.have_q ? ws.seed : P.joint_path().nearest_node(segment, st.s).q;
-  IkResult ik = detail::solve_ik_with_jacobian(ws.solver, target, seed, P.options().ik, ws.J);
-  if (!ik.converged)
-    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, P.options().ik,
-                                        ws.J);
+  IkResult ik = detail::solve_ik_with_jacobian(ws.solver, target, seed, ik_opt, ws.J);
+  if (!(ik.residual <= P.options().ik.tolerance))
+    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, ik_opt, ws.J);
+  ik.converged = ik.residual <= P.options().ik.tolerance;
   if (!ik.converged)
     throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment) + ", t=" + num(t) +
                         " s): residual " + num(ik.residual),
@@ -500,6 +507,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
           if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
               std::abs(tv - bk.t[2]) < eps_t)
             break;
+          ws.have_q = false;  // direct mode: each refinement starts from the nearest grid node
           const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
           update_max(tv, st.s, pc.segment);
           const double* v[3] = {ws.tau.data(), ws.qd.data(), ws.qdd.data()};

@@ -60,3 +60,27 @@ def test_weld_seam_plan_keeps_the_minimum_transition():
     assert r.best.t_b >= t_b_min - 1e-12
     # Shorter transitions would lower J here, so the bound is active.
     assert r.best.t_b == pytest.approx(t_b_min, rel=1e-2)
+
+
+@pytest.mark.parametrize(
+    "x",
+    [
+        (9.215037765922606, 7.304703230536784, 0.16864569057803766),
+        (9.215004066547785, 7.304728208722063, 0.7716787043208232),
+    ],
+)
+def test_direct_peak_refinement_stays_on_the_paths_branch(x):
+    """Regression: the peaks of a direct evaluation are refined at times far apart; each IK there
+    must start from the grid (the path's branch), not from the previous refinement's solution, which
+    once converged to another IK branch and reported qdd of joint 3 at 1.15 x its limit (the
+    structured evaluation and a dense direct sampling: 0.84)."""
+    p = tetraj.load(EXAMPLES / "paper.toml", ["path.corner_radius=0.04"])
+    fast = p.evaluate(*x, mode="structured", samples=2000)
+    ref = p.evaluate(*x, mode="direct", samples=2000)
+    for q in ("tau", "qd", "qdd"):
+        np.testing.assert_allclose(ref.max_abs[q], fast.max_abs[q], rtol=1e-6, atol=1e-9)
+    dense = p.sample(*x, dt=x[0] / 20000, mode="direct")
+    sampled = np.abs(np.asarray(dense.qdd)).max(axis=0)
+    # the dense grid reaches the located peaks to within its spacing, never above them
+    assert np.all(sampled <= ref.max_abs["qdd"] * (1 + 1e-9) + 1e-12)
+    assert np.all(sampled >= ref.max_abs["qdd"] * (1 - 1e-3))
