@@ -63,8 +63,10 @@ inline V splat(double x) {
   return v;
 }
 
-// V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them.
-template <class V, int G>
+// V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them. Cruise: the
+// piece has sdd = 0 at every sample, so a (the coefficient of sdd) is not interpolated (a sdd = 0;
+// the sums differ from the general formula only in rounding: FMAs pair the terms differently).
+template <class V, int G, bool Cruise>
 __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
                                                         const KernelPiece& pc, double* out, double* bmax,
                                                         double* bmin) {
@@ -116,12 +118,13 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
       for (int k = 0; k < g; ++k) {
         V v[5];
         for (int q = 0; q < 5; ++q) {
+          if (Cruise && q == 2) continue;
           const double* p = r0 + q * np + L * k;
           v[q] = (w0 * load<V>(p) + w1 * load<V>(p + W)) + (w2 * load<V>(p + 2 * W) + w3 * load<V>(p + 3 * W));
         }
         const V qd = v[0] * sd;
-        const V qdd = v[1] * sdsq + v[0] * sdd;
-        const V tau = v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
+        const V qdd = Cruise ? v[1] * sdsq : v[1] * sdsq + v[0] * sdd;
+        const V tau = Cruise ? v[3] * sdsq + v[4] + mu[k] * qd : v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
         acc[k] += wgt * (tau * tau);
         const V o[3] = {vabs(tau), vabs(qd), vabs(qdd)};
         for (int r = 0; r < 3; ++r) {
@@ -149,13 +152,17 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
 TETRAJ_CLONES
 double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
                    double* block_max, double* block_min) {
+  bool cruise = true;  // sdd == 0 exactly at every sample (the uniform-speed phase)
+  for (int j = 0; j < piece.count && cruise; ++j) cruise = piece.sdd[j] == 0.0;
   switch (np) {
     case 8:
-      return sweep_impl<v8, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return cruise ? sweep_impl<v8, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min)
+                    : sweep_impl<v8, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
     case 4:
-      return sweep_impl<v4, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return cruise ? sweep_impl<v4, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min)
+                    : sweep_impl<v4, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
     default:
-      return sweep_impl<v4, 0>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 0, false>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
   }
 }
 
