@@ -76,6 +76,14 @@ std::string cpu_model() {
   return "unknown";
 }
 
+// CPU time of the whole process (all threads) [s]: with wall time it tells whether the threads ran
+// at once, which a shared machine does not always allow.
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 long peak_rss_kb() {
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
@@ -113,11 +121,13 @@ struct Report {
 // are timed from the progress callback (called after the initial swarm and after every iteration).
 struct PlanTiming {
   double total = 0, grid = 0, swarm = 0, finish = 0;  // finish: best re-evaluation + verification
+  double cpu = 0;                                     // process CPU time of the whole plan
   PlanResult result;
 };
 
 PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
   PlanTiming t;
+  const double c0 = process_cpu_seconds();
   const auto t0 = Clock::now();
   const Problem P = example::paper_problem(po);
   t.grid = seconds_since(t0);
@@ -127,6 +137,7 @@ PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
     return true;
   });
   t.total = seconds_since(t0);
+  t.cpu = process_cpu_seconds() - c0;
   t.swarm = std::chrono::duration<double>(last - t0).count() - t.grid;
   t.finish = t.total - t.grid - t.swarm;
   return t;
@@ -261,13 +272,13 @@ int main(int argc, char** argv) {
   const bool same = r1.x == r2.x && r1.fitness == r2.fitness;
   std::printf("\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
               o1.swarm_size, o1.iterations, r1.evaluations, samples);
-  std::printf("                      total      grid     swarm   best + verification (%dx, direct)\n",
+  std::printf("                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
               o1.verify_factor);
   for (int k = 0; k < 2; ++k) {
     const auto& v = k ? p2 : p1;
-    std::printf("  %d thread%s   %8.1f ms %7.1f ms %7.1f ms %7.1f ms\n", k + 1, k ? "s" : " ",
+    std::printf("  %d thread%s       %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", k + 1, k ? "s" : " ",
                 1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid), 1e3 * med(v, &PlanTiming::swarm),
-                1e3 * med(v, &PlanTiming::finish));
+                1e3 * med(v, &PlanTiming::finish), 1e3 * med(v, &PlanTiming::cpu));
   }
   const double speed_total = med(p1, &PlanTiming::total) / med(p2, &PlanTiming::total);
   const double speed_swarm = med(p1, &PlanTiming::swarm) / med(p2, &PlanTiming::swarm);
@@ -285,6 +296,8 @@ int main(int argc, char** argv) {
   rep.num("swarm_ms_2_threads", 1e3 * med(p2, &PlanTiming::swarm));
   rep.num("verification_ms_1_thread", 1e3 * med(p1, &PlanTiming::finish));
   rep.num("verification_ms_2_threads", 1e3 * med(p2, &PlanTiming::finish));
+  rep.num("optimize_cpu_ms_1_thread", 1e3 * med(p1, &PlanTiming::cpu));
+  rep.num("optimize_cpu_ms_2_threads", 1e3 * med(p2, &PlanTiming::cpu));
   rep.num("speedup_total", speed_total);
   rep.num("speedup_swarm", speed_swarm);
   rep.num("deterministic", same ? 1 : 0);

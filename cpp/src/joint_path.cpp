@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <thread>
+#include <atomic>
 
 #include "ik_detail.hpp"
 
@@ -184,84 +185,23 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
   diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
   diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
 
-  // Phase 1, in path order: IK at every node by continuation. The guess extrapolates the last two
-  // solutions (the secant, second-order accurate like the tangent; it does not need g'). The first
-  // node of a segment repeats the last one of the previous segment (same pose) and starts from it.
-  VectorX q_prev = q_seed, q_prev2 = q_seed;
-  double h_prev2 = 0.0;
-  bool first = true;
-  for (int k = 0; k < nseg; ++k) {
-    const int m = offsets_[static_cast<size_t>(k + 1)] - offsets_[static_cast<size_t>(k)] - 1;
-    for (int j = 0; j <= m; ++j) {
-      const size_t idx = static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j);
-      JointPathNode& node = nodes_[idx];
-      const double s = path.boundaries()[static_cast<size_t>(k)] + j * h_[static_cast<size_t>(k)];
-      const PathSample ps = path.eval_on(k, j == m ? path.boundaries()[static_cast<size_t>(k + 1)] : s);
-      samples[idx] = ps;
-      node.s = ps.s;
-      node.segment = k;
-      const double step = j == 0 ? 0.0 : h_[static_cast<size_t>(k)];
-      VectorX guess = q_prev;
-      if (!first && step > 0.0 && h_prev2 > 0.0) guess += (q_prev - q_prev2) * (step / h_prev2);
-      const Pose target{ps.orientation.R, ps.point.p};
-      IkResult ik = solve_ik(solver, target, first ? q_seed : guess, opt);
-      if (!ik.converged && !first) ik = solve_ik(solver, target, q_prev, opt);
-      if (!ik.converged) {
-        std::ostringstream o;
-        o.precision(8);
-        o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "): pose p=["
-          << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
-          << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << opt.tolerance
-          << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(first ? q_seed : q_prev)
-          << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
-        throw PathError(o.str(), ps.s, k);
-      }
-      if (!first && (ik.q - q_prev).cwiseAbs().maxCoeff() > 0.5) {
-        std::ostringstream o;
-        o.precision(8);
-        o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff()
-          << " rad between adjacent nodes at s=" << ps.s << " m (segment " << k << ", "
-          << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
-          << "]: the path passes through or near a singularity or a branch change; q before "
-          << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
-        throw PathError(o.str(), ps.s, k);
-      }
-      node.q = ik.q;
-      node.residual = ik.residual;
-      diag_.max_residual = std::max(diag_.max_residual, ik.residual);
-      diag_.max_iterations = std::max(diag_.max_iterations, ik.iterations);
-      for (int i = 0; i < n; ++i) {
-        const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
-        const double qi = node.q(i);
-        if (qi < lim.q_min || qi > lim.q_max) {
-          std::ostringstream o;
-          o.precision(8);
-          o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
-            << lim.q_max << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
-            << "), pose p=[" << ps.point.p.transpose() << "]";
-          throw PathError(o.str(), ps.s, k, i);
-        }
-        diag_.q_min(i) = std::min(diag_.q_min(i), qi);
-        diag_.q_max(i) = std::max(diag_.q_max(i), qi);
-      }
-      if (step > 0.0) {
-        q_prev2 = q_prev;
-        h_prev2 = step;
-      }
-      q_prev = node.q;
-      first = false;
-    }
-  }
-
-  // Phase 2, independent per node, shared out over threads in fixed blocks (the result does not
-  // depend on the thread count): g', g'' and sigma_min, then the structured coefficients by three
-  // RNEA calls.
+  // Phase 2, independent per node: g', g'' and sigma_min, then the structured coefficients by three
+  // RNEA calls. Worker threads take nodes in order (an atomic counter) as soon as phase 1 has solved
+  // them, and the caller joins in when phase 1 is done; each node's result depends on nothing else,
+  // so the grid does not depend on the thread count.
   const size_t N = nodes_.size();
   const int threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()),
                                                 static_cast<int>(N / 64 + 1)));
-  auto derive = [&](RobotSolver& sv, size_t begin, size_t end) {
+  std::atomic<size_t> solved{0}, next{0};
+  std::atomic<bool> stop{false};
+  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
+  auto consume = [&](RobotSolver& sv) {
     const VectorX zero = VectorX::Zero(n);
-    for (size_t idx = begin; idx < end; ++idx) {
+    for (size_t idx = next.fetch_add(1); idx < N; idx = next.fetch_add(1)) {
+      while (solved.load(std::memory_order_acquire) <= idx) {
+        if (stop.load(std::memory_order_relaxed)) return;
+        std::this_thread::yield();
+      }
       JointPathNode& node = nodes_[idx];
       const JointDerivatives d = joint_derivatives(sv, node.q, samples[idx]);
       node.dq = d.dq;
@@ -273,25 +213,106 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
       node.b = sv.rnea(node.q, node.dq, node.ddq) - node.c;
     }
   };
-  if (threads == 1) {
-    derive(solver, 0, N);
-  } else {
-    std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
-    std::vector<std::thread> pool;
-    auto block = [&](int t) {
-      try {
-        RobotSolver sv(robot);
-        derive(sv, N * static_cast<size_t>(t) / threads, N * static_cast<size_t>(t + 1) / threads);
-      } catch (...) {
-        errors[static_cast<size_t>(t)] = std::current_exception();
-      }
-    };
-    for (int t = 1; t < threads; ++t) pool.emplace_back(block, t);
-    block(0);
+  std::vector<std::thread> pool;
+  auto finish_workers = [&] {
+    stop.store(true);
     for (std::thread& th : pool) th.join();
-    for (std::exception_ptr& e : errors)
-      if (e) std::rethrow_exception(e);
+  };
+  try {
+    for (int t = 1; t < threads; ++t)
+      pool.emplace_back([&, t] {
+        try {
+          RobotSolver sv(robot);
+          consume(sv);
+        } catch (...) {
+          errors[static_cast<size_t>(t)] = std::current_exception();
+        }
+      });
+  } catch (...) {
+    finish_workers();
+    throw;
   }
+
+  // Phase 1, in path order: IK at every node by continuation. The guess extrapolates the last two
+  // solutions (the secant, second-order accurate like the tangent; it does not need g'). The first
+  // node of a segment repeats the last one of the previous segment (same pose) and starts from it.
+  VectorX q_prev = q_seed, q_prev2 = q_seed;
+  double h_prev2 = 0.0;
+  bool first = true;
+  try {
+    for (int k = 0; k < nseg; ++k) {
+      const int m = offsets_[static_cast<size_t>(k + 1)] - offsets_[static_cast<size_t>(k)] - 1;
+      for (int j = 0; j <= m; ++j) {
+        const size_t idx = static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j);
+        JointPathNode& node = nodes_[idx];
+        const double s = path.boundaries()[static_cast<size_t>(k)] + j * h_[static_cast<size_t>(k)];
+        const PathSample ps = path.eval_on(k, j == m ? path.boundaries()[static_cast<size_t>(k + 1)] : s);
+        samples[idx] = ps;
+        node.s = ps.s;
+        node.segment = k;
+        const double step = j == 0 ? 0.0 : h_[static_cast<size_t>(k)];
+        VectorX guess = q_prev;
+        if (!first && step > 0.0 && h_prev2 > 0.0) guess += (q_prev - q_prev2) * (step / h_prev2);
+        const Pose target{ps.orientation.R, ps.point.p};
+        IkResult ik = solve_ik(solver, target, first ? q_seed : guess, opt);
+        if (!ik.converged && !first) ik = solve_ik(solver, target, q_prev, opt);
+        if (!ik.converged) {
+          std::ostringstream o;
+          o.precision(8);
+          o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "): pose p=["
+            << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
+            << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << opt.tolerance
+            << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(first ? q_seed : q_prev)
+            << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
+          throw PathError(o.str(), ps.s, k);
+        }
+        if (!first && (ik.q - q_prev).cwiseAbs().maxCoeff() > 0.5) {
+          std::ostringstream o;
+          o.precision(8);
+          o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff()
+            << " rad between adjacent nodes at s=" << ps.s << " m (segment " << k << ", "
+            << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
+            << "]: the path passes through or near a singularity or a branch change; q before "
+            << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
+          throw PathError(o.str(), ps.s, k);
+        }
+        node.q = ik.q;
+        node.residual = ik.residual;
+        diag_.max_residual = std::max(diag_.max_residual, ik.residual);
+        diag_.max_iterations = std::max(diag_.max_iterations, ik.iterations);
+        for (int i = 0; i < n; ++i) {
+          const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
+          const double qi = node.q(i);
+          if (qi < lim.q_min || qi > lim.q_max) {
+            std::ostringstream o;
+            o.precision(8);
+            o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
+              << lim.q_max << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
+              << "), pose p=[" << ps.point.p.transpose() << "]";
+            throw PathError(o.str(), ps.s, k, i);
+          }
+          diag_.q_min(i) = std::min(diag_.q_min(i), qi);
+          diag_.q_max(i) = std::max(diag_.q_max(i), qi);
+        }
+        if (step > 0.0) {
+          q_prev2 = q_prev;
+          h_prev2 = step;
+        }
+        q_prev = node.q;
+        first = false;
+        solved.store(idx + 1, std::memory_order_release);  // node idx is ready for phase 2
+      }
+    }
+  } catch (...) {
+    finish_workers();
+    throw;
+  }
+
+  // Phase 2 (the rest of it): the caller joins the workers on the remaining nodes.
+  consume(solver);
+  for (std::thread& th : pool) th.join();
+  for (std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
   // Diagnostics and the first singular node, in path order.
   for (size_t idx = 0; idx < N; ++idx) {
     const JointPathNode& node = nodes_[idx];
