@@ -1,10 +1,12 @@
 /// @file sweep_kernel.cpp
 /// The structured evaluation's inner loop (see sweep_kernel.hpp). On x86-64 with GCC or Clang it is
-/// compiled three times (baseline x86-64, AVX2 + FMA, AVX-512) and the loader picks the best one the
-/// CPU supports (function multi-versioning through an ifunc). The default build stays portable: no
-/// -march flag anywhere, and only this file, which includes no Eigen or KDL header, has clones.
-/// Results are bit-identical for any thread count on one machine; two machines that run different
-/// clones may differ in the last bits (FMA rounding).
+/// compiled three times (baseline x86-64 with SSE2 vectors of 2 doubles, x86-64-v3 = AVX2 + FMA with
+/// vectors of 4, x86-64-v4 = AVX-512 with vectors of 8), each with the vector width its instruction set
+/// has natively (a wider GCC vector type on a narrower ISA is lowered piece by piece and runs ~12x
+/// slower), and the best one the CPU supports is picked once at run time. The default build stays
+/// portable: no -march flag anywhere, and only this file, which includes no Eigen or KDL header, is
+/// compiled for other instruction sets. Results are bit-identical for any thread count on one machine;
+/// two machines that run different versions may differ in the last bits (FMA rounding).
 #include "sweep_kernel.hpp"
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
@@ -15,13 +17,14 @@
 #include <cstring>
 #include <limits>
 
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(TETRAJ_NO_MULTIVERSIONING) && \
-    !defined(__SANITIZE_ADDRESS__)
-#define TETRAJ_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(TETRAJ_NO_MULTIVERSIONING)
 #define TETRAJ_HAVE_CLONES 1
+#define TETRAJ_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
+#define TETRAJ_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
+#define TETRAJ_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
 #else
-#define TETRAJ_CLONES
 #define TETRAJ_HAVE_CLONES 0
+#define TETRAJ_CLONES
 #endif
 
 namespace tetraj::detail {
@@ -31,33 +34,34 @@ constexpr int kMaxNp = 32;
 
 // Vectors of 4 or 8 doubles: GCC/Clang vector extensions, lowered to whatever the clone's
 // instruction set has (an 8-vector is one AVX-512 register, two AVX registers or four SSE2 ones).
+typedef double v2 __attribute__((vector_size(16)));
 typedef double v4 __attribute__((vector_size(32)));
 typedef double v8 __attribute__((vector_size(64)));
 
 template <class V>
-inline V load(const double* p) {
+__attribute__((always_inline)) inline V load(const double* p) {
   V x;
   std::memcpy(&x, p, sizeof x);
   return x;
 }
 template <class V>
-inline void store(double* p, V x) {
+__attribute__((always_inline)) inline void store(double* p, V x) {
   std::memcpy(p, &x, sizeof x);
 }
 template <class V>
-inline V vabs(V x) {
+__attribute__((always_inline)) inline V vabs(V x) {
   return x < 0 ? -x : x;  // -0.0 stays -0.0: compares equal to 0, harmless for maxima
 }
 template <class V>
-inline V vmax(V a, V b) {
+__attribute__((always_inline)) inline V vmax(V a, V b) {
   return a > b ? a : b;  // maxpd semantics: a NaN in `a` is ignored, as `if (a > max)` would
 }
 template <class V>
-inline V vmin(V a, V b) {
+__attribute__((always_inline)) inline V vmin(V a, V b) {
   return a < b ? a : b;
 }
 template <class V>
-inline V splat(double x) {
+__attribute__((always_inline)) inline V splat(double x) {
   V v;
   for (unsigned k = 0; k < sizeof(V) / sizeof(double); ++k) v[k] = x;
   return v;
@@ -147,23 +151,81 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   return sum;
 }
 
-}  // namespace
+// np = L G values per quantity in vectors V of L doubles.
+template <class V, bool Cruise>
+__attribute__((always_inline)) inline double sweep_width(int np, const KernelSegment& segment, const double* mu,
+                                                         const KernelPiece& piece, double* abs_out, double* block_max,
+                                                         double* block_min) {
+  constexpr int L = sizeof(V) / sizeof(double);
+  switch (np / L) {
+    case 1:
+      return sweep_impl<V, 1, Cruise>(1, segment, mu, piece, abs_out, block_max, block_min);
+    case 2:
+      return sweep_impl<V, 2, Cruise>(2, segment, mu, piece, abs_out, block_max, block_min);
+    case 4:
+      return sweep_impl<V, 4, Cruise>(4, segment, mu, piece, abs_out, block_max, block_min);
+    default:
+      return sweep_impl<V, 0, Cruise>(std::min(np, kMaxNp) / L, segment, mu, piece, abs_out, block_max, block_min);
+  }
+}
 
-TETRAJ_CLONES
-double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
-                   double* block_max, double* block_min) {
+// Vw: the widest native vector (np a multiple of its width), Vn: one for np = 4.
+template <class Vw, class Vn>
+__attribute__((always_inline)) inline double sweep_isa(int np, const KernelSegment& segment, const double* mu,
+                                                       const KernelPiece& piece, double* abs_out, double* block_max,
+                                                       double* block_min) {
   bool cruise = true;  // sdd == 0 exactly at every sample (the uniform-speed phase)
   for (int j = 0; j < piece.count && cruise; ++j) cruise = piece.sdd[j] == 0.0;
-  switch (np) {
-    case 8:
-      return cruise ? sweep_impl<v8, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min)
-                    : sweep_impl<v8, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
-    case 4:
-      return cruise ? sweep_impl<v4, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min)
-                    : sweep_impl<v4, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
-    default:
-      return sweep_impl<v4, 0, false>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
-  }
+  if (np % (sizeof(Vw) / sizeof(double)) == 0)
+    return cruise ? sweep_width<Vw, true>(np, segment, mu, piece, abs_out, block_max, block_min)
+                  : sweep_width<Vw, false>(np, segment, mu, piece, abs_out, block_max, block_min);
+  return cruise ? sweep_width<Vn, true>(np, segment, mu, piece, abs_out, block_max, block_min)
+                : sweep_width<Vn, false>(np, segment, mu, piece, abs_out, block_max, block_min);
+}
+
+using SweepFn = double (*)(int, const KernelSegment&, const double*, const KernelPiece&, double*, double*, double*);
+
+double sweep_base(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
+                  double* block_max, double* block_min) {
+  return sweep_isa<v2, v2>(np, segment, mu, piece, abs_out, block_max, block_min);
+}
+#if TETRAJ_HAVE_CLONES
+TETRAJ_TARGET_V3 double sweep_v3(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
+                                 double* abs_out, double* block_max, double* block_min) {
+  return sweep_isa<v4, v4>(np, segment, mu, piece, abs_out, block_max, block_min);
+}
+TETRAJ_TARGET_V4 double sweep_v4(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
+                                 double* abs_out, double* block_max, double* block_min) {
+  return sweep_isa<v8, v4>(np, segment, mu, piece, abs_out, block_max, block_min);
+}
+#endif
+
+struct Selected {
+  SweepFn fn;
+  const char* name;
+};
+
+Selected select_sweep() {
+#if TETRAJ_HAVE_CLONES
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("x86-64-v4")) return {sweep_v4, "avx512 (x86-64-v4, 8 doubles per vector)"};
+  if (__builtin_cpu_supports("x86-64-v3")) return {sweep_v3, "avx2+fma (x86-64-v3, 4 doubles per vector)"};
+  return {sweep_base, "baseline (x86-64 SSE2, 2 doubles per vector)"};
+#else
+  return {sweep_base, "baseline (no per-ISA versions)"};
+#endif
+}
+
+const Selected& selected() {
+  static const Selected s = select_sweep();  // thread-safe, once
+  return s;
+}
+
+}  // namespace
+
+double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
+                   double* block_max, double* block_min) {
+  return selected().fn(np, segment, mu, piece, abs_out, block_max, block_min);
 }
 
 TETRAJ_CLONES
@@ -183,15 +245,6 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
   }
 }
 
-const char* sweep_kernel_isa() {
-#if TETRAJ_HAVE_CLONES
-  __builtin_cpu_init();
-  if (__builtin_cpu_supports("x86-64-v4")) return "avx512 (x86-64-v4)";
-  if (__builtin_cpu_supports("x86-64-v3")) return "avx2+fma (x86-64-v3)";
-  return "baseline (x86-64)";
-#else
-  return "baseline (no multi-versioning)";
-#endif
-}
+const char* sweep_kernel_isa() { return selected().name; }
 
 }  // namespace tetraj::detail
