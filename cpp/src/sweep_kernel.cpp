@@ -12,6 +12,7 @@
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
@@ -216,9 +217,29 @@ Selected select_sweep() {
 #endif
 }
 
-const Selected& selected() {
+const Selected& automatic() {
   static const Selected s = select_sweep();  // thread-safe, once
   return s;
+}
+
+std::atomic<int> g_forced{-1};  // set_sweep_version(): tests only
+
+Selected version(int v) {
+  switch (v) {
+#if TETRAJ_HAVE_CLONES
+    case 2:
+      return {sweep_v4, "avx512 (x86-64-v4, 8 doubles per vector)"};
+    case 1:
+      return {sweep_v3, "avx2+fma (x86-64-v3, 4 doubles per vector)"};
+#endif
+    default:
+      return {sweep_base, "baseline (x86-64 SSE2, 2 doubles per vector)"};
+  }
+}
+
+Selected selected() {
+  const int v = g_forced.load(std::memory_order_relaxed);
+  return v < 0 ? automatic() : version(v);
 }
 
 }  // namespace
@@ -246,5 +267,17 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
 }
 
 const char* sweep_kernel_isa() { return selected().name; }
+
+bool sweep_version_supported(int v) {
+  if (v == 0) return true;
+#if TETRAJ_HAVE_CLONES
+  __builtin_cpu_init();
+  if (v == 1) return __builtin_cpu_supports("x86-64-v3");
+  if (v == 2) return __builtin_cpu_supports("x86-64-v4");
+#endif
+  return false;
+}
+
+void set_sweep_version(int v) { g_forced.store(sweep_version_supported(v) ? v : -1); }
 
 }  // namespace tetraj::detail

@@ -46,4 +46,9 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();
 
+/// Tests only: the versions of sweep_piece() (0: baseline SSE2, 1: AVX2 + FMA, 2: AVX-512), whether
+/// this CPU can run one, and forcing one for the whole process (-1 or an unsupported one: automatic).
+bool sweep_version_supported(int version);
+void set_sweep_version(int version);
+
 }  // namespace tetraj::detail

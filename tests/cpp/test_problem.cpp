@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tetraj/problem.hpp"
+#include "../../cpp/src/sweep_kernel.hpp"
 
 namespace {
 
@@ -175,3 +176,27 @@ TEST(PaperProblem, BadArgumentsThrow) {
 }
 
 }  // namespace
+
+// The sweep kernel exists in one version per instruction set (SSE2, AVX2, AVX-512); every version
+// this CPU can run gives the same evaluation as the direct (IK + RNEA) reference, and the versions
+// agree with each other to round-off (FMA pairing differs between them).
+TEST(SweepKernel, EveryInstructionSetVersionAgrees) {
+  const Problem P = tetraj::example::paper_problem();
+  const Evaluation ref = P.evaluate(10.498, 8.394, 0.568, Mode::direct);
+  std::vector<Evaluation> got;
+  for (int v = 0; v <= 2; ++v) {
+    if (!tetraj::detail::sweep_version_supported(v)) continue;
+    tetraj::detail::set_sweep_version(v);
+    got.push_back(P.evaluate(10.498, 8.394, 0.568, Mode::structured));
+    SCOPED_TRACE(tetraj::detail::sweep_kernel_isa());
+    EXPECT_NEAR(got.back().J_e, ref.J_e, 1e-8 * ref.J_e);
+    for (int r = 0; r < 3; ++r)
+      for (int i = 0; i < 6; ++i) EXPECT_NEAR(got.back().max_abs(r, i), ref.max_abs(r, i), 1e-6 * P.limits()(r * 6 + i));
+  }
+  tetraj::detail::set_sweep_version(-1);
+  ASSERT_GE(got.size(), 1u);
+  for (const Evaluation& e : got) {
+    EXPECT_NEAR(e.J_e, got[0].J_e, 1e-12 * got[0].J_e);
+    EXPECT_LE((e.max_abs - got[0].max_abs).cwiseAbs().maxCoeff(), 1e-12 * got[0].max_abs.maxCoeff());
+  }
+}
