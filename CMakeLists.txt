@@ -28,6 +28,11 @@ option(TETRAJ_BUILD_TESTS "Build the C++ tests (needs libgtest-dev)" ${_tetraj_d
 option(TETRAJ_BUILD_BENCH "Build the benchmark executable" ${_tetraj_default_dev})
 option(TETRAJ_PYTHON_INPLACE "Write the extension into python/tetraj (for development)" OFF)
 
+# Sanitizers for the C++ tests and the core (e.g. -DTETRAJ_SANITIZE=address,undefined). Every finding is
+# fatal (-fno-sanitize-recover=all). Meant for a plain build without the Python extension: an
+# instrumented extension would need the sanitizer runtime preloaded into the interpreter.
+set(TETRAJ_SANITIZE "" CACHE STRING "Comma-separated -fsanitize= list for the core and the C++ tests (e.g. address,undefined)")
+
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -58,6 +63,17 @@ if(NOT TARGET tetraj::kdl)
 endif()
 
 find_package(Threads REQUIRED)
+
+if(TETRAJ_SANITIZE)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+    message(FATAL_ERROR "TETRAJ_SANITIZE needs GCC or Clang (got ${CMAKE_CXX_COMPILER_ID})")
+  endif()
+  if(TETRAJ_BUILD_PYTHON)
+    message(FATAL_ERROR "TETRAJ_SANITIZE is for the C++ tests: configure with -DTETRAJ_BUILD_PYTHON=OFF")
+  endif()
+  add_compile_options(-fsanitize=${TETRAJ_SANITIZE} -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${TETRAJ_SANITIZE})
+endif()
 
 # ---- core library ----
 add_library(tetraj_core STATIC
@@ -99,6 +115,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_path.cpp
     cpp/bindings/bind_problem.cpp
     cpp/bindings/bind_pso.cpp
+    cpp/bindings/bind_arrays.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)
   if(TETRAJ_PYTHON_INPLACE)
@@ -124,8 +141,11 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_profile.cpp
     tests/cpp/test_problem.cpp
     tests/cpp/test_pso.cpp
-    tests/cpp/test_alloc.cpp
   )
+  # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
+  if(NOT TETRAJ_SANITIZE)
+    target_sources(tetraj_tests PRIVATE tests/cpp/test_alloc.cpp)
+  endif()
   target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   include(GoogleTest)

@@ -15,13 +15,20 @@ void bind_path(py::module_& m) {
       .def("eval", &Segment::eval, py::arg("u"))
       .def("kind", &Segment::kind);
   py::class_<LineSegment, Segment, std::shared_ptr<LineSegment>>(m, "LineSegment", "Straight line (eq. 13).")
-      .def(py::init<const Vector3&, const Vector3&>(), py::arg("start"), py::arg("end"))
+      .def(py::init([](const py::object& a, const py::object& b) {
+             return std::make_shared<LineSegment>(vec3_arg(a, "LineSegment: start"), vec3_arg(b, "LineSegment: end"));
+           }),
+           py::arg("start"), py::arg("end"), "start, end (3,) [m].")
       .def_property_readonly("start", &LineSegment::start)
       .def_property_readonly("end", &LineSegment::end);
   py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(m, "ArcSegment",
                                                                "Circular arc (eq. 14) about the unit normal, angle > 0.")
-      .def(py::init<const Vector3&, const Vector3&, const Vector3&, double>(), py::arg("centre"), py::arg("start"),
-           py::arg("normal"), py::arg("angle"))
+      .def(py::init([](const py::object& c, const py::object& s, const py::object& n, double angle) {
+             return std::make_shared<ArcSegment>(vec3_arg(c, "ArcSegment: centre"), vec3_arg(s, "ArcSegment: start"),
+                                                 vec3_arg(n, "ArcSegment: normal"), angle);
+           }),
+           py::arg("centre"), py::arg("start"), py::arg("normal"), py::arg("angle"),
+           "centre, start (3,) [m], normal (3,), angle [rad].")
       .def_property_readonly("centre", &ArcSegment::centre)
       .def_property_readonly("radius", &ArcSegment::radius)
       .def_property_readonly("angle", &ArcSegment::angle)
@@ -30,7 +37,10 @@ void bind_path(py::module_& m) {
   py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation", "Tool orientation law along the path.")
       .def("kind", &Orientation::kind);
   py::class_<ConstantOrientation, Orientation, std::shared_ptr<ConstantOrientation>>(m, "ConstantOrientation")
-      .def(py::init<const Matrix3&>(), py::arg("R"))
+      .def(py::init([](const py::object& R) {
+             return std::make_shared<ConstantOrientation>(mat3_arg(R, "ConstantOrientation: R"));
+           }),
+           py::arg("R"), "R (3,3), a rotation matrix.")
       .def_property_readonly("R", &ConstantOrientation::rotation);
 
   py::class_<PathSample>(m, "PathSample", "Position, orientation and their s-derivatives at s on a segment.")
@@ -49,11 +59,8 @@ void bind_path(py::module_& m) {
            }),
            py::arg("segments"), py::arg("orientation"))
       .def_static("rounded_polygon",
-                  [](const RowMatrixX& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
-                    if (corners.cols() != 3)
-                      throw std::invalid_argument("rounded_polygon: corners expected shape (k, 3), got (" +
-                                                  std::to_string(corners.rows()) + ", " +
-                                                  std::to_string(corners.cols()) + ")");
+                  [](const py::object& corners_arg, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+                    const RowMatrixX corners = rows_arg(corners_arg, "rounded_polygon: corners", 3);
                     std::vector<Vector3> c;
                     for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
                     return Path::rounded_polygon(c, radius, closed, std::move(ori));
@@ -92,7 +99,8 @@ void bind_path(py::module_& m) {
       .def("at_phase", &Profile::at_phase, py::arg("phase"), py::arg("t"))
       .def("phase_index", &Profile::phase_index, py::arg("t"))
       .def("time_at", &Profile::time_at, py::arg("s"))
-      .def("evaluate", &Profile::evaluate, py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
+      .def("evaluate", [](const Profile& p, const py::object& t) { return p.evaluate(vecx_arg(t, "Profile.evaluate: t")); },
+           py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
 }
 
 }  // namespace tetraj::python

@@ -33,11 +33,15 @@ void bind_problem(py::module_& m) {
       .def_readonly("residual", &IkResult::residual)
       .def_readonly("iterations", &IkResult::iterations)
       .def_readonly("converged", &IkResult::converged);
-  m.def("solve_ik", &solve_ik, py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg("options") = IkOptions{},
+  m.def("solve_ik",
+        [](RobotSolver& solver, const Pose& target, const py::object& seed, const IkOptions& options) {
+          return solve_ik(solver, target, vecx_arg(seed, "solve_ik: seed"), options);
+        },
+        py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg("options") = IkOptions{},
         "Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).");
   m.def("joint_derivatives",
-        [](RobotSolver& solver, const VectorX& q, const PathSample& sample) {
-          const JointDerivatives d = joint_derivatives(solver, q, sample);
+        [](RobotSolver& solver, const py::object& q, const PathSample& sample) {
+          const JointDerivatives d = joint_derivatives(solver, vecx_arg(q, "joint_derivatives: q"), sample);
           return py::make_tuple(d.dq, d.ddq, d.sigma_min);
         },
         py::arg("solver"), py::arg("q"), py::arg("sample"),
@@ -135,7 +139,10 @@ void bind_problem(py::module_& m) {
       .def_readonly("tool_speed", &Trajectory::tool_speed);
 
   py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem", "Robot + path + options; the joint path is solved once.")
-      .def(py::init<const RobotModel&, const Path&, const VectorX&, const ProblemOptions&>(), py::arg("robot"),
+      .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed, const ProblemOptions& o) {
+             return std::make_shared<Problem>(robot, path, vecx_arg(q_seed, "Problem: q_seed"), o);
+           }),
+           py::arg("robot"),
            py::arg("path"), py::arg("q_seed"), py::arg("options") = ProblemOptions{},
            "Raises PathError when the path cannot be followed from the seed's branch.")
       .def_property_readonly("robot", &Problem::robot)
@@ -169,7 +176,11 @@ void bind_problem(py::module_& m) {
            },
            py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured", py::arg("samples") = 0,
            "Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).")
-      .def_static("penalty", &Problem::penalty, py::arg("h"), py::arg("W"), py::arg("sigma"));
+      .def_static("penalty",
+                  [](const py::object& h, const py::object& W, double sigma) {
+                    return Problem::penalty(vecx_arg(h, "penalty: h"), vecx_arg(W, "penalty: W"), sigma);
+                  },
+                  py::arg("h"), py::arg("W"), py::arg("sigma"), "h, W (3n,); sigma >= 0.");
 }
 
 }  // namespace tetraj::python

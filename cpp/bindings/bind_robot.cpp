@@ -13,8 +13,12 @@ void bind_robot(py::module_& m) {
       .def_readwrite("theta_offset", &DhRow::theta_offset, "added to q_i [rad]");
 
   py::class_<LinkInertia>(m, "LinkInertia", "Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].")
-      .def(py::init([](double mass, const Vector3& com, const Matrix3& I) { return LinkInertia{mass, com, I}; }),
-           py::arg("mass") = 0.0, py::arg("com") = Vector3::Zero(), py::arg("inertia") = Matrix3::Zero())
+      .def(py::init([](double mass, const py::object& com, const py::object& I) {
+             return LinkInertia{mass, com.is_none() ? Vector3::Zero() : Vector3(vec3_arg(com, "LinkInertia: com")),
+                                I.is_none() ? Matrix3::Zero() : Matrix3(mat3_arg(I, "LinkInertia: inertia"))};
+           }),
+           py::arg("mass") = 0.0, py::arg("com") = py::none(), py::arg("inertia") = py::none(),
+           "mass [kg], com (3,) [m] (default 0), inertia (3,3) [kg m^2] about the com (default 0).")
       .def_readwrite("mass", &LinkInertia::mass)
       .def_readwrite("com", &LinkInertia::com)
       .def_readwrite("inertia", &LinkInertia::inertia);
@@ -37,11 +41,12 @@ void bind_robot(py::module_& m) {
   py::class_<RobotSpec>(m, "RobotSpec", "Everything that defines a robot (plain values; validated by RobotModel).")
       .def(py::init<>())
       .def(py::init([](std::string name, std::vector<DhRow> dh, std::vector<LinkInertia> links,
-                       std::vector<JointLimits> joints, const Vector3& g, const Pose& tool) {
-             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints), g, tool};
+                       std::vector<JointLimits> joints, const py::object& g, const Pose& tool) {
+             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints),
+                              g.is_none() ? Vector3(0, 0, -9.81) : Vector3(vec3_arg(g, "RobotSpec: gravity")), tool};
            }),
            py::arg("name") = "robot", py::arg("dh") = std::vector<DhRow>{}, py::arg("links") = std::vector<LinkInertia>{},
-           py::arg("joints") = std::vector<JointLimits>{}, py::arg("gravity") = Vector3(0, 0, -9.81),
+           py::arg("joints") = std::vector<JointLimits>{}, py::arg("gravity") = py::none(),
            py::arg("tool") = Pose{})
       .def_readwrite("name", &RobotSpec::name)
       .def_readwrite("dh", &RobotSpec::dh)
@@ -62,16 +67,32 @@ void bind_robot(py::module_& m) {
   py::class_<RobotSolver>(m, "RobotSolver", "Kinematics and dynamics (KDL); one per thread.")
       .def(py::init<const RobotModel&>(), py::arg("model"))
       .def_property_readonly("dof", &RobotSolver::dof)
-      .def("fk", &RobotSolver::fk, py::arg("q"), "Tool pose in the base frame; q (n,) [rad].")
-      .def("link_pose", &RobotSolver::link_pose, py::arg("q"), py::arg("i"), "Pose of link frame i (0 = base).")
-      .def("jacobian", &RobotSolver::jacobian, py::arg("q"), "Geometric Jacobian (6,n) [v; w], base frame, tool point.")
-      .def("jdot_qdot", &RobotSolver::jdot_qdot, py::arg("q"), py::arg("qd"), "Jdot(q, qd) qd, (6,).")
-      .def("rnea", py::overload_cast<const VectorX&, const VectorX&, const VectorX&>(&RobotSolver::rnea), py::arg("q"),
-           py::arg("qd"), py::arg("qdd"), "M qdd + C qd + G (no friction), (n,) [N m].")
-      .def("inverse_dynamics", &RobotSolver::inverse_dynamics, py::arg("q"), py::arg("qd"), py::arg("qdd"),
-           "Eq. (1): rnea + mu qd, (n,) [N m].")
-      .def("gravity_torque", &RobotSolver::gravity_torque, py::arg("q"), "G(q), the holding torque, (n,) [N m].")
-      .def("mass_matrix", &RobotSolver::mass_matrix, py::arg("q"), "M(q), (n,n) [kg m^2].");
+      .def("fk", [](RobotSolver& r, const py::object& q) { return r.fk(vecx_arg(q, "fk: q")); }, py::arg("q"),
+           "Tool pose in the base frame; q (n,) [rad].")
+      .def("link_pose", [](RobotSolver& r, const py::object& q, int i) { return r.link_pose(vecx_arg(q, "link_pose: q"), i); },
+           py::arg("q"), py::arg("i"), "Pose of link frame i (0 = base).")
+      .def("jacobian", [](RobotSolver& r, const py::object& q) { return r.jacobian(vecx_arg(q, "jacobian: q")); },
+           py::arg("q"), "Geometric Jacobian (6,n) [v; w], base frame, tool point.")
+      .def("jdot_qdot",
+           [](RobotSolver& r, const py::object& q, const py::object& qd) {
+             return r.jdot_qdot(vecx_arg(q, "jdot_qdot: q"), vecx_arg(qd, "jdot_qdot: qd"));
+           },
+           py::arg("q"), py::arg("qd"), "Jdot(q, qd) qd, (6,).")
+      .def("rnea",
+           [](RobotSolver& r, const py::object& q, const py::object& qd, const py::object& qdd) {
+             return r.rnea(vecx_arg(q, "rnea: q"), vecx_arg(qd, "rnea: qd"), vecx_arg(qdd, "rnea: qdd"));
+           },
+           py::arg("q"), py::arg("qd"), py::arg("qdd"), "M qdd + C qd + G (no friction), (n,) [N m].")
+      .def("inverse_dynamics",
+           [](RobotSolver& r, const py::object& q, const py::object& qd, const py::object& qdd) {
+             return r.inverse_dynamics(vecx_arg(q, "inverse_dynamics: q"), vecx_arg(qd, "inverse_dynamics: qd"),
+                                       vecx_arg(qdd, "inverse_dynamics: qdd"));
+           },
+           py::arg("q"), py::arg("qd"), py::arg("qdd"), "Eq. (1): rnea + mu qd, (n,) [N m].")
+      .def("gravity_torque", [](RobotSolver& r, const py::object& q) { return r.gravity_torque(vecx_arg(q, "gravity_torque: q")); },
+           py::arg("q"), "G(q), the holding torque, (n,) [N m].")
+      .def("mass_matrix", [](RobotSolver& r, const py::object& q) { return r.mass_matrix(vecx_arg(q, "mass_matrix: q")); },
+           py::arg("q"), "M(q), (n,n) [kg m^2].");
 }
 
 }  // namespace tetraj::python

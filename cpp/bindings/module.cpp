@@ -9,21 +9,41 @@ PYBIND11_MODULE(_core, m) {
             "modified D-H; trajectories are samples x joints.";
   m.attr("__version__") = TETRAJ_VERSION;
 
-  // tetraj::Error -> _core.Error (RuntimeError); tetraj::PathError -> _core.PathError(Error) carrying s,
-  // segment and joint. std::invalid_argument becomes ValueError (pybind11's default).
+  // One hierarchy (docs/errors.md):
+  //   Error(RuntimeError)              tetraj::Error: a well-formed request that cannot be carried out
+  //   InputError(Error, ValueError)    std::invalid_argument: bad input, named by field, value, expectation
+  //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment, .joint
+  // The Python package adds ConfigError(InputError) for configuration files. Catching ValueError still
+  // catches every bad input, catching Error every tetraj error.
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
-  static py::exception<PathError> path_error(m, "PathError", error.ptr());
+  auto subclass = [&m](const char* name, const char* doc) {
+    py::tuple bases = py::make_tuple(error, py::reinterpret_borrow<py::object>(PyExc_ValueError));
+    const std::string full = std::string("tetraj._core.") + name;
+    PyObject* type = PyErr_NewExceptionWithDoc(full.c_str(), doc, bases.ptr(), nullptr);
+    if (!type) throw py::error_already_set();
+    py::object cls = py::reinterpret_steal<py::object>(type);
+    m.attr(name) = cls;
+    return cls;
+  };
+  static py::object input_error =
+      subclass("InputError", "Bad input (a C++ std::invalid_argument): the message names the field, the value and "
+                             "what was expected.");
+  static py::object path_error =
+      subclass("PathError", "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
+                            "none) say where.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const PathError& e) {
-      py::object exc = py::reinterpret_borrow<py::object>(path_error.ptr())(e.what());
+      py::object exc = path_error(e.what());
       exc.attr("s") = e.s;
       exc.attr("segment") = e.segment;
       exc.attr("joint") = e.joint;
       PyErr_SetObject(path_error.ptr(), exc.ptr());
     } catch (const Error& e) {
       py::set_error(error, e.what());
+    } catch (const std::invalid_argument& e) {
+      PyErr_SetString(input_error.ptr(), e.what());
     }
   });
 
@@ -34,8 +54,11 @@ PYBIND11_MODULE(_core, m) {
         "Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).");
 
   py::class_<Pose>(m, "Pose", "Rigid transform: x_parent = R x_child + p.")
-      .def(py::init([](const Matrix3& R, const Vector3& p) { return Pose{R, p}; }),
-           py::arg("R") = Matrix3::Identity(), py::arg("p") = Vector3::Zero())
+      .def(py::init([](const py::object& R, const py::object& p) {
+             return Pose{R.is_none() ? Matrix3::Identity() : Matrix3(tetraj::python::mat3_arg(R, "Pose: R")),
+                         p.is_none() ? Vector3::Zero() : Vector3(tetraj::python::vec3_arg(p, "Pose: p"))};
+           }),
+           py::arg("R") = py::none(), py::arg("p") = py::none(), "R (3,3) (default identity), p (3,) [m] (default 0).")
       .def_readwrite("R", &Pose::R, "Rotation matrix (3,3).")
       .def_readwrite("p", &Pose::p, "Translation (3,) [m].")
       .def("matrix", [](const Pose& P) {

@@ -139,7 +139,13 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
     const Vector3& dout = dir[static_cast<size_t>(i % edges)];
     const double turn = std::atan2(din.cross(dout).norm(), din.dot(dout));
     Corner& ci = c[static_cast<size_t>(i)];
-    if (turn < 1e-9) continue;  // collinear: no corner to round
+    if (turn < 1e-9) {
+      // Three collinear corners: the middle one is no corner, most likely a typing mistake.
+      throw std::invalid_argument("rounded_polygon: corners[" + std::to_string(i) + "] " +
+                                  fmt(corners[static_cast<size_t>(i)]) + " is collinear with its neighbours corners[" +
+                                  std::to_string((i - 1 + k) % k) + "] and corners[" + std::to_string((i + 1) % k) +
+                                  "] (expected a turn of more than 1e-9 rad; remove the point)");
+    }
     if (turn > kPi - 1e-6)
       throw std::invalid_argument("rounded_polygon: the polygon reverses at corners[" + std::to_string(i) + "] " +
                                   fmt(corners[static_cast<size_t>(i)]) + " (expected a turn < pi)");

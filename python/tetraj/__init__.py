@@ -26,12 +26,17 @@ from .problem import Binding, Evaluation, Problem, Result, Trajectory, load
 
 __version__: str = _core.__version__
 
+# One hierarchy (docs/errors.md): TetrajError(RuntimeError) is the base of every tetraj error;
+# InputError(TetrajError, ValueError) is bad input (the core's std::invalid_argument), ConfigError
+# (InputError) a bad configuration, PathError(TetrajError, ValueError) a path the robot cannot follow.
 TetrajError = _core.Error
+InputError = _core.InputError
 PathError = _core.PathError
 
 __all__ = [
     "__version__",
     "TetrajError",
+    "InputError",
     "PathError",
     "ConfigError",
     "load",

@@ -15,7 +15,9 @@ over to it.
 from __future__ import annotations
 
 import copy
+import difflib
 import math
+import re
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path as _FsPath
@@ -48,8 +50,23 @@ __all__ = [
 ]
 
 
-class ConfigError(ValueError):
-    """An invalid configuration: the message names the dotted key, the value and the expectation."""
+class ConfigError(_core.InputError):
+    """An invalid configuration: the message names the dotted key, the value and the expectation.
+
+    A :class:`ValueError` and a ``tetraj.TetrajError`` (through ``tetraj._core.InputError``), like
+    every bad input tetraj reports (see docs/errors.md).
+    """
+
+
+def _unknown_key(dotted: str, name: str, known: Sequence[str], where: str, prefix: str) -> ConfigError:
+    """'KEY: unknown key (did you mean SECTION.NAME? known keys in [SECTION]: ...)'.
+
+    ``name`` is the unknown part of the dotted ``KEY``, ``prefix`` the dotted section it is in (with
+    its trailing dot); the suggestion is the closest valid key of that section, if any is close.
+    """
+    close = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
+    hint = f"did you mean {prefix}{close[0]}? " if close else ""
+    return ConfigError(f"{dotted}: unknown key ({hint}known keys in {where}: {', '.join(known)})")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -380,7 +397,9 @@ class _PerLinkInertia(_Field):
             if all(r is not None for r in rows):
                 m = np.array(rows)
                 if np.allclose(m, m.T, rtol=0, atol=1e-12):
-                    return [list(r) for r in rows]  # type: ignore[arg-type]
+                    eig = np.linalg.eigvalsh(m)
+                    if eig.min() >= -1e-12 * (1.0 + np.abs(eig).max()):
+                        return [list(r) for r in rows]  # type: ignore[arg-type]
         return None
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[list[list[float]]]:
@@ -405,7 +424,7 @@ class _PerLinkInertia(_Field):
         ):
             one = self._one(value)
             if one is None:
-                raise _fail(key, "a symmetric 3x3 matrix", value)
+                raise _fail(key, "a symmetric positive semi-definite 3x3 matrix", value)
             return [copy.deepcopy(one) for _ in range(n)]
         if not isinstance(value, (list, tuple)) or len(value) != n:
             raise _fail(key, self.describe(ctx), value)
@@ -413,7 +432,11 @@ class _PerLinkInertia(_Field):
         for i, item in enumerate(value):
             one = self._one(item)
             if one is None:
-                raise _fail(f"{key}[{i}]", "a symmetric 3x3 matrix or 3 non-negative principal moments", item)
+                raise _fail(
+                    f"{key}[{i}]",
+                    "a symmetric positive semi-definite 3x3 matrix or 3 non-negative principal moments",
+                    item,
+                )
             out.append(one)
         return out
 
@@ -472,8 +495,10 @@ class _Segments(_Field):
             fields = self.KINDS[kind]
             for name in item:
                 if name != "kind" and name not in fields:
+                    close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
+                    hint = f"did you mean {k}.{close[0]}? " if close else ""
                     raise ConfigError(
-                        f"{k}.{name}: unknown key for a {kind} segment (known: kind, {', '.join(fields)})"
+                        f"{k}.{name}: unknown key for a {kind} segment ({hint}known: kind, {', '.join(fields)})"
                     )
             seg: dict[str, Any] = {"kind": kind}
             for name, field in fields.items():
@@ -664,10 +689,9 @@ def load_toml(path: str | _FsPath) -> dict:
 def _check_unknown(data: Mapping, schema: Mapping, prefix: str) -> None:
     for name, value in data.items():
         dotted = f"{prefix}{name}"
-        if name not in schema:
+        if not isinstance(name, str) or name not in schema:
             where = f"[{prefix[:-1]}]" if prefix else "the top level"
-            known = ", ".join(schema)
-            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+            raise _unknown_key(dotted, str(name), list(schema), where, prefix)
         sub = schema[name]
         if isinstance(sub, Mapping):
             if not isinstance(value, Mapping):
@@ -788,10 +812,19 @@ def resolve(cfg: Mapping) -> dict:
 
     for section in ("cost", "pso", "output"):
         out[section] = _resolve_section(cfg.get(section, {}), SCHEMA[section], section + ".", ctx)
-    pso = out["pso"]
-    if not pso["alpha1"] < pso["alpha2"]:
-        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {pso['alpha1']}", pso["alpha2"])
+    _check_alphas(out["pso"])
     return out
+
+
+def _check_alphas(pso: Mapping) -> None:
+    """0 < alpha1 < alpha2 < 1 (the uniform section's share of t_f), as the core's PsoOptions requires."""
+    a1, a2 = pso["alpha1"], pso["alpha2"]
+    if not 0.0 < a1 < 1.0:
+        raise _fail("pso.alpha1", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a1)
+    if not 0.0 < a2 < 1.0:
+        raise _fail("pso.alpha2", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a2)
+    if not a1 < a2:
+        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {a1} (0 < alpha1 < alpha2 < 1)", a2)
 
 
 # ----------------------------------------------------------------------------------------------
@@ -805,9 +838,10 @@ def _schema_at(parts: Sequence[str]) -> Any:
         if not isinstance(node, Mapping) or part not in node:
             dotted = ".".join(parts)
             scope = ".".join(parts[:i])
-            known = ", ".join(node) if isinstance(node, Mapping) else ""
+            if not isinstance(node, Mapping):
+                raise ConfigError(f"{dotted}: unknown key ({scope} is a value, not a table)")
             where = f"[{scope}]" if scope else "the top level"
-            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+            raise _unknown_key(dotted, part, list(node), where, scope + "." if scope else "")
         node = node[part]
     return node
 
@@ -892,6 +926,19 @@ def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] =
 # ----------------------------------------------------------------------------------------------
 
 
+#: The core's RobotSpec field names -> the configuration's keys (per-link and per-joint lists).
+_ROBOT_FIELDS = re.compile(r"^RobotSpec\.(?:links|joints)\[(\d+)\]\.(\w+): ")
+
+
+def _config_message(section: str, message: str) -> str:
+    """A core message in configuration terms: 'RobotSpec.links[2].inertia: ...' -> 'robot.inertia[2]: ...'."""
+    if section == "robot":
+        m = _ROBOT_FIELDS.match(message)
+        if m and m.group(2) in SCHEMA["robot"]:
+            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end():]}"
+    return f"{section}: {message}"
+
+
 def _rethrow(section: str) -> Callable:
     """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError."""
 
@@ -901,8 +948,10 @@ def _rethrow(section: str) -> Callable:
                 return fn(*args, **kwargs)
             except ConfigError:
                 raise
+            except _core.PathError:
+                raise
             except ValueError as e:
-                raise ConfigError(f"{section}: {e}") from e
+                raise ConfigError(_config_message(section, str(e))) from e
 
         inner.__doc__ = fn.__doc__
         inner.__name__ = fn.__name__
@@ -1039,12 +1088,11 @@ def resolve_pso(pso: Mapping, overrides: Mapping[str, Any] | None = None) -> dic
     merged = dict(pso)
     for name, value in (overrides or {}).items():
         if name not in SCHEMA["pso"]:
-            raise ConfigError(f"pso.{name}: unknown key (known keys in [pso]: {', '.join(SCHEMA['pso'])})")
+            raise _unknown_key(f"pso.{name}", str(name), list(SCHEMA["pso"]), "[pso]", "pso.")
         if value is not None:
             merged[name] = value
     out = _resolve_section(merged, SCHEMA["pso"], "pso.", {})
-    if not out["alpha1"] < out["alpha2"]:
-        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {out['alpha1']}", out["alpha2"])
+    _check_alphas(out)
     return out
 
 

@@ -1,16 +1,64 @@
-"""Writing results: JSON documents and trajectory CSV files."""
+"""Writing results: JSON documents and trajectory CSV files.
+
+Every file is written atomically (:func:`atomic_write`): into a temporary file in the same directory,
+then renamed over the target, so an error or a Ctrl-C during the write leaves either the previous
+file or none, never a half-written one, and no temporary file behind.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
-from collections.abc import Mapping
+import os
+import tempfile
+from collections.abc import Iterator, Mapping
 from pathlib import Path
-from typing import Any
+from typing import IO, Any
 
 import numpy as np
 
-__all__ = ["to_jsonable", "write_json", "trajectory_columns", "write_trajectory_csv"]
+__all__ = ["atomic_write", "to_jsonable", "write_json", "trajectory_columns", "write_trajectory_csv"]
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
+    """Open a temporary file next to ``path``; on success it replaces ``path`` (``os.replace``).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The target file; its directory must exist.
+    mode : {"w", "wb"}
+        Text (UTF-8) or binary.
+
+    Yields
+    ------
+    file object
+        Write the whole content into it. If the ``with`` body raises (any exception, including
+        KeyboardInterrupt), the temporary file is removed and ``path`` is left untouched.
+    """
+    if mode not in ("w", "wb"):
+        raise ValueError(f"atomic_write: mode expected 'w' or 'wb', got {mode!r}")
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, mode, **({"encoding": "utf-8", "newline": ""} if mode == "w" else {})) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.chmod(tmp, 0o666 & ~_umask())  # mkstemp creates 0600; give the file the usual permissions
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
 
 
 def to_jsonable(value: Any) -> Any:
@@ -54,7 +102,8 @@ def write_json(result: Mapping, path: str | Path) -> Path:
     """
     path = Path(path)
     text = json.dumps(to_jsonable(result), indent=2, allow_nan=False)
-    path.write_text(text + "\n", encoding="utf-8")
+    with atomic_write(path) as f:
+        f.write(text + "\n")
     return path
 
 
@@ -103,12 +152,13 @@ def write_trajectory_csv(trajectory: Any, path: str | Path, dof: int | None = No
     blocks.append(np.asarray(trajectory.tool_position, dtype=float).reshape(k, 3))
     blocks.append(np.asarray(trajectory.tool_speed, dtype=float).reshape(k, 1))
     path = Path(path)
-    np.savetxt(
-        path,
-        np.hstack(blocks),
-        delimiter=",",
-        fmt="%.12g",
-        header=",".join(trajectory_columns(n)),
-        comments="",
-    )
+    with atomic_write(path) as f:
+        np.savetxt(
+            f,
+            np.hstack(blocks),
+            delimiter=",",
+            fmt="%.12g",
+            header=",".join(trajectory_columns(n)),
+            comments="",
+        )
     return path

@@ -28,8 +28,11 @@ def _new_figure(width: float, height: float) -> Figure:
 
 
 def _save(fig: Figure, path: str | Path) -> Path:
+    from .export import atomic_write  # a figure is replaced whole or not at all, like the data files
+
     path = Path(path)
-    fig.savefig(path, format="png")
+    with atomic_write(path, "wb") as f:
+        fig.savefig(f, format="png")
     return path
 
 

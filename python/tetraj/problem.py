@@ -58,6 +58,24 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _real(value: Any, name: str) -> float:
+    """A real scalar argument as float, or ``tetraj.InputError`` (a ValueError) naming it."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if not ok and isinstance(value, np.ndarray) and value.shape == () and value.dtype.kind in "iuf":
+        ok = True
+    if not ok:
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise _core.InputError(f"{name}: expected a real number, got {shown}")
+    return float(value)
+
+
+def _integer(value: Any, name: str) -> int:
+    """An integer argument, or ``tetraj.InputError`` naming it."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise _core.InputError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
 def _rows(matrix: Any, dtype: type = float) -> dict[str, np.ndarray]:
     m = np.asarray(matrix, dtype=dtype)
     return {name: m[i].copy() for i, name in enumerate(QUANTITIES)}
@@ -559,7 +577,13 @@ class Problem:
         ValueError
             For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason.
         """
-        ev = self._core.evaluate(float(t_f), float(t_u), float(t_a), mode=mode, samples=int(samples))
+        ev = self._core.evaluate(
+            _real(t_f, "evaluate: t_f"),
+            _real(t_u, "evaluate: t_u"),
+            _real(t_a, "evaluate: t_a"),
+            mode=mode,
+            samples=_integer(samples, "evaluate: samples"),
+        )
         return Evaluation.from_core(ev, self._limits)
 
     def verify(self, t_f: float, t_u: float, t_a: float, factor: int = 10) -> Evaluation:
@@ -587,12 +611,20 @@ class Problem:
         Trajectory
         """
         return Trajectory.from_core(
-            self._core.sample(float(t_f), float(t_u), float(t_a), float(dt), mode=mode)
+            self._core.sample(
+                _real(t_f, "sample: t_f"),
+                _real(t_u, "sample: t_u"),
+                _real(t_a, "sample: t_a"),
+                _real(dt, "sample: dt"),
+                mode=mode,
+            )
         )
 
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:
         """The path profile s(t) of the timing (``switching_times``, ``sdd_max``, ...)."""
-        return _core.Profile(float(t_f), float(t_u), float(t_a), self.path_length)
+        return _core.Profile(
+            _real(t_f, "profile: t_f"), _real(t_u, "profile: t_u"), _real(t_a, "profile: t_a"), self.path_length
+        )
 
     # ---- optimisation ----------------------------------------------------------------------
 

@@ -116,8 +116,9 @@ class Path {
   /// (the paper's Fig. 3). A closed path starts at the tangent point after corners[0] on the
   /// edge corners[0] -> corners[1] (the paper's P11) and ends there after the arc at corners[0].
   /// An open path runs from corners[0] to corners.back(), rounding the inner corners.
-  /// @throws std::invalid_argument if fewer than 2 (open) / 3 (closed) corners, repeated or
-  ///         collinear-reversing corners, radius <= 0, or an arc that does not fit on an edge.
+  /// @throws std::invalid_argument if fewer than 2 (open) / 3 (closed) corners, repeated corners,
+  ///         a corner collinear with its neighbours (no turn: remove it) or reversing the path,
+  ///         radius <= 0, or an arc that does not fit on an edge.
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                               std::shared_ptr<const Orientation> orientation);
 
