@@ -2,7 +2,8 @@
 # tetraj set-up and jobs, for a fresh Debian 12 / Ubuntu 22.04+ machine with python3, pip and git.
 #
 #   bash scripts/run.sh paper   install what is needed, then plan the paper's example (writes out/paper/)
-#   bash scripts/run.sh test    install what is needed, then run every test: C++ (ctest) and Python (pytest)
+#   bash scripts/run.sh test    install what is needed, then run every test: C++ (ctest), the C++ tests again
+#                               under AddressSanitizer + UndefinedBehaviorSanitizer, and Python (pytest)
 #   bash scripts/run.sh setup   only install
 #
 # What it installs: the Debian packages below when missing (apt-get, as root or through sudo), a virtual
@@ -55,6 +56,19 @@ install_package() {
   fi
 }
 
+# The C++ tests again, built with -fsanitize=address,undefined -fno-sanitize-recover=all in build/asan
+# (plain CMake, no Python extension): any finding stops the test with an error. Debian's KDL is not
+# instrumented, so errors inside KDL itself are only caught where they touch our memory.
+run_sanitized_cpp_tests() {
+  log "C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer (build/asan)"
+  cmake -S . -B build/asan -DTETRAJ_BUILD_PYTHON=OFF -DTETRAJ_BUILD_TESTS=ON -DTETRAJ_BUILD_BENCH=OFF \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTETRAJ_SANITIZE=address,undefined >/dev/null
+  cmake --build build/asan -j "$(nproc)"
+  ASAN_OPTIONS=halt_on_error=1:detect_leaks=1:detect_stack_use_after_return=1 \
+    UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+    ctest --test-dir build/asan --output-on-failure
+}
+
 job=${1:-}
 case "$job" in
   setup)
@@ -75,6 +89,7 @@ case "$job" in
     install_package test
     log "C++ tests (ctest)"
     ctest --test-dir build/pip --output-on-failure
+    run_sanitized_cpp_tests
     log "Python tests (pytest)"
     python -m pytest tests/python -q
     ;;

@@ -76,13 +76,26 @@ def _binding_line(ev: Evaluation) -> str:
     return f"{b.label}: {_ratio(b.ratio)} of its limit ({_where(b)})"
 
 
-def _infeasible_line(what: str, ev: Evaluation) -> str:
+def _infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> str:
+    """One line: the x, the worst violated constraint (value, limit, ratio, excess), where, and a hint
+    when the best t_f sits at the box's upper bound pso.t_max."""
     bad = ev.violations()
     worst = bad[0] if bad else ev.binding
     more = f"; {len(bad) - 1} more constraint(s) violated" if len(bad) > 1 else ""
+    unit = UNITS[worst.quantity]
+    value = float(ev.max_abs[worst.quantity][worst.joint])
+    limit = float(ev.limits[worst.quantity][worst.joint])
+    excess = f", {100.0 * (worst.ratio - 1.0):.4g} % over" if worst.ratio > 1.0 else ""
+    hint = ""
+    if t_max is not None and ev.t_f >= t_max * (1.0 - 1e-9):
+        hint = (
+            f"; t_f is at its upper bound pso.t_max = {t_max:g} s: no timing up to pso.t_max meets the "
+            "limits (raise pso.t_max)"
+        )
     return (
-        f"INFEASIBLE: {what}: worst constraint {worst.label} reaches {_ratio(worst.ratio)} x its limit "
-        f"({_where(worst)}){more}"
+        f"INFEASIBLE: {what}, x = [{ev.t_f:.6g}, {ev.t_u:.6g}, {ev.t_a:.6g}] s: worst constraint "
+        f"{worst.label} reaches {value:.6g} {unit} = {_ratio(worst.ratio)} x its limit {limit:.6g} {unit}"
+        f"{excess} ({_where(worst)}){more}{hint}"
     )
 
 
@@ -224,10 +237,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
     loud: list[str] = []
     for i, r in enumerate(runs):
         if not r.feasible:
-            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best))
+            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best, settings["t_max"]))
         elif not r.verification.feasible:
             loud.append(
-                _infeasible_line(f"run {i + 1} (seed {r.seed}), dense direct verification", r.verification)
+                _infeasible_line(
+                    f"run {i + 1} (seed {r.seed}), dense direct verification", r.verification, settings["t_max"]
+                )
             )
 
     x = np.mean([r.x for r in runs], axis=0)
@@ -253,9 +268,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if note:
         say(note)
     if not mean.feasible:
-        loud.append(_infeasible_line("mean plan", mean))
+        loud.append(_infeasible_line("mean plan", mean, settings["t_max"]))
     if not verification.feasible:
-        loud.append(_infeasible_line("mean plan, dense direct verification", verification))
+        loud.append(
+            _infeasible_line("mean plan, dense direct verification", verification, settings["t_max"])
+        )
     plan_feasible = mean.feasible and verification.feasible
 
     wall = time.perf_counter() - start

@@ -423,6 +423,16 @@ class Result:
             f"feasible={self.feasible}, seed={self.seed}, verification={self.verification!r})"
         )
 
+    def violations(self) -> list[Binding]:
+        """Every constraint the best x violates, worst first; empty when the plan is feasible.
+
+        Each entry names the quantity and joint, the ratio to the limit and where (t, s, segment):
+        from the dense verification, or from the optimiser's grid when only that one is violated.
+        """
+        if self.feasible:
+            return []
+        return self.verification.violations() or self.best.violations()
+
     def to_dict(self, history: bool = True) -> dict:
         """JSON-ready dict; ``history=False`` leaves out the per-iteration arrays."""
         out: dict[str, Any] = {

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tetraj/path.hpp"
@@ -126,6 +127,24 @@ TEST(RoundedPolygon, BadInputsThrow) {
   auto rep = paper_corners();
   rep.insert(rep.begin() + 1, rep[1]);
   EXPECT_THROW(Path::rounded_polygon(rep, 0.01, true, o), std::invalid_argument);
+}
+
+// A corner on the straight line through its neighbours is no corner (a typing mistake): refused,
+// naming it; all corners on one line reverse the path: refused too.
+TEST(RoundedPolygon, CollinearCornersThrowNamingTheCorner) {
+  const auto o = down();
+  auto mid = paper_corners();
+  mid.insert(mid.begin() + 1, Vector3(0.35, -0.1, -0.05));  // halfway along the first edge
+  try {
+    Path::rounded_polygon(mid, 0.01, true, o);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("corners[1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("collinear"), std::string::npos) << e.what();
+  }
+  const std::vector<Vector3> line = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.3, 0, 0)};
+  EXPECT_THROW(Path::rounded_polygon(line, 0.01, true, o), std::invalid_argument);
+  EXPECT_THROW(Path::rounded_polygon(line, 0.01, false, o), std::invalid_argument);
 }
 
 TEST(Path, GapAndCornerThrow) {

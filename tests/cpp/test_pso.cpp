@@ -530,6 +530,11 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"alpha1", [](PsoOptions& o) { o.alpha1 = 0.0; }},
       {"alpha2", [](PsoOptions& o) { o.alpha2 = o.alpha1; }},
       {"alpha2", [](PsoOptions& o) { o.alpha2 = 1.0; }},
+      {"alpha1", [](PsoOptions& o) { o.alpha1 = -0.1; }},
+      {"alpha1", [nan](PsoOptions& o) { o.alpha1 = nan; }},
+      {"alpha1", [](PsoOptions& o) { o.alpha1 = 1.0; }},
+      {"alpha2", [](PsoOptions& o) { o.alpha1 = 0.9; o.alpha2 = 0.8; }},  // alpha1 >= alpha2
+      {"alpha2", [nan](PsoOptions& o) { o.alpha2 = nan; }},
       {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = 1.0; }},
       {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = -0.1; }},
       {"sigma", [](PsoOptions& o) { o.sigma = -1.0; }},

@@ -1,0 +1,389 @@
+"""Every bad input listed in docs/errors.md produces exactly the message the table shows.
+
+Each case below feeds one mistake to tetraj (a configuration, an argument, a command line) and
+records what comes out: the exception class and its message, or the CLI's exit status and its one
+stderr line. The test compares them with the table in docs/errors.md, row by row ("…" in the table
+stands for numbers that depend on the machine's last digits or on a path), and checks that every
+case has a row and every row a case, so the table cannot rot.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tetraj
+from tetraj import _core
+from tetraj.cli import main
+from tetraj.config import ConfigError, apply_overrides, load_toml, resolve
+
+REPO = Path(__file__).resolve().parents[2]
+DOC = REPO / "docs" / "errors.md"
+PAPER = REPO / "examples" / "paper.toml"
+X = (10.498, 8.394, 0.568)
+
+#: id -> (what goes wrong, function(tmp_dir) that raises or returns (kind, message))
+CASES: dict[str, tuple[str, Callable[[Path], tuple[str, str] | None]]] = {}
+
+
+def case(name: str, what: str):
+    def register(fn):
+        CASES[name] = (what, fn)
+        return fn
+
+    return register
+
+
+def _cfg() -> dict:
+    return load_toml(PAPER)
+
+
+def _build(overrides: dict) -> None:
+    tetraj.Problem.from_config(_cfg(), overrides)
+
+
+def _segments(*segments: dict) -> dict:
+    cfg = _cfg()
+    cfg["path"] = {"type": "segments", "segments": list(segments), "orientation": cfg["path"]["orientation"]}
+    return cfg
+
+
+def _cli(tmp: Path, *args: str, capsys=None) -> tuple[str, str]:
+    import contextlib
+    import io
+
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        code = main([a.format(toml=PAPER, tmp=tmp) for a in args])
+    lines = [line for line in err.getvalue().splitlines() if line.strip()]
+    return f"exit {code}", lines[-1] if lines else ""
+
+
+# ---- configuration files ------------------------------------------------------------------------
+
+
+@case("malformed-toml", "a TOML syntax error")
+def _(tmp):
+    (tmp / "bad.toml").write_text("[robot\nname = 1\n")
+    tetraj.load("bad.toml")
+
+
+@case("unknown-key", "a misspelt key (the closest valid one is suggested)")
+def _(tmp):
+    _build({"pso.swarm": 30})
+
+
+@case("unknown-section", "an unknown section")
+def _(tmp):
+    cfg = _cfg()
+    cfg["solver"] = {"x": 1}
+    resolve(cfg)
+
+
+@case("missing-key", "a required key left out")
+def _(tmp):
+    cfg = _cfg()
+    del cfg["robot"]["tau_max"]
+    resolve(cfg)
+
+
+@case("wrong-type", "a string where a number is expected")
+def _(tmp):
+    _build({"pso.swarm_size": "fifty"})
+
+
+@case("wrong-type-table", "a number where a table is expected")
+def _(tmp):
+    cfg = _cfg()
+    cfg["pso"] = 3
+    resolve(cfg)
+
+
+@case("nan", "NaN (TOML nan)")
+def _(tmp):
+    _build({"robot.qd_max": math.nan})
+
+
+@case("infinite", "an infinite number where a finite one is expected (TOML inf)")
+def _(tmp):
+    _build({"cost.w2": math.inf})
+
+
+@case("negative-mass", "a negative mass (0, a massless link, is accepted)")
+def _(tmp):
+    _build({"robot.mass": [1.5, -3.5, 1.5, 3.0, 2.5, 0.5]})
+
+
+@case("zero-limit", "a zero torque limit (speed and acceleration limits alike; inf = no limit)")
+def _(tmp):
+    _build({"robot.tau_max": [10, 0, 45, 25, 10, 5]})
+
+
+@case("negative-friction", "a negative viscous friction coefficient (0 is the default)")
+def _(tmp):
+    _build({"robot.viscous": -0.1})
+
+
+@case("zero-swarm", "swarm size 0")
+def _(tmp):
+    _build({"pso.swarm_size": 0})
+
+
+@case("negative-iterations", "a negative iteration count (0: only the initial swarm)")
+def _(tmp):
+    _build({"pso.iterations": -1})
+
+
+@case("negative-threads", "a negative thread count (0: all cores)")
+def _(tmp):
+    _build({"pso.threads": -2})
+
+
+@case("inertia-asymmetric", "an inertia matrix that is not symmetric")
+def _(tmp):
+    _build({"robot.inertia": [[[1, 2, 3], [4, 5, 6], [7, 8, 9]]] + [0.0] * 5})
+
+
+@case("inertia-indefinite", "a symmetric inertia that is not positive semi-definite")
+def _(tmp):
+    _build({"robot.inertia": [[[1, 2, 0], [2, 1, 0], [0, 0, 1]]] + [0.0] * 5})
+
+
+@case("inertia-unphysical", "principal moments that break the triangle inequality (checked by the core)")
+def _(tmp):
+    _build({"robot.inertia": [[0.1, 0.1, 0.5]] + [0.0] * 5})
+
+
+@case("dh-length", "a D-H table of 5 rows with limits for 6 joints")
+def _(tmp):
+    cfg = _cfg()
+    cfg["robot"]["dh"] = cfg["robot"]["dh"][:5]
+    resolve(cfg)
+
+
+@case("zero-length-segment", "a line segment of zero length")
+def _(tmp):
+    tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.3, 0, 0], "end": [0.3, 0, 0]}))
+
+
+@case("repeated-corner", "the same corner twice in a row")
+def _(tmp):
+    corners = _cfg()["path"]["corners"]
+    _build({"path.corners": [corners[0], corners[1], corners[1], corners[2], corners[3]]})
+
+
+@case("collinear-corner", "a corner on the straight line through its neighbours")
+def _(tmp):
+    corners = _cfg()["path"]["corners"]
+    _build({"path.corners": [corners[0], [0.35, -0.1, -0.05], corners[1], corners[2], corners[3]]})
+
+
+@case("corner-radius", "a corner radius too large for its corner")
+def _(tmp):
+    _build({"path.corner_radius": 0.15})
+
+
+@case("unreachable", "a path point outside the workspace (IK fails at the start)")
+def _(tmp):
+    corners = np.array(_cfg()["path"]["corners"]) + [1.0, 0.0, 0.0]
+    _build({"path.corners": corners.tolist()})
+
+
+@case("unreachable-partway", "a path that leaves the workspace partway (IK fails at s > 0)")
+def _(tmp):
+    tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.15, 0, -0.05], "end": [-0.15, 0, -0.05]}))
+
+
+@case("singular", "a path through a singular configuration (wrist centre on the axis of joint 1)")
+def _(tmp):
+    tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.15, 0, 0.1], "end": [-0.15, 0, 0.1]}))
+
+
+@case("alpha-order", "alpha1 >= alpha2")
+def _(tmp):
+    _build({"pso.alpha1": 0.9, "pso.alpha2": 0.8})
+
+
+@case("alpha-range", "alpha1 outside (0, 1)")
+def _(tmp):
+    _build({"pso.alpha1": 0.0})
+
+
+@case("alpha-range-core", "alpha2 outside (0, 1) given to the core's PsoOptions")
+def _(tmp):
+    p = tetraj.load(PAPER)
+    _core.optimize(p.core, _core.PsoOptions(alpha2=1.0))
+
+
+@case("override-format", "a --set without '='")
+def _(tmp):
+    tetraj.load(PAPER, overrides=["pso.seed"])
+
+
+# ---- arguments from Python ----------------------------------------------------------------------
+
+
+@case("x-invalid", "x = [t_f, t_u, t_a] with t_u + 2 t_a >= t_f (no room for the transitions)")
+def _(tmp):
+    tetraj.load(PAPER).evaluate(1.0, 0.9, 0.2)
+
+
+@case("x-negative", "a negative t_u")
+def _(tmp):
+    tetraj.load(PAPER).evaluate(10.0, -1.0, 0.5)
+
+
+@case("x-nan", "t_f = NaN")
+def _(tmp):
+    tetraj.load(PAPER).evaluate(math.nan, 8.0, 0.5)
+
+
+@case("x-type", "a string for t_f")
+def _(tmp):
+    tetraj.load(PAPER).evaluate("ten", 8.0, 0.5)
+
+
+@case("x-array", "an array for t_f")
+def _(tmp):
+    tetraj.load(PAPER).evaluate(np.array([10.0, 11.0]), 8.0, 0.5)
+
+
+@case("array-shape", "a (2,) array where a point (3,) is expected")
+def _(tmp):
+    _core.LineSegment(np.array([0.0, 0.0]), np.array([1.0, 0.0, 0.0]))
+
+
+@case("array-dtype", "an array of strings")
+def _(tmp):
+    _core.LineSegment(np.array(["0", "0", "0"]), np.array([1.0, 0.0, 0.0]))
+
+
+@case("array-complex", "a complex matrix")
+def _(tmp):
+    _core.ConstantOrientation(np.eye(3, dtype=complex))
+
+
+@case("array-2d", "a (6, 1) column where a vector (6,) is expected")
+def _(tmp):
+    p = tetraj.load(PAPER)
+    _core.RobotSolver(p.robot).fk(np.zeros((6, 1)))
+
+
+@case("array-length", "a joint vector of 5 values for a 6-joint robot")
+def _(tmp):
+    p = tetraj.load(PAPER)
+    _core.RobotSolver(p.robot).fk(np.zeros(5))
+
+
+@case("array-ragged", "a ragged list of corners")
+def _(tmp):
+    ori = _core.ConstantOrientation(np.eye(3))
+    _core.Path.rounded_polygon([[0, 0, 0], [1, 0]], 0.01, True, ori)
+
+
+# ---- the command line ---------------------------------------------------------------------------
+
+
+@case("cli-missing-file", "a configuration file that does not exist")
+def _(tmp):
+    return _cli(tmp, "evaluate", "missing.toml", "10", "8", "0.5")
+
+
+@case("cli-runs", "--runs 0")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--runs", "0")
+
+
+@case("cli-config", "any configuration error, from the CLI")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--set", "pso.swarm=30")
+
+
+@case("cli-infeasible", "pso.t_max too small for any feasible plan (not an error: exit 3)")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--set", "pso.t_max=5", "pso.swarm_size=12", "pso.iterations=10")
+
+
+# ---- the test -----------------------------------------------------------------------------------
+
+
+def _outcome(fn: Callable, tmp: Path) -> tuple[str, str]:
+    try:
+        got = fn(tmp)
+    except Exception as e:  # noqa: BLE001 - recorded and compared with the table
+        return type(e).__name__, str(e)
+    assert got is not None, "the case raised nothing"
+    return got
+
+
+def _table() -> dict[str, tuple[str, str, str]]:
+    rows = {}
+    for line in DOC.read_text(encoding="utf-8").splitlines():
+        m = re.match(r"^\| `([a-z0-9-]+)` \| (.*?) \| `?([^|`]+)`? \| `(.*)` \|$", line)
+        if m:
+            assert m.group(1) not in rows, f"duplicate row {m.group(1)}"
+            rows[m.group(1)] = (m.group(2), m.group(3).strip(), m.group(4).replace("\\|", "|"))
+    return rows
+
+
+def _matches(pattern: str, message: str) -> bool:
+    regex = ".*?".join(re.escape(part) for part in pattern.split("…"))
+    return re.fullmatch(regex, message, flags=re.DOTALL) is not None
+
+
+def test_every_case_has_a_row_and_every_row_a_case():
+    rows = _table()
+    assert sorted(rows) == sorted(CASES)
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_message_matches_the_table(name, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    kind, message = _outcome(CASES[name][1], tmp_path)
+    _, table_kind, table_message = _table()[name]
+    assert kind == table_kind, message
+    assert _matches(table_message, message), f"\n table: {table_message}\n   got: {message}"
+    assert "\n" not in message and "Traceback" not in message
+    if not kind.startswith("exit"):
+        exc_type = getattr(tetraj, kind)
+        assert issubclass(exc_type, ValueError) and issubclass(exc_type, tetraj.TetrajError)
+
+
+def test_cli_prints_the_same_messages_on_one_line(tmp_path, monkeypatch, capsys):
+    # Every configuration mistake reaches the CLI as 'tetraj: error: <the message>' and exit 2.
+    monkeypatch.chdir(tmp_path)
+    for key, value in [("pso.swarm", 30), ("robot.mass", [1, -1, 1, 1, 1, 1]), ("pso.alpha1", 0.0)]:
+        try:
+            resolve(apply_overrides(_cfg(), {key: value}))
+        except ConfigError as e:
+            expected = str(e)
+        literal = str(value).replace(" ", "")
+        assert main(["evaluate", str(PAPER), *map(str, X), "--set", f"{key}={literal}"]) == 2
+        err = capsys.readouterr().err
+        assert err == f"tetraj: error: {expected}\n"
+
+
+def generate_table() -> str:  # pragma: no cover - run by hand to refresh docs/errors.md
+    import tempfile
+
+    lines = ["| id | bad input | raises / exit | message |", "|---|---|---|---|"]
+    for name, (what, fn) in CASES.items():
+        with tempfile.TemporaryDirectory() as d:
+            import os
+
+            old = os.getcwd()
+            os.chdir(d)
+            try:
+                kind, message = _outcome(fn, Path(d))
+            finally:
+                os.chdir(old)
+        lines.append(f"| `{name}` | {what} | `{kind}` | `{message.replace('|', chr(92) + '|')}` |")
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":  # pragma: no cover
+    print(generate_table())
