@@ -241,7 +241,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         elif not r.verification.feasible:
             loud.append(
                 _infeasible_line(
-                    f"run {i + 1} (seed {r.seed}), dense direct verification", r.verification, settings["t_max"]
+                    f"run {i + 1} (seed {r.seed}), dense direct verification",
+                    r.verification,
+                    settings["t_max"],
                 )
             )
 

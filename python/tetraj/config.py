@@ -497,9 +497,8 @@ class _Segments(_Field):
                 if name != "kind" and name not in fields:
                     close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
                     hint = f"did you mean {k}.{close[0]}? " if close else ""
-                    raise ConfigError(
-                        f"{k}.{name}: unknown key for a {kind} segment ({hint}known: kind, {', '.join(fields)})"
-                    )
+                    known = ", ".join(["kind", *fields])
+                    raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
             seg: dict[str, Any] = {"kind": kind}
             for name, field in fields.items():
                 if name not in item:

@@ -633,7 +633,10 @@ class Problem:
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:
         """The path profile s(t) of the timing (``switching_times``, ``sdd_max``, ...)."""
         return _core.Profile(
-            _real(t_f, "profile: t_f"), _real(t_u, "profile: t_u"), _real(t_a, "profile: t_a"), self.path_length
+            _real(t_f, "profile: t_f"),
+            _real(t_u, "profile: t_u"),
+            _real(t_a, "profile: t_a"),
+            self.path_length,
         )
 
     # ---- optimisation ----------------------------------------------------------------------

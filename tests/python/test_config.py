@@ -346,7 +346,8 @@ def test_bad_value_names_the_key(paper_config, key, value, expected):
 def test_message_shows_value_and_expectation(paper_config):
     paper_config["robot"]["tau_max"] = [10, -1, 45, 25, 10, 5]
     with pytest.raises(
-        ConfigError, match=re.escape("robot.tau_max: expected 6 positive numbers (one per joint: robot.dh has 6 rows)")
+        ConfigError,
+        match=re.escape("robot.tau_max: expected 6 positive numbers (one per joint: robot.dh has 6 rows)"),
     ) as e:
         resolve(paper_config)
     assert "got [10, -1, 45, 25, 10, 5]" in str(e.value)

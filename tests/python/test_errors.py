@@ -195,7 +195,8 @@ def _(tmp):
 
 @case("unreachable-partway", "a path that leaves the workspace partway (IK fails at s > 0)")
 def _(tmp):
-    tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.15, 0, -0.05], "end": [-0.15, 0, -0.05]}))
+    line = {"kind": "line", "start": [0.15, 0, -0.05], "end": [-0.15, 0, -0.05]}
+    tetraj.Problem.from_config(_segments(line))
 
 
 @case("singular", "a path through a singular configuration (wrist centre on the axis of joint 1)")

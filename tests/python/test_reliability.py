@@ -1,0 +1,220 @@
+"""Reliability: infeasible problems are reported as such, output files are atomic, configuration
+files are data only, Ctrl-C stops a long plan from the CLI, and a seed gives bit-identical results
+for 1, 2 and 4 threads."""
+
+from __future__ import annotations
+
+import json
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tetraj
+from tetraj import export
+from tetraj.cli import main
+from tetraj.config import ConfigError
+
+REPO = Path(__file__).resolve().parents[2]
+PAPER = REPO / "examples" / "paper.toml"
+
+
+# ---- t_max too small for any feasible plan ------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def short_box():
+    """The paper's problem with pso.t_max = 5 s, about half the feasible optimum t_f = 10.52 s."""
+    p = tetraj.load(PAPER, overrides=["pso.t_max=5"])
+    return p, p.optimize(seed=1, swarm_size=12, iterations=15, threads=2)
+
+
+def test_t_max_too_small_is_reported_infeasible_with_what_where_and_how_much(short_box):
+    p, r = short_box
+    assert not r.feasible and not r.verification.feasible
+    assert r.t_f == pytest.approx(5.0, abs=1e-12)  # pressed against the box's upper bound
+    bad = r.violations()
+    assert bad and bad == sorted(bad, key=lambda b: -b.ratio)
+    worst = bad[0]
+    assert worst.quantity in ("tau", "qd", "qdd") and 0 <= worst.joint < p.dof and worst.ratio > 1.0
+    # Oracle: the trajectory itself, sampled densely in direct mode (IK + RNEA at every sample),
+    # reaches the reported value at the reported time and place.
+    tr = p.sample(*r.x, dt=1e-3, mode="direct")
+    series = {"tau": tr.tau, "qd": tr.qd, "qdd": tr.qdd}[worst.quantity][:, worst.joint]
+    limit = p.limits[worst.quantity][worst.joint]
+    assert np.max(np.abs(series)) / limit == pytest.approx(worst.ratio, rel=2e-3)
+    k = int(np.argmax(np.abs(series)))
+    assert abs(tr.t[k] - worst.t) < 5e-3
+    assert abs(tr.s[k] - worst.s) < 1e-2
+    assert p.path.segment_index(worst.s) == worst.segment
+    # J grows as t_f shrinks only through J_t; the best of an all-infeasible swarm is the least violating
+    assert r.violation > 0 and r.penalty > 0
+
+
+def test_t_max_too_small_from_the_cli_exits_3_and_says_where(tmp_path, capsys):
+    code = main(
+        [
+            "plan",
+            str(PAPER),
+            "--json",
+            str(tmp_path / "r.json"),
+            "--set",
+            "pso.t_max=5",
+            "pso.swarm_size=12",
+            "pso.iterations=15",
+        ]
+    )
+    captured = capsys.readouterr()
+    assert code == 3
+    doc = json.loads((tmp_path / "r.json").read_text())
+    assert doc["feasible"] is False and doc["verification"]["feasible"] is False
+    line = [ln for ln in captured.err.splitlines() if "dense direct verification" in ln][0]
+    b = doc["verification"]["binding"]
+    assert line.startswith("INFEASIBLE: mean plan, dense direct verification, x = [5, ")
+    assert f"worst constraint {b['label']} reaches" in line
+    assert f"segment {b['segment'] + 1})" in line
+    assert "raise pso.t_max" in line
+    assert "Traceback" not in captured.err
+
+
+# ---- atomic output files ------------------------------------------------------------------------
+
+
+def _only(directory: Path) -> list[str]:
+    return sorted(p.name for p in directory.iterdir())
+
+
+@pytest.mark.parametrize("error", [OSError("disk full"), KeyboardInterrupt()])
+def test_an_error_mid_write_leaves_no_partial_file_and_no_temporary(tmp_path, error):
+    target = tmp_path / "out.csv"
+    with pytest.raises(type(error)):
+        with export.atomic_write(target) as f:
+            f.write("t,s\n0,0\n")
+            raise error
+    assert _only(tmp_path) == []
+    # An existing file is left as it was.
+    target.write_text("previous\n")
+    with pytest.raises(type(error)):
+        with export.atomic_write(target) as f:
+            f.write("half")
+            raise error
+    assert target.read_text() == "previous\n"
+    assert _only(tmp_path) == ["out.csv"]
+
+
+def test_csv_json_and_figures_are_written_atomically(tmp_path, monkeypatch, paper):
+    tr = paper.sample(10.498, 8.394, 0.568, dt=0.05, mode="structured")
+
+    def half_savetxt(f, *args, **kwargs):
+        f.write("t,s,sd\n0.0,0.0,0.0\n")
+        raise OSError("disk full")
+
+    with monkeypatch.context() as m:
+        m.setattr(export.np, "savetxt", half_savetxt)
+        with pytest.raises(OSError, match="disk full"):
+            export.write_trajectory_csv(tr, tmp_path / "trajectory.csv")
+    assert _only(tmp_path) == []
+
+    from matplotlib.figure import Figure
+    from tetraj import plots
+
+    def half_png(self, f, **kwargs):
+        f.write(b"\x89PNG\r\n")
+        raise OSError("disk full")
+
+    with monkeypatch.context() as m:
+        m.setattr(Figure, "savefig", half_png)
+        with pytest.raises(OSError, match="disk full"):
+            plots.fig_profile(tr, paper.profile(10.498, 8.394, 0.568).switching_times, tmp_path / "p.png")
+    assert _only(tmp_path) == []
+
+    # and a complete write gives the full file with the usual permissions
+    export.write_trajectory_csv(tr, tmp_path / "trajectory.csv")
+    export.write_json({"a": 1.5}, tmp_path / "r.json")
+    assert _only(tmp_path) == ["r.json", "trajectory.csv"]
+    assert json.loads((tmp_path / "r.json").read_text()) == {"a": 1.5}
+    rows = (tmp_path / "trajectory.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(tr.t)
+    assert (tmp_path / "r.json").stat().st_mode & 0o644 == 0o644
+
+
+# ---- configuration files are data only ----------------------------------------------------------
+
+
+def test_configuration_values_are_never_executed(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    canary = tmp_path / "pwned"
+    payload = f"__import__('os').system('touch {canary}')"
+    text = PAPER.read_text().replace('name = "', f'name = "{payload} ', 1)
+    (tmp_path / "evil.toml").write_text(text)
+    p = tetraj.load(tmp_path / "evil.toml")
+    assert p.config["robot"]["name"].startswith("__import__")  # kept as a plain string
+    with pytest.raises(ConfigError, match=r"^pso\.seed: expected an integer"):
+        tetraj.load(PAPER, overrides=[f"pso.seed={payload}"])
+    args = ["evaluate", str(PAPER), "10.5", "8.4", "0.5", "--set", f"pso.threads=$(touch {canary})"]
+    assert main(args) == 2
+    assert "pso.threads: expected an integer" in capsys.readouterr().err
+    assert not canary.exists()
+
+
+def test_the_package_has_no_code_evaluation():
+    # Static check: no eval/exec/pickle/yaml.load in the package that reads configuration files.
+    for path in (REPO / "python" / "tetraj").glob("*.py"):
+        text = path.read_text()
+        for word in ("eval(", "exec(", "pickle", "yaml.load", "__import__", "import_module"):
+            assert word not in text, f"{path.name} uses {word}"
+
+
+# ---- determinism for 1, 2 and 4 threads (the machine may have fewer cores) -----------------------
+
+
+def test_same_seed_bit_identical_for_1_2_and_4_threads(paper):
+    runs = [paper.optimize(seed=11, threads=t, swarm_size=16, iterations=15) for t in (1, 2, 4)]
+    assert [r.threads for r in runs] == [1, 2, 4]
+    for r in runs[1:]:
+        assert np.array_equal(r.x, runs[0].x)
+        assert r.fitness == runs[0].fitness
+        assert np.array_equal(r.history, runs[0].history)
+        assert np.array_equal(r.history_x, runs[0].history_x)
+        assert r.verification.J == runs[0].verification.J
+
+
+# ---- Ctrl-C from the command line ---------------------------------------------------------------
+
+
+def test_sigint_stops_a_long_plan_from_the_cli(cli_env, tmp_path):
+    out = tmp_path / "out"
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "tetraj",
+            "plan",
+            str(PAPER),
+            "--out",
+            str(out),
+            "--set",
+            "pso.iterations=1000000",
+        ],
+        env=dict(cli_env, PYTHONUNBUFFERED="1"),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    # Wait until the swarm runs (the banner is printed before the first iteration).
+    line = proc.stdout.readline()
+    assert line.startswith("tetraj ")
+    time.sleep(1.5)
+    assert proc.poll() is None, "the plan ended before the signal"
+    sent = time.perf_counter()
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    latency = time.perf_counter() - sent
+    print(f"SIGINT -> exit: {latency:.3f} s")  # reported, not asserted (tests never assert timings)
+    assert proc.returncode == 130, stderr
+    assert stderr.strip().splitlines()[-1] == "tetraj: interrupted"
+    assert "Traceback" not in stderr
+    assert not out.exists() or not any(out.iterdir())  # nothing half-written
