@@ -6,8 +6,11 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "tetraj/robot.hpp"
@@ -285,6 +288,41 @@ TEST(RobotModel, BadSpecThrows) {
     s.joints[3].viscous = -0.5;
     EXPECT_THROW(RobotModel{s}, std::invalid_argument);
   }
+}
+
+// Each bad field is refused with a message naming it (what the Python config maps to its keys).
+TEST(RobotModel, BadSpecNamesTheField) {
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  struct Case {
+    const char* field;
+    std::function<void(RobotSpec&)> set;
+  };
+  const std::vector<Case> cases = {
+      {"RobotSpec.links[1].mass", [nan](RobotSpec& s) { s.links[1].mass = nan; }},
+      {"RobotSpec.links[0].inertia", [](RobotSpec& s) { s.links[0].inertia << 1, 2, 0, 0, 1, 0, 0, 0, 1; }},
+      {"RobotSpec.links[0].inertia", [](RobotSpec& s) { s.links[0].inertia << 1, 2, 0, 2, 1, 0, 0, 0, 1; }},
+      {"RobotSpec.links[2].inertia", [](RobotSpec& s) { s.links[2].inertia = Eigen::Vector3d(0.1, 0.1, 0.5).asDiagonal(); }},
+      {"RobotSpec.joints[0].tau_max", [nan](RobotSpec& s) { s.joints[0].tau_max = nan; }},
+      {"RobotSpec.joints[5].qdd_max", [](RobotSpec& s) { s.joints[5].qdd_max = -1.5; }},
+      {"RobotSpec.joints[1].viscous", [inf](RobotSpec& s) { s.joints[1].viscous = inf; }},
+      {"RobotSpec.dh[3].d", [inf](RobotSpec& s) { s.dh[3].d = inf; }},
+      {"RobotSpec.joints", [](RobotSpec& s) { s.joints.pop_back(); }},
+  };
+  for (const Case& c : cases) {
+    RobotSpec s = paper_spec();
+    c.set(s);
+    try {
+      RobotModel model(s);
+      ADD_FAILURE() << "no exception for " << c.field;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()).rfind(c.field, 0), 0u) << e.what();
+    }
+  }
+  // A massless link (mass 0) and an unlimited joint (inf) are accepted.
+  RobotSpec s = paper_spec();
+  s.links[5].mass = 0.0;
+  s.joints[5].tau_max = inf;
+  EXPECT_NO_THROW(RobotModel{s});
 }
 
 TEST(RobotModel, LimitVectors) {
