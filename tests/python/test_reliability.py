@@ -5,6 +5,7 @@ for 1, 2 and 4 threads."""
 from __future__ import annotations
 
 import json
+import re
 import signal
 import subprocess
 import sys
@@ -218,3 +219,27 @@ def test_sigint_stops_a_long_plan_from_the_cli(cli_env, tmp_path):
     assert stderr.strip().splitlines()[-1] == "tetraj: interrupted"
     assert "Traceback" not in stderr
     assert not out.exists() or not any(out.iterdir())  # nothing half-written
+
+
+# ---- IK failing partway along the path ----------------------------------------------------------
+
+
+def test_ik_failing_partway_reports_s_segment_and_pose(paper_config):
+    # A line through the robot's base column: reachable at its start, not 6.3 cm further on.
+    start, end = np.array([0.15, 0.0, -0.05]), np.array([-0.15, 0.0, -0.05])
+    cfg = dict(paper_config)
+    cfg["path"] = {
+        "type": "segments",
+        "segments": [{"kind": "line", "start": start.tolist(), "end": end.tolist()}],
+        "orientation": paper_config["path"]["orientation"],
+    }
+    with pytest.raises(tetraj.PathError) as info:
+        tetraj.Problem.from_config(cfg)
+    e = info.value
+    assert isinstance(e, ValueError) and isinstance(e, tetraj.TetrajError)
+    assert 0.0 < e.s < 0.3 and e.segment == 0 and e.joint == -1
+    assert f"s={e.s:g} m (segment 0, line)" in str(e)
+    # The pose in the message is the path point at e.s (oracle: the line's own formula).
+    expected = start + e.s * (end - start) / np.linalg.norm(end - start)
+    shown = re.search(r"pose p=\[([^\]]*)\]", str(e)).group(1).split()
+    assert np.allclose([float(v) for v in shown], expected, atol=1e-7)
