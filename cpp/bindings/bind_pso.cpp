@@ -78,6 +78,11 @@ void bind_pso(py::module_& m) {
       .def_readonly("best", &PlanResult::best)
       .def_readonly("verification", &PlanResult::verification);
 
+  m.def("box_violation", &box_violation, py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+        py::arg("rtol") = 1e-9,
+        "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when "
+        "inside (each bound relaxed by rtol relative).");
+
   m.def(
       "optimize",
       [](const Problem& problem, const PsoOptions& options, const py::object& progress) {

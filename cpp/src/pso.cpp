@@ -210,6 +210,62 @@ double single_penalty(const VectorX& p, double sigma) {
 
 }  // namespace
 
+std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_a, double rtol) {
+  validate(o);
+  if (!(rtol >= 0.0)) bad_option("(box_violation) rtol", rtol, ">= 0");
+  std::ostringstream os;
+  os.precision(10);
+  if (!(std::isfinite(t_f) && std::isfinite(t_u) && std::isfinite(t_a))) {
+    os << "x = " << format_x(Eigen::Vector3d(t_f, t_u, t_a)) << " is not finite";
+    return os.str();
+  }
+  const Box box(o);
+  auto below = [rtol](double v, double lo, double scale) { return v < lo - rtol * scale; };
+  auto above = [rtol](double v, double hi, double scale) { return v > hi + rtol * scale; };
+  if (below(t_f, box.t_f_lo, box.t_f_lo)) {
+    os << "t_f = " << t_f << " s is below the smallest t_f " << box.t_f_lo << " s ("
+       << (box.t_f_lo > o.t_min ? "4 t_b_min / (1 - alpha1), t_b_min = " : "t_min = ")
+       << (box.t_f_lo > o.t_min ? o.t_b_min : o.t_min) << " s)";
+    return os.str();
+  }
+  if (above(t_f, o.t_max, o.t_max)) {
+    os << "t_f = " << t_f << " s is above t_max = " << o.t_max << " s";
+    return os.str();
+  }
+  const double u_lo = box.t_u_lo(t_f), u_hi = box.t_u_hi(t_f);
+  if (below(t_u, u_lo, t_f)) {
+    os << "t_u = " << t_u << " s is below alpha1 t_f = " << u_lo << " s (alpha1 = " << o.alpha1
+       << ", t_u / t_f = " << t_u / t_f << ")";
+    return os.str();
+  }
+  if (above(t_u, u_hi, t_f)) {
+    os << "t_u = " << t_u << " s is above ";
+    if (u_hi < o.alpha2 * t_f) {
+      os << "t_f - 4 t_b_min = " << u_hi << " s (t_b_min = " << o.t_b_min << " s)";
+    } else {
+      os << "alpha2 t_f = " << u_hi << " s (alpha2 = " << o.alpha2 << ", t_u / t_f = " << t_u / t_f << ")";
+    }
+    return os.str();
+  }
+  const double a_hi = box.t_a_hi(t_f, t_u);
+  if (below(t_a, 0.0, t_f)) {
+    os << "t_a = " << t_a << " s is below 0 s";
+    return os.str();
+  }
+  if (above(t_a, a_hi, t_f)) {
+    const double margin_hi = (1.0 - o.t_a_margin) * (t_f - t_u) / 2.0;
+    os << "t_a = " << t_a << " s is above ";
+    if (a_hi < margin_hi) {
+      os << "(t_f - t_u - 4 t_b_min)/2 = " << a_hi << " s (t_b_min = " << o.t_b_min << " s: t_b = "
+         << (t_f - t_u - 2.0 * t_a) / 4.0 << " s)";
+    } else {
+      os << "(1 - t_a_margin)(t_f - t_u)/2 = " << a_hi << " s (t_a_margin = " << o.t_a_margin << ")";
+    }
+    return os.str();
+  }
+  return "";
+}
+
 void validate(const PsoOptions& o) {
   if (o.swarm_size < 1) bad_option("swarm_size", o.swarm_size, ">= 1");
   if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");

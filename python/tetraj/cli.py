@@ -318,7 +318,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     json_stdout = args.json == "-"
     out: TextIO = sys.stderr if json_stdout else sys.stdout
     problem = load(args.config, args.set or ())
-    ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode)
+    ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode, box=args.box)
     doc = dict(ev.to_dict(), version=__version__, config_file=problem.source, config=problem.config)
     if json_stdout:
         import json
@@ -338,10 +338,12 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         note = _conditioning_line(ev)
         if note:
             print(note, file=out)
+        if ev.outside_box:
+            print(f"Note: x is outside the optimiser's box ([pso]): {ev.outside_box}", file=out)
         if args.json:
             write_json(doc, args.json)
     if not ev.feasible:
-        line = _infeasible_line(f"x = [{args.t_f}, {args.t_u}, {args.t_a}]", ev)
+        line = _infeasible_line(f"evaluation ({ev.mode})", ev)
         print(line, file=out)
         if out is not sys.stderr:
             print(line, file=sys.stderr)
@@ -398,6 +400,13 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("t_u", type=float, metavar="T_U", help="uniform-speed duration [s]")
     ev.add_argument("t_a", type=float, metavar="T_A", help="constant-acceleration duration [s]")
     ev.add_argument("--mode", choices=("structured", "direct"), default="structured", help="evaluation mode")
+    ev.add_argument(
+        "--box",
+        choices=("report", "error"),
+        default="report",
+        help="an x outside the optimiser's box ([pso] t_min, t_max, alpha1, alpha2, t_a_margin, t_b_min): "
+        "evaluate it with a note (report, the default) or refuse it with exit 2 (error)",
+    )
     ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
     add_set(ev)
     ev.set_defaults(func=cmd_evaluate)

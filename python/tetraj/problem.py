@@ -173,6 +173,9 @@ class Evaluation:
         How close the path comes to a singularity (the same for every x): ``min_sigma`` (smallest
         singular value of the Jacobian on the IK grid), ``s`` [m] and ``segment`` where it occurs, and
         ``ill_conditioned_nodes`` (nodes below ``ik.ill_conditioned_tol``). Reported, not refused.
+    outside_box : str
+        Empty when x lies in the optimiser's search box (``[pso]`` t_min, t_max, alpha1, alpha2,
+        t_a_margin, t_b_min), else the bound it breaks (see :meth:`Problem.evaluate`, ``box``).
     """
 
     t_f: float
@@ -199,12 +202,14 @@ class Evaluation:
     samples: int
     mode: str
     conditioning: dict = field(default_factory=dict)
+    outside_box: str = ""
 
     @classmethod
-    def from_core(cls, ev: Any, limits: Mapping[str, np.ndarray]) -> Evaluation:
+    def from_core(cls, ev: Any, limits: Mapping[str, np.ndarray], outside_box: str = "") -> Evaluation:
         """Wrap a ``tetraj._core.Evaluation``; ``limits`` maps quantity -> (n,) limits."""
         mode = ev.mode if isinstance(ev.mode, str) else str(ev.mode).rsplit(".", 1)[-1]
         return cls(
+            outside_box=outside_box,
             t_f=float(ev.t_f),
             t_u=float(ev.t_u),
             t_a=float(ev.t_a),
@@ -286,6 +291,7 @@ class Evaluation:
             mode=self.mode,
             samples=self.samples,
             conditioning=dict(self.conditioning),
+            outside_box=self.outside_box,
         )
         for name in ("max_abs", "ratio", "at_t", "at_s", "at_segment", "limits"):
             out[name] = _plain(getattr(self, name))
@@ -497,6 +503,7 @@ class Problem:
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
             "qdd": np.asarray(self._robot.qdd_max(), dtype=float),
         }
+        self._pso_options = build_pso_options(cfg["pso"])
 
     @classmethod
     def from_config(cls, config: Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:
@@ -563,8 +570,25 @@ class Problem:
 
     # ---- evaluation ------------------------------------------------------------------------
 
+    def box_violation(self, t_f: float, t_u: float, t_a: float) -> str:
+        """Why x is outside the optimiser's search box of the ``[pso]`` settings, or ``""``.
+
+        The box (t_min <= t_f <= t_max, alpha1 t_f <= t_u <= alpha2 t_f, 0 <= t_a <= (1 - t_a_margin)
+        (t_f - t_u)/2, t_b >= t_b_min) holds the paper's uniform-section bounds; each bound is relaxed
+        by 1e-9 relative. Computed by the core (``tetraj._core.box_violation``).
+        """
+        return _core.box_violation(
+            self._pso_options, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a")
+        )
+
     def evaluate(
-        self, t_f: float, t_u: float, t_a: float, mode: str = "structured", samples: int = 0
+        self,
+        t_f: float,
+        t_u: float,
+        t_a: float,
+        mode: str = "structured",
+        samples: int = 0,
+        box: str = "report",
     ) -> Evaluation:
         """Cost and constraints of the timing x = [t_f, t_u, t_a].
 
@@ -577,6 +601,11 @@ class Problem:
             sample (the reference).
         samples : int
             Quadrature intervals; 0 uses ``cost.samples``.
+        box : {"report", "error"}
+            What to do with an x outside the optimiser's search box (:meth:`box_violation`), e.g. a
+            uniform section shorter than ``pso.alpha1`` t_f: ``"report"`` (default) evaluates it and
+            says so in ``Evaluation.outside_box``; ``"error"`` raises ``tetraj.InputError`` naming
+            the bound. Either way an x that defines no profile (t_b <= 0, ...) raises.
 
         Returns
         -------
@@ -585,16 +614,25 @@ class Problem:
         Raises
         ------
         ValueError
-            For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason.
+            For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason
+            (``tetraj.InputError``); with ``box="error"``, for an x outside the box.
         """
+        if box not in ("report", "error"):
+            raise _core.InputError(f'evaluate: box: expected "report" or "error", got {box!r}')
+        x = (_real(t_f, "evaluate: t_f"), _real(t_u, "evaluate: t_u"), _real(t_a, "evaluate: t_a"))
+        # (an x that defines no profile is refused by the core below, with its own reason)
+        reason = "" if _core.Profile.check(*x, 1.0) else self.box_violation(*x)
+        if reason and box == "error":
+            raise _core.InputError(
+                f"evaluate: x = [{x[0]:.10g}, {x[1]:.10g}, {x[2]:.10g}] s is outside the optimiser's box: "
+                f"{reason}"
+            )
         ev = self._core.evaluate(
-            _real(t_f, "evaluate: t_f"),
-            _real(t_u, "evaluate: t_u"),
-            _real(t_a, "evaluate: t_a"),
+            *x,
             mode=mode,
             samples=_integer(samples, "evaluate: samples"),
         )
-        return Evaluation.from_core(ev, self._limits)
+        return Evaluation.from_core(ev, self._limits, reason)
 
     def verify(self, t_f: float, t_u: float, t_a: float, factor: int = 10) -> Evaluation:
         """Direct-mode evaluation on a grid ``factor`` times denser than ``cost.samples``."""

@@ -709,3 +709,51 @@ TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
 }
 
 }  // namespace
+
+// box_violation() against the box written out by hand (the header's formulas): points inside give
+// "", each bound broken by 1 % is named, and every point the swarm evaluates lies inside.
+TEST(BoxViolation, NamesTheBrokenBound) {
+  PsoOptions o;  // t_min 1e-3, t_max 20, alpha 0.1 .. 0.8, t_a_margin 1e-3
+  using tetraj::box_violation;
+  EXPECT_EQ(box_violation(o, 10.498, 8.394, 0.568), "");
+  EXPECT_EQ(box_violation(o, 20.0, 16.0, 0.0), "");  // corners of the box are inside
+  EXPECT_EQ(box_violation(o, 10.0, 1.0, (1 - 1e-3) * 9.0 / 2), "");
+  auto names = [&](double t_f, double t_u, double t_a, const std::string& what) {
+    const std::string r = box_violation(o, t_f, t_u, t_a);
+    EXPECT_NE(r.find(what), std::string::npos) << "[" << t_f << ", " << t_u << ", " << t_a << "]: " << r;
+  };
+  names(20.2, 16.0, 1.0, "t_f = 20.2 s is above t_max = 20 s");
+  names(5e-4, 2e-4, 1e-5, "below the smallest t_f 0.001 s (t_min");
+  names(10.0, 8.08, 0.5, "t_u = 8.08 s is above alpha2 t_f = 8 s");
+  names(10.0, 0.99, 0.5, "t_u = 0.99 s is below alpha1 t_f = 1 s");
+  names(10.0, 5.0, 2.5 * 1.01, "is above (1 - t_a_margin)(t_f - t_u)/2");
+  names(10.0, 5.0, -0.01, "t_a = -0.01 s is below 0 s");
+  names(std::nan(""), 5.0, 1.0, "is not finite");
+  // within the relative tolerance of a face: inside
+  EXPECT_EQ(box_violation(o, 10.0, 8.0 * (1 + 1e-12), 0.5), "");
+  o.t_b_min = 0.05;
+  names(3.1171, 2.3888, 0.2642, "(t_f - t_u - 4 t_b_min)/2");
+  o.alpha1 = 0.0;
+  EXPECT_THROW(box_violation(o, 10.0, 8.0, 0.5), std::invalid_argument);
+
+  // Every position the PSO evaluates (any bound mode) is inside its box.
+  for (BoundHandling b : {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction}) {
+    PsoOptions p;
+    p.swarm_size = 12;
+    p.iterations = 20;
+    p.bounds = b;
+    p.threads = 1;
+    p.t_b_min = 0.02;
+    std::vector<std::string> reasons;
+    Objective obj;
+    obj.evaluate = [&](const Vector3d& x, int, ObjectiveValue& out) {
+      const std::string r = tetraj::box_violation(p, x[0], x[1], x[2]);
+      if (!r.empty()) reasons.push_back(r);
+      out.J = (x - Vector3d(3.0, 2.0, 0.5)).squaredNorm();  // optimum near the t_a face
+      out.p.resize(0);
+      out.violation = 0.0;
+    };
+    tetraj::pso_minimize(obj, p);
+    EXPECT_TRUE(reasons.empty()) << tetraj::to_string(b) << ": " << reasons.front();
+  }
+}

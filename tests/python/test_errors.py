@@ -243,6 +243,14 @@ def _(tmp):
     tetraj.load(PAPER).evaluate(math.nan, 8.0, 0.5)
 
 
+@case(
+    "x-outside-box",
+    'an x outside the optimiser\'s box, with box="error" (default "report": evaluated, noted)',
+)
+def _(tmp):
+    tetraj.load(PAPER).evaluate(10.0, 9.0, 0.2, box="error")
+
+
 @case("x-type", "a string for t_f")
 def _(tmp):
     tetraj.load(PAPER).evaluate("ten", 8.0, 0.5)
@@ -302,6 +310,11 @@ def _(tmp):
 @case("cli-config", "any configuration error, from the CLI")
 def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--set", "pso.swarm=30")
+
+
+@case("cli-outside-box", "tetraj evaluate --box error with an x outside the box")
+def _(tmp):
+    return _cli(tmp, "evaluate", "{toml}", "10", "9", "0.2", "--box", "error")
 
 
 @case("cli-infeasible", "pso.t_max too small for any feasible plan (not an error: exit 3)")

@@ -267,3 +267,34 @@ def test_random_edits_of_the_toml_text_load_or_give_a_config_error(tmp_path_fact
         assert str(e).startswith(str(path)) or str(e).split(":")[0].split(".")[0].split("[")[0] in (
             list(SCHEMA) + ["configuration"]
         ), str(e)
+
+
+# ---- the optimiser's box ------------------------------------------------------------------------
+
+
+@st.composite
+def box_and_fraction(draw):
+    a1 = draw(st.floats(0.01, 0.8))
+    a2 = draw(st.floats(a1 + 0.01, 0.99))
+    t_min = draw(st.floats(1e-3, 1.0))
+    t_max = t_min + draw(st.floats(0.1, 50.0))
+    margin = draw(st.floats(0.0, 0.5))
+    options = core.PsoOptions(t_min=t_min, t_max=t_max, alpha1=a1, alpha2=a2, t_a_margin=margin)
+    u = draw(st.tuples(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0)))
+    return options, u
+
+
+@given(box_and_fraction(), st.sampled_from([0, 1, 2]), st.floats(0.01, 0.5))
+def test_box_violation_matches_the_box_written_out(case, coordinate, push):
+    o, u = case
+    # x(u) by the formulas of pso.hpp: inside the box for every u in [0, 1]^3.
+    t_f = o.t_min + u[0] * (o.t_max - o.t_min)
+    t_u = (o.alpha1 + u[1] * (o.alpha2 - o.alpha1)) * t_f
+    t_a = u[2] * (1 - o.t_a_margin) * (t_f - t_u) / 2
+    assert core.box_violation(o, t_f, t_u, t_a) == ""
+    # Pushed beyond the upper bound of one coordinate by a fraction of t_f: named.
+    x = [t_f, t_u, t_a]
+    upper = [o.t_max, o.alpha2 * t_f, (1 - o.t_a_margin) * (t_f - t_u) / 2]
+    x[coordinate] = upper[coordinate] + push * (o.t_max if coordinate == 0 else t_f)
+    reason = core.box_violation(o, *x)
+    assert reason.startswith(("t_f", "t_u", "t_a")[coordinate] + " = ") and " is above " in reason

@@ -243,3 +243,25 @@ def test_ik_failing_partway_reports_s_segment_and_pose(paper_config):
     expected = start + e.s * (end - start) / np.linalg.norm(end - start)
     shown = re.search(r"pose p=\[([^\]]*)\]", str(e)).group(1).split()
     assert np.allclose([float(v) for v in shown], expected, atol=1e-7)
+
+
+# ---- an x outside the optimiser's box -----------------------------------------------------------
+
+
+def test_x_outside_the_box_is_reported_or_refused(paper, paper_x, capsys):
+    assert paper.evaluate(*paper_x).outside_box == ""
+    x = (10.0, 9.0, 0.2)  # t_u / t_f = 0.9 > pso.alpha2 = 0.8
+    ev = paper.evaluate(*x)
+    assert ev.outside_box.startswith("t_u = 9 s is above alpha2 t_f = 8 s")
+    assert ev.to_dict()["outside_box"] == ev.outside_box
+    with pytest.raises(tetraj.InputError, match="outside the optimiser's box: t_u = 9 s"):
+        paper.evaluate(*x, box="error")
+    with pytest.raises(ValueError, match='box: expected "report" or "error"'):
+        paper.evaluate(*x, box="strict")
+    # an x that defines no profile is refused either way, with the profile's reason
+    with pytest.raises(tetraj.InputError, match="t_b"):
+        paper.evaluate(1.0, 0.9, 0.2)
+    code = main(["evaluate", str(PAPER), *map(str, x)])
+    out = capsys.readouterr().out
+    assert code in (0, 3)
+    assert "Note: x is outside the optimiser's box ([pso]): t_u = 9 s is above" in out

@@ -101,6 +101,15 @@ struct PsoOptions {
 /// @throws std::invalid_argument naming the field, its value and what was expected.
 void validate(const PsoOptions& options);
 
+/// Why x = [t_f, t_u, t_a] lies outside the closed search box of `options` (see the file comment),
+/// or "" when it is inside. Each bound is relaxed by `rtol` relative (default 1e-9) so that a mean
+/// of points on a face, or an x printed to 10 digits, still counts as inside. The reason names the
+/// violated bound, its value and the options it comes from, e.g. "t_u = 9 s is above alpha2 t_f =
+/// 8 s (alpha2 = 0.8)". Problem::evaluate accepts any x that defines a profile; this tells whether
+/// the x also meets the uniform-section and duration bounds the optimiser searches within.
+/// @throws std::invalid_argument for bad options (see validate()) or rtol < 0.
+std::string box_violation(const PsoOptions& options, double t_f, double t_u, double t_a, double rtol = 1e-9);
+
 /// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
 /// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
 /// @throws std::invalid_argument for bad options (see validate()).
