@@ -196,6 +196,7 @@ PathSample Path::eval_on(int segment, double s) const {
   if (segment < 0 || segment >= num_segments())
     throw std::invalid_argument("Path.eval_on: segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " +
                                 std::to_string(segment));
+  if (std::isnan(s)) throw std::invalid_argument("Path.eval_on: s = nan: expected an arc length [m]");
   const size_t k = static_cast<size_t>(segment);
   const double u = std::clamp(s - boundaries_[k], 0.0, segments_[k]->length());
   PathSample out;

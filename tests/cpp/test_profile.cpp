@@ -140,3 +140,19 @@ TEST(Profile, InvalidXThrows) {
 }
 
 }  // namespace
+
+namespace {
+// A phase outside 0..6 would read past the per-phase tables, a NaN time would give a NaN state (or,
+// in time_at, t = 0) without saying so: both are refused.
+TEST(Profile, PhaseOutOfRangeAndNanTimesThrow) {
+  const Profile p(10.498, 8.394, 0.568, 0.9485);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(p.at_phase(7, 1.0), std::invalid_argument);
+  EXPECT_THROW(p.at_phase(-1, 1.0), std::invalid_argument);
+  EXPECT_THROW(p.at_phase(3, nan), std::invalid_argument);
+  EXPECT_THROW(p.at(nan), std::invalid_argument);
+  EXPECT_THROW(p.time_at(nan), std::invalid_argument);
+  EXPECT_NO_THROW(p.at_phase(6, p.t_f()));
+  EXPECT_DOUBLE_EQ(p.at(1e9).s, p.s_e());  // beyond t_f: clamped, as documented
+}
+}  // namespace

@@ -265,3 +265,72 @@ def test_x_outside_the_box_is_reported_or_refused(paper, paper_x, capsys):
     out = capsys.readouterr().out
     assert code in (0, 3)
     assert "Note: x is outside the optimiser's box ([pso]): t_u = 9 s is above" in out
+
+
+# ---- misuse of the bindings never crashes the interpreter ---------------------------------------
+
+MISUSE = r"""
+import math, sys
+import numpy as np
+import tetraj
+from tetraj import _core as c
+
+p = tetraj.load(sys.argv[1])
+solver = c.RobotSolver(p.robot)
+ori = c.ConstantOrientation(np.eye(3))
+prof = p.profile(10.498, 8.394, 0.568)
+calls = {
+    "Path([None])": lambda: c.Path([None], ori),
+    "Path(orientation=None)": lambda: c.Path([c.LineSegment([0, 0, 0], [1, 0, 0])], None),
+    "rounded_polygon(orientation=None)": lambda: c.Path.rounded_polygon(np.eye(3), 0.01, True, None),
+    "Problem(q_seed=nan)": lambda: c.Problem(p.robot, p.path, np.full(6, math.nan)),
+    "link_pose(i=99)": lambda: solver.link_pose(np.zeros(6), 99),
+    "segment(999)": lambda: p.path.segment(999),
+    "eval_on(-1)": lambda: p.path.eval_on(-1, 0.0),
+    "eval(nan)": lambda: p.path.eval(math.nan),
+    "at_phase(99)": lambda: prof.at_phase(99, 1.0),
+    "at_phase(-1)": lambda: prof.at_phase(-1, 1.0),
+    "at(nan)": lambda: prof.at(math.nan),
+    "time_at(nan)": lambda: prof.time_at(math.nan),
+    "Profile(s_e<0)": lambda: c.Profile(1.0, 0.5, 0.1, -1.0),
+    "optimize(swarm 0)": lambda: c.optimize(p.core, c.PsoOptions(swarm_size=0)),
+    "optimize(progress raises)": lambda: c.optimize(p.core, c.PsoOptions(iterations=2), lambda *a: 1 / 0),
+    "optimize(progress returns str)": lambda: c.optimize(p.core, c.PsoOptions(iterations=2), lambda *a: "x"),
+    "evaluate(mode)": lambda: p.core.evaluate(10.0, 8.0, 0.5, mode="fast"),
+    "evaluate(samples<0)": lambda: p.core.evaluate(10.0, 8.0, 0.5, samples=-5),
+    "sample(dt=0)": lambda: p.core.sample(10.0, 8.0, 0.5, 0.0),
+    "sample(dt=nan)": lambda: p.core.sample(10.0, 8.0, 0.5, math.nan),
+    "sample(dt tiny)": lambda: p.core.sample(10.0, 8.0, 0.5, 1e-12),
+    "penalty(sizes)": lambda: c.Problem.penalty([1.0, 2.0], [1.0], 1.0),
+    "solve_ik(seed 5)": lambda: c.solve_ik(solver, c.Pose(), np.zeros(5)),
+    "joint_derivatives(q 5)": lambda: c.joint_derivatives(solver, np.zeros(5), p.path.eval(0.0)),
+    "rnea(qd 7)": lambda: solver.rnea(np.zeros(6), np.zeros(7), np.zeros(6)),
+    "mass_matrix(empty)": lambda: solver.mass_matrix(np.zeros(0)),
+    "RobotModel(empty)": lambda: c.RobotModel(c.RobotSpec()),
+    "Pose(R bad)": lambda: c.Pose(np.ones((2, 2))),
+}
+for name, call in calls.items():
+    try:
+        call()
+    except Exception as e:  # every misuse must raise, whatever the type, and never crash
+        print(name, "->", type(e).__name__)
+        continue
+    print(name, "-> NO ERROR")
+"""
+
+
+def test_misuse_of_the_bindings_raises_and_never_crashes(cli_env):
+    proc = subprocess.run(
+        [sys.executable, "-c", MISUSE, str(PAPER)], env=cli_env, capture_output=True, text=True, timeout=120
+    )
+    assert proc.returncode == 0, proc.stderr  # a segfault or abort gives a negative code
+    results = dict(line.split(" -> ") for line in proc.stdout.splitlines())
+    assert len(results) == MISUSE.count('": lambda')
+    assert "NO ERROR" not in results.values(), results
+    other = {
+        "optimize(progress raises)": "ZeroDivisionError",  # the callback's own exception, unchanged
+        "optimize(progress returns str)": "RuntimeError",  # pybind11 cannot cast 'x' to bool
+        "segment(999)": "IndexError",
+    }
+    for name, kind in results.items():
+        assert kind == other.get(name, "InputError"), (name, kind)

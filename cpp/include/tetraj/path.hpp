@@ -131,7 +131,7 @@ class Path {
   /// Segment containing s: the last k with boundaries[k] <= s (s = length() -> last segment).
   int segment_index(double s) const;
   /// Sample at global s on segment k (s is clamped to that segment, giving one-sided limits
-  /// at the boundaries).
+  /// at the boundaries). @throws std::invalid_argument for a segment out of range or s = NaN.
   PathSample eval_on(int segment, double s) const;
   /// Sample at global s, on segment_index(s).
   PathSample eval(double s) const { return eval_on(segment_index(s), s); }

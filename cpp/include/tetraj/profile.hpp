@@ -38,14 +38,15 @@ class Profile {
   double sd_max() const { return a_ * (t_a_ + t_b_); }
   /// Switching times t_0 = 0, t_1 ... t_7 = t_f.
   const std::array<double, 8>& switching_times() const { return T_; }
-  /// State at t (clamped to [0, t_f]).
+  /// State at t (clamped to [0, t_f]). @throws std::invalid_argument for t = NaN.
   ProfileState at(double t) const;
   /// State at t, evaluated with the formulas of `phase` (one-sided limits at switching times).
+  /// @throws std::invalid_argument for a phase outside 0..6 or t = NaN.
   ProfileState at_phase(int phase, double t) const;
   /// Phase containing t: the last k with T[k] <= t (t_f -> 6).
   int phase_index(double t) const;
   /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]); bisection on
-  /// the monotone s(t), to ~1e-15 relative.
+  /// the monotone s(t), to ~1e-15 relative. @throws std::invalid_argument for s = NaN.
   double time_at(double s) const;
   /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
