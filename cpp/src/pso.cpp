@@ -268,6 +268,8 @@ std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_
 
 void validate(const PsoOptions& o) {
   if (o.swarm_size < 1) bad_option("swarm_size", o.swarm_size, ">= 1");
+  // (sizes that would exhaust memory or the machine's threads are refused, not attempted)
+  if (o.swarm_size > 1000000) bad_option("swarm_size", o.swarm_size, "<= 1000000 particles");
   if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");
   if (static_cast<long long>(o.swarm_size) * (static_cast<long long>(o.iterations) + 1) > INT_MAX) {
     bad_option("iterations", o.iterations, "swarm_size * (iterations + 1) <= INT_MAX evaluations");
@@ -294,6 +296,7 @@ void validate(const PsoOptions& o) {
   }
   if (!(finite(o.sigma) && o.sigma >= 0.0)) bad_option("sigma", o.sigma, "finite and >= 0");
   if (o.threads < 0) bad_option("threads", o.threads, ">= 0 (0: hardware concurrency)");
+  if (o.threads > 1024) bad_option("threads", o.threads, "<= 1024");
   switch (o.bounds) {
     case BoundHandling::clamp:
     case BoundHandling::reflect:

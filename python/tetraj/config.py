@@ -590,7 +590,7 @@ SCHEMA: dict[str, Any] = {
         ),
     },
     "pso": {
-        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1),
+        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1, hi=1_000_000),
         "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N", lo=0),
         "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
         "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor", sign="nonneg"),
@@ -617,7 +617,7 @@ SCHEMA: dict[str, Any] = {
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
         ),
         "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0),
-        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0),
+        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024),
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),

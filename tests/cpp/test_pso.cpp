@@ -539,6 +539,8 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = -0.1; }},
       {"sigma", [](PsoOptions& o) { o.sigma = -1.0; }},
       {"threads", [](PsoOptions& o) { o.threads = -1; }},
+      {"threads", [](PsoOptions& o) { o.threads = 1025; }},
+      {"swarm_size", [](PsoOptions& o) { o.swarm_size = 1000001; o.iterations = 0; }},
       {"bounds", [](PsoOptions& o) { o.bounds = static_cast<BoundHandling>(7); }},
       {"constraints", [](PsoOptions& o) { o.constraints = static_cast<ConstraintHandling>(7); }},
   };

@@ -315,7 +315,8 @@ BAD_VALUES = [
     ("cost.w1", "one", "non-negative"),
     ("cost.w2", -2e-4, "non-negative"),
     ("cost.sigma", math.inf, "non-negative"),
-    ("pso.swarm_size", 0, ">= 1"),
+    ("pso.swarm_size", 0, "[1, 1000000]"),
+    ("pso.threads", 4096, "[0, 1024]"),
     ("pso.iterations", -5, ">= 0"),
     ("pso.c1", -1.0, "non-negative"),
     ("pso.pseudo_time", 0.0, "positive"),
@@ -504,7 +505,7 @@ def test_bad_overrides_are_rejected(paper_config, override, expected):
 
 def test_override_with_bad_value_names_the_key(paper_config):
     cfg = apply_overrides(paper_config, ["pso.swarm_size=many"])
-    with pytest.raises(ConfigError, match=r"^pso\.swarm_size: expected an integer >= 1, got 'many'"):
+    with pytest.raises(ConfigError, match=r"^pso\.swarm_size: expected an integer in \[1, 1000000\], got 'many'"):
         resolve(cfg)
 
 

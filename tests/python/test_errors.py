@@ -133,6 +133,11 @@ def _(tmp):
     _build({"pso.swarm_size": 0})
 
 
+@case("huge-swarm", "a swarm that would exhaust memory")
+def _(tmp):
+    _build({"pso.swarm_size": 10**7})
+
+
 @case("negative-iterations", "a negative iteration count (0: only the initial swarm)")
 def _(tmp):
     _build({"pso.iterations": -1})

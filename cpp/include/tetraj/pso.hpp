@@ -69,7 +69,7 @@ ConstraintHandling constraint_handling_from_string(const std::string& name);
 /// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
 /// constraints, seed and threads are ours: the paper gives no values).
 struct PsoOptions {
-  int swarm_size = 50;            ///< m, >= 1
+  int swarm_size = 50;            ///< m, 1 ... 1e6
   int iterations = 100;           ///< N, >= 0 (0: only the initial swarm is evaluated)
   double inertia = 0.7298;        ///< w (finite)
   double c1 = 1.4962;             ///< individual factor (finite)
@@ -95,7 +95,7 @@ struct PsoOptions {
   /// checks the true limits. It costs ~limit_margin/2 relative in t_f.
   double limit_margin = 1e-5;
   std::uint64_t seed = 1;         ///< the only source of randomness
-  int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
+  int threads = 0;                ///< worker threads, 0 ... 1024; 0: std::thread::hardware_concurrency()
 };
 
 /// @throws std::invalid_argument naming the field, its value and what was expected.
