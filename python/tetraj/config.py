@@ -617,7 +617,9 @@ SCHEMA: dict[str, Any] = {
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
         ),
         "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0),
-        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024),
+        "threads": _Int(
+            _CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024
+        ),
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),

@@ -505,7 +505,8 @@ def test_bad_overrides_are_rejected(paper_config, override, expected):
 
 def test_override_with_bad_value_names_the_key(paper_config):
     cfg = apply_overrides(paper_config, ["pso.swarm_size=many"])
-    with pytest.raises(ConfigError, match=r"^pso\.swarm_size: expected an integer in \[1, 1000000\], got 'many'"):
+    expected = r"^pso\.swarm_size: expected an integer in \[1, 1000000\], got 'many'"
+    with pytest.raises(ConfigError, match=expected):
         resolve(cfg)
 
 
