@@ -21,29 +21,30 @@ PYBIND11_MODULE(_core, m) {
     const std::string full = std::string("tetraj._core.") + name;
     PyObject* type = PyErr_NewExceptionWithDoc(full.c_str(), doc, bases.ptr(), nullptr);
     if (!type) throw py::error_already_set();
-    py::object cls = py::reinterpret_steal<py::object>(type);
-    m.attr(name) = cls;
-    return cls;
+    m.attr(name) = py::handle(type);  // the module holds a reference; `type` keeps ours for good
+    return type;
   };
-  static py::object input_error =
+  // Raw pointers holding a reference that is never released: a static py::object would be decref'd
+  // by a C++ static destructor after the interpreter has shut down.
+  static PyObject* const input_error =
       subclass("InputError", "Bad input (a C++ std::invalid_argument): the message names the field, the value and "
                              "what was expected.");
-  static py::object path_error =
+  static PyObject* const path_error =
       subclass("PathError", "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
                             "none) say where.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const PathError& e) {
-      py::object exc = path_error(e.what());
+      py::object exc = py::handle(path_error)(e.what());
       exc.attr("s") = e.s;
       exc.attr("segment") = e.segment;
       exc.attr("joint") = e.joint;
-      PyErr_SetObject(path_error.ptr(), exc.ptr());
+      PyErr_SetObject(path_error, exc.ptr());
     } catch (const Error& e) {
       py::set_error(error, e.what());
     } catch (const std::invalid_argument& e) {
-      PyErr_SetString(input_error.ptr(), e.what());
+      PyErr_SetString(input_error, e.what());
     }
   });
 

@@ -203,11 +203,24 @@ class _Float(_Field):
         return x
 
 
+#: Largest value of the core's int fields (C++ int); the seed is a 64-bit unsigned integer.
+_INT_MAX = 2**31 - 1
+_UINT64_MAX = 2**64 - 1
+
+
 class _Int(_Field):
-    def __init__(self, default: Any = _REQUIRED, doc: str = "", lo: int | None = None, hi: int | None = None):
+    def __init__(
+        self,
+        default: Any = _REQUIRED,
+        doc: str = "",
+        lo: int | None = None,
+        hi: int | None = None,
+        type_max: int = _INT_MAX,
+    ):
         super().__init__(default, doc)
         self.lo = lo
         self.hi = hi
+        self.type_max = type_max  # what the core's field can hold, when no tighter hi is given
 
     def describe(self, ctx: dict | None = None) -> str:
         if self.lo is not None and self.hi is not None:
@@ -221,6 +234,8 @@ class _Int(_Field):
             raise _fail(key, self.describe(), value)
         if (self.lo is not None and value < self.lo) or (self.hi is not None and value > self.hi):
             raise _fail(key, self.describe(), value)
+        if value > self.type_max:
+            raise _fail(key, f"{self.describe()} and <= {self.type_max}", value)
         return int(value)
 
 
@@ -616,7 +631,7 @@ SCHEMA: dict[str, Any] = {
         "constraints": _Str(
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
         ),
-        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0),
+        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
         "threads": _Int(
             _CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024
         ),

@@ -138,6 +138,11 @@ def _(tmp):
     _build({"pso.swarm_size": 10**7})
 
 
+@case("int-overflow", "an integer larger than the core's field can hold (found by the property tests)")
+def _(tmp):
+    _build({"pso.seed": 2**64})
+
+
 @case("negative-iterations", "a negative iteration count (0: only the initial swarm)")
 def _(tmp):
     _build({"pso.iterations": -1})

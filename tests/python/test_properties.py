@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 import oracles as O
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from oracles import core
 from tetraj.config import (
@@ -211,6 +211,8 @@ LEAVES = known_keys()
 
 @settings(max_examples=150)
 @given(st.sampled_from(LEAVES), junk)
+@example("pso.seed", float(2**64))  # found by hypothesis: an integer beyond what the core's field holds
+@example("pso.iterations", 10**12)
 def test_random_corruptions_give_a_config_error_naming_the_key(key, value):
     cfg = copy.deepcopy(BASE)
     _set(cfg, key, value)
