@@ -15,15 +15,27 @@ void bind_path(py::module_& m) {
       .def("eval", &Segment::eval, py::arg("u"))
       .def("kind", &Segment::kind);
   py::class_<LineSegment, Segment, std::shared_ptr<LineSegment>>(m, "LineSegment", "Straight line (eq. 13).")
-      .def(py::init<const Vector3&, const Vector3&>(), py::arg("start"), py::arg("end"))
+      .def(py::init([](const py::object& a, const py::object& b) {
+             return std::make_shared<LineSegment>(vec3_arg(a, "LineSegment: start"), vec3_arg(b, "LineSegment: end"));
+           }),
+           py::arg("start"), py::arg("end"), "start, end (3,) [m].")
       .def_property_readonly("start", &LineSegment::start)
       .def_property_readonly("end", &LineSegment::end);
-  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(
-      m, "ArcSegment", "Circular arc (eq. 14) about the unit normal, angle > 0.")
-      .def(py::init<const Vector3&, const Vector3&, const Vector3&, double>(), py::arg("centre"),
-           py::arg("start"), py::arg("normal"), py::arg("angle"))
+  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(m, "ArcSegment",
+                                                               "Circular arc (eq. 14) about the unit normal, angle > 0.")
+      .def(py::init([](const py::object& c, const py::object& s, const py::object& n, double angle) {
+             return std::make_shared<ArcSegment>(vec3_arg(c, "ArcSegment: centre"), vec3_arg(s, "ArcSegment: start"),
+                                                 vec3_arg(n, "ArcSegment: normal"), angle);
+           }),
+           py::arg("centre"), py::arg("start"), py::arg("normal"), py::arg("angle"),
+           "centre, start (3,) [m], normal (3,), angle [rad].")
       .def_static(
-          "through", &ArcSegment::through, py::arg("start"), py::arg("via"), py::arg("end"),
+          "through",
+          [](const py::object& a, const py::object& v, const py::object& e) {
+            return ArcSegment::through(vec3_arg(a, "ArcSegment.through: start"), vec3_arg(v, "ArcSegment.through: via"),
+                                       vec3_arg(e, "ArcSegment.through: end"));
+          },
+          py::arg("start"), py::arg("via"), py::arg("end"),
           "The arc from `start` through `via` to `end` (points (3,) [m]) on their circumscribed circle; "
           "ValueError for coincident or collinear points.")
       .def_property_readonly("centre", &ArcSegment::centre)
@@ -34,7 +46,10 @@ void bind_path(py::module_& m) {
   py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation", "Tool orientation law along the path.")
       .def("kind", &Orientation::kind);
   py::class_<ConstantOrientation, Orientation, std::shared_ptr<ConstantOrientation>>(m, "ConstantOrientation")
-      .def(py::init<const Matrix3&>(), py::arg("R"))
+      .def(py::init([](const py::object& R) {
+             return std::make_shared<ConstantOrientation>(mat3_arg(R, "ConstantOrientation: R"));
+           }),
+           py::arg("R"), "R (3,3), a rotation matrix.")
       .def_property_readonly("R", &ConstantOrientation::rotation);
 
   py::class_<InterpolatedOrientation, Orientation, std::shared_ptr<InterpolatedOrientation>>(
@@ -110,28 +125,21 @@ void bind_path(py::module_& m) {
              return Path(std::vector<std::shared_ptr<const Segment>>(segs.begin(), segs.end()), std::move(ori));
            }),
            py::arg("segments"), py::arg("orientation"))
-      .def_static(
-          "rounded_polygon",
-          [](const RowMatrixX& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
-            if (corners.cols() != 3)
-              throw std::invalid_argument("rounded_polygon: corners expected shape (k, 3), got (" +
-                                          std::to_string(corners.rows()) + ", " +
-                                          std::to_string(corners.cols()) + ")");
-            std::vector<Vector3> c;
-            for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
-            return Path::rounded_polygon(c, radius, closed, std::move(ori));
-          },
-          py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
-          "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
-          "the tangent point after corners[0] (the paper's P11).")
+      .def_static("rounded_polygon",
+                  [](const py::object& corners_arg, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+                    const RowMatrixX corners = rows_arg(corners_arg, "rounded_polygon: corners", 3);
+                    std::vector<Vector3> c;
+                    for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
+                    return Path::rounded_polygon(c, radius, closed, std::move(ori));
+                  },
+                  py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
+                  "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
+                  "the tangent point after corners[0] (the paper's P11).")
       .def_static(
           "from_waypoints",
-          [](const RowMatrixX& points, const std::vector<double>& radii, bool closed,
+          [](const py::object& points_arg, const std::vector<double>& radii, bool closed,
              std::shared_ptr<Orientation> ori) {
-            if (points.cols() != 3)
-              throw std::invalid_argument("from_waypoints: points expected shape (k, 3), got (" +
-                                          std::to_string(points.rows()) + ", " +
-                                          std::to_string(points.cols()) + ")");
+            const RowMatrixX points = rows_arg(points_arg, "from_waypoints: points", 3);
             std::vector<Vector3> p;
             for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
             return Path::from_waypoints(p, radii, closed, std::move(ori));
@@ -191,7 +199,8 @@ void bind_path(py::module_& m) {
       .def("at_phase", &Profile::at_phase, py::arg("phase"), py::arg("t"))
       .def("phase_index", &Profile::phase_index, py::arg("t"))
       .def("time_at", &Profile::time_at, py::arg("s"))
-      .def("evaluate", &Profile::evaluate, py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
+      .def("evaluate", [](const Profile& p, const py::object& t) { return p.evaluate(vecx_arg(t, "Profile.evaluate: t")); },
+           py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
 }
 
 }  // namespace tetraj::python

@@ -287,7 +287,16 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
     Corner& ci = c[static_cast<size_t>(i)];
     ci.turn = turn;
     ci.radius = radius;
-    if (turn < 1e-9) continue;  // collinear: no corner to round
+    if (turn < 1e-9) {
+      // Three collinear corners of a polygon: the middle one is no corner, most likely a typing
+      // mistake. (A waypoint polyline may pass straight through a point, with radius 0.)
+      if (who == "rounded_polygon")
+        throw std::invalid_argument("rounded_polygon: corners[" + std::to_string(i) + "] " +
+                                    fmt(corners[static_cast<size_t>(i)]) + " is collinear with its neighbours corners[" +
+                                    std::to_string((i - 1 + k) % k) + "] and corners[" + std::to_string((i + 1) % k) +
+                                    "] (expected a turn of more than 1e-9 rad; remove the point)");
+      continue;  // collinear: no corner to round
+    }
     if (turn > kPi - 1e-6)
       throw std::invalid_argument(who + ": the path reverses at " + pt(i) + " " +
                                   fmt(corners[static_cast<size_t>(i)]) + " (turn " + num(turn) +
@@ -417,6 +426,7 @@ PathSample Path::eval_on(int segment, double s) const {
   if (segment < 0 || segment >= num_segments())
     throw std::invalid_argument("Path.eval_on: segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " +
                                 std::to_string(segment));
+  if (std::isnan(s)) throw std::invalid_argument("Path.eval_on: s = nan: expected an arc length [m]");
   const size_t k = static_cast<size_t>(segment);
   const double u = std::clamp(s - boundaries_[k], 0.0, segments_[k]->length());
   PathSample out;

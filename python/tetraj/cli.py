@@ -86,13 +86,26 @@ def _binding_line(ev: Evaluation) -> str:
     return f"{b.label}: {_ratio(b.ratio)} of its limit ({_where(b)})"
 
 
-def _infeasible_line(what: str, ev: Evaluation) -> str:
+def _infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> str:
+    """One line: the x, the worst violated constraint (value, limit, ratio, excess), where, and a hint
+    when the best t_f sits at the box's upper bound pso.t_max."""
     bad = ev.violations()
     worst = bad[0] if bad else ev.binding
     more = f"; {len(bad) - 1} more constraint(s) violated" if len(bad) > 1 else ""
+    unit = UNITS[worst.quantity]
+    value = float(ev.max_abs[worst.quantity][worst.joint])
+    limit = float(ev.limits[worst.quantity][worst.joint])
+    excess = f", {100.0 * (worst.ratio - 1.0):.4g} % over" if worst.ratio > 1.0 else ""
+    hint = ""
+    if t_max is not None and ev.t_f >= t_max * (1.0 - 1e-9):
+        hint = (
+            f"; t_f is at its upper bound pso.t_max = {t_max:g} s: no timing up to pso.t_max meets the "
+            "limits (raise pso.t_max)"
+        )
     return (
-        f"INFEASIBLE: {what}: worst constraint {worst.label} reaches {_ratio(worst.ratio)} x its limit "
-        f"({_where(worst)}){more}"
+        f"INFEASIBLE: {what}, x = [{ev.t_f:.6g}, {ev.t_u:.6g}, {ev.t_a:.6g}] s: worst constraint "
+        f"{worst.label} reaches {value:.6g} {unit} = {_ratio(worst.ratio)} x its limit {limit:.6g} {unit}"
+        f"{excess} ({_where(worst)}){more}{hint}"
     )
 
 
@@ -274,10 +287,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     loud: list[str] = []
     for i, r in enumerate(runs):
         if not r.feasible:
-            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best))
+            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best, settings["t_max"]))
         elif not r.verification.feasible:
             loud.append(
-                _infeasible_line(f"run {i + 1} (seed {r.seed}), dense direct verification", r.verification)
+                _infeasible_line(
+                    f"run {i + 1} (seed {r.seed}), dense direct verification",
+                    r.verification,
+                    settings["t_max"],
+                )
             )
 
     x = np.mean([r.x for r in runs], axis=0)
@@ -304,9 +321,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if note:
         say(note)
     if not mean.feasible:
-        loud.append(_infeasible_line("mean plan", mean))
+        loud.append(_infeasible_line("mean plan", mean, settings["t_max"]))
     if not verification.feasible:
-        loud.append(_infeasible_line("mean plan, dense direct verification", verification))
+        loud.append(
+            _infeasible_line("mean plan, dense direct verification", verification, settings["t_max"])
+        )
     plan_feasible = mean.feasible and verification.feasible
 
     wall = time.perf_counter() - start
@@ -354,7 +373,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     json_stdout = args.json == "-"
     out: TextIO = sys.stderr if json_stdout else sys.stdout
     problem = load(args.config, args.set or ())
-    ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode)
+    ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode, box=args.box)
     doc = dict(ev.to_dict(), version=__version__, config_file=problem.source, config=problem.config)
     if json_stdout:
         import json
@@ -374,10 +393,12 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
         note = _conditioning_line(ev)
         if note:
             print(note, file=out)
+        if ev.outside_box:
+            print(f"Note: x is outside the optimiser's box ([pso]): {ev.outside_box}", file=out)
         if args.json:
             write_json(doc, args.json)
     if not ev.feasible:
-        line = _infeasible_line(f"x = [{args.t_f}, {args.t_u}, {args.t_a}]", ev)
+        line = _infeasible_line(f"evaluation ({ev.mode})", ev)
         print(line, file=out)
         if out is not sys.stderr:
             print(line, file=sys.stderr)
@@ -582,6 +603,13 @@ def build_parser() -> argparse.ArgumentParser:
     ev.add_argument("t_u", type=float, metavar="T_U", help="uniform-speed duration [s]")
     ev.add_argument("t_a", type=float, metavar="T_A", help="constant-acceleration duration [s]")
     ev.add_argument("--mode", choices=("structured", "direct"), default="structured", help="evaluation mode")
+    ev.add_argument(
+        "--box",
+        choices=("report", "error"),
+        default="report",
+        help="an x outside the optimiser's box ([pso] t_min, t_max, alpha1, alpha2, t_a_margin, t_b_min): "
+        "evaluate it with a note (report, the default) or refuse it with exit 2 (error)",
+    )
     ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
     add_set(ev)
     ev.set_defaults(func=cmd_evaluate)

@@ -15,7 +15,9 @@ over to it.
 from __future__ import annotations
 
 import copy
+import difflib
 import math
+import re
 import sys
 from collections.abc import Mapping, Sequence
 from pathlib import Path as _FsPath
@@ -53,8 +55,23 @@ __all__ = [
 ]
 
 
-class ConfigError(ValueError):
-    """An invalid configuration: the message names the dotted key, the value and the expectation."""
+class ConfigError(_core.InputError):
+    """An invalid configuration: the message names the dotted key, the value and the expectation.
+
+    A :class:`ValueError` and a ``tetraj.TetrajError`` (through ``tetraj._core.InputError``), like
+    every bad input tetraj reports (see docs/errors.md).
+    """
+
+
+def _unknown_key(dotted: str, name: str, known: Sequence[str], where: str, prefix: str) -> ConfigError:
+    """'KEY: unknown key (did you mean SECTION.NAME? known keys in [SECTION]: ...)'.
+
+    ``name`` is the unknown part of the dotted ``KEY``, ``prefix`` the dotted section it is in (with
+    its trailing dot); the suggestion is the closest valid key of that section, if any is close.
+    """
+    close = difflib.get_close_matches(name, list(known), n=1, cutoff=0.6)
+    hint = f"did you mean {prefix}{close[0]}? " if close else ""
+    return ConfigError(f"{dotted}: unknown key ({hint}known keys in {where}: {', '.join(known)})")
 
 
 # ----------------------------------------------------------------------------------------------
@@ -191,11 +208,24 @@ class _Float(_Field):
         return x
 
 
+#: Largest value of the core's int fields (C++ int); the seed is a 64-bit unsigned integer.
+_INT_MAX = 2**31 - 1
+_UINT64_MAX = 2**64 - 1
+
+
 class _Int(_Field):
-    def __init__(self, default: Any = _REQUIRED, doc: str = "", lo: int | None = None, hi: int | None = None):
+    def __init__(
+        self,
+        default: Any = _REQUIRED,
+        doc: str = "",
+        lo: int | None = None,
+        hi: int | None = None,
+        type_max: int = _INT_MAX,
+    ):
         super().__init__(default, doc)
         self.lo = lo
         self.hi = hi
+        self.type_max = type_max  # what the core's field can hold, when no tighter hi is given
 
     def describe(self, ctx: dict | None = None) -> str:
         if self.lo is not None and self.hi is not None:
@@ -209,6 +239,8 @@ class _Int(_Field):
             raise _fail(key, self.describe(), value)
         if (self.lo is not None and value < self.lo) or (self.hi is not None and value > self.hi):
             raise _fail(key, self.describe(), value)
+        if value > self.type_max:
+            raise _fail(key, f"{self.describe()} and <= {self.type_max}", value)
         return int(value)
 
 
@@ -287,7 +319,7 @@ class _JointVec(_Field):
     def describe(self, ctx: dict | None = None) -> str:
         n = ctx["n"] if ctx and "n" in ctx else "n"
         word = _SIGN_TEXT[self.sign]
-        return f"{n} {word} numbers (one per joint), or one number for all joints"
+        return f"{n} {word} numbers (one per joint: robot.dh has {n} rows), or one number for all joints"
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
         if value is None and self.nullable:
@@ -385,7 +417,9 @@ class _PerLinkInertia(_Field):
             if all(r is not None for r in rows):
                 m = np.array(rows)
                 if np.allclose(m, m.T, rtol=0, atol=1e-12):
-                    return [list(r) for r in rows]  # type: ignore[arg-type]
+                    eig = np.linalg.eigvalsh(m)
+                    if eig.min() >= -1e-12 * (1.0 + np.abs(eig).max()):
+                        return [list(r) for r in rows]  # type: ignore[arg-type]
         return None
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[list[list[float]]]:
@@ -410,7 +444,7 @@ class _PerLinkInertia(_Field):
         ):
             one = self._one(value)
             if one is None:
-                raise _fail(key, "a symmetric 3x3 matrix", value)
+                raise _fail(key, "a symmetric positive semi-definite 3x3 matrix", value)
             return [copy.deepcopy(one) for _ in range(n)]
         if not isinstance(value, (list, tuple)) or len(value) != n:
             raise _fail(key, self.describe(ctx), value)
@@ -418,7 +452,11 @@ class _PerLinkInertia(_Field):
         for i, item in enumerate(value):
             one = self._one(item)
             if one is None:
-                raise _fail(f"{key}[{i}]", "a symmetric 3x3 matrix or 3 non-negative principal moments", item)
+                raise _fail(
+                    f"{key}[{i}]",
+                    "a symmetric positive semi-definite 3x3 matrix or 3 non-negative principal moments",
+                    item,
+                )
             out.append(one)
         return out
 
@@ -534,9 +572,10 @@ class _Segments(_Field):
             fields = self.KINDS[kind]
             for name in item:
                 if name != "kind" and name not in fields:
-                    raise ConfigError(
-                        f"{k}.{name}: unknown key for a {kind} segment (known: kind, {', '.join(fields)})"
-                    )
+                    close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
+                    hint = f"did you mean {k}.{close[0]}? " if close else ""
+                    known = ", ".join(["kind", *fields])
+                    raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
             seg: dict[str, Any] = {"kind": kind}
             for name, field in fields.items():
                 if name not in item:
@@ -719,7 +758,7 @@ SCHEMA: dict[str, Any] = {
         ),
     },
     "pso": {
-        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1),
+        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1, hi=1_000_000),
         "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N", lo=0),
         "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
         "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor", sign="nonneg"),
@@ -753,8 +792,10 @@ SCHEMA: dict[str, Any] = {
         "constraints": _Str(
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
         ),
-        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0),
-        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0),
+        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
+        "threads": _Int(
+            _CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024
+        ),
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
@@ -840,10 +881,9 @@ def load_toml(path: str | _FsPath) -> dict:
 def _check_unknown(data: Mapping, schema: Mapping, prefix: str) -> None:
     for name, value in data.items():
         dotted = f"{prefix}{name}"
-        if name not in schema:
+        if not isinstance(name, str) or name not in schema:
             where = f"[{prefix[:-1]}]" if prefix else "the top level"
-            known = ", ".join(schema)
-            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+            raise _unknown_key(dotted, str(name), list(schema), where, prefix)
         sub = schema[name]
         if isinstance(sub, Mapping):
             if not isinstance(value, Mapping):
@@ -1150,9 +1190,7 @@ def resolve(cfg: Mapping) -> dict:
 
     for section in ("cost", "pso", "output"):
         out[section] = _resolve_section(cfg.get(section, {}), SCHEMA[section], section + ".", ctx)
-    pso = out["pso"]
-    if not pso["alpha1"] < pso["alpha2"]:
-        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {pso['alpha1']}", pso["alpha2"])
+    _check_alphas(out["pso"])
     out["mode"] = resolve_mode(cfg.get("mode", {}))
     return out
 
@@ -1236,6 +1274,17 @@ def _resolve_orientation(path: dict) -> None:
         del orient["rpy"]
 
 
+def _check_alphas(pso: Mapping) -> None:
+    """0 < alpha1 < alpha2 < 1 (the uniform section's share of t_f), as the core's PsoOptions requires."""
+    a1, a2 = pso["alpha1"], pso["alpha2"]
+    if not 0.0 < a1 < 1.0:
+        raise _fail("pso.alpha1", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a1)
+    if not 0.0 < a2 < 1.0:
+        raise _fail("pso.alpha2", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a2)
+    if not a1 < a2:
+        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {a1} (0 < alpha1 < alpha2 < 1)", a2)
+
+
 # ----------------------------------------------------------------------------------------------
 # Overrides ("--set KEY=VALUE")
 # ----------------------------------------------------------------------------------------------
@@ -1247,9 +1296,10 @@ def _schema_at(parts: Sequence[str]) -> Any:
         if not isinstance(node, Mapping) or part not in node:
             dotted = ".".join(parts)
             scope = ".".join(parts[:i])
-            known = ", ".join(node) if isinstance(node, Mapping) else ""
+            if not isinstance(node, Mapping):
+                raise ConfigError(f"{dotted}: unknown key ({scope} is a value, not a table)")
             where = f"[{scope}]" if scope else "the top level"
-            raise ConfigError(f"{dotted}: unknown key (known keys in {where}: {known})")
+            raise _unknown_key(dotted, part, list(node), where, scope + "." if scope else "")
         node = node[part]
     return node
 
@@ -1334,6 +1384,19 @@ def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] =
 # ----------------------------------------------------------------------------------------------
 
 
+#: The core's RobotSpec field names -> the configuration's keys (per-link and per-joint lists).
+_ROBOT_FIELDS = re.compile(r"^RobotSpec\.(?:links|joints)\[(\d+)\]\.(\w+): ")
+
+
+def _config_message(section: str, message: str) -> str:
+    """A core message in configuration terms: 'RobotSpec.links[2].inertia: ...' -> 'robot.inertia[2]: ...'."""
+    if section == "robot":
+        m = _ROBOT_FIELDS.match(message)
+        if m and m.group(2) in SCHEMA["robot"]:
+            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end():]}"
+    return f"{section}: {message}"
+
+
 def _rethrow(section: str) -> Callable:
     """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError."""
 
@@ -1343,8 +1406,10 @@ def _rethrow(section: str) -> Callable:
                 return fn(*args, **kwargs)
             except ConfigError:
                 raise
+            except _core.PathError:
+                raise
             except ValueError as e:
-                raise ConfigError(f"{section}: {e}") from e
+                raise ConfigError(_config_message(section, str(e))) from e
 
         inner.__doc__ = fn.__doc__
         inner.__name__ = fn.__name__
@@ -1570,12 +1635,11 @@ def resolve_pso(pso: Mapping, overrides: Mapping[str, Any] | None = None) -> dic
     merged = dict(pso)
     for name, value in (overrides or {}).items():
         if name not in SCHEMA["pso"]:
-            raise ConfigError(f"pso.{name}: unknown key (known keys in [pso]: {', '.join(SCHEMA['pso'])})")
+            raise _unknown_key(f"pso.{name}", str(name), list(SCHEMA["pso"]), "[pso]", "pso.")
         if value is not None:
             merged[name] = value
     out = _resolve_section(merged, SCHEMA["pso"], "pso.", {})
-    if not out["alpha1"] < out["alpha2"]:
-        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {out['alpha1']}", out["alpha2"])
+    _check_alphas(out)
     return out
 
 

@@ -60,6 +60,24 @@ def _plain(value: Any) -> Any:
     return value
 
 
+def _real(value: Any, name: str) -> float:
+    """A real scalar argument as float, or ``tetraj.InputError`` (a ValueError) naming it."""
+    ok = isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
+    if not ok and isinstance(value, np.ndarray) and value.shape == () and value.dtype.kind in "iuf":
+        ok = True
+    if not ok:
+        shown = repr(value) if len(repr(value)) <= 60 else repr(value)[:57] + "..."
+        raise _core.InputError(f"{name}: expected a real number, got {shown}")
+    return float(value)
+
+
+def _integer(value: Any, name: str) -> int:
+    """An integer argument, or ``tetraj.InputError`` naming it."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
+        raise _core.InputError(f"{name}: expected an integer, got {value!r}")
+    return int(value)
+
+
 def _rows(matrix: Any, dtype: type = float) -> dict[str, np.ndarray]:
     m = np.asarray(matrix, dtype=dtype)
     return {name: m[i].copy() for i, name in enumerate(QUANTITIES)}
@@ -160,6 +178,9 @@ class Evaluation:
     uniform_share : float
         Share of the path covered at the uniform speed, sd_max t_u / s_e (``Profile.uniform_share``;
         NaN when the path length was not given to :meth:`from_core`).
+    outside_box : str
+        Empty when x lies in the optimiser's search box (``[pso]`` t_min, t_max, alpha1, alpha2,
+        t_a_margin, t_b_min), else the bound it breaks (see :meth:`Problem.evaluate`, ``box``).
     """
 
     t_f: float
@@ -187,13 +208,19 @@ class Evaluation:
     mode: str
     conditioning: dict = field(default_factory=dict)
     uniform_share: float = math.nan
+    outside_box: str = ""
 
     @classmethod
     def from_core(
-        cls, ev: Any, limits: Mapping[str, np.ndarray], path_length: float | None = None
+        cls,
+        ev: Any,
+        limits: Mapping[str, np.ndarray],
+        path_length: float | None = None,
+        outside_box: str = "",
     ) -> Evaluation:
         """Wrap a ``tetraj._core.Evaluation``; ``limits`` maps quantity -> (n,) limits; with the
-        path length s_e [m] the uniform-speed share is filled in (from the core's Profile)."""
+        path length s_e [m] the uniform-speed share is filled in (from the core's Profile);
+        ``outside_box``: see :meth:`Problem.evaluate`."""
         mode = ev.mode if isinstance(ev.mode, str) else str(ev.mode).rsplit(".", 1)[-1]
         share = (
             math.nan
@@ -201,6 +228,7 @@ class Evaluation:
             else float(_core.Profile(ev.t_f, ev.t_u, ev.t_a, float(path_length)).uniform_share)
         )
         return cls(
+            outside_box=outside_box,
             t_f=float(ev.t_f),
             t_u=float(ev.t_u),
             t_a=float(ev.t_a),
@@ -284,6 +312,7 @@ class Evaluation:
             samples=self.samples,
             conditioning=dict(self.conditioning),
             uniform_share=self.uniform_share,
+            outside_box=self.outside_box,
         )
         for name in ("max_abs", "ratio", "at_t", "at_s", "at_segment", "limits"):
             out[name] = _plain(getattr(self, name))
@@ -429,6 +458,16 @@ class Result:
             f"feasible={self.feasible}, seed={self.seed}, verification={self.verification!r})"
         )
 
+    def violations(self) -> list[Binding]:
+        """Every constraint the best x violates, worst first; empty when the plan is feasible.
+
+        Each entry names the quantity and joint, the ratio to the limit and where (t, s, segment):
+        from the dense verification, or from the optimiser's grid when only that one is violated.
+        """
+        if self.feasible:
+            return []
+        return self.verification.violations() or self.best.violations()
+
     def to_dict(self, history: bool = True) -> dict:
         """JSON-ready dict; ``history=False`` leaves out the per-iteration arrays."""
         out: dict[str, Any] = {
@@ -495,6 +534,7 @@ class Problem:
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
             "qdd": np.asarray(self._robot.qdd_max(), dtype=float),
         }
+        self._pso_options = build_pso_options(cfg["pso"])
 
     @classmethod
     def from_config(cls, config: Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:
@@ -561,6 +601,17 @@ class Problem:
 
     # ---- evaluation ------------------------------------------------------------------------
 
+    def box_violation(self, t_f: float, t_u: float, t_a: float) -> str:
+        """Why x is outside the optimiser's search box of the ``[pso]`` settings, or ``""``.
+
+        The box (t_min <= t_f <= t_max, alpha1 t_f <= t_u <= alpha2 t_f, 0 <= t_a <= (1 - t_a_margin)
+        (t_f - t_u)/2, t_b >= t_b_min) holds the paper's uniform-section bounds; each bound is relaxed
+        by 1e-9 relative. Computed by the core (``tetraj._core.box_violation``).
+        """
+        return _core.box_violation(
+            self._pso_options, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a")
+        )
+
     def evaluate(
         self,
         t_f: float,
@@ -569,6 +620,7 @@ class Problem:
         mode: str = "structured",
         samples: int = 0,
         threads: int = 1,
+        box: str = "report",
     ) -> Evaluation:
         """Cost and constraints of the timing x = [t_f, t_u, t_a].
 
@@ -583,6 +635,11 @@ class Problem:
             Quadrature intervals; 0 uses ``cost.samples``.
         threads : int
             Direct mode only: threads sharing the samples (the result does not depend on it).
+        box : {"report", "error"}
+            What to do with an x outside the optimiser's search box (:meth:`box_violation`), e.g. a
+            uniform section shorter than ``pso.alpha1`` t_f: ``"report"`` (default) evaluates it and
+            says so in ``Evaluation.outside_box``; ``"error"`` raises ``tetraj.InputError`` naming
+            the bound. Either way an x that defines no profile (t_b <= 0, ...) raises.
 
         Returns
         -------
@@ -591,12 +648,26 @@ class Problem:
         Raises
         ------
         ValueError
-            For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason.
+            For an invalid timing (e.g. t_b = (t_f - t_u - 2 t_a)/4 <= 0), with the reason
+            (``tetraj.InputError``); with ``box="error"``, for an x outside the box.
         """
+        if box not in ("report", "error"):
+            raise _core.InputError(f'evaluate: box: expected "report" or "error", got {box!r}')
+        x = (_real(t_f, "evaluate: t_f"), _real(t_u, "evaluate: t_u"), _real(t_a, "evaluate: t_a"))
+        # (an x that defines no profile is refused by the core below, with its own reason)
+        reason = "" if _core.Profile.check(*x, 1.0) else self.box_violation(*x)
+        if reason and box == "error":
+            raise _core.InputError(
+                f"evaluate: x = [{x[0]:.10g}, {x[1]:.10g}, {x[2]:.10g}] s is outside the optimiser's box: "
+                f"{reason}"
+            )
         ev = self._core.evaluate(
-            float(t_f), float(t_u), float(t_a), mode=mode, samples=int(samples), threads=int(threads)
+            *x,
+            mode=mode,
+            samples=_integer(samples, "evaluate: samples"),
+            threads=_integer(threads, "evaluate: threads"),
         )
-        return Evaluation.from_core(ev, self._limits, self.path_length)
+        return Evaluation.from_core(ev, self._limits, self.path_length, reason)
 
     def verify(
         self, t_f: float, t_u: float, t_a: float, factor: int | None = None, threads: int = 1
@@ -632,7 +703,13 @@ class Problem:
         Trajectory
         """
         return Trajectory.from_core(
-            self._core.sample(float(t_f), float(t_u), float(t_a), float(dt), mode=mode)
+            self._core.sample(
+                _real(t_f, "sample: t_f"),
+                _real(t_u, "sample: t_u"),
+                _real(t_a, "sample: t_a"),
+                _real(dt, "sample: dt"),
+                mode=mode,
+            )
         )
 
     def evaluate_timing(self, s: Any, sd: Any, substeps: int = 8) -> Any:
@@ -660,7 +737,12 @@ class Problem:
 
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:
         """The path profile s(t) of the timing (``switching_times``, ``sdd_max``, ...)."""
-        return _core.Profile(float(t_f), float(t_u), float(t_a), self.path_length)
+        return _core.Profile(
+            _real(t_f, "profile: t_f"),
+            _real(t_u, "profile: t_u"),
+            _real(t_a, "profile: t_a"),
+            self.path_length,
+        )
 
     # ---- optimisation ----------------------------------------------------------------------
 

@@ -298,8 +298,8 @@ BAD_VALUES = [
     ("robot.dh", [], "D-H rows"),
     ("robot.com", [[0, 0, 0]] * 5, "6 points"),
     ("robot.com", [[0, 0, 0]] * 5 + [[0, 0]], "point [x, y, z]"),
-    ("robot.inertia", [[1, 2, 3], [4, 5, 6], [7, 8, 9]], "symmetric 3x3"),
-    ("robot.inertia", [-1.0] * 6, "symmetric 3x3"),
+    ("robot.inertia", [[1, 2, 3], [4, 5, 6], [7, 8, 9]], "symmetric positive semi-definite 3x3"),
+    ("robot.inertia", [-1.0] * 6, "symmetric positive semi-definite 3x3"),
     ("robot.q_min", [0.0] * 5 + [math.nan], "6 finite numbers"),
     ("robot.tool.xyz", [0, 0, "up"], "3 finite numbers"),
     ("robot.tool.rpy", 0.0, "3 finite numbers"),
@@ -323,7 +323,8 @@ BAD_VALUES = [
     ("cost.w1", "one", "non-negative"),
     ("cost.w2", -2e-4, "non-negative"),
     ("cost.sigma", math.inf, "non-negative"),
-    ("pso.swarm_size", 0, ">= 1"),
+    ("pso.swarm_size", 0, "[1, 1000000]"),
+    ("pso.threads", 4096, "[0, 1024]"),
     ("pso.iterations", -5, ">= 0"),
     ("pso.c1", -1.0, "non-negative"),
     ("pso.pseudo_time", 0.0, "positive"),
@@ -354,7 +355,8 @@ def test_bad_value_names_the_key(paper_config, key, value, expected):
 def test_message_shows_value_and_expectation(paper_config):
     paper_config["robot"]["tau_max"] = [10, -1, 45, 25, 10, 5]
     with pytest.raises(
-        ConfigError, match=re.escape("robot.tau_max: expected 6 positive numbers (one per joint)")
+        ConfigError,
+        match=re.escape("robot.tau_max: expected 6 positive numbers (one per joint: robot.dh has 6 rows)"),
     ) as e:
         resolve(paper_config)
     assert "got [10, -1, 45, 25, 10, 5]" in str(e.value)
@@ -511,7 +513,8 @@ def test_bad_overrides_are_rejected(paper_config, override, expected):
 
 def test_override_with_bad_value_names_the_key(paper_config):
     cfg = apply_overrides(paper_config, ["pso.swarm_size=many"])
-    with pytest.raises(ConfigError, match=r"^pso\.swarm_size: expected an integer >= 1, got 'many'"):
+    expected = r"^pso\.swarm_size: expected an integer in \[1, 1000000\], got 'many'"
+    with pytest.raises(ConfigError, match=expected):
         resolve(cfg)
 
 

@@ -186,8 +186,9 @@ class Path {
   /// (the paper's Fig. 3). A closed path starts at the tangent point after corners[0] on the
   /// edge corners[0] -> corners[1] (the paper's P11) and ends there after the arc at corners[0].
   /// An open path runs from corners[0] to corners.back(), rounding the inner corners.
-  /// @throws std::invalid_argument if fewer than 2 (open) / 3 (closed) corners, repeated or
-  ///         collinear-reversing corners, radius <= 0, or an arc that does not fit on an edge.
+  /// @throws std::invalid_argument if fewer than 2 (open) / 3 (closed) corners, repeated corners,
+  ///         a corner collinear with its neighbours (no turn: remove it) or reversing the path,
+  ///         radius <= 0, or an arc that does not fit on an edge.
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                               std::shared_ptr<const Orientation> orientation);
 
@@ -217,7 +218,7 @@ class Path {
   /// Segment containing s: the last k with boundaries[k] <= s (s = length() -> last segment).
   int segment_index(double s) const;
   /// Sample at global s on segment k (s is clamped to that segment, giving one-sided limits
-  /// at the boundaries).
+  /// at the boundaries). @throws std::invalid_argument for a segment out of range or s = NaN.
   PathSample eval_on(int segment, double s) const;
   /// Sample at global s, on segment_index(s).
   PathSample eval(double s) const { return eval_on(segment_index(s), s); }

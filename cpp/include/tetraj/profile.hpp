@@ -42,14 +42,15 @@ class Profile {
   double uniform_share() const { return uniform_length() / s_e_; }
   /// Switching times t_0 = 0, t_1 ... t_7 = t_f.
   const std::array<double, 8>& switching_times() const { return T_; }
-  /// State at t (clamped to [0, t_f]).
+  /// State at t (clamped to [0, t_f]). @throws std::invalid_argument for t = NaN.
   ProfileState at(double t) const;
   /// State at t, evaluated with the formulas of `phase` (one-sided limits at switching times).
+  /// @throws std::invalid_argument for a phase outside 0..6 or t = NaN.
   ProfileState at_phase(int phase, double t) const;
   /// Phase containing t: the last k with T[k] <= t (t_f -> 6).
   int phase_index(double t) const;
   /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]): Newton steps on the
-  /// monotone s(t), safeguarded by bisection, to ~1e-15 relative.
+  /// monotone s(t), safeguarded by bisection, to ~1e-15 relative. @throws std::invalid_argument for s = NaN.
   double time_at(double s) const;
   /// s, sd, sdd at t_j = t0 + j (t1 - t0) / intervals, j = 0 ... intervals (the last one exactly t1),
   /// with the formulas of `phase`: the sampling of one smooth piece (3 arrays of intervals + 1).

@@ -71,7 +71,7 @@ ConstraintHandling constraint_handling_from_string(const std::string& name);
 /// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
 /// constraints, seed and threads are ours: the paper gives no values).
 struct PsoOptions {
-  int swarm_size = 50;            ///< m, >= 1
+  int swarm_size = 50;            ///< m, 1 ... 1e6
   int iterations = 100;           ///< N, >= 0 (0: only the initial swarm is evaluated)
   double inertia = 0.7298;        ///< w (finite)
   double c1 = 1.4962;             ///< individual factor (finite)
@@ -102,7 +102,7 @@ struct PsoOptions {
   /// optimiser's grid does not bracket; 2 gives a grid that shares only every other sample with it.
   int verify_factor = 2;
   std::uint64_t seed = 1;         ///< the only source of randomness
-  int threads = 0;                ///< worker threads, >= 0; 0: std::thread::hardware_concurrency()
+  int threads = 0;                ///< worker threads, 0 ... 1024; 0: std::thread::hardware_concurrency()
   /// Mode "required cruise speed" [m/s]: 0 or NaN = free (the default), else finite > 0.
   /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (eq. 7-8, whatever t_a), so a
   /// required speed v fixes t_u = 2 s_e / v - t_f: the search runs over (t_f, t_a) with t_f limited
@@ -126,6 +126,15 @@ void validate(const PsoOptions& options);
 /// alpha1 t_f <= t_u <= alpha2 t_f (and t_b >= t_b_min). Ignores options.cruise_speed.
 /// @throws std::invalid_argument for bad options or s_e <= 0.
 std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_length);
+
+/// Why x = [t_f, t_u, t_a] lies outside the closed search box of `options` (see the file comment),
+/// or "" when it is inside. Each bound is relaxed by `rtol` relative (default 1e-9) so that a mean
+/// of points on a face, or an x printed to 10 digits, still counts as inside. The reason names the
+/// violated bound, its value and the options it comes from, e.g. "t_u = 9 s is above alpha2 t_f =
+/// 8 s (alpha2 = 0.8)". Problem::evaluate accepts any x that defines a profile; this tells whether
+/// the x also meets the uniform-section and duration bounds the optimiser searches within.
+/// @throws std::invalid_argument for bad options (see validate()) or rtol < 0.
+std::string box_violation(const PsoOptions& options, double t_f, double t_u, double t_a, double rtol = 1e-9);
 
 /// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
 /// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
