@@ -323,9 +323,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if not mean.feasible:
         loud.append(_infeasible_line("mean plan", mean, settings["t_max"]))
     if not verification.feasible:
-        loud.append(
-            _infeasible_line("mean plan, dense direct verification", verification, settings["t_max"])
-        )
+        loud.append(_infeasible_line("mean plan, dense direct verification", verification, settings["t_max"]))
     plan_feasible = mean.feasible and verification.feasible
 
     wall = time.perf_counter() - start

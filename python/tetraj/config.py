@@ -1393,7 +1393,7 @@ def _config_message(section: str, message: str) -> str:
     if section == "robot":
         m = _ROBOT_FIELDS.match(message)
         if m and m.group(2) in SCHEMA["robot"]:
-            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end():]}"
+            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end() :]}"
     return f"{section}: {message}"
 
 

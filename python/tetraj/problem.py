@@ -608,9 +608,7 @@ class Problem:
         (t_f - t_u)/2, t_b >= t_b_min) holds the paper's uniform-section bounds; each bound is relaxed
         by 1e-9 relative. Computed by the core (``tetraj._core.box_violation``).
         """
-        return _core.box_violation(
-            self._pso_options, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a")
-        )
+        return _core.box_violation(self._pso_options, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a"))
 
     def evaluate(
         self,
