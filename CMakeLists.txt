@@ -138,6 +138,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_pso.cpp
     tests/cpp/test_alloc.cpp
     tests/cpp/test_timing.cpp
+    tests/cpp/test_jerk.cpp
   )
   target_link_libraries(tetraj_tests PRIVATE tetraj::core GTest::gtest_main)
   target_compile_definitions(tetraj_tests PRIVATE TETRAJ_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

@@ -67,6 +67,8 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("a", [](const JointPath& j) { return j.table().a; })
       .def_property_readonly("b", [](const JointPath& j) { return j.table().b; })
       .def_property_readonly("c", [](const JointPath& j) { return j.table().c; })
+      .def_property_readonly("dddq", [](const JointPath& j) { return j.table().dddq; },
+                             "g''' (nodes, n) [rad/m^3]: 4th-order finite difference of g'' within each segment")
       .def_property_readonly("sigma_min", [](const JointPath& j) { return j.table().sigma_min; })
       .def_property_readonly("residual", [](const JointPath& j) { return j.table().residual; })
       .def_property_readonly("q_start", &JointPath::q_start)
@@ -92,7 +94,9 @@ void bind_problem(py::module_& m) {
       .def_readonly("s", &Binding::s)
       .def_readonly("segment", &Binding::segment);
 
-  py::class_<Evaluation>(m, "Evaluation", "Cost and constraints of one x; statistics are (3,n): rows tau, qd, qdd.")
+  py::class_<Evaluation>(m, "Evaluation",
+                         "Cost and constraints of one x; statistics are (Q,n): rows tau, qd, qdd (, qddd when "
+                         "Problem.quantities == 4, i.e. with a joint jerk limit).")
       .def_readonly("t_f", &Evaluation::t_f)
       .def_readonly("t_u", &Evaluation::t_u)
       .def_readonly("t_a", &Evaluation::t_a)
@@ -132,6 +136,7 @@ void bind_problem(py::module_& m) {
       .def_readonly("qd", &Trajectory::qd)
       .def_readonly("qdd", &Trajectory::qdd)
       .def_readonly("tau", &Trajectory::tau)
+      .def_readonly("qddd", &Trajectory::qddd, "joint jerk (K, n) [rad/s^3], from the grid's g', g'', g'''")
       .def_readonly("tool_position", &Trajectory::tool_position)
       .def_readonly("path_position", &Trajectory::path_position)
       .def_readonly("tool_speed", &Trajectory::tool_speed);
@@ -144,7 +149,9 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("path", &Problem::path)
       .def_property_readonly("options", &Problem::options)
       .def_property_readonly("path_length", &Problem::path_length)
-      .def_property_readonly("limits", &Problem::limits, "(3n,) tau_max, qd_max, qdd_max")
+      .def_property_readonly("limits", &Problem::limits, "(Q n,) tau_max, qd_max, qdd_max (, jerk_max)")
+      .def_property_readonly("quantities", &Problem::quantities,
+                             "Q: 3 (tau, qd, qdd), or 4 (also qddd) when some joint has a finite jerk_max")
       .def_property_readonly("joint_path", &Problem::joint_path, py::return_value_policy::reference_internal)
       .def("evaluate",
            [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples, int threads) {

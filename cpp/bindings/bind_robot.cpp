@@ -28,18 +28,19 @@ void bind_robot(py::module_& m) {
 
   const double inf = std::numeric_limits<double>::infinity();
   py::class_<JointLimits>(m, "JointLimits", "Per-joint bounds |qd| [rad/s], |qdd| [rad/s^2], |tau| [N m], viscous mu "
-                                            "[N m s/rad], position limits [rad].")
-      .def(py::init([](double qd, double qdd, double tau, double mu, double qmin, double qmax) {
-             return JointLimits{qd, qdd, tau, mu, qmin, qmax};
+                                            "[N m s/rad], position limits [rad], |q'''| [rad/s^3] (inf: none).")
+      .def(py::init([](double qd, double qdd, double tau, double mu, double qmin, double qmax, double jerk) {
+             return JointLimits{qd, qdd, tau, mu, qmin, qmax, jerk};
            }),
            py::arg("qd_max") = inf, py::arg("qdd_max") = inf, py::arg("tau_max") = inf, py::arg("viscous") = 0.0,
-           py::arg("q_min") = -inf, py::arg("q_max") = inf)
+           py::arg("q_min") = -inf, py::arg("q_max") = inf, py::arg("jerk_max") = inf)
       .def_readwrite("qd_max", &JointLimits::qd_max)
       .def_readwrite("qdd_max", &JointLimits::qdd_max)
       .def_readwrite("tau_max", &JointLimits::tau_max)
       .def_readwrite("viscous", &JointLimits::viscous)
       .def_readwrite("q_min", &JointLimits::q_min)
-      .def_readwrite("q_max", &JointLimits::q_max);
+      .def_readwrite("q_max", &JointLimits::q_max)
+      .def_readwrite("jerk_max", &JointLimits::jerk_max, "|q'''| bound [rad/s^3]; inf: no jerk limit");
 
   py::class_<RobotSpec>(m, "RobotSpec", "Everything that defines a robot (plain values; validated by RobotModel).")
       .def(py::init<>())
@@ -67,7 +68,9 @@ void bind_robot(py::module_& m) {
       .def("qd_max", &RobotModel::qd_max, "(n,) [rad/s]")
       .def("qdd_max", &RobotModel::qdd_max, "(n,) [rad/s^2]")
       .def("tau_max", &RobotModel::tau_max, "(n,) [N m]")
-      .def("viscous", &RobotModel::viscous, "(n,) [N m s/rad]");
+      .def("viscous", &RobotModel::viscous, "(n,) [N m s/rad]")
+      .def("jerk_max", &RobotModel::jerk_max, "(n,) [rad/s^3] (inf: no limit)")
+      .def_property_readonly("has_jerk_limit", &RobotModel::has_jerk_limit, "some joint has a finite jerk_max");
 
   py::class_<RobotSolver>(m, "RobotSolver", "Kinematics and dynamics (KDL); one per thread.")
       .def(py::init<const RobotModel&>(), py::arg("model"))

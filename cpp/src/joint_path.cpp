@@ -290,6 +290,44 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     }
     if (node.sigma_min < opt.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
   }
+  // g''' per segment: a finite difference of g'' along the segment's own nodes (g'' jumps at the
+  // boundaries, so a stencil never crosses one): the 5-point 4th-order stencil, central inside and
+  // one-sided at the two nodes next to each end; on a segment of 3 intervals, the derivative of the
+  // cubic through its 4 nodes (3rd order).
+  for (int k = 0; k < nseg; ++k) {
+    const int first = offsets_[static_cast<size_t>(k)];
+    const int m = offsets_[static_cast<size_t>(k + 1)] - first - 1;
+    const double hk = h_[static_cast<size_t>(k)];
+    auto f = [&](int j) -> const VectorX& { return nodes_[static_cast<size_t>(first + j)].ddq; };
+    for (int j = 0; j <= m; ++j) {
+      VectorX& out = nodes_[static_cast<size_t>(first + j)].dddq;
+      if (m >= 4) {
+        if (j >= 2 && j <= m - 2)
+          out = (f(j - 2) - 8.0 * f(j - 1) + 8.0 * f(j + 1) - f(j + 2)) / (12.0 * hk);
+        else if (j == 0)
+          out = (-25.0 * f(0) + 48.0 * f(1) - 36.0 * f(2) + 16.0 * f(3) - 3.0 * f(4)) / (12.0 * hk);
+        else if (j == 1)
+          out = (-3.0 * f(0) - 10.0 * f(1) + 18.0 * f(2) - 6.0 * f(3) + f(4)) / (12.0 * hk);
+        else if (j == m - 1)
+          out = (3.0 * f(m) + 10.0 * f(m - 1) - 18.0 * f(m - 2) + 6.0 * f(m - 3) - f(m - 4)) / (12.0 * hk);
+        else
+          out = (25.0 * f(m) - 48.0 * f(m - 1) + 36.0 * f(m - 2) - 16.0 * f(m - 3) + 3.0 * f(m - 4)) / (12.0 * hk);
+      } else {  // m == 3
+        static const double c[4][4] = {{-11, 18, -9, 2}, {-2, -3, 6, -1}, {1, -6, 3, 2}, {-2, 9, -18, 11}};
+        out = (c[j][0] * f(0) + c[j][1] * f(1) + c[j][2] * f(2) + c[j][3] * f(3)) / (6.0 * hk);
+      }
+    }
+  }
+  jerk_table_.resize(nodes_.size() * static_cast<size_t>(3 * n));
+  for (size_t i = 0; i < nodes_.size(); ++i) {
+    double* row = &jerk_table_[i * static_cast<size_t>(3 * n)];
+    const JointPathNode& nd = nodes_[i];
+    for (int j = 0; j < n; ++j) {
+      row[j] = nd.dq(j);
+      row[n + j] = nd.ddq(j);
+      row[2 * n + j] = nd.dddq(j);
+    }
+  }
   const int w = 6 * n;
   table_.resize(nodes_.size() * static_cast<size_t>(w));
   for (size_t i = 0; i < nodes_.size(); ++i) {
@@ -323,6 +361,26 @@ void JointPath::interpolate(int segment, double s, double* out, int first_block)
   for (int i = std::clamp(first_block, 0, 6) * n; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
 }
 
+void JointPath::interpolate_jerk(int segment, double s, double* out) const {
+  const int n = robot_.dof();
+  const int w = 3 * n;
+  const size_t k = static_cast<size_t>(segment);
+  const int first = offsets_[k];
+  const int m = offsets_[k + 1] - first - 1;
+  const double x = std::clamp((s - path_.boundaries()[k]) / h_[k], 0.0, static_cast<double>(m));
+  const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
+  const double t = x - j0;
+  const double w0 = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
+  const double w1 = t * (t - 2) * (t - 3) * 0.5;
+  const double w2 = -t * (t - 1) * (t - 3) * 0.5;
+  const double w3 = t * (t - 1) * (t - 2) * (1.0 / 6.0);
+  const double* r0 = &jerk_table_[static_cast<size_t>(first + j0) * static_cast<size_t>(w)];
+  const double* r1 = r0 + w;
+  const double* r2 = r1 + w;
+  const double* r3 = r2 + w;
+  for (int i = 0; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
+}
+
 const JointPathNode& JointPath::nearest_node(int segment, double s) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];
@@ -339,7 +397,7 @@ JointPathTable JointPath::table() const {
   t.segment.resize(K);
   t.sigma_min.resize(K);
   t.residual.resize(K);
-  RowMatrixX* parts[6] = {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c};
+  RowMatrixX* parts[7] = {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c, &t.dddq};
   for (RowMatrixX* p : parts) p->resize(K, n);
   for (Eigen::Index i = 0; i < K; ++i) {
     const JointPathNode& nd = nodes_[static_cast<size_t>(i)];
@@ -347,8 +405,8 @@ JointPathTable JointPath::table() const {
     t.segment(i) = nd.segment;
     t.sigma_min(i) = nd.sigma_min;
     t.residual(i) = nd.residual;
-    const VectorX* src[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
-    for (int p = 0; p < 6; ++p) parts[p]->row(i) = src[p]->transpose();
+    const VectorX* src[7] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c, &nd.dddq};
+    for (int p = 0; p < 7; ++p) parts[p]->row(i) = src[p]->transpose();
   }
   return t;
 }

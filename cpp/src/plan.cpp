@@ -46,6 +46,10 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
     for (Eigen::Index k = 0; k < e.h.size(); ++k) {
       // Against the tightened limit (1 - limit_margin) limit_k; written so that a NaN h stays NaN
       // (std::max(0, NaN) would hide it): the PSO reports it.
+      if (std::isinf(limits[k]) && !std::isnan(e.h[k])) {  // no limit (e.g. a joint without a jerk limit)
+        out.p[k] = 0.0;
+        continue;
+      }
       const double h = e.h[k] + options.limit_margin * limits[k];
       out.p[k] = h < 0.0 ? 0.0 : h;
       if (h > 0.0) violation += h / limits[k];

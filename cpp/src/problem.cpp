@@ -19,6 +19,8 @@ const char* quantity_name(int q) {
       return "qd";
     case Quantity::qdd:
       return "qdd";
+    case Quantity::qddd:
+      return "qddd";
     default:
       return "?";
   }
@@ -73,7 +75,9 @@ struct EvalWorkspace::Impl {
         qd(n),
         qdd(n),
         tau(n),
-        mu(p.robot().viscous()) {
+        mu(p.robot().viscous()),
+        qddd(VectorX::Zero(n)),
+        jbuf(static_cast<size_t>(3 * n)) {
     breaks.reserve(64 + 2 * static_cast<size_t>(p.path().num_segments()));
     pieces.reserve(breaks.capacity());
   }
@@ -83,11 +87,14 @@ struct EvalWorkspace::Impl {
   int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
   std::vector<double> buf;
   VectorX q, qd, qdd, tau, mu;
+  VectorX qddd;               // joint jerk of the last sample (computed only when asked: jerk_sample())
+  std::vector<double> jbuf;   // g', g'', g''' of one sample
   std::vector<double> breaks;
   std::vector<Piece> pieces;
-  // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| per
-  // sample (3 np columns), and per block of kBlock samples the column maxima and minima.
-  std::vector<double> s, sd, sdd, values, block_max, block_min, col_max, col_block;
+  // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
+  // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
+  // maxima and minima.
+  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block;
   std::vector<int> block_piece;
   std::vector<Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
   double refine_ratio = 0.0;      // see EvalWorkspace::set_peak_refinement()
@@ -176,6 +183,16 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   return st;
 }
 
+// Joint jerk q''' = g''' sd^3 + 3 g'' sd sdd + g' sddd at the state st on `segment` into ws.qddd,
+// from the grid's g', g'', g''' in both modes (direct mode has no g''' of its own).
+void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment) {
+  const int n = ws.n;
+  double* b = ws.jbuf.data();
+  P.joint_path().interpolate_jerk(segment, st.s, b);
+  const double sd = st.sd, sd3 = sd * sd * sd, sdsdd3 = 3.0 * sd * st.sdd;
+  for (int i = 0; i < n; ++i) ws.qddd(i) = b[2 * n + i] * sd3 + b[n + i] * sdsdd3 + b[i] * st.sddd;
+}
+
 // visit(piece, j, h, t, state, weight) for every sample j of every piece, in time order.
 template <class Visit>
 void sweep(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, bool need_q, Visit&& visit) {
@@ -206,10 +223,19 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
     throw std::invalid_argument("ProblemOptions.sigma: expected a finite penalty factor >= 0, got " + num(options.sigma));
   joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik);
   const int n = robot.dof();
-  limits_.resize(3 * n);
-  limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
+  quantities_ = robot.has_jerk_limit() ? 4 : 3;
+  limits_.resize(quantities_ * n);
+  if (quantities_ == 4)
+    limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max(), robot.jerk_max();
+  else
+    limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
   const int np = (n + 3) / 4 * 4;
   const std::vector<JointPathNode>& nodes = joint_path_->nodes();
+  if (quantities_ == 4) {
+    kernel_jerk_.assign(nodes.size() * static_cast<size_t>(np), 0.0);
+    for (size_t k = 0; k < nodes.size(); ++k)
+      for (int i = 0; i < n; ++i) kernel_jerk_[k * np + static_cast<size_t>(i)] = nodes[k].dddq(i);
+  }
   kernel_table_.assign(nodes.size() * 5 * static_cast<size_t>(np), 0.0);
   for (size_t k = 0; k < nodes.size(); ++k) {
     const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
@@ -265,7 +291,8 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   const int K = samples > 0 ? std::max(samples, 16) : options_.samples;
   const Profile prof(t_f, t_u, t_a, path_length());
   build_pieces(prof, path(), K, ws);
-  const int n = ws.n, np = ws.np, C = 3 * np;
+  const int n = ws.n, np = ws.np, Q = quantities_, C = Q * np;
+  const bool jerk = Q == 4;
   // Sample and block offsets of each piece; the buffers only grow (no allocation once sized).
   int total = 0, blocks = 0;
   for (Piece& pc : ws.pieces) {
@@ -280,6 +307,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   fit(ws.s, static_cast<size_t>(total));
   fit(ws.sd, static_cast<size_t>(total));
   fit(ws.sdd, static_cast<size_t>(total));
+  if (jerk) fit(ws.sddd, static_cast<size_t>(total));
   fit(ws.values, static_cast<size_t>(total) * C);
   fit(ws.block_max, static_cast<size_t>(blocks) * C);
   fit(ws.block_min, static_cast<size_t>(blocks) * C);
@@ -295,21 +323,25 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.sdd_max = prof.sdd_max();
   out.sd_max = prof.sd_max();
   out.mode = mode;
-  out.max_abs.setZero(3, n);
-  out.at_t.setZero(3, n);
-  out.at_s.setZero(3, n);
-  out.at_segment.setZero(3, n);
+  out.max_abs.setZero(Q, n);
+  out.at_t.setZero(Q, n);
+  out.at_s.setZero(Q, n);
+  out.at_segment.setZero(Q, n);
 
-  // 1. The sweep: |tau|, |qd|, |qdd| at every sample, block statistics and the Simpson sum of tau^T tau.
+  // 1. The sweep: |tau|, |qd|, |qdd| (, |qddd|) at every sample, block statistics and the Simpson sum of tau^T tau.
   double Je = 0.0;
   if (mode == Mode::structured) {
     for (const Piece& pc : ws.pieces) {
       const size_t f = static_cast<size_t>(pc.first);
-      prof.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws.s[f], &ws.sd[f], &ws.sdd[f]);
+      if (jerk)
+        prof.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws.s[f], &ws.sd[f], &ws.sdd[f], &ws.sddd[f]);
+      else
+        prof.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws.s[f], &ws.sd[f], &ws.sdd[f]);
       detail::KernelPiece kp;
       kp.s = &ws.s[f];
       kp.sd = &ws.sd[f];
       kp.sdd = &ws.sdd[f];
+      if (jerk) kp.sddd = &ws.sddd[f];
       kp.count = pc.intervals + 1;
       kp.h = (pc.t1 - pc.t0) / pc.intervals;
       const size_t seg = static_cast<size_t>(pc.segment);
@@ -318,6 +350,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
       ks.s0 = path().boundaries()[seg];
       ks.inv_h = 1.0 / joint_path_->spacing(pc.segment);
       ks.intervals = joint_path_->segment_offsets()[seg + 1] - joint_path_->segment_offsets()[seg] - 1;
+      if (jerk) ks.jerk_rows = &kernel_jerk_[static_cast<size_t>(joint_path_->segment_offsets()[seg]) * np];
       Je += detail::sweep_piece(np, ks, kernel_mu_.data(), kp, &ws.values[f * C],
                                 &ws.block_max[static_cast<size_t>(pc.first_block) * C],
                                 &ws.block_min[static_cast<size_t>(pc.first_block) * C]);
@@ -358,6 +391,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
               row[np + i] = std::abs(w.qd(i));
               row[2 * np + i] = std::abs(w.qdd(i));
             }
+            if (jerk) {
+              jerk_sample(*this, w, st, pc.segment);
+              for (int i = 0; i < n; ++i) row[3 * np + i] = std::abs(w.qddd(i));
+            }
             const double wgt = (j == 0 || j == pc.intervals) ? h / 3.0 : (j % 2 ? 4.0 * h / 3.0 : 2.0 * h / 3.0);
             ch.Je += wgt * w.tau.squaredNorm();
           }
@@ -392,7 +429,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   fit(ws.col_max, static_cast<size_t>(C));
   fit(ws.col_block, static_cast<size_t>(C));
   detail::column_maxima(blocks, C, ws.block_max.data(), ws.col_max.data(), ws.col_block.data());
-  for (int r = 0; r < 3; ++r)
+  for (int r = 0; r < Q; ++r)
     for (int i = 0; i < n; ++i) {
       const int c = r * np + i;
       const int best = static_cast<int>(ws.col_block[static_cast<size_t>(c)]);
@@ -415,8 +452,8 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   // evaluations at most; the error falls from O(h^3) to round-off for a smooth peak). Every maximum
   // remains a value the trajectory takes at an evaluated time.
   auto update_max = [&](double t, double s, int segment) {
-    const VectorX* v[3] = {&ws.tau, &ws.qd, &ws.qdd};
-    for (int r = 0; r < 3; ++r)
+    const VectorX* v[4] = {&ws.tau, &ws.qd, &ws.qdd, &ws.qddd};
+    for (int r = 0; r < Q; ++r)
       for (int i = 0; i < n; ++i) {
         const double y = std::abs((*v[r])(i));
         if (y > out.max_abs(r, i)) {
@@ -429,7 +466,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   };
   ws.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
   const double eps_t = 1e-12 * t_f;
-  for (int r = 0; r < 3; ++r)
+  for (int r = 0; r < Q; ++r)
     for (int i = 0; i < n; ++i) {
       const int c = r * np + i;
       const double lim = limits_(r * n + i);
@@ -491,8 +528,9 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
               std::abs(tv - bk.t[2]) < eps_t)
             break;
           const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
+          if (jerk) jerk_sample(*this, ws, st, pc.segment);
           update_max(tv, st.s, pc.segment);
-          const double* v[3] = {ws.tau.data(), ws.qd.data(), ws.qdd.data()};
+          const double* v[4] = {ws.tau.data(), ws.qd.data(), ws.qdd.data(), ws.qddd.data()};
           const double yv = std::abs(v[r][i]);
           // Keep the three highest points, in time order.
           const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
@@ -513,12 +551,12 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.J_t = t_f;
   out.J_e = Je;
   out.J = options_.w1 * out.J_t + options_.w2 * out.J_e;
-  out.h.resize(3 * n);
-  out.ratio.resize(3, n);
+  out.h.resize(Q * n);
+  out.ratio.resize(Q, n);
   double sum_p = 0.0, sum_p2 = 0.0, viol = 0.0;
   out.binding = Binding{};
   out.binding.ratio = -1.0;
-  for (int r = 0; r < 3; ++r)
+  for (int r = 0; r < Q; ++r)
     for (int i = 0; i < n; ++i) {
       const double lim = limits_(r * n + i);
       const double h = out.max_abs(r, i) - lim;
@@ -555,7 +593,10 @@ Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int 
 namespace {
 
 void fill_row(Trajectory& tr, Eigen::Index k, double t, const ProfileState& st, int seg, EvalWorkspace::Impl& ws,
-              const Path& path) {
+              const Problem& problem) {
+  const Path& path = problem.path();
+  jerk_sample(problem, ws, st, seg);
+  tr.qddd.row(k) = ws.qddd.transpose();
   tr.t(k) = t;
   tr.s(k) = st.s;
   tr.sd(k) = st.sd;
@@ -585,6 +626,7 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
   tr.qd.resize(K, n);
   tr.qdd.resize(K, n);
   tr.tau.resize(K, n);
+  tr.qddd.resize(K, n);
   tr.tool_position.resize(K, 3);
   tr.path_position.resize(K, 3);
   tr.tool_speed.resize(K);
@@ -611,7 +653,7 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
     const int phase = prof.phase_index(t);
     const int seg = path().segment_index(prof.at_phase(phase, t).s);
     const ProfileState st = compute_sample(*this, mode, ws, prof, t, phase, seg);
-    fill_row(tr, k, t, st, seg, ws, path());
+    fill_row(tr, k, t, st, seg, ws, *this);
   }
   return tr;
 }
@@ -631,7 +673,7 @@ Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode m
   Eigen::Index k = 0;
   sweep(*this, mode, ws, prof, /*need_q=*/true, [&](const Piece& pc, int, double, double t, const ProfileState& st,
                                                     double) {
-    fill_row(tr, k++, t, st, pc.segment, ws, path());
+    fill_row(tr, k++, t, st, pc.segment, ws, *this);
   });
   return tr;
 }

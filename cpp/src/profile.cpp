@@ -119,8 +119,9 @@ double Profile::time_at(double s) const {
   return t;
 }
 
-void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd,
-                           double* sdd) const {
+template <bool Jerk>
+void Profile::sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
+                          double* sddd) const {
   const size_t i = static_cast<size_t>(phase);
   const double h = (t1 - t0) / intervals;
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
@@ -129,6 +130,7 @@ void Profile::sample_phase(int phase, double t0, double t1, int intervals, doubl
     for (int j = 0; j < intervals; ++j) {
       const double tau = (t0 + j * h) - T;
       sdd[j] = a0;
+      if constexpr (Jerk) sddd[j] = 0.0;
       sd[j] = v0 + a0 * tau;
       s[j] = p0 + v0 * tau + 0.5 * a0 * tau * tau;
     }
@@ -147,6 +149,7 @@ void Profile::sample_phase(int phase, double t0, double t1, int intervals, doubl
         c = cn;
       }
       sdd[j] = m - 0.5 * d * c;
+      if constexpr (Jerk) sddd[j] = 0.5 * d * w * sn;
       sd[j] = v0 + m * tau - 0.5 * d * sn / w;
       s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + 0.5 * d * (c - 1.0) / (w * w);
     }
@@ -155,6 +158,17 @@ void Profile::sample_phase(int phase, double t0, double t1, int intervals, doubl
   s[intervals] = end.s;
   sd[intervals] = end.sd;
   sdd[intervals] = end.sdd;
+  if constexpr (Jerk) sddd[intervals] = end.sddd;
+}
+
+void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd,
+                           double* sdd) const {
+  sample_impl<false>(phase, t0, t1, intervals, s, sd, sdd, nullptr);
+}
+
+void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
+                           double* sddd) const {
+  sample_impl<true>(phase, t0, t1, intervals, s, sd, sdd, sddd);
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> Profile::evaluate(const Eigen::VectorXd& t) const {

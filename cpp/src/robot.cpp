@@ -80,6 +80,8 @@ void validate(const RobotSpec& s) {
     if (!(J.qd_max > 0)) bad("joints" + k + ".qd_max", str(J.qd_max), "> 0 [rad/s]");
     if (!(J.qdd_max > 0)) bad("joints" + k + ".qdd_max", str(J.qdd_max), "> 0 [rad/s^2]");
     if (!(J.tau_max > 0)) bad("joints" + k + ".tau_max", str(J.tau_max), "> 0 [N m]");
+    if (!(J.jerk_max > 0))
+      bad("joints" + k + ".jerk_max", str(J.jerk_max), "> 0 [rad/s^3] (+inf: no jerk limit)");
     if (!std::isfinite(J.viscous) || J.viscous < 0) bad("joints" + k + ".viscous", str(J.viscous), "a finite number >= 0 [N m s/rad]");
     if (std::isnan(J.q_min) || std::isnan(J.q_max) || !(J.q_min < J.q_max))
       bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]", "q_min < q_max [rad]");
@@ -106,7 +108,14 @@ TETRAJ_LIMIT_VECTOR(qd_max)
 TETRAJ_LIMIT_VECTOR(qdd_max)
 TETRAJ_LIMIT_VECTOR(tau_max)
 TETRAJ_LIMIT_VECTOR(viscous)
+TETRAJ_LIMIT_VECTOR(jerk_max)
 #undef TETRAJ_LIMIT_VECTOR
+
+bool RobotModel::has_jerk_limit() const {
+  for (const JointLimits& J : spec_->joints)
+    if (std::isfinite(J.jerk_max)) return true;
+  return false;
+}
 
 // The chain lives in stable storage and the solvers, which keep a reference to it, are built after.
 struct RobotSolver::Impl {

@@ -63,18 +63,20 @@ inline V splat(double x) {
   return v;
 }
 
-// V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them.
-template <class V, int G>
+// V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them. Jerk: also
+// qddd from the g''' table (4 quantities instead of 3).
+template <class V, int G, bool Jerk>
 __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
                                                         const KernelPiece& pc, double* out, double* bmax,
                                                         double* bmin) {
   constexpr int L = sizeof(V) / sizeof(double);
   constexpr int kG = G > 0 ? G : kMaxNp / L;
   const int g = G > 0 ? G : g_rt;
-  const int np = L * g, W = 5 * np, C = 3 * np;
+  constexpr int Q = Jerk ? 4 : 3;
+  const int np = L * g, W = 5 * np, C = Q * np;
   const int m = seg.intervals;
   const double xmax = static_cast<double>(m);
-  V mu[kG], acc[kG], mx[3 * kG], mn[3 * kG];
+  V mu[kG], acc[kG], mx[Q * kG], mn[Q * kG];
   for (int k = 0; k < kG; ++k) {
     mu[k] = k < g ? load<V>(mu_in + L * k) : splat<V>(0.0);
     acc[k] = splat<V>(0.0);
@@ -83,7 +85,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   const double h3 = pc.h / 3.0;
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
-    for (int k = 0; k < 3 * g; ++k) {
+    for (int k = 0; k < Q * g; ++k) {
       mx[k] = zero;
       mn[k] = inf;
     }
@@ -93,6 +95,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     // centre x, never crossing the segment's ends (the formula of JointPath::interpolate).
     int node[kBlock];
     double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
+    [[maybe_unused]] double sd3[kBlock], sdsdd3[kBlock], sddd1[kBlock];
     for (int u = 0; u < nb; ++u) {
       const int j = b0 + u;
       const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
@@ -107,6 +110,11 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
       sd1[u] = pc.sd[j];
       sd2[u] = pc.sd[j] * pc.sd[j];
       sdd1[u] = pc.sdd[j];
+      if constexpr (Jerk) {
+        sd3[u] = sd2[u] * pc.sd[j];
+        sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
+        sddd1[u] = pc.sddd[j];
+      }
     }
     for (int u = 0; u < nb; ++u) {
       const double* r0 = seg.rows + static_cast<std::size_t>(node[u]) * W;
@@ -123,15 +131,23 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
         const V qdd = v[1] * sdsq + v[0] * sdd;
         const V tau = v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
         acc[k] += wgt * (tau * tau);
-        const V o[3] = {vabs(tau), vabs(qd), vabs(qdd)};
-        for (int r = 0; r < 3; ++r) {
+        V o[Q];
+        o[0] = vabs(tau);
+        o[1] = vabs(qd);
+        o[2] = vabs(qdd);
+        if constexpr (Jerk) {
+          const double* p = seg.jerk_rows + static_cast<std::size_t>(node[u]) * np + L * k;
+          const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
+          o[Q - 1] = vabs(g3 * sd3[u] + v[1] * sdsdd3[u] + v[0] * sddd1[u]);
+        }
+        for (int r = 0; r < Q; ++r) {
           store(row + r * np + L * k, o[r]);
           mx[r * g + k] = vmax(mx[r * g + k], o[r]);
           mn[r * g + k] = vmin(mn[r * g + k], o[r]);
         }
       }
     }
-    for (int r = 0; r < 3; ++r)
+    for (int r = 0; r < Q; ++r)
       for (int k = 0; k < g; ++k) {
         store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, mx[r * g + k]);
         store(bmin + static_cast<std::size_t>(blk) * C + r * np + L * k, mn[r * g + k]);
@@ -149,13 +165,23 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
 TETRAJ_CLONES
 double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
                    double* block_max, double* block_min) {
+  if (segment.jerk_rows) {
+    switch (np) {
+      case 8:
+        return sweep_impl<v8, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min);
+      case 4:
+        return sweep_impl<v4, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min);
+      default:
+        return sweep_impl<v4, 0, true>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+    }
+  }
   switch (np) {
     case 8:
-      return sweep_impl<v8, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v8, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
     case 4:
-      return sweep_impl<v4, 1>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
     default:
-      return sweep_impl<v4, 0>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 0, false>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
   }
 }
 

@@ -17,6 +17,8 @@ struct KernelSegment {
   double s0 = 0.0;               ///< arc length at the segment's first node [m]
   double inv_h = 0.0;            ///< 1 / node spacing [1/m]
   int intervals = 0;             ///< node intervals on the segment (>= 3)
+  /// Jerk only: the segment's first row of the g''' table (row stride np), else nullptr.
+  const double* jerk_rows = nullptr;
 };
 
 /// One smooth piece of the trajectory, sampled at `count` points (count - 1 even intervals of
@@ -25,6 +27,7 @@ struct KernelPiece {
   const double* s = nullptr;
   const double* sd = nullptr;
   const double* sdd = nullptr;
+  const double* sddd = nullptr;  ///< path jerk; read only with KernelSegment::jerk_rows
   int count = 0;
   double h = 0.0;  ///< time step [s] (Simpson weights h/3 (1, 4, 2, ..., 4, 1))
 };
@@ -35,6 +38,8 @@ struct KernelPiece {
 /// to `abs_out`; for each block of kBlock samples (the last one may be shorter) the column-wise maximum
 /// and minimum of those values to `block_max`, `block_min` (3 np per block). Returns the Simpson sum
 /// of tau^T tau over the piece.
+/// With segment.jerk_rows set (a separate instantiation; the default path is unchanged) also
+/// qddd = g''' sd^3 + 3 g'' sd sdd + g' sddd: 4 np values per sample and per block (tau, qd, qdd, qddd).
 /// @param np 4, 8 (fast paths) or any multiple of 4.
 double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
                    double* block_max, double* block_min);

@@ -640,6 +640,13 @@ SCHEMA: dict[str, Any] = {
             _REQUIRED, "joint acceleration limits [rad/s^2]", sign="positive", allow_inf=True
         ),
         "tau_max": _JointVec(_REQUIRED, "joint torque limits [N m]", sign="positive", allow_inf=True),
+        "jerk_max": _JointVec(
+            None,
+            "joint jerk limits |q'''| [rad/s^3] (default: none; inf for one joint: none on that joint)",
+            sign="positive",
+            allow_inf=True,
+            nullable=True,
+        ),
         "viscous": _JointVec(0.0, "viscous friction coefficients mu_i [N m s/rad]", sign="nonneg"),
         "q_min": _JointVec(
             None, "joint position lower limits [rad] (default: none)", allow_inf=True, nullable=True
@@ -1392,6 +1399,7 @@ def build_robot(robot: Mapping) -> _core.RobotModel:
         ]
     q_min = robot["q_min"] or [-_INF] * n
     q_max = robot["q_max"] or [_INF] * n
+    jerk_max = robot.get("jerk_max") or [_INF] * n
     joints = [
         _core.JointLimits(
             qd_max=robot["qd_max"][i],
@@ -1400,6 +1408,7 @@ def build_robot(robot: Mapping) -> _core.RobotModel:
             viscous=robot["viscous"][i],
             q_min=q_min[i],
             q_max=q_max[i],
+            jerk_max=jerk_max[i],
         )
         for i in range(n)
     ]

@@ -4,7 +4,8 @@ Everything numerical happens in :mod:`tetraj._core`; this module converts its re
 arrays and dataclasses with named fields and JSON-ready ``to_dict()`` methods.
 
 Quantities are always keyed ``"tau"`` (joint torque [N m]), ``"qd"`` (joint speed [rad/s]) and
-``"qdd"`` (joint acceleration [rad/s^2]); joints are 0-based in arrays and 1-based in labels.
+``"qdd"`` (joint acceleration [rad/s^2]), plus ``"qddd"`` (joint jerk [rad/s^3]) when the robot has a
+joint jerk limit (``robot.jerk_max``); joints are 0-based in arrays and 1-based in labels.
 """
 
 from __future__ import annotations
@@ -34,13 +35,19 @@ from .config import (
     resolve_pso,
 )
 
-__all__ = ["QUANTITIES", "Binding", "Evaluation", "Trajectory", "Result", "Problem", "load"]
+__all__ = ["QUANTITIES", "ALL_QUANTITIES", "JERK", "Binding", "Evaluation", "Trajectory", "Result", "Problem", "load"]
 
 #: Row order of the 3 x n statistics of the core, and the keys of the per-quantity dicts.
 QUANTITIES = ("tau", "qd", "qdd")
 
+#: The 4th row, present only with a joint jerk limit (``Problem.quantities == ALL_QUANTITIES``).
+JERK = "qddd"
+
+#: Every quantity in row order: the statistics have the first 3, or all 4 with a jerk limit.
+ALL_QUANTITIES = (*QUANTITIES, JERK)
+
 #: Units of the quantities, for labels.
-UNITS = {"tau": "N m", "qd": "rad/s", "qdd": "rad/s^2"}
+UNITS = {"tau": "N m", "qd": "rad/s", "qdd": "rad/s^2", "qddd": "rad/s^3"}
 
 
 def _plain(value: Any) -> Any:
@@ -62,7 +69,7 @@ def _plain(value: Any) -> Any:
 
 def _rows(matrix: Any, dtype: type = float) -> dict[str, np.ndarray]:
     m = np.asarray(matrix, dtype=dtype)
-    return {name: m[i].copy() for i, name in enumerate(QUANTITIES)}
+    return {name: m[i].copy() for i, name in enumerate(ALL_QUANTITIES[: m.shape[0]])}
 
 
 @dataclass(frozen=True)
@@ -112,7 +119,7 @@ class Binding:
     @classmethod
     def from_core(cls, b: Any) -> Binding:
         q = b.quantity
-        name = q if isinstance(q, str) else QUANTITIES[int(q)]
+        name = q if isinstance(q, str) else ALL_QUANTITIES[int(q)]
         return cls(name, int(b.joint), float(b.ratio), float(b.t), float(b.s), int(b.segment))
 
 
@@ -143,10 +150,11 @@ class Evaluation:
     feasible : bool
         Every constraint of eq. (8) holds on the sample grid.
     max_abs, ratio, at_t, at_s, at_segment, limits : dict of str -> numpy.ndarray (n,)
-        Per quantity (``"tau"``, ``"qd"``, ``"qdd"``): the maximum |value| per joint, its ratio to
-        the limit, the time [s], arc length [m] and 0-based segment where it occurs, and the limit.
-    h : numpy.ndarray (3n,)
-        Constraint values h_k = max|value| - limit (tau, then qd, then qdd).
+        Per quantity (``"tau"``, ``"qd"``, ``"qdd"``, and ``"qddd"`` with a jerk limit): the maximum
+        |value| per joint, its ratio to the limit, the time [s], arc length [m] and 0-based segment
+        where it occurs, and the limit (inf, ratio 0: a joint without a jerk limit).
+    h : numpy.ndarray (3n,) or (4n,)
+        Constraint values h_k = max|value| - limit (tau, then qd, then qdd, then qddd).
     binding : Binding
         The constraint with the largest ratio.
     samples : int
@@ -250,11 +258,16 @@ class Evaluation:
         """Largest max |value| / limit over all quantities and joints (<= 1 when feasible)."""
         return self.binding.ratio
 
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        """The quantities checked, in row order: ``QUANTITIES``, plus ``"qddd"`` with a jerk limit."""
+        return tuple(q for q in ALL_QUANTITIES if q in self.ratio)
+
     def violations(self) -> list[Binding]:
         """Every violated constraint (ratio > 1, or h > 0), worst first."""
         out = []
         n = len(self.ratio["tau"])
-        for qi, name in enumerate(QUANTITIES):
+        for qi, name in enumerate(self.quantities):
             for j in range(n):
                 if self.h[qi * n + j] > 0 or self.ratio[name][j] > 1.0:
                     out.append(
@@ -306,6 +319,9 @@ class Trajectory:
         0-based path segment.
     q, qd, qdd, tau : numpy.ndarray (K, n)
         Joint positions [rad], speeds [rad/s], accelerations [rad/s^2], torques [N m].
+    qddd : numpy.ndarray (K, n)
+        Joint jerk [rad/s^3], g''' sd^3 + 3 g'' sd sdd + g' sddd from the IK grid's g', g'', g'''
+        (both modes; always filled, whether or not a jerk limit is set).
     tool_position : numpy.ndarray (K, 3)
         Tool point by forward kinematics of q [m] (the executed path).
     path_position : numpy.ndarray (K, 3)
@@ -327,6 +343,7 @@ class Trajectory:
     tool_position: np.ndarray
     path_position: np.ndarray
     tool_speed: np.ndarray
+    qddd: np.ndarray | None = None
 
     @classmethod
     def from_core(cls, tr: Any) -> Trajectory:
@@ -349,6 +366,7 @@ class Trajectory:
             tool_position=arr("tool_position"),
             path_position=arr("path_position"),
             tool_speed=arr("tool_speed"),
+            qddd=arr("qddd"),
         )
 
     def __len__(self) -> int:
@@ -495,6 +513,8 @@ class Problem:
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
             "qdd": np.asarray(self._robot.qdd_max(), dtype=float),
         }
+        if self._core.quantities == 4:
+            self._limits[JERK] = np.asarray(self._robot.jerk_max(), dtype=float)
 
     @classmethod
     def from_config(cls, config: Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:
@@ -545,8 +565,19 @@ class Problem:
 
     @property
     def limits(self) -> dict[str, np.ndarray]:
-        """Joint limits per quantity: ``"tau"`` [N m], ``"qd"`` [rad/s], ``"qdd"`` [rad/s^2], each (n,)."""
+        """Joint limits per quantity: ``"tau"`` [N m], ``"qd"`` [rad/s], ``"qdd"`` [rad/s^2], each (n,);
+        with a jerk limit also ``"qddd"`` [rad/s^3] (inf for a joint without one)."""
         return {k: v.copy() for k, v in self._limits.items()}
+
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        """The quantities the evaluation checks: ``QUANTITIES``, plus ``"qddd"`` with a jerk limit."""
+        return ALL_QUANTITIES[: int(self._core.quantities)]
+
+    @property
+    def has_jerk_limit(self) -> bool:
+        """Some joint has a finite ``robot.jerk_max``: the joint jerk is checked."""
+        return int(self._core.quantities) == 4
 
     @property
     def output_rate(self) -> float:

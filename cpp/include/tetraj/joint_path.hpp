@@ -53,6 +53,9 @@ struct JointPathNode {
   int segment = 0;
   VectorX q, dq, ddq;    ///< g, g', g''
   VectorX a, b, c;       ///< M g', M g'' + C(q, g') g', G(q)
+  /// g''' [rad/m^3]: 4th-order finite difference of g'' along the segment's nodes (one-sided near
+  /// its ends, never across a boundary; 3rd order on a segment of 3 intervals).
+  VectorX dddq;
   double sigma_min = 0.0;
   double residual = 0.0;
 };
@@ -74,6 +77,7 @@ struct JointPathTable {
   Eigen::VectorXi segment;
   RowMatrixX q, dq, ddq, a, b, c;
   VectorX sigma_min, residual;
+  RowMatrixX dddq;  ///< g''' (see JointPathNode::dddq)
 };
 
 /// q = g(s) on the grid of a path, with the structured coefficients. Built once per problem.
@@ -101,6 +105,9 @@ class JointPath {
   /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c; blocks before
   /// `first_block` are left untouched (the cost needs no q).
   void interpolate(int segment, double s, double* out, int first_block = 0) const;
+  /// g', g'', g''' interpolated at global s on `segment` (the same cubic Lagrange as interpolate()):
+  /// out has 3 blocks of n. What the joint jerk q''' = g''' sd^3 + 3 g'' sd sdd + g' sddd needs.
+  void interpolate_jerk(int segment, double s, double* out) const;
   /// Node spacing on segment k [m] (nodes are uniform on each segment).
   double spacing(int segment) const { return h_.at(static_cast<size_t>(segment)); }
   /// Node nearest to s on segment (for warm starts).
@@ -114,6 +121,7 @@ class JointPath {
   std::vector<int> offsets_;
   std::vector<double> h_;        // node spacing per segment
   std::vector<double> table_;    // nodes x (6 n), row-major, for interpolate()
+  std::vector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
   JointPathDiagnostics diag_;
 };
 

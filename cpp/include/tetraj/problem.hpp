@@ -1,6 +1,7 @@
 /// @file problem.hpp
 /// A planning problem (robot + path + weights) and the evaluation of a timing x = [t_f, t_u, t_a]:
-/// sampled trajectory, cost J = w1 J_t + w2 J_e, the 3n constraint values h_k and the penalty.
+/// sampled trajectory, cost J = w1 J_t + w2 J_e, the 3n constraint values h_k (4n with a joint jerk
+/// limit) and the penalty.
 #pragma once
 
 #include <memory>
@@ -32,9 +33,9 @@ struct ProblemOptions {
   IkOptions ik;
 };
 
-/// Quantity index in the 3 x n statistics matrices.
-enum Quantity : int { tau = 0, qd = 1, qdd = 2 };
-/// "tau", "qd", "qdd".
+/// Quantity index in the Q x n statistics matrices (Q = Problem::quantities(): 3, or 4 with qddd).
+enum Quantity : int { tau = 0, qd = 1, qdd = 2, qddd = 3 };
+/// "tau", "qd", "qdd", "qddd".
 const char* quantity_name(int quantity);
 
 /// The constraint closest to (or furthest beyond) its limit.
@@ -47,7 +48,8 @@ struct Binding {
   int segment = 0;
 };
 
-/// Result of evaluating one x. Statistics are 3 x n: rows tau, qd, qdd; columns joints.
+/// Result of evaluating one x. Statistics are Q x n (Q = Problem::quantities()): rows tau, qd, qdd
+/// and, only when the robot has a joint jerk limit, qddd (joint jerk [rad/s^3]); columns joints.
 struct Evaluation {
   double t_f = 0.0, t_u = 0.0, t_a = 0.0, t_b = 0.0;
   double sdd_max = 0.0;   ///< eq. (8) [m/s^2]
@@ -59,15 +61,15 @@ struct Evaluation {
   double fitness = 0.0;   ///< J + penalty (eq. 12)
   double violation = 0.0; ///< sum_k max(0, h_k) / limit_k (dimensionless)
   bool feasible = false;  ///< every h_k <= 0
-  /// max |tau|, |qd|, |qdd| per joint over the trajectory: the samples, both one-sided limits at
+  /// max |tau|, |qd|, |qdd| (, |qddd|) per joint over the trajectory: the samples, both one-sided limits at
   /// segment boundaries, and the peaks between samples, located by successive parabolic
   /// interpolation (up to 3 extra evaluations per peak). Always a value the trajectory takes.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> max_abs;
-  Eigen::Matrix<double, 3, Eigen::Dynamic> ratio;    ///< max_abs / limit
-  Eigen::Matrix<double, 3, Eigen::Dynamic> at_t;     ///< time of each maximum [s]
-  Eigen::Matrix<double, 3, Eigen::Dynamic> at_s;     ///< arc length of each maximum [m]
-  Eigen::Matrix<int, 3, Eigen::Dynamic> at_segment;  ///< segment of each maximum
-  VectorX h;              ///< the 3n values h_k = max|x| - limit (tau, then qd, then qdd)
+  Eigen::MatrixXd max_abs;
+  Eigen::MatrixXd ratio;       ///< max_abs / limit (0 for a joint without a jerk limit)
+  Eigen::MatrixXd at_t;        ///< time of each maximum [s]
+  Eigen::MatrixXd at_s;        ///< arc length of each maximum [m]
+  Eigen::MatrixXi at_segment;  ///< segment of each maximum
+  VectorX h;              ///< the Q n values h_k = max|x| - limit (tau, then qd, then qdd, then qddd)
   Binding binding;
   int samples = 0;        ///< number of samples used (including one-sided duplicates)
   Mode mode = Mode::structured;
@@ -85,6 +87,9 @@ struct Trajectory {
   VectorX t, s, sd, sdd, sddd;
   Eigen::VectorXi segment;
   RowMatrixX q, qd, qdd, tau;
+  /// Joint jerk q''' = g''' sd^3 + 3 g'' sd sdd + g' sddd [rad/s^3], in both modes from the grid's
+  /// g', g'', g''' (interpolated; the IK gives no g''').
+  RowMatrixX qddd;
   RowMatrixX tool_position;  ///< FK of q, samples x 3 [m] (the executed path)
   RowMatrixX path_position;  ///< P(s), samples x 3 [m] (the planned path)
   VectorX tool_speed;        ///< |J_v(q) qd| [m/s]
@@ -146,15 +151,20 @@ class Problem {
   Trajectory sample_quadrature(double t_f, double t_u, double t_a, Mode mode = Mode::structured,
                                int samples = 0) const;
 
-  /// Penalty of eq. (11) for given weights W_k (size 3n) and violations p_k = max(0, h_k).
+  /// Penalty of eq. (11) for given weights W_k (size 3n or 4n) and violations p_k = max(0, h_k).
   static double penalty(const VectorX& h, const VectorX& W, double sigma);
-  /// The 3n limits in h order.
+  /// The Q n limits in h order: tau_max, qd_max, qdd_max (, jerk_max).
   const VectorX& limits() const { return limits_; }
+  /// Number of checked quantities: 3 (tau, qd, qdd), or 4 (also qddd) when some joint has a finite
+  /// JointLimits::jerk_max. Only then does the evaluation compute the joint jerk.
+  int quantities() const { return quantities_; }
 
  private:
   std::shared_ptr<const JointPath> joint_path_;
   ProblemOptions options_;
   VectorX limits_;
+  int quantities_ = 3;
+  std::vector<double> kernel_jerk_;  // g''' per node, padded to np (nodes x np): jerk limit only
   // The structured coefficients g', g'', a, b, c of every node, each padded to a multiple of 4 values
   // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
   std::vector<double> kernel_table_;

@@ -56,10 +56,16 @@ class Profile {
   /// The raised cosine is advanced by a rotation recurrence, re-anchored every 32 steps (error
   /// ~1e-15 relative), instead of a sin and cos per sample.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd) const;
+  /// The same with the path jerk sddd as a 4th array.
+  void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
+                    double* sddd) const;
   /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 
  private:
+  template <bool Jerk>
+  void sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
+                   double* sddd) const;
   double t_f_, t_u_, t_a_, t_b_, s_e_, a_;
   std::array<double, 8> T_;
   std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase

@@ -43,6 +43,9 @@ struct JointLimits {
   double viscous = 0.0;                                       ///< viscous friction mu_i [N m s/rad], >= 0
   double q_min = -std::numeric_limits<double>::infinity();   ///< position limit [rad]
   double q_max = std::numeric_limits<double>::infinity();    ///< position limit [rad]
+  /// |q'''| bound [rad/s^3], > 0; +inf (the default): no jerk limit on this joint. The evaluation
+  /// checks joint jerk only when some joint has a finite one (see Problem::quantities()).
+  double jerk_max = std::numeric_limits<double>::infinity();
 };
 
 /// Everything that defines a robot. Plain values; validated by RobotModel.
@@ -72,6 +75,10 @@ class RobotModel {
   VectorX qd_max() const;
   VectorX qdd_max() const;
   VectorX tau_max() const;
+  /// |q'''| bounds [rad/s^3] (+inf: none).
+  VectorX jerk_max() const;
+  /// True when some joint has a finite jerk_max.
+  bool has_jerk_limit() const;
   VectorX viscous() const;
 
  private:
