@@ -100,7 +100,8 @@ def _ratio_table(ev: Evaluation, title: str) -> list[str]:
     n = len(ev.ratio["tau"])
     head = f"  {'quantity':<16}" + "".join(f"{'joint ' + str(j + 1):>10}" for j in range(n))
     lines = [title, head]
-    for q in QUANTITIES:
+    quantities = ev.quantities  # plus the jerk with a jerk limit
+    for q in quantities:
         cells = ""
         for j in range(n):
             r = float(ev.ratio[q][j])
@@ -108,7 +109,7 @@ def _ratio_table(ev: Evaluation, title: str) -> list[str]:
             cells += f"{r:>9.4f}{mark}"
         lines.append(f"  {q + ' [' + UNITS[q] + ']':<16}{cells}")
     lines.append(f"  {'max |value|':<16}")
-    for q in QUANTITIES:
+    for q in quantities:
         lines.append(f"    {q:<14}" + "".join(_fmt(float(v), 10, 3) for v in ev.max_abs[q]))
     return lines
 
@@ -170,7 +171,9 @@ def _write_outputs(
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [write_json(doc, out_dir / "result.json")]
     traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
-    written.append(write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof))
+    written.append(
+        write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof, jerk=problem.has_jerk_limit)
+    )
     if plots:
         from . import plots as figs
 

@@ -58,20 +58,27 @@ def write_json(result: Mapping, path: str | Path) -> Path:
     return path
 
 
-def trajectory_columns(dof: int) -> list[str]:
-    """CSV column names: t, s, sd, sdd, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun, x, y, z, speed."""
+def trajectory_columns(dof: int, jerk: bool = False) -> list[str]:
+    """CSV column names: t, s, sd, sdd, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun, x, y, z, speed,
+    and with ``jerk`` then qddd1..qdddn."""
     cols = ["t", "s", "sd", "sdd"]
     for name in ("q", "qd", "qdd", "tau"):
         cols += [f"{name}{j + 1}" for j in range(dof)]
-    return cols + ["x", "y", "z", "speed"]
+    cols += ["x", "y", "z", "speed"]
+    if jerk:
+        cols += [f"qddd{j + 1}" for j in range(dof)]
+    return cols
 
 
-def write_trajectory_csv(trajectory: Any, path: str | Path, dof: int | None = None) -> Path:
+def write_trajectory_csv(
+    trajectory: Any, path: str | Path, dof: int | None = None, jerk: bool = False
+) -> Path:
     """Write a sampled trajectory as CSV with a header row.
 
     Columns: t [s], s [m], sd [m/s], sdd [m/s^2], q1..qn [rad], qd1..qdn [rad/s],
     qdd1..qddn [rad/s^2], tau1..taun [N m], x, y, z (tool position by FK) [m], speed (tool
-    speed) [m/s].
+    speed) [m/s]; with ``jerk`` (the CLI sets it when a jerk limit is set) then qddd1..qdddn
+    [rad/s^3], last so that the other columns keep their positions.
 
     Parameters
     ----------
@@ -81,6 +88,8 @@ def write_trajectory_csv(trajectory: Any, path: str | Path, dof: int | None = No
         Output file.
     dof : int, optional
         Number of joints; checked against the trajectory's arrays (default: taken from them).
+    jerk : bool
+        Also write the joint jerk ``trajectory.qddd`` (default False).
 
     Returns
     -------
@@ -102,13 +111,18 @@ def write_trajectory_csv(trajectory: Any, path: str | Path, dof: int | None = No
         blocks.append(a)
     blocks.append(np.asarray(trajectory.tool_position, dtype=float).reshape(k, 3))
     blocks.append(np.asarray(trajectory.tool_speed, dtype=float).reshape(k, 1))
+    if jerk:
+        a = np.asarray(trajectory.qddd, dtype=float)
+        if a.shape != (k, n):
+            raise ValueError(f"write_trajectory_csv: qddd has shape {a.shape}, expected ({k}, {n})")
+        blocks.append(a)
     path = Path(path)
     np.savetxt(
         path,
         np.hstack(blocks),
         delimiter=",",
         fmt="%.12g",
-        header=",".join(trajectory_columns(n)),
+        header=",".join(trajectory_columns(n, jerk)),
         comments="",
     )
     return path

@@ -78,7 +78,8 @@ def fig_joint_states(
     prefix: str = "joint_states",
     joints_per_figure: int = 2,
 ) -> list[Path]:
-    """Figs. 5-7: q, qd, qdd and tau of each joint against time, with the +-limits dashed red.
+    """Figs. 5-7: q, qd, qdd and tau of each joint against time, with the +-limits dashed red; with a
+    ``"qddd"`` (jerk) limit in ``limits`` also a 5th row, the joint jerk qddd.
 
     Parameters
     ----------
@@ -86,7 +87,8 @@ def fig_joint_states(
         Samples x joints arrays ``t, q, qd, qdd, tau``.
     limits : Mapping
         ``"qd"`` [rad/s], ``"qdd"`` [rad/s^2], ``"tau"`` [N m] -> (n,) limits; optional ``"q_min"``,
-        ``"q_max"`` [rad] (drawn where finite).
+        ``"q_max"`` [rad] (drawn where finite); optional ``"qddd"`` [rad/s^3] (the jerk limit: adds
+        the jerk row, from ``trajectory.qddd``).
     out_dir : str or pathlib.Path
         Directory of the PNG files.
     prefix : str
@@ -107,11 +109,14 @@ def fig_joint_states(
         ("qdd", "qdd [rad/s^2]", "qdd"),
         ("tau", "tau [N m]", "tau"),
     ]
+    if "qddd" in limits:
+        data["qddd"] = np.asarray(trajectory.qddd, dtype=float)
+        rows.append(("qddd", "qddd [rad/s^3]", "qddd"))
     out_dir = Path(out_dir)
     paths = []
     for first in range(0, n, joints_per_figure):
         joints = list(range(first, min(first + joints_per_figure, n)))
-        fig = _new_figure(4.2 * len(joints) + 0.6, 9.0)
+        fig = _new_figure(4.2 * len(joints) + 0.6, 2.25 * len(rows))
         axes = fig.subplots(len(rows), len(joints), sharex=True, squeeze=False)
         for c, j in enumerate(joints):
             for r, (key, ylabel, limit_key) in enumerate(rows):

@@ -35,7 +35,17 @@ from .config import (
     resolve_pso,
 )
 
-__all__ = ["QUANTITIES", "ALL_QUANTITIES", "JERK", "Binding", "Evaluation", "Trajectory", "Result", "Problem", "load"]
+__all__ = [
+    "QUANTITIES",
+    "ALL_QUANTITIES",
+    "JERK",
+    "Binding",
+    "Evaluation",
+    "Trajectory",
+    "Result",
+    "Problem",
+    "load",
+]
 
 #: Row order of the 3 x n statistics of the core, and the keys of the per-quantity dicts.
 QUANTITIES = ("tau", "qd", "qdd")
