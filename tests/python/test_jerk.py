@@ -124,6 +124,28 @@ def test_grid_jerk_matches_finite_differences_of_ik(paper):
     assert checked > 50
 
 
+def test_grid_jerk_of_joint_1_matches_the_closed_form_on_lines(paper):
+    """The paper's robot has a spherical wrist at the tool point and no shoulder offset, so
+    q1 = atan2(y, x) of the tool point (checked). On a line p = p0 + u s (u constant): with
+    c = x u_y - y u_x (constant), w = x u_x + y u_y, r2 = x^2 + y^2: dq1/ds = c / r2,
+    d2q1/ds2 = -2 c w / r2^2, d3q1/ds3 = -2 c (|u|^2 r2 - 4 w^2) / r2^3."""
+    jp = paper.joint_path
+    s, seg, q, d3 = (np.asarray(a) for a in (jp.s, jp.segment, jp.q, jp.dddq))
+    samples = [paper.path.eval_on(int(k), float(x)) for k, x in zip(seg, s)]
+    P = np.array([ps.p for ps in samples])
+    U = np.array([ps.dp for ps in samples])
+    np.testing.assert_allclose(q[:, 0], np.arctan2(P[:, 1], P[:, 0]), rtol=0, atol=1e-9)
+    lines = [k for k in range(paper.path.num_segments) if paper.path.segment(k).kind() == "line"]
+    assert len(lines) == 4
+    for k in lines:
+        m = seg == k
+        x, y, ux, uy = P[m, 0], P[m, 1], U[m, 0], U[m, 1]
+        c, w, r2 = x * uy - y * ux, x * ux + y * uy, x * x + y * y
+        closed = -2 * c * ((ux * ux + uy * uy) * r2 - 4 * w * w) / r2**3
+        assert np.abs(closed).max() > 10.0
+        np.testing.assert_allclose(d3[m, 0], closed, rtol=0, atol=1e-7 * np.abs(closed).max())
+
+
 def test_trajectory_jerk_matches_time_difference_of_direct_qdd(paper, paper_x):
     dt = 1e-3
     tr = paper.sample(*paper_x, dt=dt, mode="direct")
