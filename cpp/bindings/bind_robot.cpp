@@ -64,7 +64,9 @@ void bind_robot(py::module_& m) {
   py::class_<RobotModel>(m, "RobotModel", "Immutable, validated robot model.")
       .def(py::init<RobotSpec>(), py::arg("spec"), "Raises ValueError naming the bad field.")
       .def_property_readonly("dof", &RobotModel::dof)
-      .def_property_readonly("spec", &RobotModel::spec)
+      .def_property_readonly(
+          "spec", [](const RobotModel& m) { return m.spec(); },
+          "A copy of the validated RobotSpec (editing it leaves the immutable model unchanged).")
       .def("qd_max", &RobotModel::qd_max, "(n,) [rad/s]")
       .def("qdd_max", &RobotModel::qdd_max, "(n,) [rad/s^2]")
       .def("tau_max", &RobotModel::tau_max, "(n,) [N m]")

@@ -74,6 +74,9 @@ def test_core_refuses_bad_jerk_limits(paper):
         spec.joints = joints
         with pytest.raises(ValueError, match=r"joints\[4\]\.jerk_max: expected > 0 \[rad/s\^3\]"):
             _core.RobotModel(spec)
+    # RobotModel.spec is a copy: editing it left the shared (immutable) model alone
+    assert list(paper.robot.tau_max()) == [10.0, 65.0, 45.0, 25.0, 10.0, 5.0]
+    assert paper.robot.spec.joints[4].tau_max == 10.0
 
 
 def test_urdf_robot_takes_a_jerk_limit(repo_root):
