@@ -44,3 +44,17 @@ TEST(Allocation, StructuredEvaluationDoesNotAllocate) {
   P.evaluate(10.498, 8.394, 0.568, Mode::direct, ws, out, 32);
   EXPECT_GT(g_allocations.load() - mid, 0);
 }
+
+TEST(Allocation, StructuredEvaluationWithAJerkLimitDoesNotAllocate) {
+  RobotSpec spec = example::paper_spec();
+  for (JointLimits& j : spec.joints) j.jerk_max = 5.0;
+  const Problem P(RobotModel(spec), example::paper_path(), example::paper_seed());
+  ASSERT_EQ(P.quantities(), 4);
+  EvalWorkspace ws(P);
+  Evaluation out;
+  P.evaluate(10.498, 8.394, 0.568, Mode::structured, ws, out);
+  const long before = g_allocations.load();
+  for (int i = 0; i < 5; ++i) P.evaluate(10.0 + 0.1 * i, 7.5, 0.5, Mode::structured, ws, out);
+  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(out.max_abs.rows(), 4);
+}

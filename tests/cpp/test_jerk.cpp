@@ -229,3 +229,21 @@ TEST(Jerk, BindingJerkLimitSlowsTheOptimum) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Jerk, SameOptimumForAnyThreadCount) {
+  tetraj::PsoOptions o;
+  o.swarm_size = 16;
+  o.iterations = 15;
+  o.seed = 7;
+  o.threads = 1;
+  const tetraj::PlanResult a = tetraj::optimize(jerk_problem(), o);
+  o.threads = 2;
+  const tetraj::PlanResult b = tetraj::optimize(jerk_problem(), o);
+  EXPECT_EQ(a.pso.x, b.pso.x);
+  EXPECT_EQ(a.best.J, b.best.J);
+  EXPECT_EQ(a.verification.max_abs, b.verification.max_abs);
+}
+
+}  // namespace
