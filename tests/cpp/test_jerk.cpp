@@ -4,8 +4,6 @@
 // optimize(), and the validation of jerk_max.
 #include <gtest/gtest.h>
 
-#include "../../examples/paper_problem.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../../examples/paper_problem.hpp"
 #include "tetraj/problem.hpp"
 #include "tetraj/pso.hpp"
 
@@ -104,7 +103,8 @@ TEST(Jerk, GridThirdDerivativeMatchesFiniteDifferencesOfIk) {
   const double delta = 2e-4;
   auto ddq_at = [&](int seg, double s, const VectorX& seed) {
     const tetraj::PathSample ps = pb.path().eval_on(seg, s);
-    const tetraj::IkResult ik = tetraj::solve_ik(solver, tetraj::Pose{ps.orientation.R, ps.point.p}, seed, pb.options().ik);
+    const tetraj::IkResult ik =
+        tetraj::solve_ik(solver, tetraj::Pose{ps.orientation.R, ps.point.p}, seed, pb.options().ik);
     EXPECT_TRUE(ik.converged);
     return VectorX(tetraj::joint_derivatives(solver, ik.q, ps, false).ddq);
   };
@@ -114,15 +114,18 @@ TEST(Jerk, GridThirdDerivativeMatchesFiniteDifferencesOfIk) {
   ASSERT_GT(scale, 1.0);  // the path has a non-trivial g'''
   for (int k = 0; k < pb.path().num_segments(); ++k) {
     const int first = off[static_cast<size_t>(k)], m = off[static_cast<size_t>(k) + 1] - first - 1;
-    const double s0 = pb.path().boundaries()[static_cast<size_t>(k)], s1 = pb.path().boundaries()[static_cast<size_t>(k) + 1];
+    const double s0 = pb.path().boundaries()[static_cast<size_t>(k)],
+                 s1 = pb.path().boundaries()[static_cast<size_t>(k) + 1];
     for (int j : {0, 1, m / 2, m - 1, m}) {
       const tetraj::JointPathNode& nd = nodes[static_cast<size_t>(first + j)];
       VectorX fd;
       if (nd.s - delta < s0) {  // one-sided, 2nd order, inside the segment
-        fd = (-3.0 * ddq_at(k, nd.s, nd.q) + 4.0 * ddq_at(k, nd.s + delta, nd.q) - ddq_at(k, nd.s + 2 * delta, nd.q)) /
+        fd = (-3.0 * ddq_at(k, nd.s, nd.q) + 4.0 * ddq_at(k, nd.s + delta, nd.q) -
+              ddq_at(k, nd.s + 2 * delta, nd.q)) /
              (2 * delta);
       } else if (nd.s + delta > s1) {
-        fd = (3.0 * ddq_at(k, nd.s, nd.q) - 4.0 * ddq_at(k, nd.s - delta, nd.q) + ddq_at(k, nd.s - 2 * delta, nd.q)) /
+        fd = (3.0 * ddq_at(k, nd.s, nd.q) - 4.0 * ddq_at(k, nd.s - delta, nd.q) +
+              ddq_at(k, nd.s - 2 * delta, nd.q)) /
              (2 * delta);
       } else {
         fd = (ddq_at(k, nd.s + delta, nd.q) - ddq_at(k, nd.s - delta, nd.q)) / (2 * delta);
@@ -215,7 +218,8 @@ TEST(Jerk, BindingJerkLimitSlowsTheOptimum) {
   const tetraj::Trajectory tr = plain_problem().sample(x[0], x[1], x[2], x[0] / 20000.0, Mode::structured);
   const double jerk_free = tr.qddd.cwiseAbs().maxCoeff();
   const double limit = 0.5 * jerk_free;
-  const Problem limited(RobotModel(spec_with_jerk(std::vector<double>(6, limit))), paper_path(), paper_seed());
+  const Problem limited(RobotModel(spec_with_jerk(std::vector<double>(6, limit))), paper_path(),
+                        paper_seed());
   const tetraj::PlanResult plan = tetraj::optimize(limited, o);
   EXPECT_TRUE(plan.feasible);
   ASSERT_EQ(plan.verification.max_abs.rows(), 4);
