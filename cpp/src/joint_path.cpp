@@ -311,7 +311,8 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
         else if (j == m - 1)
           out = (3.0 * f(m) + 10.0 * f(m - 1) - 18.0 * f(m - 2) + 6.0 * f(m - 3) - f(m - 4)) / (12.0 * hk);
         else
-          out = (25.0 * f(m) - 48.0 * f(m - 1) + 36.0 * f(m - 2) - 16.0 * f(m - 3) + 3.0 * f(m - 4)) / (12.0 * hk);
+          out = (25.0 * f(m) - 48.0 * f(m - 1) + 36.0 * f(m - 2) - 16.0 * f(m - 3) + 3.0 * f(m - 4)) /
+                (12.0 * hk);
       } else {  // m == 3
         static const double c[4][4] = {{-11, 18, -9, 2}, {-2, -3, 6, -1}, {1, -6, 3, 2}, {-2, 9, -18, 11}};
         out = (c[j][0] * f(0) + c[j][1] * f(1) + c[j][2] * f(2) + c[j][3] * f(3)) / (6.0 * hk);

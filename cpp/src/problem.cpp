@@ -87,8 +87,8 @@ struct EvalWorkspace::Impl {
   int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
   std::vector<double> buf;
   VectorX q, qd, qdd, tau, mu;
-  VectorX qddd;               // joint jerk of the last sample (computed only when asked: jerk_sample())
-  std::vector<double> jbuf;   // g', g'', g''' of one sample
+  VectorX qddd;              // joint jerk of the last sample (computed only when asked: jerk_sample())
+  std::vector<double> jbuf;  // g', g'', g''' of one sample
   std::vector<double> breaks;
   std::vector<Piece> pieces;
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
@@ -328,7 +328,8 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   out.at_s.setZero(Q, n);
   out.at_segment.setZero(Q, n);
 
-  // 1. The sweep: |tau|, |qd|, |qdd| (, |qddd|) at every sample, block statistics and the Simpson sum of tau^T tau.
+  // 1. The sweep: |tau|, |qd|, |qdd| (, |qddd|) at every sample, block statistics and the Simpson sum of
+  // tau^T tau.
   double Je = 0.0;
   if (mode == Mode::structured) {
     for (const Piece& pc : ws.pieces) {
@@ -592,8 +593,8 @@ Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int 
 
 namespace {
 
-void fill_row(Trajectory& tr, Eigen::Index k, double t, const ProfileState& st, int seg, EvalWorkspace::Impl& ws,
-              const Problem& problem) {
+void fill_row(Trajectory& tr, Eigen::Index k, double t, const ProfileState& st, int seg,
+              EvalWorkspace::Impl& ws, const Problem& problem) {
   const Path& path = problem.path();
   jerk_sample(problem, ws, st, seg);
   tr.qddd.row(k) = ws.qddd.transpose();

@@ -137,7 +137,8 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
         o[2] = vabs(qdd);
         if constexpr (Jerk) {
           const double* p = seg.jerk_rows + static_cast<std::size_t>(node[u]) * np + L * k;
-          const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
+          const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) +
+                       (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
           o[Q - 1] = vabs(g3 * sd3[u] + v[1] * sdsdd3[u] + v[0] * sddd1[u]);
         }
         for (int r = 0; r < Q; ++r) {
@@ -172,7 +173,8 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
       case 4:
         return sweep_impl<v4, 1, true>(1, segment, mu, piece, abs_out, block_max, block_min);
       default:
-        return sweep_impl<v4, 0, true>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+        return sweep_impl<v4, 0, true>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max,
+                                       block_min);
     }
   }
   switch (np) {
@@ -181,7 +183,8 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
     case 4:
       return sweep_impl<v4, 1, false>(1, segment, mu, piece, abs_out, block_max, block_min);
     default:
-      return sweep_impl<v4, 0, false>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<v4, 0, false>(std::min(np, kMaxNp) / 4, segment, mu, piece, abs_out, block_max,
+                                      block_min);
   }
 }
 

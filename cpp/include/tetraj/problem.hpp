@@ -69,7 +69,7 @@ struct Evaluation {
   Eigen::MatrixXd at_t;        ///< time of each maximum [s]
   Eigen::MatrixXd at_s;        ///< arc length of each maximum [m]
   Eigen::MatrixXi at_segment;  ///< segment of each maximum
-  VectorX h;              ///< the Q n values h_k = max|x| - limit (tau, then qd, then qdd, then qddd)
+  VectorX h;                   ///< the Q n values h_k = max|x| - limit (tau, then qd, then qdd, then qddd)
   Binding binding;
   int samples = 0;        ///< number of samples used (including one-sided duplicates)
   Mode mode = Mode::structured;
