@@ -697,7 +697,7 @@ class Problem:
         te = _core.evaluate_timing(
             self._core, np.asarray(s, dtype=float), np.asarray(sd, dtype=float), int(substeps)
         )
-        return TimingEvaluation.from_core(te, self._limits)
+        return TimingEvaluation.from_core(te, {k: self._limits[k] for k in QUANTITIES})  # no jerk: s̈ jumps
 
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:
         """The path profile s(t) of the timing (``switching_times``, ``sdd_max``, ...)."""

@@ -247,3 +247,11 @@ def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
 def test_overrides_set_the_jerk_limit(paper_config):
     cfg = apply_overrides(paper_config, ["robot.jerk_max=12.5"])
     assert resolve(cfg)["robot"]["jerk_max"] == [12.5] * 6
+
+
+def test_evaluate_timing_keeps_three_quantities(jerk_paper):
+    """A timing with piecewise-constant path acceleration has no finite jerk: not checked there."""
+    s = np.linspace(0.0, jerk_paper.path_length, 50)
+    te = jerk_paper.evaluate_timing(s, np.full(50, 0.05))
+    assert set(te.ratio) == {"tau", "qd", "qdd"}
+    assert set(te.limits) == {"tau", "qd", "qdd"}
