@@ -154,6 +154,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_problem.cpp
     tests/cpp/test_pso.cpp
     tests/cpp/test_timing.cpp
+    tests/cpp/test_jerk.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)

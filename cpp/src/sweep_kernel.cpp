@@ -71,17 +71,19 @@ __attribute__((always_inline)) inline V splat(double x) {
 // V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them. Cruise: the
 // piece has sdd = 0 at every sample, so a (the coefficient of sdd) is not interpolated (a sdd = 0;
 // the sums differ from the general formula only in rounding: FMAs pair the terms differently).
-template <class V, int G, bool Cruise>
+// Jerk: also qddd from the g''' table (4 quantities instead of 3).
+template <class V, int G, bool Cruise, bool Jerk>
 __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
                                                         const KernelPiece& pc, double* out, double* bmax,
                                                         double* bmin) {
   constexpr int L = sizeof(V) / sizeof(double);
   constexpr int kG = G > 0 ? G : kMaxNp / L;
   const int g = G > 0 ? G : g_rt;
-  const int np = L * g, W = 5 * np, C = 3 * np;
+  constexpr int Q = Jerk ? 4 : 3;
+  const int np = L * g, W = 5 * np, C = Q * np;
   const int m = seg.intervals;
   const double xmax = static_cast<double>(m);
-  V mu[kG], acc[kG], mx[3 * kG], mn[3 * kG];
+  V mu[kG], acc[kG], mx[Q * kG], mn[Q * kG];
   for (int k = 0; k < kG; ++k) {
     mu[k] = k < g ? load<V>(mu_in + L * k) : splat<V>(0.0);
     acc[k] = splat<V>(0.0);
@@ -90,7 +92,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   const double h3 = pc.h / 3.0;
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
-    for (int k = 0; k < 3 * g; ++k) {
+    for (int k = 0; k < Q * g; ++k) {
       mx[k] = zero;
       mn[k] = inf;
     }
@@ -100,6 +102,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     // centre x, never crossing the segment's ends (the formula of JointPath::interpolate).
     int node[kBlock];
     double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
+    [[maybe_unused]] double sd3[kBlock], sdsdd3[kBlock], sddd1[kBlock];
     for (int u = 0; u < nb; ++u) {
       const int j = b0 + u;
       const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
@@ -114,6 +117,11 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
       sd1[u] = pc.sd[j];
       sd2[u] = pc.sd[j] * pc.sd[j];
       sdd1[u] = pc.sdd[j];
+      if constexpr (Jerk) {
+        sd3[u] = sd2[u] * pc.sd[j];
+        sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
+        sddd1[u] = pc.sddd[j];
+      }
     }
     for (int u = 0; u < nb; ++u) {
       const double* r0 = seg.rows + static_cast<std::size_t>(node[u]) * W;
@@ -131,15 +139,24 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
         const V qdd = Cruise ? v[1] * sdsq : v[1] * sdsq + v[0] * sdd;
         const V tau = Cruise ? v[3] * sdsq + v[4] + mu[k] * qd : v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
         acc[k] += wgt * (tau * tau);
-        const V o[3] = {vabs(tau), vabs(qd), vabs(qdd)};
-        for (int r = 0; r < 3; ++r) {
+        V o[Q];
+        o[0] = vabs(tau);
+        o[1] = vabs(qd);
+        o[2] = vabs(qdd);
+        if constexpr (Jerk) {
+          const double* p = seg.jerk_rows + static_cast<std::size_t>(node[u]) * np + L * k;
+          const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) +
+                       (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
+          o[Q - 1] = vabs(g3 * sd3[u] + v[1] * sdsdd3[u] + v[0] * sddd1[u]);
+        }
+        for (int r = 0; r < Q; ++r) {
           store(row + r * np + L * k, o[r]);
           mx[r * g + k] = vmax(mx[r * g + k], o[r]);
           mn[r * g + k] = vmin(mn[r * g + k], o[r]);
         }
       }
     }
-    for (int r = 0; r < 3; ++r)
+    for (int r = 0; r < Q; ++r)
       for (int k = 0; k < g; ++k) {
         store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, mx[r * g + k]);
         store(bmin + static_cast<std::size_t>(blk) * C + r * np + L * k, mn[r * g + k]);
@@ -153,21 +170,30 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
 }
 
 // np = L G values per quantity in vectors V of L doubles.
-template <class V, bool Cruise>
+template <class V, bool Cruise, bool Jerk>
 __attribute__((always_inline)) inline double sweep_width(int np, const KernelSegment& segment, const double* mu,
                                                          const KernelPiece& piece, double* abs_out, double* block_max,
                                                          double* block_min) {
   constexpr int L = sizeof(V) / sizeof(double);
   switch (np / L) {
     case 1:
-      return sweep_impl<V, 1, Cruise>(1, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<V, 1, Cruise, Jerk>(1, segment, mu, piece, abs_out, block_max, block_min);
     case 2:
-      return sweep_impl<V, 2, Cruise>(2, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<V, 2, Cruise, Jerk>(2, segment, mu, piece, abs_out, block_max, block_min);
     case 4:
-      return sweep_impl<V, 4, Cruise>(4, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<V, 4, Cruise, Jerk>(4, segment, mu, piece, abs_out, block_max, block_min);
     default:
-      return sweep_impl<V, 0, Cruise>(std::min(np, kMaxNp) / L, segment, mu, piece, abs_out, block_max, block_min);
+      return sweep_impl<V, 0, Cruise, Jerk>(std::min(np, kMaxNp) / L, segment, mu, piece, abs_out, block_max,
+                                            block_min);
   }
+}
+
+template <class V, bool Jerk>
+__attribute__((always_inline)) inline double sweep_cruise(bool cruise, int np, const KernelSegment& segment,
+                                                          const double* mu, const KernelPiece& piece, double* abs_out,
+                                                          double* block_max, double* block_min) {
+  return cruise ? sweep_width<V, true, Jerk>(np, segment, mu, piece, abs_out, block_max, block_min)
+                : sweep_width<V, false, Jerk>(np, segment, mu, piece, abs_out, block_max, block_min);
 }
 
 // Vw: the widest native vector (np a multiple of its width), Vn: one for np = 4.
@@ -177,11 +203,12 @@ __attribute__((always_inline)) inline double sweep_isa(int np, const KernelSegme
                                                        double* block_min) {
   bool cruise = true;  // sdd == 0 exactly at every sample (the uniform-speed phase)
   for (int j = 0; j < piece.count && cruise; ++j) cruise = piece.sdd[j] == 0.0;
-  if (np % (sizeof(Vw) / sizeof(double)) == 0)
-    return cruise ? sweep_width<Vw, true>(np, segment, mu, piece, abs_out, block_max, block_min)
-                  : sweep_width<Vw, false>(np, segment, mu, piece, abs_out, block_max, block_min);
-  return cruise ? sweep_width<Vn, true>(np, segment, mu, piece, abs_out, block_max, block_min)
-                : sweep_width<Vn, false>(np, segment, mu, piece, abs_out, block_max, block_min);
+  const bool wide = np % (sizeof(Vw) / sizeof(double)) == 0;
+  if (segment.jerk_rows)
+    return wide ? sweep_cruise<Vw, true>(cruise, np, segment, mu, piece, abs_out, block_max, block_min)
+                : sweep_cruise<Vn, true>(cruise, np, segment, mu, piece, abs_out, block_max, block_min);
+  return wide ? sweep_cruise<Vw, false>(cruise, np, segment, mu, piece, abs_out, block_max, block_min)
+              : sweep_cruise<Vn, false>(cruise, np, segment, mu, piece, abs_out, block_max, block_min);
 }
 
 using SweepFn = double (*)(int, const KernelSegment&, const double*, const KernelPiece&, double*, double*, double*);
