@@ -24,7 +24,8 @@ namespace detail {
 class ThreadPool {
  public:
   /// @param workers >= 1 (validated by the caller). Spawns workers - 1 threads.
-  explicit ThreadPool(int workers) : errors_(static_cast<std::size_t>(workers)) {
+  explicit ThreadPool(int workers)
+      : errors_(static_cast<std::size_t>(workers)), failed_(static_cast<std::size_t>(workers), -1) {
     threads_.reserve(static_cast<std::size_t>(workers - 1));
     try {
       for (int w = 1; w < workers; ++w) threads_.emplace_back([this, w] { worker_main(w); });
@@ -43,20 +44,21 @@ class ThreadPool {
   /// Number of workers, including the calling thread.
   int size() const { return static_cast<int>(errors_.size()); }
 
-  /// body(i, worker) for i in [0, n). Static schedule: worker w takes the contiguous block
-  /// [w n / W, (w+1) n / W), in increasing i, and stops its block at its first exception. After all
-  /// workers are done, the exception of the lowest worker that failed is rethrown; since blocks are
-  /// ordered, that is the exception of the lowest failing index, whatever the number of workers.
+  /// body(i, worker) for i in [0, n). Dynamic schedule: the workers take the next index from a shared
+  /// counter (particles differ in cost, so fixed blocks left one thread idle), each index exactly once;
+  /// body(i, ...) must depend on i only, not on which worker runs it (the worker index selects scratch
+  /// memory). A worker stops at its first exception; after all are done the exception of the lowest
+  /// failing index is rethrown, whatever the number of workers. (Indices below it have all run: each
+  /// was taken before it, by a worker that either finished it or failed on an even lower one.)
   template <class Body>
   void run(int n, Body& body) {
     Task task;
     task.n = n;
     task.context = &body;
-    task.call = [](void* context, int begin, int end, int worker) {
-      Body& f = *static_cast<Body*>(context);
-      for (int i = begin; i < end; ++i) f(i, worker);
-    };
+    task.call = [](void* context, int i, int worker) { (*static_cast<Body*>(context))(i, worker); };
     for (auto& e : errors_) e = nullptr;
+    for (auto& f : failed_) f = -1;
+    next_.store(0, std::memory_order_relaxed);
     task_ = task;
     pending_.store(static_cast<int>(threads_.size()), std::memory_order_relaxed);
     {
@@ -71,9 +73,10 @@ class ThreadPool {
       std::unique_lock<std::mutex> lock(mutex_);
       done_.wait(lock, [this] { return pending_.load(std::memory_order_acquire) == 0; });
     }
-    for (auto& e : errors_) {
-      if (e) std::rethrow_exception(e);
-    }
+    int first = -1;
+    for (std::size_t w = 0; w < errors_.size(); ++w)
+      if (errors_[w] && (first < 0 || failed_[w] < failed_[static_cast<std::size_t>(first)])) first = static_cast<int>(w);
+    if (first >= 0) std::rethrow_exception(errors_[static_cast<std::size_t>(first)]);
   }
 
  private:
@@ -81,17 +84,19 @@ class ThreadPool {
   struct Task {
     int n = 0;
     void* context = nullptr;
-    void (*call)(void* context, int begin, int end, int worker) = nullptr;
+    void (*call)(void* context, int i, int worker) = nullptr;
   };
 
   void execute(int worker) {
-    const std::int64_t W = size();
-    const int begin = static_cast<int>(worker * static_cast<std::int64_t>(task_.n) / W);
-    const int end = static_cast<int>((worker + 1) * static_cast<std::int64_t>(task_.n) / W);
-    try {
-      if (begin < end) task_.call(task_.context, begin, end, worker);
-    } catch (...) {
-      errors_[static_cast<std::size_t>(worker)] = std::current_exception();
+    for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < task_.n;
+         i = next_.fetch_add(1, std::memory_order_relaxed)) {
+      try {
+        task_.call(task_.context, i, worker);
+      } catch (...) {
+        errors_[static_cast<std::size_t>(worker)] = std::current_exception();
+        failed_[static_cast<std::size_t>(worker)] = i;
+        return;
+      }
     }
   }
 
@@ -143,6 +148,8 @@ class ThreadPool {
   }
 
   std::vector<std::exception_ptr> errors_;  // one per worker, written only by that worker
+  std::vector<int> failed_;                 // the index each worker failed on (-1: none)
+  std::atomic<int> next_{0};                // the next index to take
   std::vector<std::thread> threads_;
   std::mutex mutex_;
   std::condition_variable start_, done_;

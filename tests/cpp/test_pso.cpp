@@ -199,7 +199,8 @@ TEST(Pso, SameSeedIsBitIdenticalForAnyThreadCount) {
         Recorder rec;
         const PsoResult r = tetraj::pso_minimize(rugged_objective(&rec), o);
         EXPECT_EQ(r.threads, threads);
-        for (int w = 0; w < threads; ++w) EXPECT_TRUE(rec.worker_seen[w]) << "worker " << w << " idle";
+        // Dynamic schedule: which worker takes which particle varies from run to run (a worker may
+        // even stay idle on a busy machine); only the worker indices are bounded.
         for (int w = threads; w < 8; ++w) EXPECT_FALSE(rec.worker_seen[w]) << "worker index " << w;
         // Exact comparisons on purpose: the result must not depend on the schedule at all.
         EXPECT_EQ(r.x, r1.x);

@@ -19,7 +19,7 @@
 ///    handling below; then the whole swarm is evaluated in parallel; then personal and global bests
 ///    are updated serially in particle order.
 ///  - Random numbers: particle i owns a std::mt19937_64 seeded from splitmix64 of (seed, i) and draws
-///    u (3 numbers) once, then r1 (3) and r2 (3) per iteration. Evaluations run on a static schedule
+///    u (3 numbers) once, then r1 (3) and r2 (3) per iteration. Evaluations run on a dynamic schedule
 ///    into per-particle slots and every reduction is serial and index-ordered, so a seed gives
 ///    bit-identical results for any thread count (provided the objective is a pure function of x).
 #pragma once
