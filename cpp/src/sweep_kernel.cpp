@@ -51,7 +51,13 @@ __attribute__((always_inline)) inline void store(double* p, V x) {
 }
 template <class V>
 __attribute__((always_inline)) inline V vabs(V x) {
-  return x < 0 ? -x : x;  // -0.0 stays -0.0: compares equal to 0, harmless for maxima
+  // Clear the sign bits (one AND; a compare and a negation otherwise).
+  typedef long long I __attribute__((vector_size(sizeof(V))));
+  I bits;
+  std::memcpy(&bits, &x, sizeof x);
+  bits &= 0x7fffffffffffffffLL;
+  std::memcpy(&x, &bits, sizeof x);
+  return x;
 }
 template <class V>
 __attribute__((always_inline)) inline V vmax(V a, V b) {
