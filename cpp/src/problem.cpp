@@ -551,9 +551,12 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
           update_max(tv, st.s, pc.segment);
           const double* v[4] = {ws.tau.data(), ws.qd.data(), ws.qdd.data(), ws.qddd.data()};
           const double yv = std::abs(v[r][i]);
+          const double best = *std::max_element(bk.y, bk.y + 3);
           // Keep the three highest points, in time order.
           const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
           if (yv <= bk.y[worst]) break;
+          // Converged: the step gained less than 1e-11 relative (the next would gain far less).
+          if (yv - best <= 1e-11 * yv) break;
           bk.t[worst] = tv;
           bk.y[worst] = yv;
           for (int a = 0; a < 2; ++a)
