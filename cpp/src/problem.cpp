@@ -97,7 +97,7 @@ struct EvalWorkspace::Impl {
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
   // maxima and minima.
-  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block;
+  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
   std::vector<int> block_piece;
   std::vector<Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
   double refine_ratio = 0.0;      // see EvalWorkspace::set_peak_refinement()
@@ -484,6 +484,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   };
   ws.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
   const double eps_t = 1e-12 * t_f;
+  bool have_reach = false;  // ws.reach computed (step 3 needs it only when some quantity is refined)
   for (int r = 0; r < Q; ++r)
     for (int i = 0; i < n; ++i) {
       const int c = r * np + i;
@@ -495,15 +496,15 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
       if (M0 < floor || (ws.refine_ratio > 0.0 && !(M0 >= ws.refine_ratio * lim))) continue;
       const double thr = (1.0 - 1e-3) * M0;
       ws.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
+      if (!have_reach) {  // once per evaluation, for every column at once
+        fit(ws.reach, static_cast<size_t>(blocks) * C);
+        detail::block_reach(blocks, C, ws.block_max.data(), ws.block_min.data(), ws.block_piece.data(),
+                            ws.reach.data());
+        have_reach = true;
+      }
       for (int b = 0; b < blocks; ++b) {
+        if (!(ws.reach[static_cast<size_t>(b) * C + c] > thr)) continue;
         const int p = ws.block_piece[static_cast<size_t>(b)];
-        double hi = ws.block_max[static_cast<size_t>(b) * C + c], lo = ws.block_min[static_cast<size_t>(b) * C + c];
-        for (int nb : {b - 1, b + 1})
-          if (nb >= 0 && nb < blocks && ws.block_piece[static_cast<size_t>(nb)] == p) {
-            hi = std::max(hi, ws.block_max[static_cast<size_t>(nb) * C + c]);
-            lo = std::min(lo, ws.block_min[static_cast<size_t>(nb) * C + c]);
-          }
-        if (!(hi + 0.5 * (hi - lo) > thr)) continue;
         const Piece& pc = ws.pieces[static_cast<size_t>(p)];
         const int j_begin = std::max(1, (b - pc.first_block) * detail::kBlock);
         const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * detail::kBlock);  // middle samples

@@ -8,7 +8,7 @@ namespace tetraj::detail {
 
 /// Samples per block of the per-block maxima and minima (the peak search reads only the blocks that
 /// can hold a maximum).
-constexpr int kBlock = 16;
+constexpr int kBlock = 32;
 
 /// One path segment's part of the padded coefficient table. Each node row holds, with `np` (the dof
 /// rounded up to a multiple of 4, the padding zero) values per group: g', g'', a, b, c.
@@ -47,6 +47,12 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
 /// Column-wise maximum over `blocks` rows of C values (the per-block maxima) and the first row that
 /// holds it: col_max[c], first_block[c] (as a double, exact for any realistic count).
 void column_maxima(int blocks, int C, const double* block_max, double* col_max, double* first_block);
+
+/// For every block and column, an upper bound on any peak a parabola through three consecutive samples
+/// of that block can have: max + (max - min) / 2 over the block and its neighbours in the same piece
+/// (block_piece[b] names each block's piece). reach has blocks x C values.
+void block_reach(int blocks, int C, const double* block_max, const double* block_min, const int* block_piece,
+                 double* reach);
 
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();
