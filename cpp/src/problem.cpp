@@ -546,12 +546,48 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
           if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
               std::abs(tv - bk.t[2]) < eps_t)
             break;
-          ws.have_q = false;  // direct mode: each refinement starts from the nearest grid node
-          const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
-          if (jerk) jerk_sample(*this, ws, st, pc.segment);
-          update_max(tv, st.s, pc.segment);
-          const double* v[4] = {ws.tau.data(), ws.qd.data(), ws.qdd.data(), ws.qddd.data()};
-          const double yv = std::abs(v[r][i]);
+          double yv;
+          if (mode == Mode::structured && r < 3) {
+            // Only the quantity being located: its joint's 2-4 coefficients from the kernel's node
+            // table (the formula of JointPath::interpolate), not all 5 n.
+            const ProfileState st = prof.at_phase(pc.phase, tv);
+            const size_t seg = static_cast<size_t>(pc.segment);
+            const int first = joint_path_->segment_offsets()[seg];
+            const int m = joint_path_->segment_offsets()[seg + 1] - first - 1;
+            const double x = std::clamp((st.s - path().boundaries()[seg]) / joint_path_->spacing(pc.segment), 0.0,
+                                        static_cast<double>(m));
+            const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
+            const double t = x - j0;
+            const double w[4] = {-(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0), t * (t - 2) * (t - 3) * 0.5,
+                                 -t * (t - 1) * (t - 3) * 0.5, t * (t - 1) * (t - 2) * (1.0 / 6.0)};
+            const double* row = &kernel_table_[static_cast<size_t>(first + j0) * 5 * np + static_cast<size_t>(i)];
+            auto coef = [&](int g) {
+              double v = 0.0;
+              for (int k = 0; k < 4; ++k) v += w[k] * row[static_cast<size_t>(k * 5 + g) * np];
+              return v;
+            };
+            const double g1 = coef(0);
+            if (r == Quantity::qd) {
+              yv = std::abs(g1 * st.sd);
+            } else if (r == Quantity::qdd) {
+              yv = std::abs(coef(1) * st.sd * st.sd + g1 * st.sdd);
+            } else {
+              yv = std::abs(coef(2) * st.sdd + coef(3) * st.sd * st.sd + coef(4) + ws.mu(i) * g1 * st.sd);
+            }
+            if (yv > out.max_abs(r, i)) {
+              out.max_abs(r, i) = yv;
+              out.at_t(r, i) = tv;
+              out.at_s(r, i) = st.s;
+              out.at_segment(r, i) = pc.segment;
+            }
+          } else {
+            ws.have_q = false;  // direct mode: each refinement starts from the nearest grid node
+            const ProfileState st = compute_sample(*this, mode, ws, prof, tv, pc.phase, pc.segment, /*need_q=*/false);
+            if (jerk) jerk_sample(*this, ws, st, pc.segment);
+            update_max(tv, st.s, pc.segment);
+            const double* v[4] = {ws.tau.data(), ws.qd.data(), ws.qdd.data(), ws.qddd.data()};
+            yv = std::abs(v[r][i]);
+          }
           const double best = *std::max_element(bk.y, bk.y + 3);
           // Keep the three highest points, in time order.
           const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
