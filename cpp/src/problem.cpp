@@ -512,6 +512,9 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
         for (int jm = j_begin; jm < j_end; ++jm) {
           const double y0 = col[static_cast<size_t>(jm - 1) * C], y1 = col[static_cast<size_t>(jm) * C],
                        y2 = col[static_cast<size_t>(jm + 1) * C];
+          // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
+          // rejects almost every sample); the first and last triples also take an off-centre vertex.
+          if ((y1 < y0 || y1 < y2) && jm != 1 && jm != pc.intervals - 1) continue;
           const double cc = y0 - 2.0 * y1 + y2;
           if (!(cc < 0.0)) continue;
           // Vertex at (y0 - y2) / (2c) intervals from the middle sample; with c < 0 it lies at or right
