@@ -43,8 +43,9 @@ def main(argv: list[str] | None = None) -> int:
     report: dict[str, float | str] = {"import_s": t_import, "load_ms": 1e3 * t_load, "rounds": rounds}
     print(f"tetraj {tetraj.__version__} from Python {sys.version.split()[0]}: {args.config}")
     print(f"import tetraj {1e3 * t_import:.1f} ms; tetraj.load (config + IK grid) {1e3 * t_load:.1f} ms")
-    print(f"\noptimisation, seed 1, medians of {rounds} interleaved rounds")
-    print("  threads   _core.optimize   Problem.optimize   Python adds")
+    print(f"\noptimisation, seed 1, {rounds} interleaved rounds: median (and minimum, the figure least")
+    print("disturbed by a shared machine; the wrapper's cost adds to every round)")
+    print("  threads   _core.optimize         Problem.optimize       Python adds (median, minimum)")
     for k in args.threads:
         settings = problem.pso_settings(seed=1, threads=k)
         options = build_pso_options(settings, sigma=problem.config["cost"]["sigma"])
@@ -58,10 +59,15 @@ def main(argv: list[str] | None = None) -> int:
             wrapped.append(time.perf_counter() - a)
         assert list(res.x) == list(plan.pso.x), "the wrapper must return the core's result"
         r, w = statistics.median(raw), statistics.median(wrapped)
-        print(f"  {k:7d}   {1e3 * r:11.1f} ms   {1e3 * w:13.1f} ms   {100 * (w / r - 1):+8.2f} %")
+        r0, w0 = min(raw), min(wrapped)
+        print(
+            f"  {k:7d}   {1e3 * r:7.1f} ({1e3 * r0:5.1f}) ms   {1e3 * w:7.1f} ({1e3 * w0:5.1f}) ms   "
+            f"{100 * (w / r - 1):+6.2f} %, {100 * (w0 / r0 - 1):+6.2f} %"
+        )
         report[f"core_optimize_ms_{k}"] = 1e3 * r
         report[f"python_optimize_ms_{k}"] = 1e3 * w
         report[f"python_overhead_pct_{k}"] = 100 * (w / r - 1)
+        report[f"python_overhead_min_pct_{k}"] = 100 * (w0 / r0 - 1)
     if args.cpp_json:
         cpp = json.loads(Path(args.cpp_json).read_text())
         print("\nagainst the C++ benchmark (another process; its figure includes the grid build):")
