@@ -10,6 +10,7 @@
 #include <thread>
 #include <atomic>
 
+#include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
 
 namespace tetraj {
@@ -384,44 +385,26 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
 
 void JointPath::interpolate(int segment, double s, double* out, int first_block) const {
   const int n = robot_.dof();
-  const int w = 6 * n;
+  interpolate_rows(table_, 6 * n, segment, s, out, std::clamp(first_block, 0, 6) * n);
+}
+
+void JointPath::interpolate_jerk(int segment, double s, double* out) const {
+  interpolate_rows(jerk_table_, 3 * robot_.dof(), segment, s, out, 0);
+}
+
+void JointPath::interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
+                                 int first_column) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];
   const int m = offsets_[k + 1] - first - 1;  // intervals on the segment (>= 3)
   const double x = std::clamp((s - path_.boundaries()[k]) / h_[k], 0.0, static_cast<double>(m));
-  // Cubic Lagrange on the 4 nodes j0..j0+3 that centre x, never crossing the segment's ends
-  // (g'' jumps there).
-  const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
-  const double t = x - j0;
-  const double w0 = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
-  const double w1 = t * (t - 2) * (t - 3) * 0.5;
-  const double w2 = -t * (t - 1) * (t - 3) * 0.5;
-  const double w3 = t * (t - 1) * (t - 2) * (1.0 / 6.0);
-  const double* r0 = &table_[static_cast<size_t>(first + j0) * static_cast<size_t>(w)];
-  const double* r1 = r0 + w;
-  const double* r2 = r1 + w;
-  const double* r3 = r2 + w;
-  for (int i = std::clamp(first_block, 0, 6) * n; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
-}
-
-void JointPath::interpolate_jerk(int segment, double s, double* out) const {
-  const int n = robot_.dof();
-  const int w = 3 * n;
-  const size_t k = static_cast<size_t>(segment);
-  const int first = offsets_[k];
-  const int m = offsets_[k + 1] - first - 1;
-  const double x = std::clamp((s - path_.boundaries()[k]) / h_[k], 0.0, static_cast<double>(m));
-  const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
-  const double t = x - j0;
-  const double w0 = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
-  const double w1 = t * (t - 2) * (t - 3) * 0.5;
-  const double w2 = -t * (t - 1) * (t - 3) * 0.5;
-  const double w3 = t * (t - 1) * (t - 2) * (1.0 / 6.0);
-  const double* r0 = &jerk_table_[static_cast<size_t>(first + j0) * static_cast<size_t>(w)];
-  const double* r1 = r0 + w;
-  const double* r2 = r1 + w;
-  const double* r3 = r2 + w;
-  for (int i = 0; i < w; ++i) out[i] = w0 * r0[i] + w1 * r1[i] + w2 * r2[i] + w3 * r3[i];
+  double w[4];
+  const int j0 = detail::cubic_stencil(x, m, w);
+  const double* r0 = &table[static_cast<size_t>(first + j0) * static_cast<size_t>(width)];
+  const double* r1 = r0 + width;
+  const double* r2 = r1 + width;
+  const double* r3 = r2 + width;
+  for (int i = first_column; i < width; ++i) out[i] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
 }
 
 const JointPathNode& JointPath::nearest_node(int segment, double s) const {

@@ -6,6 +6,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
 #include "sweep_kernel.hpp"
 
@@ -559,10 +560,8 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
             const int m = joint_path_->segment_offsets()[seg + 1] - first - 1;
             const double x = std::clamp((st.s - path().boundaries()[seg]) / joint_path_->spacing(pc.segment), 0.0,
                                         static_cast<double>(m));
-            const int j0 = std::clamp(static_cast<int>(std::floor(x)) - 1, 0, m - 3);
-            const double t = x - j0;
-            const double w[4] = {-(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0), t * (t - 2) * (t - 3) * 0.5,
-                                 -t * (t - 1) * (t - 3) * 0.5, t * (t - 1) * (t - 2) * (1.0 / 6.0)};
+            double w[4];
+            const int j0 = detail::cubic_stencil(x, m, w);
             const double* row = &kernel_table_[static_cast<size_t>(first + j0) * 5 * np + static_cast<size_t>(i)];
             auto coef = [&](int g) {
               double v = 0.0;

@@ -9,6 +9,8 @@
 /// two machines that run different versions may differ in the last bits (FMA rounding).
 #include "sweep_kernel.hpp"
 
+#include "cubic_stencil.hpp"
+
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
 
 #include <algorithm>
@@ -112,13 +114,9 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     for (int u = 0; u < nb; ++u) {
       const int j = b0 + u;
       const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
-      const int j0 = std::clamp(static_cast<int>(x) - 1, 0, m - 3);
-      const double t = x - j0;
-      node[u] = j0;
-      w[0][u] = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
-      w[1][u] = t * (t - 2) * (t - 3) * 0.5;
-      w[2][u] = -t * (t - 1) * (t - 3) * 0.5;
-      w[3][u] = t * (t - 1) * (t - 2) * (1.0 / 6.0);
+      double wu[4];
+      node[u] = cubic_stencil(x, m, wu);
+      for (int k = 0; k < 4; ++k) w[k][u] = wu[k];
       wq[u] = (j == 0 || j == last) ? h3 : ((j & 1) ? 4.0 * h3 : 2.0 * h3);
       sd1[u] = pc.sd[j];
       sd2[u] = pc.sd[j] * pc.sd[j];

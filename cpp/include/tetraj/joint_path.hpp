@@ -122,6 +122,9 @@ class JointPath {
   std::vector<double> h_;        // node spacing per segment
   std::vector<double> table_;    // nodes x (6 n), row-major, for interpolate()
   std::vector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
+  // Cubic interpolation at s on `segment` of a nodes x width table, columns first_column ... width-1.
+  void interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
+                        int first_column) const;
   JointPathDiagnostics diag_;
 };
 

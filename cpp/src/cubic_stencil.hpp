@@ -1,0 +1,24 @@
+/// @file cubic_stencil.hpp (private)
+/// The cubic interpolation of the grid along one path segment, shared by JointPath::interpolate(),
+/// the sweep kernel and the peak refinement (plain doubles: the kernel's translation unit includes
+/// it too).
+#pragma once
+
+#include <algorithm>
+
+namespace tetraj::detail {
+
+/// For x, a node coordinate in [0, m] on a segment of m >= 3 intervals (x = (s - s_0) / h): the first
+/// of the 4 nodes j0 ... j0 + 3 that centre x without crossing the segment's ends (g'' jumps there),
+/// and their cubic Lagrange weights in w.
+inline int cubic_stencil(double x, int m, double w[4]) {
+  const int j0 = std::clamp(static_cast<int>(x) - 1, 0, m - 3);
+  const double t = x - j0;
+  w[0] = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
+  w[1] = t * (t - 2) * (t - 3) * 0.5;
+  w[2] = -t * (t - 1) * (t - 3) * 0.5;
+  w[3] = t * (t - 1) * (t - 2) * (1.0 / 6.0);
+  return j0;
+}
+
+}  // namespace tetraj::detail
