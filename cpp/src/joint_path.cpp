@@ -133,16 +133,9 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
   Pose P;
   Matrix6X J(6, n);
   solver.fk_jacobian(q, P, J);
-  Eigen::Matrix<double, 6, 6> Js = J.leftCols<6>();
-  Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(Js);
-  Vector6 x1, x2;
-  x1 << sample.point.dp, sample.orientation.w1;
-  x2 << sample.point.ddp, sample.orientation.w2;
-  JointDerivatives d;
-  d.dq = lu.solve(x1);
-  d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
-  d.sigma_min = with_sigma ? Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(Js).singularValues()(5)
-                           : std::numeric_limits<double>::quiet_NaN();
+  JointDerivatives d = detail::joint_derivatives_at(solver, q, J, sample);
+  if (with_sigma)
+    d.sigma_min = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(J.leftCols<6>()).singularValues()(5);
   return d;
 }
 
