@@ -4,11 +4,11 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <thread>
 
 #include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
 #include "sweep_kernel.hpp"
+#include "thread_pool.hpp"
 
 namespace tetraj {
 
@@ -376,7 +376,7 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
     }
   } else {
     // Direct mode: chunks of kChunk samples, each started from the nearest grid node and then
-    // warm-started sample to sample; chunk c goes to worker c mod threads. Per-chunk sums are added
+    // warm-started sample to sample, shared out over the threads. Per-chunk sums are added
     // in chunk order, so the result does not depend on the thread count.
     constexpr int kChunk = 256;
     struct Chunk {
@@ -388,55 +388,37 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
       for (int j0 = 0; j0 <= pc.intervals; j0 += kChunk)
         chunks.push_back(Chunk{static_cast<int>(&pc - ws.pieces.data()), j0, std::min(pc.intervals + 1, j0 + kChunk), 0.0});
     const int workers = std::max(1, std::min(threads, static_cast<int>(chunks.size())));
-    // Each worker stops at its first failing chunk; the error reported is that of the earliest
-    // failing chunk, whatever the thread count.
-    std::vector<std::exception_ptr> errors(static_cast<size_t>(workers));
-    std::vector<size_t> failed(static_cast<size_t>(workers), chunks.size());
-    auto run = [&](EvalWorkspace::Impl& w, int worker) {
-      for (size_t c = static_cast<size_t>(worker); c < chunks.size(); c += static_cast<size_t>(workers)) {
-        try {
-          Chunk& ch = chunks[c];
-          const Piece& pc = ws.pieces[static_cast<size_t>(ch.piece)];
-          const double h = (pc.t1 - pc.t0) / pc.intervals;
-          w.have_q = false;
-          for (int j = ch.j0; j < ch.j1; ++j) {
-            const ProfileState st = compute_sample(*this, mode, w, prof, sample_time(pc, j), pc.phase, pc.segment, false);
-            const size_t k = static_cast<size_t>(pc.first + j);
-            ws.s[k] = st.s;
-            double* row = &ws.values[k * C];
-            std::fill(row, row + C, 0.0);
-            for (int i = 0; i < n; ++i) {
-              row[i] = std::abs(w.tau(i));
-              row[np + i] = std::abs(w.qd(i));
-              row[2 * np + i] = std::abs(w.qdd(i));
-            }
-            if (jerk) {
-              jerk_sample(*this, w, st, pc.segment);
-              for (int i = 0; i < n; ++i) row[3 * np + i] = std::abs(w.qddd(i));
-            }
-            const double wgt = (j == 0 || j == pc.intervals) ? h / 3.0 : (j % 2 ? 4.0 * h / 3.0 : 2.0 * h / 3.0);
-            ch.Je += wgt * w.tau.squaredNorm();
-          }
-        } catch (...) {
-          errors[static_cast<size_t>(worker)] = std::current_exception();
-          failed[static_cast<size_t>(worker)] = c;
-          return;
+    // The pool shares the chunks out and rethrows the error of the earliest failing chunk, whatever
+    // the thread count; worker 0 (the caller) uses ws, the others a workspace of their own.
+    std::vector<std::unique_ptr<EvalWorkspace>> extra;
+    for (int k = 1; k < workers; ++k) extra.push_back(std::make_unique<EvalWorkspace>(*this));
+    auto body = [&](int c, int worker) {
+      EvalWorkspace::Impl& w = worker == 0 ? ws : *extra[static_cast<size_t>(worker - 1)]->impl_;
+      Chunk& ch = chunks[static_cast<size_t>(c)];
+      const Piece& pc = ws.pieces[static_cast<size_t>(ch.piece)];
+      const double h = (pc.t1 - pc.t0) / pc.intervals;
+      w.have_q = false;
+      for (int j = ch.j0; j < ch.j1; ++j) {
+        const ProfileState st = compute_sample(*this, mode, w, prof, sample_time(pc, j), pc.phase, pc.segment, false);
+        const size_t k = static_cast<size_t>(pc.first + j);
+        ws.s[k] = st.s;
+        double* row = &ws.values[k * C];
+        std::fill(row, row + C, 0.0);
+        for (int i = 0; i < n; ++i) {
+          row[i] = std::abs(w.tau(i));
+          row[np + i] = std::abs(w.qd(i));
+          row[2 * np + i] = std::abs(w.qdd(i));
         }
+        if (jerk) {
+          jerk_sample(*this, w, st, pc.segment);
+          for (int i = 0; i < n; ++i) row[3 * np + i] = std::abs(w.qddd(i));
+        }
+        const double wgt = (j == 0 || j == pc.intervals) ? h / 3.0 : (j % 2 ? 4.0 * h / 3.0 : 2.0 * h / 3.0);
+        ch.Je += wgt * w.tau.squaredNorm();
       }
     };
-    if (workers == 1) {
-      run(ws, 0);
-    } else {
-      std::vector<std::unique_ptr<EvalWorkspace>> extra;
-      for (int k = 1; k < workers; ++k) extra.push_back(std::make_unique<EvalWorkspace>(*this));
-      std::vector<std::thread> pool;
-      for (int k = 1; k < workers; ++k)
-        pool.emplace_back([&, k] { run(*extra[static_cast<size_t>(k - 1)]->impl_, k); });
-      run(ws, 0);
-      for (std::thread& t : pool) t.join();
-    }
-    const size_t first_failed = static_cast<size_t>(std::min_element(failed.begin(), failed.end()) - failed.begin());
-    if (errors[first_failed]) std::rethrow_exception(errors[first_failed]);
+    detail::ThreadPool pool(workers);
+    pool.run(static_cast<int>(chunks.size()), body);
     for (const Chunk& ch : chunks) Je += ch.Je;
     for (const Piece& pc : ws.pieces)
       block_stats(&ws.values[static_cast<size_t>(pc.first) * C], pc.intervals + 1, C,
