@@ -20,31 +20,18 @@ namespace {
 
 using tetraj::Evaluation;
 using tetraj::Mode;
-using tetraj::Path;
 using tetraj::Problem;
 using tetraj::RobotModel;
 using tetraj::RobotSolver;
 using tetraj::RobotSpec;
-using tetraj::Vector3;
 using tetraj::VectorX;
 
-const double kPi = 3.14159265358979323846;
 const double kX[3] = {10.498, 8.394, 0.568};
 const double kInf = std::numeric_limits<double>::infinity();
 
-Path paper_path() {
-  Eigen::Matrix3d R;
-  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;
-  std::vector<Vector3> c = {Vector3(0.2, -0.1, -0.05), Vector3(0.5, -0.1, -0.05), Vector3(0.5, 0.1, -0.05),
-                            Vector3(0.2, 0.1, -0.05)};
-  return Path::rounded_polygon(c, 0.03, true, std::make_shared<tetraj::ConstantOrientation>(R));
-}
-
-VectorX paper_seed() {
-  VectorX q(6);
-  q << -23.5, -75.0, 70.6, 0.0, 4.4, -23.5;
-  return q * kPi / 180.0;
-}
+// The paper's path and IK seed (examples/paper_problem.hpp).
+using tetraj::example::paper_path;
+using tetraj::example::paper_seed;
 
 RobotSpec spec_with_jerk(const std::vector<double>& jerk) {
   RobotSpec s = tetraj::example::paper_spec();
