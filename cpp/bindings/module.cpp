@@ -11,7 +11,9 @@ PYBIND11_MODULE(_core, m) {
 
   // One hierarchy (docs/errors.md):
   //   Error(RuntimeError)              tetraj::Error: a well-formed request that cannot be carried out
-  //   InputError(Error, ValueError)    std::invalid_argument: bad input, named by field, value, expectation
+  //   InputError(Error, ValueError)    std::invalid_argument: bad input, named by field, value, expectation;
+  //                                    .field (tetraj::InputError::field(), None for a plain
+  //                                    std::invalid_argument) and .detail (the message without the field)
   //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment, .joint
   // The Python package adds ConfigError(InputError) for configuration files. Catching ValueError still
   // catches every bad input, catching Error every tetraj error.
@@ -28,7 +30,11 @@ PYBIND11_MODULE(_core, m) {
   // by a C++ static destructor after the interpreter has shut down.
   static PyObject* const input_error =
       subclass("InputError", "Bad input (a C++ std::invalid_argument): the message names the field, the value and "
-                             "what was expected.");
+                             "what was expected. Attributes: field (the C++ field path, e.g. "
+                             "'PsoOptions.alpha2', or None) and detail (the message without the field).");
+  // Class-level defaults, for an InputError raised from Python code.
+  py::setattr(py::handle(input_error), "field", py::none());
+  py::setattr(py::handle(input_error), "detail", py::none());
   static PyObject* const path_error =
       subclass("PathError", "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
                             "none) say where.");
@@ -43,8 +49,16 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetObject(path_error, exc.ptr());
     } catch (const Error& e) {
       py::set_error(error, e.what());
+    } catch (const InputError& e) {
+      py::object exc = py::handle(input_error)(e.what());
+      exc.attr("field") = e.field();
+      exc.attr("detail") = e.detail();
+      PyErr_SetObject(input_error, exc.ptr());
     } catch (const std::invalid_argument& e) {
-      PyErr_SetString(input_error, e.what());
+      py::object exc = py::handle(input_error)(e.what());
+      exc.attr("field") = py::none();
+      exc.attr("detail") = e.what();
+      PyErr_SetObject(input_error, exc.ptr());
     }
   });
 

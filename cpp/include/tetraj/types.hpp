@@ -49,6 +49,29 @@ class PathError : public Error {
   int joint;    ///< joint index (0-based), -1 when not joint-specific
 };
 
+/// Bad input: a value outside what the core accepts. Every check of the core that concerns one
+/// field throws this, so that a caller (the Python configuration layer) can name the field in its
+/// own terms without parsing the message.
+///  - field(): a structured path in C++ names, e.g. "RobotSpec.links[2].inertia",
+///    "RobotSpec.joints[0].qd_max", "PsoOptions.alpha2", "IkOptions.ds", "ProblemOptions.samples";
+///    for a function argument, the function and the argument, e.g. "evaluate.samples".
+///  - detail(): what was given and what was expected, without the field, e.g.
+///    "expected 16 ... 1e6 quadrature intervals, got 5".
+///  - what(): field() + ": " + detail() (detail() alone when the field is empty).
+/// Checks that concern no single field (sizes that must agree, geometry) may throw a plain
+/// std::invalid_argument; the Python binding maps both to tetraj.InputError.
+class InputError : public std::invalid_argument {
+ public:
+  InputError(const std::string& field, const std::string& detail)
+      : std::invalid_argument(field.empty() ? detail : field + ": " + detail), field_(field), detail_(detail) {}
+  const std::string& field() const noexcept { return field_; }
+  const std::string& detail() const noexcept { return detail_; }
+
+ private:
+  std::string field_;
+  std::string detail_;
+};
+
 /// Rotation about x, y, z [rad].
 Matrix3 rot_x(double angle);
 Matrix3 rot_y(double angle);
