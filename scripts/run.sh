@@ -2,8 +2,9 @@
 # tetraj set-up and jobs, for a fresh Debian 12 / Ubuntu 22.04+ machine with python3, pip and git.
 #
 #   bash scripts/run.sh paper   install what is needed, then plan the paper's example (writes out/paper/)
-#   bash scripts/run.sh test    install what is needed, then run every test: C++ (ctest), the C++ tests again
-#                               under AddressSanitizer + UndefinedBehaviorSanitizer, and Python (pytest)
+#   bash scripts/run.sh test    install what is needed, then run every test: formatting (clang-format, ruff),
+#                               C++ (ctest), the C++ tests again under AddressSanitizer +
+#                               UndefinedBehaviorSanitizer, and Python (pytest)
 #   bash scripts/run.sh setup   only install
 #
 # What it installs: the Debian packages below when missing (apt-get, as root or through sudo), a virtual
@@ -72,6 +73,19 @@ run_sanitized_cpp_tests() {
     ctest --test-dir build/asan --output-on-failure
 }
 
+# Formatting is part of the tests: clang-format (C++) and ruff (lint and format), at the versions pinned in
+# the "test" extra of pyproject.toml, so that every machine formats alike. Fix with
+#   clang-format -i $(git ls-files 'cpp/*.[ch]pp' 'bench/*.cpp' 'tests/cpp/*.cpp' 'examples/*.[ch]pp')
+#   ruff format python tests bench examples && ruff check --fix python tests bench examples
+check_format() {
+  log "formatting: clang-format $(clang-format --version | grep -o '[0-9][0-9.]*' | head -1), $(ruff --version)"
+  local cxx
+  mapfile -t cxx < <(git ls-files 'cpp/*.cpp' 'cpp/*.hpp' 'bench/*.cpp' 'tests/cpp/*.cpp' 'examples/*.cpp' 'examples/*.hpp')
+  clang-format --dry-run --Werror "${cxx[@]}"
+  ruff check python tests bench examples
+  ruff format --check python tests bench examples
+}
+
 job=${1:-}
 case "$job" in
   setup)
@@ -90,6 +104,7 @@ case "$job" in
     install_apt_packages
     make_venv
     install_package test
+    check_format
     log "C++ tests (ctest)"
     ctest --test-dir build/pip --output-on-failure
     run_sanitized_cpp_tests
