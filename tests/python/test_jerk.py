@@ -221,6 +221,22 @@ def test_csv_has_jerk_columns_only_when_asked(paper, paper_x, tmp_path):
     np.testing.assert_allclose(np.array(rows, dtype=float)[:, -6:], tr.qddd, rtol=1e-11, atol=1e-12)
 
 
+def table_row(stdout, title, label):
+    """The numbers of row ``label`` in the first printed table whose title starts with ``title``."""
+    lines = stdout.splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.strip().startswith(title))
+    words = label.split()
+
+    def numbers(line):
+        rest = line.split()[len(words) :] if line.split()[: len(words)] == words else []
+        try:
+            return [float(v) for v in rest] or None
+        except ValueError:
+            return None
+
+    return next(v for v in map(numbers, lines[start:]) if v)
+
+
 def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
     out = tmp_path / "out"
     run = run_cli(
@@ -234,13 +250,31 @@ def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
         "pso.iterations=10",
         timeout=300,
     )
-    assert run.returncode in (0, 1), run.stderr
-    assert "qddd [rad/s^3]" in run.stdout
+    # exactly the two outcomes of a plan: 0 feasible, 3 infeasible (printed as such); 1 is a crash
+    assert run.returncode in (0, 3), run.stderr
     doc = json.loads((out / "result.json").read_text())
-    text = json.dumps(doc)
-    assert '"qddd"' in text
-    header = (out / "trajectory.csv").read_text().splitlines()[0].split(",")
+    assert doc["feasible"] is (run.returncode == 0)
+    assert ("INFEASIBLE: " in run.stderr) is (run.returncode == 3)
+    assert "Traceback" not in run.stderr
+    # the printed jerk row is the JSON's ratio and maximum of the mean plan, and ratio = max / limit
+    ratio = table_row(run.stdout, "Max |value| / limit per joint", "qddd [rad/s^3]")
+    np.testing.assert_allclose(ratio, doc["mean"]["ratio"]["qddd"], rtol=0, atol=5.1e-5)
+    peak = table_row(run.stdout, "Max |value| / limit per joint", "qddd")
+    np.testing.assert_allclose(peak, doc["mean"]["max_abs"]["qddd"], rtol=1e-3, atol=1e-9)
+    np.testing.assert_allclose(doc["mean"]["ratio"]["qddd"], np.array(doc["mean"]["max_abs"]["qddd"]) / 40.0, rtol=1e-12)
+    verified = table_row(run.stdout, "Verification: max |value| / limit", "qddd [rad/s^3]")
+    np.testing.assert_allclose(verified, doc["verification"]["ratio"]["qddd"], rtol=0, atol=5.1e-5)
+    # the CSV's jerk columns (1 kHz) reach the reported peak, and not beyond it
+    rows = (out / "trajectory.csv").read_text().splitlines()
+    header = rows[0].split(",")
     assert header[-6:] == [f"qddd{j + 1}" for j in range(6)]
+    qddd = np.array([r.split(",")[-6:] for r in rows[1:]], dtype=float)
+    top = np.abs(qddd).max(axis=0)
+    reported = np.array(doc["verification"]["max_abs"]["qddd"])
+    moving = reported > 1e-6
+    assert moving.sum() == 5  # joint 4 does not move
+    assert np.all(top[moving] <= reported[moving] * (1 + 1e-6))
+    assert np.all(top[moving] >= reported[moving] * 0.99)
     assert any(p.name.startswith("joint_states") for p in out.iterdir())
 
 
