@@ -156,3 +156,17 @@ def test_a_path_across_a_position_limit_raises_path_error(paper_toml, paper, sid
     assert msg.startswith(f"joint {joint + 1} position q={q[first, joint]:.8f} rad leaves its limits [")
     bounds = "[-10, 0.35]" if side == "q_max" else "[0.85, 10]"
     assert bounds in msg and f"s={s[first]:.8g} m" in msg
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="PathError messages name the segment by its 0-based index ('segment 4, line' for the 5th "
+    "segment, cpp/src/joint_path.cpp:256,267,284,317 and cpp/src/problem.cpp:188) while the same "
+    "message names the joint 1-based and `tetraj check` / INFEASIBLE lines print 1-based segments",
+)
+def test_check_names_the_failing_segment_alike_in_both_lines(paper_toml):
+    """`tetraj check` prints 'UNREACHABLE: segment 5 ...' and then the core's message: both lines
+    should name the same segment (the printed labels are 1-based, like 'joint 1')."""
+    f = check_path(tilted_config(paper_toml, Q1_MAX))["failure"]
+    assert f["segment"] == 4  # 0-based: the 5th segment, the line P32 -> P41
+    assert f"(segment {f['segment'] + 1}, line)" in f["message"]
