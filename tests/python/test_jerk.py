@@ -261,7 +261,9 @@ def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
     np.testing.assert_allclose(ratio, doc["mean"]["ratio"]["qddd"], rtol=0, atol=5.1e-5)
     peak = table_row(run.stdout, "Max |value| / limit per joint", "qddd")
     np.testing.assert_allclose(peak, doc["mean"]["max_abs"]["qddd"], rtol=1e-3, atol=1e-9)
-    np.testing.assert_allclose(doc["mean"]["ratio"]["qddd"], np.array(doc["mean"]["max_abs"]["qddd"]) / 40.0, rtol=1e-12)
+    np.testing.assert_allclose(
+        doc["mean"]["ratio"]["qddd"], np.array(doc["mean"]["max_abs"]["qddd"]) / 40.0, rtol=1e-12
+    )
     verified = table_row(run.stdout, "Verification: max |value| / limit", "qddd [rad/s^3]")
     np.testing.assert_allclose(verified, doc["verification"]["ratio"]["qddd"], rtol=0, atol=5.1e-5)
     # the CSV's jerk columns (1 kHz) reach the reported peak, and not beyond it

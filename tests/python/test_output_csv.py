@@ -53,7 +53,9 @@ def test_every_column_round_trips(trajectory, table):
     for name in ("t", "s", "sd", "sdd"):
         np.testing.assert_allclose(table[name], getattr(trajectory, name), rtol=1e-11, atol=1e-14)
     for name in ("q", "qd", "qdd", "tau"):
-        np.testing.assert_allclose(joint_block(table, name), getattr(trajectory, name), rtol=1e-11, atol=1e-14)
+        np.testing.assert_allclose(
+            joint_block(table, name), getattr(trajectory, name), rtol=1e-11, atol=1e-14
+        )
     xyz = np.column_stack([table["x"], table["y"], table["z"]])
     np.testing.assert_allclose(xyz, trajectory.tool_position, rtol=1e-11, atol=1e-14)
     np.testing.assert_allclose(table["speed"], trajectory.tool_speed, rtol=1e-11, atol=1e-14)
@@ -63,7 +65,9 @@ def smooth_interior(trajectory):
     """Samples whose neighbours lie on the same path segment (q-double-dot jumps at boundaries)."""
     seg = np.asarray(trajectory.segment)
     keep = np.zeros(len(seg), dtype=bool)
-    keep[2:-2] = (seg[2:-2] == seg[1:-3]) & (seg[2:-2] == seg[3:-1]) & (seg[1:-3] == seg[:-4]) & (seg[3:-1] == seg[4:])
+    keep[2:-2] = (
+        (seg[2:-2] == seg[1:-3]) & (seg[2:-2] == seg[3:-1]) & (seg[1:-3] == seg[:-4]) & (seg[3:-1] == seg[4:])
+    )
     return keep
 
 
@@ -90,7 +94,9 @@ def test_tool_columns_are_the_numpy_dh_product_of_the_q_columns(table):
     fk = np.array([O.dh_fk(robot, q[i])[:3, 3] for i in rows])
     np.testing.assert_allclose(xyz[list(rows)], fk, rtol=0, atol=1e-10)  # q has 12 digits in the file
     # the tool speed is |J_v qd| of the oracle's Jacobian, and it follows the path speed sd
-    speed = np.array([np.linalg.norm(O.geometric_jacobian(robot, q[i])[:3] @ joint_block(table, "qd")[i]) for i in rows])
+    speed = np.array(
+        [np.linalg.norm(O.geometric_jacobian(robot, q[i])[:3] @ joint_block(table, "qd")[i]) for i in rows]
+    )
     np.testing.assert_allclose(table["speed"][list(rows)], speed, rtol=0, atol=1e-10)
     np.testing.assert_allclose(table["speed"], table["sd"], rtol=0, atol=1e-7)
 
@@ -128,4 +134,3 @@ def test_cli_writes_the_same_columns(run_cli, paper_toml, tmp_path):
     fd = np.gradient(joint_block(cols, "q"), cols["t"], axis=0)
     qd = joint_block(cols, "qd")
     np.testing.assert_allclose(fd[5:-5:50], qd[5:-5:50], rtol=0, atol=1e-2 * np.abs(qd).max())
-

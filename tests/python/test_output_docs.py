@@ -37,7 +37,14 @@ def anchors(page: Path) -> set[str]:
 
 def test_pages_exist():
     names = {p.name for p in PAGES}
-    for name in ("configuration.md", "paper.md", "design.md", "performance.md", "reliability.md", "errors.md"):
+    for name in (
+        "configuration.md",
+        "paper.md",
+        "design.md",
+        "performance.md",
+        "reliability.md",
+        "errors.md",
+    ):
         assert name in names
 
 

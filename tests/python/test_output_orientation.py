@@ -33,7 +33,9 @@ def keyed(paper_toml):
 def test_fraction_keys_sit_at_their_share_of_the_length(keyed):
     L = O.paper_path_oracle().length
     assert keyed.path_length == pytest.approx(L, abs=1e-12)
-    np.testing.assert_allclose(list(keyed.path.orientation.key_s), [0.0, L / 2, 0.75 * L, L], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(
+        list(keyed.path.orientation.key_s), [0.0, L / 2, 0.75 * L, L], rtol=0, atol=1e-12
+    )
 
 
 def test_tool_orientation_at_mid_path_is_the_key(keyed):

@@ -118,7 +118,11 @@ def test_joint_states_add_a_jerk_row_with_its_limits(saved, tmp_path):
 
 
 def test_convergence_draws_one_line_per_run(saved, tmp_path):
-    histories = [np.array([5.0, 4.0, 3.5, 3.5]), np.array([6.0, 3.0, 3.0, 2.9]), np.array([4.0, 4.0, 3.9, 3.1])]
+    histories = [
+        np.array([5.0, 4.0, 3.5, 3.5]),
+        np.array([6.0, 3.0, 3.0, 2.9]),
+        np.array([4.0, 4.0, 3.9, 3.1]),
+    ]
     plots.fig_convergence(histories, tmp_path / "c.png", labels=["a", "b", "c"])
     (ax,) = saved[0].get_axes()
     lines = ax.get_lines()
