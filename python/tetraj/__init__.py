@@ -27,8 +27,8 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
 
 from .batch import plan_config, plan_many  # noqa: E402 (after timing the import of _core)
 from .config import ConfigError  # noqa: E402 (after timing the import of _core)
-from .problem import Binding, Evaluation, Problem, Result, Trajectory, load  # noqa: E402 (after timing the import of _core)
-from .timing import TimingEvaluation  # noqa: E402 (after timing the import of _core)
+from .problem import Problem, load  # noqa: E402 (after timing the import of _core)
+from .results import Binding, Evaluation, Result, TimingEvaluation, Trajectory  # noqa: E402 (after timing the import of _core)
 
 __version__: str = _core.__version__
 

@@ -19,7 +19,8 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .config import apply_overrides, build_path, build_segments, load_toml, resolve
+from .config import apply_overrides, build_path, build_segments, load_toml, resolve_loaded
+from .problem import Problem
 
 __all__ = ["check_path", "format_report"]
 
@@ -80,7 +81,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         cfg_in = load_toml(config)
     if overrides:
         cfg_in = apply_overrides(cfg_in, overrides)
-    cfg = resolve(cfg_in)
+    cfg, chain = resolve_loaded(cfg_in)
     segments = build_segments(cfg["path"])
     report: dict[str, Any] = {"type": cfg["path"]["type"], "length": None}
     s0 = 0.0
@@ -89,6 +90,33 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         infos.append(_segment_info(k, seg, s0))
         s0 += float(seg.length())
     report["segments"] = infos
+    report["joints"] = _joints(segments)
+    report["tangent_continuous"] = all(j["ok"] for j in report["joints"])
+    report["reachable"] = None
+    report["failure"] = None
+    report["ik"] = None
+    report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
+    if not report["tangent_continuous"]:
+        return report
+
+    path = build_path(cfg["path"])
+    report["length"] = float(path.length)
+    if report["orientation"]["kind"] == "interpolated":
+        report["orientation"]["key_s"] = [float(x) for x in path.orientation.key_s]
+        report["orientation"]["key_angles"] = [float(x) for x in path.orientation.key_angles]
+    try:
+        problem = Problem._from_resolved(cfg, chain)
+    except _core.PathError as e:
+        report["reachable"] = False
+        report["failure"] = _failure(path, e)
+        return report
+    report["reachable"] = True
+    report["ik"] = _ik_report(problem.joint_path, path.num_segments)
+    return report
+
+
+def _joints(segments: list) -> list[dict]:
+    """How consecutive segments meet, and whether Path accepts the joint."""
     joints = []
     for j in _core.tangent_continuity(segments):
         ok = j.gap <= _core.PATH_MAX_GAP and j.angle <= _core.PATH_MAX_TURN
@@ -102,55 +130,39 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
                 "ok": bool(ok),
             }
         )
-    report["joints"] = joints
-    report["tangent_continuous"] = all(j["ok"] for j in joints)
-    report["reachable"] = None
-    report["failure"] = None
-    report["ik"] = None
-    report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
-    if not report["tangent_continuous"]:
-        return report
+    return joints
 
-    path = build_path(cfg["path"])
-    report["length"] = float(path.length)
-    if report["orientation"]["kind"] == "interpolated":
-        report["orientation"]["key_s"] = [float(x) for x in path.orientation.key_s]
-        report["orientation"]["key_angles"] = [float(x) for x in path.orientation.key_angles]
 
-    from .problem import Problem
+def _failure(path: Any, e: Any) -> dict:
+    """Where the robot cannot follow the path: s, segment, the pose there and the core's message."""
+    sample = path.eval_on(int(e.segment), float(e.s))
+    return {
+        "s": float(e.s),
+        "segment": int(e.segment),
+        "kind": path.segment(int(e.segment)).kind(),
+        "joint": int(e.joint),
+        "p": np.asarray(sample.p, dtype=float).tolist(),
+        "rpy": _rpy(np.asarray(sample.R, dtype=float)),
+        "message": str(e),
+    }
 
-    try:
-        problem = Problem(cfg)
-    except _core.PathError as e:
-        sample = path.eval_on(int(e.segment), float(e.s))
-        report["reachable"] = False
-        report["failure"] = {
-            "s": float(e.s),
-            "segment": int(e.segment),
-            "kind": path.segment(int(e.segment)).kind(),
-            "joint": int(e.joint),
-            "p": np.asarray(sample.p, dtype=float).tolist(),
-            "rpy": _rpy(np.asarray(sample.R, dtype=float)),
-            "message": str(e),
-        }
-        return report
-    report["reachable"] = True
-    jp = problem.joint_path
+
+def _ik_report(jp: Any, num_segments: int) -> dict:
+    """The conditioning of a followed path: per node, per segment and the joint ranges."""
     d = jp.diagnostics
     seg_of_node = np.asarray(jp.segment)
     sigma = np.asarray(jp.sigma_min, dtype=float)
-    report["ik"] = {
+    return {
         "nodes": int(len(seg_of_node)),
         "min_sigma": float(d["min_sigma"]),
         "min_sigma_s": float(d["min_sigma_s"]),
         "min_sigma_segment": int(d["min_sigma_segment"]),
         "ill_conditioned_nodes": int(d["ill_conditioned_nodes"]),
         "max_residual": float(d["max_residual"]),
-        "segment_min_sigma": [float(sigma[seg_of_node == k].min()) for k in range(path.num_segments)],
+        "segment_min_sigma": [float(sigma[seg_of_node == k].min()) for k in range(num_segments)],
         "q_min": np.asarray(d["q_min"], dtype=float).tolist(),
         "q_max": np.asarray(d["q_max"], dtype=float).tolist(),
     }
-    return report
 
 
 def _point(p: Sequence[float]) -> str:

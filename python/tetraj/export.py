@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import contextlib
 import json
-import math
 import os
 import tempfile
 from collections.abc import Iterator, Mapping
@@ -17,6 +16,8 @@ from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
+
+from .results import to_plain
 
 __all__ = ["atomic_write", "to_jsonable", "write_json", "trajectory_columns", "write_trajectory_csv"]
 
@@ -62,27 +63,9 @@ def atomic_write(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
 
 
 def to_jsonable(value: Any) -> Any:
-    """Convert numpy types, tuples, paths and non-finite floats into strict-JSON values.
-
-    Non-finite floats (an unlimited joint, an undefined statistic) become ``None`` (JSON ``null``),
-    so the output is valid for every JSON parser.
-    """
-    if isinstance(value, np.ndarray):
-        return to_jsonable(value.tolist())
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        x = float(value)
-        return x if math.isfinite(x) else None
-    if isinstance(value, Mapping):
-        return {str(k): to_jsonable(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [to_jsonable(v) for v in value]
-    if isinstance(value, Path):
-        return str(value)
-    return value
+    """Strict-JSON values of ``value`` (:func:`tetraj.results.to_plain` with ``strict=True``):
+    non-finite floats (an unlimited joint, an undefined statistic) become ``None`` (JSON ``null``)."""
+    return to_plain(value, strict=True)
 
 
 def write_json(result: Mapping, path: str | Path) -> Path:

@@ -15,6 +15,8 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
+from .export import atomic_write
+
 __all__ = ["fig_convergence", "fig_joint_states", "fig_path_3d", "fig_profile", "fig_tool_speed"]
 
 _LIMIT_STYLE = {"color": "red", "linestyle": "--", "linewidth": 1.0}
@@ -28,8 +30,7 @@ def _new_figure(width: float, height: float) -> Figure:
 
 
 def _save(fig: Figure, path: str | Path) -> Path:
-    from .export import atomic_write  # a figure is replaced whole or not at all, like the data files
-
+    """Write the figure atomically: replaced whole or not at all, like the data files."""
     path = Path(path)
     with atomic_write(path, "wb") as f:
         fig.savefig(f, format="png")

@@ -19,6 +19,7 @@ import oracles as O
 import pytest
 import tetraj
 from oracles import core
+from tetraj.check import check_path
 from tetraj.config import ConfigError, resolve, urdf_file
 from urdf_oracle import UrdfChainOracle, ur5_standard_dh_fk
 
@@ -182,6 +183,19 @@ def test_config_defaults_come_from_the_urdf_and_overrides_win():
     assert robot["name"] == "mine"
     model = tetraj.config.build_robot(robot)
     assert list(model.qd_max()) == [1.0] * 3 and list(model.viscous()) == [0.0] * 3
+
+
+def test_a_problem_reads_its_urdf_once(monkeypatch, repo_root):
+    # resolve() needs the file (joint count, default limits); build_robot() takes the chain it read.
+    ur5_path()  # a clear failure when example-robot-data is missing
+    calls = []
+    real = core.robot_from_urdf_file
+    monkeypatch.setattr(core, "robot_from_urdf_file", lambda *a: calls.append(a[0]) or real(*a))
+    problem = tetraj.load(repo_root / "examples" / "ur5_surface.toml")
+    assert len(calls) == 1 and calls[0].endswith("ur5_robot.urdf") and problem.dof == 6
+    calls.clear()
+    report = check_path(repo_root / "examples" / "ur5_surface.toml")
+    assert len(calls) == 1 and report["reachable"] is True
 
 
 def test_config_tool_is_in_the_tip_link_frame(arm3):

@@ -1,0 +1,270 @@
+"""Core objects from a resolved configuration: the ``build_*`` functions hand the values to the core."""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Mapping
+from typing import Any
+
+import numpy as np
+
+from .. import _core
+from .errors import ConfigError, _fail
+from .schema import _INF, SCHEMA
+from .urdf import _load_urdf_chain
+
+#: The core's RobotSpec field names -> the configuration's keys (per-link and per-joint lists).
+_ROBOT_FIELDS = re.compile(r"^RobotSpec\.(?:links|joints)\[(\d+)\]\.(\w+): ")
+
+
+def _config_message(section: str, message: str) -> str:
+    """A core message in configuration terms: 'RobotSpec.links[2].inertia: ...' -> 'robot.inertia[2]: ...'."""
+    if section == "robot":
+        m = _ROBOT_FIELDS.match(message)
+        if m and m.group(2) in SCHEMA["robot"]:
+            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end() :]}"
+    return f"{section}: {message}"
+
+
+def _rethrow(section: str) -> Callable:
+    """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError."""
+
+    def wrap(fn: Callable) -> Callable:
+        def inner(*args: Any, **kwargs: Any) -> Any:
+            try:
+                return fn(*args, **kwargs)
+            except ConfigError:
+                raise
+            except _core.PathError:
+                raise
+            except ValueError as e:
+                raise ConfigError(_config_message(section, str(e))) from e
+
+        inner.__doc__ = fn.__doc__
+        inner.__name__ = fn.__name__
+        return inner
+
+    return wrap
+
+
+@_rethrow("robot")
+def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
+    """The core robot model of a resolved ``[robot]`` section.
+
+    Parameters
+    ----------
+    robot : Mapping
+        ``resolve(cfg)["robot"]``.
+    chain : tetraj._core.UrdfChain, optional
+        For a URDF robot, the chain :func:`resolve_loaded` read from ``robot.urdf`` (read again when
+        not given).
+
+    Returns
+    -------
+    tetraj._core.RobotModel
+    """
+    tool = _core.Pose(R=_core.rpy(*robot["tool"]["rpy"]), p=np.asarray(robot["tool"]["xyz"], dtype=float))
+    frames: list = []
+    if "urdf" in robot:
+        # The URDF gives the kinematics and the links; the limits come from the resolved section.
+        spec = (_load_urdf_chain(robot) if chain is None else chain).spec
+        n = spec.dof
+        dh: list = []
+        frames = list(spec.frames)
+        links = list(spec.links)
+        # robot.tool is given in the tip_link frame, after the URDF's fixed joints to it.
+        tip = spec.tool
+        R_tip = np.asarray(tip.R)
+        tool = _core.Pose(R=R_tip @ np.asarray(tool.R), p=R_tip @ np.asarray(tool.p) + np.asarray(tip.p))
+    else:
+        n = len(robot["dh"])
+        dh = [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
+        links = [
+            _core.LinkInertia(
+                mass=robot["mass"][i],
+                com=np.asarray(robot["com"][i], dtype=float),
+                inertia=np.asarray(robot["inertia"][i], dtype=float),
+            )
+            for i in range(n)
+        ]
+    q_min = robot["q_min"] or [-_INF] * n
+    q_max = robot["q_max"] or [_INF] * n
+    jerk_max = robot.get("jerk_max") or [_INF] * n
+    joints = [
+        _core.JointLimits(
+            qd_max=robot["qd_max"][i],
+            qdd_max=robot["qdd_max"][i],
+            tau_max=robot["tau_max"][i],
+            viscous=robot["viscous"][i],
+            q_min=q_min[i],
+            q_max=q_max[i],
+            jerk_max=jerk_max[i],
+        )
+        for i in range(n)
+    ]
+    spec = _core.RobotSpec(
+        name=robot["name"],
+        dh=dh,
+        links=links,
+        joints=joints,
+        gravity=np.asarray(robot["gravity"], dtype=float),
+        tool=tool,
+        frames=frames,
+    )
+    return _core.RobotModel(spec)
+
+
+def _rotation(table: Mapping) -> np.ndarray:
+    if "matrix" in table:
+        return np.asarray(table["matrix"], dtype=float)
+    return np.asarray(_core.rpy(*table["rpy"]), dtype=float)
+
+
+@_rethrow("path.orientation")
+def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _core.Orientation:
+    """The tool orientation law of a resolved ``[path.orientation]`` table.
+
+    Parameters
+    ----------
+    orientation : Mapping
+        ``resolve(cfg)["path"]["orientation"]``.
+    path : tetraj._core.Path, optional
+        The path geometry; needed by an interpolated orientation to place keys given by ``fraction``
+        (of ``path.length``) or ``waypoint`` (``path.waypoint_s``).
+
+    Returns
+    -------
+    tetraj._core.ConstantOrientation or tetraj._core.InterpolatedOrientation
+    """
+    if orientation.get("kind", "constant") == "constant":
+        return _core.ConstantOrientation(_rotation(orientation))
+    if path is None:
+        raise ValueError("an interpolated orientation needs the path (to place its keys)")
+    s_keys = []
+    for key in orientation["keys"]:
+        if "s" in key:
+            s_keys.append(float(key["s"]))
+        elif "fraction" in key:
+            s_keys.append(float(key["fraction"]) * path.length)
+        else:
+            s_keys.append(float(path.waypoint_s[key["waypoint"]]))
+    for i, (key, x) in enumerate(zip(orientation["keys"], s_keys)):
+        if x > path.length + 1e-9:
+            raise _fail(
+                f"path.orientation.keys[{i}].s", f"an arc length in [0, {path.length:.6g}] m", key["s"]
+            )
+    try:
+        return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
+    except ValueError as e:
+        where = ", ".join(f"{x:.6g}" for x in s_keys)
+        raise ConfigError(f"path.orientation.keys: {e} (key arc lengths s = [{where}] m)") from e
+
+
+def _segment_end(segment: Any) -> np.ndarray:
+    return np.asarray(segment.eval(segment.length()).p, dtype=float)
+
+
+@_rethrow("path")
+def build_segments(path: Mapping) -> list:
+    """The core segments of a resolved ``[path]`` section, without building (or checking) the path.
+
+    For ``type = "segments"`` these are the segments as given (arc3 and waypoints entries expanded),
+    so that :func:`tetraj._core.tangent_continuity` can report how they meet even when
+    :class:`tetraj._core.Path` would refuse them; for the other types, the segments of the path.
+    """
+    if path["type"] != "segments":
+        return list(_build_geometry(path).segments())
+    segments: list = []
+    for i, seg in enumerate(path["segments"]):
+        kind = seg["kind"]
+        try:
+            if kind == "line":
+                segments.append(_core.LineSegment(np.asarray(seg["start"]), np.asarray(seg["end"])))
+            elif kind == "arc":
+                segments.append(
+                    _core.ArcSegment(
+                        np.asarray(seg["centre"]),
+                        np.asarray(seg["start"]),
+                        np.asarray(seg["normal"]),
+                        seg["angle"],
+                    )
+                )
+            elif kind == "arc3":
+                start = np.asarray(seg["start"]) if "start" in seg else _segment_end(segments[-1])
+                segments.append(
+                    _core.ArcSegment.through(start, np.asarray(seg["via"]), np.asarray(seg["end"]))
+                )
+            else:
+                segments.extend(
+                    _core.blend_waypoints(np.asarray(seg["points"], dtype=float), seg["blend_radii"], False)
+                )
+        except ValueError as e:
+            raise ConfigError(f"path.segments[{i}] ({kind}): {e}") from e
+    return segments
+
+
+def _build_geometry(path: Mapping) -> _core.Path:
+    """The path with a placeholder (identity) orientation."""
+    placeholder = _core.ConstantOrientation(np.eye(3))
+    if path["type"] == "rounded_polygon":
+        corners = np.asarray(path["corners"], dtype=float)
+        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], placeholder)
+    if path["type"] == "waypoints":
+        points = np.asarray(path["points"], dtype=float)
+        return _core.Path.from_waypoints(points, path["blend_radii"], path["closed"], placeholder)
+    return _core.Path(build_segments(path), placeholder)
+
+
+@_rethrow("path")
+def build_path(path: Mapping) -> _core.Path:
+    """The core path of a resolved ``[path]`` section.
+
+    Parameters
+    ----------
+    path : Mapping
+        ``resolve(cfg)["path"]``.
+
+    Returns
+    -------
+    tetraj._core.Path
+    """
+    geometry = _build_geometry(path)
+    return geometry.with_orientation(build_orientation(path["orientation"], geometry))
+
+
+@_rethrow("ik")
+def build_ik_options(ik: Mapping) -> _core.IkOptions:
+    """The core IK options of a resolved ``[ik]`` section (the seed is not part of them)."""
+    names = [k for k in SCHEMA["ik"] if k not in ("seed", "seed_deg")]
+    return _core.IkOptions(**{k: ik[k] for k in names})
+
+
+@_rethrow("cost")
+def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
+    """The core problem options of a resolved configuration (``[cost]`` and ``[ik]``)."""
+    cost = cfg["cost"]
+    return _core.ProblemOptions(
+        samples=cost["samples"],
+        w1=cost["w1"],
+        w2=cost["w2"],
+        sigma=cost["sigma"],
+        ik=build_ik_options(cfg["ik"]),
+    )
+
+
+@_rethrow("pso")
+def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOptions:
+    """The core PSO options of a resolved ``[pso]`` section.
+
+    Parameters
+    ----------
+    pso : Mapping
+        ``resolve(cfg)["pso"]`` (or :func:`resolve_pso` of it).
+    sigma : float, optional
+        Penalty factor of eq. (11) used by the swarm; pass ``cost.sigma`` so that the swarm and the
+        evaluations use the same value (the core's default is 1).
+    """
+    kwargs = {k: pso[k] for k in SCHEMA["pso"]}
+    if sigma is not None:
+        kwargs["sigma"] = sigma
+    return _core.PsoOptions(**kwargs)

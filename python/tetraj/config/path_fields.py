@@ -1,0 +1,179 @@
+"""Field types of ``[path]``: blend radii, explicit segments and orientation keys."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Mapping
+from typing import Any
+
+from .errors import ConfigError, _fail
+from .fields import _Field, _Float, _Int, _Matrix3, _numbers, _Rows, _Vec
+
+
+class _Radii(_Field):
+    """A list of blend radii [m] (finite, >= 0), one per corner."""
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "a list of non-negative numbers [m] (one blend radius per corner)"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
+        if value is None:
+            return None
+        out = _numbers(value, None, "nonneg")
+        if out is None:
+            raise _fail(key, self.describe(), value)
+        return out
+
+
+def _corner_count(npoints: int, closed: bool) -> tuple[int, str]:
+    """Number of corners of a polyline of ``npoints`` points, and which points they are."""
+    if closed:
+        return npoints, f"one per point of the closed path, points[0]..points[{npoints - 1}]"
+    if npoints <= 2:
+        return 0, "an open path of 2 points has no corner"
+    return npoints - 2, f"one per inner point of the open path, points[1]..points[{npoints - 2}]"
+
+
+def _resolve_radii(table: Mapping, key: str, npoints: int, closed: bool, ctx: dict) -> list[float]:
+    """``blend_radius`` (one for every corner) or ``blend_radii`` (one per corner) as a list."""
+    one, many = table.get("blend_radius"), table.get("blend_radii")
+    count, which = _corner_count(npoints, closed)
+    if one is not None and many is not None:
+        raise ConfigError(f"{key}: give either blend_radius or blend_radii, not both")
+    if one is None and many is None:
+        if count == 0:
+            return []
+        raise ConfigError(
+            f"{key}.blend_radius: missing (expected blend_radius = r [m] for every corner, or "
+            f"blend_radii = [...] with {count} radii, {which})"
+        )
+    if one is not None:
+        r = _Float(sign="nonneg").convert(one, f"{key}.blend_radius", ctx)
+        return [r] * count
+    radii = _Radii().convert(many, f"{key}.blend_radii", ctx)
+    if len(radii) != count:
+        raise _fail(f"{key}.blend_radii", f"{count} radii ({which})", many)
+    return radii
+
+
+class _Segments(_Field):
+    """``[[path.segments]]``: tables ``kind = "line"`` (start, end), ``kind = "arc"`` (centre, start,
+    normal, angle [rad]), ``kind = "arc3"`` (start, via, end: the arc through three points; start
+    defaults to the end of the previous segment) or ``kind = "waypoints"`` (points, blend_radius or
+    blend_radii: an open polyline with its corners rounded)."""
+
+    KINDS = {
+        "line": {"start": _Vec(), "end": _Vec()},
+        "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float(sign="positive")},
+        "arc3": {"start": _Vec(), "via": _Vec(), "end": _Vec()},
+        "waypoints": {
+            "points": _Rows(width=3, min_rows=2, what="points [x, y, z]"),
+            "blend_radius": _Float(sign="nonneg"),
+            "blend_radii": _Radii(),
+        },
+    }
+    #: Fields that may be left out: arc3.start (the previous segment's end), the radii of a polyline.
+    OPTIONAL = {("arc3", "start"), ("waypoints", "blend_radius"), ("waypoints", "blend_radii")}
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return (
+            'a list of tables with kind = "line" (start, end), "arc" (centre, start, normal, angle), '
+            '"arc3" (start, via, end) or "waypoints" (points, blend_radius or blend_radii)'
+        )
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise _fail(key, self.describe(), value)
+        out = []
+        for i, item in enumerate(value):
+            k = f"{key}[{i}]"
+            if not isinstance(item, Mapping):
+                raise _fail(k, "a table", item)
+            kind = item.get("kind")
+            if kind not in self.KINDS:
+                raise _fail(f"{k}.kind", '"line", "arc", "arc3" or "waypoints"', kind)
+            fields = self.KINDS[kind]
+            for name in item:
+                if name != "kind" and name not in fields:
+                    close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
+                    hint = f"did you mean {k}.{close[0]}? " if close else ""
+                    known = ", ".join(["kind", *fields])
+                    raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
+            seg: dict[str, Any] = {"kind": kind}
+            for name, field in fields.items():
+                if name not in item:
+                    if (kind, name) in self.OPTIONAL:
+                        if kind == "arc3" and i == 0:
+                            raise ConfigError(
+                                f"{k}.start: missing (the first segment has no previous segment to "
+                                "start from)"
+                            )
+                        continue
+                    raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
+                seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
+            if kind == "waypoints":
+                seg["blend_radii"] = _resolve_radii(item, k, len(seg["points"]), False, ctx)
+                seg.pop("blend_radius", None)
+            out.append(seg)
+        return out
+
+
+class _OrientationKeys(_Field):
+    """``path.orientation.keys``: key orientations along the path for ``kind = "interpolated"``.
+
+    Each key gives where (``s`` [m], ``fraction`` of the path length in [0, 1], or ``waypoint``: a point
+    index of a waypoints / rounded_polygon path) and the orientation (``rpy`` [rad] or ``matrix``).
+    """
+
+    WHERE = ("s", "fraction", "waypoint")
+    WHAT = ("rpy", "matrix")
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return (
+            "a list of at least 1 table, each with one of s [m], fraction or waypoint (where) and one of "
+            "rpy [rad] or matrix (the orientation)"
+        )
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise _fail(key, self.describe(), value)
+        out = []
+        for i, item in enumerate(value):
+            k = f"{key}[{i}]"
+            if not isinstance(item, Mapping):
+                raise _fail(k, "a table with one of s, fraction, waypoint and one of rpy, matrix", item)
+            for name in item:
+                if name not in self.WHERE + self.WHAT:
+                    raise ConfigError(
+                        f"{k}.{name}: unknown key for an orientation key "
+                        f"(known: {', '.join(self.WHERE + self.WHAT)})"
+                    )
+            where = [n for n in self.WHERE if n in item]
+            what = [n for n in self.WHAT if n in item]
+            if len(where) != 1:
+                raise ConfigError(
+                    f"{k}: expected exactly one of s [m], fraction, waypoint (where the key is), got "
+                    f"{', '.join(where) if where else 'none'}"
+                )
+            if len(what) != 1:
+                raise ConfigError(
+                    f"{k}: expected exactly one of rpy [rad], matrix (the key orientation), got "
+                    f"{', '.join(what) if what else 'none'}"
+                )
+            w = where[0]
+            if w == "s":
+                at: Any = _Float(sign="nonneg").convert(item["s"], f"{k}.s", ctx)
+            elif w == "fraction":
+                at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
+            else:
+                at = _Int(lo=0).convert(item["waypoint"], f"{k}.waypoint", ctx)
+            if what[0] == "rpy":
+                rot: Any = _Vec().convert(item["rpy"], f"{k}.rpy", ctx)
+            else:
+                rot = _Matrix3().convert(item["matrix"], f"{k}.matrix", ctx)
+            out.append({w: at, what[0]: rot})
+        return out

@@ -1,0 +1,255 @@
+"""The schema: every section and key of a configuration, its field type, default and doc."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+from .errors import ConfigError, _fail, _unknown_key
+from .fields import (
+    _REQUIRED,
+    _UINT64_MAX,
+    _Bool,
+    _CoreDefault,
+    _Float,
+    _Int,
+    _JointVec,
+    _Matrix3,
+    _OptionalVec3,
+    _PerLinkInertia,
+    _PerLinkVec3,
+    _Rows,
+    _Str,
+    _Vec,
+)
+from .path_fields import _OrientationKeys, _Radii, _Segments
+
+_INF = math.inf
+
+SCHEMA: dict[str, Any] = {
+    "robot": {
+        "name": _Str("robot", "name of the robot"),
+        "gravity": _Vec([0.0, 0.0, -9.81], "gravity acceleration in the base frame [m/s^2]"),
+        "dh": _Rows(
+            _REQUIRED,
+            "modified D-H rows [alpha_{i-1} (rad), a_{i-1} (m), d_i (m), theta_offset (rad)]",
+            width=4,
+            min_rows=1,
+            what="D-H rows [alpha, a, d, theta_offset]",
+        ),
+        "mass": _JointVec(_REQUIRED, "link masses [kg]", sign="nonneg"),
+        "com": _PerLinkVec3(None, "centre of mass of each link in its frame [m] (default: frame origin)"),
+        "inertia": _PerLinkInertia(None, "inertia about the centre of mass [kg m^2] (default: zero)"),
+        "qd_max": _JointVec(_REQUIRED, "joint speed limits [rad/s]", sign="positive", allow_inf=True),
+        "qdd_max": _JointVec(
+            _REQUIRED, "joint acceleration limits [rad/s^2]", sign="positive", allow_inf=True
+        ),
+        "tau_max": _JointVec(_REQUIRED, "joint torque limits [N m]", sign="positive", allow_inf=True),
+        "jerk_max": _JointVec(
+            None,
+            "joint jerk limits |q'''| [rad/s^3] (default: none; inf for one joint: none on that joint)",
+            sign="positive",
+            allow_inf=True,
+            nullable=True,
+        ),
+        "viscous": _JointVec(0.0, "viscous friction coefficients mu_i [N m s/rad]", sign="nonneg"),
+        "q_min": _JointVec(
+            None, "joint position lower limits [rad] (default: none)", allow_inf=True, nullable=True
+        ),
+        "q_max": _JointVec(
+            None, "joint position upper limits [rad] (default: none)", allow_inf=True, nullable=True
+        ),
+        # A robot from a URDF file instead of dh/mass/com/inertia (see "Real robots" in the README).
+        "urdf": _Str(None, "URDF file (relative to the configuration file, or to urdf_package's data)"),
+        "urdf_package": _Str(
+            None,
+            "PyPI package holding robot.urdf (default: none, a plain file)",
+            choices=("example-robot-data",),
+        ),
+        "base_link": _Str(None, "URDF link that becomes the base frame"),
+        "tip_link": _Str(None, "URDF link whose frame is the last link frame (robot.tool is given in it)"),
+        "ignore_coulomb_friction": _Bool(
+            False, "drop a nonzero URDF <dynamics friction> (Coulomb, not modelled) instead of refusing it"
+        ),
+        "tool": {
+            "xyz": _Vec([0.0, 0.0, 0.0], "tool point in the last link frame [m]"),
+            "rpy": _Vec(
+                [0.0, 0.0, 0.0], "tool frame orientation in the last link frame, roll-pitch-yaw [rad]"
+            ),
+        },
+    },
+    "path": {
+        "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")),
+        "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
+        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
+        "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
+        "segments": _Segments(None, "explicit line / arc / arc3 / waypoints segments"),
+        "points": _Rows(
+            None, "waypoints of a 3-D polyline [m]", width=3, min_rows=2, what="points [x, y, z]"
+        ),
+        "blend_radius": _Float(None, "radius of the arc at every corner [m]", sign="nonneg"),
+        "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
+        "orientation": {
+            "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
+            "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
+            "matrix": _Matrix3(None, "constant tool orientation as a rotation matrix"),
+            "keys": _OrientationKeys(None, "key orientations of an interpolated orientation"),
+        },
+    },
+    "ik": {
+        "seed": _JointVec(None, "IK seed at the start of the path [rad]", nullable=True),
+        "seed_deg": _JointVec(None, "IK seed at the start of the path [deg]", nullable=True),
+        "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]", sign="positive"),
+        "min_nodes_per_segment": _Int(
+            _CoreDefault("IkOptions", "min_nodes_per_segment"), "minimum IK intervals per segment", lo=3
+        ),
+        "tolerance": _Float(
+            _CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]", sign="positive"
+        ),
+        "max_iterations": _Int(
+            _CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node", lo=1
+        ),
+        "singular_tol": _Float(
+            _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min", sign="positive"
+        ),
+        "ill_conditioned_tol": _Float(
+            _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min", sign="nonneg"
+        ),
+        "max_step": _Float(
+            _CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]", sign="positive"
+        ),
+        "threads": _Int(
+            _CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)", lo=0
+        ),
+    },
+    "cost": {
+        "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]", sign="nonneg"),
+        "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]", sign="nonneg"),
+        "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)", sign="nonneg"),
+        "samples": _Int(
+            _CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]", lo=16, hi=1_000_000
+        ),
+    },
+    "pso": {
+        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1, hi=1_000_000),
+        "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N", lo=0),
+        "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
+        "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor", sign="nonneg"),
+        "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor", sign="nonneg"),
+        "pseudo_time": _Float(
+            _CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t", sign="positive"
+        ),
+        "t_max": _Float(_CoreDefault("PsoOptions", "t_max"), "largest motion time [s]", sign="positive"),
+        "t_min": _Float(_CoreDefault("PsoOptions", "t_min"), "smallest motion time [s]", sign="positive"),
+        "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f", lo=0.0, hi=1.0),
+        "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f", lo=0.0, hi=1.0),
+        "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0", lo=0.0, hi=1.0),
+        "t_b_min": _Float(
+            _CoreDefault("PsoOptions", "t_b_min"),
+            "shortest transition t_b [s] (0: the paper's box)",
+            sign="nonneg",
+        ),
+        "limit_margin": _Float(
+            _CoreDefault("PsoOptions", "limit_margin"),
+            "the swarm plans against limits x (1 - limit_margin)",
+            lo=0.0,
+            hi=1.0,
+        ),
+        "verify_factor": _Int(
+            _CoreDefault("PsoOptions", "verify_factor"),
+            "the best x is verified in direct mode on verify_factor x cost.samples intervals",
+            lo=1,
+            hi=100,
+        ),
+        "bounds": _Str("clamp", "bound handling", choices=("clamp", "reflect", "fraction")),
+        "constraints": _Str(
+            "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
+        ),
+        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
+        "threads": _Int(
+            _CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024
+        ),
+    },
+    "output": {
+        "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
+    },
+    "mode": {
+        "cruise_speed": _Float(
+            _CoreDefault("PsoOptions", "cruise_speed"),
+            "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)",
+            sign="nonneg",
+        ),
+        "total_time": _Float(
+            _CoreDefault("PsoOptions", "total_time"),
+            "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
+            sign="nonneg",
+        ),
+    },
+}
+
+#: Pairs of keys of which at most one may be given; an override of one removes the other.
+_ALTERNATIVES = {
+    ("ik", "seed"): ("ik", "seed_deg"),
+    ("ik", "seed_deg"): ("ik", "seed"),
+    ("path", "orientation", "rpy"): ("path", "orientation", "matrix"),
+    ("path", "orientation", "matrix"): ("path", "orientation", "rpy"),
+    ("mode", "cruise_speed"): ("mode", "total_time"),
+    ("mode", "total_time"): ("mode", "cruise_speed"),
+}
+
+#: Keys that only apply to one path type.
+_PATH_TYPE_KEYS = {
+    "rounded_polygon": ("corners", "corner_radius", "closed"),
+    "segments": ("segments",),
+    "waypoints": ("points", "blend_radius", "blend_radii", "closed"),
+}
+
+
+def known_keys(schema: Mapping | None = None, prefix: str = "") -> list[str]:
+    """All dotted leaf keys of the schema, e.g. ``"pso.swarm_size"``."""
+    schema = SCHEMA if schema is None else schema
+    keys: list[str] = []
+    for name, item in schema.items():
+        dotted = f"{prefix}{name}"
+        if isinstance(item, Mapping):
+            keys.extend(known_keys(item, dotted + "."))
+        else:
+            keys.append(dotted)
+    return keys
+
+
+def _check_unknown(data: Mapping, schema: Mapping, prefix: str) -> None:
+    for name, value in data.items():
+        dotted = f"{prefix}{name}"
+        if not isinstance(name, str) or name not in schema:
+            where = f"[{prefix[:-1]}]" if prefix else "the top level"
+            raise _unknown_key(dotted, str(name), list(schema), where, prefix)
+        sub = schema[name]
+        if isinstance(sub, Mapping):
+            if not isinstance(value, Mapping):
+                raise _fail(dotted, f"a table with keys {', '.join(sub)}", value)
+            _check_unknown(value, sub, dotted + ".")
+
+
+def _resolve_section(
+    data: Mapping, schema: Mapping, prefix: str, ctx: dict, skip: Sequence[str] = ()
+) -> dict:
+    out: dict[str, Any] = {}
+    for name, field in schema.items():
+        dotted = f"{prefix}{name}"
+        if name in skip:
+            continue
+        if isinstance(field, Mapping):
+            out[name] = _resolve_section(data.get(name, {}), field, dotted + ".", ctx)
+            continue
+        if name in data:
+            out[name] = field.convert(data[name], dotted, ctx)
+        elif field.default is _REQUIRED:
+            raise ConfigError(f"{dotted}: missing (expected {field.describe(ctx)}; {field.doc})")
+        else:
+            default = field.default_value(ctx)
+            out[name] = (
+                None if default is None and not field.fills_none else field.convert(default, dotted, ctx)
+            )
+    return out
