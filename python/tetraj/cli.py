@@ -25,6 +25,7 @@ follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import sys
 import time
@@ -33,10 +34,13 @@ from typing import Any, TextIO
 
 import numpy as np
 
-from . import __version__
+from . import __version__, _core, _import_seconds
+from .check import check_path, format_report
+from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
-from .export import write_json, write_trajectory_csv
-from .problem import QUANTITIES, UNITS, Evaluation, Problem, Result, load
+from .export import to_jsonable, write_json, write_trajectory_csv
+from .problem import Problem, load
+from .results import QUANTITIES, UNITS, Evaluation, Result
 
 __all__ = ["main", "build_parser"]
 
@@ -178,12 +182,18 @@ class _ProgressBar:
 # ----------------------------------------------------------------------------------------------
 
 
+def _plots() -> Any:
+    """The figures module, imported on first use: matplotlib takes a while to import, and only the
+    commands that draw (``--out`` without ``--no-plots``) need it."""
+    from . import plots
+
+    return plots
+
+
 class _Phases:
     """Wall time by phase of a CLI command: ``lap(name)`` charges the time since the previous lap."""
 
     def __init__(self) -> None:
-        from . import _import_seconds
-
         self.seconds: dict[str, float] = {"import": _import_seconds}
         self._start = self._last = time.perf_counter()
 
@@ -217,8 +227,7 @@ def _write_outputs(
     ]
     phases.lap("export")
     if plots:
-        from . import plots as figs
-
+        figs = _plots()
         switching = list(problem.profile(*x).switching_times)
         limits: dict[str, Any] = problem.limits
         robot_cfg = problem.config["robot"]
@@ -257,79 +266,27 @@ def cmd_plan(args: argparse.Namespace) -> int:
     problem = load(args.config, args.set or ())
     phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
-    base_seed = settings["seed"]
-    cfg = problem.config
-    say(f"tetraj {__version__}: {problem.source}")
-    say(
-        f"robot {cfg['robot']['name']!r} ({problem.dof} joints), path {cfg['path']['type']} of "
-        f"{problem.path.num_segments} segments, length {problem.path_length:.4f} m"
-    )
-    say(
-        f"PSO: {settings['swarm_size']} particles x {settings['iterations']} iterations, "
-        f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
-        f"{args.runs} run(s) from seed {base_seed}"
-    )
-    say(_mode_line(problem.mode_settings()))
-    say()
-
-    runs: list[Result] = []
-    tty = sys.stderr.isatty()
-    for i in range(args.runs):
-        seed = base_seed + i
-        bar = _ProgressBar(f"run {i + 1}/{args.runs} (seed {seed})", sys.stderr) if tty else None
-        try:
-            runs.append(problem.optimize(seed=seed, threads=args.threads, progress=bar))
-        finally:
-            if bar is not None:
-                bar.close()
+    for line in _plan_header(problem, settings, args.runs):
+        say(line)
+    runs = _run_all(problem, settings["seed"], args.runs, args.threads)
     phases.lap("optimisation")
-
     say("Runs (cf. the paper's Table IV; structured evaluation on the optimiser's grid)")
     for line in _runs_table(runs):
         say(line)
-    loud: list[str] = []
-    for i, r in enumerate(runs):
-        if not r.feasible:
-            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best, settings["t_max"]))
-        elif not r.verification.feasible:
-            loud.append(
-                _infeasible_line(
-                    f"run {i + 1} (seed {r.seed}), dense direct verification",
-                    r.verification,
-                    settings["t_max"],
-                )
-            )
+    loud = _run_warnings(runs, settings["t_max"])
 
     x = np.mean([r.x for r in runs], axis=0)
     mean = problem.evaluate(*x)
     verification = problem.verify(*x, threads=runs[0].threads)
     phases.lap("verification")
-    say()
-    say(f"Mean solution of {len(runs)} run(s), re-evaluated")
-    for line in _summary(mean):
+    for line in _mean_report(len(runs), mean, verification):
         say(line)
-    say()
-    for line in _ratio_table(mean, f"Max |value| / limit per joint ({mean.mode}, {mean.samples} samples)"):
-        say(line)
-    say()
-    for line in _ratio_table(
-        verification,
-        f"Verification: max |value| / limit ({verification.mode}, {verification.samples} samples)",
-    ):
-        say(line)
-    say(f"  feasible = {'yes' if verification.feasible else 'NO'}")
-    say()
-    say(f"Binding constraint: {_binding_line(verification)}")
-    note = _conditioning_line(verification)
-    if note:
-        say(note)
     if not mean.feasible:
         loud.append(_infeasible_line("mean plan", mean, settings["t_max"]))
     if not verification.feasible:
         loud.append(_infeasible_line("mean plan, dense direct verification", verification, settings["t_max"]))
     plan_feasible = mean.feasible and verification.feasible
 
-    wall = time.perf_counter() - start
     doc = {
         "version": __version__,
         "config_file": problem.source,
@@ -338,8 +295,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "mean": dict(mean.to_dict(), x=x.tolist()),
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
-        "wall_time": wall,
-        "config": cfg,
+        "wall_time": time.perf_counter() - start,
+        "config": problem.config,
     }
     phases.lap("report")
     if args.out:
@@ -351,22 +308,85 @@ def cmd_plan(args: argparse.Namespace) -> int:
         write_json(doc, args.json)
         phases.lap("export")
     if json_stdout:
-        import json
-
-        from .export import to_jsonable
-
-        print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+        _print_json(doc)
 
     say()
     say(f"Wall time: {time.perf_counter() - start:.2f} s")
     say(phases.line())
-    for line in loud:
-        say(line)
+    _say_loud(loud, out)
+    return EXIT_OK if plan_feasible else EXIT_INFEASIBLE
+
+
+def _plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
+    """What ``tetraj plan`` is about to do: the file, robot, path, PSO settings and mode."""
+    cfg = problem.config
+    return [
+        f"tetraj {__version__}: {problem.source}",
+        f"robot {cfg['robot']['name']!r} ({problem.dof} joints), path {cfg['path']['type']} of "
+        f"{problem.path.num_segments} segments, length {problem.path_length:.4f} m",
+        f"PSO: {settings['swarm_size']} particles x {settings['iterations']} iterations, "
+        f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
+        f"{runs} run(s) from seed {settings['seed']}",
+        _mode_line(problem.mode_settings()),
+        "",
+    ]
+
+
+def _run_all(problem: Problem, base_seed: int, count: int, threads: int | None) -> list[Result]:
+    """``count`` PSO runs from seeds base_seed, base_seed + 1, ...; a progress bar on a TTY."""
+    runs: list[Result] = []
+    tty = sys.stderr.isatty()
+    for i in range(count):
+        seed = base_seed + i
+        bar = _ProgressBar(f"run {i + 1}/{count} (seed {seed})", sys.stderr) if tty else None
+        try:
+            runs.append(problem.optimize(seed=seed, threads=threads, progress=bar))
+        finally:
+            if bar is not None:
+                bar.close()
+    return runs
+
+
+def _run_warnings(runs: list[Result], t_max: float) -> list[str]:
+    """An INFEASIBLE line per run whose best x (or its dense verification) violates a limit."""
+    loud: list[str] = []
+    for i, r in enumerate(runs):
+        if not r.feasible:
+            loud.append(_infeasible_line(f"run {i + 1} (seed {r.seed})", r.best, t_max))
+        elif not r.verification.feasible:
+            what = f"run {i + 1} (seed {r.seed}), dense direct verification"
+            loud.append(_infeasible_line(what, r.verification, t_max))
+    return loud
+
+
+def _mean_report(count: int, mean: Evaluation, verification: Evaluation) -> list[str]:
+    """The mean solution's summary, its ratio tables and its binding constraint."""
+    lines = ["", f"Mean solution of {count} run(s), re-evaluated", *_summary(mean), ""]
+    lines += _ratio_table(mean, f"Max |value| / limit per joint ({mean.mode}, {mean.samples} samples)")
+    lines.append("")
+    lines += _ratio_table(
+        verification,
+        f"Verification: max |value| / limit ({verification.mode}, {verification.samples} samples)",
+    )
+    lines += [f"  feasible = {'yes' if verification.feasible else 'NO'}", ""]
+    lines.append(f"Binding constraint: {_binding_line(verification)}")
+    note = _conditioning_line(verification)
+    if note:
+        lines.append(note)
+    return lines
+
+
+def _say_loud(lines: list[str], out: TextIO) -> None:
+    """Print the lines on ``out`` and, when that is not stderr, on stderr too (they must be seen)."""
+    for line in lines:
+        print(line, file=out)
         if out is not sys.stderr:
             print(line, file=sys.stderr)
-    if not plan_feasible:
-        return EXIT_INFEASIBLE
-    return EXIT_OK
+
+
+def _print_json(doc: dict) -> None:
+    """The document as strict JSON on stdout (``--json -``)."""
+    print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
 
 
 def cmd_evaluate(args: argparse.Namespace) -> int:
@@ -377,11 +397,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode, box=args.box)
     doc = dict(ev.to_dict(), version=__version__, config_file=problem.source, config=problem.config)
     if json_stdout:
-        import json
-
-        from .export import to_jsonable
-
-        print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+        _print_json(doc)
     else:
         print(f"Evaluation of x = [{args.t_f}, {args.t_u}, {args.t_a}] s ({problem.source})", file=out)
         for line in _summary(ev):
@@ -446,8 +462,6 @@ def _compare_table(cmp: Any) -> list[str]:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     """``tetraj compare``: see the module docstring."""
-    from .compare import MissingDependencyError, compare, require_toppra
-
     try:
         require_toppra()
     except MissingDependencyError as e:
@@ -464,71 +478,82 @@ def cmd_compare(args: argparse.Namespace) -> int:
     )
     print(_mode_line(problem.mode_settings()))
     cmp = compare(problem, seed=args.seed, threads=args.threads, gridpoints=args.gridpoints)
-    topp = cmp.toppra
-    print()
-    print("Our plan beside TOPP-RA's time-optimal timing of the same joint path, under the same limits,")
-    print("both scored by tetraj's core (J_e [N^2 m^2 s] = integral of tau^T tau dt, friction included;")
-    print("ratios are max |value| / limit; ours: dense direct verification)")
-    for line in _compare_table(cmp):
+    for line in _compare_report(cmp):
         print(line)
-    print()
+    doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": cfg}
+    if args.json:
+        write_json(doc, args.json)
+    if args.out:
+        written = _write_comparison(problem, cmp, doc, Path(args.out), not args.no_plots)
+        print()
+        print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
+    print(f"Wall time: {time.perf_counter() - start:.2f} s")
+    return EXIT_OK
+
+
+def _compare_report(cmp: Any) -> list[str]:
+    """Both plans with our cost, their ratios, and what the friction bound costs TOPP-RA."""
+    topp = cmp.toppra
+    lines = [
+        "",
+        "Our plan beside TOPP-RA's time-optimal timing of the same joint path, under the same limits,",
+        "both scored by tetraj's core (J_e [N^2 m^2 s] = integral of tau^T tau dt, friction included;",
+        "ratios are max |value| / limit; ours: dense direct verification)",
+        *_compare_table(cmp),
+        "",
+    ]
     ours = cmp.ours.verification
-    print(
+    lines.append(
         f"t_f(ours) / t_f(TOPP-RA) = {cmp.time_ratio:.4f}   J_e(ours) / J_e(TOPP-RA) = "
         f"{ours.J_e / topp.evaluation.J_e:.4f}   J(ours) / J(TOPP-RA) = {ours.J / topp.evaluation.J:.4f}"
     )
-    print(
+    lines.append(
         f"  what the uniform-speed section ({100 * cmp.ours.uniform_share:.1f} % of the path at "
         f"{ours.sd_max:.5f} m/s) and the jerk-continuous 7-phase profile cost in time"
     )
     b = topp.evaluation.binding
-    print(
+    lines.append(
         f"TOPP-RA: {topp.gridpoints} gridpoints, limits at both ends and the middle of every interval; "
         f"elsewhere our evaluation finds at most {b.ratio:.5f} x a limit ({b.label}, s = {b.s:.4f} m)"
     )
     if cmp.toppra_no_friction is not None:
         f = cmp.toppra_no_friction.evaluation
-        print(
+        lines.append(
             f"Friction mu g' sd (not of TOPP-RA's form) is bounded conservatively ({topp.passes} passes, t_f "
             + " -> ".join(f"{x:.6f}" for x in topp.t_f_passes)
             + " s)."
         )
-        print(
+        lines.append(
             f"  Left out of TOPP-RA's constraints: t_f = {f.t_f:.6f} s (the bound costs "
             f"{100 * (topp.t_f / f.t_f - 1):.4f} % in time), but then tau reaches {f.max_ratio('tau'):.4f} x "
             "its limit"
         )
-    doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": cfg}
-    if args.json:
-        write_json(doc, args.json)
-    if args.out:
-        out_dir = Path(args.out)
-        out_dir.mkdir(parents=True, exist_ok=True)
-        written = [write_json(doc, out_dir / "compare.json")]
-        if not args.no_plots:
-            from . import plots as figs
+    return lines
 
-            x = cmp.ours.x
-            prof = problem.profile(*x)
-            states = np.asarray(prof.evaluate(np.linspace(0.0, x[0], 4001)))
-            curves = [
-                (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
-                (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
-            ]
-            written.append(
-                figs.fig_speed_comparison(
-                    curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
-                )
+
+def _write_comparison(problem: Problem, cmp: Any, doc: dict, out_dir: Path, plots: bool) -> list[Path]:
+    """compare.json and, with ``plots``, the figure of both path speeds over s."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = [write_json(doc, out_dir / "compare.json")]
+    if plots:
+        figs = _plots()
+        topp = cmp.toppra
+        x = cmp.ours.x
+        states = np.asarray(problem.profile(*x).evaluate(np.linspace(0.0, x[0], 4001)))
+        curves = [
+            (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
+            (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
+        ]
+        written.append(
+            figs.fig_speed_comparison(
+                curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
             )
-        print()
-        print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
-    print(f"Wall time: {time.perf_counter() - start:.2f} s")
+        )
+    return written
 
 
 def cmd_check(args: argparse.Namespace) -> int:
     """``tetraj check``: see the module docstring."""
-    from .check import check_path, format_report
-
     json_stdout = args.json == "-"
     out: TextIO = sys.stderr if json_stdout else sys.stdout
     report = check_path(args.config, args.set or ())
@@ -539,11 +564,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     doc = dict(report, version=__version__, config_file=str(args.config))
     if args.json:
         if json_stdout:
-            import json
-
-            from .export import to_jsonable
-
-            print(json.dumps(to_jsonable(doc), indent=2, allow_nan=False))
+            _print_json(doc)
         else:
             write_json(doc, args.json)
     ok = bool(report["tangent_continuous"] and report["reachable"])
@@ -569,8 +590,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-
-    def add_set(p: argparse.ArgumentParser) -> None:
+    for add in (_add_plan, _add_evaluate, _add_compare, _add_check):
+        p = add(sub)
         p.add_argument(
             "--set",
             action="extend",
@@ -580,7 +601,10 @@ def build_parser() -> argparse.ArgumentParser:
             help="override a configuration value, e.g. pso.seed=3 'robot.tau_max=[10,65,45,25,10,5]' "
             "(VALUE is a TOML literal; put --set after the positional arguments)",
         )
+    return parser
 
+
+def _add_plan(sub: Any) -> argparse.ArgumentParser:
     plan = sub.add_parser("plan", help="optimise the timing (N PSO runs, averaged)")
     plan.add_argument("config", metavar="CONFIG", help="TOML configuration file")
     plan.add_argument("--runs", type=int, default=1, metavar="N", help="number of PSO runs (default 1)")
@@ -595,9 +619,11 @@ def build_parser() -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
-    add_set(plan)
     plan.set_defaults(func=cmd_plan)
+    return plan
 
+
+def _add_evaluate(sub: Any) -> argparse.ArgumentParser:
     ev = sub.add_parser("evaluate", help="evaluate one timing x = [t_f, t_u, t_a]")
     ev.add_argument("config", metavar="CONFIG", help="TOML configuration file")
     ev.add_argument("t_f", type=float, metavar="T_F", help="total time [s]")
@@ -612,9 +638,11 @@ def build_parser() -> argparse.ArgumentParser:
         "evaluate it with a note (report, the default) or refuse it with exit 2 (error)",
     )
     ev.add_argument("--json", default=None, metavar="FILE", help="write the evaluation as JSON ('-': stdout)")
-    add_set(ev)
     ev.set_defaults(func=cmd_evaluate)
+    return ev
 
+
+def _add_compare(sub: Any) -> argparse.ArgumentParser:
     cp = sub.add_parser(
         "compare", help="our plan beside TOPP-RA's time-optimal timing (pip install tetraj[compare])"
     )
@@ -633,20 +661,20 @@ def build_parser() -> argparse.ArgumentParser:
     cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")
     cp.add_argument("--json", default=None, metavar="FILE", help="write the comparison as JSON")
     cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")
-    add_set(cp)
     cp.set_defaults(func=cmd_compare)
+    return cp
+
+
+def _add_check(sub: Any) -> argparse.ArgumentParser:
     chk = sub.add_parser("check", help="check the path: segments, tangent continuity, reachability")
     chk.add_argument("config", metavar="CONFIG", help="TOML configuration file")
     chk.add_argument("--json", default=None, metavar="FILE", help="write the report as JSON ('-': stdout)")
-    add_set(chk)
     chk.set_defaults(func=cmd_check)
-    return parser
+    return chk
 
 
 def main(argv: list[str] | None = None) -> int:
     """Run the ``tetraj`` command line; returns the exit code."""
-    from . import TetrajError
-
     parser = build_parser()
     try:
         args = parser.parse_args(argv)
@@ -657,7 +685,7 @@ def main(argv: list[str] | None = None) -> int:
         return EXIT_USER_ERROR
     try:
         return args.func(args)
-    except (ConfigError, ValueError, TetrajError) as e:
+    except (ConfigError, ValueError, _core.Error) as e:
         print(f"tetraj: error: {e}", file=sys.stderr)
         return EXIT_USER_ERROR
     except OSError as e:
