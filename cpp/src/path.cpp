@@ -24,14 +24,21 @@ std::string num(double v) {
 
 constexpr double kPi = 3.14159265358979323846;
 
+// The message reads "<subject>: <detail>" (docs/errors.md quotes it); field() names the argument or
+// member at fault, e.g. "ArcSegment.angle" or "rounded_polygon.corners[2]".
+[[noreturn]] void bad(const std::string& field, const std::string& subject, const std::string& detail) {
+  throw InputError(field, detail, subject + ": " + detail);
+}
+
 }  // namespace
 
 LineSegment::LineSegment(const Vector3& start, const Vector3& end) : start_(start), end_(end) {
   if (!start.allFinite() || !end.allFinite())
-    throw std::invalid_argument("LineSegment: expected finite points, got start " + fmt(start) + ", end " + fmt(end));
+    bad(start.allFinite() ? "LineSegment.end" : "LineSegment.start", "LineSegment",
+        "expected finite points, got start " + fmt(start) + ", end " + fmt(end));
   length_ = (end - start).norm();
   if (!(length_ > 1e-12))
-    throw std::invalid_argument("LineSegment: start and end coincide at " + fmt(start) + " (expected a length > 1e-12 m)");
+    bad("LineSegment.end", "LineSegment", "start and end coincide at " + fmt(start) + " (expected a length > 1e-12 m)");
   dir_ = (end - start) / length_;
 }
 
@@ -43,18 +50,19 @@ PathPoint LineSegment::eval(double u) const {
 ArcSegment::ArcSegment(const Vector3& centre, const Vector3& start, const Vector3& normal, double angle)
     : centre_(centre), angle_(angle) {
   if (!centre.allFinite() || !start.allFinite() || !normal.allFinite())
-    throw std::invalid_argument("ArcSegment: expected finite centre, start and normal");
+    bad(!centre.allFinite() ? "ArcSegment.centre" : !start.allFinite() ? "ArcSegment.start" : "ArcSegment.normal",
+        "ArcSegment", "expected finite centre, start and normal");
   radius_ = (start - centre).norm();
   if (!(radius_ > 1e-12))
-    throw std::invalid_argument("ArcSegment: radius |start - centre| expected > 1e-12 m, got " + num(radius_));
-  if (!(normal.norm() > 1e-12)) throw std::invalid_argument("ArcSegment: normal expected non-zero, got " + fmt(normal));
+    bad("ArcSegment.start", "ArcSegment", "radius |start - centre| expected > 1e-12 m, got " + num(radius_));
+  if (!(normal.norm() > 1e-12)) bad("ArcSegment.normal", "ArcSegment", "normal expected non-zero, got " + fmt(normal));
   if (!(angle > 0.0 && angle <= 2.0 * kPi + 1e-12))
-    throw std::invalid_argument("ArcSegment: angle expected in (0, 2 pi] rad, got " + num(angle));
+    bad("ArcSegment.angle", "ArcSegment", "angle expected in (0, 2 pi] rad, got " + num(angle));
   u_ = (start - centre) / radius_;
   w_ = normal.normalized();
   if (std::abs(u_.dot(w_)) > 1e-9)
-    throw std::invalid_argument("ArcSegment: normal " + fmt(normal) + " is not perpendicular to start - centre " +
-                                fmt(start - centre));
+    bad("ArcSegment.normal", "ArcSegment",
+        "normal " + fmt(normal) + " is not perpendicular to start - centre " + fmt(start - centre));
   w_ = (w_ - w_.dot(u_) * u_).normalized();
   v_ = w_.cross(u_);
 }
@@ -69,20 +77,20 @@ PathPoint ArcSegment::eval(double u) const {
 
 ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vector3& p2) {
   if (!p0.allFinite() || !p1.allFinite() || !p2.allFinite())
-    throw std::invalid_argument("ArcSegment.through: expected finite points, got " + fmt(p0) + ", " +
-                                fmt(p1) + ", " + fmt(p2));
+    bad(!p0.allFinite() ? "ArcSegment.through.start" : !p1.allFinite() ? "ArcSegment.through.via" : "ArcSegment.through.end",
+        "ArcSegment.through", "expected finite points, got " + fmt(p0) + ", " + fmt(p1) + ", " + fmt(p2));
   const double d01 = (p1 - p0).norm(), d12 = (p2 - p1).norm(), d02 = (p2 - p0).norm();
   if (!(d01 > 1e-9) || !(d12 > 1e-9) || !(d02 > 1e-9))
-    throw std::invalid_argument(
-        "ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
-        " expected 3 distinct points (> 1e-9 m apart), got |via - start| = " + num(d01) +
-        " m, |end - via| = " + num(d12) + " m, |end - start| = " + num(d02) + " m");
+    bad(!(d01 > 1e-9) ? "ArcSegment.through.via" : "ArcSegment.through.end", "ArcSegment.through",
+        "start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
+            " expected 3 distinct points (> 1e-9 m apart), got |via - start| = " + num(d01) +
+            " m, |end - via| = " + num(d12) + " m, |end - start| = " + num(d02) + " m");
   const Vector3 n = (p1 - p0).cross(p2 - p1);
   const double sin_at_via = n.norm() / (d01 * d12);
   if (!(sin_at_via > 1e-9))
-    throw std::invalid_argument("ArcSegment.through: start " + fmt(p0) + ", via " + fmt(p1) + " and end " +
-                                fmt(p2) + " are collinear (sin of the turn at via = " + num(sin_at_via) +
-                                ", expected > 1e-9): no circle passes through them; use a line");
+    bad("ArcSegment.through.via", "ArcSegment.through",
+        "start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) + " are collinear (sin of the turn at via = " +
+            num(sin_at_via) + ", expected > 1e-9): no circle passes through them; use a line");
   // Circumcentre of the triangle.
   const Vector3 a = p0 - p2, b = p1 - p2, axb = a.cross(b);
   const Vector3 centre =
@@ -96,7 +104,7 @@ ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vecto
 
 ConstantOrientation::ConstantOrientation(const Matrix3& R) {
   if (!R.allFinite() || (R.transpose() * R - Matrix3::Identity()).norm() > 1e-9 || R.determinant() < 0)
-    throw std::invalid_argument("ConstantOrientation: R expected a rotation matrix (orthonormal to 1e-9, det +1)");
+    bad("ConstantOrientation.R", "ConstantOrientation", "R expected a rotation matrix (orthonormal to 1e-9, det +1)");
   // Re-orthonormalise so that FK/IK residuals can reach 1e-12.
   Eigen::JacobiSVD<Matrix3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   point_.R = svd.matrixU() * svd.matrixV().transpose();
@@ -104,31 +112,33 @@ ConstantOrientation::ConstantOrientation(const Matrix3& R) {
 
 InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vector<Matrix3> R)
     : s_(std::move(s)), R_(std::move(R)) {
-  if (s_.empty()) throw std::invalid_argument("InterpolatedOrientation: keys expected at least 1, got none");
+  const std::string who = "InterpolatedOrientation";
+  if (s_.empty()) bad(who + ".keys", who, "keys expected at least 1, got none");
   if (s_.size() != R_.size())
-    throw std::invalid_argument("InterpolatedOrientation: expected one rotation per key arc length, got " +
-                                std::to_string(s_.size()) + " arc lengths and " + std::to_string(R_.size()) +
-                                " rotations");
+    bad(who + ".R", who,
+        "expected one rotation per key arc length, got " + std::to_string(s_.size()) + " arc lengths and " +
+            std::to_string(R_.size()) + " rotations");
   for (size_t i = 0; i < s_.size(); ++i) {
-    const std::string key = "InterpolatedOrientation: key " + std::to_string(i);
-    if (!std::isfinite(s_[i])) throw std::invalid_argument(key + ": s expected finite, got " + num(s_[i]));
+    const std::string key = who + ": key " + std::to_string(i);
+    const std::string field = who + ".keys[" + std::to_string(i) + "]";
+    if (!std::isfinite(s_[i])) bad(field + ".s", key, "s expected finite, got " + num(s_[i]));
     if (i > 0 && !(s_[i] > s_[i - 1] + 1e-9))
-      throw std::invalid_argument(key + ": s = " + num(s_[i]) + " m expected > s of key " +
-                                  std::to_string(i - 1) + " = " + num(s_[i - 1]) +
-                                  " m (key arc lengths must increase)");
+      bad(field + ".s", key,
+          "s = " + num(s_[i]) + " m expected > s of key " + std::to_string(i - 1) + " = " + num(s_[i - 1]) +
+              " m (key arc lengths must increase)");
     const Matrix3& Ri = R_[i];
     if (!Ri.allFinite() || (Ri.transpose() * Ri - Matrix3::Identity()).norm() > 1e-9 || Ri.determinant() < 0)
-      throw std::invalid_argument(key + ": R expected a rotation matrix (orthonormal to 1e-9, det +1)");
+      bad(field + ".R", key, "R expected a rotation matrix (orthonormal to 1e-9, det +1)");
     Eigen::JacobiSVD<Matrix3> svd(Ri, Eigen::ComputeFullU | Eigen::ComputeFullV);
     R_[i] = svd.matrixU() * svd.matrixV().transpose();
   }
   for (size_t i = 0; i + 1 < s_.size(); ++i) {
     const Eigen::AngleAxisd rel(R_[i].transpose() * R_[i + 1]);
     if (rel.angle() > kPi - 1e-6)
-      throw std::invalid_argument("InterpolatedOrientation: keys " + std::to_string(i) + " and " +
-                                  std::to_string(i + 1) + " are " + num(rel.angle()) +
-                                  " rad apart (expected < pi - 1e-6: the shortest rotation between them is "
-                                  "ambiguous; insert an intermediate key)");
+      bad(who + ".keys[" + std::to_string(i + 1) + "].R", who,
+          "keys " + std::to_string(i) + " and " + std::to_string(i + 1) + " are " + num(rel.angle()) +
+              " rad apart (expected < pi - 1e-6: the shortest rotation between them is "
+              "ambiguous; insert an intermediate key)");
     axis_.push_back(R_[i] * (rel.angle() * rel.axis()));
   }
 }
@@ -170,11 +180,13 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
   double s = 0.0;
   for (size_t k = 0; k < segments.size(); ++k) {
     if (!segments[k])
-      throw std::invalid_argument("tangent_continuity: segments[" + std::to_string(k) + "] is empty");
+      bad("tangent_continuity.segments[" + std::to_string(k) + "]", "tangent_continuity",
+          "segments[" + std::to_string(k) + "] is empty");
     s += segments[k]->length();
     if (k + 1 == segments.size()) break;
     if (!segments[k + 1])
-      throw std::invalid_argument("tangent_continuity: segments[" + std::to_string(k + 1) + "] is empty");
+      bad("tangent_continuity.segments[" + std::to_string(k + 1) + "]", "tangent_continuity",
+          "segments[" + std::to_string(k + 1) + "] is empty");
     const PathPoint a = segments[k]->eval(segments[k]->length());
     const PathPoint b = segments[k + 1]->eval(0.0);
     SegmentJoint j;
@@ -190,11 +202,12 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
 
 Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr<const Orientation> orientation)
     : segments_(std::move(segments)), orientation_(std::move(orientation)) {
-  if (segments_.empty()) throw std::invalid_argument("Path: segments expected at least one segment, got none");
-  if (!orientation_) throw std::invalid_argument("Path: orientation expected, got none");
+  if (segments_.empty()) bad("Path.segments", "Path", "segments expected at least one segment, got none");
+  if (!orientation_) bad("Path.orientation", "Path", "orientation expected, got none");
   boundaries_.assign(1, 0.0);
   for (size_t k = 0; k < segments_.size(); ++k) {
-    if (!segments_[k]) throw std::invalid_argument("Path: segments[" + std::to_string(k) + "] is empty");
+    if (!segments_[k])
+      bad("Path.segments[" + std::to_string(k) + "]", "Path", "segments[" + std::to_string(k) + "] is empty");
     boundaries_.push_back(boundaries_.back() + segments_[k]->length());
   }
   for (const SegmentJoint& j : tangent_continuity(segments_)) {
@@ -204,14 +217,14 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr
                               ")";
     if (j.gap > kPathMaxGap) {
       const Vector3 a = segments_[k]->eval(segments_[k]->length()).p, b = segments_[k + 1]->eval(0.0).p;
-      throw std::invalid_argument("Path: segments[" + std::to_string(k) + "] ends at " + fmt(a) +
-                                  " but segments[" + std::to_string(k + 1) + "] starts at " + fmt(b) +
-                                  " (gap " + num(j.gap) + " m, expected <= 1e-9 m; joint " + names +
-                                  ", tangent angle " + num(j.angle) + " rad)");
+      bad("Path.segments[" + std::to_string(k + 1) + "]", "Path",
+          "segments[" + std::to_string(k) + "] ends at " + fmt(a) + " but segments[" + std::to_string(k + 1) +
+              "] starts at " + fmt(b) + " (gap " + num(j.gap) + " m, expected <= 1e-9 m; joint " + names +
+              ", tangent angle " + num(j.angle) + " rad)");
     }
     if (j.angle > kPathMaxTurn)
-      throw std::invalid_argument(
-          "Path: the tangent turns by " + num(j.angle) + " rad (" + num(j.angle * 180.0 / kPi) +
+      bad("Path.segments[" + std::to_string(k + 1) + "]", "Path",
+          "the tangent turns by " + num(j.angle) + " rad (" + num(j.angle * 180.0 / kPi) +
           " deg) between " + names + " at s = " + num(j.s) + " m (gap " + num(j.gap) +
           " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
           "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
@@ -220,55 +233,30 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr
 
 namespace {
 
-// The rounded polyline of blend_waypoints(), and the arc length of each waypoint. `who`, `pts` and
-// `rad` name the function and its arguments in the messages (rounded_polygon keeps its own names).
-std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners,
-                                                  const std::vector<double>& radii, bool closed,
-                                                  const std::string& who, const std::string& pts,
-                                                  bool one_radius, std::vector<double>* waypoint_s) {
-  const int k = static_cast<int>(corners.size());
-  const int min_corners = closed ? 3 : 2;
-  if (k < min_corners)
-    throw std::invalid_argument(who + ": " + pts + " expected at least " + std::to_string(min_corners) +
-                                (closed ? " (closed)" : " (open)") + ", got " + std::to_string(k));
-  const int num_corners = closed ? k : k - 2;
-  if (static_cast<int>(radii.size()) != num_corners)
-    throw std::invalid_argument(who + ": expected one blend radius per corner, " +
-                                std::to_string(num_corners) +
-                                (closed ? " (closed: one per point)" : " (open: one per inner point)") +
-                                ", got " + std::to_string(radii.size()));
-  auto pt = [&](int i) { return pts + "[" + std::to_string(i) + "]"; };
-  // Radius of corner i (index into radii).
-  auto rix = [&](int i) { return closed ? i : i - 1; };
-  auto rname = [&](int i) {
-    return one_radius ? std::string("corner_radius") : "radii[" + std::to_string(rix(i)) + "]";
-  };
-  for (int i = 0; i < k; ++i)
-    if (!corners[static_cast<size_t>(i)].allFinite())
-      throw std::invalid_argument(who + ": " + pt(i) +
-                                  " is not finite: " + fmt(corners[static_cast<size_t>(i)]));
-  for (size_t c = 0; c < radii.size(); ++c) {
-    const int i = closed ? static_cast<int>(c) : static_cast<int>(c) + 1;
-    if (!(radii[c] >= 0.0) || !std::isfinite(radii[c]))
-      throw std::invalid_argument(who + ": " + rname(i) + " (corner at " + pt(i) +
-                                  ") expected a finite radius >= 0 m, got " + num(radii[c]));
+// The rounded polyline of blend_waypoints(), in stages: check the input, the edges, round each
+// corner, check that the arcs fit, assemble the segments. `who` and `pts` name the function and its
+// points in the messages; one_radius: the radii are rounded_polygon's single corner_radius.
+class Blend {
+ public:
+  Blend(const std::vector<Vector3>& corners, const std::vector<double>& radii, bool closed, const std::string& who,
+        const std::string& pts, bool one_radius)
+      : corners_(corners), radii_(radii), closed_(closed), who_(who), pts_(pts), one_radius_(one_radius),
+        k_(static_cast<int>(corners.size())), edges_(closed ? k_ : k_ - 1) {}
+
+  // The segments, and the arc length of each waypoint in *waypoint_s (when given).
+  std::vector<std::shared_ptr<const Segment>> run(std::vector<double>* waypoint_s) {
+    check_input();
+    measure_edges();
+    c_.assign(static_cast<size_t>(k_), Corner{});
+    for (int i = 0; i < k_; ++i) {
+      if (!closed_ && (i == 0 || i == k_ - 1)) continue;
+      round_corner(i);
+    }
+    for (int e = 0; e < edges_; ++e) check_fit(e);
+    return assemble(waypoint_s);
   }
 
-  const int edges = closed ? k : k - 1;
-  std::vector<Vector3> dir(static_cast<size_t>(edges));
-  std::vector<double> len(static_cast<size_t>(edges));
-  for (int e = 0; e < edges; ++e) {
-    const Vector3 d = corners[static_cast<size_t>((e + 1) % k)] - corners[static_cast<size_t>(e)];
-    len[static_cast<size_t>(e)] = d.norm();
-    if (!(len[static_cast<size_t>(e)] > 1e-9))
-      throw std::invalid_argument(who + ": " + pt(e) + " and " + pt((e + 1) % k) + " coincide at " +
-                                  fmt(corners[static_cast<size_t>(e)]) + " (distance " +
-                                  num(len[static_cast<size_t>(e)]) +
-                                  " m, expected > 1e-9 m: remove the repeated point)");
-    dir[static_cast<size_t>(e)] = d / len[static_cast<size_t>(e)];
-  }
-
-  // Corner i joins edge i-1 (in) and edge i (out); rounded corners are 1..k-2 (open) or 0..k-1 (closed).
+ private:
   struct Corner {
     bool rounded = false;
     double radius = 0.0;
@@ -277,105 +265,152 @@ std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& co
     Vector3 a, b;          // tangent points on the incoming and outgoing edges
     std::shared_ptr<const Segment> arc;
   };
-  std::vector<Corner> c(static_cast<size_t>(k));
-  for (int i = 0; i < k; ++i) {
-    if (!closed && (i == 0 || i == k - 1)) continue;
-    const Vector3& din = dir[static_cast<size_t>((i - 1 + edges) % edges)];
-    const Vector3& dout = dir[static_cast<size_t>(i % edges)];
+
+  const Vector3& P(int i) const { return corners_[static_cast<size_t>(i)]; }
+  std::string pt(int i) const { return pts_ + "[" + std::to_string(i) + "]"; }
+  // Index into radii of corner i.
+  int rix(int i) const { return closed_ ? i : i - 1; }
+  std::string rname(int i) const {
+    return one_radius_ ? std::string("corner_radius") : "radii[" + std::to_string(rix(i)) + "]";
+  }
+  [[noreturn]] void fail(const std::string& field, const std::string& detail) const {
+    bad(who_ + "." + field, who_, detail);
+  }
+
+  void check_input() const {
+    const int min_corners = closed_ ? 3 : 2;
+    if (k_ < min_corners)
+      fail(pts_, pts_ + " expected at least " + std::to_string(min_corners) + (closed_ ? " (closed)" : " (open)") +
+                     ", got " + std::to_string(k_));
+    const int num_corners = closed_ ? k_ : k_ - 2;
+    if (static_cast<int>(radii_.size()) != num_corners)
+      fail("radii", "expected one blend radius per corner, " + std::to_string(num_corners) +
+                        (closed_ ? " (closed: one per point)" : " (open: one per inner point)") + ", got " +
+                        std::to_string(radii_.size()));
+    for (int i = 0; i < k_; ++i)
+      if (!P(i).allFinite()) fail(pt(i), pt(i) + " is not finite: " + fmt(P(i)));
+    for (size_t c = 0; c < radii_.size(); ++c) {
+      const int i = closed_ ? static_cast<int>(c) : static_cast<int>(c) + 1;
+      if (!(radii_[c] >= 0.0) || !std::isfinite(radii_[c]))
+        fail(rname(i), rname(i) + " (corner at " + pt(i) + ") expected a finite radius >= 0 m, got " + num(radii_[c]));
+    }
+  }
+
+  void measure_edges() {
+    dir_.resize(static_cast<size_t>(edges_));
+    len_.resize(static_cast<size_t>(edges_));
+    for (int e = 0; e < edges_; ++e) {
+      const Vector3 d = P((e + 1) % k_) - P(e);
+      const size_t ue = static_cast<size_t>(e);
+      len_[ue] = d.norm();
+      if (!(len_[ue] > 1e-9))
+        fail(pt((e + 1) % k_), pt(e) + " and " + pt((e + 1) % k_) + " coincide at " + fmt(P(e)) + " (distance " +
+                                   num(len_[ue]) + " m, expected > 1e-9 m: remove the repeated point)");
+      dir_[ue] = d / len_[ue];
+    }
+  }
+
+  // Corner i joins edge i-1 (in) and edge i (out); rounded corners are 1..k-2 (open) or 0..k-1 (closed).
+  void round_corner(int i) {
+    const Vector3& din = dir_[static_cast<size_t>((i - 1 + edges_) % edges_)];
+    const Vector3& dout = dir_[static_cast<size_t>(i % edges_)];
     const double turn = std::atan2(din.cross(dout).norm(), din.dot(dout));
-    const double radius = radii[static_cast<size_t>(rix(i))];
-    Corner& ci = c[static_cast<size_t>(i)];
+    const double radius = radii_[static_cast<size_t>(rix(i))];
+    Corner& ci = c_[static_cast<size_t>(i)];
     ci.turn = turn;
     ci.radius = radius;
     if (turn < 1e-9) {
       // Three collinear corners of a polygon: the middle one is no corner, most likely a typing
       // mistake. (A waypoint polyline may pass straight through a point, with radius 0.)
-      if (who == "rounded_polygon")
-        throw std::invalid_argument("rounded_polygon: corners[" + std::to_string(i) + "] " +
-                                    fmt(corners[static_cast<size_t>(i)]) + " is collinear with its neighbours corners[" +
-                                    std::to_string((i - 1 + k) % k) + "] and corners[" + std::to_string((i + 1) % k) +
-                                    "] (expected a turn of more than 1e-9 rad; remove the point)");
-      continue;  // collinear: no corner to round
+      if (who_ == "rounded_polygon")
+        fail(pt(i), pt(i) + " " + fmt(P(i)) + " is collinear with its neighbours " + pt((i - 1 + k_) % k_) + " and " +
+                        pt((i + 1) % k_) + " (expected a turn of more than 1e-9 rad; remove the point)");
+      return;  // collinear: no corner to round
     }
     if (turn > kPi - 1e-6)
-      throw std::invalid_argument(who + ": the path reverses at " + pt(i) + " " +
-                                  fmt(corners[static_cast<size_t>(i)]) + " (turn " + num(turn) +
-                                  " rad, expected < pi - 1e-6: no arc can round it)");
+      fail(pt(i), "the path reverses at " + pt(i) + " " + fmt(P(i)) + " (turn " + num(turn) +
+                      " rad, expected < pi - 1e-6: no arc can round it)");
     if (!(radius > 0.0))
-      throw std::invalid_argument(who + ": " + rname(i) + " = 0 m at " + pt(i) + " " +
-                                  fmt(corners[static_cast<size_t>(i)]) + ", where the path turns by " +
-                                  num(turn) +
-                                  " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
-                                  "acceleration; 0 is allowed only where the points are collinear)");
+      fail(rname(i), rname(i) + " = 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " + num(turn) +
+                         " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
+                         "acceleration; 0 is allowed only where the points are collinear)");
     ci.rounded = true;
     ci.tangent = radius * std::tan(0.5 * turn);
-    const Vector3& P = corners[static_cast<size_t>(i)];
-    ci.a = P - ci.tangent * din;
-    ci.b = P + ci.tangent * dout;
+    ci.a = P(i) - ci.tangent * din;
+    ci.b = P(i) + ci.tangent * dout;
     const Vector3 inward = (dout - dout.dot(din) * din).normalized();
     const Vector3 centre = ci.a + radius * inward;
     ci.arc = std::make_shared<ArcSegment>(centre, ci.a, din.cross(dout), turn);
   }
-  for (int e = 0; e < edges; ++e) {
-    const Corner& c0 = c[static_cast<size_t>(e)];
-    const Corner& c1 = c[static_cast<size_t>((e + 1) % k)];
+
+  // The arcs at both ends of edge e must fit on it.
+  void check_fit(int e) const {
+    const int e1 = (e + 1) % k_;
+    const Corner& c0 = c_[static_cast<size_t>(e)];
+    const Corner& c1 = c_[static_cast<size_t>(e1)];
     const double used = c0.tangent + c1.tangent;
-    const double L = len[static_cast<size_t>(e)];
-    if (used > L + 1e-12) {
-      const double f = L / used;  // scaling both radii by f makes them fit exactly
-      std::string what;
-      if (one_radius) {
-        what = "corner_radius " + num(c0.rounded ? c0.radius : c1.radius) + " m does not fit on the edge " +
-               pt(e) + " -> " + pt((e + 1) % k) + " (length " + num(L) + " m, the two arcs need " +
-               num(used) + " m; the largest radius that fits is " +
-               num(f * (c0.rounded ? c0.radius : c1.radius)) + " m)";
-      } else {
-        auto part = [&](const Corner& ci, int i) {
-          return ci.rounded
-                     ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) +
-                           " needs r tan(theta/2) = " + num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
-                     : pt(i) + " needs 0 m";
-        };
-        what = "the blend radii do not fit on the edge " + pt(e) + " -> " + pt((e + 1) % k) + " (length " +
-               num(L) + " m): " + part(c0, e) + ", " + part(c1, (e + 1) % k) + ", together " + num(used) +
-               " m (expected <= the edge length; scaling these radii by " + num(f) +
-               " or less makes them fit)";
-      }
-      throw std::invalid_argument(who + ": " + what);
+    const double L = len_[static_cast<size_t>(e)];
+    if (!(used > L + 1e-12)) return;
+    const double f = L / used;  // scaling both radii by f makes them fit exactly
+    if (one_radius_) {
+      const double r = c0.rounded ? c0.radius : c1.radius;
+      fail("corner_radius", "corner_radius " + num(r) + " m does not fit on the edge " + pt(e) + " -> " + pt(e1) +
+                                " (length " + num(L) + " m, the two arcs need " + num(used) +
+                                " m; the largest radius that fits is " + num(f * r) + " m)");
     }
+    auto part = [&](const Corner& ci, int i) {
+      return ci.rounded ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) + " needs r tan(theta/2) = " +
+                              num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
+                        : pt(i) + " needs 0 m";
+    };
+    fail(rname(c0.rounded ? e : e1),
+         "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
+             " m): " + part(c0, e) + ", " + part(c1, e1) + ", together " + num(used) +
+             " m (expected <= the edge length; scaling these radii by " + num(f) + " or less makes them fit)");
   }
 
-  std::vector<std::shared_ptr<const Segment>> segs;
-  double s = 0.0;
-  std::vector<double> ws(static_cast<size_t>(k), 0.0);
-  auto add_line = [&](const Vector3& from, const Vector3& to) {
-    if ((to - from).norm() > 1e-12) {
-      segs.push_back(std::make_shared<LineSegment>(from, to));
-      s += segs.back()->length();
+  std::vector<std::shared_ptr<const Segment>> assemble(std::vector<double>* waypoint_s) const {
+    std::vector<std::shared_ptr<const Segment>> segs;
+    double s = 0.0;
+    std::vector<double> ws(static_cast<size_t>(k_), 0.0);
+    for (int e = 0; e < edges_; ++e) {
+      const int i = (e + 1) % k_;
+      const Corner& ce = c_[static_cast<size_t>(e)];
+      const Corner& next = c_[static_cast<size_t>(i)];
+      const Vector3 from = ce.rounded ? ce.b : P(e);
+      const Vector3 to = next.rounded ? next.a : P(i);
+      if ((to - from).norm() > 1e-12) {
+        segs.push_back(std::make_shared<LineSegment>(from, to));
+        s += segs.back()->length();
+      }
+      if (next.rounded) {
+        segs.push_back(next.arc);
+        ws[static_cast<size_t>(i)] = s + 0.5 * next.arc->length();
+        s += next.arc->length();
+      } else if (i != 0) {
+        ws[static_cast<size_t>(i)] = s;  // a straight corner, or the end of an open path
+      }
     }
-  };
-  auto start_of_edge = [&](int e) {
-    const Corner& ce = c[static_cast<size_t>(e)];
-    return ce.rounded ? ce.b : corners[static_cast<size_t>(e)];
-  };
-  auto end_of_edge = [&](int e) {
-    const Corner& ce = c[static_cast<size_t>((e + 1) % k)];
-    return ce.rounded ? ce.a : corners[static_cast<size_t>((e + 1) % k)];
-  };
-  for (int e = 0; e < edges; ++e) {
-    add_line(start_of_edge(e), end_of_edge(e));
-    const int i = (e + 1) % k;
-    const Corner& next = c[static_cast<size_t>(i)];
-    if (next.rounded) {
-      segs.push_back(next.arc);
-      ws[static_cast<size_t>(i)] = s + 0.5 * next.arc->length();
-      s += next.arc->length();
-    } else if (i != 0) {
-      ws[static_cast<size_t>(i)] = s;  // a straight corner, or the end of an open path
-    }
+    if (waypoint_s) *waypoint_s = std::move(ws);
+    return segs;
   }
-  if (waypoint_s) *waypoint_s = std::move(ws);
-  return segs;
+
+  const std::vector<Vector3>& corners_;
+  const std::vector<double>& radii_;
+  const bool closed_;
+  const std::string who_, pts_;
+  const bool one_radius_;
+  const int k_, edges_;
+  std::vector<Vector3> dir_;
+  std::vector<double> len_;
+  std::vector<Corner> c_;
+};
+
+std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners,
+                                                  const std::vector<double>& radii, bool closed,
+                                                  const std::string& who, const std::string& pts,
+                                                  bool one_radius, std::vector<double>* waypoint_s) {
+  return Blend(corners, radii, closed, who, pts, one_radius).run(waypoint_s);
 }
 
 }  // namespace
@@ -398,10 +433,11 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
   const int k = static_cast<int>(corners.size());
   const int min_corners = closed ? 3 : 2;
   if (k < min_corners)
-    throw std::invalid_argument("rounded_polygon: corners expected at least " + std::to_string(min_corners) +
-                                (closed ? " (closed)" : " (open)") + ", got " + std::to_string(k));
+    bad("rounded_polygon.corners", "rounded_polygon",
+        "corners expected at least " + std::to_string(min_corners) + (closed ? " (closed)" : " (open)") + ", got " +
+            std::to_string(k));
   if (!(radius > 0.0) || !std::isfinite(radius))
-    throw std::invalid_argument("rounded_polygon: corner_radius expected > 0 m, got " + num(radius));
+    bad("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius expected > 0 m, got " + num(radius));
   std::vector<double> ws;
   const std::vector<double> radii(static_cast<size_t>(closed ? k : k - 2), radius);
   Path path(blend(corners, radii, closed, "rounded_polygon", "corners", true, &ws), std::move(orientation));
@@ -410,7 +446,7 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
 }
 
 Path Path::with_orientation(std::shared_ptr<const Orientation> orientation) const {
-  if (!orientation) throw std::invalid_argument("Path.with_orientation: orientation expected, got none");
+  if (!orientation) bad("Path.with_orientation.orientation", "Path.with_orientation", "orientation expected, got none");
   Path out = *this;
   out.orientation_ = std::move(orientation);
   return out;
@@ -424,9 +460,9 @@ int Path::segment_index(double s) const {
 
 PathSample Path::eval_on(int segment, double s) const {
   if (segment < 0 || segment >= num_segments())
-    throw std::invalid_argument("Path.eval_on: segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " +
-                                std::to_string(segment));
-  if (std::isnan(s)) throw std::invalid_argument("Path.eval_on: s = nan: expected an arc length [m]");
+    bad("Path.eval_on.segment", "Path.eval_on",
+        "segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " + std::to_string(segment));
+  if (std::isnan(s)) bad("Path.eval_on.s", "Path.eval_on", "s = nan: expected an arc length [m]");
   const size_t k = static_cast<size_t>(segment);
   const double u = std::clamp(s - boundaries_[k], 0.0, segments_[k]->length());
   PathSample out;

@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "tetraj/types.hpp"
+
 namespace tetraj {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
@@ -14,25 +16,45 @@ std::string num(double v) {
   o << v;
   return o.str();
 }
-}  // namespace
 
-std::string Profile::check(double t_f, double t_u, double t_a, double s_e) {
+// Profile::check, and the argument at fault ("x" when it is the combination t_u + 2 t_a < t_f or a
+// non-finite value: the three make one point x = [t_f, t_u, t_a]).
+std::string check_profile(double t_f, double t_u, double t_a, double s_e, std::string& field) {
+  field = "x";
   if (!std::isfinite(t_f) || !std::isfinite(t_u) || !std::isfinite(t_a))
     return "x = [t_f, t_u, t_a] = [" + num(t_f) + ", " + num(t_u) + ", " + num(t_a) + "] must be finite";
+  field = "t_f";
   if (!(t_f > 0)) return "t_f = " + num(t_f) + " s: expected > 0";
+  field = "t_u";
   if (!(t_u >= 0)) return "t_u = " + num(t_u) + " s: expected >= 0";
+  field = "t_a";
   if (!(t_a >= 0)) return "t_a = " + num(t_a) + " s: expected >= 0";
+  field = "x";
   const double t_b = (t_f - t_u - 2 * t_a) / 4;
   if (!(t_b > 1e-12 * t_f))
     return "t_b = (t_f - t_u - 2 t_a)/4 = " + num(t_b) + " s: expected > 0 (need t_u + 2 t_a < t_f; got t_f = " +
            num(t_f) + ", t_u = " + num(t_u) + ", t_a = " + num(t_a) + ")";
+  field = "s_e";
   if (!(s_e > 0) || !std::isfinite(s_e)) return "s_e = " + num(s_e) + " m: expected a path length > 0";
+  field.clear();
   return {};
 }
 
+// The message reads "<subject>: <detail>"; field() is "<subject>.<argument>".
+[[noreturn]] void bad(const std::string& subject, const std::string& argument, const std::string& detail) {
+  throw InputError(subject + "." + argument, detail, subject + ": " + detail);
+}
+}  // namespace
+
+std::string Profile::check(double t_f, double t_u, double t_a, double s_e) {
+  std::string field;
+  return check_profile(t_f, t_u, t_a, s_e, field);
+}
+
 Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
-  const std::string why = check(t_f, t_u, t_a, s_e);
-  if (!why.empty()) throw std::invalid_argument("invalid profile: " + why);
+  std::string field;
+  const std::string why = check_profile(t_f, t_u, t_a, s_e, field);
+  if (!why.empty()) throw InputError("Profile." + field, why, "invalid profile: " + why);
   t_f_ = t_f;
   t_u_ = t_u;
   t_a_ = t_a;
@@ -64,8 +86,8 @@ int Profile::phase_index(double t) const {
 
 ProfileState Profile::at_phase(int k, double t) const {
   // (a phase outside 0..6 would read past the per-phase arrays)
-  if (k < 0 || k > 6) throw std::invalid_argument("Profile.at_phase: phase = " + std::to_string(k) + ": expected 0..6");
-  if (std::isnan(t)) throw std::invalid_argument("Profile.at_phase: t = nan: expected a time [s]");
+  if (k < 0 || k > 6) bad("Profile.at_phase", "phase", "phase = " + std::to_string(k) + ": expected 0..6");
+  if (std::isnan(t)) bad("Profile.at_phase", "t", "t = nan: expected a time [s]");
   const size_t i = static_cast<size_t>(k);
   const double tau = t - T_[i];
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
@@ -89,13 +111,13 @@ ProfileState Profile::at_phase(int k, double t) const {
 }
 
 ProfileState Profile::at(double t) const {
-  if (std::isnan(t)) throw std::invalid_argument("Profile.at: t = nan: expected a time [s] (clamped to [0, t_f])");
+  if (std::isnan(t)) bad("Profile.at", "t", "t = nan: expected a time [s] (clamped to [0, t_f])");
   t = std::clamp(t, 0.0, t_f_);
   return at_phase(phase_index(t), t);
 }
 
 double Profile::time_at(double s) const {
-  if (std::isnan(s)) throw std::invalid_argument("Profile.time_at: s = nan: expected an arc length [m] (clamped to [0, s_e])");
+  if (std::isnan(s)) bad("Profile.time_at", "s", "s = nan: expected an arc length [m] (clamped to [0, s_e])");
   if (s <= 0) return 0.0;
   if (s >= s_e_) return t_f_;
   // Phase whose s-range holds s, then Newton on s(t) - s (s' = sd > 0 inside (0, t_f)) kept inside a

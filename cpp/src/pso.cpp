@@ -35,26 +35,36 @@ BoundHandling bound_handling_from_string(const std::string& name) {
   for (BoundHandling b : {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction}) {
     if (name == to_string(b)) return b;
   }
-  throw std::invalid_argument("unknown bound handling '" + name +
-                              "': expected one of clamp, reflect, fraction");
+  throw InputError("PsoOptions.bounds", "expected one of clamp, reflect, fraction, got '" + name + "'",
+                   "unknown bound handling '" + name + "': expected one of clamp, reflect, fraction");
 }
 
 ConstraintHandling constraint_handling_from_string(const std::string& name) {
   for (ConstraintHandling c : {ConstraintHandling::paper, ConstraintHandling::feasibility_first}) {
     if (name == to_string(c)) return c;
   }
-  throw std::invalid_argument("unknown constraint handling '" + name +
-                              "': expected one of paper, feasibility_first");
+  throw InputError("PsoOptions.constraints", "expected one of paper, feasibility_first, got '" + name + "'",
+                   "unknown constraint handling '" + name + "': expected one of paper, feasibility_first");
 }
 
 namespace {
 
+// The message reads "<shown> = <value>: expected <expected>" (quoted by docs/errors.md); field() is
+// the field path and detail() "expected <expected>, got <value>".
 template <class T>
-[[noreturn]] void bad_option(const char* field, const T& value, const char* expected) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "PsoOptions." << field << " = " << value << ": expected " << expected;
-  throw std::invalid_argument(os.str());
+[[noreturn]] void bad_value(const std::string& field, const std::string& shown, const T& value,
+                            const std::string& expected) {
+  std::ostringstream v;
+  v.precision(17);
+  v << value;
+  throw InputError(field, "expected " + expected + ", got " + v.str(),
+                   shown + " = " + v.str() + ": expected " + expected);
+}
+
+template <class T>
+[[noreturn]] void bad_option(const char* field, const T& value, const std::string& expected) {
+  const std::string path = std::string("PsoOptions.") + field;
+  bad_value(path, path, value, expected);
 }
 
 bool finite(double v) { return std::isfinite(v); }
@@ -204,14 +214,15 @@ std::string format_x(const Eigen::Vector3d& x) {
 void check_value(const ObjectiveValue& val, int num_constraints, int particle, const Eigen::Vector3d& x) {
   auto where = [&] { return " (particle " + std::to_string(particle) + ", x = " + format_x(x) + ")"; };
   if (val.p.size() != num_constraints) {
-    throw std::invalid_argument("objective returned p of size " + std::to_string(val.p.size()) +
-                                ": expected num_constraints = " + std::to_string(num_constraints) + where());
+    const std::string expected = "num_constraints = " + std::to_string(num_constraints);
+    throw InputError("ObjectiveValue.p", "expected size " + expected + ", got " + std::to_string(val.p.size()) + where(),
+                     "objective returned p of size " + std::to_string(val.p.size()) + ": expected " + expected + where());
   }
   if (std::isnan(val.J)) throw Error("objective returned J = NaN" + where());
   if (std::isnan(val.violation)) throw Error("objective returned violation = NaN" + where());
   if (val.violation < 0.0) {
-    throw std::invalid_argument("objective returned violation = " + std::to_string(val.violation) +
-                                ": expected >= 0" + where());
+    throw InputError("ObjectiveValue.violation", "expected >= 0, got " + std::to_string(val.violation) + where(),
+                     "objective returned violation = " + std::to_string(val.violation) + ": expected >= 0" + where());
   }
   for (int k = 0; k < num_constraints; ++k) {
     const double p = val.p[k];
@@ -219,8 +230,9 @@ void check_value(const ObjectiveValue& val, int num_constraints, int particle, c
       throw Error("objective returned p[" + std::to_string(k) + "] = " + std::to_string(p) + where());
     }
     if (p < 0.0) {
-      throw std::invalid_argument("objective returned p[" + std::to_string(k) + "] = " + std::to_string(p) +
-                                  ": expected max(0, h_k) >= 0" + where());
+      const std::string pk = "p[" + std::to_string(k) + "]";
+      throw InputError("ObjectiveValue." + pk, "expected max(0, h_k) >= 0, got " + std::to_string(p) + where(),
+                       "objective returned " + pk + " = " + std::to_string(p) + ": expected max(0, h_k) >= 0" + where());
     }
   }
 }
@@ -256,7 +268,7 @@ double single_penalty(const VectorX& p, double sigma) {
 
 std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_a, double rtol) {
   validate(o);
-  if (!(rtol >= 0.0)) bad_option("(box_violation) rtol", rtol, ">= 0");
+  if (!(rtol >= 0.0)) bad_value("box_violation.rtol", "PsoOptions.(box_violation) rtol", rtol, ">= 0");
   std::ostringstream os;
   os.precision(10);
   if (!(std::isfinite(t_f) && std::isfinite(t_u) && std::isfinite(t_a))) {
@@ -349,18 +361,19 @@ void validate(const PsoOptions& o) {
   }
   if (!mode_free(o.total_time)) {
     if (!mode_free(o.cruise_speed)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "PsoOptions.total_time = " << o.total_time << " and PsoOptions.cruise_speed = " << o.cruise_speed
-         << ": expected at most one of the two modes (set the other to 0)";
-      throw std::invalid_argument(os.str());
+      std::ostringstream got;
+      got.precision(17);
+      got << o.total_time << " and PsoOptions.cruise_speed = " << o.cruise_speed;
+      const std::string expected = "at most one of the two modes (set the other to 0)";
+      throw InputError("PsoOptions.total_time", "expected " + expected + ", got " + got.str(),
+                       "PsoOptions.total_time = " + got.str() + ": expected " + expected);
     }
     const double lo = box_t_f_lo(o);
     if (!(finite(o.total_time) && o.total_time >= lo && o.total_time <= o.t_max)) {
       std::ostringstream os;
       os.precision(17);
       os << "0 or NaN (free) or a time in the box, " << lo << " <= total_time <= t_max = " << o.t_max << " [s]";
-      bad_option("total_time", o.total_time, os.str().c_str());
+      bad_option("total_time", o.total_time, os.str());
     }
   }
   switch (o.bounds) {
@@ -382,8 +395,9 @@ std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_
   o.total_time = 0.0;
   validate(o);
   if (!(finite(path_length) && path_length > 0.0)) {
-    throw std::invalid_argument("cruise_speed_range: path_length = " + std::to_string(path_length) +
-                                ": expected a length > 0 [m]");
+    throw InputError("cruise_speed_range.path_length",
+                     "expected a length > 0 [m], got " + std::to_string(path_length),
+                     "cruise_speed_range: path_length = " + std::to_string(path_length) + ": expected a length > 0 [m]");
   }
   // t_f + t_u = S is feasible iff cruise_t_f_range(S) is not empty; the conditions are linear in S:
   // S >= t_f_lo (1 + alpha1), S <= t_max (1 + alpha2), and with t_b_min > 0
@@ -404,178 +418,221 @@ int pso_worker_count(const PsoOptions& o) {
   return std::min(t, o.swarm_size);
 }
 
-PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const PsoProgress& progress) {
-  const int workers = pso_worker_count(o);  // validates o
-  if (!objective.evaluate) throw std::invalid_argument("Objective.evaluate is empty: expected a callable");
-  if (objective.num_constraints < 0) {
-    throw std::invalid_argument("Objective.num_constraints = " + std::to_string(objective.num_constraints) +
-                                ": expected >= 0");
+namespace {
+
+// The checks of the objective that pso_minimize adds to validate(o).
+void check_objective(const Objective& objective, const PsoOptions& o) {
+  if (!objective.evaluate)
+    throw InputError("Objective.evaluate", "expected a callable, got an empty function",
+                     "Objective.evaluate is empty: expected a callable");
+  if (objective.num_constraints < 0) bad_value("Objective.num_constraints", "Objective.num_constraints",
+                                               std::to_string(objective.num_constraints), ">= 0");
+  if (mode_free(o.cruise_speed)) return;
+  if (!(finite(objective.path_length) && objective.path_length > 0.0)) {
+    bad_value("Objective.path_length", "Objective.path_length", std::to_string(objective.path_length),
+              "the path length s_e > 0 [m] (needed by PsoOptions.cruise_speed)");
   }
-
-  const int m = o.swarm_size;
-  const int N = o.iterations;
-  const int K = objective.num_constraints;
-  if (!mode_free(o.cruise_speed)) {
-    if (!(finite(objective.path_length) && objective.path_length > 0.0)) {
-      throw std::invalid_argument("Objective.path_length = " + std::to_string(objective.path_length) +
-                                  ": expected the path length s_e > 0 [m] (needed by PsoOptions.cruise_speed)");
-    }
-    const std::array<double, 2> r = cruise_t_f_range(o, 2.0 * objective.path_length / o.cruise_speed);
-    if (!(r[0] <= r[1])) {
-      const std::array<double, 2> v = cruise_speed_range(o, objective.path_length);
-      std::ostringstream os;
-      os.precision(10);
-      os << "a speed the box allows on this path (s_e = " << objective.path_length << " m): " << v[0]
-         << " <= cruise_speed <= " << v[1] << " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = "
-         << o.t_max << " s, alpha1 t_f <= t_u <= alpha2 t_f)";
-      bad_option("cruise_speed", o.cruise_speed, os.str().c_str());
-    }
+  const std::array<double, 2> r = cruise_t_f_range(o, 2.0 * objective.path_length / o.cruise_speed);
+  if (!(r[0] <= r[1])) {
+    const std::array<double, 2> v = cruise_speed_range(o, objective.path_length);
+    std::ostringstream os;
+    os.precision(10);
+    os << "a speed the box allows on this path (s_e = " << objective.path_length << " m): " << v[0]
+       << " <= cruise_speed <= " << v[1] << " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = "
+       << o.t_max << " s, alpha1 t_f <= t_u <= alpha2 t_f)";
+    bad_option("cruise_speed", o.cruise_speed, os.str());
   }
-  const Box box(o, objective.path_length);
-  const bool in_fraction = o.bounds == BoundHandling::fraction;
-  const bool paper = o.constraints == ConstraintHandling::paper;
+}
 
-  // Search state y (= x, or u in fraction mode) and velocity v; x is what gets evaluated.
-  std::vector<std::mt19937_64> rng(static_cast<std::size_t>(m));
-  std::vector<Eigen::Vector3d> y(m), v(m), x(m), best_y(m), best_x(m);
-  std::vector<ObjectiveValue> value(m), best(m);  // current and personal-best values
-  std::vector<double> value_F(m), best_F(m);
-  VectorX W = VectorX::Zero(K);
+// Fitness F = J + penalty and the comparison of two particles, for either constraint handling.
+struct Scoring {
+  bool paper;
+  double sigma;
+  VectorX W;  // paper weights over the current swarm
 
-  for (int i = 0; i < m; ++i) {
-    rng[i].seed(particle_seed(o.seed, i));
-    Eigen::Vector3d u;
-    for (int d = 0; d < 3; ++d) u[d] = open_unit(rng[i]);
-    x[i] = box.from_fraction(u);
-    y[i] = in_fraction ? u : x[i];
-    v[i].setZero();
-  }
-
-  PsoResult result;
-  result.threads = workers;
-  result.seed = o.seed;
-  result.history.reserve(static_cast<std::size_t>(N) + 1);
-  result.history_violation.reserve(static_cast<std::size_t>(N) + 1);
-  result.history_x.resize(N + 1, 3);
-
-  detail::ThreadPool pool(workers);
-  auto body = [&](int i, int worker) { objective.evaluate(x[i], worker, value[i]); };
-  auto evaluate_swarm = [&] {
-    pool.run(m, body);
-    for (int i = 0; i < m; ++i) check_value(value[i], K, i, x[i]);
-    result.evaluations += m;
-  };
+  Scoring(const PsoOptions& o, int num_constraints)
+      : paper(o.constraints == ConstraintHandling::paper), sigma(o.sigma), W(VectorX::Zero(num_constraints)) {}
 
   // Paper weights over the current swarm, summed serially in (particle, constraint) order.
-  auto update_weights = [&] {
+  void update_weights(const std::vector<ObjectiveValue>& value) {
     if (!paper) return;
+    const Eigen::Index K = W.size();
     W.setZero();
-    for (int i = 0; i < m; ++i) {
-      for (int k = 0; k < K; ++k) W[k] += value[i].p[k];
+    for (const ObjectiveValue& val : value) {
+      for (Eigen::Index k = 0; k < K; ++k) W[k] += val.p[k];
     }
     double total = 0.0;
-    for (int k = 0; k < K; ++k) total += W[k];
+    for (Eigen::Index k = 0; k < K; ++k) total += W[k];
     if (total > 0.0) {
-      for (int k = 0; k < K; ++k) W[k] /= total;
+      for (Eigen::Index k = 0; k < K; ++k) W[k] /= total;
     }
-  };
-  auto penalty_of = [&](const ObjectiveValue& val) {
-    return paper ? weighted_penalty(W, val.p, o.sigma) : single_penalty(val.p, o.sigma);
-  };
-  auto better = [&](const ObjectiveValue& a, double Fa, const ObjectiveValue& b, double Fb) {
+  }
+  double penalty(const ObjectiveValue& val) const {
+    return paper ? weighted_penalty(W, val.p, sigma) : single_penalty(val.p, sigma);
+  }
+  double fitness(const ObjectiveValue& val) const { return val.J + penalty(val); }
+  bool better(const ObjectiveValue& a, double Fa, const ObjectiveValue& b, double Fb) const {
     return paper ? Fa < Fb : deb_better(a, b);
-  };
+  }
+};
 
+// The swarm: search state y (= x, or u in fraction mode) and velocity v per particle, the x that
+// gets evaluated, current and personal-best values, and the index g of the global best.
+struct Swarm {
+  std::vector<std::mt19937_64> rng;
+  std::vector<Eigen::Vector3d> y, v, x, best_y, best_x;
+  std::vector<ObjectiveValue> value, best;
+  std::vector<double> value_F, best_F;
   int g = 0;
-  auto record = [&](int j) {
-    result.history.push_back(best_F[g]);
-    result.history_violation.push_back(best[g].violation);
-    result.history_x.row(j) = best_x[g].transpose();
-  };
+
+  Swarm(const PsoOptions& o, const Box& box)
+      : rng(o.swarm_size), y(o.swarm_size), v(o.swarm_size), x(o.swarm_size), best_y(o.swarm_size),
+        best_x(o.swarm_size), value(o.swarm_size), best(o.swarm_size), value_F(o.swarm_size), best_F(o.swarm_size) {
+    const bool in_fraction = o.bounds == BoundHandling::fraction;
+    for (int i = 0; i < o.swarm_size; ++i) {
+      rng[i].seed(particle_seed(o.seed, i));
+      Eigen::Vector3d u;
+      for (int d = 0; d < 3; ++d) u[d] = open_unit(rng[i]);
+      x[i] = box.from_fraction(u);
+      y[i] = in_fraction ? u : x[i];
+      v[i].setZero();
+    }
+  }
+  int size() const { return static_cast<int>(x.size()); }
 
   // Iteration 0: the initial swarm is everybody's personal best.
-  evaluate_swarm();
-  update_weights();
-  for (int i = 0; i < m; ++i) {
-    best[i] = value[i];
-    best_y[i] = y[i];
-    best_x[i] = x[i];
-    best_F[i] = value[i].J + penalty_of(value[i]);
-  }
-  for (int i = 1; i < m; ++i) {
-    if (better(best[i], best_F[i], best[g], best_F[g])) g = i;
-  }
-  record(0);
-  int done = 0;
-  bool keep_going = !progress || progress(0, N, best_F[g]);
-
-  std::array<bool, 3> clipped{};
-  for (int j = 1; j <= N && keep_going; ++j) {
-    const Eigen::Vector3d gbest = best_y[g];  // X_g^{j-1}: the same for the whole swarm
-    for (int i = 0; i < m; ++i) {
-      double r1[3], r2[3];
-      for (double& r : r1) r = open_unit(rng[i]);
-      for (double& r : r2) r = open_unit(rng[i]);
-      for (int d = 0; d < 3; ++d) {
-        v[i][d] = o.inertia * v[i][d] + o.c1 * r1[d] * (best_y[i][d] - y[i][d]) +
-                  o.c2 * r2[d] * (gbest[d] - y[i][d]);
-        y[i][d] += v[i][d] * o.pseudo_time;
-      }
-      switch (o.bounds) {
-        case BoundHandling::clamp:
-          box.clamp(y[i], clipped);
-          for (int d = 0; d < 3; ++d) {
-            if (clipped[d]) v[i][d] = 0.0;
-          }
-          x[i] = y[i];
-          break;
-        case BoundHandling::reflect:
-          box.reflect(y[i], v[i]);
-          x[i] = y[i];
-          break;
-        case BoundHandling::fraction:
-          for (int d = 0; d < 3; ++d) {
-            const double c = std::clamp(y[i][d], 0.0, 1.0);
-            if (c != y[i][d]) v[i][d] = 0.0;
-            y[i][d] = c;
-          }
-          x[i] = box.from_fraction(y[i]);
-          if (box.derived_t_u()) y[i][1] = v[i][1] = 0.0;  // u1 is not a search coordinate
-          break;
-      }
+  void adopt_initial(const Scoring& score) {
+    for (int i = 0; i < size(); ++i) {
+      best[i] = value[i];
+      best_y[i] = y[i];
+      best_x[i] = x[i];
+      best_F[i] = score.fitness(value[i]);
     }
+  }
 
-    evaluate_swarm();
-    update_weights();
-    // Re-score the personal bests with this iteration's W so that every comparison uses one W.
-    for (int i = 0; i < m; ++i) {
-      value_F[i] = value[i].J + penalty_of(value[i]);
-      if (paper) best_F[i] = best[i].J + penalty_of(best[i]);
+  // Re-scores the personal bests with this iteration's W (so that every comparison uses one W),
+  // then keeps each particle's better of personal best and current value.
+  void update_personal_bests(const Scoring& score) {
+    for (int i = 0; i < size(); ++i) {
+      value_F[i] = score.fitness(value[i]);
+      if (score.paper) best_F[i] = score.fitness(best[i]);
     }
-    for (int i = 0; i < m; ++i) {
-      if (better(value[i], value_F[i], best[i], best_F[i])) {
+    for (int i = 0; i < size(); ++i) {
+      if (score.better(value[i], value_F[i], best[i], best_F[i])) {
         best[i] = value[i];  // same-size copy: no allocation
         best_F[i] = value_F[i];
         best_y[i] = y[i];
         best_x[i] = x[i];
       }
     }
-    g = 0;
-    for (int i = 1; i < m; ++i) {
-      if (better(best[i], best_F[i], best[g], best_F[g])) g = i;
-    }
-    record(j);
-    done = j;
-    keep_going = !progress || progress(j, N, best_F[g]);
   }
 
+  void update_global_best(const Scoring& score) {
+    g = 0;
+    for (int i = 1; i < size(); ++i) {
+      if (score.better(best[i], best_F[i], best[g], best_F[g])) g = i;
+    }
+  }
+
+  // One velocity and position update of particle i towards its best and gbest, then the bound
+  // handling of o.bounds.
+  void move(int i, const Eigen::Vector3d& gbest, const PsoOptions& o, const Box& box) {
+    double r1[3], r2[3];
+    for (double& r : r1) r = open_unit(rng[i]);
+    for (double& r : r2) r = open_unit(rng[i]);
+    for (int d = 0; d < 3; ++d) {
+      v[i][d] = o.inertia * v[i][d] + o.c1 * r1[d] * (best_y[i][d] - y[i][d]) + o.c2 * r2[d] * (gbest[d] - y[i][d]);
+      y[i][d] += v[i][d] * o.pseudo_time;
+    }
+    std::array<bool, 3> clipped{};
+    switch (o.bounds) {
+      case BoundHandling::clamp:
+        box.clamp(y[i], clipped);
+        for (int d = 0; d < 3; ++d) {
+          if (clipped[d]) v[i][d] = 0.0;
+        }
+        x[i] = y[i];
+        break;
+      case BoundHandling::reflect:
+        box.reflect(y[i], v[i]);
+        x[i] = y[i];
+        break;
+      case BoundHandling::fraction:
+        for (int d = 0; d < 3; ++d) {
+          const double c = std::clamp(y[i][d], 0.0, 1.0);
+          if (c != y[i][d]) v[i][d] = 0.0;
+          y[i][d] = c;
+        }
+        x[i] = box.from_fraction(y[i]);
+        if (box.derived_t_u()) y[i][1] = v[i][1] = 0.0;  // u1 is not a search coordinate
+        break;
+    }
+  }
+};
+
+PsoResult start_result(const PsoOptions& o, int workers) {
+  PsoResult result;
+  result.threads = workers;
+  result.seed = o.seed;
+  result.history.reserve(static_cast<std::size_t>(o.iterations) + 1);
+  result.history_violation.reserve(static_cast<std::size_t>(o.iterations) + 1);
+  result.history_x.resize(o.iterations + 1, 3);
+  return result;
+}
+
+void finish_result(PsoResult& result, const Swarm& swarm, const Scoring& score, int done, int N) {
+  const int g = swarm.g;
   if (done < N) result.history_x.conservativeResize(done + 1, 3);
-  result.x = best_x[g];
-  result.J = best[g].J;
-  result.penalty = penalty_of(best[g]);
+  result.x = swarm.best_x[g];
+  result.J = swarm.best[g].J;
+  result.penalty = score.penalty(swarm.best[g]);
   result.fitness = result.J + result.penalty;
-  result.violation = best[g].violation;
-  result.feasible = is_feasible(best[g]);
+  result.violation = swarm.best[g].violation;
+  result.feasible = is_feasible(swarm.best[g]);
+}
+
+}  // namespace
+
+PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const PsoProgress& progress) {
+  const int workers = pso_worker_count(o);  // validates o
+  check_objective(objective, o);
+  const int m = o.swarm_size;
+  const int N = o.iterations;
+  const Box box(o, objective.path_length);
+  Swarm swarm(o, box);
+  Scoring score(o, objective.num_constraints);
+  PsoResult result = start_result(o, workers);
+
+  detail::ThreadPool pool(workers);
+  auto body = [&](int i, int worker) { objective.evaluate(swarm.x[i], worker, swarm.value[i]); };
+  auto evaluate_swarm = [&] {
+    pool.run(m, body);
+    for (int i = 0; i < m; ++i) check_value(swarm.value[i], objective.num_constraints, i, swarm.x[i]);
+    result.evaluations += m;
+    score.update_weights(swarm.value);
+  };
+  auto record = [&](int j) {
+    result.history.push_back(swarm.best_F[swarm.g]);
+    result.history_violation.push_back(swarm.best[swarm.g].violation);
+    result.history_x.row(j) = swarm.best_x[swarm.g].transpose();
+    return !progress || progress(j, N, swarm.best_F[swarm.g]);
+  };
+
+  evaluate_swarm();
+  swarm.adopt_initial(score);
+  swarm.update_global_best(score);
+  bool keep_going = record(0);
+  int done = 0;
+  for (int j = 1; j <= N && keep_going; ++j) {
+    const Eigen::Vector3d gbest = swarm.best_y[swarm.g];  // X_g^{j-1}: the same for the whole swarm
+    for (int i = 0; i < m; ++i) swarm.move(i, gbest, o, box);
+    evaluate_swarm();
+    swarm.update_personal_bests(score);
+    swarm.update_global_best(score);
+    done = j;
+    keep_going = record(j);
+  }
+  finish_result(result, swarm, score, done, N);
   return result;
 }
 

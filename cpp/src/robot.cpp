@@ -14,8 +14,10 @@
 namespace tetraj {
 namespace {
 
+// field is relative to RobotSpec ("links[2].inertia"); "dh/frames" and "joints[i].q_min/q_max" name a
+// pair of fields that only together are wrong.
 [[noreturn]] void bad(const std::string& field, const std::string& got, const std::string& expected) {
-  throw std::invalid_argument("RobotSpec." + field + ": expected " + expected + ", got " + got);
+  throw InputError("RobotSpec." + field, "expected " + expected + ", got " + got);
 }
 
 std::string str(double v) {
@@ -171,9 +173,11 @@ struct RobotSolver::Impl {
   }
 
   void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
-    if (src.size() != n)
-      throw std::invalid_argument(std::string(name) + ": expected " + std::to_string(n) + " values (one per joint), got " +
-                                  std::to_string(src.size()));
+    if (src.size() != n) {
+      const std::string detail =
+          "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(src.size());
+      throw InputError(std::string("RobotSolver.") + name, detail, std::string(name) + ": " + detail);
+    }
     dst.data = src;
   }
 };
@@ -191,8 +195,10 @@ Pose RobotSolver::fk(const VectorX& q) {
 }
 
 Pose RobotSolver::link_pose(const VectorX& q, int i) {
-  if (i < 0 || i > dof())
-    throw std::invalid_argument("link_pose: i expected in [0, " + std::to_string(dof()) + "], got " + std::to_string(i));
+  if (i < 0 || i > dof()) {
+    const std::string detail = "expected in [0, " + std::to_string(dof()) + "], got " + std::to_string(i);
+    throw InputError("RobotSolver.link_pose.i", detail, "link_pose: i " + detail);
+  }
   impl_->set(impl_->q, q, "q");
   KDL::Frame F = KDL::Frame::Identity();
   if (i > 0) impl_->fk->JntToCart(impl_->q, F, i);

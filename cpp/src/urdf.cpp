@@ -12,7 +12,11 @@
 namespace tetraj {
 namespace {
 
-[[noreturn]] void bad(const std::string& what) { throw std::invalid_argument("URDF: " + what); }
+// Messages read "URDF: <subject>: <detail>" (or "URDF: <detail>"); field() is where the mistake is:
+// "UrdfOptions.<option>", "urdf.joints[<joint name>].<element>" or "urdf" (the document as a whole).
+[[noreturn]] void bad(const std::string& field, const std::string& subject, const std::string& detail) {
+  throw InputError(field, detail, "URDF: " + (subject.empty() ? detail : subject + ": " + detail));
+}
 
 std::string str(double v) {
   std::ostringstream o;
@@ -48,7 +52,7 @@ urdf::ModelInterfaceSharedPtr parse(const std::string& xml, const std::string& s
   if (!model) {
     std::string why = thrown;
     for (const std::string& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
-    bad(source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
+    bad("urdf", "", source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
   }
   return model;
 }
@@ -134,31 +138,77 @@ std::string link_list(const urdf::ModelInterface& model) {
   return out;
 }
 
-UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
-  if (opt.base_link.empty()) bad("base_link: expected the name of a link, got an empty string");
-  if (opt.tip_link.empty()) bad("tip_link: expected the name of a link, got an empty string");
+// The links from base_link down to tip_link.
+std::vector<urdf::LinkConstSharedPtr> chain_links(const urdf::ModelInterface& model, const UrdfOptions& opt) {
+  if (opt.base_link.empty())
+    bad("UrdfOptions.base_link", "base_link", "expected the name of a link, got an empty string");
+  if (opt.tip_link.empty()) bad("UrdfOptions.tip_link", "tip_link", "expected the name of a link, got an empty string");
   const auto base = model.getLink(opt.base_link);
-  if (!base) bad("base_link: no link '" + opt.base_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
+  if (!base)
+    bad("UrdfOptions.base_link", "base_link",
+        "no link '" + opt.base_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
   const auto tip = model.getLink(opt.tip_link);
-  if (!tip) bad("tip_link: no link '" + opt.tip_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
-
-  // The links from base to tip, walking up from the tip.
+  if (!tip)
+    bad("UrdfOptions.tip_link", "tip_link",
+        "no link '" + opt.tip_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
+  // Walking up from the tip.
   std::vector<urdf::LinkConstSharedPtr> path{tip};
   while (path.back() != base) {
     auto parent = path.back()->getParent();
     if (!parent)
-      bad("tip_link: '" + opt.tip_link + "' is not below base_link '" + opt.base_link +
+      bad("UrdfOptions.tip_link", "tip_link", "'" + opt.tip_link + "' is not below base_link '" + opt.base_link +
           "' in the link tree (the chain must run from base_link down to tip_link; its root is '" +
           model.getRoot()->name + "')");
     path.push_back(parent);
   }
   std::reverse(path.begin(), path.end());
+  return path;
+}
 
+// The JointLimits of a moving joint: <limit> and <dynamics>; what URDF does not give is +inf.
+JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std::string& jn, const std::string& jf) {
+  const double inf = std::numeric_limits<double>::infinity();
+  JointLimits lim;
+  if (j.limits) {
+    lim.qd_max = j.limits->velocity;
+    lim.tau_max = j.limits->effort;
+    if (j.type == urdf::Joint::REVOLUTE) {
+      if (!(j.limits->lower < j.limits->upper))
+        bad(jf + ".limit", jn, "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
+            "]: expected lower < upper (a joint that cannot move should be fixed)");
+      lim.q_min = j.limits->lower;
+      lim.q_max = j.limits->upper;
+    }
+  } else {
+    lim.qd_max = inf;
+    lim.tau_max = inf;
+  }
+  lim.qdd_max = inf;
+  if (j.dynamics) {
+    if (!(j.dynamics->damping >= 0))
+      bad(jf + ".dynamics.damping", jn, "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
+    lim.viscous = j.dynamics->damping;
+    if (j.dynamics->friction != 0.0 && !opt.ignore_coulomb_friction)
+      bad(jf + ".dynamics.friction", jn, "<dynamics friction> = " + str(j.dynamics->friction) +
+          " (Coulomb friction) is not modelled (tetraj has viscous friction only); set ignore_coulomb_friction "
+          "to drop it");
+  }
+  return lim;
+}
+
+// The unit <axis> of a moving joint.
+Vector3 joint_axis(const urdf::Joint& j, const std::string& jn, const std::string& jf) {
+  const Vector3 axis(j.axis.x, j.axis.y, j.axis.z);
+  if (!axis.allFinite() || axis.norm() < 1e-12) bad(jf + ".axis", jn, "<axis> is zero (expected a nonzero direction)");
+  return axis.normalized();
+}
+
+UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
+  const std::vector<urdf::LinkConstSharedPtr> path = chain_links(model, opt);
   UrdfChain out;
   RobotSpec& spec = out.spec;
   spec.name = model.getName();
   spec.tool = Pose{};
-  const double inf = std::numeric_limits<double>::infinity();
 
   // pending: fixed transform accumulated since the last moving joint (or the base).
   Pose pending;
@@ -169,8 +219,8 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     const urdf::Link& child = *path[k];
     const urdf::Joint& j = *child.parent_joint;
     const Pose origin = to_pose(j.parent_to_joint_origin_transform);
-    const std::string jn = "joint '" + j.name + "'";
-    if (j.mimic) bad(jn + ": mimic joints are not supported on the chain (expected independent revolute joints)");
+    const std::string jn = "joint '" + j.name + "'", jf = "urdf.joints[" + j.name + "]";
+    if (j.mimic) bad(jf + ".mimic", jn, "mimic joints are not supported on the chain (expected independent revolute joints)");
     const std::string next = k + 1 < path.size() ? path[k + 1]->name : std::string();
     if (j.type == urdf::Joint::FIXED) {
       pending = compose(pending, origin);
@@ -179,7 +229,7 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
       continue;
     }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
-      bad(jn + ": type " + type_name(j.type) +
+      bad(jf + ".type", jn, std::string("type ") + type_name(j.type) +
           " is not supported (expected revolute, continuous or fixed joints between base_link and tip_link)");
     if (have_body) spec.links.push_back(body.link());
     body = Body{};
@@ -188,44 +238,16 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     JointFrame f;
     f.origin = compose(pending, origin);
     pending = Pose{};
-    const Vector3 axis(j.axis.x, j.axis.y, j.axis.z);
-    if (!axis.allFinite() || axis.norm() < 1e-12) bad(jn + ": <axis> is zero (expected a nonzero direction)");
-    f.axis = axis.normalized();
+    f.axis = joint_axis(j, jn, jf);
     spec.frames.push_back(f);
-
-    JointLimits lim;
-    if (j.limits) {
-      lim.qd_max = j.limits->velocity;
-      lim.tau_max = j.limits->effort;
-      if (j.type == urdf::Joint::REVOLUTE) {
-        if (!(j.limits->lower < j.limits->upper))
-          bad(jn + ": <limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
-              "]: expected lower < upper (a joint that cannot move should be fixed)");
-        lim.q_min = j.limits->lower;
-        lim.q_max = j.limits->upper;
-      }
-    } else {
-      lim.qd_max = inf;
-      lim.tau_max = inf;
-    }
-    lim.qdd_max = inf;
-    if (j.dynamics) {
-      if (!(j.dynamics->damping >= 0))
-        bad(jn + ": <dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
-      lim.viscous = j.dynamics->damping;
-      if (j.dynamics->friction != 0.0 && !opt.ignore_coulomb_friction)
-        bad(jn + ": <dynamics friction> = " + str(j.dynamics->friction) +
-            " (Coulomb friction) is not modelled (tetraj has viscous friction only); set ignore_coulomb_friction "
-            "to drop it");
-    }
-    spec.joints.push_back(lim);
+    spec.joints.push_back(joint_limits(j, opt, jn, jf));
     out.joint_names.push_back(j.name);
     out.link_names.push_back(child.name);
     gather(child, Pose{}, next, body, out.dropped_links);
   }
   if (!have_body)
-    bad("no revolute or continuous joint between base_link '" + opt.base_link + "' and tip_link '" + opt.tip_link +
-        "' (expected at least one)");
+    bad("UrdfOptions.base_link/tip_link", "", "no revolute or continuous joint between base_link '" + opt.base_link +
+        "' and tip_link '" + opt.tip_link + "' (expected at least one)");
   spec.links.push_back(body.link());
   spec.tool = pending;
   return out;
@@ -240,7 +262,7 @@ UrdfChain robot_from_urdf_string(const std::string& xml, const UrdfOptions& opti
 
 UrdfChain robot_from_urdf_file(const std::string& path, const UrdfOptions& options) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw std::invalid_argument("URDF: cannot read the file '" + path + "'");
+  if (!f) bad("robot_from_urdf_file.path", "", "cannot read the file '" + path + "'");
   std::ostringstream text;
   text << f.rdbuf();
   const auto model = parse(text.str(), "'" + path + "'");

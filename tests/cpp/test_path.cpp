@@ -39,6 +39,20 @@ std::vector<Vector3> paper_corners() {
 
 Path paper_path() { return Path::rounded_polygon(paper_corners(), kR, true, down()); }
 
+// field() of the InputError f throws ("no exception" / the other exception's message if it throws none).
+template <class F>
+std::string field_of(F&& f) {
+  try {
+    f();
+  } catch (const tetraj::InputError& e) {
+    return e.field();
+  } catch (const std::exception& e) {
+    return std::string("not an InputError: ") + e.what();
+  }
+  return "no exception";
+}
+
+
 // P11, P21, P22, P31, P32, P41, P42, P12, P11 (corners +- r along the edges).
 const std::vector<Vector3> kTangent = {
     Vector3(0.23, -0.10, -0.05), Vector3(0.47, -0.10, -0.05), Vector3(0.50, -0.07, -0.05),
@@ -168,6 +182,45 @@ TEST(Path, GapAndCornerThrow) {
   EXPECT_THROW(ArcSegment(a, b, Vector3(0, 0, 1), 7.0), std::invalid_argument);
   const Eigen::Matrix3d reflection = Eigen::Vector3d(1, 1, -1).asDiagonal();
   EXPECT_THROW(ConstantOrientation{reflection}, std::invalid_argument);
+}
+
+// Each refusal names the argument at fault (the Python configuration maps it to its keys); the
+// message (docs/errors.md quotes it) keeps its wording.
+TEST(Path, BadInputsNameTheField) {
+  const auto o = down();
+  const Vector3 a(0, 0, 0), b(0.1, 0, 0), d(0.2, 0, 0), e(0.1, 0.1, 0);
+  using Segs = std::vector<std::shared_ptr<const Segment>>;
+  EXPECT_EQ(field_of([&] { LineSegment(a, a); }), "LineSegment.end");
+  EXPECT_EQ(field_of([&] { LineSegment(Vector3(std::nan(""), 0, 0), b); }), "LineSegment.start");
+  EXPECT_EQ(field_of([&] { ArcSegment(a, b, Vector3(0, 0, 1), 7.0); }), "ArcSegment.angle");
+  EXPECT_EQ(field_of([&] { ArcSegment(a, b, Vector3(1, 0, 0), 1.0); }), "ArcSegment.normal");
+  EXPECT_EQ(field_of([&] { ArcSegment(a, a, Vector3(0, 0, 1), 1.0); }), "ArcSegment.start");
+  EXPECT_EQ(field_of([&] { ArcSegment::through(a, b, d); }), "ArcSegment.through.via");
+  const Eigen::Matrix3d reflection = Eigen::Vector3d(1, 1, -1).asDiagonal();
+  EXPECT_EQ(field_of([&] { ConstantOrientation{reflection}; }), "ConstantOrientation.R");
+  EXPECT_EQ(field_of([&] { InterpolatedOrientation({0.0, 0.1}, {Matrix3::Identity(), reflection}); }),
+            "InterpolatedOrientation.keys[1].R");
+  EXPECT_EQ(field_of([&] { InterpolatedOrientation({0.1, 0.1}, {Matrix3::Identity(), Matrix3::Identity()}); }),
+            "InterpolatedOrientation.keys[1].s");
+  EXPECT_EQ(field_of([&] { Path(Segs{}, o); }), "Path.segments");
+  EXPECT_EQ(field_of([&] { Path(Segs{std::make_shared<LineSegment>(a, b), std::make_shared<LineSegment>(b, e)}, o); }),
+            "Path.segments[1]");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.0, true, o); }), "rounded_polygon.corner_radius");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); }), "rounded_polygon.corner_radius");
+  auto rep = paper_corners();
+  rep.insert(rep.begin() + 1, rep[1]);
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(rep, 0.01, true, o); }), "rounded_polygon.corners[2]");
+  const std::vector<Vector3> pts = {a, b, e, Vector3(0.2, 0.1, 0)};
+  EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, {0.01, -1.0}, false); }), "blend_waypoints.radii[1]");
+  EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, {0.01}, false); }), "blend_waypoints.radii");
+  EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, {0.01, 0.0}, false, o); }), "from_waypoints.radii[1]");
+  // what() keeps today's wording; detail() is it without the subject.
+  try {
+    ArcSegment(a, b, Vector3(0, 0, 1), 7.0);
+  } catch (const tetraj::InputError& err) {
+    EXPECT_STREQ(err.what(), "ArcSegment: angle expected in (0, 2 pi] rad, got 7");
+    EXPECT_EQ(err.detail(), "angle expected in (0, 2 pi] rad, got 7");
+  }
 }
 
 TEST(ArcSegment, FollowsTheHeaderFormula) {

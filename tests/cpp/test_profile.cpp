@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
 
 #include "tetraj/profile.hpp"
+#include "tetraj/types.hpp"
 
 namespace {
 
@@ -142,6 +144,42 @@ TEST(Profile, InvalidXThrows) {
 }  // namespace
 
 namespace {
+TEST(Profile, BadInputsNameTheArgument) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const Profile p(10.498, 8.394, 0.568, 0.9485);
+  struct Case {
+    const char* field;
+    std::function<void()> f;
+  };
+  const Case cases[] = {
+      {"Profile.x", [] { Profile(10.0, 8.0, 1.0, 1.0); }},
+      {"Profile.x", [nan] { Profile(nan, 8.0, 0.5, 1.0); }},
+      {"Profile.t_f", [] { Profile(-1.0, 0.0, 0.0, 1.0); }},
+      {"Profile.t_u", [] { Profile(10.0, -1.0, 0.5, 1.0); }},
+      {"Profile.t_a", [] { Profile(10.0, 8.0, -0.1, 1.0); }},
+      {"Profile.s_e", [] { Profile(10.0, 8.0, 0.5, 0.0); }},
+      {"Profile.at_phase.phase", [&p] { p.at_phase(7, 1.0); }},
+      {"Profile.at_phase.t", [&p, nan] { p.at_phase(3, nan); }},
+      {"Profile.at.t", [&p, nan] { p.at(nan); }},
+      {"Profile.time_at.s", [&p, nan] { p.time_at(nan); }},
+  };
+  for (const Case& c : cases) {
+    try {
+      c.f();
+      ADD_FAILURE() << "no exception for " << c.field;
+    } catch (const tetraj::InputError& e) {
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_NE(std::string(e.what()).find(e.detail()), std::string::npos) << e.what();
+    }
+  }
+  try {
+    Profile(10.0, -1.0, 0.5, 1.0);
+  } catch (const tetraj::InputError& e) {
+    EXPECT_STREQ(e.what(), "invalid profile: t_u = -1 s: expected >= 0");
+    EXPECT_EQ(e.detail(), "t_u = -1 s: expected >= 0");
+  }
+}
+
 // A phase outside 0..6 would read past the per-phase tables, a NaN time would give a NaN state (or,
 // in time_at, t = 0) without saying so: both are refused.
 TEST(Profile, PhaseOutOfRangeAndNanTimesThrow) {

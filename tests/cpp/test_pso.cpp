@@ -496,12 +496,21 @@ TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
 }
 
 // ---- (6) bad options and a bad objective ----
+// f throws a std::invalid_argument whose message mentions `needle`; when `field` is given, a
+// tetraj::InputError whose field() is `field`; detail() is "expected ..., got ..." (what the Python layer prints after its key).
 template <class F>
-void expect_invalid(F&& f, const std::string& needle) {
+void expect_invalid(F&& f, const std::string& needle, const std::string& field = "") {
   try {
     f();
     ADD_FAILURE() << "no exception; expected one naming " << needle;
+  } catch (const tetraj::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    if (!field.empty()) {
+      EXPECT_EQ(e.field(), field) << e.what();
+      EXPECT_EQ(e.detail().rfind("expected ", 0), 0u) << e.detail();
+    }
   } catch (const std::invalid_argument& e) {
+    EXPECT_TRUE(field.empty()) << "not an InputError: " << e.what();
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
   }
 }
@@ -544,19 +553,45 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"swarm_size", [](PsoOptions& o) { o.swarm_size = 1000001; o.iterations = 0; }},
       {"bounds", [](PsoOptions& o) { o.bounds = static_cast<BoundHandling>(7); }},
       {"constraints", [](PsoOptions& o) { o.constraints = static_cast<ConstraintHandling>(7); }},
+      {"t_b_min", [](PsoOptions& o) { o.t_b_min = -0.1; }},
+      {"t_b_min", [](PsoOptions& o) { o.t_b_min = o.t_max; }},
+      {"verify_factor", [](PsoOptions& o) { o.verify_factor = 0; }},
+      {"limit_margin", [](PsoOptions& o) { o.limit_margin = 1.0; }},
+      {"cruise_speed", [](PsoOptions& o) { o.cruise_speed = -1.0; }},
+      {"total_time", [](PsoOptions& o) { o.total_time = 2 * o.t_max; }},
+      {"total_time", [](PsoOptions& o) { o.total_time = o.t_max; o.cruise_speed = 0.1; }},  // two modes
   };
   for (const Case& c : cases) {
     PsoOptions o;
     c.set(o);
     SCOPED_TRACE(c.field);
-    expect_invalid([&] { tetraj::pso_minimize(obj, o); }, std::string("PsoOptions.") + c.field);
-    expect_invalid([&] { tetraj::validate(o); }, std::string("PsoOptions.") + c.field);
+    const std::string field = std::string("PsoOptions.") + c.field;
+    expect_invalid([&] { tetraj::pso_minimize(obj, o); }, field, field);
+    expect_invalid([&] { tetraj::validate(o); }, field, field);
   }
   EXPECT_EQ(calls, 0);  // validation happens before any evaluation
 
-  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate");
-  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction");
-  expect_invalid([] { tetraj::constraint_handling_from_string("deb"); }, "paper, feasibility_first");
+  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate", "Objective.evaluate");
+  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction", "PsoOptions.bounds");
+  expect_invalid([] { tetraj::constraint_handling_from_string("deb"); }, "paper, feasibility_first",
+                 "PsoOptions.constraints");
+  expect_invalid([] { tetraj::cruise_speed_range(PsoOptions{}, 0.0); }, "path_length", "cruise_speed_range.path_length");
+  expect_invalid([] { tetraj::box_violation(PsoOptions{}, 10.0, 8.0, 0.5, -1.0); }, "rtol", "box_violation.rtol");
+  Objective no_length = obj;
+  PsoOptions cruise;
+  cruise.cruise_speed = 0.1;
+  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "Objective.path_length", "Objective.path_length");
+  no_length.path_length = 1.0;
+  cruise.cruise_speed = 1e6;  // no t_f in the box gives this speed
+  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "PsoOptions.cruise_speed", "PsoOptions.cruise_speed");
+  try {
+    PsoOptions o;
+    o.alpha2 = 1.0;
+    tetraj::validate(o);
+  } catch (const tetraj::InputError& e) {
+    EXPECT_STREQ(e.what(), "PsoOptions.alpha2 = 1: expected 0 < alpha1 < alpha2 < 1");  // docs/errors.md
+    EXPECT_EQ(e.detail(), "expected 0 < alpha1 < alpha2 < 1, got 1");
+  }
   EXPECT_EQ(tetraj::bound_handling_from_string("reflect"), BoundHandling::reflect);
   EXPECT_EQ(tetraj::constraint_handling_from_string("paper"), ConstraintHandling::paper);
   for (BoundHandling b : kBounds) EXPECT_EQ(tetraj::bound_handling_from_string(tetraj::to_string(b)), b);
@@ -574,7 +609,7 @@ TEST(Pso, MalformedObjectiveValuesAreRejected) {
     out.J = 0.0;
     out.p = tetraj::VectorX::Zero(1);
   };
-  expect_invalid([&] { tetraj::pso_minimize(wrong_size, o); }, "num_constraints = 2");
+  expect_invalid([&] { tetraj::pso_minimize(wrong_size, o); }, "num_constraints = 2", "ObjectiveValue.p");
 
   Objective nan_cost = unconstrained([](const Vector3d& x) { return x[0] > 10.0 ? std::nan("") : x[0]; });
   EXPECT_THROW(tetraj::pso_minimize(nan_cost, o), tetraj::Error);

@@ -307,6 +307,14 @@ TEST(RobotModel, BadSpecNamesTheField) {
       {"RobotSpec.joints[1].viscous", [inf](RobotSpec& s) { s.joints[1].viscous = inf; }},
       {"RobotSpec.dh[3].d", [inf](RobotSpec& s) { s.dh[3].d = inf; }},
       {"RobotSpec.joints", [](RobotSpec& s) { s.joints.pop_back(); }},
+      {"RobotSpec.joints[0].qd_max", [](RobotSpec& s) { s.joints[0].qd_max = 0.0; }},
+      {"RobotSpec.joints[4].q_min/q_max", [](RobotSpec& s) { s.joints[4].q_min = s.joints[4].q_max = 1.0; }},
+      {"RobotSpec.joints[2].jerk_max", [](RobotSpec& s) { s.joints[2].jerk_max = 0.0; }},
+      {"RobotSpec.tool.R", [](RobotSpec& s) { s.tool.R(0, 0) = 2.0; }},
+      {"RobotSpec.tool.p", [nan](RobotSpec& s) { s.tool.p.x() = nan; }},
+      {"RobotSpec.gravity", [inf](RobotSpec& s) { s.gravity.z() = inf; }},
+      {"RobotSpec.dh[1].alpha", [nan](RobotSpec& s) { s.dh[1].alpha = nan; }},
+      {"RobotSpec.links[3].com", [nan](RobotSpec& s) { s.links[3].com.y() = nan; }},
   };
   for (const Case& c : cases) {
     RobotSpec s = paper_spec();
@@ -314,8 +322,11 @@ TEST(RobotModel, BadSpecNamesTheField) {
     try {
       RobotModel model(s);
       ADD_FAILURE() << "no exception for " << c.field;
-    } catch (const std::invalid_argument& e) {
-      EXPECT_EQ(std::string(e.what()).rfind(c.field, 0), 0u) << e.what();
+    } catch (const tetraj::InputError& e) {
+      // field() structured, detail() the message without it, what() both (docs/errors.md quotes it).
+      EXPECT_EQ(e.field(), c.field) << e.what();
+      EXPECT_EQ(std::string(e.what()), e.field() + ": " + e.detail());
+      EXPECT_EQ(e.detail().rfind("expected ", 0), 0u) << e.detail();
     }
   }
   // A massless link (mass 0) and an unlimited joint (inf) are accepted.
@@ -323,6 +334,31 @@ TEST(RobotModel, BadSpecNamesTheField) {
   s.links[5].mass = 0.0;
   s.joints[5].tau_max = inf;
   EXPECT_NO_THROW(RobotModel{s});
+}
+
+TEST(RobotSolver, BadArgumentsNameTheArgument) {
+  RobotSolver solver{RobotModel(paper_spec())};
+  try {
+    solver.fk(VectorX::Zero(5));
+    ADD_FAILURE() << "no exception";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.field(), "RobotSolver.q");
+    EXPECT_EQ(e.detail(), "expected 6 values (one per joint), got 5");
+    EXPECT_STREQ(e.what(), "q: expected 6 values (one per joint), got 5");
+  }
+  try {
+    solver.rnea(VectorX::Zero(6), VectorX::Zero(7), VectorX::Zero(6));
+    ADD_FAILURE() << "no exception";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.field(), "RobotSolver.qd");
+  }
+  try {
+    solver.link_pose(VectorX::Zero(6), 7);
+    ADD_FAILURE() << "no exception";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.field(), "RobotSolver.link_pose.i");
+    EXPECT_STREQ(e.what(), "link_pose: i expected in [0, 6], got 7");
+  }
 }
 
 TEST(RobotModel, LimitVectors) {

@@ -124,12 +124,16 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
   return s.replace(at, from.size(), to);
 }
 
-void expect_throws_with(const std::function<void()>& f, const std::string& needle) {
+// f throws a tetraj::InputError whose message mentions `needle` and, when `field` is given, whose
+// field() is `field`.
+void expect_throws_with(const std::function<void()>& f, const std::string& needle, const std::string& field = "") {
   try {
     f();
     ADD_FAILURE() << "no exception; expected one mentioning: " << needle;
-  } catch (const std::invalid_argument& e) {
+  } catch (const tetraj::InputError& e) {
     EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    if (!field.empty()) EXPECT_EQ(e.field(), field) << e.what();
+    EXPECT_NE(std::string(e.what()).find(e.detail()), std::string::npos) << e.what();
   }
 }
 
@@ -289,21 +293,29 @@ TEST(Urdf, BadInputThrowsNamingTheProblem) {
     return [=]() { tetraj::robot_from_urdf_string(text, UrdfOptions{base, tip}); };
   };
   expect_throws_with([] { tetraj::robot_from_urdf_file("/nonexistent/x.urdf", UrdfOptions{"a", "b"}); },
-                     "cannot read the file '/nonexistent/x.urdf'");
-  expect_throws_with(from("<robot name='x'><link", "a", "b"), "not a valid URDF");
-  expect_throws_with(from(xml, "nope", "tool_link"), "base_link: no link 'nope'");
-  expect_throws_with(from(xml, "base_link", "nope"), "tip_link: no link 'nope'");
-  expect_throws_with(from(xml, "", "tool_link"), "base_link: expected the name of a link");
-  expect_throws_with(from(xml, "link3", "link1"), "tip_link: 'link1' is not below base_link 'link3'");
-  expect_throws_with(from(xml, "link3", "finger"), "joint 'finger_joint': type prismatic is not supported");
-  expect_throws_with(from(xml, "link3", "tool_link"), "no revolute or continuous joint between");
+                     "cannot read the file '/nonexistent/x.urdf'", "robot_from_urdf_file.path");
+  expect_throws_with(from("<robot name='x'><link", "a", "b"), "not a valid URDF", "urdf");
+  expect_throws_with(from(xml, "nope", "tool_link"), "base_link: no link 'nope'", "UrdfOptions.base_link");
+  expect_throws_with(from(xml, "base_link", "nope"), "tip_link: no link 'nope'", "UrdfOptions.tip_link");
+  expect_throws_with(from(xml, "", "tool_link"), "base_link: expected the name of a link", "UrdfOptions.base_link");
+  expect_throws_with(from(xml, "link3", "link1"), "tip_link: 'link1' is not below base_link 'link3'",
+                     "UrdfOptions.tip_link");
+  expect_throws_with(from(xml, "link3", "finger"), "joint 'finger_joint': type prismatic is not supported",
+                     "urdf.joints[finger_joint].type");
+  expect_throws_with(from(xml, "link3", "tool_link"), "no revolute or continuous joint between",
+                     "UrdfOptions.base_link/tip_link");
   expect_throws_with(from(replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>",
                                    "<dynamics damping=\"0.5\" friction=\"1.5\"/>"),
                           "base_link", "tool_link"),
-                     "joint 'j1': <dynamics friction> = 1.5");
+                     "joint 'j1': <dynamics friction> = 1.5", "urdf.joints[j1].dynamics.friction");
   expect_throws_with(from(replaced(xml, "lower=\"-3.0\" upper=\"3.0\"", "lower=\"1.0\" upper=\"1.0\""), "base_link",
                           "tool_link"),
-                     "joint 'j1': <limit lower upper> = [1, 1]");
+                     "joint 'j1': <limit lower upper> = [1, 1]", "urdf.joints[j1].limit");
+  expect_throws_with(from(replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>",
+                                   "<dynamics damping=\"-0.5\" friction=\"0.0\"/>"),
+                          "base_link", "tool_link"),
+                     "URDF: joint 'j1': <dynamics damping> = -0.5: expected >= 0 [N m s/rad]",
+                     "urdf.joints[j1].dynamics.damping");
   // Coulomb friction can be dropped explicitly.
   UrdfOptions o{"base_link", "tool_link", true};
   const UrdfChain c = tetraj::robot_from_urdf_string(
@@ -316,16 +328,16 @@ TEST(Urdf, GeneralSpecValidation) {
   for (auto& j : c.spec.joints) j.qdd_max = 1.0;
   tetraj::RobotSpec both = c.spec;
   both.dh.resize(3);
-  expect_throws_with([&] { RobotModel m(both); }, "RobotSpec.dh/frames");
+  expect_throws_with([&] { RobotModel m(both); }, "RobotSpec.dh/frames", "RobotSpec.dh/frames");
   tetraj::RobotSpec axis = c.spec;
   axis.frames[1].axis = Vector3(0, 1, 1);
-  expect_throws_with([&] { RobotModel m(axis); }, "RobotSpec.frames[1].axis");
+  expect_throws_with([&] { RobotModel m(axis); }, "RobotSpec.frames[1].axis", "RobotSpec.frames[1].axis");
   tetraj::RobotSpec R = c.spec;
   R.frames[2].origin.R(0, 0) = 2.0;
-  expect_throws_with([&] { RobotModel m(R); }, "RobotSpec.frames[2].origin.R");
+  expect_throws_with([&] { RobotModel m(R); }, "RobotSpec.frames[2].origin.R", "RobotSpec.frames[2].origin.R");
   tetraj::RobotSpec links = c.spec;
   links.links.pop_back();
-  expect_throws_with([&] { RobotModel m(links); }, "RobotSpec.links: expected 3 (one per frame)");
+  expect_throws_with([&] { RobotModel m(links); }, "RobotSpec.links: expected 3 (one per frame)", "RobotSpec.links");
 }
 
 }  // namespace

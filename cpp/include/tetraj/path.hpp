@@ -32,7 +32,7 @@ class Segment {
 /// Straight line from `start` to `end` (eq. 13).
 class LineSegment final : public Segment {
  public:
-  /// @throws std::invalid_argument if the points coincide.
+  /// @throws InputError if the points coincide.
   LineSegment(const Vector3& start, const Vector3& end);
   double length() const override { return length_; }
   PathPoint eval(double u) const override;
@@ -50,13 +50,13 @@ class LineSegment final : public Segment {
 /// U = (start - C)/r, V = W x U.
 class ArcSegment final : public Segment {
  public:
-  /// @throws std::invalid_argument if the radius is zero, W is not perpendicular to start - C,
+  /// @throws InputError if the radius is zero, W is not perpendicular to start - C,
   ///         or angle is not in (0, 2 pi].
   ArcSegment(const Vector3& centre, const Vector3& start, const Vector3& normal, double angle);
   /// The arc of the circle through three points that starts at p0, passes through p1 and ends at p2
   /// (centre = circumcentre, normal W = (p1 - p0) x (p2 - p1) normalised, angle in (0, 2 pi) from p0 to
   /// p2 about W; the arc is longer than a half circle when p1 lies beyond the chord's midpoint arc).
-  /// @throws std::invalid_argument if two of the points coincide (closer than 1e-9 m) or the three are
+  /// @throws InputError if two of the points coincide (closer than 1e-9 m) or the three are
   ///         collinear (|sin| of the angle at p1 below 1e-9): the message gives the distances / angle.
   static ArcSegment through(const Vector3& p0, const Vector3& p1, const Vector3& p2);
   double length() const override { return radius_ * angle_; }
@@ -91,7 +91,7 @@ class Orientation {
 /// A constant orientation.
 class ConstantOrientation final : public Orientation {
  public:
-  /// @throws std::invalid_argument if R is not a rotation matrix (to 1e-9).
+  /// @throws InputError if R is not a rotation matrix (to 1e-9).
   explicit ConstantOrientation(const Matrix3& R);
   OrientationPoint eval(double, int) const override { return point_; }
   std::string kind() const override { return "constant"; }
@@ -114,7 +114,7 @@ class InterpolatedOrientation final : public Orientation {
  public:
   /// @param s  key arc lengths [m], strictly increasing, at least 1 (one key = constant orientation).
   /// @param R  key orientations (rotation matrices, orthonormal to 1e-9, det +1), one per key.
-  /// @throws std::invalid_argument naming the key index: sizes differ, s not finite or not increasing
+  /// @throws InputError naming the key index: sizes differ, s not finite or not increasing
   ///         (by > 1e-9 m), R not a rotation, or consecutive keys more than pi - 1e-6 rad apart (the
   ///         shortest rotation is ambiguous: insert an intermediate key).
   InterpolatedOrientation(std::vector<double> s, std::vector<Matrix3> R);
@@ -148,7 +148,7 @@ constexpr double kPathMaxTurn = 1e-6;  ///< [rad]
 
 /// How consecutive segments meet, as data (for reports): one SegmentJoint per pair (size segments - 1).
 /// Path refuses a list with any gap > kPathMaxGap or angle > kPathMaxTurn.
-/// @throws std::invalid_argument if an element is empty.
+/// @throws InputError if an element is empty.
 std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<const Segment>>& segments);
 
 /// A polyline through `points` with a tangent arc at every corner: the segments of Path::from_waypoints.
@@ -158,7 +158,7 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
 /// A straight corner (theta < 1e-9) takes no arc (its radius is ignored, 0 allowed). A closed polyline
 /// starts at the tangent point after points[0] on the edge points[0] -> points[1] and ends there after the
 /// arc at points[0]; an open one runs from points[0] to points.back().
-/// @throws std::invalid_argument naming the waypoint indices and the numbers: fewer than 2 (open) / 3
+/// @throws InputError naming the waypoint indices and the numbers: fewer than 2 (open) / 3
 ///         (closed) points, non-finite points, repeated points (edge < 1e-9 m), a reversing corner (turn >
 ///         pi - 1e-6), radii of the wrong count, a radius < 0 or non-finite, radius 0 at a real corner, or
 ///         two tangent lengths that do not fit on their edge (with the largest radius that would fit).
@@ -177,7 +177,7 @@ struct PathSample {
 /// Immutable; cheap to copy; thread-safe to evaluate.
 class Path {
  public:
-  /// @throws std::invalid_argument if there is no segment, consecutive segments do not meet
+  /// @throws InputError if there is no segment, consecutive segments do not meet
   ///         (gap > 1e-9 m) or the tangent turns at a joint (angle > 1e-6 rad): a corner needs an
   ///         infinite joint acceleration at any non-zero speed.
   Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr<const Orientation> orientation);
@@ -186,7 +186,7 @@ class Path {
   /// (the paper's Fig. 3). A closed path starts at the tangent point after corners[0] on the
   /// edge corners[0] -> corners[1] (the paper's P11) and ends there after the arc at corners[0].
   /// An open path runs from corners[0] to corners.back(), rounding the inner corners.
-  /// @throws std::invalid_argument if fewer than 2 (open) / 3 (closed) corners, repeated corners,
+  /// @throws InputError if fewer than 2 (open) / 3 (closed) corners, repeated corners,
   ///         a corner collinear with its neighbours (no turn: remove it) or reversing the path,
   ///         radius <= 0, or an arc that does not fit on an edge.
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
@@ -218,7 +218,7 @@ class Path {
   /// Segment containing s: the last k with boundaries[k] <= s (s = length() -> last segment).
   int segment_index(double s) const;
   /// Sample at global s on segment k (s is clamped to that segment, giving one-sided limits
-  /// at the boundaries). @throws std::invalid_argument for a segment out of range or s = NaN.
+  /// at the boundaries). @throws InputError for a segment out of range or s = NaN.
   PathSample eval_on(int segment, double s) const;
   /// Sample at global s, on segment_index(s).
   PathSample eval(double s) const { return eval_on(segment_index(s), s); }

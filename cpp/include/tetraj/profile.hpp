@@ -23,7 +23,7 @@ struct ProfileState {
 /// (t_b), hold (t_a), raise to 0 (t_b); each transition is a raised cosine.
 class Profile {
  public:
-  /// @throws std::invalid_argument with the reason when x is invalid (see check()).
+  /// @throws InputError with the reason when x is invalid (see check()).
   Profile(double t_f, double t_u, double t_a, double s_e);
   /// Empty when valid, else the reason (non-finite, t_f <= 0, t_u < 0, t_a < 0, t_b <= 0, s_e <= 0).
   static std::string check(double t_f, double t_u, double t_a, double s_e);
@@ -42,15 +42,15 @@ class Profile {
   double uniform_share() const { return uniform_length() / s_e_; }
   /// Switching times t_0 = 0, t_1 ... t_7 = t_f.
   const std::array<double, 8>& switching_times() const { return T_; }
-  /// State at t (clamped to [0, t_f]). @throws std::invalid_argument for t = NaN.
+  /// State at t (clamped to [0, t_f]). @throws InputError for t = NaN.
   ProfileState at(double t) const;
   /// State at t, evaluated with the formulas of `phase` (one-sided limits at switching times).
-  /// @throws std::invalid_argument for a phase outside 0..6 or t = NaN.
+  /// @throws InputError for a phase outside 0..6 or t = NaN.
   ProfileState at_phase(int phase, double t) const;
   /// Phase containing t: the last k with T[k] <= t (t_f -> 6).
   int phase_index(double t) const;
   /// Inverse of s(t): the time at which the path reaches s (clamped to [0, s_e]): Newton steps on the
-  /// monotone s(t), safeguarded by bisection, to ~1e-15 relative. @throws std::invalid_argument for s = NaN.
+  /// monotone s(t), safeguarded by bisection, to ~1e-15 relative. @throws InputError for s = NaN.
   double time_at(double s) const;
   /// s, sd, sdd at t_j = t0 + j (t1 - t0) / intervals, j = 0 ... intervals (the last one exactly t1),
   /// with the formulas of `phase`: the sampling of one smooth piece (3 arrays of intervals + 1).

@@ -63,9 +63,9 @@ enum class ConstraintHandling {
 const char* to_string(BoundHandling bounds);
 /// "paper", "feasibility_first".
 const char* to_string(ConstraintHandling constraints);
-/// Inverse of to_string(BoundHandling). @throws std::invalid_argument naming the accepted values.
+/// Inverse of to_string(BoundHandling). @throws InputError naming the accepted values.
 BoundHandling bound_handling_from_string(const std::string& name);
-/// Inverse of to_string(ConstraintHandling). @throws std::invalid_argument naming the accepted values.
+/// Inverse of to_string(ConstraintHandling). @throws InputError naming the accepted values.
 ConstraintHandling constraint_handling_from_string(const std::string& name);
 
 /// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
@@ -118,13 +118,13 @@ struct PsoOptions {
 /// Whether a mode value means "free" (0 or NaN).
 inline bool mode_free(double value) { return value == 0.0 || std::isnan(value); }
 
-/// @throws std::invalid_argument naming the field, its value and what was expected.
+/// @throws InputError naming the field, its value and what was expected.
 void validate(const PsoOptions& options);
 
 /// Cruise speeds [m/s] the box of `options` allows on a path of length s_e [m] (mode cruise_speed):
 /// {v_min, v_max}, from t_f + t_u = 2 s_e / v with t_f in [t_min, t_max] and
 /// alpha1 t_f <= t_u <= alpha2 t_f (and t_b >= t_b_min). Ignores options.cruise_speed.
-/// @throws std::invalid_argument for bad options or s_e <= 0.
+/// @throws InputError for bad options or s_e <= 0.
 std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_length);
 
 /// Why x = [t_f, t_u, t_a] lies outside the closed search box of `options` (see the file comment),
@@ -133,12 +133,12 @@ std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_
 /// violated bound, its value and the options it comes from, e.g. "t_u = 9 s is above alpha2 t_f =
 /// 8 s (alpha2 = 0.8)". Problem::evaluate accepts any x that defines a profile; this tells whether
 /// the x also meets the uniform-section and duration bounds the optimiser searches within.
-/// @throws std::invalid_argument for bad options (see validate()) or rtol < 0.
+/// @throws InputError for bad options (see validate()) or rtol < 0.
 std::string box_violation(const PsoOptions& options, double t_f, double t_u, double t_a, double rtol = 1e-9);
 
 /// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
 /// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
-/// @throws std::invalid_argument for bad options (see validate()).
+/// @throws InputError for bad options (see validate()).
 int pso_worker_count(const PsoOptions& options);
 
 /// What an objective returns for one x.
@@ -185,7 +185,7 @@ using PsoProgress = std::function<bool(int iteration, int iterations, double bes
 
 /// Run the PSO on a generic objective (see the file comment for the exact algorithm).
 /// Options and the objective are checked before any thread is started.
-/// @throws std::invalid_argument for bad options (naming the field), an empty objective, or an
+/// @throws InputError for bad options (naming the field), an empty objective, or an
 ///         objective value whose p has the wrong size or a negative entry;
 ///         tetraj::Error when the objective returns NaN (J, p or violation) or an infinite p;
 ///         any exception thrown by the objective or the progress callback, unchanged.

@@ -67,7 +67,7 @@ struct RobotSpec {
 /// Immutable, validated robot model. Cheap to copy (shares the spec).
 class RobotModel {
  public:
-  /// @throws std::invalid_argument naming the field, value and expectation.
+  /// @throws InputError naming the field, value and expectation.
   explicit RobotModel(RobotSpec spec);
   int dof() const { return spec_->dof(); }
   const RobotSpec& spec() const { return *spec_; }

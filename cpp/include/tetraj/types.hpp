@@ -57,13 +57,18 @@ class PathError : public Error {
 ///    for a function argument, the function and the argument, e.g. "evaluate.samples".
 ///  - detail(): what was given and what was expected, without the field, e.g.
 ///    "expected 16 ... 1e6 quadrature intervals, got 5".
-///  - what(): field() + ": " + detail() (detail() alone when the field is empty).
+///  - what(): field() + ": " + detail() (detail() alone when the field is empty), or the message
+///    given to the three-argument constructor.
 /// Checks that concern no single field (sizes that must agree, geometry) may throw a plain
 /// std::invalid_argument; the Python binding maps both to tetraj.InputError.
 class InputError : public std::invalid_argument {
  public:
   InputError(const std::string& field, const std::string& detail)
       : std::invalid_argument(field.empty() ? detail : field + ": " + detail), field_(field), detail_(detail) {}
+  /// A check whose message predates the field (quoted by docs/errors.md and the tests) keeps it as
+  /// what(); field() and detail() are as above.
+  InputError(const std::string& field, const std::string& detail, const std::string& message)
+      : std::invalid_argument(message), field_(field), detail_(detail) {}
   const std::string& field() const noexcept { return field_; }
   const std::string& detail() const noexcept { return detail_; }
 

@@ -40,7 +40,7 @@ struct UrdfChain {
 /// Read the chain base_link -> tip_link of a URDF file.
 /// Joints on the chain must be revolute, continuous or fixed; prismatic, floating, planar and mimic
 /// joints are refused.
-/// @throws std::invalid_argument naming the file or link/joint, the value and what was expected.
+/// @throws InputError naming the file or link/joint, the value and what was expected.
 UrdfChain robot_from_urdf_file(const std::string& path, const UrdfOptions& options);
 
 /// Same as robot_from_urdf_file, from the XML text of a URDF.
