@@ -24,6 +24,7 @@ from .config import (
     build_problem_options,
     build_pso_options,
     build_robot,
+    config_keys,
     load_toml,
     resolve_loaded,
     resolve_mode,
@@ -113,9 +114,9 @@ class Problem:
         self._config = cfg = config
         self._robot = build_robot(cfg["robot"], chain)
         self._path = build_path(cfg["path"])
-        self._core = _core.Problem(
-            self._robot, self._path, np.asarray(cfg["ik"]["seed"], dtype=float), build_problem_options(cfg)
-        )
+        with config_keys():  # IkOptions / ProblemOptions are checked here, by the core
+            seed = np.asarray(cfg["ik"]["seed"], dtype=float)
+            self._core = _core.Problem(self._robot, self._path, seed, build_problem_options(cfg))
         self._limits = {
             "tau": np.asarray(self._robot.tau_max(), dtype=float),
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
@@ -356,7 +357,8 @@ class Problem:
     def cruise_speed_range(self, **pso_overrides: Any) -> tuple[float, float]:
         """Cruise speeds [m/s] the PSO box (``[pso]``: t_max, alpha1, alpha2, ...) allows on this path."""
         options = build_pso_options(self.pso_settings(**pso_overrides))
-        lo, hi = _core.cruise_speed_range(options, self.path_length)
+        with config_keys():
+            lo, hi = _core.cruise_speed_range(options, self.path_length)
         return float(lo), float(hi)
 
     def optimize(
@@ -400,11 +402,12 @@ class Problem:
         settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
         options = build_pso_options(settings, sigma=sigma)
         mode = self.mode_settings(cruise_speed, total_time)
-        self._check_mode(mode, settings, options)
+        self._check_cruise_speed(mode["cruise_speed"], options)
         options.cruise_speed = mode["cruise_speed"]
         options.total_time = mode["total_time"]
         start = time.perf_counter()
-        plan = _core.optimize(self._core, options, progress)
+        with config_keys():  # the core checks the mode against the box: name its [mode] key
+            plan = _core.optimize(self._core, options, progress)
         wall = time.perf_counter() - start
         pso = plan.pso
         best = Evaluation.from_core(plan.best, self._limits, self.path_length)
@@ -436,26 +439,20 @@ class Problem:
             total_time=mode["total_time"],
         )
 
-    def _check_mode(self, mode: Mapping, settings: Mapping, options: Any) -> None:
-        """Mode values the PSO box cannot hold, as ConfigErrors naming the ``[mode]`` key."""
-        v, T = mode["cruise_speed"], mode["total_time"]
+    def _check_cruise_speed(self, v: float, options: Any) -> None:
+        """A cruise speed the PSO box cannot hold, as a ConfigError naming ``mode.cruise_speed``.
+
+        The core refuses it too (PsoOptions.cruise_speed), but prints the speed with 17 digits
+        (0.03 as 0.029999999999999999); this check goes once the core prints the shortest form.
+        """
         if v > 0:
             lo, hi = _core.cruise_speed_range(options, self.path_length)
             if not lo <= v <= hi:
                 raise ConfigError(
                     f"mode.cruise_speed = {v} m/s: expected a speed the PSO box allows on this path "
                     f"(s_e = {self.path_length:.6g} m), {lo:.6g} <= v <= {hi:.6g} m/s (sd_max = "
-                    f"2 s_e / (t_f + t_u) with t_f <= pso.t_max = {settings['t_max']} s and "
+                    f"2 s_e / (t_f + t_u) with t_f <= pso.t_max = {options.t_max} s and "
                     f"pso.alpha1 t_f <= t_u <= pso.alpha2 t_f)"
-                )
-        if T > 0:
-            lo = settings["t_min"]
-            if settings["t_b_min"] > 0:
-                lo = max(lo, 4 * settings["t_b_min"] / (1 - settings["alpha1"]))
-            if not lo <= T <= settings["t_max"]:
-                raise ConfigError(
-                    f"mode.total_time = {T} s: expected a time in the PSO box, {lo:.6g} <= t_f <= "
-                    f"pso.t_max = {settings['t_max']} s"
                 )
 
 

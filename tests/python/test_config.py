@@ -15,6 +15,9 @@ from tetraj.config import (
     SCHEMA,
     ConfigError,
     apply_overrides,
+    build_robot,
+    config_error,
+    config_key,
     known_keys,
     load_toml,
     parse_override,
@@ -229,8 +232,10 @@ def test_inertia_forms():
 def test_position_limits_must_be_ordered():
     cfg = minimal_config()
     cfg["robot"].update(q_min=[-1.0] * 6, q_max=[1.0] * 5 + [-2.0])
-    with pytest.raises(ConfigError, match=r"^robot\.q_min: expected values below robot\.q_max"):
-        resolve(cfg)
+    # (checked by the core, RobotSpec.joints[5].q_min/q_max; the message names the key and the joint)
+    message = r"^robot\.q_min\[5\]: expected q_min < q_max \[rad\], got \[-1, -2\]$"
+    with pytest.raises(ConfigError, match=message):
+        build_robot(resolve(cfg)["robot"])
 
 
 def test_infinite_limits_allowed():
@@ -589,3 +594,55 @@ def test_public_names():
     assert tetraj.TetrajError is _core.Error
     assert tetraj.PathError is _core.PathError
     assert issubclass(tetraj.ConfigError, ValueError)
+
+
+# ---- the core's fields in configuration terms ----------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "field, key",
+    [
+        ("RobotSpec.links[2].inertia", "robot.inertia[2]"),
+        ("RobotSpec.links[0].mass", "robot.mass[0]"),
+        ("RobotSpec.joints[5].qd_max", "robot.qd_max[5]"),
+        ("RobotSpec.joints[3].q_min/q_max", "robot.q_min[3]"),
+        ("RobotSpec.dh[1].alpha", "robot.dh[1]"),
+        ("RobotSpec.gravity", "robot.gravity"),
+        ("UrdfOptions.tip_link", "robot.tip_link"),
+        ("PsoOptions.alpha2", "pso.alpha2"),
+        ("PsoOptions.swarm_size", "pso.swarm_size"),
+        ("PsoOptions.sigma", "cost.sigma"),
+        ("PsoOptions.cruise_speed", "mode.cruise_speed"),
+        ("PsoOptions.total_time", "mode.total_time"),
+        ("IkOptions.ds", "ik.ds"),
+        ("ProblemOptions.samples", "cost.samples"),
+        ("ProblemOptions.ik.max_step", "ik.max_step"),
+        # no configuration key: the error keeps its own words
+        ("PsoOptions.no_such_option", None),
+        ("ArcSegment.angle", None),
+        ("evaluate.samples", None),
+        ("", None),
+        (None, None),
+    ],
+)
+def test_core_fields_map_to_config_keys(field, key):
+    assert config_key(field) == key
+
+
+def test_every_mapped_core_field_names_a_schema_key():
+    from tetraj.config.core_fields import _CORE_FIELDS
+
+    keys = set(known_keys())
+    for field, key in _CORE_FIELDS.items():
+        assert key.replace("[]", "") in keys, (field, key)
+
+
+def test_a_core_error_about_a_field_becomes_a_config_error_naming_the_key():
+    cfg = minimal_config()
+    cfg["robot"]["inertia"] = [[2.0, 0.1, 0.1]] + [0.0] * 5  # principal moments: 2 > 0.1 + 0.1
+    with pytest.raises(ConfigError, match=r"^robot\.inertia\[0\]: expected a physical inertia, got "):
+        build_robot(resolve(cfg)["robot"])
+    error = _core.InputError("PsoOptions.alpha2 = 1: expected 0 < alpha1 < alpha2 < 1")
+    assert config_error(error) is None  # raised from Python: no field
+    error.field, error.detail = "PsoOptions.alpha2", "expected 0 < alpha1 < alpha2 < 1, got 1"
+    assert str(config_error(error)) == "pso.alpha2: expected 0 < alpha1 < alpha2 < 1, got 1"

@@ -168,6 +168,11 @@ def _(tmp):
     _build({"robot.inertia": [[0.1, 0.1, 0.5]] + [0.0] * 5})
 
 
+@case("position-limits", "a lower position limit above the upper one (checked by the core)")
+def _(tmp):
+    _build({"robot.q_min": -1.0, "robot.q_max": [1.0, 1.0, 1.0, 1.0, 1.0, -2.0]})
+
+
 @case("dh-length", "a D-H table of 5 rows with limits for 6 joints")
 def _(tmp):
     cfg = _cfg()
@@ -228,6 +233,11 @@ def _(tmp):
 def _(tmp):
     p = tetraj.load(PAPER)
     _core.optimize(p.core, _core.PsoOptions(alpha2=1.0))
+
+
+@case("total-time-box", "a fixed total time outside the optimiser's box (checked by the core)")
+def _(tmp):
+    tetraj.load(PAPER).optimize(total_time=25.0)
 
 
 @case("override-format", "a --set without '='")

@@ -87,7 +87,9 @@ def test_mode_values_the_box_cannot_hold_give_clear_errors(paper):
     assert lo == pytest.approx(2 * paper.path_length / 36.0, rel=1e-12)
     with pytest.raises(ConfigError, match=r"^mode\.cruise_speed = 0\.03 m/s: expected .*0\.0526.*pso\.t_max"):
         paper.optimize(cruise_speed=0.03)
-    with pytest.raises(ConfigError, match=r"^mode\.total_time = 25\.0 s: expected .*pso\.t_max = 20"):
+    # (checked by the core, PsoOptions.total_time; the message names the [mode] key)
+    time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\], got 25$"
+    with pytest.raises(ConfigError, match=time):
         paper.optimize(total_time=25.0)
     with pytest.raises(ConfigError, match=r"^mode: give either"):
         paper.optimize(cruise_speed=0.08, total_time=12.0)

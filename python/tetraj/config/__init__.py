@@ -23,6 +23,7 @@ from .build import (
     build_robot,
     build_segments,
 )
+from .core_fields import config_error, config_key, config_keys
 from .errors import ConfigError
 from .overrides import apply_overrides, parse_override
 from .resolve import load_toml, resolve, resolve_loaded, resolve_mode, resolve_pso
@@ -50,4 +51,7 @@ __all__ = [
     "urdf_file",
     "URDF_PACKAGES",
     "resolve_mode",
+    "config_key",
+    "config_error",
+    "config_keys",
 ]

@@ -2,32 +2,21 @@
 
 from __future__ import annotations
 
-import re
 from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
 
 from .. import _core
+from .core_fields import config_error
 from .errors import ConfigError, _fail
 from .schema import _INF, SCHEMA
 from .urdf import _load_urdf_chain
 
-#: The core's RobotSpec field names -> the configuration's keys (per-link and per-joint lists).
-_ROBOT_FIELDS = re.compile(r"^RobotSpec\.(?:links|joints)\[(\d+)\]\.(\w+): ")
-
-
-def _config_message(section: str, message: str) -> str:
-    """A core message in configuration terms: 'RobotSpec.links[2].inertia: ...' -> 'robot.inertia[2]: ...'."""
-    if section == "robot":
-        m = _ROBOT_FIELDS.match(message)
-        if m and m.group(2) in SCHEMA["robot"]:
-            return f"robot.{m.group(2)}[{m.group(1)}]: {message[m.end() :]}"
-    return f"{section}: {message}"
-
 
 def _rethrow(section: str) -> Callable:
-    """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError."""
+    """Decorator: a ValueError of the core while building ``section`` becomes a ConfigError, naming
+    the configuration key of the core's field where there is one (else the section)."""
 
     def wrap(fn: Callable) -> Callable:
         def inner(*args: Any, **kwargs: Any) -> Any:
@@ -38,7 +27,7 @@ def _rethrow(section: str) -> Callable:
             except _core.PathError:
                 raise
             except ValueError as e:
-                raise ConfigError(_config_message(section, str(e))) from e
+                raise (config_error(e) or ConfigError(f"{section}: {e}")) from e
 
         inner.__doc__ = fn.__doc__
         inner.__name__ = fn.__name__

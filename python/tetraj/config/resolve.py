@@ -115,10 +115,7 @@ def _resolve_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
         dh = SCHEMA["robot"]["dh"].convert(robot_in["dh"], "robot.dh", ctx)
         ctx["n"] = len(dh)
         robot = _resolve_section(robot_in, SCHEMA["robot"], "robot.", ctx, skip=_URDF_KEYS)
-    for lo, hi in zip(robot["q_min"] or [], robot["q_max"] or []):
-        if lo >= hi:
-            raise _fail("robot.q_min", "values below robot.q_max", robot["q_min"])
-    return robot, chain
+    return robot, chain  # (q_min < q_max: checked by the core, RobotSpec.joints[i].q_min/q_max)
 
 
 def _resolve_path(path_in: Mapping, ctx: dict) -> dict:

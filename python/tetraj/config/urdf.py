@@ -10,6 +10,7 @@ from pathlib import Path as _FsPath
 from typing import Any
 
 from .. import _core
+from .core_fields import config_error
 from .errors import ConfigError, _fail
 from .fields import _REQUIRED, _JointVec, _Str
 from .schema import SCHEMA, _resolve_section
@@ -106,10 +107,7 @@ def _load_urdf_chain(robot: Mapping) -> Any:
     try:
         return _core.robot_from_urdf_file(str(path), options)
     except ValueError as e:
-        text = str(e)
-        if text.startswith("URDF: base_link") or text.startswith("URDF: tip_link"):
-            raise ConfigError(f"robot.{text[len('URDF: ') :]}") from e
-        raise ConfigError(f"robot.urdf: {text}") from e
+        raise (config_error(e) or ConfigError(f"robot.urdf: {e}")) from e
 
 
 def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:

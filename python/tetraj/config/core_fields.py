@@ -1,0 +1,112 @@
+"""The core's field names in configuration terms: one table from C++ fields to configuration keys.
+
+The core validates every value; its ``tetraj.InputError`` carries the field it is about as a
+structured path in C++ names (``.field``, e.g. ``"RobotSpec.links[2].inertia"``, ``"PsoOptions.alpha2"``)
+and what was given and expected (``.detail``, ``"expected ..., got ..."``). :func:`config_error` turns
+such an error into a :class:`ConfigError` naming the configuration key (``robot.inertia[2]``,
+``pso.alpha2``), so that the configuration layer need not repeat the core's checks to name the key.
+"""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Iterator
+from typing import Any
+
+from .. import _core
+from .errors import ConfigError
+from .schema import SCHEMA
+
+__all__ = ["config_key", "config_error", "config_keys"]
+
+#: C++ option structs whose fields are the keys of the same name of one configuration section.
+_STRUCT_SECTIONS = {
+    "PsoOptions": "pso",
+    "IkOptions": "ik",
+    "ProblemOptions": "cost",
+    "ProblemOptions.ik": "ik",
+}
+
+#: Fields whose key is not ``<section>.<same name>``; "[]" stands for an index, carried over in order.
+_CORE_FIELDS = {
+    "PsoOptions.sigma": "cost.sigma",
+    "PsoOptions.cruise_speed": "mode.cruise_speed",
+    "PsoOptions.total_time": "mode.total_time",
+    "RobotSpec.dh[].alpha": "robot.dh[]",
+    "RobotSpec.dh[].a": "robot.dh[]",
+    "RobotSpec.dh[].d": "robot.dh[]",
+    "RobotSpec.dh[].theta_offset": "robot.dh[]",
+    "RobotSpec.links[].mass": "robot.mass[]",
+    "RobotSpec.links[].com": "robot.com[]",
+    "RobotSpec.links[].inertia": "robot.inertia[]",
+    "RobotSpec.joints[].qd_max": "robot.qd_max[]",
+    "RobotSpec.joints[].qdd_max": "robot.qdd_max[]",
+    "RobotSpec.joints[].tau_max": "robot.tau_max[]",
+    "RobotSpec.joints[].jerk_max": "robot.jerk_max[]",
+    "RobotSpec.joints[].viscous": "robot.viscous[]",
+    "RobotSpec.joints[].q_min": "robot.q_min[]",
+    "RobotSpec.joints[].q_max": "robot.q_max[]",
+    "RobotSpec.joints[].q_min/q_max": "robot.q_min[]",
+    "RobotSpec.gravity": "robot.gravity",
+    "UrdfOptions.base_link": "robot.base_link",
+    "UrdfOptions.tip_link": "robot.tip_link",
+}
+
+
+def _split_indices(field: str) -> tuple[str, list[str]]:
+    """``"RobotSpec.links[2].inertia"`` -> (``"RobotSpec.links[].inertia"``, ``["2"]``)."""
+    pattern, indices, rest = "", [], field
+    while "[" in rest and "]" in rest[rest.index("[") :]:
+        head, _, tail = rest.partition("[")
+        index, _, rest = tail.partition("]")
+        pattern += head + "[]"
+        indices.append(index)
+    return pattern + rest, indices
+
+
+def config_key(field: str | None) -> str | None:
+    """The configuration key of a core field path, or None when no key corresponds to it.
+
+    Examples
+    --------
+    >>> config_key("RobotSpec.links[2].inertia")
+    'robot.inertia[2]'
+    >>> config_key("PsoOptions.cruise_speed")
+    'mode.cruise_speed'
+    """
+    if not field:
+        return None
+    pattern, indices = _split_indices(field)
+    key = _CORE_FIELDS.get(pattern)
+    if key is None:
+        struct, _, name = pattern.rpartition(".")
+        section = _STRUCT_SECTIONS.get(struct)
+        if section is None or name not in SCHEMA[section]:
+            return None
+        key = f"{section}.{name}"
+    for index in indices:
+        key = key.replace("[]", f"[{index}]", 1)
+    return key
+
+
+def config_error(error: Any) -> ConfigError | None:
+    """The :class:`ConfigError` ``KEY: expected ..., got ...`` of a core InputError about one field
+    that has a configuration key (None for any other error)."""
+    key = config_key(getattr(error, "field", None))
+    detail = getattr(error, "detail", None)
+    if key is None or not detail:
+        return None
+    return ConfigError(f"{key}: {detail}")
+
+
+@contextlib.contextmanager
+def config_keys() -> Iterator[None]:
+    """Inside: a core InputError about a field that has a configuration key is re-raised as the
+    :class:`ConfigError` of :func:`config_error`; any other error passes unchanged."""
+    try:
+        yield
+    except _core.InputError as e:
+        mapped = config_error(e)
+        if mapped is None:
+            raise
+        raise mapped from e
