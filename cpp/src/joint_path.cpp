@@ -60,7 +60,7 @@ IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const V
                                 Matrix6X& J) {
   const int n = solver.dof();
   if (seed.size() != n)
-    throw std::invalid_argument("solve_ik: seed expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
+    throw InputError("solve_ik.seed", "expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
   if (n != 6)
     throw std::invalid_argument("solve_ik: full-pose IK needs a robot with 6 joints, got " + std::to_string(n));
   IkResult r;
@@ -146,22 +146,22 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     throw std::invalid_argument("JointPath: full-pose IK along the path needs a robot with 6 joints, got " +
                                 std::to_string(n));
   if (q_seed.size() != n || !q_seed.allFinite())
-    throw std::invalid_argument("JointPath: q_seed expected " + std::to_string(n) + " finite values [rad], got " +
+    throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
                                 detail::fmt_vec(q_seed));
   if (!(opt.ds > 0) || !std::isfinite(opt.ds))
-    throw std::invalid_argument("IkOptions.ds: expected a node spacing > 0 m, got " + num(opt.ds));
+    throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + num(opt.ds));
   if (opt.min_nodes_per_segment < 3)
-    throw std::invalid_argument("IkOptions.min_nodes_per_segment: expected >= 3, got " +
+    throw InputError("IkOptions.min_nodes_per_segment", "expected >= 3, got " +
                                 std::to_string(opt.min_nodes_per_segment));
-  if (!(opt.tolerance > 0)) throw std::invalid_argument("IkOptions.tolerance: expected > 0, got " + num(opt.tolerance));
+  if (!(opt.tolerance > 0)) throw InputError("IkOptions.tolerance", "expected > 0, got " + num(opt.tolerance));
   if (opt.max_iterations < 1)
-    throw std::invalid_argument("IkOptions.max_iterations: expected >= 1, got " + std::to_string(opt.max_iterations));
+    throw InputError("IkOptions.max_iterations", "expected >= 1, got " + std::to_string(opt.max_iterations));
   if (!(opt.singular_tol >= 0))
-    throw std::invalid_argument("IkOptions.singular_tol: expected >= 0, got " + num(opt.singular_tol));
-  if (!(opt.max_step > 0)) throw std::invalid_argument("IkOptions.max_step: expected > 0 rad, got " + num(opt.max_step));
+    throw InputError("IkOptions.singular_tol", "expected >= 0, got " + num(opt.singular_tol));
+  if (!(opt.max_step > 0)) throw InputError("IkOptions.max_step", "expected > 0 rad, got " + num(opt.max_step));
 
   if (opt.threads < 0 || opt.threads > 1024)
-    throw std::invalid_argument("IkOptions.threads: expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+    throw InputError("IkOptions.threads", "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
 
   RobotSolver solver(robot);
   const int nseg = path.num_segments();

@@ -32,7 +32,7 @@ const char* to_string(Mode m) { return m == Mode::direct ? "direct" : "structure
 Mode mode_from_string(const std::string& name) {
   if (name == "direct") return Mode::direct;
   if (name == "structured") return Mode::structured;
-  throw std::invalid_argument("mode: expected \"structured\" or \"direct\", got \"" + name + "\"");
+  throw InputError("mode", "expected \"structured\" or \"direct\", got \"" + name + "\"");
 }
 
 namespace {
@@ -112,7 +112,7 @@ EvalWorkspace& EvalWorkspace::operator=(EvalWorkspace&&) noexcept = default;
 
 void EvalWorkspace::set_peak_refinement(double min_ratio) {
   if (!(min_ratio >= 0.0 && min_ratio <= 1.0))
-    throw std::invalid_argument("EvalWorkspace.set_peak_refinement: expected a ratio in [0, 1], got " +
+    throw InputError("EvalWorkspace.set_peak_refinement", "expected a ratio in [0, 1], got " +
                                 std::to_string(min_ratio));
   impl_->refine_ratio = min_ratio;
 }
@@ -231,14 +231,14 @@ void sweep(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& 
 Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options)
     : options_(options) {
   if (options.samples < 16 || options.samples > 1000000)
-    throw std::invalid_argument("ProblemOptions.samples: expected 16 ... 1e6 quadrature intervals, got " +
+    throw InputError("ProblemOptions.samples", "expected 16 ... 1e6 quadrature intervals, got " +
                                 std::to_string(options.samples));
   if (!(options.w1 >= 0) || !std::isfinite(options.w1))
-    throw std::invalid_argument("ProblemOptions.w1: expected a finite weight >= 0, got " + num(options.w1));
+    throw InputError("ProblemOptions.w1", "expected a finite weight >= 0, got " + num(options.w1));
   if (!(options.w2 >= 0) || !std::isfinite(options.w2))
-    throw std::invalid_argument("ProblemOptions.w2: expected a finite weight >= 0, got " + num(options.w2));
+    throw InputError("ProblemOptions.w2", "expected a finite weight >= 0, got " + num(options.w2));
   if (!(options.sigma >= 0) || !std::isfinite(options.sigma))
-    throw std::invalid_argument("ProblemOptions.sigma: expected a finite penalty factor >= 0, got " + num(options.sigma));
+    throw InputError("ProblemOptions.sigma", "expected a finite penalty factor >= 0, got " + num(options.sigma));
   joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik);
   const int n = robot.dof();
   quantities_ = robot.has_jerk_limit() ? 4 : 3;
@@ -303,9 +303,9 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   EvalWorkspace::Impl& ws = *wsp.impl_;
   if (ws.problem != this) throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
   if (samples < 0 || samples > 20000000)
-    throw std::invalid_argument("evaluate: samples expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+    throw InputError("evaluate.samples", "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
   if (threads < 1 || threads > 1024)
-    throw std::invalid_argument("evaluate: threads expected 1 ... 1024, got " + std::to_string(threads));
+    throw InputError("evaluate.threads", "expected 1 ... 1024, got " + std::to_string(threads));
   const int K = samples > 0 ? std::max(samples, 16) : options_.samples;
   const Profile prof(t_f, t_u, t_a, path_length());
   build_pieces(prof, path(), K, ws);
@@ -679,7 +679,7 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 
 Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode mode) const {
   const Profile prof(t_f, t_u, t_a, path_length());
-  if (!(dt > 0) || !std::isfinite(dt)) throw std::invalid_argument("sample: dt expected > 0 s, got " + num(dt));
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("sample.dt", "expected > 0 s, got " + num(dt));
   const double steps = std::floor(t_f / dt * (1 + 1e-12));
   if (steps > 2e6)
     throw std::invalid_argument("sample: dt = " + num(dt) + " s gives " + num(steps + 1) + " samples over t_f = " + num(t_f) +
@@ -704,7 +704,7 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
 Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode mode, int samples) const {
   const Profile prof(t_f, t_u, t_a, path_length());
   if (samples < 0 || samples > 2000000)
-    throw std::invalid_argument("sample_quadrature: samples expected 0 (use options.samples) ... 2e6, got " +
+    throw InputError("sample_quadrature.samples", "expected 0 (use options.samples) ... 2e6, got " +
                                 std::to_string(samples));
   EvalWorkspace wsp(*this);
   EvalWorkspace::Impl& ws = *wsp.impl_;

@@ -5,6 +5,7 @@
 #include "../../examples/paper_problem.hpp"
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -173,6 +174,43 @@ TEST(PaperProblem, BadArgumentsThrow) {
   o.samples = 3;
   EXPECT_THROW(Problem(RobotModel(paper_spec()), paper_path(), paper_seed(), o), std::invalid_argument);
   EXPECT_THROW(paper_problem().evaluate(10.0, 8.0, 1.0, Mode::structured), std::invalid_argument);
+}
+
+// A check about one value throws InputError naming that value's field; what() is field: detail.
+TEST(PaperProblem, BadInputNamesItsField) {
+  auto field_of = [](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const tetraj::InputError& e) {
+      EXPECT_EQ(std::string(e.what()), e.field() + ": " + e.detail());
+      return e.field();
+    }
+    return "(no InputError)";
+  };
+  const RobotModel robot(paper_spec());
+  auto with = [&](auto set) {
+    return [&, set] {
+      tetraj::ProblemOptions o;
+      set(o);
+      Problem(robot, paper_path(), paper_seed(), o);
+    };
+  };
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.samples = 3; })), "ProblemOptions.samples");
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.w1 = -1.0; })), "ProblemOptions.w1");
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.w2 = NAN; })), "ProblemOptions.w2");
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.sigma = -2.0; })), "ProblemOptions.sigma");
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.ik.ds = 0.0; })), "IkOptions.ds");
+  EXPECT_EQ(field_of(with([](tetraj::ProblemOptions& o) { o.ik.threads = -1; })), "IkOptions.threads");
+  EXPECT_EQ(field_of([&] { Problem(robot, paper_path(), paper_seed().head(5)); }), "JointPath.q_seed");
+  const Problem& pb = paper_problem();
+  EXPECT_EQ(field_of([&] { pb.evaluate(kX[0], kX[1], kX[2], Mode::structured, -5); }), "evaluate.samples");
+  EXPECT_EQ(field_of([&] { pb.evaluate(kX[0], kX[1], kX[2], Mode::direct, 0, 0); }), "evaluate.threads");
+  EXPECT_EQ(field_of([&] { pb.sample(kX[0], kX[1], kX[2], 0.0); }), "sample.dt");
+  EXPECT_EQ(field_of([&] { pb.sample_quadrature(kX[0], kX[1], kX[2], Mode::structured, -1); }),
+            "sample_quadrature.samples");
+  EXPECT_EQ(field_of([] { tetraj::mode_from_string("fast"); }), "mode");
+  tetraj::EvalWorkspace ws(pb);
+  EXPECT_EQ(field_of([&] { ws.set_peak_refinement(1.5); }), "EvalWorkspace.set_peak_refinement");
 }
 
 }  // namespace
