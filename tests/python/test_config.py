@@ -319,15 +319,9 @@ BAD_VALUES = [
     ("path.segments", [{"kind": "line", "start": [0, 0, 0], "end": [1, 0, 0]}], "path.type"),
     ("ik.seed", [0, 0, 0], "6 finite numbers"),
     ("ik.seed_deg", "elbow up", "6 finite numbers"),
-    ("ik.ds", 0, "positive"),
-    ("ik.min_nodes_per_segment", 2, ">= 3"),
     ("ik.min_nodes_per_segment", 8.5, "an integer"),
-    ("ik.tolerance", -1e-10, "positive"),
-    ("cost.samples", 3, "[16, 1000000]"),
-    ("cost.samples", 10**7, "[16, 1000000]"),
-    ("cost.w1", "one", "non-negative"),
-    ("cost.w2", -2e-4, "non-negative"),
-    ("cost.sigma", math.inf, "non-negative"),
+    ("cost.w1", "one", "a finite number"),
+    ("cost.sigma", math.inf, "a finite number"),
     ("pso.swarm_size", 0, "[1, 1000000]"),
     ("pso.threads", 4096, "[0, 1024]"),
     ("pso.iterations", -5, ">= 0"),
@@ -354,6 +348,27 @@ def test_bad_value_names_the_key(paper_config, key, value, expected):
     message = str(info.value)
     assert message.startswith(key), message
     assert expected in message, message
+    assert isinstance(info.value, ValueError)
+
+
+#: Values of [ik] and [cost] that the core refuses (IkOptions, ProblemOptions) when the problem is built.
+CORE_BAD_VALUES = [
+    ("ik.ds", 0, "expected a node spacing > 0 m, got 0"),
+    ("ik.min_nodes_per_segment", 2, "expected >= 3, got 2"),
+    ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
+    ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
+    ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
+    ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
+]
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "expected"), CORE_BAD_VALUES, ids=[f"{k}={v!r}" for k, v, _ in CORE_BAD_VALUES]
+)
+def test_bad_core_option_names_the_key(paper_config, key, value, expected):
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem.from_config(paper_config, {key: value})
+    assert str(info.value) == f"{key}: {expected}"
     assert isinstance(info.value, ValueError)
 
 
@@ -555,7 +570,7 @@ def test_pso_keyword_overrides_are_validated(paper):
         paper.pso_settings(swarmsize=7)
     with pytest.raises(ConfigError, match=r"^pso\.iterations: expected an integer"):
         paper.optimize(iterations="ten")
-    with pytest.raises(ConfigError, match=r"^sigma: expected a non-negative number"):
+    with pytest.raises(ConfigError, match=r"^cost\.sigma: expected finite and >= 0, got -1$"):
         paper.optimize(sigma=-1.0)
 
 

@@ -173,6 +173,11 @@ def _(tmp):
     _build({"robot.q_min": -1.0, "robot.q_max": [1.0, 1.0, 1.0, 1.0, 1.0, -2.0]})
 
 
+@case("samples-range", "too few quadrature intervals (an option checked by the core: [ik] and [cost] values)")
+def _(tmp):
+    _build({"cost.samples": 5})
+
+
 @case("dh-length", "a D-H table of 5 rows with limits for 6 joints")
 def _(tmp):
     cfg = _cfg()

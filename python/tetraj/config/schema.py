@@ -100,36 +100,29 @@ SCHEMA: dict[str, Any] = {
     "ik": {
         "seed": _JointVec(None, "IK seed at the start of the path [rad]", nullable=True),
         "seed_deg": _JointVec(None, "IK seed at the start of the path [deg]", nullable=True),
-        "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]", sign="positive"),
+        # The value rules of [ik] and [cost] are the core's (IkOptions, ProblemOptions: checked when
+        # the Problem is built, the key named through core_fields); only types are checked here.
+        "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]"),
         "min_nodes_per_segment": _Int(
-            _CoreDefault("IkOptions", "min_nodes_per_segment"), "minimum IK intervals per segment", lo=3
+            _CoreDefault("IkOptions", "min_nodes_per_segment"), "minimum IK intervals per segment"
         ),
-        "tolerance": _Float(
-            _CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]", sign="positive"
-        ),
-        "max_iterations": _Int(
-            _CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node", lo=1
-        ),
+        "tolerance": _Float(_CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]"),
+        "max_iterations": _Int(_CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node"),
+        # (> 0 and >= 0 here, where the core only asks >= 0 and nothing: see the report of issue #10)
         "singular_tol": _Float(
             _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min", sign="positive"
         ),
         "ill_conditioned_tol": _Float(
             _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min", sign="nonneg"
         ),
-        "max_step": _Float(
-            _CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]", sign="positive"
-        ),
-        "threads": _Int(
-            _CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)", lo=0
-        ),
+        "max_step": _Float(_CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]"),
+        "threads": _Int(_CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)"),
     },
     "cost": {
-        "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]", sign="nonneg"),
-        "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]", sign="nonneg"),
-        "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)", sign="nonneg"),
-        "samples": _Int(
-            _CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]", lo=16, hi=1_000_000
-        ),
+        "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]"),
+        "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]"),
+        "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)"),
+        "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]"),
     },
     "pso": {
         "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1, hi=1_000_000),
