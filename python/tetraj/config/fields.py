@@ -1,7 +1,8 @@
 """Field types of the schema: each converts one user value (or its default) into its resolved form.
 
-Only type and shape rules live here (is it a number, a list of 3, a known choice) plus the ranges a
-configuration key has that no core check covers; value rules the core also checks are left to it.
+The types and shapes are checked here (is it a number, a list of 3, a known choice). Value rules
+belong to the core; the schema still gives ranges where the core has no check, checks only later
+(PsoOptions: when the swarm starts) or does not yet show the value well (see issue #10's report).
 """
 
 from __future__ import annotations
