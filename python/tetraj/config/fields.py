@@ -2,7 +2,7 @@
 
 The types and shapes are checked here (is it a number, a list of 3, a known choice). Value rules
 belong to the core; the schema still gives ranges where the core has no check, checks only later
-(PsoOptions: when the swarm starts) or does not yet show the value well (see issue #10's report).
+(PsoOptions: when the swarm starts) or does not yet show the value well.
 """
 
 from __future__ import annotations

@@ -108,7 +108,7 @@ SCHEMA: dict[str, Any] = {
         ),
         "tolerance": _Float(_CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]"),
         "max_iterations": _Int(_CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node"),
-        # (> 0 and >= 0 here, where the core only asks >= 0 and nothing: see the report of issue #10)
+        # (kept: the core asks only singular_tol >= 0 and nothing of ill_conditioned_tol)
         "singular_tol": _Float(
             _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min", sign="positive"
         ),
