@@ -15,6 +15,9 @@ from tetraj.config import (
     SCHEMA,
     ConfigError,
     apply_overrides,
+    build_robot,
+    config_error,
+    config_key,
     known_keys,
     load_toml,
     parse_override,
@@ -229,8 +232,10 @@ def test_inertia_forms():
 def test_position_limits_must_be_ordered():
     cfg = minimal_config()
     cfg["robot"].update(q_min=[-1.0] * 6, q_max=[1.0] * 5 + [-2.0])
-    with pytest.raises(ConfigError, match=r"^robot\.q_min: expected values below robot\.q_max"):
-        resolve(cfg)
+    # (checked by the core, RobotSpec.joints[5].q_min/q_max; the message names the key and the joint)
+    message = r"^robot\.q_min\[5\]: expected q_min < q_max \[rad\], got \[-1, -2\]$"
+    with pytest.raises(ConfigError, match=message):
+        build_robot(resolve(cfg)["robot"])
 
 
 def test_infinite_limits_allowed():
@@ -314,15 +319,9 @@ BAD_VALUES = [
     ("path.segments", [{"kind": "line", "start": [0, 0, 0], "end": [1, 0, 0]}], "path.type"),
     ("ik.seed", [0, 0, 0], "6 finite numbers"),
     ("ik.seed_deg", "elbow up", "6 finite numbers"),
-    ("ik.ds", 0, "positive"),
-    ("ik.min_nodes_per_segment", 2, ">= 3"),
     ("ik.min_nodes_per_segment", 8.5, "an integer"),
-    ("ik.tolerance", -1e-10, "positive"),
-    ("cost.samples", 3, "[16, 1000000]"),
-    ("cost.samples", 10**7, "[16, 1000000]"),
-    ("cost.w1", "one", "non-negative"),
-    ("cost.w2", -2e-4, "non-negative"),
-    ("cost.sigma", math.inf, "non-negative"),
+    ("cost.w1", "one", "a finite number"),
+    ("cost.sigma", math.inf, "a finite number"),
     ("pso.swarm_size", 0, "[1, 1000000]"),
     ("pso.threads", 4096, "[0, 1024]"),
     ("pso.iterations", -5, ">= 0"),
@@ -349,6 +348,27 @@ def test_bad_value_names_the_key(paper_config, key, value, expected):
     message = str(info.value)
     assert message.startswith(key), message
     assert expected in message, message
+    assert isinstance(info.value, ValueError)
+
+
+#: Values of [ik] and [cost] that the core refuses (IkOptions, ProblemOptions) when the problem is built.
+CORE_BAD_VALUES = [
+    ("ik.ds", 0, "expected a node spacing > 0 m, got 0"),
+    ("ik.min_nodes_per_segment", 2, "expected >= 3, got 2"),
+    ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
+    ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
+    ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
+    ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
+]
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "expected"), CORE_BAD_VALUES, ids=[f"{k}={v!r}" for k, v, _ in CORE_BAD_VALUES]
+)
+def test_bad_core_option_names_the_key(paper_config, key, value, expected):
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem.from_config(paper_config, {key: value})
+    assert str(info.value) == f"{key}: {expected}"
     assert isinstance(info.value, ValueError)
 
 
@@ -550,7 +570,7 @@ def test_pso_keyword_overrides_are_validated(paper):
         paper.pso_settings(swarmsize=7)
     with pytest.raises(ConfigError, match=r"^pso\.iterations: expected an integer"):
         paper.optimize(iterations="ten")
-    with pytest.raises(ConfigError, match=r"^sigma: expected a non-negative number"):
+    with pytest.raises(ConfigError, match=r"^cost\.sigma: expected finite and >= 0, got -1$"):
         paper.optimize(sigma=-1.0)
 
 
@@ -589,3 +609,55 @@ def test_public_names():
     assert tetraj.TetrajError is _core.Error
     assert tetraj.PathError is _core.PathError
     assert issubclass(tetraj.ConfigError, ValueError)
+
+
+# ---- the core's fields in configuration terms ----------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "field, key",
+    [
+        ("RobotSpec.links[2].inertia", "robot.inertia[2]"),
+        ("RobotSpec.links[0].mass", "robot.mass[0]"),
+        ("RobotSpec.joints[5].qd_max", "robot.qd_max[5]"),
+        ("RobotSpec.joints[3].q_min/q_max", "robot.q_min[3]"),
+        ("RobotSpec.dh[1].alpha", "robot.dh[1]"),
+        ("RobotSpec.gravity", "robot.gravity"),
+        ("UrdfOptions.tip_link", "robot.tip_link"),
+        ("PsoOptions.alpha2", "pso.alpha2"),
+        ("PsoOptions.swarm_size", "pso.swarm_size"),
+        ("PsoOptions.sigma", "cost.sigma"),
+        ("PsoOptions.cruise_speed", "mode.cruise_speed"),
+        ("PsoOptions.total_time", "mode.total_time"),
+        ("IkOptions.ds", "ik.ds"),
+        ("ProblemOptions.samples", "cost.samples"),
+        ("ProblemOptions.ik.max_step", "ik.max_step"),
+        # no configuration key: the error keeps its own words
+        ("PsoOptions.no_such_option", None),
+        ("ArcSegment.angle", None),
+        ("evaluate.samples", None),
+        ("", None),
+        (None, None),
+    ],
+)
+def test_core_fields_map_to_config_keys(field, key):
+    assert config_key(field) == key
+
+
+def test_every_mapped_core_field_names_a_schema_key():
+    from tetraj.config.core_fields import _CORE_FIELDS
+
+    keys = set(known_keys())
+    for field, key in _CORE_FIELDS.items():
+        assert key.replace("[]", "") in keys, (field, key)
+
+
+def test_a_core_error_about_a_field_becomes_a_config_error_naming_the_key():
+    cfg = minimal_config()
+    cfg["robot"]["inertia"] = [[2.0, 0.1, 0.1]] + [0.0] * 5  # principal moments: 2 > 0.1 + 0.1
+    with pytest.raises(ConfigError, match=r"^robot\.inertia\[0\]: expected a physical inertia, got "):
+        build_robot(resolve(cfg)["robot"])
+    error = _core.InputError("PsoOptions.alpha2 = 1: expected 0 < alpha1 < alpha2 < 1")
+    assert config_error(error) is None  # raised from Python: no field
+    error.field, error.detail = "PsoOptions.alpha2", "expected 0 < alpha1 < alpha2 < 1, got 1"
+    assert str(config_error(error)) == "pso.alpha2: expected 0 < alpha1 < alpha2 < 1, got 1"
