@@ -1,4 +1,4 @@
-// Shared declarations of the binding files: one bind_<area>.cpp per public header.
+// Shared declarations of the binding files (bind_<area>.cpp, one per area of the core).
 #pragma once
 
 #include <pybind11/eigen.h>
@@ -6,6 +6,9 @@
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
+
+#include <string>
+#include <vector>
 
 namespace tetraj::python {
 namespace py = pybind11;
@@ -18,12 +21,13 @@ void bind_timing(py::module_& m);
 
 // ---- array arguments -------------------------------------------------------------------------
 // Arguments that take arrays are declared as py::object and converted here, so that a wrong shape or
-// dtype raises a ValueError naming the argument (std::invalid_argument -> _core.InputError) instead of
+// dtype raises a ValueError naming the argument (tetraj::InputError -> _core.InputError) instead of
 // pybind11's TypeError listing C++ signatures. Integer arrays are accepted and converted; booleans,
 // strings, objects and complex numbers are refused. Values (finiteness, sizes that depend on the
 // robot) are checked by the C++ core.
 
-/// The argument as a C-contiguous float64 array, or std::invalid_argument naming `name`.
+/// The argument as a C-contiguous float64 array, or a tetraj::InputError naming `name`
+/// ("<function or class>: <argument>"; field() "<function or class>.<argument>").
 py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& obj, const std::string& name,
                                                                            const std::string& expected);
 /// A (3,) vector.
@@ -35,4 +39,59 @@ Eigen::Matrix3d mat3_arg(const py::handle& obj, const std::string& name);
 /// A (k, cols) matrix, row-major.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_arg(const py::handle& obj,
                                                                                  const std::string& name, int cols);
+
+/// A (k, 3) array of points as a list of (3,) vectors.
+std::vector<Eigen::Vector3d> points_arg(const py::handle& obj, const std::string& name);
+
+// ---- plain structs: fields and keyword construction --------------------------------------------
+// Option and data structs are bound with their fields (def_readwrite, or def_vector3 / def_matrix3
+// for the ones that take arrays) and constructed by keyword_init: the defaults live only in the C++
+// headers, and a keyword is set exactly as the attribute of the same name would be.
+
+/// Sets the fields of `self` (an instance of a bound struct): the positional arguments in the order of
+/// `positional` (the field names), then each keyword, in the given order, exactly as attributes are set.
+/// Too many positional arguments, a field given twice, or a keyword that names no field is a
+/// tetraj::InputError naming it.
+void set_fields(const py::handle& self, const std::vector<std::string>& positional, const py::args& args,
+                const py::kwargs& kwargs);
+
+/// Binds T(*args, **fields): a default-constructed T with its fields set by set_fields. `positional`
+/// lists the fields a positional argument may set, in order (none: keywords only).
+template <class T, class... Options>
+py::class_<T, Options...>& keyword_init(py::class_<T, Options...>& cls, std::vector<std::string> positional = {}) {
+  std::string doc = "Keywords: any of the fields; the others keep their defaults.";
+  if (!positional.empty()) {
+    doc += " Positional:";
+    for (const std::string& name : positional) doc += " " + name;
+    doc += ".";
+  }
+  return cls.def(py::init([positional](const py::args& args, const py::kwargs& kwargs) {
+                   T value{};
+                   set_fields(py::cast(&value, py::return_value_policy::reference), positional, args, kwargs);
+                   return value;
+                 }),
+                 doc.c_str());
+}
+
+/// A (3,) field: assigning converts with vec3_arg (an InputError naming "<Class>: <field>").
+template <class C, class... Options>
+py::class_<C, Options...>& def_vector3(py::class_<C, Options...>& cls, const char* name, Eigen::Vector3d C::*member,
+                                       const char* doc = "") {
+  const std::string label = std::string(py::str(cls.attr("__name__"))) + ": " + name;
+  return cls.def_property(
+      name, [member](const C& c) -> const Eigen::Vector3d& { return c.*member; },
+      [member, label](C& c, const py::object& v) { c.*member = vec3_arg(v, label); },
+      py::return_value_policy::reference_internal, doc);
+}
+
+/// A (3, 3) field: assigning converts with mat3_arg.
+template <class C, class... Options>
+py::class_<C, Options...>& def_matrix3(py::class_<C, Options...>& cls, const char* name, Eigen::Matrix3d C::*member,
+                                       const char* doc = "") {
+  const std::string label = std::string(py::str(cls.attr("__name__"))) + ": " + name;
+  return cls.def_property(
+      name, [member](const C& c) -> const Eigen::Matrix3d& { return c.*member; },
+      [member, label](C& c, const py::object& v) { c.*member = mat3_arg(v, label); },
+      py::return_value_policy::reference_internal, doc);
+}
 }  // namespace tetraj::python

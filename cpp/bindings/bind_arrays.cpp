@@ -1,8 +1,10 @@
-// Conversion of array arguments with errors that name the argument (see bind.hpp).
+// Conversion of array arguments with errors that name the argument, and keyword construction of the
+// bound structs (see bind.hpp).
 #include <sstream>
 #include <stdexcept>
 
 #include "bind.hpp"
+#include "tetraj/types.hpp"
 
 namespace tetraj::python {
 namespace {
@@ -15,8 +17,14 @@ std::string shape_of(const py::array& a) {
   return o.str();
 }
 
+// `name` reads "<function or class>: <argument>" (the message keeps it); the field is
+// "<function or class>.<argument>".
 [[noreturn]] void refuse(const std::string& name, const std::string& expected, const std::string& got) {
-  throw std::invalid_argument(name + ": expected " + expected + ", got " + got);
+  std::string field = name;
+  const size_t colon = field.find(": ");
+  if (colon != std::string::npos) field.replace(colon, 2, ".");
+  const std::string detail = "expected " + expected + ", got " + got;
+  throw InputError(field, detail, name + ": " + detail);
 }
 
 std::string short_repr(const py::handle& obj) {
@@ -77,6 +85,49 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_arg(
   for (py::ssize_t i = 0; i < a.shape(0); ++i)
     for (int j = 0; j < cols; ++j) M(i, j) = a.at(i, j);
   return M;
+}
+
+std::vector<Eigen::Vector3d> points_arg(const py::handle& obj, const std::string& name) {
+  const auto rows = rows_arg(obj, name, 3);
+  std::vector<Eigen::Vector3d> out;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) out.emplace_back(rows.row(i).transpose());
+  return out;
+}
+
+namespace {
+
+// The settable fields of a bound struct, for the message of a bad keyword.
+std::string field_list(const py::handle& type) {
+  const py::handle property = py::handle(reinterpret_cast<PyObject*>(&PyProperty_Type));
+  const py::dict members = type.attr("__dict__");
+  std::string fields;
+  for (const auto& item : members) {
+    if (py::isinstance(item.second, property)) fields += (fields.empty() ? "" : ", ") + std::string(py::str(item.first));
+  }
+  return fields;
+}
+
+}  // namespace
+
+void set_fields(const py::handle& self, const std::vector<std::string>& positional, const py::args& args,
+                const py::kwargs& kwargs) {
+  const py::handle type = py::type::handle_of(self);
+  const std::string cls = py::str(type.attr("__name__"));
+  if (args.size() > positional.size()) {
+    throw InputError(cls, "expected at most " + std::to_string(positional.size()) +
+                              " positional arguments (then keywords), got " + std::to_string(args.size()));
+  }
+  const py::handle property = py::handle(reinterpret_cast<PyObject*>(&PyProperty_Type));
+  py::dict fields;
+  for (size_t i = 0; i < args.size(); ++i) fields[py::str(positional[i])] = args[i];
+  for (const auto& item : kwargs) {
+    const std::string key = py::str(item.first);
+    if (!py::isinstance(py::getattr(type, key.c_str(), py::none()), property))
+      throw InputError(cls + "." + key, "unknown keyword: expected one of the fields " + field_list(type));
+    if (fields.contains(item.first)) throw InputError(cls + "." + key, "given twice (positional and keyword)");
+    fields[item.first] = item.second;
+  }
+  for (const auto& item : fields) py::setattr(self, item.first, item.second);
 }
 
 }  // namespace tetraj::python

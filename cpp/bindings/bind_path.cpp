@@ -3,6 +3,21 @@
 #include "tetraj/profile.hpp"
 
 namespace tetraj::python {
+namespace {
+
+// Python holds segments as shared_ptr<Segment>; the core's paths share them as const.
+using Segments = std::vector<std::shared_ptr<Segment>>;
+using ConstSegments = std::vector<std::shared_ptr<const Segment>>;
+
+ConstSegments to_const(const Segments& segs) { return ConstSegments(segs.begin(), segs.end()); }
+
+Segments to_mutable(const ConstSegments& segs) {
+  Segments out;
+  for (const auto& seg : segs) out.push_back(std::const_pointer_cast<Segment>(seg));
+  return out;
+}
+
+}  // namespace
 
 void bind_path(py::module_& m) {
   py::class_<PathPoint>(m, "PathPoint", "P(s) [m], P'(s), P''(s) [1/m].")
@@ -43,6 +58,12 @@ void bind_path(py::module_& m) {
       .def_property_readonly("angle", &ArcSegment::angle)
       .def_property_readonly("normal", &ArcSegment::normal);
 
+  py::class_<OrientationPoint>(m, "OrientationPoint",
+                               "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
+      .def_readonly("R", &OrientationPoint::R)
+      .def_readonly("w1", &OrientationPoint::w1)
+      .def_readonly("w2", &OrientationPoint::w2);
+
   py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation", "Tool orientation law along the path.")
       .def("kind", &Orientation::kind);
   py::class_<ConstantOrientation, Orientation, std::shared_ptr<ConstantOrientation>>(m, "ConstantOrientation")
@@ -68,12 +89,6 @@ void bind_path(py::module_& m) {
                              "Rotation angle between consecutive keys [rad], (m-1,).")
       .def("eval", &InterpolatedOrientation::eval, py::arg("s"), py::arg("segment") = 0,
            "R, w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2] at arc length s [m].");
-  py::class_<OrientationPoint>(m, "OrientationPoint",
-                               "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
-      .def_readonly("R", &OrientationPoint::R)
-      .def_readonly("w1", &OrientationPoint::w1)
-      .def_readonly("w2", &OrientationPoint::w2);
-
   py::class_<SegmentJoint>(m, "SegmentJoint", "How segments k and k+1 meet (see tangent_continuity).")
       .def_readonly("index", &SegmentJoint::index, "k (0-based)")
       .def_readonly("s", &SegmentJoint::s, "arc length of the joint [m]")
@@ -85,25 +100,14 @@ void bind_path(py::module_& m) {
   m.attr("PATH_MAX_TURN") = kPathMaxTurn;
   m.def(
       "tangent_continuity",
-      [](const std::vector<std::shared_ptr<Segment>>& segs) {
-        return tangent_continuity(std::vector<std::shared_ptr<const Segment>>(segs.begin(), segs.end()));
-      },
+      [](const Segments& segs) { return tangent_continuity(to_const(segs)); },
       py::arg("segments"),
       "One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or "
       "angle > PATH_MAX_TURN [rad].");
   m.def(
       "blend_waypoints",
-      [](const RowMatrixX& points, const std::vector<double>& radii, bool closed) {
-        if (points.cols() != 3)
-          throw std::invalid_argument("blend_waypoints: points expected shape (k, 3), got (" +
-                                      std::to_string(points.rows()) + ", " + std::to_string(points.cols()) +
-                                      ")");
-        std::vector<Vector3> p;
-        for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
-        std::vector<std::shared_ptr<Segment>> out;
-        for (const auto& seg : blend_waypoints(p, radii, closed))
-          out.push_back(std::const_pointer_cast<Segment>(seg));
-        return out;
+      [](const py::object& points, const std::vector<double>& radii, bool closed) {
+        return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radii, closed));
       },
       py::arg("points"), py::arg("radii"), py::arg("closed") = false,
       "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
@@ -121,28 +125,23 @@ void bind_path(py::module_& m) {
 
   py::class_<Path>(m, "Path",
                    "Tangent-continuous chain of segments with an orientation law; s is arc length [m].")
-      .def(py::init([](const std::vector<std::shared_ptr<Segment>>& segs, std::shared_ptr<Orientation> ori) {
-             return Path(std::vector<std::shared_ptr<const Segment>>(segs.begin(), segs.end()), std::move(ori));
+      .def(py::init([](const Segments& segs, std::shared_ptr<Orientation> ori) {
+             return Path(to_const(segs), std::move(ori));
            }),
            py::arg("segments"), py::arg("orientation"))
       .def_static("rounded_polygon",
-                  [](const py::object& corners_arg, double radius, bool closed, std::shared_ptr<Orientation> ori) {
-                    const RowMatrixX corners = rows_arg(corners_arg, "rounded_polygon: corners", 3);
-                    std::vector<Vector3> c;
-                    for (Eigen::Index i = 0; i < corners.rows(); ++i) c.emplace_back(corners.row(i).transpose());
-                    return Path::rounded_polygon(c, radius, closed, std::move(ori));
+                  [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+                    return Path::rounded_polygon(points_arg(corners, "rounded_polygon: corners"), radius, closed,
+                                                 std::move(ori));
                   },
                   py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
                   "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
                   "the tangent point after corners[0] (the paper's P11).")
       .def_static(
           "from_waypoints",
-          [](const py::object& points_arg, const std::vector<double>& radii, bool closed,
+          [](const py::object& points, const std::vector<double>& radii, bool closed,
              std::shared_ptr<Orientation> ori) {
-            const RowMatrixX points = rows_arg(points_arg, "from_waypoints: points", 3);
-            std::vector<Vector3> p;
-            for (Eigen::Index i = 0; i < points.rows(); ++i) p.emplace_back(points.row(i).transpose());
-            return Path::from_waypoints(p, radii, closed, std::move(ori));
+            return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radii, closed, std::move(ori));
           },
           py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("orientation"),
           "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
@@ -155,13 +154,7 @@ void bind_path(py::module_& m) {
           "waypoint_s", &Path::waypoint_s,
           "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")
       .def(
-          "segments",
-          [](const Path& p) {
-            std::vector<std::shared_ptr<Segment>> out;
-            for (const auto& seg : p.segments()) out.push_back(std::const_pointer_cast<Segment>(seg));
-            return out;
-          },
-          "The segments (shared with the path).")
+          "segments", [](const Path& p) { return to_mutable(p.segments()); }, "The segments (shared with the path).")
       .def_property_readonly(
           "orientation", [](const Path& p) { return &p.orientation(); },
           py::return_value_policy::reference_internal, "The orientation law.")

@@ -2,25 +2,19 @@
 #include "tetraj/problem.hpp"
 
 namespace tetraj::python {
+namespace {
 
-void bind_problem(py::module_& m) {
-  py::class_<IkOptions>(m, "IkOptions", "Options of the IK along the path (s-grid density, Newton tolerances).")
-      .def(py::init<>())
-      .def(py::init([](double ds, int min_nodes, double tol, int max_it, double sing, double ill, double step, int threads) {
-             IkOptions o;
-             o.ds = ds;
-             o.min_nodes_per_segment = min_nodes;
-             o.tolerance = tol;
-             o.max_iterations = max_it;
-             o.singular_tol = sing;
-             o.ill_conditioned_tol = ill;
-             o.max_step = step;
-             o.threads = threads;
-             return o;
-           }),
-           py::arg("ds") = 1e-3, py::arg("min_nodes_per_segment") = 8, py::arg("tolerance") = 1e-10,
-           py::arg("max_iterations") = 100, py::arg("singular_tol") = 1e-6, py::arg("ill_conditioned_tol") = 0.05,
-           py::arg("max_step") = 0.5, py::arg("threads") = 0)
+// JointPath::table() builds the arrays; a JointPath object keeps the one it built in its __dict__.
+py::object cached_table(const py::object& self) {
+  py::dict d = self.attr("__dict__");
+  if (!d.contains("_table")) d["_table"] = py::cast(self.cast<const JointPath&>().table());
+  return d["_table"];
+}
+
+// IK options, the IK of one pose and the joint derivatives at one sample.
+void bind_ik(py::module_& m) {
+  py::class_<IkOptions> ik(m, "IkOptions", "Options of the IK along the path (s-grid density, Newton tolerances).");
+  keyword_init(ik)
       .def_readwrite("ds", &IkOptions::ds, "node spacing [m]")
       .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment)
       .def_readwrite("tolerance", &IkOptions::tolerance, "|dp| [m] + |dR| [rad]")
@@ -39,7 +33,7 @@ void bind_problem(py::module_& m) {
         [](RobotSolver& solver, const Pose& target, const py::object& seed, const IkOptions& options) {
           return solve_ik(solver, target, vecx_arg(seed, "solve_ik: seed"), options);
         },
-        py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg("options") = IkOptions{},
+        py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg_v("options", IkOptions{}, "IkOptions()"),
         "Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).");
   m.def("joint_derivatives",
         [](RobotSolver& solver, const py::object& q, const PathSample& sample) {
@@ -48,48 +42,52 @@ void bind_problem(py::module_& m) {
         },
         py::arg("solver"), py::arg("q"), py::arg("sample"),
         "(g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).");
+}
 
-  py::class_<ProblemOptions>(m, "ProblemOptions", "Cost weights and sampling of the evaluation.")
-      .def(py::init<>())
-      .def(py::init([](int samples, double w1, double w2, double sigma, const IkOptions& ik) {
-             return ProblemOptions{samples, w1, w2, sigma, ik};
-           }),
-           py::arg("samples") = 1000, py::arg("w1") = 1.0, py::arg("w2") = 2e-4, py::arg("sigma") = 1.0,
-           py::arg("ik") = IkOptions{})
-      .def_readwrite("samples", &ProblemOptions::samples, "minimum number of quadrature intervals")
-      .def_readwrite("w1", &ProblemOptions::w1, "[1/s]")
-      .def_readwrite("w2", &ProblemOptions::w2, "[1/(N^2 m^2 s)]")
-      .def_readwrite("sigma", &ProblemOptions::sigma)
-      .def_readwrite("ik", &ProblemOptions::ik);
+// The joint path: its table, its diagnostics.
+void bind_joint_path(py::module_& m) {
+  py::class_<JointPathDiagnostics>(m, "JointPathDiagnostics", "Conditioning and reach of the IK grid.")
+      .def_readonly("min_sigma", &JointPathDiagnostics::min_sigma, "smallest singular value of J on the grid")
+      .def_readonly("min_sigma_s", &JointPathDiagnostics::min_sigma_s, "where [m]")
+      .def_readonly("min_sigma_segment", &JointPathDiagnostics::min_sigma_segment)
+      .def_readonly("ill_conditioned_nodes", &JointPathDiagnostics::ill_conditioned_nodes,
+                    "nodes with sigma_min < ik.ill_conditioned_tol")
+      .def_readonly("max_residual", &JointPathDiagnostics::max_residual, "largest IK residual on the grid")
+      .def_readonly("max_iterations", &JointPathDiagnostics::max_iterations, "most Newton iterations of any node")
+      .def_readonly("q_min", &JointPathDiagnostics::q_min, "(n,) smallest q of each joint along the path [rad]")
+      .def_readonly("q_max", &JointPathDiagnostics::q_max, "(n,) largest q of each joint along the path [rad]")
+      // (the mapping form d["min_sigma"] of earlier versions)
+      .def("__getitem__", [](const py::object& self, const std::string& key) -> py::object { return self.attr(key.c_str()); },
+           py::arg("key"));
 
-  py::class_<JointPath>(m, "JointPath", "q = g(s) on the s-grid with g', g'' and the structured coefficients.")
-      .def_property_readonly("s", [](const JointPath& j) { return j.table().s; })
-      .def_property_readonly("segment", [](const JointPath& j) { return j.table().segment; })
-      .def_property_readonly("q", [](const JointPath& j) { return j.table().q; })
-      .def_property_readonly("dq", [](const JointPath& j) { return j.table().dq; })
-      .def_property_readonly("ddq", [](const JointPath& j) { return j.table().ddq; })
-      .def_property_readonly("a", [](const JointPath& j) { return j.table().a; })
-      .def_property_readonly("b", [](const JointPath& j) { return j.table().b; })
-      .def_property_readonly("c", [](const JointPath& j) { return j.table().c; })
-      .def_property_readonly("dddq", [](const JointPath& j) { return j.table().dddq; },
-                             "g''' (nodes, n) [rad/m^3]: 4th-order finite difference of g'' within each segment")
-      .def_property_readonly("sigma_min", [](const JointPath& j) { return j.table().sigma_min; })
-      .def_property_readonly("residual", [](const JointPath& j) { return j.table().residual; })
-      .def_property_readonly("q_start", &JointPath::q_start)
-      .def_property_readonly("diagnostics", [](const JointPath& j) {
-        const JointPathDiagnostics& d = j.diagnostics();
-        py::dict out;
-        out["min_sigma"] = d.min_sigma;
-        out["min_sigma_s"] = d.min_sigma_s;
-        out["min_sigma_segment"] = d.min_sigma_segment;
-        out["ill_conditioned_nodes"] = d.ill_conditioned_nodes;
-        out["max_residual"] = d.max_residual;
-        out["max_iterations"] = d.max_iterations;
-        out["q_min"] = d.q_min;
-        out["q_max"] = d.q_max;
-        return out;
-      });
+  py::class_<JointPathTable>(m, "JointPathTable", "The IK grid as arrays (nodes, n), row-major.")
+      .def_readonly("s", &JointPathTable::s, "(nodes,) [m]")
+      .def_readonly("segment", &JointPathTable::segment, "(nodes,) 0-based")
+      .def_readonly("q", &JointPathTable::q, "g(s) [rad]")
+      .def_readonly("dq", &JointPathTable::dq, "g'(s) [rad/m]")
+      .def_readonly("ddq", &JointPathTable::ddq, "g''(s) [rad/m^2]")
+      .def_readonly("a", &JointPathTable::a, "M g'")
+      .def_readonly("b", &JointPathTable::b, "M g'' + C(q, g') g'")
+      .def_readonly("c", &JointPathTable::c, "G(q) [N m]")
+      .def_readonly("dddq", &JointPathTable::dddq,
+                    "g''' [rad/m^3]: 4th-order finite difference of g'' within each segment")
+      .def_readonly("sigma_min", &JointPathTable::sigma_min, "(nodes,) smallest singular value of J")
+      .def_readonly("residual", &JointPathTable::residual, "(nodes,) IK residual");
 
+  py::class_<JointPath> joint_path(m, "JointPath", py::dynamic_attr(),
+                                   "q = g(s) on the s-grid with g', g'' and the structured coefficients.");
+  joint_path.def_property_readonly("table", &cached_table, "The grid as one JointPathTable (built once).");
+  for (const char* name : {"s", "segment", "q", "dq", "ddq", "a", "b", "c", "dddq", "sigma_min", "residual"}) {
+    joint_path.def_property_readonly(
+        name, [name](const py::object& self) -> py::object { return cached_table(self).attr(name); },
+        "table.<name> (a view).");
+  }
+  joint_path.def_property_readonly("q_start", &JointPath::q_start)
+      .def_property_readonly("diagnostics", &JointPath::diagnostics, py::return_value_policy::reference_internal);
+}
+
+// What an evaluation returns: Binding, Evaluation, Trajectory.
+void bind_results(py::module_& m) {
   py::class_<Binding>(m, "Binding", "The constraint closest to, or furthest beyond, its limit.")
       .def_property_readonly("quantity", [](const Binding& b) { return std::string(quantity_name(b.quantity)); })
       .def_readonly("joint", &Binding::joint, "0-based")
@@ -144,13 +142,29 @@ void bind_problem(py::module_& m) {
       .def_readonly("tool_position", &Trajectory::tool_position)
       .def_readonly("path_position", &Trajectory::path_position)
       .def_readonly("tool_speed", &Trajectory::tool_speed);
+}
+
+}  // namespace
+
+void bind_problem(py::module_& m) {
+  bind_ik(m);
+  bind_joint_path(m);
+  bind_results(m);
+
+  py::class_<ProblemOptions> problem_options(m, "ProblemOptions", "Cost weights and sampling of the evaluation.");
+  keyword_init(problem_options)
+      .def_readwrite("samples", &ProblemOptions::samples, "minimum number of quadrature intervals")
+      .def_readwrite("w1", &ProblemOptions::w1, "[1/s]")
+      .def_readwrite("w2", &ProblemOptions::w2, "[1/(N^2 m^2 s)]")
+      .def_readwrite("sigma", &ProblemOptions::sigma)
+      .def_readwrite("ik", &ProblemOptions::ik);
 
   py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem", "Robot + path + options; the joint path is solved once.")
       .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed, const ProblemOptions& o) {
              return std::make_shared<Problem>(robot, path, vecx_arg(q_seed, "Problem: q_seed"), o);
            }),
            py::arg("robot"),
-           py::arg("path"), py::arg("q_seed"), py::arg("options") = ProblemOptions{},
+           py::arg("path"), py::arg("q_seed"), py::arg_v("options", ProblemOptions{}, "ProblemOptions()"),
            "Raises PathError when the path cannot be followed from the seed's branch.")
       .def_property_readonly("robot", &Problem::robot)
       .def_property_readonly("path", &Problem::path)

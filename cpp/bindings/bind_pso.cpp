@@ -4,39 +4,8 @@
 namespace tetraj::python {
 
 void bind_pso(py::module_& m) {
-  py::class_<PsoOptions>(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.")
-      .def(py::init([](int m_, int N, double w, double c1, double c2, double pt, double t_max, double t_min, double a1,
-                       double a2, double margin, const std::string& bounds, const std::string& constraints,
-                       double sigma, std::uint64_t seed, int threads, double limit_margin, double t_b_min,
-                       int verify_factor) {
-             PsoOptions o;
-             o.swarm_size = m_;
-             o.iterations = N;
-             o.inertia = w;
-             o.c1 = c1;
-             o.c2 = c2;
-             o.pseudo_time = pt;
-             o.t_max = t_max;
-             o.t_min = t_min;
-             o.alpha1 = a1;
-             o.alpha2 = a2;
-             o.t_a_margin = margin;
-             o.bounds = bound_handling_from_string(bounds);
-             o.constraints = constraint_handling_from_string(constraints);
-             o.sigma = sigma;
-             o.seed = seed;
-             o.threads = threads;
-             o.limit_margin = limit_margin;
-             o.t_b_min = t_b_min;
-             o.verify_factor = verify_factor;
-             return o;
-           }),
-           py::arg("swarm_size") = 50, py::arg("iterations") = 100, py::arg("inertia") = 0.7298, py::arg("c1") = 1.4962,
-           py::arg("c2") = 1.4962, py::arg("pseudo_time") = 0.55, py::arg("t_max") = 20.0, py::arg("t_min") = 1e-3,
-           py::arg("alpha1") = 0.1, py::arg("alpha2") = 0.8, py::arg("t_a_margin") = 1e-3, py::arg("bounds") = "clamp",
-           py::arg("constraints") = "feasibility_first", py::arg("sigma") = 1.0, py::arg("seed") = 1,
-           py::arg("threads") = 0, py::arg("limit_margin") = 1e-5, py::arg("t_b_min") = 0.0,
-           py::arg("verify_factor") = 2)
+  py::class_<PsoOptions> options(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.");
+  keyword_init(options)
       .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
       .def_readwrite("iterations", &PsoOptions::iterations, "N")
       .def_readwrite("inertia", &PsoOptions::inertia, "w")
@@ -109,9 +78,9 @@ void bind_pso(py::module_& m) {
         py::gil_scoped_release release;
         return optimize(problem, options, cb);
       },
-      py::arg("problem"), py::arg("options") = PsoOptions{}, py::arg("progress") = py::none(),
+      py::arg("problem"), py::arg_v("options", PsoOptions{}, "PsoOptions()"), py::arg("progress") = py::none(),
       "Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a "
-      "10x denser grid. progress(iteration, iterations, best_fitness) may return False to stop.");
+      "grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.");
 }
 
 }  // namespace tetraj::python

@@ -4,40 +4,29 @@
 namespace tetraj::python {
 
 void bind_robot(py::module_& m) {
-  py::class_<DhRow>(m, "DhRow", "Modified (Craig) D-H row: RotX(alpha) TransX(a) RotZ(q + theta_offset) TransZ(d).")
-      .def(py::init([](double alpha, double a, double d, double off) { return DhRow{alpha, a, d, off}; }),
-           py::arg("alpha") = 0.0, py::arg("a") = 0.0, py::arg("d") = 0.0, py::arg("theta_offset") = 0.0)
+  py::class_<DhRow> dh(m, "DhRow", "Modified (Craig) D-H row: RotX(alpha) TransX(a) RotZ(q + theta_offset) TransZ(d).");
+  keyword_init(dh, {"alpha", "a", "d", "theta_offset"})
       .def_readwrite("alpha", &DhRow::alpha, "alpha_{i-1} [rad]")
       .def_readwrite("a", &DhRow::a, "a_{i-1} [m]")
       .def_readwrite("d", &DhRow::d, "d_i [m]")
       .def_readwrite("theta_offset", &DhRow::theta_offset, "added to q_i [rad]");
 
-  py::class_<JointFrame>(m, "JointFrame", "General revolute joint (as in URDF): link frame i = link frame i-1 * origin * "
-                                           "Rot(axis, q_i).")
-      .def(py::init([](const Pose& origin, const Vector3& axis) { return JointFrame{origin, axis}; }),
-           py::arg("origin") = Pose{}, py::arg("axis") = Vector3::UnitZ())
-      .def_readwrite("origin", &JointFrame::origin, "Joint frame i in link frame i-1 (Pose).")
-      .def_readwrite("axis", &JointFrame::axis, "Unit rotation axis in joint frame i, (3,).");
+  py::class_<JointFrame> frame(m, "JointFrame",
+                               "General revolute joint (as in URDF): link frame i = link frame i-1 * origin * "
+                               "Rot(axis, q_i).");
+  keyword_init(frame, {"origin", "axis"}).def_readwrite("origin", &JointFrame::origin, "Joint frame i in link frame i-1 (Pose).");
+  def_vector3(frame, "axis", &JointFrame::axis, "Unit rotation axis in joint frame i, (3,).");
 
-  py::class_<LinkInertia>(m, "LinkInertia", "Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].")
-      .def(py::init([](double mass, const py::object& com, const py::object& I) {
-             return LinkInertia{mass, com.is_none() ? Vector3::Zero() : Vector3(vec3_arg(com, "LinkInertia: com")),
-                                I.is_none() ? Matrix3::Zero() : Matrix3(mat3_arg(I, "LinkInertia: inertia"))};
-           }),
-           py::arg("mass") = 0.0, py::arg("com") = py::none(), py::arg("inertia") = py::none(),
-           "mass [kg], com (3,) [m] (default 0), inertia (3,3) [kg m^2] about the com (default 0).")
-      .def_readwrite("mass", &LinkInertia::mass)
-      .def_readwrite("com", &LinkInertia::com)
-      .def_readwrite("inertia", &LinkInertia::inertia);
+  py::class_<LinkInertia> link(m, "LinkInertia",
+                               "Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].");
+  keyword_init(link, {"mass", "com", "inertia"}).def_readwrite("mass", &LinkInertia::mass, "[kg]");
+  def_vector3(link, "com", &LinkInertia::com, "centre of mass (3,) in link frame i [m]");
+  def_matrix3(link, "inertia", &LinkInertia::inertia, "(3,3) about the centre of mass, link frame axes [kg m^2]");
 
-  const double inf = std::numeric_limits<double>::infinity();
-  py::class_<JointLimits>(m, "JointLimits", "Per-joint bounds |qd| [rad/s], |qdd| [rad/s^2], |tau| [N m], viscous mu "
-                                            "[N m s/rad], position limits [rad], |q'''| [rad/s^3] (inf: none).")
-      .def(py::init([](double qd, double qdd, double tau, double mu, double qmin, double qmax, double jerk) {
-             return JointLimits{qd, qdd, tau, mu, qmin, qmax, jerk};
-           }),
-           py::arg("qd_max") = inf, py::arg("qdd_max") = inf, py::arg("tau_max") = inf, py::arg("viscous") = 0.0,
-           py::arg("q_min") = -inf, py::arg("q_max") = inf, py::arg("jerk_max") = inf)
+  py::class_<JointLimits> limits(m, "JointLimits",
+                                 "Per-joint bounds |qd| [rad/s], |qdd| [rad/s^2], |tau| [N m], viscous mu "
+                                 "[N m s/rad], position limits [rad], |q'''| [rad/s^3] (inf: none).");
+  keyword_init(limits, {"qd_max", "qdd_max", "tau_max", "viscous", "q_min", "q_max", "jerk_max"})
       .def_readwrite("qd_max", &JointLimits::qd_max)
       .def_readwrite("qdd_max", &JointLimits::qdd_max)
       .def_readwrite("tau_max", &JointLimits::tau_max)
@@ -46,27 +35,18 @@ void bind_robot(py::module_& m) {
       .def_readwrite("q_max", &JointLimits::q_max)
       .def_readwrite("jerk_max", &JointLimits::jerk_max, "|q'''| bound [rad/s^3]; inf: no jerk limit");
 
-  py::class_<RobotSpec>(m, "RobotSpec", "Everything that defines a robot (plain values; validated by RobotModel).")
-      .def(py::init<>())
-      .def(py::init([](std::string name, std::vector<DhRow> dh, std::vector<LinkInertia> links,
-                       std::vector<JointLimits> joints, const py::object& g, const Pose& tool,
-                       std::vector<JointFrame> frames) {
-             return RobotSpec{std::move(name), std::move(dh), std::move(links), std::move(joints),
-                              g.is_none() ? Vector3(0, 0, -9.81) : Vector3(vec3_arg(g, "RobotSpec: gravity")), tool,
-                              std::move(frames)};
-           }),
-           py::arg("name") = "robot", py::arg("dh") = std::vector<DhRow>{}, py::arg("links") = std::vector<LinkInertia>{},
-           py::arg("joints") = std::vector<JointLimits>{}, py::arg("gravity") = py::none(),
-           py::arg("tool") = Pose{}, py::arg("frames") = std::vector<JointFrame>{},
-           "Exactly one of dh (modified D-H rows) and frames (general joints) is non-empty.")
+  py::class_<RobotSpec> spec(m, "RobotSpec",
+                             "Everything that defines a robot (plain values; validated by RobotModel). Exactly one "
+                             "of dh (modified D-H rows) and frames (general joints) is non-empty.");
+  keyword_init(spec)
       .def_readwrite("name", &RobotSpec::name)
       .def_readwrite("dh", &RobotSpec::dh)
       .def_readwrite("links", &RobotSpec::links)
       .def_readwrite("joints", &RobotSpec::joints)
-      .def_readwrite("gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame")
       .def_readwrite("tool", &RobotSpec::tool, "Tool frame in the last link frame.")
       .def_readwrite("frames", &RobotSpec::frames, "General joints (JointFrame), or empty when dh is used.")
       .def_property_readonly("dof", &RobotSpec::dof, "Number of joints n.");
+  def_vector3(spec, "gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame");
 
   py::class_<RobotModel>(m, "RobotModel", "Immutable, validated robot model.")
       .def(py::init<RobotSpec>(), py::arg("spec"), "Raises ValueError naming the bad field.")

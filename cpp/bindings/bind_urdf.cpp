@@ -4,9 +4,8 @@
 namespace tetraj::python {
 
 void bind_urdf(py::module_& m) {
-  py::class_<UrdfOptions>(m, "UrdfOptions", "How robot_from_urdf_* reads a URDF.")
-      .def(py::init([](std::string base, std::string tip, bool ignore) { return UrdfOptions{std::move(base), std::move(tip), ignore}; }),
-           py::arg("base_link"), py::arg("tip_link"), py::arg("ignore_coulomb_friction") = false)
+  py::class_<UrdfOptions> options(m, "UrdfOptions", "How robot_from_urdf_* reads a URDF.");
+  keyword_init(options, {"base_link", "tip_link", "ignore_coulomb_friction"})
       .def_readwrite("base_link", &UrdfOptions::base_link, "Link that becomes the base frame.")
       .def_readwrite("tip_link", &UrdfOptions::tip_link, "Link whose frame becomes the tool frame.")
       .def_readwrite("ignore_coulomb_friction", &UrdfOptions::ignore_coulomb_friction,

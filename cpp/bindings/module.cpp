@@ -4,6 +4,17 @@
 namespace py = pybind11;
 using namespace tetraj;
 
+namespace {
+
+Eigen::Matrix4d pose_matrix(const Pose& P) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = P.R;
+  T.topRightCorner<3, 1>() = P.p;
+  return T;
+}
+
+}  // namespace
+
 PYBIND11_MODULE(_core, m) {
   m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
             "modified D-H; trajectories are samples x joints.";
@@ -68,20 +79,10 @@ PYBIND11_MODULE(_core, m) {
   m.def("rpy", &rpy, py::arg("roll"), py::arg("pitch"), py::arg("yaw"),
         "Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).");
 
-  py::class_<Pose>(m, "Pose", "Rigid transform: x_parent = R x_child + p.")
-      .def(py::init([](const py::object& R, const py::object& p) {
-             return Pose{R.is_none() ? Matrix3::Identity() : Matrix3(tetraj::python::mat3_arg(R, "Pose: R")),
-                         p.is_none() ? Vector3::Zero() : Vector3(tetraj::python::vec3_arg(p, "Pose: p"))};
-           }),
-           py::arg("R") = py::none(), py::arg("p") = py::none(), "R (3,3) (default identity), p (3,) [m] (default 0).")
-      .def_readwrite("R", &Pose::R, "Rotation matrix (3,3).")
-      .def_readwrite("p", &Pose::p, "Translation (3,) [m].")
-      .def("matrix", [](const Pose& P) {
-        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-        T.topLeftCorner<3, 3>() = P.R;
-        T.topRightCorner<3, 1>() = P.p;
-        return T;
-      }, "Homogeneous transform (4,4).");
+  py::class_<Pose> pose(m, "Pose", "Rigid transform: x_parent = R x_child + p.");
+  tetraj::python::keyword_init(pose, {"R", "p"}).def("matrix", &pose_matrix, "Homogeneous transform (4,4).");
+  tetraj::python::def_matrix3(pose, "R", &Pose::R, "Rotation matrix (3,3) (default identity).");
+  tetraj::python::def_vector3(pose, "p", &Pose::p, "Translation (3,) [m] (default 0).");
 
   tetraj::python::bind_robot(m);
   tetraj::python::bind_urdf(m);
