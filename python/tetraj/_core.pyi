@@ -1,0 +1,1586 @@
+"""
+tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, modified D-H; trajectories are samples x joints.
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'solve_ik', 'tangent_continuity']
+class Error(RuntimeError):
+    pass
+class InputError(Error, ValueError):
+    """
+    Bad input (a C++ std::invalid_argument): the message names the field, the value and what was expected. Attributes: field (the C++ field path, e.g. 'PsoOptions.alpha2', or None) and detail (the message without the field).
+    """
+    detail = None
+    field = None
+class PathError(Error, ValueError):
+    """
+    The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: none) say where.
+    """
+class Pose:
+    """
+    Rigid transform: x_parent = R x_child + p.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: R p.
+        """
+    def matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
+        """
+        Homogeneous transform (4,4).
+        """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        Rotation matrix (3,3) (default identity).
+        """
+    @R.setter
+    def R(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Translation (3,) [m] (default 0).
+        """
+    @p.setter
+    def p(self, arg1: typing.Any) -> None:
+        ...
+class DhRow:
+    """
+    Modified (Craig) D-H row: RotX(alpha) TransX(a) RotZ(q + theta_offset) TransZ(d).
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: alpha a d theta_offset.
+        """
+    @property
+    def a(self) -> float:
+        """
+        a_{i-1} [m]
+        """
+    @a.setter
+    def a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def alpha(self) -> float:
+        """
+        alpha_{i-1} [rad]
+        """
+    @alpha.setter
+    def alpha(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def d(self) -> float:
+        """
+        d_i [m]
+        """
+    @d.setter
+    def d(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def theta_offset(self) -> float:
+        """
+        added to q_i [rad]
+        """
+    @theta_offset.setter
+    def theta_offset(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class JointFrame:
+    """
+    General revolute joint (as in URDF): link frame i = link frame i-1 * origin * Rot(axis, q_i).
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: origin axis.
+        """
+    @property
+    def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Unit rotation axis in joint frame i, (3,).
+        """
+    @axis.setter
+    def axis(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def origin(self) -> Pose:
+        """
+        Joint frame i in link frame i-1 (Pose).
+        """
+    @origin.setter
+    def origin(self, arg0: Pose) -> None:
+        ...
+class LinkInertia:
+    """
+    Mass [kg], centre of mass in link frame i [m], inertia about it [kg m^2].
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: mass com inertia.
+        """
+    @property
+    def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        centre of mass (3,) in link frame i [m]
+        """
+    @com.setter
+    def com(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def inertia(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        """
+        (3,3) about the centre of mass, link frame axes [kg m^2]
+        """
+    @inertia.setter
+    def inertia(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def mass(self) -> float:
+        """
+        [kg]
+        """
+    @mass.setter
+    def mass(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class JointLimits:
+    """
+    Per-joint bounds |qd| [rad/s], |qdd| [rad/s^2], |tau| [N m], viscous mu [N m s/rad], position limits [rad], |q'''| [rad/s^3] (inf: none).
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: qd_max qdd_max tau_max viscous q_min q_max jerk_max.
+        """
+    @property
+    def jerk_max(self) -> float:
+        """
+        |q'''| bound [rad/s^3]; inf: no jerk limit
+        """
+    @jerk_max.setter
+    def jerk_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def q_max(self) -> float:
+        ...
+    @q_max.setter
+    def q_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def q_min(self) -> float:
+        ...
+    @q_min.setter
+    def q_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def qd_max(self) -> float:
+        ...
+    @qd_max.setter
+    def qd_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def qdd_max(self) -> float:
+        ...
+    @qdd_max.setter
+    def qdd_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tau_max(self) -> float:
+        ...
+    @tau_max.setter
+    def tau_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def viscous(self) -> float:
+        ...
+    @viscous.setter
+    def viscous(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class RobotSpec:
+    """
+    Everything that defines a robot (plain values; validated by RobotModel). Exactly one of dh (modified D-H rows) and frames (general joints) is non-empty.
+    """
+    name: str
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    @property
+    def dh(self) -> list[DhRow]:
+        ...
+    @dh.setter
+    def dh(self, arg0: collections.abc.Sequence[DhRow]) -> None:
+        ...
+    @property
+    def dof(self) -> int:
+        """
+        Number of joints n.
+        """
+    @property
+    def frames(self) -> list[JointFrame]:
+        """
+        General joints (JointFrame), or empty when dh is used.
+        """
+    @frames.setter
+    def frames(self, arg0: collections.abc.Sequence[JointFrame]) -> None:
+        ...
+    @property
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) [m/s^2], base frame
+        """
+    @gravity.setter
+    def gravity(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def joints(self) -> list[JointLimits]:
+        ...
+    @joints.setter
+    def joints(self, arg0: collections.abc.Sequence[JointLimits]) -> None:
+        ...
+    @property
+    def links(self) -> list[LinkInertia]:
+        ...
+    @links.setter
+    def links(self, arg0: collections.abc.Sequence[LinkInertia]) -> None:
+        ...
+    @property
+    def tool(self) -> Pose:
+        """
+        Tool frame in the last link frame.
+        """
+    @tool.setter
+    def tool(self, arg0: Pose) -> None:
+        ...
+class RobotModel:
+    """
+    Immutable, validated robot model.
+    """
+    def __init__(self, spec: RobotSpec) -> None:
+        """
+        Raises ValueError naming the bad field.
+        """
+    def jerk_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) [rad/s^3] (inf: no limit)
+        """
+    def qd_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) [rad/s]
+        """
+    def qdd_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) [rad/s^2]
+        """
+    def tau_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) [N m]
+        """
+    def viscous(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) [N m s/rad]
+        """
+    @property
+    def dof(self) -> int:
+        ...
+    @property
+    def has_jerk_limit(self) -> bool:
+        """
+        some joint has a finite jerk_max
+        """
+    @property
+    def spec(self) -> RobotSpec:
+        """
+        A copy of the validated RobotSpec (editing it leaves the immutable model unchanged).
+        """
+class RobotSolver:
+    """
+    Kinematics and dynamics (KDL); one per thread.
+    """
+    def __init__(self, model: RobotModel) -> None:
+        ...
+    def fk(self, q: typing.Any) -> Pose:
+        """
+        Tool pose in the base frame; q (n,) [rad].
+        """
+    def gravity_torque(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        G(q), the holding torque, (n,) [N m].
+        """
+    def inverse_dynamics(self, q: typing.Any, qd: typing.Any, qdd: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Eq. (1): rnea + mu qd, (n,) [N m].
+        """
+    def jacobian(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, n]"]:
+        """
+        Geometric Jacobian (6,n) [v; w], base frame, tool point.
+        """
+    def jdot_qdot(self, q: typing.Any, qd: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        Jdot(q, qd) qd, (6,).
+        """
+    def link_pose(self, q: typing.Any, i: typing.SupportsInt | typing.SupportsIndex) -> Pose:
+        """
+        Pose of link frame i (0 = base).
+        """
+    def mass_matrix(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M(q), (n,n) [kg m^2].
+        """
+    def rnea(self, q: typing.Any, qd: typing.Any, qdd: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        M qdd + C qd + G (no friction), (n,) [N m].
+        """
+    @property
+    def dof(self) -> int:
+        ...
+class UrdfOptions:
+    """
+    How robot_from_urdf_* reads a URDF.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults. Positional: base_link tip_link ignore_coulomb_friction.
+        """
+    @property
+    def base_link(self) -> str:
+        """
+        Link that becomes the base frame.
+        """
+    @base_link.setter
+    def base_link(self, arg0: str) -> None:
+        ...
+    @property
+    def ignore_coulomb_friction(self) -> bool:
+        """
+        Drop a nonzero <dynamics friction> instead of refusing it.
+        """
+    @ignore_coulomb_friction.setter
+    def ignore_coulomb_friction(self, arg0: bool) -> None:
+        ...
+    @property
+    def tip_link(self) -> str:
+        """
+        Link whose frame becomes the tool frame.
+        """
+    @tip_link.setter
+    def tip_link(self, arg0: str) -> None:
+        ...
+class UrdfChain:
+    """
+    A chain read from a URDF: general-form RobotSpec and the URDF names.
+    """
+    @property
+    def dropped_links(self) -> list[str]:
+        """
+        Links behind moving joints off the chain: their mass is not in the model.
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        URDF names of the n moving joints, base to tip.
+        """
+    @property
+    def link_names(self) -> list[str]:
+        """
+        URDF child link of each moving joint.
+        """
+    @property
+    def spec(self) -> RobotSpec:
+        """
+        RobotSpec with frames (not dh); qdd_max is +inf (not in URDF).
+        """
+class PathPoint:
+    """
+    P(s) [m], P'(s), P''(s) [1/m].
+    """
+    @property
+    def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def dp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class Segment:
+    """
+    A path segment parameterised by its arc length u [m].
+    """
+    def eval(self, u: typing.SupportsFloat | typing.SupportsIndex) -> PathPoint:
+        ...
+    def kind(self) -> str:
+        ...
+    def length(self) -> float:
+        ...
+class LineSegment(Segment):
+    """
+    Straight line (eq. 13).
+    """
+    def __init__(self, start: typing.Any, end: typing.Any) -> None:
+        """
+        start, end (3,) [m].
+        """
+    @property
+    def end(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class ArcSegment(Segment):
+    """
+    Circular arc (eq. 14) about the unit normal, angle > 0.
+    """
+    @staticmethod
+    def through(start: typing.Any, via: typing.Any, end: typing.Any) -> ArcSegment:
+        """
+        The arc from `start` through `via` to `end` (points (3,) [m]) on their circumscribed circle; ValueError for coincident or collinear points.
+        """
+    def __init__(self, centre: typing.Any, start: typing.Any, normal: typing.Any, angle: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        centre, start (3,) [m], normal (3,), angle [rad].
+        """
+    @property
+    def angle(self) -> float:
+        ...
+    @property
+    def centre(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def radius(self) -> float:
+        ...
+class OrientationPoint:
+    """
+    R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].
+    """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def w1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class Orientation:
+    """
+    Tool orientation law along the path.
+    """
+    def kind(self) -> str:
+        ...
+class ConstantOrientation(Orientation):
+    def __init__(self, R: typing.Any) -> None:
+        """
+        R (3,3), a rotation matrix.
+        """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+class InterpolatedOrientation(Orientation):
+    """
+    Orientation interpolated between keys: on [s_i, s_i+1], R = Exp(lambda(sigma) a_i) R_i about the fixed base-frame axis a_i = R_i Log(R_i^T R_i+1), lambda the quintic smoothstep (C2; w1 = w2 = 0 at the keys); constant before the first and after the last key.
+    """
+    def __init__(self, s: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], R: collections.abc.Sequence[typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[3, 3]"]]) -> None:
+        """
+        s: (m,) increasing key arc lengths [m]; R: m rotation matrices (3,3).
+        """
+    def eval(self, s: typing.SupportsFloat | typing.SupportsIndex, segment: typing.SupportsInt | typing.SupportsIndex = 0) -> OrientationPoint:
+        """
+        R, w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2] at arc length s [m].
+        """
+    @property
+    def key_angles(self) -> list[float]:
+        """
+        Rotation angle between consecutive keys [rad], (m-1,).
+        """
+    @property
+    def key_rotations(self) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]]:
+        ...
+    @property
+    def key_s(self) -> list[float]:
+        ...
+class SegmentJoint:
+    """
+    How segments k and k+1 meet (see tangent_continuity).
+    """
+    @property
+    def angle(self) -> float:
+        """
+        angle between the tangents [rad]
+        """
+    @property
+    def curvature_jump(self) -> float:
+        """
+        |P''(end of k) - P''(start of k+1)| [1/m]
+        """
+    @property
+    def gap(self) -> float:
+        """
+        distance between the end of k and the start of k+1 [m]
+        """
+    @property
+    def index(self) -> int:
+        """
+        k (0-based)
+        """
+    @property
+    def s(self) -> float:
+        """
+        arc length of the joint [m]
+        """
+class PathSample:
+    """
+    Position, orientation and their s-derivatives at s on a segment.
+    """
+    @property
+    def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def dp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def p(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def s(self) -> float:
+        ...
+    @property
+    def segment(self) -> int:
+        ...
+    @property
+    def w1(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+class Path:
+    """
+    Tangent-continuous chain of segments with an orientation law; s is arc length [m].
+    """
+    @staticmethod
+    def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False, orientation: Orientation) -> Path:
+        """
+        3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+        """
+    @staticmethod
+    def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = True, orientation: Orientation) -> Path:
+        """
+        Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at the tangent point after corners[0] (the paper's P11).
+        """
+    def __init__(self, segments: collections.abc.Sequence[Segment], orientation: Orientation) -> None:
+        ...
+    def eval(self, s: typing.SupportsFloat | typing.SupportsIndex) -> PathSample:
+        ...
+    def eval_on(self, segment: typing.SupportsInt | typing.SupportsIndex, s: typing.SupportsFloat | typing.SupportsIndex) -> PathSample:
+        """
+        One-sided at the segment's ends.
+        """
+    def segment(self, k: typing.SupportsInt | typing.SupportsIndex) -> Segment:
+        ...
+    def segment_index(self, s: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        ...
+    def segments(self) -> list[Segment]:
+        """
+        The segments (shared with the path).
+        """
+    def with_orientation(self, orientation: Orientation) -> Path:
+        """
+        The same geometry with another orientation law.
+        """
+    @property
+    def boundaries(self) -> list[float]:
+        ...
+    @property
+    def length(self) -> float:
+        ...
+    @property
+    def num_segments(self) -> int:
+        ...
+    @property
+    def orientation(self) -> Orientation:
+        """
+        The orientation law.
+        """
+    @property
+    def waypoint_s(self) -> list[float]:
+        """
+        Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).
+        """
+class ProfileState:
+    @property
+    def phase(self) -> int:
+        ...
+    @property
+    def s(self) -> float:
+        ...
+    @property
+    def sd(self) -> float:
+        ...
+    @property
+    def sdd(self) -> float:
+        ...
+    @property
+    def sddd(self) -> float:
+        ...
+class Profile:
+    """
+    Eq. (6)-(8): 7-phase jerk-continuous path acceleration from x = [t_f, t_u, t_a].
+    """
+    @staticmethod
+    def check(t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, s_e: typing.SupportsFloat | typing.SupportsIndex) -> str:
+        """
+        Empty string when valid, else the reason.
+        """
+    def __init__(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, s_e: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    def at(self, t: typing.SupportsFloat | typing.SupportsIndex) -> ProfileState:
+        ...
+    def at_phase(self, phase: typing.SupportsInt | typing.SupportsIndex, t: typing.SupportsFloat | typing.SupportsIndex) -> ProfileState:
+        ...
+    def evaluate(self, t: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 4]"]:
+        """
+        (K,) times -> (K,4) [s, sd, sdd, sddd].
+        """
+    def phase_index(self, t: typing.SupportsFloat | typing.SupportsIndex) -> int:
+        ...
+    def time_at(self, s: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        ...
+    @property
+    def s_e(self) -> float:
+        ...
+    @property
+    def sd_max(self) -> float:
+        ...
+    @property
+    def sdd_max(self) -> float:
+        ...
+    @property
+    def switching_times(self) -> typing.Annotated[list[float], "FixedSize(8)"]:
+        ...
+    @property
+    def t_a(self) -> float:
+        ...
+    @property
+    def t_b(self) -> float:
+        ...
+    @property
+    def t_f(self) -> float:
+        ...
+    @property
+    def t_u(self) -> float:
+        ...
+    @property
+    def uniform_length(self) -> float:
+        """
+        sd_max t_u [m]
+        """
+    @property
+    def uniform_share(self) -> float:
+        """
+        uniform_length / s_e
+        """
+class IkOptions:
+    """
+    Options of the IK along the path (s-grid density, Newton tolerances).
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    @property
+    def ds(self) -> float:
+        """
+        node spacing [m]
+        """
+    @ds.setter
+    def ds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def ill_conditioned_tol(self) -> float:
+        ...
+    @ill_conditioned_tol.setter
+    def ill_conditioned_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_step(self) -> float:
+        """
+        [rad]
+        """
+    @max_step.setter
+    def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def min_nodes_per_segment(self) -> int:
+        ...
+    @min_nodes_per_segment.setter
+    def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def singular_tol(self) -> float:
+        ...
+    @singular_tol.setter
+    def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        threads for the grid's derivatives and RNEA (0: all cores)
+        """
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        |dp| [m] + |dR| [rad]
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class IkResult:
+    @property
+    def converged(self) -> bool:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        ...
+class JointPathDiagnostics:
+    """
+    Conditioning and reach of the IK grid.
+    """
+    def __getitem__(self, key: str) -> typing.Any:
+        ...
+    @property
+    def ill_conditioned_nodes(self) -> int:
+        """
+        nodes with sigma_min < ik.ill_conditioned_tol
+        """
+    @property
+    def max_iterations(self) -> int:
+        """
+        most Newton iterations of any node
+        """
+    @property
+    def max_residual(self) -> float:
+        """
+        largest IK residual on the grid
+        """
+    @property
+    def min_sigma(self) -> float:
+        """
+        smallest singular value of J on the grid
+        """
+    @property
+    def min_sigma_s(self) -> float:
+        """
+        where [m]
+        """
+    @property
+    def min_sigma_segment(self) -> int:
+        ...
+    @property
+    def q_max(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) largest q of each joint along the path [rad]
+        """
+    @property
+    def q_min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) smallest q of each joint along the path [rad]
+        """
+class JointPathTable:
+    """
+    The IK grid as arrays (nodes, n), row-major.
+    """
+    @property
+    def a(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M g'
+        """
+    @property
+    def b(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M g'' + C(q, g') g'
+        """
+    @property
+    def c(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        G(q) [N m]
+        """
+    @property
+    def dddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g''' [rad/m^3]: 4th-order finite difference of g'' within each segment
+        """
+    @property
+    def ddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g''(s) [rad/m^2]
+        """
+    @property
+    def dq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g'(s) [rad/m]
+        """
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g(s) [rad]
+        """
+    @property
+    def residual(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (nodes,) IK residual
+        """
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (nodes,) [m]
+        """
+    @property
+    def segment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        """
+        (nodes,) 0-based
+        """
+    @property
+    def sigma_min(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (nodes,) smallest singular value of J
+        """
+class JointPath:
+    """
+    q = g(s) on the s-grid with g', g'' and the structured coefficients.
+    """
+    @property
+    def a(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def b(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def c(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def dddq(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def ddq(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def diagnostics(self) -> JointPathDiagnostics:
+        ...
+    @property
+    def dq(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def q(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def q_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def residual(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def s(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def segment(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def sigma_min(self) -> typing.Any:
+        """
+        table.<name> (a view).
+        """
+    @property
+    def table(self) -> typing.Any:
+        """
+        The grid as one JointPathTable (built once).
+        """
+class Binding:
+    """
+    The constraint closest to, or furthest beyond, its limit.
+    """
+    @property
+    def joint(self) -> int:
+        """
+        0-based
+        """
+    @property
+    def quantity(self) -> str:
+        ...
+    @property
+    def ratio(self) -> float:
+        """
+        max |value| / limit
+        """
+    @property
+    def s(self) -> float:
+        ...
+    @property
+    def segment(self) -> int:
+        ...
+    @property
+    def t(self) -> float:
+        ...
+class Evaluation:
+    """
+    Cost and constraints of one x; statistics are (Q,n): rows tau, qd, qdd (, qddd when Problem.quantities == 4, i.e. with a joint jerk limit).
+    """
+    @property
+    def J(self) -> float:
+        ...
+    @property
+    def J_e(self) -> float:
+        ...
+    @property
+    def J_t(self) -> float:
+        ...
+    @property
+    def at_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def at_segment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, n]"]:
+        ...
+    @property
+    def at_t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def binding(self) -> Binding:
+        ...
+    @property
+    def feasible(self) -> bool:
+        ...
+    @property
+    def fitness(self) -> float:
+        ...
+    @property
+    def h(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def ill_conditioned_nodes(self) -> int:
+        """
+        IK nodes with sigma_min < ik.ill_conditioned_tol
+        """
+    @property
+    def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def min_sigma(self) -> float:
+        """
+        smallest singular value of J on the path
+        """
+    @property
+    def min_sigma_s(self) -> float:
+        """
+        where [m]
+        """
+    @property
+    def min_sigma_segment(self) -> int:
+        ...
+    @property
+    def mode(self) -> str:
+        ...
+    @property
+    def penalty(self) -> float:
+        ...
+    @property
+    def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def sd_max(self) -> float:
+        ...
+    @property
+    def sdd_max(self) -> float:
+        ...
+    @property
+    def t_a(self) -> float:
+        ...
+    @property
+    def t_b(self) -> float:
+        ...
+    @property
+    def t_f(self) -> float:
+        ...
+    @property
+    def t_u(self) -> float:
+        ...
+    @property
+    def violation(self) -> float:
+        ...
+class Trajectory:
+    """
+    Sampled trajectory; arrays are samples x joints.
+    """
+    @property
+    def path_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def qd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def qdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def qddd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        joint jerk (K, n) [rad/s^3], from the grid's g', g'', g'''
+        """
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def sddd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def segment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def tau(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def tool_position(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        ...
+    @property
+    def tool_speed(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+class ProblemOptions:
+    """
+    Cost weights and sampling of the evaluation.
+    """
+    ik: IkOptions
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    @property
+    def samples(self) -> int:
+        """
+        minimum number of quadrature intervals
+        """
+    @samples.setter
+    def samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sigma(self) -> float:
+        ...
+    @sigma.setter
+    def sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def w1(self) -> float:
+        """
+        [1/s]
+        """
+    @w1.setter
+    def w1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def w2(self) -> float:
+        """
+        [1/(N^2 m^2 s)]
+        """
+    @w2.setter
+    def w2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class Problem:
+    """
+    Robot + path + options; the joint path is solved once.
+    """
+    @staticmethod
+    def penalty(h: typing.Any, W: typing.Any, sigma: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        h, W (3n,); sigma >= 0.
+        """
+    def __init__(self, robot: RobotModel, path: Path, q_seed: typing.Any, options: ProblemOptions = ...) -> None:
+        """
+        Raises PathError when the path cannot be followed from the seed's branch.
+        """
+    def evaluate(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> Evaluation:
+        """
+        Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode only (the result does not depend on it).
+        """
+    def sample(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'direct') -> Trajectory:
+        """
+        Trajectory on t_k = k dt (plus t_f).
+        """
+    def sample_quadrature(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0) -> Trajectory:
+        """
+        Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
+        """
+    @property
+    def joint_path(self) -> JointPath:
+        ...
+    @property
+    def limits(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (Q n,) tau_max, qd_max, qdd_max (, jerk_max)
+        """
+    @property
+    def options(self) -> ProblemOptions:
+        ...
+    @property
+    def path(self) -> Path:
+        ...
+    @property
+    def path_length(self) -> float:
+        ...
+    @property
+    def quantities(self) -> int:
+        """
+        Q: 3 (tau, qd, qdd), or 4 (also qddd) when some joint has a finite jerk_max
+        """
+    @property
+    def robot(self) -> RobotModel:
+        ...
+class PsoOptions:
+    """
+    PSO settings; defaults from the paper's Table III.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    @property
+    def alpha1(self) -> float:
+        ...
+    @alpha1.setter
+    def alpha1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def alpha2(self) -> float:
+        ...
+    @alpha2.setter
+    def alpha2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def bounds(self) -> str:
+        """
+        "clamp" | "reflect" | "fraction"
+        """
+    @bounds.setter
+    def bounds(self, arg1: str) -> None:
+        ...
+    @property
+    def c1(self) -> float:
+        ...
+    @c1.setter
+    def c1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c2(self) -> float:
+        ...
+    @c2.setter
+    def c2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def constraints(self) -> str:
+        """
+        "feasibility_first" | "paper"
+        """
+    @constraints.setter
+    def constraints(self, arg1: str) -> None:
+        ...
+    @property
+    def cruise_speed(self) -> float:
+        """
+        mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free
+        """
+    @cruise_speed.setter
+    def cruise_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def inertia(self) -> float:
+        """
+        w
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations(self) -> int:
+        """
+        N
+        """
+    @iterations.setter
+    def iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def limit_margin(self) -> float:
+        """
+        optimize() plans against limits x (1 - limit_margin); the verification uses the true ones
+        """
+    @limit_margin.setter
+    def limit_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pseudo_time(self) -> float:
+        """
+        p_t
+        """
+    @pseudo_time.setter
+    def pseudo_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sigma(self) -> float:
+        ...
+    @sigma.setter
+    def sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def swarm_size(self) -> int:
+        """
+        m
+        """
+    @swarm_size.setter
+    def swarm_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def t_a_margin(self) -> float:
+        ...
+    @t_a_margin.setter
+    def t_a_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def t_b_min(self) -> float:
+        """
+        shortest transition t_b [s] (0: the paper's box)
+        """
+    @t_b_min.setter
+    def t_b_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def t_max(self) -> float:
+        """
+        [s]
+        """
+    @t_max.setter
+    def t_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def t_min(self) -> float:
+        """
+        [s]
+        """
+    @t_min.setter
+    def t_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def threads(self) -> int:
+        """
+        0: hardware concurrency
+        """
+    @threads.setter
+    def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def total_time(self) -> float:
+        """
+        mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free
+        """
+    @total_time.setter
+    def total_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def verify_factor(self) -> int:
+        """
+        optimize() verifies the best x in direct mode on verify_factor x samples intervals
+        """
+    @verify_factor.setter
+    def verify_factor(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+class PsoResult:
+    """
+    One PSO run; iteration 0 is the initial swarm.
+    """
+    @property
+    def J(self) -> float:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def feasible(self) -> bool:
+        ...
+    @property
+    def fitness(self) -> float:
+        ...
+    @property
+    def history(self) -> list[float]:
+        """
+        global-best fitness per iteration (N+1,)
+        """
+    @property
+    def history_violation(self) -> list[float]:
+        ...
+    @property
+    def history_x(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        (N+1, 3)
+        """
+    @property
+    def penalty(self) -> float:
+        ...
+    @property
+    def seed(self) -> int:
+        ...
+    @property
+    def threads(self) -> int:
+        ...
+    @property
+    def violation(self) -> float:
+        ...
+    @property
+    def x(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        [t_f, t_u, t_a] [s]
+        """
+class PlanResult:
+    """
+    PSO result, structured evaluation of the best x, dense direct verification.
+    """
+    @property
+    def best(self) -> Evaluation:
+        ...
+    @property
+    def feasible(self) -> bool:
+        """
+        pso.feasible and verification.feasible
+        """
+    @property
+    def pso(self) -> PsoResult:
+        ...
+    @property
+    def verification(self) -> Evaluation:
+        ...
+class PathCoefficients:
+    """
+    Structured coefficients at given s; arrays (points, n): q, dq, ddq, a, b, c.
+    """
+    @property
+    def a(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M g' (K,n)
+        """
+    @property
+    def b(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        M g'' + C(q, g') g' (K,n)
+        """
+    @property
+    def c(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        G(q) (K,n) [N m]
+        """
+    @property
+    def ddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g''(s) (K,n) [rad/m^2]
+        """
+    @property
+    def dq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g'(s) (K,n) [rad/m]
+        """
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+        """
+        g(s) (K,n) [rad]
+        """
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (K,) [m]
+        """
+    @property
+    def segment(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        """
+        (K,) 0-based
+        """
+class TimingEvaluation:
+    """
+    Cost and limits of a timing on an s-grid; statistics (3,n): rows tau, qd, qdd.
+    """
+    @property
+    def J(self) -> float:
+        ...
+    @property
+    def J_e(self) -> float:
+        ...
+    @property
+    def J_t(self) -> float:
+        ...
+    @property
+    def at_s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
+        ...
+    @property
+    def at_t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
+        ...
+    @property
+    def binding(self) -> Binding:
+        ...
+    @property
+    def feasible(self) -> bool:
+        ...
+    @property
+    def h(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
+        ...
+    @property
+    def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N+1,) [m]
+        """
+    @property
+    def samples(self) -> int:
+        ...
+    @property
+    def sd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N+1,) [m/s]
+        """
+    @property
+    def sd_max(self) -> float:
+        ...
+    @property
+    def sdd(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N,) constant per interval [m/s^2]
+        """
+    @property
+    def t(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N+1,) time at the gridpoints [s]
+        """
+    @property
+    def t_f(self) -> float:
+        ...
+    @property
+    def violation(self) -> float:
+        ...
+def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False) -> list[Segment]:
+    """
+    Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+    """
+def box_violation(options: PsoOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+    """
+    Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when inside (each bound relaxed by rtol relative).
+    """
+def cruise_speed_range(options: PsoOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
+    """
+    (v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].
+    """
+def evaluate_timing(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], sd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], substeps: typing.SupportsInt | typing.SupportsIndex = 8) -> TimingEvaluation:
+    """
+    Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
+    """
+def joint_derivatives(solver: RobotSolver, q: typing.Any, sample: PathSample) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
+    """
+    (g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).
+    """
+def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any = None) -> PlanResult:
+    """
+    Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
+    """
+def path_coefficients(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], side: str = 'right') -> PathCoefficients:
+    """
+    Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
+    """
+def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
+    """
+    Read the chain options.base_link -> options.tip_link of a URDF file (urdfdom). Raises ValueError naming the file, link or joint.
+    """
+def robot_from_urdf_string(xml: str, options: UrdfOptions) -> UrdfChain:
+    """
+    Same as robot_from_urdf_file, from the URDF's XML text.
+    """
+def rot_x(angle: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Rotation matrix about x by angle [rad], (3,3).
+    """
+def rot_y(angle: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Rotation matrix about y by angle [rad], (3,3).
+    """
+def rot_z(angle: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Rotation matrix about z by angle [rad], (3,3).
+    """
+def rpy(roll: typing.SupportsFloat | typing.SupportsIndex, pitch: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+    """
+    Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).
+    """
+def solve_ik(solver: RobotSolver, target: Pose, seed: typing.Any, options: IkOptions = ...) -> IkResult:
+    """
+    Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).
+    """
+def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[SegmentJoint]:
+    """
+    One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > PATH_MAX_TURN [rad].
+    """
+PATH_MAX_GAP: float = 1e-09
+PATH_MAX_TURN: float = 1e-06
+__version__: str = '0.1.0'
