@@ -1,10 +1,14 @@
 """A C++ tetraj::InputError reaches Python with its field: ``.field`` is the C++ field path, ``.detail``
 the message without it, and ``str(e)`` the C++ what() unchanged (docs/errors.md quotes it)."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
-
+import tetraj
 from tetraj import _core
+
+PAPER = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
 
 
 def _raised(fn):
@@ -43,3 +47,32 @@ def test_plain_invalid_argument_has_no_field():
     # a check that concerns no single field still maps to InputError, with field None
     e = _core.InputError("raised from Python")
     assert e.field is None and e.detail is None
+
+
+def test_struct_keywords_and_positional_fields():
+    o = _core.PsoOptions(alpha2=0.7, cruise_speed=0.1, bounds="reflect")
+    assert (o.alpha2, o.cruise_speed, o.bounds) == (0.7, 0.1, "reflect")
+    assert _core.PsoOptions().swarm_size == 50  # the C++ header's default
+    assert _core.DhRow(0.1, 0.2, 0.3, 0.4).theta_offset == 0.4
+    e = _raised(lambda: _core.PsoOptions(alpha3=0.5))
+    assert e.field == "PsoOptions.alpha3" and "alpha2" in e.detail
+    e = _raised(lambda: _core.PsoOptions(bounds="clip"))
+    assert e.field == "PsoOptions.bounds"
+    assert str(e) == "unknown bound handling 'clip': expected one of clamp, reflect, fraction"
+    e = _raised(lambda: _core.DhRow(0.0, alpha=1.0))
+    assert e.field == "DhRow.alpha"
+
+
+def test_array_argument_field():
+    e = _raised(lambda: _core.LineSegment(np.array([0.0, 0.0]), np.array([1.0, 0.0, 0.0])))
+    assert e.field == "LineSegment.start"
+    assert str(e) == "LineSegment: start: expected an array of shape (3,), got shape (2,)"
+    e = _raised(lambda: _core.Pose(np.ones((2, 2))))
+    assert e.field == "Pose.R"
+
+
+def test_joint_path_table_is_built_once():
+    jp = tetraj.load(PAPER).core.joint_path
+    assert jp.table is jp.table
+    assert jp.q.base is not None  # a view of the cached table, not a fresh copy
+    assert jp.diagnostics.min_sigma == jp.diagnostics["min_sigma"]

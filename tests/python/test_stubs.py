@@ -24,7 +24,8 @@ def test_committed_stub_matches_the_module(tmp_path):
     # Generate from the module this test session imports (in-place build or installed package).
     env = dict(os.environ, PYTHON=sys.executable)
     env["PYTHONPATH"] = os.pathsep.join(
-        [str(Path(core.__file__).resolve().parents[1])] + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])
+        [str(Path(core.__file__).resolve().parents[1])]
+        + ([env["PYTHONPATH"]] if env.get("PYTHONPATH") else [])
     )
     run = subprocess.run(
         ["bash", str(ROOT / "scripts" / "stubs.sh"), str(tmp_path)], env=env, capture_output=True, text=True
