@@ -17,9 +17,8 @@ Segments to_mutable(const ConstSegments& segs) {
   return out;
 }
 
-}  // namespace
-
-void bind_path(py::module_& m) {
+// Segments: lines and arcs, parameterised by arc length.
+void bind_segments(py::module_& m) {
   py::class_<PathPoint>(m, "PathPoint", "P(s) [m], P'(s), P''(s) [1/m].")
       .def_readonly("p", &PathPoint::p)
       .def_readonly("dp", &PathPoint::dp)
@@ -57,7 +56,10 @@ void bind_path(py::module_& m) {
       .def_property_readonly("radius", &ArcSegment::radius)
       .def_property_readonly("angle", &ArcSegment::angle)
       .def_property_readonly("normal", &ArcSegment::normal);
+}
 
+// Orientation laws and what they return.
+void bind_orientations(py::module_& m) {
   py::class_<OrientationPoint>(m, "OrientationPoint",
                                "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
       .def_readonly("R", &OrientationPoint::R)
@@ -89,6 +91,10 @@ void bind_path(py::module_& m) {
                              "Rotation angle between consecutive keys [rad], (m-1,).")
       .def("eval", &InterpolatedOrientation::eval, py::arg("s"), py::arg("segment") = 0,
            "R, w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2] at arc length s [m].");
+}
+
+// How segments meet, and the blended polylines.
+void bind_segment_joints(py::module_& m) {
   py::class_<SegmentJoint>(m, "SegmentJoint", "How segments k and k+1 meet (see tangent_continuity).")
       .def_readonly("index", &SegmentJoint::index, "k (0-based)")
       .def_readonly("s", &SegmentJoint::s, "arc length of the joint [m]")
@@ -112,7 +118,10 @@ void bind_path(py::module_& m) {
       py::arg("points"), py::arg("radii"), py::arg("closed") = false,
       "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
       "closed), 0 allowed at straight corners.");
+}
 
+// Path and its samples.
+void bind_path_class(py::module_& m) {
   py::class_<PathSample>(m, "PathSample", "Position, orientation and their s-derivatives at s on a segment.")
       .def_readonly("s", &PathSample::s)
       .def_readonly("segment", &PathSample::segment)
@@ -167,7 +176,10 @@ void bind_path(py::module_& m) {
       .def("segment_index", &Path::segment_index, py::arg("s"))
       .def("eval", &Path::eval, py::arg("s"))
       .def("eval_on", &Path::eval_on, py::arg("segment"), py::arg("s"), "One-sided at the segment's ends.");
+}
 
+// The 7-phase profile of eq. (6)-(8).
+void bind_profile(py::module_& m) {
   py::class_<ProfileState>(m, "ProfileState")
       .def_readonly("s", &ProfileState::s)
       .def_readonly("sd", &ProfileState::sd)
@@ -194,6 +206,16 @@ void bind_path(py::module_& m) {
       .def("time_at", &Profile::time_at, py::arg("s"))
       .def("evaluate", [](const Profile& p, const py::object& t) { return p.evaluate(vecx_arg(t, "Profile.evaluate: t")); },
            py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
+}
+
+}  // namespace
+
+void bind_path(py::module_& m) {
+  bind_segments(m);
+  bind_orientations(m);
+  bind_segment_joints(m);
+  bind_path_class(m);
+  bind_profile(m);
 }
 
 }  // namespace tetraj::python

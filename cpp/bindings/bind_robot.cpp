@@ -2,8 +2,10 @@
 #include "tetraj/robot.hpp"
 
 namespace tetraj::python {
+namespace {
 
-void bind_robot(py::module_& m) {
+// The plain values of a robot: RobotSpec and its rows.
+void bind_spec(py::module_& m) {
   py::class_<DhRow> dh(m, "DhRow", "Modified (Craig) D-H row: RotX(alpha) TransX(a) RotZ(q + theta_offset) TransZ(d).");
   keyword_init(dh, {"alpha", "a", "d", "theta_offset"})
       .def_readwrite("alpha", &DhRow::alpha, "alpha_{i-1} [rad]")
@@ -47,7 +49,10 @@ void bind_robot(py::module_& m) {
       .def_readwrite("frames", &RobotSpec::frames, "General joints (JointFrame), or empty when dh is used.")
       .def_property_readonly("dof", &RobotSpec::dof, "Number of joints n.");
   def_vector3(spec, "gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame");
+}
 
+// The validated model and its KDL solver.
+void bind_model_and_solver(py::module_& m) {
   py::class_<RobotModel>(m, "RobotModel", "Immutable, validated robot model.")
       .def(py::init<RobotSpec>(), py::arg("spec"), "Raises ValueError naming the bad field.")
       .def_property_readonly("dof", &RobotModel::dof)
@@ -90,6 +95,13 @@ void bind_robot(py::module_& m) {
            py::arg("q"), "G(q), the holding torque, (n,) [N m].")
       .def("mass_matrix", [](RobotSolver& r, const py::object& q) { return r.mass_matrix(vecx_arg(q, "mass_matrix: q")); },
            py::arg("q"), "M(q), (n,n) [kg m^2].");
+}
+
+}  // namespace
+
+void bind_robot(py::module_& m) {
+  bind_spec(m);
+  bind_model_and_solver(m);
 }
 
 }  // namespace tetraj::python

@@ -13,16 +13,12 @@ Eigen::Matrix4d pose_matrix(const Pose& P) {
   return T;
 }
 
-}  // namespace
-
-PYBIND11_MODULE(_core, m) {
-  m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
-            "modified D-H; trajectories are samples x joints.";
-  m.attr("__version__") = TETRAJ_VERSION;
-
+// The exceptions of the module and the translator from the C++ ones.
+void register_errors(py::module_& m) {
   // One hierarchy (docs/errors.md):
   //   Error(RuntimeError)              tetraj::Error: a well-formed request that cannot be carried out
-  //   InputError(Error, ValueError)    std::invalid_argument: bad input, named by field, value, expectation;
+  //   InputError(Error, ValueError)    tetraj::InputError / std::invalid_argument: bad input, named by field,
+  //                                    value and expectation;
   //                                    .field (tetraj::InputError::field(), None for a plain
   //                                    std::invalid_argument) and .detail (the message without the field)
   //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment, .joint
@@ -40,8 +36,8 @@ PYBIND11_MODULE(_core, m) {
   // Raw pointers holding a reference that is never released: a static py::object would be decref'd
   // by a C++ static destructor after the interpreter has shut down.
   static PyObject* const input_error =
-      subclass("InputError", "Bad input (a C++ std::invalid_argument): the message names the field, the value and "
-                             "what was expected. Attributes: field (the C++ field path, e.g. "
+      subclass("InputError", "Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the "
+                             "field, the value and what was expected. Attributes: field (the C++ field path, e.g. "
                              "'PsoOptions.alpha2', or None) and detail (the message without the field).");
   // Class-level defaults, for an InputError raised from Python code.
   py::setattr(py::handle(input_error), "field", py::none());
@@ -72,6 +68,16 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetObject(input_error, exc.ptr());
     }
   });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
+            "modified D-H; trajectories are samples x joints.";
+  m.attr("__version__") = TETRAJ_VERSION;
+
+  register_errors(m);
 
   m.def("rot_x", &rot_x, py::arg("angle"), "Rotation matrix about x by angle [rad], (3,3).");
   m.def("rot_y", &rot_y, py::arg("angle"), "Rotation matrix about y by angle [rad], (3,3).");

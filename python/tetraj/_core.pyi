@@ -11,7 +11,7 @@ class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
     """
-    Bad input (a C++ std::invalid_argument): the message names the field, the value and what was expected. Attributes: field (the C++ field path, e.g. 'PsoOptions.alpha2', or None) and detail (the message without the field).
+    Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the field, the value and what was expected. Attributes: field (the C++ field path, e.g. 'PsoOptions.alpha2', or None) and detail (the message without the field).
     """
     detail = None
     field = None
