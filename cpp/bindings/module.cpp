@@ -4,14 +4,21 @@
 namespace py = pybind11;
 using namespace tetraj;
 
-PYBIND11_MODULE(_core, m) {
-  m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
-            "modified D-H; trajectories are samples x joints.";
-  m.attr("__version__") = TETRAJ_VERSION;
+namespace {
 
+Eigen::Matrix4d pose_matrix(const Pose& P) {
+  Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+  T.topLeftCorner<3, 3>() = P.R;
+  T.topRightCorner<3, 1>() = P.p;
+  return T;
+}
+
+// The exceptions of the module and the translator from the C++ ones.
+void register_errors(py::module_& m) {
   // One hierarchy (docs/errors.md):
   //   Error(RuntimeError)              tetraj::Error: a well-formed request that cannot be carried out
-  //   InputError(Error, ValueError)    std::invalid_argument: bad input, named by field, value, expectation;
+  //   InputError(Error, ValueError)    tetraj::InputError / std::invalid_argument: bad input, named by field,
+  //                                    value and expectation;
   //                                    .field (tetraj::InputError::field(), None for a plain
   //                                    std::invalid_argument) and .detail (the message without the field)
   //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment, .joint
@@ -29,8 +36,8 @@ PYBIND11_MODULE(_core, m) {
   // Raw pointers holding a reference that is never released: a static py::object would be decref'd
   // by a C++ static destructor after the interpreter has shut down.
   static PyObject* const input_error =
-      subclass("InputError", "Bad input (a C++ std::invalid_argument): the message names the field, the value and "
-                             "what was expected. Attributes: field (the C++ field path, e.g. "
+      subclass("InputError", "Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the "
+                             "field, the value and what was expected. Attributes: field (the C++ field path, e.g. "
                              "'PsoOptions.alpha2', or None) and detail (the message without the field).");
   // Class-level defaults, for an InputError raised from Python code.
   py::setattr(py::handle(input_error), "field", py::none());
@@ -61,6 +68,16 @@ PYBIND11_MODULE(_core, m) {
       PyErr_SetObject(input_error, exc.ptr());
     }
   });
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
+            "modified D-H; trajectories are samples x joints.";
+  m.attr("__version__") = TETRAJ_VERSION;
+
+  register_errors(m);
 
   m.def("rot_x", &rot_x, py::arg("angle"), "Rotation matrix about x by angle [rad], (3,3).");
   m.def("rot_y", &rot_y, py::arg("angle"), "Rotation matrix about y by angle [rad], (3,3).");
@@ -68,20 +85,10 @@ PYBIND11_MODULE(_core, m) {
   m.def("rpy", &rpy, py::arg("roll"), py::arg("pitch"), py::arg("yaw"),
         "Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).");
 
-  py::class_<Pose>(m, "Pose", "Rigid transform: x_parent = R x_child + p.")
-      .def(py::init([](const py::object& R, const py::object& p) {
-             return Pose{R.is_none() ? Matrix3::Identity() : Matrix3(tetraj::python::mat3_arg(R, "Pose: R")),
-                         p.is_none() ? Vector3::Zero() : Vector3(tetraj::python::vec3_arg(p, "Pose: p"))};
-           }),
-           py::arg("R") = py::none(), py::arg("p") = py::none(), "R (3,3) (default identity), p (3,) [m] (default 0).")
-      .def_readwrite("R", &Pose::R, "Rotation matrix (3,3).")
-      .def_readwrite("p", &Pose::p, "Translation (3,) [m].")
-      .def("matrix", [](const Pose& P) {
-        Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
-        T.topLeftCorner<3, 3>() = P.R;
-        T.topRightCorner<3, 1>() = P.p;
-        return T;
-      }, "Homogeneous transform (4,4).");
+  py::class_<Pose> pose(m, "Pose", "Rigid transform: x_parent = R x_child + p.");
+  tetraj::python::keyword_init(pose, {"R", "p"}).def("matrix", &pose_matrix, "Homogeneous transform (4,4).");
+  tetraj::python::def_matrix3(pose, "R", &Pose::R, "Rotation matrix (3,3) (default identity).");
+  tetraj::python::def_vector3(pose, "p", &Pose::p, "Translation (3,) [m] (default 0).");
 
   tetraj::python::bind_robot(m);
   tetraj::python::bind_urdf(m);
