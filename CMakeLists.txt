@@ -90,6 +90,9 @@ add_library(tetraj_core STATIC
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
   cpp/src/problem.cpp
+  cpp/src/evaluate.cpp
+  cpp/src/direct_sweep.cpp
+  cpp/src/peaks.cpp
   cpp/src/sweep_kernel.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp

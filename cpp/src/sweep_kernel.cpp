@@ -13,6 +13,8 @@
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
 
+#include "structured_formula.hpp"  // after the pragma: its templates take those vectors
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -76,10 +78,91 @@ __attribute__((always_inline)) inline V splat(double x) {
   return v;
 }
 
+// The per-sample inputs of one block, computed for the whole block first (vectorised across samples)
+// so that the loads of the sample loop do not wait for them: the first of the 4 interpolation nodes
+// that centre s and their cubic Lagrange weights (the formula of JointPath::interpolate, never
+// crossing the segment's ends), the Simpson weight and the powers of the path state.
+struct BlockInputs {
+  int node[kBlock];
+  double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
+  double sd3[kBlock], sdsdd3[kBlock], sddd1[kBlock];  // jerk only
+};
+
+// m = seg.intervals, xmax = m, h3 = pc.h / 3, last = pc.count - 1: computed once per piece by the caller
+// (the stores of the sample loop may alias pc and seg for all the compiler knows).
+template <bool Jerk>
+__attribute__((always_inline)) inline void block_inputs(const KernelSegment& seg, const KernelPiece& pc, int b0,
+                                                        int nb, int m, double xmax, double h3, int last,
+                                                        BlockInputs& in) {
+  for (int u = 0; u < nb; ++u) {
+    const int j = b0 + u;
+    const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
+    double wu[4];
+    in.node[u] = cubic_stencil(x, m, wu);
+    for (int k = 0; k < 4; ++k) in.w[k][u] = wu[k];
+    in.wq[u] = simpson_weight(j, last, h3);
+    in.sd1[u] = pc.sd[j];
+    in.sd2[u] = pc.sd[j] * pc.sd[j];
+    in.sdd1[u] = pc.sdd[j];
+    if constexpr (Jerk) {
+      in.sd3[u] = in.sd2[u] * pc.sd[j];
+      in.sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
+      in.sddd1[u] = pc.sddd[j];
+    }
+  }
+}
+
+// The running sums of one piece and the statistics of the current block, per vector of L joints.
+template <class V, int kG, int Q>
+struct Accumulators {
+  V mu[kG], acc[kG], mx[Q * kG], mn[Q * kG];
+};
+
+// Sample u of the block: interpolate g', g'', a, b, c (and g''') for every joint vector, the
+// structured formulas, |values| to `row`, the block's maxima and minima and the Simpson sum.
+template <class V, int kG, bool Cruise, bool Jerk>
+__attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg, const BlockInputs& in, int u,
+                                                        int g, double* row, Accumulators<V, kG, Jerk ? 4 : 3>& s) {
+  constexpr int L = sizeof(V) / sizeof(double);
+  constexpr int Q = Jerk ? 4 : 3;
+  const int np = L * g, W = 5 * np;
+  const double* r0 = seg.rows + static_cast<std::size_t>(in.node[u]) * W;
+  const double w0 = in.w[0][u], w1 = in.w[1][u], w2 = in.w[2][u], w3 = in.w[3][u];
+  const double sd = in.sd1[u], sdd = in.sdd1[u], sdsq = in.sd2[u], wgt = in.wq[u];
+  for (int k = 0; k < g; ++k) {
+    V v[5];
+    for (int q = 0; q < 5; ++q) {
+      if (Cruise && q == 2) {
+        v[q] = splat<V>(0.0);  // unused: a sdd = 0
+        continue;
+      }
+      const double* p = r0 + q * np + L * k;
+      v[q] = (w0 * load<V>(p) + w1 * load<V>(p + W)) + (w2 * load<V>(p + 2 * W) + w3 * load<V>(p + 3 * W));
+    }
+    const V qd = joint_speed(v[0], sd);
+    const V qdd = joint_acceleration<Cruise>(v[0], v[1], sdsq, sdd);
+    const V tau = joint_torque<Cruise>(v[2], v[3], v[4], s.mu[k], qd, sdsq, sdd);
+    s.acc[k] += wgt * (tau * tau);
+    V o[Q];
+    o[0] = vabs(tau);
+    o[1] = vabs(qd);
+    o[2] = vabs(qdd);
+    if constexpr (Jerk) {
+      const double* p = seg.jerk_rows + static_cast<std::size_t>(in.node[u]) * np + L * k;
+      const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
+      o[Q - 1] = vabs(joint_jerk(v[0], v[1], g3, in.sd3[u], in.sdsdd3[u], in.sddd1[u]));
+    }
+    for (int r = 0; r < Q; ++r) {
+      store(row + r * np + L * k, o[r]);
+      s.mx[r * g + k] = vmax(s.mx[r * g + k], o[r]);
+      s.mn[r * g + k] = vmin(s.mn[r * g + k], o[r]);
+    }
+  }
+}
+
 // V: a vector of L doubles; G: vectors per quantity (np = L G), G == 0: g_rt of them. Cruise: the
-// piece has sdd = 0 at every sample, so a (the coefficient of sdd) is not interpolated (a sdd = 0;
-// the sums differ from the general formula only in rounding: FMAs pair the terms differently).
-// Jerk: also qddd from the g''' table (4 quantities instead of 3).
+// piece has sdd = 0 at every sample, so a (the coefficient of sdd) is not interpolated (see
+// joint_torque). Jerk: also qddd from the g''' table (4 quantities instead of 3).
 template <class V, int G, bool Cruise, bool Jerk>
 __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
                                                         const KernelPiece& pc, double* out, double* bmax,
@@ -88,86 +171,34 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   constexpr int kG = G > 0 ? G : kMaxNp / L;
   const int g = G > 0 ? G : g_rt;
   constexpr int Q = Jerk ? 4 : 3;
-  const int np = L * g, W = 5 * np, C = Q * np;
-  const int m = seg.intervals;
-  const double xmax = static_cast<double>(m);
-  V mu[kG], acc[kG], mx[Q * kG], mn[Q * kG];
+  const int np = L * g, C = Q * np;
+  Accumulators<V, kG, Q> s;
   for (int k = 0; k < kG; ++k) {
-    mu[k] = k < g ? load<V>(mu_in + L * k) : splat<V>(0.0);
-    acc[k] = splat<V>(0.0);
+    s.mu[k] = k < g ? load<V>(mu_in + L * k) : splat<V>(0.0);
+    s.acc[k] = splat<V>(0.0);
   }
   const V zero = splat<V>(0.0), inf = splat<V>(std::numeric_limits<double>::infinity());
-  const double h3 = pc.h / 3.0;
+  const int m = seg.intervals;
+  const double xmax = static_cast<double>(m), h3 = pc.h / 3.0;
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
     for (int k = 0; k < Q * g; ++k) {
-      mx[k] = zero;
-      mn[k] = inf;
+      s.mx[k] = zero;
+      s.mn[k] = inf;
     }
     const int nb = std::min(pc.count, b0 + kBlock) - b0;
-    // First the interpolation nodes and weights of the whole block (vectorised across samples), so
-    // that the loads of the second loop do not wait for them: cubic Lagrange on the 4 nodes that
-    // centre x, never crossing the segment's ends (the formula of JointPath::interpolate).
-    int node[kBlock];
-    double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
-    [[maybe_unused]] double sd3[kBlock], sdsdd3[kBlock], sddd1[kBlock];
-    for (int u = 0; u < nb; ++u) {
-      const int j = b0 + u;
-      const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
-      double wu[4];
-      node[u] = cubic_stencil(x, m, wu);
-      for (int k = 0; k < 4; ++k) w[k][u] = wu[k];
-      wq[u] = (j == 0 || j == last) ? h3 : ((j & 1) ? 4.0 * h3 : 2.0 * h3);
-      sd1[u] = pc.sd[j];
-      sd2[u] = pc.sd[j] * pc.sd[j];
-      sdd1[u] = pc.sdd[j];
-      if constexpr (Jerk) {
-        sd3[u] = sd2[u] * pc.sd[j];
-        sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
-        sddd1[u] = pc.sddd[j];
-      }
-    }
-    for (int u = 0; u < nb; ++u) {
-      const double* r0 = seg.rows + static_cast<std::size_t>(node[u]) * W;
-      const double w0 = w[0][u], w1 = w[1][u], w2 = w[2][u], w3 = w[3][u];
-      const double sd = sd1[u], sdd = sdd1[u], sdsq = sd2[u], wgt = wq[u];
-      double* row = out + static_cast<std::size_t>(b0 + u) * C;
-      for (int k = 0; k < g; ++k) {
-        V v[5];
-        for (int q = 0; q < 5; ++q) {
-          if (Cruise && q == 2) continue;
-          const double* p = r0 + q * np + L * k;
-          v[q] = (w0 * load<V>(p) + w1 * load<V>(p + W)) + (w2 * load<V>(p + 2 * W) + w3 * load<V>(p + 3 * W));
-        }
-        const V qd = v[0] * sd;
-        const V qdd = Cruise ? v[1] * sdsq : v[1] * sdsq + v[0] * sdd;
-        const V tau = Cruise ? v[3] * sdsq + v[4] + mu[k] * qd : v[2] * sdd + v[3] * sdsq + v[4] + mu[k] * qd;
-        acc[k] += wgt * (tau * tau);
-        V o[Q];
-        o[0] = vabs(tau);
-        o[1] = vabs(qd);
-        o[2] = vabs(qdd);
-        if constexpr (Jerk) {
-          const double* p = seg.jerk_rows + static_cast<std::size_t>(node[u]) * np + L * k;
-          const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) +
-                       (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
-          o[Q - 1] = vabs(g3 * sd3[u] + v[1] * sdsdd3[u] + v[0] * sddd1[u]);
-        }
-        for (int r = 0; r < Q; ++r) {
-          store(row + r * np + L * k, o[r]);
-          mx[r * g + k] = vmax(mx[r * g + k], o[r]);
-          mn[r * g + k] = vmin(mn[r * g + k], o[r]);
-        }
-      }
-    }
+    BlockInputs in;
+    block_inputs<Jerk>(seg, pc, b0, nb, m, xmax, h3, last, in);
+    for (int u = 0; u < nb; ++u)
+      sweep_sample<V, kG, Cruise, Jerk>(seg, in, u, g, out + static_cast<std::size_t>(b0 + u) * C, s);
     for (int r = 0; r < Q; ++r)
       for (int k = 0; k < g; ++k) {
-        store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, mx[r * g + k]);
-        store(bmin + static_cast<std::size_t>(blk) * C + r * np + L * k, mn[r * g + k]);
+        store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, s.mx[r * g + k]);
+        store(bmin + static_cast<std::size_t>(blk) * C + r * np + L * k, s.mn[r * g + k]);
       }
   }
-  V total = acc[0];
-  for (int k = 1; k < g; ++k) total += acc[k];
+  V total = s.acc[0];
+  for (int k = 1; k < g; ++k) total += s.acc[k];
   double sum = 0.0;
   for (int l = 0; l < L; ++l) sum += total[l];
   return sum;

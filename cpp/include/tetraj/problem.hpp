@@ -13,6 +13,10 @@
 
 namespace tetraj {
 
+namespace detail {
+class Evaluator;  // the stages of Problem::evaluate() (private: cpp/src/eval_detail.hpp)
+}
+
 /// How the trajectory is computed from x.
 enum class Mode {
   direct,      ///< IK (warm-started Newton) and RNEA at every sample: the reference
@@ -114,7 +118,7 @@ class EvalWorkspace {
   void set_peak_refinement(double min_ratio);
   double peak_refinement() const;
 
-  struct Impl;  ///< opaque: defined in problem.cpp
+  struct Impl;  ///< opaque: defined in cpp/src/eval_detail.hpp
 
  private:
   friend class Problem;
@@ -160,6 +164,7 @@ class Problem {
   int quantities() const { return quantities_; }
 
  private:
+  friend class detail::Evaluator;  // reads the kernel tables below
   std::shared_ptr<const JointPath> joint_path_;
   ProblemOptions options_;
   VectorX limits_;

@@ -1,0 +1,123 @@
+/// @file eval_detail.hpp (private)
+/// The evaluation of one timing x as a pipeline of named stages (Problem::evaluate in evaluate.cpp):
+///   1. lay_out           split [0, t_f] into smooth pieces, size the sample and block buffers
+///   2. sweep_structured  the sweep kernel over every piece (sweep_kernel.cpp), or
+///      sweep_direct      IK + RNEA per sample, in chunks over detail::ThreadPool (direct_sweep.cpp)
+///   3. sampled_maxima    the largest sample of every (quantity, joint) (peaks.cpp)
+///   4. refine_peaks      peaks between samples by successive parabolic interpolation (peaks.cpp)
+///   5. finish            cost, constraint values, binding constraint and penalty (evaluate.cpp)
+/// plus what Problem::sample* share with it: the pieces, one sample in either mode (problem.cpp).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "tetraj/problem.hpp"
+
+namespace tetraj {
+namespace detail {
+
+/// A smooth stretch of the trajectory: one profile phase on one path segment.
+struct Piece {
+  double t0, t1;
+  int phase, segment, intervals;
+  int first = 0;        ///< index of the piece's first sample in the workspace's sample arrays
+  int first_block = 0;  ///< index of its first block (of detail::kBlock samples)
+};
+
+/// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
+/// of one quantity often sit at the same limit (the swarm balances them).
+constexpr int kBrackets = 4;
+
+/// Three consecutive samples of one piece around a peak of |value| that lies between samples.
+struct Bracket {
+  double estimate = -1.0;  ///< vertex value of the parabola through the three samples
+  double t[3] = {0, 0, 0}, y[3] = {0, 0, 0};
+  int piece = -1;
+};
+
+}  // namespace detail
+
+struct EvalWorkspace::Impl {
+  explicit Impl(const Problem& p);
+  const Problem* problem;
+  RobotSolver solver;
+  int n;
+  int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
+  std::vector<double> buf;
+  VectorX q, qd, qdd, tau, mu;
+  VectorX g1, seed;  // direct mode: g' at the previous sample, and the predicted IK seed
+  double s_prev = 0.0;
+  Matrix6X J;                // direct mode: the Jacobian at q
+  VectorX qddd;              // joint jerk of the last sample (computed only when asked: jerk_sample())
+  std::vector<double> jbuf;  // g', g'', g''' of one sample
+  std::vector<double> breaks;
+  std::vector<detail::Piece> pieces;
+  // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
+  // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
+  // maxima and minima.
+  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
+  std::vector<int> block_piece;
+  std::vector<detail::Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
+  double refine_ratio = 0.0;              // see EvalWorkspace::set_peak_refinement()
+  bool have_q = false;                    // direct mode: q holds a warm start for the next sample
+};
+
+namespace detail {
+
+/// Split [0, t_f] into ws.pieces at the profile's switching times and where the path crosses a
+/// segment boundary, with at least `samples` intervals in all (an even number per piece).
+void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws);
+
+/// q (when need_q), qd, qdd, tau at time t on the given phase and segment into ws. Returns the path state.
+ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, double t,
+                            int phase, int segment, bool need_q = true);
+
+/// Joint jerk at the state st on `segment` into ws.qddd, from the grid's g', g'', g''' in both modes.
+void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment);
+
+/// Time of sample j of a piece (its end exactly at j = intervals).
+inline double sample_time(const Piece& pc, int j) {
+  return j == pc.intervals ? pc.t1 : pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
+}
+
+/// Grow v to at least `size` (with headroom); buffers only grow, so a reused workspace does not allocate.
+template <class Vec>
+void fit(Vec& v, std::size_t size) {
+  if (v.size() < size) v.resize(size + size / 4);
+}
+
+/// The stages of one Problem::evaluate() (see the file comment), on the caller's workspace and result.
+class Evaluator {
+ public:
+  Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Profile& prof, Mode mode, Evaluation& out);
+
+  void lay_out(int samples);
+  double sweep_structured();
+  double sweep_direct(int threads);
+  void sampled_maxima();
+  void refine_peaks();
+  void finish(double J_e);
+
+ private:
+  // peaks.cpp
+  void refine_column(int r, int i);
+  void collect_brackets(int c, double threshold);
+  void refine_bracket(Bracket& bk, int r, int i);
+  double value_at(int r, int i, const Piece& pc, double t);
+  double structured_value(int r, int i, const Piece& pc, double t);
+  void raise_maxima(double t, double s, int segment);
+
+  const Problem& P_;
+  EvalWorkspace::Impl& ws_;
+  const Profile& prof_;
+  Mode mode_;
+  Evaluation& out_;
+  int n_, np_, Q_, C_;
+  bool jerk_;
+  int total_ = 0, blocks_ = 0;  // samples and blocks of the laid-out pieces
+  bool have_reach_ = false;     // ws.reach computed (only needed when some quantity is refined)
+};
+
+}  // namespace detail
+}  // namespace tetraj

@@ -1,0 +1,150 @@
+/// @file evaluate.cpp
+/// Problem::evaluate(): the stages of eval_detail.hpp in order, the layout of the sample buffers,
+/// the structured sweep over the kernel, and the final cost and constraint values.
+#include <algorithm>
+#include <cmath>
+
+#include "eval_detail.hpp"
+#include "limit_tally.hpp"
+#include "sweep_kernel.hpp"
+
+namespace tetraj {
+
+void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& wsp, Evaluation& out,
+                       int samples, int threads) const {
+  EvalWorkspace::Impl& ws = *wsp.impl_;
+  if (ws.problem != this) throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
+  if (samples < 0 || samples > 20000000)
+    throw InputError("evaluate.samples", "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+  if (threads < 1 || threads > 1024)
+    throw InputError("evaluate.threads", "expected 1 ... 1024, got " + std::to_string(threads));
+  const Profile prof(t_f, t_u, t_a, path_length());
+  detail::Evaluator stages(*this, ws, prof, mode, out);
+  stages.lay_out(samples > 0 ? std::max(samples, 16) : options_.samples);
+  const double J_e = mode == Mode::structured ? stages.sweep_structured() : stages.sweep_direct(threads);
+  stages.sampled_maxima();
+  stages.refine_peaks();
+  stages.finish(J_e);
+}
+
+Evaluation Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, int samples, int threads) const {
+  EvalWorkspace ws(*this);
+  Evaluation out;
+  evaluate(t_f, t_u, t_a, mode, ws, out, samples, threads);
+  return out;
+}
+
+namespace detail {
+namespace {
+
+int blocks_of(int count) { return (count + kBlock - 1) / kBlock; }
+
+}  // namespace
+
+Evaluator::Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Profile& prof, Mode mode,
+                     Evaluation& out)
+    : P_(problem),
+      ws_(ws),
+      prof_(prof),
+      mode_(mode),
+      out_(out),
+      n_(ws.n),
+      np_(ws.np),
+      Q_(problem.quantities()),
+      C_(problem.quantities() * ws.np),
+      jerk_(problem.quantities() == 4) {}
+
+// The pieces, the sample and block offsets of each, the buffers (they only grow: no allocation once
+// sized), and the result's fields that do not depend on the sweep.
+void Evaluator::lay_out(int samples) {
+  build_pieces(prof_, P_.path(), samples, ws_);
+  total_ = blocks_ = 0;
+  for (Piece& pc : ws_.pieces) {
+    pc.first = total_;
+    pc.first_block = blocks_;
+    total_ += pc.intervals + 1;
+    blocks_ += blocks_of(pc.intervals + 1);
+  }
+  const std::size_t total = static_cast<std::size_t>(total_), blocks = static_cast<std::size_t>(blocks_);
+  fit(ws_.s, total);
+  fit(ws_.sd, total);
+  fit(ws_.sdd, total);
+  if (jerk_) fit(ws_.sddd, total);
+  fit(ws_.values, total * C_);
+  fit(ws_.block_max, blocks * C_);
+  fit(ws_.block_min, blocks * C_);
+  fit(ws_.block_piece, blocks);
+  for (const Piece& pc : ws_.pieces)
+    for (int b = 0; b < blocks_of(pc.intervals + 1); ++b)
+      ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] = static_cast<int>(&pc - ws_.pieces.data());
+
+  out_.t_f = prof_.t_f();
+  out_.t_u = prof_.t_u();
+  out_.t_a = prof_.t_a();
+  out_.t_b = prof_.t_b();
+  out_.sdd_max = prof_.sdd_max();
+  out_.sd_max = prof_.sd_max();
+  out_.mode = mode_;
+  out_.max_abs.setZero(Q_, n_);
+  out_.at_t.setZero(Q_, n_);
+  out_.at_s.setZero(Q_, n_);
+  out_.at_segment.setZero(Q_, n_);
+}
+
+// |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
+// kernel; returns the Simpson sum of tau^T tau.
+double Evaluator::sweep_structured() {
+  const JointPath& jp = P_.joint_path();
+  const std::vector<int>& offsets = jp.segment_offsets();
+  double J_e = 0.0;
+  for (const Piece& pc : ws_.pieces) {
+    const std::size_t f = static_cast<std::size_t>(pc.first);
+    if (jerk_)
+      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], &ws_.sddd[f]);
+    else
+      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f]);
+    KernelPiece kp;
+    kp.s = &ws_.s[f];
+    kp.sd = &ws_.sd[f];
+    kp.sdd = &ws_.sdd[f];
+    if (jerk_) kp.sddd = &ws_.sddd[f];
+    kp.count = pc.intervals + 1;
+    kp.h = (pc.t1 - pc.t0) / pc.intervals;
+    const std::size_t seg = static_cast<std::size_t>(pc.segment);
+    const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
+    KernelSegment ks;
+    ks.rows = &P_.kernel_table_[first_node * 5 * np_];
+    ks.s0 = P_.path().boundaries()[seg];
+    ks.inv_h = 1.0 / jp.spacing(pc.segment);
+    ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
+    if (jerk_) ks.jerk_rows = &P_.kernel_jerk_[first_node * np_];
+    J_e += sweep_piece(np_, ks, P_.kernel_mu_.data(), kp, &ws_.values[f * C_],
+                       &ws_.block_max[static_cast<std::size_t>(pc.first_block) * C_],
+                       &ws_.block_min[static_cast<std::size_t>(pc.first_block) * C_]);
+  }
+  return J_e;
+}
+
+// Cost, constraint values, binding constraint and penalty from the maxima.
+void Evaluator::finish(double J_e) {
+  out_.samples = total_;
+  out_.J_t = out_.t_f;
+  out_.J_e = J_e;
+  out_.J = P_.options().w1 * out_.J_t + P_.options().w2 * out_.J_e;
+  const LimitTally tally = tally_limits(
+      out_.max_abs, out_.at_t, out_.at_s, P_.limits(), [&](int r, int i) { return out_.at_segment(r, i); }, out_.h,
+      out_.ratio, out_.binding);
+  // Eq. (11) with W_k normalised over this evaluation alone: W_k = p_k / sum p.
+  out_.penalty = tally.sum_p > 0 ? P_.options().sigma * tally.sum_p2 / tally.sum_p : 0.0;
+  out_.violation = tally.violation;
+  out_.feasible = tally.feasible();
+  out_.fitness = out_.J + out_.penalty;
+  const JointPathDiagnostics& diag = P_.joint_path().diagnostics();
+  out_.min_sigma = diag.min_sigma;
+  out_.min_sigma_s = diag.min_sigma_s;
+  out_.min_sigma_segment = diag.min_sigma_segment;
+  out_.ill_conditioned_nodes = diag.ill_conditioned_nodes;
+}
+
+}  // namespace detail
+}  // namespace tetraj

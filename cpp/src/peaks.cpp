@@ -1,0 +1,199 @@
+/// @file peaks.cpp
+/// The maxima of an evaluation: the largest sample of every (quantity, joint), then the peaks between
+/// samples, located by successive parabolic interpolation.
+#include <algorithm>
+#include <cmath>
+
+#include "cubic_stencil.hpp"
+#include "eval_detail.hpp"
+#include "structured_formula.hpp"
+#include "sweep_kernel.hpp"
+
+namespace tetraj::detail {
+
+// The first block holding each column's maximum, then its first sample there.
+void Evaluator::sampled_maxima() {
+  fit(ws_.col_max, static_cast<std::size_t>(C_));
+  fit(ws_.col_block, static_cast<std::size_t>(C_));
+  column_maxima(blocks_, C_, ws_.block_max.data(), ws_.col_max.data(), ws_.col_block.data());
+  for (int r = 0; r < Q_; ++r)
+    for (int i = 0; i < n_; ++i) {
+      const int c = r * np_ + i;
+      const int best = static_cast<int>(ws_.col_block[static_cast<std::size_t>(c)]);
+      const Piece& pc = ws_.pieces[static_cast<std::size_t>(ws_.block_piece[static_cast<std::size_t>(best)])];
+      const double M = ws_.block_max[static_cast<std::size_t>(best) * C_ + c];
+      int j = (best - pc.first_block) * kBlock;
+      while (j < pc.intervals && ws_.values[static_cast<std::size_t>(pc.first + j) * C_ + c] < M) ++j;
+      out_.max_abs(r, i) = M;
+      out_.at_t(r, i) = sample_time(pc, j);
+      out_.at_s(r, i) = ws_.s[static_cast<std::size_t>(pc.first + j)];
+      out_.at_segment(r, i) = pc.segment;
+    }
+}
+
+// A local maximum of the samples (y0 <= y1 >= y2), or a peak inside the first or last interval of a
+// piece (just after a switching time, where no sample is a local maximum: the off-centre vertex
+// counts), is bracketed by three samples; the parabola through them estimates it. The estimate
+// exceeds the highest of the three samples by at most half their spread, so only blocks with
+// max + (max - min)/2 above the threshold are searched. The kBrackets highest estimates within 1e-3
+// of the maximum are located by successive parabolic interpolation (three evaluations at most; the
+// error falls from O(h^3) to round-off for a smooth peak). Every maximum remains a value the
+// trajectory takes at an evaluated time.
+void Evaluator::refine_peaks() {
+  ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
+  have_reach_ = false;
+  for (int r = 0; r < Q_; ++r)
+    for (int i = 0; i < n_; ++i) refine_column(r, i);
+}
+
+void Evaluator::refine_column(int r, int i) {
+  const double lim = P_.limits()(r * n_ + i);
+  const double floor = 1e-9 * (std::isfinite(lim) ? lim : 1.0);
+  const double M0 = out_.max_abs(r, i);
+  // A quantity at round-off level (a joint that does not move) is not worth locating; with a
+  // refinement ratio set, neither is one that cannot come near its limit.
+  if (M0 < floor || (ws_.refine_ratio > 0.0 && !(M0 >= ws_.refine_ratio * lim))) return;
+  ws_.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
+  if (!have_reach_) {  // once per evaluation, for every column at once
+    fit(ws_.reach, static_cast<std::size_t>(blocks_) * C_);
+    block_reach(blocks_, C_, ws_.block_max.data(), ws_.block_min.data(), ws_.block_piece.data(), ws_.reach.data());
+    have_reach_ = true;
+  }
+  collect_brackets(r * np_ + i, (1.0 - 1e-3) * M0);
+  for (Bracket& bk : ws_.brackets)
+    if (bk.piece >= 0 && bk.estimate > (1.0 - 1e-3) * out_.max_abs(r, i)) refine_bracket(bk, r, i);
+}
+
+// The kBrackets highest parabola vertices above `threshold` in column c, into ws.brackets.
+void Evaluator::collect_brackets(int c, double threshold) {
+  for (int b = 0; b < blocks_; ++b) {
+    if (!(ws_.reach[static_cast<std::size_t>(b) * C_ + c] > threshold)) continue;
+    const int p = ws_.block_piece[static_cast<std::size_t>(b)];
+    const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
+    const int j_begin = std::max(1, (b - pc.first_block) * kBlock);
+    const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
+    const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
+    for (int jm = j_begin; jm < j_end; ++jm) {
+      const double y0 = col[static_cast<std::size_t>(jm - 1) * C_], y1 = col[static_cast<std::size_t>(jm) * C_],
+                   y2 = col[static_cast<std::size_t>(jm + 1) * C_];
+      // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
+      // rejects almost every sample); the first and last triples also take an off-centre vertex.
+      if ((y1 < y0 || y1 < y2) && jm != 1 && jm != pc.intervals - 1) continue;
+      const double cc = y0 - 2.0 * y1 + y2;
+      if (!(cc < 0.0)) continue;
+      // Vertex at (y0 - y2) / (2c) intervals from the middle sample; with c < 0 it lies at or right
+      // of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
+      const bool centred = y1 >= y0 && y1 >= y2;
+      const bool first = jm == 1 && y0 >= y1 && y0 - y2 <= -2.0 * cc;
+      const bool last = jm == pc.intervals - 1 && y2 >= y1 && y2 - y0 <= -2.0 * cc;
+      if (!(centred || first || last)) continue;
+      const double peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * cc);
+      if (!(peak > threshold)) continue;
+      Bracket* slot = &ws_.brackets[0];  // the lowest of the kept peaks makes room
+      for (int q = 1; q < kBrackets; ++q)
+        if (ws_.brackets[static_cast<std::size_t>(q)].estimate < slot->estimate)
+          slot = &ws_.brackets[static_cast<std::size_t>(q)];
+      if (!(peak > slot->estimate)) continue;
+      slot->estimate = peak;
+      for (int a = 0; a < 3; ++a) {
+        slot->t[a] = sample_time(pc, jm - 1 + a);
+        slot->y[a] = col[static_cast<std::size_t>(jm - 1 + a) * C_];
+      }
+      slot->piece = p;
+    }
+  }
+}
+
+// Up to three steps of successive parabolic interpolation on one bracket of quantity r, joint i.
+void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
+  const Piece& pc = ws_.pieces[static_cast<std::size_t>(bk.piece)];
+  const double eps_t = 1e-12 * prof_.t_f();
+  for (int it = 0; it < 3; ++it) {
+    const double d10 = bk.t[1] - bk.t[0], d12 = bk.t[1] - bk.t[2];
+    const double num = d10 * d10 * (bk.y[1] - bk.y[2]) - d12 * d12 * (bk.y[1] - bk.y[0]);
+    const double den = d10 * (bk.y[1] - bk.y[2]) - d12 * (bk.y[1] - bk.y[0]);
+    if (!(std::abs(den) > 0.0)) break;
+    const double tv = std::clamp(bk.t[1] - 0.5 * num / den, pc.t0, pc.t1);
+    if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
+        std::abs(tv - bk.t[2]) < eps_t)
+      break;
+    const double yv = value_at(r, i, pc, tv);
+    const double best = *std::max_element(bk.y, bk.y + 3);
+    // Keep the three highest points, in time order.
+    const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
+    if (yv <= bk.y[worst]) break;
+    // Converged: the step gained less than 1e-11 relative (the next would gain far less).
+    if (yv - best <= 1e-11 * yv) break;
+    bk.t[worst] = tv;
+    bk.y[worst] = yv;
+    for (int a = 0; a < 2; ++a)
+      for (int q = 0; q < 2 - a; ++q)
+        if (bk.t[q] > bk.t[q + 1]) {
+          std::swap(bk.t[q], bk.t[q + 1]);
+          std::swap(bk.y[q], bk.y[q + 1]);
+        }
+  }
+}
+
+// |quantity r of joint i| at time t on the piece, raising the maxima it beats.
+double Evaluator::value_at(int r, int i, const Piece& pc, double t) {
+  if (mode_ == Mode::structured && r < 3) return structured_value(r, i, pc, t);
+  ws_.have_q = false;  // direct mode: each refinement starts from the nearest grid node
+  const ProfileState st = compute_sample(P_, mode_, ws_, prof_, t, pc.phase, pc.segment, /*need_q=*/false);
+  if (jerk_) jerk_sample(P_, ws_, st, pc.segment);
+  raise_maxima(t, st.s, pc.segment);
+  const double* v[4] = {ws_.tau.data(), ws_.qd.data(), ws_.qdd.data(), ws_.qddd.data()};
+  return std::abs(v[r][i]);
+}
+
+// Only the quantity being located: its joint's 2-4 coefficients from the kernel's node table (the
+// interpolation of JointPath::interpolate), not all 5 n.
+double Evaluator::structured_value(int r, int i, const Piece& pc, double t) {
+  const ProfileState st = prof_.at_phase(pc.phase, t);
+  const JointPath& jp = P_.joint_path();
+  const std::size_t seg = static_cast<std::size_t>(pc.segment);
+  const int first = jp.segment_offsets()[seg];
+  const int m = jp.segment_offsets()[seg + 1] - first - 1;
+  const double x =
+      std::clamp((st.s - P_.path().boundaries()[seg]) / jp.spacing(pc.segment), 0.0, static_cast<double>(m));
+  double w[4];
+  const int j0 = cubic_stencil(x, m, w);
+  const double* row = &P_.kernel_table_[static_cast<std::size_t>(first + j0) * 5 * np_ + static_cast<std::size_t>(i)];
+  auto coef = [&](int g) {
+    double v = 0.0;
+    for (int k = 0; k < 4; ++k) v += w[k] * row[static_cast<std::size_t>(k * 5 + g) * np_];
+    return v;
+  };
+  const double g1 = coef(0), sd2 = st.sd * st.sd;
+  double y;
+  if (r == Quantity::qd)
+    y = std::abs(joint_speed(g1, st.sd));
+  else if (r == Quantity::qdd)
+    y = std::abs(joint_acceleration(g1, coef(1), sd2, st.sdd));
+  else
+    y = std::abs(joint_torque(coef(2), coef(3), coef(4), ws_.mu(i), joint_speed(g1, st.sd), sd2, st.sdd));
+  if (y > out_.max_abs(r, i)) {
+    out_.max_abs(r, i) = y;
+    out_.at_t(r, i) = t;
+    out_.at_s(r, i) = st.s;
+    out_.at_segment(r, i) = pc.segment;
+  }
+  return y;
+}
+
+// Every quantity of the sample in ws that beats its maximum so far becomes the maximum.
+void Evaluator::raise_maxima(double t, double s, int segment) {
+  const VectorX* v[4] = {&ws_.tau, &ws_.qd, &ws_.qdd, &ws_.qddd};
+  for (int r = 0; r < Q_; ++r)
+    for (int i = 0; i < n_; ++i) {
+      const double y = std::abs((*v[r])(i));
+      if (y > out_.max_abs(r, i)) {
+        out_.max_abs(r, i) = y;
+        out_.at_t(r, i) = t;
+        out_.at_s(r, i) = s;
+        out_.at_segment(r, i) = segment;
+      }
+    }
+}
+
+}  // namespace tetraj::detail
