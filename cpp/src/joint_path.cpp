@@ -7,11 +7,13 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <thread>
 #include <atomic>
+#include <memory>
+#include <thread>
 
 #include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
+#include "thread_pool.hpp"
 
 namespace tetraj {
 namespace detail {
@@ -139,184 +141,223 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
   return d;
 }
 
-JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
-    : robot_(robot), path_(path), options_(opt) {
+namespace {
+
+// The checks of the constructor's arguments, each about one field.
+void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& opt) {
   const int n = robot.dof();
   if (n != 6)
     throw std::invalid_argument("JointPath: full-pose IK along the path needs a robot with 6 joints, got " +
                                 std::to_string(n));
   if (q_seed.size() != n || !q_seed.allFinite())
-    throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
-                                detail::fmt_vec(q_seed));
+    throw InputError("JointPath.q_seed",
+                     "expected " + std::to_string(n) + " finite values [rad], got " + detail::fmt_vec(q_seed));
   if (!(opt.ds > 0) || !std::isfinite(opt.ds))
     throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + num(opt.ds));
   if (opt.min_nodes_per_segment < 3)
-    throw InputError("IkOptions.min_nodes_per_segment", "expected >= 3, got " +
-                                std::to_string(opt.min_nodes_per_segment));
+    throw InputError("IkOptions.min_nodes_per_segment",
+                     "expected >= 3, got " + std::to_string(opt.min_nodes_per_segment));
   if (!(opt.tolerance > 0)) throw InputError("IkOptions.tolerance", "expected > 0, got " + num(opt.tolerance));
   if (opt.max_iterations < 1)
     throw InputError("IkOptions.max_iterations", "expected >= 1, got " + std::to_string(opt.max_iterations));
   if (!(opt.singular_tol >= 0))
     throw InputError("IkOptions.singular_tol", "expected >= 0, got " + num(opt.singular_tol));
   if (!(opt.max_step > 0)) throw InputError("IkOptions.max_step", "expected > 0 rad, got " + num(opt.max_step));
-
   if (opt.threads < 0 || opt.threads > 1024)
     throw InputError("IkOptions.threads", "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+}
 
-  RobotSolver solver(robot);
-  const int nseg = path.num_segments();
+bool singular(const JointPathNode& node, const IkOptions& opt) {
+  return node.sigma_min < opt.singular_tol || !node.dq.allFinite() || !node.ddq.allFinite();
+}
+
+}  // namespace
+
+/// The continuation state of the IK in path order: the last two solutions and the step between them.
+struct JointPath::Continuation {
+  VectorX q_prev, q_prev2;
+  double h_prev2 = 0.0;
+  bool first = true;
+};
+
+JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
+    : robot_(robot), path_(path), options_(opt) {
+  validate(robot, q_seed, opt);
+  lay_out_nodes();
+  std::vector<PathSample> samples(nodes_.size());
+  solve_nodes(q_seed, samples);
+  diagnose(samples);
+  finite_difference_jerk();
+  fill_tables();
+}
+
+// Uniform nodes on every segment, at least min_nodes_per_segment intervals and at most ds apart.
+void JointPath::lay_out_nodes() {
   offsets_.assign(1, 0);
-  for (int k = 0; k < nseg; ++k) {
-    const double L = path.segment(k).length();
-    const int m = std::max(opt.min_nodes_per_segment, static_cast<int>(std::ceil(L / opt.ds - 1e-9)));
+  h_.clear();
+  for (int k = 0; k < path_.num_segments(); ++k) {
+    const double L = path_.segment(k).length();
+    const int m = std::max(options_.min_nodes_per_segment, static_cast<int>(std::ceil(L / options_.ds - 1e-9)));
     h_.push_back(L / m);
     offsets_.push_back(offsets_.back() + m + 1);
   }
   nodes_.resize(static_cast<size_t>(offsets_.back()));
-  std::vector<PathSample> samples(nodes_.size());
-  const RobotSpec& spec = robot.spec();
+  const int n = robot_.dof();
   diag_.min_sigma = std::numeric_limits<double>::infinity();
   diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
   diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
+}
 
-  // Phase 2, independent per node: g', g'' and sigma_min, then the structured coefficients by three
-  // RNEA calls. Worker threads take nodes in order (an atomic counter) as soon as phase 1 has solved
-  // them, and the caller joins in when phase 1 is done; each node's result depends on nothing else,
-  // so the grid does not depend on the thread count.
+// Two phases, pipelined on one detail::ThreadPool. Phase 1 (task 0, whichever worker takes it): the
+// IK at every node in path order, publishing each solved node. Phase 2 (every task; task 0 once its
+// phase 1 is done): g', g'', sigma_min and the structured coefficients, node by node in order (an
+// atomic counter) as soon as phase 1 has solved them. Each node's result depends on nothing else, so
+// the grid does not depend on the thread count; a PathError of phase 1 stops phase 2 and is the
+// error rethrown (task 0 is the lowest index).
+void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples) {
   const size_t N = nodes_.size();
-  const int threads = std::max(1, std::min<int>(opt.threads > 0 ? opt.threads : static_cast<int>(std::thread::hardware_concurrency()),
-                                                static_cast<int>(N / 64 + 1)));
+  const int cores = options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = std::max(1, std::min<int>(cores, static_cast<int>(N / 64 + 1)));
   std::atomic<size_t> solved{0}, next{0};
   std::atomic<bool> stop{false};
-  std::vector<std::exception_ptr> errors(static_cast<size_t>(threads));
-  auto consume = [&](RobotSolver& sv) {
-    const VectorX zero = VectorX::Zero(n);
+  std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(threads));  // one per worker
+  auto body = [&](int task, int worker) {
+    std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
+    if (!sv) sv = std::make_unique<RobotSolver>(robot_);
+    if (task == 0) {
+      try {
+        solve_in_path_order(*sv, q_seed, samples, solved);
+      } catch (...) {
+        stop.store(true);
+        throw;
+      }
+    }
     for (size_t idx = next.fetch_add(1); idx < N; idx = next.fetch_add(1)) {
       while (solved.load(std::memory_order_acquire) <= idx) {
         if (stop.load(std::memory_order_relaxed)) return;
         std::this_thread::yield();
       }
+      derive_node(*sv, samples[idx], nodes_[idx]);
+    }
+  };
+  detail::ThreadPool pool(threads);
+  pool.run(threads, body);
+}
+
+// IK at every node by continuation. The guess extrapolates the last two solutions (the secant,
+// second-order accurate like the tangent; it does not need g'). The first node of a segment repeats
+// the last one of the previous segment (same pose) and starts from it.
+void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
+                                    std::atomic<size_t>& solved) {
+  Continuation c{q_seed, q_seed};
+  for (int k = 0; k < path_.num_segments(); ++k) {
+    const size_t ks = static_cast<size_t>(k);
+    const int m = offsets_[ks + 1] - offsets_[ks] - 1;
+    for (int j = 0; j <= m; ++j) {
+      const size_t idx = static_cast<size_t>(offsets_[ks] + j);
       JointPathNode& node = nodes_[idx];
-      const JointDerivatives d = joint_derivatives(sv, node.q, samples[idx]);
-      node.dq = d.dq;
-      node.ddq = d.ddq;
-      node.sigma_min = d.sigma_min;
-      if (d.sigma_min < opt.singular_tol || !d.dq.allFinite() || !d.ddq.allFinite()) continue;  // reported below
-      node.c = sv.rnea(node.q, zero, zero);
-      node.a = sv.rnea(node.q, zero, node.dq) - node.c;
-      node.b = sv.rnea(node.q, node.dq, node.ddq) - node.c;
+      const double s = path_.boundaries()[ks] + j * h_[ks];
+      const PathSample ps = path_.eval_on(k, j == m ? path_.boundaries()[ks + 1] : s);
+      samples[idx] = ps;
+      node.s = ps.s;
+      node.segment = k;
+      const double step = j == 0 ? 0.0 : h_[ks];
+      solve_node(solver, ps, step, q_seed, c, node);
+      solved.store(idx + 1, std::memory_order_release);  // node idx is ready for phase 2
     }
-  };
-  std::vector<std::thread> pool;
-  auto finish_workers = [&] {
-    stop.store(true);
-    for (std::thread& th : pool) th.join();
-  };
-  try {
-    for (int t = 1; t < threads; ++t)
-      pool.emplace_back([&, t] {
-        try {
-          RobotSolver sv(robot);
-          consume(sv);
-        } catch (...) {
-          errors[static_cast<size_t>(t)] = std::current_exception();
-        }
-      });
-  } catch (...) {
-    finish_workers();
-    throw;
   }
+}
 
-  // Phase 1, in path order: IK at every node by continuation. The guess extrapolates the last two
-  // solutions (the secant, second-order accurate like the tangent; it does not need g'). The first
-  // node of a segment repeats the last one of the previous segment (same pose) and starts from it.
-  VectorX q_prev = q_seed, q_prev2 = q_seed;
-  double h_prev2 = 0.0;
-  bool first = true;
-  try {
-    for (int k = 0; k < nseg; ++k) {
-      const int m = offsets_[static_cast<size_t>(k + 1)] - offsets_[static_cast<size_t>(k)] - 1;
-      for (int j = 0; j <= m; ++j) {
-        const size_t idx = static_cast<size_t>(offsets_[static_cast<size_t>(k)] + j);
-        JointPathNode& node = nodes_[idx];
-        const double s = path.boundaries()[static_cast<size_t>(k)] + j * h_[static_cast<size_t>(k)];
-        const PathSample ps = path.eval_on(k, j == m ? path.boundaries()[static_cast<size_t>(k + 1)] : s);
-        samples[idx] = ps;
-        node.s = ps.s;
-        node.segment = k;
-        const double step = j == 0 ? 0.0 : h_[static_cast<size_t>(k)];
-        VectorX guess = q_prev;
-        if (!first && step > 0.0 && h_prev2 > 0.0) guess += (q_prev - q_prev2) * (step / h_prev2);
-        const Pose target{ps.orientation.R, ps.point.p};
-        IkResult ik = solve_ik(solver, target, first ? q_seed : guess, opt);
-        if (!ik.converged && !first) ik = solve_ik(solver, target, q_prev, opt);
-        if (!ik.converged) {
-          std::ostringstream o;
-          o.precision(8);
-          o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind() << "): pose p=["
-            << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
-            << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << opt.tolerance
-            << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(first ? q_seed : q_prev)
-            << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
-          throw PathError(o.str(), ps.s, k);
-        }
-        if (!first && (ik.q - q_prev).cwiseAbs().maxCoeff() > 0.5) {
-          std::ostringstream o;
-          o.precision(8);
-          o << "IK jumped by " << (ik.q - q_prev).cwiseAbs().maxCoeff()
-            << " rad between adjacent nodes at s=" << ps.s << " m (segment " << k << ", "
-            << path.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
-            << "]: the path passes through or near a singularity or a branch change; q before "
-            << detail::fmt_vec(q_prev) << ", after " << detail::fmt_vec(ik.q);
-          throw PathError(o.str(), ps.s, k);
-        }
-        node.q = ik.q;
-        node.residual = ik.residual;
-        diag_.max_residual = std::max(diag_.max_residual, ik.residual);
-        diag_.max_iterations = std::max(diag_.max_iterations, ik.iterations);
-        for (int i = 0; i < n; ++i) {
-          const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
-          const double qi = node.q(i);
-          if (qi < lim.q_min || qi > lim.q_max) {
-            std::ostringstream o;
-            o.precision(8);
-            o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
-              << lim.q_max << "] at s=" << ps.s << " m (segment " << k << ", " << path.segment(k).kind()
-              << "), pose p=[" << ps.point.p.transpose() << "]";
-            throw PathError(o.str(), ps.s, k, i);
-          }
-          diag_.q_min(i) = std::min(diag_.q_min(i), qi);
-          diag_.q_max(i) = std::max(diag_.q_max(i), qi);
-        }
-        if (step > 0.0) {
-          q_prev2 = q_prev;
-          h_prev2 = step;
-        }
-        q_prev = node.q;
-        first = false;
-        solved.store(idx + 1, std::memory_order_release);  // node idx is ready for phase 2
-      }
-    }
-  } catch (...) {
-    finish_workers();
-    throw;
+// One node of the continuation: the IK from the extrapolated guess (from the previous solution when
+// that fails), its checks and diagnostics, and the continuation moved on.
+void JointPath::solve_node(RobotSolver& solver, const PathSample& ps, double step, const VectorX& q_seed,
+                           Continuation& c, JointPathNode& node) {
+  VectorX guess = c.q_prev;
+  if (!c.first && step > 0.0 && c.h_prev2 > 0.0) guess += (c.q_prev - c.q_prev2) * (step / c.h_prev2);
+  const Pose target{ps.orientation.R, ps.point.p};
+  IkResult ik = solve_ik(solver, target, c.first ? q_seed : guess, options_);
+  if (!ik.converged && !c.first) ik = solve_ik(solver, target, c.q_prev, options_);
+  check_ik(ik, ps, node.segment, c.first ? q_seed : c.q_prev, c.first);
+  node.q = ik.q;
+  node.residual = ik.residual;
+  record_node(node, ps, ik.iterations);
+  if (step > 0.0) {
+    c.q_prev2 = c.q_prev;
+    c.h_prev2 = step;
   }
+  c.q_prev = node.q;
+  c.first = false;
+}
 
-  // Phase 2 (the rest of it): the caller joins the workers on the remaining nodes.
-  consume(solver);
-  for (std::thread& th : pool) th.join();
-  for (std::exception_ptr& e : errors)
-    if (e) std::rethrow_exception(e);
-  // Diagnostics and the first singular node, in path order.
-  for (size_t idx = 0; idx < N; ++idx) {
-    const JointPathNode& node = nodes_[idx];
-    const int k = node.segment;
-    if (node.sigma_min < opt.singular_tol || !node.dq.allFinite() || !node.ddq.allFinite()) {
+// PathError unless the IK converged and (after the first node) stayed on the branch of the previous one.
+void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const VectorX& from, bool first) const {
+  if (!ik.converged) {
+    std::ostringstream o;
+    o.precision(8);
+    o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path_.segment(k).kind() << "): pose p=["
+      << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
+      << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << options_.tolerance
+      << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(from)
+      << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
+    throw PathError(o.str(), ps.s, k);
+  }
+  if (!first && (ik.q - from).cwiseAbs().maxCoeff() > 0.5) {
+    std::ostringstream o;
+    o.precision(8);
+    o << "IK jumped by " << (ik.q - from).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
+      << " m (segment " << k << ", " << path_.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
+      << "]: the path passes through or near a singularity or a branch change; q before " << detail::fmt_vec(from)
+      << ", after " << detail::fmt_vec(ik.q);
+    throw PathError(o.str(), ps.s, k);
+  }
+}
+
+// The IK diagnostics of a solved node, and a PathError when a joint leaves its position limits.
+void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int iterations) {
+  diag_.max_residual = std::max(diag_.max_residual, node.residual);
+  diag_.max_iterations = std::max(diag_.max_iterations, iterations);
+  const RobotSpec& spec = robot_.spec();
+  const int k = node.segment;
+  for (int i = 0; i < robot_.dof(); ++i) {
+    const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
+    const double qi = node.q(i);
+    if (qi < lim.q_min || qi > lim.q_max) {
       std::ostringstream o;
       o.precision(8);
-      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k << ", " << path.segment(k).kind()
+      o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
+        << "] at s=" << ps.s << " m (segment " << k << ", " << path_.segment(k).kind() << "), pose p=["
+        << ps.point.p.transpose() << "]";
+      throw PathError(o.str(), ps.s, k, i);
+    }
+    diag_.q_min(i) = std::min(diag_.q_min(i), qi);
+    diag_.q_max(i) = std::max(diag_.q_max(i), qi);
+  }
+}
+
+// g', g'', sigma_min, then a, b, c by three RNEA calls; a singular node is left for diagnose().
+void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const {
+  const VectorX zero = VectorX::Zero(robot_.dof());
+  const JointDerivatives d = joint_derivatives(solver, node.q, sample);
+  node.dq = d.dq;
+  node.ddq = d.ddq;
+  node.sigma_min = d.sigma_min;
+  if (singular(node, options_)) return;
+  node.c = solver.rnea(node.q, zero, zero);
+  node.a = solver.rnea(node.q, zero, node.dq) - node.c;
+  node.b = solver.rnea(node.q, node.dq, node.ddq) - node.c;
+}
+
+// The first singular node (in path order) is a PathError; the conditioning diagnostics otherwise.
+void JointPath::diagnose(const std::vector<PathSample>& samples) {
+  for (size_t idx = 0; idx < nodes_.size(); ++idx) {
+    const JointPathNode& node = nodes_[idx];
+    const int k = node.segment;
+    if (singular(node, options_)) {
+      std::ostringstream o;
+      o.precision(8);
+      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k << ", " << path_.segment(k).kind()
         << "), pose p=[" << samples[idx].point.p.transpose() << "]: smallest singular value " << node.sigma_min
-        << " (singular_tol " << opt.singular_tol << "), q=" << detail::fmt_vec(node.q);
+        << " (singular_tol " << options_.singular_tol << "), q=" << detail::fmt_vec(node.q);
       throw PathError(o.str(), node.s, k);
     }
     if (node.sigma_min < diag_.min_sigma) {
@@ -324,13 +365,16 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
       diag_.min_sigma_s = node.s;
       diag_.min_sigma_segment = k;
     }
-    if (node.sigma_min < opt.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
+    if (node.sigma_min < options_.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
   }
-  // g''' per segment: a finite difference of g'' along the segment's own nodes (g'' jumps at the
-  // boundaries, so a stencil never crosses one): the 5-point 4th-order stencil, central inside and
-  // one-sided at the two nodes next to each end; on a segment of 3 intervals, the derivative of the
-  // cubic through its 4 nodes (3rd order).
-  for (int k = 0; k < nseg; ++k) {
+}
+
+// g''' per segment: a finite difference of g'' along the segment's own nodes (g'' jumps at the
+// boundaries, so a stencil never crosses one): the 5-point 4th-order stencil, central inside and
+// one-sided at the two nodes next to each end; on a segment of 3 intervals, the derivative of the
+// cubic through its 4 nodes (3rd order).
+void JointPath::finite_difference_jerk() {
+  for (int k = 0; k < path_.num_segments(); ++k) {
     const int first = offsets_[static_cast<size_t>(k)];
     const int m = offsets_[static_cast<size_t>(k + 1)] - first - 1;
     const double hk = h_[static_cast<size_t>(k)];
@@ -355,6 +399,11 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
       }
     }
   }
+}
+
+// The interpolation tables: g', g'', g''' (interpolate_jerk) and q, g', g'', a, b, c (interpolate).
+void JointPath::fill_tables() {
+  const int n = robot_.dof();
   jerk_table_.resize(nodes_.size() * static_cast<size_t>(3 * n));
   for (size_t i = 0; i < nodes_.size(); ++i) {
     double* row = &jerk_table_[i * static_cast<size_t>(3 * n)];

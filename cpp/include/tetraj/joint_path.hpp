@@ -3,6 +3,8 @@
 /// dynamics coefficients a(s), b(s), c(s) of tau = a sdd + b sd^2 + c + mu g' sd.
 #pragma once
 
+#include <atomic>
+#include <cstddef>
 #include <vector>
 
 #include "tetraj/path.hpp"
@@ -126,6 +128,20 @@ class JointPath {
   void interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
                         int first_column) const;
   JointPathDiagnostics diag_;
+  // The phases of the constructor (joint_path.cpp), in order.
+  struct Continuation;
+  void lay_out_nodes();
+  void solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples);
+  void solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
+                           std::atomic<std::size_t>& solved);
+  void solve_node(RobotSolver& solver, const PathSample& sample, double step, const VectorX& q_seed,
+                  Continuation& continuation, JointPathNode& node);
+  void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from, bool first) const;
+  void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
+  void derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const;
+  void diagnose(const std::vector<PathSample>& samples);
+  void finite_difference_jerk();
+  void fill_tables();
 };
 
 }  // namespace tetraj
