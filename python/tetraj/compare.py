@@ -5,9 +5,9 @@ parameterisation of the same joint path q = g(s) under the same limits; this mod
 constraints and calls it (the algorithm is TOPP-RA's, the dynamics are the core's).
 
 The constraints are TOPP-RA's *canonical linear* form ``a_i u + b_i x + c_i = v, F v <= g`` in
-u = s̈ and x = ṡ², built from the core's structured coefficients at the gridpoints
-(``_core.path_coefficients``: g', g'', a = M g', b = M g'' + C g', c = G, cubic interpolation of the
-IK grid exactly as our planner's evaluation), not from a spline fit of q(s):
+u = s̈ and x = ṡ², computed by the core (``_core.canonical_rows``, cpp/src/topp.cpp) from its structured
+coefficients g', g'', a = M g', b = M g'' + C g', c = G (cubic interpolation of the IK grid exactly as
+our planner's evaluation), not from a spline fit of q(s):
 
 - joint speed: ``|g'(s)| ṡ <= qd_max`` as the bound ``x <= min_j (qd_max_j / |g'_j|)^2``;
 - joint acceleration: ``|g' u + g'' x| <= qdd_max``;
@@ -19,7 +19,7 @@ g'' jumps) and in the middle (x_i + Δ_i u; joint speed too). Between these poin
 still be exceeded slightly: our evaluation of the result reports by how much (paper example, default
 grid of 4 gridpoints per ``ik.ds``: not at all beyond the margin; 1 mm grid: 6e-5).
 
-Viscous friction mu g' ṡ = mu g' sqrt(x) is not of TOPP-RA's second-order form. It is bounded
+Viscous friction mu g' ṡ = mu g' sqrt(x) is not of TOPP-RA's second-order form. The core bounds it
 conservatively by linear functions of x, valid for every x >= 0: where it pushes towards the limit,
 by the tangent of the concave sqrt at a reference x_0 (sqrt(x) <= sqrt(x_0)/2 + x / (2 sqrt(x_0)));
 where it pulls away, by the chord sqrt(x) >= x / sqrt(x_max) on [0, x_max] (x_max: the speed bound).
@@ -153,46 +153,13 @@ def _gridpoints(problem: Problem, count: int | None) -> np.ndarray:
     return grid
 
 
-class _Rows:
-    """Normalised constraint rows ``(a u + b x + c) / limit <= 1`` at each gridpoint."""
-
-    def __init__(self, N1: int):
-        self.a: list[np.ndarray] = []
-        self.b: list[np.ndarray] = []
-        self.c: list[np.ndarray] = []
-        self.N1 = N1
-
-    def add(self, a: np.ndarray, b: np.ndarray, c: np.ndarray, limit: np.ndarray) -> None:
-        """Rows for ``|a u + b x + c| <= limit`` when the bounds of friction are already in b, c."""
-        self.a.append(a / limit)
-        self.b.append(b / limit)
-        self.c.append(c / limit)
-
-    def arrays(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        return np.hstack(self.a), np.hstack(self.b), np.hstack(self.c)
-
-
-def _friction_bounds(
-    k: np.ndarray, x0: np.ndarray, x_max: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Linear bounds of f(x) = k sqrt(x) for 0 <= x <= x_max (per gridpoint and joint):
-    f <= b_up x + c_up and f >= b_lo x + c_lo, tangent at x0 where needed, chord elsewhere."""
-    r0 = np.sqrt(x0)[:, None]
-    rmax = np.sqrt(x_max)[:, None]
-    tangent_b, tangent_c = k / (2.0 * r0), k * r0 / 2.0  # >= k sqrt(x) when k >= 0
-    chord_b = k / rmax  # k x / sqrt(x_max): <= k sqrt(x) when k >= 0, on [0, x_max]
-    pos = k >= 0
-    b_up = np.where(pos, tangent_b, chord_b)
-    c_up = np.where(pos, tangent_c, 0.0)
-    b_lo = np.where(pos, chord_b, tangent_b)
-    c_lo = np.where(pos, 0.0, tangent_c)
-    return b_up, c_up, b_lo, c_lo
-
-
-def _run_toppra(toppra: Any, problem: Problem, grid: np.ndarray, q_grid: np.ndarray, a, b, c, xbound):
-    """One TOPP-RA run on precomputed canonical rows (F = [I], g = 1: each row <= 1)."""
+def _run_toppra(toppra: Any, problem: Problem, grid: np.ndarray, q_grid: np.ndarray, rows: Any) -> np.ndarray:
+    """One TOPP-RA run on the core's canonical rows (F = [I], g = 1: each row <= 1); returns ṡ."""
     from toppra.constraint import ConstraintType, DiscretizationType, LinearConstraint
 
+    a, b, c = (np.asarray(x, dtype=float) for x in (rows.a, rows.b, rows.c))
+    x_speed = np.asarray(rows.x_speed, dtype=float)
+    xbound = np.column_stack([np.zeros(len(grid)), x_speed])
     m = a.shape[1]
 
     class _Precomputed(LinearConstraint):
@@ -262,109 +229,31 @@ def time_optimal(
     if not isinstance(friction_passes, int) or friction_passes < 1:
         raise ValueError(f"friction_passes = {friction_passes!r}: expected an integer >= 1")
     margin = problem.config["pso"]["limit_margin"] if limit_margin is None else float(limit_margin)
-    if not 0.0 <= margin < 1.0:
-        raise ValueError(f"limit_margin = {limit_margin!r}: expected 0 <= limit_margin < 1")
     toppra = require_toppra()
     import logging
 
     logging.getLogger("toppra").setLevel(logging.ERROR)  # the library is quiet
 
     grid = _gridpoints(problem, gridpoints)
-    core = problem.core
-    L = _core.path_coefficients(core, grid, "left")
-    R = _core.path_coefficients(core, grid, "right")
-    lim = {k: v * (1.0 - margin) for k, v in problem.limits.items()}
-    mu = np.asarray(problem.robot.viscous(), dtype=float)
-    n = problem.dof
-    N1 = len(grid)
-    delta = np.diff(grid)
-
-    dq_max = np.maximum(np.abs(np.asarray(L.dq)), np.abs(np.asarray(R.dq)))
-    with np.errstate(divide="ignore"):
-        x_speed = np.min((lim["qd"][None, :] / dq_max) ** 2, axis=1)
-    x_speed = np.minimum(x_speed, 1e12)  # a point where no joint moves: no finite bound
-    xbound = np.column_stack([np.zeros(N1), x_speed])
-
-    # Interval i is checked with its own u_i at three points: the near end (right-side coefficients
-    # at s_i, x_i), the middle (s_i + delta_i / 2, x_i + delta_i u_i: x is linear in s) and the far
-    # end (left-side coefficients at s_{i+1}, x_i + 2 delta_i u_i). The last gridpoint's rows use its
-    # own coefficients (its u is not used by the timing).
-    mid_s = 0.5 * (grid[:-1] + grid[1:])
-    M = _core.path_coefficients(core, mid_s, "right")  # no boundary inside an interval
-
-    def near(arr: Any) -> np.ndarray:
-        return np.asarray(arr, dtype=float)
-
-    def far(arr: Any) -> np.ndarray:
-        x = np.asarray(arr, dtype=float)
-        return np.vstack([x[1:], x[-1:]])
-
-    def mid(arr: Any, last: Any) -> np.ndarray:
-        return np.vstack([np.asarray(arr, dtype=float), np.asarray(last, dtype=float)[-1:]])
-
-    d2 = np.append(2.0 * delta, 0.0)[:, None]
-    d1 = np.append(delta, 0.0)[:, None]
-    sides = {
-        "near": dict(g1=near(R.dq), g2=near(R.ddq), A=near(R.a), B=near(R.b), C=near(R.c), shift=0.0),
-        "mid": dict(
-            g1=mid(M.dq, L.dq),
-            g2=mid(M.ddq, L.ddq),
-            A=mid(M.a, L.a),
-            B=mid(M.b, L.b),
-            C=mid(M.c, L.c),
-            shift=d1,
-        ),
-        "far": dict(g1=far(L.dq), g2=far(L.ddq), A=far(L.a), B=far(L.b), C=far(L.c), shift=d2),
-    }
-    with np.errstate(divide="ignore"):
-        x_speed_mid = np.min((lim["qd"][None, :] / np.abs(sides["mid"]["g1"])) ** 2, axis=1)
-    x_speed_mid = np.minimum(x_speed_mid, 1e12)
-    x_speed_at = {"near": x_speed, "mid": x_speed_mid, "far": np.append(x_speed[1:], x_speed[-1])}
-
-    def refs(x: np.ndarray) -> dict:
-        return {"near": x, "mid": np.append(0.5 * (x[:-1] + x[1:]), x[-1]), "far": np.append(x[1:], x[-1])}
-
-    x_ref = {side: x_speed_at[side].copy() for side in sides}
-    finite = x_speed[x_speed < 1e12]
-    x_floor = 1e-9 * (float(np.max(finite)) if finite.size else 1.0)  # keeps the tangent's slope finite
-    ev = None
+    q_grid = np.asarray(_core.path_coefficients(problem.core, grid, "left").q, dtype=float)
+    mode = _core.ToppFriction.bound if friction == "bound" else _core.ToppFriction.ignore
     passes = friction_passes if friction == "bound" else 1
+    x_ref = np.empty(0)  # first pass: friction bounded around the speed bound
     t_f_passes: list[float] = []
-    sd = None
     for _ in range(passes):
-        rows = _Rows(N1)
-        # joint speed in the middle of the interval: x_i + delta_i u_i <= the bound there
-        rows.add(d1 / x_speed_mid[:, None], np.ones((N1, 1)) / x_speed_mid[:, None], np.zeros((N1, 1)), 1.0)
-        for side, co in sides.items():
-            shift = co["shift"]
-            zero = np.zeros((N1, n))
-            # qdd = g' u + g'' x
-            rows.add(co["g1"] + shift * co["g2"], co["g2"], zero, lim["qdd"])
-            rows.add(-(co["g1"] + shift * co["g2"]), -co["g2"], zero, lim["qdd"])
-            # tau = A u + B x + C + mu g' sqrt(x)
-            if friction == "bound":
-                xs = x_speed_at[side]
-                x0 = np.clip(x_ref[side], x_floor, xs)
-                b_up, c_up, b_lo, c_lo = _friction_bounds(mu[None, :] * co["g1"], x0, np.maximum(xs, x0))
-            else:
-                b_up = c_up = b_lo = c_lo = np.zeros((N1, n))
-            Bu, Bl = co["B"] + b_up, co["B"] + b_lo
-            rows.add(co["A"] + shift * Bu, Bu, co["C"] + c_up, lim["tau"])  # tau <= tau_max
-            rows.add(-(co["A"] + shift * Bl), -Bl, -(co["C"] + c_lo), lim["tau"])  # -tau <= tau_max
-        a, b, c = rows.arrays()
-        sd = _run_toppra(toppra, problem, grid, np.asarray(L.q, dtype=float), a, b, c, xbound)
+        rows = _core.canonical_rows(problem.core, grid, margin, mode, x_ref)
+        sd = _run_toppra(toppra, problem, grid, q_grid, rows)
         ev = problem.evaluate_timing(grid, sd, substeps)
         t_f_passes.append(ev.t_f)
-        x_ref = refs(sd**2)
-    assert ev is not None
+        x_ref = sd**2  # the next pass bounds friction around this pass's result
     return TimeOptimal(
         evaluation=ev,
         friction=friction,
         passes=passes,
         t_f_passes=t_f_passes,
-        sd_bound=np.sqrt(x_speed),
+        sd_bound=np.sqrt(np.asarray(rows.x_speed, dtype=float)),
         limit_margin=margin,
-        gridpoints=N1,
+        gridpoints=len(grid),
     )
 
 

@@ -39,6 +39,88 @@ def _node_ratios(paper, te):
     return r.max(axis=(0, 2))
 
 
+def _rows_oracle(paper, grid, margin, friction, x_prev=None):
+    """TOPP-RA's rows in numpy from the path coefficients (the formulas of topp.hpp, written out
+    independently): the oracle of _core.canonical_rows."""
+    L = _core.path_coefficients(paper.core, grid, "left")
+    R = _core.path_coefficients(paper.core, grid, "right")
+    M = _core.path_coefficients(paper.core, 0.5 * (grid[:-1] + grid[1:]), "right")
+    lim = {k: v * (1.0 - margin) for k, v in paper.limits.items()}
+    mu = np.asarray(paper.robot.viscous())
+
+    def far(x):
+        x = np.asarray(x)
+        return np.vstack([x[1:], x[-1:]])
+
+    def mid(x, last):
+        return np.vstack([np.asarray(x), np.asarray(last)[-1:]])
+
+    def bound(g1):
+        with np.errstate(divide="ignore"):
+            return np.minimum(np.min((lim["qd"][None, :] / np.abs(g1)) ** 2, axis=1), 1e12)
+
+    delta = np.diff(grid)
+    x_speed = bound(np.maximum(np.abs(np.asarray(L.dq)), np.abs(np.asarray(R.dq))))
+    x_mid = bound(mid(M.dq, L.dq))
+    pts = [
+        (R.dq, R.ddq, R.a, R.b, R.c, np.zeros(len(grid)), x_speed),
+        (mid(M.dq, L.dq), mid(M.ddq, L.ddq), mid(M.a, L.a), mid(M.b, L.b), mid(M.c, L.c), np.append(delta, 0), x_mid),
+        (far(L.dq), far(L.ddq), far(L.a), far(L.b), far(L.c), np.append(2 * delta, 0), far(x_speed[:, None])[:, 0]),
+    ]
+    finite = x_speed[x_speed < 1e12]
+    x_floor = 1e-9 * (finite.max() if finite.size else 1.0)
+    cols_a, cols_b, cols_c = [pts[1][5] / x_mid], [1.0 / x_mid], [0.0 * x_mid]
+    for p, (g1, g2, A, B, C, shift, xs) in enumerate(pts):
+        g1, g2, A, B, C = (np.asarray(v) for v in (g1, g2, A, B, C))
+        sh = shift[:, None]
+        if x_prev is None:
+            ref = xs
+        else:
+            ref = [x_prev, np.append(0.5 * (x_prev[:-1] + x_prev[1:]), x_prev[-1]), far(x_prev[:, None])[:, 0]][p]
+        if friction == "bound":
+            x0 = np.clip(ref, x_floor, xs)[:, None]
+            k = mu * g1
+            tb, tc, cb = k / (2 * np.sqrt(x0)), k * np.sqrt(x0) / 2, k / np.sqrt(np.maximum(xs[:, None], x0))
+            b_up, c_up = np.where(k >= 0, tb, cb), np.where(k >= 0, tc, 0.0)
+            b_lo, c_lo = np.where(k >= 0, cb, tb), np.where(k >= 0, 0.0, tc)
+        else:
+            b_up = c_up = b_lo = c_lo = np.zeros_like(g1)
+        zero = np.zeros_like(g1)
+        for a, b, c, lm in [
+            (g1 + sh * g2, g2, zero, lim["qdd"]),
+            (-(g1 + sh * g2), -g2, zero, lim["qdd"]),
+            (A + sh * (B + b_up), B + b_up, C + c_up, lim["tau"]),
+            (-(A + sh * (B + b_lo)), -(B + b_lo), -(C + c_lo), lim["tau"]),
+        ]:
+            cols_a.append(a / lm)
+            cols_b.append(b / lm)
+            cols_c.append(c / lm)
+    stack = lambda cols: np.column_stack([c if c.ndim == 2 else c[:, None] for c in cols])  # noqa: E731
+    return stack(cols_a), stack(cols_b), stack(cols_c), x_speed
+
+
+@pytest.mark.parametrize("friction", ["bound", "ignore"])
+def test_canonical_rows_match_the_numpy_oracle(paper, friction):
+    grid = np.union1d(np.linspace(0.0, paper.path_length, 301), np.asarray(paper.path.boundaries)[1:-1])
+    mode = getattr(_core.ToppFriction, friction)
+    rows = _core.canonical_rows(paper.core, grid, 0.01, mode)
+    a, b, c, x_speed = _rows_oracle(paper, grid, 0.01, friction)
+    n = paper.dof
+    assert np.asarray(rows.a).shape == (len(grid), 1 + 12 * n)
+    for got, want in ((rows.a, a), (rows.b, b), (rows.c, c), (rows.x_speed, x_speed)):
+        np.testing.assert_allclose(np.asarray(got), want, rtol=1e-13, atol=1e-300)
+    # A second pass bounds friction around a given reference x.
+    x_prev = 0.5 * np.asarray(rows.x_speed)
+    again = _core.canonical_rows(paper.core, grid, 0.01, mode, x_prev)
+    a2, b2, c2, _ = _rows_oracle(paper, grid, 0.01, friction, x_prev)
+    for got, want in ((again.a, a2), (again.b, b2), (again.c, c2)):
+        np.testing.assert_allclose(np.asarray(got), want, rtol=1e-13, atol=1e-300)
+    with pytest.raises(ValueError, match="canonical_rows.limit_margin: expected 0 <= limit_margin < 1"):
+        _core.canonical_rows(paper.core, grid, 1.0, mode)
+    with pytest.raises(ValueError, match="canonical_rows.x_ref"):
+        _core.canonical_rows(paper.core, grid, 0.0, mode, np.ones(3))
+
+
 def test_toppra_is_faster_than_ours_and_respects_the_limits(paper, topp):
     ours = paper.optimize(seed=1, threads=2, **SMALL)
     assert ours.feasible
