@@ -176,6 +176,36 @@ TEST(PaperProblem, BadArgumentsThrow) {
   EXPECT_THROW(paper_problem().evaluate(10.0, 8.0, 1.0, Mode::structured), std::invalid_argument);
 }
 
+// The grid is built by the IK in path order pipelined with the per-node derivatives on a thread
+// pool: every thread count gives the same grid, bit for bit, and the same PathError.
+TEST(PaperProblem, GridDoesNotDependOnTheThreadCount) {
+  auto grid = [](int threads) {
+    tetraj::IkOptions o;
+    o.threads = threads;
+    return tetraj::JointPath(RobotModel(paper_spec()), paper_path(), paper_seed(), o).table();
+  };
+  const tetraj::JointPathTable one = grid(1);
+  for (int threads : {2, 3, 5}) {
+    const tetraj::JointPathTable t = grid(threads);
+    const tetraj::RowMatrixX* a[7] = {&one.q, &one.dq, &one.ddq, &one.a, &one.b, &one.c, &one.dddq};
+    const tetraj::RowMatrixX* b[7] = {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c, &t.dddq};
+    for (int k = 0; k < 7; ++k) EXPECT_TRUE(*a[k] == *b[k]) << "block " << k << ", threads " << threads;
+    EXPECT_TRUE(one.sigma_min == t.sigma_min) << threads;
+    EXPECT_TRUE(one.s == t.s) << threads;
+  }
+  for (int threads : {1, 3}) {
+    tetraj::IkOptions o;
+    o.threads = threads;
+    try {
+      tetraj::JointPath(RobotModel(paper_spec()), paper_path(Vector3(2.0, 0.0, 0.0)), paper_seed(), o);
+      ADD_FAILURE() << "no PathError with " << threads << " threads";
+    } catch (const PathError& e) {
+      EXPECT_EQ(e.segment, 0) << e.what();
+      EXPECT_NE(std::string(e.what()).find("IK failed at s=0 m"), std::string::npos) << e.what();
+    }
+  }
+}
+
 // A check about one value throws InputError naming that value's field; what() is field: detail.
 TEST(PaperProblem, BadInputNamesItsField) {
   auto field_of = [](const std::function<void()>& f) -> std::string {
