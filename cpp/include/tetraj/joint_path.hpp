@@ -88,7 +88,8 @@ struct JointPathTable {
 class JointPath {
  public:
   /// @throws PathError (unreachable pose, singular Jacobian, joint position limit crossed),
-  ///         naming s, segment, joint and the numbers; std::invalid_argument for bad options.
+  ///         naming s, segment, joint and the numbers; InputError for a bad option or
+  ///         seed (field "IkOptions.<name>", "JointPath.q_seed").
   JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& options = {});
 
   const Path& path() const { return path_; }

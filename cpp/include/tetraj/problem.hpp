@@ -25,7 +25,7 @@ enum class Mode {
 
 /// "direct" / "structured".
 const char* to_string(Mode mode);
-/// @throws std::invalid_argument naming the accepted values.
+/// @throws InputError (field "mode") naming the accepted values.
 Mode mode_from_string(const std::string& name);
 
 /// Cost and sampling options.
@@ -114,7 +114,7 @@ class EvalWorkspace {
   /// highest of the three samples around it by at most half their spread, so with min_ratio = 0.6 a
   /// quantity left unrefined stays below 0.9 of its limit: its constraint term is unchanged. The
   /// optimiser uses 0.6 in its swarm loop and 0 for every result it reports.
-  /// @throws std::invalid_argument unless 0 <= min_ratio <= 1.
+  /// @throws InputError (field "EvalWorkspace.set_peak_refinement") unless 0 <= min_ratio <= 1.
   void set_peak_refinement(double min_ratio);
   double peak_refinement() const;
 
@@ -129,7 +129,8 @@ class EvalWorkspace {
 /// Immutable and thread-safe (each thread brings its own EvalWorkspace).
 class Problem {
  public:
-  /// @throws std::invalid_argument for bad options; PathError when the path cannot be followed.
+  /// @throws InputError for a bad option (field "ProblemOptions.samples", "IkOptions.ds", ...) or
+  ///         q_seed ("JointPath.q_seed"); PathError when the path cannot be followed.
   Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options = {});
 
   const RobotModel& robot() const { return joint_path_->robot(); }
@@ -142,7 +143,8 @@ class Problem {
   /// mode: its samples are cut into chunks of 256, each IK warm-started from the nearest grid node,
   /// which the threads share out; the result is the same for any thread count. Structured mode
   /// always runs on the calling thread (the optimiser parallelises over particles instead).
-  /// @throws std::invalid_argument for an invalid x (with the reason).
+  /// @throws std::invalid_argument for an invalid x (with the reason); InputError for samples or
+  ///         threads out of range (fields "evaluate.samples", "evaluate.threads").
   void evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& ws, Evaluation& out,
                 int samples = 0, int threads = 1) const;
   Evaluation evaluate(double t_f, double t_u, double t_a, Mode mode = Mode::structured, int samples = 0,
