@@ -90,10 +90,14 @@ add_library(tetraj_core STATIC
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
   cpp/src/problem.cpp
+  cpp/src/evaluate.cpp
+  cpp/src/direct_sweep.cpp
+  cpp/src/peaks.cpp
   cpp/src/sweep_kernel.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
   cpp/src/timing.cpp
+  cpp/src/topp.cpp
 )
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
@@ -126,6 +130,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_problem.cpp
     cpp/bindings/bind_pso.cpp
     cpp/bindings/bind_timing.cpp
+    cpp/bindings/bind_topp.cpp
     cpp/bindings/bind_arrays.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)
@@ -155,6 +160,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_pso.cpp
     tests/cpp/test_timing.cpp
     tests/cpp/test_jerk.cpp
+    tests/cpp/test_topp.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)
