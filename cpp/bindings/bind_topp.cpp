@@ -17,7 +17,7 @@ void bind_topp(py::module_& m) {
       .def_readonly("x_speed", &ToppRows::x_speed, "(N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]");
 
   m.def("canonical_rows", &canonical_rows, py::arg("problem"), py::arg("grid"), py::arg("limit_margin"),
-        py::arg("friction") = ToppFriction::bound, py::arg("x_ref") = VectorX(),
+        py::arg_v("friction", ToppFriction::bound, "ToppFriction.bound"), py::arg_v("x_ref", VectorX(), "[]"),
         "TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), limits "
         "tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each "
         "interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= qdd_max, "
