@@ -205,7 +205,7 @@ void bind_problem(py::module_& m) {
                   [](const py::object& h, const py::object& W, double sigma) {
                     return Problem::penalty(vecx_arg(h, "penalty: h"), vecx_arg(W, "penalty: W"), sigma);
                   },
-                  py::arg("h"), py::arg("W"), py::arg("sigma"), "h, W (3n,); sigma >= 0.");
+                  py::arg("h"), py::arg("W"), py::arg("sigma"), "h, W (3n,), or (4n,) with a joint jerk limit; sigma >= 0.");
 }
 
 }  // namespace tetraj::python

@@ -1,5 +1,5 @@
 /// @file thread_pool.hpp
-/// A small persistent pool for the PSO: one parallel-for at a time, static schedule, exceptions
+/// A small persistent pool for the PSO: one parallel-for at a time, dynamic schedule, exceptions
 /// carried back to the caller. Private to the core (not installed).
 #pragma once
 
