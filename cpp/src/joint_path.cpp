@@ -294,7 +294,7 @@ void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const 
   if (!ik.converged) {
     std::ostringstream o;
     o.precision(8);
-    o << "IK failed at s=" << ps.s << " m (segment " << k << ", " << path_.segment(k).kind() << "): pose p=["
+    o << "IK failed at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "): pose p=["
       << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
       << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << options_.tolerance
       << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(from)
@@ -305,7 +305,7 @@ void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const 
     std::ostringstream o;
     o.precision(8);
     o << "IK jumped by " << (ik.q - from).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
-      << " m (segment " << k << ", " << path_.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
+      << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
       << "]: the path passes through or near a singularity or a branch change; q before " << detail::fmt_vec(from)
       << ", after " << detail::fmt_vec(ik.q);
     throw PathError(o.str(), ps.s, k);
@@ -325,7 +325,7 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
       std::ostringstream o;
       o.precision(8);
       o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
-        << "] at s=" << ps.s << " m (segment " << k << ", " << path_.segment(k).kind() << "), pose p=["
+        << "] at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "), pose p=["
         << ps.point.p.transpose() << "]";
       throw PathError(o.str(), ps.s, k, i);
     }
@@ -355,7 +355,7 @@ void JointPath::diagnose(const std::vector<PathSample>& samples) {
     if (singular(node, options_)) {
       std::ostringstream o;
       o.precision(8);
-      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k << ", " << path_.segment(k).kind()
+      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
         << "), pose p=[" << samples[idx].point.p.transpose() << "]: smallest singular value " << node.sigma_min
         << " (singular_tol " << options_.singular_tol << "), q=" << detail::fmt_vec(node.q);
       throw PathError(o.str(), node.s, k);

@@ -141,7 +141,7 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
     ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, ik_opt, ws.J);
   ik.converged = ik.residual <= P.options().ik.tolerance;
   if (!ik.converged)
-    throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment) + ", t=" + num(t) +
+    throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment + 1) + ", t=" + num(t) +
                         " s): residual " + num(ik.residual),
                     ps.s, segment);
   ws.q = ik.q;

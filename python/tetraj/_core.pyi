@@ -1142,7 +1142,7 @@ class Problem:
     @staticmethod
     def penalty(h: typing.Any, W: typing.Any, sigma: typing.SupportsFloat | typing.SupportsIndex) -> float:
         """
-        h, W (3n,); sigma >= 0.
+        h, W (3n,), or (4n,) with a joint jerk limit; sigma >= 0.
         """
     def __init__(self, robot: RobotModel, path: Path, q_seed: typing.Any, options: ProblemOptions = ...) -> None:
         """

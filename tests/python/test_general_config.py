@@ -425,5 +425,5 @@ def test_check_reports_the_first_unreachable_segment(run_cli, paper_toml):
     np.testing.assert_allclose(f["p"], [0.5 + f["s"], -0.1, -0.05], atol=1e-12)
     np.testing.assert_allclose(f["rpy"], [PI, 0, 0], atol=1e-12)
     assert 0.0 < f["s"] < 0.4
-    assert "IK failed at s=" in f["message"] and "(segment 0, line): pose p=" in f["message"]
+    assert "IK failed at s=" in f["message"] and "(segment 1, line): pose p=" in f["message"]
     assert "UNREACHABLE: segment 1 (line) at s = " in run.stderr

@@ -158,12 +158,6 @@ def test_a_path_across_a_position_limit_raises_path_error(paper_toml, paper, sid
     assert bounds in msg and f"s={s[first]:.8g} m" in msg
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="PathError messages name the segment by its 0-based index ('segment 4, line' for the 5th "
-    "segment, cpp/src/joint_path.cpp:256,267,284,317 and cpp/src/problem.cpp:188) while the same "
-    "message names the joint 1-based and `tetraj check` / INFEASIBLE lines print 1-based segments",
-)
 def test_check_names_the_failing_segment_alike_in_both_lines(paper_toml):
     """`tetraj check` prints 'UNREACHABLE: segment 5 ...' and then the core's message: both lines
     should name the same segment (the printed labels are 1-based, like 'joint 1')."""

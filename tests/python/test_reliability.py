@@ -254,7 +254,7 @@ def test_ik_failing_partway_reports_s_segment_and_pose(paper_config):
     e = info.value
     assert isinstance(e, ValueError) and isinstance(e, tetraj.TetrajError)
     assert 0.0 < e.s < 0.3 and e.segment == 0 and e.joint == -1
-    assert f"s={e.s:g} m (segment 0, line)" in str(e)
+    assert f"s={e.s:g} m (segment 1, line)" in str(e)
     # The pose in the message is the path point at e.s (oracle: the line's own formula).
     expected = start + e.s * (end - start) / np.linalg.norm(end - start)
     shown = re.search(r"pose p=\[([^\]]*)\]", str(e)).group(1).split()
