@@ -166,8 +166,8 @@ int main(int argc, char** argv) {
   if (quick) rounds = 1;
   Report rep;
   const double x[3] = {10.498, 8.394, 0.568};  // the paper's Table IV solution
-  std::printf("tetraj %s benchmark: the paper example (Tables I-III), medians of %d round(s)%s\n", TETRAJ_VERSION,
-              rounds, quick ? " [--quick: a smoke run, the figures mean nothing]" : "");
+  std::printf("tetraj %s benchmark: the paper example (Tables I-III), medians of %d round(s)%s\n",
+              TETRAJ_VERSION, rounds, quick ? " [--quick: a smoke run, the figures mean nothing]" : "");
   std::printf("machine: %s, %u hardware threads; sweep kernel: %s\n", cpu_model().c_str(),
               std::thread::hardware_concurrency(), detail::sweep_kernel_isa());
   rep.str("version", TETRAJ_VERSION);
@@ -182,7 +182,8 @@ int main(int argc, char** argv) {
   const JointPath& jp = P.joint_path();
   const std::vector<JointPathNode>& nodes = jp.nodes();
   RobotSolver solver(P.robot());
-  const VectorX q = nodes[nodes.size() / 3].q, qd = nodes[nodes.size() / 3].dq, qdd = nodes[nodes.size() / 3].ddq;
+  const VectorX q = nodes[nodes.size() / 3].q, qd = nodes[nodes.size() / 3].dq,
+                qdd = nodes[nodes.size() / 3].ddq;
   Pose pose;
   Matrix6X J(6, 6);
   VectorX tau(6);
@@ -221,8 +222,9 @@ int main(int argc, char** argv) {
 
   // ---- grid build ----
   const double t_grid = per_call(rounds, 1, [&] { sink = sink + example::paper_problem().path_length(); });
-  std::printf("\njoint path grid (IK + g', g'' + sigma_min + 3 RNEA per node), %zu nodes: %.2f ms (%.2f us/node)\n",
-              nodes.size(), 1e3 * t_grid, 1e6 * t_grid / nodes.size());
+  std::printf(
+      "\njoint path grid (IK + g', g'' + sigma_min + 3 RNEA per node), %zu nodes: %.2f ms (%.2f us/node)\n",
+      nodes.size(), 1e3 * t_grid, 1e6 * t_grid / nodes.size());
   rep.num("grid_nodes", static_cast<double>(nodes.size()));
   rep.num("grid_ms", 1e3 * t_grid);
 
@@ -234,14 +236,18 @@ int main(int argc, char** argv) {
   EvalWorkspace ws_swarm(P);
   ws_swarm.set_peak_refinement(0.6);
   Evaluation e_swarm;
-  const auto te = interleaved(rounds, {{quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
-                                       {quick ? 2 : 200,
-                                        [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
-                                       {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e); }}});
-  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples   time/eval  per sample\n", x[0], x[1], x[2], samples);
-  std::printf("  structured, every peak located       %9.1f us  %6.1f ns\n", 1e6 * te[0], 1e9 * te[0] / samples);
-  std::printf("  structured, as in the swarm (0.6)    %9.1f us  %6.1f ns\n", 1e6 * te[1], 1e9 * te[1] / samples);
-  std::printf("  direct (IK + RNEA at every sample)   %9.1f us  %6.1f ns\n", 1e6 * te[2], 1e9 * te[2] / samples);
+  const auto te = interleaved(
+      rounds, {{quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
+               {quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
+               {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e); }}});
+  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples   time/eval  per sample\n", x[0], x[1], x[2],
+              samples);
+  std::printf("  structured, every peak located       %9.1f us  %6.1f ns\n", 1e6 * te[0],
+              1e9 * te[0] / samples);
+  std::printf("  structured, as in the swarm (0.6)    %9.1f us  %6.1f ns\n", 1e6 * te[1],
+              1e9 * te[1] / samples);
+  std::printf("  direct (IK + RNEA at every sample)   %9.1f us  %6.1f ns\n", 1e6 * te[2],
+              1e9 * te[2] / samples);
   std::printf("  ratio direct / structured            %9.0f x\n", te[2] / te[0]);
   rep.num("samples", samples);
   rep.num("eval_structured_us", 1e6 * te[0]);
@@ -262,7 +268,7 @@ int main(int argc, char** argv) {
     p1.push_back(plan_once(o1, {}));
     p2.push_back(plan_once(o2, {}));
   }
-  auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::*f) {
+  auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::* f) {
     std::vector<double> a;
     for (const PlanTiming& t : v) a.push_back(t.*f);
     return median(a);
@@ -270,20 +276,24 @@ int main(int argc, char** argv) {
   const PsoResult& r1 = p1.back().result.pso;
   const PsoResult& r2 = p2.back().result.pso;
   const bool same = r1.x == r2.x && r1.fitness == r2.fitness;
-  std::printf("\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
-              o1.swarm_size, o1.iterations, r1.evaluations, samples);
-  std::printf("                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
-              o1.verify_factor);
+  std::printf(
+      "\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
+      o1.swarm_size, o1.iterations, r1.evaluations, samples);
+  std::printf(
+      "                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
+      o1.verify_factor);
   for (int k = 0; k < 2; ++k) {
     const auto& v = k ? p2 : p1;
     std::printf("  %d thread%s       %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", k + 1, k ? "s" : " ",
-                1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid), 1e3 * med(v, &PlanTiming::swarm),
-                1e3 * med(v, &PlanTiming::finish), 1e3 * med(v, &PlanTiming::cpu));
+                1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid),
+                1e3 * med(v, &PlanTiming::swarm), 1e3 * med(v, &PlanTiming::finish),
+                1e3 * med(v, &PlanTiming::cpu));
   }
   const double speed_total = med(p1, &PlanTiming::total) / med(p2, &PlanTiming::total);
   const double speed_swarm = med(p1, &PlanTiming::swarm) / med(p2, &PlanTiming::swarm);
   std::printf("  speed-up 1 -> 2 threads: total %.2f x, swarm %.2f x\n", speed_total, speed_swarm);
-  std::printf("  swarm per evaluation (1 thread): %.1f us\n", 1e6 * med(p1, &PlanTiming::swarm) / r1.evaluations);
+  std::printf("  swarm per evaluation (1 thread): %.1f us\n",
+              1e6 * med(p1, &PlanTiming::swarm) / r1.evaluations);
   std::printf("  same result for 1 and 2 threads: %s; x = [%.6f, %.6f, %.6f], feasible %s\n",
               same ? "yes (bit-identical)" : "NO", r1.x(0), r1.x(1), r1.x(2),
               p1.back().result.feasible ? "yes" : "NO");

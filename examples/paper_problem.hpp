@@ -39,8 +39,8 @@ inline RobotModel paper_robot() { return RobotModel(paper_spec()); }
 
 inline Path paper_path(double radius = 0.03) {
   const double pi = 3.14159265358979323846;
-  return Path::rounded_polygon({{0.2, -0.1, -0.05}, {0.5, -0.1, -0.05}, {0.5, 0.1, -0.05}, {0.2, 0.1, -0.05}}, radius,
-                               true, std::make_shared<ConstantOrientation>(rot_x(pi)));
+  return Path::rounded_polygon({{0.2, -0.1, -0.05}, {0.5, -0.1, -0.05}, {0.5, 0.1, -0.05}, {0.2, 0.1, -0.05}},
+                               radius, true, std::make_shared<ConstantOrientation>(rot_x(pi)));
 }
 
 inline VectorX paper_seed() {

@@ -48,7 +48,8 @@ double Evaluator::sweep_direct(int threads) {
   std::vector<Chunk> chunks;
   for (const Piece& pc : ws_.pieces)
     for (int j0 = 0; j0 <= pc.intervals; j0 += kChunk)
-      chunks.push_back(Chunk{static_cast<int>(&pc - ws_.pieces.data()), j0, std::min(pc.intervals + 1, j0 + kChunk), 0.0});
+      chunks.push_back(
+          Chunk{static_cast<int>(&pc - ws_.pieces.data()), j0, std::min(pc.intervals + 1, j0 + kChunk), 0.0});
   const int workers = std::max(1, std::min(threads, static_cast<int>(chunks.size())));
   std::vector<std::unique_ptr<EvalWorkspace::Impl>> extra;
   for (int k = 1; k < workers; ++k) extra.push_back(std::make_unique<EvalWorkspace::Impl>(P_));
@@ -59,7 +60,8 @@ double Evaluator::sweep_direct(int threads) {
     const double h3 = (pc.t1 - pc.t0) / pc.intervals / 3.0;
     w.have_q = false;
     for (int j = ch.j0; j < ch.j1; ++j) {
-      const ProfileState st = compute_sample(P_, mode_, w, prof_, sample_time(pc, j), pc.phase, pc.segment, false);
+      const ProfileState st =
+          compute_sample(P_, mode_, w, prof_, sample_time(pc, j), pc.phase, pc.segment, false);
       const std::size_t k = static_cast<std::size_t>(pc.first + j);
       ws_.s[k] = st.s;
       double* row = &ws_.values[k * C_];

@@ -58,9 +58,10 @@ struct EvalWorkspace::Impl {
   // maxima and minima.
   std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
   std::vector<int> block_piece;
-  std::vector<detail::Bracket> brackets;  // the kBrackets highest candidate peaks of the quantity being refined
-  double refine_ratio = 0.0;              // see EvalWorkspace::set_peak_refinement()
-  bool have_q = false;                    // direct mode: q holds a warm start for the next sample
+  std::vector<detail::Bracket>
+      brackets;               // the kBrackets highest candidate peaks of the quantity being refined
+  double refine_ratio = 0.0;  // see EvalWorkspace::set_peak_refinement()
+  bool have_q = false;        // direct mode: q holds a warm start for the next sample
 };
 
 namespace detail {
@@ -70,8 +71,8 @@ namespace detail {
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws);
 
 /// q (when need_q), qd, qdd, tau at time t on the given phase and segment into ws. Returns the path state.
-ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, double t,
-                            int phase, int segment, bool need_q = true);
+ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof,
+                            double t, int phase, int segment, bool need_q = true);
 
 /// Joint jerk at the state st on `segment` into ws.qddd, from the grid's g', g'', g''' in both modes.
 void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment);

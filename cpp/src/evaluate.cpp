@@ -13,9 +13,11 @@ namespace tetraj {
 void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorkspace& wsp, Evaluation& out,
                        int samples, int threads) const {
   EvalWorkspace::Impl& ws = *wsp.impl_;
-  if (ws.problem != this) throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
+  if (ws.problem != this)
+    throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
   if (samples < 0 || samples > 20000000)
-    throw InputError("evaluate.samples", "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+    throw InputError("evaluate.samples",
+                     "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
   if (threads < 1 || threads > 1024)
     throw InputError("evaluate.threads", "expected 1 ... 1024, got " + std::to_string(threads));
   const Profile prof(t_f, t_u, t_a, path_length());
@@ -76,7 +78,8 @@ void Evaluator::lay_out(int samples) {
   fit(ws_.block_piece, blocks);
   for (const Piece& pc : ws_.pieces)
     for (int b = 0; b < blocks_of(pc.intervals + 1); ++b)
-      ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] = static_cast<int>(&pc - ws_.pieces.data());
+      ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] =
+          static_cast<int>(&pc - ws_.pieces.data());
 
   out_.t_f = prof_.t_f();
   out_.t_u = prof_.t_u();
@@ -100,7 +103,8 @@ double Evaluator::sweep_structured() {
   for (const Piece& pc : ws_.pieces) {
     const std::size_t f = static_cast<std::size_t>(pc.first);
     if (jerk_)
-      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], &ws_.sddd[f]);
+      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
+                         &ws_.sddd[f]);
     else
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f]);
     KernelPiece kp;
@@ -132,8 +136,8 @@ void Evaluator::finish(double J_e) {
   out_.J_e = J_e;
   out_.J = P_.options().w1 * out_.J_t + P_.options().w2 * out_.J_e;
   const LimitTally tally = tally_limits(
-      out_.max_abs, out_.at_t, out_.at_s, P_.limits(), [&](int r, int i) { return out_.at_segment(r, i); }, out_.h,
-      out_.ratio, out_.binding);
+      out_.max_abs, out_.at_t, out_.at_s, P_.limits(), [&](int r, int i) { return out_.at_segment(r, i); },
+      out_.h, out_.ratio, out_.binding);
   // Eq. (11) with W_k normalised over this evaluation alone: W_k = p_k / sum p.
   out_.penalty = tally.sum_p > 0 ? P_.options().sigma * tally.sum_p2 / tally.sum_p : 0.0;
   out_.violation = tally.violation;

@@ -18,8 +18,8 @@ std::string fmt_vec(const VectorX& v);
 namespace tetraj::detail {
 
 /// solve_ik() that also returns the Jacobian at the returned q (computed by its last FK anyway).
-IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& options,
-                                Matrix6X& J);
+IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed,
+                                const IkOptions& options, Matrix6X& J);
 /// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD).
 JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
                                       const PathSample& sample);

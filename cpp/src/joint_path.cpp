@@ -4,11 +4,11 @@
 #include <Eigen/LU>
 #include <Eigen/SVD>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
-#include <sstream>
-#include <atomic>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "cubic_stencil.hpp"
@@ -58,13 +58,15 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, 
 }
 
 namespace detail {
-IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt,
-                                Matrix6X& J) {
+IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed,
+                                const IkOptions& opt, Matrix6X& J) {
   const int n = solver.dof();
   if (seed.size() != n)
-    throw InputError("solve_ik.seed", "expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
+    throw InputError("solve_ik.seed",
+                     "expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
   if (n != 6)
-    throw std::invalid_argument("solve_ik: full-pose IK needs a robot with 6 joints, got " + std::to_string(n));
+    throw std::invalid_argument("solve_ik: full-pose IK needs a robot with 6 joints, got " +
+                                std::to_string(n));
   IkResult r;
   r.q = seed;
   Pose P;
@@ -129,9 +131,11 @@ JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, con
 }
 }  // namespace detail
 
-JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample, bool with_sigma) {
+JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample,
+                                   bool with_sigma) {
   const int n = solver.dof();
-  if (n != 6) throw std::invalid_argument("joint_derivatives: needs a robot with 6 joints, got " + std::to_string(n));
+  if (n != 6)
+    throw std::invalid_argument("joint_derivatives: needs a robot with 6 joints, got " + std::to_string(n));
   Pose P;
   Matrix6X J(6, n);
   solver.fk_jacobian(q, P, J);
@@ -150,21 +154,24 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
     throw std::invalid_argument("JointPath: full-pose IK along the path needs a robot with 6 joints, got " +
                                 std::to_string(n));
   if (q_seed.size() != n || !q_seed.allFinite())
-    throw InputError("JointPath.q_seed",
-                     "expected " + std::to_string(n) + " finite values [rad], got " + detail::fmt_vec(q_seed));
+    throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
+                                             detail::fmt_vec(q_seed));
   if (!(opt.ds > 0) || !std::isfinite(opt.ds))
     throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + num(opt.ds));
   if (opt.min_nodes_per_segment < 3)
     throw InputError("IkOptions.min_nodes_per_segment",
                      "expected >= 3, got " + std::to_string(opt.min_nodes_per_segment));
-  if (!(opt.tolerance > 0)) throw InputError("IkOptions.tolerance", "expected > 0, got " + num(opt.tolerance));
+  if (!(opt.tolerance > 0))
+    throw InputError("IkOptions.tolerance", "expected > 0, got " + num(opt.tolerance));
   if (opt.max_iterations < 1)
     throw InputError("IkOptions.max_iterations", "expected >= 1, got " + std::to_string(opt.max_iterations));
   if (!(opt.singular_tol >= 0))
     throw InputError("IkOptions.singular_tol", "expected >= 0, got " + num(opt.singular_tol));
-  if (!(opt.max_step > 0)) throw InputError("IkOptions.max_step", "expected > 0 rad, got " + num(opt.max_step));
+  if (!(opt.max_step > 0))
+    throw InputError("IkOptions.max_step", "expected > 0 rad, got " + num(opt.max_step));
   if (opt.threads < 0 || opt.threads > 1024)
-    throw InputError("IkOptions.threads", "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+    throw InputError("IkOptions.threads",
+                     "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
 }
 
 bool singular(const JointPathNode& node, const IkOptions& opt) {
@@ -197,7 +204,8 @@ void JointPath::lay_out_nodes() {
   h_.clear();
   for (int k = 0; k < path_.num_segments(); ++k) {
     const double L = path_.segment(k).length();
-    const int m = std::max(options_.min_nodes_per_segment, static_cast<int>(std::ceil(L / options_.ds - 1e-9)));
+    const int m =
+        std::max(options_.min_nodes_per_segment, static_cast<int>(std::ceil(L / options_.ds - 1e-9)));
     h_.push_back(L / m);
     offsets_.push_back(offsets_.back() + m + 1);
   }
@@ -216,7 +224,8 @@ void JointPath::lay_out_nodes() {
 // error rethrown (task 0 is the lowest index).
 void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples) {
   const size_t N = nodes_.size();
-  const int cores = options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  const int cores =
+      options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
   const int threads = std::max(1, std::min<int>(cores, static_cast<int>(N / 64 + 1)));
   std::atomic<size_t> solved{0}, next{0};
   std::atomic<bool> stop{false};
@@ -247,8 +256,8 @@ void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samp
 // IK at every node by continuation. The guess extrapolates the last two solutions (the secant,
 // second-order accurate like the tangent; it does not need g'). The first node of a segment repeats
 // the last one of the previous segment (same pose) and starts from it.
-void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
-                                    std::atomic<size_t>& solved) {
+void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
+                                    std::vector<PathSample>& samples, std::atomic<size_t>& solved) {
   Continuation c{q_seed, q_seed};
   for (int k = 0; k < path_.num_segments(); ++k) {
     const size_t ks = static_cast<size_t>(k);
@@ -290,15 +299,17 @@ void JointPath::solve_node(RobotSolver& solver, const PathSample& ps, double ste
 }
 
 // PathError unless the IK converged and (after the first node) stayed on the branch of the previous one.
-void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const VectorX& from, bool first) const {
+void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const VectorX& from,
+                         bool first) const {
   if (!ik.converged) {
     std::ostringstream o;
     o.precision(8);
-    o << "IK failed at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "): pose p=["
-      << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; " << ps.orientation.R.row(1) << "; "
-      << ps.orientation.R.row(2) << "] not reached, residual " << ik.residual << " (tolerance " << options_.tolerance
-      << ") after " << ik.iterations << " iterations from q=" << detail::fmt_vec(from)
-      << (first ? " (the seed)" : "") << "; the pose is probably out of reach";
+    o << "IK failed at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
+      << "): pose p=[" << ps.point.p.transpose() << "] R=[" << ps.orientation.R.row(0) << "; "
+      << ps.orientation.R.row(1) << "; " << ps.orientation.R.row(2) << "] not reached, residual "
+      << ik.residual << " (tolerance " << options_.tolerance << ") after " << ik.iterations
+      << " iterations from q=" << detail::fmt_vec(from) << (first ? " (the seed)" : "")
+      << "; the pose is probably out of reach";
     throw PathError(o.str(), ps.s, k);
   }
   if (!first && (ik.q - from).cwiseAbs().maxCoeff() > 0.5) {
@@ -306,8 +317,8 @@ void JointPath::check_ik(const IkResult& ik, const PathSample& ps, int k, const 
     o.precision(8);
     o << "IK jumped by " << (ik.q - from).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s
       << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "), pose p=[" << ps.point.p.transpose()
-      << "]: the path passes through or near a singularity or a branch change; q before " << detail::fmt_vec(from)
-      << ", after " << detail::fmt_vec(ik.q);
+      << "]: the path passes through or near a singularity or a branch change; q before "
+      << detail::fmt_vec(from) << ", after " << detail::fmt_vec(ik.q);
     throw PathError(o.str(), ps.s, k);
   }
 }
@@ -324,9 +335,9 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
     if (qi < lim.q_min || qi > lim.q_max) {
       std::ostringstream o;
       o.precision(8);
-      o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", " << lim.q_max
-        << "] at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind() << "), pose p=["
-        << ps.point.p.transpose() << "]";
+      o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
+        << lim.q_max << "] at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
+        << "), pose p=[" << ps.point.p.transpose() << "]";
       throw PathError(o.str(), ps.s, k, i);
     }
     diag_.q_min(i) = std::min(diag_.q_min(i), qi);
@@ -355,9 +366,10 @@ void JointPath::diagnose(const std::vector<PathSample>& samples) {
     if (singular(node, options_)) {
       std::ostringstream o;
       o.precision(8);
-      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
-        << "), pose p=[" << samples[idx].point.p.transpose() << "]: smallest singular value " << node.sigma_min
-        << " (singular_tol " << options_.singular_tol << "), q=" << detail::fmt_vec(node.q);
+      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k + 1 << ", "
+        << path_.segment(k).kind() << "), pose p=[" << samples[idx].point.p.transpose()
+        << "]: smallest singular value " << node.sigma_min << " (singular_tol " << options_.singular_tol
+        << "), q=" << detail::fmt_vec(node.q);
       throw PathError(o.str(), node.s, k);
     }
     if (node.sigma_min < diag_.min_sigma) {
@@ -434,8 +446,8 @@ void JointPath::interpolate_jerk(int segment, double s, double* out) const {
   interpolate_rows(jerk_table_, 3 * robot_.dof(), segment, s, out, 0);
 }
 
-void JointPath::interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
-                                 int first_column) const {
+void JointPath::interpolate_rows(const std::vector<double>& table, int width, int segment, double s,
+                                 double* out, int first_column) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];
   const int m = offsets_[k + 1] - first - 1;  // intervals on the segment (>= 3)
@@ -446,7 +458,8 @@ void JointPath::interpolate_rows(const std::vector<double>& table, int width, in
   const double* r1 = r0 + width;
   const double* r2 = r1 + width;
   const double* r3 = r2 + width;
-  for (int i = first_column; i < width; ++i) out[i] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
+  for (int i = first_column; i < width; ++i)
+    out[i] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
 }
 
 const JointPathNode& JointPath::nearest_node(int segment, double s) const {

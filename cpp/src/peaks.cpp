@@ -54,9 +54,10 @@ void Evaluator::refine_column(int r, int i) {
   // refinement ratio set, neither is one that cannot come near its limit.
   if (M0 < floor || (ws_.refine_ratio > 0.0 && !(M0 >= ws_.refine_ratio * lim))) return;
   ws_.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
-  if (!have_reach_) {  // once per evaluation, for every column at once
+  if (!have_reach_) {                         // once per evaluation, for every column at once
     fit(ws_.reach, static_cast<std::size_t>(blocks_) * C_);
-    block_reach(blocks_, C_, ws_.block_max.data(), ws_.block_min.data(), ws_.block_piece.data(), ws_.reach.data());
+    block_reach(blocks_, C_, ws_.block_max.data(), ws_.block_min.data(), ws_.block_piece.data(),
+                ws_.reach.data());
     have_reach_ = true;
   }
   collect_brackets(r * np_ + i, (1.0 - 1e-3) * M0);
@@ -74,7 +75,8 @@ void Evaluator::collect_brackets(int c, double threshold) {
     const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
     const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
     for (int jm = j_begin; jm < j_end; ++jm) {
-      const double y0 = col[static_cast<std::size_t>(jm - 1) * C_], y1 = col[static_cast<std::size_t>(jm) * C_],
+      const double y0 = col[static_cast<std::size_t>(jm - 1) * C_],
+                   y1 = col[static_cast<std::size_t>(jm) * C_],
                    y2 = col[static_cast<std::size_t>(jm + 1) * C_];
       // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
       // rejects almost every sample); the first and last triples also take an off-centre vertex.
@@ -158,7 +160,8 @@ double Evaluator::structured_value(int r, int i, const Piece& pc, double t) {
       std::clamp((st.s - P_.path().boundaries()[seg]) / jp.spacing(pc.segment), 0.0, static_cast<double>(m));
   double w[4];
   const int j0 = cubic_stencil(x, m, w);
-  const double* row = &P_.kernel_table_[static_cast<std::size_t>(first + j0) * 5 * np_ + static_cast<std::size_t>(i)];
+  const double* row =
+      &P_.kernel_table_[static_cast<std::size_t>(first + j0) * 5 * np_ + static_cast<std::size_t>(i)];
   auto coef = [&](int g) {
     double v = 0.0;
     for (int k = 0; k < 4; ++k) v += w[k] * row[static_cast<std::size_t>(k * 5 + g) * np_];

@@ -17,8 +17,8 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   }
   const int samples = problem.options().samples;
   if (static_cast<long long>(samples) * options.verify_factor > 20000000) {
-    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) + " x PsoOptions.verify_factor = " +
-                                std::to_string(options.verify_factor) +
+    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) +
+                                " x PsoOptions.verify_factor = " + std::to_string(options.verify_factor) +
                                 ": expected at most 2e7 intervals on the verification grid");
   }
 

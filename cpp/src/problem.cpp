@@ -69,8 +69,8 @@ EvalWorkspace& EvalWorkspace::operator=(EvalWorkspace&&) noexcept = default;
 
 void EvalWorkspace::set_peak_refinement(double min_ratio) {
   if (!(min_ratio >= 0.0 && min_ratio <= 1.0))
-    throw InputError("EvalWorkspace.set_peak_refinement", "expected a ratio in [0, 1], got " +
-                                std::to_string(min_ratio));
+    throw InputError("EvalWorkspace.set_peak_refinement",
+                     "expected a ratio in [0, 1], got " + std::to_string(min_ratio));
   impl_->refine_ratio = min_ratio;
 }
 double EvalWorkspace::peak_refinement() const { return impl_->refine_ratio; }
@@ -84,7 +84,8 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
   std::vector<double>& br = ws.breaks;
   br.clear();
   for (double T : prof.switching_times()) br.push_back(T);
-  for (int k = 1; k < path.num_segments(); ++k) br.push_back(prof.time_at(path.boundaries()[static_cast<size_t>(k)]));
+  for (int k = 1; k < path.num_segments(); ++k)
+    br.push_back(prof.time_at(path.boundaries()[static_cast<size_t>(k)]));
   std::sort(br.begin(), br.end());
   const double t_f = prof.t_f();
   const double eps = 1e-12 * t_f;
@@ -105,8 +106,8 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
   }
 }
 
-ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof, double t,
-                            int phase, int segment, bool need_q) {
+ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof,
+                            double t, int phase, int segment, bool need_q) {
   const ProfileState st = prof.at_phase(phase, t);
   const int n = ws.n;
   const double sd = st.sd, sdd = st.sdd, sd2 = sd * sd;
@@ -138,11 +139,12 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   const VectorX& seed = ws.have_q ? ws.seed : P.joint_path().nearest_node(segment, st.s).q;
   IkResult ik = detail::solve_ik_with_jacobian(ws.solver, target, seed, ik_opt, ws.J);
   if (!(ik.residual <= P.options().ik.tolerance))
-    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q, ik_opt, ws.J);
+    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q,
+                                        ik_opt, ws.J);
   ik.converged = ik.residual <= P.options().ik.tolerance;
   if (!ik.converged)
-    throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment + 1) + ", t=" + num(t) +
-                        " s): residual " + num(ik.residual),
+    throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment + 1) +
+                        ", t=" + num(t) + " s): residual " + num(ik.residual),
                     ps.s, segment);
   ws.q = ik.q;
   ws.have_q = true;
@@ -168,17 +170,19 @@ void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& 
 
 }  // namespace detail
 
-Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options)
+Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
+                 const ProblemOptions& options)
     : options_(options) {
   if (options.samples < 16 || options.samples > 1000000)
-    throw InputError("ProblemOptions.samples", "expected 16 ... 1e6 quadrature intervals, got " +
-                                std::to_string(options.samples));
+    throw InputError("ProblemOptions.samples",
+                     "expected 16 ... 1e6 quadrature intervals, got " + std::to_string(options.samples));
   if (!(options.w1 >= 0) || !std::isfinite(options.w1))
     throw InputError("ProblemOptions.w1", "expected a finite weight >= 0, got " + num(options.w1));
   if (!(options.w2 >= 0) || !std::isfinite(options.w2))
     throw InputError("ProblemOptions.w2", "expected a finite weight >= 0, got " + num(options.w2));
   if (!(options.sigma >= 0) || !std::isfinite(options.sigma))
-    throw InputError("ProblemOptions.sigma", "expected a finite penalty factor >= 0, got " + num(options.sigma));
+    throw InputError("ProblemOptions.sigma",
+                     "expected a finite penalty factor >= 0, got " + num(options.sigma));
   joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik);
   const int n = robot.dof();
   quantities_ = robot.has_jerk_limit() ? 4 : 3;
@@ -198,7 +202,8 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   for (size_t k = 0; k < nodes.size(); ++k) {
     const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
     for (int g = 0; g < 5; ++g)
-      for (int i = 0; i < n; ++i) kernel_table_[(k * 5 + static_cast<size_t>(g)) * np + static_cast<size_t>(i)] = (*parts[g])(i);
+      for (int i = 0; i < n; ++i)
+        kernel_table_[(k * 5 + static_cast<size_t>(g)) * np + static_cast<size_t>(i)] = (*parts[g])(i);
   }
   kernel_mu_.assign(static_cast<size_t>(np), 0.0);
   for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
@@ -206,8 +211,8 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
 
 double Problem::penalty(const VectorX& h, const VectorX& W, double sigma) {
   if (h.size() != W.size())
-    throw std::invalid_argument("penalty: h and W expected the same size, got " + std::to_string(h.size()) + " and " +
-                                std::to_string(W.size()));
+    throw std::invalid_argument("penalty: h and W expected the same size, got " + std::to_string(h.size()) +
+                                " and " + std::to_string(W.size()));
   return sigma * W.dot(h.cwiseMax(0.0));
 }
 
@@ -260,7 +265,8 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError("sample.dt", "expected > 0 s, got " + num(dt));
   const double steps = std::floor(t_f / dt * (1 + 1e-12));
   if (steps > 2e6)
-    throw std::invalid_argument("sample: dt = " + num(dt) + " s gives " + num(steps + 1) + " samples over t_f = " + num(t_f) +
+    throw std::invalid_argument("sample: dt = " + num(dt) + " s gives " + num(steps + 1) +
+                                " samples over t_f = " + num(t_f) +
                                 " s; expected at most 2e6 (use a larger dt)");
   const Eigen::Index last = static_cast<Eigen::Index>(steps);
   const bool add_end = t_f - last * dt > 1e-9 * t_f;
@@ -282,8 +288,8 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
 Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode mode, int samples) const {
   const Profile prof(t_f, t_u, t_a, path_length());
   if (samples < 0 || samples > 2000000)
-    throw InputError("sample_quadrature.samples", "expected 0 (use options.samples) ... 2e6, got " +
-                                std::to_string(samples));
+    throw InputError("sample_quadrature.samples",
+                     "expected 0 (use options.samples) ... 2e6, got " + std::to_string(samples));
   EvalWorkspace wsp(*this);
   EvalWorkspace::Impl& ws = *wsp.impl_;
   detail::build_pieces(prof, path(), samples > 0 ? std::max(samples, 16) : options_.samples, ws);

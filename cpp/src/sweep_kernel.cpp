@@ -13,14 +13,14 @@
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
 
-#include "structured_formula.hpp"  // after the pragma: its templates take those vectors
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <limits>
+
+#include "structured_formula.hpp"  // after the pragma: its templates take those vectors
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(TETRAJ_NO_MULTIVERSIONING)
 #define TETRAJ_HAVE_CLONES 1
@@ -91,9 +91,9 @@ struct BlockInputs {
 // m = seg.intervals, xmax = m, h3 = pc.h / 3, last = pc.count - 1: computed once per piece by the caller
 // (the stores of the sample loop may alias pc and seg for all the compiler knows).
 template <bool Jerk>
-__attribute__((always_inline)) inline void block_inputs(const KernelSegment& seg, const KernelPiece& pc, int b0,
-                                                        int nb, int m, double xmax, double h3, int last,
-                                                        BlockInputs& in) {
+__attribute__((always_inline)) inline void block_inputs(const KernelSegment& seg, const KernelPiece& pc,
+                                                        int b0, int nb, int m, double xmax, double h3,
+                                                        int last, BlockInputs& in) {
   for (int u = 0; u < nb; ++u) {
     const int j = b0 + u;
     const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
@@ -121,8 +121,9 @@ struct Accumulators {
 // Sample u of the block: interpolate g', g'', a, b, c (and g''') for every joint vector, the
 // structured formulas, |values| to `row`, the block's maxima and minima and the Simpson sum.
 template <class V, int kG, bool Cruise, bool Jerk>
-__attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg, const BlockInputs& in, int u,
-                                                        int g, double* row, Accumulators<V, kG, Jerk ? 4 : 3>& s) {
+__attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg, const BlockInputs& in,
+                                                        int u, int g, double* row,
+                                                        Accumulators<V, kG, Jerk ? 4 : 3>& s) {
   constexpr int L = sizeof(V) / sizeof(double);
   constexpr int Q = Jerk ? 4 : 3;
   const int np = L * g, W = 5 * np;
@@ -149,7 +150,8 @@ __attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg
     o[2] = vabs(qdd);
     if constexpr (Jerk) {
       const double* p = seg.jerk_rows + static_cast<std::size_t>(in.node[u]) * np + L * k;
-      const V g3 = (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
+      const V g3 =
+          (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
       o[Q - 1] = vabs(joint_jerk(v[0], v[1], g3, in.sd3[u], in.sdsdd3[u], in.sddd1[u]));
     }
     for (int r = 0; r < Q; ++r) {
@@ -164,9 +166,9 @@ __attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg
 // piece has sdd = 0 at every sample, so a (the coefficient of sdd) is not interpolated (see
 // joint_torque). Jerk: also qddd from the g''' table (4 quantities instead of 3).
 template <class V, int G, bool Cruise, bool Jerk>
-__attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg, const double* mu_in,
-                                                        const KernelPiece& pc, double* out, double* bmax,
-                                                        double* bmin) {
+__attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSegment& seg,
+                                                        const double* mu_in, const KernelPiece& pc,
+                                                        double* out, double* bmax, double* bmin) {
   constexpr int L = sizeof(V) / sizeof(double);
   constexpr int kG = G > 0 ? G : kMaxNp / L;
   const int g = G > 0 ? G : g_rt;
@@ -206,8 +208,9 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
 
 // np = L G values per quantity in vectors V of L doubles.
 template <class V, bool Cruise, bool Jerk>
-__attribute__((always_inline)) inline double sweep_width(int np, const KernelSegment& segment, const double* mu,
-                                                         const KernelPiece& piece, double* abs_out, double* block_max,
+__attribute__((always_inline)) inline double sweep_width(int np, const KernelSegment& segment,
+                                                         const double* mu, const KernelPiece& piece,
+                                                         double* abs_out, double* block_max,
                                                          double* block_min) {
   constexpr int L = sizeof(V) / sizeof(double);
   switch (np / L) {
@@ -225,8 +228,9 @@ __attribute__((always_inline)) inline double sweep_width(int np, const KernelSeg
 
 template <class V, bool Jerk>
 __attribute__((always_inline)) inline double sweep_cruise(bool cruise, int np, const KernelSegment& segment,
-                                                          const double* mu, const KernelPiece& piece, double* abs_out,
-                                                          double* block_max, double* block_min) {
+                                                          const double* mu, const KernelPiece& piece,
+                                                          double* abs_out, double* block_max,
+                                                          double* block_min) {
   return cruise ? sweep_width<V, true, Jerk>(np, segment, mu, piece, abs_out, block_max, block_min)
                 : sweep_width<V, false, Jerk>(np, segment, mu, piece, abs_out, block_max, block_min);
 }
@@ -234,8 +238,8 @@ __attribute__((always_inline)) inline double sweep_cruise(bool cruise, int np, c
 // Vw: the widest native vector (np a multiple of its width), Vn: one for np = 4.
 template <class Vw, class Vn>
 __attribute__((always_inline)) inline double sweep_isa(int np, const KernelSegment& segment, const double* mu,
-                                                       const KernelPiece& piece, double* abs_out, double* block_max,
-                                                       double* block_min) {
+                                                       const KernelPiece& piece, double* abs_out,
+                                                       double* block_max, double* block_min) {
   bool cruise = true;  // sdd == 0 exactly at every sample (the uniform-speed phase)
   for (int j = 0; j < piece.count && cruise; ++j) cruise = piece.sdd[j] == 0.0;
   const bool wide = np % (sizeof(Vw) / sizeof(double)) == 0;
@@ -246,19 +250,22 @@ __attribute__((always_inline)) inline double sweep_isa(int np, const KernelSegme
               : sweep_cruise<Vn, false>(cruise, np, segment, mu, piece, abs_out, block_max, block_min);
 }
 
-using SweepFn = double (*)(int, const KernelSegment&, const double*, const KernelPiece&, double*, double*, double*);
+using SweepFn = double (*)(int, const KernelSegment&, const double*, const KernelPiece&, double*, double*,
+                           double*);
 
-double sweep_base(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
-                  double* block_max, double* block_min) {
+double sweep_base(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
+                  double* abs_out, double* block_max, double* block_min) {
   return sweep_isa<v2, v2>(np, segment, mu, piece, abs_out, block_max, block_min);
 }
 #if TETRAJ_HAVE_CLONES
-TETRAJ_TARGET_V3 double sweep_v3(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
-                                 double* abs_out, double* block_max, double* block_min) {
+TETRAJ_TARGET_V3 double sweep_v3(int np, const KernelSegment& segment, const double* mu,
+                                 const KernelPiece& piece, double* abs_out, double* block_max,
+                                 double* block_min) {
   return sweep_isa<v4, v4>(np, segment, mu, piece, abs_out, block_max, block_min);
 }
-TETRAJ_TARGET_V4 double sweep_v4(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
-                                 double* abs_out, double* block_max, double* block_min) {
+TETRAJ_TARGET_V4 double sweep_v4(int np, const KernelSegment& segment, const double* mu,
+                                 const KernelPiece& piece, double* abs_out, double* block_max,
+                                 double* block_min) {
   return sweep_isa<v8, v4>(np, segment, mu, piece, abs_out, block_max, block_min);
 }
 #endif
@@ -306,8 +313,8 @@ Selected selected() {
 
 }  // namespace
 
-double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
-                   double* block_max, double* block_min) {
+double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
+                   double* abs_out, double* block_max, double* block_min) {
   return selected().fn(np, segment, mu, piece, abs_out, block_max, block_min);
 }
 

@@ -41,8 +41,8 @@ struct KernelPiece {
 /// With segment.jerk_rows set (a separate instantiation; the default path is unchanged) also
 /// qddd = g''' sd^3 + 3 g'' sd sdd + g' sddd: 4 np values per sample and per block (tau, qd, qdd, qddd).
 /// @param np 4, 8 (fast paths) or any multiple of 4.
-double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece, double* abs_out,
-                   double* block_max, double* block_min);
+double sweep_piece(int np, const KernelSegment& segment, const double* mu, const KernelPiece& piece,
+                   double* abs_out, double* block_max, double* block_min);
 
 /// Column-wise maximum over `blocks` rows of C values (the per-block maxima) and the first row that
 /// holds it: col_max[c], first_block[c] (as a double, exact for any realistic count).

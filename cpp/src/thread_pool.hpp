@@ -75,7 +75,8 @@ class ThreadPool {
     }
     int first = -1;
     for (std::size_t w = 0; w < errors_.size(); ++w)
-      if (errors_[w] && (first < 0 || failed_[w] < failed_[static_cast<std::size_t>(first)])) first = static_cast<int>(w);
+      if (errors_[w] && (first < 0 || failed_[w] < failed_[static_cast<std::size_t>(first)]))
+        first = static_cast<int>(w);
     if (first >= 0) std::rethrow_exception(errors_[static_cast<std::size_t>(first)]);
   }
 
@@ -118,7 +119,9 @@ class ThreadPool {
   void worker_main(int worker) {
     std::uint64_t seen = 0;
     for (;;) {
-      auto ready = [&] { return stop_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen; };
+      auto ready = [&] {
+        return stop_.load(std::memory_order_acquire) || generation_.load(std::memory_order_acquire) != seen;
+      };
       if (!spin_until(ready)) {
         std::unique_lock<std::mutex> lock(mutex_);
         start_.wait(lock, ready);

@@ -43,7 +43,7 @@ PathCoefficients path_coefficients(const Problem& problem, const VectorX& s, Sid
   for (Eigen::Index k = 0; k < N; ++k) {
     if (!std::isfinite(s[k]) || s[k] < 0.0 || s[k] > s_e) {
       throw InputError("path_coefficients", "s[" + std::to_string(k) + "] = " + num(s[k]) +
-                                  ": expected 0 <= s <= s_e = " + num(s_e) + " m");
+                                                ": expected 0 <= s <= s_e = " + num(s_e) + " m");
     }
     const int seg = segment_at(problem.path(), s[k], side);
     problem.joint_path().interpolate(seg, s[k], buf.data());
@@ -61,13 +61,16 @@ namespace {
 void check_timing(const Problem& problem, const VectorX& s, const VectorX& sd, int substeps) {
   const double s_e = problem.path_length();
   const Eigen::Index N1 = s.size();
-  if (N1 < 2) throw std::invalid_argument("evaluate_timing: s has " + std::to_string(N1) + " gridpoints: expected >= 2");
+  if (N1 < 2)
+    throw std::invalid_argument("evaluate_timing: s has " + std::to_string(N1) +
+                                " gridpoints: expected >= 2");
   if (sd.size() != N1) {
     throw std::invalid_argument("evaluate_timing: sd has " + std::to_string(sd.size()) +
                                 " entries: expected one per gridpoint (" + std::to_string(N1) + ")");
   }
   if (substeps < 2 || substeps % 2 != 0)
-    throw InputError("evaluate_timing", "substeps = " + std::to_string(substeps) + ": expected even and >= 2");
+    throw InputError("evaluate_timing",
+                     "substeps = " + std::to_string(substeps) + ": expected even and >= 2");
   const double tol = 1e-9 * s_e;
   if (!(std::abs(s[0]) <= tol)) throw InputError("evaluate_timing", "s[0] = " + num(s[0]) + ": expected 0 m");
   if (!(std::abs(s[N1 - 1] - s_e) <= tol)) {
@@ -76,16 +79,16 @@ void check_timing(const Problem& problem, const VectorX& s, const VectorX& sd, i
   }
   for (Eigen::Index k = 0; k < N1; ++k) {
     if (!std::isfinite(s[k]) || (k > 0 && !(s[k] > s[k - 1]))) {
-      throw InputError("evaluate_timing",
-                       "s[" + std::to_string(k) + "] = " + num(s[k]) + ": expected finite and strictly increasing");
+      throw InputError("evaluate_timing", "s[" + std::to_string(k) + "] = " + num(s[k]) +
+                                              ": expected finite and strictly increasing");
     }
     if (!std::isfinite(sd[k]) || sd[k] < 0.0) {
-      throw InputError("evaluate_timing",
-                       "sd[" + std::to_string(k) + "] = " + num(sd[k]) + ": expected a finite path speed >= 0 m/s");
+      throw InputError("evaluate_timing", "sd[" + std::to_string(k) + "] = " + num(sd[k]) +
+                                              ": expected a finite path speed >= 0 m/s");
     }
     if (k > 0 && !(sd[k] + sd[k - 1] > 0.0)) {
-      throw std::invalid_argument("evaluate_timing: sd[" + std::to_string(k - 1) + "] = sd[" + std::to_string(k) +
-                                  "] = 0: the interval would take infinite time");
+      throw std::invalid_argument("evaluate_timing: sd[" + std::to_string(k - 1) + "] = sd[" +
+                                  std::to_string(k) + "] = 0: the interval would take infinite time");
     }
   }
 }

@@ -54,7 +54,8 @@ VectorX speed_bound(const RowMatrixX& abs_g1, const VectorX& qd_max) {
 VectorX at_point(const VectorX& x, int point) {
   const Eigen::Index N1 = x.size();
   VectorX out = x;
-  for (Eigen::Index k = 0; k + 1 < N1; ++k) out[k] = point == 0 ? x[k] : point == 1 ? 0.5 * (x[k] + x[k + 1]) : x[k + 1];
+  for (Eigen::Index k = 0; k + 1 < N1; ++k)
+    out[k] = point == 0 ? x[k] : point == 1 ? 0.5 * (x[k] + x[k + 1]) : x[k + 1];
   return out;
 }
 
@@ -64,15 +65,26 @@ std::vector<SidePoint> side_points(const Problem& problem, const VectorX& grid, 
   const PathCoefficients L = path_coefficients(problem, grid, Side::left);
   const PathCoefficients R = path_coefficients(problem, grid, Side::right);
   const VectorX mid_s = 0.5 * (grid.head(N1 - 1) + grid.tail(N1 - 1));
-  const PathCoefficients M = path_coefficients(problem, mid_s, Side::right);  // no boundary inside an interval
+  const PathCoefficients M =
+      path_coefficients(problem, mid_s, Side::right);  // no boundary inside an interval
   VectorX delta = VectorX::Zero(N1);
   delta.head(N1 - 1) = grid.tail(N1 - 1) - grid.head(N1 - 1);
   std::vector<SidePoint> p(3);
   p[0] = SidePoint{R.dq, R.ddq, R.a, R.b, R.c, VectorX::Zero(N1), {}};
-  p[1] = SidePoint{shifted(M.dq, 0, L.dq), shifted(M.ddq, 0, L.ddq), shifted(M.a, 0, L.a), shifted(M.b, 0, L.b),
-                   shifted(M.c, 0, L.c), delta, {}};
-  p[2] = SidePoint{shifted(L.dq, 1, L.dq), shifted(L.ddq, 1, L.ddq), shifted(L.a, 1, L.a), shifted(L.b, 1, L.b),
-                   shifted(L.c, 1, L.c), 2.0 * delta, {}};
+  p[1] = SidePoint{shifted(M.dq, 0, L.dq),
+                   shifted(M.ddq, 0, L.ddq),
+                   shifted(M.a, 0, L.a),
+                   shifted(M.b, 0, L.b),
+                   shifted(M.c, 0, L.c),
+                   delta,
+                   {}};
+  p[2] = SidePoint{shifted(L.dq, 1, L.dq),
+                   shifted(L.ddq, 1, L.ddq),
+                   shifted(L.a, 1, L.a),
+                   shifted(L.b, 1, L.b),
+                   shifted(L.c, 1, L.c),
+                   2.0 * delta,
+                   {}};
   const VectorX x_speed = speed_bound(L.dq.cwiseAbs().cwiseMax(R.dq.cwiseAbs()), qd_max);
   p[0].x_speed = x_speed;
   p[1].x_speed = speed_bound(p[1].g1.cwiseAbs(), qd_max);
@@ -88,8 +100,8 @@ struct FrictionBounds {
 };
 
 FrictionBounds friction_bounds(const RowMatrixX& k, const VectorX& x0, const VectorX& x_max) {
-  FrictionBounds f{RowMatrixX(k.rows(), k.cols()), RowMatrixX(k.rows(), k.cols()), RowMatrixX(k.rows(), k.cols()),
-                   RowMatrixX(k.rows(), k.cols())};
+  FrictionBounds f{RowMatrixX(k.rows(), k.cols()), RowMatrixX(k.rows(), k.cols()),
+                   RowMatrixX(k.rows(), k.cols()), RowMatrixX(k.rows(), k.cols())};
   for (Eigen::Index r = 0; r < k.rows(); ++r) {
     const double r0 = std::sqrt(x0[r]), rmax = std::sqrt(x_max[r]);
     for (Eigen::Index i = 0; i < k.cols(); ++i) {
@@ -108,7 +120,8 @@ FrictionBounds friction_bounds(const RowMatrixX& k, const VectorX& x0, const Vec
 // The rows of one point: qdd <= qdd_max, -qdd <= qdd_max, tau <= tau_max, -tau <= tau_max, n columns
 // each from column `col`. x_ref: the friction reference at the point (ToppFriction::bound).
 void point_rows(const SidePoint& p, const VectorX& mu, const VectorX& qdd_max, const VectorX& tau_max,
-                ToppFriction friction, const VectorX& x_ref, double x_floor, Eigen::Index col, ToppRows& out) {
+                ToppFriction friction, const VectorX& x_ref, double x_floor, Eigen::Index col,
+                ToppRows& out) {
   const Eigen::Index N1 = p.g1.rows(), n = p.g1.cols();
   const RowMatrixX zero = RowMatrixX::Zero(N1, n);
   FrictionBounds f{zero, zero, zero, zero};
@@ -125,7 +138,7 @@ void point_rows(const SidePoint& p, const VectorX& mu, const VectorX& qdd_max, c
       const double cols[4][3] = {
           {au / lq, p.g2(r, i) / lq, 0.0},
           {-au / lq, -p.g2(r, i) / lq, 0.0},
-          {(p.A(r, i) + sh * bu) / lt, bu / lt, (p.C(r, i) + f.c_up(r, i)) / lt},       // tau + friction bound
+          {(p.A(r, i) + sh * bu) / lt, bu / lt, (p.C(r, i) + f.c_up(r, i)) / lt},     // tau + friction bound
           {-(p.A(r, i) + sh * bl) / lt, -bl / lt, -(p.C(r, i) + f.c_lo(r, i)) / lt},  // -tau - friction bound
       };
       for (int q = 0; q < 4; ++q) {
@@ -141,7 +154,8 @@ void check_rows_args(const VectorX& grid, double limit_margin, const VectorX& x_
     throw std::invalid_argument("canonical_rows: grid has " + std::to_string(grid.size()) +
                                 " gridpoints: expected >= 2");
   if (!(limit_margin >= 0.0 && limit_margin < 1.0))
-    throw InputError("canonical_rows.limit_margin", "expected 0 <= limit_margin < 1, got " + num(limit_margin));
+    throw InputError("canonical_rows.limit_margin",
+                     "expected 0 <= limit_margin < 1, got " + num(limit_margin));
   if (x_ref.size() != 0 && x_ref.size() != grid.size())
     throw InputError("canonical_rows.x_ref", "expected none or one value per gridpoint (" +
                                                  std::to_string(grid.size()) + "), got " +
@@ -150,8 +164,8 @@ void check_rows_args(const VectorX& grid, double limit_margin, const VectorX& x_
 
 }  // namespace
 
-ToppRows canonical_rows(const Problem& problem, const VectorX& grid, double limit_margin, ToppFriction friction,
-                        const VectorX& x_ref) {
+ToppRows canonical_rows(const Problem& problem, const VectorX& grid, double limit_margin,
+                        ToppFriction friction, const VectorX& x_ref) {
   check_rows_args(grid, limit_margin, x_ref);
   const int n = problem.robot().dof();
   const Eigen::Index N1 = grid.size();
@@ -178,7 +192,8 @@ ToppRows canonical_rows(const Problem& problem, const VectorX& grid, double limi
   const VectorX mu = problem.robot().viscous();
   for (int p = 0; p < 3; ++p) {
     const VectorX ref = x_ref.size() ? at_point(x_ref, p) : points[static_cast<size_t>(p)].x_speed;
-    point_rows(points[static_cast<size_t>(p)], mu, qdd_max, tau_max, friction, ref, x_floor, 1 + 4 * n * p, out);
+    point_rows(points[static_cast<size_t>(p)], mu, qdd_max, tau_max, friction, ref, x_floor, 1 + 4 * n * p,
+               out);
   }
   return out;
 }

@@ -2,8 +2,6 @@
 // identity qd^T (tau - G - mu qd) = dT/dt along a sampled trajectory, and PathError when unreachable.
 #include <gtest/gtest.h>
 
-#include "../../examples/paper_problem.hpp"
-
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -11,8 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "tetraj/problem.hpp"
 #include "../../cpp/src/sweep_kernel.hpp"
+#include "../../examples/paper_problem.hpp"
+#include "tetraj/problem.hpp"
 
 namespace {
 
@@ -259,7 +258,8 @@ TEST(SweepKernel, EveryInstructionSetVersionAgrees) {
     SCOPED_TRACE(tetraj::detail::sweep_kernel_isa());
     EXPECT_NEAR(got.back().J_e, ref.J_e, 1e-8 * ref.J_e);
     for (int r = 0; r < 3; ++r)
-      for (int i = 0; i < 6; ++i) EXPECT_NEAR(got.back().max_abs(r, i), ref.max_abs(r, i), 1e-6 * P.limits()(r * 6 + i));
+      for (int i = 0; i < 6; ++i)
+        EXPECT_NEAR(got.back().max_abs(r, i), ref.max_abs(r, i), 1e-6 * P.limits()(r * 6 + i));
   }
   tetraj::detail::set_sweep_version(-1);
   ASSERT_GE(got.size(), 1u);

@@ -103,9 +103,8 @@ TEST(Modes, FixedTotalTimeIsExactAndTheSearchFindsTheInteriorOptimum) {
     o.bounds = b;
     o.threads = 2;
     o.total_time = T;
-    Recorder rec(tetraj::pso_worker_count(o), 0.0, [](const Vector3d& x) {
-      return std::pow(x[1] / x[0] - 0.5, 2) + std::pow(x[2] - 0.3, 2);
-    });
+    Recorder rec(tetraj::pso_worker_count(o), 0.0,
+                 [](const Vector3d& x) { return std::pow(x[1] / x[0] - 0.5, 2) + std::pow(x[2] - 0.3, 2); });
     const PsoResult r = tetraj::pso_minimize(rec.objective, o);
     for (const auto& list : rec.seen)
       for (const Vector3d& x : list) {
@@ -165,7 +164,8 @@ TEST(Modes, BadOrInfeasibleModeValuesThrowNamingTheField) {
   EXPECT_NEAR(range[1], 2.0 * L / 1.1e-3, 1e-9);
   Recorder rec(1, L, [](const Vector3d& x) { return x[0]; });
   c.cruise_speed = 0.99 * range[0];
-  expect_invalid([&] { tetraj::pso_minimize(rec.objective, c); }, {"PsoOptions.cruise_speed", "<= cruise_speed <="});
+  expect_invalid([&] { tetraj::pso_minimize(rec.objective, c); },
+                 {"PsoOptions.cruise_speed", "<= cruise_speed <="});
   for (double v : {range[0], range[1], 0.5 * (range[0] + range[1])}) {
     c.cruise_speed = v;
     const PsoResult r = tetraj::pso_minimize(rec.objective, c);
@@ -203,7 +203,8 @@ TEST(Modes, OptimizeThePaperProblemWithEachMode) {
 
 TEST(Modes, UniformShareIsTheCruiseDistanceOverThePathLength) {
   const double L = 0.9485;
-  for (const Vector3d x : {Vector3d(10.5178, 8.4142, 0.75), Vector3d(12.0, 6.932, 0.0), Vector3d(3.0, 0.0, 1.0)}) {
+  for (const Vector3d x :
+       {Vector3d(10.5178, 8.4142, 0.75), Vector3d(12.0, 6.932, 0.0), Vector3d(3.0, 0.0, 1.0)}) {
     const tetraj::Profile prof(x[0], x[1], x[2], L);
     // Closed form: sd_max = 2 L / (t_f + t_u), so the share is 2 t_u / (t_f + t_u).
     EXPECT_NEAR(prof.uniform_length(), 2.0 * L * x[1] / (x[0] + x[1]), 1e-14);
@@ -224,8 +225,9 @@ TEST(Timing, OurProfileOnAFineGridGivesTheSameCostAsEvaluate) {
   tetraj::VectorX s(N + 1), sd(N + 1);
   // Uniform in time. s ~ t^4 near both ends, which a constant acceleration on the first (last)
   // interval times with a relative error of 1/2 (and the next few with errors ~1/k^2): t_f comes
-  // out shorter by less than 2 h, and J_e (dominated by the holding torque) by about as much relative. (Grading the grid does not help:
-  // the profile's s(t) is only accurate to ~1e-20 m near t = 0, from cos(w t) - 1.)
+  // out shorter by less than 2 h, and J_e (dominated by the holding torque) by about as much relative.
+  // (Grading the grid does not help: the profile's s(t) is only accurate to ~1e-20 m near t = 0, from cos(w
+  // t) - 1.)
   const double h = t_f / N;
   for (int k = 0; k <= N; ++k) {
     const tetraj::ProfileState st = prof.at(k * h);
@@ -281,7 +283,8 @@ TEST(Timing, ConstantSpeedMatchesClosedFormsOnTheNodes) {
     const double ds = tab.s[k + 1] - tab.s[k];
     if (ds <= 0) continue;
     auto f = [&](Eigen::Index j) {
-      const tetraj::VectorX tau = (tab.b.row(j) * v * v + tab.c.row(j)).transpose() + mu.cwiseProduct(tab.dq.row(j).transpose()) * v;
+      const tetraj::VectorX tau =
+          (tab.b.row(j) * v * v + tab.c.row(j)).transpose() + mu.cwiseProduct(tab.dq.row(j).transpose()) * v;
       return tau.squaredNorm();
     };
     Je += 0.5 * (f(k) + f(k + 1)) * ds / v;

@@ -72,7 +72,8 @@ TEST(ToppRows, IgnoringFrictionLeavesTheRowsWithoutIt) {
       const double lt = problem.limits()[i];
       EXPECT_DOUBLE_EQ(free.b(k, 1 + 2 * n + i) * lt, pc.b(k, i));
       EXPECT_DOUBLE_EQ(free.c(k, 1 + 2 * n + i) * lt, pc.c(k, i));
-      // At the near end x is x_i itself (no shift): the coefficient of u is a alone, with or without friction.
+      // At the near end x is x_i itself (no shift): the coefficient of u is a alone, with or without
+      // friction.
       EXPECT_DOUBLE_EQ(free.a(k, 1 + 2 * n + i) * lt, pc.a(k, i));
       EXPECT_DOUBLE_EQ(bound.a(k, 1 + 2 * n + i) * lt, pc.a(k, i));
     }

@@ -14,13 +14,13 @@ namespace tetraj {
 
 /// Options of the IK along the path.
 struct IkOptions {
-  double ds = 1e-3;                 ///< target node spacing on the s-grid [m]
-  int min_nodes_per_segment = 8;    ///< at least this many intervals on every segment (>= 3)
-  double tolerance = 1e-10;         ///< convergence on |position error| [m] + |rotation error| [rad]
-  int max_iterations = 100;         ///< Newton iterations per node (a cold start may need more)
-  double singular_tol = 1e-6;       ///< smallest singular value of J below which the path is refused
-  double ill_conditioned_tol = 0.05;///< smallest singular value below which a node is flagged
-  double max_step = 0.5;            ///< largest joint step of one Newton iteration [rad]
+  double ds = 1e-3;                   ///< target node spacing on the s-grid [m]
+  int min_nodes_per_segment = 8;      ///< at least this many intervals on every segment (>= 3)
+  double tolerance = 1e-10;           ///< convergence on |position error| [m] + |rotation error| [rad]
+  int max_iterations = 100;           ///< Newton iterations per node (a cold start may need more)
+  double singular_tol = 1e-6;         ///< smallest singular value of J below which the path is refused
+  double ill_conditioned_tol = 0.05;  ///< smallest singular value below which a node is flagged
+  double max_step = 0.5;              ///< largest joint step of one Newton iteration [rad]
   /// Threads for the per-node derivatives and RNEA of the grid (the IK itself runs in path order);
   /// 0: std::thread::hardware_concurrency(). The grid does not depend on it.
   int threads = 0;
@@ -36,14 +36,15 @@ struct IkResult {
 
 /// Solve the full-pose IK (n = 6) by damped Newton iterations on KDL FK + Jacobian, from `seed`.
 /// Never throws for an unreachable target: converged = false and the residual tell.
-IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& options = {});
+IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed,
+                  const IkOptions& options = {});
 
 /// Joint derivatives along the path at one configuration:
 /// g' = J^-1 [P'; w'], g'' = J^-1 ([P''; w''] - Jdot(q, g') g').
 struct JointDerivatives {
-  VectorX dq;          ///< g'(s) [rad/m]
-  VectorX ddq;         ///< g''(s) [rad/m^2]
-  double sigma_min;    ///< smallest singular value of J(q); NaN when not asked for
+  VectorX dq;        ///< g'(s) [rad/m]
+  VectorX ddq;       ///< g''(s) [rad/m^2]
+  double sigma_min;  ///< smallest singular value of J(q); NaN when not asked for
 };
 /// @param with_sigma also compute sigma_min (an SVD of J: about a third of the cost).
 JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample,
@@ -53,8 +54,8 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
 struct JointPathNode {
   double s = 0.0;
   int segment = 0;
-  VectorX q, dq, ddq;    ///< g, g', g''
-  VectorX a, b, c;       ///< M g', M g'' + C(q, g') g', G(q)
+  VectorX q, dq, ddq;  ///< g, g', g''
+  VectorX a, b, c;     ///< M g', M g'' + C(q, g') g', G(q)
   /// g''' [rad/m^3]: 4th-order finite difference of g'' along the segment's nodes (one-sided near
   /// its ends, never across a boundary; 3rd order on a segment of 3 intervals).
   VectorX dddq;
@@ -64,13 +65,13 @@ struct JointPathNode {
 
 /// Where the path comes closest to a singularity, and other diagnostics of the IK.
 struct JointPathDiagnostics {
-  double min_sigma = 0.0;        ///< smallest singular value of J on the grid
-  double min_sigma_s = 0.0;      ///< where [m]
+  double min_sigma = 0.0;    ///< smallest singular value of J on the grid
+  double min_sigma_s = 0.0;  ///< where [m]
   int min_sigma_segment = 0;
-  int ill_conditioned_nodes = 0; ///< nodes with sigma_min < ill_conditioned_tol
-  double max_residual = 0.0;     ///< largest IK residual on the grid
-  int max_iterations = 0;        ///< most Newton iterations any node needed
-  VectorX q_min, q_max;          ///< range of each joint along the path
+  int ill_conditioned_nodes = 0;  ///< nodes with sigma_min < ill_conditioned_tol
+  double max_residual = 0.0;      ///< largest IK residual on the grid
+  int max_iterations = 0;         ///< most Newton iterations any node needed
+  VectorX q_min, q_max;           ///< range of each joint along the path
 };
 
 /// The grid as arrays (nodes x joints, row-major).
@@ -122,8 +123,8 @@ class JointPath {
   IkOptions options_;
   std::vector<JointPathNode> nodes_;
   std::vector<int> offsets_;
-  std::vector<double> h_;        // node spacing per segment
-  std::vector<double> table_;    // nodes x (6 n), row-major, for interpolate()
+  std::vector<double> h_;           // node spacing per segment
+  std::vector<double> table_;       // nodes x (6 n), row-major, for interpolate()
   std::vector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
   // Cubic interpolation at s on `segment` of a nodes x width table, columns first_column ... width-1.
   void interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
@@ -137,7 +138,8 @@ class JointPath {
                            std::atomic<std::size_t>& solved);
   void solve_node(RobotSolver& solver, const PathSample& sample, double step, const VectorX& q_seed,
                   Continuation& continuation, JointPathNode& node);
-  void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from, bool first) const;
+  void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from,
+                bool first) const;
   void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
   void derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const;
   void diagnose(const std::vector<PathSample>& samples);

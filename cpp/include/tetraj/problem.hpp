@@ -30,10 +30,10 @@ Mode mode_from_string(const std::string& name);
 
 /// Cost and sampling options.
 struct ProblemOptions {
-  int samples = 1000;     ///< minimum number of quadrature intervals on [0, t_f] (16 ... 1e6)
-  double w1 = 1.0;        ///< weight of J_t [1/s]
-  double w2 = 2e-4;       ///< weight of J_e [1/(N^2 m^2 s)]
-  double sigma = 1.0;     ///< penalty factor of eq. (11)
+  int samples = 1000;  ///< minimum number of quadrature intervals on [0, t_f] (16 ... 1e6)
+  double w1 = 1.0;     ///< weight of J_t [1/s]
+  double w2 = 2e-4;    ///< weight of J_e [1/(N^2 m^2 s)]
+  double sigma = 1.0;  ///< penalty factor of eq. (11)
   IkOptions ik;
 };
 
@@ -44,11 +44,11 @@ const char* quantity_name(int quantity);
 
 /// The constraint closest to (or furthest beyond) its limit.
 struct Binding {
-  int quantity = 0;   ///< Quantity
-  int joint = 0;      ///< 0-based
-  double ratio = 0.0; ///< max |value| / limit
-  double t = 0.0;     ///< where [s]
-  double s = 0.0;     ///< [m]
+  int quantity = 0;    ///< Quantity
+  int joint = 0;       ///< 0-based
+  double ratio = 0.0;  ///< max |value| / limit
+  double t = 0.0;      ///< where [s]
+  double s = 0.0;      ///< [m]
   int segment = 0;
 };
 
@@ -56,15 +56,15 @@ struct Binding {
 /// and, only when the robot has a joint jerk limit, qddd (joint jerk [rad/s^3]); columns joints.
 struct Evaluation {
   double t_f = 0.0, t_u = 0.0, t_a = 0.0, t_b = 0.0;
-  double sdd_max = 0.0;   ///< eq. (8) [m/s^2]
-  double sd_max = 0.0;    ///< cruise speed [m/s]
-  double J_t = 0.0;       ///< t_f [s]
-  double J_e = 0.0;       ///< integral of tau^T tau dt [N^2 m^2 s]
-  double J = 0.0;         ///< w1 J_t + w2 J_e
-  double penalty = 0.0;   ///< eq. (11) with W_k normalised over this evaluation alone
-  double fitness = 0.0;   ///< J + penalty (eq. 12)
-  double violation = 0.0; ///< sum_k max(0, h_k) / limit_k (dimensionless)
-  bool feasible = false;  ///< every h_k <= 0
+  double sdd_max = 0.0;    ///< eq. (8) [m/s^2]
+  double sd_max = 0.0;     ///< cruise speed [m/s]
+  double J_t = 0.0;        ///< t_f [s]
+  double J_e = 0.0;        ///< integral of tau^T tau dt [N^2 m^2 s]
+  double J = 0.0;          ///< w1 J_t + w2 J_e
+  double penalty = 0.0;    ///< eq. (11) with W_k normalised over this evaluation alone
+  double fitness = 0.0;    ///< J + penalty (eq. 12)
+  double violation = 0.0;  ///< sum_k max(0, h_k) / limit_k (dimensionless)
+  bool feasible = false;   ///< every h_k <= 0
   /// max |tau|, |qd|, |qdd| (, |qddd|) per joint over the trajectory: the samples, both one-sided limits at
   /// segment boundaries, and the peaks between samples, located by successive parabolic
   /// interpolation (up to 3 extra evaluations per peak). Always a value the trajectory takes.
@@ -75,7 +75,7 @@ struct Evaluation {
   Eigen::MatrixXi at_segment;  ///< segment of each maximum
   VectorX h;                   ///< the Q n values h_k = max|x| - limit (tau, then qd, then qdd, then qddd)
   Binding binding;
-  int samples = 0;        ///< number of samples used (including one-sided duplicates)
+  int samples = 0;  ///< number of samples used (including one-sided duplicates)
   Mode mode = Mode::structured;
   /// Conditioning of the path (from the IK grid, the same for every x): the smallest singular value
   /// of J, where it occurs, and how many nodes are below IkOptions::ill_conditioned_tol. Reported, not
@@ -131,7 +131,8 @@ class Problem {
  public:
   /// @throws InputError for a bad option (field "ProblemOptions.samples", "IkOptions.ds", ...) or
   ///         q_seed ("JointPath.q_seed"); PathError when the path cannot be followed.
-  Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed, const ProblemOptions& options = {});
+  Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
+          const ProblemOptions& options = {});
 
   const RobotModel& robot() const { return joint_path_->robot(); }
   const Path& path() const { return joint_path_->path(); }

@@ -12,8 +12,8 @@ namespace tetraj {
 /// The structured coefficients of the path at arbitrary arc lengths, arrays points x joints:
 /// qd = dq sd, qdd = dq sdd + ddq sd^2, tau = a sdd + b sd^2 + c + mu dq sd.
 struct PathCoefficients {
-  VectorX s;                     ///< arc length [m]
-  Eigen::VectorXi segment;       ///< 0-based segment whose formulas were used
+  VectorX s;                ///< arc length [m]
+  Eigen::VectorXi segment;  ///< 0-based segment whose formulas were used
   RowMatrixX q, dq, ddq, a, b, c;
 };
 
@@ -29,24 +29,25 @@ PathCoefficients path_coefficients(const Problem& problem, const VectorX& s, Sid
 /// Cost and constraint statistics of a timing given on an s-grid (see evaluate_timing()).
 /// Statistics are 3 x n (rows tau, qd, qdd), as in Evaluation.
 struct TimingEvaluation {
-  VectorX s;       ///< the gridpoints s_0 = 0 < ... < s_N = s_e [m]
-  VectorX sd;      ///< path speed at the gridpoints [m/s]
-  VectorX sdd;     ///< constant path acceleration on each interval, (sd_{i+1}^2 - sd_i^2) / (2 ds) (size N) [m/s^2]
-  VectorX t;       ///< time at the gridpoints, t_0 = 0 [s]
-  double t_f = 0.0;        ///< t_N [s]
-  double J_t = 0.0;        ///< t_f [s]
-  double J_e = 0.0;        ///< integral of tau^T tau dt [N^2 m^2 s]
-  double J = 0.0;          ///< w1 J_t + w2 J_e (problem.options())
-  double violation = 0.0;  ///< sum_k max(0, h_k) / limit_k
-  bool feasible = false;   ///< every h_k <= 0
-  double sd_max = 0.0;     ///< largest path speed [m/s]
+  VectorX s;   ///< the gridpoints s_0 = 0 < ... < s_N = s_e [m]
+  VectorX sd;  ///< path speed at the gridpoints [m/s]
+  VectorX
+      sdd;  ///< constant path acceleration on each interval, (sd_{i+1}^2 - sd_i^2) / (2 ds) (size N) [m/s^2]
+  VectorX t;                                         ///< time at the gridpoints, t_0 = 0 [s]
+  double t_f = 0.0;                                  ///< t_N [s]
+  double J_t = 0.0;                                  ///< t_f [s]
+  double J_e = 0.0;                                  ///< integral of tau^T tau dt [N^2 m^2 s]
+  double J = 0.0;                                    ///< w1 J_t + w2 J_e (problem.options())
+  double violation = 0.0;                            ///< sum_k max(0, h_k) / limit_k
+  bool feasible = false;                             ///< every h_k <= 0
+  double sd_max = 0.0;                               ///< largest path speed [m/s]
   Eigen::Matrix<double, 3, Eigen::Dynamic> max_abs;  ///< max |tau|, |qd|, |qdd| per joint over the samples
   Eigen::Matrix<double, 3, Eigen::Dynamic> ratio;    ///< max_abs / limit
   Eigen::Matrix<double, 3, Eigen::Dynamic> at_t;     ///< time of each maximum [s]
   Eigen::Matrix<double, 3, Eigen::Dynamic> at_s;     ///< arc length of each maximum [m]
-  VectorX h;               ///< 3n values max|x| - limit (tau, then qd, then qdd)
-  Binding binding;         ///< the largest ratio
-  int samples = 0;         ///< evaluated samples
+  VectorX h;                                         ///< 3n values max|x| - limit (tau, then qd, then qdd)
+  Binding binding;                                   ///< the largest ratio
+  int samples = 0;                                   ///< evaluated samples
 };
 
 /// Evaluate the timing s(t) that has path speed sd_i at gridpoint s_i and constant path
@@ -58,6 +59,7 @@ struct TimingEvaluation {
 /// @throws std::invalid_argument naming the argument, the index and the value: sizes differ or
 ///         < 2, s not strictly increasing from 0 to s_e (to 1e-9 s_e), sd negative or not finite, an
 ///         interval with zero speed at both ends (infinite time), substeps odd or < 2.
-TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const VectorX& sd, int substeps = 8);
+TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const VectorX& sd,
+                                 int substeps = 8);
 
 }  // namespace tetraj
