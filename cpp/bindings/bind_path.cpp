@@ -100,6 +100,7 @@ void bind_segment_joints(py::module_& m) {
       .def_readonly("s", &SegmentJoint::s, "arc length of the joint [m]")
       .def_readonly("gap", &SegmentJoint::gap, "distance between the end of k and the start of k+1 [m]")
       .def_readonly("angle", &SegmentJoint::angle, "angle between the tangents [rad]")
+      .def_property_readonly("ok", &accepted, "whether Path accepts this joint (gap <= PATH_MAX_GAP, angle <= PATH_MAX_TURN)")
       .def_readonly("curvature_jump", &SegmentJoint::curvature_jump,
                     "|P''(end of k) - P''(start of k+1)| [1/m]");
   m.attr("PATH_MAX_GAP") = kPathMaxGap;

@@ -34,7 +34,10 @@ void bind_pso(py::module_& m) {
       .def_readwrite("cruise_speed", &PsoOptions::cruise_speed,
                      "mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free")
       .def_readwrite("total_time", &PsoOptions::total_time,
-                     "mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free");
+                     "mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free")
+      .def("validate", [](const PsoOptions& o) { validate(o); },
+           "Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks "
+           "them again when it starts.");
   m.def("cruise_speed_range", &cruise_speed_range, py::arg("options"), py::arg("path_length"),
         "(v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].");
 

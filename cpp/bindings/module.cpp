@@ -84,9 +84,16 @@ PYBIND11_MODULE(_core, m) {
   m.def("rot_z", &rot_z, py::arg("angle"), "Rotation matrix about z by angle [rad], (3,3).");
   m.def("rpy", &rpy, py::arg("roll"), py::arg("pitch"), py::arg("yaw"),
         "Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).");
+  m.def(
+      "rpy_angles", [](const py::handle& R) { return rpy_angles(tetraj::python::mat3_arg(R, "rpy_angles: R")); },
+      py::arg("R"), "[roll, pitch, yaw] [rad] of a rotation R = rpy(roll, pitch, yaw) (pitch in [-pi/2, pi/2]).");
 
   py::class_<Pose> pose(m, "Pose", "Rigid transform: x_parent = R x_child + p.");
-  tetraj::python::keyword_init(pose, {"R", "p"}).def("matrix", &pose_matrix, "Homogeneous transform (4,4).");
+  tetraj::python::keyword_init(pose, {"R", "p"})
+      .def("matrix", &pose_matrix, "Homogeneous transform (4,4).")
+      .def(
+          "__mul__", [](const Pose& a, const Pose& b) { return a * b; }, py::arg("other"),
+          "Composition: (a * b) maps frame-b points into a's parent frame (R = a.R b.R, p = a.R b.p + a.p).");
   tetraj::python::def_matrix3(pose, "R", &Pose::R, "Rotation matrix (3,3) (default identity).");
   tetraj::python::def_vector3(pose, "p", &Pose::p, "Translation (3,) [m] (default 0).");
 

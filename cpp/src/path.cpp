@@ -8,6 +8,9 @@
 namespace tetraj {
 namespace {
 
+// Geometry messages print computed lengths and angles (an arc's need, the largest radius that fits):
+// 10 digits read 0.1, where format_number() would show the round-off, 0.10000000000000002.
+// Matrices the caller gave are shown exactly, with format_matrix().
 std::string fmt(const Vector3& v) {
   std::ostringstream o;
   o.precision(10);
@@ -103,8 +106,9 @@ ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vecto
 }
 
 ConstantOrientation::ConstantOrientation(const Matrix3& R) {
-  if (!R.allFinite() || (R.transpose() * R - Matrix3::Identity()).norm() > 1e-9 || R.determinant() < 0)
-    bad("ConstantOrientation.R", "ConstantOrientation", "R expected a rotation matrix (orthonormal to 1e-9, det +1)");
+  if (!is_rotation(R))
+    bad("ConstantOrientation.R", "ConstantOrientation: R",
+        "expected a rotation matrix (orthonormal to 1e-9, det +1), got " + format_matrix(R));
   // Re-orthonormalise so that FK/IK residuals can reach 1e-12.
   Eigen::JacobiSVD<Matrix3> svd(R, Eigen::ComputeFullU | Eigen::ComputeFullV);
   point_.R = svd.matrixU() * svd.matrixV().transpose();
@@ -127,15 +131,15 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
           "s = " + num(s_[i]) + " m expected > s of key " + std::to_string(i - 1) + " = " + num(s_[i - 1]) +
               " m (key arc lengths must increase)");
     const Matrix3& Ri = R_[i];
-    if (!Ri.allFinite() || (Ri.transpose() * Ri - Matrix3::Identity()).norm() > 1e-9 || Ri.determinant() < 0)
-      bad(field + ".R", key, "R expected a rotation matrix (orthonormal to 1e-9, det +1)");
+    if (!is_rotation(Ri))
+      bad(field + ".R", key + ": R", "expected a rotation matrix (orthonormal to 1e-9, det +1), got " + format_matrix(Ri));
     Eigen::JacobiSVD<Matrix3> svd(Ri, Eigen::ComputeFullU | Eigen::ComputeFullV);
     R_[i] = svd.matrixU() * svd.matrixV().transpose();
   }
   for (size_t i = 0; i + 1 < s_.size(); ++i) {
     const Eigen::AngleAxisd rel(R_[i].transpose() * R_[i + 1]);
     if (rel.angle() > kPi - 1e-6)
-      bad(who + ".keys[" + std::to_string(i + 1) + "].R", who,
+      bad(who + ".keys[" + std::to_string(i + 1) + "]", who,  // (the pair, not R alone: keys may be given as rpy)
           "keys " + std::to_string(i) + " and " + std::to_string(i + 1) + " are " + num(rel.angle()) +
               " rad apart (expected < pi - 1e-6: the shortest rotation between them is "
               "ambiguous; insert an intermediate key)");
@@ -211,6 +215,7 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr
     boundaries_.push_back(boundaries_.back() + segments_[k]->length());
   }
   for (const SegmentJoint& j : tangent_continuity(segments_)) {
+    if (accepted(j)) continue;
     const size_t k = static_cast<size_t>(j.index);
     const std::string names = "segments[" + std::to_string(k) + "] (" + segments_[k]->kind() +
                               ") and segments[" + std::to_string(k + 1) + "] (" + segments_[k + 1]->kind() +

@@ -49,16 +49,17 @@ ConstraintHandling constraint_handling_from_string(const std::string& name) {
 
 namespace {
 
+std::string text(double v) { return format_number(v); }
+std::string text(int v) { return std::to_string(v); }
+std::string text(const std::string& v) { return v; }
+
 // The message reads "<shown> = <value>: expected <expected>" (quoted by docs/errors.md); field() is
 // the field path and detail() "expected <expected>, got <value>".
 template <class T>
 [[noreturn]] void bad_value(const std::string& field, const std::string& shown, const T& value,
                             const std::string& expected) {
-  std::ostringstream v;
-  v.precision(17);
-  v << value;
-  throw InputError(field, "expected " + expected + ", got " + v.str(),
-                   shown + " = " + v.str() + ": expected " + expected);
+  const std::string v = text(value);
+  throw InputError(field, "expected " + expected + ", got " + v, shown + " = " + v + ": expected " + expected);
 }
 
 template <class T>
@@ -202,12 +203,7 @@ struct Box {
   }
 };
 
-std::string format_x(const Eigen::Vector3d& x) {
-  std::ostringstream os;
-  os.precision(17);
-  os << "[" << x[0] << ", " << x[1] << ", " << x[2] << "]";
-  return os.str();
-}
+std::string format_x(const Eigen::Vector3d& x) { return format_vector(x); }
 
 // Checked serially on the calling thread, in particle order, so the reported particle is the same
 // for any thread count.
@@ -221,18 +217,18 @@ void check_value(const ObjectiveValue& val, int num_constraints, int particle, c
   if (std::isnan(val.J)) throw Error("objective returned J = NaN" + where());
   if (std::isnan(val.violation)) throw Error("objective returned violation = NaN" + where());
   if (val.violation < 0.0) {
-    throw InputError("ObjectiveValue.violation", "expected >= 0, got " + std::to_string(val.violation) + where(),
-                     "objective returned violation = " + std::to_string(val.violation) + ": expected >= 0" + where());
+    throw InputError("ObjectiveValue.violation", "expected >= 0, got " + format_number(val.violation) + where(),
+                     "objective returned violation = " + format_number(val.violation) + ": expected >= 0" + where());
   }
   for (int k = 0; k < num_constraints; ++k) {
     const double p = val.p[k];
     if (!finite(p)) {
-      throw Error("objective returned p[" + std::to_string(k) + "] = " + std::to_string(p) + where());
+      throw Error("objective returned p[" + std::to_string(k) + "] = " + format_number(p) + where());
     }
     if (p < 0.0) {
       const std::string pk = "p[" + std::to_string(k) + "]";
-      throw InputError("ObjectiveValue." + pk, "expected max(0, h_k) >= 0, got " + std::to_string(p) + where(),
-                       "objective returned " + pk + " = " + std::to_string(p) + ": expected max(0, h_k) >= 0" + where());
+      throw InputError("ObjectiveValue." + pk, "expected max(0, h_k) >= 0, got " + format_number(p) + where(),
+                       "objective returned " + pk + " = " + format_number(p) + ": expected max(0, h_k) >= 0" + where());
     }
   }
 }
@@ -269,6 +265,7 @@ double single_penalty(const VectorX& p, double sigma) {
 std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_a, double rtol) {
   validate(o);
   if (!(rtol >= 0.0)) bad_value("box_violation.rtol", "PsoOptions.(box_violation) rtol", rtol, ">= 0");
+  // (10 digits, not format_number: these are computed bounds, 4.2 reads better than 4.2000000000000002)
   std::ostringstream os;
   os.precision(10);
   if (!(std::isfinite(t_f) && std::isfinite(t_u) && std::isfinite(t_a))) {
@@ -323,23 +320,23 @@ std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_
 }
 
 void validate(const PsoOptions& o) {
-  if (o.swarm_size < 1) bad_option("swarm_size", o.swarm_size, ">= 1");
   // (sizes that would exhaust memory or the machine's threads are refused, not attempted)
-  if (o.swarm_size > 1000000) bad_option("swarm_size", o.swarm_size, "<= 1000000 particles");
+  if (o.swarm_size < 1 || o.swarm_size > 1000000) bad_option("swarm_size", o.swarm_size, "1 ... 1000000 particles");
   if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");
   if (static_cast<long long>(o.swarm_size) * (static_cast<long long>(o.iterations) + 1) > INT_MAX) {
     bad_option("iterations", o.iterations, "swarm_size * (iterations + 1) <= INT_MAX evaluations");
   }
   if (!finite(o.inertia)) bad_option("inertia", o.inertia, "a finite number");
-  if (!finite(o.c1)) bad_option("c1", o.c1, "a finite number");
-  if (!finite(o.c2)) bad_option("c2", o.c2, "a finite number");
+  if (!(finite(o.c1) && o.c1 >= 0.0)) bad_option("c1", o.c1, "finite and >= 0");
+  if (!(finite(o.c2) && o.c2 >= 0.0)) bad_option("c2", o.c2, "finite and >= 0");
   if (!(finite(o.pseudo_time) && o.pseudo_time > 0.0)) {
     bad_option("pseudo_time", o.pseudo_time, "finite and > 0");
   }
   if (!(finite(o.t_min) && o.t_min > 0.0)) bad_option("t_min", o.t_min, "finite and > 0 [s]");
   if (!(finite(o.t_max) && o.t_max > o.t_min)) bad_option("t_max", o.t_max, "finite and > t_min [s]");
   if (!(o.alpha1 > 0.0 && o.alpha1 < 1.0)) bad_option("alpha1", o.alpha1, "0 < alpha1 < alpha2 < 1");
-  if (!(o.alpha2 > o.alpha1 && o.alpha2 < 1.0)) bad_option("alpha2", o.alpha2, "0 < alpha1 < alpha2 < 1");
+  if (!(o.alpha2 > o.alpha1 && o.alpha2 < 1.0))
+    bad_option("alpha2", o.alpha2, "alpha1 = " + format_number(o.alpha1) + " < alpha2 < 1");
   if (!(finite(o.t_b_min) && o.t_b_min >= 0.0)) bad_option("t_b_min", o.t_b_min, "finite and >= 0 [s]");
   if (o.t_b_min > 0.0 && !(4.0 * o.t_b_min / (1.0 - o.alpha1) < o.t_max)) {
     bad_option("t_b_min", o.t_b_min, "4 t_b_min / (1 - alpha1) < t_max (room for the transitions) [s]");
@@ -354,26 +351,21 @@ void validate(const PsoOptions& o) {
     bad_option("t_a_margin", o.t_a_margin, "0 <= t_a_margin < 1");
   }
   if (!(finite(o.sigma) && o.sigma >= 0.0)) bad_option("sigma", o.sigma, "finite and >= 0");
-  if (o.threads < 0) bad_option("threads", o.threads, ">= 0 (0: hardware concurrency)");
-  if (o.threads > 1024) bad_option("threads", o.threads, "<= 1024");
+  if (o.threads < 0 || o.threads > 1024) bad_option("threads", o.threads, "0 (hardware concurrency) ... 1024");
   if (!mode_free(o.cruise_speed) && !(finite(o.cruise_speed) && o.cruise_speed > 0.0)) {
     bad_option("cruise_speed", o.cruise_speed, "0 or NaN (free) or a finite speed > 0 [m/s]");
   }
   if (!mode_free(o.total_time)) {
     if (!mode_free(o.cruise_speed)) {
-      std::ostringstream got;
-      got.precision(17);
-      got << o.total_time << " and PsoOptions.cruise_speed = " << o.cruise_speed;
-      const std::string expected = "at most one of the two modes (set the other to 0)";
-      throw InputError("PsoOptions.total_time", "expected " + expected + ", got " + got.str(),
-                       "PsoOptions.total_time = " + got.str() + ": expected " + expected);
+      const std::string got =
+          format_number(o.total_time) + " and PsoOptions.cruise_speed = " + format_number(o.cruise_speed);
+      bad_option("total_time", got, "at most one of the two modes (set the other to 0)");
     }
     const double lo = box_t_f_lo(o);
     if (!(finite(o.total_time) && o.total_time >= lo && o.total_time <= o.t_max)) {
-      std::ostringstream os;
-      os.precision(17);
-      os << "0 or NaN (free) or a time in the box, " << lo << " <= total_time <= t_max = " << o.t_max << " [s]";
-      bad_option("total_time", o.total_time, os.str());
+      bad_option("total_time", o.total_time,
+                 "0 or NaN (free) or a time in the box, " + format_number(lo) +
+                     " <= total_time <= t_max = " + format_number(o.t_max) + " [s]");
     }
   }
   switch (o.bounds) {
@@ -396,8 +388,8 @@ std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_
   validate(o);
   if (!(finite(path_length) && path_length > 0.0)) {
     throw InputError("cruise_speed_range.path_length",
-                     "expected a length > 0 [m], got " + std::to_string(path_length),
-                     "cruise_speed_range: path_length = " + std::to_string(path_length) + ": expected a length > 0 [m]");
+                     "expected a length > 0 [m], got " + format_number(path_length),
+                     "cruise_speed_range: path_length = " + format_number(path_length) + ": expected a length > 0 [m]");
   }
   // t_f + t_u = S is feasible iff cruise_t_f_range(S) is not empty; the conditions are linear in S:
   // S >= t_f_lo (1 + alpha1), S <= t_max (1 + alpha2), and with t_b_min > 0
@@ -429,18 +421,17 @@ void check_objective(const Objective& objective, const PsoOptions& o) {
                                                std::to_string(objective.num_constraints), ">= 0");
   if (mode_free(o.cruise_speed)) return;
   if (!(finite(objective.path_length) && objective.path_length > 0.0)) {
-    bad_value("Objective.path_length", "Objective.path_length", std::to_string(objective.path_length),
+    bad_value("Objective.path_length", "Objective.path_length", format_number(objective.path_length),
               "the path length s_e > 0 [m] (needed by PsoOptions.cruise_speed)");
   }
   const std::array<double, 2> r = cruise_t_f_range(o, 2.0 * objective.path_length / o.cruise_speed);
   if (!(r[0] <= r[1])) {
     const std::array<double, 2> v = cruise_speed_range(o, objective.path_length);
-    std::ostringstream os;
-    os.precision(10);
-    os << "a speed the box allows on this path (s_e = " << objective.path_length << " m): " << v[0]
-       << " <= cruise_speed <= " << v[1] << " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = "
-       << o.t_max << " s, alpha1 t_f <= t_u <= alpha2 t_f)";
-    bad_option("cruise_speed", o.cruise_speed, os.str());
+    bad_option("cruise_speed", o.cruise_speed,
+               "a speed the box allows on this path (s_e = " + format_number(objective.path_length) + " m): " +
+                   format_number(v[0]) + " <= cruise_speed <= " + format_number(v[1]) +
+                   " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = " + format_number(o.t_max) +
+                   " s, alpha1 t_f <= t_u <= alpha2 t_f)");
   }
 }
 

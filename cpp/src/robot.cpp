@@ -7,7 +7,6 @@
 #include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
-#include <sstream>
 
 #include "kdl_convert.hpp"
 
@@ -20,23 +19,29 @@ namespace {
   throw InputError("RobotSpec." + field, "expected " + expected + ", got " + got);
 }
 
-std::string str(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
+std::string str(double v) { return format_number(v); }
 
 void check_finite(double v, const std::string& field) {
   if (!std::isfinite(v)) bad(field, str(v), "a finite number");
 }
 
 void check_rotation(const Matrix3& R, const std::string& field) {
-  if (!R.allFinite() || (R.transpose() * R - Matrix3::Identity()).norm() > 1e-9 || R.determinant() < 0) {
-    std::ostringstream o;
-    o << "[" << R.row(0) << "; " << R.row(1) << "; " << R.row(2) << "]";
-    bad(field, o.str(), "a rotation matrix (orthonormal to 1e-9, det +1)");
-  }
+  if (!is_rotation(R)) bad(field, format_matrix(R), "a rotation matrix (orthonormal to 1e-9, det +1)");
+}
+
+// Symmetric, positive semi-definite and physical (each principal moment at most the sum of the
+// other two), each to a relative 1e-12.
+void check_inertia(const Matrix3& I, const std::string& field) {
+  if (!I.allFinite() || (I - I.transpose()).norm() > 1e-12 * (1 + I.norm()))
+    bad(field, format_matrix(I), "a symmetric 3x3 inertia [kg m^2]");
+  Eigen::SelfAdjointEigenSolver<Matrix3> eig(I);
+  const Eigen::Vector3d e = eig.eigenvalues();
+  const double tol = 1e-12 * (1 + e.cwiseAbs().maxCoeff());
+  if (e.minCoeff() < -tol)
+    bad(field, format_matrix(I) + " (smallest eigenvalue " + str(e.minCoeff()) + ")",
+        "a positive semi-definite inertia [kg m^2]");
+  if (e(0) + e(1) < e(2) - tol || e(0) + e(2) < e(1) - tol || e(1) + e(2) < e(0) - tol)
+    bad(field, "principal moments " + format_vector(e) + " violating the triangle inequality", "a physical inertia");
 }
 
 void validate(const RobotSpec& s) {
@@ -55,11 +60,8 @@ void validate(const RobotSpec& s) {
       const JointFrame& f = s.frames[i];
       check_rotation(f.origin.R, "frames" + k + ".origin.R");
       if (!f.origin.p.allFinite()) bad("frames" + k + ".origin.p", "a non-finite vector", "finite [m]");
-      if (!f.axis.allFinite() || std::abs(f.axis.norm() - 1.0) > 1e-9) {
-        std::ostringstream o;
-        o << "[" << f.axis.transpose() << "]";
-        bad("frames" + k + ".axis", o.str(), "a unit vector (norm 1 to 1e-9)");
-      }
+      if (!f.axis.allFinite() || std::abs(f.axis.norm() - 1.0) > 1e-9)
+        bad("frames" + k + ".axis", format_vector(f.axis), "a unit vector (norm 1 to 1e-9)");
     } else {
       check_finite(s.dh[i].alpha, "dh" + k + ".alpha");
       check_finite(s.dh[i].a, "dh" + k + ".a");
@@ -69,15 +71,7 @@ void validate(const RobotSpec& s) {
     const LinkInertia& L = s.links[i];
     if (!std::isfinite(L.mass) || L.mass < 0) bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
     if (!L.com.allFinite()) bad("links" + k + ".com", "a non-finite vector", "finite coordinates [m]");
-    const Matrix3& I = L.inertia;
-    if (!I.allFinite() || (I - I.transpose()).norm() > 1e-12 * (1 + I.norm()))
-      bad("links" + k + ".inertia", "a non-symmetric or non-finite matrix", "a symmetric 3x3 inertia [kg m^2]");
-    Eigen::SelfAdjointEigenSolver<Matrix3> eig(I);
-    const Eigen::Vector3d e = eig.eigenvalues();
-    const double tol = 1e-12 * (1 + e.cwiseAbs().maxCoeff());
-    if (e.minCoeff() < -tol) bad("links" + k + ".inertia", "eigenvalue " + str(e.minCoeff()), "a positive semi-definite inertia");
-    if (e(0) + e(1) < e(2) - tol || e(0) + e(2) < e(1) - tol || e(1) + e(2) < e(0) - tol)
-      bad("links" + k + ".inertia", "principal moments violating the triangle inequality", "a physical inertia");
+    check_inertia(L.inertia, "links" + k + ".inertia");
     const JointLimits& J = s.joints[i];
     if (!(J.qd_max > 0)) bad("joints" + k + ".qd_max", str(J.qd_max), "> 0 [rad/s]");
     if (!(J.qdd_max > 0)) bad("joints" + k + ".qdd_max", str(J.qdd_max), "> 0 [rad/s^2]");

@@ -1,3 +1,4 @@
+#include <charconv>
 #include <cmath>
 
 #include "tetraj/types.hpp"
@@ -26,5 +27,45 @@ Matrix3 rot_z(double a) {
 }
 
 Matrix3 rpy(double roll, double pitch, double yaw) { return rot_z(yaw) * rot_y(pitch) * rot_x(roll); }
+
+Vector3 rpy_angles(const Matrix3& R) {
+  // R = Rz(y) Ry(p) Rx(r): column 0 is (cy cp, sy cp, -sp), row 2 is (-sp, cp sr, cp cr); the hypot
+  // keeps pitch accurate near +-pi/2, where asin(-R20) would lose half the digits.
+  const double pitch = std::atan2(-R(2, 0), std::hypot(R(0, 0), R(1, 0)));
+  const double roll = std::atan2(R(2, 1), R(2, 2));
+  const double yaw = std::atan2(R(1, 0), R(0, 0));
+  return {roll, pitch, yaw};
+}
+
+Pose operator*(const Pose& a, const Pose& b) {
+  Pose out;
+  out.R = a.R * b.R;
+  out.p = a.R * b.p + a.p;
+  return out;
+}
+
+bool is_rotation(const Matrix3& R) {
+  return R.allFinite() && (R.transpose() * R - Matrix3::Identity()).norm() <= 1e-9 && R.determinant() >= 0;
+}
+
+std::string format_number(double v) {
+  // std::to_chars without a precision is the shortest text that round-trips (C++17, GCC >= 11).
+  char buf[32];
+  const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string format_vector(const Vector3& v) {
+  return "[" + format_number(v.x()) + ", " + format_number(v.y()) + ", " + format_number(v.z()) + "]";
+}
+
+std::string format_matrix(const Matrix3& M) {
+  std::string out = "[";
+  for (int i = 0; i < 3; ++i) {
+    if (i > 0) out += ", ";
+    out += format_vector(M.row(i).transpose());
+  }
+  return out + "]";
+}
 
 }  // namespace tetraj

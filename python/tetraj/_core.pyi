@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'solve_ik', 'tangent_continuity']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -26,6 +26,10 @@ class Pose:
     def __init__(self, *args, **kwargs) -> None:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: R p.
+        """
+    def __mul__(self, other: Pose) -> Pose:
+        """
+        Composition: (a * b) maps frame-b points into a's parent frame (R = a.R b.R, p = a.R b.p + a.p).
         """
     def matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
@@ -524,6 +528,11 @@ class SegmentJoint:
     def index(self) -> int:
         """
         k (0-based)
+        """
+    @property
+    def ok(self) -> bool:
+        """
+        whether Path accepts this joint (gap <= PATH_MAX_GAP, angle <= PATH_MAX_TURN)
         """
     @property
     def s(self) -> float:
@@ -1193,6 +1202,10 @@ class PsoOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
+    def validate(self) -> None:
+        """
+        Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks them again when it starts.
+        """
     @property
     def alpha1(self) -> float:
         ...
@@ -1572,6 +1585,10 @@ def rot_z(angle: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotate
 def rpy(roll: typing.SupportsFloat | typing.SupportsIndex, pitch: typing.SupportsFloat | typing.SupportsIndex, yaw: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).
+    """
+def rpy_angles(R: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+    """
+    [roll, pitch, yaw] [rad] of a rotation R = rpy(roll, pitch, yaw) (pitch in [-pi/2, pi/2]).
     """
 def solve_ik(solver: RobotSolver, target: Pose, seed: typing.Any, options: IkOptions = ...) -> IkResult:
     """

@@ -37,14 +37,6 @@ def _segment_info(k: int, seg: Any, s0: float) -> dict:
     return info
 
 
-def _rpy(R: np.ndarray) -> list[float]:
-    """Roll, pitch, yaw of R = Rz(yaw) Ry(pitch) Rx(roll) (for display only)."""
-    pitch = math.atan2(-R[2, 0], math.hypot(R[0, 0], R[1, 0]))
-    roll = math.atan2(R[2, 1], R[2, 2])
-    yaw = math.atan2(R[1, 0], R[0, 0])
-    return [roll, pitch, yaw]
-
-
 def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> dict:
     """Check the path of a configuration before planning.
 
@@ -119,7 +111,6 @@ def _joints(segments: list) -> list[dict]:
     """How consecutive segments meet, and whether Path accepts the joint."""
     joints = []
     for j in _core.tangent_continuity(segments):
-        ok = j.gap <= _core.PATH_MAX_GAP and j.angle <= _core.PATH_MAX_TURN
         joints.append(
             {
                 "index": int(j.index),
@@ -127,7 +118,7 @@ def _joints(segments: list) -> list[dict]:
                 "gap": float(j.gap),
                 "angle": float(j.angle),
                 "curvature_jump": float(j.curvature_jump),
-                "ok": bool(ok),
+                "ok": bool(j.ok),
             }
         )
     return joints
@@ -142,7 +133,7 @@ def _failure(path: Any, e: Any) -> dict:
         "kind": path.segment(int(e.segment)).kind(),
         "joint": int(e.joint),
         "p": np.asarray(sample.p, dtype=float).tolist(),
-        "rpy": _rpy(np.asarray(sample.R, dtype=float)),
+        "rpy": np.asarray(_core.rpy_angles(sample.R), dtype=float).tolist(),
         "message": str(e),
     }
 

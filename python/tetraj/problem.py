@@ -17,7 +17,6 @@ import numpy as np
 from . import _core
 from .config import (
     SCHEMA,
-    ConfigError,
     anchor_paths,
     apply_overrides,
     build_path,
@@ -402,7 +401,6 @@ class Problem:
         settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
         options = build_pso_options(settings, sigma=sigma)
         mode = self.mode_settings(cruise_speed, total_time)
-        self._check_cruise_speed(mode["cruise_speed"], options)
         options.cruise_speed = mode["cruise_speed"]
         options.total_time = mode["total_time"]
         start = time.perf_counter()
@@ -438,22 +436,6 @@ class Problem:
             cruise_speed=mode["cruise_speed"],
             total_time=mode["total_time"],
         )
-
-    def _check_cruise_speed(self, v: float, options: Any) -> None:
-        """A cruise speed the PSO box cannot hold, as a ConfigError naming ``mode.cruise_speed``.
-
-        The core refuses it too (PsoOptions.cruise_speed), but prints the speed with 17 digits
-        (0.03 as 0.029999999999999999); this check goes once the core prints the shortest form.
-        """
-        if v > 0:
-            lo, hi = _core.cruise_speed_range(options, self.path_length)
-            if not lo <= v <= hi:
-                raise ConfigError(
-                    f"mode.cruise_speed = {v} m/s: expected a speed the PSO box allows on this path "
-                    f"(s_e = {self.path_length:.6g} m), {lo:.6g} <= v <= {hi:.6g} m/s (sd_max = "
-                    f"2 s_e / (t_f + t_u) with t_f <= pso.t_max = {options.t_max} s and "
-                    f"pso.alpha1 t_f <= t_u <= pso.alpha2 t_f)"
-                )
 
 
 def load(path: str | _FsPath, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:

@@ -502,7 +502,10 @@ TEST(InterpolatedOrientation, BadKeysThrow) {
   EXPECT_NE(m.find("keys 0 and 1 are"), std::string::npos) << m;
   m = message_of(
       [&] { InterpolatedOrientation({0.0, 0.1}, {I, Matrix3(Eigen::Vector3d(1, 1, -1).asDiagonal())}); });
-  EXPECT_NE(m.find("key 1: R expected a rotation"), std::string::npos) << m;
+  EXPECT_NE(m.find("key 1: R: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+                   "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"),
+            std::string::npos)
+      << m;
   EXPECT_THROW(InterpolatedOrientation({}, {}), std::invalid_argument);
 }
 
@@ -529,6 +532,19 @@ TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
     EXPECT_LT(x.gap, 1e-15);
     EXPECT_NEAR(x.curvature_jump, 1 / kR, 1e-9);
   }
+  // accepted(): the one test Path applies, at its two bounds and just beyond each.
+  EXPECT_FALSE(tetraj::accepted(j[0]));
+  EXPECT_FALSE(tetraj::accepted(j[1]));  // 3e-5 rad > 1e-6
+  for (const auto& x : jp) EXPECT_TRUE(tetraj::accepted(x));
+  tetraj::SegmentJoint edge;
+  edge.gap = tetraj::kPathMaxGap;
+  edge.angle = tetraj::kPathMaxTurn;
+  EXPECT_TRUE(tetraj::accepted(edge));
+  edge.gap = std::nextafter(tetraj::kPathMaxGap, 1.0);
+  EXPECT_FALSE(tetraj::accepted(edge));
+  edge.gap = 0.0;
+  edge.angle = std::nextafter(tetraj::kPathMaxTurn, 1.0);
+  EXPECT_FALSE(tetraj::accepted(edge));
   const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
   EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segments[0] (line) and segments[1] (line) at s "
                    "= 0.1 m (gap 0 m"),

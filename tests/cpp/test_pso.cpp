@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <limits>
 #include <mutex>
@@ -533,6 +534,8 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"inertia", [nan](PsoOptions& o) { o.inertia = nan; }},
       {"c1", [inf](PsoOptions& o) { o.c1 = inf; }},
       {"c2", [nan](PsoOptions& o) { o.c2 = nan; }},
+      {"c1", [](PsoOptions& o) { o.c1 = -1.0; }},
+      {"c2", [](PsoOptions& o) { o.c2 = -0.5; }},
       {"pseudo_time", [](PsoOptions& o) { o.pseudo_time = 0.0; }},
       {"t_min", [](PsoOptions& o) { o.t_min = 0.0; }},
       {"t_max", [](PsoOptions& o) { o.t_max = o.t_min; }},
@@ -588,9 +591,19 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
     PsoOptions o;
     o.alpha2 = 1.0;
     tetraj::validate(o);
+    ADD_FAILURE() << "alpha2 = 1 accepted";
   } catch (const tetraj::InputError& e) {
-    EXPECT_STREQ(e.what(), "PsoOptions.alpha2 = 1: expected 0 < alpha1 < alpha2 < 1");  // docs/errors.md
-    EXPECT_EQ(e.detail(), "expected 0 < alpha1 < alpha2 < 1, got 1");
+    EXPECT_STREQ(e.what(), "PsoOptions.alpha2 = 1: expected alpha1 = 0.1 < alpha2 < 1");  // docs/errors.md
+    EXPECT_EQ(e.detail(), "expected alpha1 = 0.1 < alpha2 < 1, got 1");
+  }
+  try {  // numbers in the shortest form that reads back exactly (0.8, not 0.80000000000000004)
+    PsoOptions o;
+    o.alpha1 = 0.9;
+    o.alpha2 = 0.8;
+    tetraj::validate(o);
+    ADD_FAILURE() << "alpha1 > alpha2 accepted";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.detail(), "expected alpha1 = 0.9 < alpha2 < 1, got 0.8");
   }
   EXPECT_EQ(tetraj::bound_handling_from_string("reflect"), BoundHandling::reflect);
   EXPECT_EQ(tetraj::constraint_handling_from_string("paper"), ConstraintHandling::paper);
@@ -795,4 +808,24 @@ TEST(BoxViolation, NamesTheBrokenBound) {
     tetraj::pso_minimize(obj, p);
     EXPECT_TRUE(reasons.empty()) << tetraj::to_string(b) << ": " << reasons.front();
   }
+}
+
+// The shortest round-trip text: against literals, and every printed value parses back to its bits.
+TEST(FormatNumber, ShortestTextThatReadsBackExactly) {
+  EXPECT_EQ(tetraj::format_number(0.8), "0.8");
+  EXPECT_EQ(tetraj::format_number(0.1 + 0.2), "0.30000000000000004");
+  EXPECT_EQ(tetraj::format_number(1.0), "1");
+  EXPECT_EQ(tetraj::format_number(-25.0), "-25");
+  EXPECT_EQ(tetraj::format_number(1e20), "1e+20");
+  EXPECT_EQ(tetraj::format_number(1e-10), "1e-10");
+  EXPECT_EQ(tetraj::format_number(std::nan("")), "nan");
+  EXPECT_EQ(tetraj::format_number(-std::numeric_limits<double>::infinity()), "-inf");
+  for (double v : {1.0 / 3.0, 2.0 / 3.0, 0.052694197734188195, 1e-300, 6.02214076e23, -0.0}) {
+    const std::string text = tetraj::format_number(v);
+    EXPECT_EQ(std::strtod(text.c_str(), nullptr), v) << text;
+    EXPECT_EQ(std::signbit(std::strtod(text.c_str(), nullptr)), std::signbit(v)) << text;
+  }
+  tetraj::Matrix3 M;
+  M << 1, 2, 3, 4, 5, 6, 7, 8, 0.5;
+  EXPECT_EQ(tetraj::format_matrix(M), "[[1, 2, 3], [4, 5, 6], [7, 8, 0.5]]");
 }

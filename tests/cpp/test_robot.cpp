@@ -370,4 +370,69 @@ TEST(RobotModel, LimitVectors) {
   EXPECT_DOUBLE_EQ(model.qd_max()[4], 1.0);
 }
 
+// rpy_angles() inverts rpy(): random angles in the principal ranges come back to 1e-12, and a
+// rotation built another way (an axis-angle) gives angles whose rpy() is that rotation.
+TEST(Rotations, RpyAnglesInvertRpy) {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> full(-3.1, 3.1), half(-1.5, 1.5);
+  for (int i = 0; i < 200; ++i) {
+    const double r = full(rng), p = half(rng), y = full(rng);
+    const Vector3 a = tetraj::rpy_angles(tetraj::rpy(r, p, y));
+    EXPECT_NEAR(a.x(), r, 1e-12);
+    EXPECT_NEAR(a.y(), p, 1e-12);
+    EXPECT_NEAR(a.z(), y, 1e-12);
+    const Matrix3 R = Eigen::AngleAxisd(full(rng), Vector3(full(rng), full(rng), full(rng)).normalized()).toRotationMatrix();
+    const Vector3 b = tetraj::rpy_angles(R);
+    EXPECT_LT((tetraj::rpy(b.x(), b.y(), b.z()) - R).norm(), 1e-12);
+  }
+  // Closed forms: a pure pitch of 90 deg, and Rz(y) alone.
+  EXPECT_NEAR(tetraj::rpy_angles(tetraj::rot_y(kPi / 2)).y(), kPi / 2, 1e-15);
+  EXPECT_NEAR(tetraj::rpy_angles(tetraj::rot_z(-2.5)).z(), -2.5, 1e-15);
+  EXPECT_TRUE(tetraj::is_rotation(tetraj::rpy(0.1, 0.2, 0.3)));
+  EXPECT_FALSE(tetraj::is_rotation(Matrix3(Vector3(1, 1, -1).asDiagonal())));  // a reflection
+  EXPECT_FALSE(tetraj::is_rotation(2.0 * Matrix3::Identity()));
+}
+
+// Pose composition equals the product of the homogeneous 4x4 matrices.
+TEST(Rotations, PoseProductIsTheMatrixProduct) {
+  auto homogeneous = [](const Pose& x) {
+    Matrix4 T = Matrix4::Identity();
+    T.topLeftCorner<3, 3>() = x.R;
+    T.topRightCorner<3, 1>() = x.p;
+    return T;
+  };
+  Pose a, b;
+  a.R = tetraj::rpy(0.3, -0.7, 1.9);
+  a.p = Vector3(0.1, -0.2, 0.35);
+  b.R = tetraj::rpy(-1.2, 0.4, -0.5);
+  b.p = Vector3(-0.05, 0.6, 0.02);
+  const Pose c = a * b;
+  EXPECT_LT((homogeneous(c) - homogeneous(a) * homogeneous(b)).norm(), 1e-15);
+  const Vector3 x(0.3, 0.2, -0.1);
+  EXPECT_LT((c.R * x + c.p - (a.R * (b.R * x + b.p) + a.p)).norm(), 1e-15);
+}
+
+// The inertia and rotation messages show the value, numbers in their shortest form.
+TEST(RobotModel, BadMatricesAreShown) {
+  auto detail = [](const std::function<void(RobotSpec&)>& set) {
+    RobotSpec s = paper_spec();
+    set(s);
+    try {
+      RobotModel model(s);
+    } catch (const tetraj::InputError& e) {
+      return e.detail();
+    }
+    return std::string("no exception");
+  };
+  EXPECT_EQ(detail([](RobotSpec& s) { s.links[0].inertia << 1, 2, 3, 4, 5, 6, 7, 8, 9; }),
+            "expected a symmetric 3x3 inertia [kg m^2], got [[1, 2, 3], [4, 5, 6], [7, 8, 9]]");
+  EXPECT_EQ(detail([](RobotSpec& s) { s.links[0].inertia = Vector3(1, -0.5, 1).asDiagonal(); }),
+            "expected a positive semi-definite inertia [kg m^2], got [[1, 0, 0], [0, -0.5, 0], [0, 0, 1]] "
+            "(smallest eigenvalue -0.5)");
+  EXPECT_EQ(detail([](RobotSpec& s) { s.links[2].inertia = Vector3(0.1, 0.1, 0.5).asDiagonal(); }),
+            "expected a physical inertia, got principal moments [0.1, 0.1, 0.5] violating the triangle inequality");
+  EXPECT_EQ(detail([](RobotSpec& s) { s.tool.R(0, 0) = 2.0; }),
+            "expected a rotation matrix (orthonormal to 1e-9, det +1), got [[2, 0, 0], [0, 1, 0], [0, 0, 1]]");
+}
+
 }  // namespace

@@ -303,8 +303,6 @@ BAD_VALUES = [
     ("robot.dh", [], "D-H rows"),
     ("robot.com", [[0, 0, 0]] * 5, "6 points"),
     ("robot.com", [[0, 0, 0]] * 5 + [[0, 0]], "point [x, y, z]"),
-    ("robot.inertia", [[1, 2, 3], [4, 5, 6], [7, 8, 9]], "symmetric positive semi-definite 3x3"),
-    ("robot.inertia", [-1.0] * 6, "symmetric positive semi-definite 3x3"),
     ("robot.q_min", [0.0] * 5 + [math.nan], "6 finite numbers"),
     ("robot.tool.xyz", [0, 0, "up"], "3 finite numbers"),
     ("robot.tool.rpy", 0.0, "3 finite numbers"),
@@ -314,22 +312,17 @@ BAD_VALUES = [
     ("path.corner_radius", -0.01, "positive"),
     ("path.closed", "yes", "true or false"),
     ("path.orientation.rpy", [PI, 0], "3 finite numbers"),
-    ("path.orientation.matrix", [[1, 0, 0], [0, 1, 0], [0, 0, 2]], "orthonormal"),
     ("path.orientation.matrix", [[1, 0, 0], [0, 1, 0]], "3x3 rotation matrix"),
+    ("robot.inertia", [[1, 2, 3], [4, 5, "x"]], "6 symmetric 3x3 matrices"),
     ("path.segments", [{"kind": "line", "start": [0, 0, 0], "end": [1, 0, 0]}], "path.type"),
     ("ik.seed", [0, 0, 0], "6 finite numbers"),
     ("ik.seed_deg", "elbow up", "6 finite numbers"),
     ("ik.min_nodes_per_segment", 8.5, "an integer"),
     ("cost.w1", "one", "a finite number"),
     ("cost.sigma", math.inf, "a finite number"),
-    ("pso.swarm_size", 0, "[1, 1000000]"),
-    ("pso.threads", 4096, "[0, 1024]"),
-    ("pso.iterations", -5, ">= 0"),
-    ("pso.c1", -1.0, "non-negative"),
-    ("pso.pseudo_time", 0.0, "positive"),
-    ("pso.t_max", [20], "positive"),
-    ("pso.alpha1", 1.5, "[0.0, 1.0]"),
-    ("pso.alpha2", 0.05, "above pso.alpha1"),
+    ("pso.swarm_size", 1.5, "an integer"),
+    ("pso.iterations", -(2**31) - 1, ">= -2147483648"),
+    ("pso.t_max", [20], "a finite number"),
     ("pso.bounds", "bounce", '"clamp", "reflect", "fraction"'),
     ("pso.constraints", 1, '"feasibility_first", "paper"'),
     ("pso.seed", -1, ">= 0"),
@@ -359,6 +352,15 @@ CORE_BAD_VALUES = [
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
     ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
     ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
+    # [pso]: PsoOptions.validate(), called by build_pso_options
+    ("pso.swarm_size", 0, "expected 1 ... 1000000 particles, got 0"),
+    ("pso.threads", 4096, "expected 0 (hardware concurrency) ... 1024, got 4096"),
+    ("pso.iterations", -5, "expected >= 0, got -5"),
+    ("pso.c1", -1.0, "expected finite and >= 0, got -1"),
+    ("pso.c2", -0.5, "expected finite and >= 0, got -0.5"),
+    ("pso.pseudo_time", 0.0, "expected finite and > 0, got 0"),
+    ("pso.alpha1", 1.5, "expected 0 < alpha1 < alpha2 < 1, got 1.5"),
+    ("pso.alpha2", 0.05, "expected alpha1 = 0.1 < alpha2 < 1, got 0.05"),
 ]
 
 
@@ -370,6 +372,63 @@ def test_bad_core_option_names_the_key(paper_config, key, value, expected):
         tetraj.Problem.from_config(paper_config, {key: value})
     assert str(info.value) == f"{key}: {expected}"
     assert isinstance(info.value, ValueError)
+
+
+#: Values the core refuses (RobotSpec, ConstantOrientation) under the configuration key it maps to.
+CORE_BAD_MATRICES = [
+    (
+        "robot.inertia",
+        [[1, 2, 3], [4, 5, 6], [7, 8, 9]],  # one matrix for all links
+        "robot.inertia[0]: expected a symmetric 3x3 inertia [kg m^2], got [[1, 2, 3], [4, 5, 6], [7, 8, 9]]",
+    ),
+    (
+        "robot.inertia",
+        [0.0, -1.0, 0.0, 0.0, 0.0, 0.0],
+        "robot.inertia[1]: expected a positive semi-definite inertia [kg m^2], got "
+        "[[-1, 0, 0], [0, -1, 0], [0, 0, -1]] (smallest eigenvalue -1)",
+    ),
+    (
+        "robot.inertia",
+        [[0.0, 0.0, 0.0], [0.0, 0.0, 0.0], [1.0, -2.0, 1.0]] + [0.0] * 3,
+        "robot.inertia[2]: expected a positive semi-definite inertia [kg m^2], got "
+        "[[1, 0, 0], [0, -2, 0], [0, 0, 1]] (smallest eigenvalue -2)",
+    ),
+    (
+        "path.orientation.matrix",
+        [[1, 0, 0], [0, 1, 0], [0, 0, 2]],
+        "path.orientation.matrix: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+        "[[1, 0, 0], [0, 1, 0], [0, 0, 2]]",
+    ),
+    (
+        "path.orientation.matrix",
+        [[1, 0, 0], [0, 1, 0], [0, 0, -1]],  # a reflection
+        "path.orientation.matrix: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+        "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]",
+    ),
+]
+
+
+@pytest.mark.parametrize(("key", "value", "message"), CORE_BAD_MATRICES)
+def test_bad_core_matrix_names_the_key(paper_config, key, value, message):
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem.from_config(paper_config, {key: value})
+    assert str(info.value) == message
+
+
+def test_interpolated_key_matrix_names_its_key(paper_config):
+    paper_config["path"]["orientation"] = {
+        "kind": "interpolated",
+        "keys": [
+            {"s": 0.0, "rpy": [3.14159, 0.0, 0.0]},
+            {"fraction": 1.0, "matrix": [[1, 0, 0], [0, 2, 0], [0, 0, 1]]},
+        ],
+    }
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem.from_config(paper_config)
+    assert str(info.value) == (
+        "path.orientation.keys[1].matrix: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+        "[[1, 0, 0], [0, 2, 0], [0, 0, 1]]"
+    )
 
 
 def test_message_shows_value_and_expectation(paper_config):
@@ -533,7 +592,7 @@ def test_bad_overrides_are_rejected(paper_config, override, expected):
 
 def test_override_with_bad_value_names_the_key(paper_config):
     cfg = apply_overrides(paper_config, ["pso.swarm_size=many"])
-    expected = r"^pso\.swarm_size: expected an integer in \[1, 1000000\], got 'many'"
+    expected = r"^pso\.swarm_size: expected an integer, got 'many'$"
     with pytest.raises(ConfigError, match=expected):
         resolve(cfg)
 
@@ -649,7 +708,11 @@ def test_every_mapped_core_field_names_a_schema_key():
 
     keys = set(known_keys())
     for field, key in _CORE_FIELDS.items():
-        assert key.replace("[]", "") in keys, (field, key)
+        # (a key inside a list of tables, path.orientation.keys[].matrix: its list is the schema key,
+        # and the table key one that list's field accepts)
+        head, _, sub = key.partition("[]")
+        assert head in keys, (field, key)
+        assert sub in ("", ".matrix"), (field, key)
 
 
 def test_a_core_error_about_a_field_becomes_a_config_error_naming_the_key():

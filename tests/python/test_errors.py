@@ -153,12 +153,12 @@ def _(tmp):
     _build({"pso.threads": -2})
 
 
-@case("inertia-asymmetric", "an inertia matrix that is not symmetric")
+@case("inertia-asymmetric", "an inertia matrix that is not symmetric (checked by the core)")
 def _(tmp):
     _build({"robot.inertia": [[[1, 2, 3], [4, 5, 6], [7, 8, 9]]] + [0.0] * 5})
 
 
-@case("inertia-indefinite", "a symmetric inertia that is not positive semi-definite")
+@case("inertia-indefinite", "a symmetric inertia that is not positive semi-definite (checked by the core)")
 def _(tmp):
     _build({"robot.inertia": [[[1, 2, 0], [2, 1, 0], [0, 0, 1]]] + [0.0] * 5})
 
@@ -171,6 +171,11 @@ def _(tmp):
 @case("position-limits", "a lower position limit above the upper one (checked by the core)")
 def _(tmp):
     _build({"robot.q_min": -1.0, "robot.q_max": [1.0, 1.0, 1.0, 1.0, 1.0, -2.0]})
+
+
+@case("rotation-matrix", "a tool orientation matrix that is not a rotation (checked by the core)")
+def _(tmp):
+    _build({"path.orientation.matrix": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]})
 
 
 @case("samples-range", "too few quadrature intervals (an option checked by the core: [ik] and [cost] values)")
@@ -224,12 +229,12 @@ def _(tmp):
     tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.15, 0, 0.1], "end": [-0.15, 0, 0.1]}))
 
 
-@case("alpha-order", "alpha1 >= alpha2")
+@case("alpha-order", "alpha1 >= alpha2 (checked by the core)")
 def _(tmp):
     _build({"pso.alpha1": 0.9, "pso.alpha2": 0.8})
 
 
-@case("alpha-range", "alpha1 outside (0, 1)")
+@case("alpha-range", "alpha1 outside (0, 1) (checked by the core)")
 def _(tmp):
     _build({"pso.alpha1": 0.0})
 
@@ -396,10 +401,12 @@ def test_cli_prints_the_same_messages_on_one_line(tmp_path, monkeypatch, capsys)
     # Every configuration mistake reaches the CLI as 'tetraj: error: <the message>' and exit 2.
     monkeypatch.chdir(tmp_path)
     for key, value in [("pso.swarm", 30), ("robot.mass", [1, -1, 1, 1, 1, 1]), ("pso.alpha1", 0.0)]:
-        try:
-            resolve(apply_overrides(_cfg(), {key: value}))
+        try:  # (resolve checks keys and types; the core's values are checked when the problem is built)
+            tetraj.Problem.from_config(apply_overrides(_cfg(), {key: value}))
         except ConfigError as e:
             expected = str(e)
+        else:
+            raise AssertionError(f"{key} = {value!r} was accepted")
         literal = str(value).replace(" ", "")
         assert main(["evaluate", str(PAPER), *map(str, X), "--set", f"{key}={literal}"]) == 2
         err = capsys.readouterr().err

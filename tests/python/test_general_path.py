@@ -269,7 +269,14 @@ def test_interpolated_orientation_is_c2_at_the_keys_and_constant_outside(interpo
         ([0.0, 0.1, 0.1], [np.eye(3)] * 3, r"key 2: s = 0.1 m expected > s of key 1"),
         ([0.0, 0.1], [np.eye(3)], "one rotation per key"),
         ([0.0, 0.1], [np.eye(3), O.rot_z(math.pi)], "keys 0 and 1 are 3.14"),
-        ([0.0, 0.1], [np.eye(3), np.diag([1.0, 1.0, -1.0])], "key 1: R expected a rotation"),
+        (
+            [0.0, 0.1],
+            [np.eye(3), np.diag([1.0, 1.0, -1.0])],
+            re.escape(
+                "key 1: R: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+                "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"
+            ),
+        ),
         ([], [], "at least 1"),
     ],
 )

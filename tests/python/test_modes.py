@@ -85,7 +85,8 @@ def test_mode_values_the_box_cannot_hold_give_clear_errors(paper):
     lo, hi = paper.cruise_speed_range()
     # By hand: t_f + t_u <= t_max (1 + alpha2) = 36 s, so v >= 2 s_e / 36.
     assert lo == pytest.approx(2 * paper.path_length / 36.0, rel=1e-12)
-    with pytest.raises(ConfigError, match=r"^mode\.cruise_speed = 0\.03 m/s: expected .*0\.0526.*pso\.t_max"):
+    speed = r"^mode\.cruise_speed: expected .*0\.0526.*t_max = 20 s.*, got 0\.03$"
+    with pytest.raises(ConfigError, match=speed):
         paper.optimize(cruise_speed=0.03)
     # (checked by the core, PsoOptions.total_time; the message names the [mode] key)
     time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\], got 25$"
@@ -130,4 +131,5 @@ def test_cli_plan_prints_the_mode_and_the_share(run_cli, tmp_path):
     assert 0 < doc["mean"]["uniform_share"] < 1
     run = run_cli("plan", "examples/paper.toml", "--set", "mode.cruise_speed=0.01")
     assert run.returncode == 2
-    assert run.stderr.strip().startswith("tetraj: error: mode.cruise_speed = 0.01 m/s")
+    assert run.stderr.strip().startswith("tetraj: error: mode.cruise_speed: expected a speed the box allows")
+    assert run.stderr.strip().endswith(", got 0.01")

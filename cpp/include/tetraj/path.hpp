@@ -146,6 +146,10 @@ struct SegmentJoint {
 constexpr double kPathMaxGap = 1e-9;   ///< [m]
 constexpr double kPathMaxTurn = 1e-6;  ///< [rad]
 
+/// Whether Path accepts the joint: gap <= kPathMaxGap and angle <= kPathMaxTurn (the one test; Path
+/// refuses a list with any joint that fails it, naming which bound).
+inline bool accepted(const SegmentJoint& j) { return j.gap <= kPathMaxGap && j.angle <= kPathMaxTurn; }
+
 /// How consecutive segments meet, as data (for reports): one SegmentJoint per pair (size segments - 1).
 /// Path refuses a list with any gap > kPathMaxGap or angle > kPathMaxTurn.
 /// @throws InputError if an element is empty.

@@ -83,5 +83,24 @@ Matrix3 rot_y(double angle);
 Matrix3 rot_z(double angle);
 /// Roll-pitch-yaw as in KDL/ROS: R = Rz(yaw) * Ry(pitch) * Rx(roll).
 Matrix3 rpy(double roll, double pitch, double yaw);
+/// The inverse of rpy(): [roll, pitch, yaw] with pitch in [-pi/2, pi/2] and roll, yaw in (-pi, pi], so
+/// that rpy(roll, pitch, yaw) = R for a rotation R (at pitch = +-pi/2 only roll -+ yaw is defined; the
+/// split is whatever atan2 gives).
+Vector3 rpy_angles(const Matrix3& R);
+
+/// Composition: (a * b) maps a frame-b point into a's parent frame, x = a.R (b.R x + b.p) + a.p.
+Pose operator*(const Pose& a, const Pose& b);
+
+/// True when R is a rotation matrix: finite, |R^T R - I| <= 1e-9 (Frobenius norm) and det R >= 0.
+/// The one test of every rotation the core accepts (tool, joint frames, path orientations).
+bool is_rotation(const Matrix3& R);
+
+/// The shortest decimal text that reads back as exactly v (0.8 -> "0.8", not 0.80000000000000004;
+/// 1e20 -> "1e+20"; "nan", "inf", "-inf"). Every number in the core's messages is printed with it.
+std::string format_number(double v);
+/// A matrix as nested rows of format_number() values, "[[1, 2, 3], [4, 5, 6], [7, 8, 9]]".
+std::string format_matrix(const Matrix3& M);
+/// A vector as "[x, y, z]" of format_number() values.
+std::string format_vector(const Vector3& v);
 
 }  // namespace tetraj

@@ -62,9 +62,7 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
         frames = list(spec.frames)
         links = list(spec.links)
         # robot.tool is given in the tip_link frame, after the URDF's fixed joints to it.
-        tip = spec.tool
-        R_tip = np.asarray(tip.R)
-        tool = _core.Pose(R=R_tip @ np.asarray(tool.R), p=R_tip @ np.asarray(tool.p) + np.asarray(tip.p))
+        tool = spec.tool * tool
     else:
         n = len(robot["dh"])
         dh = [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
@@ -145,6 +143,9 @@ def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _
     try:
         return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
     except ValueError as e:
+        mapped = config_error(e)  # a key's matrix that is no rotation: named by its own key
+        if mapped is not None:
+            raise mapped from e
         where = ", ".join(f"{x:.6g}" for x in s_keys)
         raise ConfigError(f"path.orientation.keys: {e} (key arc lengths s = [{where}] m)") from e
 
@@ -252,8 +253,15 @@ def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOpti
     sigma : float, optional
         Penalty factor of eq. (11) used by the swarm; pass ``cost.sigma`` so that the swarm and the
         evaluations use the same value (the core's default is 1).
+
+    Raises
+    ------
+    ConfigError
+        For a value the core refuses (``PsoOptions.validate``), naming its key (``pso.alpha2``).
     """
     kwargs = {k: pso[k] for k in SCHEMA["pso"]}
     if sigma is not None:
         kwargs["sigma"] = sigma
-    return _core.PsoOptions(**kwargs)
+    options = _core.PsoOptions(**kwargs)
+    options.validate()
+    return options

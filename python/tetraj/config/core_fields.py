@@ -48,6 +48,8 @@ _CORE_FIELDS = {
     "RobotSpec.joints[].q_max": "robot.q_max[]",
     "RobotSpec.joints[].q_min/q_max": "robot.q_min[]",
     "RobotSpec.gravity": "robot.gravity",
+    "ConstantOrientation.R": "path.orientation.matrix",
+    "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }

@@ -141,6 +141,8 @@ class _Int(_Field):
             raise _fail(key, self.describe(), value)
         if value > self.type_max:
             raise _fail(key, f"{self.describe()} and <= {self.type_max}", value)
+        if value < -self.type_max - 1:  # (C++ int; the unsigned seed has lo = 0)
+            raise _fail(key, f"{self.describe()} and >= {-self.type_max - 1}", value)
         return int(value)
 
 
@@ -306,20 +308,18 @@ class _PerLinkInertia(_Field):
 
     @staticmethod
     def _one(value: Any) -> list[list[float]] | None:
+        """The 3x3 matrix of one link's value (None unless it has that shape); whether it is an
+        inertia (symmetric, positive semi-definite, physical) is the core's check."""
         if _is_number(value):
             x = float(value)
-            return [[x, 0.0, 0.0], [0.0, x, 0.0], [0.0, 0.0, x]] if math.isfinite(x) and x >= 0 else None
-        diag = _numbers(value, 3, "nonneg")
+            return [[x, 0.0, 0.0], [0.0, x, 0.0], [0.0, 0.0, x]] if math.isfinite(x) else None
+        diag = _numbers(value, 3)
         if diag is not None:
             return [[diag[0], 0.0, 0.0], [0.0, diag[1], 0.0], [0.0, 0.0, diag[2]]]
         if isinstance(value, (list, tuple)) and len(value) == 3:
             rows = [_numbers(r, 3) for r in value]
             if all(r is not None for r in rows):
-                m = np.array(rows)
-                if np.allclose(m, m.T, rtol=0, atol=1e-12):
-                    eig = np.linalg.eigvalsh(m)
-                    if eig.min() >= -1e-12 * (1.0 + np.abs(eig).max()):
-                        return [list(r) for r in rows]  # type: ignore[arg-type]
+                return [list(r) for r in rows]  # type: ignore[arg-type]
         return None
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[list[list[float]]]:
@@ -344,7 +344,7 @@ class _PerLinkInertia(_Field):
         ):
             one = self._one(value)
             if one is None:
-                raise _fail(key, "a symmetric positive semi-definite 3x3 matrix", value)
+                raise _fail(key, "a 3x3 matrix of finite numbers", value)
             return [copy.deepcopy(one) for _ in range(n)]
         if not isinstance(value, (list, tuple)) or len(value) != n:
             raise _fail(key, self.describe(ctx), value)
@@ -352,16 +352,15 @@ class _PerLinkInertia(_Field):
         for i, item in enumerate(value):
             one = self._one(item)
             if one is None:
-                raise _fail(
-                    f"{key}[{i}]",
-                    "a symmetric positive semi-definite 3x3 matrix or 3 non-negative principal moments",
-                    item,
-                )
+                raise _fail(f"{key}[{i}]", "a 3x3 matrix or 3 principal moments [Ixx, Iyy, Izz]", item)
             out.append(one)
         return out
 
 
 class _Matrix3(_Field):
+    """A 3x3 matrix of finite numbers; that it is a rotation is the core's check (e.g.
+    ConstantOrientation.R, named path.orientation.matrix through core_fields)."""
+
     expected = "a 3x3 rotation matrix [[r11, r12, r13], [r21, r22, r23], [r31, r32, r33]]"
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[list[float]] | None:
@@ -374,9 +373,6 @@ class _Matrix3(_Field):
         rows = [_numbers(r, 3) for r in value]
         if any(r is None for r in rows):
             raise _fail(key, self.expected, value)
-        m = np.array(rows)
-        if not np.allclose(m @ m.T, np.eye(3), atol=1e-9) or np.linalg.det(m) < 0:
-            raise _fail(key, "an orthonormal 3x3 matrix with determinant +1", value)
         return [list(r) for r in rows]  # type: ignore[arg-type]
 
 

@@ -91,7 +91,6 @@ def resolve_loaded(cfg: Mapping) -> tuple[dict, Any]:
     out["ik"] = _resolve_ik(cfg.get("ik", {}), ctx)
     for section in ("cost", "pso", "output"):
         out[section] = _resolve_section(cfg.get(section, {}), SCHEMA[section], section + ".", ctx)
-    _check_alphas(out["pso"])
     out["mode"] = resolve_mode(cfg.get("mode", {}))
     return out, chain
 
@@ -258,19 +257,8 @@ def _resolve_orientation(path: dict) -> None:
         del orient["rpy"]
 
 
-def _check_alphas(pso: Mapping) -> None:
-    """0 < alpha1 < alpha2 < 1 (the uniform section's share of t_f), as the core's PsoOptions requires."""
-    a1, a2 = pso["alpha1"], pso["alpha2"]
-    if not 0.0 < a1 < 1.0:
-        raise _fail("pso.alpha1", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a1)
-    if not 0.0 < a2 < 1.0:
-        raise _fail("pso.alpha2", "a number in the open interval (0, 1) (0 < alpha1 < alpha2 < 1)", a2)
-    if not a1 < a2:
-        raise _fail("pso.alpha2", f"a number above pso.alpha1 = {a1} (0 < alpha1 < alpha2 < 1)", a2)
-
-
 def resolve_pso(pso: Mapping, overrides: Mapping[str, Any] | None = None) -> dict:
-    """A resolved ``[pso]`` section with keyword overrides applied and validated.
+    """A resolved ``[pso]`` section with keyword overrides applied and type-checked.
 
     Parameters
     ----------
@@ -289,6 +277,4 @@ def resolve_pso(pso: Mapping, overrides: Mapping[str, Any] | None = None) -> dic
             raise _unknown_key(f"pso.{name}", str(name), list(SCHEMA["pso"]), "[pso]", "pso.")
         if value is not None:
             merged[name] = value
-    out = _resolve_section(merged, SCHEMA["pso"], "pso.", {})
-    _check_alphas(out)
-    return out
+    return _resolve_section(merged, SCHEMA["pso"], "pso.", {})

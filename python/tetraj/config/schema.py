@@ -124,45 +124,38 @@ SCHEMA: dict[str, Any] = {
         "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)"),
         "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]"),
     },
+    # The value rules of [pso] are the core's (PsoOptions.validate(), called by build_pso_options);
+    # only types are checked here (seed: lo=0 because the core's field is unsigned).
     "pso": {
-        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m", lo=1, hi=1_000_000),
-        "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N", lo=0),
+        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m"),
+        "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N"),
         "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
-        "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor", sign="nonneg"),
-        "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor", sign="nonneg"),
-        "pseudo_time": _Float(
-            _CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t", sign="positive"
-        ),
-        "t_max": _Float(_CoreDefault("PsoOptions", "t_max"), "largest motion time [s]", sign="positive"),
-        "t_min": _Float(_CoreDefault("PsoOptions", "t_min"), "smallest motion time [s]", sign="positive"),
-        "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f", lo=0.0, hi=1.0),
-        "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f", lo=0.0, hi=1.0),
-        "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0", lo=0.0, hi=1.0),
+        "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor"),
+        "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor"),
+        "pseudo_time": _Float(_CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t"),
+        "t_max": _Float(_CoreDefault("PsoOptions", "t_max"), "largest motion time [s]"),
+        "t_min": _Float(_CoreDefault("PsoOptions", "t_min"), "smallest motion time [s]"),
+        "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f"),
+        "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f"),
+        "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0"),
         "t_b_min": _Float(
             _CoreDefault("PsoOptions", "t_b_min"),
             "shortest transition t_b [s] (0: the paper's box)",
-            sign="nonneg",
         ),
         "limit_margin": _Float(
             _CoreDefault("PsoOptions", "limit_margin"),
             "the swarm plans against limits x (1 - limit_margin)",
-            lo=0.0,
-            hi=1.0,
         ),
         "verify_factor": _Int(
             _CoreDefault("PsoOptions", "verify_factor"),
             "the best x is verified in direct mode on verify_factor x cost.samples intervals",
-            lo=1,
-            hi=100,
         ),
         "bounds": _Str("clamp", "bound handling", choices=("clamp", "reflect", "fraction")),
         "constraints": _Str(
             "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
         ),
         "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
-        "threads": _Int(
-            _CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)", lo=0, hi=1024
-        ),
+        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)"),
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
