@@ -18,12 +18,7 @@ namespace {
   throw InputError(field, detail, "URDF: " + (subject.empty() ? detail : subject + ": " + detail));
 }
 
-std::string str(double v) {
-  std::ostringstream o;
-  o.precision(17);
-  o << v;
-  return o.str();
-}
+std::string str(double v) { return format_number(v); }
 
 // urdfdom reports parse errors through console_bridge (to stderr by default). The library stays quiet:
 // the messages are collected while parsing and put into the exception instead.
