@@ -44,12 +44,6 @@ std::string fmt_vec(const VectorX& v) {
 
 namespace {
 double error_norm(const Vector6& e) { return e.head<3>().norm() + e.tail<3>().norm(); }
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
 }  // namespace
 
 IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt) {
@@ -157,18 +151,22 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
     throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
                                              detail::fmt_vec(q_seed));
   if (!(opt.ds > 0) || !std::isfinite(opt.ds))
-    throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + num(opt.ds));
+    throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + format_number(opt.ds));
   if (opt.min_nodes_per_segment < 3)
     throw InputError("IkOptions.min_nodes_per_segment",
                      "expected >= 3, got " + std::to_string(opt.min_nodes_per_segment));
   if (!(opt.tolerance > 0))
-    throw InputError("IkOptions.tolerance", "expected > 0, got " + num(opt.tolerance));
+    throw InputError("IkOptions.tolerance", "expected > 0, got " + format_number(opt.tolerance));
   if (opt.max_iterations < 1)
     throw InputError("IkOptions.max_iterations", "expected >= 1, got " + std::to_string(opt.max_iterations));
-  if (!(opt.singular_tol >= 0))
-    throw InputError("IkOptions.singular_tol", "expected >= 0, got " + num(opt.singular_tol));
+  if (!(opt.singular_tol > 0) || !std::isfinite(opt.singular_tol))
+    throw InputError("IkOptions.singular_tol",
+                     "expected a finite sigma_min > 0, got " + format_number(opt.singular_tol));
+  if (!(opt.ill_conditioned_tol >= 0) || !std::isfinite(opt.ill_conditioned_tol))
+    throw InputError("IkOptions.ill_conditioned_tol",
+                     "expected a finite sigma_min >= 0, got " + format_number(opt.ill_conditioned_tol));
   if (!(opt.max_step > 0))
-    throw InputError("IkOptions.max_step", "expected > 0 rad, got " + num(opt.max_step));
+    throw InputError("IkOptions.max_step", "expected > 0 rad, got " + format_number(opt.max_step));
   if (opt.threads < 0 || opt.threads > 1024)
     throw InputError("IkOptions.threads",
                      "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));

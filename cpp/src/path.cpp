@@ -18,12 +18,7 @@ std::string fmt(const Vector3& v) {
   return o.str();
 }
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 10); }
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -41,7 +36,8 @@ LineSegment::LineSegment(const Vector3& start, const Vector3& end) : start_(star
         "expected finite points, got start " + fmt(start) + ", end " + fmt(end));
   length_ = (end - start).norm();
   if (!(length_ > 1e-12))
-    bad("LineSegment.end", "LineSegment", "start and end coincide at " + fmt(start) + " (expected a length > 1e-12 m)");
+    bad("LineSegment.end", "LineSegment",
+        "start and end coincide at " + fmt(start) + " (expected a length > 1e-12 m)");
   dir_ = (end - start) / length_;
 }
 
@@ -53,12 +49,15 @@ PathPoint LineSegment::eval(double u) const {
 ArcSegment::ArcSegment(const Vector3& centre, const Vector3& start, const Vector3& normal, double angle)
     : centre_(centre), angle_(angle) {
   if (!centre.allFinite() || !start.allFinite() || !normal.allFinite())
-    bad(!centre.allFinite() ? "ArcSegment.centre" : !start.allFinite() ? "ArcSegment.start" : "ArcSegment.normal",
+    bad(!centre.allFinite()  ? "ArcSegment.centre"
+        : !start.allFinite() ? "ArcSegment.start"
+                             : "ArcSegment.normal",
         "ArcSegment", "expected finite centre, start and normal");
   radius_ = (start - centre).norm();
   if (!(radius_ > 1e-12))
     bad("ArcSegment.start", "ArcSegment", "radius |start - centre| expected > 1e-12 m, got " + num(radius_));
-  if (!(normal.norm() > 1e-12)) bad("ArcSegment.normal", "ArcSegment", "normal expected non-zero, got " + fmt(normal));
+  if (!(normal.norm() > 1e-12))
+    bad("ArcSegment.normal", "ArcSegment", "normal expected non-zero, got " + fmt(normal));
   if (!(angle > 0.0 && angle <= 2.0 * kPi + 1e-12))
     bad("ArcSegment.angle", "ArcSegment", "angle expected in (0, 2 pi] rad, got " + num(angle));
   u_ = (start - centre) / radius_;
@@ -80,7 +79,9 @@ PathPoint ArcSegment::eval(double u) const {
 
 ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vector3& p2) {
   if (!p0.allFinite() || !p1.allFinite() || !p2.allFinite())
-    bad(!p0.allFinite() ? "ArcSegment.through.start" : !p1.allFinite() ? "ArcSegment.through.via" : "ArcSegment.through.end",
+    bad(!p0.allFinite()   ? "ArcSegment.through.start"
+        : !p1.allFinite() ? "ArcSegment.through.via"
+                          : "ArcSegment.through.end",
         "ArcSegment.through", "expected finite points, got " + fmt(p0) + ", " + fmt(p1) + ", " + fmt(p2));
   const double d01 = (p1 - p0).norm(), d12 = (p2 - p1).norm(), d02 = (p2 - p0).norm();
   if (!(d01 > 1e-9) || !(d12 > 1e-9) || !(d02 > 1e-9))
@@ -92,8 +93,9 @@ ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vecto
   const double sin_at_via = n.norm() / (d01 * d12);
   if (!(sin_at_via > 1e-9))
     bad("ArcSegment.through.via", "ArcSegment.through",
-        "start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) + " are collinear (sin of the turn at via = " +
-            num(sin_at_via) + ", expected > 1e-9): no circle passes through them; use a line");
+        "start " + fmt(p0) + ", via " + fmt(p1) + " and end " + fmt(p2) +
+            " are collinear (sin of the turn at via = " + num(sin_at_via) +
+            ", expected > 1e-9): no circle passes through them; use a line");
   // Circumcentre of the triangle.
   const Vector3 a = p0 - p2, b = p1 - p2, axb = a.cross(b);
   const Vector3 centre =
@@ -132,14 +134,16 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
               " m (key arc lengths must increase)");
     const Matrix3& Ri = R_[i];
     if (!is_rotation(Ri))
-      bad(field + ".R", key + ": R", "expected a rotation matrix (orthonormal to 1e-9, det +1), got " + format_matrix(Ri));
+      bad(field + ".R", key + ": R",
+          "expected a rotation matrix (orthonormal to 1e-9, det +1), got " + format_matrix(Ri));
     Eigen::JacobiSVD<Matrix3> svd(Ri, Eigen::ComputeFullU | Eigen::ComputeFullV);
     R_[i] = svd.matrixU() * svd.matrixV().transpose();
   }
   for (size_t i = 0; i + 1 < s_.size(); ++i) {
     const Eigen::AngleAxisd rel(R_[i].transpose() * R_[i + 1]);
     if (rel.angle() > kPi - 1e-6)
-      bad(who + ".keys[" + std::to_string(i + 1) + "]", who,  // (the pair, not R alone: keys may be given as rpy)
+      bad(who + ".keys[" + std::to_string(i + 1) + "]",
+          who,  // (the pair, not R alone: keys may be given as rpy)
           "keys " + std::to_string(i) + " and " + std::to_string(i + 1) + " are " + num(rel.angle()) +
               " rad apart (expected < pi - 1e-6: the shortest rotation between them is "
               "ambiguous; insert an intermediate key)");
@@ -204,7 +208,8 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
   return out;
 }
 
-Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr<const Orientation> orientation)
+Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
+           std::shared_ptr<const Orientation> orientation)
     : segments_(std::move(segments)), orientation_(std::move(orientation)) {
   if (segments_.empty()) bad("Path.segments", "Path", "segments expected at least one segment, got none");
   if (!orientation_) bad("Path.orientation", "Path", "orientation expected, got none");
@@ -229,10 +234,10 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments, std::shared_ptr
     }
     if (j.angle > kPathMaxTurn)
       bad("Path.segments[" + std::to_string(k + 1) + "]", "Path",
-          "the tangent turns by " + num(j.angle) + " rad (" + num(j.angle * 180.0 / kPi) +
-          " deg) between " + names + " at s = " + num(j.s) + " m (gap " + num(j.gap) +
-          " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
-          "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
+          "the tangent turns by " + num(j.angle) + " rad (" + num(j.angle * 180.0 / kPi) + " deg) between " +
+              names + " at s = " + num(j.s) + " m (gap " + num(j.gap) +
+              " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
+              "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
   }
 }
 
@@ -243,10 +248,16 @@ namespace {
 // points in the messages; one_radius: the radii are rounded_polygon's single corner_radius.
 class Blend {
  public:
-  Blend(const std::vector<Vector3>& corners, const std::vector<double>& radii, bool closed, const std::string& who,
-        const std::string& pts, bool one_radius)
-      : corners_(corners), radii_(radii), closed_(closed), who_(who), pts_(pts), one_radius_(one_radius),
-        k_(static_cast<int>(corners.size())), edges_(closed ? k_ : k_ - 1) {}
+  Blend(const std::vector<Vector3>& corners, const std::vector<double>& radii, bool closed,
+        const std::string& who, const std::string& pts, bool one_radius)
+      : corners_(corners),
+        radii_(radii),
+        closed_(closed),
+        who_(who),
+        pts_(pts),
+        one_radius_(one_radius),
+        k_(static_cast<int>(corners.size())),
+        edges_(closed ? k_ : k_ - 1) {}
 
   // The segments, and the arc length of each waypoint in *waypoint_s (when given).
   std::vector<std::shared_ptr<const Segment>> run(std::vector<double>* waypoint_s) {
@@ -285,8 +296,8 @@ class Blend {
   void check_input() const {
     const int min_corners = closed_ ? 3 : 2;
     if (k_ < min_corners)
-      fail(pts_, pts_ + " expected at least " + std::to_string(min_corners) + (closed_ ? " (closed)" : " (open)") +
-                     ", got " + std::to_string(k_));
+      fail(pts_, pts_ + " expected at least " + std::to_string(min_corners) +
+                     (closed_ ? " (closed)" : " (open)") + ", got " + std::to_string(k_));
     const int num_corners = closed_ ? k_ : k_ - 2;
     if (static_cast<int>(radii_.size()) != num_corners)
       fail("radii", "expected one blend radius per corner, " + std::to_string(num_corners) +
@@ -297,7 +308,8 @@ class Blend {
     for (size_t c = 0; c < radii_.size(); ++c) {
       const int i = closed_ ? static_cast<int>(c) : static_cast<int>(c) + 1;
       if (!(radii_[c] >= 0.0) || !std::isfinite(radii_[c]))
-        fail(rname(i), rname(i) + " (corner at " + pt(i) + ") expected a finite radius >= 0 m, got " + num(radii_[c]));
+        fail(rname(i),
+             rname(i) + " (corner at " + pt(i) + ") expected a finite radius >= 0 m, got " + num(radii_[c]));
     }
   }
 
@@ -309,8 +321,9 @@ class Blend {
       const size_t ue = static_cast<size_t>(e);
       len_[ue] = d.norm();
       if (!(len_[ue] > 1e-9))
-        fail(pt((e + 1) % k_), pt(e) + " and " + pt((e + 1) % k_) + " coincide at " + fmt(P(e)) + " (distance " +
-                                   num(len_[ue]) + " m, expected > 1e-9 m: remove the repeated point)");
+        fail(pt((e + 1) % k_), pt(e) + " and " + pt((e + 1) % k_) + " coincide at " + fmt(P(e)) +
+                                   " (distance " + num(len_[ue]) +
+                                   " m, expected > 1e-9 m: remove the repeated point)");
       dir_[ue] = d / len_[ue];
     }
   }
@@ -328,15 +341,17 @@ class Blend {
       // Three collinear corners of a polygon: the middle one is no corner, most likely a typing
       // mistake. (A waypoint polyline may pass straight through a point, with radius 0.)
       if (who_ == "rounded_polygon")
-        fail(pt(i), pt(i) + " " + fmt(P(i)) + " is collinear with its neighbours " + pt((i - 1 + k_) % k_) + " and " +
-                        pt((i + 1) % k_) + " (expected a turn of more than 1e-9 rad; remove the point)");
+        fail(pt(i), pt(i) + " " + fmt(P(i)) + " is collinear with its neighbours " + pt((i - 1 + k_) % k_) +
+                        " and " + pt((i + 1) % k_) +
+                        " (expected a turn of more than 1e-9 rad; remove the point)");
       return;  // collinear: no corner to round
     }
     if (turn > kPi - 1e-6)
       fail(pt(i), "the path reverses at " + pt(i) + " " + fmt(P(i)) + " (turn " + num(turn) +
                       " rad, expected < pi - 1e-6: no arc can round it)");
     if (!(radius > 0.0))
-      fail(rname(i), rname(i) + " = 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " + num(turn) +
+      fail(rname(i), rname(i) + " = 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " +
+                         num(turn) +
                          " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
                          "acceleration; 0 is allowed only where the points are collinear)");
     ci.rounded = true;
@@ -359,19 +374,21 @@ class Blend {
     const double f = L / used;  // scaling both radii by f makes them fit exactly
     if (one_radius_) {
       const double r = c0.rounded ? c0.radius : c1.radius;
-      fail("corner_radius", "corner_radius " + num(r) + " m does not fit on the edge " + pt(e) + " -> " + pt(e1) +
-                                " (length " + num(L) + " m, the two arcs need " + num(used) +
+      fail("corner_radius", "corner_radius " + num(r) + " m does not fit on the edge " + pt(e) + " -> " +
+                                pt(e1) + " (length " + num(L) + " m, the two arcs need " + num(used) +
                                 " m; the largest radius that fits is " + num(f * r) + " m)");
     }
     auto part = [&](const Corner& ci, int i) {
-      return ci.rounded ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) + " needs r tan(theta/2) = " +
-                              num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
-                        : pt(i) + " needs 0 m";
+      return ci.rounded
+                 ? rname(i) + " = " + num(ci.radius) + " m at " + pt(i) +
+                       " needs r tan(theta/2) = " + num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
+                 : pt(i) + " needs 0 m";
     };
-    fail(rname(c0.rounded ? e : e1),
-         "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
-             " m): " + part(c0, e) + ", " + part(c1, e1) + ", together " + num(used) +
-             " m (expected <= the edge length; scaling these radii by " + num(f) + " or less makes them fit)");
+    fail(rname(c0.rounded ? e : e1), "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) +
+                                         " (length " + num(L) + " m): " + part(c0, e) + ", " + part(c1, e1) +
+                                         ", together " + num(used) +
+                                         " m (expected <= the edge length; scaling these radii by " + num(f) +
+                                         " or less makes them fit)");
   }
 
   std::vector<std::shared_ptr<const Segment>> assemble(std::vector<double>* waypoint_s) const {
@@ -439,10 +456,11 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
   const int min_corners = closed ? 3 : 2;
   if (k < min_corners)
     bad("rounded_polygon.corners", "rounded_polygon",
-        "corners expected at least " + std::to_string(min_corners) + (closed ? " (closed)" : " (open)") + ", got " +
-            std::to_string(k));
+        "corners expected at least " + std::to_string(min_corners) + (closed ? " (closed)" : " (open)") +
+            ", got " + std::to_string(k));
   if (!(radius > 0.0) || !std::isfinite(radius))
-    bad("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius expected > 0 m, got " + num(radius));
+    bad("rounded_polygon.corner_radius", "rounded_polygon",
+        "corner_radius expected > 0 m, got " + num(radius));
   std::vector<double> ws;
   const std::vector<double> radii(static_cast<size_t>(closed ? k : k - 2), radius);
   Path path(blend(corners, radii, closed, "rounded_polygon", "corners", true, &ws), std::move(orientation));
@@ -451,7 +469,8 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
 }
 
 Path Path::with_orientation(std::shared_ptr<const Orientation> orientation) const {
-  if (!orientation) bad("Path.with_orientation.orientation", "Path.with_orientation", "orientation expected, got none");
+  if (!orientation)
+    bad("Path.with_orientation.orientation", "Path.with_orientation", "orientation expected, got none");
   Path out = *this;
   out.orientation_ = std::move(orientation);
   return out;
@@ -466,7 +485,8 @@ int Path::segment_index(double s) const {
 PathSample Path::eval_on(int segment, double s) const {
   if (segment < 0 || segment >= num_segments())
     bad("Path.eval_on.segment", "Path.eval_on",
-        "segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " + std::to_string(segment));
+        "segment expected in [0, " + std::to_string(num_segments() - 1) + "], got " +
+            std::to_string(segment));
   if (std::isnan(s)) bad("Path.eval_on.s", "Path.eval_on", "s = nan: expected an arc length [m]");
   const size_t k = static_cast<size_t>(segment);
   const double u = std::clamp(s - boundaries_[k], 0.0, segments_[k]->length());

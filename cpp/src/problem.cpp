@@ -36,12 +36,7 @@ Mode mode_from_string(const std::string& name) {
 
 namespace {
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(10);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 10); }
 
 }  // namespace
 

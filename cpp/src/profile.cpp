@@ -10,12 +10,7 @@
 namespace tetraj {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(12);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 12); }
 
 // Profile::check, and the argument at fault ("x" when it is the combination t_u + 2 t_a < t_f or a
 // non-finite value: the three make one point x = [t_f, t_u, t_a]).
@@ -32,8 +27,9 @@ std::string check_profile(double t_f, double t_u, double t_a, double s_e, std::s
   field = "x";
   const double t_b = (t_f - t_u - 2 * t_a) / 4;
   if (!(t_b > 1e-12 * t_f))
-    return "t_b = (t_f - t_u - 2 t_a)/4 = " + num(t_b) + " s: expected > 0 (need t_u + 2 t_a < t_f; got t_f = " +
-           num(t_f) + ", t_u = " + num(t_u) + ", t_a = " + num(t_a) + ")";
+    return "t_b = (t_f - t_u - 2 t_a)/4 = " + num(t_b) +
+           " s: expected > 0 (need t_u + 2 t_a < t_f; got t_f = " + num(t_f) + ", t_u = " + num(t_u) +
+           ", t_a = " + num(t_a) + ")";
   field = "s_e";
   if (!(s_e > 0) || !std::isfinite(s_e)) return "s_e = " + num(s_e) + " m: expected a path length > 0";
   field.clear();

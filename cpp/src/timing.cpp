@@ -15,12 +15,7 @@
 namespace tetraj {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(12);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 12); }
 
 // The segment whose formulas apply at s from the given side.
 int segment_at(const Path& path, double s, Side side) {

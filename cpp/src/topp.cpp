@@ -12,12 +12,7 @@
 namespace tetraj {
 namespace {
 
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(12);
-  o << v;
-  return o.str();
-}
+std::string num(double v) { return format_number(v, 12); }
 
 // The coefficients at one of the three points of every interval (rows: gridpoints).
 struct SidePoint {

@@ -1,7 +1,8 @@
+#include "tetraj/types.hpp"
+
 #include <charconv>
 #include <cmath>
-
-#include "tetraj/types.hpp"
+#include <sstream>
 
 namespace tetraj {
 
@@ -53,6 +54,13 @@ std::string format_number(double v) {
   char buf[32];
   const std::to_chars_result r = std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
+}
+
+std::string format_number(double v, int digits) {
+  std::ostringstream o;
+  o.precision(digits);
+  o << v;
+  return o.str();
 }
 
 std::string format_vector(const Vector3& v) {

@@ -349,6 +349,8 @@ CORE_BAD_VALUES = [
     ("ik.ds", 0, "expected a node spacing > 0 m, got 0"),
     ("ik.min_nodes_per_segment", 2, "expected >= 3, got 2"),
     ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
+    ("ik.singular_tol", 0.0, "expected a finite sigma_min > 0, got 0"),
+    ("ik.ill_conditioned_tol", -0.1, "expected a finite sigma_min >= 0, got -0.1"),
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
     ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
     ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),

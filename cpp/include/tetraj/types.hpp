@@ -64,7 +64,9 @@ class PathError : public Error {
 class InputError : public std::invalid_argument {
  public:
   InputError(const std::string& field, const std::string& detail)
-      : std::invalid_argument(field.empty() ? detail : field + ": " + detail), field_(field), detail_(detail) {}
+      : std::invalid_argument(field.empty() ? detail : field + ": " + detail),
+        field_(field),
+        detail_(detail) {}
   /// A check whose message predates the field (quoted by docs/errors.md and the tests) keeps it as
   /// what(); field() and detail() are as above.
   InputError(const std::string& field, const std::string& detail, const std::string& message)
@@ -98,6 +100,9 @@ bool is_rotation(const Matrix3& R);
 /// The shortest decimal text that reads back as exactly v (0.8 -> "0.8", not 0.80000000000000004;
 /// 1e20 -> "1e+20"; "nan", "inf", "-inf"). Every number in the core's messages is printed with it.
 std::string format_number(double v);
+/// v with at most `digits` significant digits (the stream's default float format): for computed
+/// values (a bound, a residual, a time), whose shortest exact form would show round-off.
+std::string format_number(double v, int digits);
 /// A matrix as nested rows of format_number() values, "[[1, 2, 3], [4, 5, 6], [7, 8, 9]]".
 std::string format_matrix(const Matrix3& M);
 /// A vector as "[x, y, z]" of format_number() values.

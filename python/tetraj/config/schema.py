@@ -108,12 +108,11 @@ SCHEMA: dict[str, Any] = {
         ),
         "tolerance": _Float(_CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]"),
         "max_iterations": _Int(_CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node"),
-        # (kept: the core asks only singular_tol >= 0 and nothing of ill_conditioned_tol)
         "singular_tol": _Float(
-            _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min", sign="positive"
+            _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min"
         ),
         "ill_conditioned_tol": _Float(
-            _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min", sign="nonneg"
+            _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min"
         ),
         "max_step": _Float(_CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]"),
         "threads": _Int(_CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)"),
