@@ -28,7 +28,7 @@ def main() -> int:
     for q in ("tau", "qd", "qdd"):
         print(f"  max {q:>3} / limit: " + " ".join(f"{r:6.3f}" for r in ev.ratio[q]))
 
-    # The reference evaluation (IK + RNEA at every sample) on a grid pso.verify_factor (default 2) times denser.
+    # The reference evaluation (IK + RNEA at every sample), pso.verify_factor (default 2) times denser.
     ver = problem.verify(10.498, 8.394, 0.568)
     print(f"direct-mode check ({ver.samples} samples): J = {ver.J:.4f}, max ratio {ver.max_ratio():.4f}")
 

@@ -140,7 +140,7 @@ class Evaluation:
     t_f, t_u, t_a, t_b : float
         Total, uniform-speed, constant-acceleration and transition durations [s] (eq. 7).
     sdd_max : float
-        Peak path acceleration [m/s^2] (eq. 8).
+        Peak path acceleration [m/s^2] (from s_e, after eq. 7).
     sd_max : float
         Cruise (uniform) path speed [m/s].
     J_t : float

@@ -1,5 +1,5 @@
-// The profile of eq. (6)-(8) against the paper's formulas: eq. (7) and (8), sdd literally from
-// eq. (6), s(t_f) = s_e, end conditions, one-sided continuity of the jerk, finite differences.
+// The profile of eq. (6)-(7) against the paper's formulas: eq. (7) and the s_e relation after it, sdd
+// literally from eq. (6), s(t_f) = s_e, end conditions, one-sided continuity of the jerk, finite differences.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -21,8 +21,8 @@ const double kSe = 2 * (0.3 + 0.2) - 8 * 0.03 + 2 * kPi * 0.03;
 // Eq. (6) as printed, with global t.
 double sdd_eq6(double t, double t_f, double t_u, double t_a, double A) {
   const double tb = (t_f - t_u - 2 * t_a) / 4;
-  const double T[8] = {0, tb, tb + t_a, 2 * tb + t_a, 2 * tb + t_a + t_u, 3 * tb + t_a + t_u,
-                       3 * tb + 2 * t_a + t_u, t_f};
+  const double T[8] = {
+      0, tb, tb + t_a, 2 * tb + t_a, 2 * tb + t_a + t_u, 3 * tb + t_a + t_u, 3 * tb + 2 * t_a + t_u, t_f};
   if (t < T[1]) return A / 2 * (1 - std::cos(t / tb * kPi));
   if (t < T[2]) return A;
   if (t < T[3]) return A / 2 * (1 - std::cos((t - t_a) / tb * kPi));

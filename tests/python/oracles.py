@@ -2,7 +2,7 @@
 
 Nothing here calls the code under test to produce an expected value: the modified D-H product,
 the link Jacobians, the mass matrix, the potential energy, the rounded-polygon path and the
-profile of eq. (6)-(8) are written from the paper and from textbook formulas. The module also builds
+profile of eq. (6)-(7) are written from the paper and from textbook formulas. The module also builds
 the paper's robot and problem (Section III, Tables I-II) directly from ``tetraj._core`` objects.
 
 The import of ``tetraj._core`` is unconditional on purpose: a missing extension fails every test.
@@ -526,7 +526,7 @@ def paper_path():
 
 
 # ----------------------------------------------------------------------------------------------
-# Profile of eq. (6)-(8), from the paper's formulas
+# Profile of eq. (6)-(7) and s_e, from the paper's formulas
 # ----------------------------------------------------------------------------------------------
 
 

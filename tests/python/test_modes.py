@@ -54,7 +54,7 @@ def test_required_cruise_speed_is_met_exactly(paper):
     assert res.cruise_speed == v and res.total_time == 0.0
     assert abs(res.best.sd_max - v) < 1e-9
     assert abs(res.verification.sd_max - v) < 1e-9
-    # Closed form of eq. (7)-(8): sd_max = 2 s_e / (t_f + t_u).
+    # Closed form from eq. (7) and s_e: sd_max = 2 s_e / (t_f + t_u).
     assert abs(2 * paper.path_length / (res.t_f + res.t_u) - v) < 1e-12
     assert res.feasible
     assert in_box(res, paper.pso_settings())

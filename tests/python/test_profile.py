@@ -1,4 +1,4 @@
-"""The 7-phase profile of eq. (6)-(8) against the oracle written from the paper and numerical integration."""
+"""The 7-phase profile of eq. (6)-(7) and s_e against the paper's formulas and numerical integration."""
 
 import math
 import re

@@ -56,7 +56,7 @@ struct Binding {
 /// and, only when the robot has a joint jerk limit, qddd (joint jerk [rad/s^3]); columns joints.
 struct Evaluation {
   double t_f = 0.0, t_u = 0.0, t_a = 0.0, t_b = 0.0;
-  double sdd_max = 0.0;    ///< eq. (8) [m/s^2]
+  double sdd_max = 0.0;    ///< peak path acceleration, from s_e (after eq. 7) [m/s^2]
   double sd_max = 0.0;     ///< cruise speed [m/s]
   double J_t = 0.0;        ///< t_f [s]
   double J_e = 0.0;        ///< integral of tau^T tau dt [N^2 m^2 s]

@@ -1,5 +1,6 @@
 /// @file profile.hpp
-/// The jerk-continuous 7-phase path-acceleration profile of the paper, eq. (6)-(8).
+/// The jerk-continuous 7-phase path-acceleration profile of the paper, eq. (6)-(7) and the path length s_e
+/// that follows (7).
 #pragma once
 
 #include <Eigen/Core>
@@ -18,9 +19,9 @@ struct ProfileState {
 };
 
 /// s(t) on [0, t_f] fixed by x = [t_f, t_u, t_a] and the path length s_e:
-/// t_b = (t_f - t_u - 2 t_a)/4 (eq. 7), sdd_max = s_e / ((t_a + t_b)(t_a + 2 t_b + t_u)) (eq. 8).
-/// Phases: raise 0 -> sdd_max (t_b), hold (t_a), lower to 0 (t_b), cruise (t_u), lower to -sdd_max
-/// (t_b), hold (t_a), raise to 0 (t_b); each transition is a raised cosine.
+/// t_b = (t_f - t_u - 2 t_a)/4 (eq. 7), sdd_max = s_e / ((t_a + t_b)(t_a + 2 t_b + t_u)) (from s_e, after eq.
+/// 7). Phases: raise 0 -> sdd_max (t_b), hold (t_a), lower to 0 (t_b), cruise (t_u), lower to -sdd_max (t_b),
+/// hold (t_a), raise to 0 (t_b); each transition is a raised cosine.
 class Profile {
  public:
   /// @throws InputError with the reason when x is invalid (see check()).

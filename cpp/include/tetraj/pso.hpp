@@ -71,17 +71,17 @@ ConstraintHandling constraint_handling_from_string(const std::string& name);
 /// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
 /// constraints, seed and threads are ours: the paper gives no values).
 struct PsoOptions {
-  int swarm_size = 50;            ///< m, 1 ... 1e6
-  int iterations = 100;           ///< N, >= 0 (0: only the initial swarm is evaluated)
-  double inertia = 0.7298;        ///< w (finite)
-  double c1 = 1.4962;             ///< individual factor (finite)
-  double c2 = 1.4962;             ///< social factor (finite)
-  double pseudo_time = 0.55;      ///< p_t, > 0 (multiplies the velocity in the position update)
-  double t_max = 20.0;            ///< largest t_f [s], > t_min
-  double t_min = 1e-3;            ///< smallest t_f kept in the box [s], > 0 (the paper's 0 < t_f)
-  double alpha1 = 0.1;            ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
-  double alpha2 = 0.8;            ///< t_u <= alpha2 t_f; alpha2 < 1
-  double t_a_margin = 1e-3;       ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
+  int swarm_size = 50;        ///< m, 1 ... 1e6
+  int iterations = 100;       ///< N, >= 0 (0: only the initial swarm is evaluated)
+  double inertia = 0.7298;    ///< w (finite)
+  double c1 = 1.4962;         ///< individual factor (finite)
+  double c2 = 1.4962;         ///< social factor (finite)
+  double pseudo_time = 0.55;  ///< p_t, > 0 (multiplies the velocity in the position update)
+  double t_max = 20.0;        ///< largest t_f [s], > t_min
+  double t_min = 1e-3;        ///< smallest t_f kept in the box [s], > 0 (the paper's 0 < t_f)
+  double alpha1 = 0.1;        ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
+  double alpha2 = 0.8;        ///< t_u <= alpha2 t_f; alpha2 < 1
+  double t_a_margin = 1e-3;   ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
   /// Shortest transition t_b [s], >= 0 (0: the paper's box). The paper's box lets t_b shrink to ~0,
   /// i.e. near-instant jerk transitions, whenever that lowers J; t_b_min > 0 adds t_b >= t_b_min to
   /// the box: t_f >= 4 t_b_min / (1 - alpha1), t_u <= t_f - 4 t_b_min, t_a <= (t_f - t_u - 4 t_b_min)/2,
@@ -89,7 +89,7 @@ struct PsoOptions {
   double t_b_min = 0.0;
   BoundHandling bounds = BoundHandling::clamp;
   ConstraintHandling constraints = ConstraintHandling::feasibility_first;
-  double sigma = 1.0;             ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
+  double sigma = 1.0;  ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
   /// optimize() only: the swarm plans against the limits scaled by (1 - limit_margin), 0 <= margin < 1.
   /// Why: the optimum sits on an active limit. The evaluation locates peaks between samples, but a
   /// peak its grid fails to bracket (e.g. on a coarse grid, within one interval of a switching time)
@@ -101,10 +101,10 @@ struct PsoOptions {
   /// exactly in both evaluations, so a denser grid mostly guards against a narrow peak that the
   /// optimiser's grid does not bracket; 2 gives a grid that shares only every other sample with it.
   int verify_factor = 2;
-  std::uint64_t seed = 1;         ///< the only source of randomness
-  int threads = 0;                ///< worker threads, 0 ... 1024; 0: std::thread::hardware_concurrency()
+  std::uint64_t seed = 1;  ///< the only source of randomness
+  int threads = 0;         ///< worker threads, 0 ... 1024; 0: std::thread::hardware_concurrency()
   /// Mode "required cruise speed" [m/s]: 0 or NaN = free (the default), else finite > 0.
-  /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (eq. 7-8, whatever t_a), so a
+  /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (from eq. 7 and s_e, whatever t_a), so a
   /// required speed v fixes t_u = 2 s_e / v - t_f: the search runs over (t_f, t_a) with t_f limited
   /// to the values that keep t_u inside the box, and every particle has sd_max = v exactly (not a
   /// penalty). Needs Objective::path_length; optimize() sets it. Exclusive with total_time.
@@ -155,27 +155,27 @@ struct ObjectiveValue {
 /// An exception thrown by evaluate is rethrown by pso_minimize() on the calling thread; when several
 /// particles throw, the one of the lowest particle index wins (whatever the thread count).
 struct Objective {
-  int num_constraints = 0;  ///< size of ObjectiveValue::p, >= 0
-  double path_length = 0.0; ///< s_e [m]; needed (> 0) only with PsoOptions::cruise_speed
+  int num_constraints = 0;   ///< size of ObjectiveValue::p, >= 0
+  double path_length = 0.0;  ///< s_e [m]; needed (> 0) only with PsoOptions::cruise_speed
   std::function<void(const Eigen::Vector3d& x, int worker, ObjectiveValue& out)> evaluate;
 };
 
 /// Result of one PSO run. "Iteration 0" is the evaluation of the initial swarm.
 struct PsoResult {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();  ///< the global best [t_f, t_u, t_a] [s]
-  double J = 0.0;           ///< cost at x
+  double J = 0.0;                               ///< cost at x
   /// paper: sigma sum_k W_k p_k(x) with the W of the last evaluated swarm (eq. 11);
   /// feasibility_first: the single-particle eq. (11), sigma sum_k p_k^2 / sum_k p_k (0 when feasible).
   double penalty = 0.0;
-  double fitness = 0.0;     ///< J + penalty (eq. 12)
-  double violation = 0.0;   ///< ObjectiveValue::violation at x
-  bool feasible = false;    ///< violation == 0
-  std::vector<double> history;           ///< global-best fitness after iteration 0..N (size N+1)
-  std::vector<double> history_violation; ///< global-best violation after iteration 0..N
-  RowMatrixX history_x;                  ///< global best after iteration 0..N, (N+1) x 3 [s]
-  int evaluations = 0;      ///< objective calls: swarm_size x (iterations run + 1)
-  int threads = 1;          ///< workers used (pso_worker_count)
-  std::uint64_t seed = 0;   ///< PsoOptions::seed
+  double fitness = 0.0;                   ///< J + penalty (eq. 12)
+  double violation = 0.0;                 ///< ObjectiveValue::violation at x
+  bool feasible = false;                  ///< violation == 0
+  std::vector<double> history;            ///< global-best fitness after iteration 0..N (size N+1)
+  std::vector<double> history_violation;  ///< global-best violation after iteration 0..N
+  RowMatrixX history_x;                   ///< global best after iteration 0..N, (N+1) x 3 [s]
+  int evaluations = 0;                    ///< objective calls: swarm_size x (iterations run + 1)
+  int threads = 1;                        ///< workers used (pso_worker_count)
+  std::uint64_t seed = 0;                 ///< PsoOptions::seed
 };
 
 /// Called on the calling thread after iteration 0 (the initial swarm) and after every iteration
@@ -203,10 +203,10 @@ struct PlanResult {
 /// Optimise the timing of a Problem, then verify the best x.
 /// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
 /// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,
-/// p_k = max(0, h_k) (3n constraints, limits problem.limits()), violation = Evaluation::violation.
-/// In the swarm loop the workspaces locate peaks between samples only for quantities whose sampled
-/// maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot reach
-/// their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
+/// p_k = max(0, h_k) (3n constraints, 4n with a joint jerk limit; limits problem.limits()), violation =
+/// Evaluation::violation. In the swarm loop the workspaces locate peaks between samples only for quantities
+/// whose sampled maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot
+/// reach their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
 /// verification runs on the same workers (direct mode splits its samples into fixed chunks, so the
 /// result does not depend on the thread count).
 /// The swarm's penalty uses options.sigma; Evaluation::penalty in `best` and `verification` uses
