@@ -24,21 +24,24 @@ void bind_segments(py::module_& m) {
       .def_readonly("dp", &PathPoint::dp)
       .def_readonly("ddp", &PathPoint::ddp);
 
-  py::class_<Segment, std::shared_ptr<Segment>>(m, "Segment", "A path segment parameterised by its arc length u [m].")
+  py::class_<Segment, std::shared_ptr<Segment>>(m, "Segment",
+                                                "A path segment parameterised by its arc length u [m].")
       .def("length", &Segment::length)
       .def("eval", &Segment::eval, py::arg("u"))
       .def("kind", &Segment::kind);
   py::class_<LineSegment, Segment, std::shared_ptr<LineSegment>>(m, "LineSegment", "Straight line (eq. 13).")
       .def(py::init([](const py::object& a, const py::object& b) {
-             return std::make_shared<LineSegment>(vec3_arg(a, "LineSegment: start"), vec3_arg(b, "LineSegment: end"));
+             return std::make_shared<LineSegment>(vec3_arg(a, "LineSegment: start"),
+                                                  vec3_arg(b, "LineSegment: end"));
            }),
            py::arg("start"), py::arg("end"), "start, end (3,) [m].")
       .def_property_readonly("start", &LineSegment::start)
       .def_property_readonly("end", &LineSegment::end);
-  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(m, "ArcSegment",
-                                                               "Circular arc (eq. 14) about the unit normal, angle > 0.")
+  py::class_<ArcSegment, Segment, std::shared_ptr<ArcSegment>>(
+      m, "ArcSegment", "Circular arc (eq. 14) about the unit normal, angle > 0.")
       .def(py::init([](const py::object& c, const py::object& s, const py::object& n, double angle) {
-             return std::make_shared<ArcSegment>(vec3_arg(c, "ArcSegment: centre"), vec3_arg(s, "ArcSegment: start"),
+             return std::make_shared<ArcSegment>(vec3_arg(c, "ArcSegment: centre"),
+                                                 vec3_arg(s, "ArcSegment: start"),
                                                  vec3_arg(n, "ArcSegment: normal"), angle);
            }),
            py::arg("centre"), py::arg("start"), py::arg("normal"), py::arg("angle"),
@@ -46,7 +49,8 @@ void bind_segments(py::module_& m) {
       .def_static(
           "through",
           [](const py::object& a, const py::object& v, const py::object& e) {
-            return ArcSegment::through(vec3_arg(a, "ArcSegment.through: start"), vec3_arg(v, "ArcSegment.through: via"),
+            return ArcSegment::through(vec3_arg(a, "ArcSegment.through: start"),
+                                       vec3_arg(v, "ArcSegment.through: via"),
                                        vec3_arg(e, "ArcSegment.through: end"));
           },
           py::arg("start"), py::arg("via"), py::arg("end"),
@@ -66,7 +70,8 @@ void bind_orientations(py::module_& m) {
       .def_readonly("w1", &OrientationPoint::w1)
       .def_readonly("w2", &OrientationPoint::w2);
 
-  py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation", "Tool orientation law along the path.")
+  py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation",
+                                                        "Tool orientation law along the path.")
       .def("kind", &Orientation::kind);
   py::class_<ConstantOrientation, Orientation, std::shared_ptr<ConstantOrientation>>(m, "ConstantOrientation")
       .def(py::init([](const py::object& R) {
@@ -100,14 +105,14 @@ void bind_segment_joints(py::module_& m) {
       .def_readonly("s", &SegmentJoint::s, "arc length of the joint [m]")
       .def_readonly("gap", &SegmentJoint::gap, "distance between the end of k and the start of k+1 [m]")
       .def_readonly("angle", &SegmentJoint::angle, "angle between the tangents [rad]")
-      .def_property_readonly("ok", &accepted, "whether Path accepts this joint (gap <= PATH_MAX_GAP, angle <= PATH_MAX_TURN)")
+      .def_property_readonly("ok", &accepted,
+                             "whether Path accepts this joint (gap <= PATH_MAX_GAP, angle <= PATH_MAX_TURN)")
       .def_readonly("curvature_jump", &SegmentJoint::curvature_jump,
                     "|P''(end of k) - P''(start of k+1)| [1/m]");
   m.attr("PATH_MAX_GAP") = kPathMaxGap;
   m.attr("PATH_MAX_TURN") = kPathMaxTurn;
   m.def(
-      "tangent_continuity",
-      [](const Segments& segs) { return tangent_continuity(to_const(segs)); },
+      "tangent_continuity", [](const Segments& segs) { return tangent_continuity(to_const(segs)); },
       py::arg("segments"),
       "One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or "
       "angle > PATH_MAX_TURN [rad].");
@@ -139,21 +144,23 @@ void bind_path_class(py::module_& m) {
              return Path(to_const(segs), std::move(ori));
            }),
            py::arg("segments"), py::arg("orientation"))
-      .def_static("rounded_polygon",
-                  [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
-                    return Path::rounded_polygon(points_arg(corners, "rounded_polygon: corners"), radius, closed,
-                                                 std::move(ori));
-                  },
-                  py::arg("corners"), py::arg("radius"), py::arg("closed") = true, py::arg("orientation"),
-                  "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
-                  "the tangent point after corners[0] (the paper's P11).")
+      .def_static(
+          "rounded_polygon",
+          [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+            return Path::rounded_polygon(points_arg(corners, "rounded_polygon: corners"), radius, closed,
+                                         std::move(ori));
+          },
+          py::arg("corners"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
+          "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
+          "the tangent point after corners[0] (the paper's P11).")
       .def_static(
           "from_waypoints",
           [](const py::object& points, const std::vector<double>& radii, bool closed,
              std::shared_ptr<Orientation> ori) {
-            return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radii, closed, std::move(ori));
+            return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radii, closed,
+                                        std::move(ori));
           },
-          py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("orientation"),
+          py::arg("points"), py::arg("radii"), py::arg("closed"), py::arg("orientation"),
           "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
           "closed), 0 allowed at straight corners.")
       .def(
@@ -164,7 +171,8 @@ void bind_path_class(py::module_& m) {
           "waypoint_s", &Path::waypoint_s,
           "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")
       .def(
-          "segments", [](const Path& p) { return to_mutable(p.segments()); }, "The segments (shared with the path).")
+          "segments", [](const Path& p) { return to_mutable(p.segments()); },
+          "The segments (shared with the path).")
       .def_property_readonly(
           "orientation", [](const Path& p) { return &p.orientation(); },
           py::return_value_policy::reference_internal, "The orientation law.")
@@ -179,7 +187,7 @@ void bind_path_class(py::module_& m) {
       .def("eval_on", &Path::eval_on, py::arg("segment"), py::arg("s"), "One-sided at the segment's ends.");
 }
 
-// The 7-phase profile of eq. (6)-(8).
+// The 7-phase profile of eq. (6)-(7).
 void bind_profile(py::module_& m) {
   py::class_<ProfileState>(m, "ProfileState")
       .def_readonly("s", &ProfileState::s)
@@ -187,8 +195,10 @@ void bind_profile(py::module_& m) {
       .def_readonly("sdd", &ProfileState::sdd)
       .def_readonly("sddd", &ProfileState::sddd)
       .def_readonly("phase", &ProfileState::phase);
-  py::class_<Profile>(m, "Profile", "Eq. (6)-(8): 7-phase jerk-continuous path acceleration from x = [t_f, t_u, t_a].")
-      .def(py::init<double, double, double, double>(), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("s_e"))
+  py::class_<Profile>(m, "Profile",
+                      "Eq. (6)-(8): 7-phase jerk-continuous path acceleration from x = [t_f, t_u, t_a].")
+      .def(py::init<double, double, double, double>(), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+           py::arg("s_e"))
       .def_static("check", &Profile::check, py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("s_e"),
                   "Empty string when valid, else the reason.")
       .def_property_readonly("t_f", &Profile::t_f)
@@ -205,8 +215,12 @@ void bind_profile(py::module_& m) {
       .def("at_phase", &Profile::at_phase, py::arg("phase"), py::arg("t"))
       .def("phase_index", &Profile::phase_index, py::arg("t"))
       .def("time_at", &Profile::time_at, py::arg("s"))
-      .def("evaluate", [](const Profile& p, const py::object& t) { return p.evaluate(vecx_arg(t, "Profile.evaluate: t")); },
-           py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
+      .def(
+          "evaluate",
+          [](const Profile& p, const py::object& t) {
+            return p.evaluate(vecx_arg(t, "Profile.evaluate: t"));
+          },
+          py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
 }
 
 }  // namespace

@@ -4,6 +4,7 @@ a binding changed without regenerating the stub (``bash scripts/stubs.sh``) fail
 pybind11-stubgen comes from the ``test`` extra (pinned in pyproject.toml); without it this test fails
 rather than skips, like a missing extension."""
 
+import ast
 import difflib
 import os
 import subprocess
@@ -39,6 +40,12 @@ def test_committed_stub_matches_the_module(tmp_path):
         )
     )
     assert not diff, "python/tetraj/_core.pyi is out of date; run `bash scripts/stubs.sh`:\n" + diff
+
+
+def test_stub_is_valid_python():
+    # A binding that gives a default to an argument before a required one makes a signature Python
+    # cannot parse (it happened: Path.from_waypoints' `closed`).
+    ast.parse(COMMITTED.read_text(), filename=str(COMMITTED))
 
 
 def test_stub_is_deterministic():
