@@ -29,8 +29,9 @@ void bind_topp(py::module_& m);
 
 /// The argument as a C-contiguous float64 array, or a tetraj::InputError naming `name`
 /// ("<function or class>: <argument>"; field() "<function or class>.<argument>").
-py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& obj, const std::string& name,
-                                                                           const std::string& expected);
+py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& obj,
+                                                                          const std::string& name,
+                                                                          const std::string& expected);
 /// A (3,) vector.
 Eigen::Vector3d vec3_arg(const py::handle& obj, const std::string& name);
 /// A (k,) vector of any length (the core checks it against the robot).
@@ -39,7 +40,8 @@ Eigen::VectorXd vecx_arg(const py::handle& obj, const std::string& name);
 Eigen::Matrix3d mat3_arg(const py::handle& obj, const std::string& name);
 /// A (k, cols) matrix, row-major.
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_arg(const py::handle& obj,
-                                                                                 const std::string& name, int cols);
+                                                                                const std::string& name,
+                                                                                int cols);
 
 /// A (k, 3) array of points as a list of (3,) vectors.
 std::vector<Eigen::Vector3d> points_arg(const py::handle& obj, const std::string& name);
@@ -59,7 +61,8 @@ void set_fields(const py::handle& self, const std::vector<std::string>& position
 /// Binds T(*args, **fields): a default-constructed T with its fields set by set_fields. `positional`
 /// lists the fields a positional argument may set, in order (none: keywords only).
 template <class T, class... Options>
-py::class_<T, Options...>& keyword_init(py::class_<T, Options...>& cls, std::vector<std::string> positional = {}) {
+py::class_<T, Options...>& keyword_init(py::class_<T, Options...>& cls,
+                                        std::vector<std::string> positional = {}) {
   std::string doc = "Keywords: any of the fields; the others keep their defaults.";
   if (!positional.empty()) {
     doc += " Positional:";
@@ -76,8 +79,8 @@ py::class_<T, Options...>& keyword_init(py::class_<T, Options...>& cls, std::vec
 
 /// A (3,) field: assigning converts with vec3_arg (an InputError naming "<Class>: <field>").
 template <class C, class... Options>
-py::class_<C, Options...>& def_vector3(py::class_<C, Options...>& cls, const char* name, Eigen::Vector3d C::*member,
-                                       const char* doc = "") {
+py::class_<C, Options...>& def_vector3(py::class_<C, Options...>& cls, const char* name,
+                                       Eigen::Vector3d C::* member, const char* doc = "") {
   const std::string label = std::string(py::str(cls.attr("__name__"))) + ": " + name;
   return cls.def_property(
       name, [member](const C& c) -> const Eigen::Vector3d& { return c.*member; },
@@ -87,8 +90,8 @@ py::class_<C, Options...>& def_vector3(py::class_<C, Options...>& cls, const cha
 
 /// A (3, 3) field: assigning converts with mat3_arg.
 template <class C, class... Options>
-py::class_<C, Options...>& def_matrix3(py::class_<C, Options...>& cls, const char* name, Eigen::Matrix3d C::*member,
-                                       const char* doc = "") {
+py::class_<C, Options...>& def_matrix3(py::class_<C, Options...>& cls, const char* name,
+                                       Eigen::Matrix3d C::* member, const char* doc = "") {
   const std::string label = std::string(py::str(cls.attr("__name__"))) + ": " + name;
   return cls.def_property(
       name, [member](const C& c) -> const Eigen::Matrix3d& { return c.*member; },

@@ -35,8 +35,9 @@ std::string short_repr(const py::handle& obj) {
 
 }  // namespace
 
-py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& obj, const std::string& name,
-                                                                           const std::string& expected) {
+py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const py::handle& obj,
+                                                                          const std::string& name,
+                                                                          const std::string& expected) {
   // np.asarray(obj) without a dtype: a ragged list or an unconvertible object gives a null array.
   py::array raw = py::array::ensure(obj);
   if (!raw) refuse(name, expected, short_repr(obj));
@@ -77,7 +78,8 @@ Eigen::Matrix3d mat3_arg(const py::handle& obj, const std::string& name) {
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_arg(const py::handle& obj,
-                                                                                 const std::string& name, int cols) {
+                                                                                const std::string& name,
+                                                                                int cols) {
   const std::string expected = "an array of shape (k, " + std::to_string(cols) + ")";
   auto a = real_array(obj, name, expected);
   if (a.ndim() != 2 || a.shape(1) != cols) refuse(name, expected, "shape " + shape_of(a));
@@ -102,7 +104,8 @@ std::string field_list(const py::handle& type) {
   const py::dict members = type.attr("__dict__");
   std::string fields;
   for (const auto& item : members) {
-    if (py::isinstance(item.second, property)) fields += (fields.empty() ? "" : ", ") + std::string(py::str(item.first));
+    if (py::isinstance(item.second, property))
+      fields += (fields.empty() ? "" : ", ") + std::string(py::str(item.first));
   }
   return fields;
 }
@@ -124,7 +127,8 @@ void set_fields(const py::handle& self, const std::vector<std::string>& position
     const std::string key = py::str(item.first);
     if (!py::isinstance(py::getattr(type, key.c_str(), py::none()), property))
       throw InputError(cls + "." + key, "unknown keyword: expected one of the fields " + field_list(type));
-    if (fields.contains(item.first)) throw InputError(cls + "." + key, "given twice (positional and keyword)");
+    if (fields.contains(item.first))
+      throw InputError(cls + "." + key, "given twice (positional and keyword)");
     fields[item.first] = item.second;
   }
   for (const auto& item : fields) py::setattr(self, item.first, item.second);

@@ -13,7 +13,8 @@ py::object cached_table(const py::object& self) {
 
 // IK options, the IK of one pose and the joint derivatives at one sample.
 void bind_ik(py::module_& m) {
-  py::class_<IkOptions> ik(m, "IkOptions", "Options of the IK along the path (s-grid density, Newton tolerances).");
+  py::class_<IkOptions> ik(m, "IkOptions",
+                           "Options of the IK along the path (s-grid density, Newton tolerances).");
   keyword_init(ik)
       .def_readwrite("ds", &IkOptions::ds, "node spacing [m]")
       .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment)
@@ -22,26 +23,29 @@ void bind_ik(py::module_& m) {
       .def_readwrite("singular_tol", &IkOptions::singular_tol)
       .def_readwrite("ill_conditioned_tol", &IkOptions::ill_conditioned_tol)
       .def_readwrite("max_step", &IkOptions::max_step, "[rad]")
-      .def_readwrite("threads", &IkOptions::threads, "threads for the grid's derivatives and RNEA (0: all cores)");
+      .def_readwrite("threads", &IkOptions::threads,
+                     "threads for the grid's derivatives and RNEA (0: all cores)");
 
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("q", &IkResult::q)
       .def_readonly("residual", &IkResult::residual)
       .def_readonly("iterations", &IkResult::iterations)
       .def_readonly("converged", &IkResult::converged);
-  m.def("solve_ik",
-        [](RobotSolver& solver, const Pose& target, const py::object& seed, const IkOptions& options) {
-          return solve_ik(solver, target, vecx_arg(seed, "solve_ik: seed"), options);
-        },
-        py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg_v("options", IkOptions{}, "IkOptions()"),
-        "Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).");
-  m.def("joint_derivatives",
-        [](RobotSolver& solver, const py::object& q, const PathSample& sample) {
-          const JointDerivatives d = joint_derivatives(solver, vecx_arg(q, "joint_derivatives: q"), sample);
-          return py::make_tuple(d.dq, d.ddq, d.sigma_min);
-        },
-        py::arg("solver"), py::arg("q"), py::arg("sample"),
-        "(g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).");
+  m.def(
+      "solve_ik",
+      [](RobotSolver& solver, const Pose& target, const py::object& seed, const IkOptions& options) {
+        return solve_ik(solver, target, vecx_arg(seed, "solve_ik: seed"), options);
+      },
+      py::arg("solver"), py::arg("target"), py::arg("seed"), py::arg_v("options", IkOptions{}, "IkOptions()"),
+      "Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).");
+  m.def(
+      "joint_derivatives",
+      [](RobotSolver& solver, const py::object& q, const PathSample& sample) {
+        const JointDerivatives d = joint_derivatives(solver, vecx_arg(q, "joint_derivatives: q"), sample);
+        return py::make_tuple(d.dq, d.ddq, d.sigma_min);
+      },
+      py::arg("solver"), py::arg("q"), py::arg("sample"),
+      "(g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).");
 }
 
 // The joint path: its table, its diagnostics.
@@ -53,12 +57,17 @@ void bind_joint_path(py::module_& m) {
       .def_readonly("ill_conditioned_nodes", &JointPathDiagnostics::ill_conditioned_nodes,
                     "nodes with sigma_min < ik.ill_conditioned_tol")
       .def_readonly("max_residual", &JointPathDiagnostics::max_residual, "largest IK residual on the grid")
-      .def_readonly("max_iterations", &JointPathDiagnostics::max_iterations, "most Newton iterations of any node")
-      .def_readonly("q_min", &JointPathDiagnostics::q_min, "(n,) smallest q of each joint along the path [rad]")
-      .def_readonly("q_max", &JointPathDiagnostics::q_max, "(n,) largest q of each joint along the path [rad]")
+      .def_readonly("max_iterations", &JointPathDiagnostics::max_iterations,
+                    "most Newton iterations of any node")
+      .def_readonly("q_min", &JointPathDiagnostics::q_min,
+                    "(n,) smallest q of each joint along the path [rad]")
+      .def_readonly("q_max", &JointPathDiagnostics::q_max,
+                    "(n,) largest q of each joint along the path [rad]")
       // (the mapping form d["min_sigma"] of earlier versions)
-      .def("__getitem__", [](const py::object& self, const std::string& key) -> py::object { return self.attr(key.c_str()); },
-           py::arg("key"));
+      .def(
+          "__getitem__",
+          [](const py::object& self, const std::string& key) -> py::object { return self.attr(key.c_str()); },
+          py::arg("key"));
 
   py::class_<JointPathTable>(m, "JointPathTable", "The IK grid as arrays (nodes, n), row-major.")
       .def_readonly("s", &JointPathTable::s, "(nodes,) [m]")
@@ -77,28 +86,32 @@ void bind_joint_path(py::module_& m) {
   py::class_<JointPath> joint_path(m, "JointPath", py::dynamic_attr(),
                                    "q = g(s) on the s-grid with g', g'' and the structured coefficients.");
   joint_path.def_property_readonly("table", &cached_table, "The grid as one JointPathTable (built once).");
-  for (const char* name : {"s", "segment", "q", "dq", "ddq", "a", "b", "c", "dddq", "sigma_min", "residual"}) {
+  for (const char* name :
+       {"s", "segment", "q", "dq", "ddq", "a", "b", "c", "dddq", "sigma_min", "residual"}) {
     joint_path.def_property_readonly(
         name, [name](const py::object& self) -> py::object { return cached_table(self).attr(name); },
         "table.<name> (a view).");
   }
   joint_path.def_property_readonly("q_start", &JointPath::q_start)
-      .def_property_readonly("diagnostics", &JointPath::diagnostics, py::return_value_policy::reference_internal);
+      .def_property_readonly("diagnostics", &JointPath::diagnostics,
+                             py::return_value_policy::reference_internal);
 }
 
 // What an evaluation returns: Binding, Evaluation, Trajectory.
 void bind_results(py::module_& m) {
   py::class_<Binding>(m, "Binding", "The constraint closest to, or furthest beyond, its limit.")
-      .def_property_readonly("quantity", [](const Binding& b) { return std::string(quantity_name(b.quantity)); })
+      .def_property_readonly("quantity",
+                             [](const Binding& b) { return std::string(quantity_name(b.quantity)); })
       .def_readonly("joint", &Binding::joint, "0-based")
       .def_readonly("ratio", &Binding::ratio, "max |value| / limit")
       .def_readonly("t", &Binding::t)
       .def_readonly("s", &Binding::s)
       .def_readonly("segment", &Binding::segment);
 
-  py::class_<Evaluation>(m, "Evaluation",
-                         "Cost and constraints of one x; statistics are (Q,n): rows tau, qd, qdd (, qddd when "
-                         "Problem.quantities == 4, i.e. with a joint jerk limit).")
+  py::class_<Evaluation>(
+      m, "Evaluation",
+      "Cost and constraints of one x; statistics are (Q,n): rows tau, qd, qdd (, qddd when "
+      "Problem.quantities == 4, i.e. with a joint jerk limit).")
       .def_readonly("t_f", &Evaluation::t_f)
       .def_readonly("t_u", &Evaluation::t_u)
       .def_readonly("t_a", &Evaluation::t_a)
@@ -151,7 +164,8 @@ void bind_problem(py::module_& m) {
   bind_joint_path(m);
   bind_results(m);
 
-  py::class_<ProblemOptions> problem_options(m, "ProblemOptions", "Cost weights and sampling of the evaluation.");
+  py::class_<ProblemOptions> problem_options(m, "ProblemOptions",
+                                             "Cost weights and sampling of the evaluation.");
   keyword_init(problem_options)
       .def_readwrite("samples", &ProblemOptions::samples, "minimum number of quadrature intervals")
       .def_readwrite("w1", &ProblemOptions::w1, "[1/s]")
@@ -159,12 +173,14 @@ void bind_problem(py::module_& m) {
       .def_readwrite("sigma", &ProblemOptions::sigma)
       .def_readwrite("ik", &ProblemOptions::ik);
 
-  py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem", "Robot + path + options; the joint path is solved once.")
-      .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed, const ProblemOptions& o) {
+  py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem",
+                                                "Robot + path + options; the joint path is solved once.")
+      .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed,
+                       const ProblemOptions& o) {
              return std::make_shared<Problem>(robot, path, vecx_arg(q_seed, "Problem: q_seed"), o);
            }),
-           py::arg("robot"),
-           py::arg("path"), py::arg("q_seed"), py::arg_v("options", ProblemOptions{}, "ProblemOptions()"),
+           py::arg("robot"), py::arg("path"), py::arg("q_seed"),
+           py::arg_v("options", ProblemOptions{}, "ProblemOptions()"),
            "Raises PathError when the path cannot be followed from the seed's branch.")
       .def_property_readonly("robot", &Problem::robot)
       .def_property_readonly("path", &Problem::path)
@@ -174,38 +190,46 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("quantities", &Problem::quantities,
                              "Q: 3 (tau, qd, qdd), or 4 (also qddd) when some joint has a finite jerk_max")
       .def_property_readonly("joint_path", &Problem::joint_path, py::return_value_policy::reference_internal)
-      .def("evaluate",
-           [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples, int threads) {
-             const Mode md = mode_from_string(mode);
-             std::unique_ptr<py::gil_scoped_release> release;
-             if (md == Mode::direct) release = std::make_unique<py::gil_scoped_release>();
-             return p.evaluate(t_f, t_u, t_a, md, samples, threads);
-           },
-           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured", py::arg("samples") = 0,
-           py::arg("threads") = 1,
-           "Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode only "
-           "(the result does not depend on it).")
-      .def("sample",
-           [](const Problem& p, double t_f, double t_u, double t_a, double dt, const std::string& mode) {
-             const Mode md = mode_from_string(mode);
-             py::gil_scoped_release release;
-             return p.sample(t_f, t_u, t_a, dt, md);
-           },
-           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("dt"), py::arg("mode") = "direct",
-           "Trajectory on t_k = k dt (plus t_f).")
-      .def("sample_quadrature",
-           [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples) {
-             const Mode md = mode_from_string(mode);
-             py::gil_scoped_release release;
-             return p.sample_quadrature(t_f, t_u, t_a, md, samples);
-           },
-           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured", py::arg("samples") = 0,
-           "Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).")
-      .def_static("penalty",
-                  [](const py::object& h, const py::object& W, double sigma) {
-                    return Problem::penalty(vecx_arg(h, "penalty: h"), vecx_arg(W, "penalty: W"), sigma);
-                  },
-                  py::arg("h"), py::arg("W"), py::arg("sigma"), "h, W (3n,), or (4n,) with a joint jerk limit; sigma >= 0.");
+      .def(
+          "evaluate",
+          [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples,
+             int threads) {
+            const Mode md = mode_from_string(mode);
+            std::unique_ptr<py::gil_scoped_release> release;
+            if (md == Mode::direct) release = std::make_unique<py::gil_scoped_release>();
+            return p.evaluate(t_f, t_u, t_a, md, samples, threads);
+          },
+          py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured",
+          py::arg("samples") = 0, py::arg("threads") = 1,
+          "Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode "
+          "only "
+          "(the result does not depend on it).")
+      .def(
+          "sample",
+          [](const Problem& p, double t_f, double t_u, double t_a, double dt, const std::string& mode) {
+            const Mode md = mode_from_string(mode);
+            py::gil_scoped_release release;
+            return p.sample(t_f, t_u, t_a, dt, md);
+          },
+          py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("dt"), py::arg("mode") = "direct",
+          "Trajectory on t_k = k dt (plus t_f).")
+      .def(
+          "sample_quadrature",
+          [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples) {
+            const Mode md = mode_from_string(mode);
+            py::gil_scoped_release release;
+            return p.sample_quadrature(t_f, t_u, t_a, md, samples);
+          },
+          py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured",
+          py::arg("samples") = 0,
+          "Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).")
+      .def_static(
+          "penalty",
+          [](const py::object& h, const py::object& W, double sigma) {
+            return Problem::penalty(vecx_arg(h, "penalty: h"), vecx_arg(W, "penalty: W"), sigma);
+          },
+          py::arg("h"), py::arg("W"), py::arg("sigma"),
+          "h, W (3n,), or (4n,) with a joint jerk limit; sigma >= 0.");
 }
 
 }  // namespace tetraj::python

@@ -18,26 +18,30 @@ void bind_pso(py::module_& m) {
       .def_readwrite("alpha2", &PsoOptions::alpha2)
       .def_readwrite("t_a_margin", &PsoOptions::t_a_margin)
       .def_readwrite("t_b_min", &PsoOptions::t_b_min, "shortest transition t_b [s] (0: the paper's box)")
-      .def_property("bounds", [](const PsoOptions& o) { return std::string(to_string(o.bounds)); },
-                    [](PsoOptions& o, const std::string& v) { o.bounds = bound_handling_from_string(v); },
-                    "\"clamp\" | \"reflect\" | \"fraction\"")
-      .def_property("constraints", [](const PsoOptions& o) { return std::string(to_string(o.constraints)); },
-                    [](PsoOptions& o, const std::string& v) { o.constraints = constraint_handling_from_string(v); },
-                    "\"feasibility_first\" | \"paper\"")
+      .def_property(
+          "bounds", [](const PsoOptions& o) { return std::string(to_string(o.bounds)); },
+          [](PsoOptions& o, const std::string& v) { o.bounds = bound_handling_from_string(v); },
+          "\"clamp\" | \"reflect\" | \"fraction\"")
+      .def_property(
+          "constraints", [](const PsoOptions& o) { return std::string(to_string(o.constraints)); },
+          [](PsoOptions& o, const std::string& v) { o.constraints = constraint_handling_from_string(v); },
+          "\"feasibility_first\" | \"paper\"")
       .def_readwrite("sigma", &PsoOptions::sigma)
       .def_readwrite("seed", &PsoOptions::seed)
       .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency")
-      .def_readwrite("limit_margin", &PsoOptions::limit_margin,
-                     "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones")
+      .def_readwrite(
+          "limit_margin", &PsoOptions::limit_margin,
+          "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones")
       .def_readwrite("verify_factor", &PsoOptions::verify_factor,
                      "optimize() verifies the best x in direct mode on verify_factor x samples intervals")
       .def_readwrite("cruise_speed", &PsoOptions::cruise_speed,
                      "mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free")
       .def_readwrite("total_time", &PsoOptions::total_time,
                      "mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free")
-      .def("validate", [](const PsoOptions& o) { validate(o); },
-           "Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks "
-           "them again when it starts.");
+      .def(
+          "validate", [](const PsoOptions& o) { validate(o); },
+          "Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks "
+          "them again when it starts.");
   m.def("cruise_speed_range", &cruise_speed_range, py::arg("options"), py::arg("path_length"),
         "(v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].");
 
@@ -55,16 +59,18 @@ void bind_pso(py::module_& m) {
       .def_readonly("threads", &PsoResult::threads)
       .def_readonly("seed", &PsoResult::seed);
 
-  py::class_<PlanResult>(m, "PlanResult", "PSO result, structured evaluation of the best x, dense direct verification.")
+  py::class_<PlanResult>(m, "PlanResult",
+                         "PSO result, structured evaluation of the best x, dense direct verification.")
       .def_readonly("pso", &PlanResult::pso)
       .def_readonly("feasible", &PlanResult::feasible, "pso.feasible and verification.feasible")
       .def_readonly("best", &PlanResult::best)
       .def_readonly("verification", &PlanResult::verification);
 
-  m.def("box_violation", &box_violation, py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
-        py::arg("rtol") = 1e-9,
-        "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when "
-        "inside (each bound relaxed by rtol relative).");
+  m.def(
+      "box_violation", &box_violation, py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+      py::arg("rtol") = 1e-9,
+      "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when "
+      "inside (each bound relaxed by rtol relative).");
 
   m.def(
       "optimize",
@@ -81,9 +87,12 @@ void bind_pso(py::module_& m) {
         py::gil_scoped_release release;
         return optimize(problem, options, cb);
       },
-      py::arg("problem"), py::arg_v("options", PsoOptions{}, "PsoOptions()"), py::arg("progress") = py::none(),
-      "Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a "
-      "grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.");
+      py::arg("problem"), py::arg_v("options", PsoOptions{}, "PsoOptions()"),
+      py::arg("progress") = py::none(),
+      "Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct "
+      "mode on a "
+      "grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False "
+      "to stop.");
 }
 
 }  // namespace tetraj::python

@@ -18,15 +18,17 @@ void bind_timing(py::module_& m) {
       "path_coefficients",
       [](const Problem& p, const VectorX& s, const std::string& side) {
         if (side != "left" && side != "right") {
-          throw std::invalid_argument("path_coefficients: side = \"" + side + "\": expected \"left\" or \"right\"");
+          throw std::invalid_argument("path_coefficients: side = \"" + side +
+                                      "\": expected \"left\" or \"right\"");
         }
         return path_coefficients(p, s, side == "left" ? Side::left : Side::right);
       },
       py::arg("problem"), py::arg("s"), py::arg("side") = "right",
-      "Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.");
+      "Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before "
+      "it.");
 
-  py::class_<TimingEvaluation>(m, "TimingEvaluation",
-                               "Cost and limits of a timing on an s-grid; statistics (3,n): rows tau, qd, qdd.")
+  py::class_<TimingEvaluation>(
+      m, "TimingEvaluation", "Cost and limits of a timing on an s-grid; statistics (3,n): rows tau, qd, qdd.")
       .def_readonly("s", &TimingEvaluation::s, "(N+1,) [m]")
       .def_readonly("sd", &TimingEvaluation::sd, "(N+1,) [m/s]")
       .def_readonly("sdd", &TimingEvaluation::sdd, "(N,) constant per interval [m/s^2]")
@@ -52,7 +54,8 @@ void bind_timing(py::module_& m) {
         return evaluate_timing(p, s, sd, substeps);
       },
       py::arg("problem"), py::arg("s"), py::arg("sd"), py::arg("substeps") = 8,
-      "Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and "
+      "Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) "
+      "and "
       "constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.");
 }
 

@@ -4,7 +4,8 @@
 namespace tetraj::python {
 
 void bind_topp(py::module_& m) {
-  py::enum_<ToppFriction>(m, "ToppFriction", "How viscous friction enters the torque rows of canonical_rows().")
+  py::enum_<ToppFriction>(m, "ToppFriction",
+                          "How viscous friction enters the torque rows of canonical_rows().")
       .value("bound", ToppFriction::bound, "bounded conservatively by linear functions of x = sd^2")
       .value("ignore", ToppFriction::ignore, "left out");
 
@@ -14,16 +15,21 @@ void bind_topp(py::module_& m) {
       .def_readonly("a", &ToppRows::a, "(N+1, 1 + 12 n) coefficient of u [s^2/m]")
       .def_readonly("b", &ToppRows::b, "(N+1, 1 + 12 n) coefficient of x [s^2/m^2]")
       .def_readonly("c", &ToppRows::c, "(N+1, 1 + 12 n) constant term (dimensionless)")
-      .def_readonly("x_speed", &ToppRows::x_speed, "(N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]");
+      .def_readonly("x_speed", &ToppRows::x_speed,
+                    "(N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]");
 
-  m.def("canonical_rows", &canonical_rows, py::arg("problem"), py::arg("grid"), py::arg("limit_margin"),
-        py::arg_v("friction", ToppFriction::bound, "ToppFriction.bound"), py::arg_v("x_ref", VectorX(), "[]"),
-        "TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), limits "
-        "tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each "
-        "interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= qdd_max, "
-        "tau <= tau_max, -tau <= tau_max (n columns each). friction=bound bounds mu g' sd by its tangent at the "
-        "reference x_ref (N+1,) [m^2/s^2] (empty: the speed bound) and its chord on [0, x_speed].",
-        py::call_guard<py::gil_scoped_release>());
+  m.def(
+      "canonical_rows", &canonical_rows, py::arg("problem"), py::arg("grid"), py::arg("limit_margin"),
+      py::arg_v("friction", ToppFriction::bound, "ToppFriction.bound"), py::arg_v("x_ref", VectorX(), "[]"),
+      "TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), "
+      "limits "
+      "tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each "
+      "interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= "
+      "qdd_max, "
+      "tau <= tau_max, -tau <= tau_max (n columns each). friction=bound bounds mu g' sd by its tangent at "
+      "the "
+      "reference x_ref (N+1,) [m^2/s^2] (empty: the speed bound) and its chord on [0, x_speed].",
+      py::call_guard<py::gil_scoped_release>());
 }
 
 }  // namespace tetraj::python

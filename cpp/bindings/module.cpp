@@ -21,7 +21,8 @@ void register_errors(py::module_& m) {
   //                                    value and expectation;
   //                                    .field (tetraj::InputError::field(), None for a plain
   //                                    std::invalid_argument) and .detail (the message without the field)
-  //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment, .joint
+  //   PathError(Error, ValueError)     tetraj::PathError: the robot cannot follow the path; .s, .segment,
+  //   .joint
   // The Python package adds ConfigError(InputError) for configuration files. Catching ValueError still
   // catches every bad input, catching Error every tetraj error.
   static py::exception<Error> error(m, "Error", PyExc_RuntimeError);
@@ -36,15 +37,17 @@ void register_errors(py::module_& m) {
   // Raw pointers holding a reference that is never released: a static py::object would be decref'd
   // by a C++ static destructor after the interpreter has shut down.
   static PyObject* const input_error =
-      subclass("InputError", "Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the "
-                             "field, the value and what was expected. Attributes: field (the C++ field path, e.g. "
-                             "'PsoOptions.alpha2', or None) and detail (the message without the field).");
+      subclass("InputError",
+               "Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the "
+               "field, the value and what was expected. Attributes: field (the C++ field path, e.g. "
+               "'PsoOptions.alpha2', or None) and detail (the message without the field).");
   // Class-level defaults, for an InputError raised from Python code.
   py::setattr(py::handle(input_error), "field", py::none());
   py::setattr(py::handle(input_error), "detail", py::none());
   static PyObject* const path_error =
-      subclass("PathError", "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
-                            "none) say where.");
+      subclass("PathError",
+               "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
+               "none) say where.");
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -73,8 +76,9 @@ void register_errors(py::module_& m) {
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
-            "modified D-H; trajectories are samples x joints.";
+  m.doc() =
+      "tetraj core (C++): robot, path, IK along the path, profile, evaluation and PSO. SI units, radians, "
+      "modified D-H; trajectories are samples x joints.";
   m.attr("__version__") = TETRAJ_VERSION;
 
   register_errors(m);
@@ -85,8 +89,10 @@ PYBIND11_MODULE(_core, m) {
   m.def("rpy", &rpy, py::arg("roll"), py::arg("pitch"), py::arg("yaw"),
         "Rotation Rz(yaw) Ry(pitch) Rx(roll) [rad], (3,3).");
   m.def(
-      "rpy_angles", [](const py::handle& R) { return rpy_angles(tetraj::python::mat3_arg(R, "rpy_angles: R")); },
-      py::arg("R"), "[roll, pitch, yaw] [rad] of a rotation R = rpy(roll, pitch, yaw) (pitch in [-pi/2, pi/2]).");
+      "rpy_angles",
+      [](const py::handle& R) { return rpy_angles(tetraj::python::mat3_arg(R, "rpy_angles: R")); },
+      py::arg("R"),
+      "[roll, pitch, yaw] [rad] of a rotation R = rpy(roll, pitch, yaw) (pitch in [-pi/2, pi/2]).");
 
   py::class_<Pose> pose(m, "Pose", "Rigid transform: x_parent = R x_child + p.");
   tetraj::python::keyword_init(pose, {"R", "p"})

@@ -16,17 +16,22 @@ namespace tetraj {
 
 const char* to_string(BoundHandling bounds) {
   switch (bounds) {
-    case BoundHandling::clamp: return "clamp";
-    case BoundHandling::reflect: return "reflect";
-    case BoundHandling::fraction: return "fraction";
+    case BoundHandling::clamp:
+      return "clamp";
+    case BoundHandling::reflect:
+      return "reflect";
+    case BoundHandling::fraction:
+      return "fraction";
   }
   return "unknown";
 }
 
 const char* to_string(ConstraintHandling constraints) {
   switch (constraints) {
-    case ConstraintHandling::paper: return "paper";
-    case ConstraintHandling::feasibility_first: return "feasibility_first";
+    case ConstraintHandling::paper:
+      return "paper";
+    case ConstraintHandling::feasibility_first:
+      return "feasibility_first";
   }
   return "unknown";
 }
@@ -59,7 +64,8 @@ template <class T>
 [[noreturn]] void bad_value(const std::string& field, const std::string& shown, const T& value,
                             const std::string& expected) {
   const std::string v = text(value);
-  throw InputError(field, "expected " + expected + ", got " + v, shown + " = " + v + ": expected " + expected);
+  throw InputError(field, "expected " + expected + ", got " + v,
+                   shown + " = " + v + ": expected " + expected);
 }
 
 template <class T>
@@ -105,7 +111,7 @@ std::array<double, 2> cruise_t_f_range(const PsoOptions& o, double S) {
 
 struct Box {
   double t_min, t_max, alpha1, alpha2, margin, tb4, t_f_lo;
-  double t_f_hi;       // largest t_f: t_max, or less in the modes
+  double t_f_hi;        // largest t_f: t_max, or less in the modes
   double cruise = 0.0;  // mode cruise_speed: t_f + t_u = cruise (> 0), t_u is derived from t_f
   explicit Box(const PsoOptions& o, double path_length = 0.0)
       : t_min(o.t_min),
@@ -211,14 +217,16 @@ void check_value(const ObjectiveValue& val, int num_constraints, int particle, c
   auto where = [&] { return " (particle " + std::to_string(particle) + ", x = " + format_x(x) + ")"; };
   if (val.p.size() != num_constraints) {
     const std::string expected = "num_constraints = " + std::to_string(num_constraints);
-    throw InputError("ObjectiveValue.p", "expected size " + expected + ", got " + std::to_string(val.p.size()) + where(),
-                     "objective returned p of size " + std::to_string(val.p.size()) + ": expected " + expected + where());
+    throw InputError(
+        "ObjectiveValue.p", "expected size " + expected + ", got " + std::to_string(val.p.size()) + where(),
+        "objective returned p of size " + std::to_string(val.p.size()) + ": expected " + expected + where());
   }
   if (std::isnan(val.J)) throw Error("objective returned J = NaN" + where());
   if (std::isnan(val.violation)) throw Error("objective returned violation = NaN" + where());
   if (val.violation < 0.0) {
-    throw InputError("ObjectiveValue.violation", "expected >= 0, got " + format_number(val.violation) + where(),
-                     "objective returned violation = " + format_number(val.violation) + ": expected >= 0" + where());
+    throw InputError(
+        "ObjectiveValue.violation", "expected >= 0, got " + format_number(val.violation) + where(),
+        "objective returned violation = " + format_number(val.violation) + ": expected >= 0" + where());
   }
   for (int k = 0; k < num_constraints; ++k) {
     const double p = val.p[k];
@@ -227,8 +235,9 @@ void check_value(const ObjectiveValue& val, int num_constraints, int particle, c
     }
     if (p < 0.0) {
       const std::string pk = "p[" + std::to_string(k) + "]";
-      throw InputError("ObjectiveValue." + pk, "expected max(0, h_k) >= 0, got " + format_number(p) + where(),
-                       "objective returned " + pk + " = " + format_number(p) + ": expected max(0, h_k) >= 0" + where());
+      throw InputError(
+          "ObjectiveValue." + pk, "expected max(0, h_k) >= 0, got " + format_number(p) + where(),
+          "objective returned " + pk + " = " + format_number(p) + ": expected max(0, h_k) >= 0" + where());
     }
   }
 }
@@ -309,8 +318,8 @@ std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_
     const double margin_hi = (1.0 - o.t_a_margin) * (t_f - t_u) / 2.0;
     os << "t_a = " << t_a << " s is above ";
     if (a_hi < margin_hi) {
-      os << "(t_f - t_u - 4 t_b_min)/2 = " << a_hi << " s (t_b_min = " << o.t_b_min << " s: t_b = "
-         << (t_f - t_u - 2.0 * t_a) / 4.0 << " s)";
+      os << "(t_f - t_u - 4 t_b_min)/2 = " << a_hi << " s (t_b_min = " << o.t_b_min
+         << " s: t_b = " << (t_f - t_u - 2.0 * t_a) / 4.0 << " s)";
     } else {
       os << "(1 - t_a_margin)(t_f - t_u)/2 = " << a_hi << " s (t_a_margin = " << o.t_a_margin << ")";
     }
@@ -321,7 +330,8 @@ std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_
 
 void validate(const PsoOptions& o) {
   // (sizes that would exhaust memory or the machine's threads are refused, not attempted)
-  if (o.swarm_size < 1 || o.swarm_size > 1000000) bad_option("swarm_size", o.swarm_size, "1 ... 1000000 particles");
+  if (o.swarm_size < 1 || o.swarm_size > 1000000)
+    bad_option("swarm_size", o.swarm_size, "1 ... 1000000 particles");
   if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");
   if (static_cast<long long>(o.swarm_size) * (static_cast<long long>(o.iterations) + 1) > INT_MAX) {
     bad_option("iterations", o.iterations, "swarm_size * (iterations + 1) <= INT_MAX evaluations");
@@ -351,7 +361,8 @@ void validate(const PsoOptions& o) {
     bad_option("t_a_margin", o.t_a_margin, "0 <= t_a_margin < 1");
   }
   if (!(finite(o.sigma) && o.sigma >= 0.0)) bad_option("sigma", o.sigma, "finite and >= 0");
-  if (o.threads < 0 || o.threads > 1024) bad_option("threads", o.threads, "0 (hardware concurrency) ... 1024");
+  if (o.threads < 0 || o.threads > 1024)
+    bad_option("threads", o.threads, "0 (hardware concurrency) ... 1024");
   if (!mode_free(o.cruise_speed) && !(finite(o.cruise_speed) && o.cruise_speed > 0.0)) {
     bad_option("cruise_speed", o.cruise_speed, "0 or NaN (free) or a finite speed > 0 [m/s]");
   }
@@ -371,13 +382,17 @@ void validate(const PsoOptions& o) {
   switch (o.bounds) {
     case BoundHandling::clamp:
     case BoundHandling::reflect:
-    case BoundHandling::fraction: break;
-    default: bad_option("bounds", static_cast<int>(o.bounds), "clamp, reflect or fraction");
+    case BoundHandling::fraction:
+      break;
+    default:
+      bad_option("bounds", static_cast<int>(o.bounds), "clamp, reflect or fraction");
   }
   switch (o.constraints) {
     case ConstraintHandling::paper:
-    case ConstraintHandling::feasibility_first: break;
-    default: bad_option("constraints", static_cast<int>(o.constraints), "paper or feasibility_first");
+    case ConstraintHandling::feasibility_first:
+      break;
+    default:
+      bad_option("constraints", static_cast<int>(o.constraints), "paper or feasibility_first");
   }
 }
 
@@ -387,9 +402,9 @@ std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_
   o.total_time = 0.0;
   validate(o);
   if (!(finite(path_length) && path_length > 0.0)) {
-    throw InputError("cruise_speed_range.path_length",
-                     "expected a length > 0 [m], got " + format_number(path_length),
-                     "cruise_speed_range: path_length = " + format_number(path_length) + ": expected a length > 0 [m]");
+    throw InputError(
+        "cruise_speed_range.path_length", "expected a length > 0 [m], got " + format_number(path_length),
+        "cruise_speed_range: path_length = " + format_number(path_length) + ": expected a length > 0 [m]");
   }
   // t_f + t_u = S is feasible iff cruise_t_f_range(S) is not empty; the conditions are linear in S:
   // S >= t_f_lo (1 + alpha1), S <= t_max (1 + alpha2), and with t_b_min > 0
@@ -417,8 +432,9 @@ void check_objective(const Objective& objective, const PsoOptions& o) {
   if (!objective.evaluate)
     throw InputError("Objective.evaluate", "expected a callable, got an empty function",
                      "Objective.evaluate is empty: expected a callable");
-  if (objective.num_constraints < 0) bad_value("Objective.num_constraints", "Objective.num_constraints",
-                                               std::to_string(objective.num_constraints), ">= 0");
+  if (objective.num_constraints < 0)
+    bad_value("Objective.num_constraints", "Objective.num_constraints",
+              std::to_string(objective.num_constraints), ">= 0");
   if (mode_free(o.cruise_speed)) return;
   if (!(finite(objective.path_length) && objective.path_length > 0.0)) {
     bad_value("Objective.path_length", "Objective.path_length", format_number(objective.path_length),
@@ -428,8 +444,8 @@ void check_objective(const Objective& objective, const PsoOptions& o) {
   if (!(r[0] <= r[1])) {
     const std::array<double, 2> v = cruise_speed_range(o, objective.path_length);
     bad_option("cruise_speed", o.cruise_speed,
-               "a speed the box allows on this path (s_e = " + format_number(objective.path_length) + " m): " +
-                   format_number(v[0]) + " <= cruise_speed <= " + format_number(v[1]) +
+               "a speed the box allows on this path (s_e = " + format_number(objective.path_length) +
+                   " m): " + format_number(v[0]) + " <= cruise_speed <= " + format_number(v[1]) +
                    " [m/s] (sd_max = 2 s_e / (t_f + t_u) with t_f <= t_max = " + format_number(o.t_max) +
                    " s, alpha1 t_f <= t_u <= alpha2 t_f)");
   }
@@ -442,7 +458,9 @@ struct Scoring {
   VectorX W;  // paper weights over the current swarm
 
   Scoring(const PsoOptions& o, int num_constraints)
-      : paper(o.constraints == ConstraintHandling::paper), sigma(o.sigma), W(VectorX::Zero(num_constraints)) {}
+      : paper(o.constraints == ConstraintHandling::paper),
+        sigma(o.sigma),
+        W(VectorX::Zero(num_constraints)) {}
 
   // Paper weights over the current swarm, summed serially in (particle, constraint) order.
   void update_weights(const std::vector<ObjectiveValue>& value) {
@@ -477,8 +495,16 @@ struct Swarm {
   int g = 0;
 
   Swarm(const PsoOptions& o, const Box& box)
-      : rng(o.swarm_size), y(o.swarm_size), v(o.swarm_size), x(o.swarm_size), best_y(o.swarm_size),
-        best_x(o.swarm_size), value(o.swarm_size), best(o.swarm_size), value_F(o.swarm_size), best_F(o.swarm_size) {
+      : rng(o.swarm_size),
+        y(o.swarm_size),
+        v(o.swarm_size),
+        x(o.swarm_size),
+        best_y(o.swarm_size),
+        best_x(o.swarm_size),
+        value(o.swarm_size),
+        best(o.swarm_size),
+        value_F(o.swarm_size),
+        best_F(o.swarm_size) {
     const bool in_fraction = o.bounds == BoundHandling::fraction;
     for (int i = 0; i < o.swarm_size; ++i) {
       rng[i].seed(particle_seed(o.seed, i));
@@ -532,7 +558,8 @@ struct Swarm {
     for (double& r : r1) r = open_unit(rng[i]);
     for (double& r : r2) r = open_unit(rng[i]);
     for (int d = 0; d < 3; ++d) {
-      v[i][d] = o.inertia * v[i][d] + o.c1 * r1[d] * (best_y[i][d] - y[i][d]) + o.c2 * r2[d] * (gbest[d] - y[i][d]);
+      v[i][d] =
+          o.inertia * v[i][d] + o.c1 * r1[d] * (best_y[i][d] - y[i][d]) + o.c2 * r2[d] * (gbest[d] - y[i][d]);
       y[i][d] += v[i][d] * o.pseudo_time;
     }
     std::array<bool, 3> clipped{};

@@ -41,19 +41,22 @@ void check_inertia(const Matrix3& I, const std::string& field) {
     bad(field, format_matrix(I) + " (smallest eigenvalue " + str(e.minCoeff()) + ")",
         "a positive semi-definite inertia [kg m^2]");
   if (e(0) + e(1) < e(2) - tol || e(0) + e(2) < e(1) - tol || e(1) + e(2) < e(0) - tol)
-    bad(field, "principal moments " + format_vector(e) + " violating the triangle inequality", "a physical inertia");
+    bad(field, "principal moments " + format_vector(e) + " violating the triangle inequality",
+        "a physical inertia");
 }
 
 void validate(const RobotSpec& s) {
   if (!s.dh.empty() && !s.frames.empty())
-    bad("dh/frames", std::to_string(s.dh.size()) + " D-H rows and " + std::to_string(s.frames.size()) + " frames",
+    bad("dh/frames",
+        std::to_string(s.dh.size()) + " D-H rows and " + std::to_string(s.frames.size()) + " frames",
         "exactly one of dh (D-H rows) and frames (general joints); the other empty");
   const bool general = s.dh.empty();
   const size_t n = general ? s.frames.size() : s.dh.size();
   if (n == 0) bad("dh", "0 rows", "at least one D-H row (or general joints in frames)");
   const std::string per = general ? " (one per frame)" : " (one per D-H row)";
   if (s.links.size() != n) bad("links", std::to_string(s.links.size()) + " entries", std::to_string(n) + per);
-  if (s.joints.size() != n) bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + per);
+  if (s.joints.size() != n)
+    bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + per);
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "[" + std::to_string(i) + "]";
     if (general) {
@@ -69,7 +72,8 @@ void validate(const RobotSpec& s) {
       check_finite(s.dh[i].theta_offset, "dh" + k + ".theta_offset");
     }
     const LinkInertia& L = s.links[i];
-    if (!std::isfinite(L.mass) || L.mass < 0) bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
+    if (!std::isfinite(L.mass) || L.mass < 0)
+      bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
     if (!L.com.allFinite()) bad("links" + k + ".com", "a non-finite vector", "finite coordinates [m]");
     check_inertia(L.inertia, "links" + k + ".inertia");
     const JointLimits& J = s.joints[i];
@@ -78,9 +82,11 @@ void validate(const RobotSpec& s) {
     if (!(J.tau_max > 0)) bad("joints" + k + ".tau_max", str(J.tau_max), "> 0 [N m]");
     if (!(J.jerk_max > 0))
       bad("joints" + k + ".jerk_max", str(J.jerk_max), "> 0 [rad/s^3] (+inf: no jerk limit)");
-    if (!std::isfinite(J.viscous) || J.viscous < 0) bad("joints" + k + ".viscous", str(J.viscous), "a finite number >= 0 [N m s/rad]");
+    if (!std::isfinite(J.viscous) || J.viscous < 0)
+      bad("joints" + k + ".viscous", str(J.viscous), "a finite number >= 0 [N m s/rad]");
     if (std::isnan(J.q_min) || std::isnan(J.q_max) || !(J.q_min < J.q_max))
-      bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]", "q_min < q_max [rad]");
+      bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]",
+          "q_min < q_max [rad]");
   }
   if (!s.gravity.allFinite()) bad("gravity", "a non-finite vector", "finite [m/s^2]");
   check_rotation(s.tool.R, "tool.R");
@@ -94,11 +100,11 @@ RobotModel::RobotModel(RobotSpec spec) {
   spec_ = std::make_shared<const RobotSpec>(std::move(spec));
 }
 
-#define TETRAJ_LIMIT_VECTOR(NAME)                                              \
-  VectorX RobotModel::NAME() const {                                          \
-    VectorX v(dof());                                                          \
+#define TETRAJ_LIMIT_VECTOR(NAME)                                                      \
+  VectorX RobotModel::NAME() const {                                                   \
+    VectorX v(dof());                                                                  \
     for (int i = 0; i < dof(); ++i) v(i) = spec_->joints[static_cast<size_t>(i)].NAME; \
-    return v;                                                                  \
+    return v;                                                                          \
   }
 TETRAJ_LIMIT_VECTOR(qd_max)
 TETRAJ_LIMIT_VECTOR(qdd_max)
@@ -144,8 +150,9 @@ struct RobotSolver::Impl {
         axis = F0.M.UnitZ();
       }
       const Matrix3& I = L.inertia;
-      const KDL::RigidBodyInertia inertia(L.mass, detail::to_kdl(L.com),
-                                          KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+      const KDL::RigidBodyInertia inertia(
+          L.mass, detail::to_kdl(L.com),
+          KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
       // KDL::Segment stores f_tip relative to joint.pose(0), so passing F0 gives pose(q) = F0 Rot(axis, q).
       chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
     }
@@ -176,7 +183,8 @@ struct RobotSolver::Impl {
   }
 };
 
-RobotSolver::RobotSolver(const RobotModel& model) : model_(model), impl_(std::make_unique<Impl>(model.spec())) {}
+RobotSolver::RobotSolver(const RobotModel& model)
+    : model_(model), impl_(std::make_unique<Impl>(model.spec())) {}
 RobotSolver::~RobotSolver() = default;
 RobotSolver::RobotSolver(RobotSolver&&) noexcept = default;
 RobotSolver& RobotSolver::operator=(RobotSolver&&) noexcept = default;

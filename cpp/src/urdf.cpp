@@ -1,13 +1,14 @@
 #include "tetraj/urdf.hpp"
 
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
 #include <algorithm>
 #include <cmath>
-#include <console_bridge/console.h>
 #include <fstream>
 #include <limits>
 #include <mutex>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 namespace tetraj {
 namespace {
@@ -47,14 +48,17 @@ urdf::ModelInterfaceSharedPtr parse(const std::string& xml, const std::string& s
   if (!model) {
     std::string why = thrown;
     for (const std::string& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
-    bad("urdf", "", source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
+    bad("urdf", "",
+        source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
   }
   return model;
 }
 
 Pose to_pose(const urdf::Pose& p) {
   Pose out;
-  out.R = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z).normalized().toRotationMatrix();
+  out.R = Eigen::Quaterniond(p.rotation.w, p.rotation.x, p.rotation.y, p.rotation.z)
+              .normalized()
+              .toRotationMatrix();
   out.p = Vector3(p.position.x, p.position.y, p.position.z);
   return out;
 }
@@ -64,7 +68,7 @@ Pose compose(const Pose& a, const Pose& b) { return Pose{a.R * b.R, a.R * b.p + 
 // Mass properties being accumulated in one frame: sum of m, m c, and inertias about that frame's origin.
 struct Body {
   double mass = 0.0;
-  Vector3 first = Vector3::Zero();    // sum m_k c_k
+  Vector3 first = Vector3::Zero();  // sum m_k c_k
   Matrix3 about_origin = Matrix3::Zero();
 
   // Adds the <inertial> of a link whose frame is `T` in the accumulating frame.
@@ -76,7 +80,8 @@ struct Body {
     const Vector3& c = F.p;
     mass += in.mass;
     first += in.mass * c;
-    about_origin += I + in.mass * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());  // parallel axis
+    about_origin +=
+        I + in.mass * (c.squaredNorm() * Matrix3::Identity() - c * c.transpose());  // parallel axis
   }
 
   LinkInertia link() const {
@@ -91,13 +96,20 @@ struct Body {
 
 const char* type_name(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -137,23 +149,27 @@ std::string link_list(const urdf::ModelInterface& model) {
 std::vector<urdf::LinkConstSharedPtr> chain_links(const urdf::ModelInterface& model, const UrdfOptions& opt) {
   if (opt.base_link.empty())
     bad("UrdfOptions.base_link", "base_link", "expected the name of a link, got an empty string");
-  if (opt.tip_link.empty()) bad("UrdfOptions.tip_link", "tip_link", "expected the name of a link, got an empty string");
+  if (opt.tip_link.empty())
+    bad("UrdfOptions.tip_link", "tip_link", "expected the name of a link, got an empty string");
   const auto base = model.getLink(opt.base_link);
   if (!base)
     bad("UrdfOptions.base_link", "base_link",
-        "no link '" + opt.base_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
+        "no link '" + opt.base_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) +
+            ")");
   const auto tip = model.getLink(opt.tip_link);
   if (!tip)
     bad("UrdfOptions.tip_link", "tip_link",
-        "no link '" + opt.tip_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) + ")");
+        "no link '" + opt.tip_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) +
+            ")");
   // Walking up from the tip.
   std::vector<urdf::LinkConstSharedPtr> path{tip};
   while (path.back() != base) {
     auto parent = path.back()->getParent();
     if (!parent)
-      bad("UrdfOptions.tip_link", "tip_link", "'" + opt.tip_link + "' is not below base_link '" + opt.base_link +
-          "' in the link tree (the chain must run from base_link down to tip_link; its root is '" +
-          model.getRoot()->name + "')");
+      bad("UrdfOptions.tip_link", "tip_link",
+          "'" + opt.tip_link + "' is not below base_link '" + opt.base_link +
+              "' in the link tree (the chain must run from base_link down to tip_link; its root is '" +
+              model.getRoot()->name + "')");
     path.push_back(parent);
   }
   std::reverse(path.begin(), path.end());
@@ -161,7 +177,8 @@ std::vector<urdf::LinkConstSharedPtr> chain_links(const urdf::ModelInterface& mo
 }
 
 // The JointLimits of a moving joint: <limit> and <dynamics>; what URDF does not give is +inf.
-JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std::string& jn, const std::string& jf) {
+JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std::string& jn,
+                         const std::string& jf) {
   const double inf = std::numeric_limits<double>::infinity();
   JointLimits lim;
   if (j.limits) {
@@ -169,8 +186,9 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
     lim.tau_max = j.limits->effort;
     if (j.type == urdf::Joint::REVOLUTE) {
       if (!(j.limits->lower < j.limits->upper))
-        bad(jf + ".limit", jn, "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
-            "]: expected lower < upper (a joint that cannot move should be fixed)");
+        bad(jf + ".limit", jn,
+            "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
+                "]: expected lower < upper (a joint that cannot move should be fixed)");
       lim.q_min = j.limits->lower;
       lim.q_max = j.limits->upper;
     }
@@ -181,12 +199,15 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
   lim.qdd_max = inf;
   if (j.dynamics) {
     if (!(j.dynamics->damping >= 0))
-      bad(jf + ".dynamics.damping", jn, "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
+      bad(jf + ".dynamics.damping", jn,
+          "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
     lim.viscous = j.dynamics->damping;
     if (j.dynamics->friction != 0.0 && !opt.ignore_coulomb_friction)
-      bad(jf + ".dynamics.friction", jn, "<dynamics friction> = " + str(j.dynamics->friction) +
-          " (Coulomb friction) is not modelled (tetraj has viscous friction only); set ignore_coulomb_friction "
-          "to drop it");
+      bad(jf + ".dynamics.friction", jn,
+          "<dynamics friction> = " + str(j.dynamics->friction) +
+              " (Coulomb friction) is not modelled (tetraj has viscous friction only); set "
+              "ignore_coulomb_friction "
+              "to drop it");
   }
   return lim;
 }
@@ -194,7 +215,8 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
 // The unit <axis> of a moving joint.
 Vector3 joint_axis(const urdf::Joint& j, const std::string& jn, const std::string& jf) {
   const Vector3 axis(j.axis.x, j.axis.y, j.axis.z);
-  if (!axis.allFinite() || axis.norm() < 1e-12) bad(jf + ".axis", jn, "<axis> is zero (expected a nonzero direction)");
+  if (!axis.allFinite() || axis.norm() < 1e-12)
+    bad(jf + ".axis", jn, "<axis> is zero (expected a nonzero direction)");
   return axis.normalized();
 }
 
@@ -215,7 +237,9 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     const urdf::Joint& j = *child.parent_joint;
     const Pose origin = to_pose(j.parent_to_joint_origin_transform);
     const std::string jn = "joint '" + j.name + "'", jf = "urdf.joints[" + j.name + "]";
-    if (j.mimic) bad(jf + ".mimic", jn, "mimic joints are not supported on the chain (expected independent revolute joints)");
+    if (j.mimic)
+      bad(jf + ".mimic", jn,
+          "mimic joints are not supported on the chain (expected independent revolute joints)");
     const std::string next = k + 1 < path.size() ? path[k + 1]->name : std::string();
     if (j.type == urdf::Joint::FIXED) {
       pending = compose(pending, origin);
@@ -224,8 +248,10 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
       continue;
     }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
-      bad(jf + ".type", jn, std::string("type ") + type_name(j.type) +
-          " is not supported (expected revolute, continuous or fixed joints between base_link and tip_link)");
+      bad(jf + ".type", jn,
+          std::string("type ") + type_name(j.type) +
+              " is not supported (expected revolute, continuous or fixed joints between base_link and "
+              "tip_link)");
     if (have_body) spec.links.push_back(body.link());
     body = Body{};
     have_body = true;
@@ -241,8 +267,9 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     gather(child, Pose{}, next, body, out.dropped_links);
   }
   if (!have_body)
-    bad("UrdfOptions.base_link/tip_link", "", "no revolute or continuous joint between base_link '" + opt.base_link +
-        "' and tip_link '" + opt.tip_link + "' (expected at least one)");
+    bad("UrdfOptions.base_link/tip_link", "",
+        "no revolute or continuous joint between base_link '" + opt.base_link + "' and tip_link '" +
+            opt.tip_link + "' (expected at least one)");
   spec.links.push_back(body.link());
   spec.tool = pending;
   return out;

@@ -52,7 +52,6 @@ std::string field_of(F&& f) {
   return "no exception";
 }
 
-
 // P11, P21, P22, P31, P32, P41, P42, P12, P11 (corners +- r along the edges).
 const std::vector<Vector3> kTangent = {
     Vector3(0.23, -0.10, -0.05), Vector3(0.47, -0.10, -0.05), Vector3(0.50, -0.07, -0.05),
@@ -200,13 +199,18 @@ TEST(Path, BadInputsNameTheField) {
   EXPECT_EQ(field_of([&] { ConstantOrientation{reflection}; }), "ConstantOrientation.R");
   EXPECT_EQ(field_of([&] { InterpolatedOrientation({0.0, 0.1}, {Matrix3::Identity(), reflection}); }),
             "InterpolatedOrientation.keys[1].R");
-  EXPECT_EQ(field_of([&] { InterpolatedOrientation({0.1, 0.1}, {Matrix3::Identity(), Matrix3::Identity()}); }),
-            "InterpolatedOrientation.keys[1].s");
+  EXPECT_EQ(
+      field_of([&] { InterpolatedOrientation({0.1, 0.1}, {Matrix3::Identity(), Matrix3::Identity()}); }),
+      "InterpolatedOrientation.keys[1].s");
   EXPECT_EQ(field_of([&] { Path(Segs{}, o); }), "Path.segments");
-  EXPECT_EQ(field_of([&] { Path(Segs{std::make_shared<LineSegment>(a, b), std::make_shared<LineSegment>(b, e)}, o); }),
+  EXPECT_EQ(field_of([&] {
+              Path(Segs{std::make_shared<LineSegment>(a, b), std::make_shared<LineSegment>(b, e)}, o);
+            }),
             "Path.segments[1]");
-  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.0, true, o); }), "rounded_polygon.corner_radius");
-  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); }), "rounded_polygon.corner_radius");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.0, true, o); }),
+            "rounded_polygon.corner_radius");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); }),
+            "rounded_polygon.corner_radius");
   auto rep = paper_corners();
   rep.insert(rep.begin() + 1, rep[1]);
   EXPECT_EQ(field_of([&] { Path::rounded_polygon(rep, 0.01, true, o); }), "rounded_polygon.corners[2]");

@@ -12,18 +12,18 @@
 #include <thread>
 #include <vector>
 
-#include "tetraj/pso.hpp"
 #include "../../examples/paper_problem.hpp"
+#include "tetraj/pso.hpp"
 
 namespace {
 
+using Eigen::Vector3d;
 using tetraj::BoundHandling;
 using tetraj::ConstraintHandling;
 using tetraj::Objective;
 using tetraj::ObjectiveValue;
 using tetraj::PsoOptions;
 using tetraj::PsoResult;
-using Eigen::Vector3d;
 
 const BoundHandling kBounds[] = {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction};
 const ConstraintHandling kConstraints[] = {ConstraintHandling::paper, ConstraintHandling::feasibility_first};
@@ -143,8 +143,9 @@ TEST(Pso, PaperPenaltyFindsActiveConstraintWhenSigmaIsExact) {
     EXPECT_NEAR(r.x[0], c, 1e-4);
     EXPECT_NEAR(r.x[1] / r.x[0], o.alpha2, 1e-6);
     EXPECT_LT(r.violation, 1e-4);
-    EXPECT_NEAR(r.fitness, c + r.penalty + std::pow(r.x[2] / t_a_hi(o, r.x[0], r.x[1]) - 0.5, 2) +
-                               (o.alpha2 - r.x[1] / r.x[0]) + (r.x[0] - c),
+    EXPECT_NEAR(r.fitness,
+                c + r.penalty + std::pow(r.x[2] / t_a_hi(o, r.x[0], r.x[1]) - 0.5, 2) +
+                    (o.alpha2 - r.x[1] / r.x[0]) + (r.x[0] - c),
                 1e-12);
   }
 }
@@ -301,7 +302,8 @@ TEST(Pso, MinimumTransitionTimeIsKeptByEveryBoundMode) {
     obj.evaluate = [&](const Vector3d& x, int worker, ObjectiveValue& out) {
       const double t_b = (x[0] - x[1] - 2.0 * x[2]) / 4.0;
       lowest[static_cast<std::size_t>(worker)] = std::min(lowest[static_cast<std::size_t>(worker)], t_b);
-      lowest_t_f[static_cast<std::size_t>(worker)] = std::min(lowest_t_f[static_cast<std::size_t>(worker)], x[0]);
+      lowest_t_f[static_cast<std::size_t>(worker)] =
+          std::min(lowest_t_f[static_cast<std::size_t>(worker)], x[0]);
       out.J = t_b + 0.01 * std::abs(x[0] - 8.0);  // prefers the shortest transitions, t_f near 8 s
       out.p.resize(0);
       out.violation = 0.0;
@@ -423,8 +425,8 @@ TEST(Pso, PaperModeScoresTheGlobalBestWithTheCurrentSwarmWeights) {
   auto f = [](const Vector3d& x, ObjectiveValue& out) {
     out.J = x[0] + 0.3 * x[1];
     out.p.resize(2);
-    out.p[0] = std::max(0.0, 4.0 - x[0]);          // pulls t_f up
-    out.p[1] = 10.0 * std::max(0.0, x[1] - 2.0);   // pulls t_u down
+    out.p[0] = std::max(0.0, 4.0 - x[0]);         // pulls t_f up
+    out.p[1] = 10.0 * std::max(0.0, x[1] - 2.0);  // pulls t_u down
     out.violation = out.p[0] / 4.0 + out.p[1] / 20.0;
   };
   Objective obj;
@@ -498,7 +500,8 @@ TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
 
 // ---- (6) bad options and a bad objective ----
 // f throws a std::invalid_argument whose message mentions `needle`; when `field` is given, a
-// tetraj::InputError whose field() is `field`; detail() is "expected ..., got ..." (what the Python layer prints after its key).
+// tetraj::InputError whose field() is `field`; detail() is "expected ..., got ..." (what the Python layer
+// prints after its key).
 template <class F>
 void expect_invalid(F&& f, const std::string& needle, const std::string& field = "") {
   try {
@@ -546,14 +549,22 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"alpha1", [](PsoOptions& o) { o.alpha1 = -0.1; }},
       {"alpha1", [nan](PsoOptions& o) { o.alpha1 = nan; }},
       {"alpha1", [](PsoOptions& o) { o.alpha1 = 1.0; }},
-      {"alpha2", [](PsoOptions& o) { o.alpha1 = 0.9; o.alpha2 = 0.8; }},  // alpha1 >= alpha2
+      {"alpha2",
+       [](PsoOptions& o) {
+         o.alpha1 = 0.9;
+         o.alpha2 = 0.8;
+       }},  // alpha1 >= alpha2
       {"alpha2", [nan](PsoOptions& o) { o.alpha2 = nan; }},
       {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = 1.0; }},
       {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = -0.1; }},
       {"sigma", [](PsoOptions& o) { o.sigma = -1.0; }},
       {"threads", [](PsoOptions& o) { o.threads = -1; }},
       {"threads", [](PsoOptions& o) { o.threads = 1025; }},
-      {"swarm_size", [](PsoOptions& o) { o.swarm_size = 1000001; o.iterations = 0; }},
+      {"swarm_size",
+       [](PsoOptions& o) {
+         o.swarm_size = 1000001;
+         o.iterations = 0;
+       }},
       {"bounds", [](PsoOptions& o) { o.bounds = static_cast<BoundHandling>(7); }},
       {"constraints", [](PsoOptions& o) { o.constraints = static_cast<ConstraintHandling>(7); }},
       {"t_b_min", [](PsoOptions& o) { o.t_b_min = -0.1; }},
@@ -562,7 +573,11 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
       {"limit_margin", [](PsoOptions& o) { o.limit_margin = 1.0; }},
       {"cruise_speed", [](PsoOptions& o) { o.cruise_speed = -1.0; }},
       {"total_time", [](PsoOptions& o) { o.total_time = 2 * o.t_max; }},
-      {"total_time", [](PsoOptions& o) { o.total_time = o.t_max; o.cruise_speed = 0.1; }},  // two modes
+      {"total_time",
+       [](PsoOptions& o) {
+         o.total_time = o.t_max;
+         o.cruise_speed = 0.1;
+       }},  // two modes
   };
   for (const Case& c : cases) {
     PsoOptions o;
@@ -574,19 +589,25 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
   }
   EXPECT_EQ(calls, 0);  // validation happens before any evaluation
 
-  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate", "Objective.evaluate");
-  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction", "PsoOptions.bounds");
+  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate",
+                 "Objective.evaluate");
+  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction",
+                 "PsoOptions.bounds");
   expect_invalid([] { tetraj::constraint_handling_from_string("deb"); }, "paper, feasibility_first",
                  "PsoOptions.constraints");
-  expect_invalid([] { tetraj::cruise_speed_range(PsoOptions{}, 0.0); }, "path_length", "cruise_speed_range.path_length");
-  expect_invalid([] { tetraj::box_violation(PsoOptions{}, 10.0, 8.0, 0.5, -1.0); }, "rtol", "box_violation.rtol");
+  expect_invalid([] { tetraj::cruise_speed_range(PsoOptions{}, 0.0); }, "path_length",
+                 "cruise_speed_range.path_length");
+  expect_invalid([] { tetraj::box_violation(PsoOptions{}, 10.0, 8.0, 0.5, -1.0); }, "rtol",
+                 "box_violation.rtol");
   Objective no_length = obj;
   PsoOptions cruise;
   cruise.cruise_speed = 0.1;
-  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "Objective.path_length", "Objective.path_length");
+  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "Objective.path_length",
+                 "Objective.path_length");
   no_length.path_length = 1.0;
   cruise.cruise_speed = 1e6;  // no t_f in the box gives this speed
-  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "PsoOptions.cruise_speed", "PsoOptions.cruise_speed");
+  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "PsoOptions.cruise_speed",
+                 "PsoOptions.cruise_speed");
   try {
     PsoOptions o;
     o.alpha2 = 1.0;

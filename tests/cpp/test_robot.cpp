@@ -2,8 +2,6 @@
 // energy: FK, link poses, Jacobian, Jdot qd, gravity = dV/dq, kinetic energy = 1/2 qd^T M qd.
 #include <gtest/gtest.h>
 
-#include "../../examples/paper_problem.hpp"
-
 #include <Eigen/Dense>
 #include <cmath>
 #include <functional>
@@ -13,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../../examples/paper_problem.hpp"
 #include "tetraj/robot.hpp"
 
 namespace {
@@ -301,7 +300,8 @@ TEST(RobotModel, BadSpecNamesTheField) {
       {"RobotSpec.links[1].mass", [nan](RobotSpec& s) { s.links[1].mass = nan; }},
       {"RobotSpec.links[0].inertia", [](RobotSpec& s) { s.links[0].inertia << 1, 2, 0, 0, 1, 0, 0, 0, 1; }},
       {"RobotSpec.links[0].inertia", [](RobotSpec& s) { s.links[0].inertia << 1, 2, 0, 2, 1, 0, 0, 0, 1; }},
-      {"RobotSpec.links[2].inertia", [](RobotSpec& s) { s.links[2].inertia = Eigen::Vector3d(0.1, 0.1, 0.5).asDiagonal(); }},
+      {"RobotSpec.links[2].inertia",
+       [](RobotSpec& s) { s.links[2].inertia = Eigen::Vector3d(0.1, 0.1, 0.5).asDiagonal(); }},
       {"RobotSpec.joints[0].tau_max", [nan](RobotSpec& s) { s.joints[0].tau_max = nan; }},
       {"RobotSpec.joints[5].qdd_max", [](RobotSpec& s) { s.joints[5].qdd_max = -1.5; }},
       {"RobotSpec.joints[1].viscous", [inf](RobotSpec& s) { s.joints[1].viscous = inf; }},
@@ -381,7 +381,8 @@ TEST(Rotations, RpyAnglesInvertRpy) {
     EXPECT_NEAR(a.x(), r, 1e-12);
     EXPECT_NEAR(a.y(), p, 1e-12);
     EXPECT_NEAR(a.z(), y, 1e-12);
-    const Matrix3 R = Eigen::AngleAxisd(full(rng), Vector3(full(rng), full(rng), full(rng)).normalized()).toRotationMatrix();
+    const Matrix3 R = Eigen::AngleAxisd(full(rng), Vector3(full(rng), full(rng), full(rng)).normalized())
+                          .toRotationMatrix();
     const Vector3 b = tetraj::rpy_angles(R);
     EXPECT_LT((tetraj::rpy(b.x(), b.y(), b.z()) - R).norm(), 1e-12);
   }
@@ -429,10 +430,12 @@ TEST(RobotModel, BadMatricesAreShown) {
   EXPECT_EQ(detail([](RobotSpec& s) { s.links[0].inertia = Vector3(1, -0.5, 1).asDiagonal(); }),
             "expected a positive semi-definite inertia [kg m^2], got [[1, 0, 0], [0, -0.5, 0], [0, 0, 1]] "
             "(smallest eigenvalue -0.5)");
-  EXPECT_EQ(detail([](RobotSpec& s) { s.links[2].inertia = Vector3(0.1, 0.1, 0.5).asDiagonal(); }),
-            "expected a physical inertia, got principal moments [0.1, 0.1, 0.5] violating the triangle inequality");
-  EXPECT_EQ(detail([](RobotSpec& s) { s.tool.R(0, 0) = 2.0; }),
-            "expected a rotation matrix (orthonormal to 1e-9, det +1), got [[2, 0, 0], [0, 1, 0], [0, 0, 1]]");
+  EXPECT_EQ(
+      detail([](RobotSpec& s) { s.links[2].inertia = Vector3(0.1, 0.1, 0.5).asDiagonal(); }),
+      "expected a physical inertia, got principal moments [0.1, 0.1, 0.5] violating the triangle inequality");
+  EXPECT_EQ(
+      detail([](RobotSpec& s) { s.tool.R(0, 0) = 2.0; }),
+      "expected a rotation matrix (orthonormal to 1e-9, det +1), got [[2, 0, 0], [0, 1, 0], [0, 0, 1]]");
 }
 
 }  // namespace

@@ -79,7 +79,8 @@ std::vector<Matrix4> arm3_poses(const VectorX& q) {
 std::vector<OracleLink> arm3_links() {
   return {
       {1.5, origin(0.01, 0.02, 0.1, 0.2, 0.1, -0.3), inertia(0.010, 0.001, -0.0005, 0.012, 0.0008, 0.008)},
-      {1.2, origin(0.15, -0.01, 0.02, -0.1, 0.3, 0.2), inertia(0.002, 0.0002, 0.0001, 0.011, -0.0003, 0.0105)},
+      {1.2, origin(0.15, -0.01, 0.02, -0.1, 0.3, 0.2),
+       inertia(0.002, 0.0002, 0.0001, 0.011, -0.0003, 0.0105)},
       {0.4, origin(0.02, 0.01, -0.03, 0.4, 0, 0.1), inertia(0.0006, 0, 0.00005, 0.0005, 0, 0.0007)},
       {0.8, origin(0.05, 0, 0.01, 0, 0, 0.5), inertia(0.0008, 0.0001, 0, 0.0015, 0.0001, 0.0012)},
       {0.2, origin(0, 0, 0.01, 0, 0, 0), inertia(0.0001, 0, 0, 0.0001, 0, 0.00015)},
@@ -91,7 +92,8 @@ double potential(const VectorX& q, const Vector3& g) {
   const auto T = arm3_poses(q);
   const auto L = arm3_links();
   double V = 0;
-  for (size_t k = 0; k < L.size(); ++k) V -= L[k].mass * g.dot((T[k] * L[k].inertial_origin).topRightCorner<3, 1>());
+  for (size_t k = 0; k < L.size(); ++k)
+    V -= L[k].mass * g.dot((T[k] * L[k].inertial_origin).topRightCorner<3, 1>());
   return V;
 }
 
@@ -126,7 +128,8 @@ std::string replaced(std::string s, const std::string& from, const std::string& 
 
 // f throws a tetraj::InputError whose message mentions `needle` and, when `field` is given, whose
 // field() is `field`.
-void expect_throws_with(const std::function<void()>& f, const std::string& needle, const std::string& field = "") {
+void expect_throws_with(const std::function<void()>& f, const std::string& needle,
+                        const std::string& field = "") {
   try {
     f();
     ADD_FAILURE() << "no exception; expected one mentioning: " << needle;
@@ -191,7 +194,8 @@ TEST(Urdf, FixedLinksAreLumpedIntoTheMovingLink) {
   const auto T = arm3_poses(q0);
   const auto L = arm3_links();
   auto com_in = [&](int frame, int k) {
-    const Matrix4 rel = T[static_cast<size_t>(frame)].inverse() * T[static_cast<size_t>(k)] * L[static_cast<size_t>(k)].inertial_origin;
+    const Matrix4 rel = T[static_cast<size_t>(frame)].inverse() * T[static_cast<size_t>(k)] *
+                        L[static_cast<size_t>(k)].inertial_origin;
     return Vector3(rel.topRightCorner<3, 1>());
   };
   EXPECT_NEAR(c.spec.links[0].mass, 1.5, 1e-15);
@@ -273,8 +277,9 @@ TEST(Urdf, GeneralFormOfDhRowsMatchesDh) {
   gen.dh.clear();
   for (const auto& r : dh.dh) {
     tetraj::JointFrame f;
-    f.origin.R = (Eigen::AngleAxisd(r.alpha, Vector3::UnitX()) * Eigen::AngleAxisd(r.theta_offset, Vector3::UnitZ()))
-                     .toRotationMatrix();
+    f.origin.R =
+        (Eigen::AngleAxisd(r.alpha, Vector3::UnitX()) * Eigen::AngleAxisd(r.theta_offset, Vector3::UnitZ()))
+            .toRotationMatrix();
     f.origin.p = Eigen::AngleAxisd(r.alpha, Vector3::UnitX()) * Vector3(0, 0, r.d) + Vector3(r.a, 0, 0);
     gen.frames.push_back(f);
   }
@@ -297,7 +302,8 @@ TEST(Urdf, BadInputThrowsNamingTheProblem) {
   expect_throws_with(from("<robot name='x'><link", "a", "b"), "not a valid URDF", "urdf");
   expect_throws_with(from(xml, "nope", "tool_link"), "base_link: no link 'nope'", "UrdfOptions.base_link");
   expect_throws_with(from(xml, "base_link", "nope"), "tip_link: no link 'nope'", "UrdfOptions.tip_link");
-  expect_throws_with(from(xml, "", "tool_link"), "base_link: expected the name of a link", "UrdfOptions.base_link");
+  expect_throws_with(from(xml, "", "tool_link"), "base_link: expected the name of a link",
+                     "UrdfOptions.base_link");
   expect_throws_with(from(xml, "link3", "link1"), "tip_link: 'link1' is not below base_link 'link3'",
                      "UrdfOptions.tip_link");
   expect_throws_with(from(xml, "link3", "finger"), "joint 'finger_joint': type prismatic is not supported",
@@ -308,8 +314,8 @@ TEST(Urdf, BadInputThrowsNamingTheProblem) {
                                    "<dynamics damping=\"0.5\" friction=\"1.5\"/>"),
                           "base_link", "tool_link"),
                      "joint 'j1': <dynamics friction> = 1.5", "urdf.joints[j1].dynamics.friction");
-  expect_throws_with(from(replaced(xml, "lower=\"-3.0\" upper=\"3.0\"", "lower=\"1.0\" upper=\"1.0\""), "base_link",
-                          "tool_link"),
+  expect_throws_with(from(replaced(xml, "lower=\"-3.0\" upper=\"3.0\"", "lower=\"1.0\" upper=\"1.0\""),
+                          "base_link", "tool_link"),
                      "joint 'j1': <limit lower upper> = [1, 1]", "urdf.joints[j1].limit");
   expect_throws_with(from(replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>",
                                    "<dynamics damping=\"-0.5\" friction=\"0.0\"/>"),
@@ -318,8 +324,10 @@ TEST(Urdf, BadInputThrowsNamingTheProblem) {
                      "urdf.joints[j1].dynamics.damping");
   // Coulomb friction can be dropped explicitly.
   UrdfOptions o{"base_link", "tool_link", true};
-  const UrdfChain c = tetraj::robot_from_urdf_string(
-      replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>", "<dynamics damping=\"0.5\" friction=\"1.5\"/>"), o);
+  const UrdfChain c =
+      tetraj::robot_from_urdf_string(replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>",
+                                              "<dynamics damping=\"0.5\" friction=\"1.5\"/>"),
+                                     o);
   EXPECT_EQ(c.spec.joints[0].viscous, 0.5);
 }
 
@@ -334,10 +342,12 @@ TEST(Urdf, GeneralSpecValidation) {
   expect_throws_with([&] { RobotModel m(axis); }, "RobotSpec.frames[1].axis", "RobotSpec.frames[1].axis");
   tetraj::RobotSpec R = c.spec;
   R.frames[2].origin.R(0, 0) = 2.0;
-  expect_throws_with([&] { RobotModel m(R); }, "RobotSpec.frames[2].origin.R", "RobotSpec.frames[2].origin.R");
+  expect_throws_with([&] { RobotModel m(R); }, "RobotSpec.frames[2].origin.R",
+                     "RobotSpec.frames[2].origin.R");
   tetraj::RobotSpec links = c.spec;
   links.links.pop_back();
-  expect_throws_with([&] { RobotModel m(links); }, "RobotSpec.links: expected 3 (one per frame)", "RobotSpec.links");
+  expect_throws_with([&] { RobotModel m(links); }, "RobotSpec.links: expected 3 (one per frame)",
+                     "RobotSpec.links");
 }
 
 }  // namespace

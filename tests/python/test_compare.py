@@ -64,8 +64,24 @@ def _rows_oracle(paper, grid, margin, friction, x_prev=None):
     x_mid = bound(mid(M.dq, L.dq))
     pts = [
         (R.dq, R.ddq, R.a, R.b, R.c, np.zeros(len(grid)), x_speed),
-        (mid(M.dq, L.dq), mid(M.ddq, L.ddq), mid(M.a, L.a), mid(M.b, L.b), mid(M.c, L.c), np.append(delta, 0), x_mid),
-        (far(L.dq), far(L.ddq), far(L.a), far(L.b), far(L.c), np.append(2 * delta, 0), far(x_speed[:, None])[:, 0]),
+        (
+            mid(M.dq, L.dq),
+            mid(M.ddq, L.ddq),
+            mid(M.a, L.a),
+            mid(M.b, L.b),
+            mid(M.c, L.c),
+            np.append(delta, 0),
+            x_mid,
+        ),
+        (
+            far(L.dq),
+            far(L.ddq),
+            far(L.a),
+            far(L.b),
+            far(L.c),
+            np.append(2 * delta, 0),
+            far(x_speed[:, None])[:, 0],
+        ),
     ]
     finite = x_speed[x_speed < 1e12]
     x_floor = 1e-9 * (finite.max() if finite.size else 1.0)
@@ -76,7 +92,11 @@ def _rows_oracle(paper, grid, margin, friction, x_prev=None):
         if x_prev is None:
             ref = xs
         else:
-            ref = [x_prev, np.append(0.5 * (x_prev[:-1] + x_prev[1:]), x_prev[-1]), far(x_prev[:, None])[:, 0]][p]
+            ref = [
+                x_prev,
+                np.append(0.5 * (x_prev[:-1] + x_prev[1:]), x_prev[-1]),
+                far(x_prev[:, None])[:, 0],
+            ][p]
         if friction == "bound":
             x0 = np.clip(ref, x_floor, xs)[:, None]
             k = mu * g1

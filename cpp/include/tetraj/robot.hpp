@@ -24,15 +24,15 @@ struct DhRow {
 /// link frame i-1 (the base for i = 0) by the fixed transform `origin`, then a rotation by q_i about
 /// `axis`: T_i = T_{i-1} * origin * Rot(axis, q_i). At q_i = 0 link frame i is the joint frame.
 struct JointFrame {
-  Pose origin;                          ///< joint frame i in link frame i-1 (URDF <origin>, fixed joints folded in)
-  Vector3 axis = Vector3::UnitZ();      ///< unit rotation axis in joint frame i (URDF <axis>)
+  Pose origin;  ///< joint frame i in link frame i-1 (URDF <origin>, fixed joints folded in)
+  Vector3 axis = Vector3::UnitZ();  ///< unit rotation axis in joint frame i (URDF <axis>)
 };
 
 /// Mass properties of link i, expressed in link frame i.
 struct LinkInertia {
-  double mass = 0.0;                        ///< [kg], >= 0
-  Vector3 com = Vector3::Zero();            ///< centre of mass in frame i [m]
-  Matrix3 inertia = Matrix3::Zero();        ///< inertia about the centre of mass, frame i axes [kg m^2]
+  double mass = 0.0;                  ///< [kg], >= 0
+  Vector3 com = Vector3::Zero();      ///< centre of mass in frame i [m]
+  Matrix3 inertia = Matrix3::Zero();  ///< inertia about the centre of mass, frame i axes [kg m^2]
 };
 
 /// Limits and friction of joint i.
@@ -40,7 +40,7 @@ struct JointLimits {
   double qd_max = std::numeric_limits<double>::infinity();   ///< |qd| bound [rad/s], > 0
   double qdd_max = std::numeric_limits<double>::infinity();  ///< |qdd| bound [rad/s^2], > 0
   double tau_max = std::numeric_limits<double>::infinity();  ///< |tau| bound [N m], > 0
-  double viscous = 0.0;                                       ///< viscous friction mu_i [N m s/rad], >= 0
+  double viscous = 0.0;                                      ///< viscous friction mu_i [N m s/rad], >= 0
   double q_min = -std::numeric_limits<double>::infinity();   ///< position limit [rad]
   double q_max = std::numeric_limits<double>::infinity();    ///< position limit [rad]
   /// |q'''| bound [rad/s^3], > 0; +inf (the default): no jerk limit on this joint. The evaluation
@@ -53,12 +53,12 @@ struct JointLimits {
 /// e.g. from robot_from_urdf in urdf.hpp); the other stays empty.
 struct RobotSpec {
   std::string name = "robot";
-  std::vector<DhRow> dh;              ///< n rows, or empty when `frames` is used
-  std::vector<LinkInertia> links;     ///< n links (link i moves with joint i)
-  std::vector<JointLimits> joints;    ///< n joints
-  Vector3 gravity{0.0, 0.0, -9.81};   ///< gravity acceleration in the base frame [m/s^2]
-  Pose tool;                          ///< tool frame in the last link frame (identity: frame n origin)
-  std::vector<JointFrame> frames;     ///< n general joints, or empty when `dh` is used
+  std::vector<DhRow> dh;             ///< n rows, or empty when `frames` is used
+  std::vector<LinkInertia> links;    ///< n links (link i moves with joint i)
+  std::vector<JointLimits> joints;   ///< n joints
+  Vector3 gravity{0.0, 0.0, -9.81};  ///< gravity acceleration in the base frame [m/s^2]
+  Pose tool;                         ///< tool frame in the last link frame (identity: frame n origin)
+  std::vector<JointFrame> frames;    ///< n general joints, or empty when `dh` is used
 
   /// Number of joints: the size of whichever of dh / frames is used.
   int dof() const { return static_cast<int>(dh.empty() ? frames.size() : dh.size()); }

@@ -30,8 +30,8 @@ struct UrdfChain {
   /// the caller must supply it before RobotModel accepts the spec. tool = the fixed joints after the
   /// last moving joint up to tip_link. name = the URDF robot name.
   RobotSpec spec;
-  std::vector<std::string> joint_names;   ///< URDF names of the n moving joints, base to tip
-  std::vector<std::string> link_names;    ///< URDF child link of each moving joint
+  std::vector<std::string> joint_names;  ///< URDF names of the n moving joints, base to tip
+  std::vector<std::string> link_names;   ///< URDF child link of each moving joint
   /// Links hanging off the chain behind a moving joint that is not on it (e.g. gripper fingers):
   /// their mass is NOT in the model.
   std::vector<std::string> dropped_links;
