@@ -290,20 +290,18 @@ def test_segments_path_equals_rounded_polygon(paper):
 # ---- validation: every error names the key ---------------------------------------------------
 
 BAD_VALUES = [
-    ("robot.tau_max", [10, -1, 45, 25, 10, 5], "6 positive numbers"),
-    ("robot.tau_max", [10, 65], "6 positive numbers"),
-    ("robot.tau_max", "strong", "6 positive numbers"),
-    ("robot.qd_max", 0, "positive"),
-    ("robot.qdd_max", [1.5] * 5 + [math.nan], "positive"),
-    ("robot.mass", [1, 2, 3, 4, 5, -6], "non-negative"),
-    ("robot.viscous", True, "non-negative"),
+    ("robot.tau_max", [10, 65], "6 numbers"),
+    ("robot.tau_max", "strong", "6 numbers"),
+    ("robot.qdd_max", [1.5] * 5 + [math.nan], "6 numbers"),
+    ("robot.mass", [1, 2, 3, 4, 5, "x"], "6 finite numbers"),
+    ("robot.viscous", True, "6 finite numbers"),
     ("robot.name", 7, "a string"),
     ("robot.gravity", [0, -9.81], "3 finite numbers"),
     ("robot.dh", [[0, 0, 0]] * 6, "4 finite numbers"),
     ("robot.dh", [], "D-H rows"),
     ("robot.com", [[0, 0, 0]] * 5, "6 points"),
     ("robot.com", [[0, 0, 0]] * 5 + [[0, 0]], "point [x, y, z]"),
-    ("robot.q_min", [0.0] * 5 + [math.nan], "6 finite numbers"),
+    ("robot.q_min", [0.0] * 5 + [math.nan], "6 numbers"),
     ("robot.tool.xyz", [0, 0, "up"], "3 finite numbers"),
     ("robot.tool.rpy", 0.0, "3 finite numbers"),
     ("path.type", "spline", '"rounded_polygon", "segments"'),
@@ -354,6 +352,14 @@ CORE_BAD_VALUES = [
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
     ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
     ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
+    # [robot]: RobotSpec's checks, under the key of the joint or link they name
+    ("robot.tau_max[1]", [10, -1, 45, 25, 10, 5], "expected > 0 [N m], got -1"),
+    ("robot.qd_max[0]", 0, "expected > 0 [rad/s], got 0"),
+    ("robot.qdd_max[5]", [1.5] * 5 + [0.0], "expected > 0 [rad/s^2], got 0"),
+    ("robot.jerk_max[0]", 0, "expected > 0 [rad/s^3] (+inf: no jerk limit), got 0"),
+    ("robot.jerk_max[0]", -5.0, "expected > 0 [rad/s^3] (+inf: no jerk limit), got -5"),
+    ("robot.mass[5]", [1, 2, 3, 4, 5, -6], "expected a finite mass >= 0 [kg], got -6"),
+    ("robot.viscous[0]", -0.1, "expected a finite number >= 0 [N m s/rad], got -0.1"),
     # [pso]: PsoOptions.validate(), called by build_pso_options
     ("pso.swarm_size", 0, "expected 1 ... 1000000 particles, got 0"),
     ("pso.threads", 4096, "expected 0 (hardware concurrency) ... 1024, got 4096"),
@@ -371,7 +377,7 @@ CORE_BAD_VALUES = [
 )
 def test_bad_core_option_names_the_key(paper_config, key, value, expected):
     with pytest.raises(ConfigError) as info:
-        tetraj.Problem.from_config(paper_config, {key: value})
+        tetraj.Problem.from_config(paper_config, {key.partition("[")[0]: value})
     assert str(info.value) == f"{key}: {expected}"
     assert isinstance(info.value, ValueError)
 
@@ -434,13 +440,13 @@ def test_interpolated_key_matrix_names_its_key(paper_config):
 
 
 def test_message_shows_value_and_expectation(paper_config):
-    paper_config["robot"]["tau_max"] = [10, -1, 45, 25, 10, 5]
+    paper_config["robot"]["tau_max"] = [10, "x", 45, 25, 10, 5]
     with pytest.raises(
         ConfigError,
-        match=re.escape("robot.tau_max: expected 6 positive numbers (one per joint: robot.dh has 6 rows)"),
+        match=re.escape("robot.tau_max: expected 6 numbers (one per joint: robot.dh has 6 rows)"),
     ) as e:
         resolve(paper_config)
-    assert "got [10, -1, 45, 25, 10, 5]" in str(e.value)
+    assert "got [10, 'x', 45, 25, 10, 5]" in str(e.value)
 
 
 def test_long_values_are_shortened(paper_config):

@@ -54,9 +54,7 @@ def test_scalar_jerk_limit_is_broadcast(paper_config):
 @pytest.mark.parametrize(
     "value, match",
     [
-        (0.0, r"^robot\.jerk_max: expected 6 positive numbers"),
-        (-5.0, r"^robot\.jerk_max: expected 6 positive numbers"),
-        ([1.0, 2.0], r"^robot\.jerk_max: expected 6 positive numbers"),
+        ([1.0, 2.0], r"^robot\.jerk_max: expected 6 numbers"),
         ("fast", r"^robot\.jerk_max: expected"),
         (float("nan"), r"^robot\.jerk_max: expected"),
     ],

@@ -220,8 +220,9 @@ class _JointVec(_Field):
 
     def describe(self, ctx: dict | None = None) -> str:
         n = ctx["n"] if ctx and "n" in ctx else "n"
-        word = _SIGN_TEXT[self.sign]
-        return f"{n} {word} numbers (one per joint: robot.dh has {n} rows), or one number for all joints"
+        # (an infinite limit means none: "numbers", not "finite numbers"; the core checks the values)
+        word = "" if self.sign == "any" and self.allow_inf else _SIGN_TEXT[self.sign] + " "
+        return f"{n} {word}numbers (one per joint: robot.dh has {n} rows), or one number for all joints"
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
         if value is None and self.nullable:

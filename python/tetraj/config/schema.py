@@ -38,22 +38,19 @@ SCHEMA: dict[str, Any] = {
             min_rows=1,
             what="D-H rows [alpha, a, d, theta_offset]",
         ),
-        "mass": _JointVec(_REQUIRED, "link masses [kg]", sign="nonneg"),
+        "mass": _JointVec(_REQUIRED, "link masses [kg]"),
         "com": _PerLinkVec3(None, "centre of mass of each link in its frame [m] (default: frame origin)"),
         "inertia": _PerLinkInertia(None, "inertia about the centre of mass [kg m^2] (default: zero)"),
-        "qd_max": _JointVec(_REQUIRED, "joint speed limits [rad/s]", sign="positive", allow_inf=True),
-        "qdd_max": _JointVec(
-            _REQUIRED, "joint acceleration limits [rad/s^2]", sign="positive", allow_inf=True
-        ),
-        "tau_max": _JointVec(_REQUIRED, "joint torque limits [N m]", sign="positive", allow_inf=True),
+        "qd_max": _JointVec(_REQUIRED, "joint speed limits [rad/s]", allow_inf=True),
+        "qdd_max": _JointVec(_REQUIRED, "joint acceleration limits [rad/s^2]", allow_inf=True),
+        "tau_max": _JointVec(_REQUIRED, "joint torque limits [N m]", allow_inf=True),
         "jerk_max": _JointVec(
             None,
             "joint jerk limits |q'''| [rad/s^3] (default: none; inf for one joint: none on that joint)",
-            sign="positive",
             allow_inf=True,
             nullable=True,
         ),
-        "viscous": _JointVec(0.0, "viscous friction coefficients mu_i [N m s/rad]", sign="nonneg"),
+        "viscous": _JointVec(0.0, "viscous friction coefficients mu_i [N m s/rad]"),
         "q_min": _JointVec(
             None, "joint position lower limits [rad] (default: none)", allow_inf=True, nullable=True
         ),

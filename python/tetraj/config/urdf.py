@@ -144,13 +144,13 @@ def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     schema = dict(SCHEMA["robot"])
     schema["name"] = _Str(spec.name, "name of the robot (default: the URDF's robot name)")
     schema["qd_max"] = _JointVec(
-        from_urdf["qd_max"][1], "joint speed limits [rad/s] (default: URDF)", sign="positive", allow_inf=True
+        from_urdf["qd_max"][1], "joint speed limits [rad/s] (default: URDF)", allow_inf=True
     )
     schema["tau_max"] = _JointVec(
-        from_urdf["tau_max"][1], "joint torque limits [N m] (default: URDF)", sign="positive", allow_inf=True
+        from_urdf["tau_max"][1], "joint torque limits [N m] (default: URDF)", allow_inf=True
     )
     schema["viscous"] = _JointVec(
-        [j.viscous for j in joints], "viscous friction [N m s/rad] (default: URDF damping)", sign="nonneg"
+        [j.viscous for j in joints], "viscous friction [N m s/rad] (default: URDF damping)"
     )
     all_free = all(math.isinf(v) for v in q_min + q_max)
     schema["q_min"] = _JointVec(
@@ -168,7 +168,6 @@ def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     schema["qdd_max"] = _JointVec(
         _REQUIRED,
         "joint acceleration limits [rad/s^2] (URDF has none: required)",
-        sign="positive",
         allow_inf=True,
     )
     robot = _resolve_section(robot_in, schema, "robot.", ctx, skip=_DH_ONLY_KEYS)
