@@ -58,3 +58,18 @@ def test_plain_configure_defaults_to_release(tmp_path):
         line for line in (ROOT / "pyproject.toml").read_text().splitlines() if line.startswith("version")
     )
     assert f"CMAKE_PROJECT_VERSION:STATIC={version.split('=')[1].strip().strip(chr(34))}" in cache
+
+
+def test_the_installed_package_holds_every_module_of_the_source_tree():
+    # (pyproject's sdist.exclude once dropped python/tetraj/config/build.py from the wheel: an
+    # unanchored "build*" pattern matched it.) From the source tree itself this holds trivially.
+    import tetraj
+
+    installed = Path(tetraj.__file__).resolve().parent
+    source = ROOT / "python" / "tetraj"
+
+    def modules(top: Path) -> set[Path]:
+        return {p.relative_to(top) for p in top.rglob("*.py*") if "__pycache__" not in p.parts}
+
+    missing = modules(source) - modules(installed)
+    assert not missing, f"not installed: {sorted(map(str, missing))}"
