@@ -121,7 +121,7 @@ class Problem:
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
             "qdd": np.asarray(self._robot.qdd_max(), dtype=float),
         }
-        self._pso_options = build_pso_options(cfg["pso"])
+        self._pso_options = build_pso_options(cfg["pso"], mode=resolve_mode(cfg["mode"]))
         if self._core.quantities == 4:
             self._limits[JERK] = np.asarray(self._robot.jerk_max(), dtype=float)
 
@@ -399,10 +399,8 @@ class Problem:
             else SCHEMA["cost"]["sigma"].convert(sigma, "sigma", {})
         )
         settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
-        options = build_pso_options(settings, sigma=sigma)
         mode = self.mode_settings(cruise_speed, total_time)
-        options.cruise_speed = mode["cruise_speed"]
-        options.total_time = mode["total_time"]
+        options = build_pso_options(settings, sigma=sigma, mode=mode)
         start = time.perf_counter()
         with config_keys():  # the core checks the mode against the box: name its [mode] key
             plan = _core.optimize(self._core, options, progress)

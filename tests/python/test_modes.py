@@ -30,9 +30,7 @@ def test_mode_defaults_are_free_and_documented(paper_config):
 @pytest.mark.parametrize(
     "mode, match",
     [
-        ({"cruise_speed": -0.1}, r"^mode\.cruise_speed: expected a non-negative number"),
         ({"total_time": "ten"}, r"^mode\.total_time: expected"),
-        ({"cruise_speed": 0.08, "total_time": 12.0}, r"^mode: give either cruise_speed .* not both"),
         ({"speed": 0.08}, r"mode\.speed"),
     ],
 )
@@ -40,6 +38,32 @@ def test_bad_mode_values_name_the_key(paper_config, mode, match):
     paper_config["mode"] = mode
     with pytest.raises(ConfigError, match=match):
         resolve(paper_config)
+
+
+@pytest.mark.parametrize(
+    "mode, message",
+    [
+        (
+            {"cruise_speed": -0.1},
+            "mode.cruise_speed: expected 0 or NaN (free) or a finite speed > 0 [m/s], got -0.1",
+        ),
+        (
+            {"cruise_speed": 0.08, "total_time": 12.0},
+            "mode.total_time: expected at most one of cruise_speed and total_time (0 = free), "
+            "got 12 with cruise_speed = 0.08",
+        ),
+        (
+            {"total_time": 25.0},
+            "mode.total_time: expected 0 or NaN (free) or a time in the box, 0.001 <= total_time <= "
+            "t_max = 20 [s], got 25",
+        ),
+    ],
+)
+def test_mode_values_are_checked_by_the_core_when_the_problem_is_built(paper_config, mode, message):
+    paper_config["mode"] = mode
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem.from_config(paper_config)
+    assert str(info.value) == message
 
 
 def test_an_override_of_one_mode_frees_the_other(paper_config):
@@ -92,7 +116,9 @@ def test_mode_values_the_box_cannot_hold_give_clear_errors(paper):
     time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\], got 25$"
     with pytest.raises(ConfigError, match=time):
         paper.optimize(total_time=25.0)
-    with pytest.raises(ConfigError, match=r"^mode: give either"):
+    with pytest.raises(
+        ConfigError, match=r"^mode\.total_time: expected at most one of cruise_speed and total_time"
+    ):
         paper.optimize(cruise_speed=0.08, total_time=12.0)
     # A raised t_max makes 0.03 m/s reachable.
     assert paper.cruise_speed_range(t_max=40.0)[0] < 0.03

@@ -243,7 +243,9 @@ def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
 
 
 @_rethrow("pso")
-def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOptions:
+def build_pso_options(
+    pso: Mapping, sigma: float | None = None, mode: Mapping | None = None
+) -> _core.PsoOptions:
     """The core PSO options of a resolved ``[pso]`` section.
 
     Parameters
@@ -253,6 +255,9 @@ def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOpti
     sigma : float, optional
         Penalty factor of eq. (11) used by the swarm; pass ``cost.sigma`` so that the swarm and the
         evaluations use the same value (the core's default is 1).
+    mode : Mapping, optional
+        A resolved ``[mode]`` (``cruise_speed``, ``total_time``; 0 = free), checked by the core with
+        the rest (free or positive, at most one set, a total time inside the box).
 
     Raises
     ------
@@ -262,6 +267,8 @@ def build_pso_options(pso: Mapping, sigma: float | None = None) -> _core.PsoOpti
     kwargs = {k: pso[k] for k in SCHEMA["pso"]}
     if sigma is not None:
         kwargs["sigma"] = sigma
+    if mode is not None:
+        kwargs.update(cruise_speed=mode["cruise_speed"], total_time=mode["total_time"])
     options = _core.PsoOptions(**kwargs)
     options.validate()
     return options

@@ -192,18 +192,13 @@ def resolve_mode(mode: Mapping, overrides: Mapping[str, Any] | None = None) -> d
     Raises
     ------
     ConfigError
-        For a negative or non-numeric value, or both modes set.
+        For a value that is not a number (the core checks the values: build_pso_options).
     """
     given = {k: v for k, v in (overrides or {}).items() if v is not None}
     for name in given:
         if name not in SCHEMA["mode"]:
             raise ConfigError(f"mode.{name}: unknown key (known keys in [mode]: {', '.join(SCHEMA['mode'])})")
     out = _resolve_section(given if given else mode, SCHEMA["mode"], "mode.", {})
-    if out["cruise_speed"] > 0 and out["total_time"] > 0:
-        raise ConfigError(
-            f"mode: give either cruise_speed [m/s] or total_time [s], not both (got cruise_speed = "
-            f"{out['cruise_speed']}, total_time = {out['total_time']}; 0 means free)"
-        )
     return out
 
 

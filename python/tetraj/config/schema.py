@@ -160,12 +160,10 @@ SCHEMA: dict[str, Any] = {
         "cruise_speed": _Float(
             _CoreDefault("PsoOptions", "cruise_speed"),
             "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)",
-            sign="nonneg",
         ),
         "total_time": _Float(
             _CoreDefault("PsoOptions", "total_time"),
             "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
-            sign="nonneg",
         ),
     },
 }
