@@ -368,7 +368,8 @@ void validate(const PsoOptions& o) {
   }
   if (!mode_free(o.total_time)) {
     if (!mode_free(o.cruise_speed)) {
-      const std::string got = format_number(o.total_time) + " with cruise_speed = " + format_number(o.cruise_speed);
+      const std::string got =
+          format_number(o.total_time) + " with cruise_speed = " + format_number(o.cruise_speed);
       bad_option("total_time", got, "at most one of cruise_speed and total_time (0 = free)");
     }
     const double lo = box_t_f_lo(o);
