@@ -56,7 +56,30 @@ def _resolve_radii(table: Mapping, key: str, npoints: int, closed: bool, ctx: di
     return radii
 
 
-class _Segments(_Field):
+class _TableList(_Field):
+    """A non-empty list of tables (``[[...]]`` in TOML), each converted by :meth:`entry`."""
+
+    #: What one entry must be, for the message of an entry that is not a table.
+    TABLE = "a table"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
+        if value is None:
+            return None
+        if not isinstance(value, (list, tuple)) or not value:
+            raise _fail(key, self.describe(), value)
+        out: list[dict] = []
+        for i, item in enumerate(value):
+            k = f"{key}[{i}]"
+            if not isinstance(item, Mapping):
+                raise _fail(k, self.TABLE, item)
+            out.append(self.entry(i, item, k, ctx))
+        return out
+
+    def entry(self, i: int, item: Mapping, k: str, ctx: dict) -> dict:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+class _Segments(_TableList):
     """``[[path.segments]]``: tables ``kind = "line"`` (start, end), ``kind = "arc"`` (centre, start,
     normal, angle [rad]), ``kind = "arc3"`` (start, via, end: the arc through three points; start
     defaults to the end of the previous segment) or ``kind = "waypoints"`` (points, blend_radius or
@@ -81,46 +104,35 @@ class _Segments(_Field):
             '"arc3" (start, via, end) or "waypoints" (points, blend_radius or blend_radii)'
         )
 
-    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
-        if value is None:
-            return None
-        if not isinstance(value, (list, tuple)) or not value:
-            raise _fail(key, self.describe(), value)
-        out = []
-        for i, item in enumerate(value):
-            k = f"{key}[{i}]"
-            if not isinstance(item, Mapping):
-                raise _fail(k, "a table", item)
-            kind = item.get("kind")
-            if kind not in self.KINDS:
-                raise _fail(f"{k}.kind", '"line", "arc", "arc3" or "waypoints"', kind)
-            fields = self.KINDS[kind]
-            for name in item:
-                if name != "kind" and name not in fields:
-                    close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
-                    hint = f"did you mean {k}.{close[0]}? " if close else ""
-                    known = ", ".join(["kind", *fields])
-                    raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
-            seg: dict[str, Any] = {"kind": kind}
-            for name, field in fields.items():
-                if name not in item:
-                    if (kind, name) in self.OPTIONAL:
-                        if kind == "arc3" and i == 0:
-                            raise ConfigError(
-                                f"{k}.start: missing (the first segment has no previous segment to "
-                                "start from)"
-                            )
-                        continue
-                    raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
-                seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
-            if kind == "waypoints":
-                seg["blend_radii"] = _resolve_radii(item, k, len(seg["points"]), False, ctx)
-                seg.pop("blend_radius", None)
-            out.append(seg)
-        return out
+    def entry(self, i: int, item: Mapping, k: str, ctx: dict) -> dict:
+        kind = item.get("kind")
+        if kind not in self.KINDS:
+            raise _fail(f"{k}.kind", '"line", "arc", "arc3" or "waypoints"', kind)
+        fields = self.KINDS[kind]
+        for name in item:
+            if name != "kind" and name not in fields:
+                close = difflib.get_close_matches(str(name), list(fields), n=1, cutoff=0.6)
+                hint = f"did you mean {k}.{close[0]}? " if close else ""
+                known = ", ".join(["kind", *fields])
+                raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
+        seg: dict[str, Any] = {"kind": kind}
+        for name, field in fields.items():
+            if name not in item:
+                if (kind, name) in self.OPTIONAL:
+                    if kind == "arc3" and i == 0:
+                        raise ConfigError(
+                            f"{k}.start: missing (the first segment has no previous segment to start from)"
+                        )
+                    continue
+                raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
+            seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
+        if kind == "waypoints":
+            seg["blend_radii"] = _resolve_radii(item, k, len(seg["points"]), False, ctx)
+            seg.pop("blend_radius", None)
+        return seg
 
 
-class _OrientationKeys(_Field):
+class _OrientationKeys(_TableList):
     """``path.orientation.keys``: key orientations along the path for ``kind = "interpolated"``.
 
     Each key gives where (``s`` [m], ``fraction`` of the path length in [0, 1], or ``waypoint``: a point
@@ -129,6 +141,7 @@ class _OrientationKeys(_Field):
 
     WHERE = ("s", "fraction", "waypoint")
     WHAT = ("rpy", "matrix")
+    TABLE = "a table with one of s, fraction, waypoint and one of rpy, matrix"
 
     def describe(self, ctx: dict | None = None) -> str:
         return (
@@ -136,44 +149,34 @@ class _OrientationKeys(_Field):
             "rpy [rad] or matrix (the orientation)"
         )
 
-    def convert(self, value: Any, key: str, ctx: dict) -> list[dict] | None:
-        if value is None:
-            return None
-        if not isinstance(value, (list, tuple)) or not value:
-            raise _fail(key, self.describe(), value)
-        out = []
-        for i, item in enumerate(value):
-            k = f"{key}[{i}]"
-            if not isinstance(item, Mapping):
-                raise _fail(k, "a table with one of s, fraction, waypoint and one of rpy, matrix", item)
-            for name in item:
-                if name not in self.WHERE + self.WHAT:
-                    raise ConfigError(
-                        f"{k}.{name}: unknown key for an orientation key "
-                        f"(known: {', '.join(self.WHERE + self.WHAT)})"
-                    )
-            where = [n for n in self.WHERE if n in item]
-            what = [n for n in self.WHAT if n in item]
-            if len(where) != 1:
+    def entry(self, i: int, item: Mapping, k: str, ctx: dict) -> dict:
+        for name in item:
+            if name not in self.WHERE + self.WHAT:
                 raise ConfigError(
-                    f"{k}: expected exactly one of s [m], fraction, waypoint (where the key is), got "
-                    f"{', '.join(where) if where else 'none'}"
+                    f"{k}.{name}: unknown key for an orientation key "
+                    f"(known: {', '.join(self.WHERE + self.WHAT)})"
                 )
-            if len(what) != 1:
-                raise ConfigError(
-                    f"{k}: expected exactly one of rpy [rad], matrix (the key orientation), got "
-                    f"{', '.join(what) if what else 'none'}"
-                )
-            w = where[0]
-            if w == "s":
-                at: Any = _Float(sign="nonneg").convert(item["s"], f"{k}.s", ctx)
-            elif w == "fraction":
-                at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
-            else:
-                at = _Int(lo=0).convert(item["waypoint"], f"{k}.waypoint", ctx)
-            if what[0] == "rpy":
-                rot: Any = _Vec().convert(item["rpy"], f"{k}.rpy", ctx)
-            else:
-                rot = _Matrix3().convert(item["matrix"], f"{k}.matrix", ctx)
-            out.append({w: at, what[0]: rot})
-        return out
+        where = [n for n in self.WHERE if n in item]
+        what = [n for n in self.WHAT if n in item]
+        if len(where) != 1:
+            raise ConfigError(
+                f"{k}: expected exactly one of s [m], fraction, waypoint (where the key is), got "
+                f"{', '.join(where) if where else 'none'}"
+            )
+        if len(what) != 1:
+            raise ConfigError(
+                f"{k}: expected exactly one of rpy [rad], matrix (the key orientation), got "
+                f"{', '.join(what) if what else 'none'}"
+            )
+        w = where[0]
+        if w == "s":
+            at: Any = _Float(sign="nonneg").convert(item["s"], f"{k}.s", ctx)
+        elif w == "fraction":
+            at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
+        else:
+            at = _Int(lo=0).convert(item["waypoint"], f"{k}.waypoint", ctx)
+        if what[0] == "rpy":
+            rot: Any = _Vec().convert(item["rpy"], f"{k}.rpy", ctx)
+        else:
+            rot = _Matrix3().convert(item["matrix"], f"{k}.matrix", ctx)
+        return {w: at, what[0]: rot}
