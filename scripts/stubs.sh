@@ -14,7 +14,13 @@ out=${1:-$root/python/tetraj}
 py=${PYTHON:-python3}
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-PYTHONPATH="$root/python${PYTHONPATH:+:$PYTHONPATH}" "$py" -m pybind11_stubgen tetraj._core \
+# python/ only where it holds an in-place build: elsewhere python/tetraj (without _core) would hide the
+# installed package.
+pp=${PYTHONPATH:-}
+if compgen -G "$root/python/tetraj/_core*.so" >/dev/null; then
+  pp="$root/python${pp:+:$pp}"
+fi
+PYTHONPATH="$pp" "$py" -m pybind11_stubgen tetraj._core \
   --output-dir "$tmp" --exit-code --numpy-array-wrap-with-annotated >&2
 mkdir -p "$out"
 cp "$tmp/tetraj/_core.pyi" "$out/_core.pyi"
