@@ -91,6 +91,7 @@ add_library(tetraj_core STATIC
   cpp/src/joint_path.cpp
   cpp/src/problem.cpp
   cpp/src/evaluate.cpp
+  cpp/src/cruise_table.cpp
   cpp/src/direct_sweep.cpp
   cpp/src/peaks.cpp
   cpp/src/sweep_kernel.cpp
@@ -161,6 +162,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_timing.cpp
     tests/cpp/test_jerk.cpp
     tests/cpp/test_topp.cpp
+    tests/cpp/test_cruise.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)

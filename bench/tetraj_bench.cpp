@@ -228,32 +228,43 @@ int main(int argc, char** argv) {
   rep.num("grid_nodes", static_cast<double>(nodes.size()));
   rep.num("grid_ms", 1e3 * t_grid);
 
-  // ---- one evaluation, structured vs direct ----
-  EvalWorkspace ws(P);
-  Evaluation e;
-  P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
-  const int samples = e.samples;
-  EvalWorkspace ws_swarm(P);
+  // ---- one evaluation: closed-form cruise, sampled cruise (the reference), direct ----
+  ProblemOptions sampled_options;
+  sampled_options.cruise = "sampled";
+  const Problem PS = example::paper_problem(sampled_options);
+  EvalWorkspace ws(P), ws_swarm(P), wss(PS), wss_swarm(PS);
   ws_swarm.set_peak_refinement(0.6);
-  Evaluation e_swarm;
+  wss_swarm.set_peak_refinement(0.6);
+  Evaluation e, e_swarm, es, es_swarm, e_direct;
+  P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
+  PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es);
+  const int samples = es.samples, samples_closed = e.samples;
+  const int n_eval = quick ? 2 : 400;
   const auto te = interleaved(
-      rounds, {{quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
-               {quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
-               {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e); }}});
-  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples   time/eval  per sample\n", x[0], x[1], x[2],
-              samples);
-  std::printf("  structured, every peak located       %9.1f us  %6.1f ns\n", 1e6 * te[0],
-              1e9 * te[0] / samples);
-  std::printf("  structured, as in the swarm (0.6)    %9.1f us  %6.1f ns\n", 1e6 * te[1],
-              1e9 * te[1] / samples);
-  std::printf("  direct (IK + RNEA at every sample)   %9.1f us  %6.1f ns\n", 1e6 * te[2],
-              1e9 * te[2] / samples);
-  std::printf("  ratio direct / structured            %9.0f x\n", te[2] / te[0]);
+      rounds, {{n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
+               {n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
+               {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es); }},
+               {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss_swarm, es_swarm); }},
+               {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e_direct); }}});
+  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples (closed-form cruise: %d, the ramps)\n", x[0],
+              x[1], x[2], samples, samples_closed);
+  std::printf("                                           time/eval   J_e [N^2 m^2 s]\n");
+  std::printf("  structured, closed-form cruise (default)  %9.2f us   %.12g\n", 1e6 * te[0], e.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us\n", 1e6 * te[1]);
+  std::printf("  structured, sampled cruise (reference)    %9.2f us   %.12g\n", 1e6 * te[2], es.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us\n", 1e6 * te[3]);
+  std::printf("  direct (IK + RNEA at every sample)        %9.1f us   %.12g\n", 1e6 * te[4], e_direct.J_e);
+  std::printf("  sampled / closed form %.1f x (swarm %.1f x); direct / closed form %.0f x\n", te[2] / te[0],
+              te[3] / te[1], te[4] / te[0]);
   rep.num("samples", samples);
+  rep.num("samples_closed_form", samples_closed);
   rep.num("eval_structured_us", 1e6 * te[0]);
   rep.num("eval_structured_swarm_us", 1e6 * te[1]);
-  rep.num("eval_direct_us", 1e6 * te[2]);
-  rep.num("ratio_direct_structured", te[2] / te[0]);
+  rep.num("eval_sampled_us", 1e6 * te[2]);
+  rep.num("eval_sampled_swarm_us", 1e6 * te[3]);
+  rep.num("eval_direct_us", 1e6 * te[4]);
+  rep.num("ratio_direct_structured", te[4] / te[0]);
+  rep.num("ratio_sampled_closed_form", te[2] / te[0]);
 
   // ---- the whole optimisation, 1 vs 2 threads ----
   PsoOptions o1, o2;
@@ -263,10 +274,11 @@ int main(int argc, char** argv) {
     o1.swarm_size = o2.swarm_size = 8;
     o1.iterations = o2.iterations = 4;
   }
-  std::vector<PlanTiming> p1, p2;
+  std::vector<PlanTiming> p1, p2, p2s;
   for (int r = 0; r < rounds; ++r) {
     p1.push_back(plan_once(o1, {}));
     p2.push_back(plan_once(o2, {}));
+    p2s.push_back(plan_once(o2, sampled_options));
   }
   auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::* f) {
     std::vector<double> a;
@@ -282,17 +294,22 @@ int main(int argc, char** argv) {
   std::printf(
       "                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
       o1.verify_factor);
-  for (int k = 0; k < 2; ++k) {
-    const auto& v = k ? p2 : p1;
-    std::printf("  %d thread%s       %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", k + 1, k ? "s" : " ",
+  for (int k = 0; k < 3; ++k) {
+    const auto& v = k == 0 ? p1 : k == 1 ? p2 : p2s;
+    static const char* const label[3] = {"1 thread         ", "2 threads        ", "2 threads, sampled"};
+    std::printf("  %s %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", label[k],
                 1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid),
                 1e3 * med(v, &PlanTiming::swarm), 1e3 * med(v, &PlanTiming::finish),
                 1e3 * med(v, &PlanTiming::cpu));
   }
+  const PsoResult& r2s = p2s.back().result.pso;
+  std::printf(
+      "  sampled cruise (2 threads): x = [%.6f, %.6f, %.6f]; differs from the closed form's by %.1e s\n",
+      r2s.x(0), r2s.x(1), r2s.x(2), (r2s.x - r2.x).cwiseAbs().maxCoeff());
   const double speed_total = med(p1, &PlanTiming::total) / med(p2, &PlanTiming::total);
   const double speed_swarm = med(p1, &PlanTiming::swarm) / med(p2, &PlanTiming::swarm);
   std::printf("  speed-up 1 -> 2 threads: total %.2f x, swarm %.2f x\n", speed_total, speed_swarm);
-  std::printf("  swarm per evaluation (1 thread): %.1f us\n",
+  std::printf("  swarm per evaluation (1 thread): %.2f us\n",
               1e6 * med(p1, &PlanTiming::swarm) / r1.evaluations);
   std::printf("  same result for 1 and 2 threads: %s; x = [%.6f, %.6f, %.6f], feasible %s\n",
               same ? "yes (bit-identical)" : "NO", r1.x(0), r1.x(1), r1.x(2),
@@ -308,6 +325,9 @@ int main(int argc, char** argv) {
   rep.num("verification_ms_2_threads", 1e3 * med(p2, &PlanTiming::finish));
   rep.num("optimize_cpu_ms_1_thread", 1e3 * med(p1, &PlanTiming::cpu));
   rep.num("optimize_cpu_ms_2_threads", 1e3 * med(p2, &PlanTiming::cpu));
+  rep.num("optimize_ms_2_threads_sampled", 1e3 * med(p2s, &PlanTiming::total));
+  rep.num("swarm_ms_2_threads_sampled", 1e3 * med(p2s, &PlanTiming::swarm));
+  rep.num("optimum_difference_sampled_s", (r2s.x - r2.x).cwiseAbs().maxCoeff());
   rep.num("speedup_total", speed_total);
   rep.num("speedup_swarm", speed_swarm);
   rep.num("deterministic", same ? 1 : 0);

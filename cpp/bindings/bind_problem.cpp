@@ -171,6 +171,8 @@ void bind_problem(py::module_& m) {
       .def_readwrite("w1", &ProblemOptions::w1, "[1/s]")
       .def_readwrite("w2", &ProblemOptions::w2, "[1/(N^2 m^2 s)]")
       .def_readwrite("sigma", &ProblemOptions::sigma)
+      .def_readwrite("cruise", &ProblemOptions::cruise,
+                     "structured mode's cruise phase: \"closed_form\" (exact, no samples) or \"sampled\"")
       .def_readwrite("ik", &ProblemOptions::ik);
 
   py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem",

@@ -3,7 +3,9 @@
 ///   1. lay_out           split [0, t_f] into smooth pieces, size the sample and block buffers
 ///   2. sweep_structured  the sweep kernel over every piece (sweep_kernel.cpp), or
 ///      sweep_direct      IK + RNEA per sample, in chunks over detail::ThreadPool (direct_sweep.cpp)
+///      sweep_cruise      the closed-form cruise pieces' share of J_e (cruise_table.hpp)
 ///   3. sampled_maxima    the largest sample of every (quantity, joint) (peaks.cpp)
+///      cruise_maxima     the closed-form cruise pieces' maxima (cruise_table.hpp)
 ///   4. refine_peaks      peaks between samples by successive parabolic interpolation (peaks.cpp)
 ///   5. finish            cost, constraint values, binding constraint and penalty (evaluate.cpp)
 /// plus what Problem::sample* share with it: the pieces, one sample in either mode (problem.cpp).
@@ -17,12 +19,16 @@
 namespace tetraj {
 namespace detail {
 
+/// The uniform-speed phase of the profile (sdd = 0): the one ProblemOptions::cruise applies to.
+constexpr int kCruisePhase = 3;
+
 /// A smooth stretch of the trajectory: one profile phase on one path segment.
 struct Piece {
   double t0, t1;
   int phase, segment, intervals;
   int first = 0;        ///< index of the piece's first sample in the workspace's sample arrays
   int first_block = 0;  ///< index of its first block (of detail::kBlock samples)
+  bool closed = false;  ///< the cruise in closed form (cruise_table.hpp): no samples
 };
 
 /// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
@@ -57,6 +63,7 @@ struct EvalWorkspace::Impl {
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
   // maxima and minima.
   std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
+  std::vector<double> cruise_bounds;  // the closed-form cruise's torque bounds per block
   std::vector<int> block_piece;
   std::vector<detail::Bracket>
       brackets;               // the kBrackets highest candidate peaks of the quantity being refined
@@ -96,7 +103,9 @@ class Evaluator {
   void lay_out(int samples);
   double sweep_structured();
   double sweep_direct(int threads);
+  double sweep_cruise() const;
   void sampled_maxima();
+  void cruise_maxima();
   void refine_peaks();
   void finish(double J_e);
 

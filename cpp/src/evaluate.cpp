@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cruise_table.hpp"
 #include "eval_detail.hpp"
 #include "limit_tally.hpp"
 #include "sweep_kernel.hpp"
@@ -23,8 +24,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   const Profile prof(t_f, t_u, t_a, path_length());
   detail::Evaluator stages(*this, ws, prof, mode, out);
   stages.lay_out(samples > 0 ? std::max(samples, 16) : options_.samples);
-  const double J_e = mode == Mode::structured ? stages.sweep_structured() : stages.sweep_direct(threads);
+  const double J_e = mode == Mode::structured ? stages.sweep_structured() + stages.sweep_cruise()
+                                              : stages.sweep_direct(threads);
   stages.sampled_maxima();
+  stages.cruise_maxima();
   stages.refine_peaks();
   stages.finish(J_e);
 }
@@ -40,6 +43,7 @@ namespace detail {
 namespace {
 
 int blocks_of(int count) { return (count + kBlock - 1) / kBlock; }
+int samples_of(const Piece& pc) { return pc.closed ? 0 : pc.intervals + 1; }
 
 }  // namespace
 
@@ -61,13 +65,18 @@ Evaluator::Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Prof
 void Evaluator::lay_out(int samples) {
   build_pieces(prof_, P_.path(), samples, ws_);
   total_ = blocks_ = 0;
+  const bool closed = mode_ == Mode::structured && P_.cruise_table_;
+  int sized = 0, sized_blocks = 0;  // as if every piece were sampled: the buffers' size does not depend on x
   for (Piece& pc : ws_.pieces) {
+    pc.closed = closed && pc.phase == kCruisePhase;
     pc.first = total_;
     pc.first_block = blocks_;
-    total_ += pc.intervals + 1;
-    blocks_ += blocks_of(pc.intervals + 1);
+    total_ += samples_of(pc);
+    blocks_ += blocks_of(samples_of(pc));
+    sized += pc.intervals + 1;
+    sized_blocks += blocks_of(pc.intervals + 1);
   }
-  const std::size_t total = static_cast<std::size_t>(total_), blocks = static_cast<std::size_t>(blocks_);
+  const std::size_t total = static_cast<std::size_t>(sized), blocks = static_cast<std::size_t>(sized_blocks);
   fit(ws_.s, total);
   fit(ws_.sd, total);
   fit(ws_.sdd, total);
@@ -76,8 +85,9 @@ void Evaluator::lay_out(int samples) {
   fit(ws_.block_max, blocks * C_);
   fit(ws_.block_min, blocks * C_);
   fit(ws_.block_piece, blocks);
+  fit(ws_.reach, blocks * C_);  // used by refine_peaks()
   for (const Piece& pc : ws_.pieces)
-    for (int b = 0; b < blocks_of(pc.intervals + 1); ++b)
+    for (int b = 0; b < blocks_of(samples_of(pc)); ++b)
       ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] =
           static_cast<int>(&pc - ws_.pieces.data());
 
@@ -101,6 +111,7 @@ double Evaluator::sweep_structured() {
   const std::vector<int>& offsets = jp.segment_offsets();
   double J_e = 0.0;
   for (const Piece& pc : ws_.pieces) {
+    if (pc.closed) continue;  // sweep_cruise()
     const std::size_t f = static_cast<std::size_t>(pc.first);
     if (jerk_)
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
@@ -127,6 +138,42 @@ double Evaluator::sweep_structured() {
                        &ws_.block_min[static_cast<std::size_t>(pc.first_block) * C_]);
   }
   return J_e;
+}
+
+// The closed-form cruise pieces' share of J_e: int tau^T tau ds / v between their ends.
+double Evaluator::sweep_cruise() const {
+  double J_e = 0.0;
+  for (const Piece& pc : ws_.pieces) {
+    if (!pc.closed) continue;
+    const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
+    J_e += P_.cruise_table_->energy(pc.segment, a.s, b.s, a.sd);
+  }
+  return J_e;
+}
+
+// The closed-form cruise pieces' maxima, raising the sampled ones: |qd|, |qdd| (, |qddd|) exactly;
+// |tau| where it can beat the maximum so far (and, with a peak refinement ratio, reach that share of
+// its limit: see EvalWorkspace::set_peak_refinement()).
+void Evaluator::cruise_maxima() {
+  for (const Piece& pc : ws_.pieces) {
+    if (!pc.closed) continue;
+    const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
+    const double v = a.sd;
+    auto raise = [&](int r, int i, const CruisePeak& pk) {
+      if (!(pk.value > out_.max_abs(r, i))) return;
+      out_.max_abs(r, i) = pk.value;
+      out_.at_s(r, i) = pk.s;
+      out_.at_t(r, i) = std::clamp(pc.t0 + (pk.s - a.s) / v, pc.t0, pc.t1);
+      out_.at_segment(r, i) = pc.segment;
+    };
+    for (int i = 0; i < n_; ++i) {
+      for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, pc.segment, a.s, b.s, v));
+      const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
+      raise(0, i,
+            P_.cruise_table_->torque(i, pc.segment, a.s, b.s, v, out_.max_abs(0, i), cutoff,
+                                     ws_.cruise_bounds));
+    }
+  }
 }
 
 // Cost, constraint values, binding constraint and penalty from the maxima.

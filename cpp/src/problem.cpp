@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "cruise_table.hpp"
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
 #include "structured_formula.hpp"
@@ -178,6 +179,9 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   if (!(options.sigma >= 0) || !std::isfinite(options.sigma))
     throw InputError("ProblemOptions.sigma",
                      "expected a finite penalty factor >= 0, got " + num(options.sigma));
+  if (options.cruise != "closed_form" && options.cruise != "sampled")
+    throw InputError("ProblemOptions.cruise",
+                     "expected \"closed_form\" or \"sampled\", got \"" + options.cruise + "\"");
   joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik);
   const int n = robot.dof();
   quantities_ = robot.has_jerk_limit() ? 4 : 3;
@@ -202,6 +206,13 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   }
   kernel_mu_.assign(static_cast<size_t>(np), 0.0);
   for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
+  if (options.cruise == "closed_form") {
+    std::vector<double> s0(path.boundaries().begin(), path.boundaries().end() - 1), h;
+    for (int k = 0; k < path.num_segments(); ++k) h.push_back(joint_path_->spacing(k));
+    cruise_table_ = std::make_shared<const detail::CruiseTable>(
+        n, np, kernel_table_.data(), quantities_ == 4 ? kernel_jerk_.data() : nullptr,
+        joint_path_->segment_offsets(), s0, h, kernel_mu_.data());
+  }
 }
 
 double Problem::penalty(const VectorX& h, const VectorX& W, double sigma) {

@@ -1115,6 +1115,14 @@ class ProblemOptions:
         Keywords: any of the fields; the others keep their defaults.
         """
     @property
+    def cruise(self) -> str:
+        """
+        structured mode's cruise phase: "closed_form" (exact, no samples) or "sampled"
+        """
+    @cruise.setter
+    def cruise(self, arg0: str) -> None:
+        ...
+    @property
     def samples(self) -> int:
         """
         minimum number of quadrature intervals

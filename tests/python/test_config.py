@@ -82,7 +82,7 @@ def test_paper_toml_matches_table_II(paper_config):
 
 def test_paper_toml_matches_table_III_and_section_III(paper_config):
     cfg = resolve(paper_config)
-    assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000}
+    assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000, "cruise": "closed_form"}
     pso = cfg["pso"]
     assert (pso["swarm_size"], pso["iterations"]) == (50, 100)
     assert pso["inertia"] == 0.7298 and pso["c1"] == 1.4962 and pso["c2"] == 1.4962
@@ -149,7 +149,7 @@ def test_defaults_resolved():
         "threads": ik.threads,
     }
     assert cfg["ik"]["ds"] == 1e-3 and cfg["ik"]["max_iterations"] == 100
-    assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000}
+    assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000, "cruise": "closed_form"}
     assert cfg["pso"] == {
         "swarm_size": 50,
         "iterations": 100,
@@ -352,6 +352,7 @@ CORE_BAD_VALUES = [
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
     ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
     ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
+    ("cost.cruise", "exact", 'expected "closed_form" or "sampled", got "exact"'),
     # [robot]: RobotSpec's checks, under the key of the joint or link they name
     ("robot.tau_max[1]", [10, -1, 45, 25, 10, 5], "expected > 0 [N m], got -1"),
     ("robot.qd_max[0]", 0, "expected > 0 [rad/s], got 0"),
@@ -698,6 +699,7 @@ def test_public_names():
         ("PsoOptions.total_time", "mode.total_time"),
         ("IkOptions.ds", "ik.ds"),
         ("ProblemOptions.samples", "cost.samples"),
+        ("ProblemOptions.cruise", "cost.cruise"),
         ("ProblemOptions.ik.max_step", "ik.max_step"),
         # no configuration key: the error keeps its own words
         ("PsoOptions.no_such_option", None),

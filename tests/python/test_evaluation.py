@@ -3,6 +3,7 @@
 import numpy as np
 import oracles as O
 import pytest
+import tetraj
 from oracles import core
 
 X = O.PAPER_X  # (t_f, t_u, t_a) of eq. (15)
@@ -72,7 +73,11 @@ def test_cost_composition(problem, mode, structured, direct):
     assert ev.J == pytest.approx(w1 * ev.J_t + w2 * ev.J_e, rel=1e-14)
     assert ev.fitness == pytest.approx(ev.J + ev.penalty, rel=1e-14)
     assert ev.J_e > 0
-    assert ev.samples >= problem.options.samples
+    if mode == "direct":
+        assert ev.samples >= problem.options.samples
+    else:  # the closed-form cruise (the default) holds no samples: only the ramps are sampled
+        assert problem.options.cruise == "closed_form"
+        assert 0 < ev.samples < problem.options.samples
 
 
 def test_structured_and_direct_agree(problem, structured, direct):
@@ -112,9 +117,9 @@ def test_max_abs_bounds_the_dense_samples(mode, structured, direct, dense):
     np.testing.assert_allclose(ev.max_abs, sampled_max, rtol=1e-2, atol=1e-9)
 
 
-def test_max_abs_bounds_the_quadrature_grid(problem, structured):
+def test_max_abs_bounds_the_quadrature_grid(problem, structured, direct):
     traj = problem.sample_quadrature(*X, "structured")
-    assert len(traj.t) == structured.samples
+    assert len(traj.t) == direct.samples  # every sample, the cruise's too
     grid_max = np.array([np.abs(np.asarray(getattr(traj, name))).max(axis=0) for name in QUANTITIES])
     assert np.all(structured.max_abs >= grid_max - 1e-12 * np.maximum(1.0, grid_max))
 
@@ -220,3 +225,15 @@ def test_bad_options_raise():
         core.Problem(
             O.paper_robot_data().model(), O.paper_path(), O.PAPER_SEED.copy(), core.ProblemOptions(samples=3)
         )
+
+
+def test_cost_cruise_reaches_the_core(paper_toml):
+    closed = tetraj.load(paper_toml)
+    sampled = tetraj.load(paper_toml, {"cost.cruise": "sampled"})
+    assert (closed.core.options.cruise, sampled.core.options.cruise) == ("closed_form", "sampled")
+    a, b = closed.core.evaluate(*X), sampled.core.evaluate(*X)
+    # The sampled cruise holds ~80 % of the samples; the closed form none, and the same J_e and maxima
+    # (to the sampled mode's quadrature error, ~1e-11 here; tests/cpp/test_cruise.cpp goes further).
+    assert b.samples >= 1000 > 4 * a.samples
+    assert a.J_e == pytest.approx(b.J_e, rel=1e-9)
+    np.testing.assert_allclose(a.max_abs, b.max_abs, rtol=1e-8, atol=1e-9)

@@ -120,3 +120,20 @@ def test_bad_pso_settings_raise_value_errors_naming_the_field(paper):
         paper.optimize(seed=1, alpha1=0.9, alpha2=0.8)
     with pytest.raises(ValueError, match="bounds"):
         paper.optimize(seed=1, bounds="bounce")
+
+
+#: The optima of the examples (default settings: Table III, the configured seed) as the sampled cruise
+#: gave them before the closed-form cruise existed (commit ddfcf48, on the development VM).
+OPTIMA = {
+    "paper.toml": (10.51779426872645, 8.41423541498116, 0.39884835006582564),
+    "weld_seam.toml": (3.117099082634481, 2.3887544738830537, 0.2641723043757137),
+}
+
+
+@pytest.mark.parametrize("example", sorted(OPTIMA))
+@pytest.mark.parametrize("cruise", ["closed_form", "sampled"])
+def test_the_cruise_evaluation_keeps_the_examples_optimum(example, cruise):
+    p = tetraj.load(Path(__file__).resolve().parents[2] / "examples" / example, {"cost.cruise": cruise})
+    r = p.optimize(threads=2)
+    np.testing.assert_allclose(r.x, OPTIMA[example], rtol=0, atol=1e-6)
+    assert r.feasible and r.verification.feasible

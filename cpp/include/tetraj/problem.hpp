@@ -14,8 +14,9 @@
 namespace tetraj {
 
 namespace detail {
-class Evaluator;  // the stages of Problem::evaluate() (private: cpp/src/eval_detail.hpp)
-}
+class Evaluator;    // the stages of Problem::evaluate() (private: cpp/src/eval_detail.hpp)
+class CruiseTable;  // the closed-form cruise phase (private: cpp/src/cruise_table.hpp)
+}  // namespace detail
 
 /// How the trajectory is computed from x.
 enum class Mode {
@@ -34,6 +35,10 @@ struct ProblemOptions {
   double w1 = 1.0;     ///< weight of J_t [1/s]
   double w2 = 2e-4;    ///< weight of J_e [1/(N^2 m^2 s)]
   double sigma = 1.0;  ///< penalty factor of eq. (11)
+  /// How structured mode evaluates the uniform-speed (cruise) phase: "closed_form" (exact integrals
+  /// and maxima of the interpolated grid, no samples there: docs/performance.md) or "sampled" (the
+  /// same samples and Simpson pieces as the ramps: the reference). Direct mode always samples.
+  std::string cruise = "closed_form";
   IkOptions ik;
 };
 
@@ -177,6 +182,7 @@ class Problem {
   // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
   std::vector<double> kernel_table_;
   std::vector<double> kernel_mu_;
+  std::shared_ptr<const detail::CruiseTable> cruise_table_;  // ProblemOptions::cruise == "closed_form"
 };
 
 }  // namespace tetraj

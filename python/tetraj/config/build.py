@@ -238,6 +238,7 @@ def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
         w1=cost["w1"],
         w2=cost["w2"],
         sigma=cost["sigma"],
+        cruise=cost["cruise"],
         ik=build_ik_options(cfg["ik"]),
     )
 

@@ -119,6 +119,9 @@ SCHEMA: dict[str, Any] = {
         "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]"),
         "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)"),
         "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]"),
+        "cruise": _Str(
+            _CoreDefault("ProblemOptions", "cruise"), 'structured cruise phase: "closed_form" or "sampled"'
+        ),
     },
     # The value rules of [pso] are the core's (PsoOptions.validate(), called by build_pso_options);
     # only types are checked here (seed: lo=0 because the core's field is unsigned).

@@ -1,0 +1,297 @@
+/// @file cruise_table.cpp
+/// The closed-form cruise phase (see cruise_table.hpp): the per-interval cubics of the grid's
+/// interpolation, their exact integrals and maxima, and the queries of one evaluation.
+#include "cruise_table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace tetraj::detail {
+namespace {
+
+double horner(const double c[4], double u) { return ((c[3] * u + c[2]) * u + c[1]) * u + c[0]; }
+
+// u0, u1 and the roots of p'(u) = c1 + 2 c2 u + 3 c3 u^2 strictly inside (u0, u1): up to 4 points.
+int candidates(const double c[4], double u0, double u1, double pts[4]) {
+  int count = 0;
+  pts[count++] = u0;
+  pts[count++] = u1;
+  const double A = 3.0 * c[3], B = 2.0 * c[2], C = c[1];
+  const double disc = B * B - 4.0 * A * C;
+  if (disc >= 0.0) {
+    // The stable pair of roots: q / A and C / q (no cancellation; A -> 0 sends q / A far away).
+    const double q = -0.5 * (B + std::copysign(std::sqrt(disc), B));
+    const double roots[2] = {q / A, C / q};
+    for (double r : roots)
+      if (std::isfinite(r) && r > u0 && r < u1) pts[count++] = r;
+  }
+  return count;
+}
+
+// Signed extremes of the cubic over [0, 1].
+void cubic_range(const double c[4], double& lo, double& hi) {
+  double pts[4];
+  const int count = candidates(c, 0.0, 1.0, pts);
+  lo = hi = horner(c, pts[0]);
+  for (int k = 1; k < count; ++k) {
+    const double y = horner(c, pts[k]);
+    lo = std::min(lo, y);
+    hi = std::max(hi, y);
+  }
+}
+
+// Monomial coefficients in u of the cubic Lagrange interpolant through f[0..3] (nodes t = 0 ... 3),
+// evaluated at t = d + u: Newton's forward differences, expanded, then shifted by d.
+void interval_cubic(const double f[4], int d, double c[4]) {
+  const double D1 = f[1] - f[0], D2 = f[2] - 2.0 * f[1] + f[0], D3 = f[3] - 3.0 * f[2] + 3.0 * f[1] - f[0];
+  const double a0 = f[0], a1 = D1 - 0.5 * D2 + D3 / 3.0, a2 = 0.5 * (D2 - D3), a3 = D3 / 6.0;
+  const double dd = d;
+  c[0] = ((a3 * dd + a2) * dd + a1) * dd + a0;
+  c[1] = (3.0 * a3 * dd + 2.0 * a2) * dd + a1;
+  c[2] = 3.0 * a3 * dd + a2;
+  c[3] = a3;
+}
+
+}  // namespace
+
+CruisePeak cubic_abs_max(const double c[4], double u0, double u1) {
+  double pts[4];
+  const int count = candidates(c, u0, u1, pts);
+  CruisePeak best{std::abs(horner(c, pts[0])), pts[0]};
+  for (int k = 1; k < count; ++k) {
+    const double y = std::abs(horner(c, pts[k]));
+    if (y > best.value) best = {y, pts[k]};
+  }
+  return best;  // .s holds u here
+}
+
+CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_rows,
+                         const std::vector<int>& offsets, const std::vector<double>& s0,
+                         const std::vector<double>& h, const double* mu)
+    : n_(n), intervals_(offsets.back()), jerk_(jerk_rows != nullptr), s0_(s0), h_(h), mu_(mu, mu + n) {
+  const int segments = static_cast<int>(offsets.size()) - 1;
+  const std::size_t I = static_cast<std::size_t>(intervals_), N = static_cast<std::size_t>(n);
+  segment_of_.assign(I, -1);  // the last node of each segment starts no interval
+  first_.assign(offsets.begin(), offsets.end() - 1);
+  m_.resize(static_cast<std::size_t>(segments));
+  coef_.assign(I * N * kFields * 4, 0.0);
+  amax_.assign(I * N * 3, 0.0);
+  aarg_.assign(I * N * 3, 0.0);
+  ext_.assign(I * N * kExt, 0.0);
+  for (int seg = 0; seg < segments; ++seg) {
+    const int first = offsets[static_cast<std::size_t>(seg)];
+    const int m = offsets[static_cast<std::size_t>(seg) + 1] - first - 1;
+    m_[static_cast<std::size_t>(seg)] = m;
+    for (int kk = 0; kk < m; ++kk) {
+      segment_of_[static_cast<std::size_t>(first + kk)] = seg;
+      tabulate_interval(first + kk, std::clamp(kk - 1, 0, m - 3), first, rows, jerk_rows, np, mu);
+    }
+  }
+  tabulate_blocks();
+  prefix_.assign((I + 1) * 6, 0.0);
+  for (int k = 0; k < intervals_; ++k) {
+    double part[6] = {0, 0, 0, 0, 0, 0};
+    if (segment_of_[static_cast<std::size_t>(k)] >= 0) integrate(k, 0.0, 1.0, part);
+    for (int e = 0; e < 6; ++e)
+      prefix_[static_cast<std::size_t>(k + 1) * 6 + e] =
+          prefix_[static_cast<std::size_t>(k) * 6 + e] + part[e];
+  }
+}
+
+// The cubics of interval k (stencil nodes first + j0 ... + 3), their maxima and extremes.
+void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows,
+                                    int np, const double* mu) {
+  const int d = (k - first) - j0;
+  const int group[kFields] = {0, 1, -1, 3, 4};  // column group in the kernel table (g''' apart)
+  for (int i = 0; i < n_; ++i) {
+    for (int f = 0; f < kFields; ++f) {
+      double v[4] = {0, 0, 0, 0};
+      for (int q = 0; q < 4; ++q) {
+        const std::size_t node = static_cast<std::size_t>(first + j0 + q);
+        if (f == kG3)
+          v[q] = jerk_rows ? jerk_rows[node * np + i] : 0.0;
+        else
+          v[q] = rows[(node * 5 + group[f]) * np + i];
+      }
+      interval_cubic(v, d, &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + f) * 4]);
+    }
+    const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
+    for (int p = 0; p < 3; ++p) {
+      const CruisePeak pk = cubic_abs_max(coef(k, i, kG1 + p), 0.0, 1.0);
+      amax_[a + p] = pk.value;
+      aarg_[a + p] = pk.s;
+    }
+    double g[4];
+    for (int q = 0; q < 4; ++q) g[q] = mu[i] * coef(k, i, kG1)[q];
+    double* e = &ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt];
+    cubic_range(coef(k, i, kB), e[1], e[0]);
+    cubic_range(coef(k, i, kC), e[3], e[2]);
+    cubic_range(g, e[5], e[4]);
+  }
+}
+
+// Per block of kIntervals intervals: the largest interval maximum (and where), the widest extremes.
+void CruiseTable::tabulate_blocks() {
+  blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
+  const std::size_t B = static_cast<std::size_t>(blocks_), N = static_cast<std::size_t>(n_);
+  bmax_.assign(B * N * 3, -1.0);
+  bargmax_.assign(B * N * 3, 0);
+  bext_.assign(B * N * kExt, 0.0);
+  for (int b = 0; b < blocks_; ++b)
+    for (int i = 0; i < n_; ++i) {
+      double* e = &bext_[(static_cast<std::size_t>(b) * N + i) * kExt];
+      for (int x = 0; x < kExt; x += 2) {
+        e[x] = -INFINITY;
+        e[x + 1] = INFINITY;
+      }
+      for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
+        const std::size_t a = (static_cast<std::size_t>(k) * N + i) * 3,
+                          o = (static_cast<std::size_t>(b) * N + i) * 3;
+        for (int p = 0; p < 3; ++p)
+          if (amax_[a + p] > bmax_[o + p]) {
+            bmax_[o + p] = amax_[a + p];
+            bargmax_[o + p] = k;
+          }
+        const double* ek = &ext_[(static_cast<std::size_t>(k) * N + i) * kExt];
+        for (int x = 0; x < kExt; x += 2) {
+          e[x] = std::max(e[x], ek[x]);
+          e[x + 1] = std::min(e[x + 1], ek[x + 1]);
+        }
+      }
+    }
+}
+
+// int over [u0, u1] of interval k of bb, b mu g', bc, (mu g')^2, c mu g', cc summed over the joints,
+// in arc length (4-point Gauss-Legendre: exact for these degree-6 polynomials).
+void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
+  static constexpr double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
+                                  0.8611363115940526};
+  static constexpr double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
+                                  0.3478548451374538};
+  const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
+  for (int e = 0; e < 6; ++e) out[e] = 0.0;
+  for (int q = 0; q < 4; ++q) {
+    const double u = mid + half * x[q];
+    for (int i = 0; i < n_; ++i) {
+      const double b = horner(coef(k, i, kB), u), c = horner(coef(k, i, kC), u);
+      const double g = mu_[static_cast<std::size_t>(i)] * horner(coef(k, i, kG1), u);
+      out[0] += w[q] * (b * b);
+      out[1] += w[q] * (b * g);
+      out[2] += w[q] * (b * c);
+      out[3] += w[q] * (g * g);
+      out[4] += w[q] * (c * g);
+      out[5] += w[q] * (c * c);
+    }
+  }
+  const double scale = half * h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
+  for (int e = 0; e < 6; ++e) out[e] *= scale;
+}
+
+CruiseTable::Position CruiseTable::locate(int segment, double s) const {
+  const std::size_t seg = static_cast<std::size_t>(segment);
+  const double x = std::clamp((s - s0_[seg]) / h_[seg], 0.0, static_cast<double>(m_[seg]));
+  const int kk = std::min(static_cast<int>(x), m_[seg] - 1);
+  return {first_[seg] + kk, x - kk};
+}
+
+double CruiseTable::energy(int segment, double s_a, double s_b, double v) const {
+  const Position A = locate(segment, s_a), B = locate(segment, s_b);
+  double I[6];
+  if (A.k == B.k) {
+    integrate(A.k, A.u, B.u, I);
+  } else {
+    double head[6], tail[6];
+    integrate(A.k, A.u, 1.0, head);
+    integrate(B.k, 0.0, B.u, tail);
+    for (int e = 0; e < 6; ++e)
+      I[e] = head[e] + tail[e] +
+             (prefix_[static_cast<std::size_t>(B.k) * 6 + e] -
+              prefix_[static_cast<std::size_t>(A.k + 1) * 6 + e]);
+  }
+  const double v2 = v * v;
+  return (v2 * v2 * I[0] + 2.0 * v2 * v * I[1] + v2 * (2.0 * I[2] + I[3]) + 2.0 * v * I[4] + I[5]) / v;
+}
+
+CruisePeak CruiseTable::speed_like(int r, int i, int segment, double s_a, double s_b, double v) const {
+  const Position A = locate(segment, s_a), B = locate(segment, s_b);
+  const int f = kG1 + r - 1;
+  CruisePeak best;
+  int best_k;
+  if (A.k == B.k) {
+    best = cubic_abs_max(coef(A.k, i, f), A.u, B.u);
+    best_k = A.k;
+  } else {
+    best = cubic_abs_max(coef(A.k, i, f), A.u, 1.0);
+    best_k = A.k;
+    const CruisePeak tail = cubic_abs_max(coef(B.k, i, f), 0.0, B.u);
+    if (tail.value > best.value) {
+      best = tail;
+      best_k = B.k;
+    }
+    auto take = [&](double value, int k) {
+      if (value > best.value) {
+        best = {value, aarg_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)]};
+        best_k = k;
+      }
+    };
+    int k = A.k + 1;
+    for (; k < B.k && k % kIntervals != 0; ++k)
+      take(amax_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)], k);
+    for (; k + kIntervals <= B.k; k += kIntervals) {
+      const std::size_t o = (static_cast<std::size_t>(k / kIntervals) * n_ + i) * 3 + (r - 1);
+      take(bmax_[o], bargmax_[o]);
+    }
+    for (; k < B.k; ++k) take(amax_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)], k);
+  }
+  const std::size_t seg = static_cast<std::size_t>(segment);
+  const double s = s0_[seg] + (best_k - first_[seg] + best.s) * h_[seg];
+  return {best.value * (r == 1 ? v : r == 2 ? v * v : v * v * v), std::clamp(s, s_a, s_b)};
+}
+
+// Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
+CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, double v) const {
+  const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g = coef(k, i, kG1);
+  const double v2 = v * v, mv = mu_[static_cast<std::size_t>(i)] * v;
+  double t[4];
+  for (int q = 0; q < 4; ++q) t[q] = b[q] * v2 + c[q] + mv * g[q];
+  return cubic_abs_max(t, u0, u1);
+}
+
+CruisePeak CruiseTable::torque(int i, int segment, double s_a, double s_b, double v, double best,
+                               double cutoff, std::vector<double>& scratch) const {
+  const Position A = locate(segment, s_a), B = locate(segment, s_b);
+  const double v2 = v * v;
+  // Bound on |tau| from the extremes of b, c, mu g' (tau = b v^2 + c + (mu g') v, v > 0), a hair
+  // wider than the rounding of either side.
+  auto bound = [&](const double* e) {
+    const double hi = v2 * e[0] + e[2] + v * e[4], lo = v2 * e[1] + e[3] + v * e[5];
+    return std::max(hi, -lo) * (1.0 + 1e-12);
+  };
+  const int b0 = A.k / kIntervals, b1 = B.k / kIntervals;
+  if (scratch.size() < static_cast<std::size_t>(blocks_)) scratch.resize(static_cast<std::size_t>(blocks_));
+  double* const bounds = scratch.data();  // sized once for any range: no allocation afterwards
+  const int count = b1 - b0 + 1;
+  for (int b = b0; b <= b1; ++b)
+    bounds[b - b0] = bound(&bext_[(static_cast<std::size_t>(b) * n_ + i) * kExt]);
+  CruisePeak found{0.0, s_a};
+  double thr = std::max(best, cutoff);
+  for (;;) {
+    double* const top = std::max_element(bounds, bounds + count);
+    if (!(*top > thr)) break;
+    *top = -1.0;
+    const int b = b0 + static_cast<int>(top - bounds);
+    for (int k = std::max(A.k, b * kIntervals); k <= std::min(B.k, (b + 1) * kIntervals - 1); ++k) {
+      if (!(bound(&ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt]) > thr)) continue;
+      const CruisePeak pk = interval_torque(k, i, k == A.k ? A.u : 0.0, k == B.k ? B.u : 1.0, v);
+      if (pk.value > found.value) {
+        const std::size_t seg = static_cast<std::size_t>(segment);
+        found = {pk.value, std::clamp(s0_[seg] + (k - first_[seg] + pk.s) * h_[seg], s_a, s_b)};
+        thr = std::max(thr, found.value);
+      }
+    }
+  }
+  return found;
+}
+
+}  // namespace tetraj::detail

@@ -1,0 +1,86 @@
+/// @file cruise_table.hpp (private)
+/// The closed-form cruise phase of the structured evaluation (ProblemOptions::cruise = "closed_form").
+/// In the cruise sd = v and sdd = sddd = 0, so along the path
+///   qd = g' v,  qdd = g'' v^2,  qddd = g''' v^3,  tau = b v^2 + c + mu g' v,
+/// and J_e over the cruise [s_a, s_b] is (1/v) int tau^T tau ds, a polynomial in v whose coefficients are
+/// differences of prefix integrals over the grid. On every node interval the grid's interpolation
+/// (cubic_stencil(): one cubic Lagrange stencil per interval) makes g', g'', g''', b, c cubics in the
+/// interval coordinate u in [0, 1]; the table holds their coefficients, so that the integrals (4-point
+/// Gauss-Legendre: exact for the degree-6 products) and the maxima (the roots of a quadratic) are those
+/// of the interpolated trajectory itself, to round-off, whatever the sample count.
+///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: the exact maximum of every interval and
+///     of every block of kIntervals intervals is tabulated; a query reads the blocks inside the range
+///     and the intervals at its ends;
+///   - the maximum of |tau| depends on v: each block and interval has a bound from the extremes of b, c
+///     and mu g' over it, and only the intervals whose bound can beat the best value so far (or, in the
+///     swarm, reach `cutoff`) are solved exactly (branch and bound, highest block first).
+#pragma once
+
+#include <vector>
+
+namespace tetraj::detail {
+
+/// Where a cruise maximum is: its value and arc length.
+struct CruisePeak {
+  double value = 0.0;
+  double s = 0.0;
+};
+
+class CruiseTable {
+ public:
+  /// Node intervals per block of the maxima and bounds.
+  static constexpr int kIntervals = 16;
+
+  /// @param rows the kernel table (nodes x 5 np: g', g'', a, b, c), @param jerk_rows g''' (nodes x np)
+  /// or nullptr, @param offsets first node of each segment (+ total), @param s0, @param h the first
+  /// arc length and the node spacing of each segment, @param mu viscous coefficients (n).
+  CruiseTable(int n, int np, const double* rows, const double* jerk_rows, const std::vector<int>& offsets,
+              const std::vector<double>& s0, const std::vector<double>& h, const double* mu);
+
+  /// int_{s_a}^{s_b} tau^T tau ds / v at speed v on `segment` (s_a <= s_b on it) [N^2 m^2 s].
+  double energy(int segment, double s_a, double s_b, double v) const;
+  /// max over [s_a, s_b] of |g^(p)| of joint i (p = 1, 2, 3: the speed-like quantity r = p), times v^p.
+  CruisePeak speed_like(int r, int i, int segment, double s_a, double s_b, double v) const;
+  /// max over [s_a, s_b] of |tau_i| at speed v, searched only where it can exceed max(best, cutoff);
+  /// returns {best, s} unchanged (value best) when nothing there can. `scratch` holds the block bounds.
+  CruisePeak torque(int i, int segment, double s_a, double s_b, double v, double best, double cutoff,
+                    std::vector<double>& scratch) const;
+
+ private:
+  // Fields of the per-interval cubics: g', g'', g''', b, c (each 4 coefficients in u).
+  enum Field { kG1 = 0, kG2 = 1, kG3 = 2, kB = 3, kC = 4, kFields = 5 };
+  // Extremes of b, c and mu g' per interval and block: max, min each.
+  static constexpr int kExt = 6;
+  struct Position {
+    int k;     // global interval (its left node)
+    double u;  // in [0, 1]
+  };
+  Position locate(int segment, double s) const;
+  const double* coef(int k, int i, int field) const {
+    return &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + field) * 4];
+  }
+  void tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows, int np,
+                         const double* mu);
+  void tabulate_blocks();
+  void integrate(int k, double u0, double u1, double out[6]) const;
+  CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
+
+  int n_ = 0, intervals_ = 0, blocks_ = 0;
+  bool jerk_ = false;
+  std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
+  std::vector<double> s0_, h_;
+  std::vector<int> m_;               // node intervals per segment
+  std::vector<double> mu_;           // n
+  std::vector<double> coef_;         // intervals x n x kFields x 4
+  std::vector<double> amax_, aarg_;  // intervals x n x 3: max |g^(p)| on the interval and its u
+  std::vector<double> ext_;          // intervals x n x kExt
+  std::vector<double> bmax_;         // blocks x n x 3: max of amax_ over the block
+  std::vector<int> bargmax_;         // ... and its interval
+  std::vector<double> bext_;         // blocks x n x kExt
+  std::vector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
+};
+
+/// Exact maximum of |c0 + c1 u + c2 u^2 + c3 u^3| over [u0, u1]: {value, u}.
+CruisePeak cubic_abs_max(const double c[4], double u0, double u1);
+
+}  // namespace tetraj::detail

@@ -1,0 +1,123 @@
+// The closed-form cruise (ProblemOptions::cruise = "closed_form") against the sampled structured
+// evaluation (cruise = "sampled", the reference) run densely: the same ramps, the cruise's J_e and
+// maxima from the exact integrals and maxima of the interpolated grid instead of samples.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "../../examples/paper_problem.hpp"
+
+using namespace tetraj;
+
+namespace {
+
+Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot()) {
+  ProblemOptions o;
+  o.cruise = cruise;
+  return Problem(robot, example::paper_path(), example::paper_seed(), o);
+}
+
+// J_e to `j_tol` relative, every maximum to `max_tol` relative; quantities at round-off level (below
+// 1e-9 of their limit, never located: peaks.cpp) to 1e-9 of the limit absolute.
+void expect_same(const Evaluation& a, const Evaluation& b, const VectorX& limits, double j_tol,
+                 double max_tol, const std::string& where) {
+  EXPECT_LE(std::abs(a.J_e - b.J_e), j_tol * std::abs(b.J_e))
+      << where << ": J_e " << a.J_e << " vs " << b.J_e;
+  const Eigen::Index n = a.max_abs.cols();
+  for (Eigen::Index r = 0; r < a.max_abs.rows(); ++r)
+    for (Eigen::Index i = 0; i < n; ++i) {
+      const double x = a.max_abs(r, i), y = b.max_abs(r, i), lim = limits(r * n + i);
+      const double tol = y < 1e-9 * lim ? 1e-9 * lim : max_tol * y;
+      EXPECT_LE(std::abs(x - y), tol)
+          << where << ": quantity " << r << " joint " << i << ": " << x << " vs " << y;
+    }
+  EXPECT_EQ(a.feasible, b.feasible) << where;
+}
+
+// Random x = [t_f, t_u, t_a] with t_b > 0: from far too fast (infeasible) to slow (feasible).
+std::vector<std::array<double, 3>> random_timings(int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> tf(6.0, 20.0), share(0.02, 0.9), split(0.05, 0.95);
+  std::vector<std::array<double, 3>> xs;
+  for (int k = 0; k < count; ++k) {
+    const double t_f = tf(rng), t_u = share(rng) * t_f;
+    xs.push_back({t_f, t_u, split(rng) * (t_f - t_u) / 2.0});  // t_b = (t_f - t_u - 2 t_a) / 4 > 0
+  }
+  return xs;
+}
+
+}  // namespace
+
+TEST(Cruise, OptionIsCheckedByTheCore) {
+  ProblemOptions o;
+  o.cruise = "exact";
+  try {
+    example::paper_problem(o);
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "ProblemOptions.cruise");
+    EXPECT_NE(std::string(e.what()).find("\"closed_form\" or \"sampled\", got \"exact\""), std::string::npos)
+        << e.what();
+  }
+}
+
+// At the paper's x, 100,000 samples: the cruise's quadrature is the only difference (the ramps are
+// sampled identically); and at the default 1000, the closed form differs from the sampled evaluation
+// by less than the sampled evaluation's own quadrature error (measured: 7e-12 against 7.4e-11 relative).
+TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
+  const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
+  const Evaluation c = C.evaluate(10.498, 8.394, 0.568, Mode::structured, 100000);
+  const Evaluation s = S.evaluate(10.498, 8.394, 0.568, Mode::structured, 100000);
+  expect_same(c, s, S.limits(), 1e-9, 1e-8, "paper x, 1e5 samples");
+  EXPECT_LT(c.samples, s.samples / 4);  // the cruise (80 % of the time) holds no samples
+  const Evaluation c1 = C.evaluate(10.498, 8.394, 0.568), s1 = S.evaluate(10.498, 8.394, 0.568);
+  const double own_error = std::abs(s1.J_e - s.J_e);  // the sampled mode's quadrature error at 1000
+  EXPECT_GT(own_error, 0.0);
+  EXPECT_LE(std::abs(c1.J_e - s1.J_e), own_error);
+  expect_same(c1, s1, S.limits(), 1e-9, 1e-8, "paper x, 1000 samples");
+  EXPECT_EQ(c1.binding.quantity, s1.binding.quantity);
+  EXPECT_EQ(c1.binding.joint, s1.binding.joint);
+}
+
+// 1000 random feasible and infeasible x, both at 10,000 samples (the sampled cruise's quadrature
+// error is then ~1e-13 for J_e and its located peaks ~1e-11: far inside the tolerances), every
+// reported quantity located; then as the swarm evaluates (peaks located only from 0.6 of the limit):
+// the same fitness and feasibility.
+TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
+  const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
+  EvalWorkspace wc(C), ws(S), swarm_c(C), swarm_s(S);
+  swarm_c.set_peak_refinement(0.6);
+  swarm_s.set_peak_refinement(0.6);
+  Evaluation c, s;
+  int feasible = 0;
+  for (const auto& x : random_timings(1000, 12)) {
+    const std::string where =
+        "x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) + "]";
+    C.evaluate(x[0], x[1], x[2], Mode::structured, wc, c, 10000);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, ws, s, 10000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    feasible += s.feasible;
+    C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s);
+    EXPECT_NEAR(c.fitness, s.fitness, 1e-8 * s.fitness) << where << " (swarm setting)";
+    EXPECT_EQ(c.feasible, s.feasible) << where << " (swarm setting)";
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(feasible, 100);
+  EXPECT_LT(feasible, 900);
+}
+
+// With a joint jerk limit the cruise's qddd = g''' v^3 comes from the table too.
+TEST(Cruise, ClosedFormMatchesWithAJerkLimit) {
+  RobotSpec spec = example::paper_spec();
+  for (JointLimits& j : spec.joints) j.jerk_max = 5.0;
+  const RobotModel robot(spec);
+  const Problem C = with_cruise("closed_form", robot), S = with_cruise("sampled", robot);
+  ASSERT_EQ(C.quantities(), 4);
+  for (const auto& x : random_timings(20, 7)) {
+    const Evaluation c = C.evaluate(x[0], x[1], x[2], Mode::structured, 20000);
+    const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 20000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, "jerk limit, x = " + std::to_string(x[0]));
+  }
+}
