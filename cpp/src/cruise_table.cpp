@@ -79,6 +79,7 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   amax_.assign(I * N * 3, 0.0);
   aarg_.assign(I * N * 3, 0.0);
   ext_.assign(I * N * kExt, 0.0);
+  anti_.assign(I * 6 * 8, 0.0);
   for (int seg = 0; seg < segments; ++seg) {
     const int first = offsets[static_cast<std::size_t>(seg)];
     const int m = offsets[static_cast<std::size_t>(seg) + 1] - first - 1;
@@ -86,9 +87,11 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
     for (int kk = 0; kk < m; ++kk) {
       segment_of_[static_cast<std::size_t>(first + kk)] = seg;
       tabulate_interval(first + kk, std::clamp(kk - 1, 0, m - 3), first, rows, jerk_rows, np, mu);
+      tabulate_antiderivative(first + kk);
     }
   }
   tabulate_blocks();
+  tabulate_sparse();
   prefix_.assign((I + 1) * 6, 0.0);
   for (int k = 0; k < intervals_; ++k) {
     double part[6] = {0, 0, 0, 0, 0, 0};
@@ -131,12 +134,10 @@ void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows
   }
 }
 
-// Per block of kIntervals intervals: the largest interval maximum (and where), the widest extremes.
+// Per block of kIntervals intervals: the widest extremes of b, c, mu g'.
 void CruiseTable::tabulate_blocks() {
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
   const std::size_t B = static_cast<std::size_t>(blocks_), N = static_cast<std::size_t>(n_);
-  bmax_.assign(B * N * 3, -1.0);
-  bargmax_.assign(B * N * 3, 0);
   bext_.assign(B * N * kExt, 0.0);
   for (int b = 0; b < blocks_; ++b)
     for (int i = 0; i < n_; ++i) {
@@ -146,13 +147,6 @@ void CruiseTable::tabulate_blocks() {
         e[x + 1] = INFINITY;
       }
       for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
-        const std::size_t a = (static_cast<std::size_t>(k) * N + i) * 3,
-                          o = (static_cast<std::size_t>(b) * N + i) * 3;
-        for (int p = 0; p < 3; ++p)
-          if (amax_[a + p] > bmax_[o + p]) {
-            bmax_[o + p] = amax_[a + p];
-            bargmax_[o + p] = k;
-          }
         const double* ek = &ext_[(static_cast<std::size_t>(k) * N + i) * kExt];
         for (int x = 0; x < kExt; x += 2) {
           e[x] = std::max(e[x], ek[x]);
@@ -162,91 +156,154 @@ void CruiseTable::tabulate_blocks() {
     }
 }
 
-// int over [u0, u1] of interval k of bb, b mu g', bc, (mu g')^2, c mu g', cc summed over the joints,
-// in arc length (4-point Gauss-Legendre: exact for these degree-6 polynomials).
-void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
-  static constexpr double x[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563,
-                                  0.8611363115940526};
-  static constexpr double w[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461,
-                                  0.3478548451374538};
-  const double half = 0.5 * (u1 - u0), mid = 0.5 * (u0 + u1);
-  for (int e = 0; e < 6; ++e) out[e] = 0.0;
-  for (int q = 0; q < 4; ++q) {
-    const double u = mid + half * x[q];
-    for (int i = 0; i < n_; ++i) {
-      const double b = horner(coef(k, i, kB), u), c = horner(coef(k, i, kC), u);
-      const double g = mu_[static_cast<std::size_t>(i)] * horner(coef(k, i, kG1), u);
-      out[0] += w[q] * (b * b);
-      out[1] += w[q] * (b * g);
-      out[2] += w[q] * (b * c);
-      out[3] += w[q] * (g * g);
-      out[4] += w[q] * (c * g);
-      out[5] += w[q] * (c * c);
-    }
+// Level j holds, for every interval k, the maximum of amax_ over k ... k + 2^j - 1 and where it is.
+void CruiseTable::tabulate_sparse() {
+  col3_ = 3 * n_;
+  const std::size_t C = static_cast<std::size_t>(col3_);
+  sparse_.assign(1, amax_);
+  sparse_at_.assign(1, std::vector<int>(amax_.size()));
+  for (int k = 0; k < intervals_; ++k)
+    for (std::size_t c = 0; c < C; ++c) sparse_at_[0][static_cast<std::size_t>(k) * C + c] = k;
+  for (int j = 1; (1 << j) <= intervals_; ++j) {
+    const std::vector<double>& pv = sparse_.back();
+    const std::vector<int>& pa = sparse_at_.back();
+    std::vector<double> val(pv.size(), 0.0);
+    std::vector<int> at(pa.size(), 0);
+    const int half = 1 << (j - 1);
+    for (int k = 0; k + (1 << j) <= intervals_; ++k)
+      for (std::size_t c = 0; c < C; ++c) {
+        const std::size_t x = static_cast<std::size_t>(k) * C + c,
+                          y = static_cast<std::size_t>(k + half) * C + c;
+        const bool right = pv[y] > pv[x];
+        val[x] = right ? pv[y] : pv[x];
+        at[x] = right ? pa[y] : pa[x];
+      }
+    sparse_.push_back(std::move(val));
+    sparse_at_.push_back(std::move(at));
   }
-  const double scale = half * h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
-  for (int e = 0; e < 6; ++e) out[e] *= scale;
 }
 
-CruiseTable::Position CruiseTable::locate(int segment, double s) const {
+double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
+  int j = 0;
+  while ((2 << j) <= hi - lo + 1) ++j;
+  const std::size_t C = static_cast<std::size_t>(col3_);
+  const std::size_t x = static_cast<std::size_t>(lo) * C + col,
+                    y = static_cast<std::size_t>(hi - (1 << j) + 1) * C + col;
+  const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+  const bool right = v[y] > v[x];
+  at = sparse_at_[static_cast<std::size_t>(j)][right ? y : x];
+  return right ? v[y] : v[x];
+}
+
+// The antiderivatives in u (from 0, in arc length: times h) of bb, b mu g', bc, (mu g')^2, c mu g', cc
+// summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly.
+void CruiseTable::tabulate_antiderivative(int k) {
+  double P[6][7] = {};
+  for (int i = 0; i < n_; ++i) {
+    const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g1 = coef(k, i, kG1);
+    const double mu = mu_[static_cast<std::size_t>(i)];
+    for (int p = 0; p < 4; ++p)
+      for (int q = 0; q < 4; ++q) {
+        const double gp = mu * g1[p], gq = mu * g1[q];
+        P[0][p + q] += b[p] * b[q];
+        P[1][p + q] += b[p] * gq;
+        P[2][p + q] += b[p] * c[q];
+        P[3][p + q] += gp * gq;
+        P[4][p + q] += c[p] * gq;
+        P[5][p + q] += c[p] * c[q];
+      }
+  }
+  const double h = h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
+  double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
+  for (int e = 0; e < 6; ++e) {
+    A[e * 8] = 0.0;
+    for (int p = 0; p < 7; ++p) A[e * 8 + p + 1] = h * P[e][p] / (p + 1);
+  }
+}
+
+// int over [u0, u1] of interval k of the six products (see tabulate_antiderivative()).
+void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
+  const double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
+  for (int e = 0; e < 6; ++e) {
+    double f0 = A[e * 8 + 7], f1 = A[e * 8 + 7];
+    for (int p = 6; p >= 0; --p) {
+      f0 = f0 * u0 + A[e * 8 + p];
+      f1 = f1 * u1 + A[e * 8 + p];
+    }
+    out[e] = f1 - f0;
+  }
+}
+
+void CruiseTable::locate(int segment, double s, int& k, double& u) const {
   const std::size_t seg = static_cast<std::size_t>(segment);
   const double x = std::clamp((s - s0_[seg]) / h_[seg], 0.0, static_cast<double>(m_[seg]));
   const int kk = std::min(static_cast<int>(x), m_[seg] - 1);
-  return {first_[seg] + kk, x - kk};
+  k = first_[seg] + kk;
+  u = x - kk;
 }
 
-double CruiseTable::energy(int segment, double s_a, double s_b, double v) const {
-  const Position A = locate(segment, s_a), B = locate(segment, s_b);
+CruiseRange CruiseTable::range(int segment, double s_a, double s_b, double v) const {
+  CruiseRange R;
+  R.segment = segment;
+  R.s_a = s_a;
+  R.s_b = s_b;
+  R.v = v;
+  locate(segment, s_a, R.ka, R.ua);
+  locate(segment, s_b, R.kb, R.ub);
+  return R;
+}
+
+double CruiseTable::energy(const CruiseRange& R) const {
   double I[6];
-  if (A.k == B.k) {
-    integrate(A.k, A.u, B.u, I);
+  if (R.ka == R.kb) {
+    integrate(R.ka, R.ua, R.ub, I);
   } else {
     double head[6], tail[6];
-    integrate(A.k, A.u, 1.0, head);
-    integrate(B.k, 0.0, B.u, tail);
+    integrate(R.ka, R.ua, 1.0, head);
+    integrate(R.kb, 0.0, R.ub, tail);
     for (int e = 0; e < 6; ++e)
       I[e] = head[e] + tail[e] +
-             (prefix_[static_cast<std::size_t>(B.k) * 6 + e] -
-              prefix_[static_cast<std::size_t>(A.k + 1) * 6 + e]);
+             (prefix_[static_cast<std::size_t>(R.kb) * 6 + e] -
+              prefix_[static_cast<std::size_t>(R.ka + 1) * 6 + e]);
   }
-  const double v2 = v * v;
+  const double v = R.v, v2 = v * v;
   return (v2 * v2 * I[0] + 2.0 * v2 * v * I[1] + v2 * (2.0 * I[2] + I[3]) + 2.0 * v * I[4] + I[5]) / v;
 }
 
-CruisePeak CruiseTable::speed_like(int r, int i, int segment, double s_a, double s_b, double v) const {
-  const Position A = locate(segment, s_a), B = locate(segment, s_b);
-  const int f = kG1 + r - 1;
-  CruisePeak best;
-  int best_k;
-  if (A.k == B.k) {
-    best = cubic_abs_max(coef(A.k, i, f), A.u, B.u);
-    best_k = A.k;
-  } else {
-    best = cubic_abs_max(coef(A.k, i, f), A.u, 1.0);
-    best_k = A.k;
-    const CruisePeak tail = cubic_abs_max(coef(B.k, i, f), 0.0, B.u);
-    if (tail.value > best.value) {
-      best = tail;
-      best_k = B.k;
+CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double best) const {
+  const int f = kG1 + r - 1, col = i * 3 + (r - 1);
+  const double scale = r == 1 ? R.v : r == 2 ? R.v * R.v : R.v * R.v * R.v;
+  double top = best / scale;  // what |g^(p)| must beat
+  CruisePeak found{0.0, 0.0};
+  int found_k = -1;
+  auto end_interval = [&](int k, double u0, double u1) {
+    if (!(amax_[static_cast<std::size_t>(k) * col3_ + col] > top)) return;  // its part cannot win
+    const CruisePeak pk = cubic_abs_max(coef(k, i, f), u0, u1);
+    if (pk.value > top) {
+      top = pk.value;
+      found = pk;
+      found_k = k;
     }
-    auto take = [&](double value, int k) {
-      if (value > best.value) {
-        best = {value, aarg_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)]};
-        best_k = k;
-      }
-    };
-    int k = A.k + 1;
-    for (; k < B.k && k % kIntervals != 0; ++k)
-      take(amax_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)], k);
-    for (; k + kIntervals <= B.k; k += kIntervals) {
-      const std::size_t o = (static_cast<std::size_t>(k / kIntervals) * n_ + i) * 3 + (r - 1);
-      take(bmax_[o], bargmax_[o]);
+  };
+  if (R.kb > R.ka + 1) {
+    int at = 0;
+    const double m = range_max(col, R.ka + 1, R.kb - 1, at);
+    if (m > top) {
+      top = m;
+      found = {m, aarg_[static_cast<std::size_t>(at) * col3_ + col]};
+      found_k = at;
     }
-    for (; k < B.k; ++k) take(amax_[(static_cast<std::size_t>(k) * n_ + i) * 3 + (r - 1)], k);
   }
-  const std::size_t seg = static_cast<std::size_t>(segment);
-  const double s = s0_[seg] + (best_k - first_[seg] + best.s) * h_[seg];
-  return {best.value * (r == 1 ? v : r == 2 ? v * v : v * v * v), std::clamp(s, s_a, s_b)};
+  if (R.ka == R.kb) {
+    end_interval(R.ka, R.ua, R.ub);
+  } else {
+    end_interval(R.ka, R.ua, 1.0);
+    end_interval(R.kb, 0.0, R.ub);
+  }
+  if (found_k < 0) return {0.0, R.s_a};
+  const std::size_t seg = static_cast<std::size_t>(R.segment);
+  const double s = s0_[seg] + (found_k - first_[seg] + found.s) * h_[seg];
+  return {found.value * scale, std::clamp(s, R.s_a, R.s_b)};
 }
 
 // Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
@@ -258,35 +315,34 @@ CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, doub
   return cubic_abs_max(t, u0, u1);
 }
 
-CruisePeak CruiseTable::torque(int i, int segment, double s_a, double s_b, double v, double best,
-                               double cutoff, std::vector<double>& scratch) const {
-  const Position A = locate(segment, s_a), B = locate(segment, s_b);
-  const double v2 = v * v;
+CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double cutoff,
+                               std::vector<double>& scratch) const {
+  const double v = R.v, v2 = v * v;
   // Bound on |tau| from the extremes of b, c, mu g' (tau = b v^2 + c + (mu g') v, v > 0), a hair
   // wider than the rounding of either side.
   auto bound = [&](const double* e) {
     const double hi = v2 * e[0] + e[2] + v * e[4], lo = v2 * e[1] + e[3] + v * e[5];
     return std::max(hi, -lo) * (1.0 + 1e-12);
   };
-  const int b0 = A.k / kIntervals, b1 = B.k / kIntervals;
+  const int b0 = R.ka / kIntervals, b1 = R.kb / kIntervals;
   if (scratch.size() < static_cast<std::size_t>(blocks_)) scratch.resize(static_cast<std::size_t>(blocks_));
   double* const bounds = scratch.data();  // sized once for any range: no allocation afterwards
   const int count = b1 - b0 + 1;
   for (int b = b0; b <= b1; ++b)
     bounds[b - b0] = bound(&bext_[(static_cast<std::size_t>(b) * n_ + i) * kExt]);
-  CruisePeak found{0.0, s_a};
+  CruisePeak found{0.0, R.s_a};
   double thr = std::max(best, cutoff);
   for (;;) {
     double* const top = std::max_element(bounds, bounds + count);
     if (!(*top > thr)) break;
     *top = -1.0;
     const int b = b0 + static_cast<int>(top - bounds);
-    for (int k = std::max(A.k, b * kIntervals); k <= std::min(B.k, (b + 1) * kIntervals - 1); ++k) {
+    for (int k = std::max(R.ka, b * kIntervals); k <= std::min(R.kb, (b + 1) * kIntervals - 1); ++k) {
       if (!(bound(&ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt]) > thr)) continue;
-      const CruisePeak pk = interval_torque(k, i, k == A.k ? A.u : 0.0, k == B.k ? B.u : 1.0, v);
+      const CruisePeak pk = interval_torque(k, i, k == R.ka ? R.ua : 0.0, k == R.kb ? R.ub : 1.0, v);
       if (pk.value > found.value) {
-        const std::size_t seg = static_cast<std::size_t>(segment);
-        found = {pk.value, std::clamp(s0_[seg] + (k - first_[seg] + pk.s) * h_[seg], s_a, s_b)};
+        const std::size_t seg = static_cast<std::size_t>(R.segment);
+        found = {pk.value, std::clamp(s0_[seg] + (k - first_[seg] + pk.s) * h_[seg], R.s_a, R.s_b)};
         thr = std::max(thr, found.value);
       }
     }

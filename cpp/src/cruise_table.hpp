@@ -5,12 +5,12 @@
 /// and J_e over the cruise [s_a, s_b] is (1/v) int tau^T tau ds, a polynomial in v whose coefficients are
 /// differences of prefix integrals over the grid. On every node interval the grid's interpolation
 /// (cubic_stencil(): one cubic Lagrange stencil per interval) makes g', g'', g''', b, c cubics in the
-/// interval coordinate u in [0, 1]; the table holds their coefficients, so that the integrals (4-point
-/// Gauss-Legendre: exact for the degree-6 products) and the maxima (the roots of a quadratic) are those
+/// interval coordinate u in [0, 1]; the table holds their coefficients, so that the integrals (the
+/// antiderivatives of the degree-6 products) and the maxima (the roots of a quadratic) are those
 /// of the interpolated trajectory itself, to round-off, whatever the sample count.
-///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: the exact maximum of every interval and
-///     of every block of kIntervals intervals is tabulated; a query reads the blocks inside the range
-///     and the intervals at its ends;
+///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: the exact maximum of every interval is
+///     tabulated, with a sparse table over them (range maxima in two reads); the two end intervals are
+///     solved on their part of the range when their whole-interval maximum could win;
 ///   - the maximum of |tau| depends on v: each block and interval has a bound from the extremes of b, c
 ///     and mu g' over it, and only the intervals whose bound can beat the best value so far (or, in the
 ///     swarm, reach `cutoff`) are solved exactly (branch and bound, highest block first).
@@ -26,6 +26,14 @@ struct CruisePeak {
   double s = 0.0;
 };
 
+/// One cruise piece: [s_a, s_b] on `segment` at speed v, and its ends on the grid (interval k, u in [0, 1]).
+struct CruiseRange {
+  int segment = 0;
+  double s_a = 0.0, s_b = 0.0, v = 0.0;
+  int ka = 0, kb = 0;
+  double ua = 0.0, ub = 0.0;
+};
+
 class CruiseTable {
  public:
   /// Node intervals per block of the maxima and bounds.
@@ -37,13 +45,16 @@ class CruiseTable {
   CruiseTable(int n, int np, const double* rows, const double* jerk_rows, const std::vector<int>& offsets,
               const std::vector<double>& s0, const std::vector<double>& h, const double* mu);
 
-  /// int_{s_a}^{s_b} tau^T tau ds / v at speed v on `segment` (s_a <= s_b on it) [N^2 m^2 s].
-  double energy(int segment, double s_a, double s_b, double v) const;
-  /// max over [s_a, s_b] of |g^(p)| of joint i (p = 1, 2, 3: the speed-like quantity r = p), times v^p.
-  CruisePeak speed_like(int r, int i, int segment, double s_a, double s_b, double v) const;
-  /// max over [s_a, s_b] of |tau_i| at speed v, searched only where it can exceed max(best, cutoff);
-  /// returns {best, s} unchanged (value best) when nothing there can. `scratch` holds the block bounds.
-  CruisePeak torque(int i, int segment, double s_a, double s_b, double v, double best, double cutoff,
+  /// The piece [s_a, s_b] (s_a <= s_b) on `segment` at speed v > 0.
+  CruiseRange range(int segment, double s_a, double s_b, double v) const;
+  /// int_{s_a}^{s_b} tau^T tau ds / v [N^2 m^2 s].
+  double energy(const CruiseRange& R) const;
+  /// max over the range of |g^(p)| of joint i times v^p (p = r = 1, 2, 3: qd, qdd, qddd), when it
+  /// exceeds `best`; else value 0.
+  CruisePeak speed_like(int r, int i, const CruiseRange& R, double best) const;
+  /// max over the range of |tau_i|, searched only where it can exceed max(best, cutoff); value 0 when
+  /// nothing there can. `scratch` holds the block bounds.
+  CruisePeak torque(int i, const CruiseRange& R, double best, double cutoff,
                     std::vector<double>& scratch) const;
 
  private:
@@ -51,17 +62,17 @@ class CruiseTable {
   enum Field { kG1 = 0, kG2 = 1, kG3 = 2, kB = 3, kC = 4, kFields = 5 };
   // Extremes of b, c and mu g' per interval and block: max, min each.
   static constexpr int kExt = 6;
-  struct Position {
-    int k;     // global interval (its left node)
-    double u;  // in [0, 1]
-  };
-  Position locate(int segment, double s) const;
+  void locate(int segment, double s, int& k, double& u) const;  // global interval (left node), u in [0, 1]
+  void tabulate_sparse();
+  // Interval maximum of |g^(p)| over intervals lo ... hi (one segment): the sparse table's two reads.
+  double range_max(int col, int lo, int hi, int& at) const;
   const double* coef(int k, int i, int field) const {
     return &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + field) * 4];
   }
   void tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows, int np,
                          const double* mu);
   void tabulate_blocks();
+  void tabulate_antiderivative(int k);
   void integrate(int k, double u0, double u1, double out[6]) const;
   CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
 
@@ -69,14 +80,18 @@ class CruiseTable {
   bool jerk_ = false;
   std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
   std::vector<double> s0_, h_;
-  std::vector<int> m_;               // node intervals per segment
-  std::vector<double> mu_;           // n
-  std::vector<double> coef_;         // intervals x n x kFields x 4
-  std::vector<double> amax_, aarg_;  // intervals x n x 3: max |g^(p)| on the interval and its u
-  std::vector<double> ext_;          // intervals x n x kExt
-  std::vector<double> bmax_;         // blocks x n x 3: max of amax_ over the block
-  std::vector<int> bargmax_;         // ... and its interval
-  std::vector<double> bext_;         // blocks x n x kExt
+  std::vector<int> m_;                       // node intervals per segment
+  std::vector<double> mu_;                   // n
+  std::vector<double> coef_;                 // intervals x n x kFields x 4
+  std::vector<double> amax_, aarg_;          // intervals x n x 3: max |g^(p)| on the interval and its u
+  std::vector<double> ext_;                  // intervals x n x kExt
+  std::vector<double> bmax_;                 // blocks x n x 3: max of amax_ over the block
+  std::vector<int> bargmax_;                 // ... and its interval
+  std::vector<double> bext_;                 // blocks x n x kExt
+  int col3_ = 0;                             // 3 n: columns of amax_ (joint-major, then p)
+  std::vector<std::vector<double>> sparse_;  // level j: max of amax_ over 2^j intervals from k (I x 3 n)
+  std::vector<std::vector<int>> sparse_at_;  // ... and the interval that holds it
+  std::vector<double> anti_;                 // intervals x 6 x 8: antiderivatives of the six products
   std::vector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 

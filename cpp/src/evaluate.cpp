@@ -146,7 +146,7 @@ double Evaluator::sweep_cruise() const {
   for (const Piece& pc : ws_.pieces) {
     if (!pc.closed) continue;
     const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
-    J_e += P_.cruise_table_->energy(pc.segment, a.s, b.s, a.sd);
+    J_e += P_.cruise_table_->energy(P_.cruise_table_->range(pc.segment, a.s, b.s, a.sd));
   }
   return J_e;
 }
@@ -159,6 +159,7 @@ void Evaluator::cruise_maxima() {
     if (!pc.closed) continue;
     const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
     const double v = a.sd;
+    const CruiseRange R = P_.cruise_table_->range(pc.segment, a.s, b.s, v);
     auto raise = [&](int r, int i, const CruisePeak& pk) {
       if (!(pk.value > out_.max_abs(r, i))) return;
       out_.max_abs(r, i) = pk.value;
@@ -167,11 +168,9 @@ void Evaluator::cruise_maxima() {
       out_.at_segment(r, i) = pc.segment;
     };
     for (int i = 0; i < n_; ++i) {
-      for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, pc.segment, a.s, b.s, v));
+      for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, R, out_.max_abs(r, i)));
       const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
-      raise(0, i,
-            P_.cruise_table_->torque(i, pc.segment, a.s, b.s, v, out_.max_abs(0, i), cutoff,
-                                     ws_.cruise_bounds));
+      raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_bounds));
     }
   }
 }
