@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -51,17 +52,31 @@ double per_call(int rounds, int reps, const std::function<void()>& f) {
   return median(t);
 }
 
-// Median seconds per call of each of fs, interleaved round by round.
-std::vector<double> interleaved(int rounds, const std::vector<std::pair<int, std::function<void()>>>& fs) {
-  std::vector<std::vector<double>> t(fs.size());
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Median seconds per call of each of fs, interleaved round by round; with `cpu`, also the median
+// CPU time of the calling thread per call (what a shared machine's other jobs do not add to).
+std::vector<double> interleaved(int rounds, const std::vector<std::pair<int, std::function<void()>>>& fs,
+                                std::vector<double>* cpu = nullptr) {
+  std::vector<std::vector<double>> t(fs.size()), c(fs.size());
   for (int r = 0; r < rounds; ++r)
     for (size_t k = 0; k < fs.size(); ++k) {
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
       for (int i = 0; i < fs[k].first; ++i) fs[k].second();
+      c[k].push_back((thread_cpu_seconds() - c0) / fs[k].first);
       t[k].push_back(seconds_since(t0) / fs[k].first);
     }
   std::vector<double> out;
   for (auto& v : t) out.push_back(median(v));
+  if (cpu) {
+    cpu->clear();
+    for (auto& v : c) cpu->push_back(median(v));
+  }
   return out;
 }
 
@@ -141,6 +156,55 @@ PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
   t.swarm = std::chrono::duration<double>(last - t0).count() - t.grid;
   t.finish = t.total - t.grid - t.swarm;
   return t;
+}
+
+// The paper's rectangle traversed `times` times (about `times` metres, 8 `times` segments).
+Path repeated_paper_path(int times) {
+  const double pi = 3.14159265358979323846;
+  const Path base = example::paper_path();
+  std::vector<std::shared_ptr<const Segment>> segments;
+  for (int k = 0; k < times; ++k)
+    for (const auto& sg : base.segments()) segments.push_back(sg);
+  return Path(segments, std::make_shared<ConstantOrientation>(rot_x(pi)));
+}
+
+// Grid and evaluation cost against the path length: x scaled with the length (the same cruise speed),
+// 1000 samples, the swarm setting, both cruise modes.
+void scale_sweep(int rounds, bool quick, Report& rep) {
+  std::printf("\nsweep: path length (the paper's rectangle traversed 1, 3, 10 times), one evaluation at\n");
+  std::printf(
+      "x = [10.498, 8.394, 0.568] x (length / 0.95 m), 1000 samples, swarm setting (medians; CPU time)\n");
+  std::printf("  length  segments   nodes     grid    closed form (samples)   sampled (samples)\n");
+  for (int times : quick ? std::vector<int>{1} : std::vector<int>{1, 3, 10}) {
+    const Path path = repeated_paper_path(times);
+    ProblemOptions closed, sampled;
+    sampled.cruise = "sampled";
+    const auto g0 = Clock::now();
+    const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
+    const double t_grid = seconds_since(g0);
+    const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
+    const double f = C.path_length() / example::paper_path().length();
+    const double x[3] = {10.498 * f, 8.394 * f, 0.568 * f};
+    EvalWorkspace wc(C), ws(S);
+    wc.set_peak_refinement(0.6);
+    ws.set_peak_refinement(0.6);
+    Evaluation ec, es;
+    C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es);
+    std::vector<double> cpu;
+    interleaved(rounds,
+                {{quick ? 2 : 100, [&] { C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec); }},
+                 {quick ? 2 : 50, [&] { S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es); }}},
+                &cpu);
+    std::printf("  %5.1f m  %8d  %6zu  %7.1f ms  %9.2f us (%5d)   %9.2f us (%5d)\n", C.path_length(),
+                path.num_segments(), C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples,
+                1e6 * cpu[1], es.samples);
+    const std::string key = "sweep_length_" + std::to_string(times);
+    rep.num(key + "_m", C.path_length());
+    rep.num(key + "_grid_ms", 1e3 * t_grid);
+    rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
+    rep.num(key + "_sampled_cpu_us", 1e6 * cpu[1]);
+  }
 }
 
 }  // namespace
@@ -240,20 +304,26 @@ int main(int argc, char** argv) {
   PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es);
   const int samples = es.samples, samples_closed = e.samples;
   const int n_eval = quick ? 2 : 400;
+  std::vector<double> tc;  // thread CPU time per evaluation
   const auto te = interleaved(
-      rounds, {{n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
-               {n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
-               {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es); }},
-               {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss_swarm, es_swarm); }},
-               {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e_direct); }}});
+      rounds,
+      {{n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
+       {n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
+       {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es); }},
+       {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss_swarm, es_swarm); }},
+       {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e_direct); }}},
+      &tc);
   std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples (closed-form cruise: %d, the ramps)\n", x[0],
               x[1], x[2], samples, samples_closed);
-  std::printf("                                           time/eval   J_e [N^2 m^2 s]\n");
-  std::printf("  structured, closed-form cruise (default)  %9.2f us   %.12g\n", 1e6 * te[0], e.J_e);
-  std::printf("    ... as in the swarm (0.6)               %9.2f us\n", 1e6 * te[1]);
-  std::printf("  structured, sampled cruise (reference)    %9.2f us   %.12g\n", 1e6 * te[2], es.J_e);
-  std::printf("    ... as in the swarm (0.6)               %9.2f us\n", 1e6 * te[3]);
-  std::printf("  direct (IK + RNEA at every sample)        %9.1f us   %.12g\n", 1e6 * te[4], e_direct.J_e);
+  std::printf("                                           time/eval  CPU time/eval   J_e [N^2 m^2 s]\n");
+  std::printf("  structured, closed-form cruise (default)  %9.2f us  %9.2f us    %.12g\n", 1e6 * te[0],
+              1e6 * tc[0], e.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us  %9.2f us\n", 1e6 * te[1], 1e6 * tc[1]);
+  std::printf("  structured, sampled cruise (reference)    %9.2f us  %9.2f us    %.12g\n", 1e6 * te[2],
+              1e6 * tc[2], es.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us  %9.2f us\n", 1e6 * te[3], 1e6 * tc[3]);
+  std::printf("  direct (IK + RNEA at every sample)        %9.1f us  %9.1f us    %.12g\n", 1e6 * te[4],
+              1e6 * tc[4], e_direct.J_e);
   std::printf("  sampled / closed form %.1f x (swarm %.1f x); direct / closed form %.0f x\n", te[2] / te[0],
               te[3] / te[1], te[4] / te[0]);
   rep.num("samples", samples);
@@ -265,6 +335,10 @@ int main(int argc, char** argv) {
   rep.num("eval_direct_us", 1e6 * te[4]);
   rep.num("ratio_direct_structured", te[4] / te[0]);
   rep.num("ratio_sampled_closed_form", te[2] / te[0]);
+  rep.num("eval_structured_cpu_us", 1e6 * tc[0]);
+  rep.num("eval_structured_swarm_cpu_us", 1e6 * tc[1]);
+  rep.num("eval_sampled_cpu_us", 1e6 * tc[2]);
+  rep.num("eval_sampled_swarm_cpu_us", 1e6 * tc[3]);
 
   // ---- the whole optimisation, 1 vs 2 threads ----
   PsoOptions o1, o2;
@@ -348,6 +422,7 @@ int main(int argc, char** argv) {
       std::printf("  %7d  %8.1f us  %7.1f ns\n", ev.samples, 1e6 * t, 1e9 * t / ev.samples);
       rep.num("sweep_samples_" + std::to_string(K) + "_us", 1e6 * t);
     }
+    scale_sweep(rounds, quick, rep);
     std::printf("\nsweep: the swarm (1 thread) against m x N, 1000 samples\n");
     std::printf("    m     N   evaluations   swarm time   per evaluation\n");
     const std::vector<std::pair<int, int>> sizes =
