@@ -242,15 +242,23 @@ void CruiseTable::locate(int segment, double s, int& k, double& u) const {
   u = x - kk;
 }
 
-CruiseRange CruiseTable::range(int segment, double s_a, double s_b, double v) const {
+CruiseRange CruiseTable::range(int segment_a, double s_a, int segment_b, double s_b, double v) const {
   CruiseRange R;
-  R.segment = segment;
+  R.segment_a = segment_a;
+  R.segment_b = segment_b;
   R.s_a = s_a;
   R.s_b = s_b;
   R.v = v;
-  locate(segment, s_a, R.ka, R.ua);
-  locate(segment, s_b, R.kb, R.ub);
+  locate(segment_a, s_a, R.ka, R.ua);
+  locate(segment_b, s_b, R.kb, R.ub);
   return R;
+}
+
+CruisePeak CruiseTable::peak_at(double value, int k, double u, const CruiseRange& R) const {
+  const int seg = segment_of_[static_cast<std::size_t>(k)];
+  const std::size_t g = static_cast<std::size_t>(seg);
+  const double s = s0_[g] + (k - first_[g] + u) * h_[g];
+  return {value, std::clamp(s, R.s_a, R.s_b), seg};
 }
 
 double CruiseTable::energy(const CruiseRange& R) const {
@@ -300,10 +308,8 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
     end_interval(R.ka, R.ua, 1.0);
     end_interval(R.kb, 0.0, R.ub);
   }
-  if (found_k < 0) return {0.0, R.s_a};
-  const std::size_t seg = static_cast<std::size_t>(R.segment);
-  const double s = s0_[seg] + (found_k - first_[seg] + found.s) * h_[seg];
-  return {found.value * scale, std::clamp(s, R.s_a, R.s_b)};
+  if (found_k < 0) return {0.0, R.s_a, R.segment_a};
+  return peak_at(found.value * scale, found_k, found.s, R);
 }
 
 // Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
@@ -330,7 +336,7 @@ CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double 
   const int count = b1 - b0 + 1;
   for (int b = b0; b <= b1; ++b)
     bounds[b - b0] = bound(&bext_[(static_cast<std::size_t>(b) * n_ + i) * kExt]);
-  CruisePeak found{0.0, R.s_a};
+  CruisePeak found{0.0, R.s_a, R.segment_a};
   double thr = std::max(best, cutoff);
   for (;;) {
     double* const top = std::max_element(bounds, bounds + count);
@@ -338,11 +344,12 @@ CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double 
     *top = -1.0;
     const int b = b0 + static_cast<int>(top - bounds);
     for (int k = std::max(R.ka, b * kIntervals); k <= std::min(R.kb, (b + 1) * kIntervals - 1); ++k) {
-      if (!(bound(&ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt]) > thr)) continue;
+      if (segment_of_[static_cast<std::size_t>(k)] < 0 ||
+          !(bound(&ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt]) > thr))
+        continue;
       const CruisePeak pk = interval_torque(k, i, k == R.ka ? R.ua : 0.0, k == R.kb ? R.ub : 1.0, v);
       if (pk.value > found.value) {
-        const std::size_t seg = static_cast<std::size_t>(R.segment);
-        found = {pk.value, std::clamp(s0_[seg] + (k - first_[seg] + pk.s) * h_[seg], R.s_a, R.s_b)};
+        found = peak_at(pk.value, k, pk.s, R);
         thr = std::max(thr, found.value);
       }
     }

@@ -24,11 +24,14 @@ namespace tetraj::detail {
 struct CruisePeak {
   double value = 0.0;
   double s = 0.0;
+  int segment = 0;
 };
 
-/// One cruise piece: [s_a, s_b] on `segment` at speed v, and its ends on the grid (interval k, u in [0, 1]).
+/// The cruise: [s_a, s_b] from segment_a to segment_b at speed v, and its ends on the grid (interval k,
+/// u in [0, 1]). The intervals between hold every segment in between whole (and the zero "intervals"
+/// that start at each segment's last node), so that one range covers a cruise over many segments.
 struct CruiseRange {
-  int segment = 0;
+  int segment_a = 0, segment_b = 0;
   double s_a = 0.0, s_b = 0.0, v = 0.0;
   int ka = 0, kb = 0;
   double ua = 0.0, ub = 0.0;
@@ -45,8 +48,8 @@ class CruiseTable {
   CruiseTable(int n, int np, const double* rows, const double* jerk_rows, const std::vector<int>& offsets,
               const std::vector<double>& s0, const std::vector<double>& h, const double* mu);
 
-  /// The piece [s_a, s_b] (s_a <= s_b) on `segment` at speed v > 0.
-  CruiseRange range(int segment, double s_a, double s_b, double v) const;
+  /// The cruise from s_a on segment_a to s_b >= s_a on segment_b at speed v > 0.
+  CruiseRange range(int segment_a, double s_a, int segment_b, double s_b, double v) const;
   /// int_{s_a}^{s_b} tau^T tau ds / v [N^2 m^2 s].
   double energy(const CruiseRange& R) const;
   /// max over the range of |g^(p)| of joint i times v^p (p = r = 1, 2, 3: qd, qdd, qddd), when it
@@ -62,7 +65,9 @@ class CruiseTable {
   enum Field { kG1 = 0, kG2 = 1, kG3 = 2, kB = 3, kC = 4, kFields = 5 };
   // Extremes of b, c and mu g' per interval and block: max, min each.
   static constexpr int kExt = 6;
-  void locate(int segment, double s, int& k, double& u) const;  // global interval (left node), u in [0, 1]
+  void locate(int segment, double s, int& k, double& u) const;
+  CruisePeak peak_at(double value, int k, double u, const CruiseRange& R)
+      const;  // arc length of (k, u)  // global interval (left node), u in [0, 1]
   void tabulate_sparse();
   // Interval maximum of |g^(p)| over intervals lo ... hi (one segment): the sparse table's two reads.
   double range_max(int col, int lo, int hi, int& at) const;

@@ -19,6 +19,8 @@
 namespace tetraj {
 namespace detail {
 
+struct CruiseRange;  // cruise_table.hpp
+
 /// The uniform-speed phase of the profile (sdd = 0): the one ProblemOptions::cruise applies to.
 constexpr int kCruisePhase = 3;
 
@@ -104,6 +106,7 @@ class Evaluator {
   double sweep_structured();
   double sweep_direct(int threads);
   double sweep_cruise() const;
+  bool cruise_range(CruiseRange& R, double& t0, double& t1) const;
   void sampled_maxima();
   void cruise_maxima();
   void refine_peaks();

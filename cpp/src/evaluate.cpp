@@ -140,38 +140,50 @@ double Evaluator::sweep_structured() {
   return J_e;
 }
 
-// The closed-form cruise pieces' share of J_e: int tau^T tau ds / v between their ends.
-double Evaluator::sweep_cruise() const {
-  double J_e = 0.0;
-  for (const Piece& pc : ws_.pieces) {
-    if (!pc.closed) continue;
-    const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
-    J_e += P_.cruise_table_->energy(P_.cruise_table_->range(pc.segment, a.s, b.s, a.sd));
-  }
-  return J_e;
+// The closed-form cruise: the closed pieces (consecutive: the one cruise phase, cut at segment
+// boundaries) as one range of the table, so that its cost does not grow with the segments it crosses.
+// False when there is none.
+bool Evaluator::cruise_range(CruiseRange& R, double& t0, double& t1) const {
+  const Piece* first = nullptr;
+  const Piece* last = nullptr;
+  for (const Piece& pc : ws_.pieces)
+    if (pc.closed) {
+      if (!first) first = &pc;
+      last = &pc;
+    }
+  if (!first) return false;
+  t0 = first->t0;
+  t1 = last->t1;
+  const ProfileState a = prof_.at_phase(kCruisePhase, t0), b = prof_.at_phase(kCruisePhase, t1);
+  R = P_.cruise_table_->range(first->segment, a.s, last->segment, b.s, a.sd);
+  return true;
 }
 
-// The closed-form cruise pieces' maxima, raising the sampled ones: |qd|, |qdd| (, |qddd|) exactly;
-// |tau| where it can beat the maximum so far (and, with a peak refinement ratio, reach that share of
-// its limit: see EvalWorkspace::set_peak_refinement()).
+// The closed-form cruise's share of J_e: int tau^T tau ds / v between its ends.
+double Evaluator::sweep_cruise() const {
+  CruiseRange R;
+  double t0, t1;
+  return cruise_range(R, t0, t1) ? P_.cruise_table_->energy(R) : 0.0;
+}
+
+// The closed-form cruise's maxima, raising the sampled ones: |qd|, |qdd| (, |qddd|) exactly; |tau|
+// where it can beat the maximum so far (and, with a peak refinement ratio, reach that share of its
+// limit: see EvalWorkspace::set_peak_refinement()).
 void Evaluator::cruise_maxima() {
-  for (const Piece& pc : ws_.pieces) {
-    if (!pc.closed) continue;
-    const ProfileState a = prof_.at_phase(pc.phase, pc.t0), b = prof_.at_phase(pc.phase, pc.t1);
-    const double v = a.sd;
-    const CruiseRange R = P_.cruise_table_->range(pc.segment, a.s, b.s, v);
-    auto raise = [&](int r, int i, const CruisePeak& pk) {
-      if (!(pk.value > out_.max_abs(r, i))) return;
-      out_.max_abs(r, i) = pk.value;
-      out_.at_s(r, i) = pk.s;
-      out_.at_t(r, i) = std::clamp(pc.t0 + (pk.s - a.s) / v, pc.t0, pc.t1);
-      out_.at_segment(r, i) = pc.segment;
-    };
-    for (int i = 0; i < n_; ++i) {
-      for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, R, out_.max_abs(r, i)));
-      const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
-      raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_bounds));
-    }
+  CruiseRange R;
+  double t0, t1;
+  if (!cruise_range(R, t0, t1)) return;
+  auto raise = [&](int r, int i, const CruisePeak& pk) {
+    if (!(pk.value > out_.max_abs(r, i))) return;
+    out_.max_abs(r, i) = pk.value;
+    out_.at_s(r, i) = pk.s;
+    out_.at_t(r, i) = std::clamp(t0 + (pk.s - R.s_a) / R.v, t0, t1);
+    out_.at_segment(r, i) = pk.segment;
+  };
+  for (int i = 0; i < n_; ++i) {
+    for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, R, out_.max_abs(r, i)));
+    const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
+    raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_bounds));
   }
 }
 
