@@ -37,7 +37,9 @@ def main() -> int:
         for r, v in jobs
     ]
     start = time.perf_counter()
-    results = tetraj.plan_many(configs, workers=args.workers, threads_per_plan=1, iterations=args.iterations)
+    # One outcome per item: .result, or .error naming the item (unwrap() raises it).
+    outcomes = tetraj.plan_many(configs, workers=args.workers, threads_per_plan=1, iterations=args.iterations)
+    results = [o.unwrap() for o in outcomes]
     wall = time.perf_counter() - start
 
     print(f"{len(jobs)} plans on {args.workers} worker thread(s), 1 PSO thread each: {wall:.2f} s")
@@ -64,7 +66,9 @@ def main() -> int:
     serial = [problem.optimize(seed=s, threads=1, iterations=args.iterations) for s in (1, 2)]
     t1 = time.perf_counter()
     c1 = time.process_time()
-    threaded = tetraj.plan_many(pair, workers=2, seeds=[1, 2], iterations=args.iterations)
+    threaded = [
+        o.unwrap() for o in tetraj.plan_many(pair, workers=2, seeds=[1, 2], iterations=args.iterations)
+    ]
     t2 = time.perf_counter()
     c2 = time.process_time()
     same = all(np.array_equal(a.x, b.x) and a.fitness == b.fitness for a, b in zip(serial, threaded))

@@ -25,7 +25,7 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
         f"(original error: {e})"
     ) from e
 
-from .batch import plan_config, plan_many  # noqa: E402 (after timing the import of _core)
+from .batch import Batch, BatchItemError, Outcome, plan_batch, plan_config, plan_many  # noqa: E402 (after timing the import of _core)
 from .config import ConfigError  # noqa: E402 (after timing the import of _core)
 from .problem import Problem, load  # noqa: E402 (after timing the import of _core)
 from .results import Binding, Evaluation, Result, TimingEvaluation, Trajectory  # noqa: E402 (after timing the import of _core)
@@ -53,7 +53,11 @@ __all__ = [
     "Trajectory",
     "TimingEvaluation",
     "plan_many",
+    "plan_batch",
     "plan_config",
+    "Outcome",
+    "Batch",
+    "BatchItemError",
 ]
 
 #: Seconds spent importing tetraj (the extension, numpy and the package), for ``tetraj plan``'s

@@ -1,42 +1,441 @@
-"""Many plans from Python: a thread pool over the core (which releases the GIL during a PSO run).
+"""Many plans: :func:`plan_batch` (folders, lists, sweeps; any engine; a resumable results table) and
+:func:`plan_many` (a list of problems), one implementation.
 
-:func:`plan_many` runs :meth:`tetraj.Problem.optimize` for many problems on a
-``concurrent.futures.ThreadPoolExecutor``; :func:`plan_config` is the unit of work for process pools
-and cluster engines (Ray, Dask: see the README), a plain module-level function that takes a
-configuration (file or dict) and returns a picklable :class:`tetraj.Result`.
-
-A seed gives the same result whatever the thread count (the PSO's guarantee), so a batch gives
-exactly the results of the same plans run one after the other.
+Every problem is planned alone by :func:`run_job` (load its configuration, optimise it), a module-level
+function that an engine (:mod:`tetraj.engines`: threads, processes, Dask, Ray) runs on a worker with a
+plain-dict job as payload. Each problem gets its own :class:`Outcome`: the :class:`tetraj.Result`, or the
+error (type and message) that stopped it, with its index and file; one bad problem never ends the batch.
+A seed gives the same result whatever the engine and the worker count (the PSO's guarantee), so a
+batch gives exactly the results of the same plans run one by one.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
+import math
 import os
-from collections.abc import Mapping, Sequence
-from concurrent.futures import ThreadPoolExecutor
+import threading
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Union
 
+from .batch_spec import expand, load_spec
 from .config import ConfigError
+from .engines import default_workers, run
 from .problem import Problem, Result, load
+from .results import to_plain
+from .table import read_rows, write_problem_files, write_table
 
-__all__ = ["plan_many", "plan_config"]
+__all__ = ["Outcome", "Batch", "BatchItemError", "plan_batch", "plan_many", "plan_config", "run_job"]
 
 #: What a batch item may be: a Problem, a TOML file, or a configuration dict.
 Item = Union[Problem, str, os.PathLike, Mapping]
 
 
-def _problem_of(item: Any, index: int) -> Problem:
-    if isinstance(item, Problem):
-        return item
-    if isinstance(item, (str, os.PathLike)):
-        return load(Path(item))
-    if isinstance(item, Mapping):
-        return Problem.from_config(item)
-    raise ConfigError(
-        f"problems[{index}]: expected a tetraj.Problem, a TOML file path or a configuration dict, "
-        f"got {type(item).__name__}"
+class BatchItemError(RuntimeError):
+    """Raised by :meth:`Outcome.unwrap` for a problem that failed: names its index and file."""
+
+
+@dataclass
+class Outcome:
+    """One problem of a batch: its :class:`Result` or its error.
+
+    Attributes
+    ----------
+    index : int
+        Position in the batch (0-based).
+    name : str
+        The problem's name in the results table: the file's stem, then the swept ``KEY=VALUE``s.
+    file : str or None
+        The configuration file, if the problem came from one.
+    keys : dict
+        The swept values (dotted key -> value).
+    result : Result or None
+        The plan; None when it failed (``error``) or was read back from a results table.
+    error : str
+        Why the problem failed (the exception's message), ``""`` when it was planned.
+    error_type : str
+        The exception's class (``ConfigError``, ``PathError``, ...), ``""`` when planned.
+    wall_time : float
+        Load and plan time on the worker [s].
+    digest : str
+        Hash of the configuration, overrides, seed and optimiser settings (resume compares it).
+    row : dict
+        The results-table row (:mod:`tetraj.table`).
+    """
+
+    index: int
+    name: str
+    file: str | None
+    keys: dict
+    result: Result | None = None
+    error: str = ""
+    error_type: str = ""
+    wall_time: float = math.nan
+    digest: str = ""
+    row: dict = field(default_factory=dict)
+
+    @property
+    def ok(self) -> bool:
+        """Planned (feasible or not), no error."""
+        return not self.error_type
+
+    @property
+    def status(self) -> str:
+        """``"feasible"``, ``"INFEASIBLE"`` or ``"error"``."""
+        return self.row.get("status", "error")
+
+    def unwrap(self) -> Result:
+        """The result, or :class:`BatchItemError` naming the index, file and error."""
+        if self.result is None:
+            where = f" ({self.file})" if self.file else ""
+            what = f"{self.error_type}: {self.error}" if self.error_type else "no result in memory"
+            raise BatchItemError(f"problems[{self.index}]{where}: {what}")
+        return self.result
+
+
+def _infeasible_text(result: Result, t_max: float | None) -> str:
+    """One line: the worst violated constraint of an infeasible plan, where, and the t_max hint."""
+    worst = result.violations()[0]
+    text = (
+        f"INFEASIBLE: worst constraint {worst.label} at {worst.ratio:.6g} x its limit "
+        f"(t = {worst.t:.4f} s, s = {worst.s:.4f} m, segment {worst.segment + 1})"
     )
+    if t_max is not None and result.t_f >= t_max * (1.0 - 1e-9):
+        text += f"; t_f is at its upper bound pso.t_max = {t_max:g} s"
+    return text
+
+
+def _problem_of(job: dict) -> Problem:
+    config, overrides = job["config"], job["overrides"]
+    if isinstance(config, Problem):
+        return Problem.from_config(config.config, overrides) if overrides else config
+    problem = Problem.from_config(config, overrides)
+    problem._source = job["file"]
+    return problem
+
+
+def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
+    """Plan one job (a plain dict, see :mod:`tetraj.batch_spec`): the unit of work of every engine.
+
+    Any error (a bad configuration, a path the robot cannot follow, ...) is caught into the
+    outcome. ``stop`` (threads engine): when set, the PSO stops at its next iteration and the job
+    returns None (not planned).
+    """
+    out = Outcome(job["index"], job["name"], job["file"], dict(job["keys"]), digest=job.get("digest", ""))
+    start = time.perf_counter()
+    t_max = None
+    if "error" in job:
+        out.error_type, out.error = job["error"]
+    else:
+        try:
+            problem = _problem_of(job)
+            t_max = problem.pso_settings()["t_max"]
+            progress = None if stop is None else (lambda i, n, best: not stop.is_set())
+            out.result = problem.optimize(
+                seed=job.get("seed"),
+                threads=job.get("threads", 1),
+                progress=progress,
+                **job.get("options", {}),
+            )
+        except Exception as e:  # noqa: BLE001 - every failure is this problem's row, not the batch's end
+            out.error_type, out.error = type(e).__name__, str(e)
+    if stop is not None and stop.is_set():
+        return None
+    out.wall_time = time.perf_counter() - start
+    if out.result is not None and not out.result.feasible:
+        out.error = _infeasible_text(out.result, t_max)
+    return out
+
+
+def _digest(job: dict) -> str:
+    config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
+    what = {k: job.get(k) for k in ("overrides", "seed", "options")}
+    text = json.dumps(to_plain(dict(what, config=config)), sort_keys=True, default=repr)
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+@dataclass
+class Batch:
+    """What :func:`plan_batch` returns.
+
+    Attributes
+    ----------
+    outcomes : list of Outcome
+        One per problem, in index order (also those read back from the results table on resume,
+        with ``result=None`` and their ``row``); a problem a Ctrl-C stopped is missing.
+    keys : list of str
+        The swept keys (the key columns of the table).
+    interrupted : bool
+        A Ctrl-C stopped the batch (what finished is kept).
+    resumed : int
+        Problems skipped because the results table already had them.
+    total : int
+        Problems in the batch.
+    """
+
+    outcomes: list[Outcome]
+    keys: list[str]
+    interrupted: bool = False
+    resumed: int = 0
+    total: int = 0
+
+    @property
+    def rows(self) -> list[dict]:
+        """The results-table rows, in index order."""
+        return [o.row for o in self.outcomes]
+
+    def write(self, out: str | os.PathLike) -> list[Path]:
+        """Write ``results.csv`` and ``results.json`` into the folder ``out``."""
+        return write_table(self.rows, self.keys, Path(out), self.interrupted)
+
+
+def _normalise_spec(
+    spec: Any, grid: Mapping | None, cases: Sequence | None, overrides: Sequence[str]
+) -> dict:
+    """A spec dict of what :func:`plan_batch` accepts, with the keyword sweep added."""
+    if isinstance(spec, (str, os.PathLike)):
+        doc = load_spec(spec)
+    elif isinstance(spec, Mapping):
+        doc = dict(spec) if any(k in spec for k in ("base", "configs", "folder")) else {"base": spec}
+    elif isinstance(spec, (list, tuple, Problem)):
+        doc = {"configs": [spec] if isinstance(spec, Problem) else list(spec)}
+    else:
+        raise ConfigError(f"spec: expected a file, folder, list or dict, got {type(spec).__name__}")
+    if grid:
+        doc["grid"] = dict(doc.get("grid", {}), **grid)
+    if cases:
+        doc["cases"] = list(doc.get("cases", [])) + list(cases)
+    if overrides:
+        doc["set"] = list(doc.get("set", [])) + list(overrides)
+    return doc
+
+
+def _positive(value: Any, name: str) -> int:
+    if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+        raise ValueError(f"{name} = {value!r}: expected an integer >= 1")
+    return value
+
+
+def _prepare(jobs: list[dict], engine: str, seeds: Sequence | None, tpp: int, options: dict) -> None:
+    """Add seed, threads, optimiser settings and digest to each job; Problems become configs
+    off the threads engine (only plain dicts travel)."""
+    if seeds is not None and len(seeds) != len(jobs):
+        raise ValueError(f"seeds: {len(seeds)} given, expected one per problem ({len(jobs)})")
+    for i, job in enumerate(jobs):
+        job.update(seed=None if seeds is None else seeds[i], threads=tpp, options=dict(options))
+        if engine != "threads" and isinstance(job["config"], Problem):
+            job["config"] = job["config"].config
+        job["digest"] = _digest(job)
+
+
+def plan_batch(
+    spec: Any,
+    *,
+    grid: Mapping[str, Sequence] | None = None,
+    cases: Sequence[Mapping] | None = None,
+    overrides: Sequence[str] = (),
+    engine: str = "threads",
+    workers: int | None = None,
+    address: str | None = None,
+    threads_per_plan: int = 1,
+    seeds: Sequence[int | None] | None = None,
+    out: str | os.PathLike | None = None,
+    resume: bool = True,
+    problem_files: bool = False,
+    on_outcome: Callable[[Outcome, int, int], Any] | None = None,
+    **optimize_kwargs: Any,
+) -> Batch:
+    """Plan a batch: a folder of TOML files, a list of configurations, or one configuration with a sweep.
+
+    Parameters
+    ----------
+    spec : str / os.PathLike, Mapping or sequence
+        A spec file (docs/batch.md), a folder of ``*.toml``, a configuration file or dict (swept by
+        ``grid``/``cases``), a spec dict (``base``/``configs``/``folder``, ``set``, ``cases``,
+        ``grid``), or a list of Problems, TOML files and configuration dicts.
+    grid : Mapping, optional
+        Dotted key -> list of values; every combination is a problem (added to the spec's grid).
+    cases : sequence of Mapping, optional
+        Explicit cases, each a dotted-key dict of overrides (times the grid).
+    overrides : sequence of str
+        ``KEY=VALUE`` overrides of every problem (as ``--set``).
+    engine : {"threads", "processes", "dask", "ray"}
+        Where the plans run (:mod:`tetraj.engines`).
+    workers : int, optional
+        Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray
+        (default: cores // threads_per_plan).
+    address : str, optional
+        Dask scheduler or Ray cluster address (default: a local cluster).
+    threads_per_plan : int
+        PSO threads of each plan (results do not depend on it).
+    seeds : sequence, optional
+        One seed per problem (default: each problem's ``pso.seed``).
+    out : str or os.PathLike, optional
+        Folder of the results table (``results.csv``, ``results.json``), rewritten after every
+        problem; with ``resume``, problems already in it (same index, name and settings) are skipped.
+    problem_files : bool
+        With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan.
+    on_outcome : callable, optional
+        ``on_outcome(outcome, finished, total)`` as each problem finishes (e.g. a progress bar).
+    **optimize_kwargs
+        Passed to every :meth:`Problem.optimize` (e.g. ``iterations=20``).
+
+    Returns
+    -------
+    Batch
+        Also when a Ctrl-C stopped it (``interrupted``); what finished is in it and in ``out``.
+    """
+    tpp = _positive(threads_per_plan, "threads_per_plan")
+    workers = default_workers(tpp) if workers is None else _positive(workers, "workers")
+    doc = _normalise_spec(spec, grid, cases, overrides)
+    jobs = expand(doc)
+    _prepare(jobs, engine, None if seeds is None else list(seeds), tpp, optimize_kwargs)
+    keys = list(dict.fromkeys(k for job in jobs for k in job["keys"]))
+    out_dir = None if out is None else Path(out)
+    kept = _kept_rows(jobs, out_dir) if resume else {}
+    collect = _Collector(jobs, keys, out_dir, problem_files, on_outcome)
+    collect.outcomes.update({i: _resumed(jobs[i], row) for i, row in kept.items()})
+    todo = [job for job in jobs if job["index"] not in kept]
+    interrupted = run(engine, todo, run_job, collect, workers, tpp, address)
+    batch = Batch(
+        [collect.outcomes[i] for i in sorted(collect.outcomes)], keys, interrupted, len(kept), len(jobs)
+    )
+    if out_dir is not None:
+        batch.write(out_dir)
+    return batch
+
+
+class _Collector:
+    """What happens as each problem finishes (on the engine's calling thread): its row, the table
+    rewritten, its files, the caller's ``on_outcome``."""
+
+    def __init__(self, jobs: list[dict], keys: list[str], out_dir: Path | None, files: bool, on_outcome: Any):
+        self.jobs, self.keys, self.out_dir, self.files, self.on_outcome = (
+            jobs,
+            keys,
+            out_dir,
+            files,
+            on_outcome,
+        )
+        self.outcomes: dict[int, Outcome] = {}
+        self.lock = threading.Lock()
+
+    def __call__(self, outcome: Outcome) -> None:
+        outcome.row = _row_of(outcome)
+        with self.lock:
+            self.outcomes[outcome.index] = outcome
+            if self.out_dir is not None:
+                write_table(
+                    [self.outcomes[i].row for i in sorted(self.outcomes)], self.keys, self.out_dir, False
+                )
+                if self.files and outcome.result is not None:
+                    write_problem_files(outcome, _problem_of(self.jobs[outcome.index]), self.out_dir)
+        if self.on_outcome is not None:
+            self.on_outcome(outcome, len(self.outcomes), len(self.jobs))
+
+
+def _kept_rows(jobs: list[dict], out_dir: Path | None) -> dict[int, dict]:
+    """Rows of the existing results table that match a job (index, name and digest)."""
+    if out_dir is None:
+        return {}
+    kept = {}
+    by_index = {job["index"]: job for job in jobs}
+    for row in read_rows(out_dir):
+        job = by_index.get(row.get("index"))
+        if job is not None and row.get("problem") == job["name"] and row.get("digest") == job["digest"]:
+            kept[job["index"]] = row
+    return kept
+
+
+def _resumed(job: dict, row: dict) -> Outcome:
+    out = Outcome(job["index"], job["name"], job["file"], dict(job["keys"]), digest=job["digest"], row=row)
+    out.error, out.wall_time = row.get("error") or "", row.get("wall_time") or math.nan
+    out.error_type = row.get("error_type") or ""
+    return out
+
+
+def _row_of(o: Outcome) -> dict:
+    """The results-table row of an outcome (:func:`tetraj.table.header`)."""
+    r = o.result
+    binding = None if r is None else r.verification.binding
+    status = "error" if r is None else ("feasible" if r.feasible else "INFEASIBLE")
+    row = {"index": o.index, "problem": o.name, "file": o.file, **o.keys}
+    row.update(
+        seed=None if r is None else r.seed,
+        t_f=None if r is None else r.t_f,
+        t_u=None if r is None else r.t_u,
+        t_a=None if r is None else r.t_a,
+        J=None if r is None else r.J,
+        J_e=None if r is None else r.J_e,
+        feasible=None if r is None else r.feasible,
+        binding=None if binding is None else binding.label,
+        binding_ratio=None if binding is None else binding.ratio,
+        wall_time=o.wall_time,
+        status=status,
+        error_type=o.error_type,
+        error=o.error,
+        digest=o.digest,
+    )
+    return row
+
+
+def plan_many(
+    problems: Sequence[Item],
+    workers: int | None = None,
+    threads_per_plan: int = 1,
+    seeds: Sequence[int | None] | None = None,
+    engine: str = "threads",
+    address: str | None = None,
+    **optimize_kwargs: Any,
+) -> list[Outcome]:
+    """Plan many problems in parallel (:func:`plan_batch` of a list, without a results table).
+
+    Parameters
+    ----------
+    problems : sequence of Problem, str / os.PathLike (TOML file) or Mapping (configuration)
+        The plans; files and dicts are loaded by the workers.
+    workers, threads_per_plan, seeds, engine, address, **optimize_kwargs
+        As :func:`plan_batch`.
+
+    Returns
+    -------
+    list of Outcome
+        In the order of ``problems``, one per item: ``.result`` (identical to planning it alone) or
+        ``.error`` / ``.error_type``, with ``.index`` and ``.file``; ``.unwrap()`` gives the result or
+        raises naming the item.
+
+    Raises
+    ------
+    ValueError
+        For bad ``workers``, ``threads_per_plan`` or ``seeds``, or ``problems`` not a sequence.
+    KeyboardInterrupt
+        After a Ctrl-C stopped the batch.
+    """
+    if isinstance(problems, (str, bytes, os.PathLike, Mapping, Problem)) or not isinstance(
+        problems, Sequence
+    ):
+        raise ConfigError(
+            f"problems: expected a list of Problems, TOML files or configuration dicts, got "
+            f"{type(problems).__name__} (for one problem, pass [problem])"
+        )
+    if not problems:
+        return []
+    batch = plan_batch(
+        list(problems),
+        engine=engine,
+        workers=workers,
+        address=address,
+        threads_per_plan=threads_per_plan,
+        seeds=seeds,
+        **optimize_kwargs,
+    )
+    if batch.interrupted:
+        raise KeyboardInterrupt
+    return batch.outcomes
 
 
 def plan_config(
@@ -46,7 +445,7 @@ def plan_config(
     threads: int | None = 1,
     **optimize_kwargs: Any,
 ) -> Result:
-    """Load a configuration and optimise it: one task of a process pool or cluster batch.
+    """Load a configuration and optimise it: one plan, for a pool or engine of your own.
 
     Parameters
     ----------
@@ -71,64 +470,3 @@ def plan_config(
     else:
         problem = load(Path(config), overrides)
     return problem.optimize(seed=seed, threads=threads, **optimize_kwargs)
-
-
-def plan_many(
-    problems: Sequence[Item],
-    workers: int | None = None,
-    threads_per_plan: int = 1,
-    seeds: Sequence[int | None] | None = None,
-    **optimize_kwargs: Any,
-) -> list[Result]:
-    """Plan many problems in parallel on a thread pool.
-
-    Parameters
-    ----------
-    problems : sequence of Problem, str / os.PathLike (TOML file) or Mapping (configuration)
-        The plans; files and dicts are loaded inside the pool.
-    workers : int, optional
-        Concurrent plans (default: ``os.cpu_count() // threads_per_plan``, at least 1).
-    threads_per_plan : int
-        PSO threads of each plan (default 1). ``workers * threads_per_plan`` should not exceed
-        the number of cores.
-    seeds : sequence of int or None, optional
-        One seed per problem (default: each problem's ``pso.seed``).
-    **optimize_kwargs
-        Passed to every :meth:`Problem.optimize` call (e.g. ``iterations=50``).
-
-    Returns
-    -------
-    list of Result
-        In the order of ``problems``; identical to running the same plans one after the other.
-
-    Raises
-    ------
-    ValueError
-        For bad ``workers``, ``threads_per_plan`` or ``seeds``.
-    Exception
-        The first failing plan's exception (ConfigError, PathError, ...), in input order, after
-        every plan has finished.
-    """
-    items = list(problems)
-    if not isinstance(threads_per_plan, int) or isinstance(threads_per_plan, bool) or threads_per_plan < 1:
-        raise ValueError(f"threads_per_plan = {threads_per_plan!r}: expected an integer >= 1")
-    if workers is None:
-        workers = max(1, (os.cpu_count() or 1) // threads_per_plan)
-    if not isinstance(workers, int) or isinstance(workers, bool) or workers < 1:
-        raise ValueError(f"workers = {workers!r}: expected an integer >= 1")
-    if seeds is None:
-        seed_list: list[int | None] = [None] * len(items)
-    else:
-        seed_list = list(seeds)
-        if len(seed_list) != len(items):
-            raise ValueError(f"seeds: {len(seed_list)} given, expected one per problem ({len(items)})")
-
-    def task(i: int) -> Result:
-        problem = _problem_of(items[i], i)
-        return problem.optimize(seed=seed_list[i], threads=threads_per_plan, **optimize_kwargs)
-
-    if not items:
-        return []
-    with ThreadPoolExecutor(max_workers=min(workers, len(items))) as pool:
-        futures = [pool.submit(task, i) for i in range(len(items))]
-        return [f.result() for f in futures]

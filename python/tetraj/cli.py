@@ -17,6 +17,9 @@ Commands
     every joint, the orientation keys, and whether the robot can follow it (the first unreachable
     segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
     planned, 2 if not.
+``tetraj batch SPEC``, ``tetraj front CONFIG``
+    Many plans (folders, sweeps; threads, processes, Dask, Ray) and the time-energy front: see
+    :mod:`tetraj.batch_cli`.
 
 Exit codes: 0 success; 2 user error (bad configuration, bad argument, path the robot cannot
 follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
@@ -35,6 +38,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from . import __version__, _core, _import_seconds
+from .batch_cli import add_batch, add_front
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
@@ -590,7 +594,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for add in (_add_plan, _add_evaluate, _add_compare, _add_check):
+    for add in (_add_plan, _add_evaluate, _add_compare, _add_check, add_batch, add_front):
         p = add(sub)
         p.add_argument(
             "--set",

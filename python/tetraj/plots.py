@@ -17,7 +17,15 @@ from matplotlib.figure import Figure
 
 from .export import atomic_write
 
-__all__ = ["fig_convergence", "fig_joint_states", "fig_path_3d", "fig_profile", "fig_tool_speed"]
+__all__ = [
+    "fig_convergence",
+    "fig_joint_states",
+    "fig_path_3d",
+    "fig_profile",
+    "fig_tool_speed",
+    "front_figure",
+    "fig_front",
+]
 
 _LIMIT_STYLE = {"color": "red", "linestyle": "--", "linewidth": 1.0}
 _DPI = 110
@@ -326,3 +334,40 @@ def fig_speed_comparison(
 
 
 __all__ += ["fig_speed_comparison"]
+
+
+def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Figure:
+    """The time-energy front: t_f against J_e of the plans for each weight w2 (``points``: lists
+    ``w2``, ``t_f``, ``J_e`` ordered by w2), the plan of ``marked_w2`` (the paper's weight) marked.
+
+    The first line of the axes is the front, the second the marked plan (if it is among the points).
+    """
+    fig = _new_figure(7.0, 4.8)
+    ax = fig.add_subplot(1, 1, 1)
+    w2, t_f, J_e = (list(points[k]) for k in ("w2", "t_f", "J_e"))
+    ax.plot(J_e, t_f, "o-", color="tab:blue", label="optimal plans")
+    for w, x, y in zip(w2, J_e, t_f):
+        ax.annotate(f"w2 = {w:.3g}", (x, y), textcoords="offset points", xytext=(6, 4), fontsize=8)
+    mark = [i for i, w in enumerate(w2) if w == marked_w2]
+    if mark:
+        i = mark[0]
+        ax.plot(
+            [J_e[i]],
+            [t_f[i]],
+            "*",
+            color="tab:red",
+            markersize=14,
+            label=f"paper's weights (w2 = {marked_w2:g})",
+        )
+    ax.set_xlabel("J_e = ∫ τᵀτ dt [N² m² s]")
+    ax.set_ylabel("t_f [s]")
+    ax.set_title("Time-energy front (w1 fixed, w2 swept)")
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    return fig
+
+
+def fig_front(points: Mapping[str, Sequence[float]], marked_w2: float, path: str | Path) -> Path:
+    """:func:`front_figure` written to ``path``."""
+    return _save(front_figure(points, marked_w2), path)
