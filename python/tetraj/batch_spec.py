@@ -147,7 +147,8 @@ def expand(spec: Mapping) -> list[dict]:
         try:
             config, file, stem, error = (*_parse(source), None)
         except (ConfigError, OSError, ValueError) as e:
-            config, file, stem, error = None, _file_of(source), f"problems[{s}]", _error_text(e)
+            file = _file_of(source)
+            config, stem, error = None, Path(file).stem if file else f"problems[{s}]", _error_text(e)
         label = stem if source_key != "configs" or file else f"problems[{s}]"
         for keys in variants:
             name = label + "".join(f" {k}={_cell(v)}" for k, v in keys.items())

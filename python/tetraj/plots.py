@@ -361,6 +361,10 @@ def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Fig
         )
     ax.set_xlabel("J_e = ∫ τᵀτ dt [N² m² s]")
     ax.set_ylabel("t_f [s]")
+    ax.ticklabel_format(useOffset=False)
+    if t_f:
+        spans = f"t_f {min(t_f):.6g} ... {max(t_f):.6g} s, J_e {min(J_e):.6g} ... {max(J_e):.6g} N² m² s"
+        ax.text(0.02, 0.02, spans, transform=ax.transAxes, fontsize=8, color="0.3")
     ax.set_title("Time-energy front (w1 fixed, w2 swept)")
     ax.grid(True, alpha=0.3)
     ax.legend()

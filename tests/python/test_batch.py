@@ -5,12 +5,15 @@ test_batch_engines.py."""
 
 from __future__ import annotations
 
+import csv
+import json
 import pickle
 from concurrent.futures import ProcessPoolExecutor
 
 import numpy as np
 import pytest
 import tetraj
+from tetraj.cli import main as cli_main
 from tetraj.config import ConfigError, apply_overrides
 
 SMALL = dict(swarm_size=10, iterations=10)
@@ -89,3 +92,99 @@ def test_plan_config_result_pickles_and_runs_in_a_process_pool(paper, paper_toml
     with ProcessPoolExecutor(max_workers=1) as pool:
         remote = pool.submit(tetraj.plan_config, str(paper_toml), ["pso.seed=5"], **SMALL).result()
     assert same(remote, local)
+
+
+TINY = ["ik.ds=0.004", "cost.samples=200", "pso.verify_factor=1", "pso.swarm_size=6", "pso.iterations=4"]
+
+
+def test_example_sweep_spec_expands_to_cases_times_grid(repo_root):
+    spec = repo_root / "examples" / "sweep.toml"
+    batch = tetraj.plan_batch(spec, overrides=TINY, workers=2)
+    assert batch.keys == ["mode.cruise_speed", "path.corner_radius", "cost.w2", "mode.total_time"]
+    names = [o.name for o in batch.outcomes]
+    assert (
+        len(names) == 12 and names[0] == "paper mode.cruise_speed=0.08 path.corner_radius=0.02 cost.w2=0.0001"
+    )
+    assert names[-1] == "paper mode.total_time=12.0 path.corner_radius=0.04 cost.w2=0.0002"
+    paper_toml = repo_root / "examples" / "paper.toml"
+    for o in batch.outcomes:
+        sets = ["pso.iterations=50", *TINY] + [f"{k}={v}" for k, v in o.keys.items()]
+        alone = tetraj.load(paper_toml, sets).optimize(threads=1)
+        assert same(o.result, alone)
+    assert {round(o.result.best.sd_max, 12) for o in batch.outcomes[:6]} == {0.08}
+    assert {o.result.t_f for o in batch.outcomes[6:]} == {12.0}
+
+
+def test_cli_batch_of_a_folder_with_a_grid_and_problem_files(repo_root, tmp_path, capsys):
+    folder = tmp_path / "cells"
+    folder.mkdir()
+    for name in ("a_paper.toml", "b_weld.toml"):
+        src = "paper.toml" if name == "a_paper.toml" else "weld_seam.toml"
+        (folder / name).write_text((repo_root / "examples" / src).read_text())
+    (folder / "c_broken.toml").write_text("[robot\n")
+    out = tmp_path / "out"
+    argv = ["batch", str(folder), "--grid", "pso.seed=[1, 2]", "--out", str(out), "--problem-files"]
+    code = cli_main(argv + ["--set", *TINY])
+    printed = capsys.readouterr().out
+    assert code == 3  # the broken file is an error row
+    with open(out / "results.csv", newline="") as f:
+        table = list(csv.reader(f))
+    assert table[0] == [
+        "index", "problem", "file", "pso.seed", "seed", "t_f", "t_u", "t_a", "J", "J_e", "feasible",
+        "binding", "binding_ratio", "wall_time", "status", "error_type", "error", "digest",
+    ]  # fmt: skip
+    rows = [dict(zip(table[0], r)) for r in table[1:]]
+    assert [r["problem"] for r in rows] == [
+        "a_paper pso.seed=1", "a_paper pso.seed=2", "b_weld pso.seed=1", "b_weld pso.seed=2",
+        "c_broken pso.seed=1", "c_broken pso.seed=2",
+    ]  # fmt: skip
+    assert [r["status"] for r in rows] == ["feasible"] * 4 + ["error"] * 2
+    assert rows[4]["error_type"] == "ConfigError" and rows[4]["file"] == str(folder / "c_broken.toml")
+    assert "6 of 6 problem(s): 4 feasible, 0 infeasible, 2 error(s)" in printed
+    weld = tetraj.load(folder / "b_weld.toml", TINY).optimize(seed=2, threads=1)
+    assert float(rows[3]["t_f"]) == weld.t_f and rows[3]["seed"] == "2"
+    files = sorted(p.name for p in (out / "problems").iterdir())
+    assert files == [
+        "0000-a_paper_pso.seed=1",
+        "0001-a_paper_pso.seed=2",
+        "0002-b_weld_pso.seed=1",
+        "0003-b_weld_pso.seed=2",
+    ]
+    doc = json.loads((out / "problems" / "0003-b_weld_pso.seed=2" / "result.json").read_text())
+    assert doc["result"]["t_f"] == weld.t_f and doc["keys"] == {"pso.seed": 2}
+    with open(out / "problems" / "0003-b_weld_pso.seed=2" / "trajectory.csv") as f:
+        assert f.readline().startswith("t,s,sd,sdd,q1,")
+
+
+@pytest.mark.parametrize(
+    ("spec_text", "argv", "message"),
+    [
+        (
+            'base = "x.toml"\nfolder = "y"\n',
+            [],
+            "expected exactly one of base, configs, folder, got ['base', 'folder']",
+        ),
+        (
+            'base = "x.toml"\nsweep = 1\n',
+            [],
+            "unknown key 'sweep' (expected base, configs, folder, set, cases, grid)",
+        ),
+        (
+            'base = "x.toml"\n[grid]\ncost.w2 = 1e-4\n',
+            [],
+            "grid.cost.w2: expected a non-empty list of values, got 0.0001",
+        ),
+        (
+            'base = "x.toml"\n',
+            ["--engine", "threads", "--scheduler", "tcp://h:1"],
+            "--scheduler: only with --engine dask",
+        ),
+        ('base = "x.toml"\n', ["--grid", "cost.w2=1e-4"], "--grid cost.w2=1e-4: expected KEY=[V1, V2, ...]"),
+    ],
+)
+def test_cli_batch_bad_spec_is_exit_2_with_one_line(tmp_path, capsys, spec_text, argv, message):
+    spec = tmp_path / "spec.toml"
+    spec.write_text(spec_text)
+    assert cli_main(["batch", str(spec), *argv]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and message in err, err
