@@ -12,6 +12,7 @@ import csv
 import json
 import os
 import pty
+import re
 import signal
 import subprocess
 import sys
@@ -162,7 +163,8 @@ def test_bad_items_name_their_index_and_file(paper_toml, tmp_path):
         outcomes[1].unwrap()
 
 
-def test_interrupted_batch_keeps_what_finished_and_resumes(spec, alone, tmp_path):
+@pytest.mark.parametrize("engine", ["threads", "processes"])
+def test_interrupted_batch_keeps_what_finished_and_resumes(engine, spec, alone, tmp_path):
     seen = []
 
     def stop_after_five(outcome, finished, total):
@@ -170,7 +172,7 @@ def test_interrupted_batch_keeps_what_finished_and_resumes(spec, alone, tmp_path
         if finished == 5:
             raise KeyboardInterrupt  # as a Ctrl-C during the batch
 
-    batch = tetraj.plan_batch(spec, workers=2, out=tmp_path, on_outcome=stop_after_five)
+    batch = tetraj.plan_batch(spec, engine=engine, workers=2, out=tmp_path, on_outcome=stop_after_five)
     assert batch.interrupted and len(batch.outcomes) == 5
     kept = json.loads((tmp_path / "results.json").read_text())["rows"]
     assert sorted(r["index"] for r in kept) == sorted(seen)
@@ -186,7 +188,7 @@ def test_interrupted_batch_keeps_what_finished_and_resumes(spec, alone, tmp_path
 def test_cli_sigint_stops_cleanly_and_the_rerun_resumes(spec, alone, tmp_path, cli_env):
     out = tmp_path / "out"
     cmd = [sys.executable, "-m", "tetraj", "batch", str(spec), "--workers", "1", "--out", str(out)]
-    slow = ["--set", "pso.swarm_size=20", "pso.iterations=600"]  # ~0.25 s a plan: time to interrupt
+    slow = ["--set", "pso.swarm_size=20", "pso.iterations=300"]  # ~0.12 s a plan: time to interrupt
     proc = subprocess.Popen(
         cmd + slow, env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
     )
@@ -240,7 +242,8 @@ def test_progress_bar_on_a_terminal_and_quiet_otherwise(spec, cli_env, tmp_path)
     shown = b"".join(chunks).decode(errors="replace")
     assert proc.returncode == 3
     assert "batch" in shown and f"{len(CASES)}/{len(CASES)}" in shown and "1 infeasible, 1 error(s)" in shown
-    print(shown.splitlines()[-1])  # the progress output, for the record
+    bar = next(line for line in re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", shown).splitlines() if "20/20" in line)
+    print(f"progress output: {bar.strip()}")  # for the record (pytest -s)
     quiet = subprocess.run(cmd, env=cli_env, capture_output=True, text=True, timeout=120)
     assert quiet.returncode == 3 and quiet.stderr == ""
     assert quiet.stdout.splitlines()[0].split() == ["#", "t_f", "[s]", "J", "J_e", "status", "problem"]
