@@ -21,6 +21,7 @@ from pathlib import Path
 
 import pytest
 import tetraj
+from dask.distributed import LocalCluster
 from tetraj.batch_cli import front_points
 from tetraj.cli import main as cli_main
 from tetraj.plots import front_figure
@@ -278,3 +279,17 @@ def test_front_of_the_paper_example(paper_toml, tmp_path, cli_env):
     assert list(mark.get_xdata()) == [float(paper_row["J_e"])] and list(mark.get_ydata()) == [
         float(paper_row["t_f"])
     ]
+
+
+def test_cli_batch_on_a_running_dask_scheduler(paper_toml, tmp_path, capsys):
+    """--engine dask --scheduler ADDRESS: the tasks go to an existing cluster (here a LocalCluster
+    started by the test, as `dask scheduler` + `dask worker` would be)."""
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        argv = ["batch", str(paper_toml), "--grid", "pso.seed=[3, 4, 5]", "--engine", "dask"]
+        argv += ["--scheduler", cluster.scheduler_address, "--out", str(tmp_path), "--set", *TINY]
+        assert cli_main(argv) == 0
+    assert "3 of 3 problem(s): 3 feasible" in capsys.readouterr().out
+    rows = json.loads((tmp_path / "results.json").read_text())["rows"]
+    for row, seed in zip(rows, (3, 4, 5)):
+        alone = tetraj.load(paper_toml, TINY).optimize(seed=seed, threads=1)
+        assert (row["seed"], row["t_f"], row["J_e"]) == (seed, alone.t_f, alone.J_e)
