@@ -23,7 +23,7 @@ from pathlib import Path
 from typing import Any, Union
 
 from .batch_spec import expand, load_spec
-from .config import ConfigError
+from .config import ConfigError, apply_overrides
 from .engines import default_workers, run
 from .problem import Problem, Result, load
 from .results import to_plain
@@ -113,9 +113,7 @@ def _problem_of(job: dict) -> Problem:
     config, overrides = job["config"], job["overrides"]
     if isinstance(config, Problem):
         return Problem.from_config(config.config, overrides) if overrides else config
-    problem = Problem.from_config(config, overrides)
-    problem._source = job["file"]
-    return problem
+    return Problem(apply_overrides(config, overrides) if overrides else config, source=job["file"])
 
 
 def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
