@@ -81,6 +81,17 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+def _terminate_workers(pool: ProcessPoolExecutor) -> None:
+    """Stop the pool's worker processes now (they ignore SIGINT): ``terminate_workers()`` of Python
+    3.14, else each process of the pool."""
+    terminate = getattr(pool, "terminate_workers", None)
+    if terminate is not None:
+        terminate()
+        return
+    for process in list((getattr(pool, "_processes", None) or {}).values()):
+        process.terminate()
+
+
 def _processes(jobs: list, task: Task, done: Done, workers: int, _tpp: int, _address: Any) -> bool:
     # spawn: a fresh interpreter per worker, safe whatever threads the parent runs
     pool = ProcessPoolExecutor(
@@ -92,7 +103,10 @@ def _processes(jobs: list, task: Task, done: Done, workers: int, _tpp: int, _add
     try:
         _collect(futures, done)
     except KeyboardInterrupt:
-        pool.shutdown(wait=True, cancel_futures=True)  # the running plans finish, unreported
+        for f in futures:
+            f.cancel()
+        _terminate_workers(pool)  # the running plans are stopped, unreported
+        pool.shutdown(wait=True, cancel_futures=True)
         return True
     pool.shutdown(wait=True)
     return False

@@ -186,12 +186,20 @@ def test_interrupted_batch_keeps_what_finished_and_resumes(engine, spec, alone, 
     assert again.resumed == 0
 
 
-def test_cli_sigint_stops_cleanly_and_the_rerun_resumes(spec, alone, tmp_path, cli_env):
+@pytest.mark.parametrize("engine", ["threads", "processes"])
+def test_cli_sigint_stops_cleanly_and_the_rerun_resumes(engine, spec, alone, tmp_path, cli_env):
     out = tmp_path / "out"
-    cmd = [sys.executable, "-m", "tetraj", "batch", str(spec), "--workers", "1", "--out", str(out)]
+    base = [sys.executable, "-m", "tetraj", "batch", str(spec), "--engine", engine, "--out", str(out)]
+    cmd = base + ["--workers", "1"]
     slow = ["--set", "pso.swarm_size=20", "pso.iterations=300"]  # ~0.12 s a plan: time to interrupt
+    # A new session: the Ctrl-C goes to the whole process group, as from a terminal.
     proc = subprocess.Popen(
-        cmd + slow, env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+        cmd + slow,
+        env=cli_env,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
     )
     csv_path = out / "results.csv"
     deadline = time.monotonic() + 60
@@ -199,8 +207,12 @@ def test_cli_sigint_stops_cleanly_and_the_rerun_resumes(spec, alone, tmp_path, c
         not csv_path.exists() or len(csv_path.read_text().splitlines()) < 3
     ):
         time.sleep(0.05)
-    proc.send_signal(signal.SIGINT)
+    sent = time.monotonic()
+    os.killpg(proc.pid, signal.SIGINT)
     _, err = proc.communicate(timeout=60)
+    print(
+        f"{engine}: exit {proc.returncode} {time.monotonic() - sent:.2f} s after Ctrl-C"
+    )  # measured, not asserted
     assert proc.returncode == 130, err
     assert "tetraj: interrupted:" in err and "run the same command to resume" in err
     before = json.loads((out / "results.json").read_text())
@@ -208,7 +220,7 @@ def test_cli_sigint_stops_cleanly_and_the_rerun_resumes(spec, alone, tmp_path, c
     assert 2 <= kept < len(CASES) and before["interrupted"] is True
     assert len(csv_path.read_text().splitlines()) == kept + 1
     rerun = subprocess.run(
-        cmd[:-4] + ["--workers", "2", *cmd[-2:]] + slow,
+        base + ["--workers", "2"] + slow,
         env=cli_env,
         capture_output=True,
         text=True,
