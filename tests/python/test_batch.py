@@ -13,6 +13,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 import tetraj
+from tetraj.batch_spec import expand, load_spec
 from tetraj.cli import main as cli_main
 from tetraj.config import ConfigError, apply_overrides
 
@@ -188,3 +189,20 @@ def test_cli_batch_bad_spec_is_exit_2_with_one_line(tmp_path, capsys, spec_text,
     assert cli_main(["batch", str(spec), *argv]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and message in err, err
+
+
+def test_spec_with_a_list_of_configs_is_anchored_to_the_spec_file(repo_root, tmp_path):
+    sub = tmp_path / "cells"
+    sub.mkdir()
+    (sub / "seam.toml").write_text((repo_root / "examples" / "weld_seam.toml").read_text())
+    spec = tmp_path / "spec.toml"
+    spec.write_text('configs = ["cells/seam.toml", "cells/none.toml"]\n[grid]\ncost.w2 = [1e-4, 2e-4]\n')
+    jobs = expand(load_spec(spec))
+    assert [(j["index"], j["name"], j["file"]) for j in jobs] == [
+        (0, "seam cost.w2=0.0001", str(sub / "seam.toml")),
+        (1, "seam cost.w2=0.0002", str(sub / "seam.toml")),
+        (2, "none cost.w2=0.0001", str(sub / "none.toml")),
+        (3, "none cost.w2=0.0002", str(sub / "none.toml")),
+    ]
+    assert jobs[1]["overrides"] == {"cost.w2": 2e-4} and jobs[1]["config"]["path"]["type"] == "segments"
+    assert jobs[2]["error"] == ("FileNotFoundError", f"{sub / 'none.toml'}: No such file or directory")
