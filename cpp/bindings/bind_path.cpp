@@ -124,6 +124,13 @@ void bind_segment_joints(py::module_& m) {
       py::arg("points"), py::arg("radii"), py::arg("closed") = false,
       "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
       "closed), 0 allowed at straight corners.");
+  m.def(
+      "blend_waypoints",
+      [](const py::object& points, double radius, bool closed) {
+        return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radius, closed));
+      },
+      py::arg("points"), py::arg("radius"), py::arg("closed") = false,
+      "The same with one blend radius [m] for every corner.");
 }
 
 // Path and its samples.
@@ -163,6 +170,14 @@ void bind_path_class(py::module_& m) {
           py::arg("points"), py::arg("radii"), py::arg("closed"), py::arg("orientation"),
           "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
           "closed), 0 allowed at straight corners.")
+      .def_static(
+          "from_waypoints",
+          [](const py::object& points, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+            return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radius, closed,
+                                        std::move(ori));
+          },
+          py::arg("points"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
+          "The same with one blend radius [m] for every corner.")
       .def(
           "with_orientation",
           [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },

@@ -28,6 +28,13 @@ constexpr double kPi = 3.14159265358979323846;
   throw InputError(field, detail, subject + ": " + detail);
 }
 
+// The same, for a detail that reads after the name of the value: the message reads
+// "<subject>: <name> <detail>", the error's detail is <detail> alone (the caller names the value).
+[[noreturn]] void bad_value(const std::string& field, const std::string& subject, const std::string& name,
+                            const std::string& detail) {
+  throw InputError(field, detail, subject + ": " + name + " " + detail);
+}
+
 }  // namespace
 
 LineSegment::LineSegment(const Vector3& start, const Vector3& end) : start_(start), end_(end) {
@@ -57,9 +64,9 @@ ArcSegment::ArcSegment(const Vector3& centre, const Vector3& start, const Vector
   if (!(radius_ > 1e-12))
     bad("ArcSegment.start", "ArcSegment", "radius |start - centre| expected > 1e-12 m, got " + num(radius_));
   if (!(normal.norm() > 1e-12))
-    bad("ArcSegment.normal", "ArcSegment", "normal expected non-zero, got " + fmt(normal));
+    bad_value("ArcSegment.normal", "ArcSegment", "normal", "expected non-zero, got " + fmt(normal));
   if (!(angle > 0.0 && angle <= 2.0 * kPi + 1e-12))
-    bad("ArcSegment.angle", "ArcSegment", "angle expected in (0, 2 pi] rad, got " + num(angle));
+    bad_value("ArcSegment.angle", "ArcSegment", "angle", "expected in (0, 2 pi] rad, got " + num(angle));
   u_ = (start - centre) / radius_;
   w_ = normal.normalized();
   if (std::abs(u_.dot(w_)) > 1e-9)
@@ -127,9 +134,11 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
   for (size_t i = 0; i < s_.size(); ++i) {
     const std::string key = who + ": key " + std::to_string(i);
     const std::string field = who + ".keys[" + std::to_string(i) + "]";
-    if (!std::isfinite(s_[i])) bad(field + ".s", key, "s expected finite, got " + num(s_[i]));
+    if (!(s_[i] >= 0.0) || !std::isfinite(s_[i]))
+      bad_value(field + ".s", key, "s", "expected a finite arc length >= 0 m, got " + num(s_[i]));
+    // (The key, not its s alone: keys may be placed by a fraction of the length or a waypoint.)
     if (i > 0 && !(s_[i] > s_[i - 1] + 1e-9))
-      bad(field + ".s", key,
+      bad(field, key,
           "s = " + num(s_[i]) + " m expected > s of key " + std::to_string(i - 1) + " = " + num(s_[i - 1]) +
               " m (key arc lengths must increase)");
     const Matrix3& Ri = R_[i];
@@ -208,6 +217,22 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
   return out;
 }
 
+namespace {
+
+// The keys of an interpolated orientation lie on the path: s in [0, length].
+void check_keys_on_path(const Orientation& orientation, double length) {
+  const auto* keyed = dynamic_cast<const InterpolatedOrientation*>(&orientation);
+  if (!keyed) return;
+  const std::vector<double>& s = keyed->key_s();
+  for (size_t i = 0; i < s.size(); ++i)
+    if (s[i] > length + 1e-9)
+      bad_value("InterpolatedOrientation.keys[" + std::to_string(i) + "].s",
+                "InterpolatedOrientation: key " + std::to_string(i), "s",
+                "expected an arc length in [0, " + num(length) + "] m (the path's length), got " + num(s[i]));
+}
+
+}  // namespace
+
 Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
            std::shared_ptr<const Orientation> orientation)
     : segments_(std::move(segments)), orientation_(std::move(orientation)) {
@@ -239,19 +264,21 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
               " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
               "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
   }
+  check_keys_on_path(*orientation_, length());
 }
 
 namespace {
 
 // The rounded polyline of blend_waypoints(), in stages: check the input, the edges, round each
 // corner, check that the arcs fit, assemble the segments. `who` and `pts` name the function and its
-// points in the messages; one_radius: the radii are rounded_polygon's single corner_radius.
+// points in the messages; a non-empty `one_radius` names the single radius of every corner
+// (rounded_polygon's corner_radius, from_waypoints' radius): radii then holds that one value.
 class Blend {
  public:
-  Blend(const std::vector<Vector3>& corners, const std::vector<double>& radii, bool closed,
-        const std::string& who, const std::string& pts, bool one_radius)
+  Blend(const std::vector<Vector3>& corners, std::vector<double> radii, bool closed, const std::string& who,
+        const std::string& pts, const std::string& one_radius)
       : corners_(corners),
-        radii_(radii),
+        radii_(std::move(radii)),
         closed_(closed),
         who_(who),
         pts_(pts),
@@ -287,29 +314,42 @@ class Blend {
   // Index into radii of corner i.
   int rix(int i) const { return closed_ ? i : i - 1; }
   std::string rname(int i) const {
-    return one_radius_ ? std::string("corner_radius") : "radii[" + std::to_string(rix(i)) + "]";
+    return one_radius_.empty() ? "radii[" + std::to_string(rix(i)) + "]" : one_radius_;
   }
   [[noreturn]] void fail(const std::string& field, const std::string& detail) const {
     bad(who_ + "." + field, who_, detail);
   }
 
-  void check_input() const {
+  // A failure about the value called `name`: the message reads "<who>: <name> <detail>".
+  [[noreturn]] void fail_value(const std::string& field, const std::string& name,
+                               const std::string& detail) const {
+    bad_value(who_ + "." + field, who_, name, detail);
+  }
+
+  void check_input() {
     const int min_corners = closed_ ? 3 : 2;
     if (k_ < min_corners)
-      fail(pts_, pts_ + " expected at least " + std::to_string(min_corners) +
-                     (closed_ ? " (closed)" : " (open)") + ", got " + std::to_string(k_));
+      fail_value(pts_, pts_,
+                 "expected at least " + std::to_string(min_corners) + (closed_ ? " (closed)" : " (open)") +
+                     ", got " + std::to_string(k_));
     const int num_corners = closed_ ? k_ : k_ - 2;
+    if (!one_radius_.empty()) radii_.assign(static_cast<size_t>(num_corners), radii_.at(0));
     if (static_cast<int>(radii_.size()) != num_corners)
-      fail("radii", "expected one blend radius per corner, " + std::to_string(num_corners) +
-                        (closed_ ? " (closed: one per point)" : " (open: one per inner point)") + ", got " +
-                        std::to_string(radii_.size()));
+      fail_value("radii", "radii",
+                 "expected one blend radius per corner, " + std::to_string(num_corners) +
+                     (closed_ ? " (closed: one per point)"
+                              : " (open: one per inner point, " + pts_ + "[1].." + pts_ + "[" +
+                                    std::to_string(k_ - 2) + "])") +
+                     ", got " + (radii_.empty() ? std::string("none") : std::to_string(radii_.size())));
     for (int i = 0; i < k_; ++i)
       if (!P(i).allFinite()) fail(pt(i), pt(i) + " is not finite: " + fmt(P(i)));
     for (size_t c = 0; c < radii_.size(); ++c) {
       const int i = closed_ ? static_cast<int>(c) : static_cast<int>(c) + 1;
       if (!(radii_[c] >= 0.0) || !std::isfinite(radii_[c]))
-        fail(rname(i),
-             rname(i) + " (corner at " + pt(i) + ") expected a finite radius >= 0 m, got " + num(radii_[c]));
+        fail_value(rname(i), rname(i),
+                   "expected a finite radius >= 0 m" +
+                       std::string(one_radius_.empty() ? " (corner at " + pt(i) + ")" : "") + ", got " +
+                       num(radii_[c]));
     }
   }
 
@@ -350,10 +390,10 @@ class Blend {
       fail(pt(i), "the path reverses at " + pt(i) + " " + fmt(P(i)) + " (turn " + num(turn) +
                       " rad, expected < pi - 1e-6: no arc can round it)");
     if (!(radius > 0.0))
-      fail(rname(i), rname(i) + " = 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " +
-                         num(turn) +
-                         " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
-                         "acceleration; 0 is allowed only where the points are collinear)");
+      fail_value(rname(i), rname(i),
+                 "expected > 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " + num(turn) +
+                     " rad (a sharp corner needs infinite joint acceleration; 0 is allowed only where "
+                     "the points are collinear), got 0");
     ci.rounded = true;
     ci.tangent = radius * std::tan(0.5 * turn);
     ci.a = P(i) - ci.tangent * din;
@@ -372,11 +412,12 @@ class Blend {
     const double L = len_[static_cast<size_t>(e)];
     if (!(used > L + 1e-12)) return;
     const double f = L / used;  // scaling both radii by f makes them fit exactly
-    if (one_radius_) {
+    if (!one_radius_.empty()) {
       const double r = c0.rounded ? c0.radius : c1.radius;
-      fail("corner_radius", "corner_radius " + num(r) + " m does not fit on the edge " + pt(e) + " -> " +
-                                pt(e1) + " (length " + num(L) + " m, the two arcs need " + num(used) +
-                                " m; the largest radius that fits is " + num(f * r) + " m)");
+      fail_value(one_radius_, one_radius_,
+                 num(r) + " m does not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
+                     " m, the two arcs need " + num(used) + " m; the largest radius that fits is " +
+                     num(f * r) + " m)");
     }
     auto part = [&](const Corner& ci, int i) {
       return ci.rounded
@@ -384,11 +425,12 @@ class Blend {
                        " needs r tan(theta/2) = " + num(ci.tangent) + " m (turn " + num(ci.turn) + " rad)"
                  : pt(i) + " needs 0 m";
     };
-    fail(rname(c0.rounded ? e : e1), "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) +
-                                         " (length " + num(L) + " m): " + part(c0, e) + ", " + part(c1, e1) +
-                                         ", together " + num(used) +
-                                         " m (expected <= the edge length; scaling these radii by " + num(f) +
-                                         " or less makes them fit)");
+    // (Named after the larger of the two: the likelier mistake.)
+    fail(rname(c0.tangent >= c1.tangent ? e : e1),
+         "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
+             " m): " + part(c0, e) + ", " + part(c1, e1) + ", together " + num(used) +
+             " m (expected <= the edge length; scaling these radii by " + num(f) +
+             " or less makes them fit)");
   }
 
   std::vector<std::shared_ptr<const Segment>> assemble(std::vector<double>* waypoint_s) const {
@@ -418,10 +460,10 @@ class Blend {
   }
 
   const std::vector<Vector3>& corners_;
-  const std::vector<double>& radii_;
+  std::vector<double> radii_;
   const bool closed_;
   const std::string who_, pts_;
-  const bool one_radius_;
+  const std::string one_radius_;
   const int k_, edges_;
   std::vector<Vector3> dir_;
   std::vector<double> len_;
@@ -429,41 +471,51 @@ class Blend {
 };
 
 std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners,
-                                                  const std::vector<double>& radii, bool closed,
+                                                  std::vector<double> radii, bool closed,
                                                   const std::string& who, const std::string& pts,
-                                                  bool one_radius, std::vector<double>* waypoint_s) {
-  return Blend(corners, radii, closed, who, pts, one_radius).run(waypoint_s);
+                                                  const std::string& one_radius,
+                                                  std::vector<double>* waypoint_s) {
+  return Blend(corners, std::move(radii), closed, who, pts, one_radius).run(waypoint_s);
 }
 
 }  // namespace
 
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
                                                             const std::vector<double>& radii, bool closed) {
-  return blend(points, radii, closed, "blend_waypoints", "points", false, nullptr);
+  return blend(points, radii, closed, "blend_waypoints", "points", "", nullptr);
+}
+
+std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points, double radius,
+                                                            bool closed) {
+  return blend(points, {radius}, closed, "blend_waypoints", "points", "radius", nullptr);
 }
 
 Path Path::from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
                           std::shared_ptr<const Orientation> orientation) {
   std::vector<double> ws;
-  Path path(blend(points, radii, closed, "from_waypoints", "points", false, &ws), std::move(orientation));
+  Path path(blend(points, radii, closed, "from_waypoints", "points", "", &ws), std::move(orientation));
+  path.waypoint_s_ = std::move(ws);
+  return path;
+}
+
+Path Path::from_waypoints(const std::vector<Vector3>& points, double radius, bool closed,
+                          std::shared_ptr<const Orientation> orientation) {
+  std::vector<double> ws;
+  Path path(blend(points, {radius}, closed, "from_waypoints", "points", "radius", &ws),
+            std::move(orientation));
   path.waypoint_s_ = std::move(ws);
   return path;
 }
 
 Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                            std::shared_ptr<const Orientation> orientation) {
-  const int k = static_cast<int>(corners.size());
-  const int min_corners = closed ? 3 : 2;
-  if (k < min_corners)
-    bad("rounded_polygon.corners", "rounded_polygon",
-        "corners expected at least " + std::to_string(min_corners) + (closed ? " (closed)" : " (open)") +
-            ", got " + std::to_string(k));
+  // Every corner of a polygon turns (collinear corners are refused), so its one radius must be > 0.
   if (!(radius > 0.0) || !std::isfinite(radius))
-    bad("rounded_polygon.corner_radius", "rounded_polygon",
-        "corner_radius expected > 0 m, got " + num(radius));
+    bad_value("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius",
+              "expected a finite radius > 0 m, got " + num(radius));
   std::vector<double> ws;
-  const std::vector<double> radii(static_cast<size_t>(closed ? k : k - 2), radius);
-  Path path(blend(corners, radii, closed, "rounded_polygon", "corners", true, &ws), std::move(orientation));
+  Path path(blend(corners, {radius}, closed, "rounded_polygon", "corners", "corner_radius", &ws),
+            std::move(orientation));
   path.waypoint_s_ = std::move(ws);
   return path;
 }
@@ -471,6 +523,7 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
 Path Path::with_orientation(std::shared_ptr<const Orientation> orientation) const {
   if (!orientation)
     bad("Path.with_orientation.orientation", "Path.with_orientation", "orientation expected, got none");
+  check_keys_on_path(*orientation, length());
   Path out = *this;
   out.orientation_ = std::move(orientation);
   return out;

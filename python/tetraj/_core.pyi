@@ -572,9 +572,16 @@ class Path:
     Tangent-continuous chain of segments with an orientation law; s is arc length [m].
     """
     @staticmethod
+    @typing.overload
     def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation) -> Path:
         """
         3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+        """
+    @staticmethod
+    @typing.overload
+    def from_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation) -> Path:
+        """
+        The same with one blend radius [m] for every corner.
         """
     @staticmethod
     def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation) -> Path:
@@ -1605,9 +1612,15 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
+@typing.overload
 def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False) -> list[Segment]:
     """
     Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+    """
+@typing.overload
+def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = False) -> list[Segment]:
+    """
+    The same with one blend radius [m] for every corner.
     """
 def box_violation(options: PsoOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """

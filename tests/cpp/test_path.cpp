@@ -201,6 +201,16 @@ TEST(Path, BadInputsNameTheField) {
             "InterpolatedOrientation.keys[1].R");
   EXPECT_EQ(
       field_of([&] { InterpolatedOrientation({0.1, 0.1}, {Matrix3::Identity(), Matrix3::Identity()}); }),
+      "InterpolatedOrientation.keys[1]");
+  EXPECT_EQ(field_of([&] { InterpolatedOrientation({-0.1}, {Matrix3::Identity()}); }),
+            "InterpolatedOrientation.keys[0].s");
+  // Keys beyond the end of the path: refused where the orientation meets the path.
+  const auto past_end = std::make_shared<InterpolatedOrientation>(
+      std::vector<double>{0.0, 5.0}, std::vector<Matrix3>{Matrix3::Identity(), Matrix3::Identity()});
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.01, true, past_end); }),
+            "InterpolatedOrientation.keys[1].s");
+  EXPECT_EQ(
+      field_of([&] { Path::rounded_polygon(paper_corners(), 0.01, true, o).with_orientation(past_end); }),
       "InterpolatedOrientation.keys[1].s");
   EXPECT_EQ(field_of([&] { Path(Segs{}, o); }), "Path.segments");
   EXPECT_EQ(field_of([&] {
@@ -216,14 +226,30 @@ TEST(Path, BadInputsNameTheField) {
   EXPECT_EQ(field_of([&] { Path::rounded_polygon(rep, 0.01, true, o); }), "rounded_polygon.corners[2]");
   const std::vector<Vector3> pts = {a, b, e, Vector3(0.2, 0.1, 0)};
   EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, {0.01, -1.0}, false); }), "blend_waypoints.radii[1]");
-  EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, {0.01}, false); }), "blend_waypoints.radii");
+  EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, std::vector<double>{0.01}, false); }),
+            "blend_waypoints.radii");
   EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, {0.01, 0.0}, false, o); }), "from_waypoints.radii[1]");
+  // One radius for every corner: named as such.
+  EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, -0.01, false, o); }), "from_waypoints.radius");
+  EXPECT_EQ(field_of([&] { tetraj::blend_waypoints(pts, 0.5, false); }), "blend_waypoints.radius");
+  try {
+    Path::from_waypoints(pts, 0.5, false, o);
+    ADD_FAILURE() << "a radius of 0.5 m fits nowhere on this polyline";
+  } catch (const tetraj::InputError& err) {
+    EXPECT_EQ(std::string(err.what())
+                  .rfind("from_waypoints: radius 0.5 m does not fit on the edge points[0] -> "
+                         "points[1] (length 0.1 m",
+                         0),
+              0u)
+        << err.what();
+    EXPECT_EQ(err.detail().rfind("0.5 m does not fit on the edge", 0), 0u) << err.detail();
+  }
   // what() keeps today's wording; detail() is it without the subject.
   try {
     ArcSegment(a, b, Vector3(0, 0, 1), 7.0);
   } catch (const tetraj::InputError& err) {
     EXPECT_STREQ(err.what(), "ArcSegment: angle expected in (0, 2 pi] rad, got 7");
-    EXPECT_EQ(err.detail(), "angle expected in (0, 2 pi] rad, got 7");
+    EXPECT_EQ(err.detail(), "expected in (0, 2 pi] rad, got 7");
   }
 }
 
@@ -382,11 +408,11 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   const auto pts = seam_points();
   const auto o = down();
   std::string m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.0, 0.04}, false, o); });
-  EXPECT_NE(m.find("radii[1] = 0 m at points[2]"), std::string::npos) << m;
+  EXPECT_NE(m.find("radii[1] expected > 0 m at points[2]"), std::string::npos) << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.02}, false, o); });
   EXPECT_NE(m.find("one blend radius per corner, 3"), std::string::npos) << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, -0.02, 0.04}, false, o); });
-  EXPECT_NE(m.find("radii[1] (corner at points[2]) expected a finite radius >= 0 m, got -0.02"),
+  EXPECT_NE(m.find("radii[1] expected a finite radius >= 0 m (corner at points[2]), got -0.02"),
             std::string::npos)
       << m;
   // points[1] -> points[2] is 0.1393 m long: radii 0.2 and 0.1 need far more
@@ -398,7 +424,7 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   m = message_of([&] { Path::from_waypoints(rep, {0.01, 0.01, 0.01, 0.01}, false, o); });
   EXPECT_NE(m.find("points[2] and points[3] coincide"), std::string::npos) << m;
   const std::vector<Vector3> back = {Vector3(0, 0, 0), Vector3(0.1, 0, 0), Vector3(0.05, 0, 0)};
-  m = message_of([&] { Path::from_waypoints(back, {0.01}, false, o); });
+  m = message_of([&] { Path::from_waypoints(back, std::vector<double>{0.01}, false, o); });
   EXPECT_NE(m.find("reverses at points[1]"), std::string::npos) << m;
   m = message_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); });
   EXPECT_NE(m.find("corner_radius 0.11 m does not fit"), std::string::npos) << m;

@@ -242,7 +242,7 @@ def test_bad_set_key_exits_2(run_cli, paper_toml):
         (["evaluate", "missing.toml", "10", "8", "0.5"], "missing.toml"),
         (["plan", "{toml}", "--runs", "0"], "--runs"),
         (["plan", "{toml}", "--set", "pso.bounds=bounce"], "pso.bounds"),
-        (["plan", "{toml}", "--set", "path.corner_radius=0.15"], "path:"),
+        (["plan", "{toml}", "--set", "path.corner_radius=0.15"], "path.corner_radius: 0.15 m does not fit"),
         (["plan", "{toml}", "--set", "ik.seed_deg"], "expected KEY=VALUE"),
     ],
 )

@@ -307,7 +307,6 @@ BAD_VALUES = [
     ("path.type", "spline", '"rounded_polygon", "segments"'),
     ("path.corners", [[0.2, 0.1]], "points [x, y, z]"),
     ("path.corners", [[0.2, 0.1, 0.0]], "at least 2"),
-    ("path.corner_radius", -0.01, "positive"),
     ("path.closed", "yes", "true or false"),
     ("path.orientation.rpy", [PI, 0], "3 finite numbers"),
     ("path.orientation.matrix", [[1, 0, 0], [0, 1, 0]], "3x3 rotation matrix"),
@@ -347,6 +346,9 @@ CORE_BAD_VALUES = [
     ("ik.ds", 0, "expected a node spacing > 0 m, got 0"),
     ("ik.min_nodes_per_segment", 2, "expected >= 3, got 2"),
     ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
+    # [path]: the core's path constructors
+    ("path.corner_radius", -0.01, "expected a finite radius > 0 m, got -0.01"),
+    ("path.corner_radius", 0.0, "expected a finite radius > 0 m, got 0"),
     ("ik.singular_tol", 0.0, "expected a finite sigma_min > 0, got 0"),
     ("ik.ill_conditioned_tol", -0.1, "expected a finite sigma_min >= 0, got -0.1"),
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
@@ -490,17 +492,6 @@ BAD_STRUCTURE = [
         ),
         "path.segments[0].r: unknown key",
     ),
-    (
-        lambda c: c.update(
-            path={
-                "type": "segments",
-                "segments": [
-                    {"kind": "arc", "centre": [0, 0, 0], "start": [1, 0, 0], "normal": [0, 0, 1], "angle": -1}
-                ],
-            }
-        ),
-        "path.segments[0].angle: expected a positive number",
-    ),
     (lambda c: c.update(path={"type": "segments"}), "path.segments: missing"),
 ]
 
@@ -516,8 +507,12 @@ def test_bad_structure_names_the_key(paper_config, mutate, expected):
 def test_core_rejections_become_config_errors(paper_config):
     # an arc of radius 0.15 m does not fit on the 0.2 m edges: the core refuses the path
     paper_config["path"]["corner_radius"] = 0.15
-    with pytest.raises(ConfigError, match=r"^path: "):
+    with pytest.raises(ConfigError) as info:
         tetraj.Problem.from_config(paper_config)
+    assert str(info.value) == (
+        "path.corner_radius: 0.15 m does not fit on the edge corners[1] -> corners[2] (length 0.2 m, the two "
+        "arcs need 0.3 m; the largest radius that fits is 0.1 m)"
+    )
 
 
 def test_invalid_toml_names_the_file(tmp_path):
@@ -720,7 +715,7 @@ def test_every_mapped_core_field_names_a_schema_key():
         # and the table key one that list's field accepts)
         head, _, sub = key.partition("[]")
         assert head in keys, (field, key)
-        assert sub in ("", ".matrix"), (field, key)
+        assert sub in ("", ".matrix", ".s"), (field, key)
 
 
 def test_a_core_error_about_a_field_becomes_a_config_error_naming_the_key():

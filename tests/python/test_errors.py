@@ -212,6 +212,36 @@ def _(tmp):
     _build({"path.corner_radius": 0.15})
 
 
+@case("corner-radius-negative", "a negative corner radius (checked by the core)")
+def _(tmp):
+    _build({"path.corner_radius": -0.01})
+
+
+@case(
+    "blend-radius-negative", "a negative blend radius at one corner of a waypoint path (checked by the core)"
+)
+def _(tmp):
+    cfg = _cfg()
+    orientation = cfg["path"]["orientation"]
+    points = [[0.3, -0.1, -0.05], [0.5, -0.1, -0.05], [0.5, 0.1, -0.05], [0.3, 0.1, -0.05]]
+    cfg["path"] = {"type": "waypoints", "points": points, "blend_radii": [0.03, -0.01], "closed": False}
+    cfg["path"]["orientation"] = orientation
+    tetraj.Problem.from_config(cfg)
+
+
+@case(
+    "orientation-key-past-end", "an orientation key placed beyond the end of the path (checked by the core)"
+)
+def _(tmp):
+    cfg = _cfg()
+    rpy = cfg["path"]["orientation"]["rpy"]
+    cfg["path"]["orientation"] = {
+        "kind": "interpolated",
+        "keys": [{"s": 0.0, "rpy": rpy}, {"s": 5.0, "rpy": rpy}],
+    }
+    tetraj.Problem.from_config(cfg)
+
+
 @case("unreachable", "a path point outside the workspace (IK fails at the start)")
 def _(tmp):
     corners = np.array(_cfg()["path"]["corners"]) + [1.0, 0.0, 0.0]

@@ -29,7 +29,8 @@ def test_path_field_detail_and_message():
 def test_arc_angle_field():
     e = _raised(lambda: _core.ArcSegment(np.zeros(3), np.array([0.1, 0, 0]), np.array([0, 0, 1.0]), 7.0))
     assert e.field == "ArcSegment.angle"
-    assert e.detail == "angle expected in (0, 2 pi] rad, got 7"
+    assert e.detail == "expected in (0, 2 pi] rad, got 7"
+    assert str(e) == "ArcSegment: angle expected in (0, 2 pi] rad, got 7"
 
 
 def test_robot_spec_field():

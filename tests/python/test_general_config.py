@@ -47,8 +47,8 @@ def waypoint_config(paper_config, **path) -> dict:
 
 def test_waypoints_blend_radius_applies_to_every_corner(paper_config):
     cfg = resolve(waypoint_config(paper_config, blend_radius=0.03))
-    assert cfg["path"]["blend_radii"] == [0.03, 0.03]
-    assert "blend_radius" not in cfg["path"] and "corners" not in cfg["path"]
+    assert cfg["path"]["blend_radius"] == 0.03
+    assert "blend_radii" not in cfg["path"] and "corners" not in cfg["path"]
     assert resolve(cfg) == cfg
     path = build_path(cfg["path"])
     expected = core.Path.from_waypoints(
@@ -69,17 +69,31 @@ def test_waypoints_per_corner_radii_and_closed(paper_config):
 @pytest.mark.parametrize(
     ("path", "expected"),
     [
-        ({}, "path.blend_radius: missing (expected blend_radius = r [m] for every corner, or blend_radii"),
+        # the values and the count of the radii: checked by the core, named by their key
+        (
+            {},
+            "path.blend_radii: expected one blend radius per corner, 2 (open: one per inner point, "
+            "points[1]..points[2]), got none",
+        ),
         (
             {"blend_radii": [0.03]},
-            "path.blend_radii: expected 2 radii (one per inner point of the open path, "
-            "points[1]..points[2]), got [0.03]",
+            "path.blend_radii: expected one blend radius per corner, 2 (open: one per inner point, "
+            "points[1]..points[2]), got 1",
         ),
         (
             {"blend_radii": [0.03, 0.03], "closed": True},
-            "path.blend_radii: expected 4 radii (one per point of the closed path",
+            "path.blend_radii: expected one blend radius per corner, 4 (closed: one per point), got 2",
         ),
-        ({"blend_radii": [0.03, -0.01]}, "path.blend_radii: expected a list of non-negative numbers"),
+        (
+            {"blend_radii": [0.03, -0.01]},
+            "path.blend_radii[1]: expected a finite radius >= 0 m (corner at points[2]), got -0.01",
+        ),
+        ({"blend_radius": -0.01}, "path.blend_radius: expected a finite radius >= 0 m, got -0.01"),
+        (
+            {"blend_radius": 0.03, "closed": True, "points": [[0.3, -0.1, 0.0], [0.5, -0.1, 0.0]]},
+            "path.points: expected at least 3 (closed), got 2",
+        ),
+        ({"blend_radii": [0.03, "a"]}, "path.blend_radii: expected a list of finite numbers [m]"),
         (
             {"blend_radius": 0.03, "blend_radii": [0.03, 0.03]},
             "path: give either blend_radius or blend_radii",
@@ -93,7 +107,7 @@ def test_waypoints_per_corner_radii_and_closed(paper_config):
 )
 def test_waypoints_errors_name_the_key(paper_config, path, expected):
     with pytest.raises(ConfigError) as info:
-        resolve(waypoint_config(paper_config, **path))
+        build_path(resolve(waypoint_config(paper_config, **path))["path"])
     assert str(info.value).startswith(expected), str(info.value)
 
 
@@ -101,7 +115,7 @@ def test_core_rejection_of_a_radius_names_the_waypoint(paper_config):
     cfg = waypoint_config(paper_config, blend_radii=[0.03, 0.5])
     with pytest.raises(
         ConfigError,
-        match=r"^path: from_waypoints: the blend radii do not fit on the edge "
+        match=r"^path.blend_radii\[1\]: the blend radii do not fit on the edge "
         r"points\[1\] -> points\[2\]",
     ):
         tetraj.Problem(cfg)
@@ -169,6 +183,10 @@ def test_waypoint_keys_place_the_orientation_at_the_corners(paper_config):
         (
             {"kind": "interpolated", "keys": [{"s": 0, "rpy": DOWN}, {"s": 2.5, "rpy": DOWN}]},
             "path.orientation.keys[1].s: expected an arc length in [0, 0.",
+        ),
+        (
+            {"kind": "interpolated", "keys": [{"s": -0.1, "rpy": DOWN}]},
+            "path.orientation.keys[0].s: expected a finite arc length >= 0 m, got -0.1",
         ),
         (
             {"kind": "interpolated", "keys": [{"s": 0, "quat": [1, 0, 0, 0]}]},
@@ -245,7 +263,7 @@ def test_arc3_and_waypoint_segments(paper_config):
         "orientation": {"rpy": DOWN},
     }
     r = resolve(cfg)
-    assert r["path"]["segments"][1]["blend_radii"] == [0.02]
+    assert r["path"]["segments"][1]["blend_radius"] == 0.02
     assert "start" not in r["path"]["segments"][2]
     assert resolve(r) == r
     path = build_path(r["path"])
@@ -274,13 +292,13 @@ def test_arc3_and_waypoint_segments(paper_config):
         ([{"kind": "arc3", "start": [0, 0, 0], "end": [0.1, 0.1, 0]}], "path.segments[0].via: missing"),
         (
             [{"kind": "arc3", "start": [0, 0, 0], "via": [0.1, 0, 0], "end": [0.2, 0, 0]}],
-            "path.segments[0] (arc3): ArcSegment.through: start [0, 0, 0], via [0.1, 0, 0] and end "
-            "[0.2, 0, 0] "
-            "are collinear",
+            "path.segments[0].via: start [0, 0, 0], via [0.1, 0, 0] and end [0.2, 0, 0] are collinear "
+            "(sin of the turn at via = 0, expected > 1e-9): no circle passes through them; use a line",
         ),
         (
             [{"kind": "waypoints", "points": [[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0]]}],
-            "path.segments[0].blend_radius: missing",
+            "path.segments[0].blend_radii: expected one blend radius per corner, 1 (open: one per inner "
+            "point, points[1]..points[1]), got none",
         ),
         (
             [
@@ -290,15 +308,23 @@ def test_arc3_and_waypoint_segments(paper_config):
                     "blend_radii": [0.01, 0.01],
                 }
             ],
-            "path.segments[0].blend_radii: expected 1 radii",
+            "path.segments[0].blend_radii: expected one blend radius per corner, 1 (open: one per inner "
+            "point, points[1]..points[1]), got 2",
         ),
         (
             [{"kind": "waypoints", "points": [[0, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0]], "blend_radius": 0.2}],
-            "path.segments[0] (waypoints): blend_waypoints: the blend radii do not fit on the edge "
-            "points[0] -> "
-            "points[1]",
+            "path.segments[0].blend_radius: 0.2 m does not fit on the edge points[0] -> points[1] "
+            "(length 0.1 m, the two arcs need 0.2 m; the largest radius that fits is 0.1 m)",
         ),
         ([{"kind": "spline"}], 'path.segments[0].kind: expected "line", "arc", "arc3" or "waypoints"'),
+        (
+            [{"kind": "arc", "centre": [0, 0, 0], "start": [0.1, 0, 0], "normal": [0, 0, 1], "angle": -1.0}],
+            "path.segments[0].angle: expected in (0, 2 pi] rad, got -1",
+        ),
+        (
+            [{"kind": "line", "start": [0.1, 0, 0], "end": [0.1, 0, 0]}],
+            "path.segments[0].end: start and end coincide at [0.1, 0, 0] (expected a length > 1e-12 m)",
+        ),
     ],
 )
 def test_segment_errors_name_the_key(paper_config, segments, expected):

@@ -140,9 +140,13 @@ def test_straight_corner_takes_radius_zero_and_no_arc():
 @pytest.mark.parametrize(
     ("points", "radii", "expected"),
     [
-        (SEAM, [0.03, 0.0, 0.02], r"radii\[1\] = 0 m at points\[2\].*turns by"),
+        (SEAM, [0.03, 0.0, 0.02], r"radii\[1\] expected > 0 m at points\[2\].*turns by.*got 0$"),
         (SEAM, [0.03, 0.02], "one blend radius per corner, 3"),
-        (SEAM, [0.03, -0.01, 0.02], r"radii\[1\] \(corner at points\[2\]\) expected a finite radius >= 0"),
+        (
+            SEAM,
+            [0.03, -0.01, 0.02],
+            r"radii\[1\] expected a finite radius >= 0 m \(corner at points\[2\]\), got -0.01",
+        ),
         (SEAM, [0.2, 0.1, 0.02], r"do not fit on the edge points\[1\] -> points\[2\] \(length 0.1"),
         (
             np.array([[0.0, 0, 0], [0.1, 0, 0], [0.1, 0, 0], [0.1, 0.1, 0]]),

@@ -239,9 +239,18 @@ def test_config_zero_velocity_limit_needs_an_override(tmp_path):
     text = ARM3.read_text().replace('effort="40" velocity="2.0"', 'effort="40" velocity="0"')
     (tmp_path / "arm.urdf").write_text(text)
     cfg = arm3_config(str(tmp_path / "arm.urdf"))
-    expected = r"robot.qd_max: the URDF gives <limit velocity> = 0.0 for joint 'j1'"
-    with pytest.raises(ConfigError, match=expected):
-        resolve(cfg)
+    expected = (
+        "robot.qd_max[0]: expected > 0 [rad/s], got 0 (the URDF gives <limit velocity> = 0 for joint 'j1'; "
+        "set robot.qd_max in the configuration)"
+    )
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem(cfg)
+    assert str(info.value) == expected
+    # a limit the configuration gives is reported as such, without the URDF's hint
+    cfg["robot"]["qd_max"] = [-1.0, 1.0, 1.0]
+    with pytest.raises(ConfigError) as info:
+        tetraj.Problem(cfg)
+    assert str(info.value) == "robot.qd_max[0]: expected > 0 [rad/s], got -1"
     cfg["robot"]["qd_max"] = 1.0
     assert resolve(cfg)["robot"]["qd_max"] == [1.0] * 3
 

@@ -168,6 +168,9 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
 ///         two tangent lengths that do not fit on their edge (with the largest radius that would fit).
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
                                                             const std::vector<double>& radii, bool closed);
+/// The same with one radius for every corner (InputError fields name it `radius`).
+std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points, double radius,
+                                                            bool closed);
 
 /// Full path sample: position, orientation and derivatives at s.
 struct PathSample {
@@ -201,6 +204,10 @@ class Path {
   /// waypoint_s() gives the arc length of each waypoint.
   static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii,
                              bool closed, std::shared_ptr<const Orientation> orientation);
+  /// The same with one blend radius for every corner (InputError fields name it `radius`). Note that a
+  /// braced {r} selects this overload; write std::vector<double>{r} for a list of one radius.
+  static Path from_waypoints(const std::vector<Vector3>& points, double radius, bool closed,
+                             std::shared_ptr<const Orientation> orientation);
 
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;

@@ -8,10 +8,10 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .core_fields import config_error
-from .errors import ConfigError, _fail
+from .core_fields import config_error, segment_error
+from .errors import ConfigError
 from .schema import _INF, SCHEMA
-from .urdf import _load_urdf_chain
+from .urdf import _load_urdf_chain, urdf_limit_hints
 
 
 def _rethrow(section: str) -> Callable:
@@ -56,7 +56,8 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
     frames: list = []
     if "urdf" in robot:
         # The URDF gives the kinematics and the links; the limits come from the resolved section.
-        spec = (_load_urdf_chain(robot) if chain is None else chain).spec
+        chain = _load_urdf_chain(robot) if chain is None else chain
+        spec = chain.spec
         n = spec.dof
         dh: list = []
         frames = list(spec.frames)
@@ -64,6 +65,7 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
         # robot.tool is given in the tip_link frame, after the URDF's fixed joints to it.
         tool = spec.tool * tool
     else:
+        chain = None
         n = len(robot["dh"])
         dh = [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
         links = [
@@ -98,7 +100,8 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
         tool=tool,
         frames=frames,
     )
-    return _core.RobotModel(spec)
+    with urdf_limit_hints(robot, chain):
+        return _core.RobotModel(spec)
 
 
 def _rotation(table: Mapping) -> np.ndarray:
@@ -135,15 +138,12 @@ def build_orientation(orientation: Mapping, path: _core.Path | None = None) -> _
             s_keys.append(float(key["fraction"]) * path.length)
         else:
             s_keys.append(float(path.waypoint_s[key["waypoint"]]))
-    for i, (key, x) in enumerate(zip(orientation["keys"], s_keys)):
-        if x > path.length + 1e-9:
-            raise _fail(
-                f"path.orientation.keys[{i}].s", f"an arc length in [0, {path.length:.6g}] m", key["s"]
-            )
     try:
-        return _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
+        keyed = _core.InterpolatedOrientation(s_keys, [_rotation(k) for k in orientation["keys"]])
+        path.with_orientation(keyed)  # the core checks that the keys lie on the path
+        return keyed
     except ValueError as e:
-        mapped = config_error(e)  # a key's matrix that is no rotation: named by its own key
+        mapped = config_error(e)  # a key's s or matrix: named by its own key
         if mapped is not None:
             raise mapped from e
         where = ", ".join(f"{x:.6g}" for x in s_keys)
@@ -185,11 +185,12 @@ def build_segments(path: Mapping) -> list:
                     _core.ArcSegment.through(start, np.asarray(seg["via"]), np.asarray(seg["end"]))
                 )
             else:
-                segments.extend(
-                    _core.blend_waypoints(np.asarray(seg["points"], dtype=float), seg["blend_radii"], False)
-                )
+                radii = seg["blend_radius"] if "blend_radius" in seg else seg["blend_radii"]
+                segments.extend(_core.blend_waypoints(np.asarray(seg["points"], dtype=float), radii, False))
         except ValueError as e:
-            raise ConfigError(f"path.segments[{i}] ({kind}): {e}") from e
+            raise (
+                segment_error(e, f"path.segments[{i}]") or ConfigError(f"path.segments[{i}] ({kind}): {e}")
+            ) from e
     return segments
 
 
@@ -201,7 +202,8 @@ def _build_geometry(path: Mapping) -> _core.Path:
         return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], placeholder)
     if path["type"] == "waypoints":
         points = np.asarray(path["points"], dtype=float)
-        return _core.Path.from_waypoints(points, path["blend_radii"], path["closed"], placeholder)
+        radii = path["blend_radius"] if "blend_radius" in path else path["blend_radii"]
+        return _core.Path.from_waypoints(points, radii, path["closed"], placeholder)
     return _core.Path(build_segments(path), placeholder)
 
 

@@ -17,7 +17,7 @@ from .. import _core
 from .errors import ConfigError
 from .schema import SCHEMA
 
-__all__ = ["config_key", "config_error", "config_keys"]
+__all__ = ["config_key", "config_error", "config_keys", "segment_error"]
 
 #: C++ option structs whose fields are the keys of the same name of one configuration section.
 _STRUCT_SECTIONS = {
@@ -48,10 +48,35 @@ _CORE_FIELDS = {
     "RobotSpec.joints[].q_max": "robot.q_max[]",
     "RobotSpec.joints[].q_min/q_max": "robot.q_min[]",
     "RobotSpec.gravity": "robot.gravity",
+    "rounded_polygon.corners": "path.corners",
+    "rounded_polygon.corner_radius": "path.corner_radius",
+    "from_waypoints.points": "path.points",
+    "from_waypoints.radius": "path.blend_radius",
+    "from_waypoints.radii": "path.blend_radii",
+    "from_waypoints.radii[]": "path.blend_radii[]",
     "ConstantOrientation.R": "path.orientation.matrix",
+    "InterpolatedOrientation.keys[].s": "path.orientation.keys[].s",
     "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
+}
+
+
+#: Fields of the core's segment constructors, as keys of one ``[[path.segments]]`` table.
+_SEGMENT_FIELDS = {
+    "LineSegment.start": "start",
+    "LineSegment.end": "end",
+    "ArcSegment.centre": "centre",
+    "ArcSegment.start": "start",
+    "ArcSegment.normal": "normal",
+    "ArcSegment.angle": "angle",
+    "ArcSegment.through.start": "start",
+    "ArcSegment.through.via": "via",
+    "ArcSegment.through.end": "end",
+    "blend_waypoints.points": "points",
+    "blend_waypoints.radius": "blend_radius",
+    "blend_waypoints.radii": "blend_radii",
+    "blend_waypoints.radii[]": "blend_radii[]",
 }
 
 
@@ -99,6 +124,22 @@ def config_error(error: Any) -> ConfigError | None:
     if key is None or not detail:
         return None
     return ConfigError(f"{key}: {detail}")
+
+
+def segment_error(error: Any, prefix: str) -> ConfigError | None:
+    """The :class:`ConfigError` ``PREFIX.KEY: expected ..., got ...`` of a core InputError raised while
+    building one entry of ``[[path.segments]]`` (``prefix``, e.g. ``"path.segments[2]"``), None for any
+    other error."""
+    field, detail = getattr(error, "field", None), getattr(error, "detail", None)
+    if not field or not detail:
+        return None
+    pattern, indices = _split_indices(field)
+    key = _SEGMENT_FIELDS.get(pattern)
+    if key is None:
+        return None
+    for index in indices:
+        key = key.replace("[]", f"[{index}]", 1)
+    return ConfigError(f"{prefix}.{key}: {detail}")
 
 
 @contextlib.contextmanager

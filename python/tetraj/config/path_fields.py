@@ -11,49 +11,29 @@ from .fields import _Field, _Float, _Int, _Matrix3, _numbers, _Rows, _Vec
 
 
 class _Radii(_Field):
-    """A list of blend radii [m] (finite, >= 0), one per corner."""
+    """A list of blend radii [m], one per corner (their count and values are checked by the core)."""
 
     def describe(self, ctx: dict | None = None) -> str:
-        return "a list of non-negative numbers [m] (one blend radius per corner)"
+        return "a list of finite numbers [m] (one blend radius per corner)"
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
         if value is None:
             return None
-        out = _numbers(value, None, "nonneg")
+        out = _numbers(value, None)
         if out is None:
             raise _fail(key, self.describe(), value)
         return out
 
 
-def _corner_count(npoints: int, closed: bool) -> tuple[int, str]:
-    """Number of corners of a polyline of ``npoints`` points, and which points they are."""
-    if closed:
-        return npoints, f"one per point of the closed path, points[0]..points[{npoints - 1}]"
-    if npoints <= 2:
-        return 0, "an open path of 2 points has no corner"
-    return npoints - 2, f"one per inner point of the open path, points[1]..points[{npoints - 2}]"
-
-
-def _resolve_radii(table: Mapping, key: str, npoints: int, closed: bool, ctx: dict) -> list[float]:
-    """``blend_radius`` (one for every corner) or ``blend_radii`` (one per corner) as a list."""
+def _resolve_radii(table: Mapping, key: str, ctx: dict) -> dict:
+    """``{"blend_radius": r}`` (one radius for every corner) or ``{"blend_radii": [...]}`` (one per
+    corner; ``[]`` when neither is given). The core checks the count and the values, naming the key."""
     one, many = table.get("blend_radius"), table.get("blend_radii")
-    count, which = _corner_count(npoints, closed)
     if one is not None and many is not None:
         raise ConfigError(f"{key}: give either blend_radius or blend_radii, not both")
-    if one is None and many is None:
-        if count == 0:
-            return []
-        raise ConfigError(
-            f"{key}.blend_radius: missing (expected blend_radius = r [m] for every corner, or "
-            f"blend_radii = [...] with {count} radii, {which})"
-        )
     if one is not None:
-        r = _Float(sign="nonneg").convert(one, f"{key}.blend_radius", ctx)
-        return [r] * count
-    radii = _Radii().convert(many, f"{key}.blend_radii", ctx)
-    if len(radii) != count:
-        raise _fail(f"{key}.blend_radii", f"{count} radii ({which})", many)
-    return radii
+        return {"blend_radius": _Float().convert(one, f"{key}.blend_radius", ctx)}
+    return {"blend_radii": [] if many is None else _Radii().convert(many, f"{key}.blend_radii", ctx)}
 
 
 class _TableList(_Field):
@@ -87,11 +67,11 @@ class _Segments(_TableList):
 
     KINDS = {
         "line": {"start": _Vec(), "end": _Vec()},
-        "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float(sign="positive")},
+        "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float()},
         "arc3": {"start": _Vec(), "via": _Vec(), "end": _Vec()},
         "waypoints": {
             "points": _Rows(width=3, min_rows=2, what="points [x, y, z]"),
-            "blend_radius": _Float(sign="nonneg"),
+            "blend_radius": _Float(),
             "blend_radii": _Radii(),
         },
     }
@@ -127,8 +107,9 @@ class _Segments(_TableList):
                 raise ConfigError(f"{k}.{name}: missing (a {kind} segment needs {', '.join(fields)})")
             seg[name] = field.convert(item[name], f"{k}.{name}", ctx)
         if kind == "waypoints":
-            seg["blend_radii"] = _resolve_radii(item, k, len(seg["points"]), False, ctx)
             seg.pop("blend_radius", None)
+            seg.pop("blend_radii", None)
+            seg.update(_resolve_radii(item, k, ctx))
         return seg
 
 
@@ -170,7 +151,7 @@ class _OrientationKeys(_TableList):
             )
         w = where[0]
         if w == "s":
-            at: Any = _Float(sign="nonneg").convert(item["s"], f"{k}.s", ctx)
+            at: Any = _Float().convert(item["s"], f"{k}.s", ctx)
         elif w == "fraction":
             at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
         else:

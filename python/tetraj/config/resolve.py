@@ -150,16 +150,15 @@ def _resolve_path(path_in: Mapping, ctx: dict) -> dict:
 
 
 def _resolve_waypoints(path: dict, ctx: dict) -> None:
-    """A waypoints path in place: its points checked, blend_radius turned into blend_radii."""
+    """A waypoints path in place: its points present, one of blend_radius / blend_radii kept."""
     if path["points"] is None:
         raise ConfigError(
             'path.points: missing (required with path.type = "waypoints"; expected '
             f"{SCHEMA['path']['points'].describe(ctx)})"
         )
-    if path["closed"] and len(path["points"]) < 3:
-        raise _fail("path.points", "at least 3 points for a closed path (path.closed = true)", path["points"])
-    path["blend_radii"] = _resolve_radii(path, "path", len(path["points"]), path["closed"], ctx)
-    del path["blend_radius"]
+    radii = _resolve_radii(path, "path", ctx)
+    del path["blend_radius"], path["blend_radii"]
+    path.update(radii)
 
 
 def _resolve_ik(ik_in: Mapping, ctx: dict) -> dict:

@@ -79,13 +79,13 @@ SCHEMA: dict[str, Any] = {
     "path": {
         "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")),
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
-        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
+        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
         "segments": _Segments(None, "explicit line / arc / arc3 / waypoints segments"),
         "points": _Rows(
             None, "waypoints of a 3-D polyline [m]", width=3, min_rows=2, what="points [x, y, z]"
         ),
-        "blend_radius": _Float(None, "radius of the arc at every corner [m]", sign="nonneg"),
+        "blend_radius": _Float(None, "radius of the arc at every corner [m]"),
         "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),

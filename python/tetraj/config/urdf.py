@@ -2,15 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import copy
 import importlib.metadata as metadata
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from pathlib import Path as _FsPath
 from typing import Any
 
 from .. import _core
-from .core_fields import config_error
+from .core_fields import config_error, config_key
 from .errors import ConfigError, _fail
 from .fields import _REQUIRED, _JointVec, _Str
 from .schema import SCHEMA, _resolve_section
@@ -110,6 +111,32 @@ def _load_urdf_chain(robot: Mapping) -> Any:
         raise (config_error(e) or ConfigError(f"robot.urdf: {e}")) from e
 
 
+#: The joint limits a URDF gives (and their element), which a [robot] section may override.
+_URDF_LIMITS = {"qd_max": "<limit velocity>", "tau_max": "<limit effort>"}
+
+
+@contextlib.contextmanager
+def urdf_limit_hints(robot: Mapping, chain: Any) -> Iterator[None]:
+    """Inside: the core's refusal of a joint limit that is the URDF's own value (the key was left out of
+    the configuration) is re-raised naming the URDF element and joint, and the key that overrides it.
+    Nothing changes for a D-H robot (``chain`` None) or a limit the configuration gave."""
+    try:
+        yield
+    except _core.InputError as e:
+        key = config_key(getattr(e, "field", None)) or ""
+        name, _, index = key.removeprefix("robot.").partition("[")
+        if chain is None or name not in _URDF_LIMITS or not index:
+            raise
+        i = int(index.rstrip("]"))
+        urdf_value = getattr(chain.spec.joints[i], name)
+        if robot[name][i] != urdf_value:
+            raise
+        raise ConfigError(
+            f"{key}: {e.detail} (the URDF gives {_URDF_LIMITS[name]} = {urdf_value:g} for joint "
+            f"'{chain.joint_names[i]}'; set robot.{name} in the configuration)"
+        ) from e
+
+
 def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     """Resolve a [robot] section given by a URDF file (limits default to the URDF's), and its chain."""
     for name in _DH_ONLY_KEYS:
@@ -124,21 +151,8 @@ def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     spec = chain.spec
     n = spec.dof
     ctx["n"] = n
-    names = list(chain.joint_names)
     joints = list(spec.joints)
-    from_urdf = {
-        "qd_max": ("<limit velocity>", [j.qd_max for j in joints]),
-        "tau_max": ("<limit effort>", [j.tau_max for j in joints]),
-    }
-    for key, (what, values) in from_urdf.items():
-        if key in robot_in:
-            continue
-        for name, v in zip(names, values):
-            if not v > 0:
-                raise ConfigError(
-                    f"robot.{key}: the URDF gives {what} = {v} for joint '{name}' (expected > 0); "
-                    f"set robot.{key} in the configuration"
-                )
+    from_urdf = {key: (what, [getattr(j, key) for j in joints]) for key, what in _URDF_LIMITS.items()}
     q_min = [j.q_min for j in joints]
     q_max = [j.q_max for j in joints]
     schema = dict(SCHEMA["robot"])
