@@ -346,8 +346,11 @@ def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Fig
     ax = fig.add_subplot(1, 1, 1)
     w2, t_f, J_e = (list(points[k]) for k in ("w2", "t_f", "J_e"))
     ax.plot(J_e, t_f, "o-", color="tab:blue", label="optimal plans")
+    labels: dict[tuple[float, float], list[str]] = {}  # one label per point: plans that coincide share it
     for w, x, y in zip(w2, J_e, t_f):
-        ax.annotate(f"w2 = {w:.3g}", (x, y), textcoords="offset points", xytext=(6, 4), fontsize=8)
+        labels.setdefault((x, y), []).append(f"{w:.3g}")
+    for (x, y), ws in labels.items():
+        ax.annotate("w2 = " + ", ".join(ws), (x, y), textcoords="offset points", xytext=(6, 4), fontsize=8)
     mark = [i for i, w in enumerate(w2) if w == marked_w2]
     if mark:
         i = mark[0]
