@@ -23,6 +23,24 @@ def test_bench_python_quick_runs_and_checks_the_wrapper(tmp_path):
         assert doc[f"core_optimize_ms_{k}"] > 0 and doc[f"python_optimize_ms_{k}"] > 0
 
 
+def test_bench_batch_quick_plans_every_variant_in_both_cruise_modes(tmp_path):
+    out = tmp_path / "batch.json"
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "bench_batch.py"), "--quick", "--json", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    doc = json.loads(out.read_text())
+    assert doc["problems"] == 4
+    for cruise in ("closed_form", "sampled"):
+        for workers in (1, 2):
+            key = f"{cruise}_{workers}_workers"
+            assert doc[key + "_failed"] == 0  # the variants are all plannable
+            assert doc[key + "_plans_per_cpu_s"] > 0
+
+
 def test_plan_reports_time_by_phase(run_cli, tmp_path):
     out = tmp_path / "plan.json"
     run = run_cli(
