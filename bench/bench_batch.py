@@ -3,7 +3,7 @@
     python bench/bench_batch.py [--problems N] [--workers K ...] [--json OUT] [--quick]
 
 The problems are the paper's example with different corner radii (0.02 ... 0.05 m), ``pso.alpha2``
-(0.6 ... 0.9) and rectangle sizes (0.25 ... 0.35 m by 0.15 ... 0.25 m), in both cruise modes
+(0.6 ... 0.9) and rectangle sizes (0.25 ... 0.35 m by 0.2 ... 0.3 m), in both cruise modes
 (``cost.cruise``). Each is loaded (configuration + IK grid) and then planned (Table III, seed 1): both are
 timed, wall and process CPU time, so that "per core" is plans per CPU second. Timings are printed (and
 written as JSON), never asserted by tests.
