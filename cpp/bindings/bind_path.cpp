@@ -1,4 +1,5 @@
 #include "bind.hpp"
+#include "tetraj/clothoid.hpp"
 #include "tetraj/path.hpp"
 #include "tetraj/profile.hpp"
 
@@ -19,10 +20,11 @@ Segments to_mutable(const ConstSegments& segs) {
 
 // Segments: lines and arcs, parameterised by arc length.
 void bind_segments(py::module_& m) {
-  py::class_<PathPoint>(m, "PathPoint", "P(s) [m], P'(s), P''(s) [1/m].")
+  py::class_<PathPoint>(m, "PathPoint", "P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].")
       .def_readonly("p", &PathPoint::p)
       .def_readonly("dp", &PathPoint::dp)
-      .def_readonly("ddp", &PathPoint::ddp);
+      .def_readonly("ddp", &PathPoint::ddp)
+      .def_readonly("dddp", &PathPoint::dddp);
 
   py::class_<Segment, std::shared_ptr<Segment>>(m, "Segment",
                                                 "A path segment parameterised by its arc length u [m].")
@@ -60,6 +62,31 @@ void bind_segments(py::module_& m) {
       .def_property_readonly("radius", &ArcSegment::radius)
       .def_property_readonly("angle", &ArcSegment::angle)
       .def_property_readonly("normal", &ArcSegment::normal);
+  py::class_<ClothoidSegment, Segment, std::shared_ptr<ClothoidSegment>>(
+      m, "ClothoidSegment",
+      "Clothoid (Euler spiral): curvature kappa0 + rate u along its arc length u, in the plane of the unit "
+      "tangent and normal at its start.")
+      .def(py::init([](const py::object& s, const py::object& t, const py::object& n, double k0, double rate,
+                       double length) {
+             return std::make_shared<ClothoidSegment>(
+                 vec3_arg(s, "ClothoidSegment: start"), vec3_arg(t, "ClothoidSegment: tangent"),
+                 vec3_arg(n, "ClothoidSegment: normal"), k0, rate, length);
+           }),
+           py::arg("start"), py::arg("tangent"), py::arg("normal"), py::arg("kappa0"), py::arg("rate"),
+           py::arg("length"),
+           "start (3,) [m], unit tangent and normal (3,), kappa0 [1/m], rate [1/m^2], length [m].")
+      .def_property_readonly("kappa0", &ClothoidSegment::kappa0)
+      .def_property_readonly("rate", &ClothoidSegment::rate)
+      .def("curvature", &ClothoidSegment::curvature, py::arg("u"), "kappa0 + rate u [1/m].");
+  py::class_<CornerBlendInfo>(m, "CornerBlendInfo", "One blended corner (Path.corner_blends).")
+      .def_readonly("waypoint", &CornerBlendInfo::waypoint, "index of the corner point")
+      .def_readonly("kind", &CornerBlendInfo::kind, "'arc' or 'g2'")
+      .def_readonly("turn", &CornerBlendInfo::turn, "turn angle [rad]")
+      .def_readonly("tangent_length", &CornerBlendInfo::tangent_length,
+                    "from the corner point to where the blend leaves each edge [m]")
+      .def_readonly("deviation", &CornerBlendInfo::deviation, "from the corner point to the blend [m]")
+      .def_readonly("max_curvature", &CornerBlendInfo::max_curvature, "[1/m]")
+      .def_readonly("length", &CornerBlendInfo::length, "arc length of the blend [m]");
 }
 
 // Orientation laws and what they return.
@@ -68,7 +95,8 @@ void bind_orientations(py::module_& m) {
                                "R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].")
       .def_readonly("R", &OrientationPoint::R)
       .def_readonly("w1", &OrientationPoint::w1)
-      .def_readonly("w2", &OrientationPoint::w2);
+      .def_readonly("w2", &OrientationPoint::w2)
+      .def_readonly("w3", &OrientationPoint::w3);
 
   py::class_<Orientation, std::shared_ptr<Orientation>>(m, "Orientation",
                                                         "Tool orientation law along the path.")
@@ -118,12 +146,16 @@ void bind_segment_joints(py::module_& m) {
       "angle > PATH_MAX_TURN [rad].");
   m.def(
       "blend_waypoints",
-      [](const py::object& points, const std::vector<double>& radii, bool closed) {
-        return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radii, closed));
+      [](const py::object& points, const std::vector<double>& radii, bool closed, const std::string& blend,
+         double tolerance) {
+        return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radii, closed,
+                                          CornerBlend{blend, tolerance}));
       },
-      py::arg("points"), py::arg("radii"), py::arg("closed") = false,
-      "Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
-      "closed), 0 allowed at straight corners.");
+      py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("corner_blend") = "arc",
+      py::arg("corner_tolerance") = 0.0,
+      "Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
+      "closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid "
+      "pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).");
 }
 
 // Path and its samples.
@@ -136,7 +168,9 @@ void bind_path_class(py::module_& m) {
       .def_property_readonly("ddp", [](const PathSample& x) { return x.point.ddp; })
       .def_property_readonly("R", [](const PathSample& x) { return x.orientation.R; })
       .def_property_readonly("w1", [](const PathSample& x) { return x.orientation.w1; })
-      .def_property_readonly("w2", [](const PathSample& x) { return x.orientation.w2; });
+      .def_property_readonly("w2", [](const PathSample& x) { return x.orientation.w2; })
+      .def_property_readonly("dddp", [](const PathSample& x) { return x.point.dddp; })
+      .def_property_readonly("w3", [](const PathSample& x) { return x.orientation.w3; });
 
   py::class_<Path>(m, "Path",
                    "Tangent-continuous chain of segments with an orientation law; s is arc length [m].")
@@ -146,21 +180,24 @@ void bind_path_class(py::module_& m) {
            py::arg("segments"), py::arg("orientation"))
       .def_static(
           "rounded_polygon",
-          [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori) {
+          [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori,
+             const std::string& blend, double tolerance) {
             return Path::rounded_polygon(points_arg(corners, "rounded_polygon: corners"), radius, closed,
-                                         std::move(ori));
+                                         std::move(ori), CornerBlend{blend, tolerance});
           },
           py::arg("corners"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
+          py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
           "Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at "
           "the tangent point after corners[0] (the paper's P11).")
       .def_static(
           "from_waypoints",
           [](const py::object& points, const std::vector<double>& radii, bool closed,
-             std::shared_ptr<Orientation> ori) {
+             std::shared_ptr<Orientation> ori, const std::string& blend, double tolerance) {
             return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radii, closed,
-                                        std::move(ori));
+                                        std::move(ori), CornerBlend{blend, tolerance});
           },
           py::arg("points"), py::arg("radii"), py::arg("closed"), py::arg("orientation"),
+          py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
           "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
           "closed), 0 allowed at straight corners.")
       .def(
@@ -170,6 +207,9 @@ void bind_path_class(py::module_& m) {
       .def_property_readonly(
           "waypoint_s", &Path::waypoint_s,
           "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")
+      .def_property_readonly("corner_blends", &Path::corner_blends,
+                             "The blended corners in path order, with the deviation and largest curvature "
+                             "used (paths from waypoints / rounded_polygon; else empty).")
       .def(
           "segments", [](const Path& p) { return to_mutable(p.segments()); },
           "The segments (shared with the path).")

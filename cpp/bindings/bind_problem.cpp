@@ -46,6 +46,13 @@ void bind_ik(py::module_& m) {
       },
       py::arg("solver"), py::arg("q"), py::arg("sample"),
       "(g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).");
+  m.def(
+      "joint_third_derivative",
+      [](RobotSolver& solver, const py::object& q, const PathSample& sample) {
+        return joint_derivatives(solver, vecx_arg(q, "joint_third_derivative: q"), sample, false).dddq;
+      },
+      py::arg("solver"), py::arg("q"), py::arg("sample"),
+      "g'''(s) (n,) [rad/m^3], analytic (the velocity-level relation differentiated twice).");
 }
 
 // The joint path: its table, its diagnostics.
@@ -78,8 +85,7 @@ void bind_joint_path(py::module_& m) {
       .def_readonly("a", &JointPathTable::a, "M g'")
       .def_readonly("b", &JointPathTable::b, "M g'' + C(q, g') g'")
       .def_readonly("c", &JointPathTable::c, "G(q) [N m]")
-      .def_readonly("dddq", &JointPathTable::dddq,
-                    "g''' [rad/m^3]: 4th-order finite difference of g'' within each segment")
+      .def_readonly("dddq", &JointPathTable::dddq, "g''' [rad/m^3], analytic at each node")
       .def_readonly("sigma_min", &JointPathTable::sigma_min, "(nodes,) smallest singular value of J")
       .def_readonly("residual", &JointPathTable::residual, "(nodes,) IK residual");
 

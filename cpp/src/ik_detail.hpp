@@ -20,6 +20,10 @@ namespace tetraj::detail {
 /// solve_ik() that also returns the Jacobian at the returned q (computed by its last FK anyway).
 IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed,
                                 const IkOptions& options, Matrix6X& J);
+/// d^3/dt^3 of the tool position and d^2/dt^2 of the tool's angular velocity of a revolute chain at
+/// joint rates qd, qdd and qddd = 0, from its Jacobian J (tool point, base frame) alone; J qddd + this is
+/// the full value. *accel (when given) gets [p''; w'] = J qdd + Jdot qd.
+Vector6 twist_jerk_bias(const Matrix6X& J, const VectorX& qd, const VectorX& qdd, Vector6* accel = nullptr);
 /// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD).
 JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
                                       const PathSample& sample);

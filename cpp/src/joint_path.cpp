@@ -120,6 +120,9 @@ JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, con
   JointDerivatives d;
   d.dq = lu.solve(x1);
   d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
+  Vector6 x3;
+  x3 << sample.point.dddp, sample.orientation.w3;
+  d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
   d.sigma_min = std::numeric_limits<double>::quiet_NaN();
   return d;
 }
@@ -192,7 +195,6 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
   std::vector<PathSample> samples(nodes_.size());
   solve_nodes(q_seed, samples);
   diagnose(samples);
-  finite_difference_jerk();
   fill_tables();
 }
 
@@ -343,12 +345,13 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
   }
 }
 
-// g', g'', sigma_min, then a, b, c by three RNEA calls; a singular node is left for diagnose().
+// g', g'', g''', sigma_min, then a, b, c by three RNEA calls; a singular node is left for diagnose().
 void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const {
   const VectorX zero = VectorX::Zero(robot_.dof());
   const JointDerivatives d = joint_derivatives(solver, node.q, sample);
   node.dq = d.dq;
   node.ddq = d.ddq;
+  node.dddq = d.dddq;
   node.sigma_min = d.sigma_min;
   if (singular(node, options_)) return;
   node.c = solver.rnea(node.q, zero, zero);
@@ -376,38 +379,6 @@ void JointPath::diagnose(const std::vector<PathSample>& samples) {
       diag_.min_sigma_segment = k;
     }
     if (node.sigma_min < options_.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
-  }
-}
-
-// g''' per segment: a finite difference of g'' along the segment's own nodes (g'' jumps at the
-// boundaries, so a stencil never crosses one): the 5-point 4th-order stencil, central inside and
-// one-sided at the two nodes next to each end; on a segment of 3 intervals, the derivative of the
-// cubic through its 4 nodes (3rd order).
-void JointPath::finite_difference_jerk() {
-  for (int k = 0; k < path_.num_segments(); ++k) {
-    const int first = offsets_[static_cast<size_t>(k)];
-    const int m = offsets_[static_cast<size_t>(k + 1)] - first - 1;
-    const double hk = h_[static_cast<size_t>(k)];
-    auto f = [&](int j) -> const VectorX& { return nodes_[static_cast<size_t>(first + j)].ddq; };
-    for (int j = 0; j <= m; ++j) {
-      VectorX& out = nodes_[static_cast<size_t>(first + j)].dddq;
-      if (m >= 4) {
-        if (j >= 2 && j <= m - 2)
-          out = (f(j - 2) - 8.0 * f(j - 1) + 8.0 * f(j + 1) - f(j + 2)) / (12.0 * hk);
-        else if (j == 0)
-          out = (-25.0 * f(0) + 48.0 * f(1) - 36.0 * f(2) + 16.0 * f(3) - 3.0 * f(4)) / (12.0 * hk);
-        else if (j == 1)
-          out = (-3.0 * f(0) - 10.0 * f(1) + 18.0 * f(2) - 6.0 * f(3) + f(4)) / (12.0 * hk);
-        else if (j == m - 1)
-          out = (3.0 * f(m) + 10.0 * f(m - 1) - 18.0 * f(m - 2) + 6.0 * f(m - 3) - f(m - 4)) / (12.0 * hk);
-        else
-          out = (25.0 * f(m) - 48.0 * f(m - 1) + 36.0 * f(m - 2) - 16.0 * f(m - 3) + 3.0 * f(m - 4)) /
-                (12.0 * hk);
-      } else {  // m == 3
-        static const double c[4][4] = {{-11, 18, -9, 2}, {-2, -3, 6, -1}, {1, -6, 3, 2}, {-2, 9, -18, 11}};
-        out = (c[j][0] * f(0) + c[j][1] * f(1) + c[j][2] * f(2) + c[j][3] * f(3)) / (6.0 * hk);
-      }
-    }
   }
 }
 

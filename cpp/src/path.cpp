@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "tetraj/clothoid.hpp"
+
 namespace tetraj {
 namespace {
 
@@ -74,7 +76,8 @@ PathPoint ArcSegment::eval(double u) const {
   const double th = u / radius_;
   const double c = std::cos(th), s = std::sin(th);
   const Vector3 radial = c * u_ + s * v_;
-  return PathPoint{centre_ + radius_ * radial, -s * u_ + c * v_, -radial / radius_};
+  const Vector3 tangent = -s * u_ + c * v_;
+  return PathPoint{centre_ + radius_ * radial, tangent, -radial / radius_, -tangent / (radius_ * radius_)};
 }
 
 ArcSegment ArcSegment::through(const Vector3& p0, const Vector3& p1, const Vector3& p2) {
@@ -174,12 +177,14 @@ OrientationPoint InterpolatedOrientation::eval(double s, int) const {
   const double lam = x * x * x * (10.0 + x * (-15.0 + 6.0 * x));
   const double dlam = 30.0 * x * x * (1.0 - x) * (1.0 - x);
   const double ddlam = 60.0 * x * (1.0 - x) * (1.0 - 2.0 * x);
+  const double dddlam = 60.0 * (1.0 - 6.0 * x + 6.0 * x * x);
   const Vector3& a = axis_[i];
   const double angle = a.norm();
   // R_i Exp(lambda phi_i) = Exp(lambda a_i) R_i: a rotation about the fixed base-frame axis a_i.
   out.R = angle > 0.0 ? Matrix3(Eigen::AngleAxisd(lam * angle, a / angle).toRotationMatrix() * R_[i]) : R_[i];
   out.w1 = a * (dlam / ds);
   out.w2 = a * (ddlam / (ds * ds));
+  out.w3 = a * (dddlam / (ds * ds * ds));
   return out;
 }
 
@@ -249,8 +254,9 @@ namespace {
 class Blend {
  public:
   Blend(const std::vector<Vector3>& corners, const std::vector<double>& radii, bool closed,
-        const std::string& who, const std::string& pts, bool one_radius)
-      : corners_(corners),
+        const std::string& who, const std::string& pts, bool one_radius, const CornerBlend& blend)
+      : blend_(blend),
+        corners_(corners),
         radii_(radii),
         closed_(closed),
         who_(who),
@@ -259,8 +265,10 @@ class Blend {
         k_(static_cast<int>(corners.size())),
         edges_(closed ? k_ : k_ - 1) {}
 
-  // The segments, and the arc length of each waypoint in *waypoint_s (when given).
-  std::vector<std::shared_ptr<const Segment>> run(std::vector<double>* waypoint_s) {
+  // The segments, the arc length of each waypoint in *waypoint_s and the corners in *info (when given).
+  std::vector<std::shared_ptr<const Segment>> run(std::vector<double>* waypoint_s,
+                                                  std::vector<CornerBlendInfo>* info) {
+    blend_.validate();
     check_input();
     measure_edges();
     c_.assign(static_cast<size_t>(k_), Corner{});
@@ -269,6 +277,13 @@ class Blend {
       round_corner(i);
     }
     for (int e = 0; e < edges_; ++e) check_fit(e);
+    if (info) {
+      info->clear();
+      for (int e = 0; e < edges_; ++e) {
+        const Corner& ci = c_[static_cast<size_t>((e + 1) % k_)];
+        if (ci.rounded) info->push_back(ci.info);
+      }
+    }
     return assemble(waypoint_s);
   }
 
@@ -277,9 +292,10 @@ class Blend {
     bool rounded = false;
     double radius = 0.0;
     double turn = 0.0;
-    double tangent = 0.0;  // distance from the corner to the tangent points
-    Vector3 a, b;          // tangent points on the incoming and outgoing edges
-    std::shared_ptr<const Segment> arc;
+    double tangent = 0.0;                               // distance from the corner to the tangent points
+    Vector3 a, b;                                       // tangent points on the incoming and outgoing edges
+    std::vector<std::shared_ptr<const Segment>> parts;  // the arc, or the two clothoids
+    CornerBlendInfo info;
   };
 
   const Vector3& P(int i) const { return corners_[static_cast<size_t>(i)]; }
@@ -349,18 +365,40 @@ class Blend {
     if (turn > kPi - 1e-6)
       fail(pt(i), "the path reverses at " + pt(i) + " " + fmt(P(i)) + " (turn " + num(turn) +
                       " rad, expected < pi - 1e-6: no arc can round it)");
-    if (!(radius > 0.0))
+    if (!(radius > 0.0) && !(blend_.tolerance > 0.0))
       fail(rname(i), rname(i) + " = 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " +
                          num(turn) +
                          " rad (expected a radius > 0 m: a sharp corner needs infinite joint "
                          "acceleration; 0 is allowed only where the points are collinear)");
     ci.rounded = true;
-    ci.tangent = radius * std::tan(0.5 * turn);
+    if (blend_.kind == "g2") {
+      const double tangent = blend_.tolerance > 0.0 ? 0.0 : radius * std::tan(0.5 * turn);
+      ClothoidCorner cc = clothoid_corner(P(i), din, dout, tangent, blend_.tolerance);
+      ci.parts = {cc.first, cc.second};
+      ci.info = cc.info;
+    } else {
+      round_with_arc(ci, P(i), din, dout);
+    }
+    ci.info.waypoint = i;
+    ci.tangent = ci.info.tangent_length;
     ci.a = P(i) - ci.tangent * din;
     ci.b = P(i) + ci.tangent * dout;
+  }
+
+  // The tangent arc of corner ci (its radius, or the one whose deviation is the tolerance).
+  void round_with_arc(Corner& ci, const Vector3& corner, const Vector3& din, const Vector3& dout) const {
+    const double c = std::cos(0.5 * ci.turn);
+    const double r = blend_.tolerance > 0.0 ? blend_.tolerance * c / (1.0 - c) : ci.radius;
+    ci.radius = r;
+    ci.info.kind = "arc";
+    ci.info.turn = ci.turn;
+    ci.info.tangent_length = r * std::tan(0.5 * ci.turn);
+    ci.info.deviation = r * (1.0 / c - 1.0);
+    ci.info.max_curvature = 1.0 / r;
+    ci.info.length = r * ci.turn;
+    const Vector3 a = corner - ci.info.tangent_length * din;
     const Vector3 inward = (dout - dout.dot(din) * din).normalized();
-    const Vector3 centre = ci.a + radius * inward;
-    ci.arc = std::make_shared<ArcSegment>(centre, ci.a, din.cross(dout), turn);
+    ci.parts = {std::make_shared<ArcSegment>(a + r * inward, a, din.cross(dout), ci.turn)};
   }
 
   // The arcs at both ends of edge e must fit on it.
@@ -372,6 +410,11 @@ class Blend {
     const double L = len_[static_cast<size_t>(e)];
     if (!(used > L + 1e-12)) return;
     const double f = L / used;  // scaling both radii by f makes them fit exactly
+    if (blend_.tolerance > 0.0)
+      bad("CornerBlend.tolerance", who_,
+          "corner_tolerance " + num(blend_.tolerance) + " m: the blends at " + pt(e) + " and " + pt(e1) +
+              " need " + num(used) + " m of the edge between them (length " + num(L) +
+              " m; expected a tolerance <= " + num(f * blend_.tolerance) + " m, which fits)");
     if (one_radius_) {
       const double r = c0.rounded ? c0.radius : c1.radius;
       fail("corner_radius", "corner_radius " + num(r) + " m does not fit on the edge " + pt(e) + " -> " +
@@ -406,9 +449,11 @@ class Blend {
         s += segs.back()->length();
       }
       if (next.rounded) {
-        segs.push_back(next.arc);
-        ws[static_cast<size_t>(i)] = s + 0.5 * next.arc->length();
-        s += next.arc->length();
+        ws[static_cast<size_t>(i)] = s + 0.5 * next.info.length;  // the blends are symmetric
+        for (const auto& part : next.parts) {
+          segs.push_back(part);
+          s += part->length();
+        }
       } else if (i != 0) {
         ws[static_cast<size_t>(i)] = s;  // a straight corner, or the end of an open path
       }
@@ -417,6 +462,7 @@ class Blend {
     return segs;
   }
 
+  const CornerBlend blend_;
   const std::vector<Vector3>& corners_;
   const std::vector<double>& radii_;
   const bool closed_;
@@ -431,27 +477,41 @@ class Blend {
 std::vector<std::shared_ptr<const Segment>> blend(const std::vector<Vector3>& corners,
                                                   const std::vector<double>& radii, bool closed,
                                                   const std::string& who, const std::string& pts,
-                                                  bool one_radius, std::vector<double>* waypoint_s) {
-  return Blend(corners, radii, closed, who, pts, one_radius).run(waypoint_s);
+                                                  bool one_radius, const CornerBlend& how,
+                                                  std::vector<double>* waypoint_s,
+                                                  std::vector<CornerBlendInfo>* info) {
+  return Blend(corners, radii, closed, who, pts, one_radius, how).run(waypoint_s, info);
 }
 
 }  // namespace
 
+void CornerBlend::validate() const {
+  if (kind != "arc" && kind != "g2")
+    throw InputError("CornerBlend.kind", "expected \"arc\" or \"g2\", got \"" + kind + "\"");
+  if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
+    throw InputError("CornerBlend.tolerance",
+                     "expected a finite deviation >= 0 m (0: sized by the radii), got " + num(tolerance));
+}
+
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
-                                                            const std::vector<double>& radii, bool closed) {
-  return blend(points, radii, closed, "blend_waypoints", "points", false, nullptr);
+                                                            const std::vector<double>& radii, bool closed,
+                                                            const CornerBlend& how) {
+  return blend(points, radii, closed, "blend_waypoints", "points", false, how, nullptr, nullptr);
 }
 
 Path Path::from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
-                          std::shared_ptr<const Orientation> orientation) {
+                          std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
   std::vector<double> ws;
-  Path path(blend(points, radii, closed, "from_waypoints", "points", false, &ws), std::move(orientation));
+  std::vector<CornerBlendInfo> info;
+  Path path(blend(points, radii, closed, "from_waypoints", "points", false, how, &ws, &info),
+            std::move(orientation));
   path.waypoint_s_ = std::move(ws);
+  path.corner_blends_ = std::move(info);
   return path;
 }
 
 Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
-                           std::shared_ptr<const Orientation> orientation) {
+                           std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
   const int k = static_cast<int>(corners.size());
   const int min_corners = closed ? 3 : 2;
   if (k < min_corners)
@@ -462,9 +522,12 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
     bad("rounded_polygon.corner_radius", "rounded_polygon",
         "corner_radius expected > 0 m, got " + num(radius));
   std::vector<double> ws;
+  std::vector<CornerBlendInfo> info;
   const std::vector<double> radii(static_cast<size_t>(closed ? k : k - 2), radius);
-  Path path(blend(corners, radii, closed, "rounded_polygon", "corners", true, &ws), std::move(orientation));
+  Path path(blend(corners, radii, closed, "rounded_polygon", "corners", true, how, &ws, &info),
+            std::move(orientation));
   path.waypoint_s_ = std::move(ws);
+  path.corner_blends_ = std::move(info);
   return path;
 }
 

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -395,8 +395,11 @@ class UrdfChain:
         """
 class PathPoint:
     """
-    P(s) [m], P'(s), P''(s) [1/m].
+    P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
     """
+    @property
+    def dddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
     @property
     def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
@@ -455,6 +458,63 @@ class ArcSegment(Segment):
     @property
     def radius(self) -> float:
         ...
+class ClothoidSegment(Segment):
+    """
+    Clothoid (Euler spiral): curvature kappa0 + rate u along its arc length u, in the plane of the unit tangent and normal at its start.
+    """
+    def __init__(self, start: typing.Any, tangent: typing.Any, normal: typing.Any, kappa0: typing.SupportsFloat | typing.SupportsIndex, rate: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        start (3,) [m], unit tangent and normal (3,), kappa0 [1/m], rate [1/m^2], length [m].
+        """
+    def curvature(self, u: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        kappa0 + rate u [1/m].
+        """
+    @property
+    def kappa0(self) -> float:
+        ...
+    @property
+    def rate(self) -> float:
+        ...
+class CornerBlendInfo:
+    """
+    One blended corner (Path.corner_blends).
+    """
+    @property
+    def deviation(self) -> float:
+        """
+        from the corner point to the blend [m]
+        """
+    @property
+    def kind(self) -> str:
+        """
+        'arc' or 'g2'
+        """
+    @property
+    def length(self) -> float:
+        """
+        arc length of the blend [m]
+        """
+    @property
+    def max_curvature(self) -> float:
+        """
+        [1/m]
+        """
+    @property
+    def tangent_length(self) -> float:
+        """
+        from the corner point to where the blend leaves each edge [m]
+        """
+    @property
+    def turn(self) -> float:
+        """
+        turn angle [rad]
+        """
+    @property
+    def waypoint(self) -> int:
+        """
+        index of the corner point
+        """
 class OrientationPoint:
     """
     R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].
@@ -467,6 +527,9 @@ class OrientationPoint:
         ...
     @property
     def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def w3(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
 class Orientation:
     """
@@ -547,6 +610,9 @@ class PathSample:
     def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         ...
     @property
+    def dddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
     def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
     @property
@@ -567,17 +633,20 @@ class PathSample:
     @property
     def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+    @property
+    def w3(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
 class Path:
     """
     Tangent-continuous chain of segments with an orientation law; s is arc length [m].
     """
     @staticmethod
-    def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation) -> Path:
+    def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
         """
     @staticmethod
-    def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation) -> Path:
+    def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at the tangent point after corners[0] (the paper's P11).
         """
@@ -604,6 +673,11 @@ class Path:
     @property
     def boundaries(self) -> list[float]:
         ...
+    @property
+    def corner_blends(self) -> list[CornerBlendInfo]:
+        """
+        The blended corners in path order, with the deviation and largest curvature used (paths from waypoints / rounded_polygon; else empty).
+        """
     @property
     def length(self) -> float:
         ...
@@ -836,7 +910,7 @@ class JointPathTable:
     @property
     def dddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        g''' [rad/m^3]: 4th-order finite difference of g'' within each segment
+        g''' [rad/m^3], analytic at each node
         """
     @property
     def ddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1605,9 +1679,9 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
-def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False) -> list[Segment]:
+def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
     """
-    Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+    Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).
     """
 def box_violation(options: PsoOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """
@@ -1628,6 +1702,10 @@ def evaluate_timing(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike
 def joint_derivatives(solver: RobotSolver, q: typing.Any, sample: PathSample) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
     (g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).
+    """
+def joint_third_derivative(solver: RobotSolver, q: typing.Any, sample: PathSample) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    g'''(s) (n,) [rad/m^3], analytic (the velocity-level relation differentiated twice).
     """
 def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any = None) -> PlanResult:
     """

@@ -25,6 +25,10 @@ from .problem import Problem
 __all__ = ["check_path", "format_report"]
 
 
+#: A curvature jump above this [1/m] counts as a jump (G2 blends meet to round-off, ~1e-12).
+CURVATURE_TOL = 1e-9
+
+
 def _segment_info(k: int, seg: Any, s0: float) -> dict:
     info: dict[str, Any] = {"index": k, "kind": seg.kind(), "s": s0, "length": float(seg.length())}
     start, end = seg.eval(0.0), seg.eval(seg.length())
@@ -34,6 +38,8 @@ def _segment_info(k: int, seg: Any, s0: float) -> dict:
         info["radius"] = float(seg.radius)
         info["angle"] = float(seg.angle)
         info["centre"] = np.asarray(seg.centre, dtype=float).tolist()
+    if isinstance(seg, _core.ClothoidSegment):
+        info["curvature"] = [float(seg.curvature(0.0)), float(seg.curvature(seg.length()))]
     return info
 
 
@@ -84,6 +90,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     report["segments"] = infos
     report["joints"] = _joints(segments)
     report["tangent_continuous"] = all(j["ok"] for j in report["joints"])
+    report["curvature_continuous"] = all(j["curvature_jump"] <= CURVATURE_TOL for j in report["joints"])
+    report["corners"] = None
     report["reachable"] = None
     report["failure"] = None
     report["ik"] = None
@@ -93,6 +101,10 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
 
     path = build_path(cfg["path"])
     report["length"] = float(path.length)
+    report["corners"] = [
+        {k: getattr(c, k) for k in ("waypoint", "kind", "turn", "deviation", "max_curvature", "length")}
+        for c in path.corner_blends
+    ]
     if report["orientation"]["kind"] == "interpolated":
         report["orientation"]["key_s"] = [float(x) for x in path.orientation.key_s]
         report["orientation"]["key_angles"] = [float(x) for x in path.orientation.key_angles]
@@ -105,6 +117,47 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     report["reachable"] = True
     report["ik"] = _ik_report(problem.joint_path, path.num_segments)
     return report
+
+
+def _joint_lines(report: dict) -> list[str]:
+    """The table of how consecutive segments meet: gap, tangent angle and curvature jump."""
+    lines = []
+    lines.append(
+        f"Tangent continuity (limits: gap <= {_core.PATH_MAX_GAP:g} m, angle <= {_core.PATH_MAX_TURN:g} rad)"
+    )
+    jump = "dP'' [1/m]"
+    lines.append(f"  {'joint':>7} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
+    for j in report["joints"]:
+        mark = "" if j["ok"] else "   <-- NOT TANGENT-CONTINUOUS"
+        lines.append(
+            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>7} {j['s']:>9.5f} {j['gap']:>10.2e} "
+            f"{j['angle']:>12.3e} {j['curvature_jump']:>11.3f}{mark}"
+        )
+    if not report["joints"]:
+        lines.append("  (a single segment)")
+    elif report["tangent_continuous"]:
+        jumps = [j for j in report["joints"] if j["curvature_jump"] > CURVATURE_TOL]
+        lines.append(
+            "  curvature-continuous (G2) at every joint"
+            if not jumps
+            else f"  the curvature jumps at {len(jumps)} joint(s) (dP'' > {CURVATURE_TOL:g} 1/m): the joint "
+            'accelerations step there and a jerk limit cannot hold (path.corner_blend = "g2" avoids it)'
+        )
+    return lines
+
+
+def _corner_lines(corners: list | None) -> list[str]:
+    """The corner blends of a waypoint / rounded_polygon path: deviation and largest curvature."""
+    if not corners:
+        return []
+    lines = ["", f"Corner blends ({len(corners)})"]
+    for c in corners:
+        lines.append(
+            f"  point {c['waypoint']:>3}: {c['kind']:<4} turn {math.degrees(c['turn']):7.2f} deg, deviation "
+            f"{c['deviation']:.6f} m, largest curvature {c['max_curvature']:.4f} 1/m, "
+            f"length {c['length']:.6f} m"
+        )
+    return lines
 
 
 def _joints(segments: list) -> list[dict]:
@@ -166,7 +219,7 @@ def format_report(report: Mapping) -> list[str]:
     segs = report["segments"]
     total = sum(s["length"] for s in segs)
     lines.append(f"Path ({report['type']}): {len(segs)} segments, length {total:.6f} m")
-    head = f"  {'seg':>4} {'kind':<5} {'s [m]':>9} {'length [m]':>11}  details"
+    head = f"  {'seg':>4} {'kind':<8} {'s [m]':>9} {'length [m]':>11}  details"
     lines += [head, "  " + "-" * (len(head) + 30)]
     for s in segs:
         if "radius" in s:
@@ -174,23 +227,15 @@ def format_report(report: Mapping) -> list[str]:
                 f"radius {s['radius']:.4f} m, angle {math.degrees(s['angle']):.2f} deg, "
                 f"centre {_point(s['centre'])}"
             )
+        elif "curvature" in s:
+            k0, k1 = s["curvature"]
+            detail = f"curvature {k0:.4f} -> {k1:.4f} 1/m, {_point(s['start'])} -> {_point(s['end'])}"
         else:
             detail = f"{_point(s['start'])} -> {_point(s['end'])}"
-        lines.append(f"  {s['index'] + 1:>4} {s['kind']:<5} {s['s']:>9.5f} {s['length']:>11.6f}  {detail}")
+        lines.append(f"  {s['index'] + 1:>4} {s['kind']:<8} {s['s']:>9.5f} {s['length']:>11.6f}  {detail}")
     lines.append("")
-    lines.append(
-        f"Tangent continuity (limits: gap <= {_core.PATH_MAX_GAP:g} m, angle <= {_core.PATH_MAX_TURN:g} rad)"
-    )
-    jump = "dP'' [1/m]"
-    lines.append(f"  {'joint':>7} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
-    for j in report["joints"]:
-        mark = "" if j["ok"] else "   <-- NOT TANGENT-CONTINUOUS"
-        lines.append(
-            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>7} {j['s']:>9.5f} {j['gap']:>10.2e} "
-            f"{j['angle']:>12.3e} {j['curvature_jump']:>11.3f}{mark}"
-        )
-    if not report["joints"]:
-        lines.append("  (a single segment)")
+    lines += _joint_lines(report)
+    lines += _corner_lines(report.get("corners"))
     if not report["tangent_continuous"]:
         bad = [j for j in report["joints"] if not j["ok"]]
         j = bad[0]

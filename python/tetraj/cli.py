@@ -29,6 +29,7 @@ import json
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -38,7 +39,9 @@ from . import __version__, _core, _import_seconds
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
+from .corners import corner_summary, summary_lines
 from .export import to_jsonable, write_json, write_trajectory_csv
+from .junctions import jerk_warning, junction_steps
 from .problem import Problem, load
 from .results import QUANTITIES, UNITS, Evaluation, Result
 
@@ -286,6 +289,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if not verification.feasible:
         loud.append(_infeasible_line("mean plan, dense direct verification", verification, settings["t_max"]))
     plan_feasible = mean.feasible and verification.feasible
+    steps = junction_steps(problem, *x)
+    if problem.has_jerk_limit and (warning := jerk_warning(steps)):
+        loud.append(warning)
 
     doc = {
         "version": __version__,
@@ -295,6 +301,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "mean": dict(mean.to_dict(), x=x.tolist()),
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
+        "junctions": steps,
+        "corner_blends": [_corner_dict(c) for c in problem.path.corner_blends],
         "wall_time": time.perf_counter() - start,
         "config": problem.config,
     }
@@ -303,6 +311,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
         written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
         say()
         say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
+    if args.compare_corners:
+        doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     doc["timings"] = dict(phases.seconds, total=phases.total())
     if args.json and not json_stdout:
         write_json(doc, args.json)
@@ -315,6 +325,37 @@ def cmd_plan(args: argparse.Namespace) -> int:
     say(phases.line())
     _say_loud(loud, out)
     return EXIT_OK if plan_feasible else EXIT_INFEASIBLE
+
+
+def _corner_dict(c: Any) -> dict:
+    keys = ("waypoint", "kind", "turn", "tangent_length", "deviation", "max_curvature", "length")
+    return {k: getattr(c, k) for k in keys}
+
+
+def _compare_corners(problem: Problem, args: argparse.Namespace, x: np.ndarray, say: Callable) -> list:
+    """``plan --compare-corners``: the same plan with the other corner blend (same seed and runs), the
+    table of docs/smooth-corners.md, and with --out the figure corner_comparison.png."""
+    mine = problem.config["path"]["corner_blend"]
+    other = "arc" if mine == "g2" else "g2"
+    twin = load(args.config, [*(args.set or ()), f"path.corner_blend={other}"])
+    settings = twin.pso_settings(seed=args.seed, threads=args.threads)
+    x_other = np.mean([r.x for r in _run_all(twin, settings["seed"], args.runs, args.threads)], axis=0)
+    rows, curves = [], []
+    for p, xx in ((problem, x), (twin, x_other)):
+        row, tr = corner_summary(p, xx, dt=1.0 / problem.output_rate)
+        rows.append(row)
+        curves.append((f"corner_blend = {row['corner_blend']}", tr))
+    say()
+    say("Corner blends compared (docs/smooth-corners.md)")
+    for line in summary_lines(rows):
+        say("  " + line)
+    if args.out and not args.no_plots:
+        joint = rows[0]["binding_joint"]
+        fig = _plots().fig_corner_comparison(
+            curves, joint, problem.limits, Path(args.out) / "corner_comparison.png"
+        )
+        say(f"Wrote {fig}")
+    return rows
 
 
 def _plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
@@ -619,6 +660,12 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
+    plan.add_argument(
+        "--compare-corners",
+        action="store_true",
+        help="also plan with the other path.corner_blend (arc / g2) and print the comparison; with --out "
+        "draw corner_comparison.png (q-ddot and jerk of the binding joint)",
+    )
     plan.set_defaults(func=cmd_plan)
     return plan
 

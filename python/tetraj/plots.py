@@ -326,3 +326,50 @@ def fig_speed_comparison(
 
 
 __all__ += ["fig_speed_comparison"]
+
+
+def fig_corner_comparison(
+    curves: Sequence[tuple[str, Any]], joint: int, limits: Mapping[str, np.ndarray], path: str | Path
+) -> Path:
+    """q̈ and joint jerk of one joint against time for plans that differ in their corner blend
+    (``tetraj plan --compare-corners``): the jerk is d q̈ / dt of the sampled trajectory (central
+    differences), which shows a curvature jump's step in q̈ as a spike of about step / dt.
+
+    Parameters
+    ----------
+    curves : sequence of (label, Trajectory)
+        The direct-mode trajectories, one per corner blend.
+    joint : int
+        0-based joint (the binding one).
+    limits : Mapping
+        ``"qdd"`` and optionally ``"qddd"`` (n,) limits, drawn dashed red where finite.
+    path : str or pathlib.Path
+        PNG file.
+    """
+    fig = _new_figure(8.0, 5.6)
+    axes = fig.subplots(2, 1, sharex=True)
+    for label, tr in curves:
+        t = np.asarray(tr.t, dtype=float)
+        qdd = np.asarray(tr.qdd, dtype=float)[:, joint]
+        axes[0].plot(t, qdd, linewidth=1.1, label=label)
+        axes[1].plot(t, np.gradient(qdd, t), linewidth=1.1, label=label)
+    for ax, key, ylabel in ((axes[0], "qdd", "qdd [rad/s^2]"), (axes[1], "qddd", "jerk [rad/s^3]")):
+        lim = limits.get(key)
+        if lim is not None and np.isfinite(np.asarray(lim)[joint]):
+            ax.axhline(float(np.asarray(lim)[joint]), **_LIMIT_STYLE)
+            ax.axhline(-float(np.asarray(lim)[joint]), **_LIMIT_STYLE)
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+    jerk_lim = limits.get("qddd")
+    if jerk_lim is not None and np.isfinite(np.asarray(jerk_lim)[joint]):
+        top = 4.0 * float(np.asarray(jerk_lim)[joint])
+        axes[1].set_ylim(-top, top)  # a step's spike (~ step / dt) would hide the rest
+        axes[1].set_title("spikes at curvature jumps clipped at 4x the limit", fontsize="small")
+    axes[0].set_title(f"Joint {joint + 1}: corner blends compared")
+    axes[1].set_xlabel("t [s]")
+    axes[0].legend(fontsize="small")
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+__all__ += ["fig_corner_comparison"]

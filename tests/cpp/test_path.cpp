@@ -570,3 +570,75 @@ TEST(Path, WithOrientationKeepsTheGeometry) {
 }
 
 }  // namespace
+
+namespace {
+
+// P''' of every segment of `path` against a 5-point central difference of P'' inside each segment.
+void expect_third_derivative_matches(const Path& path) {
+  const double h = 1e-5;
+  int checked = 0;
+  for (int k = 0; k < path.num_segments(); ++k) {
+    const double a = path.boundaries()[k], b = path.boundaries()[k + 1];
+    for (int j = 1; j < 10; ++j) {
+      const double x = a + (b - a) * j / 10.0;
+      auto dd = [&](double y) { return Vector3(path.eval_on(k, y).point.ddp); };
+      const Vector3 fd = (-dd(x + 2 * h) + 8 * dd(x + h) - 8 * dd(x - h) + dd(x - 2 * h)) / (12 * h);
+      const Vector3 d3 = path.eval_on(k, x).point.dddp;
+      EXPECT_LT((fd - d3).norm(), 1e-6 * (1 + d3.norm()))
+          << "segment " << k << " (" << path.segment(k).kind() << ") at " << x;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
+}  // namespace
+
+TEST(SmoothCorners, ThirdDerivativeOfArcsLinesAndClothoids) {
+  expect_third_derivative_matches(paper_path());
+  tetraj::CornerBlend g2;
+  g2.kind = "g2";
+  expect_third_derivative_matches(Path::rounded_polygon(paper_corners(), kR, true, down(), g2));
+}
+
+TEST(SmoothCorners, G2BlendIsCurvatureContinuousAndReportsItsDeviation) {
+  tetraj::CornerBlend g2;
+  g2.kind = "g2";
+  g2.tolerance = 0.005;
+  const Path p = Path::rounded_polygon(paper_corners(), kR, true, down(), g2);
+  ASSERT_EQ(p.num_segments(), 12);
+  for (const auto& j : tetraj::tangent_continuity(p.segments())) {
+    EXPECT_LT(j.gap, 1e-12);
+    EXPECT_LT(j.angle, 1e-9);
+    EXPECT_LT(j.curvature_jump, 1e-9);
+  }
+  ASSERT_EQ(p.corner_blends().size(), 4u);
+  const std::vector<Vector3> c = paper_corners();
+  for (const auto& info : p.corner_blends()) {
+    EXPECT_EQ(info.kind, "g2");
+    EXPECT_NEAR(info.deviation, 0.005, 1e-15);
+    // the middle of the pair (the waypoint's s) is at the deviation from the corner point
+    const auto mid = p.eval(p.waypoint_s()[static_cast<size_t>(info.waypoint)]);
+    EXPECT_NEAR((mid.point.p - c[static_cast<size_t>(info.waypoint)]).norm(), 0.005, 1e-12);
+    EXPECT_NEAR(mid.point.ddp.norm(), info.max_curvature, 1e-9 * info.max_curvature);
+  }
+  // an arc has a curvature jump of 1/r at both ends
+  bool jumps = false;
+  for (const auto& j : tetraj::tangent_continuity(paper_path().segments()))
+    jumps = jumps || std::abs(j.curvature_jump - 1.0 / kR) < 1e-9;
+  EXPECT_TRUE(jumps);
+}
+
+TEST(SmoothCorners, BadBlendNamesTheField) {
+  tetraj::CornerBlend bad;
+  bad.kind = "spline";
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
+            "CornerBlend.kind");
+  bad.kind = "g2";
+  bad.tolerance = std::nan("");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
+            "CornerBlend.tolerance");
+  bad.tolerance = 0.2;  // the blends would not fit on the edges
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
+            "CornerBlend.tolerance");
+}

@@ -88,7 +88,9 @@ def keys(table: dict, prefix: str = ""):
             yield f"{prefix}{k}"
 
 
-@pytest.mark.parametrize("example", ["paper.toml", "general_path.toml", "weld_seam.toml"])
+@pytest.mark.parametrize(
+    "example", ["paper.toml", "general_path.toml", "weld_seam.toml", "smooth_corners.toml"]
+)
 def test_configuration_reference_names_every_key(example):
     reference = (REPO / "docs" / "configuration.md").read_text(encoding="utf-8")
     for key in keys(resolve(load_toml(REPO / "examples" / example))):

@@ -40,10 +40,13 @@ IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed,
                   const IkOptions& options = {});
 
 /// Joint derivatives along the path at one configuration:
-/// g' = J^-1 [P'; w'], g'' = J^-1 ([P''; w''] - Jdot(q, g') g').
+/// g' = J^-1 [P'; w'], g'' = J^-1 ([P''; w''] - Jdot(q, g') g'), and, differentiating once more (s taken as
+/// time), g''' = J^-1 ([P'''; w'''] - b3(q, g', g'')) with b3 the part of the tool's [p'''; w''] that
+/// does not depend on g''' (a recursion along the chain, from J alone; docs/smooth-corners.md).
 struct JointDerivatives {
   VectorX dq;        ///< g'(s) [rad/m]
   VectorX ddq;       ///< g''(s) [rad/m^2]
+  VectorX dddq;      ///< g'''(s) [rad/m^3]
   double sigma_min;  ///< smallest singular value of J(q); NaN when not asked for
 };
 /// @param with_sigma also compute sigma_min (an SVD of J: about a third of the cost).
@@ -56,8 +59,7 @@ struct JointPathNode {
   int segment = 0;
   VectorX q, dq, ddq;  ///< g, g', g''
   VectorX a, b, c;     ///< M g', M g'' + C(q, g') g', G(q)
-  /// g''' [rad/m^3]: 4th-order finite difference of g'' along the segment's nodes (one-sided near
-  /// its ends, never across a boundary; 3rd order on a segment of 3 intervals).
+  /// g''' [rad/m^3], analytic (JointDerivatives::dddq).
   VectorX dddq;
   double sigma_min = 0.0;
   double residual = 0.0;
@@ -143,7 +145,6 @@ class JointPath {
   void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
   void derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const;
   void diagnose(const std::vector<PathSample>& samples);
-  void finite_difference_jerk();
   void fill_tables();
 };
 

@@ -10,11 +10,12 @@
 
 namespace tetraj {
 
-/// Position of a path point and its first two derivatives with respect to arc length.
+/// Position of a path point and its first three derivatives with respect to arc length.
 struct PathPoint {
-  Vector3 p = Vector3::Zero();    ///< P(s) [m]
-  Vector3 dp = Vector3::Zero();   ///< P'(s), unit tangent
-  Vector3 ddp = Vector3::Zero();  ///< P''(s) [1/m], curvature vector
+  Vector3 p = Vector3::Zero();     ///< P(s) [m]
+  Vector3 dp = Vector3::Zero();    ///< P'(s), unit tangent
+  Vector3 ddp = Vector3::Zero();   ///< P''(s) [1/m], curvature vector
+  Vector3 dddp = Vector3::Zero();  ///< P'''(s) [1/m^2] (what the joint jerk needs)
 };
 
 /// A geometric path segment, parameterised by its own arc length u in [0, length()].
@@ -23,7 +24,7 @@ class Segment {
  public:
   virtual ~Segment() = default;
   virtual double length() const = 0;
-  /// P, P', P'' at local arc length u (clamped to [0, length()]).
+  /// P, P', P'', P''' at local arc length u (clamped to [0, length()]).
   virtual PathPoint eval(double u) const = 0;
   /// "line", "arc", ...
   virtual std::string kind() const = 0;
@@ -77,6 +78,7 @@ struct OrientationPoint {
   Matrix3 R = Matrix3::Identity();  ///< orientation of the tool frame in the base frame
   Vector3 w1 = Vector3::Zero();     ///< omega'(s): angular velocity per unit path speed [rad/m]
   Vector3 w2 = Vector3::Zero();     ///< omega''(s) [rad/m^2]
+  Vector3 w3 = Vector3::Zero();     ///< omega'''(s) [rad/m^3] (what the joint jerk needs)
 };
 
 /// Orientation law along the path. New laws (interpolation) derive from this class.
@@ -155,6 +157,32 @@ inline bool accepted(const SegmentJoint& j) { return j.gap <= kPathMaxGap && j.a
 /// @throws InputError if an element is empty.
 std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<const Segment>>& segments);
 
+/// How the corners of rounded_polygon / waypoint paths are blended (config `path.corner_blend`,
+/// `path.corner_tolerance`; docs/smooth-corners.md).
+struct CornerBlend {
+  /// "arc": the tangent arc of the corner's radius r (G1: the curvature jumps by 1/r at both ends).
+  /// "g2": a symmetric pair of clothoids (ClothoidSegment, curvature linear in s from 0 at the edges to
+  /// its largest at the middle), curvature-continuous; sized by the radius it occupies the same stretch
+  /// r tan(theta/2) of each edge as the arc of that radius.
+  std::string kind = "arc";
+  /// > 0: every corner's blend is sized so that its deviation from the sharp corner is exactly this [m]
+  /// (the radii are then not used); 0: sized by the radii.
+  double tolerance = 0.0;
+  /// @throws InputError naming CornerBlend.kind or CornerBlend.tolerance.
+  void validate() const;
+};
+
+/// One blended corner of a waypoint / rounded_polygon path (Path::corner_blends()).
+struct CornerBlendInfo {
+  int waypoint = 0;             ///< index of the corner point
+  std::string kind;             ///< "arc" or "g2"
+  double turn = 0.0;            ///< turn angle theta [rad]
+  double tangent_length = 0.0;  ///< from the corner point to where the blend leaves each edge [m]
+  double deviation = 0.0;       ///< from the corner point to the blend (its middle) [m]
+  double max_curvature = 0.0;   ///< [1/m]: 1/r for an arc, theta/L at the middle of a clothoid pair
+  double length = 0.0;          ///< arc length of the blend [m]
+};
+
 /// A polyline through `points` with a tangent arc at every corner: the segments of Path::from_waypoints.
 /// Corner i (an inner point of an open polyline: i = 1..k-2; every point of a closed one: i = 0..k-1) is
 /// rounded by the arc of radius radii[c] (c = i - 1 open, c = i closed) tangent to both adjoining edges, in
@@ -166,8 +194,10 @@ std::vector<SegmentJoint> tangent_continuity(const std::vector<std::shared_ptr<c
 ///         (closed) points, non-finite points, repeated points (edge < 1e-9 m), a reversing corner (turn >
 ///         pi - 1e-6), radii of the wrong count, a radius < 0 or non-finite, radius 0 at a real corner, or
 ///         two tangent lengths that do not fit on their edge (with the largest radius that would fit).
+/// `blend` chooses the corner blend (default: arcs; a clothoid pair with kind "g2").
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
-                                                            const std::vector<double>& radii, bool closed);
+                                                            const std::vector<double>& radii, bool closed,
+                                                            const CornerBlend& blend = {});
 
 /// Full path sample: position, orientation and derivatives at s.
 struct PathSample {
@@ -194,13 +224,14 @@ class Path {
   ///         a corner collinear with its neighbours (no turn: remove it) or reversing the path,
   ///         radius <= 0, or an arc that does not fit on an edge.
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
-                              std::shared_ptr<const Orientation> orientation);
+                              std::shared_ptr<const Orientation> orientation, const CornerBlend& blend = {});
 
   /// A 3-D polyline through `points` with a blend radius per corner (see blend_waypoints(): radii has
   /// k - 2 entries for an open path, k for a closed one). rounded_polygon() is the case of equal radii.
   /// waypoint_s() gives the arc length of each waypoint.
   static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii,
-                             bool closed, std::shared_ptr<const Orientation> orientation);
+                             bool closed, std::shared_ptr<const Orientation> orientation,
+                             const CornerBlend& blend = {});
 
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
@@ -210,6 +241,9 @@ class Path {
   /// corner is straight or at the ends of an open path; for a closed path points[0] is at the middle of
   /// the last arc, or at s = 0 if that corner is straight). Empty for a path built from segments.
   const std::vector<double>& waypoint_s() const { return waypoint_s_; }
+  /// For paths made by from_waypoints() / rounded_polygon(): each blended corner, in path order (the
+  /// deviation and curvature actually used). Empty for a path built from segments.
+  const std::vector<CornerBlendInfo>& corner_blends() const { return corner_blends_; }
 
   double length() const { return boundaries_.back(); }
   int num_segments() const { return static_cast<int>(segments_.size()); }
@@ -232,6 +266,7 @@ class Path {
   std::shared_ptr<const Orientation> orientation_;
   std::vector<double> boundaries_;
   std::vector<double> waypoint_s_;
+  std::vector<CornerBlendInfo> corner_blends_;
 };
 
 }  // namespace tetraj

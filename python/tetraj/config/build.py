@@ -193,15 +193,24 @@ def build_segments(path: Mapping) -> list:
     return segments
 
 
+def _corner_blend(path: Mapping) -> dict:
+    """The corner-blend arguments of rounded_polygon / from_waypoints (checked by the core)."""
+    return {"corner_blend": path["corner_blend"], "corner_tolerance": path["corner_tolerance"]}
+
+
 def _build_geometry(path: Mapping) -> _core.Path:
     """The path with a placeholder (identity) orientation."""
     placeholder = _core.ConstantOrientation(np.eye(3))
     if path["type"] == "rounded_polygon":
         corners = np.asarray(path["corners"], dtype=float)
-        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], placeholder)
+        return _core.Path.rounded_polygon(
+            corners, path["corner_radius"], path["closed"], placeholder, **_corner_blend(path)
+        )
     if path["type"] == "waypoints":
         points = np.asarray(path["points"], dtype=float)
-        return _core.Path.from_waypoints(points, path["blend_radii"], path["closed"], placeholder)
+        return _core.Path.from_waypoints(
+            points, path["blend_radii"], path["closed"], placeholder, **_corner_blend(path)
+        )
     return _core.Path(build_segments(path), placeholder)
 
 

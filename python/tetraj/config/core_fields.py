@@ -50,6 +50,8 @@ _CORE_FIELDS = {
     "RobotSpec.gravity": "robot.gravity",
     "ConstantOrientation.R": "path.orientation.matrix",
     "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
+    "CornerBlend.kind": "path.corner_blend",
+    "CornerBlend.tolerance": "path.corner_tolerance",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }

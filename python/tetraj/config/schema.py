@@ -87,6 +87,9 @@ SCHEMA: dict[str, Any] = {
         ),
         "blend_radius": _Float(None, "radius of the arc at every corner [m]", sign="nonneg"),
         "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
+        # Values checked by the core (CornerBlend.kind, CornerBlend.tolerance): docs/smooth-corners.md.
+        "corner_blend": _Str("arc", 'corner blend: "arc" (tangent arcs) or "g2" (clothoid pairs, G2)'),
+        "corner_tolerance": _Float(0.0, "deviation of every corner blend from its corner [m] (0: radii)"),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
             "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
@@ -180,9 +183,9 @@ _ALTERNATIVES = {
 
 #: Keys that only apply to one path type.
 _PATH_TYPE_KEYS = {
-    "rounded_polygon": ("corners", "corner_radius", "closed"),
+    "rounded_polygon": ("corners", "corner_radius", "closed", "corner_blend", "corner_tolerance"),
     "segments": ("segments",),
-    "waypoints": ("points", "blend_radius", "blend_radii", "closed"),
+    "waypoints": ("points", "blend_radius", "blend_radii", "closed", "corner_blend", "corner_tolerance"),
 }
 
 

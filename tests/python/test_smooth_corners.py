@@ -1,0 +1,279 @@
+"""Curvature-continuous (G2) corner blends, the analytic g''' and a jerk limit that holds at junctions.
+
+Oracles: the clothoid pair rebuilt from the corner's geometry with scipy's Fresnel integrals
+(scipy.special.fresnel, independent of the core's Gauss-Legendre quadrature), chord sums for arc length,
+central differences (with Richardson extrapolation) of g'' from IK solutions, and third differences in
+time of a finely sampled q(t) of the direct mode.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import tetraj
+from scipy.special import fresnel
+from tetraj import _core
+from tetraj.config import ConfigError
+from tetraj.junctions import STEP_TOL, junction_steps
+
+CORNERS = np.array([[0.2, -0.1, -0.05], [0.5, -0.1, -0.05], [0.5, 0.1, -0.05], [0.2, 0.1, -0.05]])
+#: A non-planar open polyline with corners of different turns.
+POINTS = np.array([[0.30, -0.10, 0.0], [0.40, -0.10, 0.0], [0.46, -0.02, 0.0], [0.46, 0.06, -0.08]])
+
+
+def _ori():
+    return _core.ConstantOrientation(np.eye(3))
+
+
+def _unit_end(theta: float) -> tuple[float, float]:
+    """int_0^1 (cos, sin)(theta x^2 / 2) dx by scipy's Fresnel integrals (phi = pi t^2 / 2)."""
+    z = np.sqrt(theta / np.pi)
+    S, C = fresnel(z)
+    return float(C / z), float(S / z)
+
+
+def _clothoid(start, t, n, rate, u):
+    """Oracle point and curvature vector of a clothoid starting straight: phi = rate u^2 / 2."""
+    a = np.sqrt(np.pi / rate)
+    S, C = fresnel(np.asarray(u) / a)
+    phi = 0.5 * rate * np.asarray(u) ** 2
+    p = start[None, :] + a * (C[:, None] * t[None, :] + S[:, None] * n[None, :])
+    N = -np.sin(phi)[:, None] * t[None, :] + np.cos(phi)[:, None] * n[None, :]
+    return p, (rate * np.asarray(u))[:, None] * N
+
+
+def _oracle_corner(V, din, dout, tangent=None, deviation=None):
+    """The symmetric clothoid pair at corner V: (A, B, L, theta, first(u), second(u)) with first/second
+    giving oracle (p, P'') at local arc length u of the core's two segments."""
+    theta = float(np.arctan2(np.linalg.norm(np.cross(din, dout)), din @ dout))
+    fc, fs = _unit_end(theta)
+    h = 0.5 * theta
+    L = tangent / (fc + fs * np.tan(h)) if tangent is not None else deviation * np.cos(h) / fs
+    T = L * (fc + fs * np.tan(h))
+    A, B = V - T * din, V + T * dout
+    n_a = dout - (dout @ din) * din
+    n_a /= np.linalg.norm(n_a)
+    n_b = -din + (din @ dout) * dout
+    n_b /= np.linalg.norm(n_b)
+    rate = theta / L**2
+
+    def first(u):
+        return _clothoid(A, din, n_a, rate, u)
+
+    def second(u):  # traversed from B backwards: local u of the core = L - u'
+        p, k = _clothoid(B, -dout, n_b, rate, L - np.asarray(u))
+        return p, k
+
+    return A, B, L, theta, first, second
+
+
+def _corner_data(points, closed):
+    k = len(points)
+    out = []
+    rng = range(k) if closed else range(1, k - 1)
+    for i in rng:
+        din = points[i] - points[i - 1]
+        dout = points[(i + 1) % k] - points[i]
+        out.append((points[i], din / np.linalg.norm(din), dout / np.linalg.norm(dout)))
+    return out
+
+
+def _check_pair(path, k, oracle, tol=1e-9):
+    """Segments k, k+1 are the clothoid pair: the core agrees with the oracle inside and at the ends,
+    and P, P', P'' are continuous at the three junctions (line | clothoid | clothoid | line)."""
+    A, B, L, theta, first, second = oracle
+    b = path.boundaries
+    for seg, fn in ((k, first), (k + 1, second)):
+        assert path.segment(seg).kind() == "clothoid"
+        assert path.segment(seg).length() == pytest.approx(L, rel=1e-12, abs=0)
+        u = np.linspace(0.0, L, 41)
+        p_o, k_o = fn(u)
+        for j, uj in enumerate(u):
+            ps = path.eval_on(seg, b[seg] + uj)
+            np.testing.assert_allclose(ps.p, p_o[j], rtol=0, atol=1e-12)
+            np.testing.assert_allclose(ps.ddp, k_o[j], rtol=0, atol=tol)
+    # continuity at the junctions, from both sides (one-sided eval_on)
+    for left in (k - 1, k, k + 1):
+        right = left + 1
+        if left < 0 or right >= path.num_segments:
+            continue
+        a = path.eval_on(left, b[right])
+        c = path.eval_on(right, b[right])
+        np.testing.assert_allclose(a.p, c.p, rtol=0, atol=tol)
+        np.testing.assert_allclose(a.dp, c.dp, rtol=0, atol=tol)
+        np.testing.assert_allclose(a.ddp, c.ddp, rtol=0, atol=tol)
+    mid = path.eval_on(k, b[k + 1])
+    assert np.linalg.norm(mid.ddp) == pytest.approx(theta / L, rel=1e-9)
+
+
+def test_g2_polygon_matches_the_fresnel_oracle():
+    r = 0.03
+    path = _core.Path.rounded_polygon(CORNERS, r, True, _ori(), corner_blend="g2")
+    assert path.num_segments == 12  # 4 lines, 4 pairs of clothoids
+    kinds = [path.segment(k).kind() for k in range(path.num_segments)]
+    corners = _corner_data(CORNERS, True)
+    order = [1, 2, 3, 0]  # a closed path starts after corners[0]: its corner comes last
+    for c, i in enumerate(order):
+        V, din, dout = corners[i]
+        oracle = _oracle_corner(V, din, dout, tangent=r * np.tan(0.5 * np.pi / 2))
+        k = 1 + 3 * c
+        assert kinds[k - 1] == "line"
+        _check_pair(path, k, oracle)
+    for j in _core.tangent_continuity(path.segments()):
+        assert j.gap < 1e-12 and j.angle < 1e-9 and j.curvature_jump < 1e-9
+
+
+def test_g2_waypoints_non_planar_and_tolerance_respected():
+    tol = 0.004
+    path = _core.Path.from_waypoints(
+        POINTS, [0.0, 0.0], False, _ori(), corner_blend="g2", corner_tolerance=tol
+    )
+    info = path.corner_blends
+    assert [c.waypoint for c in info] == [1, 2]
+    k = 1
+    for (V, din, dout), c in zip(_corner_data(POINTS, False), info):
+        oracle = _oracle_corner(V, din, dout, deviation=tol)
+        _check_pair(path, k, oracle)
+        assert c.kind == "g2" and c.deviation == pytest.approx(tol, rel=1e-12)
+        # the deviation bound: the closest point of the blend to the corner is at distance tol
+        u = np.linspace(0.0, oracle[2], 4001)
+        pts = np.vstack([oracle[4](u)[0], oracle[5](u)[0]])
+        dist = np.linalg.norm(pts - V, axis=1).min()
+        assert tol - 1e-9 <= dist <= tol + 1e-12
+        assert c.max_curvature == pytest.approx(oracle[3] / oracle[2], rel=1e-12)
+        k += 3
+    assert path.waypoint_s[1] == pytest.approx(path.boundaries[2], abs=1e-12)  # middle of the pair
+
+
+def test_g2_arc_length_is_exact():
+    """The length of each clothoid from a dense chord sum of the oracle curve equals the core's."""
+    path = _core.Path.rounded_polygon(CORNERS, 0.03, True, _ori(), corner_blend="g2")
+    V, din, dout = _corner_data(CORNERS, True)[1]
+    A, B, L, theta, first, second = _oracle_corner(V, din, dout, tangent=0.03)
+    for fn in (first, second):
+        u = np.linspace(0.0, L, 200001)
+        p = fn(u)[0]
+        chord = np.linalg.norm(np.diff(p, axis=0), axis=1).sum()
+        assert chord == pytest.approx(L, abs=1e-9)
+    # and the core's P' is a unit vector along the parameter (u is arc length)
+    b = path.boundaries
+    for x in np.linspace(b[1], b[3], 57):
+        assert np.linalg.norm(path.eval_on(path.segment_index(x), x).dp) == pytest.approx(1.0, abs=1e-14)
+
+
+def test_arc_tolerance_sizes_the_radius():
+    tol = 0.004
+    path = _core.Path.rounded_polygon(CORNERS, 0.03, True, _ori(), corner_tolerance=tol)
+    theta = np.pi / 2
+    r = tol * np.cos(theta / 2) / (1 - np.cos(theta / 2))
+    arcs = [path.segment(k) for k in range(path.num_segments) if path.segment(k).kind() == "arc"]
+    assert len(arcs) == 4
+    for a in arcs:
+        assert a.radius == pytest.approx(r, rel=1e-12)
+        V = CORNERS[np.argmin(np.linalg.norm(CORNERS - a.centre, axis=1))]
+        assert np.linalg.norm(V - a.centre) - a.radius == pytest.approx(tol, abs=1e-12)
+    assert all(c.deviation == pytest.approx(tol, rel=1e-12) for c in path.corner_blends)
+
+
+def test_bad_corner_blend_names_the_key(paper_config):
+    paper_config["path"]["corner_blend"] = "spline"
+    with pytest.raises(ConfigError, match=r'path\.corner_blend.*expected "arc" or "g2", got "spline"'):
+        tetraj.Problem(paper_config)
+    paper_config["path"]["corner_blend"] = "g2"
+    paper_config["path"]["corner_tolerance"] = -1.0
+    with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a finite deviation >= 0"):
+        tetraj.Problem(paper_config)
+    paper_config["path"]["corner_tolerance"] = 0.2
+    with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a tolerance <="):
+        tetraj.Problem(paper_config)
+
+
+# ---- analytic g''' -----------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def g2_paper(paper_toml):
+    return tetraj.load(paper_toml, ["path.corner_blend=g2"])
+
+
+@pytest.mark.parametrize("which", ["g2", "general"])
+def test_analytic_third_derivative_matches_differences_of_ik(which, g2_paper, repo_root):
+    """g''' on the grid against a Richardson-extrapolated central difference of g'' from IK solutions at
+    s +- h, s +- 2h (4th order); `general` has an interpolated orientation (omega''' != 0)."""
+    problem = g2_paper if which == "g2" else tetraj.load(repo_root / "examples" / "general_path.toml")
+    jp, path = problem.joint_path, problem.path
+    s, seg, q, d3 = (np.asarray(a) for a in (jp.s, jp.segment, jp.q, jp.dddq))
+    bounds = list(path.boundaries)
+    solver = _core.RobotSolver(problem.robot)
+    scale = np.abs(d3).max()
+    assert scale > 1.0
+
+    def ddq(k, x, seed):
+        ps = path.eval_on(int(k), float(x))
+        ik = _core.solve_ik(solver, _core.Pose(R=ps.R, p=ps.p), seed)
+        assert ik.converged
+        return np.asarray(_core.joint_derivatives(solver, ik.q, ps)[1])
+
+    h, checked, worst = 5e-4, 0, 0.0
+    for i in range(0, len(s), 7):
+        k = seg[i]
+        if s[i] - 2 * h < bounds[k] or s[i] + 2 * h > bounds[k + 1]:
+            continue
+        f = {m: ddq(k, s[i] + m * h, q[i]) for m in (-2, -1, 1, 2)}
+        fd = (f[-2] - 8 * f[-1] + 8 * f[1] - f[2]) / (12 * h)
+        worst = max(worst, np.abs(d3[i] - fd).max() / scale)
+        ps = path.eval_on(int(k), float(s[i]))
+        np.testing.assert_allclose(
+            _core.joint_third_derivative(solver, q[i], ps), d3[i], rtol=0, atol=1e-12 * scale
+        )
+        checked += 1
+    assert checked > 40
+    assert worst < 1e-6
+
+
+# ---- the jerk limit at junctions -----------------------------------------------------------------
+
+
+def _fd_jerk(problem, x, dt):
+    """Joint jerk by third differences of q(t) sampled by the direct mode (IK at every sample)."""
+    tr = problem.sample(*x, dt=dt, mode="direct")
+    q = np.asarray(tr.q)
+    return (q[3:] - 3 * q[2:-1] + 3 * q[1:-2] - q[:-3]) / dt**3
+
+
+@pytest.fixture(scope="module")
+def jerk_plans(paper_toml):
+    over = ["robot.jerk_max=6", "pso.swarm_size=30", "pso.iterations=40", "ik.tolerance=1e-13"]
+    out = {}
+    for blend in ("g2", "arc"):
+        problem = tetraj.load(paper_toml, [*over, f"path.corner_blend={blend}"])
+        res = problem.optimize(seed=1)
+        out[blend] = (problem, res)
+    return out
+
+
+def test_jerk_limited_g2_plan_holds_the_jerk_everywhere(jerk_plans):
+    problem, res = jerk_plans["g2"]
+    assert res.feasible and res.verification.feasible
+    fd = _fd_jerk(problem, res.x, 2e-3)
+    # within the limit everywhere, junctions included (the differences average a jerk step, never
+    # exceed its sides; 1 % covers their truncation and the IK's round-off)
+    assert np.abs(fd).max() <= 6.0 * 1.01
+    assert np.abs(fd).max() > 5.0  # and the limit is active
+    steps = junction_steps(problem, *res.x)
+    assert len(steps) == 11
+    assert max(j["max_qdd_step"] for j in steps) < STEP_TOL
+
+
+def test_arc_plan_reports_where_the_jerk_limit_cannot_hold(jerk_plans):
+    problem, res = jerk_plans["arc"]
+    fd = _fd_jerk(problem, res.x, 2e-3)
+    assert np.abs(fd).max() > 20 * 6.0  # the Dirac at the curvature jumps, seen by the differences
+    steps = junction_steps(problem, *res.x)
+    assert len(steps) == 7 and all(j["max_qdd_step"] > 0.05 for j in steps)
+    # the step equals the jump of the direct mode's q̈ across the junction
+    j = steps[0]
+    tr = problem.sample(*res.x, dt=1e-4, mode="direct")
+    i = int(np.searchsorted(np.asarray(tr.s), j["s"]))
+    jump = np.abs(np.asarray(tr.qdd)[i] - np.asarray(tr.qdd)[i - 1])
+    np.testing.assert_allclose(jump, j["qdd_step"], rtol=0.02, atol=2e-3)
