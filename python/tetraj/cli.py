@@ -306,13 +306,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "wall_time": time.perf_counter() - start,
         "config": problem.config,
     }
+    if args.compare_corners:
+        doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     phases.lap("report")
     if args.out:
         written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
         say()
         say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
-    if args.compare_corners:
-        doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     doc["timings"] = dict(phases.seconds, total=phases.total())
     if args.json and not json_stdout:
         write_json(doc, args.json)
@@ -350,6 +350,7 @@ def _compare_corners(problem: Problem, args: argparse.Namespace, x: np.ndarray, 
     for line in summary_lines(rows):
         say("  " + line)
     if args.out and not args.no_plots:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
         joint = rows[0]["binding_joint"]
         fig = _plots().fig_corner_comparison(
             curves, joint, problem.limits, Path(args.out) / "corner_comparison.png"

@@ -44,6 +44,7 @@ def test_pages_exist():
         "performance.md",
         "reliability.md",
         "errors.md",
+        "smooth-corners.md",
     ):
         assert name in names
 

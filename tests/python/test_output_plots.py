@@ -159,3 +159,23 @@ def test_tool_speed_shades_the_uniform_section(saved, tmp_path):
     (span,) = ax.patches
     x0 = span.get_x()
     assert (x0, x0 + span.get_width()) == pytest.approx((0.7, 1.3), abs=1e-15)
+
+
+def test_corner_comparison_overlays_qdd_and_its_time_derivative(saved, tmp_path):
+    a, b = synthetic_trajectory(), synthetic_trajectory(61)
+    b.qdd = b.qdd * 0.5
+    limits = dict(LIMITS, qddd=np.array([6.0, 7.0, 8.0]))
+    path = plots.fig_corner_comparison([("arc", a), ("g2", b)], 1, limits, tmp_path / "c.png")
+    assert path.name == "c.png" and len(saved) == 1
+    top, bottom = saved[0].get_axes()
+    assert top.get_title() == "Joint 2: corner blends compared"
+    assert [ln.get_label() for ln in data_lines(top)] == ["arc", "g2"]
+    for tr, ln_q, ln_j in zip((a, b), data_lines(top), data_lines(bottom)):
+        np.testing.assert_array_equal(ln_q.get_ydata(), tr.qdd[:, 1])
+        # the jerk row: central differences of qdd in time (numpy's gradient), an independent check
+        dt = tr.t[1] - tr.t[0]
+        y = tr.qdd[:, 1]
+        np.testing.assert_allclose(ln_j.get_ydata()[1:-1], (y[2:] - y[:-2]) / (2 * dt), rtol=0, atol=1e-12)
+    assert limit_levels(top) == [-2.5, 2.5]
+    assert limit_levels(bottom) == [-7.0, 7.0]
+    assert bottom.get_ylim() == (-28.0, 28.0)

@@ -8,6 +8,8 @@ time of a finely sampled q(t) of the direct mode.
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 import pytest
 import tetraj
@@ -277,3 +279,72 @@ def test_arc_plan_reports_where_the_jerk_limit_cannot_hold(jerk_plans):
     i = int(np.searchsorted(np.asarray(tr.s), j["s"]))
     jump = np.abs(np.asarray(tr.qdd)[i] - np.asarray(tr.qdd)[i - 1])
     np.testing.assert_allclose(jump, j["qdd_step"], rtol=0.02, atol=2e-3)
+
+
+# ---- the CLI -------------------------------------------------------------------------------------
+
+FAST = ["--threads", "2", "--set", "pso.swarm_size=20", "pso.iterations=20"]  # more values may follow
+
+
+def test_plan_warns_where_the_jerk_limit_cannot_hold(run_cli, paper_toml, tmp_path):
+    out = tmp_path / "arc.json"
+    run = run_cli("plan", paper_toml, "--json", out, *FAST, "robot.jerk_max=6")
+    assert (
+        "WARNING: robot.jerk_max cannot hold at 7 segment junction(s) where the path's curvature jumps"
+        in (run.stderr)
+    )
+    doc = json.loads(out.read_text())
+    assert [j["kinds"] for j in doc["junctions"][:2]] == [["line", "arc"], ["arc", "line"]]
+    assert all(j["curvature_jump"] == pytest.approx(1 / 0.03, rel=1e-9) for j in doc["junctions"])
+    assert [c["kind"] for c in doc["corner_blends"]] == ["arc"] * 4
+    # with G2 corners: no warning, no step
+    out = tmp_path / "g2.json"
+    run = run_cli("plan", paper_toml, "--json", out, *FAST, "robot.jerk_max=6", "path.corner_blend=g2")
+    assert "cannot hold" not in run.stderr + run.stdout
+    doc = json.loads(out.read_text())
+    assert len(doc["junctions"]) == 11 and max(j["max_qdd_step"] for j in doc["junctions"]) < STEP_TOL
+
+
+def test_plan_compare_corners_prints_the_table_and_draws_the_figure(run_cli, repo_root, tmp_path):
+    run = run_cli(
+        "plan", repo_root / "examples" / "smooth_corners.toml", "--compare-corners", "--out", tmp_path, *FAST
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    lines = run.stdout.splitlines()
+    i = lines.index("Corner blends compared (docs/smooth-corners.md)")
+    head = lines[i + 1].split()
+    assert head == [
+        "corner_blend",
+        "t_f",
+        "[s]",
+        "J",
+        "binding",
+        "max_jerk_in_segments",
+        "[rad/s^3]",
+        "max_jerk_from_q",
+        "[rad/s^3]",
+        "max_qdd_step",
+        "[rad/s^2]",
+        "max_deviation",
+        "[m]",
+    ]
+    assert lines[i + 2].split()[0] == "g2" and lines[i + 3].split()[0] == "arc"
+    g2_jerk_from_q = float(lines[i + 2].split()[-3])
+    arc_jerk_from_q = float(lines[i + 3].split()[-3])
+    assert g2_jerk_from_q <= 6.0 * 1.01 < 20 * 6.0 < arc_jerk_from_q
+    assert (tmp_path / "corner_comparison.png").stat().st_size > 10_000
+    doc = json.loads((tmp_path / "result.json").read_text())
+    assert [r["corner_blend"] for r in doc["corner_comparison"]] == ["g2", "arc"]
+    assert [r["max_deviation"] for r in doc["corner_comparison"]] == pytest.approx([0.01, 0.01], rel=1e-12)
+
+
+def test_check_reports_curvature_continuity_and_the_blends(run_cli, paper_toml):
+    run = run_cli("check", paper_toml)
+    assert "  the curvature jumps at 7 joint(s) (dP'' > 1e-09 1/m)" in run.stdout
+    assert (
+        "  point   1: arc  turn   90.00 deg, deviation 0.012426 m, largest curvature 33.3333 1/m"
+        in run.stdout
+    )
+    run = run_cli("check", paper_toml, "--set", "path.corner_blend=g2")
+    assert "  curvature-continuous (G2) at every joint" in run.stdout
+    assert run.stdout.count(" clothoid ") == 8
