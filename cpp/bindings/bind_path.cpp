@@ -78,6 +78,24 @@ void bind_segments(py::module_& m) {
       .def_property_readonly("kappa0", &ClothoidSegment::kappa0)
       .def_property_readonly("rate", &ClothoidSegment::rate)
       .def("curvature", &ClothoidSegment::curvature, py::arg("u"), "kappa0 + rate u [1/m].");
+  py::class_<JunctionBlendInfo>(m, "JunctionBlendInfo",
+                                "One G2 line/arc transition (blend_line_arc_junctions).")
+      .def_readonly("junction", &JunctionBlendInfo::junction, "k: between input segments k and k+1")
+      .def_readonly("length", &JunctionBlendInfo::length, "of line replaced [m]")
+      .def_readonly("beta", &JunctionBlendInfo::beta, "of arc replaced [rad]")
+      .def_readonly("kappa_min", &JunctionBlendInfo::kappa_min, "curvature between the two clothoids [1/m]")
+      .def_readonly("deviation", &JunctionBlendInfo::deviation,
+                    "largest distance from the line and circle [m] (sampled)");
+  m.def(
+      "blend_line_arc_junctions",
+      [](const Segments& segs, double length) {
+        std::vector<JunctionBlendInfo> info;
+        const ConstSegments out = blend_line_arc_junctions(to_const(segs), length, &info);
+        return py::make_tuple(to_mutable(out), info);
+      },
+      py::arg("segments"), py::arg("length"),
+      "(segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids "
+      "(curvature-continuous) that leave the line `length` [m] before it.");
   py::class_<CornerBlendInfo>(m, "CornerBlendInfo", "One blended corner (Path.corner_blends).")
       .def_readonly("waypoint", &CornerBlendInfo::waypoint, "index of the corner point")
       .def_readonly("kind", &CornerBlendInfo::kind, "'arc' or 'g2'")

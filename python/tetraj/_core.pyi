@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -476,6 +476,35 @@ class ClothoidSegment(Segment):
     @property
     def rate(self) -> float:
         ...
+class JunctionBlendInfo:
+    """
+    One G2 line/arc transition (blend_line_arc_junctions).
+    """
+    @property
+    def beta(self) -> float:
+        """
+        of arc replaced [rad]
+        """
+    @property
+    def deviation(self) -> float:
+        """
+        largest distance from the line and circle [m] (sampled)
+        """
+    @property
+    def junction(self) -> int:
+        """
+        k: between input segments k and k+1
+        """
+    @property
+    def kappa_min(self) -> float:
+        """
+        curvature between the two clothoids [1/m]
+        """
+    @property
+    def length(self) -> float:
+        """
+        of line replaced [m]
+        """
 class CornerBlendInfo:
     """
     One blended corner (Path.corner_blends).
@@ -1679,6 +1708,10 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
+def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
+    """
+    (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
+    """
 def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
     """
     Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).

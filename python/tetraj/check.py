@@ -58,9 +58,13 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     dict
         JSON-ready: ``type``, ``length`` [m] (None when the segments do not form a path),
         ``segments`` (per segment: ``index`` (0-based), ``kind``, ``s`` at its start and ``length``
-        [m], ``start``/``end`` points, and ``radius``, ``angle``, ``centre`` for arcs), ``joints``
+        [m], ``start``/``end`` points, ``radius``, ``angle``, ``centre`` for arcs and ``curvature`` (at
+        both ends) for clothoids), ``joints``
         (per pair k, k+1: ``index`` k, ``s``, ``gap`` [m], ``angle`` [rad], ``curvature_jump`` [1/m],
-        ``ok``), ``tangent_continuous``, ``orientation`` (``kind``, and for an interpolated one
+        ``ok``), ``tangent_continuous``, ``curvature_continuous`` (every curvature jump <=
+        ``CURVATURE_TOL``), ``corners`` (waypoint / rounded_polygon paths: per blended corner ``waypoint``,
+        ``kind``, ``turn`` [rad], ``deviation`` [m], ``max_curvature`` [1/m], ``length`` [m]; None when
+        the path is not built), ``orientation`` (``kind``, and for an interpolated one
         ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
         ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,

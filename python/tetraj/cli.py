@@ -456,6 +456,13 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             print(f"Note: x is outside the optimiser's box ([pso]): {ev.outside_box}", file=out)
         if args.json:
             write_json(doc, args.json)
+    warning = (
+        jerk_warning(junction_steps(problem, args.t_f, args.t_u, args.t_a))
+        if problem.has_jerk_limit
+        else None
+    )
+    if warning:
+        _say_loud([warning], out)
     if not ev.feasible:
         line = _infeasible_line(f"evaluation ({ev.mode})", ev)
         print(line, file=out)

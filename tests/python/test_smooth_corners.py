@@ -348,3 +348,80 @@ def test_check_reports_curvature_continuity_and_the_blends(run_cli, paper_toml):
     run = run_cli("check", paper_toml, "--set", "path.corner_blend=g2")
     assert "  curvature-continuous (G2) at every joint" in run.stdout
     assert run.stdout.count(" clothoid ") == 8
+
+
+# ---- line/arc junctions (type = "segments") -------------------------------------------------------
+
+
+def _general_clothoid(start, t, n, k0, rate, u):
+    """Oracle point of a clothoid of curvature k0 + rate u (rate != 0) by scipy's Fresnel integrals:
+    phi = k0 u + rate u^2/2 = sgn (pi/2) ((u + k0/rate)/a)^2 - phi0, a = sqrt(pi/|rate|)."""
+    a, sgn = np.sqrt(np.pi / abs(rate)), np.sign(rate)
+    phi0 = k0 * k0 / (2 * rate)
+    S0, C0 = fresnel(k0 / rate / a)
+    S1, C1 = fresnel((np.asarray(u) + k0 / rate) / a)
+    z = np.exp(-1j * phi0) * a * ((C1 - C0) + 1j * sgn * (S1 - S0))
+    return start[None, :] + z.real[:, None] * t[None, :] + z.imag[:, None] * n[None, :]
+
+
+def test_line_arc_junctions_get_g2_transitions():
+    R, a = 0.03, 0.004
+    segs = [
+        _core.LineSegment([0.0, 0.0, 0.0], [0.1, 0.0, 0.0]),
+        _core.ArcSegment([0.1, R, 0.0], [0.1, 0.0, 0.0], [0.0, 0.0, 1.0], np.pi / 2),
+        _core.LineSegment([0.1 + R, R, 0.0], [0.1 + R, 0.2, 0.0]),
+    ]
+    out, info = _core.blend_line_arc_junctions(segs, a)
+    assert [s.kind() for s in out] == ["line", "clothoid", "clothoid", "arc", "clothoid", "clothoid", "line"]
+    for j in _core.tangent_continuity(out):
+        assert j.gap < 1e-12 and j.angle < 1e-9 and j.curvature_jump < 1e-9, j.index
+    assert len(info) == 2
+    # the oracle: the same two clothoids from the first transition's (L, kappa_m), by Fresnel integrals,
+    # starting a before the junction on the line; they end on the circle with its tangent and curvature
+    L, km, beta = out[1].length(), info[0].kappa_min, info[0].beta
+    assert L == pytest.approx(out[2].length(), rel=1e-14)
+    t, n = np.array([1.0, 0, 0]), np.array([0, 1.0, 0])
+    A = np.array([0.1 - a, 0, 0])
+    u = np.linspace(0.0, L, 33)
+    p1 = _general_clothoid(A, t, n, 0.0, km / L, u)
+    phi1 = 0.5 * km * L
+    t1 = np.cos(phi1) * t + np.sin(phi1) * n
+    n1 = -np.sin(phi1) * t + np.cos(phi1) * n
+    p2 = _general_clothoid(p1[-1], t1, n1, km, (1 / R - km) / L, u)
+    for seg, pts in ((out[1], p1), (out[2], p2)):
+        for uj, pj in zip(u, pts):
+            np.testing.assert_allclose(seg.eval(uj).p, pj, rtol=0, atol=1e-12)
+    centre = np.array([0.1, R, 0.0])
+    end = p2[-1]
+    assert np.linalg.norm(end - centre) == pytest.approx(R, abs=1e-12)  # on the circle
+    phi_end = phi1 + km * L + 0.5 * (1 / R - km) * L
+    assert phi_end == pytest.approx(beta, abs=1e-12)  # with the circle's heading there
+    np.testing.assert_allclose(end, centre + R * np.array([np.sin(beta), -np.cos(beta), 0]), atol=1e-12)
+    assert km < 0
+    # the deviation from the line and circle (dense oracle samples): ~0.07 a^3 / R^2, as reported
+    uu = np.linspace(0.0, L, 2001)
+    q1 = _general_clothoid(A, t, n, 0.0, km / L, uu)
+    q2 = _general_clothoid(p1[-1], t1, n1, km, (1 / R - km) / L, uu)
+    pts = np.vstack([q1, q2])
+    dist = np.minimum(np.abs(pts[:, 1]), np.abs(np.linalg.norm(pts - centre, axis=1) - R))
+    assert info[0].deviation == pytest.approx(dist.max(), rel=0.01)
+    assert 0.05 * a**3 / R**2 < info[0].deviation < 0.1 * a**3 / R**2
+    # the trimmed arc keeps its centre and radius
+    assert out[3].radius == pytest.approx(R, rel=1e-12)
+    np.testing.assert_allclose(out[3].centre, centre, atol=1e-15)
+
+
+def test_junction_blend_key_makes_the_general_path_g2(run_cli, repo_root):
+    run = run_cli("check", repo_root / "examples" / "general_path.toml", "--set", "path.junction_blend=0.002")
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert "  curvature-continuous (G2) at every joint" in run.stdout
+    run = run_cli("check", repo_root / "examples" / "general_path.toml", "--set", "path.junction_blend=0.5")
+    assert run.returncode == 2
+    assert "path.junction_blend" in run.stderr
+
+
+def test_evaluate_warns_too(run_cli, paper_toml, paper_x):
+    run = run_cli("evaluate", paper_toml, *map(str, paper_x), "--set", "robot.jerk_max=6")
+    assert "WARNING: robot.jerk_max cannot hold at 7 segment junction(s)" in run.stderr
+    run = run_cli("evaluate", paper_toml, *map(str, paper_x))  # no jerk limit: nothing to say
+    assert "WARNING" not in run.stdout + run.stderr

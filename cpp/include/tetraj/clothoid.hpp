@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <utility>
+#include <vector>
 
 #include "tetraj/path.hpp"
 
@@ -28,6 +29,8 @@ class ClothoidSegment final : public Segment {
   double rate() const { return rate_; }
   /// Curvature at local arc length u (clamped) [1/m].
   double curvature(double u) const;
+  /// The same curve traversed from its end to its start.
+  ClothoidSegment reversed() const;
 
  private:
   Vector3 start_, t_, n_;
@@ -51,5 +54,30 @@ struct ClothoidCorner {
 /// (deviation <= 0) or the deviation (tangent_length <= 0).
 ClothoidCorner clothoid_corner(const Vector3& corner, const Vector3& din, const Vector3& dout,
                                double tangent_length, double deviation);
+
+/// The G2 transitions of line/arc junctions (`type = "segments"` paths, config `path.junction_blend`).
+///
+/// Where a line and an arc meet tangentially (curvature 0 | 1/R, or the reverse), the transition leaves
+/// the line `length` before the junction and joins the circle at angle beta after it, through two
+/// clothoids of equal length L with curvature 0 -> kappa_m -> 1/R (kappa_m < 0: the transition dips
+/// outwards slightly, which any G2 blend between a line and a circle tangent to it must do). L, kappa_m and
+/// beta solve the three end conditions (position on the circle, heading) by Newton's method; about L =
+/// 0.634 length, kappa_m = -0.077 / R, beta = 0.268 length / R for length << R.
+struct JunctionBlendInfo {
+  int junction = 0;        ///< k: between input segments k and k+1
+  double length = 0.0;     ///< of line replaced [m]
+  double beta = 0.0;       ///< of arc replaced [rad]
+  double kappa_min = 0.0;  ///< kappa_m [1/m]
+  double deviation = 0.0;  ///< largest distance of the transition from the line and circle [m] (sampled)
+};
+
+/// The segments with every line/arc junction (tangent, curvature jump > 1e-9 1/m) replaced by a G2
+/// transition of the given line length (> 0); other junctions are left as they are. `info` (when given)
+/// gets one entry per transition.
+/// @throws InputError (JunctionBlend.length) for a length not finite and > 0, or a transition that does
+///         not fit on its line or arc (with the largest length that fits).
+std::vector<std::shared_ptr<const Segment>> blend_line_arc_junctions(
+    const std::vector<std::shared_ptr<const Segment>>& segments, double length,
+    std::vector<JunctionBlendInfo>* info = nullptr);
 
 }  // namespace tetraj

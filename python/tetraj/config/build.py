@@ -190,6 +190,8 @@ def build_segments(path: Mapping) -> list:
                 )
         except ValueError as e:
             raise ConfigError(f"path.segments[{i}] ({kind}): {e}") from e
+    if path["junction_blend"] > 0.0:  # G2 transitions at the line/arc junctions (checked by the core)
+        segments = _core.blend_line_arc_junctions(segments, path["junction_blend"])[0]
     return segments
 
 

@@ -52,6 +52,7 @@ _CORE_FIELDS = {
     "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
     "CornerBlend.kind": "path.corner_blend",
     "CornerBlend.tolerance": "path.corner_tolerance",
+    "JunctionBlend.length": "path.junction_blend",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }

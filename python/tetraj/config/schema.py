@@ -90,6 +90,9 @@ SCHEMA: dict[str, Any] = {
         # Values checked by the core (CornerBlend.kind, CornerBlend.tolerance): docs/smooth-corners.md.
         "corner_blend": _Str("arc", 'corner blend: "arc" (tangent arcs) or "g2" (clothoid pairs, G2)'),
         "corner_tolerance": _Float(0.0, "deviation of every corner blend from its corner [m] (0: radii)"),
+        "junction_blend": _Float(
+            0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
+        ),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
             "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
@@ -184,7 +187,7 @@ _ALTERNATIVES = {
 #: Keys that only apply to one path type.
 _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed", "corner_blend", "corner_tolerance"),
-    "segments": ("segments",),
+    "segments": ("segments", "junction_blend"),
     "waypoints": ("points", "blend_radius", "blend_radii", "closed", "corner_blend", "corner_tolerance"),
 }
 
