@@ -174,6 +174,14 @@ void bind_segment_joints(py::module_& m) {
       "Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k "
       "closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid "
       "pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).");
+  m.def(
+      "blend_waypoints",
+      [](const py::object& points, double radius, bool closed, const std::string& blend, double tolerance) {
+        return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radius, closed,
+                                          CornerBlend{blend, tolerance}));
+      },
+      py::arg("points"), py::arg("radius"), py::arg("closed") = false, py::arg("corner_blend") = "arc",
+      py::arg("corner_tolerance") = 0.0, "The same with one blend radius [m] for every corner.");
 }
 
 // Path and its samples.
@@ -218,6 +226,16 @@ void bind_path_class(py::module_& m) {
           py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
           "3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k "
           "closed), 0 allowed at straight corners.")
+      .def_static(
+          "from_waypoints",
+          [](const py::object& points, double radius, bool closed, std::shared_ptr<Orientation> ori,
+             const std::string& blend, double tolerance) {
+            return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radius, closed,
+                                        std::move(ori), CornerBlend{blend, tolerance});
+          },
+          py::arg("points"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
+          py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
+          "The same with one blend radius [m] for every corner.")
       .def(
           "with_orientation",
           [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },

@@ -181,24 +181,34 @@ struct Trim {
   double start = 0.0, end = 0.0;
 };
 
-std::shared_ptr<const Segment> trimmed(const std::shared_ptr<const Segment>& seg, const Trim& tr, int k) {
+std::string num(double v) { return format_number(v, 10); }
+
+std::string point(const Vector3& v) { return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")"; }
+
+[[noreturn]] void does_not_fit(double length, const std::string& where, const std::string& need) {
+  throw InputError("JunctionBlend.length", num(length) + " m does not fit on " + where +
+                                               ": the transitions at its two ends need " + need);
+}
+
+std::shared_ptr<const Segment> trimmed(const std::shared_ptr<const Segment>& seg, const Trim& tr,
+                                       double length) {
   if (tr.start == 0.0 && tr.end == 0.0) return seg;
   if (const auto* line = dynamic_cast<const LineSegment*>(seg.get())) {
     const double L = line->length();
     if (!(tr.start + tr.end < L - 1e-12))
-      throw InputError("JunctionBlend.length", "the transitions at both ends of segments[" +
-                                                   std::to_string(k) + "] (line, length " + format_number(L) +
-                                                   " m) need " + format_number(tr.start + tr.end) +
-                                                   " m of it (expected a shorter junction_blend)");
+      does_not_fit(
+          length,
+          "the line " + point(line->start()) + " -> " + point(line->end()) + " (length " + num(L) + " m)",
+          num(tr.start + tr.end) + " m");
     const Vector3 dir = (line->end() - line->start()) / L;
     return std::make_shared<LineSegment>(line->start() + tr.start * dir, line->end() - tr.end * dir);
   }
   const auto* arc = dynamic_cast<const ArcSegment*>(seg.get());
   if (!(tr.start + tr.end < arc->angle() - 1e-12))
-    throw InputError("JunctionBlend.length", "the transitions at both ends of segments[" + std::to_string(k) +
-                                                 "] (arc, angle " + format_number(arc->angle()) +
-                                                 " rad) need " + format_number(tr.start + tr.end) +
-                                                 " rad of it (expected a shorter junction_blend)");
+    does_not_fit(length,
+                 "the arc about " + point(arc->centre()) + " (radius " + num(arc->radius()) + " m, angle " +
+                     num(arc->angle()) + " rad)",
+                 num(tr.start + tr.end) + " rad");
   const Vector3 start = arc->eval(arc->radius() * tr.start).p;
   return std::make_shared<ArcSegment>(arc->centre(), start, arc->normal(), arc->angle() - tr.start - tr.end);
 }
@@ -209,7 +219,7 @@ std::vector<std::shared_ptr<const Segment>> blend_line_arc_junctions(
     const std::vector<std::shared_ptr<const Segment>>& segments, double length,
     std::vector<JunctionBlendInfo>* info) {
   if (!(length > 0.0) || !std::isfinite(length))
-    throw InputError("JunctionBlend.length", "expected a finite length > 0 m, got " + format_number(length));
+    throw InputError("JunctionBlend.length", "expected a finite length > 0 m, got " + num(length));
   const size_t n = segments.size();
   std::vector<Trim> trim(n);
   std::vector<std::vector<std::shared_ptr<const Segment>>> after(n);  // transitions after segment k
@@ -249,7 +259,7 @@ std::vector<std::shared_ptr<const Segment>> blend_line_arc_junctions(
   }
   std::vector<std::shared_ptr<const Segment>> out;
   for (size_t k = 0; k < n; ++k) {
-    out.push_back(trimmed(segments[k], trim[k], static_cast<int>(k)));
+    out.push_back(trimmed(segments[k], trim[k], length));
     for (const auto& seg : after[k]) out.push_back(seg);
   }
   return out;

@@ -670,9 +670,16 @@ class Path:
     Tangent-continuous chain of segments with an orientation law; s is arc length [m].
     """
     @staticmethod
+    @typing.overload
     def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+        """
+    @staticmethod
+    @typing.overload
+    def from_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
+        """
+        The same with one blend radius [m] for every corner.
         """
     @staticmethod
     def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
@@ -1712,9 +1719,15 @@ def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length
     """
     (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
     """
+@typing.overload
 def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
     """
     Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).
+    """
+@typing.overload
+def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
+    """
+    The same with one blend radius [m] for every corner.
     """
 def box_violation(options: PsoOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """

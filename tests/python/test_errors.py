@@ -46,6 +46,10 @@ def _build(overrides: dict) -> None:
     tetraj.Problem.from_config(_cfg(), overrides)
 
 
+def _build_general(overrides: dict) -> None:
+    tetraj.Problem.from_config(load_toml(REPO / "examples" / "general_path.toml"), overrides)
+
+
 def _segments(*segments: dict) -> dict:
     cfg = _cfg()
     cfg["path"] = {"type": "segments", "segments": list(segments), "orientation": cfg["path"]["orientation"]}
@@ -210,6 +214,51 @@ def _(tmp):
 @case("corner-radius", "a corner radius too large for its corner")
 def _(tmp):
     _build({"path.corner_radius": 0.15})
+
+
+@case("corner-radius-negative", "a negative corner radius (checked by the core)")
+def _(tmp):
+    _build({"path.corner_radius": -0.01})
+
+
+@case("corner-blend", "an unknown corner blend (checked by the core)")
+def _(tmp):
+    _build({"path.corner_blend": "spline"})
+
+
+@case("corner-tolerance", "a corner tolerance too large for the edges")
+def _(tmp):
+    _build({"path.corner_blend": "g2", "path.corner_tolerance": 0.2})
+
+
+@case("junction-blend", "a line/arc transition longer than its line")
+def _(tmp):
+    _build_general({"path.junction_blend": 0.1})
+
+
+@case(
+    "blend-radius-negative", "a negative blend radius at one corner of a waypoint path (checked by the core)"
+)
+def _(tmp):
+    cfg = _cfg()
+    orientation = cfg["path"]["orientation"]
+    points = [[0.3, -0.1, -0.05], [0.5, -0.1, -0.05], [0.5, 0.1, -0.05], [0.3, 0.1, -0.05]]
+    cfg["path"] = {"type": "waypoints", "points": points, "blend_radii": [0.03, -0.01], "closed": False}
+    cfg["path"]["orientation"] = orientation
+    tetraj.Problem.from_config(cfg)
+
+
+@case(
+    "orientation-key-past-end", "an orientation key placed beyond the end of the path (checked by the core)"
+)
+def _(tmp):
+    cfg = _cfg()
+    rpy = cfg["path"]["orientation"]["rpy"]
+    cfg["path"]["orientation"] = {
+        "kind": "interpolated",
+        "keys": [{"s": 0.0, "rpy": rpy}, {"s": 5.0, "rpy": rpy}],
+    }
+    tetraj.Problem.from_config(cfg)
 
 
 @case("unreachable", "a path point outside the workspace (IK fails at the start)")

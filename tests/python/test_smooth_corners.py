@@ -186,7 +186,10 @@ def test_bad_corner_blend_names_the_key(paper_config):
     with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a finite deviation >= 0"):
         tetraj.Problem(paper_config)
     paper_config["path"]["corner_tolerance"] = 0.2
-    with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a tolerance <="):
+    with pytest.raises(
+        ConfigError,
+        match=r"path\.corner_tolerance: 0\.2 m does not fit on the edge .* largest tolerance that fits",
+    ):
         tetraj.Problem(paper_config)
 
 

@@ -198,6 +198,9 @@ struct CornerBlendInfo {
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
                                                             const std::vector<double>& radii, bool closed,
                                                             const CornerBlend& blend = {});
+/// The same with one radius for every corner (InputError fields name it `radius`).
+std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points, double radius,
+                                                            bool closed, const CornerBlend& blend = {});
 
 /// Full path sample: position, orientation and derivatives at s.
 struct PathSample {
@@ -232,6 +235,10 @@ class Path {
   static Path from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii,
                              bool closed, std::shared_ptr<const Orientation> orientation,
                              const CornerBlend& blend = {});
+  /// The same with one blend radius for every corner (InputError fields name it `radius`). Note that a
+  /// braced {r} selects this overload; write std::vector<double>{r} for a list of one radius.
+  static Path from_waypoints(const std::vector<Vector3>& points, double radius, bool closed,
+                             std::shared_ptr<const Orientation> orientation, const CornerBlend& blend = {});
 
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
