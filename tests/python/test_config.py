@@ -180,7 +180,7 @@ def test_every_schema_key_is_resolved():
     urdf_keys = ("urdf", "urdf_package", "base_link", "tip_link", "ignore_coulomb_friction")
     skipped |= {f"robot.{k}" for k in urdf_keys}
     # keys of the other path types and of an interpolated orientation
-    skipped |= {"path.points", "path.blend_radius", "path.blend_radii"}
+    skipped |= {"path.points", "path.blend_radius", "path.blend_radii", "path.junction_blend"}
     skipped |= {"path.orientation.kind", "path.orientation.keys"}
     for key in known_keys():
         node = cfg
