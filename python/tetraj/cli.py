@@ -32,6 +32,7 @@ import json
 import math
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -42,7 +43,9 @@ from .batch_cli import add_batch, add_front
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
+from .corners import corner_summary, summary_lines
 from .export import to_jsonable, write_json, write_trajectory_csv
+from .junctions import jerk_warning, junction_steps
 from .problem import Problem, load
 from .results import QUANTITIES, UNITS, Evaluation, Result
 
@@ -290,6 +293,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if not verification.feasible:
         loud.append(_infeasible_line("mean plan, dense direct verification", verification, settings["t_max"]))
     plan_feasible = mean.feasible and verification.feasible
+    steps = junction_steps(problem, *x)
+    if problem.has_jerk_limit and (warning := jerk_warning(steps)):
+        loud.append(warning)
 
     doc = {
         "version": __version__,
@@ -299,9 +305,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
         "mean": dict(mean.to_dict(), x=x.tolist()),
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
+        "junctions": steps,
+        "corner_blends": [_corner_dict(c) for c in problem.path.corner_blends],
         "wall_time": time.perf_counter() - start,
         "config": problem.config,
     }
+    if args.compare_corners:
+        doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     phases.lap("report")
     if args.out:
         written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
@@ -319,6 +329,38 @@ def cmd_plan(args: argparse.Namespace) -> int:
     say(phases.line())
     _say_loud(loud, out)
     return EXIT_OK if plan_feasible else EXIT_INFEASIBLE
+
+
+def _corner_dict(c: Any) -> dict:
+    keys = ("waypoint", "kind", "turn", "tangent_length", "deviation", "max_curvature", "length")
+    return {k: getattr(c, k) for k in keys}
+
+
+def _compare_corners(problem: Problem, args: argparse.Namespace, x: np.ndarray, say: Callable) -> list:
+    """``plan --compare-corners``: the same plan with the other corner blend (same seed and runs), the
+    table of docs/smooth-corners.md, and with --out the figure corner_comparison.png."""
+    mine = problem.config["path"]["corner_blend"]
+    other = "arc" if mine == "g2" else "g2"
+    twin = load(args.config, [*(args.set or ()), f"path.corner_blend={other}"])
+    settings = twin.pso_settings(seed=args.seed, threads=args.threads)
+    x_other = np.mean([r.x for r in _run_all(twin, settings["seed"], args.runs, args.threads)], axis=0)
+    rows, curves = [], []
+    for p, xx in ((problem, x), (twin, x_other)):
+        row, tr = corner_summary(p, xx, dt=1.0 / problem.output_rate)
+        rows.append(row)
+        curves.append((f"corner_blend = {row['corner_blend']}", tr))
+    say()
+    say("Corner blends compared (docs/smooth-corners.md)")
+    for line in summary_lines(rows):
+        say("  " + line)
+    if args.out and not args.no_plots:
+        Path(args.out).mkdir(parents=True, exist_ok=True)
+        joint = rows[0]["binding_joint"]
+        fig = _plots().fig_corner_comparison(
+            curves, joint, problem.limits, Path(args.out) / "corner_comparison.png"
+        )
+        say(f"Wrote {fig}")
+    return rows
 
 
 def _plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
@@ -418,6 +460,13 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
             print(f"Note: x is outside the optimiser's box ([pso]): {ev.outside_box}", file=out)
         if args.json:
             write_json(doc, args.json)
+    warning = (
+        jerk_warning(junction_steps(problem, args.t_f, args.t_u, args.t_a))
+        if problem.has_jerk_limit
+        else None
+    )
+    if warning:
+        _say_loud([warning], out)
     if not ev.feasible:
         line = _infeasible_line(f"evaluation ({ev.mode})", ev)
         print(line, file=out)
@@ -623,6 +672,12 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
+    plan.add_argument(
+        "--compare-corners",
+        action="store_true",
+        help="also plan with the other path.corner_blend (arc / g2) and print the comparison; with --out "
+        "draw corner_comparison.png (q-ddot and jerk of the binding joint)",
+    )
     plan.set_defaults(func=cmd_plan)
     return plan
 

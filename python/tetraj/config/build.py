@@ -191,7 +191,14 @@ def build_segments(path: Mapping) -> list:
             raise (
                 segment_error(e, f"path.segments[{i}]") or ConfigError(f"path.segments[{i}] ({kind}): {e}")
             ) from e
+    if path["junction_blend"] > 0.0:  # G2 transitions at the line/arc junctions (checked by the core)
+        segments = _core.blend_line_arc_junctions(segments, path["junction_blend"])[0]
     return segments
+
+
+def _corner_blend(path: Mapping) -> dict:
+    """The corner-blend arguments of rounded_polygon / from_waypoints (checked by the core)."""
+    return {"corner_blend": path["corner_blend"], "corner_tolerance": path["corner_tolerance"]}
 
 
 def _build_geometry(path: Mapping) -> _core.Path:
@@ -199,11 +206,13 @@ def _build_geometry(path: Mapping) -> _core.Path:
     placeholder = _core.ConstantOrientation(np.eye(3))
     if path["type"] == "rounded_polygon":
         corners = np.asarray(path["corners"], dtype=float)
-        return _core.Path.rounded_polygon(corners, path["corner_radius"], path["closed"], placeholder)
+        return _core.Path.rounded_polygon(
+            corners, path["corner_radius"], path["closed"], placeholder, **_corner_blend(path)
+        )
     if path["type"] == "waypoints":
         points = np.asarray(path["points"], dtype=float)
         radii = path["blend_radius"] if "blend_radius" in path else path["blend_radii"]
-        return _core.Path.from_waypoints(points, radii, path["closed"], placeholder)
+        return _core.Path.from_waypoints(points, radii, path["closed"], placeholder, **_corner_blend(path))
     return _core.Path(build_segments(path), placeholder)
 
 

@@ -57,6 +57,9 @@ _CORE_FIELDS = {
     "ConstantOrientation.R": "path.orientation.matrix",
     "InterpolatedOrientation.keys[].s": "path.orientation.keys[].s",
     "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
+    "CornerBlend.kind": "path.corner_blend",
+    "CornerBlend.tolerance": "path.corner_tolerance",
+    "JunctionBlend.length": "path.junction_blend",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }
