@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -51,17 +52,31 @@ double per_call(int rounds, int reps, const std::function<void()>& f) {
   return median(t);
 }
 
-// Median seconds per call of each of fs, interleaved round by round.
-std::vector<double> interleaved(int rounds, const std::vector<std::pair<int, std::function<void()>>>& fs) {
-  std::vector<std::vector<double>> t(fs.size());
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+// Median seconds per call of each of fs, interleaved round by round; with `cpu`, also the median
+// CPU time of the calling thread per call (what a shared machine's other jobs do not add to).
+std::vector<double> interleaved(int rounds, const std::vector<std::pair<int, std::function<void()>>>& fs,
+                                std::vector<double>* cpu = nullptr) {
+  std::vector<std::vector<double>> t(fs.size()), c(fs.size());
   for (int r = 0; r < rounds; ++r)
     for (size_t k = 0; k < fs.size(); ++k) {
       const auto t0 = Clock::now();
+      const double c0 = thread_cpu_seconds();
       for (int i = 0; i < fs[k].first; ++i) fs[k].second();
+      c[k].push_back((thread_cpu_seconds() - c0) / fs[k].first);
       t[k].push_back(seconds_since(t0) / fs[k].first);
     }
   std::vector<double> out;
   for (auto& v : t) out.push_back(median(v));
+  if (cpu) {
+    cpu->clear();
+    for (auto& v : c) cpu->push_back(median(v));
+  }
   return out;
 }
 
@@ -141,6 +156,55 @@ PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
   t.swarm = std::chrono::duration<double>(last - t0).count() - t.grid;
   t.finish = t.total - t.grid - t.swarm;
   return t;
+}
+
+// The paper's rectangle traversed `times` times (about `times` metres, 8 `times` segments).
+Path repeated_paper_path(int times) {
+  const double pi = 3.14159265358979323846;
+  const Path base = example::paper_path();
+  std::vector<std::shared_ptr<const Segment>> segments;
+  for (int k = 0; k < times; ++k)
+    for (const auto& sg : base.segments()) segments.push_back(sg);
+  return Path(segments, std::make_shared<ConstantOrientation>(rot_x(pi)));
+}
+
+// Grid and evaluation cost against the path length: x scaled with the length (the same cruise speed),
+// 1000 samples, the swarm setting, both cruise modes.
+void scale_sweep(int rounds, bool quick, Report& rep) {
+  std::printf("\nsweep: path length (the paper's rectangle traversed 1, 3, 10 times), one evaluation at\n");
+  std::printf(
+      "x = [10.498, 8.394, 0.568] x (length / 0.95 m), 1000 samples, swarm setting (medians; CPU time)\n");
+  std::printf("  length  segments   nodes     grid    closed form (samples)   sampled (samples)\n");
+  for (int times : quick ? std::vector<int>{1} : std::vector<int>{1, 3, 10}) {
+    const Path path = repeated_paper_path(times);
+    ProblemOptions closed, sampled;
+    sampled.cruise = "sampled";
+    const auto g0 = Clock::now();
+    const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
+    const double t_grid = seconds_since(g0);
+    const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
+    const double f = C.path_length() / example::paper_path().length();
+    const double x[3] = {10.498 * f, 8.394 * f, 0.568 * f};
+    EvalWorkspace wc(C), ws(S);
+    wc.set_peak_refinement(0.6);
+    ws.set_peak_refinement(0.6);
+    Evaluation ec, es;
+    C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es);
+    std::vector<double> cpu;
+    interleaved(rounds,
+                {{quick ? 2 : 100, [&] { C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec); }},
+                 {quick ? 2 : 50, [&] { S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es); }}},
+                &cpu);
+    std::printf("  %5.1f m  %8d  %6zu  %7.1f ms  %9.2f us (%5d)   %9.2f us (%5d)\n", C.path_length(),
+                path.num_segments(), C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples,
+                1e6 * cpu[1], es.samples);
+    const std::string key = "sweep_length_" + std::to_string(times);
+    rep.num(key + "_m", C.path_length());
+    rep.num(key + "_grid_ms", 1e3 * t_grid);
+    rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
+    rep.num(key + "_sampled_cpu_us", 1e6 * cpu[1]);
+  }
 }
 
 }  // namespace
@@ -228,32 +292,53 @@ int main(int argc, char** argv) {
   rep.num("grid_nodes", static_cast<double>(nodes.size()));
   rep.num("grid_ms", 1e3 * t_grid);
 
-  // ---- one evaluation, structured vs direct ----
-  EvalWorkspace ws(P);
-  Evaluation e;
-  P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
-  const int samples = e.samples;
-  EvalWorkspace ws_swarm(P);
+  // ---- one evaluation: closed-form cruise, sampled cruise (the reference), direct ----
+  ProblemOptions sampled_options;
+  sampled_options.cruise = "sampled";
+  const Problem PS = example::paper_problem(sampled_options);
+  EvalWorkspace ws(P), ws_swarm(P), wss(PS), wss_swarm(PS);
   ws_swarm.set_peak_refinement(0.6);
-  Evaluation e_swarm;
+  wss_swarm.set_peak_refinement(0.6);
+  Evaluation e, e_swarm, es, es_swarm, e_direct;
+  P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
+  PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es);
+  const int samples = es.samples, samples_closed = e.samples;
+  const int n_eval = quick ? 2 : 400;
+  std::vector<double> tc;  // thread CPU time per evaluation
   const auto te = interleaved(
-      rounds, {{quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
-               {quick ? 2 : 200, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
-               {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e); }}});
-  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples   time/eval  per sample\n", x[0], x[1], x[2],
-              samples);
-  std::printf("  structured, every peak located       %9.1f us  %6.1f ns\n", 1e6 * te[0],
-              1e9 * te[0] / samples);
-  std::printf("  structured, as in the swarm (0.6)    %9.1f us  %6.1f ns\n", 1e6 * te[1],
-              1e9 * te[1] / samples);
-  std::printf("  direct (IK + RNEA at every sample)   %9.1f us  %6.1f ns\n", 1e6 * te[2],
-              1e9 * te[2] / samples);
-  std::printf("  ratio direct / structured            %9.0f x\n", te[2] / te[0]);
+      rounds,
+      {{n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
+       {n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
+       {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es); }},
+       {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss_swarm, es_swarm); }},
+       {1, [&] { P.evaluate(x[0], x[1], x[2], Mode::direct, ws, e_direct); }}},
+      &tc);
+  std::printf("\nevaluate(x = [%.3f, %.3f, %.3f]), %d samples (closed-form cruise: %d, the ramps)\n", x[0],
+              x[1], x[2], samples, samples_closed);
+  std::printf("                                           time/eval  CPU time/eval   J_e [N^2 m^2 s]\n");
+  std::printf("  structured, closed-form cruise (default)  %9.2f us  %9.2f us    %.12g\n", 1e6 * te[0],
+              1e6 * tc[0], e.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us  %9.2f us\n", 1e6 * te[1], 1e6 * tc[1]);
+  std::printf("  structured, sampled cruise (reference)    %9.2f us  %9.2f us    %.12g\n", 1e6 * te[2],
+              1e6 * tc[2], es.J_e);
+  std::printf("    ... as in the swarm (0.6)               %9.2f us  %9.2f us\n", 1e6 * te[3], 1e6 * tc[3]);
+  std::printf("  direct (IK + RNEA at every sample)        %9.1f us  %9.1f us    %.12g\n", 1e6 * te[4],
+              1e6 * tc[4], e_direct.J_e);
+  std::printf("  sampled / closed form %.1f x (swarm %.1f x); direct / closed form %.0f x\n", te[2] / te[0],
+              te[3] / te[1], te[4] / te[0]);
   rep.num("samples", samples);
+  rep.num("samples_closed_form", samples_closed);
   rep.num("eval_structured_us", 1e6 * te[0]);
   rep.num("eval_structured_swarm_us", 1e6 * te[1]);
-  rep.num("eval_direct_us", 1e6 * te[2]);
-  rep.num("ratio_direct_structured", te[2] / te[0]);
+  rep.num("eval_sampled_us", 1e6 * te[2]);
+  rep.num("eval_sampled_swarm_us", 1e6 * te[3]);
+  rep.num("eval_direct_us", 1e6 * te[4]);
+  rep.num("ratio_direct_structured", te[4] / te[0]);
+  rep.num("ratio_sampled_closed_form", te[2] / te[0]);
+  rep.num("eval_structured_cpu_us", 1e6 * tc[0]);
+  rep.num("eval_structured_swarm_cpu_us", 1e6 * tc[1]);
+  rep.num("eval_sampled_cpu_us", 1e6 * tc[2]);
+  rep.num("eval_sampled_swarm_cpu_us", 1e6 * tc[3]);
 
   // ---- the whole optimisation, 1 vs 2 threads ----
   PsoOptions o1, o2;
@@ -263,10 +348,11 @@ int main(int argc, char** argv) {
     o1.swarm_size = o2.swarm_size = 8;
     o1.iterations = o2.iterations = 4;
   }
-  std::vector<PlanTiming> p1, p2;
+  std::vector<PlanTiming> p1, p2, p2s;
   for (int r = 0; r < rounds; ++r) {
     p1.push_back(plan_once(o1, {}));
     p2.push_back(plan_once(o2, {}));
+    p2s.push_back(plan_once(o2, sampled_options));
   }
   auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::* f) {
     std::vector<double> a;
@@ -282,17 +368,22 @@ int main(int argc, char** argv) {
   std::printf(
       "                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
       o1.verify_factor);
-  for (int k = 0; k < 2; ++k) {
-    const auto& v = k ? p2 : p1;
-    std::printf("  %d thread%s       %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", k + 1, k ? "s" : " ",
+  for (int k = 0; k < 3; ++k) {
+    const auto& v = k == 0 ? p1 : k == 1 ? p2 : p2s;
+    static const char* const label[3] = {"1 thread         ", "2 threads        ", "2 threads, sampled"};
+    std::printf("  %s %8.1f ms %7.1f ms %7.1f ms %7.1f ms %26.1f ms\n", label[k],
                 1e3 * med(v, &PlanTiming::total), 1e3 * med(v, &PlanTiming::grid),
                 1e3 * med(v, &PlanTiming::swarm), 1e3 * med(v, &PlanTiming::finish),
                 1e3 * med(v, &PlanTiming::cpu));
   }
+  const PsoResult& r2s = p2s.back().result.pso;
+  std::printf(
+      "  sampled cruise (2 threads): x = [%.6f, %.6f, %.6f]; differs from the closed form's by %.1e s\n",
+      r2s.x(0), r2s.x(1), r2s.x(2), (r2s.x - r2.x).cwiseAbs().maxCoeff());
   const double speed_total = med(p1, &PlanTiming::total) / med(p2, &PlanTiming::total);
   const double speed_swarm = med(p1, &PlanTiming::swarm) / med(p2, &PlanTiming::swarm);
   std::printf("  speed-up 1 -> 2 threads: total %.2f x, swarm %.2f x\n", speed_total, speed_swarm);
-  std::printf("  swarm per evaluation (1 thread): %.1f us\n",
+  std::printf("  swarm per evaluation (1 thread): %.2f us\n",
               1e6 * med(p1, &PlanTiming::swarm) / r1.evaluations);
   std::printf("  same result for 1 and 2 threads: %s; x = [%.6f, %.6f, %.6f], feasible %s\n",
               same ? "yes (bit-identical)" : "NO", r1.x(0), r1.x(1), r1.x(2),
@@ -308,6 +399,9 @@ int main(int argc, char** argv) {
   rep.num("verification_ms_2_threads", 1e3 * med(p2, &PlanTiming::finish));
   rep.num("optimize_cpu_ms_1_thread", 1e3 * med(p1, &PlanTiming::cpu));
   rep.num("optimize_cpu_ms_2_threads", 1e3 * med(p2, &PlanTiming::cpu));
+  rep.num("optimize_ms_2_threads_sampled", 1e3 * med(p2s, &PlanTiming::total));
+  rep.num("swarm_ms_2_threads_sampled", 1e3 * med(p2s, &PlanTiming::swarm));
+  rep.num("optimum_difference_sampled_s", (r2s.x - r2.x).cwiseAbs().maxCoeff());
   rep.num("speedup_total", speed_total);
   rep.num("speedup_swarm", speed_swarm);
   rep.num("deterministic", same ? 1 : 0);
@@ -328,6 +422,7 @@ int main(int argc, char** argv) {
       std::printf("  %7d  %8.1f us  %7.1f ns\n", ev.samples, 1e6 * t, 1e9 * t / ev.samples);
       rep.num("sweep_samples_" + std::to_string(K) + "_us", 1e6 * t);
     }
+    scale_sweep(rounds, quick, rep);
     std::printf("\nsweep: the swarm (1 thread) against m x N, 1000 samples\n");
     std::printf("    m     N   evaluations   swarm time   per evaluation\n");
     const std::vector<std::pair<int, int>> sizes =
