@@ -43,6 +43,15 @@ Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> rows_arg(
                                                                                 const std::string& name,
                                                                                 int cols);
 
+/// Scalar arguments, declared py::object and converted here for the same reason: a wrong type is a
+/// one-line InputError naming the argument, and nothing is coerced. An integer: a Python or numpy
+/// integer in the range of int (no bool, no float: 2.7 is not truncated to 2).
+int int_arg(const py::handle& obj, const std::string& name);
+/// A real number: a Python or numpy integer or float, or a 0-d real array (no bool, str, complex).
+double real_arg(const py::handle& obj, const std::string& name);
+/// A str.
+std::string str_arg(const py::handle& obj, const std::string& name);
+
 /// A (k, 3) array of points as a list of (3,) vectors.
 std::vector<Eigen::Vector3d> points_arg(const py::handle& obj, const std::string& name);
 
@@ -58,6 +67,11 @@ std::vector<Eigen::Vector3d> points_arg(const py::handle& obj, const std::string
 void set_fields(const py::handle& self, const std::vector<std::string>& positional, const py::args& args,
                 const py::kwargs& kwargs);
 
+/// Sets one attribute of a bound struct (its __setattr__): a value of the wrong type is a one-line
+/// tetraj::InputError naming "<Class>.<field>" and the type expected, not pybind11's TypeError listing
+/// C++ signatures.
+void set_field(const py::handle& self, const py::str& name, const py::object& value);
+
 /// Binds T(*args, **fields): a default-constructed T with its fields set by set_fields. `positional`
 /// lists the fields a positional argument may set, in order (none: keywords only).
 template <class T, class... Options>
@@ -69,6 +83,7 @@ py::class_<T, Options...>& keyword_init(py::class_<T, Options...>& cls,
     for (const std::string& name : positional) doc += " " + name;
     doc += ".";
   }
+  cls.def("__setattr__", &set_field, py::arg("name"), py::arg("value"));
   return cls.def(py::init([positional](const py::args& args, const py::kwargs& kwargs) {
                    T value{};
                    set_fields(py::cast(&value, py::return_value_policy::reference), positional, args, kwargs);

@@ -1,5 +1,6 @@
 // Conversion of array arguments with errors that name the argument, and keyword construction of the
 // bound structs (see bind.hpp).
+#include <climits>
 #include <sstream>
 #include <stdexcept>
 
@@ -49,6 +50,43 @@ py::array_t<double, py::array::c_style | py::array::forcecast> real_array(const 
   auto out = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
   if (!out) refuse(name, expected, short_repr(obj));
   return out;
+}
+
+int int_arg(const py::handle& obj, const std::string& name) {
+  const bool is_bool =
+      PyBool_Check(obj.ptr()) || py::isinstance(obj, py::module_::import("numpy").attr("bool_"));
+  if (is_bool || !PyIndex_Check(obj.ptr()) || PyFloat_Check(obj.ptr()))
+    refuse(name, "an integer", short_repr(obj));
+  py::int_ value = py::reinterpret_steal<py::int_>(PyNumber_Index(obj.ptr()));
+  if (!value) throw py::error_already_set();
+  int overflow = 0;
+  const long long v = PyLong_AsLongLongAndOverflow(value.ptr(), &overflow);
+  if (overflow != 0 || v < INT_MIN || v > INT_MAX)
+    refuse(name, "an integer " + std::to_string(INT_MIN) + " ... " + std::to_string(INT_MAX),
+           short_repr(obj));
+  return static_cast<int>(v);
+}
+
+double real_arg(const py::handle& obj, const std::string& name) {
+  PyObject* o = obj.ptr();
+  const bool is_bool = PyBool_Check(o) || py::isinstance(obj, py::module_::import("numpy").attr("bool_"));
+  if (!is_bool && (PyFloat_Check(o) || PyLong_Check(o))) return py::cast<double>(obj);
+  if (!is_bool && py::isinstance<py::array>(obj)) {
+    py::array a = py::reinterpret_borrow<py::array>(obj);
+    const char kind = a.dtype().kind();
+    if (a.ndim() == 0 && (kind == 'f' || kind == 'i' || kind == 'u'))
+      return py::cast<double>(obj.attr("item")());
+  }
+  if (!is_bool && !PyComplex_Check(o) && py::hasattr(obj, "dtype")) {  // a numpy scalar
+    const char kind = py::dtype::from_args(obj.attr("dtype")).kind();
+    if (kind == 'f' || kind == 'i' || kind == 'u') return py::cast<double>(obj.attr("item")());
+  }
+  refuse(name, "a real number", short_repr(obj));
+}
+
+std::string str_arg(const py::handle& obj, const std::string& name) {
+  if (!PyUnicode_Check(obj.ptr())) refuse(name, "a str", short_repr(obj));
+  return obj.cast<std::string>();
 }
 
 Eigen::Vector3d vec3_arg(const py::handle& obj, const std::string& name) {
@@ -111,6 +149,29 @@ std::string field_list(const py::handle& type) {
 }
 
 }  // namespace
+
+void set_field(const py::handle& self, const py::str& name, const py::object& value) {
+  static PyObject* const base =
+      PyObject_GetAttrString(reinterpret_cast<PyObject*>(&PyBaseObject_Type), "__setattr__");
+  try {
+    py::reinterpret_borrow<py::object>(base)(self, name, value);
+  } catch (py::error_already_set& e) {
+    if (!e.matches(PyExc_TypeError)) throw;
+    const std::string cls = py::str(py::type::handle_of(self).attr("__name__"));
+    const py::object current = py::getattr(self, name, py::none());
+    std::string expected =
+        "a value of type " + std::string(py::str(py::type::handle_of(current).attr("__name__")));
+    if (PyBool_Check(current.ptr()))
+      expected = "True or False";
+    else if (PyLong_Check(current.ptr()))
+      expected = "an integer";
+    else if (PyFloat_Check(current.ptr()))
+      expected = "a real number";
+    else if (PyUnicode_Check(current.ptr()))
+      expected = "a str";
+    throw InputError(cls + "." + std::string(name), "expected " + expected + ", got " + short_repr(value));
+  }
+}
 
 void set_fields(const py::handle& self, const std::vector<std::string>& positional, const py::args& args,
                 const py::kwargs& kwargs) {

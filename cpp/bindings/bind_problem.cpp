@@ -173,6 +173,16 @@ void bind_problem(py::module_& m) {
       .def_readwrite("sigma", &ProblemOptions::sigma)
       .def_readwrite("ik", &ProblemOptions::ik);
 
+  m.def(
+      "trajectory_samples",
+      [](const py::object& t_f, const py::object& dt, const std::string& field) {
+        return trajectory_samples(real_arg(t_f, "trajectory_samples: t_f"),
+                                  real_arg(dt, "trajectory_samples: dt"), field);
+      },
+      py::arg("t_f"), py::arg("dt"), py::arg("field") = "sample.dt",
+      "Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.");
+  m.attr("MAX_TRAJECTORY_SAMPLES") = kMaxTrajectorySamples;
+
   py::class_<Problem, std::shared_ptr<Problem>>(m, "Problem",
                                                 "Robot + path + options; the joint path is solved once.")
       .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed,
@@ -184,7 +194,11 @@ void bind_problem(py::module_& m) {
            "Raises PathError when the path cannot be followed from the seed's branch.")
       .def_property_readonly("robot", &Problem::robot)
       .def_property_readonly("path", &Problem::path)
-      .def_property_readonly("options", &Problem::options)
+      // (a copy: the options were validated when the problem was built and cannot change after)
+      .def_property_readonly(
+          "options", [](const Problem& p) { return p.options(); },
+          "A copy of the options (read-only: changing it "
+          "changes nothing).")
       .def_property_readonly("path_length", &Problem::path_length)
       .def_property_readonly("limits", &Problem::limits, "(Q n,) tau_max, qd_max, qdd_max (, jerk_max)")
       .def_property_readonly("quantities", &Problem::quantities,
@@ -192,12 +206,15 @@ void bind_problem(py::module_& m) {
       .def_property_readonly("joint_path", &Problem::joint_path, py::return_value_policy::reference_internal)
       .def(
           "evaluate",
-          [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples,
-             int threads) {
-            const Mode md = mode_from_string(mode);
+          [](const Problem& p, const py::object& t_f, const py::object& t_u, const py::object& t_a,
+             const py::object& mode, const py::object& samples, const py::object& threads) {
+            const double x[3] = {real_arg(t_f, "evaluate: t_f"), real_arg(t_u, "evaluate: t_u"),
+                                 real_arg(t_a, "evaluate: t_a")};
+            const Mode md = mode_from_string(str_arg(mode, "evaluate: mode"));
+            const int n = int_arg(samples, "evaluate: samples"), th = int_arg(threads, "evaluate: threads");
             std::unique_ptr<py::gil_scoped_release> release;
             if (md == Mode::direct) release = std::make_unique<py::gil_scoped_release>();
-            return p.evaluate(t_f, t_u, t_a, md, samples, threads);
+            return p.evaluate(x[0], x[1], x[2], md, n, th);
           },
           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured",
           py::arg("samples") = 0, py::arg("threads") = 1,
@@ -206,19 +223,27 @@ void bind_problem(py::module_& m) {
           "(the result does not depend on it).")
       .def(
           "sample",
-          [](const Problem& p, double t_f, double t_u, double t_a, double dt, const std::string& mode) {
-            const Mode md = mode_from_string(mode);
+          [](const Problem& p, const py::object& t_f, const py::object& t_u, const py::object& t_a,
+             const py::object& dt, const py::object& mode) {
+            const double x[4] = {real_arg(t_f, "sample: t_f"), real_arg(t_u, "sample: t_u"),
+                                 real_arg(t_a, "sample: t_a"), real_arg(dt, "sample: dt")};
+            const Mode md = mode_from_string(str_arg(mode, "sample: mode"));
             py::gil_scoped_release release;
-            return p.sample(t_f, t_u, t_a, dt, md);
+            return p.sample(x[0], x[1], x[2], x[3], md);
           },
           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("dt"), py::arg("mode") = "direct",
           "Trajectory on t_k = k dt (plus t_f).")
       .def(
           "sample_quadrature",
-          [](const Problem& p, double t_f, double t_u, double t_a, const std::string& mode, int samples) {
-            const Mode md = mode_from_string(mode);
+          [](const Problem& p, const py::object& t_f, const py::object& t_u, const py::object& t_a,
+             const py::object& mode, const py::object& samples) {
+            const double x[3] = {real_arg(t_f, "sample_quadrature: t_f"),
+                                 real_arg(t_u, "sample_quadrature: t_u"),
+                                 real_arg(t_a, "sample_quadrature: t_a")};
+            const Mode md = mode_from_string(str_arg(mode, "sample_quadrature: mode"));
+            const int n = int_arg(samples, "sample_quadrature: samples");
             py::gil_scoped_release release;
-            return p.sample_quadrature(t_f, t_u, t_a, md, samples);
+            return p.sample_quadrature(x[0], x[1], x[2], md, n);
           },
           py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("mode") = "structured",
           py::arg("samples") = 0,

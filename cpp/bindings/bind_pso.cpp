@@ -42,6 +42,17 @@ void bind_pso(py::module_& m) {
           "validate", [](const PsoOptions& o) { validate(o); },
           "Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks "
           "them again when it starts.");
+  m.def(
+      "verification_samples",
+      [](const Problem& problem, const py::object& factor, const std::string& field) {
+        std::string name = field;  // "verify.factor" -> "verify: factor", as the other arguments
+        if (name.find('.') != std::string::npos) name.replace(name.find('.'), 1, ": ");
+        return verification_samples(problem, int_arg(factor, name), field);
+      },
+      py::arg("problem"), py::arg("factor"), py::arg("field") = "PsoOptions.verify_factor",
+      "Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming "
+      "field).");
+  m.attr("MAX_VERIFY_FACTOR") = kMaxVerifyFactor;
   m.def("cruise_speed_range", &cruise_speed_range, py::arg("options"), py::arg("path_length"),
         "(v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].");
 
@@ -77,6 +88,12 @@ void bind_pso(py::module_& m) {
       [](const Problem& problem, const PsoOptions& options, const py::object& progress) {
         // The PSO runs without the GIL; the callback runs on this (the calling) thread, re-acquires the
         // GIL, lets Ctrl-C through, and forwards to the Python callable if there is one.
+        if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
+          throw InputError(
+              "optimize.progress",
+              "expected a callable or None, got " + std::string(py::repr(progress)).substr(0, 60),
+              "optimize: progress: expected a callable or None, got " +
+                  std::string(py::repr(progress)).substr(0, 60));
         PsoProgress cb = [&progress](int it, int N, double best) {
           py::gil_scoped_acquire gil;
           if (PyErr_CheckSignals() != 0) throw py::error_already_set();

@@ -16,7 +16,9 @@ void bind_timing(py::module_& m) {
       .def_readonly("c", &PathCoefficients::c, "G(q) (K,n) [N m]");
   m.def(
       "path_coefficients",
-      [](const Problem& p, const VectorX& s, const std::string& side) {
+      [](const Problem& p, const py::object& s_arg, const py::object& side_arg) {
+        const VectorX s = vecx_arg(s_arg, "path_coefficients: s");
+        const std::string side = str_arg(side_arg, "path_coefficients: side");
         if (side != "left" && side != "right") {
           throw std::invalid_argument("path_coefficients: side = \"" + side +
                                       "\": expected \"left\" or \"right\"");
@@ -49,9 +51,11 @@ void bind_timing(py::module_& m) {
       .def_readonly("samples", &TimingEvaluation::samples);
   m.def(
       "evaluate_timing",
-      [](const Problem& p, const VectorX& s, const VectorX& sd, int substeps) {
+      [](const Problem& p, const py::object& s, const py::object& sd, const py::object& substeps) {
+        const VectorX s_ = vecx_arg(s, "evaluate_timing: s"), sd_ = vecx_arg(sd, "evaluate_timing: sd");
+        const int n = int_arg(substeps, "evaluate_timing: substeps");
         py::gil_scoped_release release;
-        return evaluate_timing(p, s, sd, substeps);
+        return evaluate_timing(p, s_, sd_, n);
       },
       py::arg("problem"), py::arg("s"), py::arg("sd"), py::arg("substeps") = 8,
       "Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) "

@@ -19,6 +19,18 @@ void bind_topp(py::module_& m) {
                     "(N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]");
 
   m.def(
+      "check_topp_gridpoints",
+      [](const py::object& count, const std::string& field) {
+        std::string name = field;  // "compare.gridpoints" -> "compare: gridpoints", as the other arguments
+        if (name.find('.') != std::string::npos) name.replace(name.find('.'), 1, ": ");
+        // (a Python int of any size is a count: 1e12 is refused as too many, not as an overflow)
+        const bool integer = PyLong_Check(count.ptr()) && !PyBool_Check(count.ptr());
+        check_topp_gridpoints(integer ? py::cast<double>(count) : int_arg(count, name), field);
+      },
+      py::arg("count"), py::arg("field") = "canonical_rows.grid",
+      "InputError (naming field) unless 3 <= count <= MAX_TOPP_GRIDPOINTS.");
+  m.attr("MAX_TOPP_GRIDPOINTS") = kMaxToppGridpoints;
+  m.def(
       "canonical_rows", &canonical_rows, py::arg("problem"), py::arg("grid"), py::arg("limit_margin"),
       py::arg_v("friction", ToppFriction::bound, "ToppFriction.bound"), py::arg_v("x_ref", VectorX(), "[]"),
       "TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), "

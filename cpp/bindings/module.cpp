@@ -13,6 +13,25 @@ Eigen::Matrix4d pose_matrix(const Pose& P) {
   return T;
 }
 
+// Ctrl-C in the core's long loops (tetraj::check_interrupt): on Python's main thread (the only one
+// that runs signal handlers), take the GIL and run them; a handler's exception (KeyboardInterrupt)
+// travels through the core as py::error_already_set. Other threads never stop on their own: they
+// stop when the main thread has seen the signal (the core's shared flag).
+unsigned long main_thread_ident = 0;
+
+bool python_interrupt_check() {
+  if (PyThread_get_thread_ident() != main_thread_ident) return false;
+  py::gil_scoped_acquire gil;
+  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  return false;
+}
+
+void install_interrupt_check() {
+  main_thread_ident =
+      py::module_::import("threading").attr("main_thread")().attr("ident").cast<unsigned long>();
+  set_interrupt_check(&python_interrupt_check);
+}
+
 // The exceptions of the module and the translator from the C++ ones.
 void register_errors(py::module_& m) {
   // One hierarchy (docs/errors.md):
@@ -49,8 +68,11 @@ void register_errors(py::module_& m) {
                "The robot cannot follow the path; attributes s [m], segment and joint (0-based, -1: "
                "none) say where.");
   py::register_exception_translator([](std::exception_ptr p) {
+    clear_interrupt();  // any exception ends the call; a stop request was for this call only
     try {
       if (p) std::rethrow_exception(p);
+    } catch (const Interrupted&) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
     } catch (const PathError& e) {
       py::object exc = py::handle(path_error)(e.what());
       exc.attr("s") = e.s;
@@ -82,6 +104,7 @@ PYBIND11_MODULE(_core, m) {
   m.attr("__version__") = TETRAJ_VERSION;
 
   register_errors(m);
+  install_interrupt_check();
 
   m.def("rot_x", &rot_x, py::arg("angle"), "Rotation matrix about x by angle [rad], (3,3).");
   m.def("rot_y", &rot_y, py::arg("angle"), "Rotation matrix about y by angle [rad], (3,3).");

@@ -60,6 +60,7 @@ double Evaluator::sweep_direct(int threads) {
     const double h3 = (pc.t1 - pc.t0) / pc.intervals / 3.0;
     w.have_q = false;
     for (int j = ch.j0; j < ch.j1; ++j) {
+      check_interrupt();
       const ProfileState st =
           compute_sample(P_, mode_, w, prof_, sample_time(pc, j), pc.phase, pc.segment, false);
       const std::size_t k = static_cast<std::size_t>(pc.first + j);

@@ -3,6 +3,7 @@
 /// the structured sweep over the kernel, and the final cost and constraint values.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "eval_detail.hpp"
 #include "limit_tally.hpp"
@@ -15,9 +16,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   EvalWorkspace::Impl& ws = *wsp.impl_;
   if (ws.problem != this)
     throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
-  if (samples < 0 || samples > 20000000)
-    throw InputError("evaluate.samples",
-                     "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+  if (samples < 0 || samples > kMaxEvaluationSamples)
+    throw InputError("evaluate.samples", "expected 0 (use options.samples) ... " +
+                                             format_count(kMaxEvaluationSamples) + ", got " +
+                                             std::to_string(samples));
   if (threads < 1 || threads > 1024)
     throw InputError("evaluate.threads", "expected 1 ... 1024, got " + std::to_string(threads));
   const Profile prof(t_f, t_u, t_a, path_length());
@@ -101,6 +103,7 @@ double Evaluator::sweep_structured() {
   const std::vector<int>& offsets = jp.segment_offsets();
   double J_e = 0.0;
   for (const Piece& pc : ws_.pieces) {
+    check_interrupt();  // (per piece: a piece of a very large evaluation runs ~1 us per sample)
     const std::size_t f = static_cast<std::size_t>(pc.first);
     if (jerk_)
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
@@ -141,8 +144,10 @@ void Evaluator::finish(double J_e) {
   // Eq. (11) with W_k normalised over this evaluation alone: W_k = p_k / sum p.
   out_.penalty = tally.sum_p > 0 ? P_.options().sigma * tally.sum_p2 / tally.sum_p : 0.0;
   out_.violation = tally.violation;
-  out_.feasible = tally.feasible();
-  out_.fitness = out_.J + out_.penalty;
+  // (a cost that overflowed is no evidence of feasibility, and ranks last in the swarm)
+  out_.feasible = tally.feasible() && std::isfinite(out_.J);
+  out_.fitness =
+      std::isfinite(out_.J + out_.penalty) ? out_.J + out_.penalty : std::numeric_limits<double>::infinity();
   const JointPathDiagnostics& diag = P_.joint_path().diagnostics();
   out_.min_sigma = diag.min_sigma;
   out_.min_sigma_s = diag.min_sigma_s;

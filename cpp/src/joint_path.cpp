@@ -152,13 +152,15 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
                                              detail::fmt_vec(q_seed));
   if (!(opt.ds > 0) || !std::isfinite(opt.ds))
     throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + format_number(opt.ds));
-  if (opt.min_nodes_per_segment < 3)
-    throw InputError("IkOptions.min_nodes_per_segment",
-                     "expected >= 3, got " + std::to_string(opt.min_nodes_per_segment));
+  if (opt.min_nodes_per_segment < 3 || opt.min_nodes_per_segment > kMaxIkNodes)
+    throw InputError(
+        "IkOptions.min_nodes_per_segment",
+        "expected 3 ... " + format_count(kMaxIkNodes) + ", got " + std::to_string(opt.min_nodes_per_segment));
   if (!(opt.tolerance > 0))
     throw InputError("IkOptions.tolerance", "expected > 0, got " + format_number(opt.tolerance));
-  if (opt.max_iterations < 1)
-    throw InputError("IkOptions.max_iterations", "expected >= 1, got " + std::to_string(opt.max_iterations));
+  if (opt.max_iterations < 1 || opt.max_iterations > kMaxIkIterations)
+    throw InputError("IkOptions.max_iterations", "expected 1 ... " + format_count(kMaxIkIterations) +
+                                                     ", got " + std::to_string(opt.max_iterations));
   if (!(opt.singular_tol > 0) || !std::isfinite(opt.singular_tol))
     throw InputError("IkOptions.singular_tol",
                      "expected a finite sigma_min > 0, got " + format_number(opt.singular_tol));
@@ -170,6 +172,31 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
   if (opt.threads < 0 || opt.threads > 1024)
     throw InputError("IkOptions.threads",
                      "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+}
+
+// The grid's size before anything is allocated: at most kMaxIkNodes nodes (the option to change is
+// named: ik.ds, or ik.min_nodes_per_segment when it alone exceeds the bound).
+void check_grid_size(const Path& path, const IkOptions& opt) {
+  double nodes = 0.0, fixed = 0.0;
+  for (int k = 0; k < path.num_segments(); ++k) {
+    nodes +=
+        std::max<double>(opt.min_nodes_per_segment, std::ceil(path.segment(k).length() / opt.ds - 1e-9)) + 1;
+    fixed += opt.min_nodes_per_segment + 1.0;
+  }
+  if (nodes <= kMaxIkNodes) return;
+  const std::string limit = format_count(kMaxIkNodes);
+  if (fixed > kMaxIkNodes)
+    throw InputError("IkOptions.min_nodes_per_segment",
+                     "expected at most " + limit + " IK nodes in all on this path of " +
+                         std::to_string(path.num_segments()) + " segments (min_nodes_per_segment <= " +
+                         std::to_string(kMaxIkNodes / path.num_segments() - 1) + "), got " +
+                         std::to_string(opt.min_nodes_per_segment) + " (" + format_number(fixed) + " nodes)");
+  // (each segment has at most min + L_k / ds + 2 nodes: this ds_min guarantees the bound)
+  const double ds_min = path.length() / std::max(1.0, kMaxIkNodes - fixed - path.num_segments());
+  throw InputError("IkOptions.ds", "expected a node spacing giving at most " + limit +
+                                       " IK nodes on this path of length " + format_number(path.length(), 6) +
+                                       " m (ds >= " + format_number(ds_min * 1.000001, 3) + " m), got " +
+                                       format_number(opt.ds) + " (" + format_number(nodes, 6) + " nodes)");
 }
 
 bool singular(const JointPathNode& node, const IkOptions& opt) {
@@ -188,6 +215,7 @@ struct JointPath::Continuation {
 JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
     : robot_(robot), path_(path), options_(opt) {
   validate(robot, q_seed, opt);
+  check_grid_size(path, opt);
   lay_out_nodes();
   std::vector<PathSample> samples(nodes_.size());
   solve_nodes(q_seed, samples);
@@ -242,8 +270,10 @@ void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samp
     for (size_t idx = next.fetch_add(1); idx < N; idx = next.fetch_add(1)) {
       while (solved.load(std::memory_order_acquire) <= idx) {
         if (stop.load(std::memory_order_relaxed)) return;
+        check_interrupt();
         std::this_thread::yield();
       }
+      check_interrupt();
       derive_node(*sv, samples[idx], nodes_[idx]);
     }
   };
@@ -261,6 +291,7 @@ void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
     const size_t ks = static_cast<size_t>(k);
     const int m = offsets_[ks + 1] - offsets_[ks] - 1;
     for (int j = 0; j <= m; ++j) {
+      check_interrupt();
       const size_t idx = static_cast<size_t>(offsets_[ks] + j);
       JointPathNode& node = nodes_[idx];
       const double s = path_.boundaries()[ks] + j * h_[ks];

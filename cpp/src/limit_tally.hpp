@@ -3,16 +3,19 @@
 /// h_k = max|x| - limit_k, the ratios max|x| / limit_k, the binding constraint and the violation.
 #pragma once
 
+#include <cmath>
+
 #include "tetraj/problem.hpp"
 
 namespace tetraj::detail {
 
 /// What the penalty and the feasibility need from the violated constraints (p_k = max(0, h_k)).
 struct LimitTally {
-  double sum_p = 0.0;      ///< sum p_k
-  double sum_p2 = 0.0;     ///< sum p_k^2
-  double violation = 0.0;  ///< sum p_k / limit_k
-  bool feasible() const { return !(sum_p > 0); }
+  double sum_p = 0.0;       ///< sum p_k
+  double sum_p2 = 0.0;      ///< sum p_k^2
+  double violation = 0.0;   ///< sum p_k / limit_k
+  bool non_finite = false;  ///< some maximum is NaN (an overflow): never feasible
+  bool feasible() const { return !(sum_p > 0) && !non_finite; }
 };
 
 /// For the Q x n maxima `max_abs` (rows in h order) and the Q n `limits`: fills h (Q n), ratio (Q x n)
@@ -33,6 +36,7 @@ LimitTally tally_limits(const Stats& max_abs, const Stats& at_t, const Stats& at
       const double hk = max_abs(r, i) - lim;
       h(r * n + i) = hk;
       ratio(r, i) = max_abs(r, i) / lim;
+      if (std::isnan(hk)) t.non_finite = true;
       if (hk > 0) {
         t.sum_p += hk;
         t.sum_p2 += hk * hk;

@@ -222,15 +222,17 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
   for (const SegmentJoint& j : tangent_continuity(segments_)) {
     if (accepted(j)) continue;
     const size_t k = static_cast<size_t>(j.index);
-    const std::string names = "segments[" + std::to_string(k) + "] (" + segments_[k]->kind() +
-                              ") and segments[" + std::to_string(k + 1) + "] (" + segments_[k + 1]->kind() +
+    // (printed labels are 1-based, as in every other message and in `tetraj check`; the field keeps
+    // the 0-based index of the argument list)
+    const std::string names = "segment " + std::to_string(k + 1) + " (" + segments_[k]->kind() +
+                              ") and segment " + std::to_string(k + 2) + " (" + segments_[k + 1]->kind() +
                               ")";
     if (j.gap > kPathMaxGap) {
       const Vector3 a = segments_[k]->eval(segments_[k]->length()).p, b = segments_[k + 1]->eval(0.0).p;
       bad("Path.segments[" + std::to_string(k + 1) + "]", "Path",
-          "segments[" + std::to_string(k) + "] ends at " + fmt(a) + " but segments[" + std::to_string(k + 1) +
-              "] starts at " + fmt(b) + " (gap " + num(j.gap) + " m, expected <= 1e-9 m; joint " + names +
-              ", tangent angle " + num(j.angle) + " rad)");
+          "segment " + std::to_string(k + 1) + " ends at " + fmt(a) + " but segment " +
+              std::to_string(k + 2) + " starts at " + fmt(b) + " (gap " + num(j.gap) +
+              " m, expected <= 1e-9 m; joint " + names + ", tangent angle " + num(j.angle) + " rad)");
     }
     if (j.angle > kPathMaxTurn)
       bad("Path.segments[" + std::to_string(k + 1) + "]", "Path",

@@ -8,6 +8,20 @@
 
 namespace tetraj {
 
+int verification_samples(const Problem& problem, int verify_factor, const std::string& field) {
+  const int samples = problem.options().samples;
+  if (verify_factor < 1 || verify_factor > kMaxVerifyFactor)
+    throw InputError(field, "expected an integer 1 ... " + std::to_string(kMaxVerifyFactor) +
+                                " (the verification grid has factor x samples intervals), got " +
+                                std::to_string(verify_factor));
+  if (static_cast<long long>(samples) * verify_factor > kMaxEvaluationSamples)
+    throw InputError(field, "expected factor x samples = " + std::to_string(verify_factor) + " x " +
+                                std::to_string(samples) + " <= " + format_count(kMaxEvaluationSamples) +
+                                " intervals (factor <= " + std::to_string(kMaxEvaluationSamples / samples) +
+                                "), got " + std::to_string(verify_factor));
+  return verify_factor * samples;
+}
+
 PlanResult optimize(const Problem& problem, const PsoOptions& options, const PsoProgress& progress) {
   const int workers = pso_worker_count(options);  // validates options before anything is built
   if (!(options.t_a_margin > 0.0)) {
@@ -15,12 +29,7 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
     throw std::invalid_argument(
         "PsoOptions.t_a_margin = 0: expected > 0 for optimize() (the profile needs t_b > 0)");
   }
-  const int samples = problem.options().samples;
-  if (static_cast<long long>(samples) * options.verify_factor > 20000000) {
-    throw std::invalid_argument("ProblemOptions.samples = " + std::to_string(samples) +
-                                " x PsoOptions.verify_factor = " + std::to_string(options.verify_factor) +
-                                ": expected at most 2e7 intervals on the verification grid");
-  }
+  const int verify_samples = verification_samples(problem, options.verify_factor);
 
   // One workspace and one Evaluation per worker: after each worker's first call the structured
   // evaluation reuses their buffers, so the swarm loop does not allocate.
@@ -38,6 +47,7 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   objective.num_constraints = static_cast<int>(problem.limits().size());
   objective.path_length = problem.path_length();  // for PsoOptions::cruise_speed
   objective.evaluate = [&](const Eigen::Vector3d& x, int worker, ObjectiveValue& out) {
+    check_interrupt();  // a swarm of many particles: an iteration can last seconds
     Evaluation& e = evaluations[static_cast<std::size_t>(worker)];
     problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[static_cast<std::size_t>(worker)], e);
     out.J = e.J;
@@ -62,8 +72,8 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   const Eigen::Vector3d& x = result.pso.x;
   workspaces[0].set_peak_refinement(0.0);  // every reported maximum is located exactly
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);
-  problem.evaluate(x[0], x[1], x[2], Mode::direct, workspaces[0], result.verification,
-                   options.verify_factor * samples, workers);
+  problem.evaluate(x[0], x[1], x[2], Mode::direct, workspaces[0], result.verification, verify_samples,
+                   workers);
   result.feasible = result.pso.feasible && result.verification.feasible;
   return result;
 }

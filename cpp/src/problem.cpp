@@ -168,9 +168,10 @@ void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& 
 Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
                  const ProblemOptions& options)
     : options_(options) {
-  if (options.samples < 16 || options.samples > 1000000)
-    throw InputError("ProblemOptions.samples",
-                     "expected 16 ... 1e6 quadrature intervals, got " + std::to_string(options.samples));
+  if (options.samples < 16 || options.samples > kMaxQuadratureSamples)
+    throw InputError("ProblemOptions.samples", "expected 16 ... " + format_count(kMaxQuadratureSamples) +
+                                                   " quadrature intervals, got " +
+                                                   std::to_string(options.samples));
   if (!(options.w1 >= 0) || !std::isfinite(options.w1))
     throw InputError("ProblemOptions.w1", "expected a finite weight >= 0, got " + num(options.w1));
   if (!(options.w2 >= 0) || !std::isfinite(options.w2))
@@ -255,14 +256,25 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 
 }  // namespace
 
+double trajectory_samples(double t_f, double dt, const std::string& field) {
+  if (!(dt > 0) || !std::isfinite(dt)) throw InputError(field, "expected a time step > 0 s, got " + num(dt));
+  const double count = std::floor(t_f / dt * (1 + 1e-12)) + 2;  // t_k = k dt, plus t_f
+  if (!(count <= kMaxTrajectorySamples)) {
+    const double dt_min = t_f / (kMaxTrajectorySamples - 2);
+    throw InputError(field, "expected a time step giving at most " + format_count(kMaxTrajectorySamples) +
+                                " samples over t_f = " + format_number(t_f, 6) +
+                                " s (dt >= " + format_number(dt_min * (1 + 1e-6), 4) +
+                                " s, a rate <= " + format_number(1.0 / dt_min / (1 + 1e-6), 4) +
+                                " Hz), got dt = " + format_number(dt, 6) + " s (" + format_number(count, 6) +
+                                " samples)");
+  }
+  return count;
+}
+
 Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode mode) const {
   const Profile prof(t_f, t_u, t_a, path_length());
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError("sample.dt", "expected > 0 s, got " + num(dt));
+  trajectory_samples(t_f, dt);
   const double steps = std::floor(t_f / dt * (1 + 1e-12));
-  if (steps > 2e6)
-    throw std::invalid_argument("sample: dt = " + num(dt) + " s gives " + num(steps + 1) +
-                                " samples over t_f = " + num(t_f) +
-                                " s; expected at most 2e6 (use a larger dt)");
   const Eigen::Index last = static_cast<Eigen::Index>(steps);
   const bool add_end = t_f - last * dt > 1e-9 * t_f;
   const Eigen::Index K = last + 1 + (add_end ? 1 : 0);
@@ -271,6 +283,7 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
   Trajectory tr;
   resize(tr, K, ws.n);
   for (Eigen::Index k = 0; k < K; ++k) {
+    check_interrupt();
     const double t = k <= last ? std::min(k * dt, t_f) : t_f;
     const int phase = prof.phase_index(t);
     const int seg = path().segment_index(prof.at_phase(phase, t).s);
@@ -282,9 +295,10 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
 
 Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode mode, int samples) const {
   const Profile prof(t_f, t_u, t_a, path_length());
-  if (samples < 0 || samples > 2000000)
-    throw InputError("sample_quadrature.samples",
-                     "expected 0 (use options.samples) ... 2e6, got " + std::to_string(samples));
+  if (samples < 0 || samples > kMaxTrajectorySamples)
+    throw InputError("sample_quadrature.samples", "expected 0 (use options.samples) ... " +
+                                                      format_count(kMaxTrajectorySamples) + ", got " +
+                                                      std::to_string(samples));
   EvalWorkspace wsp(*this);
   EvalWorkspace::Impl& ws = *wsp.impl_;
   detail::build_pieces(prof, path(), samples > 0 ? std::max(samples, 16) : options_.samples, ws);
@@ -296,6 +310,7 @@ Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode m
   ws.have_q = false;
   for (const detail::Piece& pc : ws.pieces)
     for (int j = 0; j <= pc.intervals; ++j) {
+      check_interrupt();
       const double t = detail::sample_time(pc, j);
       const ProfileState st = detail::compute_sample(*this, mode, ws, prof, t, pc.phase, pc.segment);
       fill_row(tr, k++, t, st, pc.segment, ws, *this);

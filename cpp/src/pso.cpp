@@ -330,11 +330,17 @@ std::string box_violation(const PsoOptions& o, double t_f, double t_u, double t_
 
 void validate(const PsoOptions& o) {
   // (sizes that would exhaust memory or the machine's threads are refused, not attempted)
-  if (o.swarm_size < 1 || o.swarm_size > 1000000)
-    bad_option("swarm_size", o.swarm_size, "1 ... 1000000 particles");
+  if (o.swarm_size < 1 || o.swarm_size > kMaxSwarmSize)
+    bad_option("swarm_size", o.swarm_size, "1 ... " + std::to_string(kMaxSwarmSize) + " particles");
   if (o.iterations < 0) bad_option("iterations", o.iterations, ">= 0");
-  if (static_cast<long long>(o.swarm_size) * (static_cast<long long>(o.iterations) + 1) > INT_MAX) {
-    bad_option("iterations", o.iterations, "swarm_size * (iterations + 1) <= INT_MAX evaluations");
+  if (o.iterations > kMaxPsoIterations)
+    bad_option("iterations", o.iterations, "at most " + format_count(kMaxPsoIterations));
+  const double evaluations = static_cast<double>(o.swarm_size) * (static_cast<double>(o.iterations) + 1.0);
+  if (evaluations > kMaxPsoEvaluations) {
+    bad_option("iterations", o.iterations,
+               "swarm_size x (iterations + 1) <= " + format_count(kMaxPsoEvaluations) +
+                   " evaluations (swarm_size = " + std::to_string(o.swarm_size) + ": iterations <= " +
+                   std::to_string(static_cast<long long>(kMaxPsoEvaluations / o.swarm_size) - 1) + ")");
   }
   if (!finite(o.inertia)) bad_option("inertia", o.inertia, "a finite number");
   if (!(finite(o.c1) && o.c1 >= 0.0)) bad_option("c1", o.c1, "finite and >= 0");
@@ -351,8 +357,8 @@ void validate(const PsoOptions& o) {
   if (o.t_b_min > 0.0 && !(4.0 * o.t_b_min / (1.0 - o.alpha1) < o.t_max)) {
     bad_option("t_b_min", o.t_b_min, "4 t_b_min / (1 - alpha1) < t_max (room for the transitions) [s]");
   }
-  if (o.verify_factor < 1 || o.verify_factor > 100) {
-    bad_option("verify_factor", o.verify_factor, "an integer 1 ... 100");
+  if (o.verify_factor < 1 || o.verify_factor > kMaxVerifyFactor) {
+    bad_option("verify_factor", o.verify_factor, "an integer 1 ... " + std::to_string(kMaxVerifyFactor));
   }
   if (!(o.limit_margin >= 0.0 && o.limit_margin < 1.0)) {
     bad_option("limit_margin", o.limit_margin, "0 <= limit_margin < 1");

@@ -36,6 +36,7 @@ PathCoefficients path_coefficients(const Problem& problem, const VectorX& s, Sid
   for (RowMatrixX* m : {&out.q, &out.dq, &out.ddq, &out.a, &out.b, &out.c}) m->resize(N, n);
   std::vector<double> buf(static_cast<size_t>(6 * n));
   for (Eigen::Index k = 0; k < N; ++k) {
+    if ((k & 255) == 0) check_interrupt();
     if (!std::isfinite(s[k]) || s[k] < 0.0 || s[k] > s_e) {
       throw InputError("path_coefficients", "s[" + std::to_string(k) + "] = " + num(s[k]) +
                                                 ": expected 0 <= s <= s_e = " + num(s_e) + " m");
@@ -63,9 +64,16 @@ void check_timing(const Problem& problem, const VectorX& s, const VectorX& sd, i
     throw std::invalid_argument("evaluate_timing: sd has " + std::to_string(sd.size()) +
                                 " entries: expected one per gridpoint (" + std::to_string(N1) + ")");
   }
-  if (substeps < 2 || substeps % 2 != 0)
-    throw InputError("evaluate_timing",
-                     "substeps = " + std::to_string(substeps) + ": expected even and >= 2");
+  if (substeps < 2 || substeps % 2 != 0 || substeps > kMaxTimingSubsteps)
+    throw InputError("evaluate_timing.substeps", "expected an even number 2 ... " +
+                                                     std::to_string(kMaxTimingSubsteps) + ", got " +
+                                                     std::to_string(substeps));
+  const double total = static_cast<double>(N1 - 1) * (substeps + 1);
+  if (total > kMaxTimingSamples)
+    throw InputError("evaluate_timing.substeps",
+                     "expected (gridpoints - 1) x (substeps + 1) <= " + format_count(kMaxTimingSamples) +
+                         " samples, got " + std::to_string(N1) + " gridpoints x " + std::to_string(substeps) +
+                         " substeps (" + format_number(total) + " samples)");
   const double tol = 1e-9 * s_e;
   if (!(std::abs(s[0]) <= tol)) throw InputError("evaluate_timing", "s[0] = " + num(s[0]) + ": expected 0 m");
   if (!(std::abs(s[N1 - 1] - s_e) <= tol)) {
@@ -196,7 +204,10 @@ TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const
   out.at_s.setZero(3, n);
   out.sd_max = sd.maxCoeff();
   TimingSweep sweep(problem, out);
-  for (Eigen::Index k = 0; k + 1 < N1; ++k) sweep.interval(k, substeps);
+  for (Eigen::Index k = 0; k + 1 < N1; ++k) {
+    check_interrupt();
+    sweep.interval(k, substeps);
+  }
 
   out.t_f = out.t[N1 - 1];
   out.J_t = out.t_f;
@@ -208,7 +219,8 @@ TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const
       out.max_abs, out.at_t, out.at_s, problem.limits().head(3 * n),
       [&](int r, int i) { return path.segment_index(out.at_s(r, i)); }, out.h, out.ratio, out.binding);
   out.violation = tally.violation;
-  out.feasible = tally.feasible();
+  // (a cost or a maximum that overflowed is no evidence of feasibility)
+  out.feasible = tally.feasible() && std::isfinite(out.J) && out.max_abs.allFinite();
   return out;
 }
 

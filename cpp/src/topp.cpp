@@ -148,6 +148,7 @@ void check_rows_args(const VectorX& grid, double limit_margin, const VectorX& x_
   if (grid.size() < 2)
     throw std::invalid_argument("canonical_rows: grid has " + std::to_string(grid.size()) +
                                 " gridpoints: expected >= 2");
+  if (grid.size() > kMaxToppGridpoints) check_topp_gridpoints(static_cast<double>(grid.size()));
   if (!(limit_margin >= 0.0 && limit_margin < 1.0))
     throw InputError("canonical_rows.limit_margin",
                      "expected 0 <= limit_margin < 1, got " + num(limit_margin));
@@ -158,6 +159,14 @@ void check_rows_args(const VectorX& grid, double limit_margin, const VectorX& x_
 }
 
 }  // namespace
+
+void check_topp_gridpoints(double count, const std::string& field) {
+  if (!(count >= 3 && count <= kMaxToppGridpoints))
+    throw InputError(field, "expected 3 ... " + format_count(kMaxToppGridpoints) + " gridpoints, got " +
+                                (std::abs(count) < 9e18 && count == std::floor(count)
+                                     ? std::to_string(static_cast<long long>(count))
+                                     : format_number(count)));
+}
 
 ToppRows canonical_rows(const Problem& problem, const VectorX& grid, double limit_margin,
                         ToppFriction friction, const VectorX& x_ref) {

@@ -1,10 +1,52 @@
 #include "tetraj/types.hpp"
 
+#include <atomic>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 
 namespace tetraj {
+
+namespace {
+std::atomic<InterruptCheck> g_interrupt_check{nullptr};
+std::atomic<bool> g_interrupted{false};
+}  // namespace
+
+void set_interrupt_check(InterruptCheck check) { g_interrupt_check.store(check); }
+
+void clear_interrupt() { g_interrupted.store(false); }
+
+std::string format_count(double count) {
+  if (count >= 1e5 && count < 1e18) {
+    const int e = static_cast<int>(std::floor(std::log10(count)));
+    const double d = count / std::pow(10.0, e);
+    if (std::abs(d - std::round(d)) < 1e-12)
+      return std::to_string(static_cast<int>(std::round(d))) + "e" + std::to_string(e);
+  }
+  std::ostringstream o;
+  o.precision(17);
+  o << count;
+  return o.str();
+}
+
+void check_interrupt() {
+  if (g_interrupted.load(std::memory_order_relaxed)) throw Interrupted();
+  thread_local std::chrono::steady_clock::time_point last{};
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last < std::chrono::milliseconds(kInterruptPollMs)) return;
+  last = now;
+  const InterruptCheck check = g_interrupt_check.load();
+  if (!check) return;
+  try {
+    if (!check()) return;
+  } catch (...) {
+    g_interrupted.store(true);
+    throw;
+  }
+  g_interrupted.store(true);
+  throw Interrupted();
+}
 
 Matrix3 rot_x(double a) {
   const double c = std::cos(a), s = std::sin(a);

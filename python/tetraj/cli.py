@@ -38,7 +38,7 @@ from . import __version__, _core, _import_seconds
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
-from .export import to_jsonable, write_json, write_trajectory_csv
+from .export import check_output_file, to_jsonable, write_json, write_trajectory_csv
 from .problem import Problem, load
 from .results import QUANTITIES, UNITS, Evaluation, Result
 
@@ -47,6 +47,8 @@ __all__ = ["main", "build_parser"]
 EXIT_OK = 0
 EXIT_USER_ERROR = 2
 EXIT_INFEASIBLE = 3
+#: The most PSO runs of one ``tetraj plan`` (each keeps its history; the runs are sequential).
+MAX_RUNS = 1000
 
 
 # ----------------------------------------------------------------------------------------------
@@ -261,11 +263,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     def say(line: str = "") -> None:
         print(line, file=out)
 
-    if args.runs < 1:
-        raise ConfigError(f"--runs: expected a positive integer, got {args.runs}")
+    if not 1 <= args.runs <= MAX_RUNS:
+        raise ConfigError(f"--runs: expected a positive integer <= {MAX_RUNS}, got {args.runs}")
+    _check_output_file(args.json)
     problem = load(args.config, args.set or ())
     phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
+    if args.out:
+        _check_output_rate(problem, settings["t_max"])
     for line in _plan_header(problem, settings, args.runs):
         say(line)
     runs = _run_all(problem, settings["seed"], args.runs, args.threads)
@@ -315,6 +320,23 @@ def cmd_plan(args: argparse.Namespace) -> int:
     say(phases.line())
     _say_loud(loud, out)
     return EXIT_OK if plan_feasible else EXIT_INFEASIBLE
+
+
+def _check_output_file(path: str | None) -> None:
+    """A ``--json`` file name that names a directory is refused before any work (naming it)."""
+    if path and path != "-":
+        check_output_file(path)
+
+
+def _check_output_rate(problem: Problem, t_max: float) -> None:
+    """``output.rate`` refused before planning when a plan up to ``pso.t_max`` would give a trajectory
+    larger than the core samples (the core's bound; nothing is written)."""
+    try:
+        _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate")
+    except _core.InputError as e:
+        raise ConfigError(
+            f"output.rate = {problem.output_rate:g} Hz: {e.detail} (t_f can reach pso.t_max)"
+        ) from e
 
 
 def _plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
@@ -393,6 +415,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     """``tetraj evaluate``: see the module docstring."""
     json_stdout = args.json == "-"
     out: TextIO = sys.stderr if json_stdout else sys.stdout
+    _check_output_file(args.json)
     problem = load(args.config, args.set or ())
     ev = problem.evaluate(args.t_f, args.t_u, args.t_a, mode=args.mode, box=args.box)
     doc = dict(ev.to_dict(), version=__version__, config_file=problem.source, config=problem.config)
@@ -468,6 +491,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(f"tetraj: error: {e}", file=sys.stderr)
         return EXIT_USER_ERROR
     start = time.perf_counter()
+    _check_output_file(args.json)
     problem = load(args.config, args.set or ())
     cfg = problem.config
     print(f"tetraj {__version__}: {problem.source}")

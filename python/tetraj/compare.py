@@ -142,9 +142,8 @@ def _gridpoints(problem: Problem, count: int | None) -> np.ndarray:
     if count is None:
         # 4 per IK node spacing: at 1 mm spacing TOPP-RA's limits, enforced at the gridpoints, are
         # exceeded in between by up to 4e-4 (paper example); at 0.25 mm by less than limit_margin.
-        count = 4 * int(math.ceil(s_e / problem.config["ik"]["ds"])) + 1
-    if not isinstance(count, (int, np.integer)) or isinstance(count, bool) or count < 3:
-        raise ValueError(f"gridpoints = {count!r}: expected an integer >= 3")
+        count = min(4 * int(math.ceil(s_e / problem.config["ik"]["ds"])) + 1, _core.MAX_TOPP_GRIDPOINTS)
+    _core.check_topp_gridpoints(count, "compare.gridpoints")  # before the grid is allocated
     grid = np.linspace(0.0, s_e, int(count))
     bounds = np.asarray(problem.path.boundaries, dtype=float)
     grid = np.union1d(grid, bounds[1:-1])

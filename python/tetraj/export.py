@@ -8,6 +8,7 @@ file or none, never a half-written one, and no temporary file behind.
 from __future__ import annotations
 
 import contextlib
+import errno
 import json
 import os
 import tempfile
@@ -19,13 +20,31 @@ import numpy as np
 
 from .results import to_plain
 
-__all__ = ["atomic_write", "to_jsonable", "write_json", "trajectory_columns", "write_trajectory_csv"]
+__all__ = [
+    "atomic_write",
+    "check_output_file",
+    "to_jsonable",
+    "write_json",
+    "trajectory_columns",
+    "write_trajectory_csv",
+]
 
 
 def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
+
+
+def check_output_file(path: str | Path) -> Path:
+    """``path`` as a Path, or ``IsADirectoryError`` naming it when it is a directory (not the
+    temporary file the write would have renamed onto it). The CLI calls it before any work."""
+    path = Path(path)
+    if path.is_dir():
+        raise IsADirectoryError(
+            errno.EISDIR, "is a directory; expected a file name (e.g. DIR/result.json)", str(path)
+        )
+    return path
 
 
 @contextlib.contextmanager
@@ -47,7 +66,7 @@ def atomic_write(path: str | Path, mode: str = "w") -> Iterator[IO[Any]]:
     """
     if mode not in ("w", "wb"):
         raise ValueError(f"atomic_write: mode expected 'w' or 'wb', got {mode!r}")
-    path = Path(path)
+    path = check_output_file(path)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
     try:
         with os.fdopen(fd, mode, **({"encoding": "utf-8", "newline": ""} if mode == "w" else {})) as f:

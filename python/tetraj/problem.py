@@ -66,13 +66,6 @@ def _real(value: Any, name: str) -> float:
     return float(value)
 
 
-def _integer(value: Any, name: str) -> int:
-    """An integer argument, or ``tetraj.InputError`` naming it."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, np.integer)):
-        raise _core.InputError(f"{name}: expected an integer, got {value!r}")
-    return int(value)
-
-
 class Problem:
     """A planning problem: robot, path, IK branch, cost weights and PSO settings.
 
@@ -259,28 +252,17 @@ class Problem:
                 f"evaluate: x = [{x[0]:.10g}, {x[1]:.10g}, {x[2]:.10g}] s is outside the optimiser's box: "
                 f"{reason}"
             )
-        ev = self._core.evaluate(
-            *x,
-            mode=mode,
-            samples=_integer(samples, "evaluate: samples"),
-            threads=_integer(threads, "evaluate: threads"),
-        )
+        ev = self._core.evaluate(*x, mode=mode, samples=samples, threads=threads)  # (checked by the core)
         return Evaluation.from_core(ev, self._limits, self.path_length, reason)
 
     def verify(
         self, t_f: float, t_u: float, t_a: float, factor: int | None = None, threads: int = 1
     ) -> Evaluation:
         """Direct-mode evaluation on a grid ``factor`` (default ``pso.verify_factor``) times denser
-        than ``cost.samples``, as optimize() verifies its result."""
-        factor = self._config["pso"]["verify_factor"] if factor is None else int(factor)
-        return self.evaluate(
-            t_f,
-            t_u,
-            t_a,
-            mode="direct",
-            samples=factor * self._config["cost"]["samples"],
-            threads=threads,
-        )
+        than ``cost.samples``, as optimize() verifies its result (factor: an integer 1 ... 100)."""
+        factor = self._config["pso"]["verify_factor"] if factor is None else factor
+        samples = _core.verification_samples(self._core, factor, "verify.factor")
+        return self.evaluate(t_f, t_u, t_a, mode="direct", samples=samples, threads=threads)
 
     def sample(
         self, t_f: float, t_u: float, t_a: float, dt: float = 1e-3, mode: str = "direct"
@@ -320,15 +302,13 @@ class Problem:
         sd : array (N+1,)
             Path speed at the gridpoints [m/s], >= 0; constant path acceleration in between.
         substeps : int
-            Simpson steps per interval (even).
+            Simpson steps per interval (an even integer 2 ... 1000; at most 1e7 samples in all).
 
         Returns
         -------
         tetraj.timing.TimingEvaluation
         """
-        te = _core.evaluate_timing(
-            self._core, np.asarray(s, dtype=float), np.asarray(sd, dtype=float), int(substeps)
-        )
+        te = _core.evaluate_timing(self._core, s, sd, substeps)  # (arguments checked by the core)
         return TimingEvaluation.from_core(te, {k: self._limits[k] for k in QUANTITIES})  # no jerk: s̈ jumps
 
     def profile(self, t_f: float, t_u: float, t_a: float) -> _core.Profile:

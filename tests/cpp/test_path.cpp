@@ -550,7 +550,7 @@ TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
   edge.angle = std::nextafter(tetraj::kPathMaxTurn, 1.0);
   EXPECT_FALSE(tetraj::accepted(edge));
   const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
-  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segments[0] (line) and segments[1] (line) at s "
+  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segment 1 (line) and segment 2 (line) at s "
                    "= 0.1 m (gap 0 m"),
             std::string::npos)
       << m;

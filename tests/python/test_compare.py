@@ -193,7 +193,7 @@ def test_limit_margin_is_applied(paper):
         time_optimal(paper, limit_margin=1.5)
     with pytest.raises(ValueError, match="friction = \"x\"|friction = 'x'"):
         time_optimal(paper, friction="x")
-    with pytest.raises(ValueError, match="gridpoints = 2"):
+    with pytest.raises(ValueError, match=r"compare.gridpoints: expected 3 ... 1e5 gridpoints, got 2"):
         time_optimal(paper, gridpoints=2)
 
 

@@ -345,7 +345,7 @@ def test_bad_value_names_the_key(paper_config, key, value, expected):
 #: Values of [ik] and [cost] that the core refuses (IkOptions, ProblemOptions) when the problem is built.
 CORE_BAD_VALUES = [
     ("ik.ds", 0, "expected a node spacing > 0 m, got 0"),
-    ("ik.min_nodes_per_segment", 2, "expected >= 3, got 2"),
+    ("ik.min_nodes_per_segment", 2, "expected 3 ... 1e6, got 2"),
     ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
     ("ik.singular_tol", 0.0, "expected a finite sigma_min > 0, got 0"),
     ("ik.ill_conditioned_tol", -0.1, "expected a finite sigma_min >= 0, got -0.1"),

@@ -255,6 +255,35 @@ def _(tmp):
     tetraj.load(PAPER, overrides=["pso.seed"])
 
 
+@case(
+    "ik-grid-size", "an IK node spacing that would need more than 1e6 nodes (refused before any allocation)"
+)
+def _(tmp):
+    _build({"ik.ds": 1e-9})
+
+
+@case("pso-evaluations", "more swarm evaluations than the bound, swarm_size x (iterations + 1) > 1e8")
+def _(tmp):
+    tetraj.load(PAPER).optimize(swarm_size=1000, iterations=10**6)
+
+
+@case("urdf-joint-count", "a per-joint list of the wrong length for a robot from a URDF")
+def _(tmp):
+    tetraj.load(REPO / "examples" / "ur5_surface.toml", overrides=["robot.tau_max=[1, 2]"])
+
+
+@case("tangent-kink", "two segments meeting at an angle (labels 1-based, as `tetraj check` prints them)")
+def _(tmp):
+    a = {"kind": "line", "start": [0.3, -0.1, -0.05], "end": [0.4, -0.1, -0.05]}
+    b = {"kind": "line", "start": [0.4, -0.1, -0.05], "end": [0.4, 0.0, -0.05]}
+    tetraj.Problem.from_config(_segments(a, b))
+
+
+@case("overrides-str", "overrides given as one str instead of a list of them")
+def _(tmp):
+    tetraj.load(PAPER, overrides="pso.seed=3")
+
+
 # ---- arguments from Python ----------------------------------------------------------------------
 
 
@@ -289,6 +318,32 @@ def _(tmp):
 @case("x-array", "an array for t_f")
 def _(tmp):
     tetraj.load(PAPER).evaluate(np.array([10.0, 11.0]), 8.0, 0.5)
+
+
+@case("trajectory-size", "a sample step giving more than 2e6 samples")
+def _(tmp):
+    tetraj.load(PAPER).sample(*X, dt=1e-9)
+
+
+@case("substeps-float", "a float for an integer argument (never truncated)")
+def _(tmp):
+    p = tetraj.load(PAPER)
+    p.evaluate_timing(np.linspace(0.0, p.path_length, 11), np.full(11, 0.1), substeps=2.7)
+
+
+@case("verify-factor", "verify(factor=0) (the verification grid is factor x cost.samples)")
+def _(tmp):
+    tetraj.load(PAPER).verify(*X, factor=0)
+
+
+@case("option-type", "a value of the wrong type for a field of a core option struct")
+def _(tmp):
+    _core.PsoOptions(swarm_size="fifty")
+
+
+@case("argument-type", "a wrong argument type for a core function (no multi-line pybind11 TypeError)")
+def _(tmp):
+    tetraj.load(PAPER).core.evaluate(10.0, 8.0, 0.5, mode=3)
 
 
 @case("array-shape", "a (2,) array where a point (3,) is expected")
@@ -335,6 +390,24 @@ def _(tmp):
 @case("cli-runs", "--runs 0")
 def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--runs", "0")
+
+
+@case("cli-runs-max", "--runs above its bound")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--runs", "100000")
+
+
+@case(
+    "cli-output-rate", "an output.rate giving more than 2e6 samples up to pso.t_max (refused before planning)"
+)
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--out", "{tmp}/out", "--set", "output.rate=1e9")
+
+
+@case("cli-json-dir", "--json naming a directory (refused before any work)")
+def _(tmp):
+    (tmp / "d").mkdir()
+    return _cli(tmp, "evaluate", "{toml}", "10", "8", "0.5", "--json", "d")
 
 
 @case("cli-config", "any configuration error, from the CLI")

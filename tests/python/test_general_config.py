@@ -404,7 +404,7 @@ segments = [
     assert "NOT TANGENT-CONTINUOUS" in run.stderr
     plan = run_cli("plan", f)
     assert plan.returncode == 2
-    assert "between segments[0] (line) and segments[1] (line) at s = 0.15 m" in plan.stderr
+    assert "between segment 1 (line) and segment 2 (line) at s = 0.15 m" in plan.stderr  # as check: 1-based
 
 
 def test_check_reports_the_first_unreachable_segment(run_cli, paper_toml):

@@ -340,8 +340,8 @@ def test_tangent_continuity_reports_angles_gaps_and_curvature_jumps():
         assert j.curvature_jump == pytest.approx(1 / O.PAPER_RADIUS, rel=1e-9)
     with pytest.raises(
         ValueError,
-        match=r"turns by 1.57079\d* rad \(90 deg\) between segments\[0\] \(line\) and "
-        r"segments\[1\] \(line\) at s = 0.1 m \(gap 0 m",
+        match=r"turns by 1.57079\d* rad \(90 deg\) between segment 1 \(line\) and "
+        r"segment 2 \(line\) at s = 0.1 m \(gap 0 m",
     ):
         core.Path(segs[:2], EYE)
     with pytest.raises(ValueError, match=r"gap 0.0001 m"):

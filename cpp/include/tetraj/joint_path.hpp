@@ -12,6 +12,14 @@
 
 namespace tetraj {
 
+/// The largest IK grid a JointPath accepts, in nodes over the whole path (about 1.6 KB per node for
+/// the grid, its tables and the problem's coefficients, measured: 1e6 nodes ~ 1.6 GB and ~30 s; 1 mm
+/// spacing on a 1 km path).
+/// A larger ik.ds (or fewer ik.min_nodes_per_segment) is asked for instead.
+inline constexpr int kMaxIkNodes = 1000000;
+/// The most Newton iterations per IK solve (IkOptions.max_iterations).
+inline constexpr int kMaxIkIterations = 10000;
+
 /// Options of the IK along the path.
 struct IkOptions {
   double ds = 1e-3;                   ///< target node spacing on the s-grid [m]

@@ -29,8 +29,23 @@ const char* to_string(Mode mode);
 Mode mode_from_string(const std::string& name);
 
 /// Cost and sampling options.
+/// Size bounds of the evaluation (checked before anything is allocated; docs/reliability.md#limits).
+/// Quadrature intervals of ProblemOptions::samples (cost.samples): 16 ... kMaxQuadratureSamples.
+inline constexpr int kMaxQuadratureSamples = 1000000;
+/// Intervals of one evaluate() call or of optimize()'s verification grid (verify_factor x samples):
+/// about 300 bytes per sample of workspace (measured), ~0.5-1 us per sample in structured mode and
+/// ~10-20 us in direct mode (4e6: ~1.2 GB, ~1 minute direct on one core).
+inline constexpr int kMaxEvaluationSamples = 4000000;
+/// Samples of one sample() or sample_quadrature() trajectory: about 350 bytes each for 6 joints
+/// (2e6: ~700 MB, and a CSV of ~700 MB).
+inline constexpr int kMaxTrajectorySamples = 2000000;
+
+/// The samples of a trajectory over [0, t_f] at time step dt (t_k = k dt, plus t_f), checked against
+/// kMaxTrajectorySamples: InputError naming `field` (e.g. "sample.dt"), with the smallest dt allowed.
+double trajectory_samples(double t_f, double dt, const std::string& field = "sample.dt");
+
 struct ProblemOptions {
-  int samples = 1000;  ///< minimum number of quadrature intervals on [0, t_f] (16 ... 1e6)
+  int samples = 1000;  ///< minimum number of quadrature intervals on [0, t_f] (16 ... kMaxQuadratureSamples)
   double w1 = 1.0;     ///< weight of J_t [1/s]
   double w2 = 2e-4;    ///< weight of J_e [1/(N^2 m^2 s)]
   double sigma = 1.0;  ///< penalty factor of eq. (11)

@@ -70,6 +70,14 @@ ConstraintHandling constraint_handling_from_string(const std::string& name);
 
 /// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
 /// constraints, seed and threads are ours: the paper gives no values).
+/// Size bounds of the swarm (checked by validate(PsoOptions) before anything is allocated): the history
+/// keeps 5 doubles per iteration, and each evaluation takes ~0.1-1 ms (1e8: hours on a few cores).
+inline constexpr int kMaxSwarmSize = 1000000;
+inline constexpr int kMaxPsoIterations = 1000000;
+inline constexpr double kMaxPsoEvaluations = 1e8;
+/// The densest verification grid, in multiples of ProblemOptions::samples.
+inline constexpr int kMaxVerifyFactor = 100;
+
 struct PsoOptions {
   int swarm_size = 50;        ///< m, 1 ... 1e6
   int iterations = 100;       ///< N, >= 0 (0: only the initial swarm is evaluated)
@@ -207,6 +215,12 @@ struct PlanResult {
 /// Evaluation::violation. In the swarm loop the workspaces locate peaks between samples only for quantities
 /// whose sampled maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot
 /// reach their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
+/// The samples of the dense direct verification of `problem`: verify_factor x problem.options().samples,
+/// checked (verify_factor 1 ... kMaxVerifyFactor, at most kMaxEvaluationSamples intervals) as an
+/// InputError naming `field` ("PsoOptions.verify_factor", or a caller's argument such as "verify.factor").
+int verification_samples(const Problem& problem, int verify_factor,
+                         const std::string& field = "PsoOptions.verify_factor");
+
 /// verification runs on the same workers (direct mode splits its samples into fixed chunks, so the
 /// result does not depend on the thread count).
 /// The swarm's penalty uses options.sigma; Evaluation::penalty in `best` and `verification` uses

@@ -50,6 +50,12 @@ struct TimingEvaluation {
   int samples = 0;                                   ///< evaluated samples
 };
 
+/// The most Simpson steps per interval evaluate_timing() accepts.
+inline constexpr int kMaxTimingSubsteps = 1000;
+/// The most samples one evaluate_timing() call evaluates, (gridpoints - 1) x (substeps + 1) (about
+/// 0.1 us each: ~1 s; nothing is allocated per sample).
+inline constexpr double kMaxTimingSamples = 1e7;
+
 /// Evaluate the timing s(t) that has path speed sd_i at gridpoint s_i and constant path
 /// acceleration u_i = (sd_{i+1}^2 - sd_i^2) / (2 (s_{i+1} - s_i)) in between, so interval i lasts
 /// 2 (s_{i+1} - s_i) / (sd_i + sd_{i+1}). Each interval (split at segment boundaries) is sampled at
@@ -58,7 +64,9 @@ struct TimingEvaluation {
 /// viscous friction mu g' sd, as in Problem::evaluate.
 /// @throws std::invalid_argument naming the argument, the index and the value: sizes differ or
 ///         < 2, s not strictly increasing from 0 to s_e (to 1e-9 s_e), sd negative or not finite, an
-///         interval with zero speed at both ends (infinite time), substeps odd or < 2.
+///         interval with zero speed at both ends (infinite time), substeps odd, < 2 or above
+///         kMaxTimingSubsteps, more than kMaxTimingSamples samples. A timing whose cost or maxima are
+///         not finite (sd so large that sd^2 overflows) is infeasible, never feasible.
 TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const VectorX& sd,
                                  int substeps = 8);
 

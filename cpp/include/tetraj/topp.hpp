@@ -40,6 +40,13 @@ struct ToppRows {
 /// empty, the speed bound; it is clipped to [1e-9 max finite x_speed, x_speed].
 /// @throws InputError for a grid outside [0, s_e] (path_coefficients()), limit_margin outside [0, 1)
 ///         or an x_ref of the wrong size; std::invalid_argument for fewer than 2 gridpoints.
+/// The most gridpoints canonical_rows() accepts (the rows take ~1.8 KB per gridpoint for 6 joints, and
+/// TOPP-RA solves one small LP per gridpoint and pass: 1e5 ~ 175 MB of rows and about a minute).
+inline constexpr int kMaxToppGridpoints = 100000;
+/// InputError naming `field` unless 3 <= count <= kMaxToppGridpoints (canonical_rows() checks its
+/// grid with it; `tetraj compare --gridpoints` before building the grid).
+void check_topp_gridpoints(double count, const std::string& field = "canonical_rows.grid");
+
 ToppRows canonical_rows(const Problem& problem, const VectorX& grid, double limit_margin,
                         ToppFriction friction = ToppFriction::bound, const VectorX& x_ref = VectorX());
 

@@ -79,6 +79,29 @@ class InputError : public std::invalid_argument {
   std::string detail_;
 };
 
+/// A long computation stopped because the host asked it to (Ctrl-C in Python: the binding raises
+/// KeyboardInterrupt). Nothing the computation was building is returned.
+class Interrupted : public Error {
+ public:
+  Interrupted() : Error("interrupted") {}
+};
+
+/// The host's test for "stop now" (the Python binding: Ctrl-C, on the main thread only). Called by
+/// check_interrupt() on whichever thread runs a long loop, at most every kInterruptPollMs per thread;
+/// returns true to stop (it may also throw, e.g. the Python error of a signal handler). nullptr: none.
+using InterruptCheck = bool (*)();
+/// How often each thread asks the host's InterruptCheck [ms] (the latency of Ctrl-C in a long loop).
+inline constexpr int kInterruptPollMs = 20;
+/// Installs the host's check (thread-safe; the last one installed wins).
+void set_interrupt_check(InterruptCheck check);
+/// Called inside every C++ loop that can run longer than ~0.1 s (IK grid, sweeps, sampling, timing
+/// sweeps, the swarm): throws Interrupted once the host's check has asked to stop, on any thread
+/// (the first thread to see it sets a flag all the others read). Costs an atomic load and a clock read
+/// (~25 ns): call it per sample, node or interval, not in an inner loop of a few nanoseconds.
+void check_interrupt();
+/// Forgets a stop request (the bindings call it when they have reported one to the host).
+void clear_interrupt();
+
 /// Rotation about x, y, z [rad].
 Matrix3 rot_x(double angle);
 Matrix3 rot_y(double angle);
@@ -103,6 +126,9 @@ std::string format_number(double v);
 /// v with at most `digits` significant digits (the stream's default float format): for computed
 /// values (a bound, a residual, a time), whose shortest exact form would show round-off.
 std::string format_number(double v, int digits);
+/// A count as text: a bound that is one digit times a power of ten >= 1e5 as "1e6", "2e7"; any other
+/// count in full ("1000", "123456"). The size bounds in messages are printed with it.
+std::string format_count(double count);
 /// A matrix as nested rows of format_number() values, "[[1, 2, 3], [4, 5, 6], [7, 8, 9]]".
 std::string format_matrix(const Matrix3& M);
 /// A vector as "[x, y, z]" of format_number() values.

@@ -222,7 +222,9 @@ class _JointVec(_Field):
         n = ctx["n"] if ctx and "n" in ctx else "n"
         # (an infinite limit means none: "numbers", not "finite numbers"; the core checks the values)
         word = "" if self.sign == "any" and self.allow_inf else _SIGN_TEXT[self.sign] + " "
-        return f"{n} {word}numbers (one per joint: robot.dh has {n} rows), or one number for all joints"
+        # (where the joint count comes from: robot.dh, or the URDF chain, which has no robot.dh)
+        source = ctx.get("n_source", f"robot.dh has {n} rows") if ctx else f"robot.dh has {n} rows"
+        return f"{n} {word}numbers (one per joint: {source}), or one number for all joints"
 
     def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
         if value is None and self.nullable:

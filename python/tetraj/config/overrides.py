@@ -78,6 +78,16 @@ def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] =
     ConfigError
         For a malformed override or a key that is not in the schema.
     """
+    if isinstance(overrides, (str, bytes)) or not isinstance(overrides, (Sequence, Mapping)):
+        # (a str is a sequence of one-character "overrides": refused, not iterated)
+        shown = repr(overrides) if len(repr(overrides)) <= 60 else repr(overrides)[:57] + "..."
+        raise ConfigError(
+            f"overrides: expected a list of KEY=VALUE strings or a mapping of keys to values, got {shown}"
+            + (f" (write [{overrides!r}])" if isinstance(overrides, str) else "")
+        )
+    for o in () if isinstance(overrides, Mapping) else overrides:
+        if not isinstance(o, str):
+            raise ConfigError(f"overrides: expected KEY=VALUE strings, got {o!r}")
     out = copy.deepcopy(dict(cfg))
     items = overrides.items() if isinstance(overrides, Mapping) else (parse_override(o) for o in overrides)
     for key, value in items:

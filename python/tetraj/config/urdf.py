@@ -124,6 +124,7 @@ def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     spec = chain.spec
     n = spec.dof
     ctx["n"] = n
+    ctx["n_source"] = f"the URDF chain has {n} joints"
     names = list(chain.joint_names)
     joints = list(spec.joints)
     from_urdf = {

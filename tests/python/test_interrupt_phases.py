@@ -1,0 +1,85 @@
+"""Ctrl-C (SIGINT) stops every long C++ phase, not only the swarm (issue #11, family 2).
+
+Each case runs one phase that lasts several seconds in a subprocess, sends SIGINT one second after
+the phase started, and measures the time until the process reports KeyboardInterrupt. The latency is
+printed (``pytest -s``; docs/reliability.md quotes it) and never asserted beyond "it stopped, well
+before the phase would have ended": timings on a shared machine are not test material.
+"""
+
+from __future__ import annotations
+
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+PAPER = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
+
+#: phase -> (set-up, the call that runs for several seconds)
+PHASES = {
+    "IK grid (JointPath, ik.ds = 5e-6: 190k nodes)": (
+        "",
+        "tetraj.load(PAPER, overrides=['ik.ds=5e-6'])",
+    ),
+    "sample, direct (the CSV export's trajectory, 1e6 samples)": (
+        "p = tetraj.load(PAPER)",
+        "p.sample(10.498, 8.394, 0.568, dt=1e-5)",
+    ),
+    "direct sweep (verification, 2e6 intervals)": (
+        "p = tetraj.load(PAPER)",
+        "p.evaluate(10.498, 8.394, 0.568, mode='direct', samples=2 * 10**6, threads=2)",
+    ),
+    "structured sweep (4e6 intervals, x 3 calls)": (
+        "p = tetraj.load(PAPER)",
+        "[p.evaluate(10.498, 8.394, 0.568, samples=4 * 10**6) for _ in range(3)]",
+    ),
+    "evaluate_timing (1e7 samples, x 5 calls)": (
+        "p = tetraj.load(PAPER); import numpy as np; s = np.linspace(0, p.path_length, 10001)",
+        "[p.evaluate_timing(s, np.full(10001, 0.1), substeps=998) for _ in range(5)]",
+    ),
+    "swarm (PSO of 2000 particles)": (
+        "p = tetraj.load(PAPER)",
+        "p.optimize(seed=1, swarm_size=2000, iterations=1000, threads=2)",
+    ),
+}
+
+SCRIPT = """
+import sys, time, tetraj
+PAPER = {paper!r}
+{setup}
+print("started", flush=True)
+try:
+    {call}
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(0)
+print("completed", flush=True)
+sys.exit(1)
+"""
+
+
+@pytest.mark.parametrize("phase", list(PHASES))
+def test_sigint_stops_the_phase(phase):
+    setup, call = PHASES[phase]
+    script = SCRIPT.format(paper=str(PAPER), setup=setup, call=call)
+    proc = subprocess.Popen(
+        [sys.executable, "-c", script], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True
+    )
+    try:
+        assert proc.stdout.readline().strip() == "started", proc.stderr.read()
+        time.sleep(1.0)
+        assert proc.poll() is None, "the phase ended before the signal: make it longer"
+        sent = time.perf_counter()
+        proc.send_signal(signal.SIGINT)
+        line = proc.stdout.readline().strip()
+        latency = time.perf_counter() - sent
+        out, err = proc.communicate(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert line == "interrupted", err
+    assert proc.returncode == 0, err
+    print(f"\nCtrl-C latency, {phase}: {1000 * latency:.0f} ms")
