@@ -20,6 +20,14 @@ std::string fmt(const Vector3& v) {
 
 std::string num(double v) { return format_number(v, 10); }
 
+// v next to a number it must be told apart from (a need beside the length it exceeds, the largest
+// radius beside the one refused): 10 digits, or more until the two texts differ.
+std::string num_apart(double v, const std::string& other) {
+  for (int digits = 10; digits < 17; ++digits)
+    if (format_number(v, digits) != other) return format_number(v, digits);
+  return format_number(v);
+}
+
 constexpr double kPi = 3.14159265358979323846;
 
 // The message reads "<subject>: <detail>" (docs/errors.md quotes it); field() names the argument or
@@ -416,10 +424,12 @@ class Blend {
     const double f = L / used;  // scaling both radii by f makes them fit exactly
     if (!one_radius_.empty()) {
       const double r = c0.rounded ? c0.radius : c1.radius;
+      // (the radius as given, exactly; the computed numbers with the digits that tell them apart)
+      const std::string given = format_number(r), length = num(L);
       fail_value(one_radius_, one_radius_,
-                 num(r) + " m does not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
-                     " m, the two arcs need " + num(used) + " m; the largest radius that fits is " +
-                     num(f * r) + " m)");
+                 given + " m does not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + length +
+                     " m, the two arcs need " + num_apart(used, length) +
+                     " m; the largest radius that fits is " + num_apart(f * r, given) + " m)");
     }
     auto part = [&](const Corner& ci, int i) {
       return ci.rounded
@@ -430,7 +440,7 @@ class Blend {
     // (Named after the larger of the two: the likelier mistake.)
     fail(rname(c0.tangent >= c1.tangent ? e : e1),
          "the blend radii do not fit on the edge " + pt(e) + " -> " + pt(e1) + " (length " + num(L) +
-             " m): " + part(c0, e) + ", " + part(c1, e1) + ", together " + num(used) +
+             " m): " + part(c0, e) + ", " + part(c1, e1) + ", together " + num_apart(used, num(L)) +
              " m (expected <= the edge length; scaling these radii by " + num(f) +
              " or less makes them fit)");
   }

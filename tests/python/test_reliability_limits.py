@@ -292,3 +292,19 @@ def test_a_urdf_robot_is_told_about_its_urdf_joints_not_robot_dh():
         "robot.tau_max: expected 6 numbers (one per joint: the URDF chain has 6 joints), or one number "
         "for all joints, got [1, 2]"
     )
+
+
+def test_a_radius_that_does_not_fit_is_printed_apart_from_the_largest_that_does():
+    # The paper's edge P2 -> P3 is 0.2 m long: two arcs of r need 2 r (90 deg corners), so r <= 0.1 m.
+    r = 0.10000000001
+    with pytest.raises(ConfigError) as e:
+        tetraj.load(PAPER, overrides=[f"path.corner_radius={r}"])
+    msg = str(e.value)
+    assert msg.startswith(
+        f"path.corner_radius: {r} m does not fit on the edge corners[1] -> corners[2] (length 0.2 m"
+    )
+    need = float(msg.split("the two arcs need ")[1].split(" m")[0])
+    largest = float(msg.split("the largest radius that fits is ")[1].split(" m")[0])
+    # the printed numbers tell the story: the need exceeds the length, the largest radius is below r
+    assert need > 0.2 and need == pytest.approx(2 * r, rel=1e-12)
+    assert largest < r and largest == pytest.approx(0.1, rel=1e-12)
