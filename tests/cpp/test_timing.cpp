@@ -325,7 +325,7 @@ TEST(Timing, BadGridsThrowNamingTheArgument) {
   sd << 0.0, 0.1, 0.0;
   EXPECT_NO_THROW(tetraj::evaluate_timing(problem, s, sd));
   expect_invalid([&] { tetraj::evaluate_timing(problem, s, sd.head(2)); }, {"sd has 2", "3"});
-  expect_invalid([&] { tetraj::evaluate_timing(problem, s, sd, 3); }, {"substeps = 3"});
+  expect_invalid([&] { tetraj::evaluate_timing(problem, s, sd, 3); }, {"evaluate_timing.substeps", "got 3"});
   tetraj::VectorX bad = s;
   bad[1] = 0.0;
   expect_invalid([&] { tetraj::evaluate_timing(problem, bad, sd); }, {"s[1]", "strictly increasing"});
