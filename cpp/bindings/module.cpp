@@ -14,16 +14,35 @@ Eigen::Matrix4d pose_matrix(const Pose& P) {
 }
 
 // Ctrl-C in the core's long loops (tetraj::check_interrupt): on Python's main thread (the only one
-// that runs signal handlers), take the GIL and run them; a handler's exception (KeyboardInterrupt)
-// travels through the core as py::error_already_set. Other threads never stop on their own: they
-// stop when the main thread has seen the signal (the core's shared flag).
+// that runs signal handlers), take the GIL and run them. A handler's exception (KeyboardInterrupt, or
+// whatever a custom handler raises) is kept here while tetraj::Interrupted unwinds the core, and
+// raised again by the translator below, which also clears the core's stop flag (pybind11 would
+// bypass the translators for a py::error_already_set, leaving the flag set for the next call).
+// Other threads never stop on their own: they stop when the main thread has seen the signal.
 unsigned long main_thread_ident = 0;
+PyObject* pending_type = nullptr;  // the handler's exception, owned (PyErr_Fetch), under the GIL
+PyObject* pending_value = nullptr;
+PyObject* pending_traceback = nullptr;
 
 bool python_interrupt_check() {
   if (PyThread_get_thread_ident() != main_thread_ident) return false;
   py::gil_scoped_acquire gil;
-  if (PyErr_CheckSignals() != 0) throw py::error_already_set();
-  return false;
+  if (PyErr_CheckSignals() == 0) return false;
+  Py_XDECREF(pending_type);
+  Py_XDECREF(pending_value);
+  Py_XDECREF(pending_traceback);
+  PyErr_Fetch(&pending_type, &pending_value, &pending_traceback);
+  return true;
+}
+
+// The exception a stopped call raises: the signal handler's, or KeyboardInterrupt.
+void raise_interrupted() {
+  if (pending_type) {
+    PyErr_Restore(pending_type, pending_value, pending_traceback);  // steals the references
+    pending_type = pending_value = pending_traceback = nullptr;
+  } else {
+    PyErr_SetNone(PyExc_KeyboardInterrupt);
+  }
 }
 
 void install_interrupt_check() {
@@ -72,7 +91,7 @@ void register_errors(py::module_& m) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const Interrupted&) {
-      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      raise_interrupted();
     } catch (const PathError& e) {
       py::object exc = py::handle(path_error)(e.what());
       exc.attr("s") = e.s;

@@ -96,6 +96,32 @@ void Evaluator::lay_out(int samples) {
   out_.at_segment.setZero(Q_, n_);
 }
 
+// One piece in the kernel, in chunks of kSweepChunk intervals with an interrupt check between them (a
+// piece of a very large evaluation lasts ~1 us per sample). Chunks start at even multiples of kBlock
+// and share their end sample with the next one: the Simpson weights 1 + 1 of the shared sample add up
+// to its weight 2 in the piece, and the next chunk rewrites the one-sample block the previous one
+// ended with. An evaluation of up to kSweepChunk intervals per piece (the default 1000) is one call.
+// `values`, `block_max`, `block_min`: the piece's first rows (C values each).
+static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, const KernelPiece& kp,
+                            std::size_t C, double* values, double* block_max, double* block_min) {
+  constexpr int kSweepChunk = 1024 * kBlock;
+  double J_e = 0.0;
+  for (int j0 = 0;; j0 += kSweepChunk) {
+    const int j1 = std::min(kp.count - 1, j0 + kSweepChunk);
+    KernelPiece chunk = kp;
+    chunk.s += j0;
+    chunk.sd += j0;
+    chunk.sdd += j0;
+    if (chunk.sddd) chunk.sddd += j0;
+    chunk.count = j1 - j0 + 1;
+    const std::size_t b = static_cast<std::size_t>(j0 / kBlock) * C;
+    J_e += sweep_piece(np, ks, mu, chunk, values + static_cast<std::size_t>(j0) * C, block_max + b,
+                       block_min + b);
+    if (j1 == kp.count - 1) return J_e;
+    check_interrupt();
+  }
+}
+
 // |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
 // kernel; returns the Simpson sum of tau^T tau.
 double Evaluator::sweep_structured() {
@@ -103,7 +129,7 @@ double Evaluator::sweep_structured() {
   const std::vector<int>& offsets = jp.segment_offsets();
   double J_e = 0.0;
   for (const Piece& pc : ws_.pieces) {
-    check_interrupt();  // (per piece: a piece of a very large evaluation runs ~1 us per sample)
+    check_interrupt();
     const std::size_t f = static_cast<std::size_t>(pc.first);
     if (jerk_)
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
@@ -125,9 +151,9 @@ double Evaluator::sweep_structured() {
     ks.inv_h = 1.0 / jp.spacing(pc.segment);
     ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
     if (jerk_) ks.jerk_rows = &P_.kernel_jerk_[first_node * np_];
-    J_e += sweep_piece(np_, ks, P_.kernel_mu_.data(), kp, &ws_.values[f * C_],
-                       &ws_.block_max[static_cast<std::size_t>(pc.first_block) * C_],
-                       &ws_.block_min[static_cast<std::size_t>(pc.first_block) * C_]);
+    const std::size_t fb = static_cast<std::size_t>(pc.first_block) * C_;
+    J_e += sweep_chunked(np_, ks, P_.kernel_mu_.data(), kp, static_cast<std::size_t>(C_), &ws_.values[f * C_],
+                         &ws_.block_max[fb], &ws_.block_min[fb]);
   }
   return J_e;
 }

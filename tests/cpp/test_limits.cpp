@@ -99,6 +99,22 @@ TEST(Limits, OverflowedResultsAreNeverFeasible) {
   EXPECT_FALSE(te.feasible);
 }
 
+TEST(Interrupt, TheStructuredSweepInChunksKeepsSimpsonAndTheMaxima) {
+  // 4e5 intervals: the uniform-speed pieces hold more than one chunk of 32768 intervals each, so the
+  // sweep is cut into chunks (with an interrupt check between them). Oracle: the same evaluation on the
+  // default 1000 intervals (one chunk per piece): Simpson's J_e converges (the two agree to ~1e-10; a
+  // chunk seam with a wrong weight would be off by ~1e-6 each), and the maxima are located exactly
+  // between samples in both.
+  const tetraj::Evaluation coarse = paper().evaluate(kX[0], kX[1], kX[2]);
+  const tetraj::Evaluation fine = paper().evaluate(kX[0], kX[1], kX[2], tetraj::Mode::structured, 400000);
+  EXPECT_GT(fine.samples, 400000);
+  EXPECT_NEAR(fine.J_e, coarse.J_e, 1e-8 * coarse.J_e);
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < 6; ++i)
+      EXPECT_NEAR(fine.max_abs(r, i), coarse.max_abs(r, i), 1e-7 * coarse.max_abs(r, i) + 1e-12)
+          << r << "," << i;
+}
+
 // The host's check: asks to stop once `armed` is set (counts its calls).
 std::atomic<bool> armed{false};
 std::atomic<int> calls{0};

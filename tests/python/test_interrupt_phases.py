@@ -83,3 +83,30 @@ def test_sigint_stops_the_phase(phase):
     assert line == "interrupted", err
     assert proc.returncode == 0, err
     print(f"\nCtrl-C latency, {phase}: {1000 * latency:.0f} ms")
+
+
+AFTER = """
+import os, signal, sys, threading, time, tetraj
+p = tetraj.load({paper!r})
+threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
+try:
+    p.sample(10.498, 8.394, 0.568, dt=1e-5)  # ~20 s
+except KeyboardInterrupt:
+    pass
+else:
+    sys.exit(1)
+# the stop request was for that call only: the next ones run to the end, on this thread and others
+ev = p.evaluate(10.498, 8.394, 0.568, mode="direct", samples=20000, threads=2)
+ref = p.evaluate(10.498, 8.394, 0.568, samples=20000)  # structured: an independent computation
+tr = p.sample(10.498, 8.394, 0.568, dt=1e-2)
+print("ran", abs(ev.J_e - ref.J_e) <= 1e-6 * ref.J_e, len(tr.t), flush=True)
+"""
+
+
+def test_a_call_after_an_interrupted_one_runs_to_the_end():
+    run = subprocess.run(
+        [sys.executable, "-c", AFTER.format(paper=str(PAPER))], capture_output=True, text=True, timeout=120
+    )
+    assert run.returncode == 0, run.stderr
+    # oracle: the paper's mean plan is feasible; t_k = k 0.01 up to t_f = 10.498 s, plus t_f
+    assert run.stdout.split() == ["ran", "True", str(1049 + 1 + 1)]
