@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -31,8 +31,6 @@ class Pose:
         """
         Composition: (a * b) maps frame-b points into a's parent frame (R = a.R b.R, p = a.R b.p + a.p).
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     def matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         Homogeneous transform (4,4).
@@ -61,8 +59,6 @@ class DhRow:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: alpha a d theta_offset.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def a(self) -> float:
         """
@@ -103,8 +99,6 @@ class JointFrame:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: origin axis.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -129,8 +123,6 @@ class LinkInertia:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: mass com inertia.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -163,8 +155,6 @@ class JointLimits:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: qd_max qdd_max tau_max viscous q_min q_max jerk_max.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def jerk_max(self) -> float:
         """
@@ -218,8 +208,6 @@ class RobotSpec:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def dh(self) -> list[DhRow]:
         ...
@@ -357,8 +345,6 @@ class UrdfOptions:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: base_link tip_link ignore_coulomb_friction.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def base_link(self) -> str:
         """
@@ -409,8 +395,11 @@ class UrdfChain:
         """
 class PathPoint:
     """
-    P(s) [m], P'(s), P''(s) [1/m].
+    P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
     """
+    @property
+    def dddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
     @property
     def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
@@ -469,6 +458,92 @@ class ArcSegment(Segment):
     @property
     def radius(self) -> float:
         ...
+class ClothoidSegment(Segment):
+    """
+    Clothoid (Euler spiral): curvature kappa0 + rate u along its arc length u, in the plane of the unit tangent and normal at its start.
+    """
+    def __init__(self, start: typing.Any, tangent: typing.Any, normal: typing.Any, kappa0: typing.SupportsFloat | typing.SupportsIndex, rate: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        start (3,) [m], unit tangent and normal (3,), kappa0 [1/m], rate [1/m^2], length [m].
+        """
+    def curvature(self, u: typing.SupportsFloat | typing.SupportsIndex) -> float:
+        """
+        kappa0 + rate u [1/m].
+        """
+    @property
+    def kappa0(self) -> float:
+        ...
+    @property
+    def rate(self) -> float:
+        ...
+class JunctionBlendInfo:
+    """
+    One G2 line/arc transition (blend_line_arc_junctions).
+    """
+    @property
+    def beta(self) -> float:
+        """
+        of arc replaced [rad]
+        """
+    @property
+    def deviation(self) -> float:
+        """
+        largest distance from the line and circle [m] (sampled)
+        """
+    @property
+    def junction(self) -> int:
+        """
+        k: between input segments k and k+1
+        """
+    @property
+    def kappa_min(self) -> float:
+        """
+        curvature between the two clothoids [1/m]
+        """
+    @property
+    def length(self) -> float:
+        """
+        of line replaced [m]
+        """
+class CornerBlendInfo:
+    """
+    One blended corner (Path.corner_blends).
+    """
+    @property
+    def deviation(self) -> float:
+        """
+        from the corner point to the blend [m]
+        """
+    @property
+    def kind(self) -> str:
+        """
+        'arc' or 'g2'
+        """
+    @property
+    def length(self) -> float:
+        """
+        arc length of the blend [m]
+        """
+    @property
+    def max_curvature(self) -> float:
+        """
+        [1/m]
+        """
+    @property
+    def tangent_length(self) -> float:
+        """
+        from the corner point to where the blend leaves each edge [m]
+        """
+    @property
+    def turn(self) -> float:
+        """
+        turn angle [rad]
+        """
+    @property
+    def waypoint(self) -> int:
+        """
+        index of the corner point
+        """
 class OrientationPoint:
     """
     R (3,3), w1 = omega'(s) [rad/m], w2 = omega''(s) [rad/m^2].
@@ -481,6 +556,9 @@ class OrientationPoint:
         ...
     @property
     def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def w3(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
 class Orientation:
     """
@@ -561,6 +639,9 @@ class PathSample:
     def R(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
         ...
     @property
+    def dddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
     def ddp(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
     @property
@@ -581,24 +662,27 @@ class PathSample:
     @property
     def w2(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         ...
+    @property
+    def w3(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
 class Path:
     """
     Tangent-continuous chain of segments with an orientation law; s is arc length [m].
     """
     @staticmethod
     @typing.overload
-    def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation) -> Path:
+    def from_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         3-D polyline (k,3) [m] with a tangent arc per corner; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
         """
     @staticmethod
     @typing.overload
-    def from_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation) -> Path:
+    def from_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         The same with one blend radius [m] for every corner.
         """
     @staticmethod
-    def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation) -> Path:
+    def rounded_polygon(corners: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool, orientation: Orientation, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
         """
         Polygon (k,3) [m] with corners rounded by tangent arcs of `radius` [m]; a closed one starts at the tangent point after corners[0] (the paper's P11).
         """
@@ -625,6 +709,11 @@ class Path:
     @property
     def boundaries(self) -> list[float]:
         ...
+    @property
+    def corner_blends(self) -> list[CornerBlendInfo]:
+        """
+        The blended corners in path order, with the deviation and largest curvature used (paths from waypoints / rounded_polygon; else empty).
+        """
     @property
     def length(self) -> float:
         ...
@@ -722,8 +811,6 @@ class IkOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def ds(self) -> float:
         """
@@ -859,7 +946,7 @@ class JointPathTable:
     @property
     def dddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
         """
-        g''' [rad/m^3]: 4th-order finite difference of g'' within each segment
+        g''' [rad/m^3], analytic at each node
         """
     @property
     def ddq(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -1137,8 +1224,6 @@ class ProblemOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     @property
     def samples(self) -> int:
         """
@@ -1182,15 +1267,15 @@ class Problem:
         """
         Raises PathError when the path cannot be followed from the seed's branch.
         """
-    def evaluate(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0, threads: typing.Any = 1) -> Evaluation:
+    def evaluate(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> Evaluation:
         """
         Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode only (the result does not depend on it).
         """
-    def sample(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, dt: typing.Any, mode: typing.Any = 'direct') -> Trajectory:
+    def sample(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'direct') -> Trajectory:
         """
         Trajectory on t_k = k dt (plus t_f).
         """
-    def sample_quadrature(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0) -> Trajectory:
+    def sample_quadrature(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0) -> Trajectory:
         """
         Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
         """
@@ -1204,9 +1289,7 @@ class Problem:
         """
     @property
     def options(self) -> ProblemOptions:
-        """
-        A copy of the options (read-only: changing it changes nothing).
-        """
+        ...
     @property
     def path(self) -> Path:
         ...
@@ -1229,8 +1312,6 @@ class PsoOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
-    def __setattr__(self, name: str, value: typing.Any) -> None:
-        ...
     def validate(self) -> None:
         """
         Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks them again when it starts.
@@ -1634,13 +1715,17 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
-@typing.overload
-def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False) -> list[Segment]:
+def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
     """
-    Lines and tangent corner arcs of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners.
+    (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
     """
 @typing.overload
-def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = False) -> list[Segment]:
+def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
+    """
+    Lines and corner blends of a polyline (k,3) [m]; radii [m]: one per corner (k-2 open, k closed), 0 allowed at straight corners; corner_blend 'arc' (tangent arcs) or 'g2' (clothoid pairs); corner_tolerance > 0 [m]: every blend deviates this much from its corner (radii unused).
+    """
+@typing.overload
+def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
     """
     The same with one blend radius [m] for every corner.
     """
@@ -1652,15 +1737,11 @@ def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLi
     """
     TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), limits tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= qdd_max, tau <= tau_max, -tau <= tau_max (n columns each). friction=bound bounds mu g' sd by its tangent at the reference x_ref (N+1,) [m^2/s^2] (empty: the speed bound) and its chord on [0, x_speed].
     """
-def check_topp_gridpoints(count: typing.Any, field: str = 'canonical_rows.grid') -> None:
-    """
-    InputError (naming field) unless 3 <= count <= MAX_TOPP_GRIDPOINTS.
-    """
 def cruise_speed_range(options: PsoOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
     """
     (v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].
     """
-def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
+def evaluate_timing(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], sd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], substeps: typing.SupportsInt | typing.SupportsIndex = 8) -> TimingEvaluation:
     """
     Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
     """
@@ -1668,11 +1749,15 @@ def joint_derivatives(solver: RobotSolver, q: typing.Any, sample: PathSample) ->
     """
     (g'(s) (n,) [rad/m], g''(s) (n,) [rad/m^2], smallest singular value of J).
     """
+def joint_third_derivative(solver: RobotSolver, q: typing.Any, sample: PathSample) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    g'''(s) (n,) [rad/m^3], analytic (the velocity-level relation differentiated twice).
+    """
 def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any = None) -> PlanResult:
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def path_coefficients(problem: Problem, s: typing.Any, side: typing.Any = 'right') -> PathCoefficients:
+def path_coefficients(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], side: str = 'right') -> PathCoefficients:
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
     """
@@ -1712,17 +1797,6 @@ def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[Segm
     """
     One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > PATH_MAX_TURN [rad].
     """
-def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt') -> float:
-    """
-    Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
-    """
-def verification_samples(problem: Problem, factor: typing.Any, field: str = 'PsoOptions.verify_factor') -> int:
-    """
-    Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming field).
-    """
-MAX_TOPP_GRIDPOINTS: int = 100000
-MAX_TRAJECTORY_SAMPLES: int = 2000000
-MAX_VERIFY_FACTOR: int = 100
 PATH_MAX_GAP: float = 1e-09
 PATH_MAX_TURN: float = 1e-06
 __version__: str = '0.1.0'

@@ -46,6 +46,10 @@ def _build(overrides: dict) -> None:
     tetraj.Problem.from_config(_cfg(), overrides)
 
 
+def _build_general(overrides: dict) -> None:
+    tetraj.Problem.from_config(load_toml(REPO / "examples" / "general_path.toml"), overrides)
+
+
 def _segments(*segments: dict) -> dict:
     cfg = _cfg()
     cfg["path"] = {"type": "segments", "segments": list(segments), "orientation": cfg["path"]["orientation"]}
@@ -215,6 +219,21 @@ def _(tmp):
 @case("corner-radius-negative", "a negative corner radius (checked by the core)")
 def _(tmp):
     _build({"path.corner_radius": -0.01})
+
+
+@case("corner-blend", "an unknown corner blend (checked by the core)")
+def _(tmp):
+    _build({"path.corner_blend": "spline"})
+
+
+@case("corner-tolerance", "a corner tolerance too large for the edges")
+def _(tmp):
+    _build({"path.corner_blend": "g2", "path.corner_tolerance": 0.2})
+
+
+@case("junction-blend", "a line/arc transition longer than its line")
+def _(tmp):
+    _build_general({"path.junction_blend": 0.1})
 
 
 @case(
