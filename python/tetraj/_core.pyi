@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -31,6 +31,8 @@ class Pose:
         """
         Composition: (a * b) maps frame-b points into a's parent frame (R = a.R b.R, p = a.R b.p + a.p).
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     def matrix(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         Homogeneous transform (4,4).
@@ -59,6 +61,8 @@ class DhRow:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: alpha a d theta_offset.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def a(self) -> float:
         """
@@ -99,6 +103,8 @@ class JointFrame:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: origin axis.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def axis(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -123,6 +129,8 @@ class LinkInertia:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: mass com inertia.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
         """
@@ -155,6 +163,8 @@ class JointLimits:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: qd_max qdd_max tau_max viscous q_min q_max jerk_max.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def jerk_max(self) -> float:
         """
@@ -208,6 +218,8 @@ class RobotSpec:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def dh(self) -> list[DhRow]:
         ...
@@ -345,6 +357,8 @@ class UrdfOptions:
         """
         Keywords: any of the fields; the others keep their defaults. Positional: base_link tip_link ignore_coulomb_friction.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def base_link(self) -> str:
         """
@@ -811,6 +825,8 @@ class IkOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def ds(self) -> float:
         """
@@ -1224,6 +1240,8 @@ class ProblemOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     @property
     def samples(self) -> int:
         """
@@ -1267,15 +1285,15 @@ class Problem:
         """
         Raises PathError when the path cannot be followed from the seed's branch.
         """
-    def evaluate(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0, threads: typing.SupportsInt | typing.SupportsIndex = 1) -> Evaluation:
+    def evaluate(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0, threads: typing.Any = 1) -> Evaluation:
         """
         Evaluate x = [t_f, t_u, t_a] [s]; samples > 0 overrides options.samples; threads: direct mode only (the result does not depend on it).
         """
-    def sample(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'direct') -> Trajectory:
+    def sample(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, dt: typing.Any, mode: typing.Any = 'direct') -> Trajectory:
         """
         Trajectory on t_k = k dt (plus t_f).
         """
-    def sample_quadrature(self, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, mode: str = 'structured', samples: typing.SupportsInt | typing.SupportsIndex = 0) -> Trajectory:
+    def sample_quadrature(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0) -> Trajectory:
         """
         Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
         """
@@ -1289,7 +1307,9 @@ class Problem:
         """
     @property
     def options(self) -> ProblemOptions:
-        ...
+        """
+        A copy of the options (read-only: changing it changes nothing).
+        """
     @property
     def path(self) -> Path:
         ...
@@ -1312,6 +1332,8 @@ class PsoOptions:
         """
         Keywords: any of the fields; the others keep their defaults.
         """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
     def validate(self) -> None:
         """
         Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks them again when it starts.
@@ -1737,11 +1759,15 @@ def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLi
     """
     TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), limits tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= qdd_max, tau <= tau_max, -tau <= tau_max (n columns each). friction=bound bounds mu g' sd by its tangent at the reference x_ref (N+1,) [m^2/s^2] (empty: the speed bound) and its chord on [0, x_speed].
     """
+def check_topp_gridpoints(count: typing.Any, field: str = 'canonical_rows.grid') -> None:
+    """
+    InputError (naming field) unless 3 <= count <= MAX_TOPP_GRIDPOINTS.
+    """
 def cruise_speed_range(options: PsoOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
     """
     (v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].
     """
-def evaluate_timing(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], sd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], substeps: typing.SupportsInt | typing.SupportsIndex = 8) -> TimingEvaluation:
+def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
     """
     Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
     """
@@ -1757,7 +1783,7 @@ def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any =
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def path_coefficients(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], side: str = 'right') -> PathCoefficients:
+def path_coefficients(problem: Problem, s: typing.Any, side: typing.Any = 'right') -> PathCoefficients:
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
     """
@@ -1797,6 +1823,17 @@ def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[Segm
     """
     One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > PATH_MAX_TURN [rad].
     """
+def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt') -> float:
+    """
+    Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
+    """
+def verification_samples(problem: Problem, factor: typing.Any, field: str = 'PsoOptions.verify_factor') -> int:
+    """
+    Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming field).
+    """
+MAX_TOPP_GRIDPOINTS: int = 100000
+MAX_TRAJECTORY_SAMPLES: int = 2000000
+MAX_VERIFY_FACTOR: int = 100
 PATH_MAX_GAP: float = 1e-09
 PATH_MAX_TURN: float = 1e-06
 __version__: str = '0.1.0'
