@@ -3,6 +3,7 @@
 /// the structured sweep over the kernel, and the final cost and constraint values.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cruise_table.hpp"
 #include "eval_detail.hpp"
@@ -16,9 +17,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   EvalWorkspace::Impl& ws = *wsp.impl_;
   if (ws.problem != this)
     throw std::invalid_argument("evaluate: the EvalWorkspace belongs to another Problem");
-  if (samples < 0 || samples > 20000000)
-    throw InputError("evaluate.samples",
-                     "expected 0 (use options.samples) ... 2e7, got " + std::to_string(samples));
+  if (samples < 0 || samples > kMaxEvaluationSamples)
+    throw InputError("evaluate.samples", "expected 0 (use options.samples) ... " +
+                                             format_count(kMaxEvaluationSamples) + ", got " +
+                                             std::to_string(samples));
   if (threads < 1 || threads > 1024)
     throw InputError("evaluate.threads", "expected 1 ... 1024, got " + std::to_string(threads));
   const Profile prof(t_f, t_u, t_a, path_length());
@@ -104,6 +106,32 @@ void Evaluator::lay_out(int samples) {
   out_.at_segment.setZero(Q_, n_);
 }
 
+// One piece in the kernel, in chunks of kSweepChunk intervals with an interrupt check between them (a
+// piece of a very large evaluation lasts ~1 us per sample). Chunks start at even multiples of kBlock
+// and share their end sample with the next one: the Simpson weights 1 + 1 of the shared sample add up
+// to its weight 2 in the piece, and the next chunk rewrites the one-sample block the previous one
+// ended with. An evaluation of up to kSweepChunk intervals per piece (the default 1000) is one call.
+// `values`, `block_max`, `block_min`: the piece's first rows (C values each).
+static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, const KernelPiece& kp,
+                            std::size_t C, double* values, double* block_max, double* block_min) {
+  constexpr int kSweepChunk = 1024 * kBlock;
+  double J_e = 0.0;
+  for (int j0 = 0;; j0 += kSweepChunk) {
+    const int j1 = std::min(kp.count - 1, j0 + kSweepChunk);
+    KernelPiece chunk = kp;
+    chunk.s += j0;
+    chunk.sd += j0;
+    chunk.sdd += j0;
+    if (chunk.sddd) chunk.sddd += j0;
+    chunk.count = j1 - j0 + 1;
+    const std::size_t b = static_cast<std::size_t>(j0 / kBlock) * C;
+    J_e += sweep_piece(np, ks, mu, chunk, values + static_cast<std::size_t>(j0) * C, block_max + b,
+                       block_min + b);
+    if (j1 == kp.count - 1) return J_e;
+    check_interrupt();
+  }
+}
+
 // |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
 // kernel; returns the Simpson sum of tau^T tau.
 double Evaluator::sweep_structured() {
@@ -112,6 +140,7 @@ double Evaluator::sweep_structured() {
   double J_e = 0.0;
   for (const Piece& pc : ws_.pieces) {
     if (pc.closed) continue;  // sweep_cruise()
+    check_interrupt();
     const std::size_t f = static_cast<std::size_t>(pc.first);
     if (jerk_)
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
@@ -133,9 +162,9 @@ double Evaluator::sweep_structured() {
     ks.inv_h = 1.0 / jp.spacing(pc.segment);
     ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
     if (jerk_) ks.jerk_rows = &P_.kernel_jerk_[first_node * np_];
-    J_e += sweep_piece(np_, ks, P_.kernel_mu_.data(), kp, &ws_.values[f * C_],
-                       &ws_.block_max[static_cast<std::size_t>(pc.first_block) * C_],
-                       &ws_.block_min[static_cast<std::size_t>(pc.first_block) * C_]);
+    const std::size_t fb = static_cast<std::size_t>(pc.first_block) * C_;
+    J_e += sweep_chunked(np_, ks, P_.kernel_mu_.data(), kp, static_cast<std::size_t>(C_), &ws_.values[f * C_],
+                         &ws_.block_max[fb], &ws_.block_min[fb]);
   }
   return J_e;
 }
@@ -199,8 +228,10 @@ void Evaluator::finish(double J_e) {
   // Eq. (11) with W_k normalised over this evaluation alone: W_k = p_k / sum p.
   out_.penalty = tally.sum_p > 0 ? P_.options().sigma * tally.sum_p2 / tally.sum_p : 0.0;
   out_.violation = tally.violation;
-  out_.feasible = tally.feasible();
-  out_.fitness = out_.J + out_.penalty;
+  // (a cost that overflowed is no evidence of feasibility, and ranks last in the swarm)
+  out_.feasible = tally.feasible() && std::isfinite(out_.J);
+  out_.fitness =
+      std::isfinite(out_.J + out_.penalty) ? out_.J + out_.penalty : std::numeric_limits<double>::infinity();
   const JointPathDiagnostics& diag = P_.joint_path().diagnostics();
   out_.min_sigma = diag.min_sigma;
   out_.min_sigma_s = diag.min_sigma_s;

@@ -151,6 +151,7 @@ def _resolve_urdf_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
     spec = chain.spec
     n = spec.dof
     ctx["n"] = n
+    ctx["n_source"] = f"the URDF chain has {n} joints"
     joints = list(spec.joints)
     from_urdf = {key: (what, [getattr(j, key) for j in joints]) for key, what in _URDF_LIMITS.items()}
     q_min = [j.q_min for j in joints]
