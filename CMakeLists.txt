@@ -87,8 +87,10 @@ add_library(tetraj_core STATIC
   cpp/src/robot.cpp
   cpp/src/urdf.cpp
   cpp/src/path.cpp
+  cpp/src/pose_path.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
+  cpp/src/redundant_path.cpp
   cpp/src/problem.cpp
   cpp/src/evaluate.cpp
   cpp/src/direct_sweep.cpp

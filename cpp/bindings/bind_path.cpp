@@ -1,5 +1,6 @@
 #include "bind.hpp"
 #include "tetraj/path.hpp"
+#include "tetraj/pose_path.hpp"
 #include "tetraj/profile.hpp"
 
 namespace tetraj::python {
@@ -223,6 +224,23 @@ void bind_profile(py::module_& m) {
           py::arg("t"), "(K,) times -> (K,4) [s, sd, sdd, sddd].");
 }
 
+// Pose files (CAM paths): the rows and the path through them.
+void bind_pose_files(py::module_& m) {
+  py::class_<PoseRow>(m, "PoseRow", "One tool pose of a pose file and its 1-based line.")
+      .def_readonly("pose", &PoseRow::pose)
+      .def_readonly("line", &PoseRow::line);
+  py::class_<PoseTable>(m, "PoseTable", "The rows of a pose file (see parse_pose_csv).")
+      .def_readonly("source", &PoseTable::source)
+      .def_readonly("rotation", &PoseTable::rotation, "\"quaternion\" or \"rpy\"")
+      .def_readonly("rows", &PoseTable::rows);
+  m.def("parse_pose_csv", &parse_pose_csv, py::arg("text"), py::arg("source") = "the pose text",
+        "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).");
+  m.def("read_pose_csv", &read_pose_csv, py::arg("path"), "parse_pose_csv() of a file.");
+  m.def("path_from_poses", &path_from_poses, py::arg("table"), py::arg("blend_radius"),
+        "Lines through the rows with corner arcs of blend_radius [m], the orientation interpolated between "
+        "the rows (keyed at waypoint_s).");
+}
+
 }  // namespace
 
 void bind_path(py::module_& m) {
@@ -230,6 +248,7 @@ void bind_path(py::module_& m) {
   bind_orientations(m);
   bind_segment_joints(m);
   bind_path_class(m);
+  bind_pose_files(m);
   bind_profile(m);
 }
 

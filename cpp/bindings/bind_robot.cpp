@@ -52,6 +52,9 @@ void bind_spec(py::module_& m) {
       .def_readwrite("joints", &RobotSpec::joints)
       .def_readwrite("tool", &RobotSpec::tool, "Tool frame in the last link frame.")
       .def_readwrite("frames", &RobotSpec::frames, "General joints (JointFrame), or empty when dh is used.")
+      .def_readwrite("payload", &RobotSpec::payload,
+                     "Payload carried by the tool (LinkInertia in the TOOL frame; mass 0: none), composed "
+                     "onto the last link.")
       .def_property_readonly("dof", &RobotSpec::dof, "Number of joints n.");
   def_vector3(spec, "gravity", &RobotSpec::gravity, "(3,) [m/s^2], base frame");
 }
@@ -94,6 +97,12 @@ void bind_model_and_solver(py::module_& m) {
             return r.jdot_qdot(vecx_arg(q, "jdot_qdot: q"), vecx_arg(qd, "jdot_qdot: qd"));
           },
           py::arg("q"), py::arg("qd"), "Jdot(q, qd) qd, (6,).")
+      .def(
+          "jacobian_dot",
+          [](RobotSolver& r, const py::object& q, const py::object& qd) {
+            return r.jacobian_dot(vecx_arg(q, "jacobian_dot: q"), vecx_arg(qd, "jacobian_dot: qd"));
+          },
+          py::arg("q"), py::arg("qd"), "The matrix Jdot(q, qd), (6,n).")
       .def(
           "rnea",
           [](RobotSolver& r, const py::object& q, const py::object& qd, const py::object& qdd) {

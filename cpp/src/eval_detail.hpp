@@ -71,6 +71,9 @@ namespace detail {
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws);
 
 /// q (when need_q), qd, qdd, tau at time t on the given phase and segment into ws. Returns the path state.
+/// Direct mode for a redundant robot (redundant_path.cpp): q from the grid's integrated g(s) (cubic
+/// interpolation), projected onto the task, g' and g'' of the flow at it, RNEA; into ws.q, qd, qdd, tau.
+void redundant_direct_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment);
 ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof,
                             double t, int phase, int segment, bool need_q = true);
 

@@ -23,5 +23,8 @@ IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const V
 /// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD).
 JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
                                       const PathSample& sample);
+/// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
+/// (three RNEA calls).
+void structured_coefficients(RobotSolver& solver, JointPathNode& node);
 
 }  // namespace tetraj::detail

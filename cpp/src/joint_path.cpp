@@ -13,6 +13,7 @@
 
 #include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
+#include "redundancy_detail.hpp"
 #include "thread_pool.hpp"
 
 namespace tetraj {
@@ -144,9 +145,8 @@ namespace {
 // The checks of the constructor's arguments, each about one field.
 void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& opt) {
   const int n = robot.dof();
-  if (n != 6)
-    throw std::invalid_argument("JointPath: full-pose IK along the path needs a robot with 6 joints, got " +
-                                std::to_string(n));
+  detail::validate_task(robot,
+                        opt);  // a robot other than 6 joints for the pose: the flow (redundant_path.cpp)
   if (q_seed.size() != n || !q_seed.allFinite())
     throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
                                              detail::fmt_vec(q_seed));
@@ -190,7 +190,11 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
   validate(robot, q_seed, opt);
   lay_out_nodes();
   std::vector<PathSample> samples(nodes_.size());
-  solve_nodes(q_seed, samples);
+  redundant_ = detail::uses_flow(robot.dof(), opt);
+  if (redundant_)
+    solve_redundant(q_seed, samples);
+  else
+    solve_nodes(q_seed, samples);
   diagnose(samples);
   finite_difference_jerk();
   fill_tables();
@@ -345,12 +349,16 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
 
 // g', g'', sigma_min, then a, b, c by three RNEA calls; a singular node is left for diagnose().
 void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const {
-  const VectorX zero = VectorX::Zero(robot_.dof());
   const JointDerivatives d = joint_derivatives(solver, node.q, sample);
   node.dq = d.dq;
   node.ddq = d.ddq;
   node.sigma_min = d.sigma_min;
   if (singular(node, options_)) return;
+  detail::structured_coefficients(solver, node);
+}
+
+void detail::structured_coefficients(RobotSolver& solver, JointPathNode& node) {
+  const VectorX zero = VectorX::Zero(solver.dof());
   node.c = solver.rnea(node.q, zero, zero);
   node.a = solver.rnea(node.q, zero, node.dq) - node.c;
   node.b = solver.rnea(node.q, node.dq, node.ddq) - node.c;

@@ -119,6 +119,10 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
     }
     return st;
   }
+  if (P.joint_path().redundant()) {
+    redundant_direct_sample(P, ws, st, segment);
+    return st;
+  }
   const PathSample ps = P.path().eval_on(segment, st.s);
   const Pose target{ps.orientation.R, ps.point.p};
   // Warm start: the previous sample's solution moved along its tangent g' (one Newton step then

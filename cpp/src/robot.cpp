@@ -45,6 +45,13 @@ void check_inertia(const Matrix3& I, const std::string& field) {
         "a physical inertia");
 }
 
+void check_payload(const LinkInertia& P) {
+  if (!std::isfinite(P.mass) || P.mass < 0) bad("payload.mass", str(P.mass), "a finite mass >= 0 [kg]");
+  if (!P.com.allFinite())
+    bad("payload.com", format_vector(P.com), "finite coordinates in the tool frame [m]");
+  check_inertia(P.inertia, "payload.inertia");
+}
+
 void validate(const RobotSpec& s) {
   if (!s.dh.empty() && !s.frames.empty())
     bad("dh/frames",
@@ -88,6 +95,7 @@ void validate(const RobotSpec& s) {
       bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]",
           "q_min < q_max [rad]");
   }
+  check_payload(s.payload);
   if (!s.gravity.allFinite()) bad("gravity", "a non-finite vector", "finite [m/s^2]");
   check_rotation(s.tool.R, "tool.R");
   if (!s.tool.p.allFinite()) bad("tool.p", "a non-finite vector", "finite [m]");
@@ -119,6 +127,15 @@ bool RobotModel::has_jerk_limit() const {
   return false;
 }
 
+namespace {
+// Mass properties as KDL's RigidBodyInertia (mass, com, rotational inertia about the com).
+KDL::RigidBodyInertia to_kdl_inertia(const LinkInertia& L) {
+  const Matrix3& I = L.inertia;
+  return KDL::RigidBodyInertia(L.mass, detail::to_kdl(L.com),
+                               KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+}
+}  // namespace
+
 // The chain lives in stable storage and the solvers, which keep a reference to it, are built after.
 struct RobotSolver::Impl {
   KDL::Chain chain;
@@ -149,10 +166,10 @@ struct RobotSolver::Impl {
         F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
         axis = F0.M.UnitZ();
       }
-      const Matrix3& I = L.inertia;
-      const KDL::RigidBodyInertia inertia(
-          L.mass, detail::to_kdl(L.com),
-          KDL::RotationalInertia(I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2), I(1, 2)));
+      KDL::RigidBodyInertia inertia = to_kdl_inertia(L);
+      // The payload is given in the tool frame: moved into the last link frame and added to that link.
+      if (i + 1 == static_cast<size_t>(n) && s.payload.mass > 0)
+        inertia = inertia + detail::to_kdl(s.tool) * to_kdl_inertia(s.payload);
       // KDL::Segment stores f_tip relative to joint.pose(0), so passing F0 gives pose(q) = F0 Rot(axis, q).
       chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
     }
@@ -231,6 +248,14 @@ Vector6 RobotSolver::jdot_qdot(const VectorX& q, const VectorX& qd) {
   Vector6 out;
   out << t.vel.x(), t.vel.y(), t.vel.z(), t.rot.x(), t.rot.y(), t.rot.z();
   return out;
+}
+
+Matrix6X RobotSolver::jacobian_dot(const VectorX& q, const VectorX& qd) {
+  impl_->set(impl_->qv.q, q, "q");
+  impl_->set(impl_->qv.qdot, qd, "qd");
+  KDL::Jacobian jd(static_cast<unsigned int>(dof()));
+  impl_->jacdot->JntToJacDot(impl_->qv, jd);
+  return jd.data;
 }
 
 void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {

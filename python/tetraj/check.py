@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .config import apply_overrides, build_path, build_segments, load_toml, resolve_loaded
+from .config import anchor_paths, apply_overrides, build_path, build_segments, load_toml, resolve_loaded
 from .problem import Problem
 
 __all__ = ["check_path", "format_report"]
@@ -70,7 +70,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     if isinstance(config, Mapping):
         cfg_in = dict(config)
     else:
-        cfg_in = load_toml(config)
+        cfg_in = anchor_paths(load_toml(config), _FsPath(config).parent)
     if overrides:
         cfg_in = apply_overrides(cfg_in, overrides)
     cfg, chain = resolve_loaded(cfg_in)
@@ -88,6 +88,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     report["failure"] = None
     report["ik"] = None
     report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
+    report["payload"] = dict(cfg["robot"]["payload"])
     if not report["tangent_continuous"]:
         return report
 
@@ -160,6 +161,18 @@ def _point(p: Sequence[float]) -> str:
     return "(" + ", ".join(f"{x:.4f}" for x in p) + ")"
 
 
+def _payload_line(payload: Mapping) -> str:
+    """The tool's payload (robot.payload), as `tetraj check` prints it."""
+    if not payload["mass"] > 0:
+        return "Payload: none (robot.payload.mass = 0)"
+    inertia = np.asarray(payload["inertia"], dtype=float)
+    return (
+        f"Payload: {payload['mass']:.4g} kg, centre of mass {_point(payload['com'])} m (tool frame), "
+        f"inertia diagonal ({', '.join(f'{x:.4g}' for x in np.diag(inertia))}) kg m^2"
+        + ("" if np.count_nonzero(inertia - np.diag(np.diag(inertia))) == 0 else " (with products)")
+    )
+
+
 def format_report(report: Mapping) -> list[str]:
     """The lines ``tetraj check`` prints for a :func:`check_path` report (segments 1-based)."""
     lines = []
@@ -204,6 +217,7 @@ def format_report(report: Mapping) -> list[str]:
         return lines
     o = report["orientation"]
     lines.append("")
+    lines.append(_payload_line(report["payload"]))
     if o["kind"] == "interpolated":
         keys = ", ".join(f"{x:.4f}" for x in o["key_s"])
         angles = ", ".join(f"{math.degrees(a):.2f}" for a in o["key_angles"])

@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <string>
 #include <vector>
 
 #include "tetraj/path.hpp"
@@ -24,6 +25,17 @@ struct IkOptions {
   /// Threads for the per-node derivatives and RNEA of the grid (the IK itself runs in path order);
   /// 0: std::thread::hardware_concurrency(). The grid does not depend on it.
   int threads = 0;
+  /// What the tool must follow (docs/redundancy.md): "pose" (position and orientation, 6-D) or
+  /// "tool_axis" (position and the direction of the tool z axis, 5-D: the rotation about the tool axis
+  /// is free, e.g. a torch or a spray gun). A robot with more joints than the task has dimensions is
+  /// redundant: q = g(s) is then integrated along s from the start by g' = A^+ r + (I - A^+ A) z(q).
+  std::string task = "pose";
+  /// The secondary objective z(q) = -k W (q - c) of a redundant robot: "rest_posture" (W = I,
+  /// c = rest_posture), "joint_limits" (W = diag(1 / range^2), c = the middle of the limits) or "none"
+  /// (the plain pseudo-inverse flow).
+  std::string redundancy = "rest_posture";
+  double redundancy_gain = 1.0;  ///< k [1/m]: how strongly z pulls, per metre of path, >= 0
+  VectorX rest_posture;          ///< c of "rest_posture" [rad]; empty: the start configuration
 };
 
 /// Result of one IK solve.
@@ -104,6 +116,9 @@ class JointPath {
   JointPathTable table() const;
   /// q at the start of the path (the branch selected by the seed).
   const VectorX& q_start() const { return nodes_.front().q; }
+  /// True when the robot has more joints than the task (IkOptions::task) has dimensions: g(s) is the
+  /// integrated flow of docs/redundancy.md, and direct mode follows it (redundant_sample()).
+  bool redundant() const { return redundant_; }
 
   /// Structured coefficients interpolated at global s on `segment` (cubic Lagrange on the
   /// 4 nearest nodes of that segment). out has 6 blocks of n: q, dq, ddq, a, b, c; blocks before
@@ -130,6 +145,9 @@ class JointPath {
   void interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
                         int first_column) const;
   JointPathDiagnostics diag_;
+  bool redundant_ = false;
+  // The redundant path (redundant_path.cpp): the flow integrated node by node from the start.
+  void solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples);
   // The phases of the constructor (joint_path.cpp), in order.
   struct Continuation;
   void lay_out_nodes();

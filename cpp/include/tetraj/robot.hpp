@@ -59,6 +59,10 @@ struct RobotSpec {
   Vector3 gravity{0.0, 0.0, -9.81};  ///< gravity acceleration in the base frame [m/s^2]
   Pose tool;                         ///< tool frame in the last link frame (identity: frame n origin)
   std::vector<JointFrame> frames;    ///< n general joints, or empty when `dh` is used
+  /// A rigid payload carried by the tool (a spindle, a torch): mass, centre of mass and inertia about it,
+  /// all in the TOOL frame (not the link frame). Mass 0 (the default): none. The model composes it onto
+  /// the last link (KDL RigidBodyInertia: links[n-1] + tool * payload); links[n-1] itself is unchanged.
+  LinkInertia payload;
 
   /// Number of joints: the size of whichever of dh / frames is used.
   int dof() const { return static_cast<int>(dh.empty() ? frames.size() : dh.size()); }
@@ -109,6 +113,8 @@ class RobotSolver {
   void fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J);
   /// Jdot(q, qd) * qd, same representation as jacobian().
   Vector6 jdot_qdot(const VectorX& q, const VectorX& qd);
+  /// The matrix Jdot(q, qd) = d/dt J(q(t)) along qd (6 x n), same representation as jacobian().
+  Matrix6X jacobian_dot(const VectorX& q, const VectorX& qd);
   /// Rigid-body inverse dynamics M(q) qdd + C(q, qd) qd + G(q) (no friction), by RNEA.
   void rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau);
   VectorX rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd);

@@ -97,8 +97,18 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
         gravity=np.asarray(robot["gravity"], dtype=float),
         tool=tool,
         frames=frames,
+        payload=_payload(robot["payload"]),
     )
     return _core.RobotModel(spec)
+
+
+def _payload(payload: Mapping) -> _core.LinkInertia:
+    """The tool's payload (mass, centre of mass and inertia in the tool frame) as the core's LinkInertia."""
+    return _core.LinkInertia(
+        mass=payload["mass"],
+        com=np.asarray(payload["com"], dtype=float),
+        inertia=np.asarray(payload["inertia"], dtype=float),
+    )
 
 
 def _rotation(table: Mapping) -> np.ndarray:
@@ -202,6 +212,8 @@ def _build_geometry(path: Mapping) -> _core.Path:
     if path["type"] == "waypoints":
         points = np.asarray(path["points"], dtype=float)
         return _core.Path.from_waypoints(points, path["blend_radii"], path["closed"], placeholder)
+    if path["type"] == "poses":  # with its orientation, interpolated between the rows
+        return _core.path_from_poses(_core.read_pose_csv(path["file"]), path["blend_radius"])
     return _core.Path(build_segments(path), placeholder)
 
 
@@ -219,6 +231,8 @@ def build_path(path: Mapping) -> _core.Path:
     tetraj._core.Path
     """
     geometry = _build_geometry(path)
+    if path["type"] == "poses":
+        return geometry
     return geometry.with_orientation(build_orientation(path["orientation"], geometry))
 
 
@@ -226,7 +240,7 @@ def build_path(path: Mapping) -> _core.Path:
 def build_ik_options(ik: Mapping) -> _core.IkOptions:
     """The core IK options of a resolved ``[ik]`` section (the seed is not part of them)."""
     names = [k for k in SCHEMA["ik"] if k not in ("seed", "seed_deg")]
-    return _core.IkOptions(**{k: ik[k] for k in names})
+    return _core.IkOptions(**{k: ik[k] for k in names if ik[k] is not None})
 
 
 @_rethrow("cost")

@@ -358,6 +358,23 @@ class _PerLinkInertia(_Field):
         return out
 
 
+class _Inertia(_Field):
+    """One inertia about a centre of mass [kg m^2]: a 3x3 matrix, 3 principal moments or a number
+    (``I * eye(3)``); that it is an inertia (symmetric, positive semi-definite, physical) is the core's
+    check (e.g. RobotSpec.payload.inertia, named robot.payload.inertia through core_fields)."""
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "a symmetric 3x3 matrix, 3 principal moments [Ixx, Iyy, Izz] or a number [kg m^2]"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[list[float]]:
+        if isinstance(value, np.ndarray):
+            value = value.tolist()
+        one = _PerLinkInertia._one(value)
+        if one is None:
+            raise _fail(key, self.describe(ctx), value)
+        return one
+
+
 class _Matrix3(_Field):
     """A 3x3 matrix of finite numbers; that it is a rotation is the core's check (e.g.
     ConstantOrientation.R, named path.orientation.matrix through core_fields)."""

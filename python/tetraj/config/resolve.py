@@ -140,6 +140,8 @@ def _resolve_path(path_in: Mapping, ctx: dict) -> dict:
                 )
     elif ptype == "waypoints":
         _resolve_waypoints(path, ctx)
+    elif ptype == "poses":
+        return _resolve_poses(path_in, path)
     elif path["segments"] is None:
         raise ConfigError(
             'path.segments: missing (required with path.type = "segments"; expected '
@@ -160,6 +162,23 @@ def _resolve_waypoints(path: dict, ctx: dict) -> None:
         raise _fail("path.points", "at least 3 points for a closed path (path.closed = true)", path["points"])
     path["blend_radii"] = _resolve_radii(path, "path", len(path["points"]), path["closed"], ctx)
     del path["blend_radius"]
+
+
+def _resolve_poses(path_in: Mapping, path: dict) -> dict:
+    """A path from a pose file: the file and the blend radius required, the orientation is the file's."""
+    for name in ("file", "blend_radius"):
+        if path[name] is None:
+            raise ConfigError(
+                f'path.{name}: missing (required with path.type = "poses"; expected '
+                f"{SCHEMA['path'][name].describe()}: {SCHEMA['path'][name].doc})"
+            )
+    if path_in.get("orientation"):
+        raise ConfigError(
+            'path.orientation: not used with path.type = "poses" (the tool orientation is interpolated '
+            "between the rows of path.file); remove it"
+        )
+    path["orientation"] = {"kind": "interpolated"}
+    return path
 
 
 def _resolve_ik(ik_in: Mapping, ctx: dict) -> dict:

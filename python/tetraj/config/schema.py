@@ -13,6 +13,7 @@ from .fields import (
     _Bool,
     _CoreDefault,
     _Float,
+    _Inertia,
     _Int,
     _JointVec,
     _Matrix3,
@@ -75,9 +76,18 @@ SCHEMA: dict[str, Any] = {
                 [0.0, 0.0, 0.0], "tool frame orientation in the last link frame, roll-pitch-yaw [rad]"
             ),
         },
+        # A payload carried by the tool (docs/payload.md); its value rules are the core's (RobotSpec.payload).
+        "payload": {
+            "mass": _Float(0.0, "payload mass [kg] (0: none)"),
+            "com": _Vec([0.0, 0.0, 0.0], "payload centre of mass in the tool frame [m]"),
+            "inertia": _Inertia(0.0, "payload inertia about its centre of mass, tool frame axes [kg m^2]"),
+        },
     },
     "path": {
-        "type": _Str("rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints")),
+        "type": _Str(
+            "rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints", "poses")
+        ),
+        "file": _Str(None, "CSV file of tool poses, one per row (docs/cam-paths.md; relative to this file)"),
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
         "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]", sign="positive"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
@@ -113,6 +123,14 @@ SCHEMA: dict[str, Any] = {
         ),
         "max_step": _Float(_CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]"),
         "threads": _Int(_CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)"),
+        # Redundant robots (docs/redundancy.md): the task and the secondary objective of the flow.
+        "task": _Str(_CoreDefault("IkOptions", "task"), 'what the tool follows: "pose" or "tool_axis"'),
+        "redundancy": _Str(
+            _CoreDefault("IkOptions", "redundancy"),
+            'secondary objective: "rest_posture", "joint_limits" or "none"',
+        ),
+        "redundancy_gain": _Float(_CoreDefault("IkOptions", "redundancy_gain"), "gain k of z(q) [1/m]"),
+        "rest_posture": _JointVec(None, "rest posture [rad] (default: the start)", nullable=True),
     },
     "cost": {
         "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]"),
@@ -183,6 +201,7 @@ _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed"),
     "segments": ("segments",),
     "waypoints": ("points", "blend_radius", "blend_radii", "closed"),
+    "poses": ("file", "blend_radius"),
 }
 
 

@@ -72,9 +72,10 @@ def urdf_file(urdf: str, package: str | None = None) -> _FsPath:
 def anchor_paths(cfg: Mapping, base_dir: str | _FsPath) -> dict:
     """A copy of a parsed configuration with its relative file paths made relative to ``base_dir``.
 
-    Only ``robot.urdf`` is a file path (when ``robot.urdf_package`` is not set). :func:`tetraj.load`
-    calls this with the configuration file's folder before applying ``--set`` overrides, so that a
-    path in the file is relative to the file and a path on the command line to the working directory.
+    The file paths are ``robot.urdf`` (when ``robot.urdf_package`` is not set) and ``path.file``.
+    :func:`tetraj.load` calls this with the configuration file's folder before applying ``--set``
+    overrides, so that a path in the file is relative to the file and a path on the command line to the
+    working directory.
     """
     out = copy.deepcopy(dict(cfg))
     robot = out.get("robot")
@@ -82,6 +83,10 @@ def anchor_paths(cfg: Mapping, base_dir: str | _FsPath) -> dict:
         path = _FsPath(robot["urdf"])
         if not path.is_absolute():
             robot["urdf"] = str(_FsPath(base_dir) / path)
+    path_table = out.get("path")
+    if isinstance(path_table, dict) and isinstance(path_table.get("file"), str):
+        if not _FsPath(path_table["file"]).is_absolute():
+            path_table["file"] = str(_FsPath(base_dir) / path_table["file"])
     return out
 
 

@@ -1,0 +1,54 @@
+// The task, the secondary objective and the flow of a redundant robot (docs/redundancy.md), shared by
+// the grid (redundant_path.cpp) and direct mode (problem.cpp).
+#pragma once
+
+#include "tetraj/joint_path.hpp"
+
+namespace tetraj::detail {
+
+/// IkOptions' task and secondary objective resolved for one robot.
+struct Task {
+  int n = 0;          ///< joints
+  int m = 6;          ///< task dimension: 6 ("pose") or 5 ("tool_axis")
+  bool axis = false;  ///< "tool_axis": the rotation about the tool z axis is free
+  double gain = 0.0;  ///< k [1/m] (0 for "none")
+  VectorX weight;     ///< W (diagonal)
+  VectorX centre;     ///< c [rad]
+};
+
+/// Whether IkOptions ask for the flow (anything but the 6-D pose on 6 joints).
+inline bool uses_flow(int n, const IkOptions& opt) { return !(n == 6 && opt.task == "pose"); }
+
+/// Checks the task options against the robot (InputError "IkOptions.<field>").
+void validate_task(const RobotModel& robot, const IkOptions& opt);
+
+/// The task of `opt` for `robot`; the rest posture defaults to `start`.
+Task make_task(const RobotModel& robot, const IkOptions& opt, const VectorX& start);
+
+/// The task at one configuration: FK, the Jacobian, the task matrix A (m x n), the task error e to
+/// `target` (m) and its size |e_p| + the rotation (or tool-axis) angle [m + rad].
+struct TaskFrame {
+  Pose pose;
+  Matrix6X J;
+  MatrixX A;
+  VectorX e;
+  double residual = 0.0;
+  Vector3 b1, b2;  ///< tool x and y axes (base frame): the rows of the axis task
+};
+void task_frame(RobotSolver& solver, const Task& task, const VectorX& q, const Pose& target, TaskFrame& f);
+
+/// Damped minimum-norm Newton from q0 onto the task at `target` (moves q across the task only, to first
+/// order: the null-space motion of the flow is kept). f holds the frame at the returned q.
+IkResult project_to_task(RobotSolver& solver, const Task& task, const Pose& target, const VectorX& q0,
+                         const IkOptions& opt, TaskFrame& f);
+
+/// g' = A^+ r + (I - A^+ A) z(q) at q (f: task_frame at q), and g'' = d/ds g' along the path (exact:
+/// the derivative of the KKT system of min |g' - z|^2 subject to A g' = r) when with_ddq.
+/// sigma_min: the smallest singular value of A when with_sigma, else NaN.
+JointDerivatives flow(RobotSolver& solver, const Task& task, const VectorX& q, const TaskFrame& f,
+                      const PathSample& sample, bool with_ddq, bool with_sigma);
+
+/// The secondary objective phi(q) = 1/2 (q - c)^T W (q - c) (z = -k grad phi).
+double objective(const Task& task, const VectorX& q);
+
+}  // namespace tetraj::detail

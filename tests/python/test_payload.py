@@ -1,0 +1,166 @@
+"""A payload on the tool (robot.payload): the model's dynamics against an independent Lagrangian of the
+same robot with the payload as one more rigid body (numpy, for the D-H robot; the ElementTree reading of
+the URDF with the payload appended as a fixed link, for arm3 and the UR5), the refusals naming the key,
+and `tetraj check` showing it.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import oracles as O
+import pytest
+import tetraj
+from oracles import core
+from test_urdf import ARM3, ur5_path
+from tetraj.check import check_path, format_report
+from tetraj.config import ConfigError
+from urdf_oracle import UrdfChainOracle
+
+MASS = 2.3
+COM = np.array([0.012, -0.02, 0.07])  # tool frame [m]
+INERTIA = O.random_inertia(np.random.default_rng(3), scale=0.01)  # about the com, tool frame
+
+
+def _payload(mass=MASS, com=COM, inertia=INERTIA):
+    return core.LinkInertia(mass=mass, com=np.array(com, dtype=float), inertia=np.array(inertia, dtype=float))
+
+
+def _payload_mass_matrix(robot: O.RobotData, q):
+    """The payload's share of M(q): m Jv_c^T Jv_c + Jw^T R I R^T Jw at its centre of mass c."""
+    frames = O.dh_frames(robot, q)
+    T = O.dh_fk(robot, q)
+    c = T[:3, :3] @ COM + T[:3, 3]
+    Jv, Jw = np.zeros((3, robot.n)), np.zeros((3, robot.n))
+    for j in range(robot.n):
+        z, o = frames[j + 1][:3, 2], frames[j + 1][:3, 3]
+        Jv[:, j] = np.cross(z, c - o)
+        Jw[:, j] = z
+    R = T[:3, :3]
+    return MASS * Jv.T @ Jv + Jw.T @ (R @ INERTIA @ R.T) @ Jw, Jv
+
+
+def _lagrange_with_payload(robot: O.RobotData, q, qd, qdd, h=1e-6):
+    """The Lagrangian torque of the links plus the payload body (M by link Jacobians, its
+    q-derivatives by central differences, gravity by -sum m Jv^T g)."""
+
+    def M(x):
+        return O.mass_matrix(robot, x) + _payload_mass_matrix(robot, x)[0]
+
+    Mq = M(q)
+    Mdot = (M(q + h * qd) - M(q - h * qd)) / (2 * h)
+    dT = np.zeros(robot.n)
+    for k in range(robot.n):
+        e = np.zeros(robot.n)
+        e[k] = h
+        dT[k] = 0.5 * qd @ ((M(q + e) - M(q - e)) / (2 * h)) @ qd
+    G = np.zeros(robot.n)
+    for i, (Jv, _, _) in enumerate(O.link_jacobians(robot, q)):
+        G -= robot.masses[i] * Jv.T @ robot.gravity
+    G -= MASS * _payload_mass_matrix(robot, q)[1].T @ robot.gravity
+    return Mq @ qdd + Mdot @ qd - dT + G
+
+
+def test_dh_payload_against_the_lagrangian_of_an_extra_body():
+    robot = O.random_rigid_robot_data(seed=11)  # full inertias, com offsets and a rotated tool offset
+    spec = robot.spec()
+    spec.payload = _payload()
+    solver = core.RobotSolver(core.RobotModel(spec))
+    bare = robot.solver()
+    rng = np.random.default_rng(5)
+    for _ in range(5):
+        q, qd, qdd = rng.uniform(-2, 2, 6), rng.uniform(-1, 1, 6), rng.uniform(-2, 2, 6)
+        tau = solver.rnea(q, qd, qdd)
+        want = _lagrange_with_payload(robot, q, qd, qdd)
+        assert np.allclose(tau, want, rtol=1e-6, atol=1e-6), (tau, want)
+        # the payload changes the torques by a visible amount (not a vacuous comparison)
+        assert np.max(np.abs(tau - bare.rnea(q, qd, qdd))) > 0.5
+        M = np.asarray(solver.mass_matrix(q))
+        assert np.allclose(M, O.mass_matrix(robot, q) + _payload_mass_matrix(robot, q)[0], atol=1e-12)
+
+
+def _with_payload_link(xml: str, parent: str, tool_xyz, tool_rpy) -> str:
+    """The URDF text with the payload as one more link fixed to `parent` at the tool frame (its
+    <inertial> origin at COM in that frame: the inertia is about the com, tool frame axes)."""
+    I = INERTIA.tolist()  # noqa: E741
+    x, y, z = COM.tolist()
+    link = (
+        f'<link name="payload_body"><inertial><origin xyz="{x!r} {y!r} {z!r}" rpy="0 0 0"/>'
+        f'<mass value="{MASS!r}"/><inertia ixx="{I[0][0]!r}" ixy="{I[0][1]!r}" ixz="{I[0][2]!r}" '
+        f'iyy="{I[1][1]!r}" iyz="{I[1][2]!r}" izz="{I[2][2]!r}"/></inertial></link>'
+        f'<joint name="payload_fix" type="fixed"><parent link="{parent}"/><child link="payload_body"/>'
+        f'<origin xyz="{" ".join(repr(float(v)) for v in tool_xyz)}" '
+        f'rpy="{" ".join(repr(float(v)) for v in tool_rpy)}"/></joint>'
+    )
+    return xml.replace("</robot>", link + "</robot>")
+
+
+@pytest.mark.parametrize("which", ["arm3", "ur5"])
+def test_urdf_payload_against_the_urdf_with_an_extra_fixed_link(which):
+    if which == "arm3":
+        path, base, tip = ARM3, "base_link", "tool_link"
+    else:
+        path, base, tip = ur5_path(), "base_link", "tool0"
+    xml = path.read_text()
+    tool_xyz, tool_rpy = [0.01, 0.02, 0.1], [0.2, -0.1, 0.3]
+    chain = core.robot_from_urdf_file(str(path), core.UrdfOptions(base_link=base, tip_link=tip))
+    spec = chain.spec
+    spec.tool = spec.tool * core.Pose(R=core.rpy(*tool_rpy), p=np.array(tool_xyz))
+    spec.payload = _payload()
+    joints = list(spec.joints)
+    for j in joints:
+        j.qdd_max = 5.0
+    spec.joints = joints
+    solver = core.RobotSolver(core.RobotModel(spec))
+    oracle = UrdfChainOracle(_with_payload_link(xml, tip, tool_xyz, tool_rpy), base, tip)
+    rng = np.random.default_rng(8)
+    n = spec.dof
+    for _ in range(4):
+        q, qd, qdd = rng.uniform(-2, 2, n), rng.uniform(-1, 1, n), rng.uniform(-2, 2, n)
+        tau = np.asarray(solver.rnea(q, qd, qdd))
+        want = oracle.lagrange_torque(q, qd, qdd)
+        assert np.allclose(tau, want, rtol=1e-6, atol=1e-6), (tau, want)
+        assert np.allclose(np.asarray(solver.mass_matrix(q)), oracle.mass_matrix(q), atol=1e-11)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("robot.payload.mass", -1.0, "robot.payload.mass: expected a finite mass >= 0 [kg], got -1"),
+        ("robot.payload.inertia", [1.0, 1.0, 3.0], "robot.payload.inertia: expected a physical inertia"),
+        (
+            "robot.payload.inertia",
+            [-1.0, 1.0, 1.0],
+            "robot.payload.inertia: expected a positive semi-definite",
+        ),
+        ("robot.payload.com", [0.0, float("nan"), 0.0], "robot.payload.com: expected 3 finite numbers"),
+        ("robot.payload.inertia", "big", "robot.payload.inertia: expected a symmetric 3x3 matrix"),
+    ],
+)
+def test_bad_payload_names_the_key(key, value, message):
+    with pytest.raises(ConfigError) as err:
+        tetraj.load("examples/paper.toml", overrides={key: value})
+    assert str(err.value).startswith(message), str(err.value)
+
+
+def test_payload_in_the_plan_and_in_check():
+    overrides = {"robot.payload.mass": 1.5, "robot.payload.com": [0, 0, 0.05], "robot.payload.inertia": 0.002}
+    with_payload = tetraj.load("examples/paper.toml", overrides=overrides)
+    bare = tetraj.load("examples/paper.toml")
+    x = O.PAPER_X
+    # holding 1.5 kg more costs energy: J_e grows
+    assert with_payload.evaluate(*x).J_e > bare.evaluate(*x).J_e * 1.01
+    report = check_path("examples/paper.toml", overrides)
+    assert report["payload"] == {
+        "mass": 1.5,
+        "com": [0.0, 0.0, 0.05],
+        "inertia": np.diag([0.002] * 3).tolist(),
+    }
+    lines = format_report(report)
+    assert (
+        "Payload: 1.5 kg, centre of mass (0.0000, 0.0000, 0.0500) m (tool frame), "
+        "inertia diagonal (0.002, 0.002, 0.002) kg m^2"
+    ) in lines
+    assert "Payload: none (robot.payload.mass = 0)" in format_report(check_path("examples/paper.toml"))
+    assert math.isfinite(with_payload.evaluate(*x).J)

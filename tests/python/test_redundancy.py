@@ -1,0 +1,229 @@
+"""Redundant robots (docs/redundancy.md): the Franka Panda (7 joints, 6-D pose task) and the paper's robot
+with a tool free about its axis (6 joints, 5-D task). Along the path: the pose (or position and tool axis)
+against an independent FK (the ElementTree reading of the URDF, the numpy D-H product) to 1e-10; g' and
+g'' against finite differences of the integrated g(s); the secondary objective against the plain
+pseudo-inverse flow; the joint limits; direct mode following the same g(s); and the Panda plan's torques
+against the Lagrangian of the URDF's links.
+
+The Panda tests need example-robot-data (``pip install "tetraj[robots]"``); without it they fail.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import oracles as O
+import pytest
+import tetraj
+from oracles import core
+from test_urdf import ur5_path
+from tetraj.config import ConfigError, urdf_file
+from urdf_oracle import UrdfChainOracle
+
+PANDA = "robots/panda_description/urdf/panda.urdf"
+PANDA_READY = np.array([0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785])
+PANDA_CORNERS = np.array([[0.30, -0.15, 0.45], [0.55, -0.15, 0.45], [0.55, 0.15, 0.45], [0.30, 0.15, 0.45]])
+
+
+def _panda_file():
+    ur5_path()  # fails (never skips) with the install hint when example-robot-data is missing
+    return urdf_file(PANDA, "example-robot-data")
+
+
+@pytest.fixture(scope="module")
+def panda():
+    path = _panda_file()
+    chain = core.robot_from_urdf_file(
+        str(path), core.UrdfOptions(base_link="panda_link0", tip_link="panda_hand_tcp")
+    )
+    spec = chain.spec
+    joints = list(spec.joints)
+    for j in joints:
+        j.qdd_max = 5.0
+    spec.joints = joints
+    model = core.RobotModel(spec)
+    R = core.RobotSolver(model).fk(PANDA_READY).R
+    geometry = core.Path.rounded_polygon(PANDA_CORNERS, 0.04, True, core.ConstantOrientation(R))
+    oracle = UrdfChainOracle(path.read_text(), "panda_link0", "panda_hand_tcp")
+    return model, geometry, oracle
+
+
+def _problem(model, path, seed, **ik):
+    return core.Problem(model, path, seed, core.ProblemOptions(ik=core.IkOptions(**ik)))
+
+
+def _segment_fd(table, values, order):
+    """Central 5-point finite differences of values (nodes x n) along s, inside each segment (nodes 2
+    away from its ends): (indices, derivative)."""
+    idx, out = [], []
+    for k in np.unique(table.segment):
+        nodes = np.flatnonzero(table.segment == k)
+        h = table.s[nodes[1]] - table.s[nodes[0]]
+        w = O.fd_weights((-2, -1, 0, 1, 2), order)
+        for j in nodes[2:-2]:
+            idx.append(j)
+            out.append(sum(wi * values[j + o] for wi, o in zip(w, (-2, -1, 0, 1, 2))) / h**order)
+    return np.array(idx), np.array(out)
+
+
+def _check_derivatives(table):
+    """g' = dg/ds and g'' = dg'/ds on the grid (the flow against its own integrated solution)."""
+    i1, d1 = _segment_fd(table, table.q, 1)
+    err1 = np.abs(d1 - table.dq[i1]).max() / np.abs(table.dq).max()
+    i2, d2 = _segment_fd(table, table.dq, 1)
+    err2 = np.abs(d2 - table.ddq[i2]).max() / np.abs(table.ddq).max()
+    _, dd = _segment_fd(table, table.q, 2)
+    err3 = np.abs(dd - table.ddq[i1]).max() / np.abs(table.ddq).max()
+    assert err1 < 1e-6, err1
+    assert err2 < 1e-5, err2
+    assert err3 < 1e-4, err3
+    return err1, err2
+
+
+def _rotation_angle(Ra, Rb):
+    return O.rotation_angle(Ra, Rb)
+
+
+# ---- the Panda: 7 joints, the full pose ---------------------------------------------------------
+
+
+def test_panda_follows_the_pose_to_1e_10(panda):
+    model, path, oracle = panda
+    table = _problem(model, path, PANDA_READY).joint_path.table
+    assert table.q.shape[1] == 7
+    worst = 0.0
+    for s, q in zip(table.s[::7], table.q[::7]):
+        T = oracle.fk(q)
+        ps = path.eval(s)
+        worst = max(worst, np.linalg.norm(T[:3, 3] - ps.p) + _rotation_angle(T[:3, :3], ps.R))
+    assert worst <= 1e-10, worst
+
+
+def test_panda_derivatives_against_finite_differences(panda):
+    model, path, _ = panda
+    _check_derivatives(_problem(model, path, PANDA_READY).joint_path.table)
+
+
+def _phi_rest(table, rest):
+    return 0.5 * np.sum((table.q - rest) ** 2, axis=1)
+
+
+def test_panda_rest_posture_beats_the_plain_pseudo_inverse(panda):
+    model, path, _ = panda
+    rest = _problem(model, path, PANDA_READY).joint_path.q_start  # the default rest posture: the start
+    with_z = _problem(model, path, PANDA_READY, redundancy="rest_posture", redundancy_gain=10.0).joint_path
+    plain = _problem(model, path, PANDA_READY, redundancy="none").joint_path
+    a, b = _phi_rest(with_z.table, rest), _phi_rest(plain.table, rest)
+    # the same start, then a posture closer to the rest posture on average, and back at it when the
+    # closed path ends (the plain pseudo-inverse flow is not repeatable: it drifts round the loop)
+    assert np.allclose(with_z.q_start, plain.q_start, atol=1e-12)
+    assert a.mean() < 0.97 * b.mean(), (a.mean(), b.mean())
+    assert a[-1] < 0.01 * b[-1], (a[-1], b[-1])
+
+
+def test_panda_joint_limit_objective_and_limits(panda):
+    model, path, oracle = panda
+    lo = np.array([j.limit["lower"] for j in oracle.moving])
+    hi = np.array([j.limit["upper"] for j in oracle.moving])
+
+    def distance(table):  # the normalised distance from the middle of the limits
+        return np.sum(((table.q - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2, axis=1)
+
+    limits = _problem(model, path, PANDA_READY, redundancy="joint_limits", redundancy_gain=10.0).joint_path
+    plain = _problem(model, path, PANDA_READY, redundancy="none").joint_path
+    for jp in (limits, plain):
+        assert np.all(jp.table.q >= lo) and np.all(jp.table.q <= hi)
+    d_limits, d_plain = distance(limits.table), distance(plain.table)
+    assert d_limits.mean() < 0.98 * d_plain.mean(), (d_limits.mean(), d_plain.mean())
+    assert d_limits[-1] < d_plain[-1] - 0.03, (d_limits[-1], d_plain[-1])
+
+
+def test_panda_plan_dynamics_against_the_lagrangian(panda):
+    model, path, oracle = panda
+    problem = _problem(model, path, PANDA_READY)
+    x = (6.0, 4.5, 0.5)
+    structured = problem.evaluate(*x)
+    direct = problem.evaluate(*x, mode="direct")
+    assert abs(structured.J_e - direct.J_e) <= 1e-6 * direct.J_e
+    tr = problem.sample(*x, dt=0.05, mode="direct")
+    q, qd, qdd, tau = (np.asarray(a) for a in (tr.q, tr.qd, tr.qdd, tr.tau))
+    # direct mode follows the grid's g(s): the same q at the same s, on the pose
+    grid = problem.sample(*x, dt=0.05, mode="structured")
+    assert np.abs(np.asarray(grid.q) - q).max() < 1e-7
+    for k in range(0, len(tr.t), max(1, len(tr.t) // 6)):
+        T = oracle.fk(q[k])
+        ps = path.eval(tr.s[k])
+        assert np.linalg.norm(T[:3, 3] - ps.p) + _rotation_angle(T[:3, :3], ps.R) < 1e-10
+        want = (
+            oracle.lagrange_torque(q[k], qd[k], qdd[k]) + np.array([j.damping for j in oracle.moving]) * qd[k]
+        )
+        assert np.allclose(tau[k], want, rtol=1e-6, atol=1e-6), (tau[k], want)
+    # q-dot against central differences of q in time (direct mode at 1 kHz)
+    fine = problem.sample(*x, dt=1e-3, mode="direct")
+    qf, qdf, t = np.asarray(fine.q), np.asarray(fine.qd), np.asarray(fine.t)
+    fd = (qf[2:] - qf[:-2]) / (t[2:] - t[:-2])[:, None]
+    seg = np.array([path.segment_index(s) for s in fine.s])
+    smooth = (seg[2:] == seg[:-2]) & (t[2:] - t[:-2] > 1.5e-3)  # q-ddot jumps where segments meet
+    assert smooth.sum() > 0.9 * len(smooth)
+    assert np.abs(fd - qdf[1:-1])[smooth].max() < 1e-5 * np.abs(qdf).max()
+
+
+# ---- a symmetric tool on the paper's robot: the 5-D task ----------------------------------------
+
+
+@pytest.fixture(scope="module")
+def paper_axis():
+    # a torch 5 cm out, tilted by 0.3 rad from the flange axis: turning about it moves every joint
+    robot = O.paper_robot_data(tool_R=O.rot_y(0.3), tool_p=np.array([0.0, 0.0, 0.05]))
+    path = O.paper_path()
+    return robot, path
+
+
+def test_tool_axis_task_to_1e_10_with_the_rotation_about_it_free(paper_axis):
+    robot, path = paper_axis
+    jp = _problem(robot.model(), path, O.PAPER_SEED, task="tool_axis", redundancy_gain=3.0).joint_path
+    table = jp.table
+    worst, spin = 0.0, 0.0
+    for s, q in zip(table.s[::5], table.q[::5]):
+        T = O.dh_fk(robot, q)
+        ps = path.eval(s)
+        a, a_d = T[:3, 2], ps.R[:, 2]
+        worst = max(
+            worst, np.linalg.norm(T[:3, 3] - ps.p) + math.atan2(np.linalg.norm(np.cross(a, a_d)), a @ a_d)
+        )
+        spin = max(spin, _rotation_angle(T[:3, :3], ps.R))
+    assert worst <= 1e-10, worst
+    assert spin > 1e-3  # the tool did use its free rotation (the full pose is not held)
+    _check_derivatives(table)
+
+
+def test_tool_axis_rest_posture_beats_the_plain_pseudo_inverse(paper_axis):
+    robot, path = paper_axis
+    with_z = _problem(robot.model(), path, O.PAPER_SEED, task="tool_axis", redundancy_gain=3.0).joint_path
+    plain = _problem(robot.model(), path, O.PAPER_SEED, task="tool_axis", redundancy="none").joint_path
+    a, b = _phi_rest(with_z.table, with_z.q_start), _phi_rest(plain.table, with_z.q_start)
+    assert a.mean() < b.mean() and a[-1] < 0.3 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
+
+
+# ---- the configuration ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "message"),
+    [
+        ("ik.task", "axis", 'ik.task: expected "pose" or "tool_axis", got "axis"'),
+        (
+            "ik.redundancy",
+            "manip",
+            'ik.redundancy: expected "rest_posture", "joint_limits" or "none", got "manip"',
+        ),
+        ("ik.redundancy_gain", -1.0, "ik.redundancy_gain: expected a finite gain >= 0 [1/m], got -1"),
+        ("ik.rest_posture", [0.0, 1.0], "ik.rest_posture: expected 6 finite numbers"),
+        ("ik.redundancy", "joint_limits", 'ik.redundancy: "joint_limits" needs finite position limits'),
+    ],
+)
+def test_bad_redundancy_options_name_the_key(key, value, message):
+    with pytest.raises(ConfigError) as err:
+        tetraj.load("examples/paper.toml", overrides={"ik.task": "tool_axis", key: value})
+    assert str(err.value).startswith(message), str(err.value)
