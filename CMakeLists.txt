@@ -163,6 +163,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_timing.cpp
     tests/cpp/test_jerk.cpp
     tests/cpp/test_topp.cpp
+    tests/cpp/test_cells.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)

@@ -162,8 +162,9 @@ Path path_from_poses(const PoseTable& t, double blend_radius) {
   const std::vector<double> radii(points.size() >= 2 ? points.size() - 2 : 0, blend_radius);
   auto rethrow = [&](const InputError& e, int i) {
     const int k = std::clamp(i, 0, static_cast<int>(t.rows.size()) - 1);
-    throw InputError("PoseFile.rows", where(t, k + 1, t.rows[static_cast<size_t>(k)].line) + ": " +
-                                          e.detail() + " (points[i] and keys[i] are row i+1)");
+    throw InputError("PoseFile.rows",
+                     where(t, k + 1, t.rows[static_cast<size_t>(k)].line) + ": " + e.detail() +
+                         " (points[i] and keys[i] are row i+1, radii[i] the blend at row i+2)");
   };
   std::unique_ptr<Path> geometry;
   try {

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'path_coefficients', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ConstantOrientation', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'LineSegment', 'LinkInertia', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'optimize', 'parse_pose_csv', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -248,6 +248,14 @@ class RobotSpec:
     def links(self, arg0: collections.abc.Sequence[LinkInertia]) -> None:
         ...
     @property
+    def payload(self) -> LinkInertia:
+        """
+        Payload carried by the tool (LinkInertia in the TOOL frame; mass 0: none), composed onto the last link.
+        """
+    @payload.setter
+    def payload(self, arg0: LinkInertia) -> None:
+        ...
+    @property
     def tool(self) -> Pose:
         """
         Tool frame in the last link frame.
@@ -317,6 +325,10 @@ class RobotSolver:
     def jacobian(self, q: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, n]"]:
         """
         Geometric Jacobian (6,n) [v; w], base frame, tool point.
+        """
+    def jacobian_dot(self, q: typing.Any, qd: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, n]"]:
+        """
+        The matrix Jdot(q, qd), (6,n).
         """
     def jdot_qdot(self, q: typing.Any, qd: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
         """
@@ -620,6 +632,31 @@ class Path:
         """
         Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).
         """
+class PoseRow:
+    """
+    One tool pose of a pose file and its 1-based line.
+    """
+    @property
+    def line(self) -> int:
+        ...
+    @property
+    def pose(self) -> Pose:
+        ...
+class PoseTable:
+    """
+    The rows of a pose file (see parse_pose_csv).
+    """
+    @property
+    def rotation(self) -> str:
+        """
+        "quaternion" or "rpy"
+        """
+    @property
+    def rows(self) -> list[PoseRow]:
+        ...
+    @property
+    def source(self) -> str:
+        ...
 class ProfileState:
     @property
     def phase(self) -> int:
@@ -736,10 +773,42 @@ class IkOptions:
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def redundancy(self) -> str:
+        """
+        secondary objective: "rest_posture", "joint_limits" or "none"
+        """
+    @redundancy.setter
+    def redundancy(self, arg0: str) -> None:
+        ...
+    @property
+    def redundancy_gain(self) -> float:
+        """
+        k [1/m]
+        """
+    @redundancy_gain.setter
+    def redundancy_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rest_posture(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        [rad]; empty: the start configuration
+        """
+    @rest_posture.setter
+    def rest_posture(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
+        ...
+    @property
     def singular_tol(self) -> float:
         ...
     @singular_tol.setter
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def task(self) -> str:
+        """
+        "pose" (6-D) or "tool_axis" (5-D, free about tool z)
+        """
+    @task.setter
+    def task(self, arg0: str) -> None:
         ...
     @property
     def threads(self) -> int:
@@ -1633,9 +1702,21 @@ def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any =
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
+def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+    """
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    """
 def path_coefficients(problem: Problem, s: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], side: str = 'right') -> PathCoefficients:
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
+    """
+def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex) -> Path:
+    """
+    Lines through the rows with corner arcs of blend_radius [m], the orientation interpolated between the rows (keyed at waypoint_s).
+    """
+def read_pose_csv(path: str) -> PoseTable:
+    """
+    parse_pose_csv() of a file.
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """

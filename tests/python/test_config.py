@@ -147,7 +147,12 @@ def test_defaults_resolved():
         "ill_conditioned_tol": ik.ill_conditioned_tol,
         "max_step": ik.max_step,
         "threads": ik.threads,
+        "task": "pose",
+        "redundancy": "rest_posture",
+        "redundancy_gain": 1.0,
+        "rest_posture": None,
     }
+    assert robot["payload"] == {"mass": 0.0, "com": [0.0] * 3, "inertia": [[0.0] * 3] * 3}
     assert cfg["ik"]["ds"] == 1e-3 and cfg["ik"]["max_iterations"] == 100
     assert cfg["cost"] == {"w1": 1.0, "w2": 2e-4, "sigma": 1.0, "samples": 1000}
     assert cfg["pso"] == {
@@ -180,7 +185,7 @@ def test_every_schema_key_is_resolved():
     urdf_keys = ("urdf", "urdf_package", "base_link", "tip_link", "ignore_coulomb_friction")
     skipped |= {f"robot.{k}" for k in urdf_keys}
     # keys of the other path types and of an interpolated orientation
-    skipped |= {"path.points", "path.blend_radius", "path.blend_radii"}
+    skipped |= {"path.points", "path.blend_radius", "path.blend_radii", "path.file"}
     skipped |= {"path.orientation.kind", "path.orientation.keys"}
     for key in known_keys():
         node = cfg

@@ -173,6 +173,66 @@ def _(tmp):
     _build({"robot.q_min": -1.0, "robot.q_max": [1.0, 1.0, 1.0, 1.0, 1.0, -2.0]})
 
 
+@case("payload-mass", "a negative payload mass (checked by the core)")
+def _(tmp):
+    _build({"robot.payload.mass": -1.2})
+
+
+@case("payload-inertia", "a payload inertia that breaks the triangle inequality (checked by the core)")
+def _(tmp):
+    _build({"robot.payload.mass": 1.0, "robot.payload.inertia": [0.1, 0.1, 0.5]})
+
+
+def _poses(tmp: Path, *rows: str, header: str = "x,y,z,roll,pitch,yaw") -> None:
+    (tmp / "seam.csv").write_text("\n".join([header, *rows]) + "\n")
+    cfg = _cfg()
+    cfg["path"] = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02}
+    tetraj.Problem.from_config(cfg)
+
+
+_ROW = ["0.30,0.00,0.0,3.14159,0,0", "0.35,0.00,0.0,3.14159,0,0", "0.35,0.05,0.0,3.14159,0,0"]
+
+
+@case("poses-duplicate", "a pose file with the same point on two rows in a row")
+def _(tmp):
+    _poses(tmp, _ROW[0], _ROW[1], _ROW[1], _ROW[2])
+
+
+@case("poses-reversal", "a pose file whose path turns back on itself")
+def _(tmp):
+    _poses(tmp, _ROW[0], _ROW[1], "0.31,0.00,0.0,3.14159,0,0")
+
+
+@case("poses-overlap", "a pose file whose corner blends overlap on an edge")
+def _(tmp):
+    _poses(tmp, _ROW[0], _ROW[1], "0.355,0.005,0.0,3.14159,0,0", "0.36,0.0,0.0,3.14159,0,0")
+
+
+@case("poses-number", "a pose file with a value that is not a number")
+def _(tmp):
+    _poses(tmp, _ROW[0], "0.35,abc,0.0,3.14159,0,0")
+
+
+@case("poses-header", "a pose file whose header lacks a column")
+def _(tmp):
+    _poses(tmp, "0.3,0,0,1,0,0", "0.4,0,0,1,0,0", header="x,y,z,qw,qx,qy")
+
+
+@case("ik-task", "an unknown ik.task (checked by the core)")
+def _(tmp):
+    _build({"ik.task": "axis"})
+
+
+@case("ik-redundancy", "an unknown secondary objective of a redundant robot (checked by the core)")
+def _(tmp):
+    _build({"ik.task": "tool_axis", "ik.redundancy": "manipulability"})
+
+
+@case("ik-joint-limits", "the joint-limit objective on a robot without position limits (checked by the core)")
+def _(tmp):
+    _build({"ik.task": "tool_axis", "ik.redundancy": "joint_limits"})
+
+
 @case("rotation-matrix", "a tool orientation matrix that is not a rotation (checked by the core)")
 def _(tmp):
     _build({"path.orientation.matrix": [[1, 0, 0], [0, 1, 0], [0, 0, 2]]})

@@ -61,3 +61,20 @@ def test_general_path_example_plans_feasibly(run_cli, tmp_path):
     assert doc["feasible"] is True and doc["verification"]["feasible"] is True
     assert doc["config"]["path"]["orientation"]["kind"] == "interpolated"
     assert "path segments of 9 segments" in run.stdout
+
+
+def test_cam_weld_and_panda_examples_plan_feasibly(run_cli, tmp_path):
+    """examples/weld_cam.toml (a UR5 seam from a CSV, a torch payload, a free tool axis) and
+    examples/panda_cell.toml (a 7-joint Panda) plan feasibly with the numbers their docs quote."""
+    expected = {
+        "weld_cam.toml": (14.8309, "robot 'ur5' (6 joints), path poses of 37 segments, length 0.4855 m"),
+        "panda_cell.toml": (5.5381, "robot 'panda' (7 joints), path rounded_polygon of 8 segments"),
+    }
+    for name, (t_f, head) in expected.items():
+        out = tmp_path / f"{name}.json"
+        run = run_cli("plan", ROOT / "examples" / name, "--json", out, timeout=300)
+        assert run.returncode == 0, run.stdout + run.stderr
+        assert head in run.stdout
+        doc = json.loads(out.read_text())
+        assert doc["feasible"] is True and doc["verification"]["feasible"] is True
+        assert abs(doc["mean"]["t_f"] - t_f) < 1e-3, doc["mean"]["t_f"]
