@@ -54,7 +54,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         ``segments`` (per segment: ``index`` (0-based), ``kind``, ``s`` at its start and ``length``
         [m], ``start``/``end`` points, and ``radius``, ``angle``, ``centre`` for arcs), ``joints``
         (per pair k, k+1: ``index`` k, ``s``, ``gap`` [m], ``angle`` [rad], ``curvature_jump`` [1/m],
-        ``ok``), ``tangent_continuous``, ``orientation`` (``kind``, and for an interpolated one
+        ``ok``), ``tangent_continuous``, ``payload`` (``robot.payload``: ``mass``, ``com``,
+        ``inertia``), ``orientation`` (``kind``, and for an interpolated one
         ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
         ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,
