@@ -55,7 +55,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         [m], ``start``/``end`` points, and ``radius``, ``angle``, ``centre`` for arcs), ``joints``
         (per pair k, k+1: ``index`` k, ``s``, ``gap`` [m], ``angle`` [rad], ``curvature_jump`` [1/m],
         ``ok``), ``tangent_continuous``, ``payload`` (``robot.payload``: ``mass``, ``com``,
-        ``inertia``), ``orientation`` (``kind``, and for an interpolated one
+        ``inertia``), ``task`` (``ik.task``, ``ik.redundancy``, ``ik.redundancy_gain``),
+        ``orientation`` (``kind``, and for an interpolated one
         ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
         ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,
@@ -90,6 +91,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     report["ik"] = None
     report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
     report["payload"] = dict(cfg["robot"]["payload"])
+    report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
     if not report["tangent_continuous"]:
         return report
 
@@ -162,6 +164,15 @@ def _point(p: Sequence[float]) -> str:
     return "(" + ", ".join(f"{x:.4f}" for x in p) + ")"
 
 
+def _task_line(task: Mapping) -> str:
+    """What the IK follows (ik.task) and the secondary objective of a redundant robot."""
+    what = "position and tool z axis (5-D)" if task["task"] == "tool_axis" else "pose (6-D)"
+    return (
+        f"Task: {what}; a redundant robot resolves its spare joints by the flow towards "
+        f"{task['redundancy']} (gain {task['redundancy_gain']:g} /m, docs/redundancy.md)"
+    )
+
+
 def _payload_line(payload: Mapping) -> str:
     """The tool's payload (robot.payload), as `tetraj check` prints it."""
     if not payload["mass"] > 0:
@@ -218,7 +229,7 @@ def format_report(report: Mapping) -> list[str]:
         return lines
     o = report["orientation"]
     lines.append("")
-    lines.append(_payload_line(report["payload"]))
+    lines += [_payload_line(report["payload"]), _task_line(report["task"])]
     if o["kind"] == "interpolated":
         keys = ", ".join(f"{x:.4f}" for x in o["key_s"])
         angles = ", ".join(f"{math.degrees(a):.2f}" for a in o["key_angles"])

@@ -227,3 +227,14 @@ def test_bad_redundancy_options_name_the_key(key, value, message):
     with pytest.raises(ConfigError) as err:
         tetraj.load("examples/paper.toml", overrides={"ik.task": "tool_axis", key: value})
     assert str(err.value).startswith(message), str(err.value)
+
+
+def test_check_shows_the_task():
+    from tetraj.check import check_path, format_report
+
+    report = check_path("examples/weld_cam.toml")
+    assert report["task"] == {"task": "tool_axis", "redundancy": "rest_posture", "redundancy_gain": 1.0}
+    assert (
+        "Task: position and tool z axis (5-D); a redundant robot resolves its spare joints by the flow "
+        "towards rest_posture (gain 1 /m, docs/redundancy.md)"
+    ) in format_report(report)
