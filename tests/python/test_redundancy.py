@@ -139,6 +139,20 @@ def test_panda_joint_limit_objective_and_limits(panda):
     assert d_limits[-1] < d_plain[-1] - 0.03, (d_limits[-1], d_plain[-1])
 
 
+def test_panda_joint_limit_objective_keeps_a_tight_limit_the_plain_flow_breaks(panda):
+    model, path, _ = panda
+    spec = model.spec
+    joints = list(spec.joints)
+    joints[2].q_min = -0.35  # joint 3: the plain flow reaches -0.3508 rad on this loop
+    spec.joints = joints
+    tight = core.RobotModel(spec)
+    with pytest.raises(tetraj.PathError) as err:
+        _problem(tight, path, PANDA_READY, redundancy="none")
+    assert err.value.joint == 2 and "joint 3 position" in str(err.value)
+    jp = _problem(tight, path, PANDA_READY, redundancy="joint_limits", redundancy_gain=10.0).joint_path
+    assert np.asarray(jp.table.q)[:, 2].min() > -0.35 + 0.05
+
+
 def test_panda_plan_dynamics_against_the_lagrangian(panda):
     model, path, oracle = panda
     problem = _problem(model, path, PANDA_READY)
