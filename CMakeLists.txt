@@ -88,9 +88,11 @@ add_library(tetraj_core STATIC
   cpp/src/urdf.cpp
   cpp/src/path.cpp
   cpp/src/clothoid.cpp
+  cpp/src/pose_path.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
   cpp/src/jerk_kinematics.cpp
+  cpp/src/redundant_path.cpp
   cpp/src/problem.cpp
   cpp/src/evaluate.cpp
   cpp/src/cruise_table.cpp
@@ -166,6 +168,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_topp.cpp
     tests/cpp/test_cruise.cpp
     tests/cpp/test_limits.cpp
+    tests/cpp/test_cells.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)

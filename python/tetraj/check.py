@@ -19,7 +19,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .config import apply_overrides, build_path, build_segments, load_toml, resolve_loaded
+from .config import anchor_paths, apply_overrides, build_path, build_segments, load_toml, resolve_loaded
 from .problem import Problem
 
 __all__ = ["check_path", "format_report"]
@@ -64,7 +64,9 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         ``ok``), ``tangent_continuous``, ``curvature_continuous`` (every curvature jump <=
         ``CURVATURE_TOL``), ``corners`` (waypoint / rounded_polygon paths: per blended corner ``waypoint``,
         ``kind``, ``turn`` [rad], ``deviation`` [m], ``max_curvature`` [1/m], ``length`` [m]; None when
-        the path is not built), ``orientation`` (``kind``, and for an interpolated one
+        the path is not built), ``payload`` (``robot.payload``: ``mass``, ``com``,
+        ``inertia``), ``task`` (``ik.task``, ``ik.redundancy``, ``ik.redundancy_gain``),
+        ``orientation`` (``kind``, and for an interpolated one
         ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
         ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,
@@ -80,7 +82,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     if isinstance(config, Mapping):
         cfg_in = dict(config)
     else:
-        cfg_in = load_toml(config)
+        cfg_in = anchor_paths(load_toml(config), _FsPath(config).parent)
     if overrides:
         cfg_in = apply_overrides(cfg_in, overrides)
     cfg, chain = resolve_loaded(cfg_in)
@@ -100,6 +102,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     report["failure"] = None
     report["ik"] = None
     report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
+    report["payload"] = dict(cfg["robot"]["payload"])
+    report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
     if not report["tangent_continuous"]:
         return report
 
@@ -217,6 +221,27 @@ def _point(p: Sequence[float]) -> str:
     return "(" + ", ".join(f"{x:.4f}" for x in p) + ")"
 
 
+def _task_line(task: Mapping) -> str:
+    """What the IK follows (ik.task) and the secondary objective of a redundant robot."""
+    what = "position and tool z axis (5-D)" if task["task"] == "tool_axis" else "pose (6-D)"
+    return (
+        f"Task: {what}; a redundant robot resolves its spare joints by the flow towards "
+        f"{task['redundancy']} (gain {task['redundancy_gain']:g} /m, docs/redundancy.md)"
+    )
+
+
+def _payload_line(payload: Mapping) -> str:
+    """The tool's payload (robot.payload), as `tetraj check` prints it."""
+    if not payload["mass"] > 0:
+        return "Payload: none (robot.payload.mass = 0)"
+    inertia = np.asarray(payload["inertia"], dtype=float)
+    return (
+        f"Payload: {payload['mass']:.4g} kg, centre of mass {_point(payload['com'])} m (tool frame), "
+        f"inertia diagonal ({', '.join(f'{x:.4g}' for x in np.diag(inertia))}) kg m^2"
+        + ("" if np.count_nonzero(inertia - np.diag(np.diag(inertia))) == 0 else " (with products)")
+    )
+
+
 def format_report(report: Mapping) -> list[str]:
     """The lines ``tetraj check`` prints for a :func:`check_path` report (segments 1-based)."""
     lines = []
@@ -253,6 +278,7 @@ def format_report(report: Mapping) -> list[str]:
         return lines
     o = report["orientation"]
     lines.append("")
+    lines += [_payload_line(report["payload"]), _task_line(report["task"])]
     if o["kind"] == "interpolated":
         keys = ", ".join(f"{x:.4f}" for x in o["key_s"])
         angles = ", ".join(f"{math.degrees(a):.2f}" for a in o["key_angles"])
