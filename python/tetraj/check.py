@@ -43,6 +43,26 @@ def _segment_info(k: int, seg: Any, s0: float) -> dict:
     return info
 
 
+def _geometry_report(cfg: Mapping) -> dict:
+    """The part of check_path's report that needs only the segments (not the built path or the IK)."""
+    segments = build_segments(cfg["path"])
+    report: dict[str, Any] = {"type": cfg["path"]["type"], "length": None}
+    s0 = 0.0
+    infos = []
+    for k, seg in enumerate(segments):
+        infos.append(_segment_info(k, seg, s0))
+        s0 += float(seg.length())
+    report["segments"] = infos
+    report["joints"] = _joints(segments)
+    report["tangent_continuous"] = all(j["ok"] for j in report["joints"])
+    report["curvature_continuous"] = all(j["curvature_jump"] <= CURVATURE_TOL for j in report["joints"])
+    report.update(corners=None, reachable=None, failure=None, ik=None)
+    report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
+    report["payload"] = dict(cfg["robot"]["payload"])
+    report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
+    return report
+
+
 def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mapping[str, Any] = ()) -> dict:
     """Check the path of a configuration before planning.
 
@@ -86,24 +106,7 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     if overrides:
         cfg_in = apply_overrides(cfg_in, overrides)
     cfg, chain = resolve_loaded(cfg_in)
-    segments = build_segments(cfg["path"])
-    report: dict[str, Any] = {"type": cfg["path"]["type"], "length": None}
-    s0 = 0.0
-    infos = []
-    for k, seg in enumerate(segments):
-        infos.append(_segment_info(k, seg, s0))
-        s0 += float(seg.length())
-    report["segments"] = infos
-    report["joints"] = _joints(segments)
-    report["tangent_continuous"] = all(j["ok"] for j in report["joints"])
-    report["curvature_continuous"] = all(j["curvature_jump"] <= CURVATURE_TOL for j in report["joints"])
-    report["corners"] = None
-    report["reachable"] = None
-    report["failure"] = None
-    report["ik"] = None
-    report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
-    report["payload"] = dict(cfg["robot"]["payload"])
-    report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
+    report = _geometry_report(cfg)
     if not report["tangent_continuous"]:
         return report
 
