@@ -186,6 +186,10 @@ def _run_toppra(toppra: Any, problem: Problem, grid: np.ndarray, q_grid: np.ndar
     return np.sqrt(np.maximum(np.asarray(sd, dtype=float) ** 2, 0.0))
 
 
+#: The most TOPP-RA runs of friction="bound" (the bound settles in 2-3; each run costs a full TOPP-RA).
+MAX_FRICTION_PASSES = 20
+
+
 def time_optimal(
     problem: Problem,
     gridpoints: int | None = None,
@@ -225,8 +229,15 @@ def time_optimal(
     """
     if friction not in ("bound", "ignore"):
         raise ValueError(f'friction = {friction!r}: expected "bound" or "ignore"')
-    if not isinstance(friction_passes, int) or friction_passes < 1:
-        raise ValueError(f"friction_passes = {friction_passes!r}: expected an integer >= 1")
+    if (
+        isinstance(friction_passes, bool)
+        or not isinstance(friction_passes, int)
+        or not 1 <= friction_passes <= MAX_FRICTION_PASSES
+    ):
+        raise ValueError(
+            f"friction_passes = {friction_passes!r}: expected an integer in 1 ... {MAX_FRICTION_PASSES} "
+            "(each pass is one TOPP-RA run)"
+        )
     margin = problem.config["pso"]["limit_margin"] if limit_margin is None else float(limit_margin)
     toppra = require_toppra()
     import logging

@@ -140,6 +140,17 @@ def test_verification_factor_is_bounded_and_named(paper):
     )
 
 
+@pytest.mark.parametrize("passes", [0, 21, 10**9, True, 2.0])
+def test_compare_friction_passes_are_bounded(paper, passes):
+    from tetraj.compare import time_optimal
+
+    with pytest.raises(ValueError) as e:
+        time_optimal(paper, friction_passes=passes)
+    assert str(e.value) == (
+        f"friction_passes = {passes!r}: expected an integer in 1 ... 20 (each pass is one TOPP-RA run)"
+    )
+
+
 def test_compare_gridpoints_are_bounded_before_the_grid_exists(paper):
     from tetraj.compare import time_optimal
 
