@@ -236,10 +236,13 @@ void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
 
 void CruiseTable::locate(int segment, double s, int& k, double& u) const {
   const std::size_t seg = static_cast<std::size_t>(segment);
-  const double x = std::clamp((s - s0_[seg]) / h_[seg], 0.0, static_cast<double>(m_[seg]));
+  // (A NaN s, e.g. at an absurd t_f, keeps the index in range and stays NaN in u: the result is then
+  // non-finite, hence infeasible; std::clamp would pass the NaN to the int cast, which is undefined.)
+  const double r = (s - s0_[seg]) / h_[seg];
+  const double x = r > 0.0 ? (r < m_[seg] ? r : static_cast<double>(m_[seg])) : 0.0;
   const int kk = std::min(static_cast<int>(x), m_[seg] - 1);
   k = first_[seg] + kk;
-  u = x - kk;
+  u = std::isnan(r) ? r : x - kk;
 }
 
 CruiseRange CruiseTable::range(int segment_a, double s_a, int segment_b, double s_b, double v) const {

@@ -11,8 +11,12 @@ namespace tetraj::detail {
 /// For x, a node coordinate in [0, m] on a segment of m >= 3 intervals (x = (s - s_0) / h): the first
 /// of the 4 nodes j0 ... j0 + 3 that centre x without crossing the segment's ends (g'' jumps there),
 /// and their cubic Lagrange weights in w.
+/// An x outside [0, m] or not finite (e.g. at an absurd t_f of 1e-300) picks an end stencil: the index
+/// is always in range (a cast of a non-finite or huge x to int would be undefined), and the weights keep
+/// x, so a non-finite x gives non-finite values (an infeasible evaluation), never a wrong read.
 inline int cubic_stencil(double x, int m, double w[4]) {
-  const int j0 = std::clamp(static_cast<int>(x) - 1, 0, m - 3);
+  const double xi = x > 0.0 ? (x < m ? x : static_cast<double>(m)) : 0.0;  // NaN -> 0
+  const int j0 = std::clamp(static_cast<int>(xi) - 1, 0, m - 3);
   const double t = x - j0;
   w[0] = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
   w[1] = t * (t - 2) * (t - 3) * 0.5;
