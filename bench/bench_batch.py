@@ -45,7 +45,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", help="write the figures here")
     ap.add_argument("--quick", action="store_true", help="4 problems, small swarm (a smoke run)")
     args = ap.parse_args(argv)
-    sys.path.insert(0, str(ROOT / "python"))
+    # the source tree's package only where it holds an in-place build (else the installed one: a
+    # fresh clone's python/tetraj has no _core and would hide it)
+    if any(p.suffix in (".so", ".pyd") for p in (ROOT / "python" / "tetraj").glob("_core*")):
+        sys.path.insert(0, str(ROOT / "python"))
     import tetraj
 
     count = 4 if args.quick else args.problems
