@@ -89,6 +89,7 @@ add_library(tetraj_core STATIC
   cpp/src/path.cpp
   cpp/src/clothoid.cpp
   cpp/src/pose_path.cpp
+  cpp/src/pose_json.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
   cpp/src/jerk_kinematics.cpp

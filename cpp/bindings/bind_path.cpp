@@ -304,7 +304,8 @@ void bind_profile(py::module_& m) {
 void bind_pose_files(py::module_& m) {
   py::class_<PoseRow>(m, "PoseRow", "One tool pose of a pose file and its 1-based line.")
       .def_readonly("pose", &PoseRow::pose)
-      .def_readonly("line", &PoseRow::line);
+      .def_readonly("line", &PoseRow::line)
+      .def_readonly("at", &PoseRow::at, "where it is in the file, e.g. \"rows[2], line 9 of seam.json\"");
   py::class_<PoseTable>(m, "PoseTable", "The rows of a pose file (see parse_pose_csv).")
       .def_readonly("source", &PoseTable::source)
       .def_readonly("rotation", &PoseTable::rotation, "\"quaternion\" or \"rpy\"")
@@ -312,9 +313,22 @@ void bind_pose_files(py::module_& m) {
   m.def("parse_pose_csv", &parse_pose_csv, py::arg("text"), py::arg("source") = "the pose text",
         "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).");
   m.def("read_pose_csv", &read_pose_csv, py::arg("path"), "parse_pose_csv() of a file.");
-  m.def("path_from_poses", &path_from_poses, py::arg("table"), py::arg("blend_radius"),
-        "Lines through the rows with corner arcs of blend_radius [m], the orientation interpolated between "
-        "the rows (keyed at waypoint_s).");
+  m.def("parse_pose_json", &parse_pose_json, py::arg("text"), py::arg("source") = "the pose text",
+        "JSON text of tool poses: {\"units\": {\"length\": \"m\"|\"mm\", \"angle\": \"rad\"|\"deg\"}, "
+        "\"columns\": [...], \"rows\": [[...], ...]}, or rows as objects (a list, or under \"rows\").");
+  m.def("read_pose_file", &read_pose_file, py::arg("path"),
+        "A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.");
+  m.def(
+      "path_from_poses",
+      [](const PoseTable& table, double blend_radius, const std::string& corner_blend,
+         double corner_tolerance) {
+        return path_from_poses(table, blend_radius, CornerBlend{corner_blend, corner_tolerance});
+      },
+      py::arg("table"), py::arg("blend_radius") = 0.0, py::arg("corner_blend") = "arc",
+      py::arg("corner_tolerance") = 0.0,
+      "Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation "
+      "corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation "
+      "interpolated between the rows (keyed at waypoint_s).");
 }
 
 }  // namespace

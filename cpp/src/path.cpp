@@ -359,6 +359,7 @@ class Blend {
                  "expected at least " + std::to_string(min_corners) + (closed_ ? " (closed)" : " (open)") +
                      ", got " + std::to_string(k_));
     const int num_corners = closed_ ? k_ : k_ - 2;
+    check_radius_or_tolerance(num_corners);
     if (!one_radius_.empty()) radii_.assign(static_cast<size_t>(num_corners), radii_.at(0));
     if (static_cast<int>(radii_.size()) != num_corners)
       fail_value("radii", "radii",
@@ -366,7 +367,9 @@ class Blend {
                      (closed_ ? " (closed: one per point)"
                               : " (open: one per inner point, " + pts_ + "[1].." + pts_ + "[" +
                                     std::to_string(k_ - 2) + "])") +
-                     ", got " + (radii_.empty() ? std::string("none") : std::to_string(radii_.size())));
+                     ", got " +
+                     (radii_.empty() ? std::string("none (or no radii and a corner_tolerance > 0 m)")
+                                     : std::to_string(radii_.size())));
     for (int i = 0; i < k_; ++i)
       if (!P(i).allFinite()) fail(pt(i), pt(i) + " is not finite: " + fmt(P(i)));
     for (size_t c = 0; c < radii_.size(); ++c) {
@@ -377,6 +380,22 @@ class Blend {
                        std::string(one_radius_.empty() ? " (corner at " + pt(i) + ")" : "") + ", got " +
                        num(radii_[c]));
     }
+  }
+
+  // A blend is sized either by a radius or by the tolerance (its deviation from the corner), not both:
+  // with a tolerance > 0 the single radius must be 0 (none given) and the list of radii empty; the
+  // corners then get radius 0 (unused).
+  void check_radius_or_tolerance(int num_corners) {
+    if (!(blend_.tolerance > 0.0)) return;
+    const bool one = !one_radius_.empty();
+    const bool given = one ? radii_.at(0) != 0.0 : !radii_.empty();
+    if (given)
+      fail_value(one ? one_radius_ : "radii", one ? one_radius_ : "radii",
+                 "expected no radius with corner_tolerance = " + num(blend_.tolerance) +
+                     " m (a corner blend is sized either by a radius or by its deviation from the corner; "
+                     "remove one of them), got " +
+                     (one ? num(radii_.at(0)) + " m" : std::to_string(radii_.size()) + " radii"));
+    radii_.assign(static_cast<size_t>(num_corners), 0.0);
   }
 
   void measure_edges() {
@@ -419,7 +438,7 @@ class Blend {
       fail_value(rname(i), rname(i),
                  "expected > 0 m at " + pt(i) + " " + fmt(P(i)) + ", where the path turns by " + num(turn) +
                      " rad (a sharp corner needs infinite joint acceleration; 0 is allowed only where "
-                     "the points are collinear), got 0");
+                     "the points are collinear; or no radius and a corner_tolerance > 0 m), got 0");
     ci.rounded = true;
     if (blend_.kind == "g2") {
       const double tangent = blend_.tolerance > 0.0 ? 0.0 : radius * std::tan(0.5 * turn);
@@ -582,10 +601,15 @@ Path Path::from_waypoints(const std::vector<Vector3>& points, double radius, boo
 
 Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                            std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
-  // Every corner of a polygon turns (collinear corners are refused), so its one radius must be > 0.
-  if (!(radius > 0.0) || !std::isfinite(radius))
+  // Every corner of a polygon turns (collinear corners are refused), so its one radius must be > 0,
+  // unless the blends are sized by the tolerance (radius 0: none given; both given: refused by Blend).
+  how.validate();
+  if (!(radius >= 0.0) || !std::isfinite(radius))
     bad_value("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius",
               "expected a finite radius > 0 m, got " + num(radius));
+  if (radius == 0.0 && !(how.tolerance > 0.0))
+    bad_value("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius",
+              "expected a radius > 0 m or a corner_tolerance > 0 m, got neither (radius 0, tolerance 0)");
   std::vector<double> ws;
   std::vector<CornerBlendInfo> info;
   Path path(blend(corners, {radius}, closed, "rounded_polygon", "corners", "corner_radius", how, &ws, &info),

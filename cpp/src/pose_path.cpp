@@ -10,6 +10,8 @@
 #include <memory>
 #include <sstream>
 
+#include "pose_detail.hpp"
+
 namespace tetraj {
 namespace {
 
@@ -34,10 +36,8 @@ std::string lower(std::string s) {
   return s;
 }
 
-// "row 3 (line 4 of weld.csv)": the 1-based data row and the 1-based line of the file.
-std::string where(const PoseTable& t, int row, int line) {
-  return "row " + std::to_string(row) + " (line " + std::to_string(line) + " of " + t.source + ")";
-}
+// "row 3 (line 4 of weld.csv)": the 1-based data row and where it is in the file.
+std::string where(int row, const std::string& at) { return "row " + std::to_string(row) + " (" + at + ")"; }
 
 // The column index of each name of the header; the rotation kind from which set is present.
 struct Header {
@@ -46,14 +46,13 @@ struct Header {
   size_t width = 0;
 };
 
-Header read_header(const std::string& line, int line_no, PoseTable& t) {
+Header read_header(const detail::PoseCells& c, PoseTable& t) {
   Header h;
-  const std::vector<std::string> cells = split(line);
-  h.width = cells.size();
-  for (size_t i = 0; i < cells.size(); ++i) h.column.emplace(lower(cells[i]), i);
+  h.width = c.header.size();
+  for (size_t i = 0; i < c.header.size(); ++i) h.column.emplace(lower(c.header[i]), i);
   const bool quat = h.column.count("qw") || h.column.count("qx");
   const bool rpy = h.column.count("roll") || h.column.count("yaw");
-  const std::string at = "header (line " + std::to_string(line_no) + " of " + t.source + ")";
+  const std::string& at = c.header_at;
   if (quat && rpy)
     throw InputError("PoseFile.header",
                      at + ": expected one rotation per row, qw qx qy qz or roll pitch yaw, got both");
@@ -61,33 +60,35 @@ Header read_header(const std::string& line, int line_no, PoseTable& t) {
     throw InputError("PoseFile.header", at +
                                             ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
                                             "yaw), got '" +
-                                            line + "'");
+                                            c.header_text + "'");
   t.rotation = quat ? "quaternion" : "rpy";
   h.names = quat ? std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}
                  : std::vector<std::string>{"x", "y", "z", "roll", "pitch", "yaw"};
   for (const std::string& name : h.names)
     if (!h.column.count(name))
-      throw InputError("PoseFile.header", at + ": expected a column '" + name + "', got '" + line + "'");
+      throw InputError("PoseFile.header",
+                       at + ": expected a column '" + name + "', got '" + c.header_text + "'");
   return h;
 }
 
-PoseRow read_row(const std::string& line, int line_no, int row, const Header& h, const PoseTable& t) {
-  const std::vector<std::string> cells = split(line);
+PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const PoseTable& t) {
+  const std::vector<detail::PoseCell>& cells = c.rows[i];
+  const std::string at = where(static_cast<int>(i) + 1, c.row_at[i]);
   if (cells.size() != h.width)
-    throw InputError("PoseFile.rows", where(t, row, line_no) + ": expected " + std::to_string(h.width) +
+    throw InputError("PoseFile.rows", at + ": expected " + std::to_string(h.width) +
                                           " values (as many as the header), got " +
                                           std::to_string(cells.size()));
   double v[7];
   for (size_t k = 0; k < h.names.size(); ++k) {
-    const std::string& text = cells[h.column.at(h.names[k])];
-    char* end = nullptr;
-    v[k] = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v[k]))
-      throw InputError("PoseFile.rows", where(t, row, line_no) + ": " + h.names[k] +
-                                            " expected a finite number, got '" + text + "'");
+    const detail::PoseCell& cell = cells[h.column.at(h.names[k])];
+    if (!cell.number || !std::isfinite(cell.value))
+      throw InputError("PoseFile.rows",
+                       at + ": " + h.names[k] + " expected a finite number, got '" + cell.text + "'");
+    v[k] = cell.value * (k < 3 ? c.length_unit : (t.rotation == "rpy" ? c.angle_unit : 1.0));
   }
   PoseRow r;
-  r.line = line_no;
+  r.line = c.row_line[i];
+  r.at = c.row_at[i];
   r.pose.p = Vector3(v[0], v[1], v[2]);
   if (t.rotation == "rpy") {
     r.pose.R = tetraj::rpy(v[3], v[4], v[5]);
@@ -95,13 +96,26 @@ PoseRow read_row(const std::string& line, int line_no, int row, const Header& h,
   }
   Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
   if (!(std::abs(q.norm() - 1.0) <= 1e-3))
-    throw InputError("PoseFile.rows", where(t, row, line_no) + ": the quaternion (qw, qx, qy, qz) = (" +
-                                          format_number(v[3]) + ", " + format_number(v[4]) + ", " +
-                                          format_number(v[5]) + ", " + format_number(v[6]) + ") has norm " +
-                                          format_number(q.norm(), 10) +
+    throw InputError("PoseFile.rows", at + ": the quaternion (qw, qx, qy, qz) = (" + format_number(v[3]) +
+                                          ", " + format_number(v[4]) + ", " + format_number(v[5]) + ", " +
+                                          format_number(v[6]) + ") has norm " + format_number(q.norm(), 10) +
                                           " (expected a unit quaternion, norm 1 to 1e-3)");
   r.pose.R = q.normalized().toRotationMatrix();
   return r;
+}
+
+// A CSV cell: a number if strtod reads all of it.
+detail::PoseCell csv_cell(const std::string& text) {
+  detail::PoseCell c;
+  c.text = text;
+  char* end = nullptr;
+  c.value = std::strtod(text.c_str(), &end);
+  c.number = !text.empty() && end == text.c_str() + text.size();
+  return c;
+}
+
+bool has_suffix(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && lower(s.substr(s.size() - suffix.size())) == suffix;
 }
 
 // The 0-based index in "<prefix>[i]" of an InputError field, or -1.
@@ -113,67 +127,102 @@ int index_in(const std::string& field, const std::string& prefix) {
 
 }  // namespace
 
-PoseTable parse_pose_csv(const std::string& text, const std::string& source) {
+namespace detail {
+
+void pose_file_error(const std::string& what, const std::string& detail) {
+  throw InputError("PoseFile." + what, detail);
+}
+
+PoseTable pose_table(const PoseCells& c) {
   PoseTable t;
-  t.source = source;
+  t.source = c.source;
+  const Header h = read_header(c, t);
+  for (size_t i = 0; i < c.rows.size(); ++i) t.rows.push_back(read_row(c, i, h, t));
+  if (t.rows.size() < 2)
+    throw InputError("PoseFile.rows",
+                     c.source + ": expected at least 2 pose rows, got " + std::to_string(t.rows.size()));
+  return t;
+}
+
+}  // namespace detail
+
+PoseTable parse_pose_csv(const std::string& text, const std::string& source) {
+  detail::PoseCells c;
+  c.source = source;
   std::istringstream in(text);
   std::string line;
-  Header h;
   bool have_header = false;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string s = trim(line);
     if (s.empty() || s[0] == '#') continue;
     if (!have_header) {
-      h = read_header(s, line_no, t);
+      c.header = split(s);
+      c.header_text = s;
+      c.header_at = "header (line " + std::to_string(line_no) + " of " + source + ")";
       have_header = true;
       continue;
     }
-    t.rows.push_back(read_row(s, line_no, static_cast<int>(t.rows.size()) + 1, h, t));
+    std::vector<detail::PoseCell> cells;
+    for (const std::string& cell : split(s)) cells.push_back(csv_cell(cell));
+    c.rows.push_back(std::move(cells));
+    c.row_at.push_back("line " + std::to_string(line_no) + " of " + source);
+    c.row_line.push_back(line_no);
   }
   if (!have_header)
     throw InputError("PoseFile.header", source + ": expected a header line naming the columns, got none");
-  if (t.rows.size() < 2)
-    throw InputError("PoseFile.rows",
-                     source + ": expected at least 2 pose rows, got " + std::to_string(t.rows.size()));
-  return t;
+  return detail::pose_table(c);
 }
 
-PoseTable read_pose_csv(const std::string& path) {
+namespace {
+
+std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
   if (!f) throw InputError("PoseFile.path", "expected a readable pose file, got '" + path + "'");
   std::ostringstream text;
   text << f.rdbuf();
-  return parse_pose_csv(text.str(), path);
+  return text.str();
+}
+
+}  // namespace
+
+PoseTable read_pose_csv(const std::string& path) { return parse_pose_csv(read_text(path), path); }
+
+PoseTable read_pose_file(const std::string& path) {
+  const std::string text = read_text(path);
+  return has_suffix(path, ".json") ? parse_pose_json(text, path) : parse_pose_csv(text, path);
 }
 
 // The geometry's and the orientation's refusals name a point or key index (0-based): they are
-// repeated with the row (1-based) and its line in front.
-Path path_from_poses(const PoseTable& t, double blend_radius) {
-  if (!(blend_radius > 0.0) || !std::isfinite(blend_radius))
-    throw InputError("PoseFile.blend_radius",
-                     "expected a corner blend radius > 0 m, got " + format_number(blend_radius));
+// repeated with the row (1-based) and where it is in the file in front. Refusals of the radius or the
+// tolerance keep their field (they name a configuration key) with the row in front when they name a
+// point.
+Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend& blend) {
   std::vector<Vector3> points;
   std::vector<Matrix3> rotations;
   for (const PoseRow& r : t.rows) {
     points.push_back(r.pose.p);
     rotations.push_back(r.pose.R);
   }
-  const std::vector<double> radii(points.size() >= 2 ? points.size() - 2 : 0, blend_radius);
+  const int n = static_cast<int>(t.rows.size());
+  auto row_at = [&](int i) {
+    const int k = std::clamp(i, 0, n - 1);
+    return where(k + 1, t.rows[static_cast<size_t>(k)].at);
+  };
+  const std::string legend = " (points[i] and keys[i] are row i+1)";
   auto rethrow = [&](const InputError& e, int i) {
-    const int k = std::clamp(i, 0, static_cast<int>(t.rows.size()) - 1);
-    throw InputError("PoseFile.rows",
-                     where(t, k + 1, t.rows[static_cast<size_t>(k)].line) + ": " + e.detail() +
-                         " (points[i] and keys[i] are row i+1, radii[i] the blend at row i+2)");
+    throw InputError("PoseFile.rows", row_at(i) + ": " + e.detail() + legend);
   };
   std::unique_ptr<Path> geometry;
   try {
     geometry = std::make_unique<Path>(Path::from_waypoints(
-        points, radii, false, std::make_shared<ConstantOrientation>(Matrix3::Identity())));
+        points, blend_radius, false, std::make_shared<ConstantOrientation>(Matrix3::Identity()), blend));
   } catch (const InputError& e) {
     const int p = index_in(e.field(), "points");
-    const int c = index_in(e.field(), "radii");
-    rethrow(e, p >= 0 ? p : c + 1);
+    if (p >= 0) rethrow(e, p);
+    const int at = index_in(e.detail(), "points");  // a radius or tolerance refusal at a corner
+    if (at < 0) throw;
+    throw InputError(e.field(), row_at(at) + ": " + e.detail() + legend);
   }
   try {
     return geometry->with_orientation(

@@ -353,7 +353,11 @@ CORE_BAD_VALUES = [
     ("ik.tolerance", -1e-10, "expected > 0, got -1e-10"),
     # [path]: the core's path constructors
     ("path.corner_radius", -0.01, "expected a finite radius > 0 m, got -0.01"),
-    ("path.corner_radius", 0.0, "expected a finite radius > 0 m, got 0"),
+    (
+        "path.corner_radius",
+        0.0,
+        "expected a radius > 0 m or a corner_tolerance > 0 m, got neither (radius 0, tolerance 0)",
+    ),
     ("ik.singular_tol", 0.0, "expected a finite sigma_min > 0, got 0"),
     ("ik.ill_conditioned_tol", -0.1, "expected a finite sigma_min >= 0, got -0.1"),
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
@@ -476,7 +480,6 @@ BAD_STRUCTURE = [
     (lambda c: c.update(pso=3), "pso: expected a table"),
     (lambda c: c["robot"].pop("dh"), "robot.dh: missing"),
     (lambda c: c["robot"].pop("tau_max"), "robot.tau_max: missing"),
-    (lambda c: c["path"].pop("corner_radius"), "path.corner_radius: missing"),
     (lambda c: c["ik"].pop("seed_deg"), "ik.seed: missing"),
     (lambda c: c["ik"].update(seed=[0.0] * 6), "ik: give either seed"),
     (lambda c: c["path"]["orientation"].update(matrix=np.eye(3).tolist()), "path.orientation: give either"),

@@ -222,6 +222,58 @@ def _(tmp):
     _poses(tmp, "0.3,0,0,1,0,0", "0.4,0,0,1,0,0", header="x,y,z,qw,qx,qy")
 
 
+def _json_poses(tmp: Path, text: str, **path: object) -> None:
+    (tmp / "seam.json").write_text(text)
+    cfg = _cfg()
+    path = {"type": "poses", "file": str(tmp / "seam.json"), "blend_radius": 0.02, **path}
+    cfg["path"] = {k: v for k, v in path.items() if v is not None}
+    tetraj.Problem.from_config(cfg)
+
+
+_JSON_ROWS = "[[0.30, 0.0, 0.0, 3.14159, 0, 0],\n  [0.35, 0.0, 0.0, 3.14159, 0, 0],\n  [0.35, 0.05, 0.0, 3.14159, 0, 0]]"
+
+
+@case("poses-json", "a JSON pose file that is not JSON (a trailing comma)")
+def _(tmp):
+    _json_poses(
+        tmp, '{"columns": ["x", "y", "z", "roll", "pitch", "yaw"],\n "rows": [[0.3, 0, 0, 3.1, 0, 0],]}'
+    )
+
+
+@case("poses-json-columns", "a JSON pose file with rows of values but no columns naming them")
+def _(tmp):
+    _json_poses(tmp, '{"rows": ' + _JSON_ROWS + "}")
+
+
+@case("poses-json-keys", "a JSON pose file whose row objects do not all have the same keys")
+def _(tmp):
+    rows = (
+        '[{"x": 0.3, "y": 0, "z": 0, "roll": 3.1, "pitch": 0, "yaw": 0},\n'
+        ' {"x": 0.35, "y": 0, "z": 0, "roll": 3.1}]'
+    )
+    _json_poses(tmp, rows)
+
+
+@case("poses-units", "a JSON pose file declaring a unit other than m / mm and rad / deg")
+def _(tmp):
+    _json_poses(
+        tmp,
+        '{"units": {"length": "in", "angle": "rad"}, "columns": ["x", "y", "z", "roll", "pitch", "yaw"],\n'
+        ' "rows": ' + _JSON_ROWS + "}",
+    )
+
+
+@case("poses-tolerance", "a corner tolerance too large for the edges of a pose file (names the row)")
+def _(tmp):
+    _json_poses(
+        tmp,
+        '{"columns": ["x", "y", "z", "roll", "pitch", "yaw"],\n "rows": ' + _JSON_ROWS + "}",
+        blend_radius=None,
+        corner_blend="g2",
+        corner_tolerance=0.05,
+    )
+
+
 @case("ik-task", "an unknown ik.task (checked by the core)")
 def _(tmp):
     _build({"ik.task": "axis"})
@@ -281,6 +333,29 @@ def _(tmp):
     _build({"path.corner_radius": -0.01})
 
 
+@case(
+    "corner-radius-and-tolerance", "a corner radius and a corner tolerance both given (checked by the core)"
+)
+def _(tmp):
+    cfg = _cfg()
+    cfg["path"]["corner_tolerance"] = 0.01
+    tetraj.Problem.from_config(cfg)
+
+
+@case("corner-radius-or-tolerance", "neither a corner radius nor a corner tolerance (checked by the core)")
+def _(tmp):
+    cfg = _cfg()
+    del cfg["path"]["corner_radius"]
+    tetraj.Problem.from_config(cfg)
+
+
+@case("blend-radii-and-tolerance", "blend radii and a corner tolerance both given on a waypoint path")
+def _(tmp):
+    cfg = load_toml(REPO / "examples" / "smooth_corners.toml")
+    cfg["path"]["blend_radii"] = [0.03] * 5
+    tetraj.Problem.from_config(cfg)
+
+
 @case("corner-blend", "an unknown corner blend (checked by the core)")
 def _(tmp):
     _build({"path.corner_blend": "spline"})
@@ -288,7 +363,7 @@ def _(tmp):
 
 @case("corner-tolerance", "a corner tolerance too large for the edges")
 def _(tmp):
-    _build({"path.corner_blend": "g2", "path.corner_tolerance": 0.2})
+    _build({"path.corner_blend": "g2", "path.corner_tolerance": 0.2})  # (the override drops corner_radius)
 
 
 @case("junction-blend", "a line/arc transition longer than its line")

@@ -93,7 +93,9 @@ GOOD = ["0.30,0.00,0.0,3.14159,0,0", "0.35,0.00,0.0,3.14159,0,0", "0.35,0.05,0.0
         ),
         (
             [GOOD[0], GOOD[1], "0.355,0.005,0.0,3.14159,0,0", "0.36,0.0,0.0,3.14159,0,0"],
-            "path.file: row 3 (line 4 of {f}): the blend radii do not fit on the edge points[1] -> points[2]",
+            "path.blend_radius: row 2 (line 3 of {f}): 0.02 m does not fit on the edge points[1] -> points[2]"
+            " (length 0.007071067812 m, the two arcs need 0.02828427125 m; the largest radius that fits is "
+            "0.005 m)",
         ),
         (
             [GOOD[0], "0.35,abc,0.0,3.14159,0,0"],

@@ -127,9 +127,7 @@ def test_g2_polygon_matches_the_fresnel_oracle():
 
 def test_g2_waypoints_non_planar_and_tolerance_respected():
     tol = 0.004
-    path = _core.Path.from_waypoints(
-        POINTS, [0.0, 0.0], False, _ori(), corner_blend="g2", corner_tolerance=tol
-    )
+    path = _core.Path.from_waypoints(POINTS, [], False, _ori(), corner_blend="g2", corner_tolerance=tol)
     info = path.corner_blends
     assert [c.waypoint for c in info] == [1, 2]
     k = 1
@@ -165,7 +163,7 @@ def test_g2_arc_length_is_exact():
 
 def test_arc_tolerance_sizes_the_radius():
     tol = 0.004
-    path = _core.Path.rounded_polygon(CORNERS, 0.03, True, _ori(), corner_tolerance=tol)
+    path = _core.Path.rounded_polygon(CORNERS, 0.0, True, _ori(), corner_tolerance=tol)
     theta = np.pi / 2
     r = tol * np.cos(theta / 2) / (1 - np.cos(theta / 2))
     arcs = [path.segment(k) for k in range(path.num_segments) if path.segment(k).kind() == "arc"]
@@ -182,6 +180,7 @@ def test_bad_corner_blend_names_the_key(paper_config):
     with pytest.raises(ConfigError, match=r'path\.corner_blend.*expected "arc" or "g2", got "spline"'):
         tetraj.Problem(paper_config)
     paper_config["path"]["corner_blend"] = "g2"
+    del paper_config["path"]["corner_radius"]  # a radius or a tolerance
     paper_config["path"]["corner_tolerance"] = -1.0
     with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a finite deviation >= 0"):
         tetraj.Problem(paper_config)

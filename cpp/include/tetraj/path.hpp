@@ -165,8 +165,9 @@ struct CornerBlend {
   /// its largest at the middle), curvature-continuous; sized by the radius it occupies the same stretch
   /// r tan(theta/2) of each edge as the arc of that radius.
   std::string kind = "arc";
-  /// > 0: every corner's blend is sized so that its deviation from the sharp corner is exactly this [m]
-  /// (the radii are then not used); 0: sized by the radii.
+  /// > 0: every corner's blend is sized so that its deviation from the sharp corner is exactly this [m];
+  /// no radius may then be given (a single radius 0, an empty list of radii: a radius or a tolerance,
+  /// giving both is refused naming the radius). 0: sized by the radii.
   double tolerance = 0.0;
   /// @throws InputError naming CornerBlend.kind or CornerBlend.tolerance.
   void validate() const;
@@ -192,8 +193,9 @@ struct CornerBlendInfo {
 /// arc at points[0]; an open one runs from points[0] to points.back().
 /// @throws InputError naming the waypoint indices and the numbers: fewer than 2 (open) / 3
 ///         (closed) points, non-finite points, repeated points (edge < 1e-9 m), a reversing corner (turn >
-///         pi - 1e-6), radii of the wrong count, a radius < 0 or non-finite, radius 0 at a real corner, or
-///         two tangent lengths that do not fit on their edge (with the largest radius that would fit).
+///         pi - 1e-6), radii of the wrong count, a radius < 0 or non-finite, radius 0 at a real corner, a
+///         radius (a non-zero single one, a non-empty list) together with blend.tolerance > 0, or two
+///         tangent lengths that do not fit on their edge (with the largest radius that would fit).
 /// `blend` chooses the corner blend (default: arcs; a clothoid pair with kind "g2").
 std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Vector3>& points,
                                                             const std::vector<double>& radii, bool closed,
@@ -225,7 +227,8 @@ class Path {
   /// An open path runs from corners[0] to corners.back(), rounding the inner corners.
   /// @throws InputError if fewer than 2 (open) / 3 (closed) corners, repeated corners,
   ///         a corner collinear with its neighbours (no turn: remove it) or reversing the path,
-  ///         radius <= 0, or an arc that does not fit on an edge.
+  ///         radius < 0, radius 0 without blend.tolerance > 0 (0: no radius, the blends sized by the
+  ///         tolerance), radius > 0 with a tolerance > 0 (both), or an arc that does not fit on an edge.
   static Path rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
                               std::shared_ptr<const Orientation> orientation, const CornerBlend& blend = {});
 

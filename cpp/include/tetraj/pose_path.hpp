@@ -1,6 +1,6 @@
 /// @file pose_path.hpp
-/// Paths from CAM / teach-in: a CSV file of tool poses, one per row, turned into blended lines with the
-/// tool orientation interpolated between the rows (see docs/cam-paths.md).
+/// Paths from CAM / teach-in: a CSV or JSON file of tool poses, one per row, turned into blended lines
+/// with the tool orientation interpolated between the rows (see docs/cam-paths.md).
 #pragma once
 
 #include <string>
@@ -12,8 +12,9 @@ namespace tetraj {
 
 /// One tool pose of a pose file.
 struct PoseRow {
-  Pose pose;     ///< tool position [m] and orientation, base frame
-  int line = 0;  ///< 1-based line of the file it came from
+  Pose pose;       ///< tool position [m] and orientation, base frame
+  int line = 0;    ///< 1-based line of the file it came from (JSON: where the row starts)
+  std::string at;  ///< where it came from, for messages: "line 7 of seam.csv", "rows[2], line 9 of seam.json"
 };
 
 /// The rows of a pose file, in order.
@@ -35,13 +36,33 @@ PoseTable parse_pose_csv(const std::string& text, const std::string& source);
 /// parse_pose_csv() of a file. @throws InputError("PoseFile.path", ...) if it cannot be read.
 PoseTable read_pose_csv(const std::string& path);
 
-/// The path through the rows' positions: lines between them with each corner rounded by a tangent arc of
-/// `blend_radius` (Path::from_waypoints, open; straight corners need none), and the tool orientation
-/// interpolated between the rows' orientations (InterpolatedOrientation keyed at waypoint_s(): the middle
-/// of each corner arc, the row itself at a straight corner and at the ends).
-/// @throws InputError (field "PoseFile.rows", or "PoseFile.blend_radius") naming the 1-based row and
-///         its line: a duplicate point, a reversal, blends that overlap (do not fit on an edge), two rows
-///         whose orientations are pi apart or more.
-Path path_from_poses(const PoseTable& table, double blend_radius);
+/// Reads JSON text, in one of two layouts (docs/cam-paths.md):
+///  - an object {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": ["x", ...],
+///    "rows": [[...], ...]}: the columns name the values of every row (as the CSV header does);
+///  - rows as objects, {"units": ..., "rows": [{"x": ..., "y": ..., ...}, ...]} or a bare list of such
+///    objects: the keys of rows[0] are the columns, every row must have the same keys.
+/// "units" is optional (default m and rad); mm and deg are converted. Other keys of the top object are
+/// ignored. The columns, values and row count are checked by the same rules as parse_pose_csv() (one
+/// table builder); messages locate a row as "row 3 (rows[2], line 9 of <source>)".
+/// @throws InputError: "PoseFile.json" (not JSON, or not one of the layouts, with the line), "PoseFile.units"
+///         (a unit other than m/mm, rad/deg), and those of parse_pose_csv().
+PoseTable parse_pose_json(const std::string& text, const std::string& source);
+
+/// A pose file by its extension: parse_pose_json() for ".json" (any case), parse_pose_csv() otherwise.
+/// @throws InputError("PoseFile.path", ...) if it cannot be read.
+PoseTable read_pose_file(const std::string& path);
+
+/// The path through the rows' positions: lines between them with each corner blended
+/// (Path::from_waypoints, open; straight corners need none) as `blend` says: the tangent arc of
+/// `blend_radius`, or the clothoid pair (kind "g2") that occupies the same stretch of the edges; with
+/// blend.tolerance > 0 every blend passes that far from its row instead (blend_radius must then be 0: a
+/// radius or a tolerance). The tool orientation is interpolated between the rows' orientations
+/// (InterpolatedOrientation keyed at waypoint_s(): the middle of each corner blend, the row itself at a
+/// straight corner and at the ends).
+/// @throws InputError naming the 1-based row and where it is in the file: field "PoseFile.rows" for a
+///         duplicate point, a reversal, blends that overlap (do not fit on an edge), two rows whose
+///         orientations are pi apart or more; the radius ("from_waypoints.radius") or tolerance
+///         ("CornerBlend.tolerance", "CornerBlend.kind") fields for their own refusals.
+Path path_from_poses(const PoseTable& table, double blend_radius, const CornerBlend& blend = {});
 
 }  // namespace tetraj

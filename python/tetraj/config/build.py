@@ -216,15 +216,15 @@ def _build_geometry(path: Mapping) -> _core.Path:
     placeholder = _core.ConstantOrientation(np.eye(3))
     if path["type"] == "rounded_polygon":
         corners = np.asarray(path["corners"], dtype=float)
-        return _core.Path.rounded_polygon(
-            corners, path["corner_radius"], path["closed"], placeholder, **_corner_blend(path)
-        )
+        radius = 0.0 if path["corner_radius"] is None else path["corner_radius"]  # 0: none given
+        return _core.Path.rounded_polygon(corners, radius, path["closed"], placeholder, **_corner_blend(path))
     if path["type"] == "waypoints":
         points = np.asarray(path["points"], dtype=float)
         radii = path["blend_radius"] if "blend_radius" in path else path["blend_radii"]
         return _core.Path.from_waypoints(points, radii, path["closed"], placeholder, **_corner_blend(path))
     if path["type"] == "poses":  # with its orientation, interpolated between the rows
-        return _core.path_from_poses(_core.read_pose_csv(path["file"]), path["blend_radius"])
+        radius = 0.0 if path["blend_radius"] is None else path["blend_radius"]  # 0: none given
+        return _core.path_from_poses(_core.read_pose_file(path["file"]), radius, **_corner_blend(path))
     return _core.Path(build_segments(path), placeholder)
 
 

@@ -66,7 +66,8 @@ _CORE_FIELDS = {
     "PoseFile.path": "path.file",
     "PoseFile.header": "path.file",
     "PoseFile.rows": "path.file",
-    "PoseFile.blend_radius": "path.blend_radius",
+    "PoseFile.json": "path.file",
+    "PoseFile.units": "path.file",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }

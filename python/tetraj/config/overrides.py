@@ -66,7 +66,7 @@ def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] =
     overrides : sequence of str or Mapping
         ``"KEY=VALUE"`` strings (see :func:`parse_override`) or a mapping of dotted key to value.
         Setting one of two alternatives (``ik.seed`` / ``ik.seed_deg``, ``path.orientation.rpy`` /
-        ``path.orientation.matrix``) removes the other.
+        ``path.orientation.matrix``, ``path.corner_tolerance`` / the radius keys) removes the other.
 
     Returns
     -------
@@ -106,8 +106,7 @@ def apply_overrides(cfg: Mapping, overrides: Sequence[str] | Mapping[str, Any] =
                 raise _fail(".".join(parts[: i + 1]), "a table", sub)
             target = sub
         target[parts[-1]] = value
-        other = _ALTERNATIVES.get(parts)
-        if other is not None:
+        for other in _ALTERNATIVES.get(parts, ()):
             holder = out
             for part in other[:-1]:
                 holder = holder.get(part, {})

@@ -132,12 +132,11 @@ def _resolve_path(path_in: Mapping, ctx: dict) -> dict:
                 )
     path = _resolve_section(path_in, SCHEMA["path"], "path.", ctx, skip=other)
     if ptype == "rounded_polygon":
-        for name in ("corners", "corner_radius"):
-            if path[name] is None:
-                raise ConfigError(
-                    f'path.{name}: missing (required with path.type = "rounded_polygon"; '
-                    f"expected {SCHEMA['path'][name].describe(ctx)})"
-                )
+        if path["corners"] is None:  # (corner_radius or corner_tolerance: the core decides)
+            raise ConfigError(
+                'path.corners: missing (required with path.type = "rounded_polygon"; '
+                f"expected {SCHEMA['path']['corners'].describe(ctx)})"
+            )
     elif ptype == "waypoints":
         _resolve_waypoints(path, ctx)
     elif ptype == "poses":
@@ -164,13 +163,13 @@ def _resolve_waypoints(path: dict, ctx: dict) -> None:
 
 
 def _resolve_poses(path_in: Mapping, path: dict) -> dict:
-    """A path from a pose file: the file and the blend radius required, the orientation is the file's."""
-    for name in ("file", "blend_radius"):
-        if path[name] is None:
-            raise ConfigError(
-                f'path.{name}: missing (required with path.type = "poses"; expected '
-                f"{SCHEMA['path'][name].describe()}: {SCHEMA['path'][name].doc})"
-            )
+    """A path from a pose file: the file required (a blend radius or a tolerance: the core decides), the
+    orientation is the file's."""
+    if path["file"] is None:
+        raise ConfigError(
+            'path.file: missing (required with path.type = "poses"; expected '
+            f"{SCHEMA['path']['file'].describe()}: {SCHEMA['path']['file'].doc})"
+        )
     if path_in.get("orientation"):
         raise ConfigError(
             'path.orientation: not used with path.type = "poses" (the tool orientation is interpolated '

@@ -87,9 +87,12 @@ SCHEMA: dict[str, Any] = {
         "type": _Str(
             "rounded_polygon", "kind of path", choices=("rounded_polygon", "segments", "waypoints", "poses")
         ),
-        "file": _Str(None, "CSV file of tool poses, one per row (docs/cam-paths.md; relative to this file)"),
+        "file": _Str(
+            None,
+            "CSV or JSON (.json) file of tool poses, one per row (docs/cam-paths.md; relative to this file)",
+        ),
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
-        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m]"),
+        "corner_radius": _Float(None, "radius of the arcs rounding the corners [m] (or corner_tolerance)"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
         "segments": _Segments(None, "explicit line / arc / arc3 / waypoints segments"),
         "points": _Rows(
@@ -195,14 +198,18 @@ SCHEMA: dict[str, Any] = {
     },
 }
 
-#: Pairs of keys of which at most one may be given; an override of one removes the other.
+#: Keys of which at most one may be given, each with the keys it excludes; an override of one removes
+#: the others (a corner blend is sized by a radius or by path.corner_tolerance: the core refuses both).
+_RADII = (("path", "corner_radius"), ("path", "blend_radius"), ("path", "blend_radii"))
 _ALTERNATIVES = {
-    ("ik", "seed"): ("ik", "seed_deg"),
-    ("ik", "seed_deg"): ("ik", "seed"),
-    ("path", "orientation", "rpy"): ("path", "orientation", "matrix"),
-    ("path", "orientation", "matrix"): ("path", "orientation", "rpy"),
-    ("mode", "cruise_speed"): ("mode", "total_time"),
-    ("mode", "total_time"): ("mode", "cruise_speed"),
+    ("ik", "seed"): (("ik", "seed_deg"),),
+    ("ik", "seed_deg"): (("ik", "seed"),),
+    ("path", "orientation", "rpy"): (("path", "orientation", "matrix"),),
+    ("path", "orientation", "matrix"): (("path", "orientation", "rpy"),),
+    ("mode", "cruise_speed"): (("mode", "total_time"),),
+    ("mode", "total_time"): (("mode", "cruise_speed"),),
+    ("path", "corner_tolerance"): _RADII,
+    **{radius: (("path", "corner_tolerance"),) for radius in _RADII},
 }
 
 #: Keys that only apply to one path type.
@@ -210,7 +217,7 @@ _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed", "corner_blend", "corner_tolerance"),
     "segments": ("segments", "junction_blend"),
     "waypoints": ("points", "blend_radius", "blend_radii", "closed", "corner_blend", "corner_tolerance"),
-    "poses": ("file", "blend_radius"),
+    "poses": ("file", "blend_radius", "corner_blend", "corner_tolerance"),
 }
 
 
