@@ -230,7 +230,10 @@ def _json_poses(tmp: Path, text: str, **path: object) -> None:
     tetraj.Problem.from_config(cfg)
 
 
-_JSON_ROWS = "[[0.30, 0.0, 0.0, 3.14159, 0, 0],\n  [0.35, 0.0, 0.0, 3.14159, 0, 0],\n  [0.35, 0.05, 0.0, 3.14159, 0, 0]]"
+_JSON_ROWS = (
+    "[[0.30, 0.0, 0.0, 3.14159, 0, 0],\n  [0.35, 0.0, 0.0, 3.14159, 0, 0],\n"
+    "  [0.35, 0.05, 0.0, 3.14159, 0, 0]]"
+)
 
 
 @case("poses-json", "a JSON pose file that is not JSON (a trailing comma)")
