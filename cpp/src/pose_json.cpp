@@ -42,7 +42,7 @@ class Reader {
   Json document() {
     Json v = value(0);
     skip();
-    if (i_ < s_.size()) fail("expected the end of the document");
+    if (i_ < s_.size()) fail("the end of the document");
     return v;
   }
 

@@ -14,6 +14,7 @@ import functools
 import math
 
 import numpy as np
+from scipy.special import fresnel
 from tetraj import _core  # noqa: F401  (a missing extension must fail, never skip)
 
 core = _core
@@ -483,6 +484,108 @@ class BlendedPolyline:
         V = np.cross(w, U)
         ca, sa = math.cos(u / r), math.sin(u / r)
         return C + r * (ca * U + sa * V), -sa * U + ca * V, -(ca * U + sa * V) / r
+
+
+# ----------------------------------------------------------------------------------------------
+# Clothoid (G2) corner blends, from scipy's Fresnel integrals (independent of the core's quadrature)
+# ----------------------------------------------------------------------------------------------
+
+
+def unit_clothoid_end(theta: float) -> tuple[float, float]:
+    """int_0^1 (cos, sin)(theta x^2 / 2) dx by scipy's Fresnel integrals (phi = pi t^2 / 2)."""
+    z = np.sqrt(theta / np.pi)
+    S, C = fresnel(z)
+    return float(C / z), float(S / z)
+
+
+def clothoid_point(start, t, n, rate, u):
+    """Oracle point and curvature vector of a clothoid starting straight: phi = rate u^2 / 2."""
+    a = np.sqrt(np.pi / rate)
+    S, C = fresnel(np.asarray(u) / a)
+    phi = 0.5 * rate * np.asarray(u) ** 2
+    p = start[None, :] + a * (C[:, None] * t[None, :] + S[:, None] * n[None, :])
+    N = -np.sin(phi)[:, None] * t[None, :] + np.cos(phi)[:, None] * n[None, :]
+    return p, (rate * np.asarray(u))[:, None] * N
+
+
+def clothoid_corner(V, din, dout, tangent=None, deviation=None):
+    """The symmetric clothoid pair at corner V: (A, B, L, theta, first(u), second(u)) with first/second
+    giving oracle (p, P'') at local arc length u of the core's two segments."""
+    theta = float(np.arctan2(np.linalg.norm(np.cross(din, dout)), din @ dout))
+    fc, fs = unit_clothoid_end(theta)
+    h = 0.5 * theta
+    L = tangent / (fc + fs * np.tan(h)) if tangent is not None else deviation * np.cos(h) / fs
+    T = L * (fc + fs * np.tan(h))
+    A, B = V - T * din, V + T * dout
+    n_a = dout - (dout @ din) * din
+    n_a /= np.linalg.norm(n_a)
+    n_b = -din + (din @ dout) * dout
+    n_b /= np.linalg.norm(n_b)
+    rate = theta / L**2
+
+    def first(u):
+        return clothoid_point(A, din, n_a, rate, u)
+
+    def second(u):  # traversed from B backwards: local u of the core = L - u'
+        p, k = clothoid_point(B, -dout, n_b, rate, L - np.asarray(u))
+        return p, k
+
+    return A, B, L, theta, first, second
+
+
+class ClothoidPolyline:
+    """Open polyline through ``points`` with every corner blended by the symmetric clothoid pair of
+    :func:`clothoid_corner`, sized by the radius r (tangent length r tan(theta/2), as the arc of radius r)
+    or by the deviation ``tolerance``; a corner whose edges are collinear keeps no blend. Segments as
+    ("line", A, B) / ("clothoid", fn, L), fn(u) -> (p, P'') at local arc length u."""
+
+    def __init__(self, points, radius=None, tolerance=None):
+        c = np.asarray(points, dtype=float)
+        k = len(c)
+        start = {i: c[i] for i in range(k)}
+        end = {i: c[i] for i in range(k)}
+        pairs = {}
+        self.turn, self.corner, self.deviation = {}, {}, {}
+        for i in range(1, k - 1):
+            d_in = (c[i] - c[i - 1]) / np.linalg.norm(c[i] - c[i - 1])
+            d_out = (c[i + 1] - c[i]) / np.linalg.norm(c[i + 1] - c[i])
+            theta = math.atan2(np.linalg.norm(np.cross(d_in, d_out)), d_in @ d_out)
+            self.turn[i] = theta
+            if theta < 1e-9:
+                continue
+            if tolerance is not None:
+                A, B, L, _, first, second = clothoid_corner(c[i], d_in, d_out, deviation=tolerance)
+            else:
+                tangent = radius * math.tan(theta / 2)
+                A, B, L, _, first, second = clothoid_corner(c[i], d_in, d_out, tangent=tangent)
+            end[i], start[i] = A, B
+            pairs[i] = (("clothoid", first, L), ("clothoid", second, L))
+            self.corner[i] = (first, second, L)
+        self.segments, self.waypoint_s, s = [], [0.0] * k, 0.0
+        for e in range(k - 1):
+            j = e + 1
+            if np.linalg.norm(end[j] - start[e]) > 1e-12:
+                self.segments.append(("line", start[e], end[j]))
+                s += float(np.linalg.norm(end[j] - start[e]))
+            if j in pairs:
+                self.segments.extend(pairs[j])
+                self.waypoint_s[j] = s + pairs[j][0][2]
+                s += 2 * pairs[j][0][2]
+            else:
+                self.waypoint_s[j] = s
+        self.lengths = [float(np.linalg.norm(g[2] - g[1])) if g[0] == "line" else g[2] for g in self.segments]
+        self.boundaries = np.concatenate([[0.0], np.cumsum(self.lengths)])
+        self.length = float(self.boundaries[-1])
+
+    def eval_on(self, k, s):
+        """P and P'' at global s, with the formulas of segment k."""
+        seg = self.segments[k]
+        u = s - self.boundaries[k]
+        if seg[0] == "line":
+            d = (seg[2] - seg[1]) / np.linalg.norm(seg[2] - seg[1])
+            return seg[1] + u * d, np.zeros(3)
+        p, ddp = seg[1](np.array([u]))
+        return p[0], ddp[0]
 
 
 def rodrigues(v):

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import oracles as O
 import pytest
 import tetraj
 from scipy.special import fresnel
@@ -27,46 +28,7 @@ def _ori():
     return _core.ConstantOrientation(np.eye(3))
 
 
-def _unit_end(theta: float) -> tuple[float, float]:
-    """int_0^1 (cos, sin)(theta x^2 / 2) dx by scipy's Fresnel integrals (phi = pi t^2 / 2)."""
-    z = np.sqrt(theta / np.pi)
-    S, C = fresnel(z)
-    return float(C / z), float(S / z)
-
-
-def _clothoid(start, t, n, rate, u):
-    """Oracle point and curvature vector of a clothoid starting straight: phi = rate u^2 / 2."""
-    a = np.sqrt(np.pi / rate)
-    S, C = fresnel(np.asarray(u) / a)
-    phi = 0.5 * rate * np.asarray(u) ** 2
-    p = start[None, :] + a * (C[:, None] * t[None, :] + S[:, None] * n[None, :])
-    N = -np.sin(phi)[:, None] * t[None, :] + np.cos(phi)[:, None] * n[None, :]
-    return p, (rate * np.asarray(u))[:, None] * N
-
-
-def _oracle_corner(V, din, dout, tangent=None, deviation=None):
-    """The symmetric clothoid pair at corner V: (A, B, L, theta, first(u), second(u)) with first/second
-    giving oracle (p, P'') at local arc length u of the core's two segments."""
-    theta = float(np.arctan2(np.linalg.norm(np.cross(din, dout)), din @ dout))
-    fc, fs = _unit_end(theta)
-    h = 0.5 * theta
-    L = tangent / (fc + fs * np.tan(h)) if tangent is not None else deviation * np.cos(h) / fs
-    T = L * (fc + fs * np.tan(h))
-    A, B = V - T * din, V + T * dout
-    n_a = dout - (dout @ din) * din
-    n_a /= np.linalg.norm(n_a)
-    n_b = -din + (din @ dout) * dout
-    n_b /= np.linalg.norm(n_b)
-    rate = theta / L**2
-
-    def first(u):
-        return _clothoid(A, din, n_a, rate, u)
-
-    def second(u):  # traversed from B backwards: local u of the core = L - u'
-        p, k = _clothoid(B, -dout, n_b, rate, L - np.asarray(u))
-        return p, k
-
-    return A, B, L, theta, first, second
+_oracle_corner = O.clothoid_corner  # the scipy-Fresnel pair (oracles.py)
 
 
 def _corner_data(points, closed):
