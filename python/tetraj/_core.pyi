@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -760,6 +760,11 @@ class PoseRow:
     """
     One tool pose of a pose file and its 1-based line.
     """
+    @property
+    def at(self) -> str:
+        """
+        where it is in the file, e.g. "rows[2], line 9 of seam.json"
+        """
     @property
     def line(self) -> int:
         ...
@@ -1864,17 +1869,25 @@ def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
     """
     CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
     """
+def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+    """
+    JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
+    """
 def path_coefficients(problem: Problem, s: typing.Any, side: typing.Any = 'right') -> PathCoefficients:
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
     """
-def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex) -> Path:
+def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
     """
-    Lines through the rows with corner arcs of blend_radius [m], the orientation interpolated between the rows (keyed at waypoint_s).
+    Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
     """
 def read_pose_csv(path: str) -> PoseTable:
     """
     parse_pose_csv() of a file.
+    """
+def read_pose_file(path: str) -> PoseTable:
+    """
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -64,10 +66,13 @@ def test_general_path_example_plans_feasibly(run_cli, tmp_path):
 
 
 def test_cam_weld_and_panda_examples_plan_feasibly(run_cli, tmp_path):
-    """examples/weld_cam.toml (a UR5 seam from a CSV, a torch payload, a free tool axis) and
-    examples/panda_cell.toml (a 7-joint Panda) plan feasibly with the numbers their docs quote."""
+    """examples/weld_cam.toml (a UR5 seam from a CSV, a torch payload, a free tool axis), its twin
+    weld_cam_g2.toml (the same rows from JSON, clothoid blends 0.1 mm from every row: no q'' step at any
+    junction) and examples/panda_cell.toml (a 7-joint Panda) plan feasibly with the numbers their docs
+    quote."""
     expected = {
         "weld_cam.toml": (14.8309, "robot 'ur5' (6 joints), path poses of 37 segments, length 0.4855 m"),
+        "weld_cam_g2.toml": (14.8178, "robot 'ur5' (6 joints), path poses of 47 segments, length 0.4854 m"),
         "panda_cell.toml": (5.5381, "robot 'panda' (7 joints), path rounded_polygon of 8 segments"),
     }
     for name, (t_f, head) in expected.items():
@@ -78,3 +83,6 @@ def test_cam_weld_and_panda_examples_plan_feasibly(run_cli, tmp_path):
         doc = json.loads(out.read_text())
         assert doc["feasible"] is True and doc["verification"]["feasible"] is True
         assert abs(doc["mean"]["t_f"] - t_f) < 1e-3, doc["mean"]["t_f"]
+        if name == "weld_cam_g2.toml":
+            assert [c["deviation"] for c in doc["corner_blends"]] == pytest.approx([1e-4] * 10, abs=1e-15)
+            assert max(j["max_qdd_step"] for j in doc["junctions"]) < 1e-12
