@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "tetraj/path.hpp"
+#include "tetraj/pose_path.hpp"
 
 namespace {
 
@@ -631,7 +632,7 @@ TEST(SmoothCorners, G2BlendIsCurvatureContinuousAndReportsItsDeviation) {
   tetraj::CornerBlend g2;
   g2.kind = "g2";
   g2.tolerance = 0.005;
-  const Path p = Path::rounded_polygon(paper_corners(), kR, true, down(), g2);
+  const Path p = Path::rounded_polygon(paper_corners(), 0.0, true, down(), g2);  // a tolerance, no radius
   ASSERT_EQ(p.num_segments(), 12);
   for (const auto& j : tetraj::tangent_continuity(p.segments())) {
     EXPECT_LT(j.gap, 1e-12);
@@ -664,7 +665,68 @@ TEST(SmoothCorners, BadBlendNamesTheField) {
   bad.tolerance = std::nan("");
   EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
             "CornerBlend.tolerance");
-  bad.tolerance = 0.2;  // the blends would not fit on the edges
-  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
+  bad.tolerance = 0.2;  // the blends would not fit on the edges (radius 0: none, sized by the tolerance)
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.0, true, down(), bad); }),
             "CornerBlend.tolerance");
+}
+
+// A blend is sized by a radius or by the tolerance: both are refused naming the radius, neither at a
+// real corner too; a tolerance alone gives every corner that deviation (an arc: r (1/cos(theta/2) - 1)).
+TEST(SmoothCorners, RadiusOrTolerance) {
+  tetraj::CornerBlend tol;
+  tol.tolerance = 0.004;
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), tol); }),
+            "rounded_polygon.corner_radius");
+  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), 0.0, true, down()); }),
+            "rounded_polygon.corner_radius");
+  const std::vector<Vector3> pts = {Vector3(0.3, 0, 0), Vector3(0.4, 0, 0), Vector3(0.4, 0.1, 0)};
+  EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, std::vector<double>{0.01}, false, down(), tol); }),
+            "from_waypoints.radii");
+  EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, 0.01, false, down(), tol); }), "from_waypoints.radius");
+  EXPECT_EQ(field_of([&] { Path::from_waypoints(pts, std::vector<double>{}, false, down()); }),
+            "from_waypoints.radii");
+  const Path polygon = Path::rounded_polygon(paper_corners(), 0.0, true, down(), tol);
+  const Path open = Path::from_waypoints(pts, std::vector<double>{}, false, down(), tol);
+  for (const Path* p : {&polygon, &open})
+    for (const auto& c : p->corner_blends()) {
+      const double r = 0.004 * std::cos(0.5 * c.turn) / (1.0 - std::cos(0.5 * c.turn));
+      EXPECT_NEAR(c.deviation, 0.004, 1e-15);
+      EXPECT_NEAR(1.0 / c.max_curvature, r, 1e-15);
+    }
+}
+
+// JSON pose files go through the CSV's table builder: the same poses from both layouts (mm and deg
+// converted), and a refusal naming the row by rows[i] and its line.
+TEST(PoseFile, JsonLayoutsAndUnits) {
+  const std::string csv = "x,y,z,roll,pitch,yaw\n0.3,0,0,3,0,0\n0.4,0,0,3,0,0.5\n0.4,0.1,0,3,0.1,0.5\n";
+  const std::string arrays =
+      "{\"units\": {\"length\": \"mm\", \"angle\": \"deg\"}, \"columns\": [\"x\", \"y\", \"z\", \"roll\", "
+      "\"pitch\", \"yaw\"],\n\"rows\": [[300, 0, 0, 171.88733853924697, 0, 0],\n[400, 0, 0, "
+      "171.88733853924697, 0, 28.64788975654116],\n[400, 100, 0, 171.88733853924697, 5.729577951308232, "
+      "28.64788975654116]]}";
+  const std::string objects =
+      "[{\"x\": 0.3, \"y\": 0, \"z\": 0, \"roll\": 3, \"pitch\": 0, \"yaw\": 0},\n"
+      " {\"x\": 0.4, \"y\": 0, \"z\": 0, \"roll\": 3, \"pitch\": 0, \"yaw\": 0.5},\n"
+      " {\"x\": 0.4, \"y\": 0.1, \"z\": 0, \"roll\": 3, \"pitch\": 0.1, \"yaw\": 0.5}]";
+  const tetraj::PoseTable ref = tetraj::parse_pose_csv(csv, "t.csv");
+  for (const std::string* text : {&arrays, &objects}) {
+    const tetraj::PoseTable t = tetraj::parse_pose_json(*text, "t.json");
+    const std::string line = text == &arrays ? "4" : "3";  // (the arrays' rows start on line 2)
+    ASSERT_EQ(t.rows.size(), 3u);
+    for (size_t i = 0; i < 3; ++i) {
+      EXPECT_LT((t.rows[i].pose.p - ref.rows[i].pose.p).norm(), 1e-15);
+      EXPECT_LT((t.rows[i].pose.R - ref.rows[i].pose.R).norm(), 1e-14);
+    }
+    EXPECT_EQ(t.rows[2].at, "rows[2], line " + line + " of t.json");
+  }
+  try {
+    tetraj::parse_pose_json(
+        "[{\"x\": 0, \"y\": 0, \"z\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": 0},\n"
+        " {\"x\": 1, \"y\": 0, \"z\": 0, \"qw\": 1, \"qx\": 0, \"qy\": 0, \"qz\": true}]",
+        "t.json");
+    FAIL() << "accepted";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.field(), "PoseFile.rows");
+    EXPECT_EQ(e.detail(), "row 2 (rows[1], line 2 of t.json): qz expected a finite number, got 'true'");
+  }
 }
