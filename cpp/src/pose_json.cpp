@@ -252,7 +252,8 @@ void array_rows(const Json& rows, const Json* columns, detail::PoseCells& c) {
   for (size_t i = 0; i < rows.items.size(); ++i) {
     const Json& row = rows.items[i];
     const std::string at = located("rows[" + std::to_string(i) + "]", row, c.source);
-    if (row.kind != Json::kArray) layout_error(at, "an array of values, as rows[0]", row);
+    if (row.kind != Json::kArray)
+      layout_error(at, i ? "an array of values, as rows[0]" : "an array of values", row);
     std::vector<detail::PoseCell> cells;
     for (const Json& v : row.items) cells.push_back(cell_of(v));
     c.rows.push_back(std::move(cells));
