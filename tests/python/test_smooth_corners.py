@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import oracles as O
 import pytest
 import tetraj
 from scipy.special import fresnel
@@ -27,46 +28,7 @@ def _ori():
     return _core.ConstantOrientation(np.eye(3))
 
 
-def _unit_end(theta: float) -> tuple[float, float]:
-    """int_0^1 (cos, sin)(theta x^2 / 2) dx by scipy's Fresnel integrals (phi = pi t^2 / 2)."""
-    z = np.sqrt(theta / np.pi)
-    S, C = fresnel(z)
-    return float(C / z), float(S / z)
-
-
-def _clothoid(start, t, n, rate, u):
-    """Oracle point and curvature vector of a clothoid starting straight: phi = rate u^2 / 2."""
-    a = np.sqrt(np.pi / rate)
-    S, C = fresnel(np.asarray(u) / a)
-    phi = 0.5 * rate * np.asarray(u) ** 2
-    p = start[None, :] + a * (C[:, None] * t[None, :] + S[:, None] * n[None, :])
-    N = -np.sin(phi)[:, None] * t[None, :] + np.cos(phi)[:, None] * n[None, :]
-    return p, (rate * np.asarray(u))[:, None] * N
-
-
-def _oracle_corner(V, din, dout, tangent=None, deviation=None):
-    """The symmetric clothoid pair at corner V: (A, B, L, theta, first(u), second(u)) with first/second
-    giving oracle (p, P'') at local arc length u of the core's two segments."""
-    theta = float(np.arctan2(np.linalg.norm(np.cross(din, dout)), din @ dout))
-    fc, fs = _unit_end(theta)
-    h = 0.5 * theta
-    L = tangent / (fc + fs * np.tan(h)) if tangent is not None else deviation * np.cos(h) / fs
-    T = L * (fc + fs * np.tan(h))
-    A, B = V - T * din, V + T * dout
-    n_a = dout - (dout @ din) * din
-    n_a /= np.linalg.norm(n_a)
-    n_b = -din + (din @ dout) * dout
-    n_b /= np.linalg.norm(n_b)
-    rate = theta / L**2
-
-    def first(u):
-        return _clothoid(A, din, n_a, rate, u)
-
-    def second(u):  # traversed from B backwards: local u of the core = L - u'
-        p, k = _clothoid(B, -dout, n_b, rate, L - np.asarray(u))
-        return p, k
-
-    return A, B, L, theta, first, second
+_oracle_corner = O.clothoid_corner  # the scipy-Fresnel pair (oracles.py)
 
 
 def _corner_data(points, closed):
@@ -127,9 +89,7 @@ def test_g2_polygon_matches_the_fresnel_oracle():
 
 def test_g2_waypoints_non_planar_and_tolerance_respected():
     tol = 0.004
-    path = _core.Path.from_waypoints(
-        POINTS, [0.0, 0.0], False, _ori(), corner_blend="g2", corner_tolerance=tol
-    )
+    path = _core.Path.from_waypoints(POINTS, [], False, _ori(), corner_blend="g2", corner_tolerance=tol)
     info = path.corner_blends
     assert [c.waypoint for c in info] == [1, 2]
     k = 1
@@ -165,7 +125,7 @@ def test_g2_arc_length_is_exact():
 
 def test_arc_tolerance_sizes_the_radius():
     tol = 0.004
-    path = _core.Path.rounded_polygon(CORNERS, 0.03, True, _ori(), corner_tolerance=tol)
+    path = _core.Path.rounded_polygon(CORNERS, 0.0, True, _ori(), corner_tolerance=tol)
     theta = np.pi / 2
     r = tol * np.cos(theta / 2) / (1 - np.cos(theta / 2))
     arcs = [path.segment(k) for k in range(path.num_segments) if path.segment(k).kind() == "arc"]
@@ -182,6 +142,7 @@ def test_bad_corner_blend_names_the_key(paper_config):
     with pytest.raises(ConfigError, match=r'path\.corner_blend.*expected "arc" or "g2", got "spline"'):
         tetraj.Problem(paper_config)
     paper_config["path"]["corner_blend"] = "g2"
+    del paper_config["path"]["corner_radius"]  # a radius or a tolerance
     paper_config["path"]["corner_tolerance"] = -1.0
     with pytest.raises(ConfigError, match=r"path\.corner_tolerance.*expected a finite deviation >= 0"):
         tetraj.Problem(paper_config)
