@@ -1,6 +1,7 @@
 // tetraj benchmark: the paper example, measured side by side in one run.
 //
 //   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
+//   tetraj_bench --eval-only CASE [--count K]   (for a profiler: K evaluations of one case, nothing else)
 //
 // Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
 // threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -168,43 +170,75 @@ Path repeated_paper_path(int times) {
   return Path(segments, std::make_shared<ConstantOrientation>(rot_x(pi)));
 }
 
-// Grid and evaluation cost against the path length: x scaled with the length (the same cruise speed),
-// 1000 samples, the swarm setting, both cruise modes.
+// Grid and evaluation cost against the path length: the paper's rectangle traversed 1, 10, 100 times
+// (8 segments a lap). The ramps stay those of the paper's x (t_a, t_b and the cruise speed kept, the
+// cruise lengthened: t_u = s_e / v - t_a - 2 t_b) and are sampled as densely as there (the intervals
+// scaled with t_f), so that only the cruise grows: in closed form its cost should not.
 void scale_sweep(int rounds, bool quick, Report& rep) {
-  std::printf("\nsweep: path length (the paper's rectangle traversed 1, 3, 10 times), one evaluation at\n");
+  const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
+  const double t_a = paper.t_a(), t_b = paper.t_b(), v = paper.sd_max();
   std::printf(
-      "x = [10.498, 8.394, 0.568] x (length / 0.95 m), 1000 samples, swarm setting (medians; CPU time)\n");
-  std::printf("  length  segments   nodes     grid    closed form (samples)   sampled (samples)\n");
-  for (int times : quick ? std::vector<int>{1} : std::vector<int>{1, 3, 10}) {
-    const Path path = repeated_paper_path(times);
+      "\nsweep: path length (the paper's rectangle traversed 1, 10, 100 times), one evaluation with the\n");
+  std::printf(
+      "paper's ramps (t_a = %.3f s, t_b = %.3f s, cruise at %.4f m/s) and a longer cruise, as densely\n", t_a,
+      t_b, v);
+  std::printf("sampled as at the paper's x; swarm setting (medians of the thread CPU time)\n");
+  std::printf("  length  segments    nodes      grid   closed form (samples)   sampled (samples)\n");
+  for (int laps : quick ? std::vector<int>{1} : std::vector<int>{1, 10, 100}) {
+    const Path path = repeated_paper_path(laps);
     ProblemOptions closed, sampled;
     sampled.cruise = "sampled";
     const auto g0 = Clock::now();
     const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
     const double t_grid = seconds_since(g0);
     const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
-    const double f = C.path_length() / example::paper_path().length();
-    const double x[3] = {10.498 * f, 8.394 * f, 0.568 * f};
+    const double t_u = C.path_length() / v - t_a - 2.0 * t_b, t_f = t_u + 2.0 * t_a + 4.0 * t_b;
+    const int K = static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()));
     EvalWorkspace wc(C), ws(S);
     wc.set_peak_refinement(0.6);
     ws.set_peak_refinement(0.6);
     Evaluation ec, es;
-    C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec);
-    S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es);
+    C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K);
+    S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K);
     std::vector<double> cpu;
     interleaved(rounds,
-                {{quick ? 2 : 100, [&] { C.evaluate(x[0], x[1], x[2], Mode::structured, wc, ec); }},
-                 {quick ? 2 : 50, [&] { S.evaluate(x[0], x[1], x[2], Mode::structured, ws, es); }}},
+                {{quick ? 2 : 100, [&] { C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K); }},
+                 {quick ? 1 : std::max(2, 50 / laps),
+                  [&] { S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K); }}},
                 &cpu);
-    std::printf("  %5.1f m  %8d  %6zu  %7.1f ms  %9.2f us (%5d)   %9.2f us (%5d)\n", C.path_length(),
+    std::printf("  %5.1f m  %8d  %7zu  %7.1f ms  %9.2f us (%5d)   %9.1f us (%6d)\n", C.path_length(),
                 path.num_segments(), C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples,
                 1e6 * cpu[1], es.samples);
-    const std::string key = "sweep_length_" + std::to_string(times);
+    const std::string key = "sweep_length_" + std::to_string(laps);
     rep.num(key + "_m", C.path_length());
+    rep.num(key + "_segments", path.num_segments());
+    rep.num(key + "_nodes", static_cast<double>(C.joint_path().nodes().size()));
     rep.num(key + "_grid_ms", 1e3 * t_grid);
     rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
+    rep.num(key + "_closed_form_samples", ec.samples);
     rep.num(key + "_sampled_cpu_us", 1e6 * cpu[1]);
+    rep.num(key + "_difference_J_e", std::abs(ec.J_e - es.J_e) / es.J_e);
   }
+}
+
+// --eval-only: `count` evaluations of one case at the paper's x and nothing else, for a profiler:
+//   valgrind --tool=callgrind --toggle-collect='tetraj::Problem::evaluate(*' tetraj_bench --eval-only swarm
+// Cases: closed (closed-form cruise, every peak located), swarm (the same as the swarm runs it), sampled,
+// sampled-swarm (the sampled cruise), direct. Returns 2 for an unknown case.
+int eval_only(const std::string& which, int count) {
+  const bool sampled = which.rfind("sampled", 0) == 0;
+  const bool swarm = which == "swarm" || which == "sampled-swarm";
+  if (!sampled && !swarm && which != "closed" && which != "direct") return 2;
+  ProblemOptions po;
+  if (sampled) po.cruise = "sampled";
+  const Problem P = example::paper_problem(po);
+  EvalWorkspace ws(P);
+  if (swarm) ws.set_peak_refinement(0.6);
+  Evaluation e;
+  const Mode mode = which == "direct" ? Mode::direct : Mode::structured;
+  for (int k = 0; k < count; ++k) P.evaluate(10.498, 8.394, 0.568, mode, ws, e);
+  std::printf("%s: %d evaluations, %d samples, J_e = %.12g\n", which.c_str(), count, e.samples, e.J_e);
+  return 0;
 }
 
 }  // namespace
@@ -212,7 +246,8 @@ void scale_sweep(int rounds, bool quick, Report& rep) {
 int main(int argc, char** argv) {
   int rounds = 11;
   bool quick = false, sweep = true;
-  std::string json;
+  std::string json, only;
+  int count = 1000;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++i]));
@@ -222,10 +257,22 @@ int main(int argc, char** argv) {
       quick = true;
     } else if (!std::strcmp(argv[i], "--no-sweep")) {
       sweep = false;
+    } else if (!std::strcmp(argv[i], "--eval-only") && i + 1 < argc) {
+      only = argv[++i];
+    } else if (!std::strcmp(argv[i], "--count") && i + 1 < argc) {
+      count = std::max(1, std::atoi(argv[++i]));
     } else {
-      std::fprintf(stderr, "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep]\n", argv[0]);
+      std::fprintf(stderr,
+                   "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
+                   "closed|swarm|sampled|sampled-swarm|direct [--count K]\n",
+                   argv[0]);
       return 2;
     }
+  }
+  if (!only.empty()) {
+    const int rc = eval_only(only, count);
+    if (rc) std::fprintf(stderr, "tetraj_bench: unknown --eval-only case \"%s\"\n", only.c_str());
+    return rc;
   }
   if (quick) rounds = 1;
   Report rep;

@@ -127,72 +127,153 @@ void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows
     }
     double g[4];
     for (int q = 0; q < 4; ++q) g[q] = mu[i] * coef(k, i, kG1)[q];
-    double* e = &ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt];
+    double e[kExt];
     cubic_range(coef(k, i, kB), e[1], e[0]);
     cubic_range(coef(k, i, kC), e[3], e[2]);
     cubic_range(g, e[5], e[4]);
+    for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
   }
 }
 
-// Per block of kIntervals intervals: the widest extremes of b, c, mu g'.
+// Level 0 of both block tables: per block of kIntervals intervals, the widest extremes of b, c, mu g'
+// (esparse_) and the largest interval maximum of each |g^(p)| with its interval (sparse_).
 void CruiseTable::tabulate_blocks() {
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
+  col3_ = 3 * n_;
   const std::size_t B = static_cast<std::size_t>(blocks_), N = static_cast<std::size_t>(n_);
-  bext_.assign(B * N * kExt, 0.0);
-  for (int b = 0; b < blocks_; ++b)
+  const std::size_t C = static_cast<std::size_t>(col3_);
+  std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
+  std::vector<int> at(B * C, 0);
+  for (int b = 0; b < blocks_; ++b) {
     for (int i = 0; i < n_; ++i) {
-      double* e = &bext_[(static_cast<std::size_t>(b) * N + i) * kExt];
+      double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
       for (int x = 0; x < kExt; x += 2) {
         e[x] = -INFINITY;
         e[x + 1] = INFINITY;
       }
-      for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
-        const double* ek = &ext_[(static_cast<std::size_t>(k) * N + i) * kExt];
+    }
+    for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
+      for (int i = 0; i < n_; ++i) {
+        double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
         for (int x = 0; x < kExt; x += 2) {
-          e[x] = std::max(e[x], ek[x]);
-          e[x + 1] = std::min(e[x + 1], ek[x + 1]);
+          e[x] = std::max(e[x], ext(i, x)[k]);
+          e[x + 1] = std::min(e[x + 1], ext(i, x + 1)[k]);
         }
       }
+      for (std::size_t c = 0; c < C; ++c)
+        if (amax_[static_cast<std::size_t>(k) * C + c] > mx[static_cast<std::size_t>(b) * C + c]) {
+          mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
+          at[static_cast<std::size_t>(b) * C + c] = k;
+        }
     }
+  }
+  esparse_.assign(1, std::move(bext));
+  sparse_.assign(1, std::move(mx));
+  sparse_at_.assign(1, std::move(at));
+  tabulate_in_block();
 }
 
-// Level j holds, for every interval k, the maximum of amax_ over k ... k + 2^j - 1 and where it is.
+// Each interval's maximum of amax_ to the end of its block (suffix) and from the block's start
+// (prefix), the leftmost on ties.
+void CruiseTable::tabulate_in_block() {
+  const std::size_t C = static_cast<std::size_t>(col3_), I = static_cast<std::size_t>(intervals_);
+  suffix_.assign(I * C, 0.0);
+  prefix_max_.assign(I * C, 0.0);
+  suffix_at_.assign(I * C, 0);
+  prefix_at_.assign(I * C, 0);
+  for (int b = 0; b < blocks_; ++b) {
+    const int k0 = b * kIntervals, k1 = std::min(intervals_, k0 + kIntervals) - 1;
+    for (std::size_t c = 0; c < C; ++c) {
+      double m = -1.0;
+      int at = k0;
+      for (int k = k0; k <= k1; ++k) {
+        const std::size_t x = static_cast<std::size_t>(k) * C + c;
+        if (amax_[x] > m) {
+          m = amax_[x];
+          at = k;
+        }
+        prefix_max_[x] = m;
+        prefix_at_[x] = at;
+      }
+      m = -1.0;
+      for (int k = k1; k >= k0; --k) {
+        const std::size_t x = static_cast<std::size_t>(k) * C + c;
+        if (amax_[x] >= m) {  // >=: the leftmost of equal maxima
+          m = amax_[x];
+          at = k;
+        }
+        suffix_[x] = m;
+        suffix_at_[x] = at;
+      }
+    }
+  }
+}
+
+// Level j of both block tables from level j - 1: blocks b ... b + 2^j - 1 (the left maximum on ties).
 void CruiseTable::tabulate_sparse() {
-  col3_ = 3 * n_;
-  const std::size_t C = static_cast<std::size_t>(col3_);
-  sparse_.assign(1, amax_);
-  sparse_at_.assign(1, std::vector<int>(amax_.size()));
-  for (int k = 0; k < intervals_; ++k)
-    for (std::size_t c = 0; c < C; ++c) sparse_at_[0][static_cast<std::size_t>(k) * C + c] = k;
-  for (int j = 1; (1 << j) <= intervals_; ++j) {
+  const std::size_t C = static_cast<std::size_t>(col3_), E = static_cast<std::size_t>(n_) * kExt;
+  for (int j = 1; (1 << j) <= blocks_; ++j) {
     const std::vector<double>& pv = sparse_.back();
     const std::vector<int>& pa = sparse_at_.back();
-    std::vector<double> val(pv.size(), 0.0);
+    const std::vector<double>& pe = esparse_.back();
+    std::vector<double> val(pv.size(), 0.0), ext(pe.size(), 0.0);
     std::vector<int> at(pa.size(), 0);
-    const int half = 1 << (j - 1);
-    for (int k = 0; k + (1 << j) <= intervals_; ++k)
+    const std::size_t half = static_cast<std::size_t>(1) << (j - 1);
+    for (std::size_t b = 0; b + 2 * half <= static_cast<std::size_t>(blocks_); ++b) {
       for (std::size_t c = 0; c < C; ++c) {
-        const std::size_t x = static_cast<std::size_t>(k) * C + c,
-                          y = static_cast<std::size_t>(k + half) * C + c;
+        const std::size_t x = b * C + c, y = (b + half) * C + c;
         const bool right = pv[y] > pv[x];
         val[x] = right ? pv[y] : pv[x];
         at[x] = right ? pa[y] : pa[x];
       }
+      for (std::size_t x = 0; x < E; x += 2) {
+        ext[b * E + x] = std::max(pe[b * E + x], pe[(b + half) * E + x]);
+        ext[b * E + x + 1] = std::min(pe[b * E + x + 1], pe[(b + half) * E + x + 1]);
+      }
+    }
     sparse_.push_back(std::move(val));
     sparse_at_.push_back(std::move(at));
+    esparse_.push_back(std::move(ext));
   }
 }
 
-double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
+namespace {
+// The sparse-table level whose two windows of 2^j blocks cover a run of `count` blocks.
+int level_of(int count) {
   int j = 0;
-  while ((2 << j) <= hi - lo + 1) ++j;
+  while ((2 << j) <= count) ++j;
+  return j;
+}
+}  // namespace
+
+double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
   const std::size_t C = static_cast<std::size_t>(col3_);
-  const std::size_t x = static_cast<std::size_t>(lo) * C + col,
-                    y = static_cast<std::size_t>(hi - (1 << j) + 1) * C + col;
-  const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
-  const bool right = v[y] > v[x];
-  at = sparse_at_[static_cast<std::size_t>(j)][right ? y : x];
-  return right ? v[y] : v[x];
+  double best = -1.0;
+  at = lo;
+  auto take = [&](double v, int k) {
+    if (v > best) {
+      best = v;
+      at = k;
+    }
+  };
+  const int blo = lo / kIntervals, bhi = hi / kIntervals;
+  if (blo == bhi) {  // one block: interval by interval (at most kIntervals)
+    for (int k = lo; k <= hi; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
+    return best;
+  }
+  const std::size_t x = static_cast<std::size_t>(lo) * C + col, y = static_cast<std::size_t>(hi) * C + col;
+  take(suffix_[x], suffix_at_[x]);
+  if (bhi > blo + 1) {
+    const int b0 = blo + 1, b1 = bhi - 1, j = level_of(b1 - b0 + 1);
+    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+    const std::vector<int>& a = sparse_at_[static_cast<std::size_t>(j)];
+    const std::size_t p = static_cast<std::size_t>(b0) * C + col,
+                      q = static_cast<std::size_t>(b1 - (1 << j) + 1) * C + col;
+    take(v[p], a[p]);
+    take(v[q], a[q]);
+  }
+  take(prefix_max_[y], prefix_at_[y]);
+  return best;
 }
 
 // The antiderivatives in u (from 0, in arc length: times h) of bb, b mu g', bc, (mu g')^2, c mu g', cc
@@ -324,32 +405,70 @@ CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, doub
   return cubic_abs_max(t, u0, u1);
 }
 
+namespace {
+// Bound on |tau| from the extremes of b, c, mu g' (e = max b, min b, max c, min c, max mu g', min mu g';
+// tau = b v^2 + c + (mu g') v, v > 0), a hair wider than the rounding of either side.
+inline double torque_bound(double e0, double e1, double e2, double e3, double e4, double e5, double v) {
+  const double v2 = v * v;
+  const double hi = v2 * e0 + e2 + v * e4, lo = v2 * e1 + e3 + v * e5;
+  return std::max(hi, -lo) * (1.0 + 1e-12);
+}
+bool lower(const CruiseSpan& a, const CruiseSpan& b) { return a.bound < b.bound; }
+constexpr int kFanOut = 8;  // a run of up to this many blocks is split into its blocks
+}  // namespace
+
+double CruiseTable::span_bound(int i, int lo, int hi, double v) const {
+  const int j = level_of(hi - lo + 1);
+  const std::vector<double>& t = esparse_[static_cast<std::size_t>(j)];
+  const double* x = &t[(static_cast<std::size_t>(lo) * n_ + i) * kExt];
+  const double* y = &t[(static_cast<std::size_t>(hi - (1 << j) + 1) * n_ + i) * kExt];
+  double e[kExt];
+  for (int q = 0; q < kExt; q += 2) {
+    e[q] = std::max(x[q], y[q]);
+    e[q + 1] = std::min(x[q + 1], y[q + 1]);
+  }
+  return torque_bound(e[0], e[1], e[2], e[3], e[4], e[5], v);
+}
+
 CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double cutoff,
-                               std::vector<double>& scratch) const {
-  const double v = R.v, v2 = v * v;
-  // Bound on |tau| from the extremes of b, c, mu g' (tau = b v^2 + c + (mu g') v, v > 0), a hair
-  // wider than the rounding of either side.
-  auto bound = [&](const double* e) {
-    const double hi = v2 * e[0] + e[2] + v * e[4], lo = v2 * e[1] + e[3] + v * e[5];
-    return std::max(hi, -lo) * (1.0 + 1e-12);
-  };
-  const int b0 = R.ka / kIntervals, b1 = R.kb / kIntervals;
-  if (scratch.size() < static_cast<std::size_t>(blocks_)) scratch.resize(static_cast<std::size_t>(blocks_));
-  double* const bounds = scratch.data();  // sized once for any range: no allocation afterwards
-  const int count = b1 - b0 + 1;
-  for (int b = b0; b <= b1; ++b)
-    bounds[b - b0] = bound(&bext_[(static_cast<std::size_t>(b) * n_ + i) * kExt]);
+                               std::vector<CruiseSpan>& heap) const {
+  const double v = R.v;
+  if (heap.capacity() < static_cast<std::size_t>(4 * blocks_ + 16))
+    heap.reserve(static_cast<std::size_t>(4 * blocks_ + 16));  // more than the search can hold
+  heap.clear();
   CruisePeak found{0.0, R.s_a, R.segment_a};
   double thr = std::max(best, cutoff);
-  for (;;) {
-    double* const top = std::max_element(bounds, bounds + count);
-    if (!(*top > thr)) break;
-    *top = -1.0;
-    const int b = b0 + static_cast<int>(top - bounds);
-    for (int k = std::max(R.ka, b * kIntervals); k <= std::min(R.kb, (b + 1) * kIntervals - 1); ++k) {
-      if (segment_of_[static_cast<std::size_t>(k)] < 0 ||
-          !(bound(&ext_[(static_cast<std::size_t>(k) * n_ + i) * kExt]) > thr))
-        continue;
+  auto push = [&](int lo, int hi) {
+    const double bd = span_bound(i, lo, hi, v);
+    if (!(bd > thr)) return;
+    heap.push_back({bd, lo, hi});
+    std::push_heap(heap.begin(), heap.end(), lower);
+  };
+  push(R.ka / kIntervals, R.kb / kIntervals);
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), lower);
+    const CruiseSpan sp = heap.back();
+    heap.pop_back();
+    if (!(sp.bound > thr)) break;    // the highest bound left: nothing else can beat thr
+    if (sp.hi - sp.lo >= kFanOut) {  // halve a long run
+      const int mid = sp.lo + (sp.hi - sp.lo) / 2;
+      push(sp.lo, mid);
+      push(mid + 1, sp.hi);
+      continue;
+    }
+    if (sp.lo < sp.hi) {  // a short one: its blocks at once (fewer bounds than halving down to them)
+      for (int b = sp.lo; b <= sp.hi; ++b) push(b, b);
+      continue;
+    }
+    // One block: the bounds of its intervals in one vectorisable pass, then the exact maxima.
+    const int k0 = std::max(R.ka, sp.lo * kIntervals), k1 = std::min(R.kb, (sp.lo + 1) * kIntervals - 1);
+    double bd[kIntervals];
+    const double* e[kExt];
+    for (int x = 0; x < kExt; ++x) e[x] = ext(i, x) + k0;
+    for (int q = 0; q <= k1 - k0; ++q)
+      bd[q] = torque_bound(e[0][q], e[1][q], e[2][q], e[3][q], e[4][q], e[5][q], v);
+    for (int k = k0; k <= k1; ++k) {
+      if (segment_of_[static_cast<std::size_t>(k)] < 0 || !(bd[k - k0] > thr)) continue;
       const CruisePeak pk = interval_torque(k, i, k == R.ka ? R.ua : 0.0, k == R.kb ? R.ub : 1.0, v);
       if (pk.value > found.value) {
         found = peak_at(pk.value, k, pk.s, R);

@@ -9,11 +9,16 @@
 /// antiderivatives of the degree-6 products) and the maxima (the roots of a quadratic) are those
 /// of the interpolated trajectory itself, to round-off, whatever the sample count.
 ///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: the exact maximum of every interval is
-///     tabulated, with a sparse table over them (range maxima in two reads); the two end intervals are
-///     solved on their part of the range when their whole-interval maximum could win;
+///     tabulated, with a sparse table over blocks of kIntervals intervals and each interval's maximum
+///     to the start and to the end of its block (a range over two blocks or more in four reads); the
+///     two end intervals are solved on their part of the range when their whole-interval maximum could
+///     win;
 ///   - the maximum of |tau| depends on v: each block and interval has a bound from the extremes of b, c
-///     and mu g' over it, and only the intervals whose bound can beat the best value so far (or, in the
-///     swarm, reach `cutoff`) are solved exactly (branch and bound, highest block first).
+///     and mu g' over it, and a sparse table over the blocks gives the extremes of any run of blocks in
+///     two reads; a best-first search halves the runs whose bound can beat the best value so far (or,
+///     in the swarm, reach `cutoff`) down to single blocks, whose intervals are solved exactly. Its cost
+///     grows with the logarithm of the cruise's length, not with the length.
+/// Memory: about 2 kB per node interval for 6 joints, plus the block tables (~1 %).
 #pragma once
 
 #include <vector>
@@ -37,6 +42,12 @@ struct CruiseRange {
   double ua = 0.0, ub = 0.0;
 };
 
+/// A run of blocks lo ... hi of the torque search, with its bound (the search's heap holds these).
+struct CruiseSpan {
+  double bound = 0.0;
+  int lo = 0, hi = 0;
+};
+
 class CruiseTable {
  public:
   /// Node intervals per block of the maxima and bounds.
@@ -56,9 +67,9 @@ class CruiseTable {
   /// exceeds `best`; else value 0.
   CruisePeak speed_like(int r, int i, const CruiseRange& R, double best) const;
   /// max over the range of |tau_i|, searched only where it can exceed max(best, cutoff); value 0 when
-  /// nothing there can. `scratch` holds the block bounds.
+  /// nothing there can. `heap` is the search's scratch (reserved on first use: no allocation later).
   CruisePeak torque(int i, const CruiseRange& R, double best, double cutoff,
-                    std::vector<double>& scratch) const;
+                    std::vector<CruiseSpan>& heap) const;
 
  private:
   // Fields of the per-interval cubics: g', g'', g''', b, c (each 4 coefficients in u).
@@ -69,14 +80,22 @@ class CruiseTable {
   CruisePeak peak_at(double value, int k, double u, const CruiseRange& R)
       const;  // arc length of (k, u)  // global interval (left node), u in [0, 1]
   void tabulate_sparse();
-  // Interval maximum of |g^(p)| over intervals lo ... hi (one segment): the sparse table's two reads.
+  // Interval maximum of |g^(p)| over intervals lo ... hi (the leftmost): the partial end blocks from
+  // the in-block suffix and prefix maxima, the whole blocks between in the sparse table's two reads.
   double range_max(int col, int lo, int hi, int& at) const;
+  // Bound on |tau_i| at speed v over blocks lo ... hi: the sparse table's extremes in two reads.
+  double span_bound(int i, int lo, int hi, double v) const;
   const double* coef(int k, int i, int field) const {
     return &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + field) * 4];
+  }
+  double* ext(int i, int x) { return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_]; }
+  const double* ext(int i, int x) const {
+    return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_];
   }
   void tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows, int np,
                          const double* mu);
   void tabulate_blocks();
+  void tabulate_in_block();
   void tabulate_antiderivative(int k);
   void integrate(int k, double u0, double u1, double out[6]) const;
   CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
@@ -89,14 +108,15 @@ class CruiseTable {
   std::vector<double> mu_;                   // n
   std::vector<double> coef_;                 // intervals x n x kFields x 4
   std::vector<double> amax_, aarg_;          // intervals x n x 3: max |g^(p)| on the interval and its u
-  std::vector<double> ext_;                  // intervals x n x kExt
-  std::vector<double> bmax_;                 // blocks x n x 3: max of amax_ over the block
-  std::vector<int> bargmax_;                 // ... and its interval
-  std::vector<double> bext_;                 // blocks x n x kExt
+  std::vector<double> ext_;                  // n x kExt x intervals (contiguous in the interval)
   int col3_ = 0;                             // 3 n: columns of amax_ (joint-major, then p)
-  std::vector<std::vector<double>> sparse_;  // level j: max of amax_ over 2^j intervals from k (I x 3 n)
+  std::vector<std::vector<double>> sparse_;  // level j: max of amax_ over 2^j blocks from b (blocks x 3 n)
   std::vector<std::vector<int>> sparse_at_;  // ... and the interval that holds it
-  std::vector<double> anti_;                 // intervals x 6 x 8: antiderivatives of the six products
+  std::vector<double> suffix_,
+      prefix_max_;                          // intervals x 3 n: max of amax_ from k to its block's end / start
+  std::vector<int> suffix_at_, prefix_at_;  // ... and the interval that holds it
+  std::vector<std::vector<double>> esparse_;  // level j: extremes (ext_) over 2^j blocks (blocks x n x kExt)
+  std::vector<double> anti_;                  // intervals x 6 x 8: antiderivatives of the six products
   std::vector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 

@@ -14,12 +14,11 @@
 #include <memory>
 #include <vector>
 
+#include "cruise_table.hpp"
 #include "tetraj/problem.hpp"
 
 namespace tetraj {
 namespace detail {
-
-struct CruiseRange;  // cruise_table.hpp
 
 /// The uniform-speed phase of the profile (sdd = 0): the one ProblemOptions::cruise applies to.
 constexpr int kCruisePhase = 3;
@@ -65,7 +64,7 @@ struct EvalWorkspace::Impl {
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
   // maxima and minima.
   std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
-  std::vector<double> cruise_bounds;  // the closed-form cruise's torque bounds per block
+  std::vector<detail::CruiseSpan> cruise_heap;  // the closed-form cruise's torque search
   std::vector<int> block_piece;
   std::vector<detail::Bracket>
       brackets;               // the kBrackets highest candidate peaks of the quantity being refined
@@ -76,8 +75,12 @@ struct EvalWorkspace::Impl {
 namespace detail {
 
 /// Split [0, t_f] into ws.pieces at the profile's switching times and where the path crosses a
-/// segment boundary, with at least `samples` intervals in all (an even number per piece).
-void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws);
+/// segment boundary, with at least `samples` intervals in all (an even number per piece). With
+/// `whole_cruise` (the closed-form cruise) the cruise stays one piece across segment boundaries, and
+/// only the ramps' boundaries are looked up: the cost does not grow with the segments the cruise
+/// crosses.
+void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
+                  bool whole_cruise = false);
 
 /// q (when need_q), qd, qdd, tau at time t on the given phase and segment into ws. Returns the path state.
 /// Direct mode for a redundant robot (redundant_path.cpp): q from the grid's integrated g(s) (cubic

@@ -65,9 +65,9 @@ Evaluator::Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Prof
 // The pieces, the sample and block offsets of each, the buffers (they only grow: no allocation once
 // sized), and the result's fields that do not depend on the sweep.
 void Evaluator::lay_out(int samples) {
-  build_pieces(prof_, P_.path(), samples, ws_);
-  total_ = blocks_ = 0;
   const bool closed = mode_ == Mode::structured && P_.cruise_table_;
+  build_pieces(prof_, P_.path(), samples, ws_, closed);
+  total_ = blocks_ = 0;
   int sized = 0, sized_blocks = 0;  // as if every piece were sampled: the buffers' size does not depend on x
   for (Piece& pc : ws_.pieces) {
     pc.closed = closed && pc.phase == kCruisePhase;
@@ -169,22 +169,22 @@ double Evaluator::sweep_structured() {
   return J_e;
 }
 
-// The closed-form cruise: the closed pieces (consecutive: the one cruise phase, cut at segment
-// boundaries) as one range of the table, so that its cost does not grow with the segments it crosses.
-// False when there is none.
+// The closed-form cruise: the closed piece (the one cruise phase, across segment boundaries: see
+// build_pieces) as one range of the table, from the segment it starts on to the one it ends on (from
+// the left, at a boundary). False when there is none.
 bool Evaluator::cruise_range(CruiseRange& R, double& t0, double& t1) const {
-  const Piece* first = nullptr;
-  const Piece* last = nullptr;
-  for (const Piece& pc : ws_.pieces)
-    if (pc.closed) {
-      if (!first) first = &pc;
-      last = &pc;
-    }
-  if (!first) return false;
-  t0 = first->t0;
-  t1 = last->t1;
+  const Piece* pc = nullptr;
+  for (const Piece& p : ws_.pieces)
+    if (p.closed) pc = &p;
+  if (!pc) return false;
+  t0 = pc->t0;
+  t1 = pc->t1;
   const ProfileState a = prof_.at_phase(kCruisePhase, t0), b = prof_.at_phase(kCruisePhase, t1);
-  R = P_.cruise_table_->range(first->segment, a.s, last->segment, b.s, a.sd);
+  const Path& path = P_.path();
+  const int seg_a = path.segment_index(a.s);
+  int seg_b = path.segment_index(b.s);
+  if (seg_b > seg_a && path.boundaries()[static_cast<std::size_t>(seg_b)] >= b.s) --seg_b;
+  R = P_.cruise_table_->range(seg_a, a.s, seg_b, b.s, a.sd);
   return true;
 }
 
@@ -212,7 +212,7 @@ void Evaluator::cruise_maxima() {
   for (int i = 0; i < n_; ++i) {
     for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, R, out_.max_abs(r, i)));
     const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
-    raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_bounds));
+    raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_heap));
   }
 }
 

@@ -76,12 +76,23 @@ namespace detail {
 // Split [0, t_f] at the profile's switching times and at the times the path crosses a segment
 // boundary; tau is smooth inside each piece (g'' jumps at segment boundaries), so composite Simpson
 // on each piece is 4th-order accurate.
-void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws) {
+void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
+                  bool whole_cruise) {
   std::vector<double>& br = ws.breaks;
   br.clear();
   for (double T : prof.switching_times()) br.push_back(T);
-  for (int k = 1; k < path.num_segments(); ++k)
-    br.push_back(prof.time_at(path.boundaries()[static_cast<size_t>(k)]));
+  const std::vector<double>& bd = path.boundaries();  // bd[0] = 0 ... bd[segments] = s_e
+  auto first_above = [&](double s) {
+    return static_cast<int>(std::upper_bound(bd.begin() + 1, bd.end() - 1, s) - bd.begin());
+  };
+  // With whole_cruise only the ramps' boundaries: s < s(T_3) or s > s(T_4) (a binary search each side).
+  const int n_seg = path.num_segments();
+  const double T3 = prof.switching_times()[kCruisePhase], T4 = prof.switching_times()[kCruisePhase + 1];
+  const int head =
+      whole_cruise ? first_above(std::nextafter(prof.at_phase(kCruisePhase, T3).s, -1.0)) : n_seg;
+  const int tail = whole_cruise ? first_above(prof.at_phase(kCruisePhase, T4).s) : n_seg;
+  for (int k = 1; k < std::min(head, n_seg); ++k) br.push_back(prof.time_at(bd[static_cast<size_t>(k)]));
+  for (int k = std::max(tail, head); k < n_seg; ++k) br.push_back(prof.time_at(bd[static_cast<size_t>(k)]));
   std::sort(br.begin(), br.end());
   const double t_f = prof.t_f();
   const double eps = 1e-12 * t_f;

@@ -12,10 +12,20 @@ using namespace tetraj;
 
 namespace {
 
-Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot()) {
+Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot(),
+                    const Path& path = example::paper_path()) {
   ProblemOptions o;
   o.cruise = cruise;
-  return Problem(robot, example::paper_path(), example::paper_seed(), o);
+  return Problem(robot, path, example::paper_seed(), o);
+}
+
+// The paper's rectangle traversed `laps` times (8 segments a lap).
+Path laps_of_the_paper_path(int laps) {
+  const Path base = example::paper_path();
+  std::vector<std::shared_ptr<const Segment>> segments;
+  for (int k = 0; k < laps; ++k)
+    for (const auto& sg : base.segments()) segments.push_back(sg);
+  return Path(segments, std::make_shared<ConstantOrientation>(rot_x(3.14159265358979323846)));
 }
 
 // J_e to `j_tol` relative, every maximum to `max_tol` relative; quantities at round-off level (below
@@ -120,4 +130,36 @@ TEST(Cruise, ClosedFormMatchesWithAJerkLimit) {
     const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 20000);
     expect_same(c, s, S.limits(), 1e-9, 1e-8, "jerk limit, x = " + std::to_string(x[0]));
   }
+}
+
+// A cruise over many segments and blocks (10 laps: 80 segments, ~600 blocks of the torque search):
+// the block tables' range queries and the best-first torque search against the densely sampled cruise
+// (100,000 samples over ~10 m, the paper's density x 10), every peak located, and as the swarm evaluates.
+TEST(Cruise, ClosedFormMatchesOnALongPathOfManySegments) {
+  const Path path = laps_of_the_paper_path(10);
+  const Problem C = with_cruise("closed_form", example::paper_robot(), path);
+  const Problem S = with_cruise("sampled", example::paper_robot(), path);
+  ASSERT_EQ(C.path().num_segments(), 80);
+  const double f = C.path_length() / example::paper_path().length();
+  EvalWorkspace swarm_c(C), swarm_s(S);
+  swarm_c.set_peak_refinement(0.6);
+  swarm_s.set_peak_refinement(0.6);
+  Evaluation c, s;
+  int feasible = 0;
+  for (const auto& x0 : random_timings(12, 5)) {
+    const double x[3] = {x0[0] * f, x0[1] * f, x0[2] * f};
+    const std::string where = "10 laps, x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " +
+                              std::to_string(x[2]) + "]";
+    c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    feasible += s.feasible;
+    C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c, 10000);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s, 10000);
+    EXPECT_NEAR(c.fitness, s.fitness, 1e-8 * s.fitness) << where << " (swarm setting)";
+    EXPECT_EQ(c.feasible, s.feasible) << where << " (swarm setting)";
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_LT(feasible, 12);
 }
