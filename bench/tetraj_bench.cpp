@@ -1,7 +1,7 @@
 // tetraj benchmark: the paper example, measured side by side in one run.
 //
 //   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
-//   tetraj_bench --eval-only CASE [--count K]   (for a profiler: K evaluations of one case, nothing else)
+//   tetraj_bench --eval-only CASE [--count K] [--laps L]   (for a profiler: K evaluations of one case)
 //
 // Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
 // threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
@@ -224,20 +224,29 @@ void scale_sweep(int rounds, bool quick, Report& rep) {
 // --eval-only: `count` evaluations of one case at the paper's x and nothing else, for a profiler:
 //   valgrind --tool=callgrind --toggle-collect='tetraj::Problem::evaluate(*' tetraj_bench --eval-only swarm
 // Cases: closed (closed-form cruise, every peak located), swarm (the same as the swarm runs it), sampled,
-// sampled-swarm (the sampled cruise), direct. Returns 2 for an unknown case.
-int eval_only(const std::string& which, int count) {
+// sampled-swarm (the sampled cruise), direct. With laps > 1 the rectangle is traversed that many times
+// with the paper's ramps and a longer cruise (as in the length sweep). Prints the thread CPU time per
+// evaluation; returns 2 for an unknown case.
+int eval_only(const std::string& which, int count, int laps) {
   const bool sampled = which.rfind("sampled", 0) == 0;
   const bool swarm = which == "swarm" || which == "sampled-swarm";
   if (!sampled && !swarm && which != "closed" && which != "direct") return 2;
   ProblemOptions po;
   if (sampled) po.cruise = "sampled";
-  const Problem P = example::paper_problem(po);
+  const Problem P(example::paper_robot(), repeated_paper_path(laps), example::paper_seed(), po);
+  const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
+  const double t_a = paper.t_a();
+  const double t_u = laps > 1 ? P.path_length() / paper.sd_max() - t_a - 2.0 * paper.t_b() : paper.t_u();
+  const double t_f = laps > 1 ? t_u + 2.0 * t_a + 4.0 * paper.t_b() : paper.t_f();
+  const int K = laps > 1 ? static_cast<int>(std::lround(1000.0 * t_f / paper.t_f())) : 0;
   EvalWorkspace ws(P);
   if (swarm) ws.set_peak_refinement(0.6);
   Evaluation e;
   const Mode mode = which == "direct" ? Mode::direct : Mode::structured;
-  for (int k = 0; k < count; ++k) P.evaluate(10.498, 8.394, 0.568, mode, ws, e);
-  std::printf("%s: %d evaluations, %d samples, J_e = %.12g\n", which.c_str(), count, e.samples, e.J_e);
+  const double c0 = thread_cpu_seconds();
+  for (int k = 0; k < count; ++k) P.evaluate(t_f, t_u, t_a, mode, ws, e, K);
+  std::printf("%s, %d lap(s): %d evaluations, %d samples, J_e = %.12g, %.2f us CPU per evaluation\n",
+              which.c_str(), laps, count, e.samples, e.J_e, 1e6 * (thread_cpu_seconds() - c0) / count);
   return 0;
 }
 
@@ -247,7 +256,7 @@ int main(int argc, char** argv) {
   int rounds = 11;
   bool quick = false, sweep = true;
   std::string json, only;
-  int count = 1000;
+  int count = 1000, laps = 1;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++i]));
@@ -261,16 +270,18 @@ int main(int argc, char** argv) {
       only = argv[++i];
     } else if (!std::strcmp(argv[i], "--count") && i + 1 < argc) {
       count = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--laps") && i + 1 < argc) {
+      laps = std::max(1, std::atoi(argv[++i]));
     } else {
       std::fprintf(stderr,
                    "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
-                   "closed|swarm|sampled|sampled-swarm|direct [--count K]\n",
+                   "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L]\n",
                    argv[0]);
       return 2;
     }
   }
   if (!only.empty()) {
-    const int rc = eval_only(only, count);
+    const int rc = eval_only(only, count, laps);
     if (rc) std::fprintf(stderr, "tetraj_bench: unknown --eval-only case \"%s\"\n", only.c_str());
     return rc;
   }

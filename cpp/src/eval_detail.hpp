@@ -112,13 +112,13 @@ class Evaluator {
   double sweep_structured();
   double sweep_direct(int threads);
   double sweep_cruise() const;
-  bool cruise_range(CruiseRange& R, double& t0, double& t1) const;
   void sampled_maxima();
   void cruise_maxima();
   void refine_peaks();
   void finish(double J_e);
 
  private:
+  void cruise_range();
   // peaks.cpp
   void refine_column(int r, int i);
   void collect_brackets(int c, double threshold);
@@ -136,6 +136,9 @@ class Evaluator {
   bool jerk_;
   int total_ = 0, blocks_ = 0;  // samples and blocks of the laid-out pieces
   bool have_reach_ = false;     // ws.reach computed (only needed when some quantity is refined)
+  bool have_cruise_ = false;    // a closed-form cruise: cruise_ and its times (set by lay_out)
+  CruiseRange cruise_;
+  double cruise_t0_ = 0.0, cruise_t1_ = 0.0;
 };
 
 }  // namespace detail

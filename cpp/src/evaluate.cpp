@@ -92,6 +92,7 @@ void Evaluator::lay_out(int samples) {
     for (int b = 0; b < blocks_of(samples_of(pc)); ++b)
       ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] =
           static_cast<int>(&pc - ws_.pieces.data());
+  if (closed) cruise_range();
 
   out_.t_f = prof_.t_f();
   out_.t_u = prof_.t_u();
@@ -171,42 +172,40 @@ double Evaluator::sweep_structured() {
 
 // The closed-form cruise: the closed piece (the one cruise phase, across segment boundaries: see
 // build_pieces) as one range of the table, from the segment it starts on to the one it ends on (from
-// the left, at a boundary). False when there is none.
-bool Evaluator::cruise_range(CruiseRange& R, double& t0, double& t1) const {
+// the left, at a boundary), into cruise_ (have_cruise_ false when there is none). Once per evaluation,
+// by lay_out().
+void Evaluator::cruise_range() {
+  have_cruise_ = false;
   const Piece* pc = nullptr;
   for (const Piece& p : ws_.pieces)
     if (p.closed) pc = &p;
-  if (!pc) return false;
-  t0 = pc->t0;
-  t1 = pc->t1;
-  const ProfileState a = prof_.at_phase(kCruisePhase, t0), b = prof_.at_phase(kCruisePhase, t1);
+  if (!pc) return;
+  cruise_t0_ = pc->t0;
+  cruise_t1_ = pc->t1;
+  const ProfileState a = prof_.at_phase(kCruisePhase, cruise_t0_),
+                     b = prof_.at_phase(kCruisePhase, cruise_t1_);
   const Path& path = P_.path();
   const int seg_a = path.segment_index(a.s);
   int seg_b = path.segment_index(b.s);
   if (seg_b > seg_a && path.boundaries()[static_cast<std::size_t>(seg_b)] >= b.s) --seg_b;
-  R = P_.cruise_table_->range(seg_a, a.s, seg_b, b.s, a.sd);
-  return true;
+  cruise_ = P_.cruise_table_->range(seg_a, a.s, seg_b, b.s, a.sd);
+  have_cruise_ = true;
 }
 
 // The closed-form cruise's share of J_e: int tau^T tau ds / v between its ends.
-double Evaluator::sweep_cruise() const {
-  CruiseRange R;
-  double t0, t1;
-  return cruise_range(R, t0, t1) ? P_.cruise_table_->energy(R) : 0.0;
-}
+double Evaluator::sweep_cruise() const { return have_cruise_ ? P_.cruise_table_->energy(cruise_) : 0.0; }
 
 // The closed-form cruise's maxima, raising the sampled ones: |qd|, |qdd| (, |qddd|) exactly; |tau|
 // where it can beat the maximum so far (and, with a peak refinement ratio, reach that share of its
 // limit: see EvalWorkspace::set_peak_refinement()).
 void Evaluator::cruise_maxima() {
-  CruiseRange R;
-  double t0, t1;
-  if (!cruise_range(R, t0, t1)) return;
+  if (!have_cruise_) return;
+  const CruiseRange& R = cruise_;
   auto raise = [&](int r, int i, const CruisePeak& pk) {
     if (!(pk.value > out_.max_abs(r, i))) return;
     out_.max_abs(r, i) = pk.value;
     out_.at_s(r, i) = pk.s;
-    out_.at_t(r, i) = std::clamp(t0 + (pk.s - R.s_a) / R.v, t0, t1);
+    out_.at_t(r, i) = std::clamp(cruise_t0_ + (pk.s - R.s_a) / R.v, cruise_t0_, cruise_t1_);
     out_.at_segment(r, i) = pk.segment;
   };
   for (int i = 0; i < n_; ++i) {

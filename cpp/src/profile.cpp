@@ -14,7 +14,7 @@ std::string num(double v) { return format_number(v, 12); }
 
 // Profile::check, and the argument at fault ("x" when it is the combination t_u + 2 t_a < t_f or a
 // non-finite value: the three make one point x = [t_f, t_u, t_a]).
-std::string check_profile(double t_f, double t_u, double t_a, double s_e, std::string& field) {
+std::string check_profile(double t_f, double t_u, double t_a, double s_e, const char*& field) {
   field = "x";
   if (!std::isfinite(t_f) || !std::isfinite(t_u) || !std::isfinite(t_a))
     return "x = [t_f, t_u, t_a] = [" + num(t_f) + ", " + num(t_u) + ", " + num(t_a) + "] must be finite";
@@ -32,7 +32,7 @@ std::string check_profile(double t_f, double t_u, double t_a, double s_e, std::s
            ", t_a = " + num(t_a) + ")";
   field = "s_e";
   if (!(s_e > 0) || !std::isfinite(s_e)) return "s_e = " + num(s_e) + " m: expected a path length > 0";
-  field.clear();
+  field = "";
   return {};
 }
 
@@ -43,14 +43,14 @@ std::string check_profile(double t_f, double t_u, double t_a, double s_e, std::s
 }  // namespace
 
 std::string Profile::check(double t_f, double t_u, double t_a, double s_e) {
-  std::string field;
+  const char* field = "";
   return check_profile(t_f, t_u, t_a, s_e, field);
 }
 
 Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
-  std::string field;
+  const char* field = "";
   const std::string why = check_profile(t_f, t_u, t_a, s_e, field);
-  if (!why.empty()) throw InputError("Profile." + field, why, "invalid profile: " + why);
+  if (!why.empty()) throw InputError(std::string("Profile.") + field, why, "invalid profile: " + why);
   t_f_ = t_f;
   t_u_ = t_u;
   t_a_ = t_a;
