@@ -57,6 +57,23 @@ std::vector<std::array<double, 3>> random_timings(int count, unsigned seed) {
   return xs;
 }
 
+// The swarm's cutoff (peaks located only from a share of the limit) at its sharpest: with the share just
+// below a torque's own reference ratio, that torque's maximum must still be located exactly (the
+// cruise's search may skip only what provably stays below the cutoff). `ref`: the dense sampled
+// evaluation, every peak located.
+void expect_torque_found_at_cutoff(const Problem& C, const double x[3], int samples, const Evaluation& ref,
+                                   const std::string& where) {
+  EvalWorkspace w(C);
+  Evaluation c;
+  for (int i = 0; i < ref.max_abs.cols(); ++i) {
+    if (ref.ratio(0, i) < 1e-9) continue;  // round-off level: never located (see expect_same)
+    w.set_peak_refinement(std::min(1.0, 0.999 * ref.ratio(0, i)));
+    C.evaluate(x[0], x[1], x[2], Mode::structured, w, c, samples);
+    EXPECT_NEAR(c.max_abs(0, i), ref.max_abs(0, i), 1e-8 * ref.max_abs(0, i))
+        << where << ": joint " << i << " with the cutoff at " << 0.999 * ref.ratio(0, i) << " of its limit";
+  }
+}
+
 }  // namespace
 
 TEST(Cruise, OptionIsCheckedByTheCore) {
@@ -92,8 +109,9 @@ TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
 
 // 1000 random feasible and infeasible x, both at 10,000 samples (the sampled cruise's quadrature
 // error is then ~1e-13 for J_e and its located peaks ~1e-11: far inside the tolerances), every
-// reported quantity located; then as the swarm evaluates (peaks located only from 0.6 of the limit):
-// the same fitness and feasibility.
+// reported quantity located (and, for the first 100, each torque with the cutoff just below its own
+// ratio); then as the swarm evaluates (peaks located only from 0.6 of the limit): the same fitness and
+// feasibility.
 TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
   EvalWorkspace wc(C), ws(S), swarm_c(C), swarm_s(S);
@@ -101,12 +119,15 @@ TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   swarm_s.set_peak_refinement(0.6);
   Evaluation c, s;
   int feasible = 0;
-  for (const auto& x : random_timings(1000, 12)) {
+  const std::vector<std::array<double, 3>> xs_all = random_timings(1000, 12);
+  for (const auto& x : xs_all) {
     const std::string where =
         "x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) + "]";
     C.evaluate(x[0], x[1], x[2], Mode::structured, wc, c, 10000);
     S.evaluate(x[0], x[1], x[2], Mode::structured, ws, s, 10000);
     expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    const double xs[3] = {x[0], x[1], x[2]};
+    if (&x - &xs_all[0] < 100) expect_torque_found_at_cutoff(C, xs, 10000, s, where);
     feasible += s.feasible;
     C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c);
     S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s);
@@ -153,6 +174,7 @@ TEST(Cruise, ClosedFormMatchesOnALongPathOfManySegments) {
     c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
     s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
     expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    expect_torque_found_at_cutoff(C, x, 100000, s, where);
     feasible += s.feasible;
     C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c, 10000);
     S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s, 10000);
@@ -162,4 +184,24 @@ TEST(Cruise, ClosedFormMatchesOnALongPathOfManySegments) {
   }
   EXPECT_GT(feasible, 0);
   EXPECT_LT(feasible, 12);
+}
+
+// With gravity reversed the torques' maxima are on the positive side (tau = b v^2 + c + mu g' v at its
+// highest rather than its lowest): the other half of the torque bounds, against the dense sampled
+// cruise and with the cutoff just below each torque's ratio.
+TEST(Cruise, ClosedFormMatchesWithGravityReversed) {
+  RobotSpec spec = example::paper_spec();
+  spec.gravity = Vector3(0.0, 0.0, 9.81);
+  const RobotModel robot(spec);
+  const Problem C = with_cruise("closed_form", robot), S = with_cruise("sampled", robot);
+  for (const auto& x0 : random_timings(20, 9)) {
+    const double x[3] = {x0[0], x0[1], x0[2]};
+    const std::string where = "gravity +z, x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) +
+                              ", " + std::to_string(x[2]) + "]";
+    const Evaluation c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    expect_torque_found_at_cutoff(C, x, 100000, s, where);
+    if (HasFailure()) break;
+  }
 }
