@@ -119,7 +119,8 @@ struct Accumulators {
 };
 
 // Sample u of the block: interpolate g', g'', a, b, c (and g''') for every joint vector, the
-// structured formulas, |values| to `row`, the block's maxima and minima and the Simpson sum.
+// structured formulas, |values| to `row` and the Simpson sum (the block's maxima and minima:
+// block_stats()).
 template <class V, int kG, bool Cruise, bool Jerk>
 __attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg, const BlockInputs& in,
                                                         int u, int g, double* row,
@@ -154,11 +155,26 @@ __attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg
           (w0 * load<V>(p) + w1 * load<V>(p + np)) + (w2 * load<V>(p + 2 * np) + w3 * load<V>(p + 3 * np));
       o[Q - 1] = vabs(joint_jerk(v[0], v[1], g3, in.sd3[u], in.sdsdd3[u], in.sddd1[u]));
     }
-    for (int r = 0; r < Q; ++r) {
-      store(row + r * np + L * k, o[r]);
-      s.mx[r * g + k] = vmax(s.mx[r * g + k], o[r]);
-      s.mn[r * g + k] = vmin(s.mn[r * g + k], o[r]);
-    }
+    for (int r = 0; r < Q; ++r) store(row + r * np + L * k, o[r]);
+  }
+}
+
+// The column maxima and minima of the block's nb rows (C = Q np values each), read back from `rows`
+// while they are in L1: in the sample loop their 2 Q g accumulators do not fit the registers beside
+// the interpolation's (the spills cost more than this pass).
+template <class V, int kG, int Q>
+__attribute__((always_inline)) inline void block_stats(const double* rows, int nb, int g,
+                                                       Accumulators<V, kG, Q>& s) {
+  constexpr int L = sizeof(V) / sizeof(double);
+  const int np = L * g, C = Q * np;
+  for (int u = 0; u < nb; ++u) {
+    const double* row = rows + static_cast<std::size_t>(u) * C;
+    for (int r = 0; r < Q; ++r)
+      for (int k = 0; k < g; ++k) {
+        const V o = load<V>(row + r * np + L * k);
+        s.mx[r * g + k] = vmax(s.mx[r * g + k], o);
+        s.mn[r * g + k] = vmin(s.mn[r * g + k], o);
+      }
   }
 }
 
@@ -193,6 +209,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     block_inputs<Jerk>(seg, pc, b0, nb, m, xmax, h3, last, in);
     for (int u = 0; u < nb; ++u)
       sweep_sample<V, kG, Cruise, Jerk>(seg, in, u, g, out + static_cast<std::size_t>(b0 + u) * C, s);
+    block_stats<V, kG, Q>(out + static_cast<std::size_t>(b0) * C, nb, g, s);
     for (int r = 0; r < Q; ++r)
       for (int k = 0; k < g; ++k) {
         store(bmax + static_cast<std::size_t>(blk) * C + r * np + L * k, s.mx[r * g + k]);
