@@ -12,10 +12,20 @@ using namespace tetraj;
 
 namespace {
 
-Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot()) {
+Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot(),
+                    const Path& path = example::paper_path()) {
   ProblemOptions o;
   o.cruise = cruise;
-  return Problem(robot, example::paper_path(), example::paper_seed(), o);
+  return Problem(robot, path, example::paper_seed(), o);
+}
+
+// The paper's rectangle traversed `laps` times (8 segments a lap).
+Path laps_of_the_paper_path(int laps) {
+  const Path base = example::paper_path();
+  std::vector<std::shared_ptr<const Segment>> segments;
+  for (int k = 0; k < laps; ++k)
+    for (const auto& sg : base.segments()) segments.push_back(sg);
+  return Path(segments, std::make_shared<ConstantOrientation>(rot_x(3.14159265358979323846)));
 }
 
 // J_e to `j_tol` relative, every maximum to `max_tol` relative; quantities at round-off level (below
@@ -45,6 +55,23 @@ std::vector<std::array<double, 3>> random_timings(int count, unsigned seed) {
     xs.push_back({t_f, t_u, split(rng) * (t_f - t_u) / 2.0});  // t_b = (t_f - t_u - 2 t_a) / 4 > 0
   }
   return xs;
+}
+
+// The swarm's cutoff (peaks located only from a share of the limit) at its sharpest: with the share just
+// below a torque's own reference ratio, that torque's maximum must still be located exactly (the
+// cruise's search may skip only what provably stays below the cutoff). `ref`: the dense sampled
+// evaluation, every peak located.
+void expect_torque_found_at_cutoff(const Problem& C, const double x[3], int samples, const Evaluation& ref,
+                                   const std::string& where) {
+  EvalWorkspace w(C);
+  Evaluation c;
+  for (int i = 0; i < ref.max_abs.cols(); ++i) {
+    if (ref.ratio(0, i) < 1e-9) continue;  // round-off level: never located (see expect_same)
+    w.set_peak_refinement(std::min(1.0, 0.999 * ref.ratio(0, i)));
+    C.evaluate(x[0], x[1], x[2], Mode::structured, w, c, samples);
+    EXPECT_NEAR(c.max_abs(0, i), ref.max_abs(0, i), 1e-8 * ref.max_abs(0, i))
+        << where << ": joint " << i << " with the cutoff at " << 0.999 * ref.ratio(0, i) << " of its limit";
+  }
 }
 
 }  // namespace
@@ -82,8 +109,9 @@ TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
 
 // 1000 random feasible and infeasible x, both at 10,000 samples (the sampled cruise's quadrature
 // error is then ~1e-13 for J_e and its located peaks ~1e-11: far inside the tolerances), every
-// reported quantity located; then as the swarm evaluates (peaks located only from 0.6 of the limit):
-// the same fitness and feasibility.
+// reported quantity located (and, for the first 100, each torque with the cutoff just below its own
+// ratio); then as the swarm evaluates (peaks located only from 0.6 of the limit): the same fitness and
+// feasibility.
 TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
   EvalWorkspace wc(C), ws(S), swarm_c(C), swarm_s(S);
@@ -91,12 +119,15 @@ TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   swarm_s.set_peak_refinement(0.6);
   Evaluation c, s;
   int feasible = 0;
-  for (const auto& x : random_timings(1000, 12)) {
+  const std::vector<std::array<double, 3>> xs_all = random_timings(1000, 12);
+  for (const auto& x : xs_all) {
     const std::string where =
         "x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) + "]";
     C.evaluate(x[0], x[1], x[2], Mode::structured, wc, c, 10000);
     S.evaluate(x[0], x[1], x[2], Mode::structured, ws, s, 10000);
     expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    const double xs[3] = {x[0], x[1], x[2]};
+    if (&x - &xs_all[0] < 100) expect_torque_found_at_cutoff(C, xs, 10000, s, where);
     feasible += s.feasible;
     C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c);
     S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s);
@@ -119,5 +150,58 @@ TEST(Cruise, ClosedFormMatchesWithAJerkLimit) {
     const Evaluation c = C.evaluate(x[0], x[1], x[2], Mode::structured, 20000);
     const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 20000);
     expect_same(c, s, S.limits(), 1e-9, 1e-8, "jerk limit, x = " + std::to_string(x[0]));
+  }
+}
+
+// A cruise over many segments and blocks (10 laps: 80 segments, ~600 blocks of the torque search):
+// the block tables' range queries and the best-first torque search against the densely sampled cruise
+// (100,000 samples over ~10 m, the paper's density x 10), every peak located, and as the swarm evaluates.
+TEST(Cruise, ClosedFormMatchesOnALongPathOfManySegments) {
+  const Path path = laps_of_the_paper_path(10);
+  const Problem C = with_cruise("closed_form", example::paper_robot(), path);
+  const Problem S = with_cruise("sampled", example::paper_robot(), path);
+  ASSERT_EQ(C.path().num_segments(), 80);
+  const double f = C.path_length() / example::paper_path().length();
+  EvalWorkspace swarm_c(C), swarm_s(S);
+  swarm_c.set_peak_refinement(0.6);
+  swarm_s.set_peak_refinement(0.6);
+  Evaluation c, s;
+  int feasible = 0;
+  for (const auto& x0 : random_timings(12, 5)) {
+    const double x[3] = {x0[0] * f, x0[1] * f, x0[2] * f};
+    const std::string where = "10 laps, x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " +
+                              std::to_string(x[2]) + "]";
+    c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    expect_torque_found_at_cutoff(C, x, 100000, s, where);
+    feasible += s.feasible;
+    C.evaluate(x[0], x[1], x[2], Mode::structured, swarm_c, c, 10000);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, swarm_s, s, 10000);
+    EXPECT_NEAR(c.fitness, s.fitness, 1e-8 * s.fitness) << where << " (swarm setting)";
+    EXPECT_EQ(c.feasible, s.feasible) << where << " (swarm setting)";
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_LT(feasible, 12);
+}
+
+// With gravity reversed the torques' maxima are on the positive side (tau = b v^2 + c + mu g' v at its
+// highest rather than its lowest): the other half of the torque bounds, against the dense sampled
+// cruise and with the cutoff just below each torque's ratio.
+TEST(Cruise, ClosedFormMatchesWithGravityReversed) {
+  RobotSpec spec = example::paper_spec();
+  spec.gravity = Vector3(0.0, 0.0, 9.81);
+  const RobotModel robot(spec);
+  const Problem C = with_cruise("closed_form", robot), S = with_cruise("sampled", robot);
+  for (const auto& x0 : random_timings(20, 9)) {
+    const double x[3] = {x0[0], x0[1], x0[2]};
+    const std::string where = "gravity +z, x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) +
+                              ", " + std::to_string(x[2]) + "]";
+    const Evaluation c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+    expect_same(c, s, S.limits(), 1e-9, 1e-8, where);
+    expect_torque_found_at_cutoff(C, x, 100000, s, where);
+    if (HasFailure()) break;
   }
 }
