@@ -93,6 +93,7 @@ add_library(tetraj_core STATIC
   cpp/src/joint_path.cpp
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp
+  cpp/src/flow_kinematics.cpp
   cpp/src/problem.cpp
   cpp/src/evaluate.cpp
   cpp/src/cruise_table.cpp

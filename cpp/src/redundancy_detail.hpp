@@ -1,5 +1,6 @@
 // The task, the secondary objective and the flow of a redundant robot (docs/redundancy.md), shared by
-// the grid (redundant_path.cpp) and direct mode (problem.cpp).
+// the grid (redundant_path.cpp) and direct mode (problem.cpp); the task matrix's derivatives along the
+// motion and the manipulability gradient in flow_kinematics.cpp.
 #pragma once
 
 #include "tetraj/joint_path.hpp"
@@ -8,12 +9,13 @@ namespace tetraj::detail {
 
 /// IkOptions' task and secondary objective resolved for one robot.
 struct Task {
-  int n = 0;          ///< joints
-  int m = 6;          ///< task dimension: 6 ("pose") or 5 ("tool_axis")
-  bool axis = false;  ///< "tool_axis": the rotation about the tool z axis is free
-  double gain = 0.0;  ///< k [1/m] (0 for "none")
-  VectorX weight;     ///< W (diagonal)
-  VectorX centre;     ///< c [rad]
+  int n = 0;                    ///< joints
+  int m = 6;                    ///< task dimension: 6 ("pose") or 5 ("tool_axis")
+  bool axis = false;            ///< "tool_axis": the rotation about the tool z axis is free
+  double gain = 0.0;            ///< k [1/m] (0 for "none")
+  bool manipulability = false;  ///< z = k grad w(q), w = sqrt(det(A A^T)); else the quadratic z below
+  VectorX weight;               ///< W (diagonal)
+  VectorX centre;               ///< c [rad]
 };
 
 /// Whether IkOptions ask for the flow (anything but the 6-D pose on 6 joints).
@@ -42,11 +44,30 @@ void task_frame(RobotSolver& solver, const Task& task, const VectorX& q, const P
 IkResult project_to_task(RobotSolver& solver, const Task& task, const Pose& target, const VectorX& q0,
                          const IkOptions& opt, TaskFrame& f);
 
-/// g' = A^+ r + (I - A^+ A) z(q) at q (f: task_frame at q), and g'' = d/ds g' along the path (exact:
-/// the derivative of the KKT system of min |g' - z|^2 subject to A g' = r) when with_ddq.
-/// sigma_min: the smallest singular value of A when with_sigma, else NaN.
-JointDerivatives flow(RobotSolver& solver, const Task& task, const VectorX& q, const TaskFrame& f,
-                      const PathSample& sample, bool with_ddq, bool with_sigma);
+/// g' = A^+ r + (I - A^+ A) z(q) at q (f: task_frame at q) and, up to `order` (1, 2 or 3), its exact
+/// derivatives along the path g'' and g''' (the KKT system of min |g' - z|^2 subject to A g' = r
+/// differentiated once and twice along s; docs/redundancy.md). sigma_min: the smallest singular value
+/// of A when with_sigma, else NaN.
+JointDerivatives flow(const Task& task, const VectorX& q, const TaskFrame& f, const PathSample& sample,
+                      int order, bool with_sigma);
+
+/// dA/ds and d^2A/ds^2 along the motion q' = v, q'' = a (A1 depends on v only), and the tool axes'
+/// db1/ds, d^2b1/ds^2, db2/ds, d^2b2/ds^2 (what the "tool_axis" task rate r = [P'; b1.w'; b2.w']
+/// needs), from the Jacobian's own columns (flow_kinematics.cpp).
+struct TaskDerivatives {
+  MatrixX A1, A2;
+  Vector3 b1_1, b1_2, b2_1, b2_2;
+};
+TaskDerivatives task_derivatives(const Task& task, const TaskFrame& f, const VectorX& v, const VectorX& a);
+
+/// The manipulability w = sqrt(det(A A^T)) at q and z = k grad w with dz/ds (needs v), d^2z/ds^2
+/// (needs v and a) along the motion q' = v, q'' = a.
+struct ObjectiveJet {
+  double value = 0.0;
+  VectorX z, z1, z2;
+};
+ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v,
+                                     const VectorX& a);
 
 /// The secondary objective phi(q) = 1/2 (q - c)^T W (q - c) (z = -k grad phi).
 double objective(const Task& task, const VectorX& q);

@@ -1,7 +1,7 @@
 /// @file redundant_path.cpp
 /// Redundant robots (more joints than the task has dimensions: a 7-DOF arm, or a 6-DOF arm with a tool
-/// free about its axis): the velocity-level flow g' = A^+ r + (I - A^+ A) z(q), its exact g'', and the
-/// grid integrated along s from the start (docs/redundancy.md).
+/// free about its axis): the velocity-level flow g' = A^+ r + (I - A^+ A) z(q), its exact g'' and g''', and
+/// the grid integrated along s from the start (docs/redundancy.md).
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
@@ -38,9 +38,10 @@ void validate_task(const RobotModel& robot, const IkOptions& opt) {
   if (n < m)
     bad("task", "expected a robot with at least " + std::to_string(m) + " joints for the task \"" + opt.task +
                     "\" (" + std::to_string(m) + "-D), got " + std::to_string(n));
-  if (opt.redundancy != "rest_posture" && opt.redundancy != "joint_limits" && opt.redundancy != "none")
-    bad("redundancy",
-        "expected \"rest_posture\", \"joint_limits\" or \"none\", got \"" + opt.redundancy + "\"");
+  if (opt.redundancy != "rest_posture" && opt.redundancy != "joint_limits" &&
+      opt.redundancy != "manipulability" && opt.redundancy != "none")
+    bad("redundancy", "expected \"rest_posture\", \"joint_limits\", \"manipulability\" or \"none\", got \"" +
+                          opt.redundancy + "\"");
   if (!(opt.redundancy_gain >= 0) || !std::isfinite(opt.redundancy_gain))
     bad("redundancy_gain", "expected a finite gain >= 0 [1/m], got " + format_number(opt.redundancy_gain));
   if (opt.rest_posture.size() != 0 && (opt.rest_posture.size() != n || !opt.rest_posture.allFinite()))
@@ -65,6 +66,8 @@ Task make_task(const RobotModel& robot, const IkOptions& opt, const VectorX& sta
   t.centre = VectorX::Zero(t.n);
   if (opt.redundancy == "none") return t;
   t.gain = opt.redundancy_gain;
+  t.manipulability = opt.redundancy == "manipulability";
+  if (t.manipulability) return t;
   if (opt.redundancy == "rest_posture") {
     t.weight.setOnes();
     t.centre = opt.rest_posture.size() == t.n ? opt.rest_posture : start;
@@ -146,42 +149,72 @@ IkResult project_to_task(RobotSolver& solver, const Task& task, const Pose& targ
   return r;
 }
 
-JointDerivatives flow(RobotSolver& solver, const Task& task, const VectorX& q, const TaskFrame& f,
-                      const PathSample& ps, bool with_ddq, bool with_sigma) {
-  const Vector3& w1 = ps.orientation.w1;
+namespace {
+
+// The d-th derivative along s of the task rate r: [P^(d+1); w^(d+1)] for "pose" (w^(d+1): the path's
+// omega', omega'', omega'''), [P^(d+1); (b1.w')^(d); (b2.w')^(d)] for "tool_axis", whose rows follow the
+// tool's own axes b1, b2 (their derivatives in D; d = 0 needs none).
+VectorX task_rate(const Task& task, const TaskFrame& f, const PathSample& ps, const TaskDerivatives* D,
+                  int d) {
+  const OrientationPoint& o = ps.orientation;
+  const Vector3& p = d == 0 ? ps.point.dp : d == 1 ? ps.point.ddp : ps.point.dddp;
   VectorX r(task.m);
-  if (task.axis)
-    r << ps.point.dp, f.b1.dot(w1), f.b2.dot(w1);
-  else
-    r << ps.point.dp, w1;
-  const VectorX kw = task.gain * task.weight;
-  const VectorX z = -kw.cwiseProduct(q - task.centre);
-  const Eigen::LDLT<MatrixX> AAt(f.A * f.A.transpose());
-  const VectorX lambda = AAt.solve(r - f.A * z);
-  JointDerivatives d;
-  d.dq = z + f.A.transpose() * lambda;
-  d.sigma_min = std::numeric_limits<double>::quiet_NaN();
-  if (with_sigma) d.sigma_min = Eigen::JacobiSVD<MatrixX>(f.A).singularValues()(task.m - 1);
-  if (!with_ddq) return d;
-  // A v' = rho (the constraint differentiated along s) and v' = w + A^T mu, w = z' + A'^T lambda.
-  const Matrix6X Jd = solver.jacobian_dot(q, d.dq);
-  const Vector6 Jdv = Jd * d.dq;
-  VectorX rho(task.m);
-  MatrixX Ad(task.m, task.n);
-  if (task.axis) {
-    const Vector3 w = f.J.bottomRows<3>() * d.dq;  // the tool's angular velocity per unit s
-    const Vector3 wb1 = w.cross(f.b1), wb2 = w.cross(f.b2);
-    rho << ps.point.ddp - Jdv.head<3>(), f.b1.dot(ps.orientation.w2 - Jdv.tail<3>()) - wb1.dot(w - w1),
-        f.b2.dot(ps.orientation.w2 - Jdv.tail<3>()) - wb2.dot(w - w1);
-    Ad.topRows<3>() = Jd.topRows<3>();
-    Ad.row(3) = wb1.transpose() * f.J.bottomRows<3>() + f.b1.transpose() * Jd.bottomRows<3>();
-    Ad.row(4) = wb2.transpose() * f.J.bottomRows<3>() + f.b2.transpose() * Jd.bottomRows<3>();
-  } else {
-    rho << ps.point.ddp - Jdv.head<3>(), ps.orientation.w2 - Jdv.tail<3>();
-    Ad = Jd;
+  if (!task.axis) {
+    r << p, (d == 0 ? o.w1 : d == 1 ? o.w2 : o.w3);
+    return r;
   }
-  const VectorX w = -kw.cwiseProduct(d.dq) + Ad.transpose() * lambda;
-  d.ddq = w + f.A.transpose() * AAt.solve(rho - f.A * w);
+  auto row = [&](const Vector3& b, const Vector3& b_1, const Vector3& b_2) {
+    if (d == 0) return b.dot(o.w1);
+    if (d == 1) return b_1.dot(o.w1) + b.dot(o.w2);
+    return b_2.dot(o.w1) + 2.0 * b_1.dot(o.w2) + b.dot(o.w3);
+  };
+  if (d == 0) {
+    r << p, row(f.b1, f.b1, f.b1), row(f.b2, f.b2, f.b2);
+    return r;
+  }
+  r << p, row(f.b1, D->b1_1, D->b1_2), row(f.b2, D->b2_1, D->b2_2);
+  return r;
+}
+
+// The secondary objective's z and its derivatives along the motion q' = v, q'' = a: the d-th one
+// (quadratic: z = -k W (q - c), z' = -k W v, z'' = -k W a; manipulability: flow_kinematics.cpp).
+VectorX secondary(const Task& task, const VectorX& q, const TaskFrame& f, const VectorX& v, const VectorX& a,
+                  int d) {
+  if (task.manipulability) {
+    const ObjectiveJet o = manipulability_gradient(task, f, v, a);
+    return d == 0 ? o.z : d == 1 ? o.z1 : o.z2;
+  }
+  const VectorX kw = task.gain * task.weight;
+  return -kw.cwiseProduct(d == 0 ? VectorX(q - task.centre) : d == 1 ? v : a);
+}
+
+}  // namespace
+
+// With G = A A^T: g' = z + A^T lam, lam = G^-1 (r - A z). Once along s: A g'' = r' - A' g' and
+// g'' = z' + A'^T lam + A^T mu; twice: A g''' = r'' - 2 A' g'' - A'' g' and
+// g''' = z'' + A''^T lam + 2 A'^T mu + A^T nu (each multiplier from its constraint).
+JointDerivatives flow(const Task& task, const VectorX& q, const TaskFrame& f, const PathSample& ps, int order,
+                      bool with_sigma) {
+  const MatrixX& A = f.A;
+  const Eigen::LDLT<MatrixX> G(A * A.transpose());
+  const VectorX zero = VectorX::Zero(task.n);
+  JointDerivatives d;
+  const VectorX z = secondary(task, q, f, zero, zero, 0);
+  const VectorX lambda = G.solve(task_rate(task, f, ps, nullptr, 0) - A * z);
+  d.dq = z + A.transpose() * lambda;
+  d.sigma_min = std::numeric_limits<double>::quiet_NaN();
+  if (with_sigma) d.sigma_min = Eigen::JacobiSVD<MatrixX>(A).singularValues()(task.m - 1);
+  if (order < 2) return d;
+  const TaskDerivatives D1 = task_derivatives(task, f, d.dq, zero);  // A' (A'' needs g'')
+  const VectorX w = secondary(task, q, f, d.dq, zero, 1) + D1.A1.transpose() * lambda;
+  const VectorX mu = G.solve(task_rate(task, f, ps, &D1, 1) - D1.A1 * d.dq - A * w);
+  d.ddq = w + A.transpose() * mu;
+  if (order < 3) return d;
+  const TaskDerivatives D2 = task_derivatives(task, f, d.dq, d.ddq);
+  const VectorX u =
+      secondary(task, q, f, d.dq, d.ddq, 2) + D2.A2.transpose() * lambda + 2.0 * D2.A1.transpose() * mu;
+  const VectorX rho = task_rate(task, f, ps, &D2, 2) - 2.0 * D2.A1 * d.ddq - D2.A2 * d.dq;
+  d.dddq = u + A.transpose() * G.solve(rho - A * u);
   return d;
 }
 
@@ -196,7 +229,7 @@ VectorX rk4_step(RobotSolver& solver, const detail::Task& task, const Path& path
   auto rate = [&](const VectorX& x, double s) {
     const PathSample ps = path.eval_on(k, s);
     detail::task_frame(solver, task, x, Pose{ps.orientation.R, ps.point.p}, f);
-    return detail::flow(solver, task, x, f, ps, false, false).dq;
+    return detail::flow(task, x, f, ps, 1, false).dq;
   };
   const VectorX k1 = rate(q, s0);
   const VectorX k2 = rate(q + 0.5 * h * k1, s0 + 0.5 * h);
@@ -218,46 +251,9 @@ VectorX rk4_step(RobotSolver& solver, const detail::Task& task, const Path& path
 
 }  // namespace
 
-namespace {
-
-// g''' of a redundant robot's grid (its flow gives g' and g'' exactly, not g'''): a finite difference of
-// g'' along each segment's own nodes (g'' jumps at the boundaries, so a stencil never crosses one): the
-// 5-point 4th-order stencil, central inside and one-sided at the two nodes next to each end; on a
-// segment of 3 intervals, the derivative of the cubic through its 4 nodes (3rd order).
-void finite_difference_jerk(std::vector<JointPathNode>& nodes, const std::vector<int>& offsets,
-                            const std::vector<double>& h) {
-  for (size_t k = 0; k + 1 < offsets.size(); ++k) {
-    const int first = offsets[k];
-    const int m = offsets[k + 1] - first - 1;
-    const double hk = h[k];
-    auto f = [&](int j) -> const VectorX& { return nodes[static_cast<size_t>(first + j)].ddq; };
-    for (int j = 0; j <= m; ++j) {
-      VectorX& out = nodes[static_cast<size_t>(first + j)].dddq;
-      if (m >= 4) {
-        if (j >= 2 && j <= m - 2)
-          out = (f(j - 2) - 8.0 * f(j - 1) + 8.0 * f(j + 1) - f(j + 2)) / (12.0 * hk);
-        else if (j == 0)
-          out = (-25.0 * f(0) + 48.0 * f(1) - 36.0 * f(2) + 16.0 * f(3) - 3.0 * f(4)) / (12.0 * hk);
-        else if (j == 1)
-          out = (-3.0 * f(0) - 10.0 * f(1) + 18.0 * f(2) - 6.0 * f(3) + f(4)) / (12.0 * hk);
-        else if (j == m - 1)
-          out = (3.0 * f(m) + 10.0 * f(m - 1) - 18.0 * f(m - 2) + 6.0 * f(m - 3) - f(m - 4)) / (12.0 * hk);
-        else
-          out = (25.0 * f(m) - 48.0 * f(m - 1) + 36.0 * f(m - 2) - 16.0 * f(m - 3) + 3.0 * f(m - 4)) /
-                (12.0 * hk);
-      } else {  // m == 3
-        static const double c[4][4] = {{-11, 18, -9, 2}, {-2, -3, 6, -1}, {1, -6, 3, 2}, {-2, 9, -18, 11}};
-        out = (c[j][0] * f(0) + c[j][1] * f(1) + c[j][2] * f(2) + c[j][3] * f(3)) / (6.0 * hk);
-      }
-    }
-  }
-}
-
-}  // namespace
-
 // The nodes in path order: the start projected onto the task from the seed, then each node the RK4 step
 // of the flow from the previous one, projected back onto the task (a correction of the integration
-// error, ~1e-12 rad); g', g'' at the node from the flow, a, b, c by RNEA; g''' by differences of g''.
+// error, ~1e-12 rad); g', g'', g''' at the node from the flow, a, b, c by RNEA.
 void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples) {
   RobotSolver solver(robot_);
   detail::Task task = detail::make_task(robot_, options_, q_seed);
@@ -286,15 +282,15 @@ void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& 
       node.q = q;
       node.residual = r.residual;
       record_node(node, ps, r.iterations);
-      const JointDerivatives d = detail::flow(solver, task, q, f, ps, true, true);
+      const JointDerivatives d = detail::flow(task, q, f, ps, 3, true);
       node.dq = d.dq;
       node.ddq = d.ddq;
+      node.dddq = d.dddq;
       node.sigma_min = d.sigma_min;
       if (node.sigma_min >= options_.singular_tol && node.dq.allFinite() && node.ddq.allFinite())
         detail::structured_coefficients(solver, node);
     }
   }
-  finite_difference_jerk(nodes_, offsets_, h_);
 }
 
 // The same g(s) as the grid, not an independent IK (which could pick another redundant solution): the
@@ -313,7 +309,7 @@ void detail::redundant_direct_sample(const Problem& P, EvalWorkspace::Impl& ws, 
   const IkResult r = project_to_task(ws.solver, task, Pose{ps.orientation.R, ps.point.p}, ws.q, opt, f);
   if (!(r.residual <= jp.options().tolerance)) flow_failed(P.path(), ps, segment, r, jp.options(), false);
   ws.q = r.q;
-  const JointDerivatives d = flow(ws.solver, task, ws.q, f, ps, true, false);
+  const JointDerivatives d = flow(task, ws.q, f, ps, 2, false);
   const double sd = st.sd, sdd = st.sdd;
   ws.qd = d.dq * sd;
   ws.qdd = d.ddq * (sd * sd) + d.dq * sdd;

@@ -901,7 +901,7 @@ class IkOptions:
     @property
     def redundancy(self) -> str:
         """
-        secondary objective: "rest_posture", "joint_limits" or "none"
+        secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"
         """
     @redundancy.setter
     def redundancy(self, arg0: str) -> None:

@@ -229,7 +229,7 @@ def _(tmp):
 
 @case("ik-redundancy", "an unknown secondary objective of a redundant robot (checked by the core)")
 def _(tmp):
-    _build({"ik.task": "tool_axis", "ik.redundancy": "manipulability"})
+    _build({"ik.task": "tool_axis", "ik.redundancy": "manip"})
 
 
 @case("ik-joint-limits", "the joint-limit objective on a robot without position limits (checked by the core)")

@@ -68,21 +68,26 @@ def _segment_fd(table, values, order):
 
 
 def _check_derivatives(table):
-    """g' = dg/ds and g'' = dg'/ds on the grid (the flow against its own integrated solution)."""
+    """g' = dg/ds, g'' = dg'/ds and g''' = dg''/ds on the grid (the flow's analytic derivatives against
+    its own integrated solution), g'' and g''' also against second differences of g and g'. On the
+    1 mm grid the 5-point stencils' truncation is ~1e-7 of the largest value (it falls 16-fold with
+    ik.ds halved: the derivatives are exact)."""
     i1, d1 = _segment_fd(table, table.q, 1)
     err1 = np.abs(d1 - table.dq[i1]).max() / np.abs(table.dq).max()
     i2, d2 = _segment_fd(table, table.dq, 1)
     err2 = np.abs(d2 - table.ddq[i2]).max() / np.abs(table.ddq).max()
     _, dd = _segment_fd(table, table.q, 2)
     err3 = np.abs(dd - table.ddq[i1]).max() / np.abs(table.ddq).max()
-    # g''' (differences of g'' in the core; here second differences of g', another stencil)
-    i3, d3 = _segment_fd(table, table.dq, 2)
+    i3, d3 = _segment_fd(table, table.ddq, 1)
     err4 = np.abs(d3 - table.dddq[i3]).max() / np.abs(table.dddq).max()
+    _, d3b = _segment_fd(table, table.dq, 2)
+    err5 = np.abs(d3b - table.dddq[i3]).max() / np.abs(table.dddq).max()
     assert err1 < 1e-6, err1
-    assert err2 < 1e-5, err2
+    assert err2 < 3e-6, err2
     assert err3 < 1e-4, err3
-    assert err4 < 1e-3, err4
-    return err1, err2
+    assert err4 < 5e-6, err4
+    assert err5 < 3e-6, err5
+    return err1, err2, err4
 
 
 def _rotation_angle(Ra, Rb):
@@ -102,11 +107,6 @@ def test_panda_follows_the_pose_to_1e_10(panda):
         ps = path.eval(s)
         worst = max(worst, np.linalg.norm(T[:3, 3] - ps.p) + _rotation_angle(T[:3, :3], ps.R))
     assert worst <= 1e-10, worst
-
-
-def test_panda_derivatives_against_finite_differences(panda):
-    model, path, _ = panda
-    _check_derivatives(_problem(model, path, PANDA_READY).joint_path.table)
 
 
 def _phi_rest(table, rest):
@@ -224,6 +224,171 @@ def test_tool_axis_rest_posture_beats_the_plain_pseudo_inverse(paper_axis):
     assert a.mean() < b.mean() and a[-1] < 0.3 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
 
 
+# ---- g', g'', g''' of the flow for every task and objective; the 7-joint arm with two spare DOF ----
+
+
+GAINS = {"rest_posture": 10.0, "joint_limits": 30.0, "manipulability": 1000.0, "none": 0.0}
+
+
+def _with_limits(model, lo, hi):
+    spec = model.spec
+    joints = list(spec.joints)
+    for j in joints:
+        j.q_min, j.q_max = lo, hi
+    spec.joints = joints
+    return core.RobotModel(spec)
+
+
+@pytest.fixture(scope="module")
+def flow_cases(panda, paper_axis):
+    """(model, path, seed, task, independent FK, independent Jacobian) of the three redundant cases: the
+    Panda with the pose (one spare joint) and with the tool axis (two), the paper's robot with the tool
+    axis (one; limits of +-pi so that "joint_limits" has something to keep away from)."""
+    model, path, oracle = panda
+    robot, paper_path = paper_axis
+    return {
+        "panda-pose": (model, path, PANDA_READY, "pose", oracle.fk, lambda q: _urdf_jacobian(oracle, q)),
+        "panda-tool_axis": (
+            model,
+            path,
+            PANDA_READY,
+            "tool_axis",
+            oracle.fk,
+            lambda q: _urdf_jacobian(oracle, q),
+        ),
+        "paper-tool_axis": (
+            _with_limits(robot.model(), -math.pi, math.pi),
+            paper_path,
+            O.PAPER_SEED,
+            "tool_axis",
+            lambda q: O.dh_fk(robot, q),
+            lambda q: O.geometric_jacobian(robot, q),
+        ),
+    }
+
+
+@pytest.fixture(scope="module")
+def flows(flow_cases):
+    """The grid of every case for every objective (built once)."""
+    out = {}
+    for name, (model, path, seed, task, _, _) in flow_cases.items():
+        for obj, gain in GAINS.items():
+            jp = _problem(model, path, seed, task=task, redundancy=obj, redundancy_gain=gain).joint_path
+            out[name, obj] = jp.table
+    return out
+
+
+@pytest.mark.parametrize("objective", list(GAINS))
+@pytest.mark.parametrize("case", ["panda-pose", "panda-tool_axis", "paper-tool_axis"])
+def test_flow_derivatives_against_finite_differences(flows, case, objective):
+    _check_derivatives(flows[case, objective])
+
+
+def _task_residual(fk, table, path, task):
+    worst = 0.0
+    for s, q in zip(table.s[::5], table.q[::5]):
+        T = fk(q)
+        ps = path.eval(s)
+        if task == "pose":
+            angle = _rotation_angle(T[:3, :3], ps.R)
+        else:
+            a, a_d = T[:3, 2], ps.R[:, 2]
+            angle = math.atan2(np.linalg.norm(np.cross(a, a_d)), a @ a_d)
+        worst = max(worst, np.linalg.norm(T[:3, 3] - ps.p) + angle)
+    return worst
+
+
+@pytest.mark.parametrize("objective", list(GAINS))
+def test_panda_tool_axis_follows_the_task_to_1e_10(flows, flow_cases, objective):
+    _, path, _, _, fk, _ = flow_cases["panda-tool_axis"]
+    table = flows["panda-tool_axis", objective]
+    assert table.q.shape[1] == 7
+    assert _task_residual(fk, table, path, "tool_axis") <= 1e-10
+
+
+def test_panda_tool_axis_objectives_beat_the_plain_pseudo_inverse(flows, panda):
+    _, _, oracle = panda
+    rest = flows["panda-tool_axis", "none"].q[0]
+    a = _phi_rest(flows["panda-tool_axis", "rest_posture"], rest)
+    b = _phi_rest(flows["panda-tool_axis", "none"], rest)
+    # measured: mean 0.1926 against 0.1944, at the loop's end 3.1e-5 against 6.2e-3 (the plain flow drifts)
+    assert a.mean() < b.mean() and a[-1] < 0.01 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
+    lo = np.array([j.limit["lower"] for j in oracle.moving])
+    hi = np.array([j.limit["upper"] for j in oracle.moving])
+
+    def distance(table):
+        return np.sum(((table.q - 0.5 * (lo + hi)) / (0.5 * (hi - lo))) ** 2, axis=1)
+
+    d_limits, d_plain = (
+        distance(flows["panda-tool_axis", "joint_limits"]),
+        distance(flows["panda-tool_axis", "none"]),
+    )
+    # measured: 0.265 against 0.329
+    assert d_limits.mean() < 0.9 * d_plain.mean(), (d_limits.mean(), d_plain.mean())
+
+
+# ---- manipulability ------------------------------------------------------------------------------
+
+
+def _urdf_jacobian(oracle, q):
+    """[v; w] Jacobian of the tool point from the ElementTree reading of the URDF: joint i turns about
+    its axis through the origin of its child link's frame."""
+    p = oracle.fk(q)[:3, 3]
+    J = np.zeros((6, len(q)))
+    for i, (j, T) in enumerate(zip(oracle.moving, oracle.joint_frames(q))):
+        z = T[:3, :3] @ (j.axis / np.linalg.norm(j.axis))
+        J[:3, i] = np.cross(z, p - T[:3, 3])
+        J[3:, i] = z
+    return J
+
+
+def _manipulability(fk, jac, q, task):
+    J = jac(q)
+    if task == "tool_axis":
+        R = fk(q)[:3, :3]
+        J = np.vstack([J[:3], R[:, :2].T @ J[3:]])
+    return math.sqrt(np.linalg.det(J @ J.T))
+
+
+# the mean of w along the path over the plain flow's (measured 1.0102, 1.0060, 1.00005: the paths keep
+# w near its best over the spare motion, and the paper's torch hardly changes w by turning about its axis)
+RAISE = {"panda-pose": 1.005, "panda-tool_axis": 1.003, "paper-tool_axis": 1.00002}
+
+
+@pytest.mark.parametrize("case", ["panda-pose", "panda-tool_axis", "paper-tool_axis"])
+def test_manipulability_gradient_against_numpy(flows, flow_cases, case):
+    """At the start (the same q for both flows) g'(manipulability) - g'(none) = k N grad w, N the
+    null-space projector of the task matrix: grad w by central differences of w from the independent
+    Jacobian (numpy D-H, ElementTree URDF)."""
+    _, _, _, task, fk, jac = flow_cases[case]
+    q = flows[case, "none"].q[0]
+    n, h = len(q), 1e-4  # central differences: error ~h^2 (2e-8 measured)
+    grad = np.array(
+        [
+            (_manipulability(fk, jac, q + h * e, task) - _manipulability(fk, jac, q - h * e, task)) / (2 * h)
+            for e in np.eye(n)
+        ]
+    )
+    J = jac(q)
+    A = J if task == "pose" else np.vstack([J[:3], fk(q)[:3, :2].T @ J[3:]])
+    want = GAINS["manipulability"] * (np.eye(n) - np.linalg.pinv(A) @ A) @ grad
+    got = flows[case, "manipulability"].dq[0] - flows[case, "none"].dq[0]
+    np.testing.assert_allclose(got, want, rtol=0, atol=1e-6 * np.abs(want).max())
+    assert np.abs(want).max() > 0.1 if case != "paper-tool_axis" else np.abs(want).max() > 1e-3
+
+
+@pytest.mark.parametrize("case", ["panda-pose", "panda-tool_axis", "paper-tool_axis"])
+def test_manipulability_objective_raises_w_over_the_plain_flow(flows, flow_cases, case):
+    _, path, _, task, fk, jac = flow_cases[case]
+    up, plain = flows[case, "manipulability"], flows[case, "none"]
+    assert _task_residual(fk, up, path, task) <= 1e-10
+    idx = np.arange(0, len(up.s), 10)
+    w_up = np.array([_manipulability(fk, jac, up.q[k], task) for k in idx])
+    w_plain = np.array([_manipulability(fk, jac, plain.q[k], task) for k in idx])
+    assert w_up[0] == pytest.approx(w_plain[0], rel=1e-8)  # the same start
+    assert w_up.mean() > RAISE[case] * w_plain.mean(), (w_up.mean(), w_plain.mean())
+
+
 # ---- the configuration ---------------------------------------------------------------------------
 
 
@@ -234,7 +399,7 @@ def test_tool_axis_rest_posture_beats_the_plain_pseudo_inverse(paper_axis):
         (
             "ik.redundancy",
             "manip",
-            'ik.redundancy: expected "rest_posture", "joint_limits" or "none", got "manip"',
+            'ik.redundancy: expected "rest_posture", "joint_limits", "manipulability" or "none", got "manip"',
         ),
         ("ik.redundancy_gain", -1.0, "ik.redundancy_gain: expected a finite gain >= 0 [1/m], got -1"),
         ("ik.rest_posture", [0.0, 1.0], "ik.rest_posture: expected 6 finite numbers"),

@@ -38,9 +38,9 @@ struct IkOptions {
   /// is free, e.g. a torch or a spray gun). A robot with more joints than the task has dimensions is
   /// redundant: q = g(s) is then integrated along s from the start by g' = A^+ r + (I - A^+ A) z(q).
   std::string task = "pose";
-  /// The secondary objective z(q) = -k W (q - c) of a redundant robot: "rest_posture" (W = I,
-  /// c = rest_posture), "joint_limits" (W = diag(1 / range^2), c = the middle of the limits) or "none"
-  /// (the plain pseudo-inverse flow).
+  /// The secondary objective z(q) of a redundant robot: -k W (q - c) for "rest_posture" (W = I, c =
+  /// rest_posture) and "joint_limits" (W = diag(1 / range^2), c = the middle of the limits), k grad w(q)
+  /// for "manipulability" (w = sqrt(det(A A^T)), A the task matrix), "none": the plain pseudo-inverse.
   std::string redundancy = "rest_posture";
   double redundancy_gain = 1.0;  ///< k [1/m]: how strongly z pulls, per metre of path, >= 0
   VectorX rest_posture;          ///< c of "rest_posture" [rad]; empty: the start configuration

@@ -133,7 +133,7 @@ SCHEMA: dict[str, Any] = {
         "task": _Str(_CoreDefault("IkOptions", "task"), 'what the tool follows: "pose" or "tool_axis"'),
         "redundancy": _Str(
             _CoreDefault("IkOptions", "redundancy"),
-            'secondary objective: "rest_posture", "joint_limits" or "none"',
+            'secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"',
         ),
         "redundancy_gain": _Float(_CoreDefault("IkOptions", "redundancy_gain"), "gain k of z(q) [1/m]"),
         "rest_posture": _JointVec(None, "rest posture [rad] (default: the start)", nullable=True),
