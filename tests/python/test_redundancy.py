@@ -389,6 +389,68 @@ def test_manipulability_objective_raises_w_over_the_plain_flow(flows, flow_cases
     assert w_up.mean() > RAISE[case] * w_plain.mean(), (w_up.mean(), w_plain.mean())
 
 
+# ---- the Panda's plans: the jerk limit, and TOPP-RA on the same g(s) ------------------------------
+
+
+def _third_differences(problem, x, dt):
+    """Joint jerk by third differences of q(t) sampled by the direct mode (the flow's g(s) projected
+    onto the pose at every sample)."""
+    q = np.asarray(problem.sample(*x, dt=dt, mode="direct").q)
+    return (q[3:] - 3 * q[2:-1] + 3 * q[1:-2] - q[:-3]) / dt**3
+
+
+def test_jerk_limited_panda_plan_holds_the_jerk_everywhere():
+    # curvature-continuous corners: q-ddot does not step at the junctions, so the limit can hold
+    # everywhere; the free plan reaches 45.8 rad/s^3 (joint 4)
+    over = ["path.corner_blend=g2", "pso.swarm_size=24", "pso.iterations=30", "robot.jerk_max=20"]
+    problem = tetraj.load("examples/panda_cell.toml", over)
+    res = problem.optimize(seed=1)
+    assert res.feasible and res.verification.feasible
+    assert res.verification.binding.quantity == "qddd"
+    fd = _third_differences(problem, res.x, 2e-3)
+    assert np.abs(fd).max() <= 20.0 * 1.01  # 1 %: the differences' truncation and the IK's round-off
+    assert np.abs(fd).max() > 0.95 * 20.0  # and the limit is active
+    # the plan's own q-dddot (g''' of the flow) against time differences of its direct-mode q-ddot
+    dt = 1e-3
+    tr = problem.sample(*res.x, dt=dt, mode="direct")
+    T = np.asarray(problem.profile(*res.x).switching_times)
+    qdd, t = np.asarray(tr.qdd), np.asarray(tr.t)
+    fd2 = (qdd[2:] - qdd[:-2]) / (t[2:] - t[:-2])[:, None]
+    seg = np.asarray(tr.segment)
+    straddles = np.any((T[None, :] > t[:-2, None]) & (T[None, :] < t[2:, None]), axis=1)
+    ok = (seg[:-2] == seg[2:]) & ~straddles & (t[2:] - t[:-2] > 1.5e-3)
+    assert ok.mean() > 0.9
+    scale = np.abs(tr.qddd).max()
+    np.testing.assert_allclose(np.asarray(tr.qddd)[1:-1][ok], fd2[ok], rtol=0, atol=1e-4 * scale)
+
+
+def test_compare_on_the_panda_matches_the_speed_bound_oracle():
+    """TOPP-RA on the Panda's flow g(s) (the same grid as the planner's). With q-ddot and torque limits
+    out of reach only the joint speeds bind: the time-optimal t_f is the integral of
+    max_j |dg_j/ds| / qd_max_j over s (dg/ds by numpy differences of the grid's q), plus, on TOPP-RA's
+    grid, one more interval's time at each end (it starts and stops at rest in one interval: 2 D / sd
+    instead of D / sd)."""
+    from tetraj.compare import time_optimal
+
+    problem = tetraj.load("examples/panda_cell.toml", ["robot.qdd_max=1e4", "robot.tau_max=1e6"])
+    topp = time_optimal(problem)
+    t = problem.joint_path.table
+    s, q, seg = np.asarray(t.s), np.asarray(t.q), np.asarray(t.segment)
+    margin = problem.config["pso"]["limit_margin"]
+    qd = np.asarray(problem.limits["qd"]) * (1 - margin)
+    total, rates = 0.0, []
+    for k in np.unique(seg):
+        m = seg == k
+        rate = np.max(np.abs(np.gradient(q[m], s[m], axis=0, edge_order=2)) / qd, axis=1)
+        total += np.trapezoid(rate, s[m])
+        rates.append(rate)
+    grid = np.asarray(topp.evaluation.s)
+    total += (grid[1] - grid[0]) * rates[0][0] + (grid[-1] - grid[-2]) * rates[-1][-1]
+    assert topp.t_f == pytest.approx(total, rel=1e-4)  # measured 3e-5
+    assert topp.evaluation.feasible
+    assert max(topp.evaluation.ratio["qd"]) == pytest.approx(1 - margin, rel=1e-4)
+
+
 # ---- the configuration ---------------------------------------------------------------------------
 
 
