@@ -243,9 +243,16 @@ def _with_limits(model, lo, hi):
 def flow_cases(panda, paper_axis):
     """(model, path, seed, task, independent FK, independent Jacobian) of the three redundant cases: the
     Panda with the pose (one spare joint) and with the tool axis (two), the paper's robot with the tool
-    axis (one; limits of +-pi so that "joint_limits" has something to keep away from)."""
+    axis (one; limits of +-pi so that "joint_limits" has something to keep away from) on the paper's
+    rectangle with the tool turning by 0.43 rad and back (so that the tool-axis rows' rates
+    b.omega', (b.omega')', (b.omega')'' are not zero: with a constant orientation an error in the
+    turning of b1, b2 hides below the tolerance)."""
     model, path, oracle = panda
     robot, paper_path = paper_axis
+    L = paper_path.length
+    tilted = O.rot_x(0.35) @ O.rot_y(0.25) @ O.PAPER_TOOL_R
+    turning = core.InterpolatedOrientation([0.0, 0.5 * L, L], [O.PAPER_TOOL_R, tilted, O.PAPER_TOOL_R])
+    turning_path = core.Path.rounded_polygon(O.PAPER_CORNERS.copy(), O.PAPER_RADIUS, True, turning)
     return {
         "panda-pose": (model, path, PANDA_READY, "pose", oracle.fk, lambda q: _urdf_jacobian(oracle, q)),
         "panda-tool_axis": (
@@ -258,7 +265,7 @@ def flow_cases(panda, paper_axis):
         ),
         "paper-tool_axis": (
             _with_limits(robot.model(), -math.pi, math.pi),
-            paper_path,
+            turning_path,
             O.PAPER_SEED,
             "tool_axis",
             lambda q: O.dh_fk(robot, q),
@@ -350,9 +357,9 @@ def _manipulability(fk, jac, q, task):
     return math.sqrt(np.linalg.det(J @ J.T))
 
 
-# the mean of w along the path over the plain flow's (measured 1.0102, 1.0060, 1.00005: the paths keep
-# w near its best over the spare motion, and the paper's torch hardly changes w by turning about its axis)
-RAISE = {"panda-pose": 1.005, "panda-tool_axis": 1.003, "paper-tool_axis": 1.00002}
+# the mean of w along the path over the plain flow's (measured 1.0102, 1.0060, 1.00022: these paths keep
+# w near its best over the spare motion, and the paper's torch changes w little by turning about its axis)
+RAISE = {"panda-pose": 1.005, "panda-tool_axis": 1.003, "paper-tool_axis": 1.0001}
 
 
 @pytest.mark.parametrize("case", ["panda-pose", "panda-tool_axis", "paper-tool_axis"])
