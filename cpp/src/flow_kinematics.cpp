@@ -153,22 +153,27 @@ TaskDerivatives task_derivatives(const Task& task, const TaskFrame& f, const Vec
   return {A.d1, A.d2, c.b1.d1, c.b1.d2, c.b2.d1, c.b2.d2};
 }
 
-ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v,
-                                     const VectorX& a) {
+ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v, const VectorX& a,
+                                     int order) {
   const Chain c = chain_along(f, v, a);
   const MatrixJet A = task_matrix(task, c);
   // G = A A^T, H = G^-1 and their derivatives; w = sqrt(det G), w' = w tau, tau = 1/2 tr(H G').
-  const MatrixX G = A.v * A.v.transpose();
-  const MatrixX G1 = A.d1 * A.v.transpose() + A.v * A.d1.transpose();
-  const MatrixX G2 = A.d2 * A.v.transpose() + 2.0 * A.d1 * A.d1.transpose() + A.v * A.d2.transpose();
-  const Eigen::LDLT<MatrixX> ldlt(G);
-  const MatrixX H = ldlt.solve(MatrixX::Identity(task.m, task.m));
+  const int m = task.m;
+  const Eigen::LDLT<MatrixX> ldlt(A.v * A.v.transpose());
+  const MatrixX H = ldlt.solve(MatrixX::Identity(m, m));
+  MatrixX G1 = MatrixX::Zero(m, m), G2 = MatrixX::Zero(m, m);
+  if (order >= 1) G1 = A.d1 * A.v.transpose() + A.v * A.d1.transpose();
+  if (order >= 2) G2 = A.d2 * A.v.transpose() + 2.0 * A.d1 * A.d1.transpose() + A.v * A.d2.transpose();
   const MatrixX H1 = -H * G1 * H;
   const MatrixX H2 = -H * G2 * H + 2.0 * H * G1 * H * G1 * H;
   const double w = std::sqrt(std::max(0.0, ldlt.vectorD().prod()));
   const double tau = 0.5 * (H * G1).trace(), tau1 = 0.5 * (H1 * G1 + H * G2).trace();
   const double w1 = w * tau, w2 = w1 * tau + w * tau1;
-  // dw/dq_i = w t_i, t_i = tr(H D_i A^T) with D_i = dA/dq_i; z = k grad w and its derivatives.
+  // dw/dq_i = w t_i, t_i = tr(H D_i A^T) with D_i = dA/dq_i, and tr(X D Y^T) = sum((X Y) o D) for a
+  // symmetric X: t = sum(P0 o D), t' = sum(P1 o D + P0 o D'), t'' = sum(P2 o D + 2 P1 o D' + P0 o D'').
+  const MatrixX P0 = H * A.v;
+  const MatrixX P1 = H1 * A.v + H * A.d1;
+  const MatrixX P2 = H2 * A.v + 2.0 * H1 * A.d1 + H * A.d2;
   ObjectiveJet out;
   out.value = w;
   out.z = VectorX::Zero(task.n);
@@ -176,11 +181,9 @@ ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const
   out.z2 = VectorX::Zero(task.n);
   for (int i = 0; i < task.n; ++i) {
     const MatrixJet D = task_matrix_partial(task, c, i);
-    const MatrixX M = D.v * A.v.transpose();
-    const MatrixX M1 = D.d1 * A.v.transpose() + D.v * A.d1.transpose();
-    const MatrixX M2 = D.d2 * A.v.transpose() + 2.0 * D.d1 * A.d1.transpose() + D.v * A.d2.transpose();
-    const double t = (H * M).trace(), t1 = (H1 * M + H * M1).trace();
-    const double t2 = (H2 * M + 2.0 * H1 * M1 + H * M2).trace();
+    const double t = P0.cwiseProduct(D.v).sum();
+    const double t1 = (P1.cwiseProduct(D.v) + P0.cwiseProduct(D.d1)).sum();
+    const double t2 = (P2.cwiseProduct(D.v) + 2.0 * P1.cwiseProduct(D.d1) + P0.cwiseProduct(D.d2)).sum();
     out.z(i) = task.gain * w * t;
     out.z1(i) = task.gain * (w1 * t + w * t1);
     out.z2(i) = task.gain * (w2 * t + 2.0 * w1 * t1 + w * t2);

@@ -60,14 +60,14 @@ struct TaskDerivatives {
 };
 TaskDerivatives task_derivatives(const Task& task, const TaskFrame& f, const VectorX& v, const VectorX& a);
 
-/// The manipulability w = sqrt(det(A A^T)) at q and z = k grad w with dz/ds (needs v), d^2z/ds^2
-/// (needs v and a) along the motion q' = v, q'' = a.
+/// The manipulability w = sqrt(det(A A^T)) at q and z = k grad w with, up to `order` (0, 1, 2; the
+/// rest 0), dz/ds (needs v) and d^2z/ds^2 (needs v and a) along the motion q' = v, q'' = a.
 struct ObjectiveJet {
   double value = 0.0;
   VectorX z, z1, z2;
 };
-ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v,
-                                     const VectorX& a);
+ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v, const VectorX& a,
+                                     int order);
 
 /// The secondary objective phi(q) = 1/2 (q - c)^T W (q - c) (z = -k grad phi).
 double objective(const Task& task, const VectorX& q);

@@ -181,7 +181,7 @@ VectorX task_rate(const Task& task, const TaskFrame& f, const PathSample& ps, co
 VectorX secondary(const Task& task, const VectorX& q, const TaskFrame& f, const VectorX& v, const VectorX& a,
                   int d) {
   if (task.manipulability) {
-    const ObjectiveJet o = manipulability_gradient(task, f, v, a);
+    const ObjectiveJet o = manipulability_gradient(task, f, v, a, d);
     return d == 0 ? o.z : d == 1 ? o.z1 : o.z2;
   }
   const VectorX kw = task.gain * task.weight;
