@@ -90,24 +90,15 @@ struct MatrixJet {
 };
 
 // One column of a task matrix from the linear and angular parts (t, u) of a Jacobian column: [t; u]
-// for "pose", [t; b1.u; b2.u] for "tool_axis" (with db1, db2 the derivative of the tool axes when the
-// column is a derivative of A: d(b.u) = db.u + b.du; null for A itself).
-void put_column(MatrixJet& M, int col, const Task& task, const Chain& c, const Jet& t, const Jet& u,
-                const Jet* db1 = nullptr, const Jet* db2 = nullptr) {
+// for "pose", [t; b1.u; b2.u] for "tool_axis".
+void put_column(MatrixJet& M, int col, const Task& task, const Chain& c, const Jet& t, const Jet& u) {
   M.put(0, col, t);
   if (!task.axis) {
     M.put(3, col, u);
     return;
   }
-  ScalarJet s1 = dot(c.b1, u), s2 = dot(c.b2, u);
-  if (db1) {
-    const ScalarJet e1 = dot(*db1, c.z[static_cast<size_t>(col)]),
-                    e2 = dot(*db2, c.z[static_cast<size_t>(col)]);
-    s1 = {s1.v + e1.v, s1.d1 + e1.d1, s1.d2 + e1.d2};
-    s2 = {s2.v + e2.v, s2.d1 + e2.d1, s2.d2 + e2.d2};
-  }
-  M.put(3, col, s1);
-  M.put(4, col, s2);
+  M.put(3, col, dot(c.b1, u));
+  M.put(4, col, dot(c.b2, u));
 }
 
 MatrixJet task_matrix(const Task& task, const Chain& c) {
@@ -121,8 +112,9 @@ MatrixJet task_matrix(const Task& task, const Chain& c) {
 
 // dA/dq_i along the motion. For a revolute chain, turning joint i rotates everything after it about
 // z_i: column j >= i of J becomes z_i x [z_j x R_j; z_j] (R_j and z_j both turn; Jacobi identity), and
-// for j < i only the tool point moves, by z_i x R_i, so the column's linear part gains z_j x (z_i x R_i).
-// The tool axes turn with every joint: db/dq_i = z_i x b (and b.z_j is unchanged for j >= i).
+// for j < i only the tool point moves, by z_i x R_i, so the column's linear part becomes
+// z_j x (z_i x R_i) and its angular part 0. The tool axes turn with every joint, db/dq_i = z_i x b: the
+// rows b.z_j get 0 for j >= i (both turn alike) and (z_i x b).z_j for j < i.
 MatrixJet task_matrix_partial(const Task& task, const Chain& c, int i) {
   MatrixJet D(task.m, task.n);
   const Jet& zi = c.z[static_cast<size_t>(i)];
@@ -131,15 +123,14 @@ MatrixJet task_matrix_partial(const Task& task, const Chain& c, int i) {
   for (int j = 0; j < task.n; ++j) {
     const Jet& zj = c.z[static_cast<size_t>(j)];
     if (j >= i) {
-      const Jet t = cross(zi, cross(zj, c.R[static_cast<size_t>(j)]));
-      const Jet u = cross(zi, zj);
-      if (!task.axis) {
-        put_column(D, j, task, c, t, u);
-      } else {
-        D.put(0, j, t);  // b.z_j does not change: the rotation rows stay 0
-      }
+      D.put(0, j, cross(zi, cross(zj, c.R[static_cast<size_t>(j)])));
+      if (!task.axis) D.put(3, j, cross(zi, zj));
     } else {
-      put_column(D, j, task, c, cross(zj, pi), Jet{}, &db1, &db2);
+      D.put(0, j, cross(zj, pi));
+      if (task.axis) {
+        D.put(3, j, dot(db1, zj));
+        D.put(4, j, dot(db2, zj));
+      }
     }
   }
   return D;

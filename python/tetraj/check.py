@@ -227,9 +227,10 @@ def _point(p: Sequence[float]) -> str:
 def _task_line(task: Mapping) -> str:
     """What the IK follows (ik.task) and the secondary objective of a redundant robot."""
     what = "position and tool z axis (5-D)" if task["task"] == "tool_axis" else "pose (6-D)"
+    gain_unit = "/m^4" if task["redundancy"] == "manipulability" else "/m"  # z = k grad w, w in m^3
     return (
         f"Task: {what}; a redundant robot resolves its spare joints by the flow towards "
-        f"{task['redundancy']} (gain {task['redundancy_gain']:g} /m, docs/redundancy.md)"
+        f"{task['redundancy']} (gain {task['redundancy_gain']:g} {gain_unit}, docs/redundancy.md)"
     )
 
 

@@ -490,3 +490,8 @@ def test_check_shows_the_task():
         "Task: position and tool z axis (5-D); a redundant robot resolves its spare joints by the flow "
         "towards rest_posture (gain 1 /m, docs/redundancy.md)"
     ) in format_report(report)
+    report["task"] = {"task": "pose", "redundancy": "manipulability", "redundancy_gain": 1000.0}
+    assert (
+        "Task: pose (6-D); a redundant robot resolves its spare joints by the flow towards manipulability "
+        "(gain 1000 /m^4, docs/redundancy.md)"
+    ) in format_report(report)
