@@ -69,7 +69,4 @@ struct ObjectiveJet {
 ObjectiveJet manipulability_gradient(const Task& task, const TaskFrame& f, const VectorX& v, const VectorX& a,
                                      int order);
 
-/// The secondary objective phi(q) = 1/2 (q - c)^T W (q - c) (z = -k grad phi).
-double objective(const Task& task, const VectorX& q);
-
 }  // namespace tetraj::detail

@@ -43,7 +43,8 @@ void validate_task(const RobotModel& robot, const IkOptions& opt) {
     bad("redundancy", "expected \"rest_posture\", \"joint_limits\", \"manipulability\" or \"none\", got \"" +
                           opt.redundancy + "\"");
   if (!(opt.redundancy_gain >= 0) || !std::isfinite(opt.redundancy_gain))
-    bad("redundancy_gain", "expected a finite gain >= 0 [1/m], got " + format_number(opt.redundancy_gain));
+    bad("redundancy_gain", "expected a finite gain >= 0 [1/m; 1/m^4 for manipulability], got " +
+                               format_number(opt.redundancy_gain));
   if (opt.rest_posture.size() != 0 && (opt.rest_posture.size() != n || !opt.rest_posture.allFinite()))
     bad("rest_posture", "expected " + std::to_string(n) + " finite values [rad] (or none: the start), got " +
                             fmt_vec(opt.rest_posture));
@@ -81,11 +82,6 @@ Task make_task(const RobotModel& robot, const IkOptions& opt, const VectorX& sta
     t.centre(i) = 0.5 * (J.q_max + J.q_min);
   }
   return t;
-}
-
-double objective(const Task& task, const VectorX& q) {
-  const VectorX d = q - task.centre;
-  return 0.5 * d.dot(task.weight.cwiseProduct(d));
 }
 
 void task_frame(RobotSolver& solver, const Task& task, const VectorX& q, const Pose& target, TaskFrame& f) {

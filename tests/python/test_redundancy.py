@@ -470,7 +470,11 @@ def test_compare_on_the_panda_matches_the_speed_bound_oracle():
             "manip",
             'ik.redundancy: expected "rest_posture", "joint_limits", "manipulability" or "none", got "manip"',
         ),
-        ("ik.redundancy_gain", -1.0, "ik.redundancy_gain: expected a finite gain >= 0 [1/m], got -1"),
+        (
+            "ik.redundancy_gain",
+            -1.0,
+            "ik.redundancy_gain: expected a finite gain >= 0 [1/m; 1/m^4 for manipulability], got -1",
+        ),
         ("ik.rest_posture", [0.0, 1.0], "ik.rest_posture: expected 6 finite numbers"),
         ("ik.redundancy", "joint_limits", 'ik.redundancy: "joint_limits" needs finite position limits'),
     ],
