@@ -24,9 +24,11 @@ IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const V
 /// joint rates qd, qdd and qddd = 0, from its Jacobian J (tool point, base frame) alone; J qddd + this is
 /// the full value. *accel (when given) gets [p''; w'] = J qdd + Jdot qd.
 Vector6 twist_jerk_bias(const Matrix6X& J, const VectorX& qd, const VectorX& qdd, Vector6* accel = nullptr);
-/// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD).
-JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
-                                      const PathSample& sample);
+/// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD); g''' only when
+/// with_jerk (dddq is left empty otherwise).
+JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk = true);
+/// sigma_min of a 6 x 6 Jacobian (an SVD).
+double smallest_singular_value(const Matrix6X& J);
 /// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
 /// (three RNEA calls).
 void structured_coefficients(RobotSolver& solver, JointPathNode& node);

@@ -1,5 +1,6 @@
 #include "tetraj/joint_path.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <Eigen/SVD>
@@ -112,18 +113,23 @@ IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const V
   return r;
 }
 
-JointDerivatives joint_derivatives_at(RobotSolver& solver, const VectorX& q, const Matrix6X& J,
-                                      const PathSample& sample) {
+// Jdot g' is the tool acceleration at qdd = 0, from J alone (twist_jerk_bias: a revolute chain, as the
+// grid's g''' assumes too); a fraction of the cost of KDL's ChainJntToJacDotSolver.
+JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
   Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(J.leftCols<6>());
   Vector6 x1, x2;
   x1 << sample.point.dp, sample.orientation.w1;
   x2 << sample.point.ddp, sample.orientation.w2;
   JointDerivatives d;
   d.dq = lu.solve(x1);
-  d.ddq = lu.solve(x2 - solver.jdot_qdot(q, d.dq));
-  Vector6 x3;
-  x3 << sample.point.dddp, sample.orientation.w3;
-  d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
+  Vector6 jdot_dq;
+  twist_jerk_bias(J, d.dq, VectorX::Zero(d.dq.size()), &jdot_dq);
+  d.ddq = lu.solve(x2 - jdot_dq);
+  if (with_jerk) {
+    Vector6 x3;
+    x3 << sample.point.dddp, sample.orientation.w3;
+    d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
+  }
   d.sigma_min = std::numeric_limits<double>::quiet_NaN();
   return d;
 }
@@ -137,10 +143,21 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
   Pose P;
   Matrix6X J(6, n);
   solver.fk_jacobian(q, P, J);
-  JointDerivatives d = detail::joint_derivatives_at(solver, q, J, sample);
-  if (with_sigma)
-    d.sigma_min = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(J.leftCols<6>()).singularValues()(5);
+  JointDerivatives d = detail::joint_derivatives_at(J, sample);
+  if (with_sigma) d.sigma_min = detail::smallest_singular_value(J);
   return d;
+}
+
+// 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
+// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
+// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU.
+double detail::smallest_singular_value(const Matrix6X& J) {
+  using Matrix6 = Eigen::Matrix<double, 6, 6>;
+  const Matrix6 inv = Eigen::PartialPivLU<Matrix6>(J.leftCols<6>()).inverse();
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(inv.transpose() * inv, Eigen::EigenvaluesOnly);
+  const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
+  if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
+  return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
 }
 
 namespace {
@@ -208,11 +225,31 @@ bool singular(const JointPathNode& node, const IkOptions& opt) {
 
 }  // namespace
 
-/// The continuation state of the IK in path order: the last two solutions and the step between them.
+/// The continuation state of the IK in path order: the last three solutions and the steps between them.
 struct JointPath::Continuation {
-  VectorX q_prev, q_prev2;
-  double h_prev2 = 0.0;
+  VectorX q_prev, q_prev2, q_prev3;
+  double h_prev2 = 0.0, h_prev3 = 0.0;  // |s_prev - s_prev2|, |s_prev2 - s_prev3| (0: not known yet)
   bool first = true;
+  // The guess at `step` past the last solution: the parabola through the last three (error O(h^3)),
+  // the secant while only two are known.
+  VectorX guess(double step) const {
+    if (first || step <= 0.0 || h_prev2 <= 0.0) return q_prev;
+    const double a = h_prev2, b = h_prev3, x = step;
+    if (b <= 0.0) return q_prev + (q_prev - q_prev2) * (x / a);
+    const double l0 = (x + a) * (x + a + b) / (a * (a + b)), l1 = -x * (x + a + b) / (a * b),
+                 l2 = x * (x + a) / ((a + b) * b);
+    return l0 * q_prev + l1 * q_prev2 + l2 * q_prev3;
+  }
+  void push(const VectorX& q, double step) {
+    if (step > 0.0) {
+      q_prev3 = q_prev2;
+      h_prev3 = h_prev2;
+      q_prev2 = q_prev;
+      h_prev2 = step;
+    }
+    q_prev = q;
+    first = false;
+  }
 };
 
 JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
@@ -261,13 +298,14 @@ void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samp
   const int threads = std::max(1, std::min<int>(cores, static_cast<int>(N / 64 + 1)));
   std::atomic<size_t> solved{0}, next{0};
   std::atomic<bool> stop{false};
+  std::vector<Matrix6X> jacobians(N);  // J at each node's q, from its IK (phase 2 reuses it)
   std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(threads));  // one per worker
   auto body = [&](int task, int worker) {
     std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
     if (!sv) sv = std::make_unique<RobotSolver>(robot_);
     if (task == 0) {
       try {
-        solve_in_path_order(*sv, q_seed, samples, solved);
+        solve_in_path_order(*sv, q_seed, samples, jacobians, solved);
       } catch (...) {
         stop.store(true);
         throw;
@@ -280,19 +318,20 @@ void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samp
         std::this_thread::yield();
       }
       check_interrupt();
-      derive_node(*sv, samples[idx], nodes_[idx]);
+      derive_node(*sv, samples[idx], jacobians[idx], nodes_[idx]);
     }
   };
   detail::ThreadPool pool(threads);
   pool.run(threads, body);
 }
 
-// IK at every node by continuation. The guess extrapolates the last two solutions (the secant,
-// second-order accurate like the tangent; it does not need g'). The first node of a segment repeats
-// the last one of the previous segment (same pose) and starts from it.
+// IK at every node by continuation. The guess extrapolates the last three solutions (a parabola,
+// third-order accurate: one Newton step then usually meets the tolerance; it does not need g'). The
+// first node of a segment repeats the last one of the previous segment (same pose) and starts from it.
 void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
-                                    std::vector<PathSample>& samples, std::atomic<size_t>& solved) {
-  Continuation c{q_seed, q_seed};
+                                    std::vector<PathSample>& samples, std::vector<Matrix6X>& jacobians,
+                                    std::atomic<size_t>& solved) {
+  Continuation c{q_seed, q_seed, q_seed};
   for (int k = 0; k < path_.num_segments(); ++k) {
     const size_t ks = static_cast<size_t>(k);
     const int m = offsets_[ks + 1] - offsets_[ks] - 1;
@@ -306,7 +345,7 @@ void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
       node.s = ps.s;
       node.segment = k;
       const double step = j == 0 ? 0.0 : h_[ks];
-      solve_node(solver, ps, step, q_seed, c, node);
+      solve_node(solver, ps, step, q_seed, c, node, jacobians[idx]);
       solved.store(idx + 1, std::memory_order_release);  // node idx is ready for phase 2
     }
   }
@@ -315,22 +354,15 @@ void JointPath::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
 // One node of the continuation: the IK from the extrapolated guess (from the previous solution when
 // that fails), its checks and diagnostics, and the continuation moved on.
 void JointPath::solve_node(RobotSolver& solver, const PathSample& ps, double step, const VectorX& q_seed,
-                           Continuation& c, JointPathNode& node) {
-  VectorX guess = c.q_prev;
-  if (!c.first && step > 0.0 && c.h_prev2 > 0.0) guess += (c.q_prev - c.q_prev2) * (step / c.h_prev2);
+                           Continuation& c, JointPathNode& node, Matrix6X& J) {
   const Pose target{ps.orientation.R, ps.point.p};
-  IkResult ik = solve_ik(solver, target, c.first ? q_seed : guess, options_);
-  if (!ik.converged && !c.first) ik = solve_ik(solver, target, c.q_prev, options_);
+  IkResult ik = detail::solve_ik_with_jacobian(solver, target, c.first ? q_seed : c.guess(step), options_, J);
+  if (!ik.converged && !c.first) ik = detail::solve_ik_with_jacobian(solver, target, c.q_prev, options_, J);
   check_ik(ik, ps, node.segment, c.first ? q_seed : c.q_prev, c.first);
   node.q = ik.q;
   node.residual = ik.residual;
   record_node(node, ps, ik.iterations);
-  if (step > 0.0) {
-    c.q_prev2 = c.q_prev;
-    c.h_prev2 = step;
-  }
-  c.q_prev = node.q;
-  c.first = false;
+  c.push(node.q, step);
 }
 
 // PathError unless the IK converged and (after the first node) stayed on the branch of the previous one.
@@ -380,13 +412,15 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
   }
 }
 
-// g', g'', g''', sigma_min, then a, b, c by three RNEA calls; a singular node is left for diagnose().
-void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const {
-  const JointDerivatives d = joint_derivatives(solver, node.q, sample);
+// g', g'', g''', sigma_min from the IK's Jacobian J at node.q, then a, b, c by three RNEA calls; a
+// singular node is left for diagnose().
+void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J,
+                            JointPathNode& node) const {
+  const JointDerivatives d = detail::joint_derivatives_at(J, sample);
   node.dq = d.dq;
   node.ddq = d.ddq;
   node.dddq = d.dddq;
-  node.sigma_min = d.sigma_min;
+  node.sigma_min = detail::smallest_singular_value(J);
   if (singular(node, options_)) return;
   detail::structured_coefficients(solver, node);
 }

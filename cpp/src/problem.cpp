@@ -149,7 +149,7 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   ws.q = ik.q;
   ws.have_q = true;
   // The grid already vetted the Jacobian's conditioning; no SVD per sample. J is the IK's last one.
-  const JointDerivatives d = detail::joint_derivatives_at(ws.solver, ws.q, ws.J, ps);
+  const JointDerivatives d = detail::joint_derivatives_at(ws.J, ps, false);
   ws.g1 = d.dq;
   ws.s_prev = st.s;
   ws.qd = d.dq * sd;

@@ -163,13 +163,14 @@ class JointPath {
   void lay_out_nodes();
   void solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples);
   void solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
-                           std::atomic<std::size_t>& solved);
+                           std::vector<Matrix6X>& jacobians, std::atomic<std::size_t>& solved);
   void solve_node(RobotSolver& solver, const PathSample& sample, double step, const VectorX& q_seed,
-                  Continuation& continuation, JointPathNode& node);
+                  Continuation& continuation, JointPathNode& node, Matrix6X& J);
   void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from,
                 bool first) const;
   void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
-  void derive_node(RobotSolver& solver, const PathSample& sample, JointPathNode& node) const;
+  void derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J,
+                   JointPathNode& node) const;
   void diagnose(const std::vector<PathSample>& samples);
   void fill_tables();
 };
