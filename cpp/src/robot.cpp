@@ -1,11 +1,11 @@
 #include "tetraj/robot.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
 
 #include "kdl_convert.hpp"
@@ -140,15 +140,18 @@ KDL::RigidBodyInertia to_kdl_inertia(const LinkInertia& L) {
 struct RobotSolver::Impl {
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
-  std::unique_ptr<KDL::ChainJntToJacSolver> jac;
   std::unique_ptr<KDL::ChainJntToJacDotSolver> jacdot;
   std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
   KDL::JntArray q, qd, qdd, tau;
   KDL::JntArrayVel qv;
-  KDL::Jacobian J;
   KDL::Wrenches f_ext;
   VectorX mu;
   int n;
+  // The same chain for fk_jacobian() in plain Eigen (KDL's FK + JntToJac cost ~8x more): joint i's
+  // pose in link i-1 is F0_i Rot(axis_i, q_i), axis_i in F0_i's frame (z for D-H rows), then the tool.
+  std::vector<Pose> f0;
+  std::vector<Vector3> axis_local;
+  Pose tool;
 
   explicit Impl(const RobotSpec& s) : n(s.dof()) {
     for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
@@ -166,6 +169,8 @@ struct RobotSolver::Impl {
         F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
         axis = F0.M.UnitZ();
       }
+      f0.push_back(detail::from_kdl(F0));
+      axis_local.push_back(s.dh.empty() ? s.frames[i].axis : Vector3::UnitZ());
       KDL::RigidBodyInertia inertia = to_kdl_inertia(L);
       // The payload is given in the tool frame: moved into the last link frame and added to that link.
       if (i + 1 == static_cast<size_t>(n) && s.payload.mass > 0)
@@ -174,8 +179,8 @@ struct RobotSolver::Impl {
       chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
     }
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
+    tool = s.tool;
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
-    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
     rne = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(s.gravity));
@@ -184,19 +189,54 @@ struct RobotSolver::Impl {
     qdd.resize(n);
     tau.resize(n);
     qv.resize(n);
-    J.resize(n);
     f_ext.assign(chain.getNrOfSegments(), KDL::Wrench::Zero());
     mu.resize(n);
     for (int i = 0; i < n; ++i) mu(i) = s.joints[static_cast<size_t>(i)].viscous;
   }
 
-  void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
+  void check_size(const VectorX& src, const char* name) const {
     if (src.size() != n) {
       const std::string detail =
           "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(src.size());
       throw InputError(std::string("RobotSolver.") + name, detail, std::string(name) + ": " + detail);
     }
+  }
+  void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
+    check_size(src, name);
     dst.data = src;
+  }
+
+  // The tool pose at q and, when J is given, the geometric Jacobian (tool point, base frame) that KDL's
+  // ChainJntToJacSolver returns: column i = [z_i x (p - o_i); z_i], o_i the origin of joint frame i.
+  void forward(const VectorX& q, Pose& pose, Matrix6X* J) const {
+    check_size(q, "q");
+    Matrix3 R = Matrix3::Identity();
+    Vector3 p = Vector3::Zero();
+    for (int i = 0; i < n; ++i) {
+      const Pose& F = f0[static_cast<size_t>(i)];
+      p += R * F.p;
+      R = R * F.R;
+      const Vector3& a = axis_local[static_cast<size_t>(i)];
+      const double c = std::cos(q(i)), sn = std::sin(q(i));
+      if (a == Vector3::UnitZ()) {  // the D-H case: a rotation about z
+        const Vector3 x = R.col(0), y = R.col(1);
+        R.col(0) = c * x + sn * y;
+        R.col(1) = c * y - sn * x;
+      } else {
+        R = R * Eigen::AngleAxisd(q(i), a).toRotationMatrix();
+      }
+      if (J) {
+        J->block<3, 1>(3, i) = R * a;
+        J->block<3, 1>(0, i) = p;  // o_i for now; made z_i x (p_tool - o_i) below
+      }
+    }
+    pose.p = p + R * tool.p;
+    pose.R = R * tool.R;
+    if (!J) return;
+    for (int i = 0; i < n; ++i) {
+      const Vector3 r = pose.p - J->block<3, 1>(0, i);
+      J->block<3, 1>(0, i) = Vector3(J->block<3, 1>(3, i)).cross(r);
+    }
   }
 };
 
@@ -207,10 +247,9 @@ RobotSolver::RobotSolver(RobotSolver&&) noexcept = default;
 RobotSolver& RobotSolver::operator=(RobotSolver&&) noexcept = default;
 
 Pose RobotSolver::fk(const VectorX& q) {
-  impl_->set(impl_->q, q, "q");
-  KDL::Frame F;
-  impl_->fk->JntToCart(impl_->q, F);
-  return detail::from_kdl(F);
+  Pose P;
+  impl_->forward(q, P, nullptr);
+  return P;
 }
 
 Pose RobotSolver::link_pose(const VectorX& q, int i) {
@@ -232,12 +271,8 @@ Matrix6X RobotSolver::jacobian(const VectorX& q) {
 }
 
 void RobotSolver::fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J) {
-  impl_->set(impl_->q, q, "q");
-  KDL::Frame F;
-  impl_->fk->JntToCart(impl_->q, F);
-  pose = detail::from_kdl(F);
-  impl_->jac->JntToJac(impl_->q, impl_->J);
-  J = impl_->J.data;
+  J.resize(6, dof());
+  impl_->forward(q, pose, &J);
 }
 
 Vector6 RobotSolver::jdot_qdot(const VectorX& q, const VectorX& qd) {

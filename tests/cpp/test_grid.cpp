@@ -1,0 +1,160 @@
+// The grid's cheaper steps against independent routes: the Eigen FK + Jacobian against KDL's chain
+// (RobotSolver::link_pose) and finite differences, Jdot qd from the Jacobian alone against KDL's
+// ChainJntToJacDotSolver (RobotSolver::jdot_qdot), sigma_min against an SVD, and the IK continuation
+// (parabolic predictor) against the pose it must reach and a cold solve to round-off.
+#include <gtest/gtest.h>
+
+#include <Eigen/SVD>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "../../cpp/src/ik_detail.hpp"
+#include "../../examples/paper_problem.hpp"
+#include "tetraj/joint_path.hpp"
+
+namespace {
+
+using tetraj::Matrix3;
+using tetraj::Matrix6X;
+using tetraj::Pose;
+using tetraj::RobotModel;
+using tetraj::RobotSolver;
+using tetraj::RobotSpec;
+using tetraj::Vector3;
+using tetraj::Vector6;
+using tetraj::VectorX;
+
+// A general-form chain (URDF-like): tilted joint axes, rotated and offset joint frames, a tool.
+RobotSpec general_spec() {
+  RobotSpec s = tetraj::example::paper_spec();
+  s.dh.clear();
+  const double axes[6][3] = {{0, 0, 1}, {0, 1, 0}, {0.6, 0, 0.8}, {1, 0, 0}, {0, 0.8, -0.6}, {0, 0, 1}};
+  for (int i = 0; i < 6; ++i) {
+    tetraj::JointFrame f;
+    f.origin.R = Eigen::AngleAxisd(0.3 * (i + 1), Vector3(1, 2, 3 - i).normalized()).toRotationMatrix();
+    f.origin.p = Vector3(0.05 * i, -0.02 * i, 0.1 + 0.01 * i);
+    f.axis = Vector3(axes[i][0], axes[i][1], axes[i][2]);
+    s.frames.push_back(f);
+  }
+  s.tool.R = Eigen::AngleAxisd(0.7, Vector3(0, 1, 1).normalized()).toRotationMatrix();
+  s.tool.p = Vector3(0.01, 0.02, 0.12);
+  return s;
+}
+
+RobotSpec dh_spec_with_tool() {
+  RobotSpec s = tetraj::example::paper_spec();
+  for (size_t i = 0; i < s.dh.size(); ++i) s.dh[i].theta_offset = 0.1 * static_cast<double>(i) - 0.2;
+  s.tool.R = Eigen::AngleAxisd(-0.4, Vector3(1, 0, 1).normalized()).toRotationMatrix();
+  s.tool.p = Vector3(0.0, 0.03, 0.08);
+  return s;
+}
+
+Vector3 rotation_vector(const Matrix3& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.axis() * aa.angle();
+}
+
+TEST(GridKinematics, FkAndJacobianAgreeWithKdlAndFiniteDifferences) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> U(-2.5, 2.5);
+  for (const RobotSpec& spec : {dh_spec_with_tool(), general_spec()}) {
+    RobotSolver solver{RobotModel(spec)};
+    for (int trial = 0; trial < 40; ++trial) {
+      VectorX q(6);
+      for (int i = 0; i < 6; ++i) q(i) = U(rng);
+      Pose P;
+      Matrix6X J(6, 6);
+      solver.fk_jacobian(q, P, J);
+      // KDL's chain up to the last link (ChainFkSolverPos_recursive), then the tool.
+      const Pose L = solver.link_pose(q, 6);
+      EXPECT_LT((P.p - (L.p + L.R * spec.tool.p)).norm(), 1e-14);
+      EXPECT_LT((P.R - L.R * spec.tool.R).norm(), 1e-14);
+      const Pose F = solver.fk(q);
+      EXPECT_LT((F.p - P.p).norm() + (F.R - P.R).norm(), 1e-15);
+      // Central differences of the pose: dp/dq_i and the rotation vector of R(q + h e_i) R(q - h e_i)^T.
+      const double h = 1e-6;
+      for (int i = 0; i < 6; ++i) {
+        VectorX qp = q, qm = q;
+        qp(i) += h;
+        qm(i) -= h;
+        const Pose Pp = solver.fk(qp), Pm = solver.fk(qm);
+        const Vector3 v = (Pp.p - Pm.p) / (2 * h);
+        const Vector3 w = rotation_vector(Pp.R * Pm.R.transpose()) / (2 * h);
+        EXPECT_LT((J.block<3, 1>(0, i) - v).norm(), 1e-8) << "joint " << i;
+        EXPECT_LT((J.block<3, 1>(3, i) - w).norm(), 1e-8) << "joint " << i;
+      }
+    }
+  }
+}
+
+TEST(GridKinematics, JdotQdFromTheJacobianEqualsKdl) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> U(-2.0, 2.0);
+  for (const RobotSpec& spec : {dh_spec_with_tool(), general_spec()}) {
+    RobotSolver solver{RobotModel(spec)};
+    for (int trial = 0; trial < 40; ++trial) {
+      VectorX q(6), qd(6);
+      for (int i = 0; i < 6; ++i) {
+        q(i) = U(rng);
+        qd(i) = U(rng);
+      }
+      Pose P;
+      Matrix6X J(6, 6);
+      solver.fk_jacobian(q, P, J);
+      Vector6 accel;
+      tetraj::detail::twist_jerk_bias(J, qd, VectorX::Zero(6), &accel);
+      const Vector6 kdl = solver.jdot_qdot(q, qd);
+      EXPECT_LT((accel - kdl).norm(), 1e-12 * (1.0 + kdl.norm())) << "trial " << trial;
+    }
+  }
+}
+
+TEST(GridKinematics, SmallestSingularValueEqualsTheSvd) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> N;
+  for (int trial = 0; trial < 200; ++trial) {
+    Eigen::Matrix<double, 6, 6> A;
+    for (int i = 0; i < 36; ++i) A(i) = N(rng);
+    Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    Eigen::Matrix<double, 6, 1> sv = svd.singularValues();
+    sv(5) = std::pow(10.0, -1.0 - 6.0 * (trial % 50) / 50.0);  // sigma_min 1e-1 ... 1e-7
+    const Matrix6X J = svd.matrixU() * sv.asDiagonal() * svd.matrixV().transpose();
+    const double kappa = sv(0) / sv(5);
+    EXPECT_NEAR(tetraj::detail::smallest_singular_value(J) / sv(5), 1.0, 1e-14 * kappa) << trial;
+  }
+  // Exactly singular: 0 (the SVD fallback), not NaN.
+  Matrix6X J = Matrix6X::Identity(6, 6);
+  J(4, 4) = 0.0;
+  EXPECT_EQ(tetraj::detail::smallest_singular_value(J), 0.0);
+}
+
+// Every grid node reaches its pose to the IK tolerance, equals a fresh solve from it to 1e-12 tolerance
+// (the same branch, to round-off), and carries sigma_min of an SVD of its Jacobian.
+TEST(GridContinuation, NodesReachThePoseAndTheConvergedSolution) {
+  const RobotModel robot = tetraj::example::paper_robot();
+  const tetraj::Path path = tetraj::example::paper_path();
+  const tetraj::JointPath jp(robot, path, tetraj::example::paper_seed());
+  RobotSolver solver(robot);
+  tetraj::IkOptions tight;
+  tight.tolerance = 1e-13;
+  double worst_move = 0.0;
+  for (const tetraj::JointPathNode& node : jp.nodes()) {
+    const tetraj::PathSample ps = path.eval_on(node.segment, node.s);
+    const Pose target{ps.orientation.R, ps.point.p};
+    Pose P;
+    Matrix6X J(6, 6);
+    solver.fk_jacobian(node.q, P, J);
+    const Vector6 e = tetraj::detail::pose_error(target, P);
+    EXPECT_LE(e.head<3>().norm() + e.tail<3>().norm(), jp.options().tolerance) << node.s;
+    const tetraj::IkResult ik = tetraj::solve_ik(solver, target, node.q, tight);
+    ASSERT_TRUE(ik.converged) << node.s;
+    worst_move = std::max(worst_move, (ik.q - node.q).cwiseAbs().maxCoeff());
+    const double sigma = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(J).singularValues()(5);
+    EXPECT_NEAR(node.sigma_min / sigma, 1.0, 1e-12) << node.s;
+  }
+  EXPECT_LT(worst_move, 1e-9);
+  EXPECT_LE(jp.diagnostics().max_iterations, 2);
+}
+
+}  // namespace
