@@ -4,7 +4,6 @@
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
 
@@ -141,10 +140,8 @@ struct RobotSolver::Impl {
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
   std::unique_ptr<KDL::ChainJntToJacDotSolver> jacdot;
-  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
-  KDL::JntArray q, qd, qdd, tau;
+  KDL::JntArray q;
   KDL::JntArrayVel qv;
-  KDL::Wrenches f_ext;
   VectorX mu;
   int n;
   // The same chain for fk_jacobian() in plain Eigen (KDL's FK + JntToJac cost ~8x more): joint i's
@@ -152,6 +149,14 @@ struct RobotSolver::Impl {
   std::vector<Pose> f0;
   std::vector<Vector3> axis_local;
   Pose tool;
+  // Each link's mass, first moment m c and rotational inertia about its frame's origin (payload
+  // included: KDL's RigidBodyInertia), for rnea() in Eigen; gravity in the base frame.
+  std::vector<double> mass;
+  std::vector<Vector3> moment;
+  std::vector<Matrix3> inertia_o;
+  Vector3 gravity;
+  std::vector<Matrix3> rot;  // rnea()'s scratch: link rotations, forces and moments per link
+  std::vector<Vector3> force, torque;
 
   explicit Impl(const RobotSpec& s) : n(s.dof()) {
     for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
@@ -177,19 +182,25 @@ struct RobotSolver::Impl {
         inertia = inertia + detail::to_kdl(s.tool) * to_kdl_inertia(s.payload);
       // KDL::Segment stores f_tip relative to joint.pose(0), so passing F0 gives pose(q) = F0 Rot(axis, q).
       chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
+      mass.push_back(inertia.getMass());
+      moment.push_back(inertia.getMass() * detail::from_kdl(inertia.getCOG()));
+      const KDL::RotationalInertia Io = inertia.getRotationalInertia();  // about the frame's origin
+      Matrix3 I;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) I(r, c) = Io.data[3 * r + c];
+      inertia_o.push_back(I);
     }
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
     tool = s.tool;
+    gravity = s.gravity;
+    rot.resize(static_cast<size_t>(n));
+    force.resize(static_cast<size_t>(n));
+    torque.resize(static_cast<size_t>(n));
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
-    rne = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(s.gravity));
     q.resize(n);
-    qd.resize(n);
-    qdd.resize(n);
-    tau.resize(n);
     qv.resize(n);
-    f_ext.assign(chain.getNrOfSegments(), KDL::Wrench::Zero());
     mu.resize(n);
     for (int i = 0; i < n; ++i) mu(i) = s.joints[static_cast<size_t>(i)].viscous;
   }
@@ -204,6 +215,39 @@ struct RobotSolver::Impl {
   void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
     check_size(src, name);
     dst.data = src;
+  }
+
+  // Recursive Newton-Euler in link frames: velocities and accelerations out (the base accelerates at
+  // -gravity), forces and moments about each link origin back; tau_i = axis_i . n_i.
+  void inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
+    check_size(q, "q");
+    check_size(qd, "qd");
+    check_size(qdd, "qdd");
+    std::vector<Matrix3>& R = rot;
+    std::vector<Vector3>&f = force, &m = torque;
+    Vector3 w = Vector3::Zero(), dw = Vector3::Zero(), a = -gravity;
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      R[k] = f0[k].R * Eigen::AngleAxisd(q(i), axis_local[k]).toRotationMatrix();
+      const Vector3& z = axis_local[k];
+      a = R[k].transpose() * (a + dw.cross(f0[k].p) + w.cross(w.cross(f0[k].p)));
+      const Vector3 w_in = R[k].transpose() * w;
+      w = w_in + qd(i) * z;
+      dw = R[k].transpose() * dw + qdd(i) * z + w_in.cross(qd(i) * z);
+      const Vector3& h = moment[k];
+      f[k] = mass[k] * a + dw.cross(h) + w.cross(w.cross(h));
+      m[k] = inertia_o[k] * dw + w.cross(inertia_o[k] * w) + h.cross(a);
+    }
+    tau.resize(n);
+    for (int i = n - 1; i >= 0; --i) {
+      const size_t k = static_cast<size_t>(i);
+      if (i + 1 < n) {
+        const Vector3 fc = R[k + 1] * f[k + 1];
+        f[k] += fc;
+        m[k] += R[k + 1] * m[k + 1] + f0[k + 1].p.cross(fc);
+      }
+      tau(i) = axis_local[k].dot(m[k]);
+    }
   }
 
   // The tool pose at q and, when J is given, the geometric Jacobian (tool point, base frame) that KDL's
@@ -294,11 +338,7 @@ Matrix6X RobotSolver::jacobian_dot(const VectorX& q, const VectorX& qd) {
 }
 
 void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
-  impl_->set(impl_->q, q, "q");
-  impl_->set(impl_->qd, qd, "qd");
-  impl_->set(impl_->qdd, qdd, "qdd");
-  impl_->rne->CartToJnt(impl_->q, impl_->qd, impl_->qdd, impl_->f_ext, impl_->tau);
-  tau = impl_->tau.data;
+  impl_->inverse_dynamics(q, qd, qdd, tau);
 }
 
 VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
@@ -308,7 +348,7 @@ VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qd
 }
 
 VectorX RobotSolver::inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
-  // KDL's RNE ignores joint damping: the viscous term of eq. (1) is added here.
+  // rnea() has no joint damping: the viscous term of eq. (1) is added here.
   VectorX tau = rnea(q, qd, qdd);
   tau += impl_->mu.cwiseProduct(qd);
   return tau;

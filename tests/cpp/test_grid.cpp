@@ -158,3 +158,65 @@ TEST(GridContinuation, NodesReachThePoseAndTheConvergedSolution) {
 }
 
 }  // namespace
+
+namespace {
+
+// RNEA (Eigen) on the general chain with off-diagonal inertias, offset centres of mass and a payload:
+// G(q) = tau(q, 0, 0) against dV/dq of the potential V = -sum m_i g . p_ci (link poses from KDL's
+// chain, the payload's centre in the tool frame), and the velocity terms against the power identity
+// qd^T (tau(q, qd, qdd) - G) = d/dt (1/2 qd^T M qd) along a smooth trajectory (central differences).
+TEST(GridDynamics, RneaSatisfiesThePowerIdentityOnAGeneralChain) {
+  RobotSpec spec = general_spec();
+  for (size_t i = 0; i < spec.links.size(); ++i) {
+    const double d = 0.01 * static_cast<double>(i + 1);
+    spec.links[i].com = Vector3(0.05 - d, 0.02 + d, -0.03 + 2 * d);
+    spec.links[i].inertia << 0.02 + d, 0.003, -0.002, 0.003, 0.03, 0.001 * static_cast<double>(i), -0.002,
+        0.001 * static_cast<double>(i), 0.025 + d;
+  }
+  spec.payload.mass = 1.2;
+  spec.payload.com = Vector3(0.01, -0.02, 0.05);
+  spec.payload.inertia = Eigen::Vector3d(0.004, 0.005, 0.006).asDiagonal();
+  RobotSolver solver{RobotModel(spec)};
+  auto q_of = [](double t) {
+    VectorX q(6);
+    for (int i = 0; i < 6; ++i) q(i) = 0.3 * (i + 1) * std::sin(0.7 * t + i) - 0.2;
+    return q;
+  };
+  auto potential = [&](const VectorX& q) {
+    double V = 0.0;
+    for (int i = 0; i < 6; ++i) {
+      const Pose L = solver.link_pose(q, i + 1);
+      V -= spec.links[static_cast<size_t>(i)].mass *
+           spec.gravity.dot(L.p + L.R * spec.links[static_cast<size_t>(i)].com);
+    }
+    const Pose L = solver.link_pose(q, 6);
+    V -= spec.payload.mass * spec.gravity.dot(L.p + L.R * (spec.tool.p + spec.tool.R * spec.payload.com));
+    return V;
+  };
+  for (double t : {0.4, 1.7}) {
+    const VectorX q = q_of(t), zero = VectorX::Zero(6), G = solver.rnea(q, zero, zero);
+    for (int i = 0; i < 6; ++i) {
+      VectorX qp = q, qm = q;
+      qp(i) += 1e-6;
+      qm(i) -= 1e-6;
+      EXPECT_NEAR(G(i), (potential(qp) - potential(qm)) / 2e-6, 1e-6) << "joint " << i;
+    }
+  }
+  auto kinetic = [&](double t) {
+    const double h = 1e-5;
+    const VectorX q = q_of(t), qd = (q_of(t + h) - q_of(t - h)) / (2 * h);
+    const VectorX zero = VectorX::Zero(6), G = solver.rnea(q, zero, zero);
+    return 0.5 * qd.dot(solver.rnea(q, zero, qd) - G);  // 1/2 qd^T M qd, M qd = tau(q, 0, qd) - G
+  };
+  for (double t : {0.1, 0.9, 2.3}) {
+    const double h = 1e-4, e = 1e-5;
+    const VectorX q = q_of(t), qd = (q_of(t + e) - q_of(t - e)) / (2 * e);
+    const VectorX qdd = (q_of(t + e) - 2.0 * q + q_of(t - e)) / (e * e);
+    const VectorX zero = VectorX::Zero(6);
+    const double power = qd.dot(solver.rnea(q, qd, qdd) - solver.rnea(q, zero, zero));
+    const double dTdt = (kinetic(t + h) - kinetic(t - h)) / (2 * h);
+    EXPECT_NEAR(power, dTdt, 1e-4 * (1.0 + std::abs(power))) << t;
+  }
+}
+
+}  // namespace
