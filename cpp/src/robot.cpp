@@ -1,11 +1,10 @@
 #include "tetraj/robot.hpp"
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
-#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
-#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
 
 #include "kdl_convert.hpp"
@@ -140,15 +139,24 @@ KDL::RigidBodyInertia to_kdl_inertia(const LinkInertia& L) {
 struct RobotSolver::Impl {
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
-  std::unique_ptr<KDL::ChainJntToJacSolver> jac;
   std::unique_ptr<KDL::ChainJntToJacDotSolver> jacdot;
-  std::unique_ptr<KDL::ChainIdSolver_RNE> rne;
-  KDL::JntArray q, qd, qdd, tau;
+  KDL::JntArray q;
   KDL::JntArrayVel qv;
-  KDL::Jacobian J;
-  KDL::Wrenches f_ext;
   VectorX mu;
   int n;
+  // The same chain for fk_jacobian() in plain Eigen (KDL's FK + JntToJac cost ~8x more): joint i's
+  // pose in link i-1 is F0_i Rot(axis_i, q_i), axis_i in F0_i's frame (z for D-H rows), then the tool.
+  std::vector<Pose> f0;
+  std::vector<Vector3> axis_local;
+  Pose tool;
+  // Each link's mass, first moment m c and rotational inertia about its frame's origin (payload
+  // included: KDL's RigidBodyInertia), for rnea() in Eigen; gravity in the base frame.
+  std::vector<double> mass;
+  std::vector<Vector3> moment;
+  std::vector<Matrix3> inertia_o;
+  Vector3 gravity;
+  std::vector<Matrix3> rot;  // rnea()'s scratch: link rotations, forces and moments per link
+  std::vector<Vector3> force, torque;
 
   explicit Impl(const RobotSpec& s) : n(s.dof()) {
     for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
@@ -166,37 +174,113 @@ struct RobotSolver::Impl {
         F0 = KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset);
         axis = F0.M.UnitZ();
       }
+      f0.push_back(detail::from_kdl(F0));
+      axis_local.push_back(s.dh.empty() ? s.frames[i].axis : Vector3::UnitZ());
       KDL::RigidBodyInertia inertia = to_kdl_inertia(L);
       // The payload is given in the tool frame: moved into the last link frame and added to that link.
       if (i + 1 == static_cast<size_t>(n) && s.payload.mass > 0)
         inertia = inertia + detail::to_kdl(s.tool) * to_kdl_inertia(s.payload);
       // KDL::Segment stores f_tip relative to joint.pose(0), so passing F0 gives pose(q) = F0 Rot(axis, q).
       chain.addSegment(KDL::Segment(KDL::Joint(F0.p, axis, KDL::Joint::RotAxis), F0, inertia));
+      mass.push_back(inertia.getMass());
+      moment.push_back(inertia.getMass() * detail::from_kdl(inertia.getCOG()));
+      const KDL::RotationalInertia Io = inertia.getRotationalInertia();  // about the frame's origin
+      Matrix3 I;
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) I(r, c) = Io.data[3 * r + c];
+      inertia_o.push_back(I);
     }
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
+    tool = s.tool;
+    gravity = s.gravity;
+    rot.resize(static_cast<size_t>(n));
+    force.resize(static_cast<size_t>(n));
+    torque.resize(static_cast<size_t>(n));
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
-    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
-    rne = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(s.gravity));
     q.resize(n);
-    qd.resize(n);
-    qdd.resize(n);
-    tau.resize(n);
     qv.resize(n);
-    J.resize(n);
-    f_ext.assign(chain.getNrOfSegments(), KDL::Wrench::Zero());
     mu.resize(n);
     for (int i = 0; i < n; ++i) mu(i) = s.joints[static_cast<size_t>(i)].viscous;
   }
 
-  void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
+  void check_size(const VectorX& src, const char* name) const {
     if (src.size() != n) {
       const std::string detail =
           "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(src.size());
       throw InputError(std::string("RobotSolver.") + name, detail, std::string(name) + ": " + detail);
     }
+  }
+  void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
+    check_size(src, name);
     dst.data = src;
+  }
+
+  // Recursive Newton-Euler in link frames: velocities and accelerations out (the base accelerates at
+  // -gravity), forces and moments about each link origin back; tau_i = axis_i . n_i.
+  void inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
+    check_size(q, "q");
+    check_size(qd, "qd");
+    check_size(qdd, "qdd");
+    std::vector<Matrix3>& R = rot;
+    std::vector<Vector3>&f = force, &m = torque;
+    Vector3 w = Vector3::Zero(), dw = Vector3::Zero(), a = -gravity;
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      R[k] = f0[k].R * Eigen::AngleAxisd(q(i), axis_local[k]).toRotationMatrix();
+      const Vector3& z = axis_local[k];
+      a = R[k].transpose() * (a + dw.cross(f0[k].p) + w.cross(w.cross(f0[k].p)));
+      const Vector3 w_in = R[k].transpose() * w;
+      w = w_in + qd(i) * z;
+      dw = R[k].transpose() * dw + qdd(i) * z + w_in.cross(qd(i) * z);
+      const Vector3& h = moment[k];
+      f[k] = mass[k] * a + dw.cross(h) + w.cross(w.cross(h));
+      m[k] = inertia_o[k] * dw + w.cross(inertia_o[k] * w) + h.cross(a);
+    }
+    tau.resize(n);
+    for (int i = n - 1; i >= 0; --i) {
+      const size_t k = static_cast<size_t>(i);
+      if (i + 1 < n) {
+        const Vector3 fc = R[k + 1] * f[k + 1];
+        f[k] += fc;
+        m[k] += R[k + 1] * m[k + 1] + f0[k + 1].p.cross(fc);
+      }
+      tau(i) = axis_local[k].dot(m[k]);
+    }
+  }
+
+  // The tool pose at q and, when J is given, the geometric Jacobian (tool point, base frame) that KDL's
+  // ChainJntToJacSolver returns: column i = [z_i x (p - o_i); z_i], o_i the origin of joint frame i.
+  void forward(const VectorX& q, Pose& pose, Matrix6X* J) const {
+    check_size(q, "q");
+    Matrix3 R = Matrix3::Identity();
+    Vector3 p = Vector3::Zero();
+    for (int i = 0; i < n; ++i) {
+      const Pose& F = f0[static_cast<size_t>(i)];
+      p += R * F.p;
+      R = R * F.R;
+      const Vector3& a = axis_local[static_cast<size_t>(i)];
+      const double c = std::cos(q(i)), sn = std::sin(q(i));
+      if (a == Vector3::UnitZ()) {  // the D-H case: a rotation about z
+        const Vector3 x = R.col(0), y = R.col(1);
+        R.col(0) = c * x + sn * y;
+        R.col(1) = c * y - sn * x;
+      } else {
+        R = R * Eigen::AngleAxisd(q(i), a).toRotationMatrix();
+      }
+      if (J) {
+        J->block<3, 1>(3, i) = R * a;
+        J->block<3, 1>(0, i) = p;  // o_i for now; made z_i x (p_tool - o_i) below
+      }
+    }
+    pose.p = p + R * tool.p;
+    pose.R = R * tool.R;
+    if (!J) return;
+    for (int i = 0; i < n; ++i) {
+      const Vector3 r = pose.p - J->block<3, 1>(0, i);
+      J->block<3, 1>(0, i) = Vector3(J->block<3, 1>(3, i)).cross(r);
+    }
   }
 };
 
@@ -207,10 +291,9 @@ RobotSolver::RobotSolver(RobotSolver&&) noexcept = default;
 RobotSolver& RobotSolver::operator=(RobotSolver&&) noexcept = default;
 
 Pose RobotSolver::fk(const VectorX& q) {
-  impl_->set(impl_->q, q, "q");
-  KDL::Frame F;
-  impl_->fk->JntToCart(impl_->q, F);
-  return detail::from_kdl(F);
+  Pose P;
+  impl_->forward(q, P, nullptr);
+  return P;
 }
 
 Pose RobotSolver::link_pose(const VectorX& q, int i) {
@@ -232,12 +315,8 @@ Matrix6X RobotSolver::jacobian(const VectorX& q) {
 }
 
 void RobotSolver::fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J) {
-  impl_->set(impl_->q, q, "q");
-  KDL::Frame F;
-  impl_->fk->JntToCart(impl_->q, F);
-  pose = detail::from_kdl(F);
-  impl_->jac->JntToJac(impl_->q, impl_->J);
-  J = impl_->J.data;
+  J.resize(6, dof());
+  impl_->forward(q, pose, &J);
 }
 
 Vector6 RobotSolver::jdot_qdot(const VectorX& q, const VectorX& qd) {
@@ -259,11 +338,7 @@ Matrix6X RobotSolver::jacobian_dot(const VectorX& q, const VectorX& qd) {
 }
 
 void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
-  impl_->set(impl_->q, q, "q");
-  impl_->set(impl_->qd, qd, "qd");
-  impl_->set(impl_->qdd, qdd, "qdd");
-  impl_->rne->CartToJnt(impl_->q, impl_->qd, impl_->qdd, impl_->f_ext, impl_->tau);
-  tau = impl_->tau.data;
+  impl_->inverse_dynamics(q, qd, qdd, tau);
 }
 
 VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
@@ -273,7 +348,7 @@ VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qd
 }
 
 VectorX RobotSolver::inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
-  // KDL's RNE ignores joint damping: the viscous term of eq. (1) is added here.
+  // rnea() has no joint damping: the viscous term of eq. (1) is added here.
   VectorX tau = rnea(q, qd, qdd);
   tau += impl_->mu.cwiseProduct(qd);
   return tau;
