@@ -333,8 +333,8 @@ int main(int argc, char** argv) {
   std::printf("\nprimitives                        time/call\n");
   std::printf("  FK (tool pose)                  %8.2f us\n", 1e6 * t_fk);
   std::printf("  FK + Jacobian                   %8.2f us\n", 1e6 * t_jac);
-  std::printf("  RNEA (ChainIdSolver_RNE)        %8.2f us\n", 1e6 * t_rnea);
-  std::printf("  Jdot qdot (ChainJntToJacDot)    %8.2f us\n", 1e6 * t_jdot);
+  std::printf("  RNEA (Eigen, link frames)       %8.2f us\n", 1e6 * t_rnea);
+  std::printf("  Jdot qdot (KDL ChainJntToJacDot)%8.2f us\n", 1e6 * t_jdot);
   std::printf("  IK per node (warm-started Newton)%7.2f us\n", 1e6 * t_ik);
   rep.num("fk_us", 1e6 * t_fk);
   rep.num("jacobian_us", 1e6 * t_jac);
