@@ -320,6 +320,14 @@ int main(int argc, char** argv) {
     solver.rnea(q, qd, qdd, tau);
     sink = sink + tau(0);
   });
+  const double t_jac_kdl = per_call(rounds, reps, [&] {
+    solver.kdl_fk_jacobian(q, pose, J);
+    sink = sink + J(0, 0);
+  });
+  const double t_rnea_kdl = per_call(rounds, reps, [&] {
+    solver.kdl_rnea(q, qd, qdd, tau);
+    sink = sink + tau(0);
+  });
   const double t_jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(q, qd)(0); });
   // IK per node as the grid does it: from the previous node's solution to this node's pose.
   size_t k_ik = 1;
@@ -333,11 +341,17 @@ int main(int argc, char** argv) {
   std::printf("\nprimitives                        time/call\n");
   std::printf("  FK (tool pose)                  %8.2f us\n", 1e6 * t_fk);
   std::printf("  FK + Jacobian                   %8.2f us\n", 1e6 * t_jac);
+  std::printf("  FK + Jacobian, KDL (reference)  %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t_jac_kdl,
+              t_jac_kdl / t_jac);
   std::printf("  RNEA (Eigen, link frames)       %8.2f us\n", 1e6 * t_rnea);
+  std::printf("  RNEA, KDL ChainIdSolver_RNE     %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t_rnea_kdl,
+              t_rnea_kdl / t_rnea);
   std::printf("  Jdot qdot (KDL ChainJntToJacDot)%8.2f us\n", 1e6 * t_jdot);
   std::printf("  IK per node (warm-started Newton)%7.2f us\n", 1e6 * t_ik);
   rep.num("fk_us", 1e6 * t_fk);
   rep.num("jacobian_us", 1e6 * t_jac);
+  rep.num("jacobian_kdl_us", 1e6 * t_jac_kdl);
+  rep.num("rnea_kdl_us", 1e6 * t_rnea_kdl);
   rep.num("rnea_us", 1e6 * t_rnea);
   rep.num("jdot_us", 1e6 * t_jdot);
   rep.num("ik_node_us", 1e6 * t_ik);

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
+#include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
+#include <stdexcept>
 
 #include "kdl_convert.hpp"
 
@@ -140,6 +143,8 @@ struct RobotSolver::Impl {
   KDL::Chain chain;
   std::unique_ptr<KDL::ChainFkSolverPos_recursive> fk;
   std::unique_ptr<KDL::ChainJntToJacDotSolver> jacdot;
+  std::unique_ptr<KDL::ChainJntToJacSolver> jac;  // the reference route only (kdl_fk_jacobian)
+  std::unique_ptr<KDL::ChainIdSolver_RNE> id;     // the reference route only (kdl_rnea)
   KDL::JntArray q;
   KDL::JntArrayVel qv;
   VectorX mu;
@@ -199,6 +204,8 @@ struct RobotSolver::Impl {
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
+    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
+    id = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(gravity));
     q.resize(n);
     qv.resize(n);
     mu.resize(n);
@@ -335,6 +342,28 @@ Matrix6X RobotSolver::jacobian_dot(const VectorX& q, const VectorX& qd) {
   KDL::Jacobian jd(static_cast<unsigned int>(dof()));
   impl_->jacdot->JntToJacDot(impl_->qv, jd);
   return jd.data;
+}
+
+void RobotSolver::kdl_fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J) {
+  impl_->set(impl_->q, q, "q");
+  KDL::Frame F;
+  impl_->fk->JntToCart(impl_->q, F);
+  KDL::Jacobian jk(static_cast<unsigned int>(dof()));
+  impl_->jac->JntToJac(impl_->q, jk);
+  pose = detail::from_kdl(F);
+  J = jk.data;
+}
+
+void RobotSolver::kdl_rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
+  const unsigned int n = static_cast<unsigned int>(dof());
+  KDL::JntArray kq(n), kqd(n), kqdd(n), kt(n);
+  impl_->set(kq, q, "q");
+  impl_->set(kqd, qd, "qd");
+  impl_->set(kqdd, qdd, "qdd");
+  const KDL::Wrenches none(impl_->chain.getNrOfSegments(), KDL::Wrench::Zero());
+  if (impl_->id->CartToJnt(kq, kqd, kqdd, none, kt) < 0)
+    throw std::runtime_error("RobotSolver.kdl_rnea: KDL's ChainIdSolver_RNE failed");
+  tau = kt.data;
 }
 
 void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {

@@ -6,6 +6,7 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <vector>
 
@@ -216,6 +217,38 @@ TEST(GridDynamics, RneaSatisfiesThePowerIdentityOnAGeneralChain) {
     const double power = qd.dot(solver.rnea(q, qd, qdd) - solver.rnea(q, zero, zero));
     const double dTdt = (kinetic(t + h) - kinetic(t - h)) / (2 * h);
     EXPECT_NEAR(power, dTdt, 1e-4 * (1.0 + std::abs(power))) << t;
+  }
+}
+
+// The Eigen chain (fk_jacobian, rnea) against KDL's own solvers on the same chain (kdl_fk_jacobian,
+// kdl_rnea: ChainJntToJacSolver, ChainIdSolver_RNE), on the D-H robot with a tool and on the general
+// chain with off-diagonal inertias and a payload, at random q, qd, qdd.
+TEST(GridDynamics, EigenChainEqualsKdlSolvers) {
+  RobotSpec general = general_spec();
+  for (size_t i = 0; i < general.links.size(); ++i) {
+    general.links[i].com = Vector3(0.03, -0.01 * static_cast<double>(i), 0.02);
+    general.links[i].inertia << 0.02, 0.003, -0.002, 0.003, 0.03, 0.001, -0.002, 0.001, 0.025;
+  }
+  general.payload.mass = 0.8;
+  general.payload.com = Vector3(0.0, 0.01, 0.04);
+  general.payload.inertia = Eigen::Vector3d(0.002, 0.003, 0.001).asDiagonal();
+  for (const RobotSpec& spec : {dh_spec_with_tool(), general}) {
+    RobotSolver solver{RobotModel(spec)};
+    std::srand(7);
+    for (int trial = 0; trial < 20; ++trial) {
+      const VectorX q = 2.0 * VectorX::Random(6), qd = VectorX::Random(6), qdd = 3.0 * VectorX::Random(6);
+      Pose P, Pk;
+      Matrix6X J(6, 6), Jk(6, 6);
+      solver.fk_jacobian(q, P, J);
+      solver.kdl_fk_jacobian(q, Pk, Jk);
+      EXPECT_LT((P.p - Pk.p).norm(), 1e-14) << "trial " << trial;
+      EXPECT_LT((P.R - Pk.R).norm(), 1e-14) << "trial " << trial;
+      EXPECT_LT((J - Jk).norm(), 1e-13) << "trial " << trial;
+      VectorX tau, tau_k;
+      solver.rnea(q, qd, qdd, tau);
+      solver.kdl_rnea(q, qd, qdd, tau_k);
+      EXPECT_LT((tau - tau_k).norm(), 1e-12 * (1.0 + tau_k.norm())) << "trial " << trial;
+    }
   }
 }
 

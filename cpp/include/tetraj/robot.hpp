@@ -125,6 +125,12 @@ class RobotSolver {
   /// Joint-space mass matrix M(q), n x n (n RNEA calls).
   MatrixX mass_matrix(const VectorX& q);
 
+  /// The reference route: fk_jacobian() and rnea() by KDL's own solvers (ChainFkSolverPos_recursive,
+  /// ChainJntToJacSolver, ChainIdSolver_RNE) on the same chain. fk_jacobian() and rnea() above are the
+  /// chain in plain Eigen, several times cheaper; these are for tests and the benchmark.
+  void kdl_fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J);
+  void kdl_rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau);
+
  private:
   struct Impl;
   RobotModel model_;
