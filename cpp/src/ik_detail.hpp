@@ -27,7 +27,7 @@ Vector6 twist_jerk_bias(const Matrix6X& J, const VectorX& qd, const VectorX& qdd
 /// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD); g''' only when
 /// with_jerk (dddq is left empty otherwise).
 JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk = true);
-/// sigma_min of a 6 x 6 Jacobian (an SVD).
+/// sigma_min of a 6 x 6 Jacobian: 1 / sigma_max(J^-1) (an SVD when J is too close to singular for its LU).
 double smallest_singular_value(const Matrix6X& J);
 /// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
 /// (three RNEA calls).

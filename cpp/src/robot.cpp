@@ -204,8 +204,6 @@ struct RobotSolver::Impl {
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
-    jac = std::make_unique<KDL::ChainJntToJacSolver>(chain);
-    id = std::make_unique<KDL::ChainIdSolver_RNE>(chain, detail::to_kdl(gravity));
     q.resize(n);
     qv.resize(n);
     mu.resize(n);
@@ -349,6 +347,7 @@ void RobotSolver::kdl_fk_jacobian(const VectorX& q, Pose& pose, Matrix6X& J) {
   KDL::Frame F;
   impl_->fk->JntToCart(impl_->q, F);
   KDL::Jacobian jk(static_cast<unsigned int>(dof()));
+  if (!impl_->jac) impl_->jac = std::make_unique<KDL::ChainJntToJacSolver>(impl_->chain);
   impl_->jac->JntToJac(impl_->q, jk);
   pose = detail::from_kdl(F);
   J = jk.data;
@@ -361,6 +360,8 @@ void RobotSolver::kdl_rnea(const VectorX& q, const VectorX& qd, const VectorX& q
   impl_->set(kqd, qd, "qd");
   impl_->set(kqdd, qdd, "qdd");
   const KDL::Wrenches none(impl_->chain.getNrOfSegments(), KDL::Wrench::Zero());
+  if (!impl_->id)
+    impl_->id = std::make_unique<KDL::ChainIdSolver_RNE>(impl_->chain, detail::to_kdl(impl_->gravity));
   if (impl_->id->CartToJnt(kq, kqd, kqdd, none, kt) < 0)
     throw std::runtime_error("RobotSolver.kdl_rnea: KDL's ChainIdSolver_RNE failed");
   tau = kt.data;
