@@ -354,6 +354,19 @@ def simpson(f, a, b, n=2000):
 # ----------------------------------------------------------------------------------------------
 
 
+def line_on(seg, u):
+    """Point and unit tangent at local arc length u of a ("line", A, B) segment."""
+    d = (seg[2] - seg[1]) / np.linalg.norm(seg[2] - seg[1])
+    return seg[1] + u * d, d
+
+
+def lay_out(path, lengths):
+    """Set a path oracle's segment lengths, boundaries (cumulative, from 0) and total length."""
+    path.lengths = [float(v) for v in lengths]
+    path.boundaries = np.concatenate([[0.0], np.cumsum(path.lengths)])
+    path.length = float(path.boundaries[-1])
+
+
 class RoundedPolygon:
     """Closed polygon whose corners are rounded by tangent arcs of radius r. Starts at the tangent
     point after corners[0] on the edge corners[0] -> corners[1] and goes around. Segments: line,
@@ -384,14 +397,9 @@ class RoundedPolygon:
             j = (i + 1) % k
             self.segments.append(("line", after[i], before[j]))
             self.segments.append(("arc", centres[j], before[j], normals[j], angles[j]))
-        self.lengths = []
-        for seg in self.segments:
-            if seg[0] == "line":
-                self.lengths.append(float(np.linalg.norm(seg[2] - seg[1])))
-            else:
-                self.lengths.append(self.r * seg[4])
-        self.boundaries = np.concatenate([[0.0], np.cumsum(self.lengths)])
-        self.length = float(self.boundaries[-1])
+        lay_out(
+            self, [np.linalg.norm(g[2] - g[1]) if g[0] == "line" else self.r * g[4] for g in self.segments]
+        )
         self.tangent_points = [after[0]]
         for i in range(k):
             j = (i + 1) % k
@@ -406,9 +414,7 @@ class RoundedPolygon:
         seg = self.segments[k]
         u = s - self.boundaries[k]
         if seg[0] == "line":
-            start, end = seg[1], seg[2]
-            d = (end - start) / np.linalg.norm(end - start)
-            return start + u * d, d, np.zeros(3)
+            return (*line_on(seg, u), np.zeros(3))
         C, A, w = seg[1], seg[2], seg[3]
         r = self.r
         U = (A - C) / r
@@ -466,19 +472,14 @@ class BlendedPolyline:
                 s += arcs[j][5] * arcs[j][4]
             elif j != 0:
                 self.waypoint_s[j] = s
-        self.lengths = [
-            float(np.linalg.norm(g[2] - g[1])) if g[0] == "line" else g[5] * g[4] for g in self.segments
-        ]
-        self.boundaries = np.concatenate([[0.0], np.cumsum(self.lengths)])
-        self.length = float(self.boundaries[-1])
+        lay_out(self, [np.linalg.norm(g[2] - g[1]) if g[0] == "line" else g[5] * g[4] for g in self.segments])
 
     def eval_on(self, k, s):
         """P, P', P'' at global s, with the formulas of segment k."""
         seg = self.segments[k]
         u = s - self.boundaries[k]
         if seg[0] == "line":
-            d = (seg[2] - seg[1]) / np.linalg.norm(seg[2] - seg[1])
-            return seg[1] + u * d, d, np.zeros(3)
+            return (*line_on(seg, u), np.zeros(3))
         _, C, A, w, _, r = seg
         U = (A - C) / r
         V = np.cross(w, U)
@@ -573,17 +574,14 @@ class ClothoidPolyline:
                 s += 2 * pairs[j][0][2]
             else:
                 self.waypoint_s[j] = s
-        self.lengths = [float(np.linalg.norm(g[2] - g[1])) if g[0] == "line" else g[2] for g in self.segments]
-        self.boundaries = np.concatenate([[0.0], np.cumsum(self.lengths)])
-        self.length = float(self.boundaries[-1])
+        lay_out(self, [np.linalg.norm(g[2] - g[1]) if g[0] == "line" else g[2] for g in self.segments])
 
     def eval_on(self, k, s):
         """P and P'' at global s, with the formulas of segment k."""
         seg = self.segments[k]
         u = s - self.boundaries[k]
         if seg[0] == "line":
-            d = (seg[2] - seg[1]) / np.linalg.norm(seg[2] - seg[1])
-            return seg[1] + u * d, np.zeros(3)
+            return line_on(seg, u)[0], np.zeros(3)
         p, ddp = seg[1](np.array([u]))
         return p[0], ddp[0]
 

@@ -9,30 +9,26 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def test_bench_python_quick_runs_and_checks_the_wrapper(tmp_path):
-    out = tmp_path / "py.json"
+def run_quick(script, out):
+    """bench/<script> --quick --json out, which must succeed; its JSON document."""
     run = subprocess.run(
-        [sys.executable, str(ROOT / "bench" / "bench_python.py"), "--quick", "--json", str(out)],
+        [sys.executable, str(ROOT / "bench" / script), "--quick", "--json", str(out)],
         capture_output=True,
         text=True,
         timeout=300,
     )
     assert run.returncode == 0, run.stdout + run.stderr
-    doc = json.loads(out.read_text())
+    return json.loads(out.read_text())
+
+
+def test_bench_python_quick_runs_and_checks_the_wrapper(tmp_path):
+    doc = run_quick("bench_python.py", tmp_path / "py.json")
     for k in (1, 2):
         assert doc[f"core_optimize_ms_{k}"] > 0 and doc[f"python_optimize_ms_{k}"] > 0
 
 
 def test_bench_batch_quick_plans_every_variant_in_both_cruise_modes(tmp_path):
-    out = tmp_path / "batch.json"
-    run = subprocess.run(
-        [sys.executable, str(ROOT / "bench" / "bench_batch.py"), "--quick", "--json", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert run.returncode == 0, run.stdout + run.stderr
-    doc = json.loads(out.read_text())
+    doc = run_quick("bench_batch.py", tmp_path / "batch.json")
     assert doc["problems"] == 4
     for cruise in ("closed_form", "sampled"):
         for workers in (1, 2):
