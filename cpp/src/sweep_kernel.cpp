@@ -88,28 +88,77 @@ struct BlockInputs {
   double sd3[kBlock], sdsdd3[kBlock], sddd1[kBlock];  // jerk only
 };
 
+// Sample u of the block's inputs, one at a time (the tail of block_inputs()).
+template <bool Jerk>
+__attribute__((always_inline)) inline void sample_inputs(const KernelSegment& seg, const KernelPiece& pc,
+                                                         int b0, int u, int m, double xmax, double h3,
+                                                         int last, BlockInputs& in) {
+  const int j = b0 + u;
+  const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
+  double wu[4];
+  in.node[u] = cubic_stencil(x, m, wu);
+  for (int k = 0; k < 4; ++k) in.w[k][u] = wu[k];
+  in.wq[u] = simpson_weight(j, last, h3);
+  in.sd1[u] = pc.sd[j];
+  in.sd2[u] = pc.sd[j] * pc.sd[j];
+  in.sdd1[u] = pc.sdd[j];
+  if constexpr (Jerk) {
+    in.sd3[u] = in.sd2[u] * pc.sd[j];
+    in.sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
+    in.sddd1[u] = pc.sddd[j];
+  }
+}
+
+// Samples u ... u + 3 at once: the operations of sample_inputs() and cubic_stencil() on vectors of 4
+// (the same bits: the formulas are products and differences only, so no multiply-add is contracted
+// in either).
+template <bool Jerk>
+__attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg, const KernelPiece& pc,
+                                                       int b0, int u, int m, double xmax, double h3, int last,
+                                                       BlockInputs& in) {
+  typedef int i4 __attribute__((vector_size(16)));
+  typedef long long l4 __attribute__((vector_size(32)));
+  const int j = b0 + u;
+  const v4 zero = splat<v4>(0.0), top = splat<v4>(xmax), md = splat<v4>(static_cast<double>(m));
+  v4 x = (load<v4>(pc.s + j) - seg.s0) * seg.inv_h;
+  x = x < zero ? zero : (top < x ? top : x);          // std::clamp (a NaN stays NaN)
+  const v4 xi = x > zero ? (x < md ? x : md) : zero;  // as cubic_stencil(): NaN -> 0
+  i4 j0 = __builtin_convertvector(xi, i4) - 1;
+  const i4 lo = {0, 0, 0, 0}, hi = {m - 3, m - 3, m - 3, m - 3};
+  j0 = j0 < lo ? lo : j0;
+  j0 = j0 > hi ? hi : j0;
+  const v4 t = x - __builtin_convertvector(j0, v4);
+  std::memcpy(in.node + u, &j0, sizeof j0);
+  store(in.w[0] + u, -(t - 1.0) * (t - 2.0) * (t - 3.0) * (1.0 / 6.0));
+  store(in.w[1] + u, t * (t - 2.0) * (t - 3.0) * 0.5);
+  store(in.w[2] + u, -t * (t - 1.0) * (t - 3.0) * 0.5);
+  store(in.w[3] + u, t * (t - 1.0) * (t - 2.0) * (1.0 / 6.0));
+  const l4 jj = {j, j + 1, j + 2, j + 3};
+  const l4 odd = (jj & 1) != 0, end = (jj == 0) | (jj == last);  // simpson_weight()
+  const v4 inner = odd ? splat<v4>(4.0 * h3) : splat<v4>(2.0 * h3);
+  store(in.wq + u, end ? splat<v4>(h3) : inner);
+  const v4 sd = load<v4>(pc.sd + j), sdd = load<v4>(pc.sdd + j);
+  store(in.sd1 + u, sd);
+  store(in.sd2 + u, sd * sd);
+  store(in.sdd1 + u, sdd);
+  if constexpr (Jerk) {
+    store(in.sd3 + u, (sd * sd) * sd);
+    store(in.sdsdd3 + u, 3.0 * sd * sdd);
+    store(in.sddd1 + u, load<v4>(pc.sddd + j));
+  }
+}
+
 // m = seg.intervals, xmax = m, h3 = pc.h / 3, last = pc.count - 1: computed once per piece by the caller
-// (the stores of the sample loop may alias pc and seg for all the compiler knows).
+// (the stores of the sample loop may alias pc and seg for all the compiler knows). Four samples at a
+// time (the scalar version did not vectorise: ~1/3 of the kernel's instructions), the last ones of a
+// short block one by one.
 template <bool Jerk>
 __attribute__((always_inline)) inline void block_inputs(const KernelSegment& seg, const KernelPiece& pc,
                                                         int b0, int nb, int m, double xmax, double h3,
                                                         int last, BlockInputs& in) {
-  for (int u = 0; u < nb; ++u) {
-    const int j = b0 + u;
-    const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
-    double wu[4];
-    in.node[u] = cubic_stencil(x, m, wu);
-    for (int k = 0; k < 4; ++k) in.w[k][u] = wu[k];
-    in.wq[u] = simpson_weight(j, last, h3);
-    in.sd1[u] = pc.sd[j];
-    in.sd2[u] = pc.sd[j] * pc.sd[j];
-    in.sdd1[u] = pc.sdd[j];
-    if constexpr (Jerk) {
-      in.sd3[u] = in.sd2[u] * pc.sd[j];
-      in.sdsdd3[u] = 3.0 * pc.sd[j] * pc.sdd[j];
-      in.sddd1[u] = pc.sddd[j];
-    }
-  }
+  int u = 0;
+  for (; u + 4 <= nb; u += 4) four_inputs<Jerk>(seg, pc, b0, u, m, xmax, h3, last, in);
+  for (; u < nb; ++u) sample_inputs<Jerk>(seg, pc, b0, u, m, xmax, h3, last, in);
 }
 
 // The running sums of one piece and the statistics of the current block, per vector of L joints.

@@ -268,3 +268,42 @@ TEST(SweepKernel, EveryInstructionSetVersionAgrees) {
     EXPECT_LE((e.max_abs - got[0].max_abs).cwiseAbs().maxCoeff(), 1e-12 * got[0].max_abs.maxCoeff());
   }
 }
+
+// The kernel against the scalar route: with the cruise sampled, evaluate()'s J_e is the composite
+// Simpson sum over the pieces of tau^T tau, and sample_quadrature() gives tau at the same samples
+// through JointPath::interpolate (not the kernel). The sample counts give pieces of every length
+// modulo 4 (the kernel takes its per-sample inputs four at a time, the rest one by one), and the
+// segments' end stencils; the sums agree to round-off, and no sample exceeds the maxima.
+TEST(SweepKernel, MatchesTheScalarInterpolation) {
+  tetraj::ProblemOptions po;
+  po.cruise = "sampled";
+  const Problem P(RobotModel(paper_spec()), paper_path(), paper_seed(), po);
+  for (int samples : {1028, 333, 67, 16}) {
+    SCOPED_TRACE(samples);
+    const Evaluation ev = P.evaluate(kX[0], kX[1], kX[2], Mode::structured, samples);
+    const tetraj::Trajectory tr = P.sample_quadrature(kX[0], kX[1], kX[2], Mode::structured, samples);
+    ASSERT_EQ(tr.t.size(), ev.samples);
+    double J = 0.0;
+    int pieces = 0;
+    for (Eigen::Index a = 0; a < tr.t.size();) {  // a piece: up to the next repeated time (its end)
+      Eigen::Index b = a + 1;
+      while (b + 1 < tr.t.size() && tr.t(b + 1) != tr.t(b)) ++b;
+      const Eigen::Index m = b - a;  // intervals, even
+      ASSERT_EQ(m % 2, 0);
+      const double h = (tr.t(b) - tr.t(a)) / static_cast<double>(m);
+      for (Eigen::Index k = a; k <= b; ++k) {
+        const double w = (k == a || k == b) ? 1.0 : ((k - a) % 2 ? 4.0 : 2.0);
+        J += w * h / 3.0 * tr.tau.row(k).squaredNorm();
+      }
+      ++pieces;
+      a = b + 1;
+    }
+    EXPECT_EQ(pieces, 14);  // 7 phases; the cruise crosses 7 segment boundaries
+    EXPECT_NEAR(ev.J_e, J, 1e-13 * J);
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_GE(ev.max_abs(0, i), tr.tau.col(i).cwiseAbs().maxCoeff() * (1 - 1e-14));
+      EXPECT_GE(ev.max_abs(1, i), tr.qd.col(i).cwiseAbs().maxCoeff() * (1 - 1e-14));
+      EXPECT_GE(ev.max_abs(2, i), tr.qdd.col(i).cwiseAbs().maxCoeff() * (1 - 1e-14));
+    }
+  }
+}
