@@ -1,13 +1,14 @@
 /// @file eval_detail.hpp (private)
 /// The evaluation of one timing x as a pipeline of named stages (Problem::evaluate in evaluate.cpp):
 ///   1. lay_out           split [0, t_f] into smooth pieces, size the sample and block buffers
-///   2. sweep_structured  the sweep kernel over every piece (sweep_kernel.cpp), or
+///   2. cruise_maxima     the closed-form cruise's maxima (cruise_table.hpp)
+///   3. sweep_structured  the sweep kernel over every piece (sweep_kernel.cpp), or
 ///      sweep_direct      IK + RNEA per sample, in chunks over detail::ThreadPool (direct_sweep.cpp)
-///      sweep_cruise      the closed-form cruise pieces' share of J_e (cruise_table.hpp)
-///   3. sampled_maxima    the largest sample of every (quantity, joint) (peaks.cpp)
-///      cruise_maxima     the closed-form cruise pieces' maxima (cruise_table.hpp)
-///   4. refine_peaks      peaks between samples by successive parabolic interpolation (peaks.cpp)
-///   5. finish            cost, constraint values, binding constraint and penalty (evaluate.cpp)
+///      sweep_cruise      the closed-form cruise's share of J_e (cruise_table.hpp)
+///   4. sampled_maxima    the largest sample of every (quantity, joint), where it beats the cruise's
+///                        (peaks.cpp)
+///   5. refine_peaks      peaks between samples by successive parabolic interpolation (peaks.cpp)
+///   6. finish            cost, constraint values, binding constraint and penalty (evaluate.cpp)
 /// plus what Problem::sample* share with it: the pieces, one sample in either mode (problem.cpp).
 #pragma once
 

@@ -26,10 +26,10 @@ void Problem::evaluate(double t_f, double t_u, double t_a, Mode mode, EvalWorksp
   const Profile prof(t_f, t_u, t_a, path_length());
   detail::Evaluator stages(*this, ws, prof, mode, out);
   stages.lay_out(samples > 0 ? std::max(samples, 16) : options_.samples);
+  stages.cruise_maxima();
   const double J_e = mode == Mode::structured ? stages.sweep_structured() + stages.sweep_cruise()
                                               : stages.sweep_direct(threads);
   stages.sampled_maxima();
-  stages.cruise_maxima();
   stages.refine_peaks();
   stages.finish(J_e);
 }
@@ -195,9 +195,9 @@ void Evaluator::cruise_range() {
 // The closed-form cruise's share of J_e: int tau^T tau ds / v between its ends.
 double Evaluator::sweep_cruise() const { return have_cruise_ ? P_.cruise_table_->energy(cruise_) : 0.0; }
 
-// The closed-form cruise's maxima, raising the sampled ones: |qd|, |qdd| (, |qddd|) exactly; |tau|
-// where it can beat the maximum so far (and, with a peak refinement ratio, reach that share of its
-// limit: see EvalWorkspace::set_peak_refinement()).
+// The closed-form cruise's maxima, before the samples' (sampled_maxima raises them): |qd|, |qdd|
+// (, |qddd|) exactly; |tau| exactly, or with a peak refinement ratio where it can reach that share of
+// its limit (see EvalWorkspace::set_peak_refinement()).
 void Evaluator::cruise_maxima() {
   if (!have_cruise_) return;
   const CruiseRange& R = cruise_;

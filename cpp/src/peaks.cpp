@@ -11,7 +11,8 @@
 
 namespace tetraj::detail {
 
-// The first block holding each column's maximum, then its first sample there.
+// The first block holding each column's maximum, then its first sample there, where it beats the
+// closed-form cruise's maximum (cruise_maxima(), before; often the cruise holds every maximum).
 void Evaluator::sampled_maxima() {
   fit(ws_.col_max, static_cast<std::size_t>(C_));
   fit(ws_.col_block, static_cast<std::size_t>(C_));
@@ -22,6 +23,7 @@ void Evaluator::sampled_maxima() {
       const int best = static_cast<int>(ws_.col_block[static_cast<std::size_t>(c)]);
       const Piece& pc = ws_.pieces[static_cast<std::size_t>(ws_.block_piece[static_cast<std::size_t>(best)])];
       const double M = ws_.block_max[static_cast<std::size_t>(best) * C_ + c];
+      if (have_cruise_ && !(M > out_.max_abs(r, i))) continue;
       int j = (best - pc.first_block) * kBlock;
       while (j < pc.intervals && ws_.values[static_cast<std::size_t>(pc.first + j) * C_ + c] < M) ++j;
       out_.max_abs(r, i) = M;
