@@ -92,6 +92,7 @@ add_library(tetraj_core STATIC
   cpp/src/pose_json.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
+  cpp/src/ik.cpp
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp
   cpp/src/flow_kinematics.cpp

@@ -137,34 +137,39 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   }
   const PathSample ps = P.path().eval_on(segment, st.s);
   const Pose target{ps.orientation.R, ps.point.p};
+  const IkOptions& ik = P.options().ik;
   // Warm start: the previous sample's solution moved along its tangent g' (one Newton step then
   // usually suffices) when it is near (within a few grid nodes), else the nearest grid node, which
-  // holds the branch of the path.
-  if (ws.have_q && !(std::abs(st.s - ws.s_prev) <= 4.0 * P.options().ik.ds)) ws.have_q = false;
-  if (ws.have_q) ws.seed = ws.q + ws.g1 * (st.s - ws.s_prev);
+  // holds the branch of the path. The IK refines ws.q in place.
+  if (ws.have_q && !(std::abs(st.s - ws.s_prev) <= 4.0 * ik.ds)) ws.have_q = false;
+  if (ws.have_q)
+    ws.q += ws.g1 * (st.s - ws.s_prev);
+  else
+    ws.q = P.joint_path().nearest_node(segment, st.s).q;
   // The prediction is often already within the IK tolerance; aim 100x below it (one more Newton
   // step, quadratic convergence) so that q(t) is smooth to well below the tolerance, and accept
   // what meets the tolerance itself.
-  IkOptions ik_opt = P.options().ik;
-  ik_opt.tolerance *= 1e-2;
-  const VectorX& seed = ws.have_q ? ws.seed : P.joint_path().nearest_node(segment, st.s).q;
-  IkResult ik = detail::solve_ik_with_jacobian(ws.solver, target, seed, ik_opt, ws.J);
-  if (!(ik.residual <= P.options().ik.tolerance))
-    ik = detail::solve_ik_with_jacobian(ws.solver, target, P.joint_path().nearest_node(segment, st.s).q,
-                                        ik_opt, ws.J);
-  ik.converged = ik.residual <= P.options().ik.tolerance;
-  if (!ik.converged)
+  const double aim = ik.tolerance * 1e-2;
+  detail::IkStatus solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
+  if (!(solved.residual <= ik.tolerance) && ws.have_q) {  // (from the node again would fail again)
+    ws.q = P.joint_path().nearest_node(segment, st.s).q;
+    solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
+  }
+  if (!(solved.residual <= ik.tolerance)) {
+    ws.have_q = false;  // ws.q holds the failed iterate
     throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment + 1) +
-                        ", t=" + num(t) + " s): residual " + num(ik.residual),
+                        ", t=" + num(t) + " s): residual " + num(solved.residual),
                     ps.s, segment);
-  ws.q = ik.q;
+  }
   ws.have_q = true;
   // The grid already vetted the Jacobian's conditioning; no SVD per sample. J is the IK's last one.
-  const JointDerivatives d = detail::joint_derivatives_at(ws.J, ps, false);
-  ws.g1 = d.dq;
+  const detail::Lu6 lu(ws.J);
+  Vector6 dq, ddq;
+  detail::joint_rates_at(ws.J, lu, ps, dq, ddq);
+  ws.g1 = dq;
   ws.s_prev = st.s;
-  ws.qd = d.dq * sd;
-  ws.qdd = d.ddq * sd2 + d.dq * sdd;
+  ws.qd = dq * sd;
+  ws.qdd = ddq * sd2 + dq * sdd;
   ws.solver.rnea(ws.q, ws.qd, ws.qdd, ws.tau);
   ws.tau += ws.mu.cwiseProduct(ws.qd);
   return st;

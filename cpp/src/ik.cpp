@@ -1,0 +1,122 @@
+/// @file ik.cpp
+/// The full-pose IK of a 6-joint robot (damped Newton on the Eigen chain's FK and Jacobian) and the joint
+/// rates along the path at its solution: the routine of the grid's nodes and of every direct-mode sample,
+/// in fixed size and without heap allocation per call (Lu6 instead of Eigen's run-time sized LU).
+#include <Eigen/Cholesky>
+#include <limits>
+#include <stdexcept>
+
+#include "ik_detail.hpp"
+
+namespace tetraj {
+namespace {
+double error_norm(const Vector6& e) { return e.head<3>().norm() + e.tail<3>().norm(); }
+}  // namespace
+
+IkResult solve_ik(RobotSolver& solver, const Pose& target, const VectorX& seed, const IkOptions& opt) {
+  Matrix6X J(6, solver.dof());
+  return detail::solve_ik_with_jacobian(solver, target, seed, opt, J);
+}
+
+namespace detail {
+
+// Newton steps J dq = e (Levenberg-Marquardt dq = J^T (J J^T + lambda^2 I)^-1 e when the plain step
+// fails to lower the residual), each step at most max_step per joint. J holds the Jacobian at q
+// throughout, except while a trial point is tried: the trial's FK overwrites it, and a rejected
+// trial puts back the copy J0 taken before.
+IkStatus refine_ik(RobotSolver& solver, const Pose& target, VectorX& q, const IkOptions& opt,
+                   double tolerance, Matrix6X& J) {
+  IkStatus r;
+  Pose P;
+  solver.fk_jacobian(q, P, J);
+  Vector6 e = pose_error(target, P);
+  r.residual = error_norm(e);
+  double lambda = 0.0;  // Levenberg-Marquardt damping: 0 gives the plain Newton step
+  Lu6 lu;
+  for (r.iterations = 0; r.iterations < opt.max_iterations && r.residual > tolerance; ++r.iterations) {
+    const Vector6 q0 = q;
+    const Matrix6 J0 = J.leftCols<6>();
+    bool accepted = false;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt) {
+      Vector6 dq;
+      if (lambda == 0.0) {
+        lu.compute(J0);
+        dq = lu.solve(e);
+        if (!dq.allFinite()) {
+          lambda = 1e-6;
+          continue;
+        }
+      } else {
+        Matrix6 A = J0 * J0.transpose();
+        A.diagonal().array() += lambda * lambda;
+        dq = J0.transpose() * A.ldlt().solve(e);
+      }
+      const double big = dq.cwiseAbs().maxCoeff();
+      if (big > opt.max_step) dq *= opt.max_step / big;
+      q = q0 + dq;
+      solver.fk_jacobian(q, P, J);
+      const Vector6 e_try = pose_error(target, P);
+      const double res_try = error_norm(e_try);
+      if (res_try < r.residual) {
+        e = e_try;
+        r.residual = res_try;
+        lambda = lambda < 1e-5 ? 0.0 : lambda * 0.1;
+        accepted = true;
+      } else {
+        q = q0;
+        J.leftCols<6>() = J0;
+        lambda = lambda == 0.0 ? 1e-4 : lambda * 10.0;
+      }
+    }
+    if (!accepted) break;  // stuck in a local minimum of the residual: report, do not loop
+  }
+  r.converged = r.residual <= tolerance;
+  return r;
+}
+
+IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const VectorX& seed,
+                                const IkOptions& opt, Matrix6X& J) {
+  const int n = solver.dof();
+  if (seed.size() != n)
+    throw InputError("solve_ik.seed",
+                     "expected " + std::to_string(n) + " values, got " + std::to_string(seed.size()));
+  if (n != 6)
+    throw std::invalid_argument("solve_ik: full-pose IK needs a robot with 6 joints, got " +
+                                std::to_string(n));
+  IkResult r;
+  r.q = seed;
+  const IkStatus s = refine_ik(solver, target, r.q, opt, opt.tolerance, J);
+  r.residual = s.residual;
+  r.iterations = s.iterations;
+  r.converged = s.converged;
+  return r;
+}
+
+// Jdot g' is the tool acceleration at qdd = 0, from J alone (twist_accel_bias: a revolute chain, as the
+// grid's g''' assumes too); a fraction of the cost of KDL's ChainJntToJacDotSolver.
+void joint_rates_at(const Matrix6X& J, const Lu6& lu, const PathSample& sample, Vector6& dq, Vector6& ddq) {
+  Vector6 x1, x2;
+  x1 << sample.point.dp, sample.orientation.w1;
+  x2 << sample.point.ddp, sample.orientation.w2;
+  dq = lu.solve(x1);
+  ddq = lu.solve(x2 - twist_accel_bias(J, dq));
+}
+
+JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
+  const Lu6 lu(J);
+  Vector6 dq, ddq;
+  joint_rates_at(J, lu, sample, dq, ddq);
+  JointDerivatives d;
+  d.dq = dq;
+  d.ddq = ddq;
+  if (with_jerk) {
+    Vector6 x3;
+    x3 << sample.point.dddp, sample.orientation.w3;
+    d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
+  }
+  d.sigma_min = std::numeric_limits<double>::quiet_NaN();
+  return d;
+}
+
+}  // namespace detail
+}  // namespace tetraj
