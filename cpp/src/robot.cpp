@@ -2,12 +2,14 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainidsolver_recursive_newton_euler.hpp>
 #include <kdl/chainjnttojacdotsolver.hpp>
 #include <kdl/chainjnttojacsolver.hpp>
 #include <kdl/jntarrayvel.hpp>
+#include <limits>
 #include <stdexcept>
 
 #include "kdl_convert.hpp"
@@ -154,6 +156,14 @@ struct RobotSolver::Impl {
   std::vector<Pose> f0;
   std::vector<Vector3> axis_local;
   Pose tool;
+  // Per joint: the axis is z (every D-H row: the joint's rotation mixes two columns), and F0's rotation
+  // is about x (1 and zeros in its first row and column: a D-H row without theta_offset), so that R F0.R
+  // changes two columns only. The shortcuts skip only products by exact zeros and ones: they give the
+  // values of the full products.
+  std::vector<char> z_axis, x_rotation;
+  // cos and sin of q_i as last used (bit-equal q_i reuses them): the IK's last FK and the RNEA at its
+  // solution share them, as do the RNEA calls of one configuration.
+  std::vector<double> ang_q, ang_c, ang_s;
   // Each link's mass, first moment m c and rotational inertia about its frame's origin (payload
   // included: KDL's RigidBodyInertia), for rnea() in Eigen; gravity in the base frame.
   std::vector<double> mass;
@@ -198,6 +208,15 @@ struct RobotSolver::Impl {
     chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::Fixed), detail::to_kdl(s.tool)));
     tool = s.tool;
     gravity = s.gravity;
+    for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
+      const Matrix3& F = f0[i].R;
+      z_axis.push_back(axis_local[i] == Vector3::UnitZ());
+      x_rotation.push_back(F(0, 0) == 1.0 && F(0, 1) == 0.0 && F(0, 2) == 0.0 && F(1, 0) == 0.0 &&
+                           F(2, 0) == 0.0);
+    }
+    ang_q.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
+    ang_c.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
+    ang_s.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
     rot.resize(static_cast<size_t>(n));
     force.resize(static_cast<size_t>(n));
     torque.resize(static_cast<size_t>(n));
@@ -222,18 +241,58 @@ struct RobotSolver::Impl {
     dst.data = src;
   }
 
+  // cos and sin of every q_i into ang_c, ang_s (recomputed only where q_i differs bit for bit).
+  void angles(const VectorX& q) {
+    for (size_t k = 0; k < static_cast<size_t>(n); ++k) {
+      const double v = q(static_cast<Eigen::Index>(k));
+      if (std::memcmp(&v, &ang_q[k], sizeof v) != 0) {
+        ang_q[k] = v;
+        ang_c[k] = std::cos(v);
+        ang_s[k] = std::sin(v);
+      }
+    }
+  }
+
+  // Joint k's rotation Rot(axis_k, q_k) from its cos c and sin s: Eigen's AngleAxis formula.
+  Matrix3 axis_rotation(size_t k, double c, double s) const {
+    const Vector3& a = axis_local[k];
+    const Vector3 sa = s * a, ca = (1.0 - c) * a;
+    Matrix3 M;
+    M(0, 1) = ca.x() * a.y() - sa.z();
+    M(1, 0) = ca.x() * a.y() + sa.z();
+    M(0, 2) = ca.x() * a.z() + sa.y();
+    M(2, 0) = ca.x() * a.z() - sa.y();
+    M(1, 2) = ca.y() * a.z() - sa.x();
+    M(2, 1) = ca.y() * a.z() + sa.x();
+    M.diagonal() = ca.cwiseProduct(a).array() + c;
+    return M;
+  }
+
+  // Link k's rotation in link k-1: F0_k.R Rot(axis_k, q_k), from the cached cos and sin.
+  Matrix3 link_rotation(size_t k) const {
+    const Matrix3& F = f0[k].R;
+    const double c = ang_c[k], s = ang_s[k];
+    if (!z_axis[k]) return F * axis_rotation(k, c, s);
+    Matrix3 R;  // F Rot(z, q): Rot(z, q) = [c -s 0; s c 0; 0 0 (1 - c) + c] (as axis_rotation gives it)
+    R.col(0) = c * F.col(0) + s * F.col(1);
+    R.col(1) = c * F.col(1) - s * F.col(0);
+    R.col(2) = ((1.0 - c) + c) * F.col(2);
+    return R;
+  }
+
   // Recursive Newton-Euler in link frames: velocities and accelerations out (the base accelerates at
   // -gravity), forces and moments about each link origin back; tau_i = axis_i . n_i.
   void inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
     check_size(q, "q");
     check_size(qd, "qd");
     check_size(qdd, "qdd");
+    angles(q);
     std::vector<Matrix3>& R = rot;
     std::vector<Vector3>&f = force, &m = torque;
     Vector3 w = Vector3::Zero(), dw = Vector3::Zero(), a = -gravity;
     for (int i = 0; i < n; ++i) {
       const size_t k = static_cast<size_t>(i);
-      R[k] = f0[k].R * Eigen::AngleAxisd(q(i), axis_local[k]).toRotationMatrix();
+      R[k] = link_rotation(k);
       const Vector3& z = axis_local[k];
       a = R[k].transpose() * (a + dw.cross(f0[k].p) + w.cross(w.cross(f0[k].p)));
       const Vector3 w_in = R[k].transpose() * w;
@@ -257,25 +316,33 @@ struct RobotSolver::Impl {
 
   // The tool pose at q and, when J is given, the geometric Jacobian (tool point, base frame) that KDL's
   // ChainJntToJacSolver returns: column i = [z_i x (p - o_i); z_i], o_i the origin of joint frame i.
-  void forward(const VectorX& q, Pose& pose, Matrix6X* J) const {
+  void forward(const VectorX& q, Pose& pose, Matrix6X* J) {
     check_size(q, "q");
+    angles(q);
     Matrix3 R = Matrix3::Identity();
     Vector3 p = Vector3::Zero();
     for (int i = 0; i < n; ++i) {
-      const Pose& F = f0[static_cast<size_t>(i)];
+      const size_t k = static_cast<size_t>(i);
+      const Pose& F = f0[k];
       p += R * F.p;
-      R = R * F.R;
-      const Vector3& a = axis_local[static_cast<size_t>(i)];
-      const double c = std::cos(q(i)), sn = std::sin(q(i));
-      if (a == Vector3::UnitZ()) {  // the D-H case: a rotation about z
+      if (x_rotation[k]) {  // R F.R with F.R = [1 0 0; 0 c -s; 0 s c]: the first column stays
+        const Vector3 y = R.col(1), z = R.col(2);
+        R.col(1) = F.R(1, 1) * y + F.R(2, 1) * z;
+        R.col(2) = F.R(1, 2) * y + F.R(2, 2) * z;
+      } else {
+        R = R * F.R;
+      }
+      const Vector3& a = axis_local[k];
+      const double c = ang_c[k], sn = ang_s[k];
+      if (z_axis[k]) {  // the D-H case: a rotation about z
         const Vector3 x = R.col(0), y = R.col(1);
         R.col(0) = c * x + sn * y;
         R.col(1) = c * y - sn * x;
       } else {
-        R = R * Eigen::AngleAxisd(q(i), a).toRotationMatrix();
+        R = R * axis_rotation(k, c, sn);
       }
       if (J) {
-        J->block<3, 1>(3, i) = R * a;
+        J->block<3, 1>(3, i) = z_axis[k] ? Vector3(R.col(2)) : Vector3(R * a);
         J->block<3, 1>(0, i) = p;  // o_i for now; made z_i x (p_tool - o_i) below
       }
     }
