@@ -53,7 +53,7 @@ struct EvalWorkspace::Impl {
   int np;  // n rounded up to a multiple of 4: the width of one quantity in `values`
   std::vector<double> buf;
   VectorX q, qd, qdd, tau, mu;
-  VectorX g1, seed;  // direct mode: g' at the previous sample, and the predicted IK seed
+  VectorX g1, g2;  // direct mode: g' and g'' at the previous sample (the IK seed's Taylor terms)
   double s_prev = 0.0;
   Matrix6X J;                // direct mode: the Jacobian at q
   VectorX qddd;              // joint jerk of the last sample (computed only when asked: jerk_sample())

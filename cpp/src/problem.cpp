@@ -138,17 +138,21 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   const PathSample ps = P.path().eval_on(segment, st.s);
   const Pose target{ps.orientation.R, ps.point.p};
   const IkOptions& ik = P.options().ik;
-  // Warm start: the previous sample's solution moved along its tangent g' (one Newton step then
-  // usually suffices) when it is near (within a few grid nodes), else the nearest grid node, which
-  // holds the branch of the path. The IK refines ws.q in place.
+  // Warm start: the previous sample's solution moved along its Taylor polynomial q + g' ds + g'' ds^2/2
+  // when it is near (within a few grid nodes), else the nearest grid node, which holds the branch of the
+  // path. The IK refines ws.q in place.
   if (ws.have_q && !(std::abs(st.s - ws.s_prev) <= 4.0 * ik.ds)) ws.have_q = false;
-  if (ws.have_q)
-    ws.q += ws.g1 * (st.s - ws.s_prev);
-  else
+  if (ws.have_q) {
+    const double ds = st.s - ws.s_prev;
+    ws.q += ws.g1 * ds + ws.g2 * (0.5 * ds * ds);
+  } else {
     ws.q = P.joint_path().nearest_node(segment, st.s).q;
-  // The prediction is often already within the IK tolerance; aim 100x below it (one more Newton
-  // step, quadratic convergence) so that q(t) is smooth to well below the tolerance, and accept
-  // what meets the tolerance itself.
+  }
+  // The prediction is often already within the IK tolerance; aim 100x below it so that q(t) is smooth
+  // to well below the tolerance, and accept what meets the tolerance itself. The prediction's error is
+  // O(ds^3) (a median residual of 3e-9 on the paper's path, 1e-6 with the tangent alone), so one Newton
+  // step (quadratic convergence) usually reaches the aim: two FK per sample, the second giving the J
+  // of the derivatives (three with the tangent alone).
   const double aim = ik.tolerance * 1e-2;
   detail::IkStatus solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   if (!(solved.residual <= ik.tolerance) && ws.have_q) {  // (from the node again would fail again)
@@ -167,6 +171,7 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   Vector6 dq, ddq;
   detail::joint_rates_at(ws.J, lu, ps, dq, ddq);
   ws.g1 = dq;
+  ws.g2 = ddq;
   ws.s_prev = st.s;
   ws.qd = dq * sd;
   ws.qdd = ddq * sd2 + dq * sdd;
