@@ -173,6 +173,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_grid.cpp
     tests/cpp/test_limits.cpp
     tests/cpp/test_cells.cpp
+    tests/cpp/test_ik.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)
