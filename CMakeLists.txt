@@ -92,6 +92,7 @@ add_library(tetraj_core STATIC
   cpp/src/pose_json.cpp
   cpp/src/profile.cpp
   cpp/src/joint_path.cpp
+  cpp/src/ik.cpp
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp
   cpp/src/flow_kinematics.cpp
@@ -172,6 +173,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_grid.cpp
     tests/cpp/test_limits.cpp
     tests/cpp/test_cells.cpp
+    tests/cpp/test_ik.cpp
   )
   # test_alloc interposes malloc, which the address sanitizer owns: it runs in plain builds only.
   if(NOT TETRAJ_SANITIZE)
