@@ -311,24 +311,31 @@ int main(int argc, char** argv) {
   VectorX tau(6);
   volatile double sink = 0;
   const int reps = quick ? 10 : 2000;
-  const double t_fk = per_call(rounds, reps, [&] { sink = sink + solver.fk(q).p(0); });
+  // Each call at the next of the grid's joint states: the Eigen chain reuses the cos/sin of an
+  // unchanged q_i, which one fixed q would time instead of the chain.
+  size_t k_q = 0;
+  auto next_q = [&]() -> const VectorX& {
+    k_q = k_q + 1 < nodes.size() ? k_q + 1 : 0;
+    return nodes[k_q].q;
+  };
+  const double t_fk = per_call(rounds, reps, [&] { sink = sink + solver.fk(next_q()).p(0); });
   const double t_jac = per_call(rounds, reps, [&] {
-    solver.fk_jacobian(q, pose, J);
+    solver.fk_jacobian(next_q(), pose, J);
     sink = sink + J(0, 0);
   });
   const double t_rnea = per_call(rounds, reps, [&] {
-    solver.rnea(q, qd, qdd, tau);
+    solver.rnea(next_q(), qd, qdd, tau);
     sink = sink + tau(0);
   });
   const double t_jac_kdl = per_call(rounds, reps, [&] {
-    solver.kdl_fk_jacobian(q, pose, J);
+    solver.kdl_fk_jacobian(next_q(), pose, J);
     sink = sink + J(0, 0);
   });
   const double t_rnea_kdl = per_call(rounds, reps, [&] {
-    solver.kdl_rnea(q, qd, qdd, tau);
+    solver.kdl_rnea(next_q(), qd, qdd, tau);
     sink = sink + tau(0);
   });
-  const double t_jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(q, qd)(0); });
+  const double t_jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(next_q(), qd)(0); });
   // IK per node as the grid does it: from the previous node's solution to this node's pose.
   size_t k_ik = 1;
   const double t_ik = per_call(rounds, reps, [&] {
