@@ -160,10 +160,12 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
   } else {
     const double w = kPi / t_b_, m = a0 + 0.5 * d;
     const double ch = std::cos(w * h), sh = std::sin(w * h);
+    // First cos and sin of w tau along the piece (the sequential recurrence; into sdd and sd, which
+    // the second pass overwrites), then the formulas, sample by sample independent (they vectorise).
     double c = 0.0, sn = 0.0;
     for (int j = 0; j < intervals; ++j) {
-      const double tau = (t0 + j * h) - T;
       if (j % 32 == 0) {
+        const double tau = (t0 + j * h) - T;
         c = std::cos(w * tau);
         sn = std::sin(w * tau);
       } else {
@@ -171,10 +173,16 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
         sn = sn * ch + c * sh;
         c = cn;
       }
-      sdd[j] = m - 0.5 * d * c;
-      if constexpr (Jerk) sddd[j] = 0.5 * d * w * sn;
-      sd[j] = v0 + m * tau - 0.5 * d * sn / w;
-      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + 0.5 * d * (c - 1.0) / (w * w);
+      sdd[j] = c;
+      sd[j] = sn;
+    }
+    for (int j = 0; j < intervals; ++j) {
+      const double tau = (t0 + j * h) - T;
+      const double cj = sdd[j], snj = sd[j];
+      sdd[j] = m - 0.5 * d * cj;
+      if constexpr (Jerk) sddd[j] = 0.5 * d * w * snj;
+      sd[j] = v0 + m * tau - 0.5 * d * snj / w;
+      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + 0.5 * d * (cj - 1.0) / (w * w);
     }
   }
   const ProfileState end = at_phase(phase, t1);
