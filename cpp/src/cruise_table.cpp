@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "thread_pool.hpp"
+
 namespace tetraj::detail {
 namespace {
 
@@ -68,38 +70,84 @@ CruisePeak cubic_abs_max(const double c[4], double u0, double u1) {
 
 CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_rows,
                          const std::vector<int>& offsets, const std::vector<double>& s0,
-                         const std::vector<double>& h, const double* mu)
+                         const std::vector<double>& h, const double* mu, ThreadPool* pool)
     : n_(n), intervals_(offsets.back()), jerk_(jerk_rows != nullptr), s0_(s0), h_(h), mu_(mu, mu + n) {
   const int segments = static_cast<int>(offsets.size()) - 1;
   const std::size_t I = static_cast<std::size_t>(intervals_), N = static_cast<std::size_t>(n);
   segment_of_.assign(I, -1);  // the last node of each segment starts no interval
   first_.assign(offsets.begin(), offsets.end() - 1);
   m_.resize(static_cast<std::size_t>(segments));
-  coef_.assign(I * N * kFields * 4, 0.0);
-  amax_.assign(I * N * 3, 0.0);
-  aarg_.assign(I * N * 3, 0.0);
-  ext_.assign(I * N * kExt, 0.0);
-  anti_.assign(I * 6 * 8, 0.0);
+  std::vector<int> j0(I, 0), first(I, 0);  // per interval: its stencil's first node, its segment's
   for (int seg = 0; seg < segments; ++seg) {
-    const int first = offsets[static_cast<std::size_t>(seg)];
-    const int m = offsets[static_cast<std::size_t>(seg) + 1] - first - 1;
+    const int f = offsets[static_cast<std::size_t>(seg)];
+    const int m = offsets[static_cast<std::size_t>(seg) + 1] - f - 1;
     m_[static_cast<std::size_t>(seg)] = m;
     for (int kk = 0; kk < m; ++kk) {
-      segment_of_[static_cast<std::size_t>(first + kk)] = seg;
-      tabulate_interval(first + kk, std::clamp(kk - 1, 0, m - 3), first, rows, jerk_rows, np, mu);
-      tabulate_antiderivative(first + kk);
+      const std::size_t k = static_cast<std::size_t>(f + kk);
+      segment_of_[k] = seg;
+      j0[k] = std::clamp(kk - 1, 0, m - 3);
+      first[k] = f;
     }
   }
-  tabulate_blocks();
+  blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
+  col3_ = 3 * n_;
+  const std::size_t B = static_cast<std::size_t>(blocks_), C = static_cast<std::size_t>(col3_);
+  coef_.resize(I * N * kFields * 4);  // (uninitialised: every entry is written below)
+  amax_.resize(I * C);
+  aarg_.resize(I * C);
+  ext_.resize(I * N * kExt);
+  anti_.resize(I * 6 * 8);
+  prefix_.resize((I + 1) * 6);
+  suffix_.resize(I * C);
+  prefix_max_.resize(I * C);
+  suffix_at_.resize(I * C);
+  prefix_at_.resize(I * C);
+  std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
+  std::vector<int> at(B * C, 0);
+  auto block = [&](int b, int) {
+    tabulate_block(b, j0.data(), first.data(), rows, jerk_rows, np, mu, bext, mx, at);
+  };
+  if (pool)
+    pool->run(blocks_, block);
+  else
+    for (int b = 0; b < blocks_; ++b) block(b, 0);
+  esparse_.assign(1, std::move(bext));
+  sparse_.assign(1, std::move(mx));
+  sparse_at_.assign(1, std::move(at));
   tabulate_sparse();
-  prefix_.assign((I + 1) * 6, 0.0);
-  for (int k = 0; k < intervals_; ++k) {
-    double part[6] = {0, 0, 0, 0, 0, 0};
-    if (segment_of_[static_cast<std::size_t>(k)] >= 0) integrate(k, 0.0, 1.0, part);
-    for (int e = 0; e < 6; ++e)
-      prefix_[static_cast<std::size_t>(k + 1) * 6 + e] =
-          prefix_[static_cast<std::size_t>(k) * 6 + e] + part[e];
+  for (int e = 0; e < 6; ++e) prefix_[static_cast<std::size_t>(e)] = 0.0;
+  for (std::size_t k = 0; k < I; ++k)  // in order: each interval's integral (in place) to the prefix sum
+    for (std::size_t e = 0; e < 6; ++e) prefix_[(k + 1) * 6 + e] += prefix_[k * 6 + e];
+}
+
+void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const double* rows,
+                                 const double* jerk_rows, int np, const double* mu, std::vector<double>& bext,
+                                 std::vector<double>& mx, std::vector<int>& at) {
+  for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
+    const std::size_t kk = static_cast<std::size_t>(k);
+    double* part = &prefix_[(kk + 1) * 6];
+    if (segment_of_[kk] < 0) {
+      clear_interval(k);
+      for (int e = 0; e < 6; ++e) part[e] = 0.0;
+      continue;
+    }
+    tabulate_interval(k, j0[kk], first[kk], rows, jerk_rows, np, mu);
+    tabulate_antiderivative(k);
+    integrate(k, 0.0, 1.0, part);
   }
+  tabulate_block_level0(b, bext, mx, at);
+  tabulate_in_block(b);
+}
+
+// The zero "interval" at the last node of a segment: no cubic, maxima and extremes 0.
+void CruiseTable::clear_interval(int k) {
+  const std::size_t kk = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n_);
+  std::fill_n(&coef_[kk * N * kFields * 4], N * kFields * 4, 0.0);
+  std::fill_n(&amax_[kk * N * 3], N * 3, 0.0);
+  std::fill_n(&aarg_[kk * N * 3], N * 3, 0.0);
+  for (int i = 0; i < n_; ++i)
+    for (int x = 0; x < kExt; ++x) ext(i, x)[k] = 0.0;
+  std::fill_n(&anti_[kk * 6 * 8], 6 * 8, 0.0);
 }
 
 // The cubics of interval k (stencil nodes first + j0 ... + 3), their maxima and extremes.
@@ -135,76 +183,60 @@ void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows
   }
 }
 
-// Level 0 of both block tables: per block of kIntervals intervals, the widest extremes of b, c, mu g'
-// (esparse_) and the largest interval maximum of each |g^(p)| with its interval (sparse_).
-void CruiseTable::tabulate_blocks() {
-  blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
-  col3_ = 3 * n_;
-  const std::size_t B = static_cast<std::size_t>(blocks_), N = static_cast<std::size_t>(n_);
-  const std::size_t C = static_cast<std::size_t>(col3_);
-  std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
-  std::vector<int> at(B * C, 0);
-  for (int b = 0; b < blocks_; ++b) {
+// Level 0 of both block tables for block b of kIntervals intervals: the widest extremes of b, c,
+// mu g' (esparse_) and the largest interval maximum of each |g^(p)| with its interval (sparse_).
+void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::vector<double>& mx,
+                                        std::vector<int>& at) const {
+  const std::size_t N = static_cast<std::size_t>(n_), C = static_cast<std::size_t>(col3_);
+  for (int i = 0; i < n_; ++i) {
+    double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
+    for (int x = 0; x < kExt; x += 2) {
+      e[x] = -INFINITY;
+      e[x + 1] = INFINITY;
+    }
+  }
+  for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
     for (int i = 0; i < n_; ++i) {
       double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
       for (int x = 0; x < kExt; x += 2) {
-        e[x] = -INFINITY;
-        e[x + 1] = INFINITY;
+        e[x] = std::max(e[x], ext(i, x)[k]);
+        e[x + 1] = std::min(e[x + 1], ext(i, x + 1)[k]);
       }
     }
-    for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
-      for (int i = 0; i < n_; ++i) {
-        double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
-        for (int x = 0; x < kExt; x += 2) {
-          e[x] = std::max(e[x], ext(i, x)[k]);
-          e[x + 1] = std::min(e[x + 1], ext(i, x + 1)[k]);
-        }
+    for (std::size_t c = 0; c < C; ++c)
+      if (amax_[static_cast<std::size_t>(k) * C + c] > mx[static_cast<std::size_t>(b) * C + c]) {
+        mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
+        at[static_cast<std::size_t>(b) * C + c] = k;
       }
-      for (std::size_t c = 0; c < C; ++c)
-        if (amax_[static_cast<std::size_t>(k) * C + c] > mx[static_cast<std::size_t>(b) * C + c]) {
-          mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
-          at[static_cast<std::size_t>(b) * C + c] = k;
-        }
-    }
   }
-  esparse_.assign(1, std::move(bext));
-  sparse_.assign(1, std::move(mx));
-  sparse_at_.assign(1, std::move(at));
-  tabulate_in_block();
 }
 
-// Each interval's maximum of amax_ to the end of its block (suffix) and from the block's start
+// Each interval's maximum of amax_ to the end of block b (suffix) and from the block's start
 // (prefix), the leftmost on ties.
-void CruiseTable::tabulate_in_block() {
-  const std::size_t C = static_cast<std::size_t>(col3_), I = static_cast<std::size_t>(intervals_);
-  suffix_.assign(I * C, 0.0);
-  prefix_max_.assign(I * C, 0.0);
-  suffix_at_.assign(I * C, 0);
-  prefix_at_.assign(I * C, 0);
-  for (int b = 0; b < blocks_; ++b) {
-    const int k0 = b * kIntervals, k1 = std::min(intervals_, k0 + kIntervals) - 1;
-    for (std::size_t c = 0; c < C; ++c) {
-      double m = -1.0;
-      int at = k0;
-      for (int k = k0; k <= k1; ++k) {
-        const std::size_t x = static_cast<std::size_t>(k) * C + c;
-        if (amax_[x] > m) {
-          m = amax_[x];
-          at = k;
-        }
-        prefix_max_[x] = m;
-        prefix_at_[x] = at;
+void CruiseTable::tabulate_in_block(int b) {
+  const std::size_t C = static_cast<std::size_t>(col3_);
+  const int k0 = b * kIntervals, k1 = std::min(intervals_, k0 + kIntervals) - 1;
+  for (std::size_t c = 0; c < C; ++c) {
+    double m = -1.0;
+    int at = k0;
+    for (int k = k0; k <= k1; ++k) {
+      const std::size_t x = static_cast<std::size_t>(k) * C + c;
+      if (amax_[x] > m) {
+        m = amax_[x];
+        at = k;
       }
-      m = -1.0;
-      for (int k = k1; k >= k0; --k) {
-        const std::size_t x = static_cast<std::size_t>(k) * C + c;
-        if (amax_[x] >= m) {  // >=: the leftmost of equal maxima
-          m = amax_[x];
-          at = k;
-        }
-        suffix_[x] = m;
-        suffix_at_[x] = at;
+      prefix_max_[x] = m;
+      prefix_at_[x] = at;
+    }
+    m = -1.0;
+    for (int k = k1; k >= k0; --k) {
+      const std::size_t x = static_cast<std::size_t>(k) * C + c;
+      if (amax_[x] >= m) {  // >=: the leftmost of equal maxima
+        m = amax_[x];
+        at = k;
       }
+      suffix_[x] = m;
+      suffix_at_[x] = at;
     }
   }
 }

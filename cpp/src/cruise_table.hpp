@@ -23,7 +23,11 @@
 
 #include <vector>
 
+#include "tetraj/joint_path.hpp"  // detail::UninitVector
+
 namespace tetraj::detail {
+
+class ThreadPool;
 
 /// Where a cruise maximum is: its value and arc length.
 struct CruisePeak {
@@ -55,9 +59,13 @@ class CruiseTable {
 
   /// @param rows the kernel table (nodes x 5 np: g', g'', a, b, c), @param jerk_rows g''' (nodes x np)
   /// or nullptr, @param offsets first node of each segment (+ total), @param s0, @param h the first
-  /// arc length and the node spacing of each segment, @param mu viscous coefficients (n).
+  /// arc length and the node spacing of each segment, @param mu viscous coefficients (n), @param pool
+  /// the workers that tabulate the blocks of intervals (nullptr: the calling thread alone). Each
+  /// interval and block is tabulated from its own inputs and the prefix sums run in order: the table
+  /// does not depend on the workers.
   CruiseTable(int n, int np, const double* rows, const double* jerk_rows, const std::vector<int>& offsets,
-              const std::vector<double>& s0, const std::vector<double>& h, const double* mu);
+              const std::vector<double>& s0, const std::vector<double>& h, const double* mu,
+              ThreadPool* pool = nullptr);
 
   /// The cruise from s_a on segment_a to s_b >= s_a on segment_b at speed v > 0.
   CruiseRange range(int segment_a, double s_a, int segment_b, double s_b, double v) const;
@@ -94,8 +102,15 @@ class CruiseTable {
   }
   void tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows, int np,
                          const double* mu);
-  void tabulate_blocks();
-  void tabulate_in_block();
+  void clear_interval(int k);
+  // All of block b that depends on its own intervals only: their cubics, maxima, extremes,
+  // antiderivatives and integrals, the block's level 0 of both block tables, its in-block maxima.
+  void tabulate_block(int b, const int* j0, const int* first, const double* rows, const double* jerk_rows,
+                      int np, const double* mu, std::vector<double>& bext, std::vector<double>& mx,
+                      std::vector<int>& at);
+  void tabulate_block_level0(int b, std::vector<double>& bext, std::vector<double>& mx,
+                             std::vector<int>& at) const;
+  void tabulate_in_block(int b);
   void tabulate_antiderivative(int k);
   void integrate(int k, double u0, double u1, double out[6]) const;
   CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
@@ -106,18 +121,18 @@ class CruiseTable {
   std::vector<double> s0_, h_;
   std::vector<int> m_;                       // node intervals per segment
   std::vector<double> mu_;                   // n
-  std::vector<double> coef_;                 // intervals x n x kFields x 4
-  std::vector<double> amax_, aarg_;          // intervals x n x 3: max |g^(p)| on the interval and its u
-  std::vector<double> ext_;                  // n x kExt x intervals (contiguous in the interval)
+  UninitVector<double> coef_;                // intervals x n x kFields x 4
+  UninitVector<double> amax_, aarg_;         // intervals x n x 3: max |g^(p)| on the interval and its u
+  UninitVector<double> ext_;                 // n x kExt x intervals (contiguous in the interval)
   int col3_ = 0;                             // 3 n: columns of amax_ (joint-major, then p)
   std::vector<std::vector<double>> sparse_;  // level j: max of amax_ over 2^j blocks from b (blocks x 3 n)
   std::vector<std::vector<int>> sparse_at_;  // ... and the interval that holds it
-  std::vector<double> suffix_,
-      prefix_max_;                          // intervals x 3 n: max of amax_ from k to its block's end / start
-  std::vector<int> suffix_at_, prefix_at_;  // ... and the interval that holds it
+  UninitVector<double> suffix_,
+      prefix_max_;  // intervals x 3 n: max of amax_ from k to its block's end / start
+  UninitVector<int> suffix_at_, prefix_at_;   // ... and the interval that holds it
   std::vector<std::vector<double>> esparse_;  // level j: extremes (ext_) over 2^j blocks (blocks x n x kExt)
-  std::vector<double> anti_;                  // intervals x 6 x 8: antiderivatives of the six products
-  std::vector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
+  UninitVector<double> anti_;                 // intervals x 6 x 8: antiderivatives of the six products
+  UninitVector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 
 /// Exact maximum of |c0 + c1 u + c2 u^2 + c3 u^3| over [u0, u1]: {value, u}.

@@ -113,26 +113,53 @@ IkResult solve_ik_with_jacobian(RobotSolver& solver, const Pose& target, const V
   return r;
 }
 
-// Jdot g' is the tool acceleration at qdd = 0, from J alone (twist_jerk_bias: a revolute chain, as the
-// grid's g''' assumes too); a fraction of the cost of KDL's ChainJntToJacDotSolver.
-JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
-  Eigen::PartialPivLU<Eigen::Matrix<double, 6, 6>> lu(J.leftCols<6>());
+namespace {
+
+using Matrix6 = Eigen::Matrix<double, 6, 6>;
+using Lu6 = Eigen::PartialPivLU<Matrix6>;
+
+// g', g'' and (when dddq is given) g''' from the LU of J, written into dq, ddq, *dddq; `zero` holds n
+// zeros (qdd = 0 of the acceleration bias).
+void derivatives_from_lu(const Lu6& lu, const Matrix6X& J, const PathSample& sample, const VectorX& zero,
+                         VectorX& dq, VectorX& ddq, VectorX* dddq) {
   Vector6 x1, x2;
   x1 << sample.point.dp, sample.orientation.w1;
   x2 << sample.point.ddp, sample.orientation.w2;
-  JointDerivatives d;
-  d.dq = lu.solve(x1);
+  dq = lu.solve(x1);
   Vector6 jdot_dq;
-  twist_jerk_bias(J, d.dq, VectorX::Zero(d.dq.size()), &jdot_dq);
-  d.ddq = lu.solve(x2 - jdot_dq);
-  if (with_jerk) {
+  twist_jerk_bias(J, dq, zero, &jdot_dq);
+  ddq = lu.solve(x2 - jdot_dq);
+  if (dddq) {
     Vector6 x3;
     x3 << sample.point.dddp, sample.orientation.w3;
-    d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
+    *dddq = lu.solve(x3 - twist_jerk_bias(J, dq, ddq));
   }
+}
+
+// 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
+// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
+// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU.
+double sigma_from_lu(const Lu6& lu, const Matrix6X& J) {
+  const Matrix6 inv = lu.inverse();
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(inv.transpose() * inv, Eigen::EigenvaluesOnly);
+  const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
+  if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
+  return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
+}
+
+}  // namespace
+
+// Jdot g' is the tool acceleration at qdd = 0, from J alone (twist_jerk_bias: a revolute chain, as the
+// grid's g''' assumes too); a fraction of the cost of KDL's ChainJntToJacDotSolver.
+JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
+  JointDerivatives d;
+  derivatives_from_lu(Lu6(J.leftCols<6>()), J, sample, VectorX::Zero(J.cols()), d.dq, d.ddq,
+                      with_jerk ? &d.dddq : nullptr);
   d.sigma_min = std::numeric_limits<double>::quiet_NaN();
   return d;
 }
+
+double smallest_singular_value(const Matrix6X& J) { return sigma_from_lu(Lu6(J.leftCols<6>()), J); }
 }  // namespace detail
 
 JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const PathSample& sample,
@@ -146,18 +173,6 @@ JointDerivatives joint_derivatives(RobotSolver& solver, const VectorX& q, const 
   JointDerivatives d = detail::joint_derivatives_at(J, sample);
   if (with_sigma) d.sigma_min = detail::smallest_singular_value(J);
   return d;
-}
-
-// 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
-// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
-// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU.
-double detail::smallest_singular_value(const Matrix6X& J) {
-  using Matrix6 = Eigen::Matrix<double, 6, 6>;
-  const Matrix6 inv = Eigen::PartialPivLU<Matrix6>(J.leftCols<6>()).inverse();
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(inv.transpose() * inv, Eigen::EigenvaluesOnly);
-  const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
-  if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
-  return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
 }
 
 namespace {
@@ -254,17 +269,28 @@ struct JointPath::Continuation {
 
 JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt)
     : robot_(robot), path_(path), options_(opt) {
-  validate(robot, q_seed, opt);
-  check_grid_size(path, opt);
+  std::unique_ptr<detail::ThreadPool> pool;
+  build(q_seed, pool);
+}
+
+JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt,
+                     std::unique_ptr<detail::ThreadPool>& pool)
+    : robot_(robot), path_(path), options_(opt) {
+  build(q_seed, pool);
+}
+
+void JointPath::build(const VectorX& q_seed, std::unique_ptr<detail::ThreadPool>& pool) {
+  validate(robot_, q_seed, options_);
+  check_grid_size(path_, options_);
   lay_out_nodes();
+  if (!pool) pool = std::make_unique<detail::ThreadPool>(worker_count());
   std::vector<PathSample> samples(nodes_.size());
-  redundant_ = detail::uses_flow(robot.dof(), opt);
+  redundant_ = detail::uses_flow(robot_.dof(), options_);
   if (redundant_)
-    solve_redundant(q_seed, samples);
+    solve_redundant(q_seed, samples, *pool);
   else
-    solve_nodes(q_seed, samples);
+    solve_nodes(q_seed, samples, *pool);
   diagnose(samples);
-  fill_tables();
 }
 
 // Uniform nodes on every segment, at least min_nodes_per_segment intervals and at most ds apart.
@@ -280,26 +306,35 @@ void JointPath::lay_out_nodes() {
   }
   nodes_.resize(static_cast<size_t>(offsets_.back()));
   const int n = robot_.dof();
+  // (uninitialised: fill_rows() writes every row, on the worker that derives the node)
+  jerk_table_.resize(nodes_.size() * static_cast<size_t>(3 * n));
+  table_.resize(nodes_.size() * static_cast<size_t>(6 * n));
   diag_.min_sigma = std::numeric_limits<double>::infinity();
   diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
   diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
 }
 
-// Two phases, pipelined on one detail::ThreadPool. Phase 1 (task 0, whichever worker takes it): the
-// IK at every node in path order, publishing each solved node. Phase 2 (every task; task 0 once its
-// phase 1 is done): g', g'', sigma_min and the structured coefficients, node by node in order (an
+// Workers for the grid: IkOptions::threads (0: the hardware's), at most one per 64 nodes.
+int JointPath::worker_count() const {
+  const int cores =
+      options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
+  return std::max(1, std::min<int>(cores, static_cast<int>(nodes_.size() / 64 + 1)));
+}
+
+// Two phases, pipelined on the pool. Phase 1 (task 0, whichever worker takes it): the IK at every node
+// in path order, publishing each solved node. Phase 2 (every task; task 0 once its phase 1 is done):
+// g', g'', sigma_min, the structured coefficients and the node's table rows, node by node in order (an
 // atomic counter) as soon as phase 1 has solved them. Each node's result depends on nothing else, so
 // the grid does not depend on the thread count; a PathError of phase 1 stops phase 2 and is the
 // error rethrown (task 0 is the lowest index).
-void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples) {
+void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples,
+                            detail::ThreadPool& pool) {
   const size_t N = nodes_.size();
-  const int cores =
-      options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
-  const int threads = std::max(1, std::min<int>(cores, static_cast<int>(N / 64 + 1)));
+  const int threads = std::min(worker_count(), pool.size());
   std::atomic<size_t> solved{0}, next{0};
   std::atomic<bool> stop{false};
   std::vector<Matrix6X> jacobians(N);  // J at each node's q, from its IK (phase 2 reuses it)
-  std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(threads));  // one per worker
+  std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(pool.size()));  // one per worker
   auto body = [&](int task, int worker) {
     std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
     if (!sv) sv = std::make_unique<RobotSolver>(robot_);
@@ -318,10 +353,9 @@ void JointPath::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samp
         std::this_thread::yield();
       }
       check_interrupt();
-      derive_node(*sv, samples[idx], jacobians[idx], nodes_[idx]);
+      derive_node(*sv, samples[idx], jacobians[idx], idx);
     }
   };
-  detail::ThreadPool pool(threads);
   pool.run(threads, body);
 }
 
@@ -412,24 +446,30 @@ void JointPath::record_node(const JointPathNode& node, const PathSample& ps, int
   }
 }
 
-// g', g'', g''', sigma_min from the IK's Jacobian J at node.q, then a, b, c by three RNEA calls; a
-// singular node is left for diagnose().
-void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J,
-                            JointPathNode& node) const {
-  const JointDerivatives d = detail::joint_derivatives_at(J, sample);
-  node.dq = d.dq;
-  node.ddq = d.ddq;
-  node.dddq = d.dddq;
-  node.sigma_min = detail::smallest_singular_value(J);
+// g', g'', g''', sigma_min from the IK's Jacobian J at the node's q (one LU of J for all four), then
+// a, b, c by three RNEA calls and the node's table rows; a singular node is left for diagnose().
+void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J, size_t idx) {
+  static const VectorX zero = VectorX::Zero(6);  // (solve_nodes: 6 joints)
+  JointPathNode& node = nodes_[idx];
+  const detail::Lu6 lu(J.leftCols<6>());
+  detail::derivatives_from_lu(lu, J, sample, zero, node.dq, node.ddq, &node.dddq);
+  node.sigma_min = detail::sigma_from_lu(lu, J);
   if (singular(node, options_)) return;
   detail::structured_coefficients(solver, node);
+  fill_rows(idx);
 }
 
 void detail::structured_coefficients(RobotSolver& solver, JointPathNode& node) {
-  const VectorX zero = VectorX::Zero(solver.dof());
-  node.c = solver.rnea(node.q, zero, zero);
-  node.a = solver.rnea(node.q, zero, node.dq) - node.c;
-  node.b = solver.rnea(node.q, node.dq, node.ddq) - node.c;
+  const int n = solver.dof();
+  const VectorX zero = VectorX::Zero(n);
+  node.c.resize(n);
+  node.a.resize(n);
+  node.b.resize(n);
+  solver.rnea(node.q, zero, zero, node.c);
+  solver.rnea(node.q, zero, node.dq, node.a);
+  node.a -= node.c;
+  solver.rnea(node.q, node.dq, node.ddq, node.b);
+  node.b -= node.c;
 }
 
 // The first singular node (in path order) is a PathError; the conditioning diagnostics otherwise.
@@ -455,28 +495,21 @@ void JointPath::diagnose(const std::vector<PathSample>& samples) {
   }
 }
 
-// The interpolation tables: g', g'', g''' (interpolate_jerk) and q, g', g'', a, b, c (interpolate).
-void JointPath::fill_tables() {
+// The rows of node idx in the interpolation tables: g', g'', g''' (interpolate_jerk) and q, g', g'',
+// a, b, c (interpolate).
+void JointPath::fill_rows(size_t idx) {
   const int n = robot_.dof();
-  jerk_table_.resize(nodes_.size() * static_cast<size_t>(3 * n));
-  for (size_t i = 0; i < nodes_.size(); ++i) {
-    double* row = &jerk_table_[i * static_cast<size_t>(3 * n)];
-    const JointPathNode& nd = nodes_[i];
-    for (int j = 0; j < n; ++j) {
-      row[j] = nd.dq(j);
-      row[n + j] = nd.ddq(j);
-      row[2 * n + j] = nd.dddq(j);
-    }
+  const JointPathNode& nd = nodes_[idx];
+  double* jrow = &jerk_table_[idx * static_cast<size_t>(3 * n)];
+  for (int j = 0; j < n; ++j) {
+    jrow[j] = nd.dq(j);
+    jrow[n + j] = nd.ddq(j);
+    jrow[2 * n + j] = nd.dddq(j);
   }
-  const int w = 6 * n;
-  table_.resize(nodes_.size() * static_cast<size_t>(w));
-  for (size_t i = 0; i < nodes_.size(); ++i) {
-    double* row = &table_[i * static_cast<size_t>(w)];
-    const JointPathNode& nd = nodes_[i];
-    const VectorX* parts[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
-    for (int p = 0; p < 6; ++p)
-      for (int j = 0; j < n; ++j) row[p * n + j] = (*parts[p])(j);
-  }
+  double* row = &table_[idx * static_cast<size_t>(6 * n)];
+  const VectorX* parts[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
+  for (int p = 0; p < 6; ++p)
+    for (int j = 0; j < n; ++j) row[p * n + j] = (*parts[p])(j);
 }
 
 void JointPath::interpolate(int segment, double s, double* out, int first_block) const {
@@ -488,7 +521,7 @@ void JointPath::interpolate_jerk(int segment, double s, double* out) const {
   interpolate_rows(jerk_table_, 3 * robot_.dof(), segment, s, out, 0);
 }
 
-void JointPath::interpolate_rows(const std::vector<double>& table, int width, int segment, double s,
+void JointPath::interpolate_rows(const detail::UninitVector<double>& table, int width, int segment, double s,
                                  double* out, int first_column) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];

@@ -9,6 +9,7 @@
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
 #include "structured_formula.hpp"
+#include "thread_pool.hpp"
 
 namespace tetraj {
 
@@ -38,6 +39,29 @@ Mode mode_from_string(const std::string& name) {
 namespace {
 
 std::string num(double v) { return format_number(v, 10); }
+
+// The sweep kernel's tables (g', g'', a, b, c per node, g''' with a jerk limit), padded to np joints
+// with zeros: rows written in chunks of 64 nodes on the workers.
+void fill_kernel_tables(const std::vector<JointPathNode>& nodes, int n, int np, bool jerk,
+                        detail::ThreadPool& pool, detail::UninitVector<double>& kernel_table,
+                        detail::UninitVector<double>& kernel_jerk) {
+  const size_t N = nodes.size(), P = static_cast<size_t>(np);
+  kernel_table.resize(N * 5 * P);  // (uninitialised: every entry is written below)
+  if (jerk) kernel_jerk.resize(N * P);
+  auto rows = [&](int c, int) {
+    for (size_t k = 64 * static_cast<size_t>(c); k < std::min(N, 64 * static_cast<size_t>(c + 1)); ++k) {
+      const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
+      for (size_t g = 0; g < 5; ++g) {
+        double* row = &kernel_table[(k * 5 + g) * P];
+        for (int i = 0; i < np; ++i) row[i] = i < n ? (*parts[g])(i) : 0.0;
+      }
+      if (jerk)
+        for (int i = 0; i < np; ++i)
+          kernel_jerk[k * P + static_cast<size_t>(i)] = i < n ? nodes[k].dddq(i) : 0.0;
+    }
+  };
+  pool.run(static_cast<int>((N + 63) / 64), rows);
+}
 
 }  // namespace
 
@@ -198,7 +222,8 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   if (options.cruise != "closed_form" && options.cruise != "sampled")
     throw InputError("ProblemOptions.cruise",
                      "expected \"closed_form\" or \"sampled\", got \"" + options.cruise + "\"");
-  joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik);
+  std::unique_ptr<detail::ThreadPool> pool;  // the grid's workers, for the tables below too
+  joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik, pool);
   const int n = robot.dof();
   quantities_ = robot.has_jerk_limit() ? 4 : 3;
   limits_.resize(quantities_ * n);
@@ -207,19 +232,7 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   else
     limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
   const int np = (n + 3) / 4 * 4;
-  const std::vector<JointPathNode>& nodes = joint_path_->nodes();
-  if (quantities_ == 4) {
-    kernel_jerk_.assign(nodes.size() * static_cast<size_t>(np), 0.0);
-    for (size_t k = 0; k < nodes.size(); ++k)
-      for (int i = 0; i < n; ++i) kernel_jerk_[k * np + static_cast<size_t>(i)] = nodes[k].dddq(i);
-  }
-  kernel_table_.assign(nodes.size() * 5 * static_cast<size_t>(np), 0.0);
-  for (size_t k = 0; k < nodes.size(); ++k) {
-    const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
-    for (int g = 0; g < 5; ++g)
-      for (int i = 0; i < n; ++i)
-        kernel_table_[(k * 5 + static_cast<size_t>(g)) * np + static_cast<size_t>(i)] = (*parts[g])(i);
-  }
+  fill_kernel_tables(joint_path_->nodes(), n, np, quantities_ == 4, *pool, kernel_table_, kernel_jerk_);
   kernel_mu_.assign(static_cast<size_t>(np), 0.0);
   for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
   if (options.cruise == "closed_form") {
@@ -227,7 +240,7 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
     for (int k = 0; k < path.num_segments(); ++k) h.push_back(joint_path_->spacing(k));
     cruise_table_ = std::make_shared<const detail::CruiseTable>(
         n, np, kernel_table_.data(), quantities_ == 4 ? kernel_jerk_.data() : nullptr,
-        joint_path_->segment_offsets(), s0, h, kernel_mu_.data());
+        joint_path_->segment_offsets(), s0, h, kernel_mu_.data(), pool.get());
   }
 }
 

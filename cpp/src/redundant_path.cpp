@@ -5,13 +5,16 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <sstream>
 
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
 #include "redundancy_detail.hpp"
+#include "thread_pool.hpp"
 
 namespace tetraj {
 namespace detail {
@@ -250,7 +253,8 @@ VectorX rk4_step(RobotSolver& solver, const detail::Task& task, const Path& path
 // The nodes in path order: the start projected onto the task from the seed, then each node the RK4 step
 // of the flow from the previous one, projected back onto the task (a correction of the integration
 // error, ~1e-12 rad); g', g'', g''' at the node from the flow, a, b, c by RNEA.
-void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples) {
+void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples,
+                                detail::ThreadPool& pool) {
   RobotSolver solver(robot_);
   detail::Task task = detail::make_task(robot_, options_, q_seed);
   detail::TaskFrame f;
@@ -283,10 +287,24 @@ void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& 
       node.ddq = d.ddq;
       node.dddq = d.dddq;
       node.sigma_min = d.sigma_min;
-      if (node.sigma_min >= options_.singular_tol && node.dq.allFinite() && node.ddq.allFinite())
-        detail::structured_coefficients(solver, node);
     }
   }
+  // a, b, c and the table rows need only the node itself: on the workers, in chunks of 64 nodes.
+  const int N = static_cast<int>(nodes_.size()), chunks = (N + 63) / 64;
+  std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(pool.size()));
+  auto coefficients = [&](int c, int worker) {
+    std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
+    if (!sv) sv = std::make_unique<RobotSolver>(robot_);
+    check_interrupt();
+    for (int i = 64 * c; i < std::min(N, 64 * (c + 1)); ++i) {
+      JointPathNode& node = nodes_[static_cast<size_t>(i)];
+      if (!(node.sigma_min >= options_.singular_tol && node.dq.allFinite() && node.ddq.allFinite()))
+        continue;  // singular: diagnose() refuses it
+      detail::structured_coefficients(*sv, node);
+      fill_rows(static_cast<size_t>(i));
+    }
+  };
+  pool.run(chunks, coefficients);
 }
 
 // The same g(s) as the grid, not an independent IK (which could pick another redundant solution): the

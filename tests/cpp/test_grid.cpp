@@ -7,6 +7,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <random>
 #include <vector>
 
@@ -249,6 +251,110 @@ TEST(GridDynamics, EigenChainEqualsKdlSolvers) {
       solver.kdl_rnea(q, qd, qdd, tau_k);
       EXPECT_LT((tau - tau_k).norm(), 1e-12 * (1.0 + tau_k.norm())) << "trial " << trial;
     }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+using tetraj::Problem;
+using tetraj::ProblemOptions;
+
+// The cases of the build: the paper's problem, its robot with a free tool axis (the redundancy flow),
+// with a joint jerk limit (the g''' tables), and its rectangle three times at a finer spacing (more
+// blocks of the cruise table than workers).
+Problem build_case(int which, int threads) {
+  RobotSpec spec = tetraj::example::paper_spec();
+  ProblemOptions po;
+  po.ik.threads = threads;
+  tetraj::Path path = tetraj::example::paper_path();
+  if (which == 1) {
+    spec.tool = Pose{tetraj::rot_y(0.3), Vector3(0, 0, 0.05)};
+    po.ik.task = "tool_axis";
+  }
+  if (which == 2)
+    for (tetraj::JointLimits& j : spec.joints) j.jerk_max = 50.0;
+  if (which == 3) {
+    std::vector<std::shared_ptr<const tetraj::Segment>> laps;
+    for (int r = 0; r < 3; ++r)
+      for (const auto& sg : path.segments()) laps.push_back(sg);
+    path = tetraj::Path(laps,
+                        std::make_shared<tetraj::ConstantOrientation>(tetraj::rot_x(3.14159265358979323846)));
+    po.ik.ds = 7e-4;
+  }
+  return Problem(RobotModel(spec), path, tetraj::example::paper_seed(), po);
+}
+
+// Everything the build makes, as the evaluation sees it: the grid, its diagnostics and closed-form
+// evaluations (the kernel and cruise tables) at a few x, with the default and a fixed sample count.
+std::vector<double> build_digest(const Problem& P) {
+  std::vector<double> d;
+  auto add = [&](const auto& m) { d.insert(d.end(), m.data(), m.data() + m.size()); };
+  const tetraj::JointPathTable t = P.joint_path().table();
+  for (const auto* m : {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c, &t.dddq}) add(*m);
+  add(t.s);
+  add(t.sigma_min);
+  add(t.residual);
+  const tetraj::JointPathDiagnostics& g = P.joint_path().diagnostics();
+  d.insert(d.end(),
+           {g.min_sigma, g.min_sigma_s, g.max_residual, static_cast<double>(g.ill_conditioned_nodes)});
+  add(g.q_min);
+  add(g.q_max);
+  const double scale = P.path_length() / tetraj::example::paper_path().length();
+  const double xs[3][3] = {{10.498, 8.394, 0.568}, {12.0, 9.0, 0.8}, {11.0, 10.2, 0.3}};
+  for (const auto& x : xs)
+    for (int samples : {0, 400}) {
+      const tetraj::Evaluation e =
+          P.evaluate(x[0] * scale, x[1] * scale, x[2], tetraj::Mode::structured, samples);
+      d.insert(d.end(), {e.J_e, e.J, e.fitness});
+      add(e.max_abs);
+      add(e.at_s);
+    }
+  return d;
+}
+
+// The grid's derivatives, the cruise table's blocks and the kernel tables are shared out over the
+// workers: 1, 2 and 4 threads build the same problem, bit for bit (the 1-thread build runs every step
+// in order on the calling thread).
+TEST(ProblemBuild, DoesNotDependOnTheThreadCount) {
+  for (int which = 0; which < 4; ++which) {
+    const std::vector<double> one = build_digest(build_case(which, 1));
+    for (int threads : {2, 4}) {
+      const std::vector<double> other = build_digest(build_case(which, threads));
+      ASSERT_EQ(one.size(), other.size()) << "case " << which;
+      size_t differ = 0;
+      for (size_t k = 0; k < one.size(); ++k)
+        differ += std::memcmp(&one[k], &other[k], sizeof(double)) != 0 ? 1 : 0;
+      EXPECT_EQ(differ, 0u) << "case " << which << ", " << threads << " threads";
+    }
+  }
+}
+
+// The interpolation tables are written node by node on the workers: at a node's own s they give back
+// that node's q, g', g'', a, b, c and g''' (the cubic stencil's weights there are 0, 1, 0, 0).
+TEST(ProblemBuild, InterpolationTablesHoldTheNodes) {
+  for (int which : {0, 1}) {
+    const Problem P = build_case(which, 2);
+    const tetraj::JointPath& jp = P.joint_path();
+    const int n = P.robot().dof();
+    std::vector<double> out(static_cast<size_t>(6 * n)), jerk(static_cast<size_t>(3 * n));
+    double worst = 0.0;
+    for (const tetraj::JointPathNode& node : jp.nodes()) {
+      jp.interpolate(node.segment, node.s, out.data());
+      jp.interpolate_jerk(node.segment, node.s, jerk.data());
+      const VectorX* parts[6] = {&node.q, &node.dq, &node.ddq, &node.a, &node.b, &node.c};
+      for (int p = 0; p < 6; ++p)
+        for (int i = 0; i < n; ++i)
+          worst = std::max(worst, std::abs(out[static_cast<size_t>(p * n + i)] - (*parts[p])(i)) /
+                                      (1.0 + std::abs((*parts[p])(i))));
+      const VectorX* jparts[3] = {&node.dq, &node.ddq, &node.dddq};
+      for (int p = 0; p < 3; ++p)
+        for (int i = 0; i < n; ++i)
+          worst = std::max(worst, std::abs(jerk[static_cast<size_t>(p * n + i)] - (*jparts[p])(i)) /
+                                      (1.0 + std::abs((*jparts[p])(i))));
+    }
+    EXPECT_LT(worst, 1e-12) << "case " << which;
   }
 }
 

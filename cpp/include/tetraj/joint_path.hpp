@@ -5,13 +5,44 @@
 
 #include <atomic>
 #include <cstddef>
+#include <memory>
+#include <new>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tetraj/path.hpp"
 #include "tetraj/robot.hpp"
 
 namespace tetraj {
+
+namespace detail {
+class ThreadPool;  // cpp/src/thread_pool.hpp (private)
+
+/// An allocator that leaves new elements uninitialised (resize() without the zero fill): a table that
+/// is written whole is then first touched by the workers that write it, so that its pages fault in
+/// parallel and once, not in a serial zero fill before.
+template <class T>
+struct UninitAllocator : std::allocator<T> {
+  template <class U>
+  struct rebind {
+    using other = UninitAllocator<U>;
+  };
+  UninitAllocator() = default;
+  template <class U>
+  UninitAllocator(const UninitAllocator<U>&) noexcept {}
+  template <class U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <class U, class... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+template <class T>
+using UninitVector = std::vector<T, UninitAllocator<T>>;
+}  // namespace detail
 
 /// The largest IK grid a JointPath accepts, in nodes over the whole path (about 1.6 KB per node for
 /// the grid, its tables and the problem's coefficients, measured: 1e6 nodes ~ 1.6 GB and ~30 s; 1 mm
@@ -114,6 +145,10 @@ class JointPath {
   ///         naming s, segment, joint and the numbers; InputError for a bad option or
   ///         seed (field "IkOptions.<name>", "JointPath.q_seed").
   JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& options = {});
+  /// The same on the workers of `pool` (internal: the Problem's build shares them with its tables);
+  /// when null, a pool with the workers the grid can use (IkOptions::threads) is made and left in it.
+  JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& options,
+            std::unique_ptr<detail::ThreadPool>& pool);
 
   const Path& path() const { return path_; }
   const RobotModel& robot() const { return robot_; }
@@ -148,20 +183,22 @@ class JointPath {
   IkOptions options_;
   std::vector<JointPathNode> nodes_;
   std::vector<int> offsets_;
-  std::vector<double> h_;           // node spacing per segment
-  std::vector<double> table_;       // nodes x (6 n), row-major, for interpolate()
-  std::vector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
+  std::vector<double> h_;                    // node spacing per segment
+  detail::UninitVector<double> table_;       // nodes x (6 n), row-major, for interpolate()
+  detail::UninitVector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
   // Cubic interpolation at s on `segment` of a nodes x width table, columns first_column ... width-1.
-  void interpolate_rows(const std::vector<double>& table, int width, int segment, double s, double* out,
-                        int first_column) const;
+  void interpolate_rows(const detail::UninitVector<double>& table, int width, int segment, double s,
+                        double* out, int first_column) const;
   JointPathDiagnostics diag_;
   bool redundant_ = false;
   // The redundant path (redundant_path.cpp): the flow integrated node by node from the start.
-  void solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples);
+  void solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples, detail::ThreadPool& pool);
   // The phases of the constructor (joint_path.cpp), in order.
   struct Continuation;
+  void build(const VectorX& q_seed, std::unique_ptr<detail::ThreadPool>& pool);
   void lay_out_nodes();
-  void solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples);
+  int worker_count() const;
+  void solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples, detail::ThreadPool& pool);
   void solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
                            std::vector<Matrix6X>& jacobians, std::atomic<std::size_t>& solved);
   void solve_node(RobotSolver& solver, const PathSample& sample, double step, const VectorX& q_seed,
@@ -169,10 +206,10 @@ class JointPath {
   void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from,
                 bool first) const;
   void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
-  void derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J,
-                   JointPathNode& node) const;
+  void derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J, std::size_t idx);
   void diagnose(const std::vector<PathSample>& samples);
-  void fill_tables();
+  // The rows of node idx in the interpolation tables.
+  void fill_rows(std::size_t idx);
 };
 
 }  // namespace tetraj

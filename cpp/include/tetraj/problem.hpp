@@ -192,10 +192,10 @@ class Problem {
   ProblemOptions options_;
   VectorX limits_;
   int quantities_ = 3;
-  std::vector<double> kernel_jerk_;  // g''' per node, padded to np (nodes x np): jerk limit only
+  detail::UninitVector<double> kernel_jerk_;  // g''' per node, padded to np (nodes x np): jerk limit only
   // The structured coefficients g', g'', a, b, c of every node, each padded to a multiple of 4 values
   // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
-  std::vector<double> kernel_table_;
+  detail::UninitVector<double> kernel_table_;  // (written whole by the build's workers)
   std::vector<double> kernel_mu_;
   std::shared_ptr<const detail::CruiseTable> cruise_table_;  // ProblemOptions::cruise == "closed_form"
 };
