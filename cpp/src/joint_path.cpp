@@ -138,10 +138,27 @@ void derivatives_from_lu(const Lu6& lu, const Matrix6X& J, const PathSample& sam
 
 // 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
 // error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
-// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU.
+// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU. J^-1 = U^-1 L^-1 P column
+// by column from the LU (P J = L U), and J^-T J^-1 coefficient by coefficient: fixed-size loops, a
+// fraction of the cost of Eigen's general inverse() and matrix product at 6 x 6.
 double sigma_from_lu(const Lu6& lu, const Matrix6X& J) {
-  const Matrix6 inv = lu.inverse();
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(inv.transpose() * inv, Eigen::EigenvaluesOnly);
+  const Matrix6& LU = lu.matrixLU();
+  const auto& perm = lu.permutationP().indices();
+  Matrix6 inv;
+  for (int j = 0; j < 6; ++j) {
+    Vector6 x = Vector6::Zero();
+    const int r0 = perm(j);  // P e_j = e_perm(j)
+    x(r0) = 1.0;
+    for (int r = r0 + 1; r < 6; ++r)  // L y = P e_j (unit lower)
+      for (int c = r0; c < r; ++c) x(r) -= LU(r, c) * x(c);
+    for (int r = 5; r >= 0; --r) {  // U x = y
+      for (int c = r + 1; c < 6; ++c) x(r) -= LU(r, c) * x(c);
+      x(r) /= LU(r, r);
+    }
+    inv.col(j) = x;
+  }
+  const Matrix6 M = inv.transpose().lazyProduct(inv);
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(M, Eigen::EigenvaluesOnly);
   const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
   if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
   return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);

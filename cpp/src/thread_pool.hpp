@@ -1,6 +1,7 @@
 /// @file thread_pool.hpp
-/// A small persistent pool for the PSO: one parallel-for at a time, dynamic schedule, exceptions
-/// carried back to the caller. Private to the core (not installed).
+/// A small persistent pool for the PSO, the direct sweep and the Problem's build (the grid, then its
+/// tables on the same workers): one parallel-for at a time, dynamic schedule, exceptions carried back
+/// to the caller. Private to the core (not installed).
 #pragma once
 
 #include <atomic>

@@ -61,8 +61,9 @@ struct IkOptions {
   double singular_tol = 1e-6;         ///< smallest singular value of J below which the path is refused
   double ill_conditioned_tol = 0.05;  ///< smallest singular value below which a node is flagged
   double max_step = 0.5;              ///< largest joint step of one Newton iteration [rad]
-  /// Threads for the per-node derivatives and RNEA of the grid (the IK itself runs in path order);
-  /// 0: std::thread::hardware_concurrency(). The grid does not depend on it.
+  /// Threads for the per-node derivatives and RNEA of the grid (the IK itself runs in path order) and
+  /// for the Problem's tables built from it; 0: std::thread::hardware_concurrency(), at most one per 64
+  /// nodes. The grid and the tables do not depend on it (bit for bit).
   int threads = 0;
   /// What the tool must follow (docs/redundancy.md): "pose" (position and orientation, 6-D) or
   /// "tool_axis" (position and the direction of the tool z axis, 5-D: the rotation about the tool axis
