@@ -3,6 +3,9 @@
 /// rates along the path at its solution: the routine of the grid's nodes and of every direct-mode sample,
 /// in fixed size and without heap allocation per call (Lu6 instead of Eigen's run-time sized LU).
 #include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/SVD>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -102,21 +105,41 @@ void joint_rates_at(const Matrix6X& J, const Lu6& lu, const PathSample& sample, 
   ddq = lu.solve(x2 - twist_accel_bias(J, dq));
 }
 
-JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
-  const Lu6 lu(J);
-  Vector6 dq, ddq;
-  joint_rates_at(J, lu, sample, dq, ddq);
-  JointDerivatives d;
-  d.dq = dq;
-  d.ddq = ddq;
-  if (with_jerk) {
+void joint_rates_into(const Matrix6X& J, const Lu6& lu, const PathSample& sample, VectorX& dq, VectorX& ddq,
+                      VectorX* dddq) {
+  Vector6 d1, d2;
+  joint_rates_at(J, lu, sample, d1, d2);
+  dq = d1;
+  ddq = d2;
+  if (dddq) {
     Vector6 x3;
     x3 << sample.point.dddp, sample.orientation.w3;
-    d.dddq = lu.solve(x3 - twist_jerk_bias(J, d.dq, d.ddq));
+    *dddq = lu.solve(x3 - twist_jerk_bias(J, dq, ddq));
   }
+}
+
+JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk) {
+  JointDerivatives d;
+  joint_rates_into(J, Lu6(J), sample, d.dq, d.ddq, with_jerk ? &d.dddq : nullptr);
   d.sigma_min = std::numeric_limits<double>::quiet_NaN();
   return d;
 }
+
+// 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
+// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
+// Eigen's JacobiSVD; the SVD when J is too close to singular for its LU. J^-1 column by column from
+// the LU the derivatives use, J^-T J^-1 as a lazy fixed-size product.
+double smallest_singular_value(const Lu6& lu, const Matrix6X& J) {
+  Matrix6 inv;
+  for (int j = 0; j < 6; ++j) inv.col(j) = lu.solve(Vector6::Unit(j));
+  const Matrix6 M = inv.transpose().lazyProduct(inv);
+  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(M, Eigen::EigenvaluesOnly);
+  const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
+  if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
+  return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
+}
+
+double smallest_singular_value(const Matrix6X& J) { return smallest_singular_value(Lu6(J), J); }
 
 }  // namespace detail
 }  // namespace tetraj

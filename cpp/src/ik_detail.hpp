@@ -121,10 +121,15 @@ Vector6 twist_accel_bias(const Matrix6X& J, const Vector6& qd);
 /// g' = J^-1 [P'; w'] and g'' = J^-1 ([P''; w''] - Jdot g' g') at a configuration of a 6-joint robot
 /// whose Jacobian J and its factors lu are known (no allocation).
 void joint_rates_at(const Matrix6X& J, const Lu6& lu, const PathSample& sample, Vector6& dq, Vector6& ddq);
+/// joint_rates_at() into the caller's vectors (sized once), and g''' into *dddq when given.
+void joint_rates_into(const Matrix6X& J, const Lu6& lu, const PathSample& sample, VectorX& dq, VectorX& ddq,
+                      VectorX* dddq);
 /// joint_derivatives() at a configuration whose Jacobian J is already known (no SVD); g''' only when
 /// with_jerk (dddq is left empty otherwise).
 JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sample, bool with_jerk = true);
-/// sigma_min of a 6 x 6 Jacobian: 1 / sigma_max(J^-1) (an SVD when J is too close to singular for its LU).
+/// sigma_min of a 6 x 6 Jacobian: 1 / sigma_max(J^-1) (an SVD when J is too close to singular for its LU),
+/// from J's LU when it is known.
+double smallest_singular_value(const Lu6& lu, const Matrix6X& J);
 double smallest_singular_value(const Matrix6X& J);
 /// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
 /// (three RNEA calls).
