@@ -142,8 +142,9 @@ struct PlanTiming {
   PlanResult result;
 };
 
-PlanTiming plan_once(const PsoOptions& o, const ProblemOptions& po) {
+PlanTiming plan_once(const PsoOptions& o, ProblemOptions po) {
   PlanTiming t;
+  po.ik.threads = o.threads;  // the grid on as many threads as the swarm (0: all cores, both)
   const double c0 = process_cpu_seconds();
   const auto t0 = Clock::now();
   const Problem P = example::paper_problem(po);

@@ -205,3 +205,17 @@ TEST(Cruise, ClosedFormMatchesWithGravityReversed) {
     if (HasFailure()) break;
   }
 }
+
+// Ramps of a few milliseconds: the cruise runs from the path's first block of the tables to its last
+// (every block's cubics, maxima and integrals in the closed form), against the densely sampled cruise,
+// every peak located and at the swarm's cutoff.
+TEST(Cruise, ClosedFormCoversThePathFromEndToEnd) {
+  const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
+  const double t_a = 0.005, t_b = 0.01, t_f = 10.5;
+  const double x[3] = {t_f, t_f - 2.0 * t_a - 4.0 * t_b, t_a};
+  const Evaluation c = C.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+  const Evaluation s = S.evaluate(x[0], x[1], x[2], Mode::structured, 100000);
+  ASSERT_LT(c.sd_max * (t_a + 2.0 * t_b), 0.01 * C.path_length());  // ramps over < 1 % of the path
+  expect_same(c, s, S.limits(), 1e-9, 1e-8, "short ramps");
+  expect_torque_found_at_cutoff(C, x, 100000, s, "short ramps");
+}
