@@ -14,6 +14,7 @@
 
 #include "../../cpp/src/ik_detail.hpp"
 #include "../../examples/paper_problem.hpp"
+#include "general_chain.hpp"
 #include "tetraj/joint_path.hpp"
 
 namespace {
@@ -28,22 +29,7 @@ using tetraj::Vector3;
 using tetraj::Vector6;
 using tetraj::VectorX;
 
-// A general-form chain (URDF-like): tilted joint axes, rotated and offset joint frames, a tool.
-RobotSpec general_spec() {
-  RobotSpec s = tetraj::example::paper_spec();
-  s.dh.clear();
-  const double axes[6][3] = {{0, 0, 1}, {0, 1, 0}, {0.6, 0, 0.8}, {1, 0, 0}, {0, 0.8, -0.6}, {0, 0, 1}};
-  for (int i = 0; i < 6; ++i) {
-    tetraj::JointFrame f;
-    f.origin.R = Eigen::AngleAxisd(0.3 * (i + 1), Vector3(1, 2, 3 - i).normalized()).toRotationMatrix();
-    f.origin.p = Vector3(0.05 * i, -0.02 * i, 0.1 + 0.01 * i);
-    f.axis = Vector3(axes[i][0], axes[i][1], axes[i][2]);
-    s.frames.push_back(f);
-  }
-  s.tool.R = Eigen::AngleAxisd(0.7, Vector3(0, 1, 1).normalized()).toRotationMatrix();
-  s.tool.p = Vector3(0.01, 0.02, 0.12);
-  return s;
-}
+using tetraj::testing::general_chain_spec;
 
 RobotSpec dh_spec_with_tool() {
   RobotSpec s = tetraj::example::paper_spec();
@@ -61,7 +47,7 @@ Vector3 rotation_vector(const Matrix3& R) {
 TEST(GridKinematics, FkAndJacobianAgreeWithKdlAndFiniteDifferences) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> U(-2.5, 2.5);
-  for (const RobotSpec& spec : {dh_spec_with_tool(), general_spec()}) {
+  for (const RobotSpec& spec : {dh_spec_with_tool(), general_chain_spec()}) {
     RobotSolver solver{RobotModel(spec)};
     for (int trial = 0; trial < 40; ++trial) {
       VectorX q(6);
@@ -94,7 +80,7 @@ TEST(GridKinematics, FkAndJacobianAgreeWithKdlAndFiniteDifferences) {
 TEST(GridKinematics, JdotQdFromTheJacobianEqualsKdl) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> U(-2.0, 2.0);
-  for (const RobotSpec& spec : {dh_spec_with_tool(), general_spec()}) {
+  for (const RobotSpec& spec : {dh_spec_with_tool(), general_chain_spec()}) {
     RobotSolver solver{RobotModel(spec)};
     for (int trial = 0; trial < 40; ++trial) {
       VectorX q(6), qd(6);
@@ -169,7 +155,7 @@ namespace {
 // chain, the payload's centre in the tool frame), and the velocity terms against the power identity
 // qd^T (tau(q, qd, qdd) - G) = d/dt (1/2 qd^T M qd) along a smooth trajectory (central differences).
 TEST(GridDynamics, RneaSatisfiesThePowerIdentityOnAGeneralChain) {
-  RobotSpec spec = general_spec();
+  RobotSpec spec = general_chain_spec();
   for (size_t i = 0; i < spec.links.size(); ++i) {
     const double d = 0.01 * static_cast<double>(i + 1);
     spec.links[i].com = Vector3(0.05 - d, 0.02 + d, -0.03 + 2 * d);
@@ -226,7 +212,7 @@ TEST(GridDynamics, RneaSatisfiesThePowerIdentityOnAGeneralChain) {
 // kdl_rnea: ChainJntToJacSolver, ChainIdSolver_RNE), on the D-H robot with a tool and on the general
 // chain with off-diagonal inertias and a payload, at random q, qd, qdd.
 TEST(GridDynamics, EigenChainEqualsKdlSolvers) {
-  RobotSpec general = general_spec();
+  RobotSpec general = general_chain_spec();
   for (size_t i = 0; i < general.links.size(); ++i) {
     general.links[i].com = Vector3(0.03, -0.01 * static_cast<double>(i), 0.02);
     general.links[i].inertia << 0.02, 0.003, -0.002, 0.003, 0.03, 0.001, -0.002, 0.001, 0.025;

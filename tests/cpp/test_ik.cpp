@@ -13,6 +13,7 @@
 
 #include "../../cpp/src/ik_detail.hpp"
 #include "../../examples/paper_problem.hpp"
+#include "general_chain.hpp"
 #include "tetraj/problem.hpp"
 
 namespace {
@@ -121,23 +122,8 @@ RobotSpec dh_with_offsets() {
   return s;
 }
 
-RobotSpec general_chain() {
-  RobotSpec s = tetraj::example::paper_spec();
-  s.dh.clear();
-  const double axes[6][3] = {{0, 0, 1}, {0, 1, 0}, {0.6, 0, 0.8}, {1, 0, 0}, {0, 0.8, -0.6}, {0, 0, 1}};
-  for (int i = 0; i < 6; ++i) {
-    tetraj::JointFrame f;
-    f.origin.R = Eigen::AngleAxisd(0.3 * (i + 1), Vector3(1, 2, 3 - i).normalized()).toRotationMatrix();
-    f.origin.p = Vector3(0.05 * i, -0.02 * i, 0.1 + 0.01 * i);
-    f.axis = Vector3(axes[i][0], axes[i][1], axes[i][2]);
-    s.frames.push_back(f);
-  }
-  s.tool.p = Vector3(0.01, 0.02, 0.12);
-  return s;
-}
-
 std::vector<RobotSpec> robots() {
-  return {tetraj::example::paper_spec(), dh_with_offsets(), general_chain()};
+  return {tetraj::example::paper_spec(), dh_with_offsets(), tetraj::testing::general_chain_spec()};
 }
 
 double pose_distance(const Pose& a, const Pose& b) {
