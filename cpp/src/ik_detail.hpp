@@ -131,6 +131,12 @@ JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sampl
 /// from J's LU when it is known.
 double smallest_singular_value(const Lu6& lu, const Matrix6X& J);
 double smallest_singular_value(const Matrix6X& J);
+/// A node the grid refuses (JointPath::diagnose()) and leaves without coefficients or table rows: its
+/// sigma_min below IkOptions::singular_tol or not a number, or g', g'' not finite. One rule for the IK
+/// grid and the redundant flow.
+inline bool singular_node(const JointPathNode& node, const IkOptions& opt) {
+  return !(node.sigma_min >= opt.singular_tol) || !node.dq.allFinite() || !node.ddq.allFinite();
+}
 /// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
 /// (three RNEA calls).
 void structured_coefficients(RobotSolver& solver, JointPathNode& node);

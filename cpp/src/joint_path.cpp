@@ -1,9 +1,6 @@
 #include "tetraj/joint_path.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
-#include <Eigen/LU>
-#include <Eigen/SVD>
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -114,10 +111,6 @@ void check_grid_size(const Path& path, const IkOptions& opt) {
                                        " IK nodes on this path of length " + format_number(path.length(), 6) +
                                        " m (ds >= " + format_number(ds_min * 1.000001, 3) + " m), got " +
                                        format_number(opt.ds) + " (" + format_number(nodes, 6) + " nodes)");
-}
-
-bool singular(const JointPathNode& node, const IkOptions& opt) {
-  return node.sigma_min < opt.singular_tol || !node.dq.allFinite() || !node.ddq.allFinite();
 }
 
 }  // namespace
@@ -335,7 +328,7 @@ void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, const
   const detail::Lu6 lu(J);
   detail::joint_rates_into(J, lu, sample, node.dq, node.ddq, &node.dddq);
   node.sigma_min = detail::smallest_singular_value(lu, J);
-  if (singular(node, options_)) return;
+  if (detail::singular_node(node, options_)) return;
   detail::structured_coefficients(solver, node);
   fill_rows(idx);
 }
@@ -358,7 +351,7 @@ void JointPath::diagnose(const std::vector<PathSample>& samples) {
   for (size_t idx = 0; idx < nodes_.size(); ++idx) {
     const JointPathNode& node = nodes_[idx];
     const int k = node.segment;
-    if (singular(node, options_)) {
+    if (detail::singular_node(node, options_)) {
       std::ostringstream o;
       o.precision(8);
       o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k + 1 << ", "

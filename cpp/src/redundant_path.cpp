@@ -298,8 +298,7 @@ void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& 
     check_interrupt();
     for (int i = 64 * c; i < std::min(N, 64 * (c + 1)); ++i) {
       JointPathNode& node = nodes_[static_cast<size_t>(i)];
-      if (!(node.sigma_min >= options_.singular_tol && node.dq.allFinite() && node.ddq.allFinite()))
-        continue;  // singular: diagnose() refuses it
+      if (detail::singular_node(node, options_)) continue;  // diagnose() refuses it
       detail::structured_coefficients(*sv, node);
       fill_rows(static_cast<size_t>(i));
     }
