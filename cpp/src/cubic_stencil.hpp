@@ -14,14 +14,20 @@ namespace tetraj::detail {
 /// An x outside [0, m] or not finite (e.g. at an absurd t_f of 1e-300) picks an end stencil: the index
 /// is always in range (a cast of a non-finite or huge x to int would be undefined), and the weights keep
 /// x, so a non-finite x gives non-finite values (an infeasible evaluation), never a wrong read.
+/// The cubic Lagrange weights of the nodes 0, 1, 2, 3 at t (a double, or a vector of them: the sweep
+/// kernel computes four samples' at once with these same operations).
+template <class T>
+inline void cubic_weights(T t, T w[4]) {
+  w[0] = -(t - 1.0) * (t - 2.0) * (t - 3.0) * (1.0 / 6.0);
+  w[1] = t * (t - 2.0) * (t - 3.0) * 0.5;
+  w[2] = -t * (t - 1.0) * (t - 3.0) * 0.5;
+  w[3] = t * (t - 1.0) * (t - 2.0) * (1.0 / 6.0);
+}
+
 inline int cubic_stencil(double x, int m, double w[4]) {
   const double xi = x > 0.0 ? (x < m ? x : static_cast<double>(m)) : 0.0;  // NaN -> 0
   const int j0 = std::clamp(static_cast<int>(xi) - 1, 0, m - 3);
-  const double t = x - j0;
-  w[0] = -(t - 1) * (t - 2) * (t - 3) * (1.0 / 6.0);
-  w[1] = t * (t - 2) * (t - 3) * 0.5;
-  w[2] = -t * (t - 1) * (t - 3) * 0.5;
-  w[3] = t * (t - 1) * (t - 2) * (1.0 / 6.0);
+  cubic_weights(x - j0, w);
   return j0;
 }
 

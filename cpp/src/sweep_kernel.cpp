@@ -110,8 +110,8 @@ __attribute__((always_inline)) inline void sample_inputs(const KernelSegment& se
 }
 
 // Samples u ... u + 3 at once: the operations of sample_inputs() and cubic_stencil() on vectors of 4
-// (the same bits: the formulas are products and differences only, so no multiply-add is contracted
-// in either).
+// (the weights by cubic_weights() itself), the same bits: the formulas are products and differences
+// only, so no multiply-add is contracted in either.
 template <bool Jerk>
 __attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg, const KernelPiece& pc,
                                                        int b0, int u, int m, double xmax, double h3, int last,
@@ -129,10 +129,9 @@ __attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg,
   j0 = j0 > hi ? hi : j0;
   const v4 t = x - __builtin_convertvector(j0, v4);
   std::memcpy(in.node + u, &j0, sizeof j0);
-  store(in.w[0] + u, -(t - 1.0) * (t - 2.0) * (t - 3.0) * (1.0 / 6.0));
-  store(in.w[1] + u, t * (t - 2.0) * (t - 3.0) * 0.5);
-  store(in.w[2] + u, -t * (t - 1.0) * (t - 3.0) * 0.5);
-  store(in.w[3] + u, t * (t - 1.0) * (t - 2.0) * (1.0 / 6.0));
+  v4 w[4];
+  cubic_weights(t, w);
+  for (int k = 0; k < 4; ++k) store(in.w[k] + u, w[k]);
   const l4 jj = {j, j + 1, j + 2, j + 3};
   const l4 odd = (jj & 1) != 0, end = (jj == 0) | (jj == last);  // simpson_weight()
   const v4 inner = odd ? splat<v4>(4.0 * h3) : splat<v4>(2.0 * h3);
