@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 
+#include "tetraj/types.hpp"
 #include "thread_pool.hpp"
 
 namespace tetraj::detail {
@@ -105,6 +106,7 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
   std::vector<int> at(B * C, 0);
   auto block = [&](int b, int) {
+    check_interrupt();  // (a long path's table takes a while: Ctrl-C stops it here too)
     tabulate_block(b, j0.data(), first.data(), rows, jerk_rows, np, mu, bext, mx, at);
   };
   if (pool)

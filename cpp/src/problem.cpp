@@ -49,6 +49,7 @@ void fill_kernel_tables(const std::vector<JointPathNode>& nodes, int n, int np, 
   kernel_table.resize(N * 5 * P);  // (uninitialised: every entry is written below)
   if (jerk) kernel_jerk.resize(N * P);
   auto rows = [&](int c, int) {
+    check_interrupt();
     for (size_t k = 64 * static_cast<size_t>(c); k < std::min(N, 64 * static_cast<size_t>(c + 1)); ++k) {
       const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
       for (size_t g = 0; g < 5; ++g) {
