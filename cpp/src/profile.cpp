@@ -71,8 +71,10 @@ Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
     const ProfileState end = at_phase(k, T_[static_cast<size_t>(k + 1)]);
     s0_[static_cast<size_t>(k + 1)] = end.s;
     v0_[static_cast<size_t>(k + 1)] = end.sd;
+    end_[static_cast<size_t>(k)] = end;
   }
   T_[7] = t_f;  // exact end despite round-off in the sum
+  end_[6] = at_phase(6, t_f);
 }
 
 int Profile::phase_index(double t) const {
@@ -159,33 +161,40 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
     }
   } else {
     const double w = kPi / t_b_, m = a0 + 0.5 * d;
+    // First cos and sin of w tau along the piece (into sdd and sd, which the second pass overwrites),
+    // then the formulas, sample by sample independent (they vectorise). The angles: sincos at every
+    // kExact-th sample, the next three by one rotation each, the rest by rotations of 4 w h from four
+    // samples back (four independent chains instead of one: at most 10 rotations from an exact value).
+    constexpr int kExact = 32;
     const double ch = std::cos(w * h), sh = std::sin(w * h);
-    // First cos and sin of w tau along the piece (the sequential recurrence; into sdd and sd, which
-    // the second pass overwrites), then the formulas, sample by sample independent (they vectorise).
-    double c = 0.0, sn = 0.0;
-    for (int j = 0; j < intervals; ++j) {
-      if (j % 32 == 0) {
-        const double tau = (t0 + j * h) - T;
-        c = std::cos(w * tau);
-        sn = std::sin(w * tau);
-      } else {
-        const double cn = c * ch - sn * sh;
-        sn = sn * ch + c * sh;
-        c = cn;
+    const double c2 = ch * ch - sh * sh, s2 = 2.0 * ch * sh;  // rotations by 2 w h, 4 w h
+    const double c4 = c2 * c2 - s2 * s2, s4 = 2.0 * c2 * s2;
+    for (int j0 = 0; j0 < intervals; j0 += kExact) {
+      const int j1 = std::min(intervals, j0 + kExact);
+      const double tau = (t0 + j0 * h) - T;
+      sdd[j0] = std::cos(w * tau);
+      sd[j0] = std::sin(w * tau);
+      for (int j = j0 + 1; j < std::min(j1, j0 + 4); ++j) {
+        sdd[j] = sdd[j - 1] * ch - sd[j - 1] * sh;
+        sd[j] = sd[j - 1] * ch + sdd[j - 1] * sh;
       }
-      sdd[j] = c;
-      sd[j] = sn;
+      for (int j = j0 + 4; j < j1; ++j) {
+        sdd[j] = sdd[j - 4] * c4 - sd[j - 4] * s4;
+        sd[j] = sd[j - 4] * c4 + sdd[j - 4] * s4;
+      }
     }
+    const double hd = 0.5 * d, hd_w = hd / w, hd_w2 = hd / (w * w), hd_ww = hd * w;
     for (int j = 0; j < intervals; ++j) {
       const double tau = (t0 + j * h) - T;
       const double cj = sdd[j], snj = sd[j];
-      sdd[j] = m - 0.5 * d * cj;
-      if constexpr (Jerk) sddd[j] = 0.5 * d * w * snj;
-      sd[j] = v0 + m * tau - 0.5 * d * snj / w;
-      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + 0.5 * d * (cj - 1.0) / (w * w);
+      sdd[j] = m - hd * cj;
+      if constexpr (Jerk) sddd[j] = hd_ww * snj;
+      sd[j] = v0 + m * tau - hd_w * snj;
+      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + hd_w2 * (cj - 1.0);
     }
   }
-  const ProfileState end = at_phase(phase, t1);
+  // The end sample: the phase's own end state when the piece ends with the phase (the usual case).
+  const ProfileState end = t1 == T_[i + 1] ? end_[i] : at_phase(phase, t1);
   s[intervals] = end.s;
   sd[intervals] = end.sd;
   sdd[intervals] = end.sdd;

@@ -2,11 +2,14 @@
 // literally from eq. (6), s(t_f) = s_e, end conditions, one-sided continuity of the jerk, finite differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
 #include <stdexcept>
 #include <tuple>
+#include <utility>
+#include <vector>
 
 #include "tetraj/profile.hpp"
 #include "tetraj/types.hpp"
@@ -30,6 +33,23 @@ double sdd_eq6(double t, double t_f, double t_u, double t_a, double A) {
   if (t < T[5]) return -A / 2 * (1 - std::cos((t - t_a - t_u) / tb * kPi));
   if (t < T[6]) return -A;
   return -A / 2 * (1 - std::cos((t - 2 * t_a - t_u) / tb * kPi));
+}
+
+// Its time derivative in phase k (the phases of eq. (6) in order; 0 in the holds and the cruise).
+double sddd_eq6(int k, double t, double t_u, double t_a, double A, double tb) {
+  const double rate = A / 2 * kPi / tb;
+  switch (k) {
+    case 0:
+      return rate * std::sin(t / tb * kPi);
+    case 2:
+      return rate * std::sin((t - t_a) / tb * kPi);
+    case 4:
+      return -rate * std::sin((t - t_a - t_u) / tb * kPi);
+    case 6:
+      return -rate * std::sin((t - 2 * t_a - t_u) / tb * kPi);
+    default:
+      return 0.0;
+  }
 }
 
 using Case = std::tuple<double, double, double, double>;
@@ -115,6 +135,33 @@ TEST_P(ProfileOracle, TimeAtInvertsS) {
   for (int i = 0; i <= 50; ++i) {
     const double s = s_e() * i / 50.0;
     EXPECT_NEAR(p.at(p.time_at(s)).s, s, 1e-13 * s_e());
+  }
+}
+
+// sample_phase (the structured evaluation's samples: angles by rotation between exact ones) against eq. (6)
+// for sdd and its derivative, and against at() (checked above against eq. (6)) for s and sd: whole phases
+// and parts of them, at interval counts below, at and above the 32 between exact angles, not multiples of 4.
+TEST_P(ProfileOracle, SamplePhaseIsEq6AtEverySample) {
+  const Profile p = make();
+  const double jerk = A() * kPi / (2 * t_b());
+  for (int k = 0; k < 7; ++k) {
+    const double T0 = p.switching_times()[k], T1 = p.switching_times()[k + 1];
+    if (!(T1 > T0)) continue;  // t_u = 0 or t_a = 0: an empty phase
+    for (const auto& [f0, f1] : {std::pair{0.0, 1.0}, std::pair{0.3, 0.9}})
+      for (int intervals : {2, 7, 33, 130}) {
+        const double t0 = T0 + f0 * (T1 - T0), t1 = f1 == 1.0 ? T1 : T0 + f1 * (T1 - T0);
+        std::vector<double> s(intervals + 1), sd(intervals + 1), sdd(intervals + 1), sddd(intervals + 1);
+        p.sample_phase(k, t0, t1, intervals, s.data(), sd.data(), sdd.data(), sddd.data());
+        for (int j = 0; j <= intervals; ++j) {
+          const double t = j == intervals ? t1 : t0 + j * (t1 - t0) / intervals;
+          const double tt = std::min(t, std::nextafter(T1, 0.0));  // eq. (6) of this phase at its end
+          const auto st = p.at_phase(k, t);
+          EXPECT_NEAR(sdd[j], sdd_eq6(tt, t_f(), t_u(), t_a(), A()), 1e-12 * A()) << k << " " << j;
+          EXPECT_NEAR(sddd[j], sddd_eq6(k, tt, t_u(), t_a(), A(), t_b()), 1e-11 * jerk) << k << " " << j;
+          EXPECT_NEAR(s[j], st.s, 1e-14 * s_e()) << k << " " << j;
+          EXPECT_NEAR(sd[j], st.sd, 1e-14 * A() * t_f()) << k << " " << j;
+        }
+      }
   }
 }
 

@@ -72,6 +72,7 @@ class Profile {
   std::array<double, 8> T_;
   std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase
   std::array<double, 7> acc0_, acc1_;
+  std::array<ProfileState, 7> end_;  // at_phase(k, T_[k + 1]): the state a sampled phase ends on
 };
 
 }  // namespace tetraj
