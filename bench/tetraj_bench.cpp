@@ -1,7 +1,7 @@
 // tetraj benchmark: the paper example, measured side by side in one run.
 //
 //   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
-//   tetraj_bench --eval-only CASE [--count K] [--laps L]   (for a profiler: K evaluations of one case)
+//   tetraj_bench --eval-only CASE [--count K] [--laps L] [--spiral]   (a profiler: K evaluations of a case)
 //
 // Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
 // threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
@@ -171,83 +171,114 @@ Path repeated_paper_path(int times) {
   return Path(segments, std::make_shared<ConstantOrientation>(rot_x(pi)));
 }
 
-// Grid and evaluation cost against the path length: the paper's rectangle traversed 1, 10, 100 times
-// (8 segments a lap). The ramps stay those of the paper's x (t_a, t_b and the cruise speed kept, the
-// cruise lengthened: t_u = s_e / v - t_a - 2 t_b) and are sampled as densely as there (the intervals
-// scaled with t_f), so that only the cruise grows: in closed form its cost should not.
+// A long path that never repeats itself: the paper's rectangle (its plane, corners and 0.03 m radius) as
+// an inward rectangular spiral of `laps` laps, each inset by 0.5 mm on every side from the one before
+// (an open polyline, 4 laps + 1 waypoints; 100 laps end on a 0.2 m x 0.1 m rectangle, ~78 m in all).
+// Its torque peaks differ from lap to lap, as along any real long path; repeated_paper_path() is the
+// worst case of equal peaks in every lap.
+Path spiral_paper_path(int laps) {
+  const double pi = 3.14159265358979323846, z = -0.05, inset = 5e-4;
+  std::vector<Vector3> points;
+  for (int k = 0; k < laps; ++k) {
+    const double d = k * inset;
+    points.push_back({0.2 + d, -0.1 + d, z});
+    points.push_back({0.5 - d, -0.1 + d, z});
+    points.push_back({0.5 - d, 0.1 - d, z});
+    points.push_back({0.2 + d, 0.1 - d, z});
+  }
+  points.push_back({0.2 + laps * inset, -0.1 + laps * inset, z});
+  return Path::from_waypoints(points, 0.03, false, std::make_shared<ConstantOrientation>(rot_x(pi)));
+}
+
+// Grid and evaluation cost against the path length, on two long paths: the paper's rectangle traversed
+// 1, 10, 100 times (8 segments a lap; the worst case of the torque search: the same peak in every lap)
+// and the inward spiral of as many laps (spiral_paper_path(): peaks that differ from lap to lap). The
+// ramps stay those of the paper's x (t_a, t_b and the cruise speed kept, the cruise lengthened:
+// t_u = s_e / v - t_a - 2 t_b) and are sampled as densely as there (the intervals scaled with t_f), so that
+// only the cruise grows: in closed form its cost should not.
 void scale_sweep(int rounds, bool quick, Report& rep) {
   const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
   const double t_a = paper.t_a(), t_b = paper.t_b(), v = paper.sd_max();
   std::printf(
-      "\nsweep: path length (the paper's rectangle traversed 1, 10, 100 times), one evaluation with the\n");
+      "\nsweep: path length (the paper's rectangle traversed 1, 10, 100 times, and an inward spiral of as\n");
   std::printf(
-      "paper's ramps (t_a = %.3f s, t_b = %.3f s, cruise at %.4f m/s) and a longer cruise, as densely\n", t_a,
-      t_b, v);
-  std::printf("sampled as at the paper's x; swarm setting (medians of the thread CPU time)\n");
-  std::printf("  length  segments    nodes      grid   closed form (samples)   sampled (samples)\n");
-  for (int laps : quick ? std::vector<int>{1} : std::vector<int>{1, 10, 100}) {
-    const Path path = repeated_paper_path(laps);
-    ProblemOptions closed, sampled;
-    sampled.cruise = "sampled";
-    const auto g0 = Clock::now();
-    const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
-    const double t_grid = seconds_since(g0);
-    const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
-    const double t_u = C.path_length() / v - t_a - 2.0 * t_b, t_f = t_u + 2.0 * t_a + 4.0 * t_b;
-    const int K = static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()));
-    EvalWorkspace wc(C), ws(S);
-    wc.set_peak_refinement(0.6);
-    ws.set_peak_refinement(0.6);
-    Evaluation ec, es;
-    C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K);
-    S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K);
-    std::vector<double> cpu;
-    interleaved(rounds,
-                {{quick ? 2 : 100, [&] { C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K); }},
-                 {quick ? 1 : std::max(2, 50 / laps),
-                  [&] { S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K); }}},
-                &cpu);
-    std::printf("  %5.1f m  %8d  %7zu  %7.1f ms  %9.2f us (%5d)   %9.1f us (%6d)\n", C.path_length(),
-                path.num_segments(), C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples,
-                1e6 * cpu[1], es.samples);
-    const std::string key = "sweep_length_" + std::to_string(laps);
-    rep.num(key + "_m", C.path_length());
-    rep.num(key + "_segments", path.num_segments());
-    rep.num(key + "_nodes", static_cast<double>(C.joint_path().nodes().size()));
-    rep.num(key + "_grid_ms", 1e3 * t_grid);
-    rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
-    rep.num(key + "_closed_form_samples", ec.samples);
-    rep.num(key + "_sampled_cpu_us", 1e6 * cpu[1]);
-    rep.num(key + "_difference_J_e", std::abs(ec.J_e - es.J_e) / es.J_e);
-  }
+      "many laps, 0.5 mm apart), one evaluation with the paper's ramps (t_a = %.3f s, t_b = %.3f s, cruise\n",
+      t_a, t_b);
+  std::printf(
+      "at %.4f m/s) and a longer cruise, as densely sampled as at the paper's x; swarm setting (medians of\n",
+      v);
+  std::printf("the thread CPU time)\n");
+  std::printf(
+      "  path          length  segments    nodes      grid   closed form (samples)   sampled (samples)\n");
+  for (const bool spiral : {false, true})
+    for (int laps : quick ? std::vector<int>{1} : std::vector<int>{1, 10, 100}) {
+      if (spiral && laps == 1) continue;  // the spiral's first lap is the rectangle
+      const Path path = spiral ? spiral_paper_path(laps) : repeated_paper_path(laps);
+      ProblemOptions closed, sampled;
+      sampled.cruise = "sampled";
+      const auto g0 = Clock::now();
+      const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
+      const double t_grid = seconds_since(g0);
+      const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
+      const double t_u = C.path_length() / v - t_a - 2.0 * t_b, t_f = t_u + 2.0 * t_a + 4.0 * t_b;
+      const int K = static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()));
+      EvalWorkspace wc(C), ws(S);
+      wc.set_peak_refinement(0.6);
+      ws.set_peak_refinement(0.6);
+      Evaluation ec, es;
+      C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K);
+      S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K);
+      std::vector<double> cpu;
+      interleaved(rounds,
+                  {{quick ? 2 : 100, [&] { C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K); }},
+                   {quick ? 1 : std::max(2, 50 / laps),
+                    [&] { S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K); }}},
+                  &cpu);
+      std::printf("  %-6s %3d  %7.1f m  %8d  %7zu  %7.1f ms  %9.2f us (%5d)   %9.1f us (%6d)\n",
+                  spiral ? "spiral" : "laps", laps, C.path_length(), path.num_segments(),
+                  C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples, 1e6 * cpu[1],
+                  es.samples);
+      const std::string key = std::string(spiral ? "sweep_spiral_" : "sweep_length_") + std::to_string(laps);
+      rep.num(key + "_m", C.path_length());
+      rep.num(key + "_segments", path.num_segments());
+      rep.num(key + "_nodes", static_cast<double>(C.joint_path().nodes().size()));
+      rep.num(key + "_grid_ms", 1e3 * t_grid);
+      rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
+      rep.num(key + "_closed_form_samples", ec.samples);
+      rep.num(key + "_sampled_cpu_us", 1e6 * cpu[1]);
+      rep.num(key + "_difference_J_e", std::abs(ec.J_e - es.J_e) / es.J_e);
+    }
 }
 
 // --eval-only: `count` evaluations of one case at the paper's x and nothing else, for a profiler:
 //   valgrind --tool=callgrind --toggle-collect='tetraj::Problem::evaluate(*' tetraj_bench --eval-only swarm
 // Cases: closed (closed-form cruise, every peak located), swarm (the same as the swarm runs it), sampled,
 // sampled-swarm (the sampled cruise), direct. With laps > 1 the rectangle is traversed that many times
-// with the paper's ramps and a longer cruise (as in the length sweep). Prints the thread CPU time per
-// evaluation; returns 2 for an unknown case.
-int eval_only(const std::string& which, int count, int laps) {
+// (--spiral: the inward spiral of that many laps) with the paper's ramps and a longer cruise (as in the
+// length sweep). Prints the thread CPU time per evaluation; returns 2 for an unknown case.
+int eval_only(const std::string& which, int count, int laps, bool spiral) {
   const bool sampled = which.rfind("sampled", 0) == 0;
   const bool swarm = which == "swarm" || which == "sampled-swarm";
   if (!sampled && !swarm && which != "closed" && which != "direct") return 2;
   ProblemOptions po;
   if (sampled) po.cruise = "sampled";
-  const Problem P(example::paper_robot(), repeated_paper_path(laps), example::paper_seed(), po);
+  const Problem P(example::paper_robot(), spiral ? spiral_paper_path(laps) : repeated_paper_path(laps),
+                  example::paper_seed(), po);
   const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
   const double t_a = paper.t_a();
-  const double t_u = laps > 1 ? P.path_length() / paper.sd_max() - t_a - 2.0 * paper.t_b() : paper.t_u();
-  const double t_f = laps > 1 ? t_u + 2.0 * t_a + 4.0 * paper.t_b() : paper.t_f();
-  const int K = laps > 1 ? static_cast<int>(std::lround(1000.0 * t_f / paper.t_f())) : 0;
+  const bool longer = laps > 1 || spiral;
+  const double t_u = longer ? P.path_length() / paper.sd_max() - t_a - 2.0 * paper.t_b() : paper.t_u();
+  const double t_f = longer ? t_u + 2.0 * t_a + 4.0 * paper.t_b() : paper.t_f();
+  const int K = longer ? static_cast<int>(std::lround(1000.0 * t_f / paper.t_f())) : 0;
   EvalWorkspace ws(P);
   if (swarm) ws.set_peak_refinement(0.6);
   Evaluation e;
   const Mode mode = which == "direct" ? Mode::direct : Mode::structured;
   const double c0 = thread_cpu_seconds();
   for (int k = 0; k < count; ++k) P.evaluate(t_f, t_u, t_a, mode, ws, e, K);
-  std::printf("%s, %d lap(s): %d evaluations, %d samples, J_e = %.12g, %.2f us CPU per evaluation\n",
-              which.c_str(), laps, count, e.samples, e.J_e, 1e6 * (thread_cpu_seconds() - c0) / count);
+  std::printf("%s, %d lap(s)%s: %d evaluations, %d samples, J_e = %.12g, %.2f us CPU per evaluation\n",
+              which.c_str(), laps, spiral ? " of the spiral" : "", count, e.samples, e.J_e,
+              1e6 * (thread_cpu_seconds() - c0) / count);
   return 0;
 }
 
@@ -258,6 +289,7 @@ int main(int argc, char** argv) {
   bool quick = false, sweep = true;
   std::string json, only;
   int count = 1000, laps = 1;
+  bool spiral = false;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
       rounds = std::max(1, std::atoi(argv[++i]));
@@ -273,16 +305,18 @@ int main(int argc, char** argv) {
       count = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--laps") && i + 1 < argc) {
       laps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--spiral")) {
+      spiral = true;
     } else {
       std::fprintf(stderr,
                    "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
-                   "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L]\n",
+                   "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
                    argv[0]);
       return 2;
     }
   }
   if (!only.empty()) {
-    const int rc = eval_only(only, count, laps);
+    const int rc = eval_only(only, count, laps, spiral);
     if (rc) std::fprintf(stderr, "tetraj_bench: unknown --eval-only case \"%s\"\n", only.c_str());
     return rc;
   }
