@@ -91,6 +91,7 @@ add_library(tetraj_core STATIC
   cpp/src/pose_path.cpp
   cpp/src/pose_json.cpp
   cpp/src/profile.cpp
+  cpp/src/profile_kernel.cpp
   cpp/src/joint_path.cpp
   cpp/src/ik.cpp
   cpp/src/jerk_kinematics.cpp

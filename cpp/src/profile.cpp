@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "profile_kernel.hpp"
 #include "tetraj/types.hpp"
 
 namespace tetraj {
@@ -151,48 +152,12 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
   const double h = (t1 - t0) / intervals;
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
   const double v0 = v0_[i], p0 = s0_[i], T = T_[i];
-  if (d == 0.0) {
-    for (int j = 0; j < intervals; ++j) {
-      const double tau = (t0 + j * h) - T;
-      sdd[j] = a0;
-      if constexpr (Jerk) sddd[j] = 0.0;
-      sd[j] = v0 + a0 * tau;
-      s[j] = p0 + v0 * tau + 0.5 * a0 * tau * tau;
-    }
-  } else {
-    const double w = kPi / t_b_, m = a0 + 0.5 * d;
-    // First cos and sin of w tau along the piece (into sdd and sd, which the second pass overwrites),
-    // then the formulas, sample by sample independent (they vectorise). The angles: sincos at every
-    // kExact-th sample, the next three by one rotation each, the rest by rotations of 4 w h from four
-    // samples back (four independent chains instead of one: at most 10 rotations from an exact value).
-    constexpr int kExact = 32;
-    const double ch = std::cos(w * h), sh = std::sin(w * h);
-    const double c2 = ch * ch - sh * sh, s2 = 2.0 * ch * sh;  // rotations by 2 w h, 4 w h
-    const double c4 = c2 * c2 - s2 * s2, s4 = 2.0 * c2 * s2;
-    for (int j0 = 0; j0 < intervals; j0 += kExact) {
-      const int j1 = std::min(intervals, j0 + kExact);
-      const double tau = (t0 + j0 * h) - T;
-      sdd[j0] = std::cos(w * tau);
-      sd[j0] = std::sin(w * tau);
-      for (int j = j0 + 1; j < std::min(j1, j0 + 4); ++j) {
-        sdd[j] = sdd[j - 1] * ch - sd[j - 1] * sh;
-        sd[j] = sd[j - 1] * ch + sdd[j - 1] * sh;
-      }
-      for (int j = j0 + 4; j < j1; ++j) {
-        sdd[j] = sdd[j - 4] * c4 - sd[j - 4] * s4;
-        sd[j] = sd[j - 4] * c4 + sdd[j - 4] * s4;
-      }
-    }
-    const double hd = 0.5 * d, hd_w = hd / w, hd_w2 = hd / (w * w), hd_ww = hd * w;
-    for (int j = 0; j < intervals; ++j) {
-      const double tau = (t0 + j * h) - T;
-      const double cj = sdd[j], snj = sd[j];
-      sdd[j] = m - hd * cj;
-      if constexpr (Jerk) sddd[j] = hd_ww * snj;
-      sd[j] = v0 + m * tau - hd_w * snj;
-      s[j] = p0 + v0 * tau + 0.5 * m * tau * tau + hd_w2 * (cj - 1.0);
-    }
-  }
+  double* jerk = nullptr;
+  if constexpr (Jerk) jerk = sddd;
+  if (d == 0.0)
+    detail::sample_constant_phase(intervals, t0, h, T, a0, v0, p0, s, sd, sdd, jerk);
+  else
+    detail::sample_raised_cosine_phase(intervals, t0, h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, jerk);
   // The end sample: the phase's own end state when the piece ends with the phase (the usual case).
   const ProfileState end = t1 == T_[i + 1] ? end_[i] : at_phase(phase, t1);
   s[intervals] = end.s;

@@ -4,12 +4,13 @@
 /// vectors of 4, x86-64-v4 = AVX-512 with vectors of 8), each with the vector width its instruction set
 /// has natively (a wider GCC vector type on a narrower ISA is lowered piece by piece and runs ~12x
 /// slower), and the best one the CPU supports is picked once at run time. The default build stays
-/// portable: no -march flag anywhere, and only this file, which includes no Eigen or KDL header, is
-/// compiled for other instruction sets. Results are bit-identical for any thread count on one machine;
-/// two machines that run different versions may differ in the last bits (FMA rounding).
+/// portable: no -march flag anywhere, and only the files of multiversion.hpp, which include no Eigen or
+/// KDL header, are compiled for other instruction sets. Results are bit-identical for any thread count on one
+/// machine; two machines that run different versions may differ in the last bits (FMA rounding).
 #include "sweep_kernel.hpp"
 
 #include "cubic_stencil.hpp"
+#include "multiversion.hpp"
 
 #pragma GCC diagnostic ignored "-Wpsabi"  // 32-byte vectors inside this file only, never across an ABI
 
@@ -21,16 +22,6 @@
 #include <limits>
 
 #include "structured_formula.hpp"  // after the pragma: its templates take those vectors
-
-#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__)) && !defined(TETRAJ_NO_MULTIVERSIONING)
-#define TETRAJ_HAVE_CLONES 1
-#define TETRAJ_CLONES __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
-#define TETRAJ_TARGET_V3 __attribute__((target("arch=x86-64-v3")))
-#define TETRAJ_TARGET_V4 __attribute__((target("arch=x86-64-v4")))
-#else
-#define TETRAJ_HAVE_CLONES 0
-#define TETRAJ_CLONES
-#endif
 
 namespace tetraj::detail {
 namespace {
