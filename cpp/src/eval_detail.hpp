@@ -64,7 +64,7 @@ struct EvalWorkspace::Impl {
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
   // maxima and minima.
-  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block, reach;
+  std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block;
   std::vector<detail::CruiseSpan> cruise_heap;  // the closed-form cruise's torque search
   std::vector<int> block_piece;
   std::vector<detail::Bracket>
@@ -136,7 +136,6 @@ class Evaluator {
   int n_, np_, Q_, C_;
   bool jerk_;
   int total_ = 0, blocks_ = 0;  // samples and blocks of the laid-out pieces
-  bool have_reach_ = false;     // ws.reach computed (only needed when some quantity is refined)
   bool have_cruise_ = false;    // a closed-form cruise: cruise_ and its times (set by lay_out)
   CruiseRange cruise_;
   double cruise_t0_ = 0.0, cruise_t1_ = 0.0;

@@ -87,7 +87,6 @@ void Evaluator::lay_out(int samples) {
   fit(ws_.block_max, blocks * C_);
   fit(ws_.block_min, blocks * C_);
   fit(ws_.block_piece, blocks);
-  fit(ws_.reach, blocks * C_);  // used by refine_peaks()
   for (const Piece& pc : ws_.pieces)
     for (int b = 0; b < blocks_of(samples_of(pc)); ++b)
       ws_.block_piece[static_cast<std::size_t>(pc.first_block + b)] =

@@ -43,7 +43,6 @@ void Evaluator::sampled_maxima() {
 // trajectory takes at an evaluated time.
 void Evaluator::refine_peaks() {
   ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
-  have_reach_ = false;
   for (int r = 0; r < Q_; ++r)
     for (int i = 0; i < n_; ++i) refine_column(r, i);
 }
@@ -56,12 +55,6 @@ void Evaluator::refine_column(int r, int i) {
   // refinement ratio set, neither is one that cannot come near its limit.
   if (M0 < floor || (ws_.refine_ratio > 0.0 && !(M0 >= ws_.refine_ratio * lim))) return;
   ws_.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
-  if (!have_reach_) {                         // once per evaluation, for every column at once
-    fit(ws_.reach, static_cast<std::size_t>(blocks_) * C_);
-    block_reach(blocks_, C_, ws_.block_max.data(), ws_.block_min.data(), ws_.block_piece.data(),
-                ws_.reach.data());
-    have_reach_ = true;
-  }
   collect_brackets(r * np_ + i, (1.0 - 1e-3) * M0);
   for (Bracket& bk : ws_.brackets)
     if (bk.piece >= 0 && bk.estimate > (1.0 - 1e-3) * out_.max_abs(r, i)) refine_bracket(bk, r, i);
@@ -70,7 +63,9 @@ void Evaluator::refine_column(int r, int i) {
 // The kBrackets highest parabola vertices above `threshold` in column c, into ws.brackets.
 void Evaluator::collect_brackets(int c, double threshold) {
   for (int b = 0; b < blocks_; ++b) {
-    if (!(ws_.reach[static_cast<std::size_t>(b) * C_ + c] > threshold)) continue;
+    if (!(block_reach(ws_.block_max.data(), ws_.block_min.data(), ws_.block_piece.data(), blocks_,
+                      static_cast<std::size_t>(C_), b, c) > threshold))
+      continue;
     const int p = ws_.block_piece[static_cast<std::size_t>(b)];
     const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
     const int j_begin = std::max(1, (b - pc.first_block) * kBlock);

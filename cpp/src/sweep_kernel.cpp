@@ -391,23 +391,15 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
   }
 }
 
-TETRAJ_CLONES
-void block_reach(int blocks, int C, const double* block_max, const double* block_min, const int* block_piece,
-                 double* reach) {
-  for (int b = 0; b < blocks; ++b) {
-    const std::size_t o = static_cast<std::size_t>(b) * C;
-    const bool prev = b > 0 && block_piece[b - 1] == block_piece[b];
-    const bool next = b + 1 < blocks && block_piece[b + 1] == block_piece[b];
-    const double* hp = block_max + (prev ? o - C : o);
-    const double* lp = block_min + (prev ? o - C : o);
-    const double* hn = block_max + (next ? o + C : o);
-    const double* ln = block_min + (next ? o + C : o);
-    for (int c = 0; c < C; ++c) {
-      const double hi = std::max(std::max(block_max[o + c], hp[c]), hn[c]);
-      const double lo = std::min(std::min(block_min[o + c], lp[c]), ln[c]);
-      reach[o + c] = hi + 0.5 * (hi - lo);
-    }
-  }
+double block_reach(const double* block_max, const double* block_min, const int* block_piece, int blocks,
+                   std::size_t C, int b, int c) {
+  const std::size_t o = static_cast<std::size_t>(b) * C + static_cast<std::size_t>(c);
+  const bool prev = b > 0 && block_piece[b - 1] == block_piece[b];
+  const bool next = b + 1 < blocks && block_piece[b + 1] == block_piece[b];
+  const std::size_t op = prev ? o - C : o, on = next ? o + C : o;
+  const double hi = std::max(std::max(block_max[o], block_max[op]), block_max[on]);
+  const double lo = std::min(std::min(block_min[o], block_min[op]), block_min[on]);
+  return hi + 0.5 * (hi - lo);
 }
 
 const char* sweep_kernel_isa() { return selected().name; }

@@ -4,6 +4,8 @@
 /// without mixing differently compiled copies of Eigen's or KDL's inline functions.
 #pragma once
 
+#include <cstddef>
+
 namespace tetraj::detail {
 
 /// Samples per block of the per-block maxima and minima (the peak search reads only the blocks that
@@ -48,11 +50,13 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
 /// holds it: col_max[c], first_block[c] (as a double, exact for any realistic count).
 void column_maxima(int blocks, int C, const double* block_max, double* col_max, double* first_block);
 
-/// For every block and column, an upper bound on any peak a parabola through three consecutive samples
-/// of that block can have: max + (max - min) / 2 over the block and its neighbours in the same piece
-/// (block_piece[b] names each block's piece). reach has blocks x C values.
-void block_reach(int blocks, int C, const double* block_max, const double* block_min, const int* block_piece,
-                 double* reach);
+/// An upper bound on the vertex of any parabola through three consecutive samples of column c, centred in
+/// block b, that lies between the first and the last of them: max + (max - min) / 2 over the block and its
+/// neighbours in the same piece (block_piece[b] names each block's piece; blocks x C values each in
+/// block_max, block_min). Within the bracket the vertex exceeds the middle sample by at most a quarter of
+/// the outer two's difference; the half leaves a margin. Per column: the peak search locates few columns.
+double block_reach(const double* block_max, const double* block_min, const int* block_piece, int blocks,
+                   std::size_t C, int b, int c);
 
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();

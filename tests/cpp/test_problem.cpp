@@ -2,9 +2,11 @@
 // identity qd^T (tau - G - mu qd) = dT/dt along a sampled trajectory, and PathError when unreachable.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -247,6 +249,63 @@ TEST(PaperProblem, BadInputNamesItsField) {
 // The sweep kernel exists in one version per instruction set (SSE2, AVX2, AVX-512); every version
 // this CPU can run gives the same evaluation as the direct (IK + RNEA) reference, and the versions
 // agree with each other to round-off (FMA pairing differs between them).
+// The peak search's bound on a block (block_reach) against the vertices of the parabolas it stands for:
+// random samples of one column in three pieces of blocks, every triple of consecutive samples of a piece
+// whose parabola has its vertex between the first and the last sample (the brackets collect_brackets may
+// take, centred or not); then the sharpest case, a piece of the three samples (0, 1, 1), whose vertex lies
+// 1/8 of the spread above the highest sample.
+TEST(PeakSearch, BlockReachBoundsEveryParabolaThroughThreeSamples) {
+  using tetraj::detail::block_reach;
+  using tetraj::detail::kBlock;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const int pieces = 3, per_piece = 2 * kBlock + 5;  // two full blocks and a short one each
+  const std::size_t C = 3;                           // three columns, the middle one tested
+  std::vector<double> y(static_cast<std::size_t>(pieces * per_piece));
+  for (double& v : y) v = u(rng);
+  const int blocks_per_piece = (per_piece + kBlock - 1) / kBlock, blocks = pieces * blocks_per_piece;
+  std::vector<double> bmax(static_cast<std::size_t>(blocks) * C, 0.0), bmin(bmax.size(), 9.0);
+  std::vector<int> bpiece(static_cast<std::size_t>(blocks));
+  auto block_of = [&](int p, int j) { return p * blocks_per_piece + j / kBlock; };
+  for (int p = 0; p < pieces; ++p)
+    for (int j = 0; j < per_piece; ++j) {
+      const std::size_t b = static_cast<std::size_t>(block_of(p, j));
+      const double v = y[static_cast<std::size_t>(p * per_piece + j)];
+      bpiece[b] = p;
+      bmax[b * C + 1] = std::max(bmax[b * C + 1], v);
+      bmin[b * C + 1] = std::min(bmin[b * C + 1], v);
+    }
+  // the vertex of the parabola through t[0], t[1], t[2] at -1, 0, 1, when it lies in [-1, 1]
+  auto vertex = [](const double* t, double& v) {
+    const double c = t[0] - 2.0 * t[1] + t[2], b = 0.5 * (t[2] - t[0]);
+    if (!(c < 0.0) || std::abs(b) > -c) return false;
+    v = t[1] - b * b / (2.0 * c);
+    return true;
+  };
+  int checked = 0;
+  for (int p = 0; p < pieces; ++p)
+    for (int j = 1; j + 1 < per_piece; ++j) {
+      double v = 0.0;
+      if (!vertex(&y[static_cast<std::size_t>(p * per_piece + j - 1)], v)) continue;
+      EXPECT_LE(v, block_reach(bmax.data(), bmin.data(), bpiece.data(), blocks, C, block_of(p, j), 1))
+          << p << j;
+      ++checked;
+    }
+  EXPECT_GT(checked, 20);
+  const double sharp[3] = {0.0, 1.0, 1.0}, one_max[1] = {1.0}, one_min[1] = {0.0};
+  const int one_piece[1] = {0};
+  double v = 0.0;
+  ASSERT_TRUE(vertex(sharp, v));
+  EXPECT_DOUBLE_EQ(v, 1.125);
+  EXPECT_LE(v, block_reach(one_max, one_min, one_piece, 1, 1, 0, 0));
+  // ... and straddling two blocks of one piece, the other two samples in a flat block of ones: the bound
+  // needs the neighbour's minimum (0), before and after.
+  const double two_max[2] = {1.0, 1.0}, zero_first[2] = {0.0, 1.0}, zero_last[2] = {1.0, 0.0};
+  const int two_pieces[2] = {0, 0};
+  EXPECT_LE(v, block_reach(two_max, zero_first, two_pieces, 2, 1, 1, 0));  // (0 | 1, 1): block 1
+  EXPECT_LE(v, block_reach(two_max, zero_last, two_pieces, 2, 1, 0, 0));   // (1, 1 | 0): block 0
+}
+
 TEST(SweepKernel, EveryInstructionSetVersionAgrees) {
   const Problem P = tetraj::example::paper_problem();
   const Evaluation ref = P.evaluate(10.498, 8.394, 0.568, Mode::direct);
