@@ -13,6 +13,7 @@
 #pragma once
 
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "cruise_table.hpp"
@@ -59,7 +60,7 @@ struct EvalWorkspace::Impl {
   Matrix6X J;                // direct mode: the Jacobian at q
   VectorX qddd;              // joint jerk of the last sample (computed only when asked: jerk_sample())
   std::vector<double> jbuf;  // g', g'', g''' of one sample
-  std::vector<double> breaks;
+  std::vector<std::pair<double, int>> breaks;  // build_pieces: time, the segment from it on (-1: the same)
   std::vector<detail::Piece> pieces;
   // The sampled trajectory of the last evaluation: path state per sample, |tau|, |qd|, |qdd| (and
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column

@@ -103,9 +103,11 @@ namespace detail {
 // on each piece is 4th-order accurate.
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
                   bool whole_cruise) {
-  std::vector<double>& br = ws.breaks;
+  // The breaks: the switching times (the segment goes on), the times of the segment boundaries (the next
+  // segment from there), and with whole_cruise the cruise's end (its segment from there).
+  std::vector<std::pair<double, int>>& br = ws.breaks;
   br.clear();
-  for (double T : prof.switching_times()) br.push_back(T);
+  for (double T : prof.switching_times()) br.emplace_back(T, -1);
   const std::vector<double>& bd = path.boundaries();  // bd[0] = 0 ... bd[segments] = s_e
   auto first_above = [&](double s) {
     return static_cast<int>(std::upper_bound(bd.begin() + 1, bd.end() - 1, s) - bd.begin());
@@ -116,25 +118,30 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
   const int head =
       whole_cruise ? first_above(std::nextafter(prof.at_phase(kCruisePhase, T3).s, -1.0)) : n_seg;
   const int tail = whole_cruise ? first_above(prof.at_phase(kCruisePhase, T4).s) : n_seg;
-  for (int k = 1; k < std::min(head, n_seg); ++k) br.push_back(prof.time_at(bd[static_cast<size_t>(k)]));
-  for (int k = std::max(tail, head); k < n_seg; ++k) br.push_back(prof.time_at(bd[static_cast<size_t>(k)]));
-  std::sort(br.begin(), br.end());
+  if (whole_cruise) br[kCruisePhase + 1].second = tail - 1;  // the segment that holds s(T_4)
+  for (int k = 1; k < std::min(head, n_seg); ++k)
+    br.emplace_back(prof.time_at(bd[static_cast<size_t>(k)]), k);
+  for (int k = std::max(tail, head); k < n_seg; ++k)
+    br.emplace_back(prof.time_at(bd[static_cast<size_t>(k)]), k);
+  std::sort(br.begin(), br.end());  // at equal times a boundary (k >= 0) after a switching time (-1)
   const double t_f = prof.t_f();
   const double eps = 1e-12 * t_f;
   ws.pieces.clear();
   double prev = 0.0;
-  for (double b : br) {
-    if (b - prev <= eps) continue;
-    const double mid = 0.5 * (prev + b);
-    detail::Piece pc;
-    pc.t0 = prev;
-    pc.t1 = b;
-    pc.phase = prof.phase_index(mid);
-    pc.segment = path.segment_index(prof.at_phase(pc.phase, mid).s);
-    const int want = static_cast<int>(std::ceil(samples * (b - prev) / t_f - 1e-9));
-    pc.intervals = std::max(2, want + (want % 2));
-    ws.pieces.push_back(pc);
-    prev = b;
+  int segment = 0;  // s(0) = 0
+  for (const auto& [b, from] : br) {
+    if (b - prev > eps) {  // (a shorter piece joins the next one)
+      detail::Piece pc;
+      pc.t0 = prev;
+      pc.t1 = b;
+      pc.phase = prof.phase_index(0.5 * (prev + b));
+      pc.segment = segment;  // the closed cruise's: where it starts (cruise_range() finds both ends)
+      const int want = static_cast<int>(std::ceil(samples * (b - prev) / t_f - 1e-9));
+      pc.intervals = std::max(2, want + (want % 2));
+      ws.pieces.push_back(pc);
+      prev = b;
+    }
+    if (from >= 0) segment = from;
   }
 }
 
