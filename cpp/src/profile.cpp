@@ -66,16 +66,35 @@ Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
   s0_[0] = 0;
   v0_[0] = 0;
   for (int k = 0; k < 7; ++k) {
-    acc0_[static_cast<size_t>(k)] = a0[k];
-    acc1_[static_cast<size_t>(k)] = a1[k];
-    T_[static_cast<size_t>(k + 1)] = T_[static_cast<size_t>(k)] + dur[k];
-    const ProfileState end = at_phase(k, T_[static_cast<size_t>(k + 1)]);
-    s0_[static_cast<size_t>(k + 1)] = end.s;
-    v0_[static_cast<size_t>(k + 1)] = end.sd;
-    end_[static_cast<size_t>(k)] = end;
+    const size_t i = static_cast<size_t>(k);
+    acc0_[i] = a0[k];
+    acc1_[i] = a1[k];
+    T_[i + 1] = k < 6 ? T_[i] + dur[k] : t_f;  // the exact end despite round-off in the sum
+    end_[i] = phase_end(k, T_[i + 1] - T_[i]);
+    s0_[i + 1] = end_[i].s;
+    v0_[i + 1] = end_[i].sd;
   }
-  T_[7] = t_f;  // exact end despite round-off in the sum
-  end_[6] = at_phase(6, t_f);
+}
+
+// at_phase(k, T_k + tau) at the end of phase k (tau its duration), without the angle: a raised cosine
+// ends where w tau = pi, so cos = -1 and sin = 0 there (at_phase's sincos gives them to round-off).
+ProfileState Profile::phase_end(int k, double tau) const {
+  const size_t i = static_cast<size_t>(k);
+  const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
+  ProfileState st;
+  st.phase = k;
+  st.sddd = 0.0;
+  if (d == 0.0) {
+    st.sdd = a0;
+    st.sd = v0_[i] + a0 * tau;
+    st.s = s0_[i] + v0_[i] * tau + 0.5 * a0 * tau * tau;
+  } else {
+    const double w = kPi / t_b_, m = a0 + 0.5 * d;
+    st.sdd = m + 0.5 * d;
+    st.sd = v0_[i] + m * tau;
+    st.s = s0_[i] + v0_[i] * tau + 0.5 * m * tau * tau - d / (w * w);
+  }
+  return st;
 }
 
 int Profile::phase_index(double t) const {

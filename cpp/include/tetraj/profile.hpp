@@ -65,6 +65,7 @@ class Profile {
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 
  private:
+  ProfileState phase_end(int k, double tau) const;
   template <bool Jerk>
   void sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                    double* sddd) const;
