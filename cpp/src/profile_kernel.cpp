@@ -36,8 +36,9 @@ void sample_raised_cosine_phase(int n, double t0, double h, double T, double w, 
   for (int j0 = 0; j0 < n; j0 += kExact) {
     const int j1 = std::min(n, j0 + kExact);
     const double tau = (t0 + j0 * h) - T;
-    sdd[j0] = std::cos(w * tau);
-    sd[j0] = std::sin(w * tau);
+    const bool at_start = tau == 0.0;  // a piece that starts with its phase: cos 1, sin 0 without a call
+    sdd[j0] = at_start ? 1.0 : std::cos(w * tau);
+    sd[j0] = at_start ? 0.0 : std::sin(w * tau);
     for (int j = j0 + 1; j < std::min(j1, j0 + 4); ++j) {
       sdd[j] = sdd[j - 1] * ch - sd[j - 1] * sh;
       sd[j] = sd[j - 1] * ch + sdd[j - 1] * sh;
