@@ -55,8 +55,10 @@ class Profile {
   double time_at(double s) const;
   /// s, sd, sdd at t_j = t0 + j (t1 - t0) / intervals, j = 0 ... intervals (the last one exactly t1),
   /// with the formulas of `phase`: the sampling of one smooth piece (3 arrays of intervals + 1).
-  /// The raised cosine is advanced by a rotation recurrence, re-anchored every 32 steps (error
-  /// ~1e-15 relative), instead of a sin and cos per sample.
+  /// The raised cosine is advanced by rotations on four interleaved chains, re-anchored by sincos every
+  /// 32 samples (at most 10 rotations from an exact angle: error ~1e-15 relative), instead of a sin and
+  /// cos per sample; the loops are compiled per instruction set (cpp/src/profile_kernel.cpp), so two
+  /// machines may differ in the last bits. The end sample is the phase's own end state when t1 ends it.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd) const;
   /// The same with the path jerk sddd as a 4th array.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
