@@ -59,6 +59,7 @@ class Profile {
   /// 32 samples (at most 10 rotations from an exact angle: error ~1e-15 relative), instead of a sin and
   /// cos per sample; the loops are compiled per instruction set (cpp/src/profile_kernel.cpp), so two
   /// machines may differ in the last bits. The end sample is the phase's own end state when t1 ends it.
+  /// The arrays must not overlap.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd) const;
   /// The same with the path jerk sddd as a 4th array.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
