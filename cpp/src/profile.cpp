@@ -70,30 +70,25 @@ Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
     acc0_[i] = a0[k];
     acc1_[i] = a1[k];
     T_[i + 1] = k < 6 ? T_[i] + dur[k] : t_f;  // the exact end despite round-off in the sum
-    end_[i] = phase_end(k, T_[i + 1] - T_[i]);
-    s0_[i + 1] = end_[i].s;
-    v0_[i + 1] = end_[i].sd;
+    const ProfileState end = phase_end(k);
+    s0_[i + 1] = end.s;
+    v0_[i + 1] = end.sd;
   }
 }
 
-// at_phase(k, T_k + tau) at the end of phase k (tau its duration), without the angle: a raised cosine
-// ends where w tau = pi, so cos = -1 and sin = 0 there (at_phase's sincos gives them to round-off).
-ProfileState Profile::phase_end(int k, double tau) const {
+// at_phase(k, T_{k+1}), the end of phase k. A raised cosine ends where w tau = pi: cos = -1 and sin = 0
+// there, without the sincos (at_phase's gives them to round-off), so sdd = a0 + d = acc1 and sddd = 0.
+ProfileState Profile::phase_end(int k) const {
   const size_t i = static_cast<size_t>(k);
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
+  if (d == 0.0) return at_phase(k, T_[i + 1]);
+  const double tau = T_[i + 1] - T_[i], w = kPi / t_b_, m = a0 + 0.5 * d;
   ProfileState st;
   st.phase = k;
+  st.sdd = m + 0.5 * d;
   st.sddd = 0.0;
-  if (d == 0.0) {
-    st.sdd = a0;
-    st.sd = v0_[i] + a0 * tau;
-    st.s = s0_[i] + v0_[i] * tau + 0.5 * a0 * tau * tau;
-  } else {
-    const double w = kPi / t_b_, m = a0 + 0.5 * d;
-    st.sdd = m + 0.5 * d;
-    st.sd = v0_[i] + m * tau;
-    st.s = s0_[i] + v0_[i] * tau + 0.5 * m * tau * tau - d / (w * w);
-  }
+  st.sd = v0_[i] + m * tau;
+  st.s = s0_[i] + v0_[i] * tau + 0.5 * m * tau * tau - d / (w * w);
   return st;
 }
 
@@ -177,8 +172,10 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
     detail::sample_constant_phase(intervals, t0, h, T, a0, v0, p0, s, sd, sdd, jerk);
   else
     detail::sample_raised_cosine_phase(intervals, t0, h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, jerk);
-  // The end sample: the phase's own end state when the piece ends with the phase (the usual case).
-  const ProfileState end = t1 == T_[i + 1] ? end_[i] : at_phase(phase, t1);
+  // The end sample: the phase's own end state (phase_end(), kept as the next phase's start) when the
+  // piece ends with the phase (the usual case).
+  const ProfileState end =
+      t1 == T_[i + 1] ? ProfileState{s0_[i + 1], v0_[i + 1], acc1_[i], 0.0, phase} : at_phase(phase, t1);
   s[intervals] = end.s;
   sd[intervals] = end.sd;
   sdd[intervals] = end.sdd;

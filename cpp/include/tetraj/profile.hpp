@@ -68,15 +68,14 @@ class Profile {
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 
  private:
-  ProfileState phase_end(int k, double tau) const;
+  ProfileState phase_end(int k) const;
   template <bool Jerk>
   void sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                    double* sddd) const;
   double t_f_, t_u_, t_a_, t_b_, s_e_, a_;
   std::array<double, 8> T_;
-  std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase
+  std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase (s0_[7], v0_[7]: at t_f)
   std::array<double, 7> acc0_, acc1_;
-  std::array<ProfileState, 7> end_;  // at_phase(k, T_[k + 1]): the state a sampled phase ends on
 };
 
 }  // namespace tetraj
