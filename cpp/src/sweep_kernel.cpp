@@ -5,8 +5,8 @@
 /// has natively (a wider GCC vector type on a narrower ISA is lowered piece by piece and runs ~12x
 /// slower), and the best one the CPU supports is picked once at run time. The default build stays
 /// portable: no -march flag anywhere, and only the files of multiversion.hpp, which include no Eigen or
-/// KDL header, are compiled for other instruction sets. Results are bit-identical for any thread count on one
-/// machine; two machines that run different versions may differ in the last bits (FMA rounding).
+/// KDL header, are compiled for other instruction sets. Results are bit-identical for any thread count
+/// on one machine; two machines that run different versions may differ in the last bits (FMA rounding).
 #include "sweep_kernel.hpp"
 
 #include "cubic_stencil.hpp"
@@ -389,17 +389,6 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
       col_max[c] = higher ? row[c] : col_max[c];
     }
   }
-}
-
-double block_reach(const double* block_max, const double* block_min, const int* block_piece, int blocks,
-                   std::size_t C, int b, int c) {
-  const std::size_t o = static_cast<std::size_t>(b) * C + static_cast<std::size_t>(c);
-  const bool prev = b > 0 && block_piece[b - 1] == block_piece[b];
-  const bool next = b + 1 < blocks && block_piece[b + 1] == block_piece[b];
-  const std::size_t op = prev ? o - C : o, on = next ? o + C : o;
-  const double hi = std::max(std::max(block_max[o], block_max[op]), block_max[on]);
-  const double lo = std::min(std::min(block_min[o], block_min[op]), block_min[on]);
-  return hi + 0.5 * (hi - lo);
 }
 
 const char* sweep_kernel_isa() { return selected().name; }

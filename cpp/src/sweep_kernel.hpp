@@ -4,6 +4,7 @@
 /// without mixing differently compiled copies of Eigen's or KDL's inline functions.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 
 namespace tetraj::detail {
@@ -55,8 +56,16 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
 /// neighbours in the same piece (block_piece[b] names each block's piece; blocks x C values each in
 /// block_max, block_min). Within the bracket the vertex exceeds the middle sample by at most a quarter of
 /// the outer two's difference; the half leaves a margin. Per column: the peak search locates few columns.
-double block_reach(const double* block_max, const double* block_min, const int* block_piece, int blocks,
-                   std::size_t C, int b, int c);
+inline double block_reach(const double* block_max, const double* block_min, const int* block_piece,
+                          int blocks, std::size_t C, int b, int c) {
+  const std::size_t o = static_cast<std::size_t>(b) * C + static_cast<std::size_t>(c);
+  const bool prev = b > 0 && block_piece[b - 1] == block_piece[b];
+  const bool next = b + 1 < blocks && block_piece[b + 1] == block_piece[b];
+  const std::size_t op = prev ? o - C : o, on = next ? o + C : o;
+  const double hi = std::max(std::max(block_max[o], block_max[op]), block_max[on]);
+  const double lo = std::min(std::min(block_min[o], block_min[op]), block_min[on]);
+  return hi + 0.5 * (hi - lo);
+}
 
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();
