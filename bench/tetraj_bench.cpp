@@ -173,7 +173,7 @@ Path repeated_paper_path(int times) {
 
 // A long path that never repeats itself: the paper's rectangle (its plane, corners and 0.03 m radius) as
 // an inward rectangular spiral of `laps` laps, each inset by 0.5 mm on every side from the one before
-// (an open polyline, 4 laps + 1 waypoints; 100 laps end on a 0.2 m x 0.1 m rectangle, ~78 m in all).
+// (an open polyline, 4 laps + 1 waypoints; 100 laps end on a 0.2 m x 0.1 m rectangle, 75 m in all).
 // Its torque peaks differ from lap to lap, as along any real long path; repeated_paper_path() is the
 // worst case of equal peaks in every lap.
 Path spiral_paper_path(int laps) {
@@ -188,6 +188,23 @@ Path spiral_paper_path(int laps) {
   }
   points.push_back({0.2 + laps * inset, -0.1 + laps * inset, z});
   return Path::from_waypoints(points, 0.03, false, std::make_shared<ConstantOrientation>(rot_x(pi)));
+}
+
+// The long paths of the length sweep and --eval-only: `laps` laps of the spiral or of the rectangle.
+Path long_path(int laps, bool spiral) { return spiral ? spiral_paper_path(laps) : repeated_paper_path(laps); }
+
+// The paper's ramps (its t_a, t_b and cruise speed v) on a path of length s_e, the cruise lengthened to
+// fill it (t_u = s_e / v - t_a - 2 t_b), and the intervals scaled with t_f so that the ramps are sampled
+// as densely as at the paper's x.
+struct PaperRamps {
+  double t_f, t_u, t_a;
+  int intervals;
+};
+PaperRamps paper_ramps(double s_e) {
+  const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
+  const double t_a = paper.t_a(), t_b = paper.t_b();
+  const double t_u = s_e / paper.sd_max() - t_a - 2.0 * t_b, t_f = t_u + 2.0 * t_a + 4.0 * t_b;
+  return {t_f, t_u, t_a, static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()))};
 }
 
 // Grid and evaluation cost against the path length, on two long paths: the paper's rectangle traversed
@@ -213,26 +230,25 @@ void scale_sweep(int rounds, bool quick, Report& rep) {
   for (const bool spiral : {false, true})
     for (int laps : quick ? std::vector<int>{1} : std::vector<int>{1, 10, 100}) {
       if (spiral && laps == 1) continue;  // the spiral's first lap is the rectangle
-      const Path path = spiral ? spiral_paper_path(laps) : repeated_paper_path(laps);
+      const Path path = long_path(laps, spiral);
       ProblemOptions closed, sampled;
       sampled.cruise = "sampled";
       const auto g0 = Clock::now();
       const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
       const double t_grid = seconds_since(g0);
       const Problem S(example::paper_robot(), path, example::paper_seed(), sampled);
-      const double t_u = C.path_length() / v - t_a - 2.0 * t_b, t_f = t_u + 2.0 * t_a + 4.0 * t_b;
-      const int K = static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()));
+      const PaperRamps r = paper_ramps(C.path_length());
       EvalWorkspace wc(C), ws(S);
       wc.set_peak_refinement(0.6);
       ws.set_peak_refinement(0.6);
       Evaluation ec, es;
-      C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K);
-      S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K);
+      auto closed_form = [&] { C.evaluate(r.t_f, r.t_u, r.t_a, Mode::structured, wc, ec, r.intervals); };
+      auto sampled_cruise = [&] { S.evaluate(r.t_f, r.t_u, r.t_a, Mode::structured, ws, es, r.intervals); };
+      closed_form();
+      sampled_cruise();
       std::vector<double> cpu;
       interleaved(rounds,
-                  {{quick ? 2 : 100, [&] { C.evaluate(t_f, t_u, t_a, Mode::structured, wc, ec, K); }},
-                   {quick ? 1 : std::max(2, 50 / laps),
-                    [&] { S.evaluate(t_f, t_u, t_a, Mode::structured, ws, es, K); }}},
+                  {{quick ? 2 : 100, closed_form}, {quick ? 1 : std::max(2, 50 / laps), sampled_cruise}},
                   &cpu);
       std::printf("  %-6s %3d  %7.1f m  %8d  %7zu  %7.1f ms  %9.2f us (%5d)   %9.1f us (%6d)\n",
                   spiral ? "spiral" : "laps", laps, C.path_length(), path.num_segments(),
@@ -262,20 +278,16 @@ int eval_only(const std::string& which, int count, int laps, bool spiral) {
   if (!sampled && !swarm && which != "closed" && which != "direct") return 2;
   ProblemOptions po;
   if (sampled) po.cruise = "sampled";
-  const Problem P(example::paper_robot(), spiral ? spiral_paper_path(laps) : repeated_paper_path(laps),
-                  example::paper_seed(), po);
-  const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
-  const double t_a = paper.t_a();
-  const bool longer = laps > 1 || spiral;
-  const double t_u = longer ? P.path_length() / paper.sd_max() - t_a - 2.0 * paper.t_b() : paper.t_u();
-  const double t_f = longer ? t_u + 2.0 * t_a + 4.0 * paper.t_b() : paper.t_f();
-  const int K = longer ? static_cast<int>(std::lround(1000.0 * t_f / paper.t_f())) : 0;
+  const Problem P(example::paper_robot(), long_path(laps, spiral), example::paper_seed(), po);
+  // One lap of the rectangle: the paper's x itself, at the default sample count.
+  const PaperRamps r =
+      laps > 1 || spiral ? paper_ramps(P.path_length()) : PaperRamps{10.498, 8.394, 0.568, 0};
   EvalWorkspace ws(P);
   if (swarm) ws.set_peak_refinement(0.6);
   Evaluation e;
   const Mode mode = which == "direct" ? Mode::direct : Mode::structured;
   const double c0 = thread_cpu_seconds();
-  for (int k = 0; k < count; ++k) P.evaluate(t_f, t_u, t_a, mode, ws, e, K);
+  for (int k = 0; k < count; ++k) P.evaluate(r.t_f, r.t_u, r.t_a, mode, ws, e, r.intervals);
   std::printf("%s, %d lap(s)%s: %d evaluations, %d samples, J_e = %.12g, %.2f us CPU per evaluation\n",
               which.c_str(), laps, spiral ? " of the spiral" : "", count, e.samples, e.J_e,
               1e6 * (thread_cpu_seconds() - c0) / count);
