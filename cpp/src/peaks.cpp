@@ -11,6 +11,14 @@
 
 namespace tetraj::detail {
 
+namespace {
+
+// The most steps of the peak refinement. Three left 1 in 400 random x of the paper's problem 1.4e-8
+// from the dense maximum; four or more leave at most 6e-10. A converged step ends it early.
+constexpr int kRefineSteps = 6;
+
+}  // namespace
+
 // The first block holding each column's maximum, then its first sample there, where it beats the
 // closed-form cruise's maximum (cruise_maxima(), before; often the cruise holds every maximum).
 void Evaluator::sampled_maxima() {
@@ -38,9 +46,9 @@ void Evaluator::sampled_maxima() {
 // counts), is bracketed by three samples; the parabola through them estimates it. The estimate
 // exceeds the highest of the three samples by at most half their spread, so only blocks with
 // max + (max - min)/2 above the threshold are searched. The kBrackets highest estimates within 1e-3
-// of the maximum are located by successive parabolic interpolation (three evaluations at most; the
-// error falls from O(h^3) to round-off for a smooth peak). Every maximum remains a value the
-// trajectory takes at an evaluated time.
+// of the maximum are located by successive parabolic interpolation (kRefineSteps evaluations at most,
+// until a step moves the value by less than 1e-11 relative; the error falls from O(h^3) to round-off
+// for a smooth peak). Every maximum remains a value the trajectory takes at an evaluated time.
 void Evaluator::refine_peaks() {
   ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
   for (int r = 0; r < Q_; ++r)
@@ -103,11 +111,11 @@ void Evaluator::collect_brackets(int c, double threshold) {
   }
 }
 
-// Up to three steps of successive parabolic interpolation on one bracket of quantity r, joint i.
+// Up to kRefineSteps steps of successive parabolic interpolation on one bracket of quantity r, joint i.
 void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
   const Piece& pc = ws_.pieces[static_cast<std::size_t>(bk.piece)];
   const double eps_t = 1e-12 * prof_.t_f();
-  for (int it = 0; it < 3; ++it) {
+  for (int it = 0; it < kRefineSteps; ++it) {
     const double d10 = bk.t[1] - bk.t[0], d12 = bk.t[1] - bk.t[2];
     const double num = d10 * d10 * (bk.y[1] - bk.y[2]) - d12 * d12 * (bk.y[1] - bk.y[0]);
     const double den = d10 * (bk.y[1] - bk.y[2]) - d12 * (bk.y[1] - bk.y[0]);
@@ -121,8 +129,9 @@ void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
     // Keep the three highest points, in time order.
     const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
     if (yv <= bk.y[worst]) break;
-    // Converged: the step gained less than 1e-11 relative (the next would gain far less).
-    if (yv - best <= 1e-11 * yv) break;
+    // Converged: the step moved the value by less than 1e-11 relative (the next would move it far
+    // less). A step that lands lower still narrows the bracket (the peak lies between it and the best).
+    if (std::abs(yv - best) <= 1e-11 * yv) break;
     bk.t[worst] = tv;
     bk.y[worst] = yv;
     for (int a = 0; a < 2; ++a)
