@@ -36,7 +36,7 @@ constexpr int kChunk = 256;
 
 struct Chunk {
   int piece, j0, j1;
-  double J_e;  // the chunk's part of the Simpson sum
+  double J_e;  // the chunk's part of the quadrature sum
 };
 
 }  // namespace
@@ -57,7 +57,7 @@ double Evaluator::sweep_direct(int threads) {
     EvalWorkspace::Impl& w = worker == 0 ? ws_ : *extra[static_cast<std::size_t>(worker - 1)];
     Chunk& ch = chunks[static_cast<std::size_t>(c)];
     const Piece& pc = ws_.pieces[static_cast<std::size_t>(ch.piece)];
-    const double h3 = (pc.t1 - pc.t0) / pc.intervals / 3.0;
+    const QuadratureWeights weights = piece_weights(pc);
     w.have_q = false;
     for (int j = ch.j0; j < ch.j1; ++j) {
       check_interrupt();
@@ -76,7 +76,7 @@ double Evaluator::sweep_direct(int threads) {
         jerk_sample(P_, w, st, pc.segment);
         for (int i = 0; i < n_; ++i) row[3 * np_ + i] = std::abs(w.qddd(i));
       }
-      ch.J_e += simpson_weight(j, pc.intervals, h3) * w.tau.squaredNorm();
+      ch.J_e += quadrature_weight(j, pc.intervals, weights) * w.tau.squaredNorm();
     }
   };
   ThreadPool pool(workers);

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "cruise_table.hpp"
+#include "structured_formula.hpp"
 #include "tetraj/problem.hpp"
 
 namespace tetraj {
@@ -32,7 +33,15 @@ struct Piece {
   int first = 0;        ///< index of the piece's first sample in the workspace's sample arrays
   int first_block = 0;  ///< index of its first block (of detail::kBlock samples)
   bool closed = false;  ///< the cruise in closed form (cruise_table.hpp): no samples
+  /// Composite Boole on the piece (intervals a multiple of 4: the closed-form cruise's ramps, see
+  /// build_pieces()), else composite Simpson (intervals even).
+  bool boole = false;
 };
+
+/// The quadrature weights of the piece's samples (steps of (t1 - t0) / intervals).
+inline QuadratureWeights piece_weights(const Piece& pc) {
+  return quadrature_weights((pc.t1 - pc.t0) / pc.intervals, pc.boole);
+}
 
 /// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
 /// of one quantity often sit at the same limit (the swarm balances them).
@@ -77,10 +86,10 @@ struct EvalWorkspace::Impl {
 namespace detail {
 
 /// Split [0, t_f] into ws.pieces at the profile's switching times and where the path crosses a
-/// segment boundary, with at least `samples` intervals in all (an even number per piece). With
+/// segment boundary, with at least `samples` intervals in all (an even number per piece, Simpson). With
 /// `whole_cruise` (the closed-form cruise) the cruise stays one piece across segment boundaries, and
 /// only the ramps' boundaries are looked up: the cost does not grow with the segments the cruise
-/// crosses.
+/// crosses; the ramps' pieces take Boole on half their share of `samples` (Piece::boole).
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
                   bool whole_cruise = false);
 
@@ -124,6 +133,8 @@ class Evaluator {
   // peaks.cpp
   void refine_column(int r, int i);
   void collect_brackets(int c, double threshold);
+  void probe_end(int c, int p, bool at_start, double threshold);
+  void offer_bracket(double estimate, const double t[3], const double y[3], int piece);
   void refine_bracket(Bracket& bk, int r, int i);
   double value_at(int r, int i, const Piece& pc, double t);
   double structured_value(int r, int i, const Piece& pc, double t);

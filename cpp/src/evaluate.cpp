@@ -108,10 +108,11 @@ void Evaluator::lay_out(int samples) {
 
 // One piece in the kernel, in chunks of kSweepChunk intervals with an interrupt check between them (a
 // piece of a very large evaluation lasts ~1 us per sample). Chunks start at even multiples of kBlock
-// and share their end sample with the next one: the Simpson weights 1 + 1 of the shared sample add up
-// to its weight 2 in the piece, and the next chunk rewrites the one-sample block the previous one
-// ended with. An evaluation of up to kSweepChunk intervals per piece (the default 1000) is one call.
-// `values`, `block_max`, `block_min`: the piece's first rows (C values each).
+// and share their end sample with the next one: the end weights of the shared sample add up to its
+// weight in the piece (Simpson 1 + 1 = 2, Boole 7 + 7 = 14 at a multiple of 4), and the next chunk
+// rewrites the one-sample block the previous one ended with. An evaluation of up to kSweepChunk
+// intervals per piece (the default 1000) is one call. `values`, `block_max`, `block_min`: the piece's
+// first rows (C values each).
 static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, const KernelPiece& kp,
                             std::size_t C, double* values, double* block_max, double* block_min) {
   constexpr int kSweepChunk = 1024 * kBlock;
@@ -133,7 +134,7 @@ static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, c
 }
 
 // |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
-// kernel; returns the Simpson sum of tau^T tau.
+// kernel; returns the Simpson (Boole) sum of tau^T tau.
 double Evaluator::sweep_structured() {
   const JointPath& jp = P_.joint_path();
   const std::vector<int>& offsets = jp.segment_offsets();
@@ -154,6 +155,7 @@ double Evaluator::sweep_structured() {
     if (jerk_) kp.sddd = &ws_.sddd[f];
     kp.count = pc.intervals + 1;
     kp.h = (pc.t1 - pc.t0) / pc.intervals;
+    kp.boole = pc.boole;
     const std::size_t seg = static_cast<std::size_t>(pc.segment);
     const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
     KernelSegment ks;

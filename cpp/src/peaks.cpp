@@ -14,7 +14,8 @@ namespace tetraj::detail {
 namespace {
 
 // The most steps of the peak refinement. Three left 1 in 400 random x of the paper's problem 1.4e-8
-// from the dense maximum; four or more leave at most 6e-10. A converged step ends it early.
+// from the dense maximum (and 3 in 400 with the closed-form cruise's ramps at half the density:
+// 7.5e-8); four or more leave at most 6e-10. A converged step ends it early.
 constexpr int kRefineSteps = 6;
 
 }  // namespace
@@ -68,6 +69,26 @@ void Evaluator::refine_column(int r, int i) {
     if (bk.piece >= 0 && bk.estimate > (1.0 - 1e-3) * out_.max_abs(r, i)) refine_bracket(bk, r, i);
 }
 
+namespace {
+
+// The vertex of the parabola through three equally spaced samples y0, y1, y2, when they bracket a peak:
+// a local maximum (y1 the highest), or an off-centre vertex inside the first interval of a piece (`first`:
+// the triple starts the piece) or its last (`last`), where no sample is a local maximum (just after or
+// before a switching time). With c < 0 the vertex lies (y0 - y2) / (2c) intervals from the middle sample:
+// at or right of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
+bool bracketed_vertex(double y0, double y1, double y2, bool first, bool last, double& peak) {
+  const double cc = y0 - 2.0 * y1 + y2;
+  if (!(cc < 0.0)) return false;
+  const bool centred = y1 >= y0 && y1 >= y2;
+  const bool at_first = first && y0 >= y1 && y0 - y2 <= -2.0 * cc;
+  const bool at_last = last && y2 >= y1 && y2 - y0 <= -2.0 * cc;
+  if (!(centred || at_first || at_last)) return false;
+  peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * cc);
+  return true;
+}
+
+}  // namespace
+
 // The kBrackets highest parabola vertices above `threshold` in column c, into ws.brackets.
 void Evaluator::collect_brackets(int c, double threshold) {
   for (int b = 0; b < blocks_; ++b) {
@@ -80,35 +101,59 @@ void Evaluator::collect_brackets(int c, double threshold) {
     const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
     const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
     for (int jm = j_begin; jm < j_end; ++jm) {
-      const double y0 = col[static_cast<std::size_t>(jm - 1) * C_],
-                   y1 = col[static_cast<std::size_t>(jm) * C_],
-                   y2 = col[static_cast<std::size_t>(jm + 1) * C_];
+      const double y[3] = {col[static_cast<std::size_t>(jm - 1) * C_], col[static_cast<std::size_t>(jm) * C_],
+                           col[static_cast<std::size_t>(jm + 1) * C_]};
+      const bool first = jm == 1, last = jm == pc.intervals - 1;
       // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
-      // rejects almost every sample); the first and last triples also take an off-centre vertex.
-      if ((y1 < y0 || y1 < y2) && jm != 1 && jm != pc.intervals - 1) continue;
-      const double cc = y0 - 2.0 * y1 + y2;
-      if (!(cc < 0.0)) continue;
-      // Vertex at (y0 - y2) / (2c) intervals from the middle sample; with c < 0 it lies at or right
-      // of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
-      const bool centred = y1 >= y0 && y1 >= y2;
-      const bool first = jm == 1 && y0 >= y1 && y0 - y2 <= -2.0 * cc;
-      const bool last = jm == pc.intervals - 1 && y2 >= y1 && y2 - y0 <= -2.0 * cc;
-      if (!(centred || first || last)) continue;
-      const double peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * cc);
-      if (!(peak > threshold)) continue;
-      Bracket* slot = &ws_.brackets[0];  // the lowest of the kept peaks makes room
-      for (int q = 1; q < kBrackets; ++q)
-        if (ws_.brackets[static_cast<std::size_t>(q)].estimate < slot->estimate)
-          slot = &ws_.brackets[static_cast<std::size_t>(q)];
-      if (!(peak > slot->estimate)) continue;
-      slot->estimate = peak;
-      for (int a = 0; a < 3; ++a) {
-        slot->t[a] = sample_time(pc, jm - 1 + a);
-        slot->y[a] = col[static_cast<std::size_t>(jm - 1 + a) * C_];
+      // rejects almost every sample).
+      if ((y[1] < y[0] || y[1] < y[2]) && !first && !last) continue;
+      double peak = 0.0;
+      if (bracketed_vertex(y[0], y[1], y[2], first, last, peak)) {
+        if (peak > threshold) {
+          const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
+          offer_bracket(peak, t, y, p);
+        }
+      } else if (pc.boole && ((first && y[0] >= y[1] && y[0] > threshold) ||
+                              (last && y[2] >= y[1] && y[2] > threshold))) {
+        probe_end(c, p, first, threshold);
       }
-      slot->piece = p;
     }
   }
+}
+
+// A piece by Boole has half the sample density (build_pieces): a peak just inside its first or last
+// interval (next to a switching time) can escape the end triple, whose parabola then puts the vertex
+// outside the piece although the end sample is the highest. The end triple is taken again at a quarter
+// of the spacing, from two values computed here, and tested alike.
+void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
+  const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
+  const int r = c / np_, i = c % np_;
+  const double h = 0.25 * (pc.t1 - pc.t0) / pc.intervals;
+  const int j_end = at_start ? 0 : pc.intervals;
+  const double y_end =
+      ws_.values[static_cast<std::size_t>(pc.first + j_end) * C_ + static_cast<std::size_t>(c)];
+  const double t[3] = {at_start ? pc.t0 : pc.t1 - 2.0 * h, at_start ? pc.t0 + h : pc.t1 - h,
+                       at_start ? pc.t0 + 2.0 * h : pc.t1};
+  double y[3];
+  for (int a = 0; a < 3; ++a) y[a] = a == (at_start ? 0 : 2) ? y_end : value_at(r, i, pc, t[a]);
+  double peak = 0.0;
+  if (bracketed_vertex(y[0], y[1], y[2], at_start, !at_start, peak) && peak > threshold)
+    offer_bracket(peak, t, y, p);
+}
+
+// Keeps the bracket if its estimate beats the lowest of the kept ones (which makes room).
+void Evaluator::offer_bracket(double estimate, const double t[3], const double y[3], int piece) {
+  Bracket* slot = &ws_.brackets[0];
+  for (int q = 1; q < kBrackets; ++q)
+    if (ws_.brackets[static_cast<std::size_t>(q)].estimate < slot->estimate)
+      slot = &ws_.brackets[static_cast<std::size_t>(q)];
+  if (!(estimate > slot->estimate)) return;
+  slot->estimate = estimate;
+  for (int a = 0; a < 3; ++a) {
+    slot->t[a] = t[a];
+    slot->y[a] = y[a];
+  }
+  slot->piece = piece;
 }
 
 // Up to kRefineSteps steps of successive parabolic interpolation on one bracket of quantity r, joint i.

@@ -72,7 +72,7 @@ __attribute__((always_inline)) inline V splat(double x) {
 // The per-sample inputs of one block, computed for the whole block first (vectorised across samples)
 // so that the loads of the sample loop do not wait for them: the first of the 4 interpolation nodes
 // that centre s and their cubic Lagrange weights (the formula of JointPath::interpolate, never
-// crossing the segment's ends), the Simpson weight and the powers of the path state.
+// crossing the segment's ends), the quadrature weight and the powers of the path state.
 struct BlockInputs {
   int node[kBlock];
   double w[4][kBlock], wq[kBlock], sd1[kBlock], sd2[kBlock], sdd1[kBlock];
@@ -82,14 +82,15 @@ struct BlockInputs {
 // Sample u of the block's inputs, one at a time (the tail of block_inputs()).
 template <bool Jerk>
 __attribute__((always_inline)) inline void sample_inputs(const KernelSegment& seg, const KernelPiece& pc,
-                                                         int b0, int u, int m, double xmax, double h3,
-                                                         int last, BlockInputs& in) {
+                                                         int b0, int u, int m, double xmax,
+                                                         const QuadratureWeights& wq, int last,
+                                                         BlockInputs& in) {
   const int j = b0 + u;
   const double x = std::clamp((pc.s[j] - seg.s0) * seg.inv_h, 0.0, xmax);
   double wu[4];
   in.node[u] = cubic_stencil(x, m, wu);
   for (int k = 0; k < 4; ++k) in.w[k][u] = wu[k];
-  in.wq[u] = simpson_weight(j, last, h3);
+  in.wq[u] = quadrature_weight(j, last, wq);
   in.sd1[u] = pc.sd[j];
   in.sd2[u] = pc.sd[j] * pc.sd[j];
   in.sdd1[u] = pc.sdd[j];
@@ -105,7 +106,8 @@ __attribute__((always_inline)) inline void sample_inputs(const KernelSegment& se
 // only, so no multiply-add is contracted in either.
 template <bool Jerk>
 __attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg, const KernelPiece& pc,
-                                                       int b0, int u, int m, double xmax, double h3, int last,
+                                                       int b0, int u, int m, double xmax,
+                                                       const QuadratureWeights& wq, int last,
                                                        BlockInputs& in) {
   typedef int i4 __attribute__((vector_size(16)));
   typedef long long l4 __attribute__((vector_size(32)));
@@ -124,9 +126,14 @@ __attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg,
   cubic_weights(t, w);
   for (int k = 0; k < 4; ++k) store(in.w[k] + u, w[k]);
   const l4 jj = {j, j + 1, j + 2, j + 3};
-  const l4 odd = (jj & 1) != 0, end = (jj == 0) | (jj == last);  // simpson_weight()
-  const v4 inner = odd ? splat<v4>(4.0 * h3) : splat<v4>(2.0 * h3);
-  store(in.wq + u, end ? splat<v4>(h3) : inner);
+  // quadrature_weight(): the weight of sample jj by its position, from the four weights in one vector
+  static_assert(sizeof(QuadratureWeights) == sizeof(v4), "end, odd, two, four");
+  v4 all;
+  std::memcpy(&all, &wq, sizeof all);
+  const l4 pick = (jj == 0) | (jj == last)
+                      ? l4{0, 0, 0, 0}
+                      : ((jj & 1) != 0 ? l4{1, 1, 1, 1} : ((jj & 2) != 0 ? l4{2, 2, 2, 2} : l4{3, 3, 3, 3}));
+  store(in.wq + u, __builtin_shuffle(all, pick));
   const v4 sd = load<v4>(pc.sd + j), sdd = load<v4>(pc.sdd + j);
   store(in.sd1 + u, sd);
   store(in.sd2 + u, sd * sd);
@@ -138,17 +145,18 @@ __attribute__((always_inline)) inline void four_inputs(const KernelSegment& seg,
   }
 }
 
-// m = seg.intervals, xmax = m, h3 = pc.h / 3, last = pc.count - 1: computed once per piece by the caller
-// (the stores of the sample loop may alias pc and seg for all the compiler knows). Four samples at a
-// time (the scalar version did not vectorise: ~1/3 of the kernel's instructions), the last ones of a
-// short block one by one.
+// m = seg.intervals, xmax = m, wq = the piece's quadrature weights, last = pc.count - 1: computed once per
+// piece by the caller (the stores of the sample loop may alias pc and seg for all the compiler knows). Four
+// samples at a time (the scalar version did not vectorise: ~1/3 of the kernel's instructions), the last ones
+// of a short block one by one.
 template <bool Jerk>
 __attribute__((always_inline)) inline void block_inputs(const KernelSegment& seg, const KernelPiece& pc,
-                                                        int b0, int nb, int m, double xmax, double h3,
-                                                        int last, BlockInputs& in) {
+                                                        int b0, int nb, int m, double xmax,
+                                                        const QuadratureWeights& wq, int last,
+                                                        BlockInputs& in) {
   int u = 0;
-  for (; u + 4 <= nb; u += 4) four_inputs<Jerk>(seg, pc, b0, u, m, xmax, h3, last, in);
-  for (; u < nb; ++u) sample_inputs<Jerk>(seg, pc, b0, u, m, xmax, h3, last, in);
+  for (; u + 4 <= nb; u += 4) four_inputs<Jerk>(seg, pc, b0, u, m, xmax, wq, last, in);
+  for (; u < nb; ++u) sample_inputs<Jerk>(seg, pc, b0, u, m, xmax, wq, last, in);
 }
 
 // The running sums of one piece and the statistics of the current block, per vector of L joints.
@@ -158,7 +166,7 @@ struct Accumulators {
 };
 
 // Sample u of the block: interpolate g', g'', a, b, c (and g''') for every joint vector, the
-// structured formulas, |values| to `row` and the Simpson sum (the block's maxima and minima:
+// structured formulas, |values| to `row` and the quadrature sum (the block's maxima and minima:
 // block_stats()).
 template <class V, int kG, bool Cruise, bool Jerk>
 __attribute__((always_inline)) inline void sweep_sample(const KernelSegment& seg, const BlockInputs& in,
@@ -236,7 +244,8 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   }
   const V zero = splat<V>(0.0), inf = splat<V>(std::numeric_limits<double>::infinity());
   const int m = seg.intervals;
-  const double xmax = static_cast<double>(m), h3 = pc.h / 3.0;
+  const double xmax = static_cast<double>(m);
+  const QuadratureWeights wq = quadrature_weights(pc.h, pc.boole);
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
     for (int k = 0; k < Q * g; ++k) {
@@ -245,7 +254,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
     }
     const int nb = std::min(pc.count, b0 + kBlock) - b0;
     BlockInputs in;
-    block_inputs<Jerk>(seg, pc, b0, nb, m, xmax, h3, last, in);
+    block_inputs<Jerk>(seg, pc, b0, nb, m, xmax, wq, last, in);
     for (int u = 0; u < nb; ++u)
       sweep_sample<V, kG, Cruise, Jerk>(seg, in, u, g, out + static_cast<std::size_t>(b0 + u) * C, s);
     block_stats<V, kG, Q>(out + static_cast<std::size_t>(b0) * C, nb, g, s);

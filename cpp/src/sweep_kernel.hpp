@@ -32,15 +32,18 @@ struct KernelPiece {
   const double* sdd = nullptr;
   const double* sddd = nullptr;  ///< path jerk; read only with KernelSegment::jerk_rows
   int count = 0;
-  double h = 0.0;  ///< time step [s] (Simpson weights h/3 (1, 4, 2, ..., 4, 1))
+  double h = 0.0;  ///< time step [s]
+  /// Composite Boole (count - 1 a multiple of 4: weights 2h/45 (7, 32, 12, 32, 14, ..., 32, 7)), else
+  /// composite Simpson (count - 1 even: h/3 (1, 4, 2, ..., 4, 1)).
+  bool boole = false;
 };
 
 /// For every sample of the piece: g', g'', a, b, c by cubic Lagrange interpolation on the segment's
 /// nodes (the same formula as JointPath::interpolate), then qd = g' sd, qdd = g'' sd^2 + g' sdd,
 /// tau = a sdd + b sd^2 + c + mu qd. Writes |tau|, |qd|, |qdd| (3 np values per sample, in that order)
 /// to `abs_out`; for each block of kBlock samples (the last one may be shorter) the column-wise maximum
-/// and minimum of those values to `block_max`, `block_min` (3 np per block). Returns the Simpson sum
-/// of tau^T tau over the piece.
+/// and minimum of those values to `block_max`, `block_min` (3 np per block). Returns the Simpson (or
+/// Boole) sum of tau^T tau over the piece.
 /// With segment.jerk_rows set (a separate instantiation; the default path is unchanged) also
 /// qddd = g''' sd^3 + 3 g'' sd sdd + g' sddd: 4 np values per sample and per block (tau, qd, qdd, qddd).
 /// @param np 4, 8 (fast paths) or any multiple of 4.

@@ -152,10 +152,11 @@ void TimingSweep::interval(Eigen::Index k, int substeps) {
     const double sb = s0 + v0 * tb + 0.5 * u * tb * tb;
     const int seg = jp_.path().segment_index(0.5 * (sa + sb));
     const double h = (tb - ta) / substeps;
+    const detail::QuadratureWeights simpson = detail::simpson_weights(h);
     for (int j = 0; j <= substeps; ++j) {
       const double tau_j = j == substeps ? tb : ta + j * h;
       const double ss = std::clamp(s0 + v0 * tau_j + 0.5 * u * tau_j * tau_j, s0, s1);
-      sample(seg, t0 + tau_j, ss, v0 + u * tau_j, u, detail::simpson_weight(j, substeps, h / 3.0));
+      sample(seg, t0 + tau_j, ss, v0 + u * tau_j, u, detail::quadrature_weight(j, substeps, simpson));
     }
   }
 }

@@ -3,9 +3,12 @@
 // maxima from the exact integrals and maxima of the interpolated grid instead of samples.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
+#include "../../cpp/src/eval_detail.hpp"
+#include "../../cpp/src/structured_formula.hpp"
 #include "../../examples/paper_problem.hpp"
 
 using namespace tetraj;
@@ -90,8 +93,10 @@ TEST(Cruise, OptionIsCheckedByTheCore) {
 }
 
 // At the paper's x, 100,000 samples: the cruise's quadrature is the only difference (the ramps are
-// sampled identically); and at the default 1000, the closed form differs from the sampled evaluation
-// by less than the sampled evaluation's own quadrature error (measured: 7e-12 against 7.4e-11 relative).
+// sampled alike: Boole against Simpson, both far below round-off there). At the default 1000 the closed
+// form (Boole on the ramps at half the density, 119 samples) errs less against the dense reference than
+// the sampled evaluation (Simpson, 1028 samples) does (measured: 2.9e-11 against 7.4e-11 relative), so
+// the two differ by less than twice the sampled evaluation's own quadrature error.
 TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
   const Evaluation c = C.evaluate(10.498, 8.394, 0.568, Mode::structured, 100000);
@@ -99,9 +104,11 @@ TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
   expect_same(c, s, S.limits(), 1e-9, 1e-8, "paper x, 1e5 samples");
   EXPECT_LT(c.samples, s.samples / 4);  // the cruise (80 % of the time) holds no samples
   const Evaluation c1 = C.evaluate(10.498, 8.394, 0.568), s1 = S.evaluate(10.498, 8.394, 0.568);
+  EXPECT_EQ(c1.samples, 119);  // the ramps: 3 + 3 pieces of 16, 20 or 24 Boole intervals
   const double own_error = std::abs(s1.J_e - s.J_e);  // the sampled mode's quadrature error at 1000
   EXPECT_GT(own_error, 0.0);
-  EXPECT_LE(std::abs(c1.J_e - s1.J_e), own_error);
+  EXPECT_LT(std::abs(c1.J_e - s.J_e), 0.5 * own_error);
+  EXPECT_LE(std::abs(c1.J_e - s1.J_e), 2.0 * own_error);
   expect_same(c1, s1, S.limits(), 1e-9, 1e-8, "paper x, 1000 samples");
   EXPECT_EQ(c1.binding.quantity, s1.binding.quantity);
   EXPECT_EQ(c1.binding.joint, s1.binding.joint);
@@ -137,6 +144,61 @@ TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   }
   EXPECT_GT(feasible, 100);
   EXPECT_LT(feasible, 900);
+}
+
+// At the default 1000 intervals, every peak located, over 400 random x: the closed form (Boole on the
+// ramps at half the density) against the sampled evaluation at 20,000 (the reference, its own errors
+// ~1e-13), and beside the sampled evaluation at 1000 (Simpson at the full density). Measured: J_e errs
+// 1.7e-11 relative at the median and at most 5.3e-10 (Simpson 1.4e-10 and 3.6e-9), below Simpson's
+// error at 371 of the 400 x; the maxima err at most 2.5e-11 (Simpson 2.3e-11).
+TEST(Cruise, ClosedFormAtTheDefaultDensityIsAsAccurateAsTheSampledOne) {
+  const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
+  EvalWorkspace wc(C), ws(S), wr(S);
+  Evaluation c, s, ref;
+  std::vector<double> err_c, err_s;
+  for (const auto& x : random_timings(400, 21)) {
+    const std::string where =
+        "x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " + std::to_string(x[2]) + "]";
+    S.evaluate(x[0], x[1], x[2], Mode::structured, wr, ref, 20000);
+    C.evaluate(x[0], x[1], x[2], Mode::structured, wc, c);
+    S.evaluate(x[0], x[1], x[2], Mode::structured, ws, s);
+    expect_same(c, ref, S.limits(), 3e-9, 1e-9, where + " (closed form)");
+    expect_same(s, ref, S.limits(), 1e-8, 1e-9, where + " (sampled)");
+    err_c.push_back(std::abs(c.J_e / ref.J_e - 1.0));
+    err_s.push_back(std::abs(s.J_e / ref.J_e - 1.0));
+    if (HasFailure()) break;
+  }
+  int better = 0;
+  for (std::size_t k = 0; k < err_c.size(); ++k) better += err_c[k] < err_s[k];
+  EXPECT_GT(better, 0.8 * static_cast<double>(err_c.size()));
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+  };
+  EXPECT_LT(median(err_c), 0.3 * median(err_s));
+  EXPECT_LT(median(err_c), 1e-10);
+}
+
+// Short transitions (t_b of 10 to 60 ms, as the weld seam's 50 ms): a peak often sits just inside a
+// switching time, in the first or last interval of a piece, where the ramps' half density can hide it
+// from the end triple (peaks.cpp, probe_end). Closed form at the default density against the sampled
+// evaluation at 20,000, every peak located.
+TEST(Cruise, ClosedFormFindsPeaksNextToShortTransitions) {
+  const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
+  EvalWorkspace wc(C), wr(S);
+  Evaluation c, ref;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> tf(6.0, 20.0), share(0.5, 0.9), tb(0.01, 0.06);
+  for (int k = 0; k < 400; ++k) {
+    const double t_f = tf(rng), t_u = share(rng) * t_f, t_b = tb(rng);
+    const double t_a = 0.5 * (t_f - t_u) - 2.0 * t_b;  // t_b = (t_f - t_u - 2 t_a) / 4
+    const std::string where =
+        "x = [" + std::to_string(t_f) + ", " + std::to_string(t_u) + ", " + std::to_string(t_a) + "]";
+    S.evaluate(t_f, t_u, t_a, Mode::structured, wr, ref, 20000);
+    C.evaluate(t_f, t_u, t_a, Mode::structured, wc, c);
+    expect_same(c, ref, S.limits(), 3e-9, 1e-9, where);
+    if (HasFailure()) break;
+  }
 }
 
 // With a joint jerk limit the cruise's qddd = g''' v^3 comes from the table too.
@@ -218,4 +280,67 @@ TEST(Cruise, ClosedFormCoversThePathFromEndToEnd) {
   ASSERT_LT(c.sd_max * (t_a + 2.0 * t_b), 0.01 * C.path_length());  // ramps over < 1 % of the path
   expect_same(c, s, S.limits(), 1e-9, 1e-8, "short ramps");
   expect_torque_found_at_cutoff(C, x, 100000, s, "short ramps");
+}
+
+// The weights against closed-form integrals of t^k on [0, T]: Boole exact to degree 5 and Simpson to
+// degree 3 on any admissible count, and each fails one degree higher (so that a swapped or wrong weight
+// is seen).
+TEST(Quadrature, BooleIsExactToDegree5AndSimpsonToDegree3) {
+  using detail::QuadratureWeights;
+  const double T = 0.73;
+  auto rule = [&](const QuadratureWeights& w, int last, int k) {
+    double sum = 0.0;
+    for (int j = 0; j <= last; ++j) sum += detail::quadrature_weight(j, last, w) * std::pow(j * T / last, k);
+    return sum;
+  };
+  for (int last : {4, 8, 12, 40}) {
+    const QuadratureWeights boole = detail::boole_weights(T / last),
+                            simpson = detail::simpson_weights(T / last);
+    for (int k = 0; k <= 6; ++k) {
+      const double exact = std::pow(T, k + 1) / (k + 1);
+      const std::string where = "last " + std::to_string(last) + ", t^" + std::to_string(k);
+      if (k <= 5)
+        EXPECT_NEAR(rule(boole, last, k), exact, 1e-15) << "Boole, " << where;
+      else
+        EXPECT_GT(std::abs(rule(boole, last, k) - exact), 1e-12) << "Boole, " << where;
+      if (k <= 3)
+        EXPECT_NEAR(rule(simpson, last, k), exact, 1e-15) << "Simpson, " << where;
+      else
+        EXPECT_GT(std::abs(rule(simpson, last, k) - exact), 1e-12) << "Simpson, " << where;
+    }
+  }
+}
+
+// The pieces of the closed-form cruise's evaluation: every ramp piece by Boole on half the intervals of
+// the sample density (a multiple of 4, at least 8), the cruise one closed; with the sampled cruise (the
+// reference) every piece by Simpson on an even count of at least the density's.
+TEST(Quadrature, ClosedFormRampsUseBooleOnHalfTheIntervals) {
+  const Problem P = example::paper_problem();
+  EvalWorkspace::Impl ws(P);
+  int ramps = 0;
+  for (const auto& x : random_timings(200, 3)) {
+    const Profile prof(x[0], x[1], x[2], P.path_length());
+    for (bool closed : {true, false}) {
+      detail::build_pieces(prof, P.path(), 1000, ws, closed);
+      for (const detail::Piece& pc : ws.pieces) {
+        const double want = std::ceil(1000.0 * (pc.t1 - pc.t0) / x[0] - 1e-9);
+        const std::string where = "x = [" + std::to_string(x[0]) + ", " + std::to_string(x[1]) + ", " +
+                                  std::to_string(x[2]) + "], piece at " + std::to_string(pc.t0);
+        if (closed && pc.phase != detail::kCruisePhase) {
+          ++ramps;
+          EXPECT_TRUE(pc.boole) << where;
+          EXPECT_EQ(pc.intervals % 4, 0) << where;
+          EXPECT_GE(pc.intervals, 8) << where;
+          EXPECT_GE(pc.intervals, 0.5 * want) << where;
+          EXPECT_LE(pc.intervals, std::max(8.0, 0.5 * want + 3.5)) << where;
+        } else {
+          EXPECT_FALSE(pc.boole) << where;
+          EXPECT_EQ(pc.intervals % 2, 0) << where;
+          EXPECT_GE(pc.intervals, std::max(2.0, want)) << where;
+        }
+      }
+    }
+    if (HasFailure()) break;
+  }
+  EXPECT_GT(ramps, 1000);
 }
