@@ -100,8 +100,8 @@ namespace detail {
 
 // Intervals of a ramp piece of the closed-form cruise, for `want` at the sample density: composite Boole
 // on half as many, rounded up to a multiple of 4, at least 8. Against a dense reference its J_e errs
-// less than Simpson on `want` (bench/README.md, "fourth session": at the paper's x 5e-12 against
-// 3e-11 relative), at half the kernel's work; at least 8 because Boole on 4 intervals of a short piece
+// less than Simpson on `want` (bench/README.md, "fourth session": at the paper's x 6.9e-12 against
+// 3.2e-11 relative), at half the kernel's work; at least 8 because Boole on 4 intervals of a short piece
 // erred up to 150x more than Simpson on 8.
 namespace {
 int boole_intervals(int want) { return std::max(8, 4 * ((want + 7) / 8)); }

@@ -104,7 +104,8 @@ TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
   expect_same(c, s, S.limits(), 1e-9, 1e-8, "paper x, 1e5 samples");
   EXPECT_LT(c.samples, s.samples / 4);  // the cruise (80 % of the time) holds no samples
   const Evaluation c1 = C.evaluate(10.498, 8.394, 0.568), s1 = S.evaluate(10.498, 8.394, 0.568);
-  EXPECT_EQ(c1.samples, 119);  // the ramps: 3 + 3 pieces of 16, 20 or 24 Boole intervals
+  // the ramps' 7 pieces (phase 4 split where the path's last arc ends): 112 Boole intervals, 119 samples
+  EXPECT_EQ(c1.samples, 119);
   const double own_error = std::abs(s1.J_e - s.J_e);  // the sampled mode's quadrature error at 1000
   EXPECT_GT(own_error, 0.0);
   EXPECT_LT(std::abs(c1.J_e - s.J_e), 0.5 * own_error);
