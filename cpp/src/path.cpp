@@ -577,26 +577,26 @@ std::vector<std::shared_ptr<const Segment>> blend_waypoints(const std::vector<Ve
   return blend(points, {radius}, closed, "blend_waypoints", "points", "radius", how, nullptr, nullptr);
 }
 
-Path Path::from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
-                          std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
+Path Path::blended(const std::vector<Vector3>& points, std::vector<double> radii, bool closed,
+                   const char* who, const char* pts, const char* one_radius, const CornerBlend& how,
+                   std::shared_ptr<const Orientation> orientation) {
   std::vector<double> ws;
   std::vector<CornerBlendInfo> info;
-  Path path(blend(points, radii, closed, "from_waypoints", "points", "", how, &ws, &info),
+  Path path(blend(points, std::move(radii), closed, who, pts, one_radius, how, &ws, &info),
             std::move(orientation));
   path.waypoint_s_ = std::move(ws);
   path.corner_blends_ = std::move(info);
   return path;
 }
 
+Path Path::from_waypoints(const std::vector<Vector3>& points, const std::vector<double>& radii, bool closed,
+                          std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
+  return blended(points, radii, closed, "from_waypoints", "points", "", how, std::move(orientation));
+}
+
 Path Path::from_waypoints(const std::vector<Vector3>& points, double radius, bool closed,
                           std::shared_ptr<const Orientation> orientation, const CornerBlend& how) {
-  std::vector<double> ws;
-  std::vector<CornerBlendInfo> info;
-  Path path(blend(points, {radius}, closed, "from_waypoints", "points", "radius", how, &ws, &info),
-            std::move(orientation));
-  path.waypoint_s_ = std::move(ws);
-  path.corner_blends_ = std::move(info);
-  return path;
+  return blended(points, {radius}, closed, "from_waypoints", "points", "radius", how, std::move(orientation));
 }
 
 Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, bool closed,
@@ -610,13 +610,8 @@ Path Path::rounded_polygon(const std::vector<Vector3>& corners, double radius, b
   if (radius == 0.0 && !(how.tolerance > 0.0))
     bad_value("rounded_polygon.corner_radius", "rounded_polygon", "corner_radius",
               "expected a radius > 0 m or a corner_tolerance > 0 m, got neither (radius 0, tolerance 0)");
-  std::vector<double> ws;
-  std::vector<CornerBlendInfo> info;
-  Path path(blend(corners, {radius}, closed, "rounded_polygon", "corners", "corner_radius", how, &ws, &info),
-            std::move(orientation));
-  path.waypoint_s_ = std::move(ws);
-  path.corner_blends_ = std::move(info);
-  return path;
+  return blended(corners, {radius}, closed, "rounded_polygon", "corners", "corner_radius", how,
+                 std::move(orientation));
 }
 
 Path Path::with_orientation(std::shared_ptr<const Orientation> orientation) const {

@@ -272,6 +272,12 @@ class Path {
   PathSample eval(double s) const { return eval_on(segment_index(s), s); }
 
  private:
+  // The tail of from_waypoints() and rounded_polygon(): blend the corners (`who`, `pts` and
+  // `one_radius` name the caller's fields in its errors), keep the waypoints' arc lengths and blends.
+  static Path blended(const std::vector<Vector3>& points, std::vector<double> radii, bool closed,
+                      const char* who, const char* pts, const char* one_radius, const CornerBlend& how,
+                      std::shared_ptr<const Orientation> orientation);
+
   std::vector<std::shared_ptr<const Segment>> segments_;
   std::shared_ptr<const Orientation> orientation_;
   std::vector<double> boundaries_;
