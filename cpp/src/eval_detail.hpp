@@ -17,7 +17,7 @@
 #include <vector>
 
 #include "cruise_table.hpp"
-#include "structured_formula.hpp"
+#include "quadrature.hpp"
 #include "tetraj/problem.hpp"
 
 namespace tetraj {
@@ -40,7 +40,8 @@ struct Piece {
 
 /// The quadrature weights of the piece's samples (steps of (t1 - t0) / intervals).
 inline QuadratureWeights piece_weights(const Piece& pc) {
-  return quadrature_weights((pc.t1 - pc.t0) / pc.intervals, pc.boole);
+  const double h = (pc.t1 - pc.t0) / pc.intervals;
+  return pc.boole ? boole_weights(h) : simpson_weights(h);
 }
 
 /// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks

@@ -154,8 +154,7 @@ double Evaluator::sweep_structured() {
     kp.sdd = &ws_.sdd[f];
     if (jerk_) kp.sddd = &ws_.sddd[f];
     kp.count = pc.intervals + 1;
-    kp.h = (pc.t1 - pc.t0) / pc.intervals;
-    kp.boole = pc.boole;
+    kp.weights = piece_weights(pc);
     const std::size_t seg = static_cast<std::size_t>(pc.segment);
     const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
     KernelSegment ks;

@@ -48,33 +48,4 @@ inline __attribute__((always_inline)) T joint_torque(T a, T b, T c, T mu, T qd, 
     return a * sdd + b * sd2 + c + mu * qd;
 }
 
-/// The weights of a composite Newton-Cotes rule on equal steps h, by the position of sample j of
-/// 0 ... last: the two ends, the odd samples, and the even inner ones at j = 2 and j = 0 (mod 4).
-struct QuadratureWeights {
-  double end, odd, two, four;
-};
-
-/// Composite Simpson (last even): h/3 (1, 4, 2, 4, ..., 2, 4, 1).
-inline QuadratureWeights simpson_weights(double h) {
-  const double h3 = h / 3.0;
-  return {h3, 4.0 * h3, 2.0 * h3, 2.0 * h3};
-}
-
-/// Composite Boole (last a multiple of 4): 2h/45 (7, 32, 12, 32, 14, 32, 12, 32, ..., 14, ..., 32, 7),
-/// exact for polynomials of degree 5 on each group of 4 steps (Simpson: degree 3 on 2 steps).
-inline QuadratureWeights boole_weights(double h) {
-  const double c = 2.0 * h / 45.0;
-  return {7.0 * c, 32.0 * c, 12.0 * c, 14.0 * c};
-}
-
-/// Boole's weights (`boole`) or Simpson's.
-inline QuadratureWeights quadrature_weights(double h, bool boole) {
-  return boole ? boole_weights(h) : simpson_weights(h);
-}
-
-/// Weight of sample j of 0 ... last under w.
-inline __attribute__((always_inline)) double quadrature_weight(int j, int last, const QuadratureWeights& w) {
-  return (j == 0 || j == last) ? w.end : ((j & 1) ? w.odd : ((j & 2) ? w.two : w.four));
-}
-
 }  // namespace tetraj::detail

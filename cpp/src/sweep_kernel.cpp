@@ -245,7 +245,7 @@ __attribute__((always_inline)) inline double sweep_impl(int g_rt, const KernelSe
   const V zero = splat<V>(0.0), inf = splat<V>(std::numeric_limits<double>::infinity());
   const int m = seg.intervals;
   const double xmax = static_cast<double>(m);
-  const QuadratureWeights wq = quadrature_weights(pc.h, pc.boole);
+  const QuadratureWeights& wq = pc.weights;
   const int last = pc.count - 1;
   for (int b0 = 0, blk = 0; b0 < pc.count; b0 += kBlock, ++blk) {
     for (int k = 0; k < Q * g; ++k) {

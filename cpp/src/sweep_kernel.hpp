@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cstddef>
 
+#include "quadrature.hpp"
+
 namespace tetraj::detail {
 
 /// Samples per block of the per-block maxima and minima (the peak search reads only the blocks that
@@ -24,18 +26,17 @@ struct KernelSegment {
   const double* jerk_rows = nullptr;
 };
 
-/// One smooth piece of the trajectory, sampled at `count` points (count - 1 even intervals of
-/// duration h), with the path state s, sd, sdd at each sample.
+/// One smooth piece of the trajectory, sampled at `count` points (count - 1 equal intervals), with the
+/// path state s, sd, sdd at each sample.
 struct KernelPiece {
   const double* s = nullptr;
   const double* sd = nullptr;
   const double* sdd = nullptr;
   const double* sddd = nullptr;  ///< path jerk; read only with KernelSegment::jerk_rows
   int count = 0;
-  double h = 0.0;  ///< time step [s]
-  /// Composite Boole (count - 1 a multiple of 4: weights 2h/45 (7, 32, 12, 32, 14, ..., 32, 7)), else
-  /// composite Simpson (count - 1 even: h/3 (1, 4, 2, ..., 4, 1)).
-  bool boole = false;
+  /// The quadrature weights of the samples (piece_weights(): Simpson, or Boole on the closed-form
+  /// cruise's ramps; count - 1 a multiple of the rule's panel).
+  QuadratureWeights weights{};
 };
 
 /// For every sample of the piece: g', g'', a, b, c by cubic Lagrange interpolation on the segment's

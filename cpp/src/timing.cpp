@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "limit_tally.hpp"
+#include "quadrature.hpp"
 #include "structured_formula.hpp"
 
 namespace tetraj {
