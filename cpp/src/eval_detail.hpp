@@ -33,15 +33,15 @@ struct Piece {
   int first = 0;        ///< index of the piece's first sample in the workspace's sample arrays
   int first_block = 0;  ///< index of its first block (of detail::kBlock samples)
   bool closed = false;  ///< the cruise in closed form (cruise_table.hpp): no samples
-  /// Composite Boole on the piece (intervals a multiple of 4: the closed-form cruise's ramps, see
-  /// build_pieces()), else composite Simpson (intervals even).
-  bool boole = false;
+  /// Composite Gauss-Lobatto on the piece (intervals / 4 panels, the samples at kLobattoNode: the
+  /// closed-form cruise's ramps, see build_pieces()), else composite Simpson (equal steps, intervals even).
+  bool lobatto = false;
 };
 
-/// The quadrature weights of the piece's samples (steps of (t1 - t0) / intervals).
+/// The quadrature weights of the piece's samples.
 inline QuadratureWeights piece_weights(const Piece& pc) {
   const double h = (pc.t1 - pc.t0) / pc.intervals;
-  return pc.boole ? boole_weights(h) : simpson_weights(h);
+  return pc.lobatto ? lobatto_weights(4.0 * h) : simpson_weights(h);
 }
 
 /// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
@@ -90,7 +90,7 @@ namespace detail {
 /// segment boundary, with at least `samples` intervals in all (an even number per piece, Simpson). With
 /// `whole_cruise` (the closed-form cruise) the cruise stays one piece across segment boundaries, and
 /// only the ramps' boundaries are looked up: the cost does not grow with the segments the cruise
-/// crosses; the ramps' pieces take Boole on half their share of `samples` (Piece::boole).
+/// crosses; the ramps' pieces take Gauss-Lobatto on a quarter of their share of `samples` (Piece::lobatto).
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
                   bool whole_cruise = false);
 
@@ -104,9 +104,12 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
 /// Joint jerk at the state st on `segment` into ws.qddd, from the grid's g', g'', g''' in both modes.
 void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment);
 
-/// Time of sample j of a piece (its end exactly at j = intervals).
+/// Time of sample j of a piece (its end exactly at j = intervals): at equal steps, or at the nodes of
+/// Gauss-Lobatto's panels (Profile::sample_phase_lobatto, the same formula).
 inline double sample_time(const Piece& pc, int j) {
-  return j == pc.intervals ? pc.t1 : pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
+  if (j == pc.intervals) return pc.t1;
+  if (pc.lobatto) return pc.t0 + ((j >> 2) + kLobattoNode[j & 3]) * (4.0 * ((pc.t1 - pc.t0) / pc.intervals));
+  return pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
 }
 
 /// Grow v to at least `size` (with headroom); buffers only grow, so a reused workspace does not allocate.

@@ -109,7 +109,8 @@ void Evaluator::lay_out(int samples) {
 // One piece in the kernel, in chunks of kSweepChunk intervals with an interrupt check between them (a
 // piece of a very large evaluation lasts ~1 us per sample). Chunks start at even multiples of kBlock
 // and share their end sample with the next one: the end weights of the shared sample add up to its
-// weight in the piece (Simpson 1 + 1 = 2, Boole 7 + 7 = 14 at a multiple of 4), and the next chunk
+// weight in the piece (Simpson 1 + 1 = 2, Gauss-Lobatto 9 + 9 = 18 at a panel's end: kBlock is a multiple of
+// 4), and the next chunk
 // rewrites the one-sample block the previous one ended with. An evaluation of up to kSweepChunk
 // intervals per piece (the default 1000) is one call. `values`, `block_max`, `block_min`: the piece's
 // first rows (C values each).
@@ -134,7 +135,7 @@ static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, c
 }
 
 // |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
-// kernel; returns the Simpson (Boole) sum of tau^T tau.
+// kernel; returns the Simpson (Gauss-Lobatto) sum of tau^T tau.
 double Evaluator::sweep_structured() {
   const JointPath& jp = P_.joint_path();
   const std::vector<int>& offsets = jp.segment_offsets();
@@ -143,9 +144,12 @@ double Evaluator::sweep_structured() {
     if (pc.closed) continue;  // sweep_cruise()
     check_interrupt();
     const std::size_t f = static_cast<std::size_t>(pc.first);
-    if (jerk_)
-      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
-                         &ws_.sddd[f]);
+    double* sddd = jerk_ ? &ws_.sddd[f] : nullptr;
+    if (pc.lobatto)
+      prof_.sample_phase_lobatto(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
+                                 sddd);
+    else if (jerk_)
+      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], sddd);
     else
       prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f]);
     KernelPiece kp;

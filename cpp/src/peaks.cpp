@@ -14,8 +14,8 @@ namespace tetraj::detail {
 namespace {
 
 // The most steps of the peak refinement. Three left 1 in 400 random x of the paper's problem 1.4e-8
-// from the dense maximum (and 3 in 400 with the closed-form cruise's ramps at half the density:
-// 7.5e-8); four or more leave at most 6e-10. A converged step ends it early.
+// from the dense maximum (and 3 in 400 with the closed-form cruise's ramps by Boole at half the
+// density: 7.5e-8); four or more leave at most 6e-10. A converged step ends it early.
 constexpr int kRefineSteps = 6;
 
 }  // namespace
@@ -45,11 +45,11 @@ void Evaluator::sampled_maxima() {
 // A local maximum of the samples (y0 <= y1 >= y2), or a peak inside the first or last interval of a
 // piece (just after a switching time, where no sample is a local maximum: the off-centre vertex
 // counts), is bracketed by three samples; the parabola through them estimates it. The estimate
-// exceeds the highest of the three samples by at most half their spread, so only blocks with
-// max + (max - min)/2 above the threshold are searched. The kBrackets highest estimates within 1e-3
-// of the maximum are located by successive parabolic interpolation (kRefineSteps evaluations at most,
-// until a step moves the value by less than 1e-11 relative; the error falls from O(h^3) to round-off
-// for a smooth peak). Every maximum remains a value the trajectory takes at an evaluated time.
+// exceeds the highest of the three samples by less than half their spread (block_reach()), so only blocks
+// with max + (max - min)/2 above the threshold are searched. The kBrackets highest estimates within 1e-3 of
+// the maximum are located by successive parabolic interpolation (kRefineSteps evaluations at most, until a
+// step moves the value by less than 1e-11 relative; the error falls from O(h^3) to round-off for a smooth
+// peak). Every maximum remains a value the trajectory takes at an evaluated time.
 void Evaluator::refine_peaks() {
   ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
   for (int r = 0; r < Q_; ++r)
@@ -71,19 +71,22 @@ void Evaluator::refine_column(int r, int i) {
 
 namespace {
 
-// The vertex of the parabola through three equally spaced samples y0, y1, y2, when they bracket a peak:
-// a local maximum (y1 the highest), or an off-centre vertex inside the first interval of a piece (`first`:
-// the triple starts the piece) or its last (`last`), where no sample is a local maximum (just after or
-// before a switching time). With c < 0 the vertex lies (y0 - y2) / (2c) intervals from the middle sample:
-// at or right of the first sample iff y0 - y2 <= -2c, at or left of the last one iff y2 - y0 <= -2c.
-bool bracketed_vertex(double y0, double y1, double y2, bool first, bool last, double& peak) {
-  const double cc = y0 - 2.0 * y1 + y2;
-  if (!(cc < 0.0)) return false;
-  const bool centred = y1 >= y0 && y1 >= y2;
-  const bool at_first = first && y0 >= y1 && y0 - y2 <= -2.0 * cc;
-  const bool at_last = last && y2 >= y1 && y2 - y0 <= -2.0 * cc;
+// The vertex of the parabola through three samples (t[0] < t[1] < t[2]), when they bracket a peak: a
+// local maximum (y[1] the highest), or an off-centre vertex inside the first interval of a piece
+// (`first`: the triple starts the piece) or its last (`last`), where no sample is a local maximum (just
+// after or before a switching time). The parabola y[1] + b u + c u^2 (u = t - t[1]) has its vertex at
+// u = -b / (2c) when c < 0.
+bool bracketed_vertex(const double t[3], const double y[3], bool first, bool last, double& peak) {
+  const double h0 = t[1] - t[0], h2 = t[2] - t[1];
+  const double c = ((y[2] - y[1]) * h0 + (y[0] - y[1]) * h2) / (h0 * h2 * (h0 + h2));
+  if (!(c < 0.0)) return false;
+  const double b = (y[2] - y[1]) / h2 - c * h2;
+  const double u = -b / (2.0 * c);
+  const bool centred = y[1] >= y[0] && y[1] >= y[2];
+  const bool at_first = first && y[0] >= y[1] && u >= -h0;
+  const bool at_last = last && y[2] >= y[1] && u <= h2;
   if (!(centred || at_first || at_last)) return false;
-  peak = y1 - (y2 - y0) * (y2 - y0) / (8.0 * cc);
+  peak = y[1] - b * b / (4.0 * c);
   return true;
 }
 
@@ -107,28 +110,26 @@ void Evaluator::collect_brackets(int c, double threshold) {
       // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
       // rejects almost every sample).
       if ((y[1] < y[0] || y[1] < y[2]) && !first && !last) continue;
+      const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
       double peak = 0.0;
-      if (bracketed_vertex(y[0], y[1], y[2], first, last, peak)) {
-        if (peak > threshold) {
-          const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
-          offer_bracket(peak, t, y, p);
-        }
-      } else if (pc.boole && ((first && y[0] >= y[1] && y[0] > threshold) ||
-                              (last && y[2] >= y[1] && y[2] > threshold))) {
+      if (bracketed_vertex(t, y, first, last, peak)) {
+        if (peak > threshold) offer_bracket(peak, t, y, p);
+      } else if (pc.lobatto && ((first && y[0] >= y[1] && y[0] > threshold) ||
+                                (last && y[2] >= y[1] && y[2] > threshold))) {
         probe_end(c, p, first, threshold);
       }
     }
   }
 }
 
-// A piece by Boole has half the sample density (build_pieces): a peak just inside its first or last
-// interval (next to a switching time) can escape the end triple, whose parabola then puts the vertex
-// outside the piece although the end sample is the highest. The end triple is taken again at a quarter
-// of the spacing, from two values computed here, and tested alike.
+// A piece by Gauss-Lobatto has a quarter of the sample density (build_pieces): a peak just inside its
+// first or last interval (next to a switching time) can escape the end triple, whose parabola then puts
+// the vertex outside the piece although the end sample is the highest. The end triple is taken again at
+// a quarter of that interval, from two values computed here, and tested alike.
 void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
   const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
   const int r = c / np_, i = c % np_;
-  const double h = 0.25 * (pc.t1 - pc.t0) / pc.intervals;
+  const double h = 0.25 * (at_start ? sample_time(pc, 1) - pc.t0 : pc.t1 - sample_time(pc, pc.intervals - 1));
   const int j_end = at_start ? 0 : pc.intervals;
   const double y_end =
       ws_.values[static_cast<std::size_t>(pc.first + j_end) * C_ + static_cast<std::size_t>(c)];
@@ -137,8 +138,7 @@ void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
   double y[3];
   for (int a = 0; a < 3; ++a) y[a] = a == (at_start ? 0 : 2) ? y_end : value_at(r, i, pc, t[a]);
   double peak = 0.0;
-  if (bracketed_vertex(y[0], y[1], y[2], at_start, !at_start, peak) && peak > threshold)
-    offer_bracket(peak, t, y, p);
+  if (bracketed_vertex(t, y, at_start, !at_start, peak) && peak > threshold) offer_bracket(peak, t, y, p);
 }
 
 // Keeps the bracket if its estimate beats the lowest of the kept ones (which makes room).
@@ -165,18 +165,32 @@ void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
     const double num = d10 * d10 * (bk.y[1] - bk.y[2]) - d12 * d12 * (bk.y[1] - bk.y[0]);
     const double den = d10 * (bk.y[1] - bk.y[2]) - d12 * (bk.y[1] - bk.y[0]);
     if (!(std::abs(den) > 0.0)) break;
-    const double tv = std::clamp(bk.t[1] - 0.5 * num / den, pc.t0, pc.t1);
+    double tv = std::clamp(bk.t[1] - 0.5 * num / den, pc.t0, pc.t1);
     if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
         std::abs(tv - bk.t[2]) < eps_t)
       break;
-    const double yv = value_at(r, i, pc, tv);
-    const double best = *std::max_element(bk.y, bk.y + 3);
+    double yv = value_at(r, i, pc, tv);
+    const int top = static_cast<int>(std::max_element(bk.y, bk.y + 3) - bk.y);
+    const double best = bk.y[top];
     // Keep the three highest points, in time order.
     const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
     if (yv <= bk.y[worst]) break;
     // Converged: the step moved the value by less than 1e-11 relative (the next would move it far
-    // less). A step that lands lower still narrows the bracket (the peak lies between it and the best).
-    if (std::abs(yv - best) <= 1e-11 * yv) break;
+    // less), in a narrow bracket (its second point within 1e-7 of the best). A step that lands lower
+    // still narrows the bracket (the peak lies between it and the best).
+    if (std::abs(yv - best) <= 1e-11 * yv) {
+      const double second = bk.y[0] + bk.y[1] + bk.y[2] - best - bk.y[worst];
+      if (second >= (1.0 - 1e-7) * best) break;
+      // A wide bracket whose parabola put the vertex on its best point: the peak is not parabolic at
+      // that scale (next to a switching time, where the path acceleration turns). Halve the bracket's
+      // wider side instead.
+      const int a = (top + 1) % 3, b = (top + 2) % 3;
+      const int far = std::abs(bk.t[a] - bk.t[top]) > std::abs(bk.t[b] - bk.t[top]) ? a : b;
+      tv = 0.5 * (bk.t[top] + bk.t[far]);
+      yv = value_at(r, i, pc, tv);
+      ++it;
+      if (yv <= bk.y[worst]) break;
+    }
     bk.t[worst] = tv;
     bk.y[worst] = yv;
     for (int a = 0; a < 2; ++a)

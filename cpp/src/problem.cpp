@@ -98,18 +98,17 @@ double EvalWorkspace::peak_refinement() const { return impl_->refine_ratio; }
 
 namespace detail {
 
-// Intervals of a ramp piece of the closed-form cruise, for `want` at the sample density: composite Boole
-// on half as many, rounded up to a multiple of 4, at least 8. Against a dense reference its J_e errs
-// less than Simpson on `want` (bench/README.md, "fourth session": at the paper's x 6.9e-12 against
-// 3.2e-11 relative), at half the kernel's work; at least 8 because Boole on 4 intervals of a short piece
-// erred up to 150x more than Simpson on 8.
+// Intervals of a ramp piece of the closed-form cruise, for `want` at the sample density: composite
+// Gauss-Lobatto on a quarter as many samples, want / 16 panels of 4 (rounded up), at least 2. Against a
+// dense reference its J_e errs less than Simpson on `want` (bench/README.md, "fifth session"), at a
+// quarter of the kernel's work.
 namespace {
-int boole_intervals(int want) { return std::max(8, 4 * ((want + 7) / 8)); }
+int lobatto_intervals(int want) { return 4 * std::max(2, (want + 15) / 16); }
 }  // namespace
 
 // Split [0, t_f] at the profile's switching times and at the times the path crosses a segment
 // boundary; tau is smooth inside each piece (g'' jumps at segment boundaries), so composite Simpson
-// (or Boole) on each piece keeps its order: 4 (6).
+// (or Gauss-Lobatto) on each piece keeps its order: 4 (8).
 void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorkspace::Impl& ws,
                   bool whole_cruise) {
   // The breaks: the switching times (the segment goes on), the times of the segment boundaries (the next
@@ -146,8 +145,8 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
       pc.phase = prof.phase_index(0.5 * (prev + b));
       pc.segment = segment;  // the closed cruise's: where it starts (cruise_range() finds both ends)
       const int want = static_cast<int>(std::ceil(samples * (b - prev) / t_f - 1e-9));
-      pc.boole = whole_cruise && pc.phase != kCruisePhase;
-      pc.intervals = pc.boole ? boole_intervals(want) : std::max(2, want + (want % 2));
+      pc.lobatto = whole_cruise && pc.phase != kCruisePhase;
+      pc.intervals = pc.lobatto ? lobatto_intervals(want) : std::max(2, want + (want % 2));
       ws.pieces.push_back(pc);
       prev = b;
     }

@@ -160,15 +160,20 @@ double Profile::time_at(double s) const {
 }
 
 template <bool Jerk>
-void Profile::sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
-                          double* sddd) const {
+void Profile::sample_impl(int phase, double t0, double t1, int intervals, bool lobatto, double* s, double* sd,
+                          double* sdd, double* sddd) const {
   const size_t i = static_cast<size_t>(phase);
   const double h = (t1 - t0) / intervals;
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
   const double v0 = v0_[i], p0 = s0_[i], T = T_[i];
   double* jerk = nullptr;
   if constexpr (Jerk) jerk = sddd;
-  if (d == 0.0)
+  if (lobatto && d == 0.0)
+    detail::sample_constant_panels(intervals, t0, 4.0 * h, T, a0, v0, p0, s, sd, sdd, jerk);
+  else if (lobatto)
+    detail::sample_raised_cosine_panels(intervals, t0, 4.0 * h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd,
+                                        jerk);
+  else if (d == 0.0)
     detail::sample_constant_phase(intervals, t0, h, T, a0, v0, p0, s, sd, sdd, jerk);
   else
     detail::sample_raised_cosine_phase(intervals, t0, h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, jerk);
@@ -184,12 +189,20 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, double
 
 void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd,
                            double* sdd) const {
-  sample_impl<false>(phase, t0, t1, intervals, s, sd, sdd, nullptr);
+  sample_impl<false>(phase, t0, t1, intervals, false, s, sd, sdd, nullptr);
 }
 
 void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                            double* sddd) const {
-  sample_impl<true>(phase, t0, t1, intervals, s, sd, sdd, sddd);
+  sample_impl<true>(phase, t0, t1, intervals, false, s, sd, sdd, sddd);
+}
+
+void Profile::sample_phase_lobatto(int phase, double t0, double t1, int intervals, double* s, double* sd,
+                                   double* sdd, double* sddd) const {
+  if (sddd)
+    sample_impl<true>(phase, t0, t1, intervals, true, s, sd, sdd, sddd);
+  else
+    sample_impl<false>(phase, t0, t1, intervals, true, s, sd, sdd, nullptr);
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> Profile::evaluate(const Eigen::VectorXd& t) const {

@@ -19,4 +19,13 @@ void sample_constant_phase(int n, double t0, double h, double T, double a0, doub
 void sample_raised_cosine_phase(int n, double t0, double h, double T, double w, double a0, double d,
                                 double v0, double p0, double* s, double* sd, double* sdd, double* sddd);
 
+/// The same two at the nodes of composite Gauss-Lobatto on panels of width H: sample j at
+/// t_j = t0 + (j / 4 + kLobattoNode[j % 4]) H (quadrature.hpp). The raised cosine: sincos at every 32nd
+/// sample (a panel's first node), the panel's other three nodes by one rotation from it, the rest by a
+/// rotation by w H from the same node of the previous panel (at most 8 rotations from an exact value).
+void sample_constant_panels(int n, double t0, double H, double T, double a0, double v0, double p0, double* s,
+                            double* sd, double* sdd, double* sddd);
+void sample_raised_cosine_panels(int n, double t0, double H, double T, double w, double a0, double d,
+                                 double v0, double p0, double* s, double* sd, double* sdd, double* sddd);
+
 }  // namespace tetraj::detail

@@ -1,13 +1,13 @@
 /// @file quadrature.hpp (private)
-/// The weights of the composite quadrature rules on equal steps, once for every caller: the sweep
-/// kernel, the direct sweep and evaluate_timing. Plain doubles (the kernel's translation unit includes
-/// it before it enables its vector types).
+/// The composite quadrature rules, once for every caller: their weights (the sweep kernel, the direct
+/// sweep, evaluate_timing) and the nodes of Gauss-Lobatto's (the profile's samples, the sample times).
+/// Plain doubles (the kernel's translation unit includes it before it enables its vector types).
 #pragma once
 
 namespace tetraj::detail {
 
-/// The weights of a composite Newton-Cotes rule on equal steps h, by the position of sample j of
-/// 0 ... last: the two ends, the odd samples, and the even inner ones at j = 2 and j = 0 (mod 4).
+/// The weights of a composite rule by the position of sample j of 0 ... last: the two ends, the odd
+/// samples, and the even inner ones at j = 2 and j = 0 (mod 4).
 struct QuadratureWeights {
   double end, odd, two, four;
 };
@@ -18,11 +18,16 @@ inline QuadratureWeights simpson_weights(double h) {
   return {h3, 4.0 * h3, 2.0 * h3, 2.0 * h3};
 }
 
-/// Composite Boole (last a multiple of 4): 2h/45 (7, 32, 12, 32, 14, 32, 12, 32, ..., 14, ..., 32, 7),
-/// exact for polynomials of degree 5 on each group of 4 steps (Simpson: degree 3 on 2 steps).
-inline QuadratureWeights boole_weights(double h) {
-  const double c = 2.0 * h / 45.0;
-  return {7.0 * c, 32.0 * c, 12.0 * c, 14.0 * c};
+/// The nodes of 5-point Gauss-Lobatto in a panel [0, 1] but its end: 0, (1 - sqrt(3/7)) / 2, 1/2,
+/// (1 + sqrt(3/7)) / 2. Sample j of a composite rule on panels of width H lies at (j / 4 + node[j % 4]) H.
+constexpr double kLobattoNode[4] = {0.0, 0.17267316464601142810, 0.5, 0.82732683535398857190};
+
+/// Composite 5-point Gauss-Lobatto on panels of width H (4 samples per panel, last a multiple of 4, at
+/// kLobattoNode): H/180 (9, 49, 64, 49, 18, 49, 64, 49, ..., 18, ..., 49, 9), exact for polynomials of
+/// degree 7 on each panel (Simpson: degree 3 on 2 equal steps, with as many samples per panel as 2).
+inline QuadratureWeights lobatto_weights(double H) {
+  const double c = H / 180.0;
+  return {9.0 * c, 49.0 * c, 64.0 * c, 18.0 * c};
 }
 
 /// Weight of sample j of 0 ... last under w.

@@ -26,15 +26,15 @@ struct KernelSegment {
   const double* jerk_rows = nullptr;
 };
 
-/// One smooth piece of the trajectory, sampled at `count` points (count - 1 equal intervals), with the
-/// path state s, sd, sdd at each sample.
+/// One smooth piece of the trajectory, sampled at `count` points (equally spaced, or at Gauss-Lobatto's
+/// nodes), with the path state s, sd, sdd at each sample.
 struct KernelPiece {
   const double* s = nullptr;
   const double* sd = nullptr;
   const double* sdd = nullptr;
   const double* sddd = nullptr;  ///< path jerk; read only with KernelSegment::jerk_rows
   int count = 0;
-  /// The quadrature weights of the samples (piece_weights(): Simpson, or Boole on the closed-form
+  /// The quadrature weights of the samples (piece_weights(): Simpson, or Gauss-Lobatto on the closed-form
   /// cruise's ramps; count - 1 a multiple of the rule's panel).
   QuadratureWeights weights{};
 };
@@ -44,7 +44,7 @@ struct KernelPiece {
 /// tau = a sdd + b sd^2 + c + mu qd. Writes |tau|, |qd|, |qdd| (3 np values per sample, in that order)
 /// to `abs_out`; for each block of kBlock samples (the last one may be shorter) the column-wise maximum
 /// and minimum of those values to `block_max`, `block_min` (3 np per block). Returns the Simpson (or
-/// Boole) sum of tau^T tau over the piece.
+/// Gauss-Lobatto) sum of tau^T tau over the piece.
 /// With segment.jerk_rows set (a separate instantiation; the default path is unchanged) also
 /// qddd = g''' sd^3 + 3 g'' sd sdd + g' sddd: 4 np values per sample and per block (tau, qd, qdd, qddd).
 /// @param np 4, 8 (fast paths) or any multiple of 4.
@@ -58,8 +58,9 @@ void column_maxima(int blocks, int C, const double* block_max, double* col_max, 
 /// An upper bound on the vertex of any parabola through three consecutive samples of column c, centred in
 /// block b, that lies between the first and the last of them: max + (max - min) / 2 over the block and its
 /// neighbours in the same piece (block_piece[b] names each block's piece; blocks x C values each in
-/// block_max, block_min). Within the bracket the vertex exceeds the middle sample by at most a quarter of
-/// the outer two's difference; the half leaves a margin. Per column: the peak search locates few columns.
+/// block_max, block_min). The vertex exceeds the highest of the three by at most r^2 / (4 (1 + r)) of their
+/// spread, r the ratio of the longer step to the shorter: 1/8 at equal steps, 0.31 between Gauss-Lobatto's
+/// nodes (r = 1.90); the half leaves a margin. Per column: the peak search locates few columns.
 inline double block_reach(const double* block_max, const double* block_min, const int* block_piece,
                           int blocks, std::size_t C, int b, int c) {
   const std::size_t o = static_cast<std::size_t>(b) * C + static_cast<std::size_t>(c);

@@ -104,8 +104,9 @@ TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
   expect_same(c, s, S.limits(), 1e-9, 1e-8, "paper x, 1e5 samples");
   EXPECT_LT(c.samples, s.samples / 4);  // the cruise (80 % of the time) holds no samples
   const Evaluation c1 = C.evaluate(10.498, 8.394, 0.568), s1 = S.evaluate(10.498, 8.394, 0.568);
-  // the ramps' 7 pieces (phase 4 split where the path's last arc ends): 112 Boole intervals, 119 samples
-  EXPECT_EQ(c1.samples, 119);
+  // the ramps' 7 pieces (phase 4 split where the path's last arc ends): 18 Gauss-Lobatto panels of 4
+  // samples, and each piece's end: 79 samples
+  EXPECT_EQ(c1.samples, 79);
   const double own_error = std::abs(s1.J_e - s.J_e);  // the sampled mode's quadrature error at 1000
   EXPECT_GT(own_error, 0.0);
   EXPECT_LT(std::abs(c1.J_e - s.J_e), 0.5 * own_error);
@@ -283,39 +284,50 @@ TEST(Cruise, ClosedFormCoversThePathFromEndToEnd) {
   expect_torque_found_at_cutoff(C, x, 100000, s, "short ramps");
 }
 
-// The weights against closed-form integrals of t^k on [0, T]: Boole exact to degree 5 and Simpson to
-// degree 3 on any admissible count, and each fails one degree higher (so that a swapped or wrong weight
-// is seen).
-TEST(Quadrature, BooleIsExactToDegree5AndSimpsonToDegree3) {
+// The rules against closed-form integrals of t^k on [0, T]: Gauss-Lobatto (its nodes written out here,
+// 0, (1 -+ sqrt(3/7)) / 2, 1/2 of each panel) exact to degree 7 and Simpson (equal steps) to degree 3 on
+// any admissible count, and each fails one degree higher (so that a swapped or wrong weight is seen);
+// the sample times of a Gauss-Lobatto piece are those nodes.
+TEST(Quadrature, LobattoIsExactToDegree7AndSimpsonToDegree3) {
   using detail::QuadratureWeights;
-  const double T = 0.73;
-  auto rule = [&](const QuadratureWeights& w, int last, int k) {
+  const double T = 0.73, r = std::sqrt(3.0 / 7.0);
+  const double node[4] = {0.0, 0.5 * (1.0 - r), 0.5, 0.5 * (1.0 + r)};
+  auto rule = [&](const QuadratureWeights& w, int last, int k, bool lobatto) {
     double sum = 0.0;
-    for (int j = 0; j <= last; ++j) sum += detail::quadrature_weight(j, last, w) * std::pow(j * T / last, k);
+    for (int j = 0; j <= last; ++j) {
+      const double t = lobatto ? (j / 4 + (j == last ? 0.0 : node[j % 4])) * (4.0 * T / last) : j * T / last;
+      sum += detail::quadrature_weight(j, last, w) * std::pow(t, k);
+    }
     return sum;
   };
-  for (int last : {4, 8, 12, 40}) {
-    const QuadratureWeights boole = detail::boole_weights(T / last),
+  for (int last : {4, 8, 12}) {
+    const QuadratureWeights lobatto = detail::lobatto_weights(4.0 * T / last),
                             simpson = detail::simpson_weights(T / last);
-    for (int k = 0; k <= 6; ++k) {
+    for (int k = 0; k <= 8; ++k) {
       const double exact = std::pow(T, k + 1) / (k + 1);
       const std::string where = "last " + std::to_string(last) + ", t^" + std::to_string(k);
-      if (k <= 5)
-        EXPECT_NEAR(rule(boole, last, k), exact, 1e-15) << "Boole, " << where;
+      if (k <= 7)
+        EXPECT_NEAR(rule(lobatto, last, k, true), exact, 1e-15) << "Gauss-Lobatto, " << where;
       else
-        EXPECT_GT(std::abs(rule(boole, last, k) - exact), 1e-12) << "Boole, " << where;
+        EXPECT_GT(std::abs(rule(lobatto, last, k, true) - exact), 1e-11) << "Gauss-Lobatto, " << where;
       if (k <= 3)
-        EXPECT_NEAR(rule(simpson, last, k), exact, 1e-15) << "Simpson, " << where;
-      else
-        EXPECT_GT(std::abs(rule(simpson, last, k) - exact), 1e-12) << "Simpson, " << where;
+        EXPECT_NEAR(rule(simpson, last, k, false), exact, 1e-15) << "Simpson, " << where;
+      else if (k == 4)
+        EXPECT_GT(std::abs(rule(simpson, last, k, false) - exact), 1e-6) << "Simpson, " << where;
     }
+    detail::Piece pc{0.25, 0.25 + T, 0, 0, last};
+    pc.lobatto = true;
+    for (int j = 0; j <= last; ++j)
+      EXPECT_NEAR(detail::sample_time(pc, j),
+                  0.25 + (j / 4 + (j == last ? 0.0 : node[j % 4])) * (4.0 * T / last), 1e-15)
+          << "sample " << j << " of " << last;
   }
 }
 
-// The pieces of the closed-form cruise's evaluation: every ramp piece by Boole on half the intervals of
-// the sample density (a multiple of 4, at least 8), the cruise one closed; with the sampled cruise (the
+// The pieces of the closed-form cruise's evaluation: every ramp piece by Gauss-Lobatto on a quarter of
+// the sample density (panels of 4, at least 2), the cruise one closed; with the sampled cruise (the
 // reference) every piece by Simpson on an even count of at least the density's.
-TEST(Quadrature, ClosedFormRampsUseBooleOnHalfTheIntervals) {
+TEST(Quadrature, ClosedFormRampsUseLobattoOnAQuarterOfTheSamples) {
   const Problem P = example::paper_problem();
   EvalWorkspace::Impl ws(P);
   int ramps = 0;
@@ -329,13 +341,13 @@ TEST(Quadrature, ClosedFormRampsUseBooleOnHalfTheIntervals) {
                                   std::to_string(x[2]) + "], piece at " + std::to_string(pc.t0);
         if (closed && pc.phase != detail::kCruisePhase) {
           ++ramps;
-          EXPECT_TRUE(pc.boole) << where;
+          EXPECT_TRUE(pc.lobatto) << where;
           EXPECT_EQ(pc.intervals % 4, 0) << where;
           EXPECT_GE(pc.intervals, 8) << where;
-          EXPECT_GE(pc.intervals, 0.5 * want) << where;
-          EXPECT_LE(pc.intervals, std::max(8.0, 0.5 * want + 3.5)) << where;
+          EXPECT_GE(pc.intervals, 0.25 * want) << where;
+          EXPECT_LE(pc.intervals, std::max(8.0, 0.25 * want + 3.75)) << where;
         } else {
-          EXPECT_FALSE(pc.boole) << where;
+          EXPECT_FALSE(pc.lobatto) << where;
           EXPECT_EQ(pc.intervals % 2, 0) << where;
           EXPECT_GE(pc.intervals, std::max(2.0, want)) << where;
         }

@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 #include <stdexcept>
+#include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -160,6 +161,42 @@ TEST_P(ProfileOracle, SamplePhaseIsEq6AtEverySample) {
           EXPECT_NEAR(sddd[j], sddd_eq6(k, tt, t_u(), t_a(), A(), t_b()), 1e-11 * jerk) << k << " " << j;
           EXPECT_NEAR(s[j], st.s, 1e-14 * s_e()) << k << " " << j;
           EXPECT_NEAR(sd[j], st.sd, 1e-14 * A() * t_f()) << k << " " << j;
+        }
+      }
+  }
+}
+
+// sample_phase_lobatto (the closed-form cruise's ramps: the nodes of 5-point Gauss-Lobatto panels,
+// written out here) against eq. (6) and at() alike, on whole phases and parts, from 1 to 33 panels.
+TEST_P(ProfileOracle, SamplePhaseLobattoIsEq6AtTheNodes) {
+  const Profile p = make();
+  const double jerk = A() * kPi / (2 * t_b());
+  const double r = std::sqrt(3.0 / 7.0), node[4] = {0.0, 0.5 * (1.0 - r), 0.5, 0.5 * (1.0 + r)};
+  for (int k = 0; k < 7; ++k) {
+    const double T0 = p.switching_times()[k], T1 = p.switching_times()[k + 1];
+    if (!(T1 > T0)) continue;
+    for (const auto& [f0, f1] : {std::pair{0.0, 1.0}, std::pair{0.3, 0.9}})
+      for (int panels : {1, 2, 9, 33}) {
+        const int intervals = 4 * panels;
+        const double t0 = T0 + f0 * (T1 - T0), t1 = f1 == 1.0 ? T1 : T0 + f1 * (T1 - T0);
+        const double H = (t1 - t0) / panels;
+        std::vector<double> s(intervals + 1), sd(intervals + 1), sdd(intervals + 1), sddd(intervals + 1);
+        p.sample_phase_lobatto(k, t0, t1, intervals, s.data(), sd.data(), sdd.data(), sddd.data());
+        std::vector<double> s2(intervals + 1), sd2(intervals + 1), sdd2(intervals + 1);
+        p.sample_phase_lobatto(k, t0, t1, intervals, s2.data(), sd2.data(), sdd2.data());  // no sddd
+        for (int j = 0; j <= intervals; ++j) {
+          const double t = j == intervals ? t1 : t0 + (j / 4 + node[j % 4]) * H;
+          const double tt = std::min(t, std::nextafter(T1, 0.0));
+          const auto st = p.at_phase(k, t);
+          const std::string where =
+              std::to_string(k) + " " + std::to_string(panels) + " " + std::to_string(j);
+          EXPECT_NEAR(sdd[j], sdd_eq6(tt, t_f(), t_u(), t_a(), A()), 1e-12 * A()) << where;
+          EXPECT_NEAR(sddd[j], sddd_eq6(k, tt, t_u(), t_a(), A(), t_b()), 1e-11 * jerk) << where;
+          EXPECT_NEAR(s[j], st.s, 1e-14 * s_e()) << where;
+          EXPECT_NEAR(sd[j], st.sd, 1e-14 * A() * t_f()) << where;
+          EXPECT_EQ(s2[j], s[j]) << where;
+          EXPECT_EQ(sd2[j], sd[j]) << where;
+          EXPECT_EQ(sdd2[j], sdd[j]) << where;
         }
       }
   }

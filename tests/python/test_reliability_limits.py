@@ -185,9 +185,9 @@ def test_options_handed_back_are_copies_that_cannot_bypass_validation(paper):
     opts.samples = 5  # a copy: the problem's own options were validated and do not change
     opts.ik.ds = 1e-12
     assert paper.core.options.samples == 1000 and paper.core.options.ik.ds == 1e-3
-    # 1000 intervals, of which the closed-form cruise samples the ramps' at half the density by Boole:
-    # 119 samples (5 would leave far fewer)
-    assert paper.evaluate(*X).samples == 119
+    # 1000 intervals, of which the closed-form cruise samples the ramps' at a quarter of the density by
+    # Gauss-Lobatto: 79 samples (5 would leave far fewer)
+    assert paper.evaluate(*X).samples == 79
     # the copy, handed to the core, is validated again
     with pytest.raises(tetraj.InputError, match=r"^ProblemOptions.samples: expected 16 \.\.\. 1e6"):
         _core.Problem(paper.robot, paper.path, paper.joint_path.q_start, opts)

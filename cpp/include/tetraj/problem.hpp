@@ -48,15 +48,16 @@ double trajectory_samples(double t_f, double dt, const std::string& field = "sam
 struct ProblemOptions {
   /// Quadrature intervals on [0, t_f] (16 ... kMaxQuadratureSamples): at least this many in all, split into
   /// pieces at the switching times and segment boundaries, composite Simpson on each. With the closed-form
-  /// cruise the ramps' pieces take composite Boole on half their share (a multiple of 4, at least 8),
-  /// which is the more accurate (docs/performance.md, "The closed-form cruise").
+  /// cruise the ramps' pieces take composite 5-point Gauss-Lobatto on a quarter of their share (panels of
+  /// 4 samples, at least 2 panels), which is the more accurate (docs/performance.md, "The closed-form
+  /// cruise").
   int samples = 1000;
   double w1 = 1.0;     ///< weight of J_t [1/s]
   double w2 = 2e-4;    ///< weight of J_e [1/(N^2 m^2 s)]
   double sigma = 1.0;  ///< penalty factor of eq. (11)
   /// How structured mode evaluates the uniform-speed (cruise) phase: "closed_form" (exact integrals
-  /// and maxima of the interpolated grid, no samples there, the ramps by Boole: docs/performance.md) or
-  /// "sampled" (Simpson pieces over the whole motion: the reference). Direct mode always samples.
+  /// and maxima of the interpolated grid, no samples there, the ramps by Gauss-Lobatto: docs/performance.md)
+  /// or "sampled" (Simpson pieces over the whole motion: the reference). Direct mode always samples.
   std::string cruise = "closed_form";
   IkOptions ik;
 };

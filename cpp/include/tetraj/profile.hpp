@@ -64,14 +64,20 @@ class Profile {
   /// The same with the path jerk sddd as a 4th array.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                     double* sddd) const;
+  /// The same at the nodes of composite 5-point Gauss-Lobatto (the closed-form cruise's ramps): intervals / 4
+  /// panels of width H = 4 (t1 - t0) / intervals (intervals a multiple of 4), sample j at
+  /// t_j = t0 + (j / 4 + x_{j % 4}) H with x = 0, (1 - sqrt(3/7)) / 2, 1/2, (1 + sqrt(3/7)) / 2, the last
+  /// one exactly t1. `sddd` may be nullptr.
+  void sample_phase_lobatto(int phase, double t0, double t1, int intervals, double* s, double* sd,
+                            double* sdd, double* sddd = nullptr) const;
   /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
   Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> evaluate(const Eigen::VectorXd& t) const;
 
  private:
   ProfileState phase_end(int k) const;
   template <bool Jerk>
-  void sample_impl(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
-                   double* sddd) const;
+  void sample_impl(int phase, double t0, double t1, int intervals, bool lobatto, double* s, double* sd,
+                   double* sdd, double* sddd) const;
   double t_f_, t_u_, t_a_, t_b_, s_e_, a_;
   std::array<double, 8> T_;
   std::array<double, 8> s0_, v0_;  // s and sd at the start of each phase (s0_[7], v0_[7]: at t_f)
