@@ -50,7 +50,7 @@ constexpr int kBrackets = 4;
 
 /// Three consecutive samples of one piece around a peak of |value| that lies between samples.
 struct Bracket {
-  double estimate = -1.0;  ///< vertex value of the parabola through the three samples
+  double estimate = -1.0;  ///< reach: the vertex of the parabola through the samples + half their spread
   double t[3] = {0, 0, 0}, y[3] = {0, 0, 0};
   int piece = -1;
 };

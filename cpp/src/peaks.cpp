@@ -44,9 +44,10 @@ void Evaluator::sampled_maxima() {
 
 // A local maximum of the samples (y0 <= y1 >= y2), or a peak inside the first or last interval of a
 // piece (just after a switching time, where no sample is a local maximum: the off-centre vertex
-// counts), is bracketed by three samples; the parabola through them estimates it. The estimate
-// exceeds the highest of the three samples by less than half their spread (block_reach()), so only blocks
-// with max + (max - min)/2 above the threshold are searched. The kBrackets highest estimates within 1e-3 of
+// counts), is bracketed by three samples; the parabola through them estimates it, and the estimate plus
+// half their spread (with_margin()) is the bracket's reach. The reach exceeds the highest of the three
+// samples by less than their spread (block_reach()), so only blocks with max + (max - min) above the
+// threshold are searched. The kBrackets highest reaches within 1e-3 of
 // the maximum are located by successive parabolic interpolation (kRefineSteps evaluations at most, until a
 // step moves the value by less than 1e-11 relative; the error falls from O(h^3) to round-off for a smooth
 // peak). Every maximum remains a value the trajectory takes at an evaluated time.
@@ -90,6 +91,14 @@ bool bracketed_vertex(const double t[3], const double y[3], bool first, bool las
   return true;
 }
 
+// The bracket's reach: the vertex plus half the three samples' spread. The parabola is a model of the
+// peak only at the scale of the samples; near a turn of the path acceleration it can fall short of the
+// peak by more than the 1e-3 window of refine_column() (1.2e-3 below a qdd peak 58 ms into a phase,
+// between Gauss-Lobatto nodes 51 ms apart), so a bracket is kept and located by its reach.
+double with_margin(double peak, const double y[3]) {
+  return peak + 0.5 * (std::max({y[0], y[1], y[2]}) - std::min({y[0], y[1], y[2]}));
+}
+
 }  // namespace
 
 // The kBrackets highest parabola vertices above `threshold` in column c, into ws.brackets.
@@ -113,7 +122,8 @@ void Evaluator::collect_brackets(int c, double threshold) {
       const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
       double peak = 0.0;
       if (bracketed_vertex(t, y, first, last, peak)) {
-        if (peak > threshold) offer_bracket(peak, t, y, p);
+        const double reach = with_margin(peak, y);
+        if (reach > threshold) offer_bracket(reach, t, y, p);
       } else if (pc.lobatto && ((first && y[0] >= y[1] && y[0] > threshold) ||
                                 (last && y[2] >= y[1] && y[2] > threshold))) {
         probe_end(c, p, first, threshold);
@@ -138,7 +148,8 @@ void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
   double y[3];
   for (int a = 0; a < 3; ++a) y[a] = a == (at_start ? 0 : 2) ? y_end : value_at(r, i, pc, t[a]);
   double peak = 0.0;
-  if (bracketed_vertex(t, y, at_start, !at_start, peak) && peak > threshold) offer_bracket(peak, t, y, p);
+  if (bracketed_vertex(t, y, at_start, !at_start, peak) && with_margin(peak, y) > threshold)
+    offer_bracket(with_margin(peak, y), t, y, p);
 }
 
 // Keeps the bracket if its estimate beats the lowest of the kept ones (which makes room).

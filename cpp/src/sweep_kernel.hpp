@@ -55,12 +55,13 @@ double sweep_piece(int np, const KernelSegment& segment, const double* mu, const
 /// holds it: col_max[c], first_block[c] (as a double, exact for any realistic count).
 void column_maxima(int blocks, int C, const double* block_max, double* col_max, double* first_block);
 
-/// An upper bound on the vertex of any parabola through three consecutive samples of column c, centred in
-/// block b, that lies between the first and the last of them: max + (max - min) / 2 over the block and its
-/// neighbours in the same piece (block_piece[b] names each block's piece; blocks x C values each in
-/// block_max, block_min). The vertex exceeds the highest of the three by at most r^2 / (4 (1 + r)) of their
-/// spread, r the ratio of the longer step to the shorter: 1/8 at equal steps, 0.31 between Gauss-Lobatto's
-/// nodes (r = 1.90); the half leaves a margin. Per column: the peak search locates few columns.
+/// An upper bound on the reach of any bracket of three consecutive samples of column c, centred in block
+/// b (the vertex of their parabola, between the first and the last of them, plus half their spread:
+/// peaks.cpp): max + (max - min) over the block and its neighbours in the same piece (block_piece[b] names
+/// each block's piece; blocks x C values each in block_max, block_min). The vertex exceeds the highest of
+/// the three by at most r^2 / (4 (1 + r)) of their spread, r the ratio of the longer step to the shorter:
+/// 1/8 at equal steps, 0.31 between Gauss-Lobatto's nodes (r = 1.90); with the half, 0.81 < 1. Per
+/// column: the peak search locates few columns.
 inline double block_reach(const double* block_max, const double* block_min, const int* block_piece,
                           int blocks, std::size_t C, int b, int c) {
   const std::size_t o = static_cast<std::size_t>(b) * C + static_cast<std::size_t>(c);
@@ -69,7 +70,7 @@ inline double block_reach(const double* block_max, const double* block_min, cons
   const std::size_t op = prev ? o - C : o, on = next ? o + C : o;
   const double hi = std::max(std::max(block_max[o], block_max[op]), block_max[on]);
   const double lo = std::min(std::min(block_min[o], block_min[op]), block_min[on]);
-  return hi + 0.5 * (hi - lo);
+  return hi + (hi - lo);
 }
 
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").

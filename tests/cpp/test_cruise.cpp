@@ -93,9 +93,10 @@ TEST(Cruise, OptionIsCheckedByTheCore) {
 }
 
 // At the paper's x, 100,000 samples: the cruise's quadrature is the only difference (the ramps are
-// sampled alike: Boole against Simpson, both far below round-off there). At the default 1000 the closed
-// form (Boole on the ramps at half the density, 119 samples) errs less against the dense reference than
-// the sampled evaluation (Simpson, 1028 samples) does (measured: 2.9e-11 against 7.4e-11 relative), so
+// sampled alike: Gauss-Lobatto against Simpson, both far below round-off there). At the default 1000 the
+// closed form (Gauss-Lobatto on the ramps at a quarter of the density, 79 samples) errs less against the
+// dense reference than the sampled evaluation (Simpson, 1028 samples) does (measured: 1.0e-11 against
+// 7.4e-11 relative), so
 // the two differ by less than twice the sampled evaluation's own quadrature error.
 TEST(Cruise, ClosedFormMatchesTheDenselySampledCruiseAtThePapersX) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
@@ -148,11 +149,12 @@ TEST(Cruise, ClosedFormMatchesTheSampledCruiseAtRandomX) {
   EXPECT_LT(feasible, 900);
 }
 
-// At the default 1000 intervals, every peak located, over 400 random x: the closed form (Boole on the
-// ramps at half the density) against the sampled evaluation at 20,000 (the reference, its own errors
-// ~1e-13), and beside the sampled evaluation at 1000 (Simpson at the full density). Measured: J_e errs
-// 1.7e-11 relative at the median and at most 5.3e-10 (Simpson 1.4e-10 and 3.6e-9), below Simpson's
-// error at 371 of the 400 x; the maxima err at most 2.5e-11 (Simpson 2.3e-11).
+// At the default 1000 intervals, every peak located, over 400 random x: the closed form (Gauss-Lobatto on
+// the ramps at a quarter of the density) against the sampled evaluation at 20,000 (the reference, its own
+// errors ~1e-13), and beside the sampled evaluation at 1000 (Simpson at the full density). Measured: J_e
+// errs 1.3e-11 relative at the median and at most 5.2e-10 (Simpson 1.4e-10 and 3.6e-9), below Simpson's
+// error at 373 of the 400 x; the maxima above 1e-9 of their limit err at most 3.4e-12 relative (Simpson
+// 6.4e-13). (Boole on half the density, before: 1.7e-11, 5.3e-10, 371 of 400.)
 TEST(Cruise, ClosedFormAtTheDefaultDensityIsAsAccurateAsTheSampledOne) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");
   EvalWorkspace wc(C), ws(S), wr(S);
@@ -182,8 +184,9 @@ TEST(Cruise, ClosedFormAtTheDefaultDensityIsAsAccurateAsTheSampledOne) {
 }
 
 // Short transitions (t_b of 10 to 60 ms, as the weld seam's 50 ms): a peak often sits just inside a
-// switching time, in the first or last interval of a piece, where the ramps' half density can hide it
-// from the end triple (peaks.cpp, probe_end). Closed form at the default density against the sampled
+// switching time, in the first or last interval of a piece, where the ramps' coarse nodes can hide it
+// from the end triple (peaks.cpp, probe_end), or where the peak is not parabolic at the scale of the
+// first bracket (refine_bracket halves it). Closed form at the default density against the sampled
 // evaluation at 20,000, every peak located.
 TEST(Cruise, ClosedFormFindsPeaksNextToShortTransitions) {
   const Problem C = with_cruise("closed_form"), S = with_cruise("sampled");

@@ -84,3 +84,33 @@ def test_direct_peak_refinement_stays_on_the_paths_branch(x):
     # the dense grid reaches the located peaks to within its spacing, never above them
     assert np.all(sampled <= ref.max_abs["qdd"] * (1 + 1e-9) + 1e-12)
     assert np.all(sampled >= ref.max_abs["qdd"] * (1 - 1e-3))
+
+
+def test_a_peak_the_coarse_ramp_samples_underestimate_is_still_located():
+    # A batch variant of the paper (bench/bench_batch.py, problem 45) at the x its swarm ended on: a qdd
+    # peak of joint 6 58 ms into the deceleration's hold, between Gauss-Lobatto nodes 51 ms apart, whose
+    # parabola through the samples falls 1.2e-3 short of it. It is above the limit (1.000189 x), which
+    # the closed form must see: it once reported 0.99999 x, feasible, and the direct verification refused
+    # the plan.
+    p = tetraj.load(
+        EXAMPLES / "paper.toml",
+        {
+            "path.corner_radius": 0.0443459,
+            "pso.alpha2": 0.791889,
+            "path.corners": [
+                [0.2, -0.1319815, -0.05],
+                [0.531153, -0.1319815, -0.05],
+                [0.531153, 0.1319815, -0.05],
+                [0.2, 0.1319815, -0.05],
+            ],
+        },
+    )
+    x = (10.169236612177235, 7.981269098762941, 1.0928897729504397)
+    closed = p.evaluate(*x)  # the closed-form cruise at the default density
+    dense = p.evaluate(*x, samples=20000, mode="direct")
+    assert dense.max_abs["qdd"][5] / p.limits["qdd"][5] == pytest.approx(1.000189, abs=2e-6)
+    for name in ("tau", "qd", "qdd"):
+        gap = np.abs(closed.max_abs[name] - dense.max_abs[name])  # structured: + interpolation error
+        assert np.all(gap <= 1e-7 * np.abs(dense.max_abs[name]) + 1e-9 * p.limits[name]), name
+    assert not closed.feasible
+    assert closed.binding.quantity == "qdd" and closed.binding.joint == 5
