@@ -3,6 +3,7 @@
 /// samples, located by successive parabolic interpolation.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "cubic_stencil.hpp"
 #include "eval_detail.hpp"
@@ -15,8 +16,9 @@ namespace {
 
 // The most steps of the peak refinement. Three left 1 in 400 random x of the paper's problem 1.4e-8
 // from the dense maximum (and 3 in 400 with the closed-form cruise's ramps by Boole at half the
-// density: 7.5e-8); four or more leave at most 6e-10. A converged step ends it early.
-constexpr int kRefineSteps = 6;
+// density: 7.5e-8); six were enough there, but on the ramps' Gauss-Lobatto nodes a peak 63 ms into a
+// jerk phase needed 9. A converged step ends it early (at the paper's x the same instruction count).
+constexpr int kRefineSteps = 10;
 
 }  // namespace
 
@@ -167,49 +169,97 @@ void Evaluator::offer_bracket(double estimate, const double t[3], const double y
   slot->piece = piece;
 }
 
-// Up to kRefineSteps steps of successive parabolic interpolation on one bracket of quantity r, joint i.
+namespace {
+
+// The vertex of the parabola through three points in time order, or NaN when it has no maximum (flat,
+// or convex).
+double parabola_vertex(const double t[3], const double y[3]) {
+  const double d10 = t[1] - t[0], d12 = t[1] - t[2];
+  const double num = d10 * d10 * (y[1] - y[2]) - d12 * d12 * (y[1] - y[0]);
+  const double den = d10 * (y[1] - y[2]) - d12 * (y[1] - y[0]);
+  return den > 0.0 ? t[1] - 0.5 * num / den : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Replace the lowest of three points (time order) by (tv, yv) when it is higher: keeps the three
+// highest, in time order.
+void keep_three_highest(double t[3], double y[3], double tv, double yv) {
+  const int worst = static_cast<int>(std::min_element(y, y + 3) - y);
+  t[worst] = tv;
+  y[worst] = yv;
+  for (int a = 0; a < 2; ++a)
+    for (int q = 0; q < 2 - a; ++q)
+      if (t[q] > t[q + 1]) {
+        std::swap(t[q], t[q + 1]);
+        std::swap(y[q], y[q + 1]);
+      }
+}
+
+// A new point of a centred bracket (its middle point the highest): the bracket shrinks to the three
+// points around the highest of the four, so that it stays centred (Brent's update).
+void shrink_around_best(double t[3], double y[3], double tv, double yv) {
+  const bool left = tv < t[1];
+  if (yv >= y[1]) {  // the new middle point; the old one bounds the side it was on
+    const int side = left ? 2 : 0;
+    t[side] = t[1];
+    y[side] = y[1];
+    t[1] = tv;
+    y[1] = yv;
+  } else {  // the new bound on its side
+    const int side = left ? 0 : 2;
+    t[side] = tv;
+    y[side] = yv;
+  }
+}
+
+}  // namespace
+
+// Up to kRefineSteps steps of successive parabolic interpolation on one bracket of quantity r, joint i:
+// each step at the vertex of the parabola through the three highest points so far (`model`). A
+// centred bracket (a local maximum of the samples) also keeps the bound on either side of the peak
+// (`bk`, Brent's update): a step outside it, or with no vertex, halves its wider side instead (the
+// three highest alone can lose a bound: 63 ms into a jerk phase, where the function is convex on one
+// side, the next parabola opened upwards and the refinement stopped 1e-3 low). A bracket at a piece's
+// end (its end sample the highest) is the model itself.
 void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
   const Piece& pc = ws_.pieces[static_cast<std::size_t>(bk.piece)];
   const double eps_t = 1e-12 * prof_.t_f();
+  const bool centred = bk.y[1] >= bk.y[0] && bk.y[1] >= bk.y[2];
+  double mt[3] = {bk.t[0], bk.t[1], bk.t[2]}, my[3] = {bk.y[0], bk.y[1], bk.y[2]};
+  auto halve_wider_side = [&] {
+    return 0.5 * (bk.t[1] + (bk.t[1] - bk.t[0] > bk.t[2] - bk.t[1] ? bk.t[0] : bk.t[2]));
+  };
   for (int it = 0; it < kRefineSteps; ++it) {
-    const double d10 = bk.t[1] - bk.t[0], d12 = bk.t[1] - bk.t[2];
-    const double num = d10 * d10 * (bk.y[1] - bk.y[2]) - d12 * d12 * (bk.y[1] - bk.y[0]);
-    const double den = d10 * (bk.y[1] - bk.y[2]) - d12 * (bk.y[1] - bk.y[0]);
-    if (!(std::abs(den) > 0.0)) break;
-    double tv = std::clamp(bk.t[1] - 0.5 * num / den, pc.t0, pc.t1);
-    if (!std::isfinite(tv) || std::abs(tv - bk.t[0]) < eps_t || std::abs(tv - bk.t[1]) < eps_t ||
-        std::abs(tv - bk.t[2]) < eps_t)
-      break;
+    double tv = std::clamp(parabola_vertex(mt, my), pc.t0, pc.t1);
+    if (std::abs(tv - mt[0]) < eps_t || std::abs(tv - mt[1]) < eps_t || std::abs(tv - mt[2]) < eps_t) break;
+    if (!(tv > bk.t[0] + eps_t && tv < bk.t[2] - eps_t)) {  // no vertex, or outside the bracket
+      if (!centred) break;
+      tv = halve_wider_side();
+    }
     double yv = value_at(r, i, pc, tv);
-    const int top = static_cast<int>(std::max_element(bk.y, bk.y + 3) - bk.y);
-    const double best = bk.y[top];
-    // Keep the three highest points, in time order.
-    const int worst = static_cast<int>(std::min_element(bk.y, bk.y + 3) - bk.y);
-    if (yv <= bk.y[worst]) break;
+    const double best = *std::max_element(my, my + 3), worst = *std::min_element(my, my + 3);
+    if (!centred && yv <= worst) break;
     // Converged: the step moved the value by less than 1e-11 relative (the next would move it far
-    // less), in a narrow bracket (its second point within 1e-7 of the best). A step that lands lower
-    // still narrows the bracket (the peak lies between it and the best).
+    // less), in a narrow model (its second point within 1e-7 of the best).
     if (std::abs(yv - best) <= 1e-11 * yv) {
-      const double second = bk.y[0] + bk.y[1] + bk.y[2] - best - bk.y[worst];
-      if (second >= (1.0 - 1e-7) * best) break;
-      // A wide bracket whose parabola put the vertex on its best point: the peak is not parabolic at
+      if (my[0] + my[1] + my[2] - best - worst >= (1.0 - 1e-7) * best) break;
+      // A wide model whose parabola put the vertex on its best point: the peak is not parabolic at
       // that scale (next to a switching time, where the path acceleration turns). Halve the bracket's
       // wider side instead.
-      const int a = (top + 1) % 3, b = (top + 2) % 3;
-      const int far = std::abs(bk.t[a] - bk.t[top]) > std::abs(bk.t[b] - bk.t[top]) ? a : b;
-      tv = 0.5 * (bk.t[top] + bk.t[far]);
+      if (centred) {
+        shrink_around_best(bk.t, bk.y, tv, yv);
+        keep_three_highest(mt, my, tv, yv);
+        tv = halve_wider_side();
+      } else {
+        const int top = static_cast<int>(std::max_element(my, my + 3) - my);
+        const int a = (top + 1) % 3, b = (top + 2) % 3;
+        tv = 0.5 * (mt[top] + mt[std::abs(mt[a] - mt[top]) > std::abs(mt[b] - mt[top]) ? a : b]);
+      }
       yv = value_at(r, i, pc, tv);
       ++it;
-      if (yv <= bk.y[worst]) break;
+      if (!centred && yv <= *std::min_element(my, my + 3)) break;
     }
-    bk.t[worst] = tv;
-    bk.y[worst] = yv;
-    for (int a = 0; a < 2; ++a)
-      for (int q = 0; q < 2 - a; ++q)
-        if (bk.t[q] > bk.t[q + 1]) {
-          std::swap(bk.t[q], bk.t[q + 1]);
-          std::swap(bk.y[q], bk.y[q + 1]);
-        }
+    if (centred) shrink_around_best(bk.t, bk.y, tv, yv);
+    if (yv > *std::min_element(my, my + 3)) keep_three_highest(mt, my, tv, yv);
   }
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "../../cpp/src/eval_detail.hpp"
@@ -181,6 +182,45 @@ TEST(Cruise, ClosedFormAtTheDefaultDensityIsAsAccurateAsTheSampledOne) {
   };
   EXPECT_LT(median(err_c), 0.3 * median(err_s));
   EXPECT_LT(median(err_c), 1e-10);
+}
+
+// The rectangles of bench/bench_batch.py (corner radius 0.02-0.05 m, 0.25-0.35 x 0.2-0.3 m; its problems
+// every third, with 45, 37 and 74 at the x where each went wrong), 20 random x each: the closed form at the
+// default density against the sampled evaluation at 20,000, every peak located. Peaks 26-63 ms into a phase,
+// between the ramps' Gauss-Lobatto nodes, once came out up to 1e-3 low (the parabola through the samples fell
+// short of the 1e-3 window; the refinement lost a bound of its bracket, or crept up one side of it:
+// peaks.cpp). Measured over 3000 such pairs: 2.5e-11 at worst (Boole at half the density, before: 2.5e-9).
+TEST(Cruise, ClosedFormLocatesThePeaksOnOtherRectangles) {
+  const double pi = 3.14159265358979323846;
+  // Where each of the three went wrong: bench_batch's swarm ended on the first (its verification refused
+  // the plan); the other two came from a scan of 1500 random pairs.
+  const std::map<int, std::array<double, 3>> found = {
+      {45, {10.169236612177235, 7.981269098762941, 1.0928897729504397}},
+      {37, {6.412656141648273, 5.483111598155264, 0.11154493010707936}},
+      {74, {18.582819893816968, 16.067597518447535, 0.14459317503431318}}};
+  std::vector<int> rectangles = {37, 74};
+  for (int k = 0; k < 100; k += 3) rectangles.push_back(k);
+  for (int k : rectangles) {
+    const double u = std::fmod(k * 0.618034, 1.0), w = std::fmod(k * 0.414214, 1.0);
+    const double x0 = 0.2, y0 = -0.1 - 0.05 * w, x1 = 0.45 + 0.1 * u, y1 = 0.1 + 0.05 * w;
+    const Path path =
+        Path::rounded_polygon({{x0, y0, -0.05}, {x1, y0, -0.05}, {x1, y1, -0.05}, {x0, y1, -0.05}},
+                              0.02 + 0.03 * u, true, std::make_shared<ConstantOrientation>(rot_x(pi)));
+    const Problem C = with_cruise("closed_form", example::paper_robot(), path),
+                  S = with_cruise("sampled", example::paper_robot(), path);
+    EvalWorkspace wc(C), wr(S);
+    Evaluation c, ref;
+    std::vector<std::array<double, 3>> xs = random_timings(20, 100 + static_cast<unsigned>(k));
+    if (found.count(k)) xs.push_back(found.at(k));
+    for (const auto& x : xs) {
+      const std::string where = "rectangle " + std::to_string(k) + ", x = [" + std::to_string(x[0]) + ", " +
+                                std::to_string(x[1]) + ", " + std::to_string(x[2]) + "]";
+      S.evaluate(x[0], x[1], x[2], Mode::structured, wr, ref, 20000);
+      C.evaluate(x[0], x[1], x[2], Mode::structured, wc, c);
+      expect_same(c, ref, S.limits(), 3e-9, 1e-9, where);
+    }
+    if (HasFailure()) break;
+  }
 }
 
 // Short transitions (t_b of 10 to 60 ms, as the weld seam's 50 ms): a peak often sits just inside a
