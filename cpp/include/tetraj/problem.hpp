@@ -92,7 +92,7 @@ struct Evaluation {
   bool feasible = false;   ///< every h_k <= 0
   /// max |tau|, |qd|, |qdd| (, |qddd|) per joint over the trajectory: the samples, both one-sided limits at
   /// segment boundaries, and the peaks between samples, located by successive parabolic
-  /// interpolation (up to 6 extra evaluations per peak). Always a value the trajectory takes.
+  /// interpolation (up to 11 extra evaluations per peak). Always a value the trajectory takes.
   Eigen::MatrixXd max_abs;
   Eigen::MatrixXd ratio;       ///< max_abs / limit (0 for a joint without a jerk limit)
   Eigen::MatrixXd at_t;        ///< time of each maximum [s]
