@@ -49,10 +49,10 @@ void Evaluator::sampled_maxima() {
 // counts), is bracketed by three samples; the parabola through them estimates it, and the estimate plus
 // half their spread (with_margin()) is the bracket's reach. The reach exceeds the highest of the three
 // samples by less than their spread (block_reach()), so only blocks with max + (max - min) above the
-// threshold are searched. The kBrackets highest reaches within 1e-3 of
-// the maximum are located by successive parabolic interpolation (kRefineSteps evaluations at most, until a
-// step moves the value by less than 1e-11 relative; the error falls from O(h^3) to round-off for a smooth
-// peak). Every maximum remains a value the trajectory takes at an evaluated time.
+// threshold are searched. The kBrackets highest reaches within 1e-3 of the maximum are located by
+// successive parabolic interpolation (refine_bracket(): about kRefineSteps evaluations at most, until a
+// step moves the value by less than 1e-11 relative in a narrow bracket; the error falls from O(h^3) to
+// round-off for a smooth peak). Every maximum remains a value the trajectory takes at an evaluated time.
 void Evaluator::refine_peaks() {
   ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
   for (int r = 0; r < Q_; ++r)
@@ -217,9 +217,10 @@ void shrink_around_best(double t[3], double y[3], double tv, double yv) {
 // each step at the vertex of the parabola through the three highest points so far (`model`). A
 // centred bracket (a local maximum of the samples) also keeps the bound on either side of the peak
 // (`bk`, Brent's update): a step outside it, or with no vertex, halves its wider side instead (the
-// three highest alone can lose a bound: 63 ms into a jerk phase, where the function is convex on one
-// side, the next parabola opened upwards and the refinement stopped 1e-3 low). A bracket at a piece's
-// end (its end sample the highest) is the model itself.
+// three highest alone can lose a bound: 26 ms into a jerk phase, where the function is convex on one
+// side, the next parabola opened upwards and the refinement stopped 1e-3 low; and bracketed parabolas
+// alone crept up one side 63 ms into another). A bracket at a piece's end (its end sample the highest)
+// is the model itself.
 void Evaluator::refine_bracket(Bracket& bk, int r, int i) {
   const Piece& pc = ws_.pieces[static_cast<std::size_t>(bk.piece)];
   const double eps_t = 1e-12 * prof_.t_f();

@@ -199,6 +199,10 @@ void Profile::sample_phase(int phase, double t0, double t1, int intervals, doubl
 
 void Profile::sample_phase_lobatto(int phase, double t0, double t1, int intervals, double* s, double* sd,
                                    double* sdd, double* sddd) const {
+  if (intervals < 4 || intervals % 4 != 0)
+    bad("Profile.sample_phase_lobatto", "intervals",
+        "intervals = " + std::to_string(intervals) +
+            ": expected a positive multiple of 4 (4 samples per panel)");
   if (sddd)
     sample_impl<true>(phase, t0, t1, intervals, true, s, sd, sdd, sddd);
   else

@@ -202,6 +202,22 @@ TEST_P(ProfileOracle, SamplePhaseLobattoIsEq6AtTheNodes) {
   }
 }
 
+TEST(Profile, SamplePhaseLobattoNeedsWholePanels) {
+  const Profile p(10.498, 8.394, 0.568, kSe);
+  std::vector<double> s(11), sd(11), sdd(11);
+  for (int intervals : {0, 2, 6, 10}) {
+    try {
+      p.sample_phase_lobatto(0, 0.0, 0.1, intervals, s.data(), sd.data(), sdd.data());
+      ADD_FAILURE() << intervals << ": no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("intervals = " + std::to_string(intervals) +
+                                           ": expected a positive multiple of 4"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Cases, ProfileOracle,
                          ::testing::Values(Case{10.498, 8.394, 0.568, kSe}, Case{2.0, 1.2, 0.2, kSe},
                                            Case{5.0, 0.0, 0.0, 1.0}, Case{3.0, 1.0, 0.7, 0.3}));

@@ -67,7 +67,8 @@ class Profile {
   /// The same at the nodes of composite 5-point Gauss-Lobatto (the closed-form cruise's ramps): intervals / 4
   /// panels of width H = 4 (t1 - t0) / intervals (intervals a multiple of 4), sample j at
   /// t_j = t0 + (j / 4 + x_{j % 4}) H with x = 0, (1 - sqrt(3/7)) / 2, 1/2, (1 + sqrt(3/7)) / 2, the last
-  /// one exactly t1. `sddd` may be nullptr.
+  /// one exactly t1. `sddd` may be nullptr. @throws InputError unless intervals is a positive
+  /// multiple of 4.
   void sample_phase_lobatto(int phase, double t0, double t1, int intervals, double* s, double* sd,
                             double* sdd, double* sddd = nullptr) const;
   /// States at many times: rows [s, sd, sdd, sddd], one per entry of t.
