@@ -125,16 +125,53 @@ JointDerivatives joint_derivatives_at(const Matrix6X& J, const PathSample& sampl
   return d;
 }
 
+namespace {
+
+// The largest eigenvalue of a symmetric tridiagonal 6 x 6 matrix (diagonal d, off-diagonal e): Newton's
+// method on its characteristic polynomial p from an upper bound. Above the largest root of a
+// polynomial with real roots the step x - p/p' = x - 1 / sum_i 1/(x - lambda_i) never passes it, so the
+// iterates fall to it monotonically (linearly at first, then quadratically). p'/p from the pivots of
+// T - x I = L D L^T: p = prod q_k, q_k = d_k - x - e_{k-1}^2 / q_{k-1}.
+double largest_eigenvalue(const Eigen::Matrix<double, 6, 1>& d, const Eigen::Matrix<double, 5, 1>& e) {
+  // The start: the lower of two upper bounds, Gershgorin's and the Frobenius norm (the closer one when a
+  // single eigenvalue dominates, near a singularity).
+  double x = 0.0, frobenius = 0.0;
+  for (int k = 0; k < 6; ++k) {
+    x = std::max(x, d(k) + (k > 0 ? std::abs(e(k - 1)) : 0.0) + (k < 5 ? std::abs(e(k)) : 0.0));
+    frobenius += d(k) * d(k) + (k < 5 ? 2.0 * e(k) * e(k) : 0.0);
+  }
+  x = std::min(x, std::sqrt(frobenius)) * (1.0 + 1e-12);  // strictly above it: no zero pivot at the start
+  for (int it = 0; it < 200; ++it) {
+    double q = d(0) - x, dq = -1.0, ratio = dq / q;  // q_k and its derivative in x; sum of dq/q = p'/p
+    for (int k = 1; k < 6; ++k) {
+      const double e2 = e(k - 1) * e(k - 1);
+      const double qn = d(k) - x - e2 / q;
+      dq = -1.0 + e2 * dq / (q * q);
+      q = qn;
+      ratio += dq / q;
+    }
+    const double step = -1.0 / ratio;  // -p / p' < 0 above the largest eigenvalue
+    if (!(step < 0.0)) return x;       // at it, to round-off (or NaN: the caller falls back to the SVD)
+    x += step;
+    if (-step <= 1e-16 * x) return x;
+  }
+  return x;
+}
+
+}  // namespace
+
 // 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
-// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at less than half the cost of
+// error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at a fraction of the cost of
 // Eigen's JacobiSVD; the SVD when J is too close to singular for its LU. J^-1 column by column from
-// the LU the derivatives use, J^-T J^-1 as a lazy fixed-size product.
+// the LU the derivatives use, J^-T J^-1 as a lazy fixed-size product, its Householder tridiagonal
+// form, and the largest eigenvalue of that by Newton (largest_eigenvalue(): only the one needed, at a
+// quarter of the implicit QR's instructions).
 double smallest_singular_value(const Lu6& lu, const Matrix6X& J) {
   Matrix6 inv;
   for (int j = 0; j < 6; ++j) inv.col(j) = lu.solve(Vector6::Unit(j));
   const Matrix6 M = inv.transpose().lazyProduct(inv);
-  const Eigen::SelfAdjointEigenSolver<Matrix6> eig(M, Eigen::EigenvaluesOnly);
-  const double sigma = 1.0 / std::sqrt(eig.eigenvalues()(5));
+  const Eigen::Tridiagonalization<Matrix6> tri(M);
+  const double sigma = 1.0 / std::sqrt(largest_eigenvalue(tri.diagonal(), tri.subDiagonal()));
   if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
   return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
 }
