@@ -40,8 +40,8 @@ struct Piece {
 
 /// The quadrature weights of the piece's samples.
 inline QuadratureWeights piece_weights(const Piece& pc) {
-  const double h = (pc.t1 - pc.t0) / pc.intervals;
-  return pc.lobatto ? lobatto_weights(4.0 * h) : simpson_weights(h);
+  return pc.lobatto ? lobatto_weights(lobatto_panel_width(pc.t0, pc.t1, pc.intervals))
+                    : simpson_weights((pc.t1 - pc.t0) / pc.intervals);
 }
 
 /// How many separate peaks per (quantity, joint) are located precisely: at an optimum several peaks
@@ -108,7 +108,8 @@ void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& 
 /// Gauss-Lobatto's panels (Profile::sample_phase_lobatto, the same formula).
 inline double sample_time(const Piece& pc, int j) {
   if (j == pc.intervals) return pc.t1;
-  if (pc.lobatto) return pc.t0 + ((j >> 2) + kLobattoNode[j & 3]) * (4.0 * ((pc.t1 - pc.t0) / pc.intervals));
+  if (pc.lobatto)
+    return lobatto_node_time(pc.t0, lobatto_panel_width(pc.t0, pc.t1, pc.intervals), j >> 2, j & 3);
   return pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
 }
 

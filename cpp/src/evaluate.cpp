@@ -109,11 +109,10 @@ void Evaluator::lay_out(int samples) {
 // One piece in the kernel, in chunks of kSweepChunk intervals with an interrupt check between them (a
 // piece of a very large evaluation lasts ~1 us per sample). Chunks start at even multiples of kBlock
 // and share their end sample with the next one: the end weights of the shared sample add up to its
-// weight in the piece (Simpson 1 + 1 = 2, Gauss-Lobatto 9 + 9 = 18 at a panel's end: kBlock is a multiple of
-// 4), and the next chunk
-// rewrites the one-sample block the previous one ended with. An evaluation of up to kSweepChunk
-// intervals per piece (the default 1000) is one call. `values`, `block_max`, `block_min`: the piece's
-// first rows (C values each).
+// weight in the piece (Simpson 1 + 1 = 2, Gauss-Lobatto 9 + 9 = 18 at a panel's end: kBlock is a
+// multiple of 4), and the next chunk rewrites the one-sample block the previous one ended with. An
+// evaluation of up to kSweepChunk intervals per piece (the default 1000) is one call. `values`,
+// `block_max`, `block_min`: the piece's first rows (C values each).
 static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, const KernelPiece& kp,
                             std::size_t C, double* values, double* block_max, double* block_min) {
   constexpr int kSweepChunk = 1024 * kBlock;
@@ -148,10 +147,8 @@ double Evaluator::sweep_structured() {
     if (pc.lobatto)
       prof_.sample_phase_lobatto(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
                                  sddd);
-    else if (jerk_)
-      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], sddd);
     else
-      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f]);
+      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], sddd);
     KernelPiece kp;
     kp.s = &ws_.s[f];
     kp.sd = &ws_.sd[f];

@@ -150,8 +150,9 @@ void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
   double y[3];
   for (int a = 0; a < 3; ++a) y[a] = a == (at_start ? 0 : 2) ? y_end : value_at(r, i, pc, t[a]);
   double peak = 0.0;
-  if (bracketed_vertex(t, y, at_start, !at_start, peak) && with_margin(peak, y) > threshold)
-    offer_bracket(with_margin(peak, y), t, y, p);
+  if (!bracketed_vertex(t, y, at_start, !at_start, peak)) return;
+  const double reach = with_margin(peak, y);
+  if (reach > threshold) offer_bracket(reach, t, y, p);
 }
 
 // Keeps the bracket if its estimate beats the lowest of the kept ones (which makes room).

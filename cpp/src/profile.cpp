@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "profile_kernel.hpp"
+#include "quadrature.hpp"
 #include "tetraj/types.hpp"
 
 namespace tetraj {
@@ -40,6 +41,12 @@ std::string check_profile(double t_f, double t_u, double t_a, double s_e, const 
 // The message reads "<subject>: <detail>"; field() is "<subject>.<argument>".
 [[noreturn]] void bad(const std::string& subject, const std::string& argument, const std::string& detail) {
   throw InputError(subject + "." + argument, detail, subject + ": " + detail);
+}
+// Out of line: the error's string building stays off the sampling path.
+[[noreturn]] __attribute__((noinline)) void bad_panel_count(int intervals) {
+  bad("Profile.sample_phase_lobatto", "intervals",
+      "intervals = " + std::to_string(intervals) +
+          ": expected a positive multiple of 4 (4 samples per panel)");
 }
 }  // namespace
 
@@ -159,24 +166,24 @@ double Profile::time_at(double s) const {
   return t;
 }
 
-template <bool Jerk>
-void Profile::sample_impl(int phase, double t0, double t1, int intervals, bool lobatto, double* s, double* sd,
-                          double* sdd, double* sddd) const {
+// Inlined into the three sample_phase functions (a call per piece otherwise: ~200 instructions per
+// evaluation).
+__attribute__((always_inline)) inline void Profile::sample_impl(int phase, double t0, double t1,
+                                                                int intervals, bool lobatto, double* s,
+                                                                double* sd, double* sdd, double* sddd) const {
   const size_t i = static_cast<size_t>(phase);
   const double h = (t1 - t0) / intervals;
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
   const double v0 = v0_[i], p0 = s0_[i], T = T_[i];
-  double* jerk = nullptr;
-  if constexpr (Jerk) jerk = sddd;
+  const double H = detail::lobatto_panel_width(t0, t1, intervals);
   if (lobatto && d == 0.0)
-    detail::sample_constant_panels(intervals, t0, 4.0 * h, T, a0, v0, p0, s, sd, sdd, jerk);
+    detail::sample_constant_panels(intervals, t0, H, T, a0, v0, p0, s, sd, sdd, sddd);
   else if (lobatto)
-    detail::sample_raised_cosine_panels(intervals, t0, 4.0 * h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd,
-                                        jerk);
+    detail::sample_raised_cosine_panels(intervals, t0, H, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, sddd);
   else if (d == 0.0)
-    detail::sample_constant_phase(intervals, t0, h, T, a0, v0, p0, s, sd, sdd, jerk);
+    detail::sample_constant_phase(intervals, t0, h, T, a0, v0, p0, s, sd, sdd, sddd);
   else
-    detail::sample_raised_cosine_phase(intervals, t0, h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, jerk);
+    detail::sample_raised_cosine_phase(intervals, t0, h, T, kPi / t_b_, a0, d, v0, p0, s, sd, sdd, sddd);
   // The end sample: the phase's own end state (phase_end(), kept as the next phase's start) when the
   // piece ends with the phase (the usual case).
   const ProfileState end =
@@ -184,29 +191,23 @@ void Profile::sample_impl(int phase, double t0, double t1, int intervals, bool l
   s[intervals] = end.s;
   sd[intervals] = end.sd;
   sdd[intervals] = end.sdd;
-  if constexpr (Jerk) sddd[intervals] = end.sddd;
+  if (sddd) sddd[intervals] = end.sddd;
 }
 
 void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd,
                            double* sdd) const {
-  sample_impl<false>(phase, t0, t1, intervals, false, s, sd, sdd, nullptr);
+  sample_impl(phase, t0, t1, intervals, false, s, sd, sdd, nullptr);
 }
 
 void Profile::sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                            double* sddd) const {
-  sample_impl<true>(phase, t0, t1, intervals, false, s, sd, sdd, sddd);
+  sample_impl(phase, t0, t1, intervals, false, s, sd, sdd, sddd);
 }
 
 void Profile::sample_phase_lobatto(int phase, double t0, double t1, int intervals, double* s, double* sd,
                                    double* sdd, double* sddd) const {
-  if (intervals < 4 || intervals % 4 != 0)
-    bad("Profile.sample_phase_lobatto", "intervals",
-        "intervals = " + std::to_string(intervals) +
-            ": expected a positive multiple of 4 (4 samples per panel)");
-  if (sddd)
-    sample_impl<true>(phase, t0, t1, intervals, true, s, sd, sdd, sddd);
-  else
-    sample_impl<false>(phase, t0, t1, intervals, true, s, sd, sdd, nullptr);
+  if (intervals < 4 || intervals % 4 != 0) bad_panel_count(intervals);
+  sample_impl(phase, t0, t1, intervals, true, s, sd, sdd, sddd);
 }
 
 Eigen::Matrix<double, Eigen::Dynamic, 4, Eigen::RowMajor> Profile::evaluate(const Eigen::VectorXd& t) const {

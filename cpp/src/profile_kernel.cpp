@@ -24,7 +24,7 @@ struct LobattoPanels {
   double t0, H;
   void taus(int n, double T, double* __restrict tau) const {
     for (int p = 0; p < n / 4; ++p)
-      for (int k = 0; k < 4; ++k) tau[4 * p + k] = (t0 + (p + kLobattoNode[k]) * H) - T;
+      for (int k = 0; k < 4; ++k) tau[4 * p + k] = lobatto_node_time(t0, H, p, k) - T;
   }
 };
 

@@ -22,6 +22,17 @@ inline QuadratureWeights simpson_weights(double h) {
 /// (1 + sqrt(3/7)) / 2. Sample j of a composite rule on panels of width H lies at (j / 4 + node[j % 4]) H.
 constexpr double kLobattoNode[4] = {0.0, 0.17267316464601142810, 0.5, 0.82732683535398857190};
 
+/// The panel width of a composite Gauss-Lobatto rule on [t0, t1] with `intervals` / 4 panels.
+inline double lobatto_panel_width(double t0, double t1, int intervals) {
+  return 4.0 * ((t1 - t0) / intervals);
+}
+
+/// The time of node `node` (0 ... 3) of panel `panel` of a composite Gauss-Lobatto rule from t0 on panels
+/// of width H: sample j = 4 panel + node (every sample but the last, which is t1).
+inline double lobatto_node_time(double t0, double H, int panel, int node) {
+  return t0 + (panel + kLobattoNode[node]) * H;
+}
+
 /// Composite 5-point Gauss-Lobatto on panels of width H (4 samples per panel, last a multiple of 4, at
 /// kLobattoNode): H/180 (9, 49, 64, 49, 18, 49, 64, 49, ..., 18, ..., 49, 9), exact for polynomials of
 /// degree 7 on each panel (Simpson: degree 3 on 2 equal steps, with as many samples per panel as 2).

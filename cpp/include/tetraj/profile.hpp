@@ -61,7 +61,7 @@ class Profile {
   /// machines may differ in the last bits. The end sample is the phase's own end state when t1 ends it.
   /// The arrays must not overlap.
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd) const;
-  /// The same with the path jerk sddd as a 4th array.
+  /// The same with the path jerk sddd as a 4th array (nullptr: not written).
   void sample_phase(int phase, double t0, double t1, int intervals, double* s, double* sd, double* sdd,
                     double* sddd) const;
   /// The same at the nodes of composite 5-point Gauss-Lobatto (the closed-form cruise's ramps): intervals / 4
@@ -76,7 +76,6 @@ class Profile {
 
  private:
   ProfileState phase_end(int k) const;
-  template <bool Jerk>
   void sample_impl(int phase, double t0, double t1, int intervals, bool lobatto, double* s, double* sd,
                    double* sdd, double* sddd) const;
   double t_f_, t_u_, t_a_, t_b_, s_e_, a_;
