@@ -139,9 +139,16 @@ double Evaluator::sweep_structured() {
   const JointPath& jp = P_.joint_path();
   const std::vector<int>& offsets = jp.segment_offsets();
   double J_e = 0.0;
+  // An interrupt check before the first piece and then every ~4096 samples (a check per piece, with its
+  // clock read, was ~1 % of an evaluation of 7 short pieces); sweep_chunked() checks inside long ones.
+  int unchecked = std::numeric_limits<int>::max();
   for (const Piece& pc : ws_.pieces) {
     if (pc.closed) continue;  // sweep_cruise()
-    check_interrupt();
+    if (unchecked >= 4096) {
+      check_interrupt();
+      unchecked = 0;
+    }
+    unchecked += pc.intervals + 1;
     const std::size_t f = static_cast<std::size_t>(pc.first);
     double* sddd = jerk_ ? &ws_.sddd[f] : nullptr;
     if (pc.lobatto)

@@ -55,17 +55,21 @@ void Evaluator::sampled_maxima() {
 // round-off for a smooth peak). Every maximum remains a value the trajectory takes at an evaluated time.
 void Evaluator::refine_peaks() {
   ws_.have_q = false;  // direct mode: warm-start these IK solves from the nearest grid node
+  const double* limits = P_.limits().data();
+  const double ratio = ws_.refine_ratio;
   for (int r = 0; r < Q_; ++r)
-    for (int i = 0; i < n_; ++i) refine_column(r, i);
+    for (int i = 0; i < n_; ++i) {
+      // A quantity at round-off level (a joint that does not move) is not worth locating; with a
+      // refinement ratio set, neither is one that cannot come near its limit (the test here, not in
+      // the call: most columns stop at it).
+      const double lim = limits[r * n_ + i], M0 = out_.max_abs(r, i);
+      if (M0 < 1e-9 * (std::isfinite(lim) ? lim : 1.0) || (ratio > 0.0 && !(M0 >= ratio * lim))) continue;
+      refine_column(r, i);
+    }
 }
 
 void Evaluator::refine_column(int r, int i) {
-  const double lim = P_.limits()(r * n_ + i);
-  const double floor = 1e-9 * (std::isfinite(lim) ? lim : 1.0);
   const double M0 = out_.max_abs(r, i);
-  // A quantity at round-off level (a joint that does not move) is not worth locating; with a
-  // refinement ratio set, neither is one that cannot come near its limit.
-  if (M0 < floor || (ws_.refine_ratio > 0.0 && !(M0 >= ws_.refine_ratio * lim))) return;
   ws_.brackets.assign(kBrackets, Bracket{});  // capacity kept: no allocation after the first call
   collect_brackets(r * np_ + i, (1.0 - 1e-3) * M0);
   for (Bracket& bk : ws_.brackets)
@@ -114,9 +118,14 @@ void Evaluator::collect_brackets(int c, double threshold) {
     const int j_begin = std::max(1, (b - pc.first_block) * kBlock);
     const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
     const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
-    for (int jm = j_begin; jm < j_end; ++jm) {
-      const double y[3] = {col[static_cast<std::size_t>(jm - 1) * C_], col[static_cast<std::size_t>(jm) * C_],
-                           col[static_cast<std::size_t>(jm + 1) * C_]};
+    // A window of three samples slides along the column (one load per sample: the bracket's writes
+    // could alias the values for all the compiler knows).
+    double y0 = col[static_cast<std::size_t>(j_begin - 1) * C_],
+           y1 = col[static_cast<std::size_t>(j_begin) * C_];
+    double y2 = 0.0;
+    for (int jm = j_begin; jm < j_end; ++jm, y0 = y1, y1 = y2) {
+      y2 = col[static_cast<std::size_t>(jm + 1) * C_];
+      const double y[3] = {y0, y1, y2};
       const bool first = jm == 1, last = jm == pc.intervals - 1;
       // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
       // rejects almost every sample).
