@@ -138,7 +138,7 @@ inline bool singular_node(const JointPathNode& node, const IkOptions& opt) {
   return !(node.sigma_min >= opt.singular_tol) || !node.dq.allFinite() || !node.ddq.allFinite();
 }
 /// The structured coefficients of a node from its q, g', g'': c = G(q), a = M g', b = M g'' + C(q, g') g'
-/// (three RNEA calls).
+/// (RobotSolver::path_terms).
 void structured_coefficients(RobotSolver& solver, JointPathNode& node);
 
 }  // namespace tetraj::detail

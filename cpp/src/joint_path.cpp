@@ -334,16 +334,7 @@ void JointPath::derive_node(RobotSolver& solver, const PathSample& sample, const
 }
 
 void detail::structured_coefficients(RobotSolver& solver, JointPathNode& node) {
-  const int n = solver.dof();
-  const VectorX zero = VectorX::Zero(n);
-  node.c.resize(n);
-  node.a.resize(n);
-  node.b.resize(n);
-  solver.rnea(node.q, zero, zero, node.c);
-  solver.rnea(node.q, zero, node.dq, node.a);
-  node.a -= node.c;
-  solver.rnea(node.q, node.dq, node.ddq, node.b);
-  node.b -= node.c;
+  solver.path_terms(node.q, node.dq, node.ddq, node.a, node.b, node.c);
 }
 
 // The first singular node (in path order) is a PathError; the conditioning diagnostics otherwise.

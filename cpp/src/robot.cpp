@@ -172,6 +172,7 @@ struct RobotSolver::Impl {
   Vector3 gravity;
   std::vector<Matrix3> rot;  // rnea()'s scratch: link rotations, forces and moments per link
   std::vector<Vector3> force, torque;
+  std::vector<Vector3> force_a, torque_a, force_b, torque_b;  // path_terms()' other two right-hand sides
 
   explicit Impl(const RobotSpec& s) : n(s.dof()) {
     for (size_t i = 0; i < static_cast<size_t>(n); ++i) {
@@ -218,8 +219,8 @@ struct RobotSolver::Impl {
     ang_c.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
     ang_s.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
     rot.resize(static_cast<size_t>(n));
-    force.resize(static_cast<size_t>(n));
-    torque.resize(static_cast<size_t>(n));
+    for (std::vector<Vector3>* v : {&force, &torque, &force_a, &torque_a, &force_b, &torque_b})
+      v->resize(static_cast<size_t>(n));
     fk = std::make_unique<KDL::ChainFkSolverPos_recursive>(chain);
     jacdot = std::make_unique<KDL::ChainJntToJacDotSolver>(chain);
     jacdot->setHybridRepresentation();
@@ -303,12 +304,58 @@ struct RobotSolver::Impl {
       m[k] = inertia_o[k] * dw + w.cross(inertia_o[k] * w) + h.cross(a);
     }
     tau.resize(n);
+    backward(f, m, tau);
+  }
+
+  // The three RNEA of the structured coefficients in one pass (RobotSolver::path_terms): the rotations
+  // once; c with gravity alone (w = dw = 0), a = M g1 (w = 0, no gravity), b = M g2 + C(g1) g1 (no
+  // gravity), each recursion with the terms its zeros leave.
+  void path_terms(const VectorX& q, const VectorX& g1, const VectorX& g2, VectorX& a, VectorX& b,
+                  VectorX& c) {
+    check_size(q, "q");
+    check_size(g1, "g1");
+    check_size(g2, "g2");
+    angles(q);
+    std::vector<Matrix3>& R = rot;
+    Vector3 lc = -gravity, la = Vector3::Zero(), dwa = Vector3::Zero();  // c: acceleration; a: its and dw
+    Vector3 lb = Vector3::Zero(), w = Vector3::Zero(), dwb = Vector3::Zero();  // b
+    for (int i = 0; i < n; ++i) {
+      const size_t k = static_cast<size_t>(i);
+      R[k] = link_rotation(k);
+      const Matrix3 Rt = R[k].transpose();
+      const Vector3 &z = axis_local[k], &p = f0[k].p, &h = moment[k];
+      const Matrix3& I = inertia_o[k];
+      lc = Rt * lc;
+      la = Rt * (la + dwa.cross(p));
+      dwa = Rt * dwa + g1(i) * z;
+      lb = Rt * (lb + dwb.cross(p) + w.cross(w.cross(p)));
+      const Vector3 w_in = Rt * w;
+      w = w_in + g1(i) * z;
+      dwb = Rt * dwb + g2(i) * z + w_in.cross(g1(i) * z);
+      force[k] = mass[k] * lc;
+      torque[k] = h.cross(lc);
+      force_a[k] = mass[k] * la + dwa.cross(h);
+      torque_a[k] = I * dwa + h.cross(la);
+      force_b[k] = mass[k] * lb + dwb.cross(h) + w.cross(w.cross(h));
+      torque_b[k] = I * dwb + w.cross(I * w) + h.cross(lb);
+    }
+    a.resize(n);
+    b.resize(n);
+    c.resize(n);
+    backward(force, torque, c);
+    backward(force_a, torque_a, a);
+    backward(force_b, torque_b, b);
+  }
+
+  // The backward recursion of the RNEA from the links' own forces f and moments m (overwritten with the
+  // totals), with the rotations of the forward pass in rot: tau_i = axis_i . m_i.
+  void backward(std::vector<Vector3>& f, std::vector<Vector3>& m, VectorX& tau) const {
     for (int i = n - 1; i >= 0; --i) {
       const size_t k = static_cast<size_t>(i);
       if (i + 1 < n) {
-        const Vector3 fc = R[k + 1] * f[k + 1];
+        const Vector3 fc = rot[k + 1] * f[k + 1];
         f[k] += fc;
-        m[k] += R[k + 1] * m[k + 1] + f0[k + 1].p.cross(fc);
+        m[k] += rot[k + 1] * m[k + 1] + f0[k + 1].p.cross(fc);
       }
       tau(i) = axis_local[k].dot(m[k]);
     }
@@ -436,6 +483,11 @@ void RobotSolver::kdl_rnea(const VectorX& q, const VectorX& qd, const VectorX& q
 
 void RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd, VectorX& tau) {
   impl_->inverse_dynamics(q, qd, qdd, tau);
+}
+
+void RobotSolver::path_terms(const VectorX& q, const VectorX& g1, const VectorX& g2, VectorX& a, VectorX& b,
+                             VectorX& c) {
+  impl_->path_terms(q, g1, g2, a, b, c);
 }
 
 VectorX RobotSolver::rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd) {
