@@ -158,20 +158,62 @@ double largest_eigenvalue(const Eigen::Matrix<double, 6, 1>& d, const Eigen::Mat
   return x;
 }
 
+// The diagonal d and off-diagonal e of a tridiagonal matrix similar to the symmetric A (overwritten):
+// Householder reflections H = I - beta v v^T applied from both sides to the trailing block, column by
+// column (the eigenvalues only: neither Q nor the sign of e is kept). Fixed-size loops, no temporaries:
+// Eigen's Tridiagonalization allocated its Householder vectors on the heap (3.4 k of sigma_min's 5.7 k
+// instructions per grid node).
+void tridiagonal_form(Matrix6& A, Eigen::Matrix<double, 6, 1>& d, Eigen::Matrix<double, 5, 1>& e) {
+  constexpr int n = 6;
+  for (int k = 0; k < n - 2; ++k) {
+    double v[n], norm2 = 0.0;
+    for (int i = k + 1; i < n; ++i) {
+      v[i] = A(i, k);
+      norm2 += v[i] * v[i];
+    }
+    const double x0 = v[k + 1], tail2 = norm2 - x0 * x0;
+    d(k) = A(k, k);
+    if (!(tail2 > 0.0)) {  // already tridiagonal in this column
+      e(k) = x0;
+      continue;
+    }
+    const double alpha = x0 > 0.0 ? -std::sqrt(norm2) : std::sqrt(norm2);  // the new e(k), no cancellation
+    v[k + 1] = x0 - alpha;
+    const double beta = 1.0 / (norm2 - x0 * alpha);  // 2 / v^T v, v^T v = 2 (norm2 - x0 alpha)
+    e(k) = alpha;
+    double p[n], K = 0.0;  // p = beta A v, K = beta / 2 v^T p
+    for (int i = k + 1; i < n; ++i) {
+      double sum = 0.0;
+      for (int j = k + 1; j < n; ++j) sum += A(i, j) * v[j];
+      p[i] = beta * sum;
+      K += v[i] * p[i];
+    }
+    K *= 0.5 * beta;
+    for (int i = k + 1; i < n; ++i) p[i] -= K * v[i];  // w = p - K v; A <- A - v w^T - w v^T
+    for (int i = k + 1; i < n; ++i)
+      for (int j = k + 1; j < n; ++j) A(i, j) -= v[i] * p[j] + p[i] * v[j];
+  }
+  d(n - 2) = A(n - 2, n - 2);
+  d(n - 1) = A(n - 1, n - 1);
+  e(n - 2) = A(n - 1, n - 2);
+}
+
 }  // namespace
 
 // 1 / sigma_max(J^-1): the largest eigenvalue of J^-T J^-1 is as accurate as an SVD of J (relative
 // error ~ eps kappa, against eps kappa^2 for the smallest of J^T J) at a fraction of the cost of
 // Eigen's JacobiSVD; the SVD when J is too close to singular for its LU. J^-1 column by column from
 // the LU the derivatives use, J^-T J^-1 as a lazy fixed-size product, its Householder tridiagonal
-// form, and the largest eigenvalue of that by Newton (largest_eigenvalue(): only the one needed, at a
-// quarter of the implicit QR's instructions).
+// form (tridiagonal_form()), and the largest eigenvalue of that by Newton (largest_eigenvalue(): only the one
+// needed, at a quarter of the implicit QR's instructions).
 double smallest_singular_value(const Lu6& lu, const Matrix6X& J) {
   Matrix6 inv;
   for (int j = 0; j < 6; ++j) inv.col(j) = lu.solve(Vector6::Unit(j));
-  const Matrix6 M = inv.transpose().lazyProduct(inv);
-  const Eigen::Tridiagonalization<Matrix6> tri(M);
-  const double sigma = 1.0 / std::sqrt(largest_eigenvalue(tri.diagonal(), tri.subDiagonal()));
+  Matrix6 M = inv.transpose().lazyProduct(inv);
+  Eigen::Matrix<double, 6, 1> d;
+  Eigen::Matrix<double, 5, 1> e;
+  tridiagonal_form(M, d, e);
+  const double sigma = 1.0 / std::sqrt(largest_eigenvalue(d, e));
   if (inv.allFinite() && std::isfinite(sigma) && sigma > 0.0) return sigma;
   return Eigen::JacobiSVD<Matrix6>(J.leftCols<6>()).singularValues()(5);
 }

@@ -107,11 +107,25 @@ TEST(GridKinematics, SmallestSingularValueEqualsTheSvd) {
     for (int i = 0; i < 36; ++i) A(i) = N(rng);
     Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
     Eigen::Matrix<double, 6, 1> sv = svd.singularValues();
-    sv(5) = std::pow(10.0, -1.0 - 6.0 * (trial % 50) / 50.0);  // sigma_min 1e-1 ... 1e-7
+    if (trial < 100) {
+      sv(5) = std::pow(10.0, -1.0 - 6.0 * (trial % 50) / 50.0);  // sigma_min 1e-1 ... 1e-7
+    } else if (trial < 150) {        // the three smallest within 1e-3 of each other: no dominant
+      sv(4) = sv(3) * (1.0 - 1e-3);  // eigenvalue of J^-T J^-1, every entry of its tridiagonal form counts
+      sv(5) = sv(3) * (1.0 - 2e-3);
+    }  // else the Gaussian matrix's own
     const Matrix6X J = svd.matrixU() * sv.asDiagonal() * svd.matrixV().transpose();
     const double kappa = sv(0) / sv(5);
     EXPECT_NEAR(tetraj::detail::smallest_singular_value(J) / sv(5), 1.0, 1e-14 * kappa) << trial;
   }
+  // A diagonal J (J^-T J^-1 diagonal: every reflection skipped), its exact 0.5; and one off-diagonal
+  // entry (a single 2 x 2 block), against the SVD.
+  Matrix6X D = Matrix6X::Zero(6, 6);
+  for (int k = 0; k < 6; ++k) D(k, k) = 0.5 + k;
+  EXPECT_NEAR(tetraj::detail::smallest_singular_value(D), 0.5, 1e-15);
+  Matrix6X B = D;
+  B(0, 1) = 1.0;  // J^-T J^-1 is then tridiagonal, its largest eigenvalue in the 2 x 2 block
+  const double sb = Eigen::JacobiSVD<Eigen::Matrix<double, 6, 6>>(B.leftCols<6>()).singularValues()(5);
+  EXPECT_NEAR(tetraj::detail::smallest_singular_value(B) / sb, 1.0, 1e-14);
   // Exactly singular: 0 (the SVD fallback), not NaN.
   Matrix6X J = Matrix6X::Identity(6, 6);
   J(4, 4) = 0.0;
