@@ -145,7 +145,13 @@ double Profile::time_at(double s) const {
   int k = 0;
   while (k < 6 && s0_[static_cast<size_t>(k + 1)] <= s) ++k;
   double lo = T_[static_cast<size_t>(k)], hi = T_[static_cast<size_t>(k + 1)];
-  double t = 0.5 * (lo + hi);
+  // The start: the root of the phase's quadratic at its mean acceleration (exact in a hold or the
+  // cruise, where Newton then only confirms it; ~4 steps fewer than from the middle), the middle when
+  // that falls outside the phase.
+  const size_t i = static_cast<size_t>(k);
+  const double ds = s - s0_[i], v0 = v0_[i], mean = 0.5 * (acc0_[i] + acc1_[i]);
+  double t = lo + 2.0 * ds / (v0 + std::sqrt(std::max(0.0, v0 * v0 + 2.0 * mean * ds)));
+  if (!(t > lo && t < hi)) t = 0.5 * (lo + hi);
   for (int it = 0; it < 200; ++it) {
     const ProfileState st = at_phase(k, t);
     const double f = st.s - s;
