@@ -171,7 +171,9 @@ void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows
     }
     const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
     for (int p = 0; p < 3; ++p) {
-      const CruisePeak pk = cubic_abs_max(coef(k, i, kG1 + p), 0.0, 1.0);
+      // (without the jerk table g''' is the zero cubic, whose maximum is 0 at u = 0)
+      const CruisePeak pk =
+          p < 2 || jerk_rows ? cubic_abs_max(coef(k, i, kG1 + p), 0.0, 1.0) : CruisePeak{0.0, 0.0};
       amax_[a + p] = pk.value;
       aarg_[a + p] = pk.s;
     }
@@ -322,16 +324,23 @@ void CruiseTable::tabulate_antiderivative(int k) {
   for (int i = 0; i < n_; ++i) {
     const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g1 = coef(k, i, kG1);
     const double mu = mu_[static_cast<std::size_t>(i)];
+    const double g[4] = {mu * g1[0], mu * g1[1], mu * g1[2], mu * g1[3]};
     for (int p = 0; p < 4; ++p)
       for (int q = 0; q < 4; ++q) {
-        const double gp = mu * g1[p], gq = mu * g1[q];
-        P[0][p + q] += b[p] * b[q];
-        P[1][p + q] += b[p] * gq;
+        P[1][p + q] += b[p] * g[q];
         P[2][p + q] += b[p] * c[q];
-        P[3][p + q] += gp * gq;
-        P[4][p + q] += c[p] * gq;
-        P[5][p + q] += c[p] * c[q];
+        P[4][p + q] += c[p] * g[q];
       }
+    for (int p = 0; p < 4; ++p) {  // the squares: each cross term once, doubled (exactly)
+      P[0][2 * p] += b[p] * b[p];
+      P[3][2 * p] += g[p] * g[p];
+      P[5][2 * p] += c[p] * c[p];
+      for (int q = p + 1; q < 4; ++q) {
+        P[0][p + q] += 2.0 * (b[p] * b[q]);
+        P[3][p + q] += 2.0 * (g[p] * g[q]);
+        P[5][p + q] += 2.0 * (c[p] * c[q]);
+      }
+    }
   }
   const double h = h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
   double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
