@@ -413,7 +413,7 @@ int main(int argc, char** argv) {
   // ---- grid build ----
   const double t_grid = per_call(rounds, 1, [&] { sink = sink + example::paper_problem().path_length(); });
   std::printf(
-      "\njoint path grid (IK + g', g'' + sigma_min + the a, b, c RNEA per node), %zu nodes: %.2f ms (%.2f us/node)\n",
+      "\njoint path grid (IK, g', g'', sigma_min, a, b, c per node), %zu nodes: %.2f ms (%.2f us/node)\n",
       nodes.size(), 1e3 * t_grid, 1e6 * t_grid / nodes.size());
   rep.num("grid_nodes", static_cast<double>(nodes.size()));
   rep.num("grid_ms", 1e3 * t_grid);
