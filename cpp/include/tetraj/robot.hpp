@@ -120,9 +120,9 @@ class RobotSolver {
   VectorX rnea(const VectorX& q, const VectorX& qd, const VectorX& qdd);
   /// The structured coefficients of a path through q with tangent g1 = dq/ds and curvature
   /// g2 = d2q/ds2, whose torque at path speed sd and acceleration sdd is a sdd + b sd^2 + c (+ mu g1 sd):
-  /// c = G(q), a = M(q) g1, b = M(q) g2 + C(q, g1) g1 [N m, N m s^2/m, N m s^2/m^2 per m of path]. One
+  /// c = G(q) [N m], a = M(q) g1 [N m s^2/m], b = M(q) g2 + C(q, g1) g1 [N m s^2/m^2]. One
   /// RNEA pass with three right-hand sides (the rotations once, a and b without gravity): the same as
-  /// rnea(q, 0, 0), rnea(q, 0, g1) - c and rnea(q, g1, g2) - c to round-off, at about half their cost.
+  /// rnea(q, 0, 0), rnea(q, 0, g1) - c and rnea(q, g1, g2) - c to round-off, at ~60 % of their cost.
   void path_terms(const VectorX& q, const VectorX& g1, const VectorX& g2, VectorX& a, VectorX& b, VectorX& c);
   /// Full joint torque of eq. (1): rnea + mu qd.
   VectorX inverse_dynamics(const VectorX& q, const VectorX& qd, const VectorX& qdd);
