@@ -276,59 +276,6 @@ TEST(SharedAngles, TheRneaDoesNotDependOnWhatTheSolverComputedBefore) {
   }
 }
 
-// path_terms' one pass with three right-hand sides against KDL's ChainIdSolver_RNE (an independent
-// recursion) by the affinity of the RNEA in qdd and gravity: c = RNEA(q, 0, 0), a = RNEA(q, 0, g1) - c,
-// b = RNEA(q, g1, g2) - c; and a = M(q) g1 by the mass matrix's columns.
-TEST(PathTerms, EqualThreeKdlRneaCallsAndTheMassMatrix) {
-  for (RobotSpec spec : robots()) {
-    // The examples' links are point masses at the frame origins: here each has an offset centre of mass
-    // and a full inertia tensor, so that every term of the recursions counts.
-    for (std::size_t i = 0; i < spec.links.size(); ++i) {
-      const double k = static_cast<double>(i + 1);
-      spec.links[i].com = Vector3(0.02 * k, -0.03 + 0.01 * k, 0.05);
-      Eigen::Matrix3d I;
-      I << 0.02, 0.003, -0.002, 0.003, 0.024, 0.001, -0.002, 0.001, 0.03;  // (a physical tensor)
-      spec.links[i].inertia = k * I;
-    }
-    RobotSolver solver{RobotModel(spec)};
-    std::mt19937 rng(7);
-    std::uniform_real_distribution<double> u(-2.0, 2.0);
-    for (int trial = 0; trial < 30; ++trial) {
-      VectorX q(6), g1(6), g2(6), a, b, c;
-      for (int i = 0; i < 6; ++i) {
-        q(i) = u(rng);
-        g1(i) = u(rng);
-        g2(i) = u(rng);
-      }
-      solver.path_terms(q, g1, g2, a, b, c);
-      const VectorX zero = VectorX::Zero(6);
-      VectorX t0, t1, t2;
-      solver.kdl_rnea(q, zero, zero, t0);
-      solver.kdl_rnea(q, zero, g1, t1);
-      solver.kdl_rnea(q, g1, g2, t2);
-      const double scale = 1.0 + t0.norm() + t1.norm() + t2.norm();
-      EXPECT_LT((c - t0).norm(), 1e-12 * scale) << spec.name << " trial " << trial;
-      EXPECT_LT((a - (t1 - t0)).norm(), 1e-12 * scale) << spec.name << " trial " << trial;
-      EXPECT_LT((b - (t2 - t0)).norm(), 1e-12 * scale) << spec.name << " trial " << trial;
-      const tetraj::MatrixX M = solver.mass_matrix(q);
-      EXPECT_LT((a - M * g1).norm(), 1e-12 * (1.0 + M.norm() * g1.norm())) << spec.name;
-    }
-  }
-}
-
-TEST(PathTerms, AWrongLengthIsAnInputErrorNamingIt) {
-  RobotSolver solver{RobotModel(robots().front())};
-  VectorX a, b, c;
-  try {
-    solver.path_terms(VectorX::Zero(6), VectorX::Zero(5), VectorX::Zero(6), a, b, c);
-    FAIL() << "no error";
-  } catch (const tetraj::InputError& e) {
-    EXPECT_EQ(e.field(), "RobotSolver.g1");
-    EXPECT_NE(std::string(e.what()).find("expected 6 values (one per joint), got 5"), std::string::npos)
-        << e.what();
-  }
-}
-
 // Every direct-mode sample (the IK warm-started from the previous sample's Taylor polynomial) reaches
 // the path's pose within the IK tolerance, and its qd is the central difference of q in time.
 TEST(DirectSamples, ReachThePathAndMoveAtTheirJointRates) {

@@ -1,5 +1,6 @@
 // RobotSolver against an explicit modified-D-H matrix product, finite differences and the potential
-// energy: FK, link poses, Jacobian, Jdot qd, gravity = dV/dq, kinetic energy = 1/2 qd^T M qd.
+// energy: FK, link poses, Jacobian, Jdot qd, gravity = dV/dq, kinetic energy = 1/2 qd^T M qd; the
+// structured coefficients (path_terms) against KDL's RNEA.
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
@@ -12,6 +13,7 @@
 #include <vector>
 
 #include "../../examples/paper_problem.hpp"
+#include "general_chain.hpp"
 #include "tetraj/robot.hpp"
 
 namespace {
@@ -118,9 +120,8 @@ Matrix3 random_rotation(std::mt19937& rng) {
   return qt.toRotationMatrix();
 }
 
-// Non-zero com, full SPD inertia satisfying the triangle inequality, and a tool offset.
-RobotSpec rigid_spec(unsigned seed) {
-  RobotSpec s = paper_spec();
+// Non-zero com and full SPD inertia satisfying the triangle inequality on every link of s.
+void rigid_links(RobotSpec& s, unsigned seed) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-0.06, 0.06), pos(0.1, 1.0);
   for (auto& L : s.links) {
@@ -129,6 +130,12 @@ RobotSpec rigid_spec(unsigned seed) {
     const Matrix3 Q = random_rotation(rng);
     L.inertia = Q * Vector3(y + z, x + z, x + y).asDiagonal() * Q.transpose();
   }
+}
+
+// The paper's D-H chain with rigid_links() and a tool offset.
+RobotSpec rigid_spec(unsigned seed) {
+  RobotSpec s = paper_spec();
+  rigid_links(s, seed);
   s.tool.R = Eigen::AngleAxisd(0.4, Vector3(1, 2, 3).normalized()).toRotationMatrix();
   s.tool.p = Vector3(0.01, -0.02, 0.08);
   return s;
@@ -266,6 +273,36 @@ TEST_P(RobotOracle, InverseDynamicsAddsViscousFriction) {
 
 INSTANTIATE_TEST_SUITE_P(Robots, RobotOracle, ::testing::Values(0, 7, 21));
 
+// path_terms' one pass with three right-hand sides against KDL's ChainIdSolver_RNE (an independent
+// recursion) by the affinity of the RNEA in qdd and gravity: c = RNEA(q, 0, 0), a = RNEA(q, 0, g1) - c,
+// b = RNEA(q, g1, g2) - c; and a = M(q) g1. On rigid links (the paper's point masses at the frame origins
+// leave the recursions' centre-of-mass and inertia terms at zero), of the D-H chain and of the general
+// chain (tilted joint axes).
+TEST(RobotSolver, PathTermsEqualThreeKdlRneaCallsAndTheMassMatrix) {
+  RobotSpec general = tetraj::testing::general_chain_spec();
+  rigid_links(general, 21);
+  for (const RobotSpec& spec : {rigid_spec(7), general}) {
+    RobotSolver solver{RobotModel(spec)};
+    const auto qs = random_qs(8, 30), g1s = random_qs(80, 30, 2.0), g2s = random_qs(81, 30, 2.0);
+    for (size_t k = 0; k < qs.size(); ++k) {
+      const VectorX &q = qs[k], &g1 = g1s[k], &g2 = g2s[k];
+      VectorX a, b, c;
+      solver.path_terms(q, g1, g2, a, b, c);
+      const VectorX zero = VectorX::Zero(6);
+      VectorX t0, t1, t2;
+      solver.kdl_rnea(q, zero, zero, t0);
+      solver.kdl_rnea(q, zero, g1, t1);
+      solver.kdl_rnea(q, g1, g2, t2);
+      const double scale = 1.0 + t0.norm() + t1.norm() + t2.norm();
+      EXPECT_LT((c - t0).norm(), 1e-12 * scale) << spec.name << " trial " << k;
+      EXPECT_LT((a - (t1 - t0)).norm(), 1e-12 * scale) << spec.name << " trial " << k;
+      EXPECT_LT((b - (t2 - t0)).norm(), 1e-12 * scale) << spec.name << " trial " << k;
+      const Eigen::MatrixXd M = solver.mass_matrix(q);
+      EXPECT_LT((a - M * g1).norm(), 1e-12 * (1.0 + M.norm() * g1.norm())) << spec.name;
+    }
+  }
+}
+
 TEST(RobotModel, BadSpecThrows) {
   {
     RobotSpec s = paper_spec();
@@ -351,6 +388,14 @@ TEST(RobotSolver, BadArgumentsNameTheArgument) {
     ADD_FAILURE() << "no exception";
   } catch (const tetraj::InputError& e) {
     EXPECT_EQ(e.field(), "RobotSolver.qd");
+  }
+  try {
+    VectorX a, b, c;
+    solver.path_terms(VectorX::Zero(6), VectorX::Zero(5), VectorX::Zero(6), a, b, c);
+    ADD_FAILURE() << "no exception";
+  } catch (const tetraj::InputError& e) {
+    EXPECT_EQ(e.field(), "RobotSolver.g1");
+    EXPECT_EQ(e.detail(), "expected 6 values (one per joint), got 5");
   }
   try {
     solver.link_pose(VectorX::Zero(6), 7);
