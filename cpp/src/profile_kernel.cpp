@@ -153,7 +153,7 @@ void sample_raised_cosine_panels(int n, double t0, double H, double T, double w,
                                  double v0, double p0, double* __restrict s, double* __restrict sd,
                                  double* __restrict sdd, double* __restrict sddd) {
   // The rotations from a panel's first node to its other three (by w H times kLobattoNode[1], 1/2 and
-  // kLobattoNode[3] = 1 - kLobattoNode[1]) and to the next panel's (w H): two sincos.
+  // kLobattoNode[3] = 1 - kLobattoNode[1]) and to the next panel's (w H): from two small angles.
   LobattoPanels{t0, H}.taus(n, T, s);
   double ca, sa, ch, sh;
   small_angle(w * kLobattoNode[1] * H, ca, sa);

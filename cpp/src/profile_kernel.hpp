@@ -22,7 +22,8 @@ void sample_raised_cosine_phase(int n, double t0, double h, double T, double w, 
 /// The same two at the nodes of composite Gauss-Lobatto on panels of width H: sample j at
 /// t_j = t0 + (j / 4 + kLobattoNode[j % 4]) H (quadrature.hpp). The raised cosine: sincos at every 32nd
 /// sample (a panel's first node), the panel's other three nodes by one rotation from it, the rest by a
-/// rotation by w H from the same node of the previous panel (at most 8 rotations from an exact value).
+/// rotation by w H from the same node of the previous panel (at most 8 rotations from an exact value);
+/// the rotations' angles by Taylor series up to pi/4 (a piece of 2 panels or more), by libm beyond.
 void sample_constant_panels(int n, double t0, double H, double T, double a0, double v0, double p0, double* s,
                             double* sd, double* sdd, double* sddd);
 void sample_raised_cosine_panels(int n, double t0, double H, double T, double w, double a0, double d,
