@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "tetraj/enum_names.hpp"
+
 namespace tetraj::python {
 namespace py = pybind11;
 void bind_robot(py::module_& m);
@@ -113,4 +115,25 @@ py::class_<C, Options...>& def_matrix3(py::class_<C, Options...>& cls, const cha
       [member, label](C& c, const py::object& v) { c.*member = mat3_arg(v, label); },
       py::return_value_policy::reference_internal, doc);
 }
+// ---- option enums ------------------------------------------------------------------------------
+
+/// Binds an option enum from its EnumTable (tetraj/enum_names.hpp): one Python value per entry, named
+/// as the table names it; E(name) converts a name (an unknown one is the core's InputError, naming the
+/// table's field and the accepted names); str(value) is the name; the class attribute `names` lists the
+/// accepted names in table order (the configuration schema's choices).
+template <class E>
+py::enum_<E> bind_enum(py::handle scope, const char* name, const char* doc) {
+  py::enum_<E> cls(scope, name, doc);
+  py::list names;
+  for (const auto& [value, entry] : EnumTable<E>::entries) {
+    cls.value(entry, value);
+    names.append(entry);
+  }
+  cls.def(py::init([](const std::string& n) { return from_string<E>(n); }), py::arg("name"),
+          "The value named `name` (one of `names`).");
+  cls.def("__str__", [](E value) { return std::string(to_string(value)); });
+  cls.attr("names") = py::tuple(names);
+  return cls;
+}
+
 }  // namespace tetraj::python

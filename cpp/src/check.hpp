@@ -1,0 +1,44 @@
+// The core's one check helper and one message format (internal).
+//
+// Every check of a value throws InputError(field, detail): field() is the structured C++ path of the
+// value ("PsoOptions.alpha2", "RobotSpec.joints[2].qd_max", "evaluate.samples"), detail() says what was
+// expected and what was given ("expected 0 < alpha2 < 1, got 1.5"), and what() is "field: detail". The
+// Python configuration layer maps field() onto its key; nothing else parses the message.
+#pragma once
+
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "tetraj/types.hpp"
+
+namespace tetraj::detail {
+
+/// Significant digits of a derived number in a message (a bound computed from other options, a
+/// length along the path); a value the user gave is shown by num(v) exactly as it round-trips.
+inline constexpr int kMessageDigits = 6;
+
+/// The one number formatter of messages: the shortest text that round-trips (digits == 0), or
+/// `digits` significant digits.
+inline std::string num(double v, int digits = 0) { return digits > 0 ? format_number(v, digits) : format_number(v); }
+
+/// "expected <what>, got <got>": the detail of a value outside what the core accepts.
+inline std::string expected(const std::string& what, const std::string& got) {
+  return "expected " + what + ", got " + got;
+}
+
+/// Throws InputError(field, detail).
+[[noreturn]] inline void fail(const std::string& field, const std::string& detail) { throw InputError(field, detail); }
+
+/// fail(field, detail) unless `ok`. `detail` is a string or a callable returning one (built only on
+/// failure, for checks on a hot path).
+template <class Detail>
+inline void require(bool ok, const std::string& field, Detail&& detail) {
+  if (ok) return;
+  if constexpr (std::is_invocable_v<Detail>)
+    fail(field, std::forward<Detail>(detail)());
+  else
+    fail(field, std::string(std::forward<Detail>(detail)));
+}
+
+}  // namespace tetraj::detail
