@@ -103,6 +103,7 @@ add_library(tetraj_core STATIC
   cpp/src/direct_sweep.cpp
   cpp/src/peaks.cpp
   cpp/src/sweep_kernel.cpp
+  cpp/src/box.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
   cpp/src/timing.cpp

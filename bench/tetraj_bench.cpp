@@ -28,7 +28,7 @@
 
 #include "../cpp/src/sweep_kernel.hpp"  // sweep_kernel_isa(): which clone of the kernel this CPU runs
 #include "../examples/paper_problem.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 
 using namespace tetraj;
 using Clock = std::chrono::steady_clock;
@@ -142,9 +142,9 @@ struct PlanTiming {
   PlanResult result;
 };
 
-PlanTiming plan_once(const PsoOptions& o, ProblemOptions po) {
+PlanTiming plan_once(const PlanOptions& o, ProblemOptions po) {
   PlanTiming t;
-  po.ik.threads = o.threads;  // the grid on as many threads as the swarm (0: all cores, both)
+  po.ik.threads = o.swarm.threads;  // the grid on as many threads as the swarm (0: all cores, both)
   const double c0 = process_cpu_seconds();
   const auto t0 = Clock::now();
   const Problem P = example::paper_problem(po);
@@ -232,7 +232,7 @@ void scale_sweep(int rounds, bool quick, Report& rep) {
       if (spiral && laps == 1) continue;  // the spiral's first lap is the rectangle
       const Path path = long_path(laps, spiral);
       ProblemOptions closed, sampled;
-      sampled.cruise = "sampled";
+      sampled.cruise = CruiseMode::sampled;
       const auto g0 = Clock::now();
       const Problem C(example::paper_robot(), path, example::paper_seed(), closed);
       const double t_grid = seconds_since(g0);
@@ -277,7 +277,7 @@ int eval_only(const std::string& which, int count, int laps, bool spiral) {
   const bool swarm = which == "swarm" || which == "sampled-swarm";
   if (!sampled && !swarm && which != "closed" && which != "direct") return 2;
   ProblemOptions po;
-  if (sampled) po.cruise = "sampled";
+  if (sampled) po.cruise = CruiseMode::sampled;
   const Problem P(example::paper_robot(), long_path(laps, spiral), example::paper_seed(), po);
   // One lap of the rectangle: the paper's x itself, at the default sample count.
   const PaperRamps r =
@@ -420,7 +420,7 @@ int main(int argc, char** argv) {
 
   // ---- one evaluation: closed-form cruise, sampled cruise (the reference), direct ----
   ProblemOptions sampled_options;
-  sampled_options.cruise = "sampled";
+  sampled_options.cruise = CruiseMode::sampled;
   const Problem PS = example::paper_problem(sampled_options);
   EvalWorkspace ws(P), ws_swarm(P), wss(PS), wss_swarm(PS);
   ws_swarm.set_peak_refinement(0.6);
@@ -467,12 +467,12 @@ int main(int argc, char** argv) {
   rep.num("eval_sampled_swarm_cpu_us", 1e6 * tc[3]);
 
   // ---- the whole optimisation, 1 vs 2 threads ----
-  PsoOptions o1, o2;
-  o1.threads = 1;
-  o2.threads = 2;
+  PlanOptions o1, o2;
+  o1.swarm.threads = 1;
+  o2.swarm.threads = 2;
   if (quick) {
-    o1.swarm_size = o2.swarm_size = 8;
-    o1.iterations = o2.iterations = 4;
+    o1.swarm.swarm_size = o2.swarm.swarm_size = 8;
+    o1.swarm.iterations = o2.swarm.iterations = 4;
   }
   std::vector<PlanTiming> p1, p2, p2s;
   for (int r = 0; r < rounds; ++r) {
@@ -490,7 +490,7 @@ int main(int argc, char** argv) {
   const bool same = r1.x == r2.x && r1.fitness == r2.fitness;
   std::printf(
       "\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
-      o1.swarm_size, o1.iterations, r1.evaluations, samples);
+      o1.swarm.swarm_size, o1.swarm.iterations, r1.evaluations, samples);
   std::printf(
       "                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
       o1.verify_factor);
@@ -514,8 +514,8 @@ int main(int argc, char** argv) {
   std::printf("  same result for 1 and 2 threads: %s; x = [%.6f, %.6f, %.6f], feasible %s\n",
               same ? "yes (bit-identical)" : "NO", r1.x(0), r1.x(1), r1.x(2),
               p1.back().result.feasible ? "yes" : "NO");
-  rep.num("swarm_size", o1.swarm_size);
-  rep.num("iterations", o1.iterations);
+  rep.num("swarm_size", o1.swarm.swarm_size);
+  rep.num("iterations", o1.swarm.iterations);
   rep.num("evaluations", r1.evaluations);
   rep.num("optimize_ms_1_thread", 1e3 * med(p1, &PlanTiming::total));
   rep.num("optimize_ms_2_threads", 1e3 * med(p2, &PlanTiming::total));
@@ -555,10 +555,10 @@ int main(int argc, char** argv) {
         quick ? std::vector<std::pair<int, int>>{{4, 2}, {8, 2}}
               : std::vector<std::pair<int, int>>{{25, 50}, {50, 50}, {50, 100}, {100, 100}, {100, 200}};
     for (auto [m, N] : sizes) {
-      PsoOptions o;
-      o.threads = 1;
-      o.swarm_size = m;
-      o.iterations = N;
+      PlanOptions o;
+      o.swarm.threads = 1;
+      o.swarm.swarm_size = m;
+      o.swarm.iterations = N;
       std::vector<double> t;
       int evals = 0;
       for (int r = 0; r < std::max(1, rounds / 2); ++r) {

@@ -6,7 +6,7 @@
 #include <cstring>
 
 #include "paper_problem.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 
 using namespace tetraj;
 
@@ -31,9 +31,9 @@ int main(int argc, char** argv) {
               traj.tool_speed.maxCoeff());
 
   if (argc > 1 && std::strcmp(argv[1], "--optimize") == 0) {
-    PsoOptions o;
-    o.swarm_size = 20;
-    o.iterations = 30;
+    PlanOptions o;
+    o.swarm.swarm_size = 20;
+    o.swarm.iterations = 30;
     const PlanResult r = optimize(problem, o);
     std::printf("PSO (20 x 30): t_f = %.3f, t_u = %.3f, t_a = %.3f s, fitness = %.4f, feasible = %s\n",
                 r.pso.x(0), r.pso.x(1), r.pso.x(2), r.pso.fitness, r.feasible ? "yes" : "no");

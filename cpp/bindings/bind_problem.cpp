@@ -176,15 +176,17 @@ void bind_problem(py::module_& m) {
   bind_joint_path(m);
   bind_results(m);
 
+  bind_enum<Mode>(m, "Mode", "How the trajectory is computed from x: direct (IK and RNEA) or structured.");
+  bind_enum<CruiseMode>(m, "CruiseMode", "How structured mode evaluates the cruise phase.");
   py::class_<ProblemOptions> problem_options(m, "ProblemOptions",
                                              "Cost weights and sampling of the evaluation.");
   keyword_init(problem_options)
-      .def_readwrite("samples", &ProblemOptions::samples, "minimum number of quadrature intervals")
-      .def_readwrite("w1", &ProblemOptions::w1, "[1/s]")
-      .def_readwrite("w2", &ProblemOptions::w2, "[1/(N^2 m^2 s)]")
-      .def_readwrite("sigma", &ProblemOptions::sigma)
+      .def_readwrite("samples", &ProblemOptions::samples, "quadrature intervals on [0, t_f]")
+      .def_readwrite("w1", &ProblemOptions::w1, "weight of J_t [1/s]")
+      .def_readwrite("w2", &ProblemOptions::w2, "weight of J_e [1/(N^2 m^2 s)]")
+      .def_readwrite("sigma", &ProblemOptions::sigma, "penalty factor of eq. (11)")
       .def_readwrite("cruise", &ProblemOptions::cruise,
-                     "structured mode's cruise phase: \"closed_form\" (exact, no samples) or \"sampled\"")
+                     "structured cruise phase: \"closed_form\" or \"sampled\"")
       .def_readwrite("ik", &ProblemOptions::ik);
 
   m.def(
@@ -224,7 +226,7 @@ void bind_problem(py::module_& m) {
              const py::object& mode, const py::object& samples, const py::object& threads) {
             const double x[3] = {real_arg(t_f, "evaluate: t_f"), real_arg(t_u, "evaluate: t_u"),
                                  real_arg(t_a, "evaluate: t_a")};
-            const Mode md = mode_from_string(str_arg(mode, "evaluate: mode"));
+            const Mode md = from_string<Mode>(str_arg(mode, "evaluate: mode"));
             const int n = int_arg(samples, "evaluate: samples"), th = int_arg(threads, "evaluate: threads");
             std::unique_ptr<py::gil_scoped_release> release;
             if (md == Mode::direct) release = std::make_unique<py::gil_scoped_release>();
@@ -241,7 +243,7 @@ void bind_problem(py::module_& m) {
              const py::object& dt, const py::object& mode) {
             const double x[4] = {real_arg(t_f, "sample: t_f"), real_arg(t_u, "sample: t_u"),
                                  real_arg(t_a, "sample: t_a"), real_arg(dt, "sample: dt")};
-            const Mode md = mode_from_string(str_arg(mode, "sample: mode"));
+            const Mode md = from_string<Mode>(str_arg(mode, "sample: mode"));
             py::gil_scoped_release release;
             return p.sample(x[0], x[1], x[2], x[3], md);
           },
@@ -254,7 +256,7 @@ void bind_problem(py::module_& m) {
             const double x[3] = {real_arg(t_f, "sample_quadrature: t_f"),
                                  real_arg(t_u, "sample_quadrature: t_u"),
                                  real_arg(t_a, "sample_quadrature: t_a")};
-            const Mode md = mode_from_string(str_arg(mode, "sample_quadrature: mode"));
+            const Mode md = from_string<Mode>(str_arg(mode, "sample_quadrature: mode"));
             const int n = int_arg(samples, "sample_quadrature: samples");
             py::gil_scoped_release release;
             return p.sample_quadrature(x[0], x[1], x[2], md, n);

@@ -1,47 +1,93 @@
+#include <cmath>
+#include <optional>
+
 #include "bind.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 
 namespace tetraj::python {
 
-void bind_pso(py::module_& m) {
-  py::class_<PsoOptions> options(m, "PsoOptions", "PSO settings; defaults from the paper's Table III.");
+namespace {
+
+// A mode of TimingBox from Python: None, 0 or NaN is unset (free), as the configuration's 0.
+std::optional<double> mode_value(const py::object& value, const char* name) {
+  if (value.is_none()) return std::nullopt;
+  const double v = real_arg(value, std::string("TimingBox: ") + name);
+  if (v == 0.0 || std::isnan(v)) return std::nullopt;
+  return v;
+}
+
+template <std::optional<double> TimingBox::* member>
+void def_mode(py::class_<TimingBox>& cls, const char* name, const char* doc) {
+  cls.def_property(
+      name, [](const TimingBox& b) { return b.*member; },
+      [name](TimingBox& b, const py::object& v) { b.*member = mode_value(v, name); }, doc);
+}
+
+void bind_box(py::module_& m) {
+  py::class_<TimingBox> box(m, "TimingBox",
+                            "The PSO's search box of x = [t_f, t_u, t_a] and its modes (unset: free).");
+  keyword_init(box)
+      .def_readwrite("t_max", &TimingBox::t_max, "largest motion time [s]")
+      .def_readwrite("t_min", &TimingBox::t_min, "smallest motion time [s]")
+      .def_readwrite("alpha1", &TimingBox::alpha1, "t_u > alpha1 t_f")
+      .def_readwrite("alpha2", &TimingBox::alpha2, "t_u < alpha2 t_f")
+      .def_readwrite("t_a_margin", &TimingBox::t_a_margin, "keeps t_b > 0")
+      .def_readwrite("t_b_min", &TimingBox::t_b_min, "shortest transition t_b [s] (0: the paper's box)");
+  def_mode<&TimingBox::cruise_speed>(
+      box, "cruise_speed",
+      "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)");
+  def_mode<&TimingBox::total_time>(
+      box, "total_time", "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)");
+  box.def(
+      "validate", [](const TimingBox& b) { validate(b); },
+      "Raise InputError (.field: the TimingBox field) unless this box is valid.");
+}
+
+void bind_swarm(py::module_& m) {
+  bind_enum<BoundHandling>(m, "BoundHandling", "What happens to a particle that leaves the box.");
+  bind_enum<ConstraintHandling>(m, "ConstraintHandling", "How limits enter the comparison of particles.");
+  py::class_<PsoOptions> options(m, "PsoOptions",
+                                 "The swarm's settings; defaults from the paper's Table III.");
   keyword_init(options)
-      .def_readwrite("swarm_size", &PsoOptions::swarm_size, "m")
-      .def_readwrite("iterations", &PsoOptions::iterations, "N")
-      .def_readwrite("inertia", &PsoOptions::inertia, "w")
-      .def_readwrite("c1", &PsoOptions::c1)
-      .def_readwrite("c2", &PsoOptions::c2)
-      .def_readwrite("pseudo_time", &PsoOptions::pseudo_time, "p_t")
-      .def_readwrite("t_max", &PsoOptions::t_max, "[s]")
-      .def_readwrite("t_min", &PsoOptions::t_min, "[s]")
-      .def_readwrite("alpha1", &PsoOptions::alpha1)
-      .def_readwrite("alpha2", &PsoOptions::alpha2)
-      .def_readwrite("t_a_margin", &PsoOptions::t_a_margin)
-      .def_readwrite("t_b_min", &PsoOptions::t_b_min, "shortest transition t_b [s] (0: the paper's box)")
-      .def_property(
-          "bounds", [](const PsoOptions& o) { return std::string(to_string(o.bounds)); },
-          [](PsoOptions& o, const std::string& v) { o.bounds = bound_handling_from_string(v); },
-          "\"clamp\" | \"reflect\" | \"fraction\"")
-      .def_property(
-          "constraints", [](const PsoOptions& o) { return std::string(to_string(o.constraints)); },
-          [](PsoOptions& o, const std::string& v) { o.constraints = constraint_handling_from_string(v); },
-          "\"feasibility_first\" | \"paper\"")
-      .def_readwrite("sigma", &PsoOptions::sigma)
-      .def_readwrite("seed", &PsoOptions::seed)
-      .def_readwrite("threads", &PsoOptions::threads, "0: hardware concurrency")
-      .def_readwrite(
-          "limit_margin", &PsoOptions::limit_margin,
-          "optimize() plans against limits x (1 - limit_margin); the verification uses the true ones")
-      .def_readwrite("verify_factor", &PsoOptions::verify_factor,
-                     "optimize() verifies the best x in direct mode on verify_factor x samples intervals")
-      .def_readwrite("cruise_speed", &PsoOptions::cruise_speed,
-                     "mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free")
-      .def_readwrite("total_time", &PsoOptions::total_time,
-                     "mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free")
+      .def_readwrite("swarm_size", &PsoOptions::swarm_size, "particles m")
+      .def_readwrite("iterations", &PsoOptions::iterations, "iterations N")
+      .def_readwrite("inertia", &PsoOptions::inertia, "velocity inertia w")
+      .def_readwrite("c1", &PsoOptions::c1, "individual factor")
+      .def_readwrite("c2", &PsoOptions::c2, "social factor")
+      .def_readwrite("pseudo_time", &PsoOptions::pseudo_time, "pseudo time interval p_t")
+      .def_readwrite("bounds", &PsoOptions::bounds, "bound handling")
+      .def_readwrite("constraints", &PsoOptions::constraints, "constraint handling")
+      .def_readwrite("sigma", &PsoOptions::sigma,
+                     "penalty factor of eq. (11) used by the swarm (None: the problem's, cost.sigma)")
+      .def_readwrite("seed", &PsoOptions::seed, "random seed")
+      .def_readwrite("threads", &PsoOptions::threads, "worker threads (0: all cores)")
       .def(
           "validate", [](const PsoOptions& o) { validate(o); },
-          "Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks "
-          "them again when it starts.");
+          "Raise InputError (.field: the PsoOptions field) unless these options are valid.");
+}
+
+void bind_plan_options(py::module_& m) {
+  py::class_<PlanOptions> plan(m, "PlanOptions",
+                               "The settings of optimize(): swarm, box, margin, verification.");
+  keyword_init(plan)
+      .def_readwrite("swarm", &PlanOptions::swarm, "the swarm")
+      .def_readwrite("box", &PlanOptions::box, "the search box and its modes")
+      .def_readwrite("limit_margin", &PlanOptions::limit_margin,
+                     "the swarm plans against limits x (1 - limit_margin)")
+      .def_readwrite("verify_factor", &PlanOptions::verify_factor,
+                     "the best x is verified in direct mode on verify_factor x cost.samples intervals")
+      .def(
+          "validate", [](const PlanOptions& o) { validate(o); },
+          "Raise InputError (.field: PsoOptions, TimingBox or PlanOptions field) unless these options are "
+          "valid; optimize() checks them again.");
+}
+
+}  // namespace
+
+void bind_pso(py::module_& m) {
+  bind_box(m);
+  bind_swarm(m);
+  bind_plan_options(m);
   m.def(
       "verification_samples",
       [](const Problem& problem, const py::object& factor, const std::string& field) {
@@ -49,12 +95,23 @@ void bind_pso(py::module_& m) {
         if (name.find('.') != std::string::npos) name.replace(name.find('.'), 1, ": ");
         return verification_samples(problem, int_arg(factor, name), field);
       },
-      py::arg("problem"), py::arg("factor"), py::arg("field") = "PsoOptions.verify_factor",
+      py::arg("problem"), py::arg("factor"), py::arg("field") = "PlanOptions.verify_factor",
       "Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming "
       "field).");
   m.attr("MAX_VERIFY_FACTOR") = kMaxVerifyFactor;
-  m.def("cruise_speed_range", &cruise_speed_range, py::arg("options"), py::arg("path_length"),
-        "(v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].");
+  m.def("cruise_speed_range", py::overload_cast<const TimingBox&, double>(&cruise_speed_range),
+        py::arg("box"), py::arg("path_length"),
+        "(v_min, v_max) [m/s]: the cruise speeds the box allows on a path of length s_e [m].");
+  m.def(
+      "cruise_speed_range",
+      [](PlanOptions options, double path_length) {
+        options.box.cruise_speed.reset();  // (the modes are ignored: checked without them)
+        options.box.total_time.reset();
+        validate(options);
+        return cruise_speed_range(options.box, path_length);
+      },
+      py::arg("options"), py::arg("path_length"),
+      "The same for options.box, after checking all the options.");
 
   py::class_<PsoResult>(m, "PsoResult", "One PSO run; iteration 0 is the initial swarm.")
       .def_readonly("x", &PsoResult::x, "[t_f, t_u, t_a] [s]")
@@ -78,14 +135,22 @@ void bind_pso(py::module_& m) {
       .def_readonly("verification", &PlanResult::verification);
 
   m.def(
-      "box_violation", &box_violation, py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+      "box_violation", &box_violation, py::arg("box"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
       py::arg("rtol") = 1e-9,
-      "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when "
-      "inside (each bound relaxed by rtol relative).");
+      "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box (naming the bound), or '' when inside (each "
+      "bound relaxed by rtol relative).");
+  m.def(
+      "box_violation",
+      [](const PlanOptions& options, double t_f, double t_u, double t_a, double rtol) {
+        validate(options);
+        return box_violation(options.box, t_f, t_u, t_a, rtol);
+      },
+      py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("rtol") = 1e-9,
+      "The same for options.box, after checking all the options.");
 
   m.def(
       "optimize",
-      [](const Problem& problem, const PsoOptions& options, const py::object& progress) {
+      [](const Problem& problem, const PlanOptions& options, const py::object& progress) {
         // The PSO runs without the GIL; the callback runs on this (the calling) thread, re-acquires the
         // GIL, lets Ctrl-C through, and forwards to the Python callable if there is one.
         if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
@@ -104,7 +169,7 @@ void bind_pso(py::module_& m) {
         py::gil_scoped_release release;
         return optimize(problem, options, cb);
       },
-      py::arg("problem"), py::arg_v("options", PsoOptions{}, "PsoOptions()"),
+      py::arg("problem"), py::arg_v("options", PlanOptions{}, "PlanOptions()"),
       py::arg("progress") = py::none(),
       "Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct "
       "mode on a "

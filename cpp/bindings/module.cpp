@@ -78,7 +78,7 @@ void register_errors(py::module_& m) {
       subclass("InputError",
                "Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the "
                "field, the value and what was expected. Attributes: field (the C++ field path, e.g. "
-               "'PsoOptions.alpha2', or None) and detail (the message without the field).");
+               "'TimingBox.alpha2', or None) and detail (the message without the field).");
   // Class-level defaults, for an InputError raised from Python code.
   py::setattr(py::handle(input_error), "field", py::none());
   py::setattr(py::handle(input_error), "detail", py::none());

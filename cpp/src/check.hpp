@@ -1,7 +1,7 @@
 // The core's one check helper and one message format (internal).
 //
 // Every check of a value throws InputError(field, detail): field() is the structured C++ path of the
-// value ("PsoOptions.alpha2", "RobotSpec.joints[2].qd_max", "evaluate.samples"), detail() says what was
+// value ("TimingBox.alpha2", "RobotSpec.joints[2].qd_max", "evaluate.samples"), detail() says what was
 // expected and what was given ("expected 0 < alpha2 < 1, got 1.5"), and what() is "field: detail". The
 // Python configuration layer maps field() onto its key; nothing else parses the message.
 #pragma once
@@ -20,7 +20,9 @@ inline constexpr int kMessageDigits = 6;
 
 /// The one number formatter of messages: the shortest text that round-trips (digits == 0), or
 /// `digits` significant digits.
-inline std::string num(double v, int digits = 0) { return digits > 0 ? format_number(v, digits) : format_number(v); }
+inline std::string num(double v, int digits = 0) {
+  return digits > 0 ? format_number(v, digits) : format_number(v);
+}
 
 /// "expected <what>, got <got>": the detail of a value outside what the core accepts.
 inline std::string expected(const std::string& what, const std::string& got) {
@@ -28,7 +30,9 @@ inline std::string expected(const std::string& what, const std::string& got) {
 }
 
 /// Throws InputError(field, detail).
-[[noreturn]] inline void fail(const std::string& field, const std::string& detail) { throw InputError(field, detail); }
+[[noreturn]] inline void fail(const std::string& field, const std::string& detail) {
+  throw InputError(field, detail);
+}
 
 /// fail(field, detail) unless `ok`. `detail` is a string or a callable returning one (built only on
 /// failure, for checks on a hot path).

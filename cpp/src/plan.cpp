@@ -1,35 +1,82 @@
 /// @file plan.cpp
-/// optimize(): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
+/// optimize() (plan.hpp): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
+#include "tetraj/plan.hpp"
+
 #include <cmath>
 #include <string>
 #include <vector>
 
-#include "tetraj/pso.hpp"
+#include "check.hpp"
 
 namespace tetraj {
 
+using detail::expected;
+using detail::num;
+using detail::require;
+
+void validate(const PlanOptions& o) {
+  validate(o.swarm);
+  validate(o.box);
+  require(o.verify_factor >= 1 && o.verify_factor <= kMaxVerifyFactor, "PlanOptions.verify_factor", [&] {
+    return expected("an integer 1 ... " + std::to_string(kMaxVerifyFactor), std::to_string(o.verify_factor));
+  });
+  require(o.limit_margin >= 0.0 && o.limit_margin < 1.0, "PlanOptions.limit_margin",
+          [&] { return expected("0 <= limit_margin < 1", num(o.limit_margin)); });
+}
+
 int verification_samples(const Problem& problem, int verify_factor, const std::string& field) {
   const int samples = problem.options().samples;
-  if (verify_factor < 1 || verify_factor > kMaxVerifyFactor)
-    throw InputError(field, "expected an integer 1 ... " + std::to_string(kMaxVerifyFactor) +
-                                " (the verification grid has factor x samples intervals), got " +
-                                std::to_string(verify_factor));
-  if (static_cast<long long>(samples) * verify_factor > kMaxEvaluationSamples)
-    throw InputError(field, "expected factor x samples = " + std::to_string(verify_factor) + " x " +
-                                std::to_string(samples) + " <= " + format_count(kMaxEvaluationSamples) +
-                                " intervals (factor <= " + std::to_string(kMaxEvaluationSamples / samples) +
-                                "), got " + std::to_string(verify_factor));
+  require(verify_factor >= 1 && verify_factor <= kMaxVerifyFactor, field, [&] {
+    return expected("an integer 1 ... " + std::to_string(kMaxVerifyFactor) +
+                        " (the verification grid has factor x samples intervals)",
+                    std::to_string(verify_factor));
+  });
+  require(static_cast<long long>(samples) * verify_factor <= kMaxEvaluationSamples, field, [&] {
+    return expected("factor x samples = " + std::to_string(verify_factor) + " x " + std::to_string(samples) +
+                        " <= " + format_count(kMaxEvaluationSamples) +
+                        " intervals (factor <= " + std::to_string(kMaxEvaluationSamples / samples) + ")",
+                    std::to_string(verify_factor));
+  });
   return verify_factor * samples;
 }
 
-PlanResult optimize(const Problem& problem, const PsoOptions& options, const PsoProgress& progress) {
-  const int workers = pso_worker_count(options);  // validates options before anything is built
-  if (!(options.t_a_margin > 0.0)) {
-    // With margin 0 the box contains t_a = (t_f - t_u)/2, i.e. t_b = 0, which Profile rejects.
-    throw std::invalid_argument(
-        "PsoOptions.t_a_margin = 0: expected > 0 for optimize() (the profile needs t_b > 0)");
+namespace {
+
+// The objective of optimize(): the structured evaluation of x on the worker's workspace, its violations
+// against the limits tightened by (1 - limit_margin).
+void plan_objective(const Problem& problem, double limit_margin, const Eigen::Vector3d& x, EvalWorkspace& ws,
+                    Evaluation& e, ObjectiveValue& out) {
+  check_interrupt();  // a swarm of many particles: an iteration can last seconds
+  const VectorX& limits = problem.limits();
+  problem.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
+  out.J = e.J;
+  out.p.resize(e.h.size());  // no-op after the first call
+  double violation = 0.0;
+  for (Eigen::Index k = 0; k < e.h.size(); ++k) {
+    // Against the tightened limit (1 - limit_margin) limit_k; written so that a NaN h stays NaN
+    // (std::max(0, NaN) would hide it): the PSO reports it.
+    if (std::isinf(limits[k]) && !std::isnan(e.h[k])) {  // no limit (e.g. a joint without a jerk limit)
+      out.p[k] = 0.0;
+      continue;
+    }
+    const double h = e.h[k] + limit_margin * limits[k];
+    out.p[k] = h < 0.0 ? 0.0 : h;
+    if (h > 0.0) violation += h / limits[k];
   }
+  out.violation = std::isnan(e.violation) ? e.violation : violation;
+}
+
+}  // namespace
+
+PlanResult optimize(const Problem& problem, const PlanOptions& options, const PsoProgress& progress) {
+  validate(options);  // before anything is built
+  const int workers = pso_worker_count(options.swarm);
+  // With margin 0 the box contains t_a = (t_f - t_u)/2, i.e. t_b = 0, which Profile rejects.
+  require(options.box.t_a_margin > 0.0, "TimingBox.t_a_margin",
+          expected("> 0 for optimize() (the profile needs t_b > 0)", num(options.box.t_a_margin)));
   const int verify_samples = verification_samples(problem, options.verify_factor);
+  PsoOptions swarm = options.swarm;
+  if (!swarm.sigma) swarm.sigma = problem.options().sigma;  // the one source of sigma
 
   // One workspace and one Evaluation per worker: after each worker's first call the structured
   // evaluation reuses their buffers, so the swarm loop does not allocate.
@@ -42,33 +89,16 @@ PlanResult optimize(const Problem& problem, const PsoOptions& options, const Pso
   }
   std::vector<Evaluation> evaluations(static_cast<std::size_t>(workers));
 
-  const VectorX& limits = problem.limits();
   Objective objective;
   objective.num_constraints = static_cast<int>(problem.limits().size());
-  objective.path_length = problem.path_length();  // for PsoOptions::cruise_speed
+  objective.path_length = problem.path_length();  // for TimingBox::cruise_speed
   objective.evaluate = [&](const Eigen::Vector3d& x, int worker, ObjectiveValue& out) {
-    check_interrupt();  // a swarm of many particles: an iteration can last seconds
-    Evaluation& e = evaluations[static_cast<std::size_t>(worker)];
-    problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[static_cast<std::size_t>(worker)], e);
-    out.J = e.J;
-    out.p.resize(e.h.size());  // no-op after the first call
-    double violation = 0.0;
-    for (Eigen::Index k = 0; k < e.h.size(); ++k) {
-      // Against the tightened limit (1 - limit_margin) limit_k; written so that a NaN h stays NaN
-      // (std::max(0, NaN) would hide it): the PSO reports it.
-      if (std::isinf(limits[k]) && !std::isnan(e.h[k])) {  // no limit (e.g. a joint without a jerk limit)
-        out.p[k] = 0.0;
-        continue;
-      }
-      const double h = e.h[k] + options.limit_margin * limits[k];
-      out.p[k] = h < 0.0 ? 0.0 : h;
-      if (h > 0.0) violation += h / limits[k];
-    }
-    out.violation = std::isnan(e.violation) ? e.violation : violation;
+    const auto w = static_cast<std::size_t>(worker);
+    plan_objective(problem, options.limit_margin, x, workspaces[w], evaluations[w], out);
   };
 
   PlanResult result;
-  result.pso = pso_minimize(objective, options, progress);
+  result.pso = pso_minimize(objective, swarm, options.box, progress);
   const Eigen::Vector3d& x = result.pso.x;
   workspaces[0].set_peak_refinement(0.0);  // every reported maximum is located exactly
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "check.hpp"
 #include "cruise_table.hpp"
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
@@ -28,17 +29,16 @@ const char* quantity_name(int q) {
   }
 }
 
-const char* to_string(Mode m) { return m == Mode::direct ? "direct" : "structured"; }
-
-Mode mode_from_string(const std::string& name) {
-  if (name == "direct") return Mode::direct;
-  if (name == "structured") return Mode::structured;
-  throw InputError("mode", "expected \"structured\" or \"direct\", got \"" + name + "\"");
-}
-
 namespace {
 
-std::string num(double v) { return format_number(v, 10); }
+using detail::expected;
+using detail::kMessageDigits;
+using detail::num;
+using detail::require;
+
+// The numbers of this file's messages: 10 significant digits (the option values as the configuration
+// quotes them, -0.0002 rather than -2e-04; lengths and times along the path in a PathError).
+constexpr int kDigits = 10;
 
 // The sweep kernel's tables (g', g'', a, b, c per node, g''' with a jerk limit), padded to np joints
 // with zeros: rows written in chunks of 64 nodes on the workers.
@@ -89,9 +89,8 @@ EvalWorkspace::EvalWorkspace(EvalWorkspace&&) noexcept = default;
 EvalWorkspace& EvalWorkspace::operator=(EvalWorkspace&&) noexcept = default;
 
 void EvalWorkspace::set_peak_refinement(double min_ratio) {
-  if (!(min_ratio >= 0.0 && min_ratio <= 1.0))
-    throw InputError("EvalWorkspace.set_peak_refinement",
-                     "expected a ratio in [0, 1], got " + std::to_string(min_ratio));
+  require(min_ratio >= 0.0 && min_ratio <= 1.0, "EvalWorkspace.set_peak_refinement",
+          [&] { return expected("a ratio in [0, 1]", num(min_ratio, kDigits)); });
   impl_->refine_ratio = min_ratio;
 }
 double EvalWorkspace::peak_refinement() const { return impl_->refine_ratio; }
@@ -202,8 +201,8 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   }
   if (!(solved.residual <= ik.tolerance)) {
     ws.have_q = false;  // ws.q holds the failed iterate
-    throw PathError("IK failed at s=" + num(ps.s) + " m (segment " + std::to_string(segment + 1) +
-                        ", t=" + num(t) + " s): residual " + num(solved.residual),
+    throw PathError("IK failed at s=" + num(ps.s, kDigits) + " m (segment " + std::to_string(segment + 1) +
+                        ", t=" + num(t, kDigits) + " s): residual " + num(solved.residual, kDigits),
                     ps.s, segment);
   }
   ws.have_q = true;
@@ -232,23 +231,30 @@ void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& 
 
 }  // namespace detail
 
+namespace {
+
+void validate_options(const ProblemOptions& o) {
+  require(o.samples >= 16 && o.samples <= kMaxQuadratureSamples, "ProblemOptions.samples", [&] {
+    return expected("16 ... " + format_count(kMaxQuadratureSamples) + " quadrature intervals",
+                    std::to_string(o.samples));
+  });
+  require(o.w1 >= 0 && std::isfinite(o.w1), "ProblemOptions.w1",
+          [&] { return expected("a finite weight >= 0", num(o.w1, kDigits)); });
+  require(o.w2 >= 0 && std::isfinite(o.w2), "ProblemOptions.w2",
+          [&] { return expected("a finite weight >= 0", num(o.w2, kDigits)); });
+  require(o.sigma >= 0 && std::isfinite(o.sigma), "ProblemOptions.sigma",
+          [&] { return expected("a finite penalty factor >= 0", num(o.sigma, kDigits)); });
+  require(std::string(to_string(o.cruise)) != "unknown", "ProblemOptions.cruise", [&] {
+    return expected("one of " + enum_names<CruiseMode>(), std::to_string(static_cast<int>(o.cruise)));
+  });
+}
+
+}  // namespace
+
 Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
                  const ProblemOptions& options)
     : options_(options) {
-  if (options.samples < 16 || options.samples > kMaxQuadratureSamples)
-    throw InputError("ProblemOptions.samples", "expected 16 ... " + format_count(kMaxQuadratureSamples) +
-                                                   " quadrature intervals, got " +
-                                                   std::to_string(options.samples));
-  if (!(options.w1 >= 0) || !std::isfinite(options.w1))
-    throw InputError("ProblemOptions.w1", "expected a finite weight >= 0, got " + num(options.w1));
-  if (!(options.w2 >= 0) || !std::isfinite(options.w2))
-    throw InputError("ProblemOptions.w2", "expected a finite weight >= 0, got " + num(options.w2));
-  if (!(options.sigma >= 0) || !std::isfinite(options.sigma))
-    throw InputError("ProblemOptions.sigma",
-                     "expected a finite penalty factor >= 0, got " + num(options.sigma));
-  if (options.cruise != "closed_form" && options.cruise != "sampled")
-    throw InputError("ProblemOptions.cruise",
-                     "expected \"closed_form\" or \"sampled\", got \"" + options.cruise + "\"");
+  validate_options(options);
   std::unique_ptr<detail::ThreadPool> pool;  // the grid's workers, for the tables below too
   joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik, pool);
   const int n = robot.dof();
@@ -262,7 +268,7 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   fill_kernel_tables(joint_path_->nodes(), n, np, quantities_ == 4, *pool, kernel_table_, kernel_jerk_);
   kernel_mu_.assign(static_cast<size_t>(np), 0.0);
   for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
-  if (options.cruise == "closed_form") {
+  if (options.cruise == CruiseMode::closed_form) {
     std::vector<double> s0(path.boundaries().begin(), path.boundaries().end() - 1), h;
     for (int k = 0; k < path.num_segments(); ++k) h.push_back(joint_path_->spacing(k));
     cruise_table_ = std::make_shared<const detail::CruiseTable>(
@@ -323,17 +329,17 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 }  // namespace
 
 double trajectory_samples(double t_f, double dt, const std::string& field) {
-  if (!(dt > 0) || !std::isfinite(dt)) throw InputError(field, "expected a time step > 0 s, got " + num(dt));
+  require(dt > 0 && std::isfinite(dt), field,
+          [&] { return expected("a time step > 0 s", num(dt, kDigits)); });
   const double count = std::floor(t_f / dt * (1 + 1e-12)) + 2;  // t_k = k dt, plus t_f
-  if (!(count <= kMaxTrajectorySamples)) {
+  require(count <= kMaxTrajectorySamples, field, [&] {
     const double dt_min = t_f / (kMaxTrajectorySamples - 2);
-    throw InputError(field, "expected a time step giving at most " + format_count(kMaxTrajectorySamples) +
-                                " samples over t_f = " + format_number(t_f, 6) +
-                                " s (dt >= " + format_number(dt_min * (1 + 1e-6), 4) +
-                                " s, a rate <= " + format_number(1.0 / dt_min / (1 + 1e-6), 4) +
-                                " Hz), got dt = " + format_number(dt, 6) + " s (" + format_number(count, 6) +
-                                " samples)");
-  }
+    const int d = kMessageDigits;
+    return expected("a time step giving at most " + format_count(kMaxTrajectorySamples) +
+                        " samples over t_f = " + num(t_f, d) + " s (dt >= " + num(dt_min * (1 + 1e-6), 4) +
+                        " s, a rate <= " + num(1.0 / dt_min / (1 + 1e-6), 4) + " Hz)",
+                    "dt = " + num(dt, d) + " s (" + num(count, d) + " samples)");
+  });
   return count;
 }
 
@@ -361,10 +367,10 @@ Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode m
 
 Trajectory Problem::sample_quadrature(double t_f, double t_u, double t_a, Mode mode, int samples) const {
   const Profile prof(t_f, t_u, t_a, path_length());
-  if (samples < 0 || samples > kMaxTrajectorySamples)
-    throw InputError("sample_quadrature.samples", "expected 0 (use options.samples) ... " +
-                                                      format_count(kMaxTrajectorySamples) + ", got " +
-                                                      std::to_string(samples));
+  require(samples >= 0 && samples <= kMaxTrajectorySamples, "sample_quadrature.samples", [&] {
+    return expected("0 (use options.samples) ... " + format_count(kMaxTrajectorySamples),
+                    std::to_string(samples));
+  });
   EvalWorkspace wsp(*this);
   EvalWorkspace::Impl& ws = *wsp.impl_;
   detail::build_pieces(prof, path(), samples > 0 ? std::max(samples, 16) : options_.samples, ws);

@@ -6,12 +6,12 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'ClothoidSegment', 'ConstantOrientation', 'CornerBlendInfo', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
     """
-    Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the field, the value and what was expected. Attributes: field (the C++ field path, e.g. 'PsoOptions.alpha2', or None) and detail (the message without the field).
+    Bad input (a C++ tetraj::InputError or std::invalid_argument): the message names the field, the value and what was expected. Attributes: field (the C++ field path, e.g. 'TimingBox.alpha2', or None) and detail (the message without the field).
     """
     detail = None
     field = None
@@ -1305,6 +1305,122 @@ class Trajectory:
     @property
     def tool_speed(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
+class Mode:
+    """
+    How the trajectory is computed from x: direct (IK and RNEA) or structured.
+    
+    Members:
+    
+      direct
+    
+      structured
+    """
+    __members__: typing.ClassVar[dict[str, Mode]]
+    direct: typing.ClassVar[Mode]
+    names: typing.ClassVar[tuple] = ('direct', 'structured')
+    structured: typing.ClassVar[Mode]
+    @typing.overload
+    def __eq__(self, other: Mode) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Mode) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class CruiseMode:
+    """
+    How structured mode evaluates the cruise phase.
+    
+    Members:
+    
+      closed_form
+    
+      sampled
+    """
+    __members__: typing.ClassVar[dict[str, CruiseMode]]
+    closed_form: typing.ClassVar[CruiseMode]
+    names: typing.ClassVar[tuple] = ('closed_form', 'sampled')
+    sampled: typing.ClassVar[CruiseMode]
+    @typing.overload
+    def __eq__(self, other: CruiseMode) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: CruiseMode) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class ProblemOptions:
     """
     Cost weights and sampling of the evaluation.
@@ -1317,31 +1433,33 @@ class ProblemOptions:
     def __setattr__(self, name: str, value: typing.Any) -> None:
         ...
     @property
-    def cruise(self) -> str:
+    def cruise(self) -> CruiseMode:
         """
-        structured mode's cruise phase: "closed_form" (exact, no samples) or "sampled"
+        structured cruise phase: "closed_form" or "sampled"
         """
     @cruise.setter
-    def cruise(self, arg0: str) -> None:
+    def cruise(self, arg0: CruiseMode) -> None:
         ...
     @property
     def samples(self) -> int:
         """
-        minimum number of quadrature intervals
+        quadrature intervals on [0, t_f]
         """
     @samples.setter
     def samples(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def sigma(self) -> float:
-        ...
+        """
+        penalty factor of eq. (11)
+        """
     @sigma.setter
     def sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def w1(self) -> float:
         """
-        [1/s]
+        weight of J_t [1/s]
         """
     @w1.setter
     def w1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1349,7 +1467,7 @@ class ProblemOptions:
     @property
     def w2(self) -> float:
         """
-        [1/(N^2 m^2 s)]
+        weight of J_e [1/(N^2 m^2 s)]
         """
     @w2.setter
     def w2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1406,9 +1524,9 @@ class Problem:
     @property
     def robot(self) -> RobotModel:
         ...
-class PsoOptions:
+class TimingBox:
     """
-    PSO settings; defaults from the paper's Table III.
+    The PSO's search box of x = [t_f, t_u, t_a] and its modes (unset: free).
     """
     def __init__(self, *args, **kwargs) -> None:
         """
@@ -1418,111 +1536,37 @@ class PsoOptions:
         ...
     def validate(self) -> None:
         """
-        Raise InputError (.field: the PsoOptions field) unless these options are valid; the swarm checks them again when it starts.
+        Raise InputError (.field: the TimingBox field) unless this box is valid.
         """
     @property
     def alpha1(self) -> float:
-        ...
+        """
+        t_u > alpha1 t_f
+        """
     @alpha1.setter
     def alpha1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def alpha2(self) -> float:
-        ...
+        """
+        t_u < alpha2 t_f
+        """
     @alpha2.setter
     def alpha2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def bounds(self) -> str:
+    def cruise_speed(self) -> float | None:
         """
-        "clamp" | "reflect" | "fraction"
-        """
-    @bounds.setter
-    def bounds(self, arg1: str) -> None:
-        ...
-    @property
-    def c1(self) -> float:
-        ...
-    @c1.setter
-    def c1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def c2(self) -> float:
-        ...
-    @c2.setter
-    def c2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def constraints(self) -> str:
-        """
-        "feasibility_first" | "paper"
-        """
-    @constraints.setter
-    def constraints(self, arg1: str) -> None:
-        ...
-    @property
-    def cruise_speed(self) -> float:
-        """
-        mode: required cruise speed sd_max [m/s] (t_u = 2 s_e / v - t_f); 0 or NaN: free
+        required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)
         """
     @cruise_speed.setter
-    def cruise_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def inertia(self) -> float:
-        """
-        w
-        """
-    @inertia.setter
-    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def iterations(self) -> int:
-        """
-        N
-        """
-    @iterations.setter
-    def iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def limit_margin(self) -> float:
-        """
-        optimize() plans against limits x (1 - limit_margin); the verification uses the true ones
-        """
-    @limit_margin.setter
-    def limit_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def pseudo_time(self) -> float:
-        """
-        p_t
-        """
-    @pseudo_time.setter
-    def pseudo_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def seed(self) -> int:
-        ...
-    @seed.setter
-    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sigma(self) -> float:
-        ...
-    @sigma.setter
-    def sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def swarm_size(self) -> int:
-        """
-        m
-        """
-    @swarm_size.setter
-    def swarm_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def cruise_speed(self, arg1: typing.Any) -> None:
         ...
     @property
     def t_a_margin(self) -> float:
-        ...
+        """
+        keeps t_b > 0
+        """
     @t_a_margin.setter
     def t_a_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
@@ -1537,7 +1581,7 @@ class PsoOptions:
     @property
     def t_max(self) -> float:
         """
-        [s]
+        largest motion time [s]
         """
     @t_max.setter
     def t_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1545,31 +1589,282 @@ class PsoOptions:
     @property
     def t_min(self) -> float:
         """
-        [s]
+        smallest motion time [s]
         """
     @t_min.setter
     def t_min(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def total_time(self) -> float | None:
+        """
+        fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)
+        """
+    @total_time.setter
+    def total_time(self, arg1: typing.Any) -> None:
+        ...
+class BoundHandling:
+    """
+    What happens to a particle that leaves the box.
+    
+    Members:
+    
+      clamp
+    
+      reflect
+    
+      fraction
+    """
+    __members__: typing.ClassVar[dict[str, BoundHandling]]
+    clamp: typing.ClassVar[BoundHandling]
+    fraction: typing.ClassVar[BoundHandling]
+    names: typing.ClassVar[tuple] = ('clamp', 'reflect', 'fraction')
+    reflect: typing.ClassVar[BoundHandling]
+    @typing.overload
+    def __eq__(self, other: BoundHandling) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: BoundHandling) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ConstraintHandling:
+    """
+    How limits enter the comparison of particles.
+    
+    Members:
+    
+      paper
+    
+      feasibility_first
+    """
+    __members__: typing.ClassVar[dict[str, ConstraintHandling]]
+    feasibility_first: typing.ClassVar[ConstraintHandling]
+    names: typing.ClassVar[tuple] = ('paper', 'feasibility_first')
+    paper: typing.ClassVar[ConstraintHandling]
+    @typing.overload
+    def __eq__(self, other: ConstraintHandling) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ConstraintHandling) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PsoOptions:
+    """
+    The swarm's settings; defaults from the paper's Table III.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        Raise InputError (.field: the PsoOptions field) unless these options are valid.
+        """
+    @property
+    def bounds(self) -> BoundHandling:
+        """
+        bound handling
+        """
+    @bounds.setter
+    def bounds(self, arg0: BoundHandling) -> None:
+        ...
+    @property
+    def c1(self) -> float:
+        """
+        individual factor
+        """
+    @c1.setter
+    def c1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def c2(self) -> float:
+        """
+        social factor
+        """
+    @c2.setter
+    def c2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def constraints(self) -> ConstraintHandling:
+        """
+        constraint handling
+        """
+    @constraints.setter
+    def constraints(self, arg0: ConstraintHandling) -> None:
+        ...
+    @property
+    def inertia(self) -> float:
+        """
+        velocity inertia w
+        """
+    @inertia.setter
+    def inertia(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def iterations(self) -> int:
+        """
+        iterations N
+        """
+    @iterations.setter
+    def iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pseudo_time(self) -> float:
+        """
+        pseudo time interval p_t
+        """
+    @pseudo_time.setter
+    def pseudo_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        random seed
+        """
+    @seed.setter
+    def seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def sigma(self) -> float | None:
+        """
+        penalty factor of eq. (11) used by the swarm (None: the problem's, cost.sigma)
+        """
+    @sigma.setter
+    def sigma(self, arg0: typing.SupportsFloat | typing.SupportsIndex | None) -> None:
+        ...
+    @property
+    def swarm_size(self) -> int:
+        """
+        particles m
+        """
+    @swarm_size.setter
+    def swarm_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def threads(self) -> int:
         """
-        0: hardware concurrency
+        worker threads (0: all cores)
         """
     @threads.setter
     def threads(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
+class PlanOptions:
+    """
+    The settings of optimize(): swarm, box, margin, verification.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        Raise InputError (.field: PsoOptions, TimingBox or PlanOptions field) unless these options are valid; optimize() checks them again.
+        """
     @property
-    def total_time(self) -> float:
+    def box(self) -> TimingBox:
         """
-        mode: fixed total time t_f [s] (search over t_u, t_a); 0 or NaN: free
+        the search box and its modes
         """
-    @total_time.setter
-    def total_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+    @box.setter
+    def box(self, arg0: TimingBox) -> None:
+        ...
+    @property
+    def limit_margin(self) -> float:
+        """
+        the swarm plans against limits x (1 - limit_margin)
+        """
+    @limit_margin.setter
+    def limit_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def swarm(self) -> PsoOptions:
+        """
+        the swarm
+        """
+    @swarm.setter
+    def swarm(self, arg0: PsoOptions) -> None:
         ...
     @property
     def verify_factor(self) -> int:
         """
-        optimize() verifies the best x in direct mode on verify_factor x samples intervals
+        the best x is verified in direct mode on verify_factor x cost.samples intervals
         """
     @verify_factor.setter
     def verify_factor(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
@@ -1833,9 +2128,15 @@ def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.Su
     """
     The same with one blend radius [m] for every corner.
     """
-def box_violation(options: PsoOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+@typing.overload
+def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """
-    Why x = [t_f, t_u, t_a] [s] is outside the PSO search box of `options` (naming the bound), or '' when inside (each bound relaxed by rtol relative).
+    Why x = [t_f, t_u, t_a] [s] is outside the PSO search box (naming the bound), or '' when inside (each bound relaxed by rtol relative).
+    """
+@typing.overload
+def box_violation(options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+    """
+    The same for options.box, after checking all the options.
     """
 def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], limit_margin: typing.SupportsFloat | typing.SupportsIndex, friction: ToppFriction = ..., x_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = []) -> ToppRows:
     """
@@ -1845,9 +2146,15 @@ def check_topp_gridpoints(count: typing.Any, field: str = 'canonical_rows.grid')
     """
     InputError (naming field) unless 3 <= count <= MAX_TOPP_GRIDPOINTS.
     """
-def cruise_speed_range(options: PsoOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
+@typing.overload
+def cruise_speed_range(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
     """
-    (v_min, v_max) [m/s]: the cruise speeds the box of options allows on a path of length s_e [m].
+    (v_min, v_max) [m/s]: the cruise speeds the box allows on a path of length s_e [m].
+    """
+@typing.overload
+def cruise_speed_range(options: PlanOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
+    """
+    The same for options.box, after checking all the options.
     """
 def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
     """
@@ -1861,7 +2168,7 @@ def joint_third_derivative(solver: RobotSolver, q: typing.Any, sample: PathSampl
     """
     g'''(s) (n,) [rad/m^3], analytic (the velocity-level relation differentiated twice).
     """
-def optimize(problem: Problem, options: PsoOptions = ..., progress: typing.Any = None) -> PlanResult:
+def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any = None) -> PlanResult:
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
@@ -1929,7 +2236,7 @@ def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt'
     """
     Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
     """
-def verification_samples(problem: Problem, factor: typing.Any, field: str = 'PsoOptions.verify_factor') -> int:
+def verification_samples(problem: Problem, factor: typing.Any, field: str = 'PlanOptions.verify_factor') -> int:
     """
     Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming field).
     """

@@ -19,7 +19,7 @@ namespace {
 Problem with_cruise(const char* cruise, const RobotModel& robot = example::paper_robot(),
                     const Path& path = example::paper_path()) {
   ProblemOptions o;
-  o.cruise = cruise;
+  o.cruise = from_string<CruiseMode>(cruise);
   return Problem(robot, path, example::paper_seed(), o);
 }
 
@@ -81,15 +81,21 @@ void expect_torque_found_at_cutoff(const Problem& C, const double x[3], int samp
 }  // namespace
 
 TEST(Cruise, OptionIsCheckedByTheCore) {
+  try {
+    from_string<CruiseMode>("exact");
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "ProblemOptions.cruise: expected one of closed_form, sampled, got 'exact'");
+  }
+  EXPECT_STREQ(to_string(CruiseMode::sampled), "sampled");
+  EXPECT_EQ(from_string<CruiseMode>("closed_form"), CruiseMode::closed_form);
   ProblemOptions o;
-  o.cruise = "exact";
+  o.cruise = static_cast<CruiseMode>(7);  // not a value of the table
   try {
     example::paper_problem(o);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_EQ(e.field(), "ProblemOptions.cruise");
-    EXPECT_NE(std::string(e.what()).find("\"closed_form\" or \"sampled\", got \"exact\""), std::string::npos)
-        << e.what();
   }
 }
 

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "../../examples/paper_problem.hpp"
+#include "tetraj/plan.hpp"
 #include "tetraj/problem.hpp"
-#include "tetraj/pso.hpp"
 
 namespace {
 
@@ -194,11 +194,11 @@ TEST(Jerk, WithoutAJerkLimitTheOtherQuantitiesAreUnchanged) {
 }
 
 TEST(Jerk, BindingJerkLimitSlowsTheOptimum) {
-  tetraj::PsoOptions o;
-  o.swarm_size = 30;
-  o.iterations = 60;
-  o.seed = 3;
-  o.threads = 2;
+  tetraj::PlanOptions o;
+  o.swarm.swarm_size = 30;
+  o.swarm.iterations = 60;
+  o.swarm.seed = 3;
+  o.swarm.threads = 2;
   const tetraj::PlanResult free_plan = tetraj::optimize(plain_problem(), o);
   ASSERT_TRUE(free_plan.feasible);
   const Eigen::Vector3d& x = free_plan.pso.x;
@@ -224,13 +224,13 @@ TEST(Jerk, BindingJerkLimitSlowsTheOptimum) {
 namespace {
 
 TEST(Jerk, SameOptimumForAnyThreadCount) {
-  tetraj::PsoOptions o;
-  o.swarm_size = 16;
-  o.iterations = 15;
-  o.seed = 7;
-  o.threads = 1;
+  tetraj::PlanOptions o;
+  o.swarm.swarm_size = 16;
+  o.swarm.iterations = 15;
+  o.swarm.seed = 7;
+  o.swarm.threads = 1;
   const tetraj::PlanResult a = tetraj::optimize(jerk_problem(), o);
-  o.threads = 2;
+  o.swarm.threads = 2;
   const tetraj::PlanResult b = tetraj::optimize(jerk_problem(), o);
   EXPECT_EQ(a.pso.x, b.pso.x);
   EXPECT_EQ(a.best.J, b.best.J);

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "../../examples/paper_problem.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 #include "tetraj/timing.hpp"
 #include "tetraj/topp.hpp"
 
@@ -59,7 +59,7 @@ TEST(Limits, IkGridIsBoundedBeforeItIsAllocated) {
 }
 
 TEST(Limits, SwarmEvaluationsAndVerificationAreBounded) {
-  tetraj::PsoOptions o;
+  tetraj::PsoOptions o;  // (the swarm's options)
   o.iterations = tetraj::kMaxPsoIterations + 1;
   EXPECT_EQ(input_error([&] { tetraj::validate(o); }).first, "PsoOptions.iterations");
   o.swarm_size = 1000;
@@ -107,7 +107,7 @@ TEST(Interrupt, TheStructuredSweepInChunksKeepsSimpsonAndTheMaxima) {
   // between samples in both.
   // The sampled cruise: the uniform-speed piece is swept too (the closed form only samples the ramps).
   tetraj::ProblemOptions options;
-  options.cruise = "sampled";
+  options.cruise = tetraj::CruiseMode::sampled;
   const Problem sampled = tetraj::example::paper_problem(options);
   const tetraj::Evaluation coarse = sampled.evaluate(kX[0], kX[1], kX[2]);
   const tetraj::Evaluation fine = sampled.evaluate(kX[0], kX[1], kX[2], tetraj::Mode::structured, 400000);
@@ -154,9 +154,9 @@ TEST(Interrupt, EveryLongLoopStopsOnceTheHostAsks) {
   o.ik.threads = 2;
   EXPECT_THROW(Problem(paper_robot(), paper_path(), paper_seed(), o), tetraj::Interrupted);
   tetraj::clear_interrupt();
-  tetraj::PsoOptions po;
-  po.swarm_size = 2000;
-  po.threads = 2;
+  tetraj::PlanOptions po;
+  po.swarm.swarm_size = 2000;
+  po.swarm.threads = 2;
   EXPECT_THROW(tetraj::optimize(paper(), po), tetraj::Interrupted);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_GT(calls.load(), 0);

@@ -239,7 +239,7 @@ TEST(PaperProblem, BadInputNamesItsField) {
   EXPECT_EQ(field_of([&] { pb.sample(kX[0], kX[1], kX[2], 0.0); }), "sample.dt");
   EXPECT_EQ(field_of([&] { pb.sample_quadrature(kX[0], kX[1], kX[2], Mode::structured, -1); }),
             "sample_quadrature.samples");
-  EXPECT_EQ(field_of([] { tetraj::mode_from_string("fast"); }), "mode");
+  EXPECT_EQ(field_of([] { tetraj::from_string<tetraj::Mode>("fast"); }), "mode");
   tetraj::EvalWorkspace ws(pb);
   EXPECT_EQ(field_of([&] { ws.set_peak_refinement(1.5); }), "EvalWorkspace.set_peak_refinement");
 }
@@ -335,7 +335,7 @@ TEST(SweepKernel, EveryInstructionSetVersionAgrees) {
 // segments' end stencils; the sums agree to round-off, and no sample exceeds the maxima.
 TEST(SweepKernel, MatchesTheScalarInterpolation) {
   tetraj::ProblemOptions po;
-  po.cruise = "sampled";
+  po.cruise = tetraj::CruiseMode::sampled;
   const Problem P(RobotModel(paper_spec()), paper_path(), paper_seed(), po);
   for (int samples : {1028, 333, 67, 16}) {
     SCOPED_TRACE(samples);

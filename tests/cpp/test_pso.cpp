@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "../../examples/paper_problem.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 
 namespace {
 
@@ -22,8 +22,8 @@ using tetraj::BoundHandling;
 using tetraj::ConstraintHandling;
 using tetraj::Objective;
 using tetraj::ObjectiveValue;
-using tetraj::PsoOptions;
 using tetraj::PsoResult;
+using Options = tetraj::PlanOptions;  // the swarm's and the box's options together
 
 const BoundHandling kBounds[] = {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction};
 const ConstraintHandling kConstraints[] = {ConstraintHandling::paper, ConstraintHandling::feasibility_first};
@@ -33,21 +33,26 @@ std::string label(BoundHandling b, ConstraintHandling c) {
 }
 
 // Upper bound of t_a, written like the header's box definition.
-double t_a_hi(const PsoOptions& o, double t_f, double t_u) {
-  return (1.0 - o.t_a_margin) * (t_f - t_u) / 2.0;
+double t_a_hi(const Options& o, double t_f, double t_u) {
+  return (1.0 - o.box.t_a_margin) * (t_f - t_u) / 2.0;
 }
 
 // The closed box of pso.hpp, checked exactly (no tolerance), plus t_b > 0.
-bool in_box(const PsoOptions& o, const Vector3d& x) {
+bool in_box(const Options& o, const Vector3d& x) {
   const double t_f = x[0], t_u = x[1], t_a = x[2];
-  return t_f >= o.t_min && t_f <= o.t_max && t_u >= o.alpha1 * t_f && t_u <= o.alpha2 * t_f && t_a >= 0.0 &&
-         t_a <= t_a_hi(o, t_f, t_u) && (t_f - t_u - 2.0 * t_a) > 0.0;
+  return t_f >= o.box.t_min && t_f <= o.box.t_max && t_u >= o.box.alpha1 * t_f && t_u <= o.box.alpha2 * t_f &&
+         t_a >= 0.0 && t_a <= t_a_hi(o, t_f, t_u) && (t_f - t_u - 2.0 * t_a) > 0.0;
 }
 
 // Box-fraction coordinates of x (the inverse of the header's x(u)).
-Vector3d fraction_of(const PsoOptions& o, const Vector3d& x) {
-  return {(x[0] - o.t_min) / (o.t_max - o.t_min), (x[1] / x[0] - o.alpha1) / (o.alpha2 - o.alpha1),
-          x[2] / t_a_hi(o, x[0], x[1])};
+Vector3d fraction_of(const Options& o, const Vector3d& x) {
+  return {(x[0] - o.box.t_min) / (o.box.t_max - o.box.t_min),
+          (x[1] / x[0] - o.box.alpha1) / (o.box.alpha2 - o.box.alpha1), x[2] / t_a_hi(o, x[0], x[1])};
+}
+
+// The generic swarm on the swarm's and the box's halves of `o`.
+PsoResult run(const Objective& objective, const Options& o, const tetraj::PsoProgress& progress = {}) {
+  return tetraj::pso_minimize(objective, o.swarm, o.box, progress);
 }
 
 Objective unconstrained(std::function<double(const Vector3d&)> J) {
@@ -61,11 +66,11 @@ Objective unconstrained(std::function<double(const Vector3d&)> J) {
   return obj;
 }
 
-PsoOptions base_options(BoundHandling b, ConstraintHandling c, int threads = 2) {
-  PsoOptions o;
-  o.bounds = b;
-  o.constraints = c;
-  o.threads = threads;
+Options base_options(BoundHandling b, ConstraintHandling c, int threads = 2) {
+  Options o;
+  o.swarm.bounds = b;
+  o.swarm.constraints = c;
+  o.swarm.threads = threads;
   return o;
 }
 
@@ -73,14 +78,14 @@ PsoOptions base_options(BoundHandling b, ConstraintHandling c, int threads = 2) 
 TEST(Pso, FindsInteriorOptimumOfConvexObjective) {
   for (BoundHandling b : kBounds) {
     for (ConstraintHandling c : kConstraints) {
-      PsoOptions o = base_options(b, c);
-      o.iterations = 200;
+      Options o = base_options(b, c);
+      o.swarm.iterations = 200;
       // Convex in (t_f, t_u/t_f, t_a/t_a_hi); minimum at t_f = 7, t_u = 3.5, t_a = 0.3 t_a_hi.
       Objective obj = unconstrained([o](const Vector3d& x) {
         const double a = x[0] - 7.0, r = x[1] / x[0] - 0.5, q = x[2] / t_a_hi(o, x[0], x[1]) - 0.3;
         return a * a + r * r + q * q;
       });
-      const PsoResult r = tetraj::pso_minimize(obj, o);
+      const PsoResult r = run(obj, o);
       SCOPED_TRACE(label(b, c));
       EXPECT_NEAR(r.x[0], 7.0, 1e-6);
       EXPECT_NEAR(r.x[1], 3.5, 1e-5);
@@ -101,12 +106,12 @@ TEST(Pso, FindsInteriorOptimumOfConvexObjective) {
 // ---- (2) a constrained optimum on a known boundary ----
 // minimise t_f + (alpha2 - t_u/t_f) + (t_a/t_a_hi - 0.5)^2 subject to h = c/t_f - 1 <= 0:
 // optimum t_f = c (the constraint is active), t_u = alpha2 t_f (a box bound), t_a = 0.5 t_a_hi.
-Objective boundary_objective(const PsoOptions& o, double c) {
+Objective boundary_objective(const Options& o, double c) {
   Objective obj;
   obj.num_constraints = 1;
   obj.evaluate = [o, c](const Vector3d& x, int, ObjectiveValue& out) {
     const double q = x[2] / t_a_hi(o, x[0], x[1]) - 0.5;
-    out.J = x[0] + (o.alpha2 - x[1] / x[0]) + q * q;
+    out.J = x[0] + (o.box.alpha2 - x[1] / x[0]) + q * q;
     out.p.resize(1);
     out.p[0] = std::max(0.0, c / x[0] - 1.0);
     out.violation = out.p[0] / 1.0;  // the limit of h is 1
@@ -117,15 +122,15 @@ Objective boundary_objective(const PsoOptions& o, double c) {
 TEST(Pso, FeasibilityFirstFindsActiveConstraintBoundary) {
   const double c = 5.0;
   for (BoundHandling b : kBounds) {
-    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first);
-    o.iterations = 200;
-    const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+    Options o = base_options(b, ConstraintHandling::feasibility_first);
+    o.swarm.iterations = 200;
+    const PsoResult r = run(boundary_objective(o, c), o);
     SCOPED_TRACE(tetraj::to_string(b));
     EXPECT_TRUE(r.feasible);
     EXPECT_EQ(r.violation, 0.0);
     EXPECT_GE(r.x[0], c);  // Deb's rules never prefer an infeasible point once a feasible one exists
     EXPECT_NEAR(r.x[0], c, 1e-6);
-    EXPECT_NEAR(r.x[1] / r.x[0], o.alpha2, 1e-6);
+    EXPECT_NEAR(r.x[1] / r.x[0], o.box.alpha2, 1e-6);
     EXPECT_NEAR(r.x[2] / t_a_hi(o, r.x[0], r.x[1]), 0.5, 1e-3);
   }
 }
@@ -135,17 +140,17 @@ TEST(Pso, PaperPenaltyFindsActiveConstraintWhenSigmaIsExact) {
   // for t_f < c: F decreases up to t_f = c when sigma > c (an exact penalty).
   const double c = 5.0;
   for (BoundHandling b : kBounds) {
-    PsoOptions o = base_options(b, ConstraintHandling::paper);
-    o.iterations = 200;
-    o.sigma = 20.0;
-    const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+    Options o = base_options(b, ConstraintHandling::paper);
+    o.swarm.iterations = 200;
+    o.swarm.sigma = 20.0;
+    const PsoResult r = run(boundary_objective(o, c), o);
     SCOPED_TRACE(tetraj::to_string(b));
     EXPECT_NEAR(r.x[0], c, 1e-4);
-    EXPECT_NEAR(r.x[1] / r.x[0], o.alpha2, 1e-6);
+    EXPECT_NEAR(r.x[1] / r.x[0], o.box.alpha2, 1e-6);
     EXPECT_LT(r.violation, 1e-4);
     EXPECT_NEAR(r.fitness,
                 c + r.penalty + std::pow(r.x[2] / t_a_hi(o, r.x[0], r.x[1]) - 0.5, 2) +
-                    (o.alpha2 - r.x[1] / r.x[0]) + (r.x[0] - c),
+                    (o.box.alpha2 - r.x[1] / r.x[0]) + (r.x[0] - c),
                 1e-12);
   }
 }
@@ -154,10 +159,10 @@ TEST(Pso, PaperPenaltyWithSmallSigmaSettlesInsideTheViolatedRegion) {
   // The same problem with the Table III sigma = 1 < c: the minimum of t_f + (c/t_f - 1) is at
   // t_f = sqrt(sigma c), infeasible. This pins down the eq. (11) weighting (W = 1, P = sigma p).
   const double c = 5.0;
-  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
-  o.iterations = 200;
-  ASSERT_EQ(o.sigma, 1.0);
-  const PsoResult r = tetraj::pso_minimize(boundary_objective(o, c), o);
+  Options o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
+  o.swarm.iterations = 200;
+  ASSERT_FALSE(o.swarm.sigma);  // unset: pso_minimize takes 1
+  const PsoResult r = run(boundary_objective(o, c), o);
   EXPECT_NEAR(r.x[0], std::sqrt(c), 1e-4);
   EXPECT_FALSE(r.feasible);
   EXPECT_NEAR(r.penalty, c / r.x[0] - 1.0, 1e-12);
@@ -189,17 +194,17 @@ TEST(Pso, SameSeedIsBitIdenticalForAnyThreadCount) {
   for (BoundHandling b : kBounds) {
     for (ConstraintHandling c : kConstraints) {
       SCOPED_TRACE(label(b, c));
-      PsoOptions o = base_options(b, c, 1);
-      o.swarm_size = 37;  // not a multiple of the thread counts
-      o.iterations = 40;
-      o.seed = 12345;
+      Options o = base_options(b, c, 1);
+      o.swarm.swarm_size = 37;  // not a multiple of the thread counts
+      o.swarm.iterations = 40;
+      o.swarm.seed = 12345;
       Recorder rec1;
-      const PsoResult r1 = tetraj::pso_minimize(rugged_objective(&rec1), o);
+      const PsoResult r1 = run(rugged_objective(&rec1), o);
       EXPECT_EQ(r1.threads, 1);
       for (int threads : {2, 4}) {
-        o.threads = threads;
+        o.swarm.threads = threads;
         Recorder rec;
-        const PsoResult r = tetraj::pso_minimize(rugged_objective(&rec), o);
+        const PsoResult r = run(rugged_objective(&rec), o);
         EXPECT_EQ(r.threads, threads);
         // Dynamic schedule: which worker takes which particle varies from run to run (a worker may
         // even stay idle on a busy machine); only the worker indices are bounded.
@@ -215,8 +220,8 @@ TEST(Pso, SameSeedIsBitIdenticalForAnyThreadCount) {
         EXPECT_TRUE(r.history_x == r1.history_x);
         EXPECT_EQ(r.evaluations, r1.evaluations);
       }
-      o.seed = 12346;
-      const PsoResult other = tetraj::pso_minimize(rugged_objective(nullptr), o);
+      o.swarm.seed = 12346;
+      const PsoResult other = run(rugged_objective(nullptr), o);
       EXPECT_NE(other.history[0], r1.history[0]);
       EXPECT_FALSE(other.history_x == r1.history_x);
     }
@@ -224,20 +229,20 @@ TEST(Pso, SameSeedIsBitIdenticalForAnyThreadCount) {
 }
 
 TEST(Pso, ThreadsZeroAndMoreThreadsThanParticles) {
-  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 0);
-  o.iterations = 5;
-  const PsoResult r0 = tetraj::pso_minimize(rugged_objective(nullptr), o);
+  Options o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 0);
+  o.swarm.iterations = 5;
+  const PsoResult r0 = run(rugged_objective(nullptr), o);
   EXPECT_GE(r0.threads, 1);
-  EXPECT_EQ(r0.threads, tetraj::pso_worker_count(o));
-  o.swarm_size = 3;
-  o.threads = 8;
-  EXPECT_EQ(tetraj::pso_worker_count(o), 3);
+  EXPECT_EQ(r0.threads, tetraj::pso_worker_count(o.swarm));
+  o.swarm.swarm_size = 3;
+  o.swarm.threads = 8;
+  EXPECT_EQ(tetraj::pso_worker_count(o.swarm), 3);
   Recorder rec;
-  const PsoResult r = tetraj::pso_minimize(rugged_objective(&rec), o);
+  const PsoResult r = run(rugged_objective(&rec), o);
   EXPECT_EQ(r.threads, 3);
   EXPECT_FALSE(rec.worker_seen[3]);
-  o.threads = 1;
-  EXPECT_EQ(tetraj::pso_minimize(rugged_objective(nullptr), o).history, r.history);
+  o.swarm.threads = 1;
+  EXPECT_EQ(run(rugged_objective(nullptr), o).history, r.history);
 }
 
 // ---- (4) every bound mode keeps every evaluated x inside the closed box ----
@@ -247,16 +252,16 @@ TEST(Pso, EveryBoundModeKeepsEvaluatedPointsInTheClosedBox) {
       for (double direction : {+1.0, -1.0}) {
         SCOPED_TRACE(std::string(tetraj::to_string(b)) + (direction > 0 ? " min" : " max") +
                      (aggressive ? " aggressive" : " Table III"));
-        PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
+        Options o = base_options(b, ConstraintHandling::feasibility_first, 2);
         if (aggressive) {
           // Divergent coefficients: particles keep overshooting the bounds by large amounts.
-          o.iterations = 60;
-          o.inertia = 0.95;
-          o.c1 = 2.0;
-          o.c2 = 2.5;
-          o.pseudo_time = 1.0;
+          o.swarm.iterations = 60;
+          o.swarm.inertia = 0.95;
+          o.swarm.c1 = 2.0;
+          o.swarm.c2 = 2.5;
+          o.swarm.pseudo_time = 1.0;
         }
-        const int workers = tetraj::pso_worker_count(o);
+        const int workers = tetraj::pso_worker_count(o.swarm);
         std::vector<std::vector<Vector3d>> seen(workers);  // one list per worker: no locking needed
         Objective obj;
         obj.evaluate = [&](const Vector3d& x, int worker, ObjectiveValue& out) {
@@ -266,7 +271,7 @@ TEST(Pso, EveryBoundModeKeepsEvaluatedPointsInTheClosedBox) {
           out.p.resize(0);
           out.violation = 0.0;
         };
-        const PsoResult r = tetraj::pso_minimize(obj, o);
+        const PsoResult r = run(obj, o);
         std::size_t count = 0;
         int outside = 0;
         for (const auto& list : seen) {
@@ -291,11 +296,11 @@ TEST(Pso, EveryBoundModeKeepsEvaluatedPointsInTheClosedBox) {
 TEST(Pso, MinimumTransitionTimeIsKeptByEveryBoundMode) {
   for (BoundHandling b : kBounds) {
     SCOPED_TRACE(tetraj::to_string(b));
-    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
-    o.t_b_min = 0.4;
-    o.inertia = 0.95;  // overshooting particles exercise the bound handling
-    o.c2 = 2.5;
-    const int workers = tetraj::pso_worker_count(o);
+    Options o = base_options(b, ConstraintHandling::feasibility_first, 2);
+    o.box.t_b_min = 0.4;
+    o.swarm.inertia = 0.95;  // overshooting particles exercise the bound handling
+    o.swarm.c2 = 2.5;
+    const int workers = tetraj::pso_worker_count(o.swarm);
     std::vector<double> lowest(static_cast<std::size_t>(workers), 1e300);
     std::vector<double> lowest_t_f(static_cast<std::size_t>(workers), 1e300);
     Objective obj;
@@ -308,22 +313,23 @@ TEST(Pso, MinimumTransitionTimeIsKeptByEveryBoundMode) {
       out.p.resize(0);
       out.violation = 0.0;
     };
-    const PsoResult r = tetraj::pso_minimize(obj, o);
-    for (double t_b : lowest) EXPECT_GE(t_b, o.t_b_min - 1e-12);
-    for (double t_f : lowest_t_f) EXPECT_GE(t_f, 4.0 * o.t_b_min / (1.0 - o.alpha1) - 1e-12);
-    EXPECT_NEAR((r.x[0] - r.x[1] - 2.0 * r.x[2]) / 4.0, o.t_b_min, 1e-6);
+    const PsoResult r = run(obj, o);
+    for (double t_b : lowest) EXPECT_GE(t_b, o.box.t_b_min - 1e-12);
+    for (double t_f : lowest_t_f) EXPECT_GE(t_f, 4.0 * o.box.t_b_min / (1.0 - o.box.alpha1) - 1e-12);
+    EXPECT_NEAR((r.x[0] - r.x[1] - 2.0 * r.x[2]) / 4.0, o.box.t_b_min, 1e-6);
   }
-  PsoOptions bad = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 1);
-  bad.t_b_min = bad.t_max;  // no room for four transitions
-  EXPECT_THROW(tetraj::pso_worker_count(bad), std::invalid_argument);
+  Options bad = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 1);
+  bad.box.t_b_min = bad.box.t_max;  // no room for four transitions
+  EXPECT_THROW(tetraj::validate(bad.box), std::invalid_argument);
+  EXPECT_THROW(run(Objective{}, bad), std::invalid_argument);
 }
 
 TEST(Pso, InitialSwarmIsUniformInBoxFractionsAndSharedByAllBoundModes) {
   std::vector<double> first_fitness;
   for (BoundHandling b : kBounds) {
-    PsoOptions o = base_options(b, ConstraintHandling::feasibility_first, 2);
-    o.swarm_size = 4000;
-    o.iterations = 0;
+    Options o = base_options(b, ConstraintHandling::feasibility_first, 2);
+    o.swarm.swarm_size = 4000;
+    o.swarm.iterations = 0;
     std::mutex mutex;
     std::vector<Vector3d> seen;
     Objective obj;
@@ -336,7 +342,7 @@ TEST(Pso, InitialSwarmIsUniformInBoxFractionsAndSharedByAllBoundModes) {
       out.p.resize(0);
       out.violation = 0.0;
     };
-    const PsoResult r = tetraj::pso_minimize(obj, o);
+    const PsoResult r = run(obj, o);
     SCOPED_TRACE(tetraj::to_string(b));
     ASSERT_EQ(seen.size(), 4000u);
     EXPECT_EQ(r.history.size(), 1u);
@@ -364,9 +370,9 @@ TEST(Pso, InitialSwarmIsUniformInBoxFractionsAndSharedByAllBoundModes) {
 TEST(Pso, InfeasibleProblemIsReportedWithItsViolation) {
   for (ConstraintHandling c : kConstraints) {
     SCOPED_TRACE(tetraj::to_string(c));
-    PsoOptions o = base_options(BoundHandling::clamp, c);
-    o.iterations = 50;
-    o.sigma = 2.0;
+    Options o = base_options(BoundHandling::clamp, c);
+    o.swarm.iterations = 50;
+    o.swarm.sigma = 2.0;
     Objective obj;
     obj.num_constraints = 2;
     obj.evaluate = [](const Vector3d& x, int, ObjectiveValue& out) {
@@ -376,7 +382,7 @@ TEST(Pso, InfeasibleProblemIsReportedWithItsViolation) {
       out.p[1] = 3.0;         // a constant violation in other units
       out.violation = out.p[0] / 1.0 + out.p[1] / 3.0;
     };
-    const PsoResult r = tetraj::pso_minimize(obj, o);
+    const PsoResult r = run(obj, o);
     EXPECT_FALSE(r.feasible);
     EXPECT_GT(r.violation, 0.0);
     EXPECT_GT(r.penalty, 0.0);
@@ -384,7 +390,7 @@ TEST(Pso, InfeasibleProblemIsReportedWithItsViolation) {
     EXPECT_EQ(r.history_violation.back(), r.violation);
     if (c == ConstraintHandling::feasibility_first) {
       // Infeasible particles compare by violation only, whose minimum is at t_min.
-      EXPECT_NEAR(r.x[0], o.t_min, 1e-6);
+      EXPECT_NEAR(r.x[0], o.box.t_min, 1e-6);
       // Single-particle eq. (11): sigma sum p^2 / sum p.
       const double p0 = 1.0 + r.x[0];
       EXPECT_NEAR(r.penalty, 2.0 * (p0 * p0 + 9.0) / (p0 + 3.0), 1e-12);
@@ -394,9 +400,9 @@ TEST(Pso, InfeasibleProblemIsReportedWithItsViolation) {
 
 TEST(Pso, PaperWeightsAreNormalisedOverTheSwarm) {
   // Constant violations p = (1, 3) everywhere: W = (1/4, 3/4), P = sigma (1/4 + 9/4) = 2.5 sigma.
-  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
-  o.iterations = 3;
-  o.sigma = 2.0;
+  Options o = base_options(BoundHandling::clamp, ConstraintHandling::paper);
+  o.swarm.iterations = 3;
+  o.swarm.sigma = 2.0;
   Objective obj;
   obj.num_constraints = 2;
   obj.evaluate = [](const Vector3d& x, int, ObjectiveValue& out) {
@@ -405,17 +411,17 @@ TEST(Pso, PaperWeightsAreNormalisedOverTheSwarm) {
     out.p << 1.0, 3.0;
     out.violation = 2.0;
   };
-  const PsoResult r = tetraj::pso_minimize(obj, o);
+  const PsoResult r = run(obj, o);
   EXPECT_NEAR(r.penalty, 5.0, 1e-12);
   EXPECT_NEAR(r.fitness, r.x[0] + 5.0, 1e-12);
 }
 
 TEST(Pso, PaperModeScoresTheGlobalBestWithTheCurrentSwarmWeights) {
   // threads = 1 evaluates particles in index order, so the recorded calls split into iterations.
-  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::paper, 1);
-  o.swarm_size = 20;
-  o.iterations = 15;
-  o.sigma = 3.0;
+  Options o = base_options(BoundHandling::clamp, ConstraintHandling::paper, 1);
+  o.swarm.swarm_size = 20;
+  o.swarm.iterations = 15;
+  o.swarm.sigma = 3.0;
   struct Call {
     Vector3d x;
     double J;
@@ -435,27 +441,28 @@ TEST(Pso, PaperModeScoresTheGlobalBestWithTheCurrentSwarmWeights) {
     f(x, out);
     calls.push_back({x, out.J, out.p});
   };
-  const PsoResult r = tetraj::pso_minimize(obj, o);
-  ASSERT_EQ(calls.size(), static_cast<std::size_t>(o.swarm_size * (o.iterations + 1)));
+  const PsoResult r = run(obj, o);
+  ASSERT_EQ(calls.size(), static_cast<std::size_t>(o.swarm.swarm_size * (o.swarm.iterations + 1)));
   int weight_changes = 0;
   Eigen::Vector2d previous_W(-1.0, -1.0);
-  for (int j = 0; j <= o.iterations; ++j) {
+  for (int j = 0; j <= o.swarm.iterations; ++j) {
     // eq. (11) weights of iteration j, computed here from the recorded swarm.
     Eigen::Vector2d W = Eigen::Vector2d::Zero();
-    for (int i = 0; i < o.swarm_size; ++i) W += calls[j * o.swarm_size + i].p;
+    for (int i = 0; i < o.swarm.swarm_size; ++i) W += calls[j * o.swarm.swarm_size + i].p;
     if (W.sum() > 0.0) W /= W.sum();
     if ((W - previous_W).norm() > 1e-9) ++weight_changes;
     previous_W = W;
     auto F = [&](const Vector3d& x) {
       ObjectiveValue v;
       f(x, v);
-      return v.J + o.sigma * (W[0] * v.p[0] + W[1] * v.p[1]);
+      return v.J + *o.swarm.sigma * (W[0] * v.p[0] + W[1] * v.p[1]);
     };
     SCOPED_TRACE(j);
     // The reported best fitness is the best's F under THIS iteration's W...
     EXPECT_NEAR(r.history[j], F(r.history_x.row(j).transpose()), 1e-12);
     // ...and no particle of this iteration is better under that W.
-    for (int i = 0; i < o.swarm_size; ++i) EXPECT_LE(r.history[j], F(calls[j * o.swarm_size + i].x) + 1e-12);
+    for (int i = 0; i < o.swarm.swarm_size; ++i)
+      EXPECT_LE(r.history[j], F(calls[j * o.swarm.swarm_size + i].x) + 1e-12);
   }
   EXPECT_GT(weight_changes, 3);  // otherwise the test would not exercise the re-scoring
   EXPECT_NEAR(r.penalty, r.history.back() - r.J, 1e-12);
@@ -464,10 +471,10 @@ TEST(Pso, PaperModeScoresTheGlobalBestWithTheCurrentSwarmWeights) {
 TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
   // Iteration 1 from zero velocity with pbest = x: u1 - u0 = p_t c2 r2 (g - u0), r2 per dimension.
   // In fraction mode u is linear in the stored state, so r2 can be read back from the positions.
-  PsoOptions o = base_options(BoundHandling::fraction, ConstraintHandling::feasibility_first, 1);
-  o.swarm_size = 30;
-  o.iterations = 1;
-  o.inertia = 5.0;  // would show up if the initial velocity were not zero
+  Options o = base_options(BoundHandling::fraction, ConstraintHandling::feasibility_first, 1);
+  o.swarm.swarm_size = 30;
+  o.swarm.iterations = 1;
+  o.swarm.inertia = 5.0;  // would show up if the initial velocity were not zero
   std::vector<Vector3d> xs;
   Objective obj = unconstrained([](const Vector3d& x) { return std::abs(x[0] - 9.0) + x[1] + x[2]; });
   auto evaluate = obj.evaluate;
@@ -475,7 +482,7 @@ TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
     xs.push_back(x);
     evaluate(x, w, out);
   };
-  tetraj::pso_minimize(obj, o);
+  run(obj, o);
   ASSERT_EQ(xs.size(), 60u);
   auto J = [](const Vector3d& x) { return std::abs(x[0] - 9.0) + x[1] + x[2]; };
   int g = 0;
@@ -489,7 +496,7 @@ TEST(Pso, FirstMoveIsTheSocialTermWithPerDimensionRandomFactors) {
     const Vector3d u0 = fraction_of(o, xs[i]), u1 = fraction_of(o, xs[30 + i]);
     Vector3d r2;
     for (int d = 0; d < 3; ++d) {
-      r2[d] = (u1[d] - u0[d]) / (o.pseudo_time * o.c2 * (ug[d] - u0[d]));
+      r2[d] = (u1[d] - u0[d]) / (o.swarm.pseudo_time * o.swarm.c2 * (ug[d] - u0[d]));
       EXPECT_GT(r2[d], 0.0) << i << " " << d;
       EXPECT_LT(r2[d], 1.0) << i << " " << d;
     }
@@ -519,6 +526,15 @@ void expect_invalid(F&& f, const std::string& needle, const std::string& field =
   }
 }
 
+// The field path of an option: the struct that holds it, then its name.
+std::string field_path(const std::string& name) {
+  for (const char* box :
+       {"t_min", "t_max", "alpha1", "alpha2", "t_a_margin", "t_b_min", "cruise_speed", "total_time"})
+    if (name == box) return "TimingBox." + name;
+  if (name == "limit_margin" || name == "verify_factor") return "PlanOptions." + name;
+  return "PsoOptions." + name;
+}
+
 TEST(Pso, BadOptionsThrowNamingTheField) {
   int calls = 0;
   Objective obj;
@@ -528,125 +544,125 @@ TEST(Pso, BadOptionsThrowNamingTheField) {
   };
   struct Case {
     const char* field;
-    std::function<void(PsoOptions&)> set;
+    std::function<void(Options&)> set;
   };
   const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
   const std::vector<Case> cases = {
-      {"swarm_size", [](PsoOptions& o) { o.swarm_size = 0; }},
-      {"iterations", [](PsoOptions& o) { o.iterations = -1; }},
-      {"inertia", [nan](PsoOptions& o) { o.inertia = nan; }},
-      {"c1", [inf](PsoOptions& o) { o.c1 = inf; }},
-      {"c2", [nan](PsoOptions& o) { o.c2 = nan; }},
-      {"c1", [](PsoOptions& o) { o.c1 = -1.0; }},
-      {"c2", [](PsoOptions& o) { o.c2 = -0.5; }},
-      {"pseudo_time", [](PsoOptions& o) { o.pseudo_time = 0.0; }},
-      {"t_min", [](PsoOptions& o) { o.t_min = 0.0; }},
-      {"t_max", [](PsoOptions& o) { o.t_max = o.t_min; }},
-      {"t_max", [inf](PsoOptions& o) { o.t_max = inf; }},
-      {"alpha1", [](PsoOptions& o) { o.alpha1 = 0.0; }},
-      {"alpha2", [](PsoOptions& o) { o.alpha2 = o.alpha1; }},
-      {"alpha2", [](PsoOptions& o) { o.alpha2 = 1.0; }},
-      {"alpha1", [](PsoOptions& o) { o.alpha1 = -0.1; }},
-      {"alpha1", [nan](PsoOptions& o) { o.alpha1 = nan; }},
-      {"alpha1", [](PsoOptions& o) { o.alpha1 = 1.0; }},
+      {"swarm_size", [](Options& o) { o.swarm.swarm_size = 0; }},
+      {"iterations", [](Options& o) { o.swarm.iterations = -1; }},
+      {"inertia", [nan](Options& o) { o.swarm.inertia = nan; }},
+      {"c1", [inf](Options& o) { o.swarm.c1 = inf; }},
+      {"c2", [nan](Options& o) { o.swarm.c2 = nan; }},
+      {"c1", [](Options& o) { o.swarm.c1 = -1.0; }},
+      {"c2", [](Options& o) { o.swarm.c2 = -0.5; }},
+      {"pseudo_time", [](Options& o) { o.swarm.pseudo_time = 0.0; }},
+      {"t_min", [](Options& o) { o.box.t_min = 0.0; }},
+      {"t_max", [](Options& o) { o.box.t_max = o.box.t_min; }},
+      {"t_max", [inf](Options& o) { o.box.t_max = inf; }},
+      {"alpha1", [](Options& o) { o.box.alpha1 = 0.0; }},
+      {"alpha2", [](Options& o) { o.box.alpha2 = o.box.alpha1; }},
+      {"alpha2", [](Options& o) { o.box.alpha2 = 1.0; }},
+      {"alpha1", [](Options& o) { o.box.alpha1 = -0.1; }},
+      {"alpha1", [nan](Options& o) { o.box.alpha1 = nan; }},
+      {"alpha1", [](Options& o) { o.box.alpha1 = 1.0; }},
       {"alpha2",
-       [](PsoOptions& o) {
-         o.alpha1 = 0.9;
-         o.alpha2 = 0.8;
+       [](Options& o) {
+         o.box.alpha1 = 0.9;
+         o.box.alpha2 = 0.8;
        }},  // alpha1 >= alpha2
-      {"alpha2", [nan](PsoOptions& o) { o.alpha2 = nan; }},
-      {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = 1.0; }},
-      {"t_a_margin", [](PsoOptions& o) { o.t_a_margin = -0.1; }},
-      {"sigma", [](PsoOptions& o) { o.sigma = -1.0; }},
-      {"threads", [](PsoOptions& o) { o.threads = -1; }},
-      {"threads", [](PsoOptions& o) { o.threads = 1025; }},
+      {"alpha2", [nan](Options& o) { o.box.alpha2 = nan; }},
+      {"t_a_margin", [](Options& o) { o.box.t_a_margin = 1.0; }},
+      {"t_a_margin", [](Options& o) { o.box.t_a_margin = -0.1; }},
+      {"sigma", [](Options& o) { o.swarm.sigma = -1.0; }},
+      {"threads", [](Options& o) { o.swarm.threads = -1; }},
+      {"threads", [](Options& o) { o.swarm.threads = 1025; }},
       {"swarm_size",
-       [](PsoOptions& o) {
-         o.swarm_size = 1000001;
-         o.iterations = 0;
+       [](Options& o) {
+         o.swarm.swarm_size = 1000001;
+         o.swarm.iterations = 0;
        }},
-      {"bounds", [](PsoOptions& o) { o.bounds = static_cast<BoundHandling>(7); }},
-      {"constraints", [](PsoOptions& o) { o.constraints = static_cast<ConstraintHandling>(7); }},
-      {"t_b_min", [](PsoOptions& o) { o.t_b_min = -0.1; }},
-      {"t_b_min", [](PsoOptions& o) { o.t_b_min = o.t_max; }},
-      {"verify_factor", [](PsoOptions& o) { o.verify_factor = 0; }},
-      {"limit_margin", [](PsoOptions& o) { o.limit_margin = 1.0; }},
-      {"cruise_speed", [](PsoOptions& o) { o.cruise_speed = -1.0; }},
-      {"total_time", [](PsoOptions& o) { o.total_time = 2 * o.t_max; }},
+      {"bounds", [](Options& o) { o.swarm.bounds = static_cast<BoundHandling>(7); }},
+      {"constraints", [](Options& o) { o.swarm.constraints = static_cast<ConstraintHandling>(7); }},
+      {"t_b_min", [](Options& o) { o.box.t_b_min = -0.1; }},
+      {"t_b_min", [](Options& o) { o.box.t_b_min = o.box.t_max; }},
+      {"verify_factor", [](Options& o) { o.verify_factor = 0; }},
+      {"limit_margin", [](Options& o) { o.limit_margin = 1.0; }},
+      {"cruise_speed", [](Options& o) { o.box.cruise_speed = -1.0; }},
+      {"total_time", [](Options& o) { o.box.total_time = 2 * o.box.t_max; }},
       {"total_time",
-       [](PsoOptions& o) {
-         o.total_time = o.t_max;
-         o.cruise_speed = 0.1;
+       [](Options& o) {
+         o.box.total_time = o.box.t_max;
+         o.box.cruise_speed = 0.1;
        }},  // two modes
   };
   for (const Case& c : cases) {
-    PsoOptions o;
+    Options o;
     c.set(o);
     SCOPED_TRACE(c.field);
-    const std::string field = std::string("PsoOptions.") + c.field;
-    expect_invalid([&] { tetraj::pso_minimize(obj, o); }, field, field);
+    const std::string field = field_path(c.field);
+    if (field.rfind("PlanOptions.", 0) != 0)  // (limit_margin and verify_factor are optimize()'s)
+      expect_invalid([&] { run(obj, o); }, field, field);
     expect_invalid([&] { tetraj::validate(o); }, field, field);
   }
   EXPECT_EQ(calls, 0);  // validation happens before any evaluation
 
-  expect_invalid([] { tetraj::pso_minimize(Objective{}, PsoOptions{}); }, "Objective.evaluate",
-                 "Objective.evaluate");
-  expect_invalid([] { tetraj::bound_handling_from_string("clip"); }, "clamp, reflect, fraction",
+  expect_invalid([] { run(Objective{}, Options{}); }, "Objective.evaluate", "Objective.evaluate");
+  expect_invalid([] { tetraj::from_string<BoundHandling>("clip"); }, "clamp, reflect, fraction",
                  "PsoOptions.bounds");
-  expect_invalid([] { tetraj::constraint_handling_from_string("deb"); }, "paper, feasibility_first",
+  expect_invalid([] { tetraj::from_string<ConstraintHandling>("deb"); }, "paper, feasibility_first",
                  "PsoOptions.constraints");
-  expect_invalid([] { tetraj::cruise_speed_range(PsoOptions{}, 0.0); }, "path_length",
+  expect_invalid([] { tetraj::cruise_speed_range(tetraj::TimingBox{}, 0.0); }, "path_length",
                  "cruise_speed_range.path_length");
-  expect_invalid([] { tetraj::box_violation(PsoOptions{}, 10.0, 8.0, 0.5, -1.0); }, "rtol",
+  expect_invalid([] { tetraj::box_violation(tetraj::TimingBox{}, 10.0, 8.0, 0.5, -1.0); }, "rtol",
                  "box_violation.rtol");
   Objective no_length = obj;
-  PsoOptions cruise;
-  cruise.cruise_speed = 0.1;
-  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "Objective.path_length",
-                 "Objective.path_length");
+  Options cruise;
+  cruise.box.cruise_speed = 0.1;
+  expect_invalid([&] { run(no_length, cruise); }, "Objective.path_length", "Objective.path_length");
   no_length.path_length = 1.0;
-  cruise.cruise_speed = 1e6;  // no t_f in the box gives this speed
-  expect_invalid([&] { tetraj::pso_minimize(no_length, cruise); }, "PsoOptions.cruise_speed",
-                 "PsoOptions.cruise_speed");
+  cruise.box.cruise_speed = 1e6;  // no t_f in the box gives this speed
+  expect_invalid([&] { run(no_length, cruise); }, "TimingBox.cruise_speed", "TimingBox.cruise_speed");
   try {
-    PsoOptions o;
-    o.alpha2 = 1.0;
+    Options o;
+    o.box.alpha2 = 1.0;
     tetraj::validate(o);
     ADD_FAILURE() << "alpha2 = 1 accepted";
   } catch (const tetraj::InputError& e) {
-    EXPECT_STREQ(e.what(), "PsoOptions.alpha2 = 1: expected alpha1 = 0.1 < alpha2 < 1");  // docs/errors.md
+    EXPECT_STREQ(e.what(), "TimingBox.alpha2: expected alpha1 = 0.1 < alpha2 < 1, got 1");  // docs/errors.md
     EXPECT_EQ(e.detail(), "expected alpha1 = 0.1 < alpha2 < 1, got 1");
   }
   try {  // numbers in the shortest form that reads back exactly (0.8, not 0.80000000000000004)
-    PsoOptions o;
-    o.alpha1 = 0.9;
-    o.alpha2 = 0.8;
+    Options o;
+    o.box.alpha1 = 0.9;
+    o.box.alpha2 = 0.8;
     tetraj::validate(o);
     ADD_FAILURE() << "alpha1 > alpha2 accepted";
   } catch (const tetraj::InputError& e) {
     EXPECT_EQ(e.detail(), "expected alpha1 = 0.9 < alpha2 < 1, got 0.8");
   }
-  EXPECT_EQ(tetraj::bound_handling_from_string("reflect"), BoundHandling::reflect);
-  EXPECT_EQ(tetraj::constraint_handling_from_string("paper"), ConstraintHandling::paper);
-  for (BoundHandling b : kBounds) EXPECT_EQ(tetraj::bound_handling_from_string(tetraj::to_string(b)), b);
+  EXPECT_EQ(tetraj::from_string<BoundHandling>("reflect"), BoundHandling::reflect);
+  EXPECT_EQ(tetraj::from_string<ConstraintHandling>("paper"), ConstraintHandling::paper);
+  EXPECT_STREQ(tetraj::to_string(BoundHandling::fraction), "fraction");
+  EXPECT_STREQ(tetraj::to_string(ConstraintHandling::feasibility_first), "feasibility_first");
+  for (BoundHandling b : kBounds) EXPECT_EQ(tetraj::from_string<BoundHandling>(tetraj::to_string(b)), b);
   for (ConstraintHandling c : kConstraints) {
-    EXPECT_EQ(tetraj::constraint_handling_from_string(tetraj::to_string(c)), c);
+    EXPECT_EQ(tetraj::from_string<ConstraintHandling>(tetraj::to_string(c)), c);
   }
 }
 
 TEST(Pso, MalformedObjectiveValuesAreRejected) {
-  PsoOptions o;
-  o.iterations = 2;
+  Options o;
+  o.swarm.iterations = 2;
   Objective wrong_size;
   wrong_size.num_constraints = 2;
   wrong_size.evaluate = [](const Vector3d&, int, ObjectiveValue& out) {
     out.J = 0.0;
     out.p = tetraj::VectorX::Zero(1);
   };
-  expect_invalid([&] { tetraj::pso_minimize(wrong_size, o); }, "num_constraints = 2", "ObjectiveValue.p");
+  expect_invalid([&] { run(wrong_size, o); }, "num_constraints = 2", "ObjectiveValue.p");
 
   Objective nan_cost = unconstrained([](const Vector3d& x) { return x[0] > 10.0 ? std::nan("") : x[0]; });
-  EXPECT_THROW(tetraj::pso_minimize(nan_cost, o), tetraj::Error);
+  EXPECT_THROW(run(nan_cost, o), tetraj::Error);
 }
 
 // ---- (7) exceptions from the objective and the callback; early stop ----
@@ -657,8 +673,8 @@ struct ObjectiveFailure : std::runtime_error {
 TEST(Pso, ObjectiveExceptionPropagatesUnchangedFromAnyThread) {
   for (int threads : {1, 2, 4}) {
     SCOPED_TRACE(threads);
-    PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, threads);
-    o.iterations = 10;
+    Options o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, threads);
+    o.swarm.iterations = 10;
     std::atomic<bool> armed{false};
     Objective obj;
     obj.evaluate = [&armed](const Vector3d& x, int, ObjectiveValue& out) {
@@ -672,7 +688,7 @@ TEST(Pso, ObjectiveExceptionPropagatesUnchangedFromAnyThread) {
     armed = true;
     std::string first_message;
     try {
-      tetraj::pso_minimize(obj, o);
+      run(obj, o);
       ADD_FAILURE() << "no exception";
     } catch (const ObjectiveFailure& e) {
       first_message = e.what();
@@ -689,7 +705,7 @@ TEST(Pso, ObjectiveExceptionPropagatesUnchangedFromAnyThread) {
       if (j == 3) armed = true;
       return true;
     };
-    EXPECT_THROW(tetraj::pso_minimize(obj, o, progress), ObjectiveFailure);
+    EXPECT_THROW(run(obj, o, progress), ObjectiveFailure);
     EXPECT_EQ(last_iteration, 3);
 
     // An exception from the callback itself.
@@ -698,13 +714,13 @@ TEST(Pso, ObjectiveExceptionPropagatesUnchangedFromAnyThread) {
       if (j == 2) throw std::out_of_range("stop");
       return true;
     };
-    EXPECT_THROW(tetraj::pso_minimize(obj, o, throwing_progress), std::out_of_range);
+    EXPECT_THROW(run(obj, o, throwing_progress), std::out_of_range);
   }
 }
 
 TEST(Pso, ProgressRunsOnCallingThreadAndCanStopEarly) {
-  PsoOptions o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 4);
-  o.iterations = 20;
+  Options o = base_options(BoundHandling::clamp, ConstraintHandling::feasibility_first, 4);
+  o.swarm.iterations = 20;
   const std::thread::id caller = std::this_thread::get_id();
   std::vector<int> iterations;
   std::vector<double> reported;
@@ -715,25 +731,24 @@ TEST(Pso, ProgressRunsOnCallingThreadAndCanStopEarly) {
     reported.push_back(best);
     return j < 3;
   };
-  const PsoResult r = tetraj::pso_minimize(rugged_objective(nullptr), o, progress);
+  const PsoResult r = run(rugged_objective(nullptr), o, progress);
   EXPECT_EQ(iterations, (std::vector<int>{0, 1, 2, 3}));
   EXPECT_EQ(r.history.size(), 4u);
   EXPECT_EQ(r.history_violation.size(), 4u);
   EXPECT_EQ(r.history_x.rows(), 4);
-  EXPECT_EQ(r.evaluations, 4 * o.swarm_size);
+  EXPECT_EQ(r.evaluations, 4 * o.swarm.swarm_size);
   EXPECT_EQ(reported, r.history);
   EXPECT_EQ(r.fitness, r.history.back());
   EXPECT_TRUE(r.x == r.history_x.row(3).transpose());
 
   // Stopping after the initial swarm.
-  const PsoResult r0 =
-      tetraj::pso_minimize(rugged_objective(nullptr), o, [](int, int, double) { return false; });
+  const PsoResult r0 = run(rugged_objective(nullptr), o, [](int, int, double) { return false; });
   EXPECT_EQ(r0.history.size(), 1u);
   EXPECT_EQ(r0.history_x.rows(), 1);
-  EXPECT_EQ(r0.evaluations, o.swarm_size);
+  EXPECT_EQ(r0.evaluations, o.swarm.swarm_size);
 
   // The stopped run is a prefix of the full run with the same seed.
-  const PsoResult full = tetraj::pso_minimize(rugged_objective(nullptr), o);
+  const PsoResult full = run(rugged_objective(nullptr), o);
   ASSERT_EQ(full.history.size(), 21u);
   for (int j = 0; j < 4; ++j) EXPECT_EQ(full.history[j], r.history[j]);
 }
@@ -743,11 +758,11 @@ TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
   tetraj::ProblemOptions po;
   po.samples = 200;
   const tetraj::Problem problem = tetraj::example::paper_problem(po);
-  PsoOptions o;
-  o.swarm_size = 12;
-  o.iterations = 8;
-  o.seed = 7;
-  o.threads = 1;
+  Options o;
+  o.swarm.swarm_size = 12;
+  o.swarm.iterations = 8;
+  o.swarm.seed = 7;
+  o.swarm.threads = 1;
   int calls = 0;
   const tetraj::PlanResult r1 = tetraj::optimize(problem, o, [&](int, int, double) { return ++calls > 0; });
   EXPECT_EQ(calls, 9);
@@ -768,17 +783,17 @@ TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
   EXPECT_GE(r1.verification.samples, o.verify_factor * po.samples);
   EXPECT_NEAR(r1.verification.J, r1.best.J, 1e-3 * std::abs(r1.best.J));
 
-  o.threads = 2;
+  o.swarm.threads = 2;
   const tetraj::PlanResult r2 = tetraj::optimize(problem, o);
   EXPECT_EQ(r2.pso.threads, 2);
   EXPECT_EQ(r2.pso.x, r1.pso.x);
   EXPECT_EQ(r2.pso.history, r1.pso.history);
 
-  o.t_a_margin = 0.0;  // fine for a generic objective, but t_b = 0 is not a valid profile
+  o.box.t_a_margin = 0.0;  // fine for a generic objective, but t_b = 0 is not a valid profile
   expect_invalid([&] { tetraj::optimize(problem, o); }, "t_a_margin");
-  o.t_a_margin = 1e-3;
-  o.alpha2 = 1.5;
-  expect_invalid([&] { tetraj::optimize(problem, o); }, "PsoOptions.alpha2");
+  o.box.t_a_margin = 1e-3;
+  o.box.alpha2 = 1.5;
+  expect_invalid([&] { tetraj::optimize(problem, o); }, "TimingBox.alpha2");
 }
 
 }  // namespace
@@ -786,13 +801,13 @@ TEST(Optimize, PaperProblemSmallSwarmIsDeterministicAndVerified) {
 // box_violation() against the box written out by hand (the header's formulas): points inside give
 // "", each bound broken by 1 % is named, and every point the swarm evaluates lies inside.
 TEST(BoxViolation, NamesTheBrokenBound) {
-  PsoOptions o;  // t_min 1e-3, t_max 20, alpha 0.1 .. 0.8, t_a_margin 1e-3
+  Options o;  // t_min 1e-3, t_max 20, alpha 0.1 .. 0.8, t_a_margin 1e-3
   using tetraj::box_violation;
-  EXPECT_EQ(box_violation(o, 10.498, 8.394, 0.568), "");
-  EXPECT_EQ(box_violation(o, 20.0, 16.0, 0.0), "");  // corners of the box are inside
-  EXPECT_EQ(box_violation(o, 10.0, 1.0, (1 - 1e-3) * 9.0 / 2), "");
+  EXPECT_EQ(box_violation(o.box, 10.498, 8.394, 0.568), "");
+  EXPECT_EQ(box_violation(o.box, 20.0, 16.0, 0.0), "");  // corners of the box are inside
+  EXPECT_EQ(box_violation(o.box, 10.0, 1.0, (1 - 1e-3) * 9.0 / 2), "");
   auto names = [&](double t_f, double t_u, double t_a, const std::string& what) {
-    const std::string r = box_violation(o, t_f, t_u, t_a);
+    const std::string r = box_violation(o.box, t_f, t_u, t_a);
     EXPECT_NE(r.find(what), std::string::npos) << "[" << t_f << ", " << t_u << ", " << t_a << "]: " << r;
   };
   names(20.2, 16.0, 1.0, "t_f = 20.2 s is above t_max = 20 s");
@@ -803,30 +818,30 @@ TEST(BoxViolation, NamesTheBrokenBound) {
   names(10.0, 5.0, -0.01, "t_a = -0.01 s is below 0 s");
   names(std::nan(""), 5.0, 1.0, "is not finite");
   // within the relative tolerance of a face: inside
-  EXPECT_EQ(box_violation(o, 10.0, 8.0 * (1 + 1e-12), 0.5), "");
-  o.t_b_min = 0.05;
+  EXPECT_EQ(box_violation(o.box, 10.0, 8.0 * (1 + 1e-12), 0.5), "");
+  o.box.t_b_min = 0.05;
   names(3.1171, 2.3888, 0.2642, "(t_f - t_u - 4 t_b_min)/2");
-  o.alpha1 = 0.0;
-  EXPECT_THROW(box_violation(o, 10.0, 8.0, 0.5), std::invalid_argument);
+  o.box.alpha1 = 0.0;
+  EXPECT_THROW(box_violation(o.box, 10.0, 8.0, 0.5), std::invalid_argument);
 
   // Every position the PSO evaluates (any bound mode) is inside its box.
   for (BoundHandling b : {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction}) {
-    PsoOptions p;
-    p.swarm_size = 12;
-    p.iterations = 20;
-    p.bounds = b;
-    p.threads = 1;
-    p.t_b_min = 0.02;
+    Options p;
+    p.swarm.swarm_size = 12;
+    p.swarm.iterations = 20;
+    p.swarm.bounds = b;
+    p.swarm.threads = 1;
+    p.box.t_b_min = 0.02;
     std::vector<std::string> reasons;
     Objective obj;
     obj.evaluate = [&](const Vector3d& x, int, ObjectiveValue& out) {
-      const std::string r = tetraj::box_violation(p, x[0], x[1], x[2]);
+      const std::string r = tetraj::box_violation(p.box, x[0], x[1], x[2]);
       if (!r.empty()) reasons.push_back(r);
       out.J = (x - Vector3d(3.0, 2.0, 0.5)).squaredNorm();  // optimum near the t_a face
       out.p.resize(0);
       out.violation = 0.0;
     };
-    tetraj::pso_minimize(obj, p);
+    run(obj, p);
     EXPECT_TRUE(reasons.empty()) << tetraj::to_string(b) << ": " << reasons.front();
   }
 }

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "../../examples/paper_problem.hpp"
-#include "tetraj/pso.hpp"
+#include "tetraj/plan.hpp"
 #include "tetraj/timing.hpp"
 
 namespace {
@@ -20,8 +20,13 @@ using Eigen::Vector3d;
 using tetraj::BoundHandling;
 using tetraj::Objective;
 using tetraj::ObjectiveValue;
-using tetraj::PsoOptions;
+using Options = tetraj::PlanOptions;  // the swarm's and the box's options together
 using tetraj::PsoResult;
+
+// The generic swarm on the swarm's and the box's halves of `o`.
+PsoResult run(const Objective& objective, const Options& o) {
+  return tetraj::pso_minimize(objective, o.swarm, o.box);
+}
 
 const BoundHandling kBounds[] = {BoundHandling::clamp, BoundHandling::reflect, BoundHandling::fraction};
 
@@ -36,21 +41,21 @@ void expect_invalid(const std::function<void()>& f, const std::vector<std::strin
 }
 
 // The closed box of pso.hpp with t_b > 0.
-bool in_box(const PsoOptions& o, const Vector3d& x) {
+bool in_box(const Options& o, const Vector3d& x) {
   const double t_f = x[0], t_u = x[1], t_a = x[2];
-  return t_f >= o.t_min && t_f <= o.t_max && t_u >= o.alpha1 * t_f && t_u <= o.alpha2 * t_f && t_a >= 0.0 &&
-         t_a <= (1.0 - o.t_a_margin) * (t_f - t_u) / 2.0 && (t_f - t_u - 2.0 * t_a) > 0.0;
+  return t_f >= o.box.t_min && t_f <= o.box.t_max && t_u >= o.box.alpha1 * t_f && t_u <= o.box.alpha2 * t_f &&
+         t_a >= 0.0 && t_a <= (1.0 - o.box.t_a_margin) * (t_f - t_u) / 2.0 && (t_f - t_u - 2.0 * t_a) > 0.0;
 }
 
-PsoOptions aggressive(BoundHandling b, int threads) {
-  PsoOptions o;
-  o.bounds = b;
-  o.threads = threads;
-  o.iterations = 60;
-  o.inertia = 0.95;  // divergent: particles keep hitting the bounds
-  o.c1 = 2.0;
-  o.c2 = 2.5;
-  o.pseudo_time = 1.0;
+Options aggressive(BoundHandling b, int threads) {
+  Options o;
+  o.swarm.bounds = b;
+  o.swarm.threads = threads;
+  o.swarm.iterations = 60;
+  o.swarm.inertia = 0.95;  // divergent: particles keep hitting the bounds
+  o.swarm.c1 = 2.0;
+  o.swarm.c2 = 2.5;
+  o.swarm.pseudo_time = 1.0;
   return o;
 }
 
@@ -75,10 +80,10 @@ TEST(Modes, CruiseSpeedHoldsForEveryEvaluatedParticleInEveryBoundMode) {
   const double L = 1.3, v = 0.2;  // t_f + t_u = 2 L / v = 13 s
   for (BoundHandling b : kBounds) {
     SCOPED_TRACE(tetraj::to_string(b));
-    PsoOptions o = aggressive(b, 2);
-    o.cruise_speed = v;
-    Recorder rec(tetraj::pso_worker_count(o), L, [](const Vector3d& x) { return x[0] + x[2]; });
-    const PsoResult r = tetraj::pso_minimize(rec.objective, o);
+    Options o = aggressive(b, 2);
+    o.box.cruise_speed = v;
+    Recorder rec(tetraj::pso_worker_count(o.swarm), L, [](const Vector3d& x) { return x[0] + x[2]; });
+    const PsoResult r = run(rec.objective, o);
     int count = 0;
     for (const auto& list : rec.seen)
       for (const Vector3d& x : list) {
@@ -99,13 +104,13 @@ TEST(Modes, FixedTotalTimeIsExactAndTheSearchFindsTheInteriorOptimum) {
   const double T = 7.25;
   for (BoundHandling b : kBounds) {
     SCOPED_TRACE(tetraj::to_string(b));
-    PsoOptions o;
-    o.bounds = b;
-    o.threads = 2;
-    o.total_time = T;
-    Recorder rec(tetraj::pso_worker_count(o), 0.0,
+    Options o;
+    o.swarm.bounds = b;
+    o.swarm.threads = 2;
+    o.box.total_time = T;
+    Recorder rec(tetraj::pso_worker_count(o.swarm), 0.0,
                  [](const Vector3d& x) { return std::pow(x[1] / x[0] - 0.5, 2) + std::pow(x[2] - 0.3, 2); });
-    const PsoResult r = tetraj::pso_minimize(rec.objective, o);
+    const PsoResult r = run(rec.objective, o);
     for (const auto& list : rec.seen)
       for (const Vector3d& x : list) {
         EXPECT_EQ(x[0], T);  // exact, not approximately
@@ -122,12 +127,12 @@ TEST(Modes, SameSeedIsBitIdenticalForAnyThreadCount) {
     for (BoundHandling b : kBounds) {
       std::vector<PsoResult> runs;
       for (int threads : {1, 3}) {
-        PsoOptions o = aggressive(b, threads);
-        o.iterations = 30;
-        (mode == 0 ? o.cruise_speed : o.total_time) = mode == 0 ? 0.25 : 9.0;
-        Recorder rec(tetraj::pso_worker_count(o), 1.0,
+        Options o = aggressive(b, threads);
+        o.swarm.iterations = 30;
+        (mode == 0 ? o.box.cruise_speed : o.box.total_time) = mode == 0 ? 0.25 : 9.0;
+        Recorder rec(tetraj::pso_worker_count(o.swarm), 1.0,
                      [](const Vector3d& x) { return std::sin(3.0 * x[0]) + x[1] * x[2]; });
-        runs.push_back(tetraj::pso_minimize(rec.objective, o));
+        runs.push_back(run(rec.objective, o));
       }
       EXPECT_EQ(runs[0].x, runs[1].x) << "mode " << mode << " " << tetraj::to_string(b);
       EXPECT_EQ(runs[0].history, runs[1].history);
@@ -136,65 +141,64 @@ TEST(Modes, SameSeedIsBitIdenticalForAnyThreadCount) {
 }
 
 TEST(Modes, BadOrInfeasibleModeValuesThrowNamingTheField) {
-  PsoOptions o;
-  o.cruise_speed = -0.1;
-  expect_invalid([&] { tetraj::validate(o); }, {"PsoOptions.cruise_speed", "-0.1", "> 0"});
-  o.cruise_speed = std::numeric_limits<double>::infinity();
-  expect_invalid([&] { tetraj::validate(o); }, {"PsoOptions.cruise_speed", "inf"});
-  o.cruise_speed = 0.1;
-  o.total_time = 5.0;
+  Options o;
+  o.box.cruise_speed = -0.1;
+  expect_invalid([&] { tetraj::validate(o); }, {"TimingBox.cruise_speed", "-0.1", "> 0"});
+  o.box.cruise_speed = std::numeric_limits<double>::infinity();
+  expect_invalid([&] { tetraj::validate(o); }, {"TimingBox.cruise_speed", "inf"});
+  o.box.cruise_speed = 0.1;
+  o.box.total_time = 5.0;
   expect_invalid([&] { tetraj::validate(o); }, {"total_time", "cruise_speed", "at most one"});
-  o.cruise_speed = 0.0;
-  o.total_time = 25.0;  // > t_max = 20
-  expect_invalid([&] { tetraj::validate(o); }, {"PsoOptions.total_time", "25", "t_max = 20"});
-  o.total_time = -1.0;
-  expect_invalid([&] { tetraj::validate(o); }, {"PsoOptions.total_time", "-1"});
-  o.total_time = std::nan("");  // NaN: free
+  o.box.cruise_speed.reset();
+  o.box.total_time = 25.0;  // > t_max = 20
+  expect_invalid([&] { tetraj::validate(o); }, {"TimingBox.total_time", "25", "t_max = 20"});
+  o.box.total_time = -1.0;
+  expect_invalid([&] { tetraj::validate(o); }, {"TimingBox.total_time", "-1"});
+  o.box.total_time.reset();  // unset: free
   EXPECT_NO_THROW(tetraj::validate(o));
 
   // A cruise speed the box cannot reach on this path: the error gives the reachable range.
-  PsoOptions c;
-  c.iterations = 1;
-  c.swarm_size = 3;
-  c.threads = 1;
+  Options c;
+  c.swarm.iterations = 1;
+  c.swarm.swarm_size = 3;
+  c.swarm.threads = 1;
   const double L = 2.0;
-  const std::array<double, 2> range = tetraj::cruise_speed_range(c, L);
+  const std::array<double, 2> range = tetraj::cruise_speed_range(c.box, L);
   // By hand: t_f + t_u in [t_min (1 + alpha1), t_max (1 + alpha2)] = [1.1e-3, 36] s.
   EXPECT_NEAR(range[0], 2.0 * L / 36.0, 1e-15);
   EXPECT_NEAR(range[1], 2.0 * L / 1.1e-3, 1e-9);
   Recorder rec(1, L, [](const Vector3d& x) { return x[0]; });
-  c.cruise_speed = 0.99 * range[0];
-  expect_invalid([&] { tetraj::pso_minimize(rec.objective, c); },
-                 {"PsoOptions.cruise_speed", "<= cruise_speed <="});
+  c.box.cruise_speed = 0.99 * range[0];
+  expect_invalid([&] { run(rec.objective, c); }, {"TimingBox.cruise_speed", "<= cruise_speed <="});
   for (double v : {range[0], range[1], 0.5 * (range[0] + range[1])}) {
-    c.cruise_speed = v;
-    const PsoResult r = tetraj::pso_minimize(rec.objective, c);
+    c.box.cruise_speed = v;
+    const PsoResult r = run(rec.objective, c);
     EXPECT_NEAR(2.0 * L / (r.x[0] + r.x[1]), v, 1e-12 * v);
   }
   rec.objective.path_length = 0.0;
-  expect_invalid([&] { tetraj::pso_minimize(rec.objective, c); }, {"Objective.path_length", "cruise_speed"});
+  expect_invalid([&] { run(rec.objective, c); }, {"Objective.path_length", "cruise_speed"});
   // With a transition time floor the range shrinks.
-  c.t_b_min = 0.5;
-  const std::array<double, 2> r2 = tetraj::cruise_speed_range(c, L);
+  c.box.t_b_min = 0.5;
+  const std::array<double, 2> r2 = tetraj::cruise_speed_range(c.box, L);
   EXPECT_NEAR(r2[1], 2.0 * L / (4.0 * 0.5 * 1.1 / 0.9), 1e-12);
   EXPECT_NEAR(r2[0], 2.0 * L / 36.0, 1e-15);
 }
 
 TEST(Modes, OptimizeThePaperProblemWithEachMode) {
   const tetraj::Problem problem = tetraj::example::paper_problem();
-  PsoOptions o;
-  o.swarm_size = 12;
-  o.iterations = 10;
-  o.threads = 2;
-  o.cruise_speed = 0.08;  // below the free optimum's 0.1002 m/s
+  Options o;
+  o.swarm.swarm_size = 12;
+  o.swarm.iterations = 10;
+  o.swarm.threads = 2;
+  o.box.cruise_speed = 0.08;  // below the free optimum's 0.1002 m/s
   const tetraj::PlanResult rc = tetraj::optimize(problem, o);
   EXPECT_NEAR(rc.best.sd_max, 0.08, 1e-9);
   EXPECT_NEAR(rc.verification.sd_max, 0.08, 1e-9);
   EXPECT_TRUE(rc.feasible);
-  o.cruise_speed = 0.05;  // slower than t_max = 20 s allows: the error names the reachable range
-  expect_invalid([&] { tetraj::optimize(problem, o); }, {"PsoOptions.cruise_speed = 0.05", "0.0526"});
-  o.cruise_speed = 0.0;
-  o.total_time = 12.0;
+  o.box.cruise_speed = 0.05;  // slower than t_max = 20 s allows: the error names the reachable range
+  expect_invalid([&] { tetraj::optimize(problem, o); }, {"TimingBox.cruise_speed: ", "got 0.05", "0.0526"});
+  o.box.cruise_speed.reset();
+  o.box.total_time = 12.0;
   const tetraj::PlanResult rt = tetraj::optimize(problem, o);
   EXPECT_EQ(rt.pso.x[0], 12.0);
   EXPECT_EQ(rt.best.t_f, 12.0);

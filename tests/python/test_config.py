@@ -325,8 +325,8 @@ BAD_VALUES = [
     ("pso.swarm_size", 1.5, "an integer"),
     ("pso.iterations", -(2**31) - 1, ">= -2147483648"),
     ("pso.t_max", [20], "a finite number"),
-    ("pso.bounds", "bounce", '"clamp", "reflect", "fraction"'),
-    ("pso.constraints", 1, '"feasibility_first", "paper"'),
+    ("pso.bounds", "bounce", "expected one of clamp, reflect, fraction, got 'bounce'"),
+    ("pso.constraints", 1, "expected one of paper, feasibility_first, got 1"),
     ("pso.seed", -1, ">= 0"),
     ("pso.threads", 1.5, "an integer"),
     ("output.rate", 0, "positive"),
@@ -363,7 +363,7 @@ CORE_BAD_VALUES = [
     ("cost.samples", 3, "expected 16 ... 1e6 quadrature intervals, got 3"),
     ("cost.samples", 10**7, "expected 16 ... 1e6 quadrature intervals, got 10000000"),
     ("cost.w2", -2e-4, "expected a finite weight >= 0, got -0.0002"),
-    ("cost.cruise", "exact", 'expected "closed_form" or "sampled", got "exact"'),
+    ("cost.cruise", "exact", "expected one of closed_form, sampled, got 'exact'"),
     # [robot]: RobotSpec's checks, under the key of the joint or link they name
     ("robot.tau_max[1]", [10, -1, 45, 25, 10, 5], "expected > 0 [N m], got -1"),
     ("robot.qd_max[0]", 0, "expected > 0 [rad/s], got 0"),
@@ -695,11 +695,14 @@ def test_public_names():
         ("RobotSpec.dh[1].alpha", "robot.dh[1]"),
         ("RobotSpec.gravity", "robot.gravity"),
         ("UrdfOptions.tip_link", "robot.tip_link"),
-        ("PsoOptions.alpha2", "pso.alpha2"),
+        ("TimingBox.alpha2", "pso.alpha2"),
         ("PsoOptions.swarm_size", "pso.swarm_size"),
         ("PsoOptions.sigma", "cost.sigma"),
-        ("PsoOptions.cruise_speed", "mode.cruise_speed"),
-        ("PsoOptions.total_time", "mode.total_time"),
+        ("TimingBox.cruise_speed", "mode.cruise_speed"),
+        ("TimingBox.total_time", "mode.total_time"),
+        ("TimingBox.t_b_min", "pso.t_b_min"),
+        ("PlanOptions.verify_factor", "pso.verify_factor"),
+        ("PsoOptions.bounds", "pso.bounds"),
         ("IkOptions.ds", "ik.ds"),
         ("ProblemOptions.samples", "cost.samples"),
         ("ProblemOptions.cruise", "cost.cruise"),
@@ -733,7 +736,7 @@ def test_a_core_error_about_a_field_becomes_a_config_error_naming_the_key():
     cfg["robot"]["inertia"] = [[2.0, 0.1, 0.1]] + [0.0] * 5  # principal moments: 2 > 0.1 + 0.1
     with pytest.raises(ConfigError, match=r"^robot\.inertia\[0\]: expected a physical inertia, got "):
         build_robot(resolve(cfg)["robot"])
-    error = _core.InputError("PsoOptions.alpha2 = 1: expected 0 < alpha1 < alpha2 < 1")
+    error = _core.InputError("TimingBox.alpha2: expected 0 < alpha1 < alpha2 < 1, got 1")
     assert config_error(error) is None  # raised from Python: no field
-    error.field, error.detail = "PsoOptions.alpha2", "expected 0 < alpha1 < alpha2 < 1, got 1"
+    error.field, error.detail = "TimingBox.alpha2", "expected 0 < alpha1 < alpha2 < 1, got 1"
     assert str(config_error(error)) == "pso.alpha2: expected 0 < alpha1 < alpha2 < 1, got 1"

@@ -45,9 +45,16 @@ def test_segment_joint_ok_is_paths_test():
 
 def test_pso_options_validate():
     assert _core.PsoOptions().validate() is None
+    assert _core.TimingBox().validate() is None and _core.PlanOptions().validate() is None
     with pytest.raises(_core.InputError) as info:
-        _core.PsoOptions(alpha1=0.9, alpha2=0.8).validate()
-    assert info.value.field == "PsoOptions.alpha2"
+        _core.TimingBox(alpha1=0.9, alpha2=0.8).validate()
+    assert info.value.field == "TimingBox.alpha2"
     assert info.value.detail == "expected alpha1 = 0.9 < alpha2 < 1, got 0.8"
-    with pytest.raises(_core.InputError, match=r"^PsoOptions\.c1 = -1: expected finite and >= 0$"):
+    with pytest.raises(_core.InputError, match=r"^PsoOptions\.c1: expected finite and >= 0, got -1$"):
         _core.PsoOptions(c1=-1.0).validate()
+    with pytest.raises(
+        _core.InputError, match=r"^PlanOptions\.verify_factor: expected an integer 1 \.\.\. 100, got 0$"
+    ):
+        _core.PlanOptions(verify_factor=0).validate()
+    with pytest.raises(_core.InputError, match=r"^TimingBox\.t_max: "):
+        _core.PlanOptions(box=_core.TimingBox(t_max=0.0)).validate()

@@ -426,10 +426,10 @@ def _(tmp):
     _build({"pso.alpha1": 0.0})
 
 
-@case("alpha-range-core", "alpha2 outside (0, 1) given to the core's PsoOptions")
+@case("alpha-range-core", "alpha2 outside (0, 1) given to the core's TimingBox")
 def _(tmp):
     p = tetraj.load(PAPER)
-    _core.optimize(p.core, _core.PsoOptions(alpha2=1.0))
+    _core.optimize(p.core, _core.PlanOptions(box=_core.TimingBox(alpha2=1.0)))
 
 
 @case("total-time-box", "a fixed total time outside the optimiser's box (checked by the core)")

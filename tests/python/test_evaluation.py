@@ -76,7 +76,7 @@ def test_cost_composition(problem, mode, structured, direct):
     if mode == "direct":
         assert ev.samples >= problem.options.samples
     else:  # the closed-form cruise (the default) holds no samples: only the ramps are sampled
-        assert problem.options.cruise == "closed_form"
+        assert problem.options.cruise == core.CruiseMode.closed_form
         assert 0 < ev.samples < problem.options.samples
 
 
@@ -230,7 +230,7 @@ def test_bad_options_raise():
 def test_cost_cruise_reaches_the_core(paper_toml):
     closed = tetraj.load(paper_toml)
     sampled = tetraj.load(paper_toml, {"cost.cruise": "sampled"})
-    assert (closed.core.options.cruise, sampled.core.options.cruise) == ("closed_form", "sampled")
+    assert (str(closed.core.options.cruise), str(sampled.core.options.cruise)) == ("closed_form", "sampled")
     a, b = closed.core.evaluate(*X), sampled.core.evaluate(*X)
     # The sampled cruise holds ~80 % of the samples; the closed form none, and the same J_e and maxima
     # (to the sampled mode's quadrature error, ~1e-11 here; tests/cpp/test_cruise.cpp goes further).

@@ -1,6 +1,7 @@
 """A C++ tetraj::InputError reaches Python with its field: ``.field`` is the C++ field path, ``.detail``
 the message without it, and ``str(e)`` the C++ what() unchanged (docs/errors.md quotes it)."""
 
+import math
 from pathlib import Path
 
 import numpy as np
@@ -51,15 +52,32 @@ def test_plain_invalid_argument_has_no_field():
 
 
 def test_struct_keywords_and_positional_fields():
-    o = _core.PsoOptions(alpha2=0.7, cruise_speed=0.1, bounds="reflect")
-    assert (o.alpha2, o.cruise_speed, o.bounds) == (0.7, 0.1, "reflect")
+    box = _core.TimingBox(alpha2=0.7, cruise_speed=0.1)
+    assert (box.alpha2, box.cruise_speed, box.total_time) == (0.7, 0.1, None)
+    for free in (0.0, math.nan, None):  # the configuration's 0 (and NaN) is the unset mode
+        assert _core.TimingBox(cruise_speed=free).cruise_speed is None
+    o = _core.PsoOptions(bounds=_core.BoundHandling("reflect"))
+    assert (o.bounds, str(o.bounds), o.sigma) == (_core.BoundHandling.reflect, "reflect", None)
     assert _core.PsoOptions().swarm_size == 50  # the C++ header's default
+    plan = _core.PlanOptions(swarm=o, box=box, verify_factor=3)
+    assert (plan.swarm.bounds, plan.box.alpha2, plan.verify_factor, plan.limit_margin) == (
+        o.bounds,
+        0.7,
+        3,
+        1e-5,
+    )
     assert _core.DhRow(0.1, 0.2, 0.3, 0.4).theta_offset == 0.4
-    e = _raised(lambda: _core.PsoOptions(alpha3=0.5))
-    assert e.field == "PsoOptions.alpha3" and "alpha2" in e.detail
-    e = _raised(lambda: _core.PsoOptions(bounds="clip"))
+    e = _raised(lambda: _core.TimingBox(alpha3=0.5))
+    assert e.field == "TimingBox.alpha3" and "alpha2" in e.detail
+    e = _raised(lambda: _core.BoundHandling("clip"))
     assert e.field == "PsoOptions.bounds"
-    assert str(e) == "unknown bound handling 'clip': expected one of clamp, reflect, fraction"
+    assert str(e) == "PsoOptions.bounds: expected one of clamp, reflect, fraction, got 'clip'"
+    assert _core.BoundHandling.names == ("clamp", "reflect", "fraction")
+    assert _core.ConstraintHandling.names == ("paper", "feasibility_first")
+    assert _core.CruiseMode.names == ("closed_form", "sampled")
+    assert _core.Mode.names == ("direct", "structured")
+    e = _raised(lambda: _core.TimingBox(cruise_speed="fast"))
+    assert str(e) == "TimingBox: cruise_speed: expected a real number, got 'fast'"
     e = _raised(lambda: _core.DhRow(0.0, alpha=1.0))
     assert e.field == "DhRow.alpha"
 

@@ -192,7 +192,7 @@ def test_random_valid_configs_load_with_the_values_given(case):
     build_robot(r["robot"])
     build_path(r["path"])
     options = build_pso_options(r["pso"])
-    assert options.swarm_size == chosen["pso.swarm_size"] and options.alpha2 == chosen["pso.alpha2"]
+    assert options.swarm.swarm_size == chosen["pso.swarm_size"] and options.box.alpha2 == chosen["pso.alpha2"]
 
 
 #: Values of every kind, most of them wrong for most keys.
@@ -281,7 +281,7 @@ def box_and_fraction(draw):
     t_min = draw(st.floats(1e-3, 1.0))
     t_max = t_min + draw(st.floats(0.1, 50.0))
     margin = draw(st.floats(0.0, 0.5))
-    options = core.PsoOptions(t_min=t_min, t_max=t_max, alpha1=a1, alpha2=a2, t_a_margin=margin)
+    options = core.TimingBox(t_min=t_min, t_max=t_max, alpha1=a1, alpha2=a2, t_a_margin=margin)
     u = draw(st.tuples(st.floats(0.0, 1.0), st.floats(0.0, 1.0), st.floats(0.0, 1.0)))
     return options, u
 

@@ -295,6 +295,12 @@ p = tetraj.load(sys.argv[1])
 solver = c.RobotSolver(p.robot)
 ori = c.ConstantOrientation(np.eye(3))
 prof = p.profile(10.498, 8.394, 0.568)
+
+
+def _two_iterations():
+    return c.PlanOptions(swarm=c.PsoOptions(iterations=2))
+
+
 calls = {
     "Path([None])": lambda: c.Path([None], ori),
     "Path(orientation=None)": lambda: c.Path([c.LineSegment([0, 0, 0], [1, 0, 0])], None),
@@ -309,9 +315,9 @@ calls = {
     "at(nan)": lambda: prof.at(math.nan),
     "time_at(nan)": lambda: prof.time_at(math.nan),
     "Profile(s_e<0)": lambda: c.Profile(1.0, 0.5, 0.1, -1.0),
-    "optimize(swarm 0)": lambda: c.optimize(p.core, c.PsoOptions(swarm_size=0)),
-    "optimize(progress raises)": lambda: c.optimize(p.core, c.PsoOptions(iterations=2), lambda *a: 1 / 0),
-    "optimize(progress returns str)": lambda: c.optimize(p.core, c.PsoOptions(iterations=2), lambda *a: "x"),
+    "optimize(swarm 0)": lambda: c.optimize(p.core, c.PlanOptions(swarm=c.PsoOptions(swarm_size=0))),
+    "optimize(progress raises)": lambda: c.optimize(p.core, _two_iterations(), lambda *a: 1 / 0),
+    "optimize(progress returns str)": lambda: c.optimize(p.core, _two_iterations(), lambda *a: "x"),
     "evaluate(mode)": lambda: p.core.evaluate(10.0, 8.0, 0.5, mode="fast"),
     "evaluate(samples<0)": lambda: p.core.evaluate(10.0, 8.0, 0.5, samples=-5),
     "sample(dt=0)": lambda: p.core.sample(10.0, 8.0, 0.5, 0.0),

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "tetraj/enum_names.hpp"
 #include "tetraj/joint_path.hpp"
 #include "tetraj/profile.hpp"
 
@@ -24,10 +25,33 @@ enum class Mode {
   structured,  ///< interpolated path coefficients, tau = a sdd + b sd^2 + c + mu g' sd: the fast path
 };
 
-/// "direct" / "structured".
-const char* to_string(Mode mode);
-/// @throws InputError (field "mode") naming the accepted values.
-Mode mode_from_string(const std::string& name);
+/// "direct", "structured" (a bad name: InputError, field "mode").
+template <>
+struct EnumTable<Mode> {
+  static constexpr const char* field = "mode";
+  static constexpr std::array<std::pair<Mode, const char*>, 2> entries{{
+      {Mode::direct, "direct"},
+      {Mode::structured, "structured"},
+  }};
+};
+
+/// How structured mode evaluates the uniform-speed (cruise) phase (ProblemOptions::cruise).
+enum class CruiseMode {
+  /// Exact integrals and maxima of the interpolated grid, no samples there, the ramps by
+  /// Gauss-Lobatto (docs/performance.md, "The closed-form cruise").
+  closed_form,
+  sampled,  ///< Simpson pieces over the whole motion: the reference
+};
+
+/// "closed_form", "sampled".
+template <>
+struct EnumTable<CruiseMode> {
+  static constexpr const char* field = "ProblemOptions.cruise";
+  static constexpr std::array<std::pair<CruiseMode, const char*>, 2> entries{{
+      {CruiseMode::closed_form, "closed_form"},
+      {CruiseMode::sampled, "sampled"},
+  }};
+};
 
 /// Cost and sampling options.
 /// Size bounds of the evaluation (checked before anything is allocated; docs/reliability.md#limits).
@@ -52,13 +76,13 @@ struct ProblemOptions {
   /// 4 samples, at least 2 panels), which is the more accurate (docs/performance.md, "The closed-form
   /// cruise").
   int samples = 1000;
-  double w1 = 1.0;     ///< weight of J_t [1/s]
-  double w2 = 2e-4;    ///< weight of J_e [1/(N^2 m^2 s)]
-  double sigma = 1.0;  ///< penalty factor of eq. (11)
-  /// How structured mode evaluates the uniform-speed (cruise) phase: "closed_form" (exact integrals
-  /// and maxima of the interpolated grid, no samples there, the ramps by Gauss-Lobatto: docs/performance.md)
-  /// or "sampled" (Simpson pieces over the whole motion: the reference). Direct mode always samples.
-  std::string cruise = "closed_form";
+  double w1 = 1.0;   ///< weight of J_t [1/s]
+  double w2 = 2e-4;  ///< weight of J_e [1/(N^2 m^2 s)]
+  /// Penalty factor of eq. (11): the one source of sigma (the configuration's cost.sigma); optimize()'s
+  /// swarm uses it too unless PsoOptions::sigma overrides it.
+  double sigma = 1.0;
+  /// How structured mode evaluates the cruise phase (CruiseMode). Direct mode always samples.
+  CruiseMode cruise = CruiseMode::closed_form;
   IkOptions ik;
 };
 
@@ -202,7 +226,8 @@ class Problem {
   // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
   detail::UninitVector<double> kernel_table_;  // (written whole by the build's workers)
   std::vector<double> kernel_mu_;
-  std::shared_ptr<const detail::CruiseTable> cruise_table_;  // ProblemOptions::cruise == "closed_form"
+  std::shared_ptr<const detail::CruiseTable>
+      cruise_table_;  // ProblemOptions::cruise == CruiseMode::closed_form
 };
 
 }  // namespace tetraj

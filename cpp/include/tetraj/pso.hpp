@@ -1,7 +1,7 @@
 /// @file pso.hpp
 /// Parallel particle swarm optimisation of x = [t_f, t_u, t_a] (the paper's Section II-B).
 ///
-/// The algorithm (pso_minimize):
+/// The algorithm (pso_minimize; the box is TimingBox, its code cpp/src/box.cpp):
 ///  - Search box (closed, coupled):
 ///      t_min <= t_f <= t_max,
 ///      alpha1 * t_f <= t_u <= alpha2 * t_f,
@@ -28,10 +28,12 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
-#include "tetraj/problem.hpp"
+#include "tetraj/enum_names.hpp"
+#include "tetraj/types.hpp"
 
 namespace tetraj {
 
@@ -43,6 +45,17 @@ enum class BoundHandling {
              ///< when the mirror image is still outside (overshoot larger than the box), clamp and zero it
   fraction,  ///< positions, velocities and bests live in u in [0,1]^3 (x = x(u)); clamp u to [0,1] and
              ///< zero each clipped velocity component. Velocities are then in box fractions.
+};
+
+/// "clamp", "reflect", "fraction".
+template <>
+struct EnumTable<BoundHandling> {
+  static constexpr const char* field = "PsoOptions.bounds";
+  static constexpr std::array<std::pair<BoundHandling, const char*>, 3> entries{{
+      {BoundHandling::clamp, "clamp"},
+      {BoundHandling::reflect, "reflect"},
+      {BoundHandling::fraction, "fraction"},
+  }};
 };
 
 /// How limits enter the comparison of particles.
@@ -59,25 +72,74 @@ enum class ConstraintHandling {
   feasibility_first,
 };
 
-/// "clamp", "reflect", "fraction".
-const char* to_string(BoundHandling bounds);
 /// "paper", "feasibility_first".
-const char* to_string(ConstraintHandling constraints);
-/// Inverse of to_string(BoundHandling). @throws InputError naming the accepted values.
-BoundHandling bound_handling_from_string(const std::string& name);
-/// Inverse of to_string(ConstraintHandling). @throws InputError naming the accepted values.
-ConstraintHandling constraint_handling_from_string(const std::string& name);
+template <>
+struct EnumTable<ConstraintHandling> {
+  static constexpr const char* field = "PsoOptions.constraints";
+  static constexpr std::array<std::pair<ConstraintHandling, const char*>, 2> entries{{
+      {ConstraintHandling::paper, "paper"},
+      {ConstraintHandling::feasibility_first, "feasibility_first"},
+  }};
+};
 
-/// PSO settings; defaults from the paper's Table III (t_min, alpha1, alpha2, t_a_margin, bounds,
-/// constraints, seed and threads are ours: the paper gives no values).
+// ---- the search box (cpp/src/box.cpp) ------------------------------------------------------------
+
+/// The closed coupled box of x = [t_f, t_u, t_a] the swarm searches (see the file comment) and its
+/// modes; defaults from the paper's Table III (t_min, alpha1, alpha2 and t_a_margin are ours).
+/// The modes are std::optional: unset is free. The Python binding and the configuration take 0 or NaN
+/// for unset as well (mode.cruise_speed = 0), and the messages name the free value that way.
+struct TimingBox {
+  double t_min = 1e-3;       ///< smallest t_f kept in the box [s], > 0 (the paper's 0 < t_f)
+  double t_max = 20.0;       ///< largest t_f [s], > t_min
+  double alpha1 = 0.1;       ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
+  double alpha2 = 0.8;       ///< t_u <= alpha2 t_f; alpha2 < 1
+  double t_a_margin = 1e-3;  ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
+  /// Shortest transition t_b [s], >= 0 (0: the paper's box). The paper's box lets t_b shrink to ~0,
+  /// i.e. near-instant jerk transitions, whenever that lowers J; t_b_min > 0 adds t_b >= t_b_min to
+  /// the box: t_f >= 4 t_b_min / (1 - alpha1), t_u <= t_f - 4 t_b_min, t_a <= (t_f - t_u - 4 t_b_min)/2,
+  /// and t_u = t_u_lo + u1 (t_u_hi - t_u_lo) in box-fraction coordinates.
+  double t_b_min = 0.0;
+  /// Mode "required cruise speed" [m/s]: unset = free (the default), else finite > 0.
+  /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (from eq. 7 and s_e, whatever t_a), so a
+  /// required speed v fixes t_u = 2 s_e / v - t_f: the search runs over (t_f, t_a) with t_f limited
+  /// to the values that keep t_u inside the box, and every particle has sd_max = v exactly (not a
+  /// penalty). Needs Objective::path_length; optimize() sets it. Exclusive with total_time.
+  std::optional<double> cruise_speed;
+  /// Mode "fixed total time" [s]: unset = free (the default), else t_min <= total_time <= t_max
+  /// (and >= 4 t_b_min / (1 - alpha1)). The search runs over (t_u, t_a) with t_f = total_time exactly.
+  /// Exclusive with cruise_speed.
+  std::optional<double> total_time;
+};
+
+/// @throws InputError naming the field ("TimingBox.alpha2"), its value and what was expected.
+void validate(const TimingBox& box);
+
+/// Cruise speeds [m/s] the box allows on a path of length s_e [m] (mode cruise_speed):
+/// {v_min, v_max}, from t_f + t_u = 2 s_e / v with t_f in [t_min, t_max] and
+/// alpha1 t_f <= t_u <= alpha2 t_f (and t_b >= t_b_min). Ignores the modes.
+/// @throws InputError for a bad box or s_e <= 0.
+std::array<double, 2> cruise_speed_range(const TimingBox& box, double path_length);
+
+/// Why x = [t_f, t_u, t_a] lies outside the closed search box (see the file comment), or "" when it
+/// is inside. Each bound is relaxed by `rtol` relative (default 1e-9) so that a mean of points on a
+/// face, or an x printed to 10 digits, still counts as inside. The reason names the violated bound,
+/// its value and the options it comes from, e.g. "t_u = 9 s is above alpha2 t_f = 8 s (alpha2 = 0.8)".
+/// Problem::evaluate accepts any x that defines a profile; this tells whether the x also meets the
+/// uniform-section and duration bounds the optimiser searches within (with total_time set, the
+/// smallest t_f is total_time).
+/// @throws InputError for a bad box (see validate()) or rtol < 0.
+std::string box_violation(const TimingBox& box, double t_f, double t_u, double t_a, double rtol = 1e-9);
+
+// ---- the swarm -----------------------------------------------------------------------------------
+
 /// Size bounds of the swarm (checked by validate(PsoOptions) before anything is allocated): the history
 /// keeps 5 doubles per iteration, and each evaluation takes ~0.1-1 ms (1e8: hours on a few cores).
 inline constexpr int kMaxSwarmSize = 1000000;
 inline constexpr int kMaxPsoIterations = 1000000;
 inline constexpr double kMaxPsoEvaluations = 1e8;
-/// The densest verification grid, in multiples of ProblemOptions::samples.
-inline constexpr int kMaxVerifyFactor = 100;
 
+/// The swarm's settings; defaults from the paper's Table III (bounds, constraints, seed and threads
+/// are ours: the paper gives no values).
 struct PsoOptions {
   int swarm_size = 50;        ///< m, 1 ... 1e6
   int iterations = 100;       ///< N, >= 0 (0: only the initial swarm is evaluated)
@@ -85,64 +147,19 @@ struct PsoOptions {
   double c1 = 1.4962;         ///< individual factor (finite)
   double c2 = 1.4962;         ///< social factor (finite)
   double pseudo_time = 0.55;  ///< p_t, > 0 (multiplies the velocity in the position update)
-  double t_max = 20.0;        ///< largest t_f [s], > t_min
-  double t_min = 1e-3;        ///< smallest t_f kept in the box [s], > 0 (the paper's 0 < t_f)
-  double alpha1 = 0.1;        ///< t_u >= alpha1 t_f; 0 < alpha1 < alpha2
-  double alpha2 = 0.8;        ///< t_u <= alpha2 t_f; alpha2 < 1
-  double t_a_margin = 1e-3;   ///< keeps t_b > 0: t_a <= (1 - margin)(t_f - t_u)/2; 0 <= margin < 1
-  /// Shortest transition t_b [s], >= 0 (0: the paper's box). The paper's box lets t_b shrink to ~0,
-  /// i.e. near-instant jerk transitions, whenever that lowers J; t_b_min > 0 adds t_b >= t_b_min to
-  /// the box: t_f >= 4 t_b_min / (1 - alpha1), t_u <= t_f - 4 t_b_min, t_a <= (t_f - t_u - 4 t_b_min)/2,
-  /// and t_u = t_u_lo + u1 (t_u_hi - t_u_lo) in box-fraction coordinates.
-  double t_b_min = 0.0;
   BoundHandling bounds = BoundHandling::clamp;
   ConstraintHandling constraints = ConstraintHandling::feasibility_first;
-  double sigma = 1.0;  ///< penalty factor sigma of eq. (11) (Table III), finite, >= 0
-  /// optimize() only: the swarm plans against the limits scaled by (1 - limit_margin), 0 <= margin < 1.
-  /// Why: the optimum sits on an active limit. The evaluation locates peaks between samples, but a
-  /// peak its grid fails to bracket (e.g. on a coarse grid, within one interval of a switching time)
-  /// can still be underestimated; the margin absorbs that, and the dense direct-mode verification
-  /// checks the true limits. It costs ~limit_margin/2 relative in t_f.
-  double limit_margin = 1e-5;
-  /// optimize() only: the best x is verified in direct mode (IK and RNEA at every sample) on
-  /// verify_factor x ProblemOptions::samples intervals, 1 ... 100. Peaks between samples are located
-  /// exactly in both evaluations, so a denser grid mostly guards against a narrow peak that the
-  /// optimiser's grid does not bracket; 2 gives a grid that shares only every other sample with it.
-  int verify_factor = 2;
+  /// Penalty factor sigma of eq. (11) used by the swarm (Table III: 1), finite, >= 0. Unset (the
+  /// default): optimize() takes ProblemOptions::sigma, the one source of sigma (the configuration's
+  /// cost.sigma), so the swarm and the evaluations it reports agree; pso_minimize() takes 1. Set: the
+  /// swarm's penalty only (an override for one run; the evaluations keep ProblemOptions::sigma).
+  std::optional<double> sigma;
   std::uint64_t seed = 1;  ///< the only source of randomness
   int threads = 0;         ///< worker threads, 0 ... 1024; 0: std::thread::hardware_concurrency()
-  /// Mode "required cruise speed" [m/s]: 0 or NaN = free (the default), else finite > 0.
-  /// The cruise speed of the profile is sd_max = 2 s_e / (t_f + t_u) (from eq. 7 and s_e, whatever t_a), so a
-  /// required speed v fixes t_u = 2 s_e / v - t_f: the search runs over (t_f, t_a) with t_f limited
-  /// to the values that keep t_u inside the box, and every particle has sd_max = v exactly (not a
-  /// penalty). Needs Objective::path_length; optimize() sets it. Exclusive with total_time.
-  double cruise_speed = 0.0;
-  /// Mode "fixed total time" [s]: 0 or NaN = free (the default), else t_min <= total_time <= t_max
-  /// (and >= 4 t_b_min / (1 - alpha1)). The search runs over (t_u, t_a) with t_f = total_time exactly.
-  /// Exclusive with cruise_speed.
-  double total_time = 0.0;
 };
 
-/// Whether a mode value means "free" (0 or NaN).
-inline bool mode_free(double value) { return value == 0.0 || std::isnan(value); }
-
-/// @throws InputError naming the field, its value and what was expected.
+/// @throws InputError naming the field ("PsoOptions.c1"), its value and what was expected.
 void validate(const PsoOptions& options);
-
-/// Cruise speeds [m/s] the box of `options` allows on a path of length s_e [m] (mode cruise_speed):
-/// {v_min, v_max}, from t_f + t_u = 2 s_e / v with t_f in [t_min, t_max] and
-/// alpha1 t_f <= t_u <= alpha2 t_f (and t_b >= t_b_min). Ignores options.cruise_speed.
-/// @throws InputError for bad options or s_e <= 0.
-std::array<double, 2> cruise_speed_range(const PsoOptions& options, double path_length);
-
-/// Why x = [t_f, t_u, t_a] lies outside the closed search box of `options` (see the file comment),
-/// or "" when it is inside. Each bound is relaxed by `rtol` relative (default 1e-9) so that a mean
-/// of points on a face, or an x printed to 10 digits, still counts as inside. The reason names the
-/// violated bound, its value and the options it comes from, e.g. "t_u = 9 s is above alpha2 t_f =
-/// 8 s (alpha2 = 0.8)". Problem::evaluate accepts any x that defines a profile; this tells whether
-/// the x also meets the uniform-section and duration bounds the optimiser searches within.
-/// @throws InputError for bad options (see validate()) or rtol < 0.
-std::string box_violation(const PsoOptions& options, double t_f, double t_u, double t_a, double rtol = 1e-9);
 
 /// Number of workers pso_minimize() will use: `threads` (hardware concurrency when 0), capped at
 /// swarm_size. Worker indices passed to Objective::evaluate are in [0, pso_worker_count(options)).
@@ -164,7 +181,7 @@ struct ObjectiveValue {
 /// particles throw, the one of the lowest particle index wins (whatever the thread count).
 struct Objective {
   int num_constraints = 0;   ///< size of ObjectiveValue::p, >= 0
-  double path_length = 0.0;  ///< s_e [m]; needed (> 0) only with PsoOptions::cruise_speed
+  double path_length = 0.0;  ///< s_e [m]; needed (> 0) only with TimingBox::cruise_speed
   std::function<void(const Eigen::Vector3d& x, int worker, ObjectiveValue& out)> evaluate;
 };
 
@@ -191,42 +208,13 @@ struct PsoResult {
 /// after iteration j and the histories have j + 1 entries.
 using PsoProgress = std::function<bool(int iteration, int iterations, double best_fitness)>;
 
-/// Run the PSO on a generic objective (see the file comment for the exact algorithm).
-/// Options and the objective are checked before any thread is started.
-/// @throws InputError for bad options (naming the field), an empty objective, or an
+/// Run the PSO on a generic objective over `box` (see the file comment for the exact algorithm).
+/// Options, box and the objective are checked before any thread is started.
+/// @throws InputError for bad options or box (naming the field), an empty objective, or an
 ///         objective value whose p has the wrong size or a negative entry;
 ///         tetraj::Error when the objective returns NaN (J, p or violation) or an infinite p;
 ///         any exception thrown by the objective or the progress callback, unchanged.
-PsoResult pso_minimize(const Objective& objective, const PsoOptions& options,
+PsoResult pso_minimize(const Objective& objective, const PsoOptions& options, const TimingBox& box,
                        const PsoProgress& progress = {});
-
-/// Result of optimising a Problem, with the dense direct-mode verification of the best x.
-struct PlanResult {
-  PsoResult pso;
-  bool feasible = false;    ///< pso.feasible (margin-tightened limits) and verification.feasible
-  Evaluation best;          ///< structured evaluation at pso.x (the optimiser's grid)
-  Evaluation verification;  ///< direct mode, verify_factor x problem.options().samples intervals
-};
-
-/// Optimise the timing of a Problem, then verify the best x.
-/// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
-/// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,
-/// p_k = max(0, h_k) (3n constraints, 4n with a joint jerk limit; limits problem.limits()), violation =
-/// Evaluation::violation. In the swarm loop the workspaces locate peaks between samples only for quantities
-/// whose sampled maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot
-/// reach their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
-/// The samples of the dense direct verification of `problem`: verify_factor x problem.options().samples,
-/// checked (verify_factor 1 ... kMaxVerifyFactor, at most kMaxEvaluationSamples intervals) as an
-/// InputError naming `field` ("PsoOptions.verify_factor", or a caller's argument such as "verify.factor").
-int verification_samples(const Problem& problem, int verify_factor,
-                         const std::string& field = "PsoOptions.verify_factor");
-
-/// verification runs on the same workers (direct mode splits its samples into fixed chunks, so the
-/// result does not depend on the thread count).
-/// The swarm's penalty uses options.sigma; Evaluation::penalty in `best` and `verification` uses
-/// problem.options().sigma (both 1 by default).
-/// @throws std::invalid_argument for bad options, including t_a_margin == 0 (the profile needs t_b > 0);
-///         whatever Problem::evaluate or the progress callback throws.
-PlanResult optimize(const Problem& problem, const PsoOptions& options, const PsoProgress& progress = {});
 
 }  // namespace tetraj

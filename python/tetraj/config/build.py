@@ -263,7 +263,7 @@ def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
         w1=cost["w1"],
         w2=cost["w2"],
         sigma=cost["sigma"],
-        cruise=cost["cruise"],
+        cruise=_core.CruiseMode(cost["cruise"]),
         ik=build_ik_options(cfg["ik"]),
     )
 
@@ -271,30 +271,38 @@ def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
 @_rethrow("pso")
 def build_pso_options(
     pso: Mapping, sigma: float | None = None, mode: Mapping | None = None
-) -> _core.PsoOptions:
-    """The core PSO options of a resolved ``[pso]`` section.
+) -> _core.PlanOptions:
+    """The core options of optimize() from a resolved ``[pso]`` section (and ``[mode]``).
+
+    Each ``[pso]`` key is the field of the same name of the swarm's ``PsoOptions``, of the search box
+    ``TimingBox`` or of ``PlanOptions`` itself (limit_margin, verify_factor).
 
     Parameters
     ----------
     pso : Mapping
         ``resolve(cfg)["pso"]`` (or :func:`resolve_pso` of it).
     sigma : float, optional
-        Penalty factor of eq. (11) used by the swarm; pass ``cost.sigma`` so that the swarm and the
-        evaluations use the same value (the core's default is 1).
+        Penalty factor of eq. (11) used by the swarm (default: the problem's, ``cost.sigma``, the one
+        source of sigma; a value overrides it for the swarm only).
     mode : Mapping, optional
-        A resolved ``[mode]`` (``cruise_speed``, ``total_time``; 0 = free), checked by the core with
-        the rest (free or positive, at most one set, a total time inside the box).
+        A resolved ``[mode]`` (``cruise_speed``, ``total_time``; 0 = free, the box's unset mode),
+        checked by the core with the rest (free or positive, at most one set, a total time inside the box).
 
     Raises
     ------
     ConfigError
-        For a value the core refuses (``PsoOptions.validate``), naming its key (``pso.alpha2``).
+        For a value the core refuses (``PlanOptions.validate``), naming its key (``pso.alpha2``).
     """
-    kwargs = {k: pso[k] for k in SCHEMA["pso"]}
+    swarm, box, plan = {}, {}, {}
+    for key in SCHEMA["pso"]:
+        target = swarm if hasattr(_core.PsoOptions, key) else box if hasattr(_core.TimingBox, key) else plan
+        target[key] = pso[key]
+    swarm["bounds"] = _core.BoundHandling(swarm["bounds"])
+    swarm["constraints"] = _core.ConstraintHandling(swarm["constraints"])
     if sigma is not None:
-        kwargs["sigma"] = sigma
+        swarm["sigma"] = sigma
     if mode is not None:
-        kwargs.update(cruise_speed=mode["cruise_speed"], total_time=mode["total_time"])
-    options = _core.PsoOptions(**kwargs)
+        box.update(cruise_speed=mode["cruise_speed"], total_time=mode["total_time"])
+    options = _core.PlanOptions(swarm=_core.PsoOptions(**swarm), box=_core.TimingBox(**box), **plan)
     options.validate()
     return options

@@ -1,7 +1,7 @@
 """The core's field names in configuration terms: one table from C++ fields to configuration keys.
 
 The core validates every value; its ``tetraj.InputError`` carries the field it is about as a
-structured path in C++ names (``.field``, e.g. ``"RobotSpec.links[2].inertia"``, ``"PsoOptions.alpha2"``)
+structured path in C++ names (``.field``, e.g. ``"RobotSpec.links[2].inertia"``, ``"TimingBox.alpha2"``)
 and what was given and expected (``.detail``, ``"expected ..., got ..."``). :func:`config_error` turns
 such an error into a :class:`ConfigError` naming the configuration key (``robot.inertia[2]``,
 ``pso.alpha2``), so that the configuration layer need not repeat the core's checks to name the key.
@@ -22,6 +22,8 @@ __all__ = ["config_key", "config_error", "config_keys", "segment_error"]
 #: C++ option structs whose fields are the keys of the same name of one configuration section.
 _STRUCT_SECTIONS = {
     "PsoOptions": "pso",
+    "TimingBox": "pso",
+    "PlanOptions": "pso",
     "IkOptions": "ik",
     "ProblemOptions": "cost",
     "ProblemOptions.ik": "ik",
@@ -30,8 +32,8 @@ _STRUCT_SECTIONS = {
 #: Fields whose key is not ``<section>.<same name>``; "[]" stands for an index, carried over in order.
 _CORE_FIELDS = {
     "PsoOptions.sigma": "cost.sigma",
-    "PsoOptions.cruise_speed": "mode.cruise_speed",
-    "PsoOptions.total_time": "mode.total_time",
+    "TimingBox.cruise_speed": "mode.cruise_speed",
+    "TimingBox.total_time": "mode.total_time",
     "RobotSpec.dh[].alpha": "robot.dh[]",
     "RobotSpec.dh[].a": "robot.dh[]",
     "RobotSpec.dh[].d": "robot.dh[]",
@@ -109,7 +111,7 @@ def config_key(field: str | None) -> str | None:
     --------
     >>> config_key("RobotSpec.links[2].inertia")
     'robot.inertia[2]'
-    >>> config_key("PsoOptions.cruise_speed")
+    >>> config_key("TimingBox.cruise_speed")
     'mode.cruise_speed'
     """
     if not field:

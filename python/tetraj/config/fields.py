@@ -2,7 +2,7 @@
 
 The types and shapes are checked here (is it a number, a list of 3, a known choice). Value rules
 belong to the core; the schema still gives ranges where the core has no check, checks only later
-(PsoOptions: when the swarm starts) or does not yet show the value well.
+(PlanOptions: when the swarm starts) or does not yet show the value well.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
-from .errors import _fail, _is_number
+from .errors import ConfigError, _fail, _is_number
 
 _REQUIRED = object()
 
@@ -168,6 +168,31 @@ class _Str(_Field):
     def convert(self, value: Any, key: str, ctx: dict) -> str:
         if not isinstance(value, str) or (self.choices and value not in self.choices):
             raise _fail(key, self.describe(), value)
+        return value
+
+
+class _Enum(_Field):
+    """The name of a value of a core option enum (``_core.BoundHandling``, ...): the choices are the
+    enum's ``names`` and the core converts the name, so a bad one is the core's error (under the key)."""
+
+    def __init__(self, enum: Any, default: Any = _REQUIRED, doc: str = ""):
+        super().__init__(default, doc)
+        self.enum = enum
+        self.choices = tuple(enum.names)
+
+    def default_value(self, ctx: dict) -> Any:
+        return str(super().default_value(ctx))
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "one of " + ", ".join(self.choices)
+
+    def convert(self, value: Any, key: str, ctx: dict) -> str:
+        if not isinstance(value, str):
+            raise _fail(key, self.describe(), value)
+        try:
+            self.enum(value)
+        except _core.InputError as e:
+            raise ConfigError(f"{key}: {e.detail}") from e
         return value
 
 

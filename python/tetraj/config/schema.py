@@ -6,12 +6,14 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
+from .. import _core
 from .errors import ConfigError, _fail, _unknown_key
 from .fields import (
     _REQUIRED,
     _UINT64_MAX,
     _Bool,
     _CoreDefault,
+    _Enum,
     _Float,
     _Inertia,
     _Int,
@@ -146,11 +148,14 @@ SCHEMA: dict[str, Any] = {
         "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]"),
         "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)"),
         "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]"),
-        "cruise": _Str(
-            _CoreDefault("ProblemOptions", "cruise"), 'structured cruise phase: "closed_form" or "sampled"'
+        "cruise": _Enum(
+            _core.CruiseMode,
+            _CoreDefault("ProblemOptions", "cruise"),
+            'structured cruise phase: "closed_form" or "sampled"',
         ),
     },
-    # The value rules of [pso] are the core's (PsoOptions.validate(), called by build_pso_options);
+    # The value rules of [pso] are the core's (PlanOptions.validate(), called by build_pso_options: the
+    # swarm's PsoOptions, the TimingBox and PlanOptions' own two);
     # only types are checked here (seed: lo=0 because the core's field is unsigned).
     "pso": {
         "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m"),
@@ -159,26 +164,26 @@ SCHEMA: dict[str, Any] = {
         "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor"),
         "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor"),
         "pseudo_time": _Float(_CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t"),
-        "t_max": _Float(_CoreDefault("PsoOptions", "t_max"), "largest motion time [s]"),
-        "t_min": _Float(_CoreDefault("PsoOptions", "t_min"), "smallest motion time [s]"),
-        "alpha1": _Float(_CoreDefault("PsoOptions", "alpha1"), "t_u > alpha1 t_f"),
-        "alpha2": _Float(_CoreDefault("PsoOptions", "alpha2"), "t_u < alpha2 t_f"),
-        "t_a_margin": _Float(_CoreDefault("PsoOptions", "t_a_margin"), "keeps t_b > 0"),
+        "t_max": _Float(_CoreDefault("TimingBox", "t_max"), "largest motion time [s]"),
+        "t_min": _Float(_CoreDefault("TimingBox", "t_min"), "smallest motion time [s]"),
+        "alpha1": _Float(_CoreDefault("TimingBox", "alpha1"), "t_u > alpha1 t_f"),
+        "alpha2": _Float(_CoreDefault("TimingBox", "alpha2"), "t_u < alpha2 t_f"),
+        "t_a_margin": _Float(_CoreDefault("TimingBox", "t_a_margin"), "keeps t_b > 0"),
         "t_b_min": _Float(
-            _CoreDefault("PsoOptions", "t_b_min"),
+            _CoreDefault("TimingBox", "t_b_min"),
             "shortest transition t_b [s] (0: the paper's box)",
         ),
         "limit_margin": _Float(
-            _CoreDefault("PsoOptions", "limit_margin"),
+            _CoreDefault("PlanOptions", "limit_margin"),
             "the swarm plans against limits x (1 - limit_margin)",
         ),
         "verify_factor": _Int(
-            _CoreDefault("PsoOptions", "verify_factor"),
+            _CoreDefault("PlanOptions", "verify_factor"),
             "the best x is verified in direct mode on verify_factor x cost.samples intervals",
         ),
-        "bounds": _Str("clamp", "bound handling", choices=("clamp", "reflect", "fraction")),
-        "constraints": _Str(
-            "feasibility_first", "constraint handling", choices=("feasibility_first", "paper")
+        "bounds": _Enum(_core.BoundHandling, _CoreDefault("PsoOptions", "bounds"), "bound handling"),
+        "constraints": _Enum(
+            _core.ConstraintHandling, _CoreDefault("PsoOptions", "constraints"), "constraint handling"
         ),
         "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
         "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)"),
@@ -187,12 +192,13 @@ SCHEMA: dict[str, Any] = {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
     },
     "mode": {
+        # 0 is the core's unset TimingBox mode (None), as the binding takes it.
         "cruise_speed": _Float(
-            _CoreDefault("PsoOptions", "cruise_speed"),
+            0.0,
             "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)",
         ),
         "total_time": _Float(
-            _CoreDefault("PsoOptions", "total_time"),
+            0.0,
             "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
         ),
     },

@@ -1,0 +1,66 @@
+/// @file plan.hpp
+/// optimize(): the PSO of pso.hpp applied to a Problem, and the dense direct-mode verification of its
+/// best x. The generic swarm (pso.hpp) knows nothing of Problem; this header joins the two.
+#pragma once
+
+#include <string>
+
+#include "tetraj/problem.hpp"
+#include "tetraj/pso.hpp"
+
+namespace tetraj {
+
+/// The densest verification grid, in multiples of ProblemOptions::samples.
+inline constexpr int kMaxVerifyFactor = 100;
+
+/// The settings of optimize(): the swarm's, the box it searches, and the two of optimize() itself.
+struct PlanOptions {
+  PsoOptions swarm;  ///< the swarm (PsoOptions::sigma unset: the problem's ProblemOptions::sigma)
+  TimingBox box;     ///< the search box and its modes
+  /// The swarm plans against the limits scaled by (1 - limit_margin), 0 <= margin < 1.
+  /// Why: the optimum sits on an active limit. The evaluation locates peaks between samples, but a
+  /// peak its grid fails to bracket (e.g. on a coarse grid, within one interval of a switching time)
+  /// can still be underestimated; the margin absorbs that, and the dense direct-mode verification
+  /// checks the true limits. It costs ~limit_margin/2 relative in t_f.
+  double limit_margin = 1e-5;
+  /// The best x is verified in direct mode (IK and RNEA at every sample) on verify_factor x
+  /// ProblemOptions::samples intervals, 1 ... 100. Peaks between samples are located exactly in both
+  /// evaluations, so a denser grid mostly guards against a narrow peak that the optimiser's grid does
+  /// not bracket; 2 gives a grid that shares only every other sample with it.
+  int verify_factor = 2;
+};
+
+/// validate(options.swarm), validate(options.box), then limit_margin and verify_factor.
+/// @throws InputError naming the field ("PlanOptions.limit_margin", "TimingBox.alpha2", ...).
+void validate(const PlanOptions& options);
+
+/// Result of optimising a Problem, with the dense direct-mode verification of the best x.
+struct PlanResult {
+  PsoResult pso;
+  bool feasible = false;    ///< pso.feasible (margin-tightened limits) and verification.feasible
+  Evaluation best;          ///< structured evaluation at pso.x (the optimiser's grid)
+  Evaluation verification;  ///< direct mode, verify_factor x problem.options().samples intervals
+};
+
+/// The samples of the dense direct verification of `problem`: verify_factor x problem.options().samples,
+/// checked (verify_factor 1 ... kMaxVerifyFactor, at most kMaxEvaluationSamples intervals) as an
+/// InputError naming `field` ("PlanOptions.verify_factor", or a caller's argument such as "verify.factor").
+int verification_samples(const Problem& problem, int verify_factor,
+                         const std::string& field = "PlanOptions.verify_factor");
+
+/// Optimise the timing of a Problem, then verify the best x.
+/// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
+/// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,
+/// p_k = max(0, h_k) (3n constraints, 4n with a joint jerk limit; limits problem.limits()), violation =
+/// Evaluation::violation. In the swarm loop the workspaces locate peaks between samples only for quantities
+/// whose sampled maximum reaches 0.6 of the limit (EvalWorkspace::set_peak_refinement: the others cannot
+/// reach their limit, so J and p are unchanged); `best` and `verification` locate every peak. The
+/// verification runs on the same workers (direct mode splits its samples into fixed chunks, so the
+/// result does not depend on the thread count).
+/// The swarm's penalty uses options.swarm.sigma when set, else problem.options().sigma, which
+/// Evaluation::penalty in `best` and `verification` always uses.
+/// @throws InputError for bad options, including t_a_margin == 0 (the profile needs t_b > 0);
+///         whatever Problem::evaluate or the progress callback throws.
+PlanResult optimize(const Problem& problem, const PlanOptions& options, const PsoProgress& progress = {});
+
+}  // namespace tetraj
