@@ -12,70 +12,81 @@
 #include <limits>
 #include <stdexcept>
 
+#include "check.hpp"
 #include "kdl_convert.hpp"
 
 namespace tetraj {
 namespace {
 
+using detail::expected;
+using detail::fail;
+using detail::num;
+
 // field is relative to RobotSpec ("links[2].inertia"); "dh/frames" and "joints[i].q_min/q_max" name a
 // pair of fields that only together are wrong.
-[[noreturn]] void bad(const std::string& field, const std::string& got, const std::string& expected) {
-  throw InputError("RobotSpec." + field, "expected " + expected + ", got " + got);
-}
-
-std::string str(double v) { return format_number(v); }
+// The InputError field of a RobotSpec field ("links[2].inertia" -> "RobotSpec.links[2].inertia").
+std::string spec_field(const std::string& field) { return "RobotSpec." + field; }
 
 void check_finite(double v, const std::string& field) {
-  if (!std::isfinite(v)) bad(field, str(v), "a finite number");
+  if (!std::isfinite(v)) fail(spec_field(field), expected("a finite number", num(v)));
 }
 
 void check_rotation(const Matrix3& R, const std::string& field) {
-  if (!is_rotation(R)) bad(field, format_matrix(R), "a rotation matrix (orthonormal to 1e-9, det +1)");
+  if (!is_rotation(R))
+    fail(spec_field(field), expected("a rotation matrix (orthonormal to 1e-9, det +1)", format_matrix(R)));
 }
 
 // Symmetric, positive semi-definite and physical (each principal moment at most the sum of the
 // other two), each to a relative 1e-12.
 void check_inertia(const Matrix3& I, const std::string& field) {
   if (!I.allFinite() || (I - I.transpose()).norm() > 1e-12 * (1 + I.norm()))
-    bad(field, format_matrix(I), "a symmetric 3x3 inertia [kg m^2]");
+    fail(spec_field(field), expected("a symmetric 3x3 inertia [kg m^2]", format_matrix(I)));
   Eigen::SelfAdjointEigenSolver<Matrix3> eig(I);
   const Eigen::Vector3d e = eig.eigenvalues();
   const double tol = 1e-12 * (1 + e.cwiseAbs().maxCoeff());
   if (e.minCoeff() < -tol)
-    bad(field, format_matrix(I) + " (smallest eigenvalue " + str(e.minCoeff()) + ")",
-        "a positive semi-definite inertia [kg m^2]");
+    fail(spec_field(field), expected("a positive semi-definite inertia [kg m^2]",
+                                     format_matrix(I) + " (smallest eigenvalue " + num(e.minCoeff()) + ")"));
   if (e(0) + e(1) < e(2) - tol || e(0) + e(2) < e(1) - tol || e(1) + e(2) < e(0) - tol)
-    bad(field, "principal moments " + format_vector(e) + " violating the triangle inequality",
-        "a physical inertia");
+    fail(spec_field(field), expected("a physical inertia", "principal moments " + format_vector(e) +
+                                                               " violating the triangle inequality"));
 }
 
 void check_payload(const LinkInertia& P) {
-  if (!std::isfinite(P.mass) || P.mass < 0) bad("payload.mass", str(P.mass), "a finite mass >= 0 [kg]");
+  if (!std::isfinite(P.mass) || P.mass < 0)
+    fail(spec_field("payload.mass"), expected("a finite mass >= 0 [kg]", num(P.mass)));
   if (!P.com.allFinite())
-    bad("payload.com", format_vector(P.com), "finite coordinates in the tool frame [m]");
+    fail(spec_field("payload.com"),
+         expected("finite coordinates in the tool frame [m]", format_vector(P.com)));
   check_inertia(P.inertia, "payload.inertia");
 }
 
 void validate(const RobotSpec& s) {
   if (!s.dh.empty() && !s.frames.empty())
-    bad("dh/frames",
-        std::to_string(s.dh.size()) + " D-H rows and " + std::to_string(s.frames.size()) + " frames",
-        "exactly one of dh (D-H rows) and frames (general joints); the other empty");
+    fail(spec_field("dh/frames"),
+         expected(
+             "exactly one of dh (D-H rows) and frames (general joints); the other empty",
+             std::to_string(s.dh.size()) + " D-H rows and " + std::to_string(s.frames.size()) + " frames"));
   const bool general = s.dh.empty();
   const size_t n = general ? s.frames.size() : s.dh.size();
-  if (n == 0) bad("dh", "0 rows", "at least one D-H row (or general joints in frames)");
+  if (n == 0)
+    fail(spec_field("dh"), expected("at least one D-H row (or general joints in frames)", "0 rows"));
   const std::string per = general ? " (one per frame)" : " (one per D-H row)";
-  if (s.links.size() != n) bad("links", std::to_string(s.links.size()) + " entries", std::to_string(n) + per);
+  if (s.links.size() != n)
+    fail(spec_field("links"), expected(std::to_string(n) + per, std::to_string(s.links.size()) + " entries"));
   if (s.joints.size() != n)
-    bad("joints", std::to_string(s.joints.size()) + " entries", std::to_string(n) + per);
+    fail(spec_field("joints"),
+         expected(std::to_string(n) + per, std::to_string(s.joints.size()) + " entries"));
   for (size_t i = 0; i < n; ++i) {
     const std::string k = "[" + std::to_string(i) + "]";
     if (general) {
       const JointFrame& f = s.frames[i];
       check_rotation(f.origin.R, "frames" + k + ".origin.R");
-      if (!f.origin.p.allFinite()) bad("frames" + k + ".origin.p", "a non-finite vector", "finite [m]");
+      if (!f.origin.p.allFinite())
+        fail(spec_field("frames" + k + ".origin.p"), expected("finite [m]", "a non-finite vector"));
       if (!f.axis.allFinite() || std::abs(f.axis.norm() - 1.0) > 1e-9)
-        bad("frames" + k + ".axis", format_vector(f.axis), "a unit vector (norm 1 to 1e-9)");
+        fail(spec_field("frames" + k + ".axis"),
+             expected("a unit vector (norm 1 to 1e-9)", format_vector(f.axis)));
     } else {
       check_finite(s.dh[i].alpha, "dh" + k + ".alpha");
       check_finite(s.dh[i].a, "dh" + k + ".a");
@@ -84,25 +95,29 @@ void validate(const RobotSpec& s) {
     }
     const LinkInertia& L = s.links[i];
     if (!std::isfinite(L.mass) || L.mass < 0)
-      bad("links" + k + ".mass", str(L.mass), "a finite mass >= 0 [kg]");
-    if (!L.com.allFinite()) bad("links" + k + ".com", "a non-finite vector", "finite coordinates [m]");
+      fail(spec_field("links" + k + ".mass"), expected("a finite mass >= 0 [kg]", num(L.mass)));
+    if (!L.com.allFinite())
+      fail(spec_field("links" + k + ".com"), expected("finite coordinates [m]", "a non-finite vector"));
     check_inertia(L.inertia, "links" + k + ".inertia");
     const JointLimits& J = s.joints[i];
-    if (!(J.qd_max > 0)) bad("joints" + k + ".qd_max", str(J.qd_max), "> 0 [rad/s]");
-    if (!(J.qdd_max > 0)) bad("joints" + k + ".qdd_max", str(J.qdd_max), "> 0 [rad/s^2]");
-    if (!(J.tau_max > 0)) bad("joints" + k + ".tau_max", str(J.tau_max), "> 0 [N m]");
+    if (!(J.qd_max > 0)) fail(spec_field("joints" + k + ".qd_max"), expected("> 0 [rad/s]", num(J.qd_max)));
+    if (!(J.qdd_max > 0))
+      fail(spec_field("joints" + k + ".qdd_max"), expected("> 0 [rad/s^2]", num(J.qdd_max)));
+    if (!(J.tau_max > 0)) fail(spec_field("joints" + k + ".tau_max"), expected("> 0 [N m]", num(J.tau_max)));
     if (!(J.jerk_max > 0))
-      bad("joints" + k + ".jerk_max", str(J.jerk_max), "> 0 [rad/s^3] (+inf: no jerk limit)");
+      fail(spec_field("joints" + k + ".jerk_max"),
+           expected("> 0 [rad/s^3] (+inf: no jerk limit)", num(J.jerk_max)));
     if (!std::isfinite(J.viscous) || J.viscous < 0)
-      bad("joints" + k + ".viscous", str(J.viscous), "a finite number >= 0 [N m s/rad]");
+      fail(spec_field("joints" + k + ".viscous"),
+           expected("a finite number >= 0 [N m s/rad]", num(J.viscous)));
     if (std::isnan(J.q_min) || std::isnan(J.q_max) || !(J.q_min < J.q_max))
-      bad("joints" + k + ".q_min/q_max", "[" + str(J.q_min) + ", " + str(J.q_max) + "]",
-          "q_min < q_max [rad]");
+      fail(spec_field("joints" + k + ".q_min/q_max"),
+           expected("q_min < q_max [rad]", "[" + num(J.q_min) + ", " + num(J.q_max) + "]"));
   }
   check_payload(s.payload);
-  if (!s.gravity.allFinite()) bad("gravity", "a non-finite vector", "finite [m/s^2]");
+  if (!s.gravity.allFinite()) fail(spec_field("gravity"), expected("finite [m/s^2]", "a non-finite vector"));
   check_rotation(s.tool.R, "tool.R");
-  if (!s.tool.p.allFinite()) bad("tool.p", "a non-finite vector", "finite [m]");
+  if (!s.tool.p.allFinite()) fail(spec_field("tool.p"), expected("finite [m]", "a non-finite vector"));
 }
 
 }  // namespace
@@ -231,11 +246,9 @@ struct RobotSolver::Impl {
   }
 
   void check_size(const VectorX& src, const char* name) const {
-    if (src.size() != n) {
-      const std::string detail =
-          "expected " + std::to_string(n) + " values (one per joint), got " + std::to_string(src.size());
-      throw InputError(std::string("RobotSolver.") + name, detail, std::string(name) + ": " + detail);
-    }
+    detail::require(src.size() == n, std::string("RobotSolver.") + name, [&] {
+      return expected(std::to_string(n) + " values (one per joint)", std::to_string(src.size()));
+    });
   }
   void set(KDL::JntArray& dst, const VectorX& src, const char* name) const {
     check_size(src, name);
@@ -416,10 +429,8 @@ Pose RobotSolver::fk(const VectorX& q) {
 }
 
 Pose RobotSolver::link_pose(const VectorX& q, int i) {
-  if (i < 0 || i > dof()) {
-    const std::string detail = "expected in [0, " + std::to_string(dof()) + "], got " + std::to_string(i);
-    throw InputError("RobotSolver.link_pose.i", detail, "link_pose: i " + detail);
-  }
+  detail::require(i >= 0 && i <= dof(), "RobotSolver.link_pose.i",
+                  [&] { return expected("in [0, " + std::to_string(dof()) + "]", std::to_string(i)); });
   impl_->set(impl_->q, q, "q");
   KDL::Frame F = KDL::Frame::Identity();
   if (i > 0) impl_->fk->JntToCart(impl_->q, F, i);

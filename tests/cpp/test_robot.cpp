@@ -381,7 +381,7 @@ TEST(RobotSolver, BadArgumentsNameTheArgument) {
   } catch (const tetraj::InputError& e) {
     EXPECT_EQ(e.field(), "RobotSolver.q");
     EXPECT_EQ(e.detail(), "expected 6 values (one per joint), got 5");
-    EXPECT_STREQ(e.what(), "q: expected 6 values (one per joint), got 5");
+    EXPECT_STREQ(e.what(), "RobotSolver.q: expected 6 values (one per joint), got 5");
   }
   try {
     solver.rnea(VectorX::Zero(6), VectorX::Zero(7), VectorX::Zero(6));
@@ -402,7 +402,7 @@ TEST(RobotSolver, BadArgumentsNameTheArgument) {
     ADD_FAILURE() << "no exception";
   } catch (const tetraj::InputError& e) {
     EXPECT_EQ(e.field(), "RobotSolver.link_pose.i");
-    EXPECT_STREQ(e.what(), "link_pose: i expected in [0, 6], got 7");
+    EXPECT_STREQ(e.what(), "RobotSolver.link_pose.i: expected in [0, 6], got 7");
   }
 }
 
