@@ -86,7 +86,10 @@ add_library(tetraj_core STATIC
   cpp/src/types.cpp
   cpp/src/robot.cpp
   cpp/src/urdf.cpp
+  cpp/src/segment.cpp
+  cpp/src/orientation.cpp
   cpp/src/path.cpp
+  cpp/src/blend.cpp
   cpp/src/clothoid.cpp
   cpp/src/pose_path.cpp
   cpp/src/pose_json.cpp

@@ -1,5 +1,6 @@
 #include "bind.hpp"
 #include "tetraj/clothoid.hpp"
+#include "tetraj/ik.hpp"
 #include "tetraj/path.hpp"
 #include "tetraj/pose_path.hpp"
 #include "tetraj/profile.hpp"
@@ -10,6 +11,25 @@ namespace {
 // Python holds segments as shared_ptr<Segment>; the core's paths share them as const.
 using Segments = std::vector<std::shared_ptr<Segment>>;
 using ConstSegments = std::vector<std::shared_ptr<const Segment>>;
+
+// A CornerBlend of the Python arguments: the kind by its name (InputError "CornerBlend.kind" otherwise).
+CornerBlend corner_blend_of(const std::string& kind, double tolerance) {
+  return CornerBlend{from_string<CornerBlendKind>(kind), tolerance};
+}
+
+// The option enums of the path and the IK (each from its EnumTable); IkOptions (bind_problem.cpp) also
+// takes the names of its enums.
+void bind_path_enums(py::module_& m) {
+  bind_enum<CornerBlendKind>(m, "CornerBlendKind",
+                             "How corners are blended: arc (tangent arcs), g2 (clothoid pairs).");
+  bind_enum<PoseRotation>(m, "PoseRotation", "The rotation columns of a pose file: quaternion or rpy.");
+  bind_enum<IkTask>(m, "IkTask", "What the tool follows: pose (6-D) or tool_axis (5-D, free about tool z).");
+  bind_enum<RedundancyObjective>(m, "RedundancyObjective",
+                                 "Secondary objective of a redundant robot: rest_posture, joint_limits, "
+                                 "manipulability or none.");
+  py::implicitly_convertible<std::string, IkTask>();
+  py::implicitly_convertible<std::string, RedundancyObjective>();
+}
 
 ConstSegments to_const(const Segments& segs) { return ConstSegments(segs.begin(), segs.end()); }
 
@@ -99,7 +119,8 @@ void bind_segments(py::module_& m) {
       "(curvature-continuous) that leave the line `length` [m] before it.");
   py::class_<CornerBlendInfo>(m, "CornerBlendInfo", "One blended corner (Path.corner_blends).")
       .def_readonly("waypoint", &CornerBlendInfo::waypoint, "index of the corner point")
-      .def_readonly("kind", &CornerBlendInfo::kind, "'arc' or 'g2'")
+      .def_property_readonly(
+          "kind", [](const CornerBlendInfo& c) { return std::string(to_string(c.kind)); }, "'arc' or 'g2'")
       .def_readonly("turn", &CornerBlendInfo::turn, "turn angle [rad]")
       .def_readonly("tangent_length", &CornerBlendInfo::tangent_length,
                     "from the corner point to where the blend leaves each edge [m]")
@@ -168,7 +189,7 @@ void bind_segment_joints(py::module_& m) {
       [](const py::object& points, const std::vector<double>& radii, bool closed, const std::string& blend,
          double tolerance) {
         return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radii, closed,
-                                          CornerBlend{blend, tolerance}));
+                                          corner_blend_of(blend, tolerance)));
       },
       py::arg("points"), py::arg("radii"), py::arg("closed") = false, py::arg("corner_blend") = "arc",
       py::arg("corner_tolerance") = 0.0,
@@ -179,7 +200,7 @@ void bind_segment_joints(py::module_& m) {
       "blend_waypoints",
       [](const py::object& points, double radius, bool closed, const std::string& blend, double tolerance) {
         return to_mutable(blend_waypoints(points_arg(points, "blend_waypoints: points"), radius, closed,
-                                          CornerBlend{blend, tolerance}));
+                                          corner_blend_of(blend, tolerance)));
       },
       py::arg("points"), py::arg("radius"), py::arg("closed") = false, py::arg("corner_blend") = "arc",
       py::arg("corner_tolerance") = 0.0, "The same with one blend radius [m] for every corner.");
@@ -210,7 +231,7 @@ void bind_path_class(py::module_& m) {
           [](const py::object& corners, double radius, bool closed, std::shared_ptr<Orientation> ori,
              const std::string& blend, double tolerance) {
             return Path::rounded_polygon(points_arg(corners, "rounded_polygon: corners"), radius, closed,
-                                         std::move(ori), CornerBlend{blend, tolerance});
+                                         std::move(ori), corner_blend_of(blend, tolerance));
           },
           py::arg("corners"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
           py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
@@ -221,7 +242,7 @@ void bind_path_class(py::module_& m) {
           [](const py::object& points, const std::vector<double>& radii, bool closed,
              std::shared_ptr<Orientation> ori, const std::string& blend, double tolerance) {
             return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radii, closed,
-                                        std::move(ori), CornerBlend{blend, tolerance});
+                                        std::move(ori), corner_blend_of(blend, tolerance));
           },
           py::arg("points"), py::arg("radii"), py::arg("closed"), py::arg("orientation"),
           py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
@@ -232,7 +253,7 @@ void bind_path_class(py::module_& m) {
           [](const py::object& points, double radius, bool closed, std::shared_ptr<Orientation> ori,
              const std::string& blend, double tolerance) {
             return Path::from_waypoints(points_arg(points, "from_waypoints: points"), radius, closed,
-                                        std::move(ori), CornerBlend{blend, tolerance});
+                                        std::move(ori), corner_blend_of(blend, tolerance));
           },
           py::arg("points"), py::arg("radius"), py::arg("closed"), py::arg("orientation"),
           py::arg("corner_blend") = "arc", py::arg("corner_tolerance") = 0.0,
@@ -308,7 +329,9 @@ void bind_pose_files(py::module_& m) {
       .def_readonly("at", &PoseRow::at, "where it is in the file, e.g. \"rows[2], line 9 of seam.json\"");
   py::class_<PoseTable>(m, "PoseTable", "The rows of a pose file (see parse_pose_csv).")
       .def_readonly("source", &PoseTable::source)
-      .def_readonly("rotation", &PoseTable::rotation, "\"quaternion\" or \"rpy\"")
+      .def_property_readonly(
+          "rotation", [](const PoseTable& t) { return std::string(to_string(t.rotation)); },
+          "\"quaternion\" or \"rpy\"")
       .def_readonly("rows", &PoseTable::rows);
   m.def("parse_pose_csv", &parse_pose_csv, py::arg("text"), py::arg("source") = "the pose text",
         "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).");
@@ -322,7 +345,7 @@ void bind_pose_files(py::module_& m) {
       "path_from_poses",
       [](const PoseTable& table, double blend_radius, const std::string& corner_blend,
          double corner_tolerance) {
-        return path_from_poses(table, blend_radius, CornerBlend{corner_blend, corner_tolerance});
+        return path_from_poses(table, blend_radius, corner_blend_of(corner_blend, corner_tolerance));
       },
       py::arg("table"), py::arg("blend_radius") = 0.0, py::arg("corner_blend") = "arc",
       py::arg("corner_tolerance") = 0.0,
@@ -334,6 +357,7 @@ void bind_pose_files(py::module_& m) {
 }  // namespace
 
 void bind_path(py::module_& m) {
+  bind_path_enums(m);
   bind_segments(m);
   bind_orientations(m);
   bind_segment_joints(m);

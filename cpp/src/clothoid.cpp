@@ -97,7 +97,7 @@ ClothoidCorner clothoid_corner(const Vector3& corner, const Vector3& din, const 
       tangent_length > 0.0 ? tangent_length / (fc + fs * std::tan(half)) : deviation * std::cos(half) / fs;
   const Vector3 inward = (dout - dout.dot(din) * din).normalized();
   ClothoidCorner out;
-  out.info.kind = "g2";
+  out.info.kind = CornerBlendKind::g2;
   out.info.turn = theta;
   out.info.tangent_length = L * (fc + fs * std::tan(half));
   out.info.deviation = L * fs / std::cos(half);

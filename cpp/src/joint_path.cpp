@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include "check.hpp"
 #include "cubic_stencil.hpp"
 #include "ik_detail.hpp"
 #include "redundancy_detail.hpp"
@@ -58,34 +59,35 @@ namespace {
 
 // The checks of the constructor's arguments, each about one field.
 void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& opt) {
+  using detail::num;
+  using detail::require;
   const int n = robot.dof();
   detail::validate_task(robot,
                         opt);  // a robot other than 6 joints for the pose: the flow (redundant_path.cpp)
-  if (q_seed.size() != n || !q_seed.allFinite())
-    throw InputError("JointPath.q_seed", "expected " + std::to_string(n) + " finite values [rad], got " +
-                                             detail::fmt_vec(q_seed));
-  if (!(opt.ds > 0) || !std::isfinite(opt.ds))
-    throw InputError("IkOptions.ds", "expected a node spacing > 0 m, got " + format_number(opt.ds));
-  if (opt.min_nodes_per_segment < 3 || opt.min_nodes_per_segment > kMaxIkNodes)
-    throw InputError(
-        "IkOptions.min_nodes_per_segment",
-        "expected 3 ... " + format_count(kMaxIkNodes) + ", got " + std::to_string(opt.min_nodes_per_segment));
-  if (!(opt.tolerance > 0))
-    throw InputError("IkOptions.tolerance", "expected > 0, got " + format_number(opt.tolerance));
-  if (opt.max_iterations < 1 || opt.max_iterations > kMaxIkIterations)
-    throw InputError("IkOptions.max_iterations", "expected 1 ... " + format_count(kMaxIkIterations) +
-                                                     ", got " + std::to_string(opt.max_iterations));
-  if (!(opt.singular_tol > 0) || !std::isfinite(opt.singular_tol))
-    throw InputError("IkOptions.singular_tol",
-                     "expected a finite sigma_min > 0, got " + format_number(opt.singular_tol));
-  if (!(opt.ill_conditioned_tol >= 0) || !std::isfinite(opt.ill_conditioned_tol))
-    throw InputError("IkOptions.ill_conditioned_tol",
-                     "expected a finite sigma_min >= 0, got " + format_number(opt.ill_conditioned_tol));
-  if (!(opt.max_step > 0))
-    throw InputError("IkOptions.max_step", "expected > 0 rad, got " + format_number(opt.max_step));
-  if (opt.threads < 0 || opt.threads > 1024)
-    throw InputError("IkOptions.threads",
-                     "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads));
+  require(q_seed.size() == n && q_seed.allFinite(), "JointPath.q_seed", [&] {
+    return detail::expected(std::to_string(n) + " finite values [rad]", detail::fmt_vec(q_seed));
+  });
+  require(opt.ds > 0 && std::isfinite(opt.ds), "IkOptions.ds",
+          [&] { return "expected a node spacing > 0 m, got " + num(opt.ds); });
+  require(opt.min_nodes_per_segment >= 3 && opt.min_nodes_per_segment <= kMaxIkNodes,
+          "IkOptions.min_nodes_per_segment", [&] {
+            return "expected 3 ... " + format_count(kMaxIkNodes) + ", got " +
+                   std::to_string(opt.min_nodes_per_segment);
+          });
+  require(opt.tolerance > 0, "IkOptions.tolerance",
+          [&] { return "expected > 0, got " + num(opt.tolerance); });
+  require(opt.max_iterations >= 1 && opt.max_iterations <= kMaxIkIterations, "IkOptions.max_iterations", [&] {
+    return "expected 1 ... " + format_count(kMaxIkIterations) + ", got " + std::to_string(opt.max_iterations);
+  });
+  require(opt.singular_tol > 0 && std::isfinite(opt.singular_tol), "IkOptions.singular_tol",
+          [&] { return "expected a finite sigma_min > 0, got " + num(opt.singular_tol); });
+  require(opt.ill_conditioned_tol >= 0 && std::isfinite(opt.ill_conditioned_tol),
+          "IkOptions.ill_conditioned_tol",
+          [&] { return "expected a finite sigma_min >= 0, got " + num(opt.ill_conditioned_tol); });
+  require(opt.max_step > 0, "IkOptions.max_step",
+          [&] { return "expected > 0 rad, got " + num(opt.max_step); });
+  require(opt.threads >= 0 && opt.threads <= 1024, "IkOptions.threads",
+          [&] { return "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads); });
 }
 
 // The grid's size before anything is allocated: at most kMaxIkNodes nodes (the option to change is
@@ -100,17 +102,18 @@ void check_grid_size(const Path& path, const IkOptions& opt) {
   if (nodes <= kMaxIkNodes) return;
   const std::string limit = format_count(kMaxIkNodes);
   if (fixed > kMaxIkNodes)
-    throw InputError("IkOptions.min_nodes_per_segment",
-                     "expected at most " + limit + " IK nodes in all on this path of " +
-                         std::to_string(path.num_segments()) + " segments (min_nodes_per_segment <= " +
-                         std::to_string(kMaxIkNodes / path.num_segments() - 1) + "), got " +
-                         std::to_string(opt.min_nodes_per_segment) + " (" + format_number(fixed) + " nodes)");
+    detail::fail("IkOptions.min_nodes_per_segment",
+                 "expected at most " + limit + " IK nodes in all on this path of " +
+                     std::to_string(path.num_segments()) + " segments (min_nodes_per_segment <= " +
+                     std::to_string(kMaxIkNodes / path.num_segments() - 1) + "), got " +
+                     std::to_string(opt.min_nodes_per_segment) + " (" + detail::num(fixed) + " nodes)");
   // (each segment has at most min + L_k / ds + 2 nodes: this ds_min guarantees the bound)
   const double ds_min = path.length() / std::max(1.0, kMaxIkNodes - fixed - path.num_segments());
-  throw InputError("IkOptions.ds", "expected a node spacing giving at most " + limit +
-                                       " IK nodes on this path of length " + format_number(path.length(), 6) +
-                                       " m (ds >= " + format_number(ds_min * 1.000001, 3) + " m), got " +
-                                       format_number(opt.ds) + " (" + format_number(nodes, 6) + " nodes)");
+  detail::fail("IkOptions.ds",
+               "expected a node spacing giving at most " + limit + " IK nodes on this path of length " +
+                   detail::num(path.length(), detail::kMessageDigits) +
+                   " m (ds >= " + detail::num(ds_min * 1.000001, 3) + " m), got " + detail::num(opt.ds) +
+                   " (" + detail::num(nodes, detail::kMessageDigits) + " nodes)");
 }
 
 }  // namespace

@@ -61,7 +61,7 @@ Header read_header(const detail::PoseCells& c, PoseTable& t) {
                                             ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
                                             "yaw), got '" +
                                             c.header_text + "'");
-  t.rotation = quat ? "quaternion" : "rpy";
+  t.rotation = quat ? PoseRotation::quaternion : PoseRotation::rpy;
   h.names = quat ? std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}
                  : std::vector<std::string>{"x", "y", "z", "roll", "pitch", "yaw"};
   for (const std::string& name : h.names)
@@ -84,13 +84,13 @@ PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const Po
     if (!cell.number || !std::isfinite(cell.value))
       throw InputError("PoseFile.rows",
                        at + ": " + h.names[k] + " expected a finite number, got '" + cell.text + "'");
-    v[k] = cell.value * (k < 3 ? c.length_unit : (t.rotation == "rpy" ? c.angle_unit : 1.0));
+    v[k] = cell.value * (k < 3 ? c.length_unit : (t.rotation == PoseRotation::rpy ? c.angle_unit : 1.0));
   }
   PoseRow r;
   r.line = c.row_line[i];
   r.at = c.row_at[i];
   r.pose.p = Vector3(v[0], v[1], v[2]);
-  if (t.rotation == "rpy") {
+  if (t.rotation == PoseRotation::rpy) {
     r.pose.R = tetraj::rpy(v[3], v[4], v[5]);
     return r;
   }

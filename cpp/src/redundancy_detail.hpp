@@ -19,7 +19,7 @@ struct Task {
 };
 
 /// Whether IkOptions ask for the flow (anything but the 6-D pose on 6 joints).
-inline bool uses_flow(int n, const IkOptions& opt) { return !(n == 6 && opt.task == "pose"); }
+inline bool uses_flow(int n, const IkOptions& opt) { return !(n == 6 && opt.task == IkTask::pose); }
 
 /// Checks the task options against the robot (InputError "IkOptions.<field>").
 void validate_task(const RobotModel& robot, const IkOptions& opt);

@@ -11,6 +11,7 @@
 #include <memory>
 #include <sstream>
 
+#include "check.hpp"
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
 #include "redundancy_detail.hpp"
@@ -19,10 +20,6 @@
 namespace tetraj {
 namespace detail {
 namespace {
-
-[[noreturn]] void bad(const std::string& name, const std::string& detail) {
-  throw InputError("IkOptions." + name, detail);
-}
 
 Vector3 axis_error(const Vector3& a, const Vector3& a_d) {
   const Vector3 c = a.cross(a_d);
@@ -35,44 +32,50 @@ Vector3 axis_error(const Vector3& a, const Vector3& a_d) {
 
 void validate_task(const RobotModel& robot, const IkOptions& opt) {
   const int n = robot.dof();
-  if (opt.task != "pose" && opt.task != "tool_axis")
-    bad("task", "expected \"pose\" or \"tool_axis\", got \"" + opt.task + "\"");
-  const int m = opt.task == "pose" ? 6 : 5;
-  if (n < m)
-    bad("task", "expected a robot with at least " + std::to_string(m) + " joints for the task \"" + opt.task +
-                    "\" (" + std::to_string(m) + "-D), got " + std::to_string(n));
-  if (opt.redundancy != "rest_posture" && opt.redundancy != "joint_limits" &&
-      opt.redundancy != "manipulability" && opt.redundancy != "none")
-    bad("redundancy", "expected \"rest_posture\", \"joint_limits\", \"manipulability\" or \"none\", got \"" +
-                          opt.redundancy + "\"");
-  if (!(opt.redundancy_gain >= 0) || !std::isfinite(opt.redundancy_gain))
-    bad("redundancy_gain", "expected a finite gain >= 0 [1/m; 1/m^4 for manipulability], got " +
-                               format_number(opt.redundancy_gain));
-  if (opt.rest_posture.size() != 0 && (opt.rest_posture.size() != n || !opt.rest_posture.allFinite()))
-    bad("rest_posture", "expected " + std::to_string(n) + " finite values [rad] (or none: the start), got " +
+  // (IkTask and RedundancyObjective come from their names, by from_string: only a cast integer is
+  // outside the tables)
+  require(opt.task == IkTask::pose || opt.task == IkTask::tool_axis, "IkOptions.task", [&] {
+    return expected("one of " + enum_names<IkTask>(), std::to_string(static_cast<int>(opt.task)));
+  });
+  const int m = opt.task == IkTask::pose ? 6 : 5;
+  require(n >= m, "IkOptions.task", [&] {
+    return expected("a robot with at least " + std::to_string(m) + " joints for the task \"" +
+                        to_string(opt.task) + "\" (" + std::to_string(m) + "-D)",
+                    std::to_string(n));
+  });
+  require(std::string(to_string(opt.redundancy)) != "unknown", "IkOptions.redundancy", [&] {
+    return expected("one of " + enum_names<RedundancyObjective>(),
+                    std::to_string(static_cast<int>(opt.redundancy)));
+  });
+  require(opt.redundancy_gain >= 0 && std::isfinite(opt.redundancy_gain), "IkOptions.redundancy_gain", [&] {
+    return expected("a finite gain >= 0 [1/m; 1/m^4 for manipulability]", num(opt.redundancy_gain));
+  });
+  require(opt.rest_posture.size() == 0 || (opt.rest_posture.size() == n && opt.rest_posture.allFinite()),
+          "IkOptions.rest_posture", [&] {
+            return expected(std::to_string(n) + " finite values [rad] (or none: the start)",
                             fmt_vec(opt.rest_posture));
-  if (opt.redundancy == "joint_limits") {
+          });
+  if (opt.redundancy == RedundancyObjective::joint_limits) {
     bool any = false;
     for (const JointLimits& J : robot.spec().joints)
       any = any || (std::isfinite(J.q_min) && std::isfinite(J.q_max));
-    if (!any)
-      bad("redundancy",
-          "\"joint_limits\" needs finite position limits on some joint (robot.q_min, q_max), got none");
+    require(any, "IkOptions.redundancy",
+            "\"joint_limits\" needs finite position limits on some joint (robot.q_min, q_max), got none");
   }
 }
 
 Task make_task(const RobotModel& robot, const IkOptions& opt, const VectorX& start) {
   Task t;
   t.n = robot.dof();
-  t.axis = opt.task == "tool_axis";
+  t.axis = opt.task == IkTask::tool_axis;
   t.m = t.axis ? 5 : 6;
   t.weight = VectorX::Zero(t.n);
   t.centre = VectorX::Zero(t.n);
-  if (opt.redundancy == "none") return t;
+  if (opt.redundancy == RedundancyObjective::none) return t;
   t.gain = opt.redundancy_gain;
-  t.manipulability = opt.redundancy == "manipulability";
+  t.manipulability = opt.redundancy == RedundancyObjective::manipulability;
   if (t.manipulability) return t;
-  if (opt.redundancy == "rest_posture") {
+  if (opt.redundancy == RedundancyObjective::rest_posture) {
     t.weight.setOnes();
     t.centre = opt.rest_posture.size() == t.n ? opt.rest_posture : start;
     return t;

@@ -6,7 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "tetraj/path.hpp"
+#include "tetraj/blend.hpp"
+#include "tetraj/segment.hpp"
 
 namespace tetraj {
 

@@ -3,9 +3,12 @@
 /// with the tool orientation interpolated between the rows (see docs/cam-paths.md).
 #pragma once
 
+#include <array>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "tetraj/enum_names.hpp"
 #include "tetraj/path.hpp"
 
 namespace tetraj {
@@ -17,10 +20,22 @@ struct PoseRow {
   std::string at;  ///< where it came from, for messages: "line 7 of seam.csv", "rows[2], line 9 of seam.json"
 };
 
+/// The rotation columns of a pose file (PoseTable::rotation).
+enum class PoseRotation {
+  quaternion,  ///< qw qx qy qz
+  rpy,         ///< roll pitch yaw [rad]
+};
+template <>
+struct EnumTable<PoseRotation> {
+  static constexpr const char* field = "PoseTable.rotation";
+  static constexpr std::array<std::pair<PoseRotation, const char*>, 2> entries{
+      {{PoseRotation::quaternion, "quaternion"}, {PoseRotation::rpy, "rpy"}}};
+};
+
 /// The rows of a pose file, in order.
 struct PoseTable {
-  std::string source;         ///< the file name (or "the pose text")
-  std::string rotation;       ///< "quaternion" (qw qx qy qz) or "rpy" (roll pitch yaw)
+  std::string source;                                ///< the file name (or "the pose text")
+  PoseRotation rotation = PoseRotation::quaternion;  ///< which rotation columns the file has
   std::vector<PoseRow> rows;  ///< the data rows; row i (0-based) is "row i+1" in messages
 };
 

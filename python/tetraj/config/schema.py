@@ -24,7 +24,7 @@ from .fields import (
     _Str,
     _Vec,
 )
-from .path_fields import _OrientationKeys, _Radii, _Segments
+from .path_fields import _Enum, _OrientationKeys, _Radii, _Segments
 
 _INF = math.inf
 
@@ -101,7 +101,9 @@ SCHEMA: dict[str, Any] = {
         "blend_radius": _Float(None, "radius of the arc at every corner [m]"),
         "blend_radii": _Radii(None, "radius of the arc at each corner [m] (0 only at straight corners)"),
         # Values checked by the core (CornerBlend.kind, CornerBlend.tolerance): docs/smooth-corners.md.
-        "corner_blend": _Str("arc", 'corner blend: "arc" (tangent arcs) or "g2" (clothoid pairs, G2)'),
+        "corner_blend": _Enum(
+            "CornerBlendKind", "arc", 'corner blend: "arc" (tangent arcs) or "g2" (clothoid pairs, G2)'
+        ),
         "corner_tolerance": _Float(0.0, "deviation of every corner blend from its corner [m] (0: radii)"),
         "junction_blend": _Float(
             0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
@@ -133,8 +135,11 @@ SCHEMA: dict[str, Any] = {
         "max_step": _Float(_CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]"),
         "threads": _Int(_CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)"),
         # Redundant robots (docs/redundancy.md): the task and the secondary objective of the flow.
-        "task": _Str(_CoreDefault("IkOptions", "task"), 'what the tool follows: "pose" or "tool_axis"'),
-        "redundancy": _Str(
+        "task": _Enum(
+            "IkTask", _CoreDefault("IkOptions", "task"), 'what the tool follows: "pose" or "tool_axis"'
+        ),
+        "redundancy": _Enum(
+            "RedundancyObjective",
             _CoreDefault("IkOptions", "redundancy"),
             'secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"',
         ),
