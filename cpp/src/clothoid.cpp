@@ -5,8 +5,15 @@
 #include <cmath>
 #include <string>
 
+#include "path_text.hpp"
+
 namespace tetraj {
 namespace {
+
+using detail::fail;
+using detail::kMessageDigits;
+using detail::num;
+using detail::require;
 
 // 10-point Gauss-Legendre on [-1, 1]: nodes +-x[i], weights w[i].
 constexpr double kGlX[5] = {0.1488743389816312108848260, 0.4333953941292471907992659,
@@ -38,27 +45,27 @@ std::pair<double, double> heading_integrals(double k0, double c, double u) {
   return {0.5 * h * X, 0.5 * h * Y};
 }
 
-[[noreturn]] void bad(const std::string& field, const std::string& detail) {
-  throw InputError("ClothoidSegment." + field, detail, "ClothoidSegment: " + detail);
-}
-
 }  // namespace
 
 ClothoidSegment::ClothoidSegment(const Vector3& start, const Vector3& tangent, const Vector3& normal,
                                  double kappa0, double rate, double length)
     : start_(start), t_(tangent), n_(normal), kappa0_(kappa0), rate_(rate), length_(length) {
-  if (!start.allFinite()) bad("start", "expected a finite start point");
-  if (!tangent.allFinite() || std::abs(tangent.norm() - 1.0) > 1e-9)
-    bad("tangent", "expected a unit tangent, got norm " + format_number(tangent.norm()));
-  if (!normal.allFinite() || std::abs(normal.norm() - 1.0) > 1e-9)
-    bad("normal", "expected a unit normal, got norm " + format_number(normal.norm()));
-  if (std::abs(tangent.dot(normal)) > 1e-9)
-    bad("normal",
-        "expected a normal perpendicular to the tangent, got cos " + format_number(tangent.dot(normal)));
-  if (!std::isfinite(kappa0)) bad("kappa0", "expected a finite curvature, got " + format_number(kappa0));
-  if (!std::isfinite(rate)) bad("rate", "expected a finite curvature rate, got " + format_number(rate));
-  if (!(length > 1e-12) || !std::isfinite(length))
-    bad("length", "expected a length > 1e-12 m, got " + format_number(length));
+  require(start.allFinite(), "ClothoidSegment.start",
+          [&] { return detail::expected("a finite point [m]", format_vector(start)); });
+  require(tangent.allFinite() && std::abs(tangent.norm() - 1.0) <= 1e-9, "ClothoidSegment.tangent",
+          [&] { return detail::expected("a unit tangent", "norm " + num(tangent.norm(), kMessageDigits)); });
+  require(normal.allFinite() && std::abs(normal.norm() - 1.0) <= 1e-9, "ClothoidSegment.normal",
+          [&] { return detail::expected("a unit normal", "norm " + num(normal.norm(), kMessageDigits)); });
+  require(std::abs(tangent.dot(normal)) <= 1e-9, "ClothoidSegment.normal", [&] {
+    return detail::expected("a normal perpendicular to the tangent",
+                            "cos " + num(tangent.dot(normal), kMessageDigits));
+  });
+  require(std::isfinite(kappa0), "ClothoidSegment.kappa0",
+          [&] { return detail::expected("a finite curvature [1/m]", num(kappa0)); });
+  require(std::isfinite(rate), "ClothoidSegment.rate",
+          [&] { return detail::expected("a finite curvature rate [1/m^2]", num(rate)); });
+  require(length > 1e-12 && std::isfinite(length), "ClothoidSegment.length",
+          [&] { return detail::expected("a length > 1e-12 m", num(length)); });
   t_.normalize();
   n_ = (n_ - n_.dot(t_) * t_).normalized();
 }
@@ -153,9 +160,9 @@ Transition solve_transition(double a, double R) {
     f = F(v);
   }
   if (!(f.cwiseAbs().maxCoeff() < 1e-12) || !(v(0) > 0.0) || !(v(2) > 0.0))
-    throw InputError("JunctionBlend.length", "expected a transition length small against the arc's radius " +
-                                                 format_number(R) + " m, got " + format_number(a) +
-                                                 " m (no transition found)");
+    fail("JunctionBlend.length", "expected a transition length small against the arc's radius " +
+                                     num(R, kMessageDigits) + " m, got " + num(a) +
+                                     " m (no transition found)");
   return {v(0) * a, v(1) / R, v(2)};
 }
 
@@ -181,13 +188,9 @@ struct Trim {
   double start = 0.0, end = 0.0;
 };
 
-std::string num(double v) { return format_number(v, 10); }
-
-std::string point(const Vector3& v) { return "(" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + ")"; }
-
 [[noreturn]] void does_not_fit(double length, const std::string& where, const std::string& need) {
-  throw InputError("JunctionBlend.length", num(length) + " m does not fit on " + where +
-                                               ": the transitions at its two ends need " + need);
+  fail("JunctionBlend.length",
+       num(length) + " m does not fit on " + where + ": the transitions at its two ends need " + need);
 }
 
 std::shared_ptr<const Segment> trimmed(const std::shared_ptr<const Segment>& seg, const Trim& tr,
@@ -196,19 +199,20 @@ std::shared_ptr<const Segment> trimmed(const std::shared_ptr<const Segment>& seg
   if (const auto* line = dynamic_cast<const LineSegment*>(seg.get())) {
     const double L = line->length();
     if (!(tr.start + tr.end < L - 1e-12))
-      does_not_fit(
-          length,
-          "the line " + point(line->start()) + " -> " + point(line->end()) + " (length " + num(L) + " m)",
-          num(tr.start + tr.end) + " m");
+      does_not_fit(length,
+                   "the line " + detail::vec(line->start()) + " -> " + detail::vec(line->end()) +
+                       " (length " + num(L, kMessageDigits) + " m)",
+                   num(tr.start + tr.end, kMessageDigits) + " m");
     const Vector3 dir = (line->end() - line->start()) / L;
     return std::make_shared<LineSegment>(line->start() + tr.start * dir, line->end() - tr.end * dir);
   }
   const auto* arc = dynamic_cast<const ArcSegment*>(seg.get());
   if (!(tr.start + tr.end < arc->angle() - 1e-12))
     does_not_fit(length,
-                 "the arc about " + point(arc->centre()) + " (radius " + num(arc->radius()) + " m, angle " +
-                     num(arc->angle()) + " rad)",
-                 num(tr.start + tr.end) + " rad");
+                 "the arc about " + detail::vec(arc->centre()) + " (radius " +
+                     num(arc->radius(), kMessageDigits) + " m, angle " + num(arc->angle(), kMessageDigits) +
+                     " rad)",
+                 num(tr.start + tr.end, kMessageDigits) + " rad");
   const Vector3 start = arc->eval(arc->radius() * tr.start).p;
   return std::make_shared<ArcSegment>(arc->centre(), start, arc->normal(), arc->angle() - tr.start - tr.end);
 }
@@ -218,8 +222,8 @@ std::shared_ptr<const Segment> trimmed(const std::shared_ptr<const Segment>& seg
 std::vector<std::shared_ptr<const Segment>> blend_line_arc_junctions(
     const std::vector<std::shared_ptr<const Segment>>& segments, double length,
     std::vector<JunctionBlendInfo>* info) {
-  if (!(length > 0.0) || !std::isfinite(length))
-    throw InputError("JunctionBlend.length", "expected a finite length > 0 m, got " + num(length));
+  require(length > 0.0 && std::isfinite(length), "JunctionBlend.length",
+          [&] { return detail::expected("a finite length > 0 m", num(length)); });
   const size_t n = segments.size();
   std::vector<Trim> trim(n);
   std::vector<std::vector<std::shared_ptr<const Segment>>> after(n);  // transitions after segment k

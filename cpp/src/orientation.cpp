@@ -43,8 +43,9 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
       fail(field + ".s", "expected a finite arc length >= 0 m, got " + num(s_[i]));
     // (The key, not its s alone: keys may be placed by a fraction of the length or a waypoint.)
     if (i > 0 && !(s_[i] > s_[i - 1] + 1e-9))
-      fail(field, "s = " + num(s_[i], kMessageDigits) + " m expected > s of key " + std::to_string(i - 1) +
-                      " = " + num(s_[i - 1], kMessageDigits) + " m (key arc lengths must increase)");
+      fail(field, detail::expected("an arc length > s of key " + std::to_string(i - 1) + " = " +
+                                       num(s_[i - 1], kMessageDigits) + " m (key arc lengths must increase)",
+                                   num(s_[i], kMessageDigits) + " m"));
     if (!is_rotation(R_[i])) fail(field + ".R", kRotation + format_matrix(R_[i]));
     R_[i] = orthonormal(R_[i]);
   }
@@ -53,10 +54,10 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
     // (the pair, not R alone: keys may be given as rpy)
     if (rel.angle() > kPi - 1e-6)
       fail(who + ".keys[" + std::to_string(i + 1) + "]",
-           "keys " + std::to_string(i) + " and " + std::to_string(i + 1) + " are " +
-               num(rel.angle(), kMessageDigits) +
-               " rad apart (expected < pi - 1e-6: the shortest rotation between them is "
-               "ambiguous; insert an intermediate key)");
+           detail::expected("keys " + std::to_string(i) + " and " + std::to_string(i + 1) +
+                                " less than pi - 1e-6 rad apart (the shortest rotation between them is "
+                                "ambiguous otherwise; insert an intermediate key)",
+                            num(rel.angle(), kMessageDigits) + " rad"));
     axis_.push_back(R_[i] * (rel.angle() * rel.axis()));
   }
 }

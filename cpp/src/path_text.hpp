@@ -1,4 +1,5 @@
-// How the path's messages print geometry (internal): points and computed numbers on check.hpp's num().
+// How the path's and the IK's messages print vectors and computed numbers (internal), on check.hpp's
+// num(): what check.hpp's vocabulary lacks for geometry (it holds no Eigen types).
 #pragma once
 
 #include <string>
@@ -10,10 +11,13 @@ namespace tetraj::detail {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// A computed point, "[x, y, z]" at kMessageDigits (a point the caller gave: format_vector(), exact).
-inline std::string vec(const Vector3& v) {
-  return "[" + num(v.x(), kMessageDigits) + ", " + num(v.y(), kMessageDigits) + ", " +
-         num(v.z(), kMessageDigits) + "]";
+/// A vector as "[a, b, ...]" of num(v_i, digits): a computed point or configuration at kMessageDigits,
+/// one the caller gave (a seed, a rest posture) with digits = 0, exactly.
+template <class Derived>
+std::string vec(const Eigen::MatrixBase<Derived>& v, int digits = kMessageDigits) {
+  std::string out = "[";
+  for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + num(v(i), digits);
+  return out + "]";
 }
 
 /// A computed number next to one it must be told apart from (a need beside the length it exceeds, the

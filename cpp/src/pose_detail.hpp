@@ -33,8 +33,4 @@ struct PoseCells {
 /// The poses of the cells. @throws InputError ("PoseFile.header", "PoseFile.rows") as parse_pose_csv().
 PoseTable pose_table(const PoseCells& cells);
 
-/// "<source>: expected a header line naming the columns, got none" and the like: an InputError of field
-/// "PoseFile.<what>" about the whole file.
-[[noreturn]] void pose_file_error(const std::string& what, const std::string& detail);
-
 }  // namespace tetraj::detail

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "check.hpp"
 #include "pose_detail.hpp"
 #include "tetraj/pose_path.hpp"
 
@@ -49,8 +50,8 @@ class Reader {
  private:
   [[noreturn]] void fail(const std::string& expected) const {
     const std::string got = i_ < s_.size() ? "'" + s_.substr(i_, 12) + "'" : "the end of the text";
-    detail::pose_file_error("json", source_ + ": line " + std::to_string(line_) + ": not JSON: expected " +
-                                        expected + ", got " + got);
+    detail::fail("PoseFile.json", source_ + ": line " + std::to_string(line_) + ": not JSON: expected " +
+                                      expected + ", got " + got);
   }
 
   void skip() {
@@ -186,8 +187,8 @@ std::string located(const std::string& name, const Json& v, const std::string& s
 }
 
 [[noreturn]] void layout_error(const std::string& at, const std::string& expected, const Json& got) {
-  detail::pose_file_error(
-      "json", at + ": expected " + expected + ", got " + kind_name(got.kind) + " '" + got.text + "'");
+  detail::fail("PoseFile.json",
+               at + ": expected " + expected + ", got " + kind_name(got.kind) + " '" + got.text + "'");
 }
 
 const std::string kLayouts =
@@ -202,17 +203,17 @@ void read_units(const Json* units, detail::PoseCells& c) {
   for (const auto& [name, unit] : units->members) {
     const bool length = name == "length";
     if (!length && name != "angle")
-      detail::pose_file_error("units",
-                              at + ": expected the keys \"length\" and \"angle\", got \"" + name + "\"");
+      detail::fail("PoseFile.units",
+                   at + ": expected the keys \"length\" and \"angle\", got \"" + name + "\"");
     const std::string u = unit.kind == Json::kString ? unit.text : "";
     if (length && (u == "m" || u == "mm")) {
       c.length_unit = u == "m" ? 1.0 : 1e-3;
     } else if (!length && (u == "rad" || u == "deg")) {
       c.angle_unit = u == "rad" ? 1.0 : std::acos(-1.0) / 180.0;
     } else {
-      detail::pose_file_error("units", at + ": " + name + " expected " +
-                                           (length ? "\"m\" or \"mm\"" : "\"rad\" or \"deg\"") + ", got " +
-                                           (unit.kind == Json::kString ? "\"" + u + "\"" : unit.text));
+      detail::fail("PoseFile.units", at + ": " + name + " expected " +
+                                         (length ? "\"m\" or \"mm\"" : "\"rad\" or \"deg\"") + ", got " +
+                                         (unit.kind == Json::kString ? "\"" + u + "\"" : unit.text));
     }
   }
 }
@@ -278,9 +279,9 @@ void object_rows(const Json& rows, detail::PoseCells& c) {
     for (const std::string& name : c.header) {
       const Json* v = row.member(name);
       if (!v || keys.size() != c.header.size())
-        detail::pose_file_error("rows", "row " + std::to_string(i + 1) + " (" + at +
-                                            "): expected the keys of rows[0] (" + c.header_text + "), got (" +
-                                            joined(keys) + ")");
+        detail::fail("PoseFile.rows", "row " + std::to_string(i + 1) + " (" + at +
+                                          "): expected the keys of rows[0] (" + c.header_text + "), got (" +
+                                          joined(keys) + ")");
       cells.push_back(cell_of(*v));
     }
     c.rows.push_back(std::move(cells));
@@ -305,7 +306,7 @@ PoseTable parse_pose_json(const std::string& text, const std::string& source) {
   }
   if (rows->kind != Json::kArray)
     layout_error(located(rows == &doc ? "the document" : "rows", *rows, source), kLayouts, *rows);
-  if (rows->items.empty()) detail::pose_file_error("rows", source + ": expected at least 2 pose rows, got 0");
+  if (rows->items.empty()) detail::fail("PoseFile.rows", source + ": expected at least 2 pose rows, got 0");
   if (rows->items[0].kind == Json::kObject)
     object_rows(*rows, c);
   else

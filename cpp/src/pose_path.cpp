@@ -10,6 +10,7 @@
 #include <memory>
 #include <sstream>
 
+#include "check.hpp"
 #include "pose_detail.hpp"
 
 namespace tetraj {
@@ -54,20 +55,19 @@ Header read_header(const detail::PoseCells& c, PoseTable& t) {
   const bool rpy = h.column.count("roll") || h.column.count("yaw");
   const std::string& at = c.header_at;
   if (quat && rpy)
-    throw InputError("PoseFile.header",
-                     at + ": expected one rotation per row, qw qx qy qz or roll pitch yaw, got both");
+    detail::fail("PoseFile.header",
+                 at + ": expected one rotation per row, qw qx qy qz or roll pitch yaw, got both");
   if (!quat && !rpy)
-    throw InputError("PoseFile.header", at +
-                                            ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
-                                            "yaw), got '" +
-                                            c.header_text + "'");
+    detail::fail("PoseFile.header", at +
+                                        ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
+                                        "yaw), got '" +
+                                        c.header_text + "'");
   t.rotation = quat ? PoseRotation::quaternion : PoseRotation::rpy;
   h.names = quat ? std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}
                  : std::vector<std::string>{"x", "y", "z", "roll", "pitch", "yaw"};
   for (const std::string& name : h.names)
     if (!h.column.count(name))
-      throw InputError("PoseFile.header",
-                       at + ": expected a column '" + name + "', got '" + c.header_text + "'");
+      detail::fail("PoseFile.header", at + ": expected a column '" + name + "', got '" + c.header_text + "'");
   return h;
 }
 
@@ -75,15 +75,14 @@ PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const Po
   const std::vector<detail::PoseCell>& cells = c.rows[i];
   const std::string at = where(static_cast<int>(i) + 1, c.row_at[i]);
   if (cells.size() != h.width)
-    throw InputError("PoseFile.rows", at + ": expected " + std::to_string(h.width) +
-                                          " values (as many as the header), got " +
-                                          std::to_string(cells.size()));
+    detail::fail("PoseFile.rows", at + ": expected " + std::to_string(h.width) +
+                                      " values (as many as the header), got " + std::to_string(cells.size()));
   double v[7];
   for (size_t k = 0; k < h.names.size(); ++k) {
     const detail::PoseCell& cell = cells[h.column.at(h.names[k])];
     if (!cell.number || !std::isfinite(cell.value))
-      throw InputError("PoseFile.rows",
-                       at + ": " + h.names[k] + " expected a finite number, got '" + cell.text + "'");
+      detail::fail("PoseFile.rows",
+                   at + ": " + h.names[k] + " expected a finite number, got '" + cell.text + "'");
     v[k] = cell.value * (k < 3 ? c.length_unit : (t.rotation == PoseRotation::rpy ? c.angle_unit : 1.0));
   }
   PoseRow r;
@@ -96,10 +95,12 @@ PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const Po
   }
   Eigen::Quaterniond q(v[3], v[4], v[5], v[6]);
   if (!(std::abs(q.norm() - 1.0) <= 1e-3))
-    throw InputError("PoseFile.rows", at + ": the quaternion (qw, qx, qy, qz) = (" + format_number(v[3]) +
-                                          ", " + format_number(v[4]) + ", " + format_number(v[5]) + ", " +
-                                          format_number(v[6]) + ") has norm " + format_number(q.norm(), 10) +
-                                          " (expected a unit quaternion, norm 1 to 1e-3)");
+    detail::fail("PoseFile.rows",
+                 at + ": " +
+                     detail::expected("a unit quaternion (norm 1 to 1e-3)",
+                                      "(qw, qx, qy, qz) = (" + detail::num(v[3]) + ", " + detail::num(v[4]) +
+                                          ", " + detail::num(v[5]) + ", " + detail::num(v[6]) + ") of norm " +
+                                          detail::num(q.norm(), detail::kMessageDigits)));
   r.pose.R = q.normalized().toRotationMatrix();
   return r;
 }
@@ -129,18 +130,14 @@ int index_in(const std::string& field, const std::string& prefix) {
 
 namespace detail {
 
-void pose_file_error(const std::string& what, const std::string& detail) {
-  throw InputError("PoseFile." + what, detail);
-}
-
 PoseTable pose_table(const PoseCells& c) {
   PoseTable t;
   t.source = c.source;
   const Header h = read_header(c, t);
   for (size_t i = 0; i < c.rows.size(); ++i) t.rows.push_back(read_row(c, i, h, t));
   if (t.rows.size() < 2)
-    throw InputError("PoseFile.rows",
-                     c.source + ": expected at least 2 pose rows, got " + std::to_string(t.rows.size()));
+    detail::fail("PoseFile.rows",
+                 c.source + ": expected at least 2 pose rows, got " + std::to_string(t.rows.size()));
   return t;
 }
 
@@ -170,7 +167,7 @@ PoseTable parse_pose_csv(const std::string& text, const std::string& source) {
     c.row_line.push_back(line_no);
   }
   if (!have_header)
-    throw InputError("PoseFile.header", source + ": expected a header line naming the columns, got none");
+    detail::fail("PoseFile.header", source + ": expected a header line naming the columns, got none");
   return detail::pose_table(c);
 }
 
@@ -178,7 +175,7 @@ namespace {
 
 std::string read_text(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError("PoseFile.path", "expected a readable pose file, got '" + path + "'");
+  if (!f) detail::fail("PoseFile.path", "expected a readable pose file, got '" + path + "'");
   std::ostringstream text;
   text << f.rdbuf();
   return text.str();
@@ -211,7 +208,7 @@ Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend&
   };
   const std::string legend = " (points[i] and keys[i] are row i+1)";
   auto rethrow = [&](const InputError& e, int i) {
-    throw InputError("PoseFile.rows", row_at(i) + ": " + e.detail() + legend);
+    detail::fail("PoseFile.rows", row_at(i) + ": " + e.detail() + legend);
   };
   std::unique_ptr<Path> geometry;
   try {
@@ -222,7 +219,7 @@ Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend&
     if (p >= 0) rethrow(e, p);
     const int at = index_in(e.detail(), "points");  // a radius or tolerance refusal at a corner
     if (at < 0) throw;
-    throw InputError(e.field(), row_at(at) + ": " + e.detail() + legend);
+    detail::fail(e.field(), row_at(at) + ": " + e.detail() + legend);
   }
   try {
     return geometry->with_orientation(
@@ -230,7 +227,7 @@ Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend&
   } catch (const InputError& e) {
     rethrow(e, index_in(e.field(), "keys"));
   }
-  throw InputError("PoseFile.rows", "unreachable");
+  detail::fail("PoseFile.rows", "unreachable");
 }
 
 }  // namespace tetraj

@@ -72,7 +72,7 @@ TEST(PoseFile, ParsesAndBlends) {
       "1,1,0,3.14159265358979,0,0.5\n";
   const PoseTable t = parse_pose_csv(text, "t.csv");
   ASSERT_EQ(t.rows.size(), 3u);
-  EXPECT_EQ(t.rotation, "rpy");
+  EXPECT_EQ(t.rotation, tetraj::PoseRotation::rpy);
   EXPECT_EQ(t.rows[0].line, 4);
   const double r = 0.1;
   const Path path = path_from_poses(t, r);
@@ -94,7 +94,10 @@ TEST(PoseFile, RefusalsNameTheRow) {
     parse_pose_csv(head + "0,0,0,1,0,0,0\n1,0,0,2,0,0,0\n", "t.csv");
     FAIL() << "accepted";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.detail().rfind("row 2 (line 3 of t.csv): the quaternion", 0), 0u) << e.detail();
+    EXPECT_EQ(
+        std::string(e.what()),
+        "PoseFile.rows: row 2 (line 3 of t.csv): expected a unit quaternion (norm 1 to 1e-3), got (qw, qx, "
+        "qy, qz) = (2, 0, 0, 0) of norm 2");
   }
 }
 
@@ -103,7 +106,7 @@ TEST(Redundancy, ToolAxisTaskHoldsPositionAndAxis) {
   spec.tool = Pose{rot_y(0.3), Vector3(0, 0, 0.05)};
   const RobotModel robot(spec);
   IkOptions opt;
-  opt.task = "tool_axis";
+  opt.task = tetraj::IkTask::tool_axis;
   const Path path = paper_path();
   const JointPath jp(robot, path, paper_seed(), opt);
   ASSERT_TRUE(jp.redundant());
@@ -116,8 +119,12 @@ TEST(Redundancy, ToolAxisTaskHoldsPositionAndAxis) {
     worst = std::max(worst, (T.p - ps.point.p).norm() + std::atan2(a.cross(a_d).norm(), a.dot(a_d)));
   }
   EXPECT_LE(worst, 1e-10);
-  opt.task = "axis";
-  EXPECT_THROW(JointPath(robot, path, paper_seed(), opt), InputError);
+  try {
+    (void)tetraj::from_string<tetraj::IkTask>("axis");
+    ADD_FAILURE() << "no InputError";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "IkOptions.task: expected one of pose, tool_axis, got 'axis'");
+  }
 }
 
 }  // namespace

@@ -271,7 +271,7 @@ Problem build_case(int which, int threads) {
   tetraj::Path path = tetraj::example::paper_path();
   if (which == 1) {
     spec.tool = Pose{tetraj::rot_y(0.3), Vector3(0, 0, 0.05)};
-    po.ik.task = "tool_axis";
+    po.ik.task = tetraj::IkTask::tool_axis;
   }
   if (which == 2)
     for (tetraj::JointLimits& j : spec.joints) j.jerk_max = 50.0;

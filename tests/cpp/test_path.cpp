@@ -238,18 +238,18 @@ TEST(Path, BadInputsNameTheField) {
     ADD_FAILURE() << "a radius of 0.5 m fits nowhere on this polyline";
   } catch (const tetraj::InputError& err) {
     EXPECT_EQ(std::string(err.what())
-                  .rfind("from_waypoints: radius 0.5 m does not fit on the edge points[0] -> "
+                  .rfind("from_waypoints.radius: 0.5 m does not fit on the edge points[0] -> "
                          "points[1] (length 0.1 m",
                          0),
               0u)
         << err.what();
     EXPECT_EQ(err.detail().rfind("0.5 m does not fit on the edge", 0), 0u) << err.detail();
   }
-  // what() keeps today's wording; detail() is it without the subject.
+  // what() is "field: detail".
   try {
     ArcSegment(a, b, Vector3(0, 0, 1), 7.0);
   } catch (const tetraj::InputError& err) {
-    EXPECT_STREQ(err.what(), "ArcSegment: angle expected in (0, 2 pi] rad, got 7");
+    EXPECT_STREQ(err.what(), "ArcSegment.angle: expected in (0, 2 pi] rad, got 7");
     EXPECT_EQ(err.detail(), "expected in (0, 2 pi] rad, got 7");
   }
 }
@@ -409,12 +409,17 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   const auto pts = seam_points();
   const auto o = down();
   std::string m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.0, 0.04}, false, o); });
-  EXPECT_NE(m.find("radii[1] expected > 0 m at points[2]"), std::string::npos) << m;
+  EXPECT_NE(
+      m.find("from_waypoints.radii[1]: expected > 0 m at points[2] [0.45, 0.05, 0], where the path turns by "
+             "1.14021 rad"),
+      std::string::npos)
+      << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.02}, false, o); });
   EXPECT_NE(m.find("one blend radius per corner, 3"), std::string::npos) << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, -0.02, 0.04}, false, o); });
-  EXPECT_NE(m.find("radii[1] expected a finite radius >= 0 m (corner at points[2]), got -0.02"),
-            std::string::npos)
+  EXPECT_NE(
+      m.find("from_waypoints.radii[1]: expected a finite radius >= 0 m (corner at points[2]), got -0.02"),
+      std::string::npos)
       << m;
   // points[1] -> points[2] is 0.1393 m long: radii 0.2 and 0.1 need far more
   m = message_of([&] { Path::from_waypoints(pts, {0.2, 0.1, 0.04}, false, o); });
@@ -428,7 +433,10 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   m = message_of([&] { Path::from_waypoints(back, std::vector<double>{0.01}, false, o); });
   EXPECT_NE(m.find("reverses at points[1]"), std::string::npos) << m;
   m = message_of([&] { Path::rounded_polygon(paper_corners(), 0.11, true, o); });
-  EXPECT_NE(m.find("corner_radius 0.11 m does not fit"), std::string::npos) << m;
+  EXPECT_NE(m.find("rounded_polygon.corner_radius: 0.11 m does not fit on the edge corners[1] -> corners[2] "
+                   "(length 0.2 m, the two arcs need 0.22 m"),
+            std::string::npos)
+      << m;
   EXPECT_NE(m.find("largest radius that fits is 0.1 m"), std::string::npos) << m;
 }
 
@@ -526,16 +534,27 @@ TEST(InterpolatedOrientation, KeysAndDerivativesAgainstFiniteDifferences) {
 TEST(InterpolatedOrientation, BadKeysThrow) {
   const Matrix3 I = Matrix3::Identity();
   std::string m = message_of([&] { InterpolatedOrientation({0.0, 0.1, 0.1}, {I, I, I}); });
-  EXPECT_NE(m.find("key 2: s = 0.1 m expected > s of key 1"), std::string::npos) << m;
+  EXPECT_NE(
+      m.find("InterpolatedOrientation.keys[2]: expected an arc length > s of key 1 = 0.1 m (key arc lengths "
+             "must increase), got 0.1 m"),
+      std::string::npos)
+      << m;
   m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I}); });
   EXPECT_NE(m.find("one rotation per key"), std::string::npos) << m;
   m = message_of([&] { InterpolatedOrientation({0.0, 0.1}, {I, tetraj::rot_z(kPi)}); });
-  EXPECT_NE(m.find("keys 0 and 1 are"), std::string::npos) << m;
+  EXPECT_NE(
+      m.find("InterpolatedOrientation.keys[1]: expected keys 0 and 1 less than pi - 1e-6 rad apart (the "
+             "shortest rotation between them is ambiguous otherwise; insert an intermediate key), got "
+             "3.14159 rad"),
+      std::string::npos)
+      << m;
   m = message_of(
       [&] { InterpolatedOrientation({0.0, 0.1}, {I, Matrix3(Eigen::Vector3d(1, 1, -1).asDiagonal())}); });
-  EXPECT_NE(m.find("key 1: R: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
-                   "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"),
-            std::string::npos)
+  EXPECT_NE(
+      m.find(
+          "InterpolatedOrientation.keys[1].R: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+          "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"),
+      std::string::npos)
       << m;
   EXPECT_THROW(InterpolatedOrientation({}, {}), std::invalid_argument);
 }
@@ -577,7 +596,8 @@ TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
   edge.angle = std::nextafter(tetraj::kPathMaxTurn, 1.0);
   EXPECT_FALSE(tetraj::accepted(edge));
   const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
-  EXPECT_NE(m.find("turns by 1.570796327 rad (90 deg) between segment 1 (line) and segment 2 (line) at s "
+  EXPECT_NE(m.find("Path.segments[1]: the tangent turns by 1.5708 rad (90 deg) between segment 1 (line) and "
+                   "segment 2 (line) at s "
                    "= 0.1 m (gap 0 m"),
             std::string::npos)
       << m;
@@ -624,13 +644,13 @@ void expect_third_derivative_matches(const Path& path) {
 TEST(SmoothCorners, ThirdDerivativeOfArcsLinesAndClothoids) {
   expect_third_derivative_matches(paper_path());
   tetraj::CornerBlend g2;
-  g2.kind = "g2";
+  g2.kind = tetraj::CornerBlendKind::g2;
   expect_third_derivative_matches(Path::rounded_polygon(paper_corners(), kR, true, down(), g2));
 }
 
 TEST(SmoothCorners, G2BlendIsCurvatureContinuousAndReportsItsDeviation) {
   tetraj::CornerBlend g2;
-  g2.kind = "g2";
+  g2.kind = tetraj::CornerBlendKind::g2;
   g2.tolerance = 0.005;
   const Path p = Path::rounded_polygon(paper_corners(), 0.0, true, down(), g2);  // a tolerance, no radius
   ASSERT_EQ(p.num_segments(), 12);
@@ -642,7 +662,7 @@ TEST(SmoothCorners, G2BlendIsCurvatureContinuousAndReportsItsDeviation) {
   ASSERT_EQ(p.corner_blends().size(), 4u);
   const std::vector<Vector3> c = paper_corners();
   for (const auto& info : p.corner_blends()) {
-    EXPECT_EQ(info.kind, "g2");
+    EXPECT_EQ(info.kind, tetraj::CornerBlendKind::g2);
     EXPECT_NEAR(info.deviation, 0.005, 1e-15);
     // the middle of the pair (the waypoint's s) is at the deviation from the corner point
     const auto mid = p.eval(p.waypoint_s()[static_cast<size_t>(info.waypoint)]);
@@ -658,10 +678,9 @@ TEST(SmoothCorners, G2BlendIsCurvatureContinuousAndReportsItsDeviation) {
 
 TEST(SmoothCorners, BadBlendNamesTheField) {
   tetraj::CornerBlend bad;
-  bad.kind = "spline";
-  EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
+  EXPECT_EQ(field_of([&] { (void)tetraj::from_string<tetraj::CornerBlendKind>("spline"); }),
             "CornerBlend.kind");
-  bad.kind = "g2";
+  bad.kind = tetraj::CornerBlendKind::g2;
   bad.tolerance = std::nan("");
   EXPECT_EQ(field_of([&] { Path::rounded_polygon(paper_corners(), kR, true, down(), bad); }),
             "CornerBlend.tolerance");
