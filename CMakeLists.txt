@@ -96,6 +96,7 @@ add_library(tetraj_core STATIC
   cpp/src/profile.cpp
   cpp/src/profile_kernel.cpp
   cpp/src/joint_path.cpp
+  cpp/src/joint_path_build.cpp
   cpp/src/ik.cpp
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp

@@ -14,6 +14,8 @@
 #include "check.hpp"
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
+#include "joint_path_build.hpp"
+#include "path_text.hpp"
 #include "redundancy_detail.hpp"
 #include "thread_pool.hpp"
 
@@ -53,7 +55,7 @@ void validate_task(const RobotModel& robot, const IkOptions& opt) {
   require(opt.rest_posture.size() == 0 || (opt.rest_posture.size() == n && opt.rest_posture.allFinite()),
           "IkOptions.rest_posture", [&] {
             return expected(std::to_string(n) + " finite values [rad] (or none: the start)",
-                            fmt_vec(opt.rest_posture));
+                            vec(opt.rest_posture, 0));
           });
   if (opt.redundancy == RedundancyObjective::joint_limits) {
     bool any = false;
@@ -256,8 +258,8 @@ VectorX rk4_step(RobotSolver& solver, const detail::Task& task, const Path& path
 // The nodes in path order: the start projected onto the task from the seed, then each node the RK4 step
 // of the flow from the previous one, projected back onto the task (a correction of the integration
 // error, ~1e-12 rad); g', g'', g''' at the node from the flow, a, b, c by RNEA.
-void JointPath::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples,
-                                detail::ThreadPool& pool) {
+void detail::JointPathBuilder::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples,
+                                               ThreadPool& pool) {
   RobotSolver solver(robot_);
   detail::Task task = detail::make_task(robot_, options_, q_seed);
   detail::TaskFrame f;

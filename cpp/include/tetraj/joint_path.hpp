@@ -3,7 +3,6 @@
 /// dynamics coefficients a(s), b(s), c(s) of tau = a sdd + b sd^2 + c + mu g' sd.
 #pragma once
 
-#include <atomic>
 #include <cstddef>
 #include <memory>
 #include <new>
@@ -18,7 +17,8 @@
 namespace tetraj {
 
 namespace detail {
-class ThreadPool;  // cpp/src/thread_pool.hpp (private)
+class ThreadPool;        // cpp/src/thread_pool.hpp (private)
+class JointPathBuilder;  // cpp/src/joint_path_build.hpp (private)
 
 /// An allocator that leaves new elements uninitialised (resize() without the zero fill): a table that
 /// is written whole is then first touched by the workers that write it, so that its pages fault in
@@ -132,25 +132,7 @@ class JointPath {
                         double* out, int first_column) const;
   JointPathDiagnostics diag_;
   bool redundant_ = false;
-  // The redundant path (redundant_path.cpp): the flow integrated node by node from the start.
-  void solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples, detail::ThreadPool& pool);
-  // The phases of the constructor (joint_path.cpp), in order.
-  struct Continuation;
-  void build(const VectorX& q_seed, std::unique_ptr<detail::ThreadPool>& pool);
-  void lay_out_nodes();
-  int worker_count() const;
-  void solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples, detail::ThreadPool& pool);
-  void solve_in_path_order(RobotSolver& solver, const VectorX& q_seed, std::vector<PathSample>& samples,
-                           std::vector<Matrix6X>& jacobians, std::atomic<std::size_t>& solved);
-  void solve_node(RobotSolver& solver, const PathSample& sample, double step, const VectorX& q_seed,
-                  Continuation& continuation, JointPathNode& node, Matrix6X& J);
-  void check_ik(const IkResult& ik, const PathSample& sample, int segment, const VectorX& from,
-                bool first) const;
-  void record_node(const JointPathNode& node, const PathSample& sample, int iterations);
-  void derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J, std::size_t idx);
-  void diagnose(const std::vector<PathSample>& samples);
-  // The rows of node idx in the interpolation tables.
-  void fill_rows(std::size_t idx);
+  friend class detail::JointPathBuilder;  // the constructor's phases (cpp/src/joint_path_build.hpp)
 };
 
 }  // namespace tetraj
