@@ -25,10 +25,10 @@ void bind_ik(py::module_& m) {
       .def_readwrite("max_step", &IkOptions::max_step, "[rad]")
       .def_readwrite("threads", &IkOptions::threads,
                      "threads for the grid's derivatives and RNEA (0: all cores)")
-      .def_readwrite("task", &IkOptions::task, "\"pose\" (6-D) or \"tool_axis\" (5-D, free about tool z)")
-      .def_readwrite(
-          "redundancy", &IkOptions::redundancy,
-          "secondary objective: \"rest_posture\", \"joint_limits\", \"manipulability\" or \"none\"")
+      .def_readwrite("task", &IkOptions::task,
+                     "IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)")
+      .def_readwrite("redundancy", &IkOptions::redundancy,
+                     "RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none")
       .def_readwrite("redundancy_gain", &IkOptions::redundancy_gain, "k [1/m]")
       .def_readwrite("rest_posture", &IkOptions::rest_posture, "[rad]; empty: the start configuration");
 
