@@ -86,13 +86,17 @@ add_library(tetraj_core STATIC
   cpp/src/types.cpp
   cpp/src/robot.cpp
   cpp/src/urdf.cpp
+  cpp/src/segment.cpp
+  cpp/src/orientation.cpp
   cpp/src/path.cpp
+  cpp/src/blend.cpp
   cpp/src/clothoid.cpp
   cpp/src/pose_path.cpp
   cpp/src/pose_json.cpp
   cpp/src/profile.cpp
   cpp/src/profile_kernel.cpp
   cpp/src/joint_path.cpp
+  cpp/src/joint_path_build.cpp
   cpp/src/ik.cpp
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp
