@@ -18,14 +18,13 @@ std::string shape_of(const py::array& a) {
   return o.str();
 }
 
-// `name` reads "<function or class>: <argument>" (the message keeps it); the field is
+// `name` reads "<function or class>: <argument>"; the field (and the message's head) is
 // "<function or class>.<argument>".
 [[noreturn]] void refuse(const std::string& name, const std::string& expected, const std::string& got) {
   std::string field = name;
   const size_t colon = field.find(": ");
   if (colon != std::string::npos) field.replace(colon, 2, ".");
-  const std::string detail = "expected " + expected + ", got " + got;
-  throw InputError(field, detail, name + ": " + detail);
+  throw InputError(field, "expected " + expected + ", got " + got);
 }
 
 std::string short_repr(const py::handle& obj) {

@@ -286,9 +286,7 @@ Blended blend_polyline(const char* entry, const std::vector<Vector3>& points, st
 }  // namespace
 
 void CornerBlend::validate() const {
-  if (to_string(kind) == std::string("unknown"))
-    fail("CornerBlend.kind", "expected one of " + enum_names<CornerBlendKind>() + ", got " +
-                                 std::to_string(static_cast<int>(kind)));
+  check_named(kind, "CornerBlend.kind");
   if (!(tolerance >= 0.0) || !std::isfinite(tolerance))
     fail("CornerBlend.tolerance",
          "expected a finite deviation >= 0 m (0: sized by the radii), got " + num(tolerance));

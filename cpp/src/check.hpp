@@ -18,6 +18,10 @@ namespace tetraj::detail {
 /// length along the path); a value the user gave is shown by num(v) exactly as it round-trips.
 inline constexpr int kMessageDigits = 6;
 
+/// Significant digits of a time, a length or a path speed the timing checks quote (the profile, the
+/// sampled timing, TOPP's rows): enough to tell two values 1e-12 apart.
+inline constexpr int kTimingDigits = 12;
+
 /// The one number formatter of messages: the shortest text that round-trips (digits == 0), or
 /// `digits` significant digits.
 inline std::string num(double v, int digits = 0) {

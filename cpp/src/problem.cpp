@@ -244,9 +244,7 @@ void validate_options(const ProblemOptions& o) {
           [&] { return expected("a finite weight >= 0", num(o.w2, kDigits)); });
   require(o.sigma >= 0 && std::isfinite(o.sigma), "ProblemOptions.sigma",
           [&] { return expected("a finite penalty factor >= 0", num(o.sigma, kDigits)); });
-  require(std::string(to_string(o.cruise)) != "unknown", "ProblemOptions.cruise", [&] {
-    return expected("one of " + enum_names<CruiseMode>(), std::to_string(static_cast<int>(o.cruise)));
-  });
+  check_named(o.cruise, "ProblemOptions.cruise");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "check.hpp"
 #include "profile_kernel.hpp"
 #include "quadrature.hpp"
 #include "tetraj/types.hpp"
@@ -12,7 +13,7 @@
 namespace tetraj {
 namespace {
 constexpr double kPi = 3.14159265358979323846;
-std::string num(double v) { return format_number(v, 12); }
+std::string num(double v) { return detail::num(v, detail::kTimingDigits); }
 
 // Profile::check, and the argument at fault ("x" when it is the combination t_u + 2 t_a < t_f or a
 // non-finite value: the three make one point x = [t_f, t_u, t_a]).
@@ -38,15 +39,11 @@ std::string check_profile(double t_f, double t_u, double t_a, double s_e, const 
   return {};
 }
 
-// The message reads "<subject>: <detail>"; field() is "<subject>.<argument>".
-[[noreturn]] void bad(const std::string& subject, const std::string& argument, const std::string& detail) {
-  throw InputError(subject + "." + argument, detail, subject + ": " + detail);
-}
 // Out of line: the error's string building stays off the sampling path.
 [[noreturn]] __attribute__((noinline)) void bad_panel_count(int intervals) {
-  bad("Profile.sample_phase_lobatto", "intervals",
-      "intervals = " + std::to_string(intervals) +
-          ": expected a positive multiple of 4 (4 samples per panel)");
+  detail::fail("Profile.sample_phase_lobatto.intervals",
+               "intervals = " + std::to_string(intervals) +
+                   ": expected a positive multiple of 4 (4 samples per panel)");
 }
 }  // namespace
 
@@ -58,7 +55,7 @@ std::string Profile::check(double t_f, double t_u, double t_a, double s_e) {
 Profile::Profile(double t_f, double t_u, double t_a, double s_e) {
   const char* field = "";
   const std::string why = check_profile(t_f, t_u, t_a, s_e, field);
-  if (!why.empty()) throw InputError(std::string("Profile.") + field, why, "invalid profile: " + why);
+  if (!why.empty()) detail::fail(std::string("Profile.") + field, why);
   t_f_ = t_f;
   t_u_ = t_u;
   t_a_ = t_a;

@@ -106,14 +106,6 @@ void check_option(bool ok, const char* name, T value, const std::string& what) {
   });
 }
 
-// Whether `value` is an entry of its enum's table (not an integer cast to the enum).
-template <class E>
-bool named(E value) {
-  for (const auto& entry : EnumTable<E>::entries)
-    if (entry.first == value) return true;
-  return false;
-}
-
 // (sizes that would exhaust memory or the machine's threads are refused, not attempted)
 void validate_sizes(const PsoOptions& o) {
   check_option(o.swarm_size >= 1 && o.swarm_size <= kMaxSwarmSize, "swarm_size", o.swarm_size,
@@ -141,9 +133,9 @@ void validate(const PsoOptions& o) {
   check_option(finite(o.c2) && o.c2 >= 0.0, "c2", o.c2, "finite and >= 0");
   check_option(finite(o.pseudo_time) && o.pseudo_time > 0.0, "pseudo_time", o.pseudo_time, "finite and > 0");
   if (o.sigma) check_option(finite(*o.sigma) && *o.sigma >= 0.0, "sigma", *o.sigma, "finite and >= 0");
-  check_option(named(o.bounds), "bounds", static_cast<int>(o.bounds),
+  check_option(is_named(o.bounds), "bounds", static_cast<int>(o.bounds),
                "one of " + enum_names<BoundHandling>());
-  check_option(named(o.constraints), "constraints", static_cast<int>(o.constraints),
+  check_option(is_named(o.constraints), "constraints", static_cast<int>(o.constraints),
                "one of " + enum_names<ConstraintHandling>());
 }
 

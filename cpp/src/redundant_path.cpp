@@ -36,19 +36,14 @@ void validate_task(const RobotModel& robot, const IkOptions& opt) {
   const int n = robot.dof();
   // (IkTask and RedundancyObjective come from their names, by from_string: only a cast integer is
   // outside the tables)
-  require(opt.task == IkTask::pose || opt.task == IkTask::tool_axis, "IkOptions.task", [&] {
-    return expected("one of " + enum_names<IkTask>(), std::to_string(static_cast<int>(opt.task)));
-  });
+  check_named(opt.task, "IkOptions.task");
   const int m = opt.task == IkTask::pose ? 6 : 5;
   require(n >= m, "IkOptions.task", [&] {
     return expected("a robot with at least " + std::to_string(m) + " joints for the task \"" +
                         to_string(opt.task) + "\" (" + std::to_string(m) + "-D)",
                     std::to_string(n));
   });
-  require(std::string(to_string(opt.redundancy)) != "unknown", "IkOptions.redundancy", [&] {
-    return expected("one of " + enum_names<RedundancyObjective>(),
-                    std::to_string(static_cast<int>(opt.redundancy)));
-  });
+  check_named(opt.redundancy, "IkOptions.redundancy");
   require(opt.redundancy_gain >= 0 && std::isfinite(opt.redundancy_gain), "IkOptions.redundancy_gain", [&] {
     return expected("a finite gain >= 0 [1/m; 1/m^4 for manipulability]", num(opt.redundancy_gain));
   });

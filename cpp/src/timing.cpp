@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "check.hpp"
 #include "limit_tally.hpp"
 #include "quadrature.hpp"
 #include "structured_formula.hpp"
@@ -16,7 +17,7 @@
 namespace tetraj {
 namespace {
 
-std::string num(double v) { return format_number(v, 12); }
+std::string num(double v) { return detail::num(v, detail::kTimingDigits); }
 
 // The segment whose formulas apply at s from the given side.
 int segment_at(const Path& path, double s, Side side) {

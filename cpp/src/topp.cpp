@@ -9,10 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "check.hpp"
+
 namespace tetraj {
 namespace {
 
-std::string num(double v) { return format_number(v, 12); }
+std::string num(double v) { return detail::num(v, detail::kTimingDigits); }
 
 // The coefficients at one of the three points of every interval (rows: gridpoints).
 struct SidePoint {

@@ -10,16 +10,16 @@
 #include <mutex>
 #include <sstream>
 
+#include "check.hpp"
+
 namespace tetraj {
 namespace {
 
-// Messages read "URDF: <subject>: <detail>" (or "URDF: <detail>"); field() is where the mistake is:
-// "UrdfOptions.<option>", "urdf.joints[<joint name>].<element>" or "urdf" (the document as a whole).
-[[noreturn]] void bad(const std::string& field, const std::string& subject, const std::string& detail) {
-  throw InputError(field, detail, "URDF: " + (subject.empty() ? detail : subject + ": " + detail));
-}
+// field is where the mistake is: "UrdfOptions.<option>", "urdf.joints[<joint name>].<element>" or
+// "urdf" (the document as a whole); the message reads "<field>: <detail>" like every other check.
+using detail::fail;
 
-std::string str(double v) { return format_number(v); }
+std::string str(double v) { return detail::num(v); }
 
 // urdfdom reports parse errors through console_bridge (to stderr by default). The library stays quiet:
 // the messages are collected while parsing and put into the exception instead.
@@ -48,8 +48,7 @@ urdf::ModelInterfaceSharedPtr parse(const std::string& xml, const std::string& s
   if (!model) {
     std::string why = thrown;
     for (const std::string& m : handler.messages) why += (why.empty() ? "" : "; ") + m;
-    bad("urdf", "",
-        source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
+    fail("urdf", source + " is not a valid URDF" + (why.empty() ? std::string() : " (urdfdom: " + why + ")"));
   }
   return model;
 }
@@ -148,28 +147,25 @@ std::string link_list(const urdf::ModelInterface& model) {
 // The links from base_link down to tip_link.
 std::vector<urdf::LinkConstSharedPtr> chain_links(const urdf::ModelInterface& model, const UrdfOptions& opt) {
   if (opt.base_link.empty())
-    bad("UrdfOptions.base_link", "base_link", "expected the name of a link, got an empty string");
-  if (opt.tip_link.empty())
-    bad("UrdfOptions.tip_link", "tip_link", "expected the name of a link, got an empty string");
+    fail("UrdfOptions.base_link", "expected the name of a link, got an empty string");
+  if (opt.tip_link.empty()) fail("UrdfOptions.tip_link", "expected the name of a link, got an empty string");
   const auto base = model.getLink(opt.base_link);
   if (!base)
-    bad("UrdfOptions.base_link", "base_link",
-        "no link '" + opt.base_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) +
-            ")");
+    fail("UrdfOptions.base_link", "no link '" + opt.base_link + "' in robot '" + model.getName() +
+                                      "' (links: " + link_list(model) + ")");
   const auto tip = model.getLink(opt.tip_link);
   if (!tip)
-    bad("UrdfOptions.tip_link", "tip_link",
-        "no link '" + opt.tip_link + "' in robot '" + model.getName() + "' (links: " + link_list(model) +
-            ")");
+    fail("UrdfOptions.tip_link", "no link '" + opt.tip_link + "' in robot '" + model.getName() +
+                                     "' (links: " + link_list(model) + ")");
   // Walking up from the tip.
   std::vector<urdf::LinkConstSharedPtr> path{tip};
   while (path.back() != base) {
     auto parent = path.back()->getParent();
     if (!parent)
-      bad("UrdfOptions.tip_link", "tip_link",
-          "'" + opt.tip_link + "' is not below base_link '" + opt.base_link +
-              "' in the link tree (the chain must run from base_link down to tip_link; its root is '" +
-              model.getRoot()->name + "')");
+      fail("UrdfOptions.tip_link",
+           "'" + opt.tip_link + "' is not below base_link '" + opt.base_link +
+               "' in the link tree (the chain must run from base_link down to tip_link; its root is '" +
+               model.getRoot()->name + "')");
     path.push_back(parent);
   }
   std::reverse(path.begin(), path.end());
@@ -186,9 +182,8 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
     lim.tau_max = j.limits->effort;
     if (j.type == urdf::Joint::REVOLUTE) {
       if (!(j.limits->lower < j.limits->upper))
-        bad(jf + ".limit", jn,
-            "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
-                "]: expected lower < upper (a joint that cannot move should be fixed)");
+        fail(jf + ".limit", "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
+                                "]: expected lower < upper (a joint that cannot move should be fixed)");
       lim.q_min = j.limits->lower;
       lim.q_max = j.limits->upper;
     }
@@ -199,15 +194,15 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
   lim.qdd_max = inf;
   if (j.dynamics) {
     if (!(j.dynamics->damping >= 0))
-      bad(jf + ".dynamics.damping", jn,
-          "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
+      fail(jf + ".dynamics.damping",
+           "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
     lim.viscous = j.dynamics->damping;
     if (j.dynamics->friction != 0.0 && !opt.ignore_coulomb_friction)
-      bad(jf + ".dynamics.friction", jn,
-          "<dynamics friction> = " + str(j.dynamics->friction) +
-              " (Coulomb friction) is not modelled (tetraj has viscous friction only); set "
-              "ignore_coulomb_friction "
-              "to drop it");
+      fail(jf + ".dynamics.friction",
+           "<dynamics friction> = " + str(j.dynamics->friction) +
+               " (Coulomb friction) is not modelled (tetraj has viscous friction only); set "
+               "ignore_coulomb_friction "
+               "to drop it");
   }
   return lim;
 }
@@ -216,7 +211,7 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
 Vector3 joint_axis(const urdf::Joint& j, const std::string& jn, const std::string& jf) {
   const Vector3 axis(j.axis.x, j.axis.y, j.axis.z);
   if (!axis.allFinite() || axis.norm() < 1e-12)
-    bad(jf + ".axis", jn, "<axis> is zero (expected a nonzero direction)");
+    fail(jf + ".axis", "<axis> is zero (expected a nonzero direction)");
   return axis.normalized();
 }
 
@@ -238,8 +233,8 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     const Pose origin = to_pose(j.parent_to_joint_origin_transform);
     const std::string jn = "joint '" + j.name + "'", jf = "urdf.joints[" + j.name + "]";
     if (j.mimic)
-      bad(jf + ".mimic", jn,
-          "mimic joints are not supported on the chain (expected independent revolute joints)");
+      fail(jf + ".mimic",
+           "mimic joints are not supported on the chain (expected independent revolute joints)");
     const std::string next = k + 1 < path.size() ? path[k + 1]->name : std::string();
     if (j.type == urdf::Joint::FIXED) {
       pending = compose(pending, origin);
@@ -248,10 +243,10 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
       continue;
     }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
-      bad(jf + ".type", jn,
-          std::string("type ") + type_name(j.type) +
-              " is not supported (expected revolute, continuous or fixed joints between base_link and "
-              "tip_link)");
+      fail(jf + ".type",
+           std::string("type ") + type_name(j.type) +
+               " is not supported (expected revolute, continuous or fixed joints between base_link and "
+               "tip_link)");
     if (have_body) spec.links.push_back(body.link());
     body = Body{};
     have_body = true;
@@ -267,9 +262,9 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     gather(child, Pose{}, next, body, out.dropped_links);
   }
   if (!have_body)
-    bad("UrdfOptions.base_link/tip_link", "",
-        "no revolute or continuous joint between base_link '" + opt.base_link + "' and tip_link '" +
-            opt.tip_link + "' (expected at least one)");
+    fail("UrdfOptions.base_link/tip_link", "no revolute or continuous joint between base_link '" +
+                                               opt.base_link + "' and tip_link '" + opt.tip_link +
+                                               "' (expected at least one)");
   spec.links.push_back(body.link());
   spec.tool = pending;
   return out;
@@ -284,7 +279,7 @@ UrdfChain robot_from_urdf_string(const std::string& xml, const UrdfOptions& opti
 
 UrdfChain robot_from_urdf_file(const std::string& path, const UrdfOptions& options) {
   std::ifstream f(path, std::ios::binary);
-  if (!f) bad("robot_from_urdf_file.path", "", "cannot read the file '" + path + "'");
+  if (!f) fail("robot_from_urdf_file.path", "cannot read the file '" + path + "'");
   std::ostringstream text;
   text << f.rdbuf();
   const auto model = parse(text.str(), "'" + path + "'");

@@ -35,6 +35,14 @@ const char* to_string(E value) {
   return "unknown";
 }
 
+/// Whether `value` is an entry of its table (not an integer cast to the enum).
+template <class E>
+bool is_named(E value) {
+  for (const auto& entry : EnumTable<E>::entries)
+    if (entry.first == value) return true;
+  return false;
+}
+
 /// The accepted names in table order, separated by ", ".
 template <class E>
 std::string enum_names() {
@@ -53,6 +61,15 @@ E from_string(const std::string& name, const std::string& field = EnumTable<E>::
   for (const auto& [v, n] : EnumTable<E>::entries)
     if (name == n) return v;
   throw InputError(field, "expected one of " + enum_names<E>() + ", got '" + name + "'");
+}
+
+/// Refuses a value outside the table (an integer cast to the enum).
+/// @throws InputError(field, "expected one of <names>, got <integer>").
+template <class E>
+void check_named(E value, const std::string& field = EnumTable<E>::field) {
+  if (!is_named(value))
+    throw InputError(
+        field, "expected one of " + enum_names<E>() + ", got " + std::to_string(static_cast<int>(value)));
 }
 
 }  // namespace tetraj

@@ -53,12 +53,11 @@ class PathError : public Error {
 /// field throws this, so that a caller (the Python configuration layer) can name the field in its
 /// own terms without parsing the message.
 ///  - field(): a structured path in C++ names, e.g. "RobotSpec.links[2].inertia",
-///    "RobotSpec.joints[0].qd_max", "PsoOptions.alpha2", "IkOptions.ds", "ProblemOptions.samples";
+///    "RobotSpec.joints[0].qd_max", "TimingBox.alpha2", "IkOptions.ds", "ProblemOptions.samples";
 ///    for a function argument, the function and the argument, e.g. "evaluate.samples".
 ///  - detail(): what was given and what was expected, without the field, e.g.
 ///    "expected 16 ... 1e6 quadrature intervals, got 5".
-///  - what(): field() + ": " + detail() (detail() alone when the field is empty), or the message
-///    given to the three-argument constructor.
+///  - what(): field() + ": " + detail() (detail() alone when the field is empty).
 /// Checks that concern no single field (sizes that must agree, geometry) may throw a plain
 /// std::invalid_argument; the Python binding maps both to tetraj.InputError.
 class InputError : public std::invalid_argument {
@@ -67,10 +66,6 @@ class InputError : public std::invalid_argument {
       : std::invalid_argument(field.empty() ? detail : field + ": " + detail),
         field_(field),
         detail_(detail) {}
-  /// A check whose message predates the field (quoted by docs/errors.md and the tests) keeps it as
-  /// what(); field() and detail() are as above.
-  InputError(const std::string& field, const std::string& detail, const std::string& message)
-      : std::invalid_argument(message), field_(field), detail_(detail) {}
   const std::string& field() const noexcept { return field_; }
   const std::string& detail() const noexcept { return detail_; }
 
