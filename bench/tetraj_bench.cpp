@@ -7,7 +7,8 @@
 // threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
 // ratios are taken between medians of the same run. Timings are printed (and written as JSON), never
 // asserted by tests. --quick is a tiny setting (1 round, small swarm) that the test suite runs so the
-// executable cannot rot; its figures mean nothing.
+// executable cannot rot; its figures mean nothing. The cases are the table kCases at the end: each is a
+// function of the shared Bench state that prints its lines and adds its keys to the JSON report.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -207,13 +208,28 @@ PaperRamps paper_ramps(double s_e) {
   return {t_f, t_u, t_a, static_cast<int>(std::lround(1000.0 * t_f / paper.t_f()))};
 }
 
-// Grid and evaluation cost against the path length, on two long paths: the paper's rectangle traversed
-// 1, 10, 100 times (8 segments a lap; the worst case of the torque search: the same peak in every lap)
-// and the inward spiral of as many laps (spiral_paper_path(): peaks that differ from lap to lap). The
-// ramps stay those of the paper's x (t_a, t_b and the cruise speed kept, the cruise lengthened:
-// t_u = s_e / v - t_a - 2 t_b) and are sampled as densely as there (the intervals scaled with t_f), so that
-// only the cruise grows: in closed form its cost should not.
-void scale_sweep(int rounds, bool quick, Report& rep) {
+// The state the cases share: the settings, the JSON report and the paper's problem (built once).
+struct Bench {
+  int rounds = 11;
+  bool quick = false;
+  Report rep;
+  const Problem P = example::paper_problem();
+  int samples = 0;           // the sampled cruise's samples at the paper's x (the evaluate case sets it)
+  volatile double sink = 0;  // keeps the measured calls alive
+};
+
+constexpr double kPaperX[3] = {10.498, 8.394, 0.568};  // the paper's Table IV solution
+
+// Case "sweep-length": grid and evaluation cost against the path length, on two long paths: the paper's
+// rectangle traversed 1, 10, 100 times (8 segments a lap; the worst case of the torque search: the same peak
+// in every lap) and the inward spiral of as many laps (spiral_paper_path(): peaks that differ from lap to
+// lap). The ramps stay those of the paper's x (t_a, t_b and the cruise speed kept, the cruise lengthened: t_u
+// = s_e / v - t_a - 2 t_b) and are sampled as densely as there (the intervals scaled with t_f), so that only
+// the cruise grows: in closed form its cost should not.
+void sweep_length(Bench& b) {
+  const int rounds = b.rounds;
+  const bool quick = b.quick;
+  Report& rep = b.rep;
   const Profile paper(10.498, 8.394, 0.568, example::paper_path().length());
   const double t_a = paper.t_a(), t_b = paper.t_b(), v = paper.sd_max();
   std::printf(
@@ -294,131 +310,100 @@ int eval_only(const std::string& which, int count, int laps, bool spiral) {
   return 0;
 }
 
-}  // namespace
+// Seconds per call of each primitive, each call at the next of the grid's joint states: the Eigen chain
+// reuses the cos/sin of an unchanged q_i, which one fixed q would time instead of the chain.
+struct Primitives {
+  double fk, jac, rnea, jac_kdl, rnea_kdl, jdot, ik;
+};
 
-int main(int argc, char** argv) {
-  int rounds = 11;
-  bool quick = false, sweep = true;
-  std::string json, only;
-  int count = 1000, laps = 1;
-  bool spiral = false;
-  for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) {
-      rounds = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--json") && i + 1 < argc) {
-      json = argv[++i];
-    } else if (!std::strcmp(argv[i], "--quick")) {
-      quick = true;
-    } else if (!std::strcmp(argv[i], "--no-sweep")) {
-      sweep = false;
-    } else if (!std::strcmp(argv[i], "--eval-only") && i + 1 < argc) {
-      only = argv[++i];
-    } else if (!std::strcmp(argv[i], "--count") && i + 1 < argc) {
-      count = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--laps") && i + 1 < argc) {
-      laps = std::max(1, std::atoi(argv[++i]));
-    } else if (!std::strcmp(argv[i], "--spiral")) {
-      spiral = true;
-    } else {
-      std::fprintf(stderr,
-                   "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
-                   "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
-                   argv[0]);
-      return 2;
-    }
-  }
-  if (!only.empty()) {
-    const int rc = eval_only(only, count, laps, spiral);
-    if (rc) std::fprintf(stderr, "tetraj_bench: unknown --eval-only case \"%s\"\n", only.c_str());
-    return rc;
-  }
-  if (quick) rounds = 1;
-  Report rep;
-  const double x[3] = {10.498, 8.394, 0.568};  // the paper's Table IV solution
-  std::printf("tetraj %s benchmark: the paper example (Tables I-III), medians of %d round(s)%s\n",
-              TETRAJ_VERSION, rounds, quick ? " [--quick: a smoke run, the figures mean nothing]" : "");
-  std::printf("machine: %s, %u hardware threads; sweep kernel: %s\n", cpu_model().c_str(),
-              std::thread::hardware_concurrency(), detail::sweep_kernel_isa());
-  rep.str("version", TETRAJ_VERSION);
-  rep.str("cpu", cpu_model());
-  rep.num("hardware_threads", std::thread::hardware_concurrency());
-  rep.str("kernel_isa", detail::sweep_kernel_isa());
-  rep.num("rounds", rounds);
-  rep.num("quick", quick ? 1 : 0);
-
-  // ---- primitives (KDL from Debian, through RobotSolver) ----
-  const Problem P = example::paper_problem();
+Primitives time_primitives(Bench& b) {
+  const Problem& P = b.P;
   const JointPath& jp = P.joint_path();
   const std::vector<JointPathNode>& nodes = jp.nodes();
   RobotSolver solver(P.robot());
-  const VectorX q = nodes[nodes.size() / 3].q, qd = nodes[nodes.size() / 3].dq,
-                qdd = nodes[nodes.size() / 3].ddq;
+  const VectorX qd = nodes[nodes.size() / 3].dq, qdd = nodes[nodes.size() / 3].ddq;
   Pose pose;
   Matrix6X J(6, 6);
   VectorX tau(6);
-  volatile double sink = 0;
-  const int reps = quick ? 10 : 2000;
-  // Each call at the next of the grid's joint states: the Eigen chain reuses the cos/sin of an
-  // unchanged q_i, which one fixed q would time instead of the chain.
+  volatile double& sink = b.sink;
+  const int rounds = b.rounds, reps = b.quick ? 10 : 2000;
   size_t k_q = 0;
   auto next_q = [&]() -> const VectorX& {
     k_q = k_q + 1 < nodes.size() ? k_q + 1 : 0;
     return nodes[k_q].q;
   };
-  const double t_fk = per_call(rounds, reps, [&] { sink = sink + solver.fk(next_q()).p(0); });
-  const double t_jac = per_call(rounds, reps, [&] {
+  Primitives t{};
+  t.fk = per_call(rounds, reps, [&] { sink = sink + solver.fk(next_q()).p(0); });
+  t.jac = per_call(rounds, reps, [&] {
     solver.fk_jacobian(next_q(), pose, J);
     sink = sink + J(0, 0);
   });
-  const double t_rnea = per_call(rounds, reps, [&] {
+  t.rnea = per_call(rounds, reps, [&] {
     solver.rnea(next_q(), qd, qdd, tau);
     sink = sink + tau(0);
   });
-  const double t_jac_kdl = per_call(rounds, reps, [&] {
+  t.jac_kdl = per_call(rounds, reps, [&] {
     solver.kdl_fk_jacobian(next_q(), pose, J);
     sink = sink + J(0, 0);
   });
-  const double t_rnea_kdl = per_call(rounds, reps, [&] {
+  t.rnea_kdl = per_call(rounds, reps, [&] {
     solver.kdl_rnea(next_q(), qd, qdd, tau);
     sink = sink + tau(0);
   });
-  const double t_jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(next_q(), qd)(0); });
+  t.jdot = per_call(rounds, reps, [&] { sink = sink + solver.jdot_qdot(next_q(), qd)(0); });
   // IK per node as the grid does it: from the previous node's solution to this node's pose.
   size_t k_ik = 1;
-  const double t_ik = per_call(rounds, reps, [&] {
+  t.ik = per_call(rounds, reps, [&] {
     const JointPathNode& a = nodes[k_ik - 1];
-    const JointPathNode& b = nodes[k_ik];
-    const PathSample ps = P.path().eval_on(b.segment, b.s);
+    const JointPathNode& n = nodes[k_ik];
+    const PathSample ps = P.path().eval_on(n.segment, n.s);
     sink = sink + solve_ik(solver, Pose{ps.orientation.R, ps.point.p}, a.q, jp.options()).q(0);
     k_ik = k_ik + 1 < nodes.size() ? k_ik + 1 : 1;
   });
-  std::printf("\nprimitives                        time/call\n");
-  std::printf("  FK (tool pose)                  %8.2f us\n", 1e6 * t_fk);
-  std::printf("  FK + Jacobian                   %8.2f us\n", 1e6 * t_jac);
-  std::printf("  FK + Jacobian, KDL (reference)  %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t_jac_kdl,
-              t_jac_kdl / t_jac);
-  std::printf("  RNEA (Eigen, link frames)       %8.2f us\n", 1e6 * t_rnea);
-  std::printf("  RNEA, KDL ChainIdSolver_RNE     %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t_rnea_kdl,
-              t_rnea_kdl / t_rnea);
-  std::printf("  Jdot qdot (KDL ChainJntToJacDot)%8.2f us\n", 1e6 * t_jdot);
-  std::printf("  IK per node (warm-started Newton)%7.2f us\n", 1e6 * t_ik);
-  rep.num("fk_us", 1e6 * t_fk);
-  rep.num("jacobian_us", 1e6 * t_jac);
-  rep.num("jacobian_kdl_us", 1e6 * t_jac_kdl);
-  rep.num("rnea_kdl_us", 1e6 * t_rnea_kdl);
-  rep.num("rnea_us", 1e6 * t_rnea);
-  rep.num("jdot_us", 1e6 * t_jdot);
-  rep.num("ik_node_us", 1e6 * t_ik);
+  return t;
+}
 
-  // ---- grid build ----
-  const double t_grid = per_call(rounds, 1, [&] { sink = sink + example::paper_problem().path_length(); });
+// Case "primitives": FK, FK + Jacobian and RNEA by the Eigen chain and by KDL's solvers (the reference
+// route), J-dot q-dot, and one IK solve per grid node.
+void primitives(Bench& b) {
+  const Primitives t = time_primitives(b);
+  std::printf("\nprimitives                        time/call\n");
+  std::printf("  FK (tool pose)                  %8.2f us\n", 1e6 * t.fk);
+  std::printf("  FK + Jacobian                   %8.2f us\n", 1e6 * t.jac);
+  std::printf("  FK + Jacobian, KDL (reference)  %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t.jac_kdl,
+              t.jac_kdl / t.jac);
+  std::printf("  RNEA (Eigen, link frames)       %8.2f us\n", 1e6 * t.rnea);
+  std::printf("  RNEA, KDL ChainIdSolver_RNE     %8.2f us   (%.1f x the Eigen chain's)\n", 1e6 * t.rnea_kdl,
+              t.rnea_kdl / t.rnea);
+  std::printf("  Jdot qdot (KDL ChainJntToJacDot)%8.2f us\n", 1e6 * t.jdot);
+  std::printf("  IK per node (warm-started Newton)%7.2f us\n", 1e6 * t.ik);
+  b.rep.num("fk_us", 1e6 * t.fk);
+  b.rep.num("jacobian_us", 1e6 * t.jac);
+  b.rep.num("jacobian_kdl_us", 1e6 * t.jac_kdl);
+  b.rep.num("rnea_kdl_us", 1e6 * t.rnea_kdl);
+  b.rep.num("rnea_us", 1e6 * t.rnea);
+  b.rep.num("jdot_us", 1e6 * t.jdot);
+  b.rep.num("ik_node_us", 1e6 * t.ik);
+}
+
+// Case "grid": the `Problem` construction of the paper's example.
+void grid(Bench& b) {
+  const size_t nodes = b.P.joint_path().nodes().size();
+  const double t_grid =
+      per_call(b.rounds, 1, [&] { b.sink = b.sink + example::paper_problem().path_length(); });
   std::printf(
       "\njoint path grid (IK, g', g'', sigma_min, a, b, c per node), %zu nodes: %.2f ms (%.2f us/node)\n",
-      nodes.size(), 1e3 * t_grid, 1e6 * t_grid / nodes.size());
-  rep.num("grid_nodes", static_cast<double>(nodes.size()));
-  rep.num("grid_ms", 1e3 * t_grid);
+      nodes, 1e3 * t_grid, 1e6 * t_grid / nodes);
+  b.rep.num("grid_nodes", static_cast<double>(nodes));
+  b.rep.num("grid_ms", 1e3 * t_grid);
+}
 
-  // ---- one evaluation: closed-form cruise, sampled cruise (the reference), direct ----
+// Case "evaluate": one evaluation at the paper's x, interleaved: the closed-form cruise and the sampled one
+// (the reference), each with every peak located and as the swarm runs it, and direct.
+void evaluate(Bench& b) {
+  const Problem& P = b.P;
+  const auto& x = kPaperX;
+  Report& rep = b.rep;
   ProblemOptions sampled_options;
   sampled_options.cruise = "sampled";
   const Problem PS = example::paper_problem(sampled_options);
@@ -428,11 +413,11 @@ int main(int argc, char** argv) {
   Evaluation e, e_swarm, es, es_swarm, e_direct;
   P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e);
   PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es);
-  const int samples = es.samples, samples_closed = e.samples;
-  const int n_eval = quick ? 2 : 400;
+  const int samples = b.samples = es.samples, samples_closed = e.samples;
+  const int n_eval = b.quick ? 2 : 400;
   std::vector<double> tc;  // thread CPU time per evaluation
   const auto te = interleaved(
-      rounds,
+      b.rounds,
       {{n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws, e); }},
        {n_eval, [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, ws_swarm, e_swarm); }},
        {n_eval / 2, [&] { PS.evaluate(x[0], x[1], x[2], Mode::structured, wss, es); }},
@@ -465,32 +450,52 @@ int main(int argc, char** argv) {
   rep.num("eval_structured_swarm_cpu_us", 1e6 * tc[1]);
   rep.num("eval_sampled_cpu_us", 1e6 * tc[2]);
   rep.num("eval_sampled_swarm_cpu_us", 1e6 * tc[3]);
+}
 
-  // ---- the whole optimisation, 1 vs 2 threads ----
+// The optimisation's three rows, round by round: 1 thread, 2 threads, 2 threads with the sampled cruise.
+struct Plans {
   PsoOptions o1, o2;
+  std::vector<PlanTiming> p1, p2, p2s;
+};
+
+Plans run_plans(const Bench& b) {
+  Plans p;
+  PsoOptions &o1 = p.o1, &o2 = p.o2;
   o1.threads = 1;
   o2.threads = 2;
-  if (quick) {
+  if (b.quick) {
     o1.swarm_size = o2.swarm_size = 8;
     o1.iterations = o2.iterations = 4;
   }
-  std::vector<PlanTiming> p1, p2, p2s;
-  for (int r = 0; r < rounds; ++r) {
-    p1.push_back(plan_once(o1, {}));
-    p2.push_back(plan_once(o2, {}));
-    p2s.push_back(plan_once(o2, sampled_options));
+  ProblemOptions sampled_options;
+  sampled_options.cruise = "sampled";
+  for (int r = 0; r < b.rounds; ++r) {
+    p.p1.push_back(plan_once(o1, {}));
+    p.p2.push_back(plan_once(o2, {}));
+    p.p2s.push_back(plan_once(o2, sampled_options));
   }
-  auto med = [](const std::vector<PlanTiming>& v, double PlanTiming::* f) {
-    std::vector<double> a;
-    for (const PlanTiming& t : v) a.push_back(t.*f);
-    return median(a);
-  };
+  return p;
+}
+
+// The median over the rounds of one phase's time.
+double med(const std::vector<PlanTiming>& v, double PlanTiming::* f) {
+  std::vector<double> a;
+  for (const PlanTiming& t : v) a.push_back(t.*f);
+  return median(a);
+}
+
+// Case "optimisation": what a user runs, the `Problem` build and optimize() with Table III (seed 1).
+void optimisation(Bench& b) {
+  const Plans p = run_plans(b);
+  const PsoOptions& o1 = p.o1;
+  const std::vector<PlanTiming>&p1 = p.p1, &p2 = p.p2, &p2s = p.p2s;
+  Report& rep = b.rep;
   const PsoResult& r1 = p1.back().result.pso;
   const PsoResult& r2 = p2.back().result.pso;
   const bool same = r1.x == r2.x && r1.fitness == r2.fitness;
   std::printf(
       "\noptimisation: Problem build + optimize(), m = %d, N = %d (%d evaluations of %d samples), seed 1\n",
-      o1.swarm_size, o1.iterations, r1.evaluations, samples);
+      o1.swarm_size, o1.iterations, r1.evaluations, b.samples);
   std::printf(
       "                 wall: total      grid     swarm  best + verification (%dx, direct)   CPU time\n",
       o1.verify_factor);
@@ -531,56 +536,154 @@ int main(int argc, char** argv) {
   rep.num("speedup_total", speed_total);
   rep.num("speedup_swarm", speed_swarm);
   rep.num("deterministic", same ? 1 : 0);
+}
 
-  // ---- sweeps: cost against samples and against m N ----
-  if (sweep) {
-    std::printf("\nsweep: one structured evaluation against the number of samples (swarm setting)\n");
-    std::printf("  samples   time/eval   per sample\n");
-    for (int K : quick ? std::vector<int>{250, 500} : std::vector<int>{250, 500, 1000, 2000, 4000, 8000}) {
-      ProblemOptions po;
-      po.samples = K;
-      EvalWorkspace w(P);
-      w.set_peak_refinement(0.6);
-      Evaluation ev;
-      P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K);
-      const double t = per_call(rounds, quick ? 2 : std::max(20, 200000 / K),
-                                [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K); });
-      std::printf("  %7d  %8.1f us  %7.1f ns\n", ev.samples, 1e6 * t, 1e9 * t / ev.samples);
-      rep.num("sweep_samples_" + std::to_string(K) + "_us", 1e6 * t);
-    }
-    scale_sweep(rounds, quick, rep);
-    std::printf("\nsweep: the swarm (1 thread) against m x N, 1000 samples\n");
-    std::printf("    m     N   evaluations   swarm time   per evaluation\n");
-    const std::vector<std::pair<int, int>> sizes =
-        quick ? std::vector<std::pair<int, int>>{{4, 2}, {8, 2}}
+// Case "sweep-samples": one structured evaluation at the paper's x (swarm setting) against the intervals.
+void sweep_samples(Bench& b) {
+  const Problem& P = b.P;
+  const auto& x = kPaperX;
+  const bool quick = b.quick;
+  std::printf("\nsweep: one structured evaluation against the number of samples (swarm setting)\n");
+  std::printf("  samples   time/eval   per sample\n");
+  for (int K : quick ? std::vector<int>{250, 500} : std::vector<int>{250, 500, 1000, 2000, 4000, 8000}) {
+    ProblemOptions po;
+    po.samples = K;
+    EvalWorkspace w(P);
+    w.set_peak_refinement(0.6);
+    Evaluation ev;
+    P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K);
+    const double t = per_call(b.rounds, quick ? 2 : std::max(20, 200000 / K),
+                              [&] { P.evaluate(x[0], x[1], x[2], Mode::structured, w, ev, K); });
+    std::printf("  %7d  %8.1f us  %7.1f ns\n", ev.samples, 1e6 * t, 1e9 * t / ev.samples);
+    b.rep.num("sweep_samples_" + std::to_string(K) + "_us", 1e6 * t);
+  }
+}
+
+// Case "sweep-swarm": the swarm (1 thread) against its size m and iterations N, 1000 samples.
+void sweep_swarm(Bench& b) {
+  std::printf("\nsweep: the swarm (1 thread) against m x N, 1000 samples\n");
+  std::printf("    m     N   evaluations   swarm time   per evaluation\n");
+  const std::vector<std::pair<int, int>> sizes =
+      b.quick ? std::vector<std::pair<int, int>>{{4, 2}, {8, 2}}
               : std::vector<std::pair<int, int>>{{25, 50}, {50, 50}, {50, 100}, {100, 100}, {100, 200}};
-    for (auto [m, N] : sizes) {
-      PsoOptions o;
-      o.threads = 1;
-      o.swarm_size = m;
-      o.iterations = N;
-      std::vector<double> t;
-      int evals = 0;
-      for (int r = 0; r < std::max(1, rounds / 2); ++r) {
-        const PlanTiming pt = plan_once(o, {});
-        t.push_back(pt.swarm);
-        evals = pt.result.pso.evaluations;
-      }
-      const double ts = median(t);
-      std::printf("  %4d  %4d   %11d   %8.1f ms   %8.1f us\n", m, N, evals, 1e3 * ts, 1e6 * ts / evals);
-      rep.num("sweep_swarm_" + std::to_string(m) + "x" + std::to_string(N) + "_ms", 1e3 * ts);
+  for (auto [m, N] : sizes) {
+    PsoOptions o;
+    o.threads = 1;
+    o.swarm_size = m;
+    o.iterations = N;
+    std::vector<double> t;
+    int evals = 0;
+    for (int r = 0; r < std::max(1, b.rounds / 2); ++r) {
+      const PlanTiming pt = plan_once(o, {});
+      t.push_back(pt.swarm);
+      evals = pt.result.pso.evaluations;
+    }
+    const double ts = median(t);
+    std::printf("  %4d  %4d   %11d   %8.1f ms   %8.1f us\n", m, N, evals, 1e3 * ts, 1e6 * ts / evals);
+    b.rep.num("sweep_swarm_" + std::to_string(m) + "x" + std::to_string(N) + "_ms", 1e3 * ts);
+  }
+}
+
+// The benchmark: its cases in the order they run and print. --no-sweep skips the sweeps.
+struct Case {
+  const char* name;
+  const char* description;
+  bool sweep;
+  void (*run)(Bench&);
+};
+
+const Case kCases[] = {
+    {"primitives", "FK, FK + Jacobian and RNEA (Eigen chain, KDL), Jdot qdot, IK per grid node", false,
+     primitives},
+    {"grid", "Problem construction: IK, g', g'', sigma_min, a, b, c per node, the cruise table", false, grid},
+    {"evaluate", "one evaluation at the paper's x: closed-form and sampled cruise, direct", false, evaluate},
+    {"optimisation", "Problem build + optimize(), Table III, on 1 and 2 threads (and sampled)", false,
+     optimisation},
+    {"sweep-samples", "one structured evaluation against the number of samples", true, sweep_samples},
+    {"sweep-length", "grid and one evaluation against the path length (rectangle laps, spiral)", true,
+     sweep_length},
+    {"sweep-swarm", "the swarm (1 thread) against m x N", true, sweep_swarm},
+};
+
+// The command line.
+struct Args {
+  int rounds = 11;
+  bool quick = false, sweep = true;
+  std::string json, only;  // only: the --eval-only case
+  int count = 1000, laps = 1;
+  bool spiral = false;
+};
+
+// The flags into `a`; false for an unknown flag or one without its value.
+bool parse_args(int argc, char** argv, Args& a) {
+  for (int i = 1; i < argc; ++i) {
+    const bool value = i + 1 < argc;  // the flag has an argument after it
+    if (!std::strcmp(argv[i], "--rounds") && value) {
+      a.rounds = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--json") && value) {
+      a.json = argv[++i];
+    } else if (!std::strcmp(argv[i], "--quick")) {
+      a.quick = true;
+    } else if (!std::strcmp(argv[i], "--no-sweep")) {
+      a.sweep = false;
+    } else if (!std::strcmp(argv[i], "--eval-only") && value) {
+      a.only = argv[++i];
+    } else if (!std::strcmp(argv[i], "--count") && value) {
+      a.count = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--laps") && value) {
+      a.laps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--spiral")) {
+      a.spiral = true;
+    } else {
+      return false;
     }
   }
+  return true;
+}
 
+// The run's first lines and the machine in the report.
+void header(Bench& b) {
+  std::printf("tetraj %s benchmark: the paper example (Tables I-III), medians of %d round(s)%s\n",
+              TETRAJ_VERSION, b.rounds, b.quick ? " [--quick: a smoke run, the figures mean nothing]" : "");
+  std::printf("machine: %s, %u hardware threads; sweep kernel: %s\n", cpu_model().c_str(),
+              std::thread::hardware_concurrency(), detail::sweep_kernel_isa());
+  b.rep.str("version", TETRAJ_VERSION);
+  b.rep.str("cpu", cpu_model());
+  b.rep.num("hardware_threads", std::thread::hardware_concurrency());
+  b.rep.str("kernel_isa", detail::sweep_kernel_isa());
+  b.rep.num("rounds", b.rounds);
+  b.rep.num("quick", b.quick ? 1 : 0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args a;
+  if (!parse_args(argc, argv, a)) {
+    std::fprintf(stderr,
+                 "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
+                 "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
+                 argv[0]);
+    return 2;
+  }
+  if (!a.only.empty()) {
+    const int rc = eval_only(a.only, a.count, a.laps, a.spiral);
+    if (rc) std::fprintf(stderr, "tetraj_bench: unknown --eval-only case \"%s\"\n", a.only.c_str());
+    return rc;
+  }
+  Bench b{a.quick ? 1 : a.rounds, a.quick};
+  header(b);
+  for (const Case& c : kCases)
+    if (a.sweep || !c.sweep) c.run(b);
   const long rss = peak_rss_kb();
   std::printf("\npeak memory (max RSS of this process): %.1f MB\n", rss / 1024.0);
-  rep.num("peak_rss_mb", rss / 1024.0);
-  if (!json.empty()) {
-    if (!rep.write(json)) {
-      std::fprintf(stderr, "tetraj_bench: cannot write %s\n", json.c_str());
+  b.rep.num("peak_rss_mb", rss / 1024.0);
+  if (!a.json.empty()) {
+    if (!b.rep.write(a.json)) {
+      std::fprintf(stderr, "tetraj_bench: cannot write %s\n", a.json.c_str());
       return 1;
     }
-    std::printf("wrote %s\n", json.c_str());
+    std::printf("wrote %s\n", a.json.c_str());
   }
-  return sink == 12345.678 ? 3 : 0;  // keeps the measured calls alive
+  return b.sink == 12345.678 ? 3 : 0;  // keeps the measured calls alive
 }
