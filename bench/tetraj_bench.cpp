@@ -1,6 +1,7 @@
 // tetraj benchmark: the paper example, measured side by side in one run.
 //
 //   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
+//   tetraj_bench --list                                                (the cases, in the order they run)
 //   tetraj_bench --eval-only CASE [--count K] [--laps L] [--spiral]   (a profiler: K evaluations of a case)
 //
 // Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
@@ -608,7 +609,7 @@ const Case kCases[] = {
 // The command line.
 struct Args {
   int rounds = 11;
-  bool quick = false, sweep = true;
+  bool quick = false, sweep = true, list = false;
   std::string json, only;  // only: the --eval-only case
   int count = 1000, laps = 1;
   bool spiral = false;
@@ -626,6 +627,8 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.quick = true;
     } else if (!std::strcmp(argv[i], "--no-sweep")) {
       a.sweep = false;
+    } else if (!std::strcmp(argv[i], "--list")) {
+      a.list = true;
     } else if (!std::strcmp(argv[i], "--eval-only") && value) {
       a.only = argv[++i];
     } else if (!std::strcmp(argv[i], "--count") && value) {
@@ -661,10 +664,15 @@ int main(int argc, char** argv) {
   Args a;
   if (!parse_args(argc, argv, a)) {
     std::fprintf(stderr,
-                 "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] | --eval-only "
+                 "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] [--list] | --eval-only "
                  "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
                  argv[0]);
     return 2;
+  }
+  if (a.list) {
+    for (const Case& c : kCases)
+      std::printf("%-14s %s%s\n", c.name, c.description, c.sweep ? " (a sweep)" : "");
+    return 0;
   }
   if (!a.only.empty()) {
     const int rc = eval_only(a.only, a.count, a.laps, a.spiral);
