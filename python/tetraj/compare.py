@@ -43,7 +43,7 @@ import numpy as np
 from . import _core
 from .config import ConfigError
 from .problem import Problem, Result
-from .timing import TimingEvaluation
+from .results import TimingEvaluation
 
 __all__ = [
     "TOPPRA_HINT",

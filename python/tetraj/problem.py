@@ -306,7 +306,7 @@ class Problem:
 
         Returns
         -------
-        tetraj.timing.TimingEvaluation
+        TimingEvaluation
         """
         te = _core.evaluate_timing(self._core, s, sd, substeps)  # (arguments checked by the core)
         return TimingEvaluation.from_core(te, {k: self._limits[k] for k in QUANTITIES})  # no jerk: s̈ jumps
@@ -384,36 +384,7 @@ class Problem:
         start = time.perf_counter()
         with config_keys():  # the core checks the mode against the box: name its [mode] key
             plan = _core.optimize(self._core, options, progress)
-        wall = time.perf_counter() - start
-        pso = plan.pso
-        best = Evaluation.from_core(plan.best, self._limits, self.path_length)
-        verification = Evaluation.from_core(plan.verification, self._limits, self.path_length)
-        x = np.asarray(pso.x, dtype=float).copy()
-        return Result(
-            x=x,
-            t_f=float(x[0]),
-            t_u=float(x[1]),
-            t_a=float(x[2]),
-            fitness=float(pso.fitness),
-            penalty=float(pso.penalty),
-            J=float(pso.J),
-            J_t=best.J_t,
-            J_e=best.J_e,
-            violation=float(pso.violation),
-            feasible=bool(plan.feasible),
-            history=np.asarray(pso.history, dtype=float).copy(),
-            history_violation=np.asarray(pso.history_violation, dtype=float).copy(),
-            history_x=np.asarray(pso.history_x, dtype=float).copy(),
-            best=best,
-            verification=verification,
-            seed=int(pso.seed),
-            threads=int(pso.threads),
-            evaluations=int(pso.evaluations),
-            wall_time=wall,
-            uniform_share=best.uniform_share,
-            cruise_speed=mode["cruise_speed"],
-            total_time=mode["total_time"],
-        )
+        return Result.from_core(plan, self._limits, self.path_length, time.perf_counter() - start, mode)
 
 
 def load(path: str | _FsPath, overrides: Sequence[str] | Mapping[str, Any] = ()) -> Problem:

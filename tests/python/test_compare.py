@@ -247,4 +247,4 @@ def test_without_toppra_a_one_line_error_names_the_extra(monkeypatch, paper_toml
 
 
 def test_public_names():
-    assert tetraj.TimingEvaluation is tetraj.timing.TimingEvaluation
+    assert tetraj.TimingEvaluation is tetraj.results.TimingEvaluation
