@@ -19,7 +19,7 @@ Commands
     planned, 2 if not.
 ``tetraj batch SPEC``, ``tetraj front CONFIG``
     Many plans (folders, sweeps; threads, processes, Dask, Ray) and the time-energy front: see
-    :mod:`tetraj.batch_cli`.
+    :mod:`tetraj.batch.cli`.
 
 Exit codes: 0 success; 2 user error (bad configuration, bad argument, path the robot cannot
 follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
@@ -39,7 +39,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from . import __version__, _core, _import_seconds
-from .batch_cli import add_batch, add_front
+from .batch.cli import add_batch, add_front
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError

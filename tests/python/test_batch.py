@@ -13,7 +13,7 @@ from concurrent.futures import ProcessPoolExecutor
 import numpy as np
 import pytest
 import tetraj
-from tetraj.batch_spec import expand, load_spec
+from tetraj.batch.spec import expand, load_spec
 from tetraj.cli import main as cli_main
 from tetraj.config import ConfigError, apply_overrides
 

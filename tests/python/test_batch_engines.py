@@ -22,7 +22,7 @@ from pathlib import Path
 import pytest
 import tetraj
 from dask.distributed import LocalCluster
-from tetraj.batch_cli import front_points
+from tetraj.batch.cli import front_points
 from tetraj.cli import main as cli_main
 from tetraj.plots import front_figure
 

@@ -16,9 +16,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from .config import ConfigError, anchor_paths, load_toml, parse_override
-from .problem import Problem
-from .results import to_plain
+from ..config import ConfigError, anchor_paths, load_toml, parse_override
+from ..problem import Problem
+from ..results import to_plain
 
 __all__ = ["SPEC_KEYS", "expand", "load_spec", "flatten"]
 

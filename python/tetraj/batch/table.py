@@ -18,9 +18,9 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from ._core import __version__
-from .export import atomic_write, to_jsonable, write_json, write_trajectory_csv
-from .results import to_plain
+from .._core import __version__
+from ..export import atomic_write, to_jsonable, write_json, write_trajectory_csv
+from ..results import to_plain
 
 __all__ = ["LEAD_NAMES", "TABLE_NAMES", "header", "write_table", "read_rows", "write_problem_files"]
 

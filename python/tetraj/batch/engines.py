@@ -1,6 +1,6 @@
 """Where a batch runs: local threads, local processes, Dask distributed or Ray.
 
-Each engine gets the jobs as they are (plain dicts, see :mod:`tetraj.batch_spec`) and a module-level
+Each engine gets the jobs as they are (plain dicts, see :mod:`tetraj.batch.spec`) and a module-level
 task (``tetraj.batch.run_job``); tetraj schedules nothing itself. :func:`run` calls ``done(outcome)`` on
 the calling thread as each job finishes, in completion order, and returns ``True`` when a Ctrl-C
 stopped the batch: pending jobs are cancelled, running ones stopped (threads: at the next PSO
@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
 from typing import Any
 
-from .config import ConfigError
+from ..config.errors import ConfigError
 
 __all__ = ["ENGINES", "run", "default_workers"]
 

@@ -19,10 +19,10 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-from .batch import Batch, Outcome, plan_batch
-from .batch_spec import load_spec
-from .config import SCHEMA, ConfigError, load_toml, parse_override
+from ..config import SCHEMA, ConfigError, load_toml, parse_override
 from .engines import ENGINES
+from .run import Batch, Outcome, plan_batch
+from .spec import load_spec
 
 __all__ = ["add_batch", "add_front", "cmd_batch", "cmd_front", "front_points"]
 

@@ -2,7 +2,7 @@
 :func:`plan_many` (a list of problems), one implementation.
 
 Every problem is planned alone by :func:`run_job` (load its configuration, optimise it), a module-level
-function that an engine (:mod:`tetraj.engines`: threads, processes, Dask, Ray) runs on a worker with a
+function that an engine (:mod:`tetraj.batch.engines`: threads, processes, Dask, Ray) runs on a worker with a
 plain-dict job as payload. Each problem gets its own :class:`Outcome`: the :class:`tetraj.Result`, or the
 error (type and message) that stopped it, with its index and file; one bad problem never ends the batch.
 A seed gives the same result whatever the engine and the worker count (the PSO's guarantee), so a
@@ -22,11 +22,11 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Union
 
-from .batch_spec import expand, load_spec
-from .config import ConfigError, apply_overrides
+from ..config import ConfigError, apply_overrides
+from ..problem import Problem, Result, load
+from ..results import to_plain
 from .engines import default_workers, run
-from .problem import Problem, Result, load
-from .results import to_plain
+from .spec import expand, load_spec
 from .table import read_rows, write_problem_files, write_table
 
 __all__ = ["Outcome", "Batch", "BatchItemError", "plan_batch", "plan_many", "plan_config", "run_job"]
@@ -64,7 +64,7 @@ class Outcome:
     digest : str
         Hash of the configuration, overrides, seed and optimiser settings (resume compares it).
     row : dict
-        The results-table row (:mod:`tetraj.table`).
+        The results-table row (:mod:`tetraj.batch.table`).
     """
 
     index: int
@@ -117,7 +117,7 @@ def _problem_of(job: dict) -> Problem:
 
 
 def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
-    """Plan one job (a plain dict, see :mod:`tetraj.batch_spec`): the unit of work of every engine.
+    """Plan one job (a plain dict, see :mod:`tetraj.batch.spec`): the unit of work of every engine.
 
     Any error (a bad configuration, a path the robot cannot follow, ...) is caught into the
     outcome. ``stop`` (threads engine): when set, the PSO stops at its next iteration and the job
@@ -262,7 +262,7 @@ def plan_batch(
     overrides : sequence of str
         ``KEY=VALUE`` overrides of every problem (as ``--set``).
     engine : {"threads", "processes", "dask", "ray"}
-        Where the plans run (:mod:`tetraj.engines`).
+        Where the plans run (:mod:`tetraj.batch.engines`).
     workers : int, optional
         Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray
         (default: cores // threads_per_plan).
@@ -357,7 +357,7 @@ def _resumed(job: dict, row: dict) -> Outcome:
 
 
 def _row_of(o: Outcome) -> dict:
-    """The results-table row of an outcome (:func:`tetraj.table.header`)."""
+    """The results-table row of an outcome (:func:`tetraj.batch.table.header`)."""
     r = o.result
     binding = None if r is None else r.verification.binding
     status = "error" if r is None else ("feasible" if r.feasible else "INFEASIBLE")
