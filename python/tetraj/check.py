@@ -11,7 +11,6 @@ computes geometry or kinematics: the numbers come from :mod:`tetraj._core`.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path as _FsPath
 from typing import Any
@@ -22,7 +21,7 @@ from . import _core
 from .config import anchor_paths, apply_overrides, build_path, build_segments, load_toml, resolve_loaded
 from .problem import Problem
 
-__all__ = ["check_path", "format_report"]
+__all__ = ["check_path", "CURVATURE_TOL"]
 
 
 #: A curvature jump above this [1/m] counts as a jump (G2 blends meet to round-off, ~1e-12).
@@ -99,17 +98,25 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         For an invalid configuration (also a path the core refuses for another reason than its
         continuity, e.g. a blend radius that does not fit).
     """
+    cfg, chain = resolve_loaded(_loaded(config, overrides))
+    report = _geometry_report(cfg)
+    if report["tangent_continuous"]:
+        _path_report(report, cfg, chain)
+    return report
+
+
+def _loaded(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mapping[str, Any]) -> dict:
+    """The configuration as a dict (a TOML file read, its paths anchored at its folder), overridden."""
     if isinstance(config, Mapping):
         cfg_in = dict(config)
     else:
         cfg_in = anchor_paths(load_toml(config), _FsPath(config).parent)
-    if overrides:
-        cfg_in = apply_overrides(cfg_in, overrides)
-    cfg, chain = resolve_loaded(cfg_in)
-    report = _geometry_report(cfg)
-    if not report["tangent_continuous"]:
-        return report
+    return apply_overrides(cfg_in, overrides) if overrides else cfg_in
 
+
+def _path_report(report: dict, cfg: dict, chain: Any) -> None:
+    """Fill in what needs the built path: its length, corner blends and orientation keys, and whether
+    the robot can follow it (the IK's conditioning, or where it fails)."""
     path = build_path(cfg["path"])
     report["length"] = float(path.length)
     report["corners"] = [
@@ -124,51 +131,9 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
     except _core.PathError as e:
         report["reachable"] = False
         report["failure"] = _failure(path, e)
-        return report
+        return
     report["reachable"] = True
     report["ik"] = _ik_report(problem.joint_path, path.num_segments)
-    return report
-
-
-def _joint_lines(report: dict) -> list[str]:
-    """The table of how consecutive segments meet: gap, tangent angle and curvature jump."""
-    lines = []
-    lines.append(
-        f"Tangent continuity (limits: gap <= {_core.PATH_MAX_GAP:g} m, angle <= {_core.PATH_MAX_TURN:g} rad)"
-    )
-    jump = "dP'' [1/m]"
-    lines.append(f"  {'joint':>7} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
-    for j in report["joints"]:
-        mark = "" if j["ok"] else "   <-- NOT TANGENT-CONTINUOUS"
-        lines.append(
-            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>7} {j['s']:>9.5f} {j['gap']:>10.2e} "
-            f"{j['angle']:>12.3e} {j['curvature_jump']:>11.3f}{mark}"
-        )
-    if not report["joints"]:
-        lines.append("  (a single segment)")
-    elif report["tangent_continuous"]:
-        jumps = [j for j in report["joints"] if j["curvature_jump"] > CURVATURE_TOL]
-        lines.append(
-            "  curvature-continuous (G2) at every joint"
-            if not jumps
-            else f"  the curvature jumps at {len(jumps)} joint(s) (dP'' > {CURVATURE_TOL:g} 1/m): the joint "
-            'accelerations step there and a jerk limit cannot hold (path.corner_blend = "g2" avoids it)'
-        )
-    return lines
-
-
-def _corner_lines(corners: list | None) -> list[str]:
-    """The corner blends of a waypoint / rounded_polygon path: deviation and largest curvature."""
-    if not corners:
-        return []
-    lines = ["", f"Corner blends ({len(corners)})"]
-    for c in corners:
-        lines.append(
-            f"  point {c['waypoint']:>3}: {c['kind']:<4} turn {math.degrees(c['turn']):7.2f} deg, deviation "
-            f"{c['deviation']:.6f} m, largest curvature {c['max_curvature']:.4f} 1/m, "
-            f"length {c['length']:.6f} m"
-        )
-    return lines
 
 
 def _joints(segments: list) -> list[dict]:
@@ -218,102 +183,3 @@ def _ik_report(jp: Any, num_segments: int) -> dict:
         "q_min": np.asarray(d["q_min"], dtype=float).tolist(),
         "q_max": np.asarray(d["q_max"], dtype=float).tolist(),
     }
-
-
-def _point(p: Sequence[float]) -> str:
-    return "(" + ", ".join(f"{x:.4f}" for x in p) + ")"
-
-
-def _task_line(task: Mapping) -> str:
-    """What the IK follows (ik.task) and the secondary objective of a redundant robot."""
-    what = "position and tool z axis (5-D)" if task["task"] == "tool_axis" else "pose (6-D)"
-    gain_unit = "/m^4" if task["redundancy"] == "manipulability" else "/m"  # z = k grad w, w in m^3
-    return (
-        f"Task: {what}; a redundant robot resolves its spare joints by the flow towards "
-        f"{task['redundancy']} (gain {task['redundancy_gain']:g} {gain_unit}, docs/redundancy.md)"
-    )
-
-
-def _payload_line(payload: Mapping) -> str:
-    """The tool's payload (robot.payload), as `tetraj check` prints it."""
-    if not payload["mass"] > 0:
-        return "Payload: none (robot.payload.mass = 0)"
-    inertia = np.asarray(payload["inertia"], dtype=float)
-    return (
-        f"Payload: {payload['mass']:.4g} kg, centre of mass {_point(payload['com'])} m (tool frame), "
-        f"inertia diagonal ({', '.join(f'{x:.4g}' for x in np.diag(inertia))}) kg m^2"
-        + ("" if np.count_nonzero(inertia - np.diag(np.diag(inertia))) == 0 else " (with products)")
-    )
-
-
-def format_report(report: Mapping) -> list[str]:
-    """The lines ``tetraj check`` prints for a :func:`check_path` report (segments 1-based)."""
-    lines = []
-    segs = report["segments"]
-    total = sum(s["length"] for s in segs)
-    lines.append(f"Path ({report['type']}): {len(segs)} segments, length {total:.6f} m")
-    head = f"  {'seg':>4} {'kind':<8} {'s [m]':>9} {'length [m]':>11}  details"
-    lines += [head, "  " + "-" * (len(head) + 30)]
-    for s in segs:
-        if "radius" in s:
-            detail = (
-                f"radius {s['radius']:.4f} m, angle {math.degrees(s['angle']):.2f} deg, "
-                f"centre {_point(s['centre'])}"
-            )
-        elif "curvature" in s:
-            k0, k1 = s["curvature"]
-            detail = f"curvature {k0:.4f} -> {k1:.4f} 1/m, {_point(s['start'])} -> {_point(s['end'])}"
-        else:
-            detail = f"{_point(s['start'])} -> {_point(s['end'])}"
-        lines.append(f"  {s['index'] + 1:>4} {s['kind']:<8} {s['s']:>9.5f} {s['length']:>11.6f}  {detail}")
-    lines.append("")
-    lines += _joint_lines(report)
-    lines += _corner_lines(report.get("corners"))
-    if not report["tangent_continuous"]:
-        bad = [j for j in report["joints"] if not j["ok"]]
-        j = bad[0]
-        lines.append("")
-        lines.append(
-            f"NOT TANGENT-CONTINUOUS: segments {j['index'] + 1} -> {j['index'] + 2} at s = {j['s']:.6f} m: "
-            f"tangent angle {j['angle']:.6g} rad ({math.degrees(j['angle']):.4g} deg), gap {j['gap']:.3g} m"
-            + (f"; {len(bad) - 1} more joint(s)" if len(bad) > 1 else "")
-            + " (reachability not checked)"
-        )
-        return lines
-    o = report["orientation"]
-    lines.append("")
-    lines += [_payload_line(report["payload"]), _task_line(report["task"])]
-    if o["kind"] == "interpolated":
-        keys = ", ".join(f"{x:.4f}" for x in o["key_s"])
-        angles = ", ".join(f"{math.degrees(a):.2f}" for a in o["key_angles"])
-        lines.append(
-            f"Orientation: interpolated, keys at s = [{keys}] m, turning [{angles}] deg between them"
-        )
-    else:
-        lines.append("Orientation: constant")
-    lines.append("")
-    if report["reachable"]:
-        ik = report["ik"]
-        lines.append(
-            f"Reachable: IK converged at all {ik['nodes']} nodes (largest residual {ik['max_residual']:.2e})"
-        )
-        lines.append(
-            f"  smallest singular value of J {ik['min_sigma']:.4g} at s = {ik['min_sigma_s']:.4f} m "
-            f"(segment {ik['min_sigma_segment'] + 1}); {ik['ill_conditioned_nodes']} ill-conditioned node(s)"
-        )
-        lines.append(
-            "  per segment: " + ", ".join(f"{k + 1}: {v:.3g}" for k, v in enumerate(ik["segment_min_sigma"]))
-        )
-        lo = ", ".join(f"{math.degrees(x):.1f}" for x in ik["q_min"])
-        hi = ", ".join(f"{math.degrees(x):.1f}" for x in ik["q_max"])
-        lines.append(f"  joint ranges [deg]: min [{lo}], max [{hi}]")
-    else:
-        f = report["failure"]
-        rpy = ", ".join(f"{x:.4f}" for x in f["rpy"])
-        lines.append(
-            f"UNREACHABLE: segment {f['segment'] + 1} ({f['kind']}) at s = {f['s']:.6f} m, pose p = "
-            f"{_point(f['p'])} m, rpy = ({rpy}) rad"
-            + ("; the path before it was followed" if f["s"] > 0 else " (the start: check ik.seed)")
-        )
-        lines.append(f"  {f['message']}")
-    return lines

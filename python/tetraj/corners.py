@@ -10,19 +10,7 @@ import numpy as np
 
 from .junctions import junction_steps
 
-__all__ = ["corner_summary", "summary_lines", "SUMMARY_COLUMNS"]
-
-#: The comparison's columns, in order (and their units).
-SUMMARY_COLUMNS = (
-    ("corner_blend", ""),
-    ("t_f", "s"),
-    ("J", ""),
-    ("binding", ""),
-    ("max_jerk_in_segments", "rad/s^3"),
-    ("max_jerk_from_q", "rad/s^3"),
-    ("max_qdd_step", "rad/s^2"),
-    ("max_deviation", "m"),
-)
+__all__ = ["corner_summary", "corner_rows", "corner_dict"]
 
 
 def corner_summary(problem: Any, x: Any, dt: float = 1e-3) -> tuple[dict, Any]:
@@ -52,14 +40,17 @@ def corner_summary(problem: Any, x: Any, dt: float = 1e-3) -> tuple[dict, Any]:
     return row, tr
 
 
-def summary_lines(rows: list[dict]) -> list[str]:
-    """The comparison as a text table (one row per plan)."""
-    head = "  ".join(f"{name + (' [' + u + ']' if u else ''):>22}" for name, u in SUMMARY_COLUMNS)
-    lines = [head]
-    for r in rows:
-        cells = []
-        for name, _ in SUMMARY_COLUMNS:
-            v = r[name]
-            cells.append(f"{v:>22}" if isinstance(v, str) else f"{v:>22.5g}")
-        lines.append("  ".join(cells))
-    return lines
+def corner_rows(plans: list[tuple[Any, Any]], dt: float) -> tuple[list[dict], list[tuple[str, Any]]]:
+    """The comparison's row of each plan (problem, x) and its curve: (label, direct-mode trajectory)."""
+    rows, curves = [], []
+    for problem, x in plans:
+        row, tr = corner_summary(problem, x, dt=dt)
+        rows.append(row)
+        curves.append((f"corner_blend = {row['corner_blend']}", tr))
+    return rows, curves
+
+
+def corner_dict(c: Any) -> dict:
+    """A corner blend of the path (``Path.corner_blends``) as a JSON-ready dict."""
+    keys = ("waypoint", "kind", "turn", "tangent_length", "deviation", "max_curvature", "length")
+    return {k: getattr(c, k) for k in keys}

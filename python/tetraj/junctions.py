@@ -16,7 +16,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["junction_steps", "jerk_warning", "STEP_TOL"]
+__all__ = ["junction_steps", "STEP_TOL"]
 
 #: A q̈ step below this [rad/s²] is round-off of the IK (the grid's g'' at a G2 junction agrees to ~1e-9).
 STEP_TOL = 1e-6
@@ -57,19 +57,3 @@ def junction_steps(problem: Any, t_f: float, t_u: float, t_a: float) -> list[dic
             }
         )
     return out
-
-
-def jerk_warning(steps: list[dict]) -> str | None:
-    """The line the CLI prints when a jerk limit is set and q̈ steps at some junction (else None)."""
-    bad = [j for j in steps if j["max_qdd_step"] > STEP_TOL]
-    if not bad:
-        return None
-    worst = max(bad, key=lambda j: j["max_qdd_step"])
-    return (
-        f"WARNING: robot.jerk_max cannot hold at {len(bad)} segment junction(s) where the path's curvature "
-        f"jumps: the joint accelerations step there (the jerk is a Dirac), by up to "
-        f"{worst['max_qdd_step']:.4g} rad/s^2 (joint {worst['joint'] + 1}) at s = {worst['s']:.4f} m "
-        f"between segments {worst['index'] + 1} ({worst['kinds'][0]}) and {worst['index'] + 2} "
-        f"({worst['kinds'][1]}, curvature jump {worst['curvature_jump']:.4g} 1/m); the limit is met inside "
-        'the segments only. A curvature-continuous path (path.corner_blend = "g2") removes the steps.'
-    )

@@ -14,8 +14,9 @@ import pytest
 import tetraj
 from oracles import core
 from test_urdf import ARM3, ur5_path
-from tetraj.check import check_path, format_report
+from tetraj.check import check_path
 from tetraj.config import ConfigError
+from tetraj.report import check_lines
 from urdf_oracle import UrdfChainOracle
 
 MASS = 2.3
@@ -157,10 +158,10 @@ def test_payload_in_the_plan_and_in_check():
         "com": [0.0, 0.0, 0.05],
         "inertia": np.diag([0.002] * 3).tolist(),
     }
-    lines = format_report(report)
+    lines = check_lines(report)
     assert (
         "Payload: 1.5 kg, centre of mass (0.0000, 0.0000, 0.0500) m (tool frame), "
         "inertia diagonal (0.002, 0.002, 0.002) kg m^2"
     ) in lines
-    assert "Payload: none (robot.payload.mass = 0)" in format_report(check_path("examples/paper.toml"))
+    assert "Payload: none (robot.payload.mass = 0)" in check_lines(check_path("examples/paper.toml"))
     assert math.isfinite(with_payload.evaluate(*x).J)

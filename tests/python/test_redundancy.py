@@ -486,16 +486,17 @@ def test_bad_redundancy_options_name_the_key(key, value, message):
 
 
 def test_check_shows_the_task():
-    from tetraj.check import check_path, format_report
+    from tetraj.check import check_path
+    from tetraj.report import check_lines
 
     report = check_path("examples/weld_cam.toml")
     assert report["task"] == {"task": "tool_axis", "redundancy": "rest_posture", "redundancy_gain": 1.0}
     assert (
         "Task: position and tool z axis (5-D); a redundant robot resolves its spare joints by the flow "
         "towards rest_posture (gain 1 /m, docs/redundancy.md)"
-    ) in format_report(report)
+    ) in check_lines(report)
     report["task"] = {"task": "pose", "redundancy": "manipulability", "redundancy_gain": 1000.0}
     assert (
         "Task: pose (6-D); a redundant robot resolves its spare joints by the flow towards manipulability "
         "(gain 1000 /m^4, docs/redundancy.md)"
-    ) in format_report(report)
+    ) in check_lines(report)

@@ -1,0 +1,157 @@
+"""The files of ``tetraj plan --out`` and ``tetraj compare --out``: result.json (or compare.json), the
+1 kHz trajectory CSV and the figures, and the wall time by phase that result.json records.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from . import __version__, _core, _import_seconds
+from .config.errors import ConfigError
+from .corners import corner_dict
+from .export import check_output_file, write_json, write_trajectory_csv
+from .problem import Problem
+from .results import Result
+
+__all__ = [
+    "Phases",
+    "check_json_target",
+    "check_output_rate",
+    "plan_document",
+    "write_plan_files",
+    "write_comparison_files",
+    "write_corner_figure",
+]
+
+
+def check_json_target(path: str | None) -> None:
+    """A ``--json`` file name that names a directory is refused before any work (naming it)."""
+    if path and path != "-":
+        check_output_file(path)
+
+
+def check_output_rate(problem: Problem, t_max: float) -> None:
+    """``output.rate`` refused before planning when a plan up to ``pso.t_max`` would give a trajectory
+    larger than the core samples (the core's bound; nothing is written)."""
+    try:
+        _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate")
+    except _core.InputError as e:
+        raise ConfigError(
+            f"output.rate = {problem.output_rate:g} Hz: {e.detail} (t_f can reach pso.t_max)"
+        ) from e
+
+
+def plan_document(
+    problem: Problem, runs: list[Result], x: np.ndarray, mean: tuple, steps: list, wall_time: float
+) -> dict:
+    """The JSON document of ``tetraj plan``: the runs, the mean plan (structured, then its dense direct
+    verification), the junctions, the corner blends and the configuration."""
+    structured, verification = mean
+    return {
+        "version": __version__,
+        "config_file": problem.source,
+        "feasible": structured.feasible and verification.feasible,
+        "runs": [r.to_dict() for r in runs],
+        "mean": dict(structured.to_dict(), x=x.tolist()),
+        "verification": verification.to_dict(),
+        "binding": verification.binding.to_dict(),
+        "junctions": steps,
+        "corner_blends": [corner_dict(c) for c in problem.path.corner_blends],
+        "wall_time": wall_time,
+        "config": problem.config,
+    }
+
+
+class Phases:
+    """Wall time by phase of a CLI command: ``lap(name)`` charges the time since the previous lap."""
+
+    def __init__(self) -> None:
+        self.seconds: dict[str, float] = {"import": _import_seconds}
+        self._start = self._last = time.perf_counter()
+
+    def lap(self, name: str) -> None:
+        now = time.perf_counter()
+        self.seconds[name] = self.seconds.get(name, 0.0) + now - self._last
+        self._last = now
+
+    def total(self) -> float:
+        return self.seconds["import"] + time.perf_counter() - self._start
+
+    def line(self) -> str:
+        parts = ", ".join(f"{k} {v:.3f} s" for k, v in self.seconds.items())
+        return f"Time by phase: {parts}; total {self.total():.2f} s"
+
+
+def write_plan_files(
+    problem: Problem,
+    doc: dict,
+    runs: list[Result],
+    x: np.ndarray,
+    out_dir: Path,
+    figs: Any,
+    phases: Phases | None = None,
+) -> list[Path]:
+    """trajectory.csv, with ``figs`` (the module :mod:`tetraj.plots`, or None) the figures, then
+    result.json with the time of every phase before it."""
+    phases = phases or Phases()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
+    written = [
+        write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof, jerk=problem.has_jerk_limit)
+    ]
+    phases.lap("export")
+    if figs is not None:
+        switching = list(problem.profile(*x).switching_times)
+        limits: dict[str, Any] = problem.limits
+        robot_cfg = problem.config["robot"]
+        limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
+        written.append(
+            figs.fig_convergence(
+                [r.history for r in runs],
+                out_dir / "convergence.png",
+                labels=[f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)],
+            )
+        )
+        written += figs.fig_joint_states(traj, limits, out_dir)
+        written.append(figs.fig_path_3d(traj.path_position, traj.tool_position, out_dir / "path_3d.png"))
+        written.append(figs.fig_profile(traj, switching, out_dir / "profile.png"))
+        written.append(figs.fig_tool_speed(traj, switching, out_dir / "tool_speed.png"))
+        phases.lap("plots")
+    # result.json last, with the time of every phase before it
+    doc["timings"] = dict(phases.seconds, total=phases.total())
+    written.insert(0, write_json(doc, out_dir / "result.json"))
+    phases.lap("export")
+    return written
+
+
+def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path, figs: Any) -> list[Path]:
+    """compare.json and, with ``figs`` (the module :mod:`tetraj.plots`, or None), the figure of both
+    path speeds over s."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = [write_json(doc, out_dir / "compare.json")]
+    if figs is not None:
+        topp = cmp.toppra
+        x = cmp.ours.x
+        states = np.asarray(problem.profile(*x).evaluate(np.linspace(0.0, x[0], 4001)))
+        curves = [
+            (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
+            (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
+        ]
+        written.append(
+            figs.fig_speed_comparison(
+                curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
+            )
+        )
+    return written
+
+
+def write_corner_figure(figs: Any, curves: list, rows: list[dict], limits: dict, out_dir: Path) -> Path:
+    """corner_comparison.png of ``tetraj plan --compare-corners`` (q-ddot and jerk of the binding joint)."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    return figs.fig_corner_comparison(
+        curves, rows[0]["binding_joint"], limits, out_dir / "corner_comparison.png"
+    )
