@@ -227,6 +227,29 @@ def time_optimal(
     tetraj.TetrajError
         When TOPP-RA finds no feasible parameterisation.
     """
+    _check_friction(friction, friction_passes)
+    margin = problem.config["pso"]["limit_margin"] if limit_margin is None else float(limit_margin)
+    toppra = require_toppra()
+    import logging
+
+    logging.getLogger("toppra").setLevel(logging.ERROR)  # the library is quiet
+
+    grid = _gridpoints(problem, gridpoints)
+    passes = friction_passes if friction == "bound" else 1
+    ev, t_f_passes, rows = _friction_passes(toppra, problem, grid, margin, friction, passes, substeps)
+    return TimeOptimal(
+        evaluation=ev,
+        friction=friction,
+        passes=passes,
+        t_f_passes=t_f_passes,
+        sd_bound=np.sqrt(np.asarray(rows.x_speed, dtype=float)),
+        limit_margin=margin,
+        gridpoints=len(grid),
+    )
+
+
+def _check_friction(friction: str, friction_passes: int) -> None:
+    """``friction`` and ``friction_passes`` of :func:`time_optimal`, or ValueError naming them."""
     if friction not in ("bound", "ignore"):
         raise ValueError(f'friction = {friction!r}: expected "bound" or "ignore"')
     if (
@@ -238,16 +261,15 @@ def time_optimal(
             f"friction_passes = {friction_passes!r}: expected an integer in 1 ... {MAX_FRICTION_PASSES} "
             "(each pass is one TOPP-RA run)"
         )
-    margin = problem.config["pso"]["limit_margin"] if limit_margin is None else float(limit_margin)
-    toppra = require_toppra()
-    import logging
 
-    logging.getLogger("toppra").setLevel(logging.ERROR)  # the library is quiet
 
-    grid = _gridpoints(problem, gridpoints)
+def _friction_passes(
+    toppra: Any, problem: Problem, grid: np.ndarray, margin: float, friction: str, passes: int, substeps: int
+) -> tuple[TimingEvaluation, list[float], Any]:
+    """The TOPP-RA runs, each bounding friction around the previous one's speeds (the first around the
+    speed bound): the last timing's evaluation, every pass's t_f and the last pass's constraint rows."""
     q_grid = np.asarray(_core.path_coefficients(problem.core, grid, "left").q, dtype=float)
     mode = _core.ToppFriction.bound if friction == "bound" else _core.ToppFriction.ignore
-    passes = friction_passes if friction == "bound" else 1
     x_ref = np.empty(0)  # first pass: friction bounded around the speed bound
     t_f_passes: list[float] = []
     for _ in range(passes):
@@ -256,15 +278,7 @@ def time_optimal(
         ev = problem.evaluate_timing(grid, sd, substeps)
         t_f_passes.append(ev.t_f)
         x_ref = sd**2  # the next pass bounds friction around this pass's result
-    return TimeOptimal(
-        evaluation=ev,
-        friction=friction,
-        passes=passes,
-        t_f_passes=t_f_passes,
-        sd_bound=np.sqrt(np.asarray(rows.x_speed, dtype=float)),
-        limit_margin=margin,
-        gridpoints=len(grid),
-    )
+    return ev, t_f_passes, rows
 
 
 @dataclass(frozen=True, repr=False)

@@ -113,8 +113,31 @@ def fig_joint_states(
     list of pathlib.Path
     """
     t = np.asarray(trajectory.t, dtype=float)
-    data = {k: np.asarray(getattr(trajectory, k), dtype=float) for k in ("q", "qd", "qdd", "tau")}
+    data, rows = _joint_state_rows(trajectory, limits)
     n = data["q"].shape[1]
+    out_dir = Path(out_dir)
+    paths = []
+    for first in range(0, n, joints_per_figure):
+        joints = list(range(first, min(first + joints_per_figure, n)))
+        fig = _new_figure(4.2 * len(joints) + 0.6, 2.25 * len(rows))
+        axes = fig.subplots(len(rows), len(joints), sharex=True, squeeze=False)
+        for c, j in enumerate(joints):
+            for r, (key, ylabel, limit_key) in enumerate(rows):
+                _joint_state_panel(axes[r][c], t, data[key][:, j], key, limit_key, limits, j)
+                axes[r][c].set_ylabel(ylabel)
+                if r == 0:
+                    axes[r][c].set_title(f"joint {j + 1}")
+            axes[-1][c].set_xlabel("t [s]")
+        fig.tight_layout()
+        name = "_".join(str(j + 1) for j in joints)
+        paths.append(_save(fig, out_dir / f"{prefix}_{name}.png"))
+    return paths
+
+
+def _joint_state_rows(trajectory: Any, limits: Mapping[str, np.ndarray]) -> tuple[dict, list]:
+    """The samples x joints arrays of each row of fig_joint_states, and the rows (key, y label, limit
+    key): q, qd, qdd, tau, and the jerk qddd with a jerk limit."""
+    data = {k: np.asarray(getattr(trajectory, k), dtype=float) for k in ("q", "qd", "qdd", "tau")}
     rows = [
         ("q", "q [rad]", None),
         ("qd", "qd [rad/s]", "qd"),
@@ -124,34 +147,24 @@ def fig_joint_states(
     if "qddd" in limits:
         data["qddd"] = np.asarray(trajectory.qddd, dtype=float)
         rows.append(("qddd", "qddd [rad/s^3]", "qddd"))
-    out_dir = Path(out_dir)
-    paths = []
-    for first in range(0, n, joints_per_figure):
-        joints = list(range(first, min(first + joints_per_figure, n)))
-        fig = _new_figure(4.2 * len(joints) + 0.6, 2.25 * len(rows))
-        axes = fig.subplots(len(rows), len(joints), sharex=True, squeeze=False)
-        for c, j in enumerate(joints):
-            for r, (key, ylabel, limit_key) in enumerate(rows):
-                ax = axes[r][c]
-                ax.plot(t, data[key][:, j], color="tab:blue", linewidth=1.2)
-                if limit_key is not None and limit_key in limits:
-                    lim = float(np.asarray(limits[limit_key])[j])
-                    if np.isfinite(lim):
-                        ax.axhline(lim, **_LIMIT_STYLE)
-                        ax.axhline(-lim, **_LIMIT_STYLE)
-                elif key == "q":
-                    for name in ("q_min", "q_max"):
-                        if limits.get(name) is not None and np.isfinite(np.asarray(limits[name])[j]):
-                            ax.axhline(float(np.asarray(limits[name])[j]), **_LIMIT_STYLE)
-                ax.set_ylabel(ylabel)
-                ax.grid(True, alpha=0.3)
-                if r == 0:
-                    ax.set_title(f"joint {j + 1}")
-            axes[-1][c].set_xlabel("t [s]")
-        fig.tight_layout()
-        name = "_".join(str(j + 1) for j in joints)
-        paths.append(_save(fig, out_dir / f"{prefix}_{name}.png"))
-    return paths
+    return data, rows
+
+
+def _joint_state_panel(
+    ax: Any, t: np.ndarray, y: np.ndarray, key: str, limit_key: str | None, limits: Mapping, j: int
+) -> None:
+    """One quantity of joint j against time, with its +-limit (or, for q, the finite joint range)."""
+    ax.plot(t, y, color="tab:blue", linewidth=1.2)
+    if limit_key is not None and limit_key in limits:
+        lim = float(np.asarray(limits[limit_key])[j])
+        if np.isfinite(lim):
+            ax.axhline(lim, **_LIMIT_STYLE)
+            ax.axhline(-lim, **_LIMIT_STYLE)
+    elif key == "q":
+        for name in ("q_min", "q_max"):
+            if limits.get(name) is not None and np.isfinite(np.asarray(limits[name])[j]):
+                ax.axhline(float(np.asarray(limits[name])[j]), **_LIMIT_STYLE)
+    ax.grid(True, alpha=0.3)
 
 
 def fig_path_3d(planned: np.ndarray, executed: np.ndarray, path: str | Path, arrows: int = 8) -> Path:

@@ -255,19 +255,16 @@ def plan_batch(
         A spec file (docs/batch.md), a folder of ``*.toml``, a configuration file or dict (swept by
         ``grid``/``cases``), a spec dict (``base``/``configs``/``folder``, ``set``, ``cases``,
         ``grid``), or a list of Problems, TOML files and configuration dicts.
-    grid : Mapping, optional
-        Dotted key -> list of values; every combination is a problem (added to the spec's grid).
-    cases : sequence of Mapping, optional
-        Explicit cases, each a dotted-key dict of overrides (times the grid).
+    grid, cases : Mapping and sequence of Mapping, optional
+        Dotted key -> list of values, every combination a problem (added to the spec's grid); explicit
+        cases, each a dotted-key dict of overrides (times the grid).
     overrides : sequence of str
         ``KEY=VALUE`` overrides of every problem (as ``--set``).
     engine : {"threads", "processes", "dask", "ray"}
         Where the plans run (:mod:`tetraj.batch.engines`).
-    workers : int, optional
-        Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray
-        (default: cores // threads_per_plan).
-    address : str, optional
-        Dask scheduler or Ray cluster address (default: a local cluster).
+    workers, address : int and str, optional
+        Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray (default: cores
+        // threads_per_plan); the Dask scheduler or Ray cluster address (default: a local cluster).
     threads_per_plan : int
         PSO threads of each plan (results do not depend on it).
     seeds : sequence, optional
@@ -275,9 +272,8 @@ def plan_batch(
     out : str or os.PathLike, optional
         Folder of the results table (``results.csv``, ``results.json``), rewritten after every
         problem; with ``resume``, problems already in it (same index, name and settings) are skipped.
-    problem_files : bool
-        With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan.
-    on_outcome : callable, optional
+    problem_files, on_outcome : bool and callable, optional
+        With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan;
         ``on_outcome(outcome, finished, total)`` as each problem finishes (e.g. a progress bar).
     **optimize_kwargs
         Passed to every :meth:`Problem.optimize` (e.g. ``iterations=20``).
@@ -289,11 +285,26 @@ def plan_batch(
     """
     tpp = _positive(threads_per_plan, "threads_per_plan")
     workers = default_workers(tpp) if workers is None else _positive(workers, "workers")
-    doc = _normalise_spec(spec, grid, cases, overrides)
-    jobs = expand(doc)
+    jobs = expand(_normalise_spec(spec, grid, cases, overrides))
     _prepare(jobs, engine, None if seeds is None else list(seeds), tpp, optimize_kwargs)
-    keys = list(dict.fromkeys(k for job in jobs for k in job["keys"]))
     out_dir = None if out is None else Path(out)
+    return _run_jobs(jobs, engine, workers, tpp, address, out_dir, resume, problem_files, on_outcome)
+
+
+def _run_jobs(
+    jobs: list[dict],
+    engine: str,
+    workers: int,
+    tpp: int,
+    address: str | None,
+    out_dir: Path | None,
+    resume: bool,
+    problem_files: bool,
+    on_outcome: Any,
+) -> Batch:
+    """The jobs not yet in the results table (with ``resume``; those are read back) planned on the
+    engine, each outcome collected as it finishes; the batch in job order, its table written last."""
+    keys = list(dict.fromkeys(k for job in jobs for k in job["keys"]))
     kept = _kept_rows(jobs, out_dir) if resume else {}
     collect = _Collector(jobs, keys, out_dir, problem_files, on_outcome)
     collect.outcomes.update({i: _resumed(jobs[i], row) for i, row in kept.items()})
