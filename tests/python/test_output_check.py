@@ -164,3 +164,19 @@ def test_check_names_the_failing_segment_alike_in_both_lines(paper_toml):
     f = check_path(tilted_config(paper_toml, Q1_MAX))["failure"]
     assert f["segment"] == 4  # 0-based: the 5th segment, the line P32 -> P41
     assert f"(segment {f['segment'] + 1}, line)" in f["message"]
+
+
+def test_segment_table_puts_each_value_under_its_header(paper_toml):
+    from tetraj.report import check_lines
+
+    report = check_path(paper_toml)
+    segs = report["segments"]
+    lines = check_lines(report)
+    total = sum(s["length"] for s in segs)
+    assert lines[0] == f"Path (rounded_polygon): {len(segs)} segments, length {total:.6f} m"
+    assert math.isclose(total, report["length"], rel_tol=1e-12)
+    assert lines[1].split() == ["seg", "kind", "s", "[m]", "length", "[m]", "details"]
+    s = 0.0
+    for k, (seg, line) in enumerate(zip(segs, lines[3 : 3 + len(segs)])):
+        assert line.split()[:4] == [str(k + 1), seg["kind"], f"{s:.5f}", f"{seg['length']:.6f}"]
+        s += seg["length"]  # each segment starts where the one before it ends
