@@ -166,7 +166,7 @@ def cmd_front(args: argparse.Namespace) -> int:
     batch = _run(args, args.config, {"cost.w2": weights}, "front")
     _report(batch, sys.stdout)
     if args.out and not batch.interrupted:
-        from . import plots
+        from .. import plots
 
         points = front_points(batch.rows)
         path = plots.fig_front(points, float(own), Path(args.out) / "front.png")
