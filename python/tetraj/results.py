@@ -100,7 +100,8 @@ def _rows(matrix: Any, dtype: type) -> dict[str, np.ndarray]:
     return {name: m[i].copy() for i, name in enumerate(ALL_QUANTITIES[: m.shape[0]])}
 
 
-#: How a core attribute becomes a field of each declared type (``dtype``: the field's metadata).
+#: How a core attribute becomes a field of each declared type (``dtype``: the field's metadata); the
+#: keys are the annotations as written (strings: this module has ``from __future__ import annotations``).
 _CONVERT = {
     "float": lambda v, dtype: float(v),
     "int": lambda v, dtype: int(v),
