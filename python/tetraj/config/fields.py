@@ -399,3 +399,20 @@ class _Matrix3(_Field):
 class _OptionalVec3(_Vec):
     def convert(self, value: Any, key: str, ctx: dict) -> list[float] | None:
         return None if value is None else super().convert(value, key, ctx)
+
+
+class _Names(_Field):
+    """One distinct, non-empty name per joint (``robot.joint_names``); ``None``: the default names."""
+
+    def describe(self, ctx: dict | None = None) -> str:
+        n = ctx["n"] if ctx and "n" in ctx else "n"
+        return f"a list of {n} distinct non-empty strings (one per joint)"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> list[str] | None:
+        if value is None:
+            return None
+        ok = isinstance(value, (list, tuple)) and len(value) == ctx["n"]
+        ok = ok and all(isinstance(v, str) and v.strip() for v in value) and len(set(value)) == len(value)
+        if not ok:
+            raise _fail(key, self.describe(ctx), value)
+        return list(value)

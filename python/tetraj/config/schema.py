@@ -17,6 +17,7 @@ from .fields import (
     _Int,
     _JointVec,
     _Matrix3,
+    _Names,
     _OptionalVec3,
     _PerLinkInertia,
     _PerLinkVec3,
@@ -70,6 +71,8 @@ SCHEMA: dict[str, Any] = {
         "ignore_coulomb_friction": _Bool(
             False, "drop a nonzero URDF <dynamics friction> (Coulomb, not modelled) instead of refusing it"
         ),
+        # Names of the joints in controller exports (docs/export.md); a URDF robot's must be the URDF's.
+        "joint_names": _Names(None, "joint names (default: the URDF's, or joint1 ... jointN for D-H)"),
         "tool": {
             "xyz": _Vec([0.0, 0.0, 0.0], "tool point in the last link frame [m]"),
             "rpy": _Vec(
