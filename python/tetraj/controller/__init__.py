@@ -79,7 +79,9 @@ def _write(problem: Any, x: Any, points: Points, options: ExportOptions, path: P
     return urscript.write_program(points, options, path, uniform=(st[3], st[4]), header=header)
 
 
-def export(problem: Any, x: Any, fmt: str, path: str | Path, **options: Any) -> ExportReport:
+def export(
+    problem: Any, x: Any, fmt: str, path: str | Path, strict: bool = False, **options: Any
+) -> ExportReport:
     """Write one export of the plan ``x`` = [t_f, t_u, t_a] and re-verify it at the controller's rate.
 
     Parameters
@@ -90,6 +92,8 @@ def export(problem: Any, x: Any, fmt: str, path: str | Path, **options: Any) -> 
     fmt : {"ros2", "ros2-bag", "urscript", "stream"}
     path : str or pathlib.Path
         The file (a folder for ``ros2-bag``); its directory must exist. Written atomically.
+    strict : bool
+        Refuse (``tetraj.InputError``, nothing written) when the controller's motion exceeds a limit.
     **options
         ``rate``, ``controller_rate`` [Hz], and for URScript ``lookahead_time``, ``gain``,
         ``digital_output``, ``movej_speed``, ``movej_acceleration`` (:func:`resolve_options`).
@@ -103,10 +107,15 @@ def export(problem: Any, x: Any, fmt: str, path: str | Path, **options: Any) -> 
     opts = resolve_options(fmt, **options)
     x = [float(v) for v in x]
     points = export_points(problem, x, opts)
-    written = _write(problem, x, points, opts, Path(path))
     rv = reverify(points, opts, problem.limits)
     if not rv.ok:
         rv.suggested_rate, rv.note = suggest_rate(problem, x, opts)
+        if strict:
+            lines = warning_lines(fmt, rv)
+            raise _core.InputError(
+                f"--strict: {fmt} not written ({Path(path)}): " + "; ".join(ln[9:] for ln in lines)
+            )
+    written = _write(problem, x, points, opts, Path(path))
     return ExportReport(written, opts, rv)
 
 

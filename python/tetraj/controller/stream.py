@@ -27,5 +27,12 @@ def write_stream(points: object, problem: object, path: str | Path) -> Path:
     table = np.hstack([points.t[:, None], points.q, points.tool_position, quat])
     path = Path(path)
     with atomic_write(path) as f:
-        np.savetxt(f, table, delimiter=",", fmt=["%.9f"] + ["%.17g"] * (table.shape[1] - 1), header=",".join(columns(points.names)), comments="")
+        np.savetxt(
+            f,
+            table,
+            delimiter=",",
+            fmt=["%.9f"] + ["%.17g"] * (table.shape[1] - 1),
+            header=",".join(columns(points.names)),
+            comments="",
+        )
     return path
