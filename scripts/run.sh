@@ -54,7 +54,7 @@ install_package() {
     args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
     # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests;
     # [compare]: toppra, for `tetraj compare` and its tests; [dask], [ray]: the batch engines and their tests
-    python -m pip install -q ".[test,robots,compare,dask,ray]" "${args[@]}"
+    python -m pip install -q ".[test,robots,compare,dask,ray,ros2]" "${args[@]}"
   else
     python -m pip install -q . "${args[@]}"
   fi
