@@ -1,0 +1,125 @@
+"""``tetraj export`` (from a saved result.json) and ``tetraj plan --export``: exit codes, one-line errors."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+import yaml
+from tetraj import controller
+from tetraj.cli import main
+from tetraj.export import write_json
+
+X = tuple(1.1 * v for v in (10.498, 8.394, 0.568))
+
+
+@pytest.fixture
+def result_json(paper, tmp_path):
+    path = tmp_path / "result.json"
+    write_json({"config": paper.config, "mean": {"x": list(X)}}, path)
+    return path
+
+
+def test_export_from_result_json(result_json, tmp_path, paper, capsys):
+    out = tmp_path / "goal.yaml"
+    assert main(["export", str(result_json), "--format", "ros2", "--rate", "20", "--out", str(out)]) == 0
+    pts = yaml.safe_load(out.read_text())["trajectory"]["points"]
+    tr = paper.sample(*X, dt=0.05)
+    np.testing.assert_allclose([p["positions"] for p in pts], tr.q, rtol=0, atol=1e-12)
+    text = capsys.readouterr().out
+    assert "quintic at 500 Hz" in text and "acceleration" in text
+
+
+def _error_line(capsys):
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1, err
+    return err[0]
+
+
+@pytest.mark.parametrize(
+    ("extra", "words"),
+    [
+        (["--format", "mcap"], ["--format: unknown format 'mcap'"]),
+        (["--format", "stream", "--rate", "0"], ["--rate: expected a rate in Hz"]),
+        (
+            ["--format", "urscript", "--rate", "200"],
+            ["--rate: 200 Hz does not divide the controller rate 500"],
+        ),
+        (
+            ["--format", "urscript", "--rate", "125", "--strict"],
+            ["--strict: urscript not written", "--rate 500"],
+        ),
+    ],
+)
+def test_export_errors_exit_2_with_one_line(result_json, tmp_path, capsys, extra, words):
+    out = tmp_path / "f"
+    assert main(["export", str(result_json), *extra, "--out", str(out)]) == 2
+    line = _error_line(capsys)
+    assert line.startswith("tetraj: error: ")
+    for w in words:
+        assert w in line
+    assert not out.exists()
+
+
+def test_export_of_a_file_that_is_no_result(tmp_path, capsys):
+    bad = tmp_path / "r.json"
+    bad.write_text(json.dumps({"feasible": True}))
+    assert main(["export", str(bad), "--format", "stream", "--out", str(tmp_path / "s.csv")]) == 2
+    assert "not a tetraj plan result (expected the keys config and mean.x" in _error_line(capsys)
+
+
+def test_export_missing_rosbags(result_json, tmp_path, capsys, monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "rosbags", None)
+    assert main(["export", str(result_json), "--format", "ros2-bag", "--out", str(tmp_path / "bag")]) == 2
+    assert 'pip install "tetraj[ros2]"' in _error_line(capsys)
+
+
+def test_plan_export_writes_every_format(paper_toml, tmp_path, capsys):
+    out = tmp_path / "o"
+    args = [
+        "plan",
+        str(paper_toml),
+        "--out",
+        str(out),
+        "--no-plots",
+        "--export",
+        "ros2,ros2-bag,urscript,stream",
+    ]
+    code = main([*args, "--set", "pso.swarm_size=10", "pso.iterations=5"])
+    assert code in (0, 3)
+    names = {p.name for p in out.iterdir()}
+    assert {
+        "trajectory_goal.yaml",
+        "trajectory_bag",
+        "trajectory.script",
+        "stream.csv",
+        "result.json",
+    } <= names
+    doc = json.loads((out / "result.json").read_text())
+    assert [e["format"] for e in doc["exports"]] == ["ros2", "ros2-bag", "urscript", "stream"]
+    assert all(set(e["worst"]) == {"qd", "qdd"} for e in doc["exports"])
+    problem, x = controller.load_result(out / "result.json")
+    assert x == doc["mean"]["x"] and problem.dof == 6
+
+
+def test_plan_export_unknown_format_before_planning(paper_toml, tmp_path, capsys):
+    assert main(["plan", str(paper_toml), "--out", str(tmp_path / "o"), "--export", "ros2,kuka"]) == 2
+    assert "--export: unknown format 'kuka'" in _error_line(capsys)
+    assert not (tmp_path / "o").exists()
+
+
+def test_readme_ur5_exports_urscript_and_a_bag(repo_root, tmp_path):
+    from rosbags.rosbag2 import Reader
+
+    out = tmp_path / "ur5"
+    args = ["plan", str(repo_root / "examples" / "ur5_surface.toml"), "--out", str(out), "--no-plots"]
+    code = main([*args, "--export", "urscript,ros2-bag", "--set", "pso.swarm_size=8", "pso.iterations=3"])
+    assert code in (0, 3)
+    script = (out / "trajectory.script").read_text()
+    assert "shoulder_pan_joint" in script and script.count("servoj(") > 100
+    with Reader(out / "trajectory_bag") as reader:
+        assert [c.msgtype for c in reader.connections] == ["trajectory_msgs/msg/JointTrajectory"]
+        assert reader.message_count == 1
