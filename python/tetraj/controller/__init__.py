@@ -16,6 +16,8 @@ from typing import Any
 import numpy as np
 
 from .. import _core
+from ..problem import Problem
+from . import ros2, stream, urscript
 from .options import DEFAULT_RATE, FILE_NAMES, FORMATS, ExportOptions, parse_formats, resolve_options
 from .reverify import Reverification, reverify, summary_line, warning_lines
 from .samples import Points, joint_names, sample_points
@@ -66,8 +68,6 @@ def export_points(problem: Any, x: Any, options: ExportOptions) -> Points:
 
 
 def _write(problem: Any, x: Any, points: Points, options: ExportOptions, path: Path) -> Path:
-    from . import ros2, stream, urscript
-
     if options.fmt == "ros2":
         return ros2.write_goal_yaml(points, path)
     if options.fmt == "ros2-bag":
@@ -160,8 +160,6 @@ def load_result(path: str | Path) -> tuple:
     Relative file paths in the configuration (robot.urdf, path.file) are taken from the working
     directory, as ``tetraj plan`` had them.
     """
-    from ..problem import Problem
-
     path = Path(path)
     with open(path, encoding="utf-8") as f:
         try:
