@@ -316,3 +316,19 @@ def test_bag_replaces_an_old_bag(problem, tmp_path):
     controller.export(problem, X, "ros2-bag", bag, rate=20)
     assert [p.name for p in tmp_path.iterdir()] == ["bag"]
     assert len(list(bag.iterdir())) == 2
+
+
+def test_ros2_rate_too_coarse_for_the_corners_is_reported_with_a_rate_that_does(repo_root, tmp_path):
+    # G2 corners and a jerk limit of 6 rad/s^3: the plan keeps its jerk at 0.94 of the limit (dense
+    # direct verification), but the controller's quintic spline through 50 Hz points overshoots it on
+    # the corners; 100 Hz points keep it below
+    smooth = tetraj.load(repo_root / "examples" / "smooth_corners.toml")
+    x = [1.02 * v for v in (9.9178, 7.5916, 0.7979)]
+    assert float(np.max(smooth.verify(*x).ratio["qddd"])) < 0.95
+    coarse = controller.export(smooth, x, "ros2", tmp_path / "a.yaml", rate=50).reverification
+    assert set(coarse.worst) == {"qd", "qdd", "qddd"}
+    assert coarse.worst["qddd"].ratio > 1 and coarse.worst["qdd"].ratio < 1 and coarse.worst["qd"].ratio < 1
+    assert coarse.suggested_rate == 100.0
+    assert controller.export(smooth, x, "ros2", tmp_path / "b.yaml", rate=100).reverification.ok
+    linear = controller.export(smooth, x, "stream", tmp_path / "s.csv", rate=250).reverification
+    assert linear.ok and linear.worst["qddd"].ratio < 0.95

@@ -142,7 +142,10 @@ def suggest_rate(problem: Any, x: Any, opts: ExportOptions) -> tuple:
     The finest candidate is tried first, then the coarsest passing one is found by bisection."""
     cands = _candidates(opts)
     if not cands or not _passes(problem, x, opts, cands[-1]):
-        return None, "no finer rate helps: the planned motion itself exceeds the limit (slow the timing)"
+        return None, (
+            "no finer rate helps: the planned motion itself exceeds the limit (a slower timing; a jerk "
+            "step at a path junction: G2 corners, docs/smooth-corners.md)"
+        )
     lo, hi = -1, len(cands) - 1  # cands[hi] passes; the export's own rate (lo) fails
     while hi - lo > 1:
         mid = (lo + hi) // 2

@@ -106,7 +106,7 @@ def check_motion(motion: np.ndarray, period: float, limits: dict, names: list) -
             ratio = np.where(np.isinf(limit), 0.0, value / limit)
         j, col = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
         # (a difference of order r at row j spans samples j-3 ... j-3+r; its time is their middle)
-        t = (j - 3 + 0.5 * order) * period
+        t = float((j - 3 + 0.5 * order) * period)
         out[name] = Worst(float(ratio[j, col]), float(value[j, col]), float(limit[col]), names[col], t)
     return out
 
