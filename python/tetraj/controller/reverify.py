@@ -19,6 +19,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+#: A ratio above this is a violation.
+RATIO_TOL = 1.0 + 1e-9
+
 #: Quantities checked, with their names in messages and units.
 CHECKED = {"qd": ("velocity", "rad/s"), "qdd": ("acceleration", "rad/s^2"), "qddd": ("jerk", "rad/s^3")}
 
@@ -46,7 +49,8 @@ class Reverification:
 
     @property
     def ok(self) -> bool:
-        return all(w.ratio <= 1.0 for w in self.worst.values())
+        """Every ratio <= 1 (+ 1e-9: a plan binding at its limit is not flagged for its last digit)."""
+        return all(w.ratio <= RATIO_TOL for w in self.worst.values())
 
     def to_dict(self) -> dict:
         return {
@@ -138,7 +142,7 @@ def warning_lines(label: str, rv: Reverification) -> list:
     """A WARNING line per quantity above its limit, with the rate that would do (or why none does)."""
     lines = []
     for q, w in rv.worst.items():
-        if w.ratio > 1.0:
+        if w.ratio > RATIO_TOL:
             lines.append(
                 f"WARNING: {label}: the controller's joint {CHECKED[q][0]} reaches {w.value:.6g} "
                 f"{CHECKED[q][1]} = {w.ratio:.4f} x the limit {w.limit:.6g} {CHECKED[q][1]} (joint "
