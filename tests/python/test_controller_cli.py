@@ -123,3 +123,44 @@ def test_readme_ur5_exports_urscript_and_a_bag(repo_root, tmp_path):
     with Reader(out / "trajectory_bag") as reader:
         assert [c.msgtype for c in reader.connections] == ["trajectory_msgs/msg/JointTrajectory"]
         assert reader.message_count == 1
+
+
+def test_plan_export_needs_out(paper_toml, capsys):
+    assert main(["plan", str(paper_toml), "--export", "ros2"]) == 2
+    assert "--export: needs --out DIR" in _error_line(capsys)
+
+
+def test_export_set_overrides_joint_names(result_json, tmp_path):
+    out = tmp_path / "s.csv"
+    names = '["a1","a2","a3","a4","a5","a6"]'
+    assert (
+        main(
+            [
+                "export",
+                str(result_json),
+                "--format",
+                "stream",
+                "--out",
+                str(out),
+                "--set",
+                f"robot.joint_names={names}",
+            ]
+        )
+        == 0
+    )
+    assert out.read_text().splitlines()[0].startswith("t [s],a1 [rad],a2 [rad],")
+
+
+def test_result_json_restores_infinite_limits(paper, tmp_path):
+    cfg = paper.config
+    cfg["robot"]["jerk_max"] = [6.0, float("inf"), 6.0, 6.0, 6.0, 6.0]
+    cfg["robot"]["q_min"] = [float("-inf")] * 6
+    cfg["robot"]["q_max"] = [float("inf"), 3.0, 3.0, 3.0, 3.0, 3.0]
+    path = tmp_path / "result.json"
+    write_json({"config": cfg, "mean": {"x": list(X)}}, path)
+    assert json.loads(path.read_text())["config"]["robot"]["jerk_max"][1] is None
+    problem, x = controller.load_result(path)
+    assert x == list(X)
+    robot = problem.config["robot"]
+    assert robot["jerk_max"][1] == float("inf") and robot["q_min"] == [float("-inf")] * 6
+    assert robot["q_max"][0] == float("inf") and problem.has_jerk_limit

@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 
 from .. import _core
+from ..config import apply_overrides
 from ..problem import Problem
 from . import ros2, stream, urscript
 from .options import DEFAULT_RATE, FILE_NAMES, FORMATS, ExportOptions, parse_formats, resolve_options
@@ -156,12 +157,13 @@ def suggest_rate(problem: Any, x: Any, opts: ExportOptions) -> tuple:
     return cands[hi], ""
 
 
-def load_result(path: str | Path) -> tuple:
+def load_result(path: str | Path, overrides: Any = ()) -> tuple:
     """The problem and the plan x of a ``tetraj plan --out DIR`` result (DIR/result.json): the
     resolved configuration (``config``) and the mean plan's x (``mean.x``), without planning again.
 
     Relative file paths in the configuration (robot.urdf, path.file) are taken from the working
-    directory, as ``tetraj plan`` had them.
+    directory, as ``tetraj plan`` had them. ``overrides`` (``"KEY=VALUE"`` strings or a mapping, as
+    ``--set``) change the saved configuration, e.g. ``robot.joint_names``.
     """
     path = Path(path)
     with open(path, encoding="utf-8") as f:
@@ -173,7 +175,9 @@ def load_result(path: str | Path) -> tuple:
         raise _core.InputError(
             f"{path}: not a tetraj plan result (expected the keys config and mean.x of `tetraj plan --out`)"
         )
-    return Problem(_restore_inf(doc["config"])), [float(v) for v in doc["mean"]["x"]]
+    config = _restore_inf(doc["config"])
+    problem = Problem(apply_overrides(config, overrides) if overrides else config)
+    return problem, [float(v) for v in doc["mean"]["x"]]
 
 
 def _restore_inf(value: Any, key: str = "") -> Any:

@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 from typing import Any, Callable
 
+from .. import _core
 from . import (
     DEFAULT_RATE,
     FILE_NAMES,
@@ -19,12 +20,18 @@ from . import (
 )
 from .options import require_rosbags
 
+InputError = _core.InputError
+
 EXIT_OK, EXIT_USER_ERROR, EXIT_LIMIT = 0, 2, 3
 
 
-def check_plan_exports(formats: str | None) -> None:
-    """``--export`` checked before planning: known formats, and rosbags installed for ros2-bag."""
-    if formats is not None and "ros2-bag" in parse_formats(formats):
+def check_plan_exports(formats: str | None, out: str | None = None) -> None:
+    """``--export`` checked before planning: with --out, known formats, rosbags installed for ros2-bag."""
+    if formats is None:
+        return
+    if not out:
+        raise InputError("--export: needs --out DIR (the exports are written into that folder)")
+    if "ros2-bag" in parse_formats(formats):
         require_rosbags()
 
 
@@ -69,6 +76,7 @@ def add_export(sub: Any) -> argparse.ArgumentParser:
         metavar="N",
         help="urscript: standard digital output N high during the uniform section",
     )
+    # (--set KEY=VALUE, added to every command, overrides the saved configuration, e.g. robot.joint_names)
     ex.add_argument("--strict", action="store_true", help="refuse (exit 2) when a limit is exceeded")
     ex.set_defaults(func=cmd_export)
     return ex
@@ -76,7 +84,7 @@ def add_export(sub: Any) -> argparse.ArgumentParser:
 
 def cmd_export(args: argparse.Namespace) -> int:
     """``tetraj export``: rebuild the plan from result.json, write one export, print its re-verification."""
-    problem, x = load_result(args.result)
+    problem, x = load_result(args.result, args.set or ())
     report = export(
         problem,
         x,

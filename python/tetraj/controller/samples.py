@@ -48,6 +48,8 @@ class Points:
         Joint names.
     period : float
         The sample period T [s].
+    t_f : float
+        The plan's total time [s].
     """
 
     t: np.ndarray
