@@ -332,3 +332,11 @@ def test_ros2_rate_too_coarse_for_the_corners_is_reported_with_a_rate_that_does(
     assert controller.export(smooth, x, "ros2", tmp_path / "b.yaml", rate=100).reverification.ok
     linear = controller.export(smooth, x, "stream", tmp_path / "s.csv", rate=250).reverification
     assert linear.ok and linear.worst["qddd"].ratio < 0.95
+
+
+@pytest.mark.parametrize("v", [1e-05, -3e-20, 1e300, 0.1, -0.0, 5e-324, 2.5e16, 1.0 / 3.0])
+def test_yaml_floats_read_back_exactly(v):
+    from tetraj.controller.ros2 import yaml_float
+
+    got = yaml.safe_load(f"a: [{yaml_float(v)}]")["a"][0]
+    assert isinstance(got, float) and got == v and math.copysign(1.0, got) == math.copysign(1.0, v)
