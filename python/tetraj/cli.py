@@ -43,6 +43,7 @@ from .batch_cli import add_batch, add_front
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
+from .controller.commands import add_export, check_plan_exports, plan_exports
 from .corners import corner_summary, summary_lines
 from .export import check_output_file, to_jsonable, write_json, write_trajectory_csv
 from .junctions import jerk_warning, junction_steps
@@ -273,6 +274,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if not 1 <= args.runs <= MAX_RUNS:
         raise ConfigError(f"--runs: expected a positive integer <= {MAX_RUNS}, got {args.runs}")
     _check_output_file(args.json)
+    check_plan_exports(args.export, args.out)
     problem = load(args.config, args.set or ())
     phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
@@ -318,6 +320,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if args.compare_corners:
         doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     phases.lap("report")
+    if args.out and args.export:
+        doc["exports"], warnings = plan_exports(problem, x, Path(args.out), args.export, say)
+        loud += warnings
     if args.out:
         written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
         say()
@@ -667,7 +672,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for add in (_add_plan, _add_evaluate, _add_compare, _add_check, add_batch, add_front):
+    for add in (_add_plan, _add_evaluate, _add_compare, _add_check, add_batch, add_front, add_export):
         p = add(sub)
         p.add_argument(
             "--set",
@@ -696,6 +701,12 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
+    plan.add_argument(
+        "--export",
+        default=None,
+        metavar="FORMATS",
+        help="with --out: ros2,ros2-bag,urscript,stream (docs/export.md)",
+    )
     plan.add_argument(
         "--compare-corners",
         action="store_true",
