@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..export import atomic_write, check_output_file
+from ..export import atomic_write
 from .options import require_rosbags
 
 #: The bag's topic: the joint_trajectory_controller's own subscription (``ros2 bag play`` feeds it).
@@ -106,7 +106,6 @@ def write_bag(points: object, path: str | Path) -> Path:
 
     path = Path(path)
     if path.exists() and not path.is_dir():
-        check_output_file(path.parent / path.name)
         raise FileExistsError(17, "exists and is not a folder; expected a rosbag2 folder name", str(path))
     typestore = get_typestore(Stores.ROS2_HUMBLE)
     parent = tempfile.mkdtemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
