@@ -10,6 +10,9 @@
   V.set_3d_pane_size = (w, h) => paneSize(w, h === undefined ? pane.clientHeight : h);
   const state = { frame: 0, playing: true, ready: false, frames: D.anim.t.length, rendered: 0 };
   window.tetraj = state;
+  // for tests and the console: the pose (column-major 4x4) of body b as shown, and the shape count
+  state.pose = (b) => Array.from(V.scene_tree.find(["robot", "b" + b]).object.matrix.elements);
+  state.meshes = () => D.shapes.filter((s) => s.kind === "mesh").length;
 
   function bytes(b64) {
     const s = atob(b64);

@@ -28,7 +28,14 @@ import numpy as np
 from . import _core
 from .results import ALL_QUANTITIES, UNITS, to_plain
 
-__all__ = ["write_report", "report_from_result", "limit_ratios", "slow_places", "box_bounds_held"]
+__all__ = [
+    "write_report",
+    "report_from_result",
+    "require_viewer",
+    "limit_ratios",
+    "slow_places",
+    "box_bounds_held",
+]
 
 #: Animation frames per second of the 3-D view (the trajectory is decimated to it).
 FPS = 30
@@ -400,7 +407,8 @@ def _why_slow(traj: Any, ratios: dict, places: list[dict], box: list[str]) -> st
     box_rows = "".join(f'<tr class="box"><td>box</td><td colspan="5">{html.escape(b)}</td></tr>' for b in box)
     none = "" if places or box else f"<p>No limit reaches {HOLD_RATIO} of itself and no bound is held.</p>"
     return (
-        f"{chart}<p>Where a limit (ratio &ge; {HOLD_RATIO}) or a bound of the optimiser's box holds the speed "
+        f"{chart}<p>Where a limit (ratio &ge; {HOLD_RATIO}) or a bound of the optimiser's box holds the "
+        "speed "
         "down; the 3-D path below is coloured by the same ratio (blue 0, red 1).</p>"
         '<table id="slow-places"><tr><th>#</th><th>limit</th><th>ratio</th><th>s [m]</th><th>t [s]</th>'
         f"<th>s range [m]</th></tr>{rows}{box_rows}</table>{none}"
@@ -459,14 +467,21 @@ pre{background:#f7f7f7;padding:.6em;overflow:auto;max-height:24em}
 """
 
 
-def _viewer_js() -> str:
-    """The MeshCat viewer's bundle (three.js inside), from the installed ``meshcat`` wheel (not imported)."""
+def require_viewer() -> Path:
+    """The MeshCat viewer's bundle (three.js inside) in the installed ``meshcat`` wheel (not imported);
+    MissingDependencyError when meshcat is not installed."""
+    from .compare import MissingDependencyError
+
     spec = util.find_spec("meshcat")
     if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError(
+        raise MissingDependencyError(
             "report.html needs the 3-D viewer of the PyPI package meshcat: pip install 'tetraj[report]'"
         )
-    return (Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js").read_text()
+    return Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js"
+
+
+def _viewer_js() -> str:
+    return require_viewer().read_text()
 
 
 def _scene(problem: Any, traj: Any, ratios: dict, places: list[dict], binding: dict, fps: int, budget: int):
@@ -564,11 +579,12 @@ def _script_json(value: Any) -> str:
     return json.dumps(to_plain(value, strict=True), allow_nan=False).replace("</", "<\\/")
 
 
-def report_from_result(result_json: str | Path, out: str | Path | None = None) -> Path:
-    """``tetraj report DIR/result.json``: the report of a written plan, beside it (``DIR/report.html``)."""
+def report_from_result(result_json: str | Path, out: str | Path | None = None, **options: Any) -> Path:
+    """``tetraj report DIR/result.json``: the report of a written plan, beside it (``DIR/report.html``);
+    ``options`` go to :func:`write_report` (fps, mesh_budget)."""
     from .problem import Problem
 
     path = Path(result_json)
     doc = json.loads(path.read_text())
     problem = Problem(doc["config"], source=doc.get("config_file"))
-    return write_report(problem, doc, out or path.with_name("report.html"))
+    return write_report(problem, doc, out or path.with_name("report.html"), **options)
