@@ -13,7 +13,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev liburdfdom-dev libeigen3-dev libgtest-dev python3-dev python3-venv)
+APT_PACKAGES=(g++ make cmake pkg-config liborocos-kdl-dev liburdfdom-dev libeigen3-dev libgtest-dev python3-dev python3-venv
+  chromium)  # chromium: the headless browser of tests/python/test_html_report.py (report.html)
 VENV=${TETRAJ_VENV:-.venv}
 PY=${TETRAJ_PYTHON:-python3}
 
@@ -54,9 +55,9 @@ install_package() {
     args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
     # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests;
     # [compare]: toppra, for `tetraj compare` and its tests; [dask], [ray]: the batch engines and their tests
-    python -m pip install -q ".[test,robots,compare,dask,ray]" "${args[@]}"
+    python -m pip install -q ".[test,robots,compare,dask,ray,report]" "${args[@]}"
   else
-    python -m pip install -q . "${args[@]}"
+    python -m pip install -q ".[report]" "${args[@]}"
   fi
 }
 
@@ -97,8 +98,8 @@ case "$job" in
     install_apt_packages
     make_venv
     install_package main
-    log "planning the paper's example: tetraj plan examples/paper.toml --runs 3 --out out/paper"
-    tetraj plan examples/paper.toml --runs 3 --out out/paper
+    log "planning the paper's example: tetraj plan examples/paper.toml --runs 3 --out out/paper --report"
+    tetraj plan examples/paper.toml --runs 3 --out out/paper --report
     ;;
   test)
     install_apt_packages
