@@ -17,6 +17,8 @@ Commands
     every joint, the orientation keys, and whether the robot can follow it (the first unreachable
     segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
     planned, 2 if not.
+``tetraj report DIR/result.json``
+    Write DIR/report.html, the self-contained page of a plan (also ``plan --report``; docs/report.md).
 ``tetraj batch SPEC``, ``tetraj front CONFIG``
     Many plans (folders, sweeps; threads, processes, Dask, Ray) and the time-energy front: see
     :mod:`tetraj.batch_cli`.
@@ -273,6 +275,10 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if not 1 <= args.runs <= MAX_RUNS:
         raise ConfigError(f"--runs: expected a positive integer <= {MAX_RUNS}, got {args.runs}")
     _check_output_file(args.json)
+    if args.report and not args.out:
+        raise ConfigError("--report: expected --out DIR too (report.html is written there)")
+    if args.report:
+        _require_viewer()
     problem = load(args.config, args.set or ())
     phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
@@ -320,6 +326,11 @@ def cmd_plan(args: argparse.Namespace) -> int:
     phases.lap("report")
     if args.out:
         written = _write_outputs(problem, doc, runs, x, Path(args.out), not args.no_plots, phases)
+        if args.report:
+            from .html_report import write_report
+
+            written.append(write_report(problem, doc, Path(args.out) / "report.html"))
+            phases.lap("report.html")
         say()
         say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
     doc["timings"] = dict(phases.seconds, total=phases.total())
@@ -678,7 +689,29 @@ def build_parser() -> argparse.ArgumentParser:
             help="override a configuration value, e.g. pso.seed=3 'robot.tau_max=[10,65,45,25,10,5]' "
             "(VALUE is a TOML literal; put --set after the positional arguments)",
         )
+    rep = sub.add_parser("report", help="write DIR/report.html from DIR/result.json of tetraj plan")
+    rep.add_argument("result", metavar="RESULT_JSON", help="result.json written by tetraj plan --out DIR")
+    rep.set_defaults(func=cmd_report)
     return parser
+
+
+def _require_viewer() -> None:
+    """``--report`` / ``tetraj report`` refused before any work when meshcat (tetraj[report]) is missing."""
+    from .html_report import require_viewer
+
+    try:
+        require_viewer()
+    except MissingDependencyError as e:
+        raise ConfigError(str(e)) from None
+
+
+def cmd_report(args: argparse.Namespace) -> int:
+    """``tetraj report RESULT_JSON``: the self-contained report.html beside it (docs/report.md)."""
+    from .html_report import report_from_result
+
+    _require_viewer()
+    print(f"Wrote {report_from_result(args.result)}")
+    return EXIT_OK
 
 
 def _add_plan(sub: Any) -> argparse.ArgumentParser:
@@ -696,6 +729,9 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
+    plan.add_argument(
+        "--report", action="store_true", help="with --out: write report.html (docs/report.md; tetraj[report])"
+    )
     plan.add_argument(
         "--compare-corners",
         action="store_true",
