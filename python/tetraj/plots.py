@@ -416,10 +416,33 @@ def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Fig
         spans = f"t_f {min(t_f):.6g} ... {max(t_f):.6g} s, J_e {min(J_e):.6g} ... {max(J_e):.6g} N² m² s"
         ax.text(0.02, 0.02, spans, transform=ax.transAxes, fontsize=8, color="0.3")
     ax.set_title("Time-energy front (w1 fixed, w2 swept)")
+    _note_flat_front(ax, t_f)
     ax.grid(True, alpha=0.3)
     ax.legend()
     fig.tight_layout()
     return fig
+
+
+#: A front whose t_f spans at most this [s] has no trade-off to show.
+FLAT_FRONT_TOL = 1e-9
+
+
+def _note_flat_front(ax: Any, t_f: Sequence[float]) -> None:
+    """A front with t_f constant within FLAT_FRONT_TOL says so, on readable ticks (1 ms either side),
+    instead of stretching rounding noise into a steep 'trade-off'."""
+    if len(t_f) < 2 or max(t_f) - min(t_f) > FLAT_FRONT_TOL:
+        return
+    mid = 0.5 * (max(t_f) + min(t_f))
+    ax.set_ylim(mid - 1e-3, mid + 1e-3)
+    ax.text(
+        0.5,
+        0.6,
+        f"t_f constant within {FLAT_FRONT_TOL:g} s: no trade-off over these w2",
+        transform=ax.transAxes,
+        ha="center",
+        fontsize=10,
+        color="tab:red",
+    )
 
 
 def fig_front(points: Mapping[str, Sequence[float]], marked_w2: float, path: str | Path) -> Path:
