@@ -17,6 +17,8 @@ Commands
     every joint, the orientation keys, and whether the robot can follow it (the first unreachable
     segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
     planned, 2 if not.
+``tetraj report DIR/result.json``
+    Write DIR/report.html, the self-contained page of a plan (also ``plan --report``; docs/report.md).
 ``tetraj batch SPEC``, ``tetraj front CONFIG``
     Many plans (folders, sweeps; threads, processes, Dask, Ray) and the time-energy front: see
     :mod:`tetraj.batch.cli`.
@@ -47,6 +49,7 @@ from .corners import corner_rows
 from .export import to_jsonable, write_json
 from .junctions import junction_steps
 from .problem import Problem, load
+from .report_command import add_report, check_plan_report, write_plan_report
 from .results import Result
 
 __all__ = ["main", "build_parser"]
@@ -111,6 +114,7 @@ def _plan_setup(args: argparse.Namespace, phases: outputs.Phases) -> tuple[Probl
         raise ConfigError(f"--runs: expected a positive integer <= {MAX_RUNS}, got {args.runs}")
     outputs.check_json_target(args.json)
     check_plan_exports(args.export, args.out)
+    check_plan_report(args.report, args.out)
     problem = load(args.config, args.set or ())
     phases.lap("set-up")
     settings = problem.pso_settings(seed=args.seed, threads=args.threads)
@@ -131,6 +135,8 @@ def _plan_files(
     """``--out`` (result.json, trajectory.csv, figures) and ``--json`` (a file, or stdout with '-')."""
     if args.out:
         written = outputs.write_plan_files(problem, doc, runs, x, Path(args.out), _figures(args), phases)
+        if args.report:
+            written.append(write_plan_report(problem, doc, Path(args.out), phases))
         say()
         say(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
     doc["timings"] = dict(phases.seconds, total=phases.total())
@@ -301,6 +307,7 @@ def build_parser() -> argparse.ArgumentParser:
             help="override a configuration value, e.g. pso.seed=3 'robot.tau_max=[10,65,45,25,10,5]' "
             "(VALUE is a TOML literal; put --set after the positional arguments)",
         )
+    add_report(sub)
     return parser
 
 
@@ -322,6 +329,7 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     plan.add_argument(
         "--export", metavar="FORMATS", help="with --out: ros2,ros2-bag,urscript,stream (docs/export.md)"
     )
+    plan.add_argument("--report", action="store_true", help="with --out: write report.html (docs/report.md)")
     plan.add_argument(
         "--compare-corners",
         action="store_true",
