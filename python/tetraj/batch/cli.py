@@ -19,10 +19,10 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
-from .batch import Batch, Outcome, plan_batch
-from .batch_spec import load_spec
-from .config import SCHEMA, ConfigError, load_toml, parse_override
+from ..config import SCHEMA, ConfigError, load_toml, parse_override
 from .engines import ENGINES
+from .run import Batch, Outcome, plan_batch
+from .spec import load_spec
 
 __all__ = ["add_batch", "add_front", "cmd_batch", "cmd_front", "front_points"]
 
@@ -166,7 +166,7 @@ def cmd_front(args: argparse.Namespace) -> int:
     batch = _run(args, args.config, {"cost.w2": weights}, "front")
     _report(batch, sys.stdout)
     if args.out and not batch.interrupted:
-        from . import plots
+        from .. import plots
 
         points = front_points(batch.rows)
         path = plots.fig_front(points, float(own), Path(args.out) / "front.png")
