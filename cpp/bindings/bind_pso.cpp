@@ -154,11 +154,8 @@ void bind_pso(py::module_& m) {
         // The PSO runs without the GIL; the callback runs on this (the calling) thread, re-acquires the
         // GIL, lets Ctrl-C through, and forwards to the Python callable if there is one.
         if (!progress.is_none() && !PyCallable_Check(progress.ptr()))
-          throw InputError(
-              "optimize.progress",
-              "expected a callable or None, got " + std::string(py::repr(progress)).substr(0, 60),
-              "optimize: progress: expected a callable or None, got " +
-                  std::string(py::repr(progress)).substr(0, 60));
+          throw InputError("optimize.progress", "expected a callable or None, got " +
+                                                    std::string(py::repr(progress)).substr(0, 60));
         PsoProgress cb = [&progress](int it, int N, double best) {
           py::gil_scoped_acquire gil;
           if (PyErr_CheckSignals() != 0) throw py::error_already_set();

@@ -103,8 +103,9 @@ int Profile::phase_index(double t) const {
 
 ProfileState Profile::at_phase(int k, double t) const {
   // (a phase outside 0..6 would read past the per-phase arrays)
-  if (k < 0 || k > 6) bad("Profile.at_phase", "phase", "phase = " + std::to_string(k) + ": expected 0..6");
-  if (std::isnan(t)) bad("Profile.at_phase", "t", "t = nan: expected a time [s]");
+  if (k < 0 || k > 6)
+    detail::fail("Profile.at_phase.phase", "phase = " + std::to_string(k) + ": expected 0..6");
+  if (std::isnan(t)) detail::fail("Profile.at_phase.t", "t = nan: expected a time [s]");
   const size_t i = static_cast<size_t>(k);
   const double tau = t - T_[i];
   const double a0 = acc0_[i], d = acc1_[i] - acc0_[i];
@@ -128,13 +129,14 @@ ProfileState Profile::at_phase(int k, double t) const {
 }
 
 ProfileState Profile::at(double t) const {
-  if (std::isnan(t)) bad("Profile.at", "t", "t = nan: expected a time [s] (clamped to [0, t_f])");
+  if (std::isnan(t)) detail::fail("Profile.at.t", "t = nan: expected a time [s] (clamped to [0, t_f])");
   t = std::clamp(t, 0.0, t_f_);
   return at_phase(phase_index(t), t);
 }
 
 double Profile::time_at(double s) const {
-  if (std::isnan(s)) bad("Profile.time_at", "s", "s = nan: expected an arc length [m] (clamped to [0, s_e])");
+  if (std::isnan(s))
+    detail::fail("Profile.time_at.s", "s = nan: expected an arc length [m] (clamped to [0, s_e])");
   if (s <= 0) return 0.0;
   if (s >= s_e_) return t_f_;
   // Phase whose s-range holds s, then Newton on s(t) - s (s' = sd > 0 inside (0, t_f)) kept inside a

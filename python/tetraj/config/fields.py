@@ -172,28 +172,28 @@ class _Str(_Field):
 
 
 class _Enum(_Field):
-    """The name of a value of a core option enum (``_core.BoundHandling``, ...): the choices are the
-    enum's ``names`` and the core converts the name, so a bad one is the core's error (under the key)."""
+    """The name of a value of a core option enum (``_core.BoundHandling`` or its name
+    ``"BoundHandling"``): the choices are the enum's ``names`` and the core converts the name, so a bad
+    one is the core's error (under the key). The resolved value stays the name."""
 
     def __init__(self, enum: Any, default: Any = _REQUIRED, doc: str = ""):
         super().__init__(default, doc)
-        self.enum = enum
-        self.choices = tuple(enum.names)
+        self.enum = getattr(_core, enum) if isinstance(enum, str) else enum
+        self.choices = tuple(self.enum.names)
 
     def default_value(self, ctx: dict) -> Any:
         return str(super().default_value(ctx))
 
     def describe(self, ctx: dict | None = None) -> str:
-        return "one of " + ", ".join(self.choices)
+        return "one of " + ", ".join(f'"{c}"' for c in self.choices)
 
     def convert(self, value: Any, key: str, ctx: dict) -> str:
         if not isinstance(value, str):
             raise _fail(key, self.describe(), value)
         try:
-            self.enum(value)
+            return str(self.enum(value))
         except _core.InputError as e:
             raise ConfigError(f"{key}: {e.detail}") from e
-        return value
 
 
 def _numbers(

@@ -6,33 +6,8 @@ import difflib
 from collections.abc import Mapping
 from typing import Any
 
-from .. import _core
 from .errors import ConfigError, _fail
 from .fields import _Field, _Float, _Int, _Matrix3, _numbers, _Rows, _Vec
-
-
-class _Enum(_Field):
-    """The name of a value of a core option enum (``_core.<enum>``, e.g. ``"CornerBlendKind"``): the core
-    converts it (``_core.<enum>(name)``, whose InputError names its C++ field, mapped onto the key by
-    core_fields' table) and the choices are its ``names``. The resolved value stays the name."""
-
-    def __init__(self, enum: str, default: Any, doc: str = ""):
-        super().__init__(default, doc)
-        self.enum = enum
-
-    def describe(self, ctx: dict | None = None) -> str:
-        return "one of " + ", ".join(f'"{c}"' for c in getattr(_core, self.enum).names)
-
-    def default_value(self, ctx: dict) -> Any:
-        return str(super().default_value(ctx))
-
-    def convert(self, value: Any, key: str, ctx: dict) -> str:
-        from .core_fields import config_keys  # (core_fields imports the schema, which imports this)
-
-        if not isinstance(value, str):
-            raise _fail(key, self.describe(), value)
-        with config_keys():
-            return str(getattr(_core, self.enum)(value))
 
 
 class _Radii(_Field):

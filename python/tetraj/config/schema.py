@@ -27,7 +27,7 @@ from .fields import (
     _Str,
     _Vec,
 )
-from .path_fields import _Enum, _OrientationKeys, _Radii, _Segments
+from .path_fields import _OrientationKeys, _Radii, _Segments
 
 _INF = math.inf
 
