@@ -101,6 +101,7 @@ add_library(tetraj_core STATIC
   cpp/src/jerk_kinematics.cpp
   cpp/src/redundant_path.cpp
   cpp/src/flow_kinematics.cpp
+  cpp/src/kernel_tables.cpp
   cpp/src/problem.cpp
   cpp/src/evaluate.cpp
   cpp/src/cruise_table.cpp

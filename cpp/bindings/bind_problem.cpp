@@ -16,20 +16,23 @@ void bind_ik(py::module_& m) {
   py::class_<IkOptions> ik(m, "IkOptions",
                            "Options of the IK along the path (s-grid density, Newton tolerances).");
   keyword_init(ik)
-      .def_readwrite("ds", &IkOptions::ds, "node spacing [m]")
-      .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment)
-      .def_readwrite("tolerance", &IkOptions::tolerance, "|dp| [m] + |dR| [rad]")
-      .def_readwrite("max_iterations", &IkOptions::max_iterations)
-      .def_readwrite("singular_tol", &IkOptions::singular_tol)
-      .def_readwrite("ill_conditioned_tol", &IkOptions::ill_conditioned_tol)
-      .def_readwrite("max_step", &IkOptions::max_step, "[rad]")
+      .def_readwrite("ds", &IkOptions::ds, "node spacing of the IK grid [m]")
+      .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment,
+                     "minimum IK intervals per segment")
+      .def_readwrite("tolerance", &IkOptions::tolerance, "IK convergence [m + rad]: |dp| [m] + |dR| [rad]")
+      .def_readwrite("max_iterations", &IkOptions::max_iterations, "Newton iterations per node")
+      .def_readwrite("singular_tol", &IkOptions::singular_tol, "refuse the path below this sigma_min")
+      .def_readwrite("ill_conditioned_tol", &IkOptions::ill_conditioned_tol,
+                     "flag nodes below this sigma_min (reported, not refused)")
+      .def_readwrite("max_step", &IkOptions::max_step, "largest Newton step [rad]")
       .def_readwrite("threads", &IkOptions::threads,
                      "threads for the grid's derivatives and RNEA (0: all cores)")
-      .def_readwrite("task", &IkOptions::task,
-                     "IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)")
+      .def_readwrite(
+          "task", &IkOptions::task,
+          "what the tool follows: the whole pose (6-D) or the tool axis (position and tool z, 5-D)")
       .def_readwrite("redundancy", &IkOptions::redundancy,
-                     "RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none")
-      .def_readwrite("redundancy_gain", &IkOptions::redundancy_gain, "k [1/m]")
+                     "secondary objective of a redundant robot's self-motion")
+      .def_readwrite("redundancy_gain", &IkOptions::redundancy_gain, "gain k of z(q) [1/m]")
       .def_readwrite("rest_posture", &IkOptions::rest_posture, "[rad]; empty: the start configuration");
 
   py::class_<IkResult>(m, "IkResult")
@@ -186,7 +189,7 @@ void bind_problem(py::module_& m) {
       .def_readwrite("w2", &ProblemOptions::w2, "weight of J_e [1/(N^2 m^2 s)]")
       .def_readwrite("sigma", &ProblemOptions::sigma, "penalty factor of eq. (11)")
       .def_readwrite("cruise", &ProblemOptions::cruise,
-                     "structured cruise phase: \"closed_form\" or \"sampled\"")
+                     "how the structured evaluation treats the cruise phase")
       .def_readwrite("ik", &ProblemOptions::ik);
 
   m.def(

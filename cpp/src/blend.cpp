@@ -10,14 +10,14 @@
 namespace tetraj {
 
 using detail::fail;
-using detail::kMessageDigits;
+using detail::kOptionDigits;
 using detail::kPi;
 using detail::num;
 
 namespace {
 
 // A computed number of the blend's messages (a length, a turn, a scale).
-std::string approx(double v) { return num(v, kMessageDigits); }
+std::string approx(double v) { return num(v, kOptionDigits); }
 
 // The names of a blend's arguments in its errors: its points ("points", "corners") and, non-empty, the
 // single radius of every corner ("radius", "corner_radius": radii then holds that one value).
@@ -122,7 +122,7 @@ class Blend {
     const bool given = one() ? radii_.at(0) != 0.0 : !radii_.empty();
     if (given)
       fail(one() ? args_.one_radius : "radii",
-           "expected no radius with corner_tolerance = " + num(blend_.tolerance) +
+           "expected no radius with corner_tolerance = " + num(blend_.tolerance, kOptionDigits) +
                " m (a corner blend is sized either by a radius or by its deviation from the corner; "
                "remove one of them), got " +
                (one() ? num(radii_.at(0)) + " m" : std::to_string(radii_.size()) + " radii"));

@@ -17,7 +17,7 @@ using detail::num;
 using detail::require;
 
 // The computed bounds of box_violation's reasons (4.2 reads better than 4.2000000000000002).
-constexpr int kBoxDigits = 10;
+constexpr int kBoxDigits = detail::kOptionDigits;
 
 bool finite(double v) { return std::isfinite(v); }
 

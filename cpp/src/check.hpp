@@ -22,6 +22,11 @@ inline constexpr int kMessageDigits = 6;
 /// sampled timing, TOPP's rows): enough to tell two values 1e-12 apart.
 inline constexpr int kTimingDigits = 12;
 
+/// Significant digits of an option value as the configuration quotes it (-0.0002 rather than -2e-04),
+/// of a bound computed from options (4.2 rather than 4.2000000000000002) and of the s and t of a
+/// PathError along the sampled trajectory.
+inline constexpr int kOptionDigits = 10;
+
 /// The one number formatter of messages: the shortest text that round-trips (digits == 0), or
 /// `digits` significant digits.
 inline std::string num(double v, int digits = 0) {

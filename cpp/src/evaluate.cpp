@@ -7,6 +7,7 @@
 
 #include "cruise_table.hpp"
 #include "eval_detail.hpp"
+#include "kernel_tables.hpp"
 #include "limit_tally.hpp"
 #include "sweep_kernel.hpp"
 
@@ -65,7 +66,7 @@ Evaluator::Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Prof
 // The pieces, the sample and block offsets of each, the buffers (they only grow: no allocation once
 // sized), and the result's fields that do not depend on the sweep.
 void Evaluator::lay_out(int samples) {
-  const bool closed = mode_ == Mode::structured && P_.cruise_table_;
+  const bool closed = mode_ == Mode::structured && P_.kernel_->cruise;
   build_pieces(prof_, P_.path(), samples, ws_, closed);
   total_ = blocks_ = 0;
   int sized = 0, sized_blocks = 0;  // as if every piece were sampled: the buffers' size does not depend on x
@@ -166,14 +167,14 @@ double Evaluator::sweep_structured() {
     const std::size_t seg = static_cast<std::size_t>(pc.segment);
     const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
     KernelSegment ks;
-    ks.rows = &P_.kernel_table_[first_node * 5 * np_];
+    ks.rows = &P_.kernel_->rows[first_node * 5 * np_];
     ks.s0 = P_.path().boundaries()[seg];
     ks.inv_h = 1.0 / jp.spacing(pc.segment);
     ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
-    if (jerk_) ks.jerk_rows = &P_.kernel_jerk_[first_node * np_];
+    if (jerk_) ks.jerk_rows = &P_.kernel_->jerk[first_node * np_];
     const std::size_t fb = static_cast<std::size_t>(pc.first_block) * C_;
-    J_e += sweep_chunked(np_, ks, P_.kernel_mu_.data(), kp, static_cast<std::size_t>(C_), &ws_.values[f * C_],
-                         &ws_.block_max[fb], &ws_.block_min[fb]);
+    J_e += sweep_chunked(np_, ks, P_.kernel_->mu.data(), kp, static_cast<std::size_t>(C_),
+                         &ws_.values[f * C_], &ws_.block_max[fb], &ws_.block_min[fb]);
   }
   return J_e;
 }
@@ -196,12 +197,12 @@ void Evaluator::cruise_range() {
   const int seg_a = path.segment_index(a.s);
   int seg_b = path.segment_index(b.s);
   if (seg_b > seg_a && path.boundaries()[static_cast<std::size_t>(seg_b)] >= b.s) --seg_b;
-  cruise_ = P_.cruise_table_->range(seg_a, a.s, seg_b, b.s, a.sd);
+  cruise_ = P_.kernel_->cruise->range(seg_a, a.s, seg_b, b.s, a.sd);
   have_cruise_ = true;
 }
 
 // The closed-form cruise's share of J_e: int tau^T tau ds / v between its ends.
-double Evaluator::sweep_cruise() const { return have_cruise_ ? P_.cruise_table_->energy(cruise_) : 0.0; }
+double Evaluator::sweep_cruise() const { return have_cruise_ ? P_.kernel_->cruise->energy(cruise_) : 0.0; }
 
 // The closed-form cruise's maxima, before the samples' (sampled_maxima raises them): |qd|, |qdd|
 // (, |qddd|) exactly; |tau| exactly, or with a peak refinement ratio where it can reach that share of
@@ -217,9 +218,9 @@ void Evaluator::cruise_maxima() {
     out_.at_segment(r, i) = pk.segment;
   };
   for (int i = 0; i < n_; ++i) {
-    for (int r = 1; r < Q_; ++r) raise(r, i, P_.cruise_table_->speed_like(r, i, R, out_.max_abs(r, i)));
+    for (int r = 1; r < Q_; ++r) raise(r, i, P_.kernel_->cruise->speed_like(r, i, R, out_.max_abs(r, i)));
     const double cutoff = ws_.refine_ratio > 0.0 ? ws_.refine_ratio * P_.limits()(i) : 0.0;
-    raise(0, i, P_.cruise_table_->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_heap));
+    raise(0, i, P_.kernel_->cruise->torque(i, R, out_.max_abs(0, i), cutoff, ws_.cruise_heap));
   }
 }
 

@@ -9,7 +9,7 @@
 namespace tetraj {
 
 using detail::fail;
-using detail::kMessageDigits;
+using detail::kOptionDigits;
 using detail::kPi;
 using detail::num;
 
@@ -44,8 +44,8 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
     // (The key, not its s alone: keys may be placed by a fraction of the length or a waypoint.)
     if (i > 0 && !(s_[i] > s_[i - 1] + 1e-9))
       fail(field, detail::expected("an arc length > s of key " + std::to_string(i - 1) + " = " +
-                                       num(s_[i - 1], kMessageDigits) + " m (key arc lengths must increase)",
-                                   num(s_[i], kMessageDigits) + " m"));
+                                       num(s_[i - 1], kOptionDigits) + " m (key arc lengths must increase)",
+                                   num(s_[i], kOptionDigits) + " m"));
     if (!is_rotation(R_[i])) fail(field + ".R", kRotation + format_matrix(R_[i]));
     R_[i] = orthonormal(R_[i]);
   }
@@ -57,7 +57,7 @@ InterpolatedOrientation::InterpolatedOrientation(std::vector<double> s, std::vec
            detail::expected("keys " + std::to_string(i) + " and " + std::to_string(i + 1) +
                                 " less than pi - 1e-6 rad apart (the shortest rotation between them is "
                                 "ambiguous otherwise; insert an intermediate key)",
-                            num(rel.angle(), kMessageDigits) + " rad"));
+                            num(rel.angle(), kOptionDigits) + " rad"));
     axis_.push_back(R_[i] * (rel.angle() * rel.axis()));
   }
 }

@@ -8,7 +8,7 @@
 namespace tetraj {
 
 using detail::fail;
-using detail::kMessageDigits;
+using detail::kOptionDigits;
 using detail::kPi;
 using detail::num;
 
@@ -22,7 +22,7 @@ void check_keys_on_path(const Orientation& orientation, double length) {
   for (size_t i = 0; i < s.size(); ++i)
     if (s[i] > length + 1e-9)
       fail("InterpolatedOrientation.keys[" + std::to_string(i) + "].s",
-           "expected an arc length in [0, " + num(length, kMessageDigits) + "] m (the path's length), got " +
+           "expected an arc length in [0, " + num(length, kOptionDigits) + "] m (the path's length), got " +
                num(s[i]));
 }
 
@@ -39,12 +39,12 @@ void check_keys_on_path(const Orientation& orientation, double length) {
     const Vector3 a = segments[k]->eval(segments[k]->length()).p, b = segments[k + 1]->eval(0.0).p;
     fail(field, "segment " + std::to_string(k + 1) + " ends at " + detail::vec(a) + " but segment " +
                     std::to_string(k + 2) + " starts at " + detail::vec(b) + " (gap " +
-                    num(j.gap, kMessageDigits) + " m, expected <= 1e-9 m; joint " + names +
-                    ", tangent angle " + num(j.angle, kMessageDigits) + " rad)");
+                    num(j.gap, kOptionDigits) + " m, expected <= 1e-9 m; joint " + names +
+                    ", tangent angle " + num(j.angle, kOptionDigits) + " rad)");
   }
-  fail(field, "the tangent turns by " + num(j.angle, kMessageDigits) + " rad (" +
-                  num(j.angle * 180.0 / kPi, kMessageDigits) + " deg) between " + names +
-                  " at s = " + num(j.s, kMessageDigits) + " m (gap " + num(j.gap, kMessageDigits) +
+  fail(field, "the tangent turns by " + num(j.angle, kOptionDigits) + " rad (" +
+                  num(j.angle * 180.0 / kPi, kOptionDigits) + " deg) between " + names +
+                  " at s = " + num(j.s, kOptionDigits) + " m (gap " + num(j.gap, kOptionDigits) +
                   " m; expected a tangent-continuous path, angle <= 1e-6 rad: a corner needs infinite "
                   "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
 }

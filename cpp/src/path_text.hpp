@@ -11,19 +11,19 @@ namespace tetraj::detail {
 
 inline constexpr double kPi = 3.14159265358979323846;
 
-/// A vector as "[a, b, ...]" of num(v_i, digits): a computed point or configuration at kMessageDigits,
+/// A vector as "[a, b, ...]" of num(v_i, digits): a computed point or configuration at kOptionDigits,
 /// one the caller gave (a seed, a rest posture) with digits = 0, exactly.
 template <class Derived>
-std::string vec(const Eigen::MatrixBase<Derived>& v, int digits = kMessageDigits) {
+std::string vec(const Eigen::MatrixBase<Derived>& v, int digits = kOptionDigits) {
   std::string out = "[";
   for (Eigen::Index i = 0; i < v.size(); ++i) out += (i ? ", " : "") + num(v(i), digits);
   return out + "]";
 }
 
 /// A computed number next to one it must be told apart from (a need beside the length it exceeds, the
-/// largest radius beside the one refused): kMessageDigits, or more until the two texts differ.
+/// largest radius beside the one refused): kOptionDigits, or more until the two texts differ.
 inline std::string num_apart(double v, const std::string& other) {
-  for (int digits = kMessageDigits; digits < 17; ++digits)
+  for (int digits = kOptionDigits; digits < 17; ++digits)
     if (num(v, digits) != other) return num(v, digits);
   return num(v);
 }

@@ -7,6 +7,7 @@
 
 #include "cubic_stencil.hpp"
 #include "eval_detail.hpp"
+#include "kernel_tables.hpp"
 #include "structured_formula.hpp"
 #include "sweep_kernel.hpp"
 
@@ -299,7 +300,7 @@ double Evaluator::structured_value(int r, int i, const Piece& pc, double t) {
   double w[4];
   const int j0 = cubic_stencil(x, m, w);
   const double* row =
-      &P_.kernel_table_[static_cast<std::size_t>(first + j0) * 5 * np_ + static_cast<std::size_t>(i)];
+      &P_.kernel_->rows[static_cast<std::size_t>(first + j0) * 5 * np_ + static_cast<std::size_t>(i)];
   auto coef = [&](int g) {
     double v = 0.0;
     for (int k = 0; k < 4; ++k) v += w[k] * row[static_cast<std::size_t>(k * 5 + g) * np_];

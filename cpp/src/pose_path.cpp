@@ -100,7 +100,7 @@ PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const Po
                      detail::expected("a unit quaternion (norm 1 to 1e-3)",
                                       "(qw, qx, qy, qz) = (" + detail::num(v[3]) + ", " + detail::num(v[4]) +
                                           ", " + detail::num(v[5]) + ", " + detail::num(v[6]) + ") of norm " +
-                                          detail::num(q.norm(), detail::kMessageDigits)));
+                                          detail::num(q.norm(), detail::kOptionDigits)));
   r.pose.R = q.normalized().toRotationMatrix();
   return r;
 }

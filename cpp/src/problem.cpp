@@ -6,9 +6,9 @@
 #include <sstream>
 
 #include "check.hpp"
-#include "cruise_table.hpp"
 #include "eval_detail.hpp"
 #include "ik_detail.hpp"
+#include "kernel_tables.hpp"
 #include "structured_formula.hpp"
 #include "thread_pool.hpp"
 
@@ -36,33 +36,8 @@ using detail::kMessageDigits;
 using detail::num;
 using detail::require;
 
-// The numbers of this file's messages: 10 significant digits (the option values as the configuration
-// quotes them, -0.0002 rather than -2e-04; lengths and times along the path in a PathError).
-constexpr int kDigits = 10;
-
-// The sweep kernel's tables (g', g'', a, b, c per node, g''' with a jerk limit), padded to np joints
-// with zeros: rows written in chunks of 64 nodes on the workers.
-void fill_kernel_tables(const std::vector<JointPathNode>& nodes, int n, int np, bool jerk,
-                        detail::ThreadPool& pool, detail::UninitVector<double>& kernel_table,
-                        detail::UninitVector<double>& kernel_jerk) {
-  const size_t N = nodes.size(), P = static_cast<size_t>(np);
-  kernel_table.resize(N * 5 * P);  // (uninitialised: every entry is written below)
-  if (jerk) kernel_jerk.resize(N * P);
-  auto rows = [&](int c, int) {
-    check_interrupt();
-    for (size_t k = 64 * static_cast<size_t>(c); k < std::min(N, 64 * static_cast<size_t>(c + 1)); ++k) {
-      const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
-      for (size_t g = 0; g < 5; ++g) {
-        double* row = &kernel_table[(k * 5 + g) * P];
-        for (int i = 0; i < np; ++i) row[i] = i < n ? (*parts[g])(i) : 0.0;
-      }
-      if (jerk)
-        for (int i = 0; i < np; ++i)
-          kernel_jerk[k * P + static_cast<size_t>(i)] = i < n ? nodes[k].dddq(i) : 0.0;
-    }
-  };
-  pool.run(static_cast<int>((N + 63) / 64), rows);
-}
+// The numbers of this file's messages: the option values and the s, t of a PathError.
+constexpr int kDigits = detail::kOptionDigits;
 
 }  // namespace
 
@@ -99,8 +74,8 @@ namespace detail {
 
 // Intervals of a ramp piece of the closed-form cruise, for `want` at the sample density: composite
 // Gauss-Lobatto on a quarter as many samples, want / 16 panels of 4 (rounded up), at least 2. Against a
-// dense reference its J_e errs less than Simpson on `want` (bench/README.md, "fifth session"), at a
-// quarter of the kernel's work.
+// dense reference its J_e errs less than Simpson on `want` (docs/performance.md, "The closed-form cruise"),
+// at a quarter of the kernel's work.
 namespace {
 int lobatto_intervals(int want) { return 4 * std::max(2, (want + 15) / 16); }
 }  // namespace
@@ -153,50 +128,52 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
   }
 }
 
-ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof,
-                            double t, int phase, int segment, bool need_q) {
-  const ProfileState st = prof.at_phase(phase, t);
+namespace {
+
+// Structured mode: q, g', g'', a, b, c interpolated on the grid, the formulas of structured_formula.hpp.
+void structured_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, int segment,
+                       bool need_q) {
   const int n = ws.n;
   const double sd = st.sd, sdd = st.sdd, sd2 = sd * sd;
-  if (mode == Mode::structured) {
-    double* b = ws.buf.data();
-    P.joint_path().interpolate(segment, st.s, b, need_q ? 0 : 1);
-    if (need_q)
-      for (int i = 0; i < n; ++i) ws.q(i) = b[i];
-    for (int i = 0; i < n; ++i) {
-      const double g1 = b[n + i], g2 = b[2 * n + i];
-      ws.qd(i) = joint_speed(g1, sd);
-      ws.qdd(i) = joint_acceleration(g1, g2, sd2, sdd);
-      ws.tau(i) = joint_torque(b[3 * n + i], b[4 * n + i], b[5 * n + i], ws.mu(i), ws.qd(i), sd2, sdd);
-    }
-    return st;
+  double* b = ws.buf.data();
+  P.joint_path().interpolate(segment, st.s, b, need_q ? 0 : 1);
+  if (need_q)
+    for (int i = 0; i < n; ++i) ws.q(i) = b[i];
+  for (int i = 0; i < n; ++i) {
+    const double g1 = b[n + i], g2 = b[2 * n + i];
+    ws.qd(i) = joint_speed(g1, sd);
+    ws.qdd(i) = joint_acceleration(g1, g2, sd2, sdd);
+    ws.tau(i) = joint_torque(b[3 * n + i], b[4 * n + i], b[5 * n + i], ws.mu(i), ws.qd(i), sd2, sdd);
   }
-  if (P.joint_path().redundant()) {
-    redundant_direct_sample(P, ws, st, segment);
-    return st;
-  }
-  const PathSample ps = P.path().eval_on(segment, st.s);
-  const Pose target{ps.orientation.R, ps.point.p};
-  const IkOptions& ik = P.options().ik;
-  // Warm start: the previous sample's solution moved along its Taylor polynomial q + g' ds + g'' ds^2/2
-  // when it is near (within a few grid nodes), else the nearest grid node, which holds the branch of the
-  // path. The IK refines ws.q in place.
-  if (ws.have_q && !(std::abs(st.s - ws.s_prev) <= 4.0 * ik.ds)) ws.have_q = false;
+}
+
+// Warm start: the previous sample's solution moved along its Taylor polynomial q + g' ds + g'' ds^2/2
+// when it is near (within a few grid nodes), else the nearest grid node, which holds the branch of the
+// path. The IK refines ws.q in place.
+void warm_start(const Problem& P, EvalWorkspace::Impl& ws, double s, int segment) {
+  if (ws.have_q && !(std::abs(s - ws.s_prev) <= 4.0 * P.options().ik.ds)) ws.have_q = false;
   if (ws.have_q) {
-    const double ds = st.s - ws.s_prev;
+    const double ds = s - ws.s_prev;
     ws.q += ws.g1 * ds + ws.g2 * (0.5 * ds * ds);
   } else {
-    ws.q = P.joint_path().nearest_node(segment, st.s).q;
+    ws.q = P.joint_path().nearest_node(segment, s).q;
   }
-  // The prediction is often already within the IK tolerance; aim 100x below it so that q(t) is smooth
-  // to well below the tolerance, and accept what meets the tolerance itself. The prediction's error is
-  // O(ds^3) (a median residual of 3e-9 on the paper's path, 1e-6 with the tangent alone), so one Newton
-  // step (quadratic convergence) usually reaches the aim: two FK per sample, the second giving the J
-  // of the derivatives (three with the tangent alone).
+}
+
+// The IK of one direct sample into ws.q (and its last Jacobian into ws.J), or a PathError at s, t.
+// The prediction is often already within the IK tolerance; aim 100x below it so that q(t) is smooth
+// to well below the tolerance, and accept what meets the tolerance itself. The prediction's error is
+// O(ds^3) (a median residual of 3e-9 on the paper's path, 1e-6 with the tangent alone), so one Newton
+// step (quadratic convergence) usually reaches the aim: two FK per sample, the second giving the J
+// of the derivatives (three with the tangent alone).
+void solve_direct_ik(const Problem& P, EvalWorkspace::Impl& ws, const PathSample& ps, double t, int segment) {
+  const IkOptions& ik = P.options().ik;
+  const Pose target{ps.orientation.R, ps.point.p};
+  warm_start(P, ws, ps.s, segment);
   const double aim = ik.tolerance * 1e-2;
   detail::IkStatus solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   if (!(solved.residual <= ik.tolerance) && ws.have_q) {  // (from the node again would fail again)
-    ws.q = P.joint_path().nearest_node(segment, st.s).q;
+    ws.q = P.joint_path().nearest_node(segment, ps.s).q;
     solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   }
   if (!(solved.residual <= ik.tolerance)) {
@@ -206,6 +183,12 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
                     ps.s, segment);
   }
   ws.have_q = true;
+}
+
+// Direct mode: the IK at the sample, the joint rates from its Jacobian, RNEA plus viscous friction.
+void direct_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& st, double t, int segment) {
+  const PathSample ps = P.path().eval_on(segment, st.s);
+  solve_direct_ik(P, ws, ps, t, segment);
   // The grid already vetted the Jacobian's conditioning; no SVD per sample. J is the IK's last one.
   const detail::Lu6 lu(ws.J);
   Vector6 dq, ddq;
@@ -213,10 +196,23 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   ws.g1 = dq;
   ws.g2 = ddq;
   ws.s_prev = st.s;
-  ws.qd = dq * sd;
-  ws.qdd = ddq * sd2 + dq * sdd;
+  ws.qd = dq * st.sd;
+  ws.qdd = ddq * (st.sd * st.sd) + dq * st.sdd;
   ws.solver.rnea(ws.q, ws.qd, ws.qdd, ws.tau);
   ws.tau += ws.mu.cwiseProduct(ws.qd);
+}
+
+}  // namespace
+
+ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws, const Profile& prof,
+                            double t, int phase, int segment, bool need_q) {
+  const ProfileState st = prof.at_phase(phase, t);
+  if (mode == Mode::structured)
+    structured_sample(P, ws, st, segment, need_q);
+  else if (P.joint_path().redundant())
+    redundant_direct_sample(P, ws, st, segment);
+  else
+    direct_sample(P, ws, st, t, segment);
   return st;
 }
 
@@ -262,17 +258,8 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
     limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max(), robot.jerk_max();
   else
     limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
-  const int np = (n + 3) / 4 * 4;
-  fill_kernel_tables(joint_path_->nodes(), n, np, quantities_ == 4, *pool, kernel_table_, kernel_jerk_);
-  kernel_mu_.assign(static_cast<size_t>(np), 0.0);
-  for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
-  if (options.cruise == CruiseMode::closed_form) {
-    std::vector<double> s0(path.boundaries().begin(), path.boundaries().end() - 1), h;
-    for (int k = 0; k < path.num_segments(); ++k) h.push_back(joint_path_->spacing(k));
-    cruise_table_ = std::make_shared<const detail::CruiseTable>(
-        n, np, kernel_table_.data(), quantities_ == 4 ? kernel_jerk_.data() : nullptr,
-        joint_path_->segment_offsets(), s0, h, kernel_mu_.data(), pool.get());
-  }
+  kernel_ = detail::build_kernel_tables(*joint_path_, quantities_ == 4,
+                                        options.cruise == CruiseMode::closed_form, *pool);
 }
 
 double Problem::penalty(const VectorX& h, const VectorX& W, double sigma) {

@@ -8,7 +8,7 @@
 namespace tetraj {
 
 using detail::fail;
-using detail::kMessageDigits;
+using detail::kOptionDigits;
 using detail::kPi;
 using detail::num;
 
@@ -38,7 +38,7 @@ ArcSegment::ArcSegment(const Vector3& centre, const Vector3& start, const Vector
   radius_ = (start - centre).norm();
   if (!(radius_ > 1e-12))
     fail("ArcSegment.start",
-         "radius |start - centre| expected > 1e-12 m, got " + num(radius_, kMessageDigits));
+         "radius |start - centre| expected > 1e-12 m, got " + num(radius_, kOptionDigits));
   if (!(normal.norm() > 1e-12)) fail("ArcSegment.normal", "expected non-zero, got " + format_vector(normal));
   if (!(angle > 0.0 && angle <= 2.0 * kPi + 1e-12))
     fail("ArcSegment.angle", "expected in (0, 2 pi] rad, got " + num(angle));
@@ -76,12 +76,12 @@ void check_through(const Vector3& p0, const Vector3& p1, const Vector3& p2) {
   if (!(d01 > 1e-9) || !(d12 > 1e-9) || !(d02 > 1e-9))
     fail(!(d01 > 1e-9) ? "ArcSegment.through.via" : "ArcSegment.through.end",
          named + " expected 3 distinct points (> 1e-9 m apart), got |via - start| = " +
-             num(d01, kMessageDigits) + " m, |end - via| = " + num(d12, kMessageDigits) +
-             " m, |end - start| = " + num(d02, kMessageDigits) + " m");
+             num(d01, kOptionDigits) + " m, |end - via| = " + num(d12, kOptionDigits) +
+             " m, |end - start| = " + num(d02, kOptionDigits) + " m");
   const double sin_at_via = (p1 - p0).cross(p2 - p1).norm() / (d01 * d12);
   if (!(sin_at_via > 1e-9))
     fail("ArcSegment.through.via",
-         named + " are collinear (sin of the turn at via = " + num(sin_at_via, kMessageDigits) +
+         named + " are collinear (sin of the turn at via = " + num(sin_at_via, kOptionDigits) +
              ", expected > 1e-9): no circle passes through them; use a line");
 }
 

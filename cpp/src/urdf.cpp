@@ -182,7 +182,8 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
     lim.tau_max = j.limits->effort;
     if (j.type == urdf::Joint::REVOLUTE) {
       if (!(j.limits->lower < j.limits->upper))
-        fail(jf + ".limit", "<limit lower upper> = [" + str(j.limits->lower) + ", " + str(j.limits->upper) +
+        fail(jf + ".limit", jn + ": <limit lower upper> = [" + str(j.limits->lower) + ", " +
+                                str(j.limits->upper) +
                                 "]: expected lower < upper (a joint that cannot move should be fixed)");
       lim.q_min = j.limits->lower;
       lim.q_max = j.limits->upper;
@@ -195,11 +196,11 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
   if (j.dynamics) {
     if (!(j.dynamics->damping >= 0))
       fail(jf + ".dynamics.damping",
-           "<dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
+           jn + ": <dynamics damping> = " + str(j.dynamics->damping) + ": expected >= 0 [N m s/rad]");
     lim.viscous = j.dynamics->damping;
     if (j.dynamics->friction != 0.0 && !opt.ignore_coulomb_friction)
       fail(jf + ".dynamics.friction",
-           "<dynamics friction> = " + str(j.dynamics->friction) +
+           jn + ": <dynamics friction> = " + str(j.dynamics->friction) +
                " (Coulomb friction) is not modelled (tetraj has viscous friction only); set "
                "ignore_coulomb_friction "
                "to drop it");
@@ -211,7 +212,7 @@ JointLimits joint_limits(const urdf::Joint& j, const UrdfOptions& opt, const std
 Vector3 joint_axis(const urdf::Joint& j, const std::string& jn, const std::string& jf) {
   const Vector3 axis(j.axis.x, j.axis.y, j.axis.z);
   if (!axis.allFinite() || axis.norm() < 1e-12)
-    fail(jf + ".axis", "<axis> is zero (expected a nonzero direction)");
+    fail(jf + ".axis", jn + ": <axis> is zero (expected a nonzero direction)");
   return axis.normalized();
 }
 
@@ -234,7 +235,7 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     const std::string jn = "joint '" + j.name + "'", jf = "urdf.joints[" + j.name + "]";
     if (j.mimic)
       fail(jf + ".mimic",
-           "mimic joints are not supported on the chain (expected independent revolute joints)");
+           jn + ": mimic joints are not supported on the chain (expected independent revolute joints)");
     const std::string next = k + 1 < path.size() ? path[k + 1]->name : std::string();
     if (j.type == urdf::Joint::FIXED) {
       pending = compose(pending, origin);
@@ -244,7 +245,7 @@ UrdfChain build(const urdf::ModelInterface& model, const UrdfOptions& opt) {
     }
     if (j.type != urdf::Joint::REVOLUTE && j.type != urdf::Joint::CONTINUOUS)
       fail(jf + ".type",
-           std::string("type ") + type_name(j.type) +
+           jn + ": type " + type_name(j.type) +
                " is not supported (expected revolute, continuous or fixed joints between base_link and "
                "tip_link)");
     if (have_body) spec.links.push_back(body.link());

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -419,6 +419,244 @@ class UrdfChain:
         """
         RobotSpec with frames (not dh); qdd_max is +inf (not in URDF).
         """
+class CornerBlendKind:
+    """
+    How corners are blended: arc (tangent arcs), g2 (clothoid pairs).
+    
+    Members:
+    
+      arc
+    
+      g2
+    """
+    __members__: typing.ClassVar[dict[str, CornerBlendKind]]
+    arc: typing.ClassVar[CornerBlendKind]
+    g2: typing.ClassVar[CornerBlendKind]
+    names: typing.ClassVar[tuple] = ('arc', 'g2')
+    @typing.overload
+    def __eq__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PoseRotation:
+    """
+    The rotation columns of a pose file: quaternion or rpy.
+    
+    Members:
+    
+      quaternion
+    
+      rpy
+    """
+    __members__: typing.ClassVar[dict[str, PoseRotation]]
+    names: typing.ClassVar[tuple] = ('quaternion', 'rpy')
+    quaternion: typing.ClassVar[PoseRotation]
+    rpy: typing.ClassVar[PoseRotation]
+    @typing.overload
+    def __eq__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class IkTask:
+    """
+    What the tool follows: pose (6-D) or tool_axis (5-D, free about tool z).
+    
+    Members:
+    
+      pose
+    
+      tool_axis
+    """
+    __members__: typing.ClassVar[dict[str, IkTask]]
+    names: typing.ClassVar[tuple] = ('pose', 'tool_axis')
+    pose: typing.ClassVar[IkTask]
+    tool_axis: typing.ClassVar[IkTask]
+    @typing.overload
+    def __eq__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class RedundancyObjective:
+    """
+    Secondary objective of a redundant robot: rest_posture, joint_limits, manipulability or none.
+    
+    Members:
+    
+      rest_posture
+    
+      joint_limits
+    
+      manipulability
+    
+      none
+    """
+    __members__: typing.ClassVar[dict[str, RedundancyObjective]]
+    joint_limits: typing.ClassVar[RedundancyObjective]
+    manipulability: typing.ClassVar[RedundancyObjective]
+    names: typing.ClassVar[tuple] = ('rest_posture', 'joint_limits', 'manipulability', 'none')
+    none: typing.ClassVar[RedundancyObjective]
+    rest_posture: typing.ClassVar[RedundancyObjective]
+    @typing.overload
+    def __eq__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PathPoint:
     """
     P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
@@ -872,49 +1110,55 @@ class IkOptions:
     @property
     def ds(self) -> float:
         """
-        node spacing [m]
+        node spacing of the IK grid [m]
         """
     @ds.setter
     def ds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def ill_conditioned_tol(self) -> float:
-        ...
+        """
+        flag nodes below this sigma_min (reported, not refused)
+        """
     @ill_conditioned_tol.setter
     def ill_conditioned_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_iterations(self) -> int:
-        ...
+        """
+        Newton iterations per node
+        """
     @max_iterations.setter
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_step(self) -> float:
         """
-        [rad]
+        largest Newton step [rad]
         """
     @max_step.setter
     def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_nodes_per_segment(self) -> int:
-        ...
+        """
+        minimum IK intervals per segment
+        """
     @min_nodes_per_segment.setter
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def redundancy(self) -> str:
+    def redundancy(self) -> RedundancyObjective:
         """
-        secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"
+        secondary objective of a redundant robot's self-motion
         """
     @redundancy.setter
-    def redundancy(self, arg0: str) -> None:
+    def redundancy(self, arg0: RedundancyObjective) -> None:
         ...
     @property
     def redundancy_gain(self) -> float:
         """
-        k [1/m]
+        gain k of z(q) [1/m]
         """
     @redundancy_gain.setter
     def redundancy_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -929,17 +1173,19 @@ class IkOptions:
         ...
     @property
     def singular_tol(self) -> float:
-        ...
+        """
+        refuse the path below this sigma_min
+        """
     @singular_tol.setter
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def task(self) -> str:
+    def task(self) -> IkTask:
         """
-        "pose" (6-D) or "tool_axis" (5-D, free about tool z)
+        what the tool follows: the whole pose (6-D) or the tool axis (position and tool z, 5-D)
         """
     @task.setter
-    def task(self, arg0: str) -> None:
+    def task(self, arg0: IkTask) -> None:
         ...
     @property
     def threads(self) -> int:
@@ -952,7 +1198,7 @@ class IkOptions:
     @property
     def tolerance(self) -> float:
         """
-        |dp| [m] + |dR| [rad]
+        IK convergence [m + rad]: |dp| [m] + |dR| [rad]
         """
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1435,7 +1681,7 @@ class ProblemOptions:
     @property
     def cruise(self) -> CruiseMode:
         """
-        structured cruise phase: "closed_form" or "sampled"
+        how the structured evaluation treats the cruise phase
         """
     @cruise.setter
     def cruise(self, arg0: CruiseMode) -> None:

@@ -19,13 +19,16 @@ import gzip
 import html
 import json
 import math
-from importlib import resources, util
+from importlib.metadata import PackageNotFoundError, distribution
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import _core
+from .compare import MissingDependencyError
+from .config.urdf import urdf_file
+from .problem import Problem
 from .results import ALL_QUANTITIES, UNITS, to_plain
 
 __all__ = [
@@ -131,8 +134,6 @@ def box_bounds_held(x: Any, pso: dict, rel: float = 1e-6) -> list[str]:
 def _urdf_path(robot_cfg: dict) -> Path | None:
     if not robot_cfg.get("urdf"):
         return None
-    from .config.urdf import urdf_file
-
     return Path(urdf_file(robot_cfg["urdf"], robot_cfg.get("urdf_package")))
 
 
@@ -470,14 +471,15 @@ pre{background:#f7f7f7;padding:.6em;overflow:auto;max-height:24em}
 def require_viewer() -> Path:
     """The MeshCat viewer's bundle (three.js inside) in the installed ``meshcat`` wheel (not imported);
     MissingDependencyError when meshcat is not installed."""
-    from .compare import MissingDependencyError
-
-    spec = util.find_spec("meshcat")
-    if spec is None or not spec.submodule_search_locations:
+    try:
+        bundle = distribution("meshcat").locate_file("meshcat/viewer/dist/main.min.js")
+    except PackageNotFoundError:
+        bundle = None
+    if bundle is None or not Path(bundle).is_file():
         raise MissingDependencyError(
             "report.html needs the 3-D viewer of the PyPI package meshcat: pip install 'tetraj[report]'"
         )
-    return Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js"
+    return Path(bundle)
 
 
 def _viewer_js() -> str:
@@ -565,7 +567,7 @@ def write_report(
             "</script><script>",
             _viewer_js(),
             "</script><script>",
-            resources.files(__package__).joinpath("html_report.js").read_text(),
+            Path(__file__).with_name("html_report.js").read_text(),
             "</script></body></html>",
         ]
     )
@@ -582,8 +584,6 @@ def _script_json(value: Any) -> str:
 def report_from_result(result_json: str | Path, out: str | Path | None = None, **options: Any) -> Path:
     """``tetraj report DIR/result.json``: the report of a written plan, beside it (``DIR/report.html``);
     ``options`` go to :func:`write_report` (fps, mesh_budget)."""
-    from .problem import Problem
-
     path = Path(result_json)
     doc = json.loads(path.read_text())
     problem = Problem(doc["config"], source=doc.get("config_file"))

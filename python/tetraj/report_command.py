@@ -8,14 +8,13 @@ from typing import Any
 
 from .compare import MissingDependencyError
 from .config.errors import ConfigError
+from .html_report import report_from_result, require_viewer, write_report
 
 __all__ = ["add_report", "check_plan_report", "cmd_report", "write_plan_report"]
 
 
 def _require_viewer() -> None:
     """Refused before any work when meshcat (``tetraj[report]``) is missing."""
-    from .html_report import require_viewer
-
     try:
         require_viewer()
     except MissingDependencyError as e:
@@ -33,8 +32,6 @@ def check_plan_report(report: bool, out: str | None) -> None:
 
 def write_plan_report(problem: Any, doc: dict, out_dir: Path, phases: Any) -> Path:
     """Write ``out_dir/report.html`` of a plan's document; its own phase ``report.html``."""
-    from .html_report import write_report
-
     path = write_report(problem, doc, out_dir / "report.html")
     phases.lap("report.html")
     return path
@@ -42,8 +39,6 @@ def write_plan_report(problem: Any, doc: dict, out_dir: Path, phases: Any) -> Pa
 
 def cmd_report(args: argparse.Namespace) -> int:
     """``tetraj report RESULT_JSON``: the self-contained report.html beside it."""
-    from .html_report import report_from_result
-
     _require_viewer()
     print(f"Wrote {report_from_result(args.result)}")
     return 0

@@ -411,7 +411,7 @@ TEST(Waypoints, ErrorsNameTheWaypointAndTheNumbers) {
   std::string m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.0, 0.04}, false, o); });
   EXPECT_NE(
       m.find("from_waypoints.radii[1]: expected > 0 m at points[2] [0.45, 0.05, 0], where the path turns by "
-             "1.14021 rad"),
+             "1.140208721 rad"),
       std::string::npos)
       << m;
   m = message_of([&] { Path::from_waypoints(pts, {0.03, 0.02}, false, o); });
@@ -545,7 +545,7 @@ TEST(InterpolatedOrientation, BadKeysThrow) {
   EXPECT_NE(
       m.find("InterpolatedOrientation.keys[1]: expected keys 0 and 1 less than pi - 1e-6 rad apart (the "
              "shortest rotation between them is ambiguous otherwise; insert an intermediate key), got "
-             "3.14159 rad"),
+             "3.141592654 rad"),
       std::string::npos)
       << m;
   m = message_of(
@@ -596,10 +596,11 @@ TEST(TangentContinuity, ReportsAnglesGapsAndCurvatureJumps) {
   edge.angle = std::nextafter(tetraj::kPathMaxTurn, 1.0);
   EXPECT_FALSE(tetraj::accepted(edge));
   const std::string m = message_of([&] { Path(Segs{segs[0], segs[1]}, down()); });
-  EXPECT_NE(m.find("Path.segments[1]: the tangent turns by 1.5708 rad (90 deg) between segment 1 (line) and "
-                   "segment 2 (line) at s "
-                   "= 0.1 m (gap 0 m"),
-            std::string::npos)
+  EXPECT_NE(
+      m.find("Path.segments[1]: the tangent turns by 1.570796327 rad (90 deg) between segment 1 (line) and "
+             "segment 2 (line) at s "
+             "= 0.1 m (gap 0 m"),
+      std::string::npos)
       << m;
 }
 

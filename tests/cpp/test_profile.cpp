@@ -275,7 +275,7 @@ TEST(Profile, BadInputsNameTheArgument) {
   try {
     Profile(10.0, -1.0, 0.5, 1.0);
   } catch (const tetraj::InputError& e) {
-    EXPECT_STREQ(e.what(), "invalid profile: t_u = -1 s: expected >= 0");
+    EXPECT_STREQ(e.what(), "Profile.t_u: t_u = -1 s: expected >= 0");
     EXPECT_EQ(e.detail(), "t_u = -1 s: expected >= 0");
   }
 }

@@ -320,7 +320,7 @@ TEST(Urdf, BadInputThrowsNamingTheProblem) {
   expect_throws_with(from(replaced(xml, "<dynamics damping=\"0.5\" friction=\"0.0\"/>",
                                    "<dynamics damping=\"-0.5\" friction=\"0.0\"/>"),
                           "base_link", "tool_link"),
-                     "URDF: joint 'j1': <dynamics damping> = -0.5: expected >= 0 [N m s/rad]",
+                     "joint 'j1': <dynamics damping> = -0.5: expected >= 0 [N m s/rad]",
                      "urdf.joints[j1].dynamics.damping");
   // Coulomb friction can be dropped explicitly.
   UrdfOptions o{"base_link", "tool_link", true};

@@ -23,7 +23,7 @@ def test_path_field_detail_and_message():
     e = _raised(lambda: _core.LineSegment(p, p))
     assert e.field == "LineSegment.end"
     assert e.detail == "start and end coincide at [0.3, 0, 0] (expected a length > 1e-12 m)"
-    assert str(e) == "LineSegment: start and end coincide at [0.3, 0, 0] (expected a length > 1e-12 m)"
+    assert str(e) == "LineSegment.end: start and end coincide at [0.3, 0, 0] (expected a length > 1e-12 m)"
     assert isinstance(e, ValueError) and isinstance(e, _core.Error)
 
 
@@ -31,7 +31,7 @@ def test_arc_angle_field():
     e = _raised(lambda: _core.ArcSegment(np.zeros(3), np.array([0.1, 0, 0]), np.array([0, 0, 1.0]), 7.0))
     assert e.field == "ArcSegment.angle"
     assert e.detail == "expected in (0, 2 pi] rad, got 7"
-    assert str(e) == "ArcSegment: angle expected in (0, 2 pi] rad, got 7"
+    assert str(e) == "ArcSegment.angle: expected in (0, 2 pi] rad, got 7"
 
 
 def test_robot_spec_field():
@@ -77,7 +77,7 @@ def test_struct_keywords_and_positional_fields():
     assert _core.CruiseMode.names == ("closed_form", "sampled")
     assert _core.Mode.names == ("direct", "structured")
     e = _raised(lambda: _core.TimingBox(cruise_speed="fast"))
-    assert str(e) == "TimingBox: cruise_speed: expected a real number, got 'fast'"
+    assert str(e) == "TimingBox.cruise_speed: expected a real number, got 'fast'"
     e = _raised(lambda: _core.DhRow(0.0, alpha=1.0))
     assert e.field == "DhRow.alpha"
 
@@ -85,7 +85,7 @@ def test_struct_keywords_and_positional_fields():
 def test_array_argument_field():
     e = _raised(lambda: _core.LineSegment(np.array([0.0, 0.0]), np.array([1.0, 0.0, 0.0])))
     assert e.field == "LineSegment.start"
-    assert str(e) == "LineSegment: start: expected an array of shape (3,), got shape (2,)"
+    assert str(e) == "LineSegment.start: expected an array of shape (3,), got shape (2,)"
     e = _raised(lambda: _core.Pose(np.ones((2, 2))))
     assert e.field == "Pose.R"
 

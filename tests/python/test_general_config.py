@@ -194,11 +194,12 @@ def test_waypoint_keys_place_the_orientation_at_the_corners(paper_config):
         ),
         (
             {"kind": "interpolated", "keys": [{"s": 0.2, "rpy": DOWN}, {"s": 0.1, "rpy": DOWN}]},
-            "path.orientation.keys: InterpolatedOrientation: key 1: s = 0.1 m expected > s of key 0",
+            "path.orientation.keys[1]: expected an arc length > s of key 0 = 0.2 m (key arc lengths must "
+            "increase), got 0.1 m",
         ),
         (
             {"kind": "interpolated", "keys": [{"s": 0.0, "rpy": DOWN}, {"s": 0.1, "rpy": [0.0, 0.0, 0.0]}]},
-            "path.orientation.keys: InterpolatedOrientation: keys 0 and 1 are 3.14",
+            "path.orientation.keys[1]: expected keys 0 and 1 less than pi - 1e-6 rad apart",
         ),
     ],
 )

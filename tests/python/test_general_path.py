@@ -140,12 +140,12 @@ def test_straight_corner_takes_radius_zero_and_no_arc():
 @pytest.mark.parametrize(
     ("points", "radii", "expected"),
     [
-        (SEAM, [0.03, 0.0, 0.02], r"radii\[1\] expected > 0 m at points\[2\].*turns by.*got 0$"),
+        (SEAM, [0.03, 0.0, 0.02], r"radii\[1\]: expected > 0 m at points\[2\].*turns by.*got 0$"),
         (SEAM, [0.03, 0.02], "one blend radius per corner, 3"),
         (
             SEAM,
             [0.03, -0.01, 0.02],
-            r"radii\[1\] expected a finite radius >= 0 m \(corner at points\[2\]\), got -0.01",
+            r"radii\[1\]: expected a finite radius >= 0 m \(corner at points\[2\]\), got -0.01",
         ),
         (SEAM, [0.2, 0.1, 0.02], r"do not fit on the edge points\[1\] -> points\[2\] \(length 0.1"),
         (
@@ -270,14 +270,25 @@ def test_interpolated_orientation_is_c2_at_the_keys_and_constant_outside(interpo
 @pytest.mark.parametrize(
     ("s", "R", "expected"),
     [
-        ([0.0, 0.1, 0.1], [np.eye(3)] * 3, r"key 2: s = 0.1 m expected > s of key 1"),
+        (
+            [0.0, 0.1, 0.1],
+            [np.eye(3)] * 3,
+            r"^InterpolatedOrientation\.keys\[2\]: expected an arc length > s of key 1 = 0\.1 m \(key arc "
+            r"lengths must increase\), got 0\.1 m$",
+        ),
         ([0.0, 0.1], [np.eye(3)], "one rotation per key"),
-        ([0.0, 0.1], [np.eye(3), O.rot_z(math.pi)], "keys 0 and 1 are 3.14"),
+        (
+            [0.0, 0.1],
+            [np.eye(3), O.rot_z(math.pi)],
+            r"^InterpolatedOrientation\.keys\[1\]: expected keys 0 and 1 less than pi - 1e-6 rad apart "
+            r".*, got 3\.141592654 rad$",
+        ),
         (
             [0.0, 0.1],
             [np.eye(3), np.diag([1.0, 1.0, -1.0])],
             re.escape(
-                "key 1: R: expected a rotation matrix (orthonormal to 1e-9, det +1), got "
+                "InterpolatedOrientation.keys[1].R: expected a rotation matrix (orthonormal to 1e-9, det "
+                "+1), got "
                 "[[1, 0, 0], [0, 1, 0], [0, 0, -1]]"
             ),
         ),

@@ -106,7 +106,9 @@ GOOD = ["0.30,0.00,0.0,3.14159,0,0", "0.35,0.00,0.0,3.14159,0,0", "0.35,0.05,0.0
         ([GOOD[0]], "path.file: {f}: expected at least 2 pose rows, got 1"),
         (
             [GOOD[0], GOOD[1], "0.35,0.05,0.0,-0.0000026,0,0"],
-            "path.file: row 3 (line 4 of {f}): keys 1 and 2 are 3.1415926 rad apart",
+            "path.file: row 3 (line 4 of {f}): expected keys 1 and 2 less than pi - 1e-6 rad apart (the "
+            "shortest rotation "
+            "between them is ambiguous otherwise; insert an intermediate key), got 3.1415926 rad",
         ),
     ],
 )
@@ -129,7 +131,9 @@ def test_header_and_file_refusals(tmp_path):
         tetraj.load(ROOT / "examples" / "weld_cam.toml", overrides={"path.file": str(f)})
     f.write_text("x,y,z,qw,qx,qy,qz\n0.3,0,0,1,0,0,0\n0.4,0,0,0.9,0,0,0\n")
     with pytest.raises(
-        ConfigError, match=r"^path.file: row 2 \(line 3 of .*\): the quaternion .* has norm 0.9"
+        ConfigError,
+        match=r"^path.file: row 2 \(line 3 of .*\): expected a unit quaternion \(norm 1 to 1e-3\), got "
+        r"\(qw, qx, qy, qz\) = \(0.9, 0, 0, 0\) of norm 0.9",
     ):
         tetraj.load(ROOT / "examples" / "weld_cam.toml", overrides={"path.file": str(f)})
     with pytest.raises(ConfigError, match=r"^path.file: expected a readable pose file, got '.*nope.csv'"):
@@ -249,7 +253,9 @@ def _doc(*rows, cols=_COLS):
         (_doc(), "path.file: {f}: expected at least 2 pose rows, got 0"),
         (
             _doc(_J[0], _J[1], "[0.35, 0.05, 0.0, -0.0000026, 0, 0]"),
-            "path.file: row 3 (rows[2], line 5 of {f}): keys 1 and 2 are 3.1415926 rad apart",
+            "path.file: row 3 (rows[2], line 5 of {f}): expected keys 1 and 2 less than pi - 1e-6 rad "
+            "apart (the shortest "
+            "rotation between them is ambiguous otherwise; insert an intermediate key), got 3.1415926 rad",
         ),
         (
             _doc(_J[0], _J[1], cols='"columns": ["x", "y", "z", "roll", "pitch"]'),
@@ -266,8 +272,8 @@ def _doc(*rows, cols=_COLS):
                 "[0.4, 0, 0, 0.9, 0, 0, 0]",
                 cols='"columns": ["x", "y", "z", "qw", "qx", "qy", "qz"]',
             ),
-            "path.file: row 2 (rows[1], line 4 of {f}): the quaternion (qw, qx, qy, qz) = (0.9, 0, 0, 0) "
-            "has norm 0.9",
+            "path.file: row 2 (rows[1], line 4 of {f}): expected a unit quaternion (norm 1 to 1e-3), got "
+            "(qw, qx, qy, qz) = (0.9, 0, 0, 0) of norm 0.9",
         ),
         (
             _doc(_J[0], '{"x": 1}'),

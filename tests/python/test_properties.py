@@ -127,7 +127,7 @@ def test_speed_and_acceleration_by_finite_differences(x):
 def test_any_x_gives_a_profile_or_a_value_error_with_the_reason(t_f, t_u, t_a):
     reason = core.Profile.check(t_f, t_u, t_a, 1.0)
     if reason:
-        with pytest.raises(ValueError, match="invalid profile"):
+        with pytest.raises(ValueError, match=r"^Profile\.(t_f|t_u|t_a|x): "):
             core.Profile(t_f, t_u, t_a, 1.0)
     else:
         p = core.Profile(t_f, t_u, t_a, 1.0)

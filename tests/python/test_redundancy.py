@@ -464,11 +464,11 @@ def test_compare_on_the_panda_matches_the_speed_bound_oracle():
 @pytest.mark.parametrize(
     ("key", "value", "message"),
     [
-        ("ik.task", "axis", 'ik.task: expected "pose" or "tool_axis", got "axis"'),
+        ("ik.task", "axis", "ik.task: expected one of pose, tool_axis, got 'axis'"),
         (
             "ik.redundancy",
             "manip",
-            'ik.redundancy: expected "rest_posture", "joint_limits", "manipulability" or "none", got "manip"',
+            "ik.redundancy: expected one of rest_posture, joint_limits, manipulability, none, got 'manip'",
         ),
         (
             "ik.redundancy_gain",

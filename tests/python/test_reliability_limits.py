@@ -198,25 +198,25 @@ def test_options_handed_back_are_copies_that_cannot_bypass_validation(paper):
     [
         (
             lambda p: p.evaluate_timing(*_grid(p), substeps=2.7),
-            "evaluate_timing: substeps: expected an integer, got 2.7",
+            "evaluate_timing.substeps: expected an integer, got 2.7",
         ),
         (
             lambda p: p.evaluate_timing(*_grid(p), substeps=True),
-            "evaluate_timing: substeps: expected an integer, got True",
+            "evaluate_timing.substeps: expected an integer, got True",
         ),
         (
             lambda p: p.evaluate_timing(_grid(p)[0], ["0.1"] * 11),
-            "evaluate_timing: sd: expected a 1-D array of real numbers, got an array of dtype <U3 and "
+            "evaluate_timing.sd: expected a 1-D array of real numbers, got an array of dtype <U3 and "
             "shape (11,)",
         ),
         (
             lambda p: p.evaluate_timing(_grid(p)[0], [True] * 11),
-            "evaluate_timing: sd: expected a 1-D array of real numbers, got an array of dtype bool and "
+            "evaluate_timing.sd: expected a 1-D array of real numbers, got an array of dtype bool and "
             "shape (11,)",
         ),
         (
             lambda p: p.evaluate_timing(_grid(p)[0], np.full(11, 0.1 + 0j)),
-            "evaluate_timing: sd: expected a 1-D array of real numbers, got an array of dtype complex128 "
+            "evaluate_timing.sd: expected a 1-D array of real numbers, got an array of dtype complex128 "
             "and shape (11,)",
         ),
         (
@@ -224,12 +224,12 @@ def test_options_handed_back_are_copies_that_cannot_bypass_validation(paper):
             "verify.factor: expected an integer 1 ... 100 (the verification grid has factor x samples "
             "intervals), got 0",
         ),
-        (lambda p: p.verify(*X, factor=2.5), "verify: factor: expected an integer, got 2.5"),
-        (lambda p: p.evaluate(*X, samples=2000.5), "evaluate: samples: expected an integer, got 2000.5"),
-        (lambda p: p.evaluate(*X, threads=True), "evaluate: threads: expected an integer, got True"),
-        (lambda p: p.evaluate(*X, mode=3), "evaluate: mode: expected a str, got 3"),
-        (lambda p: p.core.evaluate("ten", 8.0, 0.5), "evaluate: t_f: expected a real number, got 'ten'"),
-        (lambda p: p.core.sample(10.0, 8.0, 0.5, 1j), "sample: dt: expected a real number, got 1j"),
+        (lambda p: p.verify(*X, factor=2.5), "verify.factor: expected an integer, got 2.5"),
+        (lambda p: p.evaluate(*X, samples=2000.5), "evaluate.samples: expected an integer, got 2000.5"),
+        (lambda p: p.evaluate(*X, threads=True), "evaluate.threads: expected an integer, got True"),
+        (lambda p: p.evaluate(*X, mode=3), "evaluate.mode: expected a str, got 3"),
+        (lambda p: p.core.evaluate("ten", 8.0, 0.5), "evaluate.t_f: expected a real number, got 'ten'"),
+        (lambda p: p.core.sample(10.0, 8.0, 0.5, 1j), "sample.dt: expected a real number, got 1j"),
         (
             lambda p: _core.PsoOptions(swarm_size="fifty"),
             "PsoOptions.swarm_size: expected an integer, got 'fifty'",
@@ -242,7 +242,7 @@ def test_options_handed_back_are_copies_that_cannot_bypass_validation(paper):
             lambda p: setattr(_core.PsoOptions(), "iterations", 2.5),
             "PsoOptions.iterations: expected an integer, got 2.5",
         ),
-        (lambda p: p.optimize(progress=3), "optimize: progress: expected a callable or None, got 3"),
+        (lambda p: p.optimize(progress=3), "optimize.progress: expected a callable or None, got 3"),
     ],
 )
 def test_wrong_types_are_refused_in_one_line_naming_the_argument(paper, call, message):

@@ -139,7 +139,7 @@ def test_arc_tolerance_sizes_the_radius():
 
 def test_bad_corner_blend_names_the_key(paper_config):
     paper_config["path"]["corner_blend"] = "spline"
-    with pytest.raises(ConfigError, match=r'path\.corner_blend.*expected "arc" or "g2", got "spline"'):
+    with pytest.raises(ConfigError, match=r"^path\.corner_blend: expected one of arc, g2, got 'spline'$"):
         tetraj.Problem(paper_config)
     paper_config["path"]["corner_blend"] = "g2"
     del paper_config["path"]["corner_radius"]  # a radius or a tolerance

@@ -218,7 +218,10 @@ def test_config_tool_is_in_the_tip_link_frame(arm3):
         (lambda r: r.update(dh=[[0, 0, 0, 0]]), "robot.dh: not used with robot.urdf"),
         (lambda r: r.update(urdf="missing.urdf"), "robot.urdf: expected an existing URDF file"),
         (lambda r: r.update(urdf_package="other"), "robot.urdf_package: expected one of"),
-        (lambda r: r.update(tip_link="finger", base_link="link3"), "robot.urdf: URDF: joint 'finger_joint'"),
+        (
+            lambda r: r.update(tip_link="finger", base_link="link3"),
+            "robot.urdf: joint 'finger_joint': type prismatic is not supported",
+        ),
     ],
 )
 def test_config_errors_name_the_key(edit, message):
@@ -312,7 +315,7 @@ def test_config_coulomb_friction_is_refused_unless_ignored(tmp_path):
     text = ARM3.read_text().replace('damping="0.5" friction="0.0"', 'damping="0.5" friction="2.0"')
     (tmp_path / "arm.urdf").write_text(text)
     cfg = arm3_config(str(tmp_path / "arm.urdf"))
-    with pytest.raises(ConfigError, match=r"robot.urdf: URDF: joint 'j1': <dynamics friction> = 2"):
+    with pytest.raises(ConfigError, match=r"robot.urdf: joint 'j1': <dynamics friction> = 2"):
         resolve(cfg)
     cfg["robot"]["ignore_coulomb_friction"] = True
     robot = resolve(cfg)["robot"]

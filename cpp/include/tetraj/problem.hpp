@@ -15,8 +15,8 @@
 namespace tetraj {
 
 namespace detail {
-class Evaluator;    // the stages of Problem::evaluate() (private: cpp/src/eval_detail.hpp)
-class CruiseTable;  // the closed-form cruise phase (private: cpp/src/cruise_table.hpp)
+class Evaluator;      // the stages of Problem::evaluate() (private: cpp/src/eval_detail.hpp)
+struct KernelTables;  // the structured evaluation's tables (private: cpp/src/kernel_tables.hpp)
 }  // namespace detail
 
 /// How the trajectory is computed from x.
@@ -216,18 +216,12 @@ class Problem {
   int quantities() const { return quantities_; }
 
  private:
-  friend class detail::Evaluator;  // reads the kernel tables below
+  friend class detail::Evaluator;  // reads the kernel tables
   std::shared_ptr<const JointPath> joint_path_;
   ProblemOptions options_;
   VectorX limits_;
   int quantities_ = 3;
-  detail::UninitVector<double> kernel_jerk_;  // g''' per node, padded to np (nodes x np): jerk limit only
-  // The structured coefficients g', g'', a, b, c of every node, each padded to a multiple of 4 values
-  // (nodes x 5 np, row-major), and the padded viscous coefficients: the sweep kernel's inputs.
-  detail::UninitVector<double> kernel_table_;  // (written whole by the build's workers)
-  std::vector<double> kernel_mu_;
-  std::shared_ptr<const detail::CruiseTable>
-      cruise_table_;  // ProblemOptions::cruise == CruiseMode::closed_form
+  std::shared_ptr<const detail::KernelTables> kernel_;  // built once by detail::build_kernel_tables()
 };
 
 }  // namespace tetraj

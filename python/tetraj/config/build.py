@@ -53,33 +53,50 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
     tetraj._core.RobotModel
     """
     tool = _core.Pose(R=_core.rpy(*robot["tool"]["rpy"]), p=np.asarray(robot["tool"]["xyz"], dtype=float))
-    frames: list = []
     if "urdf" in robot:
         # The URDF gives the kinematics and the links; the limits come from the resolved section.
         chain = _load_urdf_chain(robot) if chain is None else chain
-        spec = chain.spec
-        n = spec.dof
-        dh: list = []
-        frames = list(spec.frames)
-        links = list(spec.links)
+        dh, frames, links, n = [], list(chain.spec.frames), list(chain.spec.links), chain.spec.dof
         # robot.tool is given in the tip_link frame, after the URDF's fixed joints to it.
-        tool = spec.tool * tool
+        tool = chain.spec.tool * tool
     else:
-        chain = None
-        n = len(robot["dh"])
-        dh = [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
-        links = [
-            _core.LinkInertia(
-                mass=robot["mass"][i],
-                com=np.asarray(robot["com"][i], dtype=float),
-                inertia=np.asarray(robot["inertia"][i], dtype=float),
-            )
-            for i in range(n)
-        ]
+        chain, frames = None, []
+        dh, links, n = _dh_rows(robot), _dh_links(robot), len(robot["dh"])
+    spec = _core.RobotSpec(
+        name=robot["name"],
+        dh=dh,
+        links=links,
+        joints=_joint_limits(robot, n),
+        gravity=np.asarray(robot["gravity"], dtype=float),
+        tool=tool,
+        frames=frames,
+        payload=_payload(robot["payload"]),
+    )
+    with urdf_limit_hints(robot, chain):
+        return _core.RobotModel(spec)
+
+
+def _dh_rows(robot: Mapping) -> list:
+    return [_core.DhRow(alpha=r[0], a=r[1], d=r[2], theta_offset=r[3]) for r in robot["dh"]]
+
+
+def _dh_links(robot: Mapping) -> list:
+    return [
+        _core.LinkInertia(
+            mass=robot["mass"][i],
+            com=np.asarray(robot["com"][i], dtype=float),
+            inertia=np.asarray(robot["inertia"][i], dtype=float),
+        )
+        for i in range(len(robot["dh"]))
+    ]
+
+
+def _joint_limits(robot: Mapping, n: int) -> list:
+    """The core's JointLimits of the ``n`` joints (a position or jerk limit left out: none)."""
     q_min = robot["q_min"] or [-_INF] * n
     q_max = robot["q_max"] or [_INF] * n
     jerk_max = robot.get("jerk_max") or [_INF] * n
-    joints = [
+    return [
         _core.JointLimits(
             qd_max=robot["qd_max"][i],
             qdd_max=robot["qdd_max"][i],
@@ -91,18 +108,6 @@ def build_robot(robot: Mapping, chain: Any = None) -> _core.RobotModel:
         )
         for i in range(n)
     ]
-    spec = _core.RobotSpec(
-        name=robot["name"],
-        dh=dh,
-        links=links,
-        joints=joints,
-        gravity=np.asarray(robot["gravity"], dtype=float),
-        tool=tool,
-        frames=frames,
-        payload=_payload(robot["payload"]),
-    )
-    with urdf_limit_hints(robot, chain):
-        return _core.RobotModel(spec)
 
 
 def _payload(payload: Mapping) -> _core.LinkInertia:

@@ -60,6 +60,7 @@ _CORE_FIELDS = {
     "from_waypoints.radii": "path.blend_radii",
     "from_waypoints.radii[]": "path.blend_radii[]",
     "ConstantOrientation.R": "path.orientation.matrix",
+    "InterpolatedOrientation.keys[]": "path.orientation.keys[]",
     "InterpolatedOrientation.keys[].s": "path.orientation.keys[].s",
     "InterpolatedOrientation.keys[].R": "path.orientation.keys[].matrix",
     "CornerBlend.kind": "path.corner_blend",

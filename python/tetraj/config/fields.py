@@ -185,7 +185,7 @@ class _Enum(_Field):
         return str(super().default_value(ctx))
 
     def describe(self, ctx: dict | None = None) -> str:
-        return "one of " + ", ".join(f'"{c}"' for c in self.choices)
+        return "one of " + ", ".join(self.choices)  # (the core's enum_names(), as its own error says)
 
     def convert(self, value: Any, key: str, ctx: dict) -> str:
         if not isinstance(value, str):

@@ -6,17 +6,14 @@ import math
 from collections.abc import Mapping, Sequence
 from typing import Any
 
-from .. import _core
 from .errors import ConfigError, _fail, _unknown_key
 from .fields import (
     _REQUIRED,
     _UINT64_MAX,
     _Bool,
-    _CoreDefault,
     _Enum,
     _Float,
     _Inertia,
-    _Int,
     _JointVec,
     _Matrix3,
     _Names,
@@ -27,6 +24,7 @@ from .fields import (
     _Str,
     _Vec,
 )
+from .mirror import mirror
 from .path_fields import _OrientationKeys, _Radii, _Segments
 
 _INF = math.inf
@@ -123,93 +121,40 @@ SCHEMA: dict[str, Any] = {
     "ik": {
         "seed": _JointVec(None, "IK seed at the start of the path [rad]", nullable=True),
         "seed_deg": _JointVec(None, "IK seed at the start of the path [deg]", nullable=True),
-        # The value rules of [ik] and [cost] are the core's (IkOptions, ProblemOptions: checked when
-        # the Problem is built, the key named through core_fields); only types are checked here.
-        "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]"),
-        "min_nodes_per_segment": _Int(
-            _CoreDefault("IkOptions", "min_nodes_per_segment"), "minimum IK intervals per segment"
+        # The rest mirrors IkOptions (type, default and doc from the core: tetraj.config.mirror).
+        **mirror(
+            "IkOptions",
+            "ds",
+            "min_nodes_per_segment",
+            "tolerance",
+            "max_iterations",
+            "singular_tol",
+            "ill_conditioned_tol",
+            "max_step",
+            "threads",
+            "task",
+            "redundancy",
+            "redundancy_gain",
         ),
-        "tolerance": _Float(_CoreDefault("IkOptions", "tolerance"), "IK convergence [m + rad]"),
-        "max_iterations": _Int(_CoreDefault("IkOptions", "max_iterations"), "Newton iterations per node"),
-        "singular_tol": _Float(
-            _CoreDefault("IkOptions", "singular_tol"), "refuse the path below this sigma_min"
-        ),
-        "ill_conditioned_tol": _Float(
-            _CoreDefault("IkOptions", "ill_conditioned_tol"), "flag nodes below this sigma_min"
-        ),
-        "max_step": _Float(_CoreDefault("IkOptions", "max_step"), "largest Newton step [rad]"),
-        "threads": _Int(_CoreDefault("IkOptions", "threads"), "threads building the grid (0: all cores)"),
-        # Redundant robots (docs/redundancy.md): the task and the secondary objective of the flow.
-        "task": _Enum(
-            "IkTask", _CoreDefault("IkOptions", "task"), 'what the tool follows: "pose" or "tool_axis"'
-        ),
-        "redundancy": _Enum(
-            "RedundancyObjective",
-            _CoreDefault("IkOptions", "redundancy"),
-            'secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"',
-        ),
-        "redundancy_gain": _Float(_CoreDefault("IkOptions", "redundancy_gain"), "gain k of z(q) [1/m]"),
         "rest_posture": _JointVec(None, "rest posture [rad] (default: the start)", nullable=True),
     },
-    "cost": {
-        "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]"),
-        "w2": _Float(_CoreDefault("ProblemOptions", "w2"), "weight of J_e [1/(N^2 m^2 s)]"),
-        "sigma": _Float(_CoreDefault("ProblemOptions", "sigma"), "penalty factor of eq. (11)"),
-        "samples": _Int(_CoreDefault("ProblemOptions", "samples"), "quadrature intervals on [0, t_f]"),
-        "cruise": _Enum(
-            _core.CruiseMode,
-            _CoreDefault("ProblemOptions", "cruise"),
-            'structured cruise phase: "closed_form" or "sampled"',
-        ),
-    },
-    # The value rules of [pso] are the core's (PlanOptions.validate(), called by build_pso_options: the
-    # swarm's PsoOptions, the TimingBox and PlanOptions' own two);
-    # only types are checked here (seed: lo=0 because the core's field is unsigned).
+    # [cost] and [pso] mirror ProblemOptions, PsoOptions, TimingBox and PlanOptions (tetraj.config.mirror);
+    # their value rules are the core's (validate(), called when the Problem and the plan options are
+    # built), only types are checked here (seed: lo=0 because the core's field is unsigned).
+    "cost": mirror("ProblemOptions", "w1", "w2", "sigma", "samples", "cruise"),
     "pso": {
-        "swarm_size": _Int(_CoreDefault("PsoOptions", "swarm_size"), "particles m"),
-        "iterations": _Int(_CoreDefault("PsoOptions", "iterations"), "iterations N"),
-        "inertia": _Float(_CoreDefault("PsoOptions", "inertia"), "velocity inertia w"),
-        "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor"),
-        "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor"),
-        "pseudo_time": _Float(_CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t"),
-        "t_max": _Float(_CoreDefault("TimingBox", "t_max"), "largest motion time [s]"),
-        "t_min": _Float(_CoreDefault("TimingBox", "t_min"), "smallest motion time [s]"),
-        "alpha1": _Float(_CoreDefault("TimingBox", "alpha1"), "t_u > alpha1 t_f"),
-        "alpha2": _Float(_CoreDefault("TimingBox", "alpha2"), "t_u < alpha2 t_f"),
-        "t_a_margin": _Float(_CoreDefault("TimingBox", "t_a_margin"), "keeps t_b > 0"),
-        "t_b_min": _Float(
-            _CoreDefault("TimingBox", "t_b_min"),
-            "shortest transition t_b [s] (0: the paper's box)",
+        **mirror("PsoOptions", "swarm_size", "iterations", "inertia", "c1", "c2", "pseudo_time"),
+        **mirror("TimingBox", "t_max", "t_min", "alpha1", "alpha2", "t_a_margin", "t_b_min"),
+        **mirror("PlanOptions", "limit_margin", "verify_factor"),
+        **mirror(
+            "PsoOptions", "bounds", "constraints", "seed", "threads", seed={"lo": 0, "type_max": _UINT64_MAX}
         ),
-        "limit_margin": _Float(
-            _CoreDefault("PlanOptions", "limit_margin"),
-            "the swarm plans against limits x (1 - limit_margin)",
-        ),
-        "verify_factor": _Int(
-            _CoreDefault("PlanOptions", "verify_factor"),
-            "the best x is verified in direct mode on verify_factor x cost.samples intervals",
-        ),
-        "bounds": _Enum(_core.BoundHandling, _CoreDefault("PsoOptions", "bounds"), "bound handling"),
-        "constraints": _Enum(
-            _core.ConstraintHandling, _CoreDefault("PsoOptions", "constraints"), "constraint handling"
-        ),
-        "seed": _Int(_CoreDefault("PsoOptions", "seed"), "random seed", lo=0, type_max=_UINT64_MAX),
-        "threads": _Int(_CoreDefault("PsoOptions", "threads"), "worker threads (0: all cores)"),
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
     },
-    "mode": {
-        # 0 is the core's unset TimingBox mode (None), as the binding takes it.
-        "cruise_speed": _Float(
-            0.0,
-            "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)",
-        ),
-        "total_time": _Float(
-            0.0,
-            "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
-        ),
-    },
+    # 0 is the core's unset TimingBox mode (None), as the binding takes it.
+    "mode": mirror("TimingBox", "cruise_speed", "total_time"),
 }
 
 #: Keys of which at most one may be given, each with the keys it excludes; an override of one removes

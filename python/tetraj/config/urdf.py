@@ -113,7 +113,8 @@ def _load_urdf_chain(robot: Mapping) -> Any:
     try:
         return _core.robot_from_urdf_file(str(path), options)
     except ValueError as e:
-        raise (config_error(e) or ConfigError(f"robot.urdf: {e}")) from e
+        # (a URDF element's field, urdf.joints[j1].dynamics.friction, has no key: robot.urdf and the detail)
+        raise (config_error(e) or ConfigError(f"robot.urdf: {getattr(e, 'detail', None) or e}")) from e
 
 
 #: The joint limits a URDF gives (and their element), which a [robot] section may override.
