@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Smoke test of a built wheel, as a user without the build machine would get it (scripts/run.sh test and
+# scripts/run.sh wheel run it; docs/development.md):
+#
+#   bash scripts/wheel_smoke.sh dist/tetraj-*.whl [--robots]
+#
+# It installs the wheel into a fresh virtual environment in a temporary directory outside the checkout
+# (numpy, matplotlib, rich from PyPI), then FAILS when
+#   - the installed extension links a library that resolves outside the wheel (ldd): KDL, urdfdom,
+#     console_bridge, tinyxml and everything else not in the manylinux set (libc, libm, libstdc++,
+#     libgcc_s, ld-linux, ...) must come from the wheel's tetraj.libs/, never from /usr/lib or /lib;
+#   - a bundled library has no licence in <dist-info>/licenses/bundled/ (scripts/wheel_licenses.py);
+#   - `tetraj plan examples/paper.toml` (run from that directory, on a copy of examples/) fails;
+#   - with --robots: `pip install WHEEL[robots]` and `tetraj plan examples/ur5_surface.toml` fail.
+# An unrepaired wheel (no auditwheel repair) fails the first check: KDL resolves from /lib.
+set -euo pipefail
+repo=$(cd "$(dirname "$0")/.." && pwd)
+wheel=$(realpath "${1:?usage: bash scripts/wheel_smoke.sh WHEEL [--robots]}")
+robots=${2:-}
+PY=${TETRAJ_PYTHON:-python3}
+
+fail() { echo "wheel smoke test FAILED: $*" >&2; exit 1; }
+log() { printf '\n== wheel smoke: %s\n' "$*" >&2; }
+
+work=$(mktemp -d "${TMPDIR:-/tmp}/tetraj-wheel-smoke.XXXXXX")
+trap 'rm -rf "$work"' EXIT
+case "$work/" in "$repo"/*) fail "the temporary directory $work is inside the checkout" ;; esac
+
+log "installing $(basename "$wheel") into a fresh venv in $work"
+"$PY" -m venv "$work/venv"
+spec=$wheel
+[ "$robots" = --robots ] && spec="$wheel[robots]"
+"$work/venv/bin/python" -m pip install -q "$spec"
+
+# Nothing of the checkout may leak in: run from $work with a clean environment.
+run() { (cd "$work" && env -u PYTHONPATH -u LD_LIBRARY_PATH -u LD_PRELOAD "$@"); }
+site=$(run "$work/venv/bin/python" -c 'import sysconfig; print(sysconfig.get_paths()["platlib"])')
+ext=$(run "$work/venv/bin/python" -c 'import tetraj._core as m; print(m.__file__)')
+case "$ext" in "$site"/tetraj/*) ;; *) fail "tetraj._core was imported from $ext, not from the venv ($site)" ;; esac
+
+log "where the extension's libraries resolve (ldd $ext)"
+ldd_out=$(run ldd "$ext")
+printf '%s\n' "$ldd_out" >&2
+# The libraries every manylinux system provides (auditwheel's whitelist) may come from the system.
+system_ok='^(linux-vdso\.so|ld-linux-x86-64\.so|libc\.so|libm\.so|libdl\.so|librt\.so|libpthread\.so|libstdc\+\+\.so|libgcc_s\.so)'
+bad=()
+while read -r name arrow path _; do
+  [ "$arrow" = "=>" ] || continue
+  [ "$path" = "not" ] && { bad+=("$name: not found"); continue; }
+  case "$(realpath -m "$path")" in "$site"/tetraj.libs/*) continue ;; esac
+  [[ $name =~ $system_ok ]] || bad+=("$name => $path")
+done <<<"$ldd_out"
+[ ${#bad[@]} -eq 0 ] || fail "libraries not bundled in the wheel (resolved from the system): ${bad[*]}"
+for lib in liborocos-kdl liburdfdom_model libconsole_bridge libtinyxml; do
+  path=$(awk -v l="$lib" '$1 ~ "^"l"[-.]" && $2 == "=>" {print $3}' <<<"$ldd_out")
+  case "$(realpath -m "${path:-/missing}")" in
+    "$site"/tetraj.libs/*) ;;
+    *) fail "$lib does not resolve into $site/tetraj.libs (ldd: ${path:-not linked})" ;;
+  esac
+done
+
+log "licences of the bundled libraries"
+licenses=$(echo "$site"/tetraj-*.dist-info)/licenses/bundled
+[ -f "$licenses/README.txt" ] || fail "no $licenses/README.txt (scripts/wheel_licenses.py did not run)"
+for f in "$site"/tetraj.libs/*; do
+  grep -q "^tetraj.libs/$(basename "$f") .*Debian package" "$licenses/README.txt" ||
+    fail "$(basename "$f") is bundled but not listed in $licenses/README.txt"
+done
+n_copyright=$(find "$licenses" -name copyright | wc -l)
+[ "$n_copyright" -ge "$(find "$site/tetraj.libs" -type f | wc -l)" ] || fail "fewer copyright files than bundled libraries"
+cat "$licenses/README.txt" >&2
+
+cp -r "$repo/examples" "$work/examples"
+log "tetraj plan examples/paper.toml (in $work)"
+run "$work/venv/bin/tetraj" plan examples/paper.toml --out out/paper
+[ -s "$work/out/paper/result.json" ] || fail "tetraj plan wrote no out/paper/result.json"
+if [ "$robots" = --robots ]; then
+  log "tetraj plan examples/ur5_surface.toml (in $work)"
+  run "$work/venv/bin/tetraj" plan examples/ur5_surface.toml --out out/ur5
+  [ -s "$work/out/ur5/result.json" ] || fail "tetraj plan wrote no out/ur5/result.json"
+fi
+log "passed: $(basename "$wheel")"
