@@ -5,6 +5,9 @@
 #   bash scripts/run.sh test    install what is needed, then run every test: formatting (clang-format, ruff),
 #                               C++ (ctest), the C++ tests again under AddressSanitizer +
 #                               UndefinedBehaviorSanitizer, and Python (pytest)
+#   bash scripts/run.sh wheel   install what is needed, then build the binary wheel and the sdist into dist/:
+#                               the wheel carries KDL, urdfdom, console_bridge and tinyxml (auditwheel
+#                               repair) and their licences, and passes scripts/wheel_smoke.sh --robots
 #   bash scripts/run.sh setup   only install
 #
 # What it installs: the Debian packages below when missing (apt-get, as root or through sudo), a virtual
@@ -47,18 +50,58 @@ make_venv() {
 # pip install . builds the C++ core and the extension (scikit-build-core + CMake). With "test" it also
 # builds the C++ tests and the benchmark in build/pip, which ctest then runs, and installs the
 # optional extra "compare" (TOPP-RA, from PyPI) so that the comparison tests run too.
+# "test" and "wheel" build the wheel once (pip wheel, into build/wheel; `pip install .` does the same
+# internally) and install that file, so that the binary wheel is made from the very build the tests
+# ran on, without compiling again (build_wheel).
 install_package() {
   local extra=$1
   log "building and installing tetraj ($extra)"
   local args=(--config-settings=build-dir=build/pip)
   if [ "$extra" = test ]; then
     args+=(--config-settings=cmake.define.TETRAJ_BUILD_TESTS=ON --config-settings=cmake.define.TETRAJ_BUILD_BENCH=ON)
-    # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests;
-    # [compare]: toppra, for `tetraj compare` and its tests; [dask], [ray]: the batch engines and their tests
-    python -m pip install -q ".[test,robots,compare,dask,ray,ros2,report]" "${args[@]}"
-  else
-    python -m pip install -q ".[report]" "${args[@]}"
   fi
+  if [ "$extra" = main ]; then
+    python -m pip install -q ".[report]" "${args[@]}"
+    return
+  fi
+  rm -rf build/wheel && mkdir -p build/wheel
+  python -m pip wheel -q . --no-deps -w build/wheel "${args[@]}"
+  local whl extras=report,wheel
+  whl=$(ls build/wheel/tetraj-*.whl)
+  # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests;
+  # [compare]: toppra, for `tetraj compare` and its tests; [dask], [ray]: the batch engines and their tests;
+  # [ros2]: rosbags; [report]: meshcat's viewer bundle; [wheel]: auditwheel, patchelf, build (build_wheel)
+  [ "$extra" = test ] && extras=test,robots,compare,dask,ray,ros2,report,wheel
+  python -m pip uninstall -q -y tetraj 2>/dev/null || true
+  python -m pip install -q "$whl[$extras]"
+}
+
+# The binary wheel (docs/development.md): auditwheel repair copies the shared libraries the extension
+# needs (KDL, urdfdom, console_bridge, tinyxml) into it and sets the platform tag it determines
+# (manylinux_2_35_x86_64 on Debian 12); scripts/wheel_licenses.py adds their Debian copyright files;
+# scripts/wheel_smoke.sh installs it into a fresh venv outside the checkout, fails when a library
+# resolves from the system, and plans the paper's example. "wheel" also builds the sdist and runs the
+# smoke test with the UR5 example ([robots]).
+build_wheel() {
+  local job=$1
+  log "repairing the wheel (auditwheel) into dist/"
+  rm -rf build/wheel/repaired dist/tetraj-*.whl && mkdir -p dist
+  auditwheel repair -w build/wheel/repaired build/wheel/tetraj-*-linux_*.whl
+  local whl
+  whl=$(ls build/wheel/repaired/tetraj-*.whl)
+  python scripts/wheel_licenses.py "$whl"
+  mv "$whl" dist/
+  whl=dist/$(basename "$whl")
+  auditwheel show "$whl" | sed -n 1,3p >&2
+  if [ "$job" = wheel ]; then
+    log "building the sdist into dist/"
+    rm -f dist/tetraj-*.tar.gz
+    python -m build -q --sdist -o dist . >/dev/null
+    bash scripts/wheel_smoke.sh "$whl" --robots
+  else
+    bash scripts/wheel_smoke.sh "$whl"
+  fi
+  log "$(ls -l --block-size=K dist/tetraj-* | awk '{print $5, $9}' | paste -sd ' ')"
 }
 
 # The C++ tests again, built with -fsanitize=address,undefined -fno-sanitize-recover=all in build/asan
@@ -94,6 +137,12 @@ case "$job" in
     make_venv
     install_package main
     ;;
+  wheel)
+    install_apt_packages
+    make_venv
+    install_package wheel
+    build_wheel wheel
+    ;;
   paper)
     install_apt_packages
     make_venv
@@ -111,9 +160,10 @@ case "$job" in
     run_sanitized_cpp_tests
     log "Python tests (pytest)"
     python -m pytest tests/python -q
+    build_wheel test
     ;;
   *)
-    echo "usage: bash scripts/run.sh paper|test|setup" >&2
+    echo "usage: bash scripts/run.sh paper|test|wheel|setup" >&2
     exit 2
     ;;
 esac
