@@ -29,6 +29,7 @@ log() { printf '\n== clean rootfs: %s\n' "$*" >&2; }
 if [ ! -x "$root/usr/bin/python3" ]; then
   if ! command -v debootstrap >/dev/null; then
     log "installing debootstrap (Debian package)"
+    DEBIAN_FRONTEND=noninteractive apt-get update -q
     DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends debootstrap
   fi
   log "debootstrap --variant=minbase bookworm $root"

@@ -4,7 +4,8 @@
 #   bash scripts/run.sh paper   install what is needed, then plan the paper's example (writes out/paper/)
 #   bash scripts/run.sh test    install what is needed, then run every test: formatting (clang-format, ruff),
 #                               C++ (ctest), the C++ tests again under AddressSanitizer +
-#                               UndefinedBehaviorSanitizer, and Python (pytest)
+#                               UndefinedBehaviorSanitizer, Python (pytest), and the binary wheel made
+#                               from that build (auditwheel repair, scripts/wheel_smoke.sh)
 #   bash scripts/run.sh wheel   install what is needed, then build the binary wheel and the sdist into dist/:
 #                               the wheel carries KDL, urdfdom, console_bridge and tinyxml (auditwheel
 #                               repair) and their licences, and passes scripts/wheel_smoke.sh --robots

@@ -10,9 +10,12 @@
 #     console_bridge, tinyxml and everything else not in the manylinux set (libc, libm, libstdc++,
 #     libgcc_s, ld-linux, ...) must come from the wheel's tetraj.libs/, never from /usr/lib or /lib;
 #   - a bundled library has no licence in <dist-info>/licenses/bundled/ (scripts/wheel_licenses.py);
-#   - `tetraj plan examples/paper.toml` (run from that directory, on a copy of examples/) fails;
+#   - `tetraj plan examples/paper.toml` (run from that directory, on a copy of examples/) fails with the
+#     system's own KDL, urdfdom, console_bridge and tinyxml hidden: in a private mount namespace (unshare,
+#     as root or through a user namespace) each of their files is covered by an empty one (/dev/null);
 #   - with --robots: `pip install WHEEL[robots]` and `tetraj plan examples/ur5_surface.toml` fail.
-# An unrepaired wheel (no auditwheel repair) fails the first check: KDL resolves from /lib.
+# An unrepaired wheel (no auditwheel repair) fails the first check: KDL resolves from /lib; with the
+# check removed it would fail the plan (the hidden KDL is an empty file).
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 wheel=$(realpath "${1:?usage: bash scripts/wheel_smoke.sh WHEEL [--robots]}")
@@ -70,13 +73,28 @@ n_copyright=$(find "$licenses" -name copyright | wc -l)
 [ "$n_copyright" -ge "$(find "$site/tetraj.libs" -type f | wc -l)" ] || fail "fewer copyright files than bundled libraries"
 cat "$licenses/README.txt" >&2
 
+# The system's copies of what the wheel bundles (every file ldconfig knows, symlinks resolved), hidden
+# below for the plans. A mount namespace of our own: plain unshare as root, else (or when that is not
+# allowed) through a user namespace.
+mapfile -t copies < <(ldconfig -p | awk '/liborocos-kdl|liburdfdom|libconsole_bridge|libtinyxml/ {print $NF}' |
+  xargs -r realpath | sort -u)
+ns=(unshare --map-root-user --mount)
+if [ "$(id -u)" -eq 0 ] && unshare --mount true 2>/dev/null; then ns=(unshare --mount); fi
+"${ns[@]}" true 2>/dev/null ||
+  fail "cannot make a private mount namespace (unshare --mount, or --map-root-user --mount) to hide the system's KDL/urdfdom"
+hidden() {
+  run "${ns[@]}" bash -euc 'n=$1; shift
+    for ((i = 0; i < n; i++)); do mount --bind /dev/null "$1"; [ ! -s "$1" ]; shift; done
+    exec "$@"' _ "${#copies[@]}" "${copies[@]}" "$@"
+}
+
 cp -r "$repo/examples" "$work/examples"
-log "tetraj plan examples/paper.toml (in $work)"
-run "$work/venv/bin/tetraj" plan examples/paper.toml --out out/paper
+log "tetraj plan examples/paper.toml (in $work; hidden: ${copies[*]:-nothing, none installed})"
+hidden "$work/venv/bin/tetraj" plan examples/paper.toml --out out/paper
 [ -s "$work/out/paper/result.json" ] || fail "tetraj plan wrote no out/paper/result.json"
 if [ "$robots" = --robots ]; then
-  log "tetraj plan examples/ur5_surface.toml (in $work)"
-  run "$work/venv/bin/tetraj" plan examples/ur5_surface.toml --out out/ur5
+  log "tetraj plan examples/ur5_surface.toml (in $work, the same libraries hidden)"
+  hidden "$work/venv/bin/tetraj" plan examples/ur5_surface.toml --out out/ur5
   [ -s "$work/out/ur5/result.json" ] || fail "tetraj plan wrote no out/ur5/result.json"
 fi
 log "passed: $(basename "$wheel")"
