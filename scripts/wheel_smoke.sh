@@ -76,7 +76,8 @@ cat "$licenses/README.txt" >&2
 # The system's copies of what the wheel bundles (every file ldconfig knows, symlinks resolved), hidden
 # below for the plans. A mount namespace of our own: plain unshare as root, else (or when that is not
 # allowed) through a user namespace.
-mapfile -t copies < <(ldconfig -p | awk '/liborocos-kdl|liburdfdom|libconsole_bridge|libtinyxml/ {print $NF}' |
+cache=$(PATH=$PATH:/usr/sbin:/sbin ldconfig -p) || fail "ldconfig -p failed: cannot list the system's libraries"
+mapfile -t copies < <(awk '/liborocos-kdl|liburdfdom|libconsole_bridge|libtinyxml/ {print $NF}' <<<"$cache" |
   xargs -r realpath | sort -u)
 ns=(unshare --map-root-user --mount)
 if [ "$(id -u)" -eq 0 ] && unshare --mount true 2>/dev/null; then ns=(unshare --mount); fi
