@@ -30,10 +30,13 @@ follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
+import signal
 import sys
+import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -41,6 +44,7 @@ import numpy as np
 
 from . import __version__, _core, outputs, report
 from .batch.cli import add_batch, add_front
+from .batch.engines import settle
 from .check import check_path
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
@@ -400,6 +404,30 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return EXIT_USER_ERROR
+    with _sigterm_as_interrupt():
+        return _run_command(args)
+
+
+def _raise_interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """SIGTERM (``kill``, a scheduler's time limit) stops a command as Ctrl-C does: exit 130, what
+    finished kept. Only on the main thread (elsewhere Python receives no signals)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    saved = signal.signal(signal.SIGTERM, _raise_interrupt)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, saved if saved is not None else signal.SIG_DFL)
+
+
+def _run_command(args: argparse.Namespace) -> int:
+    """The command's exit code; an error is one line on stderr."""
     try:
         return args.func(args)
     except (ConfigError, ValueError, _core.Error) as e:
@@ -410,5 +438,5 @@ def main(argv: list[str] | None = None) -> int:
         print(f"tetraj: error: {what}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
-        print("tetraj: interrupted", file=sys.stderr)
+        settle(lambda: print("tetraj: interrupted", file=sys.stderr))  # a second Ctrl-C changes nothing
         return 130

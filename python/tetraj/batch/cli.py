@@ -20,7 +20,7 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..config import SCHEMA, ConfigError, load_toml, parse_override
-from .engines import ENGINES
+from .engines import DEFAULT_CONNECT_TIMEOUT, ENGINES, settle
 from .run import Batch, Outcome, plan_batch
 from .spec import load_spec
 
@@ -115,6 +115,7 @@ def _run(args: argparse.Namespace, spec: Any, grid: dict, label: str) -> Batch:
             engine=args.engine,
             workers=args.workers,
             address=args.scheduler or args.address,
+            connect_timeout=args.connect_timeout,
             threads_per_plan=args.threads_per_plan,
             out=args.out,
             resume=not args.restart,
@@ -127,13 +128,10 @@ def _run(args: argparse.Namespace, spec: Any, grid: dict, label: str) -> Batch:
 
 def _finish(batch: Batch, args: argparse.Namespace) -> int:
     if batch.interrupted:
-        kept = (
-            f"; kept in {Path(args.out) / 'results.csv'}, run the same command to resume" if args.out else ""
-        )
-        print(
-            f"tetraj: interrupted: {len(batch.outcomes)} of {batch.total} problem(s) finished{kept}",
-            file=sys.stderr,
-        )
+        again = "the same command without --restart" if args.restart else "the same command"
+        kept = f"; kept in {Path(args.out) / 'results.csv'}, run {again} to resume" if args.out else ""
+        line = f"tetraj: interrupted: {len(batch.outcomes)} of {batch.total} problem(s) finished{kept}"
+        settle(lambda: print(line, file=sys.stderr))  # a further Ctrl-C changes nothing now
         return EXIT_INTERRUPTED
     if args.out:
         print(f"Wrote {Path(args.out) / 'results.csv'} and results.json")
@@ -184,6 +182,13 @@ def _engine_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--address", default=None, metavar="ADDRESS", help="Ray cluster (default: a local ray.init())"
+    )
+    p.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=DEFAULT_CONNECT_TIMEOUT,
+        metavar="S",
+        help=f"seconds the --scheduler / --address has to answer (default {DEFAULT_CONNECT_TIMEOUT:g})",
     )
     p.add_argument(
         "--threads-per-plan", type=int, default=1, metavar="T", help="PSO threads per plan (default 1)"

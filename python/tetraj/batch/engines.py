@@ -7,7 +7,10 @@ stopped the batch: pending jobs are cancelled, running ones stopped (threads: at
 iteration; processes, Dask, Ray: cancelled or left to finish on their worker) and not reported.
 
 Dask and Ray are optional (``pip install "tetraj[dask]"`` / ``"tetraj[ray]"``); they are imported
-only when chosen.
+only when chosen. A Dask scheduler or Ray cluster address must answer within ``timeout`` seconds
+(:data:`DEFAULT_CONNECT_TIMEOUT`, at most :data:`MAX_CONNECT_TIMEOUT`): its host and port are tried with
+a plain TCP connection first, so an unreachable address fails in one line (ConfigError naming it) instead
+of the engine's own retries.
 """
 
 from __future__ import annotations
@@ -16,17 +19,33 @@ import logging
 import multiprocessing
 import os
 import signal
+import socket
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
+from contextlib import contextmanager
 from typing import Any
 
 from ..config.errors import ConfigError
 
-__all__ = ["ENGINES", "run", "default_workers"]
+__all__ = [
+    "ENGINES",
+    "DEFAULT_CONNECT_TIMEOUT",
+    "MAX_CONNECT_TIMEOUT",
+    "run",
+    "check_engine",
+    "default_workers",
+    "held_signals",
+    "settle",
+]
 
 #: The engines, the first the default.
 ENGINES = ("threads", "processes", "dask", "ray")
+
+#: Seconds a Dask scheduler or Ray cluster address has to answer (``--connect-timeout``), and the most
+#: one may be given.
+DEFAULT_CONNECT_TIMEOUT = 10.0
+MAX_CONNECT_TIMEOUT = 600.0
 
 Task = Callable[..., Any]
 Done = Callable[[Any], None]
@@ -45,35 +64,115 @@ def run(
     workers: int,
     threads_per_plan: int = 1,
     address: str | None = None,
+    timeout: float = DEFAULT_CONNECT_TIMEOUT,
 ) -> bool:
     """Run ``task(job)`` for every job on ``engine``; see the module docstring. Returns ``interrupted``."""
+    check_engine(engine, address, timeout)
+    if not jobs:
+        return False
+    if address is not None:
+        _probe(engine, address, timeout)
+    if engine in ("threads", "processes"):
+        runner = _threads if engine == "threads" else _processes
+        return runner(list(jobs), task, done, workers)
+    runner = _dask if engine == "dask" else _ray
+    return runner(list(jobs), task, done, workers, threads_per_plan, address, timeout)
+
+
+def check_engine(engine: str, address: str | None, timeout: float) -> None:
+    """The engine's name, address and connection timeout, or ConfigError naming the wrong one."""
     if engine not in ENGINES:
         raise ConfigError(f"engine: expected one of {', '.join(ENGINES)}, got {engine!r}")
     if address is not None and engine not in ("dask", "ray"):
         raise ConfigError(f"address: only the dask and ray engines take one, not {engine!r}")
-    if not jobs:
-        return False
-    runner = {"threads": _threads, "processes": _processes, "dask": _dask, "ray": _ray}[engine]
-    return runner(list(jobs), task, done, workers, threads_per_plan, address)
+    ok = isinstance(timeout, (int, float)) and not isinstance(timeout, bool)
+    if not (ok and 0 < timeout <= MAX_CONNECT_TIMEOUT):
+        raise ConfigError(
+            f"connect_timeout: expected a time > 0 and <= {MAX_CONNECT_TIMEOUT:g} s, got {timeout!r}"
+        )
 
 
-def _collect(futures: Sequence[Future], done: Done) -> None:
-    for f in as_completed(futures):
-        done(f.result())
+def _host_port(address: str) -> tuple[str, int] | None:
+    """(host, port) of ``[scheme://]host:port``; None for what names no TCP endpoint (``auto``, ...)."""
+    rest = address.split("://", 1)[-1].split("/", 1)[0]
+    host, sep, port = rest.rpartition(":")
+    if not sep or not port.isdigit() or not host:
+        return None
+    return host.strip("[]"), int(port)
 
 
-def _threads(jobs: list, task: Task, done: Done, workers: int, _tpp: int, _address: Any) -> bool:
-    stop = threading.Event()  # set by a Ctrl-C: each running PSO stops at its next iteration
-    with ThreadPoolExecutor(max_workers=min(workers, len(jobs))) as pool:
-        futures = [pool.submit(task, job, stop) for job in jobs]
-        try:
-            _collect(futures, done)
-        except KeyboardInterrupt:
-            stop.set()
-            for f in futures:
-                f.cancel()
-            return True
+def _probe(engine: str, address: str, timeout: float) -> None:
+    """A TCP connection to the address within ``timeout`` s, or ConfigError in one line."""
+    endpoint = _host_port(address)
+    if endpoint is None:
+        return
+    what = "Dask scheduler (--scheduler)" if engine == "dask" else "Ray cluster (--address)"
+    try:
+        socket.create_connection(endpoint, timeout=timeout).close()
+    except OSError as e:
+        reason = "no answer" if isinstance(e, TimeoutError) else (e.strerror or type(e).__name__)
+        raise ConfigError(
+            f"address: the {what} {address!r} did not answer within {timeout:g} s ({reason}); "
+            "is it running? (raise --connect-timeout for a slow network)"
+        ) from None
+
+
+@contextmanager
+def held_signals() -> Iterator[None]:
+    """While a stopped batch winds down: a further SIGINT or SIGTERM (Ctrl-C twice, ``timeout -s INT``
+    signalling the process group) is ignored instead of raising in the middle of the clean-up. Only
+    on the main thread (elsewhere Python receives no signals); the handlers are restored after."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    saved = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        yield
+    finally:
+        for sig, handler in saved.items():
+            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
+
+
+def settle(*steps: Callable[[], Any]) -> None:
+    """Run each clean-up step to its end with :func:`held_signals`; a KeyboardInterrupt raised before
+    the handlers were swapped (a second signal microseconds after the first) repeats the step (every
+    step is idempotent: set a flag, cancel, shut down, write a file)."""
+    with held_signals():
+        for step in steps:
+            while True:
+                try:
+                    step()
+                    break
+                except KeyboardInterrupt:
+                    continue
+
+
+def _collect(futures: Sequence[Future], done: Done) -> bool:
+    """``done`` of each future as it completes; True when a Ctrl-C stopped the wait."""
+    try:
+        for f in as_completed(futures):
+            done(f.result())
+    except KeyboardInterrupt:
+        return True
     return False
+
+
+def _cancel(futures: Sequence[Any]) -> Callable[[], None]:
+    return lambda: [f.cancel() for f in futures]
+
+
+def _threads(jobs: list, task: Task, done: Done, workers: int) -> bool:
+    stop = threading.Event()  # set by a Ctrl-C: each running PSO stops at its next iteration
+    pool = ThreadPoolExecutor(max_workers=min(workers, len(jobs)))
+    futures: list[Future] = []
+    interrupted = True
+    try:
+        futures = [pool.submit(task, job, stop) for job in jobs]
+        interrupted = _collect(futures, done)
+    finally:  # a Ctrl-C at any point (even a second one during this) ends here, the pool joined
+        steps = (stop.set, _cancel(futures)) if interrupted else ()
+        settle(*steps, lambda: pool.shutdown(wait=True, cancel_futures=interrupted))
+    return interrupted
 
 
 def _ignore_sigint() -> None:
@@ -92,27 +191,27 @@ def _terminate_workers(pool: ProcessPoolExecutor) -> None:
         process.terminate()
 
 
-def _processes(jobs: list, task: Task, done: Done, workers: int, _tpp: int, _address: Any) -> bool:
+def _processes(jobs: list, task: Task, done: Done, workers: int) -> bool:
     # spawn: a fresh interpreter per worker, safe whatever threads the parent runs
     pool = ProcessPoolExecutor(
         max_workers=min(workers, len(jobs)),
         mp_context=multiprocessing.get_context("spawn"),
         initializer=_ignore_sigint,
     )
-    futures = [pool.submit(task, job) for job in jobs]
+    futures: list[Future] = []
+    interrupted = True
     try:
-        _collect(futures, done)
-    except KeyboardInterrupt:
-        for f in futures:
-            f.cancel()
-        _terminate_workers(pool)  # the running plans are stopped, unreported
-        pool.shutdown(wait=True, cancel_futures=True)
-        return True
-    pool.shutdown(wait=True)
-    return False
+        futures = [pool.submit(task, job) for job in jobs]
+        interrupted = _collect(futures, done)
+    finally:  # the running plans are stopped, unreported
+        steps = (_cancel(futures), lambda: _terminate_workers(pool)) if interrupted else ()
+        settle(*steps, lambda: pool.shutdown(wait=True, cancel_futures=interrupted))
+    return interrupted
 
 
-def _dask(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None) -> bool:
+def _dask(
+    jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None, timeout: float
+) -> bool:
     try:
         from dask.distributed import Client, LocalCluster
         from dask.distributed import as_completed as dask_completed
@@ -127,23 +226,30 @@ def _dask(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: s
             dashboard_address=None,
             silence_logs=logging.ERROR,
         )
-    client = Client(cluster if cluster is not None else address)
     try:
-        futures = [client.submit(task, job, pure=False) for job in jobs]
-        try:
-            for f in dask_completed(futures):
-                done(f.result())
-        except KeyboardInterrupt:
-            client.cancel(futures)
-            return True
-    finally:
-        client.close()
+        client = Client(cluster if cluster is not None else address, timeout=timeout)
+    except OSError as e:
         if cluster is not None:
             cluster.close()
-    return False
+        raise ConfigError(f"address: the Dask scheduler {address!r}: {str(e).splitlines()[0]}") from None
+    futures: list = []
+    interrupted = True
+    try:
+        futures = [client.submit(task, job, pure=False) for job in jobs]
+        for f in dask_completed(futures):
+            done(f.result())
+        interrupted = False
+    except KeyboardInterrupt:
+        pass
+    finally:
+        steps = [lambda: client.cancel(futures)] if interrupted else []
+        settle(*steps, client.close, *([cluster.close] if cluster is not None else []))
+    return interrupted
 
 
-def _ray(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None) -> bool:
+def _ray(
+    jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None, timeout: float
+) -> bool:
     try:
         import ray
     except ImportError as e:
@@ -151,19 +257,26 @@ def _ray(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: st
     started = not ray.is_initialized()
     if started:
         local = {"num_cpus": workers * tpp, "include_dashboard": False} if address is None else {}
+        on_term = signal.getsignal(signal.SIGTERM) if _main_thread() else None
         ray.init(address=address, logging_level=logging.ERROR, log_to_driver=False, **local)
+        if on_term is not None:  # ray.init installs its own (sys.exit); ours stops the batch as Ctrl-C
+            signal.signal(signal.SIGTERM, on_term)
+    pending: list = []
+    interrupted = True
     try:
         remote = ray.remote(num_cpus=tpp, max_retries=0)(task)
         pending = [remote.remote(job) for job in jobs]
-        try:
-            while pending:
-                ready, pending = ray.wait(pending, num_returns=1)
-                done(ray.get(ready[0]))
-        except KeyboardInterrupt:
-            for ref in pending:
-                ray.cancel(ref, force=True)
-            return True
+        while pending:
+            ready, pending = ray.wait(pending, num_returns=1)
+            done(ray.get(ready[0]))
+        interrupted = False
+    except KeyboardInterrupt:
+        pass
     finally:
-        if started:
-            ray.shutdown()
-    return False
+        steps = [lambda: [ray.cancel(ref, force=True) for ref in pending]] if interrupted else []
+        settle(*steps, *([ray.shutdown] if started else []))
+    return interrupted
+
+
+def _main_thread() -> bool:
+    return threading.current_thread() is threading.main_thread()

@@ -23,11 +23,12 @@ from pathlib import Path
 from typing import Any, Union
 
 from ..config import ConfigError, apply_overrides
+from ..config.urdf import urdf_file
 from ..problem import Problem, Result, load
 from ..results import to_plain
-from .engines import default_workers, run
+from .engines import DEFAULT_CONNECT_TIMEOUT, check_engine, default_workers, run, settle
 from .spec import expand, load_spec
-from .table import read_rows, write_problem_files, write_table
+from .table import append_row, read_rows, start_table, write_problem_files, write_table
 
 __all__ = ["Outcome", "Batch", "BatchItemError", "plan_batch", "plan_many", "plan_config", "run_job"]
 
@@ -150,10 +151,33 @@ def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
 
 
 def _digest(job: dict) -> str:
+    """What the result depends on: the configuration, its overrides, seed and optimiser settings, and
+    the content of the files it names (``robot.urdf``, ``path.file``)."""
     config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
     what = {k: job.get(k) for k in ("overrides", "seed", "options")}
-    text = json.dumps(to_plain(dict(what, config=config)), sort_keys=True, default=repr)
+    what.update(config=config, files=_file_digests(config, job.get("overrides") or {}))
+    text = json.dumps(to_plain(what), sort_keys=True, default=repr)
     return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _file_digests(config: Any, overrides: Mapping) -> dict[str, str]:
+    """Key -> SHA-256 of each file the configuration names (one that cannot be read: the job's error)."""
+    if not isinstance(config, Mapping):
+        return {}
+    try:
+        cfg = apply_overrides(config, overrides) if overrides else config
+        robot, path = cfg.get("robot") or {}, cfg.get("path") or {}
+        files = {"path.file": path.get("file")}
+        if isinstance(robot.get("urdf"), str):
+            files["robot.urdf"] = str(urdf_file(robot["urdf"], robot.get("urdf_package")))
+    except (ConfigError, ValueError, AttributeError):
+        return {}
+    out = {}
+    for key, name in files.items():
+        if isinstance(name, str) and os.path.isfile(name):
+            with open(name, "rb") as f:
+                out[key] = hashlib.sha256(f.read()).hexdigest()
+    return out
 
 
 @dataclass
@@ -239,6 +263,7 @@ def plan_batch(
     engine: str = "threads",
     workers: int | None = None,
     address: str | None = None,
+    connect_timeout: float = DEFAULT_CONNECT_TIMEOUT,
     threads_per_plan: int = 1,
     seeds: Sequence[int | None] | None = None,
     out: str | os.PathLike | None = None,
@@ -265,13 +290,17 @@ def plan_batch(
     workers, address : int and str, optional
         Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray (default: cores
         // threads_per_plan); the Dask scheduler or Ray cluster address (default: a local cluster).
+    connect_timeout : float
+        Seconds the address has to answer (default 10, at most 600); an unreachable one is a
+        ConfigError naming it, raised before any problem is planned.
     threads_per_plan : int
         PSO threads of each plan (results do not depend on it).
     seeds : sequence, optional
         One seed per problem (default: each problem's ``pso.seed``).
     out : str or os.PathLike, optional
-        Folder of the results table (``results.csv``, ``results.json``), rewritten after every
-        problem; with ``resume``, problems already in it (same index, name and settings) are skipped.
+        Folder of the results table: ``results.csv`` gets a row as each problem finishes,
+        ``results.json`` is written when the batch ends (:mod:`tetraj.batch.table`); with ``resume``,
+        problems already in ``results.csv`` (same index, name and digest) are skipped.
     problem_files, on_outcome : bool and callable, optional
         With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan;
         ``on_outcome(outcome, finished, total)`` as each problem finishes (e.g. a progress bar).
@@ -285,64 +314,65 @@ def plan_batch(
     """
     tpp = _positive(threads_per_plan, "threads_per_plan")
     workers = default_workers(tpp) if workers is None else _positive(workers, "workers")
+    check_engine(engine, address, connect_timeout)
     jobs = expand(_normalise_spec(spec, grid, cases, overrides))
     _prepare(jobs, engine, None if seeds is None else list(seeds), tpp, optimize_kwargs)
+    where = {"engine": engine, "workers": workers, "threads_per_plan": tpp}
+    where.update(address=address, timeout=connect_timeout)
     out_dir = None if out is None else Path(out)
-    return _run_jobs(jobs, engine, workers, tpp, address, out_dir, resume, problem_files, on_outcome)
+    return _run_jobs(jobs, where, out_dir, resume, problem_files, on_outcome)
 
 
 def _run_jobs(
-    jobs: list[dict],
-    engine: str,
-    workers: int,
-    tpp: int,
-    address: str | None,
-    out_dir: Path | None,
-    resume: bool,
-    problem_files: bool,
-    on_outcome: Any,
+    jobs: list[dict], where: dict, out_dir: Path | None, resume: bool, problem_files: bool, on_outcome: Any
 ) -> Batch:
     """The jobs not yet in the results table (with ``resume``; those are read back) planned on the
-    engine, each outcome collected as it finishes; the batch in job order, its table written last."""
+    engine (``where``: :func:`tetraj.batch.engines.run`'s arguments), each row appended as it finishes;
+    the batch in job order, its table written whole last."""
     keys = list(dict.fromkeys(k for job in jobs for k in job["keys"]))
     kept = _kept_rows(jobs, out_dir) if resume else {}
     collect = _Collector(jobs, keys, out_dir, problem_files, on_outcome)
     collect.outcomes.update({i: _resumed(jobs[i], row) for i, row in kept.items()})
-    todo = [job for job in jobs if job["index"] not in kept]
-    interrupted = run(engine, todo, run_job, collect, workers, tpp, address)
-    batch = Batch(
-        [collect.outcomes[i] for i in sorted(collect.outcomes)], keys, interrupted, len(kept), len(jobs)
-    )
     if out_dir is not None:
-        batch.write(out_dir)
+        start_table([collect.outcomes[i].row for i in sorted(kept)], keys, out_dir)
+    todo = [job for job in jobs if job["index"] not in kept]
+    engine = where["engine"]
+    batch = Batch([], keys, True, len(kept), len(jobs))  # interrupted until the engine returns
+    try:
+        batch.interrupted = run(
+            engine, todo, run_job, collect, **{k: v for k, v in where.items() if k != "engine"}
+        )
+    except KeyboardInterrupt:
+        pass  # a Ctrl-C before the engine ran its jobs: as any other, what finished is kept
+    finally:  # the table whole, also on an engine's error or a second signal while this runs
+        settle(lambda: _finish_table(batch, collect, out_dir))
     return batch
 
 
+def _finish_table(batch: Batch, collect: _Collector, out_dir: Path | None) -> None:
+    batch.outcomes = [collect.outcomes[i] for i in sorted(collect.outcomes)]
+    if out_dir is not None:
+        batch.write(out_dir)
+
+
 class _Collector:
-    """What happens as each problem finishes (on the engine's calling thread): its row, the table
-    rewritten, its files, the caller's ``on_outcome``."""
+    """What happens as each problem finishes (on the engine's calling thread): its row, appended to
+    the table, its files, the caller's ``on_outcome``."""
 
     def __init__(self, jobs: list[dict], keys: list[str], out_dir: Path | None, files: bool, on_outcome: Any):
-        self.jobs, self.keys, self.out_dir, self.files, self.on_outcome = (
-            jobs,
-            keys,
-            out_dir,
-            files,
-            on_outcome,
-        )
+        self.jobs, self.keys, self.out_dir, self.files = jobs, keys, out_dir, files
+        self.on_outcome = on_outcome
         self.outcomes: dict[int, Outcome] = {}
         self.lock = threading.Lock()
 
     def __call__(self, outcome: Outcome) -> None:
         outcome.row = _row_of(outcome)
         with self.lock:
-            self.outcomes[outcome.index] = outcome
             if self.out_dir is not None:
-                write_table(
-                    [self.outcomes[i].row for i in sorted(self.outcomes)], self.keys, self.out_dir, False
-                )
                 if self.files and outcome.result is not None:
                     write_problem_files(outcome, _problem_of(self.jobs[outcome.index]), self.out_dir)
+                append_row(outcome.row, self.keys, self.out_dir)
+            self.outcomes[outcome.index] = outcome
         if self.on_outcome is not None:
             self.on_outcome(outcome, len(self.outcomes), len(self.jobs))
 
@@ -361,6 +391,8 @@ def _kept_rows(jobs: list[dict], out_dir: Path | None) -> dict[int, dict]:
 
 
 def _resumed(job: dict, row: dict) -> Outcome:
+    """The outcome of a row read back (its swept values are the job's, as the row was written)."""
+    row = {"index": row["index"], "problem": row["problem"], "file": row["file"], **job["keys"], **row}
     out = Outcome(job["index"], job["name"], job["file"], dict(job["keys"]), digest=job["digest"], row=row)
     out.error, out.wall_time = row.get("error") or "", row.get("wall_time") or math.nan
     out.error_type = row.get("error_type") or ""

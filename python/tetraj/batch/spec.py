@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -20,11 +21,15 @@ from ..config import ConfigError, anchor_paths, load_toml, parse_override
 from ..problem import Problem
 from ..results import to_plain
 
-__all__ = ["SPEC_KEYS", "expand", "load_spec", "flatten"]
+__all__ = ["SPEC_KEYS", "MAX_BATCH_PROBLEMS", "expand", "load_spec", "flatten", "count_problems"]
 
 #: The top-level keys of a spec file; exactly one of base, configs, folder.
 SPEC_KEYS = ("base", "configs", "folder", "set", "cases", "grid")
 _SOURCES = ("base", "configs", "folder")
+
+#: The most problems one batch may hold (sources x cases x grid combinations), counted before any job
+#: is built: each job holds its configuration and digest in memory (~1 KB) and a row of the table.
+MAX_BATCH_PROBLEMS = 100_000
 
 
 def flatten(table: Mapping, prefix: str = "") -> dict[str, Any]:
@@ -114,6 +119,25 @@ def _variants(spec: Mapping) -> list[dict[str, Any]]:
     return [dict(case, **combo) for case in cases for combo in combos]
 
 
+def count_problems(spec: Mapping, source_key: str, sources: int) -> int:
+    """The number of problems of a checked spec with ``sources`` configurations (from its key
+    ``source_key``: base, configs or folder), or ConfigError when
+    it is above :data:`MAX_BATCH_PROBLEMS` (naming the count and the key that multiplies it most)."""
+    grid = flatten(spec.get("grid", {}))
+    factors = {source_key: sources, "cases": max(1, len(spec.get("cases", [])))}
+    factors.update({f"grid.{key}": len(values) for key, values in grid.items()})
+    count = math.prod(factors.values())
+    if count > MAX_BATCH_PROBLEMS:
+        where = f"batch spec {spec['_spec_file']}: " if "_spec_file" in spec else ""
+        largest = max(factors, key=lambda k: factors[k])
+        terms = " x ".join(f"{k} ({n})" for k, n in factors.items())
+        raise ConfigError(
+            f"{where}{largest}: expected at most {MAX_BATCH_PROBLEMS} problems in a batch, got {count} "
+            f"({terms}); split the batch or sweep fewer values"
+        )
+    return count
+
+
 def _cell(value: Any) -> str:
     """A swept value as text in a problem's name."""
     return value if isinstance(value, str) else json.dumps(to_plain(value))
@@ -141,9 +165,11 @@ def expand(spec: Mapping) -> list[dict]:
     """
     source_key = _check_spec(spec)
     common = dict(parse_override(s) for s in spec.get("set", []))
+    sources = _sources(spec, source_key)
+    count_problems(spec, source_key, len(sources))
     variants = _variants(spec)
     jobs: list[dict] = []
-    for s, source in enumerate(_sources(spec, source_key)):
+    for s, source in enumerate(sources):
         try:
             config, file, stem, error = (*_parse(source), None)
         except (ConfigError, OSError, ValueError) as e:
