@@ -41,7 +41,7 @@ def check_output_rate(problem: Problem, t_max: float) -> None:
         _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate")
     except _core.InputError as e:
         raise ConfigError(
-            f"output.rate = {problem.output_rate:g} Hz: {e.detail} (t_f can reach pso.t_max)"
+            f"output.rate = {problem.output_rate:.15g} Hz: {e.detail} (t_f can reach pso.t_max)"
         ) from e
 
 

@@ -206,7 +206,10 @@ def test_an_address_that_never_answers_gives_up_at_the_timeout(paper_toml):
 
 @pytest.mark.parametrize("timeout", [0, -1, 601, float("nan"), "10", True])
 def test_the_connect_timeout_is_bounded(paper_toml, timeout):
-    with pytest.raises(tetraj.ConfigError, match=r"^connect_timeout: expected a time > 0 and <= 600 s, got "):
+    with pytest.raises(
+        tetraj.ConfigError,
+        match=r"^connect_timeout \(--connect-timeout\): expected a time > 0 and <= 600 s, got ",
+    ):
         tetraj.plan_batch(paper_toml, engine="dask", address="tcp://127.0.0.1:1", connect_timeout=timeout)
 
 

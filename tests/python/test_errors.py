@@ -374,6 +374,11 @@ def _(tmp):
     _build_general({"path.junction_blend": 0.1})
 
 
+@case("junction-blend-negative", "a negative line/arc transition length (0: none; checked by the core)")
+def _(tmp):
+    _build_general({"path.junction_blend": -0.01})
+
+
 @case(
     "blend-radius-negative", "a negative blend radius at one corner of a waypoint path (checked by the core)"
 )
@@ -610,6 +615,40 @@ def _(tmp):
 @case("cli-infeasible", "pso.t_max too small for any feasible plan (not an error: exit 3)")
 def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--set", "pso.t_max=5", "pso.swarm_size=12", "pso.iterations=10")
+
+
+# ---- batches ------------------------------------------------------------------------------------
+
+
+@case("batch-size", "a batch of more than 1e5 problems (refused before any job is built)")
+def _(tmp):
+    grid = f'[grid]\n"pso.seed" = {list(range(1000))}\n"cost.w2" = {[2e-4] * 1000}\n'
+    (tmp / "sweep.toml").write_text(f"base = {str(PAPER)!r}\n{grid}")
+    return _cli(tmp, "batch", "sweep.toml")
+
+
+@case("batch-table", "a results table to resume that was cut inside a row")
+def _(tmp):
+    (tmp / "out").mkdir()
+    (tmp / "out" / "results.csv").write_text("index,problem,file,seed,t_f\n0,paper,paper.toml,3,10.4")
+    return _cli(tmp, "batch", "{toml}", "--out", "out")
+
+
+@case("batch-address", "an engine address where nothing listens (fails within --connect-timeout)")
+def _(tmp):
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    return _cli(tmp, "batch", "{toml}", "--engine", "ray", "--address", f"127.0.0.1:{port}")
+
+
+@case("batch-timeout", "a connection timeout that is not a positive time <= 600 s")
+def _(tmp):
+    return _cli(
+        tmp, "batch", "{toml}", "--engine", "dask", "--scheduler", "tcp://h:1", "--connect-timeout", "0"
+    )
 
 
 # ---- the test -----------------------------------------------------------------------------------

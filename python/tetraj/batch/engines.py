@@ -88,7 +88,8 @@ def check_engine(engine: str, address: str | None, timeout: float) -> None:
     ok = isinstance(timeout, (int, float)) and not isinstance(timeout, bool)
     if not (ok and 0 < timeout <= MAX_CONNECT_TIMEOUT):
         raise ConfigError(
-            f"connect_timeout: expected a time > 0 and <= {MAX_CONNECT_TIMEOUT:g} s, got {timeout!r}"
+            f"connect_timeout (--connect-timeout): expected a time > 0 and <= {MAX_CONNECT_TIMEOUT:g} s, "
+            f"got {timeout!r}"
         )
 
 

@@ -150,34 +150,56 @@ def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
     return out
 
 
-def _digest(job: dict) -> str:
-    """What the result depends on: the configuration, its overrides, seed and optimiser settings, and
-    the content of the files it names (``robot.urdf``, ``path.file``)."""
-    config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
-    what = {k: job.get(k) for k in ("overrides", "seed", "options")}
-    what.update(config=config, files=_file_digests(config, job.get("overrides") or {}))
-    text = json.dumps(to_plain(what), sort_keys=True, default=repr)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+#: The override keys that name a file whose content the digest covers.
+_FILE_KEYS = ("path.file", "robot.urdf", "robot.urdf_package")
 
 
-def _file_digests(config: Any, overrides: Mapping) -> dict[str, str]:
-    """Key -> SHA-256 of each file the configuration names (one that cannot be read: the job's error)."""
-    if not isinstance(config, Mapping):
-        return {}
-    try:
-        cfg = apply_overrides(config, overrides) if overrides else config
-        robot, path = cfg.get("robot") or {}, cfg.get("path") or {}
-        files = {"path.file": path.get("file")}
-        if isinstance(robot.get("urdf"), str):
-            files["robot.urdf"] = str(urdf_file(robot["urdf"], robot.get("urdf_package")))
-    except (ConfigError, ValueError, AttributeError):
-        return {}
-    out = {}
-    for key, name in files.items():
-        if isinstance(name, str) and os.path.isfile(name):
+class _Digests:
+    """Each job's digest: what its result depends on, hashed: the configuration, its overrides, seed
+    and optimiser settings, and the content of the files it names (``robot.urdf``, ``path.file``).
+    The text of a configuration and the hash of a file are computed once per batch (the jobs of one
+    source share them), so that 1e5 jobs take seconds."""
+
+    def __init__(self) -> None:
+        self.configs: dict[int, tuple[Any, str]] = {}
+        self.files: dict[str, str] = {}
+
+    def __call__(self, job: dict) -> str:
+        config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
+        overrides = job.get("overrides") or {}
+        text = json.dumps(to_plain({k: job.get(k) for k in ("overrides", "seed", "options")}), sort_keys=True)
+        files = self._files(config, overrides) if any(k in overrides for k in _FILE_KEYS) else None
+        if files is None:  # the files of the configuration as given: the same for every job of it
+            files = self._files(config, {})
+        parts = (text, self._config_text(config), json.dumps(files, sort_keys=True))
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:16]
+
+    def _config_text(self, config: Any) -> str:
+        kept = self.configs.get(id(config))
+        if kept is None or kept[0] is not config:
+            kept = (config, json.dumps(to_plain(config), sort_keys=True, default=repr))
+            self.configs[id(config)] = kept
+        return kept[1]
+
+    def _files(self, config: Any, overrides: Mapping) -> dict[str, str]:
+        """Key -> SHA-256 of each file the configuration names (one that cannot be read: the job's error)."""
+        if not isinstance(config, Mapping):
+            return {}
+        try:
+            cfg = apply_overrides(config, overrides) if overrides else config
+            robot, path = cfg.get("robot") or {}, cfg.get("path") or {}
+            names = {"path.file": path.get("file")}
+            if isinstance(robot.get("urdf"), str):
+                names["robot.urdf"] = str(urdf_file(robot["urdf"], robot.get("urdf_package")))
+        except (ConfigError, ValueError, AttributeError):
+            return {}
+        return {k: self._hash(n) for k, n in names.items() if isinstance(n, str) and os.path.isfile(n)}
+
+    def _hash(self, name: str) -> str:
+        if name not in self.files:
             with open(name, "rb") as f:
-                out[key] = hashlib.sha256(f.read()).hexdigest()
-    return out
+                self.files[name] = hashlib.sha256(f.read()).hexdigest()
+        return self.files[name]
 
 
 @dataclass
@@ -247,11 +269,12 @@ def _prepare(jobs: list[dict], engine: str, seeds: Sequence | None, tpp: int, op
     off the threads engine (only plain dicts travel)."""
     if seeds is not None and len(seeds) != len(jobs):
         raise ValueError(f"seeds: {len(seeds)} given, expected one per problem ({len(jobs)})")
+    digest = _Digests()
     for i, job in enumerate(jobs):
         job.update(seed=None if seeds is None else seeds[i], threads=tpp, options=dict(options))
         if engine != "threads" and isinstance(job["config"], Problem):
             job["config"] = job["config"].config
-        job["digest"] = _digest(job)
+        job["digest"] = digest(job)
 
 
 def plan_batch(

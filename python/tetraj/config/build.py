@@ -201,7 +201,9 @@ def build_segments(path: Mapping) -> list:
             raise (
                 segment_error(e, f"path.segments[{i}]") or ConfigError(f"path.segments[{i}] ({kind}): {e}")
             ) from e
-    if path["junction_blend"] > 0.0:  # G2 transitions at the line/arc junctions (checked by the core)
+    if (
+        path["junction_blend"] != 0.0
+    ):  # G2 transitions at the line/arc junctions (0: none; checked by the core)
         segments = _core.blend_line_arc_junctions(segments, path["junction_blend"])[0]
     return segments
 
