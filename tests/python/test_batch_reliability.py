@@ -303,3 +303,24 @@ def test_the_progress_counts_infeasible_rows_and_errors_apart(paper_toml, tmp_pa
     progress = batch_cli._Progress(io.StringIO(), "batch")
     tetraj.plan_batch(_spec(tmp_path, paper_toml, body), on_outcome=progress.update)
     assert (progress.infeasible, progress.errors) == (2, 1)
+
+
+def test_settle_finishes_each_step_whatever_signals_arrive():
+    from tetraj.batch.engines import held_signals, settle
+
+    calls = []
+
+    def step():
+        calls.append(len(calls))
+        if len(calls) == 1:
+            raise KeyboardInterrupt  # a second Ctrl-C that landed before the handlers were swapped
+        os.kill(os.getpid(), signal.SIGINT)  # one during the step: ignored
+        os.kill(os.getpid(), signal.SIGTERM)
+
+    before = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    settle(step, lambda: calls.append("next"))
+    assert calls == [0, 1, "next"]
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before  # restored
+    with held_signals():
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.01)
