@@ -30,13 +30,10 @@ follow, missing file); 3 the (mean) plan violates a constraint; 130 interrupted.
 from __future__ import annotations
 
 import argparse
-import contextlib
 import json
-import signal
 import sys
-import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, TextIO
 
@@ -44,13 +41,13 @@ import numpy as np
 
 from . import __version__, _core, outputs, report
 from .batch.cli import add_batch, add_front
-from .batch.engines import settle
 from .check import check_path
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
 from .controller.commands import add_export, check_plan_exports, plan_exports
 from .corners import corner_rows
 from .export import to_jsonable, write_json
+from .interrupts import interrupt_once
 from .junctions import junction_steps
 from .problem import Problem, load
 from .report_command import add_report, check_plan_report, write_plan_report
@@ -404,26 +401,8 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return EXIT_USER_ERROR
-    with _sigterm_as_interrupt():
+    with interrupt_once(last=argv is None):  # SIGTERM as Ctrl-C; a second signal changes nothing
         return _run_command(args)
-
-
-def _raise_interrupt(signum: int, frame: Any) -> None:
-    raise KeyboardInterrupt
-
-
-@contextlib.contextmanager
-def _sigterm_as_interrupt() -> Iterator[None]:
-    """SIGTERM (``kill``, a scheduler's time limit) stops a command as Ctrl-C does: exit 130, what
-    finished kept. Only on the main thread (elsewhere Python receives no signals)."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    saved = signal.signal(signal.SIGTERM, _raise_interrupt)
-    try:
-        yield
-    finally:
-        signal.signal(signal.SIGTERM, saved if saved is not None else signal.SIG_DFL)
 
 
 def _run_command(args: argparse.Namespace) -> int:
@@ -438,5 +417,5 @@ def _run_command(args: argparse.Namespace) -> int:
         print(f"tetraj: error: {what}", file=sys.stderr)
         return EXIT_USER_ERROR
     except KeyboardInterrupt:
-        settle(lambda: print("tetraj: interrupted", file=sys.stderr))  # a second Ctrl-C changes nothing
+        print("tetraj: interrupted", file=sys.stderr)
         return 130

@@ -204,6 +204,26 @@ def test_an_address_that_never_answers_gives_up_at_the_timeout(paper_toml):
     assert elapsed < 2.0
 
 
+def test_a_port_that_is_not_a_dask_scheduler_gives_up_at_the_timeout(paper_toml):
+    # Listening (the kernel completes the TCP handshake) but never speaking: Dask's Client would wait
+    # for its handshake forever, whatever its own timeout.
+    import dask.distributed  # noqa: F401  (imported here: the time measured is the connection's)
+
+    with socket.socket() as server:
+        server.bind(("127.0.0.1", 0))
+        server.listen(8)
+        address = f"tcp://127.0.0.1:{server.getsockname()[1]}"
+        start = time.perf_counter()
+        with pytest.raises(tetraj.ConfigError) as e:
+            tetraj.plan_batch(paper_toml, engine="dask", address=address, connect_timeout=0.5)
+        elapsed = time.perf_counter() - start
+    assert str(e.value) == (
+        f"address: the Dask scheduler (--scheduler) {address!r} did not answer within 0.5 s (it accepts "
+        "connections but no Dask handshake came: is it a Dask scheduler?)"
+    )
+    assert elapsed < 1.5
+
+
 @pytest.mark.parametrize("timeout", [0, -1, 601, float("nan"), "10", True])
 def test_the_connect_timeout_is_bounded(paper_toml, timeout):
     with pytest.raises(
@@ -216,8 +236,9 @@ def test_the_connect_timeout_is_bounded(paper_toml, timeout):
 # ---- 2, 6. SIGTERM and a second Ctrl-C: exit 130, the table whole ---------------------------------
 
 
-def _start_slow_batch(spec: Path, out: Path, cli_env: dict) -> subprocess.Popen:
+def _start_slow_batch(spec: Path, out: Path, cli_env: dict, engine: str = "threads") -> subprocess.Popen:
     cmd = [sys.executable, "-m", "tetraj", "batch", str(spec), "--out", str(out), "--workers", "2"]
+    cmd += ["--engine", engine]
     cmd += ["--set", "pso.swarm_size=20", "pso.iterations=300"]  # ~0.1 s a plan: time to interrupt
     proc = subprocess.Popen(
         cmd, env=cli_env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
@@ -252,6 +273,63 @@ def test_sigterm_and_repeated_ctrl_c_end_in_exit_130_with_the_table_whole(
         os.killpg(proc.pid, sig)
         time.sleep(0.002)
     _check_stopped(proc, out, sent)
+
+
+def test_processes_stop_once_whatever_signals_follow(paper_toml, tmp_path, cli_env):
+    spec = _spec(tmp_path, paper_toml, f'[grid]\n"pso.seed" = {list(range(40))}\n')
+    out = tmp_path / "out"
+    proc = _start_slow_batch(spec, out, cli_env, engine="processes")
+    sent = time.monotonic()
+    for sig in (signal.SIGINT, signal.SIGINT, signal.SIGTERM, signal.SIGINT):
+        os.killpg(proc.pid, sig)
+        time.sleep(0.002)
+    _check_stopped(proc, out, sent)
+
+
+@pytest.mark.parametrize("signals", [(signal.SIGTERM,), (signal.SIGINT, signal.SIGINT, signal.SIGINT)])
+def test_a_plan_stops_once_whatever_signals_follow(signals, paper_toml, tmp_path, cli_env):
+    cmd = [sys.executable, "-m", "tetraj", "plan", str(paper_toml), "--out", str(tmp_path / "out")]
+    proc = subprocess.Popen(
+        [*cmd, "--set", "pso.iterations=1000000"],
+        env=dict(cli_env, PYTHONUNBUFFERED="1"),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
+    assert proc.stdout.readline().startswith("tetraj ")  # the banner: the swarm starts
+    time.sleep(0.3)
+    for sig in signals:
+        os.killpg(proc.pid, sig)
+        time.sleep(0.002)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    assert err.splitlines()[-1] == "tetraj: interrupted" and err.count("tetraj: interrupted") == 1
+    assert "Traceback" not in err and "terminate called" not in err
+
+
+def test_the_cli_raises_on_the_first_signal_only():
+    from tetraj.interrupts import interrupt_once
+
+    before = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    raised = []
+    with interrupt_once():
+        for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGTERM):
+            try:
+                os.kill(os.getpid(), sig)
+                time.sleep(0.01)  # the handler runs here
+            except KeyboardInterrupt:
+                raised.append(sig)
+    assert raised == [signal.SIGTERM]  # SIGTERM is a Ctrl-C; the later ones change nothing
+    assert (signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)) == before
+    try:  # the process's own command: once stopped, a signal after its end changes nothing either
+        with pytest.raises(KeyboardInterrupt), interrupt_once(last=True):
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.01)
+        assert signal.getsignal(signal.SIGINT) == signal.getsignal(signal.SIGTERM) == signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, before[0])
+        signal.signal(signal.SIGTERM, before[1])
 
 
 # ---- the digest covers everything that changes a result ---------------------------------------------
@@ -306,7 +384,7 @@ def test_the_progress_counts_infeasible_rows_and_errors_apart(paper_toml, tmp_pa
 
 
 def test_settle_finishes_each_step_whatever_signals_arrive():
-    from tetraj.batch.engines import held_signals, settle
+    from tetraj.interrupts import held_signals, settle
 
     calls = []
 

@@ -20,7 +20,8 @@ from pathlib import Path
 from typing import Any, TextIO
 
 from ..config import SCHEMA, ConfigError, load_toml, parse_override
-from .engines import DEFAULT_CONNECT_TIMEOUT, ENGINES, settle
+from ..interrupts import settle
+from .engines import DEFAULT_CONNECT_TIMEOUT, ENGINES
 from .run import Batch, Outcome, plan_batch
 from .spec import load_spec
 

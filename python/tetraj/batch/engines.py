@@ -21,12 +21,12 @@ import os
 import signal
 import socket
 import threading
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
-from contextlib import contextmanager
 from typing import Any
 
 from ..config.errors import ConfigError
+from ..interrupts import settle
 
 __all__ = [
     "ENGINES",
@@ -35,8 +35,6 @@ __all__ = [
     "run",
     "check_engine",
     "default_workers",
-    "held_signals",
-    "settle",
 ]
 
 #: The engines, the first the default.
@@ -116,36 +114,6 @@ def _probe(engine: str, address: str, timeout: float) -> None:
             f"address: the {what} {address!r} did not answer within {timeout:g} s ({reason}); "
             "is it running? (raise --connect-timeout for a slow network)"
         ) from None
-
-
-@contextmanager
-def held_signals() -> Iterator[None]:
-    """While a stopped batch winds down: a further SIGINT or SIGTERM (Ctrl-C twice, ``timeout -s INT``
-    signalling the process group) is ignored instead of raising in the middle of the clean-up. Only
-    on the main thread (elsewhere Python receives no signals); the handlers are restored after."""
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    saved = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
-    try:
-        yield
-    finally:
-        for sig, handler in saved.items():
-            signal.signal(sig, handler if handler is not None else signal.SIG_DFL)
-
-
-def settle(*steps: Callable[[], Any]) -> None:
-    """Run each clean-up step to its end with :func:`held_signals`; a KeyboardInterrupt raised before
-    the handlers were swapped (a second signal microseconds after the first) repeats the step (every
-    step is idempotent: set a flag, cancel, shut down, write a file)."""
-    with held_signals():
-        for step in steps:
-            while True:
-                try:
-                    step()
-                    break
-                except KeyboardInterrupt:
-                    continue
 
 
 def _collect(futures: Sequence[Future], done: Done) -> bool:
@@ -228,7 +196,11 @@ def _dask(
             silence_logs=logging.ERROR,
         )
     try:
-        client = Client(cluster if cluster is not None else address, timeout=timeout)
+        client = (
+            Client(cluster, timeout=timeout)
+            if cluster is not None
+            else _dask_client(Client, address, timeout)
+        )
     except OSError as e:
         if cluster is not None:
             cluster.close()
@@ -248,6 +220,31 @@ def _dask(
     return interrupted
 
 
+def _dask_client(Client: Any, address: str, timeout: float) -> Any:
+    """``Client(address)`` within ``timeout`` s, or ConfigError: a port that accepts the connection but
+    never answers Dask's handshake (not a scheduler) blocks ``Client`` whatever its ``timeout``, so it
+    is made on a daemon thread that is given up on (left to the end of the process)."""
+    box: dict[str, Any] = {}
+
+    def connect() -> None:
+        try:
+            box["client"] = Client(address, timeout=timeout)
+        except Exception as e:  # handed to the caller
+            box["error"] = e
+
+    thread = threading.Thread(target=connect, name="tetraj-dask-connect", daemon=True)
+    thread.start()
+    thread.join(timeout)
+    if "error" in box:
+        raise box["error"]
+    if "client" not in box:
+        raise ConfigError(
+            f"address: the Dask scheduler (--scheduler) {address!r} did not answer within {timeout:g} s "
+            "(it accepts connections but no Dask handshake came: is it a Dask scheduler?)"
+        )
+    return box["client"]
+
+
 def _ray(
     jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None, timeout: float
 ) -> bool:
@@ -259,7 +256,11 @@ def _ray(
     if started:
         local = {"num_cpus": workers * tpp, "include_dashboard": False} if address is None else {}
         on_term = signal.getsignal(signal.SIGTERM) if _main_thread() else None
-        ray.init(address=address, logging_level=logging.ERROR, log_to_driver=False, **local)
+        try:
+            ray.init(address=address, logging_level=logging.ERROR, log_to_driver=False, **local)
+        except ConnectionError as e:  # e.g. "auto" with no cluster running
+            line = str(e).splitlines()[0] if str(e) else type(e).__name__
+            raise ConfigError(f"address: the Ray cluster (--address) {address!r}: {line}") from None
         if on_term is not None:  # ray.init installs its own (sys.exit); ours stops the batch as Ctrl-C
             signal.signal(signal.SIGTERM, on_term)
     pending: list = []

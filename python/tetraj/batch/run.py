@@ -24,9 +24,10 @@ from typing import Any, Union
 
 from ..config import ConfigError, apply_overrides
 from ..config.urdf import urdf_file
+from ..interrupts import settle
 from ..problem import Problem, Result, load
 from ..results import to_plain
-from .engines import DEFAULT_CONNECT_TIMEOUT, check_engine, default_workers, run, settle
+from .engines import DEFAULT_CONNECT_TIMEOUT, check_engine, default_workers, run
 from .spec import expand, load_spec
 from .table import append_row, read_rows, start_table, write_problem_files, write_table
 

@@ -201,9 +201,8 @@ def build_segments(path: Mapping) -> list:
             raise (
                 segment_error(e, f"path.segments[{i}]") or ConfigError(f"path.segments[{i}] ({kind}): {e}")
             ) from e
-    if (
-        path["junction_blend"] != 0.0
-    ):  # G2 transitions at the line/arc junctions (0: none; checked by the core)
+    # G2 transitions at the line/arc junctions (0: none; anything else, negative too, checked by the core)
+    if path["junction_blend"] != 0.0:
         segments = _core.blend_line_arc_junctions(segments, path["junction_blend"])[0]
     return segments
 
