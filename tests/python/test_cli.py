@@ -269,3 +269,21 @@ def test_usage_errors_exit_2(capsys):
     capsys.readouterr()
     assert main(["--version"]) == 0
     assert tetraj.__version__ in capsys.readouterr().out
+
+
+def test_a_plan_is_feasible_only_when_both_evaluations_are(paper):
+    """The document's (and the exit code's) ``feasible``: the structured evaluation and the dense
+    verification must both hold; either one failing makes the plan infeasible."""
+    from tetraj.outputs import plan_document
+
+    x = np.array((10.498, 8.394, 0.568))
+    slow, fast = 1.05 * x, 0.95 * x  # within, and over, the limits: both evaluations agree on each
+    good = (paper.evaluate(*slow), paper.verify(*slow))
+    bad = (paper.evaluate(*fast), paper.verify(*fast))
+    assert [e.feasible for e in good + bad] == [True, True, False, False]
+    feasible = {}
+    for s_ok in (True, False):
+        for v_ok in (True, False):
+            mean = (good[0] if s_ok else bad[0], good[1] if v_ok else bad[1])
+            feasible[s_ok, v_ok] = plan_document(paper, [], slow, mean, [], 0.0)["feasible"]
+    assert feasible == {(True, True): True, (True, False): False, (False, True): False, (False, False): False}

@@ -183,6 +183,7 @@ def test_friction_bound_is_conservative_and_costs_little(paper, topp):
     # Friction left out of TOPP-RA's constraints: the torque limit is broken (joint 1, whose friction
     # at full speed equals its torque limit); bounded, it holds.
     assert free.evaluation.max_ratio("tau") > 1.01
+    assert free.evaluation.max_ratio() > 1.01  # over every quantity: the largest
     assert topp.evaluation.max_ratio("tau") <= 1.0 + 1e-4
 
 
@@ -230,6 +231,13 @@ def test_cli_compare_prints_both_and_writes_the_figure(run_cli, tmp_path):
     assert (tmp_path / "speed_comparison.png").stat().st_size > 10_000
     doc = json.loads((tmp_path / "compare.json").read_text())
     assert doc["time_ratio"] > 1
+    # the feasible column: TOPP-RA with friction left out breaks the torque limit (a ratio > 1 of one
+    # quantity makes the plan infeasible, whatever the others: qd stays below its limit)
+    free = doc["toppra_no_friction"]
+    assert free["max_ratio"] == max(max(free["ratio"][q]) for q in ("tau", "qd", "qdd")) > 1.01
+    assert max(free["ratio"]["qd"]) < 1.0
+    (row,) = [line for line in out.splitlines() if line.startswith("TOPP-RA, friction left out")]
+    assert row.split()[-1] == "NO"
 
 
 def test_without_toppra_a_one_line_error_names_the_extra(monkeypatch, paper_toml, capsys):

@@ -12,6 +12,7 @@ import oracles as O
 import pytest
 import tetraj
 from oracles import core
+from tetraj.cli import main as cli_main
 from tetraj.config import ConfigError, build_path, build_segments, load_toml, resolve
 
 PI = math.pi
@@ -431,6 +432,28 @@ segments = [
     plan = run_cli("plan", f)
     assert plan.returncode == 2
     assert "between segment 1 (line) and segment 2 (line) at s = 0.15 m" in plan.stderr  # as check: 1-based
+
+
+def test_one_kink_among_smooth_junctions_makes_the_path_not_tangent_continuous(tmp_path, capsys):
+    # line -> line straight on (smooth) -> line turning by 90 degrees (the kink): the flag needs every
+    # junction smooth, and it decides the exit code
+    f = _write(
+        tmp_path,
+        ROBOT
+        + """
+[path]
+type = "segments"
+segments = [
+  { kind = "line", start = [0.25, -0.1, -0.05], end = [0.32, -0.1, -0.05] },
+  { kind = "line", start = [0.32, -0.1, -0.05], end = [0.4, -0.1, -0.05] },
+  { kind = "line", start = [0.4, -0.1, -0.05], end = [0.4, 0.1, -0.05] },
+]
+""",
+    )
+    assert cli_main(["check", str(f), "--json", "-"]) == 2
+    doc = json.loads(capsys.readouterr().out)
+    assert [j["ok"] for j in doc["joints"]] == [True, False]
+    assert doc["tangent_continuous"] is False and doc["reachable"] is None  # IK not tried past a kink
 
 
 def test_check_reports_the_first_unreachable_segment(run_cli, paper_toml):

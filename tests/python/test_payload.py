@@ -165,3 +165,27 @@ def test_payload_in_the_plan_and_in_check():
     ) in lines
     assert "Payload: none (robot.payload.mass = 0)" in check_lines(check_path("examples/paper.toml"))
     assert math.isfinite(with_payload.evaluate(*x).J)
+
+
+def test_the_config_route_puts_the_payload_where_the_lagrangian_does():
+    """robot.payload from the configuration (com, inertia in the tool frame of a rotated, offset tool)
+    against the Lagrangian of the paper's robot with the payload as one more body; the com mirrored
+    gives other torques (the comparison sees the sign of each component)."""
+    tool_rpy, tool_xyz = [0.2, -0.1, 0.3], [0.01, 0.02, 0.1]
+    robot = O.paper_robot_data(tool_R=O.rpy(*tool_rpy), tool_p=tool_xyz)
+    over = {"robot.tool.rpy": tool_rpy, "robot.tool.xyz": tool_xyz, "robot.payload.mass": MASS}
+    over.update({"robot.payload.com": COM.tolist(), "robot.payload.inertia": INERTIA.tolist()})
+    solver = core.RobotSolver(tetraj.load("examples/paper.toml", overrides=over).robot)
+    mirrored = [
+        core.RobotSolver(
+            tetraj.load("examples/paper.toml", overrides=dict(over, **{"robot.payload.com": com})).robot
+        )
+        for com in ([-COM[0], COM[1], COM[2]], [COM[0], -COM[1], COM[2]], [COM[0], COM[1], -COM[2]])
+    ]
+    rng = np.random.default_rng(12)
+    for _ in range(3):
+        q, qd, qdd = rng.uniform(-2, 2, 6), rng.uniform(-1, 1, 6), rng.uniform(-2, 2, 6)
+        want = _lagrange_with_payload(robot, q, qd, qdd)
+        assert np.allclose(solver.rnea(q, qd, qdd), want, rtol=1e-6, atol=1e-6)
+        for other in mirrored:  # measured: 0.14 ... 2.6 N m apart (the match: 5e-10 N m)
+            assert np.max(np.abs(np.asarray(other.rnea(q, qd, qdd)) - want)) > 0.05
