@@ -644,6 +644,19 @@ def _(tmp):
     return _cli(tmp, "batch", "{toml}", "--engine", "ray", "--address", f"127.0.0.1:{port}")
 
 
+@case("batch-not-dask", "a Dask --scheduler address that accepts connections but never answers as Dask")
+def _(tmp):
+    import socket
+
+    with socket.socket() as s:  # listening (the kernel accepts), never speaking
+        s.bind(("127.0.0.1", 0))
+        s.listen(8)
+        address = f"tcp://127.0.0.1:{s.getsockname()[1]}"
+        return _cli(
+            tmp, "batch", "{toml}", "--engine", "dask", "--scheduler", address, "--connect-timeout", "0.5"
+        )
+
+
 @case("batch-timeout", "a connection timeout that is not a positive time <= 600 s")
 def _(tmp):
     return _cli(
