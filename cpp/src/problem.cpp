@@ -324,13 +324,17 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 
 double trajectory_samples(double t_f, double dt, const std::string& field) {
   if (!(dt > 0) || !std::isfinite(dt)) throw InputError(field, "expected a time step > 0 s, got " + num(dt));
-  const double count = std::floor(t_f / dt * (1 + 1e-12)) + 2;  // t_k = k dt, plus t_f
+  // t_k = k dt up to t_f, plus t_f when it is not on that grid: the samples of Problem::sample
+  const double steps = std::floor(t_f / dt * (1 + 1e-12));
+  const double count = steps + 1 + (t_f - steps * dt > 1e-9 * t_f ? 1 : 0);
   if (!(count <= kMaxTrajectorySamples)) {
-    const double dt_min = t_f / (kMaxTrajectorySamples - 2);
+    // the smallest step allowed puts t_f on the grid, the last of the samples; the bounds quoted are
+    // 1e-9 inside it and printed with 10 digits, so that the step and rate quoted are allowed
+    const double dt_min = t_f / (kMaxTrajectorySamples - 1);
     throw InputError(field, "expected a time step giving at most " + format_count(kMaxTrajectorySamples) +
                                 " samples over t_f = " + format_number(t_f, 6) +
-                                " s (dt >= " + format_number(dt_min * (1 + 1e-6), 4) +
-                                " s, a rate <= " + format_number(1.0 / dt_min / (1 + 1e-6), 4) +
+                                " s (dt >= " + format_number(dt_min * (1 + 1e-9), 10) +
+                                " s, a rate <= " + format_number(1.0 / dt_min * (1 - 1e-9), 10) +
                                 " Hz), got dt = " + format_number(dt, 6) + " s (" + format_number(count, 6) +
                                 " samples)");
   }

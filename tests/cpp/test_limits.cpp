@@ -73,8 +73,9 @@ TEST(Limits, SwarmEvaluationsAndVerificationAreBounded) {
 }
 
 TEST(Limits, TrajectoryAndTimingSizesAreBounded) {
-  // samples of [0, t_f] every dt: floor(t_f / dt) + 2
-  EXPECT_EQ(tetraj::trajectory_samples(10.0, 0.5), 22.0);
+  // samples of [0, t_f] every dt, t_f among them: 0, 0.5, ..., 10 (21); 0, 0.3, ..., 9.9 and 10 (35)
+  EXPECT_EQ(tetraj::trajectory_samples(10.0, 0.5), 21.0);
+  EXPECT_EQ(tetraj::trajectory_samples(10.0, 0.3), 35.0);
   const auto [field, what] = input_error([] { tetraj::trajectory_samples(20.0, 1e-9, "output.rate"); });
   EXPECT_EQ(field, "output.rate");
   EXPECT_NE(what.find("at most 2e6 samples"), std::string::npos) << what;

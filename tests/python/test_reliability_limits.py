@@ -10,6 +10,7 @@ samples = t_f / dt + 2, ...), written out here, not read back from the message.
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -97,9 +98,9 @@ def test_evaluation_and_trajectory_sizes_are_bounded(paper):
         match=r"^evaluate.samples: expected 0 \(use options.samples\) ... 4e6, got 100000000$",
     ):
         paper.evaluate(*X, samples=10**8)
-    # samples of sample(): floor(t_f / dt) + 2 (the grid k dt plus t_f)
+    # samples of sample(): the grid k dt up to t_f, t_f on it here (10.498 s / 1e-9 s steps)
     dt = 1e-9
-    count = math.floor(X[0] / dt * (1 + 1e-12)) + 2
+    count = math.floor(X[0] / dt * (1 + 1e-12)) + 1
     with pytest.raises(tetraj.InputError) as e:
         paper.sample(*X, dt=dt)
     assert e.value.field == "sample.dt"
@@ -173,11 +174,35 @@ def test_cli_runs_and_output_rate_are_refused_before_planning(tmp_path, capsys):
     assert line.startswith(
         "tetraj: error: output.rate = 1000000000 Hz: expected a time step giving at most 2e6 samples"
     )
-    assert line.endswith(f"({20 * 10**9 + 2:.6g} samples) (t_f can reach pso.t_max)")
+    assert line.endswith(f"({20 * 10**9 + 1:.6g} samples) (t_f can reach pso.t_max)")
     assert not out.exists()  # refused before planning: no empty output folder
     # the rate given is quoted with its digits, not rounded to 6 (100000.5 is not "100000")
     code, line = _cli(capsys, "plan", PAPER, "--out", out, "--set", "output.rate=100000.5")
     assert code == 2 and line.startswith("tetraj: error: output.rate = 100000.5 Hz: expected a time step")
+
+
+@pytest.mark.parametrize(("t_f", "dt"), [(X[0], 0.01), (X[0], 0.002), (1.0, 0.25), (2.0, 0.3)])
+def test_the_sample_count_is_the_samples_of_a_trajectory(paper, t_f, dt):
+    # oracle: the times of the trajectory, 0, dt, 2 dt, ... up to t_f, and t_f itself
+    times = np.arange(0.0, t_f * (1 + 1e-12), dt)
+    want = len(times) + (not math.isclose(times[-1], t_f, rel_tol=1e-9))
+    assert _core.trajectory_samples(t_f, dt, "x") == want
+    if t_f == X[0]:
+        assert len(paper.sample(*X, dt=dt).t) == want
+
+
+@pytest.mark.parametrize("t_max", [20.0, 10.498, 7.0])
+def test_the_rate_and_step_an_output_rate_message_allows_are_allowed(t_max):
+    with pytest.raises(tetraj.InputError) as e:
+        _core.trajectory_samples(t_max, 1e-9, "output.rate")
+    found = re.search(r"\(dt >= (\S+) s, a rate <= (\S+) Hz\)", str(e.value))
+    dt_min, rate_max = float(found[1]), float(found[2])
+    assert _core.trajectory_samples(t_max, dt_min, "x") <= _core.MAX_TRAJECTORY_SAMPLES
+    assert _core.trajectory_samples(t_max, 1.0 / rate_max, "x") <= _core.MAX_TRAJECTORY_SAMPLES
+    # and little more is refused: the bounds are within 1e-8 of the true ones
+    for dt in (dt_min * (1 - 1e-8), 1.0 / (rate_max * (1 + 1e-8))):
+        with pytest.raises(tetraj.InputError):
+            _core.trajectory_samples(t_max, dt, "x")
 
 
 # ---- 3. strict inputs ----------------------------------------------------------------------------
