@@ -252,7 +252,9 @@ def _start_slow_batch(spec: Path, out: Path, cli_env: dict, engine: str = "threa
 def _check_stopped(proc: subprocess.Popen, out: Path, sent: float) -> None:
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130, err
-    assert time.monotonic() - sent < 5.0
+    assert (
+        time.monotonic() - sent < 15.0
+    )  # measured on 2 loaded cores: 0.1-0.5 s threads, 3.5-5.5 s Dask, Ray
     assert "terminate called" not in err and "Traceback" not in err
     assert err.splitlines()[-1].endswith(f"kept in {out / 'results.csv'}, run the same command to resume")
     doc = json.loads((out / "results.json").read_text())
@@ -275,10 +277,14 @@ def test_sigterm_and_repeated_ctrl_c_end_in_exit_130_with_the_table_whole(
     _check_stopped(proc, out, sent)
 
 
-def test_processes_stop_once_whatever_signals_follow(paper_toml, tmp_path, cli_env):
+@pytest.mark.parametrize("engine", ["processes", "dask"])
+def test_every_engine_stops_once_whatever_signals_follow(engine, paper_toml, tmp_path, cli_env):
+    # to the process group: the engine's worker processes get them too (Dask's would print their own
+    # KeyboardInterrupt tracebacks; checked in _check_stopped). Ray (the same code path, ~35 s here
+    # for ray.init and its workers) was run by hand: exit 130, the table whole.
     spec = _spec(tmp_path, paper_toml, f'[grid]\n"pso.seed" = {list(range(40))}\n')
     out = tmp_path / "out"
-    proc = _start_slow_batch(spec, out, cli_env, engine="processes")
+    proc = _start_slow_batch(spec, out, cli_env, engine=engine)
     sent = time.monotonic()
     for sig in (signal.SIGINT, signal.SIGINT, signal.SIGTERM, signal.SIGINT):
         os.killpg(proc.pid, sig)

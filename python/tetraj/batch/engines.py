@@ -26,7 +26,7 @@ from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, 
 from typing import Any
 
 from ..config.errors import ConfigError
-from ..interrupts import settle
+from ..interrupts import held_signals, settle
 
 __all__ = [
     "ENGINES",
@@ -187,14 +187,15 @@ def _dask(
     except ImportError as e:
         raise ConfigError(f'engine "dask" needs dask.distributed: pip install "tetraj[dask]" ({e})') from e
     cluster = None
-    if address is None:
-        cluster = LocalCluster(
-            n_workers=min(workers, len(jobs)),
-            threads_per_worker=tpp,
-            processes=True,
-            dashboard_address=None,
-            silence_logs=logging.ERROR,
-        )
+    if address is None:  # its processes inherit SIGINT ignored: a Ctrl-C is the client's to handle
+        with held_signals():  # (else a worker can print its own KeyboardInterrupt traceback)
+            cluster = LocalCluster(
+                n_workers=min(workers, len(jobs)),
+                threads_per_worker=tpp,
+                processes=True,
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+            )
     try:
         client = (
             Client(cluster, timeout=timeout)
