@@ -47,6 +47,7 @@ from .config import ConfigError
 from .controller.commands import add_export, check_plan_exports, plan_exports
 from .corners import corner_rows
 from .export import to_jsonable, write_json
+from .interrupts import interrupt_once
 from .junctions import junction_steps
 from .problem import Problem, load
 from .report_command import add_report, check_plan_report, write_plan_report
@@ -400,6 +401,12 @@ def main(argv: list[str] | None = None) -> int:
     if not getattr(args, "command", None):
         parser.print_help(sys.stderr)
         return EXIT_USER_ERROR
+    with interrupt_once(last=argv is None):  # SIGTERM as Ctrl-C; a second signal changes nothing
+        return _run_command(args)
+
+
+def _run_command(args: argparse.Namespace) -> int:
+    """The command's exit code; an error is one line on stderr."""
     try:
         return args.func(args)
     except (ConfigError, ValueError, _core.Error) as e:

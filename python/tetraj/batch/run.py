@@ -23,11 +23,13 @@ from pathlib import Path
 from typing import Any, Union
 
 from ..config import ConfigError, apply_overrides
+from ..config.urdf import urdf_file
+from ..interrupts import settle
 from ..problem import Problem, Result, load
 from ..results import to_plain
-from .engines import default_workers, run
+from .engines import DEFAULT_CONNECT_TIMEOUT, check_engine, default_workers, run
 from .spec import expand, load_spec
-from .table import read_rows, write_problem_files, write_table
+from .table import append_row, read_rows, start_table, write_problem_files, write_table
 
 __all__ = ["Outcome", "Batch", "BatchItemError", "plan_batch", "plan_many", "plan_config", "run_job"]
 
@@ -149,11 +151,56 @@ def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
     return out
 
 
-def _digest(job: dict) -> str:
-    config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
-    what = {k: job.get(k) for k in ("overrides", "seed", "options")}
-    text = json.dumps(to_plain(dict(what, config=config)), sort_keys=True, default=repr)
-    return hashlib.sha256(text.encode()).hexdigest()[:16]
+#: The override keys that name a file whose content the digest covers.
+_FILE_KEYS = ("path.file", "robot.urdf", "robot.urdf_package")
+
+
+class _Digests:
+    """Each job's digest: what its result depends on, hashed: the configuration, its overrides, seed
+    and optimiser settings, and the content of the files it names (``robot.urdf``, ``path.file``).
+    The text of a configuration and the hash of a file are computed once per batch (the jobs of one
+    source share them), so that 1e5 jobs take seconds."""
+
+    def __init__(self) -> None:
+        self.configs: dict[int, tuple[Any, str]] = {}
+        self.files: dict[str, str] = {}
+
+    def __call__(self, job: dict) -> str:
+        config = job["config"].config if isinstance(job["config"], Problem) else job["config"]
+        overrides = job.get("overrides") or {}
+        text = json.dumps(to_plain({k: job.get(k) for k in ("overrides", "seed", "options")}), sort_keys=True)
+        files = self._files(config, overrides) if any(k in overrides for k in _FILE_KEYS) else None
+        if files is None:  # the files of the configuration as given: the same for every job of it
+            files = self._files(config, {})
+        parts = (text, self._config_text(config), json.dumps(files, sort_keys=True))
+        return hashlib.sha256("\n".join(parts).encode()).hexdigest()[:16]
+
+    def _config_text(self, config: Any) -> str:
+        kept = self.configs.get(id(config))
+        if kept is None or kept[0] is not config:
+            kept = (config, json.dumps(to_plain(config), sort_keys=True, default=repr))
+            self.configs[id(config)] = kept
+        return kept[1]
+
+    def _files(self, config: Any, overrides: Mapping) -> dict[str, str]:
+        """Key -> SHA-256 of each file the configuration names (one that cannot be read: the job's error)."""
+        if not isinstance(config, Mapping):
+            return {}
+        try:
+            cfg = apply_overrides(config, overrides) if overrides else config
+            robot, path = cfg.get("robot") or {}, cfg.get("path") or {}
+            names = {"path.file": path.get("file")}
+            if isinstance(robot.get("urdf"), str):
+                names["robot.urdf"] = str(urdf_file(robot["urdf"], robot.get("urdf_package")))
+        except (ConfigError, ValueError, AttributeError):
+            return {}
+        return {k: self._hash(n) for k, n in names.items() if isinstance(n, str) and os.path.isfile(n)}
+
+    def _hash(self, name: str) -> str:
+        if name not in self.files:
+            with open(name, "rb") as f:
+                self.files[name] = hashlib.sha256(f.read()).hexdigest()
+        return self.files[name]
 
 
 @dataclass
@@ -223,11 +270,12 @@ def _prepare(jobs: list[dict], engine: str, seeds: Sequence | None, tpp: int, op
     off the threads engine (only plain dicts travel)."""
     if seeds is not None and len(seeds) != len(jobs):
         raise ValueError(f"seeds: {len(seeds)} given, expected one per problem ({len(jobs)})")
+    digest = _Digests()
     for i, job in enumerate(jobs):
         job.update(seed=None if seeds is None else seeds[i], threads=tpp, options=dict(options))
         if engine != "threads" and isinstance(job["config"], Problem):
             job["config"] = job["config"].config
-        job["digest"] = _digest(job)
+        job["digest"] = digest(job)
 
 
 def plan_batch(
@@ -239,6 +287,7 @@ def plan_batch(
     engine: str = "threads",
     workers: int | None = None,
     address: str | None = None,
+    connect_timeout: float = DEFAULT_CONNECT_TIMEOUT,
     threads_per_plan: int = 1,
     seeds: Sequence[int | None] | None = None,
     out: str | os.PathLike | None = None,
@@ -265,13 +314,17 @@ def plan_batch(
     workers, address : int and str, optional
         Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray (default: cores
         // threads_per_plan); the Dask scheduler or Ray cluster address (default: a local cluster).
+    connect_timeout : float
+        Seconds the address has to answer (default 10, at most 600); an unreachable one is a
+        ConfigError naming it, raised before any problem is planned.
     threads_per_plan : int
         PSO threads of each plan (results do not depend on it).
     seeds : sequence, optional
         One seed per problem (default: each problem's ``pso.seed``).
     out : str or os.PathLike, optional
-        Folder of the results table (``results.csv``, ``results.json``), rewritten after every
-        problem; with ``resume``, problems already in it (same index, name and settings) are skipped.
+        Folder of the results table: ``results.csv`` gets a row as each problem finishes,
+        ``results.json`` is written when the batch ends (:mod:`tetraj.batch.table`); with ``resume``,
+        problems already in ``results.csv`` (same index, name and digest) are skipped.
     problem_files, on_outcome : bool and callable, optional
         With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan;
         ``on_outcome(outcome, finished, total)`` as each problem finishes (e.g. a progress bar).
@@ -285,64 +338,65 @@ def plan_batch(
     """
     tpp = _positive(threads_per_plan, "threads_per_plan")
     workers = default_workers(tpp) if workers is None else _positive(workers, "workers")
+    check_engine(engine, address, connect_timeout)
     jobs = expand(_normalise_spec(spec, grid, cases, overrides))
     _prepare(jobs, engine, None if seeds is None else list(seeds), tpp, optimize_kwargs)
+    where = {"engine": engine, "workers": workers, "threads_per_plan": tpp}
+    where.update(address=address, timeout=connect_timeout)
     out_dir = None if out is None else Path(out)
-    return _run_jobs(jobs, engine, workers, tpp, address, out_dir, resume, problem_files, on_outcome)
+    return _run_jobs(jobs, where, out_dir, resume, problem_files, on_outcome)
 
 
 def _run_jobs(
-    jobs: list[dict],
-    engine: str,
-    workers: int,
-    tpp: int,
-    address: str | None,
-    out_dir: Path | None,
-    resume: bool,
-    problem_files: bool,
-    on_outcome: Any,
+    jobs: list[dict], where: dict, out_dir: Path | None, resume: bool, problem_files: bool, on_outcome: Any
 ) -> Batch:
     """The jobs not yet in the results table (with ``resume``; those are read back) planned on the
-    engine, each outcome collected as it finishes; the batch in job order, its table written last."""
+    engine (``where``: :func:`tetraj.batch.engines.run`'s arguments), each row appended as it finishes;
+    the batch in job order, its table written whole last."""
     keys = list(dict.fromkeys(k for job in jobs for k in job["keys"]))
     kept = _kept_rows(jobs, out_dir) if resume else {}
     collect = _Collector(jobs, keys, out_dir, problem_files, on_outcome)
     collect.outcomes.update({i: _resumed(jobs[i], row) for i, row in kept.items()})
-    todo = [job for job in jobs if job["index"] not in kept]
-    interrupted = run(engine, todo, run_job, collect, workers, tpp, address)
-    batch = Batch(
-        [collect.outcomes[i] for i in sorted(collect.outcomes)], keys, interrupted, len(kept), len(jobs)
-    )
     if out_dir is not None:
-        batch.write(out_dir)
+        start_table([collect.outcomes[i].row for i in sorted(kept)], keys, out_dir)
+    todo = [job for job in jobs if job["index"] not in kept]
+    engine = where["engine"]
+    batch = Batch([], keys, True, len(kept), len(jobs))  # interrupted until the engine returns
+    try:
+        batch.interrupted = run(
+            engine, todo, run_job, collect, **{k: v for k, v in where.items() if k != "engine"}
+        )
+    except KeyboardInterrupt:
+        pass  # a Ctrl-C before the engine ran its jobs: as any other, what finished is kept
+    finally:  # the table whole, also on an engine's error or a second signal while this runs
+        settle(lambda: _finish_table(batch, collect, out_dir))
     return batch
 
 
+def _finish_table(batch: Batch, collect: _Collector, out_dir: Path | None) -> None:
+    batch.outcomes = [collect.outcomes[i] for i in sorted(collect.outcomes)]
+    if out_dir is not None:
+        batch.write(out_dir)
+
+
 class _Collector:
-    """What happens as each problem finishes (on the engine's calling thread): its row, the table
-    rewritten, its files, the caller's ``on_outcome``."""
+    """What happens as each problem finishes (on the engine's calling thread): its row, appended to
+    the table, its files, the caller's ``on_outcome``."""
 
     def __init__(self, jobs: list[dict], keys: list[str], out_dir: Path | None, files: bool, on_outcome: Any):
-        self.jobs, self.keys, self.out_dir, self.files, self.on_outcome = (
-            jobs,
-            keys,
-            out_dir,
-            files,
-            on_outcome,
-        )
+        self.jobs, self.keys, self.out_dir, self.files = jobs, keys, out_dir, files
+        self.on_outcome = on_outcome
         self.outcomes: dict[int, Outcome] = {}
         self.lock = threading.Lock()
 
     def __call__(self, outcome: Outcome) -> None:
         outcome.row = _row_of(outcome)
         with self.lock:
-            self.outcomes[outcome.index] = outcome
             if self.out_dir is not None:
-                write_table(
-                    [self.outcomes[i].row for i in sorted(self.outcomes)], self.keys, self.out_dir, False
-                )
                 if self.files and outcome.result is not None:
                     write_problem_files(outcome, _problem_of(self.jobs[outcome.index]), self.out_dir)
+                append_row(outcome.row, self.keys, self.out_dir)
+            self.outcomes[outcome.index] = outcome
         if self.on_outcome is not None:
             self.on_outcome(outcome, len(self.outcomes), len(self.jobs))
 
@@ -361,6 +415,8 @@ def _kept_rows(jobs: list[dict], out_dir: Path | None) -> dict[int, dict]:
 
 
 def _resumed(job: dict, row: dict) -> Outcome:
+    """The outcome of a row read back (its swept values are the job's, as the row was written)."""
+    row = {"index": row["index"], "problem": row["problem"], "file": row["file"], **job["keys"], **row}
     out = Outcome(job["index"], job["name"], job["file"], dict(job["keys"]), digest=job["digest"], row=row)
     out.error, out.wall_time = row.get("error") or "", row.get("wall_time") or math.nan
     out.error_type = row.get("error_type") or ""
