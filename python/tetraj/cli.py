@@ -134,7 +134,9 @@ def _plan_files(
 ) -> None:
     """``--out`` (result.json, trajectory.csv, figures) and ``--json`` (a file, or stdout with '-')."""
     if args.out:
-        written = outputs.write_plan_files(problem, doc, runs, x, Path(args.out), _figures(args), phases)
+        figs = _figures(args)
+        phases.lap("plots")  # importing matplotlib is part of drawing
+        written = outputs.write_plan_files(problem, doc, runs, x, Path(args.out), figs, phases)
         if args.report:
             written.append(write_plan_report(problem, doc, Path(args.out), phases))
         say()

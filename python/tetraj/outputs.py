@@ -5,6 +5,7 @@
 from __future__ import annotations
 
 import time
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -105,27 +106,55 @@ def write_plan_files(
     ]
     phases.lap("export")
     if figs is not None:
-        switching = list(problem.profile(*x).switching_times)
-        limits: dict[str, Any] = problem.limits
-        robot_cfg = problem.config["robot"]
-        limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
-        written.append(
-            figs.fig_convergence(
-                [r.history for r in runs],
-                out_dir / "convergence.png",
-                labels=[f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)],
-            )
-        )
-        written += figs.fig_joint_states(traj, limits, out_dir)
-        written.append(figs.fig_path_3d(traj.path_position, traj.tool_position, out_dir / "path_3d.png"))
-        written.append(figs.fig_profile(traj, switching, out_dir / "profile.png"))
-        written.append(figs.fig_tool_speed(traj, switching, out_dir / "tool_speed.png"))
+        written += _plan_figures(figs, problem, doc, runs, x, traj, out_dir)
         phases.lap("plots")
     # result.json last, with the time of every phase before it
     doc["timings"] = dict(phases.seconds, total=phases.total())
     written.insert(0, write_json(doc, out_dir / "result.json"))
     phases.lap("export")
     return written
+
+
+def figure_name(problem: Problem) -> str:
+    """The name in every figure's title: the robot's, and the configuration file's when there is one."""
+    robot = problem.config["robot"].get("name") or "robot"
+    return f"{robot} ({Path(problem.source).name})" if problem.source else str(robot)
+
+
+def binding_point(traj: Any, s: float) -> np.ndarray:
+    """P(s) [m] of the sampled trajectory at arc length ``s`` (linear between its samples)."""
+    s_grid = np.asarray(traj.s, dtype=float)
+    pos = np.asarray(traj.path_position, dtype=float)
+    return np.array([np.interp(s, s_grid, pos[:, k]) for k in range(3)])
+
+
+def _plan_figures(
+    figs: Any, problem: Problem, doc: dict, runs: list[Result], x: np.ndarray, traj: Any, out_dir: Path
+) -> list[Path]:
+    """The figures of ``tetraj plan --out``, each titled with the robot / configuration and the binding
+    point of the plan's verification (doc["binding"]) marked."""
+    switching = list(problem.profile(*x).switching_times)
+    limits: dict[str, Any] = problem.limits
+    robot_cfg = problem.config["robot"]
+    limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
+    name, binding = figure_name(problem), doc["binding"]
+    point = (binding_point(traj, float(binding["s"])), figs.binding_label(binding))
+    labels = [f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)]
+    pos, tool = traj.path_position, traj.tool_position
+    jobs = [
+        partial(figs.fig_joint_states, traj, limits, out_dir, name=name, binding=binding, figures=[i])
+        for i in range(-(-problem.dof // 2))
+    ]
+    jobs += [
+        partial(figs.fig_convergence, [r.history for r in runs], out_dir / "convergence.png", labels, name),
+        partial(figs.fig_path_3d, pos, tool, out_dir / "path_3d.png", name=name, binding=point),
+        partial(figs.fig_profile, traj, switching, out_dir / "profile.png", name, binding),
+        partial(figs.fig_tool_speed, traj, switching, out_dir / "tool_speed.png", name, binding),
+    ]
+    drawn = figs.draw_all(jobs)
+    # the files in the order they were always listed: convergence, joint states, path, profile, speed
+    joint_files = [p for paths in drawn[: len(jobs) - 4] for p in paths]
+    return [drawn[-4], *joint_files, *drawn[-3:]]
 
 
 def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path, figs: Any) -> list[Path]:
@@ -143,7 +172,10 @@ def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path,
         ]
         written.append(
             figs.fig_speed_comparison(
-                curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
+                curves,
+                out_dir / "speed_comparison.png",
+                bound=(topp.evaluation.s, topp.sd_bound),
+                name=figure_name(problem),
             )
         )
     return written

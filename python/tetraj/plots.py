@@ -3,21 +3,37 @@
 Every function takes already computed data (a :class:`tetraj.Trajectory`, histories, switching
 times) and an output path, draws with matplotlib's Agg canvas (no display, no pyplot state) and
 returns the path(s) written. Nothing here computes kinematics.
+
+The figures tell the truth (issue 28): each title names the robot / configuration (``name``); every
+limit line is named in a legend with its value; a limit the curve stays far below is not allowed to
+set the scale (the axis fits the data, and the legend says the limit is off scale, with the peak's
+share of it); a joint that does not move is drawn flat and labelled so; the plan's binding point
+(``binding``: the dict of ``result.json``'s ``"binding"``) is marked. For speed the figures use fixed
+margins (no ``tight_layout``), few ticks, lines decimated to the pixel resolution and a fast PNG
+compression level.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+import os
+import pickle
+import signal
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
 
 from .export import atomic_write
 
 __all__ = [
+    "LIMIT_IN_VIEW",
+    "MOTIONLESS_TOL",
+    "ZERO_TOL",
+    "decimate",
     "fig_convergence",
     "fig_joint_states",
     "fig_path_3d",
@@ -28,7 +44,30 @@ __all__ = [
 ]
 
 _LIMIT_STYLE = {"color": "red", "linestyle": "--", "linewidth": 1.0}
-_DPI = 110
+#: The binding point: a hollow red circle on its curve, a dash-dotted red line on the time axes.
+_BINDING_MARK = {
+    "marker": "o",
+    "markersize": 9,
+    "markerfacecolor": "none",
+    "color": "red",
+    "linestyle": "None",
+}
+_BINDING_LINE = {"color": "red", "linestyle": "-.", "linewidth": 1.0}
+_DPI = 100
+#: PNG compression (zlib level): 1 writes a figure in a fraction of the default's time, ~20 % larger.
+_PIL_KWARGS = {"compress_level": 1}
+#: A joint whose q stays within this [rad] of q0 over the whole plan does not move: its rows are drawn
+#: flat and labelled so, not its rounding noise stretched over the axis.
+MOTIONLESS_TOL = 1e-9
+#: A limit is drawn in view (and sets the scale) when the curve reaches this share of it; below, the
+#: axis is scaled to the data and the legend says the limit is off scale, with the peak's share.
+LIMIT_IN_VIEW = 0.5
+#: A qd, qdd, tau or qddd curve within this of 0 everywhere (in its SI unit) is rounding noise: it is
+#: drawn as 0 and labelled so.
+ZERO_TOL = 1e-9
+#: Lines longer than twice this many points are decimated to the extremes of each of these columns.
+_COLUMNS = 1000
+_UNITS = {"q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m", "qddd": "rad/s^3"}
 
 
 def _new_figure(width: float, height: float) -> Figure:
@@ -37,16 +76,89 @@ def _new_figure(width: float, height: float) -> Figure:
     return fig
 
 
+def _title(name: str | None, what: str) -> str:
+    """A figure's title: the robot / configuration it shows, then what it shows."""
+    return f"{name}: {what}" if name else what
+
+
+def _layout(
+    fig: Figure,
+    left: float = 0.8,
+    right: float = 0.2,
+    bottom: float = 0.5,
+    top: float = 0.45,
+    wgap: float = 0.0,
+    hgap: float = 0.0,
+    grid: tuple[int, int] = (1, 1),
+) -> None:
+    """Fixed margins and gaps between the axes of a rows x cols ``grid``, in inches (no tight_layout:
+    it draws the figure once more only to measure it)."""
+    w, h = fig.get_size_inches()
+    rows, cols = grid
+    aw = (w - left - right - (cols - 1) * wgap) / cols
+    ah = (h - top - bottom - (rows - 1) * hgap) / rows
+    fig.subplots_adjust(
+        left=left / w,
+        right=1 - right / w,
+        bottom=bottom / h,
+        top=1 - top / h,
+        wspace=wgap / aw,
+        hspace=hgap / ah,
+    )
+
+
+def _few_ticks(ax: Any, bins: int = 5) -> None:
+    """At most ``bins`` + 1 ticks per axis: readable labels, and fewer artists to draw."""
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=bins))
+    ax.yaxis.set_major_locator(MaxNLocator(nbins=bins))
+
+
+def decimate(x: Any, y: Any, columns: int = _COLUMNS) -> tuple[np.ndarray, np.ndarray]:
+    """(x, y) reduced to the first, smallest and largest sample of each of ``columns`` runs of samples,
+    and the last sample: what a line of that many pixel columns shows, its extremes (the peaks) kept
+    exactly. Lines of at most 2 ``columns`` points are returned as they are."""
+    x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+    k = len(y)
+    if k <= 2 * columns:
+        return x, y
+    m = -(-k // columns)
+    padded = np.concatenate([y, np.full(columns * m - k, y[-1])]).reshape(columns, m)
+    base = np.arange(columns) * m
+    idx = np.concatenate([base, base + padded.argmin(axis=1), base + padded.argmax(axis=1), [k - 1]])
+    idx = np.unique(np.clip(idx, 0, k - 1))
+    return x[idx], y[idx]
+
+
+def _line(ax: Any, x: Any, y: Any, *args: Any, **kwargs: Any) -> Any:
+    """ax.plot of a decimated line (see :func:`decimate`)."""
+    return ax.plot(*decimate(x, y), *args, **kwargs)
+
+
 def _save(fig: Figure, path: str | Path) -> Path:
     """Write the figure atomically: replaced whole or not at all, like the data files."""
     path = Path(path)
     with atomic_write(path, "wb") as f:
-        fig.savefig(f, format="png")
+        fig.savefig(f, format="png", pil_kwargs=_PIL_KWARGS)
     return path
 
 
+def binding_label(binding: Mapping) -> str:
+    """The legend entry of the binding point, e.g. ``"binding: qdd of joint 1, ratio 1.0000 at
+    t = 7.880 s"``."""
+    return (
+        f"binding: {binding['quantity']} of joint {int(binding['joint']) + 1}, "
+        f"ratio {float(binding['ratio']):.4f} at t = {float(binding['t']):.3f} s"
+    )
+
+
+__all__ += ["binding_label"]
+
+
 def fig_convergence(
-    histories: Sequence[np.ndarray], path: str | Path, labels: Sequence[str] | None = None
+    histories: Sequence[np.ndarray],
+    path: str | Path,
+    labels: Sequence[str] | None = None,
+    name: str | None = None,
 ) -> Path:
     """Fig. 4: global-best fitness of every run against the iteration.
 
@@ -58,6 +170,8 @@ def fig_convergence(
         Output PNG.
     labels : sequence of str, optional
         Legend entry per run (default "run 1", "run 2", ...).
+    name : str, optional
+        The robot / configuration, first in the title.
 
     Returns
     -------
@@ -74,12 +188,15 @@ def fig_convergence(
     values = np.concatenate(finite_all) if finite_all else np.array([])
     if values.size and values.min() > 0 and values.max() / values.min() > 100:
         ax.set_yscale("log")
+    else:
+        ax.yaxis.set_major_locator(MaxNLocator(nbins=5))
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
     ax.set_xlabel("iteration j")
     ax.set_ylabel("fitness of global best")
-    ax.set_title("PSO convergence")
+    ax.set_title(_title(name, "PSO convergence"))
     ax.grid(True, alpha=0.3)
     ax.legend()
-    fig.tight_layout()
+    _layout(fig)
     return _save(fig, path)
 
 
@@ -89,9 +206,18 @@ def fig_joint_states(
     out_dir: str | Path,
     prefix: str = "joint_states",
     joints_per_figure: int = 2,
+    name: str | None = None,
+    binding: Mapping | None = None,
+    figures: Sequence[int] | None = None,
 ) -> list[Path]:
     """Figs. 5-7: q, qd, qdd and tau of each joint against time, with the +-limits dashed red; with a
     ``"qddd"`` (jerk) limit in ``limits`` also a 5th row, the joint jerk qddd.
+
+    Each limit is named in the panel's legend (``"limit ±3.14 rad/s"``); one the curve stays below
+    LIMIT_IN_VIEW of is off scale (``"limit ±3.14 rad/s off scale (peak 3.2% of it)"``, the axis fits
+    the data). A joint whose q stays within MOTIONLESS_TOL of q0 is drawn flat (q = q0, qd = qdd =
+    qddd = 0) and its q line labelled ``"joint j does not move (q = q0 rad)"``. ``binding`` is marked
+    on its panel at (t, value at t).
 
     Parameters
     ----------
@@ -107,6 +233,12 @@ def fig_joint_states(
         File name prefix; files are ``{prefix}_{j}_{k}.png`` with 1-based joint numbers.
     joints_per_figure : int
         Joints side by side in one figure (2 as in the paper).
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : Mapping, optional
+        ``quantity``, ``joint`` (0-based), ``ratio``, ``t`` [s] of the binding constraint.
+    figures : sequence of int, optional
+        Only these figures (0-based: 0 is joints 1 and 2 with 2 joints a figure), to draw in parallel.
 
     Returns
     -------
@@ -115,23 +247,56 @@ def fig_joint_states(
     t = np.asarray(trajectory.t, dtype=float)
     data, rows = _joint_state_rows(trajectory, limits)
     n = data["q"].shape[1]
-    out_dir = Path(out_dir)
+    groups = [list(range(f, min(f + joints_per_figure, n))) for f in range(0, n, joints_per_figure)]
     paths = []
-    for first in range(0, n, joints_per_figure):
-        joints = list(range(first, min(first + joints_per_figure, n)))
-        fig = _new_figure(4.2 * len(joints) + 0.6, 2.25 * len(rows))
-        axes = fig.subplots(len(rows), len(joints), sharex=True, squeeze=False)
-        for c, j in enumerate(joints):
-            for r, (key, ylabel, limit_key) in enumerate(rows):
-                _joint_state_panel(axes[r][c], t, data[key][:, j], key, limit_key, limits, j)
-                axes[r][c].set_ylabel(ylabel)
-                if r == 0:
-                    axes[r][c].set_title(f"joint {j + 1}")
-            axes[-1][c].set_xlabel("t [s]")
-        fig.tight_layout()
-        name = "_".join(str(j + 1) for j in joints)
-        paths.append(_save(fig, out_dir / f"{prefix}_{name}.png"))
+    for i, joints in enumerate(groups):
+        if figures is not None and i not in figures:
+            continue
+        fig = _joint_state_figure(t, data, rows, joints, limits, name, binding)
+        stem = "_".join(str(j + 1) for j in joints)
+        paths.append(_save(fig, Path(out_dir) / f"{prefix}_{stem}.png"))
     return paths
+
+
+def _joint_state_figure(
+    t: np.ndarray,
+    data: dict,
+    rows: list,
+    joints: list[int],
+    limits: Mapping,
+    name: str | None,
+    binding: Mapping | None,
+) -> Figure:
+    """One figure of fig_joint_states: the rows of ``joints`` side by side."""
+    fig = _new_figure(4.2 * len(joints) + 0.6, 1.9 * len(rows) + 0.8)
+    axes = fig.subplots(len(rows), len(joints), squeeze=False)
+    for c, j in enumerate(joints):
+        still = bool(np.ptp(data["q"][:, j]) <= MOTIONLESS_TOL)
+        for r, (key, ylabel, limit_key) in enumerate(rows):
+            ax = axes[r][c]
+            _joint_state_panel(ax, t, data[key][:, j], (key, limit_key), limits, j, still)
+            if binding is not None and binding["quantity"] == key and int(binding["joint"]) == j:
+                _mark_binding(ax, t, data[key][:, j], binding)
+            _panel_frame(ax, ylabel, t, last=r == len(rows) - 1)
+        axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""))
+    what = "joint " + " and ".join(str(j + 1) for j in joints) + ": " + ", ".join(k for k, _, _ in rows)
+    fig.suptitle(_title(name, what + " against t"), fontsize="medium")
+    _layout(fig, left=0.75, top=0.6, wgap=0.85, hgap=0.15, grid=(len(rows), len(joints)))
+    return fig
+
+
+def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
+    """Labels, grid, ticks and legend of one joint-state panel; the time axis labelled on the last row."""
+    ax.set_ylabel(ylabel)
+    ax.set_xlim(float(t[0]), float(t[-1]))
+    _few_ticks(ax, 4)
+    ax.grid(True, alpha=0.3)
+    if last:
+        ax.set_xlabel("t [s]")
+    else:
+        ax.tick_params(labelbottom=False)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(loc="best", fontsize=7, framealpha=0.8, handlelength=1.5)
 
 
 def _joint_state_rows(trajectory: Any, limits: Mapping[str, np.ndarray]) -> tuple[dict, list]:
@@ -151,23 +316,84 @@ def _joint_state_rows(trajectory: Any, limits: Mapping[str, np.ndarray]) -> tupl
 
 
 def _joint_state_panel(
-    ax: Any, t: np.ndarray, y: np.ndarray, key: str, limit_key: str | None, limits: Mapping, j: int
+    ax: Any, t: np.ndarray, y: np.ndarray, keys: tuple, limits: Mapping, j: int, still: bool
 ) -> None:
-    """One quantity of joint j against time, with its +-limit (or, for q, the finite joint range)."""
-    ax.plot(t, y, color="tab:blue", linewidth=1.2)
+    """One quantity of joint j against time, with its +-limit (or, for q, the finite joint range). A
+    joint that does not move is drawn flat, and so is a curve within ZERO_TOL of 0 (rounding noise),
+    each labelled; their scale is the limit's. A still joint's torque is drawn as it is (it may hold
+    the joint against gravity)."""
+    key, limit_key = keys
+    unit = _UNITS[key]
+    label = None
+    if still and key == "q":
+        q0 = float(y[0]) if abs(y[0]) > MOTIONLESS_TOL else 0.0
+        y, label = np.full_like(y, q0), f"joint {j + 1} does not move (q = {q0:.4g} rad)"
+    elif still and key != "tau":
+        y, label = np.zeros_like(y), f"{key} = 0 (joint {j + 1} does not move)"
+    elif key != "q" and float(np.max(np.abs(y))) <= ZERO_TOL:
+        y, label = np.zeros_like(y), f"{key} = 0 (|{key}| <= {ZERO_TOL:g} {unit})"
+    _line(ax, t, y, color="tab:blue", linewidth=1.2, label=label)
     if limit_key is not None and limit_key in limits:
         lim = float(np.asarray(limits[limit_key])[j])
         if np.isfinite(lim):
-            ax.axhline(lim, **_LIMIT_STYLE)
-            ax.axhline(-lim, **_LIMIT_STYLE)
+            _symmetric_limit(ax, y, lim, unit, in_view=label is not None)
     elif key == "q":
-        for name in ("q_min", "q_max"):
-            if limits.get(name) is not None and np.isfinite(np.asarray(limits[name])[j]):
-                ax.axhline(float(np.asarray(limits[name])[j]), **_LIMIT_STYLE)
-    ax.grid(True, alpha=0.3)
+        _joint_range(ax, y, limits, j)
+        if still:  # a flat line: every bound off scale (or none), ±0.1 rad about q0
+            _fit_to(ax, y)
 
 
-def fig_path_3d(planned: np.ndarray, executed: np.ndarray, path: str | Path, arrows: int = 8) -> Path:
+def _symmetric_limit(ax: Any, y: np.ndarray, lim: float, unit: str, in_view: bool = False) -> None:
+    """The ±lim lines, named in the legend; off scale (the axis fitted to the data, the legend giving
+    the peak's share) when the curve stays below LIMIT_IN_VIEW of the limit."""
+    share = float(np.max(np.abs(y))) / lim if lim > 0 else np.inf
+    label = f"limit ±{lim:.4g} {unit}"
+    off = not in_view and share < LIMIT_IN_VIEW
+    if off:
+        label += f" off scale (peak {share:.1%} of it)"
+    ax.axhline(lim, label=label, **_LIMIT_STYLE)
+    ax.axhline(-lim, **_LIMIT_STYLE)
+    if off:
+        _fit_to(ax, y)
+
+
+def _joint_range(ax: Any, q: np.ndarray, limits: Mapping, j: int) -> None:
+    """The finite q_min / q_max of joint j, named in the legend; a bound further from the curve than the
+    curve's own span (or any bound of a flat curve) is off scale and the axis fits the curve."""
+    span = float(np.ptp(q))
+    off_any = False
+    for key, nearest in (("q_min", float(np.min(q))), ("q_max", float(np.max(q)))):
+        if limits.get(key) is None or not np.isfinite(np.asarray(limits[key])[j]):
+            continue
+        value = float(np.asarray(limits[key])[j])
+        off = abs(value - nearest) > span
+        off_any |= off
+        ax.axhline(value, label=f"{key} {value:.4g} rad" + (" off scale" if off else ""), **_LIMIT_STYLE)
+    if off_any:
+        _fit_to(ax, q)
+
+
+def _fit_to(ax: Any, y: np.ndarray) -> None:
+    """The y axis fitted to the curve (5 % margins; a flat curve gets ±max(0.1, 5 % of |y|))."""
+    lo, hi = float(np.min(y)), float(np.max(y))
+    pad = 0.05 * (hi - lo) if hi > lo else max(0.1, 0.05 * abs(hi))
+    ax.set_ylim(lo - pad, hi + pad)
+
+
+def _mark_binding(ax: Any, t: np.ndarray, y: np.ndarray, binding: Mapping) -> None:
+    """The binding point on its curve: (t, the value at t)."""
+    tb = float(binding["t"])
+    ax.plot([tb], [float(np.interp(tb, t, y))], label=binding_label(binding), **_BINDING_MARK)
+
+
+def fig_path_3d(
+    planned: np.ndarray,
+    executed: np.ndarray,
+    path: str | Path,
+    arrows: int = 8,
+    name: str | None = None,
+    binding: tuple[np.ndarray, str] | None = None,
+) -> Path:
     """Fig. 8: planned path (dashed red), executed path by FK (blue), start (black star), direction.
 
     Parameters
@@ -180,6 +406,10 @@ def fig_path_3d(planned: np.ndarray, executed: np.ndarray, path: str | Path, arr
         Output PNG.
     arrows : int
         Number of direction arrows along the path.
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : (array (3,), str), optional
+        The binding point P(s) [m] and its legend entry, marked with a red cross.
 
     Returns
     -------
@@ -191,34 +421,43 @@ def fig_path_3d(planned: np.ndarray, executed: np.ndarray, path: str | Path, arr
     executed = np.asarray(executed, dtype=float)
     fig = _new_figure(6.4, 5.6)
     ax = fig.add_subplot(1, 1, 1, projection="3d")
-    ax.plot(*planned.T, color="red", linestyle="--", linewidth=1.5, label="planned path")
-    ax.plot(*executed.T, color="tab:blue", linewidth=1.0, label="executed path (FK)")
+    step = max(1, len(planned) // (2 * _COLUMNS))  # a smooth curve: every step-th sample is enough
+    ax.plot(*planned[::step].T, color="red", linestyle="--", linewidth=1.5, label="planned path")
+    ax.plot(*executed[::step].T, color="tab:blue", linewidth=1.0, label="executed path (FK)")
     ax.scatter(*executed[0], color="black", marker="*", s=120, label="start", depthshade=False)
-    k = len(planned)
-    if k > 2 and arrows > 0:
-        span = float(np.max(np.ptp(planned, axis=0))) or 1.0
-        idx = np.linspace(0, k - 2, arrows + 1, dtype=int)[:-1] + max(1, k // (4 * arrows))
-        idx = np.clip(idx, 0, k - 2)
-        d = planned[idx + 1] - planned[idx]
-        norm = np.linalg.norm(d, axis=1, keepdims=True)
-        norm[norm == 0] = 1.0
-        d = d / norm * 0.08 * span
-        ax.quiver(
-            *planned[idx].T, *d.T, color="orange", linewidth=2.0, arrow_length_ratio=0.5, label="direction"
-        )
-    ax.set_xlabel("x [m]")
-    ax.set_ylabel("y [m]")
-    ax.set_zlabel("z [m]")
-    ax.set_title("Path of the end effector")
+    if binding is not None:
+        ax.scatter(*np.asarray(binding[0], dtype=float), color="red", marker="X", s=90, label=binding[1])
+    _direction_arrows(ax, planned, arrows)
+    ax.set_xlabel("x [m]", labelpad=8)
+    ax.set_ylabel("y [m]", labelpad=8)
+    ax.set_zlabel("z [m]", labelpad=8)
+    ax.set_title(_title(name, "path of the end effector"))
     lo = np.minimum(planned.min(axis=0), executed.min(axis=0))
     hi = np.maximum(planned.max(axis=0), executed.max(axis=0))
     centre, half = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2, 1e-3)
-    ax.set_xlim(centre[0] - half, centre[0] + half)
-    ax.set_ylim(centre[1] - half, centre[1] + half)
-    ax.set_zlim(centre[2] - half, centre[2] + half)
+    for axis, setter, c in zip(
+        (ax.xaxis, ax.yaxis, ax.zaxis), (ax.set_xlim, ax.set_ylim, ax.set_zlim), centre
+    ):
+        setter(c - half, c + half)
+        axis.set_major_locator(MaxNLocator(nbins=4))  # 3-D ticks crowd: 4 bins keep them apart
     ax.legend(loc="upper left", fontsize="small")
-    fig.tight_layout()
+    _layout(fig, left=0.2, right=0.2, bottom=0.2, top=0.45)
     return _save(fig, path)
+
+
+def _direction_arrows(ax: Any, planned: np.ndarray, arrows: int) -> None:
+    """``arrows`` orange arrows along the planned path, in its direction of travel."""
+    k = len(planned)
+    if k <= 2 or arrows <= 0:
+        return
+    span = float(np.max(np.ptp(planned, axis=0))) or 1.0
+    idx = np.linspace(0, k - 2, arrows + 1, dtype=int)[:-1] + max(1, k // (4 * arrows))
+    idx = np.clip(idx, 0, k - 2)
+    d = planned[idx + 1] - planned[idx]
+    norm = np.linalg.norm(d, axis=1, keepdims=True)
+    norm[norm == 0] = 1.0
+    d = d / norm * 0.08 * span
+    ax.quiver(*planned[idx].T, *d.T, color="orange", linewidth=2.0, arrow_length_ratio=0.5, label="direction")
 
 
 def _mark_switching(ax: Any, switching_times: Sequence[float]) -> None:
@@ -226,7 +465,19 @@ def _mark_switching(ax: Any, switching_times: Sequence[float]) -> None:
         ax.axvline(float(tk), color="gray", linestyle=":", linewidth=0.8)
 
 
-def fig_profile(trajectory: Any, switching_times: Sequence[float], path: str | Path) -> Path:
+def _binding_time(ax: Any, binding: Mapping | None, label: bool) -> None:
+    """The binding instant as a dash-dotted red vertical line (in the legend when ``label``)."""
+    if binding is not None:
+        ax.axvline(float(binding["t"]), label=binding_label(binding) if label else None, **_BINDING_LINE)
+
+
+def fig_profile(
+    trajectory: Any,
+    switching_times: Sequence[float],
+    path: str | Path,
+    name: str | None = None,
+    binding: Mapping | None = None,
+) -> Path:
     """Fig. 2: path acceleration, speed, position and jerk against time, switching times marked.
 
     Parameters
@@ -237,6 +488,10 @@ def fig_profile(trajectory: Any, switching_times: Sequence[float], path: str | P
         t_0 = 0, t_1 ... t_7 = t_f [s].
     path : str or pathlib.Path
         Output PNG.
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : Mapping, optional
+        The binding constraint (``quantity``, ``joint``, ``ratio``, ``t``): its instant marked.
 
     Returns
     -------
@@ -250,20 +505,25 @@ def fig_profile(trajectory: Any, switching_times: Sequence[float], path: str | P
         ("sddd", "jerk [m/s^3]"),
     ]
     fig = _new_figure(6.4, 8.0)
-    axes = fig.subplots(len(rows), 1, sharex=True, squeeze=False)
+    axes = fig.subplots(len(rows), 1, squeeze=False)
     for r, (key, label) in enumerate(rows):
         ax = axes[r][0]
-        ax.plot(t, np.asarray(getattr(trajectory, key), dtype=float), color="tab:blue", linewidth=1.2)
+        _line(ax, t, np.asarray(getattr(trajectory, key), dtype=float), color="tab:blue", linewidth=1.2)
         _mark_switching(ax, switching_times)
-        ax.set_ylabel(label)
-        ax.grid(True, alpha=0.3)
-    axes[0][0].set_title("Path profile (switching times dotted)")
-    axes[-1][0].set_xlabel("t [s]")
-    fig.tight_layout()
+        _binding_time(ax, binding, label=r == 0)
+        _panel_frame(ax, label, t, last=r == len(rows) - 1)
+    axes[0][0].set_title(_title(name, "path profile (switching times dotted)"), fontsize="medium")
+    _layout(fig, left=0.85, top=0.4, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
 
 
-def fig_tool_speed(trajectory: Any, switching_times: Sequence[float], path: str | Path) -> Path:
+def fig_tool_speed(
+    trajectory: Any,
+    switching_times: Sequence[float],
+    path: str | Path,
+    name: str | None = None,
+    binding: Mapping | None = None,
+) -> Path:
     """Tool speed against time, with the uniform-speed section [t_3, t_4] shaded.
 
     Parameters
@@ -274,6 +534,10 @@ def fig_tool_speed(trajectory: Any, switching_times: Sequence[float], path: str 
         t_0 ... t_7 [s].
     path : str or pathlib.Path
         Output PNG.
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : Mapping, optional
+        The binding constraint (``quantity``, ``joint``, ``ratio``, ``t``): its instant marked.
 
     Returns
     -------
@@ -284,27 +548,17 @@ def fig_tool_speed(trajectory: Any, switching_times: Sequence[float], path: str 
     ax = fig.add_subplot(1, 1, 1)
     T = [float(x) for x in switching_times]
     ax.axvspan(T[3], T[4], color="green", alpha=0.12, label="uniform speed section")
-    ax.plot(
-        t,
-        np.asarray(trajectory.sd, dtype=float),
-        color="red",
-        linestyle="--",
-        linewidth=1.0,
-        label="planned path speed",
-    )
-    ax.plot(
-        t,
-        np.asarray(trajectory.tool_speed, dtype=float),
-        color="tab:blue",
-        linewidth=1.2,
-        label="tool speed (executed)",
-    )
+    sd, v = (np.asarray(getattr(trajectory, k), dtype=float) for k in ("sd", "tool_speed"))
+    _line(ax, t, sd, color="red", linestyle="--", linewidth=1.0, label="planned path speed")
+    _line(ax, t, v, color="tab:blue", linewidth=1.2, label="tool speed (executed)")
+    _binding_time(ax, binding, label=True)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("speed [m/s]")
-    ax.set_title("Tool speed")
+    ax.set_title(_title(name, "tool speed"))
+    _few_ticks(ax)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small")
-    fig.tight_layout()
+    ax.legend(fontsize="small", loc="lower center")
+    _layout(fig)
     return _save(fig, path)
 
 
@@ -312,6 +566,7 @@ def fig_speed_comparison(
     curves: Sequence[tuple[str, np.ndarray, np.ndarray]],
     path: str | Path,
     bound: tuple[np.ndarray, np.ndarray] | None = None,
+    name: str | None = None,
 ) -> Path:
     """Path speed ṡ against arc length s for several timings of one path, overlaid.
 
@@ -323,6 +578,8 @@ def fig_speed_comparison(
         Output PNG.
     bound : (s (M,), sd (M,)), optional
         The joint-speed bound on ṡ, drawn dashed.
+    name : str, optional
+        The robot / configuration, first in the title.
 
     Returns
     -------
@@ -339,7 +596,7 @@ def fig_speed_comparison(
         ax.set_ylim(0.0, 1.25 * max(tops))
     ax.set_xlabel("s [m]")
     ax.set_ylabel("ṡ [m/s]")
-    ax.set_title("Path speed along the path")
+    ax.set_title(_title(name, "path speed along the path"))
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     fig.tight_layout()
@@ -350,7 +607,11 @@ __all__ += ["fig_speed_comparison"]
 
 
 def fig_corner_comparison(
-    curves: Sequence[tuple[str, Any]], joint: int, limits: Mapping[str, np.ndarray], path: str | Path
+    curves: Sequence[tuple[str, Any]],
+    joint: int,
+    limits: Mapping[str, np.ndarray],
+    path: str | Path,
+    name: str | None = None,
 ) -> Path:
     """q̈ and joint jerk of one joint against time for plans that differ in their corner blend
     (``tetraj plan --compare-corners``): the jerk is d q̈ / dt of the sampled trajectory (central
@@ -366,6 +627,8 @@ def fig_corner_comparison(
         ``"qdd"`` and optionally ``"qddd"`` (n,) limits, drawn dashed red where finite.
     path : str or pathlib.Path
         PNG file.
+    name : str, optional
+        The robot / configuration, first in the title.
     """
     fig = _new_figure(8.0, 5.6)
     axes = fig.subplots(2, 1, sharex=True)
@@ -386,7 +649,7 @@ def fig_corner_comparison(
         top = 4.0 * float(np.asarray(jerk_lim)[joint])
         axes[1].set_ylim(-top, top)  # a step's spike (~ step / dt) would hide the rest
         axes[1].set_title("spikes at curvature jumps clipped at 4x the limit", fontsize="small")
-    axes[0].set_title(f"Joint {joint + 1}: corner blends compared")
+    axes[0].set_title(_title(name, f"joint {joint + 1}: corner blends compared"))
     axes[1].set_xlabel("t [s]")
     axes[0].legend(fontsize="small")
     fig.tight_layout()
@@ -396,11 +659,12 @@ def fig_corner_comparison(
 __all__ += ["fig_corner_comparison"]
 
 
-def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Figure:
+def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float, name: str | None = None) -> Figure:
     """The time-energy front: t_f against J_e of the plans for each weight w2 (``points``: lists
     ``w2``, ``t_f``, ``J_e`` ordered by w2), the plan of ``marked_w2`` (the paper's weight) marked.
 
     The first line of the axes is the front, the second the marked plan (if it is among the points).
+    At most 5 ticks an axis, so that long labels (t_f to 9 decimals) do not overlap.
     """
     fig = _new_figure(7.0, 4.8)
     ax = fig.add_subplot(1, 1, 1)
@@ -414,25 +678,20 @@ def front_figure(points: Mapping[str, Sequence[float]], marked_w2: float) -> Fig
     mark = [i for i, w in enumerate(w2) if w == marked_w2]
     if mark:
         i = mark[0]
-        ax.plot(
-            [J_e[i]],
-            [t_f[i]],
-            "*",
-            color="tab:red",
-            markersize=14,
-            label=f"paper's weights (w2 = {marked_w2:g})",
-        )
+        label = f"paper's weights (w2 = {marked_w2:g})"
+        ax.plot([J_e[i]], [t_f[i]], "*", color="tab:red", markersize=14, label=label)
     ax.set_xlabel("J_e = ∫ τᵀτ dt [N² m² s]")
     ax.set_ylabel("t_f [s]")
     ax.ticklabel_format(useOffset=False)
+    _few_ticks(ax, 4)
     if t_f:
         spans = f"t_f {min(t_f):.6g} ... {max(t_f):.6g} s, J_e {min(J_e):.6g} ... {max(J_e):.6g} N² m² s"
         ax.text(0.02, 0.02, spans, transform=ax.transAxes, fontsize=8, color="0.3")
-    ax.set_title("Time-energy front (w1 fixed, w2 swept)")
+    ax.set_title(_title(name, "time-energy front (w1 fixed, w2 swept)"))
     _note_flat_front(ax, t_f)
     ax.grid(True, alpha=0.3)
     ax.legend()
-    fig.tight_layout()
+    fig.tight_layout()  # the tick labels' width varies with the data: measured, not fixed margins
     return fig
 
 
@@ -458,6 +717,60 @@ def _note_flat_front(ax: Any, t_f: Sequence[float]) -> None:
     )
 
 
-def fig_front(points: Mapping[str, Sequence[float]], marked_w2: float, path: str | Path) -> Path:
+def fig_front(
+    points: Mapping[str, Sequence[float]], marked_w2: float, path: str | Path, name: str | None = None
+) -> Path:
     """:func:`front_figure` written to ``path``."""
-    return _save(front_figure(points, marked_w2), path)
+    return _save(front_figure(points, marked_w2, name), path)
+
+
+def draw_all(jobs: Sequence[Callable[[], Any]]) -> list:
+    """Run the figure ``jobs`` (each draws and saves figures and returns what it wrote) and return
+    their results in order. Where the machine has a second core and ``os.fork``, a forked child draws
+    every second job while this process draws the others: matplotlib holds the GIL, so threads would
+    not help. A child that fails in any way has its jobs run again here, so that the error (if it was
+    not the fork's) is raised in this process, with its traceback."""
+    if len(jobs) < 2 or not hasattr(os, "fork") or _cores() < 2:
+        return [job() for job in jobs]
+    results: list[Any] = [None] * len(jobs)
+    theirs = list(range(1, len(jobs), 2))
+    read_end, write_end = os.pipe()
+    pid = os.fork()
+    if pid == 0:  # the child: draw, send the results, leave without Python's clean-up
+        code = 1
+        try:
+            os.close(read_end)
+            with os.fdopen(write_end, "wb") as pipe:
+                pickle.dump([jobs[i]() for i in theirs], pipe)
+            code = 0
+        finally:
+            os._exit(code)
+    os.close(write_end)
+    try:
+        for i in range(0, len(jobs), 2):
+            results[i] = jobs[i]()
+        with os.fdopen(read_end, "rb") as pipe:
+            data = pipe.read()
+    except BaseException:
+        os.kill(pid, signal.SIGTERM)
+        raise
+    finally:
+        _, status = os.waitpid(pid, 0)
+    try:
+        received = pickle.loads(data) if os.waitstatus_to_exitcode(status) == 0 else None
+    except Exception:
+        received = None
+    for k, i in enumerate(theirs):
+        results[i] = received[k] if received is not None else jobs[i]()
+    return results
+
+
+def _cores() -> int:
+    """The cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
+
+
+__all__ += ["draw_all"]

@@ -168,7 +168,7 @@ def test_corner_comparison_overlays_qdd_and_its_time_derivative(saved, tmp_path)
     path = plots.fig_corner_comparison([("arc", a), ("g2", b)], 1, limits, tmp_path / "c.png")
     assert path.name == "c.png" and len(saved) == 1
     top, bottom = saved[0].get_axes()
-    assert top.get_title() == "Joint 2: corner blends compared"
+    assert top.get_title() == "joint 2: corner blends compared"
     assert [ln.get_label() for ln in data_lines(top)] == ["arc", "g2"]
     for tr, ln_q, ln_j in zip((a, b), data_lines(top), data_lines(bottom)):
         np.testing.assert_array_equal(ln_q.get_ydata(), tr.qdd[:, 1])

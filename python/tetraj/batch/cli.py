@@ -169,7 +169,8 @@ def cmd_front(args: argparse.Namespace) -> int:
         from .. import plots
 
         points = front_points(batch.rows)
-        path = plots.fig_front(points, float(own), Path(args.out) / "front.png")
+        name = f"{cfg.get('robot', {}).get('name', 'robot')} ({Path(args.config).name})"
+        path = plots.fig_front(points, float(own), Path(args.out) / "front.png", name)
         print(f"Wrote {path}")
     return _finish(batch, args)
 
