@@ -399,7 +399,7 @@ def fig_path_3d(
     Parameters
     ----------
     planned : array (K, 3)
-        P(s) along the trajectory [m].
+        P(s) along the trajectory [m] (drawn in mm when the path is under 0.1 m across).
     executed : array (K, 3)
         Tool position by forward kinematics of the sampled joints [m].
     path : str or pathlib.Path
@@ -419,6 +419,9 @@ def fig_path_3d(
 
     planned = np.asarray(planned, dtype=float)
     executed = np.asarray(executed, dtype=float)
+    # a path under 0.1 m across in mm: its ticks read 2.4, 3.2 rather than 0.0024, 0.0032
+    unit, k = ("mm", 1e3) if np.max(np.ptp(np.vstack([planned, executed]), axis=0)) < 0.1 else ("m", 1.0)
+    planned, executed = k * planned, k * executed
     fig = _new_figure(6.4, 5.6)
     ax = fig.add_subplot(1, 1, 1, projection="3d")
     step = max(1, len(planned) // (2 * _COLUMNS))  # a smooth curve: every step-th sample is enough
@@ -426,23 +429,29 @@ def fig_path_3d(
     ax.plot(*executed[::step].T, color="tab:blue", linewidth=1.0, label="executed path (FK)")
     ax.scatter(*executed[0], color="black", marker="*", s=120, label="start", depthshade=False)
     if binding is not None:
-        ax.scatter(*np.asarray(binding[0], dtype=float), color="red", marker="X", s=90, label=binding[1])
+        ax.scatter(
+            *(k * np.asarray(binding[0], dtype=float)), color="red", marker="X", s=90, label=binding[1]
+        )
     _direction_arrows(ax, planned, arrows)
-    ax.set_xlabel("x [m]", labelpad=8)
-    ax.set_ylabel("y [m]", labelpad=8)
-    ax.set_zlabel("z [m]", labelpad=8)
     ax.set_title(_title(name, "path of the end effector"))
-    lo = np.minimum(planned.min(axis=0), executed.min(axis=0))
-    hi = np.maximum(planned.max(axis=0), executed.max(axis=0))
-    centre, half = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2, 1e-3)
-    for axis, setter, c in zip(
-        (ax.xaxis, ax.yaxis, ax.zaxis), (ax.set_xlim, ax.set_ylim, ax.set_zlim), centre
-    ):
-        setter(c - half, c + half)
-        axis.set_major_locator(MaxNLocator(nbins=4))  # 3-D ticks crowd: 4 bins keep them apart
+    _cube_axes(ax, np.vstack([planned, executed]), unit)
     ax.legend(loc="upper left", fontsize="small")
     _layout(fig, left=0.2, right=0.2, bottom=0.2, top=0.45)
     return _save(fig, path)
+
+
+def _cube_axes(ax: Any, points: np.ndarray, unit: str) -> None:
+    """Equal scales on x, y, z about the points' centre (a cube, so the path is not distorted), each
+    axis labelled with ``unit`` and at most 5 ticks (3-D ticks crowd: fewer keep them apart)."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre, half = (lo + hi) / 2, max(float(np.max(hi - lo)) / 2, 1e-3)
+    axes = (ax.xaxis, ax.yaxis, ax.zaxis)
+    setters = (ax.set_xlim, ax.set_ylim, ax.set_zlim)
+    labels = (ax.set_xlabel, ax.set_ylabel, ax.set_zlabel)
+    for axis, set_lim, set_label, c, letter in zip(axes, setters, labels, centre, "xyz"):
+        set_lim(c - half, c + half)
+        set_label(f"{letter} [{unit}]", labelpad=8)
+        axis.set_major_locator(MaxNLocator(nbins=4))
 
 
 def _direction_arrows(ax: Any, planned: np.ndarray, arrows: int) -> None:

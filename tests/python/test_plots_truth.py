@@ -30,3 +30,239 @@ def test_a_real_front_has_no_such_message():
     ax = front_figure(points, 2e-4).axes[0]
     assert MESSAGE not in _texts(ax)
     assert ax.get_ylim()[1] - ax.get_ylim()[0] < 1e-6
+
+
+# ----------------------------------------------------------------------------------------------
+# The joint-state figures: limits in legends, off-scale limits, motionless joints, noise, binding
+# ----------------------------------------------------------------------------------------------
+
+import os  # noqa: E402
+import types  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import tetraj  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+from tetraj import outputs, plots  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
+T = np.linspace(0.0, 2.0, 41)  # sin(pi t) peaks at exactly 1 at t = 0.5 (a sample)
+WAVE = np.sin(np.pi * T)
+
+
+@pytest.fixture
+def saved(monkeypatch):
+    """The figures saved during the test, in order, not rendered (their artists are what is tested);
+    drawn in this process (plots.draw_all would fork a child whose figures these lists never see)."""
+    figures = []
+
+    def savefig(self, f, *args, **kwargs):
+        figures.append(self)
+        f.write(b"\x89PNG\r\n\x1a\n")
+
+    monkeypatch.setattr(Figure, "savefig", savefig)
+    monkeypatch.setattr(plots, "_cores", lambda: 1)
+    return figures
+
+
+def two_joints():
+    """Joint 1 moves (qd peak 0.9, tau peak 2.0); joint 2 does not move (q = 0.3 up to 1e-12 rad, its
+    derivatives rounding noise) but holds a torque of 4 sin(pi t) N m."""
+    q = np.column_stack([0.5 * WAVE, 0.3 + 1e-12 * np.cos(7 * T)])
+    qd = np.column_stack([0.9 * WAVE, 1e-15 * np.cos(9 * T)])
+    qdd = np.column_stack([3.0 * WAVE, -2e-15 * WAVE])
+    tau = np.column_stack([2.0 * WAVE, 4.0 * WAVE])
+    return types.SimpleNamespace(t=T, q=q, qd=qd, qdd=qdd, tau=tau)
+
+
+LIMITS = {"qd": np.array([1.0, 2.0]), "qdd": np.array([30.0, 4.0]), "tau": np.array([8.0, 5.0])}
+
+
+def legend(ax) -> list[str]:
+    lg = ax.get_legend()
+    return [t.get_text() for t in lg.get_texts()] if lg is not None else []
+
+
+def test_each_limit_is_named_in_a_legend_and_one_far_above_the_curve_is_off_scale(saved, tmp_path):
+    plots.fig_joint_states(two_joints(), LIMITS, tmp_path, name="arm (a.toml)")
+    (fig,) = saved
+    ax = fig.get_axes()  # rows q, qd, qdd, tau; columns joint 1, joint 2
+    assert fig._suptitle.get_text() == "arm (a.toml): joint 1 and 2: q, qd, qdd, tau against t"
+    assert legend(ax[2]) == ["limit ±1 rad/s"]  # 0.9 of it: in view
+    assert legend(ax[4]) == ["limit ±30 rad/s^2 off scale (peak 10.0% of it)"]
+    assert legend(ax[6]) == ["limit ±8 N m off scale (peak 25.0% of it)"]
+    assert legend(ax[7]) == ["limit ±5 N m"]  # the still joint's torque is real, 0.8 of it
+    # off scale: the axis fits the curve (5 % margins), it is not flattened by the limit
+    assert ax[4].get_ylim() == pytest.approx((-3.3, 3.3), abs=1e-12)
+    assert ax[6].get_ylim() == pytest.approx((-2.2, 2.2), abs=1e-12)
+    # in view: the limit sets the scale
+    lo, hi = ax[2].get_ylim()
+    assert lo < -1.0 and hi > 1.0
+
+
+def test_a_joint_that_does_not_move_is_drawn_flat_and_labelled_so(saved, tmp_path):
+    plots.fig_joint_states(two_joints(), LIMITS, tmp_path)
+    ax = saved[0].get_axes()
+    assert ax[0].get_title() == "joint 1" and ax[1].get_title() == "joint 2 (does not move)"
+    (q_line,) = ax[1].get_lines()
+    assert q_line.get_label() == "joint 2 does not move (q = 0.3 rad)"
+    np.testing.assert_array_equal(q_line.get_ydata(), np.full(len(T), 0.3 + 1e-12))
+    assert ax[1].get_ylim() == pytest.approx((0.2 + 1e-12, 0.4 + 1e-12), abs=1e-15)
+    for panel, key in ((ax[3], "qd"), (ax[5], "qdd")):
+        line = panel.get_lines()[0]
+        assert line.get_label() == f"{key} = 0 (joint 2 does not move)"
+        np.testing.assert_array_equal(line.get_ydata(), np.zeros(len(T)))
+        assert legend(panel)[0] == f"{key} = 0 (joint 2 does not move)"
+    assert legend(ax[3])[1] == "limit ±2 rad/s"  # flat at 0 against its limit, not off scale
+    # the moving joint's lines are its data
+    np.testing.assert_array_equal(ax[2].get_lines()[0].get_ydata(), 0.9 * WAVE)
+
+
+def test_rounding_noise_of_a_moving_joint_is_drawn_as_zero(saved, tmp_path):
+    tr = two_joints()
+    tr.tau = np.column_stack([3e-14 * np.cos(11 * T), 4.0 * WAVE])
+    plots.fig_joint_states(tr, LIMITS, tmp_path)
+    ax = saved[0].get_axes()
+    assert legend(ax[6]) == ["tau = 0 (|tau| <= 1e-09 N m)", "limit ±8 N m"]
+    np.testing.assert_array_equal(ax[6].get_lines()[0].get_ydata(), np.zeros(len(T)))
+
+
+def test_the_binding_point_is_marked_on_its_curve(saved, tmp_path):
+    binding = {"quantity": "qd", "joint": 0, "ratio": 0.9, "t": 1.5, "s": 0.1}  # qd = -0.9 there
+    plots.fig_joint_states(two_joints(), LIMITS, tmp_path, binding=binding)
+    ax = saved[0].get_axes()
+    marks = [ln for a in ax for ln in a.get_lines() if ln.get_label().startswith("binding")]
+    (mark,) = marks
+    assert mark in ax[2].get_lines()
+    assert mark.get_label() == "binding: qd of joint 1, ratio 0.9000 at t = 1.500 s"
+    assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (1.5, pytest.approx(-0.9, abs=1e-15))
+
+
+def test_long_lines_are_decimated_to_the_pixels_keeping_every_peak():
+    x = np.linspace(0.0, 1.0, 20001)
+    y = np.sin(40 * x)
+    y[12345] = 7.0
+    y[777] = -5.0
+    xd, yd = plots.decimate(x, y, columns=500)
+    assert len(xd) <= 3 * 500 + 1
+    assert (xd[0], xd[-1]) == (0.0, 1.0)
+    assert 7.0 in yd and -5.0 in yd
+    idx = np.searchsorted(x, xd)
+    np.testing.assert_array_equal(y[idx], yd)  # samples of the line, not new values
+    short = plots.decimate(x[:1000], y[:1000], columns=500)
+    np.testing.assert_array_equal(short[1], y[:1000])
+
+
+# ----------------------------------------------------------------------------------------------
+# The figures of a real plan: titles, binding point, drawn in two processes
+# ----------------------------------------------------------------------------------------------
+
+X_PAPER = (10.5178, 8.4142, 0.7503)  # the README's mean plan of examples/paper.toml
+
+
+def test_the_plan_figures_name_the_configuration_and_mark_the_binding(saved, tmp_path):
+    problem = tetraj.load(ROOT / "examples" / "paper.toml")
+    x = np.array(X_PAPER)
+    verification = problem.verify(*x)
+    doc = {"binding": verification.binding.to_dict()}
+    runs = [types.SimpleNamespace(history=np.array([13.0, 12.0, 11.7]), seed=1)]
+    written = outputs.write_plan_files(problem, doc, runs, x, tmp_path, plots)
+    names = [p.name for p in written]
+    assert names[0] == "result.json" and names[2:] == [
+        "convergence.png",
+        "joint_states_1_2.png",
+        "joint_states_3_4.png",
+        "joint_states_5_6.png",
+        "path_3d.png",
+        "profile.png",
+        "tool_speed.png",
+    ]
+    js12, js34, js56, conv, path3d, profile, speed = saved  # in the order they were drawn
+    name = "sang2022-6dof (paper.toml)"
+    assert conv.get_axes()[0].get_title() == f"{name}: PSO convergence"
+    assert path3d.get_axes()[0].get_title() == f"{name}: path of the end effector"
+    assert profile.get_axes()[0].get_title() == f"{name}: path profile (switching times dotted)"
+    assert speed.get_axes()[0].get_title() == f"{name}: tool speed"
+    assert js34.get_axes()[1].get_title() == "joint 4 (does not move)"  # the paper's joint 4
+    # the README: the binding limit is qdd of joint 1 (ratio 1.0000, t = 7.88 s)
+    label = "binding: qdd of joint 1, ratio 1.0000 at t = 7.880 s"
+    qdd1 = js12.get_axes()[4]
+    (mark,) = [ln for ln in qdd1.get_lines() if ln.get_label() == label]
+    t_b = doc["binding"]["t"]
+    assert mark.get_xdata()[0] == t_b and t_b == pytest.approx(7.88, abs=5e-3)
+    # |qdd| there is the binding ratio times the limit qdd_max = 1.5 rad/s^2 (1 kHz samples)
+    assert abs(mark.get_ydata()[0]) == pytest.approx(1.0 * 1.5, rel=2e-3)
+    # on the path: P(s) of the binding's arc length, by the path itself (not the samples)
+    point = np.asarray(problem.path.eval(doc["binding"]["s"]).p).ravel()
+    (cross,) = [c for c in path3d.get_axes()[0].collections if c.get_label() == label]
+    np.testing.assert_allclose(np.ravel(cross._offsets3d), point, atol=1e-4)
+    for fig in (profile, speed):
+        (line,) = [ln for ln in fig.get_axes()[0].get_lines() if ln.get_label() == label]
+        assert tuple(line.get_xdata()) == (t_b, t_b)
+
+
+def test_draw_all_runs_every_second_job_in_a_child_and_reraises_its_error_here(monkeypatch):
+    monkeypatch.setattr(plots, "_cores", lambda: 2)
+    pids = plots.draw_all([os.getpid, os.getpid, os.getpid])
+    assert pids[0] == pids[2] == os.getpid() != pids[1]
+
+    def fails():
+        raise ValueError("the job's own error")
+
+    with pytest.raises(ValueError, match="the job's own error"):
+        plots.draw_all([os.getpid, fails])
+
+
+# ----------------------------------------------------------------------------------------------
+# No overlapping tick labels (rendered: the extents are the drawn text's)
+# ----------------------------------------------------------------------------------------------
+
+
+def overlaps(fig) -> list[tuple[str, str]]:
+    """Pairs of drawn, non-empty tick labels (of any axis of one Axes, x, y and z) or axis labels whose
+    rendered boxes intersect."""
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    pairs = []
+    for ax in fig.get_axes():
+        texts = []
+        for axis in [ax.xaxis, ax.yaxis] + ([ax.zaxis] if hasattr(ax, "zaxis") else []):
+            lo, hi = sorted(axis.get_view_interval())
+            ticks = zip(axis.get_majorticklocs(), axis.get_ticklabels())
+            # labels of ticks outside the view are not drawn (mplot3d keeps them, at stale places)
+            texts += [t for v, t in ticks if lo <= v <= hi and t.get_visible() and t.get_text()]
+            texts.append(axis.label)
+        boxes = [t.get_window_extent(renderer) for t in texts]
+        for i in range(len(boxes)):
+            for k in range(i + 1, len(boxes)):
+                if boxes[i].overlaps(boxes[k]):
+                    pairs.append((texts[i].get_text(), texts[k].get_text()))
+    return pairs
+
+
+def rounded_rectangle(k: int = 4001) -> np.ndarray:
+    """A closed path like the paper's: 0.26 m x 0.2 m in a horizontal plane, corners cut."""
+    u = np.linspace(0.0, 1.0, k)
+    x = 0.22 + 0.26 * np.clip(np.abs(4 * u - 2) - 0.5, 0, 1)
+    y = -0.1 + 0.2 * np.clip(np.abs(4 * ((u + 0.25) % 1) - 2) - 0.5, 0, 1)
+    return np.column_stack([x, y, np.full(k, -0.05)])
+
+
+def test_a_front_of_long_values_has_readable_ticks():
+    points = {  # J_e varying in the 7th decimal: 8 overlapping labels before
+        "w2": [1e-4, 2e-4, 4e-4, 8e-4],
+        "t_f": [10.5178, 10.5179, 10.518, 10.5181],
+        "J_e": [5801.1234561, 5801.1234564, 5801.1234567, 5801.1234569],
+    }
+    fig = front_figure(points, 2e-4, name="sang2022-6dof (paper.toml)")
+    assert fig.axes[0].get_title() == "sang2022-6dof (paper.toml): time-energy front (w1 fixed, w2 swept)"
+    assert overlaps(fig) == []
+
+
+@pytest.mark.parametrize("scale", [1.0, 0.3, 0.05, 0.01])  # 0.3 ... 0.01 overlapped before
+def test_the_3d_path_has_readable_ticks(saved, tmp_path, scale):
+    planned = rounded_rectangle() * scale
+    plots.fig_path_3d(planned, planned + 1e-5 * scale, tmp_path / "p.png", name="ur5 (u.toml)")
+    (fig,) = saved
+    assert fig.get_axes()[0].get_title() == "ur5 (u.toml): path of the end effector"
+    assert overlaps(fig) == []
