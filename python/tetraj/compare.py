@@ -42,11 +42,11 @@ import numpy as np
 
 from . import _core
 from .config import ConfigError
+from .install_hint import install_hint
 from .problem import Problem, Result
 from .results import TimingEvaluation
 
 __all__ = [
-    "TOPPRA_HINT",
     "MissingDependencyError",
     "TimeOptimal",
     "Comparison",
@@ -54,9 +54,6 @@ __all__ = [
     "time_optimal",
     "compare",
 ]
-
-#: What to install for this module.
-TOPPRA_HINT = "pip install tetraj[compare]"
 
 
 class MissingDependencyError(ImportError):
@@ -69,7 +66,7 @@ def require_toppra() -> Any:
     Raises
     ------
     MissingDependencyError
-        Naming ``pip install tetraj[compare]``.
+        Naming the pip command that installs the extra ``compare``.
     """
     try:
         import toppra
@@ -77,7 +74,8 @@ def require_toppra() -> Any:
         import toppra.constraint  # noqa: F401
     except ImportError as e:
         raise MissingDependencyError(
-            f"the comparison needs TOPP-RA, which is not installed: {TOPPRA_HINT} (import error: {e})"
+            f"the comparison needs TOPP-RA, which is not installed: {install_hint('compare')} "
+            f"(import error: {e})"
         ) from e
     return toppra
 

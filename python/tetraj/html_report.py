@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .install_hint import install_hint
 from .results import ALL_QUANTITIES, UNITS, to_plain
 
 __all__ = [
@@ -475,7 +476,7 @@ def require_viewer() -> Path:
     spec = util.find_spec("meshcat")
     if spec is None or not spec.submodule_search_locations:
         raise MissingDependencyError(
-            "report.html needs the 3-D viewer of the PyPI package meshcat: pip install 'tetraj[report]'"
+            "report.html needs the 3-D viewer of the PyPI package meshcat: " + install_hint("report")
         )
     return Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js"
 

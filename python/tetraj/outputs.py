@@ -22,11 +22,23 @@ __all__ = [
     "Phases",
     "check_json_target",
     "check_output_rate",
+    "figures",
     "plan_document",
     "write_plan_files",
     "write_comparison_files",
     "write_corner_figure",
 ]
+
+
+def figures(out: str | None, no_plots: bool) -> Any:
+    """The figures module :mod:`tetraj.plots` when a command draws (``--out`` without ``--no-plots``),
+    else None; imported on first use: matplotlib takes a while to import, and only the commands that
+    draw need it."""
+    if not out or no_plots:
+        return None
+    from . import plots
+
+    return plots
 
 
 def check_json_target(path: str | None) -> None:

@@ -7,6 +7,7 @@ test environment installs ".[test,compare]"); they never skip.
 from __future__ import annotations
 
 import json
+import re
 import sys
 
 import numpy as np
@@ -238,12 +239,13 @@ def test_without_toppra_a_one_line_error_names_the_extra(monkeypatch, paper_toml
     for name in [m for m in sys.modules if m == "toppra" or m.startswith("toppra.")]:
         monkeypatch.delitem(sys.modules, name)
     monkeypatch.setitem(sys.modules, "toppra", None)  # import toppra -> ImportError
-    with pytest.raises(MissingDependencyError, match=r"pip install tetraj\[compare\]"):
+    hint = f"pip install '{paper_toml.parents[1]}[compare]'"  # the tests run tetraj from the checkout
+    with pytest.raises(MissingDependencyError, match=re.escape(hint)):
         require_toppra()
     assert cli.main(["compare", str(paper_toml)]) == 2
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1
-    assert err.startswith("tetraj: error:") and "pip install tetraj[compare]" in err
+    assert err.startswith("tetraj: error:") and hint in err
 
 
 def test_public_names():

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -74,7 +75,8 @@ def test_export_missing_rosbags(result_json, tmp_path, capsys, monkeypatch):
 
     monkeypatch.setitem(sys.modules, "rosbags", None)
     assert main(["export", str(result_json), "--format", "ros2-bag", "--out", str(tmp_path / "bag")]) == 2
-    assert 'pip install "tetraj[ros2]"' in _error_line(capsys)
+    repo = Path(__file__).resolve().parents[2]  # the tests run tetraj from the checkout
+    assert f"pip install '{repo}[ros2]'" in _error_line(capsys)
 
 
 def test_plan_export_writes_every_format(paper_toml, tmp_path, capsys):

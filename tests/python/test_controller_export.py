@@ -264,7 +264,7 @@ def test_missing_rosbags_names_the_extra(problem, tmp_path, monkeypatch):
     monkeypatch.setitem(sys.modules, "rosbags.rosbag2", None)
     with pytest.raises(
         tetraj.InputError,
-        match=r'ros2-bag: needs the optional package rosbags \(pip install "tetraj\[ros2\]"\)',
+        match=r"ros2-bag: needs the optional package rosbags \(pip install '.*\[ros2\]'\)",
     ):
         controller.export(problem, X, "ros2-bag", tmp_path / "bag")
     assert list(tmp_path.iterdir()) == []

@@ -277,7 +277,7 @@ def test_missing_package_is_a_clear_config_error(monkeypatch):
     monkeypatch.setattr(importlib.metadata, "distribution", missing)
     cfg = arm3_config(UR5_IN_PACKAGE)
     cfg["robot"]["urdf_package"] = "example-robot-data"
-    expected = r"robot.urdf_package: \"example-robot-data\" is not installed.*tetraj\[robots\]"
+    expected = r"robot.urdf_package: \"example-robot-data\" is not installed.*pip install '.*\[robots\]'\)"
     with pytest.raises(ConfigError, match=expected):
         resolve(cfg)
 

@@ -22,6 +22,7 @@ from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, 
 from typing import Any
 
 from ..config.errors import ConfigError
+from ..install_hint import install_hint
 
 __all__ = ["ENGINES", "run", "default_workers"]
 
@@ -117,7 +118,7 @@ def _dask(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: s
         from dask.distributed import Client, LocalCluster
         from dask.distributed import as_completed as dask_completed
     except ImportError as e:
-        raise ConfigError(f'engine "dask" needs dask.distributed: pip install "tetraj[dask]" ({e})') from e
+        raise ConfigError(f'engine "dask" needs dask.distributed: {install_hint("dask")} ({e})') from e
     cluster = None
     if address is None:
         cluster = LocalCluster(
@@ -147,7 +148,7 @@ def _ray(jobs: list, task: Task, done: Done, workers: int, tpp: int, address: st
     try:
         import ray
     except ImportError as e:
-        raise ConfigError(f'engine "ray" needs ray: pip install "tetraj[ray]" ({e})') from e
+        raise ConfigError(f'engine "ray" needs ray: {install_hint("ray")} ({e})') from e
     started = not ray.is_initialized()
     if started:
         local = {"num_cpus": workers * tpp, "include_dashboard": False} if address is None else {}

@@ -4,13 +4,13 @@ from __future__ import annotations
 
 import contextlib
 import copy
-import importlib.metadata as metadata
 import math
 from collections.abc import Iterator, Mapping
 from pathlib import Path as _FsPath
 from typing import Any
 
 from .. import _core
+from ..install_hint import install_hint
 from .core_fields import config_error, config_key
 from .errors import ConfigError, _fail
 from .fields import _REQUIRED, _JointVec, _Str
@@ -23,7 +23,7 @@ _DH_ONLY_KEYS = ("dh", "mass", "com", "inertia")
 #: Packages that ``robot.urdf_package`` may name, with the folder of their installed data that
 #: ``robot.urdf`` is relative to, and the extra that installs them.
 URDF_PACKAGES = {
-    "example-robot-data": ("cmeel.prefix/share/example-robot-data", "tetraj[robots]"),
+    "example-robot-data": ("cmeel.prefix/share/example-robot-data", "robots"),
 }
 
 
@@ -52,13 +52,15 @@ def urdf_file(urdf: str, package: str | None = None) -> _FsPath:
         return path
     if package not in URDF_PACKAGES:
         raise _fail("robot.urdf_package", "one of " + ", ".join(f'"{p}"' for p in URDF_PACKAGES), package)
+    import importlib.metadata as metadata  # here: it takes longer to import than the rest of tetraj.config
+
     folder, extra = URDF_PACKAGES[package]
     try:
         dist = metadata.distribution(package)
     except metadata.PackageNotFoundError:
         raise ConfigError(
             f'robot.urdf_package: "{package}" is not installed (expected the PyPI package; '
-            f"install it with: pip install '{extra}')"
+            f"install it with: {install_hint(extra)})"
         ) from None
     root = _FsPath(str(dist.locate_file(folder)))
     path = root / urdf

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from .. import _core
+from ..install_hint import install_hint
 
 #: Export formats: the FollowJointTrajectory goal (YAML), the rosbag2 MCAP bag, the URScript program,
 #: the controller-rate CSV stream.
@@ -36,8 +37,6 @@ ROS2_CONTROLLER_RATE = 500.0
 
 #: The most samples per second an export accepts [Hz] (a controller runs at 1 kHz at most here).
 MAX_RATE = 10000.0
-
-_INSTALL = 'pip install "tetraj[ros2]"'
 
 
 def _error(text: str) -> Exception:
@@ -176,7 +175,8 @@ def require_rosbags() -> Any:
         import rosbags.typesys  # noqa: F401
     except ImportError as e:
         raise _error(
-            f"--format ros2-bag: needs the optional package rosbags ({_INSTALL}); import failed: {e}"
+            f"--format ros2-bag: needs the optional package rosbags ({install_hint('ros2')}); "
+            f"import failed: {e}"
         ) from e
     import rosbags
 
