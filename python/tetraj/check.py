@@ -59,6 +59,7 @@ def _geometry_report(cfg: Mapping) -> dict:
     report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
     report["payload"] = dict(cfg["robot"]["payload"])
     report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
+    report["task"]["joints"] = len(cfg["robot"]["qd_max"])
     return report
 
 
@@ -84,7 +85,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         ``CURVATURE_TOL``), ``corners`` (waypoint / rounded_polygon paths: per blended corner ``waypoint``,
         ``kind``, ``turn`` [rad], ``deviation`` [m], ``max_curvature`` [1/m], ``length`` [m]; None when
         the path is not built), ``payload`` (``robot.payload``: ``mass``, ``com``,
-        ``inertia``), ``task`` (``ik.task``, ``ik.redundancy``, ``ik.redundancy_gain``),
+        ``inertia``), ``task`` (``ik.task``, ``ik.redundancy``, ``ik.redundancy_gain``, and the
+        robot's ``joints``),
         ``orientation`` (``kind``, and for an interpolated one
         ``key_s`` [m] and ``key_angles`` [rad]), ``reachable`` (None if not checked because the path
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,

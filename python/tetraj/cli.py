@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -42,7 +43,7 @@ import numpy as np
 from . import __version__, _core, outputs, report
 from .batch.cli import add_batch, add_front
 from .check import check_path
-from .compare import MissingDependencyError, compare, require_toppra
+from .compare_command import add_compare
 from .config import ConfigError
 from .controller.commands import add_export, check_plan_exports, plan_exports
 from .corners import corner_rows
@@ -80,7 +81,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         say(line)
     runs = _run_all(problem, settings["seed"], args.runs, args.threads)
     phases.lap("optimisation")
-    say("Runs (cf. the paper's Table IV; structured evaluation on the optimiser's grid)")
+    say(report.runs_title(problem.config))
     for line in report.runs_table(runs):
         say(line)
     x = np.mean([r.x for r in runs], axis=0)
@@ -94,13 +95,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if problem.has_jerk_limit and (warning := report.jerk_warning(steps)):
         loud.append(warning)
     doc = outputs.plan_document(problem, runs, x, (mean, verification), steps, time.perf_counter() - start)
+    written: list[Path] = []  # the files written before _plan_files: corner figure, exports
     if args.compare_corners:
-        doc["corner_comparison"] = _compare_corners(problem, args, x, say)
+        doc["corner_comparison"], written = _compare_corners(problem, args, x, say)
     phases.lap("report")
     if args.out and args.export:
         doc["exports"], warnings = plan_exports(problem, x, Path(args.out), args.export, say)
+        written += [Path(e["file"]) for e in doc["exports"]]
         loud += warnings
-    _plan_files(args, problem, doc, runs, x, phases, say)
+    _plan_files(args, problem, doc, (runs, x, written), phases, say)
     say()
     say(f"Wall time: {time.perf_counter() - start:.2f} s")
     say(phases.line())
@@ -127,16 +130,18 @@ def _plan_files(
     args: argparse.Namespace,
     problem: Problem,
     doc: dict,
-    runs: list,
-    x: np.ndarray,
+    plan: tuple[list, np.ndarray, list[Path]],
     phases: outputs.Phases,
     say: Callable,
 ) -> None:
-    """``--out`` (result.json, trajectory.csv, figures) and ``--json`` (a file, or stdout with '-')."""
+    """``--out`` (result.json, trajectory.csv, figures) and ``--json`` (a file, or stdout with '-');
+    ``plan`` is (the runs, their mean x, the files already written); the line "Wrote N file(s)" names
+    every file written."""
+    runs, x, before = plan
     if args.out:
-        figs = _figures(args)
+        figs = outputs.figures(args.out, args.no_plots)
         phases.lap("plots")  # importing matplotlib is part of drawing
-        written = outputs.write_plan_files(problem, doc, runs, x, Path(args.out), figs, phases)
+        written = outputs.write_plan_files(problem, doc, runs, x, Path(args.out), figs, phases) + before
         if args.report:
             written.append(write_plan_report(problem, doc, Path(args.out), phases))
         say()
@@ -149,9 +154,12 @@ def _plan_files(
         _print_json(doc)
 
 
-def _compare_corners(problem: Problem, args: argparse.Namespace, x: np.ndarray, say: Callable) -> list:
+def _compare_corners(
+    problem: Problem, args: argparse.Namespace, x: np.ndarray, say: Callable
+) -> tuple[list, list[Path]]:
     """``plan --compare-corners``: the same plan with the other corner blend (same seed and runs), the
-    table of docs/smooth-corners.md, and with --out the figure corner_comparison.png."""
+    table of docs/smooth-corners.md, and with --out the figure corner_comparison.png. Returns (the
+    table's rows, the figure written if any)."""
     mine = problem.config["path"]["corner_blend"]
     other = "arc" if mine == "g2" else "g2"
     twin = load(args.config, [*(args.set or ()), f"path.corner_blend={other}"])
@@ -162,10 +170,10 @@ def _compare_corners(problem: Problem, args: argparse.Namespace, x: np.ndarray, 
     say("Corner blends compared (docs/smooth-corners.md)")
     for line in report.corner_table(rows):
         say("  " + line)
-    figs = _figures(args)
-    if figs is not None:
-        say(f"Wrote {outputs.write_corner_figure(figs, curves, rows, problem.limits, Path(args.out))}")
-    return rows
+    figs = outputs.figures(args.out, args.no_plots)
+    if figs is None:
+        return rows, []
+    return rows, [outputs.write_corner_figure(figs, curves, rows, problem.limits, Path(args.out))]
 
 
 def _run_all(problem: Problem, base_seed: int, count: int, threads: int | None) -> list[Result]:
@@ -183,22 +191,23 @@ def _run_all(problem: Problem, base_seed: int, count: int, threads: int | None) 
     return runs
 
 
-def _figures(args: argparse.Namespace) -> Any:
-    """The figures module when the command draws (``--out`` without ``--no-plots``), else None; imported
-    on first use: matplotlib takes a while to import, and only the commands that draw need it."""
-    if not args.out or args.no_plots:
-        return None
-    from . import plots
-
-    return plots
-
-
 def _say_loud(lines: list[str], out: TextIO) -> None:
-    """Print the lines on ``out`` and, when that is not stderr, on stderr too (they must be seen)."""
+    """Print the lines on ``out`` and, when that does not go where stderr goes, on stderr too (they
+    must be seen; once on a terminal showing both)."""
+    twice = not _same_file(out, sys.stderr)
     for line in lines:
         print(line, file=out)
-        if out is not sys.stderr:
+        if twice:
             print(line, file=sys.stderr)
+
+
+def _same_file(a: TextIO, b: TextIO) -> bool:
+    """Whether two streams write to the same file or terminal (a stream without a descriptor is
+    only the same as itself)."""
+    try:
+        return a is b or os.path.samestat(os.fstat(a.fileno()), os.fstat(b.fileno()))
+    except (OSError, ValueError, AttributeError):
+        return a is b
 
 
 def _print_json(doc: dict) -> None:
@@ -231,32 +240,6 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if not ev.feasible:
         _say_loud([report.infeasible_line(f"evaluation ({ev.mode})", ev)], out)
         return EXIT_INFEASIBLE
-    return EXIT_OK
-
-
-def cmd_compare(args: argparse.Namespace) -> int:
-    """``tetraj compare``: see the module docstring."""
-    try:
-        require_toppra()
-    except MissingDependencyError as e:
-        print(f"tetraj: error: {e}", file=sys.stderr)
-        return EXIT_USER_ERROR
-    start = time.perf_counter()
-    outputs.check_json_target(args.json)
-    problem = load(args.config, args.set or ())
-    for line in report.compare_header(problem):
-        print(line)
-    cmp = compare(problem, seed=args.seed, threads=args.threads, gridpoints=args.gridpoints)
-    for line in report.compare_report(cmp):
-        print(line)
-    doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": problem.config}
-    if args.json:
-        write_json(doc, args.json)
-    if args.out:
-        written = outputs.write_comparison_files(problem, cmp, doc, Path(args.out), _figures(args))
-        print()
-        print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
-    print(f"Wall time: {time.perf_counter() - start:.2f} s")
     return EXIT_OK
 
 
@@ -294,11 +277,11 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="tetraj",
         description="Time-energy optimal timing of a robot tool path with a uniform-speed section.",
-        epilog="Exit codes: 0 ok, 2 user error, 3 infeasible plan.",
+        epilog="Exit codes: 0 ok, 2 user error, 3 infeasible plan, 130 interrupted (Ctrl-C).",
     )
     parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for add in (_add_plan, _add_evaluate, _add_compare, _add_check, add_batch, add_front, add_export):
+    for add in (_add_plan, _add_evaluate, add_compare, _add_check, add_batch, add_front, add_export):
         p = add(sub)
         p.add_argument(
             "--set",
@@ -307,7 +290,7 @@ def build_parser() -> argparse.ArgumentParser:
             default=[],
             metavar="KEY=VALUE",
             help="override a configuration value, e.g. pso.seed=3 'robot.tau_max=[10,65,45,25,10,5]' "
-            "(VALUE is a TOML literal; put --set after the positional arguments)",
+            "(VALUE is a TOML literal; before or after CONFIG)",
         )
     add_report(sub)
     return parser
@@ -361,29 +344,6 @@ def _add_evaluate(sub: Any) -> argparse.ArgumentParser:
     return ev
 
 
-def _add_compare(sub: Any) -> argparse.ArgumentParser:
-    cp = sub.add_parser(
-        "compare", help="our plan beside TOPP-RA's time-optimal timing (pip install tetraj[compare])"
-    )
-    cp.add_argument("config", metavar="CONFIG", help="TOML configuration file")
-    cp.add_argument("--seed", type=int, default=None, metavar="S", help="PSO seed (default pso.seed)")
-    cp.add_argument(
-        "--threads", type=int, default=None, metavar="T", help="PSO threads (default pso.threads)"
-    )
-    cp.add_argument(
-        "--gridpoints",
-        type=int,
-        default=None,
-        metavar="N",
-        help="TOPP-RA gridpoints (default: four per ik.ds, plus the segment boundaries)",
-    )
-    cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")
-    cp.add_argument("--json", default=None, metavar="FILE", help="write the comparison as JSON")
-    cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")
-    cp.set_defaults(func=cmd_compare)
-    return cp
-
-
 def _add_check(sub: Any) -> argparse.ArgumentParser:
     chk = sub.add_parser("check", help="check the path: segments, tangent continuity, reachability")
     chk.add_argument("config", metavar="CONFIG", help="TOML configuration file")
@@ -392,11 +352,32 @@ def _add_check(sub: Any) -> argparse.ArgumentParser:
     return chk
 
 
+def _set_values_joined(argv: list[str]) -> list[str]:
+    """Each KEY=VALUE after ``--set`` as ``--set=KEY=VALUE``: ``--set``'s list would otherwise take
+    the positional arguments after it (``tetraj plan --set pso.seed=3 CONFIG``); the list ends at
+    the first argument without '=' or starting with '-'."""
+    out: list[str] = []
+    pending = in_set = False  # a --set without a value yet; inside --set's values
+    for i, a in enumerate(argv):
+        if a == "--":
+            return out + ["--set"] * pending + argv[i:]
+        if a == "--set":
+            out += ["--set"] * pending
+            pending = in_set = True
+        elif in_set and "=" in a and not a.startswith("-"):
+            out.append("--set=" + a)
+            pending = False
+        else:
+            out += ["--set"] * pending + [a]
+            pending = in_set = False
+    return out + ["--set"] * pending
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run the ``tetraj`` command line; returns the exit code."""
     parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = parser.parse_args(_set_values_joined(sys.argv[1:] if argv is None else argv))
     except SystemExit as e:  # argparse reports usage errors itself (exit 2) and --help (exit 0)
         return int(e.code) if isinstance(e.code, int) else EXIT_USER_ERROR
     if not getattr(args, "command", None):

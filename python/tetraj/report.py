@@ -109,9 +109,11 @@ def infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> st
 
 
 def ratio_table(ev: Evaluation, title: str) -> list[str]:
+    """The ratios max |value| / limit per quantity and joint ('!' above 1), then the values max |value|
+    in the quantities' units, each block under its own heading of joint columns."""
     n = len(ev.ratio["tau"])
-    head = f"  {'quantity':<16}" + "".join(f"{'joint ' + str(j + 1):>10}" for j in range(n))
-    lines = [title, head]
+    columns = "".join(f"{'joint ' + str(j + 1):>10}" for j in range(n))
+    lines = [title, f"  {'quantity':<16}" + columns]
     quantities = ev.quantities  # plus the jerk with a jerk limit
     for q in quantities:
         cells = ""
@@ -120,9 +122,11 @@ def ratio_table(ev: Evaluation, title: str) -> list[str]:
             mark = "!" if r > 1.0 else " "
             cells += f"{r:>9.4f}{mark}"
         lines.append(f"  {q + ' [' + UNITS[q] + ']':<16}{cells}")
-    lines.append(f"  {'max |value|':<16}")
+    lines.append(f"  {'max |value|':<16}" + columns)
     for q in quantities:
-        lines.append(f"    {q:<14}" + "".join(_number(float(v), 10, 3) for v in ev.max_abs[q]))
+        lines.append(
+            f"  {q + ' [' + UNITS[q] + ']':<16}" + "".join(_number(float(v), 10, 3) for v in ev.max_abs[q])
+        )
     return lines
 
 
@@ -137,6 +141,29 @@ def evaluation_summary(ev: Evaluation) -> list[str]:
         f"peak path acceleration = {ev.sdd_max:.5f} m/s^2" + share_text,
         f"  feasible = {'yes' if ev.feasible else 'NO'}   ({ev.mode} mode, {ev.samples} samples)",
     ]
+
+
+#: The paper's robot (its Table I: modified D-H rows and link masses); the runs' table cites the
+#: paper's Table IV only for this robot.
+PAPER_DH = (
+    (0.0, 0.0, 0.0, 0.0),
+    (-math.pi / 2, 0.051, 0.0, 0.0),
+    (0.0, 0.295, 0.0, 0.0),
+    (-math.pi / 2, 0.0973, 0.3435, 0.0),
+    (math.pi / 2, 0.0, 0.0, 0.0),
+    (-math.pi / 2, 0.0, 0.0, 0.0),
+)
+PAPER_MASS = (1.5, 3.5, 1.5, 3.0, 2.5, 0.5)
+
+
+def runs_title(config: Mapping) -> str:
+    """The title of the runs' table; it cites the paper's Table IV for the paper's robot only."""
+    robot = config["robot"]
+    dh, mass = (np.asarray(robot.get(k, ()), dtype=float) for k in ("dh", "mass"))
+    paper = dh.shape == (6, 4) and np.allclose(dh, PAPER_DH, rtol=0, atol=1e-12)
+    paper = paper and mass.shape == (6,) and np.allclose(mass, PAPER_MASS, rtol=0, atol=1e-12)
+    cite = "cf. the paper's Table IV; " if paper else ""
+    return f"Runs ({cite}structured evaluation on the optimiser's grid)"
 
 
 def runs_table(runs: list[Result]) -> list[str]:
@@ -334,17 +361,18 @@ def compare_report(cmp: Any) -> list[str]:
 
 
 def _joint_lines(report: dict) -> list[str]:
-    """The table of how consecutive segments meet: gap, tangent angle and curvature jump."""
+    """The table of the segment junctions (where consecutive segments meet): gap, tangent angle and
+    curvature jump."""
     lines = []
     lines.append(
         f"Tangent continuity (limits: gap <= {_core.PATH_MAX_GAP:g} m, angle <= {_core.PATH_MAX_TURN:g} rad)"
     )
     jump = "dP'' [1/m]"
-    lines.append(f"  {'joint':>7} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
+    lines.append(f"  {'junction':>8} {'s [m]':>9} {'gap [m]':>10} {'angle [rad]':>12} {jump:>11}")
     for j in report["joints"]:
         mark = "" if j["ok"] else "   <-- NOT TANGENT-CONTINUOUS"
         lines.append(
-            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>7} {j['s']:>9.5f} {j['gap']:>10.2e} "
+            f"  {str(j['index'] + 1) + '->' + str(j['index'] + 2):>8} {j['s']:>9.5f} {j['gap']:>10.2e} "
             f"{j['angle']:>12.3e} {j['curvature_jump']:>11.3f}{mark}"
         )
     if not report["joints"]:
@@ -352,24 +380,25 @@ def _joint_lines(report: dict) -> list[str]:
     elif report["tangent_continuous"]:
         jumps = [j for j in report["joints"] if j["curvature_jump"] > CURVATURE_TOL]
         lines.append(
-            "  curvature-continuous (G2) at every joint"
+            "  curvature-continuous (G2) at every junction"
             if not jumps
-            else f"  the curvature jumps at {len(jumps)} joint(s) (dP'' > {CURVATURE_TOL:g} 1/m): the joint "
-            'accelerations step there and a jerk limit cannot hold (path.corner_blend = "g2" avoids it)'
+            else f"  the curvature jumps at {len(jumps)} junction(s) (dP'' > {CURVATURE_TOL:g} 1/m): the "
+            'joint accelerations step there and a jerk limit cannot hold (path.corner_blend = "g2" avoids it)'
         )
     return lines
 
 
 def _corner_lines(corners: list | None) -> list[str]:
-    """The corner blends of a waypoint / rounded_polygon path: deviation and largest curvature."""
+    """The corner blends of a waypoint / rounded_polygon path, numbered 1..n along the path, each with
+    its point (1-based), deviation and largest curvature."""
     if not corners:
         return []
     lines = ["", f"Corner blends ({len(corners)})"]
-    for c in corners:
+    for i, c in enumerate(corners):
         lines.append(
-            f"  point {c['waypoint']:>3}: {c['kind']:<4} turn {math.degrees(c['turn']):7.2f} deg, deviation "
-            f"{c['deviation']:.6f} m, largest curvature {c['max_curvature']:.4f} 1/m, "
-            f"length {c['length']:.6f} m"
+            f"  corner {i + 1:>2} (point {c['waypoint'] + 1:>2}): {c['kind']:<4} turn "
+            f"{math.degrees(c['turn']):7.2f} deg, deviation {c['deviation']:.6f} m, largest curvature "
+            f"{c['max_curvature']:.4f} 1/m, length {c['length']:.6f} m"
         )
     return lines
 
@@ -379,11 +408,16 @@ def _point(p: Sequence[float]) -> str:
 
 
 def _task_line(task: Mapping) -> str:
-    """What the IK follows (ik.task) and the secondary objective of a redundant robot."""
-    what = "position and tool z axis (5-D)" if task["task"] == "tool_axis" else "pose (6-D)"
+    """What the IK follows (ik.task) and, for a redundant robot (more joints than the task's
+    dimensions), the secondary objective that resolves its spare joints."""
+    dims = 5 if task["task"] == "tool_axis" else 6
+    what = "position and tool z axis (5-D)" if dims == 5 else "pose (6-D)"
+    spare = task["joints"] - dims
+    if spare <= 0:
+        return f"Task: {what}; {task['joints']} joints: not redundant"
     gain_unit = "/m^4" if task["redundancy"] == "manipulability" else "/m"  # z = k grad w, w in m^3
     return (
-        f"Task: {what}; a redundant robot resolves its spare joints by the flow towards "
+        f"Task: {what}; {task['joints']} joints, {spare} spare, resolved by the flow towards "
         f"{task['redundancy']} (gain {task['redundancy_gain']:g} {gain_unit}, docs/redundancy.md)"
     )
 
@@ -440,13 +474,13 @@ def _segment_lines(kind: str, segs: list) -> list[str]:
 
 
 def _not_tangent_line(joints: list) -> str:
-    """The verdict on a path whose segments do not meet tangentially: the first such joint."""
+    """The verdict on a path whose segments do not meet tangentially: the first such junction."""
     bad = [j for j in joints if not j["ok"]]
     j = bad[0]
     return (
         f"NOT TANGENT-CONTINUOUS: segments {j['index'] + 1} -> {j['index'] + 2} at s = {j['s']:.6f} m: "
         f"tangent angle {j['angle']:.6g} rad ({math.degrees(j['angle']):.4g} deg), gap {j['gap']:.3g} m"
-        + (f"; {len(bad) - 1} more joint(s)" if len(bad) > 1 else "")
+        + (f"; {len(bad) - 1} more junction(s)" if len(bad) > 1 else "")
         + " (reachability not checked)"
     )
 
@@ -503,16 +537,18 @@ CORNER_COLUMNS = (
 
 
 def corner_table(rows: list[dict]) -> list[str]:
-    """The comparison as a text table (one row per plan)."""
-    head = "  ".join(f"{name + (' [' + u + ']' if u else ''):>22}" for name, u in CORNER_COLUMNS)
-    lines = [head]
-    for r in rows:
-        cells = []
-        for name, _ in CORNER_COLUMNS:
-            v = r[name]
-            cells.append(f"{v:>22}" if isinstance(v, str) else f"{v:>22.5g}")
-        lines.append("  ".join(cells))
-    return lines
+    """The comparison as a narrow text table: a row per quantity, a column per plan (headed by its
+    corner blend)."""
+    names = [name + (f" [{u}]" if u else "") for name, u in CORNER_COLUMNS]
+    cells = [
+        [v if isinstance(v, str) else f"{v:.5g}" for v in (r[n] for n, _ in CORNER_COLUMNS)] for r in rows
+    ]
+    first = max(len(n) for n in names)
+    widths = [max(len(c) for c in col) for col in cells]
+    return [
+        f"{name:<{first}}" + "".join(f"  {col[k]:>{w}}" for col, w in zip(cells, widths))
+        for k, name in enumerate(names)
+    ]
 
 
 def jerk_warning(steps: list[dict]) -> str | None:

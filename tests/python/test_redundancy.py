@@ -490,13 +490,16 @@ def test_check_shows_the_task():
     from tetraj.report import check_lines
 
     report = check_path("examples/weld_cam.toml")
-    assert report["task"] == {"task": "tool_axis", "redundancy": "rest_posture", "redundancy_gain": 1.0}
+    want = {"task": "tool_axis", "redundancy": "rest_posture", "redundancy_gain": 1.0, "joints": 6}
+    assert report["task"] == want
     assert (
-        "Task: position and tool z axis (5-D); a redundant robot resolves its spare joints by the flow "
-        "towards rest_posture (gain 1 /m, docs/redundancy.md)"
+        "Task: position and tool z axis (5-D); 6 joints, 1 spare, resolved by the flow towards "
+        "rest_posture (gain 1 /m, docs/redundancy.md)"
     ) in check_lines(report)
-    report["task"] = {"task": "pose", "redundancy": "manipulability", "redundancy_gain": 1000.0}
+    report["task"] = {"task": "pose", "redundancy": "manipulability", "redundancy_gain": 1000.0, "joints": 7}
     assert (
-        "Task: pose (6-D); a redundant robot resolves its spare joints by the flow towards manipulability "
+        "Task: pose (6-D); 7 joints, 1 spare, resolved by the flow towards manipulability "
         "(gain 1000 /m^4, docs/redundancy.md)"
     ) in check_lines(report)
+    report["task"] = {"task": "pose", "redundancy": "manipulability", "redundancy_gain": 1000.0, "joints": 6}
+    assert "Task: pose (6-D); 6 joints: not redundant" in check_lines(report)

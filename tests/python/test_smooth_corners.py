@@ -276,25 +276,20 @@ def test_plan_compare_corners_prints_the_table_and_draws_the_figure(run_cli, rep
     assert run.returncode == 0, run.stdout + run.stderr
     lines = run.stdout.splitlines()
     i = lines.index("Corner blends compared (docs/smooth-corners.md)")
-    head = lines[i + 1].split()
-    assert head == [
+    table = lines[i + 1 : i + 9]  # a row per quantity, a column per plan: narrow
+    assert [ln.split()[0] for ln in table] == [
         "corner_blend",
         "t_f",
-        "[s]",
         "J",
         "binding",
         "max_jerk_in_segments",
-        "[rad/s^3]",
         "max_jerk_from_q",
-        "[rad/s^3]",
         "max_qdd_step",
-        "[rad/s^2]",
         "max_deviation",
-        "[m]",
     ]
-    assert lines[i + 2].split()[0] == "g2" and lines[i + 3].split()[0] == "arc"
-    g2_jerk_from_q = float(lines[i + 2].split()[-3])
-    arc_jerk_from_q = float(lines[i + 3].split()[-3])
+    assert table[0].split()[1:] == ["g2", "arc"] and max(len(ln) for ln in table) <= 100
+    assert table[5].split()[:2] == ["max_jerk_from_q", "[rad/s^3]"]
+    g2_jerk_from_q, arc_jerk_from_q = map(float, table[5].split()[2:])
     assert g2_jerk_from_q <= 6.0 * 1.01 < 20 * 6.0 < arc_jerk_from_q
     assert (tmp_path / "corner_comparison.png").stat().st_size > 10_000
     doc = json.loads((tmp_path / "result.json").read_text())
@@ -304,13 +299,13 @@ def test_plan_compare_corners_prints_the_table_and_draws_the_figure(run_cli, rep
 
 def test_check_reports_curvature_continuity_and_the_blends(run_cli, paper_toml):
     run = run_cli("check", paper_toml)
-    assert "  the curvature jumps at 7 joint(s) (dP'' > 1e-09 1/m)" in run.stdout
+    assert "  the curvature jumps at 7 junction(s) (dP'' > 1e-09 1/m)" in run.stdout
     assert (
-        "  point   1: arc  turn   90.00 deg, deviation 0.012426 m, largest curvature 33.3333 1/m"
+        "  corner  1 (point  2): arc  turn   90.00 deg, deviation 0.012426 m, largest curvature 33.3333 1/m"
         in run.stdout
     )
     run = run_cli("check", paper_toml, "--set", "path.corner_blend=g2")
-    assert "  curvature-continuous (G2) at every joint" in run.stdout
+    assert "  curvature-continuous (G2) at every junction" in run.stdout
     assert run.stdout.count(" clothoid ") == 8
 
 
@@ -378,7 +373,7 @@ def test_line_arc_junctions_get_g2_transitions():
 def test_junction_blend_key_makes_the_general_path_g2(run_cli, repo_root):
     run = run_cli("check", repo_root / "examples" / "general_path.toml", "--set", "path.junction_blend=0.002")
     assert run.returncode == 0, run.stdout + run.stderr
-    assert "  curvature-continuous (G2) at every joint" in run.stdout
+    assert "  curvature-continuous (G2) at every junction" in run.stdout
     run = run_cli("check", repo_root / "examples" / "general_path.toml", "--set", "path.junction_blend=0.5")
     assert run.returncode == 2
     assert "path.junction_blend" in run.stderr

@@ -43,12 +43,13 @@ class _Progress:
                 TextColumn("{task.description}"),
                 BarColumn(),
                 MofNCompleteColumn(),
-                TextColumn("{task.fields[note]}"),
+                TextColumn("{task.fields[note]},"),
                 TimeRemainingColumn(),
+                TextColumn("remaining"),
                 console=Console(file=stream),
                 transient=False,
             )
-            self.task = self.bar.add_task(label, total=None, note="")
+            self.task = self.bar.add_task(label, total=None, note="0 infeasible, 0 error(s)")
             self.bar.start()
         self.infeasible = self.errors = 0
 
