@@ -163,7 +163,9 @@ def _plan_figures(
         partial(figs.fig_profile, traj, switching, out_dir / "profile.png", name, binding),
         partial(figs.fig_tool_speed, traj, switching, out_dir / "tool_speed.png", name, binding),
     ]
-    drawn = figs.draw_all(jobs)
+    # what each figure costs to draw (measured on the paper's plan: a joint-state figure of 8 panels
+    # ~5x the others), so that the two processes finish together
+    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 4) + [1.0, 1.4, 2.0, 1.0])
     # the files in the order they were always listed: convergence, joint states, path, profile, speed
     joint_files = [p for paths in drawn[: len(jobs) - 4] for p in paths]
     return [drawn[-4], *joint_files, *drawn[-3:]]

@@ -296,7 +296,33 @@ def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
     else:
         ax.tick_params(labelbottom=False)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc="best", fontsize=7, framealpha=0.8, handlelength=1.5)
+        ax.legend(loc=quiet_corner(ax), fontsize=7, framealpha=0.8, handlelength=1.5)
+
+
+#: The corners quiet_corner chooses from, in order of preference, as (name, x range, y range) in
+#: axes fractions: the legend's likely box.
+_CORNERS = (
+    ("upper right", (0.55, 1.0), (0.6, 1.0)),
+    ("upper left", (0.0, 0.45), (0.6, 1.0)),
+    ("lower right", (0.55, 1.0), (0.0, 0.4)),
+    ("lower left", (0.0, 0.45), (0.0, 0.4)),
+)
+
+
+def quiet_corner(ax: Any) -> str:
+    """The corner of ``ax`` with the fewest points of its data lines, for the legend: a cheap
+    ``loc="best"`` (matplotlib's tries many places against every vertex, a third of a joint-state
+    figure's drawing time). Lines in axes coordinates (axhline: the limits) do not count."""
+    (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
+    pts = [np.column_stack(ln.get_data()) for ln in ax.get_lines() if ln.get_transform() is ax.transData]
+    xy = np.concatenate(pts).astype(float) if pts else np.empty((0, 2))
+    u, v = (xy[:, 0] - x0) / (x1 - x0), (xy[:, 1] - y0) / (y1 - y0)
+
+    def count(corner: tuple) -> int:
+        _, (ua, ub), (va, vb) = corner
+        return int(np.count_nonzero((u >= ua) & (u <= ub) & (v >= va) & (v <= vb)))
+
+    return min(_CORNERS, key=count)[0]  # the first of the emptiest
 
 
 def _joint_state_rows(trajectory: Any, limits: Mapping[str, np.ndarray]) -> tuple[dict, list]:
@@ -733,16 +759,19 @@ def fig_front(
     return _save(front_figure(points, marked_w2, name), path)
 
 
-def draw_all(jobs: Sequence[Callable[[], Any]]) -> list:
+def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None = None) -> list:
     """Run the figure ``jobs`` (each draws and saves figures and returns what it wrote) and return
     their results in order. Where the machine has a second core and ``os.fork``, a forked child draws
-    every second job while this process draws the others: matplotlib holds the GIL, so threads would
-    not help. A child that fails in any way has its jobs run again here, so that the error (if it was
-    not the fork's) is raised in this process, with its traceback."""
+    half of the jobs while this process draws the others: matplotlib holds the GIL, so threads would
+    not help. The halves are every second job, or with ``weights`` (each job's relative cost) the
+    heaviest first, each to the lighter half (this process's on a tie). A child that fails in any way
+    has its jobs run again here, so that the error (if it was not the fork's) is raised in this
+    process, with its traceback."""
     if len(jobs) < 2 or not hasattr(os, "fork") or _cores() < 2:
         return [job() for job in jobs]
     results: list[Any] = [None] * len(jobs)
-    theirs = list(range(1, len(jobs), 2))
+    theirs = _halve(weights) if weights is not None else list(range(1, len(jobs), 2))
+    mine = [i for i in range(len(jobs)) if i not in theirs]
     read_end, write_end = os.pipe()
     pid = os.fork()
     if pid == 0:  # the child: draw, send the results, leave without Python's clean-up
@@ -756,7 +785,7 @@ def draw_all(jobs: Sequence[Callable[[], Any]]) -> list:
             os._exit(code)
     os.close(write_end)
     try:
-        for i in range(0, len(jobs), 2):
+        for i in mine:
             results[i] = jobs[i]()
         with os.fdopen(read_end, "rb") as pipe:
             data = pipe.read()
@@ -772,6 +801,18 @@ def draw_all(jobs: Sequence[Callable[[], Any]]) -> list:
     for k, i in enumerate(theirs):
         results[i] = received[k] if received is not None else jobs[i]()
     return results
+
+
+def _halve(weights: Sequence[float]) -> list[int]:
+    """The indices of the jobs of the second half (the child's): the heaviest job first, each to the
+    half with the smaller sum so far (the first half on a tie)."""
+    sums, theirs = [0.0, 0.0], []
+    for i in sorted(range(len(weights)), key=lambda k: -weights[k]):
+        side = int(sums[1] < sums[0])
+        sums[side] += weights[i]
+        if side:
+            theirs.append(i)
+    return sorted(theirs)
 
 
 def _cores() -> int:

@@ -201,10 +201,13 @@ def test_the_plan_figures_name_the_configuration_and_mark_the_binding(saved, tmp
         assert tuple(line.get_xdata()) == (t_b, t_b)
 
 
-def test_draw_all_runs_every_second_job_in_a_child_and_reraises_its_error_here(monkeypatch):
+def test_draw_all_runs_half_the_jobs_in_a_child_and_reraises_its_error_here(monkeypatch):
     monkeypatch.setattr(plots, "_cores", lambda: 2)
     pids = plots.draw_all([os.getpid, os.getpid, os.getpid])
     assert pids[0] == pids[2] == os.getpid() != pids[1]
+    # by weight: the heaviest first, each to the lighter half (this process's on a tie)
+    pids = plots.draw_all([os.getpid] * 5, weights=[1.0, 5.0, 1.0, 5.0, 2.0])
+    assert pids[1] == pids[4] == os.getpid() and pids[0] == pids[2] == pids[3] != os.getpid()
 
     def fails():
         raise ValueError("the job's own error")
@@ -266,3 +269,21 @@ def test_the_3d_path_has_readable_ticks(saved, tmp_path, scale):
     (fig,) = saved
     assert fig.get_axes()[0].get_title() == "ur5 (u.toml): path of the end effector"
     assert overlaps(fig) == []
+
+
+def test_the_legend_goes_to_the_corner_the_curve_leaves_free():
+    fig = plots._new_figure(4, 3)
+    ax = fig.subplots()
+    t = np.linspace(0.0, 1.0, 500)
+    ax.plot(t, t)  # a rising line: through the lower left and the upper right
+    ax.axhline(0.98)  # a limit near the top, in axes coordinates along x: not counted
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    assert plots.quiet_corner(ax) == "upper left"
+    ax.plot(t, 0.8 + 0.0 * t)  # now something in the upper left too, and in the upper right
+    assert plots.quiet_corner(ax) == "lower right"
+    ax.clear()
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1)
+    ax.plot(t, 1 - t)  # falling: the upper right is free, the first choice
+    assert plots.quiet_corner(ax) == "upper right"
