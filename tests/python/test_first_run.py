@@ -48,19 +48,20 @@ def test_the_readme_quick_start_evaluate_says_why_it_is_infeasible_once(run_cli,
     args = line.split("#")[0].split()[1:]
     assert args == ["evaluate", "examples/paper.toml", *X_PAPER, "--json", "-"]
     assert "exit 3, INFEASIBLE" in line  # the README says what to expect
-    run = subprocess.run(  # stdout and stderr on one stream, as on a terminal
-        [sys.executable, "-m", "tetraj", *args],
-        cwd=REPO_ROOT,
-        env=cli_env,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.STDOUT,
-        text=True,
-        timeout=120,
-    )
-    assert run.returncode == 3
-    infeasible = [ln for ln in run.stdout.splitlines() if ln.startswith("INFEASIBLE")]
-    assert len(infeasible) == 1, run.stdout
-    assert "worst constraint qdd of joint 1 reaches" in infeasible[0] and "x its limit" in infeasible[0]
+    for argv in (args, args[:-2]):  # as written (the text on stderr), and the text on stdout
+        run = subprocess.run(  # stdout and stderr on one stream, as on a terminal
+            [sys.executable, "-m", "tetraj", *argv],
+            cwd=REPO_ROOT,
+            env=cli_env,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.STDOUT,
+            text=True,
+            timeout=120,
+        )
+        assert run.returncode == 3
+        infeasible = [ln for ln in run.stdout.splitlines() if ln.startswith("INFEASIBLE")]
+        assert len(infeasible) == 1, run.stdout
+        assert "worst constraint qdd of joint 1 reaches" in infeasible[0] and "x its limit" in infeasible[0]
     # on two streams (a pipe each), it is on both: a redirected stdout still leaves it on the terminal
     split = run_cli("evaluate", "examples/paper.toml", *X_PAPER)
     assert split.returncode == 3
