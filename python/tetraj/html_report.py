@@ -19,6 +19,7 @@ import gzip
 import html
 import json
 import math
+import re
 from importlib import resources, util
 from pathlib import Path
 from typing import Any
@@ -436,8 +437,7 @@ def _summary(doc: dict, robot: str) -> str:
     share = mean.get("uniform_share")
     phases = doc.get("timings", {})
     phase_text = ", ".join(f"{k} {v:.3f} s" for k, v in phases.items())
-    return (
-        f"<table id='runs'><tr>{head}</tr>{runs}{mean_row}</table>"
+    facts = (
         "<table id='facts'>"
         f"<tr><th>robot</th><td>{html.escape(robot)}</td></tr>"
         f"<tr><th>feasible (mean and dense verification)</th><td data-key='feasible2'>"
@@ -455,6 +455,9 @@ def _summary(doc: dict, robot: str) -> str:
         f"<tr><th>time by phase of the command</th><td>{html.escape(phase_text)}</td></tr>"
         "</table>"
     )
+    # a row of one value spans the three columns of the rows of three (where, motion)
+    facts = re.sub(r"(</th>)<td((?:(?!<td).)*</tr>)", r"\1<td colspan='3'\2", facts)
+    return f"<table id='runs'><tr>{head}</tr>{runs}{mean_row}</table>{facts}"
 
 
 _CSS = """

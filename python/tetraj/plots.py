@@ -296,31 +296,39 @@ def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
     else:
         ax.tick_params(labelbottom=False)
     if ax.get_legend_handles_labels()[0]:
-        ax.legend(loc=quiet_corner(ax), fontsize=7, framealpha=0.8, handlelength=1.5)
+        legend = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
+        box = legend.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
+        legend.set_loc(quiet_corner(ax, box.width, box.height))
 
 
-#: The corners quiet_corner chooses from, in order of preference, as (name, x range, y range) in
-#: axes fractions: the legend's likely box.
+#: The places quiet_corner chooses from, in order of preference, as (name, x, y): where the legend's
+#: box starts in axes fractions (0: at the left / bottom edge, 1: at the right / top, 0.5: centred).
 _CORNERS = (
-    ("upper right", (0.55, 1.0), (0.6, 1.0)),
-    ("upper left", (0.0, 0.45), (0.6, 1.0)),
-    ("lower right", (0.55, 1.0), (0.0, 0.4)),
-    ("lower left", (0.0, 0.45), (0.0, 0.4)),
+    ("upper right", 1.0, 1.0),
+    ("upper left", 0.0, 1.0),
+    ("lower right", 1.0, 0.0),
+    ("lower left", 0.0, 0.0),
+    ("upper center", 0.5, 1.0),
+    ("lower center", 0.5, 0.0),
+    ("center right", 1.0, 0.5),
+    ("center left", 0.0, 0.5),
 )
 
 
-def quiet_corner(ax: Any) -> str:
-    """The corner of ``ax`` with the fewest points of its data lines, for the legend: a cheap
-    ``loc="best"`` (matplotlib's tries many places against every vertex, a third of a joint-state
-    figure's drawing time). Lines in axes coordinates (axhline: the limits) do not count."""
+def quiet_corner(ax: Any, width: float = 0.45, height: float = 0.4) -> str:
+    """Where in ``ax`` a legend box of ``width`` x ``height`` (axes fractions) covers the fewest points
+    of the data lines: a cheap ``loc="best"`` (matplotlib's tests every segment of every line against
+    many places, a third of a joint-state figure's drawing time). Lines in axes coordinates (axhline:
+    the limits) do not count."""
     (x0, x1), (y0, y1) = ax.get_xlim(), ax.get_ylim()
     pts = [np.column_stack(ln.get_data()) for ln in ax.get_lines() if ln.get_transform() is ax.transData]
     xy = np.concatenate(pts).astype(float) if pts else np.empty((0, 2))
     u, v = (xy[:, 0] - x0) / (x1 - x0), (xy[:, 1] - y0) / (y1 - y0)
 
-    def count(corner: tuple) -> int:
-        _, (ua, ub), (va, vb) = corner
-        return int(np.count_nonzero((u >= ua) & (u <= ub) & (v >= va) & (v <= vb)))
+    def count(place: tuple) -> int:
+        _, fx, fy = place
+        ua, va = fx * (1 - width), fy * (1 - height)
+        return int(np.count_nonzero((u >= ua) & (u <= ua + width) & (v >= va) & (v <= va + height)))
 
     return min(_CORNERS, key=count)[0]  # the first of the emptiest
 
