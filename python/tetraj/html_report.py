@@ -20,7 +20,8 @@ import html
 import json
 import math
 import re
-from importlib import resources, util
+from importlib.resources import files
+from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
 
@@ -476,7 +477,7 @@ def require_viewer() -> Path:
     MissingDependencyError when meshcat is not installed."""
     from .compare import MissingDependencyError
 
-    spec = util.find_spec("meshcat")
+    spec = find_spec("meshcat")  # locates the package, does not import it
     if spec is None or not spec.submodule_search_locations:
         raise MissingDependencyError(
             "report.html needs the 3-D viewer of the PyPI package meshcat: " + install_hint("report")
@@ -569,7 +570,7 @@ def write_report(
             "</script><script>",
             _viewer_js(),
             "</script><script>",
-            resources.files(__package__).joinpath("html_report.js").read_text(),
+            files(__package__).joinpath("html_report.js").read_text(),
             "</script></body></html>",
         ]
     )

@@ -15,8 +15,8 @@ compression level.
 
 from __future__ import annotations
 
+import json
 import os
-import pickle
 import signal
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
@@ -786,8 +786,8 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
         code = 1
         try:
             os.close(read_end)
-            with os.fdopen(write_end, "wb") as pipe:
-                pickle.dump([jobs[i]() for i in theirs], pipe)
+            with os.fdopen(write_end, "w", encoding="utf-8") as pipe:
+                json.dump([_to_json(jobs[i]()) for i in theirs], pipe)
             code = 0
         finally:
             os._exit(code)
@@ -795,7 +795,7 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     try:
         for i in mine:
             results[i] = jobs[i]()
-        with os.fdopen(read_end, "rb") as pipe:
+        with os.fdopen(read_end, "r", encoding="utf-8") as pipe:
             data = pipe.read()
     except BaseException:
         os.kill(pid, signal.SIGTERM)
@@ -803,12 +803,27 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     finally:
         _, status = os.waitpid(pid, 0)
     try:
-        received = pickle.loads(data) if os.waitstatus_to_exitcode(status) == 0 else None
+        received = _from_json(json.loads(data)) if os.waitstatus_to_exitcode(status) == 0 else None
     except Exception:
         received = None
     for k, i in enumerate(theirs):
         results[i] = received[k] if received is not None else jobs[i]()
     return results
+
+
+def _to_json(x: Any) -> Any:
+    """What a figure job returns (a Path, a list of them, a number), as JSON for the pipe from the
+    drawing child (no pickle: nothing is evaluated on reading)."""
+    if isinstance(x, Path):
+        return {"path": str(x)}
+    return [_to_json(v) for v in x] if isinstance(x, (list, tuple)) else x
+
+
+def _from_json(x: Any) -> Any:
+    """The inverse of _to_json (tuples come back as lists)."""
+    if isinstance(x, dict):
+        return Path(x["path"])
+    return [_from_json(v) for v in x] if isinstance(x, list) else x
 
 
 def _halve(weights: Sequence[float]) -> list[int]:

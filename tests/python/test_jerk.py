@@ -257,7 +257,7 @@ def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
     # the printed jerk row is the JSON's ratio and maximum of the mean plan, and ratio = max / limit
     ratio = table_row(run.stdout, "Max |value| / limit per joint", "qddd [rad/s^3]")
     np.testing.assert_allclose(ratio, doc["mean"]["ratio"]["qddd"], rtol=0, atol=5.1e-5)
-    peak = table_row(run.stdout, "Max |value| / limit per joint", "qddd")
+    peak = table_row(run.stdout, "max |value|", "qddd [rad/s^3]")  # the mean's values, under the ratios
     np.testing.assert_allclose(peak, doc["mean"]["max_abs"]["qddd"], rtol=1e-3, atol=1e-9)
     np.testing.assert_allclose(
         doc["mean"]["ratio"]["qddd"], np.array(doc["mean"]["max_abs"]["qddd"]) / 40.0, rtol=1e-12

@@ -205,6 +205,9 @@ def test_draw_all_runs_half_the_jobs_in_a_child_and_reraises_its_error_here(monk
     monkeypatch.setattr(plots, "_cores", lambda: 2)
     pids = plots.draw_all([os.getpid, os.getpid, os.getpid])
     assert pids[0] == pids[2] == os.getpid() != pids[1]
+    # what the child drew comes back as it was returned: paths, lists of paths (as JSON, not pickle)
+    drawn = plots.draw_all([lambda: Path("a.png"), lambda: (Path("b.png"), Path("c.png")), os.getpid])
+    assert drawn == [Path("a.png"), [Path("b.png"), Path("c.png")], os.getpid()]
     # by weight: the heaviest first, each to the lighter half (this process's on a tie)
     pids = plots.draw_all([os.getpid] * 5, weights=[1.0, 5.0, 1.0, 5.0, 2.0])
     assert pids[1] == pids[4] == os.getpid() and pids[0] == pids[2] == pids[3] != os.getpid()

@@ -164,8 +164,9 @@ def test_configuration_values_are_never_executed(tmp_path, monkeypatch, capsys):
 def test_the_package_has_no_code_evaluation():
     # Static check on the syntax tree: no call of the builtins eval/exec/compile/__import__, and no
     # import of pickle, marshal, yaml or importlib (but importlib.metadata, which reads installation
-    # records to find a URDF) in the package that reads configuration files (method calls such as
-    # Segment.eval(u) are fine).
+    # records to find a URDF, importlib.resources, which reads the package's own files, and
+    # importlib.util's find_spec, which locates the meshcat wheel without importing it) in the package
+    # that reads configuration files (method calls such as Segment.eval(u) are fine).
     import ast
 
     for path in (REPO / "python" / "tetraj").glob("*.py"):
@@ -178,7 +179,9 @@ def test_the_package_has_no_code_evaluation():
             if isinstance(node, (ast.Import, ast.ImportFrom)):
                 names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""]
                 for name in names:
-                    if name == "importlib.metadata":
+                    if name in ("importlib.metadata", "importlib.resources"):
+                        continue
+                    if name == "importlib.util" and [a.name for a in node.names] == ["find_spec"]:
                         continue
                     assert name.split(".")[0] not in ("pickle", "marshal", "yaml", "importlib"), (
                         f"{path.name}:{node.lineno} imports {name}"
