@@ -178,3 +178,17 @@ def test_install_hints_name_the_checkout_or_pypi(monkeypatch, tmp_path):
     assert ih.install_hint("ros2") == "pip install '/home/me/tetraj src[ros2]'"
     monkeypatch.setattr(metadata, "distribution", lambda name: Dist(None))  # from an index: no file
     assert ih.install_hint("ros2") == "pip install 'tetraj[ros2]'"
+
+
+def test_import_tetraj_leaves_out_what_it_does_not_need(cli_env):
+    # no timing asserted (docs/performance.md has the figures): what `import tetraj` loads
+    code = (
+        "import sys, tetraj; heavy = ('tetraj.batch', 'multiprocessing', 'concurrent.futures', "
+        "'matplotlib', 'importlib.metadata'); print(','.join(m for m in heavy if m in sys.modules)); "
+        "tetraj.plan_many; print('tetraj.batch' in sys.modules)"
+    )
+    run = subprocess.run(
+        [sys.executable, "-c", code], env=cli_env, capture_output=True, text=True, timeout=60
+    )
+    assert run.returncode == 0, run.stderr
+    assert run.stdout.splitlines() == ["", "True"]  # nothing heavy; the batch names load on first use
