@@ -325,7 +325,8 @@ double trajectory_samples(double t_f, double dt, const std::string& field) {
     const double dt_min = t_f / (kMaxTrajectorySamples - 1);
     const int d = kMessageDigits;
     return expected("a time step giving at most " + format_count(kMaxTrajectorySamples) +
-                        " samples over t_f = " + num(t_f, d) + " s (dt >= " + num(dt_min * (1 + 1e-9), kDigits) +
+                        " samples over t_f = " + num(t_f, d) +
+                        " s (dt >= " + num(dt_min * (1 + 1e-9), kDigits) +
                         " s, a rate <= " + num(1.0 / dt_min * (1 - 1e-9), kDigits) + " Hz)",
                     "dt = " + num(dt, d) + " s (" + num(count, d) + " samples)");
   });

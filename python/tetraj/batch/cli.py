@@ -44,12 +44,13 @@ class _Progress:
                 TextColumn("{task.description}"),
                 BarColumn(),
                 MofNCompleteColumn(),
-                TextColumn("{task.fields[note]}"),
+                TextColumn("{task.fields[note]},"),
                 TimeRemainingColumn(),
+                TextColumn("remaining"),
                 console=Console(file=stream),
                 transient=False,
             )
-            self.task = self.bar.add_task(label, total=None, note="")
+            self.task = self.bar.add_task(label, total=None, note="0 infeasible, 0 error(s)")
             self.bar.start()
         self.infeasible = self.errors = 0
 
@@ -168,7 +169,8 @@ def cmd_front(args: argparse.Namespace) -> int:
         from .. import plots
 
         points = front_points(batch.rows)
-        path = plots.fig_front(points, float(own), Path(args.out) / "front.png")
+        name = f"{cfg.get('robot', {}).get('name', 'robot')} ({Path(args.config).name})"
+        path = plots.fig_front(points, float(own), Path(args.out) / "front.png", name)
         print(f"Wrote {path}")
     return _finish(batch, args)
 

@@ -26,6 +26,7 @@ from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, 
 from typing import Any
 
 from ..config.errors import ConfigError
+from ..install_hint import install_hint
 from ..interrupts import held_signals, settle
 
 __all__ = [
@@ -185,7 +186,7 @@ def _dask(
         from dask.distributed import Client, LocalCluster
         from dask.distributed import as_completed as dask_completed
     except ImportError as e:
-        raise ConfigError(f'engine "dask" needs dask.distributed: pip install "tetraj[dask]" ({e})') from e
+        raise ConfigError(f'engine "dask" needs dask.distributed: {install_hint("dask")} ({e})') from e
     cluster = None
     if address is None:  # its processes inherit SIGINT ignored: a Ctrl-C is the client's to handle
         with held_signals():  # (else a worker can print its own KeyboardInterrupt traceback)
@@ -252,7 +253,7 @@ def _ray(
     try:
         import ray
     except ImportError as e:
-        raise ConfigError(f'engine "ray" needs ray: pip install "tetraj[ray]" ({e})') from e
+        raise ConfigError(f'engine "ray" needs ray: {install_hint("ray")} ({e})') from e
     started = not ray.is_initialized()
     if started:
         local = {"num_cpus": workers * tpp, "include_dashboard": False} if address is None else {}
