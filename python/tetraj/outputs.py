@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from . import __version__, _core, _import_seconds
+from . import __version__, _core, _import_seconds, plots
 from .config.errors import ConfigError
 from .corners import corner_dict
 from .export import check_output_file, write_json, write_trajectory_csv
@@ -36,8 +36,6 @@ def figures(out: str | None, no_plots: bool) -> Any:
     draw need it."""
     if not out or no_plots:
         return None
-    from . import plots
-
     return plots
 
 

@@ -20,12 +20,12 @@ import os
 import signal
 from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
-from matplotlib.figure import Figure
-from matplotlib.ticker import MaxNLocator
+
+if TYPE_CHECKING:  # (matplotlib is imported when the first figure is drawn: `import tetraj.plots` is cheap)
+    from matplotlib.figure import Figure
 
 from .export import atomic_write
 
@@ -71,9 +71,19 @@ _UNITS = {"q": "rad", "qd": "rad/s", "qdd": "rad/s^2", "tau": "N m", "qddd": "ra
 
 
 def _new_figure(width: float, height: float) -> Figure:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
     fig = Figure(figsize=(width, height), dpi=_DPI)
     FigureCanvasAgg(fig)
     return fig
+
+
+def _locator(**options: Any) -> Any:
+    """matplotlib's MaxNLocator(**options)."""
+    from matplotlib.ticker import MaxNLocator
+
+    return MaxNLocator(**options)
 
 
 def _title(name: str | None, what: str) -> str:
@@ -109,8 +119,8 @@ def _layout(
 
 def _few_ticks(ax: Any, bins: int = 5) -> None:
     """At most ``bins`` + 1 ticks per axis: readable labels, and fewer artists to draw."""
-    ax.xaxis.set_major_locator(MaxNLocator(nbins=bins))
-    ax.yaxis.set_major_locator(MaxNLocator(nbins=bins))
+    ax.xaxis.set_major_locator(_locator(nbins=bins))
+    ax.yaxis.set_major_locator(_locator(nbins=bins))
 
 
 def decimate(x: Any, y: Any, columns: int = _COLUMNS) -> tuple[np.ndarray, np.ndarray]:
@@ -189,8 +199,8 @@ def fig_convergence(
     if values.size and values.min() > 0 and values.max() / values.min() > 100:
         ax.set_yscale("log")
     else:
-        ax.yaxis.set_major_locator(MaxNLocator(nbins=5))
-    ax.xaxis.set_major_locator(MaxNLocator(nbins=6, integer=True))
+        ax.yaxis.set_major_locator(_locator(nbins=5))
+    ax.xaxis.set_major_locator(_locator(nbins=6, integer=True))
     ax.set_xlabel("iteration j")
     ax.set_ylabel("fitness of global best")
     ax.set_title(_title(name, "PSO convergence"))
@@ -485,7 +495,7 @@ def _cube_axes(ax: Any, points: np.ndarray, unit: str) -> None:
     for axis, set_lim, set_label, c, letter in zip(axes, setters, labels, centre, "xyz"):
         set_lim(c - half, c + half)
         set_label(f"{letter} [{unit}]", labelpad=8)
-        axis.set_major_locator(MaxNLocator(nbins=4))
+        axis.set_major_locator(_locator(nbins=4))
 
 
 def _direction_arrows(ax: Any, planned: np.ndarray, arrows: int) -> None:

@@ -19,6 +19,7 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
+from .. import plots
 from ..config import SCHEMA, ConfigError, load_toml, parse_override
 from ..interrupts import settle
 from .engines import DEFAULT_CONNECT_TIMEOUT, ENGINES
@@ -166,8 +167,6 @@ def cmd_front(args: argparse.Namespace) -> int:
     batch = _run(args, args.config, {"cost.w2": weights}, "front")
     _report(batch, sys.stdout)
     if args.out and not batch.interrupted:
-        from .. import plots
-
         points = front_points(batch.rows)
         name = f"{cfg.get('robot', {}).get('name', 'robot')} ({Path(args.config).name})"
         path = plots.fig_front(points, float(own), Path(args.out) / "front.png", name)
