@@ -107,6 +107,8 @@ add_library(tetraj_core STATIC
   cpp/src/plan.cpp
   cpp/src/timing.cpp
   cpp/src/topp.cpp
+  cpp/src/bound.cpp
+  cpp/src/bound_certified.cpp
 )
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
@@ -140,6 +142,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_pso.cpp
     cpp/bindings/bind_timing.cpp
     cpp/bindings/bind_topp.cpp
+    cpp/bindings/bind_bound.cpp
     cpp/bindings/bind_arrays.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)

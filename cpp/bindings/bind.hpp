@@ -21,6 +21,7 @@ void bind_problem(py::module_& m);
 void bind_pso(py::module_& m);
 void bind_timing(py::module_& m);
 void bind_topp(py::module_& m);
+void bind_bound(py::module_& m);
 
 // ---- array arguments -------------------------------------------------------------------------
 // Arguments that take arrays are declared as py::object and converted here, so that a wrong shape or

@@ -152,4 +152,5 @@ PYBIND11_MODULE(_core, m) {
   tetraj::python::bind_pso(m);
   tetraj::python::bind_timing(m);
   tetraj::python::bind_topp(m);
+  tetraj::python::bind_bound(m);
 }

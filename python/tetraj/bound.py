@@ -1,0 +1,289 @@
+"""How good is the plan? A convex lower bound on J for the same path, limits and uniform section.
+
+With b(s) = ṡ² and a(s) = s̈ along the same joint path q = g(s), the torque without friction is affine in
+(a, b), the time is ∫ b^(-1/2) ds and the energy ∫ τᵀτ b^(-1/2) ds, both convex (Verscheure et al.
+2009). The core (``_core.bound_problem``, cpp/src/bound.cpp) assembles that second-order cone program
+from its structured coefficients (the same cubic interpolation of the IK grid as the planner's
+evaluation); this module only hands it to the conic solver Clarabel (PyPI ``clarabel``, the extra
+``tetraj[compare]``) and reads the result.
+
+What the number is, precisely: the optimum of the *discretised* problem on the gridpoints (b piecewise
+linear in s, i.e. s̈ constant on each interval, the limits imposed at both ends of every interval and
+nowhere in between, cost by the trapezoid in s), which converges to the continuous optimum as the grid
+is refined (docs/compare.md quotes the measured convergence). It is taken from the solver's *dual*
+objective where that is lower, so it is not above the discretised optimum. Under the same limits
+(full limits, no ``limit_margin``) and, by default, the same uniform section as the plan (b constant on
+the plan's own uniform s-interval; with the speed fixed in ``cruise_speed`` mode, t_f <= total_time in
+``total_time`` mode), any timing of the 7-phase family is a timing of this problem, so its J is not
+below the bound up to the discretisation error. Jerk limits are not part of the bound (dropping a
+constraint only lowers it).
+
+Viscous friction τ = τ0 + mu g' ṡ is relaxed, never tightened: where it pulls away from a limit the
+limit is exact (convex), where it pushes towards it √b is replaced by its chord on [0, b_max]
+(b_max: the joint-speed bound), and the energy's term |mu g'|² ṡ by one with c <= √b; the bound with
+friction is therefore a bound on the discretised problem with friction (``friction=False`` bounds the
+frictionless problem, and says so in :attr:`LowerBound.friction`).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .compare import MissingDependencyError
+from .problem import Problem
+
+__all__ = ["CLARABEL_HINT", "LowerBound", "require_clarabel", "uniform_interval", "lower_bound", "plan_bound"]
+
+#: What to install for this module.
+CLARABEL_HINT = "pip install tetraj[compare]"
+
+#: Default number of uniform intervals of the bound's grid.
+DEFAULT_INTERVALS = 400
+
+
+def require_clarabel() -> Any:
+    """Import and return ``clarabel`` (an ImportError naming what to install)."""
+    try:
+        import clarabel
+        import scipy.sparse  # noqa: F401
+    except ImportError as e:
+        raise MissingDependencyError(
+            f"the lower bound needs Clarabel, which is not installed: {CLARABEL_HINT} (import error: {e})"
+        ) from e
+    return clarabel
+
+
+@dataclass(frozen=True, repr=False)
+class LowerBound:
+    """The lower bound on J and its optimal timing.
+
+    Attributes
+    ----------
+    J : float
+        The bound on J = w1 J_t + w2 J_e (the discretised optimum; see the module docstring).
+    J_t, J_e : float
+        The time [s] and energy [N² m² s] of the bound's optimal timing (their weighted sum is ``J`` up
+        to the solver tolerance; each alone is not a bound on the plan's J_t or J_e).
+    s, sd, t : numpy.ndarray (N+1,)
+        The bound's optimal timing: gridpoints [m], path speed [m/s], time [s].
+    uniform : tuple of float
+        The uniform section [s_begin, s_end] [m] (equal: none).
+    cruise_speed, total_time : float
+        The mode (0: free).
+    friction : bool
+        Viscous friction included (relaxed); False: the bound of the frictionless problem.
+    certified : bool
+        True: a lower bound on J of every timing (the relaxation); False: the discretised optimum,
+        which is not one (it converges from above).
+    gridpoints : int
+    solve_time : float
+        Clarabel's solve time [s].
+    status : str
+        Clarabel's status.
+    """
+
+    J: float
+    J_t: float
+    J_e: float
+    s: np.ndarray
+    sd: np.ndarray
+    t: np.ndarray
+    uniform: tuple
+    cruise_speed: float
+    total_time: float
+    friction: bool
+    certified: bool
+    gridpoints: int
+    solve_time: float
+    status: str
+
+    def gap(self, J: float) -> float:
+        """How far J is above the bound, in per cent of the bound."""
+        return 100.0 * (J - self.J) / self.J
+
+    def __repr__(self) -> str:
+        return (
+            f"LowerBound(J={self.J:.6g}, J_t={self.J_t:.6g}, J_e={self.J_e:.6g}, "
+            f"certified={self.certified}, gridpoints={self.gridpoints})"
+        )
+
+    def to_dict(self, arrays: bool = False) -> dict:
+        """JSON-ready dict."""
+        out = dict(
+            J=self.J,
+            J_t=self.J_t,
+            J_e=self.J_e,
+            uniform=[float(x) for x in self.uniform],
+            cruise_speed=self.cruise_speed,
+            total_time=self.total_time,
+            friction=self.friction,
+            certified=self.certified,
+            gridpoints=self.gridpoints,
+            solve_time=self.solve_time,
+            status=self.status,
+        )
+        if arrays:
+            out.update(s=self.s.tolist(), sd=self.sd.tolist(), t=self.t.tolist())
+        return out
+
+
+def uniform_interval(problem: Problem, t_f: float, t_u: float, t_a: float) -> tuple[float, float]:
+    """The uniform-speed s-interval [s(t_3), s(t_4)] [m] of the 7-phase timing x = [t_f, t_u, t_a]."""
+    profile = problem.profile(t_f, t_u, t_a)
+    T = profile.switching_times
+    return float(profile.at(T[3]).s), float(profile.at(T[4]).s)
+
+
+def _grid(problem: Problem, intervals: int, extra: tuple) -> np.ndarray:
+    """``intervals`` uniform intervals on [0, s_e] plus the segment boundaries and the ``extra`` points."""
+    s_e = problem.path_length
+    grid = np.linspace(0.0, s_e, int(intervals) + 1)
+    points = [float(x) for x in np.asarray(problem.path.boundaries, dtype=float)[1:-1]]
+    points += [float(x) for x in extra if 0.0 < x < s_e]
+    grid = np.union1d(grid, points)
+    keep = np.concatenate(([True], np.diff(grid) > 1e-6 * s_e))
+    for p in extra:  # the section's ends stay exactly on the grid
+        keep[np.argmin(np.abs(grid - p))] = True
+    grid = grid[keep]
+    grid = grid[np.concatenate(([True], np.diff(grid) > 1e-12 * s_e))]
+    grid[0], grid[-1] = 0.0, s_e
+    return grid
+
+
+def _node_grid(problem: Problem, refine: int, extra: tuple) -> np.ndarray:
+    """The IK nodes, each cell cut into ``refine`` equal intervals, plus the ``extra`` points (the
+    certified bound needs a grid that refines the IK nodes)."""
+    nodes = np.unique(np.asarray(problem.joint_path.table.s, dtype=float))
+    parts = [nodes[:-1] + (nodes[1:] - nodes[:-1]) * (i / refine) for i in range(refine)]
+    grid = np.union1d(np.concatenate(parts + [nodes[-1:]]), [float(x) for x in extra])
+    s_e = problem.path_length
+    keep = np.concatenate(([True], np.diff(grid) > 1e-9 * s_e))
+    grid = grid[keep]
+    grid[0], grid[-1] = 0.0, s_e
+    return grid
+
+
+def _solve(clarabel: Any, bp: Any, w1: float, w2: float) -> tuple[np.ndarray, float, str, float]:
+    import scipy.sparse as sp
+
+    A = sp.csc_matrix(
+        (np.asarray(bp.A_val), (np.asarray(bp.A_row), np.asarray(bp.A_col))), shape=(bp.rows, bp.cols)
+    )
+    q = w1 * np.asarray(bp.q_time) + w2 * np.asarray(bp.q_energy)
+    P = sp.csc_matrix((bp.cols, bp.cols))
+    cones = [clarabel.ZeroConeT(bp.zero), clarabel.NonnegativeConeT(bp.nonnegative)]
+    cones += [clarabel.SecondOrderConeT(k) for k in bp.soc]
+    settings = clarabel.DefaultSettings()
+    settings.verbose = False
+    settings.tol_gap_abs = settings.tol_gap_rel = 1e-9
+    settings.tol_feas = 1e-9
+    settings.max_iter = 400
+    start = time.perf_counter()
+    solution = clarabel.DefaultSolver(P, q, A, np.asarray(bp.h), cones, settings).solve()
+    elapsed = time.perf_counter() - start
+    status = str(solution.status)
+    if "Solved" not in status:
+        raise _core.Error(f"the lower bound's cone program was not solved: Clarabel status {status}")
+    lower = min(float(solution.obj_val), float(solution.obj_val_dual))
+    return np.asarray(solution.x, dtype=float), lower, status, elapsed
+
+
+def lower_bound(
+    problem: Problem,
+    uniform: tuple[float, float] | None = None,
+    cruise_speed: float = 0.0,
+    total_time: float = 0.0,
+    friction: bool = True,
+    certified: bool = True,
+    intervals: int = DEFAULT_INTERVALS,
+    refine: int = 1,
+) -> LowerBound:
+    """The lower bound on J for the problem's path and limits.
+
+    Parameters
+    ----------
+    problem : Problem
+    uniform : (float, float), optional
+        The uniform-speed s-interval [m] (e.g. :func:`uniform_interval` of a plan); None: none.
+    cruise_speed, total_time : float
+        The mode: a fixed cruise speed [m/s] on the section, or t_f <= total_time [s]; 0: free.
+    friction : bool
+        Include viscous friction (relaxed); False: the frictionless problem.
+    certified : bool
+        True: the certified relaxation on the IK nodes (a lower bound whatever the grid); False: the
+        Verscheure discretisation (converges to the continuous optimum from above; not a bound).
+    intervals : int
+        Uniform intervals of the discretisation's grid (segment boundaries and the section's ends are
+        added); ``certified=False`` only.
+    refine : int
+        Intervals per IK cell of the certified bound's grid.
+
+    Returns
+    -------
+    LowerBound
+    """
+    clarabel = require_clarabel()
+    for name, value, least in (("intervals", intervals, 2), ("refine", refine, 1)):
+        if isinstance(value, bool) or not isinstance(value, int) or value < least:
+            raise ValueError(f"{name} = {value!r}: expected an integer >= {least}")
+    section = (0.0, 0.0) if uniform is None else (float(uniform[0]), float(uniform[1]))
+    extra = section if uniform is not None else ()
+    grid = _node_grid(problem, refine, extra) if certified else _grid(problem, intervals, extra)
+    options = _core.BoundOptions(
+        uniform_begin=section[0],
+        uniform_end=section[1],
+        cruise_speed=float(cruise_speed),
+        total_time=float(total_time),
+        friction=bool(friction),
+        certified=bool(certified),
+    )
+    bp = _core.bound_problem(problem.core, grid, options)
+    cost = problem.config["cost"]
+    w1, w2 = float(cost["w1"]), float(cost["w2"])
+    z, lower, status, elapsed = _solve(clarabel, bp, w1, w2)
+    return _result(bp, z, lower + w2 * float(bp.energy0), options, section, status, elapsed)
+
+
+def _result(bp: Any, z: np.ndarray, J: float, options: Any, section: tuple, status: str, elapsed: float):
+    """The LowerBound of the solution z of the program bp."""
+    grid = np.asarray(bp.s, dtype=float)
+    sd = np.sqrt(np.maximum(z[bp.b_index : bp.b_index + len(grid)], 0.0))
+    dt = 2.0 * np.diff(grid) / np.maximum(sd[:-1] + sd[1:], 1e-300)
+    return LowerBound(
+        J=J,
+        J_t=float(np.asarray(bp.q_time) @ z),
+        J_e=float(np.asarray(bp.q_energy) @ z) + float(bp.energy0),
+        s=grid,
+        sd=sd,
+        t=np.concatenate(([0.0], np.cumsum(dt))),
+        uniform=section,
+        cruise_speed=options.cruise_speed,
+        total_time=options.total_time,
+        friction=options.friction,
+        certified=options.certified,
+        gridpoints=len(grid),
+        solve_time=elapsed,
+        status=status,
+    )
+
+
+def plan_bound(problem: Problem, result: Any, friction: bool = True, **options: Any) -> LowerBound:
+    """The lower bound for a plan's own uniform section and mode (``result``: :meth:`Problem.optimize`);
+    ``options``: those of :func:`lower_bound`."""
+    section = uniform_interval(problem, result.t_f, result.t_u, result.t_a)
+    cruise = float(result.cruise_speed or 0.0)
+    total = float(result.total_time or 0.0)
+    return lower_bound(
+        problem,
+        uniform=section,
+        cruise_speed=0.0 if math.isnan(cruise) else cruise,
+        total_time=0.0 if math.isnan(total) else total,
+        friction=friction,
+        **options,
+    )
