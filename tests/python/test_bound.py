@@ -1,0 +1,132 @@
+"""The lower bound on J (tetraj.bound, the cone program of cpp/src/bound*.cpp solved by Clarabel).
+
+Clarabel and COPP are imported at module level on purpose: without them these tests fail at collection
+(the extras compare and copp); they never skip. Small grids (ik.ds = 4 mm) keep them fast.
+"""
+
+from __future__ import annotations
+
+import clarabel  # noqa: F401  (a missing extra fails here, loudly)
+import copp_py as copp
+import numpy as np
+import pytest
+import tetraj
+from tetraj import _core
+from tetraj.bound import lower_bound, plan_bound, uniform_interval
+
+COARSE = ["ik.ds=0.004"]
+#: Limits so large that only the joint speed binds (the closed-form case).
+SPEED_ONLY = ["robot.qdd_max=1e4", "robot.tau_max=1e6", "robot.viscous=0", "cost.w2=0"]
+
+
+@pytest.fixture(scope="module")
+def coarse(paper_toml):
+    return tetraj.load(paper_toml, COARSE)
+
+
+def _speed_bound(problem, s):
+    """min_j (qd_max_j / |g'_j(s)|)^2 from the path's g' (the oracle's own formula)."""
+    dq = np.asarray(_core.path_coefficients(problem.core, s).dq)
+    with np.errstate(divide="ignore"):
+        return np.min((problem.limits["qd"][None, :] / np.abs(dq)) ** 2, axis=1)
+
+
+def test_discretised_time_optimum_under_a_speed_limit_is_the_closed_form(paper_toml):
+    # Only |qd| <= qd_max binds: the discretised optimum is b_k = the speed bound at every inner
+    # gridpoint (time falls in each b_k), b_0 = b_N = 0, time sum 2 delta / (sqrt b_k + sqrt b_k+1).
+    p = tetraj.load(paper_toml, COARSE + SPEED_ONLY)
+    lb = lower_bound(p, friction=False, certified=False, intervals=300)
+    x = _speed_bound(p, lb.s)
+    x[0] = x[-1] = 0.0
+    t = np.sum(2.0 * np.diff(lb.s) / (np.sqrt(x[:-1]) + np.sqrt(x[1:])))
+    assert lb.J == pytest.approx(t, rel=1e-4)
+    assert lb.J_t == pytest.approx(t, rel=1e-4)
+
+
+def test_certified_bound_under_a_speed_limit_is_below_and_near_the_continuous_optimum(paper_toml):
+    # The continuous optimum with (almost) unbounded acceleration: the integral of the speed bound's
+    # b^(-1/2), here by the trapezoid on a 20x finer grid.
+    p = tetraj.load(paper_toml, COARSE + SPEED_ONLY)
+    lb = lower_bound(p, friction=False)
+    s = np.linspace(0.0, p.path_length, 20 * lb.gridpoints)
+    t = np.trapezoid(1.0 / np.sqrt(_speed_bound(p, s)), s)
+    assert lb.J <= t
+    assert lb.J >= 0.98 * t  # measured 0.991: B_k <= the speed bound's maximum on the 4 mm cell
+
+
+def test_certified_bound_never_exceeds_the_plan_nor_random_feasible_timings(coarse):
+    plan = coarse.optimize(seed=3, swarm_size=16, iterations=20)
+    assert plan.feasible
+    lb = plan_bound(coarse, plan)
+    assert lb.certified and lb.friction
+    assert lb.J <= plan.J and lb.J <= plan.verification.J
+    assert 0.0 < lb.gap(plan.J) < 30.0  # the paper example: ~10 % (docs/compare.md)
+    rng = np.random.default_rng(7)
+    checked = 0
+    while checked < 3:
+        t_f = rng.uniform(9.0, 20.0)
+        t_u = rng.uniform(0.3, 0.8) * t_f
+        t_a = rng.uniform(0.0, 0.45) * (t_f - t_u)
+        ev = coarse.evaluate(t_f, t_u, t_a)
+        if not ev.feasible:
+            continue
+        checked += 1
+        bound = lower_bound(coarse, uniform=uniform_interval(coarse, t_f, t_u, t_a))
+        assert bound.J <= ev.J, (t_f, t_u, t_a)
+
+
+def test_bound_brackets_from_both_sides(coarse):
+    # The certified relaxation rises and the discretisation falls as the grids refine.
+    c1 = lower_bound(coarse).J
+    c2 = lower_bound(coarse, refine=2).J
+    d1 = lower_bound(coarse, certified=False, intervals=200).J
+    d2 = lower_bound(coarse, certified=False, intervals=400).J
+    assert c1 < c2 < d2 < d1
+
+
+def test_fixed_cruise_speed_and_fixed_time_modes(coarse):
+    section = (0.1, 0.8)
+    free = lower_bound(coarse, uniform=section, certified=False, intervals=200)
+    b = free.sd[(free.s >= 0.1) & (free.s <= 0.8)] ** 2
+    assert np.ptp(b) <= 1e-7 * b.max()  # b constant on the section
+    fixed = lower_bound(coarse, uniform=section, cruise_speed=0.1, certified=False, intervals=200)
+    assert fixed.sd[(fixed.s >= 0.1) & (fixed.s <= 0.8)] == pytest.approx(0.1, rel=1e-5)
+    assert fixed.J >= free.J
+    slow = lower_bound(coarse, total_time=0.95 * free.J_t, certified=False, intervals=200)
+    assert slow.J_t <= 0.95 * free.J_t * (1 + 1e-6)
+
+
+def test_discretised_optimum_agrees_with_copp2_time_energy(paper):
+    # The same joint path, limits and cost J = w1 t + w2 int tau^T tau dt, no friction (COPP has none),
+    # no uniform section: tetraj's discretisation against COPP2's SOCP (measured 9.8e-4 at 400
+    # intervals; the two discretisations differ at O(delta)).
+    lb = lower_bound(paper, friction=False, certified=False, intervals=400)
+    grid = lb.s
+    pc = _core.path_coefficients(paper.core, grid, "right")
+    n, lim = paper.dof, paper.limits
+    dyn = _core.RobotSolver(paper.robot)
+    robot = copp.Robot(n, inverse_dynamics=lambda q, dq, ddq: np.asarray(dyn.rnea(q, dq, ddq)))
+    robot.append_s(grid)
+    robot.set_q(np.asarray(pc.q), np.asarray(pc.dq), np.asarray(pc.ddq), 0)
+    robot.add_velocity_limits(lim["qd"], -lim["qd"], start_idx_s=0)
+    robot.add_acceleration_limits(lim["qdd"], -lim["qdd"], start_idx_s=0)
+    robot.add_torque_limits(lim["tau"], -lim["tau"], start_idx_s=0)
+    w1, w2 = paper.config["cost"]["w1"], paper.config["cost"]["w2"]
+    objectives = [copp.objective.Time(w1), copp.objective.ThermalEnergy(w2, np.ones(n))]
+    problem = copp.solver.copp2_socp.Problem(robot, objectives, (0, len(grid) - 1), (0.0, 0.0))
+    result = copp.solver.copp2_socp.solve_expert(problem)
+    assert result.objective_value == pytest.approx(lb.J, rel=1e-3)
+
+
+def test_bad_arguments_name_them(coarse):
+    grid = np.linspace(0.0, coarse.path_length, 7)  # cells of 4 mm cut by 16 cm intervals
+    with pytest.raises(ValueError, match="bound_problem.grid: expected gridpoints that refine the IK nodes"):
+        _core.bound_problem(coarse.core, grid, _core.BoundOptions())
+    with pytest.raises(ValueError, match=r"BoundOptions.cruise_speed: expected a finite cruise speed >= 0"):
+        _core.bound_problem(coarse.core, grid, _core.BoundOptions(cruise_speed=-1.0, certified=False))
+    with pytest.raises(ValueError, match="BoundOptions.uniform_begin: expected one of the gridpoints"):
+        _core.bound_problem(
+            coarse.core, grid, _core.BoundOptions(uniform_begin=0.1, uniform_end=0.2, certified=False)
+        )
+    with pytest.raises(ValueError, match="refine = 0: expected an integer >= 1"):
+        lower_bound(coarse, refine=0)
