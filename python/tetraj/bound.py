@@ -179,15 +179,17 @@ def _solve(clarabel: Any, bp: Any, w1: float, w2: float) -> tuple[np.ndarray, fl
     P = sp.csc_matrix((bp.cols, bp.cols))
     cones = [clarabel.ZeroConeT(bp.zero), clarabel.NonnegativeConeT(bp.nonnegative)]
     cones += [clarabel.SecondOrderConeT(k) for k in bp.soc]
-    settings = clarabel.DefaultSettings()
-    settings.verbose = False
-    settings.tol_gap_abs = settings.tol_gap_rel = 1e-9
-    settings.tol_feas = 1e-9
-    settings.max_iter = 400
     start = time.perf_counter()
-    solution = clarabel.DefaultSolver(P, q, A, np.asarray(bp.h), cones, settings).solve()
+    for tol in (1e-9, 1e-7):  # the tight tolerance first; some programs stall there (Panda, no friction)
+        settings = clarabel.DefaultSettings()
+        settings.verbose = False
+        settings.tol_gap_abs = settings.tol_gap_rel = settings.tol_feas = tol
+        settings.max_iter = 400
+        solution = clarabel.DefaultSolver(P, q, A, np.asarray(bp.h), cones, settings).solve()
+        status = str(solution.status)
+        if "Solved" in status:  # Solved or AlmostSolved
+            break
     elapsed = time.perf_counter() - start
-    status = str(solution.status)
     if "Solved" not in status:
         raise _core.Error(f"the lower bound's cone program was not solved: Clarabel status {status}")
     lower = min(float(solution.obj_val), float(solution.obj_val_dual))

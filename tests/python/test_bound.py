@@ -7,12 +7,13 @@ Clarabel and COPP are imported at module level on purpose: without them these te
 from __future__ import annotations
 
 import clarabel  # noqa: F401  (a missing extra fails here, loudly)
-import copp_py as copp
+import copp_py  # noqa: F401
 import numpy as np
 import pytest
 import tetraj
 from tetraj import _core
 from tetraj.bound import lower_bound, plan_bound, uniform_interval
+from tetraj.copp_side import copp_runs
 
 COARSE = ["ik.ds=0.004"]
 #: Limits so large that only the joint speed binds (the closed-form case).
@@ -101,21 +102,9 @@ def test_discretised_optimum_agrees_with_copp2_time_energy(paper):
     # no uniform section: tetraj's discretisation against COPP2's SOCP (measured 9.8e-4 at 400
     # intervals; the two discretisations differ at O(delta)).
     lb = lower_bound(paper, friction=False, certified=False, intervals=400)
-    grid = lb.s
-    pc = _core.path_coefficients(paper.core, grid, "right")
-    n, lim = paper.dof, paper.limits
-    dyn = _core.RobotSolver(paper.robot)
-    robot = copp.Robot(n, inverse_dynamics=lambda q, dq, ddq: np.asarray(dyn.rnea(q, dq, ddq)))
-    robot.append_s(grid)
-    robot.set_q(np.asarray(pc.q), np.asarray(pc.dq), np.asarray(pc.ddq), 0)
-    robot.add_velocity_limits(lim["qd"], -lim["qd"], start_idx_s=0)
-    robot.add_acceleration_limits(lim["qdd"], -lim["qdd"], start_idx_s=0)
-    robot.add_torque_limits(lim["tau"], -lim["tau"], start_idx_s=0)
-    w1, w2 = paper.config["cost"]["w1"], paper.config["cost"]["w2"]
-    objectives = [copp.objective.Time(w1), copp.objective.ThermalEnergy(w2, np.ones(n))]
-    problem = copp.solver.copp2_socp.Problem(robot, objectives, (0, len(grid) - 1), (0.0, 0.0))
-    result = copp.solver.copp2_socp.solve_expert(problem)
-    assert result.objective_value == pytest.approx(lb.J, rel=1e-3)
+    runs = copp_runs(paper, lb.s)
+    assert runs["COPP2"].objective == pytest.approx(lb.J, rel=1e-3)
+    assert runs["COPP2"].t_f == pytest.approx(lb.J_t, rel=2e-3)  # measured 1.0e-3
 
 
 def test_bad_arguments_name_them(coarse):

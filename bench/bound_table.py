@@ -1,0 +1,47 @@
+"""The lower bound on J beside the plan and beside COPP (docs/compare.md, "The lower bound").
+
+    PYTHONPATH=python python bench/bound_table.py examples/paper.toml [more.toml ...]
+
+Per example: the plan (PSO, the configuration's settings) and its gap to the certified bound with its
+own uniform section (refine 1 and 4 intervals per IK cell) and to the discretised optimum (which
+converges from above); then, without the section and without friction, COPP's TOPP2 and COPP2 and
+tetraj's discretised optimum on the same gridpoints: t_f, J_e and solve time.
+"""
+
+from __future__ import annotations
+
+import sys
+
+import tetraj
+from tetraj.bound import lower_bound, plan_bound
+from tetraj.copp_side import copp_runs
+
+
+def _line(name: str, t_f: float, J_e: float, J: float, seconds: float) -> str:
+    return f"    {name:22s} t_f {t_f:8.4f} s  J_e {J_e:10.5g}  J {J:9.5g}  solve {seconds:6.3f} s"
+
+
+def main(paths: list[str]) -> None:
+    for path in paths:
+        p = tetraj.load(path)
+        plan = p.optimize()
+        J = plan.verification.J
+        print(f"== {path}: plan J = {J:.5g} (t_f {plan.t_f:.4g} s, J_e {plan.verification.J_e:.5g})")
+        for name, lb in (
+            ("certified, refine 1", plan_bound(p, plan)),
+            ("certified, refine 4", plan_bound(p, plan, refine=4)),
+            ("discretised, 800", plan_bound(p, plan, certified=False, intervals=800)),
+        ):
+            print(f"  {name:20s} J >= {lb.J:.5g} (J_t {lb.J_t:.4g}, J_e {lb.J_e:.5g}) gap {lb.gap(J):.2f} %")
+        free = lower_bound(p, friction=False, certified=False, intervals=400)
+        cert = lower_bound(p, friction=False)
+        runs = copp_runs(p, free.s)
+        print(f"  no section, no friction, {free.gridpoints} gridpoints:")
+        print(_line("tetraj discretised", free.J_t, free.J_e, free.J, free.solve_time))
+        print(_line("tetraj certified", cert.J_t, cert.J_e, cert.J, cert.solve_time))
+        for r in runs.values():
+            print(_line("COPP " + r.solver, r.t_f, r.energy, r.objective, r.solve_time))
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:] or ["examples/paper.toml"])
