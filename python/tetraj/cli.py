@@ -40,6 +40,7 @@ import numpy as np
 
 from . import __version__, _core, _import_seconds
 from .batch_cli import add_batch, add_front
+from .bound import plan_bound
 from .check import check_path, format_report
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
@@ -558,6 +559,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     for line in _compare_report(cmp):
         print(line)
     doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": cfg}
+    if args.bound:  # the lower bound on J for the plan's own section and mode (docs/compare.md)
+        print("\n".join(_bound_report(problem, cmp, doc)))
     if args.json:
         write_json(doc, args.json)
     if args.out:
@@ -566,6 +569,17 @@ def cmd_compare(args: argparse.Namespace) -> int:
         print(f"Wrote {len(written)} file(s) to {args.out}: " + ", ".join(p.name for p in written))
     print(f"Wall time: {time.perf_counter() - start:.2f} s")
     return EXIT_OK
+
+
+def _bound_report(problem: Problem, cmp: Any, doc: dict) -> list[str]:
+    """``compare --bound``: the certified lower bound on J (into ``doc["bound"]``) and our gap to it."""
+    lb = plan_bound(problem, cmp.ours)
+    doc["bound"] = lb.to_dict(arrays=True)
+    gap = lb.gap(cmp.ours.verification.J)
+    return [
+        f"Lower bound, same path, limits and uniform section (certified, {lb.gridpoints} gridpoints):",
+        f"  J >= {lb.J:.4f} (its J_t {lb.J_t:.4f} s, J_e {lb.J_e:.2f}): ours is {gap:.2f} % above",
+    ]
 
 
 def _compare_report(cmp: Any) -> list[str]:
@@ -621,6 +635,14 @@ def _write_comparison(problem: Problem, cmp: Any, doc: dict, out_dir: Path, plot
             (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
             (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
         ]
+        if "bound" in doc:
+            curves.append(
+                (
+                    f"lower bound (its relaxed ṡ): J >= {doc['bound']['J']:.3f}",
+                    doc["bound"]["s"],
+                    doc["bound"]["sd"],
+                )
+            )
         written.append(
             figs.fig_speed_comparison(
                 curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
@@ -744,6 +766,7 @@ def _add_compare(sub: Any) -> argparse.ArgumentParser:
     cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")
     cp.add_argument("--json", default=None, metavar="FILE", help="write the comparison as JSON")
     cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")
+    cp.add_argument("--bound", action="store_true", help="also the lower bound on J (docs/compare.md)")
     cp.set_defaults(func=cmd_compare)
     return cp
 

@@ -6,6 +6,8 @@ Clarabel and COPP are imported at module level on purpose: without them these te
 
 from __future__ import annotations
 
+import json
+
 import clarabel  # noqa: F401  (a missing extra fails here, loudly)
 import copp_py  # noqa: F401
 import numpy as np
@@ -119,3 +121,13 @@ def test_bad_arguments_name_them(coarse):
         )
     with pytest.raises(ValueError, match="refine = 0: expected an integer >= 1"):
         lower_bound(coarse, refine=0)
+
+
+def test_cli_compare_bound(run_cli, tmp_path):
+    out = tmp_path / "cmp.json"
+    r = run_cli("compare", "examples/paper.toml", "--bound", "--json", str(out), "--set", "pso.iterations=20")
+    assert r.returncode == 0, r.stderr
+    assert "Lower bound, same path, limits and uniform section (certified" in r.stdout
+    doc = json.loads(out.read_text())
+    assert doc["bound"]["certified"] and doc["bound"]["friction"]
+    assert 0.0 < doc["bound"]["J"] < doc["ours"]["verification"]["J"]
