@@ -29,7 +29,6 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -37,6 +36,7 @@ import numpy as np
 from . import _core
 from .compare import MissingDependencyError
 from .problem import Problem
+from .results import LowerBound
 
 __all__ = ["CLARABEL_HINT", "LowerBound", "require_clarabel", "uniform_interval", "lower_bound", "plan_bound"]
 
@@ -57,80 +57,6 @@ def require_clarabel() -> Any:
             f"the lower bound needs Clarabel, which is not installed: {CLARABEL_HINT} (import error: {e})"
         ) from e
     return clarabel
-
-
-@dataclass(frozen=True, repr=False)
-class LowerBound:
-    """The lower bound on J and its optimal timing.
-
-    Attributes
-    ----------
-    J : float
-        The bound on J = w1 J_t + w2 J_e (the discretised optimum; see the module docstring).
-    J_t, J_e : float
-        The time [s] and energy [N² m² s] of the bound's optimal timing (their weighted sum is ``J`` up
-        to the solver tolerance; each alone is not a bound on the plan's J_t or J_e).
-    s, sd, t : numpy.ndarray (N+1,)
-        The bound's optimal timing: gridpoints [m], path speed [m/s], time [s].
-    uniform : tuple of float
-        The uniform section [s_begin, s_end] [m] (equal: none).
-    cruise_speed, total_time : float
-        The mode (0: free).
-    friction : bool
-        Viscous friction included (relaxed); False: the bound of the frictionless problem.
-    certified : bool
-        True: a lower bound on J of every timing (the relaxation); False: the discretised optimum,
-        which is not one (it converges from above).
-    gridpoints : int
-    solve_time : float
-        Clarabel's solve time [s].
-    status : str
-        Clarabel's status.
-    """
-
-    J: float
-    J_t: float
-    J_e: float
-    s: np.ndarray
-    sd: np.ndarray
-    t: np.ndarray
-    uniform: tuple
-    cruise_speed: float
-    total_time: float
-    friction: bool
-    certified: bool
-    gridpoints: int
-    solve_time: float
-    status: str
-
-    def gap(self, J: float) -> float:
-        """How far J is above the bound, in per cent of the bound."""
-        return 100.0 * (J - self.J) / self.J
-
-    def __repr__(self) -> str:
-        return (
-            f"LowerBound(J={self.J:.6g}, J_t={self.J_t:.6g}, J_e={self.J_e:.6g}, "
-            f"certified={self.certified}, gridpoints={self.gridpoints})"
-        )
-
-    def to_dict(self, arrays: bool = False) -> dict:
-        """JSON-ready dict."""
-        out = dict(
-            J=self.J,
-            J_t=self.J_t,
-            J_e=self.J_e,
-            uniform=[float(x) for x in self.uniform],
-            cruise_speed=self.cruise_speed,
-            total_time=self.total_time,
-            friction=self.friction,
-            certified=self.certified,
-            gridpoints=self.gridpoints,
-            solve_time=self.solve_time,
-            status=self.status,
-        )
-        if arrays:
-            out.update(s=self.s.tolist(), sd=self.sd.tolist(), t=self.t.tolist())
-        return out
 
 
 def uniform_interval(problem: Problem, t_f: float, t_u: float, t_a: float) -> tuple[float, float]:

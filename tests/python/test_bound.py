@@ -46,6 +46,59 @@ def test_discretised_time_optimum_under_a_speed_limit_is_the_closed_form(paper_t
     assert lb.J_t == pytest.approx(t, rel=1e-4)
 
 
+#: An arc of radius 0.35 m about the base z axis, the tool pointing down: only joints 1 and 6 turn,
+#: both at |g'| = 1/r, so the joint speed bound is the constant (qd_max r)^2 and g'' = 0.
+ARC = """[path]
+type = "segments"
+[[path.segments]]
+kind = "arc"
+centre = [0.0, 0.0, -0.05]
+start = [0.35, 0.0, -0.05]
+normal = [0.0, 0.0, 1.0]
+angle = 1.0
+[path.orientation]
+rpy = [3.141592653589793, 0.0, 0.0]
+"""
+
+
+def _arc_problem(paper_toml, tmp_path, overrides):
+    """The paper's robot and settings on :data:`ARC` (the paper file's [path] and orientation replaced)."""
+    text = paper_toml.read_text()
+    head, rest = text.split("[path]", 1)
+    toml = tmp_path / "arc.toml"
+    toml.write_text(head + ARC + rest[rest.index("[ik]") :])
+    return tetraj.load(toml, ["ik.seed_deg=[0, -75, 70.6, 0, 4.4, 0]", *overrides])
+
+
+def test_certified_time_bound_on_a_constant_speed_bound_is_the_closed_form(paper_toml, tmp_path):
+    # Speed and acceleration limits only, both constant along s (|g'| = 1/r, g'' = 0): the time optimum
+    # is the trapezoid, t = s_e / v + v / a with v = qd_max r, a = qdd_max r (v / a = 1e-5 s). The
+    # certified bound is below it (it is a bound) and equal to it to 1e-4 (measured 8.6e-6 below: the
+    # tent of |s''| <= a in the two end cells).
+    p = _arc_problem(paper_toml, tmp_path, ["ik.ds=0.01", *SPEED_ONLY, "robot.qdd_max=1e5"])
+    dq = np.abs(np.asarray(_core.path_coefficients(p.core, np.linspace(0.0, p.path_length, 9)).dq))
+    assert dq[:, [0, 5]] == pytest.approx(1.0 / 0.35, rel=1e-6)  # the premise: joints 1 and 6 only
+    assert dq[:, 1:5].max() < 1e-6
+    v, a = 0.35 * 1.0, 0.35 * 1e5
+    t = p.path_length / v + v / a
+    lb = lower_bound(p, friction=False)
+    assert lb.certified and lb.J <= t * (1 + 1e-9)
+    assert lb.J == pytest.approx(t, rel=1e-4)
+    assert lb.J_t == pytest.approx(t, rel=1e-4)
+
+
+def test_certified_time_bound_under_an_acceleration_limit_rises_towards_the_closed_form(paper_toml, tmp_path):
+    # The same arc with qdd_max binding on the ramps (t = s_e / v + v / a, a = 1.5 r): the relaxation
+    # of a ramp converges at O(delta s) from below (measured 7.1 % and 3.5 % below at 1 and 4
+    # intervals per 1 cm IK cell; docs/compare.md), and stays below.
+    p = _arc_problem(paper_toml, tmp_path, ["ik.ds=0.01", *SPEED_ONLY, "robot.qdd_max=1.5"])
+    v, a = 0.35 * 1.0, 0.35 * 1.5
+    t = p.path_length / v + v / a
+    coarse, fine = lower_bound(p, friction=False).J, lower_bound(p, friction=False, refine=4).J
+    assert coarse < fine <= t
+    assert fine >= 0.95 * t
+
+
 def test_certified_bound_under_a_speed_limit_is_below_and_near_the_continuous_optimum(paper_toml):
     # The continuous optimum with (almost) unbounded acceleration: the integral of the speed bound's
     # b^(-1/2), here by the trapezoid on a 20x finer grid.
