@@ -131,6 +131,18 @@ def test_certified_bound_never_exceeds_the_plan_nor_random_feasible_timings(coar
         assert bound.J <= ev.J, (t_f, t_u, t_a)
 
 
+@pytest.mark.parametrize("example", ["ur5_surface.toml", "panda_cell.toml"])
+def test_certified_bound_never_exceeds_the_plans_of_the_real_robot_examples(repo_root, example):
+    # The examples as they are (their IK grids, friction, modes); a short PSO run is still a feasible plan.
+    p = tetraj.load(repo_root / "examples" / example)
+    plan = p.optimize(seed=3, swarm_size=16, iterations=20)
+    assert plan.feasible
+    lb = plan_bound(p, plan)
+    assert lb.certified and lb.friction
+    assert lb.J <= plan.J and lb.J <= plan.verification.J
+    assert 0.0 < lb.gap(plan.verification.J) < 30.0  # measured 12.4 % (UR5), 8.6 % (Panda)
+
+
 def test_bound_brackets_from_both_sides(coarse):
     # The certified relaxation rises and the discretisation falls as the grids refine.
     c1 = lower_bound(coarse).J
