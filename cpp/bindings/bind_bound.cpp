@@ -12,9 +12,12 @@ void bind_bound(py::module_& m) {
       .def_readwrite("cruise_speed", &BoundOptions::cruise_speed, "fixed cruise speed [m/s] (0: free)")
       .def_readwrite("total_time", &BoundOptions::total_time, "t_f <= total_time [s] (0: free)")
       .def_readwrite("friction", &BoundOptions::friction, "viscous friction by the relaxation (False: none)")
-      .def_readwrite(
-          "certified", &BoundOptions::certified,
-          "the certified relaxation (False: the Verscheure discretisation, converging from above)");
+      .def_readwrite("certified", &BoundOptions::certified,
+                     "the certified relaxation (False: the Verscheure discretisation, converging from above)")
+      .def_readwrite("refine", &BoundOptions::refine,
+                     "bound_grid(): intervals per IK cell of the certified grid (1 ... 64)")
+      .def_readwrite("intervals", &BoundOptions::intervals,
+                     "bound_grid(): uniform intervals of the discretisation's grid (2 ... 100000)");
   py::class_<BoundProblem>(m, "BoundProblem",
                            "The bound's SOCP min q^T z + q0 s.t. A z + s = h, s in K (Clarabel's form).")
       .def_readonly("s", &BoundProblem::s, "(N+1,) gridpoints [m]")
@@ -41,6 +44,16 @@ void bind_bound(py::module_& m) {
       },
       py::arg("problem"), py::arg("grid"), py::arg_v("options", BoundOptions{}, "BoundOptions()"),
       "The lower bound's SOCP on the gridpoints grid (N+1,) [m] (cpp/include/tetraj/bound.hpp).");
+  m.def(
+      "bound_grid",
+      [](const Problem& p, const BoundOptions& o) {
+        py::gil_scoped_release release;
+        return bound_grid(p, o);
+      },
+      py::arg("problem"), py::arg_v("options", BoundOptions{}, "BoundOptions()"),
+      "The bound's gridpoints [m] for options: the IK nodes refined (certified) or uniform intervals plus "
+      "the "
+      "segment boundaries, with the uniform section's ends.");
 }
 
 }  // namespace tetraj::python

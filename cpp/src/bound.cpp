@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "bound_detail.hpp"
 #include "check.hpp"
@@ -227,6 +228,62 @@ BoundProblem discretised_problem(const Problem& problem, const VectorX& grid, co
 }
 
 }  // namespace
+
+namespace {
+
+// `points` sorted, a point within `gap` of the one before it dropped, then each of `extra` inside
+// (0, s_e) added: with `extra_wins` in place of the inner points within `gap` of it, else only if no
+// point lies within `gap`; the ends are exactly 0 and s_e.
+VectorX merged(std::vector<double> points, const std::vector<double>& extra, double s_e, double gap,
+               bool extra_wins) {
+  std::sort(points.begin(), points.end());
+  std::vector<double> out;
+  for (double x : points)
+    if (out.empty() || x - out.back() > gap) out.push_back(x);
+  for (double e : extra) {
+    if (!(e > 0.0 && e < s_e)) continue;
+    auto near = [&](double x) { return std::abs(x - e) <= gap && x > 0.0 && x < s_e; };
+    if (!extra_wins && std::any_of(out.begin(), out.end(), [&](double x) { return std::abs(x - e) <= gap; }))
+      continue;
+    out.erase(std::remove_if(out.begin(), out.end(), near), out.end());
+    out.insert(std::upper_bound(out.begin(), out.end(), e), e);
+  }
+  out.front() = 0.0;
+  out.back() = s_e;
+  return Eigen::Map<const VectorX>(out.data(), static_cast<Eigen::Index>(out.size()));
+}
+
+}  // namespace
+
+VectorX bound_grid(const Problem& problem, const BoundOptions& o) {
+  using detail::expected;
+  using detail::require;
+  require(o.refine >= 1 && o.refine <= kMaxBoundRefine, "BoundOptions.refine", [&] {
+    return expected("1 <= refine <= " + std::to_string(kMaxBoundRefine), std::to_string(o.refine));
+  });
+  require(o.intervals >= 2 && o.intervals <= kMaxBoundIntervals, "BoundOptions.intervals", [&] {
+    return expected("2 <= intervals <= " + std::to_string(kMaxBoundIntervals), std::to_string(o.intervals));
+  });
+  const double s_e = problem.path_length();
+  std::vector<double> extra;
+  if (o.uniform_end > o.uniform_begin) extra = {o.uniform_begin, o.uniform_end};
+  std::vector<double> points;
+  if (o.certified) {
+    std::vector<double> nodes;
+    for (const JointPathNode& node : problem.joint_path().nodes()) nodes.push_back(node.s);
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (size_t i = 0; i + 1 < nodes.size(); ++i)
+      for (int r = 0; r < o.refine; ++r)
+        points.push_back(nodes[i] + (nodes[i + 1] - nodes[i]) * r / o.refine);
+    points.push_back(s_e);
+    return merged(points, extra, s_e, 1e-9 * s_e, false);
+  }
+  for (int k = 0; k <= o.intervals; ++k) points.push_back(s_e * k / o.intervals);
+  const std::vector<double>& bounds = problem.path().boundaries();
+  points.insert(points.end(), bounds.begin(), bounds.end());
+  return merged(points, extra, s_e, 1e-6 * s_e, true);
+}
 
 BoundProblem bound_problem(const Problem& problem, const VectorX& grid, const BoundOptions& options) {
   detail::check_bound_args(problem, grid, options);

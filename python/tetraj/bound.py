@@ -7,22 +7,24 @@ from its structured coefficients (the same cubic interpolation of the IK grid as
 evaluation); this module only hands it to the conic solver Clarabel (PyPI ``clarabel``, the extra
 ``tetraj[compare]``) and reads the result.
 
-What the number is, precisely: the optimum of the *discretised* problem on the gridpoints (b piecewise
-linear in s, i.e. s̈ constant on each interval, the limits imposed at both ends of every interval and
-nowhere in between, cost by the trapezoid in s), which converges to the continuous optimum as the grid
-is refined (docs/compare.md quotes the measured convergence). It is taken from the solver's *dual*
-objective where that is lower, so it is not above the discretised optimum. Under the same limits
-(full limits, no ``limit_margin``) and, by default, the same uniform section as the plan (b constant on
-the plan's own uniform s-interval; with the speed fixed in ``cruise_speed`` mode, t_f <= total_time in
-``total_time`` mode), any timing of the 7-phase family is a timing of this problem, so its J is not
-below the bound up to the discretisation error. Jerk limits are not part of the bound (dropping a
-constraint only lowers it).
+What the number is (docs/compare.md, "The lower bound"): with ``certified=True`` (the default) the
+optimum of a relaxation that every continuous timing of the structured model satisfies (interval means,
+Jensen, exact coefficient ranges on the IK cells, the tent of the path acceleration bound), so it is a
+lower bound on J of every feasible timing with the same uniform section and mode, whatever the grid, up
+to the solver's tolerance; it is read from the solver's *dual* objective where that is the lower one.
+With ``certified=False`` it is the optimum of the classical discretisation (b piecewise linear in s,
+s̈ constant per interval, the limits at both ends of every interval only), which converges to the
+continuous optimum from *above* and is not a bound. Both use the full limits (no ``limit_margin``) and,
+by default, the plan's own uniform section (b constant on the plan's uniform s-interval; its speed fixed
+in ``cruise_speed`` mode, t_f <= total_time in ``total_time`` mode). Jerk limits are not part of either
+(dropping a constraint only lowers the bound).
 
-Viscous friction τ = τ0 + mu g' ṡ is relaxed, never tightened: where it pulls away from a limit the
-limit is exact (convex), where it pushes towards it √b is replaced by its chord on [0, b_max]
-(b_max: the joint-speed bound), and the energy's term |mu g'|² ṡ by one with c <= √b; the bound with
-friction is therefore a bound on the discretised problem with friction (``friction=False`` bounds the
-frictionless problem, and says so in :attr:`LowerBound.friction`).
+Viscous friction τ = τ0 + mu g' ṡ is relaxed, never tightened: in the certified relaxation the mean
+torque takes it through R, the interval mean of √b, with R² <= B and R >= B / √b_max (b_max: the
+joint-speed bound); in the discretisation the limit stays exact where friction pulls away from it and
+√b is replaced by its chord on [0, b_max] where it pushes towards it. ``friction=False`` bounds the
+frictionless problem instead, which is not a bound on a plan with friction (:attr:`LowerBound.friction`
+says which).
 """
 
 from __future__ import annotations
@@ -43,9 +45,6 @@ __all__ = ["CLARABEL_HINT", "LowerBound", "require_clarabel", "uniform_interval"
 #: What to install for this module.
 CLARABEL_HINT = "pip install tetraj[compare]"
 
-#: Default number of uniform intervals of the bound's grid.
-DEFAULT_INTERVALS = 400
-
 
 def require_clarabel() -> Any:
     """Import and return ``clarabel`` (an ImportError naming what to install)."""
@@ -64,35 +63,6 @@ def uniform_interval(problem: Problem, t_f: float, t_u: float, t_a: float) -> tu
     profile = problem.profile(t_f, t_u, t_a)
     T = profile.switching_times
     return float(profile.at(T[3]).s), float(profile.at(T[4]).s)
-
-
-def _grid(problem: Problem, intervals: int, extra: tuple) -> np.ndarray:
-    """``intervals`` uniform intervals on [0, s_e] plus the segment boundaries and the ``extra`` points."""
-    s_e = problem.path_length
-    grid = np.linspace(0.0, s_e, int(intervals) + 1)
-    points = [float(x) for x in np.asarray(problem.path.boundaries, dtype=float)[1:-1]]
-    points += [float(x) for x in extra if 0.0 < x < s_e]
-    grid = np.union1d(grid, points)
-    keep = np.concatenate(([True], np.diff(grid) > 1e-6 * s_e))
-    for p in extra:  # the section's ends stay exactly on the grid
-        keep[np.argmin(np.abs(grid - p))] = True
-    grid = grid[keep]
-    grid = grid[np.concatenate(([True], np.diff(grid) > 1e-12 * s_e))]
-    grid[0], grid[-1] = 0.0, s_e
-    return grid
-
-
-def _node_grid(problem: Problem, refine: int, extra: tuple) -> np.ndarray:
-    """The IK nodes, each cell cut into ``refine`` equal intervals, plus the ``extra`` points (the
-    certified bound needs a grid that refines the IK nodes)."""
-    nodes = np.unique(np.asarray(problem.joint_path.table.s, dtype=float))
-    parts = [nodes[:-1] + (nodes[1:] - nodes[:-1]) * (i / refine) for i in range(refine)]
-    grid = np.union1d(np.concatenate(parts + [nodes[-1:]]), [float(x) for x in extra])
-    s_e = problem.path_length
-    keep = np.concatenate(([True], np.diff(grid) > 1e-9 * s_e))
-    grid = grid[keep]
-    grid[0], grid[-1] = 0.0, s_e
-    return grid
 
 
 def _solve(clarabel: Any, bp: Any, w1: float, w2: float) -> tuple[np.ndarray, float, str, float]:
@@ -129,7 +99,7 @@ def lower_bound(
     total_time: float = 0.0,
     friction: bool = True,
     certified: bool = True,
-    intervals: int = DEFAULT_INTERVALS,
+    intervals: int = 400,
     refine: int = 1,
 ) -> LowerBound:
     """The lower bound on J for the problem's path and limits.
@@ -157,12 +127,7 @@ def lower_bound(
     LowerBound
     """
     clarabel = require_clarabel()
-    for name, value, least in (("intervals", intervals, 2), ("refine", refine, 1)):
-        if isinstance(value, bool) or not isinstance(value, int) or value < least:
-            raise ValueError(f"{name} = {value!r}: expected an integer >= {least}")
     section = (0.0, 0.0) if uniform is None else (float(uniform[0]), float(uniform[1]))
-    extra = section if uniform is not None else ()
-    grid = _node_grid(problem, refine, extra) if certified else _grid(problem, intervals, extra)
     options = _core.BoundOptions(
         uniform_begin=section[0],
         uniform_end=section[1],
@@ -170,7 +135,10 @@ def lower_bound(
         total_time=float(total_time),
         friction=bool(friction),
         certified=bool(certified),
+        refine=refine,
+        intervals=intervals,
     )
+    grid = _core.bound_grid(problem.core, options)
     bp = _core.bound_problem(problem.core, grid, options)
     cost = problem.config["cost"]
     w1, w2 = float(cost["w1"]), float(cost["w2"])

@@ -7,6 +7,7 @@ Clarabel and COPP are imported at module level on purpose: without them these te
 from __future__ import annotations
 
 import json
+import sys
 
 import clarabel  # noqa: F401  (a missing extra fails here, loudly)
 import copp_py  # noqa: F401
@@ -184,8 +185,56 @@ def test_bad_arguments_name_them(coarse):
         _core.bound_problem(
             coarse.core, grid, _core.BoundOptions(uniform_begin=0.1, uniform_end=0.2, certified=False)
         )
-    with pytest.raises(ValueError, match="refine = 0: expected an integer >= 1"):
+    with pytest.raises(ValueError, match="BoundOptions.refine: expected 1 <= refine <= 64, got 0"):
         lower_bound(coarse, refine=0)
+    with pytest.raises(ValueError, match="BoundOptions.intervals: expected 2 <= intervals <= 100000, got 1"):
+        lower_bound(coarse, certified=False, intervals=1)
+
+
+def _thin(points):
+    """The points sorted, those within 1e-9 m of the one before dropped."""
+    x = np.sort(points)
+    return x[np.concatenate(([True], np.diff(x) > 1e-9))]
+
+
+def test_bound_grid_refines_the_ik_nodes_and_holds_the_section_ends(coarse):
+    nodes = np.unique(np.asarray(coarse.joint_path.table.s))
+    section = (0.1234, 0.5678)
+    options = _core.BoundOptions(uniform_begin=section[0], uniform_end=section[1], refine=3)
+    grid = np.asarray(_core.bound_grid(coarse.core, options))
+    thirds = np.concatenate([nodes[:-1] + (nodes[1:] - nodes[:-1]) * f for f in (0.0, 1 / 3, 2 / 3)])
+    assert _thin(np.concatenate([thirds, nodes[-1:], section])) == pytest.approx(grid, abs=1e-12)
+    options.certified, options.intervals = False, 10
+    uniform = np.asarray(_core.bound_grid(coarse.core, options))
+    expected = np.concatenate([np.linspace(0.0, coarse.path_length, 11), coarse.path.boundaries])
+    assert _thin(np.concatenate([expected, section])) == pytest.approx(uniform, abs=1e-12)
+
+
+@pytest.mark.parametrize(
+    ("module", "extra", "call"),
+    [("clarabel", "compare", "lower_bound"), ("copp_py", "copp", "copp_runs")],
+)
+def test_a_missing_extra_is_one_line_naming_it(monkeypatch, coarse, module, extra, call):
+    from tetraj.compare import MissingDependencyError
+
+    monkeypatch.setitem(sys.modules, module, None)  # import -> ImportError
+    functions = {
+        "lower_bound": lambda: lower_bound(coarse),
+        "copp_runs": lambda: copp_runs(coarse, [0.0, 1.0]),
+    }
+    with pytest.raises(MissingDependencyError, match=rf"pip install tetraj\[{extra}\]") as info:
+        functions[call]()
+    assert len(str(info.value).splitlines()) == 1
+
+
+def test_cli_without_clarabel_says_so_in_one_line(monkeypatch, paper_toml, capsys):
+    from tetraj import cli
+
+    monkeypatch.setitem(sys.modules, "clarabel", None)
+    assert cli.main(["compare", str(paper_toml), "--bound"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1
+    assert err.startswith("tetraj: error:") and "pip install tetraj[compare]" in err
 
 
 def test_cli_compare_bound(run_cli, tmp_path):

@@ -25,7 +25,16 @@ struct BoundOptions {
   /// true: the certified relaxation (see bound_problem()), a lower bound on the continuous problem;
   /// false: the Verscheure discretisation, which converges to it from above.
   bool certified = true;
+  /// bound_grid(): intervals per IK cell of the certified bound's grid, 1 ... kMaxBoundRefine.
+  int refine = 1;
+  /// bound_grid(): uniform intervals on [0, s_e] of the discretisation's grid (certified = false),
+  /// 2 ... kMaxBoundIntervals.
+  int intervals = 400;
 };
+
+/// The largest BoundOptions::refine and BoundOptions::intervals.
+inline constexpr int kMaxBoundRefine = 64;
+inline constexpr int kMaxBoundIntervals = 100000;
 
 /// The SOCP min q^T z + q0 s.t. A z + s = h, s in K (K: `zero` equalities, then `nonnegative`
 /// inequalities, then one second-order cone per entry of `soc`, in row order).
@@ -84,5 +93,12 @@ struct BoundProblem {
 ///         section that is not two gridpoints, a negative / non-finite cruise_speed or total_time, or
 ///         (certified) an IK node strictly inside an interval.
 BoundProblem bound_problem(const Problem& problem, const VectorX& grid, const BoundOptions& options = {});
+
+/// The gridpoints [m] of the bound for `options`: certified, the IK nodes with each cell cut into
+/// `refine` equal intervals (a grid that refines the IK nodes); otherwise `intervals` equal intervals
+/// on [0, s_e] plus the segment boundaries (points closer than 1e-6 s_e merged). Both gain the uniform
+/// section's ends (when there is a section) unless a gridpoint lies within 1e-9 s_e of one.
+/// @throws InputError for refine or intervals outside their ranges (BoundOptions.refine / .intervals).
+VectorX bound_grid(const Problem& problem, const BoundOptions& options = {});
 
 }  // namespace tetraj
