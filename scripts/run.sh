@@ -70,9 +70,10 @@ install_package() {
   local whl extras=report,wheel
   whl=$(ls build/wheel/tetraj-*.whl)
   # [robots]: example-robot-data, the UR5 URDF of examples/ur5_surface.toml and of its tests;
-  # [compare]: toppra, for `tetraj compare` and its tests; [dask], [ray]: the batch engines and their tests;
+  # [compare]: toppra and clarabel, for `tetraj compare` (--bound) and its tests; [copp]: COPP beside the
+  # lower bound (tests/python/test_bound.py); [dask], [ray]: the batch engines and their tests;
   # [ros2]: rosbags; [report]: meshcat's viewer bundle; [wheel]: auditwheel, patchelf, build (build_wheel)
-  [ "$extra" = test ] && extras=test,robots,compare,dask,ray,ros2,report,wheel
+  [ "$extra" = test ] && extras=test,robots,compare,copp,dask,ray,ros2,report,wheel
   python -m pip uninstall -q -y tetraj 2>/dev/null || true
   python -m pip install -q "$whl[$extras]"
 }

@@ -10,6 +10,7 @@ from pathlib import Path
 from typing import Any
 
 from . import __version__, outputs, report
+from .bound import plan_bound, require_clarabel
 from .compare import MissingDependencyError, compare, require_toppra
 from .export import write_json
 from .problem import load
@@ -21,6 +22,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     """``tetraj compare``: see :mod:`tetraj.cli`."""
     try:
         require_toppra()
+        if args.bound:
+            require_clarabel()
     except MissingDependencyError as e:
         print(f"tetraj: error: {e}", file=sys.stderr)
         return 2
@@ -33,6 +36,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     for line in report.compare_report(cmp):
         print(line)
     doc = {"version": __version__, "config_file": problem.source, **cmp.to_dict(), "config": problem.config}
+    if args.bound:  # the lower bound on J for the plan's own section and mode (docs/compare.md)
+        lb = plan_bound(problem, cmp.ours)
+        doc["bound"] = lb.to_dict(arrays=True)
+        for line in report.bound_lines(lb, cmp.ours.verification.J):
+            print(line)
     if args.json:
         write_json(doc, args.json)
     if args.out:
@@ -60,6 +68,7 @@ def add_compare(sub: Any) -> argparse.ArgumentParser:
         metavar="N",
         help="TOPP-RA gridpoints (default: four per ik.ds, plus the segment boundaries)",
     )
+    cp.add_argument("--bound", action="store_true", help="also the lower bound on J (docs/compare.md)")
     cp.add_argument("--out", default=None, metavar="DIR", help="write compare.json and speed_comparison.png")
     cp.add_argument("--json", default=None, metavar="FILE", help="write the comparison as JSON")
     cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")

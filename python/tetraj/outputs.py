@@ -171,7 +171,7 @@ def _plan_figures(
 
 def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path, figs: Any) -> list[Path]:
     """compare.json and, with ``figs`` (the module :mod:`tetraj.plots`, or None), the figure of both
-    path speeds over s."""
+    path speeds over s (and the lower bound's, with ``doc["bound"]``)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [write_json(doc, out_dir / "compare.json")]
     if figs is not None:
@@ -182,6 +182,9 @@ def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path,
             (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
             (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
         ]
+        if "bound" in doc:  # tetraj compare --bound
+            lb = doc["bound"]
+            curves.append((f"lower bound (its relaxed ṡ): J >= {lb['J']:.3f}", lb["s"], lb["sd"]))
         written.append(
             figs.fig_speed_comparison(
                 curves,

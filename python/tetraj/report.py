@@ -37,6 +37,7 @@ __all__ = [
     "compare_header",
     "compare_table",
     "compare_report",
+    "bound_lines",
     "check_lines",
     "CORNER_COLUMNS",
     "corner_table",
@@ -353,6 +354,19 @@ def compare_report(cmp: Any) -> list[str]:
             "its limit"
         )
     return lines
+
+
+def bound_lines(lb: Any, J: float) -> list[str]:
+    """``tetraj compare --bound``: the lower bound ``lb`` (:class:`tetraj.results.LowerBound`) and how
+    far the plan's J is above it."""
+    kind = "certified" if lb.certified else "discretised optimum, not a bound"
+    friction = "viscous friction relaxed" if lb.friction else "without friction"
+    return [
+        "",
+        f"Lower bound, same path, limits and uniform section ({kind}, {friction}, jerk limits left out, "
+        f"{lb.gridpoints} gridpoints, Clarabel {1e3 * lb.solve_time:.0f} ms):",
+        f"  J >= {lb.J:.4f} (its J_t {lb.J_t:.4f} s, J_e {lb.J_e:.2f}): ours is {lb.gap(J):.2f} % above",
+    ]
 
 
 # ----------------------------------------------------------------------------------------------
