@@ -9,14 +9,11 @@ Commands
 ``tetraj evaluate CONFIG T_F T_U T_A``
     Evaluate one timing.
 ``tetraj compare CONFIG``
-    Plan with the PSO and compute TOPP-RA's time-optimal timing of the same joint path under the
-    same limits (needs ``pip install tetraj[compare]``); print both with our cost, optionally write
-    ``compare.json`` and the figure of both ṡ(s).
+    Our plan beside TOPP-RA's time-optimal timing (and with ``--bound`` the lower bound on J): see
+    :mod:`tetraj.compare_command`.
 ``tetraj check CONFIG``
-    Check the path before planning: its segments (kind, s, length), the tangent angle and gap at
-    every joint, the orientation keys, and whether the robot can follow it (the first unreachable
-    segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
-    planned, 2 if not.
+    Check the path before planning: its segments, the tangent at every junction, the orientation keys
+    and whether the robot can follow it. Exit 0 if the path can be planned, 2 if not.
 ``tetraj report DIR/result.json``
     Write DIR/report.html, the self-contained page of a plan (also ``plan --report``; docs/report.md).
 ``tetraj batch SPEC``, ``tetraj front CONFIG``
@@ -45,7 +42,7 @@ from .batch.cli import add_batch, add_front
 from .check import check_path
 from .compare_command import add_compare
 from .config import ConfigError
-from .controller.commands import add_export, check_plan_exports, plan_exports
+from .controller.commands import add_export, add_plan_export_options, check_plan_exports, plan_exports
 from .corners import corner_rows
 from .export import to_jsonable, write_json
 from .interrupts import interrupt_once
@@ -101,7 +98,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         doc["corner_comparison"], written = _compare_corners(problem, args, x, say)
     phases.lap("report")
     if args.out and args.export:
-        doc["exports"], warnings = plan_exports(problem, x, Path(args.out), args.export, say)
+        doc["exports"], warnings = plan_exports(problem, x, Path(args.out), args.export, say, args.strict)
         written += [Path(e["file"]) for e in doc["exports"]]
         loud += warnings
     _plan_files(args, problem, doc, (runs, x, written), phases, say)
@@ -312,9 +309,7 @@ def _add_plan(sub: Any) -> argparse.ArgumentParser:
     )
     plan.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON ('-': stdout)")
     plan.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figures")
-    plan.add_argument(
-        "--export", metavar="FORMATS", help="with --out: ros2,ros2-bag,urscript,stream (docs/export.md)"
-    )
+    add_plan_export_options(plan)
     plan.add_argument("--report", action="store_true", help="with --out: write report.html (docs/report.md)")
     plan.add_argument(
         "--compare-corners",

@@ -166,3 +166,21 @@ def test_result_json_restores_infinite_limits(paper, tmp_path):
     robot = problem.config["robot"]
     assert robot["jerk_max"][1] == float("inf") and robot["q_min"] == [float("-inf")] * 6
     assert robot["q_max"][0] == float("inf") and problem.has_jerk_limit
+
+
+def test_plan_strict_refuses_an_export_beyond_a_limit(tmp_path, capsys, monkeypatch):
+    # servoj at 125 Hz (a CB3) interpolates the paper's plan past its acceleration limit: with --strict
+    # tetraj plan refuses the export (exit 2, one line, nothing written) instead of warning.
+    from tetraj.controller import options
+
+    monkeypatch.setitem(options.DEFAULT_RATE, "urscript", 125.0)
+    paper = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
+    out = tmp_path / "o"
+    argv = ["plan", str(paper), "--out", str(out), "--export", "urscript", "--no-plots"]
+    assert main(argv) == 0  # without --strict: a warning, the file written
+    assert (out / "trajectory.script").exists() and "WARNING" in capsys.readouterr().err
+    (out / "trajectory.script").unlink()
+    assert main([*argv, "--strict"]) == 2
+    line = _error_line(capsys)
+    assert line.startswith("tetraj: error: --strict: urscript not written") and "--rate 500" in line
+    assert not (out / "trajectory.script").exists()

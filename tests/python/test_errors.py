@@ -617,6 +617,21 @@ def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--set", "pso.t_max=5", "pso.swarm_size=12", "pso.iterations=10")
 
 
+@case("cli-export-format", "an unknown controller export format (refused before planning)")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--out", "{tmp}/out", "--export", "urscript,mcap")
+
+
+@case("cli-export-no-out", "--export without --out (refused before planning)")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--export", "urscript")
+
+
+@case("cli-export-names", "robot.joint_names that do not name every joint once")
+def _(tmp):
+    return _cli(tmp, "plan", "{toml}", "--set", 'robot.joint_names=["j1", "j2", "j3"]')
+
+
 # ---- batches ------------------------------------------------------------------------------------
 
 

@@ -35,16 +35,31 @@ def check_plan_exports(formats: str | None, out: str | None = None) -> None:
         require_rosbags()
 
 
-def plan_exports(problem: Any, x: Any, out_dir: Path, formats: str, say: Callable) -> tuple:
-    """``tetraj plan --export``: each format into ``out_dir`` (:data:`FILE_NAMES`) at its default rate.
-    Returns (the reports as dicts for result.json, the WARNING lines)."""
+def add_plan_export_options(plan: argparse.ArgumentParser) -> None:
+    """``tetraj plan``'s --export FORMATS and --strict."""
+    plan.add_argument(
+        "--export", metavar="FORMATS", help="with --out: ros2,ros2-bag,urscript,stream (docs/export.md)"
+    )
+    plan.add_argument(
+        "--strict",
+        action="store_true",
+        help="with --export: refuse (exit 2, not written) when the controller's motion exceeds a limit",
+    )
+
+
+def plan_exports(
+    problem: Any, x: Any, out_dir: Path, formats: str, say: Callable, strict: bool = False
+) -> tuple:
+    """``tetraj plan --export``: each format into ``out_dir`` (:data:`FILE_NAMES`) at its default rate
+    (``strict``: refused when the controller's motion exceeds a limit). Returns (the reports as dicts for
+    result.json, the WARNING lines)."""
     names = parse_formats(formats)
     out_dir.mkdir(parents=True, exist_ok=True)
     say()
     say("Controller exports: re-verified on the controller's motion (docs/export.md)")
     docs, loud = [], []
     for fmt in names:
-        report = export(problem, x, fmt, out_dir / FILE_NAMES[fmt])
+        report = export(problem, x, fmt, out_dir / FILE_NAMES[fmt], strict=strict)
         say(summary_line(f"{fmt} ({report.path.name})", report.reverification, report.options.rate))
         loud += warning_lines(fmt, report.reverification)
         docs.append(report.to_dict())
