@@ -25,6 +25,7 @@ except ImportError as e:  # no fallback: the package is unusable without its ext
         f"(original error: {e})"
     ) from e
 
+from .batch import Batch, BatchItemError, Outcome, plan_batch, plan_config, plan_many  # noqa: E402 (after timing the import of _core)
 from .config import ConfigError  # noqa: E402 (after timing the import of _core)
 from .problem import Problem, load  # noqa: E402 (after timing the import of _core)
 from .results import Binding, Evaluation, Result, TimingEvaluation, Trajectory  # noqa: E402 (after timing the import of _core)
@@ -58,23 +59,6 @@ __all__ = [
     "Batch",
     "BatchItemError",
 ]
-
-#: Imported on first use (PEP 562): the batch machinery brings multiprocessing, concurrent.futures
-#: and hashlib, which ``import tetraj`` alone does not need.
-_BATCH_NAMES = ("Batch", "BatchItemError", "Outcome", "plan_batch", "plan_config", "plan_many")
-
-
-def __getattr__(name: str):
-    if name in _BATCH_NAMES:
-        from . import batch
-
-        return getattr(batch, name)
-    raise AttributeError(f"module 'tetraj' has no attribute {name!r}")
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(_BATCH_NAMES))
-
 
 #: Seconds spent importing tetraj (the extension, numpy and the package), for ``tetraj plan``'s
 #: time-by-phase line.

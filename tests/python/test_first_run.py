@@ -181,14 +181,16 @@ def test_install_hints_name_the_checkout_or_pypi(monkeypatch, tmp_path):
 
 
 def test_import_tetraj_leaves_out_what_it_does_not_need(cli_env):
-    # no timing asserted (docs/performance.md has the figures): what `import tetraj` loads
+    # no timing asserted (docs/performance.md has the figures): what `import tetraj` loads. The batch
+    # engines import multiprocessing, concurrent.futures, socket, logging and their libraries when they
+    # run; the figures import matplotlib when the first one is drawn.
     code = (
-        "import sys, tetraj; heavy = ('tetraj.batch', 'multiprocessing', 'concurrent.futures', "
-        "'matplotlib', 'importlib.metadata'); print(','.join(m for m in heavy if m in sys.modules)); "
-        "tetraj.plan_many; print('tetraj.batch' in sys.modules)"
+        "import sys, tetraj, tetraj.plots; heavy = ('multiprocessing', 'concurrent.futures', 'socket', "
+        "'logging', 'matplotlib', 'importlib.metadata', 'dask', 'ray'); "
+        "print(','.join(m for m in heavy if m in sys.modules)); print(tetraj.plan_many.__module__)"
     )
     run = subprocess.run(
         [sys.executable, "-c", code], env=cli_env, capture_output=True, text=True, timeout=60
     )
     assert run.returncode == 0, run.stderr
-    assert run.stdout.splitlines() == ["", "True"]  # nothing heavy; the batch names load on first use
+    assert run.stdout.splitlines() == ["", "tetraj.batch.run"]  # nothing heavy

@@ -15,15 +15,14 @@ of the engine's own retries.
 
 from __future__ import annotations
 
-import logging
-import multiprocessing
 import os
 import signal
-import socket
 import threading
 from collections.abc import Callable, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, ThreadPoolExecutor, as_completed
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:  # (concurrent.futures and multiprocessing are imported by the engines that use them)
+    from concurrent.futures import Future, ProcessPoolExecutor
 
 from ..config.errors import ConfigError
 from ..install_hint import install_hint
@@ -108,6 +107,8 @@ def _probe(engine: str, address: str, timeout: float) -> None:
         return
     what = "Dask scheduler (--scheduler)" if engine == "dask" else "Ray cluster (--address)"
     try:
+        import socket  # (the engines import what they use: `import tetraj` stays light)
+
         socket.create_connection(endpoint, timeout=timeout).close()
     except OSError as e:
         reason = "no answer" if isinstance(e, TimeoutError) else (e.strerror or type(e).__name__)
@@ -119,6 +120,8 @@ def _probe(engine: str, address: str, timeout: float) -> None:
 
 def _collect(futures: Sequence[Future], done: Done) -> bool:
     """``done`` of each future as it completes; True when a Ctrl-C stopped the wait."""
+    from concurrent.futures import as_completed
+
     try:
         for f in as_completed(futures):
             done(f.result())
@@ -132,6 +135,8 @@ def _cancel(futures: Sequence[Any]) -> Callable[[], None]:
 
 
 def _threads(jobs: list, task: Task, done: Done, workers: int) -> bool:
+    from concurrent.futures import ThreadPoolExecutor
+
     stop = threading.Event()  # set by a Ctrl-C: each running PSO stops at its next iteration
     pool = ThreadPoolExecutor(max_workers=min(workers, len(jobs)))
     futures: list[Future] = []
@@ -162,6 +167,9 @@ def _terminate_workers(pool: ProcessPoolExecutor) -> None:
 
 
 def _processes(jobs: list, task: Task, done: Done, workers: int) -> bool:
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor
+
     # spawn: a fresh interpreter per worker, safe whatever threads the parent runs
     pool = ProcessPoolExecutor(
         max_workers=min(workers, len(jobs)),
@@ -182,6 +190,8 @@ def _processes(jobs: list, task: Task, done: Done, workers: int) -> bool:
 def _dask(
     jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None, timeout: float
 ) -> bool:
+    import logging
+
     try:
         from dask.distributed import Client, LocalCluster
         from dask.distributed import as_completed as dask_completed
@@ -250,6 +260,8 @@ def _dask_client(Client: Any, address: str, timeout: float) -> Any:
 def _ray(
     jobs: list, task: Task, done: Done, workers: int, tpp: int, address: str | None, timeout: float
 ) -> bool:
+    import logging
+
     try:
         import ray
     except ImportError as e:

@@ -304,47 +304,40 @@ def plan_batch(
         A spec file (docs/batch.md), a folder of ``*.toml``, a configuration file or dict (swept by
         ``grid``/``cases``), a spec dict (``base``/``configs``/``folder``, ``set``, ``cases``,
         ``grid``), or a list of Problems, TOML files and configuration dicts.
-    grid, cases : Mapping and sequence of Mapping, optional
-        Dotted key -> list of values, every combination a problem (added to the spec's grid); explicit
-        cases, each a dotted-key dict of overrides (times the grid).
-    overrides : sequence of str
-        ``KEY=VALUE`` overrides of every problem (as ``--set``).
+    grid, cases, overrides : Mapping, sequence of Mapping and sequence of str, optional
+        Dotted key -> values, every combination a problem (added to the spec's grid); explicit cases,
+        dotted-key dicts (times the grid); ``KEY=VALUE`` overrides of every problem (as ``--set``).
     engine : {"threads", "processes", "dask", "ray"}
         Where the plans run (:mod:`tetraj.batch.engines`).
-    workers, address : int and str, optional
-        Concurrent plans on the local engines and the Dask ``LocalCluster`` / local Ray (default: cores
-        // threads_per_plan); the Dask scheduler or Ray cluster address (default: a local cluster).
-    connect_timeout : float
-        Seconds the address has to answer (default 10, at most 600); an unreachable one is a
-        ConfigError naming it, raised before any problem is planned.
-    threads_per_plan : int
-        PSO threads of each plan (results do not depend on it).
-    seeds : sequence, optional
-        One seed per problem (default: each problem's ``pso.seed``).
-    out : str or os.PathLike, optional
-        Folder of the results table: ``results.csv`` gets a row as each problem finishes,
-        ``results.json`` is written when the batch ends (:mod:`tetraj.batch.table`); with ``resume``,
-        problems already in ``results.csv`` (same index, name and digest) are skipped.
+    workers, address, connect_timeout : int, str and float, optional
+        Concurrent plans (default: cores // threads_per_plan); the Dask scheduler or Ray cluster
+        (default: a local one); the seconds it has to answer (default 10, <= 600: else a ConfigError
+        naming it, before any planning).
+    threads_per_plan, seeds : int and sequence, optional
+        PSO threads of each plan (results do not depend on it); one seed per problem (default:
+        each problem's ``pso.seed``).
+    out, resume : str or os.PathLike, and bool, optional
+        Folder of the results table (:mod:`tetraj.batch.table`: ``results.csv`` row by row,
+        ``results.json`` at the end); with ``resume``, the rows already there (same index, name and
+        digest) are skipped.
     problem_files, on_outcome : bool and callable, optional
-        With ``out``: also ``problems/NNNN-NAME/result.json`` and ``trajectory.csv`` per plan;
-        ``on_outcome(outcome, finished, total)`` as each problem finishes (e.g. a progress bar).
+        With ``out``: also ``problems/NNNN-NAME/`` files per plan; ``on_outcome(outcome, finished,
+        total)`` as each problem finishes (e.g. a progress bar).
     **optimize_kwargs
         Passed to every :meth:`Problem.optimize` (e.g. ``iterations=20``).
-
     Returns
     -------
     Batch
-        Also when a Ctrl-C stopped it (``interrupted``); what finished is in it and in ``out``.
-    """
+        Also when a Ctrl-C stopped it (``interrupted``): what finished is in it and in ``out``."""
     tpp = _positive(threads_per_plan, "threads_per_plan")
     workers = default_workers(tpp) if workers is None else _positive(workers, "workers")
     check_engine(engine, address, connect_timeout)
     jobs = expand(_normalise_spec(spec, grid, cases, overrides))
     _prepare(jobs, engine, None if seeds is None else list(seeds), tpp, optimize_kwargs)
-    where = {"engine": engine, "workers": workers, "threads_per_plan": tpp}
-    where.update(address=address, timeout=connect_timeout)
-    out_dir = None if out is None else Path(out)
-    return _run_jobs(jobs, where, out_dir, resume, problem_files, on_outcome)
+    where = dict(
+        engine=engine, workers=workers, threads_per_plan=tpp, address=address, timeout=connect_timeout
+    )
+    return _run_jobs(jobs, where, None if out is None else Path(out), resume, problem_files, on_outcome)
 
 
 def _run_jobs(
