@@ -333,14 +333,38 @@ void bind_pose_files(py::module_& m) {
           "rotation", [](const PoseTable& t) { return std::string(to_string(t.rotation)); },
           "\"quaternion\" or \"rpy\"")
       .def_readonly("rows", &PoseTable::rows);
-  m.def("parse_pose_csv", &parse_pose_csv, py::arg("text"), py::arg("source") = "the pose text",
-        "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).");
-  m.def("read_pose_csv", &read_pose_csv, py::arg("path"), "parse_pose_csv() of a file.");
-  m.def("parse_pose_json", &parse_pose_json, py::arg("text"), py::arg("source") = "the pose text",
-        "JSON text of tool poses: {\"units\": {\"length\": \"m\"|\"mm\", \"angle\": \"rad\"|\"deg\"}, "
-        "\"columns\": [...], \"rows\": [[...], ...]}, or rows as objects (a list, or under \"rows\").");
-  m.def("read_pose_file", &read_pose_file, py::arg("path"),
-        "A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.");
+  // (the units as two keywords: PoseUnits{length_unit, angle_unit}, "" as the file declares)
+  m.def(
+      "parse_pose_csv",
+      [](const std::string& text, const std::string& source, const std::string& length_unit,
+         const std::string& angle_unit) { return parse_pose_csv(text, source, {length_unit, angle_unit}); },
+      py::arg("text"), py::arg("source") = "the pose text", py::arg("length_unit") = "",
+      py::arg("angle_unit") = "",
+      "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless "
+      "'# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).");
+  m.def(
+      "read_pose_csv",
+      [](const std::string& path, const std::string& length_unit, const std::string& angle_unit) {
+        return read_pose_csv(path, {length_unit, angle_unit});
+      },
+      py::arg("path"), py::arg("length_unit") = "", py::arg("angle_unit") = "",
+      "parse_pose_csv() of a file.");
+  m.def(
+      "parse_pose_json",
+      [](const std::string& text, const std::string& source, const std::string& length_unit,
+         const std::string& angle_unit) { return parse_pose_json(text, source, {length_unit, angle_unit}); },
+      py::arg("text"), py::arg("source") = "the pose text", py::arg("length_unit") = "",
+      py::arg("angle_unit") = "",
+      "JSON text of tool poses: {\"units\": {\"length\": \"m\"|\"mm\", \"angle\": \"rad\"|\"deg\"}, "
+      "\"columns\": [...], \"rows\": [[...], ...]}, or rows as objects (a list, or under \"rows\").");
+  m.def(
+      "read_pose_file",
+      [](const std::string& path, const std::string& length_unit, const std::string& angle_unit) {
+        return read_pose_file(path, {length_unit, angle_unit});
+      },
+      py::arg("path"), py::arg("length_unit") = "", py::arg("angle_unit") = "",
+      "A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit "
+      "'m' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).");
   m.def(
       "path_from_poses",
       [](const PoseTable& table, double blend_radius, const std::string& corner_blend,

@@ -48,7 +48,11 @@ void bind_timing(py::module_& m) {
       .def_readonly("at_s", &TimingEvaluation::at_s)
       .def_readonly("h", &TimingEvaluation::h)
       .def_readonly("binding", &TimingEvaluation::binding)
-      .def_readonly("samples", &TimingEvaluation::samples);
+      .def_readonly("samples", &TimingEvaluation::samples)
+      .def_readonly(
+          "overflow", &TimingEvaluation::overflow,
+          "why J is +inf when the timing overflowed (the first sample whose torques are not finite); "
+          "'' otherwise");
   m.def(
       "evaluate_timing",
       [](const Problem& p, const py::object& s, const py::object& sd, const py::object& substeps) {

@@ -6,6 +6,7 @@
 // Python configuration layer maps field() onto its key; nothing else parses the message.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <type_traits>
 #include <utility>
@@ -26,6 +27,43 @@ inline constexpr int kTimingDigits = 12;
 /// `digits` significant digits.
 inline std::string num(double v, int digits = 0) {
   return digits > 0 ? format_number(v, digits) : format_number(v);
+}
+
+/// The most characters of a text a message quotes (a cell, a name, a piece of a file); excerpt() cuts there.
+inline constexpr size_t kExcerptChars = 40;
+
+/// A text as a message may quote it, on one line: control characters and bytes that are not UTF-8 as
+/// escapes (\n, \t, \xNN), cut after `max_chars` characters with the length said ("abc... (1000000
+/// characters)"), so a message stays one line of readable size whatever the file holds.
+inline std::string excerpt(const std::string& text, size_t max_chars = kExcerptChars) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string out;
+  size_t chars = 0, i = 0;
+  for (; i < text.size(); ++chars) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
+    const size_t len = c < 0x80 ? 1 : (c >> 5) == 6 ? 2 : (c >> 4) == 14 ? 3 : (c >> 3) == 30 ? 4 : 0;
+    bool utf8 = len > 1 && i + len <= text.size();
+    for (size_t k = 1; utf8 && k < len; ++k) utf8 = (static_cast<unsigned char>(text[i + k]) >> 6) == 2;
+    if (chars == max_chars) break;
+    if (len == 1 && c >= 0x20 && c != 0x7F) {
+      out += static_cast<char>(c);
+    } else if (utf8) {
+      out += text.substr(i, len);
+      i += len;
+      continue;
+    } else if (c == '\n' || c == '\r' || c == '\t') {
+      out += c == '\n' ? "\\n" : c == '\r' ? "\\r" : "\\t";
+    } else {
+      out += std::string("\\x") + hex[c >> 4] + hex[c & 15];
+    }
+    ++i;
+  }
+  if (i < text.size()) {
+    size_t total = chars;
+    for (; i < text.size(); ++i) total += (static_cast<unsigned char>(text[i]) >> 6) != 2;
+    out += "... (" + std::to_string(total) + " characters)";
+  }
+  return out;
 }
 
 /// "expected <what>, got <got>": the detail of a value outside what the core accepts.

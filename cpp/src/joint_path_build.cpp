@@ -77,6 +77,11 @@ void check_grid_size(const Path& path, const IkOptions& opt) {
                            num(nodes, kMessageDigits) + " nodes)");
 }
 
+// The largest change of a joint between adjacent nodes on one IK branch [rad]; more is a jump.
+constexpr double kMaxNodeJump = 0.5;
+
+bool jumped(const VectorX& q, const VectorX& from) { return (q - from).cwiseAbs().maxCoeff() > kMaxNodeJump; }
+
 }  // namespace
 
 /// The continuation state of the IK in path order: the last three solutions and the steps between them.
@@ -218,7 +223,10 @@ void JointPathBuilder::solve_node(RobotSolver& solver, const PathSample& ps, dou
                                   const VectorX& q_seed, Continuation& c, JointPathNode& node, Matrix6X& J) {
   const Pose target{ps.orientation.R, ps.point.p};
   IkResult ik = solve_ik_with_jacobian(solver, target, c.first ? q_seed : c.guess(step), options_, J);
-  if (!ik.converged && !c.first) ik = solve_ik_with_jacobian(solver, target, c.q_prev, options_, J);
+  // (the extrapolated guess may lead elsewhere, e.g. a long step after the short ones of a tiny corner
+  // blend extrapolates a parabola far out: then from the last solution, and only that one can jump)
+  if (!c.first && (!ik.converged || jumped(ik.q, c.q_prev)))
+    ik = solve_ik_with_jacobian(solver, target, c.q_prev, options_, J);
   check_ik(ik, ps, node.segment, c.first ? q_seed : c.q_prev, c.first);
   node.q = ik.q;
   node.residual = ik.residual;
@@ -240,7 +248,7 @@ void JointPathBuilder::check_ik(const IkResult& ik, const PathSample& ps, int k,
       << "; the pose is probably out of reach";
     throw PathError(o.str(), ps.s, k);
   }
-  if (!first && (ik.q - from).cwiseAbs().maxCoeff() > 0.5) {
+  if (!first && jumped(ik.q, from)) {
     std::ostringstream o;
     o.precision(8);
     o << "IK jumped by " << (ik.q - from).cwiseAbs().maxCoeff() << " rad between adjacent nodes at s=" << ps.s

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -19,7 +20,8 @@ namespace {
 struct Json {
   enum Kind { kNull, kBool, kNumber, kString, kArray, kObject } kind = kNull;
   double number = 0.0;
-  std::string text;  // a string's content; for any value, its source text (cut at 40 characters)
+  std::string text;         // a string's content
+  std::string_view source;  // the value's source text (the document outlives every Json)
   std::vector<Json> items;
   std::vector<std::pair<std::string, Json>> members;
   int line = 1;
@@ -48,15 +50,27 @@ class Reader {
   }
 
  private:
+  // One line whatever the text: the line and column (in characters) of the error, and at most 12
+  // characters of the text there, up to the end of its line.
   [[noreturn]] void fail(const std::string& expected) const {
-    const std::string got = i_ < s_.size() ? "'" + s_.substr(i_, 12) + "'" : "the end of the text";
-    detail::fail("PoseFile.json", source_ + ": line " + std::to_string(line_) + ": not JSON: expected " +
-                                      expected + ", got " + got);
+    const std::string got =
+        i_ < s_.size()
+            ? "'" + detail::excerpt(s_.substr(i_, std::min<size_t>(12, s_.find('\n', i_) - i_))) + "'"
+            : "the end of the text";
+    size_t column = 1;
+    for (size_t k = line_start_; k < i_ && k < s_.size(); ++k)
+      column += (static_cast<unsigned char>(s_[k]) >> 6) != 2;  // (not a UTF-8 continuation byte)
+    detail::fail("PoseFile.json", source_ + ": line " + std::to_string(line_) + ", column " +
+                                      std::to_string(column) + ": not JSON: expected " + expected + ", got " +
+                                      got);
   }
 
   void skip() {
     while (i_ < s_.size() && (s_[i_] == ' ' || s_[i_] == '\t' || s_[i_] == '\n' || s_[i_] == '\r')) {
-      if (s_[i_] == '\n') ++line_;
+      if (s_[i_] == '\n') {
+        ++line_;
+        line_start_ = i_ + 1;
+      }
       ++i_;
     }
   }
@@ -85,7 +99,6 @@ class Reader {
     } else if (c == '"') {
       v.kind = Json::kString;
       v.text = string();
-      return v;
     } else if (s_.compare(i_, 4, "true") == 0 || s_.compare(i_, 4, "null") == 0) {
       v.kind = c == 't' ? Json::kBool : Json::kNull;
       i_ += 4;
@@ -95,7 +108,7 @@ class Reader {
     } else {
       number(v);
     }
-    v.text = s_.substr(from, std::min<size_t>(i_ - from, 40));
+    v.source = std::string_view(s_).substr(from, i_ - from);
     return v;
   }
 
@@ -169,7 +182,7 @@ class Reader {
       skip();
       if (i_ >= s_.size() || s_[i_] != '"') fail("a key in double quotes");
       std::string key = string();
-      if (!eat(':')) fail("':' after the key \"" + key + "\"");
+      if (!eat(':')) fail("':' after the key \"" + detail::excerpt(key) + "\"");
       v.members.emplace_back(std::move(key), value(depth + 1));
     } while (eat(','));
     if (!eat('}')) fail("',' or '}'");
@@ -178,6 +191,7 @@ class Reader {
   const std::string& s_;
   const std::string& source_;
   size_t i_ = 0;
+  size_t line_start_ = 0;  // where line_ starts
   int line_ = 1;
 };
 
@@ -187,40 +201,29 @@ std::string located(const std::string& name, const Json& v, const std::string& s
 }
 
 [[noreturn]] void layout_error(const std::string& at, const std::string& expected, const Json& got) {
-  detail::fail("PoseFile.json",
-               at + ": expected " + expected + ", got " + kind_name(got.kind) + " '" + got.text + "'");
+  detail::fail("PoseFile.json", at + ": expected " + expected + ", got " + kind_name(got.kind) + " '" +
+                                    detail::excerpt(std::string(got.source)) + "'");
 }
 
 const std::string kLayouts =
     "an object with \"rows\" (arrays of values named by \"columns\", or objects), or a list of objects";
 
-// Metres / radians per unit of "units": {"length": "m" | "mm", "angle": "rad" | "deg"}.
+// "units": {"length": "m" | "mm", "angle": "rad" | "deg"}, the file's declaration.
 void read_units(const Json* units, detail::PoseCells& c) {
   if (!units) return;
   const std::string at = located("units", *units, c.source);
   if (units->kind != Json::kObject)
     layout_error(at, "an object {\"length\": \"m\" or \"mm\", \"angle\": \"rad\" or \"deg\"}", *units);
   for (const auto& [name, unit] : units->members) {
-    const bool length = name == "length";
-    if (!length && name != "angle")
-      detail::fail("PoseFile.units",
-                   at + ": expected the keys \"length\" and \"angle\", got \"" + name + "\"");
-    const std::string u = unit.kind == Json::kString ? unit.text : "";
-    if (length && (u == "m" || u == "mm")) {
-      c.length_unit = u == "m" ? 1.0 : 1e-3;
-    } else if (!length && (u == "rad" || u == "deg")) {
-      c.angle_unit = u == "rad" ? 1.0 : std::acos(-1.0) / 180.0;
-    } else {
-      detail::fail("PoseFile.units", at + ": " + name + " expected " +
-                                         (length ? "\"m\" or \"mm\"" : "\"rad\" or \"deg\"") + ", got " +
-                                         (unit.kind == Json::kString ? "\"" + u + "\"" : unit.text));
-    }
+    const bool text = unit.kind == Json::kString;
+    detail::declare_unit(c, at, name, text ? unit.text : "",
+                         text ? "\"" + unit.text + "\"" : std::string(unit.source));
   }
 }
 
 detail::PoseCell cell_of(const Json& v) {
   detail::PoseCell c;
-  c.text = v.kind == Json::kString ? "\"" + v.text + "\"" : v.text;
+  c.text = v.kind == Json::kString ? "\"" + v.text + "\"" : std::string(v.source);
   c.number = v.kind == Json::kNumber;
   c.value = v.number;
   return c;
@@ -292,10 +295,12 @@ void object_rows(const Json& rows, detail::PoseCells& c) {
 
 }  // namespace
 
-PoseTable parse_pose_json(const std::string& text, const std::string& source) {
-  const Json doc = Reader(text, source).document();
+PoseTable parse_pose_json(const std::string& text, const std::string& source, const PoseUnits& units) {
+  const std::string utf8 = detail::utf8_text(text, source);
+  const Json doc = Reader(utf8, source).document();
   detail::PoseCells c;
   c.source = source;
+  c.declare_hint = "add \"units\": {\"length\": \"mm\"} to the file";
   const Json* rows = &doc;
   const Json* columns = nullptr;
   if (doc.kind == Json::kObject) {
@@ -311,7 +316,7 @@ PoseTable parse_pose_json(const std::string& text, const std::string& source) {
     object_rows(*rows, c);
   else
     array_rows(*rows, columns, c);
-  return detail::pose_table(c);
+  return detail::pose_table(c, units);
 }
 
 }  // namespace tetraj

@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -23,12 +24,30 @@ std::string trim(const std::string& s) {
   return s.substr(a, b - a);
 }
 
+// A cell in double quotes (as spreadsheets write text cells): its content, "" read as one quote.
+std::string unquote(const std::string& cell) {
+  if (cell.size() < 2 || cell.front() != '"' || cell.back() != '"') return cell;
+  std::string out;
+  for (size_t i = 1; i + 1 < cell.size(); ++i) {
+    out += cell[i];
+    if (cell[i] == '"' && cell[i + 1] == '"') ++i;
+  }
+  return out;
+}
+
+// The cells of a CSV line, trimmed and unquoted: split at the commas outside double quotes.
 std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::string cell;
-  std::istringstream in(line);
-  while (std::getline(in, cell, ',')) out.push_back(trim(cell));
-  if (!line.empty() && line.back() == ',') out.push_back("");
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (const char ch : line) {
+    if (ch == ',' && !quoted) {
+      out.emplace_back();
+      continue;
+    }
+    if (ch == '"') quoted = !quoted;  // ("" inside quotes toggles twice)
+    out.back() += ch;
+  }
+  for (std::string& cell : out) cell = unquote(trim(cell));
   return out;
 }
 
@@ -47,13 +66,34 @@ struct Header {
   size_t width = 0;
 };
 
+// A header is quoted longer than a cell (its names are the point), but not whole.
+constexpr size_t kHeaderChars = 3 * detail::kExcerptChars;
+
+bool is_pose_column(const std::string& name) {
+  static const char* names[] = {"x", "y", "z", "qw", "qx", "qy", "qz", "roll", "pitch", "yaw"};
+  return std::find(std::begin(names), std::end(names), name) != std::end(names);
+}
+
+// The column of each (lower-case) name; a pose column named twice, in any case, is refused.
+void index_columns(const detail::PoseCells& c, Header& h) {
+  for (size_t i = 0; i < c.header.size(); ++i) {
+    const auto [it, fresh] = h.column.emplace(lower(c.header[i]), i);
+    if (!fresh && is_pose_column(it->first))
+      detail::fail("PoseFile.header",
+                   c.header_at + ": expected each column once (names are case-insensitive), got '" +
+                       detail::excerpt(c.header[it->second]) + "' (column " + std::to_string(it->second + 1) +
+                       ") and '" + detail::excerpt(c.header[i]) + "' (column " + std::to_string(i + 1) + ")");
+  }
+}
+
 Header read_header(const detail::PoseCells& c, PoseTable& t) {
   Header h;
   h.width = c.header.size();
-  for (size_t i = 0; i < c.header.size(); ++i) h.column.emplace(lower(c.header[i]), i);
+  index_columns(c, h);
   const bool quat = h.column.count("qw") || h.column.count("qx");
   const bool rpy = h.column.count("roll") || h.column.count("yaw");
   const std::string& at = c.header_at;
+  const std::string header = detail::excerpt(c.header_text, kHeaderChars);
   if (quat && rpy)
     detail::fail("PoseFile.header",
                  at + ": expected one rotation per row, qw qx qy qz or roll pitch yaw, got both");
@@ -61,17 +101,36 @@ Header read_header(const detail::PoseCells& c, PoseTable& t) {
     detail::fail("PoseFile.header", at +
                                         ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
                                         "yaw), got '" +
-                                        c.header_text + "'");
+                                        header + "'");
   t.rotation = quat ? PoseRotation::quaternion : PoseRotation::rpy;
   h.names = quat ? std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}
                  : std::vector<std::string>{"x", "y", "z", "roll", "pitch", "yaw"};
   for (const std::string& name : h.names)
     if (!h.column.count(name))
-      detail::fail("PoseFile.header", at + ": expected a column '" + name + "', got '" + c.header_text + "'");
+      detail::fail("PoseFile.header", at + ": expected a column '" + name + "', got '" + header + "'");
   return h;
 }
 
-PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const PoseTable& t) {
+// Metres and radians per unit of the file, and whether its lengths are read in millimetres.
+struct Scale {
+  double length = 1.0, angle = 1.0;
+  bool mm = false;
+};
+
+// A point farther than kMaxPoseDistance from the base: a file in other units than read.
+void check_reach(const detail::PoseCells& c, const std::string& at, const Vector3& p, const Scale& u) {
+  const double d = p.norm();
+  if (d <= kMaxPoseDistance) return;
+  const std::string why =
+      u.mm ? "the lengths are read in mm"
+           : "millimetres? set path.units.length = \"mm\" (PoseUnits), or " + c.declare_hint;
+  detail::fail("PoseFile.rows", at + ": the point " + format_vector(p) + " is " +
+                                    detail::num(d, detail::kMessageDigits) +
+                                    " m from the base (expected at most " + detail::num(kMaxPoseDistance) +
+                                    " m: " + why + ")");
+}
+
+PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const PoseTable& t, const Scale& u) {
   const std::vector<detail::PoseCell>& cells = c.rows[i];
   const std::string at = where(static_cast<int>(i) + 1, c.row_at[i]);
   if (cells.size() != h.width)
@@ -81,14 +140,15 @@ PoseRow read_row(const detail::PoseCells& c, size_t i, const Header& h, const Po
   for (size_t k = 0; k < h.names.size(); ++k) {
     const detail::PoseCell& cell = cells[h.column.at(h.names[k])];
     if (!cell.number || !std::isfinite(cell.value))
-      detail::fail("PoseFile.rows",
-                   at + ": " + h.names[k] + " expected a finite number, got '" + cell.text + "'");
-    v[k] = cell.value * (k < 3 ? c.length_unit : (t.rotation == PoseRotation::rpy ? c.angle_unit : 1.0));
+      detail::fail("PoseFile.rows", at + ": " + h.names[k] + " expected a finite number, got '" +
+                                        detail::excerpt(cell.text) + "'");
+    v[k] = cell.value * (k < 3 ? u.length : (t.rotation == PoseRotation::rpy ? u.angle : 1.0));
   }
   PoseRow r;
   r.line = c.row_line[i];
   r.at = c.row_at[i];
   r.pose.p = Vector3(v[0], v[1], v[2]);
+  check_reach(c, at, r.pose.p, u);
   if (t.rotation == PoseRotation::rpy) {
     r.pose.R = tetraj::rpy(v[3], v[4], v[5]);
     return r;
@@ -126,15 +186,89 @@ int index_in(const std::string& field, const std::string& prefix) {
   return std::atoi(field.c_str() + at + prefix.size() + 1);
 }
 
+// The unit of `name` ("length" or "angle"): the caller's (`given`) or the file's declaration, not two
+// different ones; "" when neither gives one.
+std::string unit_of(const detail::PoseCells& c, const std::string& name, const std::string& given,
+                    const std::string& declared) {
+  const bool length = name == "length";
+  if (!given.empty() && !(length ? given == "m" || given == "mm" : given == "rad" || given == "deg"))
+    detail::fail("PoseUnits." + name,
+                 detail::expected(length ? "\"m\" or \"mm\" (or \"\": as the file declares)"
+                                         : "\"rad\" or \"deg\" (or \"\": as the file declares)",
+                                  "\"" + detail::excerpt(given) + "\""));
+  if (!given.empty() && !declared.empty() && given != declared)
+    detail::fail("PoseUnits." + name, detail::expected("the unit the file declares (\"" + declared + "\", " +
+                                                           c.units_at + ") or none",
+                                                       "\"" + given + "\""));
+  return given.empty() ? declared : given;
+}
+
+Scale scale_of(const detail::PoseCells& c, const PoseUnits& units) {
+  Scale u;
+  u.mm = unit_of(c, "length", units.length, c.declared.length) == "mm";
+  u.length = u.mm ? 1e-3 : 1.0;
+  u.angle = unit_of(c, "angle", units.angle, c.declared.angle) == "deg" ? std::acos(-1.0) / 180.0 : 1.0;
+  return u;
+}
+
+// "# units: length = mm, angle = deg" (either or both; or just "mm", "deg"): the file's units.
+// Any other comment declares nothing.
+void read_units_comment(const std::string& comment, int line_no, detail::PoseCells& c) {
+  const std::string body = trim(comment.substr(1));
+  if (lower(body.substr(0, 6)) != "units:") return;
+  const std::string at = "units (line " + std::to_string(line_no) + " of " + c.source + ")";
+  for (const std::string& item : split(body.substr(6))) {
+    const size_t eq = item.find('=');
+    const std::string unit = trim(eq == std::string::npos ? item : item.substr(eq + 1));
+    std::string name = eq == std::string::npos ? "" : lower(trim(item.substr(0, eq)));
+    if (name.empty()) name = unit == "rad" || unit == "deg" ? "angle" : "length";
+    detail::declare_unit(c, at, name, unit, "\"" + unit + "\"");
+  }
+}
+
 }  // namespace
 
 namespace detail {
 
-PoseTable pose_table(const PoseCells& c) {
+std::string utf8_text(const std::string& text, const std::string& source) {
+  const std::string save = ": save it as UTF-8 (a spreadsheet's \"CSV UTF-8\") or plain text";
+  for (const char* bom : {"\xFF\xFE", "\xFE\xFF"})
+    if (text.rfind(bom, 0) == 0)
+      fail("PoseFile.path", source + ": expected UTF-8 text, got UTF-16 (the byte-order mark " +
+                                std::string(bom[0] == '\xFF' ? "FF FE" : "FE FF") + ")" + save);
+  const size_t nul = text.find('\0');
+  if (nul != std::string::npos)
+    fail("PoseFile.path",
+         source + ": expected UTF-8 text, got a NUL byte on line " +
+             std::to_string(1 + std::count(text.begin(), text.begin() + static_cast<long>(nul), '\n')) +
+             " (UTF-16, UTF-32 or not text)" + save);
+  return text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text;  // the UTF-8 byte-order mark
+}
+
+void declare_unit(PoseCells& c, const std::string& at, const std::string& name, const std::string& unit,
+                  const std::string& shown) {
+  const bool length = name == "length";
+  if (!length && name != "angle")
+    fail("PoseFile.units",
+         at + ": expected the keys \"length\" and \"angle\", got \"" + excerpt(name) + "\"");
+  if (!(length ? unit == "m" || unit == "mm" : unit == "rad" || unit == "deg"))
+    fail("PoseFile.units", at + ": " + name + " expected " +
+                               (length ? "\"m\" or \"mm\"" : "\"rad\" or \"deg\"") + ", got " +
+                               excerpt(shown));
+  std::string& slot = length ? c.declared.length : c.declared.angle;
+  if (!slot.empty())
+    fail("PoseFile.units",
+         at + ": expected one " + name + " unit, got a second: \"" + slot + "\", then \"" + unit + "\"");
+  slot = unit;
+  if (c.units_at.empty()) c.units_at = at;
+}
+
+PoseTable pose_table(const PoseCells& c, const PoseUnits& units) {
   PoseTable t;
   t.source = c.source;
+  const Scale u = scale_of(c, units);
   const Header h = read_header(c, t);
-  for (size_t i = 0; i < c.rows.size(); ++i) t.rows.push_back(read_row(c, i, h, t));
+  for (size_t i = 0; i < c.rows.size(); ++i) t.rows.push_back(read_row(c, i, h, t, u));
   if (t.rows.size() < 2)
     detail::fail("PoseFile.rows",
                  c.source + ": expected at least 2 pose rows, got " + std::to_string(t.rows.size()));
@@ -143,15 +277,17 @@ PoseTable pose_table(const PoseCells& c) {
 
 }  // namespace detail
 
-PoseTable parse_pose_csv(const std::string& text, const std::string& source) {
+PoseTable parse_pose_csv(const std::string& text, const std::string& source, const PoseUnits& units) {
   detail::PoseCells c;
   c.source = source;
-  std::istringstream in(text);
+  c.declare_hint = "write \"# units: length = mm\" above the header";
+  std::istringstream in(detail::utf8_text(text, source));
   std::string line;
   bool have_header = false;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::string s = trim(line);
+    if (!s.empty() && s[0] == '#') read_units_comment(s, line_no, c);
     if (s.empty() || s[0] == '#') continue;
     if (!have_header) {
       c.header = split(s);
@@ -168,14 +304,21 @@ PoseTable parse_pose_csv(const std::string& text, const std::string& source) {
   }
   if (!have_header)
     detail::fail("PoseFile.header", source + ": expected a header line naming the columns, got none");
-  return detail::pose_table(c);
+  return detail::pose_table(c, units);
 }
 
 namespace {
 
 std::string read_text(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    detail::fail("PoseFile.path",
+                 "'" + path + "' is a directory; expected a pose file (CSV, or JSON by its .json extension)");
   std::ifstream f(path, std::ios::binary);
-  if (!f) detail::fail("PoseFile.path", "expected a readable pose file, got '" + path + "'");
+  if (!f)
+    detail::fail("PoseFile.path",
+                 "expected a readable pose file, got '" + path + "'" +
+                     (std::filesystem::exists(path, ec) ? " (not readable)" : " (no such file)"));
   std::ostringstream text;
   text << f.rdbuf();
   return text.str();
@@ -183,11 +326,13 @@ std::string read_text(const std::string& path) {
 
 }  // namespace
 
-PoseTable read_pose_csv(const std::string& path) { return parse_pose_csv(read_text(path), path); }
+PoseTable read_pose_csv(const std::string& path, const PoseUnits& units) {
+  return parse_pose_csv(read_text(path), path, units);
+}
 
-PoseTable read_pose_file(const std::string& path) {
+PoseTable read_pose_file(const std::string& path, const PoseUnits& units) {
   const std::string text = read_text(path);
-  return has_suffix(path, ".json") ? parse_pose_json(text, path) : parse_pose_csv(text, path);
+  return has_suffix(path, ".json") ? parse_pose_json(text, path, units) : parse_pose_csv(text, path, units);
 }
 
 // The geometry's and the orientation's refusals name a point or key index (0-based): they are

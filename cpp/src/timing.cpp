@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -115,6 +116,7 @@ class TimingSweep {
   void interval(Eigen::Index k, int substeps);
   double J_e = 0.0;
   int count = 0;
+  std::string overflow;  ///< the first sample whose torques are not finite ("": none)
 
  private:
   void sample(int seg, double t, double s, double sd, double sdd, double weight);
@@ -131,7 +133,8 @@ void TimingSweep::interval(Eigen::Index k, int substeps) {
   const VectorX& sd = out_.sd;
   const double s0 = out_.s[k], s1 = out_.s[k + 1], v0 = sd[k], v1 = sd[k + 1];
   const double ds = s1 - s0;
-  const double u = (v1 * v1 - v0 * v0) / (2.0 * ds);
+  double u = (v1 * v1 - v0 * v0) / (2.0 * ds);
+  if (!std::isfinite(u)) u = (v1 - v0) * ((v1 + v0) / (2.0 * ds));  // (sd^2 overflows, not sdd)
   const double dt = 2.0 * ds / (v0 + v1);
   out_.sdd[k] = u;
   const double t0 = out_.t[k];
@@ -174,7 +177,11 @@ void TimingSweep::sample(int seg, double t, double s, double sd, double sdd, dou
     qdd_[i] = detail::joint_acceleration(g1, g2, sd2, sdd);
     tau_[i] = detail::joint_torque(b[3 * n + i], b[4 * n + i], b[5 * n + i], mu_[i], qd_[i], sd2, sdd);
   }
-  J_e += weight * tau_.squaredNorm();
+  const double e = tau_.squaredNorm();
+  if (!std::isfinite(e) && overflow.empty())
+    overflow = "the torques are not finite at s = " + num(s) + " m (sd = " + num(sd) +
+               " m/s, sdd = " + num(sdd) + " m/s^2: sd^2 or the dynamics overflow)";
+  J_e += weight * e;
   ++count;
   const VectorX* vals[3] = {&tau_, &qd_, &qdd_};
   for (int r = 0; r < 3; ++r)
@@ -214,8 +221,13 @@ TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const
 
   out.t_f = out.t[N1 - 1];
   out.J_t = out.t_f;
-  out.J_e = sweep.J_e;
+  out.J_e = sweep.overflow.empty() ? sweep.J_e : std::numeric_limits<double>::infinity();
   out.J = problem.options().w1 * out.J_t + problem.options().w2 * out.J_e;
+  out.overflow = sweep.overflow;
+  if (out.overflow.empty() && !std::isfinite(out.J))
+    out.overflow =
+        "J = w1 t_f + w2 J_e is not finite (t_f = " + num(out.t_f) + " s, J_e = " + num(out.J_e) + ")";
+  if (!out.overflow.empty()) out.J = std::numeric_limits<double>::infinity();  // (never NaN: 0 x inf)
   out.samples = sweep.count;
   const Path& path = problem.path();
   const detail::LimitTally tally = detail::tally_limits(
@@ -223,7 +235,7 @@ TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const
       [&](int r, int i) { return path.segment_index(out.at_s(r, i)); }, out.h, out.ratio, out.binding);
   out.violation = tally.violation;
   // (a cost or a maximum that overflowed is no evidence of feasibility)
-  out.feasible = tally.feasible() && std::isfinite(out.J) && out.max_abs.allFinite();
+  out.feasible = tally.feasible() && out.overflow.empty() && out.max_abs.allFinite();
   return out;
 }
 

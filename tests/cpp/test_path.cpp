@@ -749,3 +749,69 @@ TEST(PoseFile, JsonLayoutsAndUnits) {
     EXPECT_EQ(e.detail(), "row 2 (rows[1], line 2 of t.json): qz expected a finite number, got 'true'");
   }
 }
+
+namespace {
+
+// The InputError of f: "field: detail".
+std::string refusal(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const tetraj::InputError& e) {
+    return e.field() + ": " + e.detail();
+  }
+  return "accepted";
+}
+
+}  // namespace
+
+// Pose files as spreadsheets and people save them: a byte-order mark skipped, quoted cells, units
+// declared in a comment (or by the caller), a column under two cases, an oversized or unprintable cell
+// quoted cut and escaped on one line, millimetres read as metres.
+TEST(PoseFile, AsPeopleSaveThem) {
+  const std::string csv = "x,y,z,roll,pitch,yaw\n0.3,0,0,3,0,0\n0.4,0,0,3,0,0.5\n";
+  const tetraj::PoseTable ref = tetraj::parse_pose_csv(csv, "t.csv");
+  const std::string sheet =
+      "\xEF\xBB\xBF# units: length = mm, angle = "
+      "deg\r\n\"x\",\"y\",\"z\",\"roll\",\"pitch\",\"yaw\",\"note\"\r\n"
+      "300,0,0,171.88733853924697,0,0,\"a, "
+      "\"\"b\"\"\"\r\n400,0,0,171.88733853924697,0,28.64788975654116,\r\n";
+  const tetraj::PoseTable t = tetraj::parse_pose_csv(sheet, "t.csv");
+  ASSERT_EQ(t.rows.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_LT((t.rows[i].pose.p - ref.rows[i].pose.p).norm(), 1e-15);
+    EXPECT_LT((t.rows[i].pose.R - ref.rows[i].pose.R).norm(), 1e-14);
+  }
+  const std::string mm = "x,y,z,roll,pitch,yaw\n300,0,0,3,0,0\n400,0,0,3,0,0.5\n";
+  EXPECT_LT((tetraj::parse_pose_csv(mm, "t.csv", {"mm", ""}).rows[1].pose.p - ref.rows[1].pose.p).norm(),
+            1e-15);
+  EXPECT_EQ(
+      refusal([&] { tetraj::parse_pose_csv(mm, "t.csv"); }),
+      "PoseFile.rows: row 1 (line 2 of t.csv): the point [300, 0, 0] is 300 m from the base (expected at "
+      "most 10 m: millimetres? set path.units.length = \"mm\" (PoseUnits), or write \"# units: length = "
+      "mm\" above the header)");
+  EXPECT_EQ(
+      refusal([&] { tetraj::parse_pose_csv(sheet, "t.csv", {"m", ""}); }),
+      "PoseUnits.length: expected the unit the file declares (\"mm\", units (line 1 of t.csv)) or none, "
+      "got \"m\"");
+  EXPECT_EQ(
+      refusal([&] { tetraj::parse_pose_csv("x,y,z,qw,qx,qy,qz,X\n", "t.csv"); }),
+      "PoseFile.header: header (line 1 of t.csv): expected each column once (names are case-insensitive), "
+      "got 'x' (column 1) and 'X' (column 8)");
+  EXPECT_EQ(
+      refusal([&] {
+        tetraj::parse_pose_csv("x,y,z,roll,pitch,yaw\n0,1,2,3,4," + std::string(50, 'a') + "\n", "t.csv");
+      }),
+      "PoseFile.rows: row 1 (line 2 of t.csv): yaw expected a finite number, got '" + std::string(40, 'a') +
+          "... (50 characters)'");
+  EXPECT_EQ(
+      refusal([] { tetraj::parse_pose_json("[1,\n\t\x01 2]", "t.json"); }),
+      "PoseFile.json: t.json: line 2, column 2: not JSON: expected a value (an object, an array, a number, "
+      "a string, true, false or null), got '\\x01 2]'");
+  EXPECT_EQ(
+      tetraj::parse_pose_json("\xEF\xBB\xBF[{\"x\": 0.3, \"y\": 0, \"z\": 0, \"roll\": 3, \"pitch\": 0, "
+                              "\"yaw\": 0}, {\"x\": 0.4, \"y\": 0, \"z\": 0, \"roll\": 3, \"pitch\": 0, "
+                              "\"yaw\": 0.5}]",
+                              "t.json")
+          .rows.size(),
+      2u);
+}

@@ -343,4 +343,30 @@ TEST(Timing, BadGridsThrowNamingTheArgument) {
   expect_invalid([&] { tetraj::evaluate_timing(problem, s, v); }, {"sd[0] = sd[1] = 0", "infinite"});
 }
 
+// An absurd path speed (sd^2 overflows) is never feasible and costs J = +inf, never NaN, with the first
+// sample that overflowed named; the same at w2 = 0 (0 x inf) and where sd^2 alone overflows while the
+// path acceleration of a constant speed (v^2 - v^2) is 0, not inf - inf.
+TEST(Timing, AnOverflowingTimingCostsInfinityAndSaysWhy) {
+  for (const double w2 : {1.0, 0.0}) {
+    tetraj::ProblemOptions o;
+    o.w2 = w2;
+    const tetraj::Problem problem = tetraj::example::paper_problem(o);
+    const double L = problem.path_length();
+    tetraj::VectorX s(3), sd(3);
+    s << 0.0, 0.5 * L, L;
+    sd.setConstant(1e300);
+    const tetraj::TimingEvaluation te = tetraj::evaluate_timing(problem, s, sd, 2);
+    EXPECT_EQ(te.J, std::numeric_limits<double>::infinity()) << w2;
+    EXPECT_FALSE(te.feasible);
+    EXPECT_EQ(te.overflow,
+              "the torques are not finite at s = 0 m (sd = 1e+300 m/s, sdd = 0 m/s^2: sd^2 or the dynamics "
+              "overflow)");
+    for (Eigen::Index k = 0; k < te.sdd.size(); ++k) EXPECT_EQ(te.sdd[k], 0.0);
+    sd.setConstant(0.05);
+    const tetraj::TimingEvaluation ok = tetraj::evaluate_timing(problem, s, sd, 2);
+    EXPECT_EQ(ok.overflow, "");
+    EXPECT_TRUE(std::isfinite(ok.J));
+  }
+}
+
 }  // namespace

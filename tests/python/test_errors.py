@@ -222,6 +222,45 @@ def _(tmp):
     _poses(tmp, "0.3,0,0,1,0,0", "0.4,0,0,1,0,0", header="x,y,z,qw,qx,qy")
 
 
+@case("poses-directory", "a directory given as the pose file")
+def _(tmp):
+    cfg = _cfg()
+    cfg["path"] = {"type": "poses", "file": str(tmp), "blend_radius": 0.02}
+    tetraj.Problem.from_config(cfg)
+
+
+@case("poses-utf16", 'a pose file saved as UTF-16 (a spreadsheet\'s "Unicode text")')
+def _(tmp):
+    (tmp / "seam.csv").write_text("\n".join(["x,y,z,roll,pitch,yaw", *_ROW]), encoding="utf-16")
+    cfg = _cfg()
+    cfg["path"] = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02}
+    tetraj.Problem.from_config(cfg)
+
+
+@case("poses-long-cell", "a pose file with an oversized cell (quoted cut, with its length)")
+def _(tmp):
+    _poses(tmp, _ROW[0], "0.35," + "1" * 100000 + "x,0.0,3.14159,0,0")
+
+
+@case("poses-column-twice", "a pose file naming a column twice, in two cases")
+def _(tmp):
+    _poses(tmp, *(r + ",0.1" for r in _ROW), header="x,y,z,roll,pitch,yaw,X")
+
+
+@case("poses-millimetres", "a pose file in millimetres read as metres (a point > 10 m from the base)")
+def _(tmp):
+    _poses(tmp, "300,0,0,3.14159,0,0", "350,0,0,3.14159,0,0")
+
+
+@case("poses-units-conflict", "path.units different from the units the pose file declares")
+def _(tmp):
+    (tmp / "seam.csv").write_text("\n".join(["# units: length = mm", "x,y,z,roll,pitch,yaw", *_ROW]))
+    cfg = _cfg()
+    path = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02, "units": {"length": "m"}}
+    cfg["path"] = path
+    tetraj.Problem.from_config(cfg)
+
+
 def _json_poses(tmp: Path, text: str, **path: object) -> None:
     (tmp / "seam.json").write_text(text)
     cfg = _cfg()

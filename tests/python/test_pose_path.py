@@ -289,8 +289,11 @@ def _doc(*rows, cols=_COLS):
             'path.file: {f}: expected an object with "rows" (arrays of values named by "columns", or '
             'objects), or a list of objects (no "rows")',
         ),
-        ("[1, 2", "path.file: {f}: line 1: not JSON: expected ',' or ']', got the end of the text"),
-        ('{"rows": [] } x', "path.file: {f}: line 1: not JSON: expected the end of the document, got 'x'"),
+        ("[1, 2", "path.file: {f}: line 1, column 6: not JSON: expected ',' or ']', got the end of the text"),
+        (
+            '{"rows": [] } x',
+            "path.file: {f}: line 1, column 15: not JSON: expected the end of the document, got 'x'",
+        ),
         (
             _doc(_J[0], _J[1], cols='"units": {"length": "m", "angle": "grad"}, ' + _COLS),
             'path.file: units, line 1 of {f}: angle expected "rad" or "deg", got "grad"',
@@ -382,3 +385,208 @@ def test_radius_or_tolerance_on_a_pose_path():
     assert all(abs(c.deviation - 1e-4) < 1e-15 for c in path.corner_blends)
     path = tetraj.load(cam, overrides={"path.corner_tolerance": 1e-4, "path.blend_radius": 0.005}).path
     assert all(abs(1 / c.max_curvature - 0.005) < 1e-15 for c in path.corner_blends)
+
+
+# ---- pose files as people save them (spreadsheets, other units, mistakes) ------------------------
+
+WELD = ROOT / "examples" / "weld_cam.toml"
+
+
+def _refusal(f: Path, **overrides) -> str:
+    with pytest.raises(ConfigError) as err:
+        tetraj.load(WELD, overrides={"path.file": str(f), **overrides})
+    message = str(err.value)
+    assert "\n" not in message and len(message) < 400, message
+    return message
+
+
+def _path_of(f: Path, **overrides) -> tetraj._core.Path:
+    from tetraj.config import apply_overrides, build_path, load_toml, resolve
+
+    cfg = apply_overrides(load_toml(WELD), {"path.file": str(f), **overrides})
+    return build_path(resolve(cfg)["path"])
+
+
+def _spreadsheet_lines(scale: float = 1.0, deg: bool = False) -> list[str]:
+    """The example's rows as a spreadsheet saves them: text cells quoted, an id column with a comma."""
+    rpy = np.loadtxt(CSV, delimiter=",", comments="#", skiprows=4)[:, 3:]
+    points, _ = _rows()
+    lines = ['"id","x","y","z","roll","pitch","yaw"']
+    for i, (p, a) in enumerate(zip(points, np.degrees(rpy) if deg else rpy)):
+        lines.append(f'"seam 1, pose {i}",' + ",".join(repr(float(v)) for v in (*(scale * p), *a)))
+    return lines
+
+
+def test_a_spreadsheet_csv_utf8_export_reads_as_the_plain_file(tmp_path):
+    # Excel / LibreOffice "CSV UTF-8": a byte-order mark, CRLF line ends, text cells in double quotes
+    # (one holding a comma). The rows are the example's, to the last bit (oracle: numpy's reading).
+    f = tmp_path / "seam.csv"
+    f.write_bytes(b"\xef\xbb\xbf" + "\r\n".join(_spreadsheet_lines()).encode() + b"\r\n")
+    table = core.read_pose_file(str(f))
+    points, rotations = _rows()
+    assert table.rotation == "rpy" and len(table.rows) == len(points)
+    for row, p, R in zip(table.rows, points, rotations):
+        assert np.array_equal(row.pose.p, p) and O.rotation_angle(row.pose.R, R) < 1e-15
+    _same_path(
+        core.path_from_poses(table, RADIUS), core.path_from_poses(core.read_pose_file(str(CSV)), RADIUS)
+    )
+    j = tmp_path / "seam.json"  # a byte-order mark before JSON too
+    j.write_bytes(b"\xef\xbb\xbf" + JSON.read_bytes())
+    assert len(core.read_pose_file(str(j)).rows) == len(points)
+
+
+def test_text_that_is_not_utf8_and_a_directory_are_named(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_bytes("\r\n".join(_spreadsheet_lines()).encode("utf-16"))  # Excel's "Unicode text"
+    assert _refusal(f) == (
+        f"path.file: {f}: expected UTF-8 text, got UTF-16 (the byte-order mark FF FE): save it as UTF-8 "
+        '(a spreadsheet\'s "CSV UTF-8") or plain text'
+    )
+    f.write_bytes("\n".join(_spreadsheet_lines()).encode("utf-16-be"))  # no byte-order mark
+    assert _refusal(f) == (
+        f"path.file: {f}: expected UTF-8 text, got a NUL byte on line 1 (UTF-16, UTF-32 or not text): save "
+        'it as UTF-8 (a spreadsheet\'s "CSV UTF-8") or plain text'
+    )
+    assert _refusal(tmp_path) == (
+        f"path.file: '{tmp_path}' is a directory; expected a pose file (CSV, or JSON by its .json extension)"
+    )
+    assert _refusal(tmp_path / "nope.csv") == (
+        f"path.file: expected a readable pose file, got '{tmp_path / 'nope.csv'}' (no such file)"
+    )
+
+
+def test_an_oversized_or_unprintable_cell_is_cut_and_escaped(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_text(f"{HEADER}\n{GOOD[0]}\n0.35,{'7' * 10**6}x,0.0,3.14159,0,0\n")
+    assert _refusal(f) == (
+        f"path.file: row 2 (line 3 of {f}): y expected a finite number, got '{'7' * 40}... (1000001 "
+        "characters)'"
+    )
+    f.write_bytes(f"{HEADER}\n{GOOD[0]}\n0.35,0.0,0.0,3.14159\xb0,0,0\n".encode("latin-1"))  # a Latin-1 °
+    assert (
+        _refusal(f) == f"path.file: row 2 (line 3 of {f}): roll expected a finite number, got '3.14159\\xB0'"
+    )
+    f.write_text("a" * 10**5 + "\n1\n")
+    assert _refusal(f) == (
+        f"path.file: header (line 1 of {f}): expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
+        f"yaw), got '{'a' * 120}... (100000 characters)'"
+    )
+    j = tmp_path / "seam.json"
+    j.write_text(_doc(_J[0], '[0.35, "' + "y" * 10**6 + '", 0, 3.14159, 0, 0]'))
+    assert _refusal(j) == (
+        f"path.file: row 2 (rows[1], line 4 of {j}): y expected a finite number, got '\"{'y' * 39}... "
+        "(1000002 characters)'"
+    )
+
+
+def test_a_json_syntax_error_is_one_line_with_its_line_and_column(tmp_path):
+    j = tmp_path / "seam.json"
+    j.write_text(
+        '{"columns": ["x", "y", "z", "roll", "pitch", "yaw"],\n "rows": [[0.3, 0, 0, 3.1, 0, 0] x\n]}'
+    )
+    assert _refusal(j) == (f"path.file: {j}: line 2, column 34: not JSON: expected ',' or ']', got 'x'")
+    j.write_text('{"rows": [\n  [0.3, 0, 0, 3.1, 0, 0],\n  [0.35, 0, 0, 3.1, 0, 0],\n  ]}')
+    assert _refusal(j) == (
+        f"path.file: {j}: line 4, column 3: not JSON: expected a value (an object, an array, a number, a "
+        "string, true, false or null), got ']}'"
+    )
+    j.write_text('{"rows": [{"x": 0.3,\n "y": 0}, [1,\n 2]]}')  # a value quoted across lines: escaped
+    assert _refusal(j) == (
+        f"path.file: rows[1], line 2 of {j}: expected an object, as rows[0], got an array '[1,\\n 2]'"
+    )
+    j.write_text('{"rows": [{"x": "é", "y": 1 2}]}')  # columns count characters, not bytes
+    assert _refusal(j).startswith(f"path.file: {j}: line 1, column 29: not JSON: expected ',' or '}}'")
+
+
+def test_a_column_under_two_cases_is_refused_naming_both(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_text("X,y,z,roll,pitch,yaw,x\n" + "\n".join(r + ",9" for r in GOOD) + "\n")
+    assert _refusal(f) == (
+        f"path.file: header (line 1 of {f}): expected each column once (names are case-insensitive), got "
+        "'X' (column 1) and 'x' (column 7)"
+    )
+    j = tmp_path / "seam.json"
+    j.write_text('[{"x": 0.3, "y": 0, "z": 0, "roll": 3.1, "pitch": 0, "yaw": 0, "Yaw": 1}]')
+    assert _refusal(j) == (
+        f"path.file: the keys of rows[0] (line 1 of {j}): expected each column once (names are "
+        "case-insensitive), got 'yaw' (column 6) and 'Yaw' (column 7)"
+    )
+    f.write_text("id,ID,x,y,z,roll,pitch,yaw\n" + "\n".join("1,2," + r for r in GOOD) + "\n")
+    assert len(core.read_pose_file(str(f)).rows) == 3  # (columns that are not read may repeat)
+
+
+# ---- units of pose files ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "declaration",
+    ["# units: length = mm, angle = deg", "# Units: mm, deg", "# units: angle=deg\n# units: length=mm"],
+)
+def test_a_csv_declares_its_units_as_json_does(tmp_path, declaration):
+    f = tmp_path / "seam.csv"
+    f.write_text(declaration + "\n" + "\n".join(_spreadsheet_lines(1e3, deg=True)) + "\n")
+    plain = core.read_pose_file(str(CSV))
+    table = core.read_pose_file(str(f))
+    for a, b in zip(table.rows, plain.rows):  # (x 1e-3 and x pi/180 of numbers written from x 1e3, degrees)
+        assert (
+            np.allclose(a.pose.p, b.pose.p, rtol=0, atol=1e-15)
+            and O.rotation_angle(a.pose.R, b.pose.R) < 1e-14
+        )
+    _same_path(_path_of(f), core.path_from_poses(plain, RADIUS))
+
+
+def test_path_units_gives_the_units_of_a_file_that_does_not(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_text("\n".join(_spreadsheet_lines(1e3, deg=True)) + "\n")
+    plain = core.path_from_poses(core.read_pose_file(str(CSV)), RADIUS)
+    _same_path(_path_of(f, **{"path.units.length": "mm", "path.units.angle": "deg"}), plain)
+    j = tmp_path / "seam.json"
+    rows = [[300.0, 0, 0, 3.14159, 0, 0], [350.0, 0, 0, 3.14159, 0, 0], [350.0, 50, 0, 3.14159, 0, 0]]
+    j.write_text(json.dumps({"columns": ["x", "y", "z", "roll", "pitch", "yaw"], "rows": rows}))
+    table = core.read_pose_file(str(j), length_unit="mm")
+    assert np.array_equal(table.rows[2].pose.p, [350.0 * 1e-3, 50.0 * 1e-3, 0.0])  # (x 1e-3, documented)
+
+
+def test_coordinates_in_millimetres_read_as_metres_are_refused(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_text("\n".join(_spreadsheet_lines(1e3)) + "\n")
+    assert _refusal(f) == (
+        f"path.file: row 1 (line 2 of {f}): the point [360, -100, 100] is 386.782 m from the base (expected "
+        'at most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or write "# units: length = mm" '
+        "above the header)"
+    )
+    j = tmp_path / "seam.json"
+    j.write_text(_doc("[300, 0, 0, 3.14159, 0, 0]", "[350, 0, 0, 3.14159, 0, 0]"))
+    assert _refusal(j) == (
+        f"path.file: row 1 (rows[0], line 3 of {j}): the point [300, 0, 0] is 300 m from the base (expected at "
+        'most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or add "units": {"length": "mm"} to '
+        "the file)"
+    )
+    f.write_text("# units: mm\n" + "\n".join(_spreadsheet_lines(1e6)) + "\n")  # declared, still too far
+    assert _refusal(f) == (
+        f"path.file: row 1 (line 3 of {f}): the point [360, -100, 100] is 386.782 m from the base (expected "
+        "at most 10 m: the lengths are read in mm)"
+    )
+    farthest = max(np.linalg.norm(p) for p in _rows()[0])
+    f.write_text("\n".join(_spreadsheet_lines(9.99 / farthest)) + "\n")  # 9.99 m at most: accepted
+    assert len(core.read_pose_file(str(f)).rows) == 28
+
+
+def test_unit_refusals_name_the_key_or_the_line(tmp_path):
+    f = tmp_path / "seam.csv"
+    f.write_text("# units: length = mm\n" + "\n".join(_spreadsheet_lines(1e3)) + "\n")
+    assert _refusal(f, **{"path.units.length": "m"}) == (
+        f'path.units.length: expected the unit the file declares ("mm", units (line 1 of {f})) or none, got "m"'
+    )
+    assert _refusal(f, **{"path.units.angle": "grad"}) == (
+        'path.units.angle: expected "rad" or "deg" (or "": as the file declares), got "grad"'
+    )
+    f.write_text("# units: length = in\n" + "\n".join(_spreadsheet_lines()) + "\n")
+    assert _refusal(f) == f'path.file: units (line 1 of {f}): length expected "m" or "mm", got "in"'
+    f.write_text("# units: mm\n# units: length = m\n" + "\n".join(_spreadsheet_lines()) + "\n")
+    assert _refusal(f) == (
+        f'path.file: units (line 2 of {f}): expected one length unit, got a second: "mm", then "m"'
+    )
+    with pytest.raises(ConfigError) as err:
+        tetraj.load(ROOT / "examples" / "paper.toml", overrides={"path.units.length": "mm"})
+    assert str(err.value).startswith('path.units: only used with path.type = "poses"'), str(err.value)

@@ -39,17 +39,39 @@ struct PoseTable {
   std::vector<PoseRow> rows;  ///< the data rows; row i (0-based) is "row i+1" in messages
 };
 
+/// The units of a pose file as its caller gives them (the configuration's path.units), by the names of a
+/// JSON file's "units": length "m" or "mm", angle "rad" or "deg" (applied to roll, pitch, yaw); "" leaves
+/// the unit to the file's own declaration (JSON "units", CSV "# units: ..."), else m and rad. A unit given
+/// here and a different one declared in the file is refused (field "PoseUnits.length" / ".angle").
+struct PoseUnits {
+  std::string length;  ///< "", "m" or "mm"
+  std::string angle;   ///< "", "rad" or "deg"
+};
+
+/// The farthest a row's point may lie from the base frame's origin [m]: beyond it the file is taken to
+/// be in other units than read (a millimetre file read as metres puts a 350 mm point 350 m away) and
+/// refused, with the keys that declare its units. 10 m is beyond the reach of any industrial arm.
+inline constexpr double kMaxPoseDistance = 10.0;
+
 /// Reads CSV text: blank lines and lines starting with '#' are skipped; the first other line is the
 /// header, naming the columns (any order, case-insensitive, extra columns ignored): x, y, z [m] and
 /// either qw, qx, qy, qz (a unit quaternion: normalised when its norm is within 1e-3 of 1) or roll,
-/// pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)); separators: commas (spaces around them allowed).
-/// @throws InputError (field "PoseFile.header" or "PoseFile.rows") naming the row, the line, the
-///         column and the value: a missing column, both rotation kinds, a non-number, a wrong count of
-///         values, a quaternion that is not of unit norm, fewer than 2 rows.
-PoseTable parse_pose_csv(const std::string& text, const std::string& source);
+/// pitch, yaw [rad] (R = Rz(yaw) Ry(pitch) Rx(roll)); separators: commas (spaces around them allowed;
+/// a cell in double quotes, as spreadsheets write text, is read without them). A UTF-8 byte-order mark
+/// is skipped. A comment line "# units: length = mm, angle = deg" (either or both, or just "mm", "deg")
+/// declares the file's units, as a JSON file's "units" does; `units` may give them instead.
+/// @throws InputError (field "PoseFile.header", "PoseFile.rows", "PoseFile.units", "PoseFile.path",
+///         "PoseUnits.*") naming the row, the line, the column and the value (cut to a readable length):
+///         a missing column, a column given twice (names are case-insensitive: "X" and "x"), both
+///         rotation kinds, a non-number, a wrong count of values, a quaternion that is not of unit norm,
+///         a point farther than kMaxPoseDistance from the base (in millimetres?), fewer than 2 rows,
+///         text that is not UTF-8 (a UTF-16 byte-order mark, a NUL byte), a unit other than m/mm,
+///         rad/deg or declared twice.
+PoseTable parse_pose_csv(const std::string& text, const std::string& source, const PoseUnits& units = {});
 
-/// parse_pose_csv() of a file. @throws InputError("PoseFile.path", ...) if it cannot be read.
-PoseTable read_pose_csv(const std::string& path);
+/// parse_pose_csv() of a file. @throws InputError("PoseFile.path", ...) if it cannot be read or is a
+///         directory.
+PoseTable read_pose_csv(const std::string& path, const PoseUnits& units = {});
 
 /// Reads JSON text, in one of two layouts (docs/cam-paths.md):
 ///  - an object {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": ["x", ...],
@@ -59,13 +81,13 @@ PoseTable read_pose_csv(const std::string& path);
 /// "units" is optional (default m and rad); mm and deg are converted. Other keys of the top object are
 /// ignored. The columns, values and row count are checked by the same rules as parse_pose_csv() (one
 /// table builder); messages locate a row as "row 3 (rows[2], line 9 of <source>)".
-/// @throws InputError: "PoseFile.json" (not JSON, or not one of the layouts, with the line), "PoseFile.units"
-///         (a unit other than m/mm, rad/deg), and those of parse_pose_csv().
-PoseTable parse_pose_json(const std::string& text, const std::string& source);
+/// @throws InputError: "PoseFile.json" (not JSON, or not one of the layouts, with the line and column),
+///         "PoseFile.units" (a unit other than m/mm, rad/deg), and those of parse_pose_csv().
+PoseTable parse_pose_json(const std::string& text, const std::string& source, const PoseUnits& units = {});
 
 /// A pose file by its extension: parse_pose_json() for ".json" (any case), parse_pose_csv() otherwise.
-/// @throws InputError("PoseFile.path", ...) if it cannot be read.
-PoseTable read_pose_file(const std::string& path);
+/// @throws InputError("PoseFile.path", ...) if it cannot be read or is a directory.
+PoseTable read_pose_file(const std::string& path, const PoseUnits& units = {});
 
 /// The path through the rows' positions: lines between them with each corner blended
 /// (Path::from_waypoints, open; straight corners need none) as `blend` says: the tangent arc of

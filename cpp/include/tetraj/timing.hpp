@@ -5,6 +5,8 @@
 /// return). One dynamics model: the structured coefficients of the problem's JointPath.
 #pragma once
 
+#include <string>
+
 #include "tetraj/problem.hpp"
 
 namespace tetraj {
@@ -48,6 +50,9 @@ struct TimingEvaluation {
   VectorX h;                                         ///< 3n values max|x| - limit (tau, then qd, then qdd)
   Binding binding;                                   ///< the largest ratio
   int samples = 0;                                   ///< evaluated samples
+  /// Why J is +inf when the timing overflowed ("" otherwise): the first sample whose torques are not
+  /// finite (its s, sd, sdd), or the cost that is not; such a timing is never feasible.
+  std::string overflow;
 };
 
 /// The most Simpson steps per interval evaluate_timing() accepts.
@@ -66,7 +71,8 @@ inline constexpr double kMaxTimingSamples = 1e7;
 ///         < 2, s not strictly increasing from 0 to s_e (to 1e-9 s_e), sd negative or not finite, an
 ///         interval with zero speed at both ends (infinite time), substeps odd, < 2 or above
 ///         kMaxTimingSubsteps, more than kMaxTimingSamples samples. A timing whose cost or maxima are
-///         not finite (sd so large that sd^2 overflows) is infeasible, never feasible.
+///         not finite (sd so large that sd^2 overflows) is infeasible, with J = +inf (never NaN) and
+///         the reason in `overflow`.
 TimingEvaluation evaluate_timing(const Problem& problem, const VectorX& s, const VectorX& sd,
                                  int substeps = 8);
 

@@ -224,7 +224,10 @@ def _build_geometry(path: Mapping) -> _core.Path:
         return _core.Path.from_waypoints(points, radii, path["closed"], placeholder, **_corner_blend(path))
     if path["type"] == "poses":  # with its orientation, interpolated between the rows
         radius = 0.0 if path["blend_radius"] is None else path["blend_radius"]  # 0: none given
-        return _core.path_from_poses(_core.read_pose_file(path["file"]), radius, **_corner_blend(path))
+        units = {f"{k}_unit": v or "" for k, v in path["units"].items()}  # "": as the file declares
+        return _core.path_from_poses(
+            _core.read_pose_file(path["file"], **units), radius, **_corner_blend(path)
+        )
     return _core.Path(build_segments(path), placeholder)
 
 

@@ -70,6 +70,8 @@ _CORE_FIELDS = {
     "PoseFile.rows": "path.file",
     "PoseFile.json": "path.file",
     "PoseFile.units": "path.file",
+    "PoseUnits.length": "path.units.length",
+    "PoseUnits.angle": "path.units.angle",
     "UrdfOptions.base_link": "robot.base_link",
     "UrdfOptions.tip_link": "robot.tip_link",
 }

@@ -96,6 +96,16 @@ SCHEMA: dict[str, Any] = {
             None,
             "CSV or JSON (.json) file of tool poses, one per row (docs/cam-paths.md; relative to this file)",
         ),
+        # The pose file's units by the names of a JSON file's "units" (values checked by the core: PoseUnits).
+        "units": {
+            "length": _Str(
+                None, 'unit of the pose file\'s x, y, z: "m" or "mm" (default: as the file declares, else m)'
+            ),
+            "angle": _Str(
+                None,
+                'unit of the pose file\'s roll, pitch, yaw: "rad" or "deg" (default: as the file declares, else rad)',
+            ),
+        },
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
         "corner_radius": _Float(None, "radius of the arcs rounding the corners [m] (or corner_tolerance)"),
         "closed": _Bool(True, "closed polygon (back to the start) or open polyline"),
@@ -231,7 +241,7 @@ _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed", "corner_blend", "corner_tolerance"),
     "segments": ("segments", "junction_blend"),
     "waypoints": ("points", "blend_radius", "blend_radii", "closed", "corner_blend", "corner_tolerance"),
-    "poses": ("file", "blend_radius", "corner_blend", "corner_tolerance"),
+    "poses": ("file", "units", "blend_radius", "corner_blend", "corner_tolerance"),
 }
 
 
