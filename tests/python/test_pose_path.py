@@ -551,16 +551,16 @@ def test_coordinates_in_millimetres_read_as_metres_are_refused(tmp_path):
     f = tmp_path / "seam.csv"
     f.write_text("\n".join(_spreadsheet_lines(1e3)) + "\n")
     assert _refusal(f) == (
-        f"path.file: row 1 (line 2 of {f}): the point [360, -100, 100] is 386.782 m from the base (expected "
-        'at most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or write "# units: length = mm" '
-        "above the header)"
+        f"path.file: row 1 (line 2 of {f}): the point [360, -100, 100] is 386.782 m from the base "
+        '(expected at most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or write '
+        '"# units: length = mm" above the header)'
     )
     j = tmp_path / "seam.json"
     j.write_text(_doc("[300, 0, 0, 3.14159, 0, 0]", "[350, 0, 0, 3.14159, 0, 0]"))
     assert _refusal(j) == (
-        f"path.file: row 1 (rows[0], line 3 of {j}): the point [300, 0, 0] is 300 m from the base (expected at "
-        'most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or add "units": {"length": "mm"} to '
-        "the file)"
+        f"path.file: row 1 (rows[0], line 3 of {j}): the point [300, 0, 0] is 300 m from the base "
+        '(expected at most 10 m: millimetres? set path.units.length = "mm" (PoseUnits), or add '
+        '"units": {"length": "mm"} to the file)'
     )
     f.write_text("# units: mm\n" + "\n".join(_spreadsheet_lines(1e6)) + "\n")  # declared, still too far
     assert _refusal(f) == (
@@ -576,7 +576,8 @@ def test_unit_refusals_name_the_key_or_the_line(tmp_path):
     f = tmp_path / "seam.csv"
     f.write_text("# units: length = mm\n" + "\n".join(_spreadsheet_lines(1e3)) + "\n")
     assert _refusal(f, **{"path.units.length": "m"}) == (
-        f'path.units.length: expected the unit the file declares ("mm", units (line 1 of {f})) or none, got "m"'
+        'path.units.length: expected the unit the file declares ("mm", units (line 1 of '
+        f'{f})) or none, got "m"'
     )
     assert _refusal(f, **{"path.units.angle": "grad"}) == (
         'path.units.angle: expected "rad" or "deg" (or "": as the file declares), got "grad"'

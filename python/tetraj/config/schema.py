@@ -103,7 +103,8 @@ SCHEMA: dict[str, Any] = {
             ),
             "angle": _Str(
                 None,
-                'unit of the pose file\'s roll, pitch, yaw: "rad" or "deg" (default: as the file declares, else rad)',
+                'unit of the pose file\'s roll, pitch, yaw: "rad" or "deg" (default: as the file declares, '
+                "else rad)",
             ),
         },
         "corners": _Rows(None, "polygon corners [m]", width=3, min_rows=2, what="points [x, y, z]"),
