@@ -389,3 +389,23 @@ def test_evaluate_warns_too(run_cli, paper_toml, paper_x):
     assert "WARNING: robot.jerk_max cannot hold at 7 segment junction(s)" in run.stderr
     run = run_cli("evaluate", paper_toml, *map(str, paper_x))  # no jerk limit: nothing to say
     assert "WARNING" not in run.stdout + run.stderr
+
+
+def test_a_corner_tolerance_of_nanometres_is_followed_on_one_ik_branch(repo_root):
+    # Blends of 3 nm: after the IK's steps of ~1e-9 m on each arc, the first step of the next edge is ~1e6
+    # times longer and the continuation's parabola extrapolates far out; the IK from there may converge
+    # on another branch, which was reported as a singularity. The node is solved again from the last
+    # solution: the grid follows the path on one branch, every node's pose (an independent D-H product)
+    # on the path, and the corners are arcs 3 nm from the corners.
+    from tetraj.config import load_toml
+
+    cfg = load_toml(repo_root / "examples" / "paper.toml")
+    del cfg["path"]["corner_radius"]
+    cfg["path"]["corner_tolerance"] = 3e-9
+    problem = tetraj.Problem.from_config(cfg)
+    assert [c.deviation for c in problem.path.corner_blends] == pytest.approx([3e-9] * 4, rel=1e-6)
+    jp, robot = problem.joint_path, O.paper_robot_data()
+    q = np.asarray(jp.q)
+    assert np.max(np.abs(np.diff(q, axis=0))) < 0.05  # one branch: no jump between adjacent nodes
+    for s, qk in zip(jp.s, q):
+        assert np.linalg.norm(O.dh_fk(robot, qk)[:3, 3] - problem.path.eval(s).p) < 1e-9
