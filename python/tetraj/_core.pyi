@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -419,6 +419,244 @@ class UrdfChain:
         """
         RobotSpec with frames (not dh); qdd_max is +inf (not in URDF).
         """
+class CornerBlendKind:
+    """
+    How corners are blended: arc (tangent arcs), g2 (clothoid pairs).
+    
+    Members:
+    
+      arc
+    
+      g2
+    """
+    __members__: typing.ClassVar[dict[str, CornerBlendKind]]
+    arc: typing.ClassVar[CornerBlendKind]
+    g2: typing.ClassVar[CornerBlendKind]
+    names: typing.ClassVar[tuple] = ('arc', 'g2')
+    @typing.overload
+    def __eq__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PoseRotation:
+    """
+    The rotation columns of a pose file: quaternion or rpy.
+    
+    Members:
+    
+      quaternion
+    
+      rpy
+    """
+    __members__: typing.ClassVar[dict[str, PoseRotation]]
+    names: typing.ClassVar[tuple] = ('quaternion', 'rpy')
+    quaternion: typing.ClassVar[PoseRotation]
+    rpy: typing.ClassVar[PoseRotation]
+    @typing.overload
+    def __eq__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class IkTask:
+    """
+    What the tool follows: pose (6-D) or tool_axis (5-D, free about tool z).
+    
+    Members:
+    
+      pose
+    
+      tool_axis
+    """
+    __members__: typing.ClassVar[dict[str, IkTask]]
+    names: typing.ClassVar[tuple] = ('pose', 'tool_axis')
+    pose: typing.ClassVar[IkTask]
+    tool_axis: typing.ClassVar[IkTask]
+    @typing.overload
+    def __eq__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class RedundancyObjective:
+    """
+    Secondary objective of a redundant robot: rest_posture, joint_limits, manipulability or none.
+    
+    Members:
+    
+      rest_posture
+    
+      joint_limits
+    
+      manipulability
+    
+      none
+    """
+    __members__: typing.ClassVar[dict[str, RedundancyObjective]]
+    joint_limits: typing.ClassVar[RedundancyObjective]
+    manipulability: typing.ClassVar[RedundancyObjective]
+    names: typing.ClassVar[tuple] = ('rest_posture', 'joint_limits', 'manipulability', 'none')
+    none: typing.ClassVar[RedundancyObjective]
+    rest_posture: typing.ClassVar[RedundancyObjective]
+    @typing.overload
+    def __eq__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PathPoint:
     """
     P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
@@ -904,12 +1142,12 @@ class IkOptions:
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def redundancy(self) -> str:
+    def redundancy(self) -> RedundancyObjective:
         """
-        secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"
+        RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none
         """
     @redundancy.setter
-    def redundancy(self, arg0: str) -> None:
+    def redundancy(self, arg0: RedundancyObjective) -> None:
         ...
     @property
     def redundancy_gain(self) -> float:
@@ -934,12 +1172,12 @@ class IkOptions:
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def task(self) -> str:
+    def task(self) -> IkTask:
         """
-        "pose" (6-D) or "tool_axis" (5-D, free about tool z)
+        IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)
         """
     @task.setter
-    def task(self, arg0: str) -> None:
+    def task(self, arg0: IkTask) -> None:
         ...
     @property
     def threads(self) -> int:
@@ -2009,6 +2247,11 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
+    def overflow(self) -> str:
+        """
+        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
+        """
+    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2172,11 +2415,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
     """
-def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2188,13 +2431,13 @@ def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typin
     """
     Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
     """
-def read_pose_csv(path: str) -> PoseTable:
+def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str) -> PoseTable:
+def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """

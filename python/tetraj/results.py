@@ -412,6 +412,7 @@ class TimingEvaluation:
     at_s: dict[str, np.ndarray]  #: where it occurs [m]
     limits: dict[str, np.ndarray]  #: the limits
     binding: Binding  #: the largest ratio
+    overflow: str  #: why J is +inf when the timing overflowed ("": it did not)
     s: np.ndarray = field(metadata=_OPTIONAL)  #: (N+1,) gridpoints [m]
     sd: np.ndarray = field(metadata=_OPTIONAL)  #: (N+1,) path speed there [m/s]
     sdd: np.ndarray = field(metadata=_OPTIONAL)  #: (N,) constant path acceleration on each interval

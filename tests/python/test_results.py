@@ -23,7 +23,7 @@ RESULT_KEYS = [
 HISTORY_KEYS = ["history", "history_violation", "history_x"]
 TIMING_KEYS = [
     "t_f", "J_t", "J_e", "J", "violation", "feasible", "sd_max", "samples", "max_ratio",
-    "max_abs", "ratio", "at_t", "at_s", "limits", "binding",
+    "max_abs", "ratio", "at_t", "at_s", "limits", "binding", "overflow",
 ]  # fmt: skip
 BINDING_KEYS = ["quantity", "joint", "label", "ratio", "t", "s", "segment"]
 QUANTITY_KEYS = ["tau", "qd", "qdd"]
