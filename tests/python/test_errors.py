@@ -237,6 +237,14 @@ def _(tmp):
     tetraj.Problem.from_config(cfg)
 
 
+@case("poses-nul", "a pose file with a NUL byte (UTF-16 without a byte-order mark, or not text)")
+def _(tmp):
+    (tmp / "seam.csv").write_bytes("\n".join(["x,y,z,roll,pitch,yaw", *_ROW]).encode("utf-16-le"))
+    cfg = _cfg()
+    cfg["path"] = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02}
+    tetraj.Problem.from_config(cfg)
+
+
 @case("poses-long-cell", "a pose file with an oversized cell (quoted cut, with its length)")
 def _(tmp):
     _poses(tmp, _ROW[0], "0.35," + "1" * 100000 + "x,0.0,3.14159,0,0")
@@ -259,6 +267,20 @@ def _(tmp):
     path = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02, "units": {"length": "m"}}
     cfg["path"] = path
     tetraj.Problem.from_config(cfg)
+
+
+@case("poses-units-key", "a path.units value other than m / mm, rad / deg (checked by the core)")
+def _(tmp):
+    (tmp / "seam.csv").write_text("\n".join(["x,y,z,roll,pitch,yaw", *_ROW]))
+    cfg = _cfg()
+    path = {"type": "poses", "file": str(tmp / "seam.csv"), "blend_radius": 0.02, "units": {"angle": "grad"}}
+    cfg["path"] = path
+    tetraj.Problem.from_config(cfg)
+
+
+@case("poses-units-twice", "a CSV pose file declaring its length unit twice")
+def _(tmp):
+    _poses(tmp, *_ROW, header="# units: mm\n# units: length = m\nx,y,z,roll,pitch,yaw")
 
 
 def _json_poses(tmp: Path, text: str, **path: object) -> None:
