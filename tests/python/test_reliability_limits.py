@@ -278,7 +278,8 @@ def test_non_finite_results_are_never_feasible(paper):
     assert not te.feasible
     assert te.J == math.inf  # (docs/errors.md: +inf, never NaN) and why
     assert te.overflow == (
-        "the torques are not finite at s = 0 m (sd = 1e+300 m/s, sdd = 0 m/s^2: sd^2 or the dynamics overflow)"
+        "the torques are not finite at s = 0 m (sd = 1e+300 m/s, sdd = 0 m/s^2: sd^2 or the dynamics "
+        "overflow)"
     )
     assert paper.evaluate_timing(s, np.full(11, 1e-3)).overflow == ""
     # a finite timing of the same grid stays feasible or not on its merits (oracle: slow enough)
