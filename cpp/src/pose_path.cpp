@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include "check.hpp"
 #include "pose_detail.hpp"
@@ -86,6 +87,16 @@ void index_columns(const detail::PoseCells& c, Header& h) {
   }
 }
 
+// A header of one cell holding ';' or a tab: a spreadsheet's export in another list separator.
+std::string separator_hint(const detail::PoseCells& c) {
+  if (c.header.size() != 1) return "";
+  for (const auto& [ch, name] : {std::pair<char, const char*>{';', "';'"}, {'\t', "tabs"}})
+    if (c.header_text.find(ch) != std::string::npos)
+      return std::string(" (one cell: separated by ") + name +
+             "? expected commas; save the file as CSV with commas)";
+  return "";
+}
+
 Header read_header(const detail::PoseCells& c, PoseTable& t) {
   Header h;
   h.width = c.header.size();
@@ -101,7 +112,7 @@ Header read_header(const detail::PoseCells& c, PoseTable& t) {
     detail::fail("PoseFile.header", at +
                                         ": expected columns x, y, z and qw, qx, qy, qz (or roll, pitch, "
                                         "yaw), got '" +
-                                        header + "'");
+                                        header + "'" + separator_hint(c));
   t.rotation = quat ? PoseRotation::quaternion : PoseRotation::rpy;
   h.names = quat ? std::vector<std::string>{"x", "y", "z", "qw", "qx", "qy", "qz"}
                  : std::vector<std::string>{"x", "y", "z", "roll", "pitch", "yaw"};

@@ -250,6 +250,13 @@ def _(tmp):
     _poses(tmp, _ROW[0], "0.35," + "1" * 100000 + "x,0.0,3.14159,0,0")
 
 
+@case(
+    "poses-separator", "a pose file saved with semicolons between the cells (a spreadsheet's list separator)"
+)
+def _(tmp):
+    _poses(tmp, *(r.replace(",", ";") for r in _ROW), header="x;y;z;roll;pitch;yaw")
+
+
 @case("poses-column-twice", "a pose file naming a column twice, in two cases")
 def _(tmp):
     _poses(tmp, *(r + ",0.1" for r in _ROW), header="x,y,z,roll,pitch,yaw,X")

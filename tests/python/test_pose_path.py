@@ -498,6 +498,20 @@ def test_a_json_syntax_error_is_one_line_with_its_line_and_column(tmp_path):
     assert _refusal(j).startswith(f"path.file: {j}: line 1, column 29: not JSON: expected ',' or '}}'")
 
 
+def test_a_spreadsheet_export_in_semicolons_or_tabs_is_told_to_use_commas(tmp_path):
+    f = tmp_path / "seam.csv"
+    for sep, name in ((";", "';'"), ("\t", "tabs")):
+        f.write_text(
+            "\n".join(line.replace(",", sep) for line in [HEADER, *GOOD]) + "\n"
+        )  # (German Excel: ';')
+        shown = HEADER.replace(",", sep.replace("\t", "\\t"))
+        assert _refusal(f) == (
+            f"path.file: header (line 1 of {f}): expected columns x, y, z and qw, qx, qy, qz (or roll, "
+            f"pitch, yaw), got '{shown}' (one cell: separated by {name}? expected commas; save the file as "
+            "CSV with commas)"
+        )
+
+
 def test_a_column_under_two_cases_is_refused_naming_both(tmp_path):
     f = tmp_path / "seam.csv"
     f.write_text("X,y,z,roll,pitch,yaw,x\n" + "\n".join(r + ",9" for r in GOOD) + "\n")
