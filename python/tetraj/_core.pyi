@@ -1110,41 +1110,47 @@ class IkOptions:
     @property
     def ds(self) -> float:
         """
-        node spacing [m]
+        node spacing of the IK grid [m]
         """
     @ds.setter
     def ds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def ill_conditioned_tol(self) -> float:
-        ...
+        """
+        flag nodes below this sigma_min (reported, not refused)
+        """
     @ill_conditioned_tol.setter
     def ill_conditioned_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_iterations(self) -> int:
-        ...
+        """
+        Newton iterations per node
+        """
     @max_iterations.setter
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_step(self) -> float:
         """
-        [rad]
+        largest Newton step [rad]
         """
     @max_step.setter
     def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_nodes_per_segment(self) -> int:
-        ...
+        """
+        minimum IK intervals per segment
+        """
     @min_nodes_per_segment.setter
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def redundancy(self) -> RedundancyObjective:
         """
-        RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none
+        secondary objective of a redundant robot's self-motion
         """
     @redundancy.setter
     def redundancy(self, arg0: RedundancyObjective) -> None:
@@ -1152,7 +1158,7 @@ class IkOptions:
     @property
     def redundancy_gain(self) -> float:
         """
-        k [1/m]
+        gain k of z(q) [1/m]
         """
     @redundancy_gain.setter
     def redundancy_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1167,14 +1173,16 @@ class IkOptions:
         ...
     @property
     def singular_tol(self) -> float:
-        ...
+        """
+        refuse the path below this sigma_min
+        """
     @singular_tol.setter
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def task(self) -> IkTask:
         """
-        IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)
+        what the tool follows: the whole pose (6-D) or the tool axis (position and tool z, 5-D)
         """
     @task.setter
     def task(self, arg0: IkTask) -> None:
@@ -1190,7 +1198,7 @@ class IkOptions:
     @property
     def tolerance(self) -> float:
         """
-        |dp| [m] + |dR| [rad]
+        IK convergence [m + rad]: |dp| [m] + |dR| [rad]
         """
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1673,7 +1681,7 @@ class ProblemOptions:
     @property
     def cruise(self) -> CruiseMode:
         """
-        structured cruise phase: "closed_form" or "sampled"
+        how the structured evaluation treats the cruise phase
         """
     @cruise.setter
     def cruise(self, arg0: CruiseMode) -> None:
@@ -2247,11 +2255,6 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
-    def overflow(self) -> str:
-        """
-        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
-        """
-    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2415,11 +2418,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
     """
-def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2431,13 +2434,13 @@ def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typin
     """
     Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
     """
-def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
+def read_pose_csv(path: str) -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
+def read_pose_file(path: str) -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """
