@@ -2255,6 +2255,11 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
+    def overflow(self) -> str:
+        """
+        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
+        """
+    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2418,11 +2423,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
     """
-def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2434,13 +2439,13 @@ def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typin
     """
     Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
     """
-def read_pose_csv(path: str) -> PoseTable:
+def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str) -> PoseTable:
+def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """
