@@ -27,7 +27,11 @@ void bind_path_enums(py::module_& m) {
   bind_enum<RedundancyObjective>(m, "RedundancyObjective",
                                  "Secondary objective of a redundant robot: rest_posture, joint_limits, "
                                  "manipulability or none.");
+  bind_enum<IkBranch>(m, "IkBranch",
+                      "The IK branch chosen without a seed: auto (best joint-limit margin), elbow_up, "
+                      "elbow_down, wrist_positive or wrist_negative (docs/robots.md).");
   py::implicitly_convertible<std::string, IkTask>();
+  py::implicitly_convertible<std::string, IkBranch>();
   py::implicitly_convertible<std::string, RedundancyObjective>();
 }
 

@@ -30,7 +30,29 @@ void bind_ik(py::module_& m) {
       .def_readwrite("redundancy", &IkOptions::redundancy,
                      "RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none")
       .def_readwrite("redundancy_gain", &IkOptions::redundancy_gain, "k [1/m]")
-      .def_readwrite("rest_posture", &IkOptions::rest_posture, "[rad]; empty: the start configuration");
+      .def_readwrite("rest_posture", &IkOptions::rest_posture, "[rad]; empty: the start configuration")
+      .def_readwrite("branch", &IkOptions::branch,
+                     "IkBranch (or its name): the branch kept when the Problem has no seed");
+
+  py::class_<BranchCandidate>(m, "BranchCandidate", "One IK branch at the path's start and how it fared.")
+      .def_readonly("q_start", &BranchCandidate::q_start, "the IK solution at s = 0 [rad]")
+      .def_readonly("elbow_up", &BranchCandidate::elbow_up)
+      .def_readonly("wrist_positive", &BranchCandidate::wrist_positive)
+      .def_readonly("feasible", &BranchCandidate::feasible, "followed inside the joint limits")
+      .def_readonly("margin", &BranchCandidate::margin, "smallest distance to a position limit [rad]")
+      .def_readonly("margin_joint", &BranchCandidate::margin_joint, "its joint (0-based; -1: no limits)")
+      .def_readonly("rejected", &BranchCandidate::rejected, "why not chosen (empty: the chosen one)")
+      .def_readonly("joint", &BranchCandidate::joint, "joint of the failure (-1: not a joint limit)")
+      .def_readonly("s", &BranchCandidate::s, "where it failed [m]")
+      .def_readonly("segment", &BranchCandidate::segment);
+  py::class_<BranchChoice>(m, "BranchChoice", "The automatic IK branch choice (no seed given).")
+      .def_readonly("candidates", &BranchChoice::candidates)
+      .def_readonly("chosen", &BranchChoice::chosen, "index into candidates")
+      .def_readonly("starts", &BranchChoice::starts, "IK starts tried at s = 0")
+      .def_readonly("preference", &BranchChoice::preference);
+  m.def(
+      "branch_seeds", [](const RobotModel& robot) { return detail::branch_seeds(robot); }, py::arg("robot"),
+      "The multi-start seeds of the automatic IK branch (docs/robots.md).");
 
   py::class_<IkResult>(m, "IkResult")
       .def_readonly("q", &IkResult::q)
@@ -203,11 +225,19 @@ void bind_problem(py::module_& m) {
                                                 "Robot + path + options; the joint path is solved once.")
       .def(py::init([](const RobotModel& robot, const Path& path, const py::object& q_seed,
                        const ProblemOptions& o) {
-             return std::make_shared<Problem>(robot, path, vecx_arg(q_seed, "Problem: q_seed"), o);
+             const VectorX seed = q_seed.is_none() ? VectorX() : vecx_arg(q_seed, "Problem: q_seed");
+             return std::make_shared<Problem>(robot, path, seed, o);
            }),
            py::arg("robot"), py::arg("path"), py::arg("q_seed"),
            py::arg_v("options", ProblemOptions{}, "ProblemOptions()"),
-           "Raises PathError when the path cannot be followed from the seed's branch.")
+           "Raises PathError when the path cannot be followed from the seed's branch; q_seed None: the "
+           "branch is chosen automatically (ik_branch).")
+      .def_property_readonly(
+          "ik_branch",
+          [](const Problem& p) -> py::object {
+            return p.ik_branch() ? py::cast(*p.ik_branch()) : py::none();
+          },
+          "The automatic IK branch choice (BranchChoice), or None when a seed was given.")
       .def_property_readonly("robot", &Problem::robot)
       .def_property_readonly("path", &Problem::path)
       // (a copy: the options were validated when the problem was built and cannot change after)

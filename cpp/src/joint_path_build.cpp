@@ -48,6 +48,7 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
           [&] { return "expected a finite sigma_min >= 0, got " + num(opt.ill_conditioned_tol); });
   require(opt.max_step > 0, "IkOptions.max_step",
           [&] { return "expected > 0 rad, got " + num(opt.max_step); });
+  check_named(opt.branch, "IkOptions.branch");
   require(opt.threads >= 0 && opt.threads <= 1024, "IkOptions.threads",
           [&] { return "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads); });
 }
@@ -265,7 +266,7 @@ void JointPathBuilder::record_node(const JointPathNode& node, const PathSample& 
       o.precision(8);
       o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
         << lim.q_max << "] at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
-        << "), pose p=[" << ps.point.p.transpose() << "]";
+        << "), pose p=[" << ps.point.p.transpose() << "], configuration q=" << vec(node.q, 8) << " rad";
       throw PathError(o.str(), ps.s, k, i);
     }
     diag_.q_min(i) = std::min(diag_.q_min(i), qi);

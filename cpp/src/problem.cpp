@@ -247,6 +247,24 @@ void validate_options(const ProblemOptions& o) {
   check_named(o.cruise, "ProblemOptions.cruise");
 }
 
+// The joint path from the seed, or (empty seed) on the branch choose_ik_branch keeps, its choice in
+// `branch`.
+std::shared_ptr<const JointPath> solve_joint_path(const RobotModel& robot, const Path& path,
+                                                  const VectorX& q_seed, const IkOptions& ik,
+                                                  std::unique_ptr<detail::ThreadPool>& pool,
+                                                  std::shared_ptr<const BranchChoice>& branch) {
+  if (q_seed.size() == 0) {
+    std::shared_ptr<const JointPath> chosen;
+    branch = std::make_shared<const BranchChoice>(choose_ik_branch(robot, path, ik, pool, chosen));
+    return chosen;
+  }
+  require(ik.branch == IkBranch::automatic, "IkOptions.branch", [&] {
+    return expected("\"auto\" with a seed given (the seed selects the branch; remove one)",
+                    std::string("\"") + to_string(ik.branch) + "\"");
+  });
+  return std::make_shared<const JointPath>(robot, path, q_seed, ik, pool);
+}
+
 }  // namespace
 
 Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
@@ -254,7 +272,7 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
     : options_(options) {
   validate_options(options);
   std::unique_ptr<detail::ThreadPool> pool;  // the grid's workers, for the tables below too
-  joint_path_ = std::make_shared<const JointPath>(robot, path, q_seed, options.ik, pool);
+  joint_path_ = solve_joint_path(robot, path, q_seed, options.ik, pool, branch_);
   const int n = robot.dof();
   quantities_ = robot.has_jerk_limit() ? 4 : 3;
   limits_.resize(quantities_ * n);

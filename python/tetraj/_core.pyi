@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -419,6 +419,311 @@ class UrdfChain:
         """
         RobotSpec with frames (not dh); qdd_max is +inf (not in URDF).
         """
+class CornerBlendKind:
+    """
+    How corners are blended: arc (tangent arcs), g2 (clothoid pairs).
+    
+    Members:
+    
+      arc
+    
+      g2
+    """
+    __members__: typing.ClassVar[dict[str, CornerBlendKind]]
+    arc: typing.ClassVar[CornerBlendKind]
+    g2: typing.ClassVar[CornerBlendKind]
+    names: typing.ClassVar[tuple] = ('arc', 'g2')
+    @typing.overload
+    def __eq__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: CornerBlendKind) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PoseRotation:
+    """
+    The rotation columns of a pose file: quaternion or rpy.
+    
+    Members:
+    
+      quaternion
+    
+      rpy
+    """
+    __members__: typing.ClassVar[dict[str, PoseRotation]]
+    names: typing.ClassVar[tuple] = ('quaternion', 'rpy')
+    quaternion: typing.ClassVar[PoseRotation]
+    rpy: typing.ClassVar[PoseRotation]
+    @typing.overload
+    def __eq__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: PoseRotation) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class IkTask:
+    """
+    What the tool follows: pose (6-D) or tool_axis (5-D, free about tool z).
+    
+    Members:
+    
+      pose
+    
+      tool_axis
+    """
+    __members__: typing.ClassVar[dict[str, IkTask]]
+    names: typing.ClassVar[tuple] = ('pose', 'tool_axis')
+    pose: typing.ClassVar[IkTask]
+    tool_axis: typing.ClassVar[IkTask]
+    @typing.overload
+    def __eq__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkTask) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class RedundancyObjective:
+    """
+    Secondary objective of a redundant robot: rest_posture, joint_limits, manipulability or none.
+    
+    Members:
+    
+      rest_posture
+    
+      joint_limits
+    
+      manipulability
+    
+      none
+    """
+    __members__: typing.ClassVar[dict[str, RedundancyObjective]]
+    joint_limits: typing.ClassVar[RedundancyObjective]
+    manipulability: typing.ClassVar[RedundancyObjective]
+    names: typing.ClassVar[tuple] = ('rest_posture', 'joint_limits', 'manipulability', 'none')
+    none: typing.ClassVar[RedundancyObjective]
+    rest_posture: typing.ClassVar[RedundancyObjective]
+    @typing.overload
+    def __eq__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: RedundancyObjective) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class IkBranch:
+    """
+    The IK branch chosen without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md).
+    
+    Members:
+    
+      auto
+    
+      elbow_up
+    
+      elbow_down
+    
+      wrist_positive
+    
+      wrist_negative
+    """
+    __members__: typing.ClassVar[dict[str, IkBranch]]
+    auto: typing.ClassVar[IkBranch]
+    elbow_down: typing.ClassVar[IkBranch]
+    elbow_up: typing.ClassVar[IkBranch]
+    names: typing.ClassVar[tuple] = ('auto', 'elbow_up', 'elbow_down', 'wrist_positive', 'wrist_negative')
+    wrist_negative: typing.ClassVar[IkBranch]
+    wrist_positive: typing.ClassVar[IkBranch]
+    @typing.overload
+    def __eq__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PathPoint:
     """
     P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
@@ -870,6 +1175,14 @@ class IkOptions:
     def __setattr__(self, name: str, value: typing.Any) -> None:
         ...
     @property
+    def branch(self) -> IkBranch:
+        """
+        IkBranch (or its name): the branch kept when the Problem has no seed
+        """
+    @branch.setter
+    def branch(self, arg0: IkBranch) -> None:
+        ...
+    @property
     def ds(self) -> float:
         """
         node spacing [m]
@@ -904,12 +1217,12 @@ class IkOptions:
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
-    def redundancy(self) -> str:
+    def redundancy(self) -> RedundancyObjective:
         """
-        secondary objective: "rest_posture", "joint_limits", "manipulability" or "none"
+        RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none
         """
     @redundancy.setter
-    def redundancy(self, arg0: str) -> None:
+    def redundancy(self, arg0: RedundancyObjective) -> None:
         ...
     @property
     def redundancy_gain(self) -> float:
@@ -934,12 +1247,12 @@ class IkOptions:
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def task(self) -> str:
+    def task(self) -> IkTask:
         """
-        "pose" (6-D) or "tool_axis" (5-D, free about tool z)
+        IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)
         """
     @task.setter
-    def task(self, arg0: str) -> None:
+    def task(self, arg0: IkTask) -> None:
         ...
     @property
     def threads(self) -> int:
@@ -957,6 +1270,74 @@ class IkOptions:
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class BranchCandidate:
+    """
+    One IK branch at the path's start and how it fared.
+    """
+    @property
+    def elbow_up(self) -> bool:
+        ...
+    @property
+    def feasible(self) -> bool:
+        """
+        followed inside the joint limits
+        """
+    @property
+    def joint(self) -> int:
+        """
+        joint of the failure (-1: not a joint limit)
+        """
+    @property
+    def margin(self) -> float:
+        """
+        smallest distance to a position limit [rad]
+        """
+    @property
+    def margin_joint(self) -> int:
+        """
+        its joint (0-based; -1: no limits)
+        """
+    @property
+    def q_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the IK solution at s = 0 [rad]
+        """
+    @property
+    def rejected(self) -> str:
+        """
+        why not chosen (empty: the chosen one)
+        """
+    @property
+    def s(self) -> float:
+        """
+        where it failed [m]
+        """
+    @property
+    def segment(self) -> int:
+        ...
+    @property
+    def wrist_positive(self) -> bool:
+        ...
+class BranchChoice:
+    """
+    The automatic IK branch choice (no seed given).
+    """
+    @property
+    def candidates(self) -> list[BranchCandidate]:
+        ...
+    @property
+    def chosen(self) -> int:
+        """
+        index into candidates
+        """
+    @property
+    def preference(self) -> IkBranch:
+        ...
+    @property
+    def starts(self) -> int:
+        """
+        IK starts tried at s = 0
+        """
 class IkResult:
     @property
     def converged(self) -> bool:
@@ -1483,7 +1864,7 @@ class Problem:
         """
     def __init__(self, robot: RobotModel, path: Path, q_seed: typing.Any, options: ProblemOptions = ...) -> None:
         """
-        Raises PathError when the path cannot be followed from the seed's branch.
+        Raises PathError when the path cannot be followed from the seed's branch; q_seed None: the branch is chosen automatically (ik_branch).
         """
     def evaluate(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0, threads: typing.Any = 1) -> Evaluation:
         """
@@ -1496,6 +1877,11 @@ class Problem:
     def sample_quadrature(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0) -> Trajectory:
         """
         Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
+        """
+    @property
+    def ik_branch(self) -> typing.Any:
+        """
+        The automatic IK branch choice (BranchChoice), or None when a seed was given.
         """
     @property
     def joint_path(self) -> JointPath:
@@ -2137,6 +2523,10 @@ def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsInd
 def box_violation(options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """
     The same for options.box, after checking all the options.
+    """
+def branch_seeds(robot: RobotModel) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+    """
+    The multi-start seeds of the automatic IK branch (docs/robots.md).
     """
 def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], limit_margin: typing.SupportsFloat | typing.SupportsIndex, friction: ToppFriction = ..., x_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = []) -> ToppRows:
     """

@@ -17,6 +17,8 @@ Commands
     every joint, the orientation keys, and whether the robot can follow it (the first unreachable
     segment with its s and pose, or the conditioning along the path). Exit 0 if the path can be
     planned, 2 if not.
+``tetraj fk CONFIG Q...``, ``tetraj check CONFIG --robot``
+    The tool pose at q, the arm drawn with its frames: :mod:`tetraj.robot_view` (docs/robots.md).
 ``tetraj report DIR/result.json``
     Write DIR/report.html, the self-contained page of a plan (also ``plan --report``; docs/report.md).
 ``tetraj batch SPEC``, ``tetraj front CONFIG``
@@ -41,7 +43,7 @@ import numpy as np
 
 from . import __version__, _core, outputs, report
 from .batch.cli import add_batch, add_front
-from .check import check_path
+from .check_command import add_check
 from .compare import MissingDependencyError, compare, require_toppra
 from .config import ConfigError
 from .controller.commands import add_export, check_plan_exports, plan_exports
@@ -51,6 +53,7 @@ from .junctions import junction_steps
 from .problem import Problem, load
 from .report_command import add_report, check_plan_report, write_plan_report
 from .results import Result
+from .robot_view import add_fk
 
 __all__ = ["main", "build_parser"]
 
@@ -258,30 +261,6 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def cmd_check(args: argparse.Namespace) -> int:
-    """``tetraj check``: see the module docstring."""
-    json_stdout = args.json == "-"
-    out: TextIO = sys.stderr if json_stdout else sys.stdout
-    checked = check_path(args.config, args.set or ())
-    print(f"tetraj {__version__}: {args.config}", file=out)
-    lines = report.check_lines(checked)
-    for line in lines:
-        print(line, file=out)
-    doc = dict(checked, version=__version__, config_file=str(args.config))
-    if args.json:
-        if json_stdout:
-            _print_json(doc)
-        else:
-            write_json(doc, args.json)
-    ok = bool(checked["tangent_continuous"] and checked["reachable"])
-    if not ok:
-        verdict = next(x for x in lines if x.startswith(("NOT TANGENT-CONTINUOUS", "UNREACHABLE")))
-        if out is not sys.stderr:
-            print(verdict, file=sys.stderr)
-        return EXIT_USER_ERROR
-    return EXIT_OK
-
-
 # ----------------------------------------------------------------------------------------------
 # Parser and entry point
 # ----------------------------------------------------------------------------------------------
@@ -296,7 +275,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"tetraj {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
-    for add in (_add_plan, _add_evaluate, _add_compare, _add_check, add_batch, add_front, add_export):
+    for add in (_add_plan, _add_evaluate, _add_compare, add_check, add_fk, add_batch, add_front, add_export):
         p = add(sub)
         p.add_argument(
             "--set",
@@ -380,14 +359,6 @@ def _add_compare(sub: Any) -> argparse.ArgumentParser:
     cp.add_argument("--no-plots", action="store_true", help="with --out: do not draw the figure")
     cp.set_defaults(func=cmd_compare)
     return cp
-
-
-def _add_check(sub: Any) -> argparse.ArgumentParser:
-    chk = sub.add_parser("check", help="check the path: segments, tangent continuity, reachability")
-    chk.add_argument("config", metavar="CONFIG", help="TOML configuration file")
-    chk.add_argument("--json", default=None, metavar="FILE", help="write the report as JSON ('-': stdout)")
-    chk.set_defaults(func=cmd_check)
-    return chk
 
 
 def main(argv: list[str] | None = None) -> int:

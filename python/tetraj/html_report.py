@@ -287,7 +287,7 @@ def _bodies(problem: Any, budget: int) -> tuple[list[dict], list[dict], str]:
             bodies = [{"name": lk["name"], "frame": lk["frame"]} for lk in links]
             return bodies, shapes, f"URDF {kind} meshes of {urdf.name}"
     solver = _core.RobotSolver(problem.robot)
-    q0 = np.asarray(problem.config["ik"]["seed"], dtype=float)
+    q0 = np.asarray(problem.joint_path.q_start, dtype=float)
     bodies = [{"name": f"link {i}", "frame": i} for i in range(n + 1)]
     return bodies, _stick_shapes(solver, q0, n), "cylinders between the link frames (no meshes)"
 

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from . import __version__, _core, _import_seconds
+from .branch import branch_dict
 from .config.errors import ConfigError
 from .corners import corner_dict
 from .export import check_output_file, write_json, write_trajectory_csv
@@ -60,6 +61,7 @@ def plan_document(
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
         "junctions": steps,
+        "ik_branch": branch_dict(problem.ik_branch),
         "corner_blends": [corner_dict(c) for c in problem.path.corner_blends],
         "wall_time": wall_time,
         "config": problem.config,

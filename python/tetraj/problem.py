@@ -107,7 +107,7 @@ class Problem:
         self._robot = build_robot(cfg["robot"], chain)
         self._path = build_path(cfg["path"])
         with config_keys():  # IkOptions / ProblemOptions are checked here, by the core
-            seed = np.asarray(cfg["ik"]["seed"], dtype=float)
+            seed = None if cfg["ik"]["seed"] is None else np.asarray(cfg["ik"]["seed"], dtype=float)
             self._core = _core.Problem(self._robot, self._path, seed, build_problem_options(cfg))
         self._limits = {
             "tau": np.asarray(self._robot.tau_max(), dtype=float),
@@ -154,6 +154,11 @@ class Problem:
     def joint_path(self) -> _core.JointPath:
         """The joint path g(s), g'(s), g''(s) on the IK grid, with its diagnostics."""
         return self._core.joint_path
+
+    @property
+    def ik_branch(self) -> _core.BranchChoice | None:
+        """The automatic IK branch choice (None when ik.seed is given): docs/robots.md."""
+        return self._core.ik_branch
 
     @property
     def dof(self) -> int:

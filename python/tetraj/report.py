@@ -14,6 +14,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from . import __version__, _core
+from .branch import branch_lines
 from .check import CURVATURE_TOL
 from .junctions import STEP_TOL
 from .problem import Problem
@@ -164,6 +165,7 @@ def plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
         f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
         f"{runs} run(s) from seed {settings['seed']}",
         mode_line(problem.mode_settings()),
+        *branch_lines(problem.ik_branch),
         "",
     ]
 
@@ -476,6 +478,12 @@ def _reachable_lines(ik: Mapping) -> list[str]:
 def _unreachable_lines(f: Mapping) -> list[str]:
     """The verdict on a path the robot cannot follow: where (segment, s, pose) and the core's message."""
     rpy = ", ".join(f"{x:.4f}" for x in f["rpy"])
+    if f["joint"] >= 0:  # a position limit: reachable, but not inside the joint's range
+        return [
+            f"JOINT LIMIT: joint {f['joint'] + 1} at segment {f['segment'] + 1} ({f['kind']}), s = "
+            f"{f['s']:.6f} m, pose p = {_point(f['p'])} m, rpy = ({rpy}) rad",
+            f"  {f['message']}",
+        ]
     return [
         f"UNREACHABLE: segment {f['segment'] + 1} ({f['kind']}) at s = {f['s']:.6f} m, pose p = "
         f"{_point(f['p'])} m, rpy = ({rpy}) rad"

@@ -151,6 +151,7 @@ def test_defaults_resolved():
         "redundancy": "rest_posture",
         "redundancy_gain": 1.0,
         "rest_posture": None,
+        "branch": "auto",
     }
     assert robot["payload"] == {"mass": 0.0, "com": [0.0] * 3, "inertia": [[0.0] * 3] * 3}
     assert cfg["ik"]["ds"] == 1e-3 and cfg["ik"]["max_iterations"] == 100
@@ -180,7 +181,8 @@ def test_defaults_resolved():
 
 def test_every_schema_key_is_resolved():
     cfg = resolve(minimal_config())
-    skipped = {"path.segments", "path.orientation.matrix", "ik.seed_deg"}  # alternatives not taken
+    skipped = {"path.segments", "path.orientation.matrix"}  # alternatives not taken
+    skipped |= {k for k in known_keys() if k.endswith("_deg")}  # twins: resolved as K (test_degrees.py)
     # the URDF alternative of a D-H robot (tests/python/test_urdf.py resolves those)
     urdf_keys = ("urdf", "urdf_package", "base_link", "tip_link", "ignore_coulomb_friction")
     skipped |= {f"robot.{k}" for k in urdf_keys}
@@ -480,8 +482,7 @@ BAD_STRUCTURE = [
     (lambda c: c.update(pso=3), "pso: expected a table"),
     (lambda c: c["robot"].pop("dh"), "robot.dh: missing"),
     (lambda c: c["robot"].pop("tau_max"), "robot.tau_max: missing"),
-    (lambda c: c["ik"].pop("seed_deg"), "ik.seed: missing"),
-    (lambda c: c["ik"].update(seed=[0.0] * 6), "ik: give either seed"),
+    (lambda c: c["ik"].update(seed=[0.0] * 6), "ik.seed, ik.seed_deg: both given"),
     (lambda c: c["path"]["orientation"].update(matrix=np.eye(3).tolist()), "path.orientation: give either"),
     (lambda c: c["path"].update(type="segments"), "path.corners: only used with"),
     (
@@ -607,6 +608,12 @@ def test_override_with_bad_value_names_the_key(paper_config):
     expected = r"^pso\.swarm_size: expected an integer, got 'many'$"
     with pytest.raises(ConfigError, match=expected):
         resolve(cfg)
+
+
+def test_no_seed_resolves_to_none_the_core_chooses_the_branch(paper_config):
+    paper_config["ik"].pop("seed_deg")
+    ik = resolve(paper_config)["ik"]
+    assert ik["seed"] is None and ik["branch"] == "auto"
 
 
 def test_override_of_an_alternative_removes_the_other(paper_config):

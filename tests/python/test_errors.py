@@ -411,6 +411,33 @@ def _(tmp):
     tetraj.Problem.from_config(_segments(line))
 
 
+@case("unreachable-no-seed", "a start pose outside the workspace, no ik.seed (no branch found)")
+def _(tmp):
+    cfg = _cfg()
+    del cfg["ik"]["seed_deg"]
+    cfg["path"]["corners"] = (np.array(cfg["path"]["corners"]) + [1.0, 0.0, 0.0]).tolist()
+    tetraj.Problem.from_config(cfg)
+
+
+@case("no-ik-branch", "no IK branch followed inside the joint limits (no ik.seed; every branch listed)")
+def _(tmp):
+    cfg = load_toml(REPO / "examples" / "kuka_kr6_r900.toml")
+    cfg["robot"]["q_min_deg"][4], cfg["robot"]["q_max_deg"][4] = -1.0, 1.0
+    tetraj.Problem.from_config(cfg)
+
+
+@case("ik-branch-with-seed", 'ik.branch other than "auto" with ik.seed (the seed selects the branch)')
+def _(tmp):
+    _build({"ik.branch": "elbow_up"})
+
+
+@case("deg-twin-both", "an angle given in radians and in degrees (K and K_deg)")
+def _(tmp):
+    cfg = _cfg()  # (not by --set: an override of one twin removes the other)
+    cfg["robot"].update(q_min=-3.0, q_min_deg=-170.0)
+    resolve(cfg)
+
+
 @case("singular", "a path through a singular configuration (wrist centre on the axis of joint 1)")
 def _(tmp):
     tetraj.Problem.from_config(_segments({"kind": "line", "start": [0.15, 0, 0.1], "end": [-0.15, 0, 0.1]}))

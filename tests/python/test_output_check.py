@@ -70,7 +70,10 @@ def test_failure_pose_matches_the_oracles(paper_toml, unlimited, run_cli, tmp_pa
     r = run_cli("check", cfg_file, "--json", "-")
     assert r.returncode == 2, r.stderr
     # with --json -, the report goes to stderr and the JSON alone to stdout
-    assert any(line.startswith("UNREACHABLE: segment 5 (line) at s = ") for line in r.stderr.splitlines())
+    # a position limit is reported as one (issue 26), not as an unreachable pose
+    lines = r.stderr.splitlines()
+    assert any(line.startswith("JOINT LIMIT: joint 1 at segment 5 (line), s = ") for line in lines)
+    assert not any(line.startswith("UNREACHABLE") for line in lines)
     doc = json.loads(r.stdout)
     assert doc["reachable"] is False and doc["ik"] is None
     f = doc["failure"]
@@ -159,7 +162,7 @@ def test_a_path_across_a_position_limit_raises_path_error(paper_toml, paper, sid
 
 
 def test_check_names_the_failing_segment_alike_in_both_lines(paper_toml):
-    """`tetraj check` prints 'UNREACHABLE: segment 5 ...' and then the core's message: both lines
+    """`tetraj check` prints 'JOINT LIMIT: joint 1 at segment 5 ...' and then the core's message: both lines
     should name the same segment (the printed labels are 1-based, like 'joint 1')."""
     f = check_path(tilted_config(paper_toml, Q1_MAX))["failure"]
     assert f["segment"] == 4  # 0-based: the 5th segment, the line P32 -> P41

@@ -39,6 +39,23 @@ struct EnumTable<RedundancyObjective> {
        {RedundancyObjective::none, "none"}}};
 };
 
+/// Which branch the automatic choice keeps (IkOptions::branch). The labels are geometric, from the
+/// link frames at the start (so independent of the D-H zeros and signs): the elbow is "up" when frame
+/// 3's origin (the elbow) lies above the line from frame 2's origin (shoulder) to frame 5's (wrist
+/// centre), along the base z; the wrist is "positive" when (z4 x z6) . z5 > 0 (joint 5 bent one way).
+/// Meaningful for 6R arms with parallel axes 2 and 3 and a wrist at frame 5 (most industrial arms).
+enum class IkBranch { automatic, elbow_up, elbow_down, wrist_positive, wrist_negative };
+template <>
+struct EnumTable<IkBranch> {
+  static constexpr const char* field = "IkOptions.branch";
+  static constexpr std::array<std::pair<IkBranch, const char*>, 5> entries{
+      {{IkBranch::automatic, "auto"},
+       {IkBranch::elbow_up, "elbow_up"},
+       {IkBranch::elbow_down, "elbow_down"},
+       {IkBranch::wrist_positive, "wrist_positive"},
+       {IkBranch::wrist_negative, "wrist_negative"}}};
+};
+
 /// The largest IK grid a JointPath accepts, in nodes over the whole path (about 1.6 KB per node for
 /// the grid, its tables and the problem's coefficients, measured: 1e6 nodes ~ 1.6 GB and ~30 s; 1 mm
 /// spacing on a 1 km path).
@@ -68,6 +85,8 @@ struct IkOptions {
   RedundancyObjective redundancy = RedundancyObjective::rest_posture;
   double redundancy_gain = 1.0;  ///< k [1/m]: how strongly z pulls, per metre of path, >= 0
   VectorX rest_posture;          ///< c of "rest_posture" [rad]; empty: the start configuration
+  /// The branch chosen when the Problem is given no seed (docs/robots.md; with a seed: automatic only).
+  IkBranch branch = IkBranch::automatic;
 };
 
 /// Result of one IK solve.

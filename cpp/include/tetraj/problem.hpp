@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "tetraj/enum_names.hpp"
+#include "tetraj/ik_branch.hpp"
 #include "tetraj/joint_path.hpp"
 #include "tetraj/profile.hpp"
 
@@ -178,14 +179,18 @@ class EvalWorkspace {
 /// Immutable and thread-safe (each thread brings its own EvalWorkspace).
 class Problem {
  public:
+  /// An empty q_seed chooses the IK branch automatically (choose_ik_branch, by options.ik.branch).
   /// @throws InputError for a bad option (field "ProblemOptions.samples", "IkOptions.ds", ...) or
-  ///         q_seed ("JointPath.q_seed"); PathError when the path cannot be followed.
+  ///         q_seed ("JointPath.q_seed"; "IkOptions.branch" other than automatic with a seed); PathError
+  ///         when the path cannot be followed (on any branch, without a seed).
   Problem(const RobotModel& robot, const Path& path, const VectorX& q_seed,
           const ProblemOptions& options = {});
 
   const RobotModel& robot() const { return joint_path_->robot(); }
   const Path& path() const { return joint_path_->path(); }
   const JointPath& joint_path() const { return *joint_path_; }
+  /// The automatic IK branch choice (null when a seed was given).
+  const BranchChoice* ik_branch() const { return branch_.get(); }
   const ProblemOptions& options() const { return options_; }
   double path_length() const { return path().length(); }
 
@@ -218,6 +223,7 @@ class Problem {
  private:
   friend class detail::Evaluator;  // reads the kernel tables below
   std::shared_ptr<const JointPath> joint_path_;
+  std::shared_ptr<const BranchChoice> branch_;
   ProblemOptions options_;
   VectorX limits_;
   int quantities_ = 3;

@@ -9,6 +9,7 @@ import numpy as np
 
 from .. import _core
 from .core_fields import config_error, segment_error
+from .degrees import is_twin
 from .errors import ConfigError
 from .schema import _INF, SCHEMA
 from .urdf import _load_urdf_chain, urdf_limit_hints
@@ -250,7 +251,7 @@ def build_path(path: Mapping) -> _core.Path:
 @_rethrow("ik")
 def build_ik_options(ik: Mapping) -> _core.IkOptions:
     """The core IK options of a resolved ``[ik]`` section (the seed is not part of them)."""
-    names = [k for k in SCHEMA["ik"] if k not in ("seed", "seed_deg")]
+    names = [k for k in SCHEMA["ik"] if k != "seed" and not is_twin(SCHEMA["ik"][k])]
     return _core.IkOptions(**{k: ik[k] for k in names if ik[k] is not None})
 
 

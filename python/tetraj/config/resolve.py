@@ -2,12 +2,12 @@
 
 from __future__ import annotations
 
-import math
 import sys
 from collections.abc import Mapping
 from pathlib import Path as _FsPath
 from typing import Any
 
+from .degrees import twin_value
 from .errors import ConfigError, _fail, _unknown_key
 from .path_fields import _resolve_radii
 from .schema import _PATH_TYPE_KEYS, SCHEMA, _check_unknown, _resolve_section
@@ -106,12 +106,14 @@ def _resolve_robot(robot_in: Mapping, ctx: dict) -> tuple[dict, Any]:
                 raise ConfigError(
                     f"robot.{name}: only used with robot.urdf (this robot is given by robot.dh)"
                 )
-        if "dh" not in robot_in:
+        if "dh" not in robot_in and "dh_deg" not in robot_in:
             raise ConfigError(
                 "robot.dh: missing (expected a list of D-H rows [alpha, a, d, theta_offset], one per joint; "
                 "or robot.urdf, a URDF file)"
             )
-        dh = SCHEMA["robot"]["dh"].convert(robot_in["dh"], "robot.dh", ctx)
+        given, dh = twin_value(robot_in, SCHEMA["robot"], "dh", "robot.", ctx)
+        if not given:
+            dh = SCHEMA["robot"]["dh"].convert(robot_in["dh"], "robot.dh", ctx)
         ctx["n"] = len(dh)
         robot = _resolve_section(robot_in, SCHEMA["robot"], "robot.", ctx, skip=_URDF_KEYS)
     return robot, chain  # (q_min < q_max: checked by the core, RobotSpec.joints[i].q_min/q_max)
@@ -180,19 +182,8 @@ def _resolve_poses(path_in: Mapping, path: dict) -> dict:
 
 
 def _resolve_ik(ik_in: Mapping, ctx: dict) -> dict:
-    """The [ik] section, its seed in radians (from ik.seed or ik.seed_deg)."""
-    ik = _resolve_section(ik_in, SCHEMA["ik"], "ik.", ctx)
-    if ik["seed"] is not None and ik["seed_deg"] is not None:
-        raise ConfigError("ik: give either seed [rad] or seed_deg [deg], not both")
-    if ik["seed_deg"] is not None:
-        ik["seed"] = [math.radians(x) for x in ik["seed_deg"]]
-    if ik["seed"] is None:
-        raise ConfigError(
-            "ik.seed: missing (expected the joint configuration [rad] at the start of the path "
-            "that selects the IK branch; or ik.seed_deg in degrees)"
-        )
-    del ik["seed_deg"]
-    return ik
+    """The [ik] section, its seed in radians (from ik.seed or ik.seed_deg; None: chosen by ik.branch)."""
+    return _resolve_section(ik_in, SCHEMA["ik"], "ik.", ctx)
 
 
 def resolve_mode(mode: Mapping, overrides: Mapping[str, Any] | None = None) -> dict:

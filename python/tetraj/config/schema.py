@@ -7,6 +7,7 @@ from collections.abc import Mapping, Sequence
 from typing import Any
 
 from .. import _core
+from .degrees import add_deg_twins, is_twin, twin_value
 from .errors import ConfigError, _fail, _unknown_key
 from .fields import (
     _REQUIRED,
@@ -121,8 +122,11 @@ SCHEMA: dict[str, Any] = {
         },
     },
     "ik": {
-        "seed": _JointVec(None, "IK seed at the start of the path [rad]", nullable=True),
-        "seed_deg": _JointVec(None, "IK seed at the start of the path [deg]", nullable=True),
+        "seed": _JointVec(
+            None,
+            "IK seed at the start of the path [rad] (default: the branch chosen by ik.branch)",
+            nullable=True,
+        ),
         # The value rules of [ik] and [cost] are the core's (IkOptions, ProblemOptions: checked when
         # the Problem is built, the key named through core_fields); only types are checked here.
         "ds": _Float(_CoreDefault("IkOptions", "ds"), "node spacing of the IK grid [m]"),
@@ -150,6 +154,13 @@ SCHEMA: dict[str, Any] = {
         ),
         "redundancy_gain": _Float(_CoreDefault("IkOptions", "redundancy_gain"), "gain k of z(q) [1/m]"),
         "rest_posture": _JointVec(None, "rest posture [rad] (default: the start)", nullable=True),
+        # With no ik.seed the core finds the branches at the start and keeps one (docs/robots.md).
+        "branch": _Enum(
+            "IkBranch",
+            _CoreDefault("IkOptions", "branch"),
+            'IK branch without ik.seed: "auto" (best joint-limit margin), "elbow_up", "elbow_down", '
+            '"wrist_positive" or "wrist_negative"',
+        ),
     },
     "cost": {
         "w1": _Float(_CoreDefault("ProblemOptions", "w1"), "weight of J_t [1/s]"),
@@ -216,8 +227,6 @@ SCHEMA: dict[str, Any] = {
 #: the others (a corner blend is sized by a radius or by path.corner_tolerance: the core refuses both).
 _RADII = (("path", "corner_radius"), ("path", "blend_radius"), ("path", "blend_radii"))
 _ALTERNATIVES = {
-    ("ik", "seed"): (("ik", "seed_deg"),),
-    ("ik", "seed_deg"): (("ik", "seed"),),
     ("path", "orientation", "rpy"): (("path", "orientation", "matrix"),),
     ("path", "orientation", "matrix"): (("path", "orientation", "rpy"),),
     ("mode", "cruise_speed"): (("mode", "total_time"),),
@@ -225,6 +234,8 @@ _ALTERNATIVES = {
     ("path", "corner_tolerance"): _RADII,
     **{radius: (("path", "corner_tolerance"),) for radius in _RADII},
 }
+
+add_deg_twins(SCHEMA, _ALTERNATIVES)  # every angle K also as K_deg (degrees.py)
 
 #: Keys that only apply to one path type.
 _PATH_TYPE_KEYS = {
@@ -267,12 +278,15 @@ def _resolve_section(
     out: dict[str, Any] = {}
     for name, field in schema.items():
         dotted = f"{prefix}{name}"
-        if name in skip:
+        if name in skip or is_twin(field):
             continue
         if isinstance(field, Mapping):
             out[name] = _resolve_section(data.get(name, {}), field, dotted + ".", ctx)
             continue
-        if name in data:
+        given, radians = twin_value(data, schema, name, prefix, ctx)
+        if given:
+            out[name] = radians
+        elif name in data:
             out[name] = field.convert(data[name], dotted, ctx)
         elif field.default is _REQUIRED:
             raise ConfigError(f"{dotted}: missing (expected {field.describe(ctx)}; {field.doc})")
