@@ -41,6 +41,7 @@ void bind_ik(py::module_& m) {
       .def_readonly("feasible", &BranchCandidate::feasible, "followed inside the joint limits")
       .def_readonly("margin", &BranchCandidate::margin, "smallest distance to a position limit [rad]")
       .def_readonly("margin_joint", &BranchCandidate::margin_joint, "its joint (0-based; -1: no limits)")
+      .def_readonly("min_sigma", &BranchCandidate::min_sigma, "smallest singular value of J along the path")
       .def_readonly("rejected", &BranchCandidate::rejected, "why not chosen (empty: the chosen one)")
       .def_readonly("joint", &BranchCandidate::joint, "joint of the failure (-1: not a joint limit)")
       .def_readonly("s", &BranchCandidate::s, "where it failed [m]")

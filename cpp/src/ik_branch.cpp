@@ -152,13 +152,34 @@ void follow(const RobotModel& robot, const Path& path, const IkOptions& options,
     jp = std::make_shared<const JointPath>(robot, path, c.q_start, options, pool);
     c.feasible = true;
     c.margin = limit_margin(*jp, robot.spec(), c.margin_joint);
+    c.min_sigma = jp->diagnostics().min_sigma;
   } catch (const PathError& e) {
-    c.margin = std::numeric_limits<double>::quiet_NaN();
+    c.margin = c.min_sigma = std::numeric_limits<double>::quiet_NaN();
     c.rejected = e.what();
     c.joint = e.joint;
     c.s = e.s;
     c.segment = e.segment;
   }
+}
+
+// Whether feasible candidate c beats b: well-conditioned (sigma_min >= ill_conditioned_tol) first,
+// then the larger joint-limit margin (a tie keeps b, the first found).
+bool better(const BranchCandidate& c, const BranchCandidate& b, const IkOptions& options) {
+  const bool cw = c.min_sigma >= options.ill_conditioned_tol, bw = b.min_sigma >= options.ill_conditioned_tol;
+  return cw != bw ? cw : c.margin > b.margin;
+}
+
+// Why feasible candidate c lost to the chosen one.
+std::string why_not(const BranchCandidate& c, const BranchCandidate& win, const IkOptions& options) {
+  std::ostringstream o;
+  if (c.min_sigma < options.ill_conditioned_tol && win.min_sigma >= options.ill_conditioned_tol)
+    o << "passes near a singularity: smallest singular value of J " << detail::num(c.min_sigma, 4)
+      << " < ik.ill_conditioned_tol " << detail::num(options.ill_conditioned_tol)
+      << " (the chosen: " << detail::num(win.min_sigma, 4) << ")";
+  else
+    o << "smaller joint-limit margin " << detail::num(c.margin, 4) << " rad (joint " << c.margin_joint + 1
+      << ") than the chosen " << detail::num(win.margin, 4) << " rad";
+  return o.str();
 }
 
 }  // namespace
@@ -204,8 +225,7 @@ BranchChoice choose_ik_branch(const RobotModel& robot, const Path& path, const I
       c.rejected = std::string("not ") + to_string(options.branch);
       continue;
     }
-    const int best = choice.chosen;
-    if (best < 0 || c.margin > choice.candidates[static_cast<size_t>(best)].margin) {
+    if (choice.chosen < 0 || better(c, choice.candidates[static_cast<size_t>(choice.chosen)], options)) {
       choice.chosen = static_cast<int>(&c - choice.candidates.data());
       path_out = jp;
     }
@@ -213,12 +233,7 @@ BranchChoice choose_ik_branch(const RobotModel& robot, const Path& path, const I
   if (choice.chosen < 0) no_branch(choice);
   const BranchCandidate& win = choice.candidates[static_cast<size_t>(choice.chosen)];
   for (BranchCandidate& c : choice.candidates)
-    if (c.feasible && c.rejected.empty() && &c != &win) {
-      std::ostringstream o;
-      o << "smaller joint-limit margin " << detail::num(c.margin, 4) << " rad (joint " << c.margin_joint + 1
-        << ") than the chosen " << detail::num(win.margin, 4) << " rad";
-      c.rejected = o.str();
-    }
+    if (c.feasible && c.rejected.empty() && &c != &win) c.rejected = why_not(c, win, options);
   return choice;
 }
 

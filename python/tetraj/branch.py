@@ -20,6 +20,7 @@ def _candidate(c: Any) -> dict:
         "feasible": bool(c.feasible),
         "margin": None if math.isnan(c.margin) else float(c.margin),
         "margin_joint": int(c.margin_joint),
+        "min_sigma": None if math.isnan(c.min_sigma) else float(c.min_sigma),
         "rejected": str(c.rejected),
         "joint": int(c.joint),
         "s": float(c.s),
@@ -30,7 +31,7 @@ def _candidate(c: Any) -> dict:
 def branch_dict(choice: Any) -> dict | None:
     """The choice as plain values (None when ik.seed was given): ``preference``, ``starts``,
     ``chosen`` (index) and ``candidates`` (q_start [rad], elbow, wrist, feasible, margin [rad],
-    margin_joint, rejected: why, joint / s / segment of a failure)."""
+    margin_joint, min_sigma, rejected: why, joint / s / segment of a failure)."""
     if choice is None:
         return None
     return {
@@ -45,11 +46,11 @@ def _degrees(q: Any) -> str:
     return "(" + ", ".join(f"{math.degrees(x):.1f}" for x in q) + ")"
 
 
-def branch_lines(choice: Any) -> list[str]:
-    """The CLI's lines: the chosen branch and each rejected one with why (none when ik.seed was given)."""
-    if choice is None:
+def branch_lines(d: dict | None) -> list[str]:
+    """The CLI's lines of a :func:`branch_dict`: the chosen branch and each rejected one with why (none
+    when ik.seed was given)."""
+    if d is None:
         return []
-    d = branch_dict(choice)
     win = d["candidates"][d["chosen"]]
     margin = (
         "no position limits"

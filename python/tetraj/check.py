@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .branch import branch_dict
 from .config import anchor_paths, apply_overrides, build_path, build_segments, load_toml, resolve_loaded
 from .problem import Problem
 
@@ -55,7 +56,7 @@ def _geometry_report(cfg: Mapping) -> dict:
     report["joints"] = _joints(segments)
     report["tangent_continuous"] = all(j["ok"] for j in report["joints"])
     report["curvature_continuous"] = all(j["curvature_jump"] <= CURVATURE_TOL for j in report["joints"])
-    report.update(corners=None, reachable=None, failure=None, ik=None)
+    report.update(corners=None, reachable=None, failure=None, ik=None, ik_branch=None)
     report["orientation"] = {"kind": cfg["path"]["orientation"].get("kind", "constant")}
     report["payload"] = dict(cfg["robot"]["payload"])
     report["task"] = {k: cfg["ik"][k] for k in ("task", "redundancy", "redundancy_gain")}
@@ -90,7 +91,8 @@ def check_path(config: str | _FsPath | Mapping, overrides: Sequence[str] | Mappi
         is not tangent-continuous), ``failure`` (None, or ``s``, ``segment``, ``kind``, ``joint``,
         ``p``, ``rpy`` of the pose, ``message``) and ``ik`` (when reachable: ``nodes``,
         ``min_sigma``, ``min_sigma_s``, ``min_sigma_segment``, ``ill_conditioned_nodes``,
-        ``max_residual``, per-segment ``segment_min_sigma``, ``q_min``, ``q_max`` [rad]).
+        ``max_residual``, per-segment ``segment_min_sigma``, ``q_min``, ``q_max`` [rad]), ``ik_branch``
+        (when reachable without ik.seed: :func:`tetraj.branch.branch_dict`, else None).
 
     Raises
     ------
@@ -134,6 +136,7 @@ def _path_report(report: dict, cfg: dict, chain: Any) -> None:
         return
     report["reachable"] = True
     report["ik"] = _ik_report(problem.joint_path, path.num_segments)
+    report["ik_branch"] = branch_dict(problem.ik_branch)
 
 
 def _joints(segments: list) -> list[dict]:

@@ -14,7 +14,7 @@ from typing import Any, TextIO
 import numpy as np
 
 from . import __version__, _core
-from .branch import branch_lines
+from .branch import branch_dict, branch_lines
 from .check import CURVATURE_TOL
 from .junctions import STEP_TOL
 from .problem import Problem
@@ -165,7 +165,7 @@ def plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
         f"constraints {settings['constraints']}, bounds {settings['bounds']}, "
         f"{runs} run(s) from seed {settings['seed']}",
         mode_line(problem.mode_settings()),
-        *branch_lines(problem.ik_branch),
+        *branch_lines(branch_dict(problem.ik_branch)),
         "",
     ]
 
@@ -413,7 +413,9 @@ def check_lines(report: Mapping) -> list[str]:
     lines += [_payload_line(report["payload"]), _task_line(report["task"])]
     lines += [_orientation_line(report["orientation"]), ""]
     return lines + (
-        _reachable_lines(report["ik"]) if report["reachable"] else _unreachable_lines(report["failure"])
+        _reachable_lines(report["ik"]) + branch_lines(report.get("ik_branch"))
+        if report["reachable"]
+        else _unreachable_lines(report["failure"])
     )
 
 

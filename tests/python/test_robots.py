@@ -186,9 +186,14 @@ def test_every_branch_reaches_the_start_and_the_chosen_has_the_best_margin(kuka)
     assert chosen.feasible and chosen.rejected == ""
     assert chosen.margin == pytest.approx(margin, abs=1e-12)
     np.testing.assert_array_equal(np.asarray(kuka.joint_path.q_start), np.asarray(chosen.q_start))
-    for c in choice.candidates:
-        if c is not chosen and c.feasible:
-            assert c.margin <= chosen.margin and c.rejected.startswith("smaller joint-limit margin")
+    tol = kuka.config["ik"]["ill_conditioned_tol"]
+    assert chosen.min_sigma == pytest.approx(float(np.min(kuka.joint_path.sigma_min)), abs=0)
+    for i, c in enumerate(choice.candidates):
+        if i != choice.chosen and c.feasible:  # well-conditioned first, then the larger margin
+            if c.min_sigma < tol <= chosen.min_sigma:
+                assert c.rejected.startswith("passes near a singularity")
+            else:
+                assert c.margin <= chosen.margin and c.rejected.startswith("smaller joint-limit margin")
         elif not c.feasible:
             assert c.rejected and math.isnan(c.margin)
 

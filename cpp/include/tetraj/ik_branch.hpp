@@ -1,7 +1,8 @@
 /// @file ik_branch.hpp
 /// The IK branch of a path chosen automatically (no seed given): the branches at the path's start from
 /// a deterministic multi-start, each followed along the whole path, the one inside the joint limits
-/// with the best margin (or a named preference) kept, the others reported with why they were rejected.
+/// with the best margin (or a named preference) kept, well-conditioned branches before ill-conditioned
+/// ones; the others reported with why they were rejected.
 #pragma once
 
 #include <array>
@@ -25,6 +26,9 @@ struct BranchCandidate {
   /// Smallest distance of any joint to its position limits along the path [rad] (inf: no limits);
   /// NaN when not feasible.
   double margin = 0.0;
+  /// Smallest singular value of J along the path (NaN when not feasible): a branch with it below
+  /// IkOptions::ill_conditioned_tol is kept only when every feasible branch is.
+  double min_sigma = 0.0;
   int margin_joint = -1;  ///< the joint (0-based) at that distance (-1: no limits)
   std::string rejected;   ///< why it was not chosen (the PathError, or "margin ... < ..."); empty: chosen
   int joint = -1;         ///< joint of the PathError that rejected it (a joint limit), else -1
