@@ -1298,6 +1298,11 @@ class BranchCandidate:
         its joint (0-based; -1: no limits)
         """
     @property
+    def min_sigma(self) -> float:
+        """
+        smallest singular value of J along the path
+        """
+    @property
     def q_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         the IK solution at s = 0 [rad]

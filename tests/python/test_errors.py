@@ -419,7 +419,10 @@ def _(tmp):
     tetraj.Problem.from_config(cfg)
 
 
-@case("no-ik-branch", "no IK branch followed inside the joint limits (no ik.seed; every branch listed)")
+@case(
+    "no-ik-branch",
+    "no IK branch followed inside the joint limits (no ik.seed; every branch listed, A5 limited to ±1°)",
+)
 def _(tmp):
     cfg = load_toml(REPO / "examples" / "kuka_kr6_r900.toml")
     cfg["robot"]["q_min_deg"][4], cfg["robot"]["q_max_deg"][4] = -1.0, 1.0

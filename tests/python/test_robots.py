@@ -251,7 +251,10 @@ def test_joint_limit_on_every_branch_names_the_joint():
         tetraj.Problem(copy.deepcopy(cfg))
     msg = str(info.value)
     assert msg.startswith("no IK branch at the start of the path from 216 starts")
-    assert info.value.joint == 4 and "joint 5 position q=" in msg and "configuration q=" in msg
+    assert "joint 5 position q=" in msg and "configuration q=" in msg
+    # the error's s, segment and joint: those of the branch that got farthest, a joint limit too
+    e = info.value
+    assert e.joint >= 0 and f"joint {e.joint + 1} position q=" in msg and f"at s={e.s:.8g} m" in msg
 
 
 # ---- the example: planned with defaults, the TCP speed constant over the uniform section ----------
