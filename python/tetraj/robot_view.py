@@ -9,15 +9,16 @@ Poses are the core's (``RobotSolver.link_pose``, ``fk``); only the configuration
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from . import _core
-from .config import anchor_paths, apply_overrides, build_robot, load_toml
+from .config import ConfigError, anchor_paths, apply_overrides, build_robot, load_toml
 from .config.resolve import _resolve_robot
 
 __all__ = ["add_fk", "add_robot_args", "cmd_check_robot", "cmd_fk", "draw_robot", "load_robot", "tool_pose"]
@@ -38,6 +39,17 @@ def _q(values: Sequence[float] | None, n: int, deg: bool) -> np.ndarray:
     """The configuration [rad]: the given values (degrees with deg), or the zero pose."""
     q = np.zeros(n) if not values else np.asarray(values, dtype=float)
     return np.radians(q) if deg else q
+
+
+@contextlib.contextmanager
+def _named(argument: str) -> Iterator[None]:
+    """The core's check of q (``RobotSolver.q``) reported under the command's argument."""
+    try:
+        yield
+    except _core.InputError as e:
+        if getattr(e, "field", None) != "RobotSolver.q":
+            raise
+        raise ConfigError(f"{argument}: {e.detail}") from e
 
 
 def quaternion(R: np.ndarray) -> np.ndarray:
@@ -100,7 +112,9 @@ def fk_lines(robot: _core.RobotModel, q: np.ndarray) -> list[str]:
 def cmd_fk(args: argparse.Namespace) -> int:
     """``tetraj fk CONFIG Q... [--deg]``: the tool pose at q."""
     robot = load_robot(args.config, args.set or ())
-    for line in fk_lines(robot, _q(args.q, robot.dof, args.deg)):
+    with _named("Q"):
+        lines = fk_lines(robot, _q(args.q, robot.dof, args.deg))
+    for line in lines:
         print(line)
     return 0
 
@@ -170,7 +184,8 @@ def cmd_check_robot(args: argparse.Namespace) -> int:
     robot = load_robot(args.config, args.set or ())
     q = _q(args.q, robot.dof, args.deg)
     qdeg = ", ".join(f"{math.degrees(x):.1f}" for x in q)
-    fig = draw_robot(robot, q, f"{robot.spec.name} at q = ({qdeg}) deg")
+    with _named("--q"):
+        fig = draw_robot(robot, q, f"{robot.spec.name} at q = ({qdeg}) deg")
     FigureCanvasAgg(fig)
     fig.savefig(args.png, dpi=100)
     for line in fk_lines(robot, q):

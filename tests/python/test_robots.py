@@ -99,6 +99,12 @@ def test_fk_prints_the_numpy_dh_pose(run_cli, q_deg):
     np.testing.assert_allclose(Rq, T[:3, :3], atol=1e-5)
 
 
+def test_fk_with_the_wrong_joint_count_names_the_argument(run_cli):
+    r = run_cli("fk", KUKA, "0", "1", "--deg")
+    assert r.returncode == 2
+    assert r.stderr.strip() == "tetraj: error: Q: expected 6 values (one per joint), got 2"
+
+
 def test_fk_in_radians_is_the_same_pose(run_cli):
     q = [0.3, -1.2, 1.9, 0.4, -0.7, 2.0]
     r = run_cli("fk", KUKA, *map(str, q))
