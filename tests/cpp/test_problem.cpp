@@ -366,3 +366,41 @@ TEST(SweepKernel, MatchesTheScalarInterpolation) {
     }
   }
 }
+
+namespace {
+
+// The automatic IK branch (no seed; ik_branch.hpp): every candidate reaches the start pose, the chosen
+// one is followed inside the limits with the largest margin, and the choice does not depend on the
+// thread count.
+TEST(IkBranch, WithoutSeedEveryBranchReachesTheStartAndTheBestMarginIsKept) {
+  RobotSpec spec = paper_spec();
+  for (auto& j : spec.joints) {
+    j.q_min = -kPi;
+    j.q_max = kPi;
+  }
+  const RobotModel robot(spec);
+  EXPECT_EQ(tetraj::detail::branch_seeds(robot).size(), 216u);
+  tetraj::ProblemOptions one, two;
+  one.ik.threads = 1;
+  two.ik.threads = 2;
+  const Problem p1(robot, paper_path(), VectorX(), one), p2(robot, paper_path(), VectorX(), two);
+  ASSERT_NE(p1.ik_branch(), nullptr);
+  const tetraj::BranchChoice& c = *p1.ik_branch();
+  ASSERT_GE(c.chosen, 0);
+  RobotSolver solver(robot);
+  const tetraj::PathSample start = paper_path().eval_on(0, 0.0);
+  for (const tetraj::BranchCandidate& b : c.candidates) {
+    const tetraj::Pose pose = solver.fk(b.q_start);
+    EXPECT_LT((pose.p - start.point.p).norm(), 1e-9);
+    EXPECT_LT((pose.R - start.orientation.R).norm(), 1e-9);
+  }
+  const tetraj::BranchCandidate& win = c.candidates[static_cast<size_t>(c.chosen)];
+  EXPECT_TRUE(win.feasible);
+  for (const tetraj::BranchCandidate& b : c.candidates)
+    if (b.feasible && b.min_sigma >= 0.05 && win.min_sigma >= 0.05) EXPECT_LE(b.margin, win.margin);
+  EXPECT_EQ(p1.ik_branch()->chosen, p2.ik_branch()->chosen);
+  EXPECT_EQ(p1.joint_path().q_start(), p2.joint_path().q_start());
+  EXPECT_EQ(Problem(robot, paper_path(), VectorX(), one).joint_path().q_start(), p1.joint_path().q_start());
+}
+
+}  // namespace
