@@ -125,3 +125,38 @@ def test_override_of_a_twin_removes_the_other(paper_config):
     assert resolve(out)["robot"]["qd_max"] == pytest.approx([100 * D] * 6, rel=1e-15)
     back = apply_overrides(out, ["robot.qd_max=2.0"])
     assert "qd_max_deg" not in back["robot"] and resolve(back)["robot"]["qd_max"] == [2.0] * 6
+
+
+def _arc_path(paper_config, **angle) -> dict:
+    cfg = copy.deepcopy(paper_config)
+    arc = {
+        "kind": "arc",
+        "centre": [0.35, 0.0, -0.05],
+        "start": [0.45, 0.0, -0.05],
+        "normal": [0, 0, 1],
+        **angle,
+    }
+    cfg["path"] = {"type": "segments", "segments": [arc], "orientation": cfg["path"]["orientation"]}
+    return cfg
+
+
+def test_arc_angle_deg(paper_config):
+    seg = resolve(_arc_path(paper_config, angle_deg=90.0))["path"]["segments"][0]
+    assert seg["angle"] == pytest.approx(PI / 2, rel=1e-15) and "angle_deg" not in seg
+    with pytest.raises(ConfigError) as info:
+        resolve(_arc_path(paper_config, angle=1.0, angle_deg=90.0))
+    assert str(info.value).startswith("path.segments[0].angle, path.segments[0].angle_deg: both given")
+
+
+def test_orientation_key_rpy_deg(paper_config):
+    cfg = copy.deepcopy(paper_config)
+    keys = [{"s": 0.0, "rpy_deg": [180.0, 0.0, 0.0]}, {"fraction": 1.0, "rpy": [PI, 0.0, PI / 2]}]
+    cfg["path"]["orientation"] = {"kind": "interpolated", "keys": keys}
+    got = resolve(cfg)["path"]["orientation"]["keys"]
+    assert got[0] == {"s": 0.0, "rpy": pytest.approx([PI, 0.0, 0.0], rel=1e-15)}
+    keys[0]["rpy"] = [PI, 0, 0]
+    with pytest.raises(ConfigError) as info:
+        resolve(cfg)
+    assert str(info.value).startswith(
+        "path.orientation.keys[0].rpy, path.orientation.keys[0].rpy_deg: both given"
+    )

@@ -170,7 +170,7 @@ def test_waypoint_keys_place_the_orientation_at_the_corners(paper_config):
         ),
         (
             {"kind": "interpolated", "keys": [{"s": 0}]},
-            "path.orientation.keys[0]: expected exactly one of rpy [rad], matrix",
+            "path.orientation.keys[0]: expected exactly one of rpy [rad], rpy_deg [deg], matrix",
         ),
         (
             {"kind": "interpolated", "keys": [{"s": 0, "rpy": DOWN}, {"fraction": 1.5, "rpy": DOWN}]},

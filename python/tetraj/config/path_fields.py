@@ -6,6 +6,7 @@ import difflib
 from collections.abc import Mapping
 from typing import Any
 
+from .degrees import _DegTwin, is_twin, twin_value
 from .errors import ConfigError, _fail
 from .fields import _Field, _Float, _Int, _Matrix3, _numbers, _Rows, _Vec
 
@@ -67,7 +68,13 @@ class _Segments(_TableList):
 
     KINDS = {
         "line": {"start": _Vec(), "end": _Vec()},
-        "arc": {"centre": _Vec(), "start": _Vec(), "normal": _Vec(), "angle": _Float()},
+        "arc": {
+            "centre": _Vec(),
+            "start": _Vec(),
+            "normal": _Vec(),
+            "angle": _Float(),
+            "angle_deg": _DegTwin("angle", None, "the arc's angle [deg]"),
+        },
         "arc3": {"start": _Vec(), "via": _Vec(), "end": _Vec()},
         "waypoints": {
             "points": _Rows(width=3, min_rows=2, what="points [x, y, z]"),
@@ -97,6 +104,11 @@ class _Segments(_TableList):
                 raise ConfigError(f"{k}.{name}: unknown key for a {kind} segment ({hint}known: {known})")
         seg: dict[str, Any] = {"kind": kind}
         for name, field in fields.items():
+            given, radians = twin_value(item, fields, name, f"{k}.", ctx)
+            if is_twin(field) or given:
+                if given:
+                    seg[name] = radians
+                continue
             if name not in item:
                 if (kind, name) in self.OPTIONAL:
                     if kind == "arc3" and i == 0:
@@ -121,7 +133,9 @@ class _OrientationKeys(_TableList):
     """
 
     WHERE = ("s", "fraction", "waypoint")
-    WHAT = ("rpy", "matrix")
+    WHAT = ("rpy", "rpy_deg", "matrix")
+    #: The key orientation as roll-pitch-yaw in radians, or its _deg twin (degrees.py).
+    RPY = {"rpy": _Vec(), "rpy_deg": _DegTwin("rpy", None, "roll-pitch-yaw [deg]")}
     TABLE = "a table with one of s, fraction, waypoint and one of rpy, matrix"
 
     def describe(self, ctx: dict | None = None) -> str:
@@ -138,6 +152,7 @@ class _OrientationKeys(_TableList):
                     f"(known: {', '.join(self.WHERE + self.WHAT)})"
                 )
         where = [n for n in self.WHERE if n in item]
+        given, rpy = twin_value(item, self.RPY, "rpy", f"{k}.", ctx)  # (both rpy and rpy_deg: refused)
         what = [n for n in self.WHAT if n in item]
         if len(where) != 1:
             raise ConfigError(
@@ -146,7 +161,7 @@ class _OrientationKeys(_TableList):
             )
         if len(what) != 1:
             raise ConfigError(
-                f"{k}: expected exactly one of rpy [rad], matrix (the key orientation), got "
+                f"{k}: expected exactly one of rpy [rad], rpy_deg [deg], matrix (the key orientation), got "
                 f"{', '.join(what) if what else 'none'}"
             )
         w = where[0]
@@ -156,6 +171,8 @@ class _OrientationKeys(_TableList):
             at = _Float(lo=0.0, hi=1.0).convert(item["fraction"], f"{k}.fraction", ctx)
         else:
             at = _Int(lo=0).convert(item["waypoint"], f"{k}.waypoint", ctx)
+        if given:
+            return {w: at, "rpy": rpy}
         if what[0] == "rpy":
             rot: Any = _Vec().convert(item["rpy"], f"{k}.rpy", ctx)
         else:
