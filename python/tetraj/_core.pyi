@@ -1177,7 +1177,7 @@ class IkOptions:
     @property
     def branch(self) -> IkBranch:
         """
-        IkBranch (or its name): the branch kept when the Problem has no seed
+        IK branch without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md)
         """
     @branch.setter
     def branch(self, arg0: IkBranch) -> None:
@@ -1185,41 +1185,47 @@ class IkOptions:
     @property
     def ds(self) -> float:
         """
-        node spacing [m]
+        node spacing of the IK grid [m]
         """
     @ds.setter
     def ds(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def ill_conditioned_tol(self) -> float:
-        ...
+        """
+        flag nodes below this sigma_min (reported, not refused)
+        """
     @ill_conditioned_tol.setter
     def ill_conditioned_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def max_iterations(self) -> int:
-        ...
+        """
+        Newton iterations per node
+        """
     @max_iterations.setter
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_step(self) -> float:
         """
-        [rad]
+        largest Newton step [rad]
         """
     @max_step.setter
     def max_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def min_nodes_per_segment(self) -> int:
-        ...
+        """
+        minimum IK intervals per segment
+        """
     @min_nodes_per_segment.setter
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def redundancy(self) -> RedundancyObjective:
         """
-        RedundancyObjective (or its name): rest_posture, joint_limits, manipulability or none
+        secondary objective of a redundant robot's self-motion
         """
     @redundancy.setter
     def redundancy(self, arg0: RedundancyObjective) -> None:
@@ -1227,7 +1233,7 @@ class IkOptions:
     @property
     def redundancy_gain(self) -> float:
         """
-        k [1/m]
+        gain k of z(q) [1/m]
         """
     @redundancy_gain.setter
     def redundancy_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1242,14 +1248,16 @@ class IkOptions:
         ...
     @property
     def singular_tol(self) -> float:
-        ...
+        """
+        refuse the path below this sigma_min
+        """
     @singular_tol.setter
     def singular_tol(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def task(self) -> IkTask:
         """
-        IkTask (or its name): pose (6-D) or tool_axis (5-D, free about tool z)
+        what the tool follows: the whole pose (6-D) or the tool axis (position and tool z, 5-D)
         """
     @task.setter
     def task(self, arg0: IkTask) -> None:
@@ -1265,7 +1273,7 @@ class IkOptions:
     @property
     def tolerance(self) -> float:
         """
-        |dp| [m] + |dR| [rad]
+        IK convergence [m + rad]: |dp| [m] + |dR| [rad]
         """
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
@@ -1821,7 +1829,7 @@ class ProblemOptions:
     @property
     def cruise(self) -> CruiseMode:
         """
-        structured cruise phase: "closed_form" or "sampled"
+        how the structured evaluation treats the cruise phase
         """
     @cruise.setter
     def cruise(self, arg0: CruiseMode) -> None:

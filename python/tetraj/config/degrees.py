@@ -9,6 +9,7 @@ speed ``robot.qd_max_deg`` is in deg/s, an acceleration in deg/s^2, a jerk in de
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Mapping
 from typing import Any
 
@@ -68,13 +69,13 @@ def add_deg_twins(schema: dict, alternatives: dict) -> None:
         for part in path[:-1]:
             section = section[part]
         name = path[-1]
-        doc = section[name].doc + (" in degrees" if columns is None else " with the angles in degrees")
+        doc = re.sub(r"\brad\b", "deg", section[name].doc)  # (every base doc states its unit)
         items = list(section.items())
         section.clear()
         for key, field in items:
             section[key] = field
             if key == name:
-                section[name + DEG] = _DegTwin(name, columns, doc.replace("[rad", "[deg"))
+                section[name + DEG] = _DegTwin(name, columns, doc)
         twin = (*path[:-1], name + DEG)
         alternatives[path] = (*alternatives.get(path, ()), twin)
         alternatives[twin] = (path,)
