@@ -1,8 +1,9 @@
 // tetraj benchmark: the paper example, measured side by side in one run.
 //
-//   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep]
-//   tetraj_bench --list                                                (the cases, in the order they run)
-//   tetraj_bench --eval-only CASE [--count K] [--laps L] [--spiral]   (a profiler: K evaluations of a case)
+//   tetraj_bench [--rounds N] [--json FILE] [--quick] [--no-sweep] [--only CASE ...] [--cam-rows R ...]
+//   [--cam-joined] tetraj_bench --list                                                (the cases, in the
+//   order they run) tetraj_bench --eval-only CASE [--count K] [--laps L] [--spiral]   (a profiler: K
+//   evaluations of a case)
 //
 // Every figure is a median over N rounds; the two sides of a comparison (structured vs direct, 1 vs 2
 // threads) run interleaved (A, B, A, B, ...) so that a slow spell of a shared machine hits both, and
@@ -10,6 +11,7 @@
 // asserted by tests. --quick is a tiny setting (1 round, small swarm) that the test suite runs so the
 // executable cannot rot; its figures mean nothing. The cases are the table kCases at the end: each is a
 // function of the shared Bench state that prints its lines and adds its keys to the JSON report.
+#include <malloc.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -31,6 +33,7 @@
 #include "../cpp/src/sweep_kernel.hpp"  // sweep_kernel_isa(): which clone of the kernel this CPU runs
 #include "../examples/paper_problem.hpp"
 #include "tetraj/plan.hpp"
+#include "tetraj/pose_path.hpp"
 
 using namespace tetraj;
 using Clock = std::chrono::steady_clock;
@@ -215,8 +218,10 @@ struct Bench {
   bool quick = false;
   Report rep;
   const Problem P = example::paper_problem();
-  int samples = 0;           // the sampled cruise's samples at the paper's x (the evaluate case sets it)
-  volatile double sink = 0;  // keeps the measured calls alive
+  int samples = 0;               // the sampled cruise's samples at the paper's x (the evaluate case sets it)
+  volatile double sink = 0;      // keeps the measured calls alive
+  std::vector<int> cam_rows;     // the cam case's row counts (--cam-rows; empty: its defaults)
+  bool cam_joined_only = false;  // --cam-joined: the joined rows alone (a 100k-row program as given is ~4 GB)
 };
 
 constexpr double kPaperX[3] = {10.498, 8.394, 0.568};  // the paper's Table IV solution
@@ -269,12 +274,12 @@ void sweep_length(Bench& b) {
                   &cpu);
       std::printf("  %-6s %3d  %7.1f m  %8d  %7zu  %7.1f ms  %9.2f us (%5d)   %9.1f us (%6d)\n",
                   spiral ? "spiral" : "laps", laps, C.path_length(), path.num_segments(),
-                  C.joint_path().nodes().size(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples, 1e6 * cpu[1],
+                  C.joint_path().num_nodes(), 1e3 * t_grid, 1e6 * cpu[0], ec.samples, 1e6 * cpu[1],
                   es.samples);
       const std::string key = std::string(spiral ? "sweep_spiral_" : "sweep_length_") + std::to_string(laps);
       rep.num(key + "_m", C.path_length());
       rep.num(key + "_segments", path.num_segments());
-      rep.num(key + "_nodes", static_cast<double>(C.joint_path().nodes().size()));
+      rep.num(key + "_nodes", static_cast<double>(C.joint_path().num_nodes()));
       rep.num(key + "_grid_ms", 1e3 * t_grid);
       rep.num(key + "_closed_form_cpu_us", 1e6 * cpu[0]);
       rep.num(key + "_closed_form_samples", ec.samples);
@@ -389,7 +394,7 @@ void primitives(Bench& b) {
 
 // Case "grid": the `Problem` construction of the paper's example.
 void grid(Bench& b) {
-  const size_t nodes = b.P.joint_path().nodes().size();
+  const size_t nodes = b.P.joint_path().num_nodes();
   const double t_grid =
       per_call(b.rounds, 1, [&] { b.sink = b.sink + example::paper_problem().path_length(); });
   std::printf(
@@ -585,6 +590,147 @@ void sweep_swarm(Bench& b) {
   }
 }
 
+// The resident set and its high-water mark of this process [kB] (/proc/self/status: VmRSS, VmHWM).
+long proc_status_kb(const char* key) {
+  std::ifstream f("/proc/self/status");
+  std::string line;
+  const size_t k = std::strlen(key);
+  while (std::getline(f, line))
+    if (line.compare(0, k, key) == 0 && line.size() > k && line[k] == ':')
+      return std::atol(line.c_str() + k + 1);
+  return -1;
+}
+
+// Returns freed heap to the system and resets the high-water mark (/proc/self/clear_refs "5"), so that
+// VmHWM after a case is that case's peak; false when the kernel does not allow the reset.
+bool reset_peak_rss() {
+  malloc_trim(0);
+  std::ofstream f("/proc/self/clear_refs");
+  f << "5";
+  f.close();
+  return static_cast<bool>(f);
+}
+
+// A raster CAM program as a pose table: zig-zag passes along x over 0.3 m at 1 mm steps (301 rows a pass),
+// `passes` passes spread evenly over 0.3 m in y, on the paper's plane z = -0.05 m with its tool
+// orientation RotX(pi), so that the paper robot reaches it (x 0.2 ... 0.5 m, y -0.15 ... 0.15 m).
+PoseTable raster_poses(int passes) {
+  const double pi = 3.14159265358979323846;
+  PoseTable t;
+  t.source = "the raster";
+  const int per_pass = 301;
+  const double pitch = passes > 1 ? 0.3 / (passes - 1) : 0.0;
+  for (int k = 0; k < passes; ++k)
+    for (int j = 0; j < per_pass; ++j) {
+      PoseRow r;
+      const int i = k % 2 ? per_pass - 1 - j : j;
+      r.pose.R = rot_x(pi);
+      r.pose.p = Vector3(0.2 + 1e-3 * i, -0.15 + pitch * k, -0.05);
+      r.line = static_cast<int>(t.rows.size()) + 1;
+      t.rows.push_back(std::move(r));
+    }
+  return t;
+}
+
+// One CAM-scale plan: the raster's path (corners rounded with 0.4 mm arcs; with `join`, each pass one line),
+// its Problem, optimize() with
+// a 40 x 60 swarm on 2 threads, by phase, and the peak resident memory above what the process held before.
+struct CamRun {
+  int rows = 0, segments = 0;
+  size_t nodes = 0;
+  double setup = 0, swarm = 0, finish = 0, total = 0, eval = 0;  // [s]; eval: one swarm evaluation
+  double cpu = 0;                                                // process CPU time of the plan [s]
+  double peak_mb = 0, kb_per_row = 0;
+  PlanResult result;
+};
+
+CamRun cam_plan(int passes, bool join, bool quick) {
+  CamRun c;
+  const bool reset = reset_peak_rss();
+  const long base_kb = proc_status_kb("VmRSS");
+  const double c0 = process_cpu_seconds();
+  const auto t0 = Clock::now();
+  PlanOptions o;
+  o.swarm.threads = 2;
+  o.swarm.swarm_size = quick ? 8 : 40;
+  o.swarm.iterations = quick ? 4 : 60;
+  {
+    const PoseTable table = raster_poses(passes);
+    c.rows = static_cast<int>(table.rows.size());
+    ProblemOptions po;
+    po.ik.threads = 2;
+    const Problem P(example::paper_robot(), path_from_poses(table, 4e-4, {}, join), example::paper_seed(),
+                    po);
+    c.nodes = P.joint_path().num_nodes();
+    c.segments = P.path().num_segments();
+    c.setup = seconds_since(t0);
+    o.box.t_max = std::max(20.0, P.path_length() / 0.005);  // down to 5 mm/s on average
+    Clock::time_point last = Clock::now();
+    c.result = optimize(P, o, [&](int, int, double) {
+      last = Clock::now();
+      return true;
+    });
+    c.total = seconds_since(t0);
+    c.cpu = process_cpu_seconds() - c0;
+    c.swarm = std::chrono::duration<double>(last - t0).count() - c.setup;
+    c.finish = c.total - c.setup - c.swarm;
+    EvalWorkspace ws(P);
+    ws.set_peak_refinement(0.6);
+    Evaluation e;
+    const Eigen::VectorXd& x = c.result.pso.x;
+    c.eval = per_call(quick ? 1 : 5, quick ? 2 : 200,
+                      [&] { P.evaluate(x(0), x(1), x(2), Mode::structured, ws, e); });
+  }
+  const long peak_kb = reset ? proc_status_kb("VmHWM") : peak_rss_kb();
+  c.peak_mb = peak_kb / 1024.0;
+  c.kb_per_row = static_cast<double>(peak_kb - base_kb) / c.rows;
+  return c;
+}
+
+// Case "cam": the raster CAM program at ~2k and ~20k rows (--cam-rows: that many instead), planned as a
+// user plans a pose file: set-up (the pose table, the path, the Problem: IK grid and tables), the swarm,
+// the best x's re-evaluation + the direct verification; the peak memory and the memory per row.
+void cam(Bench& b) {
+  std::vector<int> rows = b.cam_rows;
+  if (rows.empty()) rows = b.quick ? std::vector<int>{602} : std::vector<int>{2107, 20167};
+  std::printf(
+      "\ncam: a raster of pose rows (zig-zag over 0.3 x 0.3 m at 1 mm steps, 0.4 mm corner arcs), the "
+      "paper\n");
+  std::printf(
+      "robot, optimize() with a 40 x 60 swarm on 2 threads; each row count with the rows as given (one "
+      "segment\n");
+  std::printf(
+      "a row) and joined (path_from_poses(join_collinear): one line a pass); peak memory above the "
+      "process's\n");
+  std::printf(
+      "    rows  rows as  segments    nodes   set-up    swarm   verif.    total  peak RSS  per row  "
+      "set-up/row  1 eval\n");
+  for (int r : rows)
+    for (const bool join : {false, true}) {
+      if (!join && b.cam_joined_only) continue;
+      const int passes = std::max(2, static_cast<int>(std::lround(r / 301.0)));
+      const CamRun c = cam_plan(passes, join, b.quick);
+      std::printf(
+          "  %6d  %-7s  %8d  %7zu  %6.2f s %6.2f s %6.2f s %6.2f s  %6.0f MB  %5.1f kB  %7.1f us  %6.1f us\n",
+          c.rows, join ? "joined" : "given", c.segments, c.nodes, c.setup, c.swarm, c.finish, c.total,
+          c.peak_mb, c.kb_per_row, 1e6 * c.setup / c.rows, 1e6 * c.eval);
+      std::printf("          x = [%.6f, %.6f, %.6f], J = %.9g, feasible %s; CPU time %.2f s\n",
+                  c.result.pso.x(0), c.result.pso.x(1), c.result.pso.x(2), c.result.best.J,
+                  c.result.feasible ? "yes" : "no", c.cpu);
+      const std::string key = "cam_" + std::to_string(c.rows) + (join ? "_joined_" : "_");
+      b.rep.num(key + "segments", c.segments);
+      b.rep.num(key + "nodes", static_cast<double>(c.nodes));
+      b.rep.num(key + "setup_s", c.setup);
+      b.rep.num(key + "swarm_s", c.swarm);
+      b.rep.num(key + "verification_s", c.finish);
+      b.rep.num(key + "total_s", c.total);
+      b.rep.num(key + "cpu_s", c.cpu);
+      b.rep.num(key + "peak_mb", c.peak_mb);
+      b.rep.num(key + "kb_per_row", c.kb_per_row);
+      b.rep.num(key + "eval_us", 1e6 * c.eval);
+    }
+}
+
 // The benchmark: its cases in the order they run and print. --no-sweep skips the sweeps.
 struct Case {
   const char* name;
@@ -604,13 +750,17 @@ const Case kCases[] = {
     {"sweep-length", "grid and one evaluation against the path length (rectangle laps, spiral)", true,
      sweep_length},
     {"sweep-swarm", "the swarm (1 thread) against m x N", true, sweep_swarm},
+    {"cam", "a raster CAM program of ~2k and ~20k pose rows: phases, peak memory, memory per row", true, cam},
 };
 
 // The command line.
 struct Args {
   int rounds = 11;
   bool quick = false, sweep = true, list = false;
-  std::string json, only;  // only: the --eval-only case
+  std::string json, only;          // only: the --eval-only case
+  std::vector<std::string> cases;  // --only: these cases alone
+  std::vector<int> cam_rows;       // --cam-rows
+  bool cam_joined_only = false;    // --cam-joined
   int count = 1000, laps = 1;
   bool spiral = false;
 };
@@ -635,6 +785,12 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.count = std::max(1, std::atoi(argv[++i]));
     } else if (!std::strcmp(argv[i], "--laps") && value) {
       a.laps = std::max(1, std::atoi(argv[++i]));
+    } else if (!std::strcmp(argv[i], "--cam-rows") && value) {
+      a.cam_rows.push_back(std::max(602, std::atoi(argv[++i])));
+    } else if (!std::strcmp(argv[i], "--cam-joined")) {
+      a.cam_joined_only = true;
+    } else if (!std::strcmp(argv[i], "--only") && value) {
+      a.cases.push_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--spiral")) {
       a.spiral = true;
     } else {
@@ -664,7 +820,9 @@ int main(int argc, char** argv) {
   Args a;
   if (!parse_args(argc, argv, a)) {
     std::fprintf(stderr,
-                 "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] [--list] | --eval-only "
+                 "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] [--only CASE] [--cam-rows R] "
+                 "[--cam-joined] [--list] | "
+                 "--eval-only "
                  "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
                  argv[0]);
     return 2;
@@ -680,9 +838,13 @@ int main(int argc, char** argv) {
     return rc;
   }
   Bench b{a.quick ? 1 : a.rounds, a.quick};
+  b.cam_rows = a.cam_rows;
+  b.cam_joined_only = a.cam_joined_only;
   header(b);
   for (const Case& c : kCases)
-    if (a.sweep || !c.sweep) c.run(b);
+    if (a.cases.empty() ? a.sweep || !c.sweep
+                        : std::find(a.cases.begin(), a.cases.end(), c.name) != a.cases.end())
+      c.run(b);
   const long rss = peak_rss_kb();
   std::printf("\npeak memory (max RSS of this process): %.1f MB\n", rss / 1024.0);
   b.rep.num("peak_rss_mb", rss / 1024.0);

@@ -344,14 +344,16 @@ void bind_pose_files(py::module_& m) {
   m.def(
       "path_from_poses",
       [](const PoseTable& table, double blend_radius, const std::string& corner_blend,
-         double corner_tolerance) {
-        return path_from_poses(table, blend_radius, corner_blend_of(corner_blend, corner_tolerance));
+         double corner_tolerance, bool join_collinear) {
+        return path_from_poses(table, blend_radius, corner_blend_of(corner_blend, corner_tolerance),
+                               join_collinear);
       },
       py::arg("table"), py::arg("blend_radius") = 0.0, py::arg("corner_blend") = "arc",
-      py::arg("corner_tolerance") = 0.0,
+      py::arg("corner_tolerance") = 0.0, py::arg("join_collinear") = false,
       "Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation "
       "corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation "
-      "interpolated between the rows (keyed at waypoint_s).");
+      "interpolated between the rows (keyed at waypoint_s); join_collinear: runs of collinear rows of one "
+      "orientation as one line.");
 }
 
 }  // namespace

@@ -1,3 +1,6 @@
+#include <charconv>
+#include <string>
+
 #include "bind.hpp"
 #include "tetraj/problem.hpp"
 
@@ -169,6 +172,58 @@ void bind_results(py::module_& m) {
       .def_readonly("tool_speed", &Trajectory::tool_speed);
 }
 
+// The rows of a (K, C) float64 array as CSV text: values separated by ',', rows ended by '\n', each value
+// as printf's "%.<digits>g" (std::to_chars, general format: the same characters, ~10x numpy.savetxt's speed).
+py::bytes csv_text(const py::array_t<double, py::array::c_style | py::array::forcecast>& a, int digits) {
+  if (a.ndim() != 2)
+    throw InputError("csv_text.a", "expected a 2-D array, got " + std::to_string(a.ndim()) + " dimension(s)");
+  if (digits < 1 || digits > 17)
+    throw InputError("csv_text.digits",
+                     "expected 1 ... 17 significant digits, got " + std::to_string(digits));
+  const py::ssize_t rows = a.shape(0), cols = a.shape(1);
+  const double* v = a.data();
+  std::string out;
+  {
+    py::gil_scoped_release release;
+    out.resize(static_cast<size_t>(rows * cols) * (digits + 8) + static_cast<size_t>(rows) + 1);
+    char* p = out.data();
+    char* const end = out.data() + out.size();
+    for (py::ssize_t i = 0; i < rows; ++i)
+      for (py::ssize_t j = 0; j < cols; ++j) {
+        p = std::to_chars(p, end, v[i * cols + j], std::chars_format::general, digits).ptr;
+        *p++ = j + 1 < cols ? ',' : '\n';
+      }
+    out.resize(static_cast<size_t>(p - out.data()));
+  }
+  return py::bytes(out);
+}
+
+// Streaming export: the sampler of Problem.sample() in blocks, and the CSV text of a block.
+void bind_export(py::module_& m) {
+  m.attr("MAX_EXPORT_SAMPLES") = kMaxExportSamples;
+  py::class_<TrajectorySampler>(m, "TrajectorySampler",
+                                "Problem.sample() a block at a time: the same rows, bit for bit.")
+      .def(py::init([](const Problem& p, const py::object& t_f, const py::object& t_u, const py::object& t_a,
+                       const py::object& dt, const py::object& mode) {
+             const double x[4] = {real_arg(t_f, "sample: t_f"), real_arg(t_u, "sample: t_u"),
+                                  real_arg(t_a, "sample: t_a"), real_arg(dt, "sample: dt")};
+             return std::make_unique<TrajectorySampler>(p, x[0], x[1], x[2], x[3],
+                                                        from_string<Mode>(str_arg(mode, "sample: mode")));
+           }),
+           py::arg("problem"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("dt"),
+           py::arg("mode") = "direct", py::keep_alive<1, 2>())
+      .def_property_readonly("samples", &TrajectorySampler::samples, "samples of the whole trajectory")
+      .def_property_readonly("done", &TrajectorySampler::done, "samples returned so far")
+      .def(
+          "next",
+          [](TrajectorySampler& s, Eigen::Index count) {
+            py::gil_scoped_release release;
+            return s.next(count);
+          },
+          py::arg("count"), "The next min(count, samples - done) samples as a Trajectory.");
+  m.def("csv_text", &csv_text, py::arg("a"), py::arg("digits") = 12,
+        "CSV text (bytes) of a (K, C) array, every value as \"%.<digits>g\".");
+}
 }  // namespace
 
 void bind_problem(py::module_& m) {
@@ -191,11 +246,11 @@ void bind_problem(py::module_& m) {
 
   m.def(
       "trajectory_samples",
-      [](const py::object& t_f, const py::object& dt, const std::string& field) {
+      [](const py::object& t_f, const py::object& dt, const std::string& field, int limit) {
         return trajectory_samples(real_arg(t_f, "trajectory_samples: t_f"),
-                                  real_arg(dt, "trajectory_samples: dt"), field);
+                                  real_arg(dt, "trajectory_samples: dt"), field, limit);
       },
-      py::arg("t_f"), py::arg("dt"), py::arg("field") = "sample.dt",
+      py::arg("t_f"), py::arg("dt"), py::arg("field") = "sample.dt", py::arg("limit") = kMaxTrajectorySamples,
       "Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.");
   m.attr("MAX_TRAJECTORY_SAMPLES") = kMaxTrajectorySamples;
 
@@ -271,6 +326,7 @@ void bind_problem(py::module_& m) {
           },
           py::arg("h"), py::arg("W"), py::arg("sigma"),
           "h, W (3n,), or (4n,) with a joint jerk limit; sigma >= 0.");
+  bind_export(m);  // after Problem, which the sampler takes
 }
 
 }  // namespace tetraj::python

@@ -72,7 +72,13 @@ CruisePeak cubic_abs_max(const double c[4], double u0, double u1) {
 CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_rows,
                          const std::vector<int>& offsets, const std::vector<double>& s0,
                          const std::vector<double>& h, const double* mu, ThreadPool* pool)
-    : n_(n), intervals_(offsets.back()), jerk_(jerk_rows != nullptr), s0_(s0), h_(h), mu_(mu, mu + n) {
+    : n_(n),
+      intervals_(offsets.back()),
+      fields_(jerk_rows ? 5 : 4),
+      jerk_(jerk_rows != nullptr),
+      s0_(s0),
+      h_(h),
+      mu_(mu, mu + n) {
   const int segments = static_cast<int>(offsets.size()) - 1;
   const std::size_t I = static_cast<std::size_t>(intervals_), N = static_cast<std::size_t>(n);
   segment_of_.assign(I, -1);  // the last node of each segment starts no interval
@@ -93,7 +99,8 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
   col3_ = 3 * n_;
   const std::size_t B = static_cast<std::size_t>(blocks_), C = static_cast<std::size_t>(col3_);
-  coef_.resize(I * N * kFields * 4);  // (uninitialised: every entry is written below)
+  coef_.resize(I * N * static_cast<std::size_t>(fields_) *
+               4);  // (uninitialised: every entry is written below)
   amax_.resize(I * C);
   aarg_.resize(I * C);
   ext_.resize(I * N * kExt);
@@ -144,7 +151,8 @@ void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const d
 // The zero "interval" at the last node of a segment: no cubic, maxima and extremes 0.
 void CruiseTable::clear_interval(int k) {
   const std::size_t kk = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n_);
-  std::fill_n(&coef_[kk * N * kFields * 4], N * kFields * 4, 0.0);
+  const std::size_t F = static_cast<std::size_t>(fields_);
+  std::fill_n(&coef_[kk * N * F * 4], N * F * 4, 0.0);
   std::fill_n(&amax_[kk * N * 3], N * 3, 0.0);
   std::fill_n(&aarg_[kk * N * 3], N * 3, 0.0);
   for (int i = 0; i < n_; ++i)
@@ -156,24 +164,24 @@ void CruiseTable::clear_interval(int k) {
 void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows,
                                     int np, const double* mu) {
   const int d = (k - first) - j0;
-  const int group[kFields] = {0, 1, -1, 3, 4};  // column group in the kernel table (g''' apart)
+  const int group[5] = {0, 1, 3, 4, -1};  // column group in the kernel table (g''' apart)
   for (int i = 0; i < n_; ++i) {
-    for (int f = 0; f < kFields; ++f) {
+    for (int f = 0; f < fields_; ++f) {
       double v[4] = {0, 0, 0, 0};
       for (int q = 0; q < 4; ++q) {
         const std::size_t node = static_cast<std::size_t>(first + j0 + q);
         if (f == kG3)
-          v[q] = jerk_rows ? jerk_rows[node * np + i] : 0.0;
+          v[q] = jerk_rows[node * np + i];
         else
           v[q] = rows[(node * 5 + group[f]) * np + i];
       }
-      interval_cubic(v, d, &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + f) * 4]);
+      interval_cubic(v, d, &coef_[((static_cast<std::size_t>(k) * n_ + i) * fields_ + f) * 4]);
     }
     const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
     for (int p = 0; p < 3; ++p) {
-      // (without the jerk table g''' is the zero cubic, whose maximum is 0 at u = 0)
-      const CruisePeak pk =
-          p < 2 || jerk_rows ? cubic_abs_max(coef(k, i, kG1 + p), 0.0, 1.0) : CruisePeak{0.0, 0.0};
+      // (without the jerk table g''' is not tabulated: its maximum is 0 at u = 0)
+      const CruisePeak pk = p < 2 || jerk_rows ? cubic_abs_max(coef(k, i, p < 2 ? kG1 + p : kG3), 0.0, 1.0)
+                                               : CruisePeak{0.0, 0.0};
       amax_[a + p] = pk.value;
       aarg_[a + p] = pk.s;
     }
@@ -411,7 +419,7 @@ double CruiseTable::energy(const CruiseRange& R) const {
 }
 
 CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double best) const {
-  const int f = kG1 + r - 1, col = i * 3 + (r - 1);
+  const int f = r < 3 ? kG1 + r - 1 : kG3, col = i * 3 + (r - 1);
   const double scale = r == 1 ? R.v : r == 2 ? R.v * R.v : R.v * R.v * R.v;
   double top = best / scale;  // what |g^(p)| must beat
   CruisePeak found{0.0, 0.0};

@@ -18,7 +18,8 @@
 ///     two reads; a best-first search halves the runs whose bound can beat the best value so far (or,
 ///     in the swarm, reach `cutoff`) down to single blocks, whose intervals are solved exactly. Its cost
 ///     grows with the logarithm of the cruise's length, not with the length.
-/// Memory: about 2 kB per node interval for 6 joints, plus the block tables (~1 %).
+/// Memory: about 2.2 kB per node interval for 6 joints (2.4 kB with a jerk limit), plus the block tables
+/// (~1 %).
 #pragma once
 
 #include <vector>
@@ -80,8 +81,9 @@ class CruiseTable {
                     std::vector<CruiseSpan>& heap) const;
 
  private:
-  // Fields of the per-interval cubics: g', g'', g''', b, c (each 4 coefficients in u).
-  enum Field { kG1 = 0, kG2 = 1, kG3 = 2, kB = 3, kC = 4, kFields = 5 };
+  // Fields of the per-interval cubics: g', g'', b, c and, with the jerk table only, g''' (each 4
+  // coefficients in u): fields_ of them per joint and interval (4, or 5 with the jerk).
+  enum Field { kG1 = 0, kG2 = 1, kB = 2, kC = 3, kG3 = 4 };
   // Extremes of b, c and mu g' per interval and block: max, min each.
   static constexpr int kExt = 6;
   void locate(int segment, double s, int& k, double& u) const;
@@ -94,7 +96,7 @@ class CruiseTable {
   // Bound on |tau_i| at speed v over blocks lo ... hi: the sparse table's extremes in two reads.
   double span_bound(int i, int lo, int hi, double v) const;
   const double* coef(int k, int i, int field) const {
-    return &coef_[((static_cast<std::size_t>(k) * n_ + i) * kFields + field) * 4];
+    return &coef_[((static_cast<std::size_t>(k) * n_ + i) * fields_ + field) * 4];
   }
   double* ext(int i, int x) { return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_]; }
   const double* ext(int i, int x) const {
@@ -115,13 +117,13 @@ class CruiseTable {
   void integrate(int k, double u0, double u1, double out[6]) const;
   CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
 
-  int n_ = 0, intervals_ = 0, blocks_ = 0;
+  int n_ = 0, intervals_ = 0, blocks_ = 0, fields_ = 4;
   bool jerk_ = false;
   std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
   std::vector<double> s0_, h_;
   std::vector<int> m_;                       // node intervals per segment
   std::vector<double> mu_;                   // n
-  UninitVector<double> coef_;                // intervals x n x kFields x 4
+  UninitVector<double> coef_;                // intervals x n x fields_ x 4
   UninitVector<double> amax_, aarg_;         // intervals x n x 3: max |g^(p)| on the interval and its u
   UninitVector<double> ext_;                 // n x kExt x intervals (contiguous in the interval)
   int col3_ = 0;                             // 3 n: columns of amax_ (joint-major, then p)

@@ -49,12 +49,42 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     : robot_(robot), path_(path), options_(opt) {
   std::unique_ptr<detail::ThreadPool> pool;
   detail::JointPathBuilder(*this).build(q_seed, pool);
+  compact();
 }
 
 JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt,
                      std::unique_ptr<detail::ThreadPool>& pool)
     : robot_(robot), path_(path), options_(opt) {
   detail::JointPathBuilder(*this).build(q_seed, pool);
+  compact();
+}
+
+void JointPath::compact() {
+  q_start_ = nodes_.front().q;
+  for (const JointPathNode& nd : nodes_) {
+    node_s_.push_back(nd.s);
+    node_segment_.push_back(nd.segment);
+    node_sigma_.push_back(nd.sigma_min);
+    node_residual_.push_back(nd.residual);
+  }
+  std::vector<JointPathNode>().swap(nodes_);
+}
+
+std::vector<JointPathNode> JointPath::nodes() const {
+  const int n = robot_.dof();
+  std::vector<JointPathNode> out(num_nodes());
+  for (size_t k = 0; k < out.size(); ++k) {
+    JointPathNode& nd = out[k];
+    nd.s = node_s_[k];
+    nd.segment = node_segment_[k];
+    nd.sigma_min = node_sigma_[k];
+    nd.residual = node_residual_[k];
+    const double* row = table_row(k);
+    VectorX* parts[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
+    for (int p = 0; p < 6; ++p) *parts[p] = Eigen::Map<const VectorX>(row + p * n, n);
+    nd.dddq = Eigen::Map<const VectorX>(dddq_row(k), n);
+  }
+  return out;
 }
 
 void JointPath::interpolate(int segment, double s, double* out, int first_block) const {
@@ -82,32 +112,28 @@ void JointPath::interpolate_rows(const detail::UninitVector<double>& table, int 
     out[i] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
 }
 
-const JointPathNode& JointPath::nearest_node(int segment, double s) const {
+Eigen::Map<const VectorX> JointPath::nearest_q(int segment, double s) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];
   const int m = offsets_[k + 1] - first - 1;
   const int j = std::clamp(static_cast<int>(std::lround((s - path_.boundaries()[k]) / h_[k])), 0, m);
-  return nodes_[static_cast<size_t>(first + j)];
+  return Eigen::Map<const VectorX>(table_row(static_cast<size_t>(first + j)), robot_.dof());
 }
 
 JointPathTable JointPath::table() const {
-  const Eigen::Index K = static_cast<Eigen::Index>(nodes_.size());
+  const Eigen::Index K = static_cast<Eigen::Index>(num_nodes());
   const int n = robot_.dof();
   JointPathTable t;
-  t.s.resize(K);
-  t.segment.resize(K);
-  t.sigma_min.resize(K);
-  t.residual.resize(K);
+  t.s = Eigen::Map<const VectorX>(node_s_.data(), K);
+  t.segment = Eigen::Map<const Eigen::VectorXi>(node_segment_.data(), K);
+  t.sigma_min = Eigen::Map<const VectorX>(node_sigma_.data(), K);
+  t.residual = Eigen::Map<const VectorX>(node_residual_.data(), K);
   RowMatrixX* parts[7] = {&t.q, &t.dq, &t.ddq, &t.a, &t.b, &t.c, &t.dddq};
   for (RowMatrixX* p : parts) p->resize(K, n);
   for (Eigen::Index i = 0; i < K; ++i) {
-    const JointPathNode& nd = nodes_[static_cast<size_t>(i)];
-    t.s(i) = nd.s;
-    t.segment(i) = nd.segment;
-    t.sigma_min(i) = nd.sigma_min;
-    t.residual(i) = nd.residual;
-    const VectorX* src[7] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c, &nd.dddq};
-    for (int p = 0; p < 7; ++p) parts[p]->row(i) = src[p]->transpose();
+    const double* row = table_row(static_cast<size_t>(i));
+    for (int p = 0; p < 6; ++p) parts[p]->row(i) = Eigen::Map<const Eigen::RowVectorXd>(row + p * n, n);
+    t.dddq.row(i) = Eigen::Map<const Eigen::RowVectorXd>(dddq_row(static_cast<size_t>(i)), n);
   }
   return t;
 }

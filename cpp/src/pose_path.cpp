@@ -190,23 +190,54 @@ PoseTable read_pose_file(const std::string& path) {
   return has_suffix(path, ".json") ? parse_pose_json(text, path) : parse_pose_csv(text, path);
 }
 
+namespace {
+
+// Whether row x lies on the line through p along the unit direction d, ahead of p (to 1e-9 m).
+bool on_line(const Vector3& p, const Vector3& d, const Vector3& x) {
+  const Vector3 r = x - p;
+  return r.dot(d) > 0.0 && (r - r.dot(d) * d).norm() <= 1e-9;
+}
+
+// The rows that stay waypoints (0-based, in order). With `join`, an interior row is dropped when it and
+// both its neighbours hold the same orientation (bit for bit) and it lies on the line of its run (the
+// direction from the run's first row to the next, within 1e-9 m): the path through the rest is the
+// same line with the same constant orientation, in one segment instead of one per row.
+std::vector<int> kept_rows(const PoseTable& t, bool join) {
+  const int n = static_cast<int>(t.rows.size());
+  std::vector<int> kept{0};
+  Vector3 d = Vector3::Zero();
+  for (int i = 1; i < n; ++i) {
+    const Pose &a = t.rows[static_cast<size_t>(kept.back())].pose, &x = t.rows[static_cast<size_t>(i)].pose;
+    if (kept.back() == i - 1) d = (x.p - a.p).normalized();  // a new run starts at its first edge
+    const bool drop = join && i + 1 < n && x.R == a.R && x.R == t.rows[static_cast<size_t>(i + 1)].pose.R &&
+                      on_line(a.p, d, x.p) && on_line(a.p, d, t.rows[static_cast<size_t>(i + 1)].pose.p);
+    if (!drop) kept.push_back(i);
+  }
+  return kept;
+}
+
+}  // namespace
+
 // The geometry's and the orientation's refusals name a point or key index (0-based): they are
 // repeated with the row (1-based) and where it is in the file in front. Refusals of the radius or the
 // tolerance keep their field (they name a configuration key) with the row in front when they name a
 // point.
-Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend& blend) {
+Path path_from_poses(const PoseTable& t, double blend_radius, const CornerBlend& blend, bool join_collinear) {
+  const std::vector<int> kept = kept_rows(t, join_collinear);
   std::vector<Vector3> points;
   std::vector<Matrix3> rotations;
-  for (const PoseRow& r : t.rows) {
-    points.push_back(r.pose.p);
-    rotations.push_back(r.pose.R);
+  for (int r : kept) {
+    points.push_back(t.rows[static_cast<size_t>(r)].pose.p);
+    rotations.push_back(t.rows[static_cast<size_t>(r)].pose.R);
   }
-  const int n = static_cast<int>(t.rows.size());
+  const int n = static_cast<int>(kept.size());
   auto row_at = [&](int i) {
-    const int k = std::clamp(i, 0, n - 1);
+    const int k = kept[static_cast<size_t>(std::clamp(i, 0, n - 1))];
     return where(k + 1, t.rows[static_cast<size_t>(k)].at);
   };
-  const std::string legend = " (points[i] and keys[i] are row i+1)";
+  const std::string legend = n == static_cast<int>(t.rows.size())
+                                 ? " (points[i] and keys[i] are row i+1)"
+                                 : " (points[i] and keys[i] are the rows left after joining collinear ones)";
   auto rethrow = [&](const InputError& e, int i) {
     detail::fail("PoseFile.rows", row_at(i) + ": " + e.detail() + legend);
   };

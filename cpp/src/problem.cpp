@@ -42,23 +42,23 @@ constexpr int kDigits = 10;
 
 // The sweep kernel's tables (g', g'', a, b, c per node, g''' with a jerk limit), padded to np joints
 // with zeros: rows written in chunks of 64 nodes on the workers.
-void fill_kernel_tables(const std::vector<JointPathNode>& nodes, int n, int np, bool jerk,
-                        detail::ThreadPool& pool, detail::UninitVector<double>& kernel_table,
+void fill_kernel_tables(const JointPath& jp, int n, int np, bool jerk, detail::ThreadPool& pool,
+                        detail::UninitVector<double>& kernel_table,
                         detail::UninitVector<double>& kernel_jerk) {
-  const size_t N = nodes.size(), P = static_cast<size_t>(np);
+  const size_t N = jp.num_nodes(), P = static_cast<size_t>(np), n_ = static_cast<size_t>(n);
   kernel_table.resize(N * 5 * P);  // (uninitialised: every entry is written below)
   if (jerk) kernel_jerk.resize(N * P);
   auto rows = [&](int c, int) {
     check_interrupt();
     for (size_t k = 64 * static_cast<size_t>(c); k < std::min(N, 64 * static_cast<size_t>(c + 1)); ++k) {
-      const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
+      const double* node = jp.table_row(k) + n_;  // g', g'', a, b, c (after q)
       for (size_t g = 0; g < 5; ++g) {
         double* row = &kernel_table[(k * 5 + g) * P];
-        for (int i = 0; i < np; ++i) row[i] = i < n ? (*parts[g])(i) : 0.0;
+        for (int i = 0; i < np; ++i) row[i] = i < n ? node[g * n_ + static_cast<size_t>(i)] : 0.0;
       }
       if (jerk)
         for (int i = 0; i < np; ++i)
-          kernel_jerk[k * P + static_cast<size_t>(i)] = i < n ? nodes[k].dddq(i) : 0.0;
+          kernel_jerk[k * P + static_cast<size_t>(i)] = i < n ? jp.dddq_row(k)[i] : 0.0;
     }
   };
   pool.run(static_cast<int>((N + 63) / 64), rows);
@@ -186,7 +186,7 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
     const double ds = st.s - ws.s_prev;
     ws.q += ws.g1 * ds + ws.g2 * (0.5 * ds * ds);
   } else {
-    ws.q = P.joint_path().nearest_node(segment, st.s).q;
+    ws.q = P.joint_path().nearest_q(segment, st.s);
   }
   // The prediction is often already within the IK tolerance; aim 100x below it so that q(t) is smooth
   // to well below the tolerance, and accept what meets the tolerance itself. The prediction's error is
@@ -196,7 +196,7 @@ ProfileState compute_sample(const Problem& P, Mode mode, EvalWorkspace::Impl& ws
   const double aim = ik.tolerance * 1e-2;
   detail::IkStatus solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   if (!(solved.residual <= ik.tolerance) && ws.have_q) {  // (from the node again would fail again)
-    ws.q = P.joint_path().nearest_node(segment, st.s).q;
+    ws.q = P.joint_path().nearest_q(segment, st.s);
     solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   }
   if (!(solved.residual <= ik.tolerance)) {
@@ -263,7 +263,7 @@ Problem::Problem(const RobotModel& robot, const Path& path, const VectorX& q_see
   else
     limits_ << robot.tau_max(), robot.qd_max(), robot.qdd_max();
   const int np = (n + 3) / 4 * 4;
-  fill_kernel_tables(joint_path_->nodes(), n, np, quantities_ == 4, *pool, kernel_table_, kernel_jerk_);
+  fill_kernel_tables(*joint_path_, n, np, quantities_ == 4, *pool, kernel_table_, kernel_jerk_);
   kernel_mu_.assign(static_cast<size_t>(np), 0.0);
   for (int i = 0; i < n; ++i) kernel_mu_[static_cast<size_t>(i)] = robot.viscous()(i);
   if (options.cruise == CruiseMode::closed_form) {
@@ -326,14 +326,14 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 
 }  // namespace
 
-double trajectory_samples(double t_f, double dt, const std::string& field) {
+double trajectory_samples(double t_f, double dt, const std::string& field, int limit) {
   require(dt > 0 && std::isfinite(dt), field,
           [&] { return expected("a time step > 0 s", num(dt, kDigits)); });
   const double count = std::floor(t_f / dt * (1 + 1e-12)) + 2;  // t_k = k dt, plus t_f
-  require(count <= kMaxTrajectorySamples, field, [&] {
-    const double dt_min = t_f / (kMaxTrajectorySamples - 2);
+  require(count <= limit, field, [&] {
+    const double dt_min = t_f / (limit - 2);
     const int d = kMessageDigits;
-    return expected("a time step giving at most " + format_count(kMaxTrajectorySamples) +
+    return expected("a time step giving at most " + format_count(limit) +
                         " samples over t_f = " + num(t_f, d) + " s (dt >= " + num(dt_min * (1 + 1e-6), 4) +
                         " s, a rate <= " + num(1.0 / dt_min / (1 + 1e-6), 4) + " Hz)",
                     "dt = " + num(dt, d) + " s (" + num(count, d) + " samples)");
@@ -342,23 +342,38 @@ double trajectory_samples(double t_f, double dt, const std::string& field) {
 }
 
 Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode mode) const {
-  const Profile prof(t_f, t_u, t_a, path_length());
+  const Profile prof(t_f, t_u, t_a, path_length());  // x first, then dt (the order of the checks)
   trajectory_samples(t_f, dt);
-  const double steps = std::floor(t_f / dt * (1 + 1e-12));
-  const Eigen::Index last = static_cast<Eigen::Index>(steps);
-  const bool add_end = t_f - last * dt > 1e-9 * t_f;
-  const Eigen::Index K = last + 1 + (add_end ? 1 : 0);
-  EvalWorkspace wsp(*this);
-  EvalWorkspace::Impl& ws = *wsp.impl_;
+  TrajectorySampler sampler(*this, t_f, t_u, t_a, dt, mode);
+  return sampler.next(sampler.samples());
+}
+
+TrajectorySampler::TrajectorySampler(const Problem& problem, double t_f, double t_u, double t_a, double dt,
+                                     Mode mode)
+    : problem_(problem), profile_(t_f, t_u, t_a, problem.path_length()), dt_(dt), mode_(mode), ws_(problem) {
+  trajectory_samples(t_f, dt, "sample.dt", kMaxExportSamples);
+  last_ = static_cast<Eigen::Index>(std::floor(t_f / dt * (1 + 1e-12)));
+  const bool add_end = t_f - last_ * dt > 1e-9 * t_f;
+  samples_ = last_ + 1 + (add_end ? 1 : 0);
+}
+
+Trajectory TrajectorySampler::next(Eigen::Index count) {
+  require(count >= 1, "TrajectorySampler.count",
+          [&] { return expected("a block of >= 1 samples", std::to_string(count)); });
+  const Eigen::Index K = std::min(count, samples_ - next_);
+  EvalWorkspace::Impl& ws = *ws_.impl_;
+  const Profile& prof = profile_;
+  const double t_f = prof.t_f();
   Trajectory tr;
   resize(tr, K, ws.n);
-  for (Eigen::Index k = 0; k < K; ++k) {
+  for (Eigen::Index r = 0; r < K; ++r, ++next_) {
     check_interrupt();
-    const double t = k <= last ? std::min(k * dt, t_f) : t_f;
+    const Eigen::Index k = next_;
+    const double t = k <= last_ ? std::min(k * dt_, t_f) : t_f;
     const int phase = prof.phase_index(t);
-    const int seg = path().segment_index(prof.at_phase(phase, t).s);
-    const ProfileState st = detail::compute_sample(*this, mode, ws, prof, t, phase, seg);
-    fill_row(tr, k, t, st, seg, ws, *this);
+    const int seg = problem_.path().segment_index(prof.at_phase(phase, t).s);
+    const ProfileState st = detail::compute_sample(problem_, mode_, ws, prof, t, phase, seg);
+    fill_row(tr, r, t, st, seg, ws, problem_);
   }
   return tr;
 }

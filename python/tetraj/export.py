@@ -1,4 +1,4 @@
-"""Writing results: JSON documents and trajectory CSV files.
+"""Writing results: JSON documents and trajectory files (CSV, or .npz for long programs).
 
 Every file is written atomically (:func:`atomic_write`): into a temporary file in the same directory,
 then renamed over the target, so an error or a Ctrl-C during the write leaves either the previous
@@ -12,12 +12,14 @@ import errno
 import json
 import os
 import tempfile
+import zipfile
 from collections.abc import Iterator, Mapping
 from pathlib import Path
 from typing import IO, Any
 
 import numpy as np
 
+from . import _core
 from .results import to_plain
 
 __all__ = [
@@ -26,8 +28,15 @@ __all__ = [
     "to_jsonable",
     "write_json",
     "trajectory_columns",
+    "trajectory_table",
     "write_trajectory_csv",
+    "write_trajectory_blocks",
+    "stream_trajectory",
+    "TRAJECTORY_BLOCK",
 ]
+
+#: Samples per block of :func:`stream_trajectory` (~3 MB of values for 6 joints).
+TRAJECTORY_BLOCK = 10000
 
 
 def _umask() -> int:
@@ -121,6 +130,37 @@ def trajectory_columns(dof: int, jerk: bool = False) -> list[str]:
     return cols
 
 
+def trajectory_table(trajectory: Any, dof: int | None = None, jerk: bool = False) -> np.ndarray:
+    """The (samples, columns) float64 array of :func:`trajectory_columns` of a sampled trajectory.
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        A :class:`tetraj.Trajectory`, a ``tetraj._core.Trajectory`` or any object with the same arrays.
+    dof : int, optional
+        Number of joints; checked against the trajectory's arrays (default: taken from them).
+    jerk : bool
+        Also the joint jerk ``trajectory.qddd`` (last).
+    """
+    q = np.asarray(trajectory.q, dtype=float)
+    n = q.shape[1] if dof is None else int(dof)
+    if q.ndim != 2 or q.shape[1] != n:
+        raise ValueError(f"write_trajectory_csv: q has shape {q.shape}, expected (samples, {n})")
+    k = q.shape[0]
+    blocks = [
+        np.asarray(getattr(trajectory, name), dtype=float).reshape(k, 1) for name in ("t", "s", "sd", "sdd")
+    ]
+    for name in ("q", "qd", "qdd", "tau") + (("qddd",) if jerk else ()):
+        a = np.asarray(getattr(trajectory, name), dtype=float)
+        if a.shape != (k, n):
+            raise ValueError(f"write_trajectory_csv: {name} has shape {a.shape}, expected ({k}, {n})")
+        blocks.append(a)
+        if name == "tau":
+            blocks.append(np.asarray(trajectory.tool_position, dtype=float).reshape(k, 3))
+            blocks.append(np.asarray(trajectory.tool_speed, dtype=float).reshape(k, 1))
+    return np.hstack(blocks)
+
+
 def write_trajectory_csv(
     trajectory: Any, path: str | Path, dof: int | None = None, jerk: bool = False
 ) -> Path:
@@ -129,7 +169,7 @@ def write_trajectory_csv(
     Columns: t [s], s [m], sd [m/s], sdd [m/s^2], q1..qn [rad], qd1..qdn [rad/s],
     qdd1..qddn [rad/s^2], tau1..taun [N m], x, y, z (tool position by FK) [m], speed (tool
     speed) [m/s]; with ``jerk`` (the CLI sets it when a jerk limit is set) then qddd1..qdddn
-    [rad/s^3], last so that the other columns keep their positions.
+    [rad/s^3], last so that the other columns keep their positions. Every value as ``%.12g``.
 
     Parameters
     ----------
@@ -147,34 +187,92 @@ def write_trajectory_csv(
     pathlib.Path
         The file written.
     """
-    q = np.asarray(trajectory.q, dtype=float)
-    n = q.shape[1] if dof is None else int(dof)
-    if q.ndim != 2 or q.shape[1] != n:
-        raise ValueError(f"write_trajectory_csv: q has shape {q.shape}, expected (samples, {n})")
-    k = q.shape[0]
-    blocks = [
-        np.asarray(getattr(trajectory, name), dtype=float).reshape(k, 1) for name in ("t", "s", "sd", "sdd")
-    ]
-    for name in ("q", "qd", "qdd", "tau"):
-        a = np.asarray(getattr(trajectory, name), dtype=float)
-        if a.shape != (k, n):
-            raise ValueError(f"write_trajectory_csv: {name} has shape {a.shape}, expected ({k}, {n})")
-        blocks.append(a)
-    blocks.append(np.asarray(trajectory.tool_position, dtype=float).reshape(k, 3))
-    blocks.append(np.asarray(trajectory.tool_speed, dtype=float).reshape(k, 1))
-    if jerk:
-        a = np.asarray(trajectory.qddd, dtype=float)
-        if a.shape != (k, n):
-            raise ValueError(f"write_trajectory_csv: qddd has shape {a.shape}, expected ({k}, {n})")
-        blocks.append(a)
+    table = trajectory_table(trajectory, dof, jerk)
+    n = np.asarray(trajectory.q).shape[1] if dof is None else int(dof)
+    return write_trajectory_blocks(path, trajectory_columns(n, jerk), [table], fmt="csv")
+
+
+def write_trajectory_blocks(
+    path: str | Path,
+    columns: list[str],
+    blocks: Any,
+    samples: int | None = None,
+    fmt: str | None = None,
+) -> Path:
+    """Write trajectory tables (each samples x ``columns``, in order) as one file: ``fmt`` "npz"
+    (``trajectory`` and ``columns``, see :func:`stream_trajectory`; ``samples``: the rows of all blocks,
+    which the .npy header needs up front, default: a list's total) or "csv" (a header row, every value
+    as ``%.12g``); default by the extension (``.npz``, else CSV). ``blocks`` may be an iterator: one
+    block is held at a time."""
     path = Path(path)
-    with atomic_write(path) as f:
-        np.savetxt(
-            f,
-            np.hstack(blocks),
-            delimiter=",",
-            fmt="%.12g",
-            header=",".join(trajectory_columns(n, jerk)),
-            comments="",
-        )
+    fmt = fmt or ("npz" if path.suffix.lower() == ".npz" else "csv")
+    with atomic_write(path, "wb") as f:
+        if fmt == "npz":
+            rows = sum(len(b) for b in blocks) if samples is None else int(samples)
+            _write_npz(f, columns, rows, iter(blocks))
+        else:
+            f.write((",".join(columns) + "\n").encode())
+            for table in blocks:
+                f.write(_core.csv_text(table))
     return path
+
+
+def stream_trajectory(
+    problem: Any,
+    x: Any,
+    path: str | Path,
+    rate: float | None = None,
+    block: int = TRAJECTORY_BLOCK,
+) -> Path:
+    """Sample the plan at ``rate`` and write it block by block, never holding it whole.
+
+    The samples are ``Problem.sample(*x, dt=1/rate, mode="direct")``'s, bit for bit
+    (``tetraj._core.TrajectorySampler``: one IK warm start carried from block to block), in the
+    columns of :func:`trajectory_columns`. By the file's extension: ``.npz`` writes one float64 array
+    ``trajectory`` (samples x columns, the exact doubles) and ``columns`` (their names), read back by
+    ``numpy.load``; any other name a CSV with a header row, every value as ``%.12g`` (the same text as
+    :func:`write_trajectory_csv`). Memory is one block whatever the length; the file holds at most
+    ``_core.MAX_EXPORT_SAMPLES`` samples (InputError naming ``output.rate`` beyond).
+
+    Parameters
+    ----------
+    problem : tetraj.Problem
+        The planned problem (its ``output.rate`` unless ``rate`` is given, its joint jerk column when it
+        has a jerk limit).
+    x : array (3,)
+        The timing [t_f, t_u, t_a] [s].
+    path : str or pathlib.Path
+        Output file (``.npz`` or CSV).
+    rate : float, optional
+        Sample rate [Hz] (default ``problem.output_rate``).
+    block : int
+        Samples per block (default :data:`TRAJECTORY_BLOCK`).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written (atomically, :func:`atomic_write`).
+    """
+    rate = problem.output_rate if rate is None else float(rate)
+    t_f, t_u, t_a = (float(v) for v in x)
+    _core.trajectory_samples(t_f, 1.0 / rate, "output.rate", _core.MAX_EXPORT_SAMPLES)
+    sampler = _core.TrajectorySampler(problem._core, t_f, t_u, t_a, 1.0 / rate, "direct")
+    columns = trajectory_columns(problem.dof, problem.has_jerk_limit)
+    blocks = (
+        trajectory_table(sampler.next(block), problem.dof, problem.has_jerk_limit)
+        for _ in range(-(-sampler.samples // block))
+    )
+    return write_trajectory_blocks(path, columns, blocks, sampler.samples)
+
+
+def _write_npz(f: IO[bytes], columns: list[str], samples: int, blocks: Iterator[np.ndarray]) -> None:
+    """An .npz (a zip of .npy files, stored) of ``trajectory`` (samples x columns, float64, C order:
+    written one block of rows at a time) and ``columns``."""
+    with zipfile.ZipFile(f, "w", compression=zipfile.ZIP_STORED, allowZip64=True) as z:
+        with z.open("trajectory.npy", "w", force_zip64=True) as m:
+            header = {"descr": "<f8", "fortran_order": False, "shape": (samples, len(columns))}
+            np.lib.format.write_array_header_2_0(m, header)
+            for table in blocks:
+                m.write(np.ascontiguousarray(table, dtype="<f8").tobytes())
+        with z.open("columns.npy", "w") as m:
+            np.lib.format.write_array(m, np.array(columns))

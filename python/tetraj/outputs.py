@@ -13,7 +13,14 @@ import numpy as np
 from . import __version__, _core, _import_seconds
 from .config.errors import ConfigError
 from .corners import corner_dict
-from .export import check_output_file, write_json, write_trajectory_csv
+from .export import (
+    check_output_file,
+    stream_trajectory,
+    trajectory_columns,
+    trajectory_table,
+    write_json,
+    write_trajectory_blocks,
+)
 from .problem import Problem
 from .results import Result
 
@@ -34,11 +41,16 @@ def check_json_target(path: str | None) -> None:
         check_output_file(path)
 
 
+#: Samples of the trajectory the figures draw: a longer plan is drawn at t_f / PLOT_SAMPLES (the file
+#: keeps output.rate).
+PLOT_SAMPLES = 200_000
+
+
 def check_output_rate(problem: Problem, t_max: float) -> None:
     """``output.rate`` refused before planning when a plan up to ``pso.t_max`` would give a trajectory
-    larger than the core samples (the core's bound; nothing is written)."""
+    file of more than ``_core.MAX_EXPORT_SAMPLES`` samples (the core's bound; nothing is written)."""
     try:
-        _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate")
+        _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate", _core.MAX_EXPORT_SAMPLES)
     except _core.InputError as e:
         raise ConfigError(
             f"output.rate = {problem.output_rate:g} Hz: {e.detail} (t_f can reach pso.t_max)"
@@ -86,6 +98,24 @@ class Phases:
         return f"Time by phase: {parts}; total {self.total():.2f} s"
 
 
+def _write_trajectory(problem: Problem, x: np.ndarray, out_dir: Path, plots: bool) -> tuple[Any, list[Path]]:
+    """trajectory.csv (or .npz: ``output.format``) at ``output.rate``, and with ``plots`` the trajectory
+    the figures draw: the file's own samples when they are at most PLOT_SAMPLES (sampled once), else
+    the file is streamed (:func:`tetraj.export.stream_trajectory`, the same bytes) and the figures get
+    PLOT_SAMPLES samples."""
+    fmt = problem.config["output"]["format"]
+    target = out_dir / f"trajectory.{fmt}"
+    dt, t_f = 1.0 / problem.output_rate, float(x[0])
+    if plots and _core.trajectory_samples(t_f, dt, "output.rate", _core.MAX_EXPORT_SAMPLES) <= PLOT_SAMPLES:
+        traj = problem.sample(*x, dt=dt, mode="direct")
+        table = trajectory_table(traj, problem.dof, jerk=problem.has_jerk_limit)
+        columns = trajectory_columns(problem.dof, problem.has_jerk_limit)
+        return traj, [write_trajectory_blocks(target, columns, [table], fmt=fmt)]
+    written = [stream_trajectory(problem, x, target)]
+    traj = problem.sample(*x, dt=max(dt, t_f / PLOT_SAMPLES), mode="direct") if plots else None
+    return traj, written
+
+
 def write_plan_files(
     problem: Problem,
     doc: dict,
@@ -99,10 +129,7 @@ def write_plan_files(
     result.json with the time of every phase before it."""
     phases = phases or Phases()
     out_dir.mkdir(parents=True, exist_ok=True)
-    traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
-    written = [
-        write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof, jerk=problem.has_jerk_limit)
-    ]
+    traj, written = _write_trajectory(problem, x, out_dir, figs is not None)
     phases.lap("export")
     if figs is not None:
         switching = list(problem.profile(*x).switching_times)

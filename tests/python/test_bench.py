@@ -37,6 +37,14 @@ def test_bench_batch_quick_plans_every_variant_in_both_cruise_modes(tmp_path):
             assert doc[key + "_plans_per_cpu_s"] > 0
 
 
+def test_bench_export_quick_times_every_writer(tmp_path):
+    doc = run_quick("bench_export.py", tmp_path / "export.json")
+    assert doc["samples"] == 1051  # the paper's plan at 100 Hz: t = 0, 0.01, ..., 10.49 and t_f
+    assert doc["npz_bytes"] > 1051 * 32 * 8 and doc["csv_bytes"] > 0
+    for key in ("savetxt_s", "csv_text_s", "npz_s", "stream_csv_s", "stream_npz_s"):
+        assert doc[key] > 0
+
+
 def test_plan_reports_time_by_phase(run_cli, tmp_path):
     out = tmp_path / "plan.json"
     run = run_cli(

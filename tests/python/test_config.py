@@ -175,7 +175,7 @@ def test_defaults_resolved():
         "seed": 1,
         "threads": 0,
     }
-    assert cfg["output"] == {"rate": 1000.0}
+    assert cfg["output"] == {"rate": 1000.0, "format": "csv"}
 
 
 def test_every_schema_key_is_resolved():
@@ -186,6 +186,7 @@ def test_every_schema_key_is_resolved():
     skipped |= {f"robot.{k}" for k in urdf_keys}
     # keys of the other path types and of an interpolated orientation
     skipped |= {"path.points", "path.blend_radius", "path.blend_radii", "path.junction_blend", "path.file"}
+    skipped |= {"path.join_collinear"}  # poses only
     skipped |= {"path.orientation.kind", "path.orientation.keys"}
     for key in known_keys():
         node = cfg

@@ -585,7 +585,7 @@ def _(tmp):
 
 
 @case(
-    "cli-output-rate", "an output.rate giving more than 2e6 samples up to pso.t_max (refused before planning)"
+    "cli-output-rate", "an output.rate giving more than 2e7 samples up to pso.t_max (refused before planning)"
 )
 def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--out", "{tmp}/out", "--set", "output.rate=1e9")

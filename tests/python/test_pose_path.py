@@ -382,3 +382,34 @@ def test_radius_or_tolerance_on_a_pose_path():
     assert all(abs(c.deviation - 1e-4) < 1e-15 for c in path.corner_blends)
     path = tetraj.load(cam, overrides={"path.corner_tolerance": 1e-4, "path.blend_radius": 0.005}).path
     assert all(abs(1 / c.max_curvature - 0.005) < 1e-15 for c in path.corner_blends)
+
+
+def _raster_csv(tmp_path, turn_row=None):
+    """Two 6-row passes along x at 1 mm (an L-shaped zig-zag: x out, a 3 mm step in y, x back), tool
+    down; with ``turn_row`` that row's yaw is 0.1 rad (its run is then not one orientation)."""
+    rows = [(0.3 + 1e-3 * i, 0.0) for i in range(6)] + [(0.305 - 1e-3 * i, 3e-3) for i in range(6)]
+    text = "x,y,z,roll,pitch,yaw\n" + "".join(
+        f"{x!r},{y!r},0.1,3.141592653589793,0.0,{0.1 if k == turn_row else 0.0}\n"
+        for k, (x, y) in enumerate(rows)
+    )
+    path = tmp_path / "raster.csv"
+    path.write_text(text)
+    return core.read_pose_csv(str(path))
+
+
+def test_join_collinear_makes_each_pass_one_line_of_the_same_path(tmp_path):
+    table = _raster_csv(tmp_path)
+    given = core.path_from_poses(table, 4e-4)
+    joined = core.path_from_poses(table, 4e-4, join_collinear=True)
+    # as given: 5 + 1 + 5 edges, two of them shortened by the arcs at the two corners; joined: 3 lines
+    assert (given.num_segments, joined.num_segments) == (13, 5)
+    assert abs(joined.length - given.length) < 1e-14
+    for s in np.linspace(0.0, given.length, 401):
+        a, b = given.eval(s), joined.eval(s)
+        assert np.linalg.norm(a.p - b.p) < 1e-14 and O.rotation_angle(a.R, b.R) < 1e-12
+
+
+def test_join_collinear_keeps_a_row_whose_orientation_differs(tmp_path):
+    # row 3 turns: rows 2-4 stay waypoints (their orientations are keys), rows 5 and 8-11 are joined
+    joined = core.path_from_poses(_raster_csv(tmp_path, turn_row=2), 4e-4, join_collinear=True)
+    assert joined.num_segments == 8

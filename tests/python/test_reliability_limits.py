@@ -171,7 +171,7 @@ def test_cli_runs_and_output_rate_are_refused_before_planning(tmp_path, capsys):
     assert code == 2
     # oracle: a plan may last up to pso.t_max = 20 s: 20 s x 1e9 Hz + 2 samples
     assert line.startswith(
-        "tetraj: error: output.rate = 1e+09 Hz: expected a time step giving at most 2e6 samples"
+        "tetraj: error: output.rate = 1e+09 Hz: expected a time step giving at most 2e7 samples"
     )
     assert line.endswith(f"({20 * 10**9 + 2:.6g} samples) (t_f can reach pso.t_max)")
     assert not out.exists()  # refused before planning: no empty output folder

@@ -94,14 +94,27 @@ class JointPath {
   const Path& path() const { return path_; }
   const RobotModel& robot() const { return robot_; }
   const IkOptions& options() const { return options_; }
-  const std::vector<JointPathNode>& nodes() const { return nodes_; }
+  /// The nodes, built from the grid's tables (a copy: the JointPath keeps its nodes only as the tables
+  /// that interpolate() reads, so that a long path holds each value once).
+  std::vector<JointPathNode> nodes() const;
+  /// Number of nodes.
+  std::size_t num_nodes() const { return node_s_.size(); }
+  /// Node k's row of the interpolation table: q, g', g'', a, b, c (6 blocks of n).
+  const double* table_row(std::size_t k) const {
+    return &table_[k * static_cast<std::size_t>(6 * robot_.dof())];
+  }
+  /// Node k's third derivative g''' (n values).
+  const double* dddq_row(std::size_t k) const {
+    return &jerk_table_[k * static_cast<std::size_t>(3 * robot_.dof()) +
+                        static_cast<std::size_t>(2 * robot_.dof())];
+  }
   /// Index of the first node of each segment (size num_segments()+1; last = nodes().size()).
   const std::vector<int>& segment_offsets() const { return offsets_; }
   const JointPathDiagnostics& diagnostics() const { return diag_; }
   /// The nodes as arrays.
   JointPathTable table() const;
   /// q at the start of the path (the branch selected by the seed).
-  const VectorX& q_start() const { return nodes_.front().q; }
+  const VectorX& q_start() const { return q_start_; }
   /// True when the robot has more joints than the task (IkOptions::task) has dimensions: g(s) is the
   /// integrated flow of docs/redundancy.md, and direct mode follows it (redundant_sample()).
   bool redundant() const { return redundant_; }
@@ -115,14 +128,17 @@ class JointPath {
   void interpolate_jerk(int segment, double s, double* out) const;
   /// Node spacing on segment k [m] (nodes are uniform on each segment).
   double spacing(int segment) const { return h_.at(static_cast<size_t>(segment)); }
-  /// Node nearest to s on segment (for warm starts).
-  const JointPathNode& nearest_node(int segment, double s) const;
+  /// q of the node nearest to s on segment (for warm starts).
+  Eigen::Map<const VectorX> nearest_q(int segment, double s) const;
 
  private:
   RobotModel robot_;
   Path path_;
   IkOptions options_;
-  std::vector<JointPathNode> nodes_;
+  std::vector<JointPathNode> nodes_;  // during the build only (compact() frees it)
+  std::vector<double> node_s_, node_sigma_, node_residual_;
+  std::vector<int> node_segment_;
+  VectorX q_start_;
   std::vector<int> offsets_;
   std::vector<double> h_;                    // node spacing per segment
   detail::UninitVector<double> table_;       // nodes x (6 n), row-major, for interpolate()
@@ -132,6 +148,8 @@ class JointPath {
                         double* out, int first_column) const;
   JointPathDiagnostics diag_;
   bool redundant_ = false;
+  // After the build: each node's s, segment, sigma_min, residual kept, its vectors only in the tables.
+  void compact();
   friend class detail::JointPathBuilder;  // the constructor's phases (cpp/src/joint_path_build.hpp)
 };
 

@@ -78,6 +78,10 @@ PoseTable read_pose_file(const std::string& path);
 ///         duplicate point, a reversal, blends that overlap (do not fit on an edge), two rows whose
 ///         orientations are pi apart or more; the radius ("from_waypoints.radius") or tolerance
 ///         ("CornerBlend.tolerance", "CornerBlend.kind") fields for their own refusals.
-Path path_from_poses(const PoseTable& table, double blend_radius, const CornerBlend& blend = {});
+/// With `join_collinear`, runs of rows on one line (within 1e-9 m) holding one orientation (bit for bit)
+/// become one line segment through their ends: the same path, with one segment (and its grid) per run
+/// instead of one per row (a raster CAM program: docs/cam-paths.md). Messages then name the kept rows.
+Path path_from_poses(const PoseTable& table, double blend_radius, const CornerBlend& blend = {},
+                     bool join_collinear = false);
 
 }  // namespace tetraj

@@ -65,9 +65,16 @@ inline constexpr int kMaxEvaluationSamples = 4000000;
 /// (2e6: ~700 MB, and a CSV of ~700 MB).
 inline constexpr int kMaxTrajectorySamples = 2000000;
 
+/// Samples of one exported trajectory file (TrajectorySampler, output.rate): the export streams in blocks
+/// and holds none of it whole, so the bound is the file's size, not memory: 2e7 samples are ~12 GB of CSV
+/// (~5.4 GB of .npz) for 6 joints, 5.5 hours at 1 kHz.
+inline constexpr int kMaxExportSamples = 20000000;
+
 /// The samples of a trajectory over [0, t_f] at time step dt (t_k = k dt, plus t_f), checked against
-/// kMaxTrajectorySamples: InputError naming `field` (e.g. "sample.dt"), with the smallest dt allowed.
-double trajectory_samples(double t_f, double dt, const std::string& field = "sample.dt");
+/// `limit` (kMaxTrajectorySamples, or kMaxExportSamples for a streamed file): InputError naming `field`
+/// (e.g. "sample.dt"), with the smallest dt allowed.
+double trajectory_samples(double t_f, double dt, const std::string& field = "sample.dt",
+                          int limit = kMaxTrajectorySamples);
 
 struct ProblemOptions {
   /// Quadrature intervals on [0, t_f] (16 ... kMaxQuadratureSamples): at least this many in all, split into
@@ -171,6 +178,7 @@ class EvalWorkspace {
 
  private:
   friend class Problem;
+  friend class TrajectorySampler;
   std::unique_ptr<Impl> impl_;
 };
 
@@ -228,6 +236,32 @@ class Problem {
   std::vector<double> kernel_mu_;
   std::shared_ptr<const detail::CruiseTable>
       cruise_table_;  // ProblemOptions::cruise == CruiseMode::closed_form
+};
+
+/// Problem::sample() a block at a time, in order: the same rows, bit for bit, as one sample() call
+/// (one workspace carries each direct-mode IK's warm start from sample to sample, across blocks), so that
+/// a long trajectory is written without being held whole. Holds the problem by reference: it must
+/// outlive the sampler.
+class TrajectorySampler {
+ public:
+  /// The grid t_k = k dt (plus t_f) of sample(), checked against kMaxExportSamples ("sample.dt").
+  /// @throws InputError as Problem::sample(); std::invalid_argument for an invalid x.
+  TrajectorySampler(const Problem& problem, double t_f, double t_u, double t_a, double dt,
+                    Mode mode = Mode::direct);
+  /// All samples of the trajectory, and those returned so far.
+  Eigen::Index samples() const { return samples_; }
+  Eigen::Index done() const { return next_; }
+  /// The next min(count, samples() - done()) samples (none when done); count >= 1.
+  /// @throws InputError("TrajectorySampler.count") for count < 1.
+  Trajectory next(Eigen::Index count);
+
+ private:
+  const Problem& problem_;
+  Profile profile_;
+  double dt_;
+  Mode mode_;
+  Eigen::Index last_ = 0, samples_ = 0, next_ = 0;
+  EvalWorkspace ws_;
 };
 
 }  // namespace tetraj

@@ -19,7 +19,7 @@ from pathlib import Path
 from typing import Any
 
 from .._core import __version__
-from ..export import atomic_write, to_jsonable, write_json, write_trajectory_csv
+from ..export import atomic_write, stream_trajectory, to_jsonable, write_json
 from ..results import to_plain
 
 __all__ = ["LEAD_NAMES", "TABLE_NAMES", "header", "write_table", "read_rows", "write_problem_files"]
@@ -104,13 +104,12 @@ def _slug(name: str) -> str:
 
 
 def write_problem_files(outcome: Any, problem: Any, out_dir: Path) -> Path:
-    """``problems/NNNN-NAME/result.json`` (the result and configuration) and ``trajectory.csv`` (at
-    ``output.rate``) of one planned problem; returns the folder."""
+    """``problems/NNNN-NAME/result.json`` (the result and configuration) and ``trajectory.csv`` (or
+    .npz, ``output.format``; at ``output.rate``, streamed) of one planned problem; returns the folder."""
     folder = out_dir / "problems" / f"{outcome.index:04d}-{_slug(outcome.name)}"
     folder.mkdir(parents=True, exist_ok=True)
     r = outcome.result
-    traj = problem.sample(*r.x, dt=1.0 / problem.output_rate, mode="direct")
-    write_trajectory_csv(traj, folder / "trajectory.csv", problem.dof, jerk=problem.has_jerk_limit)
+    stream_trajectory(problem, r.x, folder / f"trajectory.{problem.config['output']['format']}")
     doc = {"version": __version__, "problem": outcome.name, "file": outcome.file, "keys": outcome.keys}
     doc.update(result=r.to_dict(), config=problem.config)
     write_json(doc, folder / "result.json")

@@ -224,7 +224,10 @@ def _build_geometry(path: Mapping) -> _core.Path:
         return _core.Path.from_waypoints(points, radii, path["closed"], placeholder, **_corner_blend(path))
     if path["type"] == "poses":  # with its orientation, interpolated between the rows
         radius = 0.0 if path["blend_radius"] is None else path["blend_radius"]  # 0: none given
-        return _core.path_from_poses(_core.read_pose_file(path["file"]), radius, **_corner_blend(path))
+        table = _core.read_pose_file(path["file"])
+        return _core.path_from_poses(
+            table, radius, **_corner_blend(path), join_collinear=path["join_collinear"]
+        )
     return _core.Path(build_segments(path), placeholder)
 
 

@@ -110,6 +110,9 @@ SCHEMA: dict[str, Any] = {
             "CornerBlendKind", "arc", 'corner blend: "arc" (tangent arcs) or "g2" (clothoid pairs, G2)'
         ),
         "corner_tolerance": _Float(0.0, "deviation of every corner blend from its corner [m] (0: radii)"),
+        "join_collinear": _Bool(
+            False, "pose rows on one line with one orientation as one line segment (docs/cam-paths.md)"
+        ),
         "junction_blend": _Float(
             0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
         ),
@@ -198,6 +201,9 @@ SCHEMA: dict[str, Any] = {
     },
     "output": {
         "rate": _Float(1000.0, "sample rate of the exported trajectory [Hz]", sign="positive"),
+        "format": _Str(
+            "csv", "file of the exported trajectory: trajectory.csv or .npz", choices=("csv", "npz")
+        ),
     },
     "mode": {
         # 0 is the core's unset TimingBox mode (None), as the binding takes it.
@@ -231,7 +237,7 @@ _PATH_TYPE_KEYS = {
     "rounded_polygon": ("corners", "corner_radius", "closed", "corner_blend", "corner_tolerance"),
     "segments": ("segments", "junction_blend"),
     "waypoints": ("points", "blend_radius", "blend_radii", "closed", "corner_blend", "corner_tolerance"),
-    "poses": ("file", "blend_radius", "corner_blend", "corner_tolerance"),
+    "poses": ("file", "blend_radius", "corner_blend", "corner_tolerance", "join_collinear"),
 }
 
 
