@@ -26,13 +26,26 @@ ROOT = Path(__file__).resolve().parents[1]
 X = (10.498, 8.394, 0.568)
 
 
+def _machine() -> str:
+    """The CPU model (/proc/cpuinfo) and the number of CPUs."""
+    import os
+
+    try:
+        with open("/proc/cpuinfo", encoding="utf-8") as f:
+            model = next(line.split(":", 1)[1].strip() for line in f if line.startswith("model name"))
+    except (OSError, StopIteration):
+        model = platform.processor() or platform.machine()
+    return f"{model}, {os.cpu_count()} CPUs"
+
+
 def _best(rounds: int, f) -> float:
-    """Median wall time [s] of ``rounds`` calls of f."""
+    """Median CPU time of this process [s] over ``rounds`` calls of f (a shared machine's other jobs do
+    not add to it; the wall time also waits for the disk: every file is fsync'ed)."""
     times = []
     for _ in range(rounds):
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         f()
-        times.append(time.perf_counter() - t0)
+        times.append(time.process_time() - t0)
     return statistics.median(times)
 
 
@@ -71,7 +84,7 @@ def main(argv: list[str] | None = None) -> int:
 
     p = tetraj.load(ROOT / "examples" / "paper.toml")
     columns = trajectory_columns(p.dof)
-    doc = {"machine": platform.processor() or platform.machine(), "rate_hz": rate}
+    doc = {"machine": _machine(), "rate_hz": rate}
     with tempfile.TemporaryDirectory() as d:
         stream_trajectory(p, X, Path(d) / "warm.csv", rate=100.0)  # every module and pool loaded
         rss0 = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
@@ -79,9 +92,9 @@ def main(argv: list[str] | None = None) -> int:
             target = Path(d) / f"s.{fmt}"
             doc[f"stream_{fmt}_s"] = _best(rounds, lambda t=target: stream_trajectory(p, X, t, rate=rate))
         doc["stream_added_rss_mb"] = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0) / 1024
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         table = trajectory_table(p.sample(*X, dt=1.0 / rate, mode="direct"), p.dof)
-        doc["sample_s"], doc["samples"] = time.perf_counter() - t0, len(table)
+        doc["sample_s"], doc["samples"] = time.process_time() - t0, len(table)
         doc.update(_writers(table, columns, rounds, Path(d)))
         doc["in_memory_added_rss_mb"] = (resource.getrusage(resource.RUSAGE_SELF).ru_maxrss - rss0) / 1024
     mb = doc["csv_bytes"] / 1e6
@@ -89,6 +102,7 @@ def main(argv: list[str] | None = None) -> int:
         f"export of the paper's plan at {rate:g} Hz: {doc['samples']} samples, CSV {mb:.1f} MB, "
         f"npz {doc['npz_bytes'] / 1e6:.1f} MB (machine: {doc['machine']})"
     )
+    print("  (CPU time of the process)")
     print(f"  direct-mode sampling into memory       {doc['sample_s']:7.2f} s")
     for key, label in (
         ("savetxt_s", "CSV, numpy.savetxt (before)"),
