@@ -413,3 +413,14 @@ def test_join_collinear_keeps_a_row_whose_orientation_differs(tmp_path):
     # row 3 turns: rows 2-4 stay waypoints (their orientations are keys), rows 5 and 8-11 are joined
     joined = core.path_from_poses(_raster_csv(tmp_path, turn_row=2), 4e-4, join_collinear=True)
     assert joined.num_segments == 8
+
+
+def test_path_join_collinear_in_a_configuration():
+    # weld_cam.toml's seam: 8 rows along x (7 edges) and 12 along y (11 edges), 20 mm apart with one
+    # orientation each, and the tessellated arc between; joined, each run is one line (the chords stay)
+    toml = ROOT / "examples" / "weld_cam.toml"
+    given, joined = tetraj.load(toml), tetraj.load(toml, ["path.join_collinear=true"])
+    assert given.path.num_segments == 37 and joined.path.num_segments == 37 - 6 - 10
+    assert abs(joined.path.length - given.path.length) < 1e-12
+    with pytest.raises(ConfigError, match=r'path.join_collinear: only used with path.type = "poses"'):
+        tetraj.load(ROOT / "examples" / "paper.toml", ["path.join_collinear=true"])
