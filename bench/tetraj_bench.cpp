@@ -603,7 +603,15 @@ long proc_status_kb(const char* key) {
 
 // Returns freed heap to the system and resets the high-water mark (/proc/self/clear_refs "5"), so that
 // VmHWM after a case is that case's peak; false when the kernel does not allow the reset.
+// The largest high-water mark seen before a reset [kB] (the whole run's peak is the larger of it and
+// the current one).
+long& peak_before_reset_kb() {
+  static long kb = 0;
+  return kb;
+}
+
 bool reset_peak_rss() {
+  peak_before_reset_kb() = std::max(peak_before_reset_kb(), proc_status_kb("VmHWM"));
   malloc_trim(0);
   std::ofstream f("/proc/self/clear_refs");
   f << "5";
@@ -845,7 +853,7 @@ int main(int argc, char** argv) {
     if (a.cases.empty() ? a.sweep || !c.sweep
                         : std::find(a.cases.begin(), a.cases.end(), c.name) != a.cases.end())
       c.run(b);
-  const long rss = peak_rss_kb();
+  const long rss = std::max(peak_rss_kb(), peak_before_reset_kb());
   std::printf("\npeak memory (max RSS of this process): %.1f MB\n", rss / 1024.0);
   b.rep.num("peak_rss_mb", rss / 1024.0);
   if (!a.json.empty()) {

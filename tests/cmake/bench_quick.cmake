@@ -9,7 +9,8 @@ file(READ "${OUT}" json)
 foreach(key grid_ms eval_direct_us eval_structured_us optimize_ms_1_thread optimize_ms_2_threads samples
             peak_rss_mb speedup_swarm ratio_direct_structured eval_structured_swarm_cpu_us eval_sampled_cpu_us
             sweep_length_1_m sweep_length_1_segments sweep_length_1_grid_ms sweep_length_1_closed_form_cpu_us
-            sweep_length_1_sampled_cpu_us jacobian_us jacobian_kdl_us rnea_us rnea_kdl_us)
+            sweep_length_1_sampled_cpu_us jacobian_us jacobian_kdl_us rnea_us rnea_kdl_us
+            cam_602_nodes cam_602_peak_mb cam_602_setup_s cam_602_joined_nodes cam_602_joined_total_s)
   string(JSON value ERROR_VARIABLE missing GET "${json}" ${key})
   if(missing)
     message(FATAL_ERROR "${OUT}: key ${key} missing (${missing})")
