@@ -33,10 +33,21 @@ __all__ = [
     "write_trajectory_blocks",
     "stream_trajectory",
     "TRAJECTORY_BLOCK",
+    "PLOT_SAMPLES",
+    "plot_step",
 ]
 
 #: Samples per block of :func:`stream_trajectory` (~3 MB of values for 6 joints).
 TRAJECTORY_BLOCK = 10000
+
+#: Samples of a trajectory that is drawn (the figures, the HTML report): a longer plan is drawn at
+#: t_f / PLOT_SAMPLES (the trajectory file keeps ``output.rate``).
+PLOT_SAMPLES = 200_000
+
+
+def plot_step(problem: Any, t_f: float) -> float:
+    """The time step [s] of a drawn trajectory: 1 / ``output.rate``, or t_f / PLOT_SAMPLES if larger."""
+    return max(1.0 / problem.output_rate, float(t_f) / PLOT_SAMPLES)
 
 
 def _umask() -> int:

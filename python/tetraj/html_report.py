@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
+from .export import plot_step
 from .results import ALL_QUANTITIES, UNITS, to_plain
 
 __all__ = [
@@ -526,7 +527,8 @@ def write_report(
     out : path
         The HTML file to write.
     traj : tetraj.Trajectory, optional
-        The trajectory of the mean x (default: sampled at ``output.rate``, direct mode).
+        The trajectory of the mean x (default: sampled at ``output.rate``, direct mode; at most
+        ``tetraj.export.PLOT_SAMPLES`` samples).
     fps : int
         Animation frames per second of the 3-D view.
     mesh_budget : int
@@ -534,7 +536,7 @@ def write_report(
     """
     x = doc["mean"]["x"]
     if traj is None:
-        traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
+        traj = problem.sample(*x, dt=plot_step(problem, x[0]), mode="direct")
     limits = dict(problem.limits)
     ratios = limit_ratios(traj, limits)
     places = slow_places(traj, ratios)

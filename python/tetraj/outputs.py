@@ -14,7 +14,9 @@ from . import __version__, _core, _import_seconds
 from .config.errors import ConfigError
 from .corners import corner_dict
 from .export import (
+    PLOT_SAMPLES,
     check_output_file,
+    plot_step,
     stream_trajectory,
     trajectory_columns,
     trajectory_table,
@@ -39,11 +41,6 @@ def check_json_target(path: str | None) -> None:
     """A ``--json`` file name that names a directory is refused before any work (naming it)."""
     if path and path != "-":
         check_output_file(path)
-
-
-#: Samples of the trajectory the figures draw: a longer plan is drawn at t_f / PLOT_SAMPLES (the file
-#: keeps output.rate).
-PLOT_SAMPLES = 200_000
 
 
 def check_output_rate(problem: Problem, t_max: float) -> None:
@@ -112,7 +109,7 @@ def _write_trajectory(problem: Problem, x: np.ndarray, out_dir: Path, plots: boo
         columns = trajectory_columns(problem.dof, problem.has_jerk_limit)
         return traj, [write_trajectory_blocks(target, columns, [table], fmt=fmt)]
     written = [stream_trajectory(problem, x, target)]
-    traj = problem.sample(*x, dt=max(dt, t_f / PLOT_SAMPLES), mode="direct") if plots else None
+    traj = problem.sample(*x, dt=plot_step(problem, t_f), mode="direct") if plots else None
     return traj, written
 
 
