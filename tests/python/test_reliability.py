@@ -109,12 +109,11 @@ def test_an_error_mid_write_leaves_no_partial_file_and_no_temporary(tmp_path, er
 def test_csv_json_and_figures_are_written_atomically(tmp_path, monkeypatch, paper):
     tr = paper.sample(10.498, 8.394, 0.568, dt=0.05, mode="structured")
 
-    def half_savetxt(f, *args, **kwargs):
-        f.write("t,s,sd\n0.0,0.0,0.0\n")
+    def half_csv_text(table, digits=12):  # the header is written by then: a half-written file
         raise OSError("disk full")
 
     with monkeypatch.context() as m:
-        m.setattr(export.np, "savetxt", half_savetxt)
+        m.setattr(export._core, "csv_text", half_csv_text)
         with pytest.raises(OSError, match="disk full"):
             export.write_trajectory_csv(tr, tmp_path / "trajectory.csv")
     assert _only(tmp_path) == []
