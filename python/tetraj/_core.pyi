@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'csv_text', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -1770,6 +1770,26 @@ class Problem:
     @property
     def robot(self) -> RobotModel:
         ...
+class TrajectorySampler:
+    """
+    Problem.sample() a block at a time: the same rows, bit for bit.
+    """
+    def __init__(self, problem: Problem, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, dt: typing.Any, mode: typing.Any = 'direct') -> None:
+        ...
+    def next(self, count: typing.SupportsInt | typing.SupportsIndex) -> Trajectory:
+        """
+        The next min(count, samples - done) samples as a Trajectory.
+        """
+    @property
+    def done(self) -> int:
+        """
+        samples returned so far
+        """
+    @property
+    def samples(self) -> int:
+        """
+        samples of the whole trajectory
+        """
 class TimingBox:
     """
     The PSO's search box of x = [t_f, t_u, t_a] and its modes (unset: free).
@@ -2402,6 +2422,10 @@ def cruise_speed_range(options: PlanOptions, path_length: typing.SupportsFloat |
     """
     The same for options.box, after checking all the options.
     """
+def csv_text(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], digits: typing.SupportsInt | typing.SupportsIndex = 12) -> bytes:
+    """
+    CSV text (bytes) of a (K, C) array, every value as "%.<digits>g".
+    """
 def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
     """
     Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
@@ -2430,9 +2454,9 @@ def path_coefficients(problem: Problem, s: typing.Any, side: typing.Any = 'right
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
     """
-def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
+def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, join_collinear: bool = False) -> Path:
     """
-    Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
+    Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s); join_collinear: runs of collinear rows of one orientation as one line.
     """
 def read_pose_csv(path: str) -> PoseTable:
     """
@@ -2478,7 +2502,7 @@ def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[Segm
     """
     One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > PATH_MAX_TURN [rad].
     """
-def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt') -> float:
+def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt', limit: typing.SupportsInt | typing.SupportsIndex = 2000000) -> float:
     """
     Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
     """
@@ -2486,6 +2510,7 @@ def verification_samples(problem: Problem, factor: typing.Any, field: str = 'Pla
     """
     Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming field).
     """
+MAX_EXPORT_SAMPLES: int = 20000000
 MAX_TOPP_GRIDPOINTS: int = 100000
 MAX_TRAJECTORY_SAMPLES: int = 2000000
 MAX_VERIFY_FACTOR: int = 100
