@@ -529,8 +529,7 @@ def write_report(
     out : path
         The HTML file to write.
     traj : tetraj.Trajectory, optional
-        The trajectory of the mean x (default: sampled at ``output.rate``, direct mode; at most
-        ``tetraj.export.PLOT_SAMPLES`` samples).
+        The mean x's trajectory (default: direct mode, export.plot_step(): output.rate, <= PLOT_SAMPLES).
     fps : int
         Animation frames per second of the 3-D view.
     mesh_budget : int
