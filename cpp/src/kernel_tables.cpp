@@ -9,22 +9,23 @@ namespace tetraj::detail {
 
 namespace {
 
-// The sweep kernel's rows of every node, padded to np joints with zeros.
-void fill_rows(const std::vector<JointPathNode>& nodes, int n, bool jerk, ThreadPool& pool, KernelTables& t) {
-  const size_t N = nodes.size(), P = static_cast<size_t>(t.np);
+// The sweep kernel's rows of every node (g', g'', a, b, c from the grid's table, and its third
+// derivative with a jerk limit), padded to np joints with zeros.
+void fill_rows(const JointPath& jp, int n, bool jerk, ThreadPool& pool, KernelTables& t) {
+  const size_t N = jp.num_nodes(), P = static_cast<size_t>(t.np), n_ = static_cast<size_t>(n);
   t.rows.resize(N * 5 * P);  // (uninitialised: every entry is written below)
   if (jerk) t.jerk.resize(N * P);
   auto chunk = [&](int c, int) {
     check_interrupt();
     for (size_t k = 64 * static_cast<size_t>(c); k < std::min(N, 64 * static_cast<size_t>(c + 1)); ++k) {
-      const VectorX* parts[5] = {&nodes[k].dq, &nodes[k].ddq, &nodes[k].a, &nodes[k].b, &nodes[k].c};
+      const double* node = jp.table_row(k) + n_;  // g', g'', a, b, c (after q)
       for (size_t g = 0; g < 5; ++g) {
         double* row = &t.rows[(k * 5 + g) * P];
-        for (int i = 0; i < t.np; ++i) row[i] = i < n ? (*parts[g])(i) : 0.0;
+        for (int i = 0; i < t.np; ++i) row[i] = i < n ? node[g * n_ + static_cast<size_t>(i)] : 0.0;
       }
       if (jerk)
         for (int i = 0; i < t.np; ++i)
-          t.jerk[k * P + static_cast<size_t>(i)] = i < n ? nodes[k].dddq(i) : 0.0;
+          t.jerk[k * P + static_cast<size_t>(i)] = i < n ? jp.dddq_row(k)[i] : 0.0;
     }
   };
   pool.run(static_cast<int>((N + 63) / 64), chunk);
@@ -47,7 +48,7 @@ std::shared_ptr<const KernelTables> build_kernel_tables(const JointPath& joint_p
   auto t = std::make_shared<KernelTables>();
   const int n = joint_path.robot().dof();
   t->np = (n + 3) / 4 * 4;
-  fill_rows(joint_path.nodes(), n, jerk, pool, *t);
+  fill_rows(joint_path, n, jerk, pool, *t);
   t->mu.assign(static_cast<size_t>(t->np), 0.0);
   for (int i = 0; i < n; ++i) t->mu[static_cast<size_t>(i)] = joint_path.robot().viscous()(i);
   if (closed_form_cruise) t->cruise = cruise_table(joint_path, *t, jerk, pool);

@@ -156,7 +156,7 @@ void warm_start(const Problem& P, EvalWorkspace::Impl& ws, double s, int segment
     const double ds = s - ws.s_prev;
     ws.q += ws.g1 * ds + ws.g2 * (0.5 * ds * ds);
   } else {
-    ws.q = P.joint_path().nearest_node(segment, s).q;
+    ws.q = P.joint_path().nearest_q(segment, s);
   }
 }
 
@@ -173,7 +173,7 @@ void solve_direct_ik(const Problem& P, EvalWorkspace::Impl& ws, const PathSample
   const double aim = ik.tolerance * 1e-2;
   detail::IkStatus solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   if (!(solved.residual <= ik.tolerance) && ws.have_q) {  // (from the node again would fail again)
-    ws.q = P.joint_path().nearest_node(segment, ps.s).q;
+    ws.q = P.joint_path().nearest_q(segment, ps.s);
     solved = detail::refine_ik(ws.solver, target, ws.q, ik, aim, ws.J);
   }
   if (!(solved.residual <= ik.tolerance)) {
@@ -331,20 +331,19 @@ void resize(Trajectory& tr, Eigen::Index K, int n) {
 
 }  // namespace
 
-double trajectory_samples(double t_f, double dt, const std::string& field) {
+double trajectory_samples(double t_f, double dt, const std::string& field, int limit) {
   require(dt > 0 && std::isfinite(dt), field,
           [&] { return expected("a time step > 0 s", num(dt, kDigits)); });
   // t_k = k dt up to t_f, plus t_f when it is not on that grid: the samples of Problem::sample
   const double steps = std::floor(t_f / dt * (1 + 1e-12));
   const double count = steps + 1 + (t_f - steps * dt > 1e-9 * t_f ? 1 : 0);
-  require(count <= kMaxTrajectorySamples, field, [&] {
+  require(count <= limit, field, [&] {
     // the smallest step allowed puts t_f on the grid, the last of the samples; the bounds quoted are
     // 1e-9 inside it and printed with 10 digits, so that the step and rate quoted are allowed
-    const double dt_min = t_f / (kMaxTrajectorySamples - 1);
+    const double dt_min = t_f / (limit - 1);
     const int d = kMessageDigits;
-    return expected("a time step giving at most " + format_count(kMaxTrajectorySamples) +
-                        " samples over t_f = " + num(t_f, d) +
-                        " s (dt >= " + num(dt_min * (1 + 1e-9), kDigits) +
+    return expected("a time step giving at most " + format_count(limit) + " samples over t_f = " +
+                        num(t_f, d) + " s (dt >= " + num(dt_min * (1 + 1e-9), kDigits) +
                         " s, a rate <= " + num(1.0 / dt_min * (1 - 1e-9), kDigits) + " Hz)",
                     "dt = " + num(dt, d) + " s (" + num(count, d) + " samples)");
   });
@@ -352,23 +351,38 @@ double trajectory_samples(double t_f, double dt, const std::string& field) {
 }
 
 Trajectory Problem::sample(double t_f, double t_u, double t_a, double dt, Mode mode) const {
-  const Profile prof(t_f, t_u, t_a, path_length());
+  const Profile prof(t_f, t_u, t_a, path_length());  // x first, then dt (the order of the checks)
   trajectory_samples(t_f, dt);
-  const double steps = std::floor(t_f / dt * (1 + 1e-12));
-  const Eigen::Index last = static_cast<Eigen::Index>(steps);
-  const bool add_end = t_f - last * dt > 1e-9 * t_f;
-  const Eigen::Index K = last + 1 + (add_end ? 1 : 0);
-  EvalWorkspace wsp(*this);
-  EvalWorkspace::Impl& ws = *wsp.impl_;
+  TrajectorySampler sampler(*this, t_f, t_u, t_a, dt, mode);
+  return sampler.next(sampler.samples());
+}
+
+TrajectorySampler::TrajectorySampler(const Problem& problem, double t_f, double t_u, double t_a, double dt,
+                                     Mode mode)
+    : problem_(problem), profile_(t_f, t_u, t_a, problem.path_length()), dt_(dt), mode_(mode), ws_(problem) {
+  trajectory_samples(t_f, dt, "sample.dt", kMaxExportSamples);
+  last_ = static_cast<Eigen::Index>(std::floor(t_f / dt * (1 + 1e-12)));
+  const bool add_end = t_f - last_ * dt > 1e-9 * t_f;
+  samples_ = last_ + 1 + (add_end ? 1 : 0);
+}
+
+Trajectory TrajectorySampler::next(Eigen::Index count) {
+  require(count >= 1, "TrajectorySampler.count",
+          [&] { return expected("a block of >= 1 samples", std::to_string(count)); });
+  const Eigen::Index K = std::min(count, samples_ - next_);
+  EvalWorkspace::Impl& ws = *ws_.impl_;
+  const Profile& prof = profile_;
+  const double t_f = prof.t_f();
   Trajectory tr;
   resize(tr, K, ws.n);
-  for (Eigen::Index k = 0; k < K; ++k) {
+  for (Eigen::Index r = 0; r < K; ++r, ++next_) {
     check_interrupt();
-    const double t = k <= last ? std::min(k * dt, t_f) : t_f;
+    const Eigen::Index k = next_;
+    const double t = k <= last_ ? std::min(k * dt_, t_f) : t_f;
     const int phase = prof.phase_index(t);
-    const int seg = path().segment_index(prof.at_phase(phase, t).s);
-    const ProfileState st = detail::compute_sample(*this, mode, ws, prof, t, phase, seg);
-    fill_row(tr, k, t, st, seg, ws, *this);
+    const int seg = problem_.path().segment_index(prof.at_phase(phase, t).s);
+    const ProfileState st = detail::compute_sample(problem_, mode_, ws, prof, t, phase, seg);
+    fill_row(tr, r, t, st, seg, ws, problem_);
   }
   return tr;
 }

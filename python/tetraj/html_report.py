@@ -30,6 +30,7 @@ import numpy as np
 from . import _core
 from .compare import MissingDependencyError
 from .config.urdf import urdf_file
+from .export import plot_step
 from .install_hint import install_hint
 from .problem import Problem
 from .results import ALL_QUANTITIES, UNITS, to_plain
@@ -530,7 +531,7 @@ def write_report(
     out : path
         The HTML file to write.
     traj : tetraj.Trajectory, optional
-        The trajectory of the mean x (default: sampled at ``output.rate``, direct mode).
+        The mean x's trajectory (default: direct mode, export.plot_step(): output.rate, <= PLOT_SAMPLES).
     fps : int
         Animation frames per second of the 3-D view.
     mesh_budget : int
@@ -538,7 +539,7 @@ def write_report(
     """
     x = doc["mean"]["x"]
     if traj is None:
-        traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
+        traj = problem.sample(*x, dt=plot_step(problem, x[0]), mode="direct")
     limits = dict(problem.limits)
     ratios = limit_ratios(traj, limits)
     places = slow_places(traj, ratios)

@@ -233,7 +233,10 @@ def _build_geometry(path: Mapping) -> _core.Path:
         radius = 0.0 if path["blend_radius"] is None else path["blend_radius"]  # 0: none given
         units = {f"{k}_unit": v or "" for k, v in path["units"].items()}  # "": as the file declares
         return _core.path_from_poses(
-            _core.read_pose_file(path["file"], **units), radius, **_corner_blend(path)
+            _core.read_pose_file(path["file"], **units),
+            radius,
+            **_corner_blend(path),
+            join_collinear=path["join_collinear"],
         )
     return _core.Path(build_segments(path), placeholder)
 
