@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -2408,6 +2408,11 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
+    def overflow(self) -> str:
+        """
+        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
+        """
+    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2513,6 +2518,145 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
+class BoundOptions:
+    """
+    What the lower bound of bound_problem() covers.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
+    @property
+    def certified(self) -> bool:
+        """
+        the certified relaxation (False: the Verscheure discretisation, converging from above)
+        """
+    @certified.setter
+    def certified(self, arg0: bool) -> None:
+        ...
+    @property
+    def cruise_speed(self) -> float:
+        """
+        fixed cruise speed [m/s] (0: free)
+        """
+    @cruise_speed.setter
+    def cruise_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> bool:
+        """
+        viscous friction by the relaxation (False: none)
+        """
+    @friction.setter
+    def friction(self, arg0: bool) -> None:
+        ...
+    @property
+    def intervals(self) -> int:
+        """
+        bound_grid(): uniform intervals of the discretisation's grid (2 ... 100000)
+        """
+    @intervals.setter
+    def intervals(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def refine(self) -> int:
+        """
+        bound_grid(): intervals per IK cell of the certified grid (1 ... 64)
+        """
+    @refine.setter
+    def refine(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def total_time(self) -> float:
+        """
+        t_f <= total_time [s] (0: free)
+        """
+    @total_time.setter
+    def total_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def uniform_begin(self) -> float:
+        """
+        start of the uniform section [m]
+        """
+    @uniform_begin.setter
+    def uniform_begin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def uniform_end(self) -> float:
+        """
+        end of the uniform section [m] (= begin: none)
+        """
+    @uniform_end.setter
+    def uniform_end(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class BoundProblem:
+    """
+    The bound's SOCP min q^T z + q0 s.t. A z + s = h, s in K (Clarabel's form).
+    """
+    @property
+    def A_col(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @property
+    def A_row(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @property
+    def A_val(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def b_index(self) -> int:
+        """
+        b_k = sd^2 at z[b_index + k]
+        """
+    @property
+    def c_index(self) -> int:
+        """
+        c_k <= sqrt(b_k) at z[c_index + k]
+        """
+    @property
+    def cols(self) -> int:
+        ...
+    @property
+    def energy0(self) -> float:
+        ...
+    @property
+    def h(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def nonnegative(self) -> int:
+        """
+        rows of the nonnegative cone (next)
+        """
+    @property
+    def q_energy(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        J_e = q_energy^T z + energy0
+        """
+    @property
+    def q_time(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        J_t = q_time^T z
+        """
+    @property
+    def rows(self) -> int:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N+1,) gridpoints [m]
+        """
+    @property
+    def soc(self) -> list[int]:
+        """
+        sizes of the second-order cones (then, in order)
+        """
+    @property
+    def zero(self) -> int:
+        """
+        rows of the zero cone (first)
+        """
 def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
     """
     (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
@@ -2526,6 +2670,14 @@ def blend_waypoints(points: typing.Any, radii: collections.abc.Sequence[typing.S
 def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.SupportsIndex, closed: bool = False, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> list[Segment]:
     """
     The same with one blend radius [m] for every corner.
+    """
+def bound_grid(problem: Problem, options: BoundOptions = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The bound's gridpoints [m] for options: the IK nodes refined (certified) or uniform intervals plus the segment boundaries, with the uniform section's ends.
+    """
+def bound_problem(problem: Problem, grid: typing.Any, options: BoundOptions = ...) -> BoundProblem:
+    """
+    The lower bound's SOCP on the gridpoints grid (N+1,) [m] (cpp/include/tetraj/bound.hpp).
     """
 @typing.overload
 def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
@@ -2575,11 +2727,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
     """
-def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2591,13 +2743,13 @@ def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typin
     """
     Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
     """
-def read_pose_csv(path: str) -> PoseTable:
+def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str) -> PoseTable:
+def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """
