@@ -89,6 +89,7 @@ add_library(tetraj_core STATIC
   cpp/src/segment.cpp
   cpp/src/orientation.cpp
   cpp/src/path.cpp
+  cpp/src/path_leads.cpp
   cpp/src/blend.cpp
   cpp/src/clothoid.cpp
   cpp/src/pose_path.cpp

@@ -262,6 +262,13 @@ void bind_path_class(py::module_& m) {
           "with_orientation",
           [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },
           py::arg("orientation"), "The same geometry with another orientation law.")
+      .def("with_leads", &Path::with_leads, py::arg("lead_in"), py::arg("lead_out"),
+           "This path (the seam) with lead-in / lead-out lines [m] tangent to its ends, the tool orientation "
+           "held on them (0: none).")
+      .def_property_readonly("seam_begin", &Path::seam_begin,
+                             "s at the start of the seam [m] (0 without leads)")
+      .def_property_readonly("seam_end", &Path::seam_end,
+                             "s at the end of the seam [m] (length without leads)")
       .def_property_readonly(
           "waypoint_s", &Path::waypoint_s,
           "Arc length of each waypoint [m] (paths from waypoints / rounded_polygon; else empty).")

@@ -24,6 +24,7 @@ void def_mode(py::class_<TimingBox>& cls, const char* name, const char* doc) {
 }
 
 void bind_box(py::module_& m) {
+  bind_enum<UniformMode>(m, "UniformMode", "What the uniform-speed section covers.");
   py::class_<TimingBox> box(m, "TimingBox",
                             "The PSO's search box of x = [t_f, t_u, t_a] and its modes (unset: free).");
   keyword_init(box)
@@ -38,6 +39,9 @@ void bind_box(py::module_& m) {
       "required cruise (uniform-section) tool speed [m/s]; 0: free (chosen by the optimiser)");
   def_mode<&TimingBox::total_time>(
       box, "total_time", "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)");
+  box.def_readwrite("uniform", &TimingBox::uniform, "what the uniform section covers: shares or seam")
+      .def_readwrite("seam_lead", &TimingBox::seam_lead,
+                     "mode seam: the shorter lead [m] (optimize() sets it from the path)");
   box.def(
       "validate", [](const TimingBox& b) { validate(b); },
       "Raise InputError (.field: the TimingBox field) unless this box is valid.");
@@ -136,17 +140,56 @@ void bind_pso(py::module_& m) {
 
   m.def(
       "box_violation", &box_violation, py::arg("box"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
-      py::arg("rtol") = 1e-9,
+      py::arg("rtol") = 1e-9, py::arg("path_length") = 0.0,
       "Why x = [t_f, t_u, t_a] [s] is outside the PSO search box (naming the bound), or '' when inside (each "
       "bound relaxed by rtol relative).");
   m.def(
       "box_violation",
-      [](const PlanOptions& options, double t_f, double t_u, double t_a, double rtol) {
+      [](const PlanOptions& options, double t_f, double t_u, double t_a, double rtol, double path_length) {
         validate(options);
-        return box_violation(options.box, t_f, t_u, t_a, rtol);
+        return box_violation(options.box, t_f, t_u, t_a, rtol, path_length);
       },
       py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"), py::arg("rtol") = 1e-9,
-      "The same for options.box, after checking all the options.");
+      py::arg("path_length") = 0.0, "The same for options.box, after checking all the options.");
+  m.def(
+      "box_violation",
+      [](const Problem& problem, const PlanOptions& options, double t_f, double t_u, double t_a,
+         double rtol) {
+        validate(options);
+        return box_violation(plan_box(problem, options.box), t_f, t_u, t_a, rtol, problem.path_length());
+      },
+      py::arg("problem"), py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+      py::arg("rtol") = 1e-9, "The same for the box optimize() searches on problem (its seam's lead).");
+
+  py::class_<ActiveBound>(m, "ActiveBound", "A bound of the search box that x sits on (key '' if none).")
+      .def_readonly("bound", &ActiveBound::bound, "e.g. 't_u = alpha2 t_f'")
+      .def_readonly("key", &ActiveBound::key, "the configuration key that moves it, e.g. 'pso.alpha2'")
+      .def_readonly("value", &ActiveBound::value, "the bound's value [s]");
+  m.def(
+      "active_box_bound",
+      [](const Problem& problem, const PlanOptions& options, double t_f, double t_u, double t_a,
+         double rtol) {
+        validate(options);
+        return active_box_bound(plan_box(problem, options.box), t_f, t_u, t_a, problem.path_length(), rtol);
+      },
+      py::arg("problem"), py::arg("options"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+      py::arg("rtol") = 1e-6, "The box bound x sits on within rtol (ActiveBound; key '' when none).");
+  m.def("uniform_shares", &uniform_shares, py::arg("box"), py::arg("path_length"),
+        "(lower, upper) shares of t_f that bound t_u: (alpha1, alpha2), or the seam's in mode seam.");
+  m.def("seam_lead", &seam_lead, py::arg("path"), "The shorter lead of a path [m] (0 without leads).");
+
+  py::class_<SeamWindow>(m, "SeamWindow", "Where the profile of x puts the seam of the path.")
+      .def_readonly("s_begin", &SeamWindow::s_begin, "s at the seam's start [m]")
+      .def_readonly("s_end", &SeamWindow::s_end, "s at the seam's end [m]")
+      .def_readonly("ramp", &SeamWindow::ramp, "length of each ramp [m]")
+      .def_readonly("lead_in", &SeamWindow::lead_in, "lead-in length used by the acceleration ramp [m]")
+      .def_readonly("lead_out", &SeamWindow::lead_out, "lead-out length used by the deceleration ramp [m]")
+      .def_readonly("share", &SeamWindow::share, "share of the seam's length at the cruise speed")
+      .def_readonly("t_on", &SeamWindow::t_on, "t at the seam's start [s] (process on)")
+      .def_readonly("t_off", &SeamWindow::t_off, "t at the seam's end [s] (process off)")
+      .def_readonly("speed", &SeamWindow::speed, "cruise speed [m/s]");
+  m.def("seam_window", &seam_window, py::arg("problem"), py::arg("t_f"), py::arg("t_u"), py::arg("t_a"),
+        "The seam window of x on the problem's path.");
 
   m.def(
       "optimize",

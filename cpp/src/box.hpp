@@ -10,17 +10,18 @@
 
 namespace tetraj::detail {
 
-// Smallest t_f of the box (t_min, or more when t_b_min > 0).
-inline double box_t_f_lo(const TimingBox& o) {
-  return o.t_b_min > 0.0 ? std::max(o.t_min, 4.0 * o.t_b_min / (1.0 - o.alpha1)) : o.t_min;
+// Smallest t_f of the box (t_min, or more when t_b_min > 0), with the lower share a1 of t_u (alpha1, or
+// the seam's c).
+inline double box_t_f_lo(const TimingBox& o, double a1) {
+  return o.t_b_min > 0.0 ? std::max(o.t_min, 4.0 * o.t_b_min / (1.0 - a1)) : o.t_min;
 }
 
-// Range of t_f for which t_u = S - t_f stays in the box (mode cruise_speed, S = 2 s_e / v);
-// empty (lo > hi) when no t_f does.
-inline std::array<double, 2> cruise_t_f_range(const TimingBox& o, double S) {
-  double lo = std::max(box_t_f_lo(o), S / (1.0 + o.alpha2));
+// Range of t_f for which t_u = S - t_f stays in the box (mode cruise_speed, S = 2 s_e / v) with the
+// shares a = uniform_shares(); empty (lo > hi) when no t_f does.
+inline std::array<double, 2> cruise_t_f_range(const TimingBox& o, double S, const std::array<double, 2>& a) {
+  double lo = std::max(box_t_f_lo(o, a[0]), S / (1.0 + a[1]));
   if (o.t_b_min > 0.0) lo = std::max(lo, 0.5 * (S + 4.0 * o.t_b_min));  // t_u <= t_f - 4 t_b_min
-  const double hi = std::min(o.t_max, S / (1.0 + o.alpha1));
+  const double hi = std::min(o.t_max, S / (1.0 + a[0]));
   return {lo, hi};
 }
 
@@ -30,20 +31,23 @@ struct Box {
   double cruise = 0.0;  // mode cruise_speed: t_f + t_u = cruise (> 0), t_u is derived from t_f
   // With the modes on a path of length path_length (mode cruise_speed: t_f in the range that gives
   // the speed; mode total_time: t_f = total_time).
+  // alpha1, alpha2 are the shares of t_u (uniform_shares(): the seam's in mode seam).
   explicit Box(const TimingBox& o, double path_length = 0.0)
+      : Box(o, path_length, uniform_shares(o, path_length)) {}
+  Box(const TimingBox& o, double path_length, const std::array<double, 2>& a)
       : t_min(o.t_min),
         t_max(o.t_max),
-        alpha1(o.alpha1),
-        alpha2(o.alpha2),
+        alpha1(a[0]),
+        alpha2(a[1]),
         margin(o.t_a_margin),
         tb4(4.0 * o.t_b_min),
-        t_f_lo(box_t_f_lo(o)),
+        t_f_lo(box_t_f_lo(o, a[0])),
         t_f_hi(o.t_max) {
     if (o.total_time) {
       t_f_lo = t_f_hi = *o.total_time;
     } else if (o.cruise_speed) {
       cruise = 2.0 * path_length / *o.cruise_speed;
-      const std::array<double, 2> r = cruise_t_f_range(o, cruise);
+      const std::array<double, 2> r = cruise_t_f_range(o, cruise, a);
       t_f_lo = r[0];
       t_f_hi = r[1];
     }

@@ -2,11 +2,13 @@
 /// optimize() (plan.hpp): the PSO of pso.cpp applied to a Problem, plus the dense verification of the result.
 #include "tetraj/plan.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
 
 #include "check.hpp"
+#include "tetraj/profile.hpp"
 
 namespace tetraj {
 
@@ -68,6 +70,32 @@ void plan_objective(const Problem& problem, double limit_margin, const Eigen::Ve
 
 }  // namespace
 
+double seam_lead(const Path& path) { return std::min(path.seam_begin(), path.length() - path.seam_end()); }
+
+TimingBox plan_box(const Problem& problem, const TimingBox& box) {
+  TimingBox out = box;
+  out.seam_lead = seam_lead(problem.path());
+  return out;
+}
+
+SeamWindow seam_window(const Problem& problem, double t_f, double t_u, double t_a) {
+  const Path& path = problem.path();
+  const Profile profile(t_f, t_u, t_a, path.length());
+  SeamWindow w;
+  w.s_begin = path.seam_begin();
+  w.s_end = path.seam_end();
+  w.speed = profile.sd_max();
+  w.ramp = profile.at(profile.switching_times()[3]).s;  // end of the acceleration: (s_e - sd_max t_u)/2
+  w.lead_in = std::min(w.ramp, w.s_begin);
+  w.lead_out = std::min(w.ramp, path.length() - w.s_end);
+  const double lo = std::max(w.s_begin, w.ramp), hi = std::min(w.s_end, path.length() - w.ramp);
+  const double seam = w.s_end - w.s_begin;
+  w.share = seam > 0.0 ? std::clamp((hi - lo) / seam, 0.0, 1.0) : 0.0;
+  w.t_on = profile.time_at(w.s_begin);
+  w.t_off = profile.time_at(w.s_end);
+  return w;
+}
+
 PlanResult optimize(const Problem& problem, const PlanOptions& options, const PsoProgress& progress) {
   validate(options);  // before anything is built
   const int workers = pso_worker_count(options.swarm);
@@ -98,7 +126,7 @@ PlanResult optimize(const Problem& problem, const PlanOptions& options, const Ps
   };
 
   PlanResult result;
-  result.pso = pso_minimize(objective, swarm, options.box, progress);
+  result.pso = pso_minimize(objective, swarm, plan_box(problem, options.box), progress);
   const Eigen::Vector3d& x = result.pso.x;
   workspaces[0].set_peak_refinement(0.0);  // every reported maximum is located exactly
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);

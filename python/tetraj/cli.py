@@ -87,7 +87,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     mean = problem.evaluate(*x)
     verification = problem.verify(*x, threads=runs[0].threads)
     phases.lap("verification")
-    for line in report.mean_report(len(runs), mean, verification):
+    for line in report.mean_report(len(runs), mean, verification, problem, x):
         say(line)
     loud = report.plan_warnings(runs, mean, verification, settings["t_max"])
     steps = junction_steps(problem, *x)

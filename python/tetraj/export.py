@@ -109,46 +109,22 @@ def write_json(result: Mapping, path: str | Path) -> Path:
     return path
 
 
-def trajectory_columns(dof: int, jerk: bool = False) -> list[str]:
+def trajectory_columns(dof: int, jerk: bool = False, seam: bool = False) -> list[str]:
     """CSV column names: t, s, sd, sdd, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun, x, y, z, speed,
-    and with ``jerk`` then qddd1..qdddn."""
+    with ``jerk`` then qddd1..qdddn, with ``seam`` then seam."""
     cols = ["t", "s", "sd", "sdd"]
     for name in ("q", "qd", "qdd", "tau"):
         cols += [f"{name}{j + 1}" for j in range(dof)]
     cols += ["x", "y", "z", "speed"]
     if jerk:
         cols += [f"qddd{j + 1}" for j in range(dof)]
+    if seam:
+        cols.append("seam")
     return cols
 
 
-def write_trajectory_csv(
-    trajectory: Any, path: str | Path, dof: int | None = None, jerk: bool = False
-) -> Path:
-    """Write a sampled trajectory as CSV with a header row.
-
-    Columns: t [s], s [m], sd [m/s], sdd [m/s^2], q1..qn [rad], qd1..qdn [rad/s],
-    qdd1..qddn [rad/s^2], tau1..taun [N m], x, y, z (tool position by FK) [m], speed (tool
-    speed) [m/s]; with ``jerk`` (the CLI sets it when a jerk limit is set) then qddd1..qdddn
-    [rad/s^3], last so that the other columns keep their positions.
-
-    Parameters
-    ----------
-    trajectory : Trajectory
-        A :class:`tetraj.Trajectory` (or any object with the same array attributes).
-    path : str or pathlib.Path
-        Output file.
-    dof : int, optional
-        Number of joints; checked against the trajectory's arrays (default: taken from them).
-    jerk : bool
-        Also write the joint jerk ``trajectory.qddd`` (default False).
-
-    Returns
-    -------
-    pathlib.Path
-        The file written.
-    """
-    q = np.asarray(trajectory.q, dtype=float)
-    n = q.shape[1] if dof is None else int(dof)
+def _csv_blocks(trajectory: Any, q: np.ndarray, n: int, jerk: bool, seam: tuple | None) -> list:
+    """The column blocks of :func:`write_trajectory_csv`, each checked against (samples, n)."""
     if q.ndim != 2 or q.shape[1] != n:
         raise ValueError(f"write_trajectory_csv: q has shape {q.shape}, expected (samples, {n})")
     k = q.shape[0]
@@ -167,6 +143,48 @@ def write_trajectory_csv(
         if a.shape != (k, n):
             raise ValueError(f"write_trajectory_csv: qddd has shape {a.shape}, expected ({k}, {n})")
         blocks.append(a)
+    if seam is not None:
+        s = blocks[1][:, 0]
+        blocks.append(((s >= seam[0] - 1e-12) & (s <= seam[1] + 1e-12)).astype(float).reshape(k, 1))
+    return blocks
+
+
+def write_trajectory_csv(
+    trajectory: Any,
+    path: str | Path,
+    dof: int | None = None,
+    jerk: bool = False,
+    seam: tuple[float, float] | None = None,
+) -> Path:
+    """Write a sampled trajectory as CSV with a header row.
+
+    Columns: t [s], s [m], sd [m/s], sdd [m/s^2], q1..qn [rad], qd1..qdn [rad/s],
+    qdd1..qddn [rad/s^2], tau1..taun [N m], x, y, z (tool position by FK) [m], speed (tool
+    speed) [m/s]; with ``jerk`` (the CLI sets it when a jerk limit is set) then qddd1..qdddn
+    [rad/s^3], last so that the other columns keep their positions; with ``seam`` then seam: 1 where
+    s lies in the seam [s_seam_begin, s_seam_end] (the process on), else 0 (on the leads).
+
+    Parameters
+    ----------
+    trajectory : Trajectory
+        A :class:`tetraj.Trajectory` (or any object with the same array attributes).
+    path : str or pathlib.Path
+        Output file.
+    dof : int, optional
+        Number of joints; checked against the trajectory's arrays (default: taken from them).
+    jerk : bool
+        Also write the joint jerk ``trajectory.qddd`` (default False).
+    seam : (float, float), optional
+        The seam interval (``Path.seam_begin``, ``Path.seam_end``) [m]: adds the ``seam`` column.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+    """
+    q = np.asarray(trajectory.q, dtype=float)
+    n = q.shape[1] if dof is None else int(dof)
+    blocks = _csv_blocks(trajectory, q, n, jerk, seam)
     path = Path(path)
     with atomic_write(path) as f:
         np.savetxt(
@@ -174,7 +192,7 @@ def write_trajectory_csv(
             np.hstack(blocks),
             delimiter=",",
             fmt="%.12g",
-            header=",".join(trajectory_columns(n, jerk)),
+            header=",".join(trajectory_columns(n, jerk, seam is not None)),
             comments="",
         )
     return path

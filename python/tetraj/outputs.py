@@ -59,6 +59,8 @@ def plan_document(
         "mean": dict(structured.to_dict(), x=x.tolist()),
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
+        "box_bound": problem.box_bound_dict(*x),
+        "seam": problem.seam_dict(*x),
         "junctions": steps,
         "corner_blends": [corner_dict(c) for c in problem.path.corner_blends],
         "wall_time": wall_time,
@@ -101,7 +103,13 @@ def write_plan_files(
     out_dir.mkdir(parents=True, exist_ok=True)
     traj = problem.sample(*x, dt=1.0 / problem.output_rate, mode="direct")
     written = [
-        write_trajectory_csv(traj, out_dir / "trajectory.csv", problem.dof, jerk=problem.has_jerk_limit)
+        write_trajectory_csv(
+            traj,
+            out_dir / "trajectory.csv",
+            problem.dof,
+            jerk=problem.has_jerk_limit,
+            seam=(problem.path.seam_begin, problem.path.seam_end),
+        )
     ]
     phases.lap("export")
     if figs is not None:

@@ -201,7 +201,30 @@ class Problem:
         (t_f - t_u)/2, t_b >= t_b_min) holds the paper's uniform-section bounds; each bound is relaxed
         by 1e-9 relative. Computed by the core (``tetraj._core.box_violation``).
         """
-        return _core.box_violation(self._pso_options, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a"))
+        x = (_real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a"))
+        return _core.box_violation(self._core, self._pso_options, *x)
+
+    def box_bound(self, t_f: float, t_u: float, t_a: float) -> Any:
+        """The bound of the optimiser's box that x sits on (``tetraj._core.ActiveBound``: ``bound``,
+        its configuration ``key`` and ``value``; ``key == ""`` when x is inside, off every bound)."""
+        x = (_real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a"))
+        return _core.active_box_bound(self._core, self._pso_options, *x)
+
+    def box_bound_dict(self, t_f: float, t_u: float, t_a: float) -> dict:
+        """:meth:`box_bound` as a JSON-ready dict (empty when x is off every bound)."""
+        b = self.box_bound(t_f, t_u, t_a)
+        return {"bound": b.bound, "key": b.key, "value": float(b.value)} if b.key else {}
+
+    def seam_dict(self, t_f: float, t_u: float, t_a: float) -> dict:
+        """Where the profile of x puts the seam (``tetraj._core.seam_window``), JSON-ready: the seam
+        [s_begin, s_end] [m], the share of its length at the cruise speed, the ramp length and the
+        lead lengths the ramps use [m], the process-on/off instants t_on, t_off [s] and the speed."""
+        w = _core.seam_window(self._core, _real(t_f, "t_f"), _real(t_u, "t_u"), _real(t_a, "t_a"))
+        names = ("s_begin", "s_end", "share", "ramp", "lead_in", "lead_out", "t_on", "t_off", "speed")
+        out = {name: float(getattr(w, name)) for name in names}
+        out["leads"] = [float(w.s_begin), float(self.path_length - w.s_end)]
+        out["uniform"] = str(self._pso_options.box.uniform)
+        return out
 
     def evaluate(
         self,

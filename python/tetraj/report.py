@@ -24,6 +24,7 @@ __all__ = [
     "where",
     "conditioning_line",
     "binding_line",
+    "seam_line",
     "infeasible_line",
     "ratio_table",
     "evaluation_summary",
@@ -80,9 +81,31 @@ def conditioning_line(ev: Evaluation) -> str:
     )
 
 
-def binding_line(ev: Evaluation) -> str:
+def binding_line(ev: Evaluation, bound: Any = None) -> str:
+    """The binding constraint: the largest ratio to a limit, or, when x sits on a bound of the search
+    box (``bound``: the core's ``ActiveBound`` of ``Problem.box_bound``) with every limit below 0.999 of
+    its value, that bound and its key (the largest ratio after it); with both, the two."""
     b = ev.binding
-    return f"{b.label}: {ratio_text(b.ratio)} of its limit ({where(b)})"
+    joint = f"{b.label}: {ratio_text(b.ratio)} of its limit ({where(b)})"
+    if bound is None or not bound.key:
+        return joint
+    box = f"the search box's bound {bound.bound} = {bound.value:.6g} s ({bound.key})"
+    if b.ratio < 0.999:
+        return f"{box}; no limit is reached (largest: {joint})"
+    return f"{joint}; also on {box}"
+
+
+def seam_line(seam: dict) -> str:
+    """The process window of a plan (``Problem.seam_dict``): the seam at speed, the ramps, on/off."""
+    if seam["s_begin"] == 0.0 and seam["leads"][1] == 0.0:
+        return ""
+    return (
+        f"Seam: s = {seam['s_begin']:.4f} ... {seam['s_end']:.4f} m, {100 * seam['share']:.2f} % of it at "
+        f"{seam['speed']:.5g} m/s (mode.uniform = {seam['uniform']}); ramps of {seam['ramp']:.4f} m use "
+        f"{seam['lead_in']:.4f} m of the lead-in ({seam['leads'][0]:.4f} m) and {seam['lead_out']:.4f} m "
+        f"of the lead-out ({seam['leads'][1]:.4f} m); process on at t = {seam['t_on']:.4f} s, off at "
+        f"t = {seam['t_off']:.4f} s"
+    )
 
 
 def infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> str:
@@ -168,8 +191,11 @@ def plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
     ]
 
 
-def mean_report(count: int, mean: Evaluation, verification: Evaluation) -> list[str]:
-    """The mean solution's summary, its ratio tables and its binding constraint."""
+def mean_report(
+    count: int, mean: Evaluation, verification: Evaluation, problem: Any = None, x: Any = None
+) -> list[str]:
+    """The mean solution's summary, its ratio tables and its binding constraint; with ``problem``
+    and the mean ``x``, the box bound x sits on (in the binding line) and the seam's process window."""
     lines = ["", f"Mean solution of {count} run(s), re-evaluated", *evaluation_summary(mean), ""]
     lines += ratio_table(mean, f"Max |value| / limit per joint ({mean.mode}, {mean.samples} samples)")
     lines.append("")
@@ -178,7 +204,10 @@ def mean_report(count: int, mean: Evaluation, verification: Evaluation) -> list[
         f"Verification: max |value| / limit ({verification.mode}, {verification.samples} samples)",
     )
     lines += [f"  feasible = {'yes' if verification.feasible else 'NO'}", ""]
-    lines.append(f"Binding constraint: {binding_line(verification)}")
+    bound = None if problem is None else problem.box_bound(*x)
+    lines.append(f"Binding constraint: {binding_line(verification, bound)}")
+    if problem is not None and (seam := seam_line(problem.seam_dict(*x))):
+        lines.append(seam)
     note = conditioning_line(verification)
     if note:
         lines.append(note)
@@ -252,14 +281,17 @@ def compare_header(problem: Problem) -> list[str]:
 
 
 def mode_line(mode: dict) -> str:
+    seam = "; uniform speed over the whole seam" if mode.get("uniform") == "seam" else ""
     if mode["cruise_speed"] > 0:
         return (
             f"Mode: required cruise speed {mode['cruise_speed']:.6g} m/s "
-            "(t_u = 2 s_e / v - t_f; the search runs over t_f, t_a)"
+            f"(t_u = 2 s_e / v - t_f; the search runs over t_f, t_a){seam}"
         )
     if mode["total_time"] > 0:
-        return f"Mode: fixed total time t_f = {mode['total_time']:.6g} s (the search runs over t_u, t_a)"
-    return "Mode: free (t_f, t_u, t_a all searched)"
+        return (
+            f"Mode: fixed total time t_f = {mode['total_time']:.6g} s (the search runs over t_u, t_a){seam}"
+        )
+    return f"Mode: free (t_f, t_u, t_a all searched){seam}"
 
 
 def compare_table(cmp: Any) -> list[str]:

@@ -149,13 +149,14 @@ def test_plan_small_swarm_writes_all_outputs(run_cli, paper, paper_toml, tmp_pat
     # trajectory CSV at output.rate = 1 kHz from the mean solution
     with (out_dir / "trajectory.csv").open() as f:
         rows = list(csv.reader(f))
-    assert rows[0] == trajectory_columns(6)
-    assert rows[0][:4] == ["t", "s", "sd", "sdd"] and rows[0][-4:] == ["x", "y", "z", "speed"]
+    assert rows[0] == trajectory_columns(6, seam=True)
+    assert rows[0][:4] == ["t", "s", "sd", "sdd"] and rows[0][-5:] == ["x", "y", "z", "speed", "seam"]
     assert abs((len(rows) - 1) - (1000 * mean["t_f"] + 1)) <= 1.5
     data = np.array(rows[1:], dtype=float)
     assert data[0, 0] == 0.0 and data[-1, 0] == pytest.approx(mean["t_f"], abs=1e-8)
     assert data[-1, 1] == pytest.approx(paper.path_length, rel=1e-6)
-    np.testing.assert_allclose(data[0, -4:-1], [0.23, -0.1, -0.05], atol=1e-6)  # starts at P11
+    np.testing.assert_allclose(data[0, -5:-2], [0.23, -0.1, -0.05], atol=1e-6)  # starts at P11
+    assert (data[:, -1] == 1.0).all()  # no leads: the whole path is the seam
 
     pngs = [
         "convergence.png",

@@ -131,9 +131,9 @@ def test_urscript_reads_back(problem, tmp_path):
     assert len(servo) == len(tr.t)
     np.testing.assert_allclose([c[1][0] for c in servo], tr.q, rtol=0, atol=1e-9)
     assert all(c[2] == {"t": 0.008, "lookahead_time": 0.05, "gain": 500.0} for c in servo)
-    # the output: high from the first target at or after (t_f - t_u)/2, low from the first at or after
-    # (t_f + t_u)/2 (the uniform section of the symmetric profile), on the 8 ms grid
-    k_on, k_off = (math.ceil(((X[0] - s * X[1]) / 2) / 0.008 - 1e-6) for s in (1, -1))
+    # the output: high over the seam, here the whole path without leads: from the first target (t = 0)
+    # and low from the first at or after t_f, on the 8 ms grid
+    k_on, k_off = 0, math.ceil(X[0] / 0.008 - 1e-6)
     seq = []
     for c in calls:
         if c[0] == "servoj":

@@ -267,8 +267,8 @@ def test_cli_plan_reports_the_jerk(run_cli, paper_toml, tmp_path):
     # the CSV's jerk columns (1 kHz) reach the reported peak, and not beyond it
     rows = (out / "trajectory.csv").read_text().splitlines()
     header = rows[0].split(",")
-    assert header[-6:] == [f"qddd{j + 1}" for j in range(6)]
-    qddd = np.array([r.split(",")[-6:] for r in rows[1:]], dtype=float)
+    assert header[-7:] == [*(f"qddd{j + 1}" for j in range(6)), "seam"]
+    qddd = np.array([r.split(",")[-7:-1] for r in rows[1:]], dtype=float)
     top = np.abs(qddd).max(axis=0)
     reported = np.array(doc["verification"]["max_abs"]["qddd"])
     moving = reported > 1e-6

@@ -23,7 +23,7 @@ def in_box(res: tetraj.Result, pso: dict) -> bool:
 
 def test_mode_defaults_are_free_and_documented(paper_config):
     cfg = resolve(paper_config)
-    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 0.0}
+    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 0.0, "uniform": "shares"}
     assert resolve(cfg) == cfg
 
 
@@ -69,7 +69,7 @@ def test_mode_values_are_checked_by_the_core_when_the_problem_is_built(paper_con
 def test_an_override_of_one_mode_frees_the_other(paper_config):
     paper_config["mode"] = {"cruise_speed": 0.08}
     cfg = resolve(apply_overrides(paper_config, ["mode.total_time=12.0"]))
-    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 12.0}
+    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 12.0, "uniform": "shares"}
 
 
 def test_required_cruise_speed_is_met_exactly(paper):

@@ -129,7 +129,8 @@ def test_cli_writes_the_same_columns(run_cli, paper_toml, tmp_path):
     )
     assert r.returncode in (0, 3), r.stderr
     header, data = read_csv(out / "trajectory.csv")
-    assert header == HEADER_6
+    assert header == [*HEADER_6, "seam"]  # (the process window: 1 on the seam, the whole path here)
+    assert (data[:, -1] == 1.0).all()
     cols = {name: data[:, i] for i, name in enumerate(header)}
     fd = np.gradient(joint_block(cols, "q"), cols["t"], axis=0)
     qd = joint_block(cols, "qd")

@@ -53,6 +53,17 @@ class Path {
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
 
+  /// This path (the seam) with a lead-in line of length lead_in [m] ending at its start and a lead-out
+  /// line of length lead_out starting at its end, both tangent to it (0: none). On a lead the tool
+  /// orientation is held at the seam's end orientation (its derivatives zero; a seam whose orientation
+  /// turns at an end, omega'(s) != 0 there, is refused: the joint speeds would jump). The seam keeps its
+  /// own orientation law, shifted by lead_in; waypoint_s() and the seam interval are shifted likewise.
+  /// @throws InputError ("Path.lead_in" / "Path.lead_out") for a length not finite or < 0, or a turning end.
+  Path with_leads(double lead_in, double lead_out) const;
+  /// The seam: [seam_begin(), seam_end()] (without leads: [0, length()]).
+  double seam_begin() const { return seam_begin_; }
+  double seam_end() const { return seam_end_ < 0.0 ? length() : seam_end_; }
+
   /// For paths made by from_waypoints() / rounded_polygon(): the arc length [m] of each waypoint, i.e.
   /// of the point of the path closest to it (the middle of its corner arc; the point itself when its
   /// corner is straight or at the ends of an open path; for a closed path points[0] is at the middle of
@@ -89,6 +100,8 @@ class Path {
   std::vector<double> boundaries_;
   std::vector<double> waypoint_s_;
   std::vector<CornerBlendInfo> corner_blends_;
+  double seam_begin_ = 0.0;
+  double seam_end_ = -1.0;  // < 0: length()
 };
 
 }  // namespace tetraj

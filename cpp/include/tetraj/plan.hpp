@@ -48,6 +48,28 @@ struct PlanResult {
 int verification_samples(const Problem& problem, int verify_factor,
                          const std::string& field = "PlanOptions.verify_factor");
 
+/// The shorter lead of a path, min(seam_begin, length - seam_end) [m] (0 without leads).
+double seam_lead(const Path& path);
+
+/// `box` with TimingBox::seam_lead set from the problem's path (what optimize() searches).
+TimingBox plan_box(const Problem& problem, const TimingBox& box);
+
+/// Where the profile of x puts the seam [s_seam_begin, s_seam_end] of the problem's path.
+struct SeamWindow {
+  double s_begin = 0.0;   ///< Path::seam_begin() [m]
+  double s_end = 0.0;     ///< Path::seam_end() [m]
+  double ramp = 0.0;      ///< length of each ramp, d = (s_e - sd_max t_u)/2 [m]
+  double lead_in = 0.0;   ///< the lead-in's length the acceleration ramp uses, min(d, s_begin) [m]
+  double lead_out = 0.0;  ///< the lead-out's length the deceleration ramp uses, min(d, s_e - s_end) [m]
+  double share = 0.0;     ///< share of the seam's length at the cruise speed, in [0, 1]
+  double t_on = 0.0;      ///< t at s_begin [s] (process on)
+  double t_off = 0.0;     ///< t at s_end [s] (process off)
+  double speed = 0.0;     ///< cruise speed sd_max [m/s]
+};
+
+/// The seam window of x = [t_f, t_u, t_a] on the problem's path. @throws InputError for an invalid x.
+SeamWindow seam_window(const Problem& problem, double t_f, double t_u, double t_a);
+
 /// Optimise the timing of a Problem, then verify the best x.
 /// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
 /// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,

@@ -84,6 +84,28 @@ struct EnumTable<ConstraintHandling> {
 
 // ---- the search box (cpp/src/box.cpp) ------------------------------------------------------------
 
+/// What the uniform-speed section of the profile covers (TimingBox::uniform).
+enum class UniformMode {
+  /// The paper's time shares: alpha1 t_f <= t_u <= alpha2 t_f, whatever the path.
+  shares,
+  /// The whole seam [L_in, s_e - L_out] of a path with leads (Path::seam_begin/seam_end): the ramps are
+  /// symmetric, each covers d = (s_e - v t_u)/2 with v = 2 s_e / (t_f + t_u), so the seam is at constant
+  /// speed iff d <= L = min(L_in, L_out), i.e. t_u >= c t_f with c = (s_e - 2 L)/(s_e + 2 L) (clamped at 0).
+  /// That bound replaces alpha1's; alpha2 applies to the room left above it: t_u <= (c + (1 - c) alpha2) t_f
+  /// (>= alpha2 t_f, so alpha2 never caps it). Needs TimingBox::seam_lead > 0 and Objective::path_length.
+  seam,
+};
+
+/// "shares", "seam".
+template <>
+struct EnumTable<UniformMode> {
+  static constexpr const char* field = "TimingBox.uniform";
+  static constexpr std::array<std::pair<UniformMode, const char*>, 2> entries{{
+      {UniformMode::shares, "shares"},
+      {UniformMode::seam, "seam"},
+  }};
+};
+
 /// The closed coupled box of x = [t_f, t_u, t_a] the swarm searches (see the file comment) and its
 /// modes; defaults from the paper's Table III (t_min, alpha1, alpha2 and t_a_margin are ours).
 /// The modes are std::optional: unset is free. The Python binding and the configuration take 0 or NaN
@@ -109,6 +131,11 @@ struct TimingBox {
   /// (and >= 4 t_b_min / (1 - alpha1)). The search runs over (t_u, t_a) with t_f = total_time exactly.
   /// Exclusive with cruise_speed.
   std::optional<double> total_time;
+  /// What the uniform section covers: the paper's time shares (default) or the whole seam.
+  UniformMode uniform = UniformMode::shares;
+  /// Mode seam: L = min(L_in, L_out) [m], the shorter lead of the path (optimize() sets it from
+  /// Path::seam_begin() and Path::seam_end()); ignored in mode shares.
+  double seam_lead = 0.0;
 };
 
 /// @throws InputError naming the field ("TimingBox.alpha2"), its value and what was expected.
@@ -128,7 +155,26 @@ std::array<double, 2> cruise_speed_range(const TimingBox& box, double path_lengt
 /// uniform-section and duration bounds the optimiser searches within (with total_time set, the
 /// smallest t_f is total_time).
 /// @throws InputError for a bad box (see validate()) or rtol < 0.
-std::string box_violation(const TimingBox& box, double t_f, double t_u, double t_a, double rtol = 1e-9);
+/// path_length: s_e [m], needed (> 0) in mode seam only.
+std::string box_violation(const TimingBox& box, double t_f, double t_u, double t_a, double rtol = 1e-9,
+                          double path_length = 0.0);
+
+/// The box bounds t_u must keep in shares of t_f, {lower, upper}: {alpha1, alpha2} in mode shares,
+/// {c, c + (1 - c) alpha2} in mode seam (see UniformMode::seam; path_length s_e > 0 needed there).
+std::array<double, 2> uniform_shares(const TimingBox& box, double path_length);
+
+/// A bound of the box that x = [t_f, t_u, t_a] sits on, within rtol relative: what it is, its
+/// configuration key and its value. Empty key when x is inside, away from every bound.
+struct ActiveBound {
+  std::string bound;   ///< "t_u = alpha2 t_f", "t_f = t_max", "t_f = t_min", "t_u = c t_f (seam)", ...
+  std::string key;     ///< the key that moves it: "pso.alpha2", "pso.t_max", "path.lead_in", ...
+  double value = 0.0;  ///< the bound's value [s]
+};
+
+/// The active bound of x (see ActiveBound), in the order t_f, t_u, t_a; in the modes the bounds the mode
+/// fixes (t_f = total_time, t_f + t_u = 2 s_e / v) are not reported. path_length as in box_violation.
+ActiveBound active_box_bound(const TimingBox& box, double t_f, double t_u, double t_a, double path_length,
+                             double rtol = 1e-6);
 
 // ---- the swarm -----------------------------------------------------------------------------------
 
@@ -181,7 +227,7 @@ struct ObjectiveValue {
 /// particles throw, the one of the lowest particle index wins (whatever the thread count).
 struct Objective {
   int num_constraints = 0;   ///< size of ObjectiveValue::p, >= 0
-  double path_length = 0.0;  ///< s_e [m]; needed (> 0) only with TimingBox::cruise_speed
+  double path_length = 0.0;  ///< s_e [m]; needed (> 0) only with TimingBox::cruise_speed or mode seam
   std::function<void(const Eigen::Vector3d& x, int worker, ObjectiveValue& out)> evaluate;
 };
 

@@ -242,9 +242,11 @@ def build_path(path: Mapping) -> _core.Path:
     tetraj._core.Path
     """
     geometry = _build_geometry(path)
-    if path["type"] == "poses":
+    if path["type"] != "poses":  # (a pose file brings its orientation)
+        geometry = geometry.with_orientation(build_orientation(path["orientation"], geometry))
+    if path["lead_in"] == 0.0 and path["lead_out"] == 0.0:
         return geometry
-    return geometry.with_orientation(build_orientation(path["orientation"], geometry))
+    return geometry.with_leads(path["lead_in"], path["lead_out"])
 
 
 @_rethrow("ik")
@@ -302,7 +304,11 @@ def build_pso_options(
     if sigma is not None:
         swarm["sigma"] = sigma
     if mode is not None:
-        box.update(cruise_speed=mode["cruise_speed"], total_time=mode["total_time"])
+        box.update(
+            cruise_speed=mode["cruise_speed"],
+            total_time=mode["total_time"],
+            uniform=_core.UniformMode(mode["uniform"]),
+        )
     options = _core.PlanOptions(swarm=_core.PsoOptions(**swarm), box=_core.TimingBox(**box), **plan)
     options.validate()
     return options

@@ -196,7 +196,8 @@ def _resolve_ik(ik_in: Mapping, ctx: dict) -> dict:
 
 
 def resolve_mode(mode: Mapping, overrides: Mapping[str, Any] | None = None) -> dict:
-    """A resolved ``[mode]`` section: ``cruise_speed`` [m/s] and ``total_time`` [s], 0 meaning free.
+    """A resolved ``[mode]`` section: ``cruise_speed`` [m/s] and ``total_time`` [s], 0 meaning free, and
+    ``uniform`` ("shares" or "seam", kept when an override sets the speed or the time).
 
     Parameters
     ----------
@@ -215,6 +216,8 @@ def resolve_mode(mode: Mapping, overrides: Mapping[str, Any] | None = None) -> d
     for name in given:
         if name not in SCHEMA["mode"]:
             raise ConfigError(f"mode.{name}: unknown key (known keys in [mode]: {', '.join(SCHEMA['mode'])})")
+    if given and "uniform" not in given and "uniform" in mode:  # (the speed or time replaces the other)
+        given["uniform"] = mode["uniform"]
     out = _resolve_section(given if given else mode, SCHEMA["mode"], "mode.", {})
     return out
 

@@ -113,6 +113,9 @@ SCHEMA: dict[str, Any] = {
         "junction_blend": _Float(
             0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
         ),
+        # Lengths checked by the core (Path.with_leads): docs/modes.md, "The process window".
+        "lead_in": _Float(0.0, "approach line tangent to the seam's start [m] (0: none)"),
+        "lead_out": _Float(0.0, "retract line tangent to the seam's end [m] (0: none)"),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
             "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
@@ -208,6 +211,11 @@ SCHEMA: dict[str, Any] = {
         "total_time": _Float(
             0.0,
             "fixed total time t_f [s]; 0: free (the search runs over t_u, t_a only when set)",
+        ),
+        "uniform": _Enum(
+            "UniformMode",
+            "shares",
+            'what the uniform speed covers: "shares" (alpha1/alpha2 of t_f) or "seam" (the whole seam)',
         ),
     },
 }

@@ -75,9 +75,9 @@ def _write(problem: Any, x: Any, points: Points, options: ExportOptions, path: P
         return ros2.write_bag(points, path)
     if options.fmt == "stream":
         return stream.write_stream(points, problem, path)
-    st = list(problem.profile(*x).switching_times)
+    seam = problem.seam_dict(*x)  # the process window: on at t(s_seam_begin), off at t(s_seam_end)
     header = f"tetraj {_core.__version__}: x = [{x[0]:.10g}, {x[1]:.10g}, {x[2]:.10g}] s"
-    return urscript.write_program(points, options, path, uniform=(st[3], st[4]), header=header)
+    return urscript.write_program(points, options, path, uniform=(seam["t_on"], seam["t_off"]), header=header)
 
 
 def export(

@@ -74,7 +74,7 @@ def add_export(sub: Any) -> argparse.ArgumentParser:
         type=int,
         default=None,
         metavar="N",
-        help="urscript: standard digital output N high during the uniform section",
+        help="urscript: standard digital output N high over the seam (the process window)",
     )
     # (--set KEY=VALUE, added to every command, overrides the saved configuration, e.g. robot.joint_names)
     ex.add_argument("--strict", action="store_true", help="refuse (exit 2) when a limit is exceeded")

@@ -93,7 +93,8 @@ class ExportOptions:
     lookahead_time, gain : float
         servoj's parameters (URScript): 0.03 ... 0.2 s and 100 ... 2000.
     digital_output : int or None
-        URScript: the standard digital output set high during the uniform section (0 ... 7), or None.
+        URScript: the standard digital output set high over the seam, from t(s_seam_begin) to
+        t(s_seam_end) (the process window; the whole path without leads), 0 ... 7, or None.
     movej_speed, movej_acceleration : float
         URScript: the movej to the first point [rad/s], [rad/s^2].
     """

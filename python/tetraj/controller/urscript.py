@@ -30,7 +30,7 @@ def program(
         acceleration; with ``digital_output`` the output is set high at the first point at or after
         ``uniform[0]`` and low at the first point at or after ``uniform[1]``.
     uniform : (float, float), optional
-        The uniform-speed section [s].
+        The process window [s]: t at the seam's start and end (``Problem.seam_dict``).
     header : str
         Comment lines (without '#').
     """

@@ -1,0 +1,146 @@
+"""The process window (docs/modes.md): lead-in and lead-out lines tangent to the seam, mode.uniform =
+"seam" (the uniform speed over the whole seam), what a plan reports of it, and the binding line on a
+bound of the search box. Oracles: a numpy D-H FK of the sampled q (oracles.dh_fk), the closed form of
+the seam bound c = (s_e - 2 L)/(s_e + 2 L), and the ramp length d = (s_e - v t_u)/2 from x."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import tetraj
+from oracles import RobotData, dh_fk, rpy
+from tetraj import _core
+
+WELD = Path(__file__).resolve().parents[2] / "examples" / "weld_seam.toml"
+SMALL = ["pso.swarm_size=20", "pso.iterations=30"]
+
+
+def _weld(*overrides: str) -> tetraj.Problem:
+    return tetraj.load(WELD, [*SMALL, *overrides])
+
+
+def _oracle_robot(problem: tetraj.Problem) -> RobotData:
+    robot = problem.config["robot"]
+    return RobotData(
+        robot["dh"], robot["mass"], tool_R=rpy(*robot["tool"]["rpy"]), tool_p=robot["tool"]["xyz"]
+    )
+
+
+def _tcp_speed(problem: tetraj.Problem, x, dt: float = 1e-3):
+    """s and the TCP speed |dp/dt| of a numpy D-H FK of the sampled q (central differences)."""
+    tr = problem.sample(*x, dt=dt, mode="direct")
+    robot = _oracle_robot(problem)
+    p = np.array([dh_fk(robot, q)[:3, 3] for q in np.asarray(tr.q)])
+    t = np.asarray(tr.t)
+    speed = np.linalg.norm(p[2:] - p[:-2], axis=1) / (t[2:] - t[:-2])
+    return np.asarray(tr.s)[1:-1], speed
+
+
+def test_leads_are_tangent_lines_with_the_orientation_held():
+    plain, led = _weld(), _weld("path.lead_in=0.03", "path.lead_out=0.02")
+    seam = plain.path
+    path = led.path
+    assert path.length == pytest.approx(seam.length + 0.05, abs=1e-12)
+    assert (path.seam_begin, path.seam_end) == pytest.approx((0.03, 0.03 + seam.length), abs=1e-12)
+    a, b = seam.eval(0.0), seam.eval(seam.length)
+    np.testing.assert_allclose(path.eval(0.0).p, a.p - 0.03 * a.dp, atol=1e-12)
+    np.testing.assert_allclose(path.eval(path.length).p, b.p + 0.02 * b.dp, atol=1e-12)
+    for s in (0.0, 0.015, 0.03 + seam.length + 0.01, path.length):
+        np.testing.assert_allclose(path.eval(s).R, a.R, atol=1e-12)
+    np.testing.assert_allclose(path.eval(0.03 + 0.1).p, seam.eval(0.1).p, atol=1e-12)
+
+
+@pytest.mark.parametrize("length", [-0.01, -1.0])
+def test_a_bad_lead_length_names_the_key(length):
+    with pytest.raises(tetraj.ConfigError, match=r"^path\.lead_in: expected a length >= 0"):
+        _weld(f"path.lead_in={length}")
+
+
+def test_seam_mode_without_leads_names_the_keys():
+    with pytest.raises(tetraj.ConfigError, match=r"path\.lead_in: .*lead-in and a lead-out > 0 m"):
+        _weld("mode.uniform=seam").optimize()
+
+
+def test_the_seam_bound_is_the_closed_form():
+    problem = _weld("path.lead_in=0.004", "path.lead_out=0.006", "mode.uniform=seam")
+    s_e, L = problem.path_length, 0.004
+    box = _core.TimingBox(uniform=_core.UniformMode("seam"), seam_lead=L)
+    c = (s_e - 2 * L) / (s_e + 2 * L)
+    lo, hi = _core.uniform_shares(box, s_e)
+    assert lo == pytest.approx(c, rel=1e-15) and hi == pytest.approx(c + (1 - c) * 0.8, rel=1e-15)
+    t_f = 10.0
+    # on the bound the ramp covers exactly the shorter lead: d = (s_e - v t_u)/2 = L
+    t_u = c * t_f
+    t_a = 0.3 * (t_f - t_u) / 2
+    v = 2 * s_e / (t_f + t_u)
+    assert (s_e - v * t_u) / 2 == pytest.approx(L, rel=1e-12)
+    w = problem.seam_dict(t_f, t_u, t_a)
+    assert w["ramp"] == pytest.approx(L, rel=1e-9) and w["share"] == pytest.approx(1.0, abs=1e-9)
+    assert problem.box_violation(t_f, t_u, t_a) == ""
+    reason = problem.box_violation(t_f, t_u * (1 - 1e-6), t_a)
+    assert "is below c t_f" in reason and "mode.uniform = seam" in reason
+    assert problem.box_bound(t_f, t_u, t_a).key == "path.lead_in, path.lead_out"
+
+
+@pytest.mark.parametrize("leads", [0.03, 0.008])
+def test_seam_mode_holds_the_tcp_speed_over_the_whole_seam(leads):
+    """FK of the sampled q: the TCP speed is 0.05 m/s within 0.1 % at every sample of the seam."""
+    problem = _weld(f"path.lead_in={leads}", f"path.lead_out={leads}", "mode.uniform=seam")
+    result = problem.optimize(cruise_speed=0.05)
+    assert result.feasible
+    w = problem.seam_dict(*result.x)
+    assert w["share"] == 1.0 or w["share"] == pytest.approx(1.0, abs=1e-12)
+    assert w["ramp"] <= leads * (1 + 1e-9)
+    s, speed = _tcp_speed(problem, result.x)
+    on = (s >= problem.path.seam_begin) & (s <= problem.path.seam_end)
+    assert on.sum() > 1000
+    np.testing.assert_allclose(speed[on], 0.05, rtol=1e-3)
+    assert speed[~on].min() < 0.5 * 0.05  # the ramps are on the leads
+    # the process-on/off instants: the profile is at the seam's ends there
+    profile = problem.profile(*result.x)
+    assert profile.at(w["t_on"]).s == pytest.approx(problem.path.seam_begin, abs=1e-12)
+    assert profile.at(w["t_off"]).s == pytest.approx(problem.path.seam_end, abs=1e-12)
+
+
+def test_shares_mode_reports_the_seam_share_at_speed(paper, paper_x):
+    """The paper example (shares, no leads): the seam is the path; its share at speed is the uniform share."""
+    w = paper.seam_dict(*paper_x)
+    t_f, t_u, _ = paper_x
+    s_e = paper.path_length
+    v = 2 * s_e / (t_f + t_u)
+    d = (s_e - v * t_u) / 2
+    assert w["ramp"] == pytest.approx(d, rel=1e-12)
+    assert w["share"] == pytest.approx((s_e - 2 * d) / s_e, rel=1e-12)
+    assert (w["t_on"], w["t_off"]) == (0.0, pytest.approx(t_f, rel=1e-15))
+
+
+def test_seam_mode_works_with_a_fixed_total_time_and_free():
+    problem = _weld("path.lead_in=0.02", "path.lead_out=0.02", "mode.uniform=seam")
+    for kwargs in ({"total_time": 12.0}, {}):
+        result = problem.optimize(**kwargs)
+        w = problem.seam_dict(*result.x)
+        assert w["ramp"] <= 0.02 * (1 + 1e-9) and w["share"] == pytest.approx(1.0, abs=1e-12), kwargs
+        assert problem.box_violation(*result.x) == ""
+
+
+def test_plan_reports_the_process_window_and_the_box_bound(run_cli, tmp_path):
+    out = tmp_path / "out"
+    sets = [*SMALL, "path.lead_in=0.03", "path.lead_out=0.03", "mode.uniform=seam", "mode.cruise_speed=0.05"]
+    r = run_cli("plan", WELD, "--out", out, "--no-plots", "--set", *sets)
+    assert r.returncode == 0, r.stderr
+    doc = json.loads((out / "result.json").read_text())
+    seam = doc["seam"]
+    assert seam["share"] == pytest.approx(1.0, abs=1e-12) and seam["leads"] == pytest.approx([0.03, 0.03])
+    assert 0 < seam["t_on"] < seam["t_off"] < doc["mean"]["t_f"]
+    rows = np.genfromtxt(out / "trajectory.csv", delimiter=",", names=True)
+    on = rows["seam"] == 1.0
+    assert rows["s"][on].min() >= 0.03 - 1e-12 and rows["s"][~on].size > 0
+    np.testing.assert_allclose(rows["t"][on][[0, -1]], [seam["t_on"], seam["t_off"]], atol=1.001e-3)
+    # the optimum sits on t_u = (c + (1 - c) alpha2) t_f: the binding line says so, with the key
+    assert doc["box_bound"]["key"] == "pso.alpha2"
+    line = next(x for x in r.stdout.splitlines() if x.startswith("Binding constraint:"))
+    assert "pso.alpha2" in line and "no limit is reached" in line, line
+    assert "Seam: s = 0.0300" in r.stdout
