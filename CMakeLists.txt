@@ -111,6 +111,7 @@ add_library(tetraj_core STATIC
   cpp/src/box.cpp
   cpp/src/pso.cpp
   cpp/src/plan.cpp
+  cpp/src/feasible_limits.cpp
   cpp/src/timing.cpp
   cpp/src/topp.cpp
 )

@@ -176,6 +176,25 @@ void bind_pso(py::module_& m) {
       py::arg("rtol") = 1e-6, "The box bound x sits on within rtol (ActiveBound; key '' when none).");
   m.def("uniform_shares", &uniform_shares, py::arg("box"), py::arg("path_length"),
         "(lower, upper) shares of t_f that bound t_u: (alpha1, alpha2), or the seam's in mode seam.");
+  m.def("default_t_max", &default_t_max, py::arg("box"), py::arg("path_length"),
+        "The default of t_max [s] for this box's mode on a path of length s_e [m]: 20 s, raised to "
+        "total_time and to the largest t_f of the required cruise speed.");
+  py::class_<FeasibleLimits>(m, "FeasibleLimits", "What would plan feasibly on the same path and limits.")
+      .def_readonly("cruise_speed", &FeasibleLimits::cruise_speed,
+                    "fastest feasible cruise speed [m/s] (0: none)")
+      .def_readonly("total_time", &FeasibleLimits::total_time, "shortest feasible total time [s] (0: none)")
+      .def_readonly("speed_t_max", &FeasibleLimits::speed_t_max, "the t_max [s] the speed was planned with")
+      .def_readonly("time_t_max", &FeasibleLimits::time_t_max, "the t_max [s] the time was planned with")
+      .def_readonly("plans", &FeasibleLimits::plans, "optimize() runs spent");
+  m.def(
+      "feasible_limits",
+      [](const Problem& problem, const PlanOptions& options, double rel_tol) {
+        py::gil_scoped_release release;
+        return feasible_limits(problem, options, rel_tol);
+      },
+      py::arg("problem"), py::arg("options"), py::arg("rel_tol") = 1e-3,
+      "The fastest feasible cruise speed and the shortest feasible total time, by bisection with "
+      "optimize().");
   m.def("seam_lead", &seam_lead, py::arg("path"), "The shorter lead of a path [m] (0 without leads).");
 
   py::class_<SeamWindow>(m, "SeamWindow", "Where the profile of x puts the seam of the path.")

@@ -3,6 +3,7 @@
 /// outside it. The box itself (clamping, reflecting, box fractions) is cpp/src/box.hpp.
 #include "box.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -41,7 +42,7 @@ void validate_modes(const TimingBox& o) {
   const double lo = detail::box_t_f_lo(o, o.alpha1);
   check_box_value(finite(T) && T >= lo && T <= o.t_max, "total_time", T,
                   "0 or NaN (free) or a time in the box, " + num(lo) +
-                      " <= total_time <= t_max = " + num(o.t_max) + " [s]");
+                      " <= total_time <= t_max = " + num(o.t_max) + " [s] (pso.t_min, pso.t_max)");
 }
 
 }  // namespace
@@ -77,6 +78,29 @@ std::array<double, 2> uniform_shares(const TimingBox& o, double path_length) {
   const double L = o.seam_lead;
   const double c = std::max(0.0, (path_length - 2.0 * L) / (path_length + 2.0 * L));
   return {c, c + (1.0 - c) * o.alpha2};
+}
+
+double default_t_max(const TimingBox& box, double path_length) {
+  TimingBox o = box;
+  o.t_max = TimingBox{}.t_max;
+  o.cruise_speed.reset();
+  o.total_time.reset();
+  validate(o);
+  double t_max = o.t_max;
+  if (box.total_time) {
+    const double T = *box.total_time;
+    check_box_value(finite(T) && T > 0.0, "total_time", T, "0 or NaN (free) or a finite time > 0 [s]");
+    t_max = std::max(t_max, T);
+  }
+  if (box.cruise_speed) {
+    const double v = *box.cruise_speed;
+    check_box_value(finite(v) && v > 0.0, "cruise_speed", v, "0 or NaN (free) or a finite speed > 0 [m/s]");
+    require(finite(path_length) && path_length > 0.0, "Objective.path_length", [&] {
+      return expected("the path length s_e > 0 [m] (needed by TimingBox.cruise_speed)", num(path_length));
+    });
+    t_max = std::max(t_max, 2.0 * path_length / (v * (1.0 + uniform_shares(o, path_length)[0])));
+  }
+  return t_max;
 }
 
 std::array<double, 2> cruise_speed_range(const TimingBox& box, double path_length) {

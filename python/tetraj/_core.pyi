@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
+__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -2278,6 +2278,35 @@ class ActiveBound:
         """
         the bound's value [s]
         """
+class FeasibleLimits:
+    """
+    What would plan feasibly on the same path and limits.
+    """
+    @property
+    def cruise_speed(self) -> float:
+        """
+        fastest feasible cruise speed [m/s] (0: none)
+        """
+    @property
+    def plans(self) -> int:
+        """
+        optimize() runs spent
+        """
+    @property
+    def speed_t_max(self) -> float:
+        """
+        the t_max [s] the speed was planned with
+        """
+    @property
+    def time_t_max(self) -> float:
+        """
+        the t_max [s] the time was planned with
+        """
+    @property
+    def total_time(self) -> float:
+        """
+        shortest feasible total time [s] (0: none)
+        """
 class SeamWindow:
     """
     Where the profile of x puts the seam of the path.
@@ -2559,9 +2588,17 @@ def cruise_speed_range(options: PlanOptions, path_length: typing.SupportsFloat |
     """
     The same for options.box, after checking all the options.
     """
+def default_t_max(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The default of t_max [s] for this box's mode on a path of length s_e [m]: 20 s, raised to total_time and to the largest t_f of the required cruise speed.
+    """
 def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
     """
     Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
+    """
+def feasible_limits(problem: Problem, options: PlanOptions, rel_tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> FeasibleLimits:
+    """
+    The fastest feasible cruise speed and the shortest feasible total time, by bisection with optimize().
     """
 def joint_derivatives(solver: RobotSolver, q: typing.Any, sample: PathSample) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """

@@ -94,6 +94,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     if problem.has_jerk_limit and (warning := report.jerk_warning(steps)):
         loud.append(warning)
     doc = outputs.plan_document(problem, runs, x, (mean, verification), steps, time.perf_counter() - start)
+    loud += report.suggestion_lines(doc)
     if args.compare_corners:
         doc["corner_comparison"] = _compare_corners(problem, args, x, say)
     phases.lap("report")

@@ -51,7 +51,7 @@ def plan_document(
     """The JSON document of ``tetraj plan``: the runs, the mean plan (structured, then its dense direct
     verification), the junctions, the corner blends and the configuration."""
     structured, verification = mean
-    return {
+    doc = {
         "version": __version__,
         "config_file": problem.source,
         "feasible": structured.feasible and verification.feasible,
@@ -66,6 +66,9 @@ def plan_document(
         "wall_time": wall_time,
         "config": problem.config,
     }
+    if not doc["feasible"]:  # what would work on the same path and limits
+        doc["suggestion"] = problem.feasible_limits()
+    return doc
 
 
 class Phases:

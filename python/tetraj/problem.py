@@ -103,7 +103,7 @@ class Problem:
 
     def _build(self, config: dict, chain: Any) -> None:
         """The core objects of a resolved configuration (the joint path is solved here)."""
-        self._config = cfg = config
+        self._config = cfg = dict(config, pso=dict(config["pso"]))  # (t_max is filled in below)
         self._robot = build_robot(cfg["robot"], chain)
         self._path = build_path(cfg["path"])
         with config_keys():  # IkOptions / ProblemOptions are checked here, by the core
@@ -114,7 +114,10 @@ class Problem:
             "qd": np.asarray(self._robot.qd_max(), dtype=float),
             "qdd": np.asarray(self._robot.qdd_max(), dtype=float),
         }
-        self._pso_options = build_pso_options(cfg["pso"], mode=resolve_mode(cfg["mode"]))
+        self._auto_t_max = cfg["pso"]["t_max"] is None  # derived from the path and the mode
+        mode = resolve_mode(cfg["mode"])
+        self._pso_options = build_pso_options(cfg["pso"], mode=mode, path=self.path)
+        cfg["pso"]["t_max"] = self._pso_options.box.t_max
         if self._core.quantities == 4:
             self._limits[JERK] = np.asarray(self._robot.jerk_max(), dtype=float)
 
@@ -358,10 +361,43 @@ class Problem:
 
     def cruise_speed_range(self, **pso_overrides: Any) -> tuple[float, float]:
         """Cruise speeds [m/s] the PSO box (``[pso]``: t_max, alpha1, alpha2, ...) allows on this path."""
-        options = build_pso_options(self.pso_settings(**pso_overrides))
+        options = build_pso_options(self.pso_settings(**pso_overrides), path=self.path)
         with config_keys():
             lo, hi = _core.cruise_speed_range(options, self.path_length)
         return float(lo), float(hi)
+
+    def _plan_options(
+        self, seed: Any, threads: Any, cruise_speed: Any, total_time: Any, pso_overrides: dict
+    ) -> tuple[_core.PlanOptions, dict]:
+        """The core options of a run of :meth:`optimize` (and its mode), from ``[pso]``, ``[mode]`` and
+        the overrides (``sigma``: the swarm's penalty factor; t_max derived again for the mode when
+        ``pso.t_max`` was not given)."""
+        pso_overrides = dict(pso_overrides)
+        sigma = pso_overrides.pop("sigma", None)
+        sigma = (
+            self._config["cost"]["sigma"]
+            if sigma is None
+            else SCHEMA["cost"]["sigma"].convert(sigma, "sigma", {})
+        )
+        settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
+        if self._auto_t_max and "t_max" not in pso_overrides:
+            settings["t_max"] = None  # derived again for the mode of this run
+        mode = self.mode_settings(cruise_speed, total_time)
+        return build_pso_options(settings, sigma=sigma, mode=mode, path=self.path), mode
+
+    def feasible_limits(
+        self, seed: int | None = None, threads: int | None = None, rel_tol: float = 1e-3, **pso_overrides: Any
+    ) -> dict:
+        """What would plan feasibly on this path and limits (``tetraj._core.feasible_limits``): the fastest
+        feasible required cruise speed [m/s] and the shortest feasible fixed total time [s] (0: none in the
+        box), each found by bisection to ``rel_tol`` with :meth:`optimize`'s search over the remaining free
+        parameters (same ``[pso]`` settings and overrides), the t_max each was planned with (raised above
+        ``pso.t_max`` when the mode needs it) and the number of plans it took."""
+        options, _ = self._plan_options(seed, threads, None, None, pso_overrides)
+        with config_keys():
+            found = _core.feasible_limits(self._core, options, rel_tol)
+        names = ("cruise_speed", "speed_t_max", "total_time", "time_t_max", "plans")
+        return {name: getattr(found, name) for name in names}
 
     def optimize(
         self,
@@ -395,15 +431,7 @@ class Problem:
         -------
         Result
         """
-        sigma = pso_overrides.pop("sigma", None)
-        sigma = (
-            self._config["cost"]["sigma"]
-            if sigma is None
-            else SCHEMA["cost"]["sigma"].convert(sigma, "sigma", {})
-        )
-        settings = self.pso_settings(seed=seed, threads=threads, **pso_overrides)
-        mode = self.mode_settings(cruise_speed, total_time)
-        options = build_pso_options(settings, sigma=sigma, mode=mode)
+        options, mode = self._plan_options(seed, threads, cruise_speed, total_time, pso_overrides)
         start = time.perf_counter()
         with config_keys():  # the core checks the mode against the box: name its [mode] key
             plan = _core.optimize(self._core, options, progress)

@@ -25,6 +25,7 @@ __all__ = [
     "conditioning_line",
     "binding_line",
     "seam_line",
+    "suggestion_lines",
     "infeasible_line",
     "ratio_table",
     "evaluation_summary",
@@ -129,6 +130,26 @@ def infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> st
         f"{worst.label} reaches {value:.6g} {unit} = {ratio_text(worst.ratio)} x its limit {limit:.6g} {unit}"
         f"{excess} ({where(worst)}){more}{hint}"
     )
+
+
+def suggestion_lines(doc: dict) -> list[str]:
+    """What would work, for an infeasible plan (``doc["suggestion"]``: Problem.feasible_limits)."""
+    found = doc.get("suggestion")
+    if not found:
+        return []
+    v, T = found["cruise_speed"], found["total_time"]
+    if v == 0.0 and T == 0.0:
+        return ["No cruise speed and no total time plans feasibly on this path under these limits"]
+    t_max = doc["config"]["pso"]["t_max"]
+
+    def need(key: str) -> str:  # the t_max the suggestion was planned with, when above pso.t_max
+        return f" with pso.t_max = {found[key]:.6g} s" if found[key] > t_max else ""
+
+    what = [
+        f"mode.cruise_speed <= {v:.6g} m/s{need('speed_t_max')}" if v > 0 else "",
+        f"mode.total_time >= {T:.6g} s{need('time_t_max')}" if T > 0 else "",
+    ]
+    return [f"Feasible on this path and limits ({found['plans']} plans): {' or '.join(w for w in what if w)}"]
 
 
 def ratio_table(ev: Evaluation, title: str) -> list[str]:

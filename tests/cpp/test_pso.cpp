@@ -865,3 +865,36 @@ TEST(FormatNumber, ShortestTextThatReadsBackExactly) {
   M << 1, 2, 3, 4, 5, 6, 7, 8, 0.5;
   EXPECT_EQ(tetraj::format_matrix(M), "[[1, 2, 3], [4, 5, 6], [7, 8, 0.5]]");
 }
+
+// Mode seam (UniformMode::seam): the bound t_u >= c t_f with c = (s_e - 2L)/(s_e + 2L) is where the profile's
+// acceleration ramp, computed by Profile (not by the box), ends exactly at the lead's length L.
+TEST(SeamBox, TheSeamBoundIsWhereTheRampFillsTheLead) {
+  tetraj::TimingBox o;
+  o.uniform = tetraj::UniformMode::seam;
+  o.seam_lead = 0.01;
+  const double s_e = 0.5, c = (0.5 - 0.02) / (0.5 + 0.02);
+  const std::array<double, 2> a = tetraj::uniform_shares(o, s_e);
+  EXPECT_NEAR(a[0], c, 1e-15);
+  EXPECT_NEAR(a[1], c + (1.0 - c) * 0.8, 1e-15);
+  const double t_f = 10.0, t_u = c * t_f, t_a = 0.2;
+  const tetraj::Profile p(t_f, t_u, t_a, s_e);
+  EXPECT_NEAR(p.at(p.switching_times()[3]).s, 0.01, 1e-12);
+  EXPECT_EQ(tetraj::box_violation(o, t_f, t_u, t_a, 1e-9, s_e), "");
+  EXPECT_NE(tetraj::box_violation(o, t_f, t_u * (1 - 1e-6), t_a, 1e-9, s_e).find("below c t_f"),
+            std::string::npos);
+  EXPECT_EQ(tetraj::active_box_bound(o, t_f, t_u, t_a, s_e).key, "path.lead_in, path.lead_out");
+  o.seam_lead = 0.0;
+  expect_invalid([&] { tetraj::uniform_shares(o, s_e); }, "path.lead_in", "TimingBox.seam_lead");
+}
+
+TEST(SeamBox, TheActiveBoundNamesItsKey) {
+  const tetraj::TimingBox paper;
+  EXPECT_EQ(tetraj::active_box_bound(paper, 10.0, 8.0, 0.5, 1.0).key, "pso.alpha2");
+  EXPECT_EQ(tetraj::active_box_bound(paper, 10.0, 1.0, 0.5, 1.0).key, "pso.alpha1");
+  EXPECT_EQ(tetraj::active_box_bound(paper, 20.0, 10.0, 0.5, 1.0).key, "pso.t_max");
+  EXPECT_EQ(tetraj::active_box_bound(paper, 10.0, 5.0, 0.5, 1.0).key, "");
+  // the default t_max admits the required speed: 2 s_e / (v (1 + alpha1))
+  tetraj::TimingBox slow;
+  slow.cruise_speed = 0.001;
+  EXPECT_DOUBLE_EQ(tetraj::default_t_max(slow, 5.0), 2.0 * 5.0 / (0.001 * 1.1));
+}

@@ -437,6 +437,26 @@ def _(tmp):
     tetraj.load(PAPER).optimize(total_time=25.0)
 
 
+@case("lead-negative", "a negative lead-in length (checked by the core)")
+def _(tmp):
+    _build({"path.lead_in": -0.01})
+
+
+@case("seam-without-leads", 'mode.uniform = "seam" on a path without leads')
+def _(tmp):
+    tetraj.load(PAPER, ["mode.uniform=seam"]).optimize()
+
+
+@case("uniform-unknown", "an unknown mode.uniform")
+def _(tmp):
+    _build({"mode.uniform": "whole"})
+
+
+@case("cruise-speed-box", "a required cruise speed the given pso.t_max cannot reach")
+def _(tmp):
+    tetraj.load(PAPER, ["mode.cruise_speed=0.01"]).optimize()
+
+
 @case("override-format", "a --set without '='")
 def _(tmp):
     tetraj.load(PAPER, overrides=["pso.seed"])
@@ -607,7 +627,10 @@ def _(tmp):
     return _cli(tmp, "evaluate", "{toml}", "10", "9", "0.2", "--box", "error")
 
 
-@case("cli-infeasible", "pso.t_max too small for any feasible plan (not an error: exit 3)")
+@case(
+    "cli-infeasible",
+    "pso.t_max too small for any feasible plan (not an error: exit 3; the last stderr line: what works)",
+)
 def _(tmp):
     return _cli(tmp, "plan", "{toml}", "--set", "pso.t_max=5", "pso.swarm_size=12", "pso.iterations=10")
 

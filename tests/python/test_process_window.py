@@ -14,7 +14,8 @@ import tetraj
 from oracles import RobotData, dh_fk, rpy
 from tetraj import _core
 
-WELD = Path(__file__).resolve().parents[2] / "examples" / "weld_seam.toml"
+REPO = Path(__file__).resolve().parents[2]
+WELD = REPO / "examples" / "weld_seam.toml"
 SMALL = ["pso.swarm_size=20", "pso.iterations=30"]
 
 
@@ -144,3 +145,58 @@ def test_plan_reports_the_process_window_and_the_box_bound(run_cli, tmp_path):
     line = next(x for x in r.stdout.splitlines() if x.startswith("Binding constraint:"))
     assert "pso.alpha2" in line and "no limit is reached" in line, line
     assert "Seam: s = 0.0300" in r.stdout
+
+
+# ---- defaults that fit processes (pso.t_max follows the path and the speed) ---------------------
+
+
+@pytest.mark.parametrize("v", [0.001, 0.01, 0.1, 1.0])
+def test_the_default_t_max_admits_any_required_speed_on_a_5_m_seam(v):
+    """default_t_max = max(20 s, 2 s_e / (v (1 + alpha1))): the largest t_f of v is in the box."""
+    box = _core.TimingBox(cruise_speed=v)
+    t_max = _core.default_t_max(box, 5.0)
+    assert t_max == pytest.approx(max(20.0, 2 * 5.0 / (v * 1.1)), rel=1e-15)
+    lo, hi = _core.cruise_speed_range(_core.TimingBox(t_max=t_max), 5.0)
+    assert lo <= v <= hi
+
+
+def test_a_slow_required_speed_plans_with_the_default_box():
+    problem = _weld("mode.cruise_speed=0.001")
+    s_e = problem.path_length
+    assert problem.pso_settings()["t_max"] == pytest.approx(2 * s_e / (0.001 * 1.1), rel=1e-15)
+    result = problem.optimize()
+    assert result.verification.sd_max == pytest.approx(0.001, rel=1e-12)
+    # a given pso.t_max is kept, and a speed it cannot reach is refused naming the key
+    with pytest.raises(tetraj.ConfigError, match=r"^mode\.cruise_speed: .*larger pso\.t_max"):
+        _weld("mode.cruise_speed=0.001", "pso.t_max=20").optimize()
+    assert tetraj.load(REPO / "examples" / "paper.toml").pso_settings()["t_max"] == 20.0
+
+
+def test_a_long_total_time_raises_the_default_t_max():
+    result = _weld().optimize(total_time=60.0)
+    assert result.t_f == 60.0
+
+
+# ---- infeasible answers come with what would work ------------------------------------------------
+
+
+def test_the_suggestions_round_trip():
+    """Planning at the suggested speed / time is feasible; 1 % beyond it is not (same [pso] settings)."""
+    problem = _weld("robot.qdd_max=0.3")
+    found = problem.feasible_limits(rel_tol=1e-3)
+    v, T = found["cruise_speed"], found["total_time"]
+    assert v > 0 and T > 0 and found["plans"] > 4
+    assert problem.optimize(cruise_speed=v).feasible
+    assert not problem.optimize(cruise_speed=1.01 * v).feasible
+    assert problem.optimize(total_time=T).feasible
+    assert not problem.optimize(total_time=T / 1.01).feasible
+
+
+def test_an_infeasible_plan_prints_what_would_work(run_cli, tmp_path):
+    out = tmp_path / "out"
+    r = run_cli("plan", WELD, "--out", out, "--no-plots", "--set", *SMALL, "mode.cruise_speed=0.5")
+    assert r.returncode == 3, r.stderr
+    doc = json.loads((out / "result.json").read_text())
+    found = doc["suggestion"]
+    assert 0 < found["cruise_speed"] < 0.5 and found["total_time"] > 0
+    assert f"mode.cruise_speed <= {found['cruise_speed']:.6g} m/s" in r.stderr

@@ -70,6 +70,29 @@ struct SeamWindow {
 /// The seam window of x = [t_f, t_u, t_a] on the problem's path. @throws InputError for an invalid x.
 SeamWindow seam_window(const Problem& problem, double t_f, double t_u, double t_a);
 
+/// What would plan feasibly on the same path and limits (feasible_limits()).
+struct FeasibleLimits {
+  double cruise_speed = 0.0;  ///< the fastest required cruise speed found feasible [m/s]; 0: none in the box
+  double total_time = 0.0;    ///< the shortest fixed total time found feasible [s]; 0: none in the box
+  /// The t_max [s] each suggestion was planned with: the options' t_max, or default_t_max() of the mode
+  /// when that is larger (the search is not limited by t_max; plan the suggestion with this t_max).
+  double speed_t_max = 0.0;
+  double time_t_max = 0.0;
+  int plans = 0;  ///< optimize() runs spent
+};
+
+/// The fastest feasible cruise speed and the shortest feasible total time, found by planning: each is a
+/// bisection (on a log scale, to rel_tol relative) on the mode's value, with optimize() over the remaining
+/// free parameters ((t_f, t_a) at a speed, (t_u, t_a) at a time) as the test, PlanResult::feasible (the
+/// verification included) as the answer. The speed is searched up from the box's slowest,
+/// cruise_speed_range()[0], doubling to bracket the limit, up to the box's fastest; the time down from t_max,
+/// halving, down to the smallest t_f of the box (stepping the other way first when the start is infeasible,
+/// t_max raised as needed). Both keep options (swarm, seed, box, mode "seam"); the options' own mode is
+/// ignored. A suggestion is feasible when planned with the same options; 1 + rel_tol beyond it was not. Cost:
+/// ~2 log2(range / rel_tol) plans.
+/// @throws InputError for bad options or rel_tol outside (0, 1).
+FeasibleLimits feasible_limits(const Problem& problem, const PlanOptions& options, double rel_tol = 1e-3);
+
 /// Optimise the timing of a Problem, then verify the best x.
 /// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
 /// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,

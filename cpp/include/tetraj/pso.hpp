@@ -155,6 +155,14 @@ std::array<double, 2> cruise_speed_range(const TimingBox& box, double path_lengt
 /// uniform-section and duration bounds the optimiser searches within (with total_time set, the
 /// smallest t_f is total_time).
 /// @throws InputError for a bad box (see validate()) or rtol < 0.
+/// The default of t_max when the user gives none (the configuration's pso.t_max unset): the box's own
+/// default, 20 s (TimingBox{}.t_max, the paper's Table III), raised to total_time when that is set and, with
+/// a required cruise speed v, to the largest t_f that gives v, 2 s_e / (v (1 + a1)) (a1: the lower share of
+/// uniform_shares(), alpha1 or the seam's c), so that any speed v > 0 lies in the default box.
+/// @throws InputError for a bad box (other than t_max), a bad mode or (with cruise_speed / mode seam)
+///         a path length <= 0.
+double default_t_max(const TimingBox& box, double path_length);
+
 /// path_length: s_e [m], needed (> 0) in mode seam only.
 std::string box_violation(const TimingBox& box, double t_f, double t_u, double t_a, double rtol = 1e-9,
                           double path_length = 0.0);

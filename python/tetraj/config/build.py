@@ -272,7 +272,7 @@ def build_problem_options(cfg: Mapping) -> _core.ProblemOptions:
 
 @_rethrow("pso")
 def build_pso_options(
-    pso: Mapping, sigma: float | None = None, mode: Mapping | None = None
+    pso: Mapping, sigma: float | None = None, mode: Mapping | None = None, path: _core.Path | None = None
 ) -> _core.PlanOptions:
     """The core options of optimize() from a resolved ``[pso]`` section (and ``[mode]``).
 
@@ -289,6 +289,9 @@ def build_pso_options(
     mode : Mapping, optional
         A resolved ``[mode]`` (``cruise_speed``, ``total_time``; 0 = free, the box's unset mode),
         checked by the core with the rest (free or positive, at most one set, a total time inside the box).
+    path : tetraj._core.Path, optional
+        The path: the box's ``seam_lead`` is its shorter lead, and with ``pso.t_max`` not given (None)
+        t_max is the core's ``default_t_max`` for the mode on it (20 s without a path).
 
     Raises
     ------
@@ -309,6 +312,14 @@ def build_pso_options(
             total_time=mode["total_time"],
             uniform=_core.UniformMode(mode["uniform"]),
         )
-    options = _core.PlanOptions(swarm=_core.PsoOptions(**swarm), box=_core.TimingBox(**box), **plan)
+    auto = box.pop("t_max") is None
+    timing = _core.TimingBox(**box)
+    if path is not None:
+        timing.seam_lead = _core.seam_lead(path)
+    if auto and path is not None:
+        timing.t_max = _core.default_t_max(timing, path.length)
+    elif not auto:
+        timing.t_max = pso["t_max"]
+    options = _core.PlanOptions(swarm=_core.PsoOptions(**swarm), box=timing, **plan)
     options.validate()
     return options

@@ -175,7 +175,9 @@ SCHEMA: dict[str, Any] = {
         "c1": _Float(_CoreDefault("PsoOptions", "c1"), "individual factor"),
         "c2": _Float(_CoreDefault("PsoOptions", "c2"), "social factor"),
         "pseudo_time": _Float(_CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t"),
-        "t_max": _Float(_CoreDefault("TimingBox", "t_max"), "largest motion time [s]"),
+        # None (not given): the core's default_t_max for the path and the mode (20 s, or more for a slow
+        # required speed or a long total time; docs/configuration.md).
+        "t_max": _Float(None, "largest motion time [s] (default: 20 s, raised to fit mode.cruise_speed)"),
         "t_min": _Float(_CoreDefault("TimingBox", "t_min"), "smallest motion time [s]"),
         "alpha1": _Float(_CoreDefault("TimingBox", "alpha1"), "t_u > alpha1 t_f"),
         "alpha2": _Float(_CoreDefault("TimingBox", "alpha2"), "t_u < alpha2 t_f"),
