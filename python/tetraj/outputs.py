@@ -14,6 +14,7 @@ from . import __version__, _core, _import_seconds
 from .config.errors import ConfigError
 from .corners import corner_dict
 from .export import check_output_file, write_json, write_trajectory_csv
+from .leads import leads_needed
 from .problem import Problem
 from .results import Result
 
@@ -67,7 +68,7 @@ def plan_document(
         "config": problem.config,
     }
     if not doc["feasible"]:  # what would work on the same path and limits
-        doc["suggestion"] = problem.feasible_limits()
+        doc["suggestion"] = dict(problem.feasible_limits(), leads=leads_needed(problem))
     return doc
 
 

@@ -137,9 +137,18 @@ def suggestion_lines(doc: dict) -> list[str]:
     found = doc.get("suggestion")
     if not found:
         return []
+    lines = []
+    if (leads := found.get("leads")) is not None:
+        length = f"path.lead_in = {leads['lead_in']:.4g} m, path.lead_out = {leads['lead_out']:.4g} m"
+        lines.append(
+            f"The leads are too short for the ramps under the limits: {length} plan feasibly "
+            f"({leads['plans']} plans)"
+            if leads["reachable"]
+            else f"The leads are too short for the ramps, and {length} leave the robot's reach"
+        )
     v, T = found["cruise_speed"], found["total_time"]
     if v == 0.0 and T == 0.0:
-        return ["No cruise speed and no total time plans feasibly on this path under these limits"]
+        return [*lines, "No cruise speed and no total time plans feasibly on this path under these limits"]
     t_max = doc["config"]["pso"]["t_max"]
 
     def need(key: str) -> str:  # the t_max the suggestion was planned with, when above pso.t_max
@@ -149,7 +158,10 @@ def suggestion_lines(doc: dict) -> list[str]:
         f"mode.cruise_speed <= {v:.6g} m/s{need('speed_t_max')}" if v > 0 else "",
         f"mode.total_time >= {T:.6g} s{need('time_t_max')}" if T > 0 else "",
     ]
-    return [f"Feasible on this path and limits ({found['plans']} plans): {' or '.join(w for w in what if w)}"]
+    return [
+        *lines,
+        f"Feasible on this path and limits ({found['plans']} plans): {' or '.join(w for w in what if w)}",
+    ]
 
 
 def ratio_table(ev: Evaluation, title: str) -> list[str]:

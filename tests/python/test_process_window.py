@@ -200,3 +200,19 @@ def test_an_infeasible_plan_prints_what_would_work(run_cli, tmp_path):
     found = doc["suggestion"]
     assert 0 < found["cruise_speed"] < 0.5 and found["total_time"] > 0
     assert f"mode.cruise_speed <= {found['cruise_speed']:.6g} m/s" in r.stderr
+
+
+def test_leads_too_short_for_the_ramps_say_the_length_needed():
+    """Mode seam at 0.05 m/s with 3 mm leads overshoots qdd; leads_needed plans its way to the length:
+    feasible there, not 2 % (its tolerance) shorter."""
+    from tetraj.leads import leads_needed
+
+    sets = ("path.lead_in=0.003", "path.lead_out=0.003", "mode.uniform=seam", "mode.cruise_speed=0.05")
+    problem = _weld(*sets)
+    assert not problem.optimize().feasible
+    found = leads_needed(problem)
+    assert found["reachable"] and found["lead_in"] == found["lead_out"] > 0.003
+    L = found["lead_in"]
+    assert _weld(*sets, f"path.lead_in={L!r}", f"path.lead_out={L!r}").optimize().feasible
+    short = L / 1.02
+    assert not _weld(*sets, f"path.lead_in={short!r}", f"path.lead_out={short!r}").optimize().feasible
