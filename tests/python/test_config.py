@@ -162,7 +162,7 @@ def test_defaults_resolved():
         "c1": 1.4962,
         "c2": 1.4962,
         "pseudo_time": 0.55,
-        "t_max": 20.0,
+        "t_max": None,  # (not given: the core's default_t_max for the path and the mode)
         "t_min": 1e-3,
         "alpha1": 0.1,
         "alpha2": 0.8,

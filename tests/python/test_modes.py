@@ -55,7 +55,7 @@ def test_bad_mode_values_name_the_key(paper_config, mode, match):
         (
             {"total_time": 25.0},
             "mode.total_time: expected 0 or NaN (free) or a time in the box, 0.001 <= total_time <= "
-            "t_max = 20 [s], got 25",
+            "t_max = 20 [s] (pso.t_min, pso.t_max), got 25",
         ),
     ],
 )
@@ -113,7 +113,7 @@ def test_mode_values_the_box_cannot_hold_give_clear_errors(paper):
     with pytest.raises(ConfigError, match=speed):
         paper.optimize(cruise_speed=0.03)
     # (checked by the core, PsoOptions.total_time; the message names the [mode] key)
-    time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\], got 25$"
+    time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\] \(pso\.t_min, pso\.t_max\), got 25$"
     with pytest.raises(ConfigError, match=time):
         paper.optimize(total_time=25.0)
     with pytest.raises(
