@@ -108,6 +108,14 @@ class _Float(_Field):
         return x
 
 
+class _AutoFloat(_Float):
+    """A number whose default (None) is derived later, e.g. pso.t_max from the path and the mode; a
+    resolved None stays None."""
+
+    def convert(self, value: Any, key: str, ctx: dict) -> float | None:
+        return None if value is None else super().convert(value, key, ctx)
+
+
 #: Largest value of the core's int fields (C++ int); the seed is a 64-bit unsigned integer.
 _INT_MAX = 2**31 - 1
 _UINT64_MAX = 2**64 - 1

@@ -11,6 +11,7 @@ from .errors import ConfigError, _fail, _unknown_key
 from .fields import (
     _REQUIRED,
     _UINT64_MAX,
+    _AutoFloat,
     _Bool,
     _CoreDefault,
     _Enum,
@@ -177,7 +178,7 @@ SCHEMA: dict[str, Any] = {
         "pseudo_time": _Float(_CoreDefault("PsoOptions", "pseudo_time"), "pseudo time interval p_t"),
         # None (not given): the core's default_t_max for the path and the mode (20 s, or more for a slow
         # required speed or a long total time; docs/configuration.md).
-        "t_max": _Float(None, "largest motion time [s] (default: 20 s, raised to fit mode.cruise_speed)"),
+        "t_max": _AutoFloat(None, "largest motion time [s] (default: 20 s, raised to fit mode.cruise_speed)"),
         "t_min": _Float(_CoreDefault("TimingBox", "t_min"), "smallest motion time [s]"),
         "alpha1": _Float(_CoreDefault("TimingBox", "alpha1"), "t_u > alpha1 t_f"),
         "alpha2": _Float(_CoreDefault("TimingBox", "alpha2"), "t_u < alpha2 t_f"),
