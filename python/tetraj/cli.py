@@ -216,7 +216,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if json_stdout:
         _print_json(doc)
     else:
-        for line in report.evaluation_report(ev, (args.t_f, args.t_u, args.t_a), problem.source):
+        for line in report.evaluation_report(ev, (args.t_f, args.t_u, args.t_a), problem):
             print(line, file=out)
         if args.json:
             write_json(doc, args.json)

@@ -283,11 +283,13 @@ def plan_warnings(runs: list[Result], mean: Evaluation, verification: Evaluation
     return loud
 
 
-def evaluation_report(ev: Evaluation, x: Sequence[float], source: Any) -> list[str]:
-    """What ``tetraj evaluate`` prints of one timing x (as given on the command line)."""
-    lines = [f"Evaluation of x = [{x[0]}, {x[1]}, {x[2]}] s ({source})", *evaluation_summary(ev), ""]
+def evaluation_report(ev: Evaluation, x: Sequence[float], problem: Any) -> list[str]:
+    """What ``tetraj evaluate`` prints of one timing x (as given on the command line) on ``problem``
+    (the binding line names the box bound x sits on, if any)."""
+    lines = [f"Evaluation of x = [{x[0]}, {x[1]}, {x[2]}] s ({problem.source})", *evaluation_summary(ev), ""]
     lines += [*ratio_table(ev, "Max |value| / limit per joint"), ""]
-    lines.append(f"Binding constraint: {binding_line(ev)}")
+    bound = None if ev.outside_box else problem.box_bound(ev.t_f, ev.t_u, ev.t_a)
+    lines.append(f"Binding constraint: {binding_line(ev, bound)}")
     note = conditioning_line(ev)
     if note:
         lines.append(note)
