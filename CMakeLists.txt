@@ -115,6 +115,8 @@ add_library(tetraj_core STATIC
   cpp/src/feasible_limits.cpp
   cpp/src/timing.cpp
   cpp/src/topp.cpp
+  cpp/src/bound.cpp
+  cpp/src/bound_certified.cpp
 )
 add_library(tetraj::core ALIAS tetraj_core)
 target_include_directories(tetraj_core PUBLIC
@@ -148,6 +150,7 @@ if(TETRAJ_BUILD_PYTHON)
     cpp/bindings/bind_pso.cpp
     cpp/bindings/bind_timing.cpp
     cpp/bindings/bind_topp.cpp
+    cpp/bindings/bind_bound.cpp
     cpp/bindings/bind_arrays.cpp
   )
   target_link_libraries(_core PRIVATE tetraj::core)

@@ -19,7 +19,9 @@ import gzip
 import html
 import json
 import math
-from importlib.metadata import PackageNotFoundError, distribution
+import re
+from importlib.resources import files
+from importlib.util import find_spec
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +30,7 @@ import numpy as np
 from . import _core
 from .compare import MissingDependencyError
 from .config.urdf import urdf_file
+from .install_hint import install_hint
 from .problem import Problem
 from .results import ALL_QUANTITIES, UNITS, to_plain
 
@@ -436,8 +439,7 @@ def _summary(doc: dict, robot: str) -> str:
     share = mean.get("uniform_share")
     phases = doc.get("timings", {})
     phase_text = ", ".join(f"{k} {v:.3f} s" for k, v in phases.items())
-    return (
-        f"<table id='runs'><tr>{head}</tr>{runs}{mean_row}</table>"
+    facts = (
         "<table id='facts'>"
         f"<tr><th>robot</th><td>{html.escape(robot)}</td></tr>"
         f"<tr><th>feasible (mean and dense verification)</th><td data-key='feasible2'>"
@@ -455,6 +457,9 @@ def _summary(doc: dict, robot: str) -> str:
         f"<tr><th>time by phase of the command</th><td>{html.escape(phase_text)}</td></tr>"
         "</table>"
     )
+    # a row of one value spans the three columns of the rows of three (where, motion)
+    facts = re.sub(r"(</th>)<td((?:(?!<td).)*</tr>)", r"\1<td colspan='3'\2", facts)
+    return f"<table id='runs'><tr>{head}</tr>{runs}{mean_row}</table>{facts}"
 
 
 _CSS = """
@@ -471,15 +476,12 @@ pre{background:#f7f7f7;padding:.6em;overflow:auto;max-height:24em}
 def require_viewer() -> Path:
     """The MeshCat viewer's bundle (three.js inside) in the installed ``meshcat`` wheel (not imported);
     MissingDependencyError when meshcat is not installed."""
-    try:
-        bundle = distribution("meshcat").locate_file("meshcat/viewer/dist/main.min.js")
-    except PackageNotFoundError:
-        bundle = None
-    if bundle is None or not Path(bundle).is_file():
+    spec = find_spec("meshcat")  # locates the package, does not import it
+    if spec is None or not spec.submodule_search_locations:
         raise MissingDependencyError(
-            "report.html needs the 3-D viewer of the PyPI package meshcat: pip install 'tetraj[report]'"
+            "report.html needs the 3-D viewer of the PyPI package meshcat: " + install_hint("report")
         )
-    return Path(bundle)
+    return Path(spec.submodule_search_locations[0]) / "viewer" / "dist" / "main.min.js"
 
 
 def _viewer_js() -> str:
@@ -567,7 +569,7 @@ def write_report(
             "</script><script>",
             _viewer_js(),
             "</script><script>",
-            Path(__file__).with_name("html_report.js").read_text(),
+            files(__package__).joinpath("html_report.js").read_text(),
             "</script></body></html>",
         ]
     )

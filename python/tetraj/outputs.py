@@ -5,12 +5,13 @@
 from __future__ import annotations
 
 import time
+from functools import partial
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from . import __version__, _core, _import_seconds
+from . import __version__, _core, _import_seconds, plots
 from .config.errors import ConfigError
 from .corners import corner_dict
 from .export import check_output_file, write_json, write_trajectory_csv
@@ -22,11 +23,21 @@ __all__ = [
     "Phases",
     "check_json_target",
     "check_output_rate",
+    "figures",
     "plan_document",
     "write_plan_files",
     "write_comparison_files",
     "write_corner_figure",
 ]
+
+
+def figures(out: str | None, no_plots: bool) -> Any:
+    """The figures module :mod:`tetraj.plots` when a command draws (``--out`` without ``--no-plots``),
+    else None; imported on first use: matplotlib takes a while to import, and only the commands that
+    draw need it."""
+    if not out or no_plots:
+        return None
+    return plots
 
 
 def check_json_target(path: str | None) -> None:
@@ -42,7 +53,7 @@ def check_output_rate(problem: Problem, t_max: float) -> None:
         _core.trajectory_samples(t_max, 1.0 / problem.output_rate, "output.rate")
     except _core.InputError as e:
         raise ConfigError(
-            f"output.rate = {problem.output_rate:g} Hz: {e.detail} (t_f can reach pso.t_max)"
+            f"output.rate = {problem.output_rate:.15g} Hz: {e.detail} (t_f can reach pso.t_max)"
         ) from e
 
 
@@ -117,21 +128,7 @@ def write_plan_files(
     ]
     phases.lap("export")
     if figs is not None:
-        switching = list(problem.profile(*x).switching_times)
-        limits: dict[str, Any] = problem.limits
-        robot_cfg = problem.config["robot"]
-        limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
-        written.append(
-            figs.fig_convergence(
-                [r.history for r in runs],
-                out_dir / "convergence.png",
-                labels=[f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)],
-            )
-        )
-        written += figs.fig_joint_states(traj, limits, out_dir)
-        written.append(figs.fig_path_3d(traj.path_position, traj.tool_position, out_dir / "path_3d.png"))
-        written.append(figs.fig_profile(traj, switching, out_dir / "profile.png"))
-        written.append(figs.fig_tool_speed(traj, switching, out_dir / "tool_speed.png"))
+        written += _plan_figures(figs, problem, doc, runs, x, traj, out_dir)
         phases.lap("plots")
     # result.json last, with the time of every phase before it
     doc["timings"] = dict(phases.seconds, total=phases.total())
@@ -140,9 +137,53 @@ def write_plan_files(
     return written
 
 
+def figure_name(problem: Problem) -> str:
+    """The name in every figure's title: the robot's, and the configuration file's when there is one."""
+    robot = problem.config["robot"].get("name") or "robot"
+    return f"{robot} ({Path(problem.source).name})" if problem.source else str(robot)
+
+
+def binding_point(traj: Any, s: float) -> np.ndarray:
+    """P(s) [m] of the sampled trajectory at arc length ``s`` (linear between its samples)."""
+    s_grid = np.asarray(traj.s, dtype=float)
+    pos = np.asarray(traj.path_position, dtype=float)
+    return np.array([np.interp(s, s_grid, pos[:, k]) for k in range(3)])
+
+
+def _plan_figures(
+    figs: Any, problem: Problem, doc: dict, runs: list[Result], x: np.ndarray, traj: Any, out_dir: Path
+) -> list[Path]:
+    """The figures of ``tetraj plan --out``, each titled with the robot / configuration and the binding
+    point of the plan's verification (doc["binding"]) marked."""
+    switching = list(problem.profile(*x).switching_times)
+    limits: dict[str, Any] = problem.limits
+    robot_cfg = problem.config["robot"]
+    limits["q_min"], limits["q_max"] = robot_cfg["q_min"], robot_cfg["q_max"]
+    name, binding = figure_name(problem), doc["binding"]
+    point = (binding_point(traj, float(binding["s"])), figs.binding_label(binding))
+    labels = [f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)]
+    pos, tool = traj.path_position, traj.tool_position
+    jobs = [
+        partial(figs.fig_joint_states, traj, limits, out_dir, name=name, binding=binding, figures=[i])
+        for i in range(-(-problem.dof // 2))
+    ]
+    jobs += [
+        partial(figs.fig_convergence, [r.history for r in runs], out_dir / "convergence.png", labels, name),
+        partial(figs.fig_path_3d, pos, tool, out_dir / "path_3d.png", name=name, binding=point),
+        partial(figs.fig_profile, traj, switching, out_dir / "profile.png", name, binding),
+        partial(figs.fig_tool_speed, traj, switching, out_dir / "tool_speed.png", name, binding),
+    ]
+    # what each figure costs to draw (measured on the paper's plan: a joint-state figure of 8 panels
+    # ~5x the others), so that the two processes finish together
+    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 4) + [1.0, 1.4, 2.0, 1.0])
+    # the files in the order they were always listed: convergence, joint states, path, profile, speed
+    joint_files = [p for paths in drawn[: len(jobs) - 4] for p in paths]
+    return [drawn[-4], *joint_files, *drawn[-3:]]
+
+
 def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path, figs: Any) -> list[Path]:
     """compare.json and, with ``figs`` (the module :mod:`tetraj.plots`, or None), the figure of both
-    path speeds over s."""
+    path speeds over s (and the lower bound's, with ``doc["bound"]``)."""
     out_dir.mkdir(parents=True, exist_ok=True)
     written = [write_json(doc, out_dir / "compare.json")]
     if figs is not None:
@@ -153,9 +194,15 @@ def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path,
             (f"ours: t_f = {x[0]:.3f} s", states[:, 0], states[:, 1]),
             (f"TOPP-RA time-optimal: t_f = {topp.t_f:.3f} s", topp.evaluation.s, topp.evaluation.sd),
         ]
+        if "bound" in doc:  # tetraj compare --bound
+            lb = doc["bound"]
+            curves.append((f"lower bound (its relaxed ṡ): J >= {lb['J']:.3f}", lb["s"], lb["sd"]))
         written.append(
             figs.fig_speed_comparison(
-                curves, out_dir / "speed_comparison.png", bound=(topp.evaluation.s, topp.sd_bound)
+                curves,
+                out_dir / "speed_comparison.png",
+                bound=(topp.evaluation.s, topp.sd_bound),
+                name=figure_name(problem),
             )
         )
     return written

@@ -34,6 +34,7 @@ __all__ = [
     "Trajectory",
     "Result",
     "TimingEvaluation",
+    "LowerBound",
 ]
 
 #: Row order of the 3 x n statistics of the core, and the keys of the per-quantity dicts.
@@ -436,3 +437,42 @@ class TimingEvaluation:
     def to_dict(self, arrays: bool = False) -> dict:
         """JSON-ready dict; ``arrays=True`` adds s, sd, sdd and t."""
         return _fields_dict(self, optional=arrays, samples={"max_ratio": self.max_ratio()})
+
+
+@dataclass(frozen=True, repr=False)
+class LowerBound:
+    """A lower bound on J for a path, its limits and a uniform-speed section, and the optimal timing
+    of its cone program (:func:`tetraj.bound.lower_bound`; what it covers: docs/compare.md)."""
+
+    #: the bound on J = w1 J_t + w2 J_e: with ``certified`` a lower bound on the J of every timing
+    #: (jerk limits left out, friction as ``friction`` says); without, the discretised optimum
+    J: float
+    #: time [s] and energy [N^2 m^2 s] of the program's optimal timing (their weighted sum is J up to
+    #: the solver's tolerance; neither alone bounds the plan's J_t or J_e)
+    J_t: float
+    J_e: float
+    uniform: tuple  #: the uniform section [s_begin, s_end] [m] (equal ends: none)
+    cruise_speed: float = field(metadata=_MODE)  #: the mode: a fixed cruise speed [m/s]; 0: free
+    total_time: float = field(metadata=_MODE)  #: the mode: t_f <= total_time [s]; 0: free
+    friction: bool  #: viscous friction included (relaxed, never tightened); False: the frictionless problem
+    certified: bool  #: the relaxation every continuous timing satisfies (False: the discretised optimum)
+    gridpoints: int  #: gridpoints of the program
+    solve_time: float  #: Clarabel's solve time [s]
+    status: str  #: Clarabel's status
+    s: np.ndarray = field(metadata=_OPTIONAL)  #: (N+1,) gridpoints [m]
+    sd: np.ndarray = field(metadata=_OPTIONAL)  #: (N+1,) the program's path speed sqrt(b) [m/s]
+    t: np.ndarray = field(metadata=_OPTIONAL)  #: (N+1,) its time [s] (t_0 = 0)
+
+    def gap(self, J: float) -> float:
+        """How far J is above the bound, in per cent of the bound."""
+        return 100.0 * (J - self.J) / self.J
+
+    def __repr__(self) -> str:
+        return (
+            f"LowerBound(J={self.J:.6g}, J_t={self.J_t:.6g}, J_e={self.J_e:.6g}, "
+            f"certified={self.certified}, gridpoints={self.gridpoints})"
+        )
+
+    def to_dict(self, arrays: bool = False) -> dict:
+        """JSON-ready dict; ``arrays=True`` adds s, sd and t."""
+        return _fields_dict(self, optional=arrays)

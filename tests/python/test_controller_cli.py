@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -74,7 +75,8 @@ def test_export_missing_rosbags(result_json, tmp_path, capsys, monkeypatch):
 
     monkeypatch.setitem(sys.modules, "rosbags", None)
     assert main(["export", str(result_json), "--format", "ros2-bag", "--out", str(tmp_path / "bag")]) == 2
-    assert 'pip install "tetraj[ros2]"' in _error_line(capsys)
+    repo = Path(__file__).resolve().parents[2]  # the tests run tetraj from the checkout
+    assert f"pip install '{repo}[ros2]'" in _error_line(capsys)
 
 
 def test_plan_export_writes_every_format(paper_toml, tmp_path, capsys):
@@ -164,3 +166,21 @@ def test_result_json_restores_infinite_limits(paper, tmp_path):
     robot = problem.config["robot"]
     assert robot["jerk_max"][1] == float("inf") and robot["q_min"] == [float("-inf")] * 6
     assert robot["q_max"][0] == float("inf") and problem.has_jerk_limit
+
+
+def test_plan_strict_refuses_an_export_beyond_a_limit(tmp_path, capsys, monkeypatch):
+    # servoj at 125 Hz (a CB3) interpolates the paper's plan past its acceleration limit: with --strict
+    # tetraj plan refuses the export (exit 2, one line, nothing written) instead of warning.
+    from tetraj.controller import options
+
+    monkeypatch.setitem(options.DEFAULT_RATE, "urscript", 125.0)
+    paper = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
+    out = tmp_path / "o"
+    argv = ["plan", str(paper), "--out", str(out), "--export", "urscript", "--no-plots"]
+    assert main(argv) == 0  # without --strict: a warning, the file written
+    assert (out / "trajectory.script").exists() and "WARNING" in capsys.readouterr().err
+    (out / "trajectory.script").unlink()
+    assert main([*argv, "--strict"]) == 2
+    line = _error_line(capsys)
+    assert line.startswith("tetraj: error: --strict: urscript not written") and "--rate 500" in line
+    assert not (out / "trajectory.script").exists()

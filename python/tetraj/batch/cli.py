@@ -19,8 +19,10 @@ import sys
 from pathlib import Path
 from typing import Any, TextIO
 
+from .. import plots
 from ..config import SCHEMA, ConfigError, load_toml, parse_override
-from .engines import ENGINES
+from ..interrupts import settle
+from .engines import DEFAULT_CONNECT_TIMEOUT, ENGINES
 from .run import Batch, Outcome, plan_batch
 from .spec import load_spec
 
@@ -43,12 +45,13 @@ class _Progress:
                 TextColumn("{task.description}"),
                 BarColumn(),
                 MofNCompleteColumn(),
-                TextColumn("{task.fields[note]}"),
+                TextColumn("{task.fields[note]},"),
                 TimeRemainingColumn(),
+                TextColumn("remaining"),
                 console=Console(file=stream),
                 transient=False,
             )
-            self.task = self.bar.add_task(label, total=None, note="")
+            self.task = self.bar.add_task(label, total=None, note="0 infeasible, 0 error(s)")
             self.bar.start()
         self.infeasible = self.errors = 0
 
@@ -115,6 +118,7 @@ def _run(args: argparse.Namespace, spec: Any, grid: dict, label: str) -> Batch:
             engine=args.engine,
             workers=args.workers,
             address=args.scheduler or args.address,
+            connect_timeout=args.connect_timeout,
             threads_per_plan=args.threads_per_plan,
             out=args.out,
             resume=not args.restart,
@@ -127,13 +131,10 @@ def _run(args: argparse.Namespace, spec: Any, grid: dict, label: str) -> Batch:
 
 def _finish(batch: Batch, args: argparse.Namespace) -> int:
     if batch.interrupted:
-        kept = (
-            f"; kept in {Path(args.out) / 'results.csv'}, run the same command to resume" if args.out else ""
-        )
-        print(
-            f"tetraj: interrupted: {len(batch.outcomes)} of {batch.total} problem(s) finished{kept}",
-            file=sys.stderr,
-        )
+        again = "the same command without --restart" if args.restart else "the same command"
+        kept = f"; kept in {Path(args.out) / 'results.csv'}, run {again} to resume" if args.out else ""
+        line = f"tetraj: interrupted: {len(batch.outcomes)} of {batch.total} problem(s) finished{kept}"
+        settle(lambda: print(line, file=sys.stderr))  # a further Ctrl-C changes nothing now
         return EXIT_INTERRUPTED
     if args.out:
         print(f"Wrote {Path(args.out) / 'results.csv'} and results.json")
@@ -166,10 +167,9 @@ def cmd_front(args: argparse.Namespace) -> int:
     batch = _run(args, args.config, {"cost.w2": weights}, "front")
     _report(batch, sys.stdout)
     if args.out and not batch.interrupted:
-        from .. import plots
-
         points = front_points(batch.rows)
-        path = plots.fig_front(points, float(own), Path(args.out) / "front.png")
+        name = f"{cfg.get('robot', {}).get('name', 'robot')} ({Path(args.config).name})"
+        path = plots.fig_front(points, float(own), Path(args.out) / "front.png", name)
         print(f"Wrote {path}")
     return _finish(batch, args)
 
@@ -184,6 +184,13 @@ def _engine_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--address", default=None, metavar="ADDRESS", help="Ray cluster (default: a local ray.init())"
+    )
+    p.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=DEFAULT_CONNECT_TIMEOUT,
+        metavar="S",
+        help=f"seconds the --scheduler / --address has to answer (default {DEFAULT_CONNECT_TIMEOUT:g})",
     )
     p.add_argument(
         "--threads-per-plan", type=int, default=1, metavar="T", help="PSO threads per plan (default 1)"
