@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -966,6 +966,10 @@ class Path:
         """
         The segments (shared with the path).
         """
+    def with_leads(self, lead_in: typing.SupportsFloat | typing.SupportsIndex, lead_out: typing.SupportsFloat | typing.SupportsIndex) -> Path:
+        """
+        This path (the seam) with lead-in / lead-out lines [m] tangent to its ends, the tool orientation held on them (0: none).
+        """
     def with_orientation(self, orientation: Orientation) -> Path:
         """
         The same geometry with another orientation law.
@@ -988,6 +992,16 @@ class Path:
     def orientation(self) -> Orientation:
         """
         The orientation law.
+        """
+    @property
+    def seam_begin(self) -> float:
+        """
+        s at the start of the seam [m] (0 without leads)
+        """
+    @property
+    def seam_end(self) -> float:
+        """
+        s at the end of the seam [m] (length without leads)
         """
     @property
     def waypoint_s(self) -> list[float]:
@@ -1770,6 +1784,64 @@ class Problem:
     @property
     def robot(self) -> RobotModel:
         ...
+class UniformMode:
+    """
+    What the uniform-speed section covers.
+    
+    Members:
+    
+      shares
+    
+      seam
+    """
+    __members__: typing.ClassVar[dict[str, UniformMode]]
+    names: typing.ClassVar[tuple] = ('shares', 'seam')
+    seam: typing.ClassVar[UniformMode]
+    shares: typing.ClassVar[UniformMode]
+    @typing.overload
+    def __eq__(self, other: UniformMode) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: UniformMode) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class TimingBox:
     """
     The PSO's search box of x = [t_f, t_u, t_a] and its modes (unset: free).
@@ -1807,6 +1879,14 @@ class TimingBox:
         """
     @cruise_speed.setter
     def cruise_speed(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def seam_lead(self) -> float:
+        """
+        mode seam: the shorter lead [m] (optimize() sets it from the path)
+        """
+    @seam_lead.setter
+    def seam_lead(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def t_a_margin(self) -> float:
@@ -1847,6 +1927,14 @@ class TimingBox:
         """
     @total_time.setter
     def total_time(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def uniform(self) -> UniformMode:
+        """
+        what the uniform section covers: shares or seam
+        """
+    @uniform.setter
+    def uniform(self, arg0: UniformMode) -> None:
         ...
 class BoundHandling:
     """
@@ -2179,6 +2267,103 @@ class PlanResult:
     @property
     def verification(self) -> Evaluation:
         ...
+class ActiveBound:
+    """
+    A bound of the search box that x sits on (key '' if none).
+    """
+    @property
+    def bound(self) -> str:
+        """
+        e.g. 't_u = alpha2 t_f'
+        """
+    @property
+    def key(self) -> str:
+        """
+        the configuration key that moves it, e.g. 'pso.alpha2'
+        """
+    @property
+    def value(self) -> float:
+        """
+        the bound's value [s]
+        """
+class FeasibleLimits:
+    """
+    What would plan feasibly on the same path and limits.
+    """
+    @property
+    def cruise_speed(self) -> float:
+        """
+        fastest feasible cruise speed [m/s] (0: none)
+        """
+    @property
+    def plans(self) -> int:
+        """
+        optimize() runs spent
+        """
+    @property
+    def speed_t_max(self) -> float:
+        """
+        the t_max [s] the speed was planned with
+        """
+    @property
+    def time_t_max(self) -> float:
+        """
+        the t_max [s] the time was planned with
+        """
+    @property
+    def total_time(self) -> float:
+        """
+        shortest feasible total time [s] (0: none)
+        """
+class SeamWindow:
+    """
+    Where the profile of x puts the seam of the path.
+    """
+    @property
+    def lead_in(self) -> float:
+        """
+        lead-in length used by the acceleration ramp [m]
+        """
+    @property
+    def lead_out(self) -> float:
+        """
+        lead-out length used by the deceleration ramp [m]
+        """
+    @property
+    def ramp(self) -> float:
+        """
+        length of each ramp [m]
+        """
+    @property
+    def s_begin(self) -> float:
+        """
+        s at the seam's start [m]
+        """
+    @property
+    def s_end(self) -> float:
+        """
+        s at the seam's end [m]
+        """
+    @property
+    def share(self) -> float:
+        """
+        share of the seam's length at the cruise speed
+        """
+    @property
+    def speed(self) -> float:
+        """
+        cruise speed [m/s]
+        """
+    @property
+    def t_off(self) -> float:
+        """
+        t at the seam's end [s] (process off)
+        """
+    @property
+    def t_on(self) -> float:
+        """
+        t at the seam's start [s] (process on)
+        """
 class PathCoefficients:
     """
     Structured coefficients at given s; arrays (points, n): q, dq, ddq, a, b, c.
@@ -2499,6 +2684,10 @@ class BoundProblem:
         """
         rows of the zero cone (first)
         """
+def active_box_bound(problem: Problem, options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-06) -> ActiveBound:
+    """
+    The box bound x sits on within rtol (ActiveBound; key '' when none).
+    """
 def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
     """
     (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
@@ -2522,14 +2711,19 @@ def bound_problem(problem: Problem, grid: typing.Any, options: BoundOptions = ..
     The lower bound's SOCP on the gridpoints grid (N+1,) [m] (cpp/include/tetraj/bound.hpp).
     """
 @typing.overload
-def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09, path_length: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> str:
     """
     Why x = [t_f, t_u, t_a] [s] is outside the PSO search box (naming the bound), or '' when inside (each bound relaxed by rtol relative).
     """
 @typing.overload
-def box_violation(options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+def box_violation(options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09, path_length: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> str:
     """
     The same for options.box, after checking all the options.
+    """
+@typing.overload
+def box_violation(problem: Problem, options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
+    """
+    The same for the box optimize() searches on problem (its seam's lead).
     """
 def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], limit_margin: typing.SupportsFloat | typing.SupportsIndex, friction: ToppFriction = ..., x_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = []) -> ToppRows:
     """
@@ -2549,9 +2743,17 @@ def cruise_speed_range(options: PlanOptions, path_length: typing.SupportsFloat |
     """
     The same for options.box, after checking all the options.
     """
+def default_t_max(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The default of t_max [s] for this box's mode on a path of length s_e [m]: 20 s, raised to total_time and to the largest t_f of the required cruise speed.
+    """
 def evaluate_timing(problem: Problem, s: typing.Any, sd: typing.Any, substeps: typing.Any = 8) -> TimingEvaluation:
     """
     Cost and limits of the timing with path speed sd (N+1,) [m/s] at gridpoints s (N+1,) [m] (0 .. s_e) and constant path acceleration in between (TOPP-RA's form); substeps Simpson steps per interval.
+    """
+def feasible_limits(problem: Problem, options: PlanOptions, rel_tol: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> FeasibleLimits:
+    """
+    The fastest feasible cruise speed and the shortest feasible total time, by bisection with optimize().
     """
 def joint_derivatives(solver: RobotSolver, q: typing.Any, sample: PathSample) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"], float]:
     """
@@ -2617,6 +2819,14 @@ def rpy_angles(R: typing.Any) -> typing.Annotated[numpy.typing.NDArray[numpy.flo
     """
     [roll, pitch, yaw] [rad] of a rotation R = rpy(roll, pitch, yaw) (pitch in [-pi/2, pi/2]).
     """
+def seam_lead(path: Path) -> float:
+    """
+    The shorter lead of a path [m] (0 without leads).
+    """
+def seam_window(problem: Problem, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex) -> SeamWindow:
+    """
+    The seam window of x on the problem's path.
+    """
 def solve_ik(solver: RobotSolver, target: Pose, seed: typing.Any, options: IkOptions = ...) -> IkResult:
     """
     Full-pose IK (6 joints) by damped Newton on KDL FK + Jacobian from seed (n,).
@@ -2628,6 +2838,10 @@ def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[Segm
 def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt') -> float:
     """
     Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
+    """
+def uniform_shares(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
+    """
+    (lower, upper) shares of t_f that bound t_u: (alpha1, alpha2), or the seam's in mode seam.
     """
 def verification_samples(problem: Problem, factor: typing.Any, field: str = 'PlanOptions.verify_factor') -> int:
     """
