@@ -89,13 +89,14 @@ def cmd_plan(args: argparse.Namespace) -> int:
     mean = problem.evaluate(*x)
     verification = problem.verify(*x, threads=runs[0].threads)
     phases.lap("verification")
-    for line in report.mean_report(len(runs), mean, verification):
+    for line in report.mean_report(len(runs), mean, verification, problem, x):
         say(line)
     loud = report.plan_warnings(runs, mean, verification, settings["t_max"])
     steps = junction_steps(problem, *x)
     if problem.has_jerk_limit and (warning := report.jerk_warning(steps)):
         loud.append(warning)
     doc = outputs.plan_document(problem, runs, x, (mean, verification), steps, time.perf_counter() - start)
+    loud += report.suggestion_lines(doc)
     written: list[Path] = []  # the files written before _plan_files: corner figure, exports
     if args.compare_corners:
         doc["corner_comparison"], written = _compare_corners(problem, args, x, say)
@@ -227,7 +228,7 @@ def cmd_evaluate(args: argparse.Namespace) -> int:
     if json_stdout:
         _print_json(doc)
     else:
-        for line in report.evaluation_report(ev, (args.t_f, args.t_u, args.t_a), problem.source):
+        for line in report.evaluation_report(ev, (args.t_f, args.t_u, args.t_a), problem):
             print(line, file=out)
         if args.json:
             write_json(doc, args.json)

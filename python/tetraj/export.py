@@ -129,19 +129,23 @@ def write_json(result: Mapping, path: str | Path) -> Path:
     return path
 
 
-def trajectory_columns(dof: int, jerk: bool = False) -> list[str]:
+def trajectory_columns(dof: int, jerk: bool = False, seam: bool = False) -> list[str]:
     """CSV column names: t, s, sd, sdd, q1..qn, qd1..qdn, qdd1..qddn, tau1..taun, x, y, z, speed,
-    and with ``jerk`` then qddd1..qdddn."""
+    with ``jerk`` then qddd1..qdddn, with ``seam`` then seam."""
     cols = ["t", "s", "sd", "sdd"]
     for name in ("q", "qd", "qdd", "tau"):
         cols += [f"{name}{j + 1}" for j in range(dof)]
     cols += ["x", "y", "z", "speed"]
     if jerk:
         cols += [f"qddd{j + 1}" for j in range(dof)]
+    if seam:
+        cols.append("seam")
     return cols
 
 
-def trajectory_table(trajectory: Any, dof: int | None = None, jerk: bool = False) -> np.ndarray:
+def trajectory_table(
+    trajectory: Any, dof: int | None = None, jerk: bool = False, seam: tuple[float, float] | None = None
+) -> np.ndarray:
     """The (samples, columns) float64 array of :func:`trajectory_columns` of a sampled trajectory.
 
     Parameters
@@ -151,7 +155,10 @@ def trajectory_table(trajectory: Any, dof: int | None = None, jerk: bool = False
     dof : int, optional
         Number of joints; checked against the trajectory's arrays (default: taken from them).
     jerk : bool
-        Also the joint jerk ``trajectory.qddd`` (last).
+        Also the joint jerk ``trajectory.qddd``.
+    seam : (float, float), optional
+        The seam interval (``Path.seam_begin``, ``Path.seam_end``) [m]: then the ``seam`` column, 1
+        where s lies in it (the process on), else 0 (on the leads), last.
     """
     q = np.asarray(trajectory.q, dtype=float)
     n = q.shape[1] if dof is None else int(dof)
@@ -169,18 +176,27 @@ def trajectory_table(trajectory: Any, dof: int | None = None, jerk: bool = False
         if name == "tau":
             blocks.append(np.asarray(trajectory.tool_position, dtype=float).reshape(k, 3))
             blocks.append(np.asarray(trajectory.tool_speed, dtype=float).reshape(k, 1))
+    if seam is not None:
+        s = blocks[1][:, 0]
+        blocks.append(((s >= seam[0] - 1e-12) & (s <= seam[1] + 1e-12)).astype(float).reshape(k, 1))
     return np.hstack(blocks)
 
 
 def write_trajectory_csv(
-    trajectory: Any, path: str | Path, dof: int | None = None, jerk: bool = False
+    trajectory: Any,
+    path: str | Path,
+    dof: int | None = None,
+    jerk: bool = False,
+    seam: tuple[float, float] | None = None,
 ) -> Path:
     """Write a sampled trajectory as CSV with a header row.
 
     Columns: t [s], s [m], sd [m/s], sdd [m/s^2], q1..qn [rad], qd1..qdn [rad/s],
     qdd1..qddn [rad/s^2], tau1..taun [N m], x, y, z (tool position by FK) [m], speed (tool
     speed) [m/s]; with ``jerk`` (the CLI sets it when a jerk limit is set) then qddd1..qdddn
-    [rad/s^3], last so that the other columns keep their positions. Every value as ``%.12g``.
+    [rad/s^3], last so that the other columns keep their positions; with ``seam`` then seam: 1 where
+    s lies in the seam [s_seam_begin, s_seam_end] (the process on), else 0 (on the leads). Every value
+    as ``%.12g``.
 
     Parameters
     ----------
@@ -192,15 +208,17 @@ def write_trajectory_csv(
         Number of joints; checked against the trajectory's arrays (default: taken from them).
     jerk : bool
         Also write the joint jerk ``trajectory.qddd`` (default False).
+    seam : (float, float), optional
+        The seam interval (``Path.seam_begin``, ``Path.seam_end``) [m]: adds the ``seam`` column.
 
     Returns
     -------
     pathlib.Path
         The file written.
     """
-    table = trajectory_table(trajectory, dof, jerk)
+    table = trajectory_table(trajectory, dof, jerk, seam)
     n = np.asarray(trajectory.q).shape[1] if dof is None else int(dof)
-    return write_trajectory_blocks(path, trajectory_columns(n, jerk), [table], fmt="csv")
+    return write_trajectory_blocks(path, trajectory_columns(n, jerk, seam is not None), [table], fmt="csv")
 
 
 def write_trajectory_blocks(
@@ -239,8 +257,8 @@ def stream_trajectory(
 
     The samples are ``Problem.sample(*x, dt=1/rate, mode="direct")``'s, bit for bit
     (``tetraj._core.TrajectorySampler``: one IK warm start carried from block to block), in the
-    columns of :func:`trajectory_columns`. By the file's extension: ``.npz`` writes one float64 array
-    ``trajectory`` (samples x columns, the exact doubles) and ``columns`` (their names), read back by
+    columns of :func:`trajectory_columns` (with the ``seam`` column). By the file's extension:
+    ``.npz`` writes one float64 array ``trajectory`` (samples x columns, the exact doubles) and ``columns`` (their names), read back by
     ``numpy.load``; any other name a CSV with a header row, every value as ``%.12g`` (the same text as
     :func:`write_trajectory_csv`). Memory is one block whatever the length; the file holds at most
     ``_core.MAX_EXPORT_SAMPLES`` samples (InputError naming ``output.rate`` beyond).
@@ -268,9 +286,10 @@ def stream_trajectory(
     t_f, t_u, t_a = (float(v) for v in x)
     _core.trajectory_samples(t_f, 1.0 / rate, "output.rate", _core.MAX_EXPORT_SAMPLES)
     sampler = _core.TrajectorySampler(problem._core, t_f, t_u, t_a, 1.0 / rate, "direct")
-    columns = trajectory_columns(problem.dof, problem.has_jerk_limit)
+    seam = (problem.path.seam_begin, problem.path.seam_end)
+    columns = trajectory_columns(problem.dof, problem.has_jerk_limit, seam=True)
     blocks = (
-        trajectory_table(sampler.next(block), problem.dof, problem.has_jerk_limit)
+        trajectory_table(sampler.next(block), problem.dof, problem.has_jerk_limit, seam)
         for _ in range(-(-sampler.samples // block))
     )
     return write_trajectory_blocks(path, columns, blocks, sampler.samples)

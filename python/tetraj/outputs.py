@@ -25,6 +25,7 @@ from .export import (
     write_json,
     write_trajectory_blocks,
 )
+from .leads import leads_needed
 from .problem import Problem
 from .results import Result
 
@@ -72,7 +73,7 @@ def plan_document(
     """The JSON document of ``tetraj plan``: the runs, the mean plan (structured, then its dense direct
     verification), the junctions, the corner blends and the configuration."""
     structured, verification = mean
-    return {
+    doc = {
         "version": __version__,
         "config_file": problem.source,
         "feasible": structured.feasible and verification.feasible,
@@ -80,12 +81,17 @@ def plan_document(
         "mean": dict(structured.to_dict(), x=x.tolist()),
         "verification": verification.to_dict(),
         "binding": verification.binding.to_dict(),
+        "box_bound": problem.box_bound_dict(*x),
+        "seam": problem.seam_dict(*x),
         "junctions": steps,
         "ik_branch": branch_dict(problem.ik_branch),
         "corner_blends": [corner_dict(c) for c in problem.path.corner_blends],
         "wall_time": wall_time,
         "config": problem.config,
     }
+    if not doc["feasible"]:  # what would work on the same path and limits
+        doc["suggestion"] = dict(problem.feasible_limits(), leads=leads_needed(problem))
+    return doc
 
 
 class Phases:
@@ -118,8 +124,9 @@ def _write_trajectory(problem: Problem, x: np.ndarray, out_dir: Path, plots: boo
     dt, t_f = 1.0 / problem.output_rate, float(x[0])
     if plots and _core.trajectory_samples(t_f, dt, "output.rate", _core.MAX_EXPORT_SAMPLES) <= PLOT_SAMPLES:
         traj = problem.sample(*x, dt=dt, mode="direct")
-        table = trajectory_table(traj, problem.dof, jerk=problem.has_jerk_limit)
-        columns = trajectory_columns(problem.dof, problem.has_jerk_limit)
+        seam = (problem.path.seam_begin, problem.path.seam_end)
+        table = trajectory_table(traj, problem.dof, jerk=problem.has_jerk_limit, seam=seam)
+        columns = trajectory_columns(problem.dof, problem.has_jerk_limit, seam=True)
         return traj, [write_trajectory_blocks(target, columns, [table], fmt=fmt)]
     written = [stream_trajectory(problem, x, target)]
     traj = problem.sample(*x, dt=plot_step(problem, t_f), mode="direct") if plots else None

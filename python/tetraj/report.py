@@ -25,6 +25,8 @@ __all__ = [
     "where",
     "conditioning_line",
     "binding_line",
+    "seam_line",
+    "suggestion_lines",
     "infeasible_line",
     "ratio_table",
     "evaluation_summary",
@@ -82,9 +84,31 @@ def conditioning_line(ev: Evaluation) -> str:
     )
 
 
-def binding_line(ev: Evaluation) -> str:
+def binding_line(ev: Evaluation, bound: Any = None) -> str:
+    """The binding constraint: the largest ratio to a limit, or, when x sits on a bound of the search
+    box (``bound``: the core's ``ActiveBound`` of ``Problem.box_bound``) with every limit below 0.999 of
+    its value, that bound and its key (the largest ratio after it); with both, the two."""
     b = ev.binding
-    return f"{b.label}: {ratio_text(b.ratio)} of its limit ({where(b)})"
+    joint = f"{b.label}: {ratio_text(b.ratio)} of its limit ({where(b)})"
+    if bound is None or not bound.key:
+        return joint
+    box = f"the search box's bound {bound.bound} = {bound.value:.6g} s ({bound.key})"
+    if b.ratio < 0.999:
+        return f"{box}; no limit is reached (largest: {joint})"
+    return f"{joint}; also on {box}"
+
+
+def seam_line(seam: dict) -> str:
+    """The process window of a plan (``Problem.seam_dict``): the seam at speed, the ramps, on/off."""
+    if seam["s_begin"] == 0.0 and seam["leads"][1] == 0.0:
+        return ""
+    return (
+        f"Seam: s = {seam['s_begin']:.4f} ... {seam['s_end']:.4f} m, {100 * seam['share']:.2f} % of it at "
+        f"{seam['speed']:.5g} m/s (mode.uniform = {seam['uniform']}); ramps of {seam['ramp']:.4f} m use "
+        f"{seam['lead_in']:.4f} m of the lead-in ({seam['leads'][0]:.4f} m) and {seam['lead_out']:.4f} m "
+        f"of the lead-out ({seam['leads'][1]:.4f} m); process on at t = {seam['t_on']:.4f} s, off at "
+        f"t = {seam['t_off']:.4f} s"
+    )
 
 
 def infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> str:
@@ -108,6 +132,38 @@ def infeasible_line(what: str, ev: Evaluation, t_max: float | None = None) -> st
         f"{worst.label} reaches {value:.6g} {unit} = {ratio_text(worst.ratio)} x its limit {limit:.6g} {unit}"
         f"{excess} ({where(worst)}){more}{hint}"
     )
+
+
+def suggestion_lines(doc: dict) -> list[str]:
+    """What would work, for an infeasible plan (``doc["suggestion"]``: Problem.feasible_limits)."""
+    found = doc.get("suggestion")
+    if not found:
+        return []
+    lines = []
+    if (leads := found.get("leads")) is not None:
+        length = f"path.lead_in = {leads['lead_in']:.4g} m, path.lead_out = {leads['lead_out']:.4g} m"
+        lines.append(
+            f"The leads are too short for the ramps under the limits: {length} plan feasibly "
+            f"({leads['plans']} plans)"
+            if leads["reachable"]
+            else f"The leads are too short for the ramps, and {length} leave the robot's reach"
+        )
+    v, T = found["cruise_speed"], found["total_time"]
+    if v == 0.0 and T == 0.0:
+        return [*lines, "No cruise speed and no total time plans feasibly on this path under these limits"]
+    t_max = doc["config"]["pso"]["t_max"]
+
+    def need(key: str) -> str:  # the t_max the suggestion was planned with, when above pso.t_max
+        return f" with pso.t_max = {found[key]:.6g} s" if found[key] > t_max else ""
+
+    what = [
+        f"mode.cruise_speed <= {v:.6g} m/s{need('speed_t_max')}" if v > 0 else "",
+        f"mode.total_time >= {T:.6g} s{need('time_t_max')}" if T > 0 else "",
+    ]
+    return [
+        *lines,
+        f"Feasible on this path and limits ({found['plans']} plans): {' or '.join(w for w in what if w)}",
+    ]
 
 
 def ratio_table(ev: Evaluation, title: str) -> list[str]:
@@ -198,8 +254,11 @@ def plan_header(problem: Problem, settings: dict, runs: int) -> list[str]:
     ]
 
 
-def mean_report(count: int, mean: Evaluation, verification: Evaluation) -> list[str]:
-    """The mean solution's summary, its ratio tables and its binding constraint."""
+def mean_report(
+    count: int, mean: Evaluation, verification: Evaluation, problem: Any = None, x: Any = None
+) -> list[str]:
+    """The mean solution's summary, its ratio tables and its binding constraint; with ``problem``
+    and the mean ``x``, the box bound x sits on (in the binding line) and the seam's process window."""
     lines = ["", f"Mean solution of {count} run(s), re-evaluated", *evaluation_summary(mean), ""]
     lines += ratio_table(mean, f"Max |value| / limit per joint ({mean.mode}, {mean.samples} samples)")
     lines.append("")
@@ -208,7 +267,10 @@ def mean_report(count: int, mean: Evaluation, verification: Evaluation) -> list[
         f"Verification: max |value| / limit ({verification.mode}, {verification.samples} samples)",
     )
     lines += [f"  feasible = {'yes' if verification.feasible else 'NO'}", ""]
-    lines.append(f"Binding constraint: {binding_line(verification)}")
+    bound = None if problem is None else problem.box_bound(*x)
+    lines.append(f"Binding constraint: {binding_line(verification, bound)}")
+    if problem is not None and (seam := seam_line(problem.seam_dict(*x))):
+        lines.append(seam)
     note = conditioning_line(verification)
     if note:
         lines.append(note)
@@ -251,11 +313,13 @@ def plan_warnings(runs: list[Result], mean: Evaluation, verification: Evaluation
     return loud
 
 
-def evaluation_report(ev: Evaluation, x: Sequence[float], source: Any) -> list[str]:
-    """What ``tetraj evaluate`` prints of one timing x (as given on the command line)."""
-    lines = [f"Evaluation of x = [{x[0]}, {x[1]}, {x[2]}] s ({source})", *evaluation_summary(ev), ""]
+def evaluation_report(ev: Evaluation, x: Sequence[float], problem: Any) -> list[str]:
+    """What ``tetraj evaluate`` prints of one timing x (as given on the command line) on ``problem``
+    (the binding line names the box bound x sits on, if any)."""
+    lines = [f"Evaluation of x = [{x[0]}, {x[1]}, {x[2]}] s ({problem.source})", *evaluation_summary(ev), ""]
     lines += [*ratio_table(ev, "Max |value| / limit per joint"), ""]
-    lines.append(f"Binding constraint: {binding_line(ev)}")
+    bound = None if ev.outside_box else problem.box_bound(ev.t_f, ev.t_u, ev.t_a)
+    lines.append(f"Binding constraint: {binding_line(ev, bound)}")
     note = conditioning_line(ev)
     if note:
         lines.append(note)
@@ -282,14 +346,17 @@ def compare_header(problem: Problem) -> list[str]:
 
 
 def mode_line(mode: dict) -> str:
+    seam = "; uniform speed over the whole seam" if mode.get("uniform") == "seam" else ""
     if mode["cruise_speed"] > 0:
         return (
             f"Mode: required cruise speed {mode['cruise_speed']:.6g} m/s "
-            "(t_u = 2 s_e / v - t_f; the search runs over t_f, t_a)"
+            f"(t_u = 2 s_e / v - t_f; the search runs over t_f, t_a){seam}"
         )
     if mode["total_time"] > 0:
-        return f"Mode: fixed total time t_f = {mode['total_time']:.6g} s (the search runs over t_u, t_a)"
-    return "Mode: free (t_f, t_u, t_a all searched)"
+        return (
+            f"Mode: fixed total time t_f = {mode['total_time']:.6g} s (the search runs over t_u, t_a){seam}"
+        )
+    return f"Mode: free (t_f, t_u, t_a all searched){seam}"
 
 
 def compare_table(cmp: Any) -> list[str]:

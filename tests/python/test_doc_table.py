@@ -44,13 +44,19 @@ def test_mode_table_literally():
         "(chosen by the optimiser) |",
         "| `mode.total_time` | `0` | fixed total time t_f [s]; 0: free (the search runs over t_u, t_a "
         "only when set) |",
+        '| `mode.uniform` | `"shares"` (core) | what the uniform section covers: shares or seam; one of '
+        '`"shares"`, `"seam"` |',
     ]
 
 
 def test_pso_rows_show_the_core_defaults_and_choices():
     rows = table("pso").splitlines()
     assert "| `pso.swarm_size` | `50` (core) | particles m |" in rows
-    assert "| `pso.t_max` | `20` (core) | largest motion time [s] |" in rows
+    # (not given, t_max is derived from the path and the mode: docs/modes.md)
+    assert (
+        "| `pso.t_max` | none | largest motion time [s]; not given: 20 s, raised to fit mode.total_time and "
+        "mode.cruise_speed |" in rows
+    )
     assert (
         '| `pso.bounds` | `"clamp"` (core) | bound handling; one of `"clamp"`, `"reflect"`, `"fraction"` |'
         in rows

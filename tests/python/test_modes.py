@@ -23,7 +23,7 @@ def in_box(res: tetraj.Result, pso: dict) -> bool:
 
 def test_mode_defaults_are_free_and_documented(paper_config):
     cfg = resolve(paper_config)
-    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 0.0}
+    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 0.0, "uniform": "shares"}
     assert resolve(cfg) == cfg
 
 
@@ -55,7 +55,7 @@ def test_bad_mode_values_name_the_key(paper_config, mode, match):
         (
             {"total_time": 25.0},
             "mode.total_time: expected 0 or NaN (free) or a time in the box, 0.001 <= total_time <= "
-            "t_max = 20 [s], got 25",
+            "t_max = 20 [s] (pso.t_min, pso.t_max), got 25",
         ),
     ],
 )
@@ -69,7 +69,7 @@ def test_mode_values_are_checked_by_the_core_when_the_problem_is_built(paper_con
 def test_an_override_of_one_mode_frees_the_other(paper_config):
     paper_config["mode"] = {"cruise_speed": 0.08}
     cfg = resolve(apply_overrides(paper_config, ["mode.total_time=12.0"]))
-    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 12.0}
+    assert cfg["mode"] == {"cruise_speed": 0.0, "total_time": 12.0, "uniform": "shares"}
 
 
 def test_required_cruise_speed_is_met_exactly(paper):
@@ -113,7 +113,7 @@ def test_mode_values_the_box_cannot_hold_give_clear_errors(paper):
     with pytest.raises(ConfigError, match=speed):
         paper.optimize(cruise_speed=0.03)
     # (checked by the core, PsoOptions.total_time; the message names the [mode] key)
-    time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\], got 25$"
+    time = r"^mode\.total_time: expected .*total_time <= t_max = 20 \[s\] \(pso\.t_min, pso\.t_max\), got 25$"
     with pytest.raises(ConfigError, match=time):
         paper.optimize(total_time=25.0)
     with pytest.raises(

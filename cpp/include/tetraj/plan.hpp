@@ -48,6 +48,51 @@ struct PlanResult {
 int verification_samples(const Problem& problem, int verify_factor,
                          const std::string& field = "PlanOptions.verify_factor");
 
+/// The shorter lead of a path, min(seam_begin, length - seam_end) [m] (0 without leads).
+double seam_lead(const Path& path);
+
+/// `box` with TimingBox::seam_lead set from the problem's path (what optimize() searches).
+TimingBox plan_box(const Problem& problem, const TimingBox& box);
+
+/// Where the profile of x puts the seam [s_seam_begin, s_seam_end] of the problem's path.
+struct SeamWindow {
+  double s_begin = 0.0;   ///< Path::seam_begin() [m]
+  double s_end = 0.0;     ///< Path::seam_end() [m]
+  double ramp = 0.0;      ///< length of each ramp, d = (s_e - sd_max t_u)/2 [m]
+  double lead_in = 0.0;   ///< the lead-in's length the acceleration ramp uses, min(d, s_begin) [m]
+  double lead_out = 0.0;  ///< the lead-out's length the deceleration ramp uses, min(d, s_e - s_end) [m]
+  double share = 0.0;     ///< share of the seam's length at the cruise speed, in [0, 1]
+  double t_on = 0.0;      ///< t at s_begin [s] (process on)
+  double t_off = 0.0;     ///< t at s_end [s] (process off)
+  double speed = 0.0;     ///< cruise speed sd_max [m/s]
+};
+
+/// The seam window of x = [t_f, t_u, t_a] on the problem's path. @throws InputError for an invalid x.
+SeamWindow seam_window(const Problem& problem, double t_f, double t_u, double t_a);
+
+/// What would plan feasibly on the same path and limits (feasible_limits()).
+struct FeasibleLimits {
+  double cruise_speed = 0.0;  ///< the fastest required cruise speed found feasible [m/s]; 0: none in the box
+  double total_time = 0.0;    ///< the shortest fixed total time found feasible [s]; 0: none in the box
+  /// The t_max [s] each suggestion was planned with: the options' t_max, or default_t_max() of the mode
+  /// when that is larger (the search is not limited by t_max; plan the suggestion with this t_max).
+  double speed_t_max = 0.0;
+  double time_t_max = 0.0;
+  int plans = 0;  ///< optimize() runs spent
+};
+
+/// The fastest feasible cruise speed and the shortest feasible total time, found by planning: each is a
+/// bisection (on a log scale, to rel_tol relative) on the mode's value, with optimize() over the remaining
+/// free parameters ((t_f, t_a) at a speed, (t_u, t_a) at a time) as the test, PlanResult::feasible (the
+/// verification included) as the answer. The speed is searched up from the box's slowest,
+/// cruise_speed_range()[0], doubling to bracket the limit, up to the box's fastest; the time down from t_max,
+/// halving, down to the smallest t_f of the box (stepping the other way first when the start is infeasible,
+/// t_max raised as needed). Both keep options (swarm, seed, box, mode "seam"); the options' own mode is
+/// ignored. A suggestion is feasible when planned with the same options; 1 + rel_tol beyond it was not. Cost:
+/// ~2 log2(range / rel_tol) plans.
+/// @throws InputError for bad options or rel_tol outside (0, 1).
+FeasibleLimits feasible_limits(const Problem& problem, const PlanOptions& options, double rel_tol = 1e-3);
+
 /// Optimise the timing of a Problem, then verify the best x.
 /// The objective is problem.evaluate(t_f, t_u, t_a, Mode::structured) with one EvalWorkspace and one
 /// Evaluation per worker (allocation-free after each worker's first call): J = Evaluation::J,

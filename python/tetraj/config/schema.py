@@ -11,6 +11,7 @@ from .errors import ConfigError, _fail, _unknown_key
 from .fields import (
     _REQUIRED,
     _UINT64_MAX,
+    _AutoFloat,
     _Bool,
     _Enum,
     _Float,
@@ -126,6 +127,15 @@ SCHEMA: dict[str, Any] = {
         "junction_blend": _Float(
             0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
         ),
+        # Lengths checked by the core (Path.with_leads): docs/modes.md, "The process window".
+        "lead_in": _Float(
+            0.0,
+            "lead-in [m]: a line ending at the seam's start, tangent to it, orientation held (0: none)",
+        ),
+        "lead_out": _Float(
+            0.0,
+            "lead-out [m]: a line starting at the seam's end, tangent to it, orientation held (0: none)",
+        ),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
             "rpy": _OptionalVec3(None, "constant tool orientation, roll-pitch-yaw [rad]"),
@@ -164,7 +174,13 @@ SCHEMA: dict[str, Any] = {
     "cost": mirror("ProblemOptions", "w1", "w2", "sigma", "samples", "cruise"),
     "pso": {
         **mirror("PsoOptions", "swarm_size", "iterations", "inertia", "c1", "c2", "pseudo_time"),
-        **mirror("TimingBox", "t_max", "t_min", "alpha1", "alpha2", "t_a_margin", "t_b_min"),
+        # Not given (None): the core's default_t_max for the path and the mode (20 s, raised for a slow
+        # required speed or a long total time; docs/modes.md).
+        "t_max": _AutoFloat(
+            None,
+            "largest motion time [s]; not given: 20 s, raised to fit mode.total_time and mode.cruise_speed",
+        ),
+        **mirror("TimingBox", "t_min", "alpha1", "alpha2", "t_a_margin", "t_b_min"),
         **mirror("PlanOptions", "limit_margin", "verify_factor"),
         **mirror(
             "PsoOptions", "bounds", "constraints", "seed", "threads", seed={"lo": 0, "type_max": _UINT64_MAX}
@@ -177,7 +193,7 @@ SCHEMA: dict[str, Any] = {
         ),
     },
     # 0 is the core's unset TimingBox mode (None), as the binding takes it.
-    "mode": mirror("TimingBox", "cruise_speed", "total_time"),
+    "mode": mirror("TimingBox", "cruise_speed", "total_time", "uniform"),
 }
 
 #: Keys of which at most one may be given, each with the keys it excludes; an override of one removes
