@@ -259,9 +259,10 @@ def stream_trajectory(
     (``tetraj._core.TrajectorySampler``: one IK warm start carried from block to block), in the
     columns of :func:`trajectory_columns` (with the ``seam`` column). By the file's extension:
     ``.npz`` writes one float64 array ``trajectory`` (samples x columns, the exact doubles) and
-    ``columns`` (their names), read back by ``numpy.load``; any other name a CSV with a header row, every value as ``%.12g`` (the same text as
-    :func:`write_trajectory_csv`). Memory is one block whatever the length; the file holds at most
-    ``_core.MAX_EXPORT_SAMPLES`` samples (InputError naming ``output.rate`` beyond).
+    ``columns`` (their names), read back by ``numpy.load``; any other name a CSV with a header row,
+    every value as ``%.12g`` (the same text as :func:`write_trajectory_csv`). Memory is one block
+    whatever the length; the file holds at most ``_core.MAX_EXPORT_SAMPLES`` samples (InputError
+    naming ``output.rate`` beyond).
 
     Parameters
     ----------
