@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'csv_text', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
+__all__: list[str] = ['ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UrdfChain', 'UrdfOptions', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'csv_text', 'evaluate_timing', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -657,6 +657,73 @@ class RedundancyObjective:
     @property
     def value(self) -> int:
         ...
+class IkBranch:
+    """
+    The IK branch chosen without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md).
+    
+    Members:
+    
+      auto
+    
+      elbow_up
+    
+      elbow_down
+    
+      wrist_positive
+    
+      wrist_negative
+    """
+    __members__: typing.ClassVar[dict[str, IkBranch]]
+    auto: typing.ClassVar[IkBranch]
+    elbow_down: typing.ClassVar[IkBranch]
+    elbow_up: typing.ClassVar[IkBranch]
+    names: typing.ClassVar[tuple] = ('auto', 'elbow_up', 'elbow_down', 'wrist_positive', 'wrist_negative')
+    wrist_negative: typing.ClassVar[IkBranch]
+    wrist_positive: typing.ClassVar[IkBranch]
+    @typing.overload
+    def __eq__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PathPoint:
     """
     P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
@@ -1108,6 +1175,14 @@ class IkOptions:
     def __setattr__(self, name: str, value: typing.Any) -> None:
         ...
     @property
+    def branch(self) -> IkBranch:
+        """
+        IK branch without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md)
+        """
+    @branch.setter
+    def branch(self, arg0: IkBranch) -> None:
+        ...
+    @property
     def ds(self) -> float:
         """
         node spacing of the IK grid [m]
@@ -1203,6 +1278,79 @@ class IkOptions:
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class BranchCandidate:
+    """
+    One IK branch at the path's start and how it fared.
+    """
+    @property
+    def elbow_up(self) -> bool:
+        ...
+    @property
+    def feasible(self) -> bool:
+        """
+        followed inside the joint limits
+        """
+    @property
+    def joint(self) -> int:
+        """
+        joint of the failure (-1: not a joint limit)
+        """
+    @property
+    def margin(self) -> float:
+        """
+        smallest distance to a position limit [rad]
+        """
+    @property
+    def margin_joint(self) -> int:
+        """
+        its joint (0-based; -1: no limits)
+        """
+    @property
+    def min_sigma(self) -> float:
+        """
+        smallest singular value of J along the path
+        """
+    @property
+    def q_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the IK solution at s = 0 [rad]
+        """
+    @property
+    def rejected(self) -> str:
+        """
+        why not chosen (empty: the chosen one)
+        """
+    @property
+    def s(self) -> float:
+        """
+        where it failed [m]
+        """
+    @property
+    def segment(self) -> int:
+        ...
+    @property
+    def wrist_positive(self) -> bool:
+        ...
+class BranchChoice:
+    """
+    The automatic IK branch choice (no seed given).
+    """
+    @property
+    def candidates(self) -> list[BranchCandidate]:
+        ...
+    @property
+    def chosen(self) -> int:
+        """
+        index into candidates
+        """
+    @property
+    def preference(self) -> IkBranch:
+        ...
+    @property
+    def starts(self) -> int:
+        """
+        IK starts tried at s = 0
+        """
 class IkResult:
     @property
     def converged(self) -> bool:
@@ -1729,7 +1877,7 @@ class Problem:
         """
     def __init__(self, robot: RobotModel, path: Path, q_seed: typing.Any, options: ProblemOptions = ...) -> None:
         """
-        Raises PathError when the path cannot be followed from the seed's branch.
+        Raises PathError when the path cannot be followed from the seed's branch; q_seed None: the branch is chosen automatically (ik_branch).
         """
     def evaluate(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0, threads: typing.Any = 1) -> Evaluation:
         """
@@ -1742,6 +1890,11 @@ class Problem:
     def sample_quadrature(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0) -> Trajectory:
         """
         Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
+        """
+    @property
+    def ik_branch(self) -> typing.Any:
+        """
+        The automatic IK branch choice (BranchChoice), or None when a seed was given.
         """
     @property
     def joint_path(self) -> JointPath:
@@ -2275,6 +2428,11 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
+    def overflow(self) -> str:
+        """
+        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
+        """
+    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2380,6 +2538,145 @@ class ToppRows:
         """
         (N+1,) joint-speed bound on x at the gridpoints [m^2/s^2]
         """
+class BoundOptions:
+    """
+    What the lower bound of bound_problem() covers.
+    """
+    def __init__(self, *args, **kwargs) -> None:
+        """
+        Keywords: any of the fields; the others keep their defaults.
+        """
+    def __setattr__(self, name: str, value: typing.Any) -> None:
+        ...
+    @property
+    def certified(self) -> bool:
+        """
+        the certified relaxation (False: the Verscheure discretisation, converging from above)
+        """
+    @certified.setter
+    def certified(self, arg0: bool) -> None:
+        ...
+    @property
+    def cruise_speed(self) -> float:
+        """
+        fixed cruise speed [m/s] (0: free)
+        """
+    @cruise_speed.setter
+    def cruise_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def friction(self) -> bool:
+        """
+        viscous friction by the relaxation (False: none)
+        """
+    @friction.setter
+    def friction(self, arg0: bool) -> None:
+        ...
+    @property
+    def intervals(self) -> int:
+        """
+        bound_grid(): uniform intervals of the discretisation's grid (2 ... 100000)
+        """
+    @intervals.setter
+    def intervals(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def refine(self) -> int:
+        """
+        bound_grid(): intervals per IK cell of the certified grid (1 ... 64)
+        """
+    @refine.setter
+    def refine(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def total_time(self) -> float:
+        """
+        t_f <= total_time [s] (0: free)
+        """
+    @total_time.setter
+    def total_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def uniform_begin(self) -> float:
+        """
+        start of the uniform section [m]
+        """
+    @uniform_begin.setter
+    def uniform_begin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def uniform_end(self) -> float:
+        """
+        end of the uniform section [m] (= begin: none)
+        """
+    @uniform_end.setter
+    def uniform_end(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class BoundProblem:
+    """
+    The bound's SOCP min q^T z + q0 s.t. A z + s = h, s in K (Clarabel's form).
+    """
+    @property
+    def A_col(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @property
+    def A_row(self) -> typing.Annotated[numpy.typing.NDArray[numpy.int32], "[m, 1]"]:
+        ...
+    @property
+    def A_val(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def b_index(self) -> int:
+        """
+        b_k = sd^2 at z[b_index + k]
+        """
+    @property
+    def c_index(self) -> int:
+        """
+        c_k <= sqrt(b_k) at z[c_index + k]
+        """
+    @property
+    def cols(self) -> int:
+        ...
+    @property
+    def energy0(self) -> float:
+        ...
+    @property
+    def h(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        ...
+    @property
+    def nonnegative(self) -> int:
+        """
+        rows of the nonnegative cone (next)
+        """
+    @property
+    def q_energy(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        J_e = q_energy^T z + energy0
+        """
+    @property
+    def q_time(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        J_t = q_time^T z
+        """
+    @property
+    def rows(self) -> int:
+        ...
+    @property
+    def s(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (N+1,) gridpoints [m]
+        """
+    @property
+    def soc(self) -> list[int]:
+        """
+        sizes of the second-order cones (then, in order)
+        """
+    @property
+    def zero(self) -> int:
+        """
+        rows of the zero cone (first)
+        """
 def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
     """
     (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
@@ -2394,6 +2691,14 @@ def blend_waypoints(points: typing.Any, radius: typing.SupportsFloat | typing.Su
     """
     The same with one blend radius [m] for every corner.
     """
+def bound_grid(problem: Problem, options: BoundOptions = ...) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+    """
+    The bound's gridpoints [m] for options: the IK nodes refined (certified) or uniform intervals plus the segment boundaries, with the uniform section's ends.
+    """
+def bound_problem(problem: Problem, grid: typing.Any, options: BoundOptions = ...) -> BoundProblem:
+    """
+    The lower bound's SOCP on the gridpoints grid (N+1,) [m] (cpp/include/tetraj/bound.hpp).
+    """
 @typing.overload
 def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """
@@ -2403,6 +2708,10 @@ def box_violation(box: TimingBox, t_f: typing.SupportsFloat | typing.SupportsInd
 def box_violation(options: PlanOptions, t_f: typing.SupportsFloat | typing.SupportsIndex, t_u: typing.SupportsFloat | typing.SupportsIndex, t_a: typing.SupportsFloat | typing.SupportsIndex, rtol: typing.SupportsFloat | typing.SupportsIndex = 1e-09) -> str:
     """
     The same for options.box, after checking all the options.
+    """
+def branch_seeds(robot: RobotModel) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+    """
+    The multi-start seeds of the automatic IK branch (docs/robots.md).
     """
 def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], limit_margin: typing.SupportsFloat | typing.SupportsIndex, friction: ToppFriction = ..., x_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = []) -> ToppRows:
     """
@@ -2442,11 +2751,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
     """
-def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2458,13 +2767,13 @@ def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typin
     """
     Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s); join_collinear: runs of collinear rows of one orientation as one line.
     """
-def read_pose_csv(path: str) -> PoseTable:
+def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str) -> PoseTable:
+def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """
