@@ -271,16 +271,16 @@ def test_example_plans_at_constant_tcp_speed(run_cli, tmp_path):
     assert r.returncode == 0, r.stdout + r.stderr
     assert "IK branch (auto, no ik.seed):" in r.stdout
     doc = json.loads((tmp_path / "result.json").read_text())
-    t_f, t_u, _ = doc["mean"]["x"]
     with (tmp_path / "trajectory.csv").open() as f:
         rows = list(csv.DictReader(f))
     t = np.array([float(row["t"]) for row in rows])
     q = np.array([[float(row[f"q{j}"]) for j in range(1, 7)] for row in rows])
+    on_seam = np.array([row["seam"] == "1" for row in rows])
     raw = _raw()
     p = np.array([numpy_frames(raw, qi)[-1][:3, 3] for qi in q])
     speed = np.linalg.norm(p[2:] - p[:-2], axis=1) / (t[2:] - t[:-2])  # central differences
-    tc = t[1:-1]
-    uniform = (tc >= (t_f - t_u) / 2) & (tc <= (t_f + t_u) / 2)
-    assert uniform.sum() > 1000
+    seam = on_seam[1:-1] & on_seam[:-2] & on_seam[2:]  # every sample of the seam (both neighbours on it)
+    assert seam.sum() > 0.9 * on_seam.sum() > 1000
+    assert doc["seam"]["share"] > 1 - 1e-9  # mode.uniform = "seam": the whole seam at the speed
     v = raw["mode"]["cruise_speed"]
-    assert np.abs(speed[uniform] / v - 1).max() < 1e-3
+    assert np.abs(speed[seam] / v - 1).max() < 1e-3
