@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
+__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'csv_text', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -657,6 +657,73 @@ class RedundancyObjective:
     @property
     def value(self) -> int:
         ...
+class IkBranch:
+    """
+    The IK branch chosen without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md).
+    
+    Members:
+    
+      auto
+    
+      elbow_up
+    
+      elbow_down
+    
+      wrist_positive
+    
+      wrist_negative
+    """
+    __members__: typing.ClassVar[dict[str, IkBranch]]
+    auto: typing.ClassVar[IkBranch]
+    elbow_down: typing.ClassVar[IkBranch]
+    elbow_up: typing.ClassVar[IkBranch]
+    names: typing.ClassVar[tuple] = ('auto', 'elbow_up', 'elbow_down', 'wrist_positive', 'wrist_negative')
+    wrist_negative: typing.ClassVar[IkBranch]
+    wrist_positive: typing.ClassVar[IkBranch]
+    @typing.overload
+    def __eq__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    @typing.overload
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __init__(self, name: str) -> None:
+        """
+        The value named `name` (one of `names`).
+        """
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: IkBranch) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PathPoint:
     """
     P(s) [m], P'(s), P''(s) [1/m], P'''(s) [1/m^2].
@@ -1122,6 +1189,14 @@ class IkOptions:
     def __setattr__(self, name: str, value: typing.Any) -> None:
         ...
     @property
+    def branch(self) -> IkBranch:
+        """
+        IK branch without a seed: auto (best joint-limit margin), elbow_up, elbow_down, wrist_positive or wrist_negative (docs/robots.md)
+        """
+    @branch.setter
+    def branch(self, arg0: IkBranch) -> None:
+        ...
+    @property
     def ds(self) -> float:
         """
         node spacing of the IK grid [m]
@@ -1217,6 +1292,79 @@ class IkOptions:
     @tolerance.setter
     def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class BranchCandidate:
+    """
+    One IK branch at the path's start and how it fared.
+    """
+    @property
+    def elbow_up(self) -> bool:
+        ...
+    @property
+    def feasible(self) -> bool:
+        """
+        followed inside the joint limits
+        """
+    @property
+    def joint(self) -> int:
+        """
+        joint of the failure (-1: not a joint limit)
+        """
+    @property
+    def margin(self) -> float:
+        """
+        smallest distance to a position limit [rad]
+        """
+    @property
+    def margin_joint(self) -> int:
+        """
+        its joint (0-based; -1: no limits)
+        """
+    @property
+    def min_sigma(self) -> float:
+        """
+        smallest singular value of J along the path
+        """
+    @property
+    def q_start(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        the IK solution at s = 0 [rad]
+        """
+    @property
+    def rejected(self) -> str:
+        """
+        why not chosen (empty: the chosen one)
+        """
+    @property
+    def s(self) -> float:
+        """
+        where it failed [m]
+        """
+    @property
+    def segment(self) -> int:
+        ...
+    @property
+    def wrist_positive(self) -> bool:
+        ...
+class BranchChoice:
+    """
+    The automatic IK branch choice (no seed given).
+    """
+    @property
+    def candidates(self) -> list[BranchCandidate]:
+        ...
+    @property
+    def chosen(self) -> int:
+        """
+        index into candidates
+        """
+    @property
+    def preference(self) -> IkBranch:
+        ...
+    @property
+    def starts(self) -> int:
+        """
+        IK starts tried at s = 0
+        """
 class IkResult:
     @property
     def converged(self) -> bool:
@@ -1743,7 +1891,7 @@ class Problem:
         """
     def __init__(self, robot: RobotModel, path: Path, q_seed: typing.Any, options: ProblemOptions = ...) -> None:
         """
-        Raises PathError when the path cannot be followed from the seed's branch.
+        Raises PathError when the path cannot be followed from the seed's branch; q_seed None: the branch is chosen automatically (ik_branch).
         """
     def evaluate(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0, threads: typing.Any = 1) -> Evaluation:
         """
@@ -1756,6 +1904,11 @@ class Problem:
     def sample_quadrature(self, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, mode: typing.Any = 'structured', samples: typing.Any = 0) -> Trajectory:
         """
         Trajectory on the quadrature grid of evaluate() (one-sided duplicates at segment boundaries).
+        """
+    @property
+    def ik_branch(self) -> typing.Any:
+        """
+        The automatic IK branch choice (BranchChoice), or None when a seed was given.
         """
     @property
     def joint_path(self) -> JointPath:
@@ -1784,6 +1937,26 @@ class Problem:
     @property
     def robot(self) -> RobotModel:
         ...
+class TrajectorySampler:
+    """
+    Problem.sample() a block at a time: the same rows, bit for bit.
+    """
+    def __init__(self, problem: Problem, t_f: typing.Any, t_u: typing.Any, t_a: typing.Any, dt: typing.Any, mode: typing.Any = 'direct') -> None:
+        ...
+    def next(self, count: typing.SupportsInt | typing.SupportsIndex) -> Trajectory:
+        """
+        The next min(count, samples - done) samples as a Trajectory.
+        """
+    @property
+    def done(self) -> int:
+        """
+        samples returned so far
+        """
+    @property
+    def samples(self) -> int:
+        """
+        samples of the whole trajectory
+        """
 class UniformMode:
     """
     What the uniform-speed section covers.
@@ -2440,6 +2613,11 @@ class TimingEvaluation:
     def max_abs(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
+    def overflow(self) -> str:
+        """
+        why J is +inf when the timing overflowed (the first sample whose torques are not finite); '' otherwise
+        """
+    @property
     def ratio(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, n]"]:
         ...
     @property
@@ -2725,6 +2903,10 @@ def box_violation(problem: Problem, options: PlanOptions, t_f: typing.SupportsFl
     """
     The same for the box optimize() searches on problem (its seam's lead).
     """
+def branch_seeds(robot: RobotModel) -> list[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]]:
+    """
+    The multi-start seeds of the automatic IK branch (docs/robots.md).
+    """
 def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], limit_margin: typing.SupportsFloat | typing.SupportsIndex, friction: ToppFriction = ..., x_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"] = []) -> ToppRows:
     """
     TOPP-RA's constraint rows for problem on the gridpoints grid (N+1,) [m] (0 ... s_e, increasing), limits tightened by the relative limit_margin in [0, 1). Columns: the joint-speed row in the middle of each interval, then for the near end, middle and far end of each interval: qdd <= qdd_max, -qdd <= qdd_max, tau <= tau_max, -tau <= tau_max (n columns each). friction=bound bounds mu g' sd by its tangent at the reference x_ref (N+1,) [m^2/s^2] (empty: the speed bound) and its chord on [0, x_speed].
@@ -2742,6 +2924,10 @@ def cruise_speed_range(box: TimingBox, path_length: typing.SupportsFloat | typin
 def cruise_speed_range(options: PlanOptions, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
     """
     The same for options.box, after checking all the options.
+    """
+def csv_text(a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], digits: typing.SupportsInt | typing.SupportsIndex = 12) -> bytes:
+    """
+    CSV text (bytes) of a (K, C) array, every value as "%.<digits>g".
     """
 def default_t_max(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> float:
     """
@@ -2767,11 +2953,11 @@ def optimize(problem: Problem, options: PlanOptions = ..., progress: typing.Any 
     """
     Optimise x = [t_f, t_u, t_a] with the parallel PSO (GIL released), then verify the best x in direct mode on a grid options.verify_factor x denser. progress(iteration, iterations, best_fitness) may return False to stop.
     """
-def parse_pose_csv(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_csv(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m, rad).
+    CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless '# units: length = mm, angle = deg' or length_unit / angle_unit say otherwise).
     """
-def parse_pose_json(text: str, source: str = 'the pose text') -> PoseTable:
+def parse_pose_json(text: str, source: str = 'the pose text', length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     JSON text of tool poses: {"units": {"length": "m"|"mm", "angle": "rad"|"deg"}, "columns": [...], "rows": [[...], ...]}, or rows as objects (a list, or under "rows").
     """
@@ -2779,17 +2965,17 @@ def path_coefficients(problem: Problem, s: typing.Any, side: typing.Any = 'right
     """
     Coefficients at s (K,) [m] in [0, s_e]; at a segment boundary side 'left' uses the segment before it.
     """
-def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> Path:
+def path_from_poses(table: PoseTable, blend_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, corner_blend: str = 'arc', corner_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.0, join_collinear: bool = False) -> Path:
     """
-    Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s).
+    Lines through the rows with corner blends ('arc' or 'g2') of blend_radius [m], or of deviation corner_tolerance [m] from each row (then blend_radius 0: a radius or a tolerance), the orientation interpolated between the rows (keyed at waypoint_s); join_collinear: runs of collinear rows of one orientation as one line.
     """
-def read_pose_csv(path: str) -> PoseTable:
+def read_pose_csv(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
     parse_pose_csv() of a file.
     """
-def read_pose_file(path: str) -> PoseTable:
+def read_pose_file(path: str, length_unit: str = '', angle_unit: str = '') -> PoseTable:
     """
-    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise.
+    A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit 'm' | 'mm' and angle_unit 'rad' | 'deg' ('': as the file declares, else m and rad).
     """
 def robot_from_urdf_file(path: str, options: UrdfOptions) -> UrdfChain:
     """
@@ -2835,7 +3021,7 @@ def tangent_continuity(segments: collections.abc.Sequence[Segment]) -> list[Segm
     """
     One SegmentJoint per consecutive pair (len(segments) - 1); Path refuses gap > PATH_MAX_GAP [m] or angle > PATH_MAX_TURN [rad].
     """
-def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt') -> float:
+def trajectory_samples(t_f: typing.Any, dt: typing.Any, field: str = 'sample.dt', limit: typing.SupportsInt | typing.SupportsIndex = 2000000) -> float:
     """
     Samples of a trajectory over [0, t_f] [s] every dt [s]; InputError (naming field) beyond the bound.
     """
@@ -2847,6 +3033,7 @@ def verification_samples(problem: Problem, factor: typing.Any, field: str = 'Pla
     """
     Intervals of the dense verification: factor x problem.options.samples, checked (InputError naming field).
     """
+MAX_EXPORT_SAMPLES: int = 20000000
 MAX_TOPP_GRIDPOINTS: int = 100000
 MAX_TRAJECTORY_SAMPLES: int = 2000000
 MAX_VERIFY_FACTOR: int = 100

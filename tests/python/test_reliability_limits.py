@@ -176,9 +176,9 @@ def test_cli_runs_and_output_rate_are_refused_before_planning(tmp_path, capsys):
     )
     assert line.endswith(f"({20 * 10**9 + 1:.6g} samples) (t_f can reach pso.t_max)")
     assert not out.exists()  # refused before planning: no empty output folder
-    # the rate given is quoted with its digits, not rounded to 6 (100000.5 is not "100000")
-    code, line = _cli(capsys, "plan", PAPER, "--out", out, "--set", "output.rate=100000.5")
-    assert code == 2 and line.startswith("tetraj: error: output.rate = 100000.5 Hz: expected a time step")
+    # the rate given is quoted with its digits, not rounded to 6 (1000000.5 is not "1e+06")
+    code, line = _cli(capsys, "plan", PAPER, "--out", out, "--set", "output.rate=1000000.5")
+    assert code == 2 and line.startswith("tetraj: error: output.rate = 1000000.5 Hz: expected a time step")
 
 
 @pytest.mark.parametrize(("t_f", "dt"), [(X[0], 0.01), (X[0], 0.002), (1.0, 0.25), (2.0, 0.3)])
