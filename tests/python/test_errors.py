@@ -499,6 +499,8 @@ def _(tmp):
 def _(tmp):
     cfg = load_toml(REPO / "examples" / "kuka_kr6_r900.toml")
     cfg["robot"]["q_min_deg"][4], cfg["robot"]["q_max_deg"][4] = -1.0, 1.0
+    cfg["path"].update(lead_in=0.0, lead_out=0.0)  # the rectangle alone, the paper's time shares
+    cfg["mode"]["uniform"] = "shares"
     tetraj.Problem.from_config(cfg)
 
 

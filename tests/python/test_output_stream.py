@@ -14,7 +14,7 @@ import numpy as np
 import oracles as O
 import pytest
 from tetraj import _core
-from tetraj.export import stream_trajectory, trajectory_columns, write_trajectory_csv
+from tetraj.export import stream_trajectory, write_trajectory_csv
 
 
 def test_csv_text_is_numpy_savetxt_text():
@@ -33,7 +33,10 @@ def test_csv_text_refuses_a_1d_array():
 
 def test_streamed_csv_is_the_unstreamed_csv(paper, tmp_path):
     whole = write_trajectory_csv(
-        paper.sample(*O.PAPER_X, dt=1e-2, mode="direct"), tmp_path / "whole.csv", paper.dof
+        paper.sample(*O.PAPER_X, dt=1e-2, mode="direct"),
+        tmp_path / "whole.csv",
+        paper.dof,
+        seam=(paper.path.seam_begin, paper.path.seam_end),
     )
     streamed = stream_trajectory(paper, O.PAPER_X, tmp_path / "streamed.csv", rate=100.0, block=7)
     assert streamed.read_bytes() == whole.read_bytes()
@@ -46,7 +49,10 @@ def test_npz_holds_problem_sample_exactly(paper, tmp_path):
     with np.load(path) as f:
         assert sorted(f.files) == ["columns", "trajectory"]
         columns, data = list(f["columns"]), f["trajectory"]
-    assert columns == trajectory_columns(6) and data.dtype == np.float64
+    names = [f"{q}{j}" for q in ("q", "qd", "qdd", "tau") for j in range(1, 7)]
+    assert columns == ["t", "s", "sd", "sdd", *names, "x", "y", "z", "speed", "seam"]
+    assert data.dtype == np.float64
+    assert np.all(data[:, -1] == 1.0)  # no leads: the whole path is the seam
     col = {name: data[:, k] for k, name in enumerate(columns)}
     np.testing.assert_array_equal(col["t"], traj.t)
     np.testing.assert_array_equal(col["sd"], traj.sd)
