@@ -344,11 +344,13 @@ void bind_pose_files(py::module_& m) {
           "rotation", [](const PoseTable& t) { return std::string(to_string(t.rotation)); },
           "\"quaternion\" or \"rpy\"")
       .def_readonly("rows", &PoseTable::rows);
-  // (the units as two keywords: PoseUnits{length_unit, angle_unit}, "" as the file declares)
+  // (the units as two keywords: pose_units(length_unit, angle_unit), "" as the file declares)
   m.def(
       "parse_pose_csv",
       [](const std::string& text, const std::string& source, const std::string& length_unit,
-         const std::string& angle_unit) { return parse_pose_csv(text, source, {length_unit, angle_unit}); },
+         const std::string& angle_unit) {
+        return parse_pose_csv(text, source, pose_units(length_unit, angle_unit));
+      },
       py::arg("text"), py::arg("source") = "the pose text", py::arg("length_unit") = "",
       py::arg("angle_unit") = "",
       "CSV text of tool poses (header x, y, z and qw, qx, qy, qz or roll, pitch, yaw; m and rad unless "
@@ -356,14 +358,16 @@ void bind_pose_files(py::module_& m) {
   m.def(
       "read_pose_csv",
       [](const std::string& path, const std::string& length_unit, const std::string& angle_unit) {
-        return read_pose_csv(path, {length_unit, angle_unit});
+        return read_pose_csv(path, pose_units(length_unit, angle_unit));
       },
       py::arg("path"), py::arg("length_unit") = "", py::arg("angle_unit") = "",
       "parse_pose_csv() of a file.");
   m.def(
       "parse_pose_json",
       [](const std::string& text, const std::string& source, const std::string& length_unit,
-         const std::string& angle_unit) { return parse_pose_json(text, source, {length_unit, angle_unit}); },
+         const std::string& angle_unit) {
+        return parse_pose_json(text, source, pose_units(length_unit, angle_unit));
+      },
       py::arg("text"), py::arg("source") = "the pose text", py::arg("length_unit") = "",
       py::arg("angle_unit") = "",
       "JSON text of tool poses: {\"units\": {\"length\": \"m\"|\"mm\", \"angle\": \"rad\"|\"deg\"}, "
@@ -371,7 +375,7 @@ void bind_pose_files(py::module_& m) {
   m.def(
       "read_pose_file",
       [](const std::string& path, const std::string& length_unit, const std::string& angle_unit) {
-        return read_pose_file(path, {length_unit, angle_unit});
+        return read_pose_file(path, pose_units(length_unit, angle_unit));
       },
       py::arg("path"), py::arg("length_unit") = "", py::arg("angle_unit") = "",
       "A pose file by its extension: parse_pose_json() for .json, parse_pose_csv() otherwise; length_unit "

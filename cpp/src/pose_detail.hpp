@@ -26,7 +26,7 @@ struct PoseCells {
   std::vector<std::vector<PoseCell>> rows;  ///< one cell per column
   std::vector<std::string> row_at;          ///< per row: "line 7 of seam.csv", "rows[2], line 9 of seam.json"
   std::vector<int> row_line;                ///< per row: its 1-based line
-  PoseUnits declared;                       ///< the units the file declares ("": none)
+  PoseUnits declared;                       ///< the units the file declares (unset: none)
   std::string units_at;                     ///< where: "units, line 1 of seam.json"
   std::string declare_hint;                 ///< how this format declares mm: "\"units\": {...} in the file"
 };

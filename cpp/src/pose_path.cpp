@@ -198,27 +198,37 @@ int index_in(const std::string& field, const std::string& prefix) {
 }
 
 // The unit of `name` ("length" or "angle"): the caller's (`given`) or the file's declaration, not two
-// different ones; "" when neither gives one.
-std::string unit_of(const detail::PoseCells& c, const std::string& name, const std::string& given,
-                    const std::string& declared) {
-  const bool length = name == "length";
-  if (!given.empty() && !(length ? given == "m" || given == "mm" : given == "rad" || given == "deg"))
+// different ones; `fallback` when neither gives one.
+template <class U>
+U unit_of(const detail::PoseCells& c, const std::string& name, const std::optional<U>& given,
+          const std::optional<U>& declared, U fallback) {
+  if (given && declared && *given != *declared)
     detail::fail("PoseUnits." + name,
-                 detail::expected(length ? "\"m\" or \"mm\" (or \"\": as the file declares)"
-                                         : "\"rad\" or \"deg\" (or \"\": as the file declares)",
-                                  "\"" + detail::excerpt(given) + "\""));
-  if (!given.empty() && !declared.empty() && given != declared)
-    detail::fail("PoseUnits." + name, detail::expected("the unit the file declares (\"" + declared + "\", " +
-                                                           c.units_at + ") or none",
-                                                       "\"" + given + "\""));
-  return given.empty() ? declared : given;
+                 detail::expected(std::string("the unit the file declares (\"") + to_string(*declared) +
+                                      "\", " + c.units_at + ") or none",
+                                  std::string("\"") + to_string(*given) + "\""));
+  return given ? *given : declared ? *declared : fallback;
+}
+
+// A unit name of the caller ("": unset), refused naming what it may be.
+template <class U>
+std::optional<U> unit_named(const std::string& name, const char* expected_names) {
+  if (name.empty()) return std::nullopt;
+  const std::optional<U> u = find_named<U>(name);
+  if (!u)
+    detail::fail(EnumTable<U>::field,
+                 detail::expected(std::string(expected_names) + " (or \"\": as the file declares)",
+                                  "\"" + detail::excerpt(name) + "\""));
+  return u;
 }
 
 Scale scale_of(const detail::PoseCells& c, const PoseUnits& units) {
   Scale u;
-  u.mm = unit_of(c, "length", units.length, c.declared.length) == "mm";
+  u.mm = unit_of(c, "length", units.length, c.declared.length, LengthUnit::m) == LengthUnit::mm;
   u.length = u.mm ? 1e-3 : 1.0;
-  u.angle = unit_of(c, "angle", units.angle, c.declared.angle) == "deg" ? std::acos(-1.0) / 180.0 : 1.0;
+  u.angle = unit_of(c, "angle", units.angle, c.declared.angle, AngleUnit::rad) == AngleUnit::deg
+                ? std::acos(-1.0) / 180.0
+                : 1.0;
   return u;
 }
 
@@ -232,7 +242,7 @@ void read_units_comment(const std::string& comment, int line_no, detail::PoseCel
     const size_t eq = item.find('=');
     const std::string unit = trim(eq == std::string::npos ? item : item.substr(eq + 1));
     std::string name = eq == std::string::npos ? "" : lower(trim(item.substr(0, eq)));
-    if (name.empty()) name = unit == "rad" || unit == "deg" ? "angle" : "length";
+    if (name.empty()) name = find_named<AngleUnit>(unit) ? "angle" : "length";
     detail::declare_unit(c, at, name, unit, "\"" + unit + "\"");
   }
 }
@@ -256,22 +266,29 @@ std::string utf8_text(const std::string& text, const std::string& source) {
   return text.rfind("\xEF\xBB\xBF", 0) == 0 ? text.substr(3) : text;  // the UTF-8 byte-order mark
 }
 
+// One unit of the file's declaration into c.declared (refused when unknown or declared twice).
+template <class U>
+void declare(PoseCells& c, const std::string& at, const std::string& name, const std::string& unit,
+             const std::string& shown, const char* expected_names, std::optional<U>& slot) {
+  const std::optional<U> u = find_named<U>(unit);
+  if (!u)
+    fail("PoseFile.units", at + ": " + name + " expected " + expected_names + ", got " + excerpt(shown));
+  if (slot)
+    fail("PoseFile.units", at + ": expected one " + name + " unit, got a second: \"" + to_string(*slot) +
+                               "\", then \"" + unit + "\"");
+  slot = u;
+  if (c.units_at.empty()) c.units_at = at;
+}
+
 void declare_unit(PoseCells& c, const std::string& at, const std::string& name, const std::string& unit,
                   const std::string& shown) {
-  const bool length = name == "length";
-  if (!length && name != "angle")
+  if (name == "length")
+    declare(c, at, name, unit, shown, "\"m\" or \"mm\"", c.declared.length);
+  else if (name == "angle")
+    declare(c, at, name, unit, shown, "\"rad\" or \"deg\"", c.declared.angle);
+  else
     fail("PoseFile.units",
          at + ": expected the keys \"length\" and \"angle\", got \"" + excerpt(name) + "\"");
-  if (!(length ? unit == "m" || unit == "mm" : unit == "rad" || unit == "deg"))
-    fail("PoseFile.units", at + ": " + name + " expected " +
-                               (length ? "\"m\" or \"mm\"" : "\"rad\" or \"deg\"") + ", got " +
-                               excerpt(shown));
-  std::string& slot = length ? c.declared.length : c.declared.angle;
-  if (!slot.empty())
-    fail("PoseFile.units",
-         at + ": expected one " + name + " unit, got a second: \"" + slot + "\", then \"" + unit + "\"");
-  slot = unit;
-  if (c.units_at.empty()) c.units_at = at;
 }
 
 PoseTable pose_table(const PoseCells& c, const PoseUnits& units) {
@@ -287,6 +304,11 @@ PoseTable pose_table(const PoseCells& c, const PoseUnits& units) {
 }
 
 }  // namespace detail
+
+PoseUnits pose_units(const std::string& length, const std::string& angle) {
+  return {unit_named<LengthUnit>(length, "\"m\" or \"mm\""),
+          unit_named<AngleUnit>(angle, "\"rad\" or \"deg\"")};
+}
 
 PoseTable parse_pose_csv(const std::string& text, const std::string& source, const PoseUnits& units) {
   detail::PoseCells c;

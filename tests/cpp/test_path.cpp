@@ -783,17 +783,26 @@ TEST(PoseFile, AsPeopleSaveThem) {
     EXPECT_LT((t.rows[i].pose.R - ref.rows[i].pose.R).norm(), 1e-14);
   }
   const std::string mm = "x,y,z,roll,pitch,yaw\n300,0,0,3,0,0\n400,0,0,3,0,0.5\n";
-  EXPECT_LT((tetraj::parse_pose_csv(mm, "t.csv", {"mm", ""}).rows[1].pose.p - ref.rows[1].pose.p).norm(),
-            1e-15);
+  EXPECT_LT(
+      (tetraj::parse_pose_csv(mm, "t.csv", tetraj::pose_units("mm", "")).rows[1].pose.p - ref.rows[1].pose.p)
+          .norm(),
+      1e-15);
   EXPECT_EQ(
       refusal([&] { tetraj::parse_pose_csv(mm, "t.csv"); }),
       "PoseFile.rows: row 1 (line 2 of t.csv): the point [300, 0, 0] is 300 m from the base (expected at "
       "most 10 m: millimetres? set path.units.length = \"mm\" (PoseUnits), or write \"# units: length = "
       "mm\" above the header)");
   EXPECT_EQ(
-      refusal([&] { tetraj::parse_pose_csv(sheet, "t.csv", {"m", ""}); }),
+      refusal([&] { tetraj::parse_pose_csv(sheet, "t.csv", tetraj::pose_units("m", "")); }),
       "PoseUnits.length: expected the unit the file declares (\"mm\", units (line 1 of t.csv)) or none, "
       "got \"m\"");
+  // the caller's unit names are the enums' (LengthUnit, AngleUnit): another name is refused
+  EXPECT_EQ(refusal([] { tetraj::pose_units("cm", ""); }),
+            "PoseUnits.length: expected \"m\" or \"mm\" (or \"\": as the file declares), got \"cm\"");
+  EXPECT_EQ(refusal([] { tetraj::pose_units("", "grad"); }),
+            "PoseUnits.angle: expected \"rad\" or \"deg\" (or \"\": as the file declares), got \"grad\"");
+  EXPECT_EQ(tetraj::pose_units("mm", "deg").length, tetraj::LengthUnit::mm);
+  EXPECT_FALSE(tetraj::pose_units("", "deg").length.has_value());
   EXPECT_EQ(
       refusal([&] { tetraj::parse_pose_csv("x,y,z,qw,qx,qy,qz,X\n", "t.csv"); }),
       "PoseFile.header: header (line 1 of t.csv): expected each column once (names are case-insensitive), "

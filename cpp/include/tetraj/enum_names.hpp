@@ -16,6 +16,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 
@@ -33,6 +34,14 @@ const char* to_string(E value) {
   for (const auto& [v, name] : EnumTable<E>::entries)
     if (v == value) return name;
   return "unknown";
+}
+
+/// The entry named `name`, or none (for a caller that words its own refusal).
+template <class E>
+std::optional<E> find_named(const std::string& name) {
+  for (const auto& [v, n] : EnumTable<E>::entries)
+    if (name == n) return v;
+  return std::nullopt;
 }
 
 /// Whether `value` is an entry of its table (not an integer cast to the enum).

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -43,10 +44,31 @@ struct PoseTable {
 /// JSON file's "units": length "m" or "mm", angle "rad" or "deg" (applied to roll, pitch, yaw); "" leaves
 /// the unit to the file's own declaration (JSON "units", CSV "# units: ..."), else m and rad. A unit given
 /// here and a different one declared in the file is refused (field "PoseUnits.length" / ".angle").
-struct PoseUnits {
-  std::string length;  ///< "", "m" or "mm"
-  std::string angle;   ///< "", "rad" or "deg"
+enum class LengthUnit { m, mm };
+enum class AngleUnit { rad, deg };
+
+template <>
+struct EnumTable<LengthUnit> {
+  static constexpr const char* field = "PoseUnits.length";
+  static constexpr std::array<std::pair<LengthUnit, const char*>, 2> entries{
+      {{LengthUnit::m, "m"}, {LengthUnit::mm, "mm"}}};
 };
+template <>
+struct EnumTable<AngleUnit> {
+  static constexpr const char* field = "PoseUnits.angle";
+  static constexpr std::array<std::pair<AngleUnit, const char*>, 2> entries{
+      {{AngleUnit::rad, "rad"}, {AngleUnit::deg, "deg"}}};
+};
+
+struct PoseUnits {
+  std::optional<LengthUnit> length;  ///< unset: as the file declares, else m
+  std::optional<AngleUnit> angle;    ///< unset: as the file declares, else rad
+};
+
+/// PoseUnits from the names "m" / "mm" and "rad" / "deg" ("" leaves a unit unset), as the binding and
+/// the configuration's path.units give them.
+/// @throws InputError ("PoseUnits.length" / ".angle") for another name.
+PoseUnits pose_units(const std::string& length, const std::string& angle);
 
 /// The farthest a row's point may lie from the base frame's origin [m]: beyond it the file is taken to
 /// be in other units than read (a millimetre file read as metres puts a 350 mm point 350 m away) and
