@@ -17,7 +17,8 @@ def install_hint(extra: str) -> str:
 
 def checkout() -> Path | None:
     """The source folder tetraj runs from in place (python/tetraj of a checkout) or was installed from
-    (pip's direct_url.json of a local folder, PEP 610); None for a package from an index."""
+    (pip's direct_url.json, PEP 610: a local folder, or a wheel file inside a checkout, as the test
+    command installs it); None for a package from an index."""
     here = Path(__file__).resolve().parents[2]
     if (here / "pyproject.toml").is_file():
         return here
@@ -30,6 +31,14 @@ def checkout() -> Path | None:
     except metadata.PackageNotFoundError:
         return None
     url = json.loads(text or "{}")
-    if "dir_info" not in url or not str(url.get("url", "")).startswith("file://"):
+    if not str(url.get("url", "")).startswith("file://"):
         return None
-    return Path(unquote(urlparse(url["url"]).path))
+    where = Path(unquote(urlparse(url["url"]).path))
+    if "dir_info" in url:  # pip install /path/to/checkout
+        return where
+    # a wheel file built in a checkout (scripts/run.sh: build/wheel/, dist/): the checkout around it
+    if "archive_info" in url:
+        for folder in where.parents:
+            if (folder / "pyproject.toml").is_file() and (folder / "python" / "tetraj").is_dir():
+                return folder
+    return None

@@ -178,6 +178,18 @@ def test_install_hints_name_the_checkout_or_pypi(monkeypatch, tmp_path):
     assert ih.install_hint("ros2") == "pip install '/home/me/tetraj src[ros2]'"
     monkeypatch.setattr(metadata, "distribution", lambda name: Dist(None))  # from an index: no file
     assert ih.install_hint("ros2") == "pip install 'tetraj[ros2]'"
+    # a wheel built in a checkout (the test command installs build/wheel/*.whl): that checkout
+    checkout = tmp_path / "src"
+    (checkout / "python" / "tetraj").mkdir(parents=True)
+    (checkout / "pyproject.toml").write_text("[project]\nname = 'tetraj'\n")
+    wheel = f"file://{checkout}/build/wheel/tetraj-0.1.0-cp311-cp311-linux_x86_64.whl"
+    monkeypatch.setattr(
+        metadata, "distribution", lambda name: Dist(f'{{"url": "{wheel}", "archive_info": {{}}}}')
+    )
+    assert ih.install_hint("ros2") == f"pip install '{checkout}[ros2]'"
+    stray = '{"url": "file:///tmp/tetraj-0.1.0-cp311-cp311-linux_x86_64.whl", "archive_info": {}}'
+    monkeypatch.setattr(metadata, "distribution", lambda name: Dist(stray))  # a wheel outside a checkout
+    assert ih.install_hint("ros2") == "pip install 'tetraj[ros2]'"
 
 
 def test_import_tetraj_leaves_out_what_it_does_not_need(cli_env):
