@@ -101,10 +101,13 @@ def _canvas_is_drawn(page) -> bool:
 
 def test_paper_report_in_a_headless_browser(browser, paper_report):
     page, seen = _open(browser, paper_report / "report.html")
-    f0, pose0 = page.evaluate("[window.tetraj.frame, window.tetraj.pose(3)]")
-    page.wait_for_function(f"window.tetraj.frame !== {f0}", timeout=10_000)
+    f0, pose0 = page.evaluate("[window.__f0 = window.tetraj.frame, window.__p0 = window.tetraj.pose(3)]")
+    # the animation advances: the frame counter and link 3's pose change (the first frames of the
+    # motion move the arm by little, so wait until link 3 has moved by more than 1e-6)
+    moved = "window.tetraj.pose(3).some((v, i) => Math.abs(v - window.__p0[i]) > 1e-6)"
+    page.wait_for_function(f"window.tetraj.frame !== window.__f0 && {moved}", timeout=20_000)
     f1, pose1 = page.evaluate("[window.tetraj.frame, window.tetraj.pose(3)]")
-    assert f1 != f0 and not np.allclose(pose0, pose1)  # link 3 moved
+    assert f1 != f0 and not np.allclose(pose0, pose1, rtol=0, atol=1e-6)  # link 3 moved
     page.click("#play")  # pause: the frame stays
     f2 = page.evaluate("window.tetraj.frame")
     page.wait_for_timeout(300)
