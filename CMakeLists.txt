@@ -98,6 +98,7 @@ add_library(tetraj_core STATIC
   cpp/src/profile_kernel.cpp
   cpp/src/joint_path.cpp
   cpp/src/joint_path_build.cpp
+  cpp/src/joint_path_fill.cpp
   cpp/src/ik.cpp
   cpp/src/ik_branch.cpp
   cpp/src/jerk_kinematics.cpp

@@ -49,25 +49,12 @@ JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q
     : robot_(robot), path_(path), options_(opt) {
   std::unique_ptr<detail::ThreadPool> pool;
   detail::JointPathBuilder(*this).build(q_seed, pool);
-  compact();
 }
 
 JointPath::JointPath(const RobotModel& robot, const Path& path, const VectorX& q_seed, const IkOptions& opt,
                      std::unique_ptr<detail::ThreadPool>& pool)
     : robot_(robot), path_(path), options_(opt) {
   detail::JointPathBuilder(*this).build(q_seed, pool);
-  compact();
-}
-
-void JointPath::compact() {
-  q_start_ = nodes_.front().q;
-  for (const JointPathNode& nd : nodes_) {
-    node_s_.push_back(nd.s);
-    node_segment_.push_back(nd.segment);
-    node_sigma_.push_back(nd.sigma_min);
-    node_residual_.push_back(nd.residual);
-  }
-  std::vector<JointPathNode>().swap(nodes_);
 }
 
 std::vector<JointPathNode> JointPath::nodes() const {

@@ -1,5 +1,5 @@
 // JointPath's construction (joint_path_build.hpp): the checks of its arguments, the grid's layout, the
-// IK in path order and the derived quantities of each node on the workers, the diagnostics.
+// checks of each node's IK, its derived quantities, the diagnostics (the IK: joint_path_fill.cpp).
 #include "joint_path_build.hpp"
 
 #include <algorithm>
@@ -53,13 +53,42 @@ void validate(const RobotModel& robot, const VectorX& q_seed, const IkOptions& o
           [&] { return "expected 0 (all cores) ... 1024, got " + std::to_string(opt.threads); });
 }
 
+// A line along which the tool's orientation holds (no curvature and no turn of the tool, to 1e-12 over
+// the segment, at five points of it): g(s) there changes on the robot's scale, not on the segment's, and
+// the grid's spacing ds is enough however short the line is (a raster row, a pose row of a CAM program).
+bool steady_line(const Path& path, int k) {
+  const double s0 = path.boundaries()[static_cast<size_t>(k)], L = path.segment(k).length();
+  for (int i = 0; i <= 4; ++i) {
+    const PathSample ps = path.eval_on(k, s0 + L * (i / 4.0));
+    const double turn = (ps.point.ddp * L).norm() + (ps.point.dddp * (L * L)).norm() +
+                        (ps.orientation.w1 * L).norm() + (ps.orientation.w2 * (L * L)).norm() +
+                        (ps.orientation.w3 * (L * L * L)).norm();
+    if (!(turn <= 1e-12)) return false;
+  }
+  return true;
+}
+
+// The grid's intervals on every segment: ceil(L / ds), and at least ik.min_nodes_per_segment on a
+// segment whose shape or tool orientation changes along it (an arc, a clothoid, a turning tool), at
+// least 3 (the cubic stencil's four nodes) on a steady line. As doubles, so that a tiny ds cannot
+// overflow before check_grid_size() refuses it.
+std::vector<double> segment_intervals(const Path& path, const IkOptions& opt) {
+  std::vector<double> m(static_cast<size_t>(path.num_segments()));
+  for (int k = 0; k < path.num_segments(); ++k) {
+    const double by_ds = std::ceil(path.segment(k).length() / opt.ds - 1e-9);
+    const double least =
+        by_ds >= opt.min_nodes_per_segment || !steady_line(path, k) ? opt.min_nodes_per_segment : 3.0;
+    m[static_cast<size_t>(k)] = std::max(least, by_ds);
+  }
+  return m;
+}
+
 // The grid's size before anything is allocated: at most kMaxIkNodes nodes (the option to change is
 // named: ik.ds, or ik.min_nodes_per_segment when it alone exceeds the bound).
-void check_grid_size(const Path& path, const IkOptions& opt) {
+void check_grid_size(const Path& path, const IkOptions& opt, const std::vector<double>& intervals) {
   double nodes = 0.0, fixed = 0.0;
   for (int k = 0; k < path.num_segments(); ++k) {
-    nodes +=
-        std::max<double>(opt.min_nodes_per_segment, std::ceil(path.segment(k).length() / opt.ds - 1e-9)) + 1;
+    nodes += intervals[static_cast<size_t>(k)] + 1;
     fixed += opt.min_nodes_per_segment + 1.0;
   }
   if (nodes <= kMaxIkNodes) return;
@@ -78,161 +107,59 @@ void check_grid_size(const Path& path, const IkOptions& opt) {
                            num(nodes, kMessageDigits) + " nodes)");
 }
 
-// The largest change of a joint between adjacent nodes on one IK branch [rad]; more is a jump.
-constexpr double kMaxNodeJump = 0.5;
-
-bool jumped(const VectorX& q, const VectorX& from) { return (q - from).cwiseAbs().maxCoeff() > kMaxNodeJump; }
-
 }  // namespace
-
-/// The continuation state of the IK in path order: the last three solutions and the steps between them.
-struct JointPathBuilder::Continuation {
-  VectorX q_prev, q_prev2, q_prev3;
-  double h_prev2 = 0.0, h_prev3 = 0.0;  // |s_prev - s_prev2|, |s_prev2 - s_prev3| (0: not known yet)
-  bool first = true;
-  // The guess at `step` past the last solution: the parabola through the last three (error O(h^3)),
-  // the secant while only two are known.
-  VectorX guess(double step) const {
-    if (first || step <= 0.0 || h_prev2 <= 0.0) return q_prev;
-    const double a = h_prev2, b = h_prev3, x = step;
-    if (b <= 0.0) return q_prev + (q_prev - q_prev2) * (x / a);
-    const double l0 = (x + a) * (x + a + b) / (a * (a + b)), l1 = -x * (x + a + b) / (a * b),
-                 l2 = x * (x + a) / ((a + b) * b);
-    return l0 * q_prev + l1 * q_prev2 + l2 * q_prev3;
-  }
-  void push(const VectorX& q, double step) {
-    if (step > 0.0) {
-      q_prev3 = q_prev2;
-      h_prev3 = h_prev2;
-      q_prev2 = q_prev;
-      h_prev2 = step;
-    }
-    q_prev = q;
-    first = false;
-  }
-};
 
 void JointPathBuilder::build(const VectorX& q_seed, std::unique_ptr<ThreadPool>& pool) {
   validate(robot_, q_seed, options_);
-  check_grid_size(path_, options_);
-  lay_out_nodes();
-  if (!pool) pool = std::make_unique<ThreadPool>(worker_count());
-  std::vector<PathSample> samples(nodes_.size());
-  redundant_ = uses_flow(robot_.dof(), options_);
-  if (redundant_)
-    solve_redundant(q_seed, samples, *pool);
-  else
-    solve_nodes(q_seed, samples, *pool);
-  diagnose(samples);
-}
-
-// Uniform nodes on every segment, at least min_nodes_per_segment intervals and at most ds apart.
-void JointPathBuilder::lay_out_nodes() {
+  const std::vector<double> intervals = segment_intervals(path_, options_);
+  check_grid_size(path_, options_, intervals);
   offsets_.assign(1, 0);
   h_.clear();
   for (int k = 0; k < path_.num_segments(); ++k) {
-    const double L = path_.segment(k).length();
-    const int m =
-        std::max(options_.min_nodes_per_segment, static_cast<int>(std::ceil(L / options_.ds - 1e-9)));
-    h_.push_back(L / m);
+    const int m = static_cast<int>(intervals[static_cast<size_t>(k)]);
+    h_.push_back(path_.segment(k).length() / m);
     offsets_.push_back(offsets_.back() + m + 1);
   }
-  nodes_.resize(static_cast<size_t>(offsets_.back()));
+  lay_out_nodes();
+  if (!pool) pool = std::make_unique<ThreadPool>(worker_count());
+  redundant_ = uses_flow(robot_.dof(), options_);
+  if (redundant_)
+    solve_redundant(q_seed, *pool);
+  else
+    solve_nodes(q_seed, *pool);
+  q_start_ = q_row(0);
+  diagnose();
+}
+
+// Each node's s and segment (uniform on every segment, both ends included) and the tables, sized.
+void JointPathBuilder::lay_out_nodes() {
+  const size_t N = static_cast<size_t>(offsets_.back());
+  node_s_.resize(N);
+  node_segment_.resize(N);
+  for (int k = 0; k < path_.num_segments(); ++k) {
+    const size_t ks = static_cast<size_t>(k);
+    const int m = offsets_[ks + 1] - offsets_[ks] - 1;
+    for (int j = 0; j <= m; ++j) {
+      const size_t idx = static_cast<size_t>(offsets_[ks] + j);
+      node_s_[idx] = j == m ? path_.boundaries()[ks + 1] : path_.boundaries()[ks] + j * h_[ks];
+      node_segment_[idx] = k;
+    }
+  }
+  node_sigma_.assign(N, 0.0);
+  node_residual_.assign(N, 0.0);
+  iterations_.assign(N, 0);
+  singular_.assign(N, 0);
   const int n = robot_.dof();
-  // (uninitialised: fill_rows() writes every row, on the worker that derives the node)
-  jerk_table_.resize(nodes_.size() * static_cast<size_t>(3 * n));
-  table_.resize(nodes_.size() * static_cast<size_t>(6 * n));
-  diag_.min_sigma = std::numeric_limits<double>::infinity();
-  diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
-  diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
+  // (uninitialised: each row is written by the worker that solves and derives its node, q first)
+  jerk_table_.resize(N * static_cast<size_t>(3 * n));
+  table_.resize(N * static_cast<size_t>(6 * n));
 }
 
 // Workers for the grid: IkOptions::threads (0: the hardware's), at most one per 64 nodes.
 int JointPathBuilder::worker_count() const {
   const int cores =
       options_.threads > 0 ? options_.threads : static_cast<int>(std::thread::hardware_concurrency());
-  return std::max(1, std::min<int>(cores, static_cast<int>(nodes_.size() / 64 + 1)));
-}
-
-// Two phases, pipelined on the pool. Phase 1 (task 0, whichever worker takes it): the IK at every node
-// in path order, publishing each solved node. Phase 2 (every task; task 0 once its phase 1 is done):
-// g', g'', sigma_min, the structured coefficients and the node's table rows, node by node in order (an
-// atomic counter) as soon as phase 1 has solved them. Each node's result depends on nothing else, so
-// the grid does not depend on the thread count; a PathError of phase 1 stops phase 2 and is the
-// error rethrown (task 0 is the lowest index).
-void JointPathBuilder::solve_nodes(const VectorX& q_seed, std::vector<PathSample>& samples,
-                                   ThreadPool& pool) {
-  const size_t N = nodes_.size();
-  const int threads = std::min(worker_count(), pool.size());
-  std::atomic<size_t> solved{0}, next{0};
-  std::atomic<bool> stop{false};
-  std::vector<Matrix6X> jacobians(N);  // J at each node's q, from its IK (phase 2 reuses it)
-  std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(pool.size()));  // one per worker
-  auto body = [&](int task, int worker) {
-    std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
-    if (!sv) sv = std::make_unique<RobotSolver>(robot_);
-    if (task == 0) {
-      try {
-        solve_in_path_order(*sv, q_seed, samples, jacobians, solved);
-      } catch (...) {
-        stop.store(true);
-        throw;
-      }
-    }
-    for (size_t idx = next.fetch_add(1); idx < N; idx = next.fetch_add(1)) {
-      while (solved.load(std::memory_order_acquire) <= idx) {
-        if (stop.load(std::memory_order_relaxed)) return;
-        check_interrupt();
-        std::this_thread::yield();
-      }
-      check_interrupt();
-      derive_node(*sv, samples[idx], jacobians[idx], idx);
-    }
-  };
-  pool.run(threads, body);
-}
-
-// IK at every node by continuation. The guess extrapolates the last three solutions (a parabola,
-// third-order accurate: one Newton step then usually meets the tolerance; it does not need g'). The
-// first node of a segment repeats the last one of the previous segment (same pose) and starts from it.
-void JointPathBuilder::solve_in_path_order(RobotSolver& solver, const VectorX& q_seed,
-                                           std::vector<PathSample>& samples, std::vector<Matrix6X>& jacobians,
-                                           std::atomic<size_t>& solved) {
-  Continuation c{q_seed, q_seed, q_seed};
-  for (int k = 0; k < path_.num_segments(); ++k) {
-    const size_t ks = static_cast<size_t>(k);
-    const int m = offsets_[ks + 1] - offsets_[ks] - 1;
-    for (int j = 0; j <= m; ++j) {
-      check_interrupt();
-      const size_t idx = static_cast<size_t>(offsets_[ks] + j);
-      JointPathNode& node = nodes_[idx];
-      const double s = path_.boundaries()[ks] + j * h_[ks];
-      const PathSample ps = path_.eval_on(k, j == m ? path_.boundaries()[ks + 1] : s);
-      samples[idx] = ps;
-      node.s = ps.s;
-      node.segment = k;
-      const double step = j == 0 ? 0.0 : h_[ks];
-      solve_node(solver, ps, step, q_seed, c, node, jacobians[idx]);
-      solved.store(idx + 1, std::memory_order_release);  // node idx is ready for phase 2
-    }
-  }
-}
-
-// One node of the continuation: the IK from the extrapolated guess (from the previous solution when
-// that fails), its checks and diagnostics, and the continuation moved on.
-void JointPathBuilder::solve_node(RobotSolver& solver, const PathSample& ps, double step,
-                                  const VectorX& q_seed, Continuation& c, JointPathNode& node, Matrix6X& J) {
-  const Pose target{ps.orientation.R, ps.point.p};
-  IkResult ik = solve_ik_with_jacobian(solver, target, c.first ? q_seed : c.guess(step), options_, J);
-  // (the extrapolated guess may lead elsewhere, e.g. a long step after the short ones of a tiny corner
-  // blend extrapolates a parabola far out: then from the last solution, and only that one can jump)
-  if (!c.first && (!ik.converged || jumped(ik.q, c.q_prev)))
-    ik = solve_ik_with_jacobian(solver, target, c.q_prev, options_, J);
-  check_ik(ik, ps, node.segment, c.first ? q_seed : c.q_prev, c.first);
-  node.q = ik.q;
-  node.residual = ik.residual;
-  record_node(node, ps, ik.iterations);
-  c.push(node.q, step);
+  return std::max(1, std::min<int>(cores, static_cast<int>(num_nodes() / 64 + 1)));
 }
 
 // PathError unless the IK converged and (after the first node) stayed on the branch of the previous one.
@@ -260,83 +187,91 @@ void JointPathBuilder::check_ik(const IkResult& ik, const PathSample& ps, int k,
   }
 }
 
-// The IK diagnostics of a solved node, and a PathError when a joint leaves its position limits.
-void JointPathBuilder::record_node(const JointPathNode& node, const PathSample& ps, int iterations) {
-  diag_.max_residual = std::max(diag_.max_residual, node.residual);
-  diag_.max_iterations = std::max(diag_.max_iterations, iterations);
+// A PathError when a joint of the node's q leaves its position limits.
+void JointPathBuilder::check_limits(const VectorX& q, const PathSample& ps, int k) const {
   const RobotSpec& spec = robot_.spec();
-  const int k = node.segment;
   for (int i = 0; i < robot_.dof(); ++i) {
     const JointLimits& lim = spec.joints[static_cast<size_t>(i)];
-    const double qi = node.q(i);
+    const double qi = q(i);
     if (qi < lim.q_min || qi > lim.q_max) {
       std::ostringstream o;
       o.precision(8);
       o << "joint " << i + 1 << " position q=" << qi << " rad leaves its limits [" << lim.q_min << ", "
         << lim.q_max << "] at s=" << ps.s << " m (segment " << k + 1 << ", " << path_.segment(k).kind()
-        << "), pose p=[" << ps.point.p.transpose() << "], configuration q=" << vec(node.q, 8) << " rad";
+        << "), pose p=[" << ps.point.p.transpose() << "], configuration q=" << vec(q, 8) << " rad";
       throw PathError(o.str(), ps.s, k, i);
     }
-    diag_.q_min(i) = std::min(diag_.q_min(i), qi);
-    diag_.q_max(i) = std::max(diag_.q_max(i), qi);
   }
 }
 
-// g', g'', g''', sigma_min from the IK's Jacobian J at the node's q (one LU of J for all four), then
-// a, b, c by three RNEA calls and the node's table rows; a singular node is left for diagnose().
+// g', g'', g''', sigma_min from the Jacobian J at the node's q (one LU of J for all four), then a, b, c
+// by three RNEA calls into the node's table rows; a singular node is left for diagnose(). `node` is
+// the caller's scratch (its vectors keep their sizes from node to node).
 void JointPathBuilder::derive_node(RobotSolver& solver, const PathSample& sample, const Matrix6X& J,
-                                   size_t idx) {
-  JointPathNode& node = nodes_[idx];
+                                   size_t idx, JointPathNode& node) {
+  node.q = q_row(idx);
   const Lu6 lu(J);
   joint_rates_into(J, lu, sample, node.dq, node.ddq, &node.dddq);
   node.sigma_min = smallest_singular_value(lu, J);
-  if (singular_node(node, options_)) return;
+  node_sigma_[idx] = node.sigma_min;
+  singular_[idx] = singular_node(node, options_) ? 1 : 0;
+  if (singular_[idx]) return;
   structured_coefficients(solver, node);
-  fill_rows(idx);
+  fill_rows(idx, node);
 }
 
 void structured_coefficients(RobotSolver& solver, JointPathNode& node) {
   solver.path_terms(node.q, node.dq, node.ddq, node.a, node.b, node.c);
 }
 
-// The first singular node (in path order) is a PathError; the conditioning diagnostics otherwise.
-void JointPathBuilder::diagnose(const std::vector<PathSample>& samples) {
-  for (size_t idx = 0; idx < nodes_.size(); ++idx) {
-    const JointPathNode& node = nodes_[idx];
-    const int k = node.segment;
-    if (singular_node(node, options_)) {
+// The first singular node (in path order) is a PathError; the diagnostics otherwise (conditioning,
+// residuals, iterations, the joints' ranges).
+void JointPathBuilder::diagnose() {
+  const int n = robot_.dof();
+  diag_.min_sigma = std::numeric_limits<double>::infinity();
+  diag_.q_min = VectorX::Constant(n, std::numeric_limits<double>::infinity());
+  diag_.q_max = VectorX::Constant(n, -std::numeric_limits<double>::infinity());
+  for (size_t idx = 0; idx < num_nodes(); ++idx) {
+    const int k = node_segment_[idx];
+    const double sigma = node_sigma_[idx];
+    if (singular_[idx]) {
       std::ostringstream o;
       o.precision(8);
-      o << "Jacobian numerically singular at s=" << node.s << " m (segment " << k + 1 << ", "
-        << path_.segment(k).kind() << "), pose p=[" << samples[idx].point.p.transpose()
-        << "]: smallest singular value " << node.sigma_min << " (singular_tol " << options_.singular_tol
-        << "), q=" << vec(node.q, 8);
-      throw PathError(o.str(), node.s, k);
+      o << "Jacobian numerically singular at s=" << node_s_[idx] << " m (segment " << k + 1 << ", "
+        << path_.segment(k).kind() << "), pose p=[" << sample(idx).point.p.transpose()
+        << "]: smallest singular value " << sigma << " (singular_tol " << options_.singular_tol
+        << "), q=" << vec(q_row(idx), 8);
+      throw PathError(o.str(), node_s_[idx], k);
     }
-    if (node.sigma_min < diag_.min_sigma) {
-      diag_.min_sigma = node.sigma_min;
-      diag_.min_sigma_s = node.s;
+    if (sigma < diag_.min_sigma) {
+      diag_.min_sigma = sigma;
+      diag_.min_sigma_s = node_s_[idx];
       diag_.min_sigma_segment = k;
     }
-    if (node.sigma_min < options_.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
+    if (sigma < options_.ill_conditioned_tol) ++diag_.ill_conditioned_nodes;
+    diag_.max_residual = std::max(diag_.max_residual, node_residual_[idx]);
+    diag_.max_iterations = std::max(diag_.max_iterations, iterations_[idx]);
+    diag_.q_min = diag_.q_min.cwiseMin(q_row(idx));
+    diag_.q_max = diag_.q_max.cwiseMax(q_row(idx));
   }
+  std::vector<int>().swap(iterations_);
+  std::vector<unsigned char>().swap(singular_);
 }
 
-// The rows of node idx in the interpolation tables: g', g'', g''' (interpolate_jerk) and q, g', g'',
-// a, b, c (interpolate).
-void JointPathBuilder::fill_rows(size_t idx) {
+// Node idx's rows in the interpolation tables: g', g'', g''' (interpolate_jerk) and g', g'', a, b, c
+// after its q (interpolate).
+void JointPathBuilder::fill_rows(size_t idx, const JointPathNode& nd) {
   const int n = robot_.dof();
-  const JointPathNode& nd = nodes_[idx];
   double* jrow = &jerk_table_[idx * static_cast<size_t>(3 * n)];
   for (int j = 0; j < n; ++j) {
     jrow[j] = nd.dq(j);
     jrow[n + j] = nd.ddq(j);
     jrow[2 * n + j] = nd.dddq(j);
   }
-  double* row = &table_[idx * static_cast<size_t>(6 * n)];
-  const VectorX* parts[6] = {&nd.q, &nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
-  for (int p = 0; p < 6; ++p)
-    for (int j = 0; j < n; ++j) row[p * n + j] = (*parts[p])(j);
+  double* r = row(idx);
+  const VectorX* parts[5] = {&nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
+  for (int p = 0; p < 5; ++p)
+    for (int j = 0; j < n; ++j) r[(p + 1) * n + j] = (*parts[p])(j);
 }
 
 }  // namespace tetraj::detail

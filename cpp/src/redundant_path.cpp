@@ -252,55 +252,54 @@ VectorX rk4_step(RobotSolver& solver, const detail::Task& task, const Path& path
 
 // The nodes in path order: the start projected onto the task from the seed, then each node the RK4 step
 // of the flow from the previous one, projected back onto the task (a correction of the integration
-// error, ~1e-12 rad); g', g'', g''' at the node from the flow, a, b, c by RNEA.
-void detail::JointPathBuilder::solve_redundant(const VectorX& q_seed, std::vector<PathSample>& samples,
-                                               ThreadPool& pool) {
+// error, ~1e-12 rad); g', g'', g''' at the node from the flow (into its table rows), a, b, c by RNEA.
+void detail::JointPathBuilder::solve_redundant(const VectorX& q_seed, ThreadPool& pool) {
   RobotSolver solver(robot_);
   detail::Task task = detail::make_task(robot_, options_, q_seed);
   detail::TaskFrame f;
   VectorX q = q_seed;
-  for (int k = 0; k < path_.num_segments(); ++k) {
-    const size_t ks = static_cast<size_t>(k);
-    const int m = offsets_[ks + 1] - offsets_[ks] - 1;
-    check_interrupt();
-    for (int j = 0; j <= m; ++j) {
-      const size_t idx = static_cast<size_t>(offsets_[ks] + j);
-      JointPathNode& node = nodes_[idx];
-      const double s = j == m ? path_.boundaries()[ks + 1] : path_.boundaries()[ks] + j * h_[ks];
-      const PathSample ps = path_.eval_on(k, s);
-      samples[idx] = ps;
-      node.s = ps.s;
-      node.segment = k;
-      const bool first = idx == 0;
-      const VectorX guess =
-          first || j == 0 ? q : rk4_step(solver, task, path_, k, node.s - h_[ks], h_[ks], q);
-      const IkResult r =
-          detail::project_to_task(solver, task, Pose{ps.orientation.R, ps.point.p}, guess, options_, f);
-      if (!r.converged) flow_failed(path_, ps, k, r, options_, first);
-      if (first && options_.rest_posture.size() == 0) task = detail::make_task(robot_, options_, r.q);
-      q = r.q;
-      node.q = q;
-      node.residual = r.residual;
-      record_node(node, ps, r.iterations);
-      const JointDerivatives d = detail::flow(task, q, f, ps, 3, true);
-      node.dq = d.dq;
-      node.ddq = d.ddq;
-      node.dddq = d.dddq;
-      node.sigma_min = d.sigma_min;
-    }
+  JointPathNode nd;
+  for (size_t idx = 0; idx < num_nodes(); ++idx) {
+    const int k = node_segment_[idx];
+    const double h = h_[static_cast<size_t>(k)];
+    const bool first = idx == 0, segment_start = static_cast<int>(idx) == offsets_[static_cast<size_t>(k)];
+    if (segment_start) check_interrupt();
+    const PathSample ps = sample(idx);
+    const VectorX guess = first || segment_start ? q : rk4_step(solver, task, path_, k, ps.s - h, h, q);
+    const IkResult r =
+        detail::project_to_task(solver, task, Pose{ps.orientation.R, ps.point.p}, guess, options_, f);
+    if (!r.converged) flow_failed(path_, ps, k, r, options_, first);
+    if (first && options_.rest_posture.size() == 0) task = detail::make_task(robot_, options_, r.q);
+    q = r.q;
+    check_limits(q, ps, k);
+    keep(idx, r);
+    const JointDerivatives d = detail::flow(task, q, f, ps, 3, true);
+    nd.dq = d.dq;
+    nd.ddq = d.ddq;
+    nd.dddq = d.dddq;
+    nd.a = nd.b = nd.c = VectorX::Zero(robot_.dof());
+    nd.sigma_min = node_sigma_[idx] = d.sigma_min;
+    singular_[idx] = detail::singular_node(nd, options_) ? 1 : 0;
+    fill_rows(idx, nd);  // (a, b, c below, from the rows' q, g', g'')
   }
   // a, b, c and the table rows need only the node itself: on the workers, in chunks of 64 nodes.
-  const int N = static_cast<int>(nodes_.size()), chunks = (N + 63) / 64;
+  const int N = static_cast<int>(num_nodes()), chunks = (N + 63) / 64, n = robot_.dof();
   std::vector<std::unique_ptr<RobotSolver>> solvers(static_cast<size_t>(pool.size()));
   auto coefficients = [&](int c, int worker) {
     std::unique_ptr<RobotSolver>& sv = solvers[static_cast<size_t>(worker)];
     if (!sv) sv = std::make_unique<RobotSolver>(robot_);
     check_interrupt();
+    JointPathNode node;
     for (int i = 64 * c; i < std::min(N, 64 * (c + 1)); ++i) {
-      JointPathNode& node = nodes_[static_cast<size_t>(i)];
-      if (detail::singular_node(node, options_)) continue;  // diagnose() refuses it
+      const size_t idx = static_cast<size_t>(i);
+      if (singular_[idx]) continue;  // diagnose() refuses it
+      const double* r = row(idx);
+      node.q = Eigen::Map<const VectorX>(r, n);
+      node.dq = Eigen::Map<const VectorX>(r + n, n);
+      node.ddq = Eigen::Map<const VectorX>(r + 2 * n, n);
+      node.dddq = Eigen::Map<const VectorX>(&jerk_table_[idx * static_cast<size_t>(3 * n) + 2 * n], n);
       detail::structured_coefficients(*sv, node);
-      fill_rows(static_cast<size_t>(i));
+      fill_rows(idx, node);
     }
   };
   pool.run(chunks, coefficients);

@@ -157,7 +157,9 @@ TEST(GridContinuation, NodesReachThePoseAndTheConvergedSolution) {
     EXPECT_NEAR(node.sigma_min / sigma, 1.0, 1e-12) << node.s;
   }
   EXPECT_LT(worst_move, 1e-9);
-  EXPECT_LE(jp.diagnostics().max_iterations, 2);
+  // (a node between two of the coarse chain's, from its neighbour, takes 1 or 2 Newton steps; a chain
+  // node, from the parabola through the chain's last three, 16 nodes back, up to 3)
+  EXPECT_LE(jp.diagnostics().max_iterations, 3);
 }
 
 }  // namespace

@@ -135,7 +135,6 @@ class JointPath {
   RobotModel robot_;
   Path path_;
   IkOptions options_;
-  std::vector<JointPathNode> nodes_;  // during the build only (compact() frees it)
   std::vector<double> node_s_, node_sigma_, node_residual_;
   std::vector<int> node_segment_;
   VectorX q_start_;
@@ -148,8 +147,6 @@ class JointPath {
                         double* out, int first_column) const;
   JointPathDiagnostics diag_;
   bool redundant_ = false;
-  // After the build: each node's s, segment, sigma_min, residual kept, its vectors only in the tables.
-  void compact();
   friend class detail::JointPathBuilder;  // the constructor's phases (cpp/src/joint_path_build.hpp)
 };
 
