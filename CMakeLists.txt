@@ -184,6 +184,7 @@ if(TETRAJ_BUILD_TESTS)
     tests/cpp/test_jerk.cpp
     tests/cpp/test_topp.cpp
     tests/cpp/test_cruise.cpp
+    tests/cpp/test_grid_fill.cpp
     tests/cpp/test_grid.cpp
     tests/cpp/test_limits.cpp
     tests/cpp/test_cells.cpp
