@@ -653,3 +653,47 @@ def test_path_join_collinear_in_a_configuration():
     assert abs(joined.path.length - given.path.length) < 1e-12
     with pytest.raises(ConfigError, match=r'path.join_collinear: only used with path.type = "poses"'):
         tetraj.load(ROOT / "examples" / "paper.toml", ["path.join_collinear=true"])
+
+
+def _raster_rows_csv(tmp_path, passes, per_pass):
+    """A raster as a CAM program exports it: ``passes`` zig-zag passes along x of ``per_pass`` rows 1 mm
+    apart, 10 mm between passes, on the paper's plane z = -0.05 m with the tool down."""
+    rows = []
+    for k in range(passes):
+        xs = [0.25 + 1e-3 * i for i in range(per_pass)]
+        rows += [(x, -0.05 + 0.01 * k) for x in (xs[::-1] if k % 2 else xs)]
+    path = tmp_path / f"raster_{passes}x{per_pass}.csv"
+    path.write_text(
+        "x,y,z,roll,pitch,yaw\n" + "".join(f"{x!r},{y!r},-0.05,3.141592653589793,0.0,0.0\n" for x, y in rows)
+    )
+    return path
+
+
+def _raster_problem(csv, ds):
+    options = core.ProblemOptions(samples=1000)
+    ik = options.ik
+    ik.ds = ds
+    options.ik = ik
+    path = core.path_from_poses(core.read_pose_csv(str(csv)), 4e-4)
+    return core.Problem(O.paper_robot_data().model(), path, O.PAPER_SEED.copy(), options)
+
+
+def test_raster_rows_at_three_grid_intervals_plan_as_a_fine_grid(tmp_path):
+    """1 mm rows that neither curve nor turn the tool get ik.ds (1 mm) spacing, at least 3 intervals,
+    instead of ik.min_nodes_per_segment (8): against a grid 10 intervals a row (ik.ds = 0.1 mm; the
+    0.4 mm corner arcs keep their 8 in both), J_e and every maximum of the evaluation agree to 1e-9
+    (measured: 2.5e-11 and 3.7e-12)."""
+    csv = _raster_rows_csv(tmp_path, 3, 101)
+    grid, fine = _raster_problem(csv, 1e-3), _raster_problem(csv, 1e-4)
+    offsets = np.bincount(np.asarray(grid.joint_path.table.segment).ravel()) - 1  # intervals a segment
+    segments = [grid.path.segment(k) for k in range(grid.path.num_segments)]
+    rows = [int(m) for m, sg in zip(offsets, segments) if sg.kind() == "line" and sg.length() < 1e-3 + 1e-12]
+    assert set(rows) == {3} and len(rows) == 3 * 100
+    steps = [int(m) for m, sg in zip(offsets, segments) if sg.kind() == "line" and sg.length() > 1e-3 + 1e-12]
+    assert steps == [10, 10]  # the 9.2 mm steps between passes: ceil(9.2 mm / ds)
+    assert {int(m) for m, sg in zip(offsets, segments) if sg.kind() != "line"} == {8}
+    for x in ([3.5, 2.9, 0.2], [3.0, 2.0, 0.2], [2.0, 1.0, 0.2]):
+        a, b = grid.evaluate(*x, "structured"), fine.evaluate(*x, "structured")
+        assert a.J_e == pytest.approx(b.J_e, rel=1e-9)
+        top = np.asarray(b.max_abs).max(axis=1, keepdims=True)
+        assert np.all(np.abs(np.asarray(a.max_abs) - np.asarray(b.max_abs)) <= 1e-9 * top)
