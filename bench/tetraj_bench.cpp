@@ -649,6 +649,10 @@ struct CamRun {
   double setup = 0, swarm = 0, finish = 0, total = 0, eval = 0;  // [s]; eval: one swarm evaluation
   double cpu = 0;                                                // process CPU time of the plan [s]
   double peak_mb = 0, kb_per_row = 0;
+  // Resident memory each structure added as it was built [MB] (VmRSS after it less before it), and
+  // the grid's own tables (nodes x (9 n + 3) doubles and an int: JointPath's interpolation tables and
+  // each node's s, sigma_min, residual, segment).
+  double table_mb = 0, path_mb = 0, problem_mb = 0, grid_mb = 0;
   PlanResult result;
 };
 
@@ -665,11 +669,19 @@ CamRun cam_plan(int passes, bool join, bool quick) {
   {
     const PoseTable table = raster_poses(passes);
     c.rows = static_cast<int>(table.rows.size());
+    const long table_kb = proc_status_kb("VmRSS");
+    const Path path = path_from_poses(table, 4e-4, {}, join);
+    const long path_kb = proc_status_kb("VmRSS");
     ProblemOptions po;
     po.ik.threads = 2;
-    const Problem P(example::paper_robot(), path_from_poses(table, 4e-4, {}, join), example::paper_seed(),
-                    po);
+    const Problem P(example::paper_robot(), path, example::paper_seed(), po);
+    const long problem_kb = proc_status_kb("VmRSS");
+    c.table_mb = (table_kb - base_kb) / 1024.0;
+    c.path_mb = (path_kb - table_kb) / 1024.0;
+    c.problem_mb = (problem_kb - path_kb) / 1024.0;
     c.nodes = P.joint_path().num_nodes();
+    const int n = P.robot().dof();
+    c.grid_mb = static_cast<double>(c.nodes) * (8.0 * (9 * n + 3) + 4.0) / (1024.0 * 1024.0);
     c.segments = P.path().num_segments();
     c.setup = seconds_since(t0);
     o.box.t_max = std::max(20.0, P.path_length() / 0.005);  // down to 5 mm/s on average
@@ -725,6 +737,10 @@ void cam(Bench& b) {
       std::printf("          x = [%.6f, %.6f, %.6f], J = %.9g, feasible %s; CPU time %.2f s\n",
                   c.result.pso.x(0), c.result.pso.x(1), c.result.pso.x(2), c.result.best.J,
                   c.result.feasible ? "yes" : "no", c.cpu);
+      std::printf(
+          "          memory added: pose table %.1f MB, path %.1f MB, Problem %.1f MB (of it the grid's "
+          "tables %.1f MB,\n          %.0f B a node; the rest the coefficient and cruise tables)\n",
+          c.table_mb, c.path_mb, c.problem_mb, c.grid_mb, 1024.0 * 1024.0 * c.grid_mb / c.nodes);
       const std::string key = "cam_" + std::to_string(c.rows) + (join ? "_joined_" : "_");
       b.rep.num(key + "segments", c.segments);
       b.rep.num(key + "nodes", static_cast<double>(c.nodes));
@@ -735,6 +751,10 @@ void cam(Bench& b) {
       b.rep.num(key + "cpu_s", c.cpu);
       b.rep.num(key + "peak_mb", c.peak_mb);
       b.rep.num(key + "kb_per_row", c.kb_per_row);
+      b.rep.num(key + "pose_table_mb", c.table_mb);
+      b.rep.num(key + "path_mb", c.path_mb);
+      b.rep.num(key + "problem_mb", c.problem_mb);
+      b.rep.num(key + "grid_mb", c.grid_mb);
       b.rep.num(key + "eval_us", 1e6 * c.eval);
     }
 }
