@@ -697,3 +697,47 @@ def test_raster_rows_at_three_grid_intervals_plan_as_a_fine_grid(tmp_path):
         assert a.J_e == pytest.approx(b.J_e, rel=1e-9)
         top = np.asarray(b.max_abs).max(axis=1, keepdims=True)
         assert np.all(np.abs(np.asarray(a.max_abs) - np.asarray(b.max_abs)) <= 1e-9 * top)
+
+
+_PLAN_IN_A_PROCESS = """
+import resource, sys
+import oracles as O
+from oracles import core
+
+def rss_mb():
+    with open("/proc/self/status") as f:
+        return next(int(line.split()[1]) for line in f if line.startswith("VmRSS")) / 1024
+
+before = rss_mb()
+table = core.read_pose_csv(sys.argv[1])
+path = core.path_from_poses(table, 4e-4)
+problem = core.Problem(O.paper_robot_data().model(), path, O.PAPER_SEED.copy(), core.ProblemOptions())
+swarm = core.PsoOptions(swarm_size=8, iterations=4, threads=2)
+options = core.PlanOptions(swarm=swarm, box=core.TimingBox(t_max=path.length / 0.005))
+result = core.optimize(problem, options)
+peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+print(len(table.rows), path.num_segments, before, peak, result.feasible)
+"""
+
+
+def test_a_long_raster_plans_in_bounded_memory(tmp_path):
+    """A 5,000-row raster of 1 mm rows, each row a segment, planned (a small swarm) in a fresh process:
+    its peak resident memory above the interpreter's stays under 32 kB a row (measured ~20 kB; 38 kB
+    with 8 grid intervals a row). A bound on memory only, no time."""
+    import os
+    import subprocess
+    import sys
+
+    csv = _raster_rows_csv(tmp_path, 17, 301)
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "python"), str(ROOT / "tests" / "python")]))
+    out = subprocess.run(
+        [sys.executable, "-c", _PLAN_IN_A_PROCESS, str(csv)],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert out.returncode == 0, out.stderr
+    rows, segments, before, peak, feasible = out.stdout.split()
+    assert int(rows) == 17 * 301 and int(segments) > int(rows)
+    assert (float(peak) - float(before)) * 1024 / int(rows) < 32.0, out.stdout
