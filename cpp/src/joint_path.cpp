@@ -76,27 +76,30 @@ std::vector<JointPathNode> JointPath::nodes() const {
 
 void JointPath::interpolate(int segment, double s, double* out, int first_block) const {
   const int n = robot_.dof();
-  interpolate_rows(table_, 6 * n, segment, s, out, std::clamp(first_block, 0, 6) * n);
+  interpolate_columns(segment, s, std::clamp(first_block, 0, 6) * n, 6 * n, out, 0);
 }
 
 void JointPath::interpolate_jerk(int segment, double s, double* out) const {
-  interpolate_rows(jerk_table_, 3 * robot_.dof(), segment, s, out, 0);
+  const int n = robot_.dof();
+  interpolate_columns(segment, s, n, 3 * n, out, n);          // g', g''
+  interpolate_columns(segment, s, 6 * n, 7 * n, out, 4 * n);  // g'''
 }
 
-void JointPath::interpolate_rows(const detail::UninitVector<double>& table, int width, int segment, double s,
-                                 double* out, int first_column) const {
+void JointPath::interpolate_columns(int segment, double s, int first_column, int last_column, double* out,
+                                    int shift) const {
   const size_t k = static_cast<size_t>(segment);
   const int first = offsets_[k];
   const int m = offsets_[k + 1] - first - 1;  // intervals on the segment (>= 3)
   const double x = std::clamp((s - path_.boundaries()[k]) / h_[k], 0.0, static_cast<double>(m));
   double w[4];
   const int j0 = detail::cubic_stencil(x, m, w);
-  const double* r0 = &table[static_cast<size_t>(first + j0) * static_cast<size_t>(width)];
+  const size_t width = static_cast<size_t>(kBlocks * robot_.dof());
+  const double* r0 = &table_[static_cast<size_t>(first + j0) * width];
   const double* r1 = r0 + width;
   const double* r2 = r1 + width;
   const double* r3 = r2 + width;
-  for (int i = first_column; i < width; ++i)
-    out[i] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
+  for (int i = first_column; i < last_column; ++i)
+    out[i - shift] = w[0] * r0[i] + w[1] * r1[i] + w[2] * r2[i] + w[3] * r3[i];
 }
 
 Eigen::Map<const VectorX> JointPath::nearest_q(int segment, double s) const {

@@ -151,8 +151,7 @@ void JointPathBuilder::lay_out_nodes() {
   singular_.assign(N, 0);
   const int n = robot_.dof();
   // (uninitialised: each row is written by the worker that solves and derives its node, q first)
-  jerk_table_.resize(N * static_cast<size_t>(3 * n));
-  table_.resize(N * static_cast<size_t>(6 * n));
+  table_.resize(N * static_cast<size_t>(JointPath::kBlocks * n));
 }
 
 // Workers for the grid: IkOptions::threads (0: the hardware's), at most one per 64 nodes.
@@ -258,19 +257,12 @@ void JointPathBuilder::diagnose() {
   std::vector<unsigned char>().swap(singular_);
 }
 
-// Node idx's rows in the interpolation tables: g', g'', g''' (interpolate_jerk) and g', g'', a, b, c
-// after its q (interpolate).
+// Node idx's table row after its q: g', g'', a, b, c, g'''.
 void JointPathBuilder::fill_rows(size_t idx, const JointPathNode& nd) {
   const int n = robot_.dof();
-  double* jrow = &jerk_table_[idx * static_cast<size_t>(3 * n)];
-  for (int j = 0; j < n; ++j) {
-    jrow[j] = nd.dq(j);
-    jrow[n + j] = nd.ddq(j);
-    jrow[2 * n + j] = nd.dddq(j);
-  }
   double* r = row(idx);
-  const VectorX* parts[5] = {&nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c};
-  for (int p = 0; p < 5; ++p)
+  const VectorX* parts[6] = {&nd.dq, &nd.ddq, &nd.a, &nd.b, &nd.c, &nd.dddq};
+  for (int p = 0; p < 6; ++p)
     for (int j = 0; j < n; ++j) r[(p + 1) * n + j] = (*parts[p])(j);
 }
 

@@ -32,7 +32,6 @@ class JointPathBuilder {
         offsets_(jp.offsets_),
         h_(jp.h_),
         table_(jp.table_),
-        jerk_table_(jp.jerk_table_),
         node_s_(jp.node_s_),
         node_sigma_(jp.node_sigma_),
         node_residual_(jp.node_residual_),
@@ -53,7 +52,9 @@ class JointPathBuilder {
   int worker_count() const;
   std::size_t num_nodes() const { return node_s_.size(); }
   PathSample sample(std::size_t idx) const { return path_.eval_on(node_segment_[idx], node_s_[idx]); }
-  double* row(std::size_t idx) { return &table_[idx * static_cast<std::size_t>(6 * robot_.dof())]; }
+  double* row(std::size_t idx) {
+    return &table_[idx * static_cast<std::size_t>(JointPath::kBlocks * robot_.dof())];
+  }
   Eigen::Map<VectorX> q_row(std::size_t idx) { return Eigen::Map<VectorX>(row(idx), robot_.dof()); }
   // The IK grid (joint_path_fill.cpp).
   void solve_nodes(const VectorX& q_seed, ThreadPool& pool);
@@ -72,7 +73,7 @@ class JointPathBuilder {
   // The redundant path (redundant_path.cpp): the flow integrated node by node from the start.
   void solve_redundant(const VectorX& q_seed, ThreadPool& pool);
   void diagnose();
-  // Node idx's values (q, g', g'', g''', a, b, c) into the interpolation tables.
+  // Node idx's values after its q (g', g'', a, b, c, g''') into its table row.
   void fill_rows(std::size_t idx, const JointPathNode& node);
 
   const RobotModel& robot_;
@@ -81,7 +82,6 @@ class JointPathBuilder {
   std::vector<int>& offsets_;
   std::vector<double>& h_;
   UninitVector<double>& table_;
-  UninitVector<double>& jerk_table_;
   std::vector<double>& node_s_;
   std::vector<double>& node_sigma_;
   std::vector<double>& node_residual_;

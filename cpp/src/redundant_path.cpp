@@ -297,7 +297,7 @@ void detail::JointPathBuilder::solve_redundant(const VectorX& q_seed, ThreadPool
       node.q = Eigen::Map<const VectorX>(r, n);
       node.dq = Eigen::Map<const VectorX>(r + n, n);
       node.ddq = Eigen::Map<const VectorX>(r + 2 * n, n);
-      node.dddq = Eigen::Map<const VectorX>(&jerk_table_[idx * static_cast<size_t>(3 * n) + 2 * n], n);
+      node.dddq = Eigen::Map<const VectorX>(r + 6 * n, n);
       detail::structured_coefficients(*sv, node);
       fill_rows(idx, node);
     }

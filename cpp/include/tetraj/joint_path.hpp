@@ -99,14 +99,13 @@ class JointPath {
   std::vector<JointPathNode> nodes() const;
   /// Number of nodes.
   std::size_t num_nodes() const { return node_s_.size(); }
-  /// Node k's row of the interpolation table: q, g', g'', a, b, c (6 blocks of n).
+  /// Node k's row of the interpolation table: q, g', g'', a, b, c (6 blocks of n), then g''' (one more).
   const double* table_row(std::size_t k) const {
-    return &table_[k * static_cast<std::size_t>(6 * robot_.dof())];
+    return &table_[k * static_cast<std::size_t>(kBlocks * robot_.dof())];
   }
   /// Node k's third derivative g''' (n values).
   const double* dddq_row(std::size_t k) const {
-    return &jerk_table_[k * static_cast<std::size_t>(3 * robot_.dof()) +
-                        static_cast<std::size_t>(2 * robot_.dof())];
+    return table_row(k) + static_cast<std::size_t>(6 * robot_.dof());
   }
   /// Index of the first node of each segment (size num_segments()+1; last = nodes().size()).
   const std::vector<int>& segment_offsets() const { return offsets_; }
@@ -139,12 +138,12 @@ class JointPath {
   std::vector<int> node_segment_;
   VectorX q_start_;
   std::vector<int> offsets_;
-  std::vector<double> h_;                    // node spacing per segment
-  detail::UninitVector<double> table_;       // nodes x (6 n), row-major, for interpolate()
-  detail::UninitVector<double> jerk_table_;  // nodes x (3 n): g', g'', g''', for interpolate_jerk()
-  // Cubic interpolation at s on `segment` of a nodes x width table, columns first_column ... width-1.
-  void interpolate_rows(const detail::UninitVector<double>& table, int width, int segment, double s,
-                        double* out, int first_column) const;
+  std::vector<double> h_;  // node spacing per segment
+  // Blocks of n in a node's table row: q, g', g'', a, b, c, g''' (each value once).
+  static constexpr int kBlocks = 7;
+  detail::UninitVector<double> table_;  // nodes x (7 n), row-major: interpolate(), interpolate_jerk()
+  // Cubic interpolation at s on `segment` of the table's columns [first, last) into out[first - shift ...].
+  void interpolate_columns(int segment, double s, int first, int last, double* out, int shift) const;
   JointPathDiagnostics diag_;
   bool redundant_ = false;
   friend class detail::JointPathBuilder;  // the constructor's phases (cpp/src/joint_path_build.hpp)
