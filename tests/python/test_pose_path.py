@@ -741,3 +741,17 @@ def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     rows, segments, before, peak, feasible = out.stdout.split()
     assert int(rows) == 17 * 301 and int(segments) > int(rows)
     assert (float(peak) - float(before)) * 1024 / int(rows) < 32.0, out.stdout
+
+
+def test_rows_where_the_tool_turns_keep_the_minimum_grid(tmp_path):
+    """Row 3 of the 1 mm raster turns the tool by 0.1 rad: the two rows into and out of it keep
+    ik.min_nodes_per_segment (8) grid intervals (the tool turns along them, fastest in their middle),
+    and so does the row before them (at its end the orientation law gives the turning row's one-sided
+    angular jerk, not 0); the rows that hold the orientation get 3, the corner arcs 8."""
+    path = core.path_from_poses(_raster_csv(tmp_path, turn_row=2), 4e-4)
+    problem = core.Problem(O.paper_robot_data().model(), path, O.PAPER_SEED.copy(), core.ProblemOptions())
+    intervals = np.bincount(np.asarray(problem.joint_path.table.segment).ravel()) - 1
+    kinds = [path.segment(k).kind() for k in range(path.num_segments)]
+    assert kinds[:4] == ["line"] * 4 and list(intervals[:4]) == [8, 8, 8, 3]
+    assert {int(m) for m, kind in zip(intervals, kinds) if kind == "arc"} == {8}
+    assert {int(m) for m, kind in zip(intervals[4:], kinds[4:]) if kind == "line"} == {3}
