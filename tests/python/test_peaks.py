@@ -83,7 +83,8 @@ def test_direct_peak_refinement_stays_on_the_paths_branch(x):
     sampled = np.abs(np.asarray(dense.qdd)).max(axis=0)
     # the dense grid reaches the located peaks to within its spacing, never above them
     assert np.all(sampled <= ref.max_abs["qdd"] * (1 + 1e-9) + 1e-12)
-    assert np.all(sampled >= ref.max_abs["qdd"] * (1 - 1e-3))
+    # (joint 4 does not move on this path: its qdd, ~6e-14, is round-off, hence the floor of 1e-12)
+    assert np.all(sampled >= ref.max_abs["qdd"] * (1 - 1e-3) - 1e-12)
 
 
 def test_a_peak_the_coarse_ramp_samples_underestimate_is_still_located():
