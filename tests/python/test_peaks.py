@@ -114,4 +114,8 @@ def test_a_peak_the_coarse_ramp_samples_underestimate_is_still_located():
         gap = np.abs(closed.max_abs[name] - dense.max_abs[name])  # structured: + interpolation error
         assert np.all(gap <= 1e-7 * np.abs(dense.max_abs[name]) + 1e-9 * p.limits[name]), name
     assert not closed.feasible
-    assert closed.binding.quantity == "qdd" and closed.binding.joint == 5
+    # joints 1 and 6 turn together here (the tool holds its orientation): their qdd peaks tie to
+    # round-off (~5e-15), and either is the binding one
+    ratio = closed.max_abs["qdd"] / p.limits["qdd"]
+    assert abs(ratio[0] - ratio[5]) < 1e-12
+    assert closed.binding.quantity == "qdd" and closed.binding.joint in (0, 5)
