@@ -650,8 +650,8 @@ struct CamRun {
   double cpu = 0;                                                // process CPU time of the plan [s]
   double peak_mb = 0, kb_per_row = 0;
   // Resident memory each structure added as it was built [MB] (VmRSS after it less before it), and
-  // the grid's own tables (nodes x (9 n + 3) doubles and an int: JointPath's interpolation tables and
-  // each node's s, sigma_min, residual, segment).
+  // the grid's own tables (nodes x (7 n + 3) doubles and an int: JointPath's interpolation table, q, g',
+  // g'', a, b, c, g''' a node, and each node's s, sigma_min, residual, segment).
   double table_mb = 0, path_mb = 0, problem_mb = 0, grid_mb = 0;
   PlanResult result;
 };
@@ -681,7 +681,7 @@ CamRun cam_plan(int passes, bool join, bool quick) {
     c.problem_mb = (problem_kb - path_kb) / 1024.0;
     c.nodes = P.joint_path().num_nodes();
     const int n = P.robot().dof();
-    c.grid_mb = static_cast<double>(c.nodes) * (8.0 * (9 * n + 3) + 4.0) / (1024.0 * 1024.0);
+    c.grid_mb = static_cast<double>(c.nodes) * (8.0 * (7 * n + 3) + 4.0) / (1024.0 * 1024.0);
     c.segments = P.path().num_segments();
     c.setup = seconds_since(t0);
     o.box.t_max = std::max(20.0, P.path_length() / 0.005);  // down to 5 mm/s on average
