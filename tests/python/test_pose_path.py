@@ -700,22 +700,22 @@ def test_raster_rows_at_three_grid_intervals_plan_as_a_fine_grid(tmp_path):
 
 
 _PLAN_IN_A_PROCESS = """
-import resource, sys
+import sys
 import oracles as O
 from oracles import core
 
-def rss_mb():
+def status_mb(field):
     with open("/proc/self/status") as f:
-        return next(int(line.split()[1]) for line in f if line.startswith("VmRSS")) / 1024
+        return next(int(line.split()[1]) for line in f if line.startswith(field)) / 1024
 
-before = rss_mb()
+before = status_mb("VmRSS")
 table = core.read_pose_csv(sys.argv[1])
 path = core.path_from_poses(table, 4e-4)
 problem = core.Problem(O.paper_robot_data().model(), path, O.PAPER_SEED.copy(), core.ProblemOptions())
 swarm = core.PsoOptions(swarm_size=8, iterations=4, threads=2)
 options = core.PlanOptions(swarm=swarm, box=core.TimingBox(t_max=path.length / 0.005))
 result = core.optimize(problem, options)
-peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+peak = status_mb("VmHWM")
 print(len(table.rows), path.num_segments, before, peak, result.feasible)
 """
 
@@ -723,7 +723,9 @@ print(len(table.rows), path.num_segments, before, peak, result.feasible)
 def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     """A 5,000-row raster of 1 mm rows, each row a segment, planned (a small swarm) in a fresh process:
     its peak resident memory above the interpreter's stays under 32 kB a row (measured ~20 kB; 38 kB
-    with 8 grid intervals a row). A bound on memory only, no time."""
+    with 8 grid intervals a row). A bound on memory only, no time. The peak is the process's VmHWM, not
+    getrusage's ru_maxrss, which Linux carries over from the forked parent (the test session, hundreds of
+    MB) across the exec."""
     import os
     import subprocess
     import sys
