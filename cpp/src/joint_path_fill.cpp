@@ -163,7 +163,7 @@ void JointPathBuilder::fill(RobotSolver& solver, Fill& f, bool end_is_kept) {
     const PathSample ps = sample(idx);
     const int k = node_segment_[idx];
     // (the first node of a segment repeats the last one of the previous segment: the same pose)
-    const double step = h_[static_cast<std::size_t>(k)];
+    const double step = k == node_segment_[idx - 1] ? h_[static_cast<std::size_t>(k)] : 0.0;
     IkResult ik = continue_ik(solver, ps, step, c, J);
     check_ik(ik, ps, k, c.q_prev, false);
     check_limits(ik.q, ps, k);
