@@ -21,7 +21,7 @@ void bind_ik(py::module_& m) {
   keyword_init(ik)
       .def_readwrite("ds", &IkOptions::ds, "node spacing of the IK grid [m]")
       .def_readwrite("min_nodes_per_segment", &IkOptions::min_nodes_per_segment,
-                     "minimum IK intervals per segment")
+                     "minimum IK intervals on a segment that curves or turns the tool (a steady line: >= 3)")
       .def_readwrite("tolerance", &IkOptions::tolerance, "IK convergence [m + rad]: |dp| [m] + |dR| [rad]")
       .def_readwrite("max_iterations", &IkOptions::max_iterations, "Newton iterations per node")
       .def_readwrite("singular_tol", &IkOptions::singular_tol, "refuse the path below this sigma_min")

@@ -66,18 +66,15 @@ inline constexpr int kMaxIkIterations = 10000;
 
 /// Options of the IK along the path.
 struct IkOptions {
-  double ds = 1e-3;  ///< target node spacing on the s-grid [m]
-  /// At least this many intervals (>= 3) on a segment that curves or turns the tool; a line along which
-  /// the tool holds its orientation gets ceil(length / ds), at least 3.
-  int min_nodes_per_segment = 8;
+  double ds = 1e-3;                   ///< target node spacing on the s-grid [m]
+  int min_nodes_per_segment = 8;      ///< intervals (>= 3) on a curved or turning segment; steady line >= 3
   double tolerance = 1e-10;           ///< convergence on |position error| [m] + |rotation error| [rad]
   int max_iterations = 100;           ///< Newton iterations per node (a cold start may need more)
   double singular_tol = 1e-6;         ///< smallest singular value of J below which the path is refused
   double ill_conditioned_tol = 0.05;  ///< smallest singular value below which a node is flagged
   double max_step = 0.5;              ///< largest joint step of one Newton iteration [rad]
-  /// Threads for the grid (its IK in path order only on a coarse chain, the nodes between and their
-  /// derivatives and RNEA on the workers) and
-  /// for the Problem's tables built from it; 0: std::thread::hardware_concurrency(), at most one per 64
+  /// Threads for the grid (its IK in path order on a coarse chain only, the rest on the workers) and for
+  /// the Problem's tables built from it; 0: std::thread::hardware_concurrency(), at most one per 64
   /// nodes. The grid and the tables do not depend on it (bit for bit).
   int threads = 0;
   /// What the tool must follow (IkTask, docs/redundancy.md). A robot with more joints than the task has
