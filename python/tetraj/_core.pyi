@@ -1231,7 +1231,7 @@ class IkOptions:
     @property
     def min_nodes_per_segment(self) -> int:
         """
-        minimum IK intervals per segment
+        minimum IK intervals on a segment that curves or turns the tool (a steady line: >= 3)
         """
     @min_nodes_per_segment.setter
     def min_nodes_per_segment(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
