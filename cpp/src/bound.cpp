@@ -191,6 +191,10 @@ void node_rows(Assembly& A, const VectorX& grid) {
   }
   A.zero.push(var(A.L.b(0)));  // rest to rest
   A.zero.push(var(A.L.b(N)));
+  // and sqrt(b) = 0 there: c^2 <= b alone lets c reach sqrt(tolerance) ~ 1e-5 m/s at the ends, which
+  // shortens the first and last intervals' time by ~1e-5 relative
+  A.zero.push(var(A.L.c(0)));
+  A.zero.push(var(A.L.c(N)));
   const BoundOptions& o = A.options;
   if (o.uniform_end > o.uniform_begin) {
     const int i0 = detail::gridpoint(grid, o.uniform_begin, "BoundOptions.uniform_begin");

@@ -101,6 +101,7 @@ def lower_bound(
     certified: bool = True,
     intervals: int = 400,
     refine: int = 1,
+    grid: Any = None,
 ) -> LowerBound:
     """The lower bound on J for the problem's path and limits.
 
@@ -121,6 +122,9 @@ def lower_bound(
         added); ``certified=False`` only.
     refine : int
         Intervals per IK cell of the certified bound's grid.
+    grid : array_like, optional
+        The gridpoints [m] in place of ``intervals`` and ``refine`` (the core checks them: increasing
+        from 0 to s_e, holding the section's ends; for the certified bound, refining the IK nodes).
 
     Returns
     -------
@@ -138,7 +142,8 @@ def lower_bound(
         refine=refine,
         intervals=intervals,
     )
-    grid = _core.bound_grid(problem.core, options)
+    if grid is None:
+        grid = _core.bound_grid(problem.core, options)
     bp = _core.bound_problem(problem.core, grid, options)
     cost = problem.config["cost"]
     w1, w2 = float(cost["w1"]), float(cost["w2"])

@@ -16,7 +16,7 @@ import pytest
 import tetraj
 from tetraj import _core
 from tetraj.bound import lower_bound, plan_bound, uniform_interval
-from tetraj.copp_side import copp_runs
+from tetraj.copp_side import copp_grid, copp_runs
 
 COARSE = ["ik.ds=0.004"]
 #: Limits so large that only the joint speed binds (the closed-form case).
@@ -165,14 +165,72 @@ def test_fixed_cruise_speed_and_fixed_time_modes(coarse):
     assert slow.J_t <= 0.95 * free.J_t * (1 + 1e-6)
 
 
-def test_discretised_optimum_agrees_with_copp2_time_energy(paper):
-    # The same joint path, limits and cost J = w1 t + w2 int tau^T tau dt, no friction (COPP has none),
-    # no uniform section: tetraj's discretisation against COPP2's SOCP (measured 9.8e-4 at 400
-    # intervals; the two discretisations differ at O(delta)).
-    lb = lower_bound(paper, friction=False, certified=False, intervals=400)
-    runs = copp_runs(paper, lb.s)
-    assert runs["COPP2"].objective == pytest.approx(lb.J, rel=1e-3)
-    assert runs["COPP2"].t_f == pytest.approx(lb.J_t, rel=2e-3)  # measured 1.0e-3
+def _time_and_energies(problem, s, sd):
+    """Oracle: t = sum 2 delta / (sd_k + sd_k+1) and the two quadratures of int tau^T tau dt, tau from the
+    RNEA at each end of an interval with that interval's s-double-dot: COPP2's (the near end alone)
+    and tetraj's (the mean of both ends)."""
+    dyn = _core.RobotSolver(problem.robot)
+    pc = _core.path_coefficients(problem.core, s)
+    q, g1, g2 = np.asarray(pc.q), np.asarray(pc.dq), np.asarray(pc.ddq)
+    b = sd**2
+    u = np.diff(b) / (2.0 * np.diff(s))
+
+    def tau2(k, uk):
+        return float(np.sum(np.asarray(dyn.rnea(q[k], sd[k] * g1[k], g2[k] * b[k] + g1[k] * uk)) ** 2))
+
+    dt = 2.0 * np.diff(s) / (sd[:-1] + sd[1:])
+    near = np.array([tau2(k, u[k]) for k in range(len(u))])
+    far = np.array([tau2(k + 1, u[k]) for k in range(len(u))])
+    return float(dt.sum()), float(dt @ near), float(dt @ (0.5 * (near + far)))
+
+
+@pytest.mark.parametrize("example", ["paper.toml", "ur5_surface.toml"])
+def test_discretised_optimum_agrees_with_copp(repo_root, example):
+    # The same joint path, limits and gridpoints (copp_grid: none on a segment boundary, so COPP's one
+    # g', g'' per gridpoint is tetraj's one-sided pair on both sides), no friction, no section.
+    # Measured at 400 intervals (paper, UR5): time only, COPP2 3e-9, 3e-10 from tetraj; TOPP2 4.5e-4,
+    # 8.5e-4 slower (a greedy pass, not optimal here: docs/compare.md); J of COPP2 2.6e-5, 1.9e-5 from
+    # tetraj's, all of it the energy quadrature: scored by one rule the two optima agree to 4e-11 and
+    # 1e-7. Before (the segment boundaries among the gridpoints, COPP given the right-side g'' there on
+    # both sides) J differed by 9.8e-4 and t_f by 1.0e-3 (paper). ~7 s for both.
+    path = repo_root / "examples" / example
+    p, time_only = tetraj.load(path), tetraj.load(path, ["cost.w2=0"])
+    grid = copp_grid(p, 400)
+    lt = lower_bound(time_only, friction=False, certified=False, grid=grid)
+    lb = lower_bound(p, friction=False, certified=False, grid=grid)
+    runs = copp_runs(p, grid)
+    assert runs["COPP2_time"].t_f == pytest.approx(lt.J_t, rel=1e-7)
+    assert lt.J_t * (1 - 1e-7) <= runs["TOPP2"].t_f <= lt.J_t * 1.002
+    assert runs["COPP2"].objective == pytest.approx(lb.J, rel=1e-4)
+    w1, w2 = p.config["cost"]["w1"], p.config["cost"]["w2"]
+    t, near, _ = _time_and_energies(p, grid, lb.sd)  # tetraj's optimum by COPP2's rule
+    assert w1 * t + w2 * near == pytest.approx(runs["COPP2"].objective, rel=1e-6)
+    t, _, mean = _time_and_energies(p, grid, runs["COPP2"].sd)  # COPP2's optimum by tetraj's rule
+    assert w1 * t + w2 * mean == pytest.approx(lb.J, rel=1e-6)
+
+
+def test_copp_grid_keeps_off_the_segment_boundaries(paper):
+    grid = copp_grid(paper, 400)  # 400 uniform intervals would put gridpoint 200 on a boundary
+    quarter = paper.path_length / 1600
+    inner = np.asarray(paper.path.boundaries[1:-1])
+    assert np.min(np.abs(grid[1:-1, None] - inner[None, :])) == pytest.approx(quarter, rel=1e-9)
+    assert grid[0] == 0.0 and grid[-1] == paper.path_length and np.all(np.diff(grid) > 0)
+    uniform = np.linspace(0.0, paper.path_length, 401)
+    near = np.abs(uniform[:, None] - inner[None, :]) < quarter  # each of the 7 inner boundaries here
+    moved = near.any(axis=1)
+    assert np.count_nonzero(moved) == 7
+    assert grid[~moved] == pytest.approx(uniform[~moved], abs=1e-15)
+    at = inner[near.argmax(axis=1)[moved]]  # a point on the boundary (gridpoint 200) moves up
+    side = np.where(uniform[moved] >= at, 1.0, -1.0)
+    assert grid[moved] == pytest.approx(at + side * quarter, abs=1e-15)
+
+
+def test_copp_runs_refuses_gridpoints_on_a_segment_boundary(paper):
+    grid = np.asarray(_core.bound_grid(paper.core, _core.BoundOptions(certified=False, intervals=50)))
+    with pytest.raises(
+        ValueError, match=r"copp_runs.grid: expected gridpoints where g' and g'' are one-valued"
+    ):
+        copp_runs(paper, grid)
 
 
 def test_bad_arguments_name_them(coarse):
