@@ -73,9 +73,11 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
                          const std::vector<int>& offsets, const std::vector<double>& s0,
                          const std::vector<double>& h, const double* mu, ThreadPool* pool)
     : n_(n),
+      np_(np),
       intervals_(offsets.back()),
-      fields_(jerk_rows ? 5 : 4),
       jerk_(jerk_rows != nullptr),
+      rows_(rows),
+      jerk_rows_(jerk_rows),
       s0_(s0),
       h_(h),
       mu_(mu, mu + n) {
@@ -84,37 +86,23 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   segment_of_.assign(I, -1);  // the last node of each segment starts no interval
   first_.assign(offsets.begin(), offsets.end() - 1);
   m_.resize(static_cast<std::size_t>(segments));
-  std::vector<int> j0(I, 0), first(I, 0);  // per interval: its stencil's first node, its segment's
   for (int seg = 0; seg < segments; ++seg) {
     const int f = offsets[static_cast<std::size_t>(seg)];
     const int m = offsets[static_cast<std::size_t>(seg) + 1] - f - 1;
     m_[static_cast<std::size_t>(seg)] = m;
-    for (int kk = 0; kk < m; ++kk) {
-      const std::size_t k = static_cast<std::size_t>(f + kk);
-      segment_of_[k] = seg;
-      j0[k] = std::clamp(kk - 1, 0, m - 3);
-      first[k] = f;
-    }
+    for (int kk = 0; kk < m; ++kk) segment_of_[static_cast<std::size_t>(f + kk)] = seg;
   }
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
   col3_ = 3 * n_;
   const std::size_t B = static_cast<std::size_t>(blocks_), C = static_cast<std::size_t>(col3_);
-  coef_.resize(I * N * static_cast<std::size_t>(fields_) *
-               4);  // (uninitialised: every entry is written below)
-  amax_.resize(I * C);
-  aarg_.resize(I * C);
+  amax_.resize(I * C);  // (uninitialised: every entry is written below)
   ext_.resize(I * N * kExt);
-  anti_.resize(I * 6 * 8);
   prefix_.resize((I + 1) * 6);
-  suffix_.resize(I * C);
-  prefix_max_.resize(I * C);
-  suffix_at_.resize(I * C);
-  prefix_at_.resize(I * C);
   std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
   std::vector<int> at(B * C, 0);
   auto block = [&](int b, int) {
     check_interrupt();  // (a long path's table takes a while: Ctrl-C stops it here too)
-    tabulate_block(b, j0.data(), first.data(), rows, jerk_rows, np, mu, bext, mx, at);
+    tabulate_block(b, bext, mx, at);
   };
   if (pool)
     pool->run(blocks_, block);
@@ -129,9 +117,8 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
     for (std::size_t e = 0; e < 6; ++e) prefix_[(k + 1) * 6 + e] += prefix_[k * 6 + e];
 }
 
-void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const double* rows,
-                                 const double* jerk_rows, int np, const double* mu, std::vector<double>& bext,
-                                 std::vector<double>& mx, std::vector<int>& at) {
+void CruiseTable::tabulate_block(int b, std::vector<double>& bext, std::vector<double>& mx,
+                                 std::vector<int>& at) {
   for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
     const std::size_t kk = static_cast<std::size_t>(k);
     double* part = &prefix_[(kk + 1) * 6];
@@ -140,56 +127,56 @@ void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const d
       for (int e = 0; e < 6; ++e) part[e] = 0.0;
       continue;
     }
-    tabulate_interval(k, j0[kk], first[kk], rows, jerk_rows, np, mu);
-    tabulate_antiderivative(k);
+    tabulate_interval(k);
     integrate(k, 0.0, 1.0, part);
   }
   tabulate_block_level0(b, bext, mx, at);
-  tabulate_in_block(b);
 }
 
 // The zero "interval" at the last node of a segment: no cubic, maxima and extremes 0.
 void CruiseTable::clear_interval(int k) {
   const std::size_t kk = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n_);
-  const std::size_t F = static_cast<std::size_t>(fields_);
-  std::fill_n(&coef_[kk * N * F * 4], N * F * 4, 0.0);
   std::fill_n(&amax_[kk * N * 3], N * 3, 0.0);
-  std::fill_n(&aarg_[kk * N * 3], N * 3, 0.0);
   for (int i = 0; i < n_; ++i)
     for (int x = 0; x < kExt; ++x) ext(i, x)[k] = 0.0;
-  std::fill_n(&anti_[kk * 6 * 8], 6 * 8, 0.0);
 }
 
-// The cubics of interval k (stencil nodes first + j0 ... + 3), their maxima and extremes.
-void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows,
-                                    int np, const double* mu) {
-  const int d = (k - first) - j0;
-  const int group[5] = {0, 1, 3, 4, -1};  // column group in the kernel table (g''' apart)
+void CruiseTable::cubic(int k, int i, int field, double c[4]) const {
+  const std::size_t seg = static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)]);
+  const int first = first_[seg], m = m_[seg], kk = k - first;
+  const int j0 = std::clamp(kk - 1, 0, m - 3);  // the stencil's first node (in the segment)
+  const int group[5] = {0, 1, 3, 4, -1};        // column group in the kernel table (g''' apart)
+  double v[4];
+  for (int q = 0; q < 4; ++q) {
+    const std::size_t node = static_cast<std::size_t>(first + j0 + q);
+    v[q] = field == kG3 ? jerk_rows_[node * np_ + i] : rows_[(node * 5 + group[field]) * np_ + i];
+  }
+  interval_cubic(v, kk - j0, c);
+}
+
+// Interval k's maxima of |g'|, |g''| (, |g'''|) and extremes of b, c, mu g' for every joint.
+void CruiseTable::tabulate_interval(int k) {
   for (int i = 0; i < n_; ++i) {
-    for (int f = 0; f < fields_; ++f) {
-      double v[4] = {0, 0, 0, 0};
-      for (int q = 0; q < 4; ++q) {
-        const std::size_t node = static_cast<std::size_t>(first + j0 + q);
-        if (f == kG3)
-          v[q] = jerk_rows[node * np + i];
-        else
-          v[q] = rows[(node * 5 + group[f]) * np + i];
-      }
-      interval_cubic(v, d, &coef_[((static_cast<std::size_t>(k) * n_ + i) * fields_ + f) * 4]);
-    }
     const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
-    for (int p = 0; p < 3; ++p) {
-      // (without the jerk table g''' is not tabulated: its maximum is 0 at u = 0)
-      const CruisePeak pk = p < 2 || jerk_rows ? cubic_abs_max(coef(k, i, p < 2 ? kG1 + p : kG3), 0.0, 1.0)
-                                               : CruisePeak{0.0, 0.0};
-      amax_[a + p] = pk.value;
-      aarg_[a + p] = pk.s;
+    double g1[4], g2[4], cb[4], cc[4];
+    cubic(k, i, kG1, g1);
+    cubic(k, i, kG2, g2);
+    cubic(k, i, kB, cb);
+    cubic(k, i, kC, cc);
+    amax_[a] = cubic_abs_max(g1, 0.0, 1.0).value;
+    amax_[a + 1] = cubic_abs_max(g2, 0.0, 1.0).value;
+    if (jerk_) {
+      double g3[4];
+      cubic(k, i, kG3, g3);
+      amax_[a + 2] = cubic_abs_max(g3, 0.0, 1.0).value;
+    } else {
+      amax_[a + 2] = 0.0;  // (without the jerk table g''' is not tabulated)
     }
     double g[4];
-    for (int q = 0; q < 4; ++q) g[q] = mu[i] * coef(k, i, kG1)[q];
+    for (int q = 0; q < 4; ++q) g[q] = mu_[static_cast<std::size_t>(i)] * g1[q];
     double e[kExt];
-    cubic_range(coef(k, i, kB), e[1], e[0]);
-    cubic_range(coef(k, i, kC), e[3], e[2]);
+    cubic_range(cb, e[1], e[0]);
+    cubic_range(cc, e[3], e[2]);
     cubic_range(g, e[5], e[4]);
     for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
   }
@@ -220,36 +207,6 @@ void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::v
         mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
         at[static_cast<std::size_t>(b) * C + c] = k;
       }
-  }
-}
-
-// Each interval's maximum of amax_ to the end of block b (suffix) and from the block's start
-// (prefix), the leftmost on ties.
-void CruiseTable::tabulate_in_block(int b) {
-  const std::size_t C = static_cast<std::size_t>(col3_);
-  const int k0 = b * kIntervals, k1 = std::min(intervals_, k0 + kIntervals) - 1;
-  for (std::size_t c = 0; c < C; ++c) {
-    double m = -1.0;
-    int at = k0;
-    for (int k = k0; k <= k1; ++k) {
-      const std::size_t x = static_cast<std::size_t>(k) * C + c;
-      if (amax_[x] > m) {
-        m = amax_[x];
-        at = k;
-      }
-      prefix_max_[x] = m;
-      prefix_at_[x] = at;
-    }
-    m = -1.0;
-    for (int k = k1; k >= k0; --k) {
-      const std::size_t x = static_cast<std::size_t>(k) * C + c;
-      if (amax_[x] >= m) {  // >=: the leftmost of equal maxima
-        m = amax_[x];
-        at = k;
-      }
-      suffix_[x] = m;
-      suffix_at_[x] = at;
-    }
   }
 }
 
@@ -305,13 +262,15 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
       at = k;
     }
   };
+  auto scan = [&](int k0, int k1) {  // interval by interval, from the left (at most kIntervals)
+    for (int k = k0; k <= k1; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
+  };
   const int blo = lo / kIntervals, bhi = hi / kIntervals;
-  if (blo == bhi) {  // one block: interval by interval (at most kIntervals)
-    for (int k = lo; k <= hi; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
+  if (blo == bhi) {
+    scan(lo, hi);
     return best;
   }
-  const std::size_t x = static_cast<std::size_t>(lo) * C + col, y = static_cast<std::size_t>(hi) * C + col;
-  take(suffix_[x], suffix_at_[x]);
+  scan(lo, (blo + 1) * kIntervals - 1);
   if (bhi > blo + 1) {
     const int b0 = blo + 1, b1 = bhi - 1, j = level_of(b1 - b0 + 1);
     const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
@@ -321,16 +280,19 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
     take(v[p], a[p]);
     take(v[q], a[q]);
   }
-  take(prefix_max_[y], prefix_at_[y]);
+  scan(bhi * kIntervals, hi);
   return best;
 }
 
 // The antiderivatives in u (from 0, in arc length: times h) of bb, b mu g', bc, (mu g')^2, c mu g', cc
-// summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly.
-void CruiseTable::tabulate_antiderivative(int k) {
+// summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly; A: 6 x 8.
+void CruiseTable::antiderivative(int k, double A[48]) const {
   double P[6][7] = {};
   for (int i = 0; i < n_; ++i) {
-    const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g1 = coef(k, i, kG1);
+    double b[4], c[4], g1[4];
+    cubic(k, i, kB, b);
+    cubic(k, i, kC, c);
+    cubic(k, i, kG1, g1);
     const double mu = mu_[static_cast<std::size_t>(i)];
     const double g[4] = {mu * g1[0], mu * g1[1], mu * g1[2], mu * g1[3]};
     for (int p = 0; p < 4; ++p)
@@ -351,16 +313,16 @@ void CruiseTable::tabulate_antiderivative(int k) {
     }
   }
   const double h = h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
-  double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
   for (int e = 0; e < 6; ++e) {
     A[e * 8] = 0.0;
     for (int p = 0; p < 7; ++p) A[e * 8 + p + 1] = h * P[e][p] / (p + 1);
   }
 }
 
-// int over [u0, u1] of interval k of the six products (see tabulate_antiderivative()).
+// int over [u0, u1] of interval k of the six products (see antiderivative()).
 void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
-  const double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
+  double A[48];
+  antiderivative(k, A);
   for (int e = 0; e < 6; ++e) {
     double f0 = A[e * 8 + 7], f1 = A[e * 8 + 7];
     for (int p = 6; p >= 0; --p) {
@@ -426,7 +388,9 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
   int found_k = -1;
   auto end_interval = [&](int k, double u0, double u1) {
     if (!(amax_[static_cast<std::size_t>(k) * col3_ + col] > top)) return;  // its part cannot win
-    const CruisePeak pk = cubic_abs_max(coef(k, i, f), u0, u1);
+    double c[4];
+    cubic(k, i, f, c);
+    const CruisePeak pk = cubic_abs_max(c, u0, u1);
     if (pk.value > top) {
       top = pk.value;
       found = pk;
@@ -438,7 +402,9 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
     const double m = range_max(col, R.ka + 1, R.kb - 1, at);
     if (m > top) {
       top = m;
-      found = {m, aarg_[static_cast<std::size_t>(at) * col3_ + col]};
+      double c[4];  // (where on the interval: as tabulated, from its cubic)
+      cubic(at, i, f, c);
+      found = {m, cubic_abs_max(c, 0.0, 1.0).s};
       found_k = at;
     }
   }
@@ -454,7 +420,10 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
 
 // Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
 CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, double v) const {
-  const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g = coef(k, i, kG1);
+  double b[4], c[4], g[4];
+  cubic(k, i, kB, b);
+  cubic(k, i, kC, c);
+  cubic(k, i, kG1, g);
   const double v2 = v * v, mv = mu_[static_cast<std::size_t>(i)] * v;
   double t[4];
   for (int q = 0; q < 4; ++q) t[q] = b[q] * v2 + c[q] + mv * g[q];

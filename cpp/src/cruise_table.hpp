@@ -81,8 +81,8 @@ class CruiseTable {
                     std::vector<CruiseSpan>& heap) const;
 
  private:
-  // Fields of the per-interval cubics: g', g'', b, c and, with the jerk table only, g''' (each 4
-  // coefficients in u): fields_ of them per joint and interval (4, or 5 with the jerk).
+  // The interval cubics of g', g'', b, c and (with the jerk table) g''' in u: cubic() computes them from
+  // the kernel table's rows when asked (the same operations every time: the same coefficients).
   enum Field { kG1 = 0, kG2 = 1, kB = 2, kC = 3, kG3 = 4 };
   // Extremes of b, c and mu g' per interval and block: max, min each.
   static constexpr int kExt = 6;
@@ -90,50 +90,42 @@ class CruiseTable {
   CruisePeak peak_at(double value, int k, double u, const CruiseRange& R)
       const;  // arc length of (k, u)  // global interval (left node), u in [0, 1]
   void tabulate_sparse();
-  // Interval maximum of |g^(p)| over intervals lo ... hi (the leftmost): the partial end blocks from
-  // the in-block suffix and prefix maxima, the whole blocks between in the sparse table's two reads.
+  // Interval maximum of |g^(p)| over intervals lo ... hi (the leftmost): the partial end blocks interval
+  // by interval, the whole blocks between in the sparse table's two reads.
   double range_max(int col, int lo, int hi, int& at) const;
   // Bound on |tau_i| at speed v over blocks lo ... hi: the sparse table's extremes in two reads.
   double span_bound(int i, int lo, int hi, double v) const;
-  const double* coef(int k, int i, int field) const {
-    return &coef_[((static_cast<std::size_t>(k) * n_ + i) * fields_ + field) * 4];
-  }
+  // Monomial coefficients in u of `field` of joint i on interval k (a real one: segment_of_ >= 0).
+  void cubic(int k, int i, int field, double c[4]) const;
   double* ext(int i, int x) { return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_]; }
   const double* ext(int i, int x) const {
     return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_];
   }
-  void tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows, int np,
-                         const double* mu);
+  void tabulate_interval(int k);
   void clear_interval(int k);
-  // All of block b that depends on its own intervals only: their cubics, maxima, extremes,
-  // antiderivatives and integrals, the block's level 0 of both block tables, its in-block maxima.
-  void tabulate_block(int b, const int* j0, const int* first, const double* rows, const double* jerk_rows,
-                      int np, const double* mu, std::vector<double>& bext, std::vector<double>& mx,
-                      std::vector<int>& at);
+  // All of block b that depends on its own intervals only: their maxima, extremes and integrals, the
+  // block's level 0 of both block tables.
+  void tabulate_block(int b, std::vector<double>& bext, std::vector<double>& mx, std::vector<int>& at);
   void tabulate_block_level0(int b, std::vector<double>& bext, std::vector<double>& mx,
                              std::vector<int>& at) const;
-  void tabulate_in_block(int b);
-  void tabulate_antiderivative(int k);
+  void antiderivative(int k, double A[48]) const;
   void integrate(int k, double u0, double u1, double out[6]) const;
   CruisePeak interval_torque(int k, int i, double u0, double u1, double v) const;
 
-  int n_ = 0, intervals_ = 0, blocks_ = 0, fields_ = 4;
+  int n_ = 0, np_ = 0, intervals_ = 0, blocks_ = 0;
   bool jerk_ = false;
+  const double* rows_ = nullptr;         // the kernel table (nodes x 5 np), not owned
+  const double* jerk_rows_ = nullptr;    // g''' (nodes x np) or nullptr, not owned
   std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
   std::vector<double> s0_, h_;
-  std::vector<int> m_;                       // node intervals per segment
-  std::vector<double> mu_;                   // n
-  UninitVector<double> coef_;                // intervals x n x fields_ x 4
-  UninitVector<double> amax_, aarg_;         // intervals x n x 3: max |g^(p)| on the interval and its u
-  UninitVector<double> ext_;                 // n x kExt x intervals (contiguous in the interval)
-  int col3_ = 0;                             // 3 n: columns of amax_ (joint-major, then p)
-  std::vector<std::vector<double>> sparse_;  // level j: max of amax_ over 2^j blocks from b (blocks x 3 n)
-  std::vector<std::vector<int>> sparse_at_;  // ... and the interval that holds it
-  UninitVector<double> suffix_,
-      prefix_max_;  // intervals x 3 n: max of amax_ from k to its block's end / start
-  UninitVector<int> suffix_at_, prefix_at_;   // ... and the interval that holds it
+  std::vector<int> m_;                        // node intervals per segment
+  std::vector<double> mu_;                    // n
+  UninitVector<double> amax_;                 // intervals x n x 3: max |g^(p)| on the interval
+  UninitVector<double> ext_;                  // n x kExt x intervals (contiguous in the interval)
+  int col3_ = 0;                              // 3 n: columns of amax_ (joint-major, then p)
+  std::vector<std::vector<double>> sparse_;   // level j: max of amax_ over 2^j blocks from b (blocks x 3 n)
+  std::vector<std::vector<int>> sparse_at_;   // ... and the interval that holds it
   std::vector<std::vector<double>> esparse_;  // level j: extremes (ext_) over 2^j blocks (blocks x n x kExt)
-  UninitVector<double> anti_;                 // intervals x 6 x 8: antiderivatives of the six products
   UninitVector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 
