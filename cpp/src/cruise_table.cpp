@@ -58,6 +58,164 @@ void interval_cubic(const double f[4], int d, double c[4]) {
 
 }  // namespace
 
+namespace {
+// The sparse-table level whose two windows of 2^j blocks cover a run of `count` >= 1 blocks: floor(log2
+// count), by one bit scan (the loop it replaced was 1.5 % of an evaluation).
+int level_of(int count) {
+#if defined(__GNUC__)
+  return 31 - __builtin_clz(static_cast<unsigned>(count));
+#else
+  int j = 0;
+  while ((2 << j) <= count) ++j;
+  return j;
+#endif
+}
+}  // namespace
+
+BlockMax::BlockMax(int blocks, int width, std::vector<double> level0, std::vector<int> tag0, ThreadPool* pool)
+    : blocks_(blocks),
+      width_(width),
+      groups_((blocks + kGroup - 1) / kGroup),
+      tagged_(!tag0.empty()),
+      level0_(std::move(level0)),
+      tag0_(std::move(tag0)) {
+  prefix_.resize(level0_.size());
+  suffix_.resize(level0_.size());
+  if (tagged_) {
+    prefix_tag_.resize(level0_.size());
+    suffix_tag_.resize(level0_.size());
+  }
+  auto group = [&](int g, int) { tabulate_group(g); };
+  if (pool)
+    pool->run(groups_, group);
+  else
+    for (int g = 0; g < groups_; ++g) group(g, 0);
+  tabulate_groups_sparse();
+}
+
+// Each block's maxima from group g's first block (prefix, the first of equal maxima) and to its last
+// (suffix, the first of equal maxima too).
+void BlockMax::tabulate_group(int g) {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  const int b0 = g * kGroup, b1 = std::min(blocks_, b0 + kGroup) - 1;
+  for (std::size_t c = 0; c < W; ++c) {
+    double m = -INFINITY;
+    int tag = 0;
+    for (int b = b0; b <= b1; ++b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + c;
+      if (level0_[x] > m) {
+        m = level0_[x];
+        if (tagged_) tag = tag0_[x];
+      }
+      prefix_[x] = m;
+      if (tagged_) prefix_tag_[x] = tag;
+    }
+    m = -INFINITY;
+    for (int b = b1; b >= b0; --b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + c;
+      if (level0_[x] >= m) {  // >=: the first of equal maxima
+        m = level0_[x];
+        if (tagged_) tag = tag0_[x];
+      }
+      suffix_[x] = m;
+      if (tagged_) suffix_tag_[x] = tag;
+    }
+  }
+}
+
+// Level 0 over the groups is each group's maximum (its first block's suffix); level j from level j - 1
+// (the left one on ties).
+void BlockMax::tabulate_groups_sparse() {
+  const std::size_t W = static_cast<std::size_t>(width_), G = static_cast<std::size_t>(groups_);
+  std::vector<double> v0(G * W);
+  std::vector<int> t0(tagged_ ? G * W : 0);
+  for (std::size_t g = 0; g < G; ++g)
+    for (std::size_t c = 0; c < W; ++c) {
+      v0[g * W + c] = suffix_[g * kGroup * W + c];
+      if (tagged_) t0[g * W + c] = suffix_tag_[g * kGroup * W + c];
+    }
+  sparse_.assign(1, std::move(v0));
+  sparse_tag_.assign(1, std::move(t0));
+  for (int j = 1; (1 << j) <= groups_; ++j) {
+    const std::vector<double>& pv = sparse_.back();
+    const std::vector<int>& pt = sparse_tag_.back();
+    const std::size_t half = static_cast<std::size_t>(1) << (j - 1), count = G + 1 - 2 * half;
+    std::vector<double> val(count * W);
+    std::vector<int> tag(tagged_ ? count * W : 0);
+    for (std::size_t g = 0; g < count; ++g)
+      for (std::size_t c = 0; c < W; ++c) {
+        const std::size_t x = g * W + c, y = (g + half) * W + c;
+        const bool right = pv[y] > pv[x];
+        val[x] = right ? pv[y] : pv[x];
+        if (tagged_) tag[x] = right ? pt[y] : pt[x];
+      }
+    sparse_.push_back(std::move(val));
+    sparse_tag_.push_back(std::move(tag));
+  }
+}
+
+double BlockMax::max(int lo, int hi, int col, int& tag) const {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  double best = -INFINITY;
+  tag = 0;
+  auto take = [&](double v, const std::vector<int>& tags, std::size_t x) {
+    if (v > best) {
+      best = v;
+      if (tagged_) tag = tags[x];
+    }
+  };
+  const int glo = lo / kGroup, ghi = hi / kGroup;
+  if (glo == ghi) {  // one group: block by block (at most kGroup)
+    for (int b = lo; b <= hi; ++b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + col;
+      take(level0_[x], tag0_, x);
+    }
+    return best;
+  }
+  const std::size_t x = static_cast<std::size_t>(lo) * W + col, y = static_cast<std::size_t>(hi) * W + col;
+  take(suffix_[x], suffix_tag_, x);
+  if (ghi > glo + 1) {
+    const int g0 = glo + 1, g1 = ghi - 1, j = level_of(g1 - g0 + 1);
+    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+    const std::vector<int>& t = sparse_tag_[static_cast<std::size_t>(j)];
+    const std::size_t p = static_cast<std::size_t>(g0) * W + col,
+                      q = static_cast<std::size_t>(g1 - (1 << j) + 1) * W + col;
+    take(v[p], t, p);
+    take(v[q], t, q);
+  }
+  take(prefix_[y], prefix_tag_, y);
+  return best;
+}
+
+void BlockMax::max(int lo, int hi, int c0, int w, double* out) const {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  for (int c = 0; c < w; ++c) out[c] = -INFINITY;
+  auto take = [&](const double* v) {
+    for (int c = 0; c < w; ++c) out[c] = std::max(out[c], v[c]);
+  };
+  const int glo = lo / kGroup, ghi = hi / kGroup;
+  if (glo == ghi) {
+    for (int b = lo; b <= hi; ++b) take(&level0_[static_cast<std::size_t>(b) * W + c0]);
+    return;
+  }
+  take(&suffix_[static_cast<std::size_t>(lo) * W + c0]);
+  if (ghi > glo + 1) {
+    const int g0 = glo + 1, g1 = ghi - 1, j = level_of(g1 - g0 + 1);
+    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+    take(&v[static_cast<std::size_t>(g0) * W + c0]);
+    take(&v[static_cast<std::size_t>(g1 - (1 << j) + 1) * W + c0]);
+  }
+  take(&prefix_[static_cast<std::size_t>(hi) * W + c0]);
+}
+
+std::size_t BlockMax::bytes() const {
+  std::size_t d = level0_.size() + prefix_.size() + suffix_.size(),
+              t = tag0_.size() + prefix_tag_.size() + suffix_tag_.size();
+  for (const auto& v : sparse_) d += v.size();
+  for (const auto& v : sparse_tag_) t += v.size();
+  return d * sizeof(double) + t * sizeof(int);
+}
+
 CruisePeak cubic_abs_max(const double c[4], double u0, double u1) {
   double pts[4];
   const int count = candidates(c, u0, u1, pts);
@@ -108,10 +266,8 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
     pool->run(blocks_, block);
   else
     for (int b = 0; b < blocks_; ++b) block(b, 0);
-  esparse_.assign(1, std::move(bext));
-  sparse_.assign(1, std::move(mx));
-  sparse_at_.assign(1, std::move(at));
-  tabulate_sparse();
+  bounds_ = BlockMax(blocks_, n_ * kExt, std::move(bext), {}, pool);
+  speed_ = BlockMax(blocks_, col3_, std::move(mx), std::move(at), pool);
   for (int e = 0; e < 6; ++e) prefix_[static_cast<std::size_t>(e)] = 0.0;
   for (std::size_t k = 0; k < I; ++k)  // in order: each interval's integral (in place) to the prefix sum
     for (std::size_t e = 0; e < 6; ++e) prefix_[(k + 1) * 6 + e] += prefix_[k * 6 + e];
@@ -183,23 +339,21 @@ void CruiseTable::tabulate_interval(int k) {
 }
 
 // Level 0 of both block tables for block b of kIntervals intervals: the widest extremes of b, c,
-// mu g' (esparse_) and the largest interval maximum of each |g^(p)| with its interval (sparse_).
+// mu g' (bounds_, the minima negated) and the largest interval maximum of each |g^(p)| with its
+// interval (speed_).
 void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::vector<double>& mx,
                                         std::vector<int>& at) const {
   const std::size_t N = static_cast<std::size_t>(n_), C = static_cast<std::size_t>(col3_);
   for (int i = 0; i < n_; ++i) {
     double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
-    for (int x = 0; x < kExt; x += 2) {
-      e[x] = -INFINITY;
-      e[x + 1] = INFINITY;
-    }
+    for (int x = 0; x < kExt; ++x) e[x] = -INFINITY;
   }
   for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
     for (int i = 0; i < n_; ++i) {
       double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
       for (int x = 0; x < kExt; x += 2) {
         e[x] = std::max(e[x], ext(i, x)[k]);
-        e[x + 1] = std::min(e[x + 1], ext(i, x + 1)[k]);
+        e[x + 1] = std::max(e[x + 1], -ext(i, x + 1)[k]);
       }
     }
     for (std::size_t c = 0; c < C; ++c)
@@ -209,48 +363,6 @@ void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::v
       }
   }
 }
-
-// Level j of both block tables from level j - 1: blocks b ... b + 2^j - 1 (the left maximum on ties).
-void CruiseTable::tabulate_sparse() {
-  const std::size_t C = static_cast<std::size_t>(col3_), E = static_cast<std::size_t>(n_) * kExt;
-  for (int j = 1; (1 << j) <= blocks_; ++j) {
-    const std::vector<double>& pv = sparse_.back();
-    const std::vector<int>& pa = sparse_at_.back();
-    const std::vector<double>& pe = esparse_.back();
-    std::vector<double> val(pv.size(), 0.0), ext(pe.size(), 0.0);
-    std::vector<int> at(pa.size(), 0);
-    const std::size_t half = static_cast<std::size_t>(1) << (j - 1);
-    for (std::size_t b = 0; b + 2 * half <= static_cast<std::size_t>(blocks_); ++b) {
-      for (std::size_t c = 0; c < C; ++c) {
-        const std::size_t x = b * C + c, y = (b + half) * C + c;
-        const bool right = pv[y] > pv[x];
-        val[x] = right ? pv[y] : pv[x];
-        at[x] = right ? pa[y] : pa[x];
-      }
-      for (std::size_t x = 0; x < E; x += 2) {
-        ext[b * E + x] = std::max(pe[b * E + x], pe[(b + half) * E + x]);
-        ext[b * E + x + 1] = std::min(pe[b * E + x + 1], pe[(b + half) * E + x + 1]);
-      }
-    }
-    sparse_.push_back(std::move(val));
-    sparse_at_.push_back(std::move(at));
-    esparse_.push_back(std::move(ext));
-  }
-}
-
-namespace {
-// The sparse-table level whose two windows of 2^j blocks cover a run of `count` >= 1 blocks: floor(log2
-// count), by one bit scan (the loop it replaced was 1.5 % of an evaluation).
-int level_of(int count) {
-#if defined(__GNUC__)
-  return 31 - __builtin_clz(static_cast<unsigned>(count));
-#else
-  int j = 0;
-  while ((2 << j) <= count) ++j;
-  return j;
-#endif
-}
-}  // namespace
 
 double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
   const std::size_t C = static_cast<std::size_t>(col3_);
@@ -272,13 +384,9 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
   }
   scan(lo, (blo + 1) * kIntervals - 1);
   if (bhi > blo + 1) {
-    const int b0 = blo + 1, b1 = bhi - 1, j = level_of(b1 - b0 + 1);
-    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
-    const std::vector<int>& a = sparse_at_[static_cast<std::size_t>(j)];
-    const std::size_t p = static_cast<std::size_t>(b0) * C + col,
-                      q = static_cast<std::size_t>(b1 - (1 << j) + 1) * C + col;
-    take(v[p], a[p]);
-    take(v[q], a[q]);
+    int k = 0;
+    const double m = speed_.max(blo + 1, bhi - 1, col, k);
+    take(m, k);
   }
   scan(bhi * kIntervals, hi);
   return best;
@@ -443,16 +551,9 @@ constexpr int kFanOut = 8;  // a run of up to this many blocks is split into its
 }  // namespace
 
 double CruiseTable::span_bound(int i, int lo, int hi, double v) const {
-  const int j = level_of(hi - lo + 1);
-  const std::vector<double>& t = esparse_[static_cast<std::size_t>(j)];
-  const double* x = &t[(static_cast<std::size_t>(lo) * n_ + i) * kExt];
-  const double* y = &t[(static_cast<std::size_t>(hi - (1 << j) + 1) * n_ + i) * kExt];
   double e[kExt];
-  for (int q = 0; q < kExt; q += 2) {
-    e[q] = std::max(x[q], y[q]);
-    e[q + 1] = std::min(x[q + 1], y[q + 1]);
-  }
-  return torque_bound(e[0], e[1], e[2], e[3], e[4], e[5], v);
+  bounds_.max(lo, hi, i * kExt, kExt, e);
+  return torque_bound(e[0], -e[1], e[2], -e[3], e[4], -e[5], v);
 }
 
 CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double cutoff,

@@ -53,6 +53,38 @@ struct CruiseSpan {
   int lo = 0, hi = 0;
 };
 
+/// Column maxima over any run of blocks lo ... hi in O(1) reads and O(blocks) memory, with the block
+/// that holds each (the leftmost on ties) when tagged: per block its own maxima (level 0), the maxima
+/// from its group's first block to it (prefix) and from it to its group's last (suffix), groups of
+/// kGroup blocks, and a sparse table over the groups. Maxima are exact, so any structure gives the same
+/// values; this one needs ~3 values a block where a sparse table over the blocks needs log2(blocks).
+class BlockMax {
+ public:
+  static constexpr int kGroup = 16;
+  BlockMax() = default;
+  /// @param level0 blocks x width maxima, @param tag0 blocks x width tags (e.g. the interval that holds
+  /// the maximum) or empty (untagged), @param pool the workers for the groups' prefix and suffix maxima
+  /// (nullptr: the calling thread; each group's from its own blocks: the same table).
+  BlockMax(int blocks, int width, std::vector<double> level0, std::vector<int> tag0, ThreadPool* pool);
+  /// The maximum of column `col` over blocks lo ... hi, and its tag (tagged only).
+  double max(int lo, int hi, int col, int& tag) const;
+  /// The maxima of columns c0 ... c0 + w - 1 over blocks lo ... hi into out (untagged).
+  void max(int lo, int hi, int c0, int w, double* out) const;
+  /// Level 0: block b's own maxima (width columns).
+  const double* block(int b) const { return &level0_[static_cast<std::size_t>(b) * width_]; }
+  std::size_t bytes() const;
+
+ private:
+  void tabulate_group(int g);
+  void tabulate_groups_sparse();
+  int blocks_ = 0, width_ = 0, groups_ = 0;
+  bool tagged_ = false;
+  std::vector<double> level0_, prefix_, suffix_;  // blocks x width each
+  std::vector<int> tag0_, prefix_tag_, suffix_tag_;
+  std::vector<std::vector<double>> sparse_;  // level j: max over 2^j groups from g (groups x width)
+  std::vector<std::vector<int>> sparse_tag_;
+};
+
 class CruiseTable {
  public:
   /// Node intervals per block of the maxima and bounds.
@@ -89,7 +121,6 @@ class CruiseTable {
   void locate(int segment, double s, int& k, double& u) const;
   CruisePeak peak_at(double value, int k, double u, const CruiseRange& R)
       const;  // arc length of (k, u)  // global interval (left node), u in [0, 1]
-  void tabulate_sparse();
   // Interval maximum of |g^(p)| over intervals lo ... hi (the leftmost): the partial end blocks interval
   // by interval, the whole blocks between in the sparse table's two reads.
   double range_max(int col, int lo, int hi, int& at) const;
@@ -118,14 +149,13 @@ class CruiseTable {
   const double* jerk_rows_ = nullptr;    // g''' (nodes x np) or nullptr, not owned
   std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
   std::vector<double> s0_, h_;
-  std::vector<int> m_;                        // node intervals per segment
-  std::vector<double> mu_;                    // n
-  UninitVector<double> amax_;                 // intervals x n x 3: max |g^(p)| on the interval
-  UninitVector<double> ext_;                  // n x kExt x intervals (contiguous in the interval)
-  int col3_ = 0;                              // 3 n: columns of amax_ (joint-major, then p)
-  std::vector<std::vector<double>> sparse_;   // level j: max of amax_ over 2^j blocks from b (blocks x 3 n)
-  std::vector<std::vector<int>> sparse_at_;   // ... and the interval that holds it
-  std::vector<std::vector<double>> esparse_;  // level j: extremes (ext_) over 2^j blocks (blocks x n x kExt)
+  std::vector<int> m_;         // node intervals per segment
+  std::vector<double> mu_;     // n
+  UninitVector<double> amax_;  // intervals x n x 3: max |g^(p)| on the interval
+  UninitVector<double> ext_;   // n x kExt x intervals (contiguous in the interval)
+  int col3_ = 0;               // 3 n: columns of amax_ (joint-major, then p)
+  BlockMax speed_;   // per block and column of amax_ its maximum, tagged with the interval that holds it
+  BlockMax bounds_;  // per block and joint the extremes of ext_: max b, -min b, max c, -min c, ... (n x kExt)
   UninitVector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 
