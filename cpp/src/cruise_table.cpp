@@ -556,6 +556,13 @@ double CruiseTable::span_bound(int i, int lo, int hi, double v) const {
   return torque_bound(e[0], -e[1], e[2], -e[3], e[4], -e[5], v);
 }
 
+std::size_t CruiseTable::bytes() const {
+  const std::size_t ints = segment_of_.size() + first_.size() + m_.size();
+  const std::size_t doubles =
+      s0_.size() + h_.size() + mu_.size() + amax_.size() + ext_.size() + prefix_.size();
+  return ints * sizeof(int) + doubles * sizeof(double) + speed_.bytes() + bounds_.bytes();
+}
+
 CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double cutoff,
                                std::vector<CruiseSpan>& heap) const {
   const double v = R.v;

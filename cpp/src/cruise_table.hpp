@@ -111,6 +111,9 @@ class CruiseTable {
   /// nothing there can. `heap` is the search's scratch (reserved on first use: no allocation later).
   CruisePeak torque(int i, const CruiseRange& R, double best, double cutoff,
                     std::vector<CruiseSpan>& heap) const;
+  /// Node intervals (with the zero ones at segment ends) and the heap memory the table holds [B].
+  int intervals() const { return intervals_; }
+  std::size_t bytes() const;
 
  private:
   // The interval cubics of g', g'', b, c and (with the jerk table) g''' in u: cubic() computes them from

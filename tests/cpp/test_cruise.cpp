@@ -9,7 +9,9 @@
 #include <random>
 
 #include "../../cpp/src/eval_detail.hpp"
+#include "../../cpp/src/kernel_tables.hpp"
 #include "../../cpp/src/structured_formula.hpp"
+#include "../../cpp/src/thread_pool.hpp"
 #include "../../examples/paper_problem.hpp"
 
 using namespace tetraj;
@@ -405,4 +407,199 @@ TEST(Quadrature, ClosedFormRampsUseLobattoOnAQuarterOfTheSamples) {
     if (HasFailure()) break;
   }
   EXPECT_GT(ramps, 1000);
+}
+
+// ---- The cruise table's queries against brute force over the grid's own interpolation ----
+// JointPath::interpolate() (g', g'', b, c at any s: the grid's cubic Lagrange interpolation, what the
+// sampled cruise evaluates) sampled densely on every node interval of a range and refined around the
+// best sample by golden section; the energy by 4-point Gauss-Legendre on each interval's part (exact
+// for the degree-6 integrand). None of it calls the table's code.
+namespace {
+
+struct CruiseOracle {
+  double speed[3][6] = {};  // max |g^(p)| v^p per joint (p = 1, 2, 3)
+  double torque[6] = {};    // max |b v^2 + c + mu g' v|
+  double energy = 0.0;      // int tau^T tau ds / v
+};
+
+// The values of quantity q (0 torque, 1 qd, 2 qdd, 3 qddd) of every joint at s on `segment`.
+void oracle_values(const JointPath& jp, const VectorX& mu, int segment, double s, double v,
+                   double out[4][6]) {
+  const int n = jp.robot().dof();
+  std::vector<double> w(6 * static_cast<std::size_t>(n)), j(3 * static_cast<std::size_t>(n));
+  jp.interpolate(segment, s, w.data(), 1);
+  if (jp.robot().has_jerk_limit()) jp.interpolate_jerk(segment, s, j.data());
+  for (int i = 0; i < n; ++i) {
+    const double g1 = w[n + i], g2 = w[2 * n + i], b = w[4 * n + i], c = w[5 * n + i];
+    out[0][i] = b * v * v + c + mu(i) * g1 * v;
+    out[1][i] = g1 * v;
+    out[2][i] = g2 * v * v;
+    out[3][i] = jp.robot().has_jerk_limit() ? j[2 * n + i] * v * v * v : 0.0;
+  }
+}
+
+// Max of |f| on [lo, hi] for every (quantity, joint): 64 samples, then golden section around the best.
+void oracle_interval(const JointPath& jp, const VectorX& mu, int seg, double lo, double hi, double v,
+                     CruiseOracle& o) {
+  const int n = jp.robot().dof(), N = 64;
+  double vals[4][6];
+  std::vector<std::array<double, 24>> y(N + 1);
+  for (int k = 0; k <= N; ++k) {
+    oracle_values(jp, mu, seg, lo + (hi - lo) * k / N, v, vals);
+    for (int q = 0; q < 4; ++q)
+      for (int i = 0; i < n; ++i)
+        y[static_cast<std::size_t>(k)][static_cast<std::size_t>(q * 6 + i)] = vals[q][i];
+  }
+  for (int q = 0; q < 4; ++q)
+    for (int i = 0; i < n; ++i) {
+      const std::size_t c = static_cast<std::size_t>(q * 6 + i);
+      int best = 0;
+      for (int k = 1; k <= N; ++k)
+        if (std::abs(y[static_cast<std::size_t>(k)][c]) > std::abs(y[static_cast<std::size_t>(best)][c]))
+          best = k;
+      double a = lo + (hi - lo) * std::max(0, best - 1) / N, b = lo + (hi - lo) * std::min(N, best + 1) / N;
+      double m = std::abs(y[static_cast<std::size_t>(best)][c]);
+      auto f = [&](double s) {
+        oracle_values(jp, mu, seg, s, v, vals);
+        return std::abs(vals[q][i]);
+      };
+      const double r = 0.5 * (std::sqrt(5.0) - 1.0);
+      double x1 = b - r * (b - a), x2 = a + r * (b - a), f1 = f(x1), f2 = f(x2);
+      for (int it = 0; it < 80 && b - a > 1e-15 * (1.0 + std::abs(a)); ++it) {
+        if (f1 > f2) {
+          b = x2, x2 = x1, f2 = f1, x1 = b - r * (b - a), f1 = f(x1);
+        } else {
+          a = x1, x1 = x2, f1 = f2, x2 = a + r * (b - a), f2 = f(x2);
+        }
+      }
+      m = std::max({m, f1, f2});
+      double& slot = q == 0 ? o.torque[i] : o.speed[q - 1][i];
+      slot = std::max(slot, m);
+    }
+  const double gx[4] = {-0.8611363115940526, -0.3399810435848563, 0.3399810435848563, 0.8611363115940526};
+  const double gw[4] = {0.3478548451374538, 0.6521451548625461, 0.6521451548625461, 0.3478548451374538};
+  for (int k = 0; k < 4; ++k) {
+    oracle_values(jp, mu, seg, 0.5 * (lo + hi) + 0.5 * (hi - lo) * gx[k], v, vals);
+    double tt = 0.0;
+    for (int i = 0; i < n; ++i) tt += vals[0][i] * vals[0][i];
+    o.energy += 0.5 * (hi - lo) * gw[k] * tt / v;
+  }
+}
+
+// The oracle over [s_a, s_b] (s_a on segment_a, s_b on segment_b): node interval by node interval.
+CruiseOracle oracle_range(const JointPath& jp, int seg_a, double s_a, int seg_b, double s_b, double v) {
+  CruiseOracle o;
+  const VectorX mu = jp.robot().viscous();
+  const std::vector<double>& bounds = jp.path().boundaries();
+  for (int seg = seg_a; seg <= seg_b; ++seg) {
+    const double s0 = bounds[static_cast<std::size_t>(seg)], s1 = bounds[static_cast<std::size_t>(seg) + 1];
+    const double lo = seg == seg_a ? s_a : s0, hi = seg == seg_b ? s_b : s1, h = jp.spacing(seg);
+    const int m = static_cast<int>(std::lround((s1 - s0) / h));
+    for (int j = 0; j < m; ++j) {
+      const double a = std::max(lo, s0 + j * h), b = std::min(hi, j == m - 1 ? s1 : s0 + (j + 1) * h);
+      if (b > a || (a == b && lo == hi && a == lo)) oracle_interval(jp, mu, seg, a, b, v, o);
+    }
+  }
+  return o;
+}
+
+// The segments of s_a <= s_b as the evaluation picks them (s_b at a boundary: the segment on its left).
+void range_segments(const Path& path, double s_a, double s_b, int& seg_a, int& seg_b) {
+  seg_a = path.segment_index(s_a);
+  seg_b = path.segment_index(s_b);
+  if (seg_b > seg_a && path.boundaries()[static_cast<std::size_t>(seg_b)] >= s_b) --seg_b;
+}
+
+// Random ranges: the whole path, ranges within one node interval (and of zero length), a few intervals,
+// and anywhere; random speeds over three decades.
+std::vector<std::array<double, 3>> random_ranges(const JointPath& jp, int count, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const double L = jp.path().length();
+  std::vector<std::array<double, 3>> out;
+  for (int k = 0; k < count; ++k) {
+    const double v = 0.01 * std::pow(1000.0, U(rng));
+    double a = U(rng) * L, b = U(rng) * L;
+    if (a > b) std::swap(a, b);
+    const double h = jp.spacing(jp.path().segment_index(a));
+    if (k == 0) a = 0.0, b = L;
+    if (k % 4 == 1) b = std::min(L, a + U(rng) * 0.9 * h);   // within one or two node intervals
+    if (k % 4 == 2) b = a;                                   // one point
+    if (k % 4 == 3) b = std::min(L, a + U(rng) * 20.0 * h);  // a few
+    out.push_back({a, b, v});
+  }
+  return out;
+}
+
+void expect_table_matches_oracle(const Problem& P, const std::string& what, int count) {
+  const JointPath& jp = P.joint_path();
+  const bool jerk = jp.robot().has_jerk_limit();
+  detail::ThreadPool pool(2);
+  const auto tables = detail::build_kernel_tables(jp, jerk, true, pool);
+  const detail::CruiseTable& T = *tables->cruise;
+  std::vector<detail::CruiseSpan> heap;
+  const int n = jp.robot().dof();
+  for (const auto& r : random_ranges(jp, count, 17)) {
+    int seg_a = 0, seg_b = 0;
+    range_segments(jp.path(), r[0], r[1], seg_a, seg_b);
+    const detail::CruiseRange R = T.range(seg_a, r[0], seg_b, r[1], r[2]);
+    const CruiseOracle o = oracle_range(jp, seg_a, r[0], seg_b, r[1], r[2]);
+    const std::string where = what + ": s in [" + std::to_string(r[0]) + ", " + std::to_string(r[1]) +
+                              "], v = " + std::to_string(r[2]);
+    EXPECT_NEAR(T.energy(R), o.energy, 1e-10 * o.energy + 1e-300) << where;
+    for (int i = 0; i < n; ++i) {
+      for (int p = 1; p <= (jerk ? 3 : 2); ++p) {
+        const detail::CruisePeak pk = T.speed_like(p, i, R, 0.0);
+        EXPECT_NEAR(pk.value, o.speed[p - 1][i], 1e-11 * o.speed[p - 1][i] + 1e-300)
+            << where << ": |g^(" << p << ")| of joint " << i;
+        double vals[4][6];  // the peak's place holds its value
+        oracle_values(jp, jp.robot().viscous(), pk.segment, pk.s, r[2], vals);
+        EXPECT_NEAR(std::abs(vals[p][i]), pk.value, 1e-9 * pk.value + 1e-300) << where << " (where)";
+      }
+      const detail::CruisePeak pk = T.torque(i, R, 0.0, 0.0, heap);
+      EXPECT_NEAR(pk.value, o.torque[i], 1e-11 * o.torque[i]) << where << ": |tau| of joint " << i;
+      double vals[4][6];
+      oracle_values(jp, jp.robot().viscous(), pk.segment, pk.s, r[2], vals);
+      EXPECT_NEAR(std::abs(vals[0][i]), pk.value, 1e-9 * pk.value) << where << " (where)";
+    }
+    if (::testing::Test::HasFailure()) return;
+  }
+}
+
+}  // namespace
+
+// Friction (the paper's mu), both signs of the torques (gravity either way), the jerk's g''' and a
+// path of 80 segments whose ranges cross many blocks and groups of the block tables.
+TEST(CruiseTable, QueriesMatchBruteForceOverTheInterpolatedGrid) {
+  expect_table_matches_oracle(with_cruise("closed_form"), "paper", 24);
+  RobotSpec up = example::paper_spec();
+  up.gravity = Vector3(0.0, 0.0, 9.81);
+  expect_table_matches_oracle(with_cruise("closed_form", RobotModel(up)), "gravity +z", 16);
+  RobotSpec jerk = example::paper_spec();
+  for (JointLimits& j : jerk.joints) j.jerk_max = 5.0;
+  expect_table_matches_oracle(with_cruise("closed_form", RobotModel(jerk)), "jerk", 12);
+  expect_table_matches_oracle(with_cruise("closed_form", example::paper_robot(), laps_of_the_paper_path(10)),
+                              "10 laps", 12);
+}
+
+// The table does not depend on the workers that build it: 1 and 3 workers give the same bits.
+TEST(CruiseTable, IsTheSameWhateverTheWorkers) {
+  const Problem P = with_cruise("closed_form", example::paper_robot(), laps_of_the_paper_path(10));
+  const JointPath& jp = P.joint_path();
+  detail::ThreadPool one(1), three(3);
+  const auto a = detail::build_kernel_tables(jp, false, true, one);
+  const auto b = detail::build_kernel_tables(jp, false, true, three);
+  std::vector<detail::CruiseSpan> heap;
+  for (const auto& r : random_ranges(jp, 40, 23)) {
+    int seg_a = 0, seg_b = 0;
+    range_segments(jp.path(), r[0], r[1], seg_a, seg_b);
+    const detail::CruiseRange R = a->cruise->range(seg_a, r[0], seg_b, r[1], r[2]);
+    EXPECT_EQ(a->cruise->energy(R), b->cruise->energy(R));
+    for (int i = 0; i < 6; ++i) {
+      EXPECT_EQ(a->cruise->speed_like(1, i, R, 0.0).value, b->cruise->speed_like(1, i, R, 0.0).value);
+      EXPECT_EQ(a->cruise->speed_like(2, i, R, 0.0).s, b->cruise->speed_like(2, i, R, 0.0).s);
+      EXPECT_EQ(a->cruise->torque(i, R, 0.0, 0.0, heap).value, b->cruise->torque(i, R, 0.0, 0.0, heap).value);
+      EXPECT_EQ(a->cruise->torque(i, R, 0.0, 0.0, heap).s, b->cruise->torque(i, R, 0.0, 0.0, heap).s);
+    }
+  }
 }
