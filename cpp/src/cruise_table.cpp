@@ -253,11 +253,14 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
   col3_ = 3 * n_;
   const std::size_t B = static_cast<std::size_t>(blocks_), C = static_cast<std::size_t>(col3_);
-  amax_.resize(I * C);  // (uninitialised: every entry is written below)
+  amax_.resize(I * C);
+  aarg_.resize(I * C);  // (uninitialised: every entry is written below)
   ext_.resize(I * N * kExt);
+  anti_.resize(I * 6 * 8);
   prefix_.resize((I + 1) * 6);
-  std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
-  std::vector<int> at(B * C, 0);
+  const std::size_t SB = B * (kIntervals / kSpeedIntervals);  // (the last block's missing ones stay -1)
+  std::vector<double> bext(B * N * kExt, 0.0), mx(SB * C, -1.0);
+  std::vector<int> at(SB * C, 0);
   auto block = [&](int b, int) {
     check_interrupt();  // (a long path's table takes a while: Ctrl-C stops it here too)
     tabulate_block(b, bext, mx, at);
@@ -267,7 +270,7 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   else
     for (int b = 0; b < blocks_; ++b) block(b, 0);
   bounds_ = BlockMax(blocks_, n_ * kExt, std::move(bext), {}, pool);
-  speed_ = BlockMax(blocks_, col3_, std::move(mx), std::move(at), pool);
+  speed_ = BlockMax(static_cast<int>(SB), col3_, std::move(mx), std::move(at), pool);
   for (int e = 0; e < 6; ++e) prefix_[static_cast<std::size_t>(e)] = 0.0;
   for (std::size_t k = 0; k < I; ++k)  // in order: each interval's integral (in place) to the prefix sum
     for (std::size_t e = 0; e < 6; ++e) prefix_[(k + 1) * 6 + e] += prefix_[k * 6 + e];
@@ -284,6 +287,7 @@ void CruiseTable::tabulate_block(int b, std::vector<double>& bext, std::vector<d
       continue;
     }
     tabulate_interval(k);
+    antiderivative(k, &anti_[kk * 6 * 8]);
     integrate(k, 0.0, 1.0, part);
   }
   tabulate_block_level0(b, bext, mx, at);
@@ -293,48 +297,65 @@ void CruiseTable::tabulate_block(int b, std::vector<double>& bext, std::vector<d
 void CruiseTable::clear_interval(int k) {
   const std::size_t kk = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n_);
   std::fill_n(&amax_[kk * N * 3], N * 3, 0.0);
+  std::fill_n(&aarg_[kk * N * 3], N * 3, 0.0);
+  std::fill_n(&anti_[kk * 6 * 8], 6 * 8, 0.0);
   for (int i = 0; i < n_; ++i)
     for (int x = 0; x < kExt; ++x) ext(i, x)[k] = 0.0;
 }
 
-void CruiseTable::cubic(int k, int i, int field, double c[4]) const {
+int CruiseTable::stencil(int k, std::size_t& node0) const {
   const std::size_t seg = static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)]);
   const int first = first_[seg], m = m_[seg], kk = k - first;
   const int j0 = std::clamp(kk - 1, 0, m - 3);  // the stencil's first node (in the segment)
-  const int group[5] = {0, 1, 3, 4, -1};        // column group in the kernel table (g''' apart)
-  double v[4];
+  node0 = static_cast<std::size_t>(first + j0);
+  return kk - j0;
+}
+
+void CruiseTable::cubics(int k, int field, int i0, int count, double* c) const {
+  std::size_t node0 = 0;
+  const int d = stencil(k, node0);
+  const int group[5] = {0, 1, 3, 4, -1};  // column group in the kernel table (g''' apart)
+  const double* r[4];
   for (int q = 0; q < 4; ++q) {
-    const std::size_t node = static_cast<std::size_t>(first + j0 + q);
-    v[q] = field == kG3 ? jerk_rows_[node * np_ + i] : rows_[(node * 5 + group[field]) * np_ + i];
+    const std::size_t node = node0 + static_cast<std::size_t>(q);
+    r[q] = (field == kG3 ? &jerk_rows_[node * np_] : &rows_[(node * 5 + group[field]) * np_]) + i0;
   }
-  interval_cubic(v, kk - j0, c);
+  for (int i = 0; i < count; ++i) {
+    const double v[4] = {r[0][i], r[1][i], r[2][i], r[3][i]};
+    interval_cubic(v, d, &c[4 * i]);
+  }
 }
 
 // Interval k's maxima of |g'|, |g''| (, |g'''|) and extremes of b, c, mu g' for every joint.
 void CruiseTable::tabulate_interval(int k) {
-  for (int i = 0; i < n_; ++i) {
-    const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
-    double g1[4], g2[4], cb[4], cc[4];
-    cubic(k, i, kG1, g1);
-    cubic(k, i, kG2, g2);
-    cubic(k, i, kB, cb);
-    cubic(k, i, kC, cc);
-    amax_[a] = cubic_abs_max(g1, 0.0, 1.0).value;
-    amax_[a + 1] = cubic_abs_max(g2, 0.0, 1.0).value;
-    if (jerk_) {
-      double g3[4];
-      cubic(k, i, kG3, g3);
-      amax_[a + 2] = cubic_abs_max(g3, 0.0, 1.0).value;
-    } else {
-      amax_[a + 2] = 0.0;  // (without the jerk table g''' is not tabulated)
+  double g1[4 * kChunk], g2[4 * kChunk], cb[4 * kChunk], cc[4 * kChunk], g3[4 * kChunk];
+  for (int i0 = 0; i0 < n_; i0 += kChunk) {
+    const int count = std::min(kChunk, n_ - i0);
+    cubics(k, kG1, i0, count, g1);
+    cubics(k, kG2, i0, count, g2);
+    cubics(k, kB, i0, count, cb);
+    cubics(k, kC, i0, count, cc);
+    if (jerk_) cubics(k, kG3, i0, count, g3);
+    for (int j = 0; j < count; ++j) {
+      const int i = i0 + j;
+      const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
+      const CruisePeak p1 = cubic_abs_max(&g1[4 * j], 0.0, 1.0), p2 = cubic_abs_max(&g2[4 * j], 0.0, 1.0);
+      // (without the jerk table g''' is not tabulated: its maximum is 0 at u = 0)
+      const CruisePeak p3 = jerk_ ? cubic_abs_max(&g3[4 * j], 0.0, 1.0) : CruisePeak{0.0, 0.0};
+      amax_[a] = p1.value;
+      amax_[a + 1] = p2.value;
+      amax_[a + 2] = p3.value;
+      aarg_[a] = p1.s;
+      aarg_[a + 1] = p2.s;
+      aarg_[a + 2] = p3.s;
+      double g[4];
+      for (int q = 0; q < 4; ++q) g[q] = mu_[static_cast<std::size_t>(i)] * g1[4 * j + q];
+      double e[kExt];
+      cubic_range(&cb[4 * j], e[1], e[0]);
+      cubic_range(&cc[4 * j], e[3], e[2]);
+      cubic_range(g, e[5], e[4]);
+      for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
     }
-    double g[4];
-    for (int q = 0; q < 4; ++q) g[q] = mu_[static_cast<std::size_t>(i)] * g1[q];
-    double e[kExt];
-    cubic_range(cb, e[1], e[0]);
-    cubic_range(cc, e[3], e[2]);
-    cubic_range(g, e[5], e[4]);
-    for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
   }
 }
 
@@ -356,10 +377,11 @@ void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::v
         e[x + 1] = std::max(e[x + 1], -ext(i, x + 1)[k]);
       }
     }
+    const std::size_t sb = static_cast<std::size_t>(k / kSpeedIntervals);
     for (std::size_t c = 0; c < C; ++c)
-      if (amax_[static_cast<std::size_t>(k) * C + c] > mx[static_cast<std::size_t>(b) * C + c]) {
-        mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
-        at[static_cast<std::size_t>(b) * C + c] = k;
+      if (amax_[static_cast<std::size_t>(k) * C + c] > mx[sb * C + c]) {
+        mx[sb * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
+        at[sb * C + c] = k;
       }
   }
 }
@@ -374,21 +396,21 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
       at = k;
     }
   };
-  auto scan = [&](int k0, int k1) {  // interval by interval, from the left (at most kIntervals)
+  auto scan = [&](int k0, int k1) {  // interval by interval, from the left (at most kSpeedIntervals)
     for (int k = k0; k <= k1; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
   };
-  const int blo = lo / kIntervals, bhi = hi / kIntervals;
+  const int blo = lo / kSpeedIntervals, bhi = hi / kSpeedIntervals;
   if (blo == bhi) {
     scan(lo, hi);
     return best;
   }
-  scan(lo, (blo + 1) * kIntervals - 1);
+  scan(lo, (blo + 1) * kSpeedIntervals - 1);
   if (bhi > blo + 1) {
     int k = 0;
     const double m = speed_.max(blo + 1, bhi - 1, col, k);
     take(m, k);
   }
-  scan(bhi * kIntervals, hi);
+  scan(bhi * kSpeedIntervals, hi);
   return best;
 }
 
@@ -396,11 +418,16 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
 // summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly; A: 6 x 8.
 void CruiseTable::antiderivative(int k, double A[48]) const {
   double P[6][7] = {};
+  double cb[4 * kChunk], cc[4 * kChunk], cg[4 * kChunk];
   for (int i = 0; i < n_; ++i) {
-    double b[4], c[4], g1[4];
-    cubic(k, i, kB, b);
-    cubic(k, i, kC, c);
-    cubic(k, i, kG1, g1);
+    const int j = i % kChunk;
+    if (j == 0) {
+      const int count = std::min(kChunk, n_ - i);
+      cubics(k, kB, i, count, cb);
+      cubics(k, kC, i, count, cc);
+      cubics(k, kG1, i, count, cg);
+    }
+    const double *b = &cb[4 * j], *c = &cc[4 * j], *g1 = &cg[4 * j];
     const double mu = mu_[static_cast<std::size_t>(i)];
     const double g[4] = {mu * g1[0], mu * g1[1], mu * g1[2], mu * g1[3]};
     for (int p = 0; p < 4; ++p)
@@ -429,8 +456,7 @@ void CruiseTable::antiderivative(int k, double A[48]) const {
 
 // int over [u0, u1] of interval k of the six products (see antiderivative()).
 void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
-  double A[48];
-  antiderivative(k, A);
+  const double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
   for (int e = 0; e < 6; ++e) {
     double f0 = A[e * 8 + 7], f1 = A[e * 8 + 7];
     for (int p = 6; p >= 0; --p) {
@@ -497,7 +523,7 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
   auto end_interval = [&](int k, double u0, double u1) {
     if (!(amax_[static_cast<std::size_t>(k) * col3_ + col] > top)) return;  // its part cannot win
     double c[4];
-    cubic(k, i, f, c);
+    cubics(k, f, i, 1, c);
     const CruisePeak pk = cubic_abs_max(c, u0, u1);
     if (pk.value > top) {
       top = pk.value;
@@ -510,9 +536,7 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
     const double m = range_max(col, R.ka + 1, R.kb - 1, at);
     if (m > top) {
       top = m;
-      double c[4];  // (where on the interval: as tabulated, from its cubic)
-      cubic(at, i, f, c);
-      found = {m, cubic_abs_max(c, 0.0, 1.0).s};
+      found = {m, aarg_[static_cast<std::size_t>(at) * col3_ + col]};
       found_k = at;
     }
   }
@@ -528,10 +552,17 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
 
 // Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
 CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, double v) const {
-  double b[4], c[4], g[4];
-  cubic(k, i, kB, b);
-  cubic(k, i, kC, c);
-  cubic(k, i, kG1, g);
+  std::size_t node0 = 0;
+  const int d = stencil(k, node0);
+  double f[3][4], cf[3][4];  // b, c, g' at the stencil's nodes; their cubics
+  for (int q = 0; q < 4; ++q) {
+    const double* row = &rows_[(node0 + static_cast<std::size_t>(q)) * 5 * np_ + i];
+    f[0][q] = row[3 * np_];
+    f[1][q] = row[4 * np_];
+    f[2][q] = row[0];
+  }
+  for (int x = 0; x < 3; ++x) interval_cubic(f[x], d, cf[x]);
+  const double *b = cf[0], *c = cf[1], *g = cf[2];
   const double v2 = v * v, mv = mu_[static_cast<std::size_t>(i)] * v;
   double t[4];
   for (int q = 0; q < 4; ++q) t[q] = b[q] * v2 + c[q] + mv * g[q];
@@ -558,8 +589,8 @@ double CruiseTable::span_bound(int i, int lo, int hi, double v) const {
 
 std::size_t CruiseTable::bytes() const {
   const std::size_t ints = segment_of_.size() + first_.size() + m_.size();
-  const std::size_t doubles =
-      s0_.size() + h_.size() + mu_.size() + amax_.size() + ext_.size() + prefix_.size();
+  const std::size_t doubles = s0_.size() + h_.size() + mu_.size() + amax_.size() + aarg_.size() +
+                              ext_.size() + anti_.size() + prefix_.size();
   return ints * sizeof(int) + doubles * sizeof(double) + speed_.bytes() + bounds_.bytes();
 }
 

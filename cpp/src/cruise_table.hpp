@@ -89,6 +89,9 @@ class CruiseTable {
  public:
   /// Node intervals per block of the maxima and bounds.
   static constexpr int kIntervals = 16;
+  /// Node intervals per block of the speed-like maxima (the range ends are scanned interval by
+  /// interval within their blocks).
+  static constexpr int kSpeedIntervals = 4;
 
   /// @param rows the kernel table (nodes x 5 np: g', g'', a, b, c), @param jerk_rows g''' (nodes x np)
   /// or nullptr, @param offsets first node of each segment (+ total), @param s0, @param h the first
@@ -129,8 +132,12 @@ class CruiseTable {
   double range_max(int col, int lo, int hi, int& at) const;
   // Bound on |tau_i| at speed v over blocks lo ... hi: the sparse table's extremes in two reads.
   double span_bound(int i, int lo, int hi, double v) const;
-  // Monomial coefficients in u of `field` of joint i on interval k (a real one: segment_of_ >= 0).
-  void cubic(int k, int i, int field, double c[4]) const;
+  // Monomial coefficients in u of `field` of joints i0 ... i0 + count - 1 on interval k (a real one:
+  // segment_of_ >= 0) into c (4 a joint).
+  void cubics(int k, int field, int i0, int count, double* c) const;
+  // Interval k's stencil: its first node (node0) and the interval's place in it (returned, 0 ... 2).
+  int stencil(int k, std::size_t& node0) const;
+  static constexpr int kChunk = 8;  // joints a call to cubics() serves from a stack buffer
   double* ext(int i, int x) { return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_]; }
   const double* ext(int i, int x) const {
     return &ext_[(static_cast<std::size_t>(i) * kExt + x) * intervals_];
@@ -152,13 +159,14 @@ class CruiseTable {
   const double* jerk_rows_ = nullptr;    // g''' (nodes x np) or nullptr, not owned
   std::vector<int> segment_of_, first_;  // per interval: its segment; per segment: first node
   std::vector<double> s0_, h_;
-  std::vector<int> m_;         // node intervals per segment
-  std::vector<double> mu_;     // n
-  UninitVector<double> amax_;  // intervals x n x 3: max |g^(p)| on the interval
-  UninitVector<double> ext_;   // n x kExt x intervals (contiguous in the interval)
-  int col3_ = 0;               // 3 n: columns of amax_ (joint-major, then p)
+  std::vector<int> m_;                // node intervals per segment
+  std::vector<double> mu_;            // n
+  UninitVector<double> amax_, aarg_;  // intervals x n x 3: max |g^(p)| on the interval and its u
+  UninitVector<double> ext_;          // n x kExt x intervals (contiguous in the interval)
+  int col3_ = 0;                      // 3 n: columns of amax_ (joint-major, then p)
   BlockMax speed_;   // per block and column of amax_ its maximum, tagged with the interval that holds it
   BlockMax bounds_;  // per block and joint the extremes of ext_: max b, -min b, max c, -min c, ... (n x kExt)
+  UninitVector<double> anti_;    // intervals x 6 x 8: antiderivatives of the six products (antiderivative())
   UninitVector<double> prefix_;  // (intervals + 1) x 6: int over s of bb, b mu g', bc, (mu g')^2, c mu g', cc
 };
 
