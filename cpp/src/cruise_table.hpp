@@ -5,21 +5,26 @@
 /// and J_e over the cruise [s_a, s_b] is (1/v) int tau^T tau ds, a polynomial in v whose coefficients are
 /// differences of prefix integrals over the grid. On every node interval the grid's interpolation
 /// (cubic_stencil(): one cubic Lagrange stencil per interval) makes g', g'', g''', b, c cubics in the
-/// interval coordinate u in [0, 1]; the table holds their coefficients, so that the integrals (the
-/// antiderivatives of the degree-6 products) and the maxima (the roots of a quadratic) are those
-/// of the interpolated trajectory itself, to round-off, whatever the sample count.
-///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: the exact maximum of every interval is
-///     tabulated, with a sparse table over blocks of kIntervals intervals and each interval's maximum
-///     to the start and to the end of its block (a range over two blocks or more in four reads); the
-///     two end intervals are solved on their part of the range when their whole-interval maximum could
-///     win;
+/// interval coordinate u in [0, 1]. Their coefficients are not stored: cubics() derives them from the
+/// kernel table's node rows when a query needs them (the same operations as when the table was built,
+/// so the same bits). The integrals (the antiderivatives of the degree-6 products, tabulated) and the
+/// maxima (the roots of a quadratic) are those of the interpolated trajectory itself, to round-off,
+/// whatever the sample count.
+///   - the maxima of |qd|, |qdd|, |qddd| are v^p max |g^(p)|: per interval one line through the origin
+///     in v^p, so the upper envelope over any range is v^p times the range's largest interval maximum.
+///     The exact maximum of every interval (and where) is tabulated; BlockMax over blocks of
+///     kSpeedIntervals intervals answers a range in O(1) reads, the ends scanned interval by interval;
+///     the two end intervals are solved on their part of the range when their whole-interval maximum
+///     could win;
 ///   - the maximum of |tau| depends on v: each block and interval has a bound from the extremes of b, c
-///     and mu g' over it, and a sparse table over the blocks gives the extremes of any run of blocks in
-///     two reads; a best-first search halves the runs whose bound can beat the best value so far (or,
-///     in the swarm, reach `cutoff`) down to single blocks, whose intervals are solved exactly. Its cost
-///     grows with the logarithm of the cruise's length, not with the length.
-/// Memory: about 2.2 kB per node interval for 6 joints (2.4 kB with a jerk limit), plus the block tables
-/// (~1 %).
+///     and mu g' over it (tau = b v^2 + c + mu g' v, v > 0), and BlockMax gives the extremes of any run
+///     of blocks in O(1) reads; a best-first search halves the runs whose bound can beat the best value
+///     so far (or, in the swarm, reach `cutoff`) down to single blocks, whose intervals are solved
+///     exactly. Its cost grows with the logarithm of the cruise's length, not with the length. The
+///     bounds only skip: every maximum reported is an interval's exact one.
+/// Memory (6 joints): ~1.26 kB per node interval, the block tables included (O(blocks), not
+/// O(blocks log blocks)); 2.65 kB before the cubics were derived on demand (docs/performance.md). The
+/// table points into the kernel table's rows, which must outlive it (KernelTables holds both).
 #pragma once
 
 #include <vector>
@@ -94,11 +99,12 @@ class CruiseTable {
   static constexpr int kSpeedIntervals = 4;
 
   /// @param rows the kernel table (nodes x 5 np: g', g'', a, b, c), @param jerk_rows g''' (nodes x np)
-  /// or nullptr, @param offsets first node of each segment (+ total), @param s0, @param h the first
-  /// arc length and the node spacing of each segment, @param mu viscous coefficients (n), @param pool
-  /// the workers that tabulate the blocks of intervals (nullptr: the calling thread alone). Each
-  /// interval and block is tabulated from its own inputs and the prefix sums run in order: the table
-  /// does not depend on the workers.
+  /// or nullptr (both kept, not copied: they must outlive the table), @param offsets first node of each
+  /// segment (+ total), @param s0, @param h the first arc length and the node spacing of each segment,
+  /// @param mu viscous coefficients (n), @param pool the workers that tabulate the blocks of intervals
+  /// and BlockMax's groups (nullptr: the calling thread alone). Each interval, block and group is
+  /// tabulated from its own inputs and the prefix sums run in order: the table does not depend on the
+  /// workers.
   CruiseTable(int n, int np, const double* rows, const double* jerk_rows, const std::vector<int>& offsets,
               const std::vector<double>& s0, const std::vector<double>& h, const double* mu,
               ThreadPool* pool = nullptr);
