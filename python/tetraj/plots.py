@@ -781,12 +781,14 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     """Run the figure ``jobs`` (each draws and saves figures and returns what it wrote) and return
     their results in order. Where the machine has a second core and ``os.fork``, a forked child draws
     half of the jobs while this process draws the others: matplotlib holds the GIL, so threads would
-    not help. The halves are every second job, or with ``weights`` (each job's relative cost) the
-    heaviest first, each to the lighter half (this process's on a tie). A child that fails in any way
-    has its jobs run again here, so that the error (if it was not the fork's) is raised in this
-    process, with its traceback."""
+    not help. matplotlib is imported before the fork, once for both (0.25-0.3 s of CPU). The halves
+    are every second job, or with ``weights`` (each job's relative cost) the heaviest first, each to
+    the lighter half (this process's on a tie). A child that fails in any way has its jobs run again
+    here, so that the error (if it was not the fork's) is raised in this process, with its
+    traceback."""
     if len(jobs) < 2 or not hasattr(os, "fork") or _cores() < 2:
         return [job() for job in jobs]
+    _import_matplotlib()  # once, before the fork: the child inherits it instead of importing it again
     results: list[Any] = [None] * len(jobs)
     theirs = _halve(weights) if weights is not None else list(range(1, len(jobs), 2))
     mine = [i for i in range(len(jobs)) if i not in theirs]
@@ -819,6 +821,14 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     for k, i in enumerate(theirs):
         results[i] = received[k] if received is not None else jobs[i]()
     return results
+
+
+def _import_matplotlib() -> None:
+    """Import what every figure needs (the Figure, the Agg canvas, the tick locators, the 3-D axes)."""
+    from matplotlib.backends import backend_agg  # noqa: F401
+    from matplotlib.figure import Figure  # noqa: F401
+    from matplotlib.ticker import MaxNLocator  # noqa: F401
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401
 
 
 def _to_json(x: Any) -> Any:
