@@ -25,6 +25,7 @@ from .export import (
     write_json,
     write_trajectory_blocks,
 )
+from .html_report import limit_ratios
 from .leads import leads_needed
 from .problem import Problem
 from .results import Result
@@ -183,7 +184,7 @@ def _plan_figures(
     name, binding = figure_name(problem), doc["binding"]
     point = (binding_point(traj, float(binding["s"])), figs.binding_label(binding))
     labels = [f"run {i + 1} (seed {r.seed})" for i, r in enumerate(runs)]
-    pos, tool = traj.path_position, traj.tool_position
+    pos, tool, util = traj.path_position, traj.tool_position, out_dir / "utilisation.png"
     jobs = [
         partial(figs.fig_joint_states, traj, limits, out_dir, name=name, binding=binding, figures=[i])
         for i in range(-(-problem.dof // 2))
@@ -193,13 +194,15 @@ def _plan_figures(
         partial(figs.fig_path_3d, pos, tool, out_dir / "path_3d.png", name=name, binding=point),
         partial(figs.fig_profile, traj, switching, out_dir / "profile.png", name, binding),
         partial(figs.fig_tool_speed, traj, switching, out_dir / "tool_speed.png", name, binding),
+        partial(figs.fig_utilisation, traj.t, limit_ratios(traj, limits), limits, util, name, binding),
     ]
     # what each figure costs to draw (measured on the paper's plan: a joint-state figure of 8 panels
     # ~5x the others), so that the two processes finish together
-    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 4) + [1.0, 1.4, 2.0, 1.0])
-    # the files in the order they were always listed: convergence, joint states, path, profile, speed
-    joint_files = [p for paths in drawn[: len(jobs) - 4] for p in paths]
-    return [drawn[-4], *joint_files, *drawn[-3:]]
+    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 5) + [1.0, 1.4, 2.0, 1.0, 2.0])
+    # the files in the order they were always listed: convergence, joint states, path, profile, speed,
+    # then the utilisation
+    joint_files = [p for paths in drawn[: len(jobs) - 5] for p in paths]
+    return [drawn[-5], *joint_files, *drawn[-4:]]
 
 
 def write_comparison_files(problem: Problem, cmp: Any, doc: dict, out_dir: Path, figs: Any) -> list[Path]:

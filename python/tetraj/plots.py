@@ -295,8 +295,9 @@ def _joint_state_figure(
     return fig
 
 
-def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
-    """Labels, grid, ticks and legend of one joint-state panel; the time axis labelled on the last row."""
+def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool, legend: bool = True) -> None:
+    """Labels, grid, ticks and (with ``legend``) the legend of one panel against time, in the corner
+    the curves leave free; the time axis labelled on the last row."""
     ax.set_ylabel(ylabel)
     ax.set_xlim(float(t[0]), float(t[-1]))
     _few_ticks(ax, 4)
@@ -305,10 +306,10 @@ def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
         ax.set_xlabel("t [s]")
     else:
         ax.tick_params(labelbottom=False)
-    if ax.get_legend_handles_labels()[0]:
-        legend = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
-        box = legend.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
-        legend.set_loc(quiet_corner(ax, box.width, box.height))
+    if legend and ax.get_legend_handles_labels()[0]:
+        lg = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
+        box = lg.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
+        lg.set_loc(quiet_corner(ax, box.width, box.height))
 
 
 #: The places quiet_corner chooses from, in order of preference, as (name, x, y): where the legend's
@@ -613,6 +614,89 @@ def fig_tool_speed(
     ax.legend(fontsize="small", loc="lower center")
     _layout(fig)
     return _save(fig, path)
+
+
+#: The rows of fig_utilisation, in the joint-state figures' order (those of ``ratios`` it has).
+_UTILISATION_ROWS = ("qd", "qdd", "tau", "qddd")
+
+
+def fig_utilisation(
+    t: Any,
+    ratios: Mapping[str, np.ndarray],
+    limits: Mapping[str, np.ndarray],
+    path: str | Path,
+    name: str | None = None,
+    binding: Mapping | None = None,
+) -> Path:
+    """Limit utilisation: |value| / limit of every joint against time, one panel per quantity (qd,
+    qdd, tau, and qddd with a jerk limit), so that a plan far below its limits (process speeds) is
+    not drawn as flat lines under the limit lines of the joint-state figures.
+
+    Each joint's line is named with its limit (``"joint 1 (limit 3.142 rad/s)"``); a joint whose limit
+    is not finite has no line. The limit is the dashed red line at ratio 1 (``"limit (ratio 1)"``);
+    a panel whose peak stays below LIMIT_IN_VIEW of it is scaled to the data and the legend says
+    ``"limit (ratio 1) off scale (peak 2.0% of it)"``. The binding instant is a dash-dotted red line
+    in every panel and the binding point a hollow circle on its joint's line.
+
+    Parameters
+    ----------
+    t : array (K,)
+        Sample times [s].
+    ratios : Mapping
+        Quantity -> (K, n) |value| / limit (:func:`tetraj.html_report.limit_ratios`).
+    limits : Mapping
+        Quantity -> (n,) limits (SI), named in the legends.
+    path : str or pathlib.Path
+        Output PNG.
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : Mapping, optional
+        ``quantity``, ``joint`` (0-based), ``ratio``, ``t`` [s] of the binding constraint.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    t = np.asarray(t, dtype=float)
+    rows = [q for q in _UTILISATION_ROWS if q in ratios]
+    fig = _new_figure(9.0, 1.9 * len(rows) + 0.9)
+    axes = fig.subplots(len(rows), 1, squeeze=False)[:, 0]
+    for r, (ax, q) in enumerate(zip(axes, rows)):
+        _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
+        _panel_frame(ax, f"|{q}| / limit", t, last=r == len(rows) - 1, legend=False)
+        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, borderaxespad=0.0)
+    axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium")
+    _layout(fig, left=0.75, right=2.95, top=0.35, hgap=0.15, grid=(len(rows), 1))
+    return _save(fig, path)
+
+
+def _utilisation_panel(
+    ax: Any, t: np.ndarray, q: str, ratio: np.ndarray, limit: Any, binding: Mapping | None
+) -> None:
+    """The ratio of each joint with a finite limit, the limit at 1 (off scale below LIMIT_IN_VIEW)
+    and the binding instant (labelled in the binding quantity's panel, with its point)."""
+    limit = np.asarray(limit, dtype=float)
+    joints = [j for j in range(ratio.shape[1]) if np.isfinite(limit[j]) and limit[j] > 0]
+    for j in joints:
+        label = f"joint {j + 1} (limit {limit[j]:.4g} {_UNITS[q]})"
+        _line(ax, t, ratio[:, j], color=f"C{j % 10}", linewidth=1.1, label=label)
+    peak = float(np.max(ratio[:, joints])) if joints else 0.0
+    label = "limit (ratio 1)"
+    if peak < LIMIT_IN_VIEW:
+        label += f" off scale (peak {peak:.1%} of it)"
+        ax.set_ylim(0.0, 1.1 * peak if peak > 0 else 1.0)
+    else:
+        ax.set_ylim(0.0, 1.05 * max(1.0, peak))
+    ax.axhline(1.0, label=label, **_LIMIT_STYLE)
+    here = binding is not None and binding["quantity"] == q
+    _binding_time(ax, binding, label=here)
+    if here:
+        j = int(binding["joint"])
+        tb = float(binding["t"])
+        ax.plot([tb], [float(np.interp(tb, t, ratio[:, j]))], **_BINDING_MARK)
+
+
+__all__ += ["fig_utilisation"]
 
 
 def fig_speed_comparison(

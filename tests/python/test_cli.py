@@ -166,6 +166,7 @@ def test_plan_small_swarm_writes_all_outputs(run_cli, paper, paper_toml, tmp_pat
         "path_3d.png",
         "profile.png",
         "tool_speed.png",
+        "utilisation.png",
     ]
     for name in pngs:
         p = out_dir / name

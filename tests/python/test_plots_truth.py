@@ -176,8 +176,9 @@ def test_the_plan_figures_name_the_configuration_and_mark_the_binding(saved, tmp
         "path_3d.png",
         "profile.png",
         "tool_speed.png",
+        "utilisation.png",
     ]
-    js12, js34, js56, conv, path3d, profile, speed = saved  # in the order they were drawn
+    js12, js34, js56, conv, path3d, profile, speed, _ = saved  # in the order they were drawn
     name = "sang2022-6dof (paper.toml)"
     assert conv.get_axes()[0].get_title() == f"{name}: PSO convergence"
     assert path3d.get_axes()[0].get_title() == f"{name}: path of the end effector"
@@ -290,3 +291,81 @@ def test_the_legend_goes_to_the_corner_the_curve_leaves_free():
     ax.set_ylim(0, 1)
     ax.plot(t, 1 - t)  # falling: the upper right is free, the first choice
     assert plots.quiet_corner(ax) == "upper right"
+
+
+# ----------------------------------------------------------------------------------------------
+# Limit utilisation: |value| / limit per joint, on one scale whatever the limits
+# ----------------------------------------------------------------------------------------------
+
+import csv  # noqa: E402
+
+import tomllib  # noqa: E402
+
+
+def test_the_utilisation_figure_draws_each_joints_value_over_its_own_limit(saved, tmp_path):
+    problem = tetraj.load(ROOT / "examples" / "paper.toml")
+    x = np.array(X_PAPER)
+    doc = {"binding": problem.verify(*x).binding.to_dict()}
+    runs = [types.SimpleNamespace(history=np.array([13.0, 12.0]), seed=1)]
+    written = outputs.write_plan_files(problem, doc, runs, x, tmp_path, plots)
+    assert written[-1] == tmp_path / "utilisation.png"
+    util = saved[-1]
+    qd, qdd, tau = util.get_axes()
+    assert qd.get_title() == "sang2022-6dof (paper.toml): limit utilisation: |value| / limit per joint"
+    assert [ax.get_ylabel() for ax in (qd, qdd, tau)] == ["|qd| / limit", "|qdd| / limit", "|tau| / limit"]
+    binding = "binding: qdd of joint 1, ratio 1.0000 at t = 7.880 s"
+    assert legend(qd) == [f"joint {j} (limit 1 rad/s)" for j in range(1, 7)] + ["limit (ratio 1)"]
+    assert legend(qdd) == [f"joint {j} (limit 1.5 rad/s^2)" for j in range(1, 7)] + [
+        "limit (ratio 1)",
+        binding,
+    ]
+    assert legend(tau) == [
+        "joint 1 (limit 10 N m)",
+        "joint 2 (limit 65 N m)",
+        "joint 3 (limit 45 N m)",
+        "joint 4 (limit 25 N m)",
+        "joint 5 (limit 10 N m)",
+        "joint 6 (limit 5 N m)",
+        "limit (ratio 1)",
+    ]
+    # the oracle: the exported trajectory's columns over the configuration file's limits
+    with (tmp_path / "trajectory.csv").open() as f:
+        rows = list(csv.reader(f))
+    table = {name: np.array([float(r[k]) for r in rows[1:]]) for k, name in enumerate(rows[0])}
+    robot = tomllib.loads((ROOT / "examples" / "paper.toml").read_text())["robot"]
+    limits = {"qd": [robot["qd_max"]] * 6, "qdd": [robot["qdd_max"]] * 6, "tau": robot["tau_max"]}
+    for ax, key in ((qd, "qd"), (qdd, "qdd"), (tau, "tau")):
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        for j in range(6):
+            line = lines[legend(ax)[j]]
+            # decimated: samples of the trajectory (the file's t printed to 12 digits)
+            idx = np.searchsorted(table["t"], line.get_xdata() - 1e-9)
+            np.testing.assert_allclose(line.get_xdata(), table["t"][idx], rtol=0, atol=1e-9)
+            expected = np.abs(table[f"{key}{j + 1}"][idx]) / limits[key][j]
+            np.testing.assert_allclose(line.get_ydata(), expected, rtol=1e-9, atol=1e-12, err_msg=(key, j))
+        (one,) = [ln for ln in ax.get_lines() if ln.get_label().startswith("limit (ratio 1)")]
+        assert tuple(one.get_ydata()) == (1.0, 1.0)
+        assert ax.get_ylim() == pytest.approx((0.0, 1.05), abs=2e-3)  # the binding ratio 1.0000
+    # the binding instant in every panel, its point on joint 1's |qdd| / limit at ratio 1
+    t_b = doc["binding"]["t"]
+    for ax in (qd, qdd, tau):
+        (line,) = [ln for ln in ax.get_lines() if ln.get_linestyle() == "-."]
+        assert tuple(line.get_xdata()) == (t_b, t_b)
+    (point,) = [ln for ln in qdd.get_lines() if ln.get_marker() == "o"]
+    assert point.get_xdata()[0] == t_b
+    assert point.get_ydata()[0] == pytest.approx(1.0, abs=2e-3)
+
+
+def test_utilisation_far_below_the_limits_is_scaled_to_the_data(saved, tmp_path):
+    # a process-speed plan: 2 % of the qd limits at most; joint 3 unlimited (no line)
+    ratios = {"qd": np.column_stack([0.02 * WAVE, 0.01 * WAVE, 0.0 * WAVE])}
+    limits = {"qd": np.array([2.0, 4.0, np.inf])}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", name="arm (a.toml)")
+    ((ax,),) = [saved[0].get_axes()]
+    assert legend(ax) == [
+        "joint 1 (limit 2 rad/s)",
+        "joint 2 (limit 4 rad/s)",
+        "limit (ratio 1) off scale (peak 2.0% of it)",
+    ]
+    assert ax.get_ylim() == pytest.approx((0.0, 0.022), abs=1e-15)
+    np.testing.assert_array_equal(ax.get_lines()[1].get_ydata(), 0.01 * WAVE)
