@@ -632,11 +632,13 @@ def fig_utilisation(
     qdd, tau, and qddd with a jerk limit), so that a plan far below its limits (process speeds) is
     not drawn as flat lines under the limit lines of the joint-state figures.
 
-    Each joint's line is named with its limit (``"joint 1 (limit 3.142 rad/s)"``); a joint whose limit
-    is not finite has no line. The limit is the dashed red line at ratio 1 (``"limit (ratio 1)"``);
-    a panel whose peak stays below LIMIT_IN_VIEW of it is scaled to the data and the legend says
-    ``"limit (ratio 1) off scale (peak 2.0% of it)"``. The binding instant is a dash-dotted red line
-    in every panel and the binding point a hollow circle on its joint's line.
+    One legend, right of the panels, names each joint's colour and its limits (``"joint 1: 1 rad/s,
+    1.5 rad/s^2, 10 N m"``, in the panels' order; a limit that is not finite is left out, and so is
+    that joint's line in its panel), the limit, the dashed red line at ratio 1 (``"limit (ratio
+    1)"``), and the binding instant, a dash-dotted red line in every panel (the binding point a hollow
+    circle on its joint's line). A panel whose peak stays below LIMIT_IN_VIEW of the limit is scaled to
+    the data and says so (``"limit (ratio 1) off scale (peak 2.0% of it)"``). Each line is labelled
+    ``"joint 1 (limit 1 rad/s)"`` (not drawn).
 
     Parameters
     ----------
@@ -645,7 +647,7 @@ def fig_utilisation(
     ratios : Mapping
         Quantity -> (K, n) |value| / limit (:func:`tetraj.html_report.limit_ratios`).
     limits : Mapping
-        Quantity -> (n,) limits (SI), named in the legends.
+        Quantity -> (n,) limits (SI), named in the legend.
     path : str or pathlib.Path
         Output PNG.
     name : str, optional
@@ -659,41 +661,63 @@ def fig_utilisation(
     """
     t = np.asarray(t, dtype=float)
     rows = [q for q in _UTILISATION_ROWS if q in ratios]
-    fig = _new_figure(9.0, 1.9 * len(rows) + 0.9)
+    width, height, right, top = 9.0, 1.9 * len(rows) + 0.9, 2.95, 0.35
+    fig = _new_figure(width, height)
     axes = fig.subplots(len(rows), 1, squeeze=False)[:, 0]
+    handles: dict[Any, Any] = {}
     for r, (ax, q) in enumerate(zip(axes, rows)):
-        _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
+        in_view = _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
         _panel_frame(ax, f"|{q}| / limit", t, last=r == len(rows) - 1, legend=False)
-        ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7, borderaxespad=0.0)
-    axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium")
-    _layout(fig, left=0.75, right=2.95, top=0.35, hgap=0.15, grid=(len(rows), 1))
+        if in_view:  # 0, 0.5, 1: three ticks (the 4 of MaxNLocator fall on 0.3, 0.6, 0.9)
+            ax.set_yticks(np.arange(0.0, ax.get_ylim()[1], 0.5))
+        for line in ax.get_lines():  # the first line of each joint, the limit and the binding
+            if not line.get_label().startswith("_"):
+                handles.setdefault(line.get_gid() if line.get_gid() is not None else line.get_label(), line)
+    labels = [_joint_limits(j, rows, limits) if isinstance(j, int) else j for j in handles]
+    fig.legend(
+        list(handles.values()),
+        labels,
+        loc="upper left",
+        bbox_to_anchor=(1 - (right - 0.1) / width, 1 - top / height),
+        fontsize=7,
+    )
+    axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium", y=1.0)
+    _layout(fig, left=0.75, right=right, top=top, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
+
+
+def _joint_limits(j: int, rows: Sequence[str], limits: Mapping) -> str:
+    """The legend entry of joint j in fig_utilisation: its finite limits, in the panels' order."""
+    parts = [f"{float(limits[q][j]):.4g} {_UNITS[q]}" for q in rows if np.isfinite(limits[q][j])]
+    return f"joint {j + 1}: " + ", ".join(parts)
 
 
 def _utilisation_panel(
     ax: Any, t: np.ndarray, q: str, ratio: np.ndarray, limit: Any, binding: Mapping | None
-) -> None:
-    """The ratio of each joint with a finite limit, the limit at 1 (off scale below LIMIT_IN_VIEW)
-    and the binding instant (labelled in the binding quantity's panel, with its point)."""
+) -> bool:
+    """The ratio of each joint with a finite limit (its gid the joint), the limit at 1 (off scale
+    below LIMIT_IN_VIEW, said in the panel) and the binding instant (with its point in the binding
+    quantity's panel). Returns whether the limit is in view."""
     limit = np.asarray(limit, dtype=float)
     joints = [j for j in range(ratio.shape[1]) if np.isfinite(limit[j]) and limit[j] > 0]
     for j in joints:
         label = f"joint {j + 1} (limit {limit[j]:.4g} {_UNITS[q]})"
-        _line(ax, t, ratio[:, j], color=f"C{j % 10}", linewidth=1.1, label=label)
+        (line,) = _line(ax, t, ratio[:, j], color=f"C{j % 10}", linewidth=1.1, label=label)
+        line.set_gid(j)
     peak = float(np.max(ratio[:, joints])) if joints else 0.0
-    label = "limit (ratio 1)"
-    if peak < LIMIT_IN_VIEW:
-        label += f" off scale (peak {peak:.1%} of it)"
-        ax.set_ylim(0.0, 1.1 * peak if peak > 0 else 1.0)
-    else:
+    ax.axhline(1.0, label="limit (ratio 1)", **_LIMIT_STYLE)
+    in_view = peak >= LIMIT_IN_VIEW
+    if in_view:
         ax.set_ylim(0.0, 1.05 * max(1.0, peak))
-    ax.axhline(1.0, label=label, **_LIMIT_STYLE)
-    here = binding is not None and binding["quantity"] == q
-    _binding_time(ax, binding, label=here)
-    if here:
-        j = int(binding["joint"])
-        tb = float(binding["t"])
+    else:
+        ax.set_ylim(0.0, 1.1 * peak if peak > 0 else 1.0)
+        note = f"limit (ratio 1) off scale (peak {peak:.1%} of it)"
+        ax.text(0.01, 0.96, note, transform=ax.transAxes, va="top", fontsize=7, color="red")
+    _binding_time(ax, binding, label=True)
+    if binding is not None and binding["quantity"] == q:
+        j, tb = int(binding["joint"]), float(binding["t"])
         ax.plot([tb], [float(np.interp(tb, t, ratio[:, j]))], **_BINDING_MARK)
+    return in_view
 
 
 __all__ += ["fig_utilisation"]

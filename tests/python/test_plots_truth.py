@@ -314,30 +314,35 @@ def test_the_utilisation_figure_draws_each_joints_value_over_its_own_limit(saved
     assert qd.get_title() == "sang2022-6dof (paper.toml): limit utilisation: |value| / limit per joint"
     assert [ax.get_ylabel() for ax in (qd, qdd, tau)] == ["|qd| / limit", "|qdd| / limit", "|tau| / limit"]
     binding = "binding: qdd of joint 1, ratio 1.0000 at t = 7.880 s"
-    assert legend(qd) == [f"joint {j} (limit 1 rad/s)" for j in range(1, 7)] + ["limit (ratio 1)"]
-    assert legend(qdd) == [f"joint {j} (limit 1.5 rad/s^2)" for j in range(1, 7)] + [
+    (figure_legend,) = util.legends  # one, right of the panels: colours, limits, the binding
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 1 rad/s, 1.5 rad/s^2, 10 N m",
+        "joint 2: 1 rad/s, 1.5 rad/s^2, 65 N m",
+        "joint 3: 1 rad/s, 1.5 rad/s^2, 45 N m",
+        "joint 4: 1 rad/s, 1.5 rad/s^2, 25 N m",
+        "joint 5: 1 rad/s, 1.5 rad/s^2, 10 N m",
+        "joint 6: 1 rad/s, 1.5 rad/s^2, 5 N m",
         "limit (ratio 1)",
         binding,
     ]
-    assert legend(tau) == [
-        "joint 1 (limit 10 N m)",
-        "joint 2 (limit 65 N m)",
-        "joint 3 (limit 45 N m)",
-        "joint 4 (limit 25 N m)",
-        "joint 5 (limit 10 N m)",
-        "joint 6 (limit 5 N m)",
-        "limit (ratio 1)",
-    ]
+    # each legend entry's colour is its joint's in every panel
+    colours = [h.get_color() for h in figure_legend.legend_handles]
+    for ax, unit in ((qd, "rad/s"), (qdd, "rad/s^2"), (tau, "N m")):
+        assert ax.get_legend() is None
+        for j in range(6):
+            (line,) = [ln for ln in ax.get_lines() if ln.get_label().startswith(f"joint {j + 1} (limit ")]
+            assert line.get_color() == colours[j] and line.get_label().endswith(f" {unit})")
     # the oracle: the exported trajectory's columns over the configuration file's limits
     with (tmp_path / "trajectory.csv").open() as f:
         rows = list(csv.reader(f))
     table = {name: np.array([float(r[k]) for r in rows[1:]]) for k, name in enumerate(rows[0])}
     robot = tomllib.loads((ROOT / "examples" / "paper.toml").read_text())["robot"]
     limits = {"qd": [robot["qd_max"]] * 6, "qdd": [robot["qdd_max"]] * 6, "tau": robot["tau_max"]}
+    units = {"qd": "rad/s", "qdd": "rad/s^2", "tau": "N m"}
     for ax, key in ((qd, "qd"), (qdd, "qdd"), (tau, "tau")):
         lines = {ln.get_label(): ln for ln in ax.get_lines()}
         for j in range(6):
-            line = lines[legend(ax)[j]]
+            line = lines[f"joint {j + 1} (limit {limits[key][j]:g} {units[key]})"]
             # decimated: samples of the trajectory (the file's t printed to 12 digits)
             idx = np.searchsorted(table["t"], line.get_xdata() - 1e-9)
             np.testing.assert_allclose(line.get_xdata(), table["t"][idx], rtol=0, atol=1e-9)
@@ -362,10 +367,12 @@ def test_utilisation_far_below_the_limits_is_scaled_to_the_data(saved, tmp_path)
     limits = {"qd": np.array([2.0, 4.0, np.inf])}
     plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", name="arm (a.toml)")
     ((ax,),) = [saved[0].get_axes()]
-    assert legend(ax) == [
-        "joint 1 (limit 2 rad/s)",
-        "joint 2 (limit 4 rad/s)",
-        "limit (ratio 1) off scale (peak 2.0% of it)",
+    (figure_legend,) = saved[0].legends
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 2 rad/s",
+        "joint 2: 4 rad/s",
+        "limit (ratio 1)",
     ]
+    assert [t.get_text() for t in ax.texts] == ["limit (ratio 1) off scale (peak 2.0% of it)"]
     assert ax.get_ylim() == pytest.approx((0.0, 0.022), abs=1e-15)
     np.testing.assert_array_equal(ax.get_lines()[1].get_ydata(), 0.01 * WAVE)
