@@ -196,9 +196,9 @@ def _plan_figures(
         partial(figs.fig_tool_speed, traj, switching, out_dir / "tool_speed.png", name, binding),
         partial(figs.fig_utilisation, traj.t, limit_ratios(traj, limits), limits, util, name, binding),
     ]
-    # what each figure costs to draw (measured on the paper's plan: a joint-state figure of 8 panels
-    # ~5x the others), so that the two processes finish together
-    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 5) + [1.0, 1.4, 2.0, 1.0, 2.0])
+    # what each figure costs to draw, relative to convergence.png (bench/plot_phases.py on the paper's
+    # plan: a joint-state figure of 8 panels 0.2 s of CPU), so that the two processes finish together
+    drawn = figs.draw_all(jobs, weights=[5.0] * (len(jobs) - 5) + [1.0, 2.0, 2.5, 1.25, 3.0])
     # the files in the order they were always listed: convergence, joint states, path, profile, speed,
     # then the utilisation
     joint_files = [p for paths in drawn[: len(jobs) - 5] for p in paths]

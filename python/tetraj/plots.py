@@ -9,8 +9,9 @@ limit line is named in a legend with its value; a limit the curve stays far belo
 set the scale (the axis fits the data, and the legend says the limit is off scale, with the peak's
 share of it); a joint that does not move is drawn flat and labelled so; the plan's binding point
 (``binding``: the dict of ``result.json``'s ``"binding"``) is marked. For speed the figures use fixed
-margins (no ``tight_layout``), few ticks, lines decimated to the pixel resolution and a fast PNG
-compression level.
+margins (no ``tight_layout``), titles at a fixed height (``y=1.0``: matplotlib otherwise measures
+every tick label of the axes to place them), few ticks, lines decimated to the pixel resolution and
+a fast PNG compression level.
 """
 
 from __future__ import annotations
@@ -53,6 +54,8 @@ _BINDING_MARK = {
     "linestyle": "None",
 }
 _BINDING_LINE = {"color": "red", "linestyle": "-.", "linewidth": 1.0}
+#: The vertical grid of a panel with no x ticks, as ax.grid(True, alpha=0.3) draws it.
+_TIME_GRID = {"color": "#b0b0b0", "linewidth": 0.8, "alpha": 0.3}
 _DPI = 100
 #: PNG compression (zlib level): 1 writes a figure in a fraction of the default's time, ~20 % larger.
 _PIL_KWARGS = {"compress_level": 1}
@@ -84,6 +87,12 @@ def _locator(**options: Any) -> Any:
     from matplotlib.ticker import MaxNLocator
 
     return MaxNLocator(**options)
+
+
+def _null_locator() -> Any:
+    from matplotlib.ticker import NullLocator
+
+    return NullLocator()
 
 
 def _title(name: str | None, what: str) -> str:
@@ -203,7 +212,7 @@ def fig_convergence(
     ax.xaxis.set_major_locator(_locator(nbins=6, integer=True))
     ax.set_xlabel("iteration j")
     ax.set_ylabel("fitness of global best")
-    ax.set_title(_title(name, "PSO convergence"))
+    ax.set_title(_title(name, "PSO convergence"), y=1.0)
     ax.grid(True, alpha=0.3)
     ax.legend()
     _layout(fig)
@@ -288,7 +297,7 @@ def _joint_state_figure(
             if binding is not None and binding["quantity"] == key and int(binding["joint"]) == j:
                 _mark_binding(ax, t, data[key][:, j], binding)
             _panel_frame(ax, ylabel, t, last=r == len(rows) - 1)
-        axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""))
+        axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""), y=1.0)
     what = "joint " + " and ".join(str(j + 1) for j in joints) + ": " + ", ".join(k for k, _, _ in rows)
     fig.suptitle(_title(name, what + " against t"), fontsize="medium")
     _layout(fig, left=0.75, top=0.6, wgap=0.85, hgap=0.15, grid=(len(rows), len(joints)))
@@ -304,8 +313,11 @@ def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool, legend: bool =
     ax.grid(True, alpha=0.3)
     if last:
         ax.set_xlabel("t [s]")
-    else:
-        ax.tick_params(labelbottom=False)
+    else:  # no x ticks (unlabelled, each one 5 artists to make): the time grid as one collection
+        ax.xaxis.set_major_locator(_null_locator())
+        grid = _locator(nbins=4).tick_values(float(t[0]), float(t[-1]))
+        grid = grid[(grid >= t[0]) & (grid <= t[-1])]
+        ax.vlines(grid, 0, 1, transform=ax.get_xaxis_transform(), **_TIME_GRID)
     if legend and ax.get_legend_handles_labels()[0]:
         lg = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
         box = lg.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
@@ -525,6 +537,21 @@ def _binding_time(ax: Any, binding: Mapping | None, label: bool) -> None:
         ax.axvline(float(binding["t"]), label=binding_label(binding) if label else None, **_BINDING_LINE)
 
 
+def _time_panel(
+    ax: Any,
+    t: np.ndarray,
+    ylabel: str,
+    binding: Mapping | None,
+    label_binding: bool = True,
+    last: bool = True,
+    legend: bool = True,
+) -> None:
+    """The frame of a panel against time (fig_profile, fig_tool_speed, fig_utilisation): the binding
+    instant (in the legend with ``label_binding``), then :func:`_panel_frame`."""
+    _binding_time(ax, binding, label=label_binding)
+    _panel_frame(ax, ylabel, t, last=last, legend=legend)
+
+
 def fig_profile(
     trajectory: Any,
     switching_times: Sequence[float],
@@ -564,9 +591,8 @@ def fig_profile(
         ax = axes[r][0]
         _line(ax, t, np.asarray(getattr(trajectory, key), dtype=float), color="tab:blue", linewidth=1.2)
         _mark_switching(ax, switching_times)
-        _binding_time(ax, binding, label=r == 0)
-        _panel_frame(ax, label, t, last=r == len(rows) - 1)
-    axes[0][0].set_title(_title(name, "path profile (switching times dotted)"), fontsize="medium")
+        _time_panel(ax, t, label, binding, label_binding=r == 0, last=r == len(rows) - 1)
+    axes[0][0].set_title(_title(name, "path profile (switching times dotted)"), fontsize="medium", y=1.0)
     _layout(fig, left=0.85, top=0.4, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
 
@@ -605,13 +631,8 @@ def fig_tool_speed(
     sd, v = (np.asarray(getattr(trajectory, k), dtype=float) for k in ("sd", "tool_speed"))
     _line(ax, t, sd, color="red", linestyle="--", linewidth=1.0, label="planned path speed")
     _line(ax, t, v, color="tab:blue", linewidth=1.2, label="tool speed (executed)")
-    _binding_time(ax, binding, label=True)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("speed [m/s]")
-    ax.set_title(_title(name, "tool speed"))
-    _few_ticks(ax)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="lower center")
+    _time_panel(ax, t, "speed [m/s]", binding)
+    ax.set_title(_title(name, "tool speed"), y=1.0)
     _layout(fig)
     return _save(fig, path)
 
@@ -667,7 +688,7 @@ def fig_utilisation(
     handles: dict[Any, Any] = {}
     for r, (ax, q) in enumerate(zip(axes, rows)):
         in_view = _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
-        _panel_frame(ax, f"|{q}| / limit", t, last=r == len(rows) - 1, legend=False)
+        _time_panel(ax, t, f"|{q}| / limit", binding, last=r == len(rows) - 1, legend=False)
         if in_view:  # 0, 0.5, 1: three ticks (the 4 of MaxNLocator fall on 0.3, 0.6, 0.9)
             ax.set_yticks(np.arange(0.0, ax.get_ylim()[1], 0.5))
         for line in ax.get_lines():  # the first line of each joint, the limit and the binding
@@ -713,7 +734,6 @@ def _utilisation_panel(
         ax.set_ylim(0.0, 1.1 * peak if peak > 0 else 1.0)
         note = f"limit (ratio 1) off scale (peak {peak:.1%} of it)"
         ax.text(0.01, 0.96, note, transform=ax.transAxes, va="top", fontsize=7, color="red")
-    _binding_time(ax, binding, label=True)
     if binding is not None and binding["quantity"] == q:
         j, tb = int(binding["joint"]), float(binding["t"])
         ax.plot([tb], [float(np.interp(tb, t, ratio[:, j]))], **_BINDING_MARK)

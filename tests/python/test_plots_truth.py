@@ -348,6 +348,9 @@ def test_the_utilisation_figure_draws_each_joints_value_over_its_own_limit(saved
             np.testing.assert_allclose(line.get_xdata(), table["t"][idx], rtol=0, atol=1e-9)
             expected = np.abs(table[f"{key}{j + 1}"][idx]) / limits[key][j]
             np.testing.assert_allclose(line.get_ydata(), expected, rtol=1e-9, atol=1e-12, err_msg=(key, j))
+            # 10k samples drawn as ~2k: the peak survives the decimation
+            peak = np.max(np.abs(table[f"{key}{j + 1}"])) / limits[key][j]
+            assert np.max(line.get_ydata()) == pytest.approx(peak, rel=1e-9)
         (one,) = [ln for ln in ax.get_lines() if ln.get_label().startswith("limit (ratio 1)")]
         assert tuple(one.get_ydata()) == (1.0, 1.0)
         assert ax.get_ylim() == pytest.approx((0.0, 1.05), abs=2e-3)  # the binding ratio 1.0000
