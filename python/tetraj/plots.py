@@ -685,26 +685,27 @@ def fig_utilisation(
     width, height, right, top = 9.0, 1.9 * len(rows) + 0.9, 2.95, 0.35
     fig = _new_figure(width, height)
     axes = fig.subplots(len(rows), 1, squeeze=False)[:, 0]
-    handles: dict[Any, Any] = {}
     for r, (ax, q) in enumerate(zip(axes, rows)):
         in_view = _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
         _time_panel(ax, t, f"|{q}| / limit", binding, last=r == len(rows) - 1, legend=False)
         if in_view:  # 0, 0.5, 1: three ticks (the 4 of MaxNLocator fall on 0.3, 0.6, 0.9)
             ax.set_yticks(np.arange(0.0, ax.get_ylim()[1], 0.5))
-        for line in ax.get_lines():  # the first line of each joint, the limit and the binding
-            if not line.get_label().startswith("_"):
-                handles.setdefault(line.get_gid() if line.get_gid() is not None else line.get_label(), line)
-    labels = [_joint_limits(j, rows, limits) if isinstance(j, int) else j for j in handles]
-    fig.legend(
-        list(handles.values()),
-        labels,
-        loc="upper left",
-        bbox_to_anchor=(1 - (right - 0.1) / width, 1 - top / height),
-        fontsize=7,
-    )
+    _utilisation_legend(fig, axes, rows, limits, (1 - (right - 0.1) / width, 1 - top / height))
     axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium", y=1.0)
     _layout(fig, left=0.75, right=right, top=top, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
+
+
+def _utilisation_legend(fig: Figure, axes: Any, rows: Sequence[str], limits: Mapping, anchor: tuple) -> None:
+    """fig_utilisation's one legend, its upper left corner at ``anchor`` (figure fractions): the first
+    line of each joint (its gid) named with its limits, then the limit and the binding instant."""
+    handles: dict[Any, Any] = {}
+    for ax in axes:
+        for line in ax.get_lines():
+            if not line.get_label().startswith("_"):  # matplotlib's "_child3": not for a legend
+                handles.setdefault(line.get_gid() if line.get_gid() is not None else line.get_label(), line)
+    labels = [_joint_limits(j, rows, limits) if isinstance(j, int) else j for j in handles]
+    fig.legend(list(handles.values()), labels, loc="upper left", bbox_to_anchor=anchor, fontsize=7)
 
 
 def _joint_limits(j: int, rows: Sequence[str], limits: Mapping) -> str:
