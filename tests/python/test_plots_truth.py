@@ -379,3 +379,23 @@ def test_utilisation_far_below_the_limits_is_scaled_to_the_data(saved, tmp_path)
     assert [t.get_text() for t in ax.texts] == ["limit (ratio 1) off scale (peak 2.0% of it)"]
     assert ax.get_ylim() == pytest.approx((0.0, 0.022), abs=1e-15)
     np.testing.assert_array_equal(ax.get_lines()[1].get_ydata(), 0.01 * WAVE)
+
+
+def test_utilisation_has_a_jerk_panel_with_a_jerk_limit_and_marks_a_jerk_binding(saved, tmp_path):
+    ratios = {q: np.column_stack([k * WAVE, 0.5 * k * WAVE]) for q, k in (("qd", 0.9), ("qddd", 1.0))}
+    limits = {"qd": np.array([1.0, 2.0]), "qddd": np.array([6.0, 3.0])}
+    binding = {"quantity": "qddd", "joint": 0, "ratio": 1.0, "t": 0.5, "s": 0.1}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", binding=binding)
+    qd, qddd = saved[0].get_axes()
+    assert (qd.get_ylabel(), qddd.get_ylabel()) == ("|qd| / limit", "|qddd| / limit")
+    (figure_legend,) = saved[0].legends
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 1 rad/s, 6 rad/s^3",
+        "joint 2: 2 rad/s, 3 rad/s^3",
+        "limit (ratio 1)",
+        "binding: qddd of joint 1, ratio 1.0000 at t = 0.500 s",
+    ]
+    # the binding point on joint 1's jerk ratio at t = 0.5 s (sin(pi / 2) = 1), none on qd
+    (point,) = [ln for ln in qddd.get_lines() if ln.get_marker() == "o"]
+    assert (point.get_xdata()[0], point.get_ydata()[0]) == (0.5, 1.0)
+    assert not [ln for ln in qd.get_lines() if ln.get_marker() == "o"]
