@@ -66,3 +66,12 @@ def test_plan_reports_time_by_phase(run_cli, tmp_path):
     assert set(timings) >= {"import", "set-up", "optimisation", "verification", "total"}
     parts = sum(v for k, v in timings.items() if k != "total")
     assert all(v >= 0 for v in timings.values()) and parts <= timings["total"] + 1e-6
+
+
+def test_plot_phases_quick_times_every_figure_of_the_plan(tmp_path):
+    doc = run_quick("plot_phases.py", tmp_path / "plots.json")
+    files = ["joint_states_1_2", "joint_states_3_4", "joint_states_5_6", "convergence", "path_3d"]
+    files += ["profile", "tool_speed", "utilisation"]  # in the order they are drawn
+    phases = [f"{f}.png {phase}" for f in files for phase in ("build", "savefig")]
+    assert list(doc) == ["import matplotlib", *phases, "total"]
+    assert all(seconds >= 0 for seconds in doc.values())
