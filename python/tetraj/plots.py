@@ -657,9 +657,11 @@ def fig_utilisation(
     1.5 rad/s^2, 10 N m"``, in the panels' order; a limit that is not finite is left out, and so is
     that joint's line in its panel), the limit, the dashed red line at ratio 1 (``"limit (ratio
     1)"``), and the binding instant, a dash-dotted red line in every panel (the binding point a hollow
-    circle on its joint's line). A panel whose peak stays below LIMIT_IN_VIEW of the limit is scaled to
-    the data and says so (``"limit (ratio 1) off scale (peak 2.0% of it)"``). Each line is labelled
-    ``"joint 1 (limit 1 rad/s)"`` (not drawn).
+    circle in its quantity's panel, at the binding ratio: the verification's peak, which a spike
+    between two samples may put above the drawn line). A panel whose peak stays below LIMIT_IN_VIEW of
+    the limit is scaled to the data and says so (``"limit (ratio 1) off scale (peak 2.0% of it)"``).
+    Each line is labelled ``"joint 1 (limit 1 rad/s)"`` (not drawn). The figure is as wide as the
+    panels and the legend beside them.
 
     Parameters
     ----------
@@ -682,30 +684,42 @@ def fig_utilisation(
     """
     t = np.asarray(t, dtype=float)
     rows = [q for q in _UTILISATION_ROWS if q in ratios]
-    width, height, right, top = 9.0, 1.9 * len(rows) + 0.9, 2.95, 0.35
-    fig = _new_figure(width, height)
+    left, panel, height, top = 0.75, 5.3, 1.9 * len(rows) + 0.9, 0.35  # [in]
+    fig = _new_figure(9.0, height)
     axes = fig.subplots(len(rows), 1, squeeze=False)[:, 0]
     for r, (ax, q) in enumerate(zip(axes, rows)):
         in_view = _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
         _time_panel(ax, t, f"|{q}| / limit", binding, last=r == len(rows) - 1, legend=False)
         if in_view:  # 0, 0.5, 1: three ticks (the 4 of MaxNLocator fall on 0.3, 0.6, 0.9)
             ax.set_yticks(np.arange(0.0, ax.get_ylim()[1], 0.5))
-    _utilisation_legend(fig, axes, rows, limits, (1 - (right - 0.1) / width, 1 - top / height))
+    legend = _utilisation_legend(fig, axes, rows, limits, (left + panel + 0.1, height - top))
+    # the figure as wide as the panels and the legend beside them (its labels' lengths vary)
+    right = 0.2 + legend.get_window_extent(fig.canvas.get_renderer()).width / fig.dpi
+    fig.set_size_inches(left + panel + right, height)
     axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium", y=1.0)
-    _layout(fig, left=0.75, right=right, top=top, hgap=0.15, grid=(len(rows), 1))
+    _layout(fig, left=left, right=right, top=top, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
 
 
-def _utilisation_legend(fig: Figure, axes: Any, rows: Sequence[str], limits: Mapping, anchor: tuple) -> None:
-    """fig_utilisation's one legend, its upper left corner at ``anchor`` (figure fractions): the first
-    line of each joint (its gid) named with its limits, then the limit and the binding instant."""
+def _utilisation_legend(fig: Figure, axes: Any, rows: Sequence[str], limits: Mapping, anchor: tuple) -> Any:
+    """fig_utilisation's one legend, its upper left corner at ``anchor`` (inches from the figure's lower
+    left): the first line of each joint (its gid) named with its limits, then the limit and the binding
+    instant."""
     handles: dict[Any, Any] = {}
     for ax in axes:
         for line in ax.get_lines():
             if not line.get_label().startswith("_"):  # matplotlib's "_child3": not for a legend
                 handles.setdefault(line.get_gid() if line.get_gid() is not None else line.get_label(), line)
     labels = [_joint_limits(j, rows, limits) if isinstance(j, int) else j for j in handles]
-    fig.legend(list(handles.values()), labels, loc="upper left", bbox_to_anchor=anchor, fontsize=7)
+    return fig.legend(
+        list(handles.values()),
+        labels,
+        loc="upper left",
+        bbox_to_anchor=anchor,
+        bbox_transform=fig.dpi_scale_trans,
+        borderaxespad=0.0,
+        fontsize=7,
+    )
 
 
 def _joint_limits(j: int, rows: Sequence[str], limits: Mapping) -> str:
@@ -736,8 +750,9 @@ def _utilisation_panel(
         note = f"limit (ratio 1) off scale (peak {peak:.1%} of it)"
         ax.text(0.01, 0.96, note, transform=ax.transAxes, va="top", fontsize=7, color="red")
     if binding is not None and binding["quantity"] == q:
-        j, tb = int(binding["joint"]), float(binding["t"])
-        ax.plot([tb], [float(np.interp(tb, t, ratio[:, j]))], **_BINDING_MARK)
+        # at the verification's ratio: a jerk spike narrower than the samples' spacing has its peak
+        # between two samples, where the drawn line does not reach it
+        ax.plot([float(binding["t"])], [float(binding["ratio"])], **_BINDING_MARK)
     return in_view
 
 

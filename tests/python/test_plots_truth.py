@@ -399,3 +399,17 @@ def test_utilisation_has_a_jerk_panel_with_a_jerk_limit_and_marks_a_jerk_binding
     (point,) = [ln for ln in qddd.get_lines() if ln.get_marker() == "o"]
     assert (point.get_xdata()[0], point.get_ydata()[0]) == (0.5, 1.0)
     assert not [ln for ln in qd.get_lines() if ln.get_marker() == "o"]
+
+
+def test_the_utilisation_legend_fits_beside_the_panels_whatever_its_labels(saved, tmp_path):
+    ratios = {q: np.column_stack([0.9 * WAVE, 0.5 * WAVE]) for q in ("qd", "qdd", "tau", "qddd")}
+    limits = {q: np.array([1234.5678, 0.00123456]) for q in ratios}  # long labels: 4 limits each
+    binding = {"quantity": "tau", "joint": 1, "ratio": 0.5, "t": 0.5, "s": 0.1}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", name="a long robot name", binding=binding)
+    (fig,) = saved
+    fig.canvas.draw()
+    (lg,) = fig.legends
+    assert lg.get_texts()[0].get_text() == "joint 1: 1235 rad/s, 1235 rad/s^2, 1235 N m, 1235 rad/s^3"
+    box = lg.get_window_extent()
+    assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1 and box.y0 >= fig.bbox.y0  # not clipped
+    assert all(box.x0 > ax.get_window_extent().x1 for ax in fig.get_axes())  # beside the panels
