@@ -295,7 +295,8 @@ def _joint_state_figure(
             ax = axes[r][c]
             _joint_state_panel(ax, t, data[key][:, j], (key, limit_key), limits, j, still)
             if binding is not None and binding["quantity"] == key and int(binding["joint"]) == j:
-                _mark_binding(ax, t, data[key][:, j], binding)
+                limit = np.asarray(limits[key], dtype=float)[j] if key in limits else np.inf
+                _mark_binding(ax, t, data[key][:, j], binding, limit)
             _panel_frame(ax, ylabel, t, last=r == len(rows) - 1)
         axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""), y=1.0)
     what = "joint " + " and ".join(str(j + 1) for j in joints) + ": " + ", ".join(k for k, _, _ in rows)
@@ -437,10 +438,14 @@ def _fit_to(ax: Any, y: np.ndarray) -> None:
     ax.set_ylim(lo - pad, hi + pad)
 
 
-def _mark_binding(ax: Any, t: np.ndarray, y: np.ndarray, binding: Mapping) -> None:
-    """The binding point on its curve: (t, the value at t)."""
+def _mark_binding(ax: Any, t: np.ndarray, y: np.ndarray, binding: Mapping, limit: float) -> None:
+    """The binding point: at t, the binding ratio times ``limit`` with the sign of the curve there (the
+    verification's peak: a spike between two samples, of the jerk, has it above the drawn line)."""
     tb = float(binding["t"])
-    ax.plot([tb], [float(np.interp(tb, t, y))], label=binding_label(binding), **_BINDING_MARK)
+    value = float(np.interp(tb, t, y))
+    if np.isfinite(limit):
+        value = float(np.copysign(float(binding["ratio"]) * limit, value))
+    ax.plot([tb], [value], label=binding_label(binding), **_BINDING_MARK)
 
 
 def fig_path_3d(

@@ -138,6 +138,15 @@ def test_the_binding_point_is_marked_on_its_curve(saved, tmp_path):
     assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (1.5, pytest.approx(-0.9, abs=1e-15))
 
 
+def test_the_binding_point_is_at_the_verifications_ratio_where_the_samples_miss_the_peak(saved, tmp_path):
+    # the verification's denser samples found 0.95 of the qd limit at t = 0.525 s, where the drawn
+    # samples have 0.9 sin(0.525 pi) = 0.897 (a spike between two samples)
+    binding = {"quantity": "qd", "joint": 0, "ratio": 0.95, "t": 0.525, "s": 0.1}
+    plots.fig_joint_states(two_joints(), LIMITS, tmp_path, binding=binding)
+    (mark,) = [ln for ln in saved[0].get_axes()[2].get_lines() if ln.get_label().startswith("binding")]
+    assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (0.525, pytest.approx(0.95 * 1.0, abs=1e-15))
+
+
 def test_long_lines_are_decimated_to_the_pixels_keeping_every_peak():
     x = np.linspace(0.0, 1.0, 20001)
     y = np.sin(40 * x)
