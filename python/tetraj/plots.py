@@ -236,7 +236,7 @@ def fig_joint_states(
     LIMIT_IN_VIEW of is off scale (``"limit ±3.14 rad/s off scale (peak 3.2% of it)"``, the axis fits
     the data). A joint whose q stays within MOTIONLESS_TOL of q0 is drawn flat (q = q0, qd = qdd =
     qddd = 0) and its q line labelled ``"joint j does not move (q = q0 rad)"``. ``binding`` is marked
-    on its panel at (t, value at t).
+    on its panel at (t, ratio x limit with the sign of the curve at t).
 
     Parameters
     ----------
