@@ -267,8 +267,9 @@ void bind_path_class(py::module_& m) {
           [](const Path& p, std::shared_ptr<Orientation> ori) { return p.with_orientation(std::move(ori)); },
           py::arg("orientation"), "The same geometry with another orientation law.")
       .def("with_leads", &Path::with_leads, py::arg("lead_in"), py::arg("lead_out"),
-           "This path (the seam) with lead-in / lead-out lines [m] tangent to its ends, the tool orientation "
-           "held on them (0: none).")
+           "This path (the seam) with a lead-in and a lead-out: each a length [m] (a line tangent to the "
+           "seam's end; 0: none) or a list of segments ending at the seam's start / starting at its end, "
+           "tangent to it; the tool orientation held on them.")
       .def_property_readonly("seam_begin", &Path::seam_begin,
                              "s at the start of the seam [m] (0 without leads)")
       .def_property_readonly("seam_end", &Path::seam_end,

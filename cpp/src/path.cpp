@@ -26,13 +26,17 @@ void check_keys_on_path(const Orientation& orientation, double length) {
                num(s[i]));
 }
 
-// The refusal of a joint that !accepted(j): a gap or a turn between segments k and k+1.
+}  // namespace
+
+namespace detail {
+
+// The refusal of a joint that !accepted(j): a gap or a turn between segments k and k+1 of `list`.
 [[noreturn]] void refuse_joint(const std::vector<std::shared_ptr<const Segment>>& segments,
-                               const SegmentJoint& j) {
+                               const SegmentJoint& j, const std::string& list) {
   const size_t k = static_cast<size_t>(j.index);
   // (printed labels are 1-based, as in every other message and in `tetraj check`; the field keeps
   // the 0-based index of the argument list)
-  const std::string field = "Path.segments[" + std::to_string(k + 1) + "]";
+  const std::string field = list + "[" + std::to_string(k + 1) + "]";
   const std::string names = "segment " + std::to_string(k + 1) + " (" + segments[k]->kind() +
                             ") and segment " + std::to_string(k + 2) + " (" + segments[k + 1]->kind() + ")";
   if (j.gap > kPathMaxGap) {
@@ -49,7 +53,7 @@ void check_keys_on_path(const Orientation& orientation, double length) {
                   "joint acceleration; round it, e.g. with waypoints and a blend radius > 0)");
 }
 
-}  // namespace
+}  // namespace detail
 
 Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
            std::shared_ptr<const Orientation> orientation)
@@ -63,7 +67,7 @@ Path::Path(std::vector<std::shared_ptr<const Segment>> segments,
     boundaries_.push_back(boundaries_.back() + segments_[k]->length());
   }
   for (const SegmentJoint& j : tangent_continuity(segments_))
-    if (!accepted(j)) refuse_joint(segments_, j);
+    if (!accepted(j)) detail::refuse_joint(segments_, j, "Path.segments");
   check_keys_on_path(*orientation_, length());
 }
 

@@ -2,9 +2,12 @@
 // num(): what check.hpp's vocabulary lacks for geometry (it holds no Eigen types).
 #pragma once
 
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "check.hpp"
+#include "tetraj/segment.hpp"
 #include "tetraj/types.hpp"
 
 namespace tetraj::detail {
@@ -27,5 +30,10 @@ inline std::string num_apart(double v, const std::string& other) {
     if (num(v, digits) != other) return num(v, digits);
   return num(v);
 }
+
+/// Refuses a joint that !accepted(j) between segments j.index and j.index + 1 of a list (path.cpp): the
+/// field is `list` + "[j.index + 1]" (e.g. "Path.segments[2]"), the message gives the gap or the turn.
+[[noreturn]] void refuse_joint(const std::vector<std::shared_ptr<const Segment>>& segments,
+                               const SegmentJoint& j, const std::string& list);
 
 }  // namespace tetraj::detail

@@ -29,11 +29,14 @@ def _plans_feasibly(cfg: dict, leads: tuple[float, float], factor: float) -> boo
 def leads_needed(problem: Any, rel_tol: float = 0.02) -> dict | None:
     """The shortest leads (both scaled by one factor, to ``rel_tol``) with which the problem's own
     configuration plans feasibly in mode seam: ``{"lead_in", "lead_out", "plans"}`` [m], with
-    ``"reachable": False`` when longer leads leave the reach first; None when the mode is not seam or
-    even 256 times the leads do not plan feasibly."""
+    ``"reachable": False`` when longer leads leave the reach first; None when the mode is not seam, a
+    lead is given as explicit segments (their shape is the user's: not scaled) or even 256 times the
+    leads do not plan feasibly."""
     cfg = problem.config
     leads = (cfg["path"]["lead_in"], cfg["path"]["lead_out"])
-    if cfg["mode"]["uniform"] != "seam" or min(leads) <= 0.0:
+    if cfg["mode"]["uniform"] != "seam" or not all(isinstance(x, float) for x in leads):
+        return None
+    if min(leads) <= 0.0:
         return None
     plans, bad, good = 0, 1.0, 2.0
     for _ in range(MAX_DOUBLINGS):

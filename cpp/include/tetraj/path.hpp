@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <variant>
 #include <vector>
 
 #include "tetraj/blend.hpp"
@@ -53,13 +54,21 @@ class Path {
   /// The same geometry with another orientation law (e.g. one keyed on waypoint_s()).
   Path with_orientation(std::shared_ptr<const Orientation> orientation) const;
 
-  /// This path (the seam) with a lead-in line of length lead_in [m] ending at its start and a lead-out
-  /// line of length lead_out starting at its end, both tangent to it (0: none). On a lead the tool
-  /// orientation is held at the seam's end orientation (its derivatives zero; a seam whose orientation
-  /// turns at an end, omega'(s) != 0 there, is refused: the joint speeds would jump). The seam keeps its
-  /// own orientation law, shifted by lead_in; waypoint_s() and the seam interval are shifted likewise.
-  /// @throws InputError ("Path.lead_in" / "Path.lead_out") for a length not finite or < 0, or a turning end.
-  Path with_leads(double lead_in, double lead_out) const;
+  /// A lead: a length [m] (a line of that length tangent to the seam's end; 0: none) or explicit
+  /// segments (at least one, joined tangent-continuously as in a Path).
+  using Lead = std::variant<double, std::vector<std::shared_ptr<const Segment>>>;
+
+  /// This path (the seam) with a lead-in ending at its start and a lead-out starting at its end. A length
+  /// gives a line tangent to the seam's end; explicit segments must end exactly at the seam's start
+  /// (lead-in) / start at its end (lead-out), gap <= kPathMaxGap, and meet it tangentially, angle <=
+  /// kPathMaxTurn (the rule between a Path's segments). On a lead the tool orientation is held at the
+  /// seam's end orientation (its derivatives zero; a seam whose orientation turns at an end, omega'(s) != 0
+  /// there, is refused: the joint speeds would jump). The seam keeps its own orientation law, shifted by
+  /// the lead-in's length; waypoint_s() and the seam interval are shifted likewise.
+  /// @throws InputError ("Path.lead_in" / "Path.lead_out", "Path.lead_in[k]" for a joint inside a lead)
+  ///         for a length not finite or < 0, an empty segment list, a gap or a kink at a join, or a
+  ///         turning end.
+  Path with_leads(const Lead& lead_in, const Lead& lead_out) const;
   /// The seam: [seam_begin(), seam_end()] (without leads: [0, length()]).
   double seam_begin() const { return seam_begin_; }
   double seam_end() const { return seam_end_ < 0.0 ? length() : seam_end_; }

@@ -170,18 +170,11 @@ def _segment_end(segment: Any) -> np.ndarray:
     return np.asarray(segment.eval(segment.length()).p, dtype=float)
 
 
-@_rethrow("path")
-def build_segments(path: Mapping) -> list:
-    """The core segments of a resolved ``[path]`` section, without building (or checking) the path.
-
-    For ``type = "segments"`` these are the segments as given (arc3 and waypoints entries expanded),
-    so that :func:`tetraj._core.tangent_continuity` can report how they meet even when
-    :class:`tetraj._core.Path` would refuse them; for the other types, the segments of the path.
-    """
-    if path["type"] != "segments":
-        return list(_build_geometry(path).segments())
+def _core_segments(entries: list, prefix: str) -> list:
+    """The core segments of resolved segment tables (arc3 and waypoints entries expanded); an error of
+    entry i is named ``PREFIX[i]...``."""
     segments: list = []
-    for i, seg in enumerate(path["segments"]):
+    for i, seg in enumerate(entries):
         kind = seg["kind"]
         try:
             if kind == "line":
@@ -204,13 +197,31 @@ def build_segments(path: Mapping) -> list:
                 radii = seg["blend_radius"] if "blend_radius" in seg else seg["blend_radii"]
                 segments.extend(_core.blend_waypoints(np.asarray(seg["points"], dtype=float), radii, False))
         except ValueError as e:
-            raise (
-                segment_error(e, f"path.segments[{i}]") or ConfigError(f"path.segments[{i}] ({kind}): {e}")
-            ) from e
+            raise segment_error(e, f"{prefix}[{i}]") or ConfigError(f"{prefix}[{i}] ({kind}): {e}") from e
+    return segments
+
+
+@_rethrow("path")
+def build_segments(path: Mapping) -> list:
+    """The core segments of a resolved ``[path]`` section, without building (or checking) the path.
+
+    For ``type = "segments"`` these are the segments as given (arc3 and waypoints entries expanded),
+    so that :func:`tetraj._core.tangent_continuity` can report how they meet even when
+    :class:`tetraj._core.Path` would refuse them; for the other types, the segments of the path.
+    """
+    if path["type"] != "segments":
+        return list(_build_geometry(path).segments())
+    segments = _core_segments(path["segments"], "path.segments")
     # G2 transitions at the line/arc junctions (0: none; anything else, negative too, checked by the core)
     if path["junction_blend"] != 0.0:
         segments = _core.blend_line_arc_junctions(segments, path["junction_blend"])[0]
     return segments
+
+
+def _lead(path: Mapping, key: str) -> float | list:
+    """A lead for Path.with_leads: the length, or the core segments of its tables."""
+    lead = path[key]
+    return lead if isinstance(lead, float) else _core_segments(lead, f"path.{key}")
 
 
 def _corner_blend(path: Mapping) -> dict:
@@ -259,7 +270,7 @@ def build_path(path: Mapping) -> _core.Path:
         geometry = geometry.with_orientation(build_orientation(path["orientation"], geometry))
     if path["lead_in"] == 0.0 and path["lead_out"] == 0.0:
         return geometry
-    return geometry.with_leads(path["lead_in"], path["lead_out"])
+    return geometry.with_leads(_lead(path, "lead_in"), _lead(path, "lead_out"))
 
 
 @_rethrow("ik")

@@ -38,6 +38,8 @@ _CORE_FIELDS = {
     "TimingBox.seam_lead": "path.lead_in",
     "Path.lead_in": "path.lead_in",
     "Path.lead_out": "path.lead_out",
+    "Path.lead_in[]": "path.lead_in[]",
+    "Path.lead_out[]": "path.lead_out[]",
     "RobotSpec.dh[].alpha": "robot.dh[]",
     "RobotSpec.dh[].a": "robot.dh[]",
     "RobotSpec.dh[].d": "robot.dh[]",

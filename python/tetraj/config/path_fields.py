@@ -7,7 +7,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from .degrees import _DegTwin, is_twin, twin_value
-from .errors import ConfigError, _fail
+from .errors import ConfigError, _fail, _is_number
 from .fields import _Field, _Float, _Int, _Matrix3, _numbers, _Rows, _Vec
 
 
@@ -123,6 +123,22 @@ class _Segments(_TableList):
             seg.pop("blend_radii", None)
             seg.update(_resolve_radii(item, k, ctx))
         return seg
+
+
+class _Lead(_Field):
+    """``path.lead_in`` / ``path.lead_out``: a length [m] (a line tangent to the seam's end, 0: none) or
+    a list of segment tables as in ``[[path.segments]]``. The core checks the values: a length >= 0, the
+    segments meeting the seam at its end point and tangent (Path.with_leads)."""
+
+    def describe(self, ctx: dict | None = None) -> str:
+        return "a length [m] or a list of segment tables as in path.segments"
+
+    def convert(self, value: Any, key: str, ctx: dict) -> float | list[dict]:
+        if isinstance(value, (list, tuple)):
+            return _Segments().convert(value, key, ctx)
+        if not _is_number(value):
+            raise _fail(key, self.describe(), value)
+        return float(value)
 
 
 class _OrientationKeys(_TableList):

@@ -27,7 +27,7 @@ from .fields import (
     _Vec,
 )
 from .mirror import mirror
-from .path_fields import _OrientationKeys, _Radii, _Segments
+from .path_fields import _Lead, _OrientationKeys, _Radii, _Segments
 
 _INF = math.inf
 
@@ -127,14 +127,16 @@ SCHEMA: dict[str, Any] = {
         "junction_blend": _Float(
             0.0, "line replaced by a G2 transition at each line/arc junction [m] (0: none)"
         ),
-        # Lengths checked by the core (Path.with_leads): docs/modes.md, "The process window".
-        "lead_in": _Float(
+        # Values checked by the core (Path.with_leads): docs/modes.md, "The process window".
+        "lead_in": _Lead(
             0.0,
-            "lead-in [m]: a line ending at the seam's start, tangent to it, orientation held (0: none)",
+            "lead-in: a length [m] (a line ending at the seam's start, tangent to it; 0: none) or segments "
+            "ending there, tangent; orientation held",
         ),
-        "lead_out": _Float(
+        "lead_out": _Lead(
             0.0,
-            "lead-out [m]: a line starting at the seam's end, tangent to it, orientation held (0: none)",
+            "lead-out: a length [m] (a line starting at the seam's end, tangent to it; 0: none) or segments "
+            "starting there, tangent; orientation held",
         ),
         "orientation": {
             "kind": _Str("constant", "orientation law", choices=("constant", "interpolated")),
