@@ -254,6 +254,32 @@ TEST(Path, BadInputsNameTheField) {
   }
 }
 
+// Leads as segments: the seam's start / end point and tangent, else a refusal naming the lead; a length
+// lead is the line of the explicit form (the same path).
+TEST(Path, LeadSegmentsMeetTheSeamTangentially) {
+  using Segs = std::vector<std::shared_ptr<const Segment>>;
+  const Path seam(Segs{std::make_shared<LineSegment>(Vector3(0, 0, 0), Vector3(0.1, 0, 0))}, down());
+  const Path::Lead in = Segs{std::make_shared<LineSegment>(Vector3(-0.02, 0, 0), Vector3(0, 0, 0))};
+  const Path::Lead out = Segs{std::make_shared<LineSegment>(Vector3(0.1, 0, 0), Vector3(0.13, 0, 0))};
+  const Path led = seam.with_leads(in, out);
+  EXPECT_DOUBLE_EQ(led.seam_begin(), 0.02);
+  EXPECT_NEAR(led.seam_end(), 0.12, 1e-15);
+  EXPECT_EQ(led.num_segments(), 3);
+  const Path by_length = seam.with_leads(0.02, 0.03);
+  for (double s : {0.0, 0.01, 0.07, 0.13, 0.15})
+    EXPECT_LT((led.eval(s).point.p - by_length.eval(s).point.p).norm(), 1e-15) << s;
+  const Path::Lead gap = Segs{std::make_shared<LineSegment>(Vector3(-0.02, 0, 0), Vector3(-1e-8, 0, 0))};
+  const Path::Lead kink = Segs{std::make_shared<LineSegment>(Vector3(-0.02, -0.01, 0), Vector3(0, 0, 0))};
+  const Path::Lead gap_out = Segs{std::make_shared<LineSegment>(Vector3(0.1, 1e-8, 0), Vector3(0.1, 0.1, 0))};
+  EXPECT_EQ(field_of([&] { seam.with_leads(gap, 0.0); }), "Path.lead_in");
+  EXPECT_EQ(field_of([&] { seam.with_leads(kink, 0.0); }), "Path.lead_in");
+  EXPECT_EQ(field_of([&] { seam.with_leads(0.0, gap_out); }), "Path.lead_out");
+  EXPECT_EQ(field_of([&] { seam.with_leads(Segs{}, 0.0); }), "Path.lead_in");
+  // a gap just inside the tolerance is accepted (the rule between a path's segments)
+  const Path::Lead close = Segs{std::make_shared<LineSegment>(Vector3(-0.02, 0, 0), Vector3(-5e-10, 0, 0))};
+  EXPECT_NO_THROW(seam.with_leads(close, 0.0));
+}
+
 TEST(ArcSegment, FollowsTheHeaderFormula) {
   const Vector3 C(1, 2, 3), start = C + Vector3(0, 0, 0.2), W(1, 0, 0);
   const ArcSegment arc(C, start, W, kPi / 3);

@@ -547,6 +547,18 @@ def _(tmp):
     _build({"path.lead_in": -0.01})
 
 
+@case("lead-gap", "a lead-in given as segments that does not end at the seam's start (checked by the core)")
+def _(tmp):
+    lead = [{"kind": "line", "start": [0.2, -0.12, -0.02], "end": [0.25, -0.12, -0.019]}]
+    tetraj.load(REPO / "examples" / "weld_seam.toml", {"path.lead_in": lead})
+
+
+@case("lead-kink", "a lead-in given as segments that meets the seam with a kink (checked by the core)")
+def _(tmp):
+    lead = [{"kind": "line", "start": [0.25, -0.15, -0.02], "end": [0.25, -0.12, -0.02]}]
+    tetraj.load(REPO / "examples" / "weld_seam.toml", {"path.lead_in": lead})
+
+
 @case("seam-without-leads", 'mode.uniform = "seam" on a path without leads')
 def _(tmp):
     tetraj.load(PAPER, ["mode.uniform=seam"]).optimize()

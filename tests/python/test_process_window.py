@@ -147,6 +147,139 @@ def test_plan_reports_the_process_window_and_the_box_bound(run_cli, tmp_path):
     assert "Seam: s = 0.0300" in r.stdout
 
 
+# ---- leads given as explicit segments -----------------------------------------------------------
+
+#: A lead-in of a line and a quarter arc (radius 5 cm, clockwise about +z) ending at the weld seam's
+#: start (0.25, -0.12, -0.02) tangent to it (+x), and a lead-out line from its end (0.45, 0.10, -0.02)
+#: along its tangent (+y): lengths 0.05 + 0.05 pi / 2 and 0.03 m.
+LEAD_LINE = {"kind": "line", "start": [0.20, -0.22, -0.02], "end": [0.20, -0.17, -0.02]}
+LEAD_ARC = {
+    "kind": "arc",
+    "centre": [0.25, -0.17, -0.02],
+    "start": [0.20, -0.17, -0.02],
+    "normal": [0.0, 0.0, -1.0],
+    "angle_deg": 90.0,
+}
+LEAD_OUT = {"kind": "line", "start": [0.45, 0.10, -0.02], "end": [0.45, 0.13, -0.02]}
+L_IN, L_OUT = 0.05 + 0.05 * np.pi / 2, 0.03
+
+
+def _weld_leads(**overrides) -> tetraj.Problem:
+    sets = {"pso.swarm_size": 20, "pso.iterations": 30, "path.lead_in": [LEAD_LINE, LEAD_ARC]}
+    return tetraj.load(WELD, {**sets, "path.lead_out": [LEAD_OUT], **overrides})
+
+
+def _on_lead_segments(p: np.ndarray, s: np.ndarray, seam_end: float) -> np.ndarray:
+    """Distance of each point p (at arc length s) to the given lead segment it should lie on: the
+    line x = 0.20, the arc |p - centre| = 0.05 or the lead-out line x = 0.45 (all in z = -0.02)."""
+    line, arc, out = s < 0.05, (s > 0.05) & (s < L_IN), s > seam_end
+    d = np.full(len(s), np.nan)
+    d[line] = np.hypot(p[line, 0] - 0.20, p[line, 2] + 0.02)
+    d[arc] = np.hypot(np.linalg.norm(p[arc, :2] - [0.25, -0.17], axis=1) - 0.05, p[arc, 2] + 0.02)
+    d[out] = np.hypot(p[out, 0] - 0.45, p[out, 2] + 0.02)
+    return d[line | arc | out]
+
+
+def test_explicit_lead_segments_are_the_path_before_and_after_the_seam():
+    problem, seam = _weld_leads(), _weld().path
+    path = problem.path
+    assert (path.seam_begin, path.length - path.seam_end) == pytest.approx((L_IN, L_OUT), abs=1e-12)
+    assert path.length == pytest.approx(seam.length + L_IN + L_OUT, abs=1e-12)
+    s = np.linspace(0.0, path.length, 2001)
+    p = np.array([path.eval(x).p for x in s])
+    assert np.abs(_on_lead_segments(p, s, path.seam_end)).max() < 1e-12
+    np.testing.assert_allclose(path.eval(0.0).p, LEAD_LINE["start"], atol=1e-12)
+    np.testing.assert_allclose(path.eval(path.length).p, LEAD_OUT["end"], atol=1e-12)
+    np.testing.assert_allclose(path.eval(L_IN + 0.1).p, seam.eval(0.1).p, atol=1e-12)
+    # the tool orientation is held on the leads, at the seam's end orientations (constant here)
+    for x in (0.0, 0.03, 0.1, path.seam_end + 0.01, path.length):
+        np.testing.assert_allclose(path.eval(x).R, seam.eval(0.0).R, atol=1e-12)
+
+
+def test_a_plan_follows_the_explicit_leads_and_marks_exactly_the_seam(tmp_path):
+    """FK of the exported q lies on the given lead segments; the seam column switches at s = L_IN and
+    s = s_e - L_OUT; the TCP speed is 0.05 m/s within 0.1 % over the seam."""
+    from tetraj.export import stream_trajectory
+
+    problem = _weld_leads(**{"mode.uniform": "seam"})
+    result = problem.optimize(cruise_speed=0.05)
+    assert result.feasible
+    csv = stream_trajectory(problem, result.x, tmp_path / "trajectory.csv", rate=1000.0)
+    rows = np.genfromtxt(csv, delimiter=",", names=True)
+    robot = _oracle_robot(problem)
+    q = np.column_stack([rows[f"q{j + 1}"] for j in range(6)])
+    p = np.array([dh_fk(robot, qi)[:3, 3] for qi in q])
+    s = rows["s"]
+    s_end = problem.path_length - L_OUT
+    assert np.abs(_on_lead_segments(p, s, s_end)).max() < 1e-8
+    on = rows["seam"] == 1.0
+    first, last = np.flatnonzero(on)[[0, -1]]
+    assert s[first - 1] < L_IN <= s[first] and s[last] <= s_end < s[last + 1]
+    assert np.all(on[first : last + 1])
+    t = rows["t"]
+    speed = np.linalg.norm(p[2:] - p[:-2], axis=1) / (t[2:] - t[:-2])
+    np.testing.assert_allclose(speed[on[1:-1]], 0.05, rtol=1e-3)
+
+
+@pytest.mark.parametrize(
+    ("key", "lead", "message"),
+    [
+        (
+            "path.lead_in",
+            [{"kind": "line", "start": [0.2, -0.12, -0.02], "end": [0.25, -0.12, -0.019]}],
+            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m (gap <= 1e-9 m), "
+            "got an end at [0.25, -0.12, -0.019] m (gap 0.001 m)",
+        ),
+        (
+            "path.lead_in",
+            [{"kind": "line", "start": [0.25, -0.15, -0.02], "end": [0.25, -0.12, -0.02]}],
+            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m tangent to the "
+            "seam (angle <= 1e-6 rad: a kink needs infinite joint acceleration), got a turn of 1.5708 rad (90 deg) "
+            "from the lead's tangent [0, 1, 0] to the seam's [1, 0, 0]",
+        ),
+        (
+            "path.lead_out",
+            [{"kind": "line", "start": [0.45, 0.101, -0.02], "end": [0.45, 0.13, -0.02]}],
+            "path.lead_out: expected the lead-out to start at the seam's end [0.45, 0.1, -0.02] m (gap <= 1e-9 m), "
+            "got a start at [0.45, 0.101, -0.02] m (gap 0.001 m)",
+        ),
+    ],
+)
+def test_a_lead_that_does_not_meet_the_seam_is_refused(key, lead, message):
+    with pytest.raises(tetraj.ConfigError) as e:
+        tetraj.load(WELD, {key: lead})
+    assert str(e.value) == message
+
+
+def test_a_kink_inside_a_lead_names_its_segment():
+    kinked = [
+        {"kind": "line", "start": [0.20, -0.25, -0.02], "end": [0.20, -0.17, -0.02]},
+        {"kind": "line", "start": [0.20, -0.17, -0.02], "end": [0.25, -0.12, -0.02]},
+    ]
+    with pytest.raises(
+        tetraj.ConfigError, match=r"^path\.lead_in\[1\]: the tangent turns by 0\.7853981634 rad"
+    ):
+        tetraj.load(WELD, {"path.lead_in": kinked})
+
+
+def test_an_unreachable_lead_reports_where():
+    """The leads are checked for reachability like the seam: the IK error gives s and the segment."""
+    far = {"kind": "line", "start": [-1.5, -0.12, -0.02], "end": [0.25, -0.12, -0.02]}
+    with pytest.raises(tetraj.PathError, match=r"^IK failed at s=0 m \(segment 1, line\)") as e:
+        tetraj.load(WELD, {"path.lead_in": [far]}).optimize()
+    assert e.value.s == 0.0 and e.value.segment == 0
+    away = {"kind": "line", "start": [0.45, 0.10, -0.02], "end": [0.45, 1.5, -0.02]}
+    with pytest.raises(tetraj.PathError) as e:
+        tetraj.load(WELD, {"path.lead_out": [away]}).optimize()
+    assert e.value.s > _weld().path_length and e.value.segment == 3
+
+
+def test_explicit_leads_are_not_scaled_by_the_lead_search():
+    from tetraj.leads import leads_needed
+
+    assert leads_needed(_weld_leads(**{"mode.uniform": "seam"})) is None
+
+
 # ---- defaults that fit processes (pso.t_max follows the path and the speed) ---------------------
 
 
