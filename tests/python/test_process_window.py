@@ -227,21 +227,21 @@ def test_a_plan_follows_the_explicit_leads_and_marks_exactly_the_seam(tmp_path):
         (
             "path.lead_in",
             [{"kind": "line", "start": [0.2, -0.12, -0.02], "end": [0.25, -0.12, -0.019]}],
-            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m (gap <= 1e-9 m), "
-            "got an end at [0.25, -0.12, -0.019] m (gap 0.001 m)",
+            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m "
+            "(gap <= 1e-9 m), got an end at [0.25, -0.12, -0.019] m (gap 0.001 m)",
         ),
         (
             "path.lead_in",
             [{"kind": "line", "start": [0.25, -0.15, -0.02], "end": [0.25, -0.12, -0.02]}],
-            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m tangent to the "
-            "seam (angle <= 1e-6 rad: a kink needs infinite joint acceleration), got a turn of 1.5708 rad (90 deg) "
-            "from the lead's tangent [0, 1, 0] to the seam's [1, 0, 0]",
+            "path.lead_in: expected the lead-in to end at the seam's start [0.25, -0.12, -0.02] m "
+            "tangent to the seam (angle <= 1e-6 rad: a kink needs infinite joint acceleration), got a "
+            "turn of 1.5708 rad (90 deg) from the lead's tangent [0, 1, 0] to the seam's [1, 0, 0]",
         ),
         (
             "path.lead_out",
             [{"kind": "line", "start": [0.45, 0.101, -0.02], "end": [0.45, 0.13, -0.02]}],
-            "path.lead_out: expected the lead-out to start at the seam's end [0.45, 0.1, -0.02] m (gap <= 1e-9 m), "
-            "got a start at [0.45, 0.101, -0.02] m (gap 0.001 m)",
+            "path.lead_out: expected the lead-out to start at the seam's end [0.45, 0.1, -0.02] m "
+            "(gap <= 1e-9 m), got a start at [0.45, 0.101, -0.02] m (gap 0.001 m)",
         ),
     ],
 )
