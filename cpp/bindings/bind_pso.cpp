@@ -195,6 +195,12 @@ void bind_pso(py::module_& m) {
       py::arg("problem"), py::arg("options"), py::arg("rel_tol") = 1e-3,
       "The fastest feasible cruise speed and the shortest feasible total time, by bisection with "
       "optimize().");
+  m.def("cruise_speed_cap", &cruise_speed_cap, py::arg("problem"), py::arg("s_a"), py::arg("s_b"),
+        "The fastest cruise speed [m/s] the cruise alone admits at the grid nodes of [s_a, s_b] (closed "
+        "form: qd = g' v, qdd = g'' v^2, qddd = g''' v^3, tau = b v^2 + mu g' v + c); 0: none, inf: "
+        "unlimited.");
+  m.def("always_cruising", &always_cruising, py::arg("box"), py::arg("path_length"),
+        "[d, s_e - d] [m]: the part of the path every x in the box keeps in its uniform section.");
   m.def("seam_lead", &seam_lead, py::arg("path"), "The shorter lead of a path [m] (0 without leads).");
 
   py::class_<SeamWindow>(m, "SeamWindow", "Where the profile of x puts the seam of the path.")

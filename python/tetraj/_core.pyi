@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_range', 'csv_text', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
+__all__: list[str] = ['ActiveBound', 'ArcSegment', 'Binding', 'BoundHandling', 'BoundOptions', 'BoundProblem', 'BranchCandidate', 'BranchChoice', 'ClothoidSegment', 'ConstantOrientation', 'ConstraintHandling', 'CornerBlendInfo', 'CornerBlendKind', 'CruiseMode', 'DhRow', 'Error', 'Evaluation', 'FeasibleLimits', 'IkBranch', 'IkOptions', 'IkResult', 'IkTask', 'InputError', 'InterpolatedOrientation', 'JointFrame', 'JointLimits', 'JointPath', 'JointPathDiagnostics', 'JointPathTable', 'JunctionBlendInfo', 'LineSegment', 'LinkInertia', 'MAX_EXPORT_SAMPLES', 'MAX_TOPP_GRIDPOINTS', 'MAX_TRAJECTORY_SAMPLES', 'MAX_VERIFY_FACTOR', 'Mode', 'Orientation', 'OrientationPoint', 'PATH_MAX_GAP', 'PATH_MAX_TURN', 'Path', 'PathCoefficients', 'PathError', 'PathPoint', 'PathSample', 'PlanOptions', 'PlanResult', 'Pose', 'PoseRotation', 'PoseRow', 'PoseTable', 'Problem', 'ProblemOptions', 'Profile', 'ProfileState', 'PsoOptions', 'PsoResult', 'RedundancyObjective', 'RobotModel', 'RobotSolver', 'RobotSpec', 'SeamWindow', 'Segment', 'SegmentJoint', 'TimingBox', 'TimingEvaluation', 'ToppFriction', 'ToppRows', 'Trajectory', 'TrajectorySampler', 'UniformMode', 'UrdfChain', 'UrdfOptions', 'active_box_bound', 'always_cruising', 'blend_line_arc_junctions', 'blend_waypoints', 'bound_grid', 'bound_problem', 'box_violation', 'branch_seeds', 'canonical_rows', 'check_topp_gridpoints', 'cruise_speed_cap', 'cruise_speed_range', 'csv_text', 'default_t_max', 'evaluate_timing', 'feasible_limits', 'joint_derivatives', 'joint_third_derivative', 'optimize', 'parse_pose_csv', 'parse_pose_json', 'path_coefficients', 'path_from_poses', 'read_pose_csv', 'read_pose_file', 'robot_from_urdf_file', 'robot_from_urdf_string', 'rot_x', 'rot_y', 'rot_z', 'rpy', 'rpy_angles', 'seam_lead', 'seam_window', 'solve_ik', 'tangent_continuity', 'trajectory_samples', 'uniform_shares', 'verification_samples']
 class Error(RuntimeError):
     pass
 class InputError(Error, ValueError):
@@ -1033,9 +1033,9 @@ class Path:
         """
         The segments (shared with the path).
         """
-    def with_leads(self, lead_in: typing.SupportsFloat | typing.SupportsIndex, lead_out: typing.SupportsFloat | typing.SupportsIndex) -> Path:
+    def with_leads(self, lead_in: typing.SupportsFloat | typing.SupportsIndex | collections.abc.Sequence[Segment], lead_out: typing.SupportsFloat | typing.SupportsIndex | collections.abc.Sequence[Segment]) -> Path:
         """
-        This path (the seam) with lead-in / lead-out lines [m] tangent to its ends, the tool orientation held on them (0: none).
+        This path (the seam) with a lead-in and a lead-out: each a length [m] (a line tangent to the seam's end; 0: none) or a list of segments ending at the seam's start / starting at its end, tangent to it; the tool orientation held on them.
         """
     def with_orientation(self, orientation: Orientation) -> Path:
         """
@@ -2866,6 +2866,10 @@ def active_box_bound(problem: Problem, options: PlanOptions, t_f: typing.Support
     """
     The box bound x sits on within rtol (ActiveBound; key '' when none).
     """
+def always_cruising(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:
+    """
+    [d, s_e - d] [m]: the part of the path every x in the box keeps in its uniform section.
+    """
 def blend_line_arc_junctions(segments: collections.abc.Sequence[Segment], length: typing.SupportsFloat | typing.SupportsIndex) -> tuple[list[Segment], list[JunctionBlendInfo]]:
     """
     (segments, infos): every tangent line/arc junction with a curvature jump replaced by two clothoids (curvature-continuous) that leave the line `length` [m] before it.
@@ -2914,6 +2918,10 @@ def canonical_rows(problem: Problem, grid: typing.Annotated[numpy.typing.ArrayLi
 def check_topp_gridpoints(count: typing.Any, field: str = 'canonical_rows.grid') -> None:
     """
     InputError (naming field) unless 3 <= count <= MAX_TOPP_GRIDPOINTS.
+    """
+def cruise_speed_cap(problem: Problem, s_a: typing.SupportsFloat | typing.SupportsIndex, s_b: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    """
+    The fastest cruise speed [m/s] the cruise alone admits at the grid nodes of [s_a, s_b] (closed form: qd = g' v, qdd = g'' v^2, qddd = g''' v^3, tau = b v^2 + mu g' v + c); 0: none, inf: unlimited.
     """
 @typing.overload
 def cruise_speed_range(box: TimingBox, path_length: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[list[float], "FixedSize(2)"]:

@@ -325,6 +325,54 @@ def test_the_suggestions_round_trip():
     assert not problem.optimize(total_time=T / 1.01).feasible
 
 
+def _velocity_only(*overrides: str) -> tetraj.Problem:
+    """The weld seam in mode seam with 3 cm leads where only the joint speeds limit (qd_max = 1 rad/s;
+    qdd_max and tau_max out of reach)."""
+    sets = ("robot.qdd_max=1e6", "robot.tau_max=1e6", "mode.uniform=seam")
+    return _weld("path.lead_in=0.03", "path.lead_out=0.03", *sets, *overrides)
+
+
+def test_the_cruise_speed_cap_is_the_analytic_velocity_bound():
+    """With one active limit, qd_max = 1 rad/s, the closed form is v_max = qd_max / max |g'(s)| over
+    the seam (the part every seam-mode plan cruises), g' from central differences of IK solutions."""
+    problem = _velocity_only()
+    core, path = problem._core, problem.path
+    box = problem._pso_options.box
+    lo, hi = _core.always_cruising(box, problem.path_length)
+    assert (lo, hi) == pytest.approx((path.seam_begin, path.seam_end), abs=1e-12)
+    jp = core.joint_path
+    s, seg, q = (np.asarray(a) for a in (jp.s, jp.segment, jp.q))
+    solver = _core.RobotSolver(core.robot)
+    bounds = list(path.boundaries)
+
+    def ik(k, x, seed):
+        ps = path.eval_on(int(k), float(x))
+        res = _core.solve_ik(solver, _core.Pose(R=ps.R, p=ps.p), seed)
+        assert res.converged
+        return np.asarray(res.q)
+
+    delta, g1 = 1e-4, []  # second order: central, or one-sided three-point at a segment's ends
+    for i in np.flatnonzero((s >= lo) & (s <= hi)):
+        k, x = seg[i], s[i]
+        if x - delta >= bounds[k] and x + delta <= bounds[k + 1]:
+            g1.append((ik(k, x + delta, q[i]) - ik(k, x - delta, q[i])) / (2 * delta))
+        else:
+            h = delta if x + 2 * delta <= bounds[k + 1] else -delta
+            g1.append((-3 * ik(k, x, q[i]) + 4 * ik(k, x + h, q[i]) - ik(k, x + 2 * h, q[i])) / (2 * h))
+    v_max = 1.0 / np.abs(g1).max()
+    assert _core.cruise_speed_cap(core, lo, hi) == pytest.approx(v_max, rel=1e-5)
+
+
+def test_the_speed_suggestion_starts_at_the_cap_and_round_trips():
+    problem = _velocity_only()
+    found = problem.feasible_limits(rel_tol=1e-3)
+    v = found["cruise_speed"]
+    lo, hi = _core.always_cruising(problem._pso_options.box, problem.path_length)
+    assert v <= _core.cruise_speed_cap(problem._core, lo, hi)
+    assert problem.optimize(cruise_speed=v).feasible
+    assert not problem.optimize(cruise_speed=1.01 * v).feasible
+
+
 def test_an_infeasible_plan_prints_what_would_work(run_cli, tmp_path):
     out = tmp_path / "out"
     r = run_cli("plan", WELD, "--out", out, "--no-plots", "--set", *SMALL, "mode.cruise_speed=0.5")

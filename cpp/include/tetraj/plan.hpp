@@ -3,6 +3,7 @@
 /// best x. The generic swarm (pso.hpp) knows nothing of Problem; this header joins the two.
 #pragma once
 
+#include <array>
 #include <string>
 
 #include "tetraj/problem.hpp"
@@ -81,15 +82,31 @@ struct FeasibleLimits {
   int plans = 0;  ///< optimize() runs spent
 };
 
+/// The fastest cruise speed the cruise alone admits at the grid nodes of [s_a, s_b] [m]: in the cruise
+/// sd = v and sdd = sddd = 0, so at a node qd = g' v, qdd = g'' v^2, qddd = g''' v^3 and
+/// tau = b v^2 + mu g' v + c (the joint path's g', g'', g''', b, c; mu: the viscous coefficients); the least
+/// over the nodes, the joints and the limited quantities (problem.limits()) of the largest v >= 0 that keeps
+/// the quantity within its limit (for tau the least of the largest v with tau <= tau_max and the largest with
+/// tau >= -tau_max). A plan whose uniform section covers a node of [s_a, s_b] at a faster speed exceeds a
+/// limit there. 0 when a node admits no speed v >= 0 (its torque), +inf when nothing limits.
+/// @throws InputError ("cruise_speed_cap.s_b") unless 0 <= s_a <= s_b <= path length.
+double cruise_speed_cap(const Problem& problem, double s_a, double s_b);
+
+/// The part [d, s_e - d] of a path of length s_e that every x in the box keeps in its uniform section:
+/// the uniform section covers v t_u = 2 s_e r / (1 + r), r = t_u / t_f, smallest at r = c =
+/// uniform_shares(box, s_e)[0], so d = s_e (1 - c) / (2 (1 + c)) (mode seam: d = L, the shorter lead).
+std::array<double, 2> always_cruising(const TimingBox& box, double s_e);
+
 /// The fastest feasible cruise speed and the shortest feasible total time, found by planning: each is a
 /// bisection (on a log scale, to rel_tol relative) on the mode's value, with optimize() over the remaining
 /// free parameters ((t_f, t_a) at a speed, (t_u, t_a) at a time) as the test, PlanResult::feasible (the
-/// verification included) as the answer. The speed is searched up from the box's slowest,
-/// cruise_speed_range()[0], doubling to bracket the limit, up to the box's fastest; the time down from t_max,
-/// halving, down to the smallest t_f of the box (stepping the other way first when the start is infeasible,
-/// t_max raised as needed). Both keep options (swarm, seed, box, mode "seam"); the options' own mode is
-/// ignored. A suggestion is feasible when planned with the same options; 1 + rel_tol beyond it was not. Cost:
-/// ~2 log2(range / rel_tol) plans.
+/// verification included) as the answer. The speed is searched from its upper bracket, the least of the
+/// box's fastest (cruise_speed_range()[1]) and cruise_speed_cap() over always_cruising(): feasible there, it
+/// is the answer (one plan), else down by ratios 1 + 10 rel_tol squared at each step to bracket the limit,
+/// then the bisection; the time down from t_max, halving, down to the smallest t_f of the box (stepping the
+/// other way first when the start is infeasible, t_max raised as needed). Both keep options (swarm, seed,
+/// box, mode "seam"); the options' own mode is ignored. A suggestion is feasible when planned with the same
+/// options; 1 + rel_tol beyond it was not. Cost: ~2 log2(range / rel_tol) plans.
 /// @throws InputError for bad options or rel_tol outside (0, 1).
 FeasibleLimits feasible_limits(const Problem& problem, const PlanOptions& options, double rel_tol = 1e-3);
 
