@@ -196,6 +196,28 @@ def test_explicit_lead_segments_are_the_path_before_and_after_the_seam():
         np.testing.assert_allclose(path.eval(x).R, seam.eval(0.0).R, atol=1e-12)
 
 
+def test_a_turning_seam_orientation_is_held_on_explicit_leads():
+    """Keys at the seam's ends (at rest there): the lead-in holds the start's R, the lead-out the end's,
+    and the seam keeps its own law, shifted by the lead-in's length."""
+    keys = [
+        {"fraction": 0.0, "rpy": [np.pi, 0.17453292519943295, 0.0]},
+        {"fraction": 1.0, "rpy": [np.pi, 0.3, 0.2]},
+    ]
+    ori = {
+        "path.orientation.kind": "interpolated",
+        "path.orientation.rpy": None,
+        "path.orientation.keys": keys,
+    }
+    path, seam = _weld_leads(**ori).path, tetraj.load(WELD, ori).path
+    for x in (0.0, 0.03, 0.1, L_IN):
+        np.testing.assert_allclose(path.eval(x).R, rpy(np.pi, 0.17453292519943295, 0.0), atol=1e-12)
+    for x in (path.seam_end, path.seam_end + 0.02, path.length):
+        np.testing.assert_allclose(path.eval(x).R, rpy(np.pi, 0.3, 0.2), atol=1e-12)
+    for x in (0.05, 0.2, 0.3):
+        np.testing.assert_allclose(path.eval(L_IN + x).R, seam.eval(x).R, atol=1e-12)
+    assert not np.allclose(seam.eval(0.05).R, seam.eval(0.3).R)  # the seam's orientation turns
+
+
 def test_a_plan_follows_the_explicit_leads_and_marks_exactly_the_seam(tmp_path):
     """FK of the exported q lies on the given lead segments; the seam column switches at s = L_IN and
     s = s_e - L_OUT; the TCP speed is 0.05 m/s within 0.1 % over the seam."""
