@@ -58,6 +58,164 @@ void interval_cubic(const double f[4], int d, double c[4]) {
 
 }  // namespace
 
+namespace {
+// The sparse-table level whose two windows of 2^j blocks cover a run of `count` >= 1 blocks: floor(log2
+// count), by one bit scan (the loop it replaced was 1.5 % of an evaluation).
+int level_of(int count) {
+#if defined(__GNUC__)
+  return 31 - __builtin_clz(static_cast<unsigned>(count));
+#else
+  int j = 0;
+  while ((2 << j) <= count) ++j;
+  return j;
+#endif
+}
+}  // namespace
+
+BlockMax::BlockMax(int blocks, int width, std::vector<double> level0, std::vector<int> tag0, ThreadPool* pool)
+    : blocks_(blocks),
+      width_(width),
+      groups_((blocks + kGroup - 1) / kGroup),
+      tagged_(!tag0.empty()),
+      level0_(std::move(level0)),
+      tag0_(std::move(tag0)) {
+  prefix_.resize(level0_.size());
+  suffix_.resize(level0_.size());
+  if (tagged_) {
+    prefix_tag_.resize(level0_.size());
+    suffix_tag_.resize(level0_.size());
+  }
+  auto group = [&](int g, int) { tabulate_group(g); };
+  if (pool)
+    pool->run(groups_, group);
+  else
+    for (int g = 0; g < groups_; ++g) group(g, 0);
+  tabulate_groups_sparse();
+}
+
+// Each block's maxima from group g's first block (prefix, the first of equal maxima) and to its last
+// (suffix, the first of equal maxima too).
+void BlockMax::tabulate_group(int g) {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  const int b0 = g * kGroup, b1 = std::min(blocks_, b0 + kGroup) - 1;
+  for (std::size_t c = 0; c < W; ++c) {
+    double m = -INFINITY;
+    int tag = 0;
+    for (int b = b0; b <= b1; ++b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + c;
+      if (level0_[x] > m) {
+        m = level0_[x];
+        if (tagged_) tag = tag0_[x];
+      }
+      prefix_[x] = m;
+      if (tagged_) prefix_tag_[x] = tag;
+    }
+    m = -INFINITY;
+    for (int b = b1; b >= b0; --b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + c;
+      if (level0_[x] >= m) {  // >=: the first of equal maxima
+        m = level0_[x];
+        if (tagged_) tag = tag0_[x];
+      }
+      suffix_[x] = m;
+      if (tagged_) suffix_tag_[x] = tag;
+    }
+  }
+}
+
+// Level 0 over the groups is each group's maximum (its first block's suffix); level j from level j - 1
+// (the left one on ties).
+void BlockMax::tabulate_groups_sparse() {
+  const std::size_t W = static_cast<std::size_t>(width_), G = static_cast<std::size_t>(groups_);
+  std::vector<double> v0(G * W);
+  std::vector<int> t0(tagged_ ? G * W : 0);
+  for (std::size_t g = 0; g < G; ++g)
+    for (std::size_t c = 0; c < W; ++c) {
+      v0[g * W + c] = suffix_[g * kGroup * W + c];
+      if (tagged_) t0[g * W + c] = suffix_tag_[g * kGroup * W + c];
+    }
+  sparse_.assign(1, std::move(v0));
+  sparse_tag_.assign(1, std::move(t0));
+  for (int j = 1; (1 << j) <= groups_; ++j) {
+    const std::vector<double>& pv = sparse_.back();
+    const std::vector<int>& pt = sparse_tag_.back();
+    const std::size_t half = static_cast<std::size_t>(1) << (j - 1), count = G + 1 - 2 * half;
+    std::vector<double> val(count * W);
+    std::vector<int> tag(tagged_ ? count * W : 0);
+    for (std::size_t g = 0; g < count; ++g)
+      for (std::size_t c = 0; c < W; ++c) {
+        const std::size_t x = g * W + c, y = (g + half) * W + c;
+        const bool right = pv[y] > pv[x];
+        val[x] = right ? pv[y] : pv[x];
+        if (tagged_) tag[x] = right ? pt[y] : pt[x];
+      }
+    sparse_.push_back(std::move(val));
+    sparse_tag_.push_back(std::move(tag));
+  }
+}
+
+double BlockMax::max(int lo, int hi, int col, int& tag) const {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  double best = -INFINITY;
+  tag = 0;
+  auto take = [&](double v, const std::vector<int>& tags, std::size_t x) {
+    if (v > best) {
+      best = v;
+      if (tagged_) tag = tags[x];
+    }
+  };
+  const int glo = lo / kGroup, ghi = hi / kGroup;
+  if (glo == ghi) {  // one group: block by block (at most kGroup)
+    for (int b = lo; b <= hi; ++b) {
+      const std::size_t x = static_cast<std::size_t>(b) * W + col;
+      take(level0_[x], tag0_, x);
+    }
+    return best;
+  }
+  const std::size_t x = static_cast<std::size_t>(lo) * W + col, y = static_cast<std::size_t>(hi) * W + col;
+  take(suffix_[x], suffix_tag_, x);
+  if (ghi > glo + 1) {
+    const int g0 = glo + 1, g1 = ghi - 1, j = level_of(g1 - g0 + 1);
+    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+    const std::vector<int>& t = sparse_tag_[static_cast<std::size_t>(j)];
+    const std::size_t p = static_cast<std::size_t>(g0) * W + col,
+                      q = static_cast<std::size_t>(g1 - (1 << j) + 1) * W + col;
+    take(v[p], t, p);
+    take(v[q], t, q);
+  }
+  take(prefix_[y], prefix_tag_, y);
+  return best;
+}
+
+void BlockMax::max(int lo, int hi, int c0, int w, double* out) const {
+  const std::size_t W = static_cast<std::size_t>(width_);
+  for (int c = 0; c < w; ++c) out[c] = -INFINITY;
+  auto take = [&](const double* v) {
+    for (int c = 0; c < w; ++c) out[c] = std::max(out[c], v[c]);
+  };
+  const int glo = lo / kGroup, ghi = hi / kGroup;
+  if (glo == ghi) {
+    for (int b = lo; b <= hi; ++b) take(&level0_[static_cast<std::size_t>(b) * W + c0]);
+    return;
+  }
+  take(&suffix_[static_cast<std::size_t>(lo) * W + c0]);
+  if (ghi > glo + 1) {
+    const int g0 = glo + 1, g1 = ghi - 1, j = level_of(g1 - g0 + 1);
+    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
+    take(&v[static_cast<std::size_t>(g0) * W + c0]);
+    take(&v[static_cast<std::size_t>(g1 - (1 << j) + 1) * W + c0]);
+  }
+  take(&prefix_[static_cast<std::size_t>(hi) * W + c0]);
+}
+
+std::size_t BlockMax::bytes() const {
+  std::size_t d = level0_.size() + prefix_.size() + suffix_.size(),
+              t = tag0_.size() + prefix_tag_.size() + suffix_tag_.size();
+  for (const auto& v : sparse_) d += v.size();
+  for (const auto& v : sparse_tag_) t += v.size();
+  return d * sizeof(double) + t * sizeof(int);
+}
+
 CruisePeak cubic_abs_max(const double c[4], double u0, double u1) {
   double pts[4];
   const int count = candidates(c, u0, u1, pts);
@@ -73,9 +231,11 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
                          const std::vector<int>& offsets, const std::vector<double>& s0,
                          const std::vector<double>& h, const double* mu, ThreadPool* pool)
     : n_(n),
+      np_(np),
       intervals_(offsets.back()),
-      fields_(jerk_rows ? 5 : 4),
       jerk_(jerk_rows != nullptr),
+      rows_(rows),
+      jerk_rows_(jerk_rows),
       s0_(s0),
       h_(h),
       mu_(mu, mu + n) {
@@ -84,54 +244,40 @@ CruiseTable::CruiseTable(int n, int np, const double* rows, const double* jerk_r
   segment_of_.assign(I, -1);  // the last node of each segment starts no interval
   first_.assign(offsets.begin(), offsets.end() - 1);
   m_.resize(static_cast<std::size_t>(segments));
-  std::vector<int> j0(I, 0), first(I, 0);  // per interval: its stencil's first node, its segment's
   for (int seg = 0; seg < segments; ++seg) {
     const int f = offsets[static_cast<std::size_t>(seg)];
     const int m = offsets[static_cast<std::size_t>(seg) + 1] - f - 1;
     m_[static_cast<std::size_t>(seg)] = m;
-    for (int kk = 0; kk < m; ++kk) {
-      const std::size_t k = static_cast<std::size_t>(f + kk);
-      segment_of_[k] = seg;
-      j0[k] = std::clamp(kk - 1, 0, m - 3);
-      first[k] = f;
-    }
+    for (int kk = 0; kk < m; ++kk) segment_of_[static_cast<std::size_t>(f + kk)] = seg;
   }
   blocks_ = (intervals_ + kIntervals - 1) / kIntervals;
   col3_ = 3 * n_;
   const std::size_t B = static_cast<std::size_t>(blocks_), C = static_cast<std::size_t>(col3_);
-  coef_.resize(I * N * static_cast<std::size_t>(fields_) *
-               4);  // (uninitialised: every entry is written below)
   amax_.resize(I * C);
-  aarg_.resize(I * C);
+  aarg_.resize(I * C);  // (uninitialised: every entry is written below)
   ext_.resize(I * N * kExt);
   anti_.resize(I * 6 * 8);
   prefix_.resize((I + 1) * 6);
-  suffix_.resize(I * C);
-  prefix_max_.resize(I * C);
-  suffix_at_.resize(I * C);
-  prefix_at_.resize(I * C);
-  std::vector<double> bext(B * N * kExt, 0.0), mx(B * C, -1.0);
-  std::vector<int> at(B * C, 0);
+  const std::size_t SB = B * (kIntervals / kSpeedIntervals);  // (the last block's missing ones stay -1)
+  std::vector<double> bext(B * N * kExt, 0.0), mx(SB * C, -1.0);
+  std::vector<int> at(SB * C, 0);
   auto block = [&](int b, int) {
     check_interrupt();  // (a long path's table takes a while: Ctrl-C stops it here too)
-    tabulate_block(b, j0.data(), first.data(), rows, jerk_rows, np, mu, bext, mx, at);
+    tabulate_block(b, bext, mx, at);
   };
   if (pool)
     pool->run(blocks_, block);
   else
     for (int b = 0; b < blocks_; ++b) block(b, 0);
-  esparse_.assign(1, std::move(bext));
-  sparse_.assign(1, std::move(mx));
-  sparse_at_.assign(1, std::move(at));
-  tabulate_sparse();
+  bounds_ = BlockMax(blocks_, n_ * kExt, std::move(bext), {}, pool);
+  speed_ = BlockMax(static_cast<int>(SB), col3_, std::move(mx), std::move(at), pool);
   for (int e = 0; e < 6; ++e) prefix_[static_cast<std::size_t>(e)] = 0.0;
   for (std::size_t k = 0; k < I; ++k)  // in order: each interval's integral (in place) to the prefix sum
     for (std::size_t e = 0; e < 6; ++e) prefix_[(k + 1) * 6 + e] += prefix_[k * 6 + e];
 }
 
-void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const double* rows,
-                                 const double* jerk_rows, int np, const double* mu, std::vector<double>& bext,
-                                 std::vector<double>& mx, std::vector<int>& at) {
+void CruiseTable::tabulate_block(int b, std::vector<double>& bext, std::vector<double>& mx,
+                                 std::vector<int>& at) {
   for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
     const std::size_t kk = static_cast<std::size_t>(k);
     double* part = &prefix_[(kk + 1) * 6];
@@ -140,160 +286,105 @@ void CruiseTable::tabulate_block(int b, const int* j0, const int* first, const d
       for (int e = 0; e < 6; ++e) part[e] = 0.0;
       continue;
     }
-    tabulate_interval(k, j0[kk], first[kk], rows, jerk_rows, np, mu);
-    tabulate_antiderivative(k);
+    tabulate_interval(k);
+    antiderivative(k, &anti_[kk * 6 * 8]);
     integrate(k, 0.0, 1.0, part);
   }
   tabulate_block_level0(b, bext, mx, at);
-  tabulate_in_block(b);
 }
 
 // The zero "interval" at the last node of a segment: no cubic, maxima and extremes 0.
 void CruiseTable::clear_interval(int k) {
   const std::size_t kk = static_cast<std::size_t>(k), N = static_cast<std::size_t>(n_);
-  const std::size_t F = static_cast<std::size_t>(fields_);
-  std::fill_n(&coef_[kk * N * F * 4], N * F * 4, 0.0);
   std::fill_n(&amax_[kk * N * 3], N * 3, 0.0);
   std::fill_n(&aarg_[kk * N * 3], N * 3, 0.0);
+  std::fill_n(&anti_[kk * 6 * 8], 6 * 8, 0.0);
   for (int i = 0; i < n_; ++i)
     for (int x = 0; x < kExt; ++x) ext(i, x)[k] = 0.0;
-  std::fill_n(&anti_[kk * 6 * 8], 6 * 8, 0.0);
 }
 
-// The cubics of interval k (stencil nodes first + j0 ... + 3), their maxima and extremes.
-void CruiseTable::tabulate_interval(int k, int j0, int first, const double* rows, const double* jerk_rows,
-                                    int np, const double* mu) {
-  const int d = (k - first) - j0;
+int CruiseTable::stencil(int k, std::size_t& node0) const {
+  const std::size_t seg = static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)]);
+  const int first = first_[seg], m = m_[seg], kk = k - first;
+  const int j0 = std::clamp(kk - 1, 0, m - 3);  // the stencil's first node (in the segment)
+  node0 = static_cast<std::size_t>(first + j0);
+  return kk - j0;
+}
+
+void CruiseTable::cubics(int k, int field, int i0, int count, double* c) const {
+  std::size_t node0 = 0;
+  const int d = stencil(k, node0);
   const int group[5] = {0, 1, 3, 4, -1};  // column group in the kernel table (g''' apart)
-  for (int i = 0; i < n_; ++i) {
-    for (int f = 0; f < fields_; ++f) {
-      double v[4] = {0, 0, 0, 0};
-      for (int q = 0; q < 4; ++q) {
-        const std::size_t node = static_cast<std::size_t>(first + j0 + q);
-        if (f == kG3)
-          v[q] = jerk_rows[node * np + i];
-        else
-          v[q] = rows[(node * 5 + group[f]) * np + i];
-      }
-      interval_cubic(v, d, &coef_[((static_cast<std::size_t>(k) * n_ + i) * fields_ + f) * 4]);
-    }
-    const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
-    for (int p = 0; p < 3; ++p) {
+  const double* r[4];
+  for (int q = 0; q < 4; ++q) {
+    const std::size_t node = node0 + static_cast<std::size_t>(q);
+    r[q] = (field == kG3 ? &jerk_rows_[node * np_] : &rows_[(node * 5 + group[field]) * np_]) + i0;
+  }
+  for (int i = 0; i < count; ++i) {
+    const double v[4] = {r[0][i], r[1][i], r[2][i], r[3][i]};
+    interval_cubic(v, d, &c[4 * i]);
+  }
+}
+
+// Interval k's maxima of |g'|, |g''| (, |g'''|) and extremes of b, c, mu g' for every joint.
+void CruiseTable::tabulate_interval(int k) {
+  double g1[4 * kChunk], g2[4 * kChunk], cb[4 * kChunk], cc[4 * kChunk], g3[4 * kChunk];
+  for (int i0 = 0; i0 < n_; i0 += kChunk) {
+    const int count = std::min(kChunk, n_ - i0);
+    cubics(k, kG1, i0, count, g1);
+    cubics(k, kG2, i0, count, g2);
+    cubics(k, kB, i0, count, cb);
+    cubics(k, kC, i0, count, cc);
+    if (jerk_) cubics(k, kG3, i0, count, g3);
+    for (int j = 0; j < count; ++j) {
+      const int i = i0 + j;
+      const std::size_t a = (static_cast<std::size_t>(k) * n_ + i) * 3;
+      const CruisePeak p1 = cubic_abs_max(&g1[4 * j], 0.0, 1.0), p2 = cubic_abs_max(&g2[4 * j], 0.0, 1.0);
       // (without the jerk table g''' is not tabulated: its maximum is 0 at u = 0)
-      const CruisePeak pk = p < 2 || jerk_rows ? cubic_abs_max(coef(k, i, p < 2 ? kG1 + p : kG3), 0.0, 1.0)
-                                               : CruisePeak{0.0, 0.0};
-      amax_[a + p] = pk.value;
-      aarg_[a + p] = pk.s;
+      const CruisePeak p3 = jerk_ ? cubic_abs_max(&g3[4 * j], 0.0, 1.0) : CruisePeak{0.0, 0.0};
+      amax_[a] = p1.value;
+      amax_[a + 1] = p2.value;
+      amax_[a + 2] = p3.value;
+      aarg_[a] = p1.s;
+      aarg_[a + 1] = p2.s;
+      aarg_[a + 2] = p3.s;
+      double g[4];
+      for (int q = 0; q < 4; ++q) g[q] = mu_[static_cast<std::size_t>(i)] * g1[4 * j + q];
+      double e[kExt];
+      cubic_range(&cb[4 * j], e[1], e[0]);
+      cubic_range(&cc[4 * j], e[3], e[2]);
+      cubic_range(g, e[5], e[4]);
+      for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
     }
-    double g[4];
-    for (int q = 0; q < 4; ++q) g[q] = mu[i] * coef(k, i, kG1)[q];
-    double e[kExt];
-    cubic_range(coef(k, i, kB), e[1], e[0]);
-    cubic_range(coef(k, i, kC), e[3], e[2]);
-    cubic_range(g, e[5], e[4]);
-    for (int x = 0; x < kExt; ++x) ext(i, x)[k] = e[x];
   }
 }
 
 // Level 0 of both block tables for block b of kIntervals intervals: the widest extremes of b, c,
-// mu g' (esparse_) and the largest interval maximum of each |g^(p)| with its interval (sparse_).
+// mu g' (bounds_, the minima negated) and the largest interval maximum of each |g^(p)| with its
+// interval (speed_).
 void CruiseTable::tabulate_block_level0(int b, std::vector<double>& bext, std::vector<double>& mx,
                                         std::vector<int>& at) const {
   const std::size_t N = static_cast<std::size_t>(n_), C = static_cast<std::size_t>(col3_);
   for (int i = 0; i < n_; ++i) {
     double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
-    for (int x = 0; x < kExt; x += 2) {
-      e[x] = -INFINITY;
-      e[x + 1] = INFINITY;
-    }
+    for (int x = 0; x < kExt; ++x) e[x] = -INFINITY;
   }
   for (int k = b * kIntervals; k < std::min(intervals_, (b + 1) * kIntervals); ++k) {
     for (int i = 0; i < n_; ++i) {
       double* e = &bext[(static_cast<std::size_t>(b) * N + i) * kExt];
       for (int x = 0; x < kExt; x += 2) {
         e[x] = std::max(e[x], ext(i, x)[k]);
-        e[x + 1] = std::min(e[x + 1], ext(i, x + 1)[k]);
+        e[x + 1] = std::max(e[x + 1], -ext(i, x + 1)[k]);
       }
     }
+    const std::size_t sb = static_cast<std::size_t>(k / kSpeedIntervals);
     for (std::size_t c = 0; c < C; ++c)
-      if (amax_[static_cast<std::size_t>(k) * C + c] > mx[static_cast<std::size_t>(b) * C + c]) {
-        mx[static_cast<std::size_t>(b) * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
-        at[static_cast<std::size_t>(b) * C + c] = k;
+      if (amax_[static_cast<std::size_t>(k) * C + c] > mx[sb * C + c]) {
+        mx[sb * C + c] = amax_[static_cast<std::size_t>(k) * C + c];
+        at[sb * C + c] = k;
       }
   }
 }
-
-// Each interval's maximum of amax_ to the end of block b (suffix) and from the block's start
-// (prefix), the leftmost on ties.
-void CruiseTable::tabulate_in_block(int b) {
-  const std::size_t C = static_cast<std::size_t>(col3_);
-  const int k0 = b * kIntervals, k1 = std::min(intervals_, k0 + kIntervals) - 1;
-  for (std::size_t c = 0; c < C; ++c) {
-    double m = -1.0;
-    int at = k0;
-    for (int k = k0; k <= k1; ++k) {
-      const std::size_t x = static_cast<std::size_t>(k) * C + c;
-      if (amax_[x] > m) {
-        m = amax_[x];
-        at = k;
-      }
-      prefix_max_[x] = m;
-      prefix_at_[x] = at;
-    }
-    m = -1.0;
-    for (int k = k1; k >= k0; --k) {
-      const std::size_t x = static_cast<std::size_t>(k) * C + c;
-      if (amax_[x] >= m) {  // >=: the leftmost of equal maxima
-        m = amax_[x];
-        at = k;
-      }
-      suffix_[x] = m;
-      suffix_at_[x] = at;
-    }
-  }
-}
-
-// Level j of both block tables from level j - 1: blocks b ... b + 2^j - 1 (the left maximum on ties).
-void CruiseTable::tabulate_sparse() {
-  const std::size_t C = static_cast<std::size_t>(col3_), E = static_cast<std::size_t>(n_) * kExt;
-  for (int j = 1; (1 << j) <= blocks_; ++j) {
-    const std::vector<double>& pv = sparse_.back();
-    const std::vector<int>& pa = sparse_at_.back();
-    const std::vector<double>& pe = esparse_.back();
-    std::vector<double> val(pv.size(), 0.0), ext(pe.size(), 0.0);
-    std::vector<int> at(pa.size(), 0);
-    const std::size_t half = static_cast<std::size_t>(1) << (j - 1);
-    for (std::size_t b = 0; b + 2 * half <= static_cast<std::size_t>(blocks_); ++b) {
-      for (std::size_t c = 0; c < C; ++c) {
-        const std::size_t x = b * C + c, y = (b + half) * C + c;
-        const bool right = pv[y] > pv[x];
-        val[x] = right ? pv[y] : pv[x];
-        at[x] = right ? pa[y] : pa[x];
-      }
-      for (std::size_t x = 0; x < E; x += 2) {
-        ext[b * E + x] = std::max(pe[b * E + x], pe[(b + half) * E + x]);
-        ext[b * E + x + 1] = std::min(pe[b * E + x + 1], pe[(b + half) * E + x + 1]);
-      }
-    }
-    sparse_.push_back(std::move(val));
-    sparse_at_.push_back(std::move(at));
-    esparse_.push_back(std::move(ext));
-  }
-}
-
-namespace {
-// The sparse-table level whose two windows of 2^j blocks cover a run of `count` >= 1 blocks: floor(log2
-// count), by one bit scan (the loop it replaced was 1.5 % of an evaluation).
-int level_of(int count) {
-#if defined(__GNUC__)
-  return 31 - __builtin_clz(static_cast<unsigned>(count));
-#else
-  int j = 0;
-  while ((2 << j) <= count) ++j;
-  return j;
-#endif
-}
-}  // namespace
 
 double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
   const std::size_t C = static_cast<std::size_t>(col3_);
@@ -305,32 +396,38 @@ double CruiseTable::range_max(int col, int lo, int hi, int& at) const {
       at = k;
     }
   };
-  const int blo = lo / kIntervals, bhi = hi / kIntervals;
-  if (blo == bhi) {  // one block: interval by interval (at most kIntervals)
-    for (int k = lo; k <= hi; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
+  auto scan = [&](int k0, int k1) {  // interval by interval, from the left (at most kSpeedIntervals)
+    for (int k = k0; k <= k1; ++k) take(amax_[static_cast<std::size_t>(k) * C + col], k);
+  };
+  const int blo = lo / kSpeedIntervals, bhi = hi / kSpeedIntervals;
+  if (blo == bhi) {
+    scan(lo, hi);
     return best;
   }
-  const std::size_t x = static_cast<std::size_t>(lo) * C + col, y = static_cast<std::size_t>(hi) * C + col;
-  take(suffix_[x], suffix_at_[x]);
+  scan(lo, (blo + 1) * kSpeedIntervals - 1);
   if (bhi > blo + 1) {
-    const int b0 = blo + 1, b1 = bhi - 1, j = level_of(b1 - b0 + 1);
-    const std::vector<double>& v = sparse_[static_cast<std::size_t>(j)];
-    const std::vector<int>& a = sparse_at_[static_cast<std::size_t>(j)];
-    const std::size_t p = static_cast<std::size_t>(b0) * C + col,
-                      q = static_cast<std::size_t>(b1 - (1 << j) + 1) * C + col;
-    take(v[p], a[p]);
-    take(v[q], a[q]);
+    int k = 0;
+    const double m = speed_.max(blo + 1, bhi - 1, col, k);
+    take(m, k);
   }
-  take(prefix_max_[y], prefix_at_[y]);
+  scan(bhi * kSpeedIntervals, hi);
   return best;
 }
 
 // The antiderivatives in u (from 0, in arc length: times h) of bb, b mu g', bc, (mu g')^2, c mu g', cc
-// summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly.
-void CruiseTable::tabulate_antiderivative(int k) {
+// summed over the joints on interval k: the products of its cubics, degree 6, integrated exactly; A: 6 x 8.
+void CruiseTable::antiderivative(int k, double A[48]) const {
   double P[6][7] = {};
+  double cb[4 * kChunk], cc[4 * kChunk], cg[4 * kChunk];
   for (int i = 0; i < n_; ++i) {
-    const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g1 = coef(k, i, kG1);
+    const int j = i % kChunk;
+    if (j == 0) {
+      const int count = std::min(kChunk, n_ - i);
+      cubics(k, kB, i, count, cb);
+      cubics(k, kC, i, count, cc);
+      cubics(k, kG1, i, count, cg);
+    }
+    const double *b = &cb[4 * j], *c = &cc[4 * j], *g1 = &cg[4 * j];
     const double mu = mu_[static_cast<std::size_t>(i)];
     const double g[4] = {mu * g1[0], mu * g1[1], mu * g1[2], mu * g1[3]};
     for (int p = 0; p < 4; ++p)
@@ -351,14 +448,13 @@ void CruiseTable::tabulate_antiderivative(int k) {
     }
   }
   const double h = h_[static_cast<std::size_t>(segment_of_[static_cast<std::size_t>(k)])];
-  double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
   for (int e = 0; e < 6; ++e) {
     A[e * 8] = 0.0;
     for (int p = 0; p < 7; ++p) A[e * 8 + p + 1] = h * P[e][p] / (p + 1);
   }
 }
 
-// int over [u0, u1] of interval k of the six products (see tabulate_antiderivative()).
+// int over [u0, u1] of interval k of the six products (see antiderivative()).
 void CruiseTable::integrate(int k, double u0, double u1, double out[6]) const {
   const double* A = &anti_[static_cast<std::size_t>(k) * 6 * 8];
   for (int e = 0; e < 6; ++e) {
@@ -426,7 +522,9 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
   int found_k = -1;
   auto end_interval = [&](int k, double u0, double u1) {
     if (!(amax_[static_cast<std::size_t>(k) * col3_ + col] > top)) return;  // its part cannot win
-    const CruisePeak pk = cubic_abs_max(coef(k, i, f), u0, u1);
+    double c[4];
+    cubics(k, f, i, 1, c);
+    const CruisePeak pk = cubic_abs_max(c, u0, u1);
     if (pk.value > top) {
       top = pk.value;
       found = pk;
@@ -454,7 +552,17 @@ CruisePeak CruiseTable::speed_like(int r, int i, const CruiseRange& R, double be
 
 // Exact max |tau_i| over [u0, u1] of interval k at speed v; .s holds u.
 CruisePeak CruiseTable::interval_torque(int k, int i, double u0, double u1, double v) const {
-  const double *b = coef(k, i, kB), *c = coef(k, i, kC), *g = coef(k, i, kG1);
+  std::size_t node0 = 0;
+  const int d = stencil(k, node0);
+  double f[3][4], cf[3][4];  // b, c, g' at the stencil's nodes; their cubics
+  for (int q = 0; q < 4; ++q) {
+    const double* row = &rows_[(node0 + static_cast<std::size_t>(q)) * 5 * np_ + i];
+    f[0][q] = row[3 * np_];
+    f[1][q] = row[4 * np_];
+    f[2][q] = row[0];
+  }
+  for (int x = 0; x < 3; ++x) interval_cubic(f[x], d, cf[x]);
+  const double *b = cf[0], *c = cf[1], *g = cf[2];
   const double v2 = v * v, mv = mu_[static_cast<std::size_t>(i)] * v;
   double t[4];
   for (int q = 0; q < 4; ++q) t[q] = b[q] * v2 + c[q] + mv * g[q];
@@ -474,16 +582,16 @@ constexpr int kFanOut = 8;  // a run of up to this many blocks is split into its
 }  // namespace
 
 double CruiseTable::span_bound(int i, int lo, int hi, double v) const {
-  const int j = level_of(hi - lo + 1);
-  const std::vector<double>& t = esparse_[static_cast<std::size_t>(j)];
-  const double* x = &t[(static_cast<std::size_t>(lo) * n_ + i) * kExt];
-  const double* y = &t[(static_cast<std::size_t>(hi - (1 << j) + 1) * n_ + i) * kExt];
   double e[kExt];
-  for (int q = 0; q < kExt; q += 2) {
-    e[q] = std::max(x[q], y[q]);
-    e[q + 1] = std::min(x[q + 1], y[q + 1]);
-  }
-  return torque_bound(e[0], e[1], e[2], e[3], e[4], e[5], v);
+  bounds_.max(lo, hi, i * kExt, kExt, e);
+  return torque_bound(e[0], -e[1], e[2], -e[3], e[4], -e[5], v);
+}
+
+std::size_t CruiseTable::bytes() const {
+  const std::size_t ints = segment_of_.size() + first_.size() + m_.size();
+  const std::size_t doubles = s0_.size() + h_.size() + mu_.size() + amax_.size() + aarg_.size() +
+                              ext_.size() + anti_.size() + prefix_.size();
+  return ints * sizeof(int) + doubles * sizeof(double) + speed_.bytes() + bounds_.bytes();
 }
 
 CruisePeak CruiseTable::torque(int i, const CruiseRange& R, double best, double cutoff,

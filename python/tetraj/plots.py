@@ -9,8 +9,9 @@ limit line is named in a legend with its value; a limit the curve stays far belo
 set the scale (the axis fits the data, and the legend says the limit is off scale, with the peak's
 share of it); a joint that does not move is drawn flat and labelled so; the plan's binding point
 (``binding``: the dict of ``result.json``'s ``"binding"``) is marked. For speed the figures use fixed
-margins (no ``tight_layout``), few ticks, lines decimated to the pixel resolution and a fast PNG
-compression level.
+margins (no ``tight_layout``), titles at a fixed height (``y=1.0``: matplotlib otherwise measures
+every tick label of the axes to place them), few ticks, lines decimated to the pixel resolution and
+a fast PNG compression level.
 """
 
 from __future__ import annotations
@@ -53,6 +54,8 @@ _BINDING_MARK = {
     "linestyle": "None",
 }
 _BINDING_LINE = {"color": "red", "linestyle": "-.", "linewidth": 1.0}
+#: The vertical grid of a panel with no x ticks, as ax.grid(True, alpha=0.3) draws it.
+_TIME_GRID = {"color": "#b0b0b0", "linewidth": 0.8, "alpha": 0.3}
 _DPI = 100
 #: PNG compression (zlib level): 1 writes a figure in a fraction of the default's time, ~20 % larger.
 _PIL_KWARGS = {"compress_level": 1}
@@ -84,6 +87,12 @@ def _locator(**options: Any) -> Any:
     from matplotlib.ticker import MaxNLocator
 
     return MaxNLocator(**options)
+
+
+def _null_locator() -> Any:
+    from matplotlib.ticker import NullLocator
+
+    return NullLocator()
 
 
 def _title(name: str | None, what: str) -> str:
@@ -203,7 +212,7 @@ def fig_convergence(
     ax.xaxis.set_major_locator(_locator(nbins=6, integer=True))
     ax.set_xlabel("iteration j")
     ax.set_ylabel("fitness of global best")
-    ax.set_title(_title(name, "PSO convergence"))
+    ax.set_title(_title(name, "PSO convergence"), y=1.0)
     ax.grid(True, alpha=0.3)
     ax.legend()
     _layout(fig)
@@ -227,7 +236,7 @@ def fig_joint_states(
     LIMIT_IN_VIEW of is off scale (``"limit ±3.14 rad/s off scale (peak 3.2% of it)"``, the axis fits
     the data). A joint whose q stays within MOTIONLESS_TOL of q0 is drawn flat (q = q0, qd = qdd =
     qddd = 0) and its q line labelled ``"joint j does not move (q = q0 rad)"``. ``binding`` is marked
-    on its panel at (t, value at t).
+    on its panel at (t, ratio x limit with the sign of the curve at t).
 
     Parameters
     ----------
@@ -286,29 +295,34 @@ def _joint_state_figure(
             ax = axes[r][c]
             _joint_state_panel(ax, t, data[key][:, j], (key, limit_key), limits, j, still)
             if binding is not None and binding["quantity"] == key and int(binding["joint"]) == j:
-                _mark_binding(ax, t, data[key][:, j], binding)
+                limit = np.asarray(limits[key], dtype=float)[j] if key in limits else np.inf
+                _mark_binding(ax, t, data[key][:, j], binding, limit)
             _panel_frame(ax, ylabel, t, last=r == len(rows) - 1)
-        axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""))
+        axes[0][c].set_title(f"joint {j + 1}" + (" (does not move)" if still else ""), y=1.0)
     what = "joint " + " and ".join(str(j + 1) for j in joints) + ": " + ", ".join(k for k, _, _ in rows)
     fig.suptitle(_title(name, what + " against t"), fontsize="medium")
     _layout(fig, left=0.75, top=0.6, wgap=0.85, hgap=0.15, grid=(len(rows), len(joints)))
     return fig
 
 
-def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool) -> None:
-    """Labels, grid, ticks and legend of one joint-state panel; the time axis labelled on the last row."""
+def _panel_frame(ax: Any, ylabel: str, t: np.ndarray, last: bool, legend: bool = True) -> None:
+    """Labels, grid, ticks and (with ``legend``) the legend of one panel against time, in the corner
+    the curves leave free; the time axis labelled on the last row."""
     ax.set_ylabel(ylabel)
     ax.set_xlim(float(t[0]), float(t[-1]))
     _few_ticks(ax, 4)
     ax.grid(True, alpha=0.3)
     if last:
         ax.set_xlabel("t [s]")
-    else:
-        ax.tick_params(labelbottom=False)
-    if ax.get_legend_handles_labels()[0]:
-        legend = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
-        box = legend.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
-        legend.set_loc(quiet_corner(ax, box.width, box.height))
+    else:  # no x ticks (unlabelled, each one 5 artists to make): the time grid as one collection
+        ax.xaxis.set_major_locator(_null_locator())
+        grid = _locator(nbins=4).tick_values(float(t[0]), float(t[-1]))
+        grid = grid[(grid >= t[0]) & (grid <= t[-1])]
+        ax.vlines(grid, 0, 1, transform=ax.get_xaxis_transform(), **_TIME_GRID)
+    if legend and ax.get_legend_handles_labels()[0]:
+        lg = ax.legend(loc="upper right", fontsize=7, framealpha=0.8, handlelength=1.5)
+        box = lg.get_window_extent(ax.figure.canvas.get_renderer()).transformed(ax.transAxes.inverted())
+        lg.set_loc(quiet_corner(ax, box.width, box.height))
 
 
 #: The places quiet_corner chooses from, in order of preference, as (name, x, y): where the legend's
@@ -424,10 +438,14 @@ def _fit_to(ax: Any, y: np.ndarray) -> None:
     ax.set_ylim(lo - pad, hi + pad)
 
 
-def _mark_binding(ax: Any, t: np.ndarray, y: np.ndarray, binding: Mapping) -> None:
-    """The binding point on its curve: (t, the value at t)."""
+def _mark_binding(ax: Any, t: np.ndarray, y: np.ndarray, binding: Mapping, limit: float) -> None:
+    """The binding point: at t, the binding ratio times ``limit`` with the sign of the curve there (the
+    verification's peak: a spike between two samples, of the jerk, has it above the drawn line)."""
     tb = float(binding["t"])
-    ax.plot([tb], [float(np.interp(tb, t, y))], label=binding_label(binding), **_BINDING_MARK)
+    value = float(np.interp(tb, t, y))
+    if np.isfinite(limit):
+        value = float(np.copysign(float(binding["ratio"]) * limit, value))
+    ax.plot([tb], [value], label=binding_label(binding), **_BINDING_MARK)
 
 
 def fig_path_3d(
@@ -524,6 +542,21 @@ def _binding_time(ax: Any, binding: Mapping | None, label: bool) -> None:
         ax.axvline(float(binding["t"]), label=binding_label(binding) if label else None, **_BINDING_LINE)
 
 
+def _time_panel(
+    ax: Any,
+    t: np.ndarray,
+    ylabel: str,
+    binding: Mapping | None,
+    label_binding: bool = True,
+    last: bool = True,
+    legend: bool = True,
+) -> None:
+    """The frame of a panel against time (fig_profile, fig_tool_speed, fig_utilisation): the binding
+    instant (in the legend with ``label_binding``), then :func:`_panel_frame`."""
+    _binding_time(ax, binding, label=label_binding)
+    _panel_frame(ax, ylabel, t, last=last, legend=legend)
+
+
 def fig_profile(
     trajectory: Any,
     switching_times: Sequence[float],
@@ -563,9 +596,8 @@ def fig_profile(
         ax = axes[r][0]
         _line(ax, t, np.asarray(getattr(trajectory, key), dtype=float), color="tab:blue", linewidth=1.2)
         _mark_switching(ax, switching_times)
-        _binding_time(ax, binding, label=r == 0)
-        _panel_frame(ax, label, t, last=r == len(rows) - 1)
-    axes[0][0].set_title(_title(name, "path profile (switching times dotted)"), fontsize="medium")
+        _time_panel(ax, t, label, binding, label_binding=r == 0, last=r == len(rows) - 1)
+    axes[0][0].set_title(_title(name, "path profile (switching times dotted)"), fontsize="medium", y=1.0)
     _layout(fig, left=0.85, top=0.4, hgap=0.15, grid=(len(rows), 1))
     return _save(fig, path)
 
@@ -604,15 +636,132 @@ def fig_tool_speed(
     sd, v = (np.asarray(getattr(trajectory, k), dtype=float) for k in ("sd", "tool_speed"))
     _line(ax, t, sd, color="red", linestyle="--", linewidth=1.0, label="planned path speed")
     _line(ax, t, v, color="tab:blue", linewidth=1.2, label="tool speed (executed)")
-    _binding_time(ax, binding, label=True)
-    ax.set_xlabel("t [s]")
-    ax.set_ylabel("speed [m/s]")
-    ax.set_title(_title(name, "tool speed"))
-    _few_ticks(ax)
-    ax.grid(True, alpha=0.3)
-    ax.legend(fontsize="small", loc="lower center")
+    _time_panel(ax, t, "speed [m/s]", binding)
+    ax.set_title(_title(name, "tool speed"), y=1.0)
     _layout(fig)
     return _save(fig, path)
+
+
+#: The rows of fig_utilisation, in the joint-state figures' order (those of ``ratios`` it has).
+_UTILISATION_ROWS = ("qd", "qdd", "tau", "qddd")
+
+
+def fig_utilisation(
+    t: Any,
+    ratios: Mapping[str, np.ndarray],
+    limits: Mapping[str, np.ndarray],
+    path: str | Path,
+    name: str | None = None,
+    binding: Mapping | None = None,
+) -> Path:
+    """Limit utilisation: |value| / limit of every joint against time, one panel per quantity (qd,
+    qdd, tau, and qddd with a jerk limit), so that a plan far below its limits (process speeds) is
+    not drawn as flat lines under the limit lines of the joint-state figures.
+
+    One legend, right of the panels, names each joint's colour and its limits (``"joint 1: 1 rad/s,
+    1.5 rad/s^2, 10 N m"``, in the panels' order; a limit that is not finite is left out, and so is
+    that joint's line in its panel), the limit, the dashed red line at ratio 1 (``"limit (ratio
+    1)"``), and the binding instant, a dash-dotted red line in every panel (the binding point a hollow
+    circle in its quantity's panel, at the binding ratio: the verification's peak, which a spike
+    between two samples may put above the drawn line). A panel whose peak stays below LIMIT_IN_VIEW of
+    the limit is scaled to the data and says so (``"limit (ratio 1) off scale (peak 2.0% of it)"``).
+    Each line is labelled ``"joint 1 (limit 1 rad/s)"`` (not drawn). The figure is as wide as the
+    panels and the legend beside them.
+
+    Parameters
+    ----------
+    t : array (K,)
+        Sample times [s].
+    ratios : Mapping
+        Quantity -> (K, n) |value| / limit (:func:`tetraj.html_report.limit_ratios`).
+    limits : Mapping
+        Quantity -> (n,) limits (SI), named in the legend.
+    path : str or pathlib.Path
+        Output PNG.
+    name : str, optional
+        The robot / configuration, first in the title.
+    binding : Mapping, optional
+        ``quantity``, ``joint`` (0-based), ``ratio``, ``t`` [s] of the binding constraint.
+
+    Returns
+    -------
+    pathlib.Path
+    """
+    t = np.asarray(t, dtype=float)
+    rows = [q for q in _UTILISATION_ROWS if q in ratios]
+    left, panel, height, top = 0.75, 5.3, 1.9 * len(rows) + 0.9, 0.35  # [in]
+    fig = _new_figure(9.0, height)
+    axes = fig.subplots(len(rows), 1, squeeze=False)[:, 0]
+    for r, (ax, q) in enumerate(zip(axes, rows)):
+        in_view = _utilisation_panel(ax, t, q, np.asarray(ratios[q], dtype=float), limits[q], binding)
+        _time_panel(ax, t, f"|{q}| / limit", binding, last=r == len(rows) - 1, legend=False)
+        if in_view:  # 0, 0.5, 1: three ticks (the 4 of MaxNLocator fall on 0.3, 0.6, 0.9)
+            ax.set_yticks(np.arange(0.0, ax.get_ylim()[1], 0.5))
+    legend = _utilisation_legend(fig, axes, rows, limits, (left + panel + 0.1, height - top))
+    # the figure as wide as the panels and the legend beside them (its labels' lengths vary)
+    right = 0.2 + legend.get_window_extent(fig.canvas.get_renderer()).width / fig.dpi
+    fig.set_size_inches(left + panel + right, height)
+    axes[0].set_title(_title(name, "limit utilisation: |value| / limit per joint"), fontsize="medium", y=1.0)
+    _layout(fig, left=left, right=right, top=top, hgap=0.15, grid=(len(rows), 1))
+    return _save(fig, path)
+
+
+def _utilisation_legend(fig: Figure, axes: Any, rows: Sequence[str], limits: Mapping, anchor: tuple) -> Any:
+    """fig_utilisation's one legend, its upper left corner at ``anchor`` (inches from the figure's lower
+    left): the first line of each joint (its gid) named with its limits, then the limit and the binding
+    instant."""
+    handles: dict[Any, Any] = {}
+    for ax in axes:
+        for line in ax.get_lines():
+            if not line.get_label().startswith("_"):  # matplotlib's "_child3": not for a legend
+                handles.setdefault(line.get_gid() if line.get_gid() is not None else line.get_label(), line)
+    labels = [_joint_limits(j, rows, limits) if isinstance(j, int) else j for j in handles]
+    return fig.legend(
+        list(handles.values()),
+        labels,
+        loc="upper left",
+        bbox_to_anchor=anchor,
+        bbox_transform=fig.dpi_scale_trans,
+        borderaxespad=0.0,
+        fontsize=7,
+    )
+
+
+def _joint_limits(j: int, rows: Sequence[str], limits: Mapping) -> str:
+    """The legend entry of joint j in fig_utilisation: its finite limits, in the panels' order."""
+    parts = [f"{float(limits[q][j]):.4g} {_UNITS[q]}" for q in rows if np.isfinite(limits[q][j])]
+    return f"joint {j + 1}: " + ", ".join(parts)
+
+
+def _utilisation_panel(
+    ax: Any, t: np.ndarray, q: str, ratio: np.ndarray, limit: Any, binding: Mapping | None
+) -> bool:
+    """The ratio of each joint with a finite limit (its gid the joint), the limit at 1 (off scale
+    below LIMIT_IN_VIEW, said in the panel) and the binding instant (with its point in the binding
+    quantity's panel). Returns whether the limit is in view."""
+    limit = np.asarray(limit, dtype=float)
+    joints = [j for j in range(ratio.shape[1]) if np.isfinite(limit[j]) and limit[j] > 0]
+    for j in joints:
+        label = f"joint {j + 1} (limit {limit[j]:.4g} {_UNITS[q]})"
+        (line,) = _line(ax, t, ratio[:, j], color=f"C{j % 10}", linewidth=1.1, label=label)
+        line.set_gid(j)
+    peak = float(np.max(ratio[:, joints])) if joints else 0.0
+    ax.axhline(1.0, label="limit (ratio 1)", **_LIMIT_STYLE)
+    in_view = peak >= LIMIT_IN_VIEW
+    if in_view:
+        ax.set_ylim(0.0, 1.05 * max(1.0, peak))
+    else:
+        ax.set_ylim(0.0, 1.1 * peak if peak > 0 else 1.0)
+        note = f"limit (ratio 1) off scale (peak {peak:.1%} of it)"
+        ax.text(0.01, 0.96, note, transform=ax.transAxes, va="top", fontsize=7, color="red")
+    if binding is not None and binding["quantity"] == q:
+        # at the verification's ratio: a jerk spike narrower than the samples' spacing has its peak
+        # between two samples, where the drawn line does not reach it
+        ax.plot([float(binding["t"])], [float(binding["ratio"])], **_BINDING_MARK)
+    return in_view
+
+
+__all__ += ["fig_utilisation"]
 
 
 def fig_speed_comparison(
@@ -781,12 +930,14 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     """Run the figure ``jobs`` (each draws and saves figures and returns what it wrote) and return
     their results in order. Where the machine has a second core and ``os.fork``, a forked child draws
     half of the jobs while this process draws the others: matplotlib holds the GIL, so threads would
-    not help. The halves are every second job, or with ``weights`` (each job's relative cost) the
-    heaviest first, each to the lighter half (this process's on a tie). A child that fails in any way
-    has its jobs run again here, so that the error (if it was not the fork's) is raised in this
-    process, with its traceback."""
+    not help. matplotlib is imported before the fork, once for both (0.25-0.3 s of CPU). The halves
+    are every second job, or with ``weights`` (each job's relative cost) the heaviest first, each to
+    the lighter half (this process's on a tie). A child that fails in any way has its jobs run again
+    here, so that the error (if it was not the fork's) is raised in this process, with its
+    traceback."""
     if len(jobs) < 2 or not hasattr(os, "fork") or _cores() < 2:
         return [job() for job in jobs]
+    _import_matplotlib()  # once, before the fork: the child inherits it instead of importing it again
     results: list[Any] = [None] * len(jobs)
     theirs = _halve(weights) if weights is not None else list(range(1, len(jobs), 2))
     mine = [i for i in range(len(jobs)) if i not in theirs]
@@ -819,6 +970,14 @@ def draw_all(jobs: Sequence[Callable[[], Any]], weights: Sequence[float] | None 
     for k, i in enumerate(theirs):
         results[i] = received[k] if received is not None else jobs[i]()
     return results
+
+
+def _import_matplotlib() -> None:
+    """Import what every figure needs (the Figure, the Agg canvas, the tick locators, the 3-D axes)."""
+    from matplotlib.backends import backend_agg  # noqa: F401
+    from matplotlib.figure import Figure  # noqa: F401
+    from matplotlib.ticker import MaxNLocator  # noqa: F401
+    from mpl_toolkits.mplot3d import Axes3D  # noqa: F401
 
 
 def _to_json(x: Any) -> Any:

@@ -138,6 +138,15 @@ def test_the_binding_point_is_marked_on_its_curve(saved, tmp_path):
     assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (1.5, pytest.approx(-0.9, abs=1e-15))
 
 
+def test_the_binding_point_is_at_the_verifications_ratio_where_the_samples_miss_the_peak(saved, tmp_path):
+    # the verification's denser samples found 0.95 of the qd limit at t = 0.525 s, where the drawn
+    # samples have 0.9 sin(0.525 pi) = 0.897 (a spike between two samples)
+    binding = {"quantity": "qd", "joint": 0, "ratio": 0.95, "t": 0.525, "s": 0.1}
+    plots.fig_joint_states(two_joints(), LIMITS, tmp_path, binding=binding)
+    (mark,) = [ln for ln in saved[0].get_axes()[2].get_lines() if ln.get_label().startswith("binding")]
+    assert (mark.get_xdata()[0], mark.get_ydata()[0]) == (0.525, pytest.approx(0.95 * 1.0, abs=1e-15))
+
+
 def test_long_lines_are_decimated_to_the_pixels_keeping_every_peak():
     x = np.linspace(0.0, 1.0, 20001)
     y = np.sin(40 * x)
@@ -176,8 +185,9 @@ def test_the_plan_figures_name_the_configuration_and_mark_the_binding(saved, tmp
         "path_3d.png",
         "profile.png",
         "tool_speed.png",
+        "utilisation.png",
     ]
-    js12, js34, js56, conv, path3d, profile, speed = saved  # in the order they were drawn
+    js12, js34, js56, conv, path3d, profile, speed, _ = saved  # in the order they were drawn
     name = "sang2022-6dof (paper.toml)"
     assert conv.get_axes()[0].get_title() == f"{name}: PSO convergence"
     assert path3d.get_axes()[0].get_title() == f"{name}: path of the end effector"
@@ -290,3 +300,125 @@ def test_the_legend_goes_to_the_corner_the_curve_leaves_free():
     ax.set_ylim(0, 1)
     ax.plot(t, 1 - t)  # falling: the upper right is free, the first choice
     assert plots.quiet_corner(ax) == "upper right"
+
+
+# ----------------------------------------------------------------------------------------------
+# Limit utilisation: |value| / limit per joint, on one scale whatever the limits
+# ----------------------------------------------------------------------------------------------
+
+import csv  # noqa: E402
+
+import tomllib  # noqa: E402
+
+
+def test_the_utilisation_figure_draws_each_joints_value_over_its_own_limit(saved, tmp_path):
+    problem = tetraj.load(ROOT / "examples" / "paper.toml")
+    x = np.array(X_PAPER)
+    doc = {"binding": problem.verify(*x).binding.to_dict()}
+    runs = [types.SimpleNamespace(history=np.array([13.0, 12.0]), seed=1)]
+    written = outputs.write_plan_files(problem, doc, runs, x, tmp_path, plots)
+    assert written[-1] == tmp_path / "utilisation.png"
+    util = saved[-1]
+    qd, qdd, tau = util.get_axes()
+    assert qd.get_title() == "sang2022-6dof (paper.toml): limit utilisation: |value| / limit per joint"
+    assert [ax.get_ylabel() for ax in (qd, qdd, tau)] == ["|qd| / limit", "|qdd| / limit", "|tau| / limit"]
+    binding = "binding: qdd of joint 1, ratio 1.0000 at t = 7.880 s"
+    (figure_legend,) = util.legends  # one, right of the panels: colours, limits, the binding
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 1 rad/s, 1.5 rad/s^2, 10 N m",
+        "joint 2: 1 rad/s, 1.5 rad/s^2, 65 N m",
+        "joint 3: 1 rad/s, 1.5 rad/s^2, 45 N m",
+        "joint 4: 1 rad/s, 1.5 rad/s^2, 25 N m",
+        "joint 5: 1 rad/s, 1.5 rad/s^2, 10 N m",
+        "joint 6: 1 rad/s, 1.5 rad/s^2, 5 N m",
+        "limit (ratio 1)",
+        binding,
+    ]
+    # each legend entry's colour is its joint's in every panel
+    colours = [h.get_color() for h in figure_legend.legend_handles]
+    for ax, unit in ((qd, "rad/s"), (qdd, "rad/s^2"), (tau, "N m")):
+        assert ax.get_legend() is None
+        for j in range(6):
+            (line,) = [ln for ln in ax.get_lines() if ln.get_label().startswith(f"joint {j + 1} (limit ")]
+            assert line.get_color() == colours[j] and line.get_label().endswith(f" {unit})")
+    # the oracle: the exported trajectory's columns over the configuration file's limits
+    with (tmp_path / "trajectory.csv").open() as f:
+        rows = list(csv.reader(f))
+    table = {name: np.array([float(r[k]) for r in rows[1:]]) for k, name in enumerate(rows[0])}
+    robot = tomllib.loads((ROOT / "examples" / "paper.toml").read_text())["robot"]
+    limits = {"qd": [robot["qd_max"]] * 6, "qdd": [robot["qdd_max"]] * 6, "tau": robot["tau_max"]}
+    units = {"qd": "rad/s", "qdd": "rad/s^2", "tau": "N m"}
+    for ax, key in ((qd, "qd"), (qdd, "qdd"), (tau, "tau")):
+        lines = {ln.get_label(): ln for ln in ax.get_lines()}
+        for j in range(6):
+            line = lines[f"joint {j + 1} (limit {limits[key][j]:g} {units[key]})"]
+            # decimated: samples of the trajectory (the file's t printed to 12 digits)
+            idx = np.searchsorted(table["t"], line.get_xdata() - 1e-9)
+            np.testing.assert_allclose(line.get_xdata(), table["t"][idx], rtol=0, atol=1e-9)
+            expected = np.abs(table[f"{key}{j + 1}"][idx]) / limits[key][j]
+            np.testing.assert_allclose(line.get_ydata(), expected, rtol=1e-9, atol=1e-12, err_msg=(key, j))
+            # 10k samples drawn as ~2k: the peak survives the decimation
+            peak = np.max(np.abs(table[f"{key}{j + 1}"])) / limits[key][j]
+            assert np.max(line.get_ydata()) == pytest.approx(peak, rel=1e-9)
+        (one,) = [ln for ln in ax.get_lines() if ln.get_label().startswith("limit (ratio 1)")]
+        assert tuple(one.get_ydata()) == (1.0, 1.0)
+        assert ax.get_ylim() == pytest.approx((0.0, 1.05), abs=2e-3)  # the binding ratio 1.0000
+    # the binding instant in every panel, its point on joint 1's |qdd| / limit at ratio 1
+    t_b = doc["binding"]["t"]
+    for ax in (qd, qdd, tau):
+        (line,) = [ln for ln in ax.get_lines() if ln.get_linestyle() == "-."]
+        assert tuple(line.get_xdata()) == (t_b, t_b)
+    (point,) = [ln for ln in qdd.get_lines() if ln.get_marker() == "o"]
+    assert point.get_xdata()[0] == t_b
+    assert point.get_ydata()[0] == pytest.approx(1.0, abs=2e-3)
+
+
+def test_utilisation_far_below_the_limits_is_scaled_to_the_data(saved, tmp_path):
+    # a process-speed plan: 2 % of the qd limits at most; joint 3 unlimited (no line)
+    ratios = {"qd": np.column_stack([0.02 * WAVE, 0.01 * WAVE, 0.0 * WAVE])}
+    limits = {"qd": np.array([2.0, 4.0, np.inf])}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", name="arm (a.toml)")
+    ((ax,),) = [saved[0].get_axes()]
+    (figure_legend,) = saved[0].legends
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 2 rad/s",
+        "joint 2: 4 rad/s",
+        "limit (ratio 1)",
+    ]
+    assert [t.get_text() for t in ax.texts] == ["limit (ratio 1) off scale (peak 2.0% of it)"]
+    assert ax.get_ylim() == pytest.approx((0.0, 0.022), abs=1e-15)
+    np.testing.assert_array_equal(ax.get_lines()[1].get_ydata(), 0.01 * WAVE)
+
+
+def test_utilisation_has_a_jerk_panel_with_a_jerk_limit_and_marks_a_jerk_binding(saved, tmp_path):
+    ratios = {q: np.column_stack([k * WAVE, 0.5 * k * WAVE]) for q, k in (("qd", 0.9), ("qddd", 1.0))}
+    limits = {"qd": np.array([1.0, 2.0]), "qddd": np.array([6.0, 3.0])}
+    binding = {"quantity": "qddd", "joint": 0, "ratio": 1.0, "t": 0.5, "s": 0.1}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", binding=binding)
+    qd, qddd = saved[0].get_axes()
+    assert (qd.get_ylabel(), qddd.get_ylabel()) == ("|qd| / limit", "|qddd| / limit")
+    (figure_legend,) = saved[0].legends
+    assert [t.get_text() for t in figure_legend.get_texts()] == [
+        "joint 1: 1 rad/s, 6 rad/s^3",
+        "joint 2: 2 rad/s, 3 rad/s^3",
+        "limit (ratio 1)",
+        "binding: qddd of joint 1, ratio 1.0000 at t = 0.500 s",
+    ]
+    # the binding point on joint 1's jerk ratio at t = 0.5 s (sin(pi / 2) = 1), none on qd
+    (point,) = [ln for ln in qddd.get_lines() if ln.get_marker() == "o"]
+    assert (point.get_xdata()[0], point.get_ydata()[0]) == (0.5, 1.0)
+    assert not [ln for ln in qd.get_lines() if ln.get_marker() == "o"]
+
+
+def test_the_utilisation_legend_fits_beside_the_panels_whatever_its_labels(saved, tmp_path):
+    ratios = {q: np.column_stack([0.9 * WAVE, 0.5 * WAVE]) for q in ("qd", "qdd", "tau", "qddd")}
+    limits = {q: np.array([1234.5678, 0.00123456]) for q in ratios}  # long labels: 4 limits each
+    binding = {"quantity": "tau", "joint": 1, "ratio": 0.5, "t": 0.5, "s": 0.1}
+    plots.fig_utilisation(T, ratios, limits, tmp_path / "u.png", name="a long robot name", binding=binding)
+    (fig,) = saved
+    fig.canvas.draw()
+    (lg,) = fig.legends
+    assert lg.get_texts()[0].get_text() == "joint 1: 1235 rad/s, 1235 rad/s^2, 1235 N m, 1235 rad/s^3"
+    box = lg.get_window_extent()
+    assert fig.bbox.x0 <= box.x0 and box.x1 <= fig.bbox.x1 and box.y0 >= fig.bbox.y0  # not clipped
+    assert all(box.x0 > ax.get_window_extent().x1 for ax in fig.get_axes())  # beside the panels
