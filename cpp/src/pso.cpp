@@ -43,8 +43,11 @@ double open_unit(std::mt19937_64& rng) { return (static_cast<double>(rng() >> 12
 std::string format_x(const Eigen::Vector3d& x) { return format_vector(x); }
 
 // Checked serially on the calling thread, in particle order, so the reported particle is the same
-// for any thread count.
-void check_value(const ObjectiveValue& val, int num_constraints, int particle, const Eigen::Vector3d& x) {
+// for any thread count. The checks run 5050 times in the paper's swarm, serially between its parallel
+// steps: the passing path builds no string (each field name and message only on failure; building
+// them every time was ~8.6 k instructions a particle, a quarter of an evaluation).
+[[noreturn]] __attribute__((noinline)) void bad_value(const ObjectiveValue& val, int num_constraints,
+                                                      int particle, const Eigen::Vector3d& x) {
   auto where = [&] { return " (particle " + std::to_string(particle) + ", x = " + format_x(x) + ")"; };
   require(val.p.size() == num_constraints, "ObjectiveValue.p", [&] {
     return expected("size num_constraints = " + std::to_string(num_constraints),
@@ -61,6 +64,13 @@ void check_value(const ObjectiveValue& val, int num_constraints, int particle, c
     require(p >= 0.0, "ObjectiveValue.p[" + std::to_string(k) + "]",
             [&] { return expected("max(0, h_k) >= 0", num(p)) + where(); });
   }
+  throw Error("objective returned an invalid value" + where());  // (not reached: one check above failed)
+}
+
+void check_value(const ObjectiveValue& val, int num_constraints, int particle, const Eigen::Vector3d& x) {
+  bool ok = val.p.size() == num_constraints && !std::isnan(val.J) && val.violation >= 0.0;
+  for (int k = 0; ok && k < num_constraints; ++k) ok = finite(val.p[k]) && val.p[k] >= 0.0;
+  if (!ok) bad_value(val, num_constraints, particle, x);
 }
 
 bool is_feasible(const ObjectiveValue& val) { return val.violation == 0.0; }

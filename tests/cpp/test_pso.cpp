@@ -665,6 +665,47 @@ TEST(Pso, MalformedObjectiveValuesAreRejected) {
   EXPECT_THROW(run(nan_cost, o), tetraj::Error);
 }
 
+// Each malformation is reported with its own message and the first particle that has it, whatever
+// the others hold (the checks' fast path tests everything at once; the message is built only then).
+TEST(Pso, EachMalformedFieldIsNamedWithItsParticle) {
+  Options o;
+  o.swarm.iterations = 1;
+  o.swarm.swarm_size = 6;
+  struct Case {
+    std::function<void(ObjectiveValue&)> spoil;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {[](ObjectiveValue& v) { v.J = std::nan(""); }, "objective returned J = NaN (particle 0, x = "},
+      {[](ObjectiveValue& v) { v.violation = std::nan(""); },
+       "objective returned violation = NaN (particle 0"},
+      {[](ObjectiveValue& v) { v.violation = -1.0; }, "expected >= 0, got -1 (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = std::nan(""); }, "objective returned p[1] = nan (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = INFINITY; }, "objective returned p[1] = inf (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = -0.5; }, "ObjectiveValue.p[1]: expected max(0, h_k) >= 0, got -0.5"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.needle);
+    for (int threads : {1, 2}) {
+      o.swarm.threads = threads;
+      Objective obj;
+      obj.num_constraints = 2;
+      obj.evaluate = [&c](const Vector3d& x, int, ObjectiveValue& out) {
+        out.J = x[0];
+        out.p = tetraj::VectorX::Zero(2);
+        out.violation = 0.0;
+        if (x[0] > 0.0) c.spoil(out);  // every particle (t_f > 0)
+      };
+      try {
+        run(obj, o);
+        ADD_FAILURE() << "no exception";
+      } catch (const std::exception& e) {  // tetraj::Error, or InputError for a field's range
+        EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
 // ---- (7) exceptions from the objective and the callback; early stop ----
 struct ObjectiveFailure : std::runtime_error {
   using std::runtime_error::runtime_error;
