@@ -340,7 +340,14 @@ PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const Ti
   PsoResult result = start_result(o, workers);
 
   detail::ThreadPool pool(workers);
-  auto body = [&](int i, int worker) { objective.evaluate(swarm.x[i], worker, swarm.value[i]); };
+  // Iterations 1 ... N move each particle on the worker that evaluates it: a move reads only its own
+  // particle's state and the iteration's gbest, so the swarm is the same whichever worker runs it.
+  Eigen::Vector3d gbest = Eigen::Vector3d::Zero();
+  bool moving = false;  // the initial swarm is evaluated where it was drawn
+  auto body = [&](int i, int worker) {
+    if (moving) swarm.move(i, gbest, o, box);
+    objective.evaluate(swarm.x[i], worker, swarm.value[i]);
+  };
   auto evaluate_swarm = [&] {
     pool.run(m, body);
     for (int i = 0; i < m; ++i) check_value(swarm.value[i], objective.num_constraints, i, swarm.x[i]);
@@ -360,8 +367,8 @@ PsoResult pso_minimize(const Objective& objective, const PsoOptions& o, const Ti
   bool keep_going = record(0);
   int done = 0;
   for (int j = 1; j <= N && keep_going; ++j) {
-    const Eigen::Vector3d gbest = swarm.best_y[swarm.g];  // X_g^{j-1}: the same for the whole swarm
-    for (int i = 0; i < m; ++i) swarm.move(i, gbest, o, box);
+    gbest = swarm.best_y[swarm.g];  // X_g^{j-1}: the same for the whole swarm
+    moving = true;
     evaluate_swarm();
     swarm.update_personal_bests(score);
     swarm.update_global_best(score);

@@ -4,6 +4,7 @@
 /// to the caller. Private to the core (not installed).
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -45,9 +46,9 @@ class ThreadPool {
   /// Number of workers, including the calling thread.
   int size() const { return static_cast<int>(errors_.size()); }
 
-  /// body(i, worker) for i in [0, n). Dynamic schedule: the workers take the next index from a shared
-  /// counter (particles differ in cost, so fixed blocks left one thread idle), each index exactly once;
-  /// body(i, ...) must depend on i only, not on which worker runs it (the worker index selects scratch
+  /// body(i, worker) for i in [0, n). Dynamic (guided) schedule: the workers take the next indices from a
+  /// shared counter (particles differ in cost, so fixed blocks left one thread idle), each index exactly
+  /// once; body(i, ...) must depend on i only, not on which worker runs it (the worker index selects scratch
   /// memory). A worker stops at its first exception; after all are done the exception of the lowest
   /// failing index is rethrown, whatever the number of workers. (Indices below it have all run: each
   /// was taken before it, by a worker that either finished it or failed on an even lower one.)
@@ -89,16 +90,30 @@ class ThreadPool {
     void (*call)(void* context, int i, int worker) = nullptr;
   };
 
+  // Guided schedule: a worker takes a run of (n - next) / (2 workers) indices at once (at least 1), so
+  // that the shared counter changes hands between the cores a dozen times per run() of 50 particles
+  // instead of 50 (each hand-over moves its cache line: ~0.1 us on a VM), while the runs still shrink
+  // to single indices at the end, where the workers even out. Within a run the indices go up, so the
+  // lowest-failing-index argument of run() holds as it did index by index.
   void execute(int worker) {
-    for (int i = next_.fetch_add(1, std::memory_order_relaxed); i < task_.n;
-         i = next_.fetch_add(1, std::memory_order_relaxed)) {
-      try {
-        task_.call(task_.context, i, worker);
-      } catch (...) {
-        errors_[static_cast<std::size_t>(worker)] = std::current_exception();
-        failed_[static_cast<std::size_t>(worker)] = i;
-        return;
+    const int n = task_.n, share = 2 * size();
+    int i = next_.load(std::memory_order_relaxed);
+    for (;;) {
+      int take = 0;
+      do {
+        if (i >= n) return;
+        take = std::max(1, (n - i) / share);
+      } while (!next_.compare_exchange_weak(i, i + take, std::memory_order_relaxed));
+      for (const int end = i + take; i < end; ++i) {
+        try {
+          task_.call(task_.context, i, worker);
+        } catch (...) {
+          errors_[static_cast<std::size_t>(worker)] = std::current_exception();
+          failed_[static_cast<std::size_t>(worker)] = i;
+          return;
+        }
       }
+      i = next_.load(std::memory_order_relaxed);
     }
   }
 

@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../cpp/src/thread_pool.hpp"
 #include "../../examples/paper_problem.hpp"
 #include "tetraj/plan.hpp"
 
@@ -701,6 +702,39 @@ TEST(Pso, EachMalformedFieldIsNamedWithItsParticle) {
         ADD_FAILURE() << "no exception";
       } catch (const std::exception& e) {  // tetraj::Error, or InputError for a field's range
         EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
+// The pool under the PSO: every index exactly once whatever the count and the workers (its guided
+// schedule takes runs of indices), and the lowest failing index's exception, however the runs fell.
+TEST(ThreadPool, EachIndexOnceAndTheLowestFailureWins) {
+  for (int workers : {1, 2, 3, 4}) {
+    tetraj::detail::ThreadPool pool(workers);
+    for (int n : {0, 1, 2, 3, 7, 8, 9, 50, 1000}) {
+      SCOPED_TRACE("workers " + std::to_string(workers) + ", n " + std::to_string(n));
+      std::vector<std::atomic<int>> seen(static_cast<std::size_t>(n));
+      std::vector<std::atomic<int>> by(static_cast<std::size_t>(workers));
+      auto count = [&](int i, int w) {
+        seen[static_cast<std::size_t>(i)].fetch_add(1);
+        by[static_cast<std::size_t>(w)].fetch_add(1);
+      };
+      pool.run(n, count);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(seen[static_cast<std::size_t>(i)].load(), 1) << i;
+      int total = 0;
+      for (auto& b : by) total += b.load();
+      EXPECT_EQ(total, n);
+      for (int round = 0; round < 20 && n >= 50; ++round) {
+        auto fail = [&](int i, int) {
+          if (i % 17 == 16 || i == n - 1) throw std::runtime_error(std::to_string(i));
+        };
+        try {
+          pool.run(n, fail);
+          ADD_FAILURE() << "no exception";
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "16");
+        }
       }
     }
   }
