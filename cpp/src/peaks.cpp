@@ -132,13 +132,9 @@ void Evaluator::collect_brackets(int c, double threshold) {
       // Inside a piece only a local maximum of the samples brackets a peak (the cheap test that
       // rejects almost every sample).
       if ((y[1] < y[0] || y[1] < y[2]) && !first && !last) continue;
-      // A triple's reach is its highest sample plus at most 0.81 of its spread (block_reach(); the same
-      // bound holds for a vertex in the first or last interval), and probe_end() needs an end sample
-      // above the threshold: a triple whose highest sample plus twice its spread (and a margin for the
-      // vertex's round-off) stays below the threshold can do neither. Most local maxima of a column
-      // are far below its peak; this skips their sample times and the vertex's four divisions.
-      const double hi = std::max({y0, y1, y2}), lo = std::min({y0, y1, y2});
-      if (hi * (1.0 + 1e-12) + 2.0 * (hi - lo) <= threshold) continue;
+      // Most local maxima of a column are far below its peak: skip their sample times and the vertex's
+      // four divisions when they cannot make a bracket above the threshold (nor hold an end sample above it).
+      if (!triple_may_reach(y0, y1, y2, threshold)) continue;
       const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
       double peak = 0.0;
       if (bracketed_vertex(t, y, first, last, peak)) {

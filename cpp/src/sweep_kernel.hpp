@@ -73,6 +73,17 @@ inline double block_reach(const double* block_max, const double* block_min, cons
   return hi + (hi - lo);
 }
 
+/// Whether three consecutive samples y0, y1, y2 (>= 0) can make a bracket whose reach (the vertex of
+/// their parabola, when it lies between the first and the last of them, plus half their spread) exceeds
+/// `threshold`, or hold an end sample above it: false only when their highest sample plus twice their
+/// spread stays below it. The vertex exceeds the highest sample by at most 0.31 of the spread (see
+/// block_reach(); the same bound for a vertex in the first or last interval), so the reach by at most
+/// 0.81 of it; the factor 2 and the relative 1e-12 leave room for the vertex's round-off.
+inline bool triple_may_reach(double y0, double y1, double y2, double threshold) {
+  const double hi = std::max(std::max(y0, y1), y2), lo = std::min(std::min(y0, y1), y2);
+  return hi * (1.0 + 1e-12) + 2.0 * (hi - lo) > threshold;
+}
+
 /// Which instruction set sweep_piece() runs with on this machine ("avx512", "avx2+fma" or "baseline").
 const char* sweep_kernel_isa();
 

@@ -254,6 +254,40 @@ TEST(PaperProblem, BadInputNamesItsField) {
 // whose parabola has its vertex between the first and the last sample (the brackets collect_brackets may
 // take, centred or not); then the sharpest case, a piece of the three samples (0, 1, 1), whose vertex lies
 // 1/8 of the spread above the highest sample.
+// The peak search's per-triple screen: any three samples whose bracket reaches above a threshold (the
+// vertex of their parabola, between the first and the last sample, plus half their spread; computed
+// here from the Lagrange form at the steps of Gauss-Lobatto's panels and at equal steps), or whose
+// highest sample is above it, pass; triples far below it do not.
+TEST(PeakSearch, TripleScreenPassesEveryBracketThatCanReachTheThreshold) {
+  using tetraj::detail::triple_may_reach;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double a = 0.17267316464601142810, b = 0.5 - a;  // Gauss-Lobatto's steps in a panel
+  const double steps[5][2] = {{a, b}, {b, b}, {b, a}, {a, a}, {1.0, 1.0}};
+  int brackets = 0;
+  double worst = 0.0;  // the largest (reach - highest) / spread seen
+  for (int k = 0; k < 200000; ++k) {
+    const double* h = steps[k % 5];
+    const double t0 = -h[0], t2 = h[1], y0 = u(rng), y1 = u(rng), y2 = u(rng);
+    // y(t) = y1 + B t + A t^2 through (t0, y0), (0, y1), (t2, y2)
+    const double A = ((y0 - y1) / t0 - (y2 - y1) / t2) / (t0 - t2), B = (y2 - y1) / t2 - A * t2;
+    const double hi = std::max({y0, y1, y2}), spread = hi - std::min({y0, y1, y2});
+    EXPECT_TRUE(triple_may_reach(y0, y1, y2, hi * (1.0 - 1e-15)));
+    if (!(A < 0.0)) continue;
+    const double tv = -B / (2.0 * A);
+    if (tv < t0 || tv > t2) continue;
+    const double reach = y1 - B * B / (4.0 * A) + 0.5 * spread;
+    ++brackets;
+    worst = std::max(worst, (reach - hi) / spread);
+    ASSERT_TRUE(triple_may_reach(y0, y1, y2, reach * (1.0 - 1e-15))) << y0 << " " << y1 << " " << y2;
+  }
+  EXPECT_GT(brackets, 50000);
+  EXPECT_GT(worst, 0.78);  // the 0.81 of the bound is nearly reached
+  EXPECT_LT(worst, 0.82);
+  EXPECT_FALSE(triple_may_reach(0.30, 0.31, 0.30, 0.34));  // 0.31 + 2 * 0.01 = 0.33 < 0.34
+  EXPECT_TRUE(triple_may_reach(0.30, 0.31, 0.30, 0.32));
+}
+
 TEST(PeakSearch, BlockReachBoundsEveryParabolaThroughThreeSamples) {
   using tetraj::detail::block_reach;
   using tetraj::detail::kBlock;
