@@ -771,6 +771,7 @@ struct Args {
   bool cam_joined_only = false;    // --cam-joined
   int count = 1000, laps = 1;
   bool spiral = false;
+  int plan_threads = 0;  // --plan-only T
 };
 
 // The flags into `a`; false for an unknown flag or one without its value.
@@ -801,6 +802,8 @@ bool parse_args(int argc, char** argv, Args& a) {
       a.cases.push_back(argv[++i]);
     } else if (!std::strcmp(argv[i], "--spiral")) {
       a.spiral = true;
+    } else if (!std::strcmp(argv[i], "--plan-only") && value) {
+      a.plan_threads = std::max(1, std::atoi(argv[++i]));
     } else {
       return false;
     }
@@ -829,7 +832,7 @@ int main(int argc, char** argv) {
   if (!parse_args(argc, argv, a)) {
     std::fprintf(stderr,
                  "usage: %s [--rounds N] [--json FILE] [--quick] [--no-sweep] [--only CASE] [--cam-rows R] "
-                 "[--cam-joined] [--list] | "
+                 "[--cam-joined] [--list] | --plan-only T | "
                  "--eval-only "
                  "closed|swarm|sampled|sampled-swarm|direct [--count K] [--laps L] [--spiral]\n",
                  argv[0]);
@@ -838,6 +841,17 @@ int main(int argc, char** argv) {
   if (a.list) {
     for (const Case& c : kCases)
       std::printf("%-14s %s%s\n", c.name, c.description, c.sweep ? " (a sweep)" : "");
+    return 0;
+  }
+  if (a.plan_threads > 0) {  // one plan of the optimisation case, for a profiler
+    PlanOptions o;
+    o.swarm.threads = a.plan_threads;
+    const PlanTiming t = plan_once(o, {});
+    std::printf(
+        "one plan, %d thread(s): grid %.2f ms, swarm %.2f ms, finish %.2f ms, total %.2f ms (CPU %.2f ms); "
+        "x = [%.6f, %.6f, %.6f], fitness %.17g\n",
+        a.plan_threads, 1e3 * t.grid, 1e3 * t.swarm, 1e3 * t.finish, 1e3 * t.total, 1e3 * t.cpu,
+        t.result.pso.x(0), t.result.pso.x(1), t.result.pso.x(2), t.result.pso.fitness);
     return 0;
   }
   if (!a.only.empty()) {
