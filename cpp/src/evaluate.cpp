@@ -117,6 +117,10 @@ void Evaluator::lay_out(int samples) {
 static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, const KernelPiece& kp,
                             std::size_t C, double* values, double* block_max, double* block_min) {
   constexpr int kSweepChunk = 1024 * kBlock;
+  // One chunk (every piece of the paper's evaluation): the piece as it is, not a copy. The copy, read
+  // back by wider loads than the stores that had just built it, stalled on store forwarding: ~4 % of
+  // a swarm evaluation (perf).
+  if (kp.count - 1 <= kSweepChunk) return sweep_piece(np, ks, mu, kp, values, block_max, block_min);
   double J_e = 0.0;
   for (int j0 = 0;; j0 += kSweepChunk) {
     const int j1 = std::min(kp.count - 1, j0 + kSweepChunk);
