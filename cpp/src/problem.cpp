@@ -113,7 +113,9 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
   int segment = 0;  // s(0) = 0
   for (const auto& [b, from] : br) {
     if (b - prev > eps) {  // (a shorter piece joins the next one)
-      detail::Piece pc;
+      // Built in place: a copy on the stack, read back by wider loads than the stores that built it,
+      // stalled on store forwarding (~1 % of a swarm evaluation).
+      detail::Piece& pc = ws.pieces.emplace_back();
       pc.t0 = prev;
       pc.t1 = b;
       pc.phase = prof.phase_index(0.5 * (prev + b));
@@ -121,7 +123,6 @@ void build_pieces(const Profile& prof, const Path& path, int samples, EvalWorksp
       const int want = static_cast<int>(std::ceil(samples * (b - prev) / t_f - 1e-9));
       pc.lobatto = whole_cruise && pc.phase != kCruisePhase;
       pc.intervals = pc.lobatto ? lobatto_intervals(want) : std::max(2, want + (want % 2));
-      ws.pieces.push_back(pc);
       prev = b;
     }
     if (from >= 0) segment = from;
