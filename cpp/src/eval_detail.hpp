@@ -106,12 +106,17 @@ void jerk_sample(const Problem& P, EvalWorkspace::Impl& ws, const ProfileState& 
 
 /// Time of sample j of a piece (its end exactly at j = intervals): at equal steps, or at the nodes of
 /// Gauss-Lobatto's panels (Profile::sample_phase_lobatto, the same formula).
-inline double sample_time(const Piece& pc, int j) {
-  if (j == pc.intervals) return pc.t1;
-  if (pc.lobatto)
-    return lobatto_node_time(pc.t0, lobatto_panel_width(pc.t0, pc.t1, pc.intervals), j >> 2, j & 3);
-  return pc.t0 + j * ((pc.t1 - pc.t0) / pc.intervals);
+/// With the piece's step (piece_step(): its panel width, or its equal step) computed once for many j:
+/// a division fewer per sample time, the same bits.
+inline double piece_step(const Piece& pc) {
+  return pc.lobatto ? lobatto_panel_width(pc.t0, pc.t1, pc.intervals) : (pc.t1 - pc.t0) / pc.intervals;
 }
+inline double sample_time(const Piece& pc, int j, double step) {
+  if (j == pc.intervals) return pc.t1;
+  if (pc.lobatto) return lobatto_node_time(pc.t0, step, j >> 2, j & 3);
+  return pc.t0 + j * step;
+}
+inline double sample_time(const Piece& pc, int j) { return sample_time(pc, j, piece_step(pc)); }
 
 /// Grow v to at least `size` (with headroom); buffers only grow, so a reused workspace does not allocate.
 template <class Vec>

@@ -119,6 +119,7 @@ void Evaluator::collect_brackets(int c, double threshold) {
     const int j_begin = std::max(1, (b - pc.first_block) * kBlock);
     const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
     const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
+    const double step = piece_step(pc);
     // A window of three samples slides along the column (one load per sample: the bracket's writes
     // could alias the values for all the compiler knows). In registers: shifting the y array itself
     // instead, through memory, made the evaluation 8 % slower for 34 more instructions.
@@ -135,7 +136,8 @@ void Evaluator::collect_brackets(int c, double threshold) {
       // Most local maxima of a column are far below its peak: skip their sample times and the vertex's
       // four divisions when they cannot make a bracket above the threshold (nor hold an end sample above it).
       if (!triple_may_reach(y0, y1, y2, threshold)) continue;
-      const double t[3] = {sample_time(pc, jm - 1), sample_time(pc, jm), sample_time(pc, jm + 1)};
+      const double t[3] = {sample_time(pc, jm - 1, step), sample_time(pc, jm, step),
+                           sample_time(pc, jm + 1, step)};
       double peak = 0.0;
       if (bracketed_vertex(t, y, first, last, peak)) {
         const double reach = with_margin(peak, y);
