@@ -12,6 +12,7 @@
 #include <thread>
 #include <vector>
 
+#include "../../cpp/src/thread_pool.hpp"
 #include "../../examples/paper_problem.hpp"
 #include "tetraj/plan.hpp"
 
@@ -663,6 +664,80 @@ TEST(Pso, MalformedObjectiveValuesAreRejected) {
 
   Objective nan_cost = unconstrained([](const Vector3d& x) { return x[0] > 10.0 ? std::nan("") : x[0]; });
   EXPECT_THROW(run(nan_cost, o), tetraj::Error);
+}
+
+// Each malformation is reported with its own message and the first particle that has it, whatever
+// the others hold (the checks' fast path tests everything at once; the message is built only then).
+TEST(Pso, EachMalformedFieldIsNamedWithItsParticle) {
+  Options o;
+  o.swarm.iterations = 1;
+  o.swarm.swarm_size = 6;
+  struct Case {
+    std::function<void(ObjectiveValue&)> spoil;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {[](ObjectiveValue& v) { v.J = std::nan(""); }, "objective returned J = NaN (particle 0, x = "},
+      {[](ObjectiveValue& v) { v.violation = std::nan(""); },
+       "objective returned violation = NaN (particle 0"},
+      {[](ObjectiveValue& v) { v.violation = -1.0; }, "expected >= 0, got -1 (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = std::nan(""); }, "objective returned p[1] = nan (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = INFINITY; }, "objective returned p[1] = inf (particle 0"},
+      {[](ObjectiveValue& v) { v.p[1] = -0.5; }, "ObjectiveValue.p[1]: expected max(0, h_k) >= 0, got -0.5"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.needle);
+    for (int threads : {1, 2}) {
+      o.swarm.threads = threads;
+      Objective obj;
+      obj.num_constraints = 2;
+      obj.evaluate = [&c](const Vector3d& x, int, ObjectiveValue& out) {
+        out.J = x[0];
+        out.p = tetraj::VectorX::Zero(2);
+        out.violation = 0.0;
+        if (x[0] > 0.0) c.spoil(out);  // every particle (t_f > 0)
+      };
+      try {
+        run(obj, o);
+        ADD_FAILURE() << "no exception";
+      } catch (const std::exception& e) {  // tetraj::Error, or InputError for a field's range
+        EXPECT_NE(std::string(e.what()).find(c.needle), std::string::npos) << e.what();
+      }
+    }
+  }
+}
+
+// The pool under the PSO: every index exactly once whatever the count and the workers (its guided
+// schedule takes runs of indices), and the lowest failing index's exception, however the runs fell.
+TEST(ThreadPool, EachIndexOnceAndTheLowestFailureWins) {
+  for (int workers : {1, 2, 3, 4}) {
+    tetraj::detail::ThreadPool pool(workers);
+    for (int n : {0, 1, 2, 3, 7, 8, 9, 50, 1000}) {
+      SCOPED_TRACE("workers " + std::to_string(workers) + ", n " + std::to_string(n));
+      std::vector<std::atomic<int>> seen(static_cast<std::size_t>(n));
+      std::vector<std::atomic<int>> by(static_cast<std::size_t>(workers));
+      auto count = [&](int i, int w) {
+        seen[static_cast<std::size_t>(i)].fetch_add(1);
+        by[static_cast<std::size_t>(w)].fetch_add(1);
+      };
+      pool.run(n, count);
+      for (int i = 0; i < n; ++i) EXPECT_EQ(seen[static_cast<std::size_t>(i)].load(), 1) << i;
+      int total = 0;
+      for (auto& b : by) total += b.load();
+      EXPECT_EQ(total, n);
+      for (int round = 0; round < 20 && n >= 50; ++round) {
+        auto fail = [&](int i, int) {
+          if (i % 17 == 16 || i == n - 1) throw std::runtime_error(std::to_string(i));
+        };
+        try {
+          pool.run(n, fail);
+          ADD_FAILURE() << "no exception";
+        } catch (const std::runtime_error& e) {
+          EXPECT_STREQ(e.what(), "16");
+        }
+      }
+    }
+  }
 }
 
 // ---- (7) exceptions from the objective and the callback; early stop ----
