@@ -33,9 +33,9 @@ PHASES = {
         "p.sample(10.498, 8.394, 0.568, dt=1e-5)",
         1.0,
     ),
-    "direct sweep (verification, 2e6 intervals)": (
+    "direct sweep (verification, 4e6 intervals)": (
         "p = tetraj.load(PAPER)",
-        "p.evaluate(10.498, 8.394, 0.568, mode='direct', samples=2 * 10**6, threads=2)",
+        "p.evaluate(10.498, 8.394, 0.568, mode='direct', samples=4 * 10**6, threads=2)",
         1.0,
     ),
     "structured sweep (4e6 intervals, x 3 calls)": (
