@@ -7,6 +7,7 @@ and `tetraj check` showing it.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import oracles as O
@@ -19,6 +20,7 @@ from tetraj.config import ConfigError
 from tetraj.report import check_lines
 from urdf_oracle import UrdfChainOracle
 
+ROOT = Path(__file__).resolve().parents[2]
 MASS = 2.3
 COM = np.array([0.012, -0.02, 0.07])  # tool frame [m]
 INERTIA = O.random_inertia(np.random.default_rng(3), scale=0.01)  # about the com, tool frame
@@ -145,12 +147,100 @@ def test_bad_payload_names_the_key(key, value, message):
     assert str(err.value).startswith(message), str(err.value)
 
 
+def _payload_newton_euler(robot: O.RobotData, q, qd, qdd, mass, com, inertia, h=1e-4):
+    """The payload's share of the joint torques by Newton-Euler of that one body (independent of the
+    Lagrangian above): f = m (a_c - g) at its centre of mass c, n = I_w w' + w x I_w w about c (I_w the
+    inertia turned into the base frame), tau_j = Jv_j . f + z_j . n. The accelerations a_c and w' are
+    time differences of c(q(t)) and w(q(t), q'(t)) along q(t) = q + qd t + qdd t^2/2 (error ~h^2:
+    1e-8 of the values here)."""
+
+    def kinematics(x):
+        T = O.dh_fk(robot, x)
+        frames = O.dh_frames(robot, x)[1:]
+        z = np.array([f[:3, 2] for f in frames])
+        c = T[:3, :3] @ com + T[:3, 3]
+        Jv = np.cross(z, c - np.array([f[:3, 3] for f in frames])).T
+        return c, Jv, z.T, T[:3, :3]
+
+    def q_at(t):
+        return q + qd * t + 0.5 * qdd * t * t
+
+    c0, Jv, Jw, R = kinematics(q)
+    a_c = (kinematics(q_at(h))[0] - 2 * c0 + kinematics(q_at(-h))[0]) / h**2
+    w = Jw @ qd
+    w_dot = (kinematics(q_at(h))[2] @ (qd + qdd * h) - kinematics(q_at(-h))[2] @ (qd - qdd * h)) / (2 * h)
+    I_w = R @ inertia @ R.T
+    f = mass * (a_c - robot.gravity)
+    n = I_w @ w_dot + np.cross(w, I_w @ w)
+    return Jv.T @ f + Jw.T @ n
+
+
+PLAN_PAYLOAD = {  # a 1.5 kg tool whose centre of mass is off all three axes, a full (physical) inertia
+    "mass": 1.5,
+    "com": [0.03, -0.04, 0.05],
+    "inertia": [[0.02, 0.002, -0.001], [0.002, 0.025, 0.001], [-0.001, 0.001, 0.015]],
+}
+
+
+def _payload_overrides(mass, com, inertia):
+    return {"robot.payload.mass": mass, "robot.payload.com": com, "robot.payload.inertia": inertia}
+
+
+def _turning_paper(tmp_path):
+    """examples/paper.toml with the tool turning (0.35 rad pitch, 0.25 rad yaw at half the loop, and
+    back): with the paper's constant orientation the tool never rotates and no test could see the
+    payload's inertia."""
+    text = (ROOT / "examples" / "paper.toml").read_text()
+    line = "rpy = [3.141592653589793, 0.0, 0.0]   # roll, pitch, yaw [rad]"
+    assert text.count(line) == 1
+    keys = (
+        'kind = "interpolated"\nkeys = [{ fraction = 0.0, rpy = [3.141592653589793, 0.0, 0.0] }, '
+        "{ fraction = 0.5, rpy = [3.141592653589793, 0.35, 0.25] }, "
+        "{ fraction = 1.0, rpy = [3.141592653589793, 0.0, 0.0] }]"
+    )
+    out = tmp_path / "paper_turning.toml"
+    out.write_text(text.replace(line, keys))
+    return out
+
+
+def test_the_plans_torques_carry_the_payload_by_newton_euler(tmp_path):
+    """The plan's torques (direct mode: RNEA at each sample) with a payload from the configuration,
+    minus the bare robot's at the same samples, against Newton-Euler of the payload alone, on the
+    paper's loop with the tool turning; two payloads of the same mass with their centres of mass
+    mirrored, and the payload without its inertia, are each told apart (the test does not hold for
+    any payload of that mass)."""
+    robot = O.paper_robot_data()  # examples/paper.toml's robot: the tool point at the flange
+    config, x = _turning_paper(tmp_path), O.PAPER_X
+    bare = tetraj.load(config).sample(*x, dt=0.05, mode="direct")
+    m, com, inertia = PLAN_PAYLOAD["mass"], np.array(PLAN_PAYLOAD["com"]), np.array(PLAN_PAYLOAD["inertia"])
+    worst, spin, got = 0.0, 0.0, {}
+    for name, c in (("as given", com), ("com mirrored", -com)):
+        problem = tetraj.load(config, _payload_overrides(m, c.tolist(), inertia.tolist()))
+        tr = problem.sample(*x, dt=0.05, mode="direct")
+        assert np.array_equal(np.asarray(tr.t), np.asarray(bare.t))  # the same timing law, same samples
+        got[name] = np.asarray(tr.tau) - np.asarray(bare.tau)  # the links and friction cancel
+        q, qd, qdd = (np.asarray(a) for a in (tr.q, tr.qd, tr.qdd))
+        for k in range(0, len(tr.t), 3):
+            want = _payload_newton_euler(robot, q[k], qd[k], qdd[k], m, c, inertia)
+            worst = max(worst, np.abs(got[name][k] - want).max())
+            still = _payload_newton_euler(robot, q[k], qd[k], qdd[k], m, c, np.zeros((3, 3)))
+            spin = max(spin, np.abs(want - still).max())
+    apart = np.abs(got["as given"] - got["com mirrored"]).max()
+    # measured: the match to 1.7e-8 N m (the time differences' h^2; tolerance 1e-6, 60x above); the
+    # mirrored centre of mass moves the torques by 1.05 N m and the inertia alone by 2.3e-3 N m: the
+    # bounds 0.1 and 1e-4 are 10x and 23x below those and 1e5x and 100x above the tolerance, so a core
+    # that flips the centre of mass or drops the inertia fails the match
+    assert worst < 1e-6, worst
+    assert apart > 0.1, apart
+    assert spin > 1e-4, spin
+
+
 def test_payload_in_the_plan_and_in_check():
     overrides = {"robot.payload.mass": 1.5, "robot.payload.com": [0, 0, 0.05], "robot.payload.inertia": 0.002}
     with_payload = tetraj.load("examples/paper.toml", overrides=overrides)
     bare = tetraj.load("examples/paper.toml")
     x = O.PAPER_X
-    # holding 1.5 kg more costs energy: J_e grows
+    # holding 1.5 kg more costs energy: J_e grows (what the payload's torques are: the test above)
     assert with_payload.evaluate(*x).J_e > bare.evaluate(*x).J_e * 1.01
     report = check_path("examples/paper.toml", overrides)
     assert report["payload"] == {

@@ -221,7 +221,11 @@ def test_tool_axis_rest_posture_beats_the_plain_pseudo_inverse(paper_axis):
     with_z = _problem(robot.model(), path, O.PAPER_SEED, task="tool_axis", redundancy_gain=3.0).joint_path
     plain = _problem(robot.model(), path, O.PAPER_SEED, task="tool_axis", redundancy="none").joint_path
     a, b = _phi_rest(with_z.table, with_z.q_start), _phi_rest(plain.table, with_z.q_start)
-    assert a.mean() < b.mean() and a[-1] < 0.3 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
+    # measured: the mean 0.99959 of the plain flow's (ik.ds 0.5, 1, 2 mm: 0.999595, 0.999594, 0.999593; the
+    # gain halved 0.99974; no null-space step: 1 exactly), so the bound 0.9998 is 200x the spread from
+    # the value and half the effect from a flow without the step; at the loop's end 0.195 (gain halved:
+    # 0.439, none: 1) against the bound 0.3
+    assert a.mean() < 0.9998 * b.mean() and a[-1] < 0.3 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
 
 
 # ---- g', g'', g''' of the flow for every task and objective; the 7-joint arm with two spare DOF ----
@@ -318,8 +322,11 @@ def test_panda_tool_axis_objectives_beat_the_plain_pseudo_inverse(flows, panda):
     rest = flows["panda-tool_axis", "none"].q[0]
     a = _phi_rest(flows["panda-tool_axis", "rest_posture"], rest)
     b = _phi_rest(flows["panda-tool_axis", "none"], rest)
-    # measured: mean 0.1926 against 0.1944, at the loop's end 3.1e-5 against 6.2e-3 (the plain flow drifts)
-    assert a.mean() < b.mean() and a[-1] < 0.01 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
+    # measured: mean 0.1926 against 0.1944 (0.99041 of it; ik.ds 0.5, 1, 2 mm: 0.990408, 0.990408,
+    # 0.990405; the gain halved 0.99102; no null-space step: 1 exactly), at the loop's end 3.1e-5
+    # against 6.2e-3 (the plain flow drifts): the bound 0.995 is 0.0046 from the value (1500x the spread)
+    # and as far from a flow without the step
+    assert a.mean() < 0.995 * b.mean() and a[-1] < 0.01 * b[-1], (a.mean(), b.mean(), a[-1], b[-1])
     lo = np.array([j.limit["lower"] for j in oracle.moving])
     hi = np.array([j.limit["upper"] for j in oracle.moving])
 
@@ -357,9 +364,17 @@ def _manipulability(fk, jac, q, task):
     return math.sqrt(np.linalg.det(J @ J.T))
 
 
-# the mean of w along the path over the plain flow's (measured 1.0102, 1.0060, 1.00022: these paths keep
-# w near its best over the spare motion, and the paper's torch changes w little by turning about its axis)
-RAISE = {"panda-pose": 1.005, "panda-tool_axis": 1.003, "paper-tool_axis": 1.0001}
+# the mean of w along the path over the plain flow's: these paths keep w near its best over the spare
+# motion, and the paper's torch changes w little by turning about its axis. Measured (ik.ds 1 mm; 0.5 and
+# 2 mm; the gain halved; no null-space step gives 1 exactly, and w of the paper's torch cannot rise by
+# more than 3.7e-4 whatever the gain: 1.000374 at 1e5):
+#   panda-pose       1.0102   (1.01033, 1.01022; halved 1.0089)
+#   panda-tool_axis  1.00604  (1.00612, 1.00607; halved 1.00505)
+#   paper-tool_axis  1.000219 (1.0002191, 1.0002174; halved 1.000168)
+# The Panda's bounds sit at half the rise (100x the ik.ds spread below the value); the torch's at 0.91 of
+# it (11x its spread of 1.7e-6 below the value, above the halved gain's), where 1.0001 let a flow with
+# half its step pass.
+RAISE = {"panda-pose": 1.005, "panda-tool_axis": 1.003, "paper-tool_axis": 1.0002}
 
 
 @pytest.mark.parametrize("case", ["panda-pose", "panda-tool_axis", "paper-tool_axis"])
