@@ -292,6 +292,81 @@ def test_every_engine_stops_once_whatever_signals_follow(engine, paper_toml, tmp
     _check_stopped(proc, out, sent)
 
 
+def _endless_job(paper_toml: Path) -> dict:
+    """A job (tetraj.batch.spec's plain dict) whose PSO would run for a minute (the most iterations)."""
+    config = tetraj.load(paper_toml, TINY)
+    options = {"swarm_size": 6, "iterations": 10**6}
+    return {
+        "index": 0,
+        "name": "endless",
+        "file": None,
+        "keys": {},
+        "config": config,
+        "overrides": {},
+        "options": options,
+    }
+
+
+def test_a_batch_token_stops_its_plans_in_a_worker_and_no_other(paper_toml):
+    """What the Dask engine runs on each worker on a Ctrl-C: tetraj.batch.stops.stop(token) stops the
+    batch's running plans at their next PSO iteration (they return None, unreported) and waits for
+    them; another batch's plan in the same process keeps running."""
+    import threading
+
+    from tetraj.batch import run_job, stops
+
+    job, got = _endless_job(paper_toml), {}
+
+    def plan(token):
+        got[token] = run_job(job, token=token)
+
+    threads = {t: threading.Thread(target=plan, args=(t,), daemon=True) for t in ("mine", "other")}
+    for t in threads.values():
+        t.start()
+    deadline = time.monotonic() + 30
+    while stops.running_plans() < 2 and time.monotonic() < deadline:
+        time.sleep(0.01)
+    assert stops.running_plans("mine") == stops.running_plans("other") == 1
+    assert stops.stop("mine") == 0  # none left running: it waited for the plan's return
+    assert got == {"mine": None} and threads["other"].is_alive()
+    assert stops.stop("other") == 0 and got == {"mine": None, "other": None}
+    assert stops.running_plans() == 0
+
+
+def test_a_worker_process_stops_its_plans_before_it_ends(paper_toml):
+    """The cause of "terminate called without an active exception" from a Dask worker: a plan left
+    running on a daemon thread while the worker's interpreter finalises aborts the process when it
+    returns and takes the GIL back. A worker process's exit (atexit) stops its plans and waits for
+    them, so the plan returns before finalisation (here: a process whose main thread ends while its
+    daemon thread plans)."""
+    script = f"""
+import atexit, sys, threading, time
+sys.path.insert(0, {str(Path(__file__).parent)!r})
+import test_batch_reliability as T
+from tetraj.batch import run_job, stops
+job, got = T._endless_job(T.Path({str(paper_toml)!r})), {{}}
+def plan():
+    got["outcome"] = run_job(job, token="batch")
+thread = threading.Thread(target=plan, daemon=True)
+# registered first, so run last (after the one tetraj.batch.stops registers with the plan): was the
+# plan stopped and returned before the interpreter finalises?
+atexit.register(lambda: (thread.join(20), print("at exit:", got, flush=True)))
+thread.start()
+deadline = time.monotonic() + 30
+while not stops.running_plans() and time.monotonic() < deadline:
+    time.sleep(0.01)
+time.sleep(0.2)  # the PSO runs
+print("main ends", flush=True)
+"""
+    start = time.monotonic()
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    # without the stop at exit: "at exit: {}" after the 20 s join (the plan still running)
+    assert done.stdout.splitlines() == ["main ends", "at exit: {'outcome': None}"], done.stdout
+    assert "terminate called" not in done.stderr and "Traceback" not in done.stderr
+    assert time.monotonic() - start < 15
+
+
 @pytest.mark.parametrize("signals", [(signal.SIGTERM,), (signal.SIGINT, signal.SIGINT, signal.SIGINT)])
 def test_a_plan_stops_once_whatever_signals_follow(signals, paper_toml, tmp_path, cli_env):
     cmd = [sys.executable, "-m", "tetraj", "plan", str(paper_toml), "--out", str(tmp_path / "out")]

@@ -146,7 +146,10 @@ def test_toppra_is_faster_than_ours_and_respects_the_limits(paper, topp):
     ours = paper.optimize(seed=1, threads=2, **SMALL)
     assert ours.feasible
     te = topp.evaluation
-    assert te.t_f < ours.t_f  # the time-optimal bound
+    # the time-optimal bound: measured 5.578 s against ours 10.521 ... 10.532 s (seeds 1-10, 1 and 2
+    # threads; TOPP-RA's is deterministic), a ratio of 0.53 whose spread is 1e-3: the bound 0.9 is
+    # 0.37 above it and 0.1 below parity
+    assert te.t_f < 0.9 * ours.t_f, (te.t_f, ours.t_f)
     # Checked by the core's evaluation between gridpoints too (TOPP-RA enforces them at gridpoints).
     for q in ("tau", "qd", "qdd"):
         assert te.max_ratio(q) <= 1.0 + 1e-4, (q, te.max_ratio(q))

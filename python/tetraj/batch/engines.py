@@ -18,6 +18,7 @@ from __future__ import annotations
 import os
 import signal
 import threading
+import uuid
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -27,6 +28,7 @@ if TYPE_CHECKING:  # (concurrent.futures and multiprocessing are imported by the
 from ..config.errors import ConfigError
 from ..install_hint import install_hint
 from ..interrupts import held_signals, settle
+from .stops import stop as stop_plans
 
 __all__ = [
     "ENGINES",
@@ -205,6 +207,9 @@ def _dask(
                 threads_per_worker=tpp,
                 processes=True,
                 dashboard_address=None,
+                # the scheduler's HTTP server (health, metrics) on a free port: on its default, 8787,
+                # a second local batch warned "Port 8787 is already in use" on stderr
+                scheduler_kwargs={"dashboard_address": ":0"},
                 silence_logs=logging.ERROR,
             )
     try:
@@ -219,17 +224,33 @@ def _dask(
         raise ConfigError(f"address: the Dask scheduler {address!r}: {str(e).splitlines()[0]}") from None
     futures: list = []
     interrupted = True
+    token = uuid.uuid4().hex  # this batch's plans on the workers (tetraj.batch.stops)
     try:
-        futures = [client.submit(task, job, pure=False) for job in jobs]
-        for f in dask_completed(futures):
-            done(f.result())
+        futures = [client.submit(task, job, token=token, pure=False) for job in jobs]
+        # with_results: each result fetched on the client's event-loop thread; this thread waits on a
+        # queue only, never in Dask's sync(), which a Ctrl-C there breaks (a tornado traceback from its
+        # cancel callback, distributed 2026.11)
+        for _, outcome in dask_completed(futures, with_results=True):
+            done(outcome)
         interrupted = False
     except KeyboardInterrupt:
         pass
-    finally:
-        steps = [lambda: client.cancel(futures)] if interrupted else []
+    finally:  # stopped: the pending jobs cancelled, the running plans stopped before the workers end
+        steps = (
+            [lambda: client.cancel(futures), lambda: _dask_stop_plans(client, token)] if interrupted else []
+        )
         settle(*steps, client.close, *([cluster.close] if cluster is not None else []))
     return interrupted
+
+
+def _dask_stop_plans(client: Any, token: str) -> None:
+    """On every worker, the batch's running plans stopped and waited for (:func:`tetraj.batch.stops.stop`):
+    Dask's cancel leaves a running task to finish, and a worker process that ends under a plan aborts
+    ("terminate called without an active exception"). A worker that is gone has nothing to stop."""
+    try:
+        client.run(stop_plans, token)
+    except Exception:  # noqa: BLE001 - the connection or a worker lost: nothing left running there
+        pass
 
 
 def _dask_client(Client: Any, address: str, timeout: float) -> Any:

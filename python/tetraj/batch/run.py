@@ -27,6 +27,7 @@ from ..config.urdf import urdf_file
 from ..interrupts import settle
 from ..problem import Problem, Result, load
 from ..results import to_plain
+from . import stops
 from .engines import DEFAULT_CONNECT_TIMEOUT, check_engine, default_workers, run
 from .spec import expand, load_spec
 from .table import append_row, read_rows, start_table, write_problem_files, write_table
@@ -118,13 +119,20 @@ def _problem_of(job: dict) -> Problem:
     return Problem(apply_overrides(config, overrides) if overrides else config, source=job["file"])
 
 
-def run_job(job: dict, stop: threading.Event | None = None) -> Outcome | None:
+def run_job(job: dict, stop: threading.Event | None = None, token: str | None = None) -> Outcome | None:
     """Plan one job (a plain dict, see :mod:`tetraj.batch.spec`): the unit of work of every engine.
 
     Any error (a bad configuration, a path the robot cannot follow, ...) is caught into the
     outcome. ``stop`` (threads engine): when set, the PSO stops at its next iteration and the job
-    returns None (not planned).
+    returns None (not planned). ``token`` (Dask engine): the batch's; the plan is registered in this
+    worker process under it (:mod:`tetraj.batch.stops`) and stops the same way when the batch or the
+    process is stopped.
     """
+    if token is not None and stop is None:
+        with stops.running(token) as event:
+            return run_job(job, event)
+    if stop is not None and stop.is_set():
+        return None
     out = Outcome(job["index"], job["name"], job["file"], dict(job["keys"]), digest=job.get("digest", ""))
     start = time.perf_counter()
     t_max = None
