@@ -210,7 +210,10 @@ def _dask(
                 # the scheduler's HTTP server (health, metrics) on a free port: on its default, 8787,
                 # a second local batch warned "Port 8787 is already in use" on stderr
                 scheduler_kwargs={"dashboard_address": ":0"},
-                silence_logs=logging.ERROR,
+                # CRITICAL: a worker whose heartbeat is in flight while the cluster closes logs an ERROR
+                # with two tracebacks ("Failed to communicate with scheduler during heartbeat", an open
+                # Dask race: dask/distributed#7105); a task's own errors are its row, not Dask's logs
+                silence_logs=logging.CRITICAL,
             )
     try:
         client = (
