@@ -50,14 +50,16 @@ HEADER = "engine       workers   1 problem (start-up + 1)   N problems    proble
 
 
 def machine() -> str:
-    """The CPU count and model (/proc/cpuinfo), the Python and the OS: the line every table is quoted with."""
+    """The CPU count and model (/proc/cpuinfo), the Python, the OS and the load when the table starts: the
+    line every table is quoted with."""
     model = platform.processor() or "unknown CPU"
     try:
         with open("/proc/cpuinfo") as f:
             model = next((x.split(":", 1)[1].strip() for x in f if x.startswith("model name")), model)
     except OSError:
         pass
-    return f"{os.cpu_count()} CPUs ({model}), Python {platform.python_version()}, {platform.system()}"
+    load = f", load average {os.getloadavg()[0]:.1f}" if hasattr(os, "getloadavg") else ""
+    return f"{os.cpu_count()} CPUs ({model}), Python {platform.python_version()}, {platform.system()}{load}"
 
 
 def _batch_wall(tetraj, engine: str, w2: list[float], workers: int, small: dict) -> tuple[float, float, int]:

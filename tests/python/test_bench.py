@@ -2,6 +2,7 @@
 and the CLI reports its time by phase."""
 
 import json
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -35,6 +36,29 @@ def test_bench_batch_quick_plans_every_variant_in_both_cruise_modes(tmp_path):
             key = f"{cruise}_{workers}_workers"
             assert doc[key + "_failed"] == 0  # the variants are all plannable
             assert doc[key + "_plans_per_cpu_s"] > 0
+
+
+def test_bench_batch_engines_prints_the_table_with_the_machine(tmp_path):
+    """The engine table on a tiny batch (threads only: the others start clusters), no time asserted."""
+    out = tmp_path / "engines.json"
+    run = subprocess.run(
+        [sys.executable, str(ROOT / "bench" / "bench_batch.py"), "--engines", "threads", "--quick"]
+        + ["--json", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stdout + run.stderr
+    lines = run.stdout.splitlines()
+    cpus = f"{os.cpu_count()} CPUs ("
+    assert lines[0].startswith(cpus) and ", Python 3." in lines[0], lines[0]
+    assert lines[1] == "4 problems (examples/paper.toml, cost.w2 = 1e-4 ... 4e-4, seed 1), 2 workers"
+    assert lines[2] == (
+        "engine       workers   1 problem (start-up + 1)   N problems    problems/s   overhead per task"
+    )
+    assert lines[3].startswith("threads            2 ") and len(lines) == 4, lines
+    doc = json.loads(out.read_text())
+    assert doc["problems"] == 4 and doc["threads"]["failed"] == 0 and doc["threads"]["problems_per_s"] > 0
 
 
 def test_bench_export_quick_times_every_writer(tmp_path):
