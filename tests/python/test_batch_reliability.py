@@ -328,7 +328,8 @@ def test_a_batch_token_stops_its_plans_in_a_worker_and_no_other(paper_toml):
         time.sleep(0.01)
     assert stops.running_plans("mine") == stops.running_plans("other") == 1
     assert stops.stop("mine") == 0  # none left running: it waited for the plan's return
-    assert got == {"mine": None} and threads["other"].is_alive()
+    time.sleep(0.3)  # the other batch's plan goes on (a stop reaching it ends it within an iteration, ~1 ms)
+    assert got == {"mine": None} and threads["other"].is_alive() and stops.running_plans("other") == 1
     assert stops.stop("other") == 0 and got == {"mine": None, "other": None}
     assert stops.running_plans() == 0
 
