@@ -1,7 +1,8 @@
 // The IK grid of a long path of short segments: its layout (steady lines at ik.ds, at least 3
 // intervals; curved segments at least ik.min_nodes_per_segment), the coarse chain with its parallel
 // fills (the same grid bit for bit on 1, 2 and 3 threads; every node the continuation's solution from
-// its neighbour), and the first failure in path order whatever the thread count.
+// its neighbour; a chain node on another branch than its fill gives way to the fill's), and the first
+// failure in path order whatever the thread count.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -183,6 +184,59 @@ TEST(GridFill, AnUnreachablePoseIsReportedAtTheFirstFailingNode) {
   EXPECT_EQ(s_fail[0], s_fail[1]);
   ASSERT_GT(s_fail[0], 0.05);
   EXPECT_NO_THROW(grid(line(s_fail[0] - 1e-3), 2));
+}
+
+// An arc in the arm's plane (q1 = 0) whose distance from the shoulder peaks 10 um short of the
+// stretched arm's reach (a2 + |(a3, d4)|, the wrist centre being the flange): the elbow nearly
+// straightens at the arc's middle, where the two elbow branches are ~0.05 rad apart. The bend's
+// |q3 - q3_stretched| follows ~sqrt(10 um + k s^2): a V rounded over a few mm, which the 1 mm nodes
+// resolve but the coarse chain's parabola over 16 mm strides extrapolates past its tip, onto the other
+// elbow.
+Path past_the_stretched_elbow() {
+  const double reach = 0.295 + std::hypot(0.0973, 0.3435) - 1e-5, off = 0.3, half = 0.25;
+  const tetraj::Vector3 centre(0.051 + off, 0.0, 0.0);  // 0.3 m out from the shoulder (joint 2's axis)
+  const tetraj::Vector3 start = centre + (reach - off) * tetraj::Vector3(std::cos(half), 0.0, std::sin(half));
+  return Path({std::make_shared<tetraj::ArcSegment>(centre, start, tetraj::Vector3(0, 1, 0), 2 * half)},
+              std::make_shared<tetraj::ConstantOrientation>(tetraj::rot_x(kPi)));
+}
+
+// A coarse chain node on the other branch than its fill reaches (the fill's own is kept, the chain
+// starts again from it): the grid is the continuation node by node along the path (each node's IK from
+// the previous one, walked here from node 0 on its own), and the same bit for bit on 1, 2 and 3 threads.
+TEST(GridFill, AChainNodeOnTheOtherElbowGivesWayToItsFill) {
+  const Path path = past_the_stretched_elbow();
+  const JointPath jp = grid(path, 2);
+  const std::vector<tetraj::JointPathNode> nodes = jp.nodes();
+  tetraj::RobotSolver solver(tetraj::example::paper_robot());
+  tetraj::IkOptions tight;
+  tight.tolerance = 1e-13;
+  auto ik_at = [&](size_t i, const VectorX& from) {
+    const tetraj::PathSample ps = path.eval_on(nodes[i].segment, nodes[i].s);
+    const tetraj::IkResult ik = tetraj::solve_ik(solver, {ps.orientation.R, ps.point.p}, from, tight);
+    EXPECT_TRUE(ik.converged) << i;
+    return ik.q;
+  };
+  // The other elbow at the arc's middle: q3 mirrored about the stretch (-atan2(d4, a3)), within a
+  // chain step's reach (< 0.5 rad, no jump) but not the same solution.
+  const size_t mid = nodes.size() / 2;
+  VectorX mirrored = nodes[mid].q;
+  mirrored(2) = -2.0 * std::atan2(0.3435, 0.0973) - mirrored(2);
+  const double apart = (ik_at(mid, mirrored) - nodes[mid].q).cwiseAbs().maxCoeff();
+  EXPECT_GT(apart, 1e-2);
+  EXPECT_LT(apart, 0.5);
+  VectorX q = ik_at(0, nodes[0].q);
+  double worst = 0.0;
+  for (size_t i = 1; i < nodes.size(); ++i) {
+    q = ik_at(i, q);
+    worst = std::max(worst, (q - nodes[i].q).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-6);  // (the IK's 1e-10 over sigma_min ~1.5e-3; the other elbow is > 1e-2 away)
+  const std::vector<double> one = digest(grid(path, 1));
+  for (int threads : {2, 3}) {
+    const std::vector<double> other = digest(grid(path, threads));
+    ASSERT_EQ(one.size(), other.size());
+    EXPECT_EQ(std::memcmp(one.data(), other.data(), one.size() * sizeof(double)), 0) << threads << " threads";
+  }
 }
 
 }  // namespace
