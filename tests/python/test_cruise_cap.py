@@ -5,10 +5,11 @@ qd = g'(s) v, qdd = g''(s) v^2 (g, g', g'' the joint path's exported tables), se
 
 The rigid-body torque of a cruise is exactly C + B v^2 (gravity, and the inertia and Coriolis terms of
 g'' v^2 and g' v), so two oracle calls per node give it at every v; with the friction, per node and
-joint, tau(v) = B v^2 + mu g' v + C. The cap is an upper bound of the speeds the nodes admit; it is the
-largest of them when the admitted set is one interval [0, v*] (every node's torque leaves the band
-|tau| <= tau_max once, for good), and the least over the nodes of each node's largest admitted speed when
-the set has a gap (a node whose torque leaves the band at low speed and comes back into it faster)."""
+joint, tau(v) = B v^2 + mu g' v + C. The cap is the least over the nodes of each node's largest
+admitted speed (|tau| <= tau_max): an upper bound of the speeds every node admits, equal to the largest
+of them when that set is one interval [0, v*] (when each node's torque, once out of the band, does not
+come back into it faster), and possibly far above it when a node's set has a gap (its torque leaves the
+band at low speed and comes back into it faster)."""
 
 from __future__ import annotations
 
