@@ -7,6 +7,7 @@ The tests import the real extension: when ``tetraj._core`` is missing they fail 
 from __future__ import annotations
 
 import os
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -20,6 +21,27 @@ PAPER_TOML = REPO_ROOT / "examples" / "paper.toml"
 
 #: The paper's averaged optimal timing, eq. (15) [s].
 PAPER_X = (10.498, 8.394, 0.568)
+
+
+def _signal_state() -> tuple:
+    """SIGINT's and SIGTERM's handlers in this process and the main thread's blocked signals."""
+    return (
+        signal.getsignal(signal.SIGINT),
+        signal.getsignal(signal.SIGTERM),
+        signal.pthread_sigmask(signal.SIG_BLOCK, []),
+    )
+
+
+@pytest.fixture(autouse=True)
+def _signals_kept():
+    """Every test leaves the pytest process's SIGINT and SIGTERM handlers and its signal mask as it found
+    them: a changed one would pass to the children of every later test (tests/python/sigint_child.py)."""
+    before = _signal_state()
+    yield
+    after = _signal_state()
+    assert after == before, (
+        f"the test changed the signal handlers (SIGINT, SIGTERM) and mask: {before} -> {after}"
+    )
 
 
 @pytest.fixture(scope="session")

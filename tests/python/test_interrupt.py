@@ -13,9 +13,13 @@ import sys
 import time
 from pathlib import Path
 
+from sigint_child import SIGINT_AT_DEFAULT
+
 PAPER = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
 
-SCRIPT = f"""
+SCRIPT = (
+    SIGINT_AT_DEFAULT
+    + f"""
 import sys, threading, time, tetraj
 p = tetraj.load({str(PAPER)!r})
 ticks = []
@@ -46,6 +50,7 @@ except KeyboardInterrupt:
     sys.exit(0)
 sys.exit(1)
 """
+)
 
 
 def test_sigint_stops_a_long_optimisation_that_holds_no_gil():
@@ -65,3 +70,45 @@ def test_sigint_stops_a_long_optimisation_that_holds_no_gil():
     # the GIL gives none (at most one per PSO iteration, if its signal check let the thread in).
     assert all(q >= 5 for q in quarters), quarters
     assert sum(quarters) >= 40, quarters
+
+
+SLEEPER = """
+import sys, time
+print("started", flush=True)
+try:
+    time.sleep(60)
+except KeyboardInterrupt:
+    print("interrupted", flush=True)
+    sys.exit(0)
+sys.exit(1)
+"""
+
+
+def _started_with_sigint_ignored_and_blocked(script: str) -> subprocess.Popen:
+    """A child started as from ``pytest ... &`` in a script: SIGINT ignored, and blocked too."""
+    handler = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    mask = signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGINT])
+    try:
+        return subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE, text=True)
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        signal.signal(signal.SIGINT, handler)
+
+
+def test_the_children_stop_on_sigint_whatever_the_pytest_process_inherited():
+    """The Ctrl-C tests' children (sigint_child.SIGINT_AT_DEFAULT first) stop on SIGINT even when the
+    pytest process has it ignored and blocked; the same child without those lines does not."""
+    plain = _started_with_sigint_ignored_and_blocked(SLEEPER)
+    fixed = _started_with_sigint_ignored_and_blocked(SIGINT_AT_DEFAULT + SLEEPER)
+    try:
+        for proc in (plain, fixed):
+            assert proc.stdout.readline().strip() == "started"
+            proc.send_signal(signal.SIGINT)
+        assert fixed.communicate(timeout=30)[0].strip() == "interrupted" and fixed.returncode == 0
+        time.sleep(1.0)
+        assert plain.poll() is None  # the SIGINT never reached it: it sleeps on
+    finally:
+        for proc in (plain, fixed):
+            if proc.poll() is None:
+                proc.kill()
+            proc.communicate()

@@ -16,6 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
+from sigint_child import SIGINT_AT_DEFAULT
 
 PAPER = Path(__file__).resolve().parents[2] / "examples" / "paper.toml"
 
@@ -55,7 +56,9 @@ PHASES = {
     ),
 }
 
-SCRIPT = """
+SCRIPT = (
+    SIGINT_AT_DEFAULT
+    + """
 import sys, time, tetraj
 PAPER = {paper!r}
 {setup}
@@ -68,6 +71,7 @@ except KeyboardInterrupt:
 print("completed", flush=True)
 sys.exit(1)
 """
+)
 
 
 @pytest.mark.parametrize("phase", list(PHASES))
@@ -94,7 +98,9 @@ def test_sigint_stops_the_phase(phase):
     print(f"\nCtrl-C latency, {phase}: {1000 * latency:.0f} ms")
 
 
-AFTER = """
+AFTER = (
+    SIGINT_AT_DEFAULT
+    + """
 import os, signal, sys, threading, time, tetraj
 p = tetraj.load({paper!r})
 threading.Timer(0.5, lambda: os.kill(os.getpid(), signal.SIGINT)).start()
@@ -110,6 +116,7 @@ ref = p.evaluate(10.498, 8.394, 0.568, samples=20000)  # structured: an independ
 tr = p.sample(10.498, 8.394, 0.568, dt=1e-2)
 print("ran", abs(ev.J_e - ref.J_e) <= 1e-6 * ref.J_e, len(tr.t), flush=True)
 """
+)
 
 
 def test_a_call_after_an_interrupted_one_runs_to_the_end():
