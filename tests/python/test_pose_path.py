@@ -720,7 +720,7 @@ print(len(table.rows), path.num_segments, before, peak, result.feasible)
 """
 
 
-def test_a_long_raster_plans_in_bounded_memory(tmp_path):
+def test_a_long_raster_plans_in_bounded_memory(tmp_path, cli_env):
     """A 5,000-row raster of 1 mm rows, each row a segment, planned (a small swarm) in a fresh process:
     its peak resident memory above the interpreter's stays under 32 kB a row (measured ~20 kB; 38 kB
     with 8 grid intervals a row). A bound on memory only, no time. The peak is the process's VmHWM, not
@@ -731,7 +731,8 @@ def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     import sys
 
     csv = _raster_rows_csv(tmp_path, 17, 301)
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(ROOT / "python"), str(ROOT / "tests" / "python")]))
+    # the package this session imports (an in-place build, or the installed wheel in the test command)
+    env = dict(cli_env, PYTHONPATH=os.pathsep.join([cli_env["PYTHONPATH"], str(ROOT / "tests" / "python")]))
     out = subprocess.run(
         [sys.executable, "-c", _PLAN_IN_A_PROCESS, str(csv)],
         env=env,
