@@ -76,6 +76,9 @@ struct EvalWorkspace::Impl {
   // |qddd| with a jerk limit) per sample (Q np columns), and per block of kBlock samples the column
   // maxima and minima.
   std::vector<double> s, sd, sdd, sddd, values, block_max, block_min, col_max, col_block;
+  // The pieces whose samples s ... values hold: [res_first, res_end), from row res_base (the first
+  // sample of res_first) on. Every piece, except in a long structured evaluation (Evaluator::lay_out).
+  int res_first = 0, res_end = 0, res_base = 0;
   std::vector<detail::CruiseSpan> cruise_heap;  // the closed-form cruise's torque search
   std::vector<int> block_piece;
   std::vector<detail::Bracket>
@@ -124,6 +127,11 @@ void fit(Vec& v, std::size_t size) {
   if (v.size() < size) v.resize(size + size / 4);
 }
 
+/// A structured evaluation of more samples holds the samples of a window of its pieces at a time (at
+/// least this many samples, or the largest piece): the block statistics stay for every piece, and a
+/// piece's samples are swept again, the same bits, when the peak search needs them.
+constexpr int kResidentSamples = 1 << 14;
+
 /// The stages of one Problem::evaluate() (see the file comment), on the caller's workspace and result.
 class Evaluator {
  public:
@@ -140,6 +148,12 @@ class Evaluator {
 
  private:
   void cruise_range();
+  double sweep_piece_at(const Piece& pc, std::size_t row);
+  void make_resident(int p);
+  /// The row of sample j of a resident piece in s ... values.
+  std::size_t row_of(const Piece& pc, int j) const {
+    return static_cast<std::size_t>(pc.first - ws_.res_base + j);
+  }
   // peaks.cpp
   void refine_column(int r, int i);
   void collect_brackets(int c, double threshold);
@@ -158,6 +172,7 @@ class Evaluator {
   int n_, np_, Q_, C_;
   bool jerk_;
   int total_ = 0, blocks_ = 0;  // samples and blocks of the laid-out pieces
+  int window_ = 0;              // the most samples the buffers hold (total_ unless a window)
   bool have_cruise_ = false;    // a closed-form cruise: cruise_ and its times (set by lay_out)
   CruiseRange cruise_;
   double cruise_t0_ = 0.0, cruise_t1_ = 0.0;

@@ -70,6 +70,7 @@ void Evaluator::lay_out(int samples) {
   build_pieces(prof_, P_.path(), samples, ws_, closed);
   total_ = blocks_ = 0;
   int sized = 0, sized_blocks = 0;  // as if every piece were sampled: the buffers' size does not depend on x
+  int largest = 0;
   for (Piece& pc : ws_.pieces) {
     pc.closed = closed && pc.phase == kCruisePhase;
     pc.first = total_;
@@ -78,8 +79,15 @@ void Evaluator::lay_out(int samples) {
     blocks_ += blocks_of(samples_of(pc));
     sized += pc.intervals + 1;
     sized_blocks += blocks_of(pc.intervals + 1);
+    largest = std::max(largest, pc.intervals + 1);
   }
-  const std::size_t total = static_cast<std::size_t>(sized), blocks = static_cast<std::size_t>(sized_blocks);
+  // A long structured evaluation keeps a window of the samples (sweep_structured()); direct mode all.
+  window_ =
+      mode_ == Mode::structured && sized > kResidentSamples ? std::max(kResidentSamples, largest) : sized;
+  ws_.res_first = ws_.res_base = 0;
+  ws_.res_end = static_cast<int>(ws_.pieces.size());
+  const std::size_t total = static_cast<std::size_t>(window_),
+                    blocks = static_cast<std::size_t>(sized_blocks);
   fit(ws_.s, total);
   fit(ws_.sd, total);
   fit(ws_.sdd, total);
@@ -138,49 +146,73 @@ static double sweep_chunked(int np, const KernelSegment& ks, const double* mu, c
   }
 }
 
-// |tau|, |qd|, |qdd| (, |qddd|) at every sample and the block statistics, piece by piece in the
-// kernel; returns the Simpson (Gauss-Lobatto) sum of tau^T tau.
-double Evaluator::sweep_structured() {
+// |tau|, |qd|, |qdd| (, |qddd|) at every sample of one piece into the sample buffers from `row` on, and
+// its block statistics; returns the piece's Simpson (Gauss-Lobatto) sum of tau^T tau.
+double Evaluator::sweep_piece_at(const Piece& pc, std::size_t row) {
   const JointPath& jp = P_.joint_path();
   const std::vector<int>& offsets = jp.segment_offsets();
+  const std::size_t f = row;
+  double* sddd = jerk_ ? &ws_.sddd[f] : nullptr;
+  if (pc.lobatto)
+    prof_.sample_phase_lobatto(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
+                               sddd);
+  else
+    prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], sddd);
+  KernelPiece kp;
+  kp.s = &ws_.s[f];
+  kp.sd = &ws_.sd[f];
+  kp.sdd = &ws_.sdd[f];
+  if (jerk_) kp.sddd = &ws_.sddd[f];
+  kp.count = pc.intervals + 1;
+  kp.weights = piece_weights(pc);
+  const std::size_t seg = static_cast<std::size_t>(pc.segment);
+  const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
+  KernelSegment ks;
+  ks.rows = &P_.kernel_->rows[first_node * 5 * np_];
+  ks.s0 = P_.path().boundaries()[seg];
+  ks.inv_h = 1.0 / jp.spacing(pc.segment);
+  ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
+  if (jerk_) ks.jerk_rows = &P_.kernel_->jerk[first_node * np_];
+  const std::size_t fb = static_cast<std::size_t>(pc.first_block) * C_;
+  return sweep_chunked(np_, ks, P_.kernel_->mu.data(), kp, static_cast<std::size_t>(C_), &ws_.values[f * C_],
+                       &ws_.block_max[fb], &ws_.block_min[fb]);
+}
+
+// Every sampled piece in the kernel; returns the Simpson (Gauss-Lobatto) sum of tau^T tau. The samples
+// of more than window_ rows are kept a window at a time: a piece that would overflow the window starts
+// the next one (the block statistics stay for all). Their sum is added piece by piece in path order
+// either way: the same bits.
+double Evaluator::sweep_structured() {
   double J_e = 0.0;
   // An interrupt check before the first piece and then every ~4096 samples (a check per piece, with its
   // clock read, was ~1 % of an evaluation of 7 short pieces); sweep_chunked() checks inside long ones.
   int unchecked = std::numeric_limits<int>::max();
-  for (const Piece& pc : ws_.pieces) {
+  for (std::size_t p = 0; p < ws_.pieces.size(); ++p) {
+    const Piece& pc = ws_.pieces[p];
     if (pc.closed) continue;  // sweep_cruise()
     if (unchecked >= 4096) {
       check_interrupt();
       unchecked = 0;
     }
     unchecked += pc.intervals + 1;
-    const std::size_t f = static_cast<std::size_t>(pc.first);
-    double* sddd = jerk_ ? &ws_.sddd[f] : nullptr;
-    if (pc.lobatto)
-      prof_.sample_phase_lobatto(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f],
-                                 sddd);
-    else
-      prof_.sample_phase(pc.phase, pc.t0, pc.t1, pc.intervals, &ws_.s[f], &ws_.sd[f], &ws_.sdd[f], sddd);
-    KernelPiece kp;
-    kp.s = &ws_.s[f];
-    kp.sd = &ws_.sd[f];
-    kp.sdd = &ws_.sdd[f];
-    if (jerk_) kp.sddd = &ws_.sddd[f];
-    kp.count = pc.intervals + 1;
-    kp.weights = piece_weights(pc);
-    const std::size_t seg = static_cast<std::size_t>(pc.segment);
-    const std::size_t first_node = static_cast<std::size_t>(offsets[seg]);
-    KernelSegment ks;
-    ks.rows = &P_.kernel_->rows[first_node * 5 * np_];
-    ks.s0 = P_.path().boundaries()[seg];
-    ks.inv_h = 1.0 / jp.spacing(pc.segment);
-    ks.intervals = offsets[seg + 1] - offsets[seg] - 1;
-    if (jerk_) ks.jerk_rows = &P_.kernel_->jerk[first_node * np_];
-    const std::size_t fb = static_cast<std::size_t>(pc.first_block) * C_;
-    J_e += sweep_chunked(np_, ks, P_.kernel_->mu.data(), kp, static_cast<std::size_t>(C_),
-                         &ws_.values[f * C_], &ws_.block_max[fb], &ws_.block_min[fb]);
+    if (pc.first + pc.intervals + 1 - ws_.res_base > window_) {
+      ws_.res_first = static_cast<int>(p);
+      ws_.res_base = pc.first;
+    }
+    J_e += sweep_piece_at(pc, row_of(pc, 0));
   }
   return J_e;
+}
+
+// Piece p's samples into the buffers (swept again unless they hold them already): the peak search
+// reads them. The same kernel on the same piece: the same values as the sweep's.
+void Evaluator::make_resident(int p) {
+  if (p >= ws_.res_first && p < ws_.res_end) return;
+  const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
+  ws_.res_first = p;
+  ws_.res_end = p + 1;
+  ws_.res_base = pc.first;
+  sweep_piece_at(pc, 0);
 }
 
 // The closed-form cruise: the closed piece (the one cruise phase, across segment boundaries: see

@@ -33,14 +33,16 @@ void Evaluator::sampled_maxima() {
     for (int i = 0; i < n_; ++i) {
       const int c = r * np_ + i;
       const int best = static_cast<int>(ws_.col_block[static_cast<std::size_t>(c)]);
-      const Piece& pc = ws_.pieces[static_cast<std::size_t>(ws_.block_piece[static_cast<std::size_t>(best)])];
+      const int p = ws_.block_piece[static_cast<std::size_t>(best)];
+      const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
       const double M = ws_.block_max[static_cast<std::size_t>(best) * C_ + c];
       if (have_cruise_ && !(M > out_.max_abs(r, i))) continue;
+      make_resident(p);
       int j = (best - pc.first_block) * kBlock;
-      while (j < pc.intervals && ws_.values[static_cast<std::size_t>(pc.first + j) * C_ + c] < M) ++j;
+      while (j < pc.intervals && ws_.values[row_of(pc, j) * C_ + c] < M) ++j;
       out_.max_abs(r, i) = M;
       out_.at_t(r, i) = sample_time(pc, j);
-      out_.at_s(r, i) = ws_.s[static_cast<std::size_t>(pc.first + j)];
+      out_.at_s(r, i) = ws_.s[row_of(pc, j)];
       out_.at_segment(r, i) = pc.segment;
     }
 }
@@ -116,9 +118,10 @@ void Evaluator::collect_brackets(int c, double threshold) {
       continue;
     const int p = ws_.block_piece[static_cast<std::size_t>(b)];
     const Piece& pc = ws_.pieces[static_cast<std::size_t>(p)];
+    make_resident(p);
     const int j_begin = std::max(1, (b - pc.first_block) * kBlock);
     const int j_end = std::min(pc.intervals, (b - pc.first_block + 1) * kBlock);  // middle samples
-    const double* col = &ws_.values[static_cast<std::size_t>(pc.first) * C_ + c];
+    const double* col = &ws_.values[row_of(pc, 0) * C_ + c];
     const double step = piece_step(pc);
     // A window of three samples slides along the column (one load per sample: the bracket's writes
     // could alias the values for all the compiler knows). In registers: shifting the y array itself
@@ -159,8 +162,7 @@ void Evaluator::probe_end(int c, int p, bool at_start, double threshold) {
   const int r = c / np_, i = c % np_;
   const double h = 0.25 * (at_start ? sample_time(pc, 1) - pc.t0 : pc.t1 - sample_time(pc, pc.intervals - 1));
   const int j_end = at_start ? 0 : pc.intervals;
-  const double y_end =
-      ws_.values[static_cast<std::size_t>(pc.first + j_end) * C_ + static_cast<std::size_t>(c)];
+  const double y_end = ws_.values[row_of(pc, j_end) * C_ + static_cast<std::size_t>(c)];
   const double t[3] = {at_start ? pc.t0 : pc.t1 - 2.0 * h, at_start ? pc.t0 + h : pc.t1 - h,
                        at_start ? pc.t0 + 2.0 * h : pc.t1};
   double y[3];
