@@ -131,6 +131,8 @@ void fit(Vec& v, std::size_t size) {
 /// least this many samples, or the largest piece): the block statistics stay for every piece, and a
 /// piece's samples are swept again, the same bits, when the peak search needs them.
 constexpr int kResidentSamples = 1 << 14;
+/// Tests only: the window's least size for the whole process (n <= 0: kResidentSamples again).
+void set_resident_samples(int n);
 
 /// The stages of one Problem::evaluate() (see the file comment), on the caller's workspace and result.
 class Evaluator {

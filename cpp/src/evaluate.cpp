@@ -2,6 +2,7 @@
 /// Problem::evaluate(): the stages of eval_detail.hpp in order, the layout of the sample buffers,
 /// the structured sweep over the kernel, and the final cost and constraint values.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -47,8 +48,11 @@ namespace {
 
 int blocks_of(int count) { return (count + kBlock - 1) / kBlock; }
 int samples_of(const Piece& pc) { return pc.closed ? 0 : pc.intervals + 1; }
+std::atomic<int> g_resident_samples{kResidentSamples};
 
 }  // namespace
+
+void set_resident_samples(int n) { g_resident_samples.store(n > 0 ? n : kResidentSamples); }
 
 Evaluator::Evaluator(const Problem& problem, EvalWorkspace::Impl& ws, const Profile& prof, Mode mode,
                      Evaluation& out)
@@ -82,8 +86,8 @@ void Evaluator::lay_out(int samples) {
     largest = std::max(largest, pc.intervals + 1);
   }
   // A long structured evaluation keeps a window of the samples (sweep_structured()); direct mode all.
-  window_ =
-      mode_ == Mode::structured && sized > kResidentSamples ? std::max(kResidentSamples, largest) : sized;
+  const int least = g_resident_samples.load(std::memory_order_relaxed);
+  window_ = mode_ == Mode::structured && sized > least ? std::max(least, largest) : sized;
   ws_.res_first = ws_.res_base = 0;
   ws_.res_end = static_cast<int>(ws_.pieces.size());
   const std::size_t total = static_cast<std::size_t>(window_),

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "../../cpp/src/eval_detail.hpp"
 #include "../../cpp/src/sweep_kernel.hpp"
 #include "../../examples/paper_problem.hpp"
 #include "tetraj/problem.hpp"
@@ -438,3 +439,46 @@ TEST(IkBranch, WithoutSeedEveryBranchReachesTheStartAndTheBestMarginIsKept) {
 }
 
 }  // namespace
+
+// A long structured evaluation holds its samples a window of pieces at a time and sweeps a piece again
+// when the peak search reads it (eval_detail.hpp, kResidentSamples): the same bits as with every sample
+// held. Here the window is forced down to one piece (the least size 16 < any piece), against the
+// default, at which these evaluations hold every sample; feasible and infeasible x, with the cruise in
+// closed form and sampled, at 1000 and 4000 samples, with and without a peak refinement ratio.
+TEST(Evaluation, AWindowOfSamplesGivesTheSameBitsAsEverySampleHeld) {
+  const double xs[4][3] = {{10.498, 8.394, 0.568}, {9.0, 6.0, 1.2}, {14.0, 12.0, 0.3}, {6.0, 2.0, 1.5}};
+  int feasible = 0, evaluations = 0;
+  for (const auto cruise : {tetraj::CruiseMode::closed_form, tetraj::CruiseMode::sampled}) {
+    tetraj::ProblemOptions po;
+    po.cruise = cruise;
+    const Problem P = tetraj::example::paper_problem(po);
+    for (const double ratio : {0.0, 0.6})
+      for (const int samples : {0, 4000})
+        for (const auto& x : xs) {
+          tetraj::EvalWorkspace ws(P), windowed(P);
+          ws.set_peak_refinement(ratio);
+          windowed.set_peak_refinement(ratio);
+          Evaluation a, b;
+          P.evaluate(x[0], x[1], x[2], Mode::structured, ws, a, samples);
+          tetraj::detail::set_resident_samples(16);
+          P.evaluate(x[0], x[1], x[2], Mode::structured, windowed, b, samples);
+          tetraj::detail::set_resident_samples(0);
+          SCOPED_TRACE(testing::Message()
+                       << "x = " << x[0] << ", samples " << samples << ", ratio " << ratio);
+          EXPECT_EQ(a.J_e, b.J_e);
+          EXPECT_EQ(a.fitness, b.fitness);
+          EXPECT_EQ(a.samples, b.samples);
+          EXPECT_EQ(a.binding.quantity, b.binding.quantity);
+          EXPECT_EQ(a.binding.joint, b.binding.joint);
+          EXPECT_EQ(a.binding.ratio, b.binding.ratio);
+          EXPECT_TRUE(a.max_abs == b.max_abs);
+          EXPECT_TRUE(a.at_t == b.at_t);
+          EXPECT_TRUE(a.at_s == b.at_s);
+          EXPECT_TRUE(a.at_segment == b.at_segment);
+          feasible += a.feasible;
+          ++evaluations;
+        }
+  }
+  EXPECT_GT(feasible, 0);
+  EXPECT_LT(feasible, evaluations);
+}
