@@ -121,16 +121,19 @@ inline double sample_time(const Piece& pc, int j, double step) {
 }
 inline double sample_time(const Piece& pc, int j) { return sample_time(pc, j, piece_step(pc)); }
 
-/// Grow v to at least `size` (with headroom); buffers only grow, so a reused workspace does not allocate.
+/// Grow v to at least `size`; buffers only grow, so a reused workspace does not allocate. The headroom
+/// is capacity only: its pages stay untouched (not resident) until a later evaluation needs them.
 template <class Vec>
 void fit(Vec& v, std::size_t size) {
-  if (v.size() < size) v.resize(size + size / 4);
+  if (v.size() >= size) return;
+  if (v.capacity() < size) v.reserve(size + size / 4);
+  v.resize(size);
 }
 
 /// A structured evaluation of more samples holds the samples of a window of its pieces at a time (at
 /// least this many samples, or the largest piece): the block statistics stay for every piece, and a
 /// piece's samples are swept again, the same bits, when the peak search needs them.
-constexpr int kResidentSamples = 1 << 14;
+constexpr int kResidentSamples = 1 << 12;
 /// Tests only: the window's least size for the whole process (n <= 0: kResidentSamples again).
 void set_resident_samples(int n);
 

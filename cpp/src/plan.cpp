@@ -128,6 +128,8 @@ PlanResult optimize(const Problem& problem, const PlanOptions& options, const Ps
   PlanResult result;
   result.pso = pso_minimize(objective, swarm, plan_box(problem, options.box), progress);
   const Eigen::Vector3d& x = result.pso.x;
+  // The other workers' buffers go before the verification sizes its own (all its samples at once).
+  workspaces.erase(workspaces.begin() + 1, workspaces.end());
   workspaces[0].set_peak_refinement(0.0);  // every reported maximum is located exactly
   problem.evaluate(x[0], x[1], x[2], Mode::structured, workspaces[0], result.best);
   problem.evaluate(x[0], x[1], x[2], Mode::direct, workspaces[0], result.verification, verify_samples,
