@@ -722,8 +722,9 @@ print(len(table.rows), path.num_segments, before, peak, result.feasible)
 
 def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     """A 5,000-row raster of 1 mm rows, each row a segment, planned (a small swarm) in a fresh process:
-    its peak resident memory above the interpreter's stays under 32 kB a row (measured ~20 kB; 38 kB
-    with 8 grid intervals a row). A bound on memory only, no time. The peak is the process's VmHWM, not
+    its peak resident memory above the interpreter's stays under 16 kB a row (measured 9.6 kB; ~20 kB
+    while every evaluation held all its samples, 38 kB with 8 grid intervals a row). A bound on memory
+    only, no time. The peak is the process's VmHWM, not
     getrusage's ru_maxrss, which Linux carries over from the forked parent (the test session, hundreds of
     MB) across the exec."""
     import os
@@ -742,7 +743,7 @@ def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     assert out.returncode == 0, out.stderr
     rows, segments, before, peak, feasible = out.stdout.split()
     assert int(rows) == 17 * 301 and int(segments) > int(rows)
-    assert (float(peak) - float(before)) * 1024 / int(rows) < 32.0, out.stdout
+    assert (float(peak) - float(before)) * 1024 / int(rows) < 16.0, out.stdout
 
 
 def test_rows_where_the_tool_turns_keep_the_minimum_grid(tmp_path):
