@@ -722,9 +722,9 @@ print(len(table.rows), path.num_segments, before, peak, result.feasible)
 
 def test_a_long_raster_plans_in_bounded_memory(tmp_path):
     """A 5,000-row raster of 1 mm rows, each row a segment, planned (a small swarm) in a fresh process:
-    its peak resident memory above the interpreter's stays under 16 kB a row (measured 9.6 kB; ~20 kB
-    while every evaluation held all its samples, 38 kB with 8 grid intervals a row). A bound on memory
-    only, no time. The peak is the process's VmHWM, not
+    its peak resident memory above the interpreter's stays under 16 kB a row (measured 9.6 kB; 12.7 kB
+    while every evaluation held all its samples, which this small swarm does not stress; 38 kB with 8
+    grid intervals a row). A bound on memory only, no time. The peak is the process's VmHWM, not
     getrusage's ru_maxrss, which Linux carries over from the forked parent (the test session, hundreds of
     MB) across the exec."""
     import os
