@@ -442,16 +442,24 @@ TEST(IkBranch, WithoutSeedEveryBranchReachesTheStartAndTheBestMarginIsKept) {
 
 // A long structured evaluation holds its samples a window of pieces at a time and sweeps a piece again
 // when the peak search reads it (eval_detail.hpp, kResidentSamples): the same bits as with every sample
-// held. Here the window is forced down to one piece (the least size 16 < any piece), against the
-// default, at which these evaluations hold every sample; feasible and infeasible x, with the cruise in
-// closed form and sampled, at 1000 and 4000 samples, with and without a peak refinement ratio.
+// held. Here the window is forced down to one piece (the least size 16 < any piece) against one that
+// holds every sample; feasible and infeasible x, with the cruise in closed form and sampled, and with a
+// jerk limit (a fourth quantity, the path jerk per sample), at 1000 and 4000 samples, with and without a
+// peak refinement ratio.
 TEST(Evaluation, AWindowOfSamplesGivesTheSameBitsAsEverySampleHeld) {
   const double xs[4][3] = {{10.498, 8.394, 0.568}, {9.0, 6.0, 1.2}, {14.0, 12.0, 0.3}, {6.0, 2.0, 1.5}};
   int feasible = 0, evaluations = 0;
+  std::vector<Problem> problems;
   for (const auto cruise : {tetraj::CruiseMode::closed_form, tetraj::CruiseMode::sampled}) {
     tetraj::ProblemOptions po;
     po.cruise = cruise;
-    const Problem P = tetraj::example::paper_problem(po);
+    problems.push_back(tetraj::example::paper_problem(po));
+  }
+  RobotSpec spec = paper_spec();
+  for (tetraj::JointLimits& j : spec.joints) j.jerk_max = 5.0;
+  problems.emplace_back(RobotModel(spec), paper_path(), paper_seed());
+  ASSERT_EQ(problems.back().quantities(), 4);
+  for (const Problem& P : problems) {
     for (const double ratio : {0.0, 0.6})
       for (const int samples : {0, 4000})
         for (const auto& x : xs) {
@@ -459,6 +467,7 @@ TEST(Evaluation, AWindowOfSamplesGivesTheSameBitsAsEverySampleHeld) {
           ws.set_peak_refinement(ratio);
           windowed.set_peak_refinement(ratio);
           Evaluation a, b;
+          tetraj::detail::set_resident_samples(1 << 30);
           P.evaluate(x[0], x[1], x[2], Mode::structured, ws, a, samples);
           tetraj::detail::set_resident_samples(16);
           P.evaluate(x[0], x[1], x[2], Mode::structured, windowed, b, samples);
