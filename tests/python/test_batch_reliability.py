@@ -255,7 +255,7 @@ def _check_stopped(proc: subprocess.Popen, out: Path, sent: float) -> None:
     assert (
         time.monotonic() - sent < 15.0
     )  # measured on 2 loaded cores: 0.1-0.5 s threads, 3.5-5.5 s Dask, Ray
-    assert "terminate called" not in err and "Traceback" not in err
+    assert "terminate called" not in err and "Traceback" not in err, err
     assert err.splitlines()[-1].endswith(f"kept in {out / 'results.csv'}, run the same command to resume")
     doc = json.loads((out / "results.json").read_text())
     assert doc["interrupted"] is True and len(doc["rows"]) >= 2

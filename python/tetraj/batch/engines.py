@@ -15,11 +15,12 @@ of the engine's own retries.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import signal
 import threading
 import uuid
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # (concurrent.futures and multiprocessing are imported by the engines that use them)
@@ -157,6 +158,19 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
+@contextlib.contextmanager
+def _sigint_blocked() -> Iterator[None]:
+    """SIGINT blocked in this thread while the body runs, then unblocked: a Ctrl-C meanwhile is delivered
+    then, not lost. A worker process started meanwhile inherits the mask across exec, so a Ctrl-C sent to
+    the process group while it starts (before its initializer ignores SIGINT) cannot raise a
+    KeyboardInterrupt in its start-up and print a traceback; SIGTERM stays deliverable (terminate)."""
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGINT])
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
+
+
 def _terminate_workers(pool: ProcessPoolExecutor) -> None:
     """Stop the pool's worker processes now (they ignore SIGINT): ``terminate_workers()`` of Python
     3.14, else each process of the pool."""
@@ -181,7 +195,8 @@ def _processes(jobs: list, task: Task, done: Done, workers: int) -> bool:
     futures: list[Future] = []
     interrupted = True
     try:
-        futures = [pool.submit(task, job) for job in jobs]
+        with _sigint_blocked():  # the workers start (at the submits) with SIGINT blocked, inherited
+            futures = [pool.submit(task, job) for job in jobs]
         interrupted = _collect(futures, done)
     finally:  # the running plans are stopped, unreported
         steps = (_cancel(futures), lambda: _terminate_workers(pool)) if interrupted else ()
