@@ -17,7 +17,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from typing import Any
 
-__all__ = ["interrupt_once", "held_signals", "settle"]
+__all__ = ["interrupt_once", "held_signals", "sigint_blocked", "settle"]
 
 _SIGNALS = (signal.SIGINT, signal.SIGTERM)
 
@@ -66,6 +66,19 @@ def held_signals() -> Iterator[None]:
         yield
     finally:
         _restore(saved)
+
+
+@contextmanager
+def sigint_blocked() -> Iterator[None]:
+    """SIGINT blocked in this thread while the body runs, then unblocked: a Ctrl-C meanwhile is delivered
+    then, not lost. A worker process started meanwhile inherits the mask across exec, so a Ctrl-C sent to
+    the process group while it starts (before its initializer ignores SIGINT) cannot raise a
+    KeyboardInterrupt in its start-up and print a traceback; SIGTERM stays deliverable (terminate)."""
+    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGINT])
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
 
 
 def settle(*steps: Callable[[], Any]) -> None:

@@ -15,12 +15,11 @@ of the engine's own retries.
 
 from __future__ import annotations
 
-import contextlib
 import os
 import signal
 import threading
 import uuid
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:  # (concurrent.futures and multiprocessing are imported by the engines that use them)
@@ -28,7 +27,7 @@ if TYPE_CHECKING:  # (concurrent.futures and multiprocessing are imported by the
 
 from ..config.errors import ConfigError
 from ..install_hint import install_hint
-from ..interrupts import held_signals, settle
+from ..interrupts import held_signals, settle, sigint_blocked
 from .stops import stop as stop_plans
 
 __all__ = [
@@ -158,19 +157,6 @@ def _ignore_sigint() -> None:
     signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-@contextlib.contextmanager
-def _sigint_blocked() -> Iterator[None]:
-    """SIGINT blocked in this thread while the body runs, then unblocked: a Ctrl-C meanwhile is delivered
-    then, not lost. A worker process started meanwhile inherits the mask across exec, so a Ctrl-C sent to
-    the process group while it starts (before its initializer ignores SIGINT) cannot raise a
-    KeyboardInterrupt in its start-up and print a traceback; SIGTERM stays deliverable (terminate)."""
-    blocked = signal.pthread_sigmask(signal.SIG_BLOCK, [signal.SIGINT])
-    try:
-        yield
-    finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, blocked)
-
-
 def _terminate_workers(pool: ProcessPoolExecutor) -> None:
     """Stop the pool's worker processes now (they ignore SIGINT): ``terminate_workers()`` of Python
     3.14, else each process of the pool."""
@@ -195,7 +181,7 @@ def _processes(jobs: list, task: Task, done: Done, workers: int) -> bool:
     futures: list[Future] = []
     interrupted = True
     try:
-        with _sigint_blocked():  # the workers start (at the submits) with SIGINT blocked, inherited
+        with sigint_blocked():  # the workers start (at the submits) with SIGINT blocked, inherited
             futures = [pool.submit(task, job) for job in jobs]
         interrupted = _collect(futures, done)
     finally:  # the running plans are stopped, unreported
