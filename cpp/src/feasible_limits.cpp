@@ -125,21 +125,17 @@ double cruise_speed_cap(const Problem& problem, double s_a, double s_b) {
                     "s_a = " + num(s_a) + ", s_b = " + num(s_b));
   });
   const JointPath& jp = problem.joint_path();
-  const Path& path = problem.path();
   const int n = problem.robot().dof();
   const bool jerk = problem.quantities() == 4;
   const VectorX mu = problem.robot().viscous();
-  const std::vector<int>& first = jp.segment_offsets();
   double cap = std::numeric_limits<double>::infinity();
-  for (int k = 0; k < path.num_segments(); ++k)
-    for (int j = first[k]; j < first[k + 1]; ++j) {
-      const double s = path.boundaries()[k] + (j - first[k]) * jp.spacing(k);
-      if (s < s_a || s > s_b) continue;
-      const size_t node = static_cast<size_t>(j);
-      for (int i = 0; i < n; ++i)
-        cap = std::min(cap, node_cap(jp.table_row(node), jerk ? jp.dddq_row(node) : nullptr, n, i,
-                                     problem.limits(), mu(i)));
-    }
+  for (std::size_t node = 0; node < jp.num_nodes(); ++node) {
+    const double s = jp.node_s(node);
+    if (s < s_a || s > s_b) continue;
+    for (int i = 0; i < n; ++i)
+      cap = std::min(cap, node_cap(jp.table_row(node), jerk ? jp.dddq_row(node) : nullptr, n, i,
+                                   problem.limits(), mu(i)));
+  }
   return std::max(cap, 0.0);
 }
 

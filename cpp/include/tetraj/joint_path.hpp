@@ -99,6 +99,8 @@ class JointPath {
   std::vector<JointPathNode> nodes() const;
   /// Number of nodes.
   std::size_t num_nodes() const { return node_s_.size(); }
+  /// Node k's arc length s [m] (a segment's last node exactly at its end boundary).
+  double node_s(std::size_t k) const { return node_s_[k]; }
   /// Node k's row of the interpolation table: q, g', g'', a, b, c (6 blocks of n), then g''' (one more).
   const double* table_row(std::size_t k) const {
     return &table_[k * static_cast<std::size_t>(kBlocks * robot_.dof())];
